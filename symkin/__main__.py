@@ -1,0 +1,3 @@
+from symkin.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,89 @@
+"""Structured inverses of small matrices (1x1 to 3x3) through named terms.
+
+Inverting J^T J symbolically with SymPy's ``inv`` and simplifying took 296 s on the misaligned
+mecanum; the explicit adjugate over named entries, cofactors and determinant takes
+milliseconds and CSEs to fewer operations than SymForce's output.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from symkin.derivation.staged import Staged, Term, TermNamer
+
+__all__ = ["gram", "inverse"]
+
+
+def _is_simple(expr: sp.Expr) -> bool:
+    return expr.is_number or expr.is_Symbol
+
+
+def _pythagoras(expr: sp.Expr) -> sp.Expr:
+    """Replace sin(a)^2 by 1 - cos(a)^2 (a cheap, targeted trigsimp): it makes the Gram
+    matrix of swerve modules constant."""
+    squares = {sp.sin(f.args[0]) ** 2: 1 - sp.cos(f.args[0]) ** 2 for f in expr.atoms(sp.sin)}
+    return sp.expand(expr.xreplace(squares)) if squares else expr
+
+
+def gram(a: sp.Matrix, namer: TermNamer, stem: str = "g", latex: str = "G") -> Staged:
+    """A^T A for A of shape (n, k), as a symmetric matrix over named entries."""
+    k = a.shape[1]
+    terms: list[Term] = []
+    g = sp.zeros(k, k)
+    for i in range(k):
+        for j in range(i, k):
+            expr = sum((a[r, i] * a[r, j] for r in range(a.shape[0])), sp.Integer(0))
+            expanded = _pythagoras(sp.expand(expr))
+            # keep the plain sum of products (CSE shares its factors: 189 operations for the
+            # misaligned mecanum J# instead of 222 expanded) unless expanding removes the trig
+            if not expanded.has(sp.sin, sp.cos):
+                expr = expanded
+            if _is_simple(expr):
+                g[i, j] = g[j, i] = expr
+            else:
+                t = namer(f"{stem}{i}{j}", "%s_{%d%d}" % (latex, i + 1, j + 1), expr)
+                terms.append(t)
+                g[i, j] = g[j, i] = t.symbol
+    return Staged.of(g, terms)
+
+
+def inverse(m: Staged, namer: TermNamer, stem: str = "") -> Staged:
+    """m^-1 for a square staged matrix of size <= 3, through cofactor and determinant terms."""
+    a = m.value
+    n = a.shape[0]
+    if a.shape != (n, n) or n > 3:
+        raise ValueError(f"inverse() handles square matrices up to 3x3, got {a.shape}")
+    terms: list[Term] = []
+    if n == 1:
+        return m.then(sp.Matrix([[1 / a[0, 0]]]))
+    if n == 2:
+        cof = sp.Matrix([[a[1, 1], -a[1, 0]], [-a[0, 1], a[0, 0]]])
+    else:
+        cof = sp.zeros(3, 3)
+        symmetric = a == a.T
+        for i in range(3):
+            for j in range(3):
+                if symmetric and j < i:
+                    cof[i, j] = cof[j, i]
+                    continue
+                rows = [r for r in range(3) if r != i]
+                cols = [c for c in range(3) if c != j]
+                minor = a[rows[0], cols[0]] * a[rows[1], cols[1]] - \
+                    a[rows[0], cols[1]] * a[rows[1], cols[0]]
+                expr = sp.expand((-1) ** (i + j) * minor)
+                if _is_simple(expr):
+                    cof[i, j] = expr
+                else:
+                    t = namer(f"{stem}c{i}{j}", r"C_{%d%d}" % (i + 1, j + 1), expr)
+                    terms.append(t)
+                    cof[i, j] = t.symbol
+    det_expr = sp.expand(sum((a[0, j] * cof[0, j] for j in range(n)), sp.Integer(0)))
+    if det_expr == 0:
+        raise ZeroDivisionError("singular matrix")
+    if _is_simple(det_expr):
+        inv_det = 1 / det_expr
+    else:
+        det = namer(f"{stem}det", r"\Delta", det_expr)
+        terms.append(det)
+        inv_det = 1 / det.symbol
+    return m.then(cof.T * inv_det, terms)

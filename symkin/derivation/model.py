@@ -1,0 +1,325 @@
+"""Derive the unified kinematic model of a robot description.
+
+Conventions (framework.md): pose q = [x, y, theta] in the world frame, body twist
+xi = [vx, vy, omega] (m/s, m/s, rad/s), q_dot = R(theta) xi, inputs u = the driven wheels'
+tangential speeds r_i phi_dot_i (m/s; or phi_dot_i in rad/s on request) followed by the steering
+angles of steered wheels (rad).
+
+How misalignment enters: every wheel's plane angle is beta + delta. In the rolling rows (J) the
+misalignment is always present. The admissible-motion basis Sigma is the null space of the
+sliding rows with fixed wheels at their nominal angle and steered wheels at their actual angle
+(steering + delta): exactly misaligned fixed wheels would over-constrain the body (a real robot
+resolves the conflict by slip), while a steered wheel's misalignment is an offset of its
+steering. Robots whose steered wheels over-constrain the body for independent steering angles
+(swerve) use least squares over all rolling and sliding rows, where misalignment enters both.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from itertools import combinations
+
+import numpy as np
+import sympy as sp
+
+from symkin.derivation.inverse import gram, inverse
+from symkin.derivation.simplify import tidy_matrix
+from symkin.derivation.staged import Staged, Term, TermNamer
+from symkin.derivation.structure import (
+    StructuralClass,
+    classify,
+    generic_values,
+    numeric_rank,
+)
+from symkin.derivation.wheels import contact_components, rolling_row, sliding_row
+from symkin.description.schema import ForwardRule, Robot, WheelType
+from symkin.errors import SymkinError
+
+__all__ = ["KinematicModel", "derive", "TWIST", "POSE", "POSE_DOT", "WHEEL_SPEEDS"]
+
+TWIST = sp.symbols("vx vy omega", real=True)
+POSE = sp.symbols("x y theta", real=True)
+POSE_DOT = sp.symbols("xdot ydot thetadot", real=True)
+TWIST_UNITS = ("m/s", "m/s", "rad/s")
+POSE_UNITS = ("m", "m", "rad")
+WHEEL_SPEEDS = ("tangential", "angular")
+_FREE_PREFERENCE = {1: [(0,), (1,), (2,)], 2: [(0, 2), (0, 1), (1, 2)]}
+
+
+def rotation(theta: sp.Symbol) -> sp.Matrix:
+    """R_z(theta): body -> world."""
+    c, s = sp.cos(theta), sp.sin(theta)
+    return sp.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+@dataclass(frozen=True)
+class ForwardSolution:
+    kind: str  # "inverse", "pseudo-inverse", "constrained", "stacked"
+    rule: str  # the formula, in words (printed in every output)
+    latex: str  # the formula in LaTeX
+
+
+@dataclass(frozen=True)
+class KinematicModel:
+    """The derived model. Matrices are over parameter symbols (and steering inputs).
+
+    Shapes: N = number of inputs = driven wheels + steered wheels.
+    ``J`` (n_driven, 3) maps xi to wheel speeds; ``jsharp`` (3, n_driven) maps wheel speeds to xi;
+    ``ik`` (N, 1) and ``ik_global`` (N, 1) give the inputs from xi / from (q, q_dot);
+    ``fk`` (3, 1) and ``fk_global`` (3, 1) = f(q, u); ``dfdq`` (3, 3); ``dfdu`` (3, N).
+    """
+
+    robot: Robot
+    wheel_speed: str
+    speeds: tuple[sp.Symbol, ...]
+    steers: tuple[sp.Symbol, ...]
+    J: sp.ImmutableMatrix
+    C1: sp.ImmutableMatrix
+    sigma: sp.ImmutableMatrix | None
+    free: tuple[int, ...]
+    forward: ForwardSolution
+    jsharp: Staged
+    ik: Staged
+    fk: Staged
+    fk_global: Staged
+    ik_global: Staged
+    dfdq: Staged
+    dfdu: Staged
+    structure: StructuralClass
+    _cache: dict = field(default_factory=dict, compare=False, repr=False)
+
+    twist = TWIST
+    pose = POSE
+    pose_dot = POSE_DOT
+
+    @property
+    def inputs(self) -> tuple[sp.Symbol, ...]:
+        return self.speeds + self.steers
+
+    @property
+    def speed_unit(self) -> str:
+        return "m/s" if self.wheel_speed == "tangential" else "rad/s"
+
+    @property
+    def input_units(self) -> tuple[str, ...]:
+        return (self.speed_unit,) * len(self.speeds) + ("rad",) * len(self.steers)
+
+    @property
+    def parameters(self) -> tuple[sp.Symbol, ...]:
+        return self.robot.symbols
+
+    def nominal(self, name: str) -> sp.ImmutableMatrix:
+        """A model quantity ("J", "jsharp", "ik", ...) at delta = 0, simplified per entry."""
+        if name not in self._cache:
+            zero = {d: sp.Integer(0) for d in self.robot.misalignments}
+            value = getattr(self, name)
+            if isinstance(value, Staged):
+                matrix = value.subs(zero).expanded()
+            else:
+                matrix = sp.Matrix(value).xreplace(zero)
+            self._cache[name] = sp.ImmutableMatrix(tidy_matrix(matrix))
+        return self._cache[name]
+
+
+def _input_symbols(robot: Robot, wheel_speed: str) -> tuple[sp.Symbol, ...]:
+    prefix = "v" if wheel_speed == "tangential" else "phidot"
+    names = {p.name for p in robot.parameters} | {w.name for w in robot.wheels}
+    out = []
+    for w in robot.driven:
+        name = f"{prefix}_{w.name}"
+        if name in names:
+            raise SymkinError(f"{robot.source}: wheels ({w.name}): input name {name!r} clashes "
+                              "with a parameter or wheel name")
+        out.append(sp.Symbol(name, real=True))
+    return tuple(out)
+
+
+def _speed_scale(wheel_speed: str, radius: sp.Expr) -> sp.Expr:
+    return sp.Integer(1) if wheel_speed == "tangential" else 1 / radius
+
+
+def _admissible_basis(
+    c1: sp.Matrix, nominal: dict, generic: dict
+) -> tuple[sp.Matrix | None, tuple[int, ...]]:
+    """Sigma (3, delta_m) with C1 Sigma = 0, parametrised by twist components that are regular at
+    the nominal configuration; None when C1 has full rank for generic steering."""
+    rank = numeric_rank(c1, generic)
+    if rank == 0:
+        return sp.eye(3), (0, 1, 2)
+    if rank == 3:
+        return None, ()
+    rows: list[int] = []
+    for i in range(c1.rows):
+        if numeric_rank(c1[rows + [i], :], generic) > len(rows):
+            rows.append(i)
+    sub = c1.extract(rows, [0, 1, 2])
+    k = 3 - rank
+    for free in _FREE_PREFERENCE[k]:
+        pivots = [j for j in range(3) if j not in free]
+        block = sub.extract(list(range(rank)), pivots)
+        ok = all(
+            abs(np.linalg.det(np.array(block.xreplace(v).evalf(), dtype=float))) > 1e-9
+            for v in (nominal, generic)
+        )
+        if not ok:
+            continue
+        solved = tidy_matrix(-block.inv() * sub.extract(list(range(rank)), list(free)))
+        sigma = sp.zeros(3, k)
+        for col, j in enumerate(free):
+            sigma[j, col] = 1
+        for row, j in enumerate(pivots):
+            sigma[j, :] = solved[row, :]
+        return sigma, tuple(free)
+    raise AssertionError("no regular parametrisation of the admissible motions")
+
+
+def _forward(
+    robot: Robot, J: sp.Matrix, sigma: sp.Matrix | None, stacked: sp.Matrix, namer: TermNamer,
+    generic: dict,
+) -> tuple[Staged, ForwardSolution]:
+    n = J.rows
+    if sigma is None:
+        g = gram(sp.Matrix.vstack(J, stacked), namer)
+        inv = inverse(g, namer)
+        return inv.then(inv.value * J.T), ForwardSolution(
+            "stacked",
+            "least squares over all rolling and sliding constraints: J# = (B^T B)^-1 J^T, "
+            "B = [J; C1] (independently steered wheels)",
+            r"J^{\#} = (B^\top B)^{-1} J^\top,\quad B = \begin{bmatrix} J \\ C_1 \end{bmatrix}",
+        )
+    a = sp.Matrix(J * sigma).applyfunc(sp.expand)
+    k = sigma.cols
+    if numeric_rank(a, generic) < k:
+        raise SymkinError(
+            f"{robot.source}: wheels: the driven wheels do not determine the motion "
+            f"(rank J Sigma < {k} admissible directions)"
+        )
+    full = k == 3
+    if robot.forward is ForwardRule.MEAN:
+        if k != 1:
+            raise SymkinError(
+                f"{robot.source}: robot.forward: 'mean' needs one admissible motion "
+                f"(delta_m = 1), this robot has {k}"
+            )
+        total = sp.expand(sum(a[i, 0] for i in range(n)))
+        return Staged.of(sigma * sp.ones(1, n) / total), ForwardSolution(
+            "constrained",
+            "J# = Sigma (1^T J Sigma)^-1 1^T: admissible motions xi = Sigma eta, eta from the sum "
+            "of the driven wheels' equations (the paper's rule)",
+            r"J^{\#} = \Sigma\,(\mathbf{1}^\top J \Sigma)^{-1}\,\mathbf{1}^\top",
+        )
+    if n == k:
+        inv = inverse(Staged.of(a), namer)
+        if full:
+            return inv, ForwardSolution(
+                "inverse", "J# = J^-1 (J is square)", r"J^{\#} = J^{-1}"
+            )
+        return inv.then(sigma * inv.value), ForwardSolution(
+            "constrained",
+            "J# = Sigma (J Sigma)^-1: admissible motions xi = Sigma eta",
+            r"J^{\#} = \Sigma\,(J \Sigma)^{-1}",
+        )
+    g = gram(a, namer)
+    inv = inverse(g, namer)
+    if full:
+        return inv.then(inv.value * J.T), ForwardSolution(
+            "pseudo-inverse",
+            "J# = J^+ = (J^T J)^-1 J^T (least squares: the robot is redundant)",
+            r"J^{\#} = J^{+} = (J^\top J)^{-1} J^\top",
+        )
+    return inv.then(sigma * inv.value * a.T), ForwardSolution(
+        "constrained",
+        "J# = Sigma ((J Sigma)^T J Sigma)^-1 (J Sigma)^T: least squares over the admissible "
+        "motions xi = Sigma eta",
+        r"J^{\#} = \Sigma\,\big((J\Sigma)^\top J \Sigma\big)^{-1} (J\Sigma)^\top",
+    )
+
+
+def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
+    """Derive the kinematic model of ``robot`` (see the module docstring for conventions).
+
+    ``wheel_speed``: "tangential" (inputs r_i phi_dot_i in m/s, the paper's) or "angular"
+    (phi_dot_i in rad/s).
+    """
+    if wheel_speed not in WHEEL_SPEEDS:
+        raise SymkinError(f"unknown wheel speed {wheel_speed!r} (use tangential or angular)")
+    namer = TermNamer()
+    twist = sp.Matrix(TWIST)
+    speeds = _input_symbols(robot, wheel_speed)
+    steers = tuple(w.steer for w in robot.steered)
+    nominal = robot.nominal()
+    generic = generic_values(list(steers), nominal)
+    nominal_steer0 = {**{k: float(v) for k, v in nominal.items()}, **{s: 0.0 for s in steers}}
+
+    J = sp.Matrix.vstack(*[
+        rolling_row(w) * _speed_scale(wheel_speed, w.radius) for w in robot.driven
+    ])
+    standard = [w for w in robot.wheels if w.type in (WheelType.FIXED, WheelType.STEERED)]
+    constrained_rows = [sliding_row(w, misaligned=w.type is WheelType.STEERED) for w in standard]
+    C1 = sp.Matrix.vstack(sp.zeros(0, 3), *constrained_rows)
+    fixed_rows = [sliding_row(w, False) for w in standard if w.type is WheelType.FIXED]
+    steered_rows = [sliding_row(w, False) for w in standard if w.type is WheelType.STEERED]
+    structure = classify(
+        sp.Matrix.vstack(sp.zeros(0, 3), *fixed_rows),
+        sp.Matrix.vstack(sp.zeros(0, 3), *steered_rows),
+        generic,
+    )
+    if structure.mobility < 1:
+        raise SymkinError(f"{robot.source}: wheels: the fixed wheels allow no motion at all")
+
+    sigma, free = _admissible_basis(C1, nominal_steer0, generic)
+    actual_sliding = sp.Matrix.vstack(sp.zeros(0, 3), *[sliding_row(w) for w in standard])
+    jsharp, forward = _forward(robot, J, sigma, actual_sliding, namer, generic)
+
+    ik = _inverse_kinematics(robot, J, twist, speeds, wheel_speed, namer)
+    fk = jsharp.then(jsharp.value * sp.Matrix(speeds))
+    theta = POSE[2]
+    R = rotation(theta)
+    fk_global = fk.then(R * fk.value)
+    body = [namer(f"{n}_body", r"%s^{m}" % sp.latex(s), e)
+            for n, s, e in zip(("vx", "vy", "omega"), TWIST, R.T * sp.Matrix(POSE_DOT))]
+    ik_global = Staged(
+        tuple(body) + tuple(Term(t.symbol, t.expr.xreplace(
+            {TWIST[i]: body[i].symbol for i in range(3)}), t.latex) for t in ik.terms),
+        sp.ImmutableMatrix(ik.value.xreplace({TWIST[i]: body[i].symbol for i in range(3)})),
+    )
+    inputs = speeds + steers
+    dfdq = fk_global.jacobian(POSE, namer)
+    dfdu = fk_global.jacobian(inputs, namer)
+    return KinematicModel(
+        robot=robot, wheel_speed=wheel_speed, speeds=speeds, steers=steers,
+        J=sp.ImmutableMatrix(J), C1=sp.ImmutableMatrix(C1),
+        sigma=None if sigma is None else sp.ImmutableMatrix(sigma), free=free,
+        forward=forward, jsharp=jsharp, ik=ik, fk=fk, fk_global=fk_global,
+        ik_global=ik_global, dfdq=dfdq, dfdu=dfdu, structure=structure,
+    )
+
+
+def _inverse_kinematics(
+    robot: Robot, J: sp.Matrix, twist: sp.Matrix, speeds: tuple[sp.Symbol, ...],
+    wheel_speed: str, namer: TermNamer,
+) -> Staged:
+    """u = [J(beta_s) xi; beta_s(xi)]: steering angles from the sliding constraints."""
+    terms: list[Term] = []
+    steer_value: dict[sp.Symbol, sp.Expr] = {}
+    components: dict[str, tuple[sp.Symbol, sp.Symbol]] = {}
+    for w in robot.steered:
+        v_par, v_perp = contact_components(w, twist)
+        t_par = namer(f"vpar_{w.name}", r"v_{\parallel %s}" % w.label, v_par)
+        t_perp = namer(f"vperp_{w.name}", r"v_{\perp %s}" % w.label, v_perp)
+        t_steer = namer(f"steer_{w.name}", r"\beta_{s%s}" % w.label,
+                        sp.atan(t_perp.symbol / t_par.symbol))
+        terms += [t_par, t_perp, t_steer]
+        steer_value[w.steer] = t_steer.symbol
+        components[w.name] = (t_par.symbol, t_perp.symbol)
+    rows = []
+    for i, w in enumerate(robot.driven):
+        if w.type is WheelType.STEERED:
+            v_par, v_perp = components[w.name]
+            s = steer_value[w.steer]
+            scale = _speed_scale(wheel_speed, w.radius)
+            rows.append(scale * (v_par * sp.cos(s) + v_perp * sp.sin(s)))
+        else:
+            rows.append(sp.expand((J[i, :] * twist)[0]))
+    rows += [steer_value[w.steer] for w in robot.steered]
+    return Staged.of(sp.Matrix(rows), terms)

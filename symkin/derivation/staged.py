@@ -1,0 +1,126 @@
+"""Matrices computed through named intermediate terms.
+
+Large closed forms (the misaligned pseudo-inverse) are never expanded into one tree: the
+derivation keeps them as an ordered list of definitions ``t_k = rhs_k`` and a matrix over
+those terms. This is what makes derivation fast (no general ``simplify`` on huge trees), gives
+code generation its structure (CSE starts from good intermediates) and lets LaTeX print a
+misaligned form as a few readable named terms.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+__all__ = ["Term", "Staged", "TermNamer"]
+
+
+@dataclass(frozen=True)
+class Term:
+    """One named intermediate ``symbol = expr``. Symbol names start with '_' (never a user name)."""
+
+    symbol: sp.Symbol
+    expr: sp.Expr
+    latex: str
+
+
+class TermNamer:
+    """Hands out term symbols with a given stem: ``_g00``, ``_det``; LaTeX names alongside."""
+
+    def __init__(self) -> None:
+        self._used: set[str] = set()
+
+    def __call__(self, name: str, latex: str, expr: sp.Expr) -> Term:
+        base, n = f"_{name}", 1
+        symbol_name = base
+        while symbol_name in self._used:
+            n += 1
+            symbol_name = f"{base}_{n}"
+        self._used.add(symbol_name)
+        return Term(sp.Symbol(symbol_name, real=True), sp.sympify(expr), latex)
+
+
+@dataclass(frozen=True)
+class Staged:
+    """``value`` (a Matrix) expressed over ``terms`` (each may use the earlier ones)."""
+
+    terms: tuple[Term, ...]
+    value: sp.ImmutableMatrix
+    _expanded: dict = field(default_factory=dict, compare=False, repr=False)
+
+    @staticmethod
+    def of(value: sp.MatrixBase | Sequence, terms: Iterable[Term] = ()) -> Staged:
+        return Staged(tuple(terms), sp.ImmutableMatrix(value))
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.value.shape
+
+    def term_map(self) -> dict[sp.Symbol, sp.Expr]:
+        return {t.symbol: t.expr for t in self.terms}
+
+    def expanded(self) -> sp.ImmutableMatrix:
+        """The value with every term substituted (can be large for misaligned models)."""
+        if "value" not in self._expanded:
+            resolved: dict[sp.Symbol, sp.Expr] = {}
+            for t in self.terms:
+                resolved[t.symbol] = t.expr.xreplace(resolved)
+            self._expanded["value"] = self.value.xreplace(resolved)
+        return self._expanded["value"]
+
+    def subs(self, mapping: Mapping[sp.Basic, sp.Basic]) -> Staged:
+        """Substitute symbols in every term and in the value (terms equal to 0 or a number are
+        folded away so nominal forms stay small)."""
+        folded: dict[sp.Basic, sp.Basic] = dict(mapping)
+        terms: list[Term] = []
+        for t in self.terms:
+            expr = t.expr.xreplace(folded)
+            if expr.is_number or expr.is_Symbol:
+                folded[t.symbol] = expr
+            else:
+                terms.append(Term(t.symbol, expr, t.latex))
+        return Staged(tuple(terms), sp.ImmutableMatrix(self.value.xreplace(folded)))
+
+    def evaluate(self, values: Mapping[sp.Symbol, object], digits: int = 30) -> sp.Matrix:
+        """Numerical value at ``values`` (symbol -> number) with ``digits`` significant digits."""
+        env: dict[sp.Basic, sp.Basic] = {
+            k: sp.Float(v, digits) if not isinstance(v, sp.Basic) else v
+            for k, v in values.items()
+        }
+        for t in self.terms:
+            env[t.symbol] = t.expr.xreplace(env).evalf(digits)
+        return self.value.xreplace(env).evalf(digits)
+
+    def then(self, value: sp.MatrixBase, extra: Iterable[Term] = ()) -> Staged:
+        """A new value over these terms (plus ``extra`` terms defined after them)."""
+        return Staged(self.terms + tuple(extra), sp.ImmutableMatrix(value))
+
+    def jacobian(self, variables: Sequence[sp.Symbol], namer: TermNamer) -> Staged:
+        """d value / d variables for a column-vector value, by forward-mode differentiation
+        through the terms (terms that do not depend on a variable stay opaque)."""
+        if self.value.shape[1] != 1:
+            raise ValueError("jacobian() needs a column vector")
+        new_terms: list[Term] = []
+        columns: list[sp.Matrix] = []
+        for var in variables:
+            derivs: dict[sp.Symbol, sp.Expr] = {}
+            for t in self.terms:
+                d = sp.diff(t.expr, var)
+                for s, ds in derivs.items():
+                    if t.expr.has(s):
+                        d += sp.diff(t.expr, s) * ds
+                if d != 0:
+                    if d.is_number or d.is_Symbol:
+                        derivs[t.symbol] = d
+                    else:
+                        term = namer(f"d{t.symbol.name[1:]}_d{var.name}",
+                                     r"\partial_{%s} %s" % (sp.latex(var), t.latex), d)
+                        new_terms.append(term)
+                        derivs[t.symbol] = term.symbol
+            col = sp.diff(self.value, var)
+            for s, ds in derivs.items():
+                col += sp.diff(self.value, s) * ds
+            columns.append(col)
+        return self.then(sp.Matrix.hstack(*columns), new_terms)

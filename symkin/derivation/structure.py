@@ -1,0 +1,79 @@
+"""Structural class of a wheeled robot (Campion, Bastin, d'Andrea-Novel 1996).
+
+delta_m = 3 - rank C1(beta_s) is the degree of mobility, delta_s = rank C1s(beta_s) the degree
+of steerability, taken at steering angles that admit motion: steered wheels beyond what the
+fixed wheels leave free must be coordinated, so delta_s <= 2 - rank C1f.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+
+__all__ = ["StructuralClass", "classify", "numeric_rank", "generic_values"]
+
+CAMPION_TYPES = {(3, 0), (2, 0), (2, 1), (1, 1), (1, 2)}
+
+
+@dataclass(frozen=True)
+class StructuralClass:
+    """delta_m (mobility), delta_s (steerability) and what follows from them."""
+
+    mobility: int
+    steerability: int
+    fixed_rank: int  # rank C1f
+    steered_rank: int  # generic rank of C1s with independent steering
+
+    @property
+    def campion_type(self) -> tuple[int, int]:
+        return (self.mobility, self.steerability)
+
+    @property
+    def is_campion(self) -> bool:
+        return self.campion_type in CAMPION_TYPES
+
+    @property
+    def holonomic(self) -> bool:
+        """Omnidirectional: every body twist is admissible (delta_m = 3)."""
+        return self.mobility == 3
+
+    @property
+    def maneuverability(self) -> int:
+        return self.mobility + self.steerability
+
+    def describe(self) -> str:
+        kind = "holonomic (omnidirectional)" if self.holonomic else "non-holonomic"
+        campion = "" if self.is_campion else ", not one of Campion's five types"
+        return (
+            f"type ({self.mobility},{self.steerability}): delta_m = {self.mobility}, "
+            f"delta_s = {self.steerability}, {kind}{campion}"
+        )
+
+
+def generic_values(symbols: list[sp.Symbol], nominal: dict, seed: int = 7) -> dict:
+    """Nominal parameter values plus reproducible random steering angles (generic position)."""
+    rng = random.Random(seed)
+    values = {k: float(v) for k, v in nominal.items()}
+    for s in symbols:
+        values[s] = rng.uniform(-1.2, 1.2)
+    return values
+
+
+def numeric_rank(rows: sp.Matrix, values: dict) -> int:
+    if rows.shape[0] == 0:
+        return 0
+    m = np.array(rows.xreplace(values).evalf(), dtype=float)
+    return int(np.linalg.matrix_rank(m, tol=1e-9))
+
+
+def classify(c1_fixed: sp.Matrix, c1_steered: sp.Matrix, values: dict) -> StructuralClass:
+    """Classify from the fixed and steered sliding rows, at generic ``values``."""
+    rf = numeric_rank(c1_fixed, values)
+    rs = numeric_rank(c1_steered, values)
+    steer = max(0, min(rs, 2 - rf))
+    return StructuralClass(
+        mobility=3 - rf - steer, steerability=steer, fixed_rank=rf, steered_rank=rs
+    )

@@ -1,0 +1,140 @@
+"""Common-subexpression elimination of staged matrices, and lowering of function specs.
+
+Lowering is target independent: it turns each step of a FunctionSpec into ordered scalar
+assignments (CSE temporaries ``_x<k>`` and the model's named terms, both starting with '_',
+which no user name can) plus the step's result entries, and counts operations. Targets then
+only print expressions.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+from itertools import count
+
+import sympy as sp
+
+from symkin.derivation.staged import Staged
+from symkin.printing.spec import Argument, Block, FunctionSpec, MatVec
+
+__all__ = ["Assignment", "LoweredStep", "LoweredFunction", "lower", "cse_staged", "count_ops"]
+
+
+def count_ops(expr: sp.Expr) -> int:
+    """Operations in one expression (SymPy's count: +, -, *, /, powers and calls each 1)."""
+    return int(sp.count_ops(expr))
+
+
+@dataclass(frozen=True)
+class Assignment:
+    symbol: sp.Symbol
+    expr: sp.Expr
+
+
+def _toposort(assignments: list[Assignment]) -> list[Assignment]:
+    """Stable order in which every symbol is assigned before it is used."""
+    defined = {a.symbol for a in assignments}
+    pending = list(assignments)
+    done: set[sp.Symbol] = set()
+    ordered: list[Assignment] = []
+    while pending:
+        progressed = False
+        rest = []
+        for a in pending:
+            needs = (a.expr.free_symbols & defined) - done
+            if needs:
+                rest.append(a)
+            else:
+                ordered.append(a)
+                done.add(a.symbol)
+                progressed = True
+        if not progressed:
+            raise AssertionError("cyclic definitions in CSE output")
+        pending = rest
+    return ordered
+
+
+def cse_staged(staged: Staged, temps: Iterator[sp.Symbol]
+               ) -> tuple[list[Assignment], list[sp.Expr]]:
+    """CSE over a staged matrix's terms and entries (row-major); returns the ordered
+    assignments and the reduced entries. Terms unused by the entries are dropped."""
+    exprs = [t.expr for t in staged.terms] + list(staged.value)
+    replacements, reduced = sp.cse(exprs, symbols=temps, order="canonical")
+    n = len(staged.terms)
+    assignments = [Assignment(s, e) for s, e in replacements]
+    assignments += [Assignment(t.symbol, reduced[i]) for i, t in enumerate(staged.terms)]
+    entries = list(reduced[n:])
+    # drop definitions nothing uses (a term needed only by other, unused terms)
+    needed: set[sp.Symbol] = set().union(*(e.free_symbols for e in entries)) if entries else set()
+    kept: list[Assignment] = []
+    for a in reversed(_toposort(assignments)):
+        if a.symbol in needed:
+            kept.append(a)
+            needed |= a.expr.free_symbols
+    return list(reversed(kept)), entries
+
+
+@dataclass(frozen=True)
+class LoweredStep:
+    kind: str  # "block" or "matvec"
+    assignments: tuple[Assignment, ...]
+    entries: tuple[sp.Expr, ...]  # block: result entries (row-major)
+    shape: tuple[int, int]
+    bind: tuple[sp.Symbol, ...] | None  # locals the result is bound to
+    matrix: str | None  # matrix local (block result, or matvec operand)
+    vector: tuple[sp.Symbol, ...] = ()  # matvec operand
+    ops: int = 0
+
+
+@dataclass(frozen=True)
+class LoweredFunction:
+    spec: FunctionSpec
+    steps: tuple[LoweredStep, ...]
+    parameters: tuple[sp.Symbol, ...]  # model parameters the body uses, in declared order
+    components: dict[str, tuple[tuple[int, sp.Symbol], ...]]  # argument -> used (index, symbol)
+    ops: int
+
+
+def lower(spec: FunctionSpec, parameters: tuple[sp.Symbol, ...]) -> LoweredFunction:
+    """CSE every step of ``spec`` and collect what the body reads."""
+    temps = (sp.Symbol(f"_x{k}", real=True) for k in count())
+    steps: list[LoweredStep] = []
+    used: set[sp.Symbol] = set()
+    for step in spec.steps:
+        if isinstance(step, Block):
+            assignments, entries = cse_staged(step.staged, temps)
+            ops = sum(count_ops(a.expr) for a in assignments) + sum(count_ops(e) for e in entries)
+            for expr in [a.expr for a in assignments] + entries:
+                used |= expr.free_symbols
+            steps.append(LoweredStep("block", tuple(assignments), tuple(entries),
+                                     step.staged.shape, step.bind, step.matrix, ops=ops))
+        elif isinstance(step, MatVec):
+            rows = next(s.shape[0] for s in steps if s.matrix == step.matrix)
+            if not any(argument_slice(a, step.vector) for a in spec.arguments):
+                used |= set(step.vector)  # locals; an argument slice is read whole
+            n = len(step.vector)
+            steps.append(LoweredStep("matvec", (), (), (rows, 1), step.bind, step.matrix,
+                                     step.vector, ops=rows * (2 * n - 1)))
+        else:  # pragma: no cover - spec construction guarantees the step types
+            raise TypeError(step)
+    components: dict[str, tuple[tuple[int, sp.Symbol], ...]] = {}
+    for arg in spec.arguments:
+        components[arg.name] = tuple(
+            (i, s) for i, s in enumerate(arg.components) if s in used
+        )
+    return LoweredFunction(
+        spec=spec,
+        steps=tuple(steps),
+        parameters=tuple(p for p in parameters if p in used),
+        components=components,
+        ops=sum(s.ops for s in steps),
+    )
+
+
+def argument_slice(arg: Argument, vector: tuple[sp.Symbol, ...]) -> tuple[int, int] | None:
+    """(start, stop) if ``vector`` is a contiguous run of ``arg``'s components, else None."""
+    comps = arg.components
+    for start in range(len(comps) - len(vector) + 1):
+        if comps[start:start + len(vector)] == vector:
+            return start, start + len(vector)
+    return None

@@ -1,0 +1,46 @@
+"""Code-generation targets: each turns a KinematicModel into [(file name, text)] pairs."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from symkin.derivation.model import KinematicModel
+from symkin.errors import SymkinError
+
+__all__ = ["TARGETS", "render_targets", "parse_targets"]
+
+
+def _numpy(model: KinematicModel) -> list[tuple[str, str]]:
+    from symkin.targets import numpy
+
+    return numpy.render(model)
+
+
+def _latex(model: KinematicModel) -> list[tuple[str, str]]:
+    from symkin.targets import latex
+
+    return latex.render(model)
+
+
+TARGETS: dict[str, Callable[[KinematicModel], list[tuple[str, str]]]] = {
+    "numpy": _numpy,
+    "latex": _latex,
+}
+
+
+def parse_targets(text: str) -> list[str]:
+    """``"numpy,latex"`` or ``"all"`` -> target names, in the order given."""
+    names = list(TARGETS) if text.strip() == "all" else [t.strip() for t in text.split(",")]
+    for name in names:
+        if name not in TARGETS:
+            raise SymkinError(
+                f"unknown target {name!r} (available: {', '.join(TARGETS)}, or all)"
+            )
+    return list(dict.fromkeys(names))
+
+
+def render_targets(model: KinematicModel, targets: list[str]) -> list[tuple[str, str]]:
+    files: list[tuple[str, str]] = []
+    for name in targets:
+        files += TARGETS[name](model)
+    return files

@@ -1,0 +1,63 @@
+"""Jinja2 environment and the facts every generated file's preamble states."""
+
+from __future__ import annotations
+
+import hashlib
+from functools import cache
+from importlib import resources
+from pathlib import Path
+
+import jinja2
+
+from symkin.derivation.model import KinematicModel
+
+__all__ = ["template_root", "environment", "render_template", "provenance"]
+
+
+def template_root() -> Path:
+    """``symkin/templates`` inside an installed wheel, ``templates/`` in a source checkout."""
+    packaged = Path(str(resources.files("symkin"))) / "templates"
+    if packaged.is_dir():
+        return packaged
+    return Path(__file__).resolve().parents[2] / "templates"
+
+
+@cache
+def environment() -> jinja2.Environment:
+    return jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(template_root())),
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+        autoescape=False,
+    )
+
+
+def render_template(target: str, template: str, robot_name: str, **context: object
+                    ) -> tuple[str, str]:
+    """Render ``templates/<target>/<template>``; returns (file name, text).
+
+    The template's file name carries the placeholder ROBOT and the suffix .jinja.
+    """
+    name = f"{target}/{template}"
+    text = environment().get_template(name).render(template_name=name, **context)
+    return template.replace("ROBOT", robot_name).removesuffix(".jinja"), text
+
+
+def provenance(model: KinematicModel) -> dict[str, str]:
+    """What generated a file from what: version, description source and its digest."""
+    from symkin import __version__
+    from symkin.description.loader import preset_path
+
+    robot = model.robot
+    if robot.source.startswith("preset "):
+        raw = preset_path(robot.name).read_bytes()
+    else:
+        raw = Path(robot.source).read_bytes()
+    return {
+        "version": __version__,
+        "source": robot.source,
+        "digest": hashlib.sha256(raw).hexdigest()[:16],
+        "wheel_speed": model.wheel_speed,
+    }
