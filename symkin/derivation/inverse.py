@@ -11,7 +11,7 @@ import sympy as sp
 
 from symkin.derivation.staged import Staged, Term, TermNamer
 
-__all__ = ["gram", "inverse"]
+__all__ = ["entry_terms", "gram", "inverse"]
 
 
 def _is_simple(expr: sp.Expr) -> bool:
@@ -25,18 +25,37 @@ def _pythagoras(expr: sp.Expr) -> sp.Expr:
     return sp.expand(expr.xreplace(squares)) if squares else expr
 
 
-def gram(a: sp.Matrix, namer: TermNamer, stem: str = "g", latex: str = "G") -> Staged:
-    """A^T A for A of shape (n, k), as a symmetric matrix over named entries."""
-    k = a.shape[1]
+def entry_terms(a: sp.Matrix, namer: TermNamer, stem: str, latex: str) -> Staged:
+    """``a`` over one named term per non-trivial entry (``A_{ij}`` in LaTeX): products of
+    entries then print as short, readable definitions."""
     terms: list[Term] = []
+    out = sp.Matrix(a)
+    for i in range(a.rows):
+        for j in range(a.cols):
+            if not _is_simple(a[i, j]):
+                t = namer(f"{stem}{i}{j}", "%s_{%d%d}" % (latex, i + 1, j + 1), a[i, j])
+                terms.append(t)
+                out[i, j] = t.symbol
+    return Staged.of(out, terms)
+
+
+def gram(a_staged: Staged, namer: TermNamer, stem: str = "g", latex: str = "G") -> Staged:
+    """A^T A for a staged A of shape (n, k), as a symmetric matrix over named entries."""
+    a_sym = a_staged.value
+    a = a_sym.xreplace(a_staged.term_map())
+    k = a.shape[1]
+    terms: list[Term] = list(a_staged.terms)
     g = sp.zeros(k, k)
     for i in range(k):
         for j in range(i, k):
-            expr = sum((a[r, i] * a[r, j] for r in range(a.shape[0])), sp.Integer(0))
-            expanded = _pythagoras(sp.expand(expr))
-            # keep the plain sum of products (CSE shares its factors: 189 operations for the
-            # misaligned mecanum J# instead of 222 expanded) unless expanding removes the trig
-            if not expanded.has(sp.sin, sp.cos):
+            rows = range(a.shape[0])
+            expanded = _pythagoras(sp.expand(sum((a[r, i] * a[r, j] for r in rows), sp.Integer(0))))
+            # keep the sum of products over the entry terms (CSE shares them: 189 operations
+            # for the misaligned mecanum J# instead of 222 expanded) unless expanding removes
+            # the trigonometry (swerve modules: sin^2 + cos^2 = 1)
+            if expanded.has(sp.sin, sp.cos):
+                expr = sum((a_sym[r, i] * a_sym[r, j] for r in rows), sp.Integer(0))
+            else:
                 expr = expanded
             if _is_simple(expr):
                 g[i, j] = g[j, i] = expr

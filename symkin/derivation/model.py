@@ -22,7 +22,7 @@ from itertools import combinations
 import numpy as np
 import sympy as sp
 
-from symkin.derivation.inverse import gram, inverse
+from symkin.derivation.inverse import entry_terms, gram, inverse
 from symkin.derivation.simplify import tidy_matrix
 from symkin.derivation.staged import Staged, Term, TermNamer
 from symkin.derivation.structure import (
@@ -179,9 +179,9 @@ def _forward(
 ) -> tuple[Staged, ForwardSolution]:
     n = J.rows
     if sigma is None:
-        g = gram(sp.Matrix.vstack(J, stacked), namer)
-        inv = inverse(g, namer)
-        return inv.then(inv.value * J.T), ForwardSolution(
+        b = entry_terms(sp.Matrix.vstack(J, stacked), namer, "b", "B")
+        inv = inverse(gram(b, namer), namer)
+        return inv.then(inv.value * b.value[:n, :].T), ForwardSolution(
             "stacked",
             "least squares over all rolling and sliding constraints: J# = (B^T B)^-1 J^T, "
             "B = [J; C1] (independently steered wheels)",
@@ -208,8 +208,9 @@ def _forward(
             "of the driven wheels' equations (the paper's rule)",
             r"J^{\#} = \Sigma\,(\mathbf{1}^\top J \Sigma)^{-1}\,\mathbf{1}^\top",
         )
+    named = entry_terms(a, namer, "j" if full else "a", "J" if full else "A")
     if n == k:
-        inv = inverse(Staged.of(a), namer)
+        inv = inverse(named, namer)
         if full:
             return inv, ForwardSolution(
                 "inverse", "J# = J^-1 (J is square)", r"J^{\#} = J^{-1}"
@@ -219,15 +220,14 @@ def _forward(
             "J# = Sigma (J Sigma)^-1: admissible motions xi = Sigma eta",
             r"J^{\#} = \Sigma\,(J \Sigma)^{-1}",
         )
-    g = gram(a, namer)
-    inv = inverse(g, namer)
+    inv = inverse(gram(named, namer), namer)
     if full:
-        return inv.then(inv.value * J.T), ForwardSolution(
+        return inv.then(inv.value * named.value.T), ForwardSolution(
             "pseudo-inverse",
             "J# = J^+ = (J^T J)^-1 J^T (least squares: the robot is redundant)",
             r"J^{\#} = J^{+} = (J^\top J)^{-1} J^\top",
         )
-    return inv.then(sigma * inv.value * a.T), ForwardSolution(
+    return inv.then(sigma * inv.value * named.value.T), ForwardSolution(
         "constrained",
         "J# = Sigma ((J Sigma)^T J Sigma)^-1 (J Sigma)^T: least squares over the admissible "
         "motions xi = Sigma eta",

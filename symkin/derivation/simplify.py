@@ -17,13 +17,21 @@ def tidy(expr: sp.Expr) -> sp.Expr:
         return sp.nsimplify(expr) if expr.is_Float else sp.radsimp(expr)
     ops = sp.count_ops(expr)
     if expr.has(sp.sin, sp.cos, sp.tan, sp.atan):
-        if ops <= _SIMPLIFY_LIMIT:
-            expr = sp.simplify(expr)
+        if ops <= _SIMPLIFY_LIMIT and not expr.has(sp.atan):
+            simpler = sp.simplify(expr)
+            # accept only rewrites over the same angles (sin/cos -> tan), not phase shifts
+            # such as cos(t) + sin(t) -> sqrt(2) sin(t + pi/4)
+            if _angles(simpler) <= _angles(expr) and not simpler.has(sp.Abs, sp.sign):
+                expr = simpler
         return sp.factor_terms(expr)
     expr = sp.cancel(sp.together(expr))
     if ops <= _SIMPLIFY_LIMIT:
         expr = sp.factor(expr)
     return sp.factor_terms(expr)
+
+
+def _angles(expr: sp.Expr) -> set[sp.Expr]:
+    return {f.args[0] for f in expr.atoms(sp.sin, sp.cos, sp.tan)}
 
 
 def tidy_matrix(matrix: sp.MatrixBase) -> sp.Matrix:

@@ -75,31 +75,31 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
     )
     specs.append(FunctionSpec(
         "ik_local", "Inverse kinematics in the body frame", r"u = J \xi",
-        (twist,), u_out, ik_steps, fail_ik))
+        (twist,), u_out, ik_steps, model.ik, fail_ik))
     specs.append(FunctionSpec(
         "ik_global", "Inverse kinematics from the world-frame velocity",
-        r"u = J R(\theta)^\top \dot q", (pose, pose_dot), u_out, ik_global_steps, fail_ik))
+        r"u = J R(\theta)^\top \dot q", (pose, pose_dot), u_out, ik_global_steps, model.ik_global, fail_ik))
     specs.append(FunctionSpec(
         "fk_local", "Forward kinematics in the body frame", r"\xi = J^{\#} u",
-        (u,), twist_out, (jsharp, MatVec("Jsharp", model.speeds))))
+        (u,), twist_out, (jsharp, MatVec("Jsharp", model.speeds)), model.fk))
     specs.append(FunctionSpec(
         "fk_global", "Forward kinematics in the world frame",
         r"\dot q = f(q, u) = R(\theta) J^{\#} u", (pose, u), qdot_out,
-        (jsharp, to_twist, Block(Staged.of(R * sp.Matrix(TWIST))))))
+        (jsharp, to_twist, Block(Staged.of(R * sp.Matrix(TWIST)))), model.fk_global))
     specs.append(FunctionSpec(
         "jacobian_ik", "IK Jacobian (wheel speeds per body twist)", r"J",
         matrix_args, OutputSpec("J", (n_drv, 3), "IK Jacobian"),
-        (Block(Staged.of(model.J)),)))
+        (Block(Staged.of(model.J)),), Staged.of(model.J)))
     specs.append(FunctionSpec(
         "jacobian_fk", "FK matrix (body twist per wheel speed): " + model.forward.rule,
         model.forward.latex, matrix_args, OutputSpec("Jsharp", (3, n_drv), "FK matrix"),
-        (Block(model.jsharp),)))
+        (Block(model.jsharp),), model.jsharp))
     dfdq = sp.Matrix(R * sp.Matrix(TWIST)).jacobian(sp.Matrix(POSE))
     specs.append(FunctionSpec(
         "dfdq", "State Jacobian of q_dot = f(q, u)", r"\partial f / \partial q",
         (pose, u), OutputSpec("A", (3, 3), "df/dq"),
-        (jsharp, to_twist, Block(Staged.of(dfdq)))))
+        (jsharp, to_twist, Block(Staged.of(dfdq))), model.dfdq))
     specs.append(FunctionSpec(
         "dfdu", "Input Jacobian of q_dot = f(q, u)", r"\partial f / \partial u",
-        (pose, u), OutputSpec("B", (3, n_in), "df/du"), (Block(model.dfdu),)))
+        (pose, u), OutputSpec("B", (3, n_in), "df/du"), (Block(model.dfdu),), model.dfdu))
     return specs

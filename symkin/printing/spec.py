@@ -66,4 +66,5 @@ class FunctionSpec:
     arguments: tuple[Argument, ...]
     output: OutputSpec
     steps: tuple[Block | MatVec, ...]
+    reference: Staged  # the model quantity the function computes (for verification)
     can_fail: str = ""  # when the result is undefined (documented; C returns an error code)

@@ -1,0 +1,46 @@
+# symkin: every target creates .venv/ if missing and installs the project into it.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed-stamp
+SOURCES := pyproject.toml $(shell find symkin templates -type f -not -name '*.pyc' 2>/dev/null)
+PRESETS := ackermann diffdrive mecanum omni3 omni4 swerve4 tricycle
+DEMO_OUT := build/demo
+
+.PHONY: demo test generate bench lint clean
+
+$(STAMP): $(SOURCES)
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet ".[test]"
+	touch $(STAMP)
+
+## demo: derive every preset to every target, then check every target against the model
+demo: $(STAMP)
+	@for robot in $(PRESETS); do \
+		$(VENV)/bin/symkin derive $$robot --emit all --out $(DEMO_OUT) || exit 1; \
+	done
+	@for robot in $(PRESETS); do \
+		$(VENV)/bin/symkin check $$robot --generated $(DEMO_OUT) || exit 1; \
+	done
+
+## test: the full test suite
+test: $(STAMP)
+	$(PY) -m pytest -q
+
+## generate: rewrite generated/ (the committed output of every preset)
+generate: $(STAMP)
+	@for robot in $(PRESETS); do \
+		$(VENV)/bin/symkin derive $$robot --emit all --out generated --quiet > /dev/null || exit 1; \
+	done
+	@echo "generated/ updated"
+
+## bench: derivation, emission and evaluation timings with ratios measured in one run
+bench: $(STAMP)
+	$(PY) -m benchmarks.run
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check symkin tests benchmarks
+
+clean:
+	rm -rf $(VENV) build .pytest_cache

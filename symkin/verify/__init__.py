@@ -1,0 +1,1 @@
+"""Verification: every target compared with the SymPy model evaluated in high precision."""

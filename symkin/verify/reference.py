@@ -1,0 +1,84 @@
+"""Seeded random samples and the high-precision reference values of every function.
+
+Samples: parameters with lengths within +-20 % of nominal and misalignments within +-10 deg;
+poses in [-2, 2] m x [-pi, pi]; twists and wheel speeds in [-1, 1]; steering angles in
+[-0.6, 0.6] rad. The reference is the SymPy model evaluated with 30 significant digits (mpmath).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+
+from symkin.derivation.model import KinematicModel
+from symkin.printing.spec import FunctionSpec
+
+__all__ = ["Sample", "draw_samples", "reference_output", "relative_error", "call_args"]
+
+MISALIGNMENT_SPREAD = math.radians(10.0)
+LENGTH_SPREAD = 0.20
+
+
+@dataclass(frozen=True)
+class Sample:
+    params: dict[str, float]
+    arrays: dict[str, np.ndarray]  # argument name -> vector
+
+
+def draw_samples(model: KinematicModel, n: int, seed: int) -> list[Sample]:
+    rng = np.random.default_rng(seed)
+    robot = model.robot
+    n_speeds, n_steers = len(model.speeds), len(model.steers)
+    samples = []
+    for _ in range(n):
+        params = {}
+        for p in robot.parameters:
+            nominal = float(p.value)
+            if p.misalignment_of is not None:
+                params[p.name] = nominal + rng.uniform(-MISALIGNMENT_SPREAD, MISALIGNMENT_SPREAD)
+            elif p.unit == "m":
+                params[p.name] = nominal * rng.uniform(1 - LENGTH_SPREAD, 1 + LENGTH_SPREAD)
+            else:
+                params[p.name] = nominal
+        steering = rng.uniform(-0.6, 0.6, n_steers)
+        arrays = {
+            "twist": rng.uniform(-1, 1, 3),
+            "pose": np.r_[rng.uniform(-2, 2, 2), rng.uniform(-np.pi, np.pi)],
+            "pose_dot": rng.uniform(-1, 1, 3),
+            "u": np.r_[rng.uniform(-1, 1, n_speeds), steering],
+            "steering": steering,
+        }
+        samples.append(Sample(params, arrays))
+    return samples
+
+
+def call_args(spec: FunctionSpec, sample: Sample) -> list[np.ndarray]:
+    return [sample.arrays[a.name] for a in spec.arguments]
+
+
+def reference_output(model: KinematicModel, spec: FunctionSpec, sample: Sample,
+                     digits: int = 30) -> np.ndarray:
+    """The exact model quantity of ``spec`` at ``sample``, to ``digits`` digits, as float64
+    (shape of the function's output)."""
+    values: dict[sp.Symbol, object] = {}
+    for p in model.robot.parameters:
+        values[p.symbol] = sp.Float(repr(sample.params[p.name]), digits)
+    for arg in spec.arguments:
+        for sym, v in zip(arg.components, sample.arrays[arg.name]):
+            values[sym] = sp.Float(repr(float(v)), digits)
+    # the matrix functions of steered robots read the steering angles from `steering`
+    matrix = spec.reference.evaluate(values, digits)
+    out = np.array(matrix.tolist(), dtype=float)
+    return out.reshape(spec.output.shape)
+
+
+def relative_error(value: np.ndarray, reference: np.ndarray) -> float:
+    """Norm-wise relative error max|value - reference| / max(max|reference|, 1e-300)."""
+    value, reference = np.asarray(value, float), np.asarray(reference, float)
+    if value.shape != reference.shape:
+        return math.inf
+    scale = max(float(np.max(np.abs(reference))), 1e-300)
+    return float(np.max(np.abs(value - reference))) / scale
