@@ -1,0 +1,55 @@
+"""Shared fixtures: derived presets and their generated NumPy modules (built once per run)."""
+
+from __future__ import annotations
+
+import functools
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+from symkin import derive, list_presets, load_robot
+from symkin.files import write_files
+from symkin.targets import numpy as numpy_target
+from symkin.verify.check import load_numpy_module
+
+PRESETS = list_presets()
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@functools.cache
+def model_of(name: str, wheel_speed: str = "tangential"):
+    return derive(load_robot(name), wheel_speed=wheel_speed)
+
+
+_MODULE_DIR: dict[str, Path] = {}
+
+
+def numpy_module(name: str, tmp_root: Path, wheel_speed: str = "tangential"):
+    key = f"{name}-{wheel_speed}"
+    if key not in _MODULE_DIR:
+        folder = tmp_root / key
+        write_files(folder, numpy_target.render(model_of(name, wheel_speed)))
+        _MODULE_DIR[key] = folder / f"{name}_numpy.py"
+    return load_numpy_module(_MODULE_DIR[key])
+
+
+@pytest.fixture(scope="session")
+def module_root(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("numpy-modules")
+
+
+@pytest.fixture(scope="session")
+def numpy_of(module_root):
+    return lambda name, wheel_speed="tangential": numpy_module(name, module_root, wheel_speed)
+
+
+def require_tool(name: str) -> str:
+    """Path of a system tool; skip without it on a user's machine, fail when CI=true."""
+    path = shutil.which(name)
+    if path is None:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"{name} is required in CI (installed by .ci/run)")
+        pytest.skip(f"{name} not installed")
+    return path

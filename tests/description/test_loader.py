@@ -1,0 +1,161 @@
+import math
+
+import pytest
+import sympy as sp
+
+from symkin import SymkinError, list_presets, load_robot
+from symkin.description import WheelType
+
+BASE = """
+[robot]
+name = "mybot"
+
+[parameters.r]
+value = 0.05
+unit = "m"
+
+[parameters.L]
+value = 0.3
+unit = "m"
+
+[[wheels]]
+name = "left"
+type = "fixed"
+alpha = "pi/2"
+l = "L/2"
+beta = 0
+radius = "r"
+driven = true
+
+[[wheels]]
+name = "right"
+type = "fixed"
+alpha = "-pi/2"
+l = "L/2"
+beta = "pi"
+radius = "r"
+driven = true
+"""
+
+
+def write(tmp_path, text, name="robot.toml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_all_presets_listed():
+    assert list_presets() == sorted(
+        ["ackermann", "diffdrive", "mecanum", "omni3", "omni4", "swerve4", "tricycle"]
+    )
+
+
+def test_presets_have_the_framework_wheels_order_and_parameters():
+    expected = {
+        "diffdrive": (["left", "right"], ["r", "L"]),
+        "ackermann": (["rear_left", "rear_right", "front"], ["r", "L", "W"]),
+        "omni3": (["w1", "w2", "w3"], ["r", "L"]),
+        "mecanum": (["front_left", "front_right", "rear_left", "rear_right"], ["r", "L", "W"]),
+    }
+    for name, (wheels, params) in expected.items():
+        robot = load_robot(name)
+        assert [w.name for w in robot.wheels] == wheels
+        declared = [p.name for p in robot.parameters if p.misalignment_of is None]
+        assert declared == params
+        # every wheel has a misalignment parameter, nominal 0
+        assert [p.name for p in robot.parameters if p.misalignment_of] == [
+            f"delta_{w}" for w in wheels
+        ]
+        assert all(p.value == 0 for p in robot.parameters if p.misalignment_of)
+
+
+def test_mecanum_geometry_and_rollers():
+    robot = load_robot("mecanum")
+    L, W = robot.parameter("L").symbol, robot.parameter("W").symbol
+    positions = [(w.x, w.y) for w in robot.wheels]
+    assert positions == [(L, W), (L, -W), (-L, W), (-L, -W)]
+    assert [w.gamma for w in robot.wheels] == [-sp.pi / 4, sp.pi / 4, sp.pi / 4, -sp.pi / 4]
+    # beta = pi/2 - alpha: every wheel plane along the body x axis
+    assert all(sp.simplify(w.alpha + w.beta - sp.pi / 2) == 0 for w in robot.wheels)
+    assert all(w.type is WheelType.SWEDISH for w in robot.wheels)
+
+
+def test_nominal_values_are_the_likely_appendix_values():
+    values = {n: {p.name: float(p.value) for p in load_robot(n).parameters} for n in
+              ("diffdrive", "ackermann", "omni3", "mecanum")}
+    assert values["diffdrive"]["r"] == 0.10 and values["diffdrive"]["L"] == 0.40
+    assert (values["ackermann"]["r"], values["ackermann"]["L"], values["ackermann"]["W"]) == (
+        0.15, 0.40, 0.60)
+    assert (values["omni3"]["r"], values["omni3"]["L"]) == (0.075, 0.20)
+    assert (values["mecanum"]["r"], values["mecanum"]["L"], values["mecanum"]["W"]) == (
+        0.0895, 0.20, 0.225)
+
+
+def test_user_file_loads_with_misalignment_steering_limit_physics_and_calibration(tmp_path):
+    text = BASE.replace('driven = true\n\n[[wheels]]', 'driven = true\ndelta = "1.5deg"\n'
+                        '[wheels.physics]\nmass = 0.3\nwidth = 0.02\n\n[[wheels]]', 1)
+    text += '\n[physics]\nmass = 4.5\n\n[calibration]\nsource = "UMBmark 2026-12-01"\n' \
+            'delta_right = "-0.5deg"\nL = 0.305\n'
+    robot = load_robot(write(tmp_path, text))
+    assert robot.name == "mybot"
+    assert float(robot.parameter("delta_left").value) == pytest.approx(math.radians(1.5))
+    assert float(robot.wheels[0].physics["width"]) == 0.02
+    assert float(robot.physics["mass"]) == 4.5
+    assert float(robot.calibration["delta_right"]) == pytest.approx(math.radians(-0.5))
+    assert float(robot.calibration["L"]) == 0.305
+
+
+@pytest.mark.parametrize(
+    ("change", "field", "message"),
+    [
+        (('type = "fixed"', 'type = "wheelie"', 1), "wheels[0] (left).type", "unknown wheel type"),
+        (('l = "L/2"', 'l = "L/2 +"', 1), "wheels[0] (left).l", "expected a number"),
+        (('beta = "pi"', 'beta = "pii"', 1), "wheels[1] (right).beta", "unknown name 'pii'"),
+        (('radius = "r"', 'radius = "-r"', 1), "wheels[0] (left).radius", "positive"),
+        (('name = "left"', 'name = "for"', 1), "wheels[0].name", "reserved"),
+        (('name = "left"', 'name = "2left"', 1), "wheels[0].name", "not an identifier"),
+        (('name = "mybot"', 'name = "my bot"', 1), "robot.name", "not an identifier"),
+        (('[parameters.L]', '[parameters.np]', 1), "parameters.np", "reserved"),
+        (('[parameters.L]', '[parameters.a__b]', 1), "parameters.a__b", "'__'"),
+        (('value = 0.3', 'value = -0.3', 1), "parameters.L.value", "positive"),
+        (('unit = "m"', 'units = "m"', 1), "parameters.r.units", "unknown field"),
+        (('driven = true', 'driven = "yes"', 1), "wheels[0] (left).driven", "true/false"),
+        (('name = "right"', 'name = "left"', 1), "wheels[1] (left).name", "already used"),
+        (('alpha = "pi/2"', 'x = 0', 1), "wheels[0] (left)", "either as alpha/l"),
+        (('beta = 0\n', 'beta = 0\ngamma = 0.1\n', 1), "wheels[0] (left).gamma",
+         "only Swedish"),
+    ],
+)
+def test_bad_description_gives_one_line_naming_file_and_field(tmp_path, change, field, message):
+    old, new, count = change
+    assert old in BASE
+    path = write(tmp_path, BASE.replace(old, new, count))
+    with pytest.raises(SymkinError) as info:
+        load_robot(path)
+    text = str(info.value)
+    assert "\n" not in text
+    assert text.startswith(f"{path}: {field}")
+    assert message in text
+
+
+def test_invalid_toml_and_missing_file(tmp_path):
+    path = write(tmp_path, "[robot\nname=")
+    with pytest.raises(SymkinError, match=r"robot.toml: invalid TOML"):
+        load_robot(path)
+    with pytest.raises(SymkinError, match="cannot read"):
+        load_robot(tmp_path / "missing.toml")
+    with pytest.raises(SymkinError, match="unknown robot 'hovercraft'"):
+        load_robot("hovercraft")
+
+
+def test_no_driven_wheel_and_driven_castor_are_refused(tmp_path):
+    with pytest.raises(SymkinError, match="no wheel is driven"):
+        load_robot(write(tmp_path, BASE.replace("driven = true", "driven = false")))
+    castor = BASE.replace('type = "fixed"', 'type = "castor"\noffset = 0.02', 1)
+    with pytest.raises(SymkinError, match="castor wheel cannot be driven"):
+        load_robot(write(tmp_path, castor))
+
+
+def test_calibration_must_name_a_parameter(tmp_path):
+    with pytest.raises(SymkinError, match=r"calibration.delta_nose: not a declared"):
+        load_robot(write(tmp_path, BASE + '\n[calibration]\ndelta_nose = 0.01\n'))
