@@ -307,9 +307,13 @@ def _inverse_kinematics(
         v_par, v_perp = contact_components(w, twist)
         t_par = namer(f"vpar_{w.name}", r"v_{\parallel %s}" % w.label, v_par)
         t_perp = namer(f"vperp_{w.name}", r"v_{\perp %s}" % w.label, v_perp)
+        # atan(v_perp / v_par) folded into (-pi/2, pi/2] without the division: defined for
+        # v_par = 0 (a swerve module strafing: +-pi/2) and 0 for a standing wheel
+        t_sign = namer(f"sign_{w.name}", r"\sigma_{%s}" % w.label,
+                       2 * sp.Heaviside(t_par.symbol, 1) - 1)
         t_steer = namer(f"steer_{w.name}", r"\beta_{s%s}" % w.label,
-                        sp.atan(t_perp.symbol / t_par.symbol))
-        terms += [t_par, t_perp, t_steer]
+                        sp.atan2(t_sign.symbol * t_perp.symbol, t_sign.symbol * t_par.symbol))
+        terms += [t_par, t_perp, t_sign, t_steer]
         steer_value[w.steer] = t_steer.symbol
         components[w.name] = (t_par.symbol, t_perp.symbol)
     rows = []

@@ -53,8 +53,12 @@ def test_ackermann_eq60_bicycle():
     fk = m.nominal("fk")
     assert same(fk, [(vl + vr) / 2, 0, (vl + vr) * sp.tan(steer) / (2 * W)])
     # the steering angle from the sliding constraint: omega = x_dot tan(delta) / W
+    # forward and reverse (folded into (-pi/2, pi/2]: a car reverses, it does not turn round)
     ik = m.nominal("ik")
-    assert sp.simplify(ik[2].subs(vy, 0) - sp.atan(W * omega / vx)) == 0
+    for speed in (1.3, -0.7):
+        values = {vx: speed, vy: 0, omega: 0.4, W: sp.Rational(3, 5)}
+        expected = sp.atan(W * omega / vx).xreplace(values)
+        assert abs(float(ik[2].xreplace(values) - expected)) < 1e-15
     assert m.forward.kind == "constrained" and "paper" in m.forward.rule
     assert m.structure.campion_type == (1, 1)
 

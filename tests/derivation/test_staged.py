@@ -1,0 +1,33 @@
+import sympy as sp
+
+from symkin.derivation.staged import Staged, TermNamer
+
+
+def test_jacobian_through_terms_equals_direct_differentiation():
+    x, y, a = sp.symbols("x y a", real=True)
+    namer = TermNamer()
+    t1 = namer("t1", "t_1", sp.sin(x) * a)
+    t2 = namer("t2", "t_2", t1.symbol**2 + y)
+    t3 = namer("t3", "t_3", a**2)  # independent of x and y: stays opaque
+    staged = Staged.of(sp.Matrix([t2.symbol * t3.symbol, t1.symbol + x * y]), [t1, t2, t3])
+    jac = staged.jacobian([x, y], namer)
+    direct = staged.expanded().jacobian(sp.Matrix([x, y]))
+    assert sp.simplify(jac.expanded() - direct) == sp.zeros(2, 2)
+    assert all(not t.symbol.name.startswith("_dt3") for t in jac.terms)
+
+
+def test_subs_folds_constant_terms_and_evaluate_is_high_precision():
+    x = sp.Symbol("x", real=True)
+    namer = TermNamer()
+    t = namer("t", "t", sp.cos(x))
+    staged = Staged.of(sp.Matrix([[t.symbol, 2 * t.symbol]]), [t])
+    folded = staged.subs({x: 0})
+    assert folded.terms == () and folded.value == sp.ImmutableMatrix([[1, 2]])
+    value = staged.evaluate({x: sp.Rational(1, 3)}, digits=40)
+    assert abs(value[0] - sp.cos(sp.Rational(1, 3)).evalf(40)) < sp.Float("1e-38")
+
+
+def test_term_names_start_with_underscore_and_are_unique():
+    namer = TermNamer()
+    a, b = namer("g", "G", sp.Integer(1)), namer("g", "G", sp.Integer(2))
+    assert a.symbol.name == "_g" and b.symbol.name == "_g_2"
