@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.printing.latex import LatexPrinter
 
 from symkin.derivation.model import POSE, POSE_DOT, TWIST, KinematicModel
 from symkin.derivation.simplify import tidy
@@ -23,6 +24,14 @@ _FIXED_NAMES = {
 }
 # above this many operations a form is shown through its named terms
 _DIRECT_LIMIT = 260
+
+
+class _Printer(LatexPrinter):
+    """SymPy's LaTeX printer; the unit step is H (theta is the robot's heading here)."""
+
+    def _print_Heaviside(self, expr: sp.Heaviside, exp: object = None) -> str:
+        text = r"H\left(%s\right)" % self._print(expr.args[0])
+        return f"{text}^{{{exp}}}" if exp else text
 
 
 class LatexNames:
@@ -42,9 +51,10 @@ class LatexNames:
             for t in staged.terms:
                 names[t.symbol] = t.latex
         self.names = names
+        self._printer = _Printer({"symbol_names": names, "inv_trig_style": "full"})
 
     def __call__(self, expr: sp.Expr) -> str:
-        return sp.latex(expr, symbol_names=self.names, inv_trig_style="full")
+        return self._printer.doprint(expr)
 
 
 def latex_matrix(matrix: sp.MatrixBase, names: LatexNames) -> str:
@@ -61,10 +71,10 @@ class Display:
     matrix: str
 
 
-def display(key: str, value: Staged | sp.MatrixBase, names: LatexNames, nominal: dict | None
-            ) -> Display:
-    """Print ``value`` (at ``nominal`` substitutions if given): directly when small, else
-    through its named intermediate terms."""
+def display(key: str, value: Staged | sp.MatrixBase, names: LatexNames, nominal: dict | None,
+            expand: bool = True) -> Display:
+    """Print ``value`` (at ``nominal`` substitutions if given): directly when small (and
+    ``expand``), else through its named intermediate terms."""
     staged = value if isinstance(value, Staged) else Staged.of(value)
     if nominal is not None:
         staged = staged.subs(nominal)
@@ -72,7 +82,7 @@ def display(key: str, value: Staged | sp.MatrixBase, names: LatexNames, nominal:
         matrix = sp.Matrix(staged.value)
         return Display(key, (), latex_matrix(matrix.applyfunc(tidy) if nominal is not None
                                              else matrix, names))
-    if nominal is not None:
+    if nominal is not None and expand:
         expanded = staged.expanded()
         if sp.count_ops(expanded) <= 10 * _DIRECT_LIMIT:
             simplified = sp.Matrix(expanded).applyfunc(tidy)

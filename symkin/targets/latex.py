@@ -34,9 +34,18 @@ def equations(model: KinematicModel) -> list[dict]:
         names(s) for s in model.inputs)
     eqs = []
 
-    def add(key: str, lhs: str, value: object, nominal: bool, caption: str) -> None:
+    def add(key: str, lhs: str, value: object, nominal: bool, caption: str,
+            expand: bool = True) -> None:
         eqs.append({"key": key, "lhs": lhs, "caption": caption,
-                    "display": display(key, value, names, zero if nominal else None)})
+                    "display": display(key, value, names, zero if nominal else None, expand)})
+
+    steering_note = (
+        r" Steering angles $\beta_s = \arctan(v_\perp / v_\parallel)$ folded into "
+        r"$(-\pi/2, \pi/2]$, written as $\operatorname{atan}_2(\sigma v_\perp, "
+        r"\sigma v_\parallel)$ with $\sigma = 2H(v_\parallel) - 1$ and $H$ the unit step, "
+        r"$H(0) = 1$; $v_\parallel, v_\perp$ are the contact-point velocity along and across "
+        "the wheel at zero steering."
+    )
 
     add("J", "J", model.J, True, "IK Jacobian: rolling constraints of the driven wheels, "
         r"normalised to wheel speed ($u = J \xi_m$).")
@@ -46,13 +55,15 @@ def equations(model: KinematicModel) -> list[dict]:
         add("Sigma", r"\Sigma", model.sigma, True,
             r"Admissible-motion basis, $\xi_m = \Sigma \eta$, $C_1 \Sigma = 0$.")
     if model.steers:
-        add("ik", speeds, model.ik, True, "Inverse kinematics with the steering angles.")
+        add("ik", speeds, model.ik, True,
+            "Inverse kinematics with the steering angles." + steering_note, expand=False)
     add("jsharp", r"J^{\#}", model.jsharp, True,
         f"Forward kinematics $\\xi_m = J^{{\\#}} u$; rule: ${model.forward.latex}$.")
     add("fk_global", r"\begin{bmatrix} \dot{x} \\ \dot{y} \\ \dot{\theta} \end{bmatrix}",
         model.fk_global, True, r"Global forward kinematics $\dot q = R(\theta) J^{\#} u$.")
     add("ik_global", speeds, model.ik_global, True,
-        r"Global inverse kinematics $u = J R(\theta)^\top \dot q$.")
+        r"Global inverse kinematics $u = J R(\theta)^\top \dot q$.",
+        expand=not model.steers)
     add("dfdq", r"\frac{\partial f}{\partial q}", model.dfdq, True,
         r"State Jacobian of $\dot q = f(q, u)$.")
     add("dfdu", r"\frac{\partial f}{\partial u}", model.dfdu, True,
