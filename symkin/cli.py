@@ -7,6 +7,7 @@ with code 2; no traceback.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -81,7 +82,11 @@ def _cmd_show(args: argparse.Namespace) -> int:
     print(f"-- {which} --")
     if args.misaligned:
         print(_pretty("J", model.J))
-        print(_pretty("J#", model.jsharp.expanded()))
+        print("J# through named terms:")
+        plain = {t.symbol: sp.Symbol(t.symbol.name[1:]) for t in model.jsharp.terms}
+        for term in model.jsharp.terms:
+            print(f"  {plain[term.symbol]} = {sp.sstr(term.expr.xreplace(plain))}")
+        print(_pretty("J#", model.jsharp.value.xreplace(plain)))
     else:
         print(_pretty("J", model.nominal("J")))
         if model.sigma is not None:
@@ -181,6 +186,9 @@ def main(argv: list[str] | None = None) -> int:
     except SymkinError as exc:
         print(f"symkin: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped into `head`: stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
     except KeyboardInterrupt:
         print("symkin: interrupted", file=sys.stderr)
         return 130

@@ -17,7 +17,6 @@ steering. Robots whose steered wheels over-constrain the body for independent st
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from itertools import combinations
 
 import numpy as np
 import sympy as sp

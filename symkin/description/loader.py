@@ -140,7 +140,8 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
         forward = ForwardRule(forward_text)
     except ValueError:
         allowed = ", ".join(r.value for r in ForwardRule)
-        raise ctx.fail("robot.forward", f"unknown rule {forward_text!r} (allowed: {allowed})")
+        raise ctx.fail("robot.forward",
+                       f"unknown rule {forward_text!r} (allowed: {allowed})") from None
 
     parameters, names = _parse_parameters(ctx, data.get("parameters", {}))
     wheels_raw = data.get("wheels")
@@ -226,7 +227,8 @@ def _parse_wheel(
         wtype = WheelType(type_text)
     except ValueError:
         allowed = ", ".join(t.value for t in WheelType)
-        raise ctx.fail(f"{where}.type", f"unknown wheel type {type_text!r} (allowed: {allowed})")
+        raise ctx.fail(f"{where}.type",
+                       f"unknown wheel type {type_text!r} (allowed: {allowed})") from None
 
     def expr(key: str, default: Any = None) -> sp.Expr:
         if key not in table:

@@ -10,21 +10,21 @@ x forward, y left, angles counter-clockwise (REP-103).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import StrEnum
 
 import sympy as sp
 
 __all__ = ["WheelType", "ForwardRule", "Parameter", "Wheel", "Robot"]
 
 
-class WheelType(str, Enum):
+class WheelType(StrEnum):
     FIXED = "fixed"
     STEERED = "steered"
     CASTOR = "castor"
     SWEDISH = "swedish"
 
 
-class ForwardRule(str, Enum):
+class ForwardRule(StrEnum):
     """How the forward kinematics resolves more wheel equations than admissible motions.
 
     ``least-squares``: eta = argmin |J Sigma eta - u|  (exact inverse when J Sigma is square).

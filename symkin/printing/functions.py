@@ -78,7 +78,8 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
         (twist,), u_out, ik_steps, model.ik, fail_ik))
     specs.append(FunctionSpec(
         "ik_global", "Inverse kinematics from the world-frame velocity",
-        r"u = J R(\theta)^\top \dot q", (pose, pose_dot), u_out, ik_global_steps, model.ik_global, fail_ik))
+        r"u = J R(\theta)^\top \dot q", (pose, pose_dot), u_out, ik_global_steps,
+        model.ik_global, fail_ik))
     specs.append(FunctionSpec(
         "fk_local", "Forward kinematics in the body frame", r"\xi = J^{\#} u",
         (u,), twist_out, (jsharp, MatVec("Jsharp", model.speeds)), model.fk))

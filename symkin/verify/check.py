@@ -86,7 +86,7 @@ def _identities(model: KinematicModel, mod: ModuleType, samples: list) -> list[C
         record("FK_global(IK_global(q_dot)) = q_dot",
                relative_error(mod.fk_global(a["pose"], mod.ik_global(a["pose"], qdot, p), p),
                               qdot))
-        for name, fn, arg, index in (("dfdq", mod.dfdq, "pose", 0), ("dfdu", mod.dfdu, "u", 1)):
+        for name, fn, index in (("dfdq", mod.dfdq, 0), ("dfdu", mod.dfdu, 1)):
             base = [a["pose"], a["u"]]
             x0 = base[index]
             h = 1e-6

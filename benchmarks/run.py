@@ -1,0 +1,148 @@
+"""`make bench`: derivation and emission times, operation counts, NumPy evaluation speed.
+
+All ratios are measured in this one run (the machine is small and noisy: compare ratios,
+not absolute times). Timings are the best of several repeats.
+"""
+
+from __future__ import annotations
+
+import sys
+import tempfile
+import time
+import timeit
+from pathlib import Path
+
+import numpy as np
+import sympy as sp
+from sympy.core.cache import clear_cache
+
+from symkin import derive, list_presets, load_robot
+from symkin.files import write_files
+from symkin.targets import latex as latex_target
+from symkin.targets import numpy as numpy_target
+from symkin.verify.check import load_numpy_module
+
+SYMFORCE_MECANUM_JSHARP_OPS = 233  # SymForce 0.x, misaligned mecanum J# (design/anchors.md)
+BATCH = 100_000
+
+
+def best(fn, repeat: int = 3) -> float:
+    """Best of ``repeat`` cold runs (SymPy's expression cache cleared before each)."""
+    times = []
+    for _ in range(repeat):
+        clear_cache()
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def per_call(fn, number: int = 20, repeat: int = 5) -> float:
+    return min(timeit.repeat(fn, number=number, repeat=repeat)) / number
+
+
+def table(title: str, header: list[str], rows: list[list[str]]) -> None:
+    widths = [max(len(str(r[i])) for r in rows + [header]) for i in range(len(header))]
+    print(f"\n{title}")
+    print("  ".join(h.rjust(w) if i else h.ljust(w)
+                    for i, (h, w) in enumerate(zip(header, widths))))
+    print("  ".join("-" * w for w in widths))
+    for row in rows:
+        print("  ".join(str(c).rjust(w) if i else str(c).ljust(w)
+                        for i, (c, w) in enumerate(zip(row, widths))))
+
+
+def derivation_table() -> dict:
+    rows, functions, mecanum = [], None, {}
+    for name in list_presets():
+        robot = load_robot(name)
+        t_derive = best(lambda r=robot: derive(r))
+        model = derive(robot)
+        t_numpy = best(lambda m=model: numpy_target.render(m))
+        t_latex = best(lambda m=model: latex_target.render(m), repeat=1)
+        lowered = numpy_target.lowered_functions(model)
+        if functions is None:
+            functions = [fn.spec.name for fn in lowered]
+        ops = [str(fn.ops) for fn in lowered]
+        rows.append([name, f"{t_derive:.3f}", f"{t_numpy:.3f}", f"{t_derive + t_numpy:.3f}",
+                     f"{t_latex:.2f}", *ops])
+        if name == "mecanum":
+            mecanum = {fn.spec.name: fn.ops for fn in lowered}
+    table("Derivation and emission per preset (s; best of 3 cold runs) and CSE operation counts",
+          ["robot", "derive", "numpy", "derive+numpy", "latex", *functions], rows)
+    return mecanum
+
+
+def jsharp_table(mecanum_ops: dict) -> None:
+    ours = mecanum_ops["jacobian_fk"]
+    table("Misaligned mecanum J# (4 misalignments), operations after CSE",
+          ["implementation", "ops", "ratio to SymForce"],
+          [["symkin jacobian_fk", str(ours), f"{ours / SYMFORCE_MECANUM_JSHARP_OPS:.2f}"],
+           ["SymForce (quoted, anchors.md)", str(SYMFORCE_MECANUM_JSHARP_OPS), "1.00"]])
+
+
+def hand_fk(u, L=0.2, W=0.225):
+    """The paper's eq. (93) typed by hand: what a user would write without symkin."""
+    k = L + W
+    u1, u2, u3, u4 = u[..., 0], u[..., 1], u[..., 2], u[..., 3]
+    return np.stack([(u1 + u2 + u3 + u4) / 4, (-u1 + u2 + u3 - u4) / 4,
+                     (-u1 + u2 - u3 + u4) / (4 * k)], axis=-1)
+
+
+def numpy_table() -> None:
+    model = derive(load_robot("mecanum"))
+    folder = Path(tempfile.mkdtemp(prefix="symkin-bench-"))
+    (path,) = write_files(folder, numpy_target.render(model))
+    mod = load_numpy_module(path)
+    rng = np.random.default_rng(0)
+    u = rng.normal(size=(BATCH, 4))
+    pose = rng.normal(size=(BATCH, 3))
+    misaligned = {"delta_front_left": 0.01, "delta_front_right": -0.02,
+                  "delta_rear_left": 0.015, "delta_rear_right": 0.005}
+    per_sample_deltas = {k: rng.uniform(-0.03, 0.03, BATCH) for k in misaligned}
+
+    # lambdify (SymPy's own route) on the same misaligned model, with CSE
+    params = [p.symbol for p in model.robot.parameters]
+    expr = model.fk.expanded()
+    t0 = time.perf_counter()
+    lam = sp.lambdify([list(model.speeds), params], list(expr), modules="numpy", cse=True)
+    t_lambdify_build = time.perf_counter() - t0
+    values = [mod.DEFAULT_PARAMS[p.name] if p.name not in misaligned else misaligned[p.name]
+              for p in model.robot.parameters]
+    cols = [u[:, i] for i in range(4)]
+
+    def lambdified():
+        return np.stack(np.broadcast_arrays(*lam(cols, values)), axis=-1)
+
+    assert np.allclose(lambdified(), mod.fk_local(u, misaligned), atol=1e-12)
+    assert np.allclose(hand_fk(u), mod.fk_local(u), atol=1e-12)
+    t_hand = per_call(lambda: hand_fk(u))
+    cases = [
+        ("hand-written eq. (93), nominal", t_hand),
+        ("symkin fk_local, misaligned (scalar params)",
+         per_call(lambda: mod.fk_local(u, misaligned))),
+        ("symkin fk_local, per-sample misalignments",
+         per_call(lambda: mod.fk_local(u, per_sample_deltas), number=5)),
+        ("lambdify(cse=True), misaligned (scalar params)", per_call(lambdified, number=5)),
+        ("symkin ik_local, misaligned", per_call(lambda: mod.ik_local(pose, misaligned))),
+        ("symkin fk_global, misaligned", per_call(lambda: mod.fk_global(pose, u, misaligned))),
+        ("symkin dfdu, misaligned", per_call(lambda: mod.dfdu(pose, u, misaligned))),
+    ]
+    rows = [[name, f"{t * 1e3:.3f}", f"{t / BATCH * 1e9:.1f}", f"{t / t_hand:.2f}"]
+            for name, t in cases]
+    table(f"Mecanum NumPy evaluation, batch of {BATCH:,} (ratio to the hand-written nominal "
+          f"form; lambdify build {t_lambdify_build:.2f} s)",
+          ["function", "ms/call", "ns/sample", "ratio"], rows)
+
+
+def main() -> int:
+    print(f"symkin benchmarks (Python {sys.version.split()[0]}, NumPy {np.__version__}, "
+          f"SymPy {sp.__version__})")
+    mecanum_ops = derivation_table()
+    jsharp_table(mecanum_ops)
+    numpy_table()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

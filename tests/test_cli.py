@@ -1,0 +1,123 @@
+"""The command line: outputs, exit codes and one-line errors."""
+
+import subprocess
+import sys
+
+import pytest
+
+from symkin.cli import main
+from symkin.verify import check as check_module
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_list_shows_presets_with_type_and_wheel_count(capsys):
+    code, out, _ = run(capsys, "list")
+    assert code == 0
+    lines = {line.split()[0]: line.split() for line in out.splitlines()[1:]}
+    assert set(lines) == {"ackermann", "diffdrive", "mecanum", "omni3", "omni4", "swerve4",
+                          "tricycle"}
+    assert lines["mecanum"][1:5] == ["(3,0)", "holonomic", "4", "4"]
+    assert lines["ackermann"][1:5] == ["(1,1)", "non-holonomic", "3", "2"]
+    assert lines["swerve4"][1] == "(1,2)"
+
+
+def test_show_prints_the_model(capsys):
+    code, out, _ = run(capsys, "show", "diffdrive")
+    assert code == 0
+    assert "type (2,0)" in out and "J# =" in out and "v_left [m/s]" in out
+    code, out, _ = run(capsys, "show", "mecanum", "--misaligned")
+    assert code == 0 and "g00 = j00**2 + j10**2" in out and "sin(delta_front_left)" in out
+
+
+def test_derive_writes_every_target_into_robot_folder(capsys, tmp_path):
+    code, out, err = run(capsys, "derive", "omni3", "--emit", "all", "--out", str(tmp_path))
+    assert code == 0
+    assert sorted(p.name for p in (tmp_path / "omni3").iterdir()) == ["omni3.tex",
+                                                                      "omni3_numpy.py"]
+    assert "deriving omni3" in err and "rendering latex" in err
+    assert str(tmp_path / "omni3" / "omni3_numpy.py") in out
+    # no temporary files are left behind
+    assert not list((tmp_path / "omni3").glob(".*"))
+
+
+def test_derive_angular_speeds(capsys, tmp_path):
+    code, _, _ = run(capsys, "derive", "diffdrive", "--emit", "numpy", "--out", str(tmp_path),
+                     "--wheel-speed", "angular", "-q")
+    assert code == 0
+    text = (tmp_path / "diffdrive" / "diffdrive_numpy.py").read_text()
+    assert "phidot_left [rad/s]" in text
+
+
+def test_user_description_path(capsys, tmp_path):
+    from symkin.description import preset_path
+
+    path = tmp_path / "mybot.toml"
+    path.write_text(preset_path("tricycle").read_text().replace('name = "tricycle"',
+                                                                 'name = "mybot"'))
+    code, out, _ = run(capsys, "derive", str(path), "--emit", "numpy", "--out",
+                       str(tmp_path / "out"), "-q")
+    assert code == 0 and (tmp_path / "out" / "mybot" / "mybot_numpy.py").exists()
+    code, out, _ = run(capsys, "check", str(path), "--samples", "4", "-q")
+    assert code == 0 and "all" in out.splitlines()[-1]
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["derive", "hovercraft"], "unknown robot 'hovercraft'"),
+    (["derive", "mecanum", "--emit", "numpy,fortran"], "unknown target 'fortran'"),
+    (["show", "nothere.toml"], "nothere.toml: cannot read"),
+    (["check", "mecanum", "--samples", "0"], "--samples must be at least 1"),
+])
+def test_user_mistakes_give_one_line_and_exit_2(capsys, argv, message):
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    assert err.count("\n") == 1 and message in err and err.startswith("symkin: error:")
+
+
+def test_bad_description_from_the_console_has_no_traceback(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text('[robot]\nname = "bad"\n[[wheels]]\nname = "w"\ntype = "hover"\n')
+    result = subprocess.run([sys.executable, "-m", "symkin", "derive", str(path)],
+                            capture_output=True, text=True)
+    assert result.returncode == 2
+    assert "Traceback" not in result.stderr
+    assert result.stderr.strip() == (
+        f"symkin: error: {path}: wheels[0] (w).type: unknown wheel type 'hover' "
+        "(allowed: fixed, steered, castor, swedish)"
+    )
+
+
+def test_help_everywhere(capsys):
+    for argv in (["--help"], ["derive", "--help"], ["check", "--help"], ["show", "--help"],
+                 ["list", "--help"]):
+        with pytest.raises(SystemExit) as info:
+            main(argv)
+        assert info.value.code == 0
+        assert "usage: symkin" in capsys.readouterr().out
+
+
+def test_check_passes_and_prints_a_table(capsys):
+    code, out, _ = run(capsys, "check", "ackermann", "--samples", "5", "--seed", "7", "-q")
+    assert code == 0
+    assert "fk_global" in out and "FK(IK(xi)) = xi" in out and "FAIL" not in out
+
+
+def test_check_fails_naming_function_and_target_when_a_target_is_broken(capsys, monkeypatch):
+    original = check_module.numpy_target
+
+    def broken(model, generated):
+        module = original(model, generated)
+        good = module.fk_global
+        module.fk_global = lambda pose, u, params=None: good(pose, u, params) * (1 + 1e-9)
+        return module
+
+    monkeypatch.setattr(check_module, "numpy_target", broken)
+    code, out, _ = run(capsys, "check", "mecanum", "--samples", "3", "-q")
+    assert code == 1
+    failing = [line for line in out.splitlines() if line.rstrip().endswith("FAIL")]
+    assert any(line.split()[0] == "fk_global" and line.split()[1] == "numpy"
+               for line in failing)

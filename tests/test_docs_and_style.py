@@ -1,0 +1,36 @@
+"""The README's example description is valid, and the code is ruff clean."""
+
+import re
+import shutil
+import subprocess
+
+import pytest
+
+from symkin import derive, load_robot
+from tests.conftest import ROOT
+
+
+def test_readme_description_example_loads_and_derives(tmp_path):
+    readme = (ROOT / "README.md").read_text()
+    block = re.search(r"```toml\n(.*?)```", readme, re.S).group(1)
+    path = tmp_path / "mybot.toml"
+    path.write_text(block)
+    robot = load_robot(path)
+    assert [w.name for w in robot.wheels] == ["left", "right"]
+    assert robot.calibration and robot.physics
+    model = derive(robot)
+    assert model.structure.campion_type == (2, 0)
+
+
+def test_readme_starts_with_the_two_commands():
+    lines = (ROOT / "README.md").read_text().splitlines()
+    assert lines[3].startswith("make demo") and lines[4].startswith("make test")
+
+
+def test_ruff_clean():
+    ruff = shutil.which("ruff")
+    if ruff is None:
+        pytest.skip("ruff not installed (it is in the test extras)")
+    result = subprocess.run([ruff, "check", "symkin", "tests", "benchmarks"], cwd=ROOT,
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stdout
