@@ -23,6 +23,13 @@ demo: $(STAMP)
 	@for robot in $(PRESETS); do \
 		$(VENV)/bin/symkin check $$robot --generated $(DEMO_OUT) || exit 1; \
 	done
+	@if command -v pdflatex > /dev/null; then \
+		for robot in $(PRESETS); do \
+			(cd $(DEMO_OUT)/$$robot && pdflatex -interaction=nonstopmode -halt-on-error \
+				$$robot.tex > /dev/null) || { echo "pdflatex failed on $$robot.tex"; exit 1; }; \
+			echo "$(DEMO_OUT)/$$robot/$$robot.pdf"; \
+		done; \
+	else echo "pdflatex not installed: LaTeX documents not compiled"; fi
 
 ## test: the full test suite
 test: $(STAMP)

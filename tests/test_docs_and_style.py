@@ -3,6 +3,8 @@
 import re
 import shutil
 import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -28,7 +30,8 @@ def test_readme_starts_with_the_two_commands():
 
 
 def test_ruff_clean():
-    ruff = shutil.which("ruff")
+    beside = Path(sys.executable).parent / "ruff"
+    ruff = str(beside) if beside.exists() else shutil.which("ruff")
     if ruff is None:
         pytest.skip("ruff not installed (it is in the test extras)")
     result = subprocess.run([ruff, "check", "symkin", "tests", "benchmarks"], cwd=ROOT,
