@@ -129,3 +129,32 @@ def test_swerve_strafe_and_standstill_have_defined_steering(numpy_of):
         still = mod.ik_local(np.zeros(3))
     assert np.allclose(np.abs(strafe[4:]), np.pi / 2) and np.allclose(np.abs(strafe[:4]), 1)
     assert np.all(still == 0)
+
+
+def test_user_names_like_cse_temporaries_do_not_collide(tmp_path):
+    """SymPy's default CSE names x0, x1 collided with user parameters; ours start with '_'."""
+    from symkin import derive, load_robot
+    from symkin.description import preset_path
+    from symkin.files import write_files
+    from symkin.targets import numpy as numpy_target
+    from symkin.verify.check import load_numpy_module
+
+    text = preset_path("mecanum").read_text()
+    text = text.replace("[parameters.L]", "[parameters.x0]").replace("[parameters.W]",
+                                                                     "[parameters.x1]")
+    for old, new in (('"L"', '"x0"'), ('"W"', '"x1"'), ('"-L"', '"-x0"'), ('"-W"', '"-x1"'),
+                     ("(W, L)", "(x1, x0)"), ("(-W, L)", "(-x1, x0)"), ("(W, -L)", "(x1, -x0)"),
+                     ("(-W, -L)", "(-x1, -x0)")):
+        text = text.replace(f"x = {old}", f"x = {new}").replace(f"y = {old}", f"y = {new}")
+        text = text.replace(old if old.startswith("(") else "\0", new)
+    text = text.replace('latex = "L"', 'latex = "a"').replace('latex = "W"', 'latex = "b"')
+    path = tmp_path / "renamed.toml"
+    path.write_text(text.replace('name = "mecanum"', 'name = "renamed"'))
+    model = derive(load_robot(path))
+    assert {"x0", "x1"} <= {p.name for p in model.robot.parameters}
+    (module_path,) = write_files(tmp_path / "out", numpy_target.render(model))
+    mod = load_numpy_module(module_path)
+    u = mod.ik_local(np.array([0.0, 0.0, 1.0]), {"x0": 0.2, "x1": 0.225})
+    assert np.allclose(u, [-0.425, 0.425, -0.425, 0.425], atol=1e-15)
+    rows = run_check(model, samples=4, seed=0)
+    assert all(r.passed for r in rows)
