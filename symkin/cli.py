@@ -104,15 +104,16 @@ def _derive(args: argparse.Namespace) -> KinematicModel:
 
 
 def _cmd_derive(args: argparse.Namespace) -> int:
-    from symkin.targets import parse_targets, render_targets
+    from symkin.targets import EmitOptions, parse_targets, render_targets
 
     targets = parse_targets(args.emit)
     model = _derive(args)
     progress = _Progress(args.quiet)
+    options = EmitOptions(precision=args.precision)
     files: list[tuple[str, str]] = []
     for target in targets:
         with progress.step(f"  rendering {target}"):
-            files += render_targets(model, [target])
+            files += render_targets(model, [target], options)
     folder = Path(args.out) / model.robot.name
     for path in write_files(folder, files):
         print(path)
@@ -159,12 +160,14 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("derive", help="derive a robot and write code for the chosen targets")
     p.add_argument("robot", help=robot_help)
     p.add_argument("--emit", default="all", metavar="TARGETS",
-                   help="comma-separated targets (numpy,latex) or 'all' (default)")
+                   help="comma-separated targets (numpy,latex,c) or 'all' (default)")
     p.add_argument("--out", default="generated", metavar="DIR",
                    help="output folder; files go to DIR/<robot>/ (default: generated)")
     p.add_argument("--wheel-speed", choices=WHEEL_SPEEDS, default="tangential",
                    help="inputs as tangential wheel speeds r*phidot in m/s (default) or "
                    "angular speeds phidot in rad/s")
+    p.add_argument("--precision", choices=("double", "float"), default="double",
+                   help="default real type of the C header (<ROBOT>_REAL; default double)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(func=_cmd_derive)
     p = sub.add_parser("check", help="compare every generated function with the SymPy model "

@@ -91,7 +91,10 @@ class LoweredFunction:
     spec: FunctionSpec
     steps: tuple[LoweredStep, ...]
     parameters: tuple[sp.Symbol, ...]  # model parameters the body uses, in declared order
-    components: dict[str, tuple[tuple[int, sp.Symbol], ...]]  # argument -> used (index, symbol)
+    # argument -> (index, symbol) of the components the expressions read; a matrix-vector
+    # product may read an argument slice whole (NumPy) or component-wise (scalar targets)
+    components: dict[str, tuple[tuple[int, sp.Symbol], ...]]
+    scalar_components: dict[str, tuple[tuple[int, sp.Symbol], ...]]
     ops: int
 
 
@@ -100,6 +103,7 @@ def lower(spec: FunctionSpec, parameters: tuple[sp.Symbol, ...]) -> LoweredFunct
     temps = (sp.Symbol(f"_x{k}", real=True) for k in count())
     steps: list[LoweredStep] = []
     used: set[sp.Symbol] = set()
+    read_by_matvec: set[sp.Symbol] = set()
     for step in spec.steps:
         if isinstance(step, Block):
             assignments, entries = cse_staged(step.staged, temps)
@@ -110,23 +114,24 @@ def lower(spec: FunctionSpec, parameters: tuple[sp.Symbol, ...]) -> LoweredFunct
                                      step.staged.shape, step.bind, step.matrix, ops=ops))
         elif isinstance(step, MatVec):
             rows = next(s.shape[0] for s in steps if s.matrix == step.matrix)
+            read_by_matvec |= set(step.vector)
             if not any(argument_slice(a, step.vector) for a in spec.arguments):
-                used |= set(step.vector)  # locals; an argument slice is read whole
+                used |= set(step.vector)  # locals; an argument slice can be read whole
             n = len(step.vector)
             steps.append(LoweredStep("matvec", (), (), (rows, 1), step.bind, step.matrix,
                                      step.vector, ops=rows * (2 * n - 1)))
         else:  # pragma: no cover - spec construction guarantees the step types
             raise TypeError(step)
-    components: dict[str, tuple[tuple[int, sp.Symbol], ...]] = {}
-    for arg in spec.arguments:
-        components[arg.name] = tuple(
-            (i, s) for i, s in enumerate(arg.components) if s in used
-        )
+    def read(symbols: set[sp.Symbol]) -> dict[str, tuple[tuple[int, sp.Symbol], ...]]:
+        return {arg.name: tuple((i, s) for i, s in enumerate(arg.components) if s in symbols)
+                for arg in spec.arguments}
+
     return LoweredFunction(
         spec=spec,
         steps=tuple(steps),
         parameters=tuple(p for p in parameters if p in used),
-        components=components,
+        components=read(used),
+        scalar_components=read(used | read_by_matvec),
         ops=sum(s.ops for s in steps),
     )
 

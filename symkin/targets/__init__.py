@@ -3,28 +3,41 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
 
-__all__ = ["TARGETS", "render_targets", "parse_targets"]
+__all__ = ["TARGETS", "EmitOptions", "render_targets", "parse_targets"]
 
 
-def _numpy(model: KinematicModel) -> list[tuple[str, str]]:
+@dataclass(frozen=True)
+class EmitOptions:
+    precision: str = "double"  # default real type of the C header
+
+
+def _numpy(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
     from symkin.targets import numpy
 
     return numpy.render(model)
 
 
-def _latex(model: KinematicModel) -> list[tuple[str, str]]:
+def _latex(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
     from symkin.targets import latex
 
     return latex.render(model)
 
 
-TARGETS: dict[str, Callable[[KinematicModel], list[tuple[str, str]]]] = {
+def _c(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
+    from symkin.targets import c
+
+    return c.render(model, precision=options.precision)
+
+
+TARGETS: dict[str, Callable[[KinematicModel, EmitOptions], list[tuple[str, str]]]] = {
     "numpy": _numpy,
     "latex": _latex,
+    "c": _c,
 }
 
 
@@ -39,8 +52,9 @@ def parse_targets(text: str) -> list[str]:
     return list(dict.fromkeys(names))
 
 
-def render_targets(model: KinematicModel, targets: list[str]) -> list[tuple[str, str]]:
+def render_targets(model: KinematicModel, targets: list[str],
+                   options: EmitOptions | None = None) -> list[tuple[str, str]]:
     files: list[tuple[str, str]] = []
     for name in targets:
-        files += TARGETS[name](model)
+        files += TARGETS[name](model, options or EmitOptions())
     return files

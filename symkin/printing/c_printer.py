@@ -1,0 +1,82 @@
+"""SymPy's C99 printer, adapted for firmware headers that compile in double or float.
+
+Every literal goes through ``<PREFIX>_LIT(...)`` (which appends ``F`` in float mode), every
+math function through a ``<PREFIX>_SIN``-style macro (``sinf`` in float mode), integer powers
+become products and irrational constants become literals (no ``M_PI``, not strict C99).
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+from sympy.printing.c import C99CodePrinter
+from sympy.printing.precedence import PRECEDENCE
+
+__all__ = ["CCodePrinter", "MATH_FUNCTIONS"]
+
+MATH_FUNCTIONS = ("sin", "cos", "tan", "atan", "atan2", "sqrt", "fabs")
+
+
+def _literal_digits(value: float) -> str:
+    text = format(value, ".17g")
+    if "e" not in text and "." not in text and "inf" not in text and "nan" not in text:
+        text += ".0"
+    return text
+
+
+class CCodePrinter(C99CodePrinter):
+    """C99 expressions over the macros of one generated header (``prefix``: e.g. MECANUM)."""
+
+    def __init__(self, prefix: str) -> None:
+        functions = {name: f"{prefix}_{name.upper()}" for name in MATH_FUNCTIONS}
+        functions["Abs"] = f"{prefix}_FABS"
+        super().__init__({"user_functions": functions})
+        self.prefix = prefix
+
+    def lit(self, text: str) -> str:
+        return f"{self.prefix}_LIT({text})"
+
+    def doprint(self, expr: object, assign_to: object = None) -> str:
+        expr = sp.sympify(expr)
+        # irrational constants (pi, sqrt(3), ...) as 17-digit literals
+        expr = expr.replace(
+            lambda e: e.is_number and not e.is_Rational and (e.is_Pow or e.is_NumberSymbol
+                                                              or e.is_Function or e.is_Mul),
+            lambda e: sp.Float(e.evalf(25), 25),
+        )
+        return super().doprint(expr, assign_to)
+
+    def _print_Float(self, expr: sp.Float) -> str:
+        value = float(expr)
+        if value < 0:
+            return "-" + self.lit(_literal_digits(-value))
+        return self.lit(_literal_digits(value))
+
+    def _print_Rational(self, expr: sp.Rational) -> str:
+        p, q = int(expr.p), int(expr.q)
+        sign = "-" if p < 0 else ""
+        return f"{sign}{self.lit(f'{abs(p)}.0')}/{self.lit(f'{q}.0')}"
+
+    def _print_Integer(self, expr: sp.Integer) -> str:
+        return self.lit(f"{int(expr)}.0")
+
+    def _print_Pow(self, expr: sp.Pow) -> str:
+        base, exp = expr.as_base_exp()
+        if exp == sp.Rational(1, 2):
+            return f"{self.prefix}_SQRT({self._print(base)})"
+        if exp == -sp.Rational(1, 2):
+            return f"{self.lit('1.0')}/{self.prefix}_SQRT({self._print(base)})"
+        if exp.is_Integer and 0 < abs(exp) <= 4:
+            factor = self.parenthesize(base, PRECEDENCE["Mul"], strict=False)
+            product = "*".join([factor] * int(abs(exp)))
+            if exp > 0:
+                return product
+            return f"{self.lit('1.0')}/({product})" if abs(exp) > 1 else \
+                f"{self.lit('1.0')}/{factor}"
+        return f"{self.prefix}_POW({self._print(base)}, {self._print(exp)})"
+
+    def _print_Heaviside(self, expr: sp.Heaviside) -> str:
+        arg = self._print(expr.args[0])
+        return f"(({arg}) >= {self.lit('0.0')} ? {self.lit('1.0')} : {self.lit('0.0')})"
+
+    def _print_Pi(self, expr: object) -> str:  # pragma: no cover - replaced in doprint
+        return self.lit("3.14159265358979323846")

@@ -1,0 +1,154 @@
+"""C target: ``<robot>.h``, a header-only C99 library for firmware (no allocation, no globals,
+only <math.h>), compiling in double or float (``<ROBOT>_REAL``).
+
+Every function returns ``<ROBOT>_OK`` (0) or a negative error code and writes its outputs only
+on success: non-finite results (a singular configuration) give ``<ROBOT>_ERR_SINGULAR``, a
+steering angle beyond a declared steering limit ``<ROBOT>_ERR_STEER_LIMIT``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from symkin.derivation.model import KinematicModel
+from symkin.printing.c_printer import CCodePrinter
+from symkin.printing.cse import LoweredFunction, count_ops
+from symkin.targets.numpy import lowered_functions
+from symkin.targets.render import provenance, render_template
+
+__all__ = ["render", "PRECISIONS"]
+
+PRECISIONS = ("double", "float")
+
+
+@dataclass(frozen=True)
+class _CFunction:
+    name: str
+    summary: str
+    equation: str
+    arguments: list[dict]  # name, size, description, components+units, used
+    output: dict  # name, size, description
+    lines: list[str]  # body statements computing result[0..size-1]
+    size: int
+    ops: int
+    can_fail: str
+    steer_checks: list[dict]  # index in result, limit literal, wheel
+
+
+def _body(fn: LoweredFunction, printer: CCodePrinter) -> tuple[list[str], int]:
+    """Statements that compute ``result[...]``, and their operation count.
+
+    Matrix-vector products are unrolled (zero entries vanish, unit entries need no product),
+    then definitions nothing reads are dropped (C warns about unused locals).
+    """
+    real = f"{printer.prefix}_REAL"
+    defs: list[tuple[sp.Symbol, sp.Expr]] = []
+    results: list[sp.Expr] = []
+    matrices: dict[str, sp.Matrix] = {}
+    for step in fn.steps:
+        defs += [(a.symbol, a.expr) for a in step.assignments]
+        if step.kind == "block":
+            rows, cols = step.shape
+            entries = list(step.entries)
+            if step.bind is not None:
+                defs += list(zip(step.bind, entries))
+            elif step.matrix is not None:
+                matrix = sp.zeros(rows, cols)
+                for k, e in enumerate(entries):
+                    i, j = divmod(k, cols)
+                    if e.is_number or e.is_Symbol:
+                        matrix[i, j] = e
+                    else:
+                        local = sp.Symbol(f"_{step.matrix.lower()}_{i}_{j}", real=True)
+                        defs.append((local, e))
+                        matrix[i, j] = local
+                matrices[step.matrix] = matrix
+            else:
+                results = entries
+        else:
+            product = list(matrices[step.matrix] * sp.Matrix(step.vector))
+            if step.bind is not None:
+                defs += list(zip(step.bind, product))
+            else:
+                results = product
+    needed: set[sp.Symbol] = set().union(*(e.free_symbols for e in results))
+    kept: list[tuple[sp.Symbol, sp.Expr]] = []
+    for sym, expr in reversed(defs):
+        if sym in needed:
+            kept.append((sym, expr))
+            needed |= expr.free_symbols
+    kept.reverse()
+
+    lines = [f"const {real} {s.name} = p->{s.name};" for s in fn.parameters if s in needed]
+    if not any(s in needed for s in fn.parameters):
+        lines.append("(void)p;")
+    for arg in fn.spec.arguments:
+        used = [(i, c) for i, c in enumerate(arg.components) if c in needed]
+        lines += [f"const {real} {c.name} = {arg.name}[{i}];" for i, c in used]
+        if not used:
+            lines.append(f"(void){arg.name};")
+    lines += [f"const {real} {sym.name} = {printer.doprint(expr)};" for sym, expr in kept]
+    lines += [f"result[{k}] = {printer.doprint(e)};" for k, e in enumerate(results)]
+    ops = sum(count_ops(e) for _, e in kept) + sum(count_ops(e) for e in results)
+    return lines, ops
+
+
+def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]:
+    out = []
+    limits = {w.steer: w.steer_limit for w in model.robot.steered if w.steer_limit is not None}
+    for fn in lowered_functions(model):
+        lines, ops = _body(fn, printer)
+        spec = fn.spec
+        arguments = []
+        for arg in spec.arguments:
+            arguments.append({
+                "name": arg.name, "size": arg.size, "description": arg.description,
+                "components": [f"{c.name} [{u}]" for c, u in zip(arg.components, arg.units)],
+                "used": [(i, c.name) for i, c in fn.components[arg.name]],
+            })
+        size = 1
+        for n in spec.output.shape:
+            size *= n
+        checks = []
+        if spec.name in ("ik_local", "ik_global"):
+            for k, s in enumerate(model.inputs):
+                if s in limits:
+                    checks.append({"index": k, "name": s.name,
+                                   "limit": printer.doprint(sp.Float(limits[s].evalf(25), 20))})
+        shape = " x ".join(str(n) for n in spec.output.shape)
+        out.append(_CFunction(
+            name=spec.name, summary=spec.summary, equation=spec.equation,
+            arguments=arguments,
+            output={"name": spec.output.name, "size": size,
+                    "description": f"{spec.output.description} ({shape}"
+                    + (", row-major)" if len(spec.output.shape) == 2 else ")"),
+                    "components": [f"{c} [{u}]" for c, u in
+                                   zip(spec.output.components, spec.output.units)]},
+            lines=lines, size=size, ops=ops, can_fail=spec.can_fail, steer_checks=checks,
+        ))
+    return out
+
+
+def render(model: KinematicModel, precision: str = "double") -> list[tuple[str, str]]:
+    """[(file name, text)] of the C header; ``precision`` is the default of <ROBOT>_REAL."""
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision must be one of {PRECISIONS}")
+    robot = model.robot
+    prefix = robot.name.upper()
+    printer = CCodePrinter(prefix)
+    params = [
+        {"name": p.name, "unit": p.unit, "description": p.description or p.name,
+         "value": printer.doprint(sp.Float(p.value, 20) if p.value != 0 else sp.Float(0))}
+        for p in robot.parameters
+    ]
+    functions = _functions(model, printer)
+    return [render_template(
+        "c", "ROBOT.h.jinja", robot.name,
+        robot=robot, model=model, info=provenance(model), prefix=prefix, lower=robot.name,
+        precision=precision, params=params, functions=functions,
+        n_inputs=len(model.inputs), n_speeds=len(model.speeds), n_steers=len(model.steers),
+        inputs=[f"{s.name} [{u}]" for s, u in zip(model.inputs, model.input_units)],
+        total_ops=sum(f.ops for f in functions),
+    )]
