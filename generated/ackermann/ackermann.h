@@ -481,9 +481,9 @@ static inline int ackermann_dfdu(const ackermann_params_t *p, const ACKERMANN_RE
     const ACKERMANN_REAL _x8 = -_x1*_x7 + _x1 + _x2*_x7 + _x2;
     const ACKERMANN_REAL _x9 = ACKERMANN_LIT(1.0)/_x8;
     const ACKERMANN_REAL _x10 = _x0*_x9;
-    const ACKERMANN_REAL _x11 = _x4*_x4 + ACKERMANN_LIT(1.0);
+    const ACKERMANN_REAL _x11 = (_x4*_x4) + ACKERMANN_LIT(1.0);
     const ACKERMANN_REAL _x12 = _x11*_x3*_x6;
-    const ACKERMANN_REAL _x13 = (_x1*_x12 - _x12*_x2)/_x8*_x8;
+    const ACKERMANN_REAL _x13 = (_x1*_x12 - _x12*_x2)/(_x8*_x8);
     const ACKERMANN_REAL _x14 = _x13*v_rear_left;
     const ACKERMANN_REAL _x15 = _x13*v_rear_right;
     const ACKERMANN_REAL _x16 = _x14 + _x15;

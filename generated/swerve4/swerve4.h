@@ -313,7 +313,7 @@ static inline int swerve4_fk_local(const swerve4_params_t *p, const SWERVE4_REAL
     const SWERVE4_REAL _b30 = _x10;
     const SWERVE4_REAL _b31 = _x11;
     const SWERVE4_REAL _b32 = -L*_x11 + W*_x10;
-    const SWERVE4_REAL _g22 = SWERVE4_LIT(4.0)*L*L + SWERVE4_LIT(4.0)*W*W;
+    const SWERVE4_REAL _g22 = SWERVE4_LIT(4.0)*(L*L) + SWERVE4_LIT(4.0)*(W*W);
     const SWERVE4_REAL _x12 = SWERVE4_LIT(4.0)*_g22;
     const SWERVE4_REAL _c00 = _x12;
     const SWERVE4_REAL _c11 = _x12;
@@ -403,7 +403,7 @@ static inline int swerve4_fk_global(const swerve4_params_t *p, const SWERVE4_REA
     const SWERVE4_REAL _b30 = _x10;
     const SWERVE4_REAL _b31 = _x11;
     const SWERVE4_REAL _b32 = -L*_x11 + W*_x10;
-    const SWERVE4_REAL _g22 = SWERVE4_LIT(4.0)*L*L + SWERVE4_LIT(4.0)*W*W;
+    const SWERVE4_REAL _g22 = SWERVE4_LIT(4.0)*(L*L) + SWERVE4_LIT(4.0)*(W*W);
     const SWERVE4_REAL _x12 = SWERVE4_LIT(4.0)*_g22;
     const SWERVE4_REAL _c00 = _x12;
     const SWERVE4_REAL _c11 = _x12;
@@ -552,7 +552,7 @@ static inline int swerve4_jacobian_fk(const swerve4_params_t *p, const SWERVE4_R
     const SWERVE4_REAL _b30 = _x10;
     const SWERVE4_REAL _b31 = _x11;
     const SWERVE4_REAL _b32 = -L*_x11 + W*_x10;
-    const SWERVE4_REAL _g22 = SWERVE4_LIT(4.0)*L*L + SWERVE4_LIT(4.0)*W*W;
+    const SWERVE4_REAL _g22 = SWERVE4_LIT(4.0)*(L*L) + SWERVE4_LIT(4.0)*(W*W);
     const SWERVE4_REAL _x12 = SWERVE4_LIT(4.0)*_g22;
     const SWERVE4_REAL _c00 = _x12;
     const SWERVE4_REAL _c11 = _x12;
@@ -635,7 +635,7 @@ static inline int swerve4_dfdq(const swerve4_params_t *p, const SWERVE4_REAL pos
     const SWERVE4_REAL _b21 = _x8;
     const SWERVE4_REAL _b30 = _x10;
     const SWERVE4_REAL _b31 = _x11;
-    const SWERVE4_REAL _g22 = SWERVE4_LIT(4.0)*L*L + SWERVE4_LIT(4.0)*W*W;
+    const SWERVE4_REAL _g22 = SWERVE4_LIT(4.0)*(L*L) + SWERVE4_LIT(4.0)*(W*W);
     const SWERVE4_REAL _x12 = SWERVE4_LIT(4.0)*_g22;
     const SWERVE4_REAL _c00 = _x12;
     const SWERVE4_REAL _c11 = _x12;
@@ -742,7 +742,7 @@ static inline int swerve4_dfdu(const swerve4_params_t *p, const SWERVE4_REAL pos
     const SWERVE4_REAL _b30 = _x13;
     const SWERVE4_REAL _b31 = _x14;
     const SWERVE4_REAL _b32 = -_x15;
-    const SWERVE4_REAL _g22 = SWERVE4_LIT(4.0)*L*L + SWERVE4_LIT(4.0)*W*W;
+    const SWERVE4_REAL _g22 = SWERVE4_LIT(4.0)*(L*L) + SWERVE4_LIT(4.0)*(W*W);
     const SWERVE4_REAL _db00_dsteer_front_left = _x16;
     const SWERVE4_REAL _db01_dsteer_front_left = _x1;
     const SWERVE4_REAL _db02_dsteer_front_left = _x17;

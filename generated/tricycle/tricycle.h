@@ -426,14 +426,14 @@ static inline int tricycle_dfdu(const tricycle_params_t *p, const TRICYCLE_REAL 
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
     const TRICYCLE_REAL _x2 = TRICYCLE_SIN(_x0);
     const TRICYCLE_REAL _x3 = TRICYCLE_TAN(_x0);
-    const TRICYCLE_REAL _x4 = _x3*_x3 + TRICYCLE_LIT(1.0);
+    const TRICYCLE_REAL _x4 = (_x3*_x3) + TRICYCLE_LIT(1.0);
     const TRICYCLE_REAL _x5 = TRICYCLE_COS(theta);
     const TRICYCLE_REAL _x8 = TRICYCLE_SIN(theta);
     const TRICYCLE_REAL _x9 = TRICYCLE_LIT(1.0)/W;
     const TRICYCLE_REAL _a00 = _x1 + _x2*_x3;
     const TRICYCLE_REAL _da00_dsteer_front = _x1*_x3 + _x2*_x4 - _x2;
     const TRICYCLE_REAL _x6 = TRICYCLE_LIT(1.0)/_a00;
-    const TRICYCLE_REAL _x7 = _da00_dsteer_front*v_front/_a00*_a00;
+    const TRICYCLE_REAL _x7 = _da00_dsteer_front*v_front/(_a00*_a00);
     const TRICYCLE_REAL _x10 = _x6*_x9;
     result[0] = _x5*_x6;
     result[1] = -_x5*_x7;

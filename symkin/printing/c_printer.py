@@ -67,11 +67,11 @@ class CCodePrinter(C99CodePrinter):
             return f"{self.lit('1.0')}/{self.prefix}_SQRT({self._print(base)})"
         if exp.is_Integer and 0 < abs(exp) <= 4:
             factor = self.parenthesize(base, PRECEDENCE["Mul"], strict=False)
-            product = "*".join([factor] * int(abs(exp)))
-            if exp > 0:
-                return product
-            return f"{self.lit('1.0')}/({product})" if abs(exp) > 1 else \
-                f"{self.lit('1.0')}/{factor}"
+            if abs(exp) == 1:
+                return f"{self.lit('1.0')}/{factor}"
+            # parenthesised: the product may follow a '/' (a/(x*x), not a/x*x)
+            product = "(" + "*".join([factor] * int(abs(exp))) + ")"
+            return product if exp > 0 else f"{self.lit('1.0')}/{product}"
         return f"{self.prefix}_POW({self._print(base)}, {self._print(exp)})"
 
     def _print_Heaviside(self, expr: sp.Heaviside) -> str:
