@@ -7,7 +7,11 @@ SOURCES := pyproject.toml $(shell find symkin templates -type f -not -name '*.py
 PRESETS := ackermann diffdrive mecanum omni3 omni4 swerve4 tricycle
 DEMO_OUT := build/demo
 
-.PHONY: demo test generate bench lint clean
+# system tools the C and LaTeX tests use (they skip without them, but fail when CI=true)
+SYSTEM_PACKAGES := make gcc g++ texlive-latex-base cppcheck qemu-user \
+	gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-arm-linux-gnueabihf libc6-dev-armhf-cross
+
+.PHONY: demo test generate bench lint clean system-deps
 
 $(STAMP): $(SOURCES)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -45,6 +49,10 @@ generate: $(STAMP)
 ## bench: derivation, emission and evaluation timings with ratios measured in one run
 bench: $(STAMP)
 	$(PY) -m benchmarks.run
+
+## system-deps: install the system tools with apt (needs root; CI runs it)
+system-deps:
+	apt-get install -y -qq --no-install-recommends $(SYSTEM_PACKAGES)
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check symkin tests benchmarks

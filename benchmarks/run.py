@@ -135,12 +135,34 @@ def numpy_table() -> None:
           ["function", "ms/call", "ns/sample", "ratio"], rows)
 
 
+def c_table() -> None:
+    from benchmarks.c_vs_casadi import CALLS, CFLAGS, compare
+
+    for name in list_presets():
+        rows = []
+        for r in compare(derive(load_robot(name))):
+            rows.append([
+                r["function"], f"{r['ns_double']:.1f}", f"{r['casadi_ns_double']:.1f}",
+                f"{r['ns_double'] / r['casadi_ns_double']:.2f}",
+                f"{r['ns_float']:.1f}", f"{r['casadi_ns_float']:.1f}",
+                f"{r['ns_float'] / r['casadi_ns_float']:.2f}",
+                str(r["ops"]), str(r["casadi_ops"]),
+                str(SYMFORCE_MECANUM_JSHARP_OPS) if (name, r["function"]) == (
+                    "mecanum", "jacobian_fk") else "",
+            ])
+        table(f"C, {name}: ns/call (gcc {' '.join(CFLAGS)}, {CALLS:,} calls over random "
+              "inputs), symkin vs the C CasADi generates; ratio < 1: symkin faster",
+              ["function", "double", "casadi", "ratio", "float", "casadi", "ratio", "ops",
+               "casadi ops", "symforce ops"], rows)
+
+
 def main() -> int:
     print(f"symkin benchmarks (Python {sys.version.split()[0]}, NumPy {np.__version__}, "
           f"SymPy {sp.__version__})")
     mecanum_ops = derivation_table()
     jsharp_table(mecanum_ops)
     numpy_table()
+    c_table()
     return 0
 
 

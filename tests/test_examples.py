@@ -10,8 +10,9 @@ EXAMPLE = ROOT / "examples" / "firmware"
 def test_firmware_example_runs_on_the_host(tmp_path):
     make = require_tool("make")
     require_tool("gcc")
-    result = subprocess.run([make, "--no-print-directory", "-C", str(EXAMPLE), "host", f"BUILD={tmp_path}"],
-                            capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        [make, "--no-print-directory", "-C", str(EXAMPLE), "host", f"BUILD={tmp_path}"],
+        capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
     line = next(line for line in result.stdout.splitlines() if line.startswith("pose"))
     x, y, theta = (float(v) for v in line.split()[1:4])
@@ -23,8 +24,9 @@ def test_firmware_example_runs_on_the_host(tmp_path):
 def test_firmware_example_cross_compiles_for_cortex_m4f(tmp_path):
     make = require_tool("make")
     require_tool("arm-none-eabi-gcc")
-    result = subprocess.run([make, "--no-print-directory", "-C", str(EXAMPLE), "cortex-m", f"BUILD={tmp_path}"],
-                            capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        [make, "--no-print-directory", "-C", str(EXAMPLE), "cortex-m", f"BUILD={tmp_path}"],
+        capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
     text_size = int(result.stdout.strip().splitlines()[-1].split()[0])
     assert 0 < text_size < 4096

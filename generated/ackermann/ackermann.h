@@ -24,7 +24,7 @@
  * code, and writes its outputs only on success:
  *   ACKERMANN_ERR_SINGULAR     a result is not finite (singular configuration);
  *   ACKERMANN_ERR_STEER_LIMIT  a steering angle exceeds the wheel's steering limit.
- * Operation count (after CSE, all functions): 215.
+ * Operation count (after CSE, all functions): 207.
  */
 #ifndef ACKERMANN_H
 #define ACKERMANN_H
@@ -94,15 +94,16 @@ static inline void ackermann_params_default(ackermann_params_t *p)
     p->delta_front = ACKERMANN_LIT(0.0);
 }
 
+/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
+ * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
 static inline int ackermann_priv_all_finite(const ACKERMANN_REAL *v, int n)
 {
+    ACKERMANN_REAL zero = ACKERMANN_LIT(0.0);
     int i;
     for (i = 0; i < n; ++i) {
-        if (!isfinite(v[i])) {
-            return 0;
-        }
+        zero += v[i] - v[i];
     }
-    return 1;
+    return zero == ACKERMANN_LIT(0.0);
 }
 
 /**
@@ -191,9 +192,8 @@ static inline int ackermann_ik_global(const ackermann_params_t *p, const ACKERMA
     const ACKERMANN_REAL _x7 = ACKERMANN_COS(delta_rear_right);
     const ACKERMANN_REAL _vx_body = _x0*xdot + _x1*ydot;
     const ACKERMANN_REAL _vy_body = _x0*ydot - _x1*xdot;
-    const ACKERMANN_REAL _omega_body = thetadot;
-    const ACKERMANN_REAL _x4 = W*_omega_body;
-    const ACKERMANN_REAL _x6 = (ACKERMANN_LIT(1.0)/ACKERMANN_LIT(2.0))*L*_omega_body;
+    const ACKERMANN_REAL _x4 = W*thetadot;
+    const ACKERMANN_REAL _x6 = (ACKERMANN_LIT(1.0)/ACKERMANN_LIT(2.0))*L*thetadot;
     const ACKERMANN_REAL _vpar_front = _vx_body*_x2 + _vy_body*_x3 + _x3*_x4;
     const ACKERMANN_REAL _vperp_front = -_vx_body*_x3 + _vy_body*_x2 + _x2*_x4;
     const ACKERMANN_REAL _sign_front = ACKERMANN_LIT(2.0)*((_vpar_front) >= ACKERMANN_LIT(0.0) ? ACKERMANN_LIT(1.0) : ACKERMANN_LIT(0.0)) + ACKERMANN_LIT(-1.0);
@@ -268,7 +268,7 @@ static inline int ackermann_fk_local(const ackermann_params_t *p, const ACKERMAN
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 28 (after CSE).
+ * Operations: 24 (after CSE).
  */
 static inline int ackermann_fk_global(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL pose_dot[3])
 {
@@ -290,12 +290,11 @@ static inline int ackermann_fk_global(const ackermann_params_t *p, const ACKERMA
     const ACKERMANN_REAL _x4 = ACKERMANN_LIT(1.0)/(-_x0*_x3 + _x0 + _x1*_x3 + _x1);
     const ACKERMANN_REAL _x5 = _x2*_x4;
     const ACKERMANN_REAL vx = _x4*v_rear_left + _x4*v_rear_right;
-    const ACKERMANN_REAL vy = ACKERMANN_LIT(0.0);
     const ACKERMANN_REAL omega = _x5*v_rear_left + _x5*v_rear_right;
     const ACKERMANN_REAL _x6 = ACKERMANN_COS(theta);
     const ACKERMANN_REAL _x7 = ACKERMANN_SIN(theta);
-    result[0] = _x6*vx - _x7*vy;
-    result[1] = _x6*vy + _x7*vx;
+    result[0] = _x6*vx;
+    result[1] = _x7*vx;
     result[2] = omega;
     if (!ackermann_priv_all_finite(result, 3)) {
         return ACKERMANN_ERR_SINGULAR;
@@ -401,7 +400,7 @@ static inline int ackermann_jacobian_fk(const ackermann_params_t *p, const ACKER
  * @param[out] A  df/dq (3 x 3, row-major)
  * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 25 (after CSE).
+ * Operations: 21 (after CSE).
  */
 static inline int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL A[9])
 {
@@ -422,15 +421,14 @@ static inline int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_RE
     const ACKERMANN_REAL _x3 = (ACKERMANN_LIT(1.0)/ACKERMANN_LIT(2.0))*L*_x2;
     const ACKERMANN_REAL _x4 = ACKERMANN_LIT(1.0)/(-_x0*_x3 + _x0 + _x1*_x3 + _x1);
     const ACKERMANN_REAL vx = _x4*v_rear_left + _x4*v_rear_right;
-    const ACKERMANN_REAL vy = ACKERMANN_LIT(0.0);
     const ACKERMANN_REAL _x6 = ACKERMANN_SIN(theta);
     const ACKERMANN_REAL _x7 = ACKERMANN_COS(theta);
     result[0] = ACKERMANN_LIT(0.0);
     result[1] = ACKERMANN_LIT(0.0);
-    result[2] = -_x6*vx - _x7*vy;
+    result[2] = -_x6*vx;
     result[3] = ACKERMANN_LIT(0.0);
     result[4] = ACKERMANN_LIT(0.0);
-    result[5] = -_x6*vy + _x7*vx;
+    result[5] = _x7*vx;
     result[6] = ACKERMANN_LIT(0.0);
     result[7] = ACKERMANN_LIT(0.0);
     result[8] = ACKERMANN_LIT(0.0);

@@ -23,7 +23,7 @@
  * code, and writes its outputs only on success:
  *   DIFFDRIVE_ERR_SINGULAR     a result is not finite (singular configuration);
  *   DIFFDRIVE_ERR_STEER_LIMIT  a steering angle exceeds the wheel's steering limit.
- * Operation count (after CSE, all functions): 168.
+ * Operation count (after CSE, all functions): 160.
  */
 #ifndef DIFFDRIVE_H
 #define DIFFDRIVE_H
@@ -89,15 +89,16 @@ static inline void diffdrive_params_default(diffdrive_params_t *p)
     p->delta_right = DIFFDRIVE_LIT(0.0);
 }
 
+/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
+ * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
 static inline int diffdrive_priv_all_finite(const DIFFDRIVE_REAL *v, int n)
 {
+    DIFFDRIVE_REAL zero = DIFFDRIVE_LIT(0.0);
     int i;
     for (i = 0; i < n; ++i) {
-        if (!isfinite(v[i])) {
-            return 0;
-        }
+        zero += v[i] - v[i];
     }
-    return 1;
+    return zero == DIFFDRIVE_LIT(0.0);
 }
 
 /**
@@ -169,7 +170,6 @@ static inline int diffdrive_ik_global(const diffdrive_params_t *p, const DIFFDRI
     const DIFFDRIVE_REAL _x1 = DIFFDRIVE_SIN(theta);
     const DIFFDRIVE_REAL vx = _x0*xdot + _x1*ydot;
     const DIFFDRIVE_REAL vy = _x0*ydot - _x1*xdot;
-    const DIFFDRIVE_REAL omega = thetadot;
     const DIFFDRIVE_REAL _x2 = DIFFDRIVE_COS(delta_left);
     const DIFFDRIVE_REAL _x3 = (DIFFDRIVE_LIT(1.0)/DIFFDRIVE_LIT(2.0))*L;
     const DIFFDRIVE_REAL _x4 = DIFFDRIVE_COS(delta_right);
@@ -177,8 +177,8 @@ static inline int diffdrive_ik_global(const diffdrive_params_t *p, const DIFFDRI
     const DIFFDRIVE_REAL _j_0_2 = -_x2*_x3;
     const DIFFDRIVE_REAL _j_1_1 = DIFFDRIVE_SIN(delta_right);
     const DIFFDRIVE_REAL _j_1_2 = _x3*_x4;
-    result[0] = _j_0_1*vy + _j_0_2*omega + _x2*vx;
-    result[1] = _j_1_1*vy + _j_1_2*omega + _x4*vx;
+    result[0] = _j_0_1*vy + _j_0_2*thetadot + _x2*vx;
+    result[1] = _j_1_1*vy + _j_1_2*thetadot + _x4*vx;
     if (!diffdrive_priv_all_finite(result, 2)) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
@@ -213,16 +213,14 @@ static inline int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIV
     const DIFFDRIVE_REAL _x0 = DIFFDRIVE_COS(delta_left);
     const DIFFDRIVE_REAL _x1 = (DIFFDRIVE_LIT(1.0)/DIFFDRIVE_LIT(2.0))*L;
     const DIFFDRIVE_REAL _x2 = DIFFDRIVE_COS(delta_right);
-    const DIFFDRIVE_REAL _a00 = _x0;
     const DIFFDRIVE_REAL _a01 = -_x0*_x1;
-    const DIFFDRIVE_REAL _a10 = _x2;
     const DIFFDRIVE_REAL _a11 = _x1*_x2;
-    const DIFFDRIVE_REAL _det = _a00*_a11 - _a01*_a10;
+    const DIFFDRIVE_REAL _det = -_a01*_x2 + _a11*_x0;
     const DIFFDRIVE_REAL _x3 = DIFFDRIVE_LIT(1.0)/_det;
     const DIFFDRIVE_REAL _jsharp_0_0 = _a11*_x3;
     const DIFFDRIVE_REAL _jsharp_0_1 = -_a01*_x3;
-    const DIFFDRIVE_REAL _jsharp_2_0 = -_a10*_x3;
-    const DIFFDRIVE_REAL _jsharp_2_1 = _a00*_x3;
+    const DIFFDRIVE_REAL _jsharp_2_0 = -_x2*_x3;
+    const DIFFDRIVE_REAL _jsharp_2_1 = _x0*_x3;
     result[0] = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
     result[1] = DIFFDRIVE_LIT(0.0);
     result[2] = _jsharp_2_0*v_left + _jsharp_2_1*v_right;
@@ -247,7 +245,7 @@ static inline int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIV
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 30 (after CSE).
+ * Operations: 26 (after CSE).
  */
 static inline int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL pose_dot[3])
 {
@@ -262,23 +260,20 @@ static inline int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRI
     const DIFFDRIVE_REAL _x0 = DIFFDRIVE_COS(delta_left);
     const DIFFDRIVE_REAL _x1 = (DIFFDRIVE_LIT(1.0)/DIFFDRIVE_LIT(2.0))*L;
     const DIFFDRIVE_REAL _x2 = DIFFDRIVE_COS(delta_right);
-    const DIFFDRIVE_REAL _a00 = _x0;
     const DIFFDRIVE_REAL _a01 = -_x0*_x1;
-    const DIFFDRIVE_REAL _a10 = _x2;
     const DIFFDRIVE_REAL _a11 = _x1*_x2;
-    const DIFFDRIVE_REAL _det = _a00*_a11 - _a01*_a10;
+    const DIFFDRIVE_REAL _det = -_a01*_x2 + _a11*_x0;
     const DIFFDRIVE_REAL _x3 = DIFFDRIVE_LIT(1.0)/_det;
     const DIFFDRIVE_REAL _jsharp_0_0 = _a11*_x3;
     const DIFFDRIVE_REAL _jsharp_0_1 = -_a01*_x3;
-    const DIFFDRIVE_REAL _jsharp_2_0 = -_a10*_x3;
-    const DIFFDRIVE_REAL _jsharp_2_1 = _a00*_x3;
+    const DIFFDRIVE_REAL _jsharp_2_0 = -_x2*_x3;
+    const DIFFDRIVE_REAL _jsharp_2_1 = _x0*_x3;
     const DIFFDRIVE_REAL vx = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
-    const DIFFDRIVE_REAL vy = DIFFDRIVE_LIT(0.0);
     const DIFFDRIVE_REAL omega = _jsharp_2_0*v_left + _jsharp_2_1*v_right;
     const DIFFDRIVE_REAL _x4 = DIFFDRIVE_COS(theta);
     const DIFFDRIVE_REAL _x5 = DIFFDRIVE_SIN(theta);
-    result[0] = _x4*vx - _x5*vy;
-    result[1] = _x4*vy + _x5*vx;
+    result[0] = _x4*vx;
+    result[1] = _x5*vx;
     result[2] = omega;
     if (!diffdrive_priv_all_finite(result, 3)) {
         return DIFFDRIVE_ERR_SINGULAR;
@@ -348,18 +343,16 @@ static inline int diffdrive_jacobian_fk(const diffdrive_params_t *p, DIFFDRIVE_R
     const DIFFDRIVE_REAL _x0 = DIFFDRIVE_COS(delta_left);
     const DIFFDRIVE_REAL _x1 = (DIFFDRIVE_LIT(1.0)/DIFFDRIVE_LIT(2.0))*L;
     const DIFFDRIVE_REAL _x2 = DIFFDRIVE_COS(delta_right);
-    const DIFFDRIVE_REAL _a00 = _x0;
     const DIFFDRIVE_REAL _a01 = -_x0*_x1;
-    const DIFFDRIVE_REAL _a10 = _x2;
     const DIFFDRIVE_REAL _a11 = _x1*_x2;
-    const DIFFDRIVE_REAL _det = _a00*_a11 - _a01*_a10;
+    const DIFFDRIVE_REAL _det = -_a01*_x2 + _a11*_x0;
     const DIFFDRIVE_REAL _x3 = DIFFDRIVE_LIT(1.0)/_det;
     result[0] = _a11*_x3;
     result[1] = -_a01*_x3;
     result[2] = DIFFDRIVE_LIT(0.0);
     result[3] = DIFFDRIVE_LIT(0.0);
-    result[4] = -_a10*_x3;
-    result[5] = _a00*_x3;
+    result[4] = -_x2*_x3;
+    result[5] = _x0*_x3;
     if (!diffdrive_priv_all_finite(result, 6)) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
@@ -381,7 +374,7 @@ static inline int diffdrive_jacobian_fk(const diffdrive_params_t *p, DIFFDRIVE_R
  * @param[out] A  df/dq (3 x 3, row-major)
  * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 25 (after CSE).
+ * Operations: 21 (after CSE).
  */
 static inline int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL A[9])
 {
@@ -396,24 +389,21 @@ static inline int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_RE
     const DIFFDRIVE_REAL _x0 = DIFFDRIVE_COS(delta_left);
     const DIFFDRIVE_REAL _x1 = (DIFFDRIVE_LIT(1.0)/DIFFDRIVE_LIT(2.0))*L;
     const DIFFDRIVE_REAL _x2 = DIFFDRIVE_COS(delta_right);
-    const DIFFDRIVE_REAL _a00 = _x0;
     const DIFFDRIVE_REAL _a01 = -_x0*_x1;
-    const DIFFDRIVE_REAL _a10 = _x2;
     const DIFFDRIVE_REAL _a11 = _x1*_x2;
-    const DIFFDRIVE_REAL _det = _a00*_a11 - _a01*_a10;
+    const DIFFDRIVE_REAL _det = -_a01*_x2 + _a11*_x0;
     const DIFFDRIVE_REAL _x3 = DIFFDRIVE_LIT(1.0)/_det;
     const DIFFDRIVE_REAL _jsharp_0_0 = _a11*_x3;
     const DIFFDRIVE_REAL _jsharp_0_1 = -_a01*_x3;
     const DIFFDRIVE_REAL vx = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
-    const DIFFDRIVE_REAL vy = DIFFDRIVE_LIT(0.0);
     const DIFFDRIVE_REAL _x4 = DIFFDRIVE_SIN(theta);
     const DIFFDRIVE_REAL _x5 = DIFFDRIVE_COS(theta);
     result[0] = DIFFDRIVE_LIT(0.0);
     result[1] = DIFFDRIVE_LIT(0.0);
-    result[2] = -_x4*vx - _x5*vy;
+    result[2] = -_x4*vx;
     result[3] = DIFFDRIVE_LIT(0.0);
     result[4] = DIFFDRIVE_LIT(0.0);
-    result[5] = -_x4*vy + _x5*vx;
+    result[5] = _x5*vx;
     result[6] = DIFFDRIVE_LIT(0.0);
     result[7] = DIFFDRIVE_LIT(0.0);
     result[8] = DIFFDRIVE_LIT(0.0);
@@ -452,11 +442,9 @@ static inline int diffdrive_dfdu(const diffdrive_params_t *p, const DIFFDRIVE_RE
     const DIFFDRIVE_REAL _x0 = DIFFDRIVE_COS(delta_left);
     const DIFFDRIVE_REAL _x1 = (DIFFDRIVE_LIT(1.0)/DIFFDRIVE_LIT(2.0))*L;
     const DIFFDRIVE_REAL _x2 = DIFFDRIVE_COS(delta_right);
-    const DIFFDRIVE_REAL _a00 = _x0;
     const DIFFDRIVE_REAL _a01 = -_x0*_x1;
-    const DIFFDRIVE_REAL _a10 = _x2;
     const DIFFDRIVE_REAL _a11 = _x1*_x2;
-    const DIFFDRIVE_REAL _det = _a00*_a11 - _a01*_a10;
+    const DIFFDRIVE_REAL _det = -_a01*_x2 + _a11*_x0;
     const DIFFDRIVE_REAL _x3 = DIFFDRIVE_LIT(1.0)/_det;
     const DIFFDRIVE_REAL _x4 = _x3*DIFFDRIVE_COS(theta);
     const DIFFDRIVE_REAL _x5 = _x3*DIFFDRIVE_SIN(theta);
@@ -464,8 +452,8 @@ static inline int diffdrive_dfdu(const diffdrive_params_t *p, const DIFFDRIVE_RE
     result[1] = -_a01*_x4;
     result[2] = _a11*_x5;
     result[3] = -_a01*_x5;
-    result[4] = -_a10*_x3;
-    result[5] = _a00*_x3;
+    result[4] = -_x2*_x3;
+    result[5] = _x0*_x3;
     if (!diffdrive_priv_all_finite(result, 6)) {
         return DIFFDRIVE_ERR_SINGULAR;
     }

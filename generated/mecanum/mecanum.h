@@ -97,15 +97,16 @@ static inline void mecanum_params_default(mecanum_params_t *p)
     p->delta_rear_right = MECANUM_LIT(0.0);
 }
 
+/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
+ * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
 static inline int mecanum_priv_all_finite(const MECANUM_REAL *v, int n)
 {
+    MECANUM_REAL zero = MECANUM_LIT(0.0);
     int i;
     for (i = 0; i < n; ++i) {
-        if (!isfinite(v[i])) {
-            return 0;
-        }
+        zero += v[i] - v[i];
     }
-    return 1;
+    return zero == MECANUM_LIT(0.0);
 }
 
 /**
@@ -198,7 +199,6 @@ static inline int mecanum_ik_global(const mecanum_params_t *p, const MECANUM_REA
     const MECANUM_REAL _x1 = MECANUM_SIN(theta);
     const MECANUM_REAL vx = _x0*xdot + _x1*ydot;
     const MECANUM_REAL vy = _x0*ydot - _x1*xdot;
-    const MECANUM_REAL omega = thetadot;
     const MECANUM_REAL _x2 = MECANUM_SIN(delta_front_left);
     const MECANUM_REAL _x3 = MECANUM_COS(delta_front_left);
     const MECANUM_REAL _x4 = _x2 + _x3;
@@ -219,10 +219,10 @@ static inline int mecanum_ik_global(const mecanum_params_t *p, const MECANUM_REA
     const MECANUM_REAL _j_1_2 = L*_x9 + W*_x8;
     const MECANUM_REAL _j_2_2 = -L*_x13 - W*_x12;
     const MECANUM_REAL _j_3_2 = -L*_x17 + W*_x16;
-    result[0] = _j_0_2*omega + _x4*vx + _x5*vy;
-    result[1] = _j_1_2*omega + _x8*vx + _x9*vy;
-    result[2] = _j_2_2*omega + _x12*vx + _x13*vy;
-    result[3] = _j_3_2*omega + _x16*vx + _x17*vy;
+    result[0] = _j_0_2*thetadot + _x4*vx + _x5*vy;
+    result[1] = _j_1_2*thetadot + _x8*vx + _x9*vy;
+    result[2] = _j_2_2*thetadot + _x12*vx + _x13*vy;
+    result[3] = _j_3_2*thetadot + _x16*vx + _x17*vy;
     if (!mecanum_priv_all_finite(result, 4)) {
         return MECANUM_ERR_SINGULAR;
     }

@@ -24,7 +24,7 @@
  * code, and writes its outputs only on success:
  *   OMNI3_ERR_SINGULAR     a result is not finite (singular configuration);
  *   OMNI3_ERR_STEER_LIMIT  a steering angle exceeds the wheel's steering limit.
- * Operation count (after CSE, all functions): 539.
+ * Operation count (after CSE, all functions): 599.
  */
 #ifndef OMNI3_H
 #define OMNI3_H
@@ -92,15 +92,16 @@ static inline void omni3_params_default(omni3_params_t *p)
     p->delta_w3 = OMNI3_LIT(0.0);
 }
 
+/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
+ * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
 static inline int omni3_priv_all_finite(const OMNI3_REAL *v, int n)
 {
+    OMNI3_REAL zero = OMNI3_LIT(0.0);
     int i;
     for (i = 0; i < n; ++i) {
-        if (!isfinite(v[i])) {
-            return 0;
-        }
+        zero += v[i] - v[i];
     }
-    return 1;
+    return zero == OMNI3_LIT(0.0);
 }
 
 /**
@@ -113,7 +114,7 @@ static inline int omni3_priv_all_finite(const OMNI3_REAL *v, int n)
  * @param[out] u  inputs (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
  * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 49 (after CSE).
+ * Operations: 59 (after CSE).
  */
 static inline int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist[3], OMNI3_REAL u[3])
 {
@@ -128,19 +129,18 @@ static inline int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist
     const OMNI3_REAL omega = twist[2];
     const OMNI3_REAL _x0 = OMNI3_COS(delta_w1);
     const OMNI3_REAL _x1 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w2);
-    const OMNI3_REAL _x2 = OMNI3_LIT(1.7320508075688772);
     const OMNI3_REAL _x3 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_COS(delta_w2);
-    const OMNI3_REAL _x4 = _x1 - _x2*_x3;
-    const OMNI3_REAL _x5 = -_x1*_x2 - _x3;
+    const OMNI3_REAL _x4 = _x1 - OMNI3_LIT(1.7320508075688772)*_x3;
+    const OMNI3_REAL _x5 = -OMNI3_LIT(1.7320508075688772)*_x1 - _x3;
     const OMNI3_REAL _x6 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*L;
     const OMNI3_REAL _x7 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w3);
     const OMNI3_REAL _x8 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_COS(delta_w3);
-    const OMNI3_REAL _x9 = _x2*_x8 + _x7;
-    const OMNI3_REAL _x10 = _x2*_x7 - _x8;
+    const OMNI3_REAL _x9 = _x7 + OMNI3_LIT(1.7320508075688772)*_x8;
+    const OMNI3_REAL _x10 = OMNI3_LIT(1.7320508075688772)*_x7 - _x8;
     const OMNI3_REAL _j_0_0 = -OMNI3_SIN(delta_w1);
     const OMNI3_REAL _j_0_2 = L*_x0;
-    const OMNI3_REAL _j_1_2 = -_x2*_x4*_x6 - _x5*_x6;
-    const OMNI3_REAL _j_2_2 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*L*_x2*_x9 - _x10*_x6;
+    const OMNI3_REAL _j_1_2 = -OMNI3_LIT(1.7320508075688772)*_x4*_x6 - _x5*_x6;
+    const OMNI3_REAL _j_2_2 = OMNI3_LIT(0.8660254037844386)*L*_x9 - _x10*_x6;
     result[0] = _j_0_0*vx + _j_0_2*omega + _x0*vy;
     result[1] = _j_1_2*omega + _x4*vx + _x5*vy;
     result[2] = _j_2_2*omega + _x10*vy + _x9*vx;
@@ -165,7 +165,7 @@ static inline int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist
  * @param[out] u  inputs (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
  * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 57 (after CSE).
+ * Operations: 67 (after CSE).
  */
 static inline int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL pose_dot[3], OMNI3_REAL u[3])
 {
@@ -183,25 +183,23 @@ static inline int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose
     const OMNI3_REAL _x1 = OMNI3_SIN(theta);
     const OMNI3_REAL vx = _x0*xdot + _x1*ydot;
     const OMNI3_REAL vy = _x0*ydot - _x1*xdot;
-    const OMNI3_REAL omega = thetadot;
     const OMNI3_REAL _x2 = OMNI3_COS(delta_w1);
     const OMNI3_REAL _x3 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w2);
-    const OMNI3_REAL _x4 = OMNI3_LIT(1.7320508075688772);
     const OMNI3_REAL _x5 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_COS(delta_w2);
-    const OMNI3_REAL _x6 = _x3 - _x4*_x5;
-    const OMNI3_REAL _x7 = -_x3*_x4 - _x5;
+    const OMNI3_REAL _x6 = _x3 - OMNI3_LIT(1.7320508075688772)*_x5;
+    const OMNI3_REAL _x7 = -OMNI3_LIT(1.7320508075688772)*_x3 - _x5;
     const OMNI3_REAL _x8 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*L;
     const OMNI3_REAL _x9 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w3);
     const OMNI3_REAL _x10 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_COS(delta_w3);
-    const OMNI3_REAL _x11 = _x10*_x4 + _x9;
-    const OMNI3_REAL _x12 = -_x10 + _x4*_x9;
+    const OMNI3_REAL _x11 = OMNI3_LIT(1.7320508075688772)*_x10 + _x9;
+    const OMNI3_REAL _x12 = -_x10 + OMNI3_LIT(1.7320508075688772)*_x9;
     const OMNI3_REAL _j_0_0 = -OMNI3_SIN(delta_w1);
     const OMNI3_REAL _j_0_2 = L*_x2;
-    const OMNI3_REAL _j_1_2 = -_x4*_x6*_x8 - _x7*_x8;
-    const OMNI3_REAL _j_2_2 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*L*_x11*_x4 - _x12*_x8;
-    result[0] = _j_0_0*vx + _j_0_2*omega + _x2*vy;
-    result[1] = _j_1_2*omega + _x6*vx + _x7*vy;
-    result[2] = _j_2_2*omega + _x11*vx + _x12*vy;
+    const OMNI3_REAL _j_1_2 = -OMNI3_LIT(1.7320508075688772)*_x6*_x8 - _x7*_x8;
+    const OMNI3_REAL _j_2_2 = OMNI3_LIT(0.8660254037844386)*L*_x11 - _x12*_x8;
+    result[0] = _j_0_0*vx + _j_0_2*thetadot + _x2*vy;
+    result[1] = _j_1_2*thetadot + _x6*vx + _x7*vy;
+    result[2] = _j_2_2*thetadot + _x11*vx + _x12*vy;
     if (!omni3_priv_all_finite(result, 3)) {
         return OMNI3_ERR_SINGULAR;
     }
@@ -222,7 +220,7 @@ static inline int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
  * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 82 (after CSE).
+ * Operations: 88 (after CSE).
  */
 static inline int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3], OMNI3_REAL twist[3])
 {
@@ -237,31 +235,29 @@ static inline int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3],
     const OMNI3_REAL v_w3 = u[2];
     const OMNI3_REAL _x0 = OMNI3_COS(delta_w1);
     const OMNI3_REAL _x1 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w2);
-    const OMNI3_REAL _x2 = OMNI3_LIT(1.7320508075688772);
     const OMNI3_REAL _x3 = OMNI3_COS(delta_w2);
     const OMNI3_REAL _x4 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*_x3;
     const OMNI3_REAL _x5 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w3);
     const OMNI3_REAL _x6 = OMNI3_COS(delta_w3);
     const OMNI3_REAL _x7 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*_x6;
     const OMNI3_REAL _j00 = -OMNI3_SIN(delta_w1);
-    const OMNI3_REAL _j01 = _x0;
     const OMNI3_REAL _j02 = L*_x0;
-    const OMNI3_REAL _j10 = _x1 - _x2*_x4;
-    const OMNI3_REAL _j11 = -_x1*_x2 - _x4;
+    const OMNI3_REAL _j10 = _x1 - OMNI3_LIT(1.7320508075688772)*_x4;
+    const OMNI3_REAL _j11 = -OMNI3_LIT(1.7320508075688772)*_x1 - _x4;
     const OMNI3_REAL _j12 = L*_x3;
-    const OMNI3_REAL _j20 = _x2*_x7 + _x5;
-    const OMNI3_REAL _j21 = _x2*_x5 - _x7;
+    const OMNI3_REAL _j20 = _x5 + OMNI3_LIT(1.7320508075688772)*_x7;
+    const OMNI3_REAL _j21 = OMNI3_LIT(1.7320508075688772)*_x5 - _x7;
     const OMNI3_REAL _j22 = L*_x6;
     const OMNI3_REAL _c00 = _j11*_j22 - _j12*_j21;
     const OMNI3_REAL _c01 = -_j10*_j22 + _j12*_j20;
     const OMNI3_REAL _c02 = _j10*_j21 - _j11*_j20;
-    const OMNI3_REAL _c10 = -_j01*_j22 + _j02*_j21;
+    const OMNI3_REAL _c10 = _j02*_j21 - _j22*_x0;
     const OMNI3_REAL _c11 = _j00*_j22 - _j02*_j20;
-    const OMNI3_REAL _c12 = -_j00*_j21 + _j01*_j20;
-    const OMNI3_REAL _c20 = _j01*_j12 - _j02*_j11;
+    const OMNI3_REAL _c12 = -_j00*_j21 + _j20*_x0;
+    const OMNI3_REAL _c20 = -_j02*_j11 + _j12*_x0;
     const OMNI3_REAL _c21 = -_j00*_j12 + _j02*_j10;
-    const OMNI3_REAL _c22 = _j00*_j11 - _j01*_j10;
-    const OMNI3_REAL _det = _c00*_j00 + _c01*_j01 + _c02*_j02;
+    const OMNI3_REAL _c22 = _j00*_j11 - _j10*_x0;
+    const OMNI3_REAL _det = _c00*_j00 + _c01*_x0 + _c02*_j02;
     const OMNI3_REAL _x8 = OMNI3_LIT(1.0)/_det;
     const OMNI3_REAL _jsharp_0_0 = _c00*_x8;
     const OMNI3_REAL _jsharp_0_1 = _c10*_x8;
@@ -296,7 +292,7 @@ static inline int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3],
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 90 (after CSE).
+ * Operations: 96 (after CSE).
  */
 static inline int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL pose_dot[3])
 {
@@ -312,31 +308,29 @@ static inline int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose
     const OMNI3_REAL v_w3 = u[2];
     const OMNI3_REAL _x0 = OMNI3_COS(delta_w1);
     const OMNI3_REAL _x1 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w2);
-    const OMNI3_REAL _x2 = OMNI3_LIT(1.7320508075688772);
     const OMNI3_REAL _x3 = OMNI3_COS(delta_w2);
     const OMNI3_REAL _x4 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*_x3;
     const OMNI3_REAL _x5 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w3);
     const OMNI3_REAL _x6 = OMNI3_COS(delta_w3);
     const OMNI3_REAL _x7 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*_x6;
     const OMNI3_REAL _j00 = -OMNI3_SIN(delta_w1);
-    const OMNI3_REAL _j01 = _x0;
     const OMNI3_REAL _j02 = L*_x0;
-    const OMNI3_REAL _j10 = _x1 - _x2*_x4;
-    const OMNI3_REAL _j11 = -_x1*_x2 - _x4;
+    const OMNI3_REAL _j10 = _x1 - OMNI3_LIT(1.7320508075688772)*_x4;
+    const OMNI3_REAL _j11 = -OMNI3_LIT(1.7320508075688772)*_x1 - _x4;
     const OMNI3_REAL _j12 = L*_x3;
-    const OMNI3_REAL _j20 = _x2*_x7 + _x5;
-    const OMNI3_REAL _j21 = _x2*_x5 - _x7;
+    const OMNI3_REAL _j20 = _x5 + OMNI3_LIT(1.7320508075688772)*_x7;
+    const OMNI3_REAL _j21 = OMNI3_LIT(1.7320508075688772)*_x5 - _x7;
     const OMNI3_REAL _j22 = L*_x6;
     const OMNI3_REAL _c00 = _j11*_j22 - _j12*_j21;
     const OMNI3_REAL _c01 = -_j10*_j22 + _j12*_j20;
     const OMNI3_REAL _c02 = _j10*_j21 - _j11*_j20;
-    const OMNI3_REAL _c10 = -_j01*_j22 + _j02*_j21;
+    const OMNI3_REAL _c10 = _j02*_j21 - _j22*_x0;
     const OMNI3_REAL _c11 = _j00*_j22 - _j02*_j20;
-    const OMNI3_REAL _c12 = -_j00*_j21 + _j01*_j20;
-    const OMNI3_REAL _c20 = _j01*_j12 - _j02*_j11;
+    const OMNI3_REAL _c12 = -_j00*_j21 + _j20*_x0;
+    const OMNI3_REAL _c20 = -_j02*_j11 + _j12*_x0;
     const OMNI3_REAL _c21 = -_j00*_j12 + _j02*_j10;
-    const OMNI3_REAL _c22 = _j00*_j11 - _j01*_j10;
-    const OMNI3_REAL _det = _c00*_j00 + _c01*_j01 + _c02*_j02;
+    const OMNI3_REAL _c22 = _j00*_j11 - _j10*_x0;
+    const OMNI3_REAL _det = _c00*_j00 + _c01*_x0 + _c02*_j02;
     const OMNI3_REAL _x8 = OMNI3_LIT(1.0)/_det;
     const OMNI3_REAL _jsharp_0_0 = _c00*_x8;
     const OMNI3_REAL _jsharp_0_1 = _c10*_x8;
@@ -374,7 +368,7 @@ static inline int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose
  * @param[out] J  IK Jacobian (3 x 3, row-major)
  * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 34 (after CSE).
+ * Operations: 44 (after CSE).
  */
 static inline int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
 {
@@ -386,24 +380,23 @@ static inline int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
     const OMNI3_REAL delta_w3 = p->delta_w3;
     const OMNI3_REAL _x0 = OMNI3_COS(delta_w1);
     const OMNI3_REAL _x1 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w2);
-    const OMNI3_REAL _x2 = OMNI3_LIT(1.7320508075688772);
     const OMNI3_REAL _x3 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_COS(delta_w2);
-    const OMNI3_REAL _x4 = _x1 - _x2*_x3;
-    const OMNI3_REAL _x5 = -_x1*_x2 - _x3;
+    const OMNI3_REAL _x4 = _x1 - OMNI3_LIT(1.7320508075688772)*_x3;
+    const OMNI3_REAL _x5 = -OMNI3_LIT(1.7320508075688772)*_x1 - _x3;
     const OMNI3_REAL _x6 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*L;
     const OMNI3_REAL _x7 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w3);
     const OMNI3_REAL _x8 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_COS(delta_w3);
-    const OMNI3_REAL _x9 = _x2*_x8 + _x7;
-    const OMNI3_REAL _x10 = _x2*_x7 - _x8;
+    const OMNI3_REAL _x9 = _x7 + OMNI3_LIT(1.7320508075688772)*_x8;
+    const OMNI3_REAL _x10 = OMNI3_LIT(1.7320508075688772)*_x7 - _x8;
     result[0] = -OMNI3_SIN(delta_w1);
     result[1] = _x0;
     result[2] = L*_x0;
     result[3] = _x4;
     result[4] = _x5;
-    result[5] = -_x2*_x4*_x6 - _x5*_x6;
+    result[5] = -OMNI3_LIT(1.7320508075688772)*_x4*_x6 - _x5*_x6;
     result[6] = _x9;
     result[7] = _x10;
-    result[8] = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*L*_x2*_x9 - _x10*_x6;
+    result[8] = OMNI3_LIT(0.8660254037844386)*L*_x9 - _x10*_x6;
     if (!omni3_priv_all_finite(result, 9)) {
         return OMNI3_ERR_SINGULAR;
     }
@@ -423,7 +416,7 @@ static inline int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
  * @param[out] Jsharp  FK matrix (3 x 3, row-major)
  * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 67 (after CSE).
+ * Operations: 73 (after CSE).
  */
 static inline int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9])
 {
@@ -435,31 +428,29 @@ static inline int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9
     const OMNI3_REAL delta_w3 = p->delta_w3;
     const OMNI3_REAL _x0 = OMNI3_COS(delta_w1);
     const OMNI3_REAL _x1 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w2);
-    const OMNI3_REAL _x2 = OMNI3_LIT(1.7320508075688772);
     const OMNI3_REAL _x3 = OMNI3_COS(delta_w2);
     const OMNI3_REAL _x4 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*_x3;
     const OMNI3_REAL _x5 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w3);
     const OMNI3_REAL _x6 = OMNI3_COS(delta_w3);
     const OMNI3_REAL _x7 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*_x6;
     const OMNI3_REAL _j00 = -OMNI3_SIN(delta_w1);
-    const OMNI3_REAL _j01 = _x0;
     const OMNI3_REAL _j02 = L*_x0;
-    const OMNI3_REAL _j10 = _x1 - _x2*_x4;
-    const OMNI3_REAL _j11 = -_x1*_x2 - _x4;
+    const OMNI3_REAL _j10 = _x1 - OMNI3_LIT(1.7320508075688772)*_x4;
+    const OMNI3_REAL _j11 = -OMNI3_LIT(1.7320508075688772)*_x1 - _x4;
     const OMNI3_REAL _j12 = L*_x3;
-    const OMNI3_REAL _j20 = _x2*_x7 + _x5;
-    const OMNI3_REAL _j21 = _x2*_x5 - _x7;
+    const OMNI3_REAL _j20 = _x5 + OMNI3_LIT(1.7320508075688772)*_x7;
+    const OMNI3_REAL _j21 = OMNI3_LIT(1.7320508075688772)*_x5 - _x7;
     const OMNI3_REAL _j22 = L*_x6;
     const OMNI3_REAL _c00 = _j11*_j22 - _j12*_j21;
     const OMNI3_REAL _c01 = -_j10*_j22 + _j12*_j20;
     const OMNI3_REAL _c02 = _j10*_j21 - _j11*_j20;
-    const OMNI3_REAL _c10 = -_j01*_j22 + _j02*_j21;
+    const OMNI3_REAL _c10 = _j02*_j21 - _j22*_x0;
     const OMNI3_REAL _c11 = _j00*_j22 - _j02*_j20;
-    const OMNI3_REAL _c12 = -_j00*_j21 + _j01*_j20;
-    const OMNI3_REAL _c20 = _j01*_j12 - _j02*_j11;
+    const OMNI3_REAL _c12 = -_j00*_j21 + _j20*_x0;
+    const OMNI3_REAL _c20 = -_j02*_j11 + _j12*_x0;
     const OMNI3_REAL _c21 = -_j00*_j12 + _j02*_j10;
-    const OMNI3_REAL _c22 = _j00*_j11 - _j01*_j10;
-    const OMNI3_REAL _det = _c00*_j00 + _c01*_j01 + _c02*_j02;
+    const OMNI3_REAL _c22 = _j00*_j11 - _j10*_x0;
+    const OMNI3_REAL _det = _c00*_j00 + _c01*_x0 + _c02*_j02;
     const OMNI3_REAL _x8 = OMNI3_LIT(1.0)/_det;
     result[0] = _c00*_x8;
     result[1] = _c10*_x8;
@@ -491,7 +482,7 @@ static inline int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9
  * @param[out] A  df/dq (3 x 3, row-major)
  * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 77 (after CSE).
+ * Operations: 83 (after CSE).
  */
 static inline int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL A[9])
 {
@@ -507,29 +498,27 @@ static inline int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], 
     const OMNI3_REAL v_w3 = u[2];
     const OMNI3_REAL _x0 = OMNI3_COS(delta_w1);
     const OMNI3_REAL _x1 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w2);
-    const OMNI3_REAL _x2 = OMNI3_LIT(1.7320508075688772);
     const OMNI3_REAL _x3 = OMNI3_COS(delta_w2);
     const OMNI3_REAL _x4 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*_x3;
     const OMNI3_REAL _x5 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w3);
     const OMNI3_REAL _x6 = OMNI3_COS(delta_w3);
     const OMNI3_REAL _x7 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*_x6;
     const OMNI3_REAL _j00 = -OMNI3_SIN(delta_w1);
-    const OMNI3_REAL _j01 = _x0;
     const OMNI3_REAL _j02 = L*_x0;
-    const OMNI3_REAL _j10 = _x1 - _x2*_x4;
-    const OMNI3_REAL _j11 = -_x1*_x2 - _x4;
+    const OMNI3_REAL _j10 = _x1 - OMNI3_LIT(1.7320508075688772)*_x4;
+    const OMNI3_REAL _j11 = -OMNI3_LIT(1.7320508075688772)*_x1 - _x4;
     const OMNI3_REAL _j12 = L*_x3;
-    const OMNI3_REAL _j20 = _x2*_x7 + _x5;
-    const OMNI3_REAL _j21 = _x2*_x5 - _x7;
+    const OMNI3_REAL _j20 = _x5 + OMNI3_LIT(1.7320508075688772)*_x7;
+    const OMNI3_REAL _j21 = OMNI3_LIT(1.7320508075688772)*_x5 - _x7;
     const OMNI3_REAL _j22 = L*_x6;
     const OMNI3_REAL _c00 = _j11*_j22 - _j12*_j21;
     const OMNI3_REAL _c01 = -_j10*_j22 + _j12*_j20;
     const OMNI3_REAL _c02 = _j10*_j21 - _j11*_j20;
-    const OMNI3_REAL _c10 = -_j01*_j22 + _j02*_j21;
+    const OMNI3_REAL _c10 = _j02*_j21 - _j22*_x0;
     const OMNI3_REAL _c11 = _j00*_j22 - _j02*_j20;
-    const OMNI3_REAL _c20 = _j01*_j12 - _j02*_j11;
+    const OMNI3_REAL _c20 = -_j02*_j11 + _j12*_x0;
     const OMNI3_REAL _c21 = -_j00*_j12 + _j02*_j10;
-    const OMNI3_REAL _det = _c00*_j00 + _c01*_j01 + _c02*_j02;
+    const OMNI3_REAL _det = _c00*_j00 + _c01*_x0 + _c02*_j02;
     const OMNI3_REAL _x8 = OMNI3_LIT(1.0)/_det;
     const OMNI3_REAL _jsharp_0_0 = _c00*_x8;
     const OMNI3_REAL _jsharp_0_1 = _c10*_x8;
@@ -571,7 +560,7 @@ static inline int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], 
  * @param[out] B  df/du (3 x 3, row-major)
  * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 83 (after CSE).
+ * Operations: 89 (after CSE).
  */
 static inline int omni3_dfdu(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL B[9])
 {
@@ -585,31 +574,29 @@ static inline int omni3_dfdu(const omni3_params_t *p, const OMNI3_REAL pose[3], 
     (void)u;
     const OMNI3_REAL _x0 = OMNI3_COS(delta_w1);
     const OMNI3_REAL _x1 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w2);
-    const OMNI3_REAL _x2 = OMNI3_LIT(1.7320508075688772);
     const OMNI3_REAL _x3 = OMNI3_COS(delta_w2);
     const OMNI3_REAL _x4 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*_x3;
     const OMNI3_REAL _x5 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w3);
     const OMNI3_REAL _x6 = OMNI3_COS(delta_w3);
     const OMNI3_REAL _x7 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*_x6;
     const OMNI3_REAL _j00 = -OMNI3_SIN(delta_w1);
-    const OMNI3_REAL _j01 = _x0;
     const OMNI3_REAL _j02 = L*_x0;
-    const OMNI3_REAL _j10 = _x1 - _x2*_x4;
-    const OMNI3_REAL _j11 = -_x1*_x2 - _x4;
+    const OMNI3_REAL _j10 = _x1 - OMNI3_LIT(1.7320508075688772)*_x4;
+    const OMNI3_REAL _j11 = -OMNI3_LIT(1.7320508075688772)*_x1 - _x4;
     const OMNI3_REAL _j12 = L*_x3;
-    const OMNI3_REAL _j20 = _x2*_x7 + _x5;
-    const OMNI3_REAL _j21 = _x2*_x5 - _x7;
+    const OMNI3_REAL _j20 = _x5 + OMNI3_LIT(1.7320508075688772)*_x7;
+    const OMNI3_REAL _j21 = OMNI3_LIT(1.7320508075688772)*_x5 - _x7;
     const OMNI3_REAL _j22 = L*_x6;
     const OMNI3_REAL _c00 = _j11*_j22 - _j12*_j21;
     const OMNI3_REAL _c01 = -_j10*_j22 + _j12*_j20;
     const OMNI3_REAL _c02 = _j10*_j21 - _j11*_j20;
-    const OMNI3_REAL _c10 = -_j01*_j22 + _j02*_j21;
+    const OMNI3_REAL _c10 = _j02*_j21 - _j22*_x0;
     const OMNI3_REAL _c11 = _j00*_j22 - _j02*_j20;
-    const OMNI3_REAL _c12 = -_j00*_j21 + _j01*_j20;
-    const OMNI3_REAL _c20 = _j01*_j12 - _j02*_j11;
+    const OMNI3_REAL _c12 = -_j00*_j21 + _j20*_x0;
+    const OMNI3_REAL _c20 = -_j02*_j11 + _j12*_x0;
     const OMNI3_REAL _c21 = -_j00*_j12 + _j02*_j10;
-    const OMNI3_REAL _c22 = _j00*_j11 - _j01*_j10;
-    const OMNI3_REAL _det = _c00*_j00 + _c01*_j01 + _c02*_j02;
+    const OMNI3_REAL _c22 = _j00*_j11 - _j10*_x0;
+    const OMNI3_REAL _det = _c00*_j00 + _c01*_x0 + _c02*_j02;
     const OMNI3_REAL _x8 = OMNI3_LIT(1.0)/_det;
     const OMNI3_REAL _x9 = _x8*OMNI3_COS(theta);
     const OMNI3_REAL _x10 = _x8*OMNI3_SIN(theta);

@@ -95,15 +95,16 @@ static inline void omni4_params_default(omni4_params_t *p)
     p->delta_w4 = OMNI4_LIT(0.0);
 }
 
+/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
+ * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
 static inline int omni4_priv_all_finite(const OMNI4_REAL *v, int n)
 {
+    OMNI4_REAL zero = OMNI4_LIT(0.0);
     int i;
     for (i = 0; i < n; ++i) {
-        if (!isfinite(v[i])) {
-            return 0;
-        }
+        zero += v[i] - v[i];
     }
-    return 1;
+    return zero == OMNI4_LIT(0.0);
 }
 
 /**
@@ -188,7 +189,6 @@ static inline int omni4_ik_global(const omni4_params_t *p, const OMNI4_REAL pose
     const OMNI4_REAL _x1 = OMNI4_SIN(theta);
     const OMNI4_REAL vx = _x0*xdot + _x1*ydot;
     const OMNI4_REAL vy = _x0*ydot - _x1*xdot;
-    const OMNI4_REAL omega = thetadot;
     const OMNI4_REAL _x2 = OMNI4_COS(delta_w1);
     const OMNI4_REAL _x3 = OMNI4_COS(delta_w2);
     const OMNI4_REAL _x4 = OMNI4_COS(delta_w3);
@@ -203,10 +203,10 @@ static inline int omni4_ik_global(const omni4_params_t *p, const OMNI4_REAL pose
     const OMNI4_REAL _j_2_2 = L*_x4;
     const OMNI4_REAL _j_3_1 = OMNI4_SIN(delta_w4);
     const OMNI4_REAL _j_3_2 = L*_x5;
-    result[0] = _j_0_0*vx + _j_0_2*omega + _x2*vy;
-    result[1] = _j_1_0*vx + _j_1_1*vy + _j_1_2*omega;
-    result[2] = _j_2_0*vx + _j_2_1*vy + _j_2_2*omega;
-    result[3] = _j_3_1*vy + _j_3_2*omega + _x5*vx;
+    result[0] = _j_0_0*vx + _j_0_2*thetadot + _x2*vy;
+    result[1] = _j_1_0*vx + _j_1_1*vy + _j_1_2*thetadot;
+    result[2] = _j_2_0*vx + _j_2_1*vy + _j_2_2*thetadot;
+    result[3] = _j_3_1*vy + _j_3_2*thetadot + _x5*vx;
     if (!omni4_priv_all_finite(result, 4)) {
         return OMNI4_ERR_SINGULAR;
     }
@@ -247,7 +247,6 @@ static inline int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4],
     const OMNI4_REAL _x2 = OMNI4_COS(delta_w3);
     const OMNI4_REAL _x3 = OMNI4_COS(delta_w4);
     const OMNI4_REAL _j00 = -OMNI4_SIN(delta_w1);
-    const OMNI4_REAL _j01 = _x0;
     const OMNI4_REAL _j02 = L*_x0;
     const OMNI4_REAL _j10 = -_x1;
     const OMNI4_REAL _j11 = -OMNI4_SIN(delta_w2);
@@ -255,14 +254,13 @@ static inline int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4],
     const OMNI4_REAL _j20 = OMNI4_SIN(delta_w3);
     const OMNI4_REAL _j21 = -_x2;
     const OMNI4_REAL _j22 = L*_x2;
-    const OMNI4_REAL _j30 = _x3;
     const OMNI4_REAL _j31 = OMNI4_SIN(delta_w4);
     const OMNI4_REAL _j32 = L*_x3;
-    const OMNI4_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_j30*_j30);
-    const OMNI4_REAL _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31;
-    const OMNI4_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32;
-    const OMNI4_REAL _g11 = (_j01*_j01) + (_j11*_j11) + (_j21*_j21) + (_j31*_j31);
-    const OMNI4_REAL _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32;
+    const OMNI4_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_x3*_x3);
+    const OMNI4_REAL _g01 = _j00*_x0 + _j10*_j11 + _j20*_j21 + _j31*_x3;
+    const OMNI4_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j32*_x3;
+    const OMNI4_REAL _g11 = (_j11*_j11) + (_j21*_j21) + (_j31*_j31) + (_x0*_x0);
+    const OMNI4_REAL _g12 = _j02*_x0 + _j11*_j12 + _j21*_j22 + _j31*_j32;
     const OMNI4_REAL _g22 = (_j02*_j02) + (_j12*_j12) + (_j22*_j22) + (_j32*_j32);
     const OMNI4_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const OMNI4_REAL _c01 = -_g01*_g22 + _g02*_g12;
@@ -278,18 +276,18 @@ static inline int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4],
     const OMNI4_REAL _x8 = _c11*_x4;
     const OMNI4_REAL _x9 = _c12*_x4;
     const OMNI4_REAL _x10 = _c22*_x4;
-    const OMNI4_REAL _jsharp_0_0 = _j00*_x5 + _j01*_x6 + _j02*_x7;
+    const OMNI4_REAL _jsharp_0_0 = _j00*_x5 + _j02*_x7 + _x0*_x6;
     const OMNI4_REAL _jsharp_0_1 = _j10*_x5 + _j11*_x6 + _j12*_x7;
     const OMNI4_REAL _jsharp_0_2 = _j20*_x5 + _j21*_x6 + _j22*_x7;
-    const OMNI4_REAL _jsharp_0_3 = _j30*_x5 + _j31*_x6 + _j32*_x7;
-    const OMNI4_REAL _jsharp_1_0 = _j00*_x6 + _j01*_x8 + _j02*_x9;
+    const OMNI4_REAL _jsharp_0_3 = _j31*_x6 + _j32*_x7 + _x3*_x5;
+    const OMNI4_REAL _jsharp_1_0 = _j00*_x6 + _j02*_x9 + _x0*_x8;
     const OMNI4_REAL _jsharp_1_1 = _j10*_x6 + _j11*_x8 + _j12*_x9;
     const OMNI4_REAL _jsharp_1_2 = _j20*_x6 + _j21*_x8 + _j22*_x9;
-    const OMNI4_REAL _jsharp_1_3 = _j30*_x6 + _j31*_x8 + _j32*_x9;
-    const OMNI4_REAL _jsharp_2_0 = _j00*_x7 + _j01*_x9 + _j02*_x10;
+    const OMNI4_REAL _jsharp_1_3 = _j31*_x8 + _j32*_x9 + _x3*_x6;
+    const OMNI4_REAL _jsharp_2_0 = _j00*_x7 + _j02*_x10 + _x0*_x9;
     const OMNI4_REAL _jsharp_2_1 = _j10*_x7 + _j11*_x9 + _j12*_x10;
     const OMNI4_REAL _jsharp_2_2 = _j20*_x7 + _j21*_x9 + _j22*_x10;
-    const OMNI4_REAL _jsharp_2_3 = _j30*_x7 + _j31*_x9 + _j32*_x10;
+    const OMNI4_REAL _jsharp_2_3 = _j31*_x9 + _j32*_x10 + _x3*_x7;
     result[0] = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3 + _jsharp_0_3*v_w4;
     result[1] = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
     result[2] = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3 + _jsharp_2_3*v_w4;
@@ -335,7 +333,6 @@ static inline int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose
     const OMNI4_REAL _x2 = OMNI4_COS(delta_w3);
     const OMNI4_REAL _x3 = OMNI4_COS(delta_w4);
     const OMNI4_REAL _j00 = -OMNI4_SIN(delta_w1);
-    const OMNI4_REAL _j01 = _x0;
     const OMNI4_REAL _j02 = L*_x0;
     const OMNI4_REAL _j10 = -_x1;
     const OMNI4_REAL _j11 = -OMNI4_SIN(delta_w2);
@@ -343,14 +340,13 @@ static inline int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose
     const OMNI4_REAL _j20 = OMNI4_SIN(delta_w3);
     const OMNI4_REAL _j21 = -_x2;
     const OMNI4_REAL _j22 = L*_x2;
-    const OMNI4_REAL _j30 = _x3;
     const OMNI4_REAL _j31 = OMNI4_SIN(delta_w4);
     const OMNI4_REAL _j32 = L*_x3;
-    const OMNI4_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_j30*_j30);
-    const OMNI4_REAL _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31;
-    const OMNI4_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32;
-    const OMNI4_REAL _g11 = (_j01*_j01) + (_j11*_j11) + (_j21*_j21) + (_j31*_j31);
-    const OMNI4_REAL _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32;
+    const OMNI4_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_x3*_x3);
+    const OMNI4_REAL _g01 = _j00*_x0 + _j10*_j11 + _j20*_j21 + _j31*_x3;
+    const OMNI4_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j32*_x3;
+    const OMNI4_REAL _g11 = (_j11*_j11) + (_j21*_j21) + (_j31*_j31) + (_x0*_x0);
+    const OMNI4_REAL _g12 = _j02*_x0 + _j11*_j12 + _j21*_j22 + _j31*_j32;
     const OMNI4_REAL _g22 = (_j02*_j02) + (_j12*_j12) + (_j22*_j22) + (_j32*_j32);
     const OMNI4_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const OMNI4_REAL _c01 = -_g01*_g22 + _g02*_g12;
@@ -366,18 +362,18 @@ static inline int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose
     const OMNI4_REAL _x8 = _c11*_x4;
     const OMNI4_REAL _x9 = _c12*_x4;
     const OMNI4_REAL _x10 = _c22*_x4;
-    const OMNI4_REAL _jsharp_0_0 = _j00*_x5 + _j01*_x6 + _j02*_x7;
+    const OMNI4_REAL _jsharp_0_0 = _j00*_x5 + _j02*_x7 + _x0*_x6;
     const OMNI4_REAL _jsharp_0_1 = _j10*_x5 + _j11*_x6 + _j12*_x7;
     const OMNI4_REAL _jsharp_0_2 = _j20*_x5 + _j21*_x6 + _j22*_x7;
-    const OMNI4_REAL _jsharp_0_3 = _j30*_x5 + _j31*_x6 + _j32*_x7;
-    const OMNI4_REAL _jsharp_1_0 = _j00*_x6 + _j01*_x8 + _j02*_x9;
+    const OMNI4_REAL _jsharp_0_3 = _j31*_x6 + _j32*_x7 + _x3*_x5;
+    const OMNI4_REAL _jsharp_1_0 = _j00*_x6 + _j02*_x9 + _x0*_x8;
     const OMNI4_REAL _jsharp_1_1 = _j10*_x6 + _j11*_x8 + _j12*_x9;
     const OMNI4_REAL _jsharp_1_2 = _j20*_x6 + _j21*_x8 + _j22*_x9;
-    const OMNI4_REAL _jsharp_1_3 = _j30*_x6 + _j31*_x8 + _j32*_x9;
-    const OMNI4_REAL _jsharp_2_0 = _j00*_x7 + _j01*_x9 + _j02*_x10;
+    const OMNI4_REAL _jsharp_1_3 = _j31*_x8 + _j32*_x9 + _x3*_x6;
+    const OMNI4_REAL _jsharp_2_0 = _j00*_x7 + _j02*_x10 + _x0*_x9;
     const OMNI4_REAL _jsharp_2_1 = _j10*_x7 + _j11*_x9 + _j12*_x10;
     const OMNI4_REAL _jsharp_2_2 = _j20*_x7 + _j21*_x9 + _j22*_x10;
-    const OMNI4_REAL _jsharp_2_3 = _j30*_x7 + _j31*_x9 + _j32*_x10;
+    const OMNI4_REAL _jsharp_2_3 = _j31*_x9 + _j32*_x10 + _x3*_x7;
     const OMNI4_REAL vx = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3 + _jsharp_0_3*v_w4;
     const OMNI4_REAL vy = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
     const OMNI4_REAL omega = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3 + _jsharp_2_3*v_w4;
@@ -467,7 +463,6 @@ static inline int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[1
     const OMNI4_REAL _x2 = OMNI4_COS(delta_w3);
     const OMNI4_REAL _x3 = OMNI4_COS(delta_w4);
     const OMNI4_REAL _j00 = -OMNI4_SIN(delta_w1);
-    const OMNI4_REAL _j01 = _x0;
     const OMNI4_REAL _j02 = L*_x0;
     const OMNI4_REAL _j10 = -_x1;
     const OMNI4_REAL _j11 = -OMNI4_SIN(delta_w2);
@@ -475,14 +470,13 @@ static inline int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[1
     const OMNI4_REAL _j20 = OMNI4_SIN(delta_w3);
     const OMNI4_REAL _j21 = -_x2;
     const OMNI4_REAL _j22 = L*_x2;
-    const OMNI4_REAL _j30 = _x3;
     const OMNI4_REAL _j31 = OMNI4_SIN(delta_w4);
     const OMNI4_REAL _j32 = L*_x3;
-    const OMNI4_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_j30*_j30);
-    const OMNI4_REAL _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31;
-    const OMNI4_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32;
-    const OMNI4_REAL _g11 = (_j01*_j01) + (_j11*_j11) + (_j21*_j21) + (_j31*_j31);
-    const OMNI4_REAL _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32;
+    const OMNI4_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_x3*_x3);
+    const OMNI4_REAL _g01 = _j00*_x0 + _j10*_j11 + _j20*_j21 + _j31*_x3;
+    const OMNI4_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j32*_x3;
+    const OMNI4_REAL _g11 = (_j11*_j11) + (_j21*_j21) + (_j31*_j31) + (_x0*_x0);
+    const OMNI4_REAL _g12 = _j02*_x0 + _j11*_j12 + _j21*_j22 + _j31*_j32;
     const OMNI4_REAL _g22 = (_j02*_j02) + (_j12*_j12) + (_j22*_j22) + (_j32*_j32);
     const OMNI4_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const OMNI4_REAL _c01 = -_g01*_g22 + _g02*_g12;
@@ -498,18 +492,18 @@ static inline int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[1
     const OMNI4_REAL _x8 = _c11*_x4;
     const OMNI4_REAL _x9 = _c12*_x4;
     const OMNI4_REAL _x10 = _c22*_x4;
-    result[0] = _j00*_x5 + _j01*_x6 + _j02*_x7;
+    result[0] = _j00*_x5 + _j02*_x7 + _x0*_x6;
     result[1] = _j10*_x5 + _j11*_x6 + _j12*_x7;
     result[2] = _j20*_x5 + _j21*_x6 + _j22*_x7;
-    result[3] = _j30*_x5 + _j31*_x6 + _j32*_x7;
-    result[4] = _j00*_x6 + _j01*_x8 + _j02*_x9;
+    result[3] = _j31*_x6 + _j32*_x7 + _x3*_x5;
+    result[4] = _j00*_x6 + _j02*_x9 + _x0*_x8;
     result[5] = _j10*_x6 + _j11*_x8 + _j12*_x9;
     result[6] = _j20*_x6 + _j21*_x8 + _j22*_x9;
-    result[7] = _j30*_x6 + _j31*_x8 + _j32*_x9;
-    result[8] = _j00*_x7 + _j01*_x9 + _j02*_x10;
+    result[7] = _j31*_x8 + _j32*_x9 + _x3*_x6;
+    result[8] = _j00*_x7 + _j02*_x10 + _x0*_x9;
     result[9] = _j10*_x7 + _j11*_x9 + _j12*_x10;
     result[10] = _j20*_x7 + _j21*_x9 + _j22*_x10;
-    result[11] = _j30*_x7 + _j31*_x9 + _j32*_x10;
+    result[11] = _j31*_x9 + _j32*_x10 + _x3*_x7;
     if (!omni4_priv_all_finite(result, 12)) {
         return OMNI4_ERR_SINGULAR;
     }
@@ -552,7 +546,6 @@ static inline int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     const OMNI4_REAL _x2 = OMNI4_COS(delta_w3);
     const OMNI4_REAL _x3 = OMNI4_COS(delta_w4);
     const OMNI4_REAL _j00 = -OMNI4_SIN(delta_w1);
-    const OMNI4_REAL _j01 = _x0;
     const OMNI4_REAL _j02 = L*_x0;
     const OMNI4_REAL _j10 = -_x1;
     const OMNI4_REAL _j11 = -OMNI4_SIN(delta_w2);
@@ -560,14 +553,13 @@ static inline int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     const OMNI4_REAL _j20 = OMNI4_SIN(delta_w3);
     const OMNI4_REAL _j21 = -_x2;
     const OMNI4_REAL _j22 = L*_x2;
-    const OMNI4_REAL _j30 = _x3;
     const OMNI4_REAL _j31 = OMNI4_SIN(delta_w4);
     const OMNI4_REAL _j32 = L*_x3;
-    const OMNI4_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_j30*_j30);
-    const OMNI4_REAL _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31;
-    const OMNI4_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32;
-    const OMNI4_REAL _g11 = (_j01*_j01) + (_j11*_j11) + (_j21*_j21) + (_j31*_j31);
-    const OMNI4_REAL _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32;
+    const OMNI4_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_x3*_x3);
+    const OMNI4_REAL _g01 = _j00*_x0 + _j10*_j11 + _j20*_j21 + _j31*_x3;
+    const OMNI4_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j32*_x3;
+    const OMNI4_REAL _g11 = (_j11*_j11) + (_j21*_j21) + (_j31*_j31) + (_x0*_x0);
+    const OMNI4_REAL _g12 = _j02*_x0 + _j11*_j12 + _j21*_j22 + _j31*_j32;
     const OMNI4_REAL _g22 = (_j02*_j02) + (_j12*_j12) + (_j22*_j22) + (_j32*_j32);
     const OMNI4_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const OMNI4_REAL _c01 = -_g01*_g22 + _g02*_g12;
@@ -581,14 +573,14 @@ static inline int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     const OMNI4_REAL _x7 = _c02*_x4;
     const OMNI4_REAL _x8 = _c11*_x4;
     const OMNI4_REAL _x9 = _c12*_x4;
-    const OMNI4_REAL _jsharp_0_0 = _j00*_x5 + _j01*_x6 + _j02*_x7;
+    const OMNI4_REAL _jsharp_0_0 = _j00*_x5 + _j02*_x7 + _x0*_x6;
     const OMNI4_REAL _jsharp_0_1 = _j10*_x5 + _j11*_x6 + _j12*_x7;
     const OMNI4_REAL _jsharp_0_2 = _j20*_x5 + _j21*_x6 + _j22*_x7;
-    const OMNI4_REAL _jsharp_0_3 = _j30*_x5 + _j31*_x6 + _j32*_x7;
-    const OMNI4_REAL _jsharp_1_0 = _j00*_x6 + _j01*_x8 + _j02*_x9;
+    const OMNI4_REAL _jsharp_0_3 = _j31*_x6 + _j32*_x7 + _x3*_x5;
+    const OMNI4_REAL _jsharp_1_0 = _j00*_x6 + _j02*_x9 + _x0*_x8;
     const OMNI4_REAL _jsharp_1_1 = _j10*_x6 + _j11*_x8 + _j12*_x9;
     const OMNI4_REAL _jsharp_1_2 = _j20*_x6 + _j21*_x8 + _j22*_x9;
-    const OMNI4_REAL _jsharp_1_3 = _j30*_x6 + _j31*_x8 + _j32*_x9;
+    const OMNI4_REAL _jsharp_1_3 = _j31*_x8 + _j32*_x9 + _x3*_x6;
     const OMNI4_REAL vx = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3 + _jsharp_0_3*v_w4;
     const OMNI4_REAL vy = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
     const OMNI4_REAL _x11 = OMNI4_SIN(theta);
@@ -643,7 +635,6 @@ static inline int omni4_dfdu(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     const OMNI4_REAL _x4 = OMNI4_COS(theta);
     const OMNI4_REAL _x10 = OMNI4_SIN(theta);
     const OMNI4_REAL _j00 = -OMNI4_SIN(delta_w1);
-    const OMNI4_REAL _j01 = _x0;
     const OMNI4_REAL _j02 = L*_x0;
     const OMNI4_REAL _j10 = -_x1;
     const OMNI4_REAL _j11 = -OMNI4_SIN(delta_w2);
@@ -651,14 +642,13 @@ static inline int omni4_dfdu(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     const OMNI4_REAL _j20 = OMNI4_SIN(delta_w3);
     const OMNI4_REAL _j21 = -_x2;
     const OMNI4_REAL _j22 = L*_x2;
-    const OMNI4_REAL _j30 = _x3;
     const OMNI4_REAL _j31 = OMNI4_SIN(delta_w4);
     const OMNI4_REAL _j32 = L*_x3;
-    const OMNI4_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_j30*_j30);
-    const OMNI4_REAL _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31;
-    const OMNI4_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32;
-    const OMNI4_REAL _g11 = (_j01*_j01) + (_j11*_j11) + (_j21*_j21) + (_j31*_j31);
-    const OMNI4_REAL _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32;
+    const OMNI4_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_x3*_x3);
+    const OMNI4_REAL _g01 = _j00*_x0 + _j10*_j11 + _j20*_j21 + _j31*_x3;
+    const OMNI4_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j32*_x3;
+    const OMNI4_REAL _g11 = (_j11*_j11) + (_j21*_j21) + (_j31*_j31) + (_x0*_x0);
+    const OMNI4_REAL _g12 = _j02*_x0 + _j11*_j12 + _j21*_j22 + _j31*_j32;
     const OMNI4_REAL _g22 = (_j02*_j02) + (_j12*_j12) + (_j22*_j22) + (_j32*_j32);
     const OMNI4_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const OMNI4_REAL _c01 = -_g01*_g22 + _g02*_g12;
@@ -669,7 +659,7 @@ static inline int omni4_dfdu(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     const OMNI4_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const OMNI4_REAL _x5 = OMNI4_LIT(1.0)/_det;
     const OMNI4_REAL _x6 = _j00*_x5;
-    const OMNI4_REAL _x7 = _j01*_x5;
+    const OMNI4_REAL _x7 = _x0*_x5;
     const OMNI4_REAL _x8 = _j02*_x5;
     const OMNI4_REAL _x9 = _c00*_x6 + _c01*_x7 + _c02*_x8;
     const OMNI4_REAL _x11 = _c01*_x6 + _c11*_x7 + _c12*_x8;
@@ -683,7 +673,7 @@ static inline int omni4_dfdu(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     const OMNI4_REAL _x19 = _j22*_x5;
     const OMNI4_REAL _x20 = _c00*_x17 + _c01*_x18 + _c02*_x19;
     const OMNI4_REAL _x21 = _c01*_x17 + _c11*_x18 + _c12*_x19;
-    const OMNI4_REAL _x22 = _j30*_x5;
+    const OMNI4_REAL _x22 = _x3*_x5;
     const OMNI4_REAL _x23 = _j31*_x5;
     const OMNI4_REAL _x24 = _j32*_x5;
     const OMNI4_REAL _x25 = _c00*_x22 + _c01*_x23 + _c02*_x24;

@@ -23,7 +23,7 @@
  * code, and writes its outputs only on success:
  *   TRICYCLE_ERR_SINGULAR     a result is not finite (singular configuration);
  *   TRICYCLE_ERR_STEER_LIMIT  a steering angle exceeds the wheel's steering limit.
- * Operation count (after CSE, all functions): 148.
+ * Operation count (after CSE, all functions): 128.
  */
 #ifndef TRICYCLE_H
 #define TRICYCLE_H
@@ -93,15 +93,16 @@ static inline void tricycle_params_default(tricycle_params_t *p)
     p->delta_rear_right = TRICYCLE_LIT(0.0);
 }
 
+/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
+ * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
 static inline int tricycle_priv_all_finite(const TRICYCLE_REAL *v, int n)
 {
+    TRICYCLE_REAL zero = TRICYCLE_LIT(0.0);
     int i;
     for (i = 0; i < n; ++i) {
-        if (!isfinite(v[i])) {
-            return 0;
-        }
+        zero += v[i] - v[i];
     }
-    return 1;
+    return zero == TRICYCLE_LIT(0.0);
 }
 
 /**
@@ -178,8 +179,7 @@ static inline int tricycle_ik_global(const tricycle_params_t *p, const TRICYCLE_
     const TRICYCLE_REAL _x3 = TRICYCLE_SIN(delta_front);
     const TRICYCLE_REAL _vx_body = _x0*xdot + _x1*ydot;
     const TRICYCLE_REAL _vy_body = _x0*ydot - _x1*xdot;
-    const TRICYCLE_REAL _omega_body = thetadot;
-    const TRICYCLE_REAL _x4 = W*_omega_body;
+    const TRICYCLE_REAL _x4 = W*thetadot;
     const TRICYCLE_REAL _vpar_front = _vx_body*_x2 + _vy_body*_x3 + _x3*_x4;
     const TRICYCLE_REAL _vperp_front = -_vx_body*_x3 + _vy_body*_x2 + _x2*_x4;
     const TRICYCLE_REAL _sign_front = TRICYCLE_LIT(2.0)*((_vpar_front) >= TRICYCLE_LIT(0.0) ? TRICYCLE_LIT(1.0) : TRICYCLE_LIT(0.0)) + TRICYCLE_LIT(-1.0);
@@ -209,7 +209,7 @@ static inline int tricycle_ik_global(const tricycle_params_t *p, const TRICYCLE_
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
  * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 11 (after CSE).
+ * Operations: 9 (after CSE).
  */
 static inline int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_REAL u[2], TRICYCLE_REAL twist[3])
 {
@@ -220,11 +220,10 @@ static inline int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_R
     const TRICYCLE_REAL v_front = u[0];
     const TRICYCLE_REAL steer_front = u[1];
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
-    const TRICYCLE_REAL _x1 = TRICYCLE_TAN(_x0);
-    const TRICYCLE_REAL _a00 = _x1*TRICYCLE_SIN(_x0) + TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _x2 = TRICYCLE_LIT(1.0)/_a00;
-    const TRICYCLE_REAL _jsharp_2_0 = _x1*_x2/W;
-    result[0] = _x2*v_front;
+    const TRICYCLE_REAL _a00 = TRICYCLE_LIT(1.0)/TRICYCLE_COS(_x0);
+    const TRICYCLE_REAL _x1 = TRICYCLE_LIT(1.0)/_a00;
+    const TRICYCLE_REAL _jsharp_2_0 = _x1*TRICYCLE_TAN(_x0)/W;
+    result[0] = _x1*v_front;
     result[1] = TRICYCLE_LIT(0.0);
     result[2] = _jsharp_2_0*v_front;
     if (!tricycle_priv_all_finite(result, 3)) {
@@ -248,7 +247,7 @@ static inline int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_R
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 19 (after CSE).
+ * Operations: 13 (after CSE).
  */
 static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL pose_dot[3])
 {
@@ -260,17 +259,15 @@ static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_
     const TRICYCLE_REAL v_front = u[0];
     const TRICYCLE_REAL steer_front = u[1];
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
-    const TRICYCLE_REAL _x1 = TRICYCLE_TAN(_x0);
-    const TRICYCLE_REAL _a00 = _x1*TRICYCLE_SIN(_x0) + TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _x2 = TRICYCLE_LIT(1.0)/_a00;
-    const TRICYCLE_REAL _jsharp_2_0 = _x1*_x2/W;
-    const TRICYCLE_REAL vx = _x2*v_front;
-    const TRICYCLE_REAL vy = TRICYCLE_LIT(0.0);
+    const TRICYCLE_REAL _a00 = TRICYCLE_LIT(1.0)/TRICYCLE_COS(_x0);
+    const TRICYCLE_REAL _x1 = TRICYCLE_LIT(1.0)/_a00;
+    const TRICYCLE_REAL _jsharp_2_0 = _x1*TRICYCLE_TAN(_x0)/W;
+    const TRICYCLE_REAL vx = _x1*v_front;
     const TRICYCLE_REAL omega = _jsharp_2_0*v_front;
-    const TRICYCLE_REAL _x3 = TRICYCLE_COS(theta);
-    const TRICYCLE_REAL _x4 = TRICYCLE_SIN(theta);
-    result[0] = _x3*vx - _x4*vy;
-    result[1] = _x3*vy + _x4*vx;
+    const TRICYCLE_REAL _x2 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _x3 = TRICYCLE_SIN(theta);
+    result[0] = _x2*vx;
+    result[1] = _x3*vx;
     result[2] = omega;
     if (!tricycle_priv_all_finite(result, 3)) {
         return TRICYCLE_ERR_SINGULAR;
@@ -326,7 +323,7 @@ static inline int tricycle_jacobian_ik(const tricycle_params_t *p, const TRICYCL
  * @param[out] Jsharp  FK matrix (3 x 1, row-major)
  * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 9 (after CSE).
+ * Operations: 7 (after CSE).
  */
 static inline int tricycle_jacobian_fk(const tricycle_params_t *p, const TRICYCLE_REAL steering[1], TRICYCLE_REAL Jsharp[3])
 {
@@ -336,12 +333,11 @@ static inline int tricycle_jacobian_fk(const tricycle_params_t *p, const TRICYCL
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL steer_front = steering[0];
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
-    const TRICYCLE_REAL _x1 = TRICYCLE_TAN(_x0);
-    const TRICYCLE_REAL _a00 = _x1*TRICYCLE_SIN(_x0) + TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _x2 = TRICYCLE_LIT(1.0)/_a00;
-    result[0] = _x2;
+    const TRICYCLE_REAL _a00 = TRICYCLE_LIT(1.0)/TRICYCLE_COS(_x0);
+    const TRICYCLE_REAL _x1 = TRICYCLE_LIT(1.0)/_a00;
+    result[0] = _x1;
     result[1] = TRICYCLE_LIT(0.0);
-    result[2] = _x1*_x2/W;
+    result[2] = _x1*TRICYCLE_TAN(_x0)/W;
     if (!tricycle_priv_all_finite(result, 3)) {
         return TRICYCLE_ERR_SINGULAR;
     }
@@ -363,7 +359,7 @@ static inline int tricycle_jacobian_fk(const tricycle_params_t *p, const TRICYCL
  * @param[out] A  df/dq (3 x 3, row-major)
  * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 17 (after CSE).
+ * Operations: 10 (after CSE).
  */
 static inline int tricycle_dfdq(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL A[9])
 {
@@ -374,19 +370,17 @@ static inline int tricycle_dfdq(const tricycle_params_t *p, const TRICYCLE_REAL 
     const TRICYCLE_REAL v_front = u[0];
     const TRICYCLE_REAL steer_front = u[1];
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
-    const TRICYCLE_REAL _x1 = TRICYCLE_TAN(_x0);
-    const TRICYCLE_REAL _a00 = _x1*TRICYCLE_SIN(_x0) + TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _x2 = TRICYCLE_LIT(1.0)/_a00;
-    const TRICYCLE_REAL vx = _x2*v_front;
-    const TRICYCLE_REAL vy = TRICYCLE_LIT(0.0);
-    const TRICYCLE_REAL _x3 = TRICYCLE_SIN(theta);
-    const TRICYCLE_REAL _x4 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _a00 = TRICYCLE_LIT(1.0)/TRICYCLE_COS(_x0);
+    const TRICYCLE_REAL _x1 = TRICYCLE_LIT(1.0)/_a00;
+    const TRICYCLE_REAL vx = _x1*v_front;
+    const TRICYCLE_REAL _x2 = TRICYCLE_SIN(theta);
+    const TRICYCLE_REAL _x3 = TRICYCLE_COS(theta);
     result[0] = TRICYCLE_LIT(0.0);
     result[1] = TRICYCLE_LIT(0.0);
-    result[2] = -_x3*vx - _x4*vy;
+    result[2] = -_x2*vx;
     result[3] = TRICYCLE_LIT(0.0);
     result[4] = TRICYCLE_LIT(0.0);
-    result[5] = -_x3*vy + _x4*vx;
+    result[5] = _x3*vx;
     result[6] = TRICYCLE_LIT(0.0);
     result[7] = TRICYCLE_LIT(0.0);
     result[8] = TRICYCLE_LIT(0.0);
@@ -411,7 +405,7 @@ static inline int tricycle_dfdq(const tricycle_params_t *p, const TRICYCLE_REAL 
  * @param[out] B  df/du (3 x 2, row-major)
  * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite.
  *
- * Operations: 32 (after CSE).
+ * Operations: 29 (after CSE).
  */
 static inline int tricycle_dfdu(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL B[6])
 {
@@ -424,23 +418,21 @@ static inline int tricycle_dfdu(const tricycle_params_t *p, const TRICYCLE_REAL 
     const TRICYCLE_REAL steer_front = u[1];
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _x2 = TRICYCLE_SIN(_x0);
-    const TRICYCLE_REAL _x3 = TRICYCLE_TAN(_x0);
-    const TRICYCLE_REAL _x4 = (_x3*_x3) + TRICYCLE_LIT(1.0);
-    const TRICYCLE_REAL _x5 = TRICYCLE_COS(theta);
-    const TRICYCLE_REAL _x8 = TRICYCLE_SIN(theta);
-    const TRICYCLE_REAL _x9 = TRICYCLE_LIT(1.0)/W;
-    const TRICYCLE_REAL _a00 = _x1 + _x2*_x3;
-    const TRICYCLE_REAL _da00_dsteer_front = _x1*_x3 + _x2*_x4 - _x2;
-    const TRICYCLE_REAL _x6 = TRICYCLE_LIT(1.0)/_a00;
-    const TRICYCLE_REAL _x7 = _da00_dsteer_front*v_front/(_a00*_a00);
-    const TRICYCLE_REAL _x10 = _x6*_x9;
-    result[0] = _x5*_x6;
-    result[1] = -_x5*_x7;
-    result[2] = _x6*_x8;
-    result[3] = -_x7*_x8;
-    result[4] = _x10*_x3;
-    result[5] = _x10*_x4*v_front - _x3*_x7*_x9;
+    const TRICYCLE_REAL _x2 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _x5 = TRICYCLE_SIN(theta);
+    const TRICYCLE_REAL _x6 = TRICYCLE_TAN(_x0);
+    const TRICYCLE_REAL _x7 = TRICYCLE_LIT(1.0)/W;
+    const TRICYCLE_REAL _a00 = TRICYCLE_LIT(1.0)/_x1;
+    const TRICYCLE_REAL _da00_dsteer_front = TRICYCLE_SIN(_x0)/(_x1*_x1);
+    const TRICYCLE_REAL _x3 = TRICYCLE_LIT(1.0)/_a00;
+    const TRICYCLE_REAL _x4 = _da00_dsteer_front*v_front/(_a00*_a00);
+    const TRICYCLE_REAL _x8 = _x3*_x7;
+    result[0] = _x2*_x3;
+    result[1] = -_x2*_x4;
+    result[2] = _x3*_x5;
+    result[3] = -_x4*_x5;
+    result[4] = _x6*_x8;
+    result[5] = -_x4*_x6*_x7 + _x8*v_front*((_x6*_x6) + TRICYCLE_LIT(1.0));
     if (!tricycle_priv_all_finite(result, 6)) {
         return TRICYCLE_ERR_SINGULAR;
     }

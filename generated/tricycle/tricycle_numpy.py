@@ -22,7 +22,7 @@ Parameters (defaults are the description's nominal values, SI units):
 
 Every function broadcasts over leading batch dimensions; ``params`` is a dict whose missing
 keys take the defaults and whose values may be arrays (they broadcast with the inputs).
-Parameter-only work is done once per call. Operation count (after CSE): 154.
+Parameter-only work is done once per call. Operation count (after CSE): 143.
 """
 
 import numpy as np
@@ -157,7 +157,7 @@ def fk_local(u, params=None):
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
 
-    Operations: 12 (after CSE).
+    Operations: 10 (after CSE).
     """
     p = _params(params)
     W = p["W"]
@@ -165,10 +165,9 @@ def fk_local(u, params=None):
     u = _array(u, 2, "u")
     steer_front = u[..., 1]
     _x0 = delta_front + steer_front
-    _x1 = np.tan(_x0)
-    _a00 = _x1*np.sin(_x0) + np.cos(_x0)
-    _x2 = 1/_a00
-    Jsharp = _assemble((_x2, 0, _x1*_x2/W,), (3, 1))
+    _a00 = 1/np.cos(_x0)
+    _x1 = 1/_a00
+    Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
     return _matvec(Jsharp, u[..., 0:1])
 
 
@@ -183,7 +182,7 @@ def fk_global(pose, u, params=None):
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
 
-    Operations: 20 (after CSE).
+    Operations: 18 (after CSE).
     """
     p = _params(params)
     W = p["W"]
@@ -193,17 +192,16 @@ def fk_global(pose, u, params=None):
     u = _array(u, 2, "u")
     steer_front = u[..., 1]
     _x0 = delta_front + steer_front
-    _x1 = np.tan(_x0)
-    _a00 = _x1*np.sin(_x0) + np.cos(_x0)
-    _x2 = 1/_a00
-    Jsharp = _assemble((_x2, 0, _x1*_x2/W,), (3, 1))
+    _a00 = 1/np.cos(_x0)
+    _x1 = 1/_a00
+    Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
     _product = _matvec(Jsharp, u[..., 0:1])
     vx = _product[..., 0]
     vy = _product[..., 1]
     omega = _product[..., 2]
-    _x3 = np.cos(theta)
-    _x4 = np.sin(theta)
-    return _assemble((_x3*vx - _x4*vy, _x3*vy + _x4*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    _x2 = np.cos(theta)
+    _x3 = np.sin(theta)
+    return _assemble((_x2*vx - _x3*vy, _x2*vy + _x3*vx, omega,), (3,), pose[..., 0], u[..., 0])
 
 
 def jacobian_ik(steering, params=None):
@@ -238,7 +236,7 @@ def jacobian_fk(steering, params=None):
     Returns:
         (..., 3, 1) FK matrix
 
-    Operations: 9 (after CSE).
+    Operations: 7 (after CSE).
     """
     p = _params(params)
     W = p["W"]
@@ -246,10 +244,9 @@ def jacobian_fk(steering, params=None):
     steering = _array(steering, 1, "steering")
     steer_front = steering[..., 0]
     _x0 = delta_front + steer_front
-    _x1 = np.tan(_x0)
-    _a00 = _x1*np.sin(_x0) + np.cos(_x0)
-    _x2 = 1/_a00
-    return _assemble((_x2, 0, _x1*_x2/W,), (3, 1), steering[..., 0])
+    _a00 = 1/np.cos(_x0)
+    _x1 = 1/_a00
+    return _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1), steering[..., 0])
 
 
 def dfdq(pose, u, params=None):
@@ -263,7 +260,7 @@ def dfdq(pose, u, params=None):
     Returns:
         (..., 3, 3) df/dq
 
-    Operations: 21 (after CSE).
+    Operations: 19 (after CSE).
     """
     p = _params(params)
     W = p["W"]
@@ -273,17 +270,16 @@ def dfdq(pose, u, params=None):
     u = _array(u, 2, "u")
     steer_front = u[..., 1]
     _x0 = delta_front + steer_front
-    _x1 = np.tan(_x0)
-    _a00 = _x1*np.sin(_x0) + np.cos(_x0)
-    _x2 = 1/_a00
-    Jsharp = _assemble((_x2, 0, _x1*_x2/W,), (3, 1))
+    _a00 = 1/np.cos(_x0)
+    _x1 = 1/_a00
+    Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
     _product = _matvec(Jsharp, u[..., 0:1])
     vx = _product[..., 0]
     vy = _product[..., 1]
     omega = _product[..., 2]
-    _x3 = np.sin(theta)
-    _x4 = np.cos(theta)
-    return _assemble((0, 0, -_x3*vx - _x4*vy, 0, 0, -_x3*vy + _x4*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    _x2 = np.sin(theta)
+    _x3 = np.cos(theta)
+    return _assemble((0, 0, -_x2*vx - _x3*vy, 0, 0, -_x2*vy + _x3*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
 
 
 def dfdu(pose, u, params=None):
@@ -297,7 +293,7 @@ def dfdu(pose, u, params=None):
     Returns:
         (..., 3, 2) df/du
 
-    Operations: 32 (after CSE).
+    Operations: 29 (after CSE).
     """
     p = _params(params)
     W = p["W"]
@@ -309,15 +305,13 @@ def dfdu(pose, u, params=None):
     steer_front = u[..., 1]
     _x0 = delta_front + steer_front
     _x1 = np.cos(_x0)
-    _x2 = np.sin(_x0)
-    _x3 = np.tan(_x0)
-    _x4 = _x3**2 + 1
-    _x5 = np.cos(theta)
-    _x8 = np.sin(theta)
-    _x9 = 1/W
-    _a00 = _x1 + _x2*_x3
-    _da00_dsteer_front = _x1*_x3 + _x2*_x4 - _x2
-    _x6 = 1/_a00
-    _x7 = _da00_dsteer_front*v_front/_a00**2
-    _x10 = _x6*_x9
-    return _assemble((_x5*_x6, -_x5*_x7, _x6*_x8, -_x7*_x8, _x10*_x3, _x10*_x4*v_front - _x3*_x7*_x9,), (3, 2), pose[..., 0], u[..., 0])
+    _x2 = np.cos(theta)
+    _x5 = np.sin(theta)
+    _x6 = np.tan(_x0)
+    _x7 = 1/W
+    _a00 = 1/_x1
+    _da00_dsteer_front = np.sin(_x0)/_x1**2
+    _x3 = 1/_a00
+    _x4 = _da00_dsteer_front*v_front/_a00**2
+    _x8 = _x3*_x7
+    return _assemble((_x2*_x3, -_x2*_x4, _x3*_x5, -_x4*_x5, _x6*_x8, -_x4*_x6*_x7 + _x8*v_front*(_x6**2 + 1),), (3, 2), pose[..., 0], u[..., 0])

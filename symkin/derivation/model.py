@@ -22,7 +22,7 @@ import numpy as np
 import sympy as sp
 
 from symkin.derivation.inverse import entry_terms, gram, inverse
-from symkin.derivation.simplify import tidy_matrix
+from symkin.derivation.simplify import fewer_ops, tidy_matrix
 from symkin.derivation.staged import Staged, Term, TermNamer
 from symkin.derivation.structure import (
     StructuralClass,
@@ -186,7 +186,7 @@ def _forward(
             "B = [J; C1] (independently steered wheels)",
             r"J^{\#} = (B^\top B)^{-1} J^\top,\quad B = \begin{bmatrix} J \\ C_1 \end{bmatrix}",
         )
-    a = sp.Matrix(J * sigma).applyfunc(sp.expand)
+    a = sp.Matrix(J * sigma).applyfunc(lambda e: fewer_ops(sp.expand(e)))
     k = sigma.cols
     if numeric_rank(a, generic) < k:
         raise SymkinError(

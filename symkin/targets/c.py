@@ -73,6 +73,17 @@ def _body(fn: LoweredFunction, printer: CCodePrinter) -> tuple[list[str], int]:
                 defs += list(zip(step.bind, product))
             else:
                 results = product
+    # constant propagation: a local bound to a number or another symbol is substituted
+    env: dict[sp.Symbol, sp.Expr] = {}
+    propagated: list[tuple[sp.Symbol, sp.Expr]] = []
+    for sym, expr in defs:
+        expr = expr.xreplace(env)
+        if expr.is_number or expr.is_Symbol:
+            env[sym] = expr
+        else:
+            propagated.append((sym, expr))
+    defs = propagated
+    results = [sp.expand(r.xreplace(env)) if env else r for r in results]
     needed: set[sp.Symbol] = set().union(*(e.free_symbols for e in results))
     kept: list[tuple[sp.Symbol, sp.Expr]] = []
     for sym, expr in reversed(defs):
@@ -152,3 +163,9 @@ def render(model: KinematicModel, precision: str = "double") -> list[tuple[str, 
         inputs=[f"{s.name} [{u}]" for s, u in zip(model.inputs, model.input_units)],
         total_ops=sum(f.ops for f in functions),
     )]
+
+
+def operation_counts(model: KinematicModel) -> dict[str, int]:
+    """Operations (after CSE, matrix products unrolled) of each C function."""
+    printer = CCodePrinter(model.robot.name.upper())
+    return {f.name: f.ops for f in _functions(model, printer)}
