@@ -94,17 +94,6 @@ static inline void ackermann_params_default(ackermann_params_t *p)
     p->delta_front = ACKERMANN_LIT(0.0);
 }
 
-/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
- * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
-static inline int ackermann_priv_all_finite(const ACKERMANN_REAL *v, int n)
-{
-    ACKERMANN_REAL zero = ACKERMANN_LIT(0.0);
-    int i;
-    for (i = 0; i < n; ++i) {
-        zero += v[i] - v[i];
-    }
-    return zero == ACKERMANN_LIT(0.0);
-}
 
 /**
  * @brief Inverse kinematics in the body frame.
@@ -114,8 +103,8 @@ static inline int ackermann_priv_all_finite(const ACKERMANN_REAL *v, int n)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite, or ACKERMANN_ERR_STEER_LIMIT if a steering angle exceeds its limit.
- *         Fails where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+ * @return ACKERMANN_OK, or ACKERMANN_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
+ *         Note: the IK is ill-defined where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
  *
  * Operations: 35 (after CSE).
  */
@@ -147,9 +136,6 @@ static inline int ackermann_ik_local(const ackermann_params_t *p, const ACKERMAN
     if (ACKERMANN_FABS(result[2]) > ACKERMANN_LIT(0.69813170079773179)) {
         return ACKERMANN_ERR_STEER_LIMIT; /* steer */
     }
-    if (!ackermann_priv_all_finite(result, 3)) {
-        return ACKERMANN_ERR_SINGULAR;
-    }
     for (i = 0; i < 3; ++i) {
         u[i] = result[i];
     }
@@ -166,8 +152,8 @@ static inline int ackermann_ik_local(const ackermann_params_t *p, const ACKERMAN
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite, or ACKERMANN_ERR_STEER_LIMIT if a steering angle exceeds its limit.
- *         Fails where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+ * @return ACKERMANN_OK, or ACKERMANN_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
+ *         Note: the IK is ill-defined where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
  *
  * Operations: 43 (after CSE).
  */
@@ -204,9 +190,6 @@ static inline int ackermann_ik_global(const ackermann_params_t *p, const ACKERMA
     if (ACKERMANN_FABS(result[2]) > ACKERMANN_LIT(0.69813170079773179)) {
         return ACKERMANN_ERR_STEER_LIMIT; /* steer */
     }
-    if (!ackermann_priv_all_finite(result, 3)) {
-        return ACKERMANN_ERR_SINGULAR;
-    }
     for (i = 0; i < 3; ++i) {
         u[i] = result[i];
     }
@@ -222,7 +205,7 @@ static inline int ackermann_ik_global(const ackermann_params_t *p, const ACKERMA
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite.
+ * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 20 (after CSE).
  */
@@ -247,7 +230,8 @@ static inline int ackermann_fk_local(const ackermann_params_t *p, const ACKERMAN
     result[0] = _x4*v_rear_left + _x4*v_rear_right;
     result[1] = ACKERMANN_LIT(0.0);
     result[2] = _x5*v_rear_left + _x5*v_rear_right;
-    if (!ackermann_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[2]))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -266,7 +250,7 @@ static inline int ackermann_fk_local(const ackermann_params_t *p, const ACKERMAN
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite.
+ * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 24 (after CSE).
  */
@@ -296,7 +280,8 @@ static inline int ackermann_fk_global(const ackermann_params_t *p, const ACKERMA
     result[0] = _x6*vx;
     result[1] = _x7*vx;
     result[2] = omega;
-    if (!ackermann_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -314,14 +299,13 @@ static inline int ackermann_fk_global(const ackermann_params_t *p, const ACKERMA
  * @param[in]  p  parameters
  * @param[in]  steering  steering angles of the steered wheels (1): steer [rad]
  * @param[out] J  IK Jacobian (2 x 3, row-major)
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite.
+ * @return ACKERMANN_OK (cannot fail: no division, tangent or root).
  *
  * Operations: 8 (after CSE).
  */
 static inline int ackermann_jacobian_ik(const ackermann_params_t *p, const ACKERMANN_REAL steering[1], ACKERMANN_REAL J[6])
 {
-    ACKERMANN_REAL result[6];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL delta_rear_left = p->delta_rear_left;
     const ACKERMANN_REAL delta_rear_right = p->delta_rear_right;
@@ -329,18 +313,12 @@ static inline int ackermann_jacobian_ik(const ackermann_params_t *p, const ACKER
     const ACKERMANN_REAL _x0 = ACKERMANN_COS(delta_rear_left);
     const ACKERMANN_REAL _x1 = (ACKERMANN_LIT(1.0)/ACKERMANN_LIT(2.0))*L;
     const ACKERMANN_REAL _x2 = ACKERMANN_COS(delta_rear_right);
-    result[0] = _x0;
-    result[1] = ACKERMANN_SIN(delta_rear_left);
-    result[2] = -_x0*_x1;
-    result[3] = _x2;
-    result[4] = ACKERMANN_SIN(delta_rear_right);
-    result[5] = _x1*_x2;
-    if (!ackermann_priv_all_finite(result, 6)) {
-        return ACKERMANN_ERR_SINGULAR;
-    }
-    for (i = 0; i < 6; ++i) {
-        J[i] = result[i];
-    }
+    J[0] = _x0;
+    J[1] = ACKERMANN_SIN(delta_rear_left);
+    J[2] = -_x0*_x1;
+    J[3] = _x2;
+    J[4] = ACKERMANN_SIN(delta_rear_right);
+    J[5] = _x1*_x2;
     return ACKERMANN_OK;
 }
 
@@ -353,7 +331,7 @@ static inline int ackermann_jacobian_ik(const ackermann_params_t *p, const ACKER
  * @param[in]  p  parameters
  * @param[in]  steering  steering angles of the steered wheels (1): steer [rad]
  * @param[out] Jsharp  FK matrix (3 x 2, row-major)
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite.
+ * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 14 (after CSE).
  */
@@ -379,7 +357,8 @@ static inline int ackermann_jacobian_fk(const ackermann_params_t *p, const ACKER
     result[3] = ACKERMANN_LIT(0.0);
     result[4] = _x5;
     result[5] = _x5;
-    if (!ackermann_priv_all_finite(result, 6)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[4]) && isfinite(result[5]))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     for (i = 0; i < 6; ++i) {
@@ -398,7 +377,7 @@ static inline int ackermann_jacobian_fk(const ackermann_params_t *p, const ACKER
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite.
+ * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 21 (after CSE).
  */
@@ -432,7 +411,8 @@ static inline int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_RE
     result[6] = ACKERMANN_LIT(0.0);
     result[7] = ACKERMANN_LIT(0.0);
     result[8] = ACKERMANN_LIT(0.0);
-    if (!ackermann_priv_all_finite(result, 9)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[2]) && isfinite(result[5]))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -451,7 +431,7 @@ static inline int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_RE
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
  * @param[out] B  df/du (3 x 3, row-major)
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite.
+ * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 42 (after CSE).
  */
@@ -499,7 +479,8 @@ static inline int ackermann_dfdu(const ackermann_params_t *p, const ACKERMANN_RE
     result[6] = _x20;
     result[7] = _x20;
     result[8] = _x14*_x5 + _x15*_x5 + _x21*v_rear_left + _x21*v_rear_right;
-    if (!ackermann_priv_all_finite(result, 9)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {

@@ -89,17 +89,6 @@ static inline void diffdrive_params_default(diffdrive_params_t *p)
     p->delta_right = DIFFDRIVE_LIT(0.0);
 }
 
-/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
- * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
-static inline int diffdrive_priv_all_finite(const DIFFDRIVE_REAL *v, int n)
-{
-    DIFFDRIVE_REAL zero = DIFFDRIVE_LIT(0.0);
-    int i;
-    for (i = 0; i < n; ++i) {
-        zero += v[i] - v[i];
-    }
-    return zero == DIFFDRIVE_LIT(0.0);
-}
 
 /**
  * @brief Inverse kinematics in the body frame.
@@ -109,14 +98,13 @@ static inline int diffdrive_priv_all_finite(const DIFFDRIVE_REAL *v, int n)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (2): v_left [m/s], v_right [m/s]
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite.
+ * @return DIFFDRIVE_OK (cannot fail: no division, tangent or root).
  *
  * Operations: 18 (after CSE).
  */
 static inline int diffdrive_ik_local(const diffdrive_params_t *p, const DIFFDRIVE_REAL twist[3], DIFFDRIVE_REAL u[2])
 {
-    DIFFDRIVE_REAL result[2];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
     const DIFFDRIVE_REAL delta_right = p->delta_right;
@@ -130,14 +118,8 @@ static inline int diffdrive_ik_local(const diffdrive_params_t *p, const DIFFDRIV
     const DIFFDRIVE_REAL _j_0_2 = -_x0*_x1;
     const DIFFDRIVE_REAL _j_1_1 = DIFFDRIVE_SIN(delta_right);
     const DIFFDRIVE_REAL _j_1_2 = _x1*_x2;
-    result[0] = _j_0_1*vy + _j_0_2*omega + _x0*vx;
-    result[1] = _j_1_1*vy + _j_1_2*omega + _x2*vx;
-    if (!diffdrive_priv_all_finite(result, 2)) {
-        return DIFFDRIVE_ERR_SINGULAR;
-    }
-    for (i = 0; i < 2; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _j_0_1*vy + _j_0_2*omega + _x0*vx;
+    u[1] = _j_1_1*vy + _j_1_2*omega + _x2*vx;
     return DIFFDRIVE_OK;
 }
 
@@ -151,14 +133,13 @@ static inline int diffdrive_ik_local(const diffdrive_params_t *p, const DIFFDRIV
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (2): v_left [m/s], v_right [m/s]
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite.
+ * @return DIFFDRIVE_OK (cannot fail: no division, tangent or root).
  *
  * Operations: 26 (after CSE).
  */
 static inline int diffdrive_ik_global(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL pose_dot[3], DIFFDRIVE_REAL u[2])
 {
-    DIFFDRIVE_REAL result[2];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
     const DIFFDRIVE_REAL delta_right = p->delta_right;
@@ -177,14 +158,8 @@ static inline int diffdrive_ik_global(const diffdrive_params_t *p, const DIFFDRI
     const DIFFDRIVE_REAL _j_0_2 = -_x2*_x3;
     const DIFFDRIVE_REAL _j_1_1 = DIFFDRIVE_SIN(delta_right);
     const DIFFDRIVE_REAL _j_1_2 = _x3*_x4;
-    result[0] = _j_0_1*vy + _j_0_2*thetadot + _x2*vx;
-    result[1] = _j_1_1*vy + _j_1_2*thetadot + _x4*vx;
-    if (!diffdrive_priv_all_finite(result, 2)) {
-        return DIFFDRIVE_ERR_SINGULAR;
-    }
-    for (i = 0; i < 2; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _j_0_1*vy + _j_0_2*thetadot + _x2*vx;
+    u[1] = _j_1_1*vy + _j_1_2*thetadot + _x4*vx;
     return DIFFDRIVE_OK;
 }
 
@@ -197,7 +172,7 @@ static inline int diffdrive_ik_global(const diffdrive_params_t *p, const DIFFDRI
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds (2): v_left [m/s], v_right [m/s]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite.
+ * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 22 (after CSE).
  */
@@ -224,7 +199,8 @@ static inline int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIV
     result[0] = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
     result[1] = DIFFDRIVE_LIT(0.0);
     result[2] = _jsharp_2_0*v_left + _jsharp_2_1*v_right;
-    if (!diffdrive_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[2]))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -243,7 +219,7 @@ static inline int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIV
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (2): v_left [m/s], v_right [m/s]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite.
+ * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 26 (after CSE).
  */
@@ -275,7 +251,8 @@ static inline int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRI
     result[0] = _x4*vx;
     result[1] = _x5*vx;
     result[2] = omega;
-    if (!diffdrive_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -292,32 +269,25 @@ static inline int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRI
  *
  * @param[in]  p  parameters
  * @param[out] J  IK Jacobian (2 x 3, row-major)
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite.
+ * @return DIFFDRIVE_OK (cannot fail: no division, tangent or root).
  *
  * Operations: 8 (after CSE).
  */
 static inline int diffdrive_jacobian_ik(const diffdrive_params_t *p, DIFFDRIVE_REAL J[6])
 {
-    DIFFDRIVE_REAL result[6];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
     const DIFFDRIVE_REAL delta_right = p->delta_right;
     const DIFFDRIVE_REAL _x0 = DIFFDRIVE_COS(delta_left);
     const DIFFDRIVE_REAL _x1 = (DIFFDRIVE_LIT(1.0)/DIFFDRIVE_LIT(2.0))*L;
     const DIFFDRIVE_REAL _x2 = DIFFDRIVE_COS(delta_right);
-    result[0] = _x0;
-    result[1] = DIFFDRIVE_SIN(delta_left);
-    result[2] = -_x0*_x1;
-    result[3] = _x2;
-    result[4] = DIFFDRIVE_SIN(delta_right);
-    result[5] = _x1*_x2;
-    if (!diffdrive_priv_all_finite(result, 6)) {
-        return DIFFDRIVE_ERR_SINGULAR;
-    }
-    for (i = 0; i < 6; ++i) {
-        J[i] = result[i];
-    }
+    J[0] = _x0;
+    J[1] = DIFFDRIVE_SIN(delta_left);
+    J[2] = -_x0*_x1;
+    J[3] = _x2;
+    J[4] = DIFFDRIVE_SIN(delta_right);
+    J[5] = _x1*_x2;
     return DIFFDRIVE_OK;
 }
 
@@ -329,7 +299,7 @@ static inline int diffdrive_jacobian_ik(const diffdrive_params_t *p, DIFFDRIVE_R
  *
  * @param[in]  p  parameters
  * @param[out] Jsharp  FK matrix (3 x 2, row-major)
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite.
+ * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 16 (after CSE).
  */
@@ -353,7 +323,8 @@ static inline int diffdrive_jacobian_fk(const diffdrive_params_t *p, DIFFDRIVE_R
     result[3] = DIFFDRIVE_LIT(0.0);
     result[4] = -_x2*_x3;
     result[5] = _x0*_x3;
-    if (!diffdrive_priv_all_finite(result, 6)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[4]) && isfinite(result[5]))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     for (i = 0; i < 6; ++i) {
@@ -372,7 +343,7 @@ static inline int diffdrive_jacobian_fk(const diffdrive_params_t *p, DIFFDRIVE_R
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (2): v_left [m/s], v_right [m/s]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite.
+ * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 21 (after CSE).
  */
@@ -407,7 +378,8 @@ static inline int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_RE
     result[6] = DIFFDRIVE_LIT(0.0);
     result[7] = DIFFDRIVE_LIT(0.0);
     result[8] = DIFFDRIVE_LIT(0.0);
-    if (!diffdrive_priv_all_finite(result, 9)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[2]) && isfinite(result[5]))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -426,7 +398,7 @@ static inline int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_RE
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (2): v_left [m/s], v_right [m/s]
  * @param[out] B  df/du (3 x 2, row-major)
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite.
+ * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 23 (after CSE).
  */
@@ -454,7 +426,8 @@ static inline int diffdrive_dfdu(const diffdrive_params_t *p, const DIFFDRIVE_RE
     result[3] = -_a01*_x5;
     result[4] = -_x2*_x3;
     result[5] = _x0*_x3;
-    if (!diffdrive_priv_all_finite(result, 6)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     for (i = 0; i < 6; ++i) {

@@ -97,17 +97,6 @@ static inline void mecanum_params_default(mecanum_params_t *p)
     p->delta_rear_right = MECANUM_LIT(0.0);
 }
 
-/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
- * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
-static inline int mecanum_priv_all_finite(const MECANUM_REAL *v, int n)
-{
-    MECANUM_REAL zero = MECANUM_LIT(0.0);
-    int i;
-    for (i = 0; i < n; ++i) {
-        zero += v[i] - v[i];
-    }
-    return zero == MECANUM_LIT(0.0);
-}
 
 /**
  * @brief Inverse kinematics in the body frame.
@@ -117,14 +106,13 @@ static inline int mecanum_priv_all_finite(const MECANUM_REAL *v, int n)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite.
+ * @return MECANUM_OK (cannot fail: no division, tangent or root).
  *
  * Operations: 49 (after CSE).
  */
 static inline int mecanum_ik_local(const mecanum_params_t *p, const MECANUM_REAL twist[3], MECANUM_REAL u[4])
 {
-    MECANUM_REAL result[4];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
     const MECANUM_REAL delta_front_left = p->delta_front_left;
@@ -154,16 +142,10 @@ static inline int mecanum_ik_local(const mecanum_params_t *p, const MECANUM_REAL
     const MECANUM_REAL _j_1_2 = L*_x7 + W*_x6;
     const MECANUM_REAL _j_2_2 = -L*_x11 - W*_x10;
     const MECANUM_REAL _j_3_2 = -L*_x15 + W*_x14;
-    result[0] = _j_0_2*omega + _x2*vx + _x3*vy;
-    result[1] = _j_1_2*omega + _x6*vx + _x7*vy;
-    result[2] = _j_2_2*omega + _x10*vx + _x11*vy;
-    result[3] = _j_3_2*omega + _x14*vx + _x15*vy;
-    if (!mecanum_priv_all_finite(result, 4)) {
-        return MECANUM_ERR_SINGULAR;
-    }
-    for (i = 0; i < 4; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _j_0_2*omega + _x2*vx + _x3*vy;
+    u[1] = _j_1_2*omega + _x6*vx + _x7*vy;
+    u[2] = _j_2_2*omega + _x10*vx + _x11*vy;
+    u[3] = _j_3_2*omega + _x14*vx + _x15*vy;
     return MECANUM_OK;
 }
 
@@ -177,14 +159,13 @@ static inline int mecanum_ik_local(const mecanum_params_t *p, const MECANUM_REAL
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite.
+ * @return MECANUM_OK (cannot fail: no division, tangent or root).
  *
  * Operations: 57 (after CSE).
  */
 static inline int mecanum_ik_global(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL pose_dot[3], MECANUM_REAL u[4])
 {
-    MECANUM_REAL result[4];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
     const MECANUM_REAL delta_front_left = p->delta_front_left;
@@ -219,16 +200,10 @@ static inline int mecanum_ik_global(const mecanum_params_t *p, const MECANUM_REA
     const MECANUM_REAL _j_1_2 = L*_x9 + W*_x8;
     const MECANUM_REAL _j_2_2 = -L*_x13 - W*_x12;
     const MECANUM_REAL _j_3_2 = -L*_x17 + W*_x16;
-    result[0] = _j_0_2*thetadot + _x4*vx + _x5*vy;
-    result[1] = _j_1_2*thetadot + _x8*vx + _x9*vy;
-    result[2] = _j_2_2*thetadot + _x12*vx + _x13*vy;
-    result[3] = _j_3_2*thetadot + _x16*vx + _x17*vy;
-    if (!mecanum_priv_all_finite(result, 4)) {
-        return MECANUM_ERR_SINGULAR;
-    }
-    for (i = 0; i < 4; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _j_0_2*thetadot + _x4*vx + _x5*vy;
+    u[1] = _j_1_2*thetadot + _x8*vx + _x9*vy;
+    u[2] = _j_2_2*thetadot + _x12*vx + _x13*vy;
+    u[3] = _j_3_2*thetadot + _x16*vx + _x17*vy;
     return MECANUM_OK;
 }
 
@@ -241,7 +216,7 @@ static inline int mecanum_ik_global(const mecanum_params_t *p, const MECANUM_REA
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite.
+ * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 197 (after CSE).
  */
@@ -314,7 +289,8 @@ static inline int mecanum_fk_local(const mecanum_params_t *p, const MECANUM_REAL
     result[0] = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
     result[1] = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
     result[2] = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
-    if (!mecanum_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
         return MECANUM_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -333,7 +309,7 @@ static inline int mecanum_fk_local(const mecanum_params_t *p, const MECANUM_REAL
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite.
+ * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 205 (after CSE).
  */
@@ -412,7 +388,8 @@ static inline int mecanum_fk_global(const mecanum_params_t *p, const MECANUM_REA
     result[0] = _x15*vx - _x16*vy;
     result[1] = _x15*vy + _x16*vx;
     result[2] = omega;
-    if (!mecanum_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
         return MECANUM_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -429,14 +406,13 @@ static inline int mecanum_fk_global(const mecanum_params_t *p, const MECANUM_REA
  *
  * @param[in]  p  parameters
  * @param[out] J  IK Jacobian (4 x 3, row-major)
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite.
+ * @return MECANUM_OK (cannot fail: no division, tangent or root).
  *
  * Operations: 29 (after CSE).
  */
 static inline int mecanum_jacobian_ik(const mecanum_params_t *p, MECANUM_REAL J[12])
 {
-    MECANUM_REAL result[12];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
     const MECANUM_REAL delta_front_left = p->delta_front_left;
@@ -459,24 +435,18 @@ static inline int mecanum_jacobian_ik(const mecanum_params_t *p, MECANUM_REAL J[
     const MECANUM_REAL _x13 = MECANUM_COS(delta_rear_right);
     const MECANUM_REAL _x14 = _x12 + _x13;
     const MECANUM_REAL _x15 = _x12 - _x13;
-    result[0] = _x2;
-    result[1] = _x3;
-    result[2] = L*_x3 - W*_x2;
-    result[3] = _x6;
-    result[4] = _x7;
-    result[5] = L*_x7 + W*_x6;
-    result[6] = _x10;
-    result[7] = _x11;
-    result[8] = -L*_x11 - W*_x10;
-    result[9] = _x14;
-    result[10] = _x15;
-    result[11] = -L*_x15 + W*_x14;
-    if (!mecanum_priv_all_finite(result, 12)) {
-        return MECANUM_ERR_SINGULAR;
-    }
-    for (i = 0; i < 12; ++i) {
-        J[i] = result[i];
-    }
+    J[0] = _x2;
+    J[1] = _x3;
+    J[2] = L*_x3 - W*_x2;
+    J[3] = _x6;
+    J[4] = _x7;
+    J[5] = L*_x7 + W*_x6;
+    J[6] = _x10;
+    J[7] = _x11;
+    J[8] = -L*_x11 - W*_x10;
+    J[9] = _x14;
+    J[10] = _x15;
+    J[11] = -L*_x15 + W*_x14;
     return MECANUM_OK;
 }
 
@@ -488,7 +458,7 @@ static inline int mecanum_jacobian_ik(const mecanum_params_t *p, MECANUM_REAL J[
  *
  * @param[in]  p  parameters
  * @param[out] Jsharp  FK matrix (3 x 4, row-major)
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite.
+ * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 176 (after CSE).
  */
@@ -554,7 +524,8 @@ static inline int mecanum_jacobian_fk(const mecanum_params_t *p, MECANUM_REAL Js
     result[9] = _j10*_x11 + _j11*_x13 + _j12*_x14;
     result[10] = _j20*_x11 + _j21*_x13 + _j22*_x14;
     result[11] = _j30*_x11 + _j31*_x13 + _j32*_x14;
-    if (!mecanum_priv_all_finite(result, 12)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]) && isfinite(result[9]) && isfinite(result[10]) && isfinite(result[11]))) {
         return MECANUM_ERR_SINGULAR;
     }
     for (i = 0; i < 12; ++i) {
@@ -573,7 +544,7 @@ static inline int mecanum_jacobian_fk(const mecanum_params_t *p, MECANUM_REAL Js
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite.
+ * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 175 (after CSE).
  */
@@ -651,7 +622,8 @@ static inline int mecanum_dfdq(const mecanum_params_t *p, const MECANUM_REAL pos
     result[6] = MECANUM_LIT(0.0);
     result[7] = MECANUM_LIT(0.0);
     result[8] = MECANUM_LIT(0.0);
-    if (!mecanum_priv_all_finite(result, 9)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[2]) && isfinite(result[5]))) {
         return MECANUM_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -670,7 +642,7 @@ static inline int mecanum_dfdq(const mecanum_params_t *p, const MECANUM_REAL pos
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
  * @param[out] B  df/du (3 x 4, row-major)
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite.
+ * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 208 (after CSE).
  */
@@ -754,7 +726,8 @@ static inline int mecanum_dfdu(const mecanum_params_t *p, const MECANUM_REAL pos
     result[9] = _c02*_x16 + _c12*_x17 + _c22*_x18;
     result[10] = _c02*_x21 + _c12*_x22 + _c22*_x23;
     result[11] = _c02*_x26 + _c12*_x27 + _c22*_x28;
-    if (!mecanum_priv_all_finite(result, 12)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]) && isfinite(result[9]) && isfinite(result[10]) && isfinite(result[11]))) {
         return MECANUM_ERR_SINGULAR;
     }
     for (i = 0; i < 12; ++i) {

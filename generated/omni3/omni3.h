@@ -92,17 +92,6 @@ static inline void omni3_params_default(omni3_params_t *p)
     p->delta_w3 = OMNI3_LIT(0.0);
 }
 
-/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
- * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
-static inline int omni3_priv_all_finite(const OMNI3_REAL *v, int n)
-{
-    OMNI3_REAL zero = OMNI3_LIT(0.0);
-    int i;
-    for (i = 0; i < n; ++i) {
-        zero += v[i] - v[i];
-    }
-    return zero == OMNI3_LIT(0.0);
-}
 
 /**
  * @brief Inverse kinematics in the body frame.
@@ -112,7 +101,7 @@ static inline int omni3_priv_all_finite(const OMNI3_REAL *v, int n)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
+ * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 59 (after CSE).
  */
@@ -144,7 +133,8 @@ static inline int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist
     result[0] = _j_0_0*vx + _j_0_2*omega + _x0*vy;
     result[1] = _j_1_2*omega + _x4*vx + _x5*vy;
     result[2] = _j_2_2*omega + _x10*vy + _x9*vx;
-    if (!omni3_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[1]) && isfinite(result[2]))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -163,7 +153,7 @@ static inline int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
+ * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 67 (after CSE).
  */
@@ -200,7 +190,8 @@ static inline int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose
     result[0] = _j_0_0*vx + _j_0_2*thetadot + _x2*vy;
     result[1] = _j_1_2*thetadot + _x6*vx + _x7*vy;
     result[2] = _j_2_2*thetadot + _x11*vx + _x12*vy;
-    if (!omni3_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[1]) && isfinite(result[2]))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -218,7 +209,7 @@ static inline int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
+ * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 88 (after CSE).
  */
@@ -271,7 +262,8 @@ static inline int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3],
     result[0] = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3;
     result[1] = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3;
     result[2] = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3;
-    if (!omni3_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -290,7 +282,7 @@ static inline int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3],
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
+ * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 96 (after CSE).
  */
@@ -349,7 +341,8 @@ static inline int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose
     result[0] = -_x10*vy + _x9*vx;
     result[1] = _x10*vx + _x9*vy;
     result[2] = omega;
-    if (!omni3_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -366,7 +359,7 @@ static inline int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose
  *
  * @param[in]  p  parameters
  * @param[out] J  IK Jacobian (3 x 3, row-major)
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
+ * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 44 (after CSE).
  */
@@ -397,7 +390,8 @@ static inline int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
     result[6] = _x9;
     result[7] = _x10;
     result[8] = OMNI3_LIT(0.8660254037844386)*L*_x9 - _x10*_x6;
-    if (!omni3_priv_all_finite(result, 9)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -414,7 +408,7 @@ static inline int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
  *
  * @param[in]  p  parameters
  * @param[out] Jsharp  FK matrix (3 x 3, row-major)
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
+ * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 73 (after CSE).
  */
@@ -461,7 +455,8 @@ static inline int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9
     result[6] = _c02*_x8;
     result[7] = _c12*_x8;
     result[8] = _c22*_x8;
-    if (!omni3_priv_all_finite(result, 9)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -480,7 +475,7 @@ static inline int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
+ * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 83 (after CSE).
  */
@@ -539,7 +534,8 @@ static inline int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], 
     result[6] = OMNI3_LIT(0.0);
     result[7] = OMNI3_LIT(0.0);
     result[8] = OMNI3_LIT(0.0);
-    if (!omni3_priv_all_finite(result, 9)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[2]) && isfinite(result[5]))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -558,7 +554,7 @@ static inline int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], 
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
  * @param[out] B  df/du (3 x 3, row-major)
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite.
+ * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 89 (after CSE).
  */
@@ -609,7 +605,8 @@ static inline int omni3_dfdu(const omni3_params_t *p, const OMNI3_REAL pose[3], 
     result[6] = _c02*_x8;
     result[7] = _c12*_x8;
     result[8] = _c22*_x8;
-    if (!omni3_priv_all_finite(result, 9)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {

@@ -95,17 +95,6 @@ static inline void omni4_params_default(omni4_params_t *p)
     p->delta_w4 = OMNI4_LIT(0.0);
 }
 
-/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
- * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
-static inline int omni4_priv_all_finite(const OMNI4_REAL *v, int n)
-{
-    OMNI4_REAL zero = OMNI4_LIT(0.0);
-    int i;
-    for (i = 0; i < n; ++i) {
-        zero += v[i] - v[i];
-    }
-    return zero == OMNI4_LIT(0.0);
-}
 
 /**
  * @brief Inverse kinematics in the body frame.
@@ -115,14 +104,13 @@ static inline int omni4_priv_all_finite(const OMNI4_REAL *v, int n)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite.
+ * @return OMNI4_OK (cannot fail: no division, tangent or root).
  *
  * Operations: 36 (after CSE).
  */
 static inline int omni4_ik_local(const omni4_params_t *p, const OMNI4_REAL twist[3], OMNI4_REAL u[4])
 {
-    OMNI4_REAL result[4];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
     const OMNI4_REAL delta_w2 = p->delta_w2;
@@ -145,16 +133,10 @@ static inline int omni4_ik_local(const omni4_params_t *p, const OMNI4_REAL twist
     const OMNI4_REAL _j_2_2 = L*_x2;
     const OMNI4_REAL _j_3_1 = OMNI4_SIN(delta_w4);
     const OMNI4_REAL _j_3_2 = L*_x3;
-    result[0] = _j_0_0*vx + _j_0_2*omega + _x0*vy;
-    result[1] = _j_1_0*vx + _j_1_1*vy + _j_1_2*omega;
-    result[2] = _j_2_0*vx + _j_2_1*vy + _j_2_2*omega;
-    result[3] = _j_3_1*vy + _j_3_2*omega + _x3*vx;
-    if (!omni4_priv_all_finite(result, 4)) {
-        return OMNI4_ERR_SINGULAR;
-    }
-    for (i = 0; i < 4; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _j_0_0*vx + _j_0_2*omega + _x0*vy;
+    u[1] = _j_1_0*vx + _j_1_1*vy + _j_1_2*omega;
+    u[2] = _j_2_0*vx + _j_2_1*vy + _j_2_2*omega;
+    u[3] = _j_3_1*vy + _j_3_2*omega + _x3*vx;
     return OMNI4_OK;
 }
 
@@ -168,14 +150,13 @@ static inline int omni4_ik_local(const omni4_params_t *p, const OMNI4_REAL twist
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite.
+ * @return OMNI4_OK (cannot fail: no division, tangent or root).
  *
  * Operations: 44 (after CSE).
  */
 static inline int omni4_ik_global(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL pose_dot[3], OMNI4_REAL u[4])
 {
-    OMNI4_REAL result[4];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
     const OMNI4_REAL delta_w2 = p->delta_w2;
@@ -203,16 +184,10 @@ static inline int omni4_ik_global(const omni4_params_t *p, const OMNI4_REAL pose
     const OMNI4_REAL _j_2_2 = L*_x4;
     const OMNI4_REAL _j_3_1 = OMNI4_SIN(delta_w4);
     const OMNI4_REAL _j_3_2 = L*_x5;
-    result[0] = _j_0_0*vx + _j_0_2*thetadot + _x2*vy;
-    result[1] = _j_1_0*vx + _j_1_1*vy + _j_1_2*thetadot;
-    result[2] = _j_2_0*vx + _j_2_1*vy + _j_2_2*thetadot;
-    result[3] = _j_3_1*vy + _j_3_2*thetadot + _x5*vx;
-    if (!omni4_priv_all_finite(result, 4)) {
-        return OMNI4_ERR_SINGULAR;
-    }
-    for (i = 0; i < 4; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _j_0_0*vx + _j_0_2*thetadot + _x2*vy;
+    u[1] = _j_1_0*vx + _j_1_1*vy + _j_1_2*thetadot;
+    u[2] = _j_2_0*vx + _j_2_1*vy + _j_2_2*thetadot;
+    u[3] = _j_3_1*vy + _j_3_2*thetadot + _x5*vx;
     return OMNI4_OK;
 }
 
@@ -225,7 +200,7 @@ static inline int omni4_ik_global(const omni4_params_t *p, const OMNI4_REAL pose
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite.
+ * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 169 (after CSE).
  */
@@ -291,7 +266,8 @@ static inline int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4],
     result[0] = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3 + _jsharp_0_3*v_w4;
     result[1] = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
     result[2] = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3 + _jsharp_2_3*v_w4;
-    if (!omni4_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
         return OMNI4_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -310,7 +286,7 @@ static inline int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4],
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite.
+ * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 177 (after CSE).
  */
@@ -382,7 +358,8 @@ static inline int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose
     result[0] = _x11*vx - _x12*vy;
     result[1] = _x11*vy + _x12*vx;
     result[2] = omega;
-    if (!omni4_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
         return OMNI4_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -399,14 +376,13 @@ static inline int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose
  *
  * @param[in]  p  parameters
  * @param[out] J  IK Jacobian (4 x 3, row-major)
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite.
+ * @return OMNI4_OK (cannot fail: no division, tangent or root).
  *
  * Operations: 16 (after CSE).
  */
 static inline int omni4_jacobian_ik(const omni4_params_t *p, OMNI4_REAL J[12])
 {
-    OMNI4_REAL result[12];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
     const OMNI4_REAL delta_w2 = p->delta_w2;
@@ -416,24 +392,18 @@ static inline int omni4_jacobian_ik(const omni4_params_t *p, OMNI4_REAL J[12])
     const OMNI4_REAL _x1 = OMNI4_COS(delta_w2);
     const OMNI4_REAL _x2 = OMNI4_COS(delta_w3);
     const OMNI4_REAL _x3 = OMNI4_COS(delta_w4);
-    result[0] = -OMNI4_SIN(delta_w1);
-    result[1] = _x0;
-    result[2] = L*_x0;
-    result[3] = -_x1;
-    result[4] = -OMNI4_SIN(delta_w2);
-    result[5] = L*_x1;
-    result[6] = OMNI4_SIN(delta_w3);
-    result[7] = -_x2;
-    result[8] = L*_x2;
-    result[9] = _x3;
-    result[10] = OMNI4_SIN(delta_w4);
-    result[11] = L*_x3;
-    if (!omni4_priv_all_finite(result, 12)) {
-        return OMNI4_ERR_SINGULAR;
-    }
-    for (i = 0; i < 12; ++i) {
-        J[i] = result[i];
-    }
+    J[0] = -OMNI4_SIN(delta_w1);
+    J[1] = _x0;
+    J[2] = L*_x0;
+    J[3] = -_x1;
+    J[4] = -OMNI4_SIN(delta_w2);
+    J[5] = L*_x1;
+    J[6] = OMNI4_SIN(delta_w3);
+    J[7] = -_x2;
+    J[8] = L*_x2;
+    J[9] = _x3;
+    J[10] = OMNI4_SIN(delta_w4);
+    J[11] = L*_x3;
     return OMNI4_OK;
 }
 
@@ -445,7 +415,7 @@ static inline int omni4_jacobian_ik(const omni4_params_t *p, OMNI4_REAL J[12])
  *
  * @param[in]  p  parameters
  * @param[out] Jsharp  FK matrix (3 x 4, row-major)
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite.
+ * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 148 (after CSE).
  */
@@ -504,7 +474,8 @@ static inline int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[1
     result[9] = _j10*_x7 + _j11*_x9 + _j12*_x10;
     result[10] = _j20*_x7 + _j21*_x9 + _j22*_x10;
     result[11] = _j31*_x9 + _j32*_x10 + _x3*_x7;
-    if (!omni4_priv_all_finite(result, 12)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]) && isfinite(result[9]) && isfinite(result[10]) && isfinite(result[11]))) {
         return OMNI4_ERR_SINGULAR;
     }
     for (i = 0; i < 12; ++i) {
@@ -523,7 +494,7 @@ static inline int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[1
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite.
+ * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 147 (after CSE).
  */
@@ -594,7 +565,8 @@ static inline int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     result[6] = OMNI4_LIT(0.0);
     result[7] = OMNI4_LIT(0.0);
     result[8] = OMNI4_LIT(0.0);
-    if (!omni4_priv_all_finite(result, 9)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[2]) && isfinite(result[5]))) {
         return OMNI4_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -613,7 +585,7 @@ static inline int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], 
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
  * @param[out] B  df/du (3 x 4, row-major)
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite.
+ * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 180 (after CSE).
  */
@@ -690,7 +662,8 @@ static inline int omni4_dfdu(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     result[9] = _c02*_x12 + _c12*_x13 + _c22*_x14;
     result[10] = _c02*_x17 + _c12*_x18 + _c22*_x19;
     result[11] = _c02*_x22 + _c12*_x23 + _c22*_x24;
-    if (!omni4_priv_all_finite(result, 12)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]) && isfinite(result[9]) && isfinite(result[10]) && isfinite(result[11]))) {
         return OMNI4_ERR_SINGULAR;
     }
     for (i = 0; i < 12; ++i) {

@@ -101,17 +101,6 @@ static inline void swerve4_params_default(swerve4_params_t *p)
     p->delta_rear_right = SWERVE4_LIT(0.0);
 }
 
-/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
- * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
-static inline int swerve4_priv_all_finite(const SWERVE4_REAL *v, int n)
-{
-    SWERVE4_REAL zero = SWERVE4_LIT(0.0);
-    int i;
-    for (i = 0; i < n; ++i) {
-        zero += v[i] - v[i];
-    }
-    return zero == SWERVE4_LIT(0.0);
-}
 
 /**
  * @brief Inverse kinematics in the body frame.
@@ -121,15 +110,14 @@ static inline int swerve4_priv_all_finite(const SWERVE4_REAL *v, int n)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite.
- *         Fails where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+ * @return SWERVE4_OK (cannot fail: no division, tangent or root).
+ *         Note: the IK is ill-defined where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
  *
  * Operations: 111 (after CSE).
  */
 static inline int swerve4_ik_local(const swerve4_params_t *p, const SWERVE4_REAL twist[3], SWERVE4_REAL u[8])
 {
-    SWERVE4_REAL result[8];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
     const SWERVE4_REAL delta_front_left = p->delta_front_left;
@@ -165,20 +153,14 @@ static inline int swerve4_ik_local(const swerve4_params_t *p, const SWERVE4_REAL
     const SWERVE4_REAL _vperp_rear_right = -_x2*_x8 - _x3*_x9 + _x8*vy - _x9*vx;
     const SWERVE4_REAL _sign_rear_right = SWERVE4_LIT(2.0)*((_vpar_rear_right) >= SWERVE4_LIT(0.0) ? SWERVE4_LIT(1.0) : SWERVE4_LIT(0.0)) + SWERVE4_LIT(-1.0);
     const SWERVE4_REAL _steer_rear_right = SWERVE4_ATAN2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right);
-    result[0] = _vpar_front_left*SWERVE4_COS(_steer_front_left) + _vperp_front_left*SWERVE4_SIN(_steer_front_left);
-    result[1] = _vpar_front_right*SWERVE4_COS(_steer_front_right) + _vperp_front_right*SWERVE4_SIN(_steer_front_right);
-    result[2] = _vpar_rear_left*SWERVE4_COS(_steer_rear_left) + _vperp_rear_left*SWERVE4_SIN(_steer_rear_left);
-    result[3] = _vpar_rear_right*SWERVE4_COS(_steer_rear_right) + _vperp_rear_right*SWERVE4_SIN(_steer_rear_right);
-    result[4] = _steer_front_left;
-    result[5] = _steer_front_right;
-    result[6] = _steer_rear_left;
-    result[7] = _steer_rear_right;
-    if (!swerve4_priv_all_finite(result, 8)) {
-        return SWERVE4_ERR_SINGULAR;
-    }
-    for (i = 0; i < 8; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _vpar_front_left*SWERVE4_COS(_steer_front_left) + _vperp_front_left*SWERVE4_SIN(_steer_front_left);
+    u[1] = _vpar_front_right*SWERVE4_COS(_steer_front_right) + _vperp_front_right*SWERVE4_SIN(_steer_front_right);
+    u[2] = _vpar_rear_left*SWERVE4_COS(_steer_rear_left) + _vperp_rear_left*SWERVE4_SIN(_steer_rear_left);
+    u[3] = _vpar_rear_right*SWERVE4_COS(_steer_rear_right) + _vperp_rear_right*SWERVE4_SIN(_steer_rear_right);
+    u[4] = _steer_front_left;
+    u[5] = _steer_front_right;
+    u[6] = _steer_rear_left;
+    u[7] = _steer_rear_right;
     return SWERVE4_OK;
 }
 
@@ -192,15 +174,14 @@ static inline int swerve4_ik_local(const swerve4_params_t *p, const SWERVE4_REAL
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite.
- *         Fails where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+ * @return SWERVE4_OK (cannot fail: no division, tangent or root).
+ *         Note: the IK is ill-defined where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
  *
  * Operations: 119 (after CSE).
  */
 static inline int swerve4_ik_global(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL pose_dot[3], SWERVE4_REAL u[8])
 {
-    SWERVE4_REAL result[8];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
     const SWERVE4_REAL delta_front_left = p->delta_front_left;
@@ -241,20 +222,14 @@ static inline int swerve4_ik_global(const swerve4_params_t *p, const SWERVE4_REA
     const SWERVE4_REAL _vperp_rear_right = -_vx_body*_x11 + _vy_body*_x10 - _x10*_x4 - _x11*_x5;
     const SWERVE4_REAL _sign_rear_right = SWERVE4_LIT(2.0)*((_vpar_rear_right) >= SWERVE4_LIT(0.0) ? SWERVE4_LIT(1.0) : SWERVE4_LIT(0.0)) + SWERVE4_LIT(-1.0);
     const SWERVE4_REAL _steer_rear_right = SWERVE4_ATAN2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right);
-    result[0] = _vpar_front_left*SWERVE4_COS(_steer_front_left) + _vperp_front_left*SWERVE4_SIN(_steer_front_left);
-    result[1] = _vpar_front_right*SWERVE4_COS(_steer_front_right) + _vperp_front_right*SWERVE4_SIN(_steer_front_right);
-    result[2] = _vpar_rear_left*SWERVE4_COS(_steer_rear_left) + _vperp_rear_left*SWERVE4_SIN(_steer_rear_left);
-    result[3] = _vpar_rear_right*SWERVE4_COS(_steer_rear_right) + _vperp_rear_right*SWERVE4_SIN(_steer_rear_right);
-    result[4] = _steer_front_left;
-    result[5] = _steer_front_right;
-    result[6] = _steer_rear_left;
-    result[7] = _steer_rear_right;
-    if (!swerve4_priv_all_finite(result, 8)) {
-        return SWERVE4_ERR_SINGULAR;
-    }
-    for (i = 0; i < 8; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _vpar_front_left*SWERVE4_COS(_steer_front_left) + _vperp_front_left*SWERVE4_SIN(_steer_front_left);
+    u[1] = _vpar_front_right*SWERVE4_COS(_steer_front_right) + _vperp_front_right*SWERVE4_SIN(_steer_front_right);
+    u[2] = _vpar_rear_left*SWERVE4_COS(_steer_rear_left) + _vperp_rear_left*SWERVE4_SIN(_steer_rear_left);
+    u[3] = _vpar_rear_right*SWERVE4_COS(_steer_rear_right) + _vperp_rear_right*SWERVE4_SIN(_steer_rear_right);
+    u[4] = _steer_front_left;
+    u[5] = _steer_front_right;
+    u[6] = _steer_rear_left;
+    u[7] = _steer_rear_right;
     return SWERVE4_OK;
 }
 
@@ -267,7 +242,7 @@ static inline int swerve4_ik_global(const swerve4_params_t *p, const SWERVE4_REA
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite.
+ * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 69 (after CSE).
  */
@@ -327,7 +302,8 @@ static inline int swerve4_fk_local(const swerve4_params_t *p, const SWERVE4_REAL
     result[0] = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
     result[1] = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
     result[2] = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
-    if (!swerve4_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
         return SWERVE4_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -346,7 +322,7 @@ static inline int swerve4_fk_local(const swerve4_params_t *p, const SWERVE4_REAL
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite.
+ * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 77 (after CSE).
  */
@@ -412,7 +388,8 @@ static inline int swerve4_fk_global(const swerve4_params_t *p, const SWERVE4_REA
     result[0] = _x17*vx - _x18*vy;
     result[1] = _x17*vy + _x18*vx;
     result[2] = omega;
-    if (!swerve4_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
         return SWERVE4_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -430,14 +407,13 @@ static inline int swerve4_fk_global(const swerve4_params_t *p, const SWERVE4_REA
  * @param[in]  p  parameters
  * @param[in]  steering  steering angles of the steered wheels (4): steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] J  IK Jacobian (4 x 3, row-major)
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite.
+ * @return SWERVE4_OK (cannot fail: no division, tangent or root).
  *
  * Operations: 25 (after CSE).
  */
 static inline int swerve4_jacobian_ik(const swerve4_params_t *p, const SWERVE4_REAL steering[4], SWERVE4_REAL J[12])
 {
-    SWERVE4_REAL result[12];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
     const SWERVE4_REAL delta_front_left = p->delta_front_left;
@@ -460,24 +436,18 @@ static inline int swerve4_jacobian_ik(const swerve4_params_t *p, const SWERVE4_R
     const SWERVE4_REAL _x9 = delta_rear_right + steer_rear_right;
     const SWERVE4_REAL _x10 = SWERVE4_COS(_x9);
     const SWERVE4_REAL _x11 = SWERVE4_SIN(_x9);
-    result[0] = _x1;
-    result[1] = _x2;
-    result[2] = L*_x2 - W*_x1;
-    result[3] = _x4;
-    result[4] = _x5;
-    result[5] = L*_x5 + W*_x4;
-    result[6] = _x7;
-    result[7] = _x8;
-    result[8] = -L*_x8 - W*_x7;
-    result[9] = _x10;
-    result[10] = _x11;
-    result[11] = -L*_x11 + W*_x10;
-    if (!swerve4_priv_all_finite(result, 12)) {
-        return SWERVE4_ERR_SINGULAR;
-    }
-    for (i = 0; i < 12; ++i) {
-        J[i] = result[i];
-    }
+    J[0] = _x1;
+    J[1] = _x2;
+    J[2] = L*_x2 - W*_x1;
+    J[3] = _x4;
+    J[4] = _x5;
+    J[5] = L*_x5 + W*_x4;
+    J[6] = _x7;
+    J[7] = _x8;
+    J[8] = -L*_x8 - W*_x7;
+    J[9] = _x10;
+    J[10] = _x11;
+    J[11] = -L*_x11 + W*_x10;
     return SWERVE4_OK;
 }
 
@@ -490,7 +460,7 @@ static inline int swerve4_jacobian_ik(const swerve4_params_t *p, const SWERVE4_R
  * @param[in]  p  parameters
  * @param[in]  steering  steering angles of the steered wheels (4): steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] Jsharp  FK matrix (3 x 4, row-major)
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite.
+ * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 48 (after CSE).
  */
@@ -543,7 +513,8 @@ static inline int swerve4_jacobian_fk(const swerve4_params_t *p, const SWERVE4_R
     result[9] = _b12*_x16;
     result[10] = _b22*_x16;
     result[11] = _b32*_x16;
-    if (!swerve4_priv_all_finite(result, 12)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]) && isfinite(result[9]) && isfinite(result[10]) && isfinite(result[11]))) {
         return SWERVE4_ERR_SINGULAR;
     }
     for (i = 0; i < 12; ++i) {
@@ -562,7 +533,7 @@ static inline int swerve4_jacobian_fk(const swerve4_params_t *p, const SWERVE4_R
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite.
+ * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 53 (after CSE).
  */
@@ -624,7 +595,8 @@ static inline int swerve4_dfdq(const swerve4_params_t *p, const SWERVE4_REAL pos
     result[6] = SWERVE4_LIT(0.0);
     result[7] = SWERVE4_LIT(0.0);
     result[8] = SWERVE4_LIT(0.0);
-    if (!swerve4_priv_all_finite(result, 9)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[2]) && isfinite(result[5]))) {
         return SWERVE4_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -643,7 +615,7 @@ static inline int swerve4_dfdq(const swerve4_params_t *p, const SWERVE4_REAL pos
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] B  df/du (3 x 8, row-major)
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite.
+ * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
  * Operations: 129 (after CSE).
  */
@@ -736,7 +708,8 @@ static inline int swerve4_dfdu(const swerve4_params_t *p, const SWERVE4_REAL pos
     result[21] = _x19*_x41*v_front_right;
     result[22] = _x21*_x41*v_rear_left;
     result[23] = _x23*_x41*v_rear_right;
-    if (!swerve4_priv_all_finite(result, 24)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]) && isfinite(result[9]) && isfinite(result[10]) && isfinite(result[11]) && isfinite(result[12]) && isfinite(result[13]) && isfinite(result[14]) && isfinite(result[15]) && isfinite(result[16]) && isfinite(result[17]) && isfinite(result[18]) && isfinite(result[19]) && isfinite(result[20]) && isfinite(result[21]) && isfinite(result[22]) && isfinite(result[23]))) {
         return SWERVE4_ERR_SINGULAR;
     }
     for (i = 0; i < 24; ++i) {

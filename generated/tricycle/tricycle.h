@@ -23,7 +23,7 @@
  * code, and writes its outputs only on success:
  *   TRICYCLE_ERR_SINGULAR     a result is not finite (singular configuration);
  *   TRICYCLE_ERR_STEER_LIMIT  a steering angle exceeds the wheel's steering limit.
- * Operation count (after CSE, all functions): 128.
+ * Operation count (after CSE, all functions): 114.
  */
 #ifndef TRICYCLE_H
 #define TRICYCLE_H
@@ -93,17 +93,6 @@ static inline void tricycle_params_default(tricycle_params_t *p)
     p->delta_rear_right = TRICYCLE_LIT(0.0);
 }
 
-/* 1 if every v[i] is finite: v - v is 0 for a finite value and NaN for an infinite or NaN one
- * (IEEE arithmetic, so compilers may not fold it without -ffast-math) */
-static inline int tricycle_priv_all_finite(const TRICYCLE_REAL *v, int n)
-{
-    TRICYCLE_REAL zero = TRICYCLE_LIT(0.0);
-    int i;
-    for (i = 0; i < n; ++i) {
-        zero += v[i] - v[i];
-    }
-    return zero == TRICYCLE_LIT(0.0);
-}
 
 /**
  * @brief Inverse kinematics in the body frame.
@@ -113,8 +102,8 @@ static inline int tricycle_priv_all_finite(const TRICYCLE_REAL *v, int n)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (2): v_front [m/s], steer_front [rad]
- * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite, or TRICYCLE_ERR_STEER_LIMIT if a steering angle exceeds its limit.
- *         Fails where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+ * @return TRICYCLE_OK, or TRICYCLE_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
+ *         Note: the IK is ill-defined where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
  *
  * Operations: 24 (after CSE).
  */
@@ -139,9 +128,6 @@ static inline int tricycle_ik_local(const tricycle_params_t *p, const TRICYCLE_R
     if (TRICYCLE_FABS(result[1]) > TRICYCLE_LIT(1.3962634015954636)) {
         return TRICYCLE_ERR_STEER_LIMIT; /* steer_front */
     }
-    if (!tricycle_priv_all_finite(result, 2)) {
-        return TRICYCLE_ERR_SINGULAR;
-    }
     for (i = 0; i < 2; ++i) {
         u[i] = result[i];
     }
@@ -158,8 +144,8 @@ static inline int tricycle_ik_local(const tricycle_params_t *p, const TRICYCLE_R
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (2): v_front [m/s], steer_front [rad]
- * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite, or TRICYCLE_ERR_STEER_LIMIT if a steering angle exceeds its limit.
- *         Fails where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+ * @return TRICYCLE_OK, or TRICYCLE_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
+ *         Note: the IK is ill-defined where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
  *
  * Operations: 32 (after CSE).
  */
@@ -189,9 +175,6 @@ static inline int tricycle_ik_global(const tricycle_params_t *p, const TRICYCLE_
     if (TRICYCLE_FABS(result[1]) > TRICYCLE_LIT(1.3962634015954636)) {
         return TRICYCLE_ERR_STEER_LIMIT; /* steer_front */
     }
-    if (!tricycle_priv_all_finite(result, 2)) {
-        return TRICYCLE_ERR_SINGULAR;
-    }
     for (i = 0; i < 2; ++i) {
         u[i] = result[i];
     }
@@ -207,9 +190,9 @@ static inline int tricycle_ik_global(const tricycle_params_t *p, const TRICYCLE_
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (2): v_front [m/s], steer_front [rad]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite.
+ * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
- * Operations: 9 (after CSE).
+ * Operations: 7 (after CSE).
  */
 static inline int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_REAL u[2], TRICYCLE_REAL twist[3])
 {
@@ -220,13 +203,13 @@ static inline int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_R
     const TRICYCLE_REAL v_front = u[0];
     const TRICYCLE_REAL steer_front = u[1];
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
-    const TRICYCLE_REAL _a00 = TRICYCLE_LIT(1.0)/TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _x1 = TRICYCLE_LIT(1.0)/_a00;
+    const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
     const TRICYCLE_REAL _jsharp_2_0 = _x1*TRICYCLE_TAN(_x0)/W;
     result[0] = _x1*v_front;
     result[1] = TRICYCLE_LIT(0.0);
     result[2] = _jsharp_2_0*v_front;
-    if (!tricycle_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[2]))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -245,9 +228,9 @@ static inline int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_R
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (2): v_front [m/s], steer_front [rad]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite.
+ * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
- * Operations: 13 (after CSE).
+ * Operations: 11 (after CSE).
  */
 static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL pose_dot[3])
 {
@@ -259,8 +242,7 @@ static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_
     const TRICYCLE_REAL v_front = u[0];
     const TRICYCLE_REAL steer_front = u[1];
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
-    const TRICYCLE_REAL _a00 = TRICYCLE_LIT(1.0)/TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _x1 = TRICYCLE_LIT(1.0)/_a00;
+    const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
     const TRICYCLE_REAL _jsharp_2_0 = _x1*TRICYCLE_TAN(_x0)/W;
     const TRICYCLE_REAL vx = _x1*v_front;
     const TRICYCLE_REAL omega = _jsharp_2_0*v_front;
@@ -269,7 +251,8 @@ static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_
     result[0] = _x2*vx;
     result[1] = _x3*vx;
     result[2] = omega;
-    if (!tricycle_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[2]))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -287,28 +270,21 @@ static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_
  * @param[in]  p  parameters
  * @param[in]  steering  steering angles of the steered wheels (1): steer_front [rad]
  * @param[out] J  IK Jacobian (1 x 3, row-major)
- * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite.
+ * @return TRICYCLE_OK (cannot fail: no division, tangent or root).
  *
  * Operations: 4 (after CSE).
  */
 static inline int tricycle_jacobian_ik(const tricycle_params_t *p, const TRICYCLE_REAL steering[1], TRICYCLE_REAL J[3])
 {
-    TRICYCLE_REAL result[3];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL steer_front = steering[0];
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_SIN(_x0);
-    result[0] = TRICYCLE_COS(_x0);
-    result[1] = _x1;
-    result[2] = W*_x1;
-    if (!tricycle_priv_all_finite(result, 3)) {
-        return TRICYCLE_ERR_SINGULAR;
-    }
-    for (i = 0; i < 3; ++i) {
-        J[i] = result[i];
-    }
+    J[0] = TRICYCLE_COS(_x0);
+    J[1] = _x1;
+    J[2] = W*_x1;
     return TRICYCLE_OK;
 }
 
@@ -321,9 +297,9 @@ static inline int tricycle_jacobian_ik(const tricycle_params_t *p, const TRICYCL
  * @param[in]  p  parameters
  * @param[in]  steering  steering angles of the steered wheels (1): steer_front [rad]
  * @param[out] Jsharp  FK matrix (3 x 1, row-major)
- * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite.
+ * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
- * Operations: 7 (after CSE).
+ * Operations: 5 (after CSE).
  */
 static inline int tricycle_jacobian_fk(const tricycle_params_t *p, const TRICYCLE_REAL steering[1], TRICYCLE_REAL Jsharp[3])
 {
@@ -333,12 +309,12 @@ static inline int tricycle_jacobian_fk(const tricycle_params_t *p, const TRICYCL
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL steer_front = steering[0];
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
-    const TRICYCLE_REAL _a00 = TRICYCLE_LIT(1.0)/TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _x1 = TRICYCLE_LIT(1.0)/_a00;
+    const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
     result[0] = _x1;
     result[1] = TRICYCLE_LIT(0.0);
     result[2] = _x1*TRICYCLE_TAN(_x0)/W;
-    if (!tricycle_priv_all_finite(result, 3)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[2]))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -357,39 +333,31 @@ static inline int tricycle_jacobian_fk(const tricycle_params_t *p, const TRICYCL
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (2): v_front [m/s], steer_front [rad]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite.
+ * @return TRICYCLE_OK (cannot fail: no division, tangent or root).
  *
- * Operations: 10 (after CSE).
+ * Operations: 8 (after CSE).
  */
 static inline int tricycle_dfdq(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL A[9])
 {
-    TRICYCLE_REAL result[9];
-    int i;
+    /* cannot fail: polynomials and sines of finite inputs */
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL theta = pose[2];
     const TRICYCLE_REAL v_front = u[0];
     const TRICYCLE_REAL steer_front = u[1];
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
-    const TRICYCLE_REAL _a00 = TRICYCLE_LIT(1.0)/TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _x1 = TRICYCLE_LIT(1.0)/_a00;
+    const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
     const TRICYCLE_REAL vx = _x1*v_front;
     const TRICYCLE_REAL _x2 = TRICYCLE_SIN(theta);
     const TRICYCLE_REAL _x3 = TRICYCLE_COS(theta);
-    result[0] = TRICYCLE_LIT(0.0);
-    result[1] = TRICYCLE_LIT(0.0);
-    result[2] = -_x2*vx;
-    result[3] = TRICYCLE_LIT(0.0);
-    result[4] = TRICYCLE_LIT(0.0);
-    result[5] = _x3*vx;
-    result[6] = TRICYCLE_LIT(0.0);
-    result[7] = TRICYCLE_LIT(0.0);
-    result[8] = TRICYCLE_LIT(0.0);
-    if (!tricycle_priv_all_finite(result, 9)) {
-        return TRICYCLE_ERR_SINGULAR;
-    }
-    for (i = 0; i < 9; ++i) {
-        A[i] = result[i];
-    }
+    A[0] = TRICYCLE_LIT(0.0);
+    A[1] = TRICYCLE_LIT(0.0);
+    A[2] = -_x2*vx;
+    A[3] = TRICYCLE_LIT(0.0);
+    A[4] = TRICYCLE_LIT(0.0);
+    A[5] = _x3*vx;
+    A[6] = TRICYCLE_LIT(0.0);
+    A[7] = TRICYCLE_LIT(0.0);
+    A[8] = TRICYCLE_LIT(0.0);
     return TRICYCLE_OK;
 }
 
@@ -403,9 +371,9 @@ static inline int tricycle_dfdq(const tricycle_params_t *p, const TRICYCLE_REAL 
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (2): v_front [m/s], steer_front [rad]
  * @param[out] B  df/du (3 x 2, row-major)
- * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite.
+ * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
  *
- * Operations: 29 (after CSE).
+ * Operations: 23 (after CSE).
  */
 static inline int tricycle_dfdu(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL B[6])
 {
@@ -418,22 +386,21 @@ static inline int tricycle_dfdu(const tricycle_params_t *p, const TRICYCLE_REAL 
     const TRICYCLE_REAL steer_front = u[1];
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _x2 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _x2 = TRICYCLE_SIN(_x0);
+    const TRICYCLE_REAL _x3 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _x4 = _x2*v_front;
     const TRICYCLE_REAL _x5 = TRICYCLE_SIN(theta);
     const TRICYCLE_REAL _x6 = TRICYCLE_TAN(_x0);
     const TRICYCLE_REAL _x7 = TRICYCLE_LIT(1.0)/W;
-    const TRICYCLE_REAL _a00 = TRICYCLE_LIT(1.0)/_x1;
-    const TRICYCLE_REAL _da00_dsteer_front = TRICYCLE_SIN(_x0)/(_x1*_x1);
-    const TRICYCLE_REAL _x3 = TRICYCLE_LIT(1.0)/_a00;
-    const TRICYCLE_REAL _x4 = _da00_dsteer_front*v_front/(_a00*_a00);
-    const TRICYCLE_REAL _x8 = _x3*_x7;
-    result[0] = _x2*_x3;
-    result[1] = -_x2*_x4;
-    result[2] = _x3*_x5;
+    const TRICYCLE_REAL _x8 = _x1*_x7;
+    result[0] = _x1*_x3;
+    result[1] = -_x3*_x4;
+    result[2] = _x1*_x5;
     result[3] = -_x4*_x5;
     result[4] = _x6*_x8;
     result[5] = -_x4*_x6*_x7 + _x8*v_front*((_x6*_x6) + TRICYCLE_LIT(1.0));
-    if (!tricycle_priv_all_finite(result, 6)) {
+    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    if (!(isfinite(result[4]) && isfinite(result[5]))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     for (i = 0; i < 6; ++i) {

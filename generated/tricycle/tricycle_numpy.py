@@ -22,7 +22,7 @@ Parameters (defaults are the description's nominal values, SI units):
 
 Every function broadcasts over leading batch dimensions; ``params`` is a dict whose missing
 keys take the defaults and whose values may be arrays (they broadcast with the inputs).
-Parameter-only work is done once per call. Operation count (after CSE): 143.
+Parameter-only work is done once per call. Operation count (after CSE): 129.
 """
 
 import numpy as np
@@ -157,7 +157,7 @@ def fk_local(u, params=None):
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
 
-    Operations: 10 (after CSE).
+    Operations: 8 (after CSE).
     """
     p = _params(params)
     W = p["W"]
@@ -165,8 +165,7 @@ def fk_local(u, params=None):
     u = _array(u, 2, "u")
     steer_front = u[..., 1]
     _x0 = delta_front + steer_front
-    _a00 = 1/np.cos(_x0)
-    _x1 = 1/_a00
+    _x1 = np.cos(_x0)
     Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
     return _matvec(Jsharp, u[..., 0:1])
 
@@ -182,7 +181,7 @@ def fk_global(pose, u, params=None):
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
 
-    Operations: 18 (after CSE).
+    Operations: 16 (after CSE).
     """
     p = _params(params)
     W = p["W"]
@@ -192,8 +191,7 @@ def fk_global(pose, u, params=None):
     u = _array(u, 2, "u")
     steer_front = u[..., 1]
     _x0 = delta_front + steer_front
-    _a00 = 1/np.cos(_x0)
-    _x1 = 1/_a00
+    _x1 = np.cos(_x0)
     Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
     _product = _matvec(Jsharp, u[..., 0:1])
     vx = _product[..., 0]
@@ -236,7 +234,7 @@ def jacobian_fk(steering, params=None):
     Returns:
         (..., 3, 1) FK matrix
 
-    Operations: 7 (after CSE).
+    Operations: 5 (after CSE).
     """
     p = _params(params)
     W = p["W"]
@@ -244,8 +242,7 @@ def jacobian_fk(steering, params=None):
     steering = _array(steering, 1, "steering")
     steer_front = steering[..., 0]
     _x0 = delta_front + steer_front
-    _a00 = 1/np.cos(_x0)
-    _x1 = 1/_a00
+    _x1 = np.cos(_x0)
     return _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1), steering[..., 0])
 
 
@@ -260,7 +257,7 @@ def dfdq(pose, u, params=None):
     Returns:
         (..., 3, 3) df/dq
 
-    Operations: 19 (after CSE).
+    Operations: 17 (after CSE).
     """
     p = _params(params)
     W = p["W"]
@@ -270,8 +267,7 @@ def dfdq(pose, u, params=None):
     u = _array(u, 2, "u")
     steer_front = u[..., 1]
     _x0 = delta_front + steer_front
-    _a00 = 1/np.cos(_x0)
-    _x1 = 1/_a00
+    _x1 = np.cos(_x0)
     Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
     _product = _matvec(Jsharp, u[..., 0:1])
     vx = _product[..., 0]
@@ -293,7 +289,7 @@ def dfdu(pose, u, params=None):
     Returns:
         (..., 3, 2) df/du
 
-    Operations: 29 (after CSE).
+    Operations: 23 (after CSE).
     """
     p = _params(params)
     W = p["W"]
@@ -305,13 +301,11 @@ def dfdu(pose, u, params=None):
     steer_front = u[..., 1]
     _x0 = delta_front + steer_front
     _x1 = np.cos(_x0)
-    _x2 = np.cos(theta)
+    _x2 = np.sin(_x0)
+    _x3 = np.cos(theta)
+    _x4 = _x2*v_front
     _x5 = np.sin(theta)
     _x6 = np.tan(_x0)
     _x7 = 1/W
-    _a00 = 1/_x1
-    _da00_dsteer_front = np.sin(_x0)/_x1**2
-    _x3 = 1/_a00
-    _x4 = _da00_dsteer_front*v_front/_a00**2
-    _x8 = _x3*_x7
-    return _assemble((_x2*_x3, -_x2*_x4, _x3*_x5, -_x4*_x5, _x6*_x8, -_x4*_x6*_x7 + _x8*v_front*(_x6**2 + 1),), (3, 2), pose[..., 0], u[..., 0])
+    _x8 = _x1*_x7
+    return _assemble((_x1*_x3, -_x3*_x4, _x1*_x5, -_x4*_x5, _x6*_x8, -_x4*_x6*_x7 + _x8*v_front*(_x6**2 + 1),), (3, 2), pose[..., 0], u[..., 0])

@@ -74,7 +74,11 @@ def inverse(m: Staged, namer: TermNamer, stem: str = "") -> Staged:
         raise ValueError(f"inverse() handles square matrices up to 3x3, got {a.shape}")
     terms: list[Term] = []
     if n == 1:
-        return m.then(sp.Matrix([[1 / a[0, 0]]]))
+        entry = a[0, 0]
+        definition = m.term_map().get(entry)
+        if definition is not None and definition.is_Pow and definition.exp == -1:
+            return m.then(sp.Matrix([[definition.base]]))  # 1/(1/c) = c: no division
+        return m.then(sp.Matrix([[1 / entry]]))
     if n == 2:
         cof = sp.Matrix([[a[1, 1], -a[1, 0]], [-a[0, 1], a[0, 0]]])
     else:

@@ -35,6 +35,7 @@ class _CFunction:
     ops: int
     can_fail: str
     steer_checks: list[dict]  # index in result, limit literal, wheel
+    finite_checks: list[int]  # results that can be non-finite (division, tan, root)
 
 
 def _body(fn: LoweredFunction, printer: CCodePrinter) -> tuple[list[str], int]:
@@ -103,14 +104,38 @@ def _body(fn: LoweredFunction, printer: CCodePrinter) -> tuple[list[str], int]:
     lines += [f"const {real} {sym.name} = {printer.doprint(expr)};" for sym, expr in kept]
     lines += [f"result[{k}] = {printer.doprint(e)};" for k, e in enumerate(results)]
     ops = sum(count_ops(e) for _, e in kept) + sum(count_ops(e) for e in results)
-    return lines, ops
+    return lines, ops, _may_be_nonfinite(kept, results)
+
+
+def _unsafe(expr: sp.Expr, unsafe_symbols: set[sp.Symbol]) -> bool:
+    """Whether ``expr`` can be infinite or NaN for finite inputs: it divides, takes a tangent,
+    a root or a non-integer power, or reads a local that does."""
+    if expr.free_symbols & unsafe_symbols:
+        return True
+    for node in sp.preorder_traversal(expr):
+        if isinstance(node, sp.tan):
+            return True
+        if node.is_Pow and not (node.exp.is_Integer and node.exp > 0):
+            return True
+    return False
+
+
+def _may_be_nonfinite(kept: list[tuple[sp.Symbol, sp.Expr]], results: list[sp.Expr]
+                      ) -> list[int]:
+    """Indices of the results that need a finiteness check (polynomials and sines of finite
+    inputs cannot overflow in practice; constants never fail)."""
+    unsafe: set[sp.Symbol] = set()
+    for sym, expr in kept:
+        if _unsafe(expr, unsafe):
+            unsafe.add(sym)
+    return [k for k, e in enumerate(results) if _unsafe(e, unsafe)]
 
 
 def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]:
     out = []
     limits = {w.steer: w.steer_limit for w in model.robot.steered if w.steer_limit is not None}
     for fn in lowered_functions(model):
-        lines, ops = _body(fn, printer)
+        lines, ops, checked = _body(fn, printer)
         spec = fn.spec
         arguments = []
         for arg in spec.arguments:
@@ -138,6 +163,7 @@ def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]
                     "components": [f"{c} [{u}]" for c, u in
                                    zip(spec.output.components, spec.output.units)]},
             lines=lines, size=size, ops=ops, can_fail=spec.can_fail, steer_checks=checks,
+            finite_checks=checked,
         ))
     return out
 
