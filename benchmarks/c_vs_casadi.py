@@ -24,6 +24,7 @@ from symkin.verify.reference import call_args, draw_samples
 CFLAGS = ["-O2", "-std=c99"]
 SETS = 256
 CALLS = 200_000
+ROUNDS = 10
 _ARITHMETIC_EXCLUDED = {ca.OP_INPUT, ca.OP_OUTPUT, ca.OP_CONST, ca.OP_PARAMETER}
 
 
@@ -106,17 +107,20 @@ def _timing_program(model: KinematicModel, specs: list[FunctionSpec], real: str)
     for spec in specs:
         size = int(np.prod(spec.output.shape))
         ours_args = "".join(f", {spec.name}_a{k}[i % {SETS}]" for k in range(len(spec.arguments)))
+        # rounds alternate between the two implementations; the best round of each counts
         lines += [
             "    {",
-            f"        {real} out[{size}]; double t0, t1, t2;",
+            f"        {real} out[{size}]; double t0, best_ours = 1e300, best_ca = 1e300; int r;",
             "        const casadi_real *arg[8]; casadi_real *res[1];",
+            f"        for (r = 0; r < {ROUNDS}; ++r) {{",
             "        t0 = now();",
-            f"        for (i = 0; i < {CALLS}; ++i) {{",
+            f"        for (i = 0; i < {CALLS // ROUNDS}; ++i) {{",
             f"            {name}_{spec.name}(&ps[i % {SETS}]{ours_args}, out);",
             f"            sink += out[i % {size}];",
             "        }",
-            "        t1 = now();",
-            f"        for (i = 0; i < {CALLS}; ++i) {{",
+            "        t0 = now() - t0; if (t0 < best_ours) best_ours = t0;",
+            "        t0 = now();",
+            f"        for (i = 0; i < {CALLS // ROUNDS}; ++i) {{",
         ]
         lines += [f"            arg[{k}] = {spec.name}_a{k}[i % {SETS}];"
                   for k in range(len(spec.arguments))]
@@ -126,9 +130,10 @@ def _timing_program(model: KinematicModel, specs: list[FunctionSpec], real: str)
             f"            ca_{spec.name}(arg, res, iw, w, 0);",
             f"            sink += out[i % {size}];",
             "        }",
-            "        t2 = now();",
-            f'        printf("{spec.name} %.2f %.2f\\n", (t1 - t0) / {CALLS}.0,'
-            f" (t2 - t1) / {CALLS}.0);",
+            "        t0 = now() - t0; if (t0 < best_ca) best_ca = t0;",
+            "        }",
+            f'        printf("{spec.name} %.2f %.2f\\n", best_ours / {CALLS // ROUNDS}.0,'
+            f" best_ca / {CALLS // ROUNDS}.0);",
             "    }",
         ]
     lines += ['    (void)j; printf("sink %g\\n", (double)sink);', "    return 0;", "}"]

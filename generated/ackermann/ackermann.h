@@ -230,8 +230,8 @@ static inline int ackermann_fk_local(const ackermann_params_t *p, const ACKERMAN
     result[0] = _x4*v_rear_left + _x4*v_rear_right;
     result[1] = ACKERMANN_LIT(0.0);
     result[2] = _x5*v_rear_left + _x5*v_rear_right;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x2) && isfinite(_x4))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -280,8 +280,8 @@ static inline int ackermann_fk_global(const ackermann_params_t *p, const ACKERMA
     result[0] = _x6*vx;
     result[1] = _x7*vx;
     result[2] = omega;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x2) && isfinite(_x4))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -357,8 +357,8 @@ static inline int ackermann_jacobian_fk(const ackermann_params_t *p, const ACKER
     result[3] = ACKERMANN_LIT(0.0);
     result[4] = _x5;
     result[5] = _x5;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[4]) && isfinite(result[5]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x2) && isfinite(_x4))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     for (i = 0; i < 6; ++i) {
@@ -411,8 +411,8 @@ static inline int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_RE
     result[6] = ACKERMANN_LIT(0.0);
     result[7] = ACKERMANN_LIT(0.0);
     result[8] = ACKERMANN_LIT(0.0);
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[2]) && isfinite(result[5]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x2) && isfinite(_x4))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -479,8 +479,8 @@ static inline int ackermann_dfdu(const ackermann_params_t *p, const ACKERMANN_RE
     result[6] = _x20;
     result[7] = _x20;
     result[8] = _x14*_x5 + _x15*_x5 + _x21*v_rear_left + _x21*v_rear_right;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x3) && isfinite(_x4) && isfinite(_x9) && isfinite(_x13))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {

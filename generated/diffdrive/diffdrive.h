@@ -199,8 +199,8 @@ static inline int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIV
     result[0] = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
     result[1] = DIFFDRIVE_LIT(0.0);
     result[2] = _jsharp_2_0*v_left + _jsharp_2_1*v_right;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x3))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -251,8 +251,8 @@ static inline int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRI
     result[0] = _x4*vx;
     result[1] = _x5*vx;
     result[2] = omega;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x3))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -323,8 +323,8 @@ static inline int diffdrive_jacobian_fk(const diffdrive_params_t *p, DIFFDRIVE_R
     result[3] = DIFFDRIVE_LIT(0.0);
     result[4] = -_x2*_x3;
     result[5] = _x0*_x3;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[4]) && isfinite(result[5]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x3))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     for (i = 0; i < 6; ++i) {
@@ -378,8 +378,8 @@ static inline int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_RE
     result[6] = DIFFDRIVE_LIT(0.0);
     result[7] = DIFFDRIVE_LIT(0.0);
     result[8] = DIFFDRIVE_LIT(0.0);
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[2]) && isfinite(result[5]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x3))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -426,8 +426,8 @@ static inline int diffdrive_dfdu(const diffdrive_params_t *p, const DIFFDRIVE_RE
     result[3] = -_a01*_x5;
     result[4] = -_x2*_x3;
     result[5] = _x0*_x3;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x3))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     for (i = 0; i < 6; ++i) {

@@ -289,8 +289,8 @@ static inline int mecanum_fk_local(const mecanum_params_t *p, const MECANUM_REAL
     result[0] = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
     result[1] = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
     result[2] = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x8))) {
         return MECANUM_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -388,8 +388,8 @@ static inline int mecanum_fk_global(const mecanum_params_t *p, const MECANUM_REA
     result[0] = _x15*vx - _x16*vy;
     result[1] = _x15*vy + _x16*vx;
     result[2] = omega;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x8))) {
         return MECANUM_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -524,8 +524,8 @@ static inline int mecanum_jacobian_fk(const mecanum_params_t *p, MECANUM_REAL Js
     result[9] = _j10*_x11 + _j11*_x13 + _j12*_x14;
     result[10] = _j20*_x11 + _j21*_x13 + _j22*_x14;
     result[11] = _j30*_x11 + _j31*_x13 + _j32*_x14;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]) && isfinite(result[9]) && isfinite(result[10]) && isfinite(result[11]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x8))) {
         return MECANUM_ERR_SINGULAR;
     }
     for (i = 0; i < 12; ++i) {
@@ -622,8 +622,8 @@ static inline int mecanum_dfdq(const mecanum_params_t *p, const MECANUM_REAL pos
     result[6] = MECANUM_LIT(0.0);
     result[7] = MECANUM_LIT(0.0);
     result[8] = MECANUM_LIT(0.0);
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[2]) && isfinite(result[5]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x8))) {
         return MECANUM_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -726,8 +726,8 @@ static inline int mecanum_dfdu(const mecanum_params_t *p, const MECANUM_REAL pos
     result[9] = _c02*_x16 + _c12*_x17 + _c22*_x18;
     result[10] = _c02*_x21 + _c12*_x22 + _c22*_x23;
     result[11] = _c02*_x26 + _c12*_x27 + _c22*_x28;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]) && isfinite(result[9]) && isfinite(result[10]) && isfinite(result[11]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x9))) {
         return MECANUM_ERR_SINGULAR;
     }
     for (i = 0; i < 12; ++i) {

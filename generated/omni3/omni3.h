@@ -133,8 +133,8 @@ static inline int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist
     result[0] = _j_0_0*vx + _j_0_2*omega + _x0*vy;
     result[1] = _j_1_2*omega + _x4*vx + _x5*vy;
     result[2] = _j_2_2*omega + _x10*vy + _x9*vx;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[1]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x4) && isfinite(_x5) && isfinite(_x9) && isfinite(_x10) && isfinite(_j_1_2) && isfinite(_j_2_2))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -190,8 +190,8 @@ static inline int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose
     result[0] = _j_0_0*vx + _j_0_2*thetadot + _x2*vy;
     result[1] = _j_1_2*thetadot + _x6*vx + _x7*vy;
     result[2] = _j_2_2*thetadot + _x11*vx + _x12*vy;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[1]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x6) && isfinite(_x7) && isfinite(_x11) && isfinite(_x12) && isfinite(_j_1_2) && isfinite(_j_2_2))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -262,8 +262,8 @@ static inline int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3],
     result[0] = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3;
     result[1] = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3;
     result[2] = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -341,8 +341,8 @@ static inline int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose
     result[0] = -_x10*vy + _x9*vx;
     result[1] = _x10*vx + _x9*vy;
     result[2] = omega;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -390,8 +390,8 @@ static inline int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
     result[6] = _x9;
     result[7] = _x10;
     result[8] = OMNI3_LIT(0.8660254037844386)*L*_x9 - _x10*_x6;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x4) && isfinite(_x5) && isfinite(_x9) && isfinite(_x10) && isfinite(result[5]) && isfinite(result[8]))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -455,8 +455,8 @@ static inline int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9
     result[6] = _c02*_x8;
     result[7] = _c12*_x8;
     result[8] = _c22*_x8;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -534,8 +534,8 @@ static inline int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], 
     result[6] = OMNI3_LIT(0.0);
     result[7] = OMNI3_LIT(0.0);
     result[8] = OMNI3_LIT(0.0);
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[2]) && isfinite(result[5]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -605,8 +605,8 @@ static inline int omni3_dfdu(const omni3_params_t *p, const OMNI3_REAL pose[3], 
     result[6] = _c02*_x8;
     result[7] = _c12*_x8;
     result[8] = _c22*_x8;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
         return OMNI3_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {

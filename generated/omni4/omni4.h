@@ -266,8 +266,8 @@ static inline int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4],
     result[0] = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3 + _jsharp_0_3*v_w4;
     result[1] = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
     result[2] = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3 + _jsharp_2_3*v_w4;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x4))) {
         return OMNI4_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -358,8 +358,8 @@ static inline int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose
     result[0] = _x11*vx - _x12*vy;
     result[1] = _x11*vy + _x12*vx;
     result[2] = omega;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x4))) {
         return OMNI4_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -474,8 +474,8 @@ static inline int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[1
     result[9] = _j10*_x7 + _j11*_x9 + _j12*_x10;
     result[10] = _j20*_x7 + _j21*_x9 + _j22*_x10;
     result[11] = _j31*_x9 + _j32*_x10 + _x3*_x7;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]) && isfinite(result[9]) && isfinite(result[10]) && isfinite(result[11]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x4))) {
         return OMNI4_ERR_SINGULAR;
     }
     for (i = 0; i < 12; ++i) {
@@ -565,8 +565,8 @@ static inline int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     result[6] = OMNI4_LIT(0.0);
     result[7] = OMNI4_LIT(0.0);
     result[8] = OMNI4_LIT(0.0);
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[2]) && isfinite(result[5]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x4))) {
         return OMNI4_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -662,8 +662,8 @@ static inline int omni4_dfdu(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     result[9] = _c02*_x12 + _c12*_x13 + _c22*_x14;
     result[10] = _c02*_x17 + _c12*_x18 + _c22*_x19;
     result[11] = _c02*_x22 + _c12*_x23 + _c22*_x24;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]) && isfinite(result[9]) && isfinite(result[10]) && isfinite(result[11]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x5))) {
         return OMNI4_ERR_SINGULAR;
     }
     for (i = 0; i < 12; ++i) {

@@ -302,8 +302,8 @@ static inline int swerve4_fk_local(const swerve4_params_t *p, const SWERVE4_REAL
     result[0] = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
     result[1] = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
     result[2] = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x13))) {
         return SWERVE4_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -388,8 +388,8 @@ static inline int swerve4_fk_global(const swerve4_params_t *p, const SWERVE4_REA
     result[0] = _x17*vx - _x18*vy;
     result[1] = _x17*vy + _x18*vx;
     result[2] = omega;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x13))) {
         return SWERVE4_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -513,8 +513,8 @@ static inline int swerve4_jacobian_fk(const swerve4_params_t *p, const SWERVE4_R
     result[9] = _b12*_x16;
     result[10] = _b22*_x16;
     result[11] = _b32*_x16;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]) && isfinite(result[9]) && isfinite(result[10]) && isfinite(result[11]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x13))) {
         return SWERVE4_ERR_SINGULAR;
     }
     for (i = 0; i < 12; ++i) {
@@ -595,8 +595,8 @@ static inline int swerve4_dfdq(const swerve4_params_t *p, const SWERVE4_REAL pos
     result[6] = SWERVE4_LIT(0.0);
     result[7] = SWERVE4_LIT(0.0);
     result[8] = SWERVE4_LIT(0.0);
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[2]) && isfinite(result[5]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x13))) {
         return SWERVE4_ERR_SINGULAR;
     }
     for (i = 0; i < 9; ++i) {
@@ -708,8 +708,8 @@ static inline int swerve4_dfdu(const swerve4_params_t *p, const SWERVE4_REAL pos
     result[21] = _x19*_x41*v_front_right;
     result[22] = _x21*_x41*v_rear_left;
     result[23] = _x23*_x41*v_rear_right;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[0]) && isfinite(result[1]) && isfinite(result[2]) && isfinite(result[3]) && isfinite(result[4]) && isfinite(result[5]) && isfinite(result[6]) && isfinite(result[7]) && isfinite(result[8]) && isfinite(result[9]) && isfinite(result[10]) && isfinite(result[11]) && isfinite(result[12]) && isfinite(result[13]) && isfinite(result[14]) && isfinite(result[15]) && isfinite(result[16]) && isfinite(result[17]) && isfinite(result[18]) && isfinite(result[19]) && isfinite(result[20]) && isfinite(result[21]) && isfinite(result[22]) && isfinite(result[23]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x25))) {
         return SWERVE4_ERR_SINGULAR;
     }
     for (i = 0; i < 24; ++i) {

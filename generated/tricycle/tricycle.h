@@ -208,8 +208,8 @@ static inline int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_R
     result[0] = _x1*v_front;
     result[1] = TRICYCLE_LIT(0.0);
     result[2] = _jsharp_2_0*v_front;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_jsharp_2_0))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -251,8 +251,8 @@ static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_
     result[0] = _x2*vx;
     result[1] = _x3*vx;
     result[2] = omega;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[2]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_jsharp_2_0))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     for (i = 0; i < 3; ++i) {
@@ -313,7 +313,7 @@ static inline int tricycle_jacobian_fk(const tricycle_params_t *p, const TRICYCL
     result[0] = _x1;
     result[1] = TRICYCLE_LIT(0.0);
     result[2] = _x1*TRICYCLE_TAN(_x0)/W;
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(result[2]))) {
         return TRICYCLE_ERR_SINGULAR;
     }
@@ -399,8 +399,8 @@ static inline int tricycle_dfdu(const tricycle_params_t *p, const TRICYCLE_REAL 
     result[3] = -_x4*_x5;
     result[4] = _x6*_x8;
     result[5] = -_x4*_x6*_x7 + _x8*v_front*((_x6*_x6) + TRICYCLE_LIT(1.0));
-    /* only these entries divide (or take a tangent): the others are finite for finite inputs */
-    if (!(isfinite(result[4]) && isfinite(result[5]))) {
+    /* the values that divide (or take a tangent); sums and products of finite values are finite */
+    if (!(isfinite(_x6) && isfinite(_x7))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     for (i = 0; i < 6; ++i) {

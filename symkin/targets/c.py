@@ -35,7 +35,7 @@ class _CFunction:
     ops: int
     can_fail: str
     steer_checks: list[dict]  # index in result, limit literal, wheel
-    finite_checks: list[int]  # results that can be non-finite (division, tan, root)
+    finite_checks: list[str]  # locals and results that can be non-finite (they divide)
 
 
 def _body(fn: LoweredFunction, printer: CCodePrinter) -> tuple[list[str], int]:
@@ -107,11 +107,9 @@ def _body(fn: LoweredFunction, printer: CCodePrinter) -> tuple[list[str], int]:
     return lines, ops, _may_be_nonfinite(kept, results)
 
 
-def _unsafe(expr: sp.Expr, unsafe_symbols: set[sp.Symbol]) -> bool:
-    """Whether ``expr`` can be infinite or NaN for finite inputs: it divides, takes a tangent,
-    a root or a non-integer power, or reads a local that does."""
-    if expr.free_symbols & unsafe_symbols:
-        return True
+def _divides(expr: sp.Expr) -> bool:
+    """Whether ``expr`` itself divides, takes a tangent, a root or a non-integer power: the
+    operations that can turn finite inputs into an infinity or NaN."""
     for node in sp.preorder_traversal(expr):
         if isinstance(node, sp.tan):
             return True
@@ -121,14 +119,12 @@ def _unsafe(expr: sp.Expr, unsafe_symbols: set[sp.Symbol]) -> bool:
 
 
 def _may_be_nonfinite(kept: list[tuple[sp.Symbol, sp.Expr]], results: list[sp.Expr]
-                      ) -> list[int]:
-    """Indices of the results that need a finiteness check (polynomials and sines of finite
-    inputs cannot overflow in practice; constants never fail)."""
-    unsafe: set[sp.Symbol] = set()
-    for sym, expr in kept:
-        if _unsafe(expr, unsafe):
-            unsafe.add(sym)
-    return [k for k, e in enumerate(results) if _unsafe(e, unsafe)]
+                      ) -> list[str]:
+    """The values to test with isfinite(): every local or result that itself divides (the
+    rest are sums and products of finite values). Constants and polynomials never fail."""
+    checks = [sym.name for sym, expr in kept if _divides(expr)]
+    checks += [f"result[{k}]" for k, e in enumerate(results) if _divides(e)]
+    return checks
 
 
 def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]:
