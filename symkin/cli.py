@@ -83,10 +83,9 @@ def _cmd_show(args: argparse.Namespace) -> int:
     if args.misaligned:
         print(_pretty("J", model.J))
         print("J# through named terms:")
-        plain = {t.symbol: sp.Symbol(t.symbol.name[1:]) for t in model.jsharp.terms}
         for term in model.jsharp.terms:
-            print(f"  {plain[term.symbol]} = {sp.sstr(term.expr.xreplace(plain))}")
-        print(_pretty("J#", model.jsharp.value.xreplace(plain)))
+            print(f"  {term.symbol} = {sp.sstr(term.expr)}")
+        print(_pretty("J#", model.jsharp.value))
     else:
         print(_pretty("J", model.nominal("J")))
         if model.sigma is not None:
@@ -177,6 +176,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--generated", metavar="DIR",
                    help="check the files in DIR/<robot>/ instead of freshly rendered ones")
+    p.add_argument("--wheel-speed", choices=WHEEL_SPEEDS, default="tangential",
+                   help="the wheel-speed convention the files were generated with")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(func=_cmd_check)
     return parser
@@ -192,6 +193,10 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # output piped into `head`: stop quietly
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
+    except OSError as exc:  # an output folder that is a file, read-only, full disk, ...
+        where = exc.filename or ""
+        print(f"symkin: error: {where}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("symkin: interrupted", file=sys.stderr)
         return 130

@@ -31,7 +31,7 @@ def test_show_prints_the_model(capsys):
     assert code == 0
     assert "type (2,0)" in out and "J# =" in out and "v_left [m/s]" in out
     code, out, _ = run(capsys, "show", "mecanum", "--misaligned")
-    assert code == 0 and "g00 = j00**2 + j10**2" in out and "sin(delta_front_left)" in out
+    assert code == 0 and "_g00 = _j00**2 + _j10**2" in out and "sin(delta_front_left)" in out
 
 
 def test_derive_writes_every_target_into_robot_folder(capsys, tmp_path):
@@ -121,3 +121,35 @@ def test_check_fails_naming_function_and_target_when_a_target_is_broken(capsys, 
     failing = [line for line in out.splitlines() if line.rstrip().endswith("FAIL")]
     assert any(line.split()[0] == "fk_global" and line.split()[1] == "numpy"
                for line in failing)
+
+
+def test_environment_errors_are_one_line_too(capsys, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    code, _, err = run(capsys, "derive", "diffdrive", "--emit", "numpy", "--out", str(blocker),
+                       "-q")
+    assert code == 2 and err.count("\n") == 1 and str(blocker) in err
+    (tmp_path / "gen" / "diffdrive").mkdir(parents=True)
+    code, _, err = run(capsys, "check", "diffdrive", "--generated", str(tmp_path / "gen"), "-q")
+    assert code == 2 and "no generated NumPy module" in err
+
+
+def test_steered_wheel_on_the_fixed_axle_is_refused_cleanly(capsys, tmp_path):
+    from symkin.description import preset_path
+
+    path = tmp_path / "odd.toml"
+    path.write_text(preset_path("tricycle").read_text().replace('\nx = "W"', "\nx = 0"))
+    code, _, err = run(capsys, "derive", str(path), "-q")
+    assert code == 2 and "no regular parametrisation" in err
+
+
+def test_generated_code_names_the_description_file_not_the_typed_path(capsys, tmp_path):
+    from symkin.description import preset_path
+
+    path = tmp_path / "sub" / "mybot.toml"
+    path.parent.mkdir()
+    path.write_text(preset_path("diffdrive").read_text().replace('name = "diffdrive"',
+                                                                 'name = "mybot"'))
+    run(capsys, "derive", str(path), "--emit", "numpy,c", "--out", str(tmp_path / "o"), "-q")
+    text = (tmp_path / "o" / "mybot" / "mybot_numpy.py").read_text()
+    assert "Generated from mybot.toml" in text and str(tmp_path) not in text

@@ -104,7 +104,7 @@ static inline void ackermann_params_default(ackermann_params_t *p)
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
  * @return ACKERMANN_OK, or ACKERMANN_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
- *         Note: the IK is ill-defined where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+ *         Note: the IK is ill-defined where the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
  *
  * Operations: 35 (after CSE).
  */
@@ -153,7 +153,7 @@ static inline int ackermann_ik_local(const ackermann_params_t *p, const ACKERMAN
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
  * @return ACKERMANN_OK, or ACKERMANN_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
- *         Note: the IK is ill-defined where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+ *         Note: the IK is ill-defined where the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
  *
  * Operations: 43 (after CSE).
  */

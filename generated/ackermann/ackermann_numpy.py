@@ -41,6 +41,7 @@ INPUT_NAMES = ('v_rear_left', 'v_rear_right', 'steer')
 INPUT_UNITS = ('m/s', 'm/s', 'rad')
 N_INPUTS = 3
 STEER_NAMES = ('steer',)
+STEER_LIMITS = {'steer': 0.6981317007977318}  # rad; None: unlimited
 
 
 def _params(params):
@@ -49,7 +50,9 @@ def _params(params):
     unknown = sorted(set(params) - set(DEFAULT_PARAMS))
     if unknown:
         raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
-    return {**DEFAULT_PARAMS, **params}
+    given = {k: v if hasattr(v, "__array_function__") else np.asarray(v, dtype=float)
+             for k, v in params.items()}
+    return {**DEFAULT_PARAMS, **given}
 
 
 def _array(value, size, name):
@@ -88,7 +91,7 @@ def ik_local(twist, params=None):
     Returns:
         (..., 3) inputs: [v_rear_left m/s, v_rear_right m/s, steer rad]
 
-    Undefined (NaN or inf) where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+    Note: the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
 
     Operations: 35 (after CSE).
     """
@@ -110,7 +113,7 @@ def ik_local(twist, params=None):
     _x5 = np.cos(delta_rear_right)
     _vpar_front = _x0*vx + _x1*_x2 + _x1*vy
     _vperp_front = _x0*_x2 + _x0*vy - _x1*vx
-    _sign_front = 2*(np.select([np.less(_vpar_front, 0),True], [0,1], default=np.nan)) - 1
+    _sign_front = 2*np.where(_vpar_front >= 0, 1.0, 0.0) - 1
     _steer_front = np.arctan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
     return _assemble((-_x3*_x4 + _x3*vx + vy*np.sin(delta_rear_left), _x4*_x5 + _x5*vx + vy*np.sin(delta_rear_right), _steer_front,), (3,), twist[..., 0])
 
@@ -126,7 +129,7 @@ def ik_global(pose, pose_dot, params=None):
     Returns:
         (..., 3) inputs: [v_rear_left m/s, v_rear_right m/s, steer rad]
 
-    Undefined (NaN or inf) where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+    Note: the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
 
     Operations: 43 (after CSE).
     """
@@ -155,7 +158,7 @@ def ik_global(pose, pose_dot, params=None):
     _x6 = (1/2)*L*_omega_body
     _vpar_front = _vx_body*_x2 + _vy_body*_x3 + _x3*_x4
     _vperp_front = -_vx_body*_x3 + _vy_body*_x2 + _x2*_x4
-    _sign_front = 2*(np.select([np.less(_vpar_front, 0),True], [0,1], default=np.nan)) - 1
+    _sign_front = 2*np.where(_vpar_front >= 0, 1.0, 0.0) - 1
     _steer_front = np.arctan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
     return _assemble((_vx_body*_x5 + _vy_body*np.sin(delta_rear_left) - _x5*_x6, _vx_body*_x7 + _vy_body*np.sin(delta_rear_right) + _x6*_x7, _steer_front,), (3,), pose[..., 0], pose_dot[..., 0])
 
@@ -229,7 +232,7 @@ def fk_global(pose, u, params=None):
     return _assemble((_x6*vx - _x7*vy, _x6*vy + _x7*vx, omega,), (3,), pose[..., 0], u[..., 0])
 
 
-def jacobian_ik(steering, params=None):
+def jacobian_ik(params=None, steering=None):
     r"""IK Jacobian (wheel speeds per body twist): J.
 
     Args:
@@ -245,6 +248,8 @@ def jacobian_ik(steering, params=None):
     L = p["L"]
     delta_rear_left = p["delta_rear_left"]
     delta_rear_right = p["delta_rear_right"]
+    if steering is None:
+        raise TypeError("jacobian_ik() needs steering= for this robot")
     steering = _array(steering, 1, "steering")
     _x0 = np.cos(delta_rear_left)
     _x1 = (1/2)*L
@@ -252,7 +257,7 @@ def jacobian_ik(steering, params=None):
     return _assemble((_x0, np.sin(delta_rear_left), -_x0*_x1, _x2, np.sin(delta_rear_right), _x1*_x2,), (2, 3), steering[..., 0])
 
 
-def jacobian_fk(steering, params=None):
+def jacobian_fk(params=None, steering=None):
     r"""FK matrix (body twist per wheel speed): J# = Sigma (1^T J Sigma)^-1 1^T: admissible motions xi = Sigma eta, eta from the sum of the driven wheels' equations (the paper's rule): J^{\#} = \Sigma\,(\mathbf{1}^\top J \Sigma)^{-1}\,\mathbf{1}^\top.
 
     Args:
@@ -270,6 +275,8 @@ def jacobian_fk(steering, params=None):
     delta_rear_left = p["delta_rear_left"]
     delta_rear_right = p["delta_rear_right"]
     delta_front = p["delta_front"]
+    if steering is None:
+        raise TypeError("jacobian_fk() needs steering= for this robot")
     steering = _array(steering, 1, "steering")
     steer = steering[..., 0]
     _x0 = np.cos(delta_rear_left)

@@ -43,7 +43,9 @@ def _params(params):
     unknown = sorted(set(params) - set(DEFAULT_PARAMS))
     if unknown:
         raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
-    return {**DEFAULT_PARAMS, **params}
+    given = {k: v if hasattr(v, "__array_function__") else np.asarray(v, dtype=float)
+             for k, v in params.items()}
+    return {**DEFAULT_PARAMS, **given}
 
 
 def _array(value, size, name):

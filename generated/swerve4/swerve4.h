@@ -111,7 +111,7 @@ static inline void swerve4_params_default(swerve4_params_t *p)
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @return SWERVE4_OK (cannot fail: no division, tangent or root).
- *         Note: the IK is ill-defined where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+ *         Note: the IK is ill-defined where the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
  *
  * Operations: 111 (after CSE).
  */
@@ -175,7 +175,7 @@ static inline int swerve4_ik_local(const swerve4_params_t *p, const SWERVE4_REAL
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @return SWERVE4_OK (cannot fail: no division, tangent or root).
- *         Note: the IK is ill-defined where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+ *         Note: the IK is ill-defined where the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
  *
  * Operations: 119 (after CSE).
  */

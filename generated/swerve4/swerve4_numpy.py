@@ -48,6 +48,7 @@ INPUT_NAMES = ('v_front_left', 'v_front_right', 'v_rear_left', 'v_rear_right', '
 INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s', 'rad', 'rad', 'rad', 'rad')
 N_INPUTS = 8
 STEER_NAMES = ('steer_front_left', 'steer_front_right', 'steer_rear_left', 'steer_rear_right')
+STEER_LIMITS = {'steer_front_left': None, 'steer_front_right': None, 'steer_rear_left': None, 'steer_rear_right': None}  # rad; None: unlimited
 
 
 def _params(params):
@@ -56,7 +57,9 @@ def _params(params):
     unknown = sorted(set(params) - set(DEFAULT_PARAMS))
     if unknown:
         raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
-    return {**DEFAULT_PARAMS, **params}
+    given = {k: v if hasattr(v, "__array_function__") else np.asarray(v, dtype=float)
+             for k, v in params.items()}
+    return {**DEFAULT_PARAMS, **given}
 
 
 def _array(value, size, name):
@@ -95,7 +98,7 @@ def ik_local(twist, params=None):
     Returns:
         (..., 8) inputs: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
 
-    Undefined (NaN or inf) where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+    Note: the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
 
     Operations: 111 (after CSE).
     """
@@ -122,19 +125,19 @@ def ik_local(twist, params=None):
     _x9 = np.sin(delta_rear_right)
     _vpar_front_left = -_x0*_x3 + _x0*vx + _x1*_x2 + _x1*vy
     _vperp_front_left = _x0*_x2 + _x0*vy + _x1*_x3 - _x1*vx
-    _sign_front_left = 2*(np.select([np.less(_vpar_front_left, 0),True], [0,1], default=np.nan)) - 1
+    _sign_front_left = 2*np.where(_vpar_front_left >= 0, 1.0, 0.0) - 1
     _steer_front_left = np.arctan2(_sign_front_left*_vperp_front_left, _sign_front_left*_vpar_front_left)
     _vpar_front_right = _x2*_x5 + _x3*_x4 + _x4*vx + _x5*vy
     _vperp_front_right = _x2*_x4 - _x3*_x5 + _x4*vy - _x5*vx
-    _sign_front_right = 2*(np.select([np.less(_vpar_front_right, 0),True], [0,1], default=np.nan)) - 1
+    _sign_front_right = 2*np.where(_vpar_front_right >= 0, 1.0, 0.0) - 1
     _steer_front_right = np.arctan2(_sign_front_right*_vperp_front_right, _sign_front_right*_vpar_front_right)
     _vpar_rear_left = -_x2*_x7 - _x3*_x6 + _x6*vx + _x7*vy
     _vperp_rear_left = W*_x7*omega - _x2*_x6 + _x6*vy - _x7*vx
-    _sign_rear_left = 2*(np.select([np.less(_vpar_rear_left, 0),True], [0,1], default=np.nan)) - 1
+    _sign_rear_left = 2*np.where(_vpar_rear_left >= 0, 1.0, 0.0) - 1
     _steer_rear_left = np.arctan2(_sign_rear_left*_vperp_rear_left, _sign_rear_left*_vpar_rear_left)
     _vpar_rear_right = -_x2*_x9 + _x3*_x8 + _x8*vx + _x9*vy
     _vperp_rear_right = -_x2*_x8 - _x3*_x9 + _x8*vy - _x9*vx
-    _sign_rear_right = 2*(np.select([np.less(_vpar_rear_right, 0),True], [0,1], default=np.nan)) - 1
+    _sign_rear_right = 2*np.where(_vpar_rear_right >= 0, 1.0, 0.0) - 1
     _steer_rear_right = np.arctan2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right)
     return _assemble((_vpar_front_left*np.cos(_steer_front_left) + _vperp_front_left*np.sin(_steer_front_left), _vpar_front_right*np.cos(_steer_front_right) + _vperp_front_right*np.sin(_steer_front_right), _vpar_rear_left*np.cos(_steer_rear_left) + _vperp_rear_left*np.sin(_steer_rear_left), _vpar_rear_right*np.cos(_steer_rear_right) + _vperp_rear_right*np.sin(_steer_rear_right), _steer_front_left, _steer_front_right, _steer_rear_left, _steer_rear_right,), (8,), twist[..., 0])
 
@@ -150,7 +153,7 @@ def ik_global(pose, pose_dot, params=None):
     Returns:
         (..., 8) inputs: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
 
-    Undefined (NaN or inf) where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+    Note: the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
 
     Operations: 119 (after CSE).
     """
@@ -184,19 +187,19 @@ def ik_global(pose, pose_dot, params=None):
     _x5 = W*_omega_body
     _vpar_front_left = _vx_body*_x2 + _vy_body*_x3 - _x2*_x5 + _x3*_x4
     _vperp_front_left = -_vx_body*_x3 + _vy_body*_x2 + _x2*_x4 + _x3*_x5
-    _sign_front_left = 2*(np.select([np.less(_vpar_front_left, 0),True], [0,1], default=np.nan)) - 1
+    _sign_front_left = 2*np.where(_vpar_front_left >= 0, 1.0, 0.0) - 1
     _steer_front_left = np.arctan2(_sign_front_left*_vperp_front_left, _sign_front_left*_vpar_front_left)
     _vpar_front_right = _vx_body*_x6 + _vy_body*_x7 + _x4*_x7 + _x5*_x6
     _vperp_front_right = -_vx_body*_x7 + _vy_body*_x6 + _x4*_x6 - _x5*_x7
-    _sign_front_right = 2*(np.select([np.less(_vpar_front_right, 0),True], [0,1], default=np.nan)) - 1
+    _sign_front_right = 2*np.where(_vpar_front_right >= 0, 1.0, 0.0) - 1
     _steer_front_right = np.arctan2(_sign_front_right*_vperp_front_right, _sign_front_right*_vpar_front_right)
     _vpar_rear_left = _vx_body*_x8 + _vy_body*_x9 - _x4*_x9 - _x5*_x8
     _vperp_rear_left = W*_omega_body*_x9 - _vx_body*_x9 + _vy_body*_x8 - _x4*_x8
-    _sign_rear_left = 2*(np.select([np.less(_vpar_rear_left, 0),True], [0,1], default=np.nan)) - 1
+    _sign_rear_left = 2*np.where(_vpar_rear_left >= 0, 1.0, 0.0) - 1
     _steer_rear_left = np.arctan2(_sign_rear_left*_vperp_rear_left, _sign_rear_left*_vpar_rear_left)
     _vpar_rear_right = _vx_body*_x10 + _vy_body*_x11 + _x10*_x5 - _x11*_x4
     _vperp_rear_right = -_vx_body*_x11 + _vy_body*_x10 - _x10*_x4 - _x11*_x5
-    _sign_rear_right = 2*(np.select([np.less(_vpar_rear_right, 0),True], [0,1], default=np.nan)) - 1
+    _sign_rear_right = 2*np.where(_vpar_rear_right >= 0, 1.0, 0.0) - 1
     _steer_rear_right = np.arctan2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right)
     return _assemble((_vpar_front_left*np.cos(_steer_front_left) + _vperp_front_left*np.sin(_steer_front_left), _vpar_front_right*np.cos(_steer_front_right) + _vperp_front_right*np.sin(_steer_front_right), _vpar_rear_left*np.cos(_steer_rear_left) + _vperp_rear_left*np.sin(_steer_rear_left), _vpar_rear_right*np.cos(_steer_rear_right) + _vperp_rear_right*np.sin(_steer_rear_right), _steer_front_left, _steer_front_right, _steer_rear_left, _steer_rear_right,), (8,), pose[..., 0], pose_dot[..., 0])
 
@@ -332,7 +335,7 @@ def fk_global(pose, u, params=None):
     return _assemble((_x17*vx - _x18*vy, _x17*vy + _x18*vx, omega,), (3,), pose[..., 0], u[..., 0])
 
 
-def jacobian_ik(steering, params=None):
+def jacobian_ik(params=None, steering=None):
     r"""IK Jacobian (wheel speeds per body twist): J.
 
     Args:
@@ -351,6 +354,8 @@ def jacobian_ik(steering, params=None):
     delta_front_right = p["delta_front_right"]
     delta_rear_left = p["delta_rear_left"]
     delta_rear_right = p["delta_rear_right"]
+    if steering is None:
+        raise TypeError("jacobian_ik() needs steering= for this robot")
     steering = _array(steering, 4, "steering")
     steer_front_left = steering[..., 0]
     steer_front_right = steering[..., 1]
@@ -371,7 +376,7 @@ def jacobian_ik(steering, params=None):
     return _assemble((_x1, _x2, L*_x2 - W*_x1, _x4, _x5, L*_x5 + W*_x4, _x7, _x8, -L*_x8 - W*_x7, _x10, _x11, -L*_x11 + W*_x10,), (4, 3), steering[..., 0])
 
 
-def jacobian_fk(steering, params=None):
+def jacobian_fk(params=None, steering=None):
     r"""FK matrix (body twist per wheel speed): least squares over all rolling and sliding constraints: J# = (B^T B)^-1 J^T, B = [J; C1] (independently steered wheels): J^{\#} = (B^\top B)^{-1} J^\top,\quad B = \begin{bmatrix} J \\ C_1 \end{bmatrix}.
 
     Args:
@@ -390,6 +395,8 @@ def jacobian_fk(steering, params=None):
     delta_front_right = p["delta_front_right"]
     delta_rear_left = p["delta_rear_left"]
     delta_rear_right = p["delta_rear_right"]
+    if steering is None:
+        raise TypeError("jacobian_fk() needs steering= for this robot")
     steering = _array(steering, 4, "steering")
     steer_front_left = steering[..., 0]
     steer_front_right = steering[..., 1]

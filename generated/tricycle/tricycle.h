@@ -103,7 +103,7 @@ static inline void tricycle_params_default(tricycle_params_t *p)
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (2): v_front [m/s], steer_front [rad]
  * @return TRICYCLE_OK, or TRICYCLE_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
- *         Note: the IK is ill-defined where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+ *         Note: the IK is ill-defined where the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
  *
  * Operations: 24 (after CSE).
  */
@@ -145,7 +145,7 @@ static inline int tricycle_ik_local(const tricycle_params_t *p, const TRICYCLE_R
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (2): v_front [m/s], steer_front [rad]
  * @return TRICYCLE_OK, or TRICYCLE_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
- *         Note: the IK is ill-defined where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+ *         Note: the IK is ill-defined where the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
  *
  * Operations: 32 (after CSE).
  */

@@ -40,6 +40,7 @@ INPUT_NAMES = ('v_front', 'steer_front')
 INPUT_UNITS = ('m/s', 'rad')
 N_INPUTS = 2
 STEER_NAMES = ('steer_front',)
+STEER_LIMITS = {'steer_front': 1.3962634015954636}  # rad; None: unlimited
 
 
 def _params(params):
@@ -48,7 +49,9 @@ def _params(params):
     unknown = sorted(set(params) - set(DEFAULT_PARAMS))
     if unknown:
         raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
-    return {**DEFAULT_PARAMS, **params}
+    given = {k: v if hasattr(v, "__array_function__") else np.asarray(v, dtype=float)
+             for k, v in params.items()}
+    return {**DEFAULT_PARAMS, **given}
 
 
 def _array(value, size, name):
@@ -87,7 +90,7 @@ def ik_local(twist, params=None):
     Returns:
         (..., 2) inputs: [v_front m/s, steer_front rad]
 
-    Undefined (NaN or inf) where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+    Note: the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
 
     Operations: 24 (after CSE).
     """
@@ -103,7 +106,7 @@ def ik_local(twist, params=None):
     _x2 = W*omega
     _vpar_front = _x0*vx + _x1*_x2 + _x1*vy
     _vperp_front = _x0*_x2 + _x0*vy - _x1*vx
-    _sign_front = 2*(np.select([np.less(_vpar_front, 0),True], [0,1], default=np.nan)) - 1
+    _sign_front = 2*np.where(_vpar_front >= 0, 1.0, 0.0) - 1
     _steer_front = np.arctan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
     return _assemble((_vpar_front*np.cos(_steer_front) + _vperp_front*np.sin(_steer_front), _steer_front,), (2,), twist[..., 0])
 
@@ -119,7 +122,7 @@ def ik_global(pose, pose_dot, params=None):
     Returns:
         (..., 2) inputs: [v_front m/s, steer_front rad]
 
-    Undefined (NaN or inf) where the steering angle undefined where a steered wheel's contact point does not move along its rolling direction (e.g. zero speed with non-zero yaw rate).
+    Note: the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
 
     Operations: 32 (after CSE).
     """
@@ -142,7 +145,7 @@ def ik_global(pose, pose_dot, params=None):
     _x4 = W*_omega_body
     _vpar_front = _vx_body*_x2 + _vy_body*_x3 + _x3*_x4
     _vperp_front = -_vx_body*_x3 + _vy_body*_x2 + _x2*_x4
-    _sign_front = 2*(np.select([np.less(_vpar_front, 0),True], [0,1], default=np.nan)) - 1
+    _sign_front = 2*np.where(_vpar_front >= 0, 1.0, 0.0) - 1
     _steer_front = np.arctan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
     return _assemble((_vpar_front*np.cos(_steer_front) + _vperp_front*np.sin(_steer_front), _steer_front,), (2,), pose[..., 0], pose_dot[..., 0])
 
@@ -202,7 +205,7 @@ def fk_global(pose, u, params=None):
     return _assemble((_x2*vx - _x3*vy, _x2*vy + _x3*vx, omega,), (3,), pose[..., 0], u[..., 0])
 
 
-def jacobian_ik(steering, params=None):
+def jacobian_ik(params=None, steering=None):
     r"""IK Jacobian (wheel speeds per body twist): J.
 
     Args:
@@ -217,6 +220,8 @@ def jacobian_ik(steering, params=None):
     p = _params(params)
     W = p["W"]
     delta_front = p["delta_front"]
+    if steering is None:
+        raise TypeError("jacobian_ik() needs steering= for this robot")
     steering = _array(steering, 1, "steering")
     steer_front = steering[..., 0]
     _x0 = delta_front + steer_front
@@ -224,7 +229,7 @@ def jacobian_ik(steering, params=None):
     return _assemble((np.cos(_x0), _x1, W*_x1,), (1, 3), steering[..., 0])
 
 
-def jacobian_fk(steering, params=None):
+def jacobian_fk(params=None, steering=None):
     r"""FK matrix (body twist per wheel speed): J# = Sigma (J Sigma)^-1: admissible motions xi = Sigma eta: J^{\#} = \Sigma\,(J \Sigma)^{-1}.
 
     Args:
@@ -239,6 +244,8 @@ def jacobian_fk(steering, params=None):
     p = _params(params)
     W = p["W"]
     delta_front = p["delta_front"]
+    if steering is None:
+        raise TypeError("jacobian_fk() needs steering= for this robot")
     steering = _array(steering, 1, "steering")
     steer_front = steering[..., 0]
     _x0 = delta_front + steer_front

@@ -138,7 +138,7 @@ def _speed_scale(wheel_speed: str, radius: sp.Expr) -> sp.Expr:
 
 
 def _admissible_basis(
-    c1: sp.Matrix, nominal: dict, generic: dict
+    c1: sp.Matrix, nominal: dict, generic: dict, source: str
 ) -> tuple[sp.Matrix | None, tuple[int, ...]]:
     """Sigma (3, delta_m) with C1 Sigma = 0, parametrised by twist components that are regular at
     the nominal configuration; None when C1 has full rank for generic steering."""
@@ -169,7 +169,10 @@ def _admissible_basis(
         for row, j in enumerate(pivots):
             sigma[j, :] = solved[row, :]
         return sigma, tuple(free)
-    raise AssertionError("no regular parametrisation of the admissible motions")
+    raise SymkinError(
+        f"{source}: wheels: the admissible motions have no regular parametrisation at the "
+        "nominal configuration (e.g. a steered wheel on the axle of the fixed wheels)"
+    )
 
 
 def _forward(
@@ -266,7 +269,7 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
     if structure.mobility < 1:
         raise SymkinError(f"{robot.source}: wheels: the fixed wheels allow no motion at all")
 
-    sigma, free = _admissible_basis(C1, nominal_steer0, generic)
+    sigma, free = _admissible_basis(C1, nominal_steer0, generic, robot.source)
     actual_sliding = sp.Matrix.vstack(sp.zeros(0, 3), *[sliding_row(w) for w in standard])
     jsharp, forward = _forward(robot, J, sigma, actual_sliding, namer, generic)
 

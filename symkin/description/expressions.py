@@ -37,7 +37,7 @@ FUNCTIONS: dict[str, tuple[int, object]] = {
 }
 
 _TOKEN = re.compile(
-    r"\s*(?:(?P<number>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)(?P<deg>deg\b)?"
+    r"\s*(?:(?P<number>(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)(?P<deg>deg\b)?"
     r"|(?P<name>[A-Za-z_][A-Za-z0-9_]*)|(?P<op>[-+*/^(),]))"
 )
 
@@ -132,14 +132,21 @@ class _Parser:
     def power(self) -> sp.Expr:
         base = self.atom()
         if self.at("^"):
-            self.take()
-            return base ** self.unary()
+            op = self.take()
+            exponent = self.unary()
+            # bound exact powers: 10^10^10 would take forever to expand
+            if exponent.is_number and abs(exponent) > 64:
+                raise ExpressionError(f"exponent at column {op.pos} is too large (at most 64)")
+            return base**exponent
         return base
 
     def atom(self) -> sp.Expr:
         tok = self.tok
         if tok.kind == "number":
             self.take()
+            mantissa, _, exponent = tok.text.lower().partition("e")
+            if len(mantissa) > 40 or (exponent and abs(int(exponent)) > 300):
+                raise ExpressionError(f"number {tok.text!r} at column {tok.pos} is out of range")
             value = sp.Rational(tok.text)
             return value * sp.pi / 180 if tok.degrees else value
         if tok.kind == "name":
@@ -188,6 +195,8 @@ def parse_expression(text: str | int | float, names: Mapping[str, sp.Expr]) -> s
     if isinstance(text, int):
         return sp.Integer(text)
     if isinstance(text, float):
+        if text != text or text in (float("inf"), float("-inf")):
+            raise ExpressionError(f"{text!r} is not a finite number")
         return sp.Rational(repr(text))
     if not isinstance(text, str):
         raise ExpressionError(f"expected a number or an expression, got {type(text).__name__}")

@@ -8,6 +8,7 @@ and per-wheel ``physics`` tables (masses, wheel width, roller count), per-wheel
 
 from __future__ import annotations
 
+import re
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -22,6 +23,8 @@ from symkin.errors import SymkinError
 
 __all__ = ["load_robot", "list_presets", "parse_robot", "preset_path"]
 
+_PLAIN = re.compile(r"[^\x00-\x1f\x7f\\\"`]*")
+_UNIT = re.compile(r"[A-Za-z0-9 /*^.-]{1,20}")
 _TOP_KEYS = {"robot", "parameters", "wheels", "physics", "calibration"}
 _ROBOT_KEYS = {"name", "title", "summary", "reference", "forward"}
 _PARAM_KEYS = {"value", "unit", "latex", "description", "positive"}
@@ -98,7 +101,10 @@ class _Context:
                 f"unknown field (allowed: {', '.join(sorted(allowed))})",
             )
 
-    def text(self, table: dict[str, Any], key: str, where: str, default: str | None = None) -> str:
+    def text(self, table: dict[str, Any], key: str, where: str, default: str | None = None,
+             plain: bool = True) -> str:
+        """A string field; ``plain`` text (it reaches comments and docstrings of generated
+        code) is one line of printable characters without backslashes, quotes or '*/'."""
         if key not in table:
             if default is None:
                 raise self.fail(f"{where}.{key}", "missing (required)")
@@ -106,6 +112,11 @@ class _Context:
         value = table[key]
         if not isinstance(value, str):
             raise self.fail(f"{where}.{key}", f"expected a string, got {type(value).__name__}")
+        if plain and not _PLAIN.fullmatch(value):
+            raise self.fail(f"{where}.{key}", "must be one line of plain text (no backslash, "
+                            "quote, '*/' or control character)")
+        if plain and "*/" in value:
+            raise self.fail(f"{where}.{key}", "must not contain '*/'")
         return value
 
     def identifier(self, table: dict[str, Any], key: str, where: str) -> str:
@@ -121,8 +132,8 @@ class _Context:
         except ExpressionError as exc:
             shown = f" in {value!r}" if isinstance(value, str) else ""
             raise self.fail(where, f"{exc}{shown}") from None
-        if not expr.is_extended_real and expr.is_real is False:
-            raise self.fail(where, f"{value!r} is not a real value")
+        if expr.has(sp.nan, sp.zoo, sp.oo, -sp.oo) or expr.is_real is False:
+            raise self.fail(where, f"{value!r} is not a finite real value")
         return expr
 
 
@@ -154,6 +165,7 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
         wheels.append(wheel)
         parameters.append(extra)
         names[extra.name] = extra.symbol
+    _check_input_names(ctx, wheels, names)
     if not any(w.driven for w in wheels):
         raise ctx.fail("wheels", "no wheel is driven (set driven = true on at least one)")
 
@@ -190,6 +202,9 @@ def _parse_parameters(ctx: _Context, raw: Any) -> tuple[list[Parameter], dict[st
             raise ctx.fail(f"{where}.value", "missing (required nominal value)")
         value = ctx.expression(spec["value"], f"{where}.value", {})
         unit = ctx.text(spec, "unit", where)
+        if not _UNIT.fullmatch(unit):
+            raise ctx.fail(f"{where}.unit", f"{unit!r} is not a unit (letters, digits, "
+                           "' /*^.-', e.g. 'm', 'rad', 'kg m^2')")
         positive = spec.get("positive", unit == "m")
         if not isinstance(positive, bool):
             raise ctx.fail(f"{where}.positive", "expected true or false")
@@ -202,7 +217,7 @@ def _parse_parameters(ctx: _Context, raw: Any) -> tuple[list[Parameter], dict[st
                 symbol=symbol,
                 value=value,
                 unit=unit,
-                latex=ctx.text(spec, "latex", where, pname),
+                latex=ctx.text(spec, "latex", where, _latex_name(pname), plain=False),
                 description=ctx.text(spec, "description", where, ""),
             )
         )
@@ -258,7 +273,7 @@ def _parse_wheel(
     beta = expr("beta")
     radius = expr("radius")
     if not radius.is_positive:
-        raise ctx.fail(f"{where}.radius", f"must be a positive length, got {table['radius']!r}")
+        raise ctx.fail(f"{where}.radius", f"must be positive (m), got {table['radius']!r}")
     if wtype is WheelType.SWEDISH:
         gamma = expr("gamma")
         if sp.cos(gamma).equals(0):
@@ -299,12 +314,14 @@ def _parse_wheel(
             if key in table:
                 raise ctx.fail(f"{where}.{key}", "only steered wheels have a steering input")
 
-    label = ctx.text(table, "label", where, r"\mathrm{%s}" % wname.replace("_", r"\_"))
+    label = ctx.text(table, "label", where, r"\mathrm{%s}" % wname.replace("_", r"\_"),
+                     plain=False)
     delta_name = f"delta_{wname}"
     if delta_name in taken:
         raise ctx.fail(f"{where}.name", f"misalignment name {delta_name!r} is already used")
     taken.add(delta_name)
-    delta_value = expr("delta", 0)
+    delta_value = (ctx.expression(table["delta"], f"{where}.delta", {}) if "delta" in table
+                   else sp.Integer(0))
     delta = Parameter(
         name=delta_name,
         symbol=sp.Symbol(delta_name, real=True),
@@ -323,6 +340,30 @@ def _parse_wheel(
         steer=steer, steer_limit=steer_limit, position_form=form, physics=physics,
     )
     return wheel, delta
+
+
+def _check_input_names(ctx: _Context, wheels: list[Wheel], names: dict[str, sp.Expr]) -> None:
+    """The driven wheels' speed inputs (v_<wheel>, phidot_<wheel>) must not clash with a
+    steering input, a parameter or a wheel."""
+    taken = set(names) | {w.name for w in wheels} | {w.steer.name for w in wheels if w.steer}
+    for index, w in enumerate(wheels):
+        if not w.driven:
+            continue
+        for prefix in ("v", "phidot"):
+            name = f"{prefix}_{w.name}"
+            if name in taken:
+                raise ctx.fail(f"wheels[{index}] ({w.name})", f"its speed input {name!r} "
+                               "clashes with a parameter, wheel or steering input")
+
+
+def _latex_name(name: str) -> str:
+    """LaTeX for a parameter without an explicit symbol: the name itself if it is one letter
+    (optionally with a digit subscript), else upright text."""
+    if re.fullmatch(r"[A-Za-z]", name):
+        return name
+    if re.fullmatch(r"[A-Za-z][0-9]+", name):
+        return f"{name[0]}_{{{name[1:]}}}"
+    return r"\mathrm{%s}" % name.replace("_", r"\_")
 
 
 def _parse_numbers(

@@ -6,11 +6,13 @@
     fk_global(pose, u)         q_dot = f(q, u) = R(theta) J# u   (..., 3)
     jacobian_ik([steering])    J                                 (..., n_driven, 3)
     jacobian_fk([steering])    J#                                (..., 3, n_driven)
+    (steering: only for robots with steered wheels)
     dfdq(pose, u)              df/dq                             (..., 3, 3)
     dfdu(pose, u)              df/du                             (..., 3, N)
 
 Robots with steered wheels: the IK also returns the steering angles (the last entries of u),
-and the matrix functions take the steering angles (``steering``, (..., n_steered)) first.
+and the matrix functions also take the steering angles (``steering``, (..., n_steered)): in
+NumPy as a required keyword after ``params``, in C as the argument after the parameters.
 """
 
 from __future__ import annotations
@@ -49,7 +51,7 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
     u = Argument("u", model.inputs, model.input_units,
                  "inputs: driven-wheel speeds" + (", then steering angles" if steered else ""))
     steering = Argument("steering", model.steers, ("rad",) * len(model.steers),
-                        "steering angles of the steered wheels")
+                        "steering angles of the steered wheels", keyword=True)
     u_out = OutputSpec("u", (n_in,), "inputs", input_names, model.input_units)
     twist_out = OutputSpec("twist", (3,), "body twist", _TWIST_NAMES, TWIST_UNITS)
     qdot_out = OutputSpec("pose_dot", (3,), "world velocity", ("xdot", "ydot", "thetadot"),
@@ -69,8 +71,8 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
         ik_steps = (J, MatVec("J", TWIST))
         ik_global_steps = (body, J, MatVec("J", TWIST))
     fail_ik = (
-        "steering angle undefined where a steered wheel's contact point does not move "
-        "along its rolling direction (e.g. zero speed with non-zero yaw rate)"
+        "steering angle is +-90 deg where a steered wheel's contact point moves only along "
+        "its axle (an Ackermann turn on the spot): beyond any steering limit"
         if steered else ""
     )
     specs.append(FunctionSpec(

@@ -30,6 +30,11 @@ class NumpyCodePrinter(NumPyPrinter):
         return super()._print_Pow(expr, rational=rational)
 
 
+    def _print_Heaviside(self, expr: sp.Heaviside) -> str:
+        # H(x) with H(0) = 1 (the only form symkin uses); np.where works on dask arrays too
+        return f"np.where({self._print(expr.args[0])} >= 0, 1.0, 0.0)"
+
+
 _PRINTER = NumpyCodePrinter()
 
 

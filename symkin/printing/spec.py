@@ -29,6 +29,7 @@ class Argument:
     components: tuple[sp.Symbol, ...]
     units: tuple[str, ...]
     description: str
+    keyword: bool = False  # Python: keyword-only after ``params`` (required, default None)
 
     @property
     def size(self) -> int:

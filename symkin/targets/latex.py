@@ -90,6 +90,8 @@ def _wheel_rows(model: KinematicModel, names: LatexNames) -> list[dict]:
             "radius": names(w.radius),
             "driven": "yes" if w.driven else "no",
             "delta": names(w.delta),
+            "limit": "--" if w.steer_limit is None else
+            r"\pm %s" % names(sp.nsimplify(w.steer_limit * 180 / sp.pi)) + r"^\circ",
         })
     return rows
 
@@ -98,7 +100,8 @@ def render(model: KinematicModel) -> list[tuple[str, str]]:
     robot = model.robot
     names = LatexNames(model)
     params = [
-        {"symbol": p.latex, "name": _escape(p.name), "value": names(p.value), "unit": p.unit,
+        {"symbol": p.latex, "name": _escape(p.name), "value": names(p.value),
+         "unit": _escape(p.unit),
          "description": _escape(p.description)}
         for p in robot.parameters
     ]

@@ -77,4 +77,6 @@ def render(model: KinematicModel) -> list[tuple[str, str]]:
         input_names=repr(tuple(s.name for s in model.inputs)),
         input_units=repr(tuple(model.input_units)),
         steer_names=repr(tuple(s.name for s in model.steers)),
+        steer_limits=repr({w.steer.name: None if w.steer_limit is None
+                           else float(w.steer_limit) for w in robot.steered}),
     )]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+import re
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -53,11 +54,15 @@ def provenance(model: KinematicModel) -> dict[str, str]:
     robot = model.robot
     if robot.source.startswith("preset "):
         raw = preset_path(robot.name).read_bytes()
+        source = robot.source
     else:
         raw = Path(robot.source).read_bytes()
+        # the file name only (output must not depend on how the path was typed), made safe
+        # for comments and docstrings
+        source = re.sub(r"[^A-Za-z0-9._ -]", "_", Path(robot.source).name)
     return {
         "version": __version__,
-        "source": robot.source,
+        "source": source,
         "digest": hashlib.sha256(raw).hexdigest()[:16],
         "wheel_speed": model.wheel_speed,
     }

@@ -15,9 +15,16 @@ from types import ModuleType
 import numpy as np
 
 from symkin.derivation.model import KinematicModel
+from symkin.errors import SymkinError
 from symkin.files import write_files
 from symkin.printing.functions import function_specs
-from symkin.verify.reference import call_args, draw_samples, reference_output, relative_error
+from symkin.verify.reference import (
+    call_args,
+    call_numpy,
+    draw_samples,
+    reference_output,
+    relative_error,
+)
 
 __all__ = ["CheckRow", "run_check", "load_numpy_module", "format_table", "TOLERANCE"]
 
@@ -54,10 +61,14 @@ def numpy_target(model: KinematicModel, generated: Path | None) -> ModuleType:
     from symkin.targets import numpy as numpy_target_module
 
     if generated is not None:
-        return load_numpy_module(generated / model.robot.name / f"{model.robot.name}_numpy.py")
-    folder = Path(tempfile.mkdtemp(prefix="symkin-check-"))
-    (path,) = write_files(folder, numpy_target_module.render(model))
-    return load_numpy_module(path)
+        path = generated / model.robot.name / f"{model.robot.name}_numpy.py"
+        if not path.is_file():
+            raise SymkinError(f"{path}: no generated NumPy module (run 'symkin derive "
+                              f"{model.robot.name} --emit numpy --out {generated}')")
+        return load_numpy_module(path)
+    with tempfile.TemporaryDirectory(prefix="symkin-check-") as folder:
+        (path,) = write_files(Path(folder), numpy_target_module.render(model))
+        return load_numpy_module(path)  # executed on import: the file may go
 
 
 def _identities(model: KinematicModel, mod: ModuleType, samples: list) -> list[CheckRow]:
@@ -71,8 +82,8 @@ def _identities(model: KinematicModel, mod: ModuleType, samples: list) -> list[C
 
     for s in samples:
         p, a = s.params, s.arrays
-        margs = (a["steering"],) if steered else ()
-        J, Js = mod.jacobian_ik(*margs, params=p), mod.jacobian_fk(*margs, params=p)
+        margs = {"steering": a["steering"]} if steered else {}
+        J, Js = mod.jacobian_ik(params=p, **margs), mod.jacobian_fk(params=p, **margs)
         if model.sigma is not None and not steered:
             sigma = np.array(model.sigma.tolist(), dtype=float)
             record("J# J Sigma = Sigma", relative_error(Js @ J @ sigma, sigma))
@@ -122,7 +133,7 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
         for target, lookup in targets.items():
             fn = lookup(spec.name)
             err = max(
-                relative_error(fn(*call_args(spec, s), params=s.params), ref)
+                relative_error(call_numpy(fn, spec, call_args(spec, s), s.params), ref)
                 for s, ref in zip(draws, refs)
             )
             rows.append(CheckRow(spec.name, target, err, TOLERANCE))

@@ -16,7 +16,8 @@ import sympy as sp
 from symkin.derivation.model import KinematicModel
 from symkin.printing.spec import FunctionSpec
 
-__all__ = ["Sample", "draw_samples", "reference_output", "relative_error", "call_args"]
+__all__ = ["Sample", "draw_samples", "reference_output", "relative_error", "call_args",
+           "call_numpy"]
 
 MISALIGNMENT_SPREAD = math.radians(10.0)
 LENGTH_SPREAD = 0.20
@@ -56,7 +57,14 @@ def draw_samples(model: KinematicModel, n: int, seed: int) -> list[Sample]:
 
 
 def call_args(spec: FunctionSpec, sample: Sample) -> list[np.ndarray]:
+    """The argument arrays of ``spec`` at ``sample``, in the spec's (and C's) order."""
     return [sample.arrays[a.name] for a in spec.arguments]
+
+
+def call_numpy(fn, spec: FunctionSpec, args: list, params: dict | None):
+    """Call a generated NumPy function with its arguments by name (steering is keyword-only
+    after ``params`` in the NumPy signature)."""
+    return fn(**{a.name: v for a, v in zip(spec.arguments, args)}, params=params)
 
 
 def reference_output(model: KinematicModel, spec: FunctionSpec, sample: Sample,

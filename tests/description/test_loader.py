@@ -159,3 +159,40 @@ def test_no_driven_wheel_and_driven_castor_are_refused(tmp_path):
 def test_calibration_must_name_a_parameter(tmp_path):
     with pytest.raises(SymkinError, match=r"calibration.delta_nose: not a declared"):
         load_robot(write(tmp_path, BASE + '\n[calibration]\ndelta_nose = 0.01\n'))
+
+
+@pytest.mark.parametrize(("change", "field", "message"), [
+    (('name = "mybot"', 'name = "mybot"\ntitle = "x\\"\\"\\"\\nimport os"', 1), "robot.title",
+     "one line of plain text"),
+    (('name = "mybot"', 'name = "mybot"\nsummary = "ends */ here"', 1), "robot.summary", "*/"),
+    (('value = 0.3', 'value = inf', 1), "parameters.L.value", "not a finite number"),
+    (('value = 0.3', 'value = nan', 1), "parameters.L.value", "not a finite number"),
+    (('beta = "pi"', 'beta = "atan2(0, 0)"', 1), "wheels[1] (right).beta", "finite real"),
+    (('beta = 0\n', 'beta = 0\ndelta = "r"\n', 1), "wheels[0] (left).delta", "unknown name 'r'"),
+    (('l = "L/2"', 'l = "10^10^10"', 1), "wheels[0] (left).l", "exponent"),
+    (('l = "L/2"', 'l = "1e999999999"', 1), "wheels[0] (left).l", "out of range"),
+    (('unit = "m"', 'unit = "m_x%"', 1), "parameters.r.unit", "is not a unit"),
+])
+def test_hostile_descriptions_get_one_line_errors(tmp_path, change, field, message):
+    old, new, count = change
+    path = write(tmp_path, BASE.replace(old, new, count))
+    with pytest.raises(SymkinError) as info:
+        load_robot(path)
+    text = str(info.value)
+    assert "\n" not in text and text.startswith(f"{path}: {field}") and message in text
+
+
+def test_steering_input_may_not_take_a_wheel_speed_name(tmp_path):
+    from symkin.description import preset_path
+
+    text = preset_path("tricycle").read_text().replace(
+        'steer_limit = "80deg"', 'steer_limit = "80deg"\nsteer_input = "v_front"')
+    with pytest.raises(SymkinError, match=r"speed input 'v_front' clashes"):
+        load_robot(write(tmp_path, text))
+
+
+def test_default_latex_of_long_parameter_names_is_upright_text(tmp_path):
+    robot = load_robot(write(tmp_path, BASE.replace("[parameters.L]", "[parameters.track_w]")
+                             .replace('"L/2"', '"track_w/2"')))
+    assert robot.parameter("track_w").latex == r"\mathrm{track\_w}"
+    assert robot.parameter("r").latex == "r"

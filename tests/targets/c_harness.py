@@ -11,6 +11,7 @@ import numpy as np
 from symkin.files import write_files
 from symkin.printing.functions import function_specs
 from symkin.targets import c as c_target
+from symkin.verify.reference import call_numpy
 
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wshadow", "-Wconversion"]
 
@@ -108,7 +109,7 @@ def check_program(model, numpy_module, samples, tolerance: float) -> str:
         body += [f"    p.{pn} = ({real}){format(v, '.17g')};" for pn, v in params.items()]
         for spec in function_specs(model):
             args = [np.asarray(a, float) for a in (s.arrays[a.name] for a in spec.arguments)]
-            expected = np.ravel(getattr(numpy_module, spec.name)(*args, params=params))
+            expected = np.ravel(call_numpy(getattr(numpy_module, spec.name), spec, args, params))
             limit_hit = spec.name.startswith("ik") and any(
                 w.steer_limit is not None
                 and abs(expected[list(model.inputs).index(w.steer)]) > float(w.steer_limit)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from symkin.printing.functions import function_specs
-from symkin.verify.reference import call_args, draw_samples, relative_error
+from symkin.verify.reference import call_args, call_numpy, draw_samples, relative_error
 from tests.conftest import PRESETS, model_of, require_tool
 from tests.targets.c_harness import STRICT, CLibrary, write_header
 
@@ -76,7 +76,7 @@ def test_c_matches_numpy_with_random_misalignment(name, precision, libraries, nu
             args = call_args(spec, s)
             if precision == "float":
                 args = [a.astype(np.float32).astype(np.float64) for a in args]
-            expected = getattr(mod, spec.name)(*args, params=params)
+            expected = call_numpy(getattr(mod, spec.name), spec, args, params)
             status, value = lib.call(spec.name, *args, params=params)
             over = [n for i, n in enumerate(model.inputs) if n.name in limits
                     and spec.name.startswith("ik") and abs(expected[i]) > limits[n.name]]

@@ -5,7 +5,13 @@ import pytest
 
 from symkin.printing.functions import function_specs
 from symkin.verify.check import run_check
-from symkin.verify.reference import call_args, draw_samples, reference_output, relative_error
+from symkin.verify.reference import (
+    call_args,
+    call_numpy,
+    draw_samples,
+    reference_output,
+    relative_error,
+)
 from tests.conftest import PRESETS, model_of
 
 
@@ -16,7 +22,7 @@ def test_every_function_matches_the_30_digit_model_with_random_misalignment(name
     for spec in function_specs(model):
         fn = getattr(mod, spec.name)
         for s in samples:
-            err = relative_error(fn(*call_args(spec, s), params=s.params),
+            err = relative_error(call_numpy(fn, spec, call_args(spec, s), s.params),
                                  reference_output(model, spec, s))
             assert err <= 1e-12, (spec.name, err)
 
@@ -92,6 +98,22 @@ def test_bad_arguments_raise_clear_errors(numpy_of):
         mod.ik_local(np.zeros(3), {"Lx": 1.0})
 
 
+@pytest.mark.parametrize("name", PRESETS)
+def test_every_function_runs_on_dask_arrays(name, numpy_of):
+    da = pytest.importorskip("dask.array")
+    model, mod = model_of(name), numpy_of(name)
+    samples = draw_samples(model, 8, seed=2)
+    for spec in function_specs(model):
+        args = [np.stack([s.arrays[a.name] for s in samples]) for a in spec.arguments]
+        lazy = [da.from_array(a, chunks=(4, a.shape[1])) for a in args]
+        params = {"delta_" + model.robot.wheels[0].name: np.linspace(-0.1, 0.1, 8)}
+        lazy_params = {k: da.from_array(v, chunks=4) for k, v in params.items()}
+        value = call_numpy(getattr(mod, spec.name), spec, lazy, lazy_params)
+        assert isinstance(value, da.Array), spec.name
+        expected = call_numpy(getattr(mod, spec.name), spec, args, params)
+        assert np.allclose(value.compute(), expected, rtol=1e-13, atol=1e-15), spec.name
+
+
 def test_dask_arrays_run_unchanged_and_stay_lazy(numpy_of):
     da = pytest.importorskip("dask.array")
     mod = numpy_of("mecanum")
@@ -158,3 +180,17 @@ def test_user_names_like_cse_temporaries_do_not_collide(tmp_path):
     assert np.allclose(u, [-0.425, 0.425, -0.425, 0.425], atol=1e-15)
     rows = run_check(model, samples=4, seed=0)
     assert all(r.passed for r in rows)
+
+
+def test_steered_matrix_functions_take_steering_by_keyword(numpy_of):
+    mod = numpy_of("ackermann")
+    with pytest.raises(TypeError, match="needs steering="):
+        mod.jacobian_fk()
+    Js = mod.jacobian_fk({"W": 0.5}, steering=[0.2])
+    assert Js.shape == (3, 2) and np.isclose(Js[2, 0], np.tan(0.2) / 1.0)
+    assert mod.STEER_LIMITS == {"steer": pytest.approx(np.radians(40))}
+
+
+def test_parameter_lists_are_accepted_as_arrays(numpy_of):
+    mod = numpy_of("diffdrive")
+    assert mod.jacobian_fk({"L": [0.3, 0.4]}).shape == (2, 3, 2)
