@@ -37,3 +37,19 @@ def test_ruff_clean():
     result = subprocess.run([ruff, "check", "symkin", "tests", "benchmarks"], cwd=ROOT,
                             capture_output=True, text=True)
     assert result.returncode == 0, result.stdout
+
+
+def test_readme_c_example_compiles_in_float(tmp_path):
+    from tests.conftest import require_tool
+
+    gcc = require_tool("gcc")
+    readme = (ROOT / "README.md").read_text()
+    block = re.search(r"```c\n(.*?)```", readme, re.S).group(1)
+    include, body = block.split("\n", 1)
+    source = tmp_path / "example.c"
+    source.write_text(f"{include}\nint main(void) {{\n{body}    return (int)pose[0];\n}}\n")
+    result = subprocess.run(
+        [gcc, "-std=c99", "-Wall", "-Wextra", "-Werror", "-Wdouble-promotion",
+         "-DMECANUM_REAL=float", f"-I{ROOT / 'generated' / 'mecanum'}", "-c", str(source),
+         "-o", str(tmp_path / "example.o")], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
