@@ -104,6 +104,8 @@ def _timing_program(model: KinematicModel, specs: list[FunctionSpec], real: str)
     lines += [f"        ps[i].{p.name} = P[i][{j}];"
               for j, p in enumerate(model.robot.parameters)]
     lines.append("    }")
+    # warm-up: let the core reach its steady clock before the first measurement
+    lines.append("    { double t = now(); volatile double x = 0; while (now() - t < 2e8) x += 1; }")
     for spec in specs:
         size = int(np.prod(spec.output.shape))
         ours_args = "".join(f", {spec.name}_a{k}[i % {SETS}]" for k in range(len(spec.arguments)))

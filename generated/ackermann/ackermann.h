@@ -110,8 +110,6 @@ static inline void ackermann_params_default(ackermann_params_t *p)
  */
 static inline int ackermann_ik_local(const ackermann_params_t *p, const ACKERMANN_REAL twist[3], ACKERMANN_REAL u[3])
 {
-    ACKERMANN_REAL result[3];
-    int i;
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
     const ACKERMANN_REAL delta_rear_left = p->delta_rear_left;
@@ -130,15 +128,13 @@ static inline int ackermann_ik_local(const ackermann_params_t *p, const ACKERMAN
     const ACKERMANN_REAL _vperp_front = _x0*_x2 + _x0*vy - _x1*vx;
     const ACKERMANN_REAL _sign_front = ACKERMANN_LIT(2.0)*((_vpar_front) >= ACKERMANN_LIT(0.0) ? ACKERMANN_LIT(1.0) : ACKERMANN_LIT(0.0)) + ACKERMANN_LIT(-1.0);
     const ACKERMANN_REAL _steer_front = ACKERMANN_ATAN2(_sign_front*_vperp_front, _sign_front*_vpar_front);
-    result[0] = -_x3*_x4 + _x3*vx + vy*ACKERMANN_SIN(delta_rear_left);
-    result[1] = _x4*_x5 + _x5*vx + vy*ACKERMANN_SIN(delta_rear_right);
-    result[2] = _steer_front;
-    if (ACKERMANN_FABS(result[2]) > ACKERMANN_LIT(0.69813170079773179)) {
+    const ACKERMANN_REAL _out2 = _steer_front;
+    if (ACKERMANN_FABS(_out2) > ACKERMANN_LIT(0.69813170079773179)) {
         return ACKERMANN_ERR_STEER_LIMIT; /* steer */
     }
-    for (i = 0; i < 3; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = -_x3*_x4 + _x3*vx + vy*ACKERMANN_SIN(delta_rear_left);
+    u[1] = _x4*_x5 + _x5*vx + vy*ACKERMANN_SIN(delta_rear_right);
+    u[2] = _out2;
     return ACKERMANN_OK;
 }
 
@@ -159,8 +155,6 @@ static inline int ackermann_ik_local(const ackermann_params_t *p, const ACKERMAN
  */
 static inline int ackermann_ik_global(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL pose_dot[3], ACKERMANN_REAL u[3])
 {
-    ACKERMANN_REAL result[3];
-    int i;
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
     const ACKERMANN_REAL delta_rear_left = p->delta_rear_left;
@@ -184,15 +178,13 @@ static inline int ackermann_ik_global(const ackermann_params_t *p, const ACKERMA
     const ACKERMANN_REAL _vperp_front = -_vx_body*_x3 + _vy_body*_x2 + _x2*_x4;
     const ACKERMANN_REAL _sign_front = ACKERMANN_LIT(2.0)*((_vpar_front) >= ACKERMANN_LIT(0.0) ? ACKERMANN_LIT(1.0) : ACKERMANN_LIT(0.0)) + ACKERMANN_LIT(-1.0);
     const ACKERMANN_REAL _steer_front = ACKERMANN_ATAN2(_sign_front*_vperp_front, _sign_front*_vpar_front);
-    result[0] = _vx_body*_x5 + _vy_body*ACKERMANN_SIN(delta_rear_left) - _x5*_x6;
-    result[1] = _vx_body*_x7 + _vy_body*ACKERMANN_SIN(delta_rear_right) + _x6*_x7;
-    result[2] = _steer_front;
-    if (ACKERMANN_FABS(result[2]) > ACKERMANN_LIT(0.69813170079773179)) {
+    const ACKERMANN_REAL _out2 = _steer_front;
+    if (ACKERMANN_FABS(_out2) > ACKERMANN_LIT(0.69813170079773179)) {
         return ACKERMANN_ERR_STEER_LIMIT; /* steer */
     }
-    for (i = 0; i < 3; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _vx_body*_x5 + _vy_body*ACKERMANN_SIN(delta_rear_left) - _x5*_x6;
+    u[1] = _vx_body*_x7 + _vy_body*ACKERMANN_SIN(delta_rear_right) + _x6*_x7;
+    u[2] = _out2;
     return ACKERMANN_OK;
 }
 
@@ -211,8 +203,6 @@ static inline int ackermann_ik_global(const ackermann_params_t *p, const ACKERMA
  */
 static inline int ackermann_fk_local(const ackermann_params_t *p, const ACKERMANN_REAL u[3], ACKERMANN_REAL twist[3])
 {
-    ACKERMANN_REAL result[3];
-    int i;
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
     const ACKERMANN_REAL delta_rear_left = p->delta_rear_left;
@@ -227,16 +217,13 @@ static inline int ackermann_fk_local(const ackermann_params_t *p, const ACKERMAN
     const ACKERMANN_REAL _x3 = (ACKERMANN_LIT(1.0)/ACKERMANN_LIT(2.0))*L*_x2;
     const ACKERMANN_REAL _x4 = ACKERMANN_LIT(1.0)/(-_x0*_x3 + _x0 + _x1*_x3 + _x1);
     const ACKERMANN_REAL _x5 = _x2*_x4;
-    result[0] = _x4*v_rear_left + _x4*v_rear_right;
-    result[1] = ACKERMANN_LIT(0.0);
-    result[2] = _x5*v_rear_left + _x5*v_rear_right;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x2) && isfinite(_x4))) {
         return ACKERMANN_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        twist[i] = result[i];
-    }
+    twist[0] = _x4*v_rear_left + _x4*v_rear_right;
+    twist[1] = ACKERMANN_LIT(0.0);
+    twist[2] = _x5*v_rear_left + _x5*v_rear_right;
     return ACKERMANN_OK;
 }
 
@@ -256,8 +243,6 @@ static inline int ackermann_fk_local(const ackermann_params_t *p, const ACKERMAN
  */
 static inline int ackermann_fk_global(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL pose_dot[3])
 {
-    ACKERMANN_REAL result[3];
-    int i;
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
     const ACKERMANN_REAL delta_rear_left = p->delta_rear_left;
@@ -277,16 +262,13 @@ static inline int ackermann_fk_global(const ackermann_params_t *p, const ACKERMA
     const ACKERMANN_REAL omega = _x5*v_rear_left + _x5*v_rear_right;
     const ACKERMANN_REAL _x6 = ACKERMANN_COS(theta);
     const ACKERMANN_REAL _x7 = ACKERMANN_SIN(theta);
-    result[0] = _x6*vx;
-    result[1] = _x7*vx;
-    result[2] = omega;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x2) && isfinite(_x4))) {
         return ACKERMANN_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        pose_dot[i] = result[i];
-    }
+    pose_dot[0] = _x6*vx;
+    pose_dot[1] = _x7*vx;
+    pose_dot[2] = omega;
     return ACKERMANN_OK;
 }
 
@@ -305,7 +287,6 @@ static inline int ackermann_fk_global(const ackermann_params_t *p, const ACKERMA
  */
 static inline int ackermann_jacobian_ik(const ackermann_params_t *p, const ACKERMANN_REAL steering[1], ACKERMANN_REAL J[6])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL delta_rear_left = p->delta_rear_left;
     const ACKERMANN_REAL delta_rear_right = p->delta_rear_right;
@@ -337,8 +318,6 @@ static inline int ackermann_jacobian_ik(const ackermann_params_t *p, const ACKER
  */
 static inline int ackermann_jacobian_fk(const ackermann_params_t *p, const ACKERMANN_REAL steering[1], ACKERMANN_REAL Jsharp[6])
 {
-    ACKERMANN_REAL result[6];
-    int i;
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
     const ACKERMANN_REAL delta_rear_left = p->delta_rear_left;
@@ -351,19 +330,16 @@ static inline int ackermann_jacobian_fk(const ackermann_params_t *p, const ACKER
     const ACKERMANN_REAL _x3 = (ACKERMANN_LIT(1.0)/ACKERMANN_LIT(2.0))*L*_x2;
     const ACKERMANN_REAL _x4 = ACKERMANN_LIT(1.0)/(-_x0*_x3 + _x0 + _x1*_x3 + _x1);
     const ACKERMANN_REAL _x5 = _x2*_x4;
-    result[0] = _x4;
-    result[1] = _x4;
-    result[2] = ACKERMANN_LIT(0.0);
-    result[3] = ACKERMANN_LIT(0.0);
-    result[4] = _x5;
-    result[5] = _x5;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x2) && isfinite(_x4))) {
         return ACKERMANN_ERR_SINGULAR;
     }
-    for (i = 0; i < 6; ++i) {
-        Jsharp[i] = result[i];
-    }
+    Jsharp[0] = _x4;
+    Jsharp[1] = _x4;
+    Jsharp[2] = ACKERMANN_LIT(0.0);
+    Jsharp[3] = ACKERMANN_LIT(0.0);
+    Jsharp[4] = _x5;
+    Jsharp[5] = _x5;
     return ACKERMANN_OK;
 }
 
@@ -383,8 +359,6 @@ static inline int ackermann_jacobian_fk(const ackermann_params_t *p, const ACKER
  */
 static inline int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL A[9])
 {
-    ACKERMANN_REAL result[9];
-    int i;
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
     const ACKERMANN_REAL delta_rear_left = p->delta_rear_left;
@@ -402,22 +376,19 @@ static inline int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_RE
     const ACKERMANN_REAL vx = _x4*v_rear_left + _x4*v_rear_right;
     const ACKERMANN_REAL _x6 = ACKERMANN_SIN(theta);
     const ACKERMANN_REAL _x7 = ACKERMANN_COS(theta);
-    result[0] = ACKERMANN_LIT(0.0);
-    result[1] = ACKERMANN_LIT(0.0);
-    result[2] = -_x6*vx;
-    result[3] = ACKERMANN_LIT(0.0);
-    result[4] = ACKERMANN_LIT(0.0);
-    result[5] = _x7*vx;
-    result[6] = ACKERMANN_LIT(0.0);
-    result[7] = ACKERMANN_LIT(0.0);
-    result[8] = ACKERMANN_LIT(0.0);
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x2) && isfinite(_x4))) {
         return ACKERMANN_ERR_SINGULAR;
     }
-    for (i = 0; i < 9; ++i) {
-        A[i] = result[i];
-    }
+    A[0] = ACKERMANN_LIT(0.0);
+    A[1] = ACKERMANN_LIT(0.0);
+    A[2] = -_x6*vx;
+    A[3] = ACKERMANN_LIT(0.0);
+    A[4] = ACKERMANN_LIT(0.0);
+    A[5] = _x7*vx;
+    A[6] = ACKERMANN_LIT(0.0);
+    A[7] = ACKERMANN_LIT(0.0);
+    A[8] = ACKERMANN_LIT(0.0);
     return ACKERMANN_OK;
 }
 
@@ -437,8 +408,6 @@ static inline int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_RE
  */
 static inline int ackermann_dfdu(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL B[9])
 {
-    ACKERMANN_REAL result[9];
-    int i;
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
     const ACKERMANN_REAL delta_rear_left = p->delta_rear_left;
@@ -470,22 +439,19 @@ static inline int ackermann_dfdu(const ackermann_params_t *p, const ACKERMANN_RE
     const ACKERMANN_REAL _x19 = _x3*_x9;
     const ACKERMANN_REAL _x20 = _x19*_x4;
     const ACKERMANN_REAL _x21 = _x11*_x19;
-    result[0] = _x10;
-    result[1] = _x10;
-    result[2] = _x0*_x16;
-    result[3] = _x18;
-    result[4] = _x18;
-    result[5] = _x16*_x17;
-    result[6] = _x20;
-    result[7] = _x20;
-    result[8] = _x14*_x5 + _x15*_x5 + _x21*v_rear_left + _x21*v_rear_right;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x3) && isfinite(_x4) && isfinite(_x9) && isfinite(_x13))) {
         return ACKERMANN_ERR_SINGULAR;
     }
-    for (i = 0; i < 9; ++i) {
-        B[i] = result[i];
-    }
+    B[0] = _x10;
+    B[1] = _x10;
+    B[2] = _x0*_x16;
+    B[3] = _x18;
+    B[4] = _x18;
+    B[5] = _x16*_x17;
+    B[6] = _x20;
+    B[7] = _x20;
+    B[8] = _x14*_x5 + _x15*_x5 + _x21*v_rear_left + _x21*v_rear_right;
     return ACKERMANN_OK;
 }
 

@@ -104,7 +104,6 @@ static inline void diffdrive_params_default(diffdrive_params_t *p)
  */
 static inline int diffdrive_ik_local(const diffdrive_params_t *p, const DIFFDRIVE_REAL twist[3], DIFFDRIVE_REAL u[2])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
     const DIFFDRIVE_REAL delta_right = p->delta_right;
@@ -139,7 +138,6 @@ static inline int diffdrive_ik_local(const diffdrive_params_t *p, const DIFFDRIV
  */
 static inline int diffdrive_ik_global(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL pose_dot[3], DIFFDRIVE_REAL u[2])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
     const DIFFDRIVE_REAL delta_right = p->delta_right;
@@ -178,8 +176,6 @@ static inline int diffdrive_ik_global(const diffdrive_params_t *p, const DIFFDRI
  */
 static inline int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL twist[3])
 {
-    DIFFDRIVE_REAL result[3];
-    int i;
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
     const DIFFDRIVE_REAL delta_right = p->delta_right;
@@ -196,16 +192,13 @@ static inline int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIV
     const DIFFDRIVE_REAL _jsharp_0_1 = -_a01*_x3;
     const DIFFDRIVE_REAL _jsharp_2_0 = -_x2*_x3;
     const DIFFDRIVE_REAL _jsharp_2_1 = _x0*_x3;
-    result[0] = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
-    result[1] = DIFFDRIVE_LIT(0.0);
-    result[2] = _jsharp_2_0*v_left + _jsharp_2_1*v_right;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x3))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        twist[i] = result[i];
-    }
+    twist[0] = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
+    twist[1] = DIFFDRIVE_LIT(0.0);
+    twist[2] = _jsharp_2_0*v_left + _jsharp_2_1*v_right;
     return DIFFDRIVE_OK;
 }
 
@@ -225,8 +218,6 @@ static inline int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIV
  */
 static inline int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL pose_dot[3])
 {
-    DIFFDRIVE_REAL result[3];
-    int i;
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
     const DIFFDRIVE_REAL delta_right = p->delta_right;
@@ -248,16 +239,13 @@ static inline int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRI
     const DIFFDRIVE_REAL omega = _jsharp_2_0*v_left + _jsharp_2_1*v_right;
     const DIFFDRIVE_REAL _x4 = DIFFDRIVE_COS(theta);
     const DIFFDRIVE_REAL _x5 = DIFFDRIVE_SIN(theta);
-    result[0] = _x4*vx;
-    result[1] = _x5*vx;
-    result[2] = omega;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x3))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        pose_dot[i] = result[i];
-    }
+    pose_dot[0] = _x4*vx;
+    pose_dot[1] = _x5*vx;
+    pose_dot[2] = omega;
     return DIFFDRIVE_OK;
 }
 
@@ -275,7 +263,6 @@ static inline int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRI
  */
 static inline int diffdrive_jacobian_ik(const diffdrive_params_t *p, DIFFDRIVE_REAL J[6])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
     const DIFFDRIVE_REAL delta_right = p->delta_right;
@@ -305,8 +292,6 @@ static inline int diffdrive_jacobian_ik(const diffdrive_params_t *p, DIFFDRIVE_R
  */
 static inline int diffdrive_jacobian_fk(const diffdrive_params_t *p, DIFFDRIVE_REAL Jsharp[6])
 {
-    DIFFDRIVE_REAL result[6];
-    int i;
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
     const DIFFDRIVE_REAL delta_right = p->delta_right;
@@ -317,19 +302,16 @@ static inline int diffdrive_jacobian_fk(const diffdrive_params_t *p, DIFFDRIVE_R
     const DIFFDRIVE_REAL _a11 = _x1*_x2;
     const DIFFDRIVE_REAL _det = -_a01*_x2 + _a11*_x0;
     const DIFFDRIVE_REAL _x3 = DIFFDRIVE_LIT(1.0)/_det;
-    result[0] = _a11*_x3;
-    result[1] = -_a01*_x3;
-    result[2] = DIFFDRIVE_LIT(0.0);
-    result[3] = DIFFDRIVE_LIT(0.0);
-    result[4] = -_x2*_x3;
-    result[5] = _x0*_x3;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x3))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
-    for (i = 0; i < 6; ++i) {
-        Jsharp[i] = result[i];
-    }
+    Jsharp[0] = _a11*_x3;
+    Jsharp[1] = -_a01*_x3;
+    Jsharp[2] = DIFFDRIVE_LIT(0.0);
+    Jsharp[3] = DIFFDRIVE_LIT(0.0);
+    Jsharp[4] = -_x2*_x3;
+    Jsharp[5] = _x0*_x3;
     return DIFFDRIVE_OK;
 }
 
@@ -349,8 +331,6 @@ static inline int diffdrive_jacobian_fk(const diffdrive_params_t *p, DIFFDRIVE_R
  */
 static inline int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL A[9])
 {
-    DIFFDRIVE_REAL result[9];
-    int i;
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
     const DIFFDRIVE_REAL delta_right = p->delta_right;
@@ -369,22 +349,19 @@ static inline int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_RE
     const DIFFDRIVE_REAL vx = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
     const DIFFDRIVE_REAL _x4 = DIFFDRIVE_SIN(theta);
     const DIFFDRIVE_REAL _x5 = DIFFDRIVE_COS(theta);
-    result[0] = DIFFDRIVE_LIT(0.0);
-    result[1] = DIFFDRIVE_LIT(0.0);
-    result[2] = -_x4*vx;
-    result[3] = DIFFDRIVE_LIT(0.0);
-    result[4] = DIFFDRIVE_LIT(0.0);
-    result[5] = _x5*vx;
-    result[6] = DIFFDRIVE_LIT(0.0);
-    result[7] = DIFFDRIVE_LIT(0.0);
-    result[8] = DIFFDRIVE_LIT(0.0);
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x3))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
-    for (i = 0; i < 9; ++i) {
-        A[i] = result[i];
-    }
+    A[0] = DIFFDRIVE_LIT(0.0);
+    A[1] = DIFFDRIVE_LIT(0.0);
+    A[2] = -_x4*vx;
+    A[3] = DIFFDRIVE_LIT(0.0);
+    A[4] = DIFFDRIVE_LIT(0.0);
+    A[5] = _x5*vx;
+    A[6] = DIFFDRIVE_LIT(0.0);
+    A[7] = DIFFDRIVE_LIT(0.0);
+    A[8] = DIFFDRIVE_LIT(0.0);
     return DIFFDRIVE_OK;
 }
 
@@ -404,8 +381,6 @@ static inline int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_RE
  */
 static inline int diffdrive_dfdu(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL B[6])
 {
-    DIFFDRIVE_REAL result[6];
-    int i;
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
     const DIFFDRIVE_REAL delta_right = p->delta_right;
@@ -420,19 +395,16 @@ static inline int diffdrive_dfdu(const diffdrive_params_t *p, const DIFFDRIVE_RE
     const DIFFDRIVE_REAL _x3 = DIFFDRIVE_LIT(1.0)/_det;
     const DIFFDRIVE_REAL _x4 = _x3*DIFFDRIVE_COS(theta);
     const DIFFDRIVE_REAL _x5 = _x3*DIFFDRIVE_SIN(theta);
-    result[0] = _a11*_x4;
-    result[1] = -_a01*_x4;
-    result[2] = _a11*_x5;
-    result[3] = -_a01*_x5;
-    result[4] = -_x2*_x3;
-    result[5] = _x0*_x3;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x3))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
-    for (i = 0; i < 6; ++i) {
-        B[i] = result[i];
-    }
+    B[0] = _a11*_x4;
+    B[1] = -_a01*_x4;
+    B[2] = _a11*_x5;
+    B[3] = -_a01*_x5;
+    B[4] = -_x2*_x3;
+    B[5] = _x0*_x3;
     return DIFFDRIVE_OK;
 }
 

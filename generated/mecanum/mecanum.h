@@ -112,7 +112,6 @@ static inline void mecanum_params_default(mecanum_params_t *p)
  */
 static inline int mecanum_ik_local(const mecanum_params_t *p, const MECANUM_REAL twist[3], MECANUM_REAL u[4])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
     const MECANUM_REAL delta_front_left = p->delta_front_left;
@@ -165,7 +164,6 @@ static inline int mecanum_ik_local(const mecanum_params_t *p, const MECANUM_REAL
  */
 static inline int mecanum_ik_global(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL pose_dot[3], MECANUM_REAL u[4])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
     const MECANUM_REAL delta_front_left = p->delta_front_left;
@@ -222,8 +220,6 @@ static inline int mecanum_ik_global(const mecanum_params_t *p, const MECANUM_REA
  */
 static inline int mecanum_fk_local(const mecanum_params_t *p, const MECANUM_REAL u[4], MECANUM_REAL twist[3])
 {
-    MECANUM_REAL result[3];
-    int i;
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
     const MECANUM_REAL delta_front_left = p->delta_front_left;
@@ -286,16 +282,13 @@ static inline int mecanum_fk_local(const mecanum_params_t *p, const MECANUM_REAL
     const MECANUM_REAL _jsharp_2_1 = _j10*_x11 + _j11*_x13 + _j12*_x14;
     const MECANUM_REAL _jsharp_2_2 = _j20*_x11 + _j21*_x13 + _j22*_x14;
     const MECANUM_REAL _jsharp_2_3 = _j30*_x11 + _j31*_x13 + _j32*_x14;
-    result[0] = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    result[1] = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    result[2] = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x8))) {
         return MECANUM_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        twist[i] = result[i];
-    }
+    twist[0] = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
+    twist[1] = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
+    twist[2] = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
     return MECANUM_OK;
 }
 
@@ -315,8 +308,6 @@ static inline int mecanum_fk_local(const mecanum_params_t *p, const MECANUM_REAL
  */
 static inline int mecanum_fk_global(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL pose_dot[3])
 {
-    MECANUM_REAL result[3];
-    int i;
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
     const MECANUM_REAL delta_front_left = p->delta_front_left;
@@ -385,16 +376,13 @@ static inline int mecanum_fk_global(const mecanum_params_t *p, const MECANUM_REA
     const MECANUM_REAL omega = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
     const MECANUM_REAL _x15 = MECANUM_COS(theta);
     const MECANUM_REAL _x16 = MECANUM_SIN(theta);
-    result[0] = _x15*vx - _x16*vy;
-    result[1] = _x15*vy + _x16*vx;
-    result[2] = omega;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x8))) {
         return MECANUM_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        pose_dot[i] = result[i];
-    }
+    pose_dot[0] = _x15*vx - _x16*vy;
+    pose_dot[1] = _x15*vy + _x16*vx;
+    pose_dot[2] = omega;
     return MECANUM_OK;
 }
 
@@ -412,7 +400,6 @@ static inline int mecanum_fk_global(const mecanum_params_t *p, const MECANUM_REA
  */
 static inline int mecanum_jacobian_ik(const mecanum_params_t *p, MECANUM_REAL J[12])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
     const MECANUM_REAL delta_front_left = p->delta_front_left;
@@ -464,8 +451,6 @@ static inline int mecanum_jacobian_ik(const mecanum_params_t *p, MECANUM_REAL J[
  */
 static inline int mecanum_jacobian_fk(const mecanum_params_t *p, MECANUM_REAL Jsharp[12])
 {
-    MECANUM_REAL result[12];
-    int i;
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
     const MECANUM_REAL delta_front_left = p->delta_front_left;
@@ -512,25 +497,22 @@ static inline int mecanum_jacobian_fk(const mecanum_params_t *p, MECANUM_REAL Js
     const MECANUM_REAL _x12 = _c11*_x8;
     const MECANUM_REAL _x13 = _c12*_x8;
     const MECANUM_REAL _x14 = _c22*_x8;
-    result[0] = _j00*_x9 + _j01*_x10 + _j02*_x11;
-    result[1] = _j10*_x9 + _j11*_x10 + _j12*_x11;
-    result[2] = _j20*_x9 + _j21*_x10 + _j22*_x11;
-    result[3] = _j30*_x9 + _j31*_x10 + _j32*_x11;
-    result[4] = _j00*_x10 + _j01*_x12 + _j02*_x13;
-    result[5] = _j10*_x10 + _j11*_x12 + _j12*_x13;
-    result[6] = _j20*_x10 + _j21*_x12 + _j22*_x13;
-    result[7] = _j30*_x10 + _j31*_x12 + _j32*_x13;
-    result[8] = _j00*_x11 + _j01*_x13 + _j02*_x14;
-    result[9] = _j10*_x11 + _j11*_x13 + _j12*_x14;
-    result[10] = _j20*_x11 + _j21*_x13 + _j22*_x14;
-    result[11] = _j30*_x11 + _j31*_x13 + _j32*_x14;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x8))) {
         return MECANUM_ERR_SINGULAR;
     }
-    for (i = 0; i < 12; ++i) {
-        Jsharp[i] = result[i];
-    }
+    Jsharp[0] = _j00*_x9 + _j01*_x10 + _j02*_x11;
+    Jsharp[1] = _j10*_x9 + _j11*_x10 + _j12*_x11;
+    Jsharp[2] = _j20*_x9 + _j21*_x10 + _j22*_x11;
+    Jsharp[3] = _j30*_x9 + _j31*_x10 + _j32*_x11;
+    Jsharp[4] = _j00*_x10 + _j01*_x12 + _j02*_x13;
+    Jsharp[5] = _j10*_x10 + _j11*_x12 + _j12*_x13;
+    Jsharp[6] = _j20*_x10 + _j21*_x12 + _j22*_x13;
+    Jsharp[7] = _j30*_x10 + _j31*_x12 + _j32*_x13;
+    Jsharp[8] = _j00*_x11 + _j01*_x13 + _j02*_x14;
+    Jsharp[9] = _j10*_x11 + _j11*_x13 + _j12*_x14;
+    Jsharp[10] = _j20*_x11 + _j21*_x13 + _j22*_x14;
+    Jsharp[11] = _j30*_x11 + _j31*_x13 + _j32*_x14;
     return MECANUM_OK;
 }
 
@@ -550,8 +532,6 @@ static inline int mecanum_jacobian_fk(const mecanum_params_t *p, MECANUM_REAL Js
  */
 static inline int mecanum_dfdq(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL A[9])
 {
-    MECANUM_REAL result[9];
-    int i;
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
     const MECANUM_REAL delta_front_left = p->delta_front_left;
@@ -613,22 +593,19 @@ static inline int mecanum_dfdq(const mecanum_params_t *p, const MECANUM_REAL pos
     const MECANUM_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
     const MECANUM_REAL _x15 = MECANUM_SIN(theta);
     const MECANUM_REAL _x16 = MECANUM_COS(theta);
-    result[0] = MECANUM_LIT(0.0);
-    result[1] = MECANUM_LIT(0.0);
-    result[2] = -_x15*vx - _x16*vy;
-    result[3] = MECANUM_LIT(0.0);
-    result[4] = MECANUM_LIT(0.0);
-    result[5] = -_x15*vy + _x16*vx;
-    result[6] = MECANUM_LIT(0.0);
-    result[7] = MECANUM_LIT(0.0);
-    result[8] = MECANUM_LIT(0.0);
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x8))) {
         return MECANUM_ERR_SINGULAR;
     }
-    for (i = 0; i < 9; ++i) {
-        A[i] = result[i];
-    }
+    A[0] = MECANUM_LIT(0.0);
+    A[1] = MECANUM_LIT(0.0);
+    A[2] = -_x15*vx - _x16*vy;
+    A[3] = MECANUM_LIT(0.0);
+    A[4] = MECANUM_LIT(0.0);
+    A[5] = -_x15*vy + _x16*vx;
+    A[6] = MECANUM_LIT(0.0);
+    A[7] = MECANUM_LIT(0.0);
+    A[8] = MECANUM_LIT(0.0);
     return MECANUM_OK;
 }
 
@@ -648,8 +625,6 @@ static inline int mecanum_dfdq(const mecanum_params_t *p, const MECANUM_REAL pos
  */
 static inline int mecanum_dfdu(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL B[12])
 {
-    MECANUM_REAL result[12];
-    int i;
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
     const MECANUM_REAL delta_front_left = p->delta_front_left;
@@ -714,25 +689,22 @@ static inline int mecanum_dfdu(const mecanum_params_t *p, const MECANUM_REAL pos
     const MECANUM_REAL _x28 = _j32*_x9;
     const MECANUM_REAL _x29 = _c00*_x26 + _c01*_x27 + _c02*_x28;
     const MECANUM_REAL _x30 = _c01*_x26 + _c11*_x27 + _c12*_x28;
-    result[0] = _x13*_x8 - _x14*_x15;
-    result[1] = -_x14*_x20 + _x19*_x8;
-    result[2] = -_x14*_x25 + _x24*_x8;
-    result[3] = -_x14*_x30 + _x29*_x8;
-    result[4] = _x13*_x14 + _x15*_x8;
-    result[5] = _x14*_x19 + _x20*_x8;
-    result[6] = _x14*_x24 + _x25*_x8;
-    result[7] = _x14*_x29 + _x30*_x8;
-    result[8] = _c02*_x10 + _c12*_x11 + _c22*_x12;
-    result[9] = _c02*_x16 + _c12*_x17 + _c22*_x18;
-    result[10] = _c02*_x21 + _c12*_x22 + _c22*_x23;
-    result[11] = _c02*_x26 + _c12*_x27 + _c22*_x28;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x9))) {
         return MECANUM_ERR_SINGULAR;
     }
-    for (i = 0; i < 12; ++i) {
-        B[i] = result[i];
-    }
+    B[0] = _x13*_x8 - _x14*_x15;
+    B[1] = -_x14*_x20 + _x19*_x8;
+    B[2] = -_x14*_x25 + _x24*_x8;
+    B[3] = -_x14*_x30 + _x29*_x8;
+    B[4] = _x13*_x14 + _x15*_x8;
+    B[5] = _x14*_x19 + _x20*_x8;
+    B[6] = _x14*_x24 + _x25*_x8;
+    B[7] = _x14*_x29 + _x30*_x8;
+    B[8] = _c02*_x10 + _c12*_x11 + _c22*_x12;
+    B[9] = _c02*_x16 + _c12*_x17 + _c22*_x18;
+    B[10] = _c02*_x21 + _c12*_x22 + _c22*_x23;
+    B[11] = _c02*_x26 + _c12*_x27 + _c22*_x28;
     return MECANUM_OK;
 }
 

@@ -107,8 +107,6 @@ static inline void omni3_params_default(omni3_params_t *p)
  */
 static inline int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist[3], OMNI3_REAL u[3])
 {
-    OMNI3_REAL result[3];
-    int i;
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
     const OMNI3_REAL delta_w2 = p->delta_w2;
@@ -130,16 +128,13 @@ static inline int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist
     const OMNI3_REAL _j_0_2 = L*_x0;
     const OMNI3_REAL _j_1_2 = -OMNI3_LIT(1.7320508075688772)*_x4*_x6 - _x5*_x6;
     const OMNI3_REAL _j_2_2 = OMNI3_LIT(0.8660254037844386)*L*_x9 - _x10*_x6;
-    result[0] = _j_0_0*vx + _j_0_2*omega + _x0*vy;
-    result[1] = _j_1_2*omega + _x4*vx + _x5*vy;
-    result[2] = _j_2_2*omega + _x10*vy + _x9*vx;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x4) && isfinite(_x5) && isfinite(_x9) && isfinite(_x10) && isfinite(_j_1_2) && isfinite(_j_2_2))) {
         return OMNI3_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _j_0_0*vx + _j_0_2*omega + _x0*vy;
+    u[1] = _j_1_2*omega + _x4*vx + _x5*vy;
+    u[2] = _j_2_2*omega + _x10*vy + _x9*vx;
     return OMNI3_OK;
 }
 
@@ -159,8 +154,6 @@ static inline int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist
  */
 static inline int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL pose_dot[3], OMNI3_REAL u[3])
 {
-    OMNI3_REAL result[3];
-    int i;
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
     const OMNI3_REAL delta_w2 = p->delta_w2;
@@ -187,16 +180,13 @@ static inline int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose
     const OMNI3_REAL _j_0_2 = L*_x2;
     const OMNI3_REAL _j_1_2 = -OMNI3_LIT(1.7320508075688772)*_x6*_x8 - _x7*_x8;
     const OMNI3_REAL _j_2_2 = OMNI3_LIT(0.8660254037844386)*L*_x11 - _x12*_x8;
-    result[0] = _j_0_0*vx + _j_0_2*thetadot + _x2*vy;
-    result[1] = _j_1_2*thetadot + _x6*vx + _x7*vy;
-    result[2] = _j_2_2*thetadot + _x11*vx + _x12*vy;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x6) && isfinite(_x7) && isfinite(_x11) && isfinite(_x12) && isfinite(_j_1_2) && isfinite(_j_2_2))) {
         return OMNI3_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _j_0_0*vx + _j_0_2*thetadot + _x2*vy;
+    u[1] = _j_1_2*thetadot + _x6*vx + _x7*vy;
+    u[2] = _j_2_2*thetadot + _x11*vx + _x12*vy;
     return OMNI3_OK;
 }
 
@@ -215,8 +205,6 @@ static inline int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose
  */
 static inline int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3], OMNI3_REAL twist[3])
 {
-    OMNI3_REAL result[3];
-    int i;
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
     const OMNI3_REAL delta_w2 = p->delta_w2;
@@ -259,16 +247,13 @@ static inline int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3],
     const OMNI3_REAL _jsharp_2_0 = _c02*_x8;
     const OMNI3_REAL _jsharp_2_1 = _c12*_x8;
     const OMNI3_REAL _jsharp_2_2 = _c22*_x8;
-    result[0] = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3;
-    result[1] = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3;
-    result[2] = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
         return OMNI3_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        twist[i] = result[i];
-    }
+    twist[0] = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3;
+    twist[1] = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3;
+    twist[2] = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3;
     return OMNI3_OK;
 }
 
@@ -288,8 +273,6 @@ static inline int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3],
  */
 static inline int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL pose_dot[3])
 {
-    OMNI3_REAL result[3];
-    int i;
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
     const OMNI3_REAL delta_w2 = p->delta_w2;
@@ -338,16 +321,13 @@ static inline int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose
     const OMNI3_REAL omega = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3;
     const OMNI3_REAL _x9 = OMNI3_COS(theta);
     const OMNI3_REAL _x10 = OMNI3_SIN(theta);
-    result[0] = -_x10*vy + _x9*vx;
-    result[1] = _x10*vx + _x9*vy;
-    result[2] = omega;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
         return OMNI3_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        pose_dot[i] = result[i];
-    }
+    pose_dot[0] = -_x10*vy + _x9*vx;
+    pose_dot[1] = _x10*vx + _x9*vy;
+    pose_dot[2] = omega;
     return OMNI3_OK;
 }
 
@@ -365,8 +345,6 @@ static inline int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose
  */
 static inline int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
 {
-    OMNI3_REAL result[9];
-    int i;
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
     const OMNI3_REAL delta_w2 = p->delta_w2;
@@ -381,22 +359,21 @@ static inline int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
     const OMNI3_REAL _x8 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_COS(delta_w3);
     const OMNI3_REAL _x9 = _x7 + OMNI3_LIT(1.7320508075688772)*_x8;
     const OMNI3_REAL _x10 = OMNI3_LIT(1.7320508075688772)*_x7 - _x8;
-    result[0] = -OMNI3_SIN(delta_w1);
-    result[1] = _x0;
-    result[2] = L*_x0;
-    result[3] = _x4;
-    result[4] = _x5;
-    result[5] = -OMNI3_LIT(1.7320508075688772)*_x4*_x6 - _x5*_x6;
-    result[6] = _x9;
-    result[7] = _x10;
-    result[8] = OMNI3_LIT(0.8660254037844386)*L*_x9 - _x10*_x6;
+    const OMNI3_REAL _out5 = -OMNI3_LIT(1.7320508075688772)*_x4*_x6 - _x5*_x6;
+    const OMNI3_REAL _out8 = OMNI3_LIT(0.8660254037844386)*L*_x9 - _x10*_x6;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x4) && isfinite(_x5) && isfinite(_x9) && isfinite(_x10) && isfinite(result[5]) && isfinite(result[8]))) {
+    if (!(isfinite(_x4) && isfinite(_x5) && isfinite(_x9) && isfinite(_x10) && isfinite(_out5) && isfinite(_out8))) {
         return OMNI3_ERR_SINGULAR;
     }
-    for (i = 0; i < 9; ++i) {
-        J[i] = result[i];
-    }
+    J[0] = -OMNI3_SIN(delta_w1);
+    J[1] = _x0;
+    J[2] = L*_x0;
+    J[3] = _x4;
+    J[4] = _x5;
+    J[5] = _out5;
+    J[6] = _x9;
+    J[7] = _x10;
+    J[8] = _out8;
     return OMNI3_OK;
 }
 
@@ -414,8 +391,6 @@ static inline int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
  */
 static inline int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9])
 {
-    OMNI3_REAL result[9];
-    int i;
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
     const OMNI3_REAL delta_w2 = p->delta_w2;
@@ -446,22 +421,19 @@ static inline int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9
     const OMNI3_REAL _c22 = _j00*_j11 - _j10*_x0;
     const OMNI3_REAL _det = _c00*_j00 + _c01*_x0 + _c02*_j02;
     const OMNI3_REAL _x8 = OMNI3_LIT(1.0)/_det;
-    result[0] = _c00*_x8;
-    result[1] = _c10*_x8;
-    result[2] = _c20*_x8;
-    result[3] = _c01*_x8;
-    result[4] = _c11*_x8;
-    result[5] = _c21*_x8;
-    result[6] = _c02*_x8;
-    result[7] = _c12*_x8;
-    result[8] = _c22*_x8;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
         return OMNI3_ERR_SINGULAR;
     }
-    for (i = 0; i < 9; ++i) {
-        Jsharp[i] = result[i];
-    }
+    Jsharp[0] = _c00*_x8;
+    Jsharp[1] = _c10*_x8;
+    Jsharp[2] = _c20*_x8;
+    Jsharp[3] = _c01*_x8;
+    Jsharp[4] = _c11*_x8;
+    Jsharp[5] = _c21*_x8;
+    Jsharp[6] = _c02*_x8;
+    Jsharp[7] = _c12*_x8;
+    Jsharp[8] = _c22*_x8;
     return OMNI3_OK;
 }
 
@@ -481,8 +453,6 @@ static inline int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9
  */
 static inline int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL A[9])
 {
-    OMNI3_REAL result[9];
-    int i;
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
     const OMNI3_REAL delta_w2 = p->delta_w2;
@@ -525,22 +495,19 @@ static inline int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], 
     const OMNI3_REAL vy = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3;
     const OMNI3_REAL _x9 = OMNI3_SIN(theta);
     const OMNI3_REAL _x10 = OMNI3_COS(theta);
-    result[0] = OMNI3_LIT(0.0);
-    result[1] = OMNI3_LIT(0.0);
-    result[2] = -_x10*vy - _x9*vx;
-    result[3] = OMNI3_LIT(0.0);
-    result[4] = OMNI3_LIT(0.0);
-    result[5] = _x10*vx - _x9*vy;
-    result[6] = OMNI3_LIT(0.0);
-    result[7] = OMNI3_LIT(0.0);
-    result[8] = OMNI3_LIT(0.0);
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
         return OMNI3_ERR_SINGULAR;
     }
-    for (i = 0; i < 9; ++i) {
-        A[i] = result[i];
-    }
+    A[0] = OMNI3_LIT(0.0);
+    A[1] = OMNI3_LIT(0.0);
+    A[2] = -_x10*vy - _x9*vx;
+    A[3] = OMNI3_LIT(0.0);
+    A[4] = OMNI3_LIT(0.0);
+    A[5] = _x10*vx - _x9*vy;
+    A[6] = OMNI3_LIT(0.0);
+    A[7] = OMNI3_LIT(0.0);
+    A[8] = OMNI3_LIT(0.0);
     return OMNI3_OK;
 }
 
@@ -560,8 +527,6 @@ static inline int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], 
  */
 static inline int omni3_dfdu(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL B[9])
 {
-    OMNI3_REAL result[9];
-    int i;
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
     const OMNI3_REAL delta_w2 = p->delta_w2;
@@ -596,22 +561,19 @@ static inline int omni3_dfdu(const omni3_params_t *p, const OMNI3_REAL pose[3], 
     const OMNI3_REAL _x8 = OMNI3_LIT(1.0)/_det;
     const OMNI3_REAL _x9 = _x8*OMNI3_COS(theta);
     const OMNI3_REAL _x10 = _x8*OMNI3_SIN(theta);
-    result[0] = _c00*_x9 - _c01*_x10;
-    result[1] = _c10*_x9 - _c11*_x10;
-    result[2] = _c20*_x9 - _c21*_x10;
-    result[3] = _c00*_x10 + _c01*_x9;
-    result[4] = _c10*_x10 + _c11*_x9;
-    result[5] = _c20*_x10 + _c21*_x9;
-    result[6] = _c02*_x8;
-    result[7] = _c12*_x8;
-    result[8] = _c22*_x8;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
         return OMNI3_ERR_SINGULAR;
     }
-    for (i = 0; i < 9; ++i) {
-        B[i] = result[i];
-    }
+    B[0] = _c00*_x9 - _c01*_x10;
+    B[1] = _c10*_x9 - _c11*_x10;
+    B[2] = _c20*_x9 - _c21*_x10;
+    B[3] = _c00*_x10 + _c01*_x9;
+    B[4] = _c10*_x10 + _c11*_x9;
+    B[5] = _c20*_x10 + _c21*_x9;
+    B[6] = _c02*_x8;
+    B[7] = _c12*_x8;
+    B[8] = _c22*_x8;
     return OMNI3_OK;
 }
 

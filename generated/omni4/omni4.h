@@ -110,7 +110,6 @@ static inline void omni4_params_default(omni4_params_t *p)
  */
 static inline int omni4_ik_local(const omni4_params_t *p, const OMNI4_REAL twist[3], OMNI4_REAL u[4])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
     const OMNI4_REAL delta_w2 = p->delta_w2;
@@ -156,7 +155,6 @@ static inline int omni4_ik_local(const omni4_params_t *p, const OMNI4_REAL twist
  */
 static inline int omni4_ik_global(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL pose_dot[3], OMNI4_REAL u[4])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
     const OMNI4_REAL delta_w2 = p->delta_w2;
@@ -206,8 +204,6 @@ static inline int omni4_ik_global(const omni4_params_t *p, const OMNI4_REAL pose
  */
 static inline int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4], OMNI4_REAL twist[3])
 {
-    OMNI4_REAL result[3];
-    int i;
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
     const OMNI4_REAL delta_w2 = p->delta_w2;
@@ -263,16 +259,13 @@ static inline int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4],
     const OMNI4_REAL _jsharp_2_1 = _j10*_x7 + _j11*_x9 + _j12*_x10;
     const OMNI4_REAL _jsharp_2_2 = _j20*_x7 + _j21*_x9 + _j22*_x10;
     const OMNI4_REAL _jsharp_2_3 = _j31*_x9 + _j32*_x10 + _x3*_x7;
-    result[0] = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3 + _jsharp_0_3*v_w4;
-    result[1] = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
-    result[2] = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3 + _jsharp_2_3*v_w4;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x4))) {
         return OMNI4_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        twist[i] = result[i];
-    }
+    twist[0] = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3 + _jsharp_0_3*v_w4;
+    twist[1] = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
+    twist[2] = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3 + _jsharp_2_3*v_w4;
     return OMNI4_OK;
 }
 
@@ -292,8 +285,6 @@ static inline int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4],
  */
 static inline int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL pose_dot[3])
 {
-    OMNI4_REAL result[3];
-    int i;
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
     const OMNI4_REAL delta_w2 = p->delta_w2;
@@ -355,16 +346,13 @@ static inline int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose
     const OMNI4_REAL omega = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3 + _jsharp_2_3*v_w4;
     const OMNI4_REAL _x11 = OMNI4_COS(theta);
     const OMNI4_REAL _x12 = OMNI4_SIN(theta);
-    result[0] = _x11*vx - _x12*vy;
-    result[1] = _x11*vy + _x12*vx;
-    result[2] = omega;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x4))) {
         return OMNI4_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        pose_dot[i] = result[i];
-    }
+    pose_dot[0] = _x11*vx - _x12*vy;
+    pose_dot[1] = _x11*vy + _x12*vx;
+    pose_dot[2] = omega;
     return OMNI4_OK;
 }
 
@@ -382,7 +370,6 @@ static inline int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose
  */
 static inline int omni4_jacobian_ik(const omni4_params_t *p, OMNI4_REAL J[12])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
     const OMNI4_REAL delta_w2 = p->delta_w2;
@@ -421,8 +408,6 @@ static inline int omni4_jacobian_ik(const omni4_params_t *p, OMNI4_REAL J[12])
  */
 static inline int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[12])
 {
-    OMNI4_REAL result[12];
-    int i;
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
     const OMNI4_REAL delta_w2 = p->delta_w2;
@@ -462,25 +447,22 @@ static inline int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[1
     const OMNI4_REAL _x8 = _c11*_x4;
     const OMNI4_REAL _x9 = _c12*_x4;
     const OMNI4_REAL _x10 = _c22*_x4;
-    result[0] = _j00*_x5 + _j02*_x7 + _x0*_x6;
-    result[1] = _j10*_x5 + _j11*_x6 + _j12*_x7;
-    result[2] = _j20*_x5 + _j21*_x6 + _j22*_x7;
-    result[3] = _j31*_x6 + _j32*_x7 + _x3*_x5;
-    result[4] = _j00*_x6 + _j02*_x9 + _x0*_x8;
-    result[5] = _j10*_x6 + _j11*_x8 + _j12*_x9;
-    result[6] = _j20*_x6 + _j21*_x8 + _j22*_x9;
-    result[7] = _j31*_x8 + _j32*_x9 + _x3*_x6;
-    result[8] = _j00*_x7 + _j02*_x10 + _x0*_x9;
-    result[9] = _j10*_x7 + _j11*_x9 + _j12*_x10;
-    result[10] = _j20*_x7 + _j21*_x9 + _j22*_x10;
-    result[11] = _j31*_x9 + _j32*_x10 + _x3*_x7;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x4))) {
         return OMNI4_ERR_SINGULAR;
     }
-    for (i = 0; i < 12; ++i) {
-        Jsharp[i] = result[i];
-    }
+    Jsharp[0] = _j00*_x5 + _j02*_x7 + _x0*_x6;
+    Jsharp[1] = _j10*_x5 + _j11*_x6 + _j12*_x7;
+    Jsharp[2] = _j20*_x5 + _j21*_x6 + _j22*_x7;
+    Jsharp[3] = _j31*_x6 + _j32*_x7 + _x3*_x5;
+    Jsharp[4] = _j00*_x6 + _j02*_x9 + _x0*_x8;
+    Jsharp[5] = _j10*_x6 + _j11*_x8 + _j12*_x9;
+    Jsharp[6] = _j20*_x6 + _j21*_x8 + _j22*_x9;
+    Jsharp[7] = _j31*_x8 + _j32*_x9 + _x3*_x6;
+    Jsharp[8] = _j00*_x7 + _j02*_x10 + _x0*_x9;
+    Jsharp[9] = _j10*_x7 + _j11*_x9 + _j12*_x10;
+    Jsharp[10] = _j20*_x7 + _j21*_x9 + _j22*_x10;
+    Jsharp[11] = _j31*_x9 + _j32*_x10 + _x3*_x7;
     return OMNI4_OK;
 }
 
@@ -500,8 +482,6 @@ static inline int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[1
  */
 static inline int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL A[9])
 {
-    OMNI4_REAL result[9];
-    int i;
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
     const OMNI4_REAL delta_w2 = p->delta_w2;
@@ -556,22 +536,19 @@ static inline int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     const OMNI4_REAL vy = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
     const OMNI4_REAL _x11 = OMNI4_SIN(theta);
     const OMNI4_REAL _x12 = OMNI4_COS(theta);
-    result[0] = OMNI4_LIT(0.0);
-    result[1] = OMNI4_LIT(0.0);
-    result[2] = -_x11*vx - _x12*vy;
-    result[3] = OMNI4_LIT(0.0);
-    result[4] = OMNI4_LIT(0.0);
-    result[5] = -_x11*vy + _x12*vx;
-    result[6] = OMNI4_LIT(0.0);
-    result[7] = OMNI4_LIT(0.0);
-    result[8] = OMNI4_LIT(0.0);
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x4))) {
         return OMNI4_ERR_SINGULAR;
     }
-    for (i = 0; i < 9; ++i) {
-        A[i] = result[i];
-    }
+    A[0] = OMNI4_LIT(0.0);
+    A[1] = OMNI4_LIT(0.0);
+    A[2] = -_x11*vx - _x12*vy;
+    A[3] = OMNI4_LIT(0.0);
+    A[4] = OMNI4_LIT(0.0);
+    A[5] = -_x11*vy + _x12*vx;
+    A[6] = OMNI4_LIT(0.0);
+    A[7] = OMNI4_LIT(0.0);
+    A[8] = OMNI4_LIT(0.0);
     return OMNI4_OK;
 }
 
@@ -591,8 +568,6 @@ static inline int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], 
  */
 static inline int omni4_dfdu(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL B[12])
 {
-    OMNI4_REAL result[12];
-    int i;
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
     const OMNI4_REAL delta_w2 = p->delta_w2;
@@ -650,25 +625,22 @@ static inline int omni4_dfdu(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     const OMNI4_REAL _x24 = _j32*_x5;
     const OMNI4_REAL _x25 = _c00*_x22 + _c01*_x23 + _c02*_x24;
     const OMNI4_REAL _x26 = _c01*_x22 + _c11*_x23 + _c12*_x24;
-    result[0] = -_x10*_x11 + _x4*_x9;
-    result[1] = -_x10*_x16 + _x15*_x4;
-    result[2] = -_x10*_x21 + _x20*_x4;
-    result[3] = -_x10*_x26 + _x25*_x4;
-    result[4] = _x10*_x9 + _x11*_x4;
-    result[5] = _x10*_x15 + _x16*_x4;
-    result[6] = _x10*_x20 + _x21*_x4;
-    result[7] = _x10*_x25 + _x26*_x4;
-    result[8] = _c02*_x6 + _c12*_x7 + _c22*_x8;
-    result[9] = _c02*_x12 + _c12*_x13 + _c22*_x14;
-    result[10] = _c02*_x17 + _c12*_x18 + _c22*_x19;
-    result[11] = _c02*_x22 + _c12*_x23 + _c22*_x24;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x5))) {
         return OMNI4_ERR_SINGULAR;
     }
-    for (i = 0; i < 12; ++i) {
-        B[i] = result[i];
-    }
+    B[0] = -_x10*_x11 + _x4*_x9;
+    B[1] = -_x10*_x16 + _x15*_x4;
+    B[2] = -_x10*_x21 + _x20*_x4;
+    B[3] = -_x10*_x26 + _x25*_x4;
+    B[4] = _x10*_x9 + _x11*_x4;
+    B[5] = _x10*_x15 + _x16*_x4;
+    B[6] = _x10*_x20 + _x21*_x4;
+    B[7] = _x10*_x25 + _x26*_x4;
+    B[8] = _c02*_x6 + _c12*_x7 + _c22*_x8;
+    B[9] = _c02*_x12 + _c12*_x13 + _c22*_x14;
+    B[10] = _c02*_x17 + _c12*_x18 + _c22*_x19;
+    B[11] = _c02*_x22 + _c12*_x23 + _c22*_x24;
     return OMNI4_OK;
 }
 

@@ -117,7 +117,6 @@ static inline void swerve4_params_default(swerve4_params_t *p)
  */
 static inline int swerve4_ik_local(const swerve4_params_t *p, const SWERVE4_REAL twist[3], SWERVE4_REAL u[8])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
     const SWERVE4_REAL delta_front_left = p->delta_front_left;
@@ -181,7 +180,6 @@ static inline int swerve4_ik_local(const swerve4_params_t *p, const SWERVE4_REAL
  */
 static inline int swerve4_ik_global(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL pose_dot[3], SWERVE4_REAL u[8])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
     const SWERVE4_REAL delta_front_left = p->delta_front_left;
@@ -248,8 +246,6 @@ static inline int swerve4_ik_global(const swerve4_params_t *p, const SWERVE4_REA
  */
 static inline int swerve4_fk_local(const swerve4_params_t *p, const SWERVE4_REAL u[8], SWERVE4_REAL twist[3])
 {
-    SWERVE4_REAL result[3];
-    int i;
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
     const SWERVE4_REAL delta_front_left = p->delta_front_left;
@@ -299,16 +295,13 @@ static inline int swerve4_fk_local(const swerve4_params_t *p, const SWERVE4_REAL
     const SWERVE4_REAL _jsharp_2_1 = _b12*_x16;
     const SWERVE4_REAL _jsharp_2_2 = _b22*_x16;
     const SWERVE4_REAL _jsharp_2_3 = _b32*_x16;
-    result[0] = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    result[1] = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    result[2] = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x13))) {
         return SWERVE4_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        twist[i] = result[i];
-    }
+    twist[0] = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
+    twist[1] = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
+    twist[2] = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
     return SWERVE4_OK;
 }
 
@@ -328,8 +321,6 @@ static inline int swerve4_fk_local(const swerve4_params_t *p, const SWERVE4_REAL
  */
 static inline int swerve4_fk_global(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL pose_dot[3])
 {
-    SWERVE4_REAL result[3];
-    int i;
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
     const SWERVE4_REAL delta_front_left = p->delta_front_left;
@@ -385,16 +376,13 @@ static inline int swerve4_fk_global(const swerve4_params_t *p, const SWERVE4_REA
     const SWERVE4_REAL omega = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
     const SWERVE4_REAL _x17 = SWERVE4_COS(theta);
     const SWERVE4_REAL _x18 = SWERVE4_SIN(theta);
-    result[0] = _x17*vx - _x18*vy;
-    result[1] = _x17*vy + _x18*vx;
-    result[2] = omega;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x13))) {
         return SWERVE4_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        pose_dot[i] = result[i];
-    }
+    pose_dot[0] = _x17*vx - _x18*vy;
+    pose_dot[1] = _x17*vy + _x18*vx;
+    pose_dot[2] = omega;
     return SWERVE4_OK;
 }
 
@@ -413,7 +401,6 @@ static inline int swerve4_fk_global(const swerve4_params_t *p, const SWERVE4_REA
  */
 static inline int swerve4_jacobian_ik(const swerve4_params_t *p, const SWERVE4_REAL steering[4], SWERVE4_REAL J[12])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
     const SWERVE4_REAL delta_front_left = p->delta_front_left;
@@ -466,8 +453,6 @@ static inline int swerve4_jacobian_ik(const swerve4_params_t *p, const SWERVE4_R
  */
 static inline int swerve4_jacobian_fk(const swerve4_params_t *p, const SWERVE4_REAL steering[4], SWERVE4_REAL Jsharp[12])
 {
-    SWERVE4_REAL result[12];
-    int i;
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
     const SWERVE4_REAL delta_front_left = p->delta_front_left;
@@ -501,25 +486,22 @@ static inline int swerve4_jacobian_fk(const swerve4_params_t *p, const SWERVE4_R
     const SWERVE4_REAL _x14 = _x12*_x13;
     const SWERVE4_REAL _x15 = _x12*_x13;
     const SWERVE4_REAL _x16 = SWERVE4_LIT(16.0)*_x13;
-    result[0] = _x1*_x14;
-    result[1] = _x14*_x4;
-    result[2] = _x14*_x7;
-    result[3] = _x10*_x14;
-    result[4] = _x15*_x2;
-    result[5] = _x15*_x5;
-    result[6] = _x15*_x8;
-    result[7] = _x11*_x15;
-    result[8] = _b02*_x16;
-    result[9] = _b12*_x16;
-    result[10] = _b22*_x16;
-    result[11] = _b32*_x16;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x13))) {
         return SWERVE4_ERR_SINGULAR;
     }
-    for (i = 0; i < 12; ++i) {
-        Jsharp[i] = result[i];
-    }
+    Jsharp[0] = _x1*_x14;
+    Jsharp[1] = _x14*_x4;
+    Jsharp[2] = _x14*_x7;
+    Jsharp[3] = _x10*_x14;
+    Jsharp[4] = _x15*_x2;
+    Jsharp[5] = _x15*_x5;
+    Jsharp[6] = _x15*_x8;
+    Jsharp[7] = _x11*_x15;
+    Jsharp[8] = _b02*_x16;
+    Jsharp[9] = _b12*_x16;
+    Jsharp[10] = _b22*_x16;
+    Jsharp[11] = _b32*_x16;
     return SWERVE4_OK;
 }
 
@@ -539,8 +521,6 @@ static inline int swerve4_jacobian_fk(const swerve4_params_t *p, const SWERVE4_R
  */
 static inline int swerve4_dfdq(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL A[9])
 {
-    SWERVE4_REAL result[9];
-    int i;
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
     const SWERVE4_REAL delta_front_left = p->delta_front_left;
@@ -586,22 +566,19 @@ static inline int swerve4_dfdq(const swerve4_params_t *p, const SWERVE4_REAL pos
     const SWERVE4_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
     const SWERVE4_REAL _x17 = SWERVE4_SIN(theta);
     const SWERVE4_REAL _x18 = SWERVE4_COS(theta);
-    result[0] = SWERVE4_LIT(0.0);
-    result[1] = SWERVE4_LIT(0.0);
-    result[2] = -_x17*vx - _x18*vy;
-    result[3] = SWERVE4_LIT(0.0);
-    result[4] = SWERVE4_LIT(0.0);
-    result[5] = -_x17*vy + _x18*vx;
-    result[6] = SWERVE4_LIT(0.0);
-    result[7] = SWERVE4_LIT(0.0);
-    result[8] = SWERVE4_LIT(0.0);
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x13))) {
         return SWERVE4_ERR_SINGULAR;
     }
-    for (i = 0; i < 9; ++i) {
-        A[i] = result[i];
-    }
+    A[0] = SWERVE4_LIT(0.0);
+    A[1] = SWERVE4_LIT(0.0);
+    A[2] = -_x17*vx - _x18*vy;
+    A[3] = SWERVE4_LIT(0.0);
+    A[4] = SWERVE4_LIT(0.0);
+    A[5] = -_x17*vy + _x18*vx;
+    A[6] = SWERVE4_LIT(0.0);
+    A[7] = SWERVE4_LIT(0.0);
+    A[8] = SWERVE4_LIT(0.0);
     return SWERVE4_OK;
 }
 
@@ -621,8 +598,6 @@ static inline int swerve4_dfdq(const swerve4_params_t *p, const SWERVE4_REAL pos
  */
 static inline int swerve4_dfdu(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL B[24])
 {
-    SWERVE4_REAL result[24];
-    int i;
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
     const SWERVE4_REAL delta_front_left = p->delta_front_left;
@@ -684,37 +659,34 @@ static inline int swerve4_dfdu(const swerve4_params_t *p, const SWERVE4_REAL pos
     const SWERVE4_REAL _x39 = _x24*_x28;
     const SWERVE4_REAL _x40 = _x24*_x26;
     const SWERVE4_REAL _x41 = SWERVE4_LIT(16.0)*_x25;
-    result[0] = _x1*_x27 - _x28*_x29;
-    result[1] = _x27*_x5 - _x30*_x6;
-    result[2] = -_x10*_x30 + _x27*_x9;
-    result[3] = _x13*_x27 - _x14*_x30;
-    result[4] = _x27*_x31 - _x30*_x32;
-    result[5] = _x27*_x33 - _x30*_x34;
-    result[6] = _x27*_x35 - _x30*_x36;
-    result[7] = _x27*_x37 - _x30*_x38;
-    result[8] = _x1*_x39 + _x26*_x29;
-    result[9] = _x39*_x5 + _x40*_x6;
-    result[10] = _x10*_x40 + _x39*_x9;
-    result[11] = _x13*_x39 + _x14*_x40;
-    result[12] = _x31*_x39 + _x32*_x40;
-    result[13] = _x33*_x39 + _x34*_x40;
-    result[14] = _x35*_x39 + _x36*_x40;
-    result[15] = _x37*_x39 + _x38*_x40;
-    result[16] = _x3*_x41;
-    result[17] = _x41*_x7;
-    result[18] = _b22*_x41;
-    result[19] = _b32*_x41;
-    result[20] = _x17*_x41*v_front_left;
-    result[21] = _x19*_x41*v_front_right;
-    result[22] = _x21*_x41*v_rear_left;
-    result[23] = _x23*_x41*v_rear_right;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x25))) {
         return SWERVE4_ERR_SINGULAR;
     }
-    for (i = 0; i < 24; ++i) {
-        B[i] = result[i];
-    }
+    B[0] = _x1*_x27 - _x28*_x29;
+    B[1] = _x27*_x5 - _x30*_x6;
+    B[2] = -_x10*_x30 + _x27*_x9;
+    B[3] = _x13*_x27 - _x14*_x30;
+    B[4] = _x27*_x31 - _x30*_x32;
+    B[5] = _x27*_x33 - _x30*_x34;
+    B[6] = _x27*_x35 - _x30*_x36;
+    B[7] = _x27*_x37 - _x30*_x38;
+    B[8] = _x1*_x39 + _x26*_x29;
+    B[9] = _x39*_x5 + _x40*_x6;
+    B[10] = _x10*_x40 + _x39*_x9;
+    B[11] = _x13*_x39 + _x14*_x40;
+    B[12] = _x31*_x39 + _x32*_x40;
+    B[13] = _x33*_x39 + _x34*_x40;
+    B[14] = _x35*_x39 + _x36*_x40;
+    B[15] = _x37*_x39 + _x38*_x40;
+    B[16] = _x3*_x41;
+    B[17] = _x41*_x7;
+    B[18] = _b22*_x41;
+    B[19] = _b32*_x41;
+    B[20] = _x17*_x41*v_front_left;
+    B[21] = _x19*_x41*v_front_right;
+    B[22] = _x21*_x41*v_rear_left;
+    B[23] = _x23*_x41*v_rear_right;
     return SWERVE4_OK;
 }
 

@@ -109,8 +109,6 @@ static inline void tricycle_params_default(tricycle_params_t *p)
  */
 static inline int tricycle_ik_local(const tricycle_params_t *p, const TRICYCLE_REAL twist[3], TRICYCLE_REAL u[2])
 {
-    TRICYCLE_REAL result[2];
-    int i;
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL vx = twist[0];
@@ -123,14 +121,12 @@ static inline int tricycle_ik_local(const tricycle_params_t *p, const TRICYCLE_R
     const TRICYCLE_REAL _vperp_front = _x0*_x2 + _x0*vy - _x1*vx;
     const TRICYCLE_REAL _sign_front = TRICYCLE_LIT(2.0)*((_vpar_front) >= TRICYCLE_LIT(0.0) ? TRICYCLE_LIT(1.0) : TRICYCLE_LIT(0.0)) + TRICYCLE_LIT(-1.0);
     const TRICYCLE_REAL _steer_front = TRICYCLE_ATAN2(_sign_front*_vperp_front, _sign_front*_vpar_front);
-    result[0] = _vpar_front*TRICYCLE_COS(_steer_front) + _vperp_front*TRICYCLE_SIN(_steer_front);
-    result[1] = _steer_front;
-    if (TRICYCLE_FABS(result[1]) > TRICYCLE_LIT(1.3962634015954636)) {
+    const TRICYCLE_REAL _out1 = _steer_front;
+    if (TRICYCLE_FABS(_out1) > TRICYCLE_LIT(1.3962634015954636)) {
         return TRICYCLE_ERR_STEER_LIMIT; /* steer_front */
     }
-    for (i = 0; i < 2; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _vpar_front*TRICYCLE_COS(_steer_front) + _vperp_front*TRICYCLE_SIN(_steer_front);
+    u[1] = _out1;
     return TRICYCLE_OK;
 }
 
@@ -151,8 +147,6 @@ static inline int tricycle_ik_local(const tricycle_params_t *p, const TRICYCLE_R
  */
 static inline int tricycle_ik_global(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL pose_dot[3], TRICYCLE_REAL u[2])
 {
-    TRICYCLE_REAL result[2];
-    int i;
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL theta = pose[2];
@@ -170,14 +164,12 @@ static inline int tricycle_ik_global(const tricycle_params_t *p, const TRICYCLE_
     const TRICYCLE_REAL _vperp_front = -_vx_body*_x3 + _vy_body*_x2 + _x2*_x4;
     const TRICYCLE_REAL _sign_front = TRICYCLE_LIT(2.0)*((_vpar_front) >= TRICYCLE_LIT(0.0) ? TRICYCLE_LIT(1.0) : TRICYCLE_LIT(0.0)) + TRICYCLE_LIT(-1.0);
     const TRICYCLE_REAL _steer_front = TRICYCLE_ATAN2(_sign_front*_vperp_front, _sign_front*_vpar_front);
-    result[0] = _vpar_front*TRICYCLE_COS(_steer_front) + _vperp_front*TRICYCLE_SIN(_steer_front);
-    result[1] = _steer_front;
-    if (TRICYCLE_FABS(result[1]) > TRICYCLE_LIT(1.3962634015954636)) {
+    const TRICYCLE_REAL _out1 = _steer_front;
+    if (TRICYCLE_FABS(_out1) > TRICYCLE_LIT(1.3962634015954636)) {
         return TRICYCLE_ERR_STEER_LIMIT; /* steer_front */
     }
-    for (i = 0; i < 2; ++i) {
-        u[i] = result[i];
-    }
+    u[0] = _vpar_front*TRICYCLE_COS(_steer_front) + _vperp_front*TRICYCLE_SIN(_steer_front);
+    u[1] = _out1;
     return TRICYCLE_OK;
 }
 
@@ -196,8 +188,6 @@ static inline int tricycle_ik_global(const tricycle_params_t *p, const TRICYCLE_
  */
 static inline int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_REAL u[2], TRICYCLE_REAL twist[3])
 {
-    TRICYCLE_REAL result[3];
-    int i;
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL v_front = u[0];
@@ -205,16 +195,13 @@ static inline int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_R
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
     const TRICYCLE_REAL _jsharp_2_0 = _x1*TRICYCLE_TAN(_x0)/W;
-    result[0] = _x1*v_front;
-    result[1] = TRICYCLE_LIT(0.0);
-    result[2] = _jsharp_2_0*v_front;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_jsharp_2_0))) {
         return TRICYCLE_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        twist[i] = result[i];
-    }
+    twist[0] = _x1*v_front;
+    twist[1] = TRICYCLE_LIT(0.0);
+    twist[2] = _jsharp_2_0*v_front;
     return TRICYCLE_OK;
 }
 
@@ -234,8 +221,6 @@ static inline int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_R
  */
 static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL pose_dot[3])
 {
-    TRICYCLE_REAL result[3];
-    int i;
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL theta = pose[2];
@@ -248,16 +233,13 @@ static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_
     const TRICYCLE_REAL omega = _jsharp_2_0*v_front;
     const TRICYCLE_REAL _x2 = TRICYCLE_COS(theta);
     const TRICYCLE_REAL _x3 = TRICYCLE_SIN(theta);
-    result[0] = _x2*vx;
-    result[1] = _x3*vx;
-    result[2] = omega;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_jsharp_2_0))) {
         return TRICYCLE_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        pose_dot[i] = result[i];
-    }
+    pose_dot[0] = _x2*vx;
+    pose_dot[1] = _x3*vx;
+    pose_dot[2] = omega;
     return TRICYCLE_OK;
 }
 
@@ -276,7 +258,6 @@ static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_
  */
 static inline int tricycle_jacobian_ik(const tricycle_params_t *p, const TRICYCLE_REAL steering[1], TRICYCLE_REAL J[3])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL steer_front = steering[0];
@@ -303,23 +284,19 @@ static inline int tricycle_jacobian_ik(const tricycle_params_t *p, const TRICYCL
  */
 static inline int tricycle_jacobian_fk(const tricycle_params_t *p, const TRICYCLE_REAL steering[1], TRICYCLE_REAL Jsharp[3])
 {
-    TRICYCLE_REAL result[3];
-    int i;
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL steer_front = steering[0];
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
-    result[0] = _x1;
-    result[1] = TRICYCLE_LIT(0.0);
-    result[2] = _x1*TRICYCLE_TAN(_x0)/W;
+    const TRICYCLE_REAL _out2 = _x1*TRICYCLE_TAN(_x0)/W;
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(result[2]))) {
+    if (!(isfinite(_out2))) {
         return TRICYCLE_ERR_SINGULAR;
     }
-    for (i = 0; i < 3; ++i) {
-        Jsharp[i] = result[i];
-    }
+    Jsharp[0] = _x1;
+    Jsharp[1] = TRICYCLE_LIT(0.0);
+    Jsharp[2] = _out2;
     return TRICYCLE_OK;
 }
 
@@ -339,7 +316,6 @@ static inline int tricycle_jacobian_fk(const tricycle_params_t *p, const TRICYCL
  */
 static inline int tricycle_dfdq(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL A[9])
 {
-    /* cannot fail: polynomials and sines of finite inputs */
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL theta = pose[2];
     const TRICYCLE_REAL v_front = u[0];
@@ -377,8 +353,6 @@ static inline int tricycle_dfdq(const tricycle_params_t *p, const TRICYCLE_REAL 
  */
 static inline int tricycle_dfdu(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL B[6])
 {
-    TRICYCLE_REAL result[6];
-    int i;
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL theta = pose[2];
@@ -393,19 +367,16 @@ static inline int tricycle_dfdu(const tricycle_params_t *p, const TRICYCLE_REAL 
     const TRICYCLE_REAL _x6 = TRICYCLE_TAN(_x0);
     const TRICYCLE_REAL _x7 = TRICYCLE_LIT(1.0)/W;
     const TRICYCLE_REAL _x8 = _x1*_x7;
-    result[0] = _x1*_x3;
-    result[1] = -_x3*_x4;
-    result[2] = _x1*_x5;
-    result[3] = -_x4*_x5;
-    result[4] = _x6*_x8;
-    result[5] = -_x4*_x6*_x7 + _x8*v_front*((_x6*_x6) + TRICYCLE_LIT(1.0));
     /* the values that divide (or take a tangent); sums and products of finite values are finite */
     if (!(isfinite(_x6) && isfinite(_x7))) {
         return TRICYCLE_ERR_SINGULAR;
     }
-    for (i = 0; i < 6; ++i) {
-        B[i] = result[i];
-    }
+    B[0] = _x1*_x3;
+    B[1] = -_x3*_x4;
+    B[2] = _x1*_x5;
+    B[3] = -_x4*_x5;
+    B[4] = _x6*_x8;
+    B[5] = -_x4*_x6*_x7 + _x8*v_front*((_x6*_x6) + TRICYCLE_LIT(1.0));
     return TRICYCLE_OK;
 }
 

@@ -30,16 +30,19 @@ class _CFunction:
     equation: str
     arguments: list[dict]  # name, size, description, components+units, used
     output: dict  # name, size, description
-    lines: list[str]  # body statements computing result[0..size-1]
+    lines: list[str]  # body statements (locals)
+    outputs: list[tuple[int, str]]  # output index, value
     size: int
     ops: int
     can_fail: str
-    steer_checks: list[dict]  # index in result, limit literal, wheel
+    steer_checks: list[dict]  # local holding the angle, limit literal, input name
     finite_checks: list[str]  # locals and results that can be non-finite (they divide)
 
 
-def _body(fn: LoweredFunction, printer: CCodePrinter) -> tuple[list[str], int]:
-    """Statements that compute ``result[...]``, and their operation count.
+def _body(fn: LoweredFunction, printer: CCodePrinter, hoist: set[int]
+          ) -> tuple[list[str], list[tuple[int, str]], int, list[str]]:
+    """Statements, output assignments (index, value), operation count and the values to test
+    with isfinite(); ``hoist``: results that must be locals (steering angles with a limit).
 
     Matrix-vector products are unrolled (zero entries vanish, unit entries need no product),
     then definitions nothing reads are dropped (C warns about unused locals).
@@ -101,10 +104,22 @@ def _body(fn: LoweredFunction, printer: CCodePrinter) -> tuple[list[str], int]:
         lines += [f"const {real} {c.name} = {arg.name}[{i}];" for i, c in used]
         if not used:
             lines.append(f"(void){arg.name};")
+    # results that must be tested before anything is written (they divide, or are steering
+    # angles with a limit) become locals; every output is written only after the tests
+    checks = [sym.name for sym, expr in kept if _divides(expr)]
+    outputs: list[tuple[int, str]] = []
+    for k, e in enumerate(results):
+        if _divides(e) or k in hoist:
+            kept.append((sp.Symbol(f"_out{k}", real=True), e))
+            if _divides(e):
+                checks.append(f"_out{k}")
+            outputs.append((k, f"_out{k}"))
+        else:
+            outputs.append((k, printer.doprint(e)))
     lines += [f"const {real} {sym.name} = {printer.doprint(expr)};" for sym, expr in kept]
-    lines += [f"result[{k}] = {printer.doprint(e)};" for k, e in enumerate(results)]
-    ops = sum(count_ops(e) for _, e in kept) + sum(count_ops(e) for e in results)
-    return lines, ops, _may_be_nonfinite(kept, results)
+    ops = sum(count_ops(e) for _, e in kept) + sum(
+        count_ops(e) for k, e in enumerate(results) if not (_divides(e) or k in hoist))
+    return lines, outputs, ops, checks
 
 
 def _divides(expr: sp.Expr) -> bool:
@@ -118,21 +133,20 @@ def _divides(expr: sp.Expr) -> bool:
     return False
 
 
-def _may_be_nonfinite(kept: list[tuple[sp.Symbol, sp.Expr]], results: list[sp.Expr]
-                      ) -> list[str]:
-    """The values to test with isfinite(): every local or result that itself divides (the
-    rest are sums and products of finite values). Constants and polynomials never fail."""
-    checks = [sym.name for sym, expr in kept if _divides(expr)]
-    checks += [f"result[{k}]" for k, e in enumerate(results) if _divides(e)]
-    return checks
-
-
 def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]:
     out = []
     limits = {w.steer: w.steer_limit for w in model.robot.steered if w.steer_limit is not None}
     for fn in lowered_functions(model):
-        lines, ops, checked = _body(fn, printer)
         spec = fn.spec
+        steer_checks = []
+        if spec.name in ("ik_local", "ik_global"):
+            for k, s in enumerate(model.inputs):
+                if s in limits:
+                    steer_checks.append({"value": f"_out{k}", "name": s.name,
+                                         "limit": printer.doprint(
+                                             sp.Float(limits[s].evalf(25), 20))})
+        hoist = {int(c["value"][4:]) for c in steer_checks}
+        lines, outputs, ops, checked = _body(fn, printer, hoist)
         arguments = []
         for arg in spec.arguments:
             arguments.append({
@@ -143,12 +157,6 @@ def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]
         size = 1
         for n in spec.output.shape:
             size *= n
-        checks = []
-        if spec.name in ("ik_local", "ik_global"):
-            for k, s in enumerate(model.inputs):
-                if s in limits:
-                    checks.append({"index": k, "name": s.name,
-                                   "limit": printer.doprint(sp.Float(limits[s].evalf(25), 20))})
         shape = " x ".join(str(n) for n in spec.output.shape)
         out.append(_CFunction(
             name=spec.name, summary=spec.summary, equation=spec.equation,
@@ -158,8 +166,8 @@ def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]
                     + (", row-major)" if len(spec.output.shape) == 2 else ")"),
                     "components": [f"{c} [{u}]" for c, u in
                                    zip(spec.output.components, spec.output.units)]},
-            lines=lines, size=size, ops=ops, can_fail=spec.can_fail, steer_checks=checks,
-            finite_checks=checked,
+            lines=lines, outputs=outputs, size=size, ops=ops, can_fail=spec.can_fail,
+            steer_checks=steer_checks, finite_checks=checked,
         ))
     return out
 
