@@ -18,6 +18,7 @@ from sympy.core.cache import clear_cache
 
 from symkin import derive, list_presets, load_robot
 from symkin.files import write_files
+from symkin.printing.steps import lowered_functions
 from symkin.targets import latex as latex_target
 from symkin.targets import numpy as numpy_target
 from symkin.verify.check import load_numpy_module
@@ -60,7 +61,7 @@ def derivation_table() -> dict:
         model = derive(robot)
         t_numpy = best(lambda m=model: numpy_target.render(m))
         t_latex = best(lambda m=model: latex_target.render(m), repeat=1)
-        lowered = numpy_target.lowered_functions(model)
+        lowered = lowered_functions(model)
         if functions is None:
             functions = [fn.spec.name for fn in lowered]
         ops = [str(fn.ops) for fn in lowered]

@@ -15,7 +15,7 @@ import sympy as sp
 from symkin.derivation.model import KinematicModel
 from symkin.printing.c_printer import CCodePrinter
 from symkin.printing.cse import LoweredFunction, count_ops
-from symkin.targets.numpy import lowered_functions
+from symkin.printing.steps import lowered_functions
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["render", "PRECISIONS"]

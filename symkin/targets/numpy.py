@@ -6,56 +6,20 @@ missing keys default and whose values may be arrays, and works unchanged on dask
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
-import sympy as sp
-
 from symkin.derivation.model import KinematicModel
-from symkin.printing.cse import LoweredFunction, argument_slice, lower
-from symkin.printing.functions import function_specs
 from symkin.printing.numpy_printer import numpy_code
+from symkin.printing.steps import PrintedStep, lowered_functions, print_steps
 from symkin.targets.render import provenance, render_template
 
-__all__ = ["render", "lowered_functions"]
+__all__ = ["render"]
 
 
-@dataclass(frozen=True)
-class _Step:
-    kind: str
-    assignments: list[tuple[str, str]]
-    entries: list[str]
-    shape: tuple[int, ...]
-    bind: list[str] | None
-    matrix: str | None
-    vector: str
-
-
-def lowered_functions(model: KinematicModel) -> list[LoweredFunction]:
-    return [lower(spec, model.parameters) for spec in function_specs(model)]
-
-
-def _vector_code(fn: LoweredFunction, vector: tuple[sp.Symbol, ...]) -> str:
-    for arg in fn.spec.arguments:
-        span = argument_slice(arg, vector)
-        if span is not None:
-            return f"{arg.name}[..., {span[0]}:{span[1]}]"
-    return f"_vector({', '.join(s.name for s in vector)})"
-
-
-def _steps(fn: LoweredFunction) -> list[_Step]:
-    steps = []
-    for step in fn.steps:
-        steps.append(_Step(
-            kind=step.kind,
-            assignments=[(a.symbol.name, numpy_code(a.expr)) for a in step.assignments],
-            entries=[numpy_code(e) for e in step.entries],
-            shape=fn.spec.output.shape if (step.bind is None and step.matrix is None)
-            else step.shape,
-            bind=[s.name for s in step.bind] if step.bind is not None else None,
-            matrix=step.matrix,
-            vector=_vector_code(fn, step.vector) if step.kind == "matvec" else "",
-        ))
-    return steps
+def _steps(fn) -> list[PrintedStep]:
+    return print_steps(
+        fn, numpy_code,
+        argument_slice_code=lambda name, start, stop: f"{name}[..., {start}:{stop}]",
+        locals_vector_code=lambda names: f"_vector({', '.join(names)})",
+    )
 
 
 def render(model: KinematicModel) -> list[tuple[str, str]]:
