@@ -120,7 +120,7 @@ def _cmd_derive(args: argparse.Namespace) -> int:
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
-    from symkin.verify.check import format_table, run_check
+    from symkin.verify.check import CHECK_TARGETS, format_table, run_check
 
     if args.samples < 1:
         raise SymkinError(f"--samples must be at least 1, got {args.samples}")
@@ -129,8 +129,19 @@ def _cmd_check(args: argparse.Namespace) -> int:
     if generated is not None and not (generated / model.robot.name).is_dir():
         raise SymkinError(f"{generated / model.robot.name}: no generated files for "
                           f"{model.robot.name} (run 'symkin derive' first)")
+    from symkin.targets import parse_targets
+
+    targets = [t for t in parse_targets(args.targets)]
+    unknown = [t for t in targets if t not in CHECK_TARGETS]
+    if unknown:
+        raise SymkinError(f"check has no target {unknown[0]!r} (available: "
+                          f"{', '.join(CHECK_TARGETS)})")
+    notices: list[str] = []
     with _Progress(args.quiet).step(f"  checking {args.samples} samples"):
-        rows = run_check(model, samples=args.samples, seed=args.seed, generated=generated)
+        rows = run_check(model, samples=args.samples, seed=args.seed, generated=generated,
+                         targets=targets, notices=notices)
+    for notice in notices:
+        print(f"symkin: notice: {notice}", file=sys.stderr)
     print(format_table(model, rows))
     return 0 if all(r.passed for r in rows) else 1
 
@@ -159,7 +170,7 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("derive", help="derive a robot and write code for the chosen targets")
     p.add_argument("robot", help=robot_help)
     p.add_argument("--emit", default="all", metavar="TARGETS",
-                   help="comma-separated targets (numpy,latex,c) or 'all' (default)")
+                   help="comma-separated targets (numpy,c,casadi,latex) or 'all' (default)")
     p.add_argument("--out", default="generated", metavar="DIR",
                    help="output folder; files go to DIR/<robot>/ (default: generated)")
     p.add_argument("--wheel-speed", choices=WHEEL_SPEEDS, default="tangential",
@@ -174,6 +185,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("robot", help=robot_help)
     p.add_argument("--samples", type=int, default=20, help="random samples (default 20)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--targets", default="numpy,casadi,c", metavar="TARGETS",
+                   help="comma-separated targets to check (default numpy,casadi,c; C is "
+                   "compiled with the system compiler, skipped with a notice if there is none)")
     p.add_argument("--generated", metavar="DIR",
                    help="check the files in DIR/<robot>/ instead of freshly rendered ones")
     p.add_argument("--wheel-speed", choices=WHEEL_SPEEDS, default="tangential",

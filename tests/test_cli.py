@@ -38,7 +38,7 @@ def test_derive_writes_every_target_into_robot_folder(capsys, tmp_path):
     code, out, err = run(capsys, "derive", "omni3", "--emit", "all", "--out", str(tmp_path))
     assert code == 0
     assert sorted(p.name for p in (tmp_path / "omni3").iterdir()) == [
-        "omni3.h", "omni3.tex", "omni3_numpy.py"]
+        "omni3.h", "omni3.tex", "omni3_casadi.py", "omni3_numpy.py"]
     assert "deriving omni3" in err and "rendering latex" in err
     assert str(tmp_path / "omni3" / "omni3_numpy.py") in out
     # no temporary files are left behind
@@ -118,9 +118,9 @@ def test_check_fails_naming_function_and_target_when_a_target_is_broken(capsys, 
     monkeypatch.setattr(check_module, "numpy_target", broken)
     code, out, _ = run(capsys, "check", "mecanum", "--samples", "3", "-q")
     assert code == 1
-    failing = [line for line in out.splitlines() if line.rstrip().endswith("FAIL")]
-    assert any(line.split()[0] == "fk_global" and line.split()[1] == "numpy"
-               for line in failing)
+    assert "fk_global (numpy)" in out.splitlines()[-1]
+    fk_line = next(line for line in out.splitlines() if line.split()[0] == "fk_global")
+    assert "FAIL" in fk_line
 
 
 def test_environment_errors_are_one_line_too(capsys, tmp_path):

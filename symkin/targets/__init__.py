@@ -34,10 +34,17 @@ def _c(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
     return c.render(model, precision=options.precision)
 
 
+def _casadi(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
+    from symkin.targets import casadi
+
+    return casadi.render(model)
+
+
 TARGETS: dict[str, Callable[[KinematicModel, EmitOptions], list[tuple[str, str]]]] = {
     "numpy": _numpy,
     "latex": _latex,
     "c": _c,
+    "casadi": _casadi,
 }
 
 

@@ -1,16 +1,12 @@
-"""``symkin check``: every function of every available target against the reference, plus the
-model's identities, as a table of max relative errors.
+"""``symkin check``: every function of every available target against the 30-digit reference,
+plus the model's identities, as a table of max relative errors.
 """
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 import tempfile
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from types import ModuleType
 
 import numpy as np
 
@@ -18,18 +14,16 @@ from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
 from symkin.files import write_files
 from symkin.printing.functions import function_specs
-from symkin.verify.reference import (
-    call_args,
-    call_numpy,
-    draw_samples,
-    reference_output,
-    relative_error,
-)
+from symkin.verify.reference import call_args, draw_samples, reference_output, relative_error
+from symkin.verify.runners import CasadiRunner, CRunner, NumpyRunner, find_c_compiler, load_module
 
-__all__ = ["CheckRow", "run_check", "load_numpy_module", "format_table", "TOLERANCE"]
+__all__ = ["CheckRow", "run_check", "format_table", "TOLERANCE", "CHECK_TARGETS",
+           "load_numpy_module", "numpy_target"]
 
 TOLERANCE = 1e-12
 FD_TOLERANCE = 1e-6
+CHECK_TARGETS = ("numpy", "casadi", "c")
+load_numpy_module = load_module  # kept for callers that import it from here
 
 
 @dataclass(frozen=True)
@@ -44,35 +38,62 @@ class CheckRow:
         return bool(self.error <= self.tolerance)
 
 
-def load_numpy_module(path: Path) -> ModuleType:
-    """Import a generated NumPy module from its file."""
-    name = f"_symkin_generated_{path.stem}_{abs(hash(str(path.resolve())))}"
-    spec = importlib.util.spec_from_file_location(name, path)
-    if spec is None or spec.loader is None:
-        raise ImportError(f"cannot import {path}")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
-    return module
-
-
-def numpy_target(model: KinematicModel, generated: Path | None) -> ModuleType:
-    """The generated NumPy module: from ``generated/<robot>/`` if given, else rendered now."""
-    from symkin.targets import numpy as numpy_target_module
+def _generated_or_rendered(model: KinematicModel, generated: Path | None, target: str,
+                           filename: str, folder: Path) -> Path:
+    """The target's file from ``generated/<robot>/`` if given, else freshly rendered."""
+    from symkin.targets import render_targets
 
     if generated is not None:
-        path = generated / model.robot.name / f"{model.robot.name}_numpy.py"
+        path = generated / model.robot.name / filename
         if not path.is_file():
-            raise SymkinError(f"{path}: no generated NumPy module (run 'symkin derive "
-                              f"{model.robot.name} --emit numpy --out {generated}')")
-        return load_numpy_module(path)
+            raise SymkinError(f"{path}: not generated (run 'symkin derive {model.robot.name} "
+                              f"--emit {target} --out {generated}')")
+        return path
+    (path,) = write_files(folder, render_targets(model, [target]))
+    return path
+
+
+def numpy_target(model: KinematicModel, generated: Path | None):
+    """The generated NumPy module (kept separate so tests can substitute a broken one)."""
     with tempfile.TemporaryDirectory(prefix="symkin-check-") as folder:
-        (path,) = write_files(Path(folder), numpy_target_module.render(model))
-        return load_numpy_module(path)  # executed on import: the file may go
+        path = _generated_or_rendered(model, generated, "numpy",
+                                      f"{model.robot.name}_numpy.py", Path(folder))
+        return load_module(path)  # executed on import: the file may go
 
 
-def _identities(model: KinematicModel, mod: ModuleType, samples: list) -> list[CheckRow]:
-    rows: list[CheckRow] = []
+def _runners(model: KinematicModel, targets: list[str], generated: Path | None,
+             folder: Path, notices: list[str]) -> list:
+    runners = []
+    for target in targets:
+        if target == "numpy":
+            runners.append(NumpyRunner(numpy_target(model, generated)))
+        elif target == "casadi":
+            path = _generated_or_rendered(model, generated, "casadi",
+                                          f"{model.robot.name}_casadi.py", folder)
+            runners.append(CasadiRunner(load_module(path)))
+        elif target == "c":
+            if find_c_compiler() is None:
+                notices.append("c: skipped, no C compiler (cc, gcc or clang) found")
+                continue
+            header = _generated_or_rendered(model, generated, "c", f"{model.robot.name}.h",
+                                            folder)
+            runners.append(CRunner(model, folder / "c", header=header))
+        else:
+            raise SymkinError(f"unknown target {target!r} for check "
+                              f"(available: {', '.join(CHECK_TARGETS)})")
+    return runners
+
+
+def _beyond_steering_limit(model: KinematicModel, spec, value: np.ndarray) -> bool:
+    if not spec.name.startswith("ik"):
+        return False
+    inputs = list(model.inputs)
+    return any(w.steer_limit is not None
+               and abs(value[inputs.index(w.steer)]) > float(w.steer_limit)
+               for w in model.robot.steered)
+
+
+def _identities(model: KinematicModel, mod, samples: list) -> list[CheckRow]:
     steered = bool(model.steers)
     n_drv = len(model.speeds)
     worst: dict[str, float] = {}
@@ -91,65 +112,83 @@ def _identities(model: KinematicModel, mod: ModuleType, samples: list) -> list[C
                 record("J J# = I", relative_error(J @ Js, np.eye(n_drv)))
         # FK o IK on admissible twists: the twists that FK produces
         twist = mod.fk_local(a["u"], p)
-        u_back = mod.ik_local(twist, p)
-        record("FK(IK(xi)) = xi, xi admissible", relative_error(mod.fk_local(u_back, p), twist))
+        record("FK(IK(xi)) = xi, xi admissible",
+               relative_error(mod.fk_local(mod.ik_local(twist, p), p), twist))
         qdot = mod.fk_global(a["pose"], a["u"], p)
         record("FK_global(IK_global(q_dot)) = q_dot",
                relative_error(mod.fk_global(a["pose"], mod.ik_global(a["pose"], qdot, p), p),
                               qdot))
         for name, fn, index in (("dfdq", mod.dfdq, 0), ("dfdu", mod.dfdu, 1)):
             base = [a["pose"], a["u"]]
-            x0 = base[index]
             h = 1e-6
             cols = []
-            for k in range(len(x0)):
+            for k in range(len(base[index])):
                 plus, minus = [b.copy() for b in base], [b.copy() for b in base]
                 plus[index][k] += h
                 minus[index][k] -= h
                 cols.append((mod.fk_global(*plus, p) - mod.fk_global(*minus, p)) / (2 * h))
             record(f"{name} = finite differences of f",
                    relative_error(fn(a["pose"], a["u"], p), np.stack(cols, axis=-1)))
-    for name, err in worst.items():
-        tol = FD_TOLERANCE if "finite" in name else TOLERANCE
-        rows.append(CheckRow(name, "numpy", err, tol))
-    return rows
+    return [CheckRow(name, "numpy", err, FD_TOLERANCE if "finite" in name else TOLERANCE)
+            for name, err in worst.items()]
 
 
 def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
-              generated: Path | None = None,
-              targets: dict[str, Callable[[str], Callable]] | None = None) -> list[CheckRow]:
+              generated: Path | None = None, targets: list[str] | None = None,
+              notices: list[str] | None = None) -> list[CheckRow]:
     """Compare every function of each target with the 30-digit reference on seeded samples.
 
-    ``targets`` maps a target name to a lookup ``function name -> callable``; by default the
-    NumPy module (from ``generated`` if given).
+    A target that is not available (no C compiler) is left out with a line in ``notices``.
+    An IK beyond a steering limit must return the C error code (the NumPy and CasADi modules
+    return the angle).
     """
-    mod = numpy_target(model, generated)
-    if targets is None:
-        targets = {"numpy": lambda name: getattr(mod, name)}
+    notices = [] if notices is None else notices
+    targets = list(targets or CHECK_TARGETS)
     draws = draw_samples(model, samples, seed)
     rows = []
-    for spec in function_specs(model):
-        refs = [reference_output(model, spec, s) for s in draws]
-        for target, lookup in targets.items():
-            fn = lookup(spec.name)
-            err = max(
-                relative_error(call_numpy(fn, spec, call_args(spec, s), s.params), ref)
-                for s, ref in zip(draws, refs)
-            )
-            rows.append(CheckRow(spec.name, target, err, TOLERANCE))
-    rows += _identities(model, mod, draws)
+    with tempfile.TemporaryDirectory(prefix="symkin-check-") as tmp:
+        runners = _runners(model, targets, generated, Path(tmp), notices)
+        for spec in function_specs(model):
+            refs = [reference_output(model, spec, s) for s in draws]
+            for runner in runners:
+                worst = 0.0
+                for s, ref in zip(draws, refs):
+                    status, value = runner.call(spec, call_args(spec, s), s.params)
+                    if status == CRunner.ERR_STEER_LIMIT and _beyond_steering_limit(
+                            model, spec, ref):
+                        continue  # the C target refuses it, as it must
+                    err = relative_error(value, ref) if status == 0 else float("inf")
+                    worst = max(worst, err)
+                rows.append(CheckRow(spec.name, runner.name, worst, TOLERANCE))
+        numpy_runner = next((r for r in runners if r.name == "numpy"), None)
+        if numpy_runner is not None:
+            rows += _identities(model, numpy_runner.module, draws)
     return rows
 
 
 def format_table(model: KinematicModel, rows: list[CheckRow]) -> str:
-    width = max(len(r.check) for r in rows)
-    lines = [f"{model.robot.name}: {'check'.ljust(width)}  target  max rel. error  tolerance  "
-             "result"]
-    for r in rows:
-        lines.append(f"{' ' * len(model.robot.name)}  {r.check.ljust(width)}  {r.target:<6}  "
-                     f"{r.error:14.3e}  {r.tolerance:9.0e}  {'pass' if r.passed else 'FAIL'}")
-    failed = sum(not r.passed for r in rows)
-    verdict = f"all {len(rows)} checks pass" if not failed else \
-        f"{failed} of {len(rows)} checks FAIL"
-    lines.append(f"{' ' * len(model.robot.name)}  {verdict}")
+    """A grid: one line per function or identity, one column per target (max relative error,
+    and FAIL where it exceeds the tolerance)."""
+    targets = list(dict.fromkeys(r.target for r in rows))
+    checks = list(dict.fromkeys(r.check for r in rows))
+    cell = {(r.check, r.target): r for r in rows}
+    width = max(len(c) for c in checks)
+    head = f"{model.robot.name}: max relative error".ljust(width + 2)
+    lines = [head + "".join(f"  {t:>16}" for t in targets) + "  tolerance"]
+    for check in checks:
+        line = f"  {check}".ljust(width + 2)
+        tolerance = 0.0
+        for t in targets:
+            r = cell.get((check, t))
+            if r is None:
+                line += f"  {'-':>16}"
+                continue
+            tolerance = r.tolerance
+            line += f"  {r.error:>10.2e} {'ok' if r.passed else 'FAIL':>5}"
+        lines.append(line + f"  {tolerance:9.0e}")
+    failed = [r for r in rows if not r.passed]
+    lines.append(f"  all {len(rows)} checks pass" if not failed else
+                 "  {} of {} checks FAIL: {}".format(
+                     len(failed), len(rows),
+                     ", ".join(f"{r.check} ({r.target})" for r in failed)))
     return "\n".join(lines)

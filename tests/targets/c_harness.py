@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import ctypes
-import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -12,8 +10,10 @@ from symkin.files import write_files
 from symkin.printing.functions import function_specs
 from symkin.targets import c as c_target
 from symkin.verify.reference import call_numpy
+from symkin.verify.runners import STRICT_C_FLAGS as STRICT
+from symkin.verify.runners import CRunner
 
-STRICT = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wshadow", "-Wconversion"]
+__all__ = ["STRICT", "CLibrary", "write_header", "check_program"]
 
 
 def write_header(model, folder: Path, precision: str = "double") -> Path:
@@ -21,74 +21,16 @@ def write_header(model, folder: Path, precision: str = "double") -> Path:
     return path
 
 
-def wrapper_source(model) -> str:
-    """Exported (non-inline) wrappers around every static inline function."""
-    name, prefix = model.robot.name, model.robot.name.upper()
-    real = f"{prefix}_REAL"
-    lines = [f'#include "{name}.h"']
-    for spec in function_specs(model):
-        args = "".join(f", const {real} *{a.name}" for a in spec.arguments)
-        call = "".join(f", {a.name}" for a in spec.arguments)
-        lines.append(f"int sk_{spec.name}(const {name}_params_t *p{args}, {real} *out)"
-                     f" {{ return {name}_{spec.name}(p{call}, out); }}")
-    lines.append(f"int sk_euler_step(const {name}_params_t *p, {real} *pose, const {real} *u, "
-                 f"{real} dt) {{ return {name}_euler_step(p, pose, u, dt); }}")
-    lines.append(f"void sk_params_default({name}_params_t *p) {{ {name}_params_default(p); }}")
-    return "\n".join(lines) + "\n"
+class CLibrary(CRunner):
+    """CRunner called by function name, as the tests read best."""
 
-
-class CLibrary:
-    """The compiled functions of one header, called like the NumPy module (one sample)."""
-
-    def __init__(self, model, folder: Path, precision: str = "double",
-                 extra_flags: tuple[str, ...] = ()):
-        folder.mkdir(parents=True, exist_ok=True)
-        write_header(model, folder)
-        source = folder / "wrappers.c"
-        source.write_text(wrapper_source(model))
-        lib = folder / f"lib{model.robot.name}_{precision}.so"
-        flags = [*STRICT, "-O2", "-fPIC", "-shared", f"-I{folder}"]
-        if precision == "float":
-            flags += ["-Wdouble-promotion", f"-D{model.robot.name.upper()}_REAL=float"]
-        subprocess.run(["gcc", *flags, *extra_flags, str(source), "-o", str(lib), "-lm"],
-                       check=True, capture_output=True, text=True)
-        self.model = model
-        self.dtype = np.float64 if precision == "double" else np.float32
-        self.real = ctypes.c_double if precision == "double" else ctypes.c_float
-        self.lib = ctypes.CDLL(str(lib))
-        names = [p.name for p in model.robot.parameters]
-        self.Params = type("Params", (ctypes.Structure,),
-                           {"_fields_": [(n, self.real) for n in names]})
+    def __init__(self, model, folder: Path, precision: str = "double"):
+        header = write_header(model, folder)
+        super().__init__(model, folder, precision, header=header)
         self.specs = {s.name: s for s in function_specs(model)}
-        prefix = model.robot.name.upper()
-        self.OK, self.ERR_SINGULAR, self.ERR_STEER_LIMIT = 0, -1, -2
-        self.prefix = prefix
 
-    def params(self, values: dict | None = None):
-        p = self.Params()
-        self.lib.sk_params_default(ctypes.byref(p))
-        for k, v in (values or {}).items():
-            setattr(p, k, float(v))
-        return p
-
-    def _ptr(self, array: np.ndarray):
-        return array.ctypes.data_as(ctypes.POINTER(self.real))
-
-    def call(self, name: str, *args, params=None) -> tuple[int, np.ndarray]:
-        spec = self.specs[name]
-        size = int(np.prod(spec.output.shape))
-        out = np.full(size, np.nan, dtype=self.dtype)
-        arrays = [np.ascontiguousarray(a, dtype=self.dtype) for a in args]
-        status = getattr(self.lib, f"sk_{name}")(
-            ctypes.byref(self.params(params)), *[self._ptr(a) for a in arrays], self._ptr(out))
-        return status, out.reshape(spec.output.shape).astype(np.float64)
-
-    def euler_step(self, pose, u, dt, params=None) -> tuple[int, np.ndarray]:
-        pose = np.ascontiguousarray(pose, dtype=self.dtype).copy()
-        u = np.ascontiguousarray(u, dtype=self.dtype)
-        status = self.lib.sk_euler_step(ctypes.byref(self.params(params)), self._ptr(pose),
-                                        self._ptr(u), self.real(dt))
-        return status, pose.astype(np.float64)
+    def call(self, name, *args, params=None):  # type: ignore[override]
+        return super().call(self.specs[name], list(args), params)
 
 
 def _c_array(values) -> str:

@@ -1,0 +1,36 @@
+"""CasADi target: ``<robot>_casadi.py``, a module that builds ``casadi.Function`` objects (SX by
+default, MX on request) from the same CSE'd expressions as every other target."""
+
+from __future__ import annotations
+
+from symkin.derivation.model import KinematicModel
+from symkin.printing.casadi_printer import casadi_code
+from symkin.printing.steps import lowered_functions, print_steps
+from symkin.targets.render import provenance, render_template
+
+__all__ = ["render"]
+
+
+def render(model: KinematicModel) -> list[tuple[str, str]]:
+    """[(file name, text)] of the CasADi module."""
+    robot = model.robot
+    functions = [
+        {"fn": fn, "steps": print_steps(
+            fn, casadi_code,
+            argument_slice_code=lambda name, start, stop: f"{name}[{start}:{stop}]",
+            locals_vector_code=lambda names: f"ca.vertcat({', '.join(names)})")}
+        for fn in lowered_functions(model)
+    ]
+    params = [{"name": p.name, "value": repr(float(p.value)), "unit": p.unit,
+               "description": p.description} for p in robot.parameters]
+    return [render_template(
+        "casadi", "ROBOT_casadi.py.jinja", robot.name,
+        robot=robot, model=model, info=provenance(model), params=params,
+        param_index={p.name: i for i, p in enumerate(robot.parameters)},
+        inputs=[{"name": s.name, "unit": u} for s, u in zip(model.inputs, model.input_units)],
+        functions=functions,
+        param_names=repr(tuple(p.name for p in robot.parameters)),
+        input_names=repr(tuple(s.name for s in model.inputs)),
+        input_units=repr(tuple(model.input_units)),
+        steer_names=repr(tuple(s.name for s in model.steers)),
+    )]

@@ -1,0 +1,153 @@
+"""Calling each target's generated functions the same way: one sample, NumPy arrays in and out.
+
+``NumpyRunner`` imports the NumPy module, ``CasadiRunner`` the CasADi module, ``CRunner``
+compiles the C header with the system compiler into a shared library and calls it through
+ctypes. Each ``call`` returns (status, value): status 0 on success, else the C error code.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import importlib.util
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+from types import ModuleType
+
+import numpy as np
+
+from symkin.derivation.model import KinematicModel
+from symkin.files import write_files
+from symkin.printing.functions import function_specs
+from symkin.printing.spec import FunctionSpec
+
+__all__ = ["load_module", "NumpyRunner", "CasadiRunner", "CRunner", "find_c_compiler",
+           "STRICT_C_FLAGS"]
+
+STRICT_C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wshadow",
+                  "-Wconversion"]
+
+
+def load_module(path: Path) -> ModuleType:
+    """Import a generated Python module from its file."""
+    name = f"_symkin_generated_{path.stem}_{abs(hash(str(path.resolve())))}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"cannot import {path}")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+class NumpyRunner:
+    name = "numpy"
+
+    def __init__(self, module: ModuleType):
+        self.module = module
+
+    def call(self, spec: FunctionSpec, args: list, params: dict) -> tuple[int, np.ndarray]:
+        fn = getattr(self.module, spec.name)
+        return 0, np.asarray(fn(**{a.name: v for a, v in zip(spec.arguments, args)},
+                                params=params), dtype=float)
+
+
+class CasadiRunner:
+    name = "casadi"
+
+    def __init__(self, module: ModuleType):
+        self.module = module
+
+    def call(self, spec: FunctionSpec, args: list, params: dict) -> tuple[int, np.ndarray]:
+        fn = getattr(self.module, spec.name)
+        positional = [v for a, v in zip(spec.arguments, args) if not a.keyword]
+        keyword = [v for a, v in zip(spec.arguments, args) if a.keyword]
+        value = fn(*positional, self.module.params_vector(params), *keyword)
+        return 0, np.array(value, dtype=float).reshape(spec.output.shape)
+
+
+def find_c_compiler() -> str | None:
+    for name in ("cc", "gcc", "clang"):
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def _wrapper_source(model: KinematicModel) -> str:
+    """Exported (non-inline) wrappers around the header's static inline functions."""
+    name, real = model.robot.name, f"{model.robot.name.upper()}_REAL"
+    lines = [f'#include "{name}.h"']
+    for spec in function_specs(model):
+        args = "".join(f", const {real} *{a.name}" for a in spec.arguments)
+        call = "".join(f", {a.name}" for a in spec.arguments)
+        lines.append(f"int sk_{spec.name}(const {name}_params_t *p{args}, {real} *out);")
+        lines.append(f"int sk_{spec.name}(const {name}_params_t *p{args}, {real} *out)"
+                     f" {{ return {name}_{spec.name}(p{call}, out); }}")
+    lines.append(f"int sk_euler_step(const {name}_params_t *p, {real} *pose, const {real} *u, "
+                 f"{real} dt);")
+    lines.append(f"int sk_euler_step(const {name}_params_t *p, {real} *pose, const {real} *u, "
+                 f"{real} dt) {{ return {name}_euler_step(p, pose, u, dt); }}")
+    lines.append(f"void sk_params_default({name}_params_t *p);")
+    lines.append(f"void sk_params_default({name}_params_t *p) {{ {name}_params_default(p); }}")
+    return "\n".join(lines) + "\n"
+
+
+class CRunner:
+    """The C header compiled (strict warnings as errors) into a shared library."""
+
+    OK, ERR_SINGULAR, ERR_STEER_LIMIT = 0, -1, -2
+
+    def __init__(self, model: KinematicModel, folder: Path, precision: str = "double",
+                 header: Path | None = None, compiler: str | None = None):
+        from symkin.targets import c as c_target
+
+        compiler = compiler or find_c_compiler()
+        if compiler is None:
+            raise FileNotFoundError("no C compiler (cc, gcc or clang) found")
+        folder.mkdir(parents=True, exist_ok=True)
+        if header is None:
+            (header,) = write_files(folder, c_target.render(model))
+        source = folder / "wrappers.c"
+        source.write_text(_wrapper_source(model))
+        lib = folder / f"lib{model.robot.name}_{precision}.so"
+        flags = [*STRICT_C_FLAGS, "-O2", "-fPIC", "-shared", f"-I{header.parent}"]
+        if precision == "float":
+            flags += ["-Wdouble-promotion", f"-D{model.robot.name.upper()}_REAL=float"]
+        result = subprocess.run([compiler, *flags, str(source), "-o", str(lib), "-lm"],
+                                capture_output=True, text=True)
+        if result.returncode != 0:
+            raise RuntimeError(f"compiling {header} failed:\n{result.stderr}")
+        self.name = "c" if precision == "double" else "c-float"
+        self.model = model
+        self.dtype = np.float64 if precision == "double" else np.float32
+        self.real = ctypes.c_double if precision == "double" else ctypes.c_float
+        self.lib = ctypes.CDLL(str(lib))
+        self.Params = type("Params", (ctypes.Structure,), {
+            "_fields_": [(p.name, self.real) for p in model.robot.parameters]})
+
+    def params(self, values: dict | None = None):
+        p = self.Params()
+        self.lib.sk_params_default(ctypes.byref(p))
+        for k, v in (values or {}).items():
+            setattr(p, k, float(v))
+        return p
+
+    def _ptr(self, array: np.ndarray):
+        return array.ctypes.data_as(ctypes.POINTER(self.real))
+
+    def call(self, spec: FunctionSpec, args: list, params: dict | None
+             ) -> tuple[int, np.ndarray]:
+        out = np.full(int(np.prod(spec.output.shape)), np.nan, dtype=self.dtype)
+        arrays = [np.ascontiguousarray(a, dtype=self.dtype) for a in args]
+        status = getattr(self.lib, f"sk_{spec.name}")(
+            ctypes.byref(self.params(params)), *[self._ptr(a) for a in arrays], self._ptr(out))
+        return int(status), out.reshape(spec.output.shape).astype(np.float64)
+
+    def euler_step(self, pose, u, dt, params=None) -> tuple[int, np.ndarray]:
+        pose = np.ascontiguousarray(pose, dtype=self.dtype).copy()
+        u = np.ascontiguousarray(u, dtype=self.dtype)
+        status = self.lib.sk_euler_step(ctypes.byref(self.params(params)), self._ptr(pose),
+                                        self._ptr(u), self.real(dt))
+        return int(status), pose.astype(np.float64)
