@@ -136,6 +136,42 @@ def numpy_table() -> None:
           ["function", "ms/call", "ns/sample", "ratio"], rows)
 
 
+def casadi_table() -> None:
+    import casadi as ca
+
+    from symkin.targets import casadi as casadi_target
+
+    model = derive(load_robot("mecanum"))
+    folder = Path(tempfile.mkdtemp(prefix="symkin-bench-casadi-"))
+    (np_path,) = write_files(folder, numpy_target.render(model))
+    (ca_path,) = write_files(folder, casadi_target.render(model))
+    mod, cmod = load_numpy_module(np_path), load_numpy_module(ca_path)
+    rng = np.random.default_rng(0)
+    pose, u = rng.normal(size=(BATCH, 3)), rng.normal(size=(BATCH, 4))
+    misaligned = {"delta_front_left": 0.01, "delta_rear_right": -0.02}
+    pv = cmod.params_vector(misaligned)
+    rows = []
+    for name in ("fk_global", "dfdu"):
+        np_fn, ca_fn = getattr(mod, name), getattr(cmod, name)
+        mapped = ca_fn.map(BATCH, "serial")
+        pose_t, u_t, pv_rep = ca.DM(pose.T), ca.DM(u.T), ca.repmat(pv, 1, BATCH)
+        out = np.array(mapped(pose_t, u_t, pv_rep))
+        ref = np_fn(pose, u, misaligned)
+        assert np.allclose(out.T.reshape(ref.shape) if name == "fk_global" else
+                           out.reshape(3, BATCH, 4).transpose(1, 0, 2), ref, atol=1e-12)
+        t_np = per_call(lambda f=np_fn: f(pose, u, misaligned), number=5)
+        t_map = per_call(lambda m=mapped, a=pose_t, b=u_t, c=pv_rep: m(a, b, c), number=3,
+                         repeat=3)
+        t_np1 = per_call(lambda f=np_fn: f(pose[0], u[0], misaligned), number=2000)
+        t_ca1 = per_call(lambda f=ca_fn: f(pose[0], u[0], pv), number=2000)
+        rows.append([name, f"{t_np * 1e3:.2f}", f"{t_map * 1e3:.2f}", f"{t_map / t_np:.2f}",
+                     f"{t_np1 * 1e6:.1f}", f"{t_ca1 * 1e6:.1f}", f"{t_ca1 / t_np1:.2f}"])
+    table(f"Mecanum, NumPy module vs CasADi functions (SX): batch of {BATCH:,} "
+          "(CasADi Function.map) and one sample",
+          ["function", "numpy ms", "casadi map ms", "ratio", "numpy 1 call us",
+           "casadi 1 call us", "ratio"], rows)
+
+
 def c_table() -> None:
     from benchmarks.c_vs_casadi import CALLS, CFLAGS, compare
 
@@ -163,6 +199,7 @@ def main() -> int:
     mecanum_ops = derivation_table()
     jsharp_table(mecanum_ops)
     numpy_table()
+    casadi_table()
     c_table()
     return 0
 

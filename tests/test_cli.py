@@ -131,7 +131,7 @@ def test_environment_errors_are_one_line_too(capsys, tmp_path):
     assert code == 2 and err.count("\n") == 1 and str(blocker) in err
     (tmp_path / "gen" / "diffdrive").mkdir(parents=True)
     code, _, err = run(capsys, "check", "diffdrive", "--generated", str(tmp_path / "gen"), "-q")
-    assert code == 2 and "no generated NumPy module" in err
+    assert code == 2 and "diffdrive_numpy.py: not generated" in err
 
 
 def test_steered_wheel_on_the_fixed_axle_is_refused_cleanly(capsys, tmp_path):

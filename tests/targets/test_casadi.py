@@ -1,0 +1,136 @@
+"""The generated CasADi modules, used the way CasADi users use them."""
+
+import math
+import time
+
+import numpy as np
+import pytest
+
+from symkin.files import write_files
+from symkin.targets import casadi as casadi_target
+from symkin.verify.check import run_check
+from symkin.verify.reference import draw_samples
+from symkin.verify.runners import load_module
+from tests.conftest import PRESETS, model_of
+
+ca = pytest.importorskip("casadi")
+
+
+@pytest.fixture(scope="module")
+def casadi_of(tmp_path_factory):
+    cache = {}
+
+    def get(name):
+        if name not in cache:
+            folder = tmp_path_factory.mktemp(f"casadi-{name}")
+            (path,) = write_files(folder, casadi_target.render(model_of(name)))
+            cache[name] = load_module(path)
+        return cache[name]
+
+    return get
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_every_function_matches_the_30_digit_model(name):
+    rows = run_check(model_of(name), samples=8, seed=4, targets=["casadi"])
+    assert rows and all(r.passed for r in rows), [r for r in rows if not r.passed]
+
+
+def test_functions_have_named_inputs_and_outputs_in_numpy_order(casadi_of):
+    mod = casadi_of("ackermann")
+    f = mod.fk_global
+    assert [f.name_in(i) for i in range(f.n_in())] == ["pose", "u", "params"]
+    assert f.name_out(0) == "pose_dot"
+    j = mod.jacobian_fk
+    assert [j.name_in(i) for i in range(j.n_in())] == ["params", "steering"]
+    assert mod.euler_step.name_in() == ["pose", "u", "dt", "params"]
+    assert mod.jacobian_fk.size_out(0) == (3, 2)
+
+
+def test_params_vector_defaults_and_rejects_unknown_keys(casadi_of):
+    mod = casadi_of("mecanum")
+    v = mod.params_vector({"delta_rear_left": 0.01})
+    assert v.shape == (7, 1)
+    assert float(v[mod.PARAM_NAMES.index("W")]) == 0.225
+    assert float(v[mod.PARAM_NAMES.index("delta_rear_left")]) == 0.01
+    with pytest.raises(KeyError, match="unknown parameter"):
+        mod.params_vector({"width": 1.0})
+
+
+@pytest.mark.parametrize("name", ["diffdrive", "mecanum", "ackermann", "swerve4"])
+def test_casadi_linearisation_equals_dfdq_and_dfdu(name, casadi_of):
+    mod = casadi_of(name)
+    pose, u, p = ca.SX.sym("pose", 3), ca.SX.sym("u", mod.N_INPUTS), ca.SX.sym("p", mod.N_PARAMS)
+    f = mod.fk_global(pose, u, p)
+    linear = ca.Function("lin", [pose, u, p], [ca.jacobian(f, pose), ca.jacobian(f, u)])
+    worst = 0.0
+    for s in draw_samples(model_of(name), 10, seed=8):
+        pv = mod.params_vector(s.params)
+        A_ad, B_ad = (np.array(m) for m in linear(s.arrays["pose"], s.arrays["u"], pv))
+        A = np.array(mod.dfdq(s.arrays["pose"], s.arrays["u"], pv))
+        B = np.array(mod.dfdu(s.arrays["pose"], s.arrays["u"], pv))
+        worst = max(worst, np.max(np.abs(A - A_ad)) / max(1, np.max(np.abs(A_ad))),
+                    np.max(np.abs(B - B_ad)) / max(1, np.max(np.abs(B_ad))))
+    assert worst <= 1e-10
+
+
+def test_map_over_a_batch_agrees_with_numpy(casadi_of, numpy_of):
+    mod, np_mod = casadi_of("mecanum"), numpy_of("mecanum")
+    rng = np.random.default_rng(3)
+    n = 2000
+    pose, u = rng.normal(size=(n, 3)), rng.normal(size=(n, 4))
+    params = {"delta_front_left": 0.02, "delta_rear_right": -0.01}
+    mapped = mod.fk_global.map(n)
+    value = np.array(mapped(pose.T, u.T, ca.repmat(mod.params_vector(params), 1, n))).T
+    assert np.allclose(value, np_mod.fk_global(pose, u, params), rtol=1e-13, atol=1e-14)
+
+
+def test_mx_functions_and_saved_files_give_the_same_values(casadi_of, tmp_path):
+    mod = casadi_of("swerve4")
+    mx = mod.functions("MX")
+    s = draw_samples(model_of("swerve4"), 1, seed=1)[0]
+    pv = mod.params_vector(s.params)
+    sx_value = np.array(mod.dfdu(s.arrays["pose"], s.arrays["u"], pv))
+    assert np.allclose(np.array(mx["dfdu"](s.arrays["pose"], s.arrays["u"], pv)), sx_value,
+                       rtol=1e-14, atol=1e-15)
+    paths = mod.save(tmp_path)
+    assert sorted(p.name for p in paths)[0] == "swerve4_dfdq.casadi" and len(paths) == 9
+    loaded = ca.Function.load(str(tmp_path / "swerve4_dfdu.casadi"))
+    assert np.allclose(np.array(loaded(s.arrays["pose"], s.arrays["u"], pv)), sx_value,
+                       rtol=1e-14, atol=1e-15)
+
+
+def test_opti_tracks_the_circle_with_the_differential_drive(casadi_of, capsys):
+    """A short-horizon optimal-control problem on the generated model, solved by IPOPT."""
+    mod = casadi_of("diffdrive")
+    radius, period, dt, steps = 1.0, 10.0, 0.1, 30  # 3 s of the paper's circle
+    w = 2 * math.pi / period
+    t = np.arange(steps + 1) * dt
+    ref = np.stack([radius * np.sin(w * t), radius * (1 - np.cos(w * t))])
+    opti = ca.Opti()
+    X = opti.variable(3, steps + 1)
+    U = opti.variable(mod.N_INPUTS, steps)
+    p = mod.params_vector()
+    cost = 0
+    for k in range(steps):
+        opti.subject_to(X[:, k + 1] == mod.euler_step(X[:, k], U[:, k], dt, p))
+        cost += ca.sumsqr(X[:2, k + 1] - ref[:, k + 1]) + 1e-6 * ca.sumsqr(U[:, k])
+    opti.subject_to(X[:, 0] == ca.DM([0, 0, 0]))
+    opti.subject_to(opti.bounded(-2, U, 2))
+    opti.minimize(cost)
+    opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes"})
+    start = time.perf_counter()
+    solution = opti.solve()
+    elapsed = time.perf_counter() - start
+    error = np.array(solution.value(X))[:2, 1:] - ref[:, 1:]
+    rmse = float(np.sqrt(np.mean(np.sum(error**2, axis=0))))
+    with capsys.disabled():
+        print(f"\n  Opti/IPOPT circle tracking, diffdrive, {steps} steps of {dt} s: "
+              f"RMSE {rmse:.2e} m, solve time {elapsed:.3f} s")
+    assert solution.stats()["success"]
+    assert rmse < 5e-3
+    # the optimal wheel speeds are the circle's: v = R w, omega = w
+    speeds = np.array(solution.value(U))[:, 5:-5]
+    L = mod.DEFAULT_PARAMS["L"]
+    assert np.allclose(speeds.mean(axis=1), [radius * w - L / 2 * w, radius * w + L / 2 * w],
+                       atol=0.02)
