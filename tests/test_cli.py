@@ -153,3 +153,19 @@ def test_generated_code_names_the_description_file_not_the_typed_path(capsys, tm
     run(capsys, "derive", str(path), "--emit", "numpy,c", "--out", str(tmp_path / "o"), "-q")
     text = (tmp_path / "o" / "mybot" / "mybot_numpy.py").read_text()
     assert "Generated from mybot.toml" in text and str(tmp_path) not in text
+
+
+@pytest.mark.parametrize(("target", "runner"), [("casadi", "CasadiRunner"), ("c", "CRunner")])
+def test_check_names_a_broken_casadi_or_c_target(capsys, monkeypatch, target, runner):
+    from symkin.verify import runners
+
+    cls = getattr(runners, runner)
+    original = cls.call
+
+    def broken(self, spec, args, params):
+        status, value = original(self, spec, args, params)
+        return status, value * (1 + 1e-8) if spec.name == "dfdu" else value
+
+    monkeypatch.setattr(cls, "call", broken)
+    code, out, _ = run(capsys, "check", "diffdrive", "--samples", "3", "-q")
+    assert code == 1 and f"dfdu ({target})" in out.splitlines()[-1]
