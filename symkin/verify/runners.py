@@ -23,7 +23,7 @@ from symkin.printing.functions import function_specs
 from symkin.printing.spec import FunctionSpec
 
 __all__ = ["load_module", "NumpyRunner", "CasadiRunner", "CRunner", "find_c_compiler",
-           "STRICT_C_FLAGS"]
+           "wrapper_source", "STRICT_C_FLAGS"]
 
 STRICT_C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wshadow",
                   "-Wconversion"]
@@ -75,22 +75,27 @@ def find_c_compiler() -> str | None:
     return None
 
 
-def _wrapper_source(model: KinematicModel) -> str:
-    """Exported (non-inline) wrappers around the header's static inline functions."""
+def wrapper_source(model: KinematicModel, prefix: str = "sk_") -> str:
+    """Exported (non-inline) wrappers ``<prefix><function>`` around the header's static inline
+    functions, so a shared library or an object file carries each of them."""
     name, real = model.robot.name, f"{model.robot.name.upper()}_REAL"
     lines = [f'#include "{name}.h"']
-    for spec in function_specs(model):
-        args = "".join(f", const {real} *{a.name}" for a in spec.arguments)
-        call = "".join(f", {a.name}" for a in spec.arguments)
-        lines.append(f"int sk_{spec.name}(const {name}_params_t *p{args}, {real} *out);")
-        lines.append(f"int sk_{spec.name}(const {name}_params_t *p{args}, {real} *out)"
-                     f" {{ return {name}_{spec.name}(p{call}, out); }}")
-    lines.append(f"int sk_euler_step(const {name}_params_t *p, {real} *pose, const {real} *u, "
-                 f"{real} dt);")
-    lines.append(f"int sk_euler_step(const {name}_params_t *p, {real} *pose, const {real} *u, "
-                 f"{real} dt) {{ return {name}_euler_step(p, pose, u, dt); }}")
-    lines.append(f"void sk_params_default({name}_params_t *p);")
-    lines.append(f"void sk_params_default({name}_params_t *p) {{ {name}_params_default(p); }}")
+    signatures = [
+        (spec.name,
+         f"const {name}_params_t *p" + "".join(f", const {real} *{a.name}"
+                                               for a in spec.arguments) + f", {real} *out",
+         "p" + "".join(f", {a.name}" for a in spec.arguments) + ", out")
+        for spec in function_specs(model)
+    ]
+    signatures.append(("euler_step",
+                       f"const {name}_params_t *p, {real} *pose, const {real} *u, {real} dt",
+                       "p, pose, u, dt"))
+    for function, params, call in signatures:
+        lines.append(f"int {prefix}{function}({params});")
+        lines.append(f"int {prefix}{function}({params}) {{ return {name}_{function}({call}); }}")
+    lines.append(f"void {prefix}params_default({name}_params_t *p);")
+    lines.append(f"void {prefix}params_default({name}_params_t *p) "
+                 f"{{ {name}_params_default(p); }}")
     return "\n".join(lines) + "\n"
 
 
@@ -110,7 +115,7 @@ class CRunner:
         if header is None:
             (header,) = write_files(folder, c_target.render(model))
         source = folder / "wrappers.c"
-        source.write_text(_wrapper_source(model))
+        source.write_text(wrapper_source(model))
         lib = folder / f"lib{model.robot.name}_{precision}.so"
         flags = [*STRICT_C_FLAGS, "-O2", "-fPIC", "-shared", f"-I{header.parent}"]
         if precision == "float":

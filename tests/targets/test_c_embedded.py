@@ -8,29 +8,12 @@ import pytest
 
 from symkin.printing.functions import function_specs
 from symkin.verify.reference import draw_samples
+from symkin.verify.runners import wrapper_source
 from tests.conftest import PRESETS, ROOT, model_of, require_tool
 from tests.targets.c_harness import check_program, write_header
 
 CORTEX_M4F = ["-mcpu=cortex-m4", "-mthumb", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard", "-Os",
               "-Werror", "-Wall", "-Wextra", "-std=c99", "-ffunction-sections"]
-
-
-def _exported_wrappers(model) -> str:
-    """Non-inline copies of every function so the compiler emits (and sizes) each one."""
-    name = model.robot.name
-    real = f"{name.upper()}_REAL"
-    out = [f'#include "{name}.h"']
-    for spec in function_specs(model):
-        args = "".join(f", const {real} *{a.name}" for a in spec.arguments)
-        call = "".join(f", {a.name}" for a in spec.arguments)
-        out.append(f"int size_{spec.name}(const {name}_params_t *p{args}, {real} *out);")
-        out.append(f"int size_{spec.name}(const {name}_params_t *p{args}, {real} *out)"
-                   f" {{ return {name}_{spec.name}(p{call}, out); }}")
-    out.append(f"int size_euler_step(const {name}_params_t *p, {real} *pose, const {real} *u, "
-               f"{real} dt);")
-    out.append(f"int size_euler_step(const {name}_params_t *p, {real} *pose, const {real} *u, "
-               f"{real} dt) {{ return {name}_euler_step(p, pose, u, dt); }}")
-    return "\n".join(out) + "\n"
 
 
 def cortex_m_sizes(model, folder, precision="float"):
@@ -39,7 +22,7 @@ def cortex_m_sizes(model, folder, precision="float"):
     nm = require_tool("arm-none-eabi-nm")
     write_header(model, folder)
     source = folder / "sizes.c"
-    source.write_text(_exported_wrappers(model))
+    source.write_text(wrapper_source(model, prefix="size_"))
     obj = folder / "sizes.o"
     flags = [*CORTEX_M4F, f"-D{model.robot.name.upper()}_REAL={precision}"]
     if precision == "float":
@@ -54,7 +37,8 @@ def cortex_m_sizes(model, folder, precision="float"):
     prefix = f"{model.robot.name}_"
     for line in symbols.splitlines():
         parts = line.split()
-        if len(parts) == 4 and parts[3].startswith("size_"):
+        if len(parts) == 4 and parts[3].startswith("size_") and \
+                parts[3] != "size_params_default":
             wrappers[parts[3][5:]] = int(parts[1], 16)
         elif len(parts) == 4 and parts[3].startswith(prefix):
             statics[parts[3][len(prefix):]] = int(parts[1], 16)
