@@ -146,6 +146,81 @@ def _cmd_check(args: argparse.Namespace) -> int:
     return 0 if all(r.passed for r in rows) else 1
 
 
+def _assignments(model: KinematicModel, items: list[str], option: str) -> dict[str, float]:
+    """``NAME=VALUE`` pairs (VALUE in the description grammar, e.g. 2deg) -> parameters."""
+    from symkin.description.expressions import ExpressionError, parse_expression
+
+    known = {p.name for p in model.robot.parameters}
+    out: dict[str, float] = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        if not sep:
+            raise SymkinError(f"{option} {item!r}: expected NAME=VALUE")
+        if name not in known:
+            raise SymkinError(f"{option} {item!r}: {model.robot.name} has no parameter "
+                              f"{name!r} (parameters: {', '.join(sorted(known))})")
+        try:
+            out[name] = float(parse_expression(text, {}))
+        except ExpressionError as exc:
+            raise SymkinError(f"{option} {item!r}: {exc}") from None
+    return out
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from symkin.sim import plots, study
+    from symkin.sim.trajectories import TRAJECTORIES
+    from symkin.verify.check import numpy_target
+
+    if (args.primitive is None) == (args.trajectory is None):
+        raise SymkinError("give exactly one of --primitive NAME and --trajectory NAME")
+    if args.dt <= 0:
+        raise SymkinError(f"--dt must be positive, got {args.dt}")
+    model = _derive(args)
+    module = numpy_target(model, None)
+    params = _assignments(model, args.set, "--set")
+    if args.primitive is not None:
+        prim = study.primitive(model.robot.name, args.primitive)
+        run = study.run_primitive(module, prim, args.dt, args.T or 10.0, args.integrator, params)
+        title = f"{model.robot.name}: primitive ({prim.label}) {prim.description}"
+        curves = [(f"kinematic ({args.integrator})", run.poses)]
+    else:
+        kwargs = {"tangent_heading": not args.hold_heading}
+        if args.T:
+            kwargs["duration"] = args.T
+        trajectory = TRAJECTORIES[args.trajectory](**kwargs)
+        if args.hold_heading and not model.structure.holonomic:
+            raise SymkinError(f"--hold-heading needs a holonomic robot; {model.robot.name} is "
+                              f"type {model.structure.campion_type}")
+        command_params = {} if args.neglect_misalignment else params
+        run = study.run_trajectory(model, module, trajectory, args.dt, args.integrator,
+                                   params, command_params)
+        m = run.metrics()
+        print(f"{model.robot.name}, {trajectory.name}, {args.integrator}, dt = {args.dt} s: "
+              f"position RMSE {float(m['rmse']):.3e} m, final {float(m['final']):.3e} m, "
+              f"max {float(m['max']):.3e} m")
+        title = f"{model.robot.name}: {trajectory.name}, open loop"
+        curves = [("ideal", run.reference), (f"kinematic ({args.integrator})", run.poses)]
+    end = run.poses[-1]
+    print(f"final pose: x = {end[0]:.6f} m, y = {end[1]:.6f} m, theta = {end[2]:.6f} rad")
+    if args.csv:
+        from symkin.files import write_atomic
+
+        header = "t,x,y,theta" + (",x_ref,y_ref,theta_ref" if run.reference is not None else "")
+        columns = [run.times[:, None], run.poses]
+        if run.reference is not None:
+            columns.append(run.reference)
+        rows = np.hstack(columns)
+        text = header + "\n" + "\n".join(",".join(f"{v:.9g}" for v in r) for r in rows) + "\n"
+        write_atomic(Path(args.csv), text)
+        print(args.csv)
+    if args.plot:
+        plots.plot_paths(Path(args.plot), title, curves, plots.footprint(model, params))
+        print(args.plot)
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="symkin",
@@ -180,6 +255,29 @@ def _parser() -> argparse.ArgumentParser:
                    help="default real type of the C header (<ROBOT>_REAL; default double)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(func=_cmd_derive)
+    p = sub.add_parser("simulate", help="integrate q_dot = f(q, u) for a motion primitive or "
+                       "an open-loop reference trajectory")
+    p.add_argument("robot", help=robot_help)
+    p.add_argument("--primitive", metavar="NAME", help="a motion primitive of the paper's "
+                   "Tables 1-4 (name or letter)")
+    p.add_argument("--trajectory", choices=("circle", "lemniscate"),
+                   help="open-loop execution of a reference trajectory (commands from the IK)")
+    p.add_argument("--dt", type=float, default=0.01, help="integration step, s (default 0.01)")
+    p.add_argument("--T", type=float, default=None,
+                   help="duration, s (default: 10 for primitives, the trajectory's own)")
+    p.add_argument("--integrator", choices=("euler", "rk4", "exact"), default="euler",
+                   help="explicit Euler (the paper's ode1, default), RK4, or the exact arc")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="a parameter of the simulated robot, e.g. delta_left=2deg (repeatable)")
+    p.add_argument("--neglect-misalignment", action="store_true",
+                   help="compute the commands with the nominal model (the --set values act on "
+                   "the robot only)")
+    p.add_argument("--hold-heading", action="store_true",
+                   help="hold theta = 0 along the trajectory (holonomic robots)")
+    p.add_argument("--csv", metavar="FILE", help="write t, pose (and reference) as CSV")
+    p.add_argument("--plot", metavar="FILE", help="write a PNG of the path")
+    p.set_defaults(func=_cmd_simulate)
+
     p = sub.add_parser("check", help="compare every generated function with the SymPy model "
                        "in 30-digit precision, and check the model's identities")
     p.add_argument("robot", help=robot_help)

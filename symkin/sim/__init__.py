@@ -1,0 +1,2 @@
+"""The paper's simulation study on the generated NumPy modules: integrators, motion
+primitives, reference trajectories, open-loop commands and metrics, vectorised over batches."""

@@ -1,0 +1,70 @@
+"""Figures of the study with matplotlib (headless Agg): paths in the plane, equal axes, units,
+legends, start and end markers, and the robot's footprint at a few poses."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from symkin.derivation.model import KinematicModel
+
+__all__ = ["footprint", "plot_paths"]
+
+
+def footprint(model: KinematicModel, params: dict | None = None) -> np.ndarray:
+    """Corners (4, 2) of the rectangle around the wheel contact points, body frame, m."""
+    values = {p.symbol: float((params or {}).get(p.name, p.value)) for p in model.robot.parameters}
+    points = np.array([[float(w.x.xreplace(values)), float(w.y.xreplace(values))]
+                       for w in model.robot.wheels])
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    pad = 0.05 + 0.1 * max(hi - lo)  # a body around the wheels
+    lo, hi = lo - pad, hi + pad
+    return np.array([[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]])
+
+
+def _draw_footprint(ax, corners: np.ndarray, pose: np.ndarray, color: str) -> None:
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    world = corners @ np.array([[c, s], [-s, c]]) + pose[:2]
+    ax.fill(world[:, 0], world[:, 1], facecolor="none", edgecolor=color, linewidth=0.8,
+            alpha=0.7)
+    nose = pose[:2] + 0.6 * (corners[1, 0] - corners[0, 0]) / 2 * np.array([c, s])
+    ax.plot([pose[0], nose[0]], [pose[1], nose[1]], color=color, linewidth=0.8)
+
+
+def plot_paths(path: Path, title: str, curves: list[tuple[str, np.ndarray]],
+               corners: np.ndarray | None = None, footprints: int = 4) -> Path:
+    """Write a PNG of labelled pose sequences (K, 3); the footprint is drawn on the first
+    curve that is not a reference (label without 'ideal')."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.0, 5.0), dpi=120)
+    drawn = False
+    for index, (label, poses) in enumerate(curves):
+        style = {"linestyle": "--", "color": "black", "linewidth": 1.2} if "ideal" in label \
+            else {"linewidth": 1.6, "color": f"C{index}"}
+        ax.plot(poses[:, 0], poses[:, 1], label=label, **style)
+        if corners is not None and not drawn and "ideal" not in label:
+            for k in np.linspace(0, len(poses) - 1, footprints).astype(int):
+                _draw_footprint(ax, corners, poses[k], style["color"])
+            drawn = True
+    first = curves[0][1]
+    ax.plot(first[0, 0], first[0, 1], "o", color="green", label="start")
+    ends = np.array([c[1][-1] for c in curves])
+    ax.plot(ends[:, 0], ends[:, 1], "s", color="red", label="end")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title)
+    ax.grid(True, linewidth=0.3)
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp.png")
+    fig.savefig(tmp)
+    plt.close(fig)
+    tmp.replace(path)
+    return path

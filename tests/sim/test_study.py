@@ -1,0 +1,112 @@
+"""The simulation study's building blocks, against known answers."""
+
+import math
+
+import numpy as np
+import pytest
+
+from symkin import SymkinError
+from symkin.sim.integrators import arc_step, integrate
+from symkin.sim.study import primitive, run_primitive, run_trajectory
+from symkin.sim.trajectories import circle, lemniscate
+from tests.conftest import model_of
+
+
+def test_straight_primitive_ends_where_speed_times_time_says(numpy_of):
+    run = run_primitive(numpy_of("diffdrive"), primitive("diffdrive", "forward"))
+    assert np.allclose(run.poses[-1], [5.0, 0.0, 0.0], atol=1e-12)  # 0.5 m/s for 10 s
+
+
+def test_in_place_rotation_keeps_the_position(numpy_of):
+    for robot, name in (("diffdrive", "rotate_ccw"), ("mecanum", "rotate_ccw"),
+                        ("omni3", "rotate")):
+        run = run_primitive(numpy_of(robot), primitive(robot, name))
+        assert np.max(np.abs(run.poses[:, :2])) < 1e-12, robot
+        assert abs(run.poses[-1, 2]) > 1.0
+
+
+def test_ackermann_arc_has_radius_wheelbase_over_tan_steer(numpy_of):
+    mod = numpy_of("ackermann")
+    for name in ("left_10deg", "left_20deg", "right_20deg"):
+        prim = primitive("ackermann", name)
+        run = run_primitive(mod, prim, integrator="exact")
+        steer = prim.u[2]
+        radius = 0.6 / math.tan(abs(steer))
+        centre = np.array([0.0, math.copysign(radius, steer)])
+        distances = np.linalg.norm(run.poses[:, :2] - centre, axis=1)
+        assert np.allclose(distances, radius, atol=1e-9), name
+
+
+def test_mecanum_lateral_primitive_moves_only_sideways(numpy_of):
+    run = run_primitive(numpy_of("mecanum"), primitive("mecanum", "left"))
+    assert np.max(np.abs(run.poses[:, 0])) < 1e-12 and np.max(np.abs(run.poses[:, 2])) < 1e-12
+    assert run.poses[-1, 1] == pytest.approx(5.0, abs=1e-12)
+
+
+def test_omni3_primitives_come_from_the_ik_without_drift(numpy_of):
+    run = run_primitive(numpy_of("omni3"), primitive("omni3", "diagonal"))
+    assert np.allclose(run.poses[-1], [2.0, 2.0, 0.0], atol=1e-12)
+
+
+@pytest.mark.parametrize("robot", ["diffdrive", "ackermann", "omni3", "mecanum"])
+def test_euler_is_first_order_rk4_fourth_order_on_the_circle(robot, numpy_of):
+    model, mod = model_of(robot), numpy_of(robot)
+
+    def rmse(integrator, dt):
+        return float(run_trajectory(model, mod, circle(), dt, integrator).metrics()["rmse"])
+
+    assert rmse("euler", 0.01) / rmse("euler", 0.005) == pytest.approx(2.0, rel=0.01)
+    assert rmse("rk4", 0.2) / rmse("rk4", 0.1) == pytest.approx(16.0, rel=0.05)
+
+
+def test_exact_arc_matches_the_closed_form_circle(numpy_of):
+    run = run_trajectory(model_of("diffdrive"), numpy_of("diffdrive"), circle(), 0.01, "exact")
+    assert float(run.metrics()["max"]) < 1e-9
+
+
+def test_arc_step_is_exact_for_a_constant_twist():
+    twist = np.array([0.4, 0.1, 0.7])
+    pose = np.array([0.3, -0.2, 0.5])
+    # ten small steps equal one big one
+    small = pose.copy()
+    for _ in range(10):
+        small = arc_step(small, twist, 0.1)
+    assert np.allclose(small, arc_step(pose, twist, 1.0), atol=1e-14)
+    straight = arc_step(np.zeros(3), np.array([1.0, 0.0, 0.0]), 2.0)
+    assert np.allclose(straight, [2.0, 0.0, 0.0])
+
+
+def test_rollouts_are_batched(numpy_of):
+    mod = numpy_of("diffdrive")
+    u = np.array([[0.5, 0.5], [-0.2, 0.2], [0.3, 0.5]])
+    times, poses = integrate(mod, np.zeros(3), lambda t: u, 0.01, 1.0)
+    assert poses.shape == (101, 3, 3)
+    for i in range(3):
+        _, single = integrate(mod, np.zeros(3), lambda t, i=i: u[i], 0.01, 1.0)
+        assert np.allclose(poses[:, i], single, atol=0)
+
+
+def test_modelled_misalignment_is_as_good_as_ideal_and_neglected_is_worse(numpy_of):
+    model, mod = model_of("diffdrive"), numpy_of("diffdrive")
+    true = {"delta_left": math.radians(5), "delta_right": math.radians(2)}
+    ideal = float(run_trajectory(model, mod, circle()).metrics()["rmse"])
+    modelled = float(run_trajectory(model, mod, circle(), params=true).metrics()["rmse"])
+    neglected = float(run_trajectory(model, mod, circle(), params=true,
+                                     command_params={}).metrics()["rmse"])
+    assert modelled == pytest.approx(ideal, rel=1e-6)
+    assert neglected > 5 * modelled
+
+
+def test_infeasible_trajectory_is_refused_with_the_angle_it_needs(numpy_of):
+    model, mod = model_of("ackermann"), numpy_of("ackermann")
+    run_trajectory(model, mod, lemniscate())  # a = 3 m: needs 38.6 deg, limit 40 deg
+    with pytest.raises(SymkinError, match=r"would need a steering angle of 70\.8 deg, its "
+                                          r"limit is 40\.0 deg"):
+        run_trajectory(model, mod, lemniscate(a=1.0, b=1.0))
+
+
+def test_lemniscate_starts_at_the_origin_and_closes(numpy_of):
+    for phase in (0.0, 0.7):
+        q, qdot = lemniscate(phase=phase).state(np.array([0.0, 40.0]))
+        assert np.allclose(q[:, :2], 0.0, atol=1e-12)
+        assert np.linalg.norm(qdot[0, :2]) > 0.1
