@@ -172,6 +172,49 @@ def casadi_table() -> None:
            "casadi 1 call us", "ratio"], rows)
 
 
+def simulation_table() -> None:
+    from symkin.sim import study
+    from symkin.sim.integrators import integrate
+    from symkin.sim.trajectories import circle
+
+    steps, batch, loop_rollouts = 100, 10_000, 40
+    rows = []
+    for name in ("diffdrive", "mecanum"):
+        model = derive(load_robot(name))
+        folder = Path(tempfile.mkdtemp(prefix="symkin-bench-sim-"))
+        (path,) = write_files(folder, numpy_target.render(model))
+        mod = load_numpy_module(path)
+        trajectory = circle(duration=10.0)
+        commands = study.open_loop_commands(mod, trajectory, {})
+        deltas = study.misalignment_draws(model, np.radians(1.0), batch, seed=0)
+        dt = trajectory.duration / steps
+
+        def batched():
+            return integrate(mod, np.zeros(3), commands, dt, trajectory.duration, "euler",
+                             deltas)
+
+        def python_loop():
+            finals = []
+            for i in range(loop_rollouts):
+                p = {k: float(v[i]) for k, v in deltas.items()}
+                q = np.zeros(3)
+                for k in range(steps):
+                    q = q + dt * mod.fk_global(q, commands(k * dt), p)
+                finals.append(q)
+            return finals
+
+        t_batch = best(batched, repeat=3)
+        t_loop = best(python_loop, repeat=2)
+        rate_batch = batch * steps / t_batch
+        rate_loop = loop_rollouts * steps / t_loop
+        rows.append([name, f"{rate_batch:,.0f}", f"{rate_loop:,.0f}",
+                     f"{rate_batch / rate_loop:.0f}"])
+    table(f"Simulation throughput, Euler on the circle with per-robot misalignments "
+          f"(robot-steps per second): one batched computation of {batch:,} rollouts vs a "
+          f"plain Python loop over rollouts and steps",
+          ["robot", "batched", "python loop", "speed-up"], rows)
+
+
 def c_table() -> None:
     from benchmarks.c_vs_casadi import CALLS, CFLAGS, compare
 
@@ -200,6 +243,7 @@ def main() -> int:
     jsharp_table(mecanum_ops)
     numpy_table()
     casadi_table()
+    simulation_table()
     c_table()
     return 0
 

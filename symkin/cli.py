@@ -166,6 +166,40 @@ def _assignments(model: KinematicModel, items: list[str], option: str) -> dict[s
     return out
 
 
+def _monte_carlo(args: argparse.Namespace, model: KinematicModel, module) -> int:
+    import numpy as np
+
+    from symkin.description.expressions import ExpressionError, parse_expression
+    from symkin.sim import study
+    from symkin.sim.trajectories import TRAJECTORIES
+
+    try:
+        spread = float(parse_expression(args.misalign_spread, {}))
+    except ExpressionError as exc:
+        raise SymkinError(f"--misalign-spread {args.misalign_spread!r}: {exc}") from None
+    if spread <= 0 or args.samples < 1:
+        raise SymkinError("--misalign-spread must be positive and --samples at least 1")
+    with _Progress(False).step(f"  {args.samples} rollouts with delta ~ N(0, "
+                               f"({np.degrees(spread):g} deg)^2)"):
+        if args.trajectory is not None:
+            kwargs = {"duration": args.T} if args.T else {}
+            run = study.monte_carlo(model, module, spread, args.samples, args.seed,
+                                    trajectory=TRAJECTORIES[args.trajectory](**kwargs),
+                                    dt=args.dt, integrator=args.integrator)
+        else:
+            run = study.monte_carlo(model, module, spread, args.samples, args.seed,
+                                    prim=study.primitive(model.robot.name, args.primitive),
+                                    dt=args.dt, duration=args.T or 10.0,
+                                    integrator=args.integrator)
+    final = run.errors()[-1]
+    q = np.percentile(final, [50, 90, 95, 99])
+    print(f"{model.robot.name}: final position error of {args.samples} robots with random "
+          f"mounting errors (sigma {np.degrees(spread):g} deg per wheel, not modelled):")
+    print(f"  mean {final.mean():.4e} m, std {final.std():.4e} m, median {q[0]:.4e} m, "
+          f"p90 {q[1]:.4e} m, p95 {q[2]:.4e} m, p99 {q[3]:.4e} m, max {final.max():.4e} m")
+    return 0
+
+
 def _cmd_simulate(args: argparse.Namespace) -> int:
     import numpy as np
 
@@ -180,6 +214,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     model = _derive(args)
     module = numpy_target(model, None)
     params = _assignments(model, args.set, "--set")
+    if args.misalign_spread is not None:
+        return _monte_carlo(args, model, module)
     if args.primitive is not None:
         prim = study.primitive(model.robot.name, args.primitive)
         run = study.run_primitive(module, prim, args.dt, args.T or 10.0, args.integrator, params)
@@ -218,6 +254,21 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     if args.plot:
         plots.plot_paths(Path(args.plot), title, curves, plots.footprint(model, params))
         print(args.plot)
+    return 0
+
+
+def _cmd_paper(args: argparse.Namespace) -> int:
+    from symkin.sim.paper import write_paper
+
+    def progress(message: str) -> None:
+        if not args.quiet:
+            print(f"  {message} ...", file=sys.stderr, flush=True)
+
+    start = time.perf_counter()
+    report = write_paper(Path(args.out), progress=progress)
+    if not args.quiet:
+        print(f"  done in {time.perf_counter() - start:.1f} s", file=sys.stderr)
+    print(report)
     return 0
 
 
@@ -274,9 +325,21 @@ def _parser() -> argparse.ArgumentParser:
                    "the robot only)")
     p.add_argument("--hold-heading", action="store_true",
                    help="hold theta = 0 along the trajectory (holonomic robots)")
+    p.add_argument("--misalign-spread", metavar="ANGLE",
+                   help="Monte Carlo tolerance analysis: every wheel's mounting error drawn "
+                   "from N(0, ANGLE^2) (e.g. 1deg), unknown to the commands")
+    p.add_argument("--samples", type=int, default=1000,
+                   help="Monte Carlo rollouts, one batched computation (default 1000)")
+    p.add_argument("--seed", type=int, default=0, help="Monte Carlo seed (default 0)")
     p.add_argument("--csv", metavar="FILE", help="write t, pose (and reference) as CSV")
     p.add_argument("--plot", metavar="FILE", help="write a PNG of the path")
     p.set_defaults(func=_cmd_simulate)
+
+    p = sub.add_parser("paper", help="reproduce the kinematic part of the paper's Section 5: "
+                       "report.md with Tables 1-6, figures and their CSV data")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
+    p.set_defaults(func=_cmd_paper)
 
     p = sub.add_parser("check", help="compare every generated function with the SymPy model "
                        "in 30-digit precision, and check the model's identities")

@@ -169,3 +169,38 @@ def test_check_names_a_broken_casadi_or_c_target(capsys, monkeypatch, target, ru
     monkeypatch.setattr(cls, "call", broken)
     code, out, _ = run(capsys, "check", "diffdrive", "--samples", "3", "-q")
     assert code == 1 and f"dfdu ({target})" in out.splitlines()[-1]
+
+
+def test_simulate_primitive_and_trajectory_with_csv_and_plot(capsys, tmp_path):
+    code, out, _ = run(capsys, "simulate", "mecanum", "--primitive", "left")
+    assert code == 0 and "x = 0.000000 m, y = 5.000000 m" in out
+    csv, png = tmp_path / "run.csv", tmp_path / "run.png"
+    code, out, _ = run(capsys, "simulate", "diffdrive", "--trajectory", "circle",
+                       "--set", "delta_left=5deg", "--set", "delta_right=2deg",
+                       "--neglect-misalignment", "--csv", str(csv), "--plot", str(png))
+    assert code == 0 and "position RMSE 2.819e-02 m" in out
+    assert csv.read_text().splitlines()[0] == "t,x,y,theta,x_ref,y_ref,theta_ref"
+    assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_simulate_monte_carlo(capsys):
+    code, out, err = run(capsys, "simulate", "diffdrive", "--trajectory", "circle",
+                         "--misalign-spread", "1deg", "--samples", "500")
+    assert code == 0 and "500 robots" in out and "p95" in out and "rollouts" in err
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["simulate", "diffdrive"], "exactly one of --primitive"),
+    (["simulate", "diffdrive", "--primitive", "jump"], "unknown primitive 'jump'"),
+    (["simulate", "omni4", "--primitive", "a"], "no motion primitives for 'omni4'"),
+    (["simulate", "diffdrive", "--trajectory", "circle", "--set", "delta_nose=1deg"],
+     "has no parameter 'delta_nose'"),
+    (["simulate", "diffdrive", "--trajectory", "circle", "--set", "L"], "expected NAME=VALUE"),
+    (["simulate", "ackermann", "--trajectory", "lemniscate", "--T", "40", "--set", "W=1.5"],
+     "would need a steering angle"),
+    (["simulate", "diffdrive", "--trajectory", "circle", "--hold-heading"],
+     "needs a holonomic robot"),
+])
+def test_simulate_mistakes_are_one_line(capsys, argv, message):
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and message in err and err.count("\n") == 1

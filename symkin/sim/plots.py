@@ -9,7 +9,7 @@ import numpy as np
 
 from symkin.derivation.model import KinematicModel
 
-__all__ = ["footprint", "plot_paths"]
+__all__ = ["footprint", "plot_paths", "plot_panels", "plot_errors"]
 
 
 def footprint(model: KinematicModel, params: dict | None = None) -> np.ndarray:
@@ -32,16 +32,8 @@ def _draw_footprint(ax, corners: np.ndarray, pose: np.ndarray, color: str) -> No
     ax.plot([pose[0], nose[0]], [pose[1], nose[1]], color=color, linewidth=0.8)
 
 
-def plot_paths(path: Path, title: str, curves: list[tuple[str, np.ndarray]],
-               corners: np.ndarray | None = None, footprints: int = 4) -> Path:
-    """Write a PNG of labelled pose sequences (K, 3); the footprint is drawn on the first
-    curve that is not a reference (label without 'ideal')."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.0, 5.0), dpi=120)
+def _draw(ax, curves: list[tuple[str, np.ndarray]], corners: np.ndarray | None,
+          footprints: int) -> None:
     drawn = False
     for index, (label, poses) in enumerate(curves):
         style = {"linestyle": "--", "color": "black", "linewidth": 1.2} if "ideal" in label \
@@ -54,13 +46,66 @@ def plot_paths(path: Path, title: str, curves: list[tuple[str, np.ndarray]],
     first = curves[0][1]
     ax.plot(first[0, 0], first[0, 1], "o", color="green", label="start")
     ends = np.array([c[1][-1] for c in curves])
-    ax.plot(ends[:, 0], ends[:, 1], "s", color="red", label="end")
+    ax.plot(ends[:, 0], ends[:, 1], "s", color="red", markersize=4, label="end")
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
+    ax.grid(True, linewidth=0.3)
+    ax.legend(loc="best", fontsize=7)
+
+
+def plot_panels(path: Path, title: str,
+                panels: list[tuple[str, list[tuple[str, np.ndarray]], np.ndarray | None]],
+                footprints: int = 4) -> Path:
+    """A PNG with one panel per (subtitle, curves, footprint corners); curves are labelled
+    pose sequences (K, 3), a label containing 'ideal' is drawn as the dashed reference."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = len(panels)
+    cols = 1 if n == 1 else 2
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(5.5 * cols, 4.6 * rows), dpi=110,
+                             squeeze=False)
+    for ax, (subtitle, curves, corners) in zip(axes.flat, panels):
+        _draw(ax, curves, corners, footprints)
+        ax.set_title(subtitle, fontsize=10)
+    for ax in list(axes.flat)[n:]:
+        ax.set_visible(False)
+    fig.suptitle(title)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp.png")
+    fig.savefig(tmp)
+    plt.close(fig)
+    tmp.replace(path)
+    return path
+
+
+def plot_paths(path: Path, title: str, curves: list[tuple[str, np.ndarray]],
+               corners: np.ndarray | None = None, footprints: int = 4) -> Path:
+    """One panel of labelled pose sequences."""
+    return plot_panels(path, title, [("", curves, corners)], footprints)
+
+
+def plot_errors(path: Path, title: str, series: list[tuple[str, np.ndarray, np.ndarray]]
+                ) -> Path:
+    """Position error [m] over time [s] of labelled runs (label, times, errors)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.0, 3.2), dpi=110)
+    for index, (label, times, errors) in enumerate(series):
+        ax.plot(times, errors, label=label, color=f"C{index}", linewidth=1.4)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("position error [m]")
     ax.set_title(title)
     ax.grid(True, linewidth=0.3)
-    ax.legend(loc="best", fontsize=8)
+    ax.legend(loc="best", fontsize=7)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp.png")

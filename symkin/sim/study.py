@@ -14,7 +14,7 @@ from symkin.sim.primitives import PRIMITIVES, Primitive
 from symkin.sim.trajectories import Trajectory
 
 __all__ = ["Run", "position_errors", "run_primitive", "run_trajectory", "primitive",
-           "open_loop_commands", "check_steering"]
+           "open_loop_commands", "check_steering", "monte_carlo", "misalignment_draws"]
 
 
 @dataclass(frozen=True)
@@ -101,3 +101,29 @@ def run_trajectory(model: KinematicModel, module: ModuleType, trajectory: Trajec
     reference, _ = trajectory.state(times)
     ref = reference.reshape(reference.shape[:1] + (1,) * (poses.ndim - 2) + (3,))
     return Run(times, poses, np.broadcast_to(ref, poses.shape))
+
+
+def misalignment_draws(model: KinematicModel, spread: float, samples: int, seed: int
+                       ) -> dict[str, np.ndarray]:
+    """Random mounting errors: every wheel's delta ~ N(0, spread^2), rad, (samples,) each."""
+    rng = np.random.default_rng(seed)
+    return {p.name: rng.normal(0.0, spread, samples) for p in model.robot.parameters
+            if p.misalignment_of is not None}
+
+
+def monte_carlo(model: KinematicModel, module: ModuleType, spread: float, samples: int,
+                seed: int = 0, trajectory: Trajectory | None = None,
+                prim: Primitive | None = None, dt: float = 0.01, duration: float = 10.0,
+                integrator: str = "euler") -> Run:
+    """Tolerance analysis: ``samples`` robots with random, unmodelled mounting errors execute
+    the nominal commands, as one batched rollout (poses (K, samples, 3))."""
+    params = misalignment_draws(model, spread, samples, seed)
+    if trajectory is not None:
+        return run_trajectory(model, module, trajectory, dt, integrator, params=params,
+                              command_params={})
+    if prim is None:
+        raise ValueError("give a trajectory or a primitive")
+    nominal = run_primitive(module, prim, dt, duration, integrator)
+    u = np.asarray(prim.u if prim.u is not None else module.ik_local(prim.twist), float)
+    times, poses = integrate(module, np.zeros(3), lambda t: u, dt, duration, integrator, params)
+    return Run(times, poses, np.broadcast_to(nominal.poses[:, None, :], poses.shape))
