@@ -189,11 +189,10 @@ def simulation_table() -> None:
         deltas = study.misalignment_draws(model, np.radians(1.0), batch, seed=0)
         dt = trajectory.duration / steps
 
-        def batched():
-            return integrate(mod, np.zeros(3), commands, dt, trajectory.duration, "euler",
-                             deltas)
+        def batched(mod=mod, commands=commands, dt=dt, deltas=deltas):
+            return integrate(mod, np.zeros(3), commands, dt, 10.0, "euler", deltas)
 
-        def python_loop():
+        def python_loop(mod=mod, commands=commands, dt=dt, deltas=deltas):
             finals = []
             for i in range(loop_rollouts):
                 p = {k: float(v[i]) for k, v in deltas.items()}

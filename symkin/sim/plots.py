@@ -68,14 +68,13 @@ def plot_panels(path: Path, title: str,
     cols = 1 if n == 1 else 2
     rows = (n + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(5.5 * cols, 4.6 * rows), dpi=110,
-                             squeeze=False)
+                             squeeze=False, layout="constrained")
     for ax, (subtitle, curves, corners) in zip(axes.flat, panels):
         _draw(ax, curves, corners, footprints)
         ax.set_title(subtitle, fontsize=10)
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
     fig.suptitle(title)
-    fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp.png")
     fig.savefig(tmp)
