@@ -21,7 +21,7 @@ from symkin.files import write_files
 from symkin.printing.steps import lowered_functions
 from symkin.targets import latex as latex_target
 from symkin.targets import numpy as numpy_target
-from symkin.verify.check import load_numpy_module
+from symkin.verify.runners import load_module
 
 SYMFORCE_MECANUM_JSHARP_OPS = 233  # SymForce 0.x, misaligned mecanum J# (design/anchors.md)
 BATCH = 100_000
@@ -94,7 +94,7 @@ def numpy_table() -> None:
     model = derive(load_robot("mecanum"))
     folder = Path(tempfile.mkdtemp(prefix="symkin-bench-"))
     (path,) = write_files(folder, numpy_target.render(model))
-    mod = load_numpy_module(path)
+    mod = load_module(path)
     rng = np.random.default_rng(0)
     u = rng.normal(size=(BATCH, 4))
     pose = rng.normal(size=(BATCH, 3))
@@ -145,7 +145,7 @@ def casadi_table() -> None:
     folder = Path(tempfile.mkdtemp(prefix="symkin-bench-casadi-"))
     (np_path,) = write_files(folder, numpy_target.render(model))
     (ca_path,) = write_files(folder, casadi_target.render(model))
-    mod, cmod = load_numpy_module(np_path), load_numpy_module(ca_path)
+    mod, cmod = load_module(np_path), load_module(ca_path)
     rng = np.random.default_rng(0)
     pose, u = rng.normal(size=(BATCH, 3)), rng.normal(size=(BATCH, 4))
     misaligned = {"delta_front_left": 0.01, "delta_rear_right": -0.02}
@@ -183,7 +183,7 @@ def simulation_table() -> None:
         model = derive(load_robot(name))
         folder = Path(tempfile.mkdtemp(prefix="symkin-bench-sim-"))
         (path,) = write_files(folder, numpy_target.render(model))
-        mod = load_numpy_module(path)
+        mod = load_module(path)
         trajectory = circle(duration=10.0)
         commands = study.open_loop_commands(mod, trajectory, {})
         deltas = study.misalignment_draws(model, np.radians(1.0), batch, seed=0)

@@ -12,7 +12,7 @@ import pytest
 from symkin import derive, list_presets, load_robot
 from symkin.files import write_files
 from symkin.targets import numpy as numpy_target
-from symkin.verify.check import load_numpy_module
+from symkin.verify.runners import load_module
 
 PRESETS = list_presets()
 ROOT = Path(__file__).resolve().parents[1]
@@ -32,7 +32,7 @@ def numpy_module(name: str, tmp_root: Path, wheel_speed: str = "tangential"):
         folder = tmp_root / key
         write_files(folder, numpy_target.render(model_of(name, wheel_speed)))
         _MODULE_DIR[key] = folder / f"{name}_numpy.py"
-    return load_numpy_module(_MODULE_DIR[key])
+    return load_module(_MODULE_DIR[key])
 
 
 @pytest.fixture(scope="session")

@@ -77,6 +77,3 @@ class CCodePrinter(C99CodePrinter):
     def _print_Heaviside(self, expr: sp.Heaviside) -> str:
         arg = self._print(expr.args[0])
         return f"(({arg}) >= {self.lit('0.0')} ? {self.lit('1.0')} : {self.lit('0.0')})"
-
-    def _print_Pi(self, expr: object) -> str:  # pragma: no cover - replaced in doprint
-        return self.lit("3.14159265358979323846")

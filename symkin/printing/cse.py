@@ -91,10 +91,9 @@ class LoweredFunction:
     spec: FunctionSpec
     steps: tuple[LoweredStep, ...]
     parameters: tuple[sp.Symbol, ...]  # model parameters the body uses, in declared order
-    # argument -> (index, symbol) of the components the expressions read; a matrix-vector
-    # product may read an argument slice whole (NumPy) or component-wise (scalar targets)
+    # argument -> (index, symbol) of the components the expressions read (a matrix-vector
+    # product of an argument slice reads the slice whole; scalar targets unroll it themselves)
     components: dict[str, tuple[tuple[int, sp.Symbol], ...]]
-    scalar_components: dict[str, tuple[tuple[int, sp.Symbol], ...]]
     ops: int
 
 
@@ -103,7 +102,6 @@ def lower(spec: FunctionSpec, parameters: tuple[sp.Symbol, ...]) -> LoweredFunct
     temps = (sp.Symbol(f"_x{k}", real=True) for k in count())
     steps: list[LoweredStep] = []
     used: set[sp.Symbol] = set()
-    read_by_matvec: set[sp.Symbol] = set()
     for step in spec.steps:
         if isinstance(step, Block):
             assignments, entries = cse_staged(step.staged, temps)
@@ -114,7 +112,6 @@ def lower(spec: FunctionSpec, parameters: tuple[sp.Symbol, ...]) -> LoweredFunct
                                      step.staged.shape, step.bind, step.matrix, ops=ops))
         elif isinstance(step, MatVec):
             rows = next(s.shape[0] for s in steps if s.matrix == step.matrix)
-            read_by_matvec |= set(step.vector)
             if not any(argument_slice(a, step.vector) for a in spec.arguments):
                 used |= set(step.vector)  # locals; an argument slice can be read whole
             n = len(step.vector)
@@ -131,7 +128,6 @@ def lower(spec: FunctionSpec, parameters: tuple[sp.Symbol, ...]) -> LoweredFunct
         steps=tuple(steps),
         parameters=tuple(p for p in parameters if p in used),
         components=read(used),
-        scalar_components=read(used | read_by_matvec),
         ops=sum(s.ops for s in steps),
     )
 

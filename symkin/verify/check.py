@@ -18,12 +18,11 @@ from symkin.verify.reference import call_args, draw_samples, reference_output, r
 from symkin.verify.runners import CasadiRunner, CRunner, NumpyRunner, find_c_compiler, load_module
 
 __all__ = ["CheckRow", "run_check", "format_table", "TOLERANCE", "CHECK_TARGETS",
-           "load_numpy_module", "numpy_target"]
+           "numpy_target"]
 
 TOLERANCE = 1e-12
 FD_TOLERANCE = 1e-6
 CHECK_TARGETS = ("numpy", "casadi", "c")
-load_numpy_module = load_module  # kept for callers that import it from here
 
 
 @dataclass(frozen=True)

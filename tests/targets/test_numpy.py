@@ -159,7 +159,7 @@ def test_user_names_like_cse_temporaries_do_not_collide(tmp_path):
     from symkin.description import preset_path
     from symkin.files import write_files
     from symkin.targets import numpy as numpy_target
-    from symkin.verify.check import load_numpy_module
+    from symkin.verify.runners import load_module
 
     text = preset_path("mecanum").read_text()
     text = text.replace("[parameters.L]", "[parameters.x0]").replace("[parameters.W]",
@@ -175,7 +175,7 @@ def test_user_names_like_cse_temporaries_do_not_collide(tmp_path):
     model = derive(load_robot(path))
     assert {"x0", "x1"} <= {p.name for p in model.robot.parameters}
     (module_path,) = write_files(tmp_path / "out", numpy_target.render(model))
-    mod = load_numpy_module(module_path)
+    mod = load_module(module_path)
     u = mod.ik_local(np.array([0.0, 0.0, 1.0]), {"x0": 0.2, "x1": 0.225})
     assert np.allclose(u, [-0.425, 0.425, -0.425, 0.425], atol=1e-15)
     rows = run_check(model, samples=4, seed=0)
