@@ -122,8 +122,9 @@ def _cmd_derive(args: argparse.Namespace) -> int:
 def _cmd_check(args: argparse.Namespace) -> int:
     from symkin.verify.check import CHECK_TARGETS, format_table, run_check
 
-    if args.samples < 1:
-        raise SymkinError(f"--samples must be at least 1, got {args.samples}")
+    if args.samples < 1 or args.seed < 0:
+        raise SymkinError(f"--samples must be at least 1 and --seed >= 0, got {args.samples}, "
+                          f"{args.seed}")
     model = _derive(args)
     generated = Path(args.generated) if args.generated else None
     if generated is not None and not (generated / model.robot.name).is_dir():
@@ -166,6 +167,29 @@ def _assignments(model: KinematicModel, items: list[str], option: str) -> dict[s
     return out
 
 
+def _check_times(args: argparse.Namespace) -> None:
+    import math
+
+    from symkin.sim.integrators import MAX_STEPS
+    from symkin.sim.trajectories import TRAJECTORIES
+
+    if not (math.isfinite(args.dt) and args.dt > 0):
+        raise SymkinError(f"--dt must be a positive number of seconds, got {args.dt}")
+    if args.T is not None and not (math.isfinite(args.T) and args.T > 0):
+        raise SymkinError(f"--T must be a positive number of seconds, got {args.T}")
+    duration = args.T or (10.0 if args.trajectory is None
+                          else TRAJECTORIES[args.trajectory]().duration)
+    steps = duration / args.dt
+    if steps > MAX_STEPS:
+        raise SymkinError(f"a duration of {duration} s with --dt {args.dt} is {steps:.3g} "
+                          f"steps (at most {MAX_STEPS:,})")
+    if steps < 1 or abs(round(steps) - steps) > 1e-9 * steps:
+        raise SymkinError(f"the duration {duration} s (--T) is not a whole number of "
+                          f"--dt {args.dt} steps")
+    if args.seed < 0 or args.samples < 1 or args.samples > 10_000_000:
+        raise SymkinError("--seed must be >= 0 and --samples between 1 and 10,000,000")
+
+
 def _monte_carlo(args: argparse.Namespace, model: KinematicModel, module) -> int:
     import numpy as np
 
@@ -177,8 +201,8 @@ def _monte_carlo(args: argparse.Namespace, model: KinematicModel, module) -> int
         spread = float(parse_expression(args.misalign_spread, {}))
     except ExpressionError as exc:
         raise SymkinError(f"--misalign-spread {args.misalign_spread!r}: {exc}") from None
-    if spread <= 0 or args.samples < 1:
-        raise SymkinError("--misalign-spread must be positive and --samples at least 1")
+    if not spread > 0:
+        raise SymkinError("--misalign-spread must be a positive angle, e.g. 1deg")
     with _Progress(False).step(f"  {args.samples} rollouts with delta ~ N(0, "
                                f"({np.degrees(spread):g} deg)^2)"):
         if args.trajectory is not None:
@@ -201,6 +225,13 @@ def _monte_carlo(args: argparse.Namespace, model: KinematicModel, module) -> int
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
+    try:
+        return _simulate(args)
+    except ValueError as exc:  # e.g. a duration that is not a whole number of steps
+        raise SymkinError(str(exc)) from None
+
+
+def _simulate(args: argparse.Namespace) -> int:
     import numpy as np
 
     from symkin.sim import plots, study
@@ -209,16 +240,26 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     if (args.primitive is None) == (args.trajectory is None):
         raise SymkinError("give exactly one of --primitive NAME and --trajectory NAME")
-    if args.dt <= 0:
-        raise SymkinError(f"--dt must be positive, got {args.dt}")
-    model = _derive(args)
+    _check_times(args)
+    if args.misalign_spread is not None:
+        given = [o for o, v in (("--csv", args.csv), ("--plot", args.plot), ("--set", args.set),
+                                ("--hold-heading", args.hold_heading),
+                                ("--neglect-misalignment", args.neglect_misalignment)) if v]
+        if given:
+            raise SymkinError(f"{given[0]} is not available with --misalign-spread (the "
+                              "Monte Carlo run reports the distribution of the final error)")
+    model = derive(load_robot(args.robot))
     module = numpy_target(model, None)
     params = _assignments(model, args.set, "--set")
     if args.misalign_spread is not None:
         return _monte_carlo(args, model, module)
+    steps = (args.T or 10.0) / args.dt
+    progress = _Progress(args.quiet or steps < 100_000)  # only long runs show progress
     if args.primitive is not None:
         prim = study.primitive(model.robot.name, args.primitive)
-        run = study.run_primitive(module, prim, args.dt, args.T or 10.0, args.integrator, params)
+        with progress.step(f"  integrating {prim.name}"):
+            run = study.run_primitive(module, prim, args.dt, args.T or 10.0, args.integrator,
+                                      params)
         title = f"{model.robot.name}: primitive ({prim.label}) {prim.description}"
         curves = [(f"kinematic ({args.integrator})", run.poses)]
     else:
@@ -230,14 +271,21 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             raise SymkinError(f"--hold-heading needs a holonomic robot; {model.robot.name} is "
                               f"type {model.structure.campion_type}")
         command_params = {} if args.neglect_misalignment else params
-        run = study.run_trajectory(model, module, trajectory, args.dt, args.integrator,
-                                   params, command_params)
+        study.check_steering(model, module, trajectory, command_params)  # before any output
+        with progress.step(f"  integrating the {trajectory.name}"):
+            run = study.run_trajectory(model, module, trajectory, args.dt, args.integrator,
+                                       params, command_params)
+        if not np.all(np.isfinite(run.poses)):
+            raise SymkinError("the simulation produced non-finite poses (singular parameters "
+                              "or commands?)")
         m = run.metrics()
         print(f"{model.robot.name}, {trajectory.name}, {args.integrator}, dt = {args.dt} s: "
               f"position RMSE {float(m['rmse']):.3e} m, final {float(m['final']):.3e} m, "
               f"max {float(m['max']):.3e} m")
         title = f"{model.robot.name}: {trajectory.name}, open loop"
         curves = [("ideal", run.reference), (f"kinematic ({args.integrator})", run.poses)]
+    if not np.all(np.isfinite(run.poses)):
+        raise SymkinError("the simulation produced non-finite poses (singular parameters?)")
     end = run.poses[-1]
     print(f"final pose: x = {end[0]:.6f} m, y = {end[1]:.6f} m, theta = {end[2]:.6f} rad")
     if args.csv:
@@ -333,6 +381,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="Monte Carlo seed (default 0)")
     p.add_argument("--csv", metavar="FILE", help="write t, pose (and reference) as CSV")
     p.add_argument("--plot", metavar="FILE", help="write a PNG of the path")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(func=_cmd_simulate)
 
     p = sub.add_parser("paper", help="reproduce the kinematic part of the paper's Section 5: "

@@ -3,6 +3,7 @@
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from symkin.cli import main
@@ -204,3 +205,34 @@ def test_simulate_monte_carlo(capsys):
 def test_simulate_mistakes_are_one_line(capsys, argv, message):
     code, _, err = run(capsys, *argv)
     assert code == 2 and message in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--T", "0"], "--T must be a positive"),
+    (["--T", "-1"], "--T must be a positive"),
+    (["--dt", "nan"], "--dt must be a positive"),
+    (["--T", "1e12"], "at most"),
+    (["--dt", "0.3"], "not a whole number"),
+    (["--T", "10.005", "--dt", "0.01"], "not a whole number"),
+    (["--seed", "-1"], "--seed must be >= 0"),
+    (["--set", "L=0"], "non-finite poses"),
+    (["--misalign-spread", "1deg", "--csv", "x.csv"], "--csv is not available"),
+])
+def test_simulate_refuses_bad_numbers(capsys, argv, message):
+    code, _, err = run(capsys, "simulate", "diffdrive", "--primitive", "forward", *argv)
+    assert code == 2 and message in err and err.count("\n") == 1, err
+
+
+def test_check_fails_a_nan_and_does_not_pass_it(capsys, monkeypatch):
+    from symkin.verify import runners
+
+    original = runners.NumpyRunner.call
+
+    def nan_fk(self, spec, args, params):
+        status, value = original(self, spec, args, params)
+        return status, value * np.nan if spec.name == "fk_global" else value
+
+    monkeypatch.setattr(runners.NumpyRunner, "call", nan_fk)
+    code, out, _ = run(capsys, "check", "diffdrive", "--samples", "2", "--targets", "numpy",
+                       "-q")
+    assert code == 1 and "fk_global (numpy)" in out.splitlines()[-1]

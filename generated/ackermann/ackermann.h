@@ -31,6 +31,11 @@
 
 #include <math.h>
 
+/* the error codes test for infinities and NaN, which -ffast-math assumes away */
+#if defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__ && !defined(ACKERMANN_ALLOW_FINITE_MATH)
+#error "ackermann.h: compiled with -ffinite-math-only (-ffast-math), singular results would go undetected; define ACKERMANN_ALLOW_FINITE_MATH to accept that"
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -98,13 +103,13 @@ static inline void ackermann_params_default(ackermann_params_t *p)
 /**
  * @brief Inverse kinematics in the body frame.
  *
- * \f$ u = J \xi \f$
+ * \f$ u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix} \f$
  *
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
  * @return ACKERMANN_OK, or ACKERMANN_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
- *         Note: the IK is ill-defined where the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
+ *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
  *
  * Operations: 35 (after CSE).
  */
@@ -142,14 +147,14 @@ static inline int ackermann_ik_local(const ackermann_params_t *p, const ACKERMAN
 /**
  * @brief Inverse kinematics from the world-frame velocity.
  *
- * \f$ u = J R(\theta)^\top \dot q \f$
+ * \f$ u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ \xi = R(\theta)^\top \dot q \f$
  *
  * @param[in]  p  parameters
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
  * @return ACKERMANN_OK, or ACKERMANN_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
- *         Note: the IK is ill-defined where the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
+ *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
  *
  * Operations: 43 (after CSE).
  */
@@ -458,6 +463,10 @@ static inline int ackermann_dfdu(const ackermann_params_t *p, const ACKERMANN_RE
 
 /**
  * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
+ *
+ * \f$ q_{k+1} = q_k + \Delta t \, R(\theta_k) J^{\#} u_k \f$
+ *
+ * Operations: those of ackermann_fk_global plus 6.
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (3)

@@ -82,7 +82,7 @@ def _vector(*entries):
 
 
 def ik_local(twist, params=None):
-    r"""Inverse kinematics in the body frame: u = J \xi.
+    r"""Inverse kinematics in the body frame: u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix}.
 
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
@@ -91,7 +91,7 @@ def ik_local(twist, params=None):
     Returns:
         (..., 3) inputs: [v_rear_left m/s, v_rear_right m/s, steer rad]
 
-    Note: the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
+    Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
 
     Operations: 35 (after CSE).
     """
@@ -119,7 +119,7 @@ def ik_local(twist, params=None):
 
 
 def ik_global(pose, pose_dot, params=None):
-    r"""Inverse kinematics from the world-frame velocity: u = J R(\theta)^\top \dot q.
+    r"""Inverse kinematics from the world-frame velocity: u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ \xi = R(\theta)^\top \dot q.
 
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
@@ -129,7 +129,7 @@ def ik_global(pose, pose_dot, params=None):
     Returns:
         (..., 3) inputs: [v_rear_left m/s, v_rear_right m/s, steer rad]
 
-    Note: the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
+    Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
 
     Operations: 43 (after CSE).
     """

@@ -30,6 +30,11 @@
 
 #include <math.h>
 
+/* the error codes test for infinities and NaN, which -ffast-math assumes away */
+#if defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__ && !defined(DIFFDRIVE_ALLOW_FINITE_MATH)
+#error "diffdrive.h: compiled with -ffinite-math-only (-ffast-math), singular results would go undetected; define DIFFDRIVE_ALLOW_FINITE_MATH to accept that"
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -411,6 +416,10 @@ static inline int diffdrive_dfdu(const diffdrive_params_t *p, const DIFFDRIVE_RE
 
 /**
  * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
+ *
+ * \f$ q_{k+1} = q_k + \Delta t \, R(\theta_k) J^{\#} u_k \f$
+ *
+ * Operations: those of diffdrive_fk_global plus 6.
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (2)

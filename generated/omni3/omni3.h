@@ -31,6 +31,11 @@
 
 #include <math.h>
 
+/* the error codes test for infinities and NaN, which -ffast-math assumes away */
+#if defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__ && !defined(OMNI3_ALLOW_FINITE_MATH)
+#error "omni3.h: compiled with -ffinite-math-only (-ffast-math), singular results would go undetected; define OMNI3_ALLOW_FINITE_MATH to accept that"
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -580,6 +585,10 @@ static inline int omni3_dfdu(const omni3_params_t *p, const OMNI3_REAL pose[3], 
 
 /**
  * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
+ *
+ * \f$ q_{k+1} = q_k + \Delta t \, R(\theta_k) J^{\#} u_k \f$
+ *
+ * Operations: those of omni3_fk_global plus 6.
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (3)

@@ -488,12 +488,14 @@ def functions(kind="SX"):
 
 
 def save(folder, kind="SX"):
-    """Write every function as <folder>/omni4_<name>.casadi; returns the paths."""
+    """Write every function as <folder>/omni4_<name>.casadi (``_mx.casadi`` for
+    MX); returns the paths."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
+    suffix = "" if kind == "SX" else "_mx"
     paths = []
     for name, function in functions(kind).items():
-        path = folder / f"omni4_{name}.casadi"
+        path = folder / f"omni4_{name}{suffix}.casadi"
         function.save(str(path))
         paths.append(path)
     return paths

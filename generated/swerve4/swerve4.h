@@ -36,6 +36,11 @@
 
 #include <math.h>
 
+/* the error codes test for infinities and NaN, which -ffast-math assumes away */
+#if defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__ && !defined(SWERVE4_ALLOW_FINITE_MATH)
+#error "swerve4.h: compiled with -ffinite-math-only (-ffast-math), singular results would go undetected; define SWERVE4_ALLOW_FINITE_MATH to accept that"
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -105,13 +110,13 @@ static inline void swerve4_params_default(swerve4_params_t *p)
 /**
  * @brief Inverse kinematics in the body frame.
  *
- * \f$ u = J \xi \f$
+ * \f$ u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix} \f$
  *
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @return SWERVE4_OK (cannot fail: no division, tangent or root).
- *         Note: the IK is ill-defined where the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
+ *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
  *
  * Operations: 111 (after CSE).
  */
@@ -167,14 +172,14 @@ static inline int swerve4_ik_local(const swerve4_params_t *p, const SWERVE4_REAL
 /**
  * @brief Inverse kinematics from the world-frame velocity.
  *
- * \f$ u = J R(\theta)^\top \dot q \f$
+ * \f$ u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ \xi = R(\theta)^\top \dot q \f$
  *
  * @param[in]  p  parameters
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @return SWERVE4_OK (cannot fail: no division, tangent or root).
- *         Note: the IK is ill-defined where the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
+ *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
  *
  * Operations: 119 (after CSE).
  */
@@ -693,6 +698,10 @@ static inline int swerve4_dfdu(const swerve4_params_t *p, const SWERVE4_REAL pos
 
 /**
  * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
+ *
+ * \f$ q_{k+1} = q_k + \Delta t \, R(\theta_k) J^{\#} u_k \f$
+ *
+ * Operations: those of swerve4_fk_global plus 6.
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (8)

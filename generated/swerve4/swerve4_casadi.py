@@ -70,7 +70,7 @@ def _matrix(rows):
 
 
 def _build_ik_local(sym):
-    r"""Inverse kinematics in the body frame: u = J \xi. Operations: 111 (after CSE)."""
+    r"""Inverse kinematics in the body frame: u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix}. Operations: 111 (after CSE)."""
     twist = sym.sym("twist", 3)  # vx [m/s], vy [m/s], omega [rad/s]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
@@ -119,7 +119,7 @@ def _build_ik_local(sym):
 
 
 def _build_ik_global(sym):
-    r"""Inverse kinematics from the world-frame velocity: u = J R(\theta)^\top \dot q. Operations: 119 (after CSE)."""
+    r"""Inverse kinematics from the world-frame velocity: u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ \xi = R(\theta)^\top \dot q. Operations: 119 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     pose_dot = sym.sym("pose_dot", 3)  # xdot [m/s], ydot [m/s], thetadot [rad/s]
     params = sym.sym("params", N_PARAMS)
@@ -592,12 +592,14 @@ def functions(kind="SX"):
 
 
 def save(folder, kind="SX"):
-    """Write every function as <folder>/swerve4_<name>.casadi; returns the paths."""
+    """Write every function as <folder>/swerve4_<name>.casadi (``_mx.casadi`` for
+    MX); returns the paths."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
+    suffix = "" if kind == "SX" else "_mx"
     paths = []
     for name, function in functions(kind).items():
-        path = folder / f"swerve4_{name}.casadi"
+        path = folder / f"swerve4_{name}{suffix}.casadi"
         function.save(str(path))
         paths.append(path)
     return paths

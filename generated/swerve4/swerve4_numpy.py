@@ -89,7 +89,7 @@ def _vector(*entries):
 
 
 def ik_local(twist, params=None):
-    r"""Inverse kinematics in the body frame: u = J \xi.
+    r"""Inverse kinematics in the body frame: u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix}.
 
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
@@ -98,7 +98,7 @@ def ik_local(twist, params=None):
     Returns:
         (..., 8) inputs: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
 
-    Note: the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
+    Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
 
     Operations: 111 (after CSE).
     """
@@ -143,7 +143,7 @@ def ik_local(twist, params=None):
 
 
 def ik_global(pose, pose_dot, params=None):
-    r"""Inverse kinematics from the world-frame velocity: u = J R(\theta)^\top \dot q.
+    r"""Inverse kinematics from the world-frame velocity: u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ \xi = R(\theta)^\top \dot q.
 
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
@@ -153,7 +153,7 @@ def ik_global(pose, pose_dot, params=None):
     Returns:
         (..., 8) inputs: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
 
-    Note: the steering angle is +-90 deg where a steered wheel's contact point moves only along its axle (an Ackermann turn on the spot): beyond any steering limit.
+    Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
 
     Operations: 119 (after CSE).
     """

@@ -305,8 +305,8 @@ def _parse_wheel(
             raise ctx.fail(f"{where}.steer_input", f"{steer_name!r} is already used")
         taken.add(steer_name)
         steer = sp.Symbol(steer_name, real=True)
-        if "steer_limit" in table:
-            steer_limit = expr("steer_limit")
+        if "steer_limit" in table:  # a number (the firmware compares with it)
+            steer_limit = ctx.expression(table["steer_limit"], f"{where}.steer_limit", {})
             if not steer_limit.is_positive:
                 raise ctx.fail(f"{where}.steer_limit", "must be a positive angle")
     else:

@@ -37,7 +37,20 @@ _GENERATED = set(
     "x y theta vx vy omega xdot ydot thetadot pi".split()
 )
 
-RESERVED = frozenset(_C_KEYWORDS | _CPP_KEYWORDS | set(keyword.kwlist) | _GENERATED)
+# <math.h> and the C library: functions, macros and classification helpers a header may meet
+_C_LIBRARY = set(
+    "acos acosh asin asinh atan atanh atan2 cbrt ceil copysign cosh erf erfc exp2 expm1 fdim "
+    "floor fma fmax fmin fmod frexp hypot ilogb ldexp lgamma llrint llround log10 log1p log2 "
+    "logb lrint lround modf nan nearbyint nextafter nexttoward remainder remquo rint round "
+    "scalbln scalbn sinh tanh tgamma trunc j0 j1 jn y0 y1 yn gamma isfinite isnan isinf "
+    "isnormal signbit fpclassify isgreater isless HUGE_VAL HUGE_VALF HUGE_VALL FP_NAN "
+    "FP_INFINITE FP_ZERO FP_SUBNORMAL FP_NORMAL math_errhandling MATH_ERRNO MATH_ERREXCEPT "
+    "NULL errno abs div labs exit free main malloc printf size_t".split()
+)
+
+RESERVED = frozenset(
+    _C_LIBRARY | _C_KEYWORDS | _CPP_KEYWORDS | set(keyword.kwlist) | _GENERATED
+)
 
 
 def check_identifier(name: object) -> str | None:

@@ -71,17 +71,19 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
         ik_steps = (J, MatVec("J", TWIST))
         ik_global_steps = (body, J, MatVec("J", TWIST))
     fail_ik = (
-        "steering angle is +-90 deg where a steered wheel's contact point moves only along "
-        "its axle (an Ackermann turn on the spot): beyond any steering limit"
+        "steering angle of a wheel whose contact point moves only along its axle is +-90 deg"
         if steered else ""
     )
+    ik_eq = (r"u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix}" if steered
+             else r"u = J \xi")
+    ik_global_eq = (r"u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ "
+                    r"\xi = R(\theta)^\top \dot q" if steered else r"u = J R(\theta)^\top \dot q")
     specs.append(FunctionSpec(
-        "ik_local", "Inverse kinematics in the body frame", r"u = J \xi",
+        "ik_local", "Inverse kinematics in the body frame", ik_eq,
         (twist,), u_out, ik_steps, model.ik, fail_ik))
     specs.append(FunctionSpec(
-        "ik_global", "Inverse kinematics from the world-frame velocity",
-        r"u = J R(\theta)^\top \dot q", (pose, pose_dot), u_out, ik_global_steps,
-        model.ik_global, fail_ik))
+        "ik_global", "Inverse kinematics from the world-frame velocity", ik_global_eq,
+        (pose, pose_dot), u_out, ik_global_steps, model.ik_global, fail_ik))
     specs.append(FunctionSpec(
         "fk_local", "Forward kinematics in the body frame", r"\xi = J^{\#} u",
         (u,), twist_out, (jsharp, MatVec("Jsharp", model.speeds)), model.fk))

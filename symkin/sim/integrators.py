@@ -1,9 +1,11 @@
 """Integration of q_dot = f(q, u) with the generated model, vectorised over a batch.
 
-``commands(t)`` returns the inputs u at time t, shape (..., N). Integrators:
+``commands(t)`` returns the inputs u at time t, shape (..., N); every integrator holds them
+over a step (zero-order hold at t_k, as a controller does), so the integrators differ only in
+how they integrate, not in what they are fed. Integrators:
 
 * ``euler``: explicit Euler (ode1, the paper's), q += dt f(q, u(t_k));
-* ``rk4``: classical Runge-Kutta, u evaluated at the stage times;
+* ``rk4``: classical Runge-Kutta;
 * ``exact``: the exact SE(2) update for inputs held over the step (zero-order hold at t_k):
   the body twist xi = J# u is constant, so the robot moves on an arc.
 """
@@ -18,6 +20,7 @@ import numpy as np
 __all__ = ["INTEGRATORS", "integrate", "arc_step"]
 
 INTEGRATORS = ("euler", "rk4", "exact")
+MAX_STEPS = 10_000_000
 
 
 def arc_step(pose: np.ndarray, twist: np.ndarray, dt: float) -> np.ndarray:
@@ -43,7 +46,13 @@ def integrate(module: ModuleType, q0: np.ndarray, commands: Callable[[float], np
     """Times (steps + 1,) and poses (steps + 1, ..., 3) from q0 (..., 3) over ``duration`` s."""
     if integrator not in INTEGRATORS:
         raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
+    if not (np.isfinite(dt) and np.isfinite(duration) and dt > 0 and duration > 0):
+        raise ValueError(f"dt and duration must be finite and positive, got {dt}, {duration}")
     steps = int(round(duration / dt))
+    if steps < 1 or abs(steps * dt - duration) > 1e-9 * duration:
+        raise ValueError(f"the duration {duration} s is not a whole number of steps of {dt} s")
+    if steps > MAX_STEPS:
+        raise ValueError(f"{steps} steps is more than {MAX_STEPS}")
     times = np.arange(steps + 1) * dt
     def f(pose: np.ndarray, t: float) -> np.ndarray:
         return module.fk_global(pose, commands(t), params)
@@ -57,10 +66,11 @@ def integrate(module: ModuleType, q0: np.ndarray, commands: Callable[[float], np
         if integrator == "euler":
             q = q + dt * f(q, t)
         elif integrator == "rk4":
-            k1 = f(q, t)
-            k2 = f(q + dt / 2 * k1, t + dt / 2)
-            k3 = f(q + dt / 2 * k2, t + dt / 2)
-            k4 = f(q + dt * k3, t + dt)
+            u = commands(t)
+            k1 = module.fk_global(q, u, params)
+            k2 = module.fk_global(q + dt / 2 * k1, u, params)
+            k3 = module.fk_global(q + dt / 2 * k2, u, params)
+            k4 = module.fk_global(q + dt * k3, u, params)
             q = q + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         else:
             q = arc_step(q, module.fk_local(commands(t), params), dt)

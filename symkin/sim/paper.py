@@ -143,8 +143,9 @@ def write_paper(out: Path, settings: PaperSettings = PaperSettings(),
     md += ["", "The kinematic errors are the same for every robot: each model's IK and FK invert "
            "exactly, so all four follow the same q_dot(t) and what remains is Euler's error on "
            "it. How much of it is the integrator (beyond the paper): position RMSE [m] of the "
-           "same open-loop commands (RK4 evaluates the commands at its stage times; the exact "
-           "arc holds them over each step).", "",
+           "same open-loop commands, each held over its step. On the circle the commands are "
+           "constant, so the exact arc is exact; on the lemniscate what remains for RK4 and the "
+           "exact arc is the hold of the commands.", "",
            "| robot | trajectory | Euler (ode1) | RK4 | exact arc |", "|---|---|---|---|---|"]
     for name in ROBOTS:
         for tname in trajectories:
@@ -201,17 +202,20 @@ def write_paper(out: Path, settings: PaperSettings = PaperSettings(),
     plots.plot_paths(out / "fig15_misalignment.png",
                      "Figure 15: differential drive, circle, wheel misalignment", curves,
                      corners["diffdrive"])
+    keys = ("nominal", "modelled", "neglected")
     _csv(out / "fig15_misalignment.csv",
-         ["t", "ideal_x", "ideal_y", *[f"case{i}_{c}" for i in range(1, 4) for c in "xy"]],
-         [cases["nominal mounting"].times, curves[0][1][:, 0], curves[0][1][:, 1],
-          *[run.poses[:, k] for run in cases.values() for k in (0, 1)]])
+         ["t", "ideal_x", "ideal_y", "ideal_theta",
+          *[f"{key}_{c}" for key in keys for c in ("x", "y", "theta")]],
+         [cases["nominal mounting"].times, *[curves[0][1][:, k] for k in range(3)],
+          *[run.poses[:, k] for run in cases.values() for k in range(3)]])
     plots.plot_errors(out / "fig15b_misalignment_errors.png",
                       "Figure 15b: position error along the circle",
                       [(label, run.times, run.errors()) for label, run in cases.items()])
     md += ["", "![Figure 15](fig15_misalignment.png)",
            "![Figure 15b](fig15b_misalignment_errors.png)",
            "*Figure 15. Ideal path, nominal mounting, misalignment modelled and neglected "
-           "(cases 1-3 of `fig15_misalignment.csv`), and their position errors over time.*"]
+           "(columns nominal_*, modelled_*, neglected_* of `fig15_misalignment.csv`), and "
+           "their position errors over time.*"]
 
     progress("Monte Carlo tolerance analysis")
     spread, samples = settings.monte_carlo_spread, settings.monte_carlo_samples

@@ -89,9 +89,10 @@ def plot_paths(path: Path, title: str, curves: list[tuple[str, np.ndarray]],
     return plot_panels(path, title, [("", curves, corners)], footprints)
 
 
-def plot_errors(path: Path, title: str, series: list[tuple[str, np.ndarray, np.ndarray]]
-                ) -> Path:
-    """Position error [m] over time [s] of labelled runs (label, times, errors)."""
+def plot_errors(path: Path, title: str, series: list[tuple[str, np.ndarray, np.ndarray]],
+                first_color: int = 1) -> Path:
+    """Position error [m] over time [s] of labelled runs (label, times, errors); colours
+    C<first_color>, ... match the runs' paths in a plot whose first curve is the ideal."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -99,7 +100,8 @@ def plot_errors(path: Path, title: str, series: list[tuple[str, np.ndarray, np.n
 
     fig, ax = plt.subplots(figsize=(6.0, 3.2), dpi=110)
     for index, (label, times, errors) in enumerate(series):
-        ax.plot(times, errors, label=label, color=f"C{index}", linewidth=1.4)
+        ax.plot(times, errors, label=label, color=f"C{index + first_color}", linewidth=1.4,
+                linestyle=(0, (4, 2)) if index == 0 else "-")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("position error [m]")
     ax.set_title(title)

@@ -76,11 +76,25 @@ def _runners(model: KinematicModel, targets: list[str], generated: Path | None,
                 continue
             header = _generated_or_rendered(model, generated, "c", f"{model.robot.name}.h",
                                             folder)
-            runners.append(CRunner(model, folder / "c", header=header))
+            try:
+                runners.append(CRunner(model, folder / "c", header=header))
+            except RuntimeError as exc:  # the header does not compile: every C check fails
+                notices.append(f"c: {str(exc).splitlines()[0]}")
+                runners.append(_Broken("c"))
         else:
             raise SymkinError(f"unknown target {target!r} for check "
                               f"(available: {', '.join(CHECK_TARGETS)})")
     return runners
+
+
+class _Broken:
+    """A target that could not be built: every call fails."""
+
+    def __init__(self, name: str):
+        self.name = name
+
+    def call(self, spec, args, params):
+        return -99, np.full(spec.output.shape, np.nan)
 
 
 def _beyond_steering_limit(model: KinematicModel, spec, value: np.ndarray) -> bool:
@@ -98,6 +112,7 @@ def _identities(model: KinematicModel, mod, samples: list) -> list[CheckRow]:
     worst: dict[str, float] = {}
 
     def record(name: str, err: float) -> None:
+        err = err if np.isfinite(err) else float("inf")
         worst[name] = max(worst.get(name, 0.0), err)
 
     for s in samples:

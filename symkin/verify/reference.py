@@ -86,7 +86,7 @@ def reference_output(model: KinematicModel, spec: FunctionSpec, sample: Sample,
 def relative_error(value: np.ndarray, reference: np.ndarray) -> float:
     """Norm-wise relative error max|value - reference| / max(max|reference|, 1e-300)."""
     value, reference = np.asarray(value, float), np.asarray(reference, float)
-    if value.shape != reference.shape:
-        return math.inf
+    if value.shape != reference.shape or not np.all(np.isfinite(value)):
+        return math.inf  # a NaN must fail a comparison, never pass it
     scale = max(float(np.max(np.abs(reference))), 1e-300)
     return float(np.max(np.abs(value - reference))) / scale

@@ -118,8 +118,10 @@ class CRunner:
         source.write_text(wrapper_source(model))
         lib = folder / f"lib{model.robot.name}_{precision}.so"
         flags = [*STRICT_C_FLAGS, "-O2", "-fPIC", "-shared", f"-I{header.parent}"]
+        # the header may default to either precision (--precision): say which is tested
+        flags.append(f"-D{model.robot.name.upper()}_REAL={precision}")
         if precision == "float":
-            flags += ["-Wdouble-promotion", f"-D{model.robot.name.upper()}_REAL=float"]
+            flags.append("-Wdouble-promotion")
         result = subprocess.run([compiler, *flags, str(source), "-o", str(lib), "-lm"],
                                 capture_output=True, text=True)
         if result.returncode != 0:

@@ -196,3 +196,20 @@ def test_default_latex_of_long_parameter_names_is_upright_text(tmp_path):
                              .replace('"L/2"', '"track_w/2"')))
     assert robot.parameter("track_w").latex == r"\mathrm{track\_w}"
     assert robot.parameter("r").latex == "r"
+
+
+@pytest.mark.parametrize("name", ["HUGE_VAL", "isfinite", "NULL", "errno", "round", "y0"])
+def test_c_library_names_are_reserved(tmp_path, name):
+    path = write(tmp_path, BASE.replace("[parameters.L]", f"[parameters.{name}]")
+                 .replace('"L/2"', f'"{name}/2"'))
+    with pytest.raises(SymkinError, match="reserved"):
+        load_robot(path)
+
+
+def test_steering_limit_must_be_a_number(tmp_path):
+    from symkin.description import preset_path
+
+    text = preset_path("tricycle").read_text().replace('steer_limit = "80deg"',
+                                                       'steer_limit = "W"')
+    with pytest.raises(SymkinError, match=r"steer_limit: unknown name 'W'"):
+        load_robot(write(tmp_path, text))

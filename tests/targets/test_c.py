@@ -117,3 +117,18 @@ def test_ackermann_ik_refuses_steering_beyond_the_limit(libraries):
     assert status == lib.OK and u[2] == pytest.approx(math.atan(0.3), abs=1e-15)
     status, out = lib.call("ik_local", np.array([0.0, 0.0, 0.5]))  # turn on the spot: 90 deg
     assert status == lib.ERR_STEER_LIMIT and np.all(np.isnan(out))
+
+
+def test_fast_math_is_refused_at_compile_time(tmp_path):
+    gcc = require_tool("gcc")
+    header = write_header(model_of("diffdrive"), tmp_path)
+    source = tmp_path / "use.c"
+    source.write_text(f'#include "{header.name}"\nint main(void) {{ return 0; }}\n')
+    result = subprocess.run([gcc, "-std=c99", "-ffast-math", "-c", str(source), "-o",
+                             str(tmp_path / "use.o")], cwd=tmp_path, capture_output=True,
+                            text=True)
+    assert result.returncode != 0 and "ffinite-math-only" in result.stderr
+    result = subprocess.run([gcc, "-std=c99", "-ffast-math", "-DDIFFDRIVE_ALLOW_FINITE_MATH",
+                             "-c", str(source), "-o", str(tmp_path / "use.o")], cwd=tmp_path,
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
