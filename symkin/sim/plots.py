@@ -32,6 +32,18 @@ def _draw_footprint(ax, corners: np.ndarray, pose: np.ndarray, color: str) -> No
     ax.plot([pose[0], nose[0]], [pose[1], nose[1]], color=color, linewidth=0.8)
 
 
+def _save(fig, path: Path) -> Path:
+    """Write the figure atomically (temporary file, then rename) and close it."""
+    import matplotlib.pyplot as plt
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp.png")
+    fig.savefig(tmp)
+    plt.close(fig)
+    tmp.replace(path)
+    return path
+
+
 def _draw(ax, curves: list[tuple[str, np.ndarray]], corners: np.ndarray | None,
           footprints: int) -> None:
     drawn = False
@@ -75,12 +87,7 @@ def plot_panels(path: Path, title: str,
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
     fig.suptitle(title)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp)
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+    return _save(fig, path)
 
 
 def plot_paths(path: Path, title: str, curves: list[tuple[str, np.ndarray]],
@@ -108,9 +115,4 @@ def plot_errors(path: Path, title: str, series: list[tuple[str, np.ndarray, np.n
     ax.grid(True, linewidth=0.3)
     ax.legend(loc="best", fontsize=7)
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp)
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+    return _save(fig, path)
