@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 import time
 from pathlib import Path
@@ -18,7 +19,7 @@ from symkin.derivation import derive
 from symkin.derivation.model import WHEEL_SPEEDS, KinematicModel
 from symkin.description import list_presets, load_robot
 from symkin.errors import SymkinError
-from symkin.files import write_files
+from symkin.files import Terminated, raise_terminated, write_files
 
 __all__ = ["main"]
 
@@ -409,6 +410,8 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    # SIGTERM unwinds like SIGINT does, so temporary files and folders are removed
+    signal.signal(signal.SIGTERM, raise_terminated)
     try:
         return int(args.func(args))
     except SymkinError as exc:
@@ -424,3 +427,6 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("symkin: interrupted", file=sys.stderr)
         return 130
+    except Terminated:
+        print("symkin: terminated", file=sys.stderr)
+        return 143

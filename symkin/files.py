@@ -1,36 +1,185 @@
-"""Writing generated files: atomically, and only after every file rendered."""
+"""Writing output files as one set: everything is rendered first, then committed together.
+
+``write_set`` writes each file to a temporary sibling, then renames them all into place. If
+anything fails (a destination that is a folder, a full disk, a signal), every file of the set
+is restored to what it was before (new files removed, replaced files put back, folders this
+run created removed) and no temporary file is left. SIGINT and SIGTERM that arrive while a
+set is written are held until the set is complete (or rolled back), then delivered. Writers of
+one folder take an exclusive lock on it for the commit, so two concurrent runs never leave a
+mix of their files.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import errno
+import fcntl
 import os
+import shutil
+import signal
 import tempfile
+import threading
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
-__all__ = ["write_atomic", "write_files"]
+__all__ = ["write_set", "write_atomic", "write_files", "deferred_signals", "Terminated",
+           "raise_terminated"]
+
+_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
-def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` via a temporary file in the same folder and a rename, so a
-    reader never sees a half-written file and a failure leaves the old file in place."""
-    path.parent.mkdir(parents=True, exist_ok=True)
+class Terminated(BaseException):
+    """SIGTERM, raised like KeyboardInterrupt is for SIGINT so that cleanup code runs."""
+
+
+def raise_terminated(signum: int, frame: object) -> None:
+    """A SIGTERM handler: unwind the stack (temporary folders and files are removed)."""
+    raise Terminated(signum)
+
+
+@contextlib.contextmanager
+def deferred_signals() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM while the block runs, then deliver what arrived.
+
+    Only the main thread can install handlers; elsewhere the block runs unprotected.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    received: list[int] = []
+    previous = {s: signal.getsignal(s) for s in _SIGNALS}
+    for s in _SIGNALS:
+        signal.signal(s, lambda signum, frame: received.append(signum))
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+        if received:
+            signum = received[0]
+            handler = previous[signum]
+            if callable(handler):
+                handler(signum, None)
+            elif handler == signal.SIG_DFL:
+                if signum == signal.SIGINT:
+                    raise KeyboardInterrupt
+                signal.raise_signal(signum)
+
+
+@contextlib.contextmanager
+def _locked(folders: list[Path]) -> Iterator[None]:
+    """Exclusive advisory locks (flock) on the folders, taken in a fixed order."""
+    fds = []
+    try:
+        for folder in sorted(set(folders)):
+            fd = os.open(folder, os.O_RDONLY)
+            fds.append(fd)
+            fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        for fd in reversed(fds):
+            os.close(fd)  # closing releases the lock
+
+
+def _make_parents(folder: Path, created: list[Path]) -> None:
+    missing = []
+    probe = folder
+    while not probe.exists():
+        missing.append(probe)
+        if probe.parent == probe:
+            break
+        probe = probe.parent
+    if probe.exists() and not probe.is_dir():
+        raise NotADirectoryError(errno.ENOTDIR, "not a folder", str(probe))
+    for path in reversed(missing):
+        path.mkdir()
+        created.append(path)
+
+
+def _write_temporary(path: Path, data: str | bytes) -> Path:
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as handle:
-            handle.write(text)
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data.encode("utf-8") if isinstance(data, str) else data)
             handle.flush()
             os.fsync(handle.fileno())
         os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+    return Path(tmp)
 
 
-def write_files(folder: Path, files: list[tuple[str, str]]) -> list[Path]:
-    """Write [(file name, text)] into ``folder``; returns the paths written."""
-    written = []
-    for name, text in files:
-        path = folder / name
-        write_atomic(path, text)
-        written.append(path)
-    return written
+def _backup(path: Path) -> Path:
+    """A hard link (or copy) of an existing file beside it, to restore on rollback."""
+    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".old", dir=path.parent)
+    os.close(fd)
+    backup = Path(name)
+    try:
+        backup.unlink()
+        os.link(path, backup)
+    except OSError:
+        shutil.copy2(path, backup)
+    return backup
+
+
+def write_set(files: Sequence[tuple[Path, str | bytes]]) -> list[Path]:
+    """Write every (path, text or bytes) pair, all or nothing; returns the paths.
+
+    Text is written as UTF-8 with the newlines it has. Errors are OSError naming the user's
+    path (never a temporary file).
+    """
+    paths = [Path(p) for p, _ in files]
+    if len(set(paths)) != len(paths):
+        raise ValueError("a path appears twice in one set")
+    for path in paths:
+        if path.exists() and not path.is_file():
+            raise IsADirectoryError(errno.EISDIR, "exists and is not a file", str(path))
+    created: list[Path] = []
+    temporaries: dict[Path, Path] = {}
+    backups: dict[Path, Path] = {}
+    committed: list[Path] = []
+    with deferred_signals():
+        try:
+            for path in paths:
+                _make_parents(path.parent, created)
+            for path, (_, data) in zip(paths, files):
+                try:
+                    temporaries[path] = _write_temporary(path, data)
+                except OSError as exc:
+                    raise type(exc)(exc.errno, exc.strerror, str(path)) from None
+            with _locked([p.parent for p in paths]):
+                for path in paths:
+                    try:
+                        if path.exists():
+                            backups[path] = _backup(path)
+                        os.replace(temporaries.pop(path), path)
+                    except OSError as exc:
+                        raise type(exc)(exc.errno, exc.strerror, str(path)) from None
+                    committed.append(path)
+        except BaseException:
+            for path in reversed(committed):
+                with contextlib.suppress(OSError):
+                    if path in backups:
+                        os.replace(backups.pop(path), path)
+                    else:
+                        path.unlink()
+            for leftover in [*temporaries.values(), *backups.values()]:
+                leftover.unlink(missing_ok=True)
+            for folder in reversed(created):
+                with contextlib.suppress(OSError):
+                    folder.rmdir()
+            raise
+        for backup in backups.values():
+            backup.unlink(missing_ok=True)
+    return paths
+
+
+def write_atomic(path: Path, text: str | bytes) -> None:
+    """Write one file atomically (see ``write_set``)."""
+    write_set([(path, text)])
+
+
+def write_files(folder: Path, files: Sequence[tuple[str, str | bytes]]) -> list[Path]:
+    """Write [(file name, text)] into ``folder`` as one set; returns the paths written."""
+    return write_set([(Path(folder) / name, text) for name, text in files])

@@ -48,6 +48,7 @@ class Parameter:
     latex: str
     description: str
     misalignment_of: str | None = None  # wheel name, for the automatic delta parameters
+    written: str | int | float | None = None  # the value as the description wrote it
 
 
 @dataclass(frozen=True)
