@@ -8,6 +8,8 @@ and per-wheel ``physics`` tables (masses, wheel width, roller count), per-wheel
 
 from __future__ import annotations
 
+import dataclasses
+import math
 import re
 import tomllib
 from importlib import resources
@@ -16,15 +18,30 @@ from typing import Any
 
 import sympy as sp
 
+from symkin.description.domain import domain_problems, numeric, parameter_problem
 from symkin.description.expressions import ExpressionError, parse_expression
 from symkin.description.names import check_identifier
+
+try:  # TRANSITIONAL: names.check_generated_clash is being written
+    from symkin.description.names import check_generated_clash
+except ImportError:  # pragma: no cover
+    def check_generated_clash(name: str, robot_name: str) -> str | None:
+        return None
 from symkin.description.schema import ForwardRule, Parameter, Robot, Wheel, WheelType
 from symkin.errors import SymkinError
 
 __all__ = ["load_robot", "list_presets", "parse_robot", "preset_path"]
 
-_PLAIN = re.compile(r"[^\x00-\x1f\x7f\\\"`]*")
+# one line of text every target can carry: printable ASCII without the characters that end a
+# string or a comment (backslash, quotes), Latin-1 letters and a few typographic marks that
+# pdflatex typesets; no control, bidi or other characters (they would reach C comments, Python
+# docstrings and the LaTeX document)
+_PLAIN = re.compile(r"[ !#-\[\]-_a-~\u00a0-\u00ff\u2013\u2014\u2018\u2019\u201c\u201d\u2026]*")
 _UNIT = re.compile(r"[A-Za-z0-9 /*^.-]{1,20}")
+# units a value may not be in (values are SI): what to write instead
+_NON_SI = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "in": ("m", 0.0254),
+           "inch": ("m", 0.0254), "ft": ("m", 0.3048), "deg": ("rad", math.pi / 180),
+           "degree": ("rad", math.pi / 180), "degrees": ("rad", math.pi / 180)}
 _TOP_KEYS = {"robot", "parameters", "wheels", "physics", "calibration"}
 _ROBOT_KEYS = {"name", "title", "summary", "reference", "forward"}
 _PARAM_KEYS = {"value", "unit", "latex", "description", "positive"}
@@ -80,10 +97,12 @@ def load_robot(spec: str | Path) -> Robot:
 
 
 class _Context:
-    """Error reporting with the file and field path."""
+    """Error reporting with the file and field path; ``nominal`` holds the values of the
+    parameters declared so far (every expression must be a finite real number at them)."""
 
     def __init__(self, source: str):
         self.source = source
+        self.nominal: dict[sp.Symbol, sp.Expr] = {}
 
     def fail(self, where: str, message: str) -> SymkinError:
         return SymkinError(f"{self.source}: {where}: {message}")
@@ -101,10 +120,11 @@ class _Context:
                 f"unknown field (allowed: {', '.join(sorted(allowed))})",
             )
 
-    def text(self, table: dict[str, Any], key: str, where: str, default: str | None = None,
-             plain: bool = True) -> str:
-        """A string field; ``plain`` text (it reaches comments and docstrings of generated
-        code) is one line of printable characters without backslashes, quotes or '*/'."""
+    def text(self, table: dict[str, Any], key: str, where: str, default: str | None = None
+             ) -> str:
+        """A string field of plain text (it reaches comments and docstrings of generated code
+        and the LaTeX document): one line of printable characters, no backslash, quote or
+        '*/', no control or bidi characters, nothing pdflatex cannot typeset."""
         if key not in table:
             if default is None:
                 raise self.fail(f"{where}.{key}", "missing (required)")
@@ -112,11 +132,28 @@ class _Context:
         value = table[key]
         if not isinstance(value, str):
             raise self.fail(f"{where}.{key}", f"expected a string, got {type(value).__name__}")
-        if plain and not _PLAIN.fullmatch(value):
-            raise self.fail(f"{where}.{key}", "must be one line of plain text (no backslash, "
-                            "quote, '*/' or control character)")
-        if plain and "*/" in value:
+        if len(value) > 300:
+            raise self.fail(f"{where}.{key}", "longer than 300 characters")
+        bad = next((c for c in value if not _PLAIN.fullmatch(c)), None)
+        if bad is not None:
+            raise self.fail(f"{where}.{key}", f"character {bad!r} (U+{ord(bad):04X}) is not "
+                            "allowed: must be one line of plain text (letters, digits, Latin-1 "
+                            "letters, punctuation except backslash, double quote and backtick)")
+        if "*/" in value:
             raise self.fail(f"{where}.{key}", "must not contain '*/'")
+        return value
+
+    def latex(self, table: dict[str, Any], key: str, where: str, default: str) -> str:
+        """A LaTeX math fragment (a symbol or subscript): letters, digits, braces, '_', '^',
+        and commands from a short list (Greek letters, accents, math fonts)."""
+        if key not in table:
+            return default
+        value = table[key]
+        if not isinstance(value, str):
+            raise self.fail(f"{where}.{key}", f"expected a string, got {type(value).__name__}")
+        problem = _latex_problem(value)
+        if problem:
+            raise self.fail(f"{where}.{key}", problem)
         return value
 
     def identifier(self, table: dict[str, Any], key: str, where: str) -> str:
@@ -127,14 +164,45 @@ class _Context:
         return name
 
     def expression(self, value: Any, where: str, names: dict[str, sp.Expr]) -> sp.Expr:
+        """Parse a value (over ``names``); it must be a finite real number at the nominal
+        values of the parameters it uses."""
         try:
             expr = parse_expression(value, names)
         except ExpressionError as exc:
             shown = f" in {value!r}" if isinstance(value, str) else ""
             raise self.fail(where, f"{exc}{shown}") from None
-        if expr.has(sp.nan, sp.zoo, sp.oo, -sp.oo) or expr.is_real is False:
-            raise self.fail(where, f"{value!r} is not a finite real value")
+        at_nominal = numeric(expr, self.nominal)
+        if isinstance(at_nominal, str):
+            shown = f"{value!r}" if isinstance(value, str) else "the value"
+            raise self.fail(where, f"{shown} {at_nominal} at the nominal parameter values")
         return expr
+
+
+_LATEX_COMMANDS = frozenset(
+    "alpha beta gamma delta epsilon varepsilon zeta eta theta vartheta iota kappa lambda mu nu "
+    "xi pi varpi rho varrho sigma varsigma tau upsilon phi varphi chi psi omega Gamma Delta "
+    "Theta Lambda Xi Pi Sigma Upsilon Phi Psi Omega ell prime mathrm mathit mathbf mathsf "
+    "mathcal mathtt dot ddot hat bar tilde vec check breve acute grave _ , ;".split()
+)
+
+
+def _latex_problem(text: str) -> str | None:
+    """What makes ``text`` unsafe or invalid as a LaTeX math fragment (None if fine)."""
+    if len(text) > 80:
+        return "longer than 80 characters"
+    if not re.fullmatch(r"[A-Za-z0-9 _^{}\\,;.'+\-()\[\]|/*=<>]*", text):
+        return ("only letters, digits, spaces, braces, '_', '^', '\\' commands and "
+                "punctuation are allowed in LaTeX")
+    for command in re.findall(r"\\([A-Za-z]+|.)", text):
+        if command not in _LATEX_COMMANDS:
+            return (f"the LaTeX command '\\{command}' is not allowed (Greek letters, accents "
+                    "such as \\dot and \\hat, and \\mathrm-style fonts are)")
+    depth = 0
+    for c in text:
+        depth += {"{": 1, "}": -1}.get(c, 0)
+        if depth < 0:
+            return "unbalanced braces"
+    return "unbalanced braces" if depth else None
 
 
 def parse_robot(data: dict[str, Any], source: str) -> Robot:
@@ -165,13 +233,13 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
         wheels.append(wheel)
         parameters.append(extra)
         names[extra.name] = extra.symbol
+        ctx.nominal[extra.symbol] = extra.value
     _check_input_names(ctx, wheels, names)
     if not any(w.driven for w in wheels):
         raise ctx.fail("wheels", "no wheel is driven (set driven = true on at least one)")
 
     physics = _parse_numbers(ctx, data.get("physics", {}), "physics", names, _ROBOT_PHYSICS_KEYS)
-    calibration = _parse_calibration(ctx, data.get("calibration", {}), parameters)
-    return Robot(
+    robot = Robot(
         name=name,
         title=ctx.text(robot_table, "title", "robot", name),
         summary=ctx.text(robot_table, "summary", "robot", ""),
@@ -181,8 +249,32 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
         wheels=tuple(wheels),
         forward=forward,
         physics=physics,
-        calibration=calibration,
     )
+    _check_generated_names(ctx, robot)
+    problems = domain_problems(robot)
+    if problems:
+        where, message = problems[0]
+        raise ctx.fail(where, message)
+    calibration = _parse_calibration(ctx, data.get("calibration", {}), robot)
+    return dataclasses.replace(robot, calibration=calibration)
+
+
+def _check_generated_names(ctx: _Context, robot: Robot) -> None:
+    """Every name that reaches generated code must not collide with the generated code's own
+    identifiers for this robot (the header's macros and functions)."""
+    named = [(f"parameters.{p.name}", p.name) for p in robot.parameters
+             if p.misalignment_of is None]
+    for index, w in enumerate(robot.wheels):
+        where = f"wheels[{index}] ({w.name})"
+        named.append((f"{where}.name", f"delta_{w.name}"))
+        if w.driven:
+            named += [(f"{where}.name", f"v_{w.name}"), (f"{where}.name", f"phidot_{w.name}")]
+        if w.steer is not None:
+            named.append((f"{where}.steer_input", w.steer.name))
+    for where, name in named:
+        problem = check_generated_clash(name, robot.name)
+        if problem:
+            raise ctx.fail(where, problem)
 
 
 def _parse_parameters(ctx: _Context, raw: Any) -> tuple[list[Parameter], dict[str, sp.Expr]]:
@@ -205,11 +297,18 @@ def _parse_parameters(ctx: _Context, raw: Any) -> tuple[list[Parameter], dict[st
         if not _UNIT.fullmatch(unit):
             raise ctx.fail(f"{where}.unit", f"{unit!r} is not a unit (letters, digits, "
                            "' /*^.-', e.g. 'm', 'rad', 'kg m^2')")
+        if unit.strip() in _NON_SI:
+            si, factor = _NON_SI[unit.strip()]
+            raise ctx.fail(f"{where}.unit", f"values are in SI units: write unit = '{si}' and "
+                           f"the value in {si} (e.g. value = {float(value) * factor:g})")
+        # lengths are positive unless declared otherwise (a coordinate may be negative)
         positive = spec.get("positive", unit == "m")
         if not isinstance(positive, bool):
             raise ctx.fail(f"{where}.positive", "expected true or false")
         if positive and not value > 0:
-            raise ctx.fail(f"{where}.value", f"must be positive, got {value}")
+            hint = " (a length in m is positive unless 'positive = false')" if unit == "m" \
+                else ""
+            raise ctx.fail(f"{where}.value", f"must be positive, got {float(value):g}{hint}")
         symbol = sp.Symbol(pname, positive=True) if positive else sp.Symbol(pname, real=True)
         parameters.append(
             Parameter(
@@ -218,11 +317,12 @@ def _parse_parameters(ctx: _Context, raw: Any) -> tuple[list[Parameter], dict[st
                 value=value,
                 written=spec["value"],
                 unit=unit,
-                latex=ctx.text(spec, "latex", where, _latex_name(pname), plain=False),
+                latex=ctx.latex(spec, "latex", where, _latex_name(pname)),
                 description=ctx.text(spec, "description", where, ""),
             )
         )
         names[pname] = symbol
+        ctx.nominal[symbol] = value
     return parameters, names
 
 
@@ -272,13 +372,9 @@ def _parse_wheel(
         raise ctx.fail(where, "missing position (alpha and l, or x and y)")
 
     beta = expr("beta")
-    radius = expr("radius")
-    if not radius.is_positive:
-        raise ctx.fail(f"{where}.radius", f"must be positive (m), got {table['radius']!r}")
+    radius = expr("radius")  # positive at every parameter value: see description.domain
     if wtype is WheelType.SWEDISH:
         gamma = expr("gamma")
-        if sp.cos(gamma).equals(0):
-            raise ctx.fail(f"{where}.gamma", "roller angle of ±90° gives no traction")
     elif "gamma" in table:
         raise ctx.fail(f"{where}.gamma", "only Swedish wheels have a roller angle")
     else:
@@ -315,8 +411,7 @@ def _parse_wheel(
             if key in table:
                 raise ctx.fail(f"{where}.{key}", "only steered wheels have a steering input")
 
-    label = ctx.text(table, "label", where, r"\mathrm{%s}" % wname.replace("_", r"\_"),
-                     plain=False)
+    label = ctx.latex(table, "label", where, r"\mathrm{%s}" % wname.replace("_", r"\_"))
     delta_name = f"delta_{wname}"
     if delta_name in taken:
         raise ctx.fail(f"{where}.name", f"misalignment name {delta_name!r} is already used")
@@ -368,24 +463,54 @@ def _latex_name(name: str) -> str:
     return r"\mathrm{%s}" % name.replace("_", r"\_")
 
 
+_NON_NEGATIVE = {"com_height"}  # physical quantities that may be zero; the others are positive
+_WHOLE = {"rollers"}  # counts
+
+
 def _parse_numbers(
     ctx: _Context, raw: Any, where: str, names: dict[str, sp.Expr], allowed: set[str]
 ) -> dict[str, sp.Expr]:
+    """A table of physical quantities (SI units): positive numbers (or expressions over the
+    parameters, positive at their nominal values); ``com_height`` may be 0; counts are whole."""
     table = ctx.table(raw, where)
     ctx.keys(table, allowed, where)
-    return {k: ctx.expression(v, f"{where}.{k}", names) for k, v in table.items()}
+    out = {}
+    for key, raw_value in table.items():
+        value = ctx.expression(raw_value, f"{where}.{key}", names)
+        number = numeric(value, ctx.nominal)
+        assert isinstance(number, float)  # ctx.expression checked it
+        if key in _WHOLE and not (number == int(number) and number >= 2):
+            raise ctx.fail(f"{where}.{key}", f"must be a whole number of at least 2, got "
+                           f"{number:g}")
+        if key in _NON_NEGATIVE and not number >= 0:
+            raise ctx.fail(f"{where}.{key}", f"must not be negative, got {number:g}")
+        if key not in _NON_NEGATIVE and not number > 0:
+            raise ctx.fail(f"{where}.{key}", f"must be positive, got {number:g}")
+        out[key] = value
+    return out
 
 
-def _parse_calibration(
-    ctx: _Context, raw: Any, parameters: list[Parameter]
-) -> dict[str, sp.Expr]:
+def _parse_calibration(ctx: _Context, raw: Any, robot: Robot) -> dict[str, sp.Expr]:
+    """Measured parameter values: each must be valid for its parameter, and the robot with
+    all of them must be inside the model's domain."""
     table = ctx.table(raw, "calibration")
-    known = {p.name for p in parameters}
+    known = {p.name: p for p in robot.parameters}
     out: dict[str, sp.Expr] = {}
     for key, value in table.items():
         if key == "source":
+            ctx.text(table, "source", "calibration")
             continue
         if key not in known:
             raise ctx.fail(f"calibration.{key}", "not a declared parameter or misalignment")
         out[key] = ctx.expression(value, f"calibration.{key}", {})
+        problem = parameter_problem(known[key], float(out[key]))
+        if problem:
+            raise ctx.fail(f"calibration.{key}", problem)
+    if out:
+        values = robot.nominal(misaligned=True)
+        values.update({known[k].symbol: v for k, v in out.items()})
+        problems = domain_problems(robot, values)
+        if problems:
+            where, message = problems[0]
+            raise ctx.fail("calibration", f"with the calibrated values, {where}: {message}")
     return out

@@ -181,7 +181,7 @@ def render(model: KinematicModel, precision: str = "double") -> list[tuple[str, 
     printer = CCodePrinter(prefix)
     params = [
         {"name": p.name, "unit": p.unit, "description": p.description or p.name,
-         "value": printer.doprint(sp.Float(p.value, 20) if p.value != 0 else sp.Float(0))}
+         "value": printer.doprint(sp.Float(p.value.evalf(25), 20) if p.value != 0 else sp.Float(0))}
         for p in robot.parameters
     ]
     functions = _functions(model, printer)

@@ -167,7 +167,7 @@ def test_calibration_must_name_a_parameter(tmp_path):
     (('name = "mybot"', 'name = "mybot"\nsummary = "ends */ here"', 1), "robot.summary", "*/"),
     (('value = 0.3', 'value = inf', 1), "parameters.L.value", "not a finite number"),
     (('value = 0.3', 'value = nan', 1), "parameters.L.value", "not a finite number"),
-    (('beta = "pi"', 'beta = "atan2(0, 0)"', 1), "wheels[1] (right).beta", "finite real"),
+    (('beta = "pi"', 'beta = "atan2(0, 0)"', 1), "wheels[1] (right).beta", "undefined"),
     (('beta = 0\n', 'beta = 0\ndelta = "r"\n', 1), "wheels[0] (left).delta", "unknown name 'r'"),
     (('l = "L/2"', 'l = "10^10^10"', 1), "wheels[0] (left).l", "exponent"),
     (('l = "L/2"', 'l = "1e999999999"', 1), "wheels[0] (left).l", "out of range"),
