@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import signal
 import sys
 import time
@@ -15,6 +16,7 @@ from pathlib import Path
 
 import sympy as sp
 
+from symkin import __version__
 from symkin.derivation import derive
 from symkin.derivation.model import WHEEL_SPEEDS, KinematicModel
 from symkin.description import list_presets, load_robot
@@ -96,18 +98,25 @@ def _cmd_show(args: argparse.Namespace) -> int:
     return 0
 
 
-def _derive(args: argparse.Namespace) -> KinematicModel:
-    progress = _Progress(getattr(args, "quiet", True))
+def _derive(args: argparse.Namespace, report: bool = False) -> KinematicModel:
+    """Load and derive ``args.robot``; ``report``: print the structural class and the
+    model's warnings on stderr (unless quiet)."""
+    quiet = getattr(args, "quiet", True)
     robot = load_robot(args.robot)
-    with progress.step(f"deriving {robot.name}"):
-        return derive(robot, wheel_speed=getattr(args, "wheel_speed", "tangential"))
+    with _Progress(quiet).step(f"deriving {robot.name}"):
+        model = derive(robot, wheel_speed=getattr(args, "wheel_speed", "tangential"))
+    if report and not quiet:
+        print(f"  structural class: {model.structure.describe()}", file=sys.stderr)
+    for warning in model.warnings():
+        print(f"symkin: warning: {robot.name}: {warning}", file=sys.stderr)
+    return model
 
 
 def _cmd_derive(args: argparse.Namespace) -> int:
     from symkin.targets import EmitOptions, parse_targets, render_targets
 
     targets = parse_targets(args.emit)
-    model = _derive(args)
+    model = _derive(args, report=True)
     progress = _Progress(args.quiet)
     options = EmitOptions(precision=args.precision)
     files: list[tuple[str, str]] = []
@@ -115,7 +124,11 @@ def _cmd_derive(args: argparse.Namespace) -> int:
         with progress.step(f"  rendering {target}"):
             files += render_targets(model, [target], options)
     folder = Path(args.out) / model.robot.name
-    for path in write_files(folder, files):
+    written = write_files(folder, files)
+    if not args.quiet:
+        print(f"  {len(written)} file{'s' * (len(written) != 1)} in {folder.resolve()}{os.sep}",
+              file=sys.stderr)
+    for path in written:
         print(path)
     return 0
 
@@ -149,22 +162,36 @@ def _cmd_check(args: argparse.Namespace) -> int:
 
 
 def _assignments(model: KinematicModel, items: list[str], option: str) -> dict[str, float]:
-    """``NAME=VALUE`` pairs (VALUE in the description grammar, e.g. 2deg) -> parameters."""
+    """``NAME=VALUE`` pairs (VALUE in the description grammar, e.g. 2deg) -> parameters,
+    validated like the description's own values (a length stays positive, every wheel keeps a
+    valid geometry)."""
+    from symkin.description.domain import domain_problems, parameter_problem
     from symkin.description.expressions import ExpressionError, parse_expression
 
-    known = {p.name for p in model.robot.parameters}
+    robot = model.robot
+    known = {p.name: p for p in robot.parameters}
+    values = robot.nominal(misaligned=True)
     out: dict[str, float] = {}
     for item in items:
         name, sep, text = item.partition("=")
         if not sep:
             raise SymkinError(f"{option} {item!r}: expected NAME=VALUE")
         if name not in known:
-            raise SymkinError(f"{option} {item!r}: {model.robot.name} has no parameter "
-                              f"{name!r} (parameters: {', '.join(sorted(known))})")
+            raise SymkinError(f"{option} {item!r}: {robot.name} has no parameter "
+                              f"{name!r} (parameters: {', '.join(known)})")
         try:
-            out[name] = float(parse_expression(text, {}))
+            value = parse_expression(text, {})
         except ExpressionError as exc:
             raise SymkinError(f"{option} {item!r}: {exc}") from None
+        problem = parameter_problem(known[name], float(value))
+        if problem:
+            raise SymkinError(f"{option} {item!r}: {name} {problem}")
+        out[name] = float(value)
+        values[known[name].symbol] = value
+    problems = domain_problems(robot, values)
+    if problems:
+        where, message = problems[0]
+        raise SymkinError(f"{option} {' '.join(items)}: with these values, {where}: {message}")
     return out
 
 
@@ -325,8 +352,9 @@ def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="symkin",
         description="Symbolic kinematics of wheeled mobile robots: derive once, export "
-        "NumPy, LaTeX (and more) from a wheel-by-wheel description.",
+        "NumPy, C, CasADi and LaTeX from a wheel-by-wheel description.",
     )
+    parser.add_argument("--version", action="version", version=f"symkin {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     robot_help = "a preset name (see 'symkin list') or a path to a .toml description"
 
@@ -408,8 +436,27 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+# options whose value may start with '-' ("-1deg", "-0.5"): argparse would take it for an option
+_SIGNED_OPTIONS = ("--misalign-spread", "--dt", "--T", "--samples", "--seed")
+
+
+def _join_signed_values(argv: list[str]) -> list[str]:
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        if argv[i] in _SIGNED_OPTIONS and i + 1 < len(argv) and \
+                re.match(r"-[0-9.]", argv[i + 1]):
+            out.append(f"{argv[i]}={argv[i + 1]}")
+            i += 2
+        else:
+            out.append(argv[i])
+            i += 1
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = _parser().parse_args(_join_signed_values(argv))
     # SIGTERM unwinds like SIGINT does, so temporary files and folders are removed
     signal.signal(signal.SIGTERM, raise_terminated)
     try:

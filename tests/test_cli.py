@@ -215,7 +215,7 @@ def test_simulate_mistakes_are_one_line(capsys, argv, message):
     (["--dt", "0.3"], "not a whole number"),
     (["--T", "10.005", "--dt", "0.01"], "not a whole number"),
     (["--seed", "-1"], "--seed must be >= 0"),
-    (["--set", "L=0"], "non-finite poses"),
+    (["--set", "L=0"], "L must be positive"),
     (["--misalign-spread", "1deg", "--csv", "x.csv"], "--csv is not available"),
 ])
 def test_simulate_refuses_bad_numbers(capsys, argv, message):

@@ -107,6 +107,19 @@ class KinematicModel:
     def parameters(self) -> tuple[sp.Symbol, ...]:
         return self.robot.symbols
 
+    def warnings(self) -> list[str]:
+        """What a user must know before trusting the model (``derive`` and ``show`` print it):
+        a body motion the model can never produce although real robots of this kind do."""
+        values = generic_values(list(self.steers), self.robot.nominal())
+        jsharp = np.array(self.jsharp.evaluate(values, 20).tolist(), dtype=float)
+        out = []
+        if np.all(np.abs(jsharp[2]) < 1e-12):
+            out.append(
+                "omega is identically 0: the fixed wheels' sliding constraints forbid every "
+                "rotation, so this model drives circles as straight lines (a skid-steer robot "
+                "turns by slipping, which the ideal rolling model excludes)")
+        return out
+
     def nominal(self, name: str) -> sp.ImmutableMatrix:
         """A model quantity ("J", "jsharp", "ik", ...) at delta = 0, simplified per entry."""
         if name not in self._cache:
@@ -175,12 +188,36 @@ def _admissible_basis(
     )
 
 
+COND_LIMIT = 1e8  # beyond this, double precision loses more than half its digits in J#
+
+
+def _require_conditioned(robot: Robot, matrix: sp.Matrix, generic: dict, what: str) -> None:
+    """Refuse a robot whose forward kinematics inverts a nearly singular matrix: its results
+    would be dominated by rounding (e.g. rollers almost parallel to the axle, wheels almost
+    on one line)."""
+    m = np.array(matrix.xreplace(generic).evalf(), dtype=float)
+    cond = float(np.linalg.cond(m)) if np.all(np.isfinite(m)) else float("inf")
+    if not cond <= COND_LIMIT:
+        raise SymkinError(
+            f"{robot.source}: wheels: {what} is nearly singular at the nominal values "
+            f"(condition number {cond:.1e}, at most {COND_LIMIT:.0e}): the wheels barely "
+            "determine the motion")
+
+
 def _forward(
     robot: Robot, J: sp.Matrix, sigma: sp.Matrix | None, stacked: sp.Matrix, namer: TermNamer,
     generic: dict,
 ) -> tuple[Staged, ForwardSolution]:
     n = J.rows
     if sigma is None:
+        if robot.forward is ForwardRule.MEAN:
+            raise SymkinError(
+                f"{robot.source}: robot.forward: 'mean' needs one admissible motion that the "
+                "fixed wheels define; the steered wheels of this robot over-constrain the body "
+                "for independent steering angles (remove forward, least squares over all "
+                "constraints is used)")
+        _require_conditioned(robot, sp.Matrix.vstack(J, stacked), generic,
+                             "the rolling and sliding constraints B = [J; C1]")
         b = entry_terms(sp.Matrix.vstack(J, stacked), namer, "b", "B")
         inv = inverse(gram(b, namer), namer)
         return inv.then(inv.value * b.value[:n, :].T), ForwardSolution(
@@ -196,6 +233,7 @@ def _forward(
             f"{robot.source}: wheels: the driven wheels do not determine the motion "
             f"(rank J Sigma < {k} admissible directions)"
         )
+    _require_conditioned(robot, a, generic, "J Sigma (driven wheels over admissible motions)")
     full = k == 3
     if robot.forward is ForwardRule.MEAN:
         if k != 1:

@@ -66,6 +66,8 @@ def numeric_rank(rows: sp.Matrix, values: dict) -> int:
     if rows.shape[0] == 0:
         return 0
     m = np.array(rows.xreplace(values).evalf(), dtype=float)
+    if not np.all(np.isfinite(m)):  # the description's domain checks make this unreachable
+        raise ValueError("constraint rows are not finite at the nominal parameter values")
     return int(np.linalg.matrix_rank(m, tol=1e-9))
 
 

@@ -19,7 +19,16 @@ import sympy as sp
 
 from symkin.description.schema import Wheel, WheelType
 
-__all__ = ["plane_angle", "sin_cos", "rolling_row", "sliding_row", "contact_components"]
+__all__ = ["plane_angle", "sin_cos", "rolling_row", "sliding_row", "contact_components",
+           "fold_constants"]
+
+
+def fold_constants(expr: sp.Expr) -> sp.Expr:
+    """Trigonometry of constant angles that SymPy leaves unevaluated (``cos(5 pi/18)``) as
+    30-digit floats, so that ``L (cos(5 pi/18) cos(41 pi/18) + sin(5 pi/18)^2)`` reads ``1.0 L``;
+    exact values (``sin(pi/3) = sqrt(3)/2``) stay exact."""
+    atoms = [f for f in expr.atoms(sp.sin, sp.cos, sp.tan, sp.atan, sp.atan2) if f.is_number]
+    return expr.xreplace({f: sp.Float(f.evalf(30), 30) for f in atoms}) if atoms else expr
 
 
 def plane_angle(wheel: Wheel) -> sp.Expr:
@@ -56,7 +65,7 @@ def rolling_row(wheel: Wheel, misaligned: bool = True, steer: sp.Expr | None = N
     if wheel.type is WheelType.SWEDISH and wheel.gamma != 0:
         a, b = sp.expand(a / sp.cos(wheel.gamma)), sp.expand(b / sp.cos(wheel.gamma))
     # -(x cos phi + y sin phi) / cos gamma, written over a and b so CSE shares them
-    return sp.Matrix([[a, b, wheel.x * b - wheel.y * a]])
+    return sp.Matrix([[a, b, wheel.x * b - wheel.y * a]]).applyfunc(fold_constants)
 
 
 def sliding_row(wheel: Wheel, misaligned: bool = True, steer: sp.Expr | None = None
@@ -65,7 +74,7 @@ def sliding_row(wheel: Wheel, misaligned: bool = True, steer: sp.Expr | None = N
     if wheel.type not in (WheelType.FIXED, WheelType.STEERED):
         raise ValueError(f"wheel {wheel.name} ({wheel.type.value}) has no sliding constraint")
     s, c = sin_cos(plane_angle(wheel), _shift(wheel, misaligned, steer))
-    return sp.Matrix([[c, s, wheel.x * s - wheel.y * c]])
+    return sp.Matrix([[c, s, wheel.x * s - wheel.y * c]]).applyfunc(fold_constants)
 
 
 def contact_components(wheel: Wheel, twist: sp.Matrix) -> tuple[sp.Expr, sp.Expr]:

@@ -20,13 +20,7 @@ import sympy as sp
 
 from symkin.description.domain import domain_problems, numeric, parameter_problem
 from symkin.description.expressions import ExpressionError, parse_expression
-from symkin.description.names import check_identifier
-
-try:  # TRANSITIONAL: names.check_generated_clash is being written
-    from symkin.description.names import check_generated_clash
-except ImportError:  # pragma: no cover
-    def check_generated_clash(name: str, robot_name: str) -> str | None:
-        return None
+from symkin.description.names import check_generated_clash, check_identifier
 from symkin.description.schema import ForwardRule, Parameter, Robot, Wheel, WheelType
 from symkin.errors import SymkinError
 
@@ -72,6 +66,9 @@ def load_robot(spec: str | Path) -> Robot:
 
     Raises SymkinError (one line) for an unknown robot or an invalid description.
     """
+    if not str(spec).strip():
+        raise SymkinError("no robot given: name a preset (" + ", ".join(list_presets())
+                          + ") or a .toml description")
     path = Path(spec)
     if isinstance(spec, str) and spec in list_presets():
         path = preset_path(spec)
@@ -83,6 +80,8 @@ def load_robot(spec: str | Path) -> Robot:
             f"unknown robot {str(spec)!r}: not a preset ({', '.join(list_presets())}) "
             "and not a .toml file"
         )
+    if path.is_dir():
+        raise SymkinError(f"{source}: is a folder, not a .toml description")
     try:
         raw = path.read_bytes()
     except OSError as exc:

@@ -50,7 +50,11 @@ TARGETS: dict[str, Callable[[KinematicModel, EmitOptions], list[tuple[str, str]]
 
 def parse_targets(text: str) -> list[str]:
     """``"numpy,latex"`` or ``"all"`` -> target names, in the order given."""
-    names = list(TARGETS) if text.strip() == "all" else [t.strip() for t in text.split(",")]
+    names = [t.strip() for t in text.split(",")]
+    if names == ["all"]:
+        names = list(TARGETS)
+    elif "all" in names:
+        raise SymkinError(f"--emit {text!r}: 'all' stands alone (it means every target)")
     for name in names:
         if name not in TARGETS:
             raise SymkinError(

@@ -2,7 +2,9 @@
 
 Samples: parameters with lengths within +-20 % of nominal and misalignments within +-10 deg;
 poses in [-2, 2] m x [-pi, pi]; twists and wheel speeds in [-1, 1]; steering angles in
-[-0.6, 0.6] rad. The reference is the SymPy model evaluated with 30 significant digits (mpmath).
+[-0.6, 0.6] rad (within 90 % of a steering limit). Parameter samples lie in the description's
+domain (description.domain). The reference is the SymPy model evaluated with 30 significant
+digits (mpmath).
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import numpy as np
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
+from symkin.errors import SymkinError
 from symkin.printing.spec import FunctionSpec
 
 __all__ = ["Sample", "draw_samples", "reference_output", "relative_error", "call_args",
@@ -29,12 +32,12 @@ class Sample:
     arrays: dict[str, np.ndarray]  # argument name -> vector
 
 
-def draw_samples(model: KinematicModel, n: int, seed: int) -> list[Sample]:
-    rng = np.random.default_rng(seed)
-    robot = model.robot
-    n_speeds, n_steers = len(model.speeds), len(model.steers)
-    samples = []
-    for _ in range(n):
+def _draw_parameters(robot, rng: np.random.Generator) -> dict[str, float]:
+    """Parameters around the nominal values, redrawn until they lie in the description's
+    domain (every wheel with a valid geometry: see description.domain)."""
+    from symkin.description.domain import domain_problems
+
+    for _ in range(100):
         params = {}
         for p in robot.parameters:
             nominal = float(p.value)
@@ -44,7 +47,24 @@ def draw_samples(model: KinematicModel, n: int, seed: int) -> list[Sample]:
                 params[p.name] = nominal * rng.uniform(1 - LENGTH_SPREAD, 1 + LENGTH_SPREAD)
             else:
                 params[p.name] = nominal
-        steering = rng.uniform(-0.6, 0.6, n_steers)
+        if not domain_problems(robot, {p.symbol: params[p.name] for p in robot.parameters}):
+            return params
+    raise SymkinError(f"{robot.source}: no parameter sample within ±20 % of the nominal "
+                      "lengths and ±10 deg of misalignment gives a valid geometry")
+
+
+def draw_samples(model: KinematicModel, n: int, seed: int) -> list[Sample]:
+    """``n`` seeded samples inside the model's domain; steering angles stay within 90 % of a
+    wheel's steering limit."""
+    rng = np.random.default_rng(seed)
+    robot = model.robot
+    n_speeds = len(model.speeds)
+    steer_bound = np.array([min(0.6, 0.9 * float(w.steer_limit)) if w.steer_limit is not None
+                            else 0.6 for w in robot.steered])
+    samples = []
+    for _ in range(n):
+        params = _draw_parameters(robot, rng)
+        steering = rng.uniform(-1.0, 1.0, len(steer_bound)) * steer_bound
         arrays = {
             "twist": rng.uniform(-1, 1, 3),
             "pose": np.r_[rng.uniform(-2, 2, 2), rng.uniform(-np.pi, np.pi)],
