@@ -214,8 +214,9 @@ def _check_times(args: argparse.Namespace) -> None:
     if steps < 1 or abs(round(steps) - steps) > 1e-9 * steps:
         raise SymkinError(f"the duration {duration} s (--T) is not a whole number of "
                           f"--dt {args.dt} steps")
-    if args.seed < 0 or args.samples < 1 or args.samples > 10_000_000:
-        raise SymkinError("--seed must be >= 0 and --samples between 1 and 10,000,000")
+    if args.seed < 0 or args.samples < 1:
+        raise SymkinError(f"--seed must be >= 0 and --samples at least 1, got {args.seed}, "
+                          f"{args.samples}")
 
 
 def _monte_carlo(args: argparse.Namespace, model: KinematicModel, module) -> int:
@@ -231,24 +232,31 @@ def _monte_carlo(args: argparse.Namespace, model: KinematicModel, module) -> int
         raise SymkinError(f"--misalign-spread {args.misalign_spread!r}: {exc}") from None
     if not spread > 0:
         raise SymkinError("--misalign-spread must be a positive angle, e.g. 1deg")
-    with _Progress(False).step(f"  {args.samples} rollouts with delta ~ N(0, "
-                               f"({np.degrees(spread):g} deg)^2)"):
-        if args.trajectory is not None:
-            kwargs = {"duration": args.T} if args.T else {}
-            run = study.monte_carlo(model, module, spread, args.samples, args.seed,
-                                    trajectory=TRAJECTORIES[args.trajectory](**kwargs),
-                                    dt=args.dt, integrator=args.integrator)
-        else:
-            run = study.monte_carlo(model, module, spread, args.samples, args.seed,
-                                    prim=study.primitive(model.robot.name, args.primitive),
-                                    dt=args.dt, duration=args.T or 10.0,
-                                    integrator=args.integrator)
-    final = run.errors()[-1]
-    q = np.percentile(final, [50, 90, 95, 99])
+    start = time.perf_counter()
+
+    def progress(done: int, total: int) -> None:  # one line per chunk of rollouts
+        if not args.quiet:
+            elapsed = time.perf_counter() - start
+            print(f"  rollouts {done:,}/{total:,}: {elapsed:.1f} s, about "
+                  f"{elapsed * (total - done) / done:.0f} s left", file=sys.stderr, flush=True)
+
+    if not args.quiet:
+        print(f"  {args.samples:,} rollouts with delta ~ N(0, ({np.degrees(spread):g} deg)^2), "
+              f"{min(args.samples, study.CHUNK):,} at a time", file=sys.stderr, flush=True)
+    if args.trajectory is not None:
+        kwargs = {"duration": args.T} if args.T else {}
+        final = study.monte_carlo(model, module, spread, args.samples, args.seed,
+                                  trajectory=TRAJECTORIES[args.trajectory](**kwargs),
+                                  dt=args.dt, integrator=args.integrator, progress=progress)
+    else:
+        final = study.monte_carlo(model, module, spread, args.samples, args.seed,
+                                  prim=study.primitive(model, module, args.primitive),
+                                  dt=args.dt, duration=args.T or 10.0,
+                                  integrator=args.integrator, progress=progress)
+    stats = study.error_statistics(final)
     print(f"{model.robot.name}: final position error of {args.samples} robots with random "
           f"mounting errors (sigma {np.degrees(spread):g} deg per wheel, not modelled):")
-    print(f"  mean {final.mean():.4e} m, std {final.std():.4e} m, median {q[0]:.4e} m, "
-          f"p90 {q[1]:.4e} m, p95 {q[2]:.4e} m, p99 {q[3]:.4e} m, max {final.max():.4e} m")
+    print("  " + ", ".join(f"{key} {value:.4e} m" for key, value in stats.items()))
     return 0
 
 
@@ -268,6 +276,9 @@ def _simulate(args: argparse.Namespace) -> int:
 
     if (args.primitive is None) == (args.trajectory is None):
         raise SymkinError("give exactly one of --primitive NAME and --trajectory NAME")
+    plot_format = plots.figure_format(args.plot) if args.plot else None  # before any work
+    if args.csv and args.plot and Path(args.csv).resolve() == Path(args.plot).resolve():
+        raise SymkinError(f"--csv and --plot name the same file {args.plot!r}")
     _check_times(args)
     if args.misalign_spread is not None:
         given = [o for o, v in (("--csv", args.csv), ("--plot", args.plot), ("--set", args.set),
@@ -284,7 +295,7 @@ def _simulate(args: argparse.Namespace) -> int:
     steps = (args.T or 10.0) / args.dt
     progress = _Progress(args.quiet or steps < 100_000)  # only long runs show progress
     if args.primitive is not None:
-        prim = study.primitive(model.robot.name, args.primitive)
+        prim = study.primitive(model, module, args.primitive)
         with progress.step(f"  integrating {prim.name}"):
             run = study.run_primitive(module, prim, args.dt, args.T or 10.0, args.integrator,
                                       params)
@@ -316,20 +327,23 @@ def _simulate(args: argparse.Namespace) -> int:
         raise SymkinError("the simulation produced non-finite poses (singular parameters?)")
     end = run.poses[-1]
     print(f"final pose: x = {end[0]:.6f} m, y = {end[1]:.6f} m, theta = {end[2]:.6f} rad")
+    outputs: list[tuple[Path, str | bytes]] = []  # rendered first, then written as one set
     if args.csv:
-        from symkin.files import write_atomic
-
-        header = "t,x,y,theta" + (",x_ref,y_ref,theta_ref" if run.reference is not None else "")
-        columns = [run.times[:, None], run.poses]
+        header, columns = ["t", "x", "y", "theta"], [run.times, *run.poses.T]
         if run.reference is not None:
-            columns.append(run.reference)
-        rows = np.hstack(columns)
-        text = header + "\n" + "\n".join(",".join(f"{v:.9g}" for v in r) for r in rows) + "\n"
-        write_atomic(Path(args.csv), text)
-        print(args.csv)
+            header += ["x_ref", "y_ref", "theta_ref"]
+            columns += [*run.reference.T]
+        outputs.append((Path(args.csv), study.csv_text(header, columns)))
     if args.plot:
-        plots.plot_paths(Path(args.plot), title, curves, plots.footprint(model, params))
-        print(args.plot)
+        outputs.append((Path(args.plot), plots.plot_paths(
+            title, curves, plots.footprint(model, params), fmt=plot_format)))
+    if outputs:
+        from symkin.files import write_set
+
+        write_set(outputs)
+        for name in (args.csv, args.plot):
+            if name:
+                print(name)
     return 0
 
 
@@ -386,8 +400,9 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("simulate", help="integrate q_dot = f(q, u) for a motion primitive or "
                        "an open-loop reference trajectory")
     p.add_argument("robot", help=robot_help)
-    p.add_argument("--primitive", metavar="NAME", help="a motion primitive of the paper's "
-                   "Tables 1-4 (name or letter)")
+    p.add_argument("--primitive", metavar="NAME", help="a motion primitive (name or letter): "
+                   "the paper's Tables 1-4 for its four presets, derived from the model for any "
+                   "other robot (an unknown name lists them)")
     p.add_argument("--trajectory", choices=("circle", "lemniscate"),
                    help="open-loop execution of a reference trajectory (commands from the IK)")
     p.add_argument("--dt", type=float, default=0.01, help="integration step, s (default 0.01)")
@@ -406,10 +421,12 @@ def _parser() -> argparse.ArgumentParser:
                    help="Monte Carlo tolerance analysis: every wheel's mounting error drawn "
                    "from N(0, ANGLE^2) (e.g. 1deg), unknown to the commands")
     p.add_argument("--samples", type=int, default=1000,
-                   help="Monte Carlo rollouts, one batched computation (default 1000)")
+                   help="Monte Carlo rollouts (default 1000), computed in batches of 10,000 "
+                   "with a progress line per batch")
     p.add_argument("--seed", type=int, default=0, help="Monte Carlo seed (default 0)")
     p.add_argument("--csv", metavar="FILE", help="write t, pose (and reference) as CSV")
-    p.add_argument("--plot", metavar="FILE", help="write a PNG of the path")
+    p.add_argument("--plot", metavar="FILE", help="write a figure of the path, PNG, PDF or "
+                   "SVG as the suffix says (with --csv: both or neither are written)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(func=_cmd_simulate)
 

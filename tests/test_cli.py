@@ -193,7 +193,8 @@ def test_simulate_monte_carlo(capsys):
 @pytest.mark.parametrize(("argv", "message"), [
     (["simulate", "diffdrive"], "exactly one of --primitive"),
     (["simulate", "diffdrive", "--primitive", "jump"], "unknown primitive 'jump'"),
-    (["simulate", "omni4", "--primitive", "a"], "no motion primitives for 'omni4'"),
+    (["simulate", "omni4", "--primitive", "jump"], "unknown primitive 'jump' for omni4 "
+     "(available: forward, backward, left, right, rotate_ccw, rotate_cw)"),
     (["simulate", "diffdrive", "--trajectory", "circle", "--set", "delta_nose=1deg"],
      "has no parameter 'delta_nose'"),
     (["simulate", "diffdrive", "--trajectory", "circle", "--set", "L"], "expected NAME=VALUE"),

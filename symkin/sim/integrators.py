@@ -12,12 +12,13 @@ how they integrate, not in what they are fed. Integrators:
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections import deque
+from collections.abc import Callable, Iterator
 from types import ModuleType
 
 import numpy as np
 
-__all__ = ["INTEGRATORS", "integrate", "arc_step"]
+__all__ = ["INTEGRATORS", "MAX_STEPS", "step_count", "integrate", "integrate_final", "arc_step"]
 
 INTEGRATORS = ("euler", "rk4", "exact")
 MAX_STEPS = 10_000_000
@@ -40,12 +41,8 @@ def arc_step(pose: np.ndarray, twist: np.ndarray, dt: float) -> np.ndarray:
                      theta + phi], axis=-1)
 
 
-def integrate(module: ModuleType, q0: np.ndarray, commands: Callable[[float], np.ndarray],
-              dt: float, duration: float, integrator: str = "euler",
-              params: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Times (steps + 1,) and poses (steps + 1, ..., 3) from q0 (..., 3) over ``duration`` s."""
-    if integrator not in INTEGRATORS:
-        raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
+def step_count(dt: float, duration: float) -> int:
+    """The number of steps of ``duration`` s with ``dt`` s (a whole number, at most MAX_STEPS)."""
     if not (np.isfinite(dt) and np.isfinite(duration) and dt > 0 and duration > 0):
         raise ValueError(f"dt and duration must be finite and positive, got {dt}, {duration}")
     steps = int(round(duration / dt))
@@ -53,16 +50,24 @@ def integrate(module: ModuleType, q0: np.ndarray, commands: Callable[[float], np
         raise ValueError(f"the duration {duration} s is not a whole number of steps of {dt} s")
     if steps > MAX_STEPS:
         raise ValueError(f"{steps} steps is more than {MAX_STEPS}")
-    times = np.arange(steps + 1) * dt
+    return steps
+
+
+def _rollout(module: ModuleType, q0: np.ndarray, commands: Callable[[float], np.ndarray],
+             dt: float, steps: int, integrator: str, params: dict | None
+             ) -> Iterator[np.ndarray]:
+    """The poses (..., 3) at t = 0, dt, ..., steps dt, one at a time."""
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
+
     def f(pose: np.ndarray, t: float) -> np.ndarray:
         return module.fk_global(pose, commands(t), params)
 
     q0 = np.asarray(q0, dtype=float)
     q = q0 + 0.0 * f(q0, 0.0)  # the batch shape of poses, commands and parameters
-    poses = [q]
-
+    yield q
     for k in range(steps):
-        t = times[k]
+        t = k * dt
         if integrator == "euler":
             q = q + dt * f(q, t)
         elif integrator == "rk4":
@@ -74,5 +79,23 @@ def integrate(module: ModuleType, q0: np.ndarray, commands: Callable[[float], np
             q = q + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         else:
             q = arc_step(q, module.fk_local(commands(t), params), dt)
-        poses.append(q)
-    return times, np.stack(poses)
+        yield q
+
+
+def integrate(module: ModuleType, q0: np.ndarray, commands: Callable[[float], np.ndarray],
+              dt: float, duration: float, integrator: str = "euler",
+              params: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Times (steps + 1,) and poses (steps + 1, ..., 3) from q0 (..., 3) over ``duration`` s."""
+    steps = step_count(dt, duration)
+    times = np.arange(steps + 1) * dt
+    return times, np.stack(list(_rollout(module, q0, commands, dt, steps, integrator, params)))
+
+
+def integrate_final(module: ModuleType, q0: np.ndarray,
+                    commands: Callable[[float], np.ndarray], dt: float, duration: float,
+                    integrator: str = "euler", params: dict | None = None) -> np.ndarray:
+    """The pose (..., 3) after ``duration`` s, as ``integrate`` computes it, without keeping
+    the poses of the other steps (memory of a few batches, whatever the number of steps)."""
+    steps = step_count(dt, duration)
+    (final,) = deque(_rollout(module, q0, commands, dt, steps, integrator, params), maxlen=1)
+    return final

@@ -2,6 +2,10 @@
 generated models: Tables 1-6 in ``report.md``, Figures 8-11 and 13-15 as PNG, and the CSV data
 behind every figure. The physics columns (ROS 2 + Gazebo in the paper) are left to the physics
 simulation and marked so.
+
+Every output is computed in memory first and the whole set is written at the end in one
+``symkin.files.write_set``: a run that fails or is interrupted leaves no partial set and no
+temporary file.
 """
 
 from __future__ import annotations
@@ -16,7 +20,7 @@ import numpy as np
 from symkin import __version__
 from symkin.derivation import derive
 from symkin.description import load_robot
-from symkin.files import write_atomic
+from symkin.files import write_set
 from symkin.sim import plots, study
 from symkin.sim.primitives import PRIMITIVES
 from symkin.sim.trajectories import circle, lemniscate
@@ -37,12 +41,6 @@ class PaperSettings:
     monte_carlo_samples: int = 2000
 
 
-def _csv(path: Path, header: list[str], columns: list[np.ndarray]) -> None:
-    rows = np.column_stack(columns)
-    text = ",".join(header) + "\n" + "\n".join(",".join(f"{v:.9g}" for v in r) for r in rows)
-    write_atomic(path, text + "\n")
-
-
 def _num(value: float) -> str:
     text = f"{value:.4f}"
     return "0.0000" if text == "-0.0000" else text
@@ -54,9 +52,9 @@ def _fmt(values) -> str:
 
 def write_paper(out: Path, settings: PaperSettings = PaperSettings(),
                 progress: Callable[[str], None] = lambda message: None) -> Path:
-    """Run the study and write ``out/report.md`` with its figures and data; returns the
-    report's path."""
-    out.mkdir(parents=True, exist_ok=True)
+    """Run the study and write ``out/report.md`` with its figures and data (all files at the
+    end, as one set); returns the report's path."""
+    files: dict[str, str | bytes] = {}  # file name in ``out`` -> contents
     models = {name: derive(load_robot(name)) for name in ROBOTS}
     modules = {name: numpy_target(models[name], None) for name in ROBOTS}
     corners = {name: plots.footprint(models[name]) for name in ROBOTS}
@@ -91,19 +89,19 @@ def write_paper(out: Path, settings: PaperSettings = PaperSettings(),
         curves, header, columns = [], ["t"], []
         for prim in PRIMITIVES[name]:
             run = study.run_primitive(mod, prim, dt, settings.primitive_duration)
-            u = prim.u if prim.u is not None else tuple(mod.ik_local(prim.twist))
+            u = study.primitive_inputs(mod, prim)
             end = run.poses[-1]
             md.append(f"| ({prim.label}) | {prim.description} | {_fmt(np.round(u, 4) + 0.0)} | "
                       f"{_num(end[0])} | {_num(end[1])} | {_num(end[2])} |")
             curves.append((f"({prim.label}) {prim.name}", run.poses))
             header += [f"{prim.name}_x", f"{prim.name}_y", f"{prim.name}_theta"]
             columns += [run.poses[:, 0], run.poses[:, 1], run.poses[:, 2]]
-        times = run.times
-        _csv(out / f"fig{figure[name]:02d}_{name}_primitives.csv", header, [times, *columns])
+        files[f"fig{figure[name]:02d}_{name}_primitives.csv"] = study.csv_text(
+            header, [run.times, *columns])
         panels = [(label, [(label, poses)], corners[name]) for label, poses in curves]
-        plots.plot_panels(out / f"fig{figure[name]:02d}_{name}_primitives.png",
-                          f"Figure {figure[name]}: {model.robot.title}, motion primitives",
-                          panels, footprints=3)
+        files[f"fig{figure[name]:02d}_{name}_primitives.png"] = plots.plot_panels(
+            f"Figure {figure[name]}: {model.robot.title}, motion primitives", panels,
+            footprints=3)
         md += ["", f"![Figure {figure[name]}](fig{figure[name]:02d}_{name}_primitives.png)",
                f"*Figure {figure[name]}. {model.robot.title}: the primitives of Table {table}; "
                f"data: `fig{figure[name]:02d}_{name}_primitives.csv`.*", ""]
@@ -163,9 +161,9 @@ def write_paper(out: Path, settings: PaperSettings = PaperSettings(),
         reference = runs[ROBOTS[0], tname]["euler"].reference
         header += ["ideal_x", "ideal_y", "ideal_theta"]
         columns += [reference[:, 0], reference[:, 1], reference[:, 2]]
-        _csv(out / f"fig{number}_{tname}.csv", header, [run.times, *columns])
-        plots.plot_panels(out / f"fig{number}_{tname}.png",
-                          f"Figure {number}: {tname}, ideal vs kinematic (open loop)", panels)
+        files[f"fig{number}_{tname}.csv"] = study.csv_text(header, [run.times, *columns])
+        files[f"fig{number}_{tname}.png"] = plots.plot_panels(
+            f"Figure {number}: {tname}, ideal vs kinematic (open loop)", panels)
         md += ["", f"![Figure {number}](fig{number}_{tname}.png)",
                f"*Figure {number}. The {tname}: ideal path (dashed) and kinematic simulation of "
                f"each robot; the physics runs are {PHYSICS}. Data: `fig{number}_{tname}.csv`."
@@ -199,18 +197,18 @@ def write_paper(out: Path, settings: PaperSettings = PaperSettings(),
            "modelled, it is the ideal-mounting error (integration only), the paper's finding."]
     curves = [("ideal", cases["nominal mounting"].reference)] + [
         (label, run.poses) for label, run in cases.items()]
-    plots.plot_paths(out / "fig15_misalignment.png",
-                     "Figure 15: differential drive, circle, wheel misalignment", curves,
-                     corners["diffdrive"])
+    files["fig15_misalignment.png"] = plots.plot_paths(
+        "Figure 15: differential drive, circle, wheel misalignment", curves,
+        corners["diffdrive"])
     keys = ("nominal", "modelled", "neglected")
-    _csv(out / "fig15_misalignment.csv",
-         ["t", "ideal_x", "ideal_y", "ideal_theta",
-          *[f"{key}_{c}" for key in keys for c in ("x", "y", "theta")]],
-         [cases["nominal mounting"].times, *[curves[0][1][:, k] for k in range(3)],
-          *[run.poses[:, k] for run in cases.values() for k in range(3)]])
-    plots.plot_errors(out / "fig15b_misalignment_errors.png",
-                      "Figure 15b: position error along the circle",
-                      [(label, run.times, run.errors()) for label, run in cases.items()])
+    files["fig15_misalignment.csv"] = study.csv_text(
+        ["t", "ideal_x", "ideal_y", "ideal_theta",
+         *[f"{key}_{c}" for key in keys for c in ("x", "y", "theta")]],
+        [cases["nominal mounting"].times, *[curves[0][1][:, k] for k in range(3)],
+         *[run.poses[:, k] for run in cases.values() for k in range(3)]])
+    files["fig15b_misalignment_errors.png"] = plots.plot_errors(
+        "Figure 15b: position error along the circle",
+        [(label, run.times, run.errors()) for label, run in cases.items()])
     md += ["", "![Figure 15](fig15_misalignment.png)",
            "![Figure 15b](fig15b_misalignment_errors.png)",
            "*Figure 15. Ideal path, nominal mounting, misalignment modelled and neglected "
@@ -226,11 +224,12 @@ def write_paper(out: Path, settings: PaperSettings = PaperSettings(),
            "| robot | trajectory | mean | median | p95 | max |", "|---|---|---|---|---|---|"]
     for name in ROBOTS:
         for tname, trajectory in trajectories.items():
-            run = study.monte_carlo(models[name], modules[name], spread, samples, seed=1,
-                                    trajectory=trajectory, dt=dt)
-            final = run.errors()[-1]
-            md.append(f"| {name} | {tname} | {final.mean():.3e} | {np.median(final):.3e} | "
-                      f"{np.percentile(final, 95):.3e} | {final.max():.3e} |")
-    report = out / "report.md"
-    write_atomic(report, "\n".join(md) + "\n")
-    return report
+            final = study.monte_carlo(models[name], modules[name], spread, samples, seed=1,
+                                      trajectory=trajectory, dt=dt)
+            stats = study.error_statistics(final)
+            md.append(f"| {name} | {tname} | {stats['mean']:.3e} | {stats['median']:.3e} | "
+                      f"{stats['p95']:.3e} | {stats['max']:.3e} |")
+    files["report.md"] = "\n".join(md) + "\n"
+    progress(f"writing {len(files)} files")
+    write_set([(out / name, data) for name, data in files.items()])
+    return out / "report.md"

@@ -1,16 +1,52 @@
-"""Motion primitives of the paper's Tables 1-4 (the published numbers were lost: these values
-are symkin's, chosen to show each motion clearly). Constant open-loop inputs for 10 s.
+"""Motion primitives: constant open-loop inputs, run for 10 s by ``symkin simulate``.
 
-Each primitive is given either as wheel inputs ``u`` (m/s, rad for steering angles) or as a
-body twist ``twist`` (m/s, m/s, rad/s) that the robot's own IK turns into wheel speeds (the
-paper obtains the omni3 triplets that way).
+The paper's Tables 1-4 give the primitives of its four presets (diffdrive, ackermann, omni3,
+mecanum; the published numbers were lost: these values are symkin's, chosen to show each motion
+clearly). Each is given either as wheel inputs ``u`` (m/s, rad for steering angles) or as a
+body twist ``twist`` (m/s, m/s, rad/s) that the robot's own IK turns into inputs (the paper
+obtains the omni3 triplets that way).
+
+Any other robot (the other presets, a user's description) gets primitives derived from its
+model (``derived_primitives``), as body twists for its IK:
+
+* the admissible twists are the null space of the fixed wheels' no-slip rows C1f at the
+  nominal parameters (3 - rank C1f dimensions: delta_m + delta_s, steering being free);
+* translations (omega = 0) at 0.5 m/s: ``forward``/``backward`` along +-x and ``left``/
+  ``right`` along +-y when both are admissible (a holonomic robot, a swerve drive); a robot
+  with one admissible direction of translation (a (2,0) or a steered robot) gets ``forward``/
+  ``backward`` along it (``left``/``right`` if it is y);
+* rotation at 0.5 rad/s, ``rotate_ccw``/``rotate_cw``: about the admissible centre nearest to
+  the body origin (the origin itself for a holonomic robot, the axle's midpoint for a (2,0)
+  robot whose origin is off the axle);
+* a robot with steered wheels also gets arcs ``left_<A>deg``/``right_<A>deg``: forward at
+  0.5 m/s and turning until the steering angle that changes most from straight ahead changes by
+  A = min(30 deg, half the smallest ``steer_limit``);
+* a candidate is kept only if the IK's inputs respect every ``steer_limit`` and the FK maps
+  them back to the twist (the driven wheels realise it): a car's rotation in place (steering
+  90 deg) is dropped, a (2,0) robot never gets ``left``.
+
+Letters a, b, ... label the derived primitives in this order.
 """
 
 from __future__ import annotations
 
+import math
+import warnings
 from dataclasses import dataclass
+from types import ModuleType
 
-__all__ = ["Primitive", "PRIMITIVES"]
+import numpy as np
+
+from symkin.derivation.model import KinematicModel
+from symkin.derivation.wheels import sliding_row
+from symkin.description.schema import WheelType
+
+__all__ = ["Primitive", "PRIMITIVES", "SPEED", "TURN_RATE", "ARC_STEER", "primitives_for",
+           "derived_primitives"]
+
+SPEED = 0.5  # m/s, translations and arcs of derived primitives
+TURN_RATE = 0.5  # rad/s, rotations of derived primitives
+ARC_STEER = math.radians(30.0)  # rad, steering change of derived arcs (at most half the limit)
 
 
 @dataclass(frozen=True)
@@ -23,8 +59,6 @@ class Primitive:
 
 
 def _deg(value: float) -> float:
-    import math
-
     return math.radians(value)
 
 
@@ -64,3 +98,142 @@ PRIMITIVES: dict[str, list[Primitive]] = {
         Primitive("j", "rotate_cw", "rotation, clockwise", u=(0.3, -0.3, 0.3, -0.3)),
     ],
 }
+
+
+def primitives_for(model: KinematicModel, module: ModuleType) -> list[Primitive]:
+    """The paper's table for its four presets, primitives derived from the model otherwise."""
+    robot = model.robot
+    if robot.source == f"preset {robot.name}" and robot.name in PRIMITIVES:
+        return PRIMITIVES[robot.name]
+    return derived_primitives(model, module)
+
+
+def _fixed_rows(model: KinematicModel) -> np.ndarray:
+    """C1f (n_fixed, 3): the fixed wheels' no-slip rows at the nominal parameters."""
+    values = model.robot.nominal()
+    rows = [[float(e) for e in sliding_row(w, misaligned=False).xreplace(values).evalf()]
+            for w in model.robot.wheels if w.type is WheelType.FIXED]
+    return np.array(rows, dtype=float).reshape(-1, 3)
+
+
+def _translations(c1f: np.ndarray) -> np.ndarray:
+    """Unit directions (k, 2) of admissible translations in the body plane: the null space of
+    the (x, y) columns of C1f; +x and +y when it is the whole plane. Each points forward (or
+    left, if it has no x component)."""
+    if len(c1f) == 0:
+        return np.eye(2)
+    _, singular, vt = np.linalg.svd(c1f[:, :2])
+    null = vt[int(np.sum(singular > 1e-9 * singular[0])):]
+    null = np.where(np.abs(np.abs(null) - 1.0) < 1e-12, np.sign(null), null)  # exact +-1
+    directions = np.where(np.abs(null) < 1e-12, 0.0, null)
+    return np.array([d if d[0] > 0 or (d[0] == 0 and d[1] > 0) else -d for d in directions]
+                    ).reshape(-1, 2)
+
+
+def _rotation(c1f: np.ndarray) -> np.ndarray | None:
+    """The admissible twist (3,) with omega = 1 whose centre is nearest the body origin
+    (C1f [p; 1] = 0 with |p| minimal), or None if the robot cannot turn."""
+    if len(c1f) == 0:
+        return np.array([0.0, 0.0, 1.0])
+    p = -np.linalg.pinv(c1f[:, :2]) @ c1f[:, 2]
+    twist = np.append(np.where(np.abs(p) < 1e-12, 0.0, p), 1.0)
+    return twist if np.abs(c1f @ twist).max() <= 1e-9 else None
+
+
+def _translation_names(direction: np.ndarray) -> tuple[tuple[str, str], tuple[str, str]]:
+    """(name, description) of the motion along +direction and along -direction (body x, y)."""
+    if abs(direction[1]) < 1e-9:
+        return ("forward", "translation along +x"), ("backward", "translation along -x")
+    if abs(direction[0]) < 1e-9:
+        return ("left", "translation along +y"), ("right", "translation along -y")
+    text = f"({direction[0]:.3g}, {direction[1]:.3g})"
+    return (("forward", f"translation along +{text}"),
+            ("backward", f"translation along -{text}"))
+
+
+def _ik(module: ModuleType, twist: np.ndarray) -> np.ndarray:
+    """The IK's inputs (N,) for a candidate twist; the module's warnings (a steering limit, a
+    singular configuration) are not shown: the candidate is judged by ``_feasible``."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return np.asarray(module.ik_local(twist), dtype=float)
+
+
+def _feasible(model: KinematicModel, module: ModuleType, twist: np.ndarray) -> bool:
+    """The IK's inputs stay within every steering limit and the FK gives the twist back."""
+    u = _ik(module, twist)
+    if not np.all(np.isfinite(u)):
+        return False
+    n = len(model.speeds)
+    for i, wheel in enumerate(model.robot.steered):
+        limit = wheel.steer_limit
+        if limit is not None and abs(u[n + i]) > float(limit) + 1e-12:
+            return False
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        back = np.asarray(module.fk_local(u), dtype=float)
+    return bool(np.all(np.abs(back - twist) <= 1e-9 * (1.0 + np.abs(twist).max())))
+
+
+def _steering(model: KinematicModel, module: ModuleType, twist: np.ndarray) -> np.ndarray:
+    """Steering angles (n_steered,) rad that the IK gives for the twist."""
+    return _ik(module, twist)[len(model.speeds):]
+
+
+def _arc_curvature(model: KinematicModel, module: ModuleType, forward: np.ndarray,
+                   rotation: np.ndarray, angle: float) -> float | None:
+    """kappa > 0 with max_i |steer_i(forward + kappa rotation) - steer_i(forward)| = angle (the
+    twist's direction sets the steering), by bisection; None if no kappa up to 1e6 turns the
+    wheels that far."""
+    straight = _steering(model, module, forward)
+
+    def change(kappa: float) -> float:
+        turned = _steering(model, module, forward + kappa * rotation)
+        return float(np.max(np.abs(np.angle(np.exp(1j * (turned - straight))))))
+
+    low, high = 0.0, 1e-3
+    while change(high) < angle:
+        low, high = high, 2.0 * high
+        if high > 1e6:
+            return None
+    for _ in range(100):
+        middle = 0.5 * (low + high)
+        low, high = (middle, high) if change(middle) < angle else (low, middle)
+    return 0.5 * (low + high)
+
+
+def derived_primitives(model: KinematicModel, module: ModuleType) -> list[Primitive]:
+    """Unit motions along each admissible direction of the model, as body twists (see the
+    module docstring); ``module`` is the robot's generated NumPy module (its IK and FK)."""
+    c1f = _fixed_rows(model)
+    candidates: list[tuple[str, str, np.ndarray]] = []
+    translations = _translations(c1f)
+    for direction in translations:
+        (plus, plus_text), (minus, minus_text) = _translation_names(direction)
+        twist = SPEED * np.append(direction, 0.0)
+        candidates += [(plus, plus_text, twist), (minus, minus_text, -twist)]
+    rotation = _rotation(c1f)
+    if rotation is not None:
+        about = "" if not rotation[:2].any() else \
+            f" about ({-rotation[1]:.3g}, {rotation[0]:.3g}) m"
+        candidates += [("rotate_ccw", f"rotation, counter-clockwise{about}",
+                        TURN_RATE * rotation),
+                       ("rotate_cw", f"rotation, clockwise{about}", -TURN_RATE * rotation)]
+    if model.robot.steered and rotation is not None and len(translations):
+        limits = [float(w.steer_limit) for w in model.robot.steered
+                  if w.steer_limit is not None]
+        angle = min(ARC_STEER, min(limits, default=math.inf) / 2)
+        forward = np.append(translations[0], 0.0)
+        kappa = _arc_curvature(model, module, forward, rotation, angle)
+        if kappa is not None:
+            degrees = f"{math.degrees(angle):.3g}"
+            for side, sign in (("left", 1.0), ("right", -1.0)):
+                twist = SPEED * (forward + sign * kappa * rotation)
+                radius = float(np.linalg.norm(twist[:2]) / abs(twist[2]))
+                candidates.append((f"{side}_{degrees}deg",
+                                   f"{side} arc, steering {sign * math.degrees(angle):+.3g} "
+                                   f"deg, radius {radius:.3g} m", twist))
+    kept = [c for c in candidates if _feasible(model, module, c[2])]
+    return [Primitive(chr(ord("a") + i), name, description,
+                      twist=tuple(float(v) + 0.0 for v in twist))
+            for i, (name, description, twist) in enumerate(kept)]

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 from types import ModuleType
 
@@ -9,12 +12,16 @@ import numpy as np
 
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
-from symkin.sim.integrators import integrate
-from symkin.sim.primitives import PRIMITIVES, Primitive
+from symkin.sim.integrators import integrate, integrate_final, step_count
+from symkin.sim.primitives import Primitive, primitives_for
 from symkin.sim.trajectories import Trajectory
 
-__all__ = ["Run", "position_errors", "run_primitive", "run_trajectory", "primitive",
-           "open_loop_commands", "check_steering", "monte_carlo", "misalignment_draws"]
+__all__ = ["Run", "CHUNK", "position_errors", "run_primitive", "run_trajectory", "primitive",
+           "primitive_inputs", "open_loop_commands", "check_steering", "monte_carlo",
+           "misalignment_names", "misalignment_draws", "error_statistics", "available_memory",
+           "csv_text"]
+
+CHUNK = 10_000  # Monte Carlo rollouts computed together
 
 
 @dataclass(frozen=True)
@@ -37,14 +44,17 @@ class Run:
 
 
 def position_errors(poses: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """|p - p_ref| of poses (..., 3) against reference poses (broadcasting), m, (...)."""
     return np.linalg.norm(poses[..., :2] - reference[..., :2], axis=-1)
 
 
-def primitive(robot: str, name: str) -> Primitive:
-    table = PRIMITIVES.get(robot)
-    if table is None:
-        raise SymkinError(f"no motion primitives for {robot!r} (the paper's tables cover "
-                          f"{', '.join(PRIMITIVES)})")
+def primitive(model: KinematicModel, module: ModuleType, name: str) -> Primitive:
+    """The robot's primitive called ``name`` (or labelled with that letter)."""
+    table = primitives_for(model, module)
+    robot = model.robot.name
+    if not table:
+        raise SymkinError(f"no motion primitives for {robot!r}: no admissible motion of its "
+                          "model is realised by its driven wheels within its steering limits")
     for p in table:
         if name in (p.name, p.label):
             return p
@@ -52,9 +62,16 @@ def primitive(robot: str, name: str) -> Primitive:
                       f"(available: {', '.join(p.name for p in table)})")
 
 
+def primitive_inputs(module: ModuleType, prim: Primitive, params: dict | None = None
+                     ) -> np.ndarray:
+    """The constant inputs u (N,) of a primitive: its own, or the IK's for its twist."""
+    return np.asarray(prim.u if prim.u is not None else module.ik_local(prim.twist, params),
+                      float)
+
+
 def run_primitive(module: ModuleType, prim: Primitive, dt: float = 0.01, duration: float = 10.0,
                   integrator: str = "euler", params: dict | None = None) -> Run:
-    u = np.asarray(prim.u if prim.u is not None else module.ik_local(prim.twist, params), float)
+    u = primitive_inputs(module, prim, params)
     times, poses = integrate(module, np.zeros(3), lambda t: u, dt, duration, integrator, params)
     return Run(times, poses)
 
@@ -75,7 +92,9 @@ def check_steering(model: KinematicModel, module: ModuleType, trajectory: Trajec
         return
     t = np.linspace(0.0, trajectory.duration, samples)
     q, qdot = trajectory.state(t)
-    u = module.ik_global(q, qdot, params)
+    with warnings.catch_warnings():  # the module's own limit warning: refused below instead
+        warnings.simplefilter("ignore")
+        u = module.ik_global(q, qdot, params)
     n = len(model.speeds)
     for i, wheel in limited:
         need = float(np.max(np.abs(u[:, n + i])))
@@ -103,27 +122,109 @@ def run_trajectory(model: KinematicModel, module: ModuleType, trajectory: Trajec
     return Run(times, poses, np.broadcast_to(ref, poses.shape))
 
 
+def misalignment_names(model: KinematicModel) -> list[str]:
+    """The mounting-misalignment parameters (one per wheel), in the description's order."""
+    return [p.name for p in model.robot.parameters if p.misalignment_of is not None]
+
+
+def _draw(rng: np.random.Generator, names: list[str], spread: float, samples: int
+          ) -> dict[str, np.ndarray]:
+    """``samples`` rows (samples, n_wheels) of N(0, spread^2) draws, as parameter columns."""
+    draws = rng.normal(0.0, spread, (samples, len(names)))
+    return {name: draws[:, i] for i, name in enumerate(names)}
+
+
 def misalignment_draws(model: KinematicModel, spread: float, samples: int, seed: int
                        ) -> dict[str, np.ndarray]:
-    """Random mounting errors: every wheel's delta ~ N(0, spread^2), rad, (samples,) each."""
-    rng = np.random.default_rng(seed)
-    return {p.name: rng.normal(0.0, spread, samples) for p in model.robot.parameters
-            if p.misalignment_of is not None}
+    """Random mounting errors: every wheel's delta ~ N(0, spread^2), rad, (samples,) each; row
+    i of the (samples, n_wheels) draws is robot i, as ``monte_carlo`` draws them."""
+    return _draw(np.random.default_rng(seed), misalignment_names(model), spread, samples)
+
+
+def available_memory() -> int | None:
+    """Bytes of memory available to this process (Linux MemAvailable), None if unknown."""
+    try:
+        with open("/proc/meminfo") as handle:
+            for line in handle:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def _check_memory(samples: int) -> None:
+    needed = 2 * 8 * samples  # the final errors and one sorted copy for the percentiles
+    available = available_memory()
+    if available is not None and needed > available:
+        raise SymkinError(f"{samples:,} Monte Carlo samples need {needed / 2**30:.3g} GiB for "
+                          f"their final errors, {available / 2**30:.3g} GiB are available")
 
 
 def monte_carlo(model: KinematicModel, module: ModuleType, spread: float, samples: int,
                 seed: int = 0, trajectory: Trajectory | None = None,
                 prim: Primitive | None = None, dt: float = 0.01, duration: float = 10.0,
-                integrator: str = "euler") -> Run:
-    """Tolerance analysis: ``samples`` robots with random, unmodelled mounting errors execute
-    the nominal commands, as one batched rollout (poses (K, samples, 3))."""
-    params = misalignment_draws(model, spread, samples, seed)
+                integrator: str = "euler", chunk: int | None = None,
+                progress: Callable[[int, int], None] | None = None) -> np.ndarray:
+    """Tolerance analysis: ``samples`` robots with random, unmodelled mounting errors (every
+    wheel's delta ~ N(0, spread^2), rad) execute the nominal commands of the trajectory (open
+    loop) or of the primitive (for ``duration`` s). Returns their final position errors
+    (samples,) m against the reference's end (the trajectory's, or the nominal robot's).
+
+    The rollouts run ``chunk`` (default CHUNK) at a time, keeping only each chunk's current
+    poses (chunk, 3): memory is the final errors plus a few chunks, whatever ``samples`` and
+    the number of steps. The draws come from one generator seeded with ``seed``, row by row
+    (sample, wheel), so the result does not depend on ``chunk``. ``progress(done, samples)`` is
+    called after every chunk. Refused (SymkinError) when the final errors do not fit in the
+    available memory.
+    """
+    chunk = CHUNK if chunk is None else chunk
+    if samples < 1 or chunk < 1:
+        raise ValueError(f"samples and chunk must be positive, got {samples}, {chunk}")
+    _check_memory(samples)
     if trajectory is not None:
-        return run_trajectory(model, module, trajectory, dt, integrator, params=params,
-                              command_params={})
-    if prim is None:
+        check_steering(model, module, trajectory, {})
+        commands = open_loop_commands(module, trajectory, {})
+        duration = trajectory.duration
+        q0, _ = trajectory.state(0.0)
+        end, _ = trajectory.state(step_count(dt, duration) * dt)
+    elif prim is not None:
+        u = primitive_inputs(module, prim)
+
+        def commands(t: float) -> np.ndarray:
+            return u
+
+        q0 = np.zeros(3)
+        end = integrate_final(module, q0, commands, dt, duration, integrator)
+    else:
         raise ValueError("give a trajectory or a primitive")
-    nominal = run_primitive(module, prim, dt, duration, integrator)
-    u = np.asarray(prim.u if prim.u is not None else module.ik_local(prim.twist), float)
-    times, poses = integrate(module, np.zeros(3), lambda t: u, dt, duration, integrator, params)
-    return Run(times, poses, np.broadcast_to(nominal.poses[:, None, :], poses.shape))
+    names = misalignment_names(model)
+    rng = np.random.default_rng(seed)
+    final = np.empty(samples)
+    for start in range(0, samples, chunk):
+        n = min(chunk, samples - start)
+        poses = integrate_final(module, q0, commands, dt, duration, integrator,
+                                _draw(rng, names, spread, n))
+        final[start:start + n] = position_errors(poses, end)
+        if progress is not None:
+            progress(start + n, samples)
+    return final
+
+
+def csv_text(header: list[str], columns: list[np.ndarray]) -> str:
+    """CSV: the header, then one row per sample of the columns (K,) each (9 digits)."""
+    rows = np.column_stack(columns)
+    text = ",".join(header) + "\n" + "\n".join(",".join(f"{v:.9g}" for v in r) for r in rows)
+    return text + "\n"
+
+
+def error_statistics(errors: np.ndarray) -> dict[str, float]:
+    """Mean, standard deviation, median, 90th/95th/99th percentiles (linear interpolation)
+    and maximum of errors (n,), in their unit."""
+    p50, p90, p95, p99 = np.percentile(errors, [50, 90, 95, 99])
+    return {"mean": float(errors.mean()), "std": float(errors.std()), "median": float(p50),
+            "p90": float(p90), "p95": float(p95), "p99": float(p99),
+            "max": float(errors.max())}

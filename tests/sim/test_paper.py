@@ -1,18 +1,41 @@
 """`symkin paper`: every table filled (but the physics columns), every figure written."""
 
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from symkin.sim import paper
 from symkin.sim.paper import PHYSICS, PaperSettings, write_paper
+
+WRITES: list[list[Path]] = []  # the paths of every write_set call of the module's paper run
 
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
-    out = tmp_path_factory.mktemp("paper")
-    path = write_paper(out, PaperSettings(monte_carlo_samples=100))
+    out = tmp_path_factory.mktemp("paper") / "out"
+    real = paper.write_set
+
+    def recording(files):
+        WRITES.append([Path(path) for path, _ in files])
+        return real(files)
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(paper, "write_set", recording)
+        path = write_paper(out, PaperSettings(monte_carlo_samples=100))
     return out, path.read_text()
+
+
+def test_every_output_is_written_in_one_set_at_the_end(report):
+    out, text = report
+    assert len(WRITES) == 1
+    written = WRITES[0]
+    assert written[-1] == out / "report.md"
+    assert sorted(written) == sorted(out.iterdir())  # nothing else, nothing temporary
+    referenced = set(re.findall(r"\((fig[^)]+\.png)\)", text)) | set(
+        re.findall(r"`(fig[^`]+\.csv)`", text))
+    assert {p.name for p in written} == referenced | {"report.md"}
 
 
 def test_report_has_tables_1_to_6_filled(report):

@@ -6,18 +6,25 @@ import numpy as np
 import pytest
 
 from symkin import SymkinError
+from symkin.sim import study
 from symkin.sim.integrators import arc_step, integrate
-from symkin.sim.study import primitive, run_primitive, run_trajectory
+from symkin.sim.study import run_primitive, run_trajectory
 from symkin.sim.trajectories import circle, lemniscate
 from tests.conftest import model_of
 
 
-def test_straight_primitive_ends_where_speed_times_time_says(numpy_of):
+@pytest.fixture
+def primitive(numpy_of):
+    """The primitive ``name`` of the preset ``robot`` (its paper table)."""
+    return lambda robot, name: study.primitive(model_of(robot), numpy_of(robot), name)
+
+
+def test_straight_primitive_ends_where_speed_times_time_says(numpy_of, primitive):
     run = run_primitive(numpy_of("diffdrive"), primitive("diffdrive", "forward"))
     assert np.allclose(run.poses[-1], [5.0, 0.0, 0.0], atol=1e-12)  # 0.5 m/s for 10 s
 
 
-def test_in_place_rotation_keeps_the_position(numpy_of):
+def test_in_place_rotation_keeps_the_position(numpy_of, primitive):
     for robot, name in (("diffdrive", "rotate_ccw"), ("mecanum", "rotate_ccw"),
                         ("omni3", "rotate")):
         run = run_primitive(numpy_of(robot), primitive(robot, name))
@@ -25,7 +32,7 @@ def test_in_place_rotation_keeps_the_position(numpy_of):
         assert abs(run.poses[-1, 2]) > 1.0
 
 
-def test_ackermann_arc_has_radius_wheelbase_over_tan_steer(numpy_of):
+def test_ackermann_arc_has_radius_wheelbase_over_tan_steer(numpy_of, primitive):
     mod = numpy_of("ackermann")
     for name in ("left_10deg", "left_20deg", "right_20deg"):
         prim = primitive("ackermann", name)
@@ -37,13 +44,13 @@ def test_ackermann_arc_has_radius_wheelbase_over_tan_steer(numpy_of):
         assert np.allclose(distances, radius, atol=1e-9), name
 
 
-def test_mecanum_lateral_primitive_moves_only_sideways(numpy_of):
+def test_mecanum_lateral_primitive_moves_only_sideways(numpy_of, primitive):
     run = run_primitive(numpy_of("mecanum"), primitive("mecanum", "left"))
     assert np.max(np.abs(run.poses[:, 0])) < 1e-12 and np.max(np.abs(run.poses[:, 2])) < 1e-12
     assert run.poses[-1, 1] == pytest.approx(5.0, abs=1e-12)
 
 
-def test_omni3_primitives_come_from_the_ik_without_drift(numpy_of):
+def test_omni3_primitives_come_from_the_ik_without_drift(numpy_of, primitive):
     run = run_primitive(numpy_of("omni3"), primitive("omni3", "diagonal"))
     assert np.allclose(run.poses[-1], [2.0, 2.0, 0.0], atol=1e-12)
 

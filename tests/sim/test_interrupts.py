@@ -1,0 +1,162 @@
+"""SIGINT and SIGTERM during ``symkin simulate --csv --plot`` and ``symkin paper --out``: the
+exit code says so (130, 143), and what is left is either nothing or the complete set, never a
+temporary file (in the output folder or in $TMPDIR).
+
+Each run is the CLI in a fresh interpreter, which says when ``symkin.cli`` is imported (the
+signal handlers are installed when ``main`` starts); the signal follows after a delay, so runs
+are interrupted while deriving, simulating, rendering, or writing. The runs of one test go in
+parallel to keep the tests fast.
+"""
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+READY = "symkin-test: ready"
+COMMIT = "symkin-test: fsync"
+DRIVER = f"""
+import sys
+from symkin.cli import main
+sys.stderr.write({READY!r} + "\\n")
+sys.stderr.flush()
+raise SystemExit(main(sys.argv[1:]))
+"""
+# every file of a set is fsync'ed before the renames: slow that down for the files in out/ (not
+# the generated module that simulate writes to a temporary folder) to signal inside the commit
+SLOW_COMMIT = f"""
+import os, sys, time
+_fsync = os.fsync
+def _slow_fsync(fd):
+    if "/out/" in os.readlink(f"/proc/self/fd/{{fd}}"):
+        sys.stderr.write({COMMIT!r} + "\\n")
+        sys.stderr.flush()
+        time.sleep(0.3)
+    _fsync(fd)
+os.fsync = _slow_fsync
+""" + DRIVER
+EXIT = {signal.SIGINT: (130, "symkin: interrupted"), signal.SIGTERM: (143, "symkin: terminated")}
+PAPER_FILES = {
+    "report.md", "fig13_circle.csv", "fig13_circle.png", "fig14_lemniscate.csv",
+    "fig14_lemniscate.png", "fig15_misalignment.csv", "fig15_misalignment.png",
+    "fig15b_misalignment_errors.png",
+    *{f"fig{n:02d}_{robot}_primitives.{ext}"
+      for n, robot in ((8, "diffdrive"), (9, "ackermann"), (10, "omni3"), (11, "mecanum"))
+      for ext in ("csv", "png")},
+}
+
+
+@dataclass
+class Outcome:
+    returncode: int
+    stderr: str
+    folder: Path  # the run's own folder (its working directory; $TMPDIR is folder/tmp)
+
+
+def _run(folder: Path, argv: list[str], signum: int, after: str, delay: float,
+         driver: str = DRIVER) -> Outcome:
+    """Start the CLI in ``folder``, wait for the line ``after`` on stderr, then ``delay`` s,
+    then send ``signum``; returns when the process has ended."""
+    (folder / "tmp").mkdir(parents=True)
+    env = {**os.environ, "TMPDIR": str(folder / "tmp")}
+    process = subprocess.Popen([sys.executable, "-c", driver, *argv], cwd=folder, env=env,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    lines = []
+    for line in process.stderr:
+        lines.append(line)
+        if line.strip() == after:
+            break
+    stopped = threading.Event()
+    timer = threading.Timer(delay, lambda: stopped.is_set() or process.send_signal(signum))
+    timer.start()
+    rest = process.stderr.read()
+    process.wait()
+    stopped.set()
+    timer.cancel()
+    return Outcome(process.returncode, "".join(lines) + rest, folder)
+
+
+def _in_parallel(cases: list[tuple]) -> list[Outcome]:
+    results: list = [None] * len(cases)
+
+    def work(i: int) -> None:
+        results[i] = _run(*cases[i])
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(len(cases))]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(120)
+    assert all(r is not None for r in results), "a run did not end"
+    return results
+
+
+def _temporary_files(outcome: Outcome) -> list[str]:
+    """Temporary files or folders of symkin: dot-files (.NAME.*.tmp/.old) anywhere in the
+    run's folder, and anything symkin-* in its $TMPDIR."""
+    found = [str(p) for p in outcome.folder.rglob(".*")]
+    found += [str(p) for p in (outcome.folder / "tmp").iterdir() if p.name.startswith("symkin")]
+    return found
+
+
+def _check_signal_outcome(outcome: Outcome, signum: int) -> bool:
+    """True if the signal interrupted the run (else it had finished: exit 0)."""
+    assert "Traceback" not in outcome.stderr, outcome.stderr
+    assert _temporary_files(outcome) == []
+    if outcome.returncode == 0:
+        return False
+    code, message = EXIT[signum]
+    assert outcome.returncode == code, outcome.stderr
+    assert outcome.stderr.rstrip().endswith(message), outcome.stderr
+    return True
+
+
+SIMULATE = ["simulate", "diffdrive", "--trajectory", "circle", "--csv", "out/run.csv",
+            "--plot", "out/run.png", "-q"]
+
+
+def _simulate_set(folder: Path) -> bool:
+    """True if the complete set was written, False if nothing; fails on a partial set."""
+    csv, png = folder / "out" / "run.csv", folder / "out" / "run.png"
+    assert csv.exists() == png.exists(), "a partial set"
+    if not csv.exists():
+        assert not (folder / "out").exists()  # the folder the run would have created
+        return False
+    data = np.genfromtxt(csv, delimiter=",", names=True)
+    assert len(data) == 1001 and data["t"][-1] == 10.0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    return True
+
+
+def test_simulate_interrupted_at_any_time_leaves_nothing_or_everything(tmp_path):
+    cases = [(tmp_path / f"{signum.name}-{i}", SIMULATE, signum, READY, delay)
+             for signum, delays in ((signal.SIGINT, (0.05, 0.5)), (signal.SIGTERM, (0.2, 0.8)))
+             for i, delay in enumerate(delays)]
+    # and inside the commit: the signal is held until the set is complete, then delivered
+    cases += [(tmp_path / f"{signum.name}-commit", SIMULATE, signum, COMMIT, 0.05, SLOW_COMMIT)
+              for signum in (signal.SIGINT, signal.SIGTERM)]
+    outcomes = _in_parallel(cases)
+    interrupted = []
+    for case, outcome in zip(cases, outcomes):
+        interrupted.append(_check_signal_outcome(outcome, case[2]))
+        complete = _simulate_set(outcome.folder)
+        if outcome.returncode == 0:
+            assert complete  # finished before the signal
+    assert interrupted[0] and interrupted[2]  # the early signals did interrupt
+    for outcome in outcomes[-2:]:  # signalled during the commit: complete, then the signal
+        assert outcome.returncode in (130, 143) and _simulate_set(outcome.folder)
+
+
+def test_paper_interrupted_midway_leaves_no_partial_set(tmp_path):
+    cases = [(tmp_path / name, ["paper", "--out", "out", "-q"], signum, READY, delay)
+             for name, signum, delay in (("int", signal.SIGINT, 0.5),
+                                         ("term", signal.SIGTERM, 1.5))]
+    for case, outcome in zip(cases, _in_parallel(cases)):
+        assert _check_signal_outcome(outcome, case[2])  # the paper takes longer than that
+        out = outcome.folder / "out"
+        assert not out.exists() or {p.name for p in out.iterdir()} == PAPER_FILES
