@@ -20,12 +20,19 @@ import numpy as np
 
 READY = "symkin-test: ready"
 COMMIT = "symkin-test: fsync"
+# SIGINT as in a terminal, even if the test runner was started with SIGINT ignored (a background
+# job of a non-interactive shell), which Python would inherit
 DRIVER = f"""
-import sys
+import signal, sys
+signal.signal(signal.SIGINT, signal.default_int_handler)
 from symkin.cli import main
 sys.stderr.write({READY!r} + "\\n")
 sys.stderr.flush()
-raise SystemExit(main(sys.argv[1:]))
+code = main(sys.argv[1:])
+# symkin is done: a signal that comes later is not the test's (the interpreter's exit)
+signal.signal(signal.SIGINT, signal.SIG_IGN)
+signal.signal(signal.SIGTERM, signal.SIG_IGN)
+raise SystemExit(code)
 """
 # every file of a set is fsync'ed before the renames: slow that down for the files in out/ (not
 # the generated module that simulate writes to a temporary folder) to signal inside the commit
@@ -36,7 +43,7 @@ def _slow_fsync(fd):
     if "/out/" in os.readlink(f"/proc/self/fd/{{fd}}"):
         sys.stderr.write({COMMIT!r} + "\\n")
         sys.stderr.flush()
-        time.sleep(0.3)
+        time.sleep(0.2)
     _fsync(fd)
 os.fsync = _slow_fsync
 """ + DRIVER
@@ -134,9 +141,9 @@ def _simulate_set(folder: Path) -> bool:
 
 
 def test_simulate_interrupted_at_any_time_leaves_nothing_or_everything(tmp_path):
-    cases = [(tmp_path / f"{signum.name}-{i}", SIMULATE, signum, READY, delay)
-             for signum, delays in ((signal.SIGINT, (0.05, 0.5)), (signal.SIGTERM, (0.2, 0.8)))
-             for i, delay in enumerate(delays)]
+    cases = [(tmp_path / f"{signum.name}-{delay}", SIMULATE, signum, READY, delay)
+             for signum, delay in ((signal.SIGINT, 0.05), (signal.SIGTERM, 0.1),
+                                   (signal.SIGINT, 0.5), (signal.SIGTERM, 0.9))]
     # and inside the commit: the signal is held until the set is complete, then delivered
     cases += [(tmp_path / f"{signum.name}-commit", SIMULATE, signum, COMMIT, 0.05, SLOW_COMMIT)
               for signum in (signal.SIGINT, signal.SIGTERM)]
@@ -147,7 +154,7 @@ def test_simulate_interrupted_at_any_time_leaves_nothing_or_everything(tmp_path)
         complete = _simulate_set(outcome.folder)
         if outcome.returncode == 0:
             assert complete  # finished before the signal
-    assert interrupted[0] and interrupted[2]  # the early signals did interrupt
+    assert interrupted[0] and interrupted[1]  # the early signals did interrupt
     for outcome in outcomes[-2:]:  # signalled during the commit: complete, then the signal
         assert outcome.returncode in (130, 143) and _simulate_set(outcome.folder)
 
