@@ -6,6 +6,7 @@ from __future__ import annotations
 from symkin.derivation.model import KinematicModel
 from symkin.printing.casadi_printer import casadi_code
 from symkin.printing.steps import lowered_functions, print_steps
+from symkin.targets.numpy import read_names
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["render"]
@@ -18,11 +19,13 @@ def render(model: KinematicModel) -> list[tuple[str, str]]:
         {"fn": fn, "steps": print_steps(
             fn, casadi_code,
             argument_slice_code=lambda name, start, stop: f"{name}[{start}:{stop}]",
-            locals_vector_code=lambda names: f"ca.vertcat({', '.join(names)})")}
+            locals_vector_code=lambda names: f"ca.vertcat({', '.join(names)})"),
+         "read": read_names(fn)}
         for fn in lowered_functions(model)
     ]
     params = [{"name": p.name, "value": repr(float(p.value)), "unit": p.unit,
                "description": p.description} for p in robot.parameters]
+    example = robot.parameters[0]
     return [render_template(
         "casadi", "ROBOT_casadi.py.jinja", robot.name,
         robot=robot, model=model, info=provenance(model), params=params,
@@ -30,6 +33,8 @@ def render(model: KinematicModel) -> list[tuple[str, str]]:
         inputs=[{"name": s.name, "unit": u} for s, u in zip(model.inputs, model.input_units)],
         functions=functions,
         param_names=repr(tuple(p.name for p in robot.parameters)),
+        param_units=repr(tuple(p.unit for p in robot.parameters)),
+        params_example=repr({example.name: float(example.value)}),
         input_names=repr(tuple(s.name for s in model.inputs)),
         input_units=repr(tuple(model.input_units)),
         steer_names=repr(tuple(s.name for s in model.steers)),

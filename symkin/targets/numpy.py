@@ -1,20 +1,30 @@
-"""NumPy target: ``<robot>_numpy.py``, a module that imports only NumPy.
+"""NumPy target: ``<robot>_numpy.py``, a module that imports only NumPy (and the standard
+library).
 
-Every function broadcasts over leading batch dimensions, takes ``params`` as a dict whose
+Every function broadcasts over leading batch dimensions, takes ``params`` as a mapping whose
 missing keys default and whose values may be arrays, and works unchanged on dask arrays.
+Where the C header returns an error code the module warns instead and returns the values:
+``SingularWarning`` when a result of a function that divides is not finite,
+``SteeringLimitWarning`` when a steering angle (an IK result or a steering input) exceeds its
+wheel's limit.
 """
 
 from __future__ import annotations
 
+import textwrap
+
+import sympy as sp
+
 from symkin.derivation.model import KinematicModel
+from symkin.printing.cse import LoweredFunction
 from symkin.printing.numpy_printer import numpy_code
 from symkin.printing.steps import PrintedStep, lowered_functions, print_steps
 from symkin.targets.render import provenance, render_template
 
-__all__ = ["render"]
+__all__ = ["render", "read_names"]
 
 
-def _steps(fn) -> list[PrintedStep]:
+def _steps(fn: LoweredFunction) -> list[PrintedStep]:
     return print_steps(
         fn, numpy_code,
         argument_slice_code=lambda name, start, stop: f"{name}[..., {start}:{stop}]",
@@ -22,22 +32,79 @@ def _steps(fn) -> list[PrintedStep]:
     )
 
 
+def _divides(expr: sp.Expr) -> bool:
+    """Whether ``expr`` divides, takes a tangent, a root or a non-integer power of something
+    not constant: the operations that can turn finite inputs into an infinity or NaN (the
+    results the C target tests)."""
+    for node in sp.preorder_traversal(expr):
+        if node.is_number:  # a constant such as sqrt(3)/2 is finite
+            continue
+        if isinstance(node, sp.tan):
+            return True
+        if node.is_Pow and not (node.exp.is_Integer and node.exp > 0):
+            return True
+    return False
+
+
+def _can_be_singular(fn: LoweredFunction) -> bool:
+    """Whether a result of ``fn`` can be non-finite although its inputs are finite."""
+    return any(_divides(e) for step in fn.steps
+               for e in [a.expr for a in step.assignments] + list(step.entries))
+
+
+def read_names(fn: LoweredFunction) -> set[str]:
+    """Names the expressions of ``fn`` read (a product's component nothing reads is not
+    bound to a local)."""
+    names: set[str] = set()
+    for step in fn.steps:
+        for expr in [a.expr for a in step.assignments] + list(step.entries):
+            names |= {s.name for s in expr.free_symbols}
+        names |= {s.name for s in step.vector}
+    return names
+
+
+def _function(model: KinematicModel, fn: LoweredFunction) -> dict:
+    """What the template needs of one function: its printed steps, whether its result is
+    tested for finiteness, and which steering angles it tests against their limits."""
+    limited = any(w.steer_limit is not None for w in model.robot.steered)
+    names = {a.name for a in fn.spec.arguments}
+    steer_in = []
+    if limited and "u" in names:
+        steer_in.append({"name": "u", "limits": "_LIMITED_U"})
+    if limited and "steering" in names:
+        steer_in.append({"name": "steering", "limits": "_LIMITED_STEERING"})
+    return {
+        "fn": fn,
+        "steps": _steps(fn),
+        "read": read_names(fn),
+        "singular": _can_be_singular(fn),
+        "steer_out": limited and fn.spec.name in ("ik_local", "ik_global"),
+        "steer_in": steer_in,
+    }
+
+
 def render(model: KinematicModel) -> list[tuple[str, str]]:
     """[(file name, text)] of the NumPy module."""
     robot = model.robot
-    functions = lowered_functions(model)
+    functions = [_function(model, fn) for fn in lowered_functions(model)]
     params = [
         {"name": p.name, "value": repr(float(p.value)), "unit": p.unit,
          "description": p.description}
         for p in robot.parameters
     ]
+    example = robot.parameters[0]
     return [render_template(
         "numpy", "ROBOT_numpy.py.jinja", robot.name,
         robot=robot, model=model, info=provenance(model), params=params,
         inputs=[{"name": s.name, "unit": u} for s, u in zip(model.inputs, model.input_units)],
-        functions=[{"fn": fn, "steps": _steps(fn)} for fn in functions],
-        total_ops=sum(fn.ops for fn in functions),
+        functions=functions,
+        total_ops=sum(f["fn"].ops for f in functions),
+        singular_functions=textwrap.wrap(
+            ", ".join(f["fn"].spec.name for f in functions if f["singular"]), 70),
+        limited=any(w.steer_limit is not None for w in robot.steered),
+        params_example=repr({example.name: float(example.value)}),
         param_names=repr(tuple(p.name for p in robot.parameters)),
+        param_units=repr(tuple(p.unit for p in robot.parameters)),
         input_names=repr(tuple(s.name for s in model.inputs)),
         input_units=repr(tuple(model.input_units)),
         steer_names=repr(tuple(s.name for s in model.steers)),

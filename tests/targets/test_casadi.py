@@ -53,8 +53,109 @@ def test_params_vector_defaults_and_rejects_unknown_keys(casadi_of):
     assert v.shape == (7, 1)
     assert float(v[mod.PARAM_NAMES.index("W")]) == 0.225
     assert float(v[mod.PARAM_NAMES.index("delta_rear_left")]) == 0.01
-    with pytest.raises(KeyError, match="unknown parameter"):
+    with pytest.raises(KeyError, match=r"unknown parameter\(s\) \['width'\]; known: \['r', "):
         mod.params_vector({"width": 1.0})
+
+
+@pytest.mark.parametrize("value, error, message", [
+    (None, TypeError, r"^params\['L'\]: expected a number \(m\), got None$"),
+    ("0.4", TypeError, r"^params\['L'\]: expected a number \(m\), got '0\.4'$"),
+    (0.4j, TypeError, r"^params\['L'\]: expected a number \(m\), got 0\.4j$"),
+    (True, TypeError, r"^params\['L'\]: expected a number \(m\), got True$"),
+    ([0.4], TypeError, r"^params\['L'\]: expected a number \(m\), got \[0\.4\]$"),
+    (np.array([0.4, 0.5]), TypeError, r"^params\['L'\]: expected a number \(m\), got array\("),
+    (float("nan"), ValueError, r"^params\['L'\]: expected a finite number \(m\), got nan$"),
+    (np.inf, ValueError, r"^params\['L'\]: expected a finite number \(m\), got inf$"),
+    (10**400, ValueError, r"^params\['L'\]: expected a finite number \(m\), got 1000"),
+])
+def test_params_vector_refuses_what_is_not_a_finite_number(value, error, message, casadi_of):
+    mod = casadi_of("diffdrive")
+    with pytest.raises(error, match=message):
+        mod.params_vector({"L": value})
+    with pytest.raises(error, match=message):  # a dict given to a function goes the same way
+        mod.fk_local([1.0, 2.0], {"L": value})
+
+
+def test_params_vector_wants_a_mapping_and_takes_any_real_number(casadi_of):
+    mod = casadi_of("diffdrive")
+    with pytest.raises(TypeError, match=r"^params must be a mapping \{name: number\}, e\.g\. "
+                                        r"\{'r': 0\.1\}, got list \[0\.1, 0\.2\]$"):
+        mod.params_vector([0.1, 0.2])
+    v = mod.params_vector({"r": np.float32(0.25), "L": 1, "delta_left": np.array(0.5),
+                           "delta_right": ca.DM(-0.5)})
+    assert np.array_equal(np.array(v).ravel(), [0.25, 1.0, 0.5, -0.5])
+    # a scalar symbol (an Opti parameter): the vector is symbolic, the rest the defaults
+    opti = ca.Opti()
+    L = opti.parameter()
+    p = mod.params_vector({"L": L})
+    assert isinstance(p, ca.MX) and p.shape == (4, 1)
+    opti.set_value(L, 0.5)
+    assert np.allclose(opti.value(mod.fk_local([1.0, 2.0], p)), [1.5, 0.0, 2.0], rtol=1e-15)
+
+
+def test_the_parameters_may_be_left_out_and_default(casadi_of):
+    """u = [1, 2] m/s on the differential drive (L = 0.4 m): vx = 1.5 m/s, omega = 2.5 rad/s."""
+    mod = casadi_of("diffdrive")
+    assert isinstance(mod.fk_local, ca.Function)  # for Opti, map and save
+    u, pose = [1.0, 2.0], [0.0, 0.0, np.pi / 2]
+    explicit = np.array(mod.fk_local(u, mod.params_vector())).ravel()
+    assert np.array_equal(explicit, [1.5, 0.0, 2.5])
+    for value in (mod.fk_local(u), mod.fk_local(u, None), mod.fk_local(u=u)["twist"],
+                  mod.fk_local(u=u, params=None)["twist"], mod.fk_local.call([u])[0]):
+        assert np.array_equal(np.array(value).ravel(), explicit)
+    # a dict is params_vector(dict)
+    assert np.array_equal(np.array(mod.fk_local(u, {"L": 0.5})).ravel(), [1.5, 0.0, 2.0])
+    assert np.allclose(np.array(mod.fk_global(pose, u)).ravel(), [0.0, 1.5, 2.5], atol=1e-15)
+    assert np.allclose(np.array(mod.euler_step(pose, u, 0.1)).ravel(),
+                       [0.0, 0.15, np.pi / 2 + 0.25], atol=1e-15)
+    J = np.array(mod.jacobian_fk())  # params alone: f() is f(None)
+    assert np.array_equal(J, np.array(mod.jacobian_fk(mod.params_vector())))
+    assert np.array_equal(J[2], [-2.5, 2.5])
+    # MX functions too, and symbolic calls with the defaults
+    mx = mod.functions("MX")
+    assert np.array_equal(np.array(mx["fk_local"](u)).ravel(), explicit)
+    X, U = ca.SX.sym("X", 3), ca.SX.sym("U", 2)
+    step = ca.Function("step", [X, U], [mod.euler_step(X, U, 0.1)])
+    assert np.allclose(np.array(step(pose, u)).ravel(), [0.0, 0.15, np.pi / 2 + 0.25],
+                       atol=1e-15)
+
+
+def test_leaving_out_params_where_it_is_ambiguous_says_what_to_write(casadi_of):
+    mod, ack = casadi_of("diffdrive"), casadi_of("ackermann")
+    with pytest.raises(TypeError, match=r"^jacobian_fk\(params, steering\) takes 2 inputs \(None "
+                                        r"only for params\), got 1: pass None as params for the "
+                                        r"defaults, e\.g\. jacobian_fk\(None, steering\); "
+                                        r"params is params_vector\(\{\.\.\.\}\)"):
+        ack.jacobian_fk([0.1])
+    with pytest.raises(TypeError, match=r"^fk_local\(u, params\) takes 2 inputs \(None only for "
+                                        r"params\), got 0: params may be left out; params is "
+                                        r"params_vector\("):
+        mod.fk_local()
+    with pytest.raises(TypeError, match=r"^fk_global\(pose, u, params\) takes 3 inputs .* got 4"):
+        mod.fk_global([0, 0, 0], [1, 2], mod.params_vector(), 1)
+    with pytest.raises(TypeError, match=r"^euler_step\(pose, u, dt, params\) takes 4 inputs "
+                                        r"\(None only for params\), got 3"):
+        mod.euler_step([0, 0, 0], [1, 2], None)  # dt is None
+    # steering with the default parameters: tan(0.2) / W for the yaw rate per wheel speed
+    expected = np.array(ack.jacobian_fk(ack.params_vector(), [0.2]))
+    assert np.array_equal(np.array(ack.jacobian_fk(None, [0.2])), expected)
+    assert np.array_equal(np.array(ack.jacobian_fk(steering=0.2)["Jsharp"]), expected)
+    assert np.allclose(expected[2], np.tan(0.2) / ack.DEFAULT_PARAMS["W"] / 2, rtol=1e-14)
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_defaults_give_the_numbers_of_params_vector_in_every_function(name, casadi_of):
+    mod = casadi_of(name)
+    s = draw_samples(model_of(name), 1, seed=6)[0]
+    p = mod.params_vector()
+    for function in mod.functions().values():
+        names = function.name_in()
+        args = [s.arrays.get(n, 0.1) for n in names]  # dt = 0.1
+        index = names.index("params")
+        given = [p if k == index else a for k, a in enumerate(args)]
+        left = [None if k == index else a for k, a in enumerate(args)]
+        assert np.array_equal(np.array(function(*left)), np.array(function(*given))), \
+            function.name()
 
 
 @pytest.mark.parametrize("name", ["diffdrive", "mecanum", "ackermann", "swerve4"])
