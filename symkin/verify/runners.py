@@ -48,9 +48,18 @@ class NumpyRunner:
         self.module = module
 
     def call(self, spec: FunctionSpec, args: list, params: dict) -> tuple[int, np.ndarray]:
+        import warnings
+
         fn = getattr(self.module, spec.name)
-        return 0, np.asarray(fn(**{a.name: v for a, v in zip(spec.arguments, args)},
-                                params=params), dtype=float)
+        with warnings.catch_warnings():
+            # the check compares the values the module returns: an IK angle beyond a steering
+            # limit (which C refuses, and the check then skips) or a non-finite result (which
+            # fails the check) need no warning on top
+            for category in ("SteeringLimitWarning", "SingularWarning"):
+                if hasattr(self.module, category):
+                    warnings.simplefilter("ignore", getattr(self.module, category))
+            value = fn(**{a.name: v for a, v in zip(spec.arguments, args)}, params=params)
+        return 0, np.asarray(value, dtype=float)
 
 
 class CasadiRunner:
