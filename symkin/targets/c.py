@@ -2,12 +2,15 @@
 only <math.h>), compiling in double or float (``<ROBOT>_REAL``).
 
 Every function returns ``<ROBOT>_OK`` (0) or a negative error code and writes its outputs only
-on success: non-finite results (a singular configuration) give ``<ROBOT>_ERR_SINGULAR``, a
-steering angle beyond a declared steering limit ``<ROBOT>_ERR_STEER_LIMIT``.
+on success. ``<ROBOT>_ERR_STEER_LIMIT``: a steering angle beyond its wheel's declared limit,
+whether the caller gives it (``u``, ``steering``) or the function computes it (IK).
+``<ROBOT>_ERR_SINGULAR``: a result is not finite (a singular configuration, or a NaN or
+infinite input or parameter); every result is tested, and so is every value that divides.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import sympy as sp
@@ -18,9 +21,10 @@ from symkin.printing.cse import LoweredFunction, count_ops
 from symkin.printing.steps import lowered_functions
 from symkin.targets.render import provenance, render_template
 
-__all__ = ["render", "PRECISIONS"]
+__all__ = ["render", "PRECISIONS", "operation_counts"]
 
 PRECISIONS = ("double", "float")
+_CHECKS_PER_LINE = 4  # isfinite() tests per line of the condition
 
 
 @dataclass(frozen=True)
@@ -30,22 +34,36 @@ class _CFunction:
     equation: str
     arguments: list[dict]  # name, size, description, components+units, used
     output: dict  # name, size, description
-    lines: list[str]  # body statements (locals)
+    reads: list[str]  # parameters and argument components as named locals
+    input_checks: list[dict]  # steering inputs with a limit: value, name, limit, degrees
+    lines: list[str]  # the computation (locals)
     outputs: list[tuple[int, str]]  # output index, value
     size: int
     ops: int
     can_fail: str
-    steer_checks: list[dict]  # local holding the angle, limit literal, input name
-    finite_checks: list[str]  # locals and results that can be non-finite (they divide)
+    steer_checks: list[dict]  # computed steering angles with a limit (IK outputs)
+    finite_checks: list[str]  # every non-constant result and every value that divides
+    finite_condition: str  # the finite_checks as one (wrapped) condition
 
 
-def _body(fn: LoweredFunction, printer: CCodePrinter, hoist: set[int]
-          ) -> tuple[list[str], list[tuple[int, str]], int, list[str]]:
+@dataclass(frozen=True)
+class _Body:
+    reads: list[str]
+    lines: list[str]
+    outputs: list[tuple[int, str]]
+    ops: int
+    finite_checks: list[str]
+
+
+def _body(fn: LoweredFunction, printer: CCodePrinter, read: set[sp.Symbol]) -> _Body:
     """Statements, output assignments (index, value), operation count and the values to test
-    with isfinite(); ``hoist``: results that must be locals (steering angles with a limit).
+    with isfinite(); ``read``: argument components to read even if no result needs them
+    (steering inputs with a limit, which are tested).
 
     Matrix-vector products are unrolled (zero entries vanish, unit entries need no product),
-    then definitions nothing reads are dropped (C warns about unused locals).
+    then definitions nothing reads are dropped (C warns about unused locals). Every result
+    that is not a constant is held in a local (a CSE local already, or ``_out<k>``) so that it
+    can be tested before any output is written.
     """
     real = f"{printer.prefix}_REAL"
     defs: list[tuple[sp.Symbol, sp.Expr]] = []
@@ -96,30 +114,33 @@ def _body(fn: LoweredFunction, printer: CCodePrinter, hoist: set[int]
             needed |= expr.free_symbols
     kept.reverse()
 
-    lines = [f"const {real} {s.name} = p->{s.name};" for s in fn.parameters if s in needed]
+    reads = [f"const {real} {s.name} = p->{s.name};" for s in fn.parameters if s in needed]
     if not any(s in needed for s in fn.parameters):
-        lines.append("(void)p;")
+        reads.append("(void)p;")
     for arg in fn.spec.arguments:
-        used = [(i, c) for i, c in enumerate(arg.components) if c in needed]
-        lines += [f"const {real} {c.name} = {arg.name}[{i}];" for i, c in used]
+        used = [(i, c) for i, c in enumerate(arg.components) if c in needed or c in read]
+        reads += [f"const {real} {c.name} = {arg.name}[{i}];" for i, c in used]
         if not used:
-            lines.append(f"(void){arg.name};")
-    # results that must be tested before anything is written (they divide, or are steering
-    # angles with a limit) become locals; every output is written only after the tests
+            reads.append(f"(void){arg.name};")
+    # the values that divide are tested as well as the results: a division by zero that a
+    # later operation hides (atan of an infinity) is still a singular configuration
     checks = [sym.name for sym, expr in kept if _divides(expr)]
     outputs: list[tuple[int, str]] = []
     for k, e in enumerate(results):
-        if _divides(e) or k in hoist:
-            kept.append((sp.Symbol(f"_out{k}", real=True), e))
-            if _divides(e):
-                checks.append(f"_out{k}")
-            outputs.append((k, f"_out{k}"))
-        else:
+        if e.is_number:  # a constant entry (0, 1, ...) is finite
             outputs.append((k, printer.doprint(e)))
-    lines += [f"const {real} {sym.name} = {printer.doprint(expr)};" for sym, expr in kept]
-    ops = sum(count_ops(e) for _, e in kept) + sum(
-        count_ops(e) for k, e in enumerate(results) if not (_divides(e) or k in hoist))
-    return lines, outputs, ops, checks
+            continue
+        if e.is_Symbol:  # a local already
+            name = e.name
+        else:
+            name = f"_out{k}"
+            kept.append((sp.Symbol(name, real=True), e))
+        outputs.append((k, name))
+        if name not in checks:
+            checks.append(name)
+    lines = [f"const {real} {sym.name} = {printer.doprint(expr)};" for sym, expr in kept]
+    ops = sum(count_ops(e) for _, e in kept)
+    return _Body(reads, lines, outputs, ops, checks)
 
 
 def _divides(expr: sp.Expr) -> bool:
@@ -133,20 +154,42 @@ def _divides(expr: sp.Expr) -> bool:
     return False
 
 
+def _condition(checks: list[str], indent: int = 10) -> str:
+    """``isfinite(a) && isfinite(b) && ...``, a few tests per line."""
+    tests = [f"isfinite({v})" for v in checks]
+    chunks = [" && ".join(tests[i:i + _CHECKS_PER_LINE])
+              for i in range(0, len(tests), _CHECKS_PER_LINE)]
+    return ("\n" + " " * indent + "&& ").join(chunks)
+
+
+def _limit(limit: sp.Expr, printer: CCodePrinter) -> tuple[str, str]:
+    """The C literal of a steering limit (rad) and its value in degrees for the comment."""
+    value = sp.Float(limit.evalf(25), 20)
+    return printer.doprint(value), format(math.degrees(float(value)), ".6g")
+
+
 def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]:
     out = []
     limits = {w.steer: w.steer_limit for w in model.robot.steered if w.steer_limit is not None}
     for fn in lowered_functions(model):
         spec = fn.spec
+        input_checks = []
+        for arg in spec.arguments:
+            for c in arg.components:
+                if c in limits:
+                    literal, degrees = _limit(limits[c], printer)
+                    input_checks.append({"value": c.name, "name": c.name, "limit": literal,
+                                         "degrees": degrees})
+        body = _body(fn, printer, {c for arg in spec.arguments for c in arg.components
+                                   if c in limits})
+        values = dict(body.outputs)
         steer_checks = []
         if spec.name in ("ik_local", "ik_global"):
             for k, s in enumerate(model.inputs):
                 if s in limits:
-                    steer_checks.append({"value": f"_out{k}", "name": s.name,
-                                         "limit": printer.doprint(
-                                             sp.Float(limits[s].evalf(25), 20))})
-        hoist = {int(c["value"][4:]) for c in steer_checks}
-        lines, outputs, ops, checked = _body(fn, printer, hoist)
+                    literal, degrees = _limit(limits[s], printer)
+                    steer_checks.append({"value": values[k], "name": s.name, "limit": literal,
+                                         "degrees": degrees})
         arguments = []
         for arg in spec.arguments:
             arguments.append({
@@ -166,8 +209,10 @@ def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]
                     + (", row-major)" if len(spec.output.shape) == 2 else ")"),
                     "components": [f"{c} [{u}]" for c, u in
                                    zip(spec.output.components, spec.output.units)]},
-            lines=lines, outputs=outputs, size=size, ops=ops, can_fail=spec.can_fail,
-            steer_checks=steer_checks, finite_checks=checked,
+            reads=body.reads, input_checks=input_checks, lines=body.lines,
+            outputs=body.outputs, size=size, ops=body.ops, can_fail=spec.can_fail,
+            steer_checks=steer_checks, finite_checks=body.finite_checks,
+            finite_condition=_condition(body.finite_checks),
         ))
     return out
 
@@ -192,6 +237,8 @@ def render(model: KinematicModel, precision: str = "double") -> list[tuple[str, 
         n_inputs=len(model.inputs), n_speeds=len(model.speeds), n_steers=len(model.steers),
         inputs=[f"{s.name} [{u}]" for s, u in zip(model.inputs, model.input_units)],
         total_ops=sum(f.ops for f in functions),
+        steer_limits=[f"{w.steer.name} +-{_limit(w.steer_limit, printer)[1]} deg"
+                      for w in robot.steered if w.steer_limit is not None],
     )]
 
 

@@ -131,7 +131,7 @@ def _runners(model: KinematicModel, targets: list[str], generated: Path | None,
             try:
                 runners.append(CRunner(model, folder / "c", header=header))
             except RuntimeError as exc:  # the header does not compile: every C check fails
-                notices.append(f"c: {str(exc).splitlines()[0]}")
+                notices += [f"c: {line}" for line in CRunner.error_lines(exc)]
                 runners.append(_Broken("c"))
         else:
             raise SymkinError(f"unknown target {target!r} for check "
@@ -149,13 +149,21 @@ class _Broken:
         return -99, np.full(spec.output.shape, np.nan)
 
 
-def _beyond_steering_limit(model: KinematicModel, spec, value: np.ndarray) -> bool:
+def _beyond_steering_limit(model: KinematicModel, spec, value: np.ndarray,
+                           args: list | None = None) -> bool:
+    """Whether the C target must refuse the sample with ERR_STEER_LIMIT: a steering input
+    (``u`` or ``steering`` in ``args``) beyond its wheel's limit, or an IK whose computed
+    angle (in the reference ``value``) is beyond it."""
+    limits = {w.steer: float(w.steer_limit) for w in model.robot.steered
+              if w.steer_limit is not None}
+    for arg, array in zip(spec.arguments, args or []):
+        if any(c in limits and abs(float(v)) > limits[c]
+               for c, v in zip(arg.components, np.ravel(array))):
+            return True
     if not spec.name.startswith("ik"):
         return False
     inputs = list(model.inputs)
-    return any(w.steer_limit is not None
-               and abs(value[inputs.index(w.steer)]) > float(w.steer_limit)
-               for w in model.robot.steered)
+    return any(abs(value[inputs.index(steer)]) > limit for steer, limit in limits.items())
 
 
 def _fixed_admissible_twist(model: KinematicModel, sample) -> np.ndarray | None:
@@ -249,7 +257,7 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
                 for s, ref in zip(draws, refs):
                     status, value = runner.call(spec, call_args(spec, s), s.params)
                     if status == CRunner.ERR_STEER_LIMIT and _beyond_steering_limit(
-                            model, spec, ref):
+                            model, spec, ref, call_args(spec, s)):
                         continue  # the C target refuses it, as it must
                     err = relative_error(value, ref) if status == 0 else float("inf")
                     worst = max(worst, err)

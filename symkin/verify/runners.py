@@ -22,8 +22,8 @@ from symkin.files import write_files
 from symkin.printing.functions import function_specs
 from symkin.printing.spec import FunctionSpec
 
-__all__ = ["load_module", "NumpyRunner", "CasadiRunner", "CRunner", "find_c_compiler",
-           "wrapper_source", "STRICT_C_FLAGS"]
+__all__ = ["load_module", "NumpyRunner", "CasadiRunner", "CRunner", "CCompileError",
+           "find_c_compiler", "wrapper_source", "STRICT_C_FLAGS"]
 
 STRICT_C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wshadow",
                   "-Wconversion"]
@@ -108,10 +108,34 @@ def wrapper_source(model: KinematicModel, prefix: str = "sk_") -> str:
     return "\n".join(lines) + "\n"
 
 
+class CCompileError(RuntimeError):
+    """The C header (with the runner's wrappers) did not compile; ``stderr``: the compiler's."""
+
+    def __init__(self, header: Path, stderr: str):
+        super().__init__(f"compiling {header} failed:\n{stderr}")
+        self.header = header
+        self.stderr = stderr
+
+
 class CRunner:
     """The C header compiled (strict warnings as errors) into a shared library."""
 
     OK, ERR_SINGULAR, ERR_STEER_LIMIT = 0, -1, -2
+    ERROR_LINES = 15  # compiler lines that error_lines shows
+
+    @staticmethod
+    def error_lines(exc: Exception, limit: int | None = None) -> list[str]:
+        """A failed build as notice lines: what failed, then the first ``limit`` lines of the
+        compiler's messages (indented) and how many more there are."""
+        limit = CRunner.ERROR_LINES if limit is None else limit
+        if not isinstance(exc, CCompileError):
+            return str(exc).splitlines()[:1 + limit]
+        messages = [line for line in exc.stderr.splitlines() if line.strip()]
+        lines = [f"compiling {exc.header} failed; the compiler says:"]
+        lines += [f"  {line}" for line in messages[:limit]]
+        if len(messages) > limit:
+            lines.append(f"  ... ({len(messages) - limit} more lines)")
+        return lines
 
     def __init__(self, model: KinematicModel, folder: Path, precision: str = "double",
                  header: Path | None = None, compiler: str | None = None):
@@ -134,7 +158,7 @@ class CRunner:
         result = subprocess.run([compiler, *flags, str(source), "-o", str(lib), "-lm"],
                                 capture_output=True, text=True)
         if result.returncode != 0:
-            raise RuntimeError(f"compiling {header} failed:\n{result.stderr}")
+            raise CCompileError(header, result.stderr)
         self.name = "c" if precision == "double" else "c-float"
         self.model = model
         self.dtype = np.float64 if precision == "double" else np.float32
@@ -153,9 +177,11 @@ class CRunner:
     def _ptr(self, array: np.ndarray):
         return array.ctypes.data_as(ctypes.POINTER(self.real))
 
-    def call(self, spec: FunctionSpec, args: list, params: dict | None
-             ) -> tuple[int, np.ndarray]:
-        out = np.full(int(np.prod(spec.output.shape)), np.nan, dtype=self.dtype)
+    def call(self, spec: FunctionSpec, args: list, params: dict | None,
+             fill: float = np.nan) -> tuple[int, np.ndarray]:
+        """(status, output); the output array starts as ``fill`` (NaN: an output the function
+        did not write fails every comparison)."""
+        out = np.full(int(np.prod(spec.output.shape)), fill, dtype=self.dtype)
         arrays = [np.ascontiguousarray(a, dtype=self.dtype) for a in args]
         status = getattr(self.lib, f"sk_{spec.name}")(
             ctypes.byref(self.params(params)), *[self._ptr(a) for a in arrays], self._ptr(out))

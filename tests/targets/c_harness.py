@@ -13,7 +13,7 @@ from symkin.verify.reference import call_numpy
 from symkin.verify.runners import STRICT_C_FLAGS as STRICT
 from symkin.verify.runners import CRunner
 
-__all__ = ["STRICT", "CLibrary", "write_header", "check_program"]
+__all__ = ["STRICT", "CLibrary", "write_header", "check_program", "beyond_steering_limit"]
 
 
 def write_header(model, folder: Path, precision: str = "double") -> Path:
@@ -29,8 +29,22 @@ class CLibrary(CRunner):
         super().__init__(model, folder, precision, header=header)
         self.specs = {s.name: s for s in function_specs(model)}
 
-    def call(self, name, *args, params=None):  # type: ignore[override]
-        return super().call(self.specs[name], list(args), params)
+    def call(self, name, *args, params=None, fill=np.nan):  # type: ignore[override]
+        return super().call(self.specs[name], list(args), params, fill)
+
+
+def beyond_steering_limit(model, spec, args, expected) -> bool:
+    """Whether the C function must return ERR_STEER_LIMIT: a steering input (``u`` or
+    ``steering``) beyond its wheel's limit, or an IK whose angle (``expected``) is beyond it."""
+    limits = {w.steer: float(w.steer_limit) for w in model.robot.steered
+              if w.steer_limit is not None}
+    for arg, values in zip(spec.arguments, args):
+        if any(c in limits and abs(float(v)) > limits[c]
+               for c, v in zip(arg.components, np.ravel(values))):
+            return True
+    inputs = list(model.inputs)
+    return spec.name.startswith("ik") and any(
+        abs(float(np.ravel(expected)[inputs.index(s)])) > limit for s, limit in limits.items())
 
 
 def _c_array(values) -> str:
@@ -40,7 +54,7 @@ def _c_array(values) -> str:
 def check_program(model, numpy_module, samples, tolerance: float) -> str:
     """A C program that calls every function on ``samples`` and compares each output with the
     NumPy module's value (embedded as literals); prints one line and exits with the number of
-    mismatches. Samples whose IK exceeds a steering limit expect the error code."""
+    mismatches. Samples beyond a steering limit (given or computed) expect the error code."""
     name = model.robot.name
     prefix = name.upper()
     real = f"{prefix}_REAL"
@@ -52,10 +66,7 @@ def check_program(model, numpy_module, samples, tolerance: float) -> str:
         for spec in function_specs(model):
             args = [np.asarray(a, float) for a in (s.arrays[a.name] for a in spec.arguments)]
             expected = np.ravel(call_numpy(getattr(numpy_module, spec.name), spec, args, params))
-            limit_hit = spec.name.startswith("ik") and any(
-                w.steer_limit is not None
-                and abs(expected[list(model.inputs).index(w.steer)]) > float(w.steer_limit)
-                for w in model.robot.steered)
+            limit_hit = beyond_steering_limit(model, spec, args, expected)
             decl = []
             for i, a in enumerate(args):
                 decl.append(f"static const {real} a{k}_{spec.name}_{i}[] = {_c_array(a)};")
