@@ -186,39 +186,57 @@ def _fixed_admissible_twist(model: KinematicModel, sample) -> np.ndarray | None:
     return sample.arrays["twist"][: len(basis)] @ basis
 
 
+def _condition(mod, params: dict, steering: np.ndarray | None) -> float:
+    """kappa = |J|_2 |J#|_2 at a configuration: how much a composition of IK and FK (or of
+    J and J#) can amplify rounding. 1 for a well-proportioned robot; large where a driven
+    wheel barely moves for some motion (its contact point near the centre of rotation)."""
+    margs = {"steering": steering} if steering is not None else {}
+    J, Js = mod.jacobian_ik(params=params, **margs), mod.jacobian_fk(params=params, **margs)
+    return max(1.0, float(np.linalg.norm(J, 2) * np.linalg.norm(Js, 2)))
+
+
 def _identities(model: KinematicModel, mod, samples: list) -> list[CheckRow]:
+    """The model's identities on the NumPy module. Their tolerance is TOLERANCE times the
+    sample's condition kappa (see ``_condition``): the rounding error such a composition can
+    honestly have; the finite differences have FD_TOLERANCE."""
     steered = bool(model.steers)
     n_drv = len(model.speeds)
-    worst: dict[str, float] = {}
+    worst: dict[str, tuple[float, float]] = {}  # name -> (error, tolerance) at the worst sample
 
-    def record(name: str, err: float) -> None:
+    def record(name: str, err: float, tolerance: float) -> None:
         err = err if np.isfinite(err) else float("inf")
-        worst[name] = max(worst.get(name, 0.0), err)
+        old = worst.get(name)
+        if old is None or err / tolerance > old[0] / old[1]:
+            worst[name] = (err, tolerance)
 
     for s in samples:
         p, a = s.params, s.arrays
         margs = {"steering": a["steering"]} if steered else {}
         J, Js = mod.jacobian_ik(params=p, **margs), mod.jacobian_fk(params=p, **margs)
+        kappa = _condition(mod, p, a["steering"] if steered else None)
         if model.sigma is not None and not steered:
-            sigma = np.array(model.sigma.tolist(), dtype=float)
-            record("J# J Sigma = Sigma", relative_error(Js @ J @ sigma, sigma))
+            values = {q.symbol: p[q.name] for q in model.robot.parameters}
+            sigma = np.array(model.sigma.xreplace(values).evalf(20).tolist(), dtype=float)
+            record("J# J Sigma = Sigma", relative_error(Js @ J @ sigma, sigma),
+                   TOLERANCE * kappa)
             if n_drv == sigma.shape[1]:
-                record("J J# = I", relative_error(J @ Js, np.eye(n_drv)))
+                record("J J# = I", relative_error(J @ Js, np.eye(n_drv)), TOLERANCE * kappa)
         # FK o IK on admissible twists: those FK produces, or (independently steered wheels
         # over-constraining the body) those the fixed wheels allow, for which IK steers the
         # other wheels consistently
         twist = mod.fk_local(a["u"], p) if model.sigma is not None else \
             _fixed_admissible_twist(model, s)
         if twist is not None:
+            u = mod.ik_local(twist, p)
+            kappa_ik = _condition(mod, p, u[n_drv:] if steered else None)
             record("FK(IK(xi)) = xi, xi admissible",
-                   relative_error(mod.fk_local(mod.ik_local(twist, p), p), twist))
-        if twist is not None:
+                   relative_error(mod.fk_local(u, p), twist), TOLERANCE * kappa_ik)
             c, si = np.cos(a["pose"][2]), np.sin(a["pose"][2])
             qdot = np.array([c * twist[0] - si * twist[1], si * twist[0] + c * twist[1],
                              twist[2]])
             record("FK_global(IK_global(q_dot)) = q_dot",
                    relative_error(mod.fk_global(a["pose"], mod.ik_global(a["pose"], qdot, p),
-                                                p), qdot))
+                                                p), qdot), TOLERANCE * kappa_ik)
         for name, fn, index in (("dfdq", mod.dfdq, 0), ("dfdu", mod.dfdu, 1)):
             base = [a["pose"], a["u"]]
             h = 1e-6
@@ -229,9 +247,9 @@ def _identities(model: KinematicModel, mod, samples: list) -> list[CheckRow]:
                 minus[index][k] -= h
                 cols.append((mod.fk_global(*plus, p) - mod.fk_global(*minus, p)) / (2 * h))
             record(f"{name} = finite differences of f",
-                   relative_error(fn(a["pose"], a["u"], p), np.stack(cols, axis=-1)))
-    return [CheckRow(name, "numpy", err, FD_TOLERANCE if "finite" in name else TOLERANCE)
-            for name, err in worst.items()]
+                   relative_error(fn(a["pose"], a["u"], p), np.stack(cols, axis=-1)),
+                   FD_TOLERANCE)
+    return [CheckRow(name, "numpy", err, tolerance) for name, (err, tolerance) in worst.items()]
 
 
 def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
@@ -288,6 +306,9 @@ def format_table(model: KinematicModel, rows: list[CheckRow]) -> str:
             tolerance = r.tolerance
             line += f"  {r.error:>10.2e} {'ok' if r.passed else 'FAIL':>5}"
         lines.append(line + f"  {tolerance:9.0e}")
+    if any(r.target == "numpy" and "=" in r.check and "finite" not in r.check for r in rows):
+        lines.append("  (identities: tolerance 1e-12 x kappa, kappa = |J|_2 |J#|_2 at the "
+                     "worst sample)")
     failed = [r for r in rows if not r.passed]
     lines.append(f"  all {len(rows)} checks pass" if not failed else
                  "  {} of {} checks FAIL: {}".format(

@@ -1,0 +1,91 @@
+"""The corpus of bad descriptions and options (tests/corpus/): every case is refused by the CLI
+with exit code 2 and one line naming the file and the field, no traceback, nothing written to
+--out, no temporary file left anywhere, within 5 s.
+
+Each ``corpus/bad/*.toml`` starts with ``# refuse: <field> | <fragment of the message>``;
+``corpus/bad_options.txt`` has one case per line: ``<arguments> :: <fragment>``.
+"""
+
+from __future__ import annotations
+
+import shlex
+import tempfile
+import time
+from pathlib import Path
+
+import pytest
+
+from symkin.cli import main
+from tests.conftest import ROOT
+
+CORPUS = ROOT / "tests" / "corpus"
+BAD = sorted((CORPUS / "bad").glob("*.toml"))
+
+
+def _expectation(path: Path) -> tuple[str, str]:
+    first = path.read_text(encoding="utf-8").splitlines()[0]
+    assert first.startswith("# refuse: "), f"{path.name}: first line must say what is refused"
+    field, fragment = first.removeprefix("# refuse: ").split(" | ")
+    return field, fragment
+
+
+def _options() -> list[tuple[str, str]]:
+    cases = []
+    for line in (CORPUS / "bad_options.txt").read_text(encoding="utf-8").splitlines():
+        if line.strip() and not line.startswith("#"):
+            args, fragment = line.split(" :: ")
+            cases.append((args, fragment))
+    return cases
+
+
+@pytest.fixture
+def sandbox(tmp_path, monkeypatch):
+    """An output folder and a private temporary folder (to see anything left behind)."""
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    monkeypatch.setenv("TMPDIR", str(tmp))
+    monkeypatch.setattr(tempfile, "tempdir", None)
+    out = tmp_path / "out"
+    yield out, tmp
+    assert not any(tmp.iterdir()), f"left in TMPDIR: {sorted(p.name for p in tmp.iterdir())}"
+
+
+def _refused(capsys, argv: list[str]) -> str:
+    start = time.perf_counter()
+    code = main(argv)
+    elapsed = time.perf_counter() - start
+    out, err = capsys.readouterr()
+    assert code == 2, f"exit {code} for {argv}: {err or out}"
+    lines = [line for line in err.splitlines() if not line.startswith(("deriving", "  "))]
+    assert len(lines) == 1 and lines[0].startswith("symkin: error: "), err
+    assert "Traceback" not in err
+    assert elapsed < 5.0, f"{argv}: {elapsed:.1f} s"
+    return lines[0]
+
+
+@pytest.mark.parametrize("path", BAD, ids=[p.stem for p in BAD])
+@pytest.mark.parametrize("command", ["derive", "check", "show"])
+def test_bad_description_is_refused_by_every_command(path, command, capsys, sandbox):
+    out, _ = sandbox
+    field, fragment = _expectation(path)
+    argv = [command, str(path)] + (["--emit", "all", "--out", str(out)] if command == "derive"
+                                   else [])
+    line = _refused(capsys, argv)
+    assert line.startswith(f"symkin: error: {path}: {field}: "), line
+    assert fragment in line, line
+    assert not out.exists(), "a refused description must write nothing"
+
+
+@pytest.mark.parametrize(("args", "fragment"), _options())
+def test_bad_option_is_refused(args, fragment, capsys, sandbox, monkeypatch):
+    out, _ = sandbox
+    monkeypatch.chdir(out.parent)
+    argv = [a.replace("{out}", str(out)) for a in shlex.split(args)]
+    line = _refused(capsys, argv)
+    assert fragment in line, line
+    assert not out.exists() or not any(out.rglob("*.*")), "a refused option must write nothing"
+
+
+def test_every_issue_case_is_in_the_corpus():
+    names = {p.stem for p in BAD}
+    assert len(names) >= 25 and len(_options()) >= 10

@@ -1,0 +1,294 @@
+"""Property-based fuzzing of robot descriptions (Hypothesis).
+
+The property (issue 8): every description is either refused with one line (a SymkinError,
+which the CLI prints and exits 2 with), or it produces outputs that import, compile strictly
+and pass ``symkin check``. Never another exception, a hang, or a broken output.
+
+Two properties, so that CI runs a few thousand examples within its time budget:
+
+* ``test_any_document_is_refused_or_derives``: hostile documents (random structure, names,
+  expression text, huge and tiny numbers, wrong types): loading and deriving either raises
+  SymkinError with one line or gives a model with a finite nominal J# (thousands of examples,
+  milliseconds each);
+* ``test_any_robot_is_refused_or_passes_check``: plausible robots (2-6 wheels of every type,
+  positions polar or Cartesian, expressions over parameters, misalignments, roller angles,
+  steering limits): refused, or rendered to NumPy, CasADi, C and LaTeX, the C compiled with
+  the strict flags (C99 double, float with -Wdouble-promotion, C++17), and every function of
+  every target checked against the 30-digit model.
+
+``SYMKIN_FUZZ_EXAMPLES`` scales both (default: 2000 and 300).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
+
+from symkin import SymkinError, derive, load_robot
+from symkin.description import parse_robot
+from symkin.files import write_files
+from symkin.targets import render_targets
+from symkin.verify.check import run_check
+from symkin.verify.runners import STRICT_C_FLAGS, find_c_compiler, load_module
+
+SCALE = float(os.environ.get("SYMKIN_FUZZ_EXAMPLES", "1"))
+DOCUMENTS = max(20, int(2000 * SCALE))
+ROBOTS = max(10, int(300 * SCALE))
+
+PARAM_NAMES = ["r", "L", "W", "a", "b", "d", "track", "r2", "off", "x0"]
+BAD_NAMES = ["M_E", "np", "class", "len", "FUZZ_OK", "fuzz_ik_local", "_x", "delta_w1", "2x",
+             "sym", "M_PI_2", "HUGE"]
+WHEEL_NAMES = ["w1", "w2", "w3", "w4", "w5", "w6", "left", "right", "front", "fl", "fr"]
+BAD_WHEEL_NAMES = ["for", "M_PI", "r", "", "a b"]
+
+
+def _number() -> st.SearchStrategy:
+    return st.one_of(
+        st.floats(-2, 2, allow_nan=False), st.floats(0.01, 1.0),
+        st.integers(-3, 3),
+        st.sampled_from([0, 1e-31, 1e30, 1e31, 1e300, -1e300, 1e-300, float("inf"),
+                         float("nan"), 1e-9, 1e9]),
+    )
+
+
+def _expression(names: list[str]) -> st.SearchStrategy:
+    atoms = st.one_of(
+        st.sampled_from(["pi", "pi/2", "-pi/2", "pi/4", "2*pi/3", "0", "1", "0.5deg", "30deg",
+                         "100deg", "1e300", "1e-300^2", "sqrt(-1)", "atan2(0, 0)"]),
+        st.floats(-3, 3, allow_nan=False).map(lambda v: f"{v:.6g}"),
+        *([st.sampled_from(names)] if names else []),
+    )
+    return st.recursive(
+        atoms,
+        lambda inner: st.one_of(
+            st.tuples(inner, st.sampled_from("+-*/^"), inner).map(
+                lambda t: f"({t[0]} {t[1]} {t[2]})"),
+            st.tuples(st.sampled_from(["sin", "cos", "tan", "sqrt"]), inner).map(
+                lambda t: f"{t[0]}({t[1]})"),
+            st.tuples(inner, inner).map(lambda t: f"atan2({t[0]}, {t[1]})"),
+            inner.map(lambda e: f"-{e}"),
+        ),
+        max_leaves=6,
+    )
+
+
+_TEXT = st.text(alphabet=st.characters(codec="utf-8", exclude_categories=("Cs",)),
+                max_size=12)
+_JUNK = st.one_of(st.none(), st.booleans(), _TEXT, st.lists(st.integers(), max_size=2),
+                  st.dictionaries(st.sampled_from(["a", "value"]), st.integers(), max_size=2))
+
+
+def _mostly(valid: st.SearchStrategy, other: st.SearchStrategy) -> st.SearchStrategy:
+    """``valid`` nine times in ten, or more (Hypothesis favours small integers: the rare
+    branch is the largest), so that most documents get past their first fields."""
+    return st.integers(0, 9).flatmap(lambda k: valid if k < 9 else other)
+
+
+@st.composite
+def documents(draw) -> dict:
+    """A TOML document as parsed: every field valid nine times in ten, else hostile (a bad
+    name, an expression with huge, tiny, complex or undefined values, a wrong type); half of
+    the documents are hostile only in their values (expressions and numbers)."""
+    hostile = draw(st.booleans())
+
+    def rare(n: int) -> bool:
+        return hostile and draw(st.integers(0, n)) == n
+
+    def maybe(valid: st.SearchStrategy, other: st.SearchStrategy) -> st.SearchStrategy:
+        return _mostly(valid, other) if hostile else valid
+
+    names = draw(st.lists(maybe(st.sampled_from(PARAM_NAMES), st.sampled_from(BAD_NAMES)),
+                          unique=True, max_size=4))
+    good = [n for n in names if n in PARAM_NAMES]
+    parameters = {}
+    for name in names:
+        spec = {"value": draw(maybe(st.floats(0.01, 1.0), st.one_of(_number(),
+                                                                        _expression([])))),
+                "unit": draw(maybe(st.just("m"), st.sampled_from(["rad", "1", "mm", "kg",
+                                                                    "m x%"])))}
+        if rare(9):
+            spec["positive"] = draw(st.one_of(st.booleans(), _JUNK))
+        if rare(9):
+            spec[draw(st.sampled_from(["latex", "description", "bogus"]))] = draw(_TEXT)
+        parameters[name] = spec
+    simple = st.sampled_from(good + ["0.05", "0.3", "pi/2", "-pi/4", "0"])
+    value = maybe(simple, st.one_of(_expression(good), _number(), _JUNK))
+    wheels = []
+    for _ in range(draw(st.integers(1, 5))):
+        kind = draw(maybe(st.sampled_from(["fixed", "steered", "castor", "swedish"]),
+                            st.just("wheelie")))
+        wheel = {"name": draw(maybe(st.sampled_from(WHEEL_NAMES),
+                                      st.one_of(st.sampled_from(BAD_WHEEL_NAMES), _TEXT))),
+                 "type": kind,
+                 "radius": draw(maybe(st.sampled_from(good + ["0.05"]), value)),
+                 "beta": draw(value),
+                 "driven": draw(maybe(st.just(kind != "castor"), _JUNK))}
+        if draw(st.booleans()):
+            wheel.update(alpha=draw(value), l=draw(value))
+        else:
+            wheel.update(x=draw(value), y=draw(value))
+        if kind == "swedish":
+            wheel["gamma"] = draw(maybe(st.sampled_from(["0", "pi/4", "-30deg"]), value))
+        if kind == "castor":
+            wheel["offset"] = draw(value)
+        for key in ("delta", "steer_limit", "steer_input", "label", "gamma", "offset"):
+            if key not in wheel and rare(9):
+                wheel[key] = draw(st.one_of(value, _JUNK))
+        if rare(19):
+            del wheel[draw(st.sampled_from(sorted(wheel)))]
+        wheels.append(wheel)
+    doc: dict = {"robot": {"name": draw(maybe(st.just("fuzz"), _TEXT))}}
+    if rare(4):
+        doc["robot"][draw(st.sampled_from(["title", "summary", "forward", "extra"]))] = draw(
+            st.one_of(_TEXT, st.sampled_from(["mean", "least-squares"])))
+    doc["parameters"] = parameters
+    doc["wheels"] = wheels
+    for table in ("physics", "calibration"):
+        if rare(4):
+            doc[table] = {draw(st.sampled_from(["mass", "friction", "source", "r", "L"])):
+                          draw(st.one_of(_number(), value, _JUNK))}
+    if rare(29):
+        doc[draw(st.sampled_from(["robot", "wheels", "parameters"]))] = draw(_JUNK)
+    return doc
+
+
+@settings(max_examples=DOCUMENTS, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(documents())
+def test_any_document_is_refused_or_derives(doc):
+    try:
+        robot = parse_robot(doc, "fuzz.toml")
+        model = derive(robot)
+    except SymkinError as exc:
+        message = str(exc)
+        assert "\n" not in message and message.startswith("fuzz.toml")
+        event("refused: " + message.split(": ")[1].split("(")[0].split(".")[0].strip())
+        return
+    event("derived")
+    values = dict(robot.nominal())
+    values.update({s: 0.1 for s in model.steers})
+    jsharp = np.array(model.jsharp.evaluate(values, 20).tolist(), dtype=float)
+    assert np.all(np.isfinite(jsharp))
+
+
+# -- plausible robots, end to end -------------------------------------------------------------
+
+def _angle(draw) -> str:
+    return draw(st.one_of(
+        st.sampled_from(["0", "pi/2", "-pi/2", "pi", "pi/4", "-pi/4", "2*pi/3", "4*pi/3",
+                         "pi/2 - atan2(W, L)", "100deg", "230deg"]),
+        st.floats(-3.2, 3.2, allow_nan=False).map(lambda v: f"{v:.5g}"),
+    ))
+
+
+@st.composite
+def robots(draw) -> dict:
+    parameters = {
+        "r": {"value": draw(st.sampled_from([0.05, 0.1, 0.0895, 0.2])), "unit": "m"},
+        "L": {"value": draw(st.floats(0.05, 1.0)), "unit": "m"},
+        "W": {"value": draw(st.floats(0.05, 1.0)), "unit": "m"},
+    }
+    extra = draw(st.sampled_from(["", "M_E2", "E", "PI", "track", "x0"]))
+    if extra:
+        parameters[extra] = {"value": draw(st.floats(0.1, 2.0)), "unit": "1"}
+    n = draw(st.integers(2, 6))
+    wheels = []
+    kinds = draw(st.lists(st.sampled_from(["fixed", "steered", "castor", "swedish"]),
+                          min_size=n, max_size=n))
+    for i, kind in enumerate(kinds):
+        wheel: dict = {"name": f"w{i + 1}", "type": kind,
+                       "radius": draw(st.sampled_from(["r", "r*1.1", "0.05", "r - 0.01"])),
+                       "beta": _angle(draw),
+                       "driven": kind != "castor" and draw(st.booleans())}
+        if draw(st.booleans()):
+            wheel["alpha"] = _angle(draw)
+            wheel["l"] = draw(st.sampled_from(["L", "W", "L/2", "sqrt(L^2 + W^2)", "0", "0.3"]))
+        else:
+            wheel["x"] = draw(st.sampled_from(["L", "-L", "0", "W/2", "0.1"]))
+            wheel["y"] = draw(st.sampled_from(["W", "-W", "0", "L/2", "-0.2"]))
+        if kind == "swedish":
+            wheel["gamma"] = draw(st.sampled_from(["0", "pi/4", "-pi/4", "30deg", "80deg",
+                                                   "-89.95deg"]))
+        if kind == "castor":
+            wheel["offset"] = draw(st.sampled_from(["0.02", "-0.03", "L/10"]))
+        if kind == "steered" and draw(st.booleans()):
+            wheel["steer_limit"] = draw(st.sampled_from(["40deg", "80deg", "10deg"]))
+        if draw(st.booleans()):
+            wheel["delta"] = draw(st.sampled_from(["0.5deg", "-2deg", "pi/360", "0"]))
+        wheels.append(wheel)
+    if not any(w["driven"] for w in wheels):
+        wheels[0]["driven"] = wheels[0]["type"] != "castor"
+    robot = {"name": "fuzz", "title": draw(st.sampled_from(["Fuzzed robot", "Bürger’s bot"]))}
+    if draw(st.integers(0, 4)) == 4:
+        robot["forward"] = "mean"
+    return {"robot": robot, "parameters": parameters, "wheels": wheels}
+
+
+def _toml_value(value: object) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int | float):
+        return repr(value)
+    text = str(value).replace("\\", "\\\\").replace('"', '\\"')
+    return f'"{text}"'
+
+
+def to_toml(doc: dict) -> str:
+    """The document as TOML text (tables of scalars, parameter tables, [[wheels]])."""
+    lines = ["[robot]"] + [f"{k} = {_toml_value(v)}" for k, v in doc["robot"].items()]
+    for name, spec in doc["parameters"].items():
+        lines += ["", f"[parameters.{name}]"] + [f"{k} = {_toml_value(v)}"
+                                                  for k, v in spec.items()]
+    for wheel in doc["wheels"]:
+        lines += ["", "[[wheels]]"] + [f"{k} = {_toml_value(v)}" for k, v in wheel.items()]
+    return "\n".join(lines) + "\n"
+
+
+def _compile(header: Path, lang: str, real: str) -> None:
+    compiler = "g++" if lang == "c++" else find_c_compiler()
+    flags = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wshadow"] \
+        if lang == "c++" else [*STRICT_C_FLAGS] + (["-Wdouble-promotion"] if real == "float"
+                                                   else [])
+    result = subprocess.run(
+        [compiler, *flags, f"-DFUZZ_REAL={real}", "-fsyntax-only", "-x", lang, str(header)],
+        capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr[:3000]
+
+
+@settings(max_examples=ROBOTS, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(robots())
+def test_any_robot_is_refused_or_passes_check(doc):
+    if find_c_compiler() is None or subprocess.run(["which", "g++"],
+                                                   capture_output=True).returncode:
+        pytest.skip("needs gcc and g++")
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        path = folder / "fuzz.toml"
+        path.write_text(to_toml(doc), encoding="utf-8")
+        try:
+            model = derive(load_robot(path))
+        except SymkinError as exc:
+            assert "\n" not in str(exc) and str(exc).startswith(str(path))
+            event("refused: " + str(exc).split(": ")[1].split("[")[0].split(".")[0])
+            return
+        event("checked")
+        files = render_targets(model, ["numpy", "casadi", "c", "latex"])
+        write_files(folder, files)
+        for module in ("fuzz_numpy.py", "fuzz_casadi.py"):
+            load_module(folder / module)
+        header = folder / "fuzz.h"
+        for lang, real in (("c", "double"), ("c", "float"), ("c++", "double")):
+            _compile(header, lang, real)
+        notices: list[str] = []
+        rows = run_check(model, samples=3, seed=1, targets=["numpy", "casadi", "c"],
+                         notices=notices)
+        failed = [f"{r.check} ({r.target}): {r.error:.2e}" for r in rows if not r.passed]
+        assert not failed, f"{failed} {notices}"

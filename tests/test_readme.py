@@ -1,0 +1,227 @@
+"""Every example in README.md runs verbatim, as a new user would paste it.
+
+The fenced blocks are extracted in order and run in one scratch folder (so a later block may
+use what an earlier one wrote, as a reader would):
+
+* ``toml``: written to ``<robot name>.toml``, then derived to every target and checked;
+* ``console``: each ``$ command`` (``\\`` continues a line) runs in a shell with the project's
+  ``symkin`` on PATH; the lines below it are its expected output, compared in order
+  (``...`` stands for any lines; timings ``0.38 s`` match any time);
+* ``python``: executed; a comment line that follows an expression (or ends its line) and looks
+  like a value (``# array([...])``, ``# (1000, 3)``) is that expression's expected ``repr``;
+* ``c``: wrapped in ``main`` and compiled strictly against the generated header, then run;
+* ``sh``: the README's two commands; ``make demo`` runs with its output in the scratch folder
+  (``make test`` is this test suite itself);
+* ``text``: illustrations (the layout), not run.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tests.conftest import ROOT, require_tool
+
+README = ROOT / "README.md"
+FENCE = re.compile(r"^```(\w+)\n(.*?)^```", re.S | re.M)
+TIMING = re.compile(r"\d+\.\d+ s\b")
+VALUE_COMMENT = re.compile(r"^\s*#\s*((?:array\(|\(|\[|-?[0-9]).*?)(?:\s{2,}.*)?$")
+
+
+def blocks(lang: str) -> list[tuple[int, str]]:
+    text = README.read_text(encoding="utf-8")
+    return [(text[:m.start()].count("\n") + 1, m.group(2)) for m in FENCE.finditer(text)
+            if m.group(1) == lang]
+
+
+@pytest.fixture(scope="module")
+def scratch(tmp_path_factory) -> Path:
+    """The folder a reader works in: the README's robot descriptions are written there."""
+    folder = tmp_path_factory.mktemp("readme")
+    for _, block in blocks("toml"):
+        name = re.search(r'^name = "(\w+)"', block, re.M).group(1)
+        (folder / f"{name}.toml").write_text(block, encoding="utf-8")
+    return folder
+
+
+def _environment() -> dict[str, str]:
+    env = dict(os.environ)
+    env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env['PATH']}"
+    env["MPLBACKEND"] = "Agg"
+    return env
+
+
+def _commands(block: str) -> list[tuple[str, list[str]]]:
+    """[(command, expected output lines)] of a console block."""
+    out: list[tuple[str, list[str]]] = []
+    lines = block.splitlines()
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        if not line.startswith("$ "):
+            i += 1
+            continue
+        command = line[2:]
+        while command.endswith("\\"):
+            i += 1
+            command = command[:-1] + " " + lines[i].strip()
+        i += 1
+        expected = []
+        while i < len(lines) and not lines[i].startswith("$ "):
+            expected.append(lines[i])
+            i += 1
+        out.append((command, expected))
+    return out
+
+
+def _line_pattern(line: str) -> str:
+    parts = re.split(r"(\.\.\.|\d+\.\d+ s\b)", line.rstrip())
+    return "".join(".*" if p == "..." else r"[0-9.]+ s" if TIMING.fullmatch(p) else re.escape(p)
+                   for p in parts)
+
+
+def _matches(expected: list[str], actual: list[str]) -> bool:
+    """Expected lines appear in order in actual; a line '...' skips any lines, '...' inside a
+    line matches anything, and timings match any time."""
+    pos, skip = 0, False
+    for line in expected:
+        if line.strip() == "...":
+            skip = True
+            continue
+        pattern = _line_pattern(line)
+        while pos < len(actual) and not re.fullmatch(pattern, actual[pos].rstrip()):
+            if not skip:
+                return False
+            pos += 1
+        if pos == len(actual):
+            return False
+        pos, skip = pos + 1, False
+    return True
+
+
+CONSOLE = [(line, command, expected) for line, block in blocks("console")
+           for command, expected in _commands(block)]
+
+
+@pytest.mark.parametrize(("line", "command", "expected"), CONSOLE,
+                         ids=[f"line{line}-{c.split()[1]}" for line, c, _ in CONSOLE])
+def test_console_example(line, command, expected, scratch):
+    result = subprocess.run(command, shell=True, cwd=scratch, env=_environment(),
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, f"README line {line}: {command}\n{result.stderr}"
+    actual = (result.stderr + result.stdout).splitlines()
+    ordered = result.stdout.splitlines()
+    assert _matches(expected, ordered) or _matches(expected, actual), (
+        f"README line {line}: {command}\nexpected:\n" + "\n".join(expected)
+        + "\ngot:\n" + result.stderr + result.stdout)
+
+
+def _value(comment: str) -> str | None:
+    """The value literal a comment shows (``array([...])`` or a tuple), without trailing
+    commentary; None if it shows none."""
+    text = comment.strip()
+    if not text.startswith(("array(", "(")):
+        return None
+    depth = 0
+    for i, c in enumerate(text):
+        depth += {"(": 1, "[": 1, ")": -1, "]": -1}.get(c, 0)
+        if depth == 0 and c in ")]":
+            literal = text[:i + 1]
+            return literal if re.fullmatch(r"[array(\[\]\d.,\se+-]*\)", literal) else None
+    return None
+
+
+def _instrumented(block: str) -> str:
+    """The block with every expected-value comment turned into a check: ``expr  # (1000, 3)``,
+    or a comment line ``# array([...])`` after an expression or an assignment."""
+    lines = block.splitlines()
+    out = []
+    for i, line in enumerate(lines):
+        code, _, comment = line.partition("  #")
+        following = lines[i + 1] if i + 1 < len(lines) else ""
+        expected = _value(comment) or (_value(following[1:]) if following.startswith("#")
+                                       else None)
+        if expected is None or line.startswith((" ", "#")) or not code.strip():
+            out.append(line)
+            continue
+        assignment = re.match(r"^(\w+) = ", code)
+        if assignment:
+            out += [line, f"_expect({assignment.group(1)}, {expected!r})"]
+        else:
+            out.append(f"_expect({code.strip()}, {expected!r})")
+    return "\n".join(out) + "\n"
+
+
+def _expect(value, text: str) -> None:
+    expected = eval(text, {"array": np.array})  # noqa: S307 - our own README's literal
+    np.testing.assert_allclose(np.asarray(value, dtype=float),
+                               np.asarray(expected, dtype=float), rtol=0, atol=1e-7)
+
+
+PYTHON = blocks("python")
+
+
+@pytest.mark.parametrize(("line", "block"), PYTHON, ids=[f"line{n}" for n, _ in PYTHON])
+def test_python_example(line, block, scratch, monkeypatch):
+    monkeypatch.chdir(scratch)
+    for folder in sorted((ROOT / "generated").iterdir()):
+        monkeypatch.syspath_prepend(str(folder))
+    code = compile(_instrumented(block), f"README.md:{line}", "exec")
+    exec(code, {"_expect": _expect, "__name__": "__readme__"})  # noqa: S102
+
+
+def test_python_examples_check_their_printed_values():
+    assert sum(_instrumented(b).count("_expect(") for _, b in PYTHON) >= 3
+
+
+C_BLOCKS = blocks("c")
+
+
+@pytest.mark.parametrize(("line", "block"), C_BLOCKS, ids=[f"line{n}" for n, _ in C_BLOCKS])
+def test_c_example(line, block, tmp_path):
+    gcc = require_tool("gcc")
+    include, body = block.split("\n", 1)
+    robot = re.search(r'#include "(\w+)\.h"', include).group(1)
+    source = tmp_path / "example.c"
+    source.write_text(f"{include}\nint main(void) {{\n{body}    return 0;\n}}\n")
+    for real in ("double", "float"):
+        exe = tmp_path / f"example_{real}"
+        result = subprocess.run(
+            [gcc, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wdouble-promotion",
+             f"-D{robot.upper()}_REAL={real}", f"-I{ROOT / 'generated' / robot}", str(source),
+             "-o", str(exe), "-lm"], capture_output=True, text=True)
+        assert result.returncode == 0, result.stderr
+        assert subprocess.run([str(exe)], timeout=30).returncode == 0
+
+
+def test_toml_examples_derive_and_check(scratch, tmp_path):
+    env = _environment()
+    for path in sorted(scratch.glob("*.toml")):
+        for argv in (["derive", str(path), "--out", str(tmp_path)],
+                     ["check", str(path), "--generated", str(tmp_path)]):
+            result = subprocess.run([sys.executable, "-m", "symkin", *argv], env=env,
+                                    capture_output=True, text=True, timeout=600)
+            assert result.returncode == 0, result.stderr + result.stdout
+
+
+def test_the_readme_starts_with_the_two_commands_and_make_demo_runs(tmp_path):
+    (line, block), = blocks("sh")
+    commands = [c.split("#")[0].strip() for c in block.splitlines()]
+    assert commands == ["make demo", "make test"]
+    make = require_tool("make")
+    if shutil.which("pdflatex") is None:
+        require_tool("pdflatex")
+    result = subprocess.run([make, "--no-print-directory", "demo", f"DEMO_OUT={tmp_path}",
+                             f"PY={sys.executable}", f"VENV={Path(sys.executable).parent.parent}"],
+                            cwd=ROOT, capture_output=True, text=True, timeout=1200,
+                            env=_environment())
+    assert result.returncode == 0, result.stderr[-3000:] + result.stdout[-3000:]
+    assert result.stdout.count("all ") >= 7  # one "all N checks pass" per preset
+    assert len(list(tmp_path.glob("*/*.pdf"))) == 7
