@@ -153,7 +153,8 @@ def write_set(files: Sequence[tuple[Path, str | bytes]]) -> list[Path]:
                     try:
                         if path.exists():
                             backups[path] = _backup(path)
-                        os.replace(temporaries.pop(path), path)
+                        os.replace(temporaries[path], path)
+                        del temporaries[path]
                     except OSError as exc:
                         raise type(exc)(exc.errno, exc.strerror, str(path)) from None
                     committed.append(path)

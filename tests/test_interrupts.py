@@ -1,6 +1,7 @@
-"""SIGINT and SIGTERM during ``symkin simulate --csv --plot`` and ``symkin paper --out``: the
-exit code says so (130, 143), and what is left is either nothing or the complete set, never a
-temporary file (in the output folder or in $TMPDIR).
+"""SIGINT and SIGTERM during ``symkin derive``, ``check``, ``simulate --csv --plot`` and
+``paper --out``: the exit code says so (130, 143), and what is left is either nothing or the
+complete set, never a temporary file (in the output folder or in $TMPDIR, where ``check``
+compiles and renders).
 
 Each run is the CLI in a fresh interpreter, which says when ``symkin.cli`` is imported (the
 signal handlers are installed when ``main`` starts); the signal follows after a delay, so runs
@@ -167,3 +168,47 @@ def test_paper_interrupted_midway_leaves_no_partial_set(tmp_path):
         assert _check_signal_outcome(outcome, case[2])  # the paper takes longer than that
         out = outcome.folder / "out"
         assert not out.exists() or {p.name for p in out.iterdir()} == PAPER_FILES
+
+
+DERIVE = ["derive", "mecanum", "--emit", "all", "--out", "out", "-q"]
+DERIVED = {"mecanum.h", "mecanum_numpy.py", "mecanum_casadi.py", "mecanum.tex"}
+
+
+def _derived_set(folder: Path, reference: dict[str, bytes]) -> bool:
+    """True if the complete set was written (byte-identical to an uninterrupted run), False
+    if nothing; fails on a partial set."""
+    robot = folder / "out" / "mecanum"
+    if not (folder / "out").exists():
+        return False
+    assert {p.name for p in robot.iterdir()} == DERIVED, "a partial set"
+    assert {p.name: p.read_bytes() for p in robot.iterdir()} == reference
+    return True
+
+
+def test_derive_interrupted_at_any_time_leaves_nothing_or_everything(tmp_path):
+    done = _run(tmp_path / "reference", DERIVE, signal.SIGINT, READY, 600.0)
+    assert done.returncode == 0, done.stderr
+    reference = {p.name: p.read_bytes() for p in (done.folder / "out" / "mecanum").iterdir()}
+    cases = [(tmp_path / f"{signum.name}-{delay}", DERIVE, signum, READY, delay)
+             for signum, delay in ((signal.SIGINT, 0.05), (signal.SIGTERM, 0.3),
+                                   (signal.SIGINT, 1.0), (signal.SIGTERM, 2.0))]
+    cases += [(tmp_path / f"{signum.name}-commit", DERIVE, signum, COMMIT, 0.05, SLOW_COMMIT)
+              for signum in (signal.SIGINT, signal.SIGTERM)]
+    outcomes = _in_parallel(cases)
+    for case, outcome in zip(cases, outcomes):
+        interrupted = _check_signal_outcome(outcome, case[2])
+        complete = _derived_set(outcome.folder, reference)
+        assert complete or interrupted
+    assert outcomes[0].returncode == 130 and not _derived_set(outcomes[0].folder, reference)
+    for outcome in outcomes[-2:]:  # signalled during the commit: complete, then the signal
+        assert outcome.returncode in (130, 143) and _derived_set(outcome.folder, reference)
+
+
+def test_check_interrupted_leaves_no_temporary_folder(tmp_path):
+    """check renders and compiles in $TMPDIR/symkin-check-*: an interrupted run removes it."""
+    argv = ["check", "mecanum", "-q"]
+    cases = [(tmp_path / f"{signum.name}-{delay}", argv, signum, READY, delay)
+             for signum, delay in ((signal.SIGINT, 0.8), (signal.SIGTERM, 1.6),
+                                   (signal.SIGINT, 2.5), (signal.SIGTERM, 3.5))]
+    for case, outcome in zip(cases, _in_parallel(cases)):
+        _check_signal_outcome(outcome, case[2])
