@@ -121,12 +121,18 @@ class KinematicModel:
         return out
 
     def nominal(self, name: str) -> sp.ImmutableMatrix:
-        """A model quantity ("J", "jsharp", "ik", ...) at delta = 0, simplified per entry."""
+        """A model quantity ("J", "jsharp", "ik", ...) at delta = 0, simplified per entry
+        (bounded passes: terms tidied before they are substituted, then every entry)."""
         if name not in self._cache:
+            from symkin.derivation.simplify import tidy_expanded, tidy_staged
+
             zero = {d: sp.Integer(0) for d in self.robot.misalignments}
             value = getattr(self, name)
             if isinstance(value, Staged):
-                matrix = value.subs(zero).expanded()
+                staged = tidy_staged(value, zero)
+                matrix = tidy_expanded(staged)
+                if matrix is None:  # too large to tidy entry by entry: as derived
+                    matrix = staged.expanded()
             else:
                 matrix = sp.Matrix(value).xreplace(zero)
             self._cache[name] = sp.ImmutableMatrix(tidy_matrix(matrix))

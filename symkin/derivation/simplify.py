@@ -1,56 +1,682 @@
-"""Targeted simplification of small matrix entries (never a general simplify on large trees)."""
+"""Bounded, targeted simplification of matrix entries (for display, and small entries for code).
+
+Nothing here calls SymPy's general ``simplify``, ``nsimplify`` or ``trigsimp``, nor ``factor``
+on anything but tiny polynomials: the entries come from a user's description and those calls
+have no useful bound on their run time (``factor`` looped in Wang's algorithm on a coefficient
+of 10^-600, ``simplify`` took 11 s for the LaTeX of a three-wheel omni with uneven spacing).
+An entry is measured first (tree nodes, terms after expansion, distinct angles, generators,
+bits of its rational coefficients) and only passes whose cost those measures bound run on it:
+
+- grouping: the expanded entry collected over the trigonometric functions of its variables,
+  common factors (numeric content, shared powers) pulled out of every group and of the sum:
+  ``(-sqrt(3) (v_2 - v_3) cos(theta) + (-2 v_1 + v_2 + v_3) sin(theta))/3``;
+- rational: ``together`` then ``cancel`` (a polynomial gcd) when a denominator is a sum and
+  the expanded numerator and denominator have few terms; ``factor`` only on tiny polynomials
+  (few generators, low degree, small coefficients);
+- trigonometric, for entries with tan, a trigonometric denominator or a square: tan ->
+  sin/cos, the Pythagorean identity as a polynomial reduction (sin^2 -> 1 - cos^2 or the
+  reverse, whichever is shorter) and sin/cos -> tan where that shortens; only rewrites over the
+  entry's own angles (never a phase shift such as cos t + sin t -> sqrt(2) sin(t + pi/4)).
+
+Candidates are compared by operation count, then tree size, then SymPy's canonical order, so
+the result depends only on the entry (identical on every run and hash seed).
+
+Floats (constants folded to 30 digits) are never rationalised: they are masked as symbols
+during the passes and while named terms are substituted into each other, and each constant
+part is evaluated once at the end, where a sum that cancels to below 10^-28 of its largest
+term (the resolution of 30-digit floats) is 0 and a value that close to an integer is that
+integer (``L (cos^2 + sin^2)`` of a folded angle reads ``L``, not ``1.0 L``). An exact
+constant that stays longer than ``LIMITS["number_ops"]`` after expansion (nested radicals of
+cos(pi/20)) is shown as a 30-digit float too.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import lru_cache
+
 import sympy as sp
+from sympy.core.mul import _keep_coeff
 
-__all__ = ["tidy", "tidy_matrix", "fewer_ops"]
+from symkin.derivation.staged import Staged, Term
 
-_SIMPLIFY_LIMIT = 120  # count_ops above which only cheap rational passes are used
+__all__ = ["tidy", "tidy_matrix", "tidy_staged", "tidy_expanded", "fewer_ops", "node_count",
+           "operations", "LIMITS"]
+
+LIMITS = {
+    "nodes": 600,  # tree nodes of an entry above which it is left as it is
+    "terms": 150,  # terms of an expanded numerator or denominator
+    "angles": 6,  # distinct arguments of sin/cos/tan for the trigonometric passes
+    "trig_nodes": 200,  # tree nodes for the trigonometric passes
+    "cancel_nodes": 80,  # tree nodes of an entry with a sum in a denominator for cancel
+    "generators": 32,  # symbols, function calls, radicals and floats for cancel
+    "bits": 512,  # bits of the largest rational coefficient for cancel
+    "factor_generators": 4,  # factor() only on polynomials this small ...
+    "factor_degree": 4,
+    "factor_terms": 10,
+    "factor_bits": 32,
+    "inline_ops": 4,  # a nominal term this short is substituted into the following ones
+    "number_nodes": 3000,  # a constant subexpression is expanded up to this size ...
+    "number_terms": 1000,  # ... and this many terms
+    "number_ops": 24,  # an exact constant still longer than this is shown as a 30-digit float
+}
+_DIGITS = 30
+# a constant with floats that evaluates below this fraction of its largest term is 0 (the
+# rounding of 30-digit floats); an exact constant is evaluated to 50 digits against 1e-45
+_FLOAT_ZERO = sp.Float("1e-28")
+_EXACT_ZERO = sp.Float("1e-45")
+_TRIG = (sp.sin, sp.cos, sp.tan)
+
+
+def node_count(expr: sp.Basic, limit: int) -> int:
+    """Nodes of ``expr``'s tree; counting stops above ``limit`` (cheap on huge trees)."""
+    count, stack = 0, [expr]
+    while stack:
+        count += 1
+        if count > limit:
+            return count
+        stack.extend(stack.pop().args)
+    return count
+
+
+def _expanded_terms(expr: sp.Basic, limit: int) -> int:
+    """An upper bound of the number of terms of ``expr`` expanded (numerators and
+    denominators alike), capped just above ``limit``."""
+    if expr.is_Add:
+        return min(limit + 1, sum(_expanded_terms(a, limit) for a in expr.args))
+    if expr.is_Mul:
+        total = 1
+        for a in expr.args:
+            total = min(limit + 1, total * _expanded_terms(a, limit))
+        return total
+    if expr.is_Pow and expr.exp.is_Integer:
+        base, n = _expanded_terms(expr.base, limit), abs(int(expr.exp))
+        if base == 1:
+            return 1
+        size = limit + 1 if n > 64 or base**n > limit else base**n
+        # a denominator is expanded on its own: one factor of each numerator term
+        return size if expr.exp > 0 or size > limit else 1
+    return 1
+
+
+def _bits(expr: sp.Basic) -> int:
+    return max((max(int(r.p).bit_length(), int(r.q).bit_length())
+                for r in expr.atoms(sp.Rational)), default=0)
+
+
+def _generators(expr: sp.Basic) -> int:
+    radicals = {p for p in expr.atoms(sp.Pow) if not p.exp.is_Integer}
+    return len(expr.atoms(sp.Symbol, sp.Function, sp.Float)) + len(radicals)
+
+
+def _angles(expr: sp.Basic) -> set[sp.Expr]:
+    return {f.args[0] for f in expr.atoms(*_TRIG)}
+
+
+def operations(expr: sp.Basic) -> int:
+    """Arithmetic operations and function calls of ``expr`` as printed, in one pass (SymPy's
+    ``count_ops`` is much slower): a sum or product of n arguments counts n - 1, a power, a
+    call, a fraction or a negative number one."""
+    total, stack = 0, [expr]
+    while stack:
+        e = stack.pop()
+        if e.is_Atom:
+            if e.is_Rational:
+                total += (e.q != 1) + (e.p < 0)
+            elif e.is_Float:
+                total += bool(e < 0)
+            continue
+        total += len(e.args) - 1 if e.is_Add or e.is_Mul else 1
+        stack.extend(e.args)
+    return total
+
+
+def _best(candidates: list[sp.Expr], angles: set[sp.Expr] | None = None,
+          measure: Callable[[sp.Basic], int] = operations) -> sp.Expr:
+    """The cheapest candidate (over ``angles`` only, if given; the first candidate is the
+    original): fewest operations, then fewest tree nodes, then SymPy's canonical order."""
+    unique = list(dict.fromkeys(candidates))
+    allowed = [c for c in unique
+               if angles is None or c is unique[0] or _angles(c) <= angles]
+    if len(allowed) == 1:
+        return allowed[0]
+    ops = [measure(c) for c in allowed]
+    fewest = [c for c, n in zip(allowed, ops) if n == min(ops)]
+    if len(fewest) == 1:
+        return fewest[0]
+    return min(fewest, key=lambda c: (node_count(c, 10**6), sp.default_sort_key(c)))
+
+
+def _mask_floats(expr: sp.Expr) -> tuple[sp.Expr, dict[sp.Basic, sp.Basic]]:
+    """Floats as opaque symbols (polynomial passes would otherwise work over inexact reals);
+    the masked expression and the map back."""
+    floats = sorted(expr.atoms(sp.Float), key=sp.default_sort_key)
+    if not floats:
+        return expr, {}
+    masks = {f: sp.Dummy(f"float{i}") for i, f in enumerate(floats)}
+    return expr.xreplace(masks), {d: f for f, d in masks.items()}
+
+
+# floats as stable symbols while terms are substituted into each other (the same float is
+# always the same symbol, so tidy's cache still applies across displays)
+_FLOAT_SYMBOLS: dict[sp.Basic, sp.Basic] = {}
+_SYMBOL_FLOATS: dict[sp.Basic, sp.Basic] = {}
+
+
+def _masked(expr: sp.Expr) -> sp.Expr:
+    floats = expr.atoms(sp.Float)
+    if not floats:
+        return expr
+    for f in floats:
+        if f not in _FLOAT_SYMBOLS:
+            symbol = sp.Dummy(f"float_{sp.sstr(f, full_prec=True)}")
+            _FLOAT_SYMBOLS[f], _SYMBOL_FLOATS[symbol] = symbol, f
+    return expr.xreplace({f: _FLOAT_SYMBOLS[f] for f in floats})
+
+
+def _unmasked(expr: sp.Expr) -> sp.Expr:
+    """``expr`` with its masked floats back; every maximal constant part over them evaluated
+    once (``_float_value``), so that float sums that cancel are 0, not 1e-31."""
+    if not any(s in _SYMBOL_FLOATS for s in expr.free_symbols):
+        return expr
+
+    def visit(e: sp.Expr) -> tuple[sp.Expr, bool]:
+        if e.is_Atom:
+            return e, e in _SYMBOL_FLOATS or not isinstance(e, sp.Symbol)
+        results = [visit(a) for a in e.args]
+        if all(constant for _, constant in results):
+            return e, True
+        args = [constant_value(a) if constant else a for a, constant in results]
+        return (e.func(*args) if args != list(e.args) else e), False
+
+    def constant_value(e: sp.Expr) -> sp.Expr:
+        if not any(s in _SYMBOL_FLOATS for s in e.free_symbols):
+            return e
+        value = _float_value(e, _SYMBOL_FLOATS)
+        if value is None:
+            return e.xreplace(_SYMBOL_FLOATS)
+        return value if value.is_Integer else sp.Float(value, _DIGITS)
+
+    new, constant = visit(expr)
+    return constant_value(new) if constant else new
+
+
+def _is_monomial(expr: sp.Expr) -> bool:
+    factors = sp.Mul.make_args(expr)
+    return not any(f.is_Add or (f.is_Pow and f.base.is_Add) for f in factors)
+
+
+def _expand(expr: sp.Expr) -> sp.Expr | None:
+    """``expand(expr)`` when its size is bounded (``expr`` itself when it is already a sum of
+    products without sums inside), else None."""
+    if all(_is_monomial(t) for t in sp.Add.make_args(expr)):
+        return expr
+    if _expanded_terms(expr, LIMITS["terms"]) > LIMITS["terms"]:
+        return None
+    return sp.expand(expr)
+
+
+def _sum_denominator(expanded: sp.Expr) -> bool:
+    return any(p.exp.is_negative and p.base.is_Add and not p.base.is_number
+               for p in expanded.atoms(sp.Pow))
+
+
+def _cancelled(expr: sp.Expr) -> sp.Expr | None:
+    """``cancel(together(expr))`` when its coefficients, generators and the expansion it
+    implies are small, else None."""
+    if _generators(expr) > LIMITS["generators"] or _bits(expr) > LIMITS["bits"]:
+        return None
+    combined = sp.together(expr)
+    if node_count(combined, 4 * LIMITS["nodes"]) > 4 * LIMITS["nodes"]:
+        return None
+    num, den = sp.fraction(combined)
+    limit = LIMITS["terms"]
+    if _expanded_terms(num, limit) > limit or _expanded_terms(den, limit) > limit:
+        return None
+    return sp.cancel(combined)
+
+
+def _small_factor(poly: sp.Expr) -> sp.Expr:
+    """``factor`` of a polynomial only when it is tiny (few generators, low degree, few
+    terms, small coefficients, no floats): there its run time is bounded."""
+    if poly.is_number or not poly.is_Add or poly.has(sp.Float, sp.Dummy):
+        return poly
+    if (len(poly.args) > LIMITS["factor_terms"] or _bits(poly) > LIMITS["factor_bits"]
+            or _generators(poly) > LIMITS["factor_generators"]):
+        return poly
+    try:
+        degree = sp.Poly(poly).total_degree()
+    except sp.PolynomialError:
+        return poly
+    if degree < 2 or degree > LIMITS["factor_degree"]:
+        return poly
+    return sp.factor(poly)
+
+
+def _factor_out(expr: sp.Expr) -> sp.Expr:
+    """A sum with its common factors in front: the numeric content (and -1 when every term is
+    negative) and the powers every term shares, ``a x/2 + b x/2 -> x (a + b)/2``."""
+    terms = sp.Add.make_args(expr)
+    if len(terms) < 2:
+        return expr
+    split = [t.as_coeff_Mul() for t in terms]
+    if not all(c.is_Rational for c, _ in split):
+        return expr
+    numerators = [abs(int(c.p)) for c, _ in split]
+    denominators = [int(c.q) for c, _ in split]
+    content = sp.Rational(sp.igcd(*numerators), sp.ilcm(*denominators))
+    if all(c.is_negative for c, _ in split):
+        content = -content
+    powers: list[dict[sp.Expr, sp.Expr]] = []
+    for _, rest in split:
+        factors: dict[sp.Expr, sp.Expr] = {}
+        for f in sp.Mul.make_args(rest):
+            base, exp = f.as_base_exp()
+            if not exp.is_Integer:
+                base, exp = f, sp.Integer(1)
+            factors[base] = factors.get(base, sp.Integer(0)) + exp
+        powers.append(factors)
+    common = sp.Integer(1)
+    for base in sorted(powers[0], key=sp.default_sort_key):
+        exps = [p.get(base, sp.Integer(0)) for p in powers]
+        if all(e > 0 for e in exps):
+            common *= base ** min(exps)
+        elif all(e < 0 for e in exps):
+            common *= base ** max(exps)
+    if content == 1 and common == 1:
+        return expr
+    inner = sp.Add(*[t / (content * common) for t in terms])
+    return _with_coefficient(content, common * inner if common != 1 else inner)
+
+
+def _with_coefficient(coefficient: sp.Expr, expr: sp.Expr) -> sp.Expr:
+    """``coefficient * expr`` without distributing a number over a sum: -(L + W), (a + b)/2."""
+    if coefficient == -1 and expr.is_Add:
+        return sp.Mul(sp.Integer(-1), expr, evaluate=False)
+    return _keep_coeff(coefficient, expr)
+
+
+def _grouped(expanded: sp.Expr, keys: set[sp.Expr] | None = None) -> sp.Expr:
+    """An expanded sum collected over ``keys`` (factors: sin(theta), v_1, ...; by default the
+    trigonometric functions of its variables), common factors pulled out of every group and
+    then of the whole."""
+    terms = sp.Add.make_args(expanded)
+    if len(terms) < 2:
+        return expanded
+    groups: dict[sp.Expr, list[sp.Expr]] = {}
+    for t in terms:
+        key, rest = [], []
+        for f in sp.Mul.make_args(t):
+            base = f.as_base_exp()[0]
+            keyed = (isinstance(base, _TRIG) and not base.is_number) if keys is None \
+                else base in keys
+            (key if keyed else rest).append(f)
+        groups.setdefault(sp.Mul(*key), []).append(sp.Mul(*rest))
+    if len(groups) == 1:
+        return _factor_out(expanded)
+    parts = [_factor_out(sp.Add(*groups[k])) * k
+             for k in sorted(groups, key=sp.default_sort_key)]
+    return _factor_out(sp.Add(*parts))
+
+
+def _linear_symbols(terms: tuple[sp.Expr, ...]) -> set[sp.Expr]:
+    """Symbols that appear to the first power in the terms that have them, no two in one term
+    (the wheel speeds of a forward kinematics row), chosen greedily, most frequent first."""
+    seen: dict[sp.Expr, int] = {}
+    bad: set[sp.Expr] = set()
+    per_term = []
+    for t in terms:
+        here = set()
+        for f in sp.Mul.make_args(t):
+            base, exp = f.as_base_exp()
+            if base.is_Symbol:
+                (here.add(base) if exp == 1 else bad.add(base))
+        per_term.append(here)
+        for b in here:
+            seen[b] = seen.get(b, 0) + 1
+    chosen: set[sp.Expr] = set()
+    for b in sorted(seen, key=lambda b: (-seen[b], sp.default_sort_key(b))):
+        if b in bad or seen[b] < 2:
+            continue
+        if not any(b in here and here & chosen for here in per_term):
+            chosen.add(b)
+    return chosen if len(chosen) > 1 else set()
+
+
+def _partly_grouped(grouped: sp.Expr) -> sp.Expr | None:
+    """A grouped sum with a fraction shared by some groups only pulled out of those:
+    L thetadot + ((xdot + sqrt(3) ydot) sin(theta) + ...)/2 rather than (2 L thetadot + ...)/2."""
+    coefficient, inner = grouped.as_coeff_Mul()
+    if coefficient.q == 1 or not inner.is_Add:
+        return None
+    whole = [t for t in inner.args if (t * coefficient).as_coeff_Mul()[0].q == 1]
+    if not whole or len(whole) == len(inner.args):
+        return None
+    rest = [t * coefficient for t in inner.args if t not in whole]
+    return sp.Add(*[t * coefficient for t in whole], _factor_out(sp.Add(*rest)))
+
+
+def _groupings(expanded: sp.Expr) -> list[sp.Expr]:
+    """``expanded`` grouped over all its variable angles, over each one alone (the heading
+    theta alone: (v_1 sin(beta_1) + ...) sin(theta) + ...) and over its linear symbols
+    (v_1 (L sin(beta_1) - W cos(beta_1)) + ...), with partial forms."""
+    variable = sorted({a for a in _angles(expanded) if not a.is_number}, key=sp.default_sort_key)
+    choices: list[set[sp.Expr] | None] = [None]
+    if 1 < len(variable) <= LIMITS["angles"]:
+        choices += [{f(a) for f in _TRIG} for a in variable]
+    linear = _linear_symbols(sp.Add.make_args(expanded))
+    if linear:
+        choices.append(linear)
+    forms = []
+    for choice in choices:
+        grouped = _grouped(expanded, choice)
+        partly = _partly_grouped(grouped)
+        forms += [grouped] if partly is None else [grouped, partly]
+    return forms
+
+
+def _display_forms(rational: sp.Expr) -> list[sp.Expr]:
+    """A cancelled rational function as grouped numerator over factored denominator."""
+    num, den = sp.fraction(rational)
+    num_x, den_x = _expand(num), _expand(den)
+    if num_x is None or den_x is None:
+        return []
+    den_form = _factor_out(_small_factor(den_x))
+    forms = [g / den_form for g in _groupings(num_x)]
+    factored = _small_factor(num_x)
+    if factored is not num_x:
+        forms.append(_factor_out(factored) / den_form)
+    return forms
+
+
+def _reduce_power(poly: sp.Expr, square: sp.Expr, other: sp.Expr) -> sp.Expr:
+    """``poly`` with every ``square``^k (k >= 2) written over ``1 - other^2``."""
+    powers = {p: square ** (int(p.exp) % 2) * (1 - other**2) ** (int(p.exp) // 2)
+              for p in poly.atoms(sp.Pow) if p.base == square and p.exp.is_Integer
+              and p.exp >= 2}
+    return sp.expand(poly.xreplace(powers)) if powers else poly
+
+
+def _pythagoras(poly: sp.Expr, angles: list[sp.Expr]) -> sp.Expr:
+    """The shortest of ``poly`` and ``poly`` with sin^2 + cos^2 = 1 used either way, angle
+    by angle (``poly`` is an expanded polynomial of few terms)."""
+    for a in angles:
+        s, c = sp.sin(a), sp.cos(a)
+        poly = _best([poly, _reduce_power(poly, s, c), _reduce_power(poly, c, s)])
+    return poly
+
+
+def _to_tan(expr: sp.Expr) -> sp.Expr:
+    """sin(a)^p cos(a)^-q -> tan(a)^min(p, q) (...) in every product."""
+    if expr.is_Atom:
+        return expr
+    args = [_to_tan(a) for a in expr.args]
+    if not expr.is_Mul:
+        return expr.func(*args) if args != list(expr.args) else expr
+    powers: dict[sp.Expr, list[sp.Expr]] = {}
+    rest = []
+    for a in args:
+        base, exp = a.as_base_exp()
+        if isinstance(base, (sp.sin, sp.cos)) and exp.is_Integer:
+            powers.setdefault(base.args[0], [sp.Integer(0), sp.Integer(0)])[
+                0 if isinstance(base, sp.sin) else 1] += exp
+        else:
+            rest.append(a)
+    if not any(p > 0 > q for p, q in powers.values()):
+        return expr.func(*args) if args != list(expr.args) else expr
+    for angle in sorted(powers, key=sp.default_sort_key):
+        p, q = powers[angle]
+        k = min(p, -q) if p > 0 > q else sp.Integer(0)
+        rest += [sp.tan(angle) ** k, sp.sin(angle) ** (p - k), sp.cos(angle) ** (q + k)]
+    return sp.Mul(*rest)
+
+
+def _needs_trig(expanded: sp.Expr) -> bool:
+    """tan, a trigonometric denominator or a square: the trigonometric passes may shorten."""
+    for p in expanded.atoms(sp.Pow):
+        if isinstance(p.base, _TRIG) and (p.exp.is_negative or p.exp >= 2):
+            return True
+    return expanded.has(sp.tan)
+
+
+def _trig_forms(expr: sp.Expr, display: bool) -> list[sp.Expr]:
+    """tan -> sin/cos, cancelled, the Pythagorean identity either way, sin/cos -> tan."""
+    angles = sorted(_angles(expr), key=sp.default_sort_key)
+    if len(angles) > LIMITS["angles"] or node_count(
+            expr, LIMITS["trig_nodes"]) > LIMITS["trig_nodes"]:
+        return []
+    tangents = {t: sp.sin(t.args[0]) / sp.cos(t.args[0]) for t in expr.atoms(sp.tan)}
+    rational = _cancelled(expr.xreplace(tangents))
+    if rational is None:
+        return []
+    num, den = sp.fraction(rational)
+    num_x, den_x = _expand(num), _expand(den)
+    if num_x is None or den_x is None:
+        return []
+    reduced = _pythagoras(num_x, angles) / _pythagoras(den_x, angles)
+    bases = [rational, reduced]
+    again = _cancelled(reduced)
+    if again is not None:
+        bases.append(again)
+    forms: list[sp.Expr] = []
+    for base in bases:
+        shown = _display_forms(base) if display else [sp.factor_terms(base)]
+        forms += shown + [_to_tan(f) for f in shown]
+    return forms
+
+
+def _primitive(add: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    """A sum as numeric content and primitive part with a positive leading term."""
+    content, primitive = add.as_content_primitive()
+    if primitive.could_extract_minus_sign():
+        content, primitive = -content, -primitive
+    return content, primitive
+
+
+def _mask_denominators(expr: sp.Expr) -> tuple[sp.Expr, dict[sp.Basic, sp.Basic]]:
+    """Sums that divide (up to a numeric factor) as opaque symbols wherever they occur, so
+    that expansion keeps them whole and a factor shared by a numerator and its denominator
+    cancels by itself: 16 (L^2 + W^2) x / (64 (L^2 + W^2)) -> x/4. The masked expression and
+    the map back."""
+    bases = {_primitive(p.base)[1] for p in expr.atoms(sp.Pow)
+             if p.exp.is_negative and p.base.is_Add and not p.base.is_number}
+    if not bases:
+        return expr, {}
+    masks = {b: sp.Dummy(f"den{i}") for i, b in enumerate(sorted(bases, key=sp.default_sort_key))}
+
+    def visit(e: sp.Expr) -> sp.Expr:
+        if e.is_Atom:
+            return e
+        args = [visit(a) for a in e.args]
+        new = e.func(*args) if args != list(e.args) else e
+        if new.is_Add:
+            content, primitive = _primitive(new)
+            if primitive in masks:
+                return content * masks[primitive]
+        return new
+
+    return visit(expr), {d: b for b, d in masks.items()}
+
+
+def _tidy_masked(expr: sp.Expr) -> sp.Expr:
+    masked, unmask = _mask_denominators(expr)
+    expanded = _expand(masked)
+    if expanded is None:
+        return expr
+    forms: list[sp.Expr | None] = list(_groupings(expanded))
+    if not unmask:
+        forms.append(_factor_out(_small_factor(expanded)))
+    candidates = [expr] + [f.xreplace(unmask) if unmask else f for f in forms if f is not None]
+    divided = any(p.base in unmask and p.exp.is_negative for p in expanded.atoms(sp.Pow))
+    if divided and node_count(expr, LIMITS["cancel_nodes"]) <= LIMITS["cancel_nodes"]:
+        # a sum still divides: a polynomial gcd may find a factor it shares with the numerator
+        cancelled = _cancelled(expr)
+        if cancelled is not None:
+            candidates += _display_forms(cancelled)
+    if _needs_trig(expanded):
+        candidates += _trig_forms(expr, display=True)
+    candidates += [_to_tan(c) for c in candidates[1:] if c.has(sp.sin)]
+    return _best(candidates, _angles(expr))
+
+
+def _fold_constants(expr: sp.Expr) -> tuple[sp.Expr, bool]:
+    """``expr`` with every maximal constant subexpression through ``_tidy_number``, and
+    whether ``expr`` itself is constant (then the caller tidies it)."""
+    if expr.is_Atom:
+        return expr, not isinstance(expr, sp.Symbol)
+    results = [_fold_constants(a) for a in expr.args]
+    if all(constant for _, constant in results):
+        return expr, True
+    args = [_tidy_number(a) if constant and not a.is_Atom else a for a, constant in results]
+    return (expr.func(*args) if args != list(expr.args) else expr), False
+
+
+@lru_cache(maxsize=8192)
+def _tidy(expr: sp.Expr) -> sp.Expr:
+    if expr.is_Atom:
+        return expr
+    if node_count(expr, LIMITS["number_nodes"]) > LIMITS["number_nodes"]:
+        return expr
+    expr, constant = _fold_constants(expr)
+    if constant:
+        return _tidy_number(expr)
+    if node_count(expr, LIMITS["nodes"]) > LIMITS["nodes"]:
+        return expr
+    masked, unmask = _mask_floats(expr)
+    best = _tidy_masked(masked)
+    return best.xreplace(unmask) if unmask else best
+
+
+def _float_value(expr: sp.Expr, floats: dict[sp.Basic, sp.Basic]) -> sp.Expr | None:
+    """A constant (its floats possibly masked, ``floats`` maps them back) evaluated bottom up
+    to ``_DIGITS`` digits; a sum that cancels to below ``_FLOAT_ZERO`` of its largest term
+    (what 30-digit floats can resolve) is 0, a value that close to an integer is that
+    integer. None if it does not evaluate to a real number."""
+    if expr.is_Atom:
+        value = floats.get(expr, expr)
+        value = value if value.is_Number else value.evalf(_DIGITS + 5)
+        if not value.is_Number:
+            return None
+        nearest = sp.Integer(round(value)) if value.is_Float else value
+        return nearest if nearest != 0 and abs(value - nearest) <= _FLOAT_ZERO * abs(
+            value) else value
+    values = [_float_value(a, floats) for a in expr.args]
+    if any(v is None for v in values):
+        return None
+    if expr.is_Add:
+        total = sp.Add(*values)
+        scale = max(abs(v) for v in values)
+        if abs(total) <= _FLOAT_ZERO * scale:
+            return sp.Integer(0)
+        nearest = sp.Integer(round(total))
+        if nearest != 0 and abs(total - nearest) <= _FLOAT_ZERO * scale:
+            return nearest
+        return total
+    value = expr.func(*values).evalf(_DIGITS + 5)
+    return value if value.is_Number else None
+
+
+def _evaluated(expr: sp.Expr, exact: bool) -> sp.Expr:
+    """A constant as one 30-digit float (0 or an integer when it cancels to rounding level,
+    see ``_float_value``); ``expr`` itself if it does not evaluate to a real number. An exact
+    constant is evaluated to 50 digits and is 0 only below ``_EXACT_ZERO`` of its terms."""
+    if exact:
+        value = expr.evalf(50)
+        if not value.is_Float:
+            return expr
+        scale = max(abs(t.evalf(50)) for t in sp.Add.make_args(expr))
+        return sp.Integer(0) if abs(value) <= _EXACT_ZERO * scale else sp.Float(value, _DIGITS)
+    value = _float_value(expr, {})
+    if value is None:
+        return expr
+    return value if value.is_Integer else sp.Float(value, _DIGITS)
+
+
+@lru_cache(maxsize=8192)
+def _tidy_number(expr: sp.Expr) -> sp.Expr:
+    """A constant: with floats, one 30-digit float; exact, expanded and radicals moved out
+    of denominators when small, a 30-digit float when it stays longer than
+    ``LIMITS["number_ops"]`` (nested radicals such as cos(pi/20))."""
+    if expr.is_Atom:
+        return expr
+    if expr.has(sp.Float):
+        return _evaluated(expr, exact=False)
+    best = expr
+    if (node_count(expr, LIMITS["number_nodes"]) <= LIMITS["number_nodes"]
+            and _expanded_terms(expr, LIMITS["number_terms"]) <= LIMITS["number_terms"]):
+        expanded = sp.expand(expr)
+        candidates = [expr, expanded]
+        if (any(p.exp.is_negative and not p.base.is_Rational for p in expanded.atoms(sp.Pow))
+                and node_count(expanded, 80) <= 80):
+            candidates.append(sp.radsimp(expanded))
+        best = _best(candidates)
+    if best.is_Rational or operations(best) <= LIMITS["number_ops"]:
+        return best
+    return _evaluated(best, exact=True)
 
 
 def tidy(expr: sp.Expr) -> sp.Expr:
-    """A readable form of one entry: rational functions cancelled and factored, small
-    trigonometric entries through ``simplify`` (which, e.g., turns sin/cos into tan)."""
-    expr = sp.sympify(expr)
-    if expr.is_number:
-        return sp.nsimplify(expr) if expr.is_Float else sp.radsimp(expr)
-    ops = sp.count_ops(expr)
-    if expr.has(sp.sin, sp.cos, sp.tan, sp.atan):
-        if ops <= _SIMPLIFY_LIMIT and not expr.has(sp.atan):
-            simpler = sp.simplify(expr)
-            # accept only rewrites over the same angles (sin/cos -> tan), not phase shifts
-            # such as cos(t) + sin(t) -> sqrt(2) sin(t + pi/4)
-            if _angles(simpler) <= _angles(expr) and not simpler.has(sp.Abs, sp.sign):
-                expr = simpler
-        return sp.factor_terms(expr)
-    expr = sp.cancel(sp.together(expr))
-    if ops <= _SIMPLIFY_LIMIT:
-        expr = sp.factor(expr)
-    return sp.factor_terms(expr)
-
-
-def _angles(expr: sp.Expr) -> set[sp.Expr]:
-    return {f.args[0] for f in expr.atoms(sp.sin, sp.cos, sp.tan)}
+    """A readable form of one entry (bounded passes, see the module docstring): rational
+    functions cancelled, sums grouped over sin/cos of the variables with common factors in
+    front, small trigonometric entries rewritten (sin/cos -> tan, sin^2 + cos^2 = 1)."""
+    return _unmasked(_tidy(_masked(sp.sympify(expr))))
 
 
 def tidy_matrix(matrix: sp.MatrixBase) -> sp.Matrix:
     return sp.Matrix(matrix).applyfunc(tidy)
 
 
+def tidy_staged(staged: Staged, mapping: dict | None = None, value: bool = True,
+                inline: bool = True) -> Staged:
+    """``staged`` at ``mapping`` (symbol -> value) with every term tidied in order, and every
+    entry of the value if ``value``; terms that become a number, a symbol or (if ``inline``)
+    another short expression (``-(L + W)``) are substituted into what follows and dropped, so
+    that what cancels between them does (G_13 = J_13 + J_23 + J_33 + J_43 = 0; with folded
+    30-digit constants, 0 rather than 1e-31)."""
+    folded: dict[sp.Basic, sp.Basic] = {k: _masked(sp.sympify(v))
+                                        for k, v in (mapping or {}).items()}
+    terms: list[Term] = []
+    for t in staged.terms:
+        expr = tidy(_masked(t.expr).xreplace(folded))
+        if expr.is_number or expr.is_Symbol or (
+                inline and operations(expr) <= LIMITS["inline_ops"]):
+            folded[t.symbol] = _masked(expr)
+        else:
+            terms.append(Term(t.symbol, expr, t.latex))
+    matrix = sp.Matrix(_masked(staged.value).xreplace(folded))
+    matrix = matrix.applyfunc(tidy if value else _unmasked)
+    return Staged(tuple(terms), sp.ImmutableMatrix(matrix))
+
+
+def tidy_expanded(staged: Staged) -> sp.Matrix | None:
+    """The value of a (tidied) ``staged`` with every term substituted, each entry tidied;
+    None when an entry grows beyond ``LIMITS["nodes"]``."""
+    resolved: dict[sp.Basic, sp.Basic] = {}
+    for t in staged.terms:
+        resolved[t.symbol] = _masked(t.expr).xreplace(resolved)
+    entries = [_masked(e).xreplace(resolved) for e in staged.value]
+    if any(node_count(e, LIMITS["nodes"]) > LIMITS["nodes"] for e in entries):
+        return None
+    rows, cols = staged.value.shape
+    return sp.Matrix(rows, cols, [tidy(e) for e in entries])
+
+
 def fewer_ops(expr: sp.Expr, limit: int = 40) -> sp.Expr:
-    """``trigsimp`` of a small trigonometric entry when it saves operations (for code, not
-    for display): cos(s) + sin(s) tan(s) -> 1/cos(s). Large entries are left alone."""
-    ops = sp.count_ops(expr)
-    if ops > limit or not expr.has(sp.sin, sp.cos, sp.tan):
+    """A small trigonometric entry rewritten when that saves operations (for code, not for
+    display): cos(s) + sin(s) tan(s) -> 1/cos(s). Entries above ``limit`` operations, and
+    rewrites that change the angles (they would break the sharing of sin, cos between
+    entries), are left alone; so are numeric contents inside sums (the rows' own form)."""
+    if not expr.has(*_TRIG) or node_count(expr, 4 * limit) > 4 * limit:
         return expr
-    # trigsimp misses identities in compound angles (s + delta): simplify over stand-ins
-    angles = sorted(_angles(expr), key=sp.default_sort_key)
-    stand_ins = {a: sp.Dummy(f"a{i}", real=True) for i, a in enumerate(angles)}
-    simpler = sp.trigsimp(expr.xreplace(stand_ins)).xreplace(
-        {d: a for a, d in stand_ins.items()})
-    # a phase shift (cos d - sqrt(3) sin d -> 2 cos(d + pi/3)) saves operations locally but
-    # breaks the sharing of sin d, cos d between entries: only keep rewrites over the same angles
-    if _angles(simpler) <= set(angles) and sp.count_ops(simpler) < ops:
-        return simpler
-    return expr
+    ops = sp.count_ops(expr)
+    if ops > limit or not _needs_trig(expr):
+        return expr
+    masked, unmask = _mask_floats(expr)
+    candidates = [masked, _to_tan(masked)]
+    common = sp.factor_terms(masked)
+    if abs(common.as_coeff_Mul()[0]) == 1:
+        candidates.append(common)
+    candidates += _trig_forms(masked, display=False)
+    best = _best(candidates, _angles(masked), sp.count_ops)
+    best = best.xreplace(unmask) if unmask else best
+    return best if sp.count_ops(best) < ops else expr

@@ -52,6 +52,15 @@ class StructuralClass:
             f"delta_s = {self.steerability}, {kind}{campion}"
         )
 
+    def describe_latex(self) -> str:
+        """``describe()`` as LaTeX text: the type and the degrees in math mode."""
+        kind = "holonomic (omnidirectional)" if self.holonomic else "non-holonomic"
+        campion = "" if self.is_campion else ", not one of Campion's five types"
+        return (
+            f"type $({self.mobility},{self.steerability})$: $\\delta_m = {self.mobility}$, "
+            f"$\\delta_s = {self.steerability}$, {kind}{campion}"
+        )
+
 
 def generic_values(symbols: list[sp.Symbol], nominal: dict, seed: int = 7) -> dict:
     """Nominal parameter values plus reproducible random steering angles (generic position)."""

@@ -1,29 +1,80 @@
-"""LaTeX printing of model quantities with the description's symbols.
+"""LaTeX printing of model quantities with the description's symbols, and of plain text.
 
 Matrices are printed entry by entry into ``bmatrix`` environments so that a reader (and the
-test suite, which parses every entry back) sees exactly the model's expressions.
+test suite, which parses every entry back) sees exactly the model's expressions. Nominal
+forms are simplified with the bounded passes of ``symkin.derivation.simplify`` (never a
+general ``simplify``).
+
+Text fields (title, summary, reference, descriptions, units) are typeset with
+``escape_text``: every character of ``TYPESETTABLE`` (printable ASCII, Latin-1 and a few
+typographic characters) prints as itself under ``[T1]{fontenc}`` and ``[utf8]{inputenc}``;
+the description loader refuses anything else. This module imports the derivation only where
+it is used, so that the loader can import ``TYPESETTABLE`` without an import cycle.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import sympy as sp
 from sympy.printing.latex import LatexPrinter
 
-from symkin.derivation.model import POSE, POSE_DOT, TWIST, KinematicModel
-from symkin.derivation.simplify import tidy
-from symkin.derivation.staged import Staged
+if TYPE_CHECKING:  # imported where used: the description loader imports TYPESETTABLE
+    from symkin.derivation.model import KinematicModel
+    from symkin.derivation.staged import Staged
 
-__all__ = ["LatexNames", "Display", "display", "latex_matrix"]
+__all__ = ["LatexNames", "Display", "display", "latex_matrix", "escape_text", "TYPESETTABLE"]
 
-_FIXED_NAMES = {
-    TWIST[0]: r"\dot{x}_{m}", TWIST[1]: r"\dot{y}_{m}", TWIST[2]: r"\omega",
-    POSE[0]: "x", POSE[1]: "y", POSE[2]: r"\theta",
-    POSE_DOT[0]: r"\dot{x}", POSE_DOT[1]: r"\dot{y}", POSE_DOT[2]: r"\dot{\theta}",
+# What pdflatex typesets with [T1]{fontenc} + [utf8]{inputenc} and nothing beyond
+# texlive-latex-base: printable ASCII, Latin-1 (U+00A0-U+00FF: accented letters, the degree
+# sign, micro sign, multiplication sign, ...) and these typographic characters.
+TYPESETTABLE: frozenset[str] = frozenset(
+    [chr(c) for c in range(0x20, 0x7F)] + [chr(c) for c in range(0xA0, 0x100)]
+    + list("\u2013\u2014\u2018\u2019\u201c\u201d\u2026")
+)
+_ASCII_ESCAPES = {
+    "\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&", "%": r"\%",
+    "#": r"\#", "_": r"\_", "^": r"\textasciicircum{}", "~": r"\textasciitilde{}",
+    "`": r"\textasciigrave{}",
 }
-# above this many operations a form is shown through its named terms
+# doubled characters that T1 fonts turn into ligatures (-- en dash, '' and ,, quotes, << and
+# >> guillemets): kept apart
+_LIGATURE_PAIRS = "-',<>"
+
+
+
+def _fixed_names() -> dict[sp.Symbol, str]:
+    from symkin.derivation.model import POSE, POSE_DOT, TWIST
+
+    return {
+        TWIST[0]: r"\dot{x}_{m}", TWIST[1]: r"\dot{y}_{m}", TWIST[2]: r"\omega",
+        POSE[0]: "x", POSE[1]: "y", POSE[2]: r"\theta",
+        POSE_DOT[0]: r"\dot{x}", POSE_DOT[1]: r"\dot{y}", POSE_DOT[2]: r"\dot{\theta}",
+    }
+
+# a nominal form is shown directly (every term substituted) when it has at most this many
+# operations, or no more than through its named terms
 _DIRECT_LIMIT = 260
+
+
+def escape_text(text: str) -> str:
+    """``text`` as LaTeX text that prints every character as written (``->`` stays ``->``,
+    ``--`` two hyphens). Characters outside ``TYPESETTABLE`` (which the loader refuses)
+    print as their code point, ``U+4E2D``."""
+    out = []
+    previous = ""
+    for c in text:
+        if c == previous and c in _LIGATURE_PAIRS:
+            out.append("{}")
+        if c in _ASCII_ESCAPES:
+            out.append(_ASCII_ESCAPES[c])
+        elif c in TYPESETTABLE:
+            out.append(c)
+        else:
+            out.append(r"\texttt{U+%04X}" % ord(c))
+        previous = c
+    return "".join(out)
 
 
 class _Printer(LatexPrinter):
@@ -38,7 +89,7 @@ class LatexNames:
     """symbol -> LaTeX for every symbol a model's expressions can contain."""
 
     def __init__(self, model: KinematicModel):
-        names: dict[sp.Symbol, str] = dict(_FIXED_NAMES)
+        names: dict[sp.Symbol, str] = _fixed_names()
         robot = model.robot
         for p in robot.parameters:
             names[p.symbol] = p.latex
@@ -52,9 +103,12 @@ class LatexNames:
                 names[t.symbol] = t.latex
         self.names = names
         self._printer = _Printer({"symbol_names": names, "inv_trig_style": "full"})
+        self._printed: dict[sp.Basic, str] = {}
 
     def __call__(self, expr: sp.Expr) -> str:
-        return self._printer.doprint(expr)
+        if expr not in self._printed:
+            self._printed[expr] = self._printer.doprint(expr)
+        return self._printed[expr]
 
 
 def latex_matrix(matrix: sp.MatrixBase, names: LatexNames) -> str:
@@ -64,34 +118,89 @@ def latex_matrix(matrix: sp.MatrixBase, names: LatexNames) -> str:
 
 @dataclass(frozen=True)
 class Display:
-    """A quantity as printed: named terms (symbol LaTeX, definition LaTeX) and the matrix."""
+    """A quantity as printed: named terms (symbol name, its LaTeX, definition LaTeX), a scalar
+    factor in front of the matrix ("" for none) and the matrix."""
 
     key: str
-    terms: tuple[tuple[str, str, str], ...]  # (term symbol name, its LaTeX, definition)
+    terms: tuple[tuple[str, str, str], ...]
     matrix: str
+    factor: str = ""
+
+
+def _ops(matrix: sp.MatrixBase) -> int:
+    from symkin.derivation.simplify import operations
+
+    return sum(operations(e) for e in matrix)
+
+
+def _direct(staged: Staged) -> tuple[sp.Matrix | None, Staged]:
+    """The value with every term substituted and tidied when every entry stays small and the
+    whole has at most ``_DIRECT_LIMIT`` operations or no more than through its terms (None
+    otherwise); and ``staged`` with its value tidied."""
+    from symkin.derivation.simplify import operations, tidy_expanded
+
+    direct = tidy_expanded(staged)
+    if direct is None:
+        return None, _tidy_value(staged)
+    ops = _ops(direct)
+    if ops <= _DIRECT_LIMIT:
+        return direct, staged
+    staged = _tidy_value(staged)
+    through_terms = sum(operations(t.expr) for t in staged.terms) + _ops(staged.value)
+    return (direct if ops <= through_terms else None), staged
+
+
+def _tidy_value(staged: Staged) -> Staged:
+    from symkin.derivation.simplify import tidy
+    from symkin.derivation.staged import Staged
+
+    return Staged(staged.terms, sp.ImmutableMatrix(sp.Matrix(staged.value).applyfunc(tidy)))
+
+
+def _common_denominator(matrix: sp.MatrixBase) -> sp.Symbol | None:
+    """A term symbol D such that every term of every nonzero entry is divided by D once."""
+    entries = [e for e in matrix if e != 0]
+    if len(entries) < 2:
+        return None
+    first = sp.Add.make_args(entries[0])[0]
+    candidates = sorted((f.base for f in sp.Mul.make_args(first)
+                         if f.is_Pow and f.exp == -1 and f.base.is_Symbol),
+                        key=sp.default_sort_key)
+    for d in candidates:
+        inverse = 1 / d
+        if all(inverse in sp.Mul.make_args(t) for e in entries for t in sp.Add.make_args(e)):
+            return d
+    return None
+
+
+def _factor_out(matrix: sp.MatrixBase, names: LatexNames) -> tuple[str, sp.Matrix]:
+    d = _common_denominator(matrix)
+    if d is None:
+        return "", sp.Matrix(matrix)
+    scaled = sp.Matrix(matrix).applyfunc(
+        lambda e: sp.Add(*[t * d for t in sp.Add.make_args(e)]))
+    return r"\frac{1}{%s}" % names(d), scaled
 
 
 def display(key: str, value: Staged | sp.MatrixBase, names: LatexNames, nominal: dict | None,
-            expand: bool = True) -> Display:
-    """Print ``value`` (at ``nominal`` substitutions if given): directly when small (and
-    ``expand``), else through its named intermediate terms."""
+            expand: bool = True, simplify: bool = False) -> Display:
+    """Print ``value``: at ``nominal`` substitutions if given (terms and entries tidied, shown
+    directly when small and ``expand``), else as derived (entries of a plain matrix tidied if
+    ``simplify``). A term symbol that divides every entry is written in front, 1/Delta."""
+    from symkin.derivation.simplify import tidy, tidy_staged
+    from symkin.derivation.staged import Staged
+
     staged = value if isinstance(value, Staged) else Staged.of(value)
     if nominal is not None:
-        staged = staged.subs(nominal)
-    if not staged.terms:
-        matrix = sp.Matrix(staged.value)
-        return Display(key, (), latex_matrix(matrix.applyfunc(tidy) if nominal is not None
-                                             else matrix, names))
-    if nominal is not None and expand:
-        expanded = staged.expanded()
-        if sp.count_ops(expanded) <= 10 * _DIRECT_LIMIT:
-            simplified = sp.Matrix(expanded).applyfunc(tidy)
-            if sp.count_ops(simplified) <= _DIRECT_LIMIT:
-                return Display(key, (), latex_matrix(simplified, names))
-    tidy_terms = tuple(
-        (t.symbol.name, names.names[t.symbol],
-         names(tidy(t.expr) if nominal is not None else t.expr))
-        for t in staged.terms
-    )
-    value_matrix = sp.Matrix(staged.value)
-    return Display(key, tidy_terms, latex_matrix(value_matrix, names))
+        staged = tidy_staged(staged, nominal, value=False, inline=expand)
+        if staged.terms and expand:
+            direct, staged = _direct(staged)
+            if direct is not None:
+                return Display(key, (), latex_matrix(direct, names))
+        else:
+            staged = _tidy_value(staged)
+    elif simplify and not staged.terms:
+        staged = Staged.of(sp.Matrix(staged.value).applyfunc(tidy))
+    terms = tuple((t.symbol.name, names.names[t.symbol], names(t.expr)) for t in staged.terms)
+    factor, matrix = _factor_out(staged.value, names) if staged.terms else ("", staged.value)
+    return Display(key, terms, latex_matrix(matrix, names), factor)

@@ -1,29 +1,72 @@
-"""LaTeX target: ``<robot>.tex``, a standalone document of the derived model.
+r"""LaTeX target: ``<robot>.tex``, a standalone document of the derived model.
 
-Nominal forms (delta = 0) are simplified per entry as a paper would print them; misaligned
-forms are printed through named intermediate terms. Every equation carries a
-``% symkin-eq: <key>`` marker (terms: ``% symkin-term: <key> <name>``) so the tests can parse
-each entry back and compare it with the model.
+Nominal forms (delta = 0) are simplified per entry as a paper would print them (bounded passes,
+``symkin.derivation.simplify``); misaligned forms are printed through named intermediate terms,
+with a denominator shared by every entry in front (``J^{\#}(\delta) = \frac{1}{\Delta}
+[...]``). Every equation carries a ``% symkin-eq: <key>`` marker (terms:
+``% symkin-term: <key> <name>``) so the tests can parse each entry back and compare it with
+the model. Parameter values are printed as the description wrote them (``0.0895``, ``30^\circ``)
+and text fields through ``escape_text`` (T1 fonts, UTF-8 input).
 """
 
 from __future__ import annotations
 
+import re
+
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
-from symkin.description.schema import WheelType
-from symkin.printing.latex_printer import LatexNames, display
+from symkin.description.expressions import ExpressionError, parse_expression
+from symkin.description.schema import Parameter, WheelType
+from symkin.printing.latex_printer import LatexNames, display, escape_text
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["render", "equations"]
 
+# what each forward rule means, in words (keyed by ForwardSolution.kind and .latex)
+_RULE_NOTES = {
+    ("inverse", r"J^{\#} = J^{-1}"): "$J$ is square",
+    ("pseudo-inverse", r"J^{\#} = J^{+} = (J^\top J)^{-1} J^\top"):
+        "least squares: the robot is redundant",
+    ("constrained", r"J^{\#} = \Sigma\,(J \Sigma)^{-1}"):
+        r"admissible motions $\xi_m = \Sigma \eta$",
+    ("constrained", r"J^{\#} = \Sigma\,(\mathbf{1}^\top J \Sigma)^{-1}\,\mathbf{1}^\top"):
+        r"admissible motions $\xi_m = \Sigma \eta$, $\eta$ from the sum of the driven wheels' "
+        "equations: the paper's rule",
+    ("constrained",
+     r"J^{\#} = \Sigma\,\big((J\Sigma)^\top J \Sigma\big)^{-1} (J\Sigma)^\top"):
+        r"least squares over the admissible motions $\xi_m = \Sigma \eta$",
+    ("stacked",
+     r"J^{\#} = (B^\top B)^{-1} J^\top,\quad B = \begin{bmatrix} J \\ C_1 \end{bmatrix}"):
+        "least squares over all rolling and sliding constraints: independently steered wheels",
+}
 
-def _escape(text: str) -> str:
-    for a, b in (("\\", r"\textbackslash{}"), ("_", r"\_"), ("&", r"\&"), ("%", r"\%"),
-                 ("#", r"\#"), ("$", r"\$"), ("{", r"\{"), ("}", r"\}"), ("^", r"\^{}"),
-                 ("~", r"\~{}")):
-        text = text.replace(a, b)
-    return text
+
+def _rule(model: KinematicModel) -> str:
+    """The forward rule as LaTeX text: the formula, and what it means when known."""
+    forward = model.forward
+    note = _RULE_NOTES.get((forward.kind, forward.latex))
+    return f"${forward.latex}$" + (f" ({note})" if note else "")
+
+
+def _unit(unit: str) -> str:
+    """A unit as text, exponents raised: ``kg m^2`` -> kg m\\textsuperscript{2}."""
+    parts = re.split(r"\^(-?[0-9]+)", unit)
+    return "".join(escape_text(p) if i % 2 == 0 else r"\textsuperscript{%s}" % p
+                   for i, p in enumerate(parts))
+
+
+def _written(p: Parameter, names: LatexNames) -> str:
+    r"""A parameter's nominal value as the description wrote it (``0.0895``, ``30^\circ``,
+    ``pi/2``); the exact value when the writing is not available."""
+    if p.written is not None:
+        try:
+            shown = parse_expression(p.written, {}, display=True)  # type: ignore[call-arg]
+        except (TypeError, ExpressionError):  # a parser without display, or not parseable
+            shown = None
+        if shown is not None:
+            return names(shown)
+    return names(p.value)
 
 
 def equations(model: KinematicModel) -> list[dict]:
@@ -35,9 +78,9 @@ def equations(model: KinematicModel) -> list[dict]:
     eqs = []
 
     def add(key: str, lhs: str, value: object, nominal: bool, caption: str,
-            expand: bool = True) -> None:
-        eqs.append({"key": key, "lhs": lhs, "caption": caption,
-                    "display": display(key, value, names, zero if nominal else None, expand)})
+            expand: bool = True, simplify: bool = False) -> None:
+        shown = display(key, value, names, zero if nominal else None, expand, simplify)
+        eqs.append({"key": key, "lhs": lhs, "caption": caption, "display": shown})
 
     steering_note = (
         r" Steering angles $\beta_s = \arctan(v_\perp / v_\parallel)$ folded into "
@@ -69,7 +112,8 @@ def equations(model: KinematicModel) -> list[dict]:
     add("dfdu", r"\frac{\partial f}{\partial u}", model.dfdu, True,
         r"Input Jacobian of $\dot q = f(q, u)$.")
     add("J_misaligned", r"J(\delta)", model.J, False,
-        r"IK Jacobian with mounting misalignments ($\beta_i \to \beta_i + \delta_i$).")
+        r"IK Jacobian with mounting misalignments ($\beta_i \to \beta_i + \delta_i$).",
+        simplify=True)
     add("jsharp_misaligned", r"J^{\#}(\delta)", model.jsharp, False,
         "Forward kinematics with mounting misalignments, through named terms.")
     if model.steers:
@@ -78,11 +122,21 @@ def equations(model: KinematicModel) -> list[dict]:
     return eqs
 
 
+def _limit(limit: sp.Expr | None, names: LatexNames) -> str:
+    """A steering limit in degrees when that is exact, else in radians."""
+    if limit is None:
+        return "--"
+    degrees = sp.sympify(limit * 180 / sp.pi)
+    if degrees.is_Rational:
+        return r"\pm %s^\circ" % names(degrees)
+    return r"\pm %s\,\mathrm{rad}" % names(limit)
+
+
 def _wheel_rows(model: KinematicModel, names: LatexNames) -> list[dict]:
     rows = []
     for w in model.robot.wheels:
         rows.append({
-            "name": _escape(w.name),
+            "name": escape_text(w.name),
             "type": w.type.value + (r" ($\gamma$)" if w.type is WheelType.SWEDISH else ""),
             "x": names(w.x), "y": names(w.y),
             "beta": names(w.beta) + (f" + {names(w.steer)}" if w.steer is not None else ""),
@@ -90,8 +144,7 @@ def _wheel_rows(model: KinematicModel, names: LatexNames) -> list[dict]:
             "radius": names(w.radius),
             "driven": "yes" if w.driven else "no",
             "delta": names(w.delta),
-            "limit": "--" if w.steer_limit is None else
-            r"\pm %s" % names(sp.nsimplify(w.steer_limit * 180 / sp.pi)) + r"^\circ",
+            "limit": _limit(w.steer_limit, names),
         })
     return rows
 
@@ -100,19 +153,20 @@ def render(model: KinematicModel) -> list[tuple[str, str]]:
     robot = model.robot
     names = LatexNames(model)
     params = [
-        {"symbol": p.latex, "name": _escape(p.name), "value": names(p.value),
-         "unit": _escape(p.unit),
-         "description": _escape(p.description)}
+        {"symbol": p.latex, "name": escape_text(p.name), "value": _written(p, names),
+         "unit": _unit(p.unit), "description": escape_text(p.description)}
         for p in robot.parameters
     ]
-    inputs = [{"symbol": names(s), "name": _escape(s.name), "unit": u}
+    inputs = [{"symbol": names(s), "name": escape_text(s.name), "unit": _unit(u)}
               for s, u in zip(model.inputs, model.input_units)]
+    info = provenance(model)
     return [render_template(
         "latex", "ROBOT.tex.jinja", robot.name,
-        robot=robot, model=model, info=provenance(model),
-        title=_escape(robot.title), summary=_escape(robot.summary),
-        reference=_escape(robot.reference), source=_escape(robot.source),
-        rule=_escape(model.forward.rule), structure=_escape(model.structure.describe()),
+        robot=robot, model=model, info=info,
+        title=escape_text(robot.title), summary=escape_text(robot.summary),
+        reference=escape_text(robot.reference), source=escape_text(info["source"]),
+        speed_unit=_unit(model.speed_unit), rule=_rule(model),
+        structure=model.structure.describe_latex(),
         params=params, wheels=_wheel_rows(model, names), inputs=inputs,
         equations=equations(model),
     )]

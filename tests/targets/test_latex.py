@@ -1,22 +1,30 @@
-"""The LaTeX document: every equation parsed back and compared with the model; compiles."""
+"""The LaTeX document: every equation parsed back and compared with the model; compiles;
+bounded rendering time; text typeset as written."""
 
+import dataclasses
+import os
 import re
 import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
 import sympy as sp
 
-from symkin.printing.latex_printer import LatexNames
+from symkin import derive, load_robot
+from symkin.derivation.simplify import fewer_ops, tidy
+from symkin.printing.latex_printer import TYPESETTABLE, LatexNames, escape_text
 from symkin.targets import latex
-from tests.conftest import PRESETS, model_of, require_tool
+from tests.conftest import PRESETS, ROOT, model_of, require_tool
 
 parse_latex = pytest.importorskip("sympy.parsing.latex").parse_latex
 pytest.importorskip("antlr4")
 
 _TERM = re.compile(r"% symkin-term: (\S+) (\S+)\n\\\[ \\fitwidth\{(.*?) = (.*)\} \\\]\n")
-_EQ = re.compile(r"% symkin-eq: (\S+)\n\\\[ \\fitwidth\{.*? =\n\\begin\{bmatrix\}\n(.*?)\n"
-                 r"\\end\{bmatrix\}\n\} \\\]", re.S)
+# an equation: the matrix, after an optional scalar factor on its own line (\frac{1}{\Delta})
+_EQ = re.compile(r"% symkin-eq: (\S+)\n\\\[ \\fitwidth\{[^\n]*? =\n(?:(\\frac[^\n]*)\n)?"
+                 r"\\begin\{bmatrix\}\n(.*?)\n\\end\{bmatrix\}\n\} \\\]", re.S)
 _UNPARSEABLE = ("\\operatorname", "H\\left")  # atan2 and the unit step: compared as text
 
 
@@ -62,7 +70,7 @@ class Parser:
     def __init__(self, model):
         self.names = LatexNames(model)
         self.placeholders = {}
-        self.by_name = {}
+        self.by_name = {"pi": sp.pi}  # parse_latex reads \pi as a symbol
         for i, (sym, tex) in enumerate(sorted(self.names.names.items(),
                                               key=lambda kv: -len(kv[1]))):
             if re.fullmatch(r"[A-Za-z]", tex):
@@ -92,24 +100,26 @@ def random_values(model, nominal, rng):
     return {k: sp.Float(v, 30) for k, v in values.items()}
 
 
-@pytest.mark.parametrize("name", PRESETS)
-def test_every_equation_parses_back_to_the_model(name):
-    model = model_of(name)
-    ((_, text),) = latex.render(model)
+def check_parse_back(model, text, keys=None, points=3, seed=5):
+    """Parse every displayed entry of the equations ``keys`` (default: all) back and compare
+    it with the model at ``points`` random points; returns the number of entries compared."""
     parse = Parser(model)
     names = parse.names
     terms = {}
     for key, sym_name, _lhs, definition in _TERM.findall(text):
         terms.setdefault(key, []).append((sym_name, definition))
-    equations = {key: body for key, body in _EQ.findall(text)}
+    equations = {key: (factor, body) for key, factor, body in _EQ.findall(text)}
     expected = model_quantities(model)
     assert set(equations) == set(expected)
-    rng = np.random.default_rng(5)
+    rng = np.random.default_rng(seed)
     checked = 0
     for key, (quantity, nominal) in expected.items():
+        if keys is not None and key not in keys:
+            continue
         staged = quantity if hasattr(quantity, "terms") else None
         zero = {d: 0 for d in model.robot.misalignments}
-        for _ in range(3):
+        factor_text, body = equations[key]
+        for _ in range(points):
             values = random_values(model, nominal, rng)
             env = dict(values)
             for sym_name, definition in terms.get(key, []):
@@ -121,7 +131,8 @@ def test_every_equation_parses_back_to_the_model(name):
                     env[sym] = term.expr.xreplace(env).evalf(30)
                 else:
                     env[sym] = parse(definition).xreplace(env).evalf(30)
-            rows = [r.split(" & ") for r in equations[key].split(" \\\\\n")]
+            factor = parse(factor_text).xreplace(env).evalf(30) if factor_text else 1
+            rows = [r.split(" & ") for r in body.split(" \\\\\n")]
             if staged is not None:
                 reference = (staged.subs(zero) if nominal else staged).evaluate(values)
             else:
@@ -131,11 +142,156 @@ def test_every_equation_parses_back_to_the_model(name):
                 for j, entry in enumerate(row):
                     if any(u in entry for u in _UNPARSEABLE):
                         continue
-                    value = parse(entry).xreplace(env).evalf(30)
+                    value = factor * parse(entry).xreplace(env).evalf(30)
                     ref = reference[i, j]
                     assert abs(value - ref) <= 1e-20 * max(1, abs(ref)), (key, i, j, entry)
                     checked += 1
-    assert checked > 20
+    return checked
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_every_equation_parses_back_to_the_model(name):
+    model = model_of(name)
+    ((_, text),) = latex.render(model)
+    assert check_parse_back(model, text) > 20
+
+
+def test_misaligned_jsharp_has_the_determinant_in_front():
+    """J#(delta) = 1/Delta [C ...]: the factor is printed once, and the parse-back above
+    multiplies it in (a wrong factor fails there)."""
+    for name in ("omni3", "mecanum", "swerve4"):
+        ((_, text),) = latex.render(model_of(name))
+        block = text[text.index("% symkin-eq: jsharp_misaligned"):]
+        block = block[:block.index("\\end{bmatrix}")]
+        assert "\\frac{1}{\\Delta}\n\\begin{bmatrix}" in block, name
+        matrix = block[block.index("\\begin{bmatrix}"):]
+        assert "\\Delta" not in matrix, name
+
+
+def _omni(name, angles):
+    """A description of Swedish omniwheels (gamma = 0) tangential to a circle of radius L at
+    the polar angles ``angles`` (README "Describing a robot" format)."""
+    wheels = "".join(f"""
+[[wheels]]
+name = "w{i + 1}"
+label = "{i + 1}"
+type = "swedish"
+alpha = "{a}"
+l = "L"
+beta = "pi"
+gamma = 0
+radius = "r"
+driven = true
+""" for i, a in enumerate(angles))
+    return f"""[robot]
+name = "{name}"
+title = "{name}"
+
+[parameters.r]
+value = 0.05
+unit = "m"
+description = "wheel radius"
+
+[parameters.L]
+value = 0.2
+unit = "m"
+description = "centre to wheel"
+""" + wheels
+
+
+STRESS = {
+    "omni3_uneven": ["0deg", "100deg", "230deg"],
+    "omni20": [f"{i}*pi/10" for i in range(20)],
+    "omni40": [f"{i}*pi/20" for i in range(40)],
+}
+
+
+def test_latex_of_uneven_and_many_wheel_omnis_is_fast_and_right(tmp_path):
+    """Rendering was 9-13 s (uneven spacing), 5-11 s (20 wheels) and more than 60 s
+    (40 wheels) with a general simplify; the bounded passes keep each well under a second
+    (3 s allowed for a loaded machine). The nominal J and J# still equal the model."""
+    for name, angles in STRESS.items():
+        path = tmp_path / f"{name}.toml"
+        path.write_text(_omni(name, angles))
+        model = derive(load_robot(str(path)))
+        start = time.perf_counter()
+        ((_, text),) = latex.render(model)
+        elapsed = time.perf_counter() - start
+        assert elapsed < 3.0, (name, elapsed)
+        assert check_parse_back(model, text, keys={"J", "jsharp"}, points=1) >= 2 * 3 * len(
+            angles)
+        assert "e-3" not in text.split("% symkin-eq: J_misaligned")[0]  # no float noise
+
+
+def test_latex_is_deterministic_across_runs_and_hash_seeds(tmp_path):
+    """Byte-identical documents: again in this process and in fresh processes with other
+    hash seeds (set iteration order must not leak into the output)."""
+    path = tmp_path / "omni3_uneven.toml"
+    path.write_text(_omni("omni3_uneven", STRESS["omni3_uneven"]))
+    script = (
+        "import sys\n"
+        "from symkin import derive, load_robot\n"
+        "from symkin.targets import latex\n"
+        "for spec in sys.argv[1:]:\n"
+        "    sys.stdout.write(latex.render(derive(load_robot(spec)))[0][1])\n"
+    )
+    specs = ["mecanum", "swerve4", str(path)]
+    here = "".join(latex.render(derive(load_robot(spec)))[0][1] for spec in specs)
+    assert here == "".join(latex.render(derive(load_robot(spec)))[0][1] for spec in specs)
+    for seed in ("1", "4242"):
+        env = {**os.environ, "PYTHONHASHSEED": seed, "PYTHONPATH": str(ROOT)}
+        out = subprocess.run([sys.executable, "-c", script, *specs], capture_output=True,
+                             text=True, env=env, cwd=ROOT, timeout=300, check=True).stdout
+        assert out == here, seed
+
+
+def test_tidy_is_bounded_on_user_controlled_expressions():
+    """What made simplify/factor hang: a coefficient of 10^-600 (Wang's factorisation looped
+    in nextprime), a product of 25 sums (2^25 terms when expanded), trigonometry of many
+    angles. Each returns at once, and equal to its input."""
+    xs = sp.symbols("x0:25", real=True)
+    ys = sp.symbols("y0:25", real=True)
+    L, W, t = sp.symbols("L W theta", real=True)
+    tiny = sp.Rational(1, 10**600)
+    cases = [
+        tiny * L**2 * xs[0] + tiny * L * W * xs[1] + (tiny * L + W) ** 2 / (L + W),
+        sp.Mul(*[x + y for x, y in zip(xs, ys)]) / (L + W),
+        sum(sp.sin(k * t + x) * sp.cos(x) ** 2 for k, x in enumerate(xs[:12])),
+        (L**2 - W**2) * sp.cos(t) ** 3 / ((L + W) * (1 - sp.sin(t) ** 2)),
+    ]
+    for expr in cases:
+        start = time.perf_counter()
+        out = tidy(expr)
+        code = fewer_ops(expr)
+        assert time.perf_counter() - start < 2.0, expr
+        point = {s: sp.Rational(k + 3, 7 + k) for k, s in enumerate(
+            sorted(expr.free_symbols, key=sp.default_sort_key))}
+        for form in (out, code):
+            assert abs((form - expr).xreplace(point).evalf(40)) < sp.Float("1e-30"), expr
+
+
+def test_tidy_keeps_presets_closed_forms_and_floats():
+    L, W, s, v1, v2 = sp.symbols("L W steer v_1 v_2", real=True)
+
+    def shown(expr, expected):
+        out = tidy(expr)
+        assert str(out) == expected
+        assert sp.simplify(out - expr) == 0  # small: a general simplify is fine in a test
+
+    # sin/cos -> tan, the Pythagorean identity, cancelled common factors, factored sums
+    shown(sp.sin(s) / (W * sp.cos(s)), "tan(steer)/W")
+    shown(v1 * (sp.tan(s) ** 2 + 1) / (2 * W) + v2 * (sp.tan(s) ** 2 + 1) / (2 * W),
+          "(v_1 + v_2)/(2*W*cos(steer)**2)")
+    shown(16 * (L + W) / (32 * (-L - W) ** 2 + 32 * (L + W) ** 2), "1/(4*(L + W))")
+    shown(v1 * sp.cos(s) * sp.tan(s) / W, "v_1*sin(steer)/W")
+    shown(-L - W, "-(L + W)")
+    assert fewer_ops(sp.sin(s) * sp.tan(s) + sp.cos(s)) == 1 / sp.cos(s)
+    # no phase shift: cos + sin stays over the same angle
+    assert tidy(sp.cos(s) + sp.sin(s)).atoms(sp.sin, sp.cos) == {sp.sin(s), sp.cos(s)}
+    # floats stay floats (never rationalised); sums that cancel at 30 digits are 0
+    c = sp.Float("0.7071067811865475244008443621", 30)
+    assert tidy(c * L) == c * L
+    assert tidy(L * (c * sp.sqrt(2) - 1) + W) == W
 
 
 def test_document_has_tables_rule_and_class():
@@ -144,18 +300,90 @@ def test_document_has_tables_rule_and_class():
     assert name == "mecanum.tex"
     assert text.startswith("% mecanum.tex: generated by symkin")
     assert "front\\_left & swedish" in text
-    assert "the robot is redundant" in text and "type (3,0)" in text
     assert "\\delta_{1}" in text  # misalignment symbols kept in the misaligned forms
+    # the structural class and the rule in math mode, no plain-text formulas left
+    assert "type $(3,0)$: $\\delta_m = 3$, $\\delta_s = 0$, holonomic" in text
+    assert "Forward kinematics: $J^{\\#} = J^{+} = (J^\\top J)^{-1} J^\\top$ (least squares: " \
+           "the robot is redundant)." in text
+    assert "delta\\_m" not in text and "J\\#" not in text and "\\^{}" not in text
+    # parameter values as the description wrote them, not as fractions
+    assert "r & r & $0.0895$ & m &" in text and "W & W & $0.225$ & m &" in text
+    assert "179" not in text and "\\frac{9}{40}" not in text
+    # T1 fonts: '->' in the misalignment descriptions prints as written
+    assert "\\usepackage[T1]{fontenc}" in text and "(beta -> beta + delta)" in text
+
+
+def test_values_print_as_written_and_limits_in_degrees(tmp_path):
+    text = _omni("written", ["0", "2*pi/3", "4*pi/3"]).replace(
+        'value = 0.05', 'value = 0.0500').replace(
+        '[parameters.L]', '[parameters.a]\nvalue = "30deg"\nunit = "rad"\n\n'
+        '[parameters.k]\nvalue = "pi/2 + 1e-3"\nunit = "rad"\n\n[parameters.L]')
+    path = tmp_path / "written.toml"
+    path.write_text(text)
+    ((_, doc),) = latex.render(derive(load_robot(str(path))))
+    assert "r & r & $0.05$ & m &" in doc  # the TOML float 0.0500 is 0.05
+    assert "a & a & $30^{\\circ}$ & rad &" in doc
+    assert "k & k & $0.001 + \\frac{\\pi}{2}$ & rad &" in doc
+    ((_, ackermann),) = latex.render(model_of("ackermann"))
+    assert "\\pm 40^\\circ" in ackermann
+
+
+_ASCII_TEXT = "a\\b {c} $d$ 50% #1 x_y ^ ~ <<x>> a--b ''q'' ,,w `t` \"u\" |v| -> &"
+_LATIN = "".join(c for c in sorted(TYPESETTABLE) if ord(c) > 0x7E)
+
+
+def test_escape_text_keeps_every_character_as_written():
+    assert escape_text("a_b -> c") == "a\\_b -> c"
+    assert escape_text("a--b") == "a-{}-b"  # no en-dash ligature
+    assert escape_text("<<x>>") == "<{}<x>{}>"  # no guillemets
+    assert escape_text("\\{}$&%#^~`") == ("\\textbackslash{}\\{\\}\\$\\&\\%\\#"
+                                         "\\textasciicircum{}\\textasciitilde{}"
+                                         "\\textasciigrave{}")
+    assert escape_text(_LATIN) == _LATIN  # UTF-8 input, T1/TS1 glyphs
+    assert escape_text("\u4e2d\u202e") == "\\texttt{U+4E2D}\\texttt{U+202E}"
+    assert len(_LATIN) == 96 + 7 and {"\u00b0", "\u00b5", "\u00d7", "\u2026"} <= TYPESETTABLE
+
+
+def _compile(tmp_path, filename, text):
+    """pdflatex with every lost glyph an error (a character the fonts cannot print)."""
+    pdflatex = require_tool("pdflatex")
+    (tmp_path / filename).write_text(
+        text.replace("\\begin{document}", "\\tracinglostchars=3\n\\begin{document}", 1),
+        encoding="utf-8")
+    result = subprocess.run(
+        [pdflatex, "-interaction=nonstopmode", "-halt-on-error", filename],
+        cwd=tmp_path, capture_output=True, text=True, errors="replace", timeout=300,
+    )
+    assert result.returncode == 0, result.stdout[-2000:]
+    log = (tmp_path / filename.replace(".tex", ".log")).read_text(errors="replace")
+    assert "Missing character" not in log
+    return (tmp_path / filename.replace(".tex", ".pdf")).stat().st_size
 
 
 @pytest.mark.parametrize("name", ["mecanum", "ackermann"])
 def test_document_compiles_with_pdflatex(name, tmp_path):
-    pdflatex = require_tool("pdflatex")
     ((filename, text),) = latex.render(model_of(name))
-    (tmp_path / filename).write_text(text)
-    result = subprocess.run(
-        [pdflatex, "-interaction=nonstopmode", "-halt-on-error", filename],
-        cwd=tmp_path, capture_output=True, text=True, timeout=120,
-    )
-    assert result.returncode == 0, result.stdout[-2000:]
-    assert (tmp_path / filename.replace(".tex", ".pdf")).stat().st_size > 10_000
+    assert _compile(tmp_path, filename, text) > 10_000
+
+
+def test_every_typesettable_character_compiles(tmp_path):
+    """Title, summary, reference and parameter descriptions with every non-ASCII character
+    the loader admits (Latin-1 and the typographic dashes, quotes and ellipsis), loaded from a
+    description; then every ASCII character LaTeX treats specially, and characters outside
+    the set (printed as code points), put into the model directly."""
+    half = len(_LATIN) // 2
+    text = _omni("texts", ["0", "2*pi/3", "4*pi/3"]).replace(
+        'title = "texts"',
+        f'title = "Title {_LATIN[:half]}"\nsummary = "Summary {_LATIN[half:]}"\n'
+        f'reference = "Ref. {_LATIN}"').replace(
+        'description = "wheel radius"', f'description = "radius {_LATIN}"')
+    path = tmp_path / "texts.toml"
+    path.write_text(text, encoding="utf-8")
+    model = derive(load_robot(str(path)))
+    ((filename, doc),) = latex.render(model)
+    assert f"Title {_LATIN[:half]}" in doc and f"radius {_LATIN}" in doc
+    assert _compile(tmp_path, filename, doc) > 10_000
+    robot = dataclasses.replace(model.robot, title=_ASCII_TEXT, summary="\u4e2d\u6587 text")
+    ((_, special),) = latex.render(dataclasses.replace(model, robot=robot))
+    assert "\\texttt{U+4E2D}\\texttt{U+6587} text" in special
+    assert _compile(tmp_path, "special.tex", special) > 10_000
