@@ -89,3 +89,46 @@ def test_bad_option_is_refused(args, fragment, capsys, sandbox, monkeypatch):
 def test_every_issue_case_is_in_the_corpus():
     names = {p.stem for p in BAD}
     assert len(names) >= 25 and len(_options()) >= 10
+
+
+GOOD = sorted((CORPUS / "good").glob("*.toml"))
+
+
+@pytest.mark.parametrize("path", GOOD, ids=[p.stem for p in GOOD])
+def test_good_description_derives_to_every_target_and_passes_check(path, capsys, sandbox):
+    """Robots beyond the presets (a four-wheel car with two steered wheels, a six-wheel
+    skid-steer, an uneven omni with misalignments in degrees, a castor at the origin) are
+    written, and the written files pass check."""
+    out, _ = sandbox
+    assert main(["derive", str(path), "--out", str(out), "-q"]) == 0
+    name = path.stem
+    assert {p.name for p in (out / name).iterdir()} == {
+        f"{name}.h", f"{name}_numpy.py", f"{name}_casadi.py", f"{name}.tex"}
+    capsys.readouterr()
+    assert main(["check", str(path), "--generated", str(out), "-q"]) == 0
+    report = capsys.readouterr().out
+    assert "checks pass" in report and "FAIL" not in report
+
+
+def test_skid_steer_is_derived_with_a_warning(capsys, sandbox):
+    out, _ = sandbox
+    assert main(["derive", str(CORPUS / "good" / "skid6.toml"), "--emit", "numpy",
+                 "--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "type (1,0)" in err and "warning: skid6: omega is identically 0" in err
+
+
+def test_stale_generated_files_are_refused(capsys, sandbox, tmp_path):
+    """Item 14: files generated from A do not pass for B with the same name and wheels but
+    other defaults; nor with another wheel-speed convention."""
+    out, _ = sandbox
+    a = (CORPUS / "good" / "car4.toml").read_text()
+    b = a.replace("value = 0.6", "value = 0.65")
+    (tmp_path / "A.toml").write_text(a)
+    (tmp_path / "B.toml").write_text(b)
+    assert main(["derive", str(tmp_path / "A.toml"), "--out", str(out), "-q"]) == 0
+    line = _refused(capsys, ["check", str(tmp_path / "B.toml"), "--generated", str(out)])
+    assert "generated from another description" in line and "car4_numpy.py" in line
+    line = _refused(capsys, ["check", str(tmp_path / "A.toml"), "--generated", str(out),
+                             "--wheel-speed", "angular"])
+    assert "generated with --wheel-speed tangential" in line

@@ -126,7 +126,8 @@ def _wheel_problems(w: Wheel, where: str, values: Mapping[sp.Symbol, object]
             elif abs(math.cos(gamma)) < math.sin(ROLLER_MARGIN):
                 problems.append((f"{where}.gamma", f"{math.degrees(gamma):g} deg: the rollers are "
                                  "(numerically) parallel to the wheel axis, so the wheel gives no "
-                                 "traction (keep |gamma| below 89.9 deg)"))
+                                 "traction (keep |gamma| at most "
+                                 f"{90 - math.degrees(ROLLER_MARGIN):.2f} deg)"))
     if w.type is WheelType.CASTOR:
         offset = value_of("offset", w.offset)
         if offset is not None and _length(offset):

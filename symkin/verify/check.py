@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import re
 import tempfile
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -282,7 +283,11 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
                 rows.append(CheckRow(spec.name, runner.name, worst, TOLERANCE))
         numpy_runner = next((r for r in runners if r.name == "numpy"), None)
         if numpy_runner is not None:
-            rows += _identities(model, numpy_runner.module, draws)
+            with warnings.catch_warnings():
+                # the identities hold beyond steering limits too (an admissible twist may need
+                # more steering than a wheel allows): the module's flag is not a failure here
+                warnings.simplefilter("ignore", numpy_runner.module.SteeringLimitWarning)
+                rows += _identities(model, numpy_runner.module, draws)
     return rows
 
 
