@@ -67,8 +67,14 @@ def _cmd_list(args: argparse.Namespace) -> int:
     return 0
 
 
+def _short(expr: sp.Expr) -> sp.Expr:
+    """Folded constants (30-digit floats) with 6 digits, for reading."""
+    return expr.xreplace({f: sp.Float(f, 6) for f in expr.atoms(sp.Float)})
+
+
 def _pretty(label: str, matrix: sp.MatrixBase) -> str:
-    return f"{label} =\n{sp.pretty(matrix, use_unicode=True, wrap_line=False)}\n"
+    short = sp.Matrix(matrix).applyfunc(_short)
+    return f"{label} =\n{sp.pretty(short, use_unicode=True, wrap_line=False)}\n"
 
 
 def _cmd_show(args: argparse.Namespace) -> int:
@@ -87,7 +93,7 @@ def _cmd_show(args: argparse.Namespace) -> int:
         print(_pretty("J", model.J))
         print("J# through named terms:")
         for term in model.jsharp.terms:
-            print(f"  {term.symbol} = {sp.sstr(term.expr)}")
+            print(f"  {term.symbol} = {sp.sstr(_short(term.expr))}")
         print(_pretty("J#", model.jsharp.value))
     else:
         print(_pretty("J", model.nominal("J")))

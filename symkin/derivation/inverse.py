@@ -13,6 +13,8 @@ from symkin.derivation.staged import Staged, Term, TermNamer
 
 __all__ = ["entry_terms", "gram", "inverse"]
 
+_PYTHAGORAS_ROWS = 12  # Gram entries of at most this many rows are expanded to find sin^2+cos^2
+
 
 def _is_simple(expr: sp.Expr) -> bool:
     return expr.is_number or expr.is_Symbol
@@ -49,14 +51,16 @@ def gram(a_staged: Staged, namer: TermNamer, stem: str = "g", latex: str = "G") 
     for i in range(k):
         for j in range(i, k):
             rows = range(a.shape[0])
-            expanded = _pythagoras(sp.expand(sum((a[r, i] * a[r, j] for r in rows), sp.Integer(0))))
-            # keep the sum of products over the entry terms (CSE shares them: 189 operations
-            # for the misaligned mecanum J# instead of 222 expanded) unless expanding removes
-            # the trigonometry (swerve modules: sin^2 + cos^2 = 1)
-            if expanded.has(sp.sin, sp.cos):
-                expr = sum((a_sym[r, i] * a_sym[r, j] for r in rows), sp.Integer(0))
-            else:
-                expr = expanded
+            # the sum of products over the entry terms (CSE shares them: 189 operations for
+            # the misaligned mecanum J# instead of 222 expanded), unless expanding removes the
+            # trigonometry (swerve modules: sin^2 + cos^2 = 1, a constant Gram matrix); the
+            # expansion is tried for a few rows only (for many it costs seconds)
+            expr = sum((a_sym[r, i] * a_sym[r, j] for r in rows), sp.Integer(0))
+            if a.shape[0] <= _PYTHAGORAS_ROWS:
+                expanded = _pythagoras(sp.expand(sum((a[r, i] * a[r, j] for r in rows),
+                                                     sp.Integer(0))))
+                if not expanded.has(sp.sin, sp.cos):
+                    expr = expanded
             if _is_simple(expr):
                 g[i, j] = g[j, i] = expr
             else:

@@ -102,14 +102,23 @@ class Staged:
         through the terms (terms that do not depend on a variable stay opaque)."""
         if self.value.shape[1] != 1:
             raise ValueError("jacobian() needs a column vector")
+        # what each term depends on, through the terms it uses: terms that do not depend on a
+        # variable are skipped (a 40-wheel robot's dfdu: 40 inputs, none in the J# terms)
+        depends: dict[sp.Symbol, set[sp.Symbol]] = {}
+        for t in self.terms:
+            symbols = t.expr.free_symbols
+            depends[t.symbol] = set(symbols).union(
+                *(depends[s] for s in symbols if s in depends))
         new_terms: list[Term] = []
         columns: list[sp.Matrix] = []
         for var in variables:
             derivs: dict[sp.Symbol, sp.Expr] = {}
             for t in self.terms:
+                if var not in depends[t.symbol]:
+                    continue
                 d = sp.diff(t.expr, var)
                 for s, ds in derivs.items():
-                    if t.expr.has(s):
+                    if s in t.expr.free_symbols:
                         d += sp.diff(t.expr, s) * ds
                 if d != 0:
                     if d.is_number or d.is_Symbol:

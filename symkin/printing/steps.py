@@ -31,8 +31,11 @@ class PrintedStep:
 
 
 def lowered_functions(model: KinematicModel) -> list[LoweredFunction]:
-    """Every function of the model, CSE'd (see printing.functions and printing.cse)."""
-    return [lower(spec, model.parameters) for spec in function_specs(model)]
+    """Every function of the model, CSE'd (see printing.functions and printing.cse); done once
+    per model, whatever number of targets print it."""
+    if "lowered" not in model._cache:
+        model._cache["lowered"] = [lower(spec, model.parameters) for spec in function_specs(model)]
+    return model._cache["lowered"]
 
 
 def print_steps(
