@@ -35,6 +35,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from functools import lru_cache
 
+import mpmath
 import sympy as sp
 from sympy.core.mul import _keep_coeff
 
@@ -55,6 +56,7 @@ LIMITS = {
     "factor_degree": 4,
     "factor_terms": 10,
     "factor_bits": 32,
+    "group_terms": 40,  # terms of an entry for the alternative groupings (per angle, linear)
     "inline_ops": 4,  # a nominal term this short is substituted into the following ones
     "number_nodes": 3000,  # a constant subexpression is expanded up to this size ...
     "number_terms": 1000,  # ... and this many terms
@@ -63,7 +65,7 @@ LIMITS = {
 _DIGITS = 30
 # a constant with floats that evaluates below this fraction of its largest term is 0 (the
 # rounding of 30-digit floats); an exact constant is evaluated to 50 digits against 1e-45
-_FLOAT_ZERO = sp.Float("1e-28")
+_MP_ZERO = mpmath.mpf("1e-28")
 _EXACT_ZERO = sp.Float("1e-45")
 _TRIG = (sp.sin, sp.cos, sp.tan)
 
@@ -114,21 +116,27 @@ def _angles(expr: sp.Basic) -> set[sp.Expr]:
 
 
 def operations(expr: sp.Basic) -> int:
-    """Arithmetic operations and function calls of ``expr`` as printed, in one pass (SymPy's
-    ``count_ops`` is much slower): a sum or product of n arguments counts n - 1, a power, a
-    call, a fraction or a negative number one."""
-    total, stack = 0, [expr]
-    while stack:
-        e = stack.pop()
-        if e.is_Atom:
-            if e.is_Rational:
-                total += (e.q != 1) + (e.p < 0)
-            elif e.is_Float:
-                total += bool(e < 0)
-            continue
-        total += len(e.args) - 1 if e.is_Add or e.is_Mul else 1
-        stack.extend(e.args)
-    return total
+    """Arithmetic operations and function calls of ``expr`` as printed (SymPy's ``count_ops``
+    is much slower): a sum or product of n arguments counts n - 1, a power, a call, a fraction
+    or a negative number one; a constant part with floats counts nothing (it prints as one
+    number)."""
+    return _operations(expr)[0]
+
+
+def _operations(expr: sp.Basic) -> tuple[int, str]:
+    """(operations, kind): kind "float" (a constant with floats), "exact" or "variable"."""
+    if expr.is_Atom:
+        if expr.is_Float or expr in _SYMBOL_FLOATS:
+            return 0, "float"
+        if expr.is_Rational:
+            return int(expr.q != 1) + int(expr.p < 0), "exact"
+        return 0, "variable" if isinstance(expr, sp.Symbol) else "exact"
+    parts = [_operations(a) for a in expr.args]
+    kinds = {kind for _, kind in parts}
+    if kinds == {"float"} or kinds == {"float", "exact"}:
+        return 0, "float"
+    own = len(expr.args) - 1 if expr.is_Add or expr.is_Mul else 1
+    return own + sum(n for n, _ in parts), "exact" if kinds == {"exact"} else "variable"
 
 
 def _best(candidates: list[sp.Expr], angles: set[sp.Expr] | None = None,
@@ -169,7 +177,8 @@ def _masked(expr: sp.Expr) -> sp.Expr:
         return expr
     for f in floats:
         if f not in _FLOAT_SYMBOLS:
-            symbol = sp.Dummy(f"float_{sp.sstr(f, full_prec=True)}")
+            # named by value and precision: the order of generators never depends on history
+            symbol = sp.Dummy(f"float_{f._prec}_{sp.sstr(f, full_prec=True)}")
             _FLOAT_SYMBOLS[f], _SYMBOL_FLOATS[symbol] = symbol, f
     return expr.xreplace({f: _FLOAT_SYMBOLS[f] for f in floats})
 
@@ -193,9 +202,7 @@ def _unmasked(expr: sp.Expr) -> sp.Expr:
         if not any(s in _SYMBOL_FLOATS for s in e.free_symbols):
             return e
         value = _float_value(e, _SYMBOL_FLOATS)
-        if value is None:
-            return e.xreplace(_SYMBOL_FLOATS)
-        return value if value.is_Integer else sp.Float(value, _DIGITS)
+        return e.xreplace(_SYMBOL_FLOATS) if value is None else _as_number(value)
 
     new, constant = visit(expr)
     return constant_value(new) if constant else new
@@ -329,7 +336,7 @@ def _linear_symbols(terms: tuple[sp.Expr, ...]) -> set[sp.Expr]:
         here = set()
         for f in sp.Mul.make_args(t):
             base, exp = f.as_base_exp()
-            if base.is_Symbol:
+            if base.is_Symbol and base not in _SYMBOL_FLOATS:
                 (here.add(base) if exp == 1 else bad.add(base))
         per_term.append(here)
         for b in here:
@@ -360,13 +367,16 @@ def _groupings(expanded: sp.Expr) -> list[sp.Expr]:
     """``expanded`` grouped over all its variable angles, over each one alone (the heading
     theta alone: (v_1 sin(beta_1) + ...) sin(theta) + ...) and over its linear symbols
     (v_1 (L sin(beta_1) - W cos(beta_1)) + ...), with partial forms."""
-    variable = sorted({a for a in _angles(expanded) if not a.is_number}, key=sp.default_sort_key)
     choices: list[set[sp.Expr] | None] = [None]
-    if 1 < len(variable) <= LIMITS["angles"]:
-        choices += [{f(a) for f in _TRIG} for a in variable]
-    linear = _linear_symbols(sp.Add.make_args(expanded))
-    if linear:
-        choices.append(linear)
+    terms = sp.Add.make_args(expanded)
+    if len(terms) <= LIMITS["group_terms"]:
+        variable = sorted({a for a in _angles(expanded) if not a.is_number},
+                          key=sp.default_sort_key)
+        if 1 < len(variable) <= LIMITS["angles"]:
+            choices += [{f(a) for f in _TRIG} for a in variable]
+        linear = _linear_symbols(terms)
+        if linear:
+            choices.append(linear)
     forms = []
     for choice in choices:
         grouped = _grouped(expanded, choice)
@@ -542,38 +552,60 @@ def _tidy(expr: sp.Expr) -> sp.Expr:
         return _tidy_number(expr)
     if node_count(expr, LIMITS["nodes"]) > LIMITS["nodes"]:
         return expr
-    masked, unmask = _mask_floats(expr)
-    best = _tidy_masked(masked)
-    return best.xreplace(unmask) if unmask else best
+    # floats (also those folding just made) as symbols; tidy() evaluates their parts at the end
+    return _tidy_masked(_masked(expr))
 
 
-def _float_value(expr: sp.Expr, floats: dict[sp.Basic, sp.Basic]) -> sp.Expr | None:
+def _float_value(expr: sp.Expr, floats: dict[sp.Basic, sp.Basic]) -> mpmath.mpf | None:
     """A constant (its floats possibly masked, ``floats`` maps them back) evaluated bottom up
-    to ``_DIGITS`` digits; a sum that cancels to below ``_FLOAT_ZERO`` of its largest term
-    (what 30-digit floats can resolve) is 0, a value that close to an integer is that
-    integer. None if it does not evaluate to a real number."""
-    if expr.is_Atom:
-        value = floats.get(expr, expr)
-        value = value if value.is_Number else value.evalf(_DIGITS + 5)
-        if not value.is_Number:
-            return None
-        nearest = sp.Integer(round(value)) if value.is_Float else value
-        return nearest if nearest != 0 and abs(value - nearest) <= _FLOAT_ZERO * abs(
-            value) else value
-    values = [_float_value(a, floats) for a in expr.args]
+    in mpmath with a few digits more than ``_DIGITS``; a sum that cancels to below
+    ``_MP_ZERO`` of its largest term (what 30-digit floats can resolve) is 0, a value that
+    close to an integer is that integer. None if it does not evaluate to a real number."""
+    with mpmath.workdps(_DIGITS + 5):
+        return _mp_value(expr, floats)
+
+
+def _snapped(value: mpmath.mpf, scale: mpmath.mpf) -> mpmath.mpf:
+    if abs(value) <= _MP_ZERO * scale:
+        return mpmath.mpf(0)
+    nearest = mpmath.nint(value)
+    return nearest if nearest != 0 and abs(value - nearest) <= _MP_ZERO * scale else value
+
+
+def _mp_value(expr: sp.Expr, floats: dict[sp.Basic, sp.Basic]) -> mpmath.mpf | None:
+    if expr in floats or expr.is_Float:
+        value = mpmath.mpf(floats.get(expr, expr)._mpf_)
+        return _snapped(value, abs(value))
+    if expr.is_Rational:
+        return mpmath.mpf(int(expr.p)) / int(expr.q)
+    if not expr.free_symbols:
+        exact = _exact_value(expr)
+        return None if exact is None else mpmath.mpf(exact._mpf_)
+    values = [_mp_value(a, floats) for a in expr.args]
     if any(v is None for v in values):
         return None
     if expr.is_Add:
-        total = sp.Add(*values)
-        scale = max(abs(v) for v in values)
-        if abs(total) <= _FLOAT_ZERO * scale:
-            return sp.Integer(0)
-        nearest = sp.Integer(round(total))
-        if nearest != 0 and abs(total - nearest) <= _FLOAT_ZERO * scale:
-            return nearest
-        return total
-    value = expr.func(*values).evalf(_DIGITS + 5)
-    return value if value.is_Number else None
+        return _snapped(mpmath.fsum(values), max(abs(v) for v in values))
+    if expr.is_Mul:
+        return mpmath.fprod(values)
+    if expr.is_Pow:
+        base, exp = values
+        if base < 0 and exp != mpmath.nint(exp):
+            return None
+        return base**exp if base != 0 or exp > 0 else None
+    value = expr.func(*[sp.Float(v, _DIGITS + 5) for v in values]).evalf(_DIGITS + 5)
+    return mpmath.mpf(value._mpf_) if value.is_Float else None
+
+
+def _as_number(value: mpmath.mpf) -> sp.Expr:
+    return sp.Integer(int(value)) if value == mpmath.nint(value) else sp.Float(value, _DIGITS)
+
+
+@lru_cache(maxsize=8192)
+def _exact_value(expr: sp.Expr) -> sp.Float | None:
+    """An exact constant (sqrt(5), pi/3) evaluated to a few digits more than ``_DIGITS``."""
+    value = expr.evalf(_DIGITS + 5)
+    return value if value.is_Float else None
 
 
 def _evaluated(expr: sp.Expr, exact: bool) -> sp.Expr:
@@ -587,16 +619,14 @@ def _evaluated(expr: sp.Expr, exact: bool) -> sp.Expr:
         scale = max(abs(t.evalf(50)) for t in sp.Add.make_args(expr))
         return sp.Integer(0) if abs(value) <= _EXACT_ZERO * scale else sp.Float(value, _DIGITS)
     value = _float_value(expr, {})
-    if value is None:
-        return expr
-    return value if value.is_Integer else sp.Float(value, _DIGITS)
+    return expr if value is None else _as_number(value)
 
 
 @lru_cache(maxsize=8192)
 def _tidy_number(expr: sp.Expr) -> sp.Expr:
     """A constant: with floats, one 30-digit float; exact, expanded and radicals moved out
     of denominators when small, a 30-digit float when it stays longer than
-    ``LIMITS["number_ops"]`` (nested radicals such as cos(pi/20))."""
+    ``LIMITS["number_ops"]`` or has nested radicals (cos(pi/20))."""
     if expr.is_Atom:
         return expr
     if expr.has(sp.Float):
@@ -610,9 +640,17 @@ def _tidy_number(expr: sp.Expr) -> sp.Expr:
                 and node_count(expanded, 80) <= 80):
             candidates.append(sp.radsimp(expanded))
         best = _best(candidates)
-    if best.is_Rational or operations(best) <= LIMITS["number_ops"]:
+    if best.is_Rational or (operations(best) <= LIMITS["number_ops"]
+                            and not _nested_radical(best)):
         return best
     return _evaluated(best, exact=True)
+
+
+def _nested_radical(expr: sp.Expr) -> bool:
+    """A root of something with a root in it (sqrt(5/8 - sqrt(5)/8)): no closed form worth
+    reading, and products of them do not simplify."""
+    roots = [p for p in expr.atoms(sp.Pow) if not p.exp.is_Integer]
+    return any(r.base.has(*[q for q in roots if q is not r]) for r in roots)
 
 
 def tidy(expr: sp.Expr) -> sp.Expr:

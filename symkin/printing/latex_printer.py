@@ -143,11 +143,11 @@ def _direct(staged: Staged) -> tuple[sp.Matrix | None, Staged]:
     if direct is None:
         return None, _tidy_value(staged)
     ops = _ops(direct)
-    if ops <= _DIRECT_LIMIT:
+    terms = sum(operations(t.expr) for t in staged.terms)
+    if ops <= max(_DIRECT_LIMIT, terms + _ops(staged.value)):
         return direct, staged
-    staged = _tidy_value(staged)
-    through_terms = sum(operations(t.expr) for t in staged.terms) + _ops(staged.value)
-    return (direct if ops <= through_terms else None), staged
+    staged = _tidy_value(staged)  # compared with the value as it would be shown
+    return (direct if ops <= terms + _ops(staged.value) else None), staged
 
 
 def _tidy_value(staged: Staged) -> Staged:
