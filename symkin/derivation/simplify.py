@@ -369,6 +369,8 @@ def _groupings(expanded: sp.Expr) -> list[sp.Expr]:
     (v_1 (L sin(beta_1) - W cos(beta_1)) + ...), with partial forms."""
     choices: list[set[sp.Expr] | None] = [None]
     terms = sp.Add.make_args(expanded)
+    if len(terms) <= 2:  # nothing to group: the common factors only
+        return [_factor_out(expanded)]
     if len(terms) <= LIMITS["group_terms"]:
         variable = sorted({a for a in _angles(expanded) if not a.is_number},
                           key=sp.default_sort_key)
@@ -525,7 +527,9 @@ def _tidy_masked(expr: sp.Expr) -> sp.Expr:
             candidates += _display_forms(cancelled)
     if _needs_trig(expanded):
         candidates += _trig_forms(expr, display=True)
-    candidates += [_to_tan(c) for c in candidates[1:] if c.has(sp.sin)]
+    if any(isinstance(p.base, (sp.sin, sp.cos)) and p.exp.is_negative
+           for p in expanded.atoms(sp.Pow)):  # a sine over a cosine may become a tangent
+        candidates += [_to_tan(c) for c in candidates[1:]]
     return _best(candidates, _angles(expr))
 
 
@@ -660,6 +664,11 @@ def tidy(expr: sp.Expr) -> sp.Expr:
     return _unmasked(_tidy(_masked(sp.sympify(expr))))
 
 
+def _tidy_entry(masked: sp.Expr) -> sp.Expr:
+    """``tidy`` of an expression whose floats are masked already."""
+    return _unmasked(_tidy(masked))
+
+
 def tidy_matrix(matrix: sp.MatrixBase) -> sp.Matrix:
     return sp.Matrix(matrix).applyfunc(tidy)
 
@@ -675,14 +684,14 @@ def tidy_staged(staged: Staged, mapping: dict | None = None, value: bool = True,
                                         for k, v in (mapping or {}).items()}
     terms: list[Term] = []
     for t in staged.terms:
-        expr = tidy(_masked(t.expr).xreplace(folded))
+        expr = _tidy_entry(_masked(t.expr).xreplace(folded))
         if expr.is_number or expr.is_Symbol or (
                 inline and operations(expr) <= LIMITS["inline_ops"]):
             folded[t.symbol] = _masked(expr)
         else:
             terms.append(Term(t.symbol, expr, t.latex))
     matrix = sp.Matrix(_masked(staged.value).xreplace(folded))
-    matrix = matrix.applyfunc(tidy if value else _unmasked)
+    matrix = matrix.applyfunc(_tidy_entry if value else _unmasked)
     return Staged(tuple(terms), sp.ImmutableMatrix(matrix))
 
 
@@ -696,7 +705,7 @@ def tidy_expanded(staged: Staged) -> sp.Matrix | None:
     if any(node_count(e, LIMITS["nodes"]) > LIMITS["nodes"] for e in entries):
         return None
     rows, cols = staged.value.shape
-    return sp.Matrix(rows, cols, [tidy(e) for e in entries])
+    return sp.Matrix(rows, cols, [_tidy_entry(e) for e in entries])
 
 
 def fewer_ops(expr: sp.Expr, limit: int = 40) -> sp.Expr:
