@@ -132,3 +132,17 @@ def test_stale_generated_files_are_refused(capsys, sandbox, tmp_path):
     line = _refused(capsys, ["check", str(tmp_path / "A.toml"), "--generated", str(out),
                              "--wheel-speed", "angular"])
     assert "generated with --wheel-speed tangential" in line
+
+
+def test_a_write_that_cannot_complete_writes_nothing(capsys, sandbox):
+    """Item 19: a folder where the header would go: refused before any file of the set is
+    written, naming the user's path."""
+    out, _ = sandbox
+    (out / "diffdrive" / "diffdrive.h").mkdir(parents=True)
+    line = _refused(capsys, ["derive", "diffdrive", "--out", str(out)])
+    assert line == f"symkin: error: {out}/diffdrive/diffdrive.h: exists and is not a file"
+    assert _listing(out) == ["diffdrive", "diffdrive/diffdrive.h"]
+
+
+def _listing(folder: Path) -> list[str]:
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))

@@ -20,10 +20,18 @@
  *   1  v_rear_right [m/s]
  *   2  steer [rad]
  *
- * Arrays are row-major. Every function returns ACKERMANN_OK (0) or a negative error
- * code, and writes its outputs only on success:
- *   ACKERMANN_ERR_SINGULAR     a result is not finite (singular configuration);
- *   ACKERMANN_ERR_STEER_LIMIT  a steering angle exceeds the wheel's steering limit.
+ * Arrays are row-major. Every function returns ACKERMANN_OK (0) or a negative error code
+ * and writes its outputs only on success (on an error every output is left untouched):
+ *   ACKERMANN_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
+ *     given (u, steering) or computed (IK). Limits: steer +-40 deg.
+ *   ACKERMANN_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
+ *     infinite input or parameter (in euler_step also dt or the new pose).
+ * Checked by every function: each result with isfinite() (and each value that divides),
+ * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
+ * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
+ * ACKERMANN_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
+ * parameters that describe the robot (their physical sense is not checked, only whether the
+ * results are finite).
  * Operation count (after CSE, all functions): 207.
  */
 #ifndef ACKERMANN_H
@@ -42,6 +50,15 @@ extern "C" {
 
 #ifndef ACKERMANN_REAL
 #define ACKERMANN_REAL double
+#endif
+
+/* pointer arguments must not be NULL: GCC and Clang diagnose a NULL they can see */
+#ifndef ACKERMANN_NONNULL
+#if defined(__GNUC__)
+#define ACKERMANN_NONNULL __attribute__((nonnull))
+#else
+#define ACKERMANN_NONNULL
+#endif
 #endif
 
 /* float or double: select literals and math functions to match (no double promotion) */
@@ -89,7 +106,7 @@ typedef struct {
 } ackermann_params_t;
 
 /** Fill @p p with the description's nominal values (misalignments 0 unless declared). */
-static inline void ackermann_params_default(ackermann_params_t *p)
+static inline ACKERMANN_NONNULL void ackermann_params_default(ackermann_params_t *p)
 {
     p->r = ACKERMANN_LIT(0.14999999999999999);
     p->L = ACKERMANN_LIT(0.40000000000000002);
@@ -108,12 +125,16 @@ static inline void ackermann_params_default(ackermann_params_t *p)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
- * @return ACKERMANN_OK, or ACKERMANN_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if the computed steer would exceed +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
  *
  * Operations: 35 (after CSE).
  */
-static inline int ackermann_ik_local(const ackermann_params_t *p, const ACKERMANN_REAL twist[3], ACKERMANN_REAL u[3])
+static inline ACKERMANN_NONNULL int ackermann_ik_local(const ackermann_params_t *p, const ACKERMANN_REAL twist[3], ACKERMANN_REAL u[3])
 {
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
@@ -133,13 +154,18 @@ static inline int ackermann_ik_local(const ackermann_params_t *p, const ACKERMAN
     const ACKERMANN_REAL _vperp_front = _x0*_x2 + _x0*vy - _x1*vx;
     const ACKERMANN_REAL _sign_front = ACKERMANN_LIT(2.0)*((_vpar_front) >= ACKERMANN_LIT(0.0) ? ACKERMANN_LIT(1.0) : ACKERMANN_LIT(0.0)) + ACKERMANN_LIT(-1.0);
     const ACKERMANN_REAL _steer_front = ACKERMANN_ATAN2(_sign_front*_vperp_front, _sign_front*_vpar_front);
-    const ACKERMANN_REAL _out2 = _steer_front;
-    if (ACKERMANN_FABS(_out2) > ACKERMANN_LIT(0.69813170079773179)) {
-        return ACKERMANN_ERR_STEER_LIMIT; /* steer */
+    const ACKERMANN_REAL _out0 = -_x3*_x4 + _x3*vx + vy*ACKERMANN_SIN(delta_rear_left);
+    const ACKERMANN_REAL _out1 = _x4*_x5 + _x5*vx + vy*ACKERMANN_SIN(delta_rear_right);
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_steer_front))) {
+        return ACKERMANN_ERR_SINGULAR;
     }
-    u[0] = -_x3*_x4 + _x3*vx + vy*ACKERMANN_SIN(delta_rear_left);
-    u[1] = _x4*_x5 + _x5*vx + vy*ACKERMANN_SIN(delta_rear_right);
-    u[2] = _out2;
+    if (ACKERMANN_FABS(_steer_front) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _steer_front;
     return ACKERMANN_OK;
 }
 
@@ -153,12 +179,16 @@ static inline int ackermann_ik_local(const ackermann_params_t *p, const ACKERMAN
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
- * @return ACKERMANN_OK, or ACKERMANN_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if the computed steer would exceed +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
  *
  * Operations: 43 (after CSE).
  */
-static inline int ackermann_ik_global(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL pose_dot[3], ACKERMANN_REAL u[3])
+static inline ACKERMANN_NONNULL int ackermann_ik_global(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL pose_dot[3], ACKERMANN_REAL u[3])
 {
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
@@ -183,13 +213,18 @@ static inline int ackermann_ik_global(const ackermann_params_t *p, const ACKERMA
     const ACKERMANN_REAL _vperp_front = -_vx_body*_x3 + _vy_body*_x2 + _x2*_x4;
     const ACKERMANN_REAL _sign_front = ACKERMANN_LIT(2.0)*((_vpar_front) >= ACKERMANN_LIT(0.0) ? ACKERMANN_LIT(1.0) : ACKERMANN_LIT(0.0)) + ACKERMANN_LIT(-1.0);
     const ACKERMANN_REAL _steer_front = ACKERMANN_ATAN2(_sign_front*_vperp_front, _sign_front*_vpar_front);
-    const ACKERMANN_REAL _out2 = _steer_front;
-    if (ACKERMANN_FABS(_out2) > ACKERMANN_LIT(0.69813170079773179)) {
-        return ACKERMANN_ERR_STEER_LIMIT; /* steer */
+    const ACKERMANN_REAL _out0 = _vx_body*_x5 + _vy_body*ACKERMANN_SIN(delta_rear_left) - _x5*_x6;
+    const ACKERMANN_REAL _out1 = _vx_body*_x7 + _vy_body*ACKERMANN_SIN(delta_rear_right) + _x6*_x7;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_steer_front))) {
+        return ACKERMANN_ERR_SINGULAR;
     }
-    u[0] = _vx_body*_x5 + _vy_body*ACKERMANN_SIN(delta_rear_left) - _x5*_x6;
-    u[1] = _vx_body*_x7 + _vy_body*ACKERMANN_SIN(delta_rear_right) + _x6*_x7;
-    u[2] = _out2;
+    if (ACKERMANN_FABS(_steer_front) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _steer_front;
     return ACKERMANN_OK;
 }
 
@@ -202,11 +237,15 @@ static inline int ackermann_ik_global(const ackermann_params_t *p, const ACKERMA
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 20 (after CSE).
  */
-static inline int ackermann_fk_local(const ackermann_params_t *p, const ACKERMANN_REAL u[3], ACKERMANN_REAL twist[3])
+static inline ACKERMANN_NONNULL int ackermann_fk_local(const ackermann_params_t *p, const ACKERMANN_REAL u[3], ACKERMANN_REAL twist[3])
 {
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
@@ -216,19 +255,24 @@ static inline int ackermann_fk_local(const ackermann_params_t *p, const ACKERMAN
     const ACKERMANN_REAL v_rear_left = u[0];
     const ACKERMANN_REAL v_rear_right = u[1];
     const ACKERMANN_REAL steer = u[2];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
     const ACKERMANN_REAL _x0 = ACKERMANN_COS(delta_rear_left);
     const ACKERMANN_REAL _x1 = ACKERMANN_COS(delta_rear_right);
     const ACKERMANN_REAL _x2 = ACKERMANN_TAN(delta_front + steer)/W;
     const ACKERMANN_REAL _x3 = (ACKERMANN_LIT(1.0)/ACKERMANN_LIT(2.0))*L*_x2;
     const ACKERMANN_REAL _x4 = ACKERMANN_LIT(1.0)/(-_x0*_x3 + _x0 + _x1*_x3 + _x1);
     const ACKERMANN_REAL _x5 = _x2*_x4;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x2) && isfinite(_x4))) {
+    const ACKERMANN_REAL _out0 = _x4*v_rear_left + _x4*v_rear_right;
+    const ACKERMANN_REAL _out2 = _x5*v_rear_left + _x5*v_rear_right;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x2) && isfinite(_x4) && isfinite(_out0) && isfinite(_out2))) {
         return ACKERMANN_ERR_SINGULAR;
     }
-    twist[0] = _x4*v_rear_left + _x4*v_rear_right;
+    twist[0] = _out0;
     twist[1] = ACKERMANN_LIT(0.0);
-    twist[2] = _x5*v_rear_left + _x5*v_rear_right;
+    twist[2] = _out2;
     return ACKERMANN_OK;
 }
 
@@ -242,11 +286,15 @@ static inline int ackermann_fk_local(const ackermann_params_t *p, const ACKERMAN
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 24 (after CSE).
  */
-static inline int ackermann_fk_global(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL pose_dot[3])
+static inline ACKERMANN_NONNULL int ackermann_fk_global(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL pose_dot[3])
 {
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
@@ -257,6 +305,9 @@ static inline int ackermann_fk_global(const ackermann_params_t *p, const ACKERMA
     const ACKERMANN_REAL v_rear_left = u[0];
     const ACKERMANN_REAL v_rear_right = u[1];
     const ACKERMANN_REAL steer = u[2];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
     const ACKERMANN_REAL _x0 = ACKERMANN_COS(delta_rear_left);
     const ACKERMANN_REAL _x1 = ACKERMANN_COS(delta_rear_right);
     const ACKERMANN_REAL _x2 = ACKERMANN_TAN(delta_front + steer)/W;
@@ -267,12 +318,15 @@ static inline int ackermann_fk_global(const ackermann_params_t *p, const ACKERMA
     const ACKERMANN_REAL omega = _x5*v_rear_left + _x5*v_rear_right;
     const ACKERMANN_REAL _x6 = ACKERMANN_COS(theta);
     const ACKERMANN_REAL _x7 = ACKERMANN_SIN(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x2) && isfinite(_x4))) {
+    const ACKERMANN_REAL _out0 = _x6*vx;
+    const ACKERMANN_REAL _out1 = _x7*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x2) && isfinite(_x4) && isfinite(_out0) && isfinite(_out1)
+          && isfinite(omega))) {
         return ACKERMANN_ERR_SINGULAR;
     }
-    pose_dot[0] = _x6*vx;
-    pose_dot[1] = _x7*vx;
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
     pose_dot[2] = omega;
     return ACKERMANN_OK;
 }
@@ -286,25 +340,41 @@ static inline int ackermann_fk_global(const ackermann_params_t *p, const ACKERMA
  * @param[in]  p  parameters
  * @param[in]  steering  steering angles of the steered wheels (1): steer [rad]
  * @param[out] J  IK Jacobian (2 x 3, row-major)
- * @return ACKERMANN_OK (cannot fail: no division, tangent or root).
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 8 (after CSE).
  */
-static inline int ackermann_jacobian_ik(const ackermann_params_t *p, const ACKERMANN_REAL steering[1], ACKERMANN_REAL J[6])
+static inline ACKERMANN_NONNULL int ackermann_jacobian_ik(const ackermann_params_t *p, const ACKERMANN_REAL steering[1], ACKERMANN_REAL J[6])
 {
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL delta_rear_left = p->delta_rear_left;
     const ACKERMANN_REAL delta_rear_right = p->delta_rear_right;
-    (void)steering;
+    const ACKERMANN_REAL steer = steering[0];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
     const ACKERMANN_REAL _x0 = ACKERMANN_COS(delta_rear_left);
     const ACKERMANN_REAL _x1 = (ACKERMANN_LIT(1.0)/ACKERMANN_LIT(2.0))*L;
     const ACKERMANN_REAL _x2 = ACKERMANN_COS(delta_rear_right);
+    const ACKERMANN_REAL _out1 = ACKERMANN_SIN(delta_rear_left);
+    const ACKERMANN_REAL _out2 = -_x0*_x1;
+    const ACKERMANN_REAL _out4 = ACKERMANN_SIN(delta_rear_right);
+    const ACKERMANN_REAL _out5 = _x1*_x2;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x0) && isfinite(_out1) && isfinite(_out2) && isfinite(_x2)
+          && isfinite(_out4) && isfinite(_out5))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
     J[0] = _x0;
-    J[1] = ACKERMANN_SIN(delta_rear_left);
-    J[2] = -_x0*_x1;
+    J[1] = _out1;
+    J[2] = _out2;
     J[3] = _x2;
-    J[4] = ACKERMANN_SIN(delta_rear_right);
-    J[5] = _x1*_x2;
+    J[4] = _out4;
+    J[5] = _out5;
     return ACKERMANN_OK;
 }
 
@@ -317,11 +387,15 @@ static inline int ackermann_jacobian_ik(const ackermann_params_t *p, const ACKER
  * @param[in]  p  parameters
  * @param[in]  steering  steering angles of the steered wheels (1): steer [rad]
  * @param[out] Jsharp  FK matrix (3 x 2, row-major)
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 14 (after CSE).
  */
-static inline int ackermann_jacobian_fk(const ackermann_params_t *p, const ACKERMANN_REAL steering[1], ACKERMANN_REAL Jsharp[6])
+static inline ACKERMANN_NONNULL int ackermann_jacobian_fk(const ackermann_params_t *p, const ACKERMANN_REAL steering[1], ACKERMANN_REAL Jsharp[6])
 {
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
@@ -329,14 +403,17 @@ static inline int ackermann_jacobian_fk(const ackermann_params_t *p, const ACKER
     const ACKERMANN_REAL delta_rear_right = p->delta_rear_right;
     const ACKERMANN_REAL delta_front = p->delta_front;
     const ACKERMANN_REAL steer = steering[0];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
     const ACKERMANN_REAL _x0 = ACKERMANN_COS(delta_rear_left);
     const ACKERMANN_REAL _x1 = ACKERMANN_COS(delta_rear_right);
     const ACKERMANN_REAL _x2 = ACKERMANN_TAN(delta_front + steer)/W;
     const ACKERMANN_REAL _x3 = (ACKERMANN_LIT(1.0)/ACKERMANN_LIT(2.0))*L*_x2;
     const ACKERMANN_REAL _x4 = ACKERMANN_LIT(1.0)/(-_x0*_x3 + _x0 + _x1*_x3 + _x1);
     const ACKERMANN_REAL _x5 = _x2*_x4;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x2) && isfinite(_x4))) {
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x2) && isfinite(_x4) && isfinite(_x5))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     Jsharp[0] = _x4;
@@ -358,11 +435,15 @@ static inline int ackermann_jacobian_fk(const ackermann_params_t *p, const ACKER
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 21 (after CSE).
  */
-static inline int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL A[9])
+static inline ACKERMANN_NONNULL int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL A[9])
 {
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
@@ -373,6 +454,9 @@ static inline int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_RE
     const ACKERMANN_REAL v_rear_left = u[0];
     const ACKERMANN_REAL v_rear_right = u[1];
     const ACKERMANN_REAL steer = u[2];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
     const ACKERMANN_REAL _x0 = ACKERMANN_COS(delta_rear_left);
     const ACKERMANN_REAL _x1 = ACKERMANN_COS(delta_rear_right);
     const ACKERMANN_REAL _x2 = ACKERMANN_TAN(delta_front + steer)/W;
@@ -381,16 +465,18 @@ static inline int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_RE
     const ACKERMANN_REAL vx = _x4*v_rear_left + _x4*v_rear_right;
     const ACKERMANN_REAL _x6 = ACKERMANN_SIN(theta);
     const ACKERMANN_REAL _x7 = ACKERMANN_COS(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x2) && isfinite(_x4))) {
+    const ACKERMANN_REAL _out2 = -_x6*vx;
+    const ACKERMANN_REAL _out5 = _x7*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x2) && isfinite(_x4) && isfinite(_out2) && isfinite(_out5))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     A[0] = ACKERMANN_LIT(0.0);
     A[1] = ACKERMANN_LIT(0.0);
-    A[2] = -_x6*vx;
+    A[2] = _out2;
     A[3] = ACKERMANN_LIT(0.0);
     A[4] = ACKERMANN_LIT(0.0);
-    A[5] = _x7*vx;
+    A[5] = _out5;
     A[6] = ACKERMANN_LIT(0.0);
     A[7] = ACKERMANN_LIT(0.0);
     A[8] = ACKERMANN_LIT(0.0);
@@ -407,11 +493,15 @@ static inline int ackermann_dfdq(const ackermann_params_t *p, const ACKERMANN_RE
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
  * @param[out] B  df/du (3 x 3, row-major)
- * @return ACKERMANN_OK, or ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 42 (after CSE).
  */
-static inline int ackermann_dfdu(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL B[9])
+static inline ACKERMANN_NONNULL int ackermann_dfdu(const ackermann_params_t *p, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL B[9])
 {
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
@@ -422,6 +512,9 @@ static inline int ackermann_dfdu(const ackermann_params_t *p, const ACKERMANN_RE
     const ACKERMANN_REAL v_rear_left = u[0];
     const ACKERMANN_REAL v_rear_right = u[1];
     const ACKERMANN_REAL steer = u[2];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
     const ACKERMANN_REAL _x0 = ACKERMANN_COS(theta);
     const ACKERMANN_REAL _x1 = ACKERMANN_COS(delta_rear_left);
     const ACKERMANN_REAL _x2 = ACKERMANN_COS(delta_rear_right);
@@ -444,19 +537,24 @@ static inline int ackermann_dfdu(const ackermann_params_t *p, const ACKERMANN_RE
     const ACKERMANN_REAL _x19 = _x3*_x9;
     const ACKERMANN_REAL _x20 = _x19*_x4;
     const ACKERMANN_REAL _x21 = _x11*_x19;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x3) && isfinite(_x4) && isfinite(_x9) && isfinite(_x13))) {
+    const ACKERMANN_REAL _out2 = _x0*_x16;
+    const ACKERMANN_REAL _out5 = _x16*_x17;
+    const ACKERMANN_REAL _out8 = _x14*_x5 + _x15*_x5 + _x21*v_rear_left + _x21*v_rear_right;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x3) && isfinite(_x4) && isfinite(_x9) && isfinite(_x13)
+          && isfinite(_x10) && isfinite(_out2) && isfinite(_x18) && isfinite(_out5)
+          && isfinite(_x20) && isfinite(_out8))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     B[0] = _x10;
     B[1] = _x10;
-    B[2] = _x0*_x16;
+    B[2] = _out2;
     B[3] = _x18;
     B[4] = _x18;
-    B[5] = _x16*_x17;
+    B[5] = _out5;
     B[6] = _x20;
     B[7] = _x20;
-    B[8] = _x14*_x5 + _x15*_x5 + _x21*v_rear_left + _x21*v_rear_right;
+    B[8] = _out8;
     return ACKERMANN_OK;
 }
 
@@ -471,19 +569,25 @@ static inline int ackermann_dfdu(const ackermann_params_t *p, const ACKERMANN_RE
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (3)
  * @param[in]     dt    time step [s]
- * @return ACKERMANN_OK, or the error of ackermann_fk_global (pose untouched).
+ * @return ACKERMANN_OK; the error of ackermann_fk_global; ACKERMANN_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
  */
-static inline int ackermann_euler_step(const ackermann_params_t *p, ACKERMANN_REAL pose[3],
-                                         const ACKERMANN_REAL u[3], ACKERMANN_REAL dt)
+static inline ACKERMANN_NONNULL int ackermann_euler_step(const ackermann_params_t *p, ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL dt)
 {
     ACKERMANN_REAL pose_dot[3];
     const int status = ackermann_fk_global(p, pose, u, pose_dot);
     if (status != ACKERMANN_OK) {
         return status;
     }
-    pose[0] += dt * pose_dot[0];
-    pose[1] += dt * pose_dot[1];
-    pose[2] += dt * pose_dot[2];
+    const ACKERMANN_REAL x_next = pose[0] + dt * pose_dot[0];
+    const ACKERMANN_REAL y_next = pose[1] + dt * pose_dot[1];
+    const ACKERMANN_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
     return ACKERMANN_OK;
 }
 

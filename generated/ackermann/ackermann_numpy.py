@@ -21,14 +21,32 @@ Parameters (defaults are the description's nominal values, SI units):
     delta_rear_right = 0.0 rad  mounting misalignment of wheel rear_right (beta -> beta + delta)
     delta_front = 0.0 rad  mounting misalignment of wheel front (beta -> beta + delta)
 
-Every function broadcasts over leading batch dimensions; ``params`` is a dict whose missing
-keys take the defaults and whose values may be arrays (they broadcast with the inputs).
-Parameter-only work is done once per call. Operation count (after CSE): 228.
+Every function broadcasts over leading batch dimensions. ``params`` is a mapping
+{name: number or array} whose missing keys take the defaults and whose values may be arrays
+(they broadcast with the inputs); a value that is not a finite real number, or an array of
+them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
+call. Operation count (after CSE): 228.
+
+The functions return what they compute and flag what the C header refuses with one warning
+per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
+
+    SingularWarning       a result is not finite although the inputs are (a singular
+                          configuration, e.g. a zero length); functions that can be singular:
+                          fk_local, fk_global, jacobian_fk, dfdq, dfdu
+    SteeringLimitWarning  a steering angle beyond its wheel's steer_limit (STEER_LIMITS): the
+                          angles the IK returns, and the steering inputs of the other functions
+
+Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unchecked.
 """
+
+import numbers
+import warnings
+from collections.abc import Mapping
 
 import numpy as np
 
 PARAM_NAMES = ('r', 'L', 'W', 'delta_rear_left', 'delta_rear_right', 'delta_front')
+PARAM_UNITS = ('m', 'm', 'm', 'rad', 'rad', 'rad')
 DEFAULT_PARAMS = {
     "r": 0.15,
     "L": 0.4,
@@ -42,25 +60,131 @@ INPUT_UNITS = ('m/s', 'm/s', 'rad')
 N_INPUTS = 3
 STEER_NAMES = ('steer',)
 STEER_LIMITS = {'steer': 0.6981317007977318}  # rad; None: unlimited
+# (column, name, limit) of each limited steering angle: in u (and the IK's result), in steering
+_LIMITED_U = tuple((INPUT_NAMES.index(name), name, limit)
+                   for name, limit in STEER_LIMITS.items() if limit is not None)
+_LIMITED_STEERING = tuple((STEER_NAMES.index(name), name, limit)
+                          for name, limit in STEER_LIMITS.items() if limit is not None)
+
+
+class SingularWarning(RuntimeWarning):
+    """Some results are not finite although the inputs are: a singular configuration."""
+
+
+class SteeringLimitWarning(UserWarning):
+    """A steering angle (an IK result or a steering input) exceeds its wheel's steer_limit."""
 
 
 def _params(params):
+    """DEFAULT_PARAMS updated with ``params`` (a mapping), each given value checked."""
     if params is None:
         return DEFAULT_PARAMS
-    unknown = sorted(set(params) - set(DEFAULT_PARAMS))
-    if unknown:
-        raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
-    given = {k: v if hasattr(v, "__array_function__") else np.asarray(v, dtype=float)
-             for k, v in params.items()}
-    return {**DEFAULT_PARAMS, **given}
+    if not isinstance(params, Mapping):
+        raise TypeError("params must be a mapping {name: number or array}, e.g. "
+                        "{'r': 0.15}, "
+                        f"got {type(params).__name__} {_shown(params)}")
+    values = dict(DEFAULT_PARAMS)
+    for name, value in params.items():
+        if name not in values:
+            unknown = [k for k in params if k not in DEFAULT_PARAMS]
+            raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
+        values[name] = _param(name, value)
+    return values
+
+
+def _param(name, value):
+    """``value`` checked: a finite real number (as float64) or an array of them; dask (lazy)
+    arrays by their dtype only (their values would have to be computed)."""
+    if isinstance(value, float):  # float and np.float64, the common case: kept cheap
+        if -np.inf < value < np.inf:
+            return np.float64(value)
+        raise ValueError(_expected(name, "a finite number", value))
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(_expected(name, "a number or an array of numbers", value))
+    if isinstance(value, numbers.Real):  # int, np.float32, Fraction, a SymPy number
+        try:
+            return _param(name, float(value))
+        except OverflowError:
+            raise ValueError(_expected(name, "a finite number", value)) from None
+    if hasattr(value, "__array_function__") and not isinstance(value, np.ndarray):
+        if getattr(value, "dtype", np.dtype(object)).kind in "iuf":
+            return value
+        raise TypeError(_expected(name, "an array of real numbers", value))
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # e.g. ragged nested lists
+        array = np.asarray(None)
+    if array.dtype.kind not in "iuf":  # None, strings, booleans, complex numbers, objects
+        raise TypeError(_expected(name, "a number or an array of numbers", value))
+    array = array.astype(np.float64, copy=False)
+    if not np.isfinite(array).all():
+        raise ValueError(_expected(name, "finite values", value))
+    return array
+
+
+def _expected(name, what, value):
+    unit = PARAM_UNITS[PARAM_NAMES.index(name)]
+    unit = f" ({unit})" if unit else ""
+    return f"params[{name!r}]: expected {what}{unit}, got {_shown(value)}"
+
+
+def _shown(value):
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _array(value, size, name):
-    # NumPy and dask arrays pass through untouched (so dask stays lazy)
-    a = value if hasattr(value, "__array_function__") else np.asarray(value, dtype=float)
+    """``value`` as an array of real numbers of shape (..., size); NumPy and dask arrays pass
+    through untouched (so dask stays lazy)."""
+    try:
+        a = value if hasattr(value, "__array_function__") else np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # e.g. ragged nested lists
+        a = np.asarray(None)
+    if a.dtype.kind not in "iuf":
+        raise TypeError(f"{name} must be an array of real numbers, got {_shown(value)}")
     if a.ndim < 1 or a.shape[-1] != size:
         raise ValueError(f"{name} must have shape (..., {size}), got {a.shape}")
-    return a
+    return a if a is value else a.astype(np.float64, copy=False)
+
+
+def _finite(function, result, core, *inputs):
+    """``result`` (``core`` trailing dimensions per sample), after one SingularWarning if some
+    of its entries are not finite although their sample's inputs are."""
+    if not isinstance(result, np.ndarray) or np.isfinite(result).all():
+        return result  # lazy arrays are not inspected
+    bad = ~np.isfinite(result)
+    for a in inputs:  # a non-finite input explains its sample's results
+        if isinstance(a, np.ndarray):
+            finite = np.isfinite(a).all(axis=-1)
+            bad &= finite.reshape(finite.shape + (1,) * core)
+    count = int(np.count_nonzero(bad))
+    if count:
+        warnings.warn(f"{function}: singular configuration, {count} of {result.size} results "
+                      "are not finite", SingularWarning, stacklevel=3)
+    return result
+
+
+def _steering_limits(function, role, angles, limited):
+    """One SteeringLimitWarning if a steering angle (``angles[..., column]`` for each
+    (column, name, limit) of ``limited``) exceeds its limit; lazy arrays are not inspected."""
+    if not isinstance(angles, np.ndarray):
+        return
+    beyond = []
+    for column, name, limit in limited:
+        angle = angles[..., column]
+        # quick test (one sample: a scalar; a batch: the largest magnitude, NaN if any is NaN)
+        largest = abs(angles[column]) if angles.ndim == 1 else np.abs(angle).max(initial=0.0)
+        if largest <= limit:
+            continue
+        over = np.abs(angle) > limit  # NaN is not beyond a limit
+        if over.any():
+            worst = angle[over][np.argmax(np.abs(angle[over]))]
+            beyond.append(f"{name} beyond its limit of {np.degrees(limit):.2f} deg in "
+                          f"{np.count_nonzero(over)} of {over.size} samples (worst "
+                          f"{np.degrees(worst):.2f} deg)")
+    if beyond:
+        warnings.warn(f"{function}: steering {role} {'; '.join(beyond)}", SteeringLimitWarning,
+                      stacklevel=3)
 
 
 def _assemble(entries, shape, *like):
@@ -86,10 +210,15 @@ def ik_local(twist, params=None):
 
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) inputs: [v_rear_left m/s, v_rear_right m/s, steer rad]
+
+    Warns:
+        SteeringLimitWarning: a steering angle exceeds its wheel's limit (STEER_LIMITS); the
+            angle is returned as computed (C returns ERR_STEER_LIMIT).
 
     Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
 
@@ -115,7 +244,9 @@ def ik_local(twist, params=None):
     _vperp_front = _x0*_x2 + _x0*vy - _x1*vx
     _sign_front = 2*np.where(_vpar_front >= 0, 1.0, 0.0) - 1
     _steer_front = np.arctan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
-    return _assemble((-_x3*_x4 + _x3*vx + vy*np.sin(delta_rear_left), _x4*_x5 + _x5*vx + vy*np.sin(delta_rear_right), _steer_front,), (3,), twist[..., 0])
+    u = _assemble((-_x3*_x4 + _x3*vx + vy*np.sin(delta_rear_left), _x4*_x5 + _x5*vx + vy*np.sin(delta_rear_right), _steer_front,), (3,), twist[..., 0])
+    _steering_limits("ik_local", "angle", u, _LIMITED_U)
+    return u
 
 
 def ik_global(pose, pose_dot, params=None):
@@ -124,10 +255,15 @@ def ik_global(pose, pose_dot, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) inputs: [v_rear_left m/s, v_rear_right m/s, steer rad]
+
+    Warns:
+        SteeringLimitWarning: a steering angle exceeds its wheel's limit (STEER_LIMITS); the
+            angle is returned as computed (C returns ERR_STEER_LIMIT).
 
     Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
 
@@ -160,7 +296,9 @@ def ik_global(pose, pose_dot, params=None):
     _vperp_front = -_vx_body*_x3 + _vy_body*_x2 + _x2*_x4
     _sign_front = 2*np.where(_vpar_front >= 0, 1.0, 0.0) - 1
     _steer_front = np.arctan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
-    return _assemble((_vx_body*_x5 + _vy_body*np.sin(delta_rear_left) - _x5*_x6, _vx_body*_x7 + _vy_body*np.sin(delta_rear_right) + _x6*_x7, _steer_front,), (3,), pose[..., 0], pose_dot[..., 0])
+    u = _assemble((_vx_body*_x5 + _vy_body*np.sin(delta_rear_left) - _x5*_x6, _vx_body*_x7 + _vy_body*np.sin(delta_rear_right) + _x6*_x7, _steer_front,), (3,), pose[..., 0], pose_dot[..., 0])
+    _steering_limits("ik_global", "angle", u, _LIMITED_U)
+    return u
 
 
 def fk_local(u, params=None):
@@ -168,10 +306,17 @@ def fk_local(u, params=None):
 
     Args:
         u: (..., 3) inputs: driven-wheel speeds, then steering angles: [v_rear_left m/s, v_rear_right m/s, steer rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
     Operations: 23 (after CSE).
     """
@@ -183,14 +328,17 @@ def fk_local(u, params=None):
     delta_front = p["delta_front"]
     u = _array(u, 3, "u")
     steer = u[..., 2]
-    _x0 = np.cos(delta_rear_left)
-    _x1 = np.cos(delta_rear_right)
-    _x2 = np.tan(delta_front + steer)/W
-    _x3 = (1/2)*L*_x2
-    _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
-    _x5 = _x2*_x4
-    Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2))
-    return _matvec(Jsharp, u[..., 0:2])
+    _steering_limits("fk_local", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_rear_left)
+        _x1 = np.cos(delta_rear_right)
+        _x2 = np.tan(delta_front + steer)/W
+        _x3 = (1/2)*L*_x2
+        _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
+        _x5 = _x2*_x4
+        Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2))
+        twist = _matvec(Jsharp, u[..., 0:2])
+    return _finite("fk_local", twist, 1, u)
 
 
 def fk_global(pose, u, params=None):
@@ -199,10 +347,17 @@ def fk_global(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds, then steering angles: [v_rear_left m/s, v_rear_right m/s, steer rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
     Operations: 31 (after CSE).
     """
@@ -216,20 +371,23 @@ def fk_global(pose, u, params=None):
     theta = pose[..., 2]
     u = _array(u, 3, "u")
     steer = u[..., 2]
-    _x0 = np.cos(delta_rear_left)
-    _x1 = np.cos(delta_rear_right)
-    _x2 = np.tan(delta_front + steer)/W
-    _x3 = (1/2)*L*_x2
-    _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
-    _x5 = _x2*_x4
-    Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2))
-    _product = _matvec(Jsharp, u[..., 0:2])
-    vx = _product[..., 0]
-    vy = _product[..., 1]
-    omega = _product[..., 2]
-    _x6 = np.cos(theta)
-    _x7 = np.sin(theta)
-    return _assemble((_x6*vx - _x7*vy, _x6*vy + _x7*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    _steering_limits("fk_global", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_rear_left)
+        _x1 = np.cos(delta_rear_right)
+        _x2 = np.tan(delta_front + steer)/W
+        _x3 = (1/2)*L*_x2
+        _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
+        _x5 = _x2*_x4
+        Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2))
+        _product = _matvec(Jsharp, u[..., 0:2])
+        vx = _product[..., 0]
+        vy = _product[..., 1]
+        omega = _product[..., 2]
+        _x6 = np.cos(theta)
+        _x7 = np.sin(theta)
+        pose_dot = _assemble((_x6*vx - _x7*vy, _x6*vy + _x7*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    return _finite("fk_global", pose_dot, 1, pose, u)
 
 
 def jacobian_ik(params=None, steering=None):
@@ -237,10 +395,15 @@ def jacobian_ik(params=None, steering=None):
 
     Args:
         steering: (..., 1) steering angles of the steered wheels: [steer rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 2, 3) IK Jacobian
+
+    Warns:
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
     Operations: 8 (after CSE).
     """
@@ -251,6 +414,7 @@ def jacobian_ik(params=None, steering=None):
     if steering is None:
         raise TypeError("jacobian_ik() needs steering= for this robot")
     steering = _array(steering, 1, "steering")
+    _steering_limits("jacobian_ik", "input", steering, _LIMITED_STEERING)
     _x0 = np.cos(delta_rear_left)
     _x1 = (1/2)*L
     _x2 = np.cos(delta_rear_right)
@@ -262,10 +426,17 @@ def jacobian_fk(params=None, steering=None):
 
     Args:
         steering: (..., 1) steering angles of the steered wheels: [steer rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 2) FK matrix
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
     Operations: 14 (after CSE).
     """
@@ -279,13 +450,16 @@ def jacobian_fk(params=None, steering=None):
         raise TypeError("jacobian_fk() needs steering= for this robot")
     steering = _array(steering, 1, "steering")
     steer = steering[..., 0]
-    _x0 = np.cos(delta_rear_left)
-    _x1 = np.cos(delta_rear_right)
-    _x2 = np.tan(delta_front + steer)/W
-    _x3 = (1/2)*L*_x2
-    _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
-    _x5 = _x2*_x4
-    return _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2), steering[..., 0])
+    _steering_limits("jacobian_fk", "input", steering, _LIMITED_STEERING)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_rear_left)
+        _x1 = np.cos(delta_rear_right)
+        _x2 = np.tan(delta_front + steer)/W
+        _x3 = (1/2)*L*_x2
+        _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
+        _x5 = _x2*_x4
+        Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2), steering[..., 0])
+    return _finite("jacobian_fk", Jsharp, 2, steering)
 
 
 def dfdq(pose, u, params=None):
@@ -294,10 +468,17 @@ def dfdq(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds, then steering angles: [v_rear_left m/s, v_rear_right m/s, steer rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 3) df/dq
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
     Operations: 32 (after CSE).
     """
@@ -311,20 +492,22 @@ def dfdq(pose, u, params=None):
     theta = pose[..., 2]
     u = _array(u, 3, "u")
     steer = u[..., 2]
-    _x0 = np.cos(delta_rear_left)
-    _x1 = np.cos(delta_rear_right)
-    _x2 = np.tan(delta_front + steer)/W
-    _x3 = (1/2)*L*_x2
-    _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
-    _x5 = _x2*_x4
-    Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2))
-    _product = _matvec(Jsharp, u[..., 0:2])
-    vx = _product[..., 0]
-    vy = _product[..., 1]
-    omega = _product[..., 2]
-    _x6 = np.sin(theta)
-    _x7 = np.cos(theta)
-    return _assemble((0, 0, -_x6*vx - _x7*vy, 0, 0, -_x6*vy + _x7*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    _steering_limits("dfdq", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_rear_left)
+        _x1 = np.cos(delta_rear_right)
+        _x2 = np.tan(delta_front + steer)/W
+        _x3 = (1/2)*L*_x2
+        _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
+        _x5 = _x2*_x4
+        Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2))
+        _product = _matvec(Jsharp, u[..., 0:2])
+        vx = _product[..., 0]
+        vy = _product[..., 1]
+        _x6 = np.sin(theta)
+        _x7 = np.cos(theta)
+        A = _assemble((0, 0, -_x6*vx - _x7*vy, 0, 0, -_x6*vy + _x7*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdq", A, 2, pose, u)
 
 
 def dfdu(pose, u, params=None):
@@ -333,10 +516,17 @@ def dfdu(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds, then steering angles: [v_rear_left m/s, v_rear_right m/s, steer rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 3) df/du
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
     Operations: 42 (after CSE).
     """
@@ -352,26 +542,29 @@ def dfdu(pose, u, params=None):
     v_rear_left = u[..., 0]
     v_rear_right = u[..., 1]
     steer = u[..., 2]
-    _x0 = np.cos(theta)
-    _x1 = np.cos(delta_rear_left)
-    _x2 = np.cos(delta_rear_right)
-    _x3 = 1/W
-    _x4 = np.tan(delta_front + steer)
-    _x5 = _x3*_x4
-    _x6 = (1/2)*L
-    _x7 = _x5*_x6
-    _x8 = -_x1*_x7 + _x1 + _x2*_x7 + _x2
-    _x9 = 1/_x8
-    _x10 = _x0*_x9
-    _x11 = _x4**2 + 1
-    _x12 = _x11*_x3*_x6
-    _x13 = (_x1*_x12 - _x12*_x2)/_x8**2
-    _x14 = _x13*v_rear_left
-    _x15 = _x13*v_rear_right
-    _x16 = _x14 + _x15
-    _x17 = np.sin(theta)
-    _x18 = _x17*_x9
-    _x19 = _x3*_x9
-    _x20 = _x19*_x4
-    _x21 = _x11*_x19
-    return _assemble((_x10, _x10, _x0*_x16, _x18, _x18, _x16*_x17, _x20, _x20, _x14*_x5 + _x15*_x5 + _x21*v_rear_left + _x21*v_rear_right,), (3, 3), pose[..., 0], u[..., 0])
+    _steering_limits("dfdu", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(theta)
+        _x1 = np.cos(delta_rear_left)
+        _x2 = np.cos(delta_rear_right)
+        _x3 = 1/W
+        _x4 = np.tan(delta_front + steer)
+        _x5 = _x3*_x4
+        _x6 = (1/2)*L
+        _x7 = _x5*_x6
+        _x8 = -_x1*_x7 + _x1 + _x2*_x7 + _x2
+        _x9 = 1/_x8
+        _x10 = _x0*_x9
+        _x11 = _x4**2 + 1
+        _x12 = _x11*_x3*_x6
+        _x13 = (_x1*_x12 - _x12*_x2)/_x8**2
+        _x14 = _x13*v_rear_left
+        _x15 = _x13*v_rear_right
+        _x16 = _x14 + _x15
+        _x17 = np.sin(theta)
+        _x18 = _x17*_x9
+        _x19 = _x3*_x9
+        _x20 = _x19*_x4
+        _x21 = _x11*_x19
+        B = _assemble((_x10, _x10, _x0*_x16, _x18, _x18, _x16*_x17, _x20, _x20, _x14*_x5 + _x15*_x5 + _x21*v_rear_left + _x21*v_rear_right,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdu", B, 2, pose, u)

@@ -19,10 +19,18 @@
  *   0  v_left [m/s]
  *   1  v_right [m/s]
  *
- * Arrays are row-major. Every function returns DIFFDRIVE_OK (0) or a negative error
- * code, and writes its outputs only on success:
- *   DIFFDRIVE_ERR_SINGULAR     a result is not finite (singular configuration);
- *   DIFFDRIVE_ERR_STEER_LIMIT  a steering angle exceeds the wheel's steering limit.
+ * Arrays are row-major. Every function returns DIFFDRIVE_OK (0) or a negative error code
+ * and writes its outputs only on success (on an error every output is left untouched):
+ *   DIFFDRIVE_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
+ *     given (u, steering) or computed (IK). Limits: none declared.
+ *   DIFFDRIVE_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
+ *     infinite input or parameter (in euler_step also dt or the new pose).
+ * Checked by every function: each result with isfinite() (and each value that divides),
+ * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
+ * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
+ * DIFFDRIVE_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
+ * parameters that describe the robot (their physical sense is not checked, only whether the
+ * results are finite).
  * Operation count (after CSE, all functions): 160.
  */
 #ifndef DIFFDRIVE_H
@@ -41,6 +49,15 @@ extern "C" {
 
 #ifndef DIFFDRIVE_REAL
 #define DIFFDRIVE_REAL double
+#endif
+
+/* pointer arguments must not be NULL: GCC and Clang diagnose a NULL they can see */
+#ifndef DIFFDRIVE_NONNULL
+#if defined(__GNUC__)
+#define DIFFDRIVE_NONNULL __attribute__((nonnull))
+#else
+#define DIFFDRIVE_NONNULL
+#endif
 #endif
 
 /* float or double: select literals and math functions to match (no double promotion) */
@@ -86,7 +103,7 @@ typedef struct {
 } diffdrive_params_t;
 
 /** Fill @p p with the description's nominal values (misalignments 0 unless declared). */
-static inline void diffdrive_params_default(diffdrive_params_t *p)
+static inline DIFFDRIVE_NONNULL void diffdrive_params_default(diffdrive_params_t *p)
 {
     p->r = DIFFDRIVE_LIT(0.10000000000000001);
     p->L = DIFFDRIVE_LIT(0.40000000000000002);
@@ -103,11 +120,14 @@ static inline void diffdrive_params_default(diffdrive_params_t *p)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (2): v_left [m/s], v_right [m/s]
- * @return DIFFDRIVE_OK (cannot fail: no division, tangent or root).
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 18 (after CSE).
  */
-static inline int diffdrive_ik_local(const diffdrive_params_t *p, const DIFFDRIVE_REAL twist[3], DIFFDRIVE_REAL u[2])
+static inline DIFFDRIVE_NONNULL int diffdrive_ik_local(const diffdrive_params_t *p, const DIFFDRIVE_REAL twist[3], DIFFDRIVE_REAL u[2])
 {
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
@@ -122,8 +142,14 @@ static inline int diffdrive_ik_local(const diffdrive_params_t *p, const DIFFDRIV
     const DIFFDRIVE_REAL _j_0_2 = -_x0*_x1;
     const DIFFDRIVE_REAL _j_1_1 = DIFFDRIVE_SIN(delta_right);
     const DIFFDRIVE_REAL _j_1_2 = _x1*_x2;
-    u[0] = _j_0_1*vy + _j_0_2*omega + _x0*vx;
-    u[1] = _j_1_1*vy + _j_1_2*omega + _x2*vx;
+    const DIFFDRIVE_REAL _out0 = _j_0_1*vy + _j_0_2*omega + _x0*vx;
+    const DIFFDRIVE_REAL _out1 = _j_1_1*vy + _j_1_2*omega + _x2*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
     return DIFFDRIVE_OK;
 }
 
@@ -137,11 +163,14 @@ static inline int diffdrive_ik_local(const diffdrive_params_t *p, const DIFFDRIV
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (2): v_left [m/s], v_right [m/s]
- * @return DIFFDRIVE_OK (cannot fail: no division, tangent or root).
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 26 (after CSE).
  */
-static inline int diffdrive_ik_global(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL pose_dot[3], DIFFDRIVE_REAL u[2])
+static inline DIFFDRIVE_NONNULL int diffdrive_ik_global(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL pose_dot[3], DIFFDRIVE_REAL u[2])
 {
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
@@ -161,8 +190,14 @@ static inline int diffdrive_ik_global(const diffdrive_params_t *p, const DIFFDRI
     const DIFFDRIVE_REAL _j_0_2 = -_x2*_x3;
     const DIFFDRIVE_REAL _j_1_1 = DIFFDRIVE_SIN(delta_right);
     const DIFFDRIVE_REAL _j_1_2 = _x3*_x4;
-    u[0] = _j_0_1*vy + _j_0_2*thetadot + _x2*vx;
-    u[1] = _j_1_1*vy + _j_1_2*thetadot + _x4*vx;
+    const DIFFDRIVE_REAL _out0 = _j_0_1*vy + _j_0_2*thetadot + _x2*vx;
+    const DIFFDRIVE_REAL _out1 = _j_1_1*vy + _j_1_2*thetadot + _x4*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
     return DIFFDRIVE_OK;
 }
 
@@ -175,11 +210,14 @@ static inline int diffdrive_ik_global(const diffdrive_params_t *p, const DIFFDRI
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds (2): v_left [m/s], v_right [m/s]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 22 (after CSE).
  */
-static inline int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL twist[3])
+static inline DIFFDRIVE_NONNULL int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL twist[3])
 {
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
@@ -197,13 +235,15 @@ static inline int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIV
     const DIFFDRIVE_REAL _jsharp_0_1 = -_a01*_x3;
     const DIFFDRIVE_REAL _jsharp_2_0 = -_x2*_x3;
     const DIFFDRIVE_REAL _jsharp_2_1 = _x0*_x3;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x3))) {
+    const DIFFDRIVE_REAL _out0 = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
+    const DIFFDRIVE_REAL _out2 = _jsharp_2_0*v_left + _jsharp_2_1*v_right;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x3) && isfinite(_out0) && isfinite(_out2))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
-    twist[0] = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
+    twist[0] = _out0;
     twist[1] = DIFFDRIVE_LIT(0.0);
-    twist[2] = _jsharp_2_0*v_left + _jsharp_2_1*v_right;
+    twist[2] = _out2;
     return DIFFDRIVE_OK;
 }
 
@@ -217,11 +257,14 @@ static inline int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIV
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (2): v_left [m/s], v_right [m/s]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 26 (after CSE).
  */
-static inline int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL pose_dot[3])
+static inline DIFFDRIVE_NONNULL int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL pose_dot[3])
 {
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
@@ -244,12 +287,14 @@ static inline int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRI
     const DIFFDRIVE_REAL omega = _jsharp_2_0*v_left + _jsharp_2_1*v_right;
     const DIFFDRIVE_REAL _x4 = DIFFDRIVE_COS(theta);
     const DIFFDRIVE_REAL _x5 = DIFFDRIVE_SIN(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x3))) {
+    const DIFFDRIVE_REAL _out0 = _x4*vx;
+    const DIFFDRIVE_REAL _out1 = _x5*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x3) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
-    pose_dot[0] = _x4*vx;
-    pose_dot[1] = _x5*vx;
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
     pose_dot[2] = omega;
     return DIFFDRIVE_OK;
 }
@@ -262,11 +307,14 @@ static inline int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRI
  *
  * @param[in]  p  parameters
  * @param[out] J  IK Jacobian (2 x 3, row-major)
- * @return DIFFDRIVE_OK (cannot fail: no division, tangent or root).
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 8 (after CSE).
  */
-static inline int diffdrive_jacobian_ik(const diffdrive_params_t *p, DIFFDRIVE_REAL J[6])
+static inline DIFFDRIVE_NONNULL int diffdrive_jacobian_ik(const diffdrive_params_t *p, DIFFDRIVE_REAL J[6])
 {
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
@@ -274,12 +322,21 @@ static inline int diffdrive_jacobian_ik(const diffdrive_params_t *p, DIFFDRIVE_R
     const DIFFDRIVE_REAL _x0 = DIFFDRIVE_COS(delta_left);
     const DIFFDRIVE_REAL _x1 = (DIFFDRIVE_LIT(1.0)/DIFFDRIVE_LIT(2.0))*L;
     const DIFFDRIVE_REAL _x2 = DIFFDRIVE_COS(delta_right);
+    const DIFFDRIVE_REAL _out1 = DIFFDRIVE_SIN(delta_left);
+    const DIFFDRIVE_REAL _out2 = -_x0*_x1;
+    const DIFFDRIVE_REAL _out4 = DIFFDRIVE_SIN(delta_right);
+    const DIFFDRIVE_REAL _out5 = _x1*_x2;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x0) && isfinite(_out1) && isfinite(_out2) && isfinite(_x2)
+          && isfinite(_out4) && isfinite(_out5))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
     J[0] = _x0;
-    J[1] = DIFFDRIVE_SIN(delta_left);
-    J[2] = -_x0*_x1;
+    J[1] = _out1;
+    J[2] = _out2;
     J[3] = _x2;
-    J[4] = DIFFDRIVE_SIN(delta_right);
-    J[5] = _x1*_x2;
+    J[4] = _out4;
+    J[5] = _out5;
     return DIFFDRIVE_OK;
 }
 
@@ -291,11 +348,14 @@ static inline int diffdrive_jacobian_ik(const diffdrive_params_t *p, DIFFDRIVE_R
  *
  * @param[in]  p  parameters
  * @param[out] Jsharp  FK matrix (3 x 2, row-major)
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 16 (after CSE).
  */
-static inline int diffdrive_jacobian_fk(const diffdrive_params_t *p, DIFFDRIVE_REAL Jsharp[6])
+static inline DIFFDRIVE_NONNULL int diffdrive_jacobian_fk(const diffdrive_params_t *p, DIFFDRIVE_REAL Jsharp[6])
 {
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
@@ -307,16 +367,21 @@ static inline int diffdrive_jacobian_fk(const diffdrive_params_t *p, DIFFDRIVE_R
     const DIFFDRIVE_REAL _a11 = _x1*_x2;
     const DIFFDRIVE_REAL _det = -_a01*_x2 + _a11*_x0;
     const DIFFDRIVE_REAL _x3 = DIFFDRIVE_LIT(1.0)/_det;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x3))) {
+    const DIFFDRIVE_REAL _out0 = _a11*_x3;
+    const DIFFDRIVE_REAL _out1 = -_a01*_x3;
+    const DIFFDRIVE_REAL _out4 = -_x2*_x3;
+    const DIFFDRIVE_REAL _out5 = _x0*_x3;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x3) && isfinite(_out0) && isfinite(_out1) && isfinite(_out4)
+          && isfinite(_out5))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
-    Jsharp[0] = _a11*_x3;
-    Jsharp[1] = -_a01*_x3;
+    Jsharp[0] = _out0;
+    Jsharp[1] = _out1;
     Jsharp[2] = DIFFDRIVE_LIT(0.0);
     Jsharp[3] = DIFFDRIVE_LIT(0.0);
-    Jsharp[4] = -_x2*_x3;
-    Jsharp[5] = _x0*_x3;
+    Jsharp[4] = _out4;
+    Jsharp[5] = _out5;
     return DIFFDRIVE_OK;
 }
 
@@ -330,11 +395,14 @@ static inline int diffdrive_jacobian_fk(const diffdrive_params_t *p, DIFFDRIVE_R
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (2): v_left [m/s], v_right [m/s]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 21 (after CSE).
  */
-static inline int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL A[9])
+static inline DIFFDRIVE_NONNULL int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL A[9])
 {
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
@@ -354,16 +422,18 @@ static inline int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_RE
     const DIFFDRIVE_REAL vx = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
     const DIFFDRIVE_REAL _x4 = DIFFDRIVE_SIN(theta);
     const DIFFDRIVE_REAL _x5 = DIFFDRIVE_COS(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x3))) {
+    const DIFFDRIVE_REAL _out2 = -_x4*vx;
+    const DIFFDRIVE_REAL _out5 = _x5*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x3) && isfinite(_out2) && isfinite(_out5))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     A[0] = DIFFDRIVE_LIT(0.0);
     A[1] = DIFFDRIVE_LIT(0.0);
-    A[2] = -_x4*vx;
+    A[2] = _out2;
     A[3] = DIFFDRIVE_LIT(0.0);
     A[4] = DIFFDRIVE_LIT(0.0);
-    A[5] = _x5*vx;
+    A[5] = _out5;
     A[6] = DIFFDRIVE_LIT(0.0);
     A[7] = DIFFDRIVE_LIT(0.0);
     A[8] = DIFFDRIVE_LIT(0.0);
@@ -380,11 +450,14 @@ static inline int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_RE
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (2): v_left [m/s], v_right [m/s]
  * @param[out] B  df/du (3 x 2, row-major)
- * @return DIFFDRIVE_OK, or DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 23 (after CSE).
  */
-static inline int diffdrive_dfdu(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL B[6])
+static inline DIFFDRIVE_NONNULL int diffdrive_dfdu(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL B[6])
 {
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
@@ -400,16 +473,23 @@ static inline int diffdrive_dfdu(const diffdrive_params_t *p, const DIFFDRIVE_RE
     const DIFFDRIVE_REAL _x3 = DIFFDRIVE_LIT(1.0)/_det;
     const DIFFDRIVE_REAL _x4 = _x3*DIFFDRIVE_COS(theta);
     const DIFFDRIVE_REAL _x5 = _x3*DIFFDRIVE_SIN(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x3))) {
+    const DIFFDRIVE_REAL _out0 = _a11*_x4;
+    const DIFFDRIVE_REAL _out1 = -_a01*_x4;
+    const DIFFDRIVE_REAL _out2 = _a11*_x5;
+    const DIFFDRIVE_REAL _out3 = -_a01*_x5;
+    const DIFFDRIVE_REAL _out4 = -_x2*_x3;
+    const DIFFDRIVE_REAL _out5 = _x0*_x3;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x3) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(_out5))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
-    B[0] = _a11*_x4;
-    B[1] = -_a01*_x4;
-    B[2] = _a11*_x5;
-    B[3] = -_a01*_x5;
-    B[4] = -_x2*_x3;
-    B[5] = _x0*_x3;
+    B[0] = _out0;
+    B[1] = _out1;
+    B[2] = _out2;
+    B[3] = _out3;
+    B[4] = _out4;
+    B[5] = _out5;
     return DIFFDRIVE_OK;
 }
 
@@ -424,19 +504,25 @@ static inline int diffdrive_dfdu(const diffdrive_params_t *p, const DIFFDRIVE_RE
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (2)
  * @param[in]     dt    time step [s]
- * @return DIFFDRIVE_OK, or the error of diffdrive_fk_global (pose untouched).
+ * @return DIFFDRIVE_OK; the error of diffdrive_fk_global; DIFFDRIVE_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
  */
-static inline int diffdrive_euler_step(const diffdrive_params_t *p, DIFFDRIVE_REAL pose[3],
-                                         const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL dt)
+static inline DIFFDRIVE_NONNULL int diffdrive_euler_step(const diffdrive_params_t *p, DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL dt)
 {
     DIFFDRIVE_REAL pose_dot[3];
     const int status = diffdrive_fk_global(p, pose, u, pose_dot);
     if (status != DIFFDRIVE_OK) {
         return status;
     }
-    pose[0] += dt * pose_dot[0];
-    pose[1] += dt * pose_dot[1];
-    pose[2] += dt * pose_dot[2];
+    const DIFFDRIVE_REAL x_next = pose[0] + dt * pose_dot[0];
+    const DIFFDRIVE_REAL y_next = pose[1] + dt * pose_dot[1];
+    const DIFFDRIVE_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
     return DIFFDRIVE_OK;
 }
 

@@ -18,14 +18,30 @@ Parameters (defaults are the description's nominal values, SI units):
     delta_left = 0.0 rad  mounting misalignment of wheel left (beta -> beta + delta)
     delta_right = 0.0 rad  mounting misalignment of wheel right (beta -> beta + delta)
 
-Every function broadcasts over leading batch dimensions; ``params`` is a dict whose missing
-keys take the defaults and whose values may be arrays (they broadcast with the inputs).
-Parameter-only work is done once per call. Operation count (after CSE): 183.
+Every function broadcasts over leading batch dimensions. ``params`` is a mapping
+{name: number or array} whose missing keys take the defaults and whose values may be arrays
+(they broadcast with the inputs); a value that is not a finite real number, or an array of
+them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
+call. Operation count (after CSE): 183.
+
+The functions return what they compute and flag what the C header refuses with one warning
+per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
+
+    SingularWarning       a result is not finite although the inputs are (a singular
+                          configuration, e.g. a zero length); functions that can be singular:
+                          fk_local, fk_global, jacobian_fk, dfdq, dfdu
+
+Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unchecked.
 """
+
+import numbers
+import warnings
+from collections.abc import Mapping
 
 import numpy as np
 
 PARAM_NAMES = ('r', 'L', 'delta_left', 'delta_right')
+PARAM_UNITS = ('m', 'm', 'rad', 'rad')
 DEFAULT_PARAMS = {
     "r": 0.1,
     "L": 0.4,
@@ -37,23 +53,101 @@ INPUT_UNITS = ('m/s', 'm/s')
 N_INPUTS = 2
 
 
+class SingularWarning(RuntimeWarning):
+    """Some results are not finite although the inputs are: a singular configuration."""
+
+
+class SteeringLimitWarning(UserWarning):
+    """A steering angle (an IK result or a steering input) exceeds its wheel's steer_limit."""
+
+
 def _params(params):
+    """DEFAULT_PARAMS updated with ``params`` (a mapping), each given value checked."""
     if params is None:
         return DEFAULT_PARAMS
-    unknown = sorted(set(params) - set(DEFAULT_PARAMS))
-    if unknown:
-        raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
-    given = {k: v if hasattr(v, "__array_function__") else np.asarray(v, dtype=float)
-             for k, v in params.items()}
-    return {**DEFAULT_PARAMS, **given}
+    if not isinstance(params, Mapping):
+        raise TypeError("params must be a mapping {name: number or array}, e.g. "
+                        "{'r': 0.1}, "
+                        f"got {type(params).__name__} {_shown(params)}")
+    values = dict(DEFAULT_PARAMS)
+    for name, value in params.items():
+        if name not in values:
+            unknown = [k for k in params if k not in DEFAULT_PARAMS]
+            raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
+        values[name] = _param(name, value)
+    return values
+
+
+def _param(name, value):
+    """``value`` checked: a finite real number (as float64) or an array of them; dask (lazy)
+    arrays by their dtype only (their values would have to be computed)."""
+    if isinstance(value, float):  # float and np.float64, the common case: kept cheap
+        if -np.inf < value < np.inf:
+            return np.float64(value)
+        raise ValueError(_expected(name, "a finite number", value))
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(_expected(name, "a number or an array of numbers", value))
+    if isinstance(value, numbers.Real):  # int, np.float32, Fraction, a SymPy number
+        try:
+            return _param(name, float(value))
+        except OverflowError:
+            raise ValueError(_expected(name, "a finite number", value)) from None
+    if hasattr(value, "__array_function__") and not isinstance(value, np.ndarray):
+        if getattr(value, "dtype", np.dtype(object)).kind in "iuf":
+            return value
+        raise TypeError(_expected(name, "an array of real numbers", value))
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # e.g. ragged nested lists
+        array = np.asarray(None)
+    if array.dtype.kind not in "iuf":  # None, strings, booleans, complex numbers, objects
+        raise TypeError(_expected(name, "a number or an array of numbers", value))
+    array = array.astype(np.float64, copy=False)
+    if not np.isfinite(array).all():
+        raise ValueError(_expected(name, "finite values", value))
+    return array
+
+
+def _expected(name, what, value):
+    unit = PARAM_UNITS[PARAM_NAMES.index(name)]
+    unit = f" ({unit})" if unit else ""
+    return f"params[{name!r}]: expected {what}{unit}, got {_shown(value)}"
+
+
+def _shown(value):
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _array(value, size, name):
-    # NumPy and dask arrays pass through untouched (so dask stays lazy)
-    a = value if hasattr(value, "__array_function__") else np.asarray(value, dtype=float)
+    """``value`` as an array of real numbers of shape (..., size); NumPy and dask arrays pass
+    through untouched (so dask stays lazy)."""
+    try:
+        a = value if hasattr(value, "__array_function__") else np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # e.g. ragged nested lists
+        a = np.asarray(None)
+    if a.dtype.kind not in "iuf":
+        raise TypeError(f"{name} must be an array of real numbers, got {_shown(value)}")
     if a.ndim < 1 or a.shape[-1] != size:
         raise ValueError(f"{name} must have shape (..., {size}), got {a.shape}")
-    return a
+    return a if a is value else a.astype(np.float64, copy=False)
+
+
+def _finite(function, result, core, *inputs):
+    """``result`` (``core`` trailing dimensions per sample), after one SingularWarning if some
+    of its entries are not finite although their sample's inputs are."""
+    if not isinstance(result, np.ndarray) or np.isfinite(result).all():
+        return result  # lazy arrays are not inspected
+    bad = ~np.isfinite(result)
+    for a in inputs:  # a non-finite input explains its sample's results
+        if isinstance(a, np.ndarray):
+            finite = np.isfinite(a).all(axis=-1)
+            bad &= finite.reshape(finite.shape + (1,) * core)
+    count = int(np.count_nonzero(bad))
+    if count:
+        warnings.warn(f"{function}: singular configuration, {count} of {result.size} results "
+                      "are not finite", SingularWarning, stacklevel=3)
+    return result
 
 
 def _assemble(entries, shape, *like):
@@ -79,7 +173,8 @@ def ik_local(twist, params=None):
 
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 2) inputs: [v_left m/s, v_right m/s]
@@ -104,7 +199,8 @@ def ik_global(pose, pose_dot, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 2) inputs: [v_left m/s, v_right m/s]
@@ -138,10 +234,15 @@ def fk_local(u, params=None):
 
     Args:
         u: (..., 2) inputs: driven-wheel speeds: [v_left m/s, v_right m/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 25 (after CSE).
     """
@@ -150,17 +251,19 @@ def fk_local(u, params=None):
     delta_left = p["delta_left"]
     delta_right = p["delta_right"]
     u = _array(u, 2, "u")
-    _x0 = np.cos(delta_left)
-    _x1 = (1/2)*L
-    _x2 = np.cos(delta_right)
-    _a00 = _x0
-    _a01 = -_x0*_x1
-    _a10 = _x2
-    _a11 = _x1*_x2
-    _det = _a00*_a11 - _a01*_a10
-    _x3 = 1/_det
-    Jsharp = _assemble((_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,), (3, 2))
-    return _matvec(Jsharp, u[..., 0:2])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_left)
+        _x1 = (1/2)*L
+        _x2 = np.cos(delta_right)
+        _a00 = _x0
+        _a01 = -_x0*_x1
+        _a10 = _x2
+        _a11 = _x1*_x2
+        _det = _a00*_a11 - _a01*_a10
+        _x3 = 1/_det
+        Jsharp = _assemble((_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,), (3, 2))
+        twist = _matvec(Jsharp, u[..., 0:2])
+    return _finite("fk_local", twist, 1, u)
 
 
 def fk_global(pose, u, params=None):
@@ -169,10 +272,15 @@ def fk_global(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 2) inputs: driven-wheel speeds: [v_left m/s, v_right m/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 33 (after CSE).
     """
@@ -183,30 +291,33 @@ def fk_global(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 2, "u")
-    _x0 = np.cos(delta_left)
-    _x1 = (1/2)*L
-    _x2 = np.cos(delta_right)
-    _a00 = _x0
-    _a01 = -_x0*_x1
-    _a10 = _x2
-    _a11 = _x1*_x2
-    _det = _a00*_a11 - _a01*_a10
-    _x3 = 1/_det
-    Jsharp = _assemble((_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,), (3, 2))
-    _product = _matvec(Jsharp, u[..., 0:2])
-    vx = _product[..., 0]
-    vy = _product[..., 1]
-    omega = _product[..., 2]
-    _x4 = np.cos(theta)
-    _x5 = np.sin(theta)
-    return _assemble((_x4*vx - _x5*vy, _x4*vy + _x5*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_left)
+        _x1 = (1/2)*L
+        _x2 = np.cos(delta_right)
+        _a00 = _x0
+        _a01 = -_x0*_x1
+        _a10 = _x2
+        _a11 = _x1*_x2
+        _det = _a00*_a11 - _a01*_a10
+        _x3 = 1/_det
+        Jsharp = _assemble((_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,), (3, 2))
+        _product = _matvec(Jsharp, u[..., 0:2])
+        vx = _product[..., 0]
+        vy = _product[..., 1]
+        omega = _product[..., 2]
+        _x4 = np.cos(theta)
+        _x5 = np.sin(theta)
+        pose_dot = _assemble((_x4*vx - _x5*vy, _x4*vy + _x5*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    return _finite("fk_global", pose_dot, 1, pose, u)
 
 
 def jacobian_ik(params=None):
     r"""IK Jacobian (wheel speeds per body twist): J.
 
     Args:
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 2, 3) IK Jacobian
@@ -227,10 +338,15 @@ def jacobian_fk(params=None):
     r"""FK matrix (body twist per wheel speed): J# = Sigma (J Sigma)^-1: admissible motions xi = Sigma eta: J^{\#} = \Sigma\,(J \Sigma)^{-1}.
 
     Args:
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 2) FK matrix
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 16 (after CSE).
     """
@@ -238,16 +354,18 @@ def jacobian_fk(params=None):
     L = p["L"]
     delta_left = p["delta_left"]
     delta_right = p["delta_right"]
-    _x0 = np.cos(delta_left)
-    _x1 = (1/2)*L
-    _x2 = np.cos(delta_right)
-    _a00 = _x0
-    _a01 = -_x0*_x1
-    _a10 = _x2
-    _a11 = _x1*_x2
-    _det = _a00*_a11 - _a01*_a10
-    _x3 = 1/_det
-    return _assemble((_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,), (3, 2))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_left)
+        _x1 = (1/2)*L
+        _x2 = np.cos(delta_right)
+        _a00 = _x0
+        _a01 = -_x0*_x1
+        _a10 = _x2
+        _a11 = _x1*_x2
+        _det = _a00*_a11 - _a01*_a10
+        _x3 = 1/_det
+        Jsharp = _assemble((_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,), (3, 2))
+    return _finite("jacobian_fk", Jsharp, 2)
 
 
 def dfdq(pose, u, params=None):
@@ -256,10 +374,15 @@ def dfdq(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 2) inputs: driven-wheel speeds: [v_left m/s, v_right m/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 3) df/dq
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 34 (after CSE).
     """
@@ -270,23 +393,24 @@ def dfdq(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 2, "u")
-    _x0 = np.cos(delta_left)
-    _x1 = (1/2)*L
-    _x2 = np.cos(delta_right)
-    _a00 = _x0
-    _a01 = -_x0*_x1
-    _a10 = _x2
-    _a11 = _x1*_x2
-    _det = _a00*_a11 - _a01*_a10
-    _x3 = 1/_det
-    Jsharp = _assemble((_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,), (3, 2))
-    _product = _matvec(Jsharp, u[..., 0:2])
-    vx = _product[..., 0]
-    vy = _product[..., 1]
-    omega = _product[..., 2]
-    _x4 = np.sin(theta)
-    _x5 = np.cos(theta)
-    return _assemble((0, 0, -_x4*vx - _x5*vy, 0, 0, -_x4*vy + _x5*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_left)
+        _x1 = (1/2)*L
+        _x2 = np.cos(delta_right)
+        _a00 = _x0
+        _a01 = -_x0*_x1
+        _a10 = _x2
+        _a11 = _x1*_x2
+        _det = _a00*_a11 - _a01*_a10
+        _x3 = 1/_det
+        Jsharp = _assemble((_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,), (3, 2))
+        _product = _matvec(Jsharp, u[..., 0:2])
+        vx = _product[..., 0]
+        vy = _product[..., 1]
+        _x4 = np.sin(theta)
+        _x5 = np.cos(theta)
+        A = _assemble((0, 0, -_x4*vx - _x5*vy, 0, 0, -_x4*vy + _x5*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdq", A, 2, pose, u)
 
 
 def dfdu(pose, u, params=None):
@@ -295,10 +419,15 @@ def dfdu(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 2) inputs: driven-wheel speeds: [v_left m/s, v_right m/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 2) df/du
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 23 (after CSE).
     """
@@ -309,15 +438,17 @@ def dfdu(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 2, "u")
-    _x0 = np.cos(delta_left)
-    _x1 = (1/2)*L
-    _x2 = np.cos(delta_right)
-    _a00 = _x0
-    _a01 = -_x0*_x1
-    _a10 = _x2
-    _a11 = _x1*_x2
-    _det = _a00*_a11 - _a01*_a10
-    _x3 = 1/_det
-    _x4 = _x3*np.cos(theta)
-    _x5 = _x3*np.sin(theta)
-    return _assemble((_a11*_x4, -_a01*_x4, _a11*_x5, -_a01*_x5, -_a10*_x3, _a00*_x3,), (3, 2), pose[..., 0], u[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_left)
+        _x1 = (1/2)*L
+        _x2 = np.cos(delta_right)
+        _a00 = _x0
+        _a01 = -_x0*_x1
+        _a10 = _x2
+        _a11 = _x1*_x2
+        _det = _a00*_a11 - _a01*_a10
+        _x3 = 1/_det
+        _x4 = _x3*np.cos(theta)
+        _x5 = _x3*np.sin(theta)
+        B = _assemble((_a11*_x4, -_a01*_x4, _a11*_x5, -_a01*_x5, -_a10*_x3, _a00*_x3,), (3, 2), pose[..., 0], u[..., 0])
+    return _finite("dfdu", B, 2, pose, u)

@@ -21,10 +21,18 @@
  *   2  v_rear_left [m/s]
  *   3  v_rear_right [m/s]
  *
- * Arrays are row-major. Every function returns MECANUM_OK (0) or a negative error
- * code, and writes its outputs only on success:
- *   MECANUM_ERR_SINGULAR     a result is not finite (singular configuration);
- *   MECANUM_ERR_STEER_LIMIT  a steering angle exceeds the wheel's steering limit.
+ * Arrays are row-major. Every function returns MECANUM_OK (0) or a negative error code
+ * and writes its outputs only on success (on an error every output is left untouched):
+ *   MECANUM_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
+ *     given (u, steering) or computed (IK). Limits: none declared.
+ *   MECANUM_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
+ *     infinite input or parameter (in euler_step also dt or the new pose).
+ * Checked by every function: each result with isfinite() (and each value that divides),
+ * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
+ * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
+ * MECANUM_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
+ * parameters that describe the robot (their physical sense is not checked, only whether the
+ * results are finite).
  * Operation count (after CSE, all functions): 1096.
  */
 #ifndef MECANUM_H
@@ -43,6 +51,15 @@ extern "C" {
 
 #ifndef MECANUM_REAL
 #define MECANUM_REAL double
+#endif
+
+/* pointer arguments must not be NULL: GCC and Clang diagnose a NULL they can see */
+#ifndef MECANUM_NONNULL
+#if defined(__GNUC__)
+#define MECANUM_NONNULL __attribute__((nonnull))
+#else
+#define MECANUM_NONNULL
+#endif
 #endif
 
 /* float or double: select literals and math functions to match (no double promotion) */
@@ -91,7 +108,7 @@ typedef struct {
 } mecanum_params_t;
 
 /** Fill @p p with the description's nominal values (misalignments 0 unless declared). */
-static inline void mecanum_params_default(mecanum_params_t *p)
+static inline MECANUM_NONNULL void mecanum_params_default(mecanum_params_t *p)
 {
     p->r = MECANUM_LIT(0.089499999999999996);
     p->L = MECANUM_LIT(0.20000000000000001);
@@ -111,11 +128,14 @@ static inline void mecanum_params_default(mecanum_params_t *p)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
- * @return MECANUM_OK (cannot fail: no division, tangent or root).
+ * @return MECANUM_OK;
+ *         MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 49 (after CSE).
  */
-static inline int mecanum_ik_local(const mecanum_params_t *p, const MECANUM_REAL twist[3], MECANUM_REAL u[4])
+static inline MECANUM_NONNULL int mecanum_ik_local(const mecanum_params_t *p, const MECANUM_REAL twist[3], MECANUM_REAL u[4])
 {
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
@@ -146,10 +166,18 @@ static inline int mecanum_ik_local(const mecanum_params_t *p, const MECANUM_REAL
     const MECANUM_REAL _j_1_2 = L*_x7 + W*_x6;
     const MECANUM_REAL _j_2_2 = -L*_x11 - W*_x10;
     const MECANUM_REAL _j_3_2 = -L*_x15 + W*_x14;
-    u[0] = _j_0_2*omega + _x2*vx + _x3*vy;
-    u[1] = _j_1_2*omega + _x6*vx + _x7*vy;
-    u[2] = _j_2_2*omega + _x10*vx + _x11*vy;
-    u[3] = _j_3_2*omega + _x14*vx + _x15*vy;
+    const MECANUM_REAL _out0 = _j_0_2*omega + _x2*vx + _x3*vy;
+    const MECANUM_REAL _out1 = _j_1_2*omega + _x6*vx + _x7*vy;
+    const MECANUM_REAL _out2 = _j_2_2*omega + _x10*vx + _x11*vy;
+    const MECANUM_REAL _out3 = _j_3_2*omega + _x14*vx + _x15*vy;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return MECANUM_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    u[3] = _out3;
     return MECANUM_OK;
 }
 
@@ -163,11 +191,14 @@ static inline int mecanum_ik_local(const mecanum_params_t *p, const MECANUM_REAL
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
- * @return MECANUM_OK (cannot fail: no division, tangent or root).
+ * @return MECANUM_OK;
+ *         MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 57 (after CSE).
  */
-static inline int mecanum_ik_global(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL pose_dot[3], MECANUM_REAL u[4])
+static inline MECANUM_NONNULL int mecanum_ik_global(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL pose_dot[3], MECANUM_REAL u[4])
 {
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
@@ -203,10 +234,18 @@ static inline int mecanum_ik_global(const mecanum_params_t *p, const MECANUM_REA
     const MECANUM_REAL _j_1_2 = L*_x9 + W*_x8;
     const MECANUM_REAL _j_2_2 = -L*_x13 - W*_x12;
     const MECANUM_REAL _j_3_2 = -L*_x17 + W*_x16;
-    u[0] = _j_0_2*thetadot + _x4*vx + _x5*vy;
-    u[1] = _j_1_2*thetadot + _x8*vx + _x9*vy;
-    u[2] = _j_2_2*thetadot + _x12*vx + _x13*vy;
-    u[3] = _j_3_2*thetadot + _x16*vx + _x17*vy;
+    const MECANUM_REAL _out0 = _j_0_2*thetadot + _x4*vx + _x5*vy;
+    const MECANUM_REAL _out1 = _j_1_2*thetadot + _x8*vx + _x9*vy;
+    const MECANUM_REAL _out2 = _j_2_2*thetadot + _x12*vx + _x13*vy;
+    const MECANUM_REAL _out3 = _j_3_2*thetadot + _x16*vx + _x17*vy;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return MECANUM_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    u[3] = _out3;
     return MECANUM_OK;
 }
 
@@ -219,11 +258,14 @@ static inline int mecanum_ik_global(const mecanum_params_t *p, const MECANUM_REA
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return MECANUM_OK;
+ *         MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 197 (after CSE).
  */
-static inline int mecanum_fk_local(const mecanum_params_t *p, const MECANUM_REAL u[4], MECANUM_REAL twist[3])
+static inline MECANUM_NONNULL int mecanum_fk_local(const mecanum_params_t *p, const MECANUM_REAL u[4], MECANUM_REAL twist[3])
 {
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
@@ -287,13 +329,16 @@ static inline int mecanum_fk_local(const mecanum_params_t *p, const MECANUM_REAL
     const MECANUM_REAL _jsharp_2_1 = _j10*_x11 + _j11*_x13 + _j12*_x14;
     const MECANUM_REAL _jsharp_2_2 = _j20*_x11 + _j21*_x13 + _j22*_x14;
     const MECANUM_REAL _jsharp_2_3 = _j30*_x11 + _j31*_x13 + _j32*_x14;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x8))) {
+    const MECANUM_REAL _out0 = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
+    const MECANUM_REAL _out1 = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
+    const MECANUM_REAL _out2 = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return MECANUM_ERR_SINGULAR;
     }
-    twist[0] = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    twist[1] = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    twist[2] = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
+    twist[0] = _out0;
+    twist[1] = _out1;
+    twist[2] = _out2;
     return MECANUM_OK;
 }
 
@@ -307,11 +352,14 @@ static inline int mecanum_fk_local(const mecanum_params_t *p, const MECANUM_REAL
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return MECANUM_OK;
+ *         MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 205 (after CSE).
  */
-static inline int mecanum_fk_global(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL pose_dot[3])
+static inline MECANUM_NONNULL int mecanum_fk_global(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL pose_dot[3])
 {
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
@@ -381,12 +429,14 @@ static inline int mecanum_fk_global(const mecanum_params_t *p, const MECANUM_REA
     const MECANUM_REAL omega = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
     const MECANUM_REAL _x15 = MECANUM_COS(theta);
     const MECANUM_REAL _x16 = MECANUM_SIN(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x8))) {
+    const MECANUM_REAL _out0 = _x15*vx - _x16*vy;
+    const MECANUM_REAL _out1 = _x15*vy + _x16*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return MECANUM_ERR_SINGULAR;
     }
-    pose_dot[0] = _x15*vx - _x16*vy;
-    pose_dot[1] = _x15*vy + _x16*vx;
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
     pose_dot[2] = omega;
     return MECANUM_OK;
 }
@@ -399,11 +449,14 @@ static inline int mecanum_fk_global(const mecanum_params_t *p, const MECANUM_REA
  *
  * @param[in]  p  parameters
  * @param[out] J  IK Jacobian (4 x 3, row-major)
- * @return MECANUM_OK (cannot fail: no division, tangent or root).
+ * @return MECANUM_OK;
+ *         MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 29 (after CSE).
  */
-static inline int mecanum_jacobian_ik(const mecanum_params_t *p, MECANUM_REAL J[12])
+static inline MECANUM_NONNULL int mecanum_jacobian_ik(const mecanum_params_t *p, MECANUM_REAL J[12])
 {
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
@@ -427,18 +480,28 @@ static inline int mecanum_jacobian_ik(const mecanum_params_t *p, MECANUM_REAL J[
     const MECANUM_REAL _x13 = MECANUM_COS(delta_rear_right);
     const MECANUM_REAL _x14 = _x12 + _x13;
     const MECANUM_REAL _x15 = _x12 - _x13;
+    const MECANUM_REAL _out2 = L*_x3 - W*_x2;
+    const MECANUM_REAL _out5 = L*_x7 + W*_x6;
+    const MECANUM_REAL _out8 = -L*_x11 - W*_x10;
+    const MECANUM_REAL _out11 = -L*_x15 + W*_x14;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x2) && isfinite(_x3) && isfinite(_out2) && isfinite(_x6)
+          && isfinite(_x7) && isfinite(_out5) && isfinite(_x10) && isfinite(_x11)
+          && isfinite(_out8) && isfinite(_x14) && isfinite(_x15) && isfinite(_out11))) {
+        return MECANUM_ERR_SINGULAR;
+    }
     J[0] = _x2;
     J[1] = _x3;
-    J[2] = L*_x3 - W*_x2;
+    J[2] = _out2;
     J[3] = _x6;
     J[4] = _x7;
-    J[5] = L*_x7 + W*_x6;
+    J[5] = _out5;
     J[6] = _x10;
     J[7] = _x11;
-    J[8] = -L*_x11 - W*_x10;
+    J[8] = _out8;
     J[9] = _x14;
     J[10] = _x15;
-    J[11] = -L*_x15 + W*_x14;
+    J[11] = _out11;
     return MECANUM_OK;
 }
 
@@ -450,11 +513,14 @@ static inline int mecanum_jacobian_ik(const mecanum_params_t *p, MECANUM_REAL J[
  *
  * @param[in]  p  parameters
  * @param[out] Jsharp  FK matrix (3 x 4, row-major)
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return MECANUM_OK;
+ *         MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 176 (after CSE).
  */
-static inline int mecanum_jacobian_fk(const mecanum_params_t *p, MECANUM_REAL Jsharp[12])
+static inline MECANUM_NONNULL int mecanum_jacobian_fk(const mecanum_params_t *p, MECANUM_REAL Jsharp[12])
 {
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
@@ -502,22 +568,37 @@ static inline int mecanum_jacobian_fk(const mecanum_params_t *p, MECANUM_REAL Js
     const MECANUM_REAL _x12 = _c11*_x8;
     const MECANUM_REAL _x13 = _c12*_x8;
     const MECANUM_REAL _x14 = _c22*_x8;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x8))) {
+    const MECANUM_REAL _out0 = _j00*_x9 + _j01*_x10 + _j02*_x11;
+    const MECANUM_REAL _out1 = _j10*_x9 + _j11*_x10 + _j12*_x11;
+    const MECANUM_REAL _out2 = _j20*_x9 + _j21*_x10 + _j22*_x11;
+    const MECANUM_REAL _out3 = _j30*_x9 + _j31*_x10 + _j32*_x11;
+    const MECANUM_REAL _out4 = _j00*_x10 + _j01*_x12 + _j02*_x13;
+    const MECANUM_REAL _out5 = _j10*_x10 + _j11*_x12 + _j12*_x13;
+    const MECANUM_REAL _out6 = _j20*_x10 + _j21*_x12 + _j22*_x13;
+    const MECANUM_REAL _out7 = _j30*_x10 + _j31*_x12 + _j32*_x13;
+    const MECANUM_REAL _out8 = _j00*_x11 + _j01*_x13 + _j02*_x14;
+    const MECANUM_REAL _out9 = _j10*_x11 + _j11*_x13 + _j12*_x14;
+    const MECANUM_REAL _out10 = _j20*_x11 + _j21*_x13 + _j22*_x14;
+    const MECANUM_REAL _out11 = _j30*_x11 + _j31*_x13 + _j32*_x14;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
+          && isfinite(_out7) && isfinite(_out8) && isfinite(_out9) && isfinite(_out10)
+          && isfinite(_out11))) {
         return MECANUM_ERR_SINGULAR;
     }
-    Jsharp[0] = _j00*_x9 + _j01*_x10 + _j02*_x11;
-    Jsharp[1] = _j10*_x9 + _j11*_x10 + _j12*_x11;
-    Jsharp[2] = _j20*_x9 + _j21*_x10 + _j22*_x11;
-    Jsharp[3] = _j30*_x9 + _j31*_x10 + _j32*_x11;
-    Jsharp[4] = _j00*_x10 + _j01*_x12 + _j02*_x13;
-    Jsharp[5] = _j10*_x10 + _j11*_x12 + _j12*_x13;
-    Jsharp[6] = _j20*_x10 + _j21*_x12 + _j22*_x13;
-    Jsharp[7] = _j30*_x10 + _j31*_x12 + _j32*_x13;
-    Jsharp[8] = _j00*_x11 + _j01*_x13 + _j02*_x14;
-    Jsharp[9] = _j10*_x11 + _j11*_x13 + _j12*_x14;
-    Jsharp[10] = _j20*_x11 + _j21*_x13 + _j22*_x14;
-    Jsharp[11] = _j30*_x11 + _j31*_x13 + _j32*_x14;
+    Jsharp[0] = _out0;
+    Jsharp[1] = _out1;
+    Jsharp[2] = _out2;
+    Jsharp[3] = _out3;
+    Jsharp[4] = _out4;
+    Jsharp[5] = _out5;
+    Jsharp[6] = _out6;
+    Jsharp[7] = _out7;
+    Jsharp[8] = _out8;
+    Jsharp[9] = _out9;
+    Jsharp[10] = _out10;
+    Jsharp[11] = _out11;
     return MECANUM_OK;
 }
 
@@ -531,11 +612,14 @@ static inline int mecanum_jacobian_fk(const mecanum_params_t *p, MECANUM_REAL Js
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return MECANUM_OK;
+ *         MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 175 (after CSE).
  */
-static inline int mecanum_dfdq(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL A[9])
+static inline MECANUM_NONNULL int mecanum_dfdq(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL A[9])
 {
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
@@ -598,16 +682,18 @@ static inline int mecanum_dfdq(const mecanum_params_t *p, const MECANUM_REAL pos
     const MECANUM_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
     const MECANUM_REAL _x15 = MECANUM_SIN(theta);
     const MECANUM_REAL _x16 = MECANUM_COS(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x8))) {
+    const MECANUM_REAL _out2 = -_x15*vx - _x16*vy;
+    const MECANUM_REAL _out5 = -_x15*vy + _x16*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x8) && isfinite(_out2) && isfinite(_out5))) {
         return MECANUM_ERR_SINGULAR;
     }
     A[0] = MECANUM_LIT(0.0);
     A[1] = MECANUM_LIT(0.0);
-    A[2] = -_x15*vx - _x16*vy;
+    A[2] = _out2;
     A[3] = MECANUM_LIT(0.0);
     A[4] = MECANUM_LIT(0.0);
-    A[5] = -_x15*vy + _x16*vx;
+    A[5] = _out5;
     A[6] = MECANUM_LIT(0.0);
     A[7] = MECANUM_LIT(0.0);
     A[8] = MECANUM_LIT(0.0);
@@ -624,11 +710,14 @@ static inline int mecanum_dfdq(const mecanum_params_t *p, const MECANUM_REAL pos
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
  * @param[out] B  df/du (3 x 4, row-major)
- * @return MECANUM_OK, or MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return MECANUM_OK;
+ *         MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 208 (after CSE).
  */
-static inline int mecanum_dfdu(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL B[12])
+static inline MECANUM_NONNULL int mecanum_dfdu(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL B[12])
 {
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
@@ -694,22 +783,37 @@ static inline int mecanum_dfdu(const mecanum_params_t *p, const MECANUM_REAL pos
     const MECANUM_REAL _x28 = _j32*_x9;
     const MECANUM_REAL _x29 = _c00*_x26 + _c01*_x27 + _c02*_x28;
     const MECANUM_REAL _x30 = _c01*_x26 + _c11*_x27 + _c12*_x28;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x9))) {
+    const MECANUM_REAL _out0 = _x13*_x8 - _x14*_x15;
+    const MECANUM_REAL _out1 = -_x14*_x20 + _x19*_x8;
+    const MECANUM_REAL _out2 = -_x14*_x25 + _x24*_x8;
+    const MECANUM_REAL _out3 = -_x14*_x30 + _x29*_x8;
+    const MECANUM_REAL _out4 = _x13*_x14 + _x15*_x8;
+    const MECANUM_REAL _out5 = _x14*_x19 + _x20*_x8;
+    const MECANUM_REAL _out6 = _x14*_x24 + _x25*_x8;
+    const MECANUM_REAL _out7 = _x14*_x29 + _x30*_x8;
+    const MECANUM_REAL _out8 = _c02*_x10 + _c12*_x11 + _c22*_x12;
+    const MECANUM_REAL _out9 = _c02*_x16 + _c12*_x17 + _c22*_x18;
+    const MECANUM_REAL _out10 = _c02*_x21 + _c12*_x22 + _c22*_x23;
+    const MECANUM_REAL _out11 = _c02*_x26 + _c12*_x27 + _c22*_x28;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x9) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
+          && isfinite(_out7) && isfinite(_out8) && isfinite(_out9) && isfinite(_out10)
+          && isfinite(_out11))) {
         return MECANUM_ERR_SINGULAR;
     }
-    B[0] = _x13*_x8 - _x14*_x15;
-    B[1] = -_x14*_x20 + _x19*_x8;
-    B[2] = -_x14*_x25 + _x24*_x8;
-    B[3] = -_x14*_x30 + _x29*_x8;
-    B[4] = _x13*_x14 + _x15*_x8;
-    B[5] = _x14*_x19 + _x20*_x8;
-    B[6] = _x14*_x24 + _x25*_x8;
-    B[7] = _x14*_x29 + _x30*_x8;
-    B[8] = _c02*_x10 + _c12*_x11 + _c22*_x12;
-    B[9] = _c02*_x16 + _c12*_x17 + _c22*_x18;
-    B[10] = _c02*_x21 + _c12*_x22 + _c22*_x23;
-    B[11] = _c02*_x26 + _c12*_x27 + _c22*_x28;
+    B[0] = _out0;
+    B[1] = _out1;
+    B[2] = _out2;
+    B[3] = _out3;
+    B[4] = _out4;
+    B[5] = _out5;
+    B[6] = _out6;
+    B[7] = _out7;
+    B[8] = _out8;
+    B[9] = _out9;
+    B[10] = _out10;
+    B[11] = _out11;
     return MECANUM_OK;
 }
 
@@ -724,19 +828,25 @@ static inline int mecanum_dfdu(const mecanum_params_t *p, const MECANUM_REAL pos
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (4)
  * @param[in]     dt    time step [s]
- * @return MECANUM_OK, or the error of mecanum_fk_global (pose untouched).
+ * @return MECANUM_OK; the error of mecanum_fk_global; MECANUM_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
  */
-static inline int mecanum_euler_step(const mecanum_params_t *p, MECANUM_REAL pose[3],
-                                         const MECANUM_REAL u[4], MECANUM_REAL dt)
+static inline MECANUM_NONNULL int mecanum_euler_step(const mecanum_params_t *p, MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL dt)
 {
     MECANUM_REAL pose_dot[3];
     const int status = mecanum_fk_global(p, pose, u, pose_dot);
     if (status != MECANUM_OK) {
         return status;
     }
-    pose[0] += dt * pose_dot[0];
-    pose[1] += dt * pose_dot[1];
-    pose[2] += dt * pose_dot[2];
+    const MECANUM_REAL x_next = pose[0] + dt * pose_dot[0];
+    const MECANUM_REAL y_next = pose[1] + dt * pose_dot[1];
+    const MECANUM_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return MECANUM_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
     return MECANUM_OK;
 }
 

@@ -20,10 +20,18 @@
  *   1  v_w2 [m/s]
  *   2  v_w3 [m/s]
  *
- * Arrays are row-major. Every function returns OMNI3_OK (0) or a negative error
- * code, and writes its outputs only on success:
- *   OMNI3_ERR_SINGULAR     a result is not finite (singular configuration);
- *   OMNI3_ERR_STEER_LIMIT  a steering angle exceeds the wheel's steering limit.
+ * Arrays are row-major. Every function returns OMNI3_OK (0) or a negative error code
+ * and writes its outputs only on success (on an error every output is left untouched):
+ *   OMNI3_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
+ *     given (u, steering) or computed (IK). Limits: none declared.
+ *   OMNI3_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
+ *     infinite input or parameter (in euler_step also dt or the new pose).
+ * Checked by every function: each result with isfinite() (and each value that divides),
+ * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
+ * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
+ * OMNI3_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
+ * parameters that describe the robot (their physical sense is not checked, only whether the
+ * results are finite).
  * Operation count (after CSE, all functions): 599.
  */
 #ifndef OMNI3_H
@@ -42,6 +50,15 @@ extern "C" {
 
 #ifndef OMNI3_REAL
 #define OMNI3_REAL double
+#endif
+
+/* pointer arguments must not be NULL: GCC and Clang diagnose a NULL they can see */
+#ifndef OMNI3_NONNULL
+#if defined(__GNUC__)
+#define OMNI3_NONNULL __attribute__((nonnull))
+#else
+#define OMNI3_NONNULL
+#endif
 #endif
 
 /* float or double: select literals and math functions to match (no double promotion) */
@@ -88,7 +105,7 @@ typedef struct {
 } omni3_params_t;
 
 /** Fill @p p with the description's nominal values (misalignments 0 unless declared). */
-static inline void omni3_params_default(omni3_params_t *p)
+static inline OMNI3_NONNULL void omni3_params_default(omni3_params_t *p)
 {
     p->r = OMNI3_LIT(0.074999999999999997);
     p->L = OMNI3_LIT(0.20000000000000001);
@@ -106,11 +123,14 @@ static inline void omni3_params_default(omni3_params_t *p)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 59 (after CSE).
  */
-static inline int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist[3], OMNI3_REAL u[3])
+static inline OMNI3_NONNULL int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist[3], OMNI3_REAL u[3])
 {
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
@@ -133,13 +153,18 @@ static inline int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist
     const OMNI3_REAL _j_0_2 = L*_x0;
     const OMNI3_REAL _j_1_2 = -OMNI3_LIT(1.7320508075688772)*_x4*_x6 - _x5*_x6;
     const OMNI3_REAL _j_2_2 = OMNI3_LIT(0.8660254037844386)*L*_x9 - _x10*_x6;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x4) && isfinite(_x5) && isfinite(_x9) && isfinite(_x10) && isfinite(_j_1_2) && isfinite(_j_2_2))) {
+    const OMNI3_REAL _out0 = _j_0_0*vx + _j_0_2*omega + _x0*vy;
+    const OMNI3_REAL _out1 = _j_1_2*omega + _x4*vx + _x5*vy;
+    const OMNI3_REAL _out2 = _j_2_2*omega + _x10*vy + _x9*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x4) && isfinite(_x5) && isfinite(_x9) && isfinite(_x10)
+          && isfinite(_j_1_2) && isfinite(_j_2_2) && isfinite(_out0) && isfinite(_out1)
+          && isfinite(_out2))) {
         return OMNI3_ERR_SINGULAR;
     }
-    u[0] = _j_0_0*vx + _j_0_2*omega + _x0*vy;
-    u[1] = _j_1_2*omega + _x4*vx + _x5*vy;
-    u[2] = _j_2_2*omega + _x10*vy + _x9*vx;
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
     return OMNI3_OK;
 }
 
@@ -153,11 +178,14 @@ static inline int omni3_ik_local(const omni3_params_t *p, const OMNI3_REAL twist
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 67 (after CSE).
  */
-static inline int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL pose_dot[3], OMNI3_REAL u[3])
+static inline OMNI3_NONNULL int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL pose_dot[3], OMNI3_REAL u[3])
 {
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
@@ -185,13 +213,18 @@ static inline int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose
     const OMNI3_REAL _j_0_2 = L*_x2;
     const OMNI3_REAL _j_1_2 = -OMNI3_LIT(1.7320508075688772)*_x6*_x8 - _x7*_x8;
     const OMNI3_REAL _j_2_2 = OMNI3_LIT(0.8660254037844386)*L*_x11 - _x12*_x8;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x6) && isfinite(_x7) && isfinite(_x11) && isfinite(_x12) && isfinite(_j_1_2) && isfinite(_j_2_2))) {
+    const OMNI3_REAL _out0 = _j_0_0*vx + _j_0_2*thetadot + _x2*vy;
+    const OMNI3_REAL _out1 = _j_1_2*thetadot + _x6*vx + _x7*vy;
+    const OMNI3_REAL _out2 = _j_2_2*thetadot + _x11*vx + _x12*vy;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x6) && isfinite(_x7) && isfinite(_x11) && isfinite(_x12)
+          && isfinite(_j_1_2) && isfinite(_j_2_2) && isfinite(_out0) && isfinite(_out1)
+          && isfinite(_out2))) {
         return OMNI3_ERR_SINGULAR;
     }
-    u[0] = _j_0_0*vx + _j_0_2*thetadot + _x2*vy;
-    u[1] = _j_1_2*thetadot + _x6*vx + _x7*vy;
-    u[2] = _j_2_2*thetadot + _x11*vx + _x12*vy;
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
     return OMNI3_OK;
 }
 
@@ -204,11 +237,14 @@ static inline int omni3_ik_global(const omni3_params_t *p, const OMNI3_REAL pose
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 88 (after CSE).
  */
-static inline int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3], OMNI3_REAL twist[3])
+static inline OMNI3_NONNULL int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3], OMNI3_REAL twist[3])
 {
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
@@ -252,13 +288,17 @@ static inline int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3],
     const OMNI3_REAL _jsharp_2_0 = _c02*_x8;
     const OMNI3_REAL _jsharp_2_1 = _c12*_x8;
     const OMNI3_REAL _jsharp_2_2 = _c22*_x8;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
+    const OMNI3_REAL _out0 = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3;
+    const OMNI3_REAL _out1 = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3;
+    const OMNI3_REAL _out2 = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21)
+          && isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return OMNI3_ERR_SINGULAR;
     }
-    twist[0] = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3;
-    twist[1] = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3;
-    twist[2] = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3;
+    twist[0] = _out0;
+    twist[1] = _out1;
+    twist[2] = _out2;
     return OMNI3_OK;
 }
 
@@ -272,11 +312,14 @@ static inline int omni3_fk_local(const omni3_params_t *p, const OMNI3_REAL u[3],
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 96 (after CSE).
  */
-static inline int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL pose_dot[3])
+static inline OMNI3_NONNULL int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL pose_dot[3])
 {
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
@@ -326,12 +369,15 @@ static inline int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose
     const OMNI3_REAL omega = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3;
     const OMNI3_REAL _x9 = OMNI3_COS(theta);
     const OMNI3_REAL _x10 = OMNI3_SIN(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
+    const OMNI3_REAL _out0 = -_x10*vy + _x9*vx;
+    const OMNI3_REAL _out1 = _x10*vx + _x9*vy;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21)
+          && isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return OMNI3_ERR_SINGULAR;
     }
-    pose_dot[0] = -_x10*vy + _x9*vx;
-    pose_dot[1] = _x10*vx + _x9*vy;
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
     pose_dot[2] = omega;
     return OMNI3_OK;
 }
@@ -344,11 +390,14 @@ static inline int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose
  *
  * @param[in]  p  parameters
  * @param[out] J  IK Jacobian (3 x 3, row-major)
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 44 (after CSE).
  */
-static inline int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
+static inline OMNI3_NONNULL int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
 {
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
@@ -364,15 +413,19 @@ static inline int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
     const OMNI3_REAL _x8 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_COS(delta_w3);
     const OMNI3_REAL _x9 = _x7 + OMNI3_LIT(1.7320508075688772)*_x8;
     const OMNI3_REAL _x10 = OMNI3_LIT(1.7320508075688772)*_x7 - _x8;
+    const OMNI3_REAL _out0 = -OMNI3_SIN(delta_w1);
+    const OMNI3_REAL _out2 = L*_x0;
     const OMNI3_REAL _out5 = -OMNI3_LIT(1.7320508075688772)*_x4*_x6 - _x5*_x6;
     const OMNI3_REAL _out8 = OMNI3_LIT(0.8660254037844386)*L*_x9 - _x10*_x6;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x4) && isfinite(_x5) && isfinite(_x9) && isfinite(_x10) && isfinite(_out5) && isfinite(_out8))) {
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x4) && isfinite(_x5) && isfinite(_x9) && isfinite(_x10)
+          && isfinite(_out0) && isfinite(_x0) && isfinite(_out2) && isfinite(_out5)
+          && isfinite(_out8))) {
         return OMNI3_ERR_SINGULAR;
     }
-    J[0] = -OMNI3_SIN(delta_w1);
+    J[0] = _out0;
     J[1] = _x0;
-    J[2] = L*_x0;
+    J[2] = _out2;
     J[3] = _x4;
     J[4] = _x5;
     J[5] = _out5;
@@ -390,11 +443,14 @@ static inline int omni3_jacobian_ik(const omni3_params_t *p, OMNI3_REAL J[9])
  *
  * @param[in]  p  parameters
  * @param[out] Jsharp  FK matrix (3 x 3, row-major)
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 73 (after CSE).
  */
-static inline int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9])
+static inline OMNI3_NONNULL int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9])
 {
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
@@ -426,19 +482,31 @@ static inline int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9
     const OMNI3_REAL _c22 = _j00*_j11 - _j10*_x0;
     const OMNI3_REAL _det = _c00*_j00 + _c01*_x0 + _c02*_j02;
     const OMNI3_REAL _x8 = OMNI3_LIT(1.0)/_det;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
+    const OMNI3_REAL _out0 = _c00*_x8;
+    const OMNI3_REAL _out1 = _c10*_x8;
+    const OMNI3_REAL _out2 = _c20*_x8;
+    const OMNI3_REAL _out3 = _c01*_x8;
+    const OMNI3_REAL _out4 = _c11*_x8;
+    const OMNI3_REAL _out5 = _c21*_x8;
+    const OMNI3_REAL _out6 = _c02*_x8;
+    const OMNI3_REAL _out7 = _c12*_x8;
+    const OMNI3_REAL _out8 = _c22*_x8;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21)
+          && isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
+          && isfinite(_out7) && isfinite(_out8))) {
         return OMNI3_ERR_SINGULAR;
     }
-    Jsharp[0] = _c00*_x8;
-    Jsharp[1] = _c10*_x8;
-    Jsharp[2] = _c20*_x8;
-    Jsharp[3] = _c01*_x8;
-    Jsharp[4] = _c11*_x8;
-    Jsharp[5] = _c21*_x8;
-    Jsharp[6] = _c02*_x8;
-    Jsharp[7] = _c12*_x8;
-    Jsharp[8] = _c22*_x8;
+    Jsharp[0] = _out0;
+    Jsharp[1] = _out1;
+    Jsharp[2] = _out2;
+    Jsharp[3] = _out3;
+    Jsharp[4] = _out4;
+    Jsharp[5] = _out5;
+    Jsharp[6] = _out6;
+    Jsharp[7] = _out7;
+    Jsharp[8] = _out8;
     return OMNI3_OK;
 }
 
@@ -452,11 +520,14 @@ static inline int omni3_jacobian_fk(const omni3_params_t *p, OMNI3_REAL Jsharp[9
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 83 (after CSE).
  */
-static inline int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL A[9])
+static inline OMNI3_NONNULL int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL A[9])
 {
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
@@ -500,16 +571,19 @@ static inline int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], 
     const OMNI3_REAL vy = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3;
     const OMNI3_REAL _x9 = OMNI3_SIN(theta);
     const OMNI3_REAL _x10 = OMNI3_COS(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
+    const OMNI3_REAL _out2 = -_x10*vy - _x9*vx;
+    const OMNI3_REAL _out5 = _x10*vx - _x9*vy;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21)
+          && isfinite(_x8) && isfinite(_out2) && isfinite(_out5))) {
         return OMNI3_ERR_SINGULAR;
     }
     A[0] = OMNI3_LIT(0.0);
     A[1] = OMNI3_LIT(0.0);
-    A[2] = -_x10*vy - _x9*vx;
+    A[2] = _out2;
     A[3] = OMNI3_LIT(0.0);
     A[4] = OMNI3_LIT(0.0);
-    A[5] = _x10*vx - _x9*vy;
+    A[5] = _out5;
     A[6] = OMNI3_LIT(0.0);
     A[7] = OMNI3_LIT(0.0);
     A[8] = OMNI3_LIT(0.0);
@@ -526,11 +600,14 @@ static inline int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], 
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
  * @param[out] B  df/du (3 x 3, row-major)
- * @return OMNI3_OK, or OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 89 (after CSE).
  */
-static inline int omni3_dfdu(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL B[9])
+static inline OMNI3_NONNULL int omni3_dfdu(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL B[9])
 {
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
@@ -566,19 +643,31 @@ static inline int omni3_dfdu(const omni3_params_t *p, const OMNI3_REAL pose[3], 
     const OMNI3_REAL _x8 = OMNI3_LIT(1.0)/_det;
     const OMNI3_REAL _x9 = _x8*OMNI3_COS(theta);
     const OMNI3_REAL _x10 = _x8*OMNI3_SIN(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21) && isfinite(_x8))) {
+    const OMNI3_REAL _out0 = _c00*_x9 - _c01*_x10;
+    const OMNI3_REAL _out1 = _c10*_x9 - _c11*_x10;
+    const OMNI3_REAL _out2 = _c20*_x9 - _c21*_x10;
+    const OMNI3_REAL _out3 = _c00*_x10 + _c01*_x9;
+    const OMNI3_REAL _out4 = _c10*_x10 + _c11*_x9;
+    const OMNI3_REAL _out5 = _c20*_x10 + _c21*_x9;
+    const OMNI3_REAL _out6 = _c02*_x8;
+    const OMNI3_REAL _out7 = _c12*_x8;
+    const OMNI3_REAL _out8 = _c22*_x8;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21)
+          && isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
+          && isfinite(_out7) && isfinite(_out8))) {
         return OMNI3_ERR_SINGULAR;
     }
-    B[0] = _c00*_x9 - _c01*_x10;
-    B[1] = _c10*_x9 - _c11*_x10;
-    B[2] = _c20*_x9 - _c21*_x10;
-    B[3] = _c00*_x10 + _c01*_x9;
-    B[4] = _c10*_x10 + _c11*_x9;
-    B[5] = _c20*_x10 + _c21*_x9;
-    B[6] = _c02*_x8;
-    B[7] = _c12*_x8;
-    B[8] = _c22*_x8;
+    B[0] = _out0;
+    B[1] = _out1;
+    B[2] = _out2;
+    B[3] = _out3;
+    B[4] = _out4;
+    B[5] = _out5;
+    B[6] = _out6;
+    B[7] = _out7;
+    B[8] = _out8;
     return OMNI3_OK;
 }
 
@@ -593,19 +682,25 @@ static inline int omni3_dfdu(const omni3_params_t *p, const OMNI3_REAL pose[3], 
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (3)
  * @param[in]     dt    time step [s]
- * @return OMNI3_OK, or the error of omni3_fk_global (pose untouched).
+ * @return OMNI3_OK; the error of omni3_fk_global; OMNI3_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
  */
-static inline int omni3_euler_step(const omni3_params_t *p, OMNI3_REAL pose[3],
-                                         const OMNI3_REAL u[3], OMNI3_REAL dt)
+static inline OMNI3_NONNULL int omni3_euler_step(const omni3_params_t *p, OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL dt)
 {
     OMNI3_REAL pose_dot[3];
     const int status = omni3_fk_global(p, pose, u, pose_dot);
     if (status != OMNI3_OK) {
         return status;
     }
-    pose[0] += dt * pose_dot[0];
-    pose[1] += dt * pose_dot[1];
-    pose[2] += dt * pose_dot[2];
+    const OMNI3_REAL x_next = pose[0] + dt * pose_dot[0];
+    const OMNI3_REAL y_next = pose[1] + dt * pose_dot[1];
+    const OMNI3_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return OMNI3_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
     return OMNI3_OK;
 }
 

@@ -20,14 +20,30 @@ Parameters (defaults are the description's nominal values, SI units):
     delta_w2 = 0.0 rad  mounting misalignment of wheel w2 (beta -> beta + delta)
     delta_w3 = 0.0 rad  mounting misalignment of wheel w3 (beta -> beta + delta)
 
-Every function broadcasts over leading batch dimensions; ``params`` is a dict whose missing
-keys take the defaults and whose values may be arrays (they broadcast with the inputs).
-Parameter-only work is done once per call. Operation count (after CSE): 553.
+Every function broadcasts over leading batch dimensions. ``params`` is a mapping
+{name: number or array} whose missing keys take the defaults and whose values may be arrays
+(they broadcast with the inputs); a value that is not a finite real number, or an array of
+them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
+call. Operation count (after CSE): 553.
+
+The functions return what they compute and flag what the C header refuses with one warning
+per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
+
+    SingularWarning       a result is not finite although the inputs are (a singular
+                          configuration, e.g. a zero length); functions that can be singular:
+                          fk_local, fk_global, jacobian_fk, dfdq, dfdu
+
+Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unchecked.
 """
+
+import numbers
+import warnings
+from collections.abc import Mapping
 
 import numpy as np
 
 PARAM_NAMES = ('r', 'L', 'delta_w1', 'delta_w2', 'delta_w3')
+PARAM_UNITS = ('m', 'm', 'rad', 'rad', 'rad')
 DEFAULT_PARAMS = {
     "r": 0.075,
     "L": 0.2,
@@ -40,23 +56,101 @@ INPUT_UNITS = ('m/s', 'm/s', 'm/s')
 N_INPUTS = 3
 
 
+class SingularWarning(RuntimeWarning):
+    """Some results are not finite although the inputs are: a singular configuration."""
+
+
+class SteeringLimitWarning(UserWarning):
+    """A steering angle (an IK result or a steering input) exceeds its wheel's steer_limit."""
+
+
 def _params(params):
+    """DEFAULT_PARAMS updated with ``params`` (a mapping), each given value checked."""
     if params is None:
         return DEFAULT_PARAMS
-    unknown = sorted(set(params) - set(DEFAULT_PARAMS))
-    if unknown:
-        raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
-    given = {k: v if hasattr(v, "__array_function__") else np.asarray(v, dtype=float)
-             for k, v in params.items()}
-    return {**DEFAULT_PARAMS, **given}
+    if not isinstance(params, Mapping):
+        raise TypeError("params must be a mapping {name: number or array}, e.g. "
+                        "{'r': 0.075}, "
+                        f"got {type(params).__name__} {_shown(params)}")
+    values = dict(DEFAULT_PARAMS)
+    for name, value in params.items():
+        if name not in values:
+            unknown = [k for k in params if k not in DEFAULT_PARAMS]
+            raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
+        values[name] = _param(name, value)
+    return values
+
+
+def _param(name, value):
+    """``value`` checked: a finite real number (as float64) or an array of them; dask (lazy)
+    arrays by their dtype only (their values would have to be computed)."""
+    if isinstance(value, float):  # float and np.float64, the common case: kept cheap
+        if -np.inf < value < np.inf:
+            return np.float64(value)
+        raise ValueError(_expected(name, "a finite number", value))
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(_expected(name, "a number or an array of numbers", value))
+    if isinstance(value, numbers.Real):  # int, np.float32, Fraction, a SymPy number
+        try:
+            return _param(name, float(value))
+        except OverflowError:
+            raise ValueError(_expected(name, "a finite number", value)) from None
+    if hasattr(value, "__array_function__") and not isinstance(value, np.ndarray):
+        if getattr(value, "dtype", np.dtype(object)).kind in "iuf":
+            return value
+        raise TypeError(_expected(name, "an array of real numbers", value))
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # e.g. ragged nested lists
+        array = np.asarray(None)
+    if array.dtype.kind not in "iuf":  # None, strings, booleans, complex numbers, objects
+        raise TypeError(_expected(name, "a number or an array of numbers", value))
+    array = array.astype(np.float64, copy=False)
+    if not np.isfinite(array).all():
+        raise ValueError(_expected(name, "finite values", value))
+    return array
+
+
+def _expected(name, what, value):
+    unit = PARAM_UNITS[PARAM_NAMES.index(name)]
+    unit = f" ({unit})" if unit else ""
+    return f"params[{name!r}]: expected {what}{unit}, got {_shown(value)}"
+
+
+def _shown(value):
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _array(value, size, name):
-    # NumPy and dask arrays pass through untouched (so dask stays lazy)
-    a = value if hasattr(value, "__array_function__") else np.asarray(value, dtype=float)
+    """``value`` as an array of real numbers of shape (..., size); NumPy and dask arrays pass
+    through untouched (so dask stays lazy)."""
+    try:
+        a = value if hasattr(value, "__array_function__") else np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # e.g. ragged nested lists
+        a = np.asarray(None)
+    if a.dtype.kind not in "iuf":
+        raise TypeError(f"{name} must be an array of real numbers, got {_shown(value)}")
     if a.ndim < 1 or a.shape[-1] != size:
         raise ValueError(f"{name} must have shape (..., {size}), got {a.shape}")
-    return a
+    return a if a is value else a.astype(np.float64, copy=False)
+
+
+def _finite(function, result, core, *inputs):
+    """``result`` (``core`` trailing dimensions per sample), after one SingularWarning if some
+    of its entries are not finite although their sample's inputs are."""
+    if not isinstance(result, np.ndarray) or np.isfinite(result).all():
+        return result  # lazy arrays are not inspected
+    bad = ~np.isfinite(result)
+    for a in inputs:  # a non-finite input explains its sample's results
+        if isinstance(a, np.ndarray):
+            finite = np.isfinite(a).all(axis=-1)
+            bad &= finite.reshape(finite.shape + (1,) * core)
+    count = int(np.count_nonzero(bad))
+    if count:
+        warnings.warn(f"{function}: singular configuration, {count} of {result.size} results "
+                      "are not finite", SingularWarning, stacklevel=3)
+    return result
 
 
 def _assemble(entries, shape, *like):
@@ -82,7 +176,8 @@ def ik_local(twist, params=None):
 
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) inputs: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
@@ -116,7 +211,8 @@ def ik_global(pose, pose_dot, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) inputs: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
@@ -159,10 +255,15 @@ def fk_local(u, params=None):
 
     Args:
         u: (..., 3) inputs: driven-wheel speeds: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 82 (after CSE).
     """
@@ -172,36 +273,38 @@ def fk_local(u, params=None):
     delta_w2 = p["delta_w2"]
     delta_w3 = p["delta_w3"]
     u = _array(u, 3, "u")
-    _x0 = np.cos(delta_w1)
-    _x1 = (1/2)*np.sin(delta_w2)
-    _x2 = np.sqrt(3)
-    _x3 = np.cos(delta_w2)
-    _x4 = (1/2)*_x3
-    _x5 = (1/2)*np.sin(delta_w3)
-    _x6 = np.cos(delta_w3)
-    _x7 = (1/2)*_x6
-    _j00 = -np.sin(delta_w1)
-    _j01 = _x0
-    _j02 = L*_x0
-    _j10 = _x1 - _x2*_x4
-    _j11 = -_x1*_x2 - _x4
-    _j12 = L*_x3
-    _j20 = _x2*_x7 + _x5
-    _j21 = _x2*_x5 - _x7
-    _j22 = L*_x6
-    _c00 = _j11*_j22 - _j12*_j21
-    _c01 = -_j10*_j22 + _j12*_j20
-    _c02 = _j10*_j21 - _j11*_j20
-    _c10 = -_j01*_j22 + _j02*_j21
-    _c11 = _j00*_j22 - _j02*_j20
-    _c12 = -_j00*_j21 + _j01*_j20
-    _c20 = _j01*_j12 - _j02*_j11
-    _c21 = -_j00*_j12 + _j02*_j10
-    _c22 = _j00*_j11 - _j01*_j10
-    _det = _c00*_j00 + _c01*_j01 + _c02*_j02
-    _x8 = 1/_det
-    Jsharp = _assemble((_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3))
-    return _matvec(Jsharp, u[..., 0:3])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_w1)
+        _x1 = (1/2)*np.sin(delta_w2)
+        _x2 = np.sqrt(3)
+        _x3 = np.cos(delta_w2)
+        _x4 = (1/2)*_x3
+        _x5 = (1/2)*np.sin(delta_w3)
+        _x6 = np.cos(delta_w3)
+        _x7 = (1/2)*_x6
+        _j00 = -np.sin(delta_w1)
+        _j01 = _x0
+        _j02 = L*_x0
+        _j10 = _x1 - _x2*_x4
+        _j11 = -_x1*_x2 - _x4
+        _j12 = L*_x3
+        _j20 = _x2*_x7 + _x5
+        _j21 = _x2*_x5 - _x7
+        _j22 = L*_x6
+        _c00 = _j11*_j22 - _j12*_j21
+        _c01 = -_j10*_j22 + _j12*_j20
+        _c02 = _j10*_j21 - _j11*_j20
+        _c10 = -_j01*_j22 + _j02*_j21
+        _c11 = _j00*_j22 - _j02*_j20
+        _c12 = -_j00*_j21 + _j01*_j20
+        _c20 = _j01*_j12 - _j02*_j11
+        _c21 = -_j00*_j12 + _j02*_j10
+        _c22 = _j00*_j11 - _j01*_j10
+        _det = _c00*_j00 + _c01*_j01 + _c02*_j02
+        _x8 = 1/_det
+        Jsharp = _assemble((_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3))
+        twist = _matvec(Jsharp, u[..., 0:3])
+    return _finite("fk_local", twist, 1, u)
 
 
 def fk_global(pose, u, params=None):
@@ -210,10 +313,15 @@ def fk_global(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 90 (after CSE).
     """
@@ -225,49 +333,52 @@ def fk_global(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 3, "u")
-    _x0 = np.cos(delta_w1)
-    _x1 = (1/2)*np.sin(delta_w2)
-    _x2 = np.sqrt(3)
-    _x3 = np.cos(delta_w2)
-    _x4 = (1/2)*_x3
-    _x5 = (1/2)*np.sin(delta_w3)
-    _x6 = np.cos(delta_w3)
-    _x7 = (1/2)*_x6
-    _j00 = -np.sin(delta_w1)
-    _j01 = _x0
-    _j02 = L*_x0
-    _j10 = _x1 - _x2*_x4
-    _j11 = -_x1*_x2 - _x4
-    _j12 = L*_x3
-    _j20 = _x2*_x7 + _x5
-    _j21 = _x2*_x5 - _x7
-    _j22 = L*_x6
-    _c00 = _j11*_j22 - _j12*_j21
-    _c01 = -_j10*_j22 + _j12*_j20
-    _c02 = _j10*_j21 - _j11*_j20
-    _c10 = -_j01*_j22 + _j02*_j21
-    _c11 = _j00*_j22 - _j02*_j20
-    _c12 = -_j00*_j21 + _j01*_j20
-    _c20 = _j01*_j12 - _j02*_j11
-    _c21 = -_j00*_j12 + _j02*_j10
-    _c22 = _j00*_j11 - _j01*_j10
-    _det = _c00*_j00 + _c01*_j01 + _c02*_j02
-    _x8 = 1/_det
-    Jsharp = _assemble((_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3))
-    _product = _matvec(Jsharp, u[..., 0:3])
-    vx = _product[..., 0]
-    vy = _product[..., 1]
-    omega = _product[..., 2]
-    _x9 = np.cos(theta)
-    _x10 = np.sin(theta)
-    return _assemble((-_x10*vy + _x9*vx, _x10*vx + _x9*vy, omega,), (3,), pose[..., 0], u[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_w1)
+        _x1 = (1/2)*np.sin(delta_w2)
+        _x2 = np.sqrt(3)
+        _x3 = np.cos(delta_w2)
+        _x4 = (1/2)*_x3
+        _x5 = (1/2)*np.sin(delta_w3)
+        _x6 = np.cos(delta_w3)
+        _x7 = (1/2)*_x6
+        _j00 = -np.sin(delta_w1)
+        _j01 = _x0
+        _j02 = L*_x0
+        _j10 = _x1 - _x2*_x4
+        _j11 = -_x1*_x2 - _x4
+        _j12 = L*_x3
+        _j20 = _x2*_x7 + _x5
+        _j21 = _x2*_x5 - _x7
+        _j22 = L*_x6
+        _c00 = _j11*_j22 - _j12*_j21
+        _c01 = -_j10*_j22 + _j12*_j20
+        _c02 = _j10*_j21 - _j11*_j20
+        _c10 = -_j01*_j22 + _j02*_j21
+        _c11 = _j00*_j22 - _j02*_j20
+        _c12 = -_j00*_j21 + _j01*_j20
+        _c20 = _j01*_j12 - _j02*_j11
+        _c21 = -_j00*_j12 + _j02*_j10
+        _c22 = _j00*_j11 - _j01*_j10
+        _det = _c00*_j00 + _c01*_j01 + _c02*_j02
+        _x8 = 1/_det
+        Jsharp = _assemble((_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3))
+        _product = _matvec(Jsharp, u[..., 0:3])
+        vx = _product[..., 0]
+        vy = _product[..., 1]
+        omega = _product[..., 2]
+        _x9 = np.cos(theta)
+        _x10 = np.sin(theta)
+        pose_dot = _assemble((-_x10*vy + _x9*vx, _x10*vx + _x9*vy, omega,), (3,), pose[..., 0], u[..., 0])
+    return _finite("fk_global", pose_dot, 1, pose, u)
 
 
 def jacobian_ik(params=None):
     r"""IK Jacobian (wheel speeds per body twist): J.
 
     Args:
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 3) IK Jacobian
@@ -297,10 +408,15 @@ def jacobian_fk(params=None):
     r"""FK matrix (body twist per wheel speed): J# = J^-1 (J is square): J^{\#} = J^{-1}.
 
     Args:
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 3) FK matrix
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 67 (after CSE).
     """
@@ -309,35 +425,37 @@ def jacobian_fk(params=None):
     delta_w1 = p["delta_w1"]
     delta_w2 = p["delta_w2"]
     delta_w3 = p["delta_w3"]
-    _x0 = np.cos(delta_w1)
-    _x1 = (1/2)*np.sin(delta_w2)
-    _x2 = np.sqrt(3)
-    _x3 = np.cos(delta_w2)
-    _x4 = (1/2)*_x3
-    _x5 = (1/2)*np.sin(delta_w3)
-    _x6 = np.cos(delta_w3)
-    _x7 = (1/2)*_x6
-    _j00 = -np.sin(delta_w1)
-    _j01 = _x0
-    _j02 = L*_x0
-    _j10 = _x1 - _x2*_x4
-    _j11 = -_x1*_x2 - _x4
-    _j12 = L*_x3
-    _j20 = _x2*_x7 + _x5
-    _j21 = _x2*_x5 - _x7
-    _j22 = L*_x6
-    _c00 = _j11*_j22 - _j12*_j21
-    _c01 = -_j10*_j22 + _j12*_j20
-    _c02 = _j10*_j21 - _j11*_j20
-    _c10 = -_j01*_j22 + _j02*_j21
-    _c11 = _j00*_j22 - _j02*_j20
-    _c12 = -_j00*_j21 + _j01*_j20
-    _c20 = _j01*_j12 - _j02*_j11
-    _c21 = -_j00*_j12 + _j02*_j10
-    _c22 = _j00*_j11 - _j01*_j10
-    _det = _c00*_j00 + _c01*_j01 + _c02*_j02
-    _x8 = 1/_det
-    return _assemble((_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_w1)
+        _x1 = (1/2)*np.sin(delta_w2)
+        _x2 = np.sqrt(3)
+        _x3 = np.cos(delta_w2)
+        _x4 = (1/2)*_x3
+        _x5 = (1/2)*np.sin(delta_w3)
+        _x6 = np.cos(delta_w3)
+        _x7 = (1/2)*_x6
+        _j00 = -np.sin(delta_w1)
+        _j01 = _x0
+        _j02 = L*_x0
+        _j10 = _x1 - _x2*_x4
+        _j11 = -_x1*_x2 - _x4
+        _j12 = L*_x3
+        _j20 = _x2*_x7 + _x5
+        _j21 = _x2*_x5 - _x7
+        _j22 = L*_x6
+        _c00 = _j11*_j22 - _j12*_j21
+        _c01 = -_j10*_j22 + _j12*_j20
+        _c02 = _j10*_j21 - _j11*_j20
+        _c10 = -_j01*_j22 + _j02*_j21
+        _c11 = _j00*_j22 - _j02*_j20
+        _c12 = -_j00*_j21 + _j01*_j20
+        _c20 = _j01*_j12 - _j02*_j11
+        _c21 = -_j00*_j12 + _j02*_j10
+        _c22 = _j00*_j11 - _j01*_j10
+        _det = _c00*_j00 + _c01*_j01 + _c02*_j02
+        _x8 = 1/_det
+        Jsharp = _assemble((_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3))
+    return _finite("jacobian_fk", Jsharp, 2)
 
 
 def dfdq(pose, u, params=None):
@@ -346,10 +464,15 @@ def dfdq(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 3) df/dq
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 91 (after CSE).
     """
@@ -361,42 +484,43 @@ def dfdq(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 3, "u")
-    _x0 = np.cos(delta_w1)
-    _x1 = (1/2)*np.sin(delta_w2)
-    _x2 = np.sqrt(3)
-    _x3 = np.cos(delta_w2)
-    _x4 = (1/2)*_x3
-    _x5 = (1/2)*np.sin(delta_w3)
-    _x6 = np.cos(delta_w3)
-    _x7 = (1/2)*_x6
-    _j00 = -np.sin(delta_w1)
-    _j01 = _x0
-    _j02 = L*_x0
-    _j10 = _x1 - _x2*_x4
-    _j11 = -_x1*_x2 - _x4
-    _j12 = L*_x3
-    _j20 = _x2*_x7 + _x5
-    _j21 = _x2*_x5 - _x7
-    _j22 = L*_x6
-    _c00 = _j11*_j22 - _j12*_j21
-    _c01 = -_j10*_j22 + _j12*_j20
-    _c02 = _j10*_j21 - _j11*_j20
-    _c10 = -_j01*_j22 + _j02*_j21
-    _c11 = _j00*_j22 - _j02*_j20
-    _c12 = -_j00*_j21 + _j01*_j20
-    _c20 = _j01*_j12 - _j02*_j11
-    _c21 = -_j00*_j12 + _j02*_j10
-    _c22 = _j00*_j11 - _j01*_j10
-    _det = _c00*_j00 + _c01*_j01 + _c02*_j02
-    _x8 = 1/_det
-    Jsharp = _assemble((_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3))
-    _product = _matvec(Jsharp, u[..., 0:3])
-    vx = _product[..., 0]
-    vy = _product[..., 1]
-    omega = _product[..., 2]
-    _x9 = np.sin(theta)
-    _x10 = np.cos(theta)
-    return _assemble((0, 0, -_x10*vy - _x9*vx, 0, 0, _x10*vx - _x9*vy, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_w1)
+        _x1 = (1/2)*np.sin(delta_w2)
+        _x2 = np.sqrt(3)
+        _x3 = np.cos(delta_w2)
+        _x4 = (1/2)*_x3
+        _x5 = (1/2)*np.sin(delta_w3)
+        _x6 = np.cos(delta_w3)
+        _x7 = (1/2)*_x6
+        _j00 = -np.sin(delta_w1)
+        _j01 = _x0
+        _j02 = L*_x0
+        _j10 = _x1 - _x2*_x4
+        _j11 = -_x1*_x2 - _x4
+        _j12 = L*_x3
+        _j20 = _x2*_x7 + _x5
+        _j21 = _x2*_x5 - _x7
+        _j22 = L*_x6
+        _c00 = _j11*_j22 - _j12*_j21
+        _c01 = -_j10*_j22 + _j12*_j20
+        _c02 = _j10*_j21 - _j11*_j20
+        _c10 = -_j01*_j22 + _j02*_j21
+        _c11 = _j00*_j22 - _j02*_j20
+        _c12 = -_j00*_j21 + _j01*_j20
+        _c20 = _j01*_j12 - _j02*_j11
+        _c21 = -_j00*_j12 + _j02*_j10
+        _c22 = _j00*_j11 - _j01*_j10
+        _det = _c00*_j00 + _c01*_j01 + _c02*_j02
+        _x8 = 1/_det
+        Jsharp = _assemble((_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3))
+        _product = _matvec(Jsharp, u[..., 0:3])
+        vx = _product[..., 0]
+        vy = _product[..., 1]
+        _x9 = np.sin(theta)
+        _x10 = np.cos(theta)
+        A = _assemble((0, 0, -_x10*vy - _x9*vx, 0, 0, _x10*vx - _x9*vy, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdq", A, 2, pose, u)
 
 
 def dfdu(pose, u, params=None):
@@ -405,10 +529,15 @@ def dfdu(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 3) df/du
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 83 (after CSE).
     """
@@ -420,34 +549,36 @@ def dfdu(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 3, "u")
-    _x0 = np.cos(delta_w1)
-    _x1 = (1/2)*np.sin(delta_w2)
-    _x2 = np.sqrt(3)
-    _x3 = np.cos(delta_w2)
-    _x4 = (1/2)*_x3
-    _x5 = (1/2)*np.sin(delta_w3)
-    _x6 = np.cos(delta_w3)
-    _x7 = (1/2)*_x6
-    _j00 = -np.sin(delta_w1)
-    _j01 = _x0
-    _j02 = L*_x0
-    _j10 = _x1 - _x2*_x4
-    _j11 = -_x1*_x2 - _x4
-    _j12 = L*_x3
-    _j20 = _x2*_x7 + _x5
-    _j21 = _x2*_x5 - _x7
-    _j22 = L*_x6
-    _c00 = _j11*_j22 - _j12*_j21
-    _c01 = -_j10*_j22 + _j12*_j20
-    _c02 = _j10*_j21 - _j11*_j20
-    _c10 = -_j01*_j22 + _j02*_j21
-    _c11 = _j00*_j22 - _j02*_j20
-    _c12 = -_j00*_j21 + _j01*_j20
-    _c20 = _j01*_j12 - _j02*_j11
-    _c21 = -_j00*_j12 + _j02*_j10
-    _c22 = _j00*_j11 - _j01*_j10
-    _det = _c00*_j00 + _c01*_j01 + _c02*_j02
-    _x8 = 1/_det
-    _x9 = _x8*np.cos(theta)
-    _x10 = _x8*np.sin(theta)
-    return _assemble((_c00*_x9 - _c01*_x10, _c10*_x9 - _c11*_x10, _c20*_x9 - _c21*_x10, _c00*_x10 + _c01*_x9, _c10*_x10 + _c11*_x9, _c20*_x10 + _c21*_x9, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3), pose[..., 0], u[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_w1)
+        _x1 = (1/2)*np.sin(delta_w2)
+        _x2 = np.sqrt(3)
+        _x3 = np.cos(delta_w2)
+        _x4 = (1/2)*_x3
+        _x5 = (1/2)*np.sin(delta_w3)
+        _x6 = np.cos(delta_w3)
+        _x7 = (1/2)*_x6
+        _j00 = -np.sin(delta_w1)
+        _j01 = _x0
+        _j02 = L*_x0
+        _j10 = _x1 - _x2*_x4
+        _j11 = -_x1*_x2 - _x4
+        _j12 = L*_x3
+        _j20 = _x2*_x7 + _x5
+        _j21 = _x2*_x5 - _x7
+        _j22 = L*_x6
+        _c00 = _j11*_j22 - _j12*_j21
+        _c01 = -_j10*_j22 + _j12*_j20
+        _c02 = _j10*_j21 - _j11*_j20
+        _c10 = -_j01*_j22 + _j02*_j21
+        _c11 = _j00*_j22 - _j02*_j20
+        _c12 = -_j00*_j21 + _j01*_j20
+        _c20 = _j01*_j12 - _j02*_j11
+        _c21 = -_j00*_j12 + _j02*_j10
+        _c22 = _j00*_j11 - _j01*_j10
+        _det = _c00*_j00 + _c01*_j01 + _c02*_j02
+        _x8 = 1/_det
+        _x9 = _x8*np.cos(theta)
+        _x10 = _x8*np.sin(theta)
+        B = _assemble((_c00*_x9 - _c01*_x10, _c10*_x9 - _c11*_x10, _c20*_x9 - _c21*_x10, _c00*_x10 + _c01*_x9, _c10*_x10 + _c11*_x9, _c20*_x10 + _c21*_x9, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdu", B, 2, pose, u)

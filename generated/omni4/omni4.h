@@ -21,10 +21,18 @@
  *   2  v_w3 [m/s]
  *   3  v_w4 [m/s]
  *
- * Arrays are row-major. Every function returns OMNI4_OK (0) or a negative error
- * code, and writes its outputs only on success:
- *   OMNI4_ERR_SINGULAR     a result is not finite (singular configuration);
- *   OMNI4_ERR_STEER_LIMIT  a steering angle exceeds the wheel's steering limit.
+ * Arrays are row-major. Every function returns OMNI4_OK (0) or a negative error code
+ * and writes its outputs only on success (on an error every output is left untouched):
+ *   OMNI4_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
+ *     given (u, steering) or computed (IK). Limits: none declared.
+ *   OMNI4_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
+ *     infinite input or parameter (in euler_step also dt or the new pose).
+ * Checked by every function: each result with isfinite() (and each value that divides),
+ * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
+ * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
+ * OMNI4_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
+ * parameters that describe the robot (their physical sense is not checked, only whether the
+ * results are finite).
  * Operation count (after CSE, all functions): 917.
  */
 #ifndef OMNI4_H
@@ -43,6 +51,15 @@ extern "C" {
 
 #ifndef OMNI4_REAL
 #define OMNI4_REAL double
+#endif
+
+/* pointer arguments must not be NULL: GCC and Clang diagnose a NULL they can see */
+#ifndef OMNI4_NONNULL
+#if defined(__GNUC__)
+#define OMNI4_NONNULL __attribute__((nonnull))
+#else
+#define OMNI4_NONNULL
+#endif
 #endif
 
 /* float or double: select literals and math functions to match (no double promotion) */
@@ -90,7 +107,7 @@ typedef struct {
 } omni4_params_t;
 
 /** Fill @p p with the description's nominal values (misalignments 0 unless declared). */
-static inline void omni4_params_default(omni4_params_t *p)
+static inline OMNI4_NONNULL void omni4_params_default(omni4_params_t *p)
 {
     p->r = OMNI4_LIT(0.050000000000000003);
     p->L = OMNI4_LIT(0.20000000000000001);
@@ -109,11 +126,14 @@ static inline void omni4_params_default(omni4_params_t *p)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
- * @return OMNI4_OK (cannot fail: no division, tangent or root).
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 36 (after CSE).
  */
-static inline int omni4_ik_local(const omni4_params_t *p, const OMNI4_REAL twist[3], OMNI4_REAL u[4])
+static inline OMNI4_NONNULL int omni4_ik_local(const omni4_params_t *p, const OMNI4_REAL twist[3], OMNI4_REAL u[4])
 {
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
@@ -137,10 +157,18 @@ static inline int omni4_ik_local(const omni4_params_t *p, const OMNI4_REAL twist
     const OMNI4_REAL _j_2_2 = L*_x2;
     const OMNI4_REAL _j_3_1 = OMNI4_SIN(delta_w4);
     const OMNI4_REAL _j_3_2 = L*_x3;
-    u[0] = _j_0_0*vx + _j_0_2*omega + _x0*vy;
-    u[1] = _j_1_0*vx + _j_1_1*vy + _j_1_2*omega;
-    u[2] = _j_2_0*vx + _j_2_1*vy + _j_2_2*omega;
-    u[3] = _j_3_1*vy + _j_3_2*omega + _x3*vx;
+    const OMNI4_REAL _out0 = _j_0_0*vx + _j_0_2*omega + _x0*vy;
+    const OMNI4_REAL _out1 = _j_1_0*vx + _j_1_1*vy + _j_1_2*omega;
+    const OMNI4_REAL _out2 = _j_2_0*vx + _j_2_1*vy + _j_2_2*omega;
+    const OMNI4_REAL _out3 = _j_3_1*vy + _j_3_2*omega + _x3*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    u[3] = _out3;
     return OMNI4_OK;
 }
 
@@ -154,11 +182,14 @@ static inline int omni4_ik_local(const omni4_params_t *p, const OMNI4_REAL twist
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
- * @return OMNI4_OK (cannot fail: no division, tangent or root).
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 44 (after CSE).
  */
-static inline int omni4_ik_global(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL pose_dot[3], OMNI4_REAL u[4])
+static inline OMNI4_NONNULL int omni4_ik_global(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL pose_dot[3], OMNI4_REAL u[4])
 {
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
@@ -187,10 +218,18 @@ static inline int omni4_ik_global(const omni4_params_t *p, const OMNI4_REAL pose
     const OMNI4_REAL _j_2_2 = L*_x4;
     const OMNI4_REAL _j_3_1 = OMNI4_SIN(delta_w4);
     const OMNI4_REAL _j_3_2 = L*_x5;
-    u[0] = _j_0_0*vx + _j_0_2*thetadot + _x2*vy;
-    u[1] = _j_1_0*vx + _j_1_1*vy + _j_1_2*thetadot;
-    u[2] = _j_2_0*vx + _j_2_1*vy + _j_2_2*thetadot;
-    u[3] = _j_3_1*vy + _j_3_2*thetadot + _x5*vx;
+    const OMNI4_REAL _out0 = _j_0_0*vx + _j_0_2*thetadot + _x2*vy;
+    const OMNI4_REAL _out1 = _j_1_0*vx + _j_1_1*vy + _j_1_2*thetadot;
+    const OMNI4_REAL _out2 = _j_2_0*vx + _j_2_1*vy + _j_2_2*thetadot;
+    const OMNI4_REAL _out3 = _j_3_1*vy + _j_3_2*thetadot + _x5*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    u[3] = _out3;
     return OMNI4_OK;
 }
 
@@ -203,11 +242,14 @@ static inline int omni4_ik_global(const omni4_params_t *p, const OMNI4_REAL pose
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 169 (after CSE).
  */
-static inline int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4], OMNI4_REAL twist[3])
+static inline OMNI4_NONNULL int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4], OMNI4_REAL twist[3])
 {
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
@@ -264,13 +306,16 @@ static inline int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4],
     const OMNI4_REAL _jsharp_2_1 = _j10*_x7 + _j11*_x9 + _j12*_x10;
     const OMNI4_REAL _jsharp_2_2 = _j20*_x7 + _j21*_x9 + _j22*_x10;
     const OMNI4_REAL _jsharp_2_3 = _j31*_x9 + _j32*_x10 + _x3*_x7;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x4))) {
+    const OMNI4_REAL _out0 = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3 + _jsharp_0_3*v_w4;
+    const OMNI4_REAL _out1 = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
+    const OMNI4_REAL _out2 = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3 + _jsharp_2_3*v_w4;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x4) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return OMNI4_ERR_SINGULAR;
     }
-    twist[0] = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3 + _jsharp_0_3*v_w4;
-    twist[1] = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
-    twist[2] = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3 + _jsharp_2_3*v_w4;
+    twist[0] = _out0;
+    twist[1] = _out1;
+    twist[2] = _out2;
     return OMNI4_OK;
 }
 
@@ -284,11 +329,14 @@ static inline int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4],
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 177 (after CSE).
  */
-static inline int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL pose_dot[3])
+static inline OMNI4_NONNULL int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL pose_dot[3])
 {
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
@@ -351,12 +399,14 @@ static inline int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose
     const OMNI4_REAL omega = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3 + _jsharp_2_3*v_w4;
     const OMNI4_REAL _x11 = OMNI4_COS(theta);
     const OMNI4_REAL _x12 = OMNI4_SIN(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x4))) {
+    const OMNI4_REAL _out0 = _x11*vx - _x12*vy;
+    const OMNI4_REAL _out1 = _x11*vy + _x12*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x4) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return OMNI4_ERR_SINGULAR;
     }
-    pose_dot[0] = _x11*vx - _x12*vy;
-    pose_dot[1] = _x11*vy + _x12*vx;
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
     pose_dot[2] = omega;
     return OMNI4_OK;
 }
@@ -369,11 +419,14 @@ static inline int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose
  *
  * @param[in]  p  parameters
  * @param[out] J  IK Jacobian (4 x 3, row-major)
- * @return OMNI4_OK (cannot fail: no division, tangent or root).
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 16 (after CSE).
  */
-static inline int omni4_jacobian_ik(const omni4_params_t *p, OMNI4_REAL J[12])
+static inline OMNI4_NONNULL int omni4_jacobian_ik(const omni4_params_t *p, OMNI4_REAL J[12])
 {
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
@@ -384,18 +437,34 @@ static inline int omni4_jacobian_ik(const omni4_params_t *p, OMNI4_REAL J[12])
     const OMNI4_REAL _x1 = OMNI4_COS(delta_w2);
     const OMNI4_REAL _x2 = OMNI4_COS(delta_w3);
     const OMNI4_REAL _x3 = OMNI4_COS(delta_w4);
-    J[0] = -OMNI4_SIN(delta_w1);
+    const OMNI4_REAL _out0 = -OMNI4_SIN(delta_w1);
+    const OMNI4_REAL _out2 = L*_x0;
+    const OMNI4_REAL _out3 = -_x1;
+    const OMNI4_REAL _out4 = -OMNI4_SIN(delta_w2);
+    const OMNI4_REAL _out5 = L*_x1;
+    const OMNI4_REAL _out6 = OMNI4_SIN(delta_w3);
+    const OMNI4_REAL _out7 = -_x2;
+    const OMNI4_REAL _out8 = L*_x2;
+    const OMNI4_REAL _out10 = OMNI4_SIN(delta_w4);
+    const OMNI4_REAL _out11 = L*_x3;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_x0) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_out4) && isfinite(_out5) && isfinite(_out6) && isfinite(_out7)
+          && isfinite(_out8) && isfinite(_x3) && isfinite(_out10) && isfinite(_out11))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    J[0] = _out0;
     J[1] = _x0;
-    J[2] = L*_x0;
-    J[3] = -_x1;
-    J[4] = -OMNI4_SIN(delta_w2);
-    J[5] = L*_x1;
-    J[6] = OMNI4_SIN(delta_w3);
-    J[7] = -_x2;
-    J[8] = L*_x2;
+    J[2] = _out2;
+    J[3] = _out3;
+    J[4] = _out4;
+    J[5] = _out5;
+    J[6] = _out6;
+    J[7] = _out7;
+    J[8] = _out8;
     J[9] = _x3;
-    J[10] = OMNI4_SIN(delta_w4);
-    J[11] = L*_x3;
+    J[10] = _out10;
+    J[11] = _out11;
     return OMNI4_OK;
 }
 
@@ -407,11 +476,14 @@ static inline int omni4_jacobian_ik(const omni4_params_t *p, OMNI4_REAL J[12])
  *
  * @param[in]  p  parameters
  * @param[out] Jsharp  FK matrix (3 x 4, row-major)
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 148 (after CSE).
  */
-static inline int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[12])
+static inline OMNI4_NONNULL int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[12])
 {
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
@@ -452,22 +524,37 @@ static inline int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[1
     const OMNI4_REAL _x8 = _c11*_x4;
     const OMNI4_REAL _x9 = _c12*_x4;
     const OMNI4_REAL _x10 = _c22*_x4;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x4))) {
+    const OMNI4_REAL _out0 = _j00*_x5 + _j02*_x7 + _x0*_x6;
+    const OMNI4_REAL _out1 = _j10*_x5 + _j11*_x6 + _j12*_x7;
+    const OMNI4_REAL _out2 = _j20*_x5 + _j21*_x6 + _j22*_x7;
+    const OMNI4_REAL _out3 = _j31*_x6 + _j32*_x7 + _x3*_x5;
+    const OMNI4_REAL _out4 = _j00*_x6 + _j02*_x9 + _x0*_x8;
+    const OMNI4_REAL _out5 = _j10*_x6 + _j11*_x8 + _j12*_x9;
+    const OMNI4_REAL _out6 = _j20*_x6 + _j21*_x8 + _j22*_x9;
+    const OMNI4_REAL _out7 = _j31*_x8 + _j32*_x9 + _x3*_x6;
+    const OMNI4_REAL _out8 = _j00*_x7 + _j02*_x10 + _x0*_x9;
+    const OMNI4_REAL _out9 = _j10*_x7 + _j11*_x9 + _j12*_x10;
+    const OMNI4_REAL _out10 = _j20*_x7 + _j21*_x9 + _j22*_x10;
+    const OMNI4_REAL _out11 = _j31*_x9 + _j32*_x10 + _x3*_x7;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x4) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
+          && isfinite(_out7) && isfinite(_out8) && isfinite(_out9) && isfinite(_out10)
+          && isfinite(_out11))) {
         return OMNI4_ERR_SINGULAR;
     }
-    Jsharp[0] = _j00*_x5 + _j02*_x7 + _x0*_x6;
-    Jsharp[1] = _j10*_x5 + _j11*_x6 + _j12*_x7;
-    Jsharp[2] = _j20*_x5 + _j21*_x6 + _j22*_x7;
-    Jsharp[3] = _j31*_x6 + _j32*_x7 + _x3*_x5;
-    Jsharp[4] = _j00*_x6 + _j02*_x9 + _x0*_x8;
-    Jsharp[5] = _j10*_x6 + _j11*_x8 + _j12*_x9;
-    Jsharp[6] = _j20*_x6 + _j21*_x8 + _j22*_x9;
-    Jsharp[7] = _j31*_x8 + _j32*_x9 + _x3*_x6;
-    Jsharp[8] = _j00*_x7 + _j02*_x10 + _x0*_x9;
-    Jsharp[9] = _j10*_x7 + _j11*_x9 + _j12*_x10;
-    Jsharp[10] = _j20*_x7 + _j21*_x9 + _j22*_x10;
-    Jsharp[11] = _j31*_x9 + _j32*_x10 + _x3*_x7;
+    Jsharp[0] = _out0;
+    Jsharp[1] = _out1;
+    Jsharp[2] = _out2;
+    Jsharp[3] = _out3;
+    Jsharp[4] = _out4;
+    Jsharp[5] = _out5;
+    Jsharp[6] = _out6;
+    Jsharp[7] = _out7;
+    Jsharp[8] = _out8;
+    Jsharp[9] = _out9;
+    Jsharp[10] = _out10;
+    Jsharp[11] = _out11;
     return OMNI4_OK;
 }
 
@@ -481,11 +568,14 @@ static inline int omni4_jacobian_fk(const omni4_params_t *p, OMNI4_REAL Jsharp[1
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 147 (after CSE).
  */
-static inline int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL A[9])
+static inline OMNI4_NONNULL int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL A[9])
 {
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
@@ -541,16 +631,18 @@ static inline int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     const OMNI4_REAL vy = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
     const OMNI4_REAL _x11 = OMNI4_SIN(theta);
     const OMNI4_REAL _x12 = OMNI4_COS(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x4))) {
+    const OMNI4_REAL _out2 = -_x11*vx - _x12*vy;
+    const OMNI4_REAL _out5 = -_x11*vy + _x12*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x4) && isfinite(_out2) && isfinite(_out5))) {
         return OMNI4_ERR_SINGULAR;
     }
     A[0] = OMNI4_LIT(0.0);
     A[1] = OMNI4_LIT(0.0);
-    A[2] = -_x11*vx - _x12*vy;
+    A[2] = _out2;
     A[3] = OMNI4_LIT(0.0);
     A[4] = OMNI4_LIT(0.0);
-    A[5] = -_x11*vy + _x12*vx;
+    A[5] = _out5;
     A[6] = OMNI4_LIT(0.0);
     A[7] = OMNI4_LIT(0.0);
     A[8] = OMNI4_LIT(0.0);
@@ -567,11 +659,14 @@ static inline int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], 
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
  * @param[out] B  df/du (3 x 4, row-major)
- * @return OMNI4_OK, or OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 180 (after CSE).
  */
-static inline int omni4_dfdu(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL B[12])
+static inline OMNI4_NONNULL int omni4_dfdu(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL B[12])
 {
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
@@ -630,22 +725,37 @@ static inline int omni4_dfdu(const omni4_params_t *p, const OMNI4_REAL pose[3], 
     const OMNI4_REAL _x24 = _j32*_x5;
     const OMNI4_REAL _x25 = _c00*_x22 + _c01*_x23 + _c02*_x24;
     const OMNI4_REAL _x26 = _c01*_x22 + _c11*_x23 + _c12*_x24;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x5))) {
+    const OMNI4_REAL _out0 = -_x10*_x11 + _x4*_x9;
+    const OMNI4_REAL _out1 = -_x10*_x16 + _x15*_x4;
+    const OMNI4_REAL _out2 = -_x10*_x21 + _x20*_x4;
+    const OMNI4_REAL _out3 = -_x10*_x26 + _x25*_x4;
+    const OMNI4_REAL _out4 = _x10*_x9 + _x11*_x4;
+    const OMNI4_REAL _out5 = _x10*_x15 + _x16*_x4;
+    const OMNI4_REAL _out6 = _x10*_x20 + _x21*_x4;
+    const OMNI4_REAL _out7 = _x10*_x25 + _x26*_x4;
+    const OMNI4_REAL _out8 = _c02*_x6 + _c12*_x7 + _c22*_x8;
+    const OMNI4_REAL _out9 = _c02*_x12 + _c12*_x13 + _c22*_x14;
+    const OMNI4_REAL _out10 = _c02*_x17 + _c12*_x18 + _c22*_x19;
+    const OMNI4_REAL _out11 = _c02*_x22 + _c12*_x23 + _c22*_x24;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x5) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
+          && isfinite(_out7) && isfinite(_out8) && isfinite(_out9) && isfinite(_out10)
+          && isfinite(_out11))) {
         return OMNI4_ERR_SINGULAR;
     }
-    B[0] = -_x10*_x11 + _x4*_x9;
-    B[1] = -_x10*_x16 + _x15*_x4;
-    B[2] = -_x10*_x21 + _x20*_x4;
-    B[3] = -_x10*_x26 + _x25*_x4;
-    B[4] = _x10*_x9 + _x11*_x4;
-    B[5] = _x10*_x15 + _x16*_x4;
-    B[6] = _x10*_x20 + _x21*_x4;
-    B[7] = _x10*_x25 + _x26*_x4;
-    B[8] = _c02*_x6 + _c12*_x7 + _c22*_x8;
-    B[9] = _c02*_x12 + _c12*_x13 + _c22*_x14;
-    B[10] = _c02*_x17 + _c12*_x18 + _c22*_x19;
-    B[11] = _c02*_x22 + _c12*_x23 + _c22*_x24;
+    B[0] = _out0;
+    B[1] = _out1;
+    B[2] = _out2;
+    B[3] = _out3;
+    B[4] = _out4;
+    B[5] = _out5;
+    B[6] = _out6;
+    B[7] = _out7;
+    B[8] = _out8;
+    B[9] = _out9;
+    B[10] = _out10;
+    B[11] = _out11;
     return OMNI4_OK;
 }
 
@@ -660,19 +770,25 @@ static inline int omni4_dfdu(const omni4_params_t *p, const OMNI4_REAL pose[3], 
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (4)
  * @param[in]     dt    time step [s]
- * @return OMNI4_OK, or the error of omni4_fk_global (pose untouched).
+ * @return OMNI4_OK; the error of omni4_fk_global; OMNI4_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
  */
-static inline int omni4_euler_step(const omni4_params_t *p, OMNI4_REAL pose[3],
-                                         const OMNI4_REAL u[4], OMNI4_REAL dt)
+static inline OMNI4_NONNULL int omni4_euler_step(const omni4_params_t *p, OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL dt)
 {
     OMNI4_REAL pose_dot[3];
     const int status = omni4_fk_global(p, pose, u, pose_dot);
     if (status != OMNI4_OK) {
         return status;
     }
-    pose[0] += dt * pose_dot[0];
-    pose[1] += dt * pose_dot[1];
-    pose[2] += dt * pose_dot[2];
+    const OMNI4_REAL x_next = pose[0] + dt * pose_dot[0];
+    const OMNI4_REAL y_next = pose[1] + dt * pose_dot[1];
+    const OMNI4_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
     return OMNI4_OK;
 }
 

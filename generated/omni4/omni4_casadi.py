@@ -15,6 +15,12 @@ ik_local, ik_global, fk_local, fk_global, jacobian_ik, jacobian_fk, dfdq, dfdu, 
 They are built from SX symbols at import; ``functions("MX")`` builds MX versions, and
 ``save(folder)`` writes each as a ``.casadi`` file for C++ or MATLAB.
 
+Each is a ``casadi.Function`` (a ``KinematicsFunction``: Opti, ``map``, ``save`` and AD take
+it as it is) whose ``params`` may be left out, or be None or a dict, in a call from Python:
+``fk_global(pose, u)`` and ``fk_global(pose=pose, u=u)`` use the defaults, exactly as
+``fk_global(pose, u, params_vector())``. What CasADi derives from them (``map``,
+``jacobian``, a loaded ``.casadi`` file) takes every input, params included.
+
 Inputs u, in order:
     0  v_w1 [m/s]
     1  v_w2 [m/s]
@@ -29,11 +35,16 @@ Parameters (the order of ``params``; defaults are the nominal values, SI units):
     5  delta_w4 = 0.0 rad  mounting misalignment of wheel w4 (beta -> beta + delta)
 """
 
+import functools
+import math
+import numbers
+from collections.abc import Mapping
 from pathlib import Path
 
 import casadi as ca
 
 PARAM_NAMES = ('r', 'L', 'delta_w1', 'delta_w2', 'delta_w3', 'delta_w4')
+PARAM_UNITS = ('m', 'm', 'rad', 'rad', 'rad', 'rad')
 DEFAULT_PARAMS = {
     "r": 0.05,
     "L": 0.2,
@@ -49,13 +60,107 @@ N_INPUTS = 4
 
 
 def params_vector(params=None):
-    """Parameter dict -> column vector (casadi.DM, N_PARAMS x 1) in PARAM_NAMES order;
-    missing keys take the defaults."""
-    params = params or {}
-    unknown = sorted(set(params) - set(DEFAULT_PARAMS))
+    """Parameter mapping {name: number} -> column vector (casadi.DM, N_PARAMS x 1) in
+    PARAM_NAMES order; missing keys take the defaults. A value may also be a scalar CasADi
+    symbol (e.g. ``opti.parameter()``): the vector is then symbolic. Anything else (not a
+    mapping, an unknown key, a value that is not a finite real number) raises TypeError,
+    KeyError or ValueError naming it."""
+    if params is None:
+        params = {}
+    if not isinstance(params, Mapping):
+        raise TypeError("params must be a mapping {name: number}, e.g. {'r': 0.05}, "
+                        f"got {type(params).__name__} {_shown(params)}")
+    unknown = [k for k in params if k not in DEFAULT_PARAMS]
     if unknown:
         raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
-    return ca.DM([float(params.get(name, DEFAULT_PARAMS[name])) for name in PARAM_NAMES])
+    values = [_param(name, params[name]) if name in params else DEFAULT_PARAMS[name]
+              for name in PARAM_NAMES]
+    if any(isinstance(v, (ca.SX, ca.MX)) for v in values):
+        return ca.vertcat(*values)
+    return ca.DM(values)
+
+
+def _param(name, value):
+    """``value`` checked: a finite real number (as float) or a scalar SX/MX symbol."""
+    if isinstance(value, (ca.SX, ca.MX)) and value.is_scalar():
+        return value
+    if isinstance(value, ca.DM) and value.is_scalar():
+        value = float(value)
+    elif getattr(value, "shape", None) == () and hasattr(value, "item"):
+        value = value.item()  # a 0-d NumPy array
+    unit = PARAM_UNITS[PARAM_NAMES.index(name)]
+    unit = f" ({unit})" if unit else ""
+    if not isinstance(value, numbers.Real) or isinstance(value, bool):
+        raise TypeError(f"params[{name!r}]: expected a number{unit}, got {_shown(value)}")
+    try:
+        number = float(value)
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
+        raise ValueError(f"params[{name!r}]: expected a finite number{unit}, got "
+                         f"{_shown(value)}")
+    return number
+
+
+def _shown(value):
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+class KinematicsFunction(ca.Function):
+    """A casadi.Function whose ``params`` input may be left out, be None or be a dict when it
+    is called from Python: the call then passes the defaults (``params_vector()``) or
+    ``params_vector(dict)``. A wrong number of inputs raises TypeError naming them. What
+    CasADi makes of it (``map``, ``jacobian``, ``Function.load``) is a plain Function."""
+
+    def call(self, args, *options):
+        layout = self.__dict__.get("_layout")  # asking CasADi costs microseconds: once
+        if layout is None:
+            layout = self._layout = (self.index_in("params"), self.n_in())
+        index, n = layout
+        if isinstance(args, dict):  # named inputs (CasADi gives 0 for any other left out)
+            args = {**args, "params": _params_input(args.get("params"))}
+        else:
+            given, args = len(args), list(args)
+            if given == n - 1 and index == n - 1:
+                args.append(None)
+            if len(args) != n or any(a is None for k, a in enumerate(args) if k != index):
+                raise TypeError(self._usage(given))
+            args[index] = _params_input(args[index])
+        return ca.Function.call(self, args, *options)
+
+    def __call__(self, *args, **kwargs):
+        if not args and not kwargs:  # f() is f(None) where params is the only input
+            if self.n_in() != 1:
+                raise TypeError(self._usage(0))
+            args = (None,)
+        return ca.Function.__call__(self, *args, **kwargs)
+
+    def _usage(self, given):
+        names = self.name_in()
+        if names[-1] == "params":
+            hint = "params may be left out"
+        else:
+            example = ", ".join("None" if name == "params" else name for name in names)
+            hint = f"pass None as params for the defaults, e.g. {self.name()}({example})"
+        return (f"{self.name()}({', '.join(names)}) takes {len(names)} inputs (None only for "
+                f"params), got {given}: {hint}; params is "
+                "params_vector({...}) or a dict of parameter values")
+
+
+def _params_input(value):
+    """What a call passes as ``params``: the defaults for None, a dict as params_vector."""
+    if value is None:
+        return _default_vector(tuple(DEFAULT_PARAMS[name] for name in PARAM_NAMES))
+    if isinstance(value, Mapping):
+        return params_vector(value)
+    return value
+
+
+@functools.lru_cache(maxsize=8)
+def _default_vector(values):
+    # building a DM costs about as much as a call: built once per set of default values
+    return params_vector(dict(zip(PARAM_NAMES, values, strict=True)))
 
 
 def _matrix(rows):
@@ -367,7 +472,6 @@ def _build_dfdq(sym):
     _product = ca.mtimes(Jsharp, u[0:4])
     vx = _product[0]
     vy = _product[1]
-    omega = _product[2]
     _x11 = ca.sin(theta)
     _x12 = ca.cos(theta)
     out = _matrix([[0, 0, -_x11*vx - _x12*vy], [0, 0, -_x11*vy + _x12*vx], [0, 0, 0]])
@@ -467,7 +571,7 @@ _CACHE = {}
 
 
 def functions(kind="SX"):
-    """{name: casadi.Function} built from SX (default) or MX symbols."""
+    """{name: casadi.Function} (KinematicsFunction) built from SX (default) or MX symbols."""
     if kind not in ("SX", "MX"):
         raise ValueError(f"kind must be 'SX' or 'MX', got {kind!r}")
     if kind not in _CACHE:
@@ -483,7 +587,7 @@ def functions(kind="SX"):
             "dfdu": _build_dfdu(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
-        _CACHE[kind] = built
+        _CACHE[kind] = {name: KinematicsFunction(f) for name, f in built.items()}
     return _CACHE[kind]
 
 

@@ -22,14 +22,30 @@ Parameters (defaults are the description's nominal values, SI units):
     delta_w3 = 0.0 rad  mounting misalignment of wheel w3 (beta -> beta + delta)
     delta_w4 = 0.0 rad  mounting misalignment of wheel w4 (beta -> beta + delta)
 
-Every function broadcasts over leading batch dimensions; ``params`` is a dict whose missing
-keys take the defaults and whose values may be arrays (they broadcast with the inputs).
-Parameter-only work is done once per call. Operation count (after CSE): 948.
+Every function broadcasts over leading batch dimensions. ``params`` is a mapping
+{name: number or array} whose missing keys take the defaults and whose values may be arrays
+(they broadcast with the inputs); a value that is not a finite real number, or an array of
+them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
+call. Operation count (after CSE): 948.
+
+The functions return what they compute and flag what the C header refuses with one warning
+per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
+
+    SingularWarning       a result is not finite although the inputs are (a singular
+                          configuration, e.g. a zero length); functions that can be singular:
+                          fk_local, fk_global, jacobian_fk, dfdq, dfdu
+
+Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unchecked.
 """
+
+import numbers
+import warnings
+from collections.abc import Mapping
 
 import numpy as np
 
 PARAM_NAMES = ('r', 'L', 'delta_w1', 'delta_w2', 'delta_w3', 'delta_w4')
+PARAM_UNITS = ('m', 'm', 'rad', 'rad', 'rad', 'rad')
 DEFAULT_PARAMS = {
     "r": 0.05,
     "L": 0.2,
@@ -43,23 +59,101 @@ INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s')
 N_INPUTS = 4
 
 
+class SingularWarning(RuntimeWarning):
+    """Some results are not finite although the inputs are: a singular configuration."""
+
+
+class SteeringLimitWarning(UserWarning):
+    """A steering angle (an IK result or a steering input) exceeds its wheel's steer_limit."""
+
+
 def _params(params):
+    """DEFAULT_PARAMS updated with ``params`` (a mapping), each given value checked."""
     if params is None:
         return DEFAULT_PARAMS
-    unknown = sorted(set(params) - set(DEFAULT_PARAMS))
-    if unknown:
-        raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
-    given = {k: v if hasattr(v, "__array_function__") else np.asarray(v, dtype=float)
-             for k, v in params.items()}
-    return {**DEFAULT_PARAMS, **given}
+    if not isinstance(params, Mapping):
+        raise TypeError("params must be a mapping {name: number or array}, e.g. "
+                        "{'r': 0.05}, "
+                        f"got {type(params).__name__} {_shown(params)}")
+    values = dict(DEFAULT_PARAMS)
+    for name, value in params.items():
+        if name not in values:
+            unknown = [k for k in params if k not in DEFAULT_PARAMS]
+            raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
+        values[name] = _param(name, value)
+    return values
+
+
+def _param(name, value):
+    """``value`` checked: a finite real number (as float64) or an array of them; dask (lazy)
+    arrays by their dtype only (their values would have to be computed)."""
+    if isinstance(value, float):  # float and np.float64, the common case: kept cheap
+        if -np.inf < value < np.inf:
+            return np.float64(value)
+        raise ValueError(_expected(name, "a finite number", value))
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(_expected(name, "a number or an array of numbers", value))
+    if isinstance(value, numbers.Real):  # int, np.float32, Fraction, a SymPy number
+        try:
+            return _param(name, float(value))
+        except OverflowError:
+            raise ValueError(_expected(name, "a finite number", value)) from None
+    if hasattr(value, "__array_function__") and not isinstance(value, np.ndarray):
+        if getattr(value, "dtype", np.dtype(object)).kind in "iuf":
+            return value
+        raise TypeError(_expected(name, "an array of real numbers", value))
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # e.g. ragged nested lists
+        array = np.asarray(None)
+    if array.dtype.kind not in "iuf":  # None, strings, booleans, complex numbers, objects
+        raise TypeError(_expected(name, "a number or an array of numbers", value))
+    array = array.astype(np.float64, copy=False)
+    if not np.isfinite(array).all():
+        raise ValueError(_expected(name, "finite values", value))
+    return array
+
+
+def _expected(name, what, value):
+    unit = PARAM_UNITS[PARAM_NAMES.index(name)]
+    unit = f" ({unit})" if unit else ""
+    return f"params[{name!r}]: expected {what}{unit}, got {_shown(value)}"
+
+
+def _shown(value):
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _array(value, size, name):
-    # NumPy and dask arrays pass through untouched (so dask stays lazy)
-    a = value if hasattr(value, "__array_function__") else np.asarray(value, dtype=float)
+    """``value`` as an array of real numbers of shape (..., size); NumPy and dask arrays pass
+    through untouched (so dask stays lazy)."""
+    try:
+        a = value if hasattr(value, "__array_function__") else np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # e.g. ragged nested lists
+        a = np.asarray(None)
+    if a.dtype.kind not in "iuf":
+        raise TypeError(f"{name} must be an array of real numbers, got {_shown(value)}")
     if a.ndim < 1 or a.shape[-1] != size:
         raise ValueError(f"{name} must have shape (..., {size}), got {a.shape}")
-    return a
+    return a if a is value else a.astype(np.float64, copy=False)
+
+
+def _finite(function, result, core, *inputs):
+    """``result`` (``core`` trailing dimensions per sample), after one SingularWarning if some
+    of its entries are not finite although their sample's inputs are."""
+    if not isinstance(result, np.ndarray) or np.isfinite(result).all():
+        return result  # lazy arrays are not inspected
+    bad = ~np.isfinite(result)
+    for a in inputs:  # a non-finite input explains its sample's results
+        if isinstance(a, np.ndarray):
+            finite = np.isfinite(a).all(axis=-1)
+            bad &= finite.reshape(finite.shape + (1,) * core)
+    count = int(np.count_nonzero(bad))
+    if count:
+        warnings.warn(f"{function}: singular configuration, {count} of {result.size} results "
+                      "are not finite", SingularWarning, stacklevel=3)
+    return result
 
 
 def _assemble(entries, shape, *like):
@@ -85,7 +179,8 @@ def ik_local(twist, params=None):
 
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 4) inputs: [v_w1 m/s, v_w2 m/s, v_w3 m/s, v_w4 m/s]
@@ -113,7 +208,8 @@ def ik_global(pose, pose_dot, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 4) inputs: [v_w1 m/s, v_w2 m/s, v_w3 m/s, v_w4 m/s]
@@ -150,10 +246,15 @@ def fk_local(u, params=None):
 
     Args:
         u: (..., 4) inputs: driven-wheel speeds: [v_w1 m/s, v_w2 m/s, v_w3 m/s, v_w4 m/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 169 (after CSE).
     """
@@ -164,44 +265,46 @@ def fk_local(u, params=None):
     delta_w3 = p["delta_w3"]
     delta_w4 = p["delta_w4"]
     u = _array(u, 4, "u")
-    _x0 = np.cos(delta_w1)
-    _x1 = np.cos(delta_w2)
-    _x2 = np.cos(delta_w3)
-    _x3 = np.cos(delta_w4)
-    _j00 = -np.sin(delta_w1)
-    _j01 = _x0
-    _j02 = L*_x0
-    _j10 = -_x1
-    _j11 = -np.sin(delta_w2)
-    _j12 = L*_x1
-    _j20 = np.sin(delta_w3)
-    _j21 = -_x2
-    _j22 = L*_x2
-    _j30 = _x3
-    _j31 = np.sin(delta_w4)
-    _j32 = L*_x3
-    _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
-    _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
-    _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
-    _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
-    _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
-    _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
-    _c00 = _g11*_g22 - _g12**2
-    _c01 = -_g01*_g22 + _g02*_g12
-    _c02 = _g01*_g12 - _g02*_g11
-    _c11 = _g00*_g22 - _g02**2
-    _c12 = -_g00*_g12 + _g01*_g02
-    _c22 = _g00*_g11 - _g01**2
-    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-    _x4 = 1/_det
-    _x5 = _c00*_x4
-    _x6 = _c01*_x4
-    _x7 = _c02*_x4
-    _x8 = _c11*_x4
-    _x9 = _c12*_x4
-    _x10 = _c22*_x4
-    Jsharp = _assemble((_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7, _j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9, _j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10,), (3, 4))
-    return _matvec(Jsharp, u[..., 0:4])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_w1)
+        _x1 = np.cos(delta_w2)
+        _x2 = np.cos(delta_w3)
+        _x3 = np.cos(delta_w4)
+        _j00 = -np.sin(delta_w1)
+        _j01 = _x0
+        _j02 = L*_x0
+        _j10 = -_x1
+        _j11 = -np.sin(delta_w2)
+        _j12 = L*_x1
+        _j20 = np.sin(delta_w3)
+        _j21 = -_x2
+        _j22 = L*_x2
+        _j30 = _x3
+        _j31 = np.sin(delta_w4)
+        _j32 = L*_x3
+        _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
+        _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
+        _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
+        _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
+        _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
+        _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
+        _c00 = _g11*_g22 - _g12**2
+        _c01 = -_g01*_g22 + _g02*_g12
+        _c02 = _g01*_g12 - _g02*_g11
+        _c11 = _g00*_g22 - _g02**2
+        _c12 = -_g00*_g12 + _g01*_g02
+        _c22 = _g00*_g11 - _g01**2
+        _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+        _x4 = 1/_det
+        _x5 = _c00*_x4
+        _x6 = _c01*_x4
+        _x7 = _c02*_x4
+        _x8 = _c11*_x4
+        _x9 = _c12*_x4
+        _x10 = _c22*_x4
+        Jsharp = _assemble((_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7, _j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9, _j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10,), (3, 4))
+        twist = _matvec(Jsharp, u[..., 0:4])
+    return _finite("fk_local", twist, 1, u)
 
 
 def fk_global(pose, u, params=None):
@@ -210,10 +313,15 @@ def fk_global(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 4) inputs: driven-wheel speeds: [v_w1 m/s, v_w2 m/s, v_w3 m/s, v_w4 m/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 177 (after CSE).
     """
@@ -226,57 +334,60 @@ def fk_global(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 4, "u")
-    _x0 = np.cos(delta_w1)
-    _x1 = np.cos(delta_w2)
-    _x2 = np.cos(delta_w3)
-    _x3 = np.cos(delta_w4)
-    _j00 = -np.sin(delta_w1)
-    _j01 = _x0
-    _j02 = L*_x0
-    _j10 = -_x1
-    _j11 = -np.sin(delta_w2)
-    _j12 = L*_x1
-    _j20 = np.sin(delta_w3)
-    _j21 = -_x2
-    _j22 = L*_x2
-    _j30 = _x3
-    _j31 = np.sin(delta_w4)
-    _j32 = L*_x3
-    _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
-    _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
-    _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
-    _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
-    _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
-    _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
-    _c00 = _g11*_g22 - _g12**2
-    _c01 = -_g01*_g22 + _g02*_g12
-    _c02 = _g01*_g12 - _g02*_g11
-    _c11 = _g00*_g22 - _g02**2
-    _c12 = -_g00*_g12 + _g01*_g02
-    _c22 = _g00*_g11 - _g01**2
-    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-    _x4 = 1/_det
-    _x5 = _c00*_x4
-    _x6 = _c01*_x4
-    _x7 = _c02*_x4
-    _x8 = _c11*_x4
-    _x9 = _c12*_x4
-    _x10 = _c22*_x4
-    Jsharp = _assemble((_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7, _j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9, _j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10,), (3, 4))
-    _product = _matvec(Jsharp, u[..., 0:4])
-    vx = _product[..., 0]
-    vy = _product[..., 1]
-    omega = _product[..., 2]
-    _x11 = np.cos(theta)
-    _x12 = np.sin(theta)
-    return _assemble((_x11*vx - _x12*vy, _x11*vy + _x12*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_w1)
+        _x1 = np.cos(delta_w2)
+        _x2 = np.cos(delta_w3)
+        _x3 = np.cos(delta_w4)
+        _j00 = -np.sin(delta_w1)
+        _j01 = _x0
+        _j02 = L*_x0
+        _j10 = -_x1
+        _j11 = -np.sin(delta_w2)
+        _j12 = L*_x1
+        _j20 = np.sin(delta_w3)
+        _j21 = -_x2
+        _j22 = L*_x2
+        _j30 = _x3
+        _j31 = np.sin(delta_w4)
+        _j32 = L*_x3
+        _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
+        _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
+        _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
+        _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
+        _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
+        _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
+        _c00 = _g11*_g22 - _g12**2
+        _c01 = -_g01*_g22 + _g02*_g12
+        _c02 = _g01*_g12 - _g02*_g11
+        _c11 = _g00*_g22 - _g02**2
+        _c12 = -_g00*_g12 + _g01*_g02
+        _c22 = _g00*_g11 - _g01**2
+        _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+        _x4 = 1/_det
+        _x5 = _c00*_x4
+        _x6 = _c01*_x4
+        _x7 = _c02*_x4
+        _x8 = _c11*_x4
+        _x9 = _c12*_x4
+        _x10 = _c22*_x4
+        Jsharp = _assemble((_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7, _j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9, _j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10,), (3, 4))
+        _product = _matvec(Jsharp, u[..., 0:4])
+        vx = _product[..., 0]
+        vy = _product[..., 1]
+        omega = _product[..., 2]
+        _x11 = np.cos(theta)
+        _x12 = np.sin(theta)
+        pose_dot = _assemble((_x11*vx - _x12*vy, _x11*vy + _x12*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    return _finite("fk_global", pose_dot, 1, pose, u)
 
 
 def jacobian_ik(params=None):
     r"""IK Jacobian (wheel speeds per body twist): J.
 
     Args:
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 4, 3) IK Jacobian
@@ -300,10 +411,15 @@ def jacobian_fk(params=None):
     r"""FK matrix (body twist per wheel speed): J# = J^+ = (J^T J)^-1 J^T (least squares: the robot is redundant): J^{\#} = J^{+} = (J^\top J)^{-1} J^\top.
 
     Args:
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 4) FK matrix
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 148 (after CSE).
     """
@@ -313,43 +429,45 @@ def jacobian_fk(params=None):
     delta_w2 = p["delta_w2"]
     delta_w3 = p["delta_w3"]
     delta_w4 = p["delta_w4"]
-    _x0 = np.cos(delta_w1)
-    _x1 = np.cos(delta_w2)
-    _x2 = np.cos(delta_w3)
-    _x3 = np.cos(delta_w4)
-    _j00 = -np.sin(delta_w1)
-    _j01 = _x0
-    _j02 = L*_x0
-    _j10 = -_x1
-    _j11 = -np.sin(delta_w2)
-    _j12 = L*_x1
-    _j20 = np.sin(delta_w3)
-    _j21 = -_x2
-    _j22 = L*_x2
-    _j30 = _x3
-    _j31 = np.sin(delta_w4)
-    _j32 = L*_x3
-    _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
-    _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
-    _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
-    _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
-    _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
-    _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
-    _c00 = _g11*_g22 - _g12**2
-    _c01 = -_g01*_g22 + _g02*_g12
-    _c02 = _g01*_g12 - _g02*_g11
-    _c11 = _g00*_g22 - _g02**2
-    _c12 = -_g00*_g12 + _g01*_g02
-    _c22 = _g00*_g11 - _g01**2
-    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-    _x4 = 1/_det
-    _x5 = _c00*_x4
-    _x6 = _c01*_x4
-    _x7 = _c02*_x4
-    _x8 = _c11*_x4
-    _x9 = _c12*_x4
-    _x10 = _c22*_x4
-    return _assemble((_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7, _j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9, _j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10,), (3, 4))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_w1)
+        _x1 = np.cos(delta_w2)
+        _x2 = np.cos(delta_w3)
+        _x3 = np.cos(delta_w4)
+        _j00 = -np.sin(delta_w1)
+        _j01 = _x0
+        _j02 = L*_x0
+        _j10 = -_x1
+        _j11 = -np.sin(delta_w2)
+        _j12 = L*_x1
+        _j20 = np.sin(delta_w3)
+        _j21 = -_x2
+        _j22 = L*_x2
+        _j30 = _x3
+        _j31 = np.sin(delta_w4)
+        _j32 = L*_x3
+        _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
+        _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
+        _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
+        _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
+        _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
+        _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
+        _c00 = _g11*_g22 - _g12**2
+        _c01 = -_g01*_g22 + _g02*_g12
+        _c02 = _g01*_g12 - _g02*_g11
+        _c11 = _g00*_g22 - _g02**2
+        _c12 = -_g00*_g12 + _g01*_g02
+        _c22 = _g00*_g11 - _g01**2
+        _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+        _x4 = 1/_det
+        _x5 = _c00*_x4
+        _x6 = _c01*_x4
+        _x7 = _c02*_x4
+        _x8 = _c11*_x4
+        _x9 = _c12*_x4
+        _x10 = _c22*_x4
+        Jsharp = _assemble((_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7, _j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9, _j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10,), (3, 4))
+    return _finite("jacobian_fk", Jsharp, 2)
 
 
 def dfdq(pose, u, params=None):
@@ -358,10 +476,15 @@ def dfdq(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 4) inputs: driven-wheel speeds: [v_w1 m/s, v_w2 m/s, v_w3 m/s, v_w4 m/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 3) df/dq
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 178 (after CSE).
     """
@@ -374,50 +497,51 @@ def dfdq(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 4, "u")
-    _x0 = np.cos(delta_w1)
-    _x1 = np.cos(delta_w2)
-    _x2 = np.cos(delta_w3)
-    _x3 = np.cos(delta_w4)
-    _j00 = -np.sin(delta_w1)
-    _j01 = _x0
-    _j02 = L*_x0
-    _j10 = -_x1
-    _j11 = -np.sin(delta_w2)
-    _j12 = L*_x1
-    _j20 = np.sin(delta_w3)
-    _j21 = -_x2
-    _j22 = L*_x2
-    _j30 = _x3
-    _j31 = np.sin(delta_w4)
-    _j32 = L*_x3
-    _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
-    _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
-    _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
-    _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
-    _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
-    _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
-    _c00 = _g11*_g22 - _g12**2
-    _c01 = -_g01*_g22 + _g02*_g12
-    _c02 = _g01*_g12 - _g02*_g11
-    _c11 = _g00*_g22 - _g02**2
-    _c12 = -_g00*_g12 + _g01*_g02
-    _c22 = _g00*_g11 - _g01**2
-    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-    _x4 = 1/_det
-    _x5 = _c00*_x4
-    _x6 = _c01*_x4
-    _x7 = _c02*_x4
-    _x8 = _c11*_x4
-    _x9 = _c12*_x4
-    _x10 = _c22*_x4
-    Jsharp = _assemble((_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7, _j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9, _j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10,), (3, 4))
-    _product = _matvec(Jsharp, u[..., 0:4])
-    vx = _product[..., 0]
-    vy = _product[..., 1]
-    omega = _product[..., 2]
-    _x11 = np.sin(theta)
-    _x12 = np.cos(theta)
-    return _assemble((0, 0, -_x11*vx - _x12*vy, 0, 0, -_x11*vy + _x12*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_w1)
+        _x1 = np.cos(delta_w2)
+        _x2 = np.cos(delta_w3)
+        _x3 = np.cos(delta_w4)
+        _j00 = -np.sin(delta_w1)
+        _j01 = _x0
+        _j02 = L*_x0
+        _j10 = -_x1
+        _j11 = -np.sin(delta_w2)
+        _j12 = L*_x1
+        _j20 = np.sin(delta_w3)
+        _j21 = -_x2
+        _j22 = L*_x2
+        _j30 = _x3
+        _j31 = np.sin(delta_w4)
+        _j32 = L*_x3
+        _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
+        _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
+        _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
+        _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
+        _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
+        _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
+        _c00 = _g11*_g22 - _g12**2
+        _c01 = -_g01*_g22 + _g02*_g12
+        _c02 = _g01*_g12 - _g02*_g11
+        _c11 = _g00*_g22 - _g02**2
+        _c12 = -_g00*_g12 + _g01*_g02
+        _c22 = _g00*_g11 - _g01**2
+        _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+        _x4 = 1/_det
+        _x5 = _c00*_x4
+        _x6 = _c01*_x4
+        _x7 = _c02*_x4
+        _x8 = _c11*_x4
+        _x9 = _c12*_x4
+        _x10 = _c22*_x4
+        Jsharp = _assemble((_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7, _j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9, _j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10,), (3, 4))
+        _product = _matvec(Jsharp, u[..., 0:4])
+        vx = _product[..., 0]
+        vy = _product[..., 1]
+        _x11 = np.sin(theta)
+        _x12 = np.cos(theta)
+        A = _assemble((0, 0, -_x11*vx - _x12*vy, 0, 0, -_x11*vy + _x12*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdq", A, 2, pose, u)
 
 
 def dfdu(pose, u, params=None):
@@ -426,10 +550,15 @@ def dfdu(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 4) inputs: driven-wheel speeds: [v_w1 m/s, v_w2 m/s, v_w3 m/s, v_w4 m/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 4) df/du
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 180 (after CSE).
     """
@@ -442,56 +571,58 @@ def dfdu(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 4, "u")
-    _x0 = np.cos(delta_w1)
-    _x1 = np.cos(delta_w2)
-    _x2 = np.cos(delta_w3)
-    _x3 = np.cos(delta_w4)
-    _x4 = np.cos(theta)
-    _x10 = np.sin(theta)
-    _j00 = -np.sin(delta_w1)
-    _j01 = _x0
-    _j02 = L*_x0
-    _j10 = -_x1
-    _j11 = -np.sin(delta_w2)
-    _j12 = L*_x1
-    _j20 = np.sin(delta_w3)
-    _j21 = -_x2
-    _j22 = L*_x2
-    _j30 = _x3
-    _j31 = np.sin(delta_w4)
-    _j32 = L*_x3
-    _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
-    _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
-    _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
-    _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
-    _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
-    _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
-    _c00 = _g11*_g22 - _g12**2
-    _c01 = -_g01*_g22 + _g02*_g12
-    _c02 = _g01*_g12 - _g02*_g11
-    _c11 = _g00*_g22 - _g02**2
-    _c12 = -_g00*_g12 + _g01*_g02
-    _c22 = _g00*_g11 - _g01**2
-    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-    _x5 = 1/_det
-    _x6 = _j00*_x5
-    _x7 = _j01*_x5
-    _x8 = _j02*_x5
-    _x9 = _c00*_x6 + _c01*_x7 + _c02*_x8
-    _x11 = _c01*_x6 + _c11*_x7 + _c12*_x8
-    _x12 = _j10*_x5
-    _x13 = _j11*_x5
-    _x14 = _j12*_x5
-    _x15 = _c00*_x12 + _c01*_x13 + _c02*_x14
-    _x16 = _c01*_x12 + _c11*_x13 + _c12*_x14
-    _x17 = _j20*_x5
-    _x18 = _j21*_x5
-    _x19 = _j22*_x5
-    _x20 = _c00*_x17 + _c01*_x18 + _c02*_x19
-    _x21 = _c01*_x17 + _c11*_x18 + _c12*_x19
-    _x22 = _j30*_x5
-    _x23 = _j31*_x5
-    _x24 = _j32*_x5
-    _x25 = _c00*_x22 + _c01*_x23 + _c02*_x24
-    _x26 = _c01*_x22 + _c11*_x23 + _c12*_x24
-    return _assemble((-_x10*_x11 + _x4*_x9, -_x10*_x16 + _x15*_x4, -_x10*_x21 + _x20*_x4, -_x10*_x26 + _x25*_x4, _x10*_x9 + _x11*_x4, _x10*_x15 + _x16*_x4, _x10*_x20 + _x21*_x4, _x10*_x25 + _x26*_x4, _c02*_x6 + _c12*_x7 + _c22*_x8, _c02*_x12 + _c12*_x13 + _c22*_x14, _c02*_x17 + _c12*_x18 + _c22*_x19, _c02*_x22 + _c12*_x23 + _c22*_x24,), (3, 4), pose[..., 0], u[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_w1)
+        _x1 = np.cos(delta_w2)
+        _x2 = np.cos(delta_w3)
+        _x3 = np.cos(delta_w4)
+        _x4 = np.cos(theta)
+        _x10 = np.sin(theta)
+        _j00 = -np.sin(delta_w1)
+        _j01 = _x0
+        _j02 = L*_x0
+        _j10 = -_x1
+        _j11 = -np.sin(delta_w2)
+        _j12 = L*_x1
+        _j20 = np.sin(delta_w3)
+        _j21 = -_x2
+        _j22 = L*_x2
+        _j30 = _x3
+        _j31 = np.sin(delta_w4)
+        _j32 = L*_x3
+        _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
+        _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
+        _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
+        _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
+        _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
+        _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
+        _c00 = _g11*_g22 - _g12**2
+        _c01 = -_g01*_g22 + _g02*_g12
+        _c02 = _g01*_g12 - _g02*_g11
+        _c11 = _g00*_g22 - _g02**2
+        _c12 = -_g00*_g12 + _g01*_g02
+        _c22 = _g00*_g11 - _g01**2
+        _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+        _x5 = 1/_det
+        _x6 = _j00*_x5
+        _x7 = _j01*_x5
+        _x8 = _j02*_x5
+        _x9 = _c00*_x6 + _c01*_x7 + _c02*_x8
+        _x11 = _c01*_x6 + _c11*_x7 + _c12*_x8
+        _x12 = _j10*_x5
+        _x13 = _j11*_x5
+        _x14 = _j12*_x5
+        _x15 = _c00*_x12 + _c01*_x13 + _c02*_x14
+        _x16 = _c01*_x12 + _c11*_x13 + _c12*_x14
+        _x17 = _j20*_x5
+        _x18 = _j21*_x5
+        _x19 = _j22*_x5
+        _x20 = _c00*_x17 + _c01*_x18 + _c02*_x19
+        _x21 = _c01*_x17 + _c11*_x18 + _c12*_x19
+        _x22 = _j30*_x5
+        _x23 = _j31*_x5
+        _x24 = _j32*_x5
+        _x25 = _c00*_x22 + _c01*_x23 + _c02*_x24
+        _x26 = _c01*_x22 + _c11*_x23 + _c12*_x24
+        B = _assemble((-_x10*_x11 + _x4*_x9, -_x10*_x16 + _x15*_x4, -_x10*_x21 + _x20*_x4, -_x10*_x26 + _x25*_x4, _x10*_x9 + _x11*_x4, _x10*_x15 + _x16*_x4, _x10*_x20 + _x21*_x4, _x10*_x25 + _x26*_x4, _c02*_x6 + _c12*_x7 + _c22*_x8, _c02*_x12 + _c12*_x13 + _c22*_x14, _c02*_x17 + _c12*_x18 + _c22*_x19, _c02*_x22 + _c12*_x23 + _c22*_x24,), (3, 4), pose[..., 0], u[..., 0])
+    return _finite("dfdu", B, 2, pose, u)

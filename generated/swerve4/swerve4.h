@@ -25,10 +25,18 @@
  *   6  steer_rear_left [rad]
  *   7  steer_rear_right [rad]
  *
- * Arrays are row-major. Every function returns SWERVE4_OK (0) or a negative error
- * code, and writes its outputs only on success:
- *   SWERVE4_ERR_SINGULAR     a result is not finite (singular configuration);
- *   SWERVE4_ERR_STEER_LIMIT  a steering angle exceeds the wheel's steering limit.
+ * Arrays are row-major. Every function returns SWERVE4_OK (0) or a negative error code
+ * and writes its outputs only on success (on an error every output is left untouched):
+ *   SWERVE4_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
+ *     given (u, steering) or computed (IK). Limits: none declared.
+ *   SWERVE4_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
+ *     infinite input or parameter (in euler_step also dt or the new pose).
+ * Checked by every function: each result with isfinite() (and each value that divides),
+ * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
+ * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
+ * SWERVE4_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
+ * parameters that describe the robot (their physical sense is not checked, only whether the
+ * results are finite).
  * Operation count (after CSE, all functions): 631.
  */
 #ifndef SWERVE4_H
@@ -47,6 +55,15 @@ extern "C" {
 
 #ifndef SWERVE4_REAL
 #define SWERVE4_REAL double
+#endif
+
+/* pointer arguments must not be NULL: GCC and Clang diagnose a NULL they can see */
+#ifndef SWERVE4_NONNULL
+#if defined(__GNUC__)
+#define SWERVE4_NONNULL __attribute__((nonnull))
+#else
+#define SWERVE4_NONNULL
+#endif
 #endif
 
 /* float or double: select literals and math functions to match (no double promotion) */
@@ -95,7 +112,7 @@ typedef struct {
 } swerve4_params_t;
 
 /** Fill @p p with the description's nominal values (misalignments 0 unless declared). */
-static inline void swerve4_params_default(swerve4_params_t *p)
+static inline SWERVE4_NONNULL void swerve4_params_default(swerve4_params_t *p)
 {
     p->r = SWERVE4_LIT(0.050000000000000003);
     p->L = SWERVE4_LIT(0.25);
@@ -115,12 +132,15 @@ static inline void swerve4_params_default(swerve4_params_t *p)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
- * @return SWERVE4_OK (cannot fail: no division, tangent or root).
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
  *
  * Operations: 111 (after CSE).
  */
-static inline int swerve4_ik_local(const swerve4_params_t *p, const SWERVE4_REAL twist[3], SWERVE4_REAL u[8])
+static inline SWERVE4_NONNULL int swerve4_ik_local(const swerve4_params_t *p, const SWERVE4_REAL twist[3], SWERVE4_REAL u[8])
 {
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
@@ -157,10 +177,19 @@ static inline int swerve4_ik_local(const swerve4_params_t *p, const SWERVE4_REAL
     const SWERVE4_REAL _vperp_rear_right = -_x2*_x8 - _x3*_x9 + _x8*vy - _x9*vx;
     const SWERVE4_REAL _sign_rear_right = SWERVE4_LIT(2.0)*((_vpar_rear_right) >= SWERVE4_LIT(0.0) ? SWERVE4_LIT(1.0) : SWERVE4_LIT(0.0)) + SWERVE4_LIT(-1.0);
     const SWERVE4_REAL _steer_rear_right = SWERVE4_ATAN2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right);
-    u[0] = _vpar_front_left*SWERVE4_COS(_steer_front_left) + _vperp_front_left*SWERVE4_SIN(_steer_front_left);
-    u[1] = _vpar_front_right*SWERVE4_COS(_steer_front_right) + _vperp_front_right*SWERVE4_SIN(_steer_front_right);
-    u[2] = _vpar_rear_left*SWERVE4_COS(_steer_rear_left) + _vperp_rear_left*SWERVE4_SIN(_steer_rear_left);
-    u[3] = _vpar_rear_right*SWERVE4_COS(_steer_rear_right) + _vperp_rear_right*SWERVE4_SIN(_steer_rear_right);
+    const SWERVE4_REAL _out0 = _vpar_front_left*SWERVE4_COS(_steer_front_left) + _vperp_front_left*SWERVE4_SIN(_steer_front_left);
+    const SWERVE4_REAL _out1 = _vpar_front_right*SWERVE4_COS(_steer_front_right) + _vperp_front_right*SWERVE4_SIN(_steer_front_right);
+    const SWERVE4_REAL _out2 = _vpar_rear_left*SWERVE4_COS(_steer_rear_left) + _vperp_rear_left*SWERVE4_SIN(_steer_rear_left);
+    const SWERVE4_REAL _out3 = _vpar_rear_right*SWERVE4_COS(_steer_rear_right) + _vperp_rear_right*SWERVE4_SIN(_steer_rear_right);
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_steer_front_left) && isfinite(_steer_front_right) && isfinite(_steer_rear_left) && isfinite(_steer_rear_right))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    u[3] = _out3;
     u[4] = _steer_front_left;
     u[5] = _steer_front_right;
     u[6] = _steer_rear_left;
@@ -178,12 +207,15 @@ static inline int swerve4_ik_local(const swerve4_params_t *p, const SWERVE4_REAL
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
- * @return SWERVE4_OK (cannot fail: no division, tangent or root).
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
  *
  * Operations: 119 (after CSE).
  */
-static inline int swerve4_ik_global(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL pose_dot[3], SWERVE4_REAL u[8])
+static inline SWERVE4_NONNULL int swerve4_ik_global(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL pose_dot[3], SWERVE4_REAL u[8])
 {
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
@@ -225,10 +257,19 @@ static inline int swerve4_ik_global(const swerve4_params_t *p, const SWERVE4_REA
     const SWERVE4_REAL _vperp_rear_right = -_vx_body*_x11 + _vy_body*_x10 - _x10*_x4 - _x11*_x5;
     const SWERVE4_REAL _sign_rear_right = SWERVE4_LIT(2.0)*((_vpar_rear_right) >= SWERVE4_LIT(0.0) ? SWERVE4_LIT(1.0) : SWERVE4_LIT(0.0)) + SWERVE4_LIT(-1.0);
     const SWERVE4_REAL _steer_rear_right = SWERVE4_ATAN2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right);
-    u[0] = _vpar_front_left*SWERVE4_COS(_steer_front_left) + _vperp_front_left*SWERVE4_SIN(_steer_front_left);
-    u[1] = _vpar_front_right*SWERVE4_COS(_steer_front_right) + _vperp_front_right*SWERVE4_SIN(_steer_front_right);
-    u[2] = _vpar_rear_left*SWERVE4_COS(_steer_rear_left) + _vperp_rear_left*SWERVE4_SIN(_steer_rear_left);
-    u[3] = _vpar_rear_right*SWERVE4_COS(_steer_rear_right) + _vperp_rear_right*SWERVE4_SIN(_steer_rear_right);
+    const SWERVE4_REAL _out0 = _vpar_front_left*SWERVE4_COS(_steer_front_left) + _vperp_front_left*SWERVE4_SIN(_steer_front_left);
+    const SWERVE4_REAL _out1 = _vpar_front_right*SWERVE4_COS(_steer_front_right) + _vperp_front_right*SWERVE4_SIN(_steer_front_right);
+    const SWERVE4_REAL _out2 = _vpar_rear_left*SWERVE4_COS(_steer_rear_left) + _vperp_rear_left*SWERVE4_SIN(_steer_rear_left);
+    const SWERVE4_REAL _out3 = _vpar_rear_right*SWERVE4_COS(_steer_rear_right) + _vperp_rear_right*SWERVE4_SIN(_steer_rear_right);
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_steer_front_left) && isfinite(_steer_front_right) && isfinite(_steer_rear_left) && isfinite(_steer_rear_right))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    u[3] = _out3;
     u[4] = _steer_front_left;
     u[5] = _steer_front_right;
     u[6] = _steer_rear_left;
@@ -245,11 +286,14 @@ static inline int swerve4_ik_global(const swerve4_params_t *p, const SWERVE4_REA
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 69 (after CSE).
  */
-static inline int swerve4_fk_local(const swerve4_params_t *p, const SWERVE4_REAL u[8], SWERVE4_REAL twist[3])
+static inline SWERVE4_NONNULL int swerve4_fk_local(const swerve4_params_t *p, const SWERVE4_REAL u[8], SWERVE4_REAL twist[3])
 {
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
@@ -300,13 +344,16 @@ static inline int swerve4_fk_local(const swerve4_params_t *p, const SWERVE4_REAL
     const SWERVE4_REAL _jsharp_2_1 = _b12*_x16;
     const SWERVE4_REAL _jsharp_2_2 = _b22*_x16;
     const SWERVE4_REAL _jsharp_2_3 = _b32*_x16;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x13))) {
+    const SWERVE4_REAL _out0 = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
+    const SWERVE4_REAL _out1 = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
+    const SWERVE4_REAL _out2 = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x13) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return SWERVE4_ERR_SINGULAR;
     }
-    twist[0] = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    twist[1] = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    twist[2] = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
+    twist[0] = _out0;
+    twist[1] = _out1;
+    twist[2] = _out2;
     return SWERVE4_OK;
 }
 
@@ -320,11 +367,14 @@ static inline int swerve4_fk_local(const swerve4_params_t *p, const SWERVE4_REAL
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 77 (after CSE).
  */
-static inline int swerve4_fk_global(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL pose_dot[3])
+static inline SWERVE4_NONNULL int swerve4_fk_global(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL pose_dot[3])
 {
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
@@ -381,12 +431,14 @@ static inline int swerve4_fk_global(const swerve4_params_t *p, const SWERVE4_REA
     const SWERVE4_REAL omega = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
     const SWERVE4_REAL _x17 = SWERVE4_COS(theta);
     const SWERVE4_REAL _x18 = SWERVE4_SIN(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x13))) {
+    const SWERVE4_REAL _out0 = _x17*vx - _x18*vy;
+    const SWERVE4_REAL _out1 = _x17*vy + _x18*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x13) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return SWERVE4_ERR_SINGULAR;
     }
-    pose_dot[0] = _x17*vx - _x18*vy;
-    pose_dot[1] = _x17*vy + _x18*vx;
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
     pose_dot[2] = omega;
     return SWERVE4_OK;
 }
@@ -400,11 +452,14 @@ static inline int swerve4_fk_global(const swerve4_params_t *p, const SWERVE4_REA
  * @param[in]  p  parameters
  * @param[in]  steering  steering angles of the steered wheels (4): steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] J  IK Jacobian (4 x 3, row-major)
- * @return SWERVE4_OK (cannot fail: no division, tangent or root).
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 25 (after CSE).
  */
-static inline int swerve4_jacobian_ik(const swerve4_params_t *p, const SWERVE4_REAL steering[4], SWERVE4_REAL J[12])
+static inline SWERVE4_NONNULL int swerve4_jacobian_ik(const swerve4_params_t *p, const SWERVE4_REAL steering[4], SWERVE4_REAL J[12])
 {
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
@@ -428,18 +483,28 @@ static inline int swerve4_jacobian_ik(const swerve4_params_t *p, const SWERVE4_R
     const SWERVE4_REAL _x9 = delta_rear_right + steer_rear_right;
     const SWERVE4_REAL _x10 = SWERVE4_COS(_x9);
     const SWERVE4_REAL _x11 = SWERVE4_SIN(_x9);
+    const SWERVE4_REAL _out2 = L*_x2 - W*_x1;
+    const SWERVE4_REAL _out5 = L*_x5 + W*_x4;
+    const SWERVE4_REAL _out8 = -L*_x8 - W*_x7;
+    const SWERVE4_REAL _out11 = -L*_x11 + W*_x10;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x1) && isfinite(_x2) && isfinite(_out2) && isfinite(_x4)
+          && isfinite(_x5) && isfinite(_out5) && isfinite(_x7) && isfinite(_x8)
+          && isfinite(_out8) && isfinite(_x10) && isfinite(_x11) && isfinite(_out11))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
     J[0] = _x1;
     J[1] = _x2;
-    J[2] = L*_x2 - W*_x1;
+    J[2] = _out2;
     J[3] = _x4;
     J[4] = _x5;
-    J[5] = L*_x5 + W*_x4;
+    J[5] = _out5;
     J[6] = _x7;
     J[7] = _x8;
-    J[8] = -L*_x8 - W*_x7;
+    J[8] = _out8;
     J[9] = _x10;
     J[10] = _x11;
-    J[11] = -L*_x11 + W*_x10;
+    J[11] = _out11;
     return SWERVE4_OK;
 }
 
@@ -452,11 +517,14 @@ static inline int swerve4_jacobian_ik(const swerve4_params_t *p, const SWERVE4_R
  * @param[in]  p  parameters
  * @param[in]  steering  steering angles of the steered wheels (4): steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] Jsharp  FK matrix (3 x 4, row-major)
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 48 (after CSE).
  */
-static inline int swerve4_jacobian_fk(const swerve4_params_t *p, const SWERVE4_REAL steering[4], SWERVE4_REAL Jsharp[12])
+static inline SWERVE4_NONNULL int swerve4_jacobian_fk(const swerve4_params_t *p, const SWERVE4_REAL steering[4], SWERVE4_REAL Jsharp[12])
 {
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
@@ -491,22 +559,37 @@ static inline int swerve4_jacobian_fk(const swerve4_params_t *p, const SWERVE4_R
     const SWERVE4_REAL _x14 = _x12*_x13;
     const SWERVE4_REAL _x15 = _x12*_x13;
     const SWERVE4_REAL _x16 = SWERVE4_LIT(16.0)*_x13;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x13))) {
+    const SWERVE4_REAL _out0 = _x1*_x14;
+    const SWERVE4_REAL _out1 = _x14*_x4;
+    const SWERVE4_REAL _out2 = _x14*_x7;
+    const SWERVE4_REAL _out3 = _x10*_x14;
+    const SWERVE4_REAL _out4 = _x15*_x2;
+    const SWERVE4_REAL _out5 = _x15*_x5;
+    const SWERVE4_REAL _out6 = _x15*_x8;
+    const SWERVE4_REAL _out7 = _x11*_x15;
+    const SWERVE4_REAL _out8 = _b02*_x16;
+    const SWERVE4_REAL _out9 = _b12*_x16;
+    const SWERVE4_REAL _out10 = _b22*_x16;
+    const SWERVE4_REAL _out11 = _b32*_x16;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x13) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
+          && isfinite(_out7) && isfinite(_out8) && isfinite(_out9) && isfinite(_out10)
+          && isfinite(_out11))) {
         return SWERVE4_ERR_SINGULAR;
     }
-    Jsharp[0] = _x1*_x14;
-    Jsharp[1] = _x14*_x4;
-    Jsharp[2] = _x14*_x7;
-    Jsharp[3] = _x10*_x14;
-    Jsharp[4] = _x15*_x2;
-    Jsharp[5] = _x15*_x5;
-    Jsharp[6] = _x15*_x8;
-    Jsharp[7] = _x11*_x15;
-    Jsharp[8] = _b02*_x16;
-    Jsharp[9] = _b12*_x16;
-    Jsharp[10] = _b22*_x16;
-    Jsharp[11] = _b32*_x16;
+    Jsharp[0] = _out0;
+    Jsharp[1] = _out1;
+    Jsharp[2] = _out2;
+    Jsharp[3] = _out3;
+    Jsharp[4] = _out4;
+    Jsharp[5] = _out5;
+    Jsharp[6] = _out6;
+    Jsharp[7] = _out7;
+    Jsharp[8] = _out8;
+    Jsharp[9] = _out9;
+    Jsharp[10] = _out10;
+    Jsharp[11] = _out11;
     return SWERVE4_OK;
 }
 
@@ -520,11 +603,14 @@ static inline int swerve4_jacobian_fk(const swerve4_params_t *p, const SWERVE4_R
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 53 (after CSE).
  */
-static inline int swerve4_dfdq(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL A[9])
+static inline SWERVE4_NONNULL int swerve4_dfdq(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL A[9])
 {
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
@@ -571,16 +657,18 @@ static inline int swerve4_dfdq(const swerve4_params_t *p, const SWERVE4_REAL pos
     const SWERVE4_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
     const SWERVE4_REAL _x17 = SWERVE4_SIN(theta);
     const SWERVE4_REAL _x18 = SWERVE4_COS(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x13))) {
+    const SWERVE4_REAL _out2 = -_x17*vx - _x18*vy;
+    const SWERVE4_REAL _out5 = -_x17*vy + _x18*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x13) && isfinite(_out2) && isfinite(_out5))) {
         return SWERVE4_ERR_SINGULAR;
     }
     A[0] = SWERVE4_LIT(0.0);
     A[1] = SWERVE4_LIT(0.0);
-    A[2] = -_x17*vx - _x18*vy;
+    A[2] = _out2;
     A[3] = SWERVE4_LIT(0.0);
     A[4] = SWERVE4_LIT(0.0);
-    A[5] = -_x17*vy + _x18*vx;
+    A[5] = _out5;
     A[6] = SWERVE4_LIT(0.0);
     A[7] = SWERVE4_LIT(0.0);
     A[8] = SWERVE4_LIT(0.0);
@@ -597,11 +685,14 @@ static inline int swerve4_dfdq(const swerve4_params_t *p, const SWERVE4_REAL pos
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] B  df/du (3 x 8, row-major)
- * @return SWERVE4_OK, or SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 129 (after CSE).
  */
-static inline int swerve4_dfdu(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL B[24])
+static inline SWERVE4_NONNULL int swerve4_dfdu(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL B[24])
 {
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
@@ -664,34 +755,64 @@ static inline int swerve4_dfdu(const swerve4_params_t *p, const SWERVE4_REAL pos
     const SWERVE4_REAL _x39 = _x24*_x28;
     const SWERVE4_REAL _x40 = _x24*_x26;
     const SWERVE4_REAL _x41 = SWERVE4_LIT(16.0)*_x25;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x25))) {
+    const SWERVE4_REAL _out0 = _x1*_x27 - _x28*_x29;
+    const SWERVE4_REAL _out1 = _x27*_x5 - _x30*_x6;
+    const SWERVE4_REAL _out2 = -_x10*_x30 + _x27*_x9;
+    const SWERVE4_REAL _out3 = _x13*_x27 - _x14*_x30;
+    const SWERVE4_REAL _out4 = _x27*_x31 - _x30*_x32;
+    const SWERVE4_REAL _out5 = _x27*_x33 - _x30*_x34;
+    const SWERVE4_REAL _out6 = _x27*_x35 - _x30*_x36;
+    const SWERVE4_REAL _out7 = _x27*_x37 - _x30*_x38;
+    const SWERVE4_REAL _out8 = _x1*_x39 + _x26*_x29;
+    const SWERVE4_REAL _out9 = _x39*_x5 + _x40*_x6;
+    const SWERVE4_REAL _out10 = _x10*_x40 + _x39*_x9;
+    const SWERVE4_REAL _out11 = _x13*_x39 + _x14*_x40;
+    const SWERVE4_REAL _out12 = _x31*_x39 + _x32*_x40;
+    const SWERVE4_REAL _out13 = _x33*_x39 + _x34*_x40;
+    const SWERVE4_REAL _out14 = _x35*_x39 + _x36*_x40;
+    const SWERVE4_REAL _out15 = _x37*_x39 + _x38*_x40;
+    const SWERVE4_REAL _out16 = _x3*_x41;
+    const SWERVE4_REAL _out17 = _x41*_x7;
+    const SWERVE4_REAL _out18 = _b22*_x41;
+    const SWERVE4_REAL _out19 = _b32*_x41;
+    const SWERVE4_REAL _out20 = _x17*_x41*v_front_left;
+    const SWERVE4_REAL _out21 = _x19*_x41*v_front_right;
+    const SWERVE4_REAL _out22 = _x21*_x41*v_rear_left;
+    const SWERVE4_REAL _out23 = _x23*_x41*v_rear_right;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x25) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
+          && isfinite(_out7) && isfinite(_out8) && isfinite(_out9) && isfinite(_out10)
+          && isfinite(_out11) && isfinite(_out12) && isfinite(_out13) && isfinite(_out14)
+          && isfinite(_out15) && isfinite(_out16) && isfinite(_out17) && isfinite(_out18)
+          && isfinite(_out19) && isfinite(_out20) && isfinite(_out21) && isfinite(_out22)
+          && isfinite(_out23))) {
         return SWERVE4_ERR_SINGULAR;
     }
-    B[0] = _x1*_x27 - _x28*_x29;
-    B[1] = _x27*_x5 - _x30*_x6;
-    B[2] = -_x10*_x30 + _x27*_x9;
-    B[3] = _x13*_x27 - _x14*_x30;
-    B[4] = _x27*_x31 - _x30*_x32;
-    B[5] = _x27*_x33 - _x30*_x34;
-    B[6] = _x27*_x35 - _x30*_x36;
-    B[7] = _x27*_x37 - _x30*_x38;
-    B[8] = _x1*_x39 + _x26*_x29;
-    B[9] = _x39*_x5 + _x40*_x6;
-    B[10] = _x10*_x40 + _x39*_x9;
-    B[11] = _x13*_x39 + _x14*_x40;
-    B[12] = _x31*_x39 + _x32*_x40;
-    B[13] = _x33*_x39 + _x34*_x40;
-    B[14] = _x35*_x39 + _x36*_x40;
-    B[15] = _x37*_x39 + _x38*_x40;
-    B[16] = _x3*_x41;
-    B[17] = _x41*_x7;
-    B[18] = _b22*_x41;
-    B[19] = _b32*_x41;
-    B[20] = _x17*_x41*v_front_left;
-    B[21] = _x19*_x41*v_front_right;
-    B[22] = _x21*_x41*v_rear_left;
-    B[23] = _x23*_x41*v_rear_right;
+    B[0] = _out0;
+    B[1] = _out1;
+    B[2] = _out2;
+    B[3] = _out3;
+    B[4] = _out4;
+    B[5] = _out5;
+    B[6] = _out6;
+    B[7] = _out7;
+    B[8] = _out8;
+    B[9] = _out9;
+    B[10] = _out10;
+    B[11] = _out11;
+    B[12] = _out12;
+    B[13] = _out13;
+    B[14] = _out14;
+    B[15] = _out15;
+    B[16] = _out16;
+    B[17] = _out17;
+    B[18] = _out18;
+    B[19] = _out19;
+    B[20] = _out20;
+    B[21] = _out21;
+    B[22] = _out22;
+    B[23] = _out23;
     return SWERVE4_OK;
 }
 
@@ -706,19 +827,25 @@ static inline int swerve4_dfdu(const swerve4_params_t *p, const SWERVE4_REAL pos
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (8)
  * @param[in]     dt    time step [s]
- * @return SWERVE4_OK, or the error of swerve4_fk_global (pose untouched).
+ * @return SWERVE4_OK; the error of swerve4_fk_global; SWERVE4_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
  */
-static inline int swerve4_euler_step(const swerve4_params_t *p, SWERVE4_REAL pose[3],
-                                         const SWERVE4_REAL u[8], SWERVE4_REAL dt)
+static inline SWERVE4_NONNULL int swerve4_euler_step(const swerve4_params_t *p, SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL dt)
 {
     SWERVE4_REAL pose_dot[3];
     const int status = swerve4_fk_global(p, pose, u, pose_dot);
     if (status != SWERVE4_OK) {
         return status;
     }
-    pose[0] += dt * pose_dot[0];
-    pose[1] += dt * pose_dot[1];
-    pose[2] += dt * pose_dot[2];
+    const SWERVE4_REAL x_next = pose[0] + dt * pose_dot[0];
+    const SWERVE4_REAL y_next = pose[1] + dt * pose_dot[1];
+    const SWERVE4_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
     return SWERVE4_OK;
 }
 

@@ -27,14 +27,30 @@ Parameters (defaults are the description's nominal values, SI units):
     delta_rear_left = 0.0 rad  mounting misalignment of wheel rear_left (beta -> beta + delta)
     delta_rear_right = 0.0 rad  mounting misalignment of wheel rear_right (beta -> beta + delta)
 
-Every function broadcasts over leading batch dimensions; ``params`` is a dict whose missing
-keys take the defaults and whose values may be arrays (they broadcast with the inputs).
-Parameter-only work is done once per call. Operation count (after CSE): 656.
+Every function broadcasts over leading batch dimensions. ``params`` is a mapping
+{name: number or array} whose missing keys take the defaults and whose values may be arrays
+(they broadcast with the inputs); a value that is not a finite real number, or an array of
+them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
+call. Operation count (after CSE): 656.
+
+The functions return what they compute and flag what the C header refuses with one warning
+per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
+
+    SingularWarning       a result is not finite although the inputs are (a singular
+                          configuration, e.g. a zero length); functions that can be singular:
+                          fk_local, fk_global, jacobian_fk, dfdq, dfdu
+
+Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unchecked.
 """
+
+import numbers
+import warnings
+from collections.abc import Mapping
 
 import numpy as np
 
 PARAM_NAMES = ('r', 'L', 'W', 'delta_front_left', 'delta_front_right', 'delta_rear_left', 'delta_rear_right')
+PARAM_UNITS = ('m', 'm', 'm', 'rad', 'rad', 'rad', 'rad')
 DEFAULT_PARAMS = {
     "r": 0.05,
     "L": 0.25,
@@ -51,23 +67,101 @@ STEER_NAMES = ('steer_front_left', 'steer_front_right', 'steer_rear_left', 'stee
 STEER_LIMITS = {'steer_front_left': None, 'steer_front_right': None, 'steer_rear_left': None, 'steer_rear_right': None}  # rad; None: unlimited
 
 
+class SingularWarning(RuntimeWarning):
+    """Some results are not finite although the inputs are: a singular configuration."""
+
+
+class SteeringLimitWarning(UserWarning):
+    """A steering angle (an IK result or a steering input) exceeds its wheel's steer_limit."""
+
+
 def _params(params):
+    """DEFAULT_PARAMS updated with ``params`` (a mapping), each given value checked."""
     if params is None:
         return DEFAULT_PARAMS
-    unknown = sorted(set(params) - set(DEFAULT_PARAMS))
-    if unknown:
-        raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
-    given = {k: v if hasattr(v, "__array_function__") else np.asarray(v, dtype=float)
-             for k, v in params.items()}
-    return {**DEFAULT_PARAMS, **given}
+    if not isinstance(params, Mapping):
+        raise TypeError("params must be a mapping {name: number or array}, e.g. "
+                        "{'r': 0.05}, "
+                        f"got {type(params).__name__} {_shown(params)}")
+    values = dict(DEFAULT_PARAMS)
+    for name, value in params.items():
+        if name not in values:
+            unknown = [k for k in params if k not in DEFAULT_PARAMS]
+            raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
+        values[name] = _param(name, value)
+    return values
+
+
+def _param(name, value):
+    """``value`` checked: a finite real number (as float64) or an array of them; dask (lazy)
+    arrays by their dtype only (their values would have to be computed)."""
+    if isinstance(value, float):  # float and np.float64, the common case: kept cheap
+        if -np.inf < value < np.inf:
+            return np.float64(value)
+        raise ValueError(_expected(name, "a finite number", value))
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(_expected(name, "a number or an array of numbers", value))
+    if isinstance(value, numbers.Real):  # int, np.float32, Fraction, a SymPy number
+        try:
+            return _param(name, float(value))
+        except OverflowError:
+            raise ValueError(_expected(name, "a finite number", value)) from None
+    if hasattr(value, "__array_function__") and not isinstance(value, np.ndarray):
+        if getattr(value, "dtype", np.dtype(object)).kind in "iuf":
+            return value
+        raise TypeError(_expected(name, "an array of real numbers", value))
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # e.g. ragged nested lists
+        array = np.asarray(None)
+    if array.dtype.kind not in "iuf":  # None, strings, booleans, complex numbers, objects
+        raise TypeError(_expected(name, "a number or an array of numbers", value))
+    array = array.astype(np.float64, copy=False)
+    if not np.isfinite(array).all():
+        raise ValueError(_expected(name, "finite values", value))
+    return array
+
+
+def _expected(name, what, value):
+    unit = PARAM_UNITS[PARAM_NAMES.index(name)]
+    unit = f" ({unit})" if unit else ""
+    return f"params[{name!r}]: expected {what}{unit}, got {_shown(value)}"
+
+
+def _shown(value):
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _array(value, size, name):
-    # NumPy and dask arrays pass through untouched (so dask stays lazy)
-    a = value if hasattr(value, "__array_function__") else np.asarray(value, dtype=float)
+    """``value`` as an array of real numbers of shape (..., size); NumPy and dask arrays pass
+    through untouched (so dask stays lazy)."""
+    try:
+        a = value if hasattr(value, "__array_function__") else np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # e.g. ragged nested lists
+        a = np.asarray(None)
+    if a.dtype.kind not in "iuf":
+        raise TypeError(f"{name} must be an array of real numbers, got {_shown(value)}")
     if a.ndim < 1 or a.shape[-1] != size:
         raise ValueError(f"{name} must have shape (..., {size}), got {a.shape}")
-    return a
+    return a if a is value else a.astype(np.float64, copy=False)
+
+
+def _finite(function, result, core, *inputs):
+    """``result`` (``core`` trailing dimensions per sample), after one SingularWarning if some
+    of its entries are not finite although their sample's inputs are."""
+    if not isinstance(result, np.ndarray) or np.isfinite(result).all():
+        return result  # lazy arrays are not inspected
+    bad = ~np.isfinite(result)
+    for a in inputs:  # a non-finite input explains its sample's results
+        if isinstance(a, np.ndarray):
+            finite = np.isfinite(a).all(axis=-1)
+            bad &= finite.reshape(finite.shape + (1,) * core)
+    count = int(np.count_nonzero(bad))
+    if count:
+        warnings.warn(f"{function}: singular configuration, {count} of {result.size} results "
+                      "are not finite", SingularWarning, stacklevel=3)
+    return result
 
 
 def _assemble(entries, shape, *like):
@@ -93,7 +187,8 @@ def ik_local(twist, params=None):
 
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 8) inputs: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
@@ -148,7 +243,8 @@ def ik_global(pose, pose_dot, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 8) inputs: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
@@ -209,10 +305,15 @@ def fk_local(u, params=None):
 
     Args:
         u: (..., 8) inputs: driven-wheel speeds, then steering angles: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 69 (after CSE).
     """
@@ -228,41 +329,43 @@ def fk_local(u, params=None):
     steer_front_right = u[..., 5]
     steer_rear_left = u[..., 6]
     steer_rear_right = u[..., 7]
-    _x0 = delta_front_left + steer_front_left
-    _x1 = np.cos(_x0)
-    _x2 = np.sin(_x0)
-    _x3 = delta_front_right + steer_front_right
-    _x4 = np.cos(_x3)
-    _x5 = np.sin(_x3)
-    _x6 = delta_rear_left + steer_rear_left
-    _x7 = np.cos(_x6)
-    _x8 = np.sin(_x6)
-    _x9 = delta_rear_right + steer_rear_right
-    _x10 = np.cos(_x9)
-    _x11 = np.sin(_x9)
-    _b00 = _x1
-    _b01 = _x2
-    _b02 = L*_x2 - W*_x1
-    _b10 = _x4
-    _b11 = _x5
-    _b12 = L*_x5 + W*_x4
-    _b20 = _x7
-    _b21 = _x8
-    _b22 = -L*_x8 - W*_x7
-    _b30 = _x10
-    _b31 = _x11
-    _b32 = -L*_x11 + W*_x10
-    _g22 = 4*L**2 + 4*W**2
-    _x12 = 4*_g22
-    _c00 = _x12
-    _c11 = _x12
-    _det = 4*_c00
-    _x13 = 1/_det
-    _x14 = _c00*_x13
-    _x15 = _c11*_x13
-    _x16 = 16*_x13
-    Jsharp = _assemble((_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,), (3, 4))
-    return _matvec(Jsharp, u[..., 0:4])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front_left + steer_front_left
+        _x1 = np.cos(_x0)
+        _x2 = np.sin(_x0)
+        _x3 = delta_front_right + steer_front_right
+        _x4 = np.cos(_x3)
+        _x5 = np.sin(_x3)
+        _x6 = delta_rear_left + steer_rear_left
+        _x7 = np.cos(_x6)
+        _x8 = np.sin(_x6)
+        _x9 = delta_rear_right + steer_rear_right
+        _x10 = np.cos(_x9)
+        _x11 = np.sin(_x9)
+        _b00 = _x1
+        _b01 = _x2
+        _b02 = L*_x2 - W*_x1
+        _b10 = _x4
+        _b11 = _x5
+        _b12 = L*_x5 + W*_x4
+        _b20 = _x7
+        _b21 = _x8
+        _b22 = -L*_x8 - W*_x7
+        _b30 = _x10
+        _b31 = _x11
+        _b32 = -L*_x11 + W*_x10
+        _g22 = 4*L**2 + 4*W**2
+        _x12 = 4*_g22
+        _c00 = _x12
+        _c11 = _x12
+        _det = 4*_c00
+        _x13 = 1/_det
+        _x14 = _c00*_x13
+        _x15 = _c11*_x13
+        _x16 = 16*_x13
+        Jsharp = _assemble((_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,), (3, 4))
+        twist = _matvec(Jsharp, u[..., 0:4])
+    return _finite("fk_local", twist, 1, u)
 
 
 def fk_global(pose, u, params=None):
@@ -271,10 +374,15 @@ def fk_global(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 8) inputs: driven-wheel speeds, then steering angles: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 77 (after CSE).
     """
@@ -292,47 +400,49 @@ def fk_global(pose, u, params=None):
     steer_front_right = u[..., 5]
     steer_rear_left = u[..., 6]
     steer_rear_right = u[..., 7]
-    _x0 = delta_front_left + steer_front_left
-    _x1 = np.cos(_x0)
-    _x2 = np.sin(_x0)
-    _x3 = delta_front_right + steer_front_right
-    _x4 = np.cos(_x3)
-    _x5 = np.sin(_x3)
-    _x6 = delta_rear_left + steer_rear_left
-    _x7 = np.cos(_x6)
-    _x8 = np.sin(_x6)
-    _x9 = delta_rear_right + steer_rear_right
-    _x10 = np.cos(_x9)
-    _x11 = np.sin(_x9)
-    _b00 = _x1
-    _b01 = _x2
-    _b02 = L*_x2 - W*_x1
-    _b10 = _x4
-    _b11 = _x5
-    _b12 = L*_x5 + W*_x4
-    _b20 = _x7
-    _b21 = _x8
-    _b22 = -L*_x8 - W*_x7
-    _b30 = _x10
-    _b31 = _x11
-    _b32 = -L*_x11 + W*_x10
-    _g22 = 4*L**2 + 4*W**2
-    _x12 = 4*_g22
-    _c00 = _x12
-    _c11 = _x12
-    _det = 4*_c00
-    _x13 = 1/_det
-    _x14 = _c00*_x13
-    _x15 = _c11*_x13
-    _x16 = 16*_x13
-    Jsharp = _assemble((_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,), (3, 4))
-    _product = _matvec(Jsharp, u[..., 0:4])
-    vx = _product[..., 0]
-    vy = _product[..., 1]
-    omega = _product[..., 2]
-    _x17 = np.cos(theta)
-    _x18 = np.sin(theta)
-    return _assemble((_x17*vx - _x18*vy, _x17*vy + _x18*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front_left + steer_front_left
+        _x1 = np.cos(_x0)
+        _x2 = np.sin(_x0)
+        _x3 = delta_front_right + steer_front_right
+        _x4 = np.cos(_x3)
+        _x5 = np.sin(_x3)
+        _x6 = delta_rear_left + steer_rear_left
+        _x7 = np.cos(_x6)
+        _x8 = np.sin(_x6)
+        _x9 = delta_rear_right + steer_rear_right
+        _x10 = np.cos(_x9)
+        _x11 = np.sin(_x9)
+        _b00 = _x1
+        _b01 = _x2
+        _b02 = L*_x2 - W*_x1
+        _b10 = _x4
+        _b11 = _x5
+        _b12 = L*_x5 + W*_x4
+        _b20 = _x7
+        _b21 = _x8
+        _b22 = -L*_x8 - W*_x7
+        _b30 = _x10
+        _b31 = _x11
+        _b32 = -L*_x11 + W*_x10
+        _g22 = 4*L**2 + 4*W**2
+        _x12 = 4*_g22
+        _c00 = _x12
+        _c11 = _x12
+        _det = 4*_c00
+        _x13 = 1/_det
+        _x14 = _c00*_x13
+        _x15 = _c11*_x13
+        _x16 = 16*_x13
+        Jsharp = _assemble((_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,), (3, 4))
+        _product = _matvec(Jsharp, u[..., 0:4])
+        vx = _product[..., 0]
+        vy = _product[..., 1]
+        omega = _product[..., 2]
+        _x17 = np.cos(theta)
+        _x18 = np.sin(theta)
+        pose_dot = _assemble((_x17*vx - _x18*vy, _x17*vy + _x18*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    return _finite("fk_global", pose_dot, 1, pose, u)
 
 
 def jacobian_ik(params=None, steering=None):
@@ -340,7 +450,8 @@ def jacobian_ik(params=None, steering=None):
 
     Args:
         steering: (..., 4) steering angles of the steered wheels: [steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 4, 3) IK Jacobian
@@ -381,10 +492,15 @@ def jacobian_fk(params=None, steering=None):
 
     Args:
         steering: (..., 4) steering angles of the steered wheels: [steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 4) FK matrix
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 48 (after CSE).
     """
@@ -402,40 +518,42 @@ def jacobian_fk(params=None, steering=None):
     steer_front_right = steering[..., 1]
     steer_rear_left = steering[..., 2]
     steer_rear_right = steering[..., 3]
-    _x0 = delta_front_left + steer_front_left
-    _x1 = np.cos(_x0)
-    _x2 = np.sin(_x0)
-    _x3 = delta_front_right + steer_front_right
-    _x4 = np.cos(_x3)
-    _x5 = np.sin(_x3)
-    _x6 = delta_rear_left + steer_rear_left
-    _x7 = np.cos(_x6)
-    _x8 = np.sin(_x6)
-    _x9 = delta_rear_right + steer_rear_right
-    _x10 = np.cos(_x9)
-    _x11 = np.sin(_x9)
-    _b00 = _x1
-    _b01 = _x2
-    _b02 = L*_x2 - W*_x1
-    _b10 = _x4
-    _b11 = _x5
-    _b12 = L*_x5 + W*_x4
-    _b20 = _x7
-    _b21 = _x8
-    _b22 = -L*_x8 - W*_x7
-    _b30 = _x10
-    _b31 = _x11
-    _b32 = -L*_x11 + W*_x10
-    _g22 = 4*L**2 + 4*W**2
-    _x12 = 4*_g22
-    _c00 = _x12
-    _c11 = _x12
-    _det = 4*_c00
-    _x13 = 1/_det
-    _x14 = _c00*_x13
-    _x15 = _c11*_x13
-    _x16 = 16*_x13
-    return _assemble((_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,), (3, 4), steering[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front_left + steer_front_left
+        _x1 = np.cos(_x0)
+        _x2 = np.sin(_x0)
+        _x3 = delta_front_right + steer_front_right
+        _x4 = np.cos(_x3)
+        _x5 = np.sin(_x3)
+        _x6 = delta_rear_left + steer_rear_left
+        _x7 = np.cos(_x6)
+        _x8 = np.sin(_x6)
+        _x9 = delta_rear_right + steer_rear_right
+        _x10 = np.cos(_x9)
+        _x11 = np.sin(_x9)
+        _b00 = _x1
+        _b01 = _x2
+        _b02 = L*_x2 - W*_x1
+        _b10 = _x4
+        _b11 = _x5
+        _b12 = L*_x5 + W*_x4
+        _b20 = _x7
+        _b21 = _x8
+        _b22 = -L*_x8 - W*_x7
+        _b30 = _x10
+        _b31 = _x11
+        _b32 = -L*_x11 + W*_x10
+        _g22 = 4*L**2 + 4*W**2
+        _x12 = 4*_g22
+        _c00 = _x12
+        _c11 = _x12
+        _det = 4*_c00
+        _x13 = 1/_det
+        _x14 = _c00*_x13
+        _x15 = _c11*_x13
+        _x16 = 16*_x13
+        Jsharp = _assemble((_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,), (3, 4), steering[..., 0])
+    return _finite("jacobian_fk", Jsharp, 2, steering)
 
 
 def dfdq(pose, u, params=None):
@@ -444,10 +562,15 @@ def dfdq(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 8) inputs: driven-wheel speeds, then steering angles: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 3) df/dq
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 78 (after CSE).
     """
@@ -465,47 +588,48 @@ def dfdq(pose, u, params=None):
     steer_front_right = u[..., 5]
     steer_rear_left = u[..., 6]
     steer_rear_right = u[..., 7]
-    _x0 = delta_front_left + steer_front_left
-    _x1 = np.cos(_x0)
-    _x2 = np.sin(_x0)
-    _x3 = delta_front_right + steer_front_right
-    _x4 = np.cos(_x3)
-    _x5 = np.sin(_x3)
-    _x6 = delta_rear_left + steer_rear_left
-    _x7 = np.cos(_x6)
-    _x8 = np.sin(_x6)
-    _x9 = delta_rear_right + steer_rear_right
-    _x10 = np.cos(_x9)
-    _x11 = np.sin(_x9)
-    _b00 = _x1
-    _b01 = _x2
-    _b02 = L*_x2 - W*_x1
-    _b10 = _x4
-    _b11 = _x5
-    _b12 = L*_x5 + W*_x4
-    _b20 = _x7
-    _b21 = _x8
-    _b22 = -L*_x8 - W*_x7
-    _b30 = _x10
-    _b31 = _x11
-    _b32 = -L*_x11 + W*_x10
-    _g22 = 4*L**2 + 4*W**2
-    _x12 = 4*_g22
-    _c00 = _x12
-    _c11 = _x12
-    _det = 4*_c00
-    _x13 = 1/_det
-    _x14 = _c00*_x13
-    _x15 = _c11*_x13
-    _x16 = 16*_x13
-    Jsharp = _assemble((_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,), (3, 4))
-    _product = _matvec(Jsharp, u[..., 0:4])
-    vx = _product[..., 0]
-    vy = _product[..., 1]
-    omega = _product[..., 2]
-    _x17 = np.sin(theta)
-    _x18 = np.cos(theta)
-    return _assemble((0, 0, -_x17*vx - _x18*vy, 0, 0, -_x17*vy + _x18*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front_left + steer_front_left
+        _x1 = np.cos(_x0)
+        _x2 = np.sin(_x0)
+        _x3 = delta_front_right + steer_front_right
+        _x4 = np.cos(_x3)
+        _x5 = np.sin(_x3)
+        _x6 = delta_rear_left + steer_rear_left
+        _x7 = np.cos(_x6)
+        _x8 = np.sin(_x6)
+        _x9 = delta_rear_right + steer_rear_right
+        _x10 = np.cos(_x9)
+        _x11 = np.sin(_x9)
+        _b00 = _x1
+        _b01 = _x2
+        _b02 = L*_x2 - W*_x1
+        _b10 = _x4
+        _b11 = _x5
+        _b12 = L*_x5 + W*_x4
+        _b20 = _x7
+        _b21 = _x8
+        _b22 = -L*_x8 - W*_x7
+        _b30 = _x10
+        _b31 = _x11
+        _b32 = -L*_x11 + W*_x10
+        _g22 = 4*L**2 + 4*W**2
+        _x12 = 4*_g22
+        _c00 = _x12
+        _c11 = _x12
+        _det = 4*_c00
+        _x13 = 1/_det
+        _x14 = _c00*_x13
+        _x15 = _c11*_x13
+        _x16 = 16*_x13
+        Jsharp = _assemble((_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,), (3, 4))
+        _product = _matvec(Jsharp, u[..., 0:4])
+        vx = _product[..., 0]
+        vy = _product[..., 1]
+        _x17 = np.sin(theta)
+        _x18 = np.cos(theta)
+        A = _assemble((0, 0, -_x17*vx - _x18*vy, 0, 0, -_x17*vy + _x18*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdq", A, 2, pose, u)
 
 
 def dfdu(pose, u, params=None):
@@ -514,10 +638,15 @@ def dfdu(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 8) inputs: driven-wheel speeds, then steering angles: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 8) df/du
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
 
     Operations: 129 (after CSE).
     """
@@ -539,74 +668,76 @@ def dfdu(pose, u, params=None):
     steer_front_right = u[..., 5]
     steer_rear_left = u[..., 6]
     steer_rear_right = u[..., 7]
-    _x0 = delta_front_left + steer_front_left
-    _x1 = np.cos(_x0)
-    _x2 = np.sin(_x0)
-    _x3 = L*_x2 - W*_x1
-    _x4 = delta_front_right + steer_front_right
-    _x5 = np.cos(_x4)
-    _x6 = np.sin(_x4)
-    _x7 = L*_x6 + W*_x5
-    _x8 = delta_rear_left + steer_rear_left
-    _x9 = np.cos(_x8)
-    _x10 = np.sin(_x8)
-    _x11 = L*_x10 + W*_x9
-    _x12 = delta_rear_right + steer_rear_right
-    _x13 = np.cos(_x12)
-    _x14 = np.sin(_x12)
-    _x15 = L*_x14 - W*_x13
-    _x16 = -_x2
-    _x17 = L*_x1 + W*_x2
-    _x18 = -_x6
-    _x19 = L*_x5 - W*_x6
-    _x20 = -_x10
-    _x21 = -L*_x9 + W*_x10
-    _x22 = -_x14
-    _x23 = -L*_x13 - W*_x14
-    _b00 = _x1
-    _b01 = _x2
-    _b02 = _x3
-    _b10 = _x5
-    _b11 = _x6
-    _b12 = _x7
-    _b20 = _x9
-    _b21 = _x10
-    _b22 = -_x11
-    _b30 = _x13
-    _b31 = _x14
-    _b32 = -_x15
-    _g22 = 4*L**2 + 4*W**2
-    _db00_dsteer_front_left = _x16
-    _db01_dsteer_front_left = _x1
-    _db02_dsteer_front_left = _x17
-    _db10_dsteer_front_right = _x18
-    _db11_dsteer_front_right = _x5
-    _db12_dsteer_front_right = _x19
-    _db20_dsteer_rear_left = _x20
-    _db21_dsteer_rear_left = _x9
-    _db22_dsteer_rear_left = _x21
-    _db30_dsteer_rear_right = _x22
-    _db31_dsteer_rear_right = _x13
-    _db32_dsteer_rear_right = _x23
-    _x24 = 4*_g22
-    _x31 = _db00_dsteer_front_left*v_front_left
-    _x32 = _db01_dsteer_front_left*v_front_left
-    _x33 = _db10_dsteer_front_right*v_front_right
-    _x34 = _db11_dsteer_front_right*v_front_right
-    _x35 = _db20_dsteer_rear_left*v_rear_left
-    _x36 = _db21_dsteer_rear_left*v_rear_left
-    _x37 = _db30_dsteer_rear_right*v_rear_right
-    _x38 = _db31_dsteer_rear_right*v_rear_right
-    _c00 = _x24
-    _c11 = _x24
-    _det = 4*_c00
-    _x25 = 1/_det
-    _x26 = _x25*np.cos(theta)
-    _x27 = _c00*_x26
-    _x28 = _x25*np.sin(theta)
-    _x29 = _b01*_c11
-    _x30 = _c11*_x28
-    _x39 = _c00*_x28
-    _x40 = _c11*_x26
-    _x41 = 16*_x25
-    return _assemble((_b00*_x27 - _x28*_x29, _b10*_x27 - _b11*_x30, _b20*_x27 - _b21*_x30, _b30*_x27 - _b31*_x30, _x27*_x31 - _x30*_x32, _x27*_x33 - _x30*_x34, _x27*_x35 - _x30*_x36, _x27*_x37 - _x30*_x38, _b00*_x39 + _x26*_x29, _b10*_x39 + _b11*_x40, _b20*_x39 + _b21*_x40, _b30*_x39 + _b31*_x40, _x31*_x39 + _x32*_x40, _x33*_x39 + _x34*_x40, _x35*_x39 + _x36*_x40, _x37*_x39 + _x38*_x40, _b02*_x41, _b12*_x41, _b22*_x41, _b32*_x41, _db02_dsteer_front_left*_x41*v_front_left, _db12_dsteer_front_right*_x41*v_front_right, _db22_dsteer_rear_left*_x41*v_rear_left, _db32_dsteer_rear_right*_x41*v_rear_right,), (3, 8), pose[..., 0], u[..., 0])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front_left + steer_front_left
+        _x1 = np.cos(_x0)
+        _x2 = np.sin(_x0)
+        _x3 = L*_x2 - W*_x1
+        _x4 = delta_front_right + steer_front_right
+        _x5 = np.cos(_x4)
+        _x6 = np.sin(_x4)
+        _x7 = L*_x6 + W*_x5
+        _x8 = delta_rear_left + steer_rear_left
+        _x9 = np.cos(_x8)
+        _x10 = np.sin(_x8)
+        _x11 = L*_x10 + W*_x9
+        _x12 = delta_rear_right + steer_rear_right
+        _x13 = np.cos(_x12)
+        _x14 = np.sin(_x12)
+        _x15 = L*_x14 - W*_x13
+        _x16 = -_x2
+        _x17 = L*_x1 + W*_x2
+        _x18 = -_x6
+        _x19 = L*_x5 - W*_x6
+        _x20 = -_x10
+        _x21 = -L*_x9 + W*_x10
+        _x22 = -_x14
+        _x23 = -L*_x13 - W*_x14
+        _b00 = _x1
+        _b01 = _x2
+        _b02 = _x3
+        _b10 = _x5
+        _b11 = _x6
+        _b12 = _x7
+        _b20 = _x9
+        _b21 = _x10
+        _b22 = -_x11
+        _b30 = _x13
+        _b31 = _x14
+        _b32 = -_x15
+        _g22 = 4*L**2 + 4*W**2
+        _db00_dsteer_front_left = _x16
+        _db01_dsteer_front_left = _x1
+        _db02_dsteer_front_left = _x17
+        _db10_dsteer_front_right = _x18
+        _db11_dsteer_front_right = _x5
+        _db12_dsteer_front_right = _x19
+        _db20_dsteer_rear_left = _x20
+        _db21_dsteer_rear_left = _x9
+        _db22_dsteer_rear_left = _x21
+        _db30_dsteer_rear_right = _x22
+        _db31_dsteer_rear_right = _x13
+        _db32_dsteer_rear_right = _x23
+        _x24 = 4*_g22
+        _x31 = _db00_dsteer_front_left*v_front_left
+        _x32 = _db01_dsteer_front_left*v_front_left
+        _x33 = _db10_dsteer_front_right*v_front_right
+        _x34 = _db11_dsteer_front_right*v_front_right
+        _x35 = _db20_dsteer_rear_left*v_rear_left
+        _x36 = _db21_dsteer_rear_left*v_rear_left
+        _x37 = _db30_dsteer_rear_right*v_rear_right
+        _x38 = _db31_dsteer_rear_right*v_rear_right
+        _c00 = _x24
+        _c11 = _x24
+        _det = 4*_c00
+        _x25 = 1/_det
+        _x26 = _x25*np.cos(theta)
+        _x27 = _c00*_x26
+        _x28 = _x25*np.sin(theta)
+        _x29 = _b01*_c11
+        _x30 = _c11*_x28
+        _x39 = _c00*_x28
+        _x40 = _c11*_x26
+        _x41 = 16*_x25
+        B = _assemble((_b00*_x27 - _x28*_x29, _b10*_x27 - _b11*_x30, _b20*_x27 - _b21*_x30, _b30*_x27 - _b31*_x30, _x27*_x31 - _x30*_x32, _x27*_x33 - _x30*_x34, _x27*_x35 - _x30*_x36, _x27*_x37 - _x30*_x38, _b00*_x39 + _x26*_x29, _b10*_x39 + _b11*_x40, _b20*_x39 + _b21*_x40, _b30*_x39 + _b31*_x40, _x31*_x39 + _x32*_x40, _x33*_x39 + _x34*_x40, _x35*_x39 + _x36*_x40, _x37*_x39 + _x38*_x40, _b02*_x41, _b12*_x41, _b22*_x41, _b32*_x41, _db02_dsteer_front_left*_x41*v_front_left, _db12_dsteer_front_right*_x41*v_front_right, _db22_dsteer_rear_left*_x41*v_rear_left, _db32_dsteer_rear_right*_x41*v_rear_right,), (3, 8), pose[..., 0], u[..., 0])
+    return _finite("dfdu", B, 2, pose, u)

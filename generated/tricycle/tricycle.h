@@ -19,10 +19,18 @@
  *   0  v_front [m/s]
  *   1  steer_front [rad]
  *
- * Arrays are row-major. Every function returns TRICYCLE_OK (0) or a negative error
- * code, and writes its outputs only on success:
- *   TRICYCLE_ERR_SINGULAR     a result is not finite (singular configuration);
- *   TRICYCLE_ERR_STEER_LIMIT  a steering angle exceeds the wheel's steering limit.
+ * Arrays are row-major. Every function returns TRICYCLE_OK (0) or a negative error code
+ * and writes its outputs only on success (on an error every output is left untouched):
+ *   TRICYCLE_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
+ *     given (u, steering) or computed (IK). Limits: steer_front +-80 deg.
+ *   TRICYCLE_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
+ *     infinite input or parameter (in euler_step also dt or the new pose).
+ * Checked by every function: each result with isfinite() (and each value that divides),
+ * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
+ * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
+ * TRICYCLE_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
+ * parameters that describe the robot (their physical sense is not checked, only whether the
+ * results are finite).
  * Operation count (after CSE, all functions): 114.
  */
 #ifndef TRICYCLE_H
@@ -41,6 +49,15 @@ extern "C" {
 
 #ifndef TRICYCLE_REAL
 #define TRICYCLE_REAL double
+#endif
+
+/* pointer arguments must not be NULL: GCC and Clang diagnose a NULL they can see */
+#ifndef TRICYCLE_NONNULL
+#if defined(__GNUC__)
+#define TRICYCLE_NONNULL __attribute__((nonnull))
+#else
+#define TRICYCLE_NONNULL
+#endif
 #endif
 
 /* float or double: select literals and math functions to match (no double promotion) */
@@ -88,7 +105,7 @@ typedef struct {
 } tricycle_params_t;
 
 /** Fill @p p with the description's nominal values (misalignments 0 unless declared). */
-static inline void tricycle_params_default(tricycle_params_t *p)
+static inline TRICYCLE_NONNULL void tricycle_params_default(tricycle_params_t *p)
 {
     p->r = TRICYCLE_LIT(0.10000000000000001);
     p->L = TRICYCLE_LIT(0.40000000000000002);
@@ -107,12 +124,16 @@ static inline void tricycle_params_default(tricycle_params_t *p)
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
  * @param[out] u  inputs (2): v_front [m/s], steer_front [rad]
- * @return TRICYCLE_OK, or TRICYCLE_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if the computed steer_front would exceed +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
  *
  * Operations: 24 (after CSE).
  */
-static inline int tricycle_ik_local(const tricycle_params_t *p, const TRICYCLE_REAL twist[3], TRICYCLE_REAL u[2])
+static inline TRICYCLE_NONNULL int tricycle_ik_local(const tricycle_params_t *p, const TRICYCLE_REAL twist[3], TRICYCLE_REAL u[2])
 {
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
@@ -126,12 +147,16 @@ static inline int tricycle_ik_local(const tricycle_params_t *p, const TRICYCLE_R
     const TRICYCLE_REAL _vperp_front = _x0*_x2 + _x0*vy - _x1*vx;
     const TRICYCLE_REAL _sign_front = TRICYCLE_LIT(2.0)*((_vpar_front) >= TRICYCLE_LIT(0.0) ? TRICYCLE_LIT(1.0) : TRICYCLE_LIT(0.0)) + TRICYCLE_LIT(-1.0);
     const TRICYCLE_REAL _steer_front = TRICYCLE_ATAN2(_sign_front*_vperp_front, _sign_front*_vpar_front);
-    const TRICYCLE_REAL _out1 = _steer_front;
-    if (TRICYCLE_FABS(_out1) > TRICYCLE_LIT(1.3962634015954636)) {
-        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front */
+    const TRICYCLE_REAL _out0 = _vpar_front*TRICYCLE_COS(_steer_front) + _vperp_front*TRICYCLE_SIN(_steer_front);
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_steer_front))) {
+        return TRICYCLE_ERR_SINGULAR;
     }
-    u[0] = _vpar_front*TRICYCLE_COS(_steer_front) + _vperp_front*TRICYCLE_SIN(_steer_front);
-    u[1] = _out1;
+    if (TRICYCLE_FABS(_steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
+    u[0] = _out0;
+    u[1] = _steer_front;
     return TRICYCLE_OK;
 }
 
@@ -145,12 +170,16 @@ static inline int tricycle_ik_local(const tricycle_params_t *p, const TRICYCLE_R
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
  * @param[out] u  inputs (2): v_front [m/s], steer_front [rad]
- * @return TRICYCLE_OK, or TRICYCLE_ERR_STEER_LIMIT if a steering angle exceeds its limit; outputs are written only on success.
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if the computed steer_front would exceed +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
  *
  * Operations: 32 (after CSE).
  */
-static inline int tricycle_ik_global(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL pose_dot[3], TRICYCLE_REAL u[2])
+static inline TRICYCLE_NONNULL int tricycle_ik_global(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL pose_dot[3], TRICYCLE_REAL u[2])
 {
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
@@ -169,12 +198,16 @@ static inline int tricycle_ik_global(const tricycle_params_t *p, const TRICYCLE_
     const TRICYCLE_REAL _vperp_front = -_vx_body*_x3 + _vy_body*_x2 + _x2*_x4;
     const TRICYCLE_REAL _sign_front = TRICYCLE_LIT(2.0)*((_vpar_front) >= TRICYCLE_LIT(0.0) ? TRICYCLE_LIT(1.0) : TRICYCLE_LIT(0.0)) + TRICYCLE_LIT(-1.0);
     const TRICYCLE_REAL _steer_front = TRICYCLE_ATAN2(_sign_front*_vperp_front, _sign_front*_vpar_front);
-    const TRICYCLE_REAL _out1 = _steer_front;
-    if (TRICYCLE_FABS(_out1) > TRICYCLE_LIT(1.3962634015954636)) {
-        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front */
+    const TRICYCLE_REAL _out0 = _vpar_front*TRICYCLE_COS(_steer_front) + _vperp_front*TRICYCLE_SIN(_steer_front);
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_steer_front))) {
+        return TRICYCLE_ERR_SINGULAR;
     }
-    u[0] = _vpar_front*TRICYCLE_COS(_steer_front) + _vperp_front*TRICYCLE_SIN(_steer_front);
-    u[1] = _out1;
+    if (TRICYCLE_FABS(_steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
+    u[0] = _out0;
+    u[1] = _steer_front;
     return TRICYCLE_OK;
 }
 
@@ -187,26 +220,35 @@ static inline int tricycle_ik_global(const tricycle_params_t *p, const TRICYCLE_
  * @param[in]  p  parameters
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (2): v_front [m/s], steer_front [rad]
  * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
- * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 7 (after CSE).
  */
-static inline int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_REAL u[2], TRICYCLE_REAL twist[3])
+static inline TRICYCLE_NONNULL int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_REAL u[2], TRICYCLE_REAL twist[3])
 {
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL v_front = u[0];
     const TRICYCLE_REAL steer_front = u[1];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
     const TRICYCLE_REAL _jsharp_2_0 = _x1*TRICYCLE_TAN(_x0)/W;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_jsharp_2_0))) {
+    const TRICYCLE_REAL _out0 = _x1*v_front;
+    const TRICYCLE_REAL _out2 = _jsharp_2_0*v_front;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_jsharp_2_0) && isfinite(_out0) && isfinite(_out2))) {
         return TRICYCLE_ERR_SINGULAR;
     }
-    twist[0] = _x1*v_front;
+    twist[0] = _out0;
     twist[1] = TRICYCLE_LIT(0.0);
-    twist[2] = _jsharp_2_0*v_front;
+    twist[2] = _out2;
     return TRICYCLE_OK;
 }
 
@@ -220,17 +262,24 @@ static inline int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_R
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (2): v_front [m/s], steer_front [rad]
  * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
- * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 11 (after CSE).
  */
-static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL pose_dot[3])
+static inline TRICYCLE_NONNULL int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL pose_dot[3])
 {
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL theta = pose[2];
     const TRICYCLE_REAL v_front = u[0];
     const TRICYCLE_REAL steer_front = u[1];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
     const TRICYCLE_REAL _jsharp_2_0 = _x1*TRICYCLE_TAN(_x0)/W;
@@ -238,12 +287,14 @@ static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_
     const TRICYCLE_REAL omega = _jsharp_2_0*v_front;
     const TRICYCLE_REAL _x2 = TRICYCLE_COS(theta);
     const TRICYCLE_REAL _x3 = TRICYCLE_SIN(theta);
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_jsharp_2_0))) {
+    const TRICYCLE_REAL _out0 = _x2*vx;
+    const TRICYCLE_REAL _out1 = _x3*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_jsharp_2_0) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return TRICYCLE_ERR_SINGULAR;
     }
-    pose_dot[0] = _x2*vx;
-    pose_dot[1] = _x3*vx;
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
     pose_dot[2] = omega;
     return TRICYCLE_OK;
 }
@@ -257,20 +308,33 @@ static inline int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_
  * @param[in]  p  parameters
  * @param[in]  steering  steering angles of the steered wheels (1): steer_front [rad]
  * @param[out] J  IK Jacobian (1 x 3, row-major)
- * @return TRICYCLE_OK (cannot fail: no division, tangent or root).
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 4 (after CSE).
  */
-static inline int tricycle_jacobian_ik(const tricycle_params_t *p, const TRICYCLE_REAL steering[1], TRICYCLE_REAL J[3])
+static inline TRICYCLE_NONNULL int tricycle_jacobian_ik(const tricycle_params_t *p, const TRICYCLE_REAL steering[1], TRICYCLE_REAL J[3])
 {
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL steer_front = steering[0];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_SIN(_x0);
-    J[0] = TRICYCLE_COS(_x0);
+    const TRICYCLE_REAL _out0 = TRICYCLE_COS(_x0);
+    const TRICYCLE_REAL _out2 = W*_x1;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_x1) && isfinite(_out2))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    J[0] = _out0;
     J[1] = _x1;
-    J[2] = W*_x1;
+    J[2] = _out2;
     return TRICYCLE_OK;
 }
 
@@ -283,20 +347,27 @@ static inline int tricycle_jacobian_ik(const tricycle_params_t *p, const TRICYCL
  * @param[in]  p  parameters
  * @param[in]  steering  steering angles of the steered wheels (1): steer_front [rad]
  * @param[out] Jsharp  FK matrix (3 x 1, row-major)
- * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 5 (after CSE).
  */
-static inline int tricycle_jacobian_fk(const tricycle_params_t *p, const TRICYCLE_REAL steering[1], TRICYCLE_REAL Jsharp[3])
+static inline TRICYCLE_NONNULL int tricycle_jacobian_fk(const tricycle_params_t *p, const TRICYCLE_REAL steering[1], TRICYCLE_REAL Jsharp[3])
 {
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL steer_front = steering[0];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
     const TRICYCLE_REAL _out2 = _x1*TRICYCLE_TAN(_x0)/W;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_out2))) {
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x1) && isfinite(_out2))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     Jsharp[0] = _x1;
@@ -315,27 +386,40 @@ static inline int tricycle_jacobian_fk(const tricycle_params_t *p, const TRICYCL
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (2): v_front [m/s], steer_front [rad]
  * @param[out] A  df/dq (3 x 3, row-major)
- * @return TRICYCLE_OK (cannot fail: no division, tangent or root).
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 8 (after CSE).
  */
-static inline int tricycle_dfdq(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL A[9])
+static inline TRICYCLE_NONNULL int tricycle_dfdq(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL A[9])
 {
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL theta = pose[2];
     const TRICYCLE_REAL v_front = u[0];
     const TRICYCLE_REAL steer_front = u[1];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
     const TRICYCLE_REAL vx = _x1*v_front;
     const TRICYCLE_REAL _x2 = TRICYCLE_SIN(theta);
     const TRICYCLE_REAL _x3 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _out2 = -_x2*vx;
+    const TRICYCLE_REAL _out5 = _x3*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out2) && isfinite(_out5))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
     A[0] = TRICYCLE_LIT(0.0);
     A[1] = TRICYCLE_LIT(0.0);
-    A[2] = -_x2*vx;
+    A[2] = _out2;
     A[3] = TRICYCLE_LIT(0.0);
     A[4] = TRICYCLE_LIT(0.0);
-    A[5] = _x3*vx;
+    A[5] = _out5;
     A[6] = TRICYCLE_LIT(0.0);
     A[7] = TRICYCLE_LIT(0.0);
     A[8] = TRICYCLE_LIT(0.0);
@@ -352,17 +436,24 @@ static inline int tricycle_dfdq(const tricycle_params_t *p, const TRICYCLE_REAL 
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
  * @param[in]  u  inputs: driven-wheel speeds, then steering angles (2): v_front [m/s], steer_front [rad]
  * @param[out] B  df/du (3 x 2, row-major)
- * @return TRICYCLE_OK, or TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration); outputs are written only on success.
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
  *
  * Operations: 23 (after CSE).
  */
-static inline int tricycle_dfdu(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL B[6])
+static inline TRICYCLE_NONNULL int tricycle_dfdu(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL B[6])
 {
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL theta = pose[2];
     const TRICYCLE_REAL v_front = u[0];
     const TRICYCLE_REAL steer_front = u[1];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
     const TRICYCLE_REAL _x2 = TRICYCLE_SIN(_x0);
@@ -372,16 +463,23 @@ static inline int tricycle_dfdu(const tricycle_params_t *p, const TRICYCLE_REAL 
     const TRICYCLE_REAL _x6 = TRICYCLE_TAN(_x0);
     const TRICYCLE_REAL _x7 = TRICYCLE_LIT(1.0)/W;
     const TRICYCLE_REAL _x8 = _x1*_x7;
-    /* the values that divide (or take a tangent); sums and products of finite values are finite */
-    if (!(isfinite(_x6) && isfinite(_x7))) {
+    const TRICYCLE_REAL _out0 = _x1*_x3;
+    const TRICYCLE_REAL _out1 = -_x3*_x4;
+    const TRICYCLE_REAL _out2 = _x1*_x5;
+    const TRICYCLE_REAL _out3 = -_x4*_x5;
+    const TRICYCLE_REAL _out4 = _x6*_x8;
+    const TRICYCLE_REAL _out5 = -_x4*_x6*_x7 + _x8*v_front*((_x6*_x6) + TRICYCLE_LIT(1.0));
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x6) && isfinite(_x7) && isfinite(_out0) && isfinite(_out1)
+          && isfinite(_out2) && isfinite(_out3) && isfinite(_out4) && isfinite(_out5))) {
         return TRICYCLE_ERR_SINGULAR;
     }
-    B[0] = _x1*_x3;
-    B[1] = -_x3*_x4;
-    B[2] = _x1*_x5;
-    B[3] = -_x4*_x5;
-    B[4] = _x6*_x8;
-    B[5] = -_x4*_x6*_x7 + _x8*v_front*((_x6*_x6) + TRICYCLE_LIT(1.0));
+    B[0] = _out0;
+    B[1] = _out1;
+    B[2] = _out2;
+    B[3] = _out3;
+    B[4] = _out4;
+    B[5] = _out5;
     return TRICYCLE_OK;
 }
 
@@ -396,19 +494,25 @@ static inline int tricycle_dfdu(const tricycle_params_t *p, const TRICYCLE_REAL 
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (2)
  * @param[in]     dt    time step [s]
- * @return TRICYCLE_OK, or the error of tricycle_fk_global (pose untouched).
+ * @return TRICYCLE_OK; the error of tricycle_fk_global; TRICYCLE_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
  */
-static inline int tricycle_euler_step(const tricycle_params_t *p, TRICYCLE_REAL pose[3],
-                                         const TRICYCLE_REAL u[2], TRICYCLE_REAL dt)
+static inline TRICYCLE_NONNULL int tricycle_euler_step(const tricycle_params_t *p, TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL dt)
 {
     TRICYCLE_REAL pose_dot[3];
     const int status = tricycle_fk_global(p, pose, u, pose_dot);
     if (status != TRICYCLE_OK) {
         return status;
     }
-    pose[0] += dt * pose_dot[0];
-    pose[1] += dt * pose_dot[1];
-    pose[2] += dt * pose_dot[2];
+    const TRICYCLE_REAL x_next = pose[0] + dt * pose_dot[0];
+    const TRICYCLE_REAL y_next = pose[1] + dt * pose_dot[1];
+    const TRICYCLE_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
     return TRICYCLE_OK;
 }
 

@@ -20,14 +20,32 @@ Parameters (defaults are the description's nominal values, SI units):
     delta_rear_left = 0.0 rad  mounting misalignment of wheel rear_left (beta -> beta + delta)
     delta_rear_right = 0.0 rad  mounting misalignment of wheel rear_right (beta -> beta + delta)
 
-Every function broadcasts over leading batch dimensions; ``params`` is a dict whose missing
-keys take the defaults and whose values may be arrays (they broadcast with the inputs).
-Parameter-only work is done once per call. Operation count (after CSE): 129.
+Every function broadcasts over leading batch dimensions. ``params`` is a mapping
+{name: number or array} whose missing keys take the defaults and whose values may be arrays
+(they broadcast with the inputs); a value that is not a finite real number, or an array of
+them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
+call. Operation count (after CSE): 129.
+
+The functions return what they compute and flag what the C header refuses with one warning
+per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
+
+    SingularWarning       a result is not finite although the inputs are (a singular
+                          configuration, e.g. a zero length); functions that can be singular:
+                          fk_local, fk_global, jacobian_fk, dfdq, dfdu
+    SteeringLimitWarning  a steering angle beyond its wheel's steer_limit (STEER_LIMITS): the
+                          angles the IK returns, and the steering inputs of the other functions
+
+Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unchecked.
 """
+
+import numbers
+import warnings
+from collections.abc import Mapping
 
 import numpy as np
 
 PARAM_NAMES = ('r', 'L', 'W', 'delta_front', 'delta_rear_left', 'delta_rear_right')
+PARAM_UNITS = ('m', 'm', 'm', 'rad', 'rad', 'rad')
 DEFAULT_PARAMS = {
     "r": 0.1,
     "L": 0.4,
@@ -41,25 +59,131 @@ INPUT_UNITS = ('m/s', 'rad')
 N_INPUTS = 2
 STEER_NAMES = ('steer_front',)
 STEER_LIMITS = {'steer_front': 1.3962634015954636}  # rad; None: unlimited
+# (column, name, limit) of each limited steering angle: in u (and the IK's result), in steering
+_LIMITED_U = tuple((INPUT_NAMES.index(name), name, limit)
+                   for name, limit in STEER_LIMITS.items() if limit is not None)
+_LIMITED_STEERING = tuple((STEER_NAMES.index(name), name, limit)
+                          for name, limit in STEER_LIMITS.items() if limit is not None)
+
+
+class SingularWarning(RuntimeWarning):
+    """Some results are not finite although the inputs are: a singular configuration."""
+
+
+class SteeringLimitWarning(UserWarning):
+    """A steering angle (an IK result or a steering input) exceeds its wheel's steer_limit."""
 
 
 def _params(params):
+    """DEFAULT_PARAMS updated with ``params`` (a mapping), each given value checked."""
     if params is None:
         return DEFAULT_PARAMS
-    unknown = sorted(set(params) - set(DEFAULT_PARAMS))
-    if unknown:
-        raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
-    given = {k: v if hasattr(v, "__array_function__") else np.asarray(v, dtype=float)
-             for k, v in params.items()}
-    return {**DEFAULT_PARAMS, **given}
+    if not isinstance(params, Mapping):
+        raise TypeError("params must be a mapping {name: number or array}, e.g. "
+                        "{'r': 0.1}, "
+                        f"got {type(params).__name__} {_shown(params)}")
+    values = dict(DEFAULT_PARAMS)
+    for name, value in params.items():
+        if name not in values:
+            unknown = [k for k in params if k not in DEFAULT_PARAMS]
+            raise KeyError(f"unknown parameter(s) {unknown}; known: {list(PARAM_NAMES)}")
+        values[name] = _param(name, value)
+    return values
+
+
+def _param(name, value):
+    """``value`` checked: a finite real number (as float64) or an array of them; dask (lazy)
+    arrays by their dtype only (their values would have to be computed)."""
+    if isinstance(value, float):  # float and np.float64, the common case: kept cheap
+        if -np.inf < value < np.inf:
+            return np.float64(value)
+        raise ValueError(_expected(name, "a finite number", value))
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(_expected(name, "a number or an array of numbers", value))
+    if isinstance(value, numbers.Real):  # int, np.float32, Fraction, a SymPy number
+        try:
+            return _param(name, float(value))
+        except OverflowError:
+            raise ValueError(_expected(name, "a finite number", value)) from None
+    if hasattr(value, "__array_function__") and not isinstance(value, np.ndarray):
+        if getattr(value, "dtype", np.dtype(object)).kind in "iuf":
+            return value
+        raise TypeError(_expected(name, "an array of real numbers", value))
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # e.g. ragged nested lists
+        array = np.asarray(None)
+    if array.dtype.kind not in "iuf":  # None, strings, booleans, complex numbers, objects
+        raise TypeError(_expected(name, "a number or an array of numbers", value))
+    array = array.astype(np.float64, copy=False)
+    if not np.isfinite(array).all():
+        raise ValueError(_expected(name, "finite values", value))
+    return array
+
+
+def _expected(name, what, value):
+    unit = PARAM_UNITS[PARAM_NAMES.index(name)]
+    unit = f" ({unit})" if unit else ""
+    return f"params[{name!r}]: expected {what}{unit}, got {_shown(value)}"
+
+
+def _shown(value):
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _array(value, size, name):
-    # NumPy and dask arrays pass through untouched (so dask stays lazy)
-    a = value if hasattr(value, "__array_function__") else np.asarray(value, dtype=float)
+    """``value`` as an array of real numbers of shape (..., size); NumPy and dask arrays pass
+    through untouched (so dask stays lazy)."""
+    try:
+        a = value if hasattr(value, "__array_function__") else np.asarray(value)
+    except (TypeError, ValueError, OverflowError):  # e.g. ragged nested lists
+        a = np.asarray(None)
+    if a.dtype.kind not in "iuf":
+        raise TypeError(f"{name} must be an array of real numbers, got {_shown(value)}")
     if a.ndim < 1 or a.shape[-1] != size:
         raise ValueError(f"{name} must have shape (..., {size}), got {a.shape}")
-    return a
+    return a if a is value else a.astype(np.float64, copy=False)
+
+
+def _finite(function, result, core, *inputs):
+    """``result`` (``core`` trailing dimensions per sample), after one SingularWarning if some
+    of its entries are not finite although their sample's inputs are."""
+    if not isinstance(result, np.ndarray) or np.isfinite(result).all():
+        return result  # lazy arrays are not inspected
+    bad = ~np.isfinite(result)
+    for a in inputs:  # a non-finite input explains its sample's results
+        if isinstance(a, np.ndarray):
+            finite = np.isfinite(a).all(axis=-1)
+            bad &= finite.reshape(finite.shape + (1,) * core)
+    count = int(np.count_nonzero(bad))
+    if count:
+        warnings.warn(f"{function}: singular configuration, {count} of {result.size} results "
+                      "are not finite", SingularWarning, stacklevel=3)
+    return result
+
+
+def _steering_limits(function, role, angles, limited):
+    """One SteeringLimitWarning if a steering angle (``angles[..., column]`` for each
+    (column, name, limit) of ``limited``) exceeds its limit; lazy arrays are not inspected."""
+    if not isinstance(angles, np.ndarray):
+        return
+    beyond = []
+    for column, name, limit in limited:
+        angle = angles[..., column]
+        # quick test (one sample: a scalar; a batch: the largest magnitude, NaN if any is NaN)
+        largest = abs(angles[column]) if angles.ndim == 1 else np.abs(angle).max(initial=0.0)
+        if largest <= limit:
+            continue
+        over = np.abs(angle) > limit  # NaN is not beyond a limit
+        if over.any():
+            worst = angle[over][np.argmax(np.abs(angle[over]))]
+            beyond.append(f"{name} beyond its limit of {np.degrees(limit):.2f} deg in "
+                          f"{np.count_nonzero(over)} of {over.size} samples (worst "
+                          f"{np.degrees(worst):.2f} deg)")
+    if beyond:
+        warnings.warn(f"{function}: steering {role} {'; '.join(beyond)}", SteeringLimitWarning,
+                      stacklevel=3)
 
 
 def _assemble(entries, shape, *like):
@@ -85,10 +209,15 @@ def ik_local(twist, params=None):
 
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 2) inputs: [v_front m/s, steer_front rad]
+
+    Warns:
+        SteeringLimitWarning: a steering angle exceeds its wheel's limit (STEER_LIMITS); the
+            angle is returned as computed (C returns ERR_STEER_LIMIT).
 
     Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
 
@@ -108,7 +237,9 @@ def ik_local(twist, params=None):
     _vperp_front = _x0*_x2 + _x0*vy - _x1*vx
     _sign_front = 2*np.where(_vpar_front >= 0, 1.0, 0.0) - 1
     _steer_front = np.arctan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
-    return _assemble((_vpar_front*np.cos(_steer_front) + _vperp_front*np.sin(_steer_front), _steer_front,), (2,), twist[..., 0])
+    u = _assemble((_vpar_front*np.cos(_steer_front) + _vperp_front*np.sin(_steer_front), _steer_front,), (2,), twist[..., 0])
+    _steering_limits("ik_local", "angle", u, _LIMITED_U)
+    return u
 
 
 def ik_global(pose, pose_dot, params=None):
@@ -117,10 +248,15 @@ def ik_global(pose, pose_dot, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 2) inputs: [v_front m/s, steer_front rad]
+
+    Warns:
+        SteeringLimitWarning: a steering angle exceeds its wheel's limit (STEER_LIMITS); the
+            angle is returned as computed (C returns ERR_STEER_LIMIT).
 
     Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
 
@@ -147,7 +283,9 @@ def ik_global(pose, pose_dot, params=None):
     _vperp_front = -_vx_body*_x3 + _vy_body*_x2 + _x2*_x4
     _sign_front = 2*np.where(_vpar_front >= 0, 1.0, 0.0) - 1
     _steer_front = np.arctan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
-    return _assemble((_vpar_front*np.cos(_steer_front) + _vperp_front*np.sin(_steer_front), _steer_front,), (2,), pose[..., 0], pose_dot[..., 0])
+    u = _assemble((_vpar_front*np.cos(_steer_front) + _vperp_front*np.sin(_steer_front), _steer_front,), (2,), pose[..., 0], pose_dot[..., 0])
+    _steering_limits("ik_global", "angle", u, _LIMITED_U)
+    return u
 
 
 def fk_local(u, params=None):
@@ -155,10 +293,17 @@ def fk_local(u, params=None):
 
     Args:
         u: (..., 2) inputs: driven-wheel speeds, then steering angles: [v_front m/s, steer_front rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
     Operations: 8 (after CSE).
     """
@@ -167,10 +312,13 @@ def fk_local(u, params=None):
     delta_front = p["delta_front"]
     u = _array(u, 2, "u")
     steer_front = u[..., 1]
-    _x0 = delta_front + steer_front
-    _x1 = np.cos(_x0)
-    Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
-    return _matvec(Jsharp, u[..., 0:1])
+    _steering_limits("fk_local", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front + steer_front
+        _x1 = np.cos(_x0)
+        Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
+        twist = _matvec(Jsharp, u[..., 0:1])
+    return _finite("fk_local", twist, 1, u)
 
 
 def fk_global(pose, u, params=None):
@@ -179,10 +327,17 @@ def fk_global(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 2) inputs: driven-wheel speeds, then steering angles: [v_front m/s, steer_front rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
     Operations: 16 (after CSE).
     """
@@ -193,16 +348,19 @@ def fk_global(pose, u, params=None):
     theta = pose[..., 2]
     u = _array(u, 2, "u")
     steer_front = u[..., 1]
-    _x0 = delta_front + steer_front
-    _x1 = np.cos(_x0)
-    Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
-    _product = _matvec(Jsharp, u[..., 0:1])
-    vx = _product[..., 0]
-    vy = _product[..., 1]
-    omega = _product[..., 2]
-    _x2 = np.cos(theta)
-    _x3 = np.sin(theta)
-    return _assemble((_x2*vx - _x3*vy, _x2*vy + _x3*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    _steering_limits("fk_global", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front + steer_front
+        _x1 = np.cos(_x0)
+        Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
+        _product = _matvec(Jsharp, u[..., 0:1])
+        vx = _product[..., 0]
+        vy = _product[..., 1]
+        omega = _product[..., 2]
+        _x2 = np.cos(theta)
+        _x3 = np.sin(theta)
+        pose_dot = _assemble((_x2*vx - _x3*vy, _x2*vy + _x3*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    return _finite("fk_global", pose_dot, 1, pose, u)
 
 
 def jacobian_ik(params=None, steering=None):
@@ -210,10 +368,15 @@ def jacobian_ik(params=None, steering=None):
 
     Args:
         steering: (..., 1) steering angles of the steered wheels: [steer_front rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 1, 3) IK Jacobian
+
+    Warns:
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
     Operations: 4 (after CSE).
     """
@@ -224,6 +387,7 @@ def jacobian_ik(params=None, steering=None):
         raise TypeError("jacobian_ik() needs steering= for this robot")
     steering = _array(steering, 1, "steering")
     steer_front = steering[..., 0]
+    _steering_limits("jacobian_ik", "input", steering, _LIMITED_STEERING)
     _x0 = delta_front + steer_front
     _x1 = np.sin(_x0)
     return _assemble((np.cos(_x0), _x1, W*_x1,), (1, 3), steering[..., 0])
@@ -234,10 +398,17 @@ def jacobian_fk(params=None, steering=None):
 
     Args:
         steering: (..., 1) steering angles of the steered wheels: [steer_front rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 1) FK matrix
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
     Operations: 5 (after CSE).
     """
@@ -248,9 +419,12 @@ def jacobian_fk(params=None, steering=None):
         raise TypeError("jacobian_fk() needs steering= for this robot")
     steering = _array(steering, 1, "steering")
     steer_front = steering[..., 0]
-    _x0 = delta_front + steer_front
-    _x1 = np.cos(_x0)
-    return _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1), steering[..., 0])
+    _steering_limits("jacobian_fk", "input", steering, _LIMITED_STEERING)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front + steer_front
+        _x1 = np.cos(_x0)
+        Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1), steering[..., 0])
+    return _finite("jacobian_fk", Jsharp, 2, steering)
 
 
 def dfdq(pose, u, params=None):
@@ -259,10 +433,17 @@ def dfdq(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 2) inputs: driven-wheel speeds, then steering angles: [v_front m/s, steer_front rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 3) df/dq
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
     Operations: 17 (after CSE).
     """
@@ -273,16 +454,18 @@ def dfdq(pose, u, params=None):
     theta = pose[..., 2]
     u = _array(u, 2, "u")
     steer_front = u[..., 1]
-    _x0 = delta_front + steer_front
-    _x1 = np.cos(_x0)
-    Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
-    _product = _matvec(Jsharp, u[..., 0:1])
-    vx = _product[..., 0]
-    vy = _product[..., 1]
-    omega = _product[..., 2]
-    _x2 = np.sin(theta)
-    _x3 = np.cos(theta)
-    return _assemble((0, 0, -_x2*vx - _x3*vy, 0, 0, -_x2*vy + _x3*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    _steering_limits("dfdq", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front + steer_front
+        _x1 = np.cos(_x0)
+        Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
+        _product = _matvec(Jsharp, u[..., 0:1])
+        vx = _product[..., 0]
+        vy = _product[..., 1]
+        _x2 = np.sin(theta)
+        _x3 = np.cos(theta)
+        A = _assemble((0, 0, -_x2*vx - _x3*vy, 0, 0, -_x2*vy + _x3*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdq", A, 2, pose, u)
 
 
 def dfdu(pose, u, params=None):
@@ -291,10 +474,17 @@ def dfdu(pose, u, params=None):
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 2) inputs: driven-wheel speeds, then steering angles: [v_front m/s, steer_front rad]
-        params: dict of parameter values (missing keys take the defaults).
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults).
 
     Returns:
         (..., 3, 2) df/du
+
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
     Operations: 23 (after CSE).
     """
@@ -306,13 +496,16 @@ def dfdu(pose, u, params=None):
     u = _array(u, 2, "u")
     v_front = u[..., 0]
     steer_front = u[..., 1]
-    _x0 = delta_front + steer_front
-    _x1 = np.cos(_x0)
-    _x2 = np.sin(_x0)
-    _x3 = np.cos(theta)
-    _x4 = _x2*v_front
-    _x5 = np.sin(theta)
-    _x6 = np.tan(_x0)
-    _x7 = 1/W
-    _x8 = _x1*_x7
-    return _assemble((_x1*_x3, -_x3*_x4, _x1*_x5, -_x4*_x5, _x6*_x8, -_x4*_x6*_x7 + _x8*v_front*(_x6**2 + 1),), (3, 2), pose[..., 0], u[..., 0])
+    _steering_limits("dfdu", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front + steer_front
+        _x1 = np.cos(_x0)
+        _x2 = np.sin(_x0)
+        _x3 = np.cos(theta)
+        _x4 = _x2*v_front
+        _x5 = np.sin(theta)
+        _x6 = np.tan(_x0)
+        _x7 = 1/W
+        _x8 = _x1*_x7
+        B = _assemble((_x1*_x3, -_x3*_x4, _x1*_x5, -_x4*_x5, _x6*_x8, -_x4*_x6*_x7 + _x8*v_front*(_x6**2 + 1),), (3, 2), pose[..., 0], u[..., 0])
+    return _finite("dfdu", B, 2, pose, u)

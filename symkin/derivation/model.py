@@ -210,12 +210,34 @@ def _require_conditioned(robot: Robot, matrix: sp.Matrix, generic: dict, what: s
             "determine the motion")
 
 
+def _determined_by_driven_wheels(robot: Robot, J: sp.Matrix, fixed_rows: sp.Matrix,
+                                 generic: dict) -> None:
+    """Refuse a robot whose driven wheels cannot tell apart the motions its fixed wheels
+    admit (e.g. a driven wheel at the only centre of rotation): least squares over all
+    constraints would then return a motion the wheel speeds do not determine."""
+    if fixed_rows.rows:
+        rows = np.array(fixed_rows.xreplace(generic).evalf(), dtype=float)
+        _, singular, vt = np.linalg.svd(rows)
+        basis = vt[int(np.sum(singular > 1e-9 * max(1.0, singular[0]))):].T
+    else:
+        basis = np.eye(3)
+    if basis.shape[1] == 0:
+        return
+    j = np.array(J.xreplace(generic).evalf(), dtype=float)
+    if np.linalg.matrix_rank(j @ basis, tol=1e-9) < basis.shape[1]:
+        raise SymkinError(
+            f"{robot.source}: wheels: the driven wheels do not determine the motion "
+            f"(the fixed wheels admit {basis.shape[1]} independent motion(s), the driven "
+            "wheels' speeds tell fewer apart)")
+
+
 def _forward(
     robot: Robot, J: sp.Matrix, sigma: sp.Matrix | None, stacked: sp.Matrix, namer: TermNamer,
-    generic: dict,
+    generic: dict, fixed_rows: sp.Matrix,
 ) -> tuple[Staged, ForwardSolution]:
     n = J.rows
     if sigma is None:
+        _determined_by_driven_wheels(robot, J, fixed_rows, generic)
         if robot.forward is ForwardRule.MEAN:
             raise SymkinError(
                 f"{robot.source}: robot.forward: 'mean' needs one admissible motion that the "
@@ -315,7 +337,8 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
 
     sigma, free = _admissible_basis(C1, nominal_steer0, generic, robot.source)
     actual_sliding = sp.Matrix.vstack(sp.zeros(0, 3), *[sliding_row(w) for w in standard])
-    jsharp, forward = _forward(robot, J, sigma, actual_sliding, namer, generic)
+    jsharp, forward = _forward(robot, J, sigma, actual_sliding, namer, generic,
+                               sp.Matrix.vstack(sp.zeros(0, 3), *fixed_rows))
 
     ik = _inverse_kinematics(robot, J, twist, speeds, wheel_speed, namer)
     fk = jsharp.then(jsharp.value * sp.Matrix(speeds))

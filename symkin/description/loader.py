@@ -21,16 +21,22 @@ import sympy as sp
 from symkin.description.domain import domain_problems, numeric, parameter_problem
 from symkin.description.expressions import ExpressionError, parse_expression
 from symkin.description.names import check_generated_clash, check_identifier
-from symkin.description.schema import ForwardRule, Parameter, Robot, Wheel, WheelType
+from symkin.description.schema import (
+    TYPESETTABLE,
+    ForwardRule,
+    Parameter,
+    Robot,
+    Wheel,
+    WheelType,
+)
 from symkin.errors import SymkinError
 
 __all__ = ["load_robot", "list_presets", "parse_robot", "preset_path"]
 
-# one line of text every target can carry: printable ASCII without the characters that end a
-# string or a comment (backslash, quotes), Latin-1 letters and a few typographic marks that
-# pdflatex typesets; no control, bidi or other characters (they would reach C comments, Python
-# docstrings and the LaTeX document)
-_PLAIN = re.compile(r"[ !#-\[\]-_a-~\u00a0-\u00ff\u2013\u2014\u2018\u2019\u201c\u201d\u2026]*")
+# one line of text every target can carry: what pdflatex typesets (printable ASCII, Latin-1,
+# a few typographic marks) without the characters that end a string or a comment in generated
+# code (backslash, double quote, backtick); no control, bidi or other characters
+_PLAIN = TYPESETTABLE - set('\\"`')
 _UNIT = re.compile(r"[A-Za-z0-9 /*^.-]{1,20}")
 # units a value may not be in (values are SI): what to write instead
 _NON_SI = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "in": ("m", 0.0254),
@@ -133,7 +139,7 @@ class _Context:
             raise self.fail(f"{where}.{key}", f"expected a string, got {type(value).__name__}")
         if len(value) > 300:
             raise self.fail(f"{where}.{key}", "longer than 300 characters")
-        bad = next((c for c in value if not _PLAIN.fullmatch(c)), None)
+        bad = next((c for c in value if c not in _PLAIN), None)
         if bad is not None:
             raise self.fail(f"{where}.{key}", f"character {bad!r} (U+{ord(bad):04X}) is not "
                             "allowed: must be one line of plain text (letters, digits, Latin-1 "

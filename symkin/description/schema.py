@@ -14,7 +14,16 @@ from enum import StrEnum
 
 import sympy as sp
 
-__all__ = ["WheelType", "ForwardRule", "Parameter", "Wheel", "Robot"]
+__all__ = ["WheelType", "ForwardRule", "Parameter", "Wheel", "Robot", "TYPESETTABLE"]
+
+# the characters a text field (title, summary, descriptions) may contain: those pdflatex
+# typesets with [T1]{fontenc} and [utf8]{inputenc} (printable ASCII, Latin-1, a few
+# typographic marks); the loader also refuses what would end a string or comment in generated
+# code, and the LaTeX target prints each as written
+TYPESETTABLE: frozenset[str] = frozenset(
+    [chr(c) for c in range(0x20, 0x7F)] + [chr(c) for c in range(0xA0, 0x100)]
+    + list("\u2013\u2014\u2018\u2019\u201c\u201d\u2026")
+)
 
 
 class WheelType(StrEnum):

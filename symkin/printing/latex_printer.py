@@ -6,10 +6,9 @@ forms are simplified with the bounded passes of ``symkin.derivation.simplify`` (
 general ``simplify``).
 
 Text fields (title, summary, reference, descriptions, units) are typeset with
-``escape_text``: every character of ``TYPESETTABLE`` (printable ASCII, Latin-1 and a few
-typographic characters) prints as itself under ``[T1]{fontenc}`` and ``[utf8]{inputenc}``;
-the description loader refuses anything else. This module imports the derivation only where
-it is used, so that the loader can import ``TYPESETTABLE`` without an import cycle.
+``escape_text``: every character of ``TYPESETTABLE`` (symkin.description.schema: printable
+ASCII, Latin-1 and a few typographic characters) prints as itself under ``[T1]{fontenc}`` and
+``[utf8]{inputenc}``; the description loader refuses anything else.
 """
 
 from __future__ import annotations
@@ -20,19 +19,15 @@ from typing import TYPE_CHECKING
 import sympy as sp
 from sympy.printing.latex import LatexPrinter
 
-if TYPE_CHECKING:  # imported where used: the description loader imports TYPESETTABLE
+from symkin.description.schema import TYPESETTABLE
+
+if TYPE_CHECKING:
     from symkin.derivation.model import KinematicModel
     from symkin.derivation.staged import Staged
 
 __all__ = ["LatexNames", "Display", "display", "latex_matrix", "escape_text", "TYPESETTABLE"]
 
-# What pdflatex typesets with [T1]{fontenc} + [utf8]{inputenc} and nothing beyond
-# texlive-latex-base: printable ASCII, Latin-1 (U+00A0-U+00FF: accented letters, the degree
-# sign, micro sign, multiplication sign, ...) and these typographic characters.
-TYPESETTABLE: frozenset[str] = frozenset(
-    [chr(c) for c in range(0x20, 0x7F)] + [chr(c) for c in range(0xA0, 0x100)]
-    + list("\u2013\u2014\u2018\u2019\u201c\u201d\u2026")
-)
+# ASCII characters that are LaTeX syntax, as text
 _ASCII_ESCAPES = {
     "\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&", "%": r"\%",
     "#": r"\#", "_": r"\_", "^": r"\textasciicircum{}", "~": r"\textasciitilde{}",
