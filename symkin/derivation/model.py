@@ -181,7 +181,11 @@ def _admissible_basis(
         )
         if not ok:
             continue
-        solved = tidy_matrix(-block.inv() * sub.extract(list(range(rank)), list(free)))
+        # the adjugate over the determinant, written out (block is 1x1 or 2x2): Matrix.inv
+        # would run Gaussian elimination with factoring, unbounded on steering trigonometry
+        det = sp.expand(block.det(method="berkowitz"))
+        solved = tidy_matrix(-block.adjugate(method="berkowitz")
+                             * sub.extract(list(range(rank)), list(free)) / det)
         sigma = sp.zeros(3, k)
         for col, j in enumerate(free):
             sigma[j, col] = 1
