@@ -17,12 +17,27 @@ import sympy as sp
 from symkin.derivation.staged import Staged
 from symkin.printing.spec import Argument, Block, FunctionSpec, MatVec
 
-__all__ = ["Assignment", "LoweredStep", "LoweredFunction", "lower", "cse_staged", "count_ops"]
+__all__ = ["Assignment", "LoweredStep", "LoweredFunction", "lower", "cse_staged", "count_ops",
+           "divides"]
 
 
 def count_ops(expr: sp.Expr) -> int:
     """Operations in one expression (SymPy's count: +, -, *, /, powers and calls each 1)."""
     return int(sp.count_ops(expr))
+
+
+def divides(expr: sp.Expr) -> bool:
+    """Whether ``expr`` divides, takes a tangent, a root or a non-integer power of something
+    not constant: the operations that can turn finite inputs into an infinity or NaN (what
+    the targets test for finiteness)."""
+    for node in sp.preorder_traversal(expr):
+        if node.is_number:  # a constant such as sqrt(3)/2 is finite
+            continue
+        if isinstance(node, sp.tan):
+            return True
+        if node.is_Pow and not (node.exp.is_Integer and node.exp > 0):
+            return True
+    return False
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ from symkin.derivation.model import KinematicModel
 from symkin.printing.cse import LoweredFunction, argument_slice, lower
 from symkin.printing.functions import function_specs
 
-__all__ = ["PrintedStep", "lowered_functions", "print_steps"]
+__all__ = ["PrintedStep", "lowered_functions", "print_steps", "read_names"]
 
 
 @dataclass(frozen=True)
@@ -66,3 +66,14 @@ def print_steps(
             vector=vector,
         ))
     return steps
+
+
+def read_names(fn: LoweredFunction) -> set[str]:
+    """Names the expressions of ``fn`` read (a product's component nothing reads is not
+    bound to a local)."""
+    names: set[str] = set()
+    for step in fn.steps:
+        for expr in [a.expr for a in step.assignments] + list(step.entries):
+            names |= {s.name for s in expr.free_symbols}
+        names |= {s.name for s in step.vector}
+    return names

@@ -17,7 +17,7 @@ import sympy as sp
 
 from symkin.derivation.model import KinematicModel
 from symkin.printing.c_printer import CCodePrinter
-from symkin.printing.cse import LoweredFunction, count_ops
+from symkin.printing.cse import LoweredFunction, count_ops, divides
 from symkin.printing.steps import lowered_functions
 from symkin.targets.render import provenance, render_template
 
@@ -124,7 +124,7 @@ def _body(fn: LoweredFunction, printer: CCodePrinter, read: set[sp.Symbol]) -> _
             reads.append(f"(void){arg.name};")
     # the values that divide are tested as well as the results: a division by zero that a
     # later operation hides (atan of an infinity) is still a singular configuration
-    checks = [sym.name for sym, expr in kept if _divides(expr)]
+    checks = [sym.name for sym, expr in kept if divides(expr)]
     outputs: list[tuple[int, str]] = []
     for k, e in enumerate(results):
         if e.is_number:  # a constant entry (0, 1, ...) is finite
@@ -141,17 +141,6 @@ def _body(fn: LoweredFunction, printer: CCodePrinter, read: set[sp.Symbol]) -> _
     lines = [f"const {real} {sym.name} = {printer.doprint(expr)};" for sym, expr in kept]
     ops = sum(count_ops(e) for _, e in kept)
     return _Body(reads, lines, outputs, ops, checks)
-
-
-def _divides(expr: sp.Expr) -> bool:
-    """Whether ``expr`` itself divides, takes a tangent, a root or a non-integer power: the
-    operations that can turn finite inputs into an infinity or NaN."""
-    for node in sp.preorder_traversal(expr):
-        if isinstance(node, sp.tan):
-            return True
-        if node.is_Pow and not (node.exp.is_Integer and node.exp > 0):
-            return True
-    return False
 
 
 def _condition(checks: list[str], indent: int = 10) -> str:

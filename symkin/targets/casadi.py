@@ -5,8 +5,7 @@ from __future__ import annotations
 
 from symkin.derivation.model import KinematicModel
 from symkin.printing.casadi_printer import casadi_code
-from symkin.printing.steps import lowered_functions, print_steps
-from symkin.targets.numpy import read_names
+from symkin.printing.steps import lowered_functions, print_steps, read_names
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["render"]

@@ -13,15 +13,13 @@ from __future__ import annotations
 
 import textwrap
 
-import sympy as sp
-
 from symkin.derivation.model import KinematicModel
-from symkin.printing.cse import LoweredFunction
+from symkin.printing.cse import LoweredFunction, divides
 from symkin.printing.numpy_printer import numpy_code
-from symkin.printing.steps import PrintedStep, lowered_functions, print_steps
+from symkin.printing.steps import PrintedStep, lowered_functions, print_steps, read_names
 from symkin.targets.render import provenance, render_template
 
-__all__ = ["render", "read_names"]
+__all__ = ["render"]
 
 
 def _steps(fn: LoweredFunction) -> list[PrintedStep]:
@@ -32,35 +30,10 @@ def _steps(fn: LoweredFunction) -> list[PrintedStep]:
     )
 
 
-def _divides(expr: sp.Expr) -> bool:
-    """Whether ``expr`` divides, takes a tangent, a root or a non-integer power of something
-    not constant: the operations that can turn finite inputs into an infinity or NaN (the
-    results the C target tests)."""
-    for node in sp.preorder_traversal(expr):
-        if node.is_number:  # a constant such as sqrt(3)/2 is finite
-            continue
-        if isinstance(node, sp.tan):
-            return True
-        if node.is_Pow and not (node.exp.is_Integer and node.exp > 0):
-            return True
-    return False
-
-
 def _can_be_singular(fn: LoweredFunction) -> bool:
     """Whether a result of ``fn`` can be non-finite although its inputs are finite."""
-    return any(_divides(e) for step in fn.steps
+    return any(divides(e) for step in fn.steps
                for e in [a.expr for a in step.assignments] + list(step.entries))
-
-
-def read_names(fn: LoweredFunction) -> set[str]:
-    """Names the expressions of ``fn`` read (a product's component nothing reads is not
-    bound to a local)."""
-    names: set[str] = set()
-    for step in fn.steps:
-        for expr in [a.expr for a in step.assignments] + list(step.entries):
-            names |= {s.name for s in expr.free_symbols}
-        names |= {s.name for s in step.vector}
-    return names
 
 
 def _function(model: KinematicModel, fn: LoweredFunction) -> dict:
