@@ -157,9 +157,7 @@ static inline OMNI3_NONNULL int omni3_ik_local(const omni3_params_t *p, const OM
     const OMNI3_REAL _out1 = _j_1_2*omega + _x4*vx + _x5*vy;
     const OMNI3_REAL _out2 = _j_2_2*omega + _x10*vy + _x9*vx;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_x4) && isfinite(_x5) && isfinite(_x9) && isfinite(_x10)
-          && isfinite(_j_1_2) && isfinite(_j_2_2) && isfinite(_out0) && isfinite(_out1)
-          && isfinite(_out2))) {
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return OMNI3_ERR_SINGULAR;
     }
     u[0] = _out0;
@@ -217,9 +215,7 @@ static inline OMNI3_NONNULL int omni3_ik_global(const omni3_params_t *p, const O
     const OMNI3_REAL _out1 = _j_1_2*thetadot + _x6*vx + _x7*vy;
     const OMNI3_REAL _out2 = _j_2_2*thetadot + _x11*vx + _x12*vy;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_x6) && isfinite(_x7) && isfinite(_x11) && isfinite(_x12)
-          && isfinite(_j_1_2) && isfinite(_j_2_2) && isfinite(_out0) && isfinite(_out1)
-          && isfinite(_out2))) {
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return OMNI3_ERR_SINGULAR;
     }
     u[0] = _out0;
@@ -292,8 +288,7 @@ static inline OMNI3_NONNULL int omni3_fk_local(const omni3_params_t *p, const OM
     const OMNI3_REAL _out1 = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3;
     const OMNI3_REAL _out2 = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21)
-          && isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
+    if (!(isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return OMNI3_ERR_SINGULAR;
     }
     twist[0] = _out0;
@@ -372,8 +367,7 @@ static inline OMNI3_NONNULL int omni3_fk_global(const omni3_params_t *p, const O
     const OMNI3_REAL _out0 = -_x10*vy + _x9*vx;
     const OMNI3_REAL _out1 = _x10*vx + _x9*vy;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21)
-          && isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
+    if (!(isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return OMNI3_ERR_SINGULAR;
     }
     pose_dot[0] = _out0;
@@ -418,8 +412,8 @@ static inline OMNI3_NONNULL int omni3_jacobian_ik(const omni3_params_t *p, OMNI3
     const OMNI3_REAL _out5 = -OMNI3_LIT(1.7320508075688772)*_x4*_x6 - _x5*_x6;
     const OMNI3_REAL _out8 = OMNI3_LIT(0.8660254037844386)*L*_x9 - _x10*_x6;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_x4) && isfinite(_x5) && isfinite(_x9) && isfinite(_x10)
-          && isfinite(_out0) && isfinite(_x0) && isfinite(_out2) && isfinite(_out5)
+    if (!(isfinite(_out0) && isfinite(_x0) && isfinite(_out2) && isfinite(_x4)
+          && isfinite(_x5) && isfinite(_out5) && isfinite(_x9) && isfinite(_x10)
           && isfinite(_out8))) {
         return OMNI3_ERR_SINGULAR;
     }
@@ -492,8 +486,7 @@ static inline OMNI3_NONNULL int omni3_jacobian_fk(const omni3_params_t *p, OMNI3
     const OMNI3_REAL _out7 = _c12*_x8;
     const OMNI3_REAL _out8 = _c22*_x8;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21)
-          && isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+    if (!(isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
           && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
           && isfinite(_out7) && isfinite(_out8))) {
         return OMNI3_ERR_SINGULAR;
@@ -574,8 +567,7 @@ static inline OMNI3_NONNULL int omni3_dfdq(const omni3_params_t *p, const OMNI3_
     const OMNI3_REAL _out2 = -_x10*vy - _x9*vx;
     const OMNI3_REAL _out5 = _x10*vx - _x9*vy;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21)
-          && isfinite(_x8) && isfinite(_out2) && isfinite(_out5))) {
+    if (!(isfinite(_x8) && isfinite(_out2) && isfinite(_out5))) {
         return OMNI3_ERR_SINGULAR;
     }
     A[0] = OMNI3_LIT(0.0);
@@ -653,8 +645,7 @@ static inline OMNI3_NONNULL int omni3_dfdu(const omni3_params_t *p, const OMNI3_
     const OMNI3_REAL _out7 = _c12*_x8;
     const OMNI3_REAL _out8 = _c22*_x8;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_j10) && isfinite(_j11) && isfinite(_j20) && isfinite(_j21)
-          && isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+    if (!(isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
           && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
           && isfinite(_out7) && isfinite(_out8))) {
         return OMNI3_ERR_SINGULAR;

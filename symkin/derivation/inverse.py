@@ -9,11 +9,15 @@ from __future__ import annotations
 
 import sympy as sp
 
+from symkin.derivation.simplify import node_count
 from symkin.derivation.staged import Staged, Term, TermNamer
 
 __all__ = ["entry_terms", "gram", "inverse"]
 
-_PYTHAGORAS_ROWS = 12  # Gram entries of at most this many rows are expanded to find sin^2+cos^2
+# Gram entries are expanded to find sin^2 + cos^2 = 1 for at most this many rows, each entry of
+# at most this many tree nodes (expanding products of large entries is unbounded)
+_PYTHAGORAS_ROWS = 12
+_PYTHAGORAS_NODES = 60
 
 
 def _is_simple(expr: sp.Expr) -> bool:
@@ -56,7 +60,9 @@ def gram(a_staged: Staged, namer: TermNamer, stem: str = "g", latex: str = "G") 
             # trigonometry (swerve modules: sin^2 + cos^2 = 1, a constant Gram matrix); the
             # expansion is tried for a few rows only (for many it costs seconds)
             expr = sum((a_sym[r, i] * a_sym[r, j] for r in rows), sp.Integer(0))
-            if a.shape[0] <= _PYTHAGORAS_ROWS:
+            small = all(node_count(a[r, c], _PYTHAGORAS_NODES) <= _PYTHAGORAS_NODES
+                        for r in rows for c in (i, j))
+            if a.shape[0] <= _PYTHAGORAS_ROWS and small:
                 expanded = _pythagoras(sp.expand(sum((a[r, i] * a[r, j] for r in rows),
                                                      sp.Integer(0))))
                 if not expanded.has(sp.sin, sp.cos):
