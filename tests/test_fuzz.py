@@ -16,18 +16,21 @@ Two properties, so that CI runs a few thousand examples within its time budget:
   the strict flags (C99 double, float with -Wdouble-promotion, C++17), and every function of
   every target checked against the 30-digit model.
 
+An example that takes longer than a minute fails (a hang is a finding, not a slow test).
+
 ``SYMKIN_FUZZ_EXAMPLES`` scales both (default: 2000 and 300).
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
 import subprocess
 import tempfile
 from pathlib import Path
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
@@ -37,8 +40,10 @@ from symkin.files import write_files
 from symkin.targets import render_targets
 from symkin.verify.check import run_check
 from symkin.verify.runners import STRICT_C_FLAGS, find_c_compiler, load_module
+from tests.conftest import require_tool
 
 SCALE = float(os.environ.get("SYMKIN_FUZZ_EXAMPLES", "1"))
+EXAMPLE_SECONDS = 60  # an example that takes longer is a failure (a hang), not a slow test
 DOCUMENTS = max(20, int(2000 * SCALE))
 ROBOTS = max(10, int(300 * SCALE))
 
@@ -47,6 +52,22 @@ BAD_NAMES = ["M_E", "np", "class", "len", "FUZZ_OK", "fuzz_ik_local", "_x", "del
              "sym", "M_PI_2", "HUGE"]
 WHEEL_NAMES = ["w1", "w2", "w3", "w4", "w5", "w6", "left", "right", "front", "fl", "fr"]
 BAD_WHEEL_NAMES = ["for", "M_PI", "r", "", "a b"]
+
+
+@contextlib.contextmanager
+def _time_limit(seconds: float):
+    """Fail an example that runs longer than ``seconds`` (SIGALRM): a hang must be found by
+    the fuzzer, not stall CI."""
+    def expired(signum, frame):
+        raise TimeoutError(f"an example took longer than {seconds} s")
+
+    previous = signal.signal(signal.SIGALRM, expired)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 def _number() -> st.SearchStrategy:
@@ -164,8 +185,9 @@ def documents(draw) -> dict:
 @given(documents())
 def test_any_document_is_refused_or_derives(doc):
     try:
-        robot = parse_robot(doc, "fuzz.toml")
-        model = derive(robot)
+        with _time_limit(EXAMPLE_SECONDS):
+            robot = parse_robot(doc, "fuzz.toml")
+            model = derive(robot)
     except SymkinError as exc:
         message = str(exc)
         assert "\n" not in message and message.startswith("fuzz.toml")
@@ -266,10 +288,9 @@ def _compile(header: Path, lang: str, real: str) -> None:
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(robots())
 def test_any_robot_is_refused_or_passes_check(doc):
-    if find_c_compiler() is None or subprocess.run(["which", "g++"],
-                                                   capture_output=True).returncode:
-        pytest.skip("needs gcc and g++")
-    with tempfile.TemporaryDirectory() as tmp:
+    require_tool("gcc")
+    require_tool("g++")
+    with tempfile.TemporaryDirectory() as tmp, _time_limit(2 * EXAMPLE_SECONDS):
         folder = Path(tmp)
         path = folder / "fuzz.toml"
         path.write_text(to_toml(doc), encoding="utf-8")
@@ -284,11 +305,12 @@ def test_any_robot_is_refused_or_passes_check(doc):
         write_files(folder, files)
         for module in ("fuzz_numpy.py", "fuzz_casadi.py"):
             load_module(folder / module)
-        header = folder / "fuzz.h"
-        for lang, real in (("c", "double"), ("c", "float"), ("c++", "double")):
-            _compile(header, lang, real)
+        # C99 double is compiled strictly by the check itself (as a shared library)
+        for lang, real in (("c", "float"), ("c++", "double")):
+            _compile(folder / "fuzz.h", lang, real)
         notices: list[str] = []
         rows = run_check(model, samples=3, seed=1, targets=["numpy", "casadi", "c"],
                          notices=notices)
         failed = [f"{r.check} ({r.target}): {r.error:.2e}" for r in rows if not r.passed]
         assert not failed, f"{failed} {notices}"
+        assert {r.target for r in rows} == {"numpy", "casadi", "c"}
