@@ -237,3 +237,20 @@ def test_check_fails_a_nan_and_does_not_pass_it(capsys, monkeypatch):
     code, out, _ = run(capsys, "check", "diffdrive", "--samples", "2", "--targets", "numpy",
                        "-q")
     assert code == 1 and "fk_global (numpy)" in out.splitlines()[-1]
+
+
+def test_version(capsys):
+    import symkin
+
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"symkin {symkin.__version__}"
+
+
+def test_signed_option_values_reach_the_validation(capsys):
+    """'--misalign-spread -1deg' is a value, not an option: symkin's own message, not
+    argparse's 'expected one argument'."""
+    code, _, err = run(capsys, "simulate", "diffdrive", "--trajectory", "circle",
+                       "--misalign-spread", "-1deg")
+    assert code == 2 and "--misalign-spread must be a positive angle" in err
