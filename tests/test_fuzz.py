@@ -24,6 +24,7 @@ An example that takes longer than a minute fails (a hang is a finding, not a slo
 from __future__ import annotations
 
 import contextlib
+import functools
 import os
 import signal
 import subprocess
@@ -80,6 +81,13 @@ def _number() -> st.SearchStrategy:
 
 
 def _expression(names: list[str]) -> st.SearchStrategy:
+    return _expressions(tuple(names))
+
+
+@functools.cache
+def _expressions(names: tuple[str, ...]) -> st.SearchStrategy:
+    """Expression text over ``names``: constants (some out of range, complex or undefined),
+    numbers, names, operators and functions, nested a few levels."""
     atoms = st.one_of(
         st.sampled_from(["pi", "pi/2", "-pi/2", "pi/4", "2*pi/3", "0", "1", "0.5deg", "30deg",
                          "100deg", "1e300", "1e-300^2", "sqrt(-1)", "atan2(0, 0)"]),
@@ -210,8 +218,33 @@ def _angle(draw) -> str:
     ))
 
 
+def _position(draw, x: str, y: str) -> dict:
+    """A wheel position, Cartesian or (the same point) polar."""
+    if draw(st.booleans()):
+        return {"x": x, "y": y}
+    return {"alpha": f"atan2({y}, {x})" if (x, y) != ("0", "0") else "0",
+            "l": f"sqrt(({x})^2 + ({y})^2)"}
+
+
+def _wheel(draw, name: str, kind: str, x: str, y: str, beta: str, driven: bool) -> dict:
+    wheel = {"name": name, "type": kind, **_position(draw, x, y), "beta": beta,
+             "radius": draw(st.sampled_from(["r", "r*1.1", "0.05", "r - 0.01"])),
+             "driven": driven}
+    if draw(st.booleans()):
+        wheel["delta"] = draw(st.sampled_from(["0.5deg", "-2deg", "pi/360", "0", "5deg"]))
+    return wheel
+
+
+def _forward_beta(x: str, y: str) -> str:
+    """beta of a wheel at (x, y) that rolls forward: pi/2 - alpha."""
+    return "pi/2" if (x, y) == ("0", "0") else f"pi/2 - atan2({y}, {x})"
+
+
 @st.composite
 def robots(draw) -> dict:
+    """Plausible robots of the kinds users build (axle + castors or omniwheels, omni and
+    mecanum platforms with any roller angles, cars with one or two steered wheels, swerve),
+    with random geometry, radii, misalignments and steering limits, and a few random mixes."""
     parameters = {
         "r": {"value": draw(st.sampled_from([0.05, 0.1, 0.0895, 0.2])), "unit": "m"},
         "L": {"value": draw(st.floats(0.05, 1.0)), "unit": "m"},
@@ -220,36 +253,68 @@ def robots(draw) -> dict:
     extra = draw(st.sampled_from(["", "M_E2", "E", "PI", "track", "x0"]))
     if extra:
         parameters[extra] = {"value": draw(st.floats(0.1, 2.0)), "unit": "1"}
-    n = draw(st.integers(2, 6))
-    wheels = []
-    kinds = draw(st.lists(st.sampled_from(["fixed", "steered", "castor", "swedish"]),
-                          min_size=n, max_size=n))
-    for i, kind in enumerate(kinds):
-        wheel: dict = {"name": f"w{i + 1}", "type": kind,
-                       "radius": draw(st.sampled_from(["r", "r*1.1", "0.05", "r - 0.01"])),
-                       "beta": _angle(draw),
-                       "driven": kind != "castor" and draw(st.booleans())}
-        if draw(st.booleans()):
-            wheel["alpha"] = _angle(draw)
-            wheel["l"] = draw(st.sampled_from(["L", "W", "L/2", "sqrt(L^2 + W^2)", "0", "0.3"]))
-        else:
-            wheel["x"] = draw(st.sampled_from(["L", "-L", "0", "W/2", "0.1"]))
-            wheel["y"] = draw(st.sampled_from(["W", "-W", "0", "L/2", "-0.2"]))
-        if kind == "swedish":
-            wheel["gamma"] = draw(st.sampled_from(["0", "pi/4", "-pi/4", "30deg", "80deg",
-                                                   "-89.95deg"]))
-        if kind == "castor":
-            wheel["offset"] = draw(st.sampled_from(["0.02", "-0.03", "L/10"]))
-        if kind == "steered" and draw(st.booleans()):
-            wheel["steer_limit"] = draw(st.sampled_from(["40deg", "80deg", "10deg"]))
-        if draw(st.booleans()):
-            wheel["delta"] = draw(st.sampled_from(["0.5deg", "-2deg", "pi/360", "0"]))
-        wheels.append(wheel)
-    if not any(w["driven"] for w in wheels):
-        wheels[0]["driven"] = wheels[0]["type"] != "castor"
+    kind = draw(st.sampled_from(["axle", "omni", "car", "swerve", "mix"]))
+    wheels: list[dict] = []
+    forward = None
+    if kind == "axle":  # two driven wheels on one axle, at x = a, and passive support
+        a = draw(st.sampled_from(["0", "0.1", "-L/2"]))
+        wheels += [_wheel(draw, "left", "fixed", a, "W", _forward_beta(a, "W"), True),
+                   _wheel(draw, "right", "fixed", a, "-W", _forward_beta(a, "-W"), True)]
+        for i in range(draw(st.integers(0, 2))):
+            x = draw(st.sampled_from(["L", "-L"]))
+            support = draw(st.sampled_from(["castor", "swedish"]))
+            wheel = _wheel(draw, f"s{i}", support, x, f"{(-1) ** i}*W/3", "0", False)
+            if support == "castor":
+                wheel["offset"] = draw(st.sampled_from(["0.02", "-0.03", "L/10"]))
+            else:
+                wheel["gamma"] = "0"
+            wheels.append(wheel)
+    elif kind == "omni":  # Swedish wheels around the centre, any roller angle
+        n = draw(st.integers(3, 6))
+        for i in range(n):
+            angle = draw(st.integers(0, 359).map(lambda v: f"{v}deg"))
+            wheel = _wheel(draw, f"w{i + 1}", "swedish", f"L*cos({angle})", f"W*sin({angle})",
+                           draw(st.sampled_from(["pi", "pi/2 - atan2(W, L)", "0", "pi/2"])),
+                           True)
+            wheel["gamma"] = draw(st.sampled_from(["0", "pi/4", "-pi/4", "30deg", "-60deg",
+                                                   "80deg"]))
+            wheels.append(wheel)
+    elif kind == "car":  # a fixed rear axle and one or two steered front wheels
+        wheels += [_wheel(draw, "rl", "fixed", "0", "W", "0", True),
+                   _wheel(draw, "rr", "fixed", "0", "-W", "pi", True)]
+        fronts = [("L", "0")] if draw(st.booleans()) else [("L", "W"), ("L", "-W")]
+        for i, (x, y) in enumerate(fronts):
+            wheel = _wheel(draw, f"f{i}", "steered", x, y, _forward_beta(x, y),
+                           draw(st.booleans()))
+            if draw(st.booleans()):
+                wheel["steer_limit"] = draw(st.sampled_from(["40deg", "80deg", "10deg"]))
+            wheels.append(wheel)
+        if len(fronts) == 1 and draw(st.booleans()):
+            forward = "mean"
+    elif kind == "swerve":  # independently steered driven modules
+        corners = [("L", "W"), ("L", "-W"), ("-L", "W"), ("-L", "-W")]
+        for i, (x, y) in enumerate(corners[:draw(st.integers(2, 4))]):
+            wheel = _wheel(draw, f"m{i}", "steered", x, y, _forward_beta(x, y), True)
+            if draw(st.booleans()):
+                wheel["steer_limit"] = draw(st.sampled_from(["100deg", "180deg"]))
+            wheels.append(wheel)
+    else:  # anything: mostly refused, sometimes a robot nobody planned
+        for i in range(draw(st.integers(2, 5))):
+            wheel_kind = draw(st.sampled_from(["fixed", "steered", "castor", "swedish"]))
+            x = draw(st.sampled_from(["L", "-L", "0", "W/2", "0.1"]))
+            y = draw(st.sampled_from(["W", "-W", "0", "L/2", "-0.2"]))
+            wheel = _wheel(draw, f"w{i + 1}", wheel_kind, x, y, _angle(draw),
+                           wheel_kind != "castor" and draw(st.booleans()))
+            if wheel_kind == "swedish":
+                wheel["gamma"] = draw(st.sampled_from(["0", "pi/4", "-89.95deg", "80deg"]))
+            if wheel_kind == "castor":
+                wheel["offset"] = "0.02"
+            wheels.append(wheel)
+        if not any(w["driven"] for w in wheels):
+            wheels[0]["driven"] = wheels[0]["type"] != "castor"
     robot = {"name": "fuzz", "title": draw(st.sampled_from(["Fuzzed robot", "Bürger’s bot"]))}
-    if draw(st.integers(0, 4)) == 4:
-        robot["forward"] = "mean"
+    if forward:
+        robot["forward"] = forward
     return {"robot": robot, "parameters": parameters, "wheels": wheels}
 
 
@@ -300,7 +365,8 @@ def test_any_robot_is_refused_or_passes_check(doc):
             assert "\n" not in str(exc) and str(exc).startswith(str(path))
             event("refused: " + str(exc).split(": ")[1].split("[")[0].split(".")[0])
             return
-        event("checked")
+        event(f"checked: {len(model.robot.wheels)} wheels, type "
+              f"{model.structure.campion_type}")
         files = render_targets(model, ["numpy", "casadi", "c", "latex"])
         write_files(folder, files)
         for module in ("fuzz_numpy.py", "fuzz_casadi.py"):
