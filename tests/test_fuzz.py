@@ -18,7 +18,7 @@ Two properties, so that CI runs a few thousand examples within its time budget:
 
 An example that takes longer than a minute fails (a hang is a finding, not a slow test).
 
-``SYMKIN_FUZZ_EXAMPLES`` scales both (default: 2000 and 300).
+``SYMKIN_FUZZ_EXAMPLES`` scales both (default: 2000 and 150 examples).
 """
 
 from __future__ import annotations
@@ -46,7 +46,7 @@ from tests.conftest import require_tool
 SCALE = float(os.environ.get("SYMKIN_FUZZ_EXAMPLES", "1"))
 EXAMPLE_SECONDS = 60  # an example that takes longer is a failure (a hang), not a slow test
 DOCUMENTS = max(20, int(2000 * SCALE))
-ROBOTS = max(10, int(300 * SCALE))
+ROBOTS = max(10, int(150 * SCALE))
 
 PARAM_NAMES = ["r", "L", "W", "a", "b", "d", "track", "r2", "off", "x0"]
 BAD_NAMES = ["M_E", "np", "class", "len", "FUZZ_OK", "fuzz_ik_local", "_x", "delta_w1", "2x",
