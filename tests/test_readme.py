@@ -32,7 +32,6 @@ from tests.conftest import ROOT, require_tool
 README = ROOT / "README.md"
 FENCE = re.compile(r"^```(\w+)\n(.*?)^```", re.S | re.M)
 TIMING = re.compile(r"\d+\.\d+ s\b")
-VALUE_COMMENT = re.compile(r"^\s*#\s*((?:array\(|\(|\[|-?[0-9]).*?)(?:\s{2,}.*)?$")
 
 
 def blocks(lang: str) -> list[tuple[int, str]]:
