@@ -32,7 +32,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from hypothesis import HealthCheck, event, given, settings
+from hypothesis import HealthCheck, Phase, event, given, settings
 from hypothesis import strategies as st
 
 from symkin import SymkinError, derive, load_robot
@@ -45,6 +45,9 @@ from tests.conftest import require_tool
 
 SCALE = float(os.environ.get("SYMKIN_FUZZ_EXAMPLES", "1"))
 EXAMPLE_SECONDS = 60  # an example that takes longer is a failure (a hang), not a slow test
+# CI reports a failing example as found (shrinking can take longer than CI's budget)
+PHASES = tuple(p for p in Phase if p not in (Phase.shrink, Phase.explain)) \
+    if os.environ.get("CI") == "true" else tuple(Phase)
 DOCUMENTS = max(20, int(2000 * SCALE))
 ROBOTS = max(10, int(150 * SCALE))
 
@@ -188,7 +191,7 @@ def documents(draw) -> dict:
     return doc
 
 
-@settings(max_examples=DOCUMENTS, deadline=None, derandomize=True,
+@settings(max_examples=DOCUMENTS, deadline=None, derandomize=True, phases=PHASES,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(documents())
 def test_any_document_is_refused_or_derives(doc):
@@ -349,7 +352,7 @@ def _compile(header: Path, lang: str, real: str) -> None:
     assert result.returncode == 0, result.stderr[:3000]
 
 
-@settings(max_examples=ROBOTS, deadline=None, derandomize=True,
+@settings(max_examples=ROBOTS, deadline=None, derandomize=True, phases=PHASES,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(robots())
 def test_any_robot_is_refused_or_passes_check(doc):

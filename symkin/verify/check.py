@@ -265,22 +265,30 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
     notices = [] if notices is None else notices
     targets = list(targets or CHECK_TARGETS)
     draws = draw_samples(model, samples, seed)
+    specs = function_specs(model)
+    by_name = {spec.name: spec for spec in specs}
+    # the rounding a double evaluation may honestly have grows with the conditioning of the
+    # matrix J# inverts (wheels almost on one line, a wheel near the centre of rotation)
+    kappas = [max(1.0, float(np.linalg.norm(reference_output(model, by_name["jacobian_ik"], s), 2)
+                             * np.linalg.norm(reference_output(model, by_name["jacobian_fk"], s),
+                                              2))) for s in draws]
     rows = []
     with tempfile.TemporaryDirectory(prefix="symkin-check-") as tmp:
         runners = _runners(model, targets, generated, Path(tmp), notices)
         _check_defaults(model, runners, generated)
-        for spec in function_specs(model):
+        for spec in specs:
             refs = [reference_output(model, spec, s) for s in draws]
             for runner in runners:
-                worst = 0.0
-                for s, ref in zip(draws, refs):
+                worst = (0.0, TOLERANCE)
+                for s, ref, kappa in zip(draws, refs, kappas):
                     status, value = runner.call(spec, call_args(spec, s), s.params)
                     if status == CRunner.ERR_STEER_LIMIT and _beyond_steering_limit(
                             model, spec, ref, call_args(spec, s)):
                         continue  # the C target refuses it, as it must
                     err = relative_error(value, ref) if status == 0 else float("inf")
-                    worst = max(worst, err)
-                rows.append(CheckRow(spec.name, runner.name, worst, TOLERANCE))
+                    if err / (TOLERANCE * kappa) > worst[0] / worst[1]:
+                        worst = (err, TOLERANCE * kappa)
+                rows.append(CheckRow(spec.name, runner.name, *worst))
         numpy_runner = next((r for r in runners if r.name == "numpy"), None)
         if numpy_runner is not None:
             with warnings.catch_warnings():
@@ -311,9 +319,8 @@ def format_table(model: KinematicModel, rows: list[CheckRow]) -> str:
             tolerance = r.tolerance
             line += f"  {r.error:>10.2e} {'ok' if r.passed else 'FAIL':>5}"
         lines.append(line + f"  {tolerance:9.0e}")
-    if any(r.target == "numpy" and "=" in r.check and "finite" not in r.check for r in rows):
-        lines.append("  (identities: tolerance 1e-12 x kappa, kappa = |J|_2 |J#|_2 at the "
-                     "worst sample)")
+    lines.append("  (tolerance 1e-12 x kappa, kappa = |J|_2 |J#|_2 at the worst sample; finite "
+                 "differences 1e-6)")
     failed = [r for r in rows if not r.passed]
     lines.append(f"  all {len(rows)} checks pass" if not failed else
                  "  {} of {} checks FAIL: {}".format(
