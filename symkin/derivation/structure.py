@@ -44,22 +44,19 @@ class StructuralClass:
     def maneuverability(self) -> int:
         return self.mobility + self.steerability
 
-    def describe(self) -> str:
+    def describe(self, latex: bool = False) -> str:
+        """The class in words: ``type (2,0): delta_m = 2, delta_s = 0, non-holonomic``; with
+        ``latex``, the type and the degrees in math mode."""
         kind = "holonomic (omnidirectional)" if self.holonomic else "non-holonomic"
         campion = "" if self.is_campion else ", not one of Campion's five types"
-        return (
-            f"type ({self.mobility},{self.steerability}): delta_m = {self.mobility}, "
-            f"delta_s = {self.steerability}, {kind}{campion}"
-        )
+        m, s = self.mobility, self.steerability
+        if latex:
+            return f"type $({m},{s})$: $\\delta_m = {m}$, $\\delta_s = {s}$, {kind}{campion}"
+        return f"type ({m},{s}): delta_m = {m}, delta_s = {s}, {kind}{campion}"
 
     def describe_latex(self) -> str:
-        """``describe()`` as LaTeX text: the type and the degrees in math mode."""
-        kind = "holonomic (omnidirectional)" if self.holonomic else "non-holonomic"
-        campion = "" if self.is_campion else ", not one of Campion's five types"
-        return (
-            f"type $({self.mobility},{self.steerability})$: $\\delta_m = {self.mobility}$, "
-            f"$\\delta_s = {self.steerability}$, {kind}{campion}"
-        )
+        """``describe()`` as LaTeX text."""
+        return self.describe(latex=True)
 
 
 def generic_values(symbols: list[sp.Symbol], nominal: dict, seed: int = 7) -> dict:
