@@ -99,9 +99,27 @@ def _cmd_show(args: argparse.Namespace) -> int:
         print(_pretty("J", model.nominal("J")))
         if model.sigma is not None:
             print(_pretty("Sigma", model.nominal("sigma")))
-        print(_pretty("J#", model.nominal("jsharp")))
-        print(_pretty("q_dot = f(q, u)", model.nominal("fk_global")))
+        print(_nominal(model, "J#", "jsharp"))
+        print(_nominal(model, "q_dot = f(q, u)", "fk_global"))
     return 0
+
+
+PRETTY_NODES = 200  # a matrix with larger entries is shown through its named terms
+
+
+def _nominal(model: KinematicModel, label: str, name: str) -> str:
+    """A nominal quantity drawn as a matrix, or through its named terms when its entries are
+    too large to read (or to draw in reasonable time) expanded."""
+    from symkin.derivation.simplify import node_count, tidy_staged
+
+    matrix = model.nominal(name)
+    if all(node_count(e, PRETTY_NODES) <= PRETTY_NODES for e in matrix):
+        return _pretty(label, matrix)
+    zero = {d: sp.Integer(0) for d in model.robot.misalignments}
+    staged = tidy_staged(getattr(model, name), zero)
+    lines = [f"{label} through named terms:"]
+    lines += [f"  {t.symbol} = {sp.sstr(_short(t.expr))}" for t in staged.terms]
+    return "\n".join(lines) + "\n" + _pretty(label, staged.value)
 
 
 def _derive(args: argparse.Namespace, report: bool = False) -> KinematicModel:

@@ -2,6 +2,7 @@
 
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -33,6 +34,16 @@ def test_show_prints_the_model(capsys):
     assert "type (2,0)" in out and "J# =" in out and "v_left [m/s]" in out
     code, out, _ = run(capsys, "show", "mecanum", "--misaligned")
     assert code == 0 and "_g00 = _j00**2 + _j10**2" in out and "sin(delta_front_left)" in out
+
+
+def test_show_draws_a_large_nominal_form_through_its_named_terms(capsys):
+    """Five uneven omniwheels: J# expanded has entries of thousands of nodes (drawing them
+    took 12 s and gave a page of art); shown through the terms of the Gram inverse."""
+    robot = Path(__file__).parent / "corpus" / "good" / "omni5_polar.toml"
+    code, out, _ = run(capsys, "show", str(robot))
+    assert code == 0 and "J# through named terms:" in out
+    assert "_det = _c00*_g00 + _c01*_g01 + _c02*_g02" in out
+    assert max(len(line) for line in out.splitlines()) < 2000
 
 
 def test_derive_writes_every_target_into_robot_folder(capsys, tmp_path):

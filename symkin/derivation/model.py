@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy as sp
 
+from symkin.derivation.evaluate import numeric_matrix
 from symkin.derivation.inverse import entry_terms, gram, inverse
 from symkin.derivation.simplify import fewer_ops, tidy_matrix
 from symkin.derivation.staged import Staged, Term, TermNamer
@@ -176,7 +177,7 @@ def _admissible_basis(
         pivots = [j for j in range(3) if j not in free]
         block = sub.extract(list(range(rank)), pivots)
         ok = all(
-            abs(np.linalg.det(np.array(block.xreplace(v).evalf(), dtype=float))) > 1e-9
+            abs(np.linalg.det(numeric_matrix(block, v))) > 1e-9
             for v in (nominal, generic)
         )
         if not ok:
@@ -205,7 +206,7 @@ def _require_conditioned(robot: Robot, matrix: sp.Matrix, generic: dict, what: s
     """Refuse a robot whose forward kinematics inverts a nearly singular matrix: its results
     would be dominated by rounding (e.g. rollers almost parallel to the axle, wheels almost
     on one line)."""
-    m = np.array(matrix.xreplace(generic).evalf(), dtype=float)
+    m = numeric_matrix(matrix, generic)
     cond = float(np.linalg.cond(m)) if np.all(np.isfinite(m)) else float("inf")
     if not cond <= COND_LIMIT:
         raise SymkinError(
@@ -220,14 +221,14 @@ def _determined_by_driven_wheels(robot: Robot, J: sp.Matrix, fixed_rows: sp.Matr
     admit (e.g. a driven wheel at the only centre of rotation): least squares over all
     constraints would then return a motion the wheel speeds do not determine."""
     if fixed_rows.rows:
-        rows = np.array(fixed_rows.xreplace(generic).evalf(), dtype=float)
+        rows = numeric_matrix(fixed_rows, generic)
         _, singular, vt = np.linalg.svd(rows)
         basis = vt[int(np.sum(singular > 1e-9 * max(1.0, singular[0]))):].T
     else:
         basis = np.eye(3)
     if basis.shape[1] == 0:
         return
-    j = np.array(J.xreplace(generic).evalf(), dtype=float)
+    j = numeric_matrix(J, generic)
     if np.linalg.matrix_rank(j @ basis, tol=1e-9) < basis.shape[1]:
         raise SymkinError(
             f"{robot.source}: wheels: the driven wheels do not determine the motion "

@@ -12,7 +12,10 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
+import mpmath
 import sympy as sp
+
+from symkin.derivation.evaluate import evaluate_exprs
 
 __all__ = ["Term", "Staged", "TermNamer"]
 
@@ -84,14 +87,14 @@ class Staged:
         return Staged(tuple(terms), sp.ImmutableMatrix(self.value.xreplace(folded)))
 
     def evaluate(self, values: Mapping[sp.Symbol, object], digits: int = 30) -> sp.Matrix:
-        """Numerical value at ``values`` (symbol -> number) with ``digits`` significant digits."""
-        env: dict[sp.Basic, sp.Basic] = {
-            k: sp.Float(v, digits) if not isinstance(v, sp.Basic) else v
-            for k, v in values.items()
-        }
-        for t in self.terms:
-            env[t.symbol] = t.expr.xreplace(env).evalf(digits)
-        return self.value.xreplace(env).evalf(digits)
+        """Numerical value at ``values`` (symbol -> number) with ``digits`` significant digits
+        (fixed-precision DAG evaluation: derivation.evaluate). An entry that is not real there
+        is NaN."""
+        steps = [(t.symbol, t.expr) for t in self.terms] + [(None, e) for e in self.value]
+        out = evaluate_exprs(steps, values, digits)[len(self.terms):]
+        entries = [sp.Float(v, digits) if isinstance(v, mpmath.mpf)
+                   else sp.Float(v.real, digits) if v.imag == 0 else sp.nan for v in out]
+        return sp.Matrix(*self.value.shape, entries)
 
     def then(self, value: sp.MatrixBase, extra: Iterable[Term] = ()) -> Staged:
         """A new value over these terms (plus ``extra`` terms defined after them)."""

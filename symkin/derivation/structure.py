@@ -13,6 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
+from symkin.derivation.evaluate import numeric_matrix
+
 __all__ = ["StructuralClass", "classify", "numeric_rank", "generic_values"]
 
 CAMPION_TYPES = {(3, 0), (2, 0), (2, 1), (1, 1), (1, 2)}
@@ -71,7 +73,7 @@ def generic_values(symbols: list[sp.Symbol], nominal: dict, seed: int = 7) -> di
 def numeric_rank(rows: sp.Matrix, values: dict) -> int:
     if rows.shape[0] == 0:
         return 0
-    m = np.array(rows.xreplace(values).evalf(), dtype=float)
+    m = numeric_matrix(rows, values)
     if not np.all(np.isfinite(m)):  # the description's domain checks make this unreachable
         raise ValueError("constraint rows are not finite at the nominal parameter values")
     return int(np.linalg.matrix_rank(m, tol=1e-9))

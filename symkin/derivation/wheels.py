@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import sympy as sp
 
+from symkin.description.expressions import compact_constant
 from symkin.description.schema import Wheel, WheelType
 
 __all__ = ["plane_angle", "sin_cos", "rolling_row", "sliding_row", "contact_components",
@@ -38,7 +39,7 @@ def plane_angle(wheel: Wheel) -> sp.Expr:
 
 def sin_cos(angle0: sp.Expr, shift: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
     """(sin, cos) of angle0 + shift, with the trigonometry of angle0 evaluated exactly."""
-    s0, c0 = sp.sin(angle0), sp.cos(angle0)
+    s0, c0 = compact_constant(sp.sin(angle0)), compact_constant(sp.cos(angle0))
     if shift == 0:
         return s0, c0
     return s0 * sp.cos(shift) + c0 * sp.sin(shift), c0 * sp.cos(shift) - s0 * sp.sin(shift)

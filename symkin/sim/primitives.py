@@ -37,6 +37,7 @@ from types import ModuleType
 
 import numpy as np
 
+from symkin.derivation.evaluate import numeric_matrix
 from symkin.derivation.model import KinematicModel
 from symkin.derivation.wheels import sliding_row
 from symkin.description.schema import WheelType
@@ -111,9 +112,9 @@ def primitives_for(model: KinematicModel, module: ModuleType) -> list[Primitive]
 def _fixed_rows(model: KinematicModel) -> np.ndarray:
     """C1f (n_fixed, 3): the fixed wheels' no-slip rows at the nominal parameters."""
     values = model.robot.nominal()
-    rows = [[float(e) for e in sliding_row(w, misaligned=False).xreplace(values).evalf()]
+    rows = [numeric_matrix(sliding_row(w, misaligned=False), values)
             for w in model.robot.wheels if w.type is WheelType.FIXED]
-    return np.array(rows, dtype=float).reshape(-1, 3)
+    return np.vstack(rows) if rows else np.zeros((0, 3))
 
 
 def _translations(c1f: np.ndarray) -> np.ndarray:

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from symkin.derivation.evaluate import numeric_matrix
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
 from symkin.files import write_files
@@ -177,8 +178,7 @@ def _fixed_admissible_twist(model: KinematicModel, sample) -> np.ndarray | None:
     values = {p.symbol: sample.params[p.name] for p in model.robot.parameters}
     if not fixed:
         return sample.arrays["twist"]
-    rows = np.array([[float(e) for e in sliding_row(w).xreplace(values).evalf(20)]
-                     for w in fixed])
+    rows = np.vstack([numeric_matrix(sliding_row(w), values) for w in fixed])
     _, singular, vt = np.linalg.svd(rows)
     rank = int(np.sum(singular > 1e-12 * max(1.0, singular[0])))
     basis = vt[rank:]
@@ -217,7 +217,7 @@ def _identities(model: KinematicModel, mod, samples: list) -> list[CheckRow]:
         kappa = _condition(mod, p, a["steering"] if steered else None)
         if model.sigma is not None and not steered:
             values = {q.symbol: p[q.name] for q in model.robot.parameters}
-            sigma = np.array(model.sigma.xreplace(values).evalf(20).tolist(), dtype=float)
+            sigma = numeric_matrix(model.sigma, values)
             record("J# J Sigma = Sigma", relative_error(Js @ J @ sigma, sigma),
                    TOLERANCE * kappa)
             if n_drv == sigma.shape[1]:

@@ -65,3 +65,14 @@ def test_rejects_booleans_and_tables():
         parse_expression(True, NAMES)
     with pytest.raises(ExpressionError):
         parse_expression({"a": 1}, NAMES)
+
+
+def test_large_exact_constants_become_30_digit_floats_and_small_ones_stay_exact():
+    """cos(219 deg) is nested radicals of ~80 operations in SymPy; it is kept as a float (its
+    value to 30 digits), while sqrt(3)/2 and the other short exact forms stay exact."""
+    value = parse_expression("L*cos(219deg)", NAMES)
+    (number,) = value.atoms(sp.Float)
+    assert abs(number - sp.cos(sp.Rational(219, 180) * sp.pi).evalf(40)) < 1e-29
+    assert parse_expression("sin(60deg)", NAMES) == sp.sqrt(3) / 2
+    assert parse_expression("cos(15deg)", NAMES) == sp.cos(sp.pi / 12)
+    assert not parse_expression("sqrt(2)/2 + L", NAMES).atoms(sp.Float)
