@@ -16,9 +16,10 @@ Two properties, so that CI runs a few thousand examples within its time budget:
   the strict flags (C99 double, float with -Wdouble-promotion, C++17), and every function of
   every target checked against the 30-digit model.
 
-An example that takes longer than a minute fails (a hang is a finding, not a slow test).
+An example that takes longer than a minute (two for an end-to-end robot) fails: a hang is a
+finding, not a slow test.
 
-``SYMKIN_FUZZ_EXAMPLES`` scales both (default: 2000 and 150 examples).
+``SYMKIN_FUZZ_EXAMPLES`` scales both (default: 2000 and 500 examples).
 """
 
 from __future__ import annotations
@@ -49,7 +50,7 @@ EXAMPLE_SECONDS = 60  # an example that takes longer is a failure (a hang), not 
 PHASES = tuple(p for p in Phase if p not in (Phase.shrink, Phase.explain)) \
     if os.environ.get("CI") == "true" else tuple(Phase)
 DOCUMENTS = max(20, int(2000 * SCALE))
-ROBOTS = max(10, int(150 * SCALE))
+ROBOTS = max(10, int(500 * SCALE))
 
 PARAM_NAMES = ["r", "L", "W", "a", "b", "d", "track", "r2", "off", "x0"]
 BAD_NAMES = ["M_E", "np", "class", "len", "FUZZ_OK", "fuzz_ik_local", "_x", "delta_w1", "2x",
