@@ -16,7 +16,7 @@ SYSTEM_PACKAGES := make gcc g++ texlive-latex-base cppcheck qemu-user \
 $(STAMP): $(SOURCES)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet ".[test]"
+	$(PY) -m pip install --quiet ".[test,physics]"
 	touch $(STAMP)
 
 ## demo: derive every preset to every target, then check every target against the model

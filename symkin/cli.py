@@ -311,20 +311,34 @@ def _simulate(args: argparse.Namespace) -> int:
         if given:
             raise SymkinError(f"{given[0]} is not available with --misalign-spread (the "
                               "Monte Carlo run reports the distribution of the final error)")
+    mujoco = args.engine == "mujoco"
+    if mujoco and args.misalign_spread is not None:
+        raise SymkinError("--misalign-spread runs the kinematic model only (--engine kinematic)")
+    if mujoco:
+        from symkin.physics import engine
+
+        engine.mujoco_module()  # before any work: says how to install it
     model = derive(load_robot(args.robot))
     module = numpy_target(model, None)
     params = _assignments(model, args.set, "--set")
     if args.misalign_spread is not None:
         return _monte_carlo(args, model, module)
     steps = (args.T or 10.0) / args.dt
-    progress = _Progress(args.quiet or steps < 100_000)  # only long runs show progress
+    # long kinematic runs and every physics run show progress
+    progress = _Progress(args.quiet or (steps < 100_000 and not mujoco))
+    how = "mujoco" if mujoco else args.integrator
+    label = "physics (MuJoCo)" if mujoco else f"kinematic ({args.integrator})"
     if args.primitive is not None:
         prim = study.primitive(model, module, args.primitive)
-        with progress.step(f"  integrating {prim.name}"):
-            run = study.run_primitive(module, prim, args.dt, args.T or 10.0, args.integrator,
-                                      params)
+        with progress.step(f"  {'simulating' if mujoco else 'integrating'} {prim.name}"):
+            if mujoco:
+                run = engine.run_primitive(model, module, prim, args.dt, args.T or 10.0,
+                                           params)
+            else:
+                run = study.run_primitive(module, prim, args.dt, args.T or 10.0,
+                                          args.integrator, params)
         title = f"{model.robot.name}: primitive ({prim.label}) {prim.description}"
-        curves = [(f"kinematic ({args.integrator})", run.poses)]
+        curves = [(label, run.poses)]
     else:
         kwargs = {"tangent_heading": not args.hold_heading}
         if args.T:
@@ -335,18 +349,23 @@ def _simulate(args: argparse.Namespace) -> int:
                               f"type {model.structure.campion_type}")
         command_params = {} if args.neglect_misalignment else params
         study.check_steering(model, module, trajectory, command_params)  # before any output
-        with progress.step(f"  integrating the {trajectory.name}"):
-            run = study.run_trajectory(model, module, trajectory, args.dt, args.integrator,
-                                       params, command_params)
+        with progress.step(f"  {'simulating' if mujoco else 'integrating'} the "
+                           f"{trajectory.name}"):
+            if mujoco:
+                run = engine.run_trajectory(model, module, trajectory, args.dt, params,
+                                            command_params)
+            else:
+                run = study.run_trajectory(model, module, trajectory, args.dt,
+                                           args.integrator, params, command_params)
         if not np.all(np.isfinite(run.poses)):
             raise SymkinError("the simulation produced non-finite poses (singular parameters "
                               "or commands?)")
         m = run.metrics()
-        print(f"{model.robot.name}, {trajectory.name}, {args.integrator}, dt = {args.dt} s: "
+        print(f"{model.robot.name}, {trajectory.name}, {how}, dt = {args.dt} s: "
               f"position RMSE {float(m['rmse']):.3e} m, final {float(m['final']):.3e} m, "
               f"max {float(m['max']):.3e} m")
         title = f"{model.robot.name}: {trajectory.name}, open loop"
-        curves = [("ideal", run.reference), (f"kinematic ({args.integrator})", run.poses)]
+        curves = [("ideal", run.reference), (label, run.poses)]
     if not np.all(np.isfinite(run.poses)):
         raise SymkinError("the simulation produced non-finite poses (singular parameters?)")
     end = run.poses[-1]
@@ -411,7 +430,7 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("derive", help="derive a robot and write code for the chosen targets")
     p.add_argument("robot", help=robot_help)
     p.add_argument("--emit", default="all", metavar="TARGETS",
-                   help="comma-separated targets (numpy,c,casadi,latex) or 'all' (default)")
+                   help="comma-separated targets (numpy,c,casadi,latex,mjcf) or 'all' (default)")
     p.add_argument("--out", default="generated", metavar="DIR",
                    help="output folder; files go to DIR/<robot>/ (default: generated)")
     p.add_argument("--wheel-speed", choices=WHEEL_SPEEDS, default="tangential",
@@ -434,6 +453,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="duration, s (default: 10 for primitives, the trajectory's own)")
     p.add_argument("--integrator", choices=("euler", "rk4", "exact"), default="euler",
                    help="explicit Euler (the paper's ode1, default), RK4, or the exact arc")
+    p.add_argument("--engine", choices=("kinematic", "mujoco"), default="kinematic",
+                   help="integrate the kinematic model (default) or run the robot's MJCF "
+                   "model in MuJoCo with the same commands (needs symkin[physics])")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="a parameter of the simulated robot, e.g. delta_left=2deg (repeatable)")
     p.add_argument("--neglect-misalignment", action="store_true",
@@ -465,9 +487,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("robot", help=robot_help)
     p.add_argument("--samples", type=int, default=20, help="random samples (default 20)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.add_argument("--targets", default="numpy,casadi,c", metavar="TARGETS",
-                   help="comma-separated targets to check (default numpy,casadi,c; C is "
-                   "compiled with the system compiler, skipped with a notice if there is none)")
+    p.add_argument("--targets", default="numpy,casadi,c,mjcf", metavar="TARGETS",
+                   help="comma-separated targets to check (default numpy,casadi,c,mjcf; C is "
+                   "compiled with the system compiler, skipped with a notice if there is none; "
+                   "MJCF needs MuJoCo)")
     p.add_argument("--generated", metavar="DIR",
                    help="check the files in DIR/<robot>/ instead of freshly rendered ones")
     p.add_argument("--wheel-speed", choices=WHEEL_SPEEDS, default="tangential",

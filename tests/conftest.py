@@ -53,3 +53,16 @@ def require_tool(name: str) -> str:
             pytest.fail(f"{name} is required in CI (installed by .ci/run)")
         pytest.skip(f"{name} not installed")
     return path
+
+
+def require_module(name: str):
+    """An optional Python module (e.g. mujoco, from symkin[physics]); skip without it on a
+    user's machine, fail when CI=true (make test installs it)."""
+    import importlib
+
+    try:
+        return importlib.import_module(name)
+    except ImportError:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"the Python module {name} is required in CI (make test installs it)")
+        pytest.skip(f"{name} not installed")

@@ -103,7 +103,7 @@ def test_good_description_derives_to_every_target_and_passes_check(path, capsys,
     assert main(["derive", str(path), "--out", str(out), "-q"]) == 0
     name = path.stem
     assert {p.name for p in (out / name).iterdir()} == {
-        f"{name}.h", f"{name}_numpy.py", f"{name}_casadi.py", f"{name}.tex"}
+        f"{name}.h", f"{name}_numpy.py", f"{name}_casadi.py", f"{name}.tex", f"{name}.xml"}
     capsys.readouterr()
     assert main(["check", str(path), "--generated", str(out), "-q"]) == 0
     report = capsys.readouterr().out

@@ -171,7 +171,7 @@ def test_paper_interrupted_midway_leaves_no_partial_set(tmp_path):
 
 
 DERIVE = ["derive", "mecanum", "--emit", "all", "--out", "out", "-q"]
-DERIVED = {"mecanum.h", "mecanum_numpy.py", "mecanum_casadi.py", "mecanum.tex"}
+DERIVED = {"mecanum.h", "mecanum_numpy.py", "mecanum_casadi.py", "mecanum.tex", "mecanum.xml"}
 
 
 def _derived_set(folder: Path, reference: dict[str, bytes]) -> bool:

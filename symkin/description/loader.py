@@ -51,7 +51,8 @@ _WHEEL_KEYS = {
 }
 _WHEEL_PHYSICS_KEYS = {"mass", "width", "rollers", "roller_radius", "inertia"}
 _ROBOT_PHYSICS_KEYS = {"mass", "inertia_z", "com_height", "friction", "footprint_length",
-                       "footprint_width"}
+                       "footprint_width", "timestep", "servo_gain", "steer_gain", "armature",
+                       "torque_limit"}
 
 
 def _presets_dir() -> Path:

@@ -40,11 +40,18 @@ def _casadi(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]
     return casadi.render(model)
 
 
+def _mjcf(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
+    from symkin.targets import mjcf
+
+    return mjcf.render(model)
+
+
 TARGETS: dict[str, Callable[[KinematicModel, EmitOptions], list[tuple[str, str]]]] = {
     "numpy": _numpy,
     "latex": _latex,
     "c": _c,
     "casadi": _casadi,
+    "mjcf": _mjcf,
 }
 
 

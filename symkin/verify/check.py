@@ -25,7 +25,8 @@ __all__ = ["CheckRow", "run_check", "format_table", "TOLERANCE", "CHECK_TARGETS"
 
 TOLERANCE = 1e-12
 FD_TOLERANCE = 1e-6
-CHECK_TARGETS = ("numpy", "casadi", "c")
+MJCF_TOLERANCE = 1e-8  # the MJCF file writes 9 significant digits
+CHECK_TARGETS = ("numpy", "casadi", "c", "mjcf")
 
 
 @dataclass(frozen=True)
@@ -118,6 +119,8 @@ def _runners(model: KinematicModel, targets: list[str], generated: Path | None,
              folder: Path, notices: list[str]) -> list:
     runners = []
     for target in targets:
+        if target == "mjcf":
+            continue  # no functions: its wheel geometry is checked by _mjcf_rows
         if target == "numpy":
             runners.append(NumpyRunner(numpy_target(model, generated)))
         elif target == "casadi":
@@ -289,6 +292,8 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
                     if err / (TOLERANCE * kappa) > worst[0] / worst[1]:
                         worst = (err, TOLERANCE * kappa)
                 rows.append(CheckRow(spec.name, runner.name, *worst))
+        if "mjcf" in targets:
+            rows += _mjcf_rows(model, generated, Path(tmp), notices)
         numpy_runner = next((r for r in runners if r.name == "numpy"), None)
         if numpy_runner is not None:
             with warnings.catch_warnings():
@@ -297,6 +302,21 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
                 warnings.simplefilter("ignore", numpy_runner.module.SteeringLimitWarning)
                 rows += _identities(model, numpy_runner.module, draws)
     return rows
+
+
+def _mjcf_rows(model: KinematicModel, generated: Path | None, folder: Path,
+               notices: list[str]) -> list[CheckRow]:
+    """The MJCF model's wheel rows against J and C1 (verify.mjcf), if MuJoCo is installed."""
+    path = _generated_or_rendered(model, generated, "mjcf", f"{model.robot.name}.xml", folder)
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        notices.append("mjcf: skipped, MuJoCo is not installed (pip install 'symkin[physics]')")
+        return []
+    from symkin.verify.mjcf import mjcf_geometry_error
+
+    error = mjcf_geometry_error(model, path)
+    return [CheckRow("MJCF wheels = rolling, sliding rows", "mjcf", error, MJCF_TOLERANCE)]
 
 
 def format_table(model: KinematicModel, rows: list[CheckRow]) -> str:
@@ -320,7 +340,8 @@ def format_table(model: KinematicModel, rows: list[CheckRow]) -> str:
             line += f"  {r.error:>10.2e} {'ok' if r.passed else 'FAIL':>5}"
         lines.append(line + f"  {tolerance:9.0e}")
     lines.append("  (tolerance 1e-12 x kappa, kappa = |J|_2 |J#|_2 at the worst sample; finite "
-                 "differences 1e-6)")
+                 "differences 1e-6" + ("; MJCF 1e-8, 9 digits" if "mjcf" in targets else "")
+                 + ")")
     failed = [r for r in rows if not r.passed]
     lines.append(f"  all {len(rows)} checks pass" if not failed else
                  "  {} of {} checks FAIL: {}".format(

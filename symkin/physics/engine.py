@@ -1,0 +1,204 @@
+"""Open-loop execution in MuJoCo: the study's wheel commands applied to the joints of the
+generated MJCF model, the pose read from the simulator.
+
+A run compiles the robot at the simulated parameters (misalignments mounted physically), lets
+it settle for ``SETTLE`` s with the wheels held and the steering at its first command, sets
+it in motion with the reference's initial twist (the kinematic model has no acceleration
+phase: a start from rest would measure the motors' torque limit, not the kinematics), then
+feeds the commands u(t_k) at the study's ticks t_k = k dt (held over each tick, as the
+kinematic integrators do): wheel speeds through the velocity servos (joint speed = wheel speed
+/ the radius the commanding model assumes, as a motor controller converts them), steering
+angles through the position servos. The pose after each tick is the free joint's position and
+yaw, expressed relative to the settled start pose and composed with the run's initial pose, so
+the kinematic and physics runs start at the same q0. MuJoCo is deterministic: the same run
+gives the same poses, bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from types import ModuleType
+
+import numpy as np
+import sympy as sp
+
+from symkin.derivation.model import KinematicModel
+from symkin.description.schema import WheelType
+from symkin.errors import SymkinError
+from symkin.physics.mjcf import drive_actuator, mjcf_xml, physical_model, steer_actuator
+from symkin.sim.integrators import step_count
+from symkin.sim.primitives import Primitive
+from symkin.sim.study import Run, check_steering, open_loop_commands, primitive_inputs
+from symkin.sim.trajectories import Trajectory
+
+__all__ = ["SETTLE", "mujoco_module", "mujoco_version", "Simulator", "run_trajectory",
+           "run_primitive"]
+
+SETTLE = 0.3  # s the robot rests on its wheels before the first command
+
+
+def mujoco_module() -> ModuleType:
+    """The ``mujoco`` bindings, or a SymkinError saying how to install them."""
+    try:
+        import mujoco
+    except ImportError:
+        raise SymkinError("the physics engine needs MuJoCo: pip install 'symkin[physics]' "
+                          "(the mujoco-core bindings)") from None
+    return mujoco
+
+
+def mujoco_version() -> str:
+    return mujoco_module().mj_versionString()
+
+
+def _values(model: KinematicModel, params: Mapping[str, float] | None) -> dict[sp.Symbol, float]:
+    params = params or {}
+    return {p.symbol: float(params.get(p.name, p.value)) for p in model.robot.parameters}
+
+
+def _yaw(quaternion: np.ndarray) -> float:
+    w, x, y, z = quaternion
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+class Simulator:
+    """``model``'s robot in MuJoCo at parameters ``params`` (name -> value; default the
+    nominal ones, misalignments included), commanded by a model with ``command_params``
+    (default ``params``; only the radii matter here: they turn wheel speeds into joint
+    speeds)."""
+
+    def __init__(self, model: KinematicModel, params: Mapping[str, float] | None = None,
+                 command_params: Mapping[str, float] | None = None) -> None:
+        mujoco = mujoco_module()
+        self.model = model
+        values = _values(model, params)
+        self.xml = mjcf_xml(model, values, label="simulated parameters")
+        self.mj = mujoco.MjModel.from_xml_string(self.xml)
+        self.data = mujoco.MjData(self.mj)
+        self._step = mujoco.mj_step
+        robot = model.robot
+        commanding = _values(model, params if command_params is None else command_params)
+        angular = model.wheel_speed == "angular"
+        self._scale = np.array([1.0 if angular else 1.0 / float(w.radius.xreplace(commanding))
+                                for w in robot.driven])
+        ids = [mujoco.mj_name2id(self.mj, mujoco.mjtObj.mjOBJ_ACTUATOR, drive_actuator(w.name))
+               for w in robot.driven]
+        ids += [mujoco.mj_name2id(self.mj, mujoco.mjtObj.mjOBJ_ACTUATOR, steer_actuator(w.name))
+                for w in robot.steered]
+        self._actuators = np.array(ids, dtype=int)
+        self._speeds = len(robot.driven)
+        self._layout = physical_model(model, values)[0]
+        joint = {w.name: mujoco.mj_name2id(self.mj, mujoco.mjtObj.mjOBJ_JOINT, f"spin_{w.name}")
+                 for w in self._layout.wheels if w.type is not WheelType.CASTOR}
+        self._spin_dof = {name: int(self.mj.jnt_dofadr[j]) for name, j in joint.items()}
+
+    @property
+    def timestep(self) -> float:
+        return float(self.mj.opt.timestep)
+
+    def _apply(self, u: np.ndarray) -> None:
+        u = np.asarray(u, dtype=float)
+        ctrl = np.concatenate([u[:self._speeds] * self._scale, u[self._speeds:]])
+        self.data.ctrl[self._actuators] = ctrl
+
+    def _launch(self, twist: np.ndarray, u: np.ndarray) -> None:
+        """Start moving with the body twist (vx, vy, omega) at the commands u: the chassis'
+        velocity, and every wheel's spin to roll with it (driven wheels at their command)."""
+        vx, vy, omega = (float(v) for v in twist)
+        yaw = self._pose()[2]
+        c, s = math.cos(yaw), math.sin(yaw)
+        self.data.qvel[0:2] = (c * vx - s * vy, s * vx + c * vy)  # world frame
+        self.data.qvel[5] = omega  # body frame (level chassis)
+        driven = {w.name: i for i, w in enumerate(self.model.robot.driven)}
+        steering = dict(zip((w.name for w in self.model.robot.steered), u[self._speeds:]))
+        for w in self._layout.wheels:
+            if w.name not in self._spin_dof:
+                continue
+            if w.name in driven:
+                spin = u[driven[w.name]] * self._scale[driven[w.name]]
+            else:  # a passive standard wheel rolls with its contact point
+                psi = w.psi + float(steering.get(w.name, 0.0))
+                px, py = w.position
+                spin = (math.sin(psi) * (vx - omega * py) - math.cos(psi) * (vy + omega * px)
+                        ) / w.radius
+            self.data.qvel[self._spin_dof[w.name]] = spin
+
+    def _pose(self) -> tuple[float, float, float]:
+        q = self.data.qpos
+        return float(q[0]), float(q[1]), _yaw(q[3:7])
+
+    def run(self, commands: Callable[[float], np.ndarray], dt: float, duration: float,
+            q0: np.ndarray | None = None, twist0: np.ndarray | None = None,
+            progress: Callable[[float, float], None] | None = None
+            ) -> tuple[np.ndarray, np.ndarray]:
+        """Times (K + 1,) and poses (K + 1, 3) of ``duration`` s commanded every ``dt`` s,
+        starting at pose ``q0`` (default 0) with body twist ``twist0`` (m/s, m/s, rad/s;
+        default at rest)."""
+        steps = step_count(dt, duration)
+        substeps = int(round(dt / self.timestep))
+        if substeps < 1 or abs(substeps * self.timestep - dt) > 1e-9 * dt:
+            raise SymkinError(f"dt = {dt} s is not a whole number of physics steps of "
+                              f"{self.timestep} s")
+        first = np.asarray(commands(0.0), dtype=float)
+        self._apply(np.concatenate([np.zeros(self._speeds), first[self._speeds:]]))
+        for _ in range(int(round(SETTLE / self.timestep))):
+            self._step(self.mj, self.data)
+        x0, y0, yaw0 = self._pose()
+        if twist0 is not None:
+            self._launch(np.asarray(twist0, dtype=float), first)
+        c0, s0 = math.cos(yaw0), math.sin(yaw0)
+        start = np.zeros(3) if q0 is None else np.asarray(q0, dtype=float)
+        cs, ss = math.cos(start[2]), math.sin(start[2])
+        poses = np.empty((steps + 1, 3))
+        yaw_prev, turns = yaw0, 0.0
+        report = max(1, int(round(1.0 / dt)))
+        for k in range(steps + 1):
+            if k:
+                self._apply(commands((k - 1) * dt))
+                for _ in range(substeps):
+                    self._step(self.mj, self.data)
+            x, y, yaw = self._pose()
+            turns += round((yaw_prev - yaw) / (2 * math.pi))  # unwrap
+            yaw_prev = yaw
+            dx, dy = x - x0, y - y0
+            bx, by = c0 * dx + s0 * dy, -s0 * dx + c0 * dy  # in the settled start frame
+            poses[k] = (start[0] + cs * bx - ss * by, start[1] + ss * bx + cs * by,
+                        start[2] + yaw + 2 * math.pi * turns - yaw0)
+            if progress is not None and k % report == 0:
+                progress(k * dt, duration)
+        if not np.all(np.isfinite(poses)):
+            raise SymkinError(f"{self.model.robot.name}: the physics simulation became "
+                              "unstable (non-finite poses)")
+        return np.arange(steps + 1) * dt, poses
+
+
+def run_trajectory(model: KinematicModel, module: ModuleType, trajectory: Trajectory,
+                   dt: float = 0.01, params: Mapping[str, float] | None = None,
+                   command_params: Mapping[str, float] | None = None,
+                   progress: Callable[[float, float], None] | None = None) -> Run:
+    """Open-loop execution of ``trajectory`` in MuJoCo: the commands of
+    ``study.run_trajectory`` (the global IK along the reference with ``command_params``,
+    default ``params``) applied to the robot built at ``params``."""
+    command_params = params if command_params is None else command_params
+    check_steering(model, module, trajectory, command_params)
+    commands = open_loop_commands(module, trajectory, command_params)
+    q0, qdot0 = trajectory.state(0.0)
+    c, s = math.cos(q0[2]), math.sin(q0[2])
+    twist0 = np.array([c * qdot0[0] + s * qdot0[1], -s * qdot0[0] + c * qdot0[1], qdot0[2]])
+    sim = Simulator(model, params, command_params)
+    times, poses = sim.run(commands, dt, trajectory.duration, q0, twist0, progress)
+    reference, _ = trajectory.state(times)
+    return Run(times, poses, reference)
+
+
+def run_primitive(model: KinematicModel, module: ModuleType, prim: Primitive,
+                  dt: float = 0.01, duration: float = 10.0,
+                  params: Mapping[str, float] | None = None,
+                  progress: Callable[[float, float], None] | None = None) -> Run:
+    """A motion primitive's constant inputs applied for ``duration`` s from q0 = 0."""
+    u = primitive_inputs(module, prim, params)
+    sim = Simulator(model, params)
+    twist0 = module.fk_local(u, params)  # what the kinematic run moves with from t = 0
+    times, poses = sim.run(lambda t: u, dt, duration, None, twist0, progress)
+    return Run(times, poses)

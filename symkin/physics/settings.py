@@ -1,0 +1,152 @@
+"""Physical settings of a robot for the physics simulation: the description's ``[physics]``
+and ``[wheels.physics]`` tables over documented defaults.
+
+Robot (``[physics]``), SI units:
+
+==================  ==========================================================  ===========
+key                 meaning                                                     default
+==================  ==========================================================  ===========
+``mass``            total mass, kg (chassis = mass - wheels)                    10
+``inertia_z``       chassis yaw inertia about the body origin, kg m^2           box
+``com_height``      height of the chassis' centre of mass above the ground, m   mean radius
+``friction``        wheel-ground sliding friction coefficient                   1.0
+``footprint_*``     chassis box length (x) and width (y), m                     wheels + 20 %
+``timestep``        simulator step, s                                           0.002 (0.001
+                                                                                with rollers)
+``servo_gain``      wheel velocity servo gain kv, N m s / rad                   20
+``steer_gain``      steering position servo gain kp, N m / rad                  200
+``armature``        rotor inertia of each driven wheel joint, kg m^2            0.005
+``torque_limit``    wheel and steering motor torque limit, N m                  see below
+==================  ==========================================================  ===========
+
+The default torque limit is a quarter of what friction can transmit, 0.25 friction mass g r /
+(driven wheels), with r the mean wheel radius: enough for 2.5 m/s^2, not enough to lift the
+chassis. A step in the commands (the study's trajectories start at full speed) is then
+followed within about 0.3 s, with the wheels slipping meanwhile: a physical effect the study
+reports, not an artefact.
+
+Wheel (``[wheels.physics]``): ``mass`` (kg, 0.5), ``width`` (m, 0.25 radius; the contact is
+an ellipsoid so the width changes inertia and looks, not the contact point), ``inertia`` (spin
+inertia, kg m^2, m r^2 / 2), ``rollers`` (Swedish wheels: passive rollers per wheel, 12) and
+``roller_radius`` (their largest radius, m, 0.4 wheel radius: roller axes at 0.6 R).
+
+The contact: ``solref = 0.005 1`` (MuJoCo's default 0.02 lets a wheel sink 0.2 mm, a 0.2 %
+radius error) and ``solimp`` MuJoCo's default; the floor and the wheels share ``friction``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import sympy as sp
+
+from symkin.description.schema import Robot, Wheel, WheelType
+
+__all__ = ["PhysicsSettings", "WheelPhysics", "physics_settings", "ROBOT_DEFAULTS",
+           "WHEEL_DEFAULTS"]
+
+ROBOT_DEFAULTS = {"mass": 10.0, "friction": 1.0, "servo_gain": 20.0, "steer_gain": 200.0,
+                  "armature": 0.005}
+GRAVITY = 9.81  # m/s^2
+TRACTION = 0.25  # default motor torque: a quarter of what friction can transmit
+WHEEL_DEFAULTS = {"mass": 0.5, "rollers": 12}
+TIMESTEP = 0.002  # s; 0.001 for robots with rollers
+ROLLER_TIMESTEP = 0.001
+SOLREF = (0.005, 1.0)
+
+
+@dataclass(frozen=True)
+class WheelPhysics:
+    mass: float  # kg
+    width: float  # m
+    inertia: float  # spin inertia, kg m^2
+    rollers: int  # Swedish wheels: passive rollers
+    roller_radius: float  # m, largest radius of a roller (Swedish wheels)
+
+
+@dataclass(frozen=True)
+class PhysicsSettings:
+    """Every number the MJCF model uses, in SI units (see the module docstring)."""
+
+    mass: float
+    chassis_mass: float
+    inertia_z: float
+    com_height: float
+    friction: float
+    footprint: tuple[float, float]  # length (x), width (y), m
+    timestep: float
+    servo_gain: float
+    steer_gain: float
+    armature: float
+    torque_limit: float
+    wheels: tuple[WheelPhysics, ...]  # in the description's order
+    solref: tuple[float, float] = SOLREF
+
+    def rows(self) -> list[tuple[str, str]]:
+        """(setting, value with unit) for reports."""
+        return [
+            ("total mass", f"{self.mass:g} kg"),
+            ("chassis yaw inertia", f"{self.inertia_z:.4g} kg m^2"),
+            ("centre of mass height", f"{self.com_height:g} m"),
+            ("wheel-ground friction", f"{self.friction:g}"),
+            ("timestep", f"{self.timestep * 1000:g} ms (implicitfast)"),
+            ("wheel velocity servo kv", f"{self.servo_gain:g} N m s/rad"),
+            ("steering servo kp", f"{self.steer_gain:g} N m/rad"),
+            ("wheel armature", f"{self.armature:g} kg m^2"),
+            ("contact solref", f"{self.solref[0]:g} {self.solref[1]:g}"),
+        ]
+
+
+def _number(expr: sp.Expr, values: Mapping[sp.Symbol, float]) -> float:
+    return float(sp.sympify(expr).xreplace(values))
+
+
+def _wheel_physics(wheel: Wheel, radius: float, values: Mapping[sp.Symbol, float]
+                   ) -> WheelPhysics:
+    given = {k: _number(v, values) for k, v in wheel.physics.items()}
+    mass = given.get("mass", WHEEL_DEFAULTS["mass"])
+    return WheelPhysics(
+        mass=mass,
+        width=given.get("width", 0.25 * radius),
+        inertia=given.get("inertia", 0.5 * mass * radius**2),
+        rollers=int(given.get("rollers", WHEEL_DEFAULTS["rollers"])),
+        roller_radius=given.get("roller_radius", 0.4 * radius),
+    )
+
+
+def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
+                     contacts: list[tuple[float, float]], radii: list[float]
+                     ) -> PhysicsSettings:
+    """The settings of ``robot`` at parameter ``values``; ``contacts`` and ``radii`` are the
+    wheels' contact points (m, body frame) and radii (m), for the defaults that depend on
+    the geometry (footprint, inertia, centre-of-mass height)."""
+    given = {k: _number(v, values) for k, v in robot.physics.items()}
+    wheels = tuple(_wheel_physics(w, r, values) for w, r in zip(robot.wheels, radii))
+    xs, ys = [p[0] for p in contacts], [p[1] for p in contacts]
+    length = given.get("footprint_length", 1.2 * (max(xs) - min(xs)) + 0.1)
+    width = given.get("footprint_width", 1.2 * (max(ys) - min(ys)) + 0.1)
+    mass = given.get("mass", ROBOT_DEFAULTS["mass"])
+    chassis = mass - sum(w.mass for w in wheels)
+    if chassis <= 0:
+        from symkin.errors import SymkinError
+
+        raise SymkinError(f"{robot.source}: physics.mass: {mass:g} kg is not more than the "
+                          f"wheels' {sum(w.mass for w in wheels):g} kg")
+    rollers = any(w.type is WheelType.SWEDISH for w in robot.wheels)
+    return PhysicsSettings(
+        mass=mass,
+        chassis_mass=chassis,
+        inertia_z=given.get("inertia_z", chassis * (length**2 + width**2) / 12),
+        com_height=given.get("com_height", sum(radii) / len(radii)),
+        friction=given.get("friction", ROBOT_DEFAULTS["friction"]),
+        footprint=(length, width),
+        timestep=given.get("timestep", ROLLER_TIMESTEP if rollers else TIMESTEP),
+        servo_gain=given.get("servo_gain", ROBOT_DEFAULTS["servo_gain"]),
+        steer_gain=given.get("steer_gain", ROBOT_DEFAULTS["steer_gain"]),
+        armature=given.get("armature", ROBOT_DEFAULTS["armature"]),
+        torque_limit=given.get("torque_limit", TRACTION * given.get(
+            "friction", ROBOT_DEFAULTS["friction"]) * mass * GRAVITY * (sum(radii) / len(radii))
+            / max(1, sum(w.driven for w in robot.wheels))),
+        wheels=wheels,
+    )

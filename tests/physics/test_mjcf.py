@@ -1,0 +1,96 @@
+"""The MJCF target: it loads in MuJoCo as written, and its wheels are the model's rows."""
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+from symkin.cli import main
+from symkin.description.schema import WheelType
+from symkin.physics.layout import robot_layout
+from symkin.physics.mjcf import mjcf_xml
+from symkin.verify.mjcf import mjcf_geometry_error, mjcf_rows, model_rows
+from tests.conftest import PRESETS, model_of, require_module
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_emitted_mjcf_loads_from_its_path_and_matches_the_model(name, tmp_path, capsys):
+    mujoco = require_module("mujoco")
+    assert main(["derive", name, "--emit", "mjcf", "--out", str(tmp_path), "-q"]) == 0
+    path = tmp_path / name / f"{name}.xml"
+    mj = mujoco.MjModel.from_xml_path(str(path))
+    model = model_of(name)
+    robot = model.robot
+    assert mj.nu == len(robot.driven) + len(robot.steered)
+    swedish = [w for w in robot.wheels if w.type is WheelType.SWEDISH]
+    # every Swedish wheel: 12 rollers of 5 spheres; a free joint, a spin hinge per wheel
+    assert mj.nbody == 1 + 1 + sum(1 + (w.type is WheelType.STEERED) for w in robot.wheels
+                                   if w.type is not WheelType.CASTOR) + 12 * len(swedish)
+    assert mjcf_geometry_error(model, path) < 1e-8
+    # generated twice: the same bytes
+    first = path.read_bytes()
+    assert main(["derive", name, "--emit", "mjcf", "--out", str(tmp_path), "-q"]) == 0
+    assert path.read_bytes() == first
+
+
+def test_mecanum_rows_are_the_textbook_ones():
+    """Read back from MuJoCo: v_i = vx -+ vy -+ (L + W) omega over cos(gamma), i.e. rows
+    (1, -1, -(L+W)), (1, 1, L+W), (1, 1, -(L+W)), (1, -1, L+W) for FL, FR, RL, RR: the
+    rollers' handedness is the description's."""
+    require_module("mujoco")
+    model = model_of("mecanum")
+    values = {p.name: float(p.value) for p in model.robot.parameters}
+    k = values["L"] + values["W"]
+    expected = np.array([[1, -1, -k], [1, 1, k], [1, 1, -k], [1, -1, k]])
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "mecanum.xml"
+        path.write_text(mjcf_xml(model))
+        assert np.allclose(mjcf_rows(model, path), expected, atol=1e-9)
+    assert np.allclose(model_rows(model), expected, atol=1e-12)
+
+
+def test_misalignment_is_mounted_physically():
+    """delta turns the wheel counter-clockwise: the left wheel's rolling direction is
+    (cos delta, sin delta) and its rows are the misaligned model's."""
+    require_module("mujoco")
+    model = model_of("diffdrive")
+    values = {p.symbol: float(p.value) for p in model.robot.parameters}
+    values[model.robot.parameter("delta_left").symbol] = math.radians(3)
+    layout = robot_layout(model.robot, values)
+    left = next(w for w in layout.wheels if w.name == "left")
+    assert np.allclose(left.rolling, (math.cos(math.radians(3)), math.sin(math.radians(3))))
+    xml = mjcf_xml(model, values)
+    (axes,) = re.findall(r'name="wheel_left" pos="[^"]*" xyaxes="([^"]*)"', xml)
+    d = [float(v) for v in axes.split()[:2]]
+    assert np.allclose(d, left.rolling, atol=1e-8)
+
+
+def test_a_wrong_wheel_in_the_mjcf_fails_check(tmp_path, capsys):
+    require_module("mujoco")
+    assert main(["derive", "omni3", "--out", str(tmp_path), "-q"]) == 0
+    path = tmp_path / "omni3" / "omni3.xml"
+    text = path.read_text()
+    # wheel w2's body turned by 90 degrees (its rollers with it)
+    turned = re.sub(r'(name="wheel_w2" pos="[^"]*" xyaxes=")([^"]*)"',
+                    lambda m: m.group(1) + "0 0 1 0 1 0\"", text)
+    assert turned != text
+    path.write_text(turned)
+    capsys.readouterr()
+    assert main(["check", "omni3", "--generated", str(tmp_path), "-q"]) == 1
+    out = capsys.readouterr().out
+    assert re.search(r"MJCF wheels = rolling, sliding rows .*FAIL", out)
+
+
+def test_robot_on_one_axle_gets_two_frictionless_supports():
+    model = model_of("diffdrive")
+    xml = mjcf_xml(model)
+    supports = re.findall(r'<geom name="support\d" type="sphere" pos="([^"]*)"[^>]*'
+                          r'condim="1" priority="1"', xml)
+    assert len(supports) == 2
+    xs = sorted(float(s.split()[0]) for s in supports)
+    assert xs[0] < 0 < xs[1] and all(abs(float(s.split()[1])) < 1e-12 for s in supports)
+    assert "support" not in mjcf_xml(model_of("omni3"))
