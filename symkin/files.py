@@ -22,8 +22,8 @@ import threading
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
-__all__ = ["write_set", "write_atomic", "write_files", "deferred_signals", "Terminated",
-           "raise_terminated"]
+__all__ = ["write_set", "write_atomic", "write_files", "deferred_signals", "temporary_folder",
+           "Terminated", "raise_terminated"]
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
@@ -64,6 +64,21 @@ def deferred_signals() -> Iterator[None]:
                 if signum == signal.SIGINT:
                     raise KeyboardInterrupt
                 signal.raise_signal(signum)
+
+
+@contextlib.contextmanager
+def temporary_folder(prefix: str) -> Iterator[Path]:
+    """A temporary folder, removed on exit, also when SIGINT or SIGTERM ends the run: its
+    creation and its removal are never interrupted halfway (the signals wait for them)."""
+    path: Path | None = None
+    try:
+        with deferred_signals():
+            path = Path(tempfile.mkdtemp(prefix=prefix))
+        yield path
+    finally:
+        if path is not None:
+            with deferred_signals():
+                shutil.rmtree(path, ignore_errors=True)
 
 
 @contextlib.contextmanager

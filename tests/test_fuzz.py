@@ -12,9 +12,10 @@ Two properties, so that CI runs a few thousand examples within its time budget:
   milliseconds each);
 * ``test_any_robot_is_refused_or_passes_check``: plausible robots (2-6 wheels of every type,
   positions polar or Cartesian, expressions over parameters, misalignments, roller angles,
-  steering limits): refused, or rendered to NumPy, CasADi, C and LaTeX, the C compiled with
-  the strict flags (C99 double, float with -Wdouble-promotion, C++17), and every function of
-  every target checked against the 30-digit model.
+  steering limits): refused, or rendered to NumPy, CasADi, C, LaTeX and MJCF, the C compiled
+  with the strict flags (C99 double, float with -Wdouble-promotion, C++17), every function of
+  every target checked against the 30-digit model, and the MJCF model loaded in MuJoCo with
+  its wheels checked against the model's rows.
 
 An example that takes longer than a minute (two for an end-to-end robot) fails: a hang is a
 finding, not a slow test.
@@ -42,7 +43,7 @@ from symkin.files import write_files
 from symkin.targets import render_targets
 from symkin.verify.check import run_check
 from symkin.verify.runners import STRICT_C_FLAGS, find_c_compiler, load_module
-from tests.conftest import require_tool
+from tests.conftest import require_module, require_tool
 
 SCALE = float(os.environ.get("SYMKIN_FUZZ_EXAMPLES", "1"))
 EXAMPLE_SECONDS = 60  # an example that takes longer is a failure (a hang), not a slow test
@@ -359,6 +360,7 @@ def _compile(header: Path, lang: str, real: str) -> None:
 def test_any_robot_is_refused_or_passes_check(doc):
     require_tool("gcc")
     require_tool("g++")
+    require_module("mujoco")
     with tempfile.TemporaryDirectory() as tmp, _time_limit(2 * EXAMPLE_SECONDS):
         folder = Path(tmp)
         path = folder / "fuzz.toml"
@@ -371,7 +373,7 @@ def test_any_robot_is_refused_or_passes_check(doc):
             return
         event(f"checked: {len(model.robot.wheels)} wheels, type "
               f"{model.structure.campion_type}")
-        files = render_targets(model, ["numpy", "casadi", "c", "latex"])
+        files = render_targets(model, ["numpy", "casadi", "c", "latex", "mjcf"])
         write_files(folder, files)
         for module in ("fuzz_numpy.py", "fuzz_casadi.py"):
             load_module(folder / module)
@@ -379,8 +381,8 @@ def test_any_robot_is_refused_or_passes_check(doc):
         for lang, real in (("c", "float"), ("c++", "double")):
             _compile(folder / "fuzz.h", lang, real)
         notices: list[str] = []
-        rows = run_check(model, samples=3, seed=1, targets=["numpy", "casadi", "c"],
+        rows = run_check(model, samples=3, seed=1, targets=["numpy", "casadi", "c", "mjcf"],
                          notices=notices)
         failed = [f"{r.check} ({r.target}): {r.error:.2e}" for r in rows if not r.passed]
         assert not failed, f"{failed} {notices}"
-        assert {r.target for r in rows} == {"numpy", "casadi", "c"}
+        assert {r.target for r in rows} == {"numpy", "casadi", "c", "mjcf"}

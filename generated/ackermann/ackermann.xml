@@ -17,7 +17,7 @@
     delta_rear_left = 0 rad
     delta_rear_right = 0 rad
     delta_front = 0 rad
-  Physics: total mass 15.3 kg; chassis yaw inertia 1.16 kg m^2; centre of mass height 0.15 m; wheel-ground friction 1; timestep 2 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
+  Physics: total mass 15.3 kg; chassis yaw inertia 1.029 kg m^2; centre of mass height 0.15 m; wheel-ground friction 1; timestep 2 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
 -->
 <mujoco model="ackermann">
   <compiler angle="radian" autolimits="true"/>
@@ -33,18 +33,18 @@
     <geom name="floor" type="plane" size="0 0 0.05" contype="0" conaffinity="1" rgba="0.8 0.8 0.8 1"/>
     <body name="chassis" pos="0 0 0.002">
       <freejoint name="base"/>
-      <inertial pos="0.3 0 0.15" mass="13.8" diaginertia="0.39422 0.78062 1.16012"/>
+      <inertial pos="0.3 0 0.15" mass="12.24" diaginertia="0.349656 0.692376 1.028976"/>
       <geom name="chassis" type="box" pos="0.3 0 0.19" size="0.41 0.29 0.04" contype="0" conaffinity="0" rgba="0.3 0.4 0.6 0.6"/>
       <!-- wheel rear_left (fixed, driven) -->
       <body name="wheel_rear_left" pos="0 0.2 0.15" xyaxes="1 0 0 0 1 0">
         <joint name="spin_rear_left" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.5" diaginertia="0.0028125 0.005625 0.0028125"/>
+        <inertial pos="0 0 0" mass="1.02" diaginertia="0.00585703125 0.011475 0.00585703125"/>
         <geom name="wheel_rear_left" type="ellipsoid" size="0.15 0.01875 0.15" rgba="0.1 0.1 0.1 1"/>
       </body>
       <!-- wheel rear_right (fixed, driven) -->
       <body name="wheel_rear_right" pos="0 -0.2 0.15" xyaxes="1 0 0 0 1 0">
         <joint name="spin_rear_right" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.5" diaginertia="0.0028125 0.005625 0.0028125"/>
+        <inertial pos="0 0 0" mass="1.02" diaginertia="0.00585703125 0.011475 0.00585703125"/>
         <geom name="wheel_rear_right" type="ellipsoid" size="0.15 0.01875 0.15" rgba="0.1 0.1 0.1 1"/>
       </body>
       <!-- wheel front (steered) -->
@@ -53,7 +53,7 @@
         <inertial pos="0 0 0" mass="0.1" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="wheel_front" xyaxes="1 0 0 0 1 0">
           <joint name="spin_front" type="hinge" axis="0 1 0" armature="0.0001" damping="0.0001"/>
-          <inertial pos="0 0 0" mass="0.5" diaginertia="0.0028125 0.005625 0.0028125"/>
+          <inertial pos="0 0 0" mass="1.02" diaginertia="0.00585703125 0.011475 0.00585703125"/>
           <geom name="wheel_front" type="ellipsoid" size="0.15 0.01875 0.15" rgba="0.1 0.1 0.1 1"/>
         </body>
       </body>

@@ -18,7 +18,7 @@
     delta_front_right = 0 rad
     delta_rear_left = 0 rad
     delta_rear_right = 0 rad
-  Physics: total mass 15 kg; chassis yaw inertia 0.8082 kg m^2; centre of mass height 0.0895 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
+  Physics: total mass 15 kg; chassis yaw inertia 0.746 kg m^2; centre of mass height 0.0895 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
 -->
 <mujoco model="mecanum">
   <compiler angle="radian" autolimits="true"/>
@@ -34,16 +34,16 @@
     <geom name="floor" type="plane" size="0 0 0.05" contype="0" conaffinity="1" rgba="0.8 0.8 0.8 1"/>
     <body name="chassis" pos="0 0 0.002">
       <freejoint name="base"/>
-      <inertial pos="0 0 0.0895" mass="13" diaginertia="0.450666667 0.371366667 0.808166667"/>
+      <inertial pos="0 0 0.0895" mass="12" diaginertia="0.416 0.3428 0.746"/>
       <geom name="chassis" type="box" pos="0 0 0.1295" size="0.29 0.32 0.04" contype="0" conaffinity="0" rgba="0.3 0.4 0.6 0.6"/>
       <!-- wheel front_left (swedish, driven) -->
       <body name="wheel_front_left" pos="0.2 0.225 0.0895" xyaxes="1 0 0 0 1 0">
         <joint name="spin_front_left" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.25" diaginertia="0.00100128125 0.0020025625 0.00100128125"/>
+        <inertial pos="0 0 0" mass="0.375" diaginertia="0.00153321191 0.00300384375 0.00153321191"/>
         <geom name="hub_front_left" type="cylinder" size="0.02685 0.00559375" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_front_left" pos="0 0 -0.0537">
           <joint name="roller0_front_left" type="hinge" axis="0.707106781 -0.707106781 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0165472024 0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00827360119 0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -52,7 +52,7 @@
         </body>
         <body name="roller1_front_left" pos="-0.02685 0 -0.0465055642">
           <joint name="roller1_front_left" type="hinge" axis="0.612372436 -0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -61,7 +61,7 @@
         </body>
         <body name="roller2_front_left" pos="-0.0465055642 0 -0.02685">
           <joint name="roller2_front_left" type="hinge" axis="0.353553391 -0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -70,7 +70,7 @@
         </body>
         <body name="roller3_front_left" pos="-0.0537 0 0">
           <joint name="roller3_front_left" type="hinge" axis="0 -0.707106781 -0.707106781" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 0.0165472024 0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0.00827360119 0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -79,7 +79,7 @@
         </body>
         <body name="roller4_front_left" pos="-0.0465055642 0 0.02685">
           <joint name="roller4_front_left" type="hinge" axis="-0.353553391 -0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -88,7 +88,7 @@
         </body>
         <body name="roller5_front_left" pos="-0.02685 0 0.0465055642">
           <joint name="roller5_front_left" type="hinge" axis="-0.612372436 -0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -97,7 +97,7 @@
         </body>
         <body name="roller6_front_left" pos="0 0 0.0537">
           <joint name="roller6_front_left" type="hinge" axis="-0.707106781 -0.707106781 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0165472024 0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00827360119 0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -106,7 +106,7 @@
         </body>
         <body name="roller7_front_left" pos="0.02685 0 0.0465055642">
           <joint name="roller7_front_left" type="hinge" axis="-0.612372436 -0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -115,7 +115,7 @@
         </body>
         <body name="roller8_front_left" pos="0.0465055642 0 0.02685">
           <joint name="roller8_front_left" type="hinge" axis="-0.353553391 -0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -124,7 +124,7 @@
         </body>
         <body name="roller9_front_left" pos="0.0537 0 0">
           <joint name="roller9_front_left" type="hinge" axis="0 -0.707106781 0.707106781" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 0.0165472024 -0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0.00827360119 -0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -133,7 +133,7 @@
         </body>
         <body name="roller10_front_left" pos="0.0465055642 0 -0.02685">
           <joint name="roller10_front_left" type="hinge" axis="0.353553391 -0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -142,7 +142,7 @@
         </body>
         <body name="roller11_front_left" pos="0.02685 0 -0.0465055642">
           <joint name="roller11_front_left" type="hinge" axis="0.612372436 -0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -153,11 +153,11 @@
       <!-- wheel front_right (swedish, driven) -->
       <body name="wheel_front_right" pos="0.2 -0.225 0.0895" xyaxes="1 0 0 0 1 0">
         <joint name="spin_front_right" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.25" diaginertia="0.00100128125 0.0020025625 0.00100128125"/>
+        <inertial pos="0 0 0" mass="0.375" diaginertia="0.00153321191 0.00300384375 0.00153321191"/>
         <geom name="hub_front_right" type="cylinder" size="0.02685 0.00559375" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_front_right" pos="0 0 -0.0537">
           <joint name="roller0_front_right" type="hinge" axis="0.707106781 0.707106781 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0165472024 -0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00827360119 -0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -166,7 +166,7 @@
         </body>
         <body name="roller1_front_right" pos="-0.02685 0 -0.0465055642">
           <joint name="roller1_front_right" type="hinge" axis="0.612372436 0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 -0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 -0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -175,7 +175,7 @@
         </body>
         <body name="roller2_front_right" pos="-0.0465055642 0 -0.02685">
           <joint name="roller2_front_right" type="hinge" axis="0.353553391 0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 -0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 -0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -184,7 +184,7 @@
         </body>
         <body name="roller3_front_right" pos="-0.0537 0 0">
           <joint name="roller3_front_right" type="hinge" axis="0 0.707106781 -0.707106781" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 -0.0165472024 0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 -0.00827360119 0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -193,7 +193,7 @@
         </body>
         <body name="roller4_front_right" pos="-0.0465055642 0 0.02685">
           <joint name="roller4_front_right" type="hinge" axis="-0.353553391 0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 -0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 -0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -202,7 +202,7 @@
         </body>
         <body name="roller5_front_right" pos="-0.02685 0 0.0465055642">
           <joint name="roller5_front_right" type="hinge" axis="-0.612372436 0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 -0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 -0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -211,7 +211,7 @@
         </body>
         <body name="roller6_front_right" pos="0 0 0.0537">
           <joint name="roller6_front_right" type="hinge" axis="-0.707106781 0.707106781 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0165472024 -0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00827360119 -0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -220,7 +220,7 @@
         </body>
         <body name="roller7_front_right" pos="0.02685 0 0.0465055642">
           <joint name="roller7_front_right" type="hinge" axis="-0.612372436 0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 -0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 -0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -229,7 +229,7 @@
         </body>
         <body name="roller8_front_right" pos="0.0465055642 0 0.02685">
           <joint name="roller8_front_right" type="hinge" axis="-0.353553391 0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 -0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 -0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -238,7 +238,7 @@
         </body>
         <body name="roller9_front_right" pos="0.0537 0 0">
           <joint name="roller9_front_right" type="hinge" axis="0 0.707106781 0.707106781" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 -0.0165472024 -0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 -0.00827360119 -0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -247,7 +247,7 @@
         </body>
         <body name="roller10_front_right" pos="0.0465055642 0 -0.02685">
           <joint name="roller10_front_right" type="hinge" axis="0.353553391 0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 -0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 -0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -256,7 +256,7 @@
         </body>
         <body name="roller11_front_right" pos="0.02685 0 -0.0465055642">
           <joint name="roller11_front_right" type="hinge" axis="0.612372436 0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 -0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 -0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -267,11 +267,11 @@
       <!-- wheel rear_left (swedish, driven) -->
       <body name="wheel_rear_left" pos="-0.2 0.225 0.0895" xyaxes="1 0 0 0 1 0">
         <joint name="spin_rear_left" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.25" diaginertia="0.00100128125 0.0020025625 0.00100128125"/>
+        <inertial pos="0 0 0" mass="0.375" diaginertia="0.00153321191 0.00300384375 0.00153321191"/>
         <geom name="hub_rear_left" type="cylinder" size="0.02685 0.00559375" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_rear_left" pos="0 0 -0.0537">
           <joint name="roller0_rear_left" type="hinge" axis="0.707106781 0.707106781 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0165472024 -0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00827360119 -0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -280,7 +280,7 @@
         </body>
         <body name="roller1_rear_left" pos="-0.02685 0 -0.0465055642">
           <joint name="roller1_rear_left" type="hinge" axis="0.612372436 0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 -0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 -0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -289,7 +289,7 @@
         </body>
         <body name="roller2_rear_left" pos="-0.0465055642 0 -0.02685">
           <joint name="roller2_rear_left" type="hinge" axis="0.353553391 0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 -0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 -0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -298,7 +298,7 @@
         </body>
         <body name="roller3_rear_left" pos="-0.0537 0 0">
           <joint name="roller3_rear_left" type="hinge" axis="0 0.707106781 -0.707106781" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 -0.0165472024 0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 -0.00827360119 0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -307,7 +307,7 @@
         </body>
         <body name="roller4_rear_left" pos="-0.0465055642 0 0.02685">
           <joint name="roller4_rear_left" type="hinge" axis="-0.353553391 0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 -0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 -0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -316,7 +316,7 @@
         </body>
         <body name="roller5_rear_left" pos="-0.02685 0 0.0465055642">
           <joint name="roller5_rear_left" type="hinge" axis="-0.612372436 0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 -0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 -0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -325,7 +325,7 @@
         </body>
         <body name="roller6_rear_left" pos="0 0 0.0537">
           <joint name="roller6_rear_left" type="hinge" axis="-0.707106781 0.707106781 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0165472024 -0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00827360119 -0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -334,7 +334,7 @@
         </body>
         <body name="roller7_rear_left" pos="0.02685 0 0.0465055642">
           <joint name="roller7_rear_left" type="hinge" axis="-0.612372436 0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 -0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 -0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -343,7 +343,7 @@
         </body>
         <body name="roller8_rear_left" pos="0.0465055642 0 0.02685">
           <joint name="roller8_rear_left" type="hinge" axis="-0.353553391 0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 -0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 -0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -352,7 +352,7 @@
         </body>
         <body name="roller9_rear_left" pos="0.0537 0 0">
           <joint name="roller9_rear_left" type="hinge" axis="0 0.707106781 0.707106781" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 -0.0165472024 -0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 -0.00827360119 -0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -361,7 +361,7 @@
         </body>
         <body name="roller10_rear_left" pos="0.0465055642 0 -0.02685">
           <joint name="roller10_rear_left" type="hinge" axis="0.353553391 0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 -0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 -0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -370,7 +370,7 @@
         </body>
         <body name="roller11_rear_left" pos="0.02685 0 -0.0465055642">
           <joint name="roller11_rear_left" type="hinge" axis="0.612372436 0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 -0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 -0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -381,11 +381,11 @@
       <!-- wheel rear_right (swedish, driven) -->
       <body name="wheel_rear_right" pos="-0.2 -0.225 0.0895" xyaxes="1 0 0 0 1 0">
         <joint name="spin_rear_right" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.25" diaginertia="0.00100128125 0.0020025625 0.00100128125"/>
+        <inertial pos="0 0 0" mass="0.375" diaginertia="0.00153321191 0.00300384375 0.00153321191"/>
         <geom name="hub_rear_right" type="cylinder" size="0.02685 0.00559375" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_rear_right" pos="0 0 -0.0537">
           <joint name="roller0_rear_right" type="hinge" axis="0.707106781 -0.707106781 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0165472024 0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00827360119 0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -394,7 +394,7 @@
         </body>
         <body name="roller1_rear_right" pos="-0.02685 0 -0.0465055642">
           <joint name="roller1_rear_right" type="hinge" axis="0.612372436 -0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -403,7 +403,7 @@
         </body>
         <body name="roller2_rear_right" pos="-0.0465055642 0 -0.02685">
           <joint name="roller2_rear_right" type="hinge" axis="0.353553391 -0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -412,7 +412,7 @@
         </body>
         <body name="roller3_rear_right" pos="-0.0537 0 0">
           <joint name="roller3_rear_right" type="hinge" axis="0 -0.707106781 -0.707106781" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 0.0165472024 0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0.00827360119 0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -421,7 +421,7 @@
         </body>
         <body name="roller4_rear_right" pos="-0.0465055642 0 0.02685">
           <joint name="roller4_rear_right" type="hinge" axis="-0.353553391 -0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -430,7 +430,7 @@
         </body>
         <body name="roller5_rear_right" pos="-0.02685 0 0.0465055642">
           <joint name="roller5_rear_right" type="hinge" axis="-0.612372436 -0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -439,7 +439,7 @@
         </body>
         <body name="roller6_rear_right" pos="0 0 0.0537">
           <joint name="roller6_rear_right" type="hinge" axis="-0.707106781 -0.707106781 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0165472024 0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00827360119 0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -448,7 +448,7 @@
         </body>
         <body name="roller7_rear_right" pos="0.02685 0 0.0465055642">
           <joint name="roller7_rear_right" type="hinge" axis="-0.612372436 -0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -457,7 +457,7 @@
         </body>
         <body name="roller8_rear_right" pos="0.0465055642 0 0.02685">
           <joint name="roller8_rear_right" type="hinge" axis="-0.353553391 -0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -466,7 +466,7 @@
         </body>
         <body name="roller9_rear_right" pos="0.0537 0 0">
           <joint name="roller9_rear_right" type="hinge" axis="0 -0.707106781 0.707106781" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 0.0165472024 -0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0.00827360119 -0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -475,7 +475,7 @@
         </body>
         <body name="roller10_rear_right" pos="0.0465055642 0 -0.02685">
           <joint name="roller10_rear_right" type="hinge" axis="0.353553391 -0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>
@@ -484,7 +484,7 @@
         </body>
         <body name="roller11_rear_right" pos="0.02685 0 -0.0465055642">
           <joint name="roller11_rear_right" type="hinge" axis="0.612372436 -0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="1.06803333e-05 1.06803333e-05 1.06803333e-05"/>
+          <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.0358" rgba="0.1 0.1 0.1 1"/>

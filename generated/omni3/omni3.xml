@@ -16,7 +16,7 @@
     delta_w1 = 0 rad
     delta_w2 = 0 rad
     delta_w3 = 0 rad
-  Physics: total mass 10.9 kg; chassis yaw inertia 0.3741 kg m^2; centre of mass height 0.075 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
+  Physics: total mass 10.9 kg; chassis yaw inertia 0.347 kg m^2; centre of mass height 0.075 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
 -->
 <mujoco model="omni3">
   <compiler angle="radian" autolimits="true"/>
@@ -32,16 +32,16 @@
     <geom name="floor" type="plane" size="0 0 0.05" contype="0" conaffinity="1" rgba="0.8 0.8 0.8 1"/>
     <body name="chassis" pos="0 0 0.002">
       <freejoint name="base"/>
-      <inertial pos="0.05 0 0.075" mass="9.4" diaginertia="0.213331777 0.170766667 0.374071777"/>
+      <inertial pos="0.05 0 0.075" mass="8.72" diaginertia="0.197899266 0.158413333 0.347011266"/>
       <geom name="chassis" type="box" pos="0.05 0 0.115" size="0.23 0.257846097 0.04" contype="0" conaffinity="0" rgba="0.3 0.4 0.6 0.6"/>
       <!-- wheel w1 (swedish, driven) -->
       <body name="wheel_w1" pos="0.2 0 0.075" xyaxes="0 1 0 -1 0 0">
         <joint name="spin_w1" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.25" diaginertia="0.000703125 0.00140625 0.000703125"/>
+        <inertial pos="0 0 0" mass="0.363333333" diaginertia="0.00104316406 0.00204375 0.00104316406"/>
         <geom name="hub_w1" type="cylinder" size="0.0225 0.0046875" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w1" pos="0 0 -0.045">
           <joint name="roller0_w1" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00693318535 0 0" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -50,7 +50,7 @@
         </body>
         <body name="roller1_w1" pos="-0.0225 0 -0.0389711432">
           <joint name="roller1_w1" type="hinge" axis="0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00600431465 0 0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -59,7 +59,7 @@
         </body>
         <body name="roller2_w1" pos="-0.0389711432 0 -0.0225">
           <joint name="roller2_w1" type="hinge" axis="0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00346659268 0 0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -68,7 +68,7 @@
         </body>
         <body name="roller3_w1" pos="-0.045 0 0">
           <joint name="roller3_w1" type="hinge" axis="0 0 -1" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0 0 0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0.00693318535" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -77,7 +77,7 @@
         </body>
         <body name="roller4_w1" pos="-0.0389711432 0 0.0225">
           <joint name="roller4_w1" type="hinge" axis="-0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00346659268 0 0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -86,7 +86,7 @@
         </body>
         <body name="roller5_w1" pos="-0.0225 0 0.0389711432">
           <joint name="roller5_w1" type="hinge" axis="-0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00600431465 0 0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -95,7 +95,7 @@
         </body>
         <body name="roller6_w1" pos="0 0 0.045">
           <joint name="roller6_w1" type="hinge" axis="-1 0 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00693318535 0 0" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -104,7 +104,7 @@
         </body>
         <body name="roller7_w1" pos="0.0225 0 0.0389711432">
           <joint name="roller7_w1" type="hinge" axis="-0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00600431465 0 -0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -113,7 +113,7 @@
         </body>
         <body name="roller8_w1" pos="0.0389711432 0 0.0225">
           <joint name="roller8_w1" type="hinge" axis="-0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00346659268 0 -0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -122,7 +122,7 @@
         </body>
         <body name="roller9_w1" pos="0.045 0 0">
           <joint name="roller9_w1" type="hinge" axis="0 0 1" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0 0 -0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 -0.00693318535" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -131,7 +131,7 @@
         </body>
         <body name="roller10_w1" pos="0.0389711432 0 -0.0225">
           <joint name="roller10_w1" type="hinge" axis="0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00346659268 0 -0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -140,7 +140,7 @@
         </body>
         <body name="roller11_w1" pos="0.0225 0 -0.0389711432">
           <joint name="roller11_w1" type="hinge" axis="0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00600431465 0 -0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -151,11 +151,11 @@
       <!-- wheel w2 (swedish, driven) -->
       <body name="wheel_w2" pos="-0.1 0.173205081 0.075" xyaxes="-0.866025404 -0.5 0 0.5 -0.866025404 0">
         <joint name="spin_w2" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.25" diaginertia="0.000703125 0.00140625 0.000703125"/>
+        <inertial pos="0 0 0" mass="0.363333333" diaginertia="0.00104316406 0.00204375 0.00104316406"/>
         <geom name="hub_w2" type="cylinder" size="0.0225 0.0046875" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w2" pos="0 0 -0.045">
           <joint name="roller0_w2" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00693318535 0 0" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -164,7 +164,7 @@
         </body>
         <body name="roller1_w2" pos="-0.0225 0 -0.0389711432">
           <joint name="roller1_w2" type="hinge" axis="0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00600431465 0 0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -173,7 +173,7 @@
         </body>
         <body name="roller2_w2" pos="-0.0389711432 0 -0.0225">
           <joint name="roller2_w2" type="hinge" axis="0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00346659268 0 0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -182,7 +182,7 @@
         </body>
         <body name="roller3_w2" pos="-0.045 0 0">
           <joint name="roller3_w2" type="hinge" axis="0 0 -1" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0 0 0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0.00693318535" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -191,7 +191,7 @@
         </body>
         <body name="roller4_w2" pos="-0.0389711432 0 0.0225">
           <joint name="roller4_w2" type="hinge" axis="-0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00346659268 0 0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -200,7 +200,7 @@
         </body>
         <body name="roller5_w2" pos="-0.0225 0 0.0389711432">
           <joint name="roller5_w2" type="hinge" axis="-0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00600431465 0 0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -209,7 +209,7 @@
         </body>
         <body name="roller6_w2" pos="0 0 0.045">
           <joint name="roller6_w2" type="hinge" axis="-1 0 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00693318535 0 0" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -218,7 +218,7 @@
         </body>
         <body name="roller7_w2" pos="0.0225 0 0.0389711432">
           <joint name="roller7_w2" type="hinge" axis="-0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00600431465 0 -0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -227,7 +227,7 @@
         </body>
         <body name="roller8_w2" pos="0.0389711432 0 0.0225">
           <joint name="roller8_w2" type="hinge" axis="-0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00346659268 0 -0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -236,7 +236,7 @@
         </body>
         <body name="roller9_w2" pos="0.045 0 0">
           <joint name="roller9_w2" type="hinge" axis="0 0 1" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0 0 -0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 -0.00693318535" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -245,7 +245,7 @@
         </body>
         <body name="roller10_w2" pos="0.0389711432 0 -0.0225">
           <joint name="roller10_w2" type="hinge" axis="0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00346659268 0 -0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -254,7 +254,7 @@
         </body>
         <body name="roller11_w2" pos="0.0225 0 -0.0389711432">
           <joint name="roller11_w2" type="hinge" axis="0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00600431465 0 -0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -265,11 +265,11 @@
       <!-- wheel w3 (swedish, driven) -->
       <body name="wheel_w3" pos="-0.1 -0.173205081 0.075" xyaxes="0.866025404 -0.5 0 0.5 0.866025404 0">
         <joint name="spin_w3" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.25" diaginertia="0.000703125 0.00140625 0.000703125"/>
+        <inertial pos="0 0 0" mass="0.363333333" diaginertia="0.00104316406 0.00204375 0.00104316406"/>
         <geom name="hub_w3" type="cylinder" size="0.0225 0.0046875" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w3" pos="0 0 -0.045">
           <joint name="roller0_w3" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00693318535 0 0" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -278,7 +278,7 @@
         </body>
         <body name="roller1_w3" pos="-0.0225 0 -0.0389711432">
           <joint name="roller1_w3" type="hinge" axis="0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00600431465 0 0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -287,7 +287,7 @@
         </body>
         <body name="roller2_w3" pos="-0.0389711432 0 -0.0225">
           <joint name="roller2_w3" type="hinge" axis="0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00346659268 0 0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -296,7 +296,7 @@
         </body>
         <body name="roller3_w3" pos="-0.045 0 0">
           <joint name="roller3_w3" type="hinge" axis="0 0 -1" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0 0 0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0.00693318535" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -305,7 +305,7 @@
         </body>
         <body name="roller4_w3" pos="-0.0389711432 0 0.0225">
           <joint name="roller4_w3" type="hinge" axis="-0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00346659268 0 0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -314,7 +314,7 @@
         </body>
         <body name="roller5_w3" pos="-0.0225 0 0.0389711432">
           <joint name="roller5_w3" type="hinge" axis="-0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00600431465 0 0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -323,7 +323,7 @@
         </body>
         <body name="roller6_w3" pos="0 0 0.045">
           <joint name="roller6_w3" type="hinge" axis="-1 0 0" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00693318535 0 0" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -332,7 +332,7 @@
         </body>
         <body name="roller7_w3" pos="0.0225 0 0.0389711432">
           <joint name="roller7_w3" type="hinge" axis="-0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00600431465 0 -0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -341,7 +341,7 @@
         </body>
         <body name="roller8_w3" pos="0.0389711432 0 0.0225">
           <joint name="roller8_w3" type="hinge" axis="-0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00346659268 0 -0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -350,7 +350,7 @@
         </body>
         <body name="roller9_w3" pos="0.045 0 0">
           <joint name="roller9_w3" type="hinge" axis="0 0 1" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0 0 -0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 -0.00693318535" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -359,7 +359,7 @@
         </body>
         <body name="roller10_w3" pos="0.0389711432 0 -0.0225">
           <joint name="roller10_w3" type="hinge" axis="0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00346659268 0 -0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>
@@ -368,7 +368,7 @@
         </body>
         <body name="roller11_w3" pos="0.0225 0 -0.0389711432">
           <joint name="roller11_w3" type="hinge" axis="0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
-          <inertial pos="0 0 0" mass="0.0208333333" diaginertia="7.5e-06 7.5e-06 7.5e-06"/>
+          <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00600431465 0 -0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0" size="0.03" rgba="0.1 0.1 0.1 1"/>

@@ -38,7 +38,7 @@
       <!-- wheel w1 (swedish, driven) -->
       <body name="wheel_w1" pos="0.2 0 0.05" xyaxes="0 1 0 -1 0 0">
         <joint name="spin_w1" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.25" diaginertia="0.0003125 0.000625 0.0003125"/>
+        <inertial pos="0 0 0" mass="0.25" diaginertia="0.000319010417 0.000625 0.000319010417"/>
         <geom name="hub_w1" type="cylinder" size="0.015 0.003125" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w1" pos="0 0 -0.03">
           <joint name="roller0_w1" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
@@ -152,7 +152,7 @@
       <!-- wheel w2 (swedish, driven) -->
       <body name="wheel_w2" pos="0 0.2 0.05" xyaxes="-1 0 0 0 -1 0">
         <joint name="spin_w2" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.25" diaginertia="0.0003125 0.000625 0.0003125"/>
+        <inertial pos="0 0 0" mass="0.25" diaginertia="0.000319010417 0.000625 0.000319010417"/>
         <geom name="hub_w2" type="cylinder" size="0.015 0.003125" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w2" pos="0 0 -0.03">
           <joint name="roller0_w2" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
@@ -266,7 +266,7 @@
       <!-- wheel w3 (swedish, driven) -->
       <body name="wheel_w3" pos="-0.2 0 0.05" xyaxes="0 -1 0 1 0 0">
         <joint name="spin_w3" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.25" diaginertia="0.0003125 0.000625 0.0003125"/>
+        <inertial pos="0 0 0" mass="0.25" diaginertia="0.000319010417 0.000625 0.000319010417"/>
         <geom name="hub_w3" type="cylinder" size="0.015 0.003125" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w3" pos="0 0 -0.03">
           <joint name="roller0_w3" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
@@ -380,7 +380,7 @@
       <!-- wheel w4 (swedish, driven) -->
       <body name="wheel_w4" pos="0 -0.2 0.05" xyaxes="1 0 0 0 1 0">
         <joint name="spin_w4" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.25" diaginertia="0.0003125 0.000625 0.0003125"/>
+        <inertial pos="0 0 0" mass="0.25" diaginertia="0.000319010417 0.000625 0.000319010417"/>
         <geom name="hub_w4" type="cylinder" size="0.015 0.003125" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w4" pos="0 0 -0.03">
           <joint name="roller0_w4" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>

@@ -42,7 +42,7 @@
         <inertial pos="0 0 0" mass="0.1" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="wheel_front_left" xyaxes="1 0 0 0 1 0">
           <joint name="spin_front_left" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-          <inertial pos="0 0 0" mass="0.5" diaginertia="0.0003125 0.000625 0.0003125"/>
+          <inertial pos="0 0 0" mass="0.5" diaginertia="0.000319010417 0.000625 0.000319010417"/>
           <geom name="wheel_front_left" type="ellipsoid" size="0.05 0.00625 0.05" rgba="0.1 0.1 0.1 1"/>
         </body>
       </body>
@@ -52,7 +52,7 @@
         <inertial pos="0 0 0" mass="0.1" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="wheel_front_right" xyaxes="1 0 0 0 1 0">
           <joint name="spin_front_right" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-          <inertial pos="0 0 0" mass="0.5" diaginertia="0.0003125 0.000625 0.0003125"/>
+          <inertial pos="0 0 0" mass="0.5" diaginertia="0.000319010417 0.000625 0.000319010417"/>
           <geom name="wheel_front_right" type="ellipsoid" size="0.05 0.00625 0.05" rgba="0.1 0.1 0.1 1"/>
         </body>
       </body>
@@ -62,7 +62,7 @@
         <inertial pos="0 0 0" mass="0.1" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="wheel_rear_left" xyaxes="1 0 0 0 1 0">
           <joint name="spin_rear_left" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-          <inertial pos="0 0 0" mass="0.5" diaginertia="0.0003125 0.000625 0.0003125"/>
+          <inertial pos="0 0 0" mass="0.5" diaginertia="0.000319010417 0.000625 0.000319010417"/>
           <geom name="wheel_rear_left" type="ellipsoid" size="0.05 0.00625 0.05" rgba="0.1 0.1 0.1 1"/>
         </body>
       </body>
@@ -72,7 +72,7 @@
         <inertial pos="0 0 0" mass="0.1" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="wheel_rear_right" xyaxes="1 0 0 0 1 0">
           <joint name="spin_rear_right" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-          <inertial pos="0 0 0" mass="0.5" diaginertia="0.0003125 0.000625 0.0003125"/>
+          <inertial pos="0 0 0" mass="0.5" diaginertia="0.000319010417 0.000625 0.000319010417"/>
           <geom name="wheel_rear_right" type="ellipsoid" size="0.05 0.00625 0.05" rgba="0.1 0.1 0.1 1"/>
         </body>
       </body>

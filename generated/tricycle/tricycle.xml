@@ -17,7 +17,7 @@
     delta_front = 0 rad
     delta_rear_left = 0 rad
     delta_rear_right = 0 rad
-  Physics: total mass 10 kg; chassis yaw inertia 0.5854 kg m^2; centre of mass height 0.1 m; wheel-ground friction 1; timestep 2 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
+  Physics: total mass 10 kg; chassis yaw inertia 0.5509 kg m^2; centre of mass height 0.1 m; wheel-ground friction 1; timestep 2 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
 -->
 <mujoco model="tricycle">
   <compiler angle="radian" autolimits="true"/>
@@ -33,7 +33,7 @@
     <geom name="floor" type="plane" size="0 0 0.05" contype="0" conaffinity="1" rgba="0.8 0.8 0.8 1"/>
     <body name="chassis" pos="0 0 0.002">
       <freejoint name="base"/>
-      <inertial pos="0.25 0 0.1" mass="8.5" diaginertia="0.242816667 0.351616667 0.585366667"/>
+      <inertial pos="0.25 0 0.1" mass="8" diaginertia="0.228533333 0.330933333 0.550933333"/>
       <geom name="chassis" type="box" pos="0.25 0 0.14" size="0.35 0.29 0.04" contype="0" conaffinity="0" rgba="0.3 0.4 0.6 0.6"/>
       <!-- wheel front (steered, driven) -->
       <body name="knuckle_front" pos="0.5 0 0.1">
@@ -41,20 +41,20 @@
         <inertial pos="0 0 0" mass="0.1" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="wheel_front" xyaxes="1 0 0 0 1 0">
           <joint name="spin_front" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
-          <inertial pos="0 0 0" mass="0.5" diaginertia="0.00125 0.0025 0.00125"/>
+          <inertial pos="0 0 0" mass="0.666666667" diaginertia="0.00170138889 0.00333333333 0.00170138889"/>
           <geom name="wheel_front" type="ellipsoid" size="0.1 0.0125 0.1" rgba="0.1 0.1 0.1 1"/>
         </body>
       </body>
       <!-- wheel rear_left (fixed) -->
       <body name="wheel_rear_left" pos="0 0.2 0.1" xyaxes="1 0 0 0 1 0">
         <joint name="spin_rear_left" type="hinge" axis="0 1 0" armature="0.0001" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.5" diaginertia="0.00125 0.0025 0.00125"/>
+        <inertial pos="0 0 0" mass="0.666666667" diaginertia="0.00170138889 0.00333333333 0.00170138889"/>
         <geom name="wheel_rear_left" type="ellipsoid" size="0.1 0.0125 0.1" rgba="0.1 0.1 0.1 1"/>
       </body>
       <!-- wheel rear_right (fixed) -->
       <body name="wheel_rear_right" pos="0 -0.2 0.1" xyaxes="1 0 0 0 1 0">
         <joint name="spin_rear_right" type="hinge" axis="0 1 0" armature="0.0001" damping="0.0001"/>
-        <inertial pos="0 0 0" mass="0.5" diaginertia="0.00125 0.0025 0.00125"/>
+        <inertial pos="0 0 0" mass="0.666666667" diaginertia="0.00170138889 0.00333333333 0.00170138889"/>
         <geom name="wheel_rear_right" type="ellipsoid" size="0.1 0.0125 0.1" rgba="0.1 0.1 0.1 1"/>
       </body>
     </body>

@@ -81,6 +81,7 @@ def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSett
     d, n = wheel.rolling, wheel.axle
     swedish = wheel.type is WheelType.SWEDISH
     hub_mass = phys.mass * (0.5 if swedish else 1.0)
+    transverse = phys.inertia / 2 + phys.mass * phys.width**2 / 12
     return {
         "name": wheel.name,
         "type": wheel.type.value,
@@ -89,8 +90,9 @@ def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSett
         "radius": _f(wheel.radius),
         "size": _vec((wheel.radius, phys.width / 2, wheel.radius)),
         "mass": _f(hub_mass),
-        # spin inertia about the axle (y), half of it about the other axes (a disc)
-        "inertia": _vec((phys.inertia / 2, phys.inertia, phys.inertia / 2)),
+        # spin inertia about the axle (y); about the other axes a disc's of the wheel's width
+        # (strictly more than half the spin inertia: MuJoCo's A + B >= C holds with rounding)
+        "inertia": _vec((transverse, phys.inertia, transverse)),
         "driven": wheel.driven,
         "armature": _f(settings.armature if wheel.driven else 1e-4),
         "steered": wheel.type is WheelType.STEERED,

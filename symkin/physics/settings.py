@@ -25,7 +25,8 @@ chassis. A step in the commands (the study's trajectories start at full speed) i
 followed within about 0.3 s, with the wheels slipping meanwhile: a physical effect the study
 reports, not an artefact.
 
-Wheel (``[wheels.physics]``): ``mass`` (kg, 0.5), ``width`` (m, 0.25 radius; the contact is
+Wheel (``[wheels.physics]``): ``mass`` (kg; default a fifth of the robot's mass shared by its
+wheels), ``width`` (m, 0.25 radius; the contact is
 an ellipsoid so the width changes inertia and looks, not the contact point), ``inertia`` (spin
 inertia, kg m^2, m r^2 / 2), ``rollers`` (Swedish wheels: passive rollers per wheel, 12) and
 ``roller_radius`` (their largest radius, m, 0.4 wheel radius: roller axes at 0.6 R).
@@ -50,7 +51,8 @@ ROBOT_DEFAULTS = {"mass": 10.0, "friction": 1.0, "servo_gain": 20.0, "steer_gain
                   "armature": 0.005}
 GRAVITY = 9.81  # m/s^2
 TRACTION = 0.25  # default motor torque: a quarter of what friction can transmit
-WHEEL_DEFAULTS = {"mass": 0.5, "rollers": 12}
+WHEEL_DEFAULTS = {"rollers": 12}
+WHEELS_SHARE = 0.2  # default: the wheels together are a fifth of the robot's mass
 TIMESTEP = 0.002  # s; 0.001 for robots with rollers
 ROLLER_TIMESTEP = 0.001
 SOLREF = (0.005, 1.0)
@@ -102,10 +104,10 @@ def _number(expr: sp.Expr, values: Mapping[sp.Symbol, float]) -> float:
     return float(sp.sympify(expr).xreplace(values))
 
 
-def _wheel_physics(wheel: Wheel, radius: float, values: Mapping[sp.Symbol, float]
-                   ) -> WheelPhysics:
+def _wheel_physics(wheel: Wheel, radius: float, values: Mapping[sp.Symbol, float],
+                   default_mass: float) -> WheelPhysics:
     given = {k: _number(v, values) for k, v in wheel.physics.items()}
-    mass = given.get("mass", WHEEL_DEFAULTS["mass"])
+    mass = given.get("mass", default_mass)
     return WheelPhysics(
         mass=mass,
         width=given.get("width", 0.25 * radius),
@@ -122,11 +124,12 @@ def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
     wheels' contact points (m, body frame) and radii (m), for the defaults that depend on
     the geometry (footprint, inertia, centre-of-mass height)."""
     given = {k: _number(v, values) for k, v in robot.physics.items()}
-    wheels = tuple(_wheel_physics(w, r, values) for w, r in zip(robot.wheels, radii))
+    mass = given.get("mass", ROBOT_DEFAULTS["mass"])
+    wheel_mass = WHEELS_SHARE * mass / len(robot.wheels)
+    wheels = tuple(_wheel_physics(w, r, values, wheel_mass) for w, r in zip(robot.wheels, radii))
     xs, ys = [p[0] for p in contacts], [p[1] for p in contacts]
     length = given.get("footprint_length", 1.2 * (max(xs) - min(xs)) + 0.1)
     width = given.get("footprint_width", 1.2 * (max(ys) - min(ys)) + 0.1)
-    mass = given.get("mass", ROBOT_DEFAULTS["mass"])
     chassis = mass - sum(w.mass for w in wheels)
     if chassis <= 0:
         from symkin.errors import SymkinError

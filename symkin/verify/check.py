@@ -5,7 +5,6 @@ plus the model's identities, as a table of max relative errors.
 from __future__ import annotations
 
 import re
-import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,7 +14,7 @@ import numpy as np
 from symkin.derivation.evaluate import numeric_matrix
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
-from symkin.files import write_files
+from symkin.files import temporary_folder, write_files
 from symkin.printing.functions import function_specs
 from symkin.verify.reference import call_args, draw_samples, reference_output, relative_error
 from symkin.verify.runners import CasadiRunner, CRunner, NumpyRunner, find_c_compiler, load_module
@@ -109,9 +108,9 @@ def _check_defaults(model: KinematicModel, runners: list, source: Path | None) -
 
 def numpy_target(model: KinematicModel, generated: Path | None):
     """The generated NumPy module (kept separate so tests can substitute a broken one)."""
-    with tempfile.TemporaryDirectory(prefix="symkin-check-") as folder:
+    with temporary_folder("symkin-check-") as folder:
         path = _generated_or_rendered(model, generated, "numpy",
-                                      f"{model.robot.name}_numpy.py", Path(folder))
+                                      f"{model.robot.name}_numpy.py", folder)
         return load_module(path)  # executed on import: the file may go
 
 
@@ -276,8 +275,8 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
                              * np.linalg.norm(reference_output(model, by_name["jacobian_fk"], s),
                                               2))) for s in draws]
     rows = []
-    with tempfile.TemporaryDirectory(prefix="symkin-check-") as tmp:
-        runners = _runners(model, targets, generated, Path(tmp), notices)
+    with temporary_folder("symkin-check-") as tmp:
+        runners = _runners(model, targets, generated, tmp, notices)
         _check_defaults(model, runners, generated)
         for spec in specs:
             refs = [reference_output(model, spec, s) for s in draws]
@@ -293,7 +292,7 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
                         worst = (err, TOLERANCE * kappa)
                 rows.append(CheckRow(spec.name, runner.name, *worst))
         if "mjcf" in targets:
-            rows += _mjcf_rows(model, generated, Path(tmp), notices)
+            rows += _mjcf_rows(model, generated, tmp, notices)
         numpy_runner = next((r for r in runners if r.name == "numpy"), None)
         if numpy_runner is not None:
             with warnings.catch_warnings():
