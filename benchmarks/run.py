@@ -214,6 +214,30 @@ def simulation_table() -> None:
           ["robot", "batched", "python loop", "speed-up"], rows)
 
 
+def physics_table() -> None:
+    """MuJoCo: simulated seconds per wall second of the paper's trajectories (one core)."""
+    from symkin.physics import engine
+    from symkin.sim.trajectories import circle, lemniscate
+
+    rows = []
+    for name in ("diffdrive", "ackermann", "omni3", "mecanum"):
+        model = derive(load_robot(name))
+        folder = Path(tempfile.mkdtemp(prefix="symkin-bench-physics-"))
+        (path,) = write_files(folder, numpy_target.render(model))
+        mod = load_module(path)
+        sim = engine.Simulator(model)
+        cells = [name, f"{sim.timestep * 1000:g}", str(sim.mj.ngeom)]
+        for trajectory in (circle(), lemniscate()):
+            seconds = best(lambda m=model, mod=mod, tr=trajectory: engine.run_trajectory(
+                m, mod, tr), repeat=2)
+            cells += [f"{seconds:.2f}", f"{trajectory.duration / seconds:.0f}"]
+        rows.append(cells)
+    table(f"Physics (MuJoCo {engine.mujoco_version()}), open-loop trajectories: wall time "
+          "and simulated seconds per wall second",
+          ["robot", "step ms", "geoms", "circle s", "x realtime", "lemniscate s",
+           "x realtime"], rows)
+
+
 def c_table() -> None:
     from benchmarks.c_vs_casadi import CALLS, CFLAGS, compare
 
@@ -243,6 +267,7 @@ def main() -> int:
     numpy_table()
     casadi_table()
     simulation_table()
+    physics_table()
     c_table()
     return 0
 
