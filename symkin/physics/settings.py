@@ -11,6 +11,9 @@ key                 meaning                                                     
 ``com_height``      height of the chassis' centre of mass above the ground, m   mean radius
 ``friction``        wheel-ground sliding friction coefficient                   1.0
 ``footprint_*``     chassis box length (x) and width (y), m                     wheels + 20 %
+                                                                                + 0.1 m, at
+                                                                                least a wheel
+                                                                                diameter + 0.1
 ``timestep``        simulator step, s                                           0.002 (0.001
                                                                                 with rollers)
 ``servo_gain``      wheel velocity servo gain kv, N m s / rad                   20
@@ -52,6 +55,7 @@ ROBOT_DEFAULTS = {"mass": 10.0, "friction": 1.0, "servo_gain": 20.0, "steer_gain
 GRAVITY = 9.81  # m/s^2
 TRACTION = 0.25  # default motor torque: a quarter of what friction can transmit
 WHEEL_DEFAULTS = {"rollers": 12}
+WIDTH_OF_RADIUS = 0.25  # default wheel width / radius
 WHEELS_SHARE = 0.2  # default: the wheels together are a fifth of the robot's mass
 TIMESTEP = 0.002  # s; 0.001 for robots with rollers
 ROLLER_TIMESTEP = 0.001
@@ -110,7 +114,7 @@ def _wheel_physics(wheel: Wheel, radius: float, values: Mapping[sp.Symbol, float
     mass = given.get("mass", default_mass)
     return WheelPhysics(
         mass=mass,
-        width=given.get("width", 0.25 * radius),
+        width=given.get("width", WIDTH_OF_RADIUS * radius),
         inertia=given.get("inertia", 0.5 * mass * radius**2),
         rollers=int(given.get("rollers", WHEEL_DEFAULTS["rollers"])),
         roller_radius=given.get("roller_radius", 0.4 * radius),
@@ -128,8 +132,10 @@ def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
     wheel_mass = WHEELS_SHARE * mass / len(robot.wheels)
     wheels = tuple(_wheel_physics(w, r, values, wheel_mass) for w, r in zip(robot.wheels, radii))
     xs, ys = [p[0] for p in contacts], [p[1] for p in contacts]
-    length = given.get("footprint_length", 1.2 * (max(xs) - min(xs)) + 0.1)
-    width = given.get("footprint_width", 1.2 * (max(ys) - min(ys)) + 0.1)
+    # the wheels' extent + 20 % + 0.1 m, and never shallower than the largest wheel
+    deepest = 2 * max(radii) + 0.1
+    length = given.get("footprint_length", max(1.2 * (max(xs) - min(xs)) + 0.1, deepest))
+    width = given.get("footprint_width", max(1.2 * (max(ys) - min(ys)) + 0.1, deepest))
     chassis = mass - sum(w.mass for w in wheels)
     if chassis <= 0:
         from symkin.errors import SymkinError

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from types import ModuleType
 
@@ -12,14 +12,14 @@ import numpy as np
 
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
-from symkin.sim.integrators import integrate, integrate_final, step_count
+from symkin.sim.integrators import _rollout, integrate, step_count
 from symkin.sim.primitives import Primitive, primitives_for
 from symkin.sim.trajectories import Trajectory
 
 __all__ = ["Run", "CHUNK", "position_errors", "run_primitive", "run_trajectory", "primitive",
-           "primitive_inputs", "open_loop_commands", "check_steering", "monte_carlo",
-           "misalignment_names", "misalignment_draws", "error_statistics", "available_memory",
-           "csv_text"]
+           "primitive_inputs", "open_loop_commands", "required_steering", "check_steering",
+           "monte_carlo", "monte_carlo_errors", "MonteCarloErrors", "misalignment_names",
+           "misalignment_draws", "error_statistics", "available_memory", "csv_text"]
 
 CHUNK = 10_000  # Monte Carlo rollouts computed together
 
@@ -84,26 +84,36 @@ def open_loop_commands(module: ModuleType, trajectory: Trajectory, params: dict 
     return commands
 
 
+def required_steering(model: KinematicModel, module: ModuleType, trajectory: Trajectory,
+                      params: dict | None, samples: int = 2001) -> dict[str, float]:
+    """The largest |steering angle| (rad) the global IK gives each steered wheel along the
+    trajectory (``samples`` times over [0, T]), by wheel name; {} for a robot without steered
+    wheels. The steering limit is not applied (``check_steering`` refuses on it)."""
+    steered = model.robot.steered
+    if not steered:
+        return {}
+    t = np.linspace(0.0, trajectory.duration, samples)
+    q, qdot = trajectory.state(t)
+    with warnings.catch_warnings():  # the module's own limit warning: judged by the caller
+        warnings.simplefilter("ignore")
+        u = np.asarray(module.ik_global(q, qdot, params), dtype=float)
+    n = len(model.speeds)
+    return {wheel.name: float(np.max(np.abs(u[:, n + i]))) for i, wheel in enumerate(steered)}
+
+
 def check_steering(model: KinematicModel, module: ModuleType, trajectory: Trajectory,
                    params: dict | None, samples: int = 2001) -> None:
     """Refuse a trajectory whose IK steering angles exceed a wheel's steering limit."""
-    limited = [(i, w) for i, w in enumerate(model.robot.steered) if w.steer_limit is not None]
-    if not limited:
+    limits = {w.name: float(w.steer_limit) for w in model.robot.steered
+              if w.steer_limit is not None}
+    if not limits:
         return
-    t = np.linspace(0.0, trajectory.duration, samples)
-    q, qdot = trajectory.state(t)
-    with warnings.catch_warnings():  # the module's own limit warning: refused below instead
-        warnings.simplefilter("ignore")
-        u = module.ik_global(q, qdot, params)
-    n = len(model.speeds)
-    for i, wheel in limited:
-        need = float(np.max(np.abs(u[:, n + i])))
-        limit = float(wheel.steer_limit)
-        if need > limit:
+    for name, need in required_steering(model, module, trajectory, params, samples).items():
+        if name in limits and need > limits[name]:
             raise SymkinError(
-                f"{trajectory.name} is infeasible for {model.robot.name}: wheel {wheel.name} "
+                f"{trajectory.name} is infeasible for {model.robot.name}: wheel {name} "
                 f"would need a steering angle of {np.degrees(need):.1f} deg, its limit is "
-                f"{np.degrees(limit):.1f} deg"
+                f"{np.degrees(limits[name]):.1f} deg"
             )
 
 
@@ -156,12 +166,23 @@ def available_memory() -> int | None:
         return None
 
 
-def _check_memory(samples: int) -> None:
-    needed = 2 * 8 * samples  # the final errors and one sorted copy for the percentiles
+def _check_memory(samples: int, arrays: int = 1) -> None:
+    needed = (arrays + 1) * 8 * samples  # the result arrays and one sorted copy (percentiles)
     available = available_memory()
     if available is not None and needed > available:
+        what = "final errors" if arrays == 1 else "final errors and RMSEs"
         raise SymkinError(f"{samples:,} Monte Carlo samples need {needed / 2**30:.3g} GiB for "
-                          f"their final errors, {available / 2**30:.3g} GiB are available")
+                          f"their {what}, {available / 2**30:.3g} GiB are available")
+
+
+@dataclass(frozen=True)
+class MonteCarloErrors:
+    """Per-rollout position errors, m, (samples,) each: at the end (``final``) and the RMSE
+    over time, sqrt((1/K) sum_k |p_k - p_ref(t_k)|^2) over all K = steps + 1 samples (t = 0
+    included, as ``Run.metrics``)."""
+
+    final: np.ndarray
+    rmse: np.ndarray
 
 
 def monte_carlo(model: KinematicModel, module: ModuleType, spread: float, samples: int,
@@ -172,7 +193,8 @@ def monte_carlo(model: KinematicModel, module: ModuleType, spread: float, sample
     """Tolerance analysis: ``samples`` robots with random, unmodelled mounting errors (every
     wheel's delta ~ N(0, spread^2), rad) execute the nominal commands of the trajectory (open
     loop) or of the primitive (for ``duration`` s). Returns their final position errors
-    (samples,) m against the reference's end (the trajectory's, or the nominal robot's).
+    (samples,) m against the reference's end (the trajectory's, or the nominal robot's);
+    ``monte_carlo_errors`` also gives each rollout's RMSE over time.
 
     The rollouts run ``chunk`` (default CHUNK) at a time, keeping only each chunk's current
     poses (chunk, 3): memory is the final errors plus a few chunks, whatever ``samples`` and
@@ -181,37 +203,79 @@ def monte_carlo(model: KinematicModel, module: ModuleType, spread: float, sample
     called after every chunk. Refused (SymkinError) when the final errors do not fit in the
     available memory.
     """
+    return _monte_carlo(model, module, spread, samples, seed, trajectory, prim, dt, duration,
+                        integrator, chunk, progress, with_rmse=False).final
+
+
+def monte_carlo_errors(model: KinematicModel, module: ModuleType, spread: float, samples: int,
+                       seed: int = 0, trajectory: Trajectory | None = None,
+                       prim: Primitive | None = None, dt: float = 0.01,
+                       duration: float = 10.0, integrator: str = "euler",
+                       chunk: int | None = None,
+                       progress: Callable[[int, int], None] | None = None
+                       ) -> MonteCarloErrors:
+    """``monte_carlo`` (the same robots, the same ``final``, bit for bit) with each rollout's
+    position RMSE over time against the reference at every step (the trajectory, or the
+    nominal robot stepped alongside). A constant sideways drift on a closed path returns to
+    the start (small final error) but not its RMSE. The squared errors are summed while
+    stepping: memory is two arrays (samples,) plus a few chunks, whatever the number of
+    steps."""
+    return _monte_carlo(model, module, spread, samples, seed, trajectory, prim, dt, duration,
+                        integrator, chunk, progress, with_rmse=True)
+
+
+def _monte_carlo(model: KinematicModel, module: ModuleType, spread: float, samples: int,
+                 seed: int, trajectory: Trajectory | None, prim: Primitive | None, dt: float,
+                 duration: float, integrator: str, chunk: int | None,
+                 progress: Callable[[int, int], None] | None, with_rmse: bool
+                 ) -> MonteCarloErrors:
+    """The rollouts of ``monte_carlo``; the RMSE array is empty unless ``with_rmse``."""
     chunk = CHUNK if chunk is None else chunk
     if samples < 1 or chunk < 1:
         raise ValueError(f"samples and chunk must be positive, got {samples}, {chunk}")
-    _check_memory(samples)
+    _check_memory(samples, 2 if with_rmse else 1)
     if trajectory is not None:
         check_steering(model, module, trajectory, {})
         commands = open_loop_commands(module, trajectory, {})
-        duration = trajectory.duration
+        steps = step_count(dt, trajectory.duration)
         q0, _ = trajectory.state(0.0)
-        end, _ = trajectory.state(step_count(dt, duration) * dt)
+
+        def references() -> Iterator[np.ndarray]:
+            """The reference pose (3,) at t_k = k dt, k = 0, ..., steps."""
+            return (trajectory.state(k * dt)[0] for k in range(steps + 1))
     elif prim is not None:
         u = primitive_inputs(module, prim)
 
         def commands(t: float) -> np.ndarray:
             return u
 
+        steps = step_count(dt, duration)
         q0 = np.zeros(3)
-        end = integrate_final(module, q0, commands, dt, duration, integrator)
+
+        def references() -> Iterator[np.ndarray]:
+            """The nominal robot's pose (3,) at t_k, stepped alongside the rollouts."""
+            return _rollout(module, q0, commands, dt, steps, integrator, None)
     else:
         raise ValueError("give a trajectory or a primitive")
     names = misalignment_names(model)
     rng = np.random.default_rng(seed)
     final = np.empty(samples)
+    rmse = np.empty(samples if with_rmse else 0)
     for start in range(0, samples, chunk):
         n = min(chunk, samples - start)
-        poses = integrate_final(module, q0, commands, dt, duration, integrator,
-                                _draw(rng, names, spread, n))
-        final[start:start + n] = position_errors(poses, end)
+        rollout = _rollout(module, q0, commands, dt, steps, integrator,
+                           _draw(rng, names, spread, n))
+        squares = np.zeros(n)  # sum over the steps so far of |p_k - p_ref(t_k)|^2, m^2
+        for poses, reference in zip(rollout, references(), strict=True):
+            errors = position_errors(poses, reference)  # (n,) m, at t_k
+            if with_rmse:
+                squares += errors**2
+        final[start:start + n] = errors  # those at t_K = T
+        if with_rmse:
+            rmse[start:start + n] = np.sqrt(squares / (steps + 1))
         if progress is not None:
             progress(start + n, samples)
-    return final
+    return MonteCarloErrors(final, rmse)
 
 
 def csv_text(header: list[str], columns: list[np.ndarray]) -> str:

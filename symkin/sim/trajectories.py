@@ -2,24 +2,37 @@
 wheel commands the global IK gives along them.
 
 Circle: radius R, centre (0, R), one revolution in [0, T]: it starts at the origin heading +x.
-Gerono lemniscate: x = a sin(w t + phi) - a sin(phi), y = (b/2) sin(2 (w t + phi)) - (b/2)
-sin(2 phi), w = 2 pi / T: shifted so that it starts at the origin; the phase phi picks the
-starting point on the figure eight and with it the initial direction (phi = 0: the crossing
-point, heading along (a, b)). Heading: along the tangent (non-holonomic robots must), or held
-at 0 (an option for holonomic robots).
+Gerono lemniscate, the paper's form x = a sin(w t + phi), y = b sin(w t + phi) cos(w t + phi)
+= (b/2) sin(2 (w t + phi)), w = 2 pi / T, shifted by its value at t = 0 so that it starts at
+the origin. The paper introduces the phase phi "to ensure a well-defined initial motion
+direction" (its value was lost). symkin's default phi = pi/4 (``LEMNISCATE_PHASE``) starts at
+the top of the right lobe, where the tangent is +x (y' = b w cos(2 phi) = 0, x' = a w cos(phi)
+> 0): every reference starts at q0 = (0, 0, 0), as the primitives do, so a robot that starts
+at rest at q0 is on the reference and faces its direction of motion. (phi = 0 starts at the
+crossing point heading atan2(b, a), 33.7 deg for a = 3 m, b = 2 m.) The phase moves only the
+starting point: the path, and with it the curvature a car must steer, is the same.
+
+Heading: along the tangent (non-holonomic robots must), or held at 0 (an option for holonomic
+robots).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Trajectory", "circle", "lemniscate", "TRAJECTORIES"]
+__all__ = ["Trajectory", "circle", "lemniscate", "TRAJECTORIES", "LEMNISCATE_PHASE"]
+
+LEMNISCATE_PHASE = math.pi / 4  # rad: the lemniscate starts heading +x (see the docstring)
 
 
 @dataclass(frozen=True)
 class Trajectory:
+    """A reference path over [0, ``duration``] s with its parameters (m, rad) and whether
+    the heading follows the tangent."""
+
     name: str
     duration: float  # s
     parameters: dict[str, float]
@@ -64,11 +77,14 @@ class _Lemniscate(Trajectory):
 
 def circle(radius: float = 1.0, duration: float = 10.0, tangent_heading: bool = True
            ) -> Trajectory:
+    """Circle of ``radius`` m about (0, radius), once round in ``duration`` s."""
     return _Circle("circle", duration, {"radius": radius}, tangent_heading)
 
 
-def lemniscate(a: float = 3.0, b: float = 2.0, phase: float = 0.0, duration: float = 40.0,
-               tangent_heading: bool = True) -> Trajectory:
+def lemniscate(a: float = 3.0, b: float = 2.0, phase: float = LEMNISCATE_PHASE,
+               duration: float = 40.0, tangent_heading: bool = True) -> Trajectory:
+    """Gerono lemniscate of half-width ``a`` m and height ``b`` m (y spans +-b/2), phase
+    ``phase`` rad, once round in ``duration`` s, starting at the origin."""
     return _Lemniscate("lemniscate", duration, {"a": a, "b": b, "phase": phase},
                        tangent_heading)
 

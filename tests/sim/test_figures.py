@@ -1,6 +1,8 @@
-"""Figures in the format their suffix names, reproducible bytes, and simulate's outputs written
-as one set (--csv and --plot: both or neither)."""
+"""Figures in the format their suffix names, reproducible bytes, what they draw (the robot's
+wheels and body from its description, error and heading panels, any number of curves), and
+simulate's outputs written as one set (--csv and --plot: both or neither)."""
 
+import math
 import re
 import subprocess
 import sys
@@ -12,6 +14,8 @@ import pytest
 from symkin import SymkinError
 from symkin.cli import main
 from symkin.sim import plots
+from symkin.sim.plots import Curve, Panel
+from tests.conftest import model_of
 
 SIGNATURES = {"png": b"\x89PNG\r\n\x1a\n", "pdf": b"%PDF-", "svg": b"<?xml"}
 
@@ -21,12 +25,15 @@ from symkin.sim import plots
 
 t = np.linspace(0.0, 2.0 * np.pi, 50)
 poses = np.column_stack([np.sin(t), 1.0 - np.cos(t), t])
-corners = np.array([[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1]])
+wheels = tuple(plots.WheelShape(name, i, "fixed", 0.0, y, 0.0, 0.0, 0.2, 0.05)
+               for i, (name, y) in enumerate((("left", 0.15), ("right", -0.15)), start=1))
+robot = plots.Footprint("test", np.array([[-0.2, -0.2], [0.2, -0.2], [0.2, 0.2], [-0.2, 0.2]]),
+                        wheels)
 
 
 def figure(fmt):
-    return plots.plot_paths("a circle", [("ideal", poses), ("run", poses * 1.01)], corners,
-                            fmt=fmt)
+    return plots.plot_paths("a circle", [plots.Curve("ideal", poses, t),
+                                         plots.Curve("run", poses * 1.01, t)], robot, fmt=fmt)
 """
 
 
@@ -137,3 +144,133 @@ def test_csv_and_plot_on_one_file_are_refused(capsys, tmp_path):
                  "--plot", str(path)])
     assert code == 2 and "--csv and --plot name the same file" in capsys.readouterr().err
     assert not path.exists()
+
+
+def _ids(svg: bytes) -> list[str]:
+    """The ids of an SVG figure's elements, in document order."""
+    return [e.get("id") for e in ET.fromstring(svg).iter() if e.get("id")]
+
+
+def _inside(points: np.ndarray, body: np.ndarray) -> bool:
+    """All points inside the convex polygon ``body`` (counter-clockwise corners)."""
+    edges = np.roll(body, -1, axis=0) - body
+    rel = points[:, None, :] - body[None, :, :]
+    return bool(np.all(edges[None, :, 0] * rel[..., 1] - edges[None, :, 1] * rel[..., 0] >= 0))
+
+
+def test_wheels_are_drawn_from_the_description():
+    """Rectangles of diameter 2 r by width 0.25 r at each contact point, long side along the
+    rolling direction alpha + beta - pi/2; the body encloses them."""
+    cases = {"diffdrive": [(0.0, 0.2, 0.0), (0.0, -0.2, 0.0)],  # (x, y, rolling direction)
+             "ackermann": [(0.0, 0.2, 0.0), (0.0, -0.2, 0.0), (0.6, 0.0, 0.0)],
+             "omni3": [(0.2 * math.cos(a), 0.2 * math.sin(a), a + math.pi / 2)
+                       for a in (0.0, 2 * math.pi / 3, 4 * math.pi / 3)],
+             "mecanum": [(0.2, 0.225, 0.0), (0.2, -0.225, 0.0), (-0.2, 0.225, 0.0),
+                         (-0.2, -0.225, 0.0)]}
+    radius = {"diffdrive": 0.1, "ackermann": 0.15, "omni3": 0.075, "mecanum": 0.0895}
+    for name, expected in cases.items():
+        robot = plots.footprint(model_of(name))
+        assert [w.name for w in robot.wheels] == [w.name for w in model_of(name).robot.wheels]
+        for wheel, (x, y, heading), outline in zip(robot.wheels, expected,
+                                                   robot.wheel_outlines()):
+            assert (wheel.x, wheel.y) == pytest.approx((x, y), abs=1e-12), name
+            assert math.remainder(wheel.heading - heading, math.pi) == pytest.approx(0, abs=1e-12)
+            long_side = outline[1] - outline[0]
+            assert np.linalg.norm(long_side) == pytest.approx(2 * radius[name])
+            assert np.linalg.norm(outline[3] - outline[0]) == pytest.approx(0.25 * radius[name])
+            assert math.remainder(math.atan2(long_side[1], long_side[0]) - heading,
+                                  math.pi) == pytest.approx(0, abs=1e-12)
+            assert outline.mean(axis=0) == pytest.approx([x, y], abs=1e-12)
+        assert _inside(np.vstack(robot.wheel_outlines()), robot.body), name
+
+
+def test_the_body_is_round_about_the_origin_or_the_wheels_bounding_box():
+    for name in ("diffdrive", "omni3"):  # wheels equidistant from the origin: a circle
+        body = plots.footprint(model_of(name)).body
+        distance = np.hypot(body[:, 0], body[:, 1])
+        assert np.ptp(distance) < 1e-12 and body.mean(axis=0) == pytest.approx([0, 0], abs=1e-12)
+    # the differential drive's body is deeper than its wheels (2 r = 0.2 m) and wider than L
+    body = plots.footprint(model_of("diffdrive")).body
+    assert np.ptp(body[:, 0]) > 0.2 and np.ptp(body[:, 1]) > 0.4 + 0.025
+    for name in ("ackermann", "mecanum"):  # a rectangle around the wheels, margin r / 5
+        robot = plots.footprint(model_of(name))
+        corners = np.vstack(robot.wheel_outlines())
+        margin = 0.1 * max(w.diameter for w in robot.wheels)
+        assert robot.body.min(axis=0) == pytest.approx(corners.min(axis=0) - margin)
+        assert robot.body.max(axis=0) == pytest.approx(corners.max(axis=0) + margin)
+
+
+def test_misaligned_and_steered_wheels_are_turned():
+    model = model_of("diffdrive")
+    robot = plots.footprint(model, {"delta_left": math.radians(5), "delta_right": math.radians(2)})
+    for wheel, delta in zip(robot.wheels, (5, 2)):
+        outline = wheel.outline()
+        angle = math.degrees(math.atan2(*(outline[1] - outline[0])[::-1]))
+        assert angle == pytest.approx(delta)  # positive delta: counter-clockwise
+        nominal = wheel.outline(misaligned=False)
+        assert nominal[1, 1] == pytest.approx(nominal[0, 1])  # along x
+    assert np.array_equal(robot.body, plots.footprint(model).body)  # the body stays
+    car = plots.footprint(model_of("ackermann"))
+    front = car.wheel_outlines(np.array([math.radians(30)]))[2]
+    assert math.degrees(math.atan2(*(front[1] - front[0])[::-1])) == pytest.approx(30)
+    assert np.allclose(car.wheel_outlines(np.array([0.5]))[:2], car.wheel_outlines()[:2])
+
+
+def test_the_layout_figure_draws_every_wheel_of_every_robot():
+    names = ("diffdrive", "ackermann", "omni3", "mecanum", "omni4", "swerve4")
+    robots = [(name, plots.footprint(model_of(name))) for name in names]
+    ids = _ids(plots.plot_layouts("robots", robots, fmt="svg"))
+    assert [i for i in ids if i.startswith("layout-")] == [f"layout-{k}" for k in range(6)]
+    for name in names:
+        wheels = [i for i in ids if i.startswith(f"wheel-{name}-")]
+        assert wheels == [f"wheel-{name}-{w.name}" for w in model_of(name).robot.wheels], name
+    assert sum(i.startswith("wheel-") for i in ids) == 2 + 3 + 3 + 4 + 4 + 4
+
+
+def test_error_panels_per_path_and_heading_panels_where_the_path_is_a_point():
+    t = np.linspace(0.0, 10.0, 101)
+    line = np.column_stack([0.5 * t, 0 * t, 0 * t])
+    turning = np.column_stack([0 * t, 0 * t, 0.5 * t])
+    drift = line + [0.0, 0.01, 0.0]
+    panels = [Panel("line", [Curve("ideal", line, t), Curve("kinematic", drift, t),
+                             Curve("physics", line * 1.01, t)]),
+              Panel("turn", [Curve("kinematic", turning, t)]),
+              Panel("no times", [("ideal", line), ("kinematic", drift)])]
+    assert [p.kinds() for p in panels] == [["path", "error"], ["path", "heading"], ["path"]]
+    ids = _ids(plots.plot_panels("panels", panels, fmt="svg"))
+    assert [i for i in ids if re.fullmatch(r"(path|error|heading|layout)-\d", i)] == [
+        "path-0", "error-0", "path-1", "heading-1", "path-2"]
+    assert plots.curve_errors(Curve("k", drift, t), Curve("ideal", line, t)) == \
+        pytest.approx(np.full(101, 0.01))
+    # sampled differently (a physics run at its own rate): the reference is interpolated
+    fine = np.linspace(0.0, 10.0, 1001)
+    fine_drift = np.column_stack([0.5 * fine, 0 * fine + 0.01, 0 * fine])
+    assert plots.curve_errors(Curve("k", fine_drift, fine), Curve("ideal", line, t)) == \
+        pytest.approx(np.full(1001, 0.01))
+
+
+def test_in_place_rotation_is_told_from_a_path():
+    t = np.linspace(0.0, 10.0, 1001)
+    assert plots.turns_in_place(Curve("c", np.column_stack([0 * t, 0 * t, 0.5 * t]), t))
+    assert not plots.turns_in_place(Curve("c", np.column_stack([0.5 * t, 0 * t, 0 * t]), t))
+    assert not plots.turns_in_place(Curve("c", np.zeros((1001, 3)), t))  # standing still
+    # a rotation about a point 0.1 m away draws a circle: the path shows it
+    circle = np.column_stack([0.1 * np.sin(0.5 * t), 0.1 * (1 - np.cos(0.5 * t)), 0.5 * t])
+    assert not plots.turns_in_place(Curve("c", circle, t))
+
+
+def test_a_single_panel_puts_its_error_and_robot_beside_the_path():
+    t = np.linspace(0.0, 10.0, 101)
+    poses = np.column_stack([np.sin(t), 1 - np.cos(t), t])
+    robot = plots.footprint(model_of("diffdrive"), {"delta_left": 0.1})
+    curves = [Curve("ideal", poses, t)] + [Curve(f"run {k}", poses * (1 + k / 100), t)
+                                           for k in range(4)]  # any number of curves
+    panel = Panel("paths", curves, robot, robot_on="run 3", layout=True)
+    assert panel.kinds() == ["path", "error", "layout"]
+    svg = plots.plot_panels("one", [panel], fmt="svg")
+    ids = _ids(svg)
+    assert [i for i in ids if re.fullmatch(r"(path|error|layout)-0", i)] == [
+        "path-0", "error-0", "layout-0"]
+    assert [i for i in ids if i.startswith("wheel-")] == ["wheel-diffdrive-left",
+                                                          "wheel-diffdrive-right"]
+    assert svg.count(b"delta = +5.73 deg") == 1  # the misaligned wheel, in the layout

@@ -1,11 +1,14 @@
 """Monte Carlo tolerance analysis in chunks: deterministic for a seed, independent of the chunk
-size, bounded memory, and statistics that match an independent computation."""
+size, bounded memory, and final errors, RMSEs and statistics that match independent
+computations."""
 
 import cmath
 import math
 import re
 import tracemalloc
+from types import SimpleNamespace
 
+import mpmath
 import numpy as np
 import pytest
 import sympy as sp
@@ -13,6 +16,7 @@ import sympy as sp
 from symkin import SymkinError
 from symkin.cli import main
 from symkin.sim import study
+from symkin.sim.primitives import Primitive
 from symkin.sim.trajectories import circle
 from tests.conftest import model_of
 
@@ -67,6 +71,7 @@ def test_memory_does_not_grow_with_samples_or_steps_beyond_the_final_errors(nump
                                          duration=duration, chunk=200)
 
     _peak(run(200, 0.1))  # warm up (imports, caches)
+    _peak(run(1_000, 0.1))  # and NumPy's own caches for the batch shapes measured
     small, large = _peak(run(1_000, 0.5)), _peak(run(9_000, 0.5))
     assert large - small <= 8 * 8_000 + 4096  # the 8,000 more float64 final errors
     short, long = _peak(run(1_000, 0.1)), _peak(run(1_000, 2.0))  # 10 vs 200 steps
@@ -159,3 +164,125 @@ def test_cli_refuses_only_what_cannot_be_done(capsys):
     assert re.fullmatch(r"symkin: error: 1,000,000,000,000,000 Monte Carlo samples need "
                         r"1\.49e\+07 GiB for their final errors, [0-9.e+]+ GiB are "
                         r"available\n", err)
+
+
+def _independent_errors(samples: int, seed: int, spread: float, duration: float,
+                        dt: float) -> tuple[list[float], list[float]]:
+    """As ``_independent_final_errors``, the final errors and the RMSEs over all steps
+    k = 0..K of |p_k - (0.5 k dt, 0)|, with p_k = dt (vx + i vy) sum_{j<k} e^{i j phi} in
+    closed form, in 30-digit arithmetic (the error is 1e-4 of the distance: float64 loses
+    digits in the closed form)."""
+    model = model_of("diffdrive")
+    draws = np.random.default_rng(seed).normal(0.0, spread, (samples, 2))
+    values = {s: v for s, v in model.robot.nominal().items()}
+    values.update(dict(zip(model.speeds, (0.5, 0.5))))
+    steps = round(duration / dt)
+    finals, rmses = [], []
+    with mpmath.workdps(30):
+        step = mpmath.mpf(dt)
+        for d_left, d_right in draws:
+            values.update({sp.Symbol("delta_left", real=True): float(d_left),
+                           sp.Symbol("delta_right", real=True): float(d_right)})
+            vx, vy, omega = (mpmath.mpf(str(sp.Float(v, 30))) for v in
+                             model.fk.evaluate(values, 30))
+            phi = omega * step
+            total = mpmath.mpf(0)
+            for k in range(steps + 1):
+                sums = k if phi == 0 else (1 - mpmath.expj(k * phi)) / (1 - mpmath.expj(phi))
+                error = abs(step * mpmath.mpc(vx, vy) * sums - mpmath.mpf(0.5) * k * step)
+                total += error**2
+            finals.append(float(error))
+            rmses.append(float(mpmath.sqrt(total / (steps + 1))))
+    return finals, rmses
+
+
+def test_rmse_matches_an_independent_computation(numpy_of):
+    model, mod, prim = _forward(numpy_of)
+    errors = study.monte_carlo_errors(model, mod, SPREAD, 30, seed=3, prim=prim, duration=2.0,
+                                      chunk=7)
+    finals, rmses = _independent_errors(30, 3, SPREAD, 2.0, 0.01)
+    assert errors.rmse == pytest.approx(rmses, rel=1e-9)
+    assert errors.final == pytest.approx(finals, rel=1e-7)
+    # the same robots and final errors as monte_carlo, bit for bit, whatever the chunk
+    final = study.monte_carlo(model, mod, SPREAD, 30, seed=3, prim=prim, duration=2.0)
+    assert np.array_equal(errors.final, final)
+    again = study.monte_carlo_errors(model, mod, SPREAD, 30, seed=3, prim=prim, duration=2.0,
+                                     chunk=30)
+    assert np.array_equal(errors.rmse, again.rmse)
+
+
+def _drifting(name: str = "delta_left"):
+    """A stand-in generated module: inputs are the body twist, and the robot drifts sideways
+    (body y) at a constant speed equal to its parameter ``name`` (m/s)."""
+    def fk_global(q, u, params=None):
+        q, u = np.asarray(q, dtype=float), np.asarray(u, dtype=float)
+        drift = 0.0 if not params else np.asarray(params[name], dtype=float)
+        c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
+        vx, vy, omega = u[..., 0], u[..., 1] + drift, u[..., 2]
+        return np.stack(np.broadcast_arrays(c * vx - s * vy, s * vx + c * vy, omega), axis=-1)
+
+    return SimpleNamespace(fk_global=fk_global)
+
+
+def test_a_constant_sideways_drift_on_a_closed_circle_keeps_its_rmse():
+    """Once round a circle (omega T = 2 pi) with a sideways drift d: Euler's drift term is
+    dt d i sum_{j<k} e^{i j omega dt}, which is 0 again at k = K; its RMSE over k = 0..K is
+    dt |d| / |1 - e^{i omega dt}| sqrt(2 K / (K + 1))."""
+    model = model_of("diffdrive")  # for its misalignment names: delta_left, delta_right
+    dt, duration = 0.01, 10.0
+    omega = 2 * math.pi / duration
+    prim = Primitive("a", "circle", "once round", u=(0.5, 0.0, omega))
+    errors = study.monte_carlo_errors(model, _drifting(), 0.02, 50, seed=4, prim=prim, dt=dt,
+                                      duration=duration)
+    drift = np.abs(study.misalignment_draws(model, 0.02, 50, seed=4)["delta_left"])
+    steps = round(duration / dt)
+    expected = dt * drift / abs(1 - cmath.exp(1j * omega * dt)) * math.sqrt(
+        2 * steps / (steps + 1))
+    assert errors.rmse == pytest.approx(expected, rel=1e-9)
+    assert np.max(errors.final) < 1e-12  # the final error alone: no drift at all
+    assert np.median(errors.rmse) > 1e-3  # about |d| / omega sqrt(2): 1.6 mm at 1 cm/s
+    # the same drift on a straight line grows: |d| t, RMSE |d| dt sqrt(sum k^2 / (K + 1))
+    straight = Primitive("b", "forward", "straight", u=(0.5, 0.0, 0.0))
+    errors = study.monte_carlo_errors(model, _drifting(), 0.02, 50, seed=4, prim=straight,
+                                      dt=dt, duration=duration)
+    assert errors.final == pytest.approx(drift * duration, rel=1e-9)
+    assert errors.rmse == pytest.approx(
+        drift * dt * math.sqrt(steps * (2 * steps + 1) / 6), rel=1e-9)
+
+
+def test_rmse_memory_does_not_grow_with_steps(numpy_of):
+    model, mod, prim = _forward(numpy_of)
+
+    def run(samples, duration):
+        return lambda: study.monte_carlo_errors(model, mod, SPREAD, samples, prim=prim,
+                                                duration=duration, chunk=200)
+
+    _peak(run(200, 0.1))  # warm up
+    _peak(run(1_000, 0.1))  # and NumPy's own caches for the batch shapes measured
+    small, large = _peak(run(1_000, 0.5)), _peak(run(9_000, 0.5))
+    assert large - small <= 2 * 8 * 8_000 + 4096  # final errors and RMSEs of 8,000 more
+    short, long = _peak(run(1_000, 0.1)), _peak(run(1_000, 2.0))  # 10 vs 200 steps
+    assert abs(long - short) <= 4096
+    def along(duration):
+        return lambda: study.monte_carlo_errors(model, mod, SPREAD, 500, chunk=100,
+                                                trajectory=circle(duration=duration))
+
+    _peak(along(0.2))  # warm up
+    short, long = _peak(along(0.2)), _peak(along(2.0))  # 20 vs 200 steps
+    assert abs(long - short) <= 4096
+
+
+def test_trajectory_rmse_is_the_runs_rmse_of_each_robot(numpy_of):
+    """Row i of the draws, simulated alone with run_trajectory (commands from the nominal
+    IK), has the Monte Carlo's final error and RMSE (Run.metrics: the same K samples)."""
+    model, mod = model_of("mecanum"), numpy_of("mecanum")
+    trajectory = circle(duration=2.0)
+    errors = study.monte_carlo_errors(model, mod, SPREAD, 5, seed=2, trajectory=trajectory,
+                                      chunk=2)
+    draws = study.misalignment_draws(model, SPREAD, 5, seed=2)
+    for i in range(5):
+        run = study.run_trajectory(model, mod, trajectory, params={
+            name: float(values[i]) for name, values in draws.items()}, command_params={})
+        metrics = run.metrics()
+        assert errors.rmse[i] == pytest.approx(float(metrics["rmse"]), rel=1e-12)
+        assert errors.final[i] == pytest.approx(float(metrics["final"]), rel=1e-12)

@@ -1,13 +1,18 @@
-"""`symkin paper`: every table filled (but the physics columns), every figure written."""
+"""`symkin paper`: every table filled (but the physics columns), every figure written, and
+what the report states computed from the models."""
 
+import math
 import re
 from pathlib import Path
 
 import numpy as np
 import pytest
+import sympy as sp
 
-from symkin.sim import paper
+from symkin.sim import paper, plots, study
 from symkin.sim.paper import PHYSICS, PaperSettings, write_paper
+from symkin.sim.primitives import PRIMITIVES
+from tests.conftest import model_of
 
 WRITES: list[list[Path]] = []  # the paths of every write_set call of the module's paper run
 
@@ -57,8 +62,8 @@ def test_figures_and_their_data_exist(report):
     out, text = report
     images = re.findall(r"!\[[^]]*\]\(([^)]+)\)", text)
     assert {"fig08_diffdrive_primitives.png", "fig09_ackermann_primitives.png",
-            "fig10_omni3_primitives.png", "fig11_mecanum_primitives.png", "fig13_circle.png",
-            "fig14_lemniscate.png", "fig15_misalignment.png"} <= set(images)
+            "fig10_omni3_primitives.png", "fig11_mecanum_primitives.png", "fig12_robots.png",
+            "fig13_circle.png", "fig14_lemniscate.png", "fig15_misalignment.png"} == set(images)
     for name in images:
         data = (out / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000, name
@@ -82,3 +87,112 @@ def test_primitive_tables_match_their_motions(report):
     assert "| (c) | lateral, to the left | (-0.5, 0.5, 0.5, -0.5) | 0.0000 | 5.0000 | 0.0000 |" \
         in text
     assert "| (a) | forward translation | (0.5, 0.5) | 5.0000 | 0.0000 | 0.0000 |" in text
+
+
+def _table(text: str, start: str) -> list[list[str]]:
+    """The cells of the markdown table that follows the line starting with ``start``."""
+    lines = text.split(start, 1)[1].splitlines()
+    first = next(i for i, line in enumerate(lines) if line.startswith("| "))
+    rows = []
+    for line in lines[first + 2:]:  # past the header and its rule
+        if not line.startswith("| "):
+            break
+        rows.append([c.strip() for c in line.strip().strip("|").split("|")])
+    return rows
+
+
+def test_geometry_tables_list_every_parameter_and_wheel_of_each_robot(report):
+    _, text = report
+    for index, name in enumerate(paper.ROBOTS, start=1):
+        robot = model_of(name).robot
+        rows = _table(text, f"**Table A{index}.**")
+        assert [r[0] for r in rows] == [p.name for p in robot.parameters], name
+        for row, p in zip(rows, robot.parameters):
+            assert float(row[1]) == pytest.approx(float(p.value), rel=1e-12)
+            assert row[2:] == [p.unit, p.description]
+        wheels = _table(text, f"Wheels of `{name}`")
+        assert [r[1] for r in wheels] == [w.name for w in robot.wheels]
+        values = robot.nominal()
+        for row, w in zip(wheels, robot.wheels):
+            x, y = (float(sp.sympify(e).xreplace(values)) for e in (w.x, w.y))
+            assert float(row[4].split()[0]) == pytest.approx(x, abs=1e-4)
+            assert float(row[5].split()[0]) == pytest.approx(y, abs=1e-4)
+    table = {r[0]: r[1] for r in _table(text, "**Table A4.**")}
+    assert (table["r"], table["L"], table["W"]) == ("0.0895", "0.2", "0.225")
+    front = _table(text, "Wheels of `ackermann`")[2]
+    assert front[:4] == ["3", "front", "steered", "no"] and front[4] == "0.6 (W)"
+    assert front[-1] == "input steer, limit 40 deg"
+
+
+def test_input_units_come_from_the_model(report):
+    _, text = report
+    headers = {n: text.split(f"**Table {n}.**")[1].splitlines()[0] for n in (1, 2, 3, 4)}
+    assert "u = (v_left [m/s], v_right [m/s]) for 10 s" in headers[1]
+    assert "(v_rear_left [m/s], v_rear_right [m/s], steer [rad])" in headers[2]
+    assert "(v_w1 [m/s], v_w2 [m/s], v_w3 [m/s])" in headers[3]
+    for n in (1, 3, 4):
+        assert "rad" not in headers[n]
+
+
+def test_steering_angles_are_computed_with_the_studys_ik(report):
+    _, text = report
+    assert "circle 31.0 deg, lemniscate 38.6 deg" in text  # atan(0.6 / 1 m) = 31.0 deg
+    assert "A lemniscate with a = 1 m (b = 2 m) would need 78.7 deg and is refused." in text
+    assert "70.8" not in text
+
+
+def test_every_run_starts_at_q0_zero_and_the_lemniscate_phase_is_stated(report):
+    _, text = report
+    assert "Every run starts at q0 = (0, 0, 0)" in text
+    assert ("circle: (x, y, theta) = (0 m, 0 m, 0 deg); lemniscate: (x, y, theta) = (0 m, "
+            "0 m, 0 deg)") in text
+    assert "phi = 0.7854 rad (45 deg)" in text and "heading 33.7 deg" in text
+
+
+def test_misalignment_is_explained_from_the_model(report):
+    _, text = report
+    section = text.split("## 5.3")[1].split("**Table 6.**")[0]
+    assert "beta -> beta + delta" in section and "counter-clockwise" in section
+    # the IK and FK as the model derives them
+    assert "v_left = -L*omega*cos(delta_left)/2 + vx*cos(delta_left) + vy*sin(delta_left)" \
+        in section
+    assert "omega = -v_left/(L*cos(delta_left)) + v_right/(L*cos(delta_right))" in section
+    assert "Sigma = [[1, 0], [0, 0], [0, 1]]" in section
+
+
+def test_monte_carlo_table_reports_final_errors_and_rmse(report):
+    _, text = report
+    rows = _table(text, "## Beyond the paper")
+    assert [(r[0], r[1]) for r in rows] == [(n, t) for n in paper.ROBOTS
+                                            for t in ("circle", "lemniscate")]
+    header = text.split("## Beyond the paper")[1].split("| robot")[1].splitlines()[0]
+    assert "final: mean" in header and "RMSE: mean" in header
+    model = model_of("diffdrive")
+    from symkin.verify.check import numpy_target
+
+    errors = study.monte_carlo_errors(model, numpy_target(model, None), math.radians(1.0),
+                                      100, seed=1, trajectory=paper.circle())
+    expected = [f"{study.error_statistics(v)[k]:.3e}" for v in (errors.final, errors.rmse)
+                for k in ("mean", "median", "p95", "max")]
+    assert rows[0][2:] == expected
+
+
+def test_primitive_panels_are_titled_in_words_with_heading_panels_for_rotations(numpy_of):
+    for name in paper.ROBOTS:
+        model, mod = model_of(name), numpy_of(name)
+        panels, runs = paper.primitive_panels(model, mod, plots.footprint(model), 0.01, 10.0)
+        assert [p.title for p in panels] == [f"({p.label}) {p.description}"
+                                             for p in PRIMITIVES[name]]
+        assert all("_" not in p.title for p in panels)
+        turning = [p.title for p in panels if "heading" in p.kinds()]
+        rotations = [f"({p.label}) {p.description}" for p in PRIMITIVES[name]
+                     if "rotat" in p.description]
+        assert turning == rotations, name
+        assert len(turning) == {"diffdrive": 2, "ackermann": 0, "omni3": 1, "mecanum": 2}[name]
+        for panel, run in zip(panels, runs):
+            (curve,) = panel.curves
+            assert np.array_equal(curve.poses, run.poses)
+    # the Ackermann robot is drawn with its front wheel at the primitive's steering angle
+    model, mod = model_of("ackermann"), numpy_of("ackermann")
+    panels, _ = paper.primitive_panels(model, mod, plots.footprint(model), 0.01, 10.0)
+    assert panels[3].curves[0].steer[0] == pytest.approx([math.radians(30)])

@@ -113,7 +113,54 @@ def test_infeasible_trajectory_is_refused_with_the_angle_it_needs(numpy_of):
 
 
 def test_lemniscate_starts_at_the_origin_and_closes(numpy_of):
-    for phase in (0.0, 0.7):
+    for phase in (0.0, 0.7, math.pi / 4):
         q, qdot = lemniscate(phase=phase).state(np.array([0.0, 40.0]))
         assert np.allclose(q[:, :2], 0.0, atol=1e-12)
         assert np.linalg.norm(qdot[0, :2]) > 0.1
+
+
+def test_the_default_lemniscate_starts_at_q0_zero_heading_along_x():
+    """phi = pi/4: the top of the right lobe, tangent +x; phi = 0: the crossing point,
+    heading atan2(b, a) = 33.7 deg for a = 3 m, b = 2 m."""
+    trajectory = lemniscate()
+    assert trajectory.parameters["phase"] == pytest.approx(math.pi / 4)
+    q, qdot = trajectory.state(0.0)
+    assert q == pytest.approx([0.0, 0.0, 0.0], abs=1e-12)
+    w = 2 * math.pi / 40.0
+    assert qdot[:2] == pytest.approx([3.0 * w * math.cos(math.pi / 4), 0.0], abs=1e-12)
+    q, _ = lemniscate(phase=0.0).state(0.0)
+    assert math.degrees(q[2]) == pytest.approx(math.degrees(math.atan2(2.0, 3.0)))
+    assert math.degrees(q[2]) == pytest.approx(33.69, abs=0.01)
+    # the paper's form y = b sin(arg) cos(arg): y spans +-b/2 about the lobes' centre
+    t = np.linspace(0.0, 40.0, 4001)
+    q, _ = trajectory.state(t)
+    assert np.ptp(q[:, 1]) == pytest.approx(2.0, abs=1e-6)
+    assert np.ptp(q[:, 0]) == pytest.approx(6.0, abs=1e-6)
+
+
+def _steering_from_curvature(a: float, b: float, wheelbase: float = 0.6) -> float:
+    """The bicycle's steering atan(W kappa) at the largest curvature of the Gerono lemniscate
+    x = a sin s, y = (b/2) sin 2s, from its closed-form derivatives on a fine grid, deg."""
+    s = np.linspace(0.0, 2 * math.pi, 2_000_001)
+    dx, dy = a * np.cos(s), b * np.cos(2 * s)
+    ddx, ddy = -a * np.sin(s), -2 * b * np.sin(2 * s)
+    kappa = np.abs(dx * ddy - dy * ddx) / (dx**2 + dy**2) ** 1.5
+    return math.degrees(math.atan(wheelbase * kappa.max()))
+
+
+def test_required_steering_is_the_bicycles_at_the_largest_curvature(numpy_of):
+    model, mod = model_of("ackermann"), numpy_of("ackermann")
+    for (a, b), expected in (((3.0, 2.0), 38.6), ((1.0, 2.0), 78.7), ((1.0, 1.0), 70.8)):
+        for phase in (0.0, math.pi / 4):  # the phase moves the start, not the path
+            need = study.required_steering(model, mod, lemniscate(a=a, b=b, phase=phase), {})
+            assert list(need) == ["front"]
+            assert math.degrees(need["front"]) == pytest.approx(expected, abs=0.05)
+            assert math.degrees(need["front"]) == pytest.approx(
+                _steering_from_curvature(a, b), abs=0.05)
+    # on the circle of radius 1 m: atan(W / R)
+    need = study.required_steering(model, mod, circle(), {})["front"]
+    assert need == pytest.approx(math.atan(0.6), abs=1e-9)
+    assert study.required_steering(model_of("diffdrive"), numpy_of("diffdrive"), circle(),
+                                   {}) == {}
+    with pytest.raises(SymkinError, match=r"would need a steering angle of 78\.7 deg"):
+        study.check_steering(model, mod, lemniscate(a=1.0, b=2.0), {})
