@@ -15,7 +15,7 @@
     L = 0.4 m
     delta_left = 0 rad
     delta_right = 0 rad
-  Physics: total mass 14.1 kg; chassis yaw inertia 0.3256 kg m^2; centre of mass height 0.1 m; wheel-ground friction 1; timestep 2 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
+  Physics: total mass 14.1 kg; chassis yaw inertia 0.4008 kg m^2; centre of mass height 0.1 m; wheel-ground friction 1; timestep 2 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
 -->
 <mujoco model="diffdrive">
   <compiler angle="radian" autolimits="true"/>
@@ -31,12 +31,12 @@
     <geom name="floor" type="plane" size="0 0 0.05" contype="0" conaffinity="1" rgba="0.8 0.8 0.8 1"/>
     <body name="chassis" pos="0 0 0.002">
       <freejoint name="base"/>
-      <inertial pos="0 0 0.1" mass="11.28" diaginertia="0.322232 0.015416 0.325616"/>
-      <geom name="chassis" type="box" pos="0 0 0.14" size="0.05 0.29 0.04" contype="0" conaffinity="0" rgba="0.3 0.4 0.6 0.6"/>
+      <inertial pos="0 0 0.1" mass="11.28" diaginertia="0.322232 0.090616 0.400816"/>
+      <geom name="chassis" type="box" pos="0 0 0.14" size="0.15 0.29 0.04" contype="0" conaffinity="0" rgba="0.3 0.4 0.6 0.6"/>
       <!-- frictionless ball: adds no constraint (condim 1, priority over the floor) -->
-      <geom name="support1" type="sphere" pos="0.03 0 0.02" size="0.02" condim="1" priority="1" rgba="0.5 0.5 0.5 1"/>
+      <geom name="support1" type="sphere" pos="0.13 0 0.02" size="0.02" condim="1" priority="1" rgba="0.5 0.5 0.5 1"/>
       <!-- frictionless ball: adds no constraint (condim 1, priority over the floor) -->
-      <geom name="support2" type="sphere" pos="-0.03 0 0.02" size="0.02" condim="1" priority="1" rgba="0.5 0.5 0.5 1"/>
+      <geom name="support2" type="sphere" pos="-0.13 0 0.02" size="0.02" condim="1" priority="1" rgba="0.5 0.5 0.5 1"/>
       <!-- wheel left (fixed, driven) -->
       <body name="wheel_left" pos="0 0.2 0.1" xyaxes="1 0 0 0 1 0">
         <joint name="spin_left" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
