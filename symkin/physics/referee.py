@@ -55,10 +55,13 @@ def misalignment_cases(model: KinematicModel, angle: float) -> dict[str, dict[st
 
 
 def referee(model: KinematicModel, module: ModuleType, trajectory: Trajectory, angle: float,
-            dt: float = 0.01) -> list[RefereeRow]:
-    """One row per sign case of ``misalignment_cases(model, angle)``."""
+            dt: float = 0.01, extra: dict[str, dict[str, float]] | None = None
+            ) -> list[RefereeRow]:
+    """One row per sign case of ``misalignment_cases(model, angle)``, then one per ``extra``
+    case (name -> misalignment parameter -> rad)."""
     rows = []
-    for case, delta in misalignment_cases(model, angle).items():
+    cases = {**misalignment_cases(model, angle), **(extra or {})}
+    for case, delta in cases.items():
         physics = engine.run_trajectory(model, module, trajectory, dt, params=delta,
                                         command_params={})
         prediction = study.run_trajectory(model, module, trajectory, dt, "exact",

@@ -1,7 +1,9 @@
 """``symkin paper --out DIR``: the kinematic part of the paper's Section 5, reproduced with the
 generated models: the robots' geometry (the paper's Figure 12 and Appendix A), Tables 1-6 in
 ``report.md``, Figures 8-15 as PNG, and the CSV data behind every figure. The physics columns
-(ROS 2 + Gazebo in the paper) are left to the physics simulation and marked so.
+(ROS 2 + Gazebo in the paper) come from MuJoCo (``symkin.physics``) running the robots' MJCF
+models with the same open-loop commands; a section beyond the paper uses those runs to
+referee the kinematic models of misaligned robots.
 
 Every output is computed in memory first and the whole set is written at the end in one
 ``symkin.files.write_set``: a run that fails or is interrupted leaves no partial set and no
@@ -24,6 +26,8 @@ from symkin.derivation import derive
 from symkin.derivation.model import KinematicModel
 from symkin.description import load_robot
 from symkin.files import write_set
+from symkin.physics import engine, referee
+from symkin.physics.mjcf import physical_model
 from symkin.sim import plots, study
 from symkin.sim.plots import Curve, Panel
 from symkin.sim.primitives import PRIMITIVES
@@ -34,7 +38,7 @@ __all__ = ["PaperSettings", "write_paper", "geometry_rows", "wheel_rows", "primi
            "input_names"]
 
 ROBOTS = ("diffdrive", "ackermann", "omni3", "mecanum")
-PHYSICS = "pending (physics simulation)"
+REFEREE_ANGLE = math.radians(2.0)  # rad, the misalignment of the sign cases
 FIGURE = {"diffdrive": 8, "ackermann": 9, "omni3": 10, "mecanum": 11}
 NARROW_A = 1.0  # m: the narrower lemniscate the report shows a car cannot steer
 
@@ -266,9 +270,26 @@ def _trajectories(models: Models, modules: Modules, robots: Robots,
                 integrator: study.run_trajectory(models[name], modules[name], trajectory,
                                                  settings.dt, integrator)
                 for integrator in ("euler", "rk4", "exact")}
-        rmse = {t: float(runs[name, t]["euler"].metrics()["rmse"]) for t in trajectories}
-        md.append(f"| {name} | {rmse['circle']:.3e} | *{PHYSICS}* | {rmse['lemniscate']:.3e} |"
-                  f" *{PHYSICS}* |")
+            runs[name, tname]["physics"] = engine.run_trajectory(
+                models[name], modules[name], trajectory, settings.dt)
+        rmse = {(t, k): float(runs[name, t][k].metrics()["rmse"])
+                for t in trajectories for k in ("euler", "physics")}
+        md.append(f"| {name} | {rmse['circle', 'euler']:.3e} | {rmse['circle', 'physics']:.3e} "
+                  f"| {rmse['lemniscate', 'euler']:.3e} | {rmse['lemniscate', 'physics']:.3e} |")
+    larger = sum(float(runs[n, t]["physics"].metrics()["rmse"])
+                 > float(runs[n, t]["euler"].metrics()["rmse"])
+                 for n in ROBOTS for t in trajectories)
+    referee_rmse = {(n, t): float(math.sqrt(np.mean(study.position_errors(
+        runs[n, t]["physics"].poses, runs[n, t]["exact"].poses) ** 2)))
+        for n in ROBOTS for t in trajectories}
+    md += ["", f"The physics error is larger than the kinematic one in {larger} of "
+           f"{2 * len(ROBOTS)} runs. The kinematic column is Euler's error alone (next "
+           "table); the physics column is what the engine's wheel-ground contact, servo lag "
+           "and, for the Swedish wheels, the rollers add to a robot that integrates its motion "
+           "exactly. Their own difference, the physics run against the exactly integrated "
+           "kinematic model (the model's prediction error), in m: "
+           + "; ".join(f"{n} {t} {referee_rmse[n, t]:.2e}" for n in ROBOTS for t in trajectories)
+           + "."]
     md += ["", "The kinematic errors are the same for every robot: each model's IK and FK invert "
            "exactly, so all four follow the same q_dot(t) and what remains is Euler's error on "
            "it. How much of it is the integrator (beyond the paper): position RMSE [m] of the "
@@ -286,25 +307,32 @@ def _trajectories(models: Models, modules: Modules, robots: Robots,
         for name in ROBOTS:
             run = runs[name, tname]["euler"]
             steer = _steering(models[name], modules[name], trajectories[tname], run.times)
+            physics = runs[name, tname]["physics"]
             panels.append(Panel(models[name].robot.title,
                                 [Curve("ideal", run.reference, run.times),
-                                 Curve("kinematic", run.poses, run.times, steer)],
+                                 Curve("kinematic", run.poses, run.times, steer),
+                                 Curve("physics", physics.poses, physics.times)],
                                 robots[name]))
             header += [f"{name}_x", f"{name}_y", f"{name}_theta"]
             columns += [run.poses[:, 0], run.poses[:, 1], run.poses[:, 2]]
+            header += [f"{name}_physics_x", f"{name}_physics_y", f"{name}_physics_theta"]
+            columns += [physics.poses[:, 0], physics.poses[:, 1], physics.poses[:, 2]]
         reference = runs[ROBOTS[0], tname]["euler"].reference
         header += ["ideal_x", "ideal_y", "ideal_theta"]
         columns += [reference[:, 0], reference[:, 1], reference[:, 2]]
         files[f"fig{number}_{tname}.csv"] = study.csv_text(header, [run.times, *columns])
         files[f"fig{number}_{tname}.png"] = plots.plot_panels(
-            f"Figure {number}: {tname}, ideal vs kinematic (open loop)", panels, footprints=4)
+            f"Figure {number}: {tname}, ideal, kinematic and physics (open loop)", panels,
+            footprints=4)
         md += ["", f"![Figure {number}](fig{number}_{tname}.png)",
                f"*Figure {number}. The {tname}: ideal path (black, dashed, drawn over the "
-               "others) and kinematic simulation of each robot (wide blue line), the robot "
+               "others), kinematic simulation of each robot (wide blue line) and the physics "
+               "run in MuJoCo (orange, with circles), the robot "
                "drawn along it with its wheels (steered wheels at their commanded angle), "
                "arrows along the direction of travel; under each path its position error "
-               f"|p - p_ideal| over time. The physics runs are {PHYSICS}. Data: "
-               f"`fig{number}_{tname}.csv`.*"]
+               "|p - p_ideal| over time, for the kinematic and the physics (MuJoCo) run. "
+               f"Data: `fig{number}_{tname}.csv` (columns <robot>_* kinematic, "
+               "<robot>_physics_* physics).*"]
     return md
 
 
@@ -347,38 +375,125 @@ def _misalignment(models: Models, modules: Modules, trajectory: Trajectory,
           "the IK's cos(delta) cancels it; neglected, each side runs 1/cos(delta) too fast "
           f"({1 / math.cos(d_left):.5f} and {1 / math.cos(d_right):.5f}), and the unequal "
           "factors turn the robot off the circle.", "",
-          "**Table 6.** Position RMSE [m] of the misalignment cases.", "",
-          "| case | kinematic | physics | final error [m] |", "|---|---|---|---|"]
+          "**Table 6.** Position RMSE [m] of the misalignment cases: the kinematic model "
+          "integrated with Euler, and the robot built with the same misalignment in MuJoCo, "
+          "both fed the same open-loop commands.", "",
+          "| case | kinematic | physics | final error, kinematic [m] | final error, physics "
+          "[m] |", "|---|---|---|---|---|"]
+    physics = {
+        "nominal mounting": engine.run_trajectory(model, mod, trajectory, dt),
+        "misalignment modelled in the IK": engine.run_trajectory(model, mod, trajectory, dt,
+                                                                 params=true),
+        "misalignment present, neglected in the IK": engine.run_trajectory(
+            model, mod, trajectory, dt, params=true, command_params={}),
+    }
+    rmse = {}
     for label, run in cases.items():
-        m = run.metrics()
-        md.append(f"| {label} | {float(m['rmse']):.3e} | *{PHYSICS}* | "
-                  f"{float(m['final']):.3e} |")
-    ratio = float(cases["misalignment present, neglected in the IK"].metrics()["rmse"]) / float(
-        cases["misalignment modelled in the IK"].metrics()["rmse"])
+        m, p = run.metrics(), physics[label].metrics()
+        rmse[label] = (float(m["rmse"]), float(p["rmse"]))
+        md.append(f"| {label} | {float(m['rmse']):.3e} | {float(p['rmse']):.3e} | "
+                  f"{float(m['final']):.3e} | {float(p['final']):.3e} |")
+    nominal, modelled, neglected = (rmse[k] for k in cases)
+    ratio = neglected[0] / modelled[0]
+    ratio_physics = neglected[1] / modelled[1]
+    holds = ratio_physics > 2.0 and modelled[1] < 2.0 * nominal[1]
     md += ["", f"Neglecting the misalignment multiplies the kinematic RMSE by {ratio:.1f}; "
-           "modelled, it is the ideal-mounting error (integration only), the paper's finding."]
+           "modelled, it is the ideal-mounting error (integration only), the paper's finding. "
+           f"In physics the factor is {ratio_physics:.1f} (modelled {modelled[1]:.3e} m, "
+           f"neglected {neglected[1]:.3e} m, nominal mounting {nominal[1]:.3e} m): the "
+           "finding " + ("holds in physics too." if holds else
+                         "does not hold in physics: modelled or neglected, the robot is far "
+                         "from the ideal-mounting error, because the model's correction (the "
+                         "IK's cos delta) leaves out the sideways slip that misaligned fixed "
+                         "wheels force on the body; the physics run has it (both wheels "
+                         "turned to the left make the robot drift to the left).")]
     reference = cases["nominal mounting"]
-    curves = [Curve("ideal", reference.reference, reference.times)] + [
-        Curve(label, run.poses, run.times) for label, run in cases.items()]
+    robot = plots.footprint(model, true)
+    panels = []
+    for title, runs in (("kinematic", cases), ("physics (MuJoCo)", physics)):
+        curves = [Curve("ideal", reference.reference, reference.times)] + [
+            Curve(label, run.poses, run.times) for label, run in runs.items()]
+        panels.append(Panel(title, curves, robot,
+                            robot_on="misalignment present, neglected in the IK",
+                            layout=runs is physics))
     files["fig15_misalignment.png"] = plots.plot_panels(
-        "Figure 15: differential drive, circle, wheel misalignment",
-        [Panel("paths (x, y)", curves, plots.footprint(model, true),
-               robot_on="misalignment present, neglected in the IK", layout=True)],
-        footprints=3)
+        "Figure 15: differential drive, circle, wheel misalignment", panels, footprints=3)
     keys = ("nominal", "modelled", "neglected")
     files["fig15_misalignment.csv"] = study.csv_text(
         ["t", "ideal_x", "ideal_y", "ideal_theta",
-         *[f"{key}_{c}" for key in keys for c in ("x", "y", "theta")]],
+         *[f"{key}_{c}" for key in keys for c in ("x", "y", "theta")],
+         *[f"physics_{key}_{c}" for key in keys for c in ("x", "y", "theta")]],
         [reference.times, *[reference.reference[:, k] for k in range(3)],
-         *[run.poses[:, k] for run in cases.values() for k in range(3)]])
+         *[run.poses[:, k] for run in cases.values() for k in range(3)],
+         *[run.poses[:, k] for run in physics.values() for k in range(3)]])
     md += ["", "![Figure 15](fig15_misalignment.png)",
-           "*Figure 15. Left: the ideal path (black, dashed) and the three runs (nominal "
-           "mounting: wide blue band; misalignment modelled: orange circles, on top of it; "
-           "neglected: green triangles), the misaligned robot drawn along the last. Middle: "
-           "their position errors over time (modelled and nominal coincide). Right: the "
-           "simulated robot, wheels at their misalignment (nominal mounting dashed). Data: "
-           "columns nominal_*, modelled_*, neglected_* of `fig15_misalignment.csv`.*"]
+           "*Figure 15. Left: the kinematic runs; right: the same cases in MuJoCo. In each, "
+           "the ideal path (black, dashed) and the three cases (nominal mounting: wide blue "
+           "band; misalignment modelled: orange circles; neglected: green triangles), the "
+           "misaligned robot (wheels at +5 and +2 deg) drawn along the last; under each, the "
+           "position errors over time. Data: columns nominal_*, modelled_*, neglected_* "
+           "(kinematic) and physics_* of `fig15_misalignment.csv`.*"]
     return md
+
+
+def _referee(models: Models, modules: Modules, trajectory: Trajectory,
+             settings: PaperSettings) -> list[str]:
+    """Beyond the paper: the physics runs as the referee of the misaligned models."""
+    angle = REFEREE_ANGLE
+    md = ["", "## Beyond the paper: which kinematic model to trust with misaligned wheels", "",
+          f"The sign of a misalignment matters physically: with every wheel turned by "
+          f"{math.degrees(angle):g} deg, toe-in (each wheel's front towards the x axis) and "
+          "toe-out make the wheels fight and scrub, a parallel yaw (all counter-clockwise) "
+          "turns the direction the robot rolls, and it drifts sideways. The kinematic model "
+          "takes Sigma from the nominal wheels, so it predicts none of this. Each case: the "
+          "robot built with the misalignment in MuJoCo, commanded open loop with the nominal "
+          "IK along the circle (the misalignment unknown to the controller, as on a real "
+          "robot); position RMSE [m] of the physics run against the ideal path, and of each "
+          "kinematic prediction (integrated exactly, so what remains is the model) against "
+          "the physics run.", "",
+          "| robot | case | misalignment [deg] | physics vs ideal | current model vs physics | "
+          "nominal model vs physics | contact-consistent model vs physics |",
+          "|---|---|---|---|---|---|---|"]
+    d_left, d_right = settings.misalignment
+    table6 = {"diffdrive": {f"Table 6 ({math.degrees(d_left):+g}, {math.degrees(d_right):+g})":
+                            {"delta_left": d_left, "delta_right": d_right}}}
+    for name in ("diffdrive", "mecanum"):
+        for row in referee.referee(models[name], modules[name], trajectory, angle, settings.dt,
+                                   table6.get(name)):
+            deltas = ", ".join(f"{math.degrees(v):+g}" for v in row.misalignment.values())
+            md.append(f"| {name} | {row.case} | {deltas} | {row.physics_vs_ideal:.3e} | "
+                      f"{row.model_vs_physics:.3e} | {row.nominal_vs_physics:.3e} | not yet "
+                      "derived |")
+    md += ["", "The current model is no better a prediction than the nominal one: the "
+           "misalignment enters its FK only through cos(delta), which a 2 deg toe changes by "
+           "0.06 %, while the physical robot scrubs or drifts. The contact-consistent model "
+           "(least squares over every wheel's contact-velocity residual, symkin's next model "
+           "for over-constrained robots) is the candidate to close this gap; its column is "
+           "filled when it exists."]
+    return md
+
+
+def _physics_settings(models: Models) -> list[str]:
+    """The MuJoCo model settings of every robot, for the report."""
+    md = ["", f"**Physics.** The physics columns come from MuJoCo {engine.mujoco_version()} "
+          "(not Gazebo: neither ROS 2 nor Gazebo is packaged for this platform), running each "
+          "robot's MJCF model (`symkin derive ROBOT --emit mjcf`) with the same open-loop "
+          "commands held over each 0.01 s tick, the pose read from the simulator. A run "
+          "settles the robot for 0.3 s and starts it with the reference's initial twist. "
+          "MuJoCo is deterministic: the same run gives the same numbers. Settings:", "",
+          "| robot | " + " | ".join(k for k, _ in _settings_rows(models[ROBOTS[0]])) + " |",
+          "|---|" + "---|" * len(_settings_rows(models[ROBOTS[0]]))]
+    for name in ROBOTS:
+        md.append(f"| {name} | " + " | ".join(v for _, v in _settings_rows(models[name]))
+                  + " |")
+    return md + ["", "Wheels: driven wheels are velocity servos with armature, Swedish wheels "
+                 "carry 12 passive rollers of five spheres each (barrel profile), the "
+                 "differential drive stands on two frictionless balls."]
+
+
+def _settings_rows(model: KinematicModel) -> list[tuple[str, str]]:
+    values = {p.symbol: float(p.value) for p in model.robot.parameters}
+    return physical_model(model, values)[1].rows()
 
 
 def _monte_carlo(models: Models, modules: Modules, trajectories: dict[str, Trajectory],
@@ -417,15 +532,15 @@ def write_paper(out: Path, settings: PaperSettings = PaperSettings(),
     robots = {name: plots.footprint(models[name]) for name in ROBOTS}
     trajectories = {"circle": circle(), "lemniscate": lemniscate()}
     md = [
-        "# Section 5 reproduced: kinematic simulation study",
+        "# Section 5 reproduced: kinematic and physics simulation study",
         "",
         f"Generated by symkin {__version__} (`symkin paper`) from the presets "
         f"{', '.join(ROBOTS)}, with their generated NumPy modules. Integration: explicit "
         f"Euler (ode1), dt = {settings.dt} s, as in the authors' code. Every run starts at "
         "q0 = (0, 0, 0): the primitives as in the authors' code, the reference trajectories "
         "by construction (Section 5.2). The original numbers of Tables 1-4 were lost: the "
-        "inputs below are symkin's choices (`symkin/sim/primitives.py`). Physics columns "
-        f"(ROS 2 + Gazebo in the paper) are marked *{PHYSICS}*.",
+        "inputs below are symkin's choices (`symkin/sim/primitives.py`). The physics columns "
+        "(ROS 2 + Gazebo in the paper) come from MuJoCo (see *Physics* below).",
         "",
         "**Position RMSE** of a run against its ideal path: "
         "RMSE = sqrt((1/K) sum_k |p_k - p_ref(t_k)|^2) over the K = T/dt + 1 samples "
@@ -437,10 +552,13 @@ def write_paper(out: Path, settings: PaperSettings = PaperSettings(),
     md += _geometry(models, robots, settings, files)
     progress("primitives")
     md += _primitives(models, modules, robots, settings, files)
+    md += _physics_settings(models)
     progress("trajectories")
     md += _trajectories(models, modules, robots, trajectories, settings, files)
     progress("misalignment study")
     md += _misalignment(models, modules, trajectories["circle"], settings, files)
+    progress("misalignment referee (physics)")
+    md += _referee(models, modules, trajectories["circle"], settings)
     progress("Monte Carlo tolerance analysis")
     md += _monte_carlo(models, modules, trajectories, settings)
     files["report.md"] = "\n".join(md) + "\n"

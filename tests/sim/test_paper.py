@@ -1,5 +1,5 @@
-"""`symkin paper`: every table filled (but the physics columns), every figure written, and
-what the report states computed from the models."""
+"""`symkin paper`: every table filled (the physics columns from MuJoCo), every figure written,
+and what the report states computed from the models and the physics runs."""
 
 import math
 import re
@@ -10,15 +10,16 @@ import pytest
 import sympy as sp
 
 from symkin.sim import paper, plots, study
-from symkin.sim.paper import PHYSICS, PaperSettings, write_paper
+from symkin.sim.paper import PaperSettings, write_paper
 from symkin.sim.primitives import PRIMITIVES
-from tests.conftest import model_of
+from tests.conftest import model_of, require_module
 
 WRITES: list[list[Path]] = []  # the paths of every write_set call of the module's paper run
 
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
+    require_module("mujoco")
     out = tmp_path_factory.mktemp("paper") / "out"
     real = paper.write_set
 
@@ -53,9 +54,17 @@ def test_report_has_tables_1_to_6_filled(report):
     for line in rows:
         cells = [c.strip() for c in line.strip("|").split("|")]
         assert all(cells), line  # no empty cell
-    # the physics columns are marked, not faked
-    table5 = text.split("**Table 5.**")[1].split("\n\n")[1]
-    assert table5.count(PHYSICS) == 2 * 4
+    # Table 5: robot, then kinematic and physics RMSE for the circle and the lemniscate
+    table5 = text.split("**Table 5.**")[1].split("\n\n")[1].splitlines()[2:]
+    values = {r.split("|")[1].strip(): [float(c) for c in r.split("|")[2:6]] for r in table5}
+    assert set(values) == {"diffdrive", "ackermann", "omni3", "mecanum"}
+    for name, (kin_c, phys_c, kin_l, phys_l) in values.items():
+        assert kin_c == pytest.approx(4.441e-3, rel=1e-3)  # Euler's error, every robot
+        assert kin_l == pytest.approx(6.035e-3, rel=1e-3)
+        assert 5e-4 < phys_c < 0.2 and 5e-4 < phys_l < 0.3, name
+    # the rollers and the car's scrub: larger than the integration error
+    for name in ("ackermann", "omni3", "mecanum"):
+        assert values[name][1] > values[name][0] and values[name][3] > values[name][2]
 
 
 def test_figures_and_their_data_exist(report):
@@ -80,6 +89,40 @@ def test_misalignment_table_shows_the_papers_finding(report):
     neglected = float(values["misalignment present, neglected in the IK"])
     assert modelled == pytest.approx(float(values["nominal mounting"]), rel=1e-6)
     assert neglected > 5 * modelled
+    physics = dict(re.findall(r"\| (misalignment [^|]*?|nominal mounting) \| [0-9.e+-]+ \| "
+                              r"([0-9.e+-]+) \|", table6))
+    # physically, both wheels turned left make the robot drift whatever the IK does: the
+    # verdict printed is the one the numbers give
+    assert float(physics["nominal mounting"]) < 5e-3
+    assert float(physics["misalignment modelled in the IK"]) > 10 * float(
+        physics["nominal mounting"])
+    assert "the finding does not hold in physics" in table6
+
+
+def test_physics_is_stated_as_mujoco_with_its_version_and_settings(report):
+    import mujoco
+
+    _, text = report
+    assert f"MuJoCo {mujoco.mj_versionString()} (not Gazebo" in text
+    settings = text.split("**Physics.**")[1].split("\n\n")[1].splitlines()
+    assert settings[0].startswith("| robot | total mass |")
+    masses = {r.split("|")[1].strip(): r.split("|")[2].strip() for r in settings[2:]}
+    assert masses == {"diffdrive": "14.1 kg", "ackermann": "15.3 kg", "omni3": "10.9 kg",
+                      "mecanum": "15 kg"}
+
+
+def test_referee_table_has_every_sign_case_for_both_robots(report):
+    _, text = report
+    section = text.split("which kinematic model to trust")[1].split("\n## ")[0]
+    rows = [r for r in section.splitlines() if r.startswith("| diffdrive") or
+            r.startswith("| mecanum")]
+    cases = [(r.split("|")[1].strip(), r.split("|")[2].strip()) for r in rows]
+    assert cases == [(n, c) for n in ("diffdrive", "mecanum")
+                     for c in ("toe-in", "toe-out", "parallel yaw")
+                     + (("Table 6 (+5, +2)",) if n == "diffdrive" else ())]
+    for r in rows:
+        physics, model, nominal = (float(c) for c in r.split("|")[4:7])
+        assert physics > 0.01 and model > 0.01 and nominal > 0.01  # the models miss it
 
 
 def test_primitive_tables_match_their_motions(report):
@@ -162,10 +205,11 @@ def test_misalignment_is_explained_from_the_model(report):
 
 def test_monte_carlo_table_reports_final_errors_and_rmse(report):
     _, text = report
-    rows = _table(text, "## Beyond the paper")
+    rows = _table(text, "## Beyond the paper: mounting tolerance")
     assert [(r[0], r[1]) for r in rows] == [(n, t) for n in paper.ROBOTS
                                             for t in ("circle", "lemniscate")]
-    header = text.split("## Beyond the paper")[1].split("| robot")[1].splitlines()[0]
+    section = text.split("## Beyond the paper: mounting tolerance")[1]
+    header = section.split("| robot")[1].splitlines()[0]
     assert "final: mean" in header and "RMSE: mean" in header
     model = model_of("diffdrive")
     from symkin.verify.check import numpy_target
