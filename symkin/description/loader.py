@@ -437,6 +437,12 @@ def _parse_wheel(
     physics = _parse_numbers(
         ctx, table.get("physics", {}), f"{where}.physics", names, _WHEEL_PHYSICS_KEYS
     )
+    if "roller_radius" in physics:  # a hub must be left inside the rollers
+        rollers, wheel_radius = (numeric(e, ctx.nominal) for e in (physics["roller_radius"],
+                                                                    radius))
+        if not rollers < 0.9 * wheel_radius:  # type: ignore[operator]
+            raise ctx.fail(f"{where}.physics.roller_radius", f"{rollers:g} m is not less "
+                           f"than 0.9 x the wheel's radius {wheel_radius:g} m")
     wheel = Wheel(
         name=wname, type=wtype, label=label, x=x, y=y, alpha=alpha, l=length, beta=beta,
         radius=radius, gamma=gamma, offset=offset, driven=driven, delta=delta.symbol,
@@ -471,6 +477,9 @@ def _latex_name(name: str) -> str:
 
 _NON_NEGATIVE = {"com_height"}  # physical quantities that may be zero; the others are positive
 _WHOLE = {"rollers"}  # counts
+# bounds beyond positivity, (low, high) inclusive: a simulator step the 0.01 s control tick
+# can hold, and a roller count MuJoCo builds in reasonable time
+_BOUNDS = {"timestep": (1e-5, 0.01), "rollers": (2, 64), "friction": (1e-3, 10.0)}
 
 
 def _parse_numbers(
@@ -492,6 +501,10 @@ def _parse_numbers(
             raise ctx.fail(f"{where}.{key}", f"must not be negative, got {number:g}")
         if key not in _NON_NEGATIVE and not number > 0:
             raise ctx.fail(f"{where}.{key}", f"must be positive, got {number:g}")
+        low, high = _BOUNDS.get(key, (-math.inf, math.inf))
+        if not low <= number <= high:
+            raise ctx.fail(f"{where}.{key}", f"must be between {low:g} and {high:g}, got "
+                           f"{number:g}")
         out[key] = value
     return out
 

@@ -44,6 +44,13 @@ def _vec(values) -> str:
     return " ".join(_f(float(v)) for v in values)
 
 
+def _comment(text: str) -> str:
+    """Text safe inside an XML comment, which may not contain '--' nor end with '-'."""
+    while "--" in text:
+        text = text.replace("--", "- -")
+    return text + " " if text.endswith("-") else text
+
+
 def drive_actuator(wheel_name: str) -> str:
     return f"drive_{wheel_name}"
 
@@ -138,6 +145,7 @@ def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = N
     _, text = render_template(
         "mjcf", "ROBOT.xml.jinja", robot.name,
         robot=robot, info=provenance(model), label=label,
+        title=_comment(robot.title), source=_comment(provenance(model)["source"]),
         settings=settings,
         timestep=_f(settings.timestep), solref=_vec(settings.solref),
         friction=_vec((settings.friction, 0.005, 0.0001)),

@@ -46,6 +46,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from symkin.description.schema import Robot, Wheel, WheelType
+from symkin.errors import SymkinError
 
 __all__ = ["PhysicsSettings", "WheelPhysics", "physics_settings", "ROBOT_DEFAULTS",
            "WHEEL_DEFAULTS"]
@@ -109,8 +110,12 @@ def _number(expr: sp.Expr, values: Mapping[sp.Symbol, float]) -> float:
 
 
 def _wheel_physics(wheel: Wheel, radius: float, values: Mapping[sp.Symbol, float],
-                   default_mass: float) -> WheelPhysics:
+                   default_mass: float, where: str) -> WheelPhysics:
     given = {k: _number(v, values) for k, v in wheel.physics.items()}
+    if not given.get("roller_radius", 0.0) < 0.9 * radius:
+        raise SymkinError(f"{where}.physics.roller_radius: "
+                          f"{given['roller_radius']:g} m is not less than 0.9 x the wheel's "
+                          f"radius {radius:g} m")
     mass = given.get("mass", default_mass)
     return WheelPhysics(
         mass=mass,
@@ -130,7 +135,9 @@ def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
     given = {k: _number(v, values) for k, v in robot.physics.items()}
     mass = given.get("mass", ROBOT_DEFAULTS["mass"])
     wheel_mass = WHEELS_SHARE * mass / len(robot.wheels)
-    wheels = tuple(_wheel_physics(w, r, values, wheel_mass) for w, r in zip(robot.wheels, radii))
+    wheels = tuple(_wheel_physics(w, r, values, wheel_mass,
+                                  f"{robot.source}: wheels[{i}] ({w.name})")
+                   for i, (w, r) in enumerate(zip(robot.wheels, radii)))
     xs, ys = [p[0] for p in contacts], [p[1] for p in contacts]
     # the wheels' extent + 20 % + 0.1 m, and never shallower than the largest wheel
     deepest = 2 * max(radii) + 0.1
@@ -138,8 +145,6 @@ def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
     width = given.get("footprint_width", max(1.2 * (max(ys) - min(ys)) + 0.1, deepest))
     chassis = mass - sum(w.mass for w in wheels)
     if chassis <= 0:
-        from symkin.errors import SymkinError
-
         raise SymkinError(f"{robot.source}: physics.mass: {mass:g} kg is not more than the "
                           f"wheels' {sum(w.mass for w in wheels):g} kg")
     rollers = any(w.type is WheelType.SWEDISH for w in robot.wheels)

@@ -11,7 +11,7 @@ from symkin.description.schema import WheelType
 from symkin.physics.layout import robot_layout
 from symkin.physics.mjcf import mjcf_xml
 from symkin.verify.mjcf import mjcf_geometry_error, mjcf_rows, model_rows
-from tests.conftest import PRESETS, model_of, require_module
+from tests.conftest import PRESETS, ROOT, model_of, require_module
 
 
 @pytest.mark.parametrize("name", PRESETS)
@@ -94,3 +94,21 @@ def test_robot_on_one_axle_gets_two_frictionless_supports():
     xs = sorted(float(s.split()[0]) for s in supports)
     assert xs[0] < 0 < xs[1] and all(abs(float(s.split()[1])) < 1e-12 for s in supports)
     assert "support" not in mjcf_xml(model_of("omni3"))
+
+
+def test_the_preamble_is_a_well_formed_xml_comment_whatever_the_title(tmp_path):
+    """'--' may not appear in an XML comment (MuJoCo's parser is lenient, others are not)."""
+    import xml.etree.ElementTree as ElementTree
+
+    from symkin import derive, load_robot
+
+    text = (ROOT / "symkin/description/presets/omni3.toml").read_text()
+    text = text.replace('title = "Three-wheel omnidirectional platform"',
+                        'title = "Three wheels -- omni --- test -"')
+    path = tmp_path / "omni3--x.toml"
+    path.write_text(text)
+    xml = mjcf_xml(derive(load_robot(path)))
+    comment = xml.split("<!--", 1)[1].split("-->", 1)[0]
+    assert "--" not in comment and not comment.endswith("-")
+    assert "Three wheels - - omni - - - test - :" in comment
+    ElementTree.fromstring(xml.split("?>", 1)[1])  # well-formed XML
