@@ -23,7 +23,8 @@ __all__ = ["CheckRow", "run_check", "format_table", "TOLERANCE", "CHECK_TARGETS"
            "numpy_target"]
 
 TOLERANCE = 1e-12
-FD_TOLERANCE = 1e-6
+FD_TOLERANCE = 1e-6  # x kappa: finite differences of f, Richardson-extrapolated
+FD_STEP = 1e-5
 MJCF_TOLERANCE = 1e-8  # the MJCF file writes 9 significant digits
 CHECK_TARGETS = ("numpy", "casadi", "c", "mjcf")
 
@@ -201,7 +202,8 @@ def _condition(mod, params: dict, steering: np.ndarray | None) -> float:
 def _identities(model: KinematicModel, mod, samples: list) -> list[CheckRow]:
     """The model's identities on the NumPy module. Their tolerance is TOLERANCE times the
     sample's condition kappa (see ``_condition``): the rounding error such a composition can
-    honestly have; the finite differences have FD_TOLERANCE."""
+    honestly have; the finite differences have FD_TOLERANCE times kappa (their truncation
+    grows with the conditioning)."""
     steered = bool(model.steers)
     n_drv = len(model.speeds)
     worst: dict[str, tuple[float, float]] = {}  # name -> (error, tolerance) at the worst sample
@@ -242,16 +244,22 @@ def _identities(model: KinematicModel, mod, samples: list) -> list[CheckRow]:
                                                 p), qdot), TOLERANCE * kappa_ik)
         for name, fn, index in (("dfdq", mod.dfdq, 0), ("dfdu", mod.dfdu, 1)):
             base = [a["pose"], a["u"]]
-            h = 1e-6
-            cols = []
-            for k in range(len(base[index])):
+
+            def central(k: int, h: float, base=base, index=index, p=p) -> np.ndarray:
                 plus, minus = [b.copy() for b in base], [b.copy() for b in base]
                 plus[index][k] += h
                 minus[index][k] -= h
-                cols.append((mod.fk_global(*plus, p) - mod.fk_global(*minus, p)) / (2 * h))
+                return (mod.fk_global(*plus, p) - mod.fk_global(*minus, p)) / (2 * h)
+
+            # Richardson's extrapolation of central differences (error O(h^4)): near a
+            # singular steering the derivatives vary fast and plain central differences
+            # are off by (kappa h)^2
+            h = FD_STEP
+            cols = [(4 * central(k, h / 2) - central(k, h)) / 3
+                    for k in range(len(base[index]))]
             record(f"{name} = finite differences of f",
                    relative_error(fn(a["pose"], a["u"], p), np.stack(cols, axis=-1)),
-                   FD_TOLERANCE)
+                   FD_TOLERANCE * kappa)
     return [CheckRow(name, "numpy", err, tolerance) for name, (err, tolerance) in worst.items()]
 
 
@@ -339,8 +347,8 @@ def format_table(model: KinematicModel, rows: list[CheckRow]) -> str:
             line += f"  {r.error:>10.2e} {'ok' if r.passed else 'FAIL':>5}"
         lines.append(line + f"  {tolerance:9.0e}")
     lines.append("  (tolerance 1e-12 x kappa, kappa = |J|_2 |J#|_2 at the worst sample; finite "
-                 "differences 1e-6" + ("; MJCF 1e-8, 9 digits" if "mjcf" in targets else "")
-                 + ")")
+                 "differences 1e-6 x kappa" + ("; MJCF 1e-8, 9 digits" if "mjcf" in targets
+                                               else "") + ")")
     failed = [r for r in rows if not r.passed]
     lines.append(f"  all {len(rows)} checks pass" if not failed else
                  "  {} of {} checks FAIL: {}".format(
