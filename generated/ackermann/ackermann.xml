@@ -17,7 +17,7 @@
     delta_rear_left = 0 rad
     delta_rear_right = 0 rad
     delta_front = 0 rad
-  Physics: total mass 15.3 kg; chassis yaw inertia 1.029 kg m^2; centre of mass height 0.15 m; wheel-ground friction 1; timestep 2 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
+  Physics: total mass 15.3 kg; chassis yaw inertia 1.021 kg m^2; centre of mass height 0.15 m; wheel-ground friction 1; timestep 2 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad, critically damped; wheel armature 0.005 kg m^2; contact solref 0.005 1.
 -->
 <mujoco model="ackermann">
   <compiler angle="radian" autolimits="true"/>
@@ -33,7 +33,7 @@
     <geom name="floor" type="plane" size="0 0 0.05" contype="0" conaffinity="1" rgba="0.8 0.8 0.8 1"/>
     <body name="chassis" pos="0 0 0.002">
       <freejoint name="base"/>
-      <inertial pos="0.3 0 0.15" mass="12.24" diaginertia="0.349656 0.692376 1.028976"/>
+      <inertial pos="0.3 0 0.15" mass="12.14" diaginertia="0.346799333 0.686719333 1.02056933"/>
       <geom name="chassis" type="box" pos="0.3 0 0.19" size="0.41 0.29 0.04" contype="0" conaffinity="0" rgba="0.3 0.4 0.6 0.6"/>
       <!-- wheel rear_left (fixed, driven) -->
       <body name="wheel_rear_left" pos="0 0.2 0.15" xyaxes="1 0 0 0 1 0">
@@ -49,7 +49,7 @@
       </body>
       <!-- wheel front (steered) -->
       <body name="knuckle_front" pos="0.6 0 0.15">
-        <joint name="steer_front" type="hinge" axis="0 0 1" range="-0.698131701 0.698131701" armature="0.001" damping="0.01"/>
+        <joint name="steer_front" type="hinge" axis="0 0 1" range="-0.698131701 0.698131701" armature="0.001"/>
         <inertial pos="0 0 0" mass="0.1" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="wheel_front" xyaxes="1 0 0 0 1 0">
           <joint name="spin_front" type="hinge" axis="0 1 0" armature="0.0001" damping="0.0001"/>
@@ -62,6 +62,6 @@
   <actuator>
     <velocity name="drive_rear_left" joint="spin_rear_left" kv="20" forcerange="-2.81424375 2.81424375"/>
     <velocity name="drive_rear_right" joint="spin_rear_right" kv="20" forcerange="-2.81424375 2.81424375"/>
-    <position name="steer_front" joint="steer_front" kp="200" kv="20" ctrlrange="-0.698131701 0.698131701" forcerange="-2.81424375 2.81424375"/>
+    <position name="steer_front" joint="steer_front" kp="200" kv="2.35915769" ctrlrange="-0.698131701 0.698131701" forcerange="-2.81424375 2.81424375"/>
   </actuator>
 </mujoco>

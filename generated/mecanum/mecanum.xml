@@ -18,7 +18,7 @@
     delta_front_right = 0 rad
     delta_rear_left = 0 rad
     delta_rear_right = 0 rad
-  Physics: total mass 15 kg; chassis yaw inertia 0.746 kg m^2; centre of mass height 0.0895 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
+  Physics: total mass 15 kg; chassis yaw inertia 0.746 kg m^2; centre of mass height 0.0895 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad, critically damped; wheel armature 0.005 kg m^2; contact solref 0.005 1.
 -->
 <mujoco model="mecanum">
   <compiler angle="radian" autolimits="true"/>
@@ -42,7 +42,7 @@
         <inertial pos="0 0 0" mass="0.375" diaginertia="0.00153321191 0.00300384375 0.00153321191"/>
         <geom name="hub_front_left" type="cylinder" size="0.02685 0.00559375" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_front_left" pos="0 0 -0.0537">
-          <joint name="roller0_front_left" type="hinge" axis="0.707106781 -0.707106781 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller0_front_left" type="hinge" axis="0.707106781 -0.707106781 0" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0165472024 0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00827360119 0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -51,7 +51,7 @@
           <geom type="sphere" pos="0.0165472024 -0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller1_front_left" pos="-0.02685 0 -0.0465055642">
-          <joint name="roller1_front_left" type="hinge" axis="0.612372436 -0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller1_front_left" type="hinge" axis="0.612372436 -0.707106781 -0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -60,7 +60,7 @@
           <geom type="sphere" pos="0.0143302976 -0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller2_front_left" pos="-0.0465055642 0 -0.02685">
-          <joint name="roller2_front_left" type="hinge" axis="0.353553391 -0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller2_front_left" type="hinge" axis="0.353553391 -0.707106781 -0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -69,7 +69,7 @@
           <geom type="sphere" pos="0.00827360119 -0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller3_front_left" pos="-0.0537 0 0">
-          <joint name="roller3_front_left" type="hinge" axis="0 -0.707106781 -0.707106781" armature="0.00001" damping="0.00001"/>
+          <joint name="roller3_front_left" type="hinge" axis="0 -0.707106781 -0.707106781" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 0.0165472024 0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0.00827360119 0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -78,7 +78,7 @@
           <geom type="sphere" pos="0 -0.0165472024 -0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller4_front_left" pos="-0.0465055642 0 0.02685">
-          <joint name="roller4_front_left" type="hinge" axis="-0.353553391 -0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller4_front_left" type="hinge" axis="-0.353553391 -0.707106781 -0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -87,7 +87,7 @@
           <geom type="sphere" pos="-0.00827360119 -0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller5_front_left" pos="-0.02685 0 0.0465055642">
-          <joint name="roller5_front_left" type="hinge" axis="-0.612372436 -0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller5_front_left" type="hinge" axis="-0.612372436 -0.707106781 -0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -96,7 +96,7 @@
           <geom type="sphere" pos="-0.0143302976 -0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller6_front_left" pos="0 0 0.0537">
-          <joint name="roller6_front_left" type="hinge" axis="-0.707106781 -0.707106781 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller6_front_left" type="hinge" axis="-0.707106781 -0.707106781 0" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0165472024 0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00827360119 0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -105,7 +105,7 @@
           <geom type="sphere" pos="-0.0165472024 -0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller7_front_left" pos="0.02685 0 0.0465055642">
-          <joint name="roller7_front_left" type="hinge" axis="-0.612372436 -0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller7_front_left" type="hinge" axis="-0.612372436 -0.707106781 0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -114,7 +114,7 @@
           <geom type="sphere" pos="-0.0143302976 -0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller8_front_left" pos="0.0465055642 0 0.02685">
-          <joint name="roller8_front_left" type="hinge" axis="-0.353553391 -0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller8_front_left" type="hinge" axis="-0.353553391 -0.707106781 0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -123,7 +123,7 @@
           <geom type="sphere" pos="-0.00827360119 -0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller9_front_left" pos="0.0537 0 0">
-          <joint name="roller9_front_left" type="hinge" axis="0 -0.707106781 0.707106781" armature="0.00001" damping="0.00001"/>
+          <joint name="roller9_front_left" type="hinge" axis="0 -0.707106781 0.707106781" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 0.0165472024 -0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0.00827360119 -0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -132,7 +132,7 @@
           <geom type="sphere" pos="0 -0.0165472024 0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller10_front_left" pos="0.0465055642 0 -0.02685">
-          <joint name="roller10_front_left" type="hinge" axis="0.353553391 -0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller10_front_left" type="hinge" axis="0.353553391 -0.707106781 0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -141,7 +141,7 @@
           <geom type="sphere" pos="0.00827360119 -0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller11_front_left" pos="0.02685 0 -0.0465055642">
-          <joint name="roller11_front_left" type="hinge" axis="0.612372436 -0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller11_front_left" type="hinge" axis="0.612372436 -0.707106781 0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -156,7 +156,7 @@
         <inertial pos="0 0 0" mass="0.375" diaginertia="0.00153321191 0.00300384375 0.00153321191"/>
         <geom name="hub_front_right" type="cylinder" size="0.02685 0.00559375" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_front_right" pos="0 0 -0.0537">
-          <joint name="roller0_front_right" type="hinge" axis="0.707106781 0.707106781 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller0_front_right" type="hinge" axis="0.707106781 0.707106781 0" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0165472024 -0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00827360119 -0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -165,7 +165,7 @@
           <geom type="sphere" pos="0.0165472024 0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller1_front_right" pos="-0.02685 0 -0.0465055642">
-          <joint name="roller1_front_right" type="hinge" axis="0.612372436 0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller1_front_right" type="hinge" axis="0.612372436 0.707106781 -0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 -0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 -0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -174,7 +174,7 @@
           <geom type="sphere" pos="0.0143302976 0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller2_front_right" pos="-0.0465055642 0 -0.02685">
-          <joint name="roller2_front_right" type="hinge" axis="0.353553391 0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller2_front_right" type="hinge" axis="0.353553391 0.707106781 -0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 -0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 -0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -183,7 +183,7 @@
           <geom type="sphere" pos="0.00827360119 0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller3_front_right" pos="-0.0537 0 0">
-          <joint name="roller3_front_right" type="hinge" axis="0 0.707106781 -0.707106781" armature="0.00001" damping="0.00001"/>
+          <joint name="roller3_front_right" type="hinge" axis="0 0.707106781 -0.707106781" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 -0.0165472024 0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 -0.00827360119 0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -192,7 +192,7 @@
           <geom type="sphere" pos="0 0.0165472024 -0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller4_front_right" pos="-0.0465055642 0 0.02685">
-          <joint name="roller4_front_right" type="hinge" axis="-0.353553391 0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller4_front_right" type="hinge" axis="-0.353553391 0.707106781 -0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 -0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 -0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -201,7 +201,7 @@
           <geom type="sphere" pos="-0.00827360119 0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller5_front_right" pos="-0.02685 0 0.0465055642">
-          <joint name="roller5_front_right" type="hinge" axis="-0.612372436 0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller5_front_right" type="hinge" axis="-0.612372436 0.707106781 -0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 -0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 -0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -210,7 +210,7 @@
           <geom type="sphere" pos="-0.0143302976 0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller6_front_right" pos="0 0 0.0537">
-          <joint name="roller6_front_right" type="hinge" axis="-0.707106781 0.707106781 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller6_front_right" type="hinge" axis="-0.707106781 0.707106781 0" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0165472024 -0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00827360119 -0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -219,7 +219,7 @@
           <geom type="sphere" pos="-0.0165472024 0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller7_front_right" pos="0.02685 0 0.0465055642">
-          <joint name="roller7_front_right" type="hinge" axis="-0.612372436 0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller7_front_right" type="hinge" axis="-0.612372436 0.707106781 0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 -0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 -0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -228,7 +228,7 @@
           <geom type="sphere" pos="-0.0143302976 0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller8_front_right" pos="0.0465055642 0 0.02685">
-          <joint name="roller8_front_right" type="hinge" axis="-0.353553391 0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller8_front_right" type="hinge" axis="-0.353553391 0.707106781 0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 -0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 -0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -237,7 +237,7 @@
           <geom type="sphere" pos="-0.00827360119 0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller9_front_right" pos="0.0537 0 0">
-          <joint name="roller9_front_right" type="hinge" axis="0 0.707106781 0.707106781" armature="0.00001" damping="0.00001"/>
+          <joint name="roller9_front_right" type="hinge" axis="0 0.707106781 0.707106781" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 -0.0165472024 -0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 -0.00827360119 -0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -246,7 +246,7 @@
           <geom type="sphere" pos="0 0.0165472024 0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller10_front_right" pos="0.0465055642 0 -0.02685">
-          <joint name="roller10_front_right" type="hinge" axis="0.353553391 0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller10_front_right" type="hinge" axis="0.353553391 0.707106781 0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 -0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 -0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -255,7 +255,7 @@
           <geom type="sphere" pos="0.00827360119 0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller11_front_right" pos="0.02685 0 -0.0465055642">
-          <joint name="roller11_front_right" type="hinge" axis="0.612372436 0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller11_front_right" type="hinge" axis="0.612372436 0.707106781 0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 -0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 -0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -270,7 +270,7 @@
         <inertial pos="0 0 0" mass="0.375" diaginertia="0.00153321191 0.00300384375 0.00153321191"/>
         <geom name="hub_rear_left" type="cylinder" size="0.02685 0.00559375" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_rear_left" pos="0 0 -0.0537">
-          <joint name="roller0_rear_left" type="hinge" axis="0.707106781 0.707106781 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller0_rear_left" type="hinge" axis="0.707106781 0.707106781 0" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0165472024 -0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00827360119 -0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -279,7 +279,7 @@
           <geom type="sphere" pos="0.0165472024 0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller1_rear_left" pos="-0.02685 0 -0.0465055642">
-          <joint name="roller1_rear_left" type="hinge" axis="0.612372436 0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller1_rear_left" type="hinge" axis="0.612372436 0.707106781 -0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 -0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 -0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -288,7 +288,7 @@
           <geom type="sphere" pos="0.0143302976 0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller2_rear_left" pos="-0.0465055642 0 -0.02685">
-          <joint name="roller2_rear_left" type="hinge" axis="0.353553391 0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller2_rear_left" type="hinge" axis="0.353553391 0.707106781 -0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 -0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 -0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -297,7 +297,7 @@
           <geom type="sphere" pos="0.00827360119 0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller3_rear_left" pos="-0.0537 0 0">
-          <joint name="roller3_rear_left" type="hinge" axis="0 0.707106781 -0.707106781" armature="0.00001" damping="0.00001"/>
+          <joint name="roller3_rear_left" type="hinge" axis="0 0.707106781 -0.707106781" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 -0.0165472024 0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 -0.00827360119 0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -306,7 +306,7 @@
           <geom type="sphere" pos="0 0.0165472024 -0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller4_rear_left" pos="-0.0465055642 0 0.02685">
-          <joint name="roller4_rear_left" type="hinge" axis="-0.353553391 0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller4_rear_left" type="hinge" axis="-0.353553391 0.707106781 -0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 -0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 -0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -315,7 +315,7 @@
           <geom type="sphere" pos="-0.00827360119 0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller5_rear_left" pos="-0.02685 0 0.0465055642">
-          <joint name="roller5_rear_left" type="hinge" axis="-0.612372436 0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller5_rear_left" type="hinge" axis="-0.612372436 0.707106781 -0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 -0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 -0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -324,7 +324,7 @@
           <geom type="sphere" pos="-0.0143302976 0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller6_rear_left" pos="0 0 0.0537">
-          <joint name="roller6_rear_left" type="hinge" axis="-0.707106781 0.707106781 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller6_rear_left" type="hinge" axis="-0.707106781 0.707106781 0" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0165472024 -0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00827360119 -0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -333,7 +333,7 @@
           <geom type="sphere" pos="-0.0165472024 0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller7_rear_left" pos="0.02685 0 0.0465055642">
-          <joint name="roller7_rear_left" type="hinge" axis="-0.612372436 0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller7_rear_left" type="hinge" axis="-0.612372436 0.707106781 0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 -0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 -0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -342,7 +342,7 @@
           <geom type="sphere" pos="-0.0143302976 0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller8_rear_left" pos="0.0465055642 0 0.02685">
-          <joint name="roller8_rear_left" type="hinge" axis="-0.353553391 0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller8_rear_left" type="hinge" axis="-0.353553391 0.707106781 0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 -0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 -0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -351,7 +351,7 @@
           <geom type="sphere" pos="-0.00827360119 0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller9_rear_left" pos="0.0537 0 0">
-          <joint name="roller9_rear_left" type="hinge" axis="0 0.707106781 0.707106781" armature="0.00001" damping="0.00001"/>
+          <joint name="roller9_rear_left" type="hinge" axis="0 0.707106781 0.707106781" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 -0.0165472024 -0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 -0.00827360119 -0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -360,7 +360,7 @@
           <geom type="sphere" pos="0 0.0165472024 0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller10_rear_left" pos="0.0465055642 0 -0.02685">
-          <joint name="roller10_rear_left" type="hinge" axis="0.353553391 0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller10_rear_left" type="hinge" axis="0.353553391 0.707106781 0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 -0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 -0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -369,7 +369,7 @@
           <geom type="sphere" pos="0.00827360119 0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller11_rear_left" pos="0.02685 0 -0.0465055642">
-          <joint name="roller11_rear_left" type="hinge" axis="0.612372436 0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller11_rear_left" type="hinge" axis="0.612372436 0.707106781 0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 -0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 -0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -384,7 +384,7 @@
         <inertial pos="0 0 0" mass="0.375" diaginertia="0.00153321191 0.00300384375 0.00153321191"/>
         <geom name="hub_rear_right" type="cylinder" size="0.02685 0.00559375" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_rear_right" pos="0 0 -0.0537">
-          <joint name="roller0_rear_right" type="hinge" axis="0.707106781 -0.707106781 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller0_rear_right" type="hinge" axis="0.707106781 -0.707106781 0" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0165472024 0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00827360119 0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -393,7 +393,7 @@
           <geom type="sphere" pos="0.0165472024 -0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller1_rear_right" pos="-0.02685 0 -0.0465055642">
-          <joint name="roller1_rear_right" type="hinge" axis="0.612372436 -0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller1_rear_right" type="hinge" axis="0.612372436 -0.707106781 -0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -402,7 +402,7 @@
           <geom type="sphere" pos="0.0143302976 -0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller2_rear_right" pos="-0.0465055642 0 -0.02685">
-          <joint name="roller2_rear_right" type="hinge" axis="0.353553391 -0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller2_rear_right" type="hinge" axis="0.353553391 -0.707106781 -0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -411,7 +411,7 @@
           <geom type="sphere" pos="0.00827360119 -0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller3_rear_right" pos="-0.0537 0 0">
-          <joint name="roller3_rear_right" type="hinge" axis="0 -0.707106781 -0.707106781" armature="0.00001" damping="0.00001"/>
+          <joint name="roller3_rear_right" type="hinge" axis="0 -0.707106781 -0.707106781" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 0.0165472024 0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0.00827360119 0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -420,7 +420,7 @@
           <geom type="sphere" pos="0 -0.0165472024 -0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller4_rear_right" pos="-0.0465055642 0 0.02685">
-          <joint name="roller4_rear_right" type="hinge" axis="-0.353553391 -0.707106781 -0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller4_rear_right" type="hinge" axis="-0.353553391 -0.707106781 -0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 0.00827360119 0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -429,7 +429,7 @@
           <geom type="sphere" pos="-0.00827360119 -0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller5_rear_right" pos="-0.02685 0 0.0465055642">
-          <joint name="roller5_rear_right" type="hinge" axis="-0.612372436 -0.707106781 -0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller5_rear_right" type="hinge" axis="-0.612372436 -0.707106781 -0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 0.00827360119 0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -438,7 +438,7 @@
           <geom type="sphere" pos="-0.0143302976 -0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller6_rear_right" pos="0 0 0.0537">
-          <joint name="roller6_rear_right" type="hinge" axis="-0.707106781 -0.707106781 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller6_rear_right" type="hinge" axis="-0.707106781 -0.707106781 0" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0165472024 0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00827360119 0.00827360119 0" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -447,7 +447,7 @@
           <geom type="sphere" pos="-0.0165472024 -0.0165472024 0" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller7_rear_right" pos="0.02685 0 0.0465055642">
-          <joint name="roller7_rear_right" type="hinge" axis="-0.612372436 -0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller7_rear_right" type="hinge" axis="-0.612372436 -0.707106781 0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.0143302976 0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00716514881 0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -456,7 +456,7 @@
           <geom type="sphere" pos="-0.0143302976 -0.0165472024 0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller8_rear_right" pos="0.0465055642 0 0.02685">
-          <joint name="roller8_rear_right" type="hinge" axis="-0.353553391 -0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller8_rear_right" type="hinge" axis="-0.353553391 -0.707106781 0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0.00827360119 0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00413680059 0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -465,7 +465,7 @@
           <geom type="sphere" pos="-0.00827360119 -0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller9_rear_right" pos="0.0537 0 0">
-          <joint name="roller9_rear_right" type="hinge" axis="0 -0.707106781 0.707106781" armature="0.00001" damping="0.00001"/>
+          <joint name="roller9_rear_right" type="hinge" axis="0 -0.707106781 0.707106781" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="0 0.0165472024 -0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0.00827360119 -0.00827360119" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -474,7 +474,7 @@
           <geom type="sphere" pos="0 -0.0165472024 0.0165472024" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller10_rear_right" pos="0.0465055642 0 -0.02685">
-          <joint name="roller10_rear_right" type="hinge" axis="0.353553391 -0.707106781 0.612372436" armature="0.00001" damping="0.00001"/>
+          <joint name="roller10_rear_right" type="hinge" axis="0.353553391 -0.707106781 0.612372436" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.00827360119 0.0165472024 -0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00413680059 0.00827360119 -0.00716514881" size="0.035166378" rgba="0.1 0.1 0.1 1"/>
@@ -483,7 +483,7 @@
           <geom type="sphere" pos="0.00827360119 -0.0165472024 0.0143302976" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller11_rear_right" pos="0.02685 0 -0.0465055642">
-          <joint name="roller11_rear_right" type="hinge" axis="0.612372436 -0.707106781 0.353553391" armature="0.00001" damping="0.00001"/>
+          <joint name="roller11_rear_right" type="hinge" axis="0.612372436 -0.707106781 0.353553391" armature="1.60205e-07" damping="1.60205e-07"/>
           <inertial pos="0 0 0" mass="0.03125" diaginertia="1.60205e-05 1.60205e-05 1.60205e-05"/>
           <geom type="sphere" pos="-0.0143302976 0.0165472024 -0.00827360119" size="0.0333083644" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00716514881 0.00827360119 -0.00413680059" size="0.035166378" rgba="0.1 0.1 0.1 1"/>

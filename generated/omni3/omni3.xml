@@ -16,7 +16,7 @@
     delta_w1 = 0 rad
     delta_w2 = 0 rad
     delta_w3 = 0 rad
-  Physics: total mass 10.9 kg; chassis yaw inertia 0.347 kg m^2; centre of mass height 0.075 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
+  Physics: total mass 10.9 kg; chassis yaw inertia 0.347 kg m^2; centre of mass height 0.075 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad, critically damped; wheel armature 0.005 kg m^2; contact solref 0.005 1.
 -->
 <mujoco model="omni3">
   <compiler angle="radian" autolimits="true"/>
@@ -40,7 +40,7 @@
         <inertial pos="0 0 0" mass="0.363333333" diaginertia="0.00104316406 0.00204375 0.00104316406"/>
         <geom name="hub_w1" type="cylinder" size="0.0225 0.0046875" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w1" pos="0 0 -0.045">
-          <joint name="roller0_w1" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller0_w1" type="hinge" axis="1 0 0" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00693318535 0 0" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -49,7 +49,7 @@
           <geom type="sphere" pos="0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller1_w1" pos="-0.0225 0 -0.0389711432">
-          <joint name="roller1_w1" type="hinge" axis="0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller1_w1" type="hinge" axis="0.866025404 0 -0.5" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00600431465 0 0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -58,7 +58,7 @@
           <geom type="sphere" pos="0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller2_w1" pos="-0.0389711432 0 -0.0225">
-          <joint name="roller2_w1" type="hinge" axis="0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller2_w1" type="hinge" axis="0.5 0 -0.866025404" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00346659268 0 0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -67,7 +67,7 @@
           <geom type="sphere" pos="0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller3_w1" pos="-0.045 0 0">
-          <joint name="roller3_w1" type="hinge" axis="0 0 -1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller3_w1" type="hinge" axis="0 0 -1" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0 0 0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0.00693318535" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -76,7 +76,7 @@
           <geom type="sphere" pos="0 0 -0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller4_w1" pos="-0.0389711432 0 0.0225">
-          <joint name="roller4_w1" type="hinge" axis="-0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller4_w1" type="hinge" axis="-0.5 0 -0.866025404" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00346659268 0 0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -85,7 +85,7 @@
           <geom type="sphere" pos="-0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller5_w1" pos="-0.0225 0 0.0389711432">
-          <joint name="roller5_w1" type="hinge" axis="-0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller5_w1" type="hinge" axis="-0.866025404 0 -0.5" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00600431465 0 0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -94,7 +94,7 @@
           <geom type="sphere" pos="-0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller6_w1" pos="0 0 0.045">
-          <joint name="roller6_w1" type="hinge" axis="-1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller6_w1" type="hinge" axis="-1 0 0" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00693318535 0 0" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -103,7 +103,7 @@
           <geom type="sphere" pos="-0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller7_w1" pos="0.0225 0 0.0389711432">
-          <joint name="roller7_w1" type="hinge" axis="-0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller7_w1" type="hinge" axis="-0.866025404 0 0.5" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00600431465 0 -0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -112,7 +112,7 @@
           <geom type="sphere" pos="-0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller8_w1" pos="0.0389711432 0 0.0225">
-          <joint name="roller8_w1" type="hinge" axis="-0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller8_w1" type="hinge" axis="-0.5 0 0.866025404" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00346659268 0 -0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -121,7 +121,7 @@
           <geom type="sphere" pos="-0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller9_w1" pos="0.045 0 0">
-          <joint name="roller9_w1" type="hinge" axis="0 0 1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller9_w1" type="hinge" axis="0 0 1" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0 0 -0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 -0.00693318535" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -130,7 +130,7 @@
           <geom type="sphere" pos="0 0 0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller10_w1" pos="0.0389711432 0 -0.0225">
-          <joint name="roller10_w1" type="hinge" axis="0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller10_w1" type="hinge" axis="0.5 0 0.866025404" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00346659268 0 -0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -139,7 +139,7 @@
           <geom type="sphere" pos="0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller11_w1" pos="0.0225 0 -0.0389711432">
-          <joint name="roller11_w1" type="hinge" axis="0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller11_w1" type="hinge" axis="0.866025404 0 0.5" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00600431465 0 -0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -154,7 +154,7 @@
         <inertial pos="0 0 0" mass="0.363333333" diaginertia="0.00104316406 0.00204375 0.00104316406"/>
         <geom name="hub_w2" type="cylinder" size="0.0225 0.0046875" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w2" pos="0 0 -0.045">
-          <joint name="roller0_w2" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller0_w2" type="hinge" axis="1 0 0" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00693318535 0 0" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -163,7 +163,7 @@
           <geom type="sphere" pos="0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller1_w2" pos="-0.0225 0 -0.0389711432">
-          <joint name="roller1_w2" type="hinge" axis="0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller1_w2" type="hinge" axis="0.866025404 0 -0.5" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00600431465 0 0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -172,7 +172,7 @@
           <geom type="sphere" pos="0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller2_w2" pos="-0.0389711432 0 -0.0225">
-          <joint name="roller2_w2" type="hinge" axis="0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller2_w2" type="hinge" axis="0.5 0 -0.866025404" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00346659268 0 0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -181,7 +181,7 @@
           <geom type="sphere" pos="0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller3_w2" pos="-0.045 0 0">
-          <joint name="roller3_w2" type="hinge" axis="0 0 -1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller3_w2" type="hinge" axis="0 0 -1" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0 0 0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0.00693318535" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -190,7 +190,7 @@
           <geom type="sphere" pos="0 0 -0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller4_w2" pos="-0.0389711432 0 0.0225">
-          <joint name="roller4_w2" type="hinge" axis="-0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller4_w2" type="hinge" axis="-0.5 0 -0.866025404" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00346659268 0 0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -199,7 +199,7 @@
           <geom type="sphere" pos="-0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller5_w2" pos="-0.0225 0 0.0389711432">
-          <joint name="roller5_w2" type="hinge" axis="-0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller5_w2" type="hinge" axis="-0.866025404 0 -0.5" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00600431465 0 0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -208,7 +208,7 @@
           <geom type="sphere" pos="-0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller6_w2" pos="0 0 0.045">
-          <joint name="roller6_w2" type="hinge" axis="-1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller6_w2" type="hinge" axis="-1 0 0" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00693318535 0 0" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -217,7 +217,7 @@
           <geom type="sphere" pos="-0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller7_w2" pos="0.0225 0 0.0389711432">
-          <joint name="roller7_w2" type="hinge" axis="-0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller7_w2" type="hinge" axis="-0.866025404 0 0.5" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00600431465 0 -0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -226,7 +226,7 @@
           <geom type="sphere" pos="-0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller8_w2" pos="0.0389711432 0 0.0225">
-          <joint name="roller8_w2" type="hinge" axis="-0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller8_w2" type="hinge" axis="-0.5 0 0.866025404" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00346659268 0 -0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -235,7 +235,7 @@
           <geom type="sphere" pos="-0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller9_w2" pos="0.045 0 0">
-          <joint name="roller9_w2" type="hinge" axis="0 0 1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller9_w2" type="hinge" axis="0 0 1" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0 0 -0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 -0.00693318535" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -244,7 +244,7 @@
           <geom type="sphere" pos="0 0 0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller10_w2" pos="0.0389711432 0 -0.0225">
-          <joint name="roller10_w2" type="hinge" axis="0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller10_w2" type="hinge" axis="0.5 0 0.866025404" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00346659268 0 -0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -253,7 +253,7 @@
           <geom type="sphere" pos="0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller11_w2" pos="0.0225 0 -0.0389711432">
-          <joint name="roller11_w2" type="hinge" axis="0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller11_w2" type="hinge" axis="0.866025404 0 0.5" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00600431465 0 -0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -268,7 +268,7 @@
         <inertial pos="0 0 0" mass="0.363333333" diaginertia="0.00104316406 0.00204375 0.00104316406"/>
         <geom name="hub_w3" type="cylinder" size="0.0225 0.0046875" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w3" pos="0 0 -0.045">
-          <joint name="roller0_w3" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller0_w3" type="hinge" axis="1 0 0" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00693318535 0 0" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -277,7 +277,7 @@
           <geom type="sphere" pos="0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller1_w3" pos="-0.0225 0 -0.0389711432">
-          <joint name="roller1_w3" type="hinge" axis="0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller1_w3" type="hinge" axis="0.866025404 0 -0.5" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00600431465 0 0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -286,7 +286,7 @@
           <geom type="sphere" pos="0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller2_w3" pos="-0.0389711432 0 -0.0225">
-          <joint name="roller2_w3" type="hinge" axis="0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller2_w3" type="hinge" axis="0.5 0 -0.866025404" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00346659268 0 0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -295,7 +295,7 @@
           <geom type="sphere" pos="0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller3_w3" pos="-0.045 0 0">
-          <joint name="roller3_w3" type="hinge" axis="0 0 -1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller3_w3" type="hinge" axis="0 0 -1" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0 0 0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0.00693318535" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -304,7 +304,7 @@
           <geom type="sphere" pos="0 0 -0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller4_w3" pos="-0.0389711432 0 0.0225">
-          <joint name="roller4_w3" type="hinge" axis="-0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller4_w3" type="hinge" axis="-0.5 0 -0.866025404" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00346659268 0 0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -313,7 +313,7 @@
           <geom type="sphere" pos="-0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller5_w3" pos="-0.0225 0 0.0389711432">
-          <joint name="roller5_w3" type="hinge" axis="-0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller5_w3" type="hinge" axis="-0.866025404 0 -0.5" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00600431465 0 0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -322,7 +322,7 @@
           <geom type="sphere" pos="-0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller6_w3" pos="0 0 0.045">
-          <joint name="roller6_w3" type="hinge" axis="-1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller6_w3" type="hinge" axis="-1 0 0" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00693318535 0 0" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -331,7 +331,7 @@
           <geom type="sphere" pos="-0.0138663707 0 0" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller7_w3" pos="0.0225 0 0.0389711432">
-          <joint name="roller7_w3" type="hinge" axis="-0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller7_w3" type="hinge" axis="-0.866025404 0 0.5" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00600431465 0 -0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -340,7 +340,7 @@
           <geom type="sphere" pos="-0.0120086293 0 0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller8_w3" pos="0.0389711432 0 0.0225">
-          <joint name="roller8_w3" type="hinge" axis="-0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller8_w3" type="hinge" axis="-0.5 0 0.866025404" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00346659268 0 -0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -349,7 +349,7 @@
           <geom type="sphere" pos="-0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller9_w3" pos="0.045 0 0">
-          <joint name="roller9_w3" type="hinge" axis="0 0 1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller9_w3" type="hinge" axis="0 0 1" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="0 0 -0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 -0.00693318535" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -358,7 +358,7 @@
           <geom type="sphere" pos="0 0 0.0138663707" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller10_w3" pos="0.0389711432 0 -0.0225">
-          <joint name="roller10_w3" type="hinge" axis="0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller10_w3" type="hinge" axis="0.5 0 0.866025404" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.00693318535 0 -0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00346659268 0 -0.00600431465" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>
@@ -367,7 +367,7 @@
           <geom type="sphere" pos="0.00693318535 0 0.0120086293" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller11_w3" pos="0.0225 0 -0.0389711432">
-          <joint name="roller11_w3" type="hinge" axis="0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller11_w3" type="hinge" axis="0.866025404 0 0.5" armature="1.09e-07" damping="1.09e-07"/>
           <inertial pos="0 0 0" mass="0.0302777778" diaginertia="1.09e-05 1.09e-05 1.09e-05"/>
           <geom type="sphere" pos="-0.0120086293 0 -0.00693318535" size="0.0279120372" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00600431465 0 -0.00346659268" size="0.0294690319" rgba="0.1 0.1 0.1 1"/>

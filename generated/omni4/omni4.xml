@@ -17,7 +17,7 @@
     delta_w2 = 0 rad
     delta_w3 = 0 rad
     delta_w4 = 0 rad
-  Physics: total mass 10 kg; chassis yaw inertia 0.4485 kg m^2; centre of mass height 0.05 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
+  Physics: total mass 10 kg; chassis yaw inertia 0.4485 kg m^2; centre of mass height 0.05 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad, critically damped; wheel armature 0.005 kg m^2; contact solref 0.005 1.
 -->
 <mujoco model="omni4">
   <compiler angle="radian" autolimits="true"/>
@@ -41,7 +41,7 @@
         <inertial pos="0 0 0" mass="0.25" diaginertia="0.000319010417 0.000625 0.000319010417"/>
         <geom name="hub_w1" type="cylinder" size="0.015 0.003125" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w1" pos="0 0 -0.03">
-          <joint name="roller0_w1" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller0_w1" type="hinge" axis="1 0 0" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00462212357 0 0" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -50,7 +50,7 @@
           <geom type="sphere" pos="0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller1_w1" pos="-0.015 0 -0.0259807621">
-          <joint name="roller1_w1" type="hinge" axis="0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller1_w1" type="hinge" axis="0.866025404 0 -0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00800575286 0 0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00400287643 0 0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -59,7 +59,7 @@
           <geom type="sphere" pos="0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller2_w1" pos="-0.0259807621 0 -0.015">
-          <joint name="roller2_w1" type="hinge" axis="0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller2_w1" type="hinge" axis="0.5 0 -0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00231106178 0 0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -68,7 +68,7 @@
           <geom type="sphere" pos="0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller3_w1" pos="-0.03 0 0">
-          <joint name="roller3_w1" type="hinge" axis="0 0 -1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller3_w1" type="hinge" axis="0 0 -1" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0 0 0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0.00462212357" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -77,7 +77,7 @@
           <geom type="sphere" pos="0 0 -0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller4_w1" pos="-0.0259807621 0 0.015">
-          <joint name="roller4_w1" type="hinge" axis="-0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller4_w1" type="hinge" axis="-0.5 0 -0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00231106178 0 0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -86,7 +86,7 @@
           <geom type="sphere" pos="-0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller5_w1" pos="-0.015 0 0.0259807621">
-          <joint name="roller5_w1" type="hinge" axis="-0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller5_w1" type="hinge" axis="-0.866025404 0 -0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00800575286 0 0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00400287643 0 0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -95,7 +95,7 @@
           <geom type="sphere" pos="-0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller6_w1" pos="0 0 0.03">
-          <joint name="roller6_w1" type="hinge" axis="-1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller6_w1" type="hinge" axis="-1 0 0" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00462212357 0 0" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -104,7 +104,7 @@
           <geom type="sphere" pos="-0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller7_w1" pos="0.015 0 0.0259807621">
-          <joint name="roller7_w1" type="hinge" axis="-0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller7_w1" type="hinge" axis="-0.866025404 0 0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00400287643 0 -0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -113,7 +113,7 @@
           <geom type="sphere" pos="-0.00800575286 0 0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller8_w1" pos="0.0259807621 0 0.015">
-          <joint name="roller8_w1" type="hinge" axis="-0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller8_w1" type="hinge" axis="-0.5 0 0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00231106178 0 -0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -122,7 +122,7 @@
           <geom type="sphere" pos="-0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller9_w1" pos="0.03 0 0">
-          <joint name="roller9_w1" type="hinge" axis="0 0 1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller9_w1" type="hinge" axis="0 0 1" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0 0 -0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 -0.00462212357" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -131,7 +131,7 @@
           <geom type="sphere" pos="0 0 0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller10_w1" pos="0.0259807621 0 -0.015">
-          <joint name="roller10_w1" type="hinge" axis="0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller10_w1" type="hinge" axis="0.5 0 0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00231106178 0 -0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -140,7 +140,7 @@
           <geom type="sphere" pos="0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller11_w1" pos="0.015 0 -0.0259807621">
-          <joint name="roller11_w1" type="hinge" axis="0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller11_w1" type="hinge" axis="0.866025404 0 0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00400287643 0 -0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -155,7 +155,7 @@
         <inertial pos="0 0 0" mass="0.25" diaginertia="0.000319010417 0.000625 0.000319010417"/>
         <geom name="hub_w2" type="cylinder" size="0.015 0.003125" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w2" pos="0 0 -0.03">
-          <joint name="roller0_w2" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller0_w2" type="hinge" axis="1 0 0" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00462212357 0 0" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -164,7 +164,7 @@
           <geom type="sphere" pos="0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller1_w2" pos="-0.015 0 -0.0259807621">
-          <joint name="roller1_w2" type="hinge" axis="0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller1_w2" type="hinge" axis="0.866025404 0 -0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00800575286 0 0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00400287643 0 0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -173,7 +173,7 @@
           <geom type="sphere" pos="0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller2_w2" pos="-0.0259807621 0 -0.015">
-          <joint name="roller2_w2" type="hinge" axis="0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller2_w2" type="hinge" axis="0.5 0 -0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00231106178 0 0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -182,7 +182,7 @@
           <geom type="sphere" pos="0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller3_w2" pos="-0.03 0 0">
-          <joint name="roller3_w2" type="hinge" axis="0 0 -1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller3_w2" type="hinge" axis="0 0 -1" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0 0 0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0.00462212357" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -191,7 +191,7 @@
           <geom type="sphere" pos="0 0 -0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller4_w2" pos="-0.0259807621 0 0.015">
-          <joint name="roller4_w2" type="hinge" axis="-0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller4_w2" type="hinge" axis="-0.5 0 -0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00231106178 0 0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -200,7 +200,7 @@
           <geom type="sphere" pos="-0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller5_w2" pos="-0.015 0 0.0259807621">
-          <joint name="roller5_w2" type="hinge" axis="-0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller5_w2" type="hinge" axis="-0.866025404 0 -0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00800575286 0 0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00400287643 0 0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -209,7 +209,7 @@
           <geom type="sphere" pos="-0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller6_w2" pos="0 0 0.03">
-          <joint name="roller6_w2" type="hinge" axis="-1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller6_w2" type="hinge" axis="-1 0 0" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00462212357 0 0" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -218,7 +218,7 @@
           <geom type="sphere" pos="-0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller7_w2" pos="0.015 0 0.0259807621">
-          <joint name="roller7_w2" type="hinge" axis="-0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller7_w2" type="hinge" axis="-0.866025404 0 0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00400287643 0 -0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -227,7 +227,7 @@
           <geom type="sphere" pos="-0.00800575286 0 0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller8_w2" pos="0.0259807621 0 0.015">
-          <joint name="roller8_w2" type="hinge" axis="-0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller8_w2" type="hinge" axis="-0.5 0 0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00231106178 0 -0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -236,7 +236,7 @@
           <geom type="sphere" pos="-0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller9_w2" pos="0.03 0 0">
-          <joint name="roller9_w2" type="hinge" axis="0 0 1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller9_w2" type="hinge" axis="0 0 1" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0 0 -0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 -0.00462212357" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -245,7 +245,7 @@
           <geom type="sphere" pos="0 0 0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller10_w2" pos="0.0259807621 0 -0.015">
-          <joint name="roller10_w2" type="hinge" axis="0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller10_w2" type="hinge" axis="0.5 0 0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00231106178 0 -0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -254,7 +254,7 @@
           <geom type="sphere" pos="0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller11_w2" pos="0.015 0 -0.0259807621">
-          <joint name="roller11_w2" type="hinge" axis="0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller11_w2" type="hinge" axis="0.866025404 0 0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00400287643 0 -0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -269,7 +269,7 @@
         <inertial pos="0 0 0" mass="0.25" diaginertia="0.000319010417 0.000625 0.000319010417"/>
         <geom name="hub_w3" type="cylinder" size="0.015 0.003125" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w3" pos="0 0 -0.03">
-          <joint name="roller0_w3" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller0_w3" type="hinge" axis="1 0 0" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00462212357 0 0" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -278,7 +278,7 @@
           <geom type="sphere" pos="0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller1_w3" pos="-0.015 0 -0.0259807621">
-          <joint name="roller1_w3" type="hinge" axis="0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller1_w3" type="hinge" axis="0.866025404 0 -0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00800575286 0 0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00400287643 0 0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -287,7 +287,7 @@
           <geom type="sphere" pos="0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller2_w3" pos="-0.0259807621 0 -0.015">
-          <joint name="roller2_w3" type="hinge" axis="0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller2_w3" type="hinge" axis="0.5 0 -0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00231106178 0 0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -296,7 +296,7 @@
           <geom type="sphere" pos="0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller3_w3" pos="-0.03 0 0">
-          <joint name="roller3_w3" type="hinge" axis="0 0 -1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller3_w3" type="hinge" axis="0 0 -1" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0 0 0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0.00462212357" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -305,7 +305,7 @@
           <geom type="sphere" pos="0 0 -0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller4_w3" pos="-0.0259807621 0 0.015">
-          <joint name="roller4_w3" type="hinge" axis="-0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller4_w3" type="hinge" axis="-0.5 0 -0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00231106178 0 0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -314,7 +314,7 @@
           <geom type="sphere" pos="-0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller5_w3" pos="-0.015 0 0.0259807621">
-          <joint name="roller5_w3" type="hinge" axis="-0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller5_w3" type="hinge" axis="-0.866025404 0 -0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00800575286 0 0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00400287643 0 0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -323,7 +323,7 @@
           <geom type="sphere" pos="-0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller6_w3" pos="0 0 0.03">
-          <joint name="roller6_w3" type="hinge" axis="-1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller6_w3" type="hinge" axis="-1 0 0" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00462212357 0 0" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -332,7 +332,7 @@
           <geom type="sphere" pos="-0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller7_w3" pos="0.015 0 0.0259807621">
-          <joint name="roller7_w3" type="hinge" axis="-0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller7_w3" type="hinge" axis="-0.866025404 0 0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00400287643 0 -0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -341,7 +341,7 @@
           <geom type="sphere" pos="-0.00800575286 0 0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller8_w3" pos="0.0259807621 0 0.015">
-          <joint name="roller8_w3" type="hinge" axis="-0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller8_w3" type="hinge" axis="-0.5 0 0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00231106178 0 -0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -350,7 +350,7 @@
           <geom type="sphere" pos="-0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller9_w3" pos="0.03 0 0">
-          <joint name="roller9_w3" type="hinge" axis="0 0 1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller9_w3" type="hinge" axis="0 0 1" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0 0 -0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 -0.00462212357" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -359,7 +359,7 @@
           <geom type="sphere" pos="0 0 0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller10_w3" pos="0.0259807621 0 -0.015">
-          <joint name="roller10_w3" type="hinge" axis="0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller10_w3" type="hinge" axis="0.5 0 0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00231106178 0 -0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -368,7 +368,7 @@
           <geom type="sphere" pos="0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller11_w3" pos="0.015 0 -0.0259807621">
-          <joint name="roller11_w3" type="hinge" axis="0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller11_w3" type="hinge" axis="0.866025404 0 0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00400287643 0 -0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -383,7 +383,7 @@
         <inertial pos="0 0 0" mass="0.25" diaginertia="0.000319010417 0.000625 0.000319010417"/>
         <geom name="hub_w4" type="cylinder" size="0.015 0.003125" zaxis="0 1 0" contype="0" conaffinity="0" rgba="0.2 0.2 0.2 1"/>
         <body name="roller0_w4" pos="0 0 -0.03">
-          <joint name="roller0_w4" type="hinge" axis="1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller0_w4" type="hinge" axis="1 0 0" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00462212357 0 0" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -392,7 +392,7 @@
           <geom type="sphere" pos="0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller1_w4" pos="-0.015 0 -0.0259807621">
-          <joint name="roller1_w4" type="hinge" axis="0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller1_w4" type="hinge" axis="0.866025404 0 -0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00800575286 0 0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00400287643 0 0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -401,7 +401,7 @@
           <geom type="sphere" pos="0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller2_w4" pos="-0.0259807621 0 -0.015">
-          <joint name="roller2_w4" type="hinge" axis="0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller2_w4" type="hinge" axis="0.5 0 -0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00231106178 0 0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -410,7 +410,7 @@
           <geom type="sphere" pos="0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller3_w4" pos="-0.03 0 0">
-          <joint name="roller3_w4" type="hinge" axis="0 0 -1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller3_w4" type="hinge" axis="0 0 -1" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0 0 0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 0.00462212357" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -419,7 +419,7 @@
           <geom type="sphere" pos="0 0 -0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller4_w4" pos="-0.0259807621 0 0.015">
-          <joint name="roller4_w4" type="hinge" axis="-0.5 0 -0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller4_w4" type="hinge" axis="-0.5 0 -0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00231106178 0 0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -428,7 +428,7 @@
           <geom type="sphere" pos="-0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller5_w4" pos="-0.015 0 0.0259807621">
-          <joint name="roller5_w4" type="hinge" axis="-0.866025404 0 -0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller5_w4" type="hinge" axis="-0.866025404 0 -0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00800575286 0 0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00400287643 0 0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -437,7 +437,7 @@
           <geom type="sphere" pos="-0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller6_w4" pos="0 0 0.03">
-          <joint name="roller6_w4" type="hinge" axis="-1 0 0" armature="0.00001" damping="0.00001"/>
+          <joint name="roller6_w4" type="hinge" axis="-1 0 0" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00462212357 0 0" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -446,7 +446,7 @@
           <geom type="sphere" pos="-0.00924424714 0 0" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller7_w4" pos="0.015 0 0.0259807621">
-          <joint name="roller7_w4" type="hinge" axis="-0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller7_w4" type="hinge" axis="-0.866025404 0 0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00400287643 0 -0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -455,7 +455,7 @@
           <geom type="sphere" pos="-0.00800575286 0 0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller8_w4" pos="0.0259807621 0 0.015">
-          <joint name="roller8_w4" type="hinge" axis="-0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller8_w4" type="hinge" axis="-0.5 0 0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0.00231106178 0 -0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -464,7 +464,7 @@
           <geom type="sphere" pos="-0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller9_w4" pos="0.03 0 0">
-          <joint name="roller9_w4" type="hinge" axis="0 0 1" armature="0.00001" damping="0.00001"/>
+          <joint name="roller9_w4" type="hinge" axis="0 0 1" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="0 0 -0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="0 0 -0.00462212357" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -473,7 +473,7 @@
           <geom type="sphere" pos="0 0 0.00924424714" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller10_w4" pos="0.0259807621 0 -0.015">
-          <joint name="roller10_w4" type="hinge" axis="0.5 0 0.866025404" armature="0.00001" damping="0.00001"/>
+          <joint name="roller10_w4" type="hinge" axis="0.5 0 0.866025404" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00462212357 0 -0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00231106178 0 -0.00400287643" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>
@@ -482,7 +482,7 @@
           <geom type="sphere" pos="0.00462212357 0 0.00800575286" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
         </body>
         <body name="roller11_w4" pos="0.015 0 -0.0259807621">
-          <joint name="roller11_w4" type="hinge" axis="0.866025404 0 0.5" armature="0.00001" damping="0.00001"/>
+          <joint name="roller11_w4" type="hinge" axis="0.866025404 0 0.5" armature="3.33333333e-08" damping="3.33333333e-08"/>
           <inertial pos="0 0 0" mass="0.0208333333" diaginertia="3.33333333e-06 3.33333333e-06 3.33333333e-06"/>
           <geom type="sphere" pos="-0.00800575286 0 -0.00462212357" size="0.0186080248" rgba="0.1 0.1 0.1 1"/>
           <geom type="sphere" pos="-0.00400287643 0 -0.00231106178" size="0.0196460212" rgba="0.1 0.1 0.1 1"/>

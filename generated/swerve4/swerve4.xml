@@ -18,7 +18,7 @@
     delta_front_right = 0 rad
     delta_rear_left = 0 rad
     delta_rear_right = 0 rad
-  Physics: total mass 10 kg; chassis yaw inertia 0.6533 kg m^2; centre of mass height 0.05 m; wheel-ground friction 1; timestep 2 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
+  Physics: total mass 10 kg; chassis yaw inertia 0.6207 kg m^2; centre of mass height 0.05 m; wheel-ground friction 1; timestep 2 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad, critically damped; wheel armature 0.005 kg m^2; contact solref 0.005 1.
 -->
 <mujoco model="swerve4">
   <compiler angle="radian" autolimits="true"/>
@@ -34,11 +34,11 @@
     <geom name="floor" type="plane" size="0 0 0.05" contype="0" conaffinity="1" rgba="0.8 0.8 0.8 1"/>
     <body name="chassis" pos="0 0 0.002">
       <freejoint name="base"/>
-      <inertial pos="0 0 0.05" mass="8" diaginertia="0.330933333 0.330933333 0.653333333"/>
+      <inertial pos="0 0 0.05" mass="7.6" diaginertia="0.314386667 0.314386667 0.620666667"/>
       <geom name="chassis" type="box" pos="0 0 0.09" size="0.35 0.35 0.04" contype="0" conaffinity="0" rgba="0.3 0.4 0.6 0.6"/>
       <!-- wheel front_left (steered, driven) -->
       <body name="knuckle_front_left" pos="0.25 0.25 0.05">
-        <joint name="steer_front_left" type="hinge" axis="0 0 1" range="-3.14159265 3.14159265" armature="0.001" damping="0.01"/>
+        <joint name="steer_front_left" type="hinge" axis="0 0 1" range="-3.14159265 3.14159265" armature="0.001"/>
         <inertial pos="0 0 0" mass="0.1" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="wheel_front_left" xyaxes="1 0 0 0 1 0">
           <joint name="spin_front_left" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
@@ -48,7 +48,7 @@
       </body>
       <!-- wheel front_right (steered, driven) -->
       <body name="knuckle_front_right" pos="0.25 -0.25 0.05">
-        <joint name="steer_front_right" type="hinge" axis="0 0 1" range="-3.14159265 3.14159265" armature="0.001" damping="0.01"/>
+        <joint name="steer_front_right" type="hinge" axis="0 0 1" range="-3.14159265 3.14159265" armature="0.001"/>
         <inertial pos="0 0 0" mass="0.1" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="wheel_front_right" xyaxes="1 0 0 0 1 0">
           <joint name="spin_front_right" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
@@ -58,7 +58,7 @@
       </body>
       <!-- wheel rear_left (steered, driven) -->
       <body name="knuckle_rear_left" pos="-0.25 0.25 0.05">
-        <joint name="steer_rear_left" type="hinge" axis="0 0 1" range="-3.14159265 3.14159265" armature="0.001" damping="0.01"/>
+        <joint name="steer_rear_left" type="hinge" axis="0 0 1" range="-3.14159265 3.14159265" armature="0.001"/>
         <inertial pos="0 0 0" mass="0.1" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="wheel_rear_left" xyaxes="1 0 0 0 1 0">
           <joint name="spin_rear_left" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
@@ -68,7 +68,7 @@
       </body>
       <!-- wheel rear_right (steered, driven) -->
       <body name="knuckle_rear_right" pos="-0.25 -0.25 0.05">
-        <joint name="steer_rear_right" type="hinge" axis="0 0 1" range="-3.14159265 3.14159265" armature="0.001" damping="0.01"/>
+        <joint name="steer_rear_right" type="hinge" axis="0 0 1" range="-3.14159265 3.14159265" armature="0.001"/>
         <inertial pos="0 0 0" mass="0.1" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="wheel_rear_right" xyaxes="1 0 0 0 1 0">
           <joint name="spin_rear_right" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
@@ -83,9 +83,9 @@
     <velocity name="drive_front_right" joint="spin_front_right" kv="20" forcerange="-0.3065625 0.3065625"/>
     <velocity name="drive_rear_left" joint="spin_rear_left" kv="20" forcerange="-0.3065625 0.3065625"/>
     <velocity name="drive_rear_right" joint="spin_rear_right" kv="20" forcerange="-0.3065625 0.3065625"/>
-    <position name="steer_front_left" joint="steer_front_left" kp="200" kv="20" ctrlrange="-3.14159265 3.14159265" forcerange="-0.3065625 0.3065625"/>
-    <position name="steer_front_right" joint="steer_front_right" kp="200" kv="20" ctrlrange="-3.14159265 3.14159265" forcerange="-0.3065625 0.3065625"/>
-    <position name="steer_rear_left" joint="steer_rear_left" kp="200" kv="20" ctrlrange="-3.14159265 3.14159265" forcerange="-0.3065625 0.3065625"/>
-    <position name="steer_rear_right" joint="steer_rear_right" kp="200" kv="20" ctrlrange="-3.14159265 3.14159265" forcerange="-0.3065625 0.3065625"/>
+    <position name="steer_front_left" joint="steer_front_left" kp="200" kv="1.06546156" ctrlrange="-3.14159265 3.14159265" forcerange="-0.3065625 0.3065625"/>
+    <position name="steer_front_right" joint="steer_front_right" kp="200" kv="1.06546156" ctrlrange="-3.14159265 3.14159265" forcerange="-0.3065625 0.3065625"/>
+    <position name="steer_rear_left" joint="steer_rear_left" kp="200" kv="1.06546156" ctrlrange="-3.14159265 3.14159265" forcerange="-0.3065625 0.3065625"/>
+    <position name="steer_rear_right" joint="steer_rear_right" kp="200" kv="1.06546156" ctrlrange="-3.14159265 3.14159265" forcerange="-0.3065625 0.3065625"/>
   </actuator>
 </mujoco>

@@ -17,7 +17,7 @@
     delta_front = 0 rad
     delta_rear_left = 0 rad
     delta_rear_right = 0 rad
-  Physics: total mass 10 kg; chassis yaw inertia 0.5509 kg m^2; centre of mass height 0.1 m; wheel-ground friction 1; timestep 2 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad; wheel armature 0.005 kg m^2; contact solref 0.005 1.
+  Physics: total mass 10 kg; chassis yaw inertia 0.544 kg m^2; centre of mass height 0.1 m; wheel-ground friction 1; timestep 2 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad, critically damped; wheel armature 0.005 kg m^2; contact solref 0.005 1.
 -->
 <mujoco model="tricycle">
   <compiler angle="radian" autolimits="true"/>
@@ -33,11 +33,11 @@
     <geom name="floor" type="plane" size="0 0 0.05" contype="0" conaffinity="1" rgba="0.8 0.8 0.8 1"/>
     <body name="chassis" pos="0 0 0.002">
       <freejoint name="base"/>
-      <inertial pos="0.25 0 0.1" mass="8" diaginertia="0.228533333 0.330933333 0.550933333"/>
+      <inertial pos="0.25 0 0.1" mass="7.9" diaginertia="0.225676667 0.326796667 0.544046667"/>
       <geom name="chassis" type="box" pos="0.25 0 0.14" size="0.35 0.29 0.04" contype="0" conaffinity="0" rgba="0.3 0.4 0.6 0.6"/>
       <!-- wheel front (steered, driven) -->
       <body name="knuckle_front" pos="0.5 0 0.1">
-        <joint name="steer_front" type="hinge" axis="0 0 1" range="-1.3962634 1.3962634" armature="0.001" damping="0.01"/>
+        <joint name="steer_front" type="hinge" axis="0 0 1" range="-1.3962634 1.3962634" armature="0.001"/>
         <inertial pos="0 0 0" mass="0.1" diaginertia="0.0001 0.0001 0.0001"/>
         <body name="wheel_front" xyaxes="1 0 0 0 1 0">
           <joint name="spin_front" type="hinge" axis="0 1 0" armature="0.005" damping="0.0001"/>
@@ -61,6 +61,6 @@
   </worldbody>
   <actuator>
     <velocity name="drive_front" joint="spin_front" kv="20" forcerange="-2.4525 2.4525"/>
-    <position name="steer_front" joint="steer_front" kp="200" kv="20" ctrlrange="-1.3962634 1.3962634" forcerange="-2.4525 2.4525"/>
+    <position name="steer_front" joint="steer_front" kp="200" kv="1.4970341" ctrlrange="-1.3962634 1.3962634" forcerange="-2.4525 2.4525"/>
   </actuator>
 </mujoco>

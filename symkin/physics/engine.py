@@ -36,6 +36,7 @@ __all__ = ["SETTLE", "mujoco_module", "mujoco_version", "Simulator", "run_trajec
            "run_primitive"]
 
 SETTLE = 0.3  # s the robot rests on its wheels before the first command
+MAX_TILT = math.radians(30.0)  # a chassis tilted more has tipped over
 
 
 def mujoco_module() -> ModuleType:
@@ -117,12 +118,31 @@ class Simulator:
                 continue
             if w.name in driven:
                 spin = u[driven[w.name]] * self._scale[driven[w.name]]
-            else:  # a passive standard wheel rolls with its contact point
-                psi = w.psi + float(steering.get(w.name, 0.0))
+            else:  # a passive wheel rolls with its contact point: its own rolling row
+                angle = w.psi + w.gamma + float(steering.get(w.name, 0.0))
                 px, py = w.position
-                spin = (math.sin(psi) * (vx - omega * py) - math.cos(psi) * (vy + omega * px)
-                        ) / w.radius
+                spin = (math.sin(angle) * (vx - omega * py) - math.cos(angle)
+                        * (vy + omega * px)) / (w.radius * math.cos(w.gamma))
             self.data.qvel[self._spin_dof[w.name]] = spin
+
+    def _require_stable(self) -> None:
+        """A SymkinError when the simulation went wrong: MuJoCo resets a state whose
+        accelerations, positions or velocities blew up (and says so only in its warning
+        counters), and a chassis tilted beyond MAX_TILT has tipped over."""
+        mujoco = mujoco_module()
+        name = self.model.robot.name
+        for warning in ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL"):
+            if self.data.warning[getattr(mujoco.mjtWarning, warning)].number:
+                raise SymkinError(f"{name}: the physics simulation became unstable at "
+                                  f"{self.data.time:.3f} s of simulated time ({warning[7:]}): "
+                                  "lower physics.timestep or the servo gains")
+        w, x, y, z = self.data.qpos[3:7]
+        up = 1 - 2 * (x * x + y * y)  # the chassis' z axis, vertical component
+        if up < math.cos(MAX_TILT):
+            raise SymkinError(f"{name}: the robot tipped over at {self.data.time:.3f} s of "
+                              "simulated time (chassis "
+                              f"tilted {math.degrees(math.acos(max(-1.0, up))):.0f} deg): "
+                              "check physics.com_height and the footprint")
 
     def _pose(self) -> tuple[float, float, float]:
         q = self.data.qpos
@@ -140,6 +160,19 @@ class Simulator:
         if substeps < 1 or abs(substeps * self.timestep - dt) > 1e-9 * dt:
             raise SymkinError(f"dt = {dt} s is not a whole number of physics steps of "
                               f"{self.timestep} s")
+        mujoco = mujoco_module()
+        mujoco.mj_resetData(self.mj, self.data)  # every run from the same state
+        # MuJoCo's own warnings go to stderr; _require_stable reads its counters instead
+        mujoco.set_mju_user_warning(lambda message: None)
+        try:
+            return self._run(commands, dt, steps, substeps, q0, twist0, progress)
+        finally:
+            mujoco.set_mju_user_warning(None)
+
+    def _run(self, commands: Callable[[float], np.ndarray], dt: float, steps: int,
+             substeps: int, q0: np.ndarray | None, twist0: np.ndarray | None,
+             progress: Callable[[float, float], None] | None
+             ) -> tuple[np.ndarray, np.ndarray]:
         first = np.asarray(commands(0.0), dtype=float)
         self._apply(np.concatenate([np.zeros(self._speeds), first[self._speeds:]]))
         for _ in range(int(round(SETTLE / self.timestep))):
@@ -158,6 +191,7 @@ class Simulator:
                 self._apply(commands((k - 1) * dt))
                 for _ in range(substeps):
                     self._step(self.mj, self.data)
+            self._require_stable()
             x, y, yaw = self._pose()
             turns += round((yaw_prev - yaw) / (2 * math.pi))  # unwrap
             yaw_prev = yaw
@@ -166,7 +200,7 @@ class Simulator:
             poses[k] = (start[0] + cs * bx - ss * by, start[1] + ss * bx + cs * by,
                         start[2] + yaw + 2 * math.pi * turns - yaw0)
             if progress is not None and k % report == 0:
-                progress(k * dt, duration)
+                progress(k * dt, steps * dt)
         if not np.all(np.isfinite(poses)):
             raise SymkinError(f"{self.model.robot.name}: the physics simulation became "
                               "unstable (non-finite poses)")

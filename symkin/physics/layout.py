@@ -24,6 +24,7 @@ from symkin.description.schema import Robot, WheelType
 __all__ = ["WheelLayout", "Layout", "robot_layout", "SUPPORT_RADIUS"]
 
 SUPPORT_RADIUS = 0.02  # m, frictionless ball supports
+MIN_SUPPORT_ARM = 0.05  # m, a support's least distance from the centre
 
 
 @dataclass(frozen=True)
@@ -53,6 +54,7 @@ class Layout:
     wheels: tuple[WheelLayout, ...]
     centre: tuple[float, float]  # centre of the contacts' bounding box, m
     supports: tuple[tuple[float, float], ...]  # frictionless ball supports, m
+    normal: tuple[float, float] = (1.0, 0.0)  # the supports' direction from the centre
 
     def contacts(self) -> list[tuple[float, float]]:
         return [w.position for w in self.wheels]
@@ -66,7 +68,8 @@ def robot_layout(robot: Robot, values: Mapping[sp.Symbol, float], length: float 
                  ) -> Layout:
     """The layout at parameter ``values`` (symbol -> float, misalignments included). When
     the contacts lie on one line, two supports are placed on its normal, ``length / 2`` (the
-    chassis length; default: the line's length) either side of the centre."""
+    chassis' extent along the normal; default: the line's length) less a ball's radius either
+    side of the centre, and at least 0.05 m from it."""
     wheels = []
     for w in robot.wheels:
         wheels.append(WheelLayout(
@@ -93,7 +96,9 @@ def robot_layout(robot: Robot, values: Mapping[sp.Symbol, float], length: float 
         else:
             normal = np.array([1.0, 0.0])
         half = (length if length is not None else max(2 * extent, 0.2)) / 2 - SUPPORT_RADIUS
+        half = max(half, MIN_SUPPORT_ARM)
         c = np.array(centre)
         supports = tuple((float(p[0]), float(p[1])) for p in (c + half * normal,
                                                               c - half * normal))
+        return Layout(tuple(wheels), centre, supports, (float(normal[0]), float(normal[1])))
     return Layout(tuple(wheels), centre, supports)

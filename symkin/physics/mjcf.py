@@ -23,7 +23,12 @@ import sympy as sp
 from symkin.derivation.model import KinematicModel
 from symkin.description.schema import WheelType
 from symkin.physics.layout import SUPPORT_RADIUS, Layout, WheelLayout, robot_layout
-from symkin.physics.settings import PhysicsSettings, WheelPhysics, physics_settings
+from symkin.physics.settings import (
+    KNUCKLE_MASS,
+    PhysicsSettings,
+    WheelPhysics,
+    physics_settings,
+)
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["mjcf_xml", "physical_model", "ROLLER_SPHERES", "ROLLER_OVERLAP",
@@ -32,6 +37,8 @@ __all__ = ["mjcf_xml", "physical_model", "ROLLER_SPHERES", "ROLLER_OVERLAP",
 ROLLER_SPHERES = 5  # spheres per roller
 ROLLER_OVERLAP = 1.15  # each roller covers 15 % more than its share of the circumference
 CHASSIS_HEIGHT = 0.08  # m, drawn box (the inertia is the settings')
+KNUCKLE_INERTIA = 1e-4  # kg m^2 about each axis (mass: settings.KNUCKLE_MASS)
+KNUCKLE_ARMATURE = 1e-3  # kg m^2, the steering motor's rotor
 
 
 def _f(value: float) -> str:
@@ -68,6 +75,7 @@ def _rollers(wheel: WheelLayout, phys: WheelPhysics) -> list[dict]:
     # keep the end spheres real: their centres stay inside the wheel's radius
     half = min(half, 0.95 * math.sqrt(max(big_r**2 - rho**2, 0.0)) / max(abs(cos_g), 1e-3))
     mass = 0.5 * phys.mass / n
+    inertia = 0.4 * mass * phys.roller_radius**2
     out = []
     for k in range(n):
         phi = 2 * math.pi * k / n
@@ -80,7 +88,9 @@ def _rollers(wheel: WheelLayout, phys: WheelPhysics) -> list[dict]:
             spheres.append({"pos": _vec(s * axis), "radius": _f(radius)})
         out.append({"name": f"roller{k}_{wheel.name}", "pos": _vec(centre),
                     "axis": _vec(axis), "mass": _f(mass),
-                    "inertia": _f(0.4 * mass * phys.roller_radius**2), "spheres": spheres})
+                    "inertia": _f(inertia), "spheres": spheres,
+                    # a passive roller's rotor terms stay small against its own inertia
+                    "armature": _f(0.01 * inertia), "damping": _f(0.01 * inertia)})
     return out
 
 
@@ -89,6 +99,8 @@ def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSett
     swedish = wheel.type is WheelType.SWEDISH
     hub_mass = phys.mass * (0.5 if swedish else 1.0)
     transverse = phys.inertia / 2 + phys.mass * phys.width**2 / 12
+    # the steering servo critically damped for what it turns: knuckle, armature, wheel
+    steer_inertia = KNUCKLE_INERTIA + KNUCKLE_ARMATURE + transverse
     return {
         "name": wheel.name,
         "type": wheel.type.value,
@@ -103,6 +115,7 @@ def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSett
         "driven": wheel.driven,
         "armature": _f(settings.armature if wheel.driven else 1e-4),
         "steered": wheel.type is WheelType.STEERED,
+        "steer_damping": _f(2 * math.sqrt(settings.steer_gain * steer_inertia)),
         "steer_range": _f(wheel.steer_limit if wheel.steer_limit is not None else math.pi),
         "rollers": _rollers(wheel, phys) if swedish else [],
         "hub": _vec((0.3 * wheel.radius, phys.width / 4)),  # drawn only
@@ -117,8 +130,10 @@ def physical_model(model: KinematicModel, values: Mapping[sp.Symbol, float]
     layout = robot_layout(robot, values)
     settings = physics_settings(robot, values, layout.contacts(),
                                 [w.radius for w in layout.wheels])
-    if layout.supports:  # supports at the ends of the chassis
-        layout = robot_layout(robot, values, length=settings.footprint[0])
+    if layout.supports:  # supports at the chassis' edge along the normal to the wheels
+        nx, ny = layout.normal
+        length, width = settings.footprint
+        layout = robot_layout(robot, values, length=abs(nx) * length + abs(ny) * width)
     return layout, settings
 
 
@@ -137,6 +152,11 @@ def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = N
     chassis = settings.chassis_mass
     ix = chassis * (width**2 + CHASSIS_HEIGHT**2) / 12
     iy = chassis * (length**2 + CHASSIS_HEIGHT**2) / 12
+    # a given yaw inertia larger than the box's: roll and pitch grow with it (MuJoCo needs
+    # every two principal inertias to sum to at least the third)
+    spare = settings.inertia_z - (ix + iy)
+    if spare > 0:
+        ix, iy = ix + spare / 2 + 1e-9, iy + spare / 2 + 1e-9
     top = max(w.radius for w in layout.wheels)
     balls = [{"name": f"castor_{w.name}", "pos": _vec((*w.position, w.radius)),
               "radius": _f(w.radius)} for w in castors]
@@ -159,8 +179,10 @@ def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = N
         balls=balls,
         drive=drive_actuator, steer=steer_actuator,
         servo_gain=_f(settings.servo_gain), steer_gain=_f(settings.steer_gain),
-        steer_damping=_f(0.1 * settings.steer_gain),
+        knuckle_mass=_f(KNUCKLE_MASS), knuckle_inertia=_f(KNUCKLE_INERTIA),
+        knuckle_armature=_f(KNUCKLE_ARMATURE),
         torque=_f(settings.torque_limit),
-        parameters=[(p.name, _f(values[p.symbol]), p.unit) for p in robot.parameters],
+        parameters=[(p.name, _f(values[p.symbol]), _comment(p.unit))
+                    for p in robot.parameters],
     )
     return text

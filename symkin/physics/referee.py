@@ -1,13 +1,15 @@
 """The physics run as the referee of the kinematic models of a misaligned robot.
 
 A misalignment's sign matters physically: toe-in and toe-out make the wheels fight (they
-scrub), a parallel yaw turns the robot's rolling direction (it drifts sideways). The
-kinematic model takes Sigma from the nominal wheels (``symkin.derivation.model``), so it
-predicts no drift for any of them. For each case, the robot is built with the misalignment,
-commanded open loop with the nominal IK (the misalignment unknown to the controller, as on a
-real robot), and three paths are compared with the physics run: the kinematic model with the
-misalignment (integrated exactly, so what remains is the model), the nominal model, and the
-ideal reference.
+scrub), a parallel yaw turns the robot's rolling direction (it drifts sideways). For each
+case the robot is built with the misalignment, commanded open loop with the nominal IK (the
+misalignment unknown to the controller, as on a real robot), and what the misalignment does
+is compared: its physical effect, the misaligned physics run against the nominal physics run
+(so that what the engine does to every robot, rollers and servo lag, cancels), against the
+effect a kinematic model with the misalignment predicts, its own misaligned run against its
+nominal run (both integrated exactly). For fixed wheels the model takes Sigma from the
+nominal wheels (``symkin.derivation.model``) and predicts almost nothing; a Swedish wheel's
+row carries the misalignment to first order.
 """
 
 from __future__ import annotations
@@ -15,6 +17,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from types import ModuleType
+
+import numpy as np
 
 from symkin.derivation.model import KinematicModel
 from symkin.physics import engine
@@ -30,11 +34,20 @@ SIGN_CASES = ("toe-in", "toe-out", "parallel yaw")
 class RefereeRow:
     case: str
     misalignment: dict[str, float]  # parameter -> rad
-    physics_vs_ideal: float  # position RMSE, m
-    model_vs_physics: float  # the kinematic model with the misalignment
-    nominal_vs_physics: float  # the nominal kinematic model
+    physics_vs_ideal: float  # position RMSE of the misaligned physics run, m
+    effect: float  # RMSE of the physical effect: misaligned minus nominal physics path, m
+    model_error: float  # RMSE of the model's predicted effect minus the physical effect, m
     physics: study.Run
     prediction: study.Run
+
+    @property
+    def explained(self) -> float:
+        """The share of the physical effect the model predicts: 1 - error / effect."""
+        return 1.0 - self.model_error / self.effect if self.effect > 0 else 1.0
+
+
+def _rmse(a: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.sum(a[..., :2] ** 2, axis=-1))))
 
 
 def misalignment_cases(model: KinematicModel, angle: float) -> dict[str, dict[str, float]]:
@@ -61,17 +74,15 @@ def referee(model: KinematicModel, module: ModuleType, trajectory: Trajectory, a
     case (name -> misalignment parameter -> rad)."""
     rows = []
     cases = {**misalignment_cases(model, angle), **(extra or {})}
+    nominal_physics = engine.run_trajectory(model, module, trajectory, dt)
+    nominal_model = study.run_trajectory(model, module, trajectory, dt, "exact")
     for case, delta in cases.items():
         physics = engine.run_trajectory(model, module, trajectory, dt, params=delta,
                                         command_params={})
         prediction = study.run_trajectory(model, module, trajectory, dt, "exact",
                                           params=delta, command_params={})
-        nominal = study.run_trajectory(model, module, trajectory, dt, "exact")
-
-        def rmse(a: study.Run, b: study.Run) -> float:
-            return float(math.sqrt((study.position_errors(a.poses, b.poses) ** 2).mean()))
-
-        rows.append(RefereeRow(case, delta, float(physics.metrics()["rmse"]),
-                               rmse(prediction, physics), rmse(nominal, physics), physics,
-                               prediction))
+        effect = physics.poses - nominal_physics.poses
+        predicted = prediction.poses - nominal_model.poses
+        rows.append(RefereeRow(case, delta, float(physics.metrics()["rmse"]), _rmse(effect),
+                               _rmse(predicted - effect), physics, prediction))
     return rows

@@ -17,7 +17,8 @@ key                 meaning                                                     
 ``timestep``        simulator step, s                                           0.002 (0.001
                                                                                 with rollers)
 ``servo_gain``      wheel velocity servo gain kv, N m s / rad                   20
-``steer_gain``      steering position servo gain kp, N m / rad                  200
+``steer_gain``      steering position servo gain kp, N m / rad (its damping     200
+                    kv = 2 sqrt(kp I) is critical for the knuckle's inertia I)
 ``armature``        rotor inertia of each driven wheel joint, kg m^2            0.005
 ``torque_limit``    wheel and steering motor torque limit, N m                  see below
 ==================  ==========================================================  ===========
@@ -40,6 +41,7 @@ radius error) and ``solimp`` MuJoCo's default; the floor and the wheels share ``
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -57,6 +59,7 @@ GRAVITY = 9.81  # m/s^2
 TRACTION = 0.25  # default motor torque: a quarter of what friction can transmit
 WHEEL_DEFAULTS = {"rollers": 12}
 WIDTH_OF_RADIUS = 0.25  # default wheel width / radius
+KNUCKLE_MASS = 0.1  # kg, each steered wheel's knuckle (part of the total mass)
 WHEELS_SHARE = 0.2  # default: the wheels together are a fifth of the robot's mass
 TIMESTEP = 0.002  # s; 0.001 for robots with rollers
 ROLLER_TIMESTEP = 0.001
@@ -99,7 +102,7 @@ class PhysicsSettings:
             ("wheel-ground friction", f"{self.friction:g}"),
             ("timestep", f"{self.timestep * 1000:g} ms (implicitfast)"),
             ("wheel velocity servo kv", f"{self.servo_gain:g} N m s/rad"),
-            ("steering servo kp", f"{self.steer_gain:g} N m/rad"),
+            ("steering servo kp", f"{self.steer_gain:g} N m/rad, critically damped"),
             ("wheel armature", f"{self.armature:g} kg m^2"),
             ("contact solref", f"{self.solref[0]:g} {self.solref[1]:g}"),
         ]
@@ -112,6 +115,10 @@ def _number(expr: sp.Expr, values: Mapping[sp.Symbol, float]) -> float:
 def _wheel_physics(wheel: Wheel, radius: float, values: Mapping[sp.Symbol, float],
                    default_mass: float, where: str) -> WheelPhysics:
     given = {k: _number(v, values) for k, v in wheel.physics.items()}
+    for key, value in given.items():  # valid at the nominal values: also at these?
+        if not (math.isfinite(value) and value > 0):
+            raise SymkinError(f"{where}.physics.{key}: {value:g} at these parameter values, "
+                              "must be positive")
     if not given.get("roller_radius", 0.0) < 0.9 * radius:
         raise SymkinError(f"{where}.physics.roller_radius: "
                           f"{given['roller_radius']:g} m is not less than 0.9 x the wheel's "
@@ -133,8 +140,14 @@ def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
     wheels' contact points (m, body frame) and radii (m), for the defaults that depend on
     the geometry (footprint, inertia, centre-of-mass height)."""
     given = {k: _number(v, values) for k, v in robot.physics.items()}
+    for key, value in given.items():
+        if not (math.isfinite(value) and (value > 0 or key == "com_height" and value == 0)):
+            raise SymkinError(f"{robot.source}: physics.{key}: {value:g} at these parameter "
+                              "values, must be positive")
     mass = given.get("mass", ROBOT_DEFAULTS["mass"])
-    wheel_mass = WHEELS_SHARE * mass / len(robot.wheels)
+    # castors are frictionless balls of the chassis: the wheels' share goes to the others
+    bodies = [w for w in robot.wheels if w.type is not WheelType.CASTOR] or list(robot.wheels)
+    wheel_mass = WHEELS_SHARE * mass / len(bodies)
     wheels = tuple(_wheel_physics(w, r, values, wheel_mass,
                                   f"{robot.source}: wheels[{i}] ({w.name})")
                    for i, (w, r) in enumerate(zip(robot.wheels, radii)))
@@ -143,10 +156,12 @@ def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
     deepest = 2 * max(radii) + 0.1
     length = given.get("footprint_length", max(1.2 * (max(xs) - min(xs)) + 0.1, deepest))
     width = given.get("footprint_width", max(1.2 * (max(ys) - min(ys)) + 0.1, deepest))
-    chassis = mass - sum(w.mass for w in wheels)
+    moving = sum(w.mass for w, d in zip(wheels, robot.wheels) if d.type is not WheelType.CASTOR)
+    moving += KNUCKLE_MASS * len(robot.steered)
+    chassis = mass - moving
     if chassis <= 0:
         raise SymkinError(f"{robot.source}: physics.mass: {mass:g} kg is not more than the "
-                          f"wheels' {sum(w.mass for w in wheels):g} kg")
+                          f"wheels' and knuckles' {moving:g} kg")
     rollers = any(w.type is WheelType.SWEDISH for w in robot.wheels)
     return PhysicsSettings(
         mass=mass,

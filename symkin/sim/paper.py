@@ -440,36 +440,50 @@ def _referee(models: Models, modules: Modules, trajectory: Trajectory,
              settings: PaperSettings) -> list[str]:
     """Beyond the paper: the physics runs as the referee of the misaligned models."""
     angle = REFEREE_ANGLE
+    d_left, d_right = settings.misalignment
     md = ["", "## Beyond the paper: which kinematic model to trust with misaligned wheels", "",
           f"The sign of a misalignment matters physically: with every wheel turned by "
           f"{math.degrees(angle):g} deg, toe-in (each wheel's front towards the x axis) and "
           "toe-out make the wheels fight and scrub, a parallel yaw (all counter-clockwise) "
-          "turns the direction the robot rolls, and it drifts sideways. The kinematic model "
-          "takes Sigma from the nominal wheels, so it predicts none of this. Each case: the "
-          "robot built with the misalignment in MuJoCo, commanded open loop with the nominal "
-          "IK along the circle (the misalignment unknown to the controller, as on a real "
-          "robot); position RMSE [m] of the physics run against the ideal path, and of each "
-          "kinematic prediction (integrated exactly, so what remains is the model) against "
-          "the physics run.", "",
-          "| robot | case | misalignment [deg] | physics vs ideal | current model vs physics | "
-          "nominal model vs physics | contact-consistent model vs physics |",
-          "|---|---|---|---|---|---|---|"]
-    d_left, d_right = settings.misalignment
+          "turns the direction the robot rolls. Each case: the robot built with the "
+          "misalignment in MuJoCo, commanded open loop with the nominal IK along the circle "
+          "(the misalignment unknown to the controller, as on a real robot). *Effect*: what "
+          "the misalignment does physically, the position RMSE [m] between the misaligned and "
+          "the nominal physics runs (what the engine does to every run cancels). *Model "
+          "error*: the RMSE between the effect the kinematic model with the misalignment "
+          "predicts (its misaligned run minus its nominal run, both integrated exactly) and "
+          "the physical effect; *explained*: 1 - model error / effect (1: the model predicts "
+          "the effect, 0: it predicts none of it).", "",
+          "| robot | case | misalignment [deg] | physics vs ideal | effect | model error | "
+          "explained | contact-consistent model |",
+          "|---|---|---|---|---|---|---|---|"]
     table6 = {"diffdrive": {f"Table 6 ({math.degrees(d_left):+g}, {math.degrees(d_right):+g})":
                             {"delta_left": d_left, "delta_right": d_right}}}
+    explained: dict[str, list[tuple[str, float]]] = {}
     for name in ("diffdrive", "mecanum"):
         for row in referee.referee(models[name], modules[name], trajectory, angle, settings.dt,
                                    table6.get(name)):
             deltas = ", ".join(f"{math.degrees(v):+g}" for v in row.misalignment.values())
             md.append(f"| {name} | {row.case} | {deltas} | {row.physics_vs_ideal:.3e} | "
-                      f"{row.model_vs_physics:.3e} | {row.nominal_vs_physics:.3e} | not yet "
-                      "derived |")
-    md += ["", "The current model is no better a prediction than the nominal one: the "
-           "misalignment enters its FK only through cos(delta), which a 2 deg toe changes by "
-           "0.06 %, while the physical robot scrubs or drifts. The contact-consistent model "
-           "(least squares over every wheel's contact-velocity residual, symkin's next model "
-           "for over-constrained robots) is the candidate to close this gap; its column is "
-           "filled when it exists."]
+                      f"{row.effect:.3e} | {row.model_error:.3e} | {row.explained:.2f} | "
+                      "not yet derived |")
+            explained.setdefault(name, []).append((row.case, row.explained))
+    verdicts = []
+    for name, cases in explained.items():
+        good = [c for c, e in cases if e >= 0.8]
+        bad = [c for c, e in cases if e < 0.8]
+        verdicts.append(f"{name}: the current model predicts "
+                        + (f"the effect of {', '.join(good)}" if good else "none of the effects")
+                        + (f" but not of {', '.join(bad)}" if good and bad else "")
+                        + ".")
+    md += ["", " ".join(verdicts) + " For fixed wheels the model takes Sigma from the "
+           "nominal wheels, so a misalignment enters its FK only through cos(delta) "
+           "(0.06 % for 2 deg) while the robot physically scrubs or drifts; a Swedish wheel's "
+           "rolling row carries the misalignment to first order, which is why a parallel "
+           "yaw of the mecanum wheels is predicted, but the rollers' fight under toe-in and "
+           "toe-out is not. The contact-consistent model (least squares over every wheel's "
+           "contact-velocity residual, symkin's next model for over-constrained robots) is "
+           "the candidate to close the gap; its column is filled when it exists."]
     return md
 
 

@@ -320,8 +320,9 @@ def _mjcf_rows(model: KinematicModel, generated: Path | None, folder: Path,
     except ImportError:
         notices.append("mjcf: skipped, MuJoCo is not installed (pip install 'symkin[physics]')")
         return []
-    from symkin.verify.mjcf import mjcf_geometry_error
+    from symkin.verify.mjcf import mjcf_geometry_error, mjcf_problems
 
+    notices += [f"mjcf: {problem}" for problem in mjcf_problems(model, path)]
     error = mjcf_geometry_error(model, path)
     return [CheckRow("MJCF wheels = rolling, sliding rows", "mjcf", error, MJCF_TOLERANCE)]
 

@@ -1,17 +1,22 @@
-"""The MJCF target against the model: the wheel constraints read back from the compiled
-MuJoCo model must be the model's rows.
+"""The MJCF target against the model: the wheels read back from the compiled MuJoCo model
+must be the model's.
 
 From MuJoCo's compiled model at its initial state (chassis level, every joint at 0, i.e. the
-steering angles 0): each wheel's contact point is its body's position less its radius along
-z, its rolling direction d the body's x axis, its spin axis the hinge's axis; a Swedish
-wheel's constrained direction is the axis of its bottom roller. The rows
-d . v_contact / cos(gamma) (rolling, one per driven wheel) and n . v_contact (sliding, one per
-fixed or steered standard wheel), written over the body twist, must equal the model's J and
-the wheels' sliding rows at the nominal parameters, misalignments included.
+steering angles 0): each wheel's contact point is its body's position, projected on the
+ground; its spin axis n is its spin hinge's axis and its rolling direction d = n x z (a
+positive spin rolls it along d); a Swedish wheel's constrained direction is the axis of its
+bottom roller. The rows d . v_contact / cos(gamma) (rolling, one per driven wheel) and
+n . v_contact (sliding, one per fixed or steered standard wheel), written over the body
+twist, must equal the model's J and the wheels' sliding rows at the nominal parameters,
+misalignments included. Beside the rows: every wheel's centre height and contact geometry
+are its radius, every roller of a Swedish wheel is its bottom roller turned about the hub
+axis, each steering hinge is vertical, and each input's actuator drives its own joint with
+gear 1 (``mjcf_problems``).
 """
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -21,9 +26,13 @@ from symkin.derivation.evaluate import numeric_matrix
 from symkin.derivation.model import KinematicModel
 from symkin.derivation.wheels import sliding_row
 from symkin.description.schema import WheelType
+from symkin.errors import SymkinError
+from symkin.physics.mjcf import drive_actuator, steer_actuator
 from symkin.verify.reference import relative_error
 
-__all__ = ["mjcf_rows", "model_rows", "mjcf_geometry_error"]
+__all__ = ["mjcf_rows", "model_rows", "mjcf_problems", "mjcf_geometry_error"]
+
+_Z = np.array([0.0, 0.0, 1.0])
 
 
 def _row(direction: np.ndarray, point: np.ndarray) -> np.ndarray:
@@ -32,36 +41,121 @@ def _row(direction: np.ndarray, point: np.ndarray) -> np.ndarray:
                      direction[1] * point[0] - direction[0] * point[1]])
 
 
-def mjcf_rows(model: KinematicModel, path: Path) -> np.ndarray:
-    """Rolling rows of the driven wheels, then sliding rows of the fixed and steered wheels,
-    read from the MJCF file at ``path`` (needs MuJoCo), shape (rows, 3)."""
-    from symkin.physics.engine import mujoco_module
+class _Compiled:
+    """The MJCF file compiled and at its initial state, with lookups that fail loudly."""
 
-    mujoco = mujoco_module()
-    mj = mujoco.MjModel.from_xml_path(str(path))
-    data = mujoco.MjData(mj)
-    mujoco.mj_forward(mj, data)
-    base = data.xpos[mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_BODY, "chassis")].copy()
+    def __init__(self, path: Path):
+        from symkin.physics.engine import mujoco_module
 
-    def body(name: str) -> int:
-        return mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_BODY, name)
+        self.mujoco = mujoco = mujoco_module()
+        self.path = path
+        try:
+            self.mj = mujoco.MjModel.from_xml_path(str(path))
+        except ValueError as exc:
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else "error"
+            raise SymkinError(f"{path}: MuJoCo cannot load it: {first}") from None
+        self.data = mujoco.MjData(self.mj)
+        mujoco.mj_forward(self.mj, self.data)
+        self.base = self.data.xpos[self.id("body", "chassis")].copy()
 
+    def id(self, kind: str, name: str) -> int:
+        obj = {"body": self.mujoco.mjtObj.mjOBJ_BODY, "joint": self.mujoco.mjtObj.mjOBJ_JOINT,
+               "geom": self.mujoco.mjtObj.mjOBJ_GEOM,
+               "actuator": self.mujoco.mjtObj.mjOBJ_ACTUATOR}[kind]
+        index = self.mujoco.mj_name2id(self.mj, obj, name)
+        if index < 0:
+            raise SymkinError(f"{self.path}: no {kind} named {name!r} (not symkin's MJCF "
+                              "model of this robot?)")
+        return index
+
+    def axis(self, joint: str) -> np.ndarray:
+        return self.data.xaxis[self.id("joint", joint)].copy()
+
+    def centre(self, body: str) -> np.ndarray:
+        return self.data.xpos[self.id("body", body)] - self.base
+
+
+def _rows(model: KinematicModel, c: _Compiled) -> np.ndarray:
     rolling, sliding = [], []
     for w in model.robot.wheels:
         if w.type is WheelType.CASTOR:
             continue
-        b = body(f"wheel_{w.name}")
-        frame = data.xmat[b].reshape(3, 3)  # columns: the body's axes in the world
-        contact = data.xpos[b] - base  # the wheel's centre, straight above its contact point
+        n = c.axis(f"spin_{w.name}")
+        d = np.cross(n, _Z)
+        contact = c.centre(f"wheel_{w.name}")
         if w.type is WheelType.SWEDISH:
-            axis = data.xaxis[mj.body_jntadr[body(f"roller0_{w.name}")]]  # the bottom roller
+            axis = c.axis(f"roller0_{w.name}")  # the bottom roller
             if w.driven:
-                rolling.append(_row(axis, contact) / float(axis @ frame[:, 0]))
+                rolling.append(_row(axis, contact) / float(axis @ d))
             continue
         if w.driven:
-            rolling.append(_row(frame[:, 0], contact))
-        sliding.append(_row(frame[:, 1], contact))
+            rolling.append(_row(d, contact))
+        sliding.append(_row(n, contact))
     return np.array(rolling + sliding).reshape(-1, 3)
+
+
+def mjcf_rows(model: KinematicModel, path: Path) -> np.ndarray:
+    """Rolling rows of the driven wheels, then sliding rows of the fixed and steered wheels,
+    read from the MJCF file at ``path`` (needs MuJoCo), shape (rows, 3)."""
+    return _rows(model, _Compiled(path))
+
+
+def _rotate(vector: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
+    """Rodrigues' rotation of ``vector`` about the unit ``axis`` by ``angle`` (rad)."""
+    return (vector * math.cos(angle) + np.cross(axis, vector) * math.sin(angle)
+            + axis * (axis @ vector) * (1 - math.cos(angle)))
+
+
+def mjcf_problems(model: KinematicModel, path: Path) -> list[str]:
+    """What in the MJCF model is not the robot beyond its rows (empty when all is well)."""
+    c = _Compiled(path)
+    mujoco, mj = c.mujoco, c.mj
+    values = {k: float(v) for k, v in model.robot.nominal(misaligned=True).items()}
+    problems = []
+    for w in model.robot.wheels:
+        if w.type is WheelType.CASTOR:
+            continue
+        radius = float(w.radius.xreplace(values))
+        centre = c.centre(f"wheel_{w.name}")
+        if abs(centre[2] - radius) > 1e-8 * max(1.0, radius):
+            problems.append(f"wheel {w.name}: centre {centre[2]:.9g} m above the ground, "
+                            f"radius {radius:.9g} m")
+        if w.type is WheelType.SWEDISH:
+            n = c.axis(f"spin_{w.name}")
+            bottom = c.axis(f"roller0_{w.name}")
+            for k in range(1, 1000):
+                try:
+                    body = c.id("body", f"roller{k}_{w.name}")
+                except SymkinError:
+                    break
+                offset = c.data.xpos[body] - c.base - centre
+                # the angle that brings roller k to the bottom, about the hub axis
+                down = -_Z - n * (n @ -_Z)
+                along = offset - n * (n @ offset)
+                angle = math.atan2(float(n @ np.cross(along, down)), float(along @ down))
+                turned = _rotate(c.data.xaxis[mj.body_jntadr[body]], n, angle)
+                if np.max(np.abs(turned - bottom)) > 1e-6:
+                    problems.append(f"wheel {w.name}: roller {k} is not the bottom roller "
+                                    "turned about the hub (handedness?)")
+                    break
+        else:
+            size = mj.geom_size[c.id("geom", f"wheel_{w.name}")]
+            if abs(size[0] - radius) > 1e-8 * max(1.0, radius) or abs(size[2] - radius) > \
+                    1e-8 * max(1.0, radius):
+                problems.append(f"wheel {w.name}: contact geometry of radius {size[0]:.9g} "
+                                f"m, the wheel's is {radius:.9g} m")
+        if w.type is WheelType.STEERED:
+            if np.max(np.abs(c.axis(f"steer_{w.name}") - _Z)) > 1e-9:
+                problems.append(f"wheel {w.name}: the steering hinge is not vertical (+z)")
+    inputs = [(drive_actuator(w.name), f"spin_{w.name}") for w in model.robot.driven]
+    inputs += [(steer_actuator(w.name), f"steer_{w.name}") for w in model.robot.steered]
+    for actuator, joint in inputs:
+        a = c.id("actuator", actuator)
+        if (mj.actuator_trntype[a] != mujoco.mjtTrn.mjTRN_JOINT
+                or mj.actuator_trnid[a, 0] != c.id("joint", joint)
+                or abs(mj.actuator_gear[a, 0] - 1.0) > 1e-12):
+            problems.append(f"actuator {actuator} does not drive joint {joint} with gear 1")
+    return problems
 
 
 def model_rows(model: KinematicModel) -> np.ndarray:
@@ -81,5 +175,8 @@ def model_rows(model: KinematicModel) -> np.ndarray:
 
 
 def mjcf_geometry_error(model: KinematicModel, path: Path) -> float:
-    """Relative error between the MJCF model's wheel rows and the model's."""
+    """Relative error between the MJCF model's wheel rows and the model's; infinite when
+    anything else of ``mjcf_problems`` is wrong."""
+    if mjcf_problems(model, path):
+        return math.inf
     return relative_error(mjcf_rows(model, path), model_rows(model))

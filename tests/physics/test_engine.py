@@ -121,3 +121,24 @@ def test_without_mujoco_the_engine_says_how_to_install_it(monkeypatch, capsys):
     assert main(["simulate", "diffdrive", "--primitive", "forward", "--engine", "mujoco"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "symkin[physics]" in err[0]
+
+
+def test_an_unstable_simulation_is_one_line_and_leaves_no_mujoco_log(tmp_path, monkeypatch,
+                                                                     capsys):
+    """MuJoCo resets a state that blows up and only counts a warning (it would also write
+    MUJOCO_LOG.TXT into the working folder): symkin reads the counters and refuses."""
+    from tests.conftest import ROOT
+
+    text = (ROOT / "symkin/description/presets/ackermann.toml").read_text()
+    text = text.replace("mass = 15.30", "mass = 15.30\ntimestep = 0.01\nsteer_gain = 1e6\n"
+                        "torque_limit = 1e6")
+    path = tmp_path / "stiff.toml"
+    path.write_text(text)
+    monkeypatch.chdir(tmp_path)
+    assert main(["simulate", str(path), "--trajectory", "circle", "--engine", "mujoco",
+                 "-q"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    (line,) = captured.err.strip().splitlines()
+    assert "the physics simulation became unstable" in line and "physics.timestep" in line
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()

@@ -112,3 +112,62 @@ def test_the_preamble_is_a_well_formed_xml_comment_whatever_the_title(tmp_path):
     assert "--" not in comment and not comment.endswith("-")
     assert "Three wheels - - omni - - - test - :" in comment
     ElementTree.fromstring(xml.split("?>", 1)[1])  # well-formed XML
+
+
+def _flip_rollers(first: int):
+    def mutate(xml: str) -> str:
+        pattern = r'<joint name="roller(\d+)_front_left" type="hinge" axis="[^"]*"'
+        return re.sub(pattern, lambda m: m.group(0).replace("-0.707106781 ", "0.707106781 ")
+                      if int(m.group(1)) >= first else m.group(0), xml)
+    return mutate
+
+
+MUTATIONS = {
+    "spin axis reversed": ("diffdrive", lambda x: x.replace(
+        'name="spin_left" type="hinge" axis="0 1 0"', 'name="spin_left" type="hinge" '
+        'axis="0 -1 0"')),
+    "contact radius": ("diffdrive", lambda x: re.sub(
+        r'(name="wheel_left" type="ellipsoid" size=")0.1 ([^ ]*) 0.1', r"\g<1>0.15 \2 0.15", x)),
+    "wheel height": ("diffdrive", lambda x: re.sub(
+        r'(name="wheel_left" pos="0 0.2 )0.1', r"\g<1>0.15", x)),
+    "drives swapped": ("diffdrive", lambda x: x.replace(
+        'name="drive_left" joint="spin_left"', 'name="drive_left" joint="spin_right"').replace(
+        'name="drive_right" joint="spin_right"', 'name="drive_right" joint="spin_left"')),
+    "drive reversed by its gear": ("diffdrive", lambda x: x.replace(
+        'name="drive_left" joint="spin_left"', 'name="drive_left" joint="spin_left" '
+        'gear="-1"')),
+    "steering hinge upside down": ("ackermann", lambda x: x.replace(
+        'name="steer_front" type="hinge" axis="0 0 1"', 'name="steer_front" type="hinge" '
+        'axis="0 0 -1"')),
+    "rollers 1-11 of the wrong hand": ("mecanum", _flip_rollers(1)),
+    "every roller of the wrong hand": ("mecanum", _flip_rollers(0)),
+}
+
+
+@pytest.mark.parametrize("mutation", MUTATIONS)
+def test_a_wrong_mjcf_model_is_found(mutation, tmp_path):
+    """The mistakes an MJCF model can make beyond a wheel's position (found by a review: the
+    rows alone did not see a reversed spin axis, a wrong radius, swapped drives or rollers of
+    the wrong hand past the bottom one)."""
+    require_module("mujoco")
+    name, mutate = MUTATIONS[mutation]
+    model = model_of(name)
+    xml = mjcf_xml(model)
+    wrong = mutate(xml)
+    assert wrong != xml
+    path = tmp_path / f"{name}.xml"
+    path.write_text(xml)
+    assert mjcf_geometry_error(model, path) < 1e-8
+    path.write_text(wrong)
+    assert mjcf_geometry_error(model, path) > 1e-3
+
+
+def test_an_mjcf_file_mujoco_cannot_load_is_one_line(tmp_path, capsys):
+    require_module("mujoco")
+    assert main(["derive", "diffdrive", "--emit", "mjcf", "--out", str(tmp_path), "-q"]) == 0
+    path = tmp_path / "diffdrive" / "diffdrive.xml"
+    path.write_text(path.read_text().replace('size="0.02"', 'size="-0.02"'))
+    capsys.readouterr()
+    assert main(["check", "diffdrive", "--generated", str(tmp_path), "--targets", "mjcf"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].startswith(f"symkin: error: {path}: MuJoCo cannot load it")

@@ -2,8 +2,6 @@
 
 import math
 
-import pytest
-
 from symkin.sim.trajectories import circle
 from tests.conftest import model_of, require_module
 
@@ -22,16 +20,20 @@ def test_sign_cases_follow_the_wheels_side():
 
 
 def test_the_kinematic_model_misses_what_the_misalignment_does_physically(numpy_of):
-    """Diff drive, 1 m circle, 2 deg: the physics runs differ by sign (toe-in scrubs more than
-    toe-out on a circle) and every kinematic prediction, with the misalignment or without,
-    is more than 2 cm off the physics path (measured: 3.7 to 10 cm)."""
+    """Diff drive, 1 m circle, 2 deg: the physical effects differ by sign (toe-in scrubs,
+    parallel yaw drifts) and are several centimetres; the model with the misalignment
+    predicts almost none of them (Sigma from the nominal wheels). Mecanum, parallel yaw: the
+    Swedish rows carry delta, the model predicts the effect within 20 %."""
     require_module("mujoco")
     from symkin.physics.referee import referee
 
     rows = {r.case: r for r in referee(model_of("diffdrive"), numpy_of("diffdrive"),
                                        circle(), math.radians(2))}
     assert set(rows) == {"toe-in", "toe-out", "parallel yaw"}
-    assert abs(rows["toe-in"].physics_vs_ideal - rows["toe-out"].physics_vs_ideal) > 0.005
+    assert abs(rows["toe-in"].effect - rows["parallel yaw"].effect) > 0.01
     for r in rows.values():
-        assert r.model_vs_physics > 0.02 and r.nominal_vs_physics > 0.02
-        assert r.physics_vs_ideal == pytest.approx(r.nominal_vs_physics, rel=0.05)
+        assert r.effect > 0.02 and abs(r.explained) < 0.2
+    mecanum = {r.case: r for r in referee(model_of("mecanum"), numpy_of("mecanum"), circle(),
+                                          math.radians(2))}
+    assert mecanum["parallel yaw"].explained > 0.8
+    assert mecanum["toe-in"].explained < 0.5

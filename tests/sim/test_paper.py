@@ -62,9 +62,12 @@ def test_report_has_tables_1_to_6_filled(report):
         assert kin_c == pytest.approx(4.441e-3, rel=1e-3)  # Euler's error, every robot
         assert kin_l == pytest.approx(6.035e-3, rel=1e-3)
         assert 5e-4 < phys_c < 0.2 and 5e-4 < phys_l < 0.3, name
-    # the rollers and the car's scrub: larger than the integration error
-    for name in ("ackermann", "omni3", "mecanum"):
+    # the rollers, and the car on the lemniscate: larger than the integration error
+    for name in ("omni3", "mecanum"):
         assert values[name][1] > values[name][0] and values[name][3] > values[name][2]
+    assert values["ackermann"][3] > values["ackermann"][2]
+    larger = sum(v[1] > v[0] for v in values.values()) + sum(v[3] > v[2] for v in values.values())
+    assert f"larger than the kinematic one in {larger} of 8 runs" in text
 
 
 def test_figures_and_their_data_exist(report):
@@ -120,9 +123,16 @@ def test_referee_table_has_every_sign_case_for_both_robots(report):
     assert cases == [(n, c) for n in ("diffdrive", "mecanum")
                      for c in ("toe-in", "toe-out", "parallel yaw")
                      + (("Table 6 (+5, +2)",) if n == "diffdrive" else ())]
+    explained = {case: float(r.split("|")[7]) for (name, case), r in zip(cases, rows)
+                 if name == "diffdrive"}
     for r in rows:
-        physics, model, nominal = (float(c) for c in r.split("|")[4:7])
-        assert physics > 0.01 and model > 0.01 and nominal > 0.01  # the models miss it
+        physics, effect, error = (float(c) for c in r.split("|")[4:7])
+        assert physics > 0.01 and effect > 0.01
+    # fixed wheels: the model predicts (almost) none of what the misalignment does
+    assert all(abs(e) < 0.2 for e in explained.values())
+    mecanum = [r for r in rows if r.startswith("| mecanum | parallel yaw")][0]
+    assert float(mecanum.split("|")[7]) > 0.8  # Swedish rows carry delta to first order
+    assert "mecanum: the current model predicts the effect of parallel yaw but not" in text
 
 
 def test_primitive_tables_match_their_motions(report):
