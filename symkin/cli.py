@@ -312,6 +312,10 @@ def _simulate(args: argparse.Namespace) -> int:
             raise SymkinError(f"{given[0]} is not available with --misalign-spread (the "
                               "Monte Carlo run reports the distribution of the final error)")
     mujoco = args.engine == "mujoco"
+    if mujoco and args.integrator is not None:
+        raise SymkinError("--integrator applies to the kinematic engine; MuJoCo integrates "
+                          "with its own (implicitfast, physics.timestep)")
+    args.integrator = args.integrator or "euler"
     if mujoco and args.misalign_spread is not None:
         raise SymkinError("--misalign-spread runs the kinematic model only (--engine kinematic)")
     if mujoco:
@@ -451,8 +455,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--dt", type=float, default=0.01, help="integration step, s (default 0.01)")
     p.add_argument("--T", type=float, default=None,
                    help="duration, s (default: 10 for primitives, the trajectory's own)")
-    p.add_argument("--integrator", choices=("euler", "rk4", "exact"), default="euler",
-                   help="explicit Euler (the paper's ode1, default), RK4, or the exact arc")
+    p.add_argument("--integrator", choices=("euler", "rk4", "exact"), default=None,
+                   help="explicit Euler (the paper's ode1, default), RK4, or the exact arc "
+                   "(kinematic engine only)")
     p.add_argument("--engine", choices=("kinematic", "mujoco"), default="kinematic",
                    help="integrate the kinematic model (default) or run the robot's MJCF "
                    "model in MuJoCo with the same commands (needs symkin[physics])")

@@ -75,7 +75,12 @@ class Simulator:
         self.model = model
         values = _values(model, params)
         self.xml = mjcf_xml(model, values, label="simulated parameters")
-        self.mj = mujoco.MjModel.from_xml_string(self.xml)
+        try:
+            self.mj = mujoco.MjModel.from_xml_string(self.xml)
+        except ValueError as exc:  # a model MuJoCo refuses: say what, in one line
+            first = (str(exc).strip().splitlines() or ["error"])[0]
+            raise SymkinError(f"{model.robot.source}: MuJoCo refuses the robot's MJCF model "
+                              f"at these parameters: {first}") from None
         self.data = mujoco.MjData(self.mj)
         self._step = mujoco.mj_step
         robot = model.robot
