@@ -21,7 +21,7 @@ from symkin.derivation import derive
 from symkin.derivation.model import WHEEL_SPEEDS, KinematicModel
 from symkin.description import list_presets, load_robot
 from symkin.errors import SymkinError
-from symkin.files import Terminated, raise_terminated, write_files
+from symkin.files import Terminated, raise_terminated, redeliver_swallowed_signals, write_files
 
 __all__ = ["main"]
 
@@ -528,6 +528,7 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(_join_signed_values(argv))
     # SIGTERM unwinds like SIGINT does, so temporary files and folders are removed
     signal.signal(signal.SIGTERM, raise_terminated)
+    redeliver_swallowed_signals()
     try:
         return int(args.func(args))
     except SymkinError as exc:

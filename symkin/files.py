@@ -17,13 +17,15 @@ import fcntl
 import os
 import shutil
 import signal
+import sys
 import tempfile
 import threading
 from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 __all__ = ["write_set", "write_atomic", "write_files", "deferred_signals", "temporary_folder",
-           "Terminated", "raise_terminated"]
+           "Terminated", "raise_terminated", "redeliver_swallowed_signals"]
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
@@ -35,6 +37,25 @@ class Terminated(BaseException):
 def raise_terminated(signum: int, frame: object) -> None:
     """A SIGTERM handler: unwind the stack (temporary folders and files are removed)."""
     raise Terminated(signum)
+
+
+def redeliver_swallowed_signals() -> None:
+    """Install a ``sys.unraisablehook`` that delivers a signal again when its exception was
+    raised where Python cannot propagate it (a finalizer or a weakref callback runs when the
+    signal arrives: Python prints "Exception ignored in ..." and carries on). The signal is
+    sent again a moment later from another thread, so that its handler runs in ordinary
+    code (sent at once, it would run inside this hook, where it is ignored again)."""
+    previous = sys.unraisablehook
+
+    def hook(unraisable: Any) -> None:
+        signum = (signal.SIGTERM if isinstance(unraisable.exc_value, Terminated) else
+                  signal.SIGINT if isinstance(unraisable.exc_value, KeyboardInterrupt) else None)
+        if signum is None:
+            previous(unraisable)
+            return
+        threading.Timer(0.01, os.kill, (os.getpid(), signum)).start()
+
+    sys.unraisablehook = hook
 
 
 @contextlib.contextmanager

@@ -94,3 +94,31 @@ def test_concurrent_writers_never_leave_a_mixed_set(tmp_path):
     contents = {(tmp_path / f"part{k}.txt").read_text() for k in range(4)}
     assert len(contents) == 1
     assert _listing(tmp_path) == [f"part{k}.txt" for k in range(4)]
+
+
+def test_a_signal_swallowed_by_a_finalizer_is_delivered_again():
+    """SIGTERM arriving while a weakref callback runs: Python only prints "Exception ignored"
+    (CI saw a paper run carry on that way); the hook sends the signal again."""
+    import subprocess
+    import sys
+
+    code = """
+import signal, time, weakref
+from symkin.files import Terminated, raise_terminated, redeliver_swallowed_signals
+signal.signal(signal.SIGTERM, raise_terminated)
+redeliver_swallowed_signals()
+class A: pass
+a = A()
+def callback(ref):
+    raise Terminated(15)  # as the handler does when SIGTERM arrives inside a callback
+keep = weakref.ref(a, callback)
+try:
+    del a
+    time.sleep(5)
+    print("carried on")
+except Terminated:
+    print("terminated")
+"""
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            timeout=60)
+    assert result.stdout.strip() == "terminated" and "Exception ignored" not in result.stderr
