@@ -18,7 +18,8 @@ from types import ModuleType
 
 import numpy as np
 
-__all__ = ["INTEGRATORS", "MAX_STEPS", "step_count", "integrate", "integrate_final", "arc_step"]
+__all__ = ["INTEGRATORS", "MAX_STEPS", "step_count", "poses_over_time", "integrate",
+           "integrate_final", "arc_step"]
 
 INTEGRATORS = ("euler", "rk4", "exact")
 MAX_STEPS = 10_000_000
@@ -53,9 +54,9 @@ def step_count(dt: float, duration: float) -> int:
     return steps
 
 
-def _rollout(module: ModuleType, q0: np.ndarray, commands: Callable[[float], np.ndarray],
-             dt: float, steps: int, integrator: str, params: dict | None
-             ) -> Iterator[np.ndarray]:
+def poses_over_time(module: ModuleType, q0: np.ndarray,
+                    commands: Callable[[float], np.ndarray], dt: float, steps: int,
+                    integrator: str, params: dict | None) -> Iterator[np.ndarray]:
     """The poses (..., 3) at t = 0, dt, ..., steps dt, one at a time."""
     if integrator not in INTEGRATORS:
         raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
@@ -88,7 +89,8 @@ def integrate(module: ModuleType, q0: np.ndarray, commands: Callable[[float], np
     """Times (steps + 1,) and poses (steps + 1, ..., 3) from q0 (..., 3) over ``duration`` s."""
     steps = step_count(dt, duration)
     times = np.arange(steps + 1) * dt
-    return times, np.stack(list(_rollout(module, q0, commands, dt, steps, integrator, params)))
+    poses = poses_over_time(module, q0, commands, dt, steps, integrator, params)
+    return times, np.stack(list(poses))
 
 
 def integrate_final(module: ModuleType, q0: np.ndarray,
@@ -97,5 +99,6 @@ def integrate_final(module: ModuleType, q0: np.ndarray,
     """The pose (..., 3) after ``duration`` s, as ``integrate`` computes it, without keeping
     the poses of the other steps (memory of a few batches, whatever the number of steps)."""
     steps = step_count(dt, duration)
-    (final,) = deque(_rollout(module, q0, commands, dt, steps, integrator, params), maxlen=1)
+    poses = poses_over_time(module, q0, commands, dt, steps, integrator, params)
+    (final,) = deque(poses, maxlen=1)
     return final

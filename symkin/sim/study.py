@@ -12,7 +12,7 @@ import numpy as np
 
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
-from symkin.sim.integrators import _rollout, integrate, step_count
+from symkin.sim.integrators import integrate, poses_over_time, step_count
 from symkin.sim.primitives import Primitive, primitives_for
 from symkin.sim.trajectories import Trajectory
 
@@ -254,7 +254,7 @@ def _monte_carlo(model: KinematicModel, module: ModuleType, spread: float, sampl
 
         def references() -> Iterator[np.ndarray]:
             """The nominal robot's pose (3,) at t_k, stepped alongside the rollouts."""
-            return _rollout(module, q0, commands, dt, steps, integrator, None)
+            return poses_over_time(module, q0, commands, dt, steps, integrator, None)
     else:
         raise ValueError("give a trajectory or a primitive")
     names = misalignment_names(model)
@@ -263,7 +263,7 @@ def _monte_carlo(model: KinematicModel, module: ModuleType, spread: float, sampl
     rmse = np.empty(samples if with_rmse else 0)
     for start in range(0, samples, chunk):
         n = min(chunk, samples - start)
-        rollout = _rollout(module, q0, commands, dt, steps, integrator,
+        rollout = poses_over_time(module, q0, commands, dt, steps, integrator,
                            _draw(rng, names, spread, n))
         squares = np.zeros(n)  # sum over the steps so far of |p_k - p_ref(t_k)|^2, m^2
         for poses, reference in zip(rollout, references(), strict=True):
