@@ -46,6 +46,8 @@ def redeliver_swallowed_signals() -> None:
     sent again a moment later from another thread, so that its handler runs in ordinary
     code (sent at once, it would run inside this hook, where it is ignored again)."""
     previous = sys.unraisablehook
+    if getattr(previous, "redelivers_signals", False):
+        return  # installed already (main() called again in one process)
 
     def hook(unraisable: Any) -> None:
         signum = (signal.SIGTERM if isinstance(unraisable.exc_value, Terminated) else
@@ -55,6 +57,7 @@ def redeliver_swallowed_signals() -> None:
             return
         threading.Timer(0.01, os.kill, (os.getpid(), signum)).start()
 
+    hook.redelivers_signals = True  # type: ignore[attr-defined]
     sys.unraisablehook = hook
 
 
