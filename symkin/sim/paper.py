@@ -343,13 +343,16 @@ def _misalignment(models: Models, modules: Modules, trajectory: Trajectory,
     true = {"delta_left": d_left, "delta_right": d_right}
     model, mod = models["diffdrive"], modules["diffdrive"]
     dt = settings.dt
-    cases = {
-        "nominal mounting": study.run_trajectory(model, mod, trajectory, dt),
-        "misalignment modelled in the IK": study.run_trajectory(model, mod, trajectory, dt,
-                                                                params=true),
-        "misalignment present, neglected in the IK": study.run_trajectory(
-            model, mod, trajectory, dt, params=true, command_params={}),
+    # case -> (the simulated robot's parameters, the IK's parameters)
+    setups = {
+        "nominal mounting": (None, None),
+        "misalignment modelled in the IK": (true, None),
+        "misalignment present, neglected in the IK": (true, {}),
     }
+    cases = {label: study.run_trajectory(model, mod, trajectory, dt, "euler", *setup)
+             for label, setup in setups.items()}
+    physics = {label: engine.run_trajectory(model, mod, trajectory, dt, *setup)
+               for label, setup in setups.items()}
     ik = [f"{s.name} = {sp.sstr(e)}" for s, e in zip(model.speeds, model.ik.expanded())]
     fk = [f"{s} = {sp.sstr(e)}" for s, e in zip(
         model.twist, sp.Matrix(model.jsharp.expanded()) * sp.Matrix(model.speeds))]
@@ -380,13 +383,6 @@ def _misalignment(models: Models, modules: Modules, trajectory: Trajectory,
           "both fed the same open-loop commands.", "",
           "| case | kinematic | physics | final error, kinematic [m] | final error, physics "
           "[m] |", "|---|---|---|---|---|"]
-    physics = {
-        "nominal mounting": engine.run_trajectory(model, mod, trajectory, dt),
-        "misalignment modelled in the IK": engine.run_trajectory(model, mod, trajectory, dt,
-                                                                 params=true),
-        "misalignment present, neglected in the IK": engine.run_trajectory(
-            model, mod, trajectory, dt, params=true, command_params={}),
-    }
     rmse = {}
     for label, run in cases.items():
         m, p = run.metrics(), physics[label].metrics()
