@@ -45,11 +45,14 @@ def entry_terms(a: sp.Matrix, namer: TermNamer, stem: str, latex: str) -> Staged
     return Staged.of(out, terms)
 
 
-def gram(a_staged: Staged, namer: TermNamer, stem: str = "g", latex: str = "G") -> Staged:
-    """A^T A for a staged A of shape (n, k), as a symmetric matrix over named entries."""
+def gram(a_staged: Staged, namer: TermNamer, stem: str = "g", latex: str = "G",
+         weights: list[sp.Expr] | None = None) -> Staged:
+    """A^T W A for a staged A of shape (n, k) and the diagonal weights W (default 1), as a
+    symmetric matrix over named entries."""
     a_sym = a_staged.value
     a = a_sym.xreplace(a_staged.term_map())
     k = a.shape[1]
+    w = [sp.Integer(1)] * a.shape[0] if weights is None else list(weights)
     terms: list[Term] = list(a_staged.terms)
     g = sp.zeros(k, k)
     for i in range(k):
@@ -59,11 +62,14 @@ def gram(a_staged: Staged, namer: TermNamer, stem: str = "g", latex: str = "G") 
             # the misaligned mecanum J# instead of 222 expanded), unless expanding removes the
             # trigonometry (swerve modules: sin^2 + cos^2 = 1, a constant Gram matrix); the
             # expansion is tried for a few rows only (for many it costs seconds)
-            expr = sum((a_sym[r, i] * a_sym[r, j] for r in rows), sp.Integer(0))
+            # rows of one weight summed first: one product by each weight
+            expr = sum((weight * sum((a_sym[r, i] * a_sym[r, j] for r in rows if w[r] == weight),
+                                     sp.Integer(0)) for weight in dict.fromkeys(w)),
+                       sp.Integer(0))
             small = all(node_count(a[r, c], _PYTHAGORAS_NODES) <= _PYTHAGORAS_NODES
                         for r in rows for c in (i, j))
             if a.shape[0] <= _PYTHAGORAS_ROWS and small:
-                expanded = _pythagoras(sp.expand(sum((a[r, i] * a[r, j] for r in rows),
+                expanded = _pythagoras(sp.expand(sum((w[r] * a[r, i] * a[r, j] for r in rows),
                                                      sp.Integer(0))))
                 if not expanded.has(sp.sin, sp.cos):
                     expr = expanded

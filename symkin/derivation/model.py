@@ -12,6 +12,13 @@ sliding rows with fixed wheels at their nominal angle and steered wheels at thei
 resolves the conflict by slip), while a steered wheel's misalignment is an offset of its
 steering. Robots whose steered wheels over-constrain the body for independent steering angles
 (swerve) use least squares over all rolling and sliding rows, where misalignment enters both.
+``forward = "contact"`` (derivation.contact) takes every row at its actual angle instead and
+resolves what cannot hold by weighted least squares over the contact velocities.
+
+Coupled steering: a wheel whose steering angle is an expression of a declared steering input
+(e.g. exact Ackermann geometry) follows the input's virtual wheel; the ideal model takes the
+virtual wheel's sliding row in place of the coupled wheels' (exactly equivalent when the
+coupling is consistent, which the derivation verifies), the contact model the coupled rows.
 """
 
 from __future__ import annotations
@@ -21,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy as sp
 
+from symkin.derivation.contact import ContactRows, contact_jsharp
 from symkin.derivation.evaluate import numeric_matrix
 from symkin.derivation.inverse import entry_terms, gram, inverse
 from symkin.derivation.simplify import fewer_ops, tidy_matrix
@@ -31,7 +39,12 @@ from symkin.derivation.structure import (
     generic_values,
     numeric_rank,
 )
-from symkin.derivation.wheels import contact_components, rolling_row, sliding_row
+from symkin.derivation.wheels import (
+    contact_components,
+    rolling_row,
+    sliding_row,
+    virtual_wheel,
+)
 from symkin.description.schema import ForwardRule, Robot, WheelType
 from symkin.errors import SymkinError
 
@@ -86,6 +99,7 @@ class KinematicModel:
     dfdq: Staged
     dfdu: Staged
     structure: StructuralClass
+    contact: ContactRows | None = None  # the residual rows of forward = "contact"
     _cache: dict = field(default_factory=dict, compare=False, repr=False)
 
     twist = TWIST
@@ -308,6 +322,42 @@ def _forward(
     )
 
 
+def _require_consistent_coupling(robot: Robot, c1: sp.Matrix, generic: dict) -> None:
+    """Coupled wheels must steer consistently with their input's virtual wheel (the ideal
+    model uses its row in their place): every coupled wheel's sliding row, at nominal
+    geometry and generic steering, in the span of the ideal constraints."""
+    rank = numeric_rank(c1, generic)
+    for index, w in enumerate(robot.wheels):
+        if w.coupling is None:
+            continue
+        if numeric_rank(sp.Matrix.vstack(c1, sliding_row(w, False)), generic) > rank:
+            raise SymkinError(
+                f"{robot.source}: wheels[{index}] ({w.name}).steer_angle: the coupled steering "
+                "is not consistent with the steering input's virtual wheel (the wheel axles "
+                "do not meet in one centre of rotation, e.g. parallel steering): set "
+                "robot.forward = 'contact' to resolve it by slip")
+
+
+def _contact_forward(robot: Robot, rows: ContactRows, namer: TermNamer, generic: dict
+                     ) -> tuple[Staged, ForwardSolution]:
+    stacked = sp.Matrix.vstack(rows.A, rows.B)
+    values = {**generic, rows.weight: generic.get(rows.weight, 1.0)}
+    if numeric_rank(stacked, values) < 3:
+        raise SymkinError(
+            f"{robot.source}: wheels: the wheels do not determine the motion even with slip "
+            "(the rolling and sliding rows have rank < 3)")
+    _require_conditioned(robot, stacked, values,
+                         "the contact rows [A; B] (rolling of the driven wheels, sliding of "
+                         "the others)")
+    return contact_jsharp(rows, namer), ForwardSolution(
+        "contact",
+        "J# = (A^T A + w B^T B)^-1 A^T: the twist minimising the squared contact-velocity "
+        "residuals (rolling rows A of the driven wheels, sliding rows B of the fixed and steered "
+        "wheels at their actual angles, weighted by w = lateral_weight)",
+        r"J^{\#} = (A^\top A + w_{\perp} B^\top B)^{-1} A^\top",
+    )
+
+
 def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
     """Derive the kinematic model of ``robot`` (see the module docstring for conventions).
 
@@ -319,7 +369,7 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
     namer = TermNamer()
     twist = sp.Matrix(TWIST)
     speeds = _input_symbols(robot, wheel_speed)
-    steers = tuple(w.steer for w in robot.steered)
+    steers = robot.steer_inputs
     nominal = robot.nominal()
     generic = generic_values(list(steers), nominal)
     nominal_steer0 = {**{k: float(v) for k, v in nominal.items()}, **{s: 0.0 for s in steers}}
@@ -328,22 +378,50 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
         rolling_row(w) * _speed_scale(wheel_speed, w.radius) for w in robot.driven
     ])
     standard = [w for w in robot.wheels if w.type in (WheelType.FIXED, WheelType.STEERED)]
-    constrained_rows = [sliding_row(w, misaligned=w.type is WheelType.STEERED) for w in standard]
+    virtual = [virtual_wheel(s) for s in robot.steering]
+    # the ideal constraints: fixed wheels at their nominal angle, independently steered ones at
+    # their actual angle, coupled wheels through their input's virtual wheel
+    constrained_rows = [sliding_row(w, misaligned=w.type is WheelType.STEERED)
+                        for w in standard if w.coupling is None]
+    constrained_rows += [sliding_row(v, False) for v in virtual]
     C1 = sp.Matrix.vstack(sp.zeros(0, 3), *constrained_rows)
     fixed_rows = [sliding_row(w, False) for w in standard if w.type is WheelType.FIXED]
-    steered_rows = [sliding_row(w, False) for w in standard if w.type is WheelType.STEERED]
+    steered_rows = [sliding_row(w, False) for w in standard
+                    if w.type is WheelType.STEERED and w.coupling is None]
+    steered_rows += [sliding_row(v, False) for v in virtual]
     structure = classify(
         sp.Matrix.vstack(sp.zeros(0, 3), *fixed_rows),
         sp.Matrix.vstack(sp.zeros(0, 3), *steered_rows),
         generic,
     )
-    if structure.mobility < 1:
-        raise SymkinError(f"{robot.source}: wheels: the fixed wheels allow no motion at all")
-
-    sigma, free = _admissible_basis(C1, nominal_steer0, generic, robot.source)
+    contact = robot.forward is ForwardRule.CONTACT
+    if structure.mobility < 1 and not contact:
+        raise SymkinError(f"{robot.source}: wheels: the fixed wheels allow no motion at all "
+                          "(set robot.forward = 'contact' to model a robot that moves by "
+                          "slipping)")
+    if not contact:
+        _require_consistent_coupling(robot, C1, generic)
+    try:
+        sigma, free = _admissible_basis(C1, nominal_steer0, generic, robot.source)
+    except SymkinError:
+        if not contact:
+            raise
+        sigma, free = None, ()  # the contact model does not need the ideal motions
     actual_sliding = sp.Matrix.vstack(sp.zeros(0, 3), *[sliding_row(w) for w in standard])
-    jsharp, forward = _forward(robot, J, sigma, actual_sliding, namer, generic,
-                               sp.Matrix.vstack(sp.zeros(0, 3), *fixed_rows))
+    rows = None
+    if contact and actual_sliding.rows:
+        rows = ContactRows(
+            A=sp.ImmutableMatrix(sp.Matrix.vstack(*[rolling_row(w) for w in robot.driven])),
+            scale=tuple(1 / _speed_scale(wheel_speed, w.radius) for w in robot.driven),
+            B=sp.ImmutableMatrix(actual_sliding), weight=robot.lateral_weight)
+        jsharp, forward = _contact_forward(robot, rows, namer, generic)
+    else:
+        jsharp, forward = _forward(robot, J, sigma, actual_sliding, namer, generic,
+                                   sp.Matrix.vstack(sp.zeros(0, 3), *fixed_rows))
+        if contact:
+            forward = ForwardSolution(
+                forward.kind, forward.rule + " (the contact model: no wheel has a sliding "
+                "constraint, so this is its minimiser)", forward.latex)
 
     ik = _inverse_kinematics(robot, J, twist, speeds, wheel_speed, namer)
     fk = jsharp.then(jsharp.value * sp.Matrix(speeds))
@@ -365,7 +443,7 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
         J=sp.ImmutableMatrix(J), C1=sp.ImmutableMatrix(C1),
         sigma=None if sigma is None else sp.ImmutableMatrix(sigma), free=free,
         forward=forward, jsharp=jsharp, ik=ik, fk=fk, fk_global=fk_global,
-        ik_global=ik_global, dfdq=dfdq, dfdu=dfdu, structure=structure,
+        ik_global=ik_global, dfdq=dfdq, dfdu=dfdu, structure=structure, contact=rows,
     )
 
 
@@ -375,9 +453,11 @@ def _inverse_kinematics(
 ) -> Staged:
     """u = [J(beta_s) xi; beta_s(xi)]: steering angles from the sliding constraints."""
     terms: list[Term] = []
-    steer_value: dict[sp.Symbol, sp.Expr] = {}
+    steer_value: dict[sp.Symbol, sp.Expr] = {}  # steering input -> its IK term
+    wheel_angle: dict[str, sp.Expr] = {}  # steered wheel -> its angle
     components: dict[str, tuple[sp.Symbol, sp.Symbol]] = {}
-    for w in robot.steered:
+    independent = [w for w in robot.steered if w.coupling is None]
+    for w in independent + [virtual_wheel(s) for s in robot.steering]:
         v_par, v_perp = contact_components(w, twist)
         t_par = namer(f"vpar_{w.name}", r"v_{\parallel %s}" % w.label, v_par)
         t_perp = namer(f"vperp_{w.name}", r"v_{\perp %s}" % w.label, v_perp)
@@ -390,14 +470,28 @@ def _inverse_kinematics(
         terms += [t_par, t_perp, t_sign, t_steer]
         steer_value[w.steer] = t_steer.symbol
         components[w.name] = (t_par.symbol, t_perp.symbol)
+        wheel_angle[w.name] = t_steer.symbol
+    for w in robot.steered:  # coupled wheels follow the inputs' IK angles
+        if w.coupling is None:
+            continue
+        t_angle = namer(f"steer_{w.name}", r"\beta_{s%s}" % w.label,
+                        w.coupling.xreplace(steer_value))
+        terms.append(t_angle)
+        wheel_angle[w.name] = t_angle.symbol
+        if w.driven:
+            v_par, v_perp = contact_components(w, twist)
+            t_par = namer(f"vpar_{w.name}", r"v_{\parallel %s}" % w.label, v_par)
+            t_perp = namer(f"vperp_{w.name}", r"v_{\perp %s}" % w.label, v_perp)
+            terms += [t_par, t_perp]
+            components[w.name] = (t_par.symbol, t_perp.symbol)
     rows = []
     for i, w in enumerate(robot.driven):
         if w.type is WheelType.STEERED:
             v_par, v_perp = components[w.name]
-            s = steer_value[w.steer]
+            s = wheel_angle[w.name]
             scale = _speed_scale(wheel_speed, w.radius)
             rows.append(scale * (v_par * sp.cos(s) + v_perp * sp.sin(s)))
         else:
             rows.append(sp.expand((J[i, :] * twist)[0]))
-    rows += [steer_value[w.steer] for w in robot.steered]
+    rows += [steer_value[s] for s in robot.steer_inputs]
     return Staged.of(sp.Matrix(rows), terms)

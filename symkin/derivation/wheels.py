@@ -18,10 +18,10 @@ from __future__ import annotations
 import sympy as sp
 
 from symkin.description.expressions import compact_constant
-from symkin.description.schema import Wheel, WheelType
+from symkin.description.schema import SteeringInput, Wheel, WheelType
 
 __all__ = ["plane_angle", "sin_cos", "rolling_row", "sliding_row", "contact_components",
-           "fold_constants"]
+           "fold_constants", "virtual_wheel"]
 
 
 def fold_constants(expr: sp.Expr) -> sp.Expr:
@@ -48,7 +48,7 @@ def sin_cos(angle0: sp.Expr, shift: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
 def _shift(wheel: Wheel, misaligned: bool, steer: sp.Expr | None) -> sp.Expr:
     shift: sp.Expr = sp.Integer(0)
     if wheel.type is WheelType.STEERED:
-        shift += wheel.steer if steer is None else steer
+        shift += wheel.steering if steer is None else steer
     if misaligned:
         shift += wheel.delta
     return shift
@@ -76,6 +76,17 @@ def sliding_row(wheel: Wheel, misaligned: bool = True, steer: sp.Expr | None = N
         raise ValueError(f"wheel {wheel.name} ({wheel.type.value}) has no sliding constraint")
     s, c = sin_cos(plane_angle(wheel), _shift(wheel, misaligned, steer))
     return sp.Matrix([[c, s, wheel.x * s - wheel.y * c]]).applyfunc(fold_constants)
+
+
+def virtual_wheel(steering: SteeringInput) -> Wheel:
+    """The steered wheel whose angle a declared steering input is: at (x, y), its plane along
+    the body x axis at angle 0, no misalignment, not driven (it exists only in the model)."""
+    return Wheel(
+        name=steering.name, type=WheelType.STEERED, label=steering.latex, x=steering.x,
+        y=steering.y, alpha=sp.Integer(0), l=sp.sqrt(steering.x**2 + steering.y**2),
+        beta=sp.pi / 2, radius=sp.Integer(1), gamma=sp.Integer(0), offset=sp.Integer(0),
+        driven=False, delta=sp.Integer(0), steer=steering.symbol, steer_limit=steering.limit,
+        position_form="cartesian")
 
 
 def contact_components(wheel: Wheel, twist: sp.Matrix) -> tuple[sp.Expr, sp.Expr]:

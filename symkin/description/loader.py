@@ -22,16 +22,18 @@ from symkin.description.domain import domain_problems, numeric, parameter_proble
 from symkin.description.expressions import ExpressionError, parse_expression
 from symkin.description.names import check_generated_clash, check_identifier
 from symkin.description.schema import (
+    LATERAL_WEIGHT,
     TYPESETTABLE,
     ForwardRule,
     Parameter,
     Robot,
+    SteeringInput,
     Wheel,
     WheelType,
 )
 from symkin.errors import SymkinError
 
-__all__ = ["load_robot", "list_presets", "parse_robot", "preset_path"]
+__all__ = ["load_robot", "list_presets", "parse_robot", "preset_path", "with_forward"]
 
 # one line of text every target can carry: what pdflatex typesets (printable ASCII, Latin-1,
 # a few typographic marks) without the characters that end a string or a comment in generated
@@ -42,12 +44,13 @@ _UNIT = re.compile(r"[A-Za-z0-9 /*^.-]{1,20}")
 _NON_SI = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "in": ("m", 0.0254),
            "inch": ("m", 0.0254), "ft": ("m", 0.3048), "deg": ("rad", math.pi / 180),
            "degree": ("rad", math.pi / 180), "degrees": ("rad", math.pi / 180)}
-_TOP_KEYS = {"robot", "parameters", "wheels", "physics", "calibration"}
+_TOP_KEYS = {"robot", "parameters", "steering", "wheels", "physics", "calibration"}
+_STEERING_KEYS = {"x", "y", "limit", "latex", "description"}
 _ROBOT_KEYS = {"name", "title", "summary", "reference", "forward"}
 _PARAM_KEYS = {"value", "unit", "latex", "description", "positive"}
 _WHEEL_KEYS = {
     "name", "type", "label", "alpha", "l", "x", "y", "beta", "radius", "gamma", "offset",
-    "driven", "delta", "steer_input", "steer_limit", "physics",
+    "driven", "delta", "steer_input", "steer_limit", "steer_angle", "physics",
 }
 _WHEEL_PHYSICS_KEYS = {"mass", "width", "rollers", "roller_radius", "inertia"}
 _ROBOT_PHYSICS_KEYS = {"mass", "inertia_z", "com_height", "friction", "footprint_length",
@@ -188,7 +191,8 @@ _LATEX_COMMANDS = frozenset(
     "alpha beta gamma delta epsilon varepsilon zeta eta theta vartheta iota kappa lambda mu nu "
     "xi pi varpi rho varrho sigma varsigma tau upsilon phi varphi chi psi omega Gamma Delta "
     "Theta Lambda Xi Pi Sigma Upsilon Phi Psi Omega ell prime mathrm mathit mathbf mathsf "
-    "mathcal mathtt dot ddot hat bar tilde vec check breve acute grave _ , ;".split()
+    "mathcal mathtt dot ddot hat bar tilde vec check breve acute grave perp parallel _ , ;"
+    .split()
 )
 
 
@@ -229,20 +233,26 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
                        f"unknown rule {forward_text!r} (allowed: {allowed})") from None
 
     parameters, names = _parse_parameters(ctx, data.get("parameters", {}))
+    _lateral_weight(ctx, parameters, names, forward)
+    steering = _parse_steering(ctx, data.get("steering", {}), names)
     wheels_raw = data.get("wheels")
     if not isinstance(wheels_raw, list) or not wheels_raw:
         raise ctx.fail("wheels", "missing or empty (need an array of [[wheels]] tables)")
     wheels: list[Wheel] = []
-    taken = set(names)
+    taken = set(names) | {s.name for s in steering}
+    inputs = {s.name: s.symbol for s in steering}
     for index, raw in enumerate(wheels_raw):
-        wheel, extra = _parse_wheel(ctx, raw, index, names, taken)
+        wheel, extra = _parse_wheel(ctx, raw, index, names, taken, inputs)
         wheels.append(wheel)
         parameters.append(extra)
         names[extra.name] = extra.symbol
         ctx.nominal[extra.symbol] = extra.value
-    _check_input_names(ctx, wheels, names)
+    _check_input_names(ctx, wheels, names, steering)
     if not any(w.driven for w in wheels):
         raise ctx.fail("wheels", "no wheel is driven (set driven = true on at least one)")
+    for s in steering:
+        if not any(w.coupling is not None and w.coupling.has(s.symbol) for w in wheels):
+            raise ctx.fail(f"steering.{s.name}", "no wheel's steer_angle uses this input")
 
     physics = _parse_numbers(ctx, data.get("physics", {}), "physics", names, _ROBOT_PHYSICS_KEYS)
     robot = Robot(
@@ -255,6 +265,7 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
         wheels=tuple(wheels),
         forward=forward,
         physics=physics,
+        steering=tuple(steering),
     )
     _check_generated_names(ctx, robot)
     problems = domain_problems(robot)
@@ -263,6 +274,24 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
         raise ctx.fail(where, message)
     calibration = _parse_calibration(ctx, data.get("calibration", {}), robot)
     return dataclasses.replace(robot, calibration=calibration)
+
+
+def with_forward(robot: Robot, rule: ForwardRule | str) -> Robot:
+    """``robot`` with another forward rule (e.g. the study's ``--model contact``): switching to
+    ``contact`` adds ``lateral_weight`` = 1 unless declared; switching away from it drops it."""
+    rule = ForwardRule(rule)
+    if rule is robot.forward:
+        return robot
+    parameters = [p for p in robot.parameters if p.name != LATERAL_WEIGHT]
+    if rule is ForwardRule.CONTACT:
+        names: dict[str, sp.Expr] = {p.name: p.symbol for p in parameters}
+        user = [p for p in parameters if p.misalignment_of is None]
+        _lateral_weight(_Context(robot.source), user, names, rule)
+        parameters = user + [p for p in parameters if p.misalignment_of is not None]
+    calibration = {k: v for k, v in robot.calibration.items()
+                   if any(p.name == k for p in parameters)}
+    return dataclasses.replace(robot, forward=rule, parameters=tuple(parameters),
+                               calibration=calibration)
 
 
 def _check_generated_names(ctx: _Context, robot: Robot) -> None:
@@ -277,6 +306,7 @@ def _check_generated_names(ctx: _Context, robot: Robot) -> None:
             named += [(f"{where}.name", f"v_{w.name}"), (f"{where}.name", f"phidot_{w.name}")]
         if w.steer is not None:
             named.append((f"{where}.steer_input", w.steer.name))
+    named += [(f"steering.{s.name}", s.name) for s in robot.steering]
     for where, name in named:
         problem = check_generated_clash(name, robot.name)
         if problem:
@@ -332,8 +362,71 @@ def _parse_parameters(ctx: _Context, raw: Any) -> tuple[list[Parameter], dict[st
     return parameters, names
 
 
+def _lateral_weight(ctx: _Context, parameters: list[Parameter], names: dict[str, sp.Expr],
+                    forward: ForwardRule) -> None:
+    """The contact model's weight of the sliding rows: declared in [parameters] or 1 (equal
+    lateral and longitudinal contact stiffness); only the contact model has it."""
+    where = f"parameters.{LATERAL_WEIGHT}"
+    if forward is not ForwardRule.CONTACT:
+        if LATERAL_WEIGHT in names:
+            raise ctx.fail(where, "weighs the sliding rows of the contact model: only used "
+                           "with robot.forward = 'contact'")
+        return
+    if LATERAL_WEIGHT in names:
+        declared = next(p for p in parameters if p.name == LATERAL_WEIGHT)
+        if not declared.value > 0:
+            raise ctx.fail(f"{where}.value", "must be positive (the ratio of lateral to "
+                           "longitudinal contact stiffness)")
+        return
+    symbol = sp.Symbol(LATERAL_WEIGHT, positive=True)
+    parameters.append(Parameter(
+        name=LATERAL_WEIGHT, symbol=symbol, value=sp.Integer(1), unit="1",
+        latex=r"w_{\perp}", written=1,
+        description="weight of the sliding rows in the contact model: lateral over "
+                    "longitudinal contact stiffness"))
+    names[LATERAL_WEIGHT] = symbol
+    ctx.nominal[symbol] = sp.Integer(1)
+
+
+def _parse_steering(ctx: _Context, raw: Any, names: dict[str, sp.Expr]
+                    ) -> list[SteeringInput]:
+    """Declared steering inputs ([steering.<name>]): each is the angle of a virtual steered
+    wheel at (x, y) that coupled wheels follow through their steer_angle."""
+    table = ctx.table(raw, "steering")
+    out = []
+    for name, spec in table.items():
+        where = f"steering.{name}"
+        problem = check_identifier(name)
+        if problem:
+            raise ctx.fail(where, problem)
+        if name in names:
+            raise ctx.fail(where, f"{name!r} is already used by a parameter")
+        spec = ctx.table(spec, where)
+        ctx.keys(spec, _STEERING_KEYS, where)
+        for key in ("x", "y"):
+            if key not in spec:
+                raise ctx.fail(f"{where}.{key}", "missing (the position of the virtual wheel "
+                               "whose angle this input is, m)")
+        limit = None
+        if "limit" in spec:
+            limit = ctx.expression(spec["limit"], f"{where}.limit", {})
+            if not 0 < float(limit) <= math.pi:
+                raise ctx.fail(f"{where}.limit", f"{math.degrees(float(limit)):g} deg: must be "
+                               "an angle in (0, 180] deg")
+        symbol = sp.Symbol(name, real=True)
+        out.append(SteeringInput(
+            name=name, symbol=symbol,
+            x=ctx.expression(spec["x"], f"{where}.x", names),
+            y=ctx.expression(spec["y"], f"{where}.y", names),
+            limit=limit, latex=ctx.latex(spec, "latex", where, _latex_name(name)),
+            description=ctx.text(spec, "description", where, "")))
+        ctx.nominal[symbol] = sp.Integer(0)
+    return out
+
+
 def _parse_wheel(
-    ctx: _Context, raw: Any, index: int, names: dict[str, sp.Expr], taken: set[str]
+    ctx: _Context, raw: Any, index: int, names: dict[str, sp.Expr], taken: set[str],
+    inputs: dict[str, sp.Symbol],
 ) -> tuple[Wheel, Parameter]:
     where = f"wheels[{index}]"
     table = ctx.table(raw, where)
@@ -398,8 +491,19 @@ def _parse_wheel(
     if driven and wtype is WheelType.CASTOR:
         raise ctx.fail(f"{where}.driven", "a castor wheel cannot be driven in this framework")
 
-    steer = steer_limit = None
-    if wtype is WheelType.STEERED:
+    steer = steer_limit = coupling = None
+    if wtype is WheelType.STEERED and "steer_angle" in table:
+        for key in ("steer_input", "steer_limit"):
+            if key in table:
+                raise ctx.fail(f"{where}.{key}", "a wheel with a steer_angle follows declared "
+                               "steering inputs (their limit is in [steering])")
+        coupling = ctx.expression(table["steer_angle"], f"{where}.steer_angle",
+                                  {**names, **inputs})
+        if not any(coupling.has(s) for s in inputs.values()):
+            raise ctx.fail(f"{where}.steer_angle", "uses no declared steering input "
+                           "([steering.<name>]); give steer_input for a wheel steered on its "
+                           "own")
+    elif wtype is WheelType.STEERED:
         steer_name = table.get("steer_input", f"steer_{wname}")
         problem = check_identifier(steer_name)
         if problem:
@@ -413,7 +517,7 @@ def _parse_wheel(
             if not steer_limit.is_positive:
                 raise ctx.fail(f"{where}.steer_limit", "must be a positive angle")
     else:
-        for key in ("steer_input", "steer_limit"):
+        for key in ("steer_input", "steer_limit", "steer_angle"):
             if key in table:
                 raise ctx.fail(f"{where}.{key}", "only steered wheels have a steering input")
 
@@ -447,14 +551,17 @@ def _parse_wheel(
         name=wname, type=wtype, label=label, x=x, y=y, alpha=alpha, l=length, beta=beta,
         radius=radius, gamma=gamma, offset=offset, driven=driven, delta=delta.symbol,
         steer=steer, steer_limit=steer_limit, position_form=form, physics=physics,
+        coupling=coupling,
     )
     return wheel, delta
 
 
-def _check_input_names(ctx: _Context, wheels: list[Wheel], names: dict[str, sp.Expr]) -> None:
+def _check_input_names(ctx: _Context, wheels: list[Wheel], names: dict[str, sp.Expr],
+                       steering: list[SteeringInput]) -> None:
     """The driven wheels' speed inputs (v_<wheel>, phidot_<wheel>) must not clash with a
     steering input, a parameter or a wheel."""
     taken = set(names) | {w.name for w in wheels} | {w.steer.name for w in wheels if w.steer}
+    taken |= {s.name for s in steering}
     for index, w in enumerate(wheels):
         if not w.driven:
             continue

@@ -14,7 +14,11 @@ from enum import StrEnum
 
 import sympy as sp
 
-__all__ = ["WheelType", "ForwardRule", "Parameter", "Wheel", "Robot", "TYPESETTABLE"]
+__all__ = ["WheelType", "ForwardRule", "Parameter", "Wheel", "Robot", "SteeringInput",
+           "TYPESETTABLE", "LATERAL_WEIGHT"]
+
+# the parameter that weighs the sliding rows of the contact model (robot.forward = "contact")
+LATERAL_WEIGHT = "lateral_weight"
 
 # the characters a text field (title, summary, descriptions) may contain: those pdflatex
 # typesets with [T1]{fontenc} and [utf8]{inputenc} (printable ASCII, Latin-1, a few
@@ -40,10 +44,15 @@ class ForwardRule(StrEnum):
     ``mean``: one admissible motion (delta_m = 1) whose coordinate is estimated from the
     unweighted sum of the driven wheels' equations; for the Ackermann bicycle this is the
     paper's eq. (60), x_dot_m = (v_L + v_R) / 2.
+    ``contact``: the body twist that minimises the squared contact-point velocity residuals of
+    every wheel (rolling rows of the driven wheels, sliding rows of the fixed and steered ones
+    weighted by ``lateral_weight``), at the actual (misaligned, coupled) angles: robots whose
+    constraints cannot all hold (skid-steer, misaligned axles, parallel steering) slip.
     """
 
     LEAST_SQUARES = "least-squares"
     MEAN = "mean"
+    CONTACT = "contact"
 
 
 @dataclass(frozen=True)
@@ -77,10 +86,33 @@ class Wheel:
     offset: sp.Expr  # castor offset d (0 unless castor)
     driven: bool
     delta: sp.Symbol  # mounting misalignment parameter: beta -> beta + delta
-    steer: sp.Symbol | None  # steering-angle input of a steered wheel
+    steer: sp.Symbol | None  # steering-angle input of an independently steered wheel
     steer_limit: sp.Expr | None  # |steer| <= steer_limit, rad (None: unlimited)
     position_form: str  # "polar" or "cartesian": how the description gave the position
     physics: dict[str, sp.Expr] = field(default_factory=dict)
+    # a coupled steered wheel: its steering angle as an expression of declared steering
+    # inputs (and parameters), e.g. exact Ackermann geometry; None for the other wheels
+    coupling: sp.Expr | None = None
+
+    @property
+    def steering(self) -> sp.Expr | None:
+        """The wheel's steering angle (rad): its own input, or its coupling expression."""
+        return self.steer if self.steer is not None else self.coupling
+
+
+@dataclass(frozen=True)
+class SteeringInput:
+    """A declared steering input that coupled wheels follow: the steering angle of a virtual
+    steered wheel at (x, y) in the body frame (m), measured from the body x axis (rad), e.g.
+    the bicycle angle at the centre of a car's front axle."""
+
+    name: str
+    symbol: sp.Symbol
+    x: sp.Expr
+    y: sp.Expr
+    limit: sp.Expr | None  # |input| <= limit, rad (None: unlimited)
+    latex: str
+    description: str
 
 
 @dataclass(frozen=True)
@@ -97,6 +129,34 @@ class Robot:
     forward: ForwardRule
     physics: dict[str, sp.Expr] = field(default_factory=dict)
     calibration: dict[str, sp.Expr] = field(default_factory=dict)
+    steering: tuple[SteeringInput, ...] = ()  # declared inputs of coupled wheels
+
+    @property
+    def steer_inputs(self) -> tuple[sp.Symbol, ...]:
+        """The steering inputs, in the order of the wheels that first use them: an
+        independently steered wheel's own, or a declared input its coupling follows."""
+        declared = {s.symbol: s for s in self.steering}
+        out: list[sp.Symbol] = []
+        for w in self.steered:
+            used = [w.steer] if w.steer is not None else sorted(
+                (s for s in declared if w.coupling is not None and w.coupling.has(s)),
+                key=lambda s: [d.symbol for d in self.steering].index(s))
+            out += [s for s in used if s not in out]
+        return tuple(out)
+
+    @property
+    def steer_limits(self) -> dict[sp.Symbol, sp.Expr | None]:
+        """Steering input -> its limit (rad; None: unlimited)."""
+        limits: dict[sp.Symbol, sp.Expr | None] = {s.symbol: s.limit for s in self.steering}
+        limits.update({w.steer: w.steer_limit for w in self.steered if w.steer is not None})
+        return {s: limits[s] for s in self.steer_inputs}
+
+    @property
+    def lateral_weight(self) -> sp.Symbol | None:
+        """The contact model's weight of the sliding rows (None unless forward = contact)."""
+        if self.forward is not ForwardRule.CONTACT:
+            return None
+        return self.parameter(LATERAL_WEIGHT).symbol
 
     @property
     def driven(self) -> tuple[Wheel, ...]:

@@ -92,7 +92,10 @@ class LatexNames:
         for w, s in zip(robot.driven, model.speeds):
             names[s] = f"{speed}_{{{w.label}}}"
         for w in robot.steered:
-            names[w.steer] = r"\beta_{%s}" % w.label
+            if w.steer is not None:
+                names[w.steer] = r"\beta_{%s}" % w.label
+        for s in robot.steering:
+            names[s.symbol] = s.latex
         for staged in (model.jsharp, model.ik, model.ik_global, model.dfdq, model.dfdu):
             for t in staged.terms:
                 names[t.symbol] = t.latex

@@ -159,7 +159,7 @@ def _limit(limit: sp.Expr, printer: CCodePrinter) -> tuple[str, str]:
 
 def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]:
     out = []
-    limits = {w.steer: w.steer_limit for w in model.robot.steered if w.steer_limit is not None}
+    limits = {s: limit for s, limit in model.robot.steer_limits.items() if limit is not None}
     for fn in lowered_functions(model):
         spec = fn.spec
         input_checks = []
@@ -226,8 +226,8 @@ def render(model: KinematicModel, precision: str = "double") -> list[tuple[str, 
         n_inputs=len(model.inputs), n_speeds=len(model.speeds), n_steers=len(model.steers),
         inputs=[f"{s.name} [{u}]" for s, u in zip(model.inputs, model.input_units)],
         total_ops=sum(f.ops for f in functions),
-        steer_limits=[f"{w.steer.name} +-{_limit(w.steer_limit, printer)[1]} deg"
-                      for w in robot.steered if w.steer_limit is not None],
+        steer_limits=[f"{s.name} +-{_limit(limit, printer)[1]} deg"
+                      for s, limit in robot.steer_limits.items() if limit is not None],
     )]
 
 

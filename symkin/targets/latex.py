@@ -139,12 +139,14 @@ def _wheel_rows(model: KinematicModel, names: LatexNames) -> list[dict]:
             "name": escape_text(w.name),
             "type": w.type.value + (r" ($\gamma$)" if w.type is WheelType.SWEDISH else ""),
             "x": names(w.x), "y": names(w.y),
-            "beta": names(w.beta) + (f" + {names(w.steer)}" if w.steer is not None else ""),
+            "beta": names(w.beta) + (f" + {names(w.steering)}" if w.steer is not None else
+                                     r" + \beta_{s%s}" % w.label if w.coupling is not None
+                                     else ""),
             "gamma": names(w.gamma) if w.type is WheelType.SWEDISH else "--",
             "radius": names(w.radius),
             "driven": "yes" if w.driven else "no",
             "delta": names(w.delta),
-            "limit": _limit(w.steer_limit, names),
+            "limit": _limit(w.steer_limit, names) if w.coupling is None else "coupled",
         })
     return rows
 

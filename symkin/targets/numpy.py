@@ -39,7 +39,7 @@ def _can_be_singular(fn: LoweredFunction) -> bool:
 def _function(model: KinematicModel, fn: LoweredFunction) -> dict:
     """What the template needs of one function: its printed steps, whether its result is
     tested for finiteness, and which steering angles it tests against their limits."""
-    limited = any(w.steer_limit is not None for w in model.robot.steered)
+    limited = any(limit is not None for limit in model.robot.steer_limits.values())
     names = {a.name for a in fn.spec.arguments}
     steer_in = []
     if limited and "u" in names:
@@ -74,13 +74,13 @@ def render(model: KinematicModel) -> list[tuple[str, str]]:
         total_ops=sum(f["fn"].ops for f in functions),
         singular_functions=textwrap.wrap(
             ", ".join(f["fn"].spec.name for f in functions if f["singular"]), 70),
-        limited=any(w.steer_limit is not None for w in robot.steered),
+        limited=any(limit is not None for limit in robot.steer_limits.values()),
         params_example=repr({example.name: float(example.value)}),
         param_names=repr(tuple(p.name for p in robot.parameters)),
         param_units=repr(tuple(p.unit for p in robot.parameters)),
         input_names=repr(tuple(s.name for s in model.inputs)),
         input_units=repr(tuple(model.input_units)),
         steer_names=repr(tuple(s.name for s in model.steers)),
-        steer_limits=repr({w.steer.name: None if w.steer_limit is None
-                           else float(w.steer_limit) for w in robot.steered}),
+        steer_limits=repr({s.name: None if limit is None else float(limit)
+                           for s, limit in robot.steer_limits.items()}),
     )]

@@ -10,13 +10,20 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from sympy import Matrix as sp_matrix
 
 from symkin.derivation.evaluate import numeric_matrix
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
 from symkin.files import temporary_folder, write_files
 from symkin.printing.functions import function_specs
-from symkin.verify.reference import call_args, draw_samples, reference_output, relative_error
+from symkin.verify.reference import (
+    Sample,
+    call_args,
+    draw_samples,
+    reference_output,
+    relative_error,
+)
 from symkin.verify.runners import CasadiRunner, CRunner, NumpyRunner, find_c_compiler, load_module
 
 __all__ = ["CheckRow", "run_check", "format_table", "TOLERANCE", "CHECK_TARGETS",
@@ -159,8 +166,8 @@ def _beyond_steering_limit(model: KinematicModel, spec, value: np.ndarray,
     """Whether the C target must refuse the sample with ERR_STEER_LIMIT: a steering input
     (``u`` or ``steering`` in ``args``) beyond its wheel's limit, or an IK whose computed
     angle (in the reference ``value``) is beyond it."""
-    limits = {w.steer: float(w.steer_limit) for w in model.robot.steered
-              if w.steer_limit is not None}
+    limits = {s: float(limit) for s, limit in model.robot.steer_limits.items()
+              if limit is not None}
     for arg, array in zip(spec.arguments, args or []):
         if any(c in limits and abs(float(v)) > limits[c]
                for c, v in zip(arg.components, np.ravel(array))):
@@ -188,6 +195,45 @@ def _fixed_admissible_twist(model: KinematicModel, sample) -> np.ndarray | None:
     if not len(basis):
         return None
     return sample.arrays["twist"][: len(basis)] @ basis
+
+
+def _contact_identities(model: KinematicModel, mod, sample, kappa: float, record) -> None:
+    """What holds for the contact model: its FK solves the normal equations
+    A^T (A xi - D u) + w B^T B xi = 0 at every input; and FK(IK(xi)) = xi for the twists that
+    satisfy every wheel's constraints (at the sample's parameters, or with the misalignments
+    at 0 where no motion satisfies them all, e.g. a misaligned skid-steer)."""
+    rows = model.contact
+    n_drv = len(model.speeds)
+    p, a = sample.params, sample.arrays
+
+    def numeric(params: dict, steering) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
+        values = {q.symbol: params[q.name] for q in model.robot.parameters}
+        values.update(dict(zip(model.steers, np.ravel(steering))))
+        scale = numeric_matrix(sp_matrix([list(rows.scale)]), values)[0]
+        return (numeric_matrix(rows.A, values), numeric_matrix(rows.B, values),
+                values[rows.weight], scale)
+
+    u = a["u"]
+    xi = mod.fk_local(u, p)
+    A, B, w, scale = numeric(p, u[n_drv:])
+    target = A.T @ (scale * u[:n_drv])
+    residual = A.T @ (A @ xi) - target + w * B.T @ (B @ xi)
+    size = max(float(np.max(np.abs(target))), float(np.max(np.abs(A.T @ (A @ xi)))), 1e-300)
+    record("contact: normal equations hold", float(np.max(np.abs(residual))) / size,
+           TOLERANCE * kappa)
+    zeroed = {**p, **{d.name: 0.0 for d in model.robot.parameters
+                      if d.misalignment_of is not None}}
+    for params in (p, zeroed):
+        twist = _fixed_admissible_twist(model, Sample(params, a))
+        if twist is None:
+            continue
+        u = mod.ik_local(twist, params)
+        A, B, w, scale = numeric(params, u[n_drv:])
+        if B.size and np.max(np.abs(B @ twist)) > 1e-9 * max(1.0, np.max(np.abs(twist))):
+            continue  # IK cannot satisfy every constraint here (e.g. parallel steering)
+        record("FK(IK(xi)) = xi, xi satisfies every constraint",
+               relative_error(mod.fk_local(u, params), twist), TOLERANCE * kappa)
+        break
 
 
 def _condition(mod, params: dict, steering: np.ndarray | None) -> float:
@@ -219,7 +265,9 @@ def _identities(model: KinematicModel, mod, samples: list) -> list[CheckRow]:
         margs = {"steering": a["steering"]} if steered else {}
         J, Js = mod.jacobian_ik(params=p, **margs), mod.jacobian_fk(params=p, **margs)
         kappa = _condition(mod, p, a["steering"] if steered else None)
-        if model.sigma is not None and not steered:
+        if model.contact is not None:
+            _contact_identities(model, mod, s, kappa, record)
+        elif model.sigma is not None and not steered:
             values = {q.symbol: p[q.name] for q in model.robot.parameters}
             sigma = numeric_matrix(model.sigma, values)
             record("J# J Sigma = Sigma", relative_error(Js @ J @ sigma, sigma),
@@ -228,9 +276,9 @@ def _identities(model: KinematicModel, mod, samples: list) -> list[CheckRow]:
                 record("J J# = I", relative_error(J @ Js, np.eye(n_drv)), TOLERANCE * kappa)
         # FK o IK on admissible twists: those FK produces, or (independently steered wheels
         # over-constraining the body) those the fixed wheels allow, for which IK steers the
-        # other wheels consistently
-        twist = mod.fk_local(a["u"], p) if model.sigma is not None else \
-            _fixed_admissible_twist(model, s)
+        # other wheels consistently; the contact model's are checked above
+        twist = None if model.contact is not None else mod.fk_local(a["u"], p) \
+            if model.sigma is not None else _fixed_admissible_twist(model, s)
         if twist is not None:
             u = mod.ik_local(twist, p)
             kappa_ik = _condition(mod, p, u[n_drv:] if steered else None)

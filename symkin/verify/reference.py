@@ -1,6 +1,7 @@
 """Seeded random samples and the high-precision reference values of every function.
 
-Samples: parameters with lengths within +-20 % of nominal and misalignments within +-10 deg;
+Samples: parameters with lengths within +-20 % of nominal, misalignments within +-10 deg and
+the contact model's lateral weight within x0.5..x2 of nominal;
 poses in [-2, 2] m x [-pi, pi]; twists and wheel speeds in [-1, 1]; steering angles in
 [-0.6, 0.6] rad (within 90 % of a steering limit). Parameter samples lie in the description's
 domain (description.domain). The reference is the SymPy model evaluated with 30 significant
@@ -16,6 +17,7 @@ import numpy as np
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
+from symkin.description.schema import LATERAL_WEIGHT
 from symkin.errors import SymkinError
 from symkin.printing.spec import FunctionSpec
 
@@ -43,6 +45,8 @@ def _draw_parameters(robot, rng: np.random.Generator) -> dict[str, float]:
             nominal = float(p.value)
             if p.misalignment_of is not None:
                 params[p.name] = nominal + rng.uniform(-MISALIGNMENT_SPREAD, MISALIGNMENT_SPREAD)
+            elif p.name == LATERAL_WEIGHT:  # the contact model's: any positive ratio
+                params[p.name] = nominal * rng.uniform(0.5, 2.0)
             elif p.unit == "m":
                 params[p.name] = nominal * rng.uniform(1 - LENGTH_SPREAD, 1 + LENGTH_SPREAD)
             else:
@@ -59,8 +63,8 @@ def draw_samples(model: KinematicModel, n: int, seed: int) -> list[Sample]:
     rng = np.random.default_rng(seed)
     robot = model.robot
     n_speeds = len(model.speeds)
-    steer_bound = np.array([min(0.6, 0.9 * float(w.steer_limit)) if w.steer_limit is not None
-                            else 0.6 for w in robot.steered])
+    steer_bound = np.array([min(0.6, 0.9 * float(limit)) if limit is not None else 0.6
+                            for limit in robot.steer_limits.values()])
     samples = []
     for _ in range(n):
         params = _draw_parameters(robot, rng)

@@ -46,7 +46,8 @@ def write(tmp_path, text, name="robot.toml"):
 
 def test_all_presets_listed():
     assert list_presets() == sorted(
-        ["ackermann", "diffdrive", "mecanum", "omni3", "omni4", "swerve4", "tricycle"]
+        ["ackermann", "car4", "diffdrive", "mecanum", "omni3", "omni4", "skid4", "skid6",
+         "swerve4", "tricycle"]
     )
 
 
