@@ -132,7 +132,8 @@ class KinematicModel:
             out.append(
                 "omega is identically 0: the fixed wheels' sliding constraints forbid every "
                 "rotation, so this model drives circles as straight lines (a skid-steer robot "
-                "turns by slipping, which the ideal rolling model excludes)")
+                "turns by slipping, which the ideal rolling model excludes: set robot.forward = "
+                "'contact' to model it)")
         return out
 
     def nominal(self, name: str) -> sp.ImmutableMatrix:

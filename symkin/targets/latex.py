@@ -15,6 +15,7 @@ import re
 
 import sympy as sp
 
+from symkin.derivation.contact import effective_track
 from symkin.derivation.model import KinematicModel
 from symkin.description.expressions import ExpressionError, parse_expression
 from symkin.description.schema import Parameter, WheelType
@@ -39,6 +40,11 @@ _RULE_NOTES = {
     ("stacked",
      r"J^{\#} = (B^\top B)^{-1} J^\top,\quad B = \begin{bmatrix} J \\ C_1 \end{bmatrix}"):
         "least squares over all rolling and sliding constraints: independently steered wheels",
+    ("contact", r"J^{\#} = (A^\top A + w_{\perp} B^\top B)^{-1} A^\top"):
+        r"the contact-consistent model: the twist that minimises the squared contact-point "
+        r"velocity residuals, the rolling rows $A$ of the driven wheels (in m/s) and the "
+        r"sliding rows $B$ of the fixed and steered wheels at their actual angles, weighted by "
+        r"$w_{\perp}$, the ratio of lateral to longitudinal contact stiffness",
 }
 
 
@@ -94,6 +100,9 @@ def equations(model: KinematicModel) -> list[dict]:
         r"normalised to wheel speed ($u = J \xi_m$).")
     if model.C1.rows:
         add("C1", "C_1", model.C1, True, "Sliding constraints ($C_1 \\xi_m = 0$).")
+    if model.contact is not None:
+        add("B", "B", model.contact.B, True, "Sliding rows of the contact model ($B \\xi_m$: "
+            "the contact-point velocity across each fixed and steered wheel).")
     if model.sigma is not None:
         add("Sigma", r"\Sigma", model.sigma, True,
             r"Admissible-motion basis, $\xi_m = \Sigma \eta$, $C_1 \Sigma = 0$.")
@@ -151,6 +160,31 @@ def _wheel_rows(model: KinematicModel, names: LatexNames) -> list[dict]:
     return rows
 
 
+def _effective_track(model: KinematicModel, names: LatexNames) -> dict | None:
+    """The skid-steer effective track (derivation.contact.effective_track) as LaTeX, with
+    its value at the nominal parameters."""
+    found = effective_track(model.robot)
+    if found is None:
+        return None
+    track, chi = found
+    nominal = {k: float(v) for k, v in model.robot.nominal().items()}
+    return {"track": names(track), "chi": names(chi),
+            "value": format(float(chi.xreplace(nominal)), ".4g")}
+
+
+def _coupled(model: KinematicModel, names: LatexNames) -> list[dict]:
+    """Each declared steering input and the angles of the wheels that follow it."""
+    out = []
+    for s in model.robot.steering:
+        wheels = [{"symbol": r"\beta_{s%s}" % w.label, "marker": w.name,
+                   "angle": names(w.coupling)} for w in model.robot.steered
+                  if w.coupling is not None and w.coupling.has(s.symbol)]
+        out.append({"symbol": names(s.symbol), "name": escape_text(s.name),
+                    "x": names(s.x), "y": names(s.y), "limit": _limit(s.limit, names),
+                    "description": escape_text(s.description), "wheels": wheels})
+    return out
+
+
 def render(model: KinematicModel) -> list[tuple[str, str]]:
     robot = model.robot
     names = LatexNames(model)
@@ -170,5 +204,6 @@ def render(model: KinematicModel) -> list[tuple[str, str]]:
         speed_unit=_unit(model.speed_unit), rule=_rule(model),
         structure=model.structure.describe_latex(),
         params=params, wheels=_wheel_rows(model, names), inputs=inputs,
-        equations=equations(model),
+        equations=equations(model), track=_effective_track(model, names),
+        coupled=_coupled(model, names),
     )]
