@@ -189,12 +189,17 @@ def _fixed_admissible_twist(model: KinematicModel, sample) -> np.ndarray | None:
     if not fixed:
         return sample.arrays["twist"]
     rows = np.vstack([numeric_matrix(sliding_row(w), values) for w in fixed])
+    return _null_space_twist(rows, sample.arrays["twist"])
+
+
+def _null_space_twist(rows: np.ndarray, coefficients: np.ndarray) -> np.ndarray | None:
+    """A combination (``coefficients``) of the null space of ``rows``; None if only 0."""
     _, singular, vt = np.linalg.svd(rows)
     rank = int(np.sum(singular > 1e-12 * max(1.0, singular[0])))
     basis = vt[rank:]
     if not len(basis):
         return None
-    return sample.arrays["twist"][: len(basis)] @ basis
+    return coefficients[: len(basis)] @ basis
 
 
 def _contact_identities(model: KinematicModel, mod, sample, kappa: float, record) -> None:
@@ -223,8 +228,15 @@ def _contact_identities(model: KinematicModel, mod, sample, kappa: float, record
            TOLERANCE * kappa)
     zeroed = {**p, **{d.name: 0.0 for d in model.robot.parameters
                       if d.misalignment_of is not None}}
-    for params in (p, zeroed):
-        twist = _fixed_admissible_twist(model, Sample(params, a))
+
+    def candidates():  # twists the fixed wheels allow, and those every wheel allows unsteered
+        for params in (p, zeroed):
+            yield params, _fixed_admissible_twist(model, Sample(params, a))
+            if model.steers:
+                B = numeric(params, np.zeros(len(model.steers)))[1]
+                yield params, _null_space_twist(B, a["twist"])
+
+    for params, twist in candidates():
         if twist is None:
             continue
         u = mod.ik_local(twist, params)

@@ -36,8 +36,8 @@ class CLibrary(CRunner):
 def beyond_steering_limit(model, spec, args, expected) -> bool:
     """Whether the C function must return ERR_STEER_LIMIT: a steering input (``u`` or
     ``steering``) beyond its wheel's limit, or an IK whose angle (``expected``) is beyond it."""
-    limits = {w.steer: float(w.steer_limit) for w in model.robot.steered
-              if w.steer_limit is not None}
+    limits = {s: float(limit) for s, limit in model.robot.steer_limits.items()
+              if limit is not None}
     for arg, values in zip(spec.arguments, args):
         if any(c in limits and abs(float(v)) > limits[c]
                for c, v in zip(arg.components, np.ravel(values))):

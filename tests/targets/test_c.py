@@ -248,7 +248,7 @@ def test_a_nan_or_infinity_in_any_input_is_refused_and_nothing_is_written(
     import warnings
 
     lib, mod, model = libraries(name, "double"), numpy_of(name), model_of(name)
-    limited = {w.steer for w in model.robot.steered if w.steer_limit is not None}
+    limited = {s for s, limit in model.robot.steer_limits.items() if limit is not None}
     (sample,) = draw_samples(model, 1, seed=5)
     outcomes = {lib.OK: 0, lib.ERR_SINGULAR: 0, lib.ERR_STEER_LIMIT: 0}
     for spec in function_specs(model):

@@ -31,9 +31,8 @@ def _recorded(fn, *args, **kwargs):
 def _beyond_steering_limit(model, spec, ref) -> bool:
     """Whether an IK result (the 30-digit reference) has a steering angle beyond its limit."""
     return spec.name.startswith("ik") and any(
-        w.steer_limit is not None
-        and abs(ref[list(model.inputs).index(w.steer)]) > float(w.steer_limit)
-        for w in model.robot.steered)
+        limit is not None and abs(ref[list(model.inputs).index(s)]) > float(limit)
+        for s, limit in model.robot.steer_limits.items())
 
 
 @pytest.mark.parametrize("name", PRESETS)
