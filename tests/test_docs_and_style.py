@@ -14,7 +14,8 @@ from tests.conftest import ROOT
 
 def test_readme_description_example_loads_and_derives(tmp_path):
     readme = (ROOT / "README.md").read_text()
-    block = re.search(r"```toml\n(.*?)```", readme, re.S).group(1)
+    block = next(b for b in re.findall(r"```toml\n(.*?)```", readme, re.S)
+                 if 'name = "mybot"' in b)
     path = tmp_path / "mybot.toml"
     path.write_text(block)
     robot = load_robot(path)

@@ -248,8 +248,9 @@ def _forward_beta(x: str, y: str) -> str:
 @st.composite
 def robots(draw) -> dict:
     """Plausible robots of the kinds users build (axle + castors or omniwheels, omni and
-    mecanum platforms with any roller angles, cars with one or two steered wheels, swerve),
-    with random geometry, radii, misalignments and steering limits, and a few random mixes."""
+    mecanum platforms with any roller angles, cars with one or two steered wheels, swerve,
+    skid-steer, cars with coupled Ackermann or parallel steering), with random geometry, radii,
+    misalignments and steering limits, a quarter under the contact model, and random mixes."""
     parameters = {
         "r": {"value": draw(st.sampled_from([0.05, 0.1, 0.0895, 0.2])), "unit": "m"},
         "L": {"value": draw(st.floats(0.05, 1.0)), "unit": "m"},
@@ -258,9 +259,10 @@ def robots(draw) -> dict:
     extra = draw(st.sampled_from(["", "M_E2", "E", "PI", "track", "x0"]))
     if extra:
         parameters[extra] = {"value": draw(st.floats(0.1, 2.0)), "unit": "1"}
-    kind = draw(st.sampled_from(["axle", "omni", "car", "swerve", "mix"]))
+    kind = draw(st.sampled_from(["axle", "omni", "car", "swerve", "mix", "skid", "coupled"]))
     wheels: list[dict] = []
-    forward = None
+    steering: dict = {}
+    forward = draw(st.sampled_from([None, None, None, "contact"]))
     if kind == "axle":  # two driven wheels on one axle, at x = a, and passive support
         a = draw(st.sampled_from(["0", "0.1", "-L/2"]))
         wheels += [_wheel(draw, "left", "fixed", a, "W", _forward_beta(a, "W"), True),
@@ -294,8 +296,31 @@ def robots(draw) -> dict:
             if draw(st.booleans()):
                 wheel["steer_limit"] = draw(st.sampled_from(["40deg", "80deg", "10deg"]))
             wheels.append(wheel)
-        if len(fronts) == 1 and draw(st.booleans()):
+        if len(fronts) == 1 and forward is None and draw(st.booleans()):
             forward = "mean"
+    elif kind == "skid":  # two or three fixed driven wheels a side: turns by slipping
+        forward = "contact"
+        xs = ["L", "-L"] if draw(st.booleans()) else ["L", "0", "-L"]
+        for side, y in (("l", "W"), ("r", "-W")):
+            for i, x in enumerate(xs):
+                wheels.append(_wheel(draw, f"{side}{i}", "fixed", x, y, _forward_beta(x, y),
+                                     True))
+    elif kind == "coupled":  # a car whose front wheels follow one input
+        wheels += [_wheel(draw, "rl", "fixed", "0", "W", "0", True),
+                   _wheel(draw, "rr", "fixed", "0", "-W", "pi", True)]
+        steering["sigma"] = {"x": "L", "y": 0}
+        if draw(st.booleans()):
+            steering["sigma"]["limit"] = draw(st.sampled_from(["30deg", "60deg"]))
+        ackermann = draw(st.booleans())
+        if not ackermann:
+            forward = "contact"  # parallel steering is refused otherwise
+        for i, y in enumerate(["W", "-W"]):
+            wheel = _wheel(draw, f"f{i}", "steered", "L", y, _forward_beta("L", y),
+                           draw(st.booleans()))
+            sign = "-" if y == "W" else "+"
+            wheel["steer_angle"] = (f"atan2(L*sin(sigma), L*cos(sigma) {sign} W*sin(sigma))"
+                                    if ackermann else "sigma")
+            wheels.append(wheel)
     elif kind == "swerve":  # independently steered driven modules
         corners = [("L", "W"), ("L", "-W"), ("-L", "W"), ("-L", "-W")]
         for i, (x, y) in enumerate(corners[:draw(st.integers(2, 4))]):
@@ -320,7 +345,10 @@ def robots(draw) -> dict:
     robot = {"name": "fuzz", "title": draw(st.sampled_from(["Fuzzed robot", "Bürger’s bot"]))}
     if forward:
         robot["forward"] = forward
-    return {"robot": robot, "parameters": parameters, "wheels": wheels}
+    if forward == "contact" and draw(st.booleans()):
+        parameters["lateral_weight"] = {"value": draw(st.sampled_from([0.2, 1.0, 3.0])),
+                                        "unit": "1"}
+    return {"robot": robot, "parameters": parameters, "wheels": wheels, "steering": steering}
 
 
 def _toml_value(value: object) -> str:
@@ -338,6 +366,9 @@ def to_toml(doc: dict) -> str:
     for name, spec in doc["parameters"].items():
         lines += ["", f"[parameters.{name}]"] + [f"{k} = {_toml_value(v)}"
                                                   for k, v in spec.items()]
+    for name, spec in doc.get("steering", {}).items():
+        lines += ["", f"[steering.{name}]"] + [f"{k} = {_toml_value(v)}"
+                                                for k, v in spec.items()]
     for wheel in doc["wheels"]:
         lines += ["", "[[wheels]]"] + [f"{k} = {_toml_value(v)}" for k, v in wheel.items()]
     return "\n".join(lines) + "\n"

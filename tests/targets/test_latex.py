@@ -36,6 +36,8 @@ def model_quantities(model):
            "J_misaligned": (model.J, False), "jsharp_misaligned": (model.jsharp, False)}
     if model.C1.rows:
         out["C1"] = (model.C1, True)
+    if model.contact is not None:
+        out["B"] = (model.contact.B, True)
     if model.sigma is not None:
         out["Sigma"] = (model.sigma, True)
     if model.steers:
@@ -154,6 +156,25 @@ def test_every_equation_parses_back_to_the_model(name):
     model = model_of(name)
     ((_, text),) = latex.render(model)
     assert check_parse_back(model, text) > 20
+
+
+@pytest.mark.parametrize("name", ["skid4", "skid6"])
+def test_effective_track_parses_back_to_the_closed_form(name):
+    """The skid-steer presets state chi (omega = (v_R - v_L) / (chi T)); it parses back to
+    derivation.contact's closed form, and at the nominal values to the model's omega."""
+    from symkin.derivation.contact import effective_track
+
+    model = model_of(name)
+    ((_, text),) = latex.render(model)
+    block = text[text.index("% symkin-eq: effective_track"):]
+    shown = block[block.index(r"\chi = ") + len(r"\chi = "):block.index(r" \]")]
+    parse = Parser(model)
+    chi = effective_track(model.robot)[1]
+    rng = np.random.default_rng(2)
+    values = {model.robot.parameter(n).symbol: v for n, v in
+              zip(("L", "T", "lateral_weight"), rng.uniform(0.3, 2.0, 3))}
+    assert abs(parse(shown).xreplace(values) - chi.xreplace(values)) < 1e-25
+    assert "wheel\\_separation\\_multiplier" in text
 
 
 def test_misaligned_jsharp_has_the_determinant_in_front():
