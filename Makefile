@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 SOURCES := pyproject.toml $(shell find symkin templates -type f -not -name '*.pyc' 2>/dev/null)
-PRESETS := ackermann diffdrive mecanum omni3 omni4 swerve4 tricycle
+PRESETS := $(sort $(basename $(notdir $(wildcard symkin/description/presets/*.toml))))
 DEMO_OUT := build/demo
 
 # system tools the C and LaTeX tests use (they skip without them, but fail when CI=true)

@@ -12,12 +12,14 @@ import re
 import signal
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import sympy as sp
 
 from symkin import __version__
 from symkin.derivation import derive
+from symkin.derivation.contact import effective_track
 from symkin.derivation.model import WHEEL_SPEEDS, KinematicModel
 from symkin.description import list_presets, load_robot
 from symkin.errors import SymkinError
@@ -86,7 +88,20 @@ def _cmd_show(args: argparse.Namespace) -> int:
                                  for w in robot.wheels))
     print("inputs u: " + ", ".join(f"{s.name} [{u}]"
                                    for s, u in zip(model.inputs, model.input_units)))
-    print(f"forward kinematics: {model.forward.rule}\n")
+    print(f"forward kinematics: {model.forward.rule}")
+    for s in robot.steering:
+        followers = ", ".join(f"{w.name} = {sp.sstr(w.coupling)}" for w in robot.steered
+                              if w.coupling is not None and w.coupling.has(s.symbol))
+        print(f"steering input {s.name}: the angle of a virtual wheel at ({sp.sstr(s.x)}, "
+              f"{sp.sstr(s.y)}); coupled wheels: {followers}")
+    track = effective_track(robot)
+    if track is not None:
+        nominal = {k: float(v) for k, v in robot.nominal().items()}
+        print(f"effective track (skid-steer): omega = (v_right - v_left) / (chi T), "
+              f"T = {sp.sstr(track[0])}, chi = {sp.sstr(track[1])} = "
+              f"{float(track[1].xreplace(nominal)):.4g} at the nominal values "
+              "(ROS 2: wheel_separation_multiplier)")
+    print()
     which = "misaligned" if args.misaligned else "nominal (delta = 0)"
     print(f"-- {which} --")
     if args.misaligned:
@@ -281,6 +296,7 @@ def _monte_carlo(args: argparse.Namespace, model: KinematicModel, module) -> int
     print(f"{model.robot.name}: final position error of {args.samples} robots with random "
           f"mounting errors (sigma {np.degrees(spread):g} deg per wheel, not modelled):")
     print("  " + ", ".join(f"{key} {value:.4e} m" for key, value in stats.items()))
+    print(f"  simulated with the {study.model_label(model)}")
     return 0
 
 
@@ -318,11 +334,14 @@ def _simulate(args: argparse.Namespace) -> int:
     args.integrator = args.integrator or "euler"
     if mujoco and args.misalign_spread is not None:
         raise SymkinError("--misalign-spread runs the kinematic model only (--engine kinematic)")
+    if mujoco and args.model is not None:
+        raise SymkinError("--model chooses the kinematic model's forward kinematics; MuJoCo "
+                          "simulates the robot's wheel contacts (--engine kinematic)")
     if mujoco:
         from symkin.physics import engine
 
         engine.mujoco_module()  # before any work: says how to install it
-    model = derive(load_robot(args.robot))
+    model = derive(study.model_robot(load_robot(args.robot), args.model))
     module = numpy_target(model, None)
     params = _assignments(model, args.set, "--set")
     if args.misalign_spread is not None:
@@ -342,7 +361,10 @@ def _simulate(args: argparse.Namespace) -> int:
                 run = study.run_primitive(module, prim, args.dt, args.T or 10.0,
                                           args.integrator, params)
         title = f"{model.robot.name}: primitive ({prim.label}) {prim.description}"
-        curves = [(label, run.poses)]
+        u = study.primitive_inputs(module, prim, params)
+        n = len(model.speeds)
+        steer = np.broadcast_to(u[n:], (len(run.times), len(u) - n)) if len(u) > n else None
+        curves = [plots.Curve(label, run.poses, None, steer)]
     else:
         kwargs = {"tangent_heading": not args.hold_heading}
         if args.T:
@@ -369,11 +391,20 @@ def _simulate(args: argparse.Namespace) -> int:
               f"position RMSE {float(m['rmse']):.3e} m, final {float(m['final']):.3e} m, "
               f"max {float(m['max']):.3e} m")
         title = f"{model.robot.name}: {trajectory.name}, open loop"
-        curves = [("ideal", run.reference), (label, run.poses)]
+        steer = None
+        if model.steers:  # the commanded steering inputs, for the robot drawn on the path
+            with warnings.catch_warnings():  # within the limits: checked above
+                warnings.simplefilter("ignore")
+                u = np.asarray(study.open_loop_commands(module, trajectory, command_params)(
+                    run.times), dtype=float)
+            steer = u[:, len(model.speeds):]
+        curves = [plots.Curve("ideal", run.reference), plots.Curve(label, run.poses, None, steer)]
     if not np.all(np.isfinite(run.poses)):
         raise SymkinError("the simulation produced non-finite poses (singular parameters?)")
     end = run.poses[-1]
     print(f"final pose: x = {end[0]:.6f} m, y = {end[1]:.6f} m, theta = {end[2]:.6f} rad")
+    if args.model is not None:
+        print(f"simulated with the {study.model_label(model)}")
     outputs: list[tuple[Path, str | bytes]] = []  # rendered first, then written as one set
     if args.csv:
         header, columns = ["t", "x", "y", "theta"], [run.times, *run.poses.T]
@@ -401,10 +432,15 @@ def _cmd_paper(args: argparse.Namespace) -> int:
         if not args.quiet:
             print(f"  {message} ...", file=sys.stderr, flush=True)
 
+    from symkin.sim.paper import PaperSettings
+
     start = time.perf_counter()
-    report = write_paper(Path(args.out), progress=progress)
+    settings = PaperSettings(model=args.model)
+    report = write_paper(Path(args.out), settings, progress=progress)
     if not args.quiet:
-        print(f"  done in {time.perf_counter() - start:.1f} s", file=sys.stderr)
+        print(f"  done in {time.perf_counter() - start:.1f} s: Table 6 under the paper and "
+              f"the contact model, the Monte Carlo analysis under the "
+              f"{settings.monte_carlo_model()}", file=sys.stderr)
     print(report)
     return 0
 
@@ -475,6 +511,12 @@ def _parser() -> argparse.ArgumentParser:
                    help="Monte Carlo rollouts (default 1000), computed in batches of 10,000 "
                    "with a progress line per batch")
     p.add_argument("--seed", type=int, default=0, help="Monte Carlo seed (default 0)")
+    p.add_argument("--model", choices=("paper", "contact"), default=None,
+                   help="the forward kinematics the robot is simulated with (kinematic "
+                   "engine; default: the description's own robot.forward): 'paper', the ideal "
+                   "model (the description's rule, least squares if it is 'contact'), or "
+                   "'contact', the contact model (a misaligned or over-constrained robot "
+                   "slips, e.g. drifts sideways)")
     p.add_argument("--csv", metavar="FILE", help="write t, pose (and reference) as CSV")
     p.add_argument("--plot", metavar="FILE", help="write a figure of the path, PNG, PDF or "
                    "SVG as the suffix says (with --csv: both or neither are written)")
@@ -484,6 +526,10 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("paper", help="reproduce the kinematic part of the paper's Section 5: "
                        "report.md with Tables 1-6, figures and their CSV data")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--model", choices=("paper", "contact"), default=None,
+                   help="the forward kinematics of the Monte Carlo tolerance analysis "
+                   "(default: each preset's own rule, the paper model); Table 6 is computed "
+                   "under both")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(func=_cmd_paper)
 
