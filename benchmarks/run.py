@@ -6,6 +6,7 @@ not absolute times). Timings are the best of several repeats.
 
 from __future__ import annotations
 
+import subprocess
 import sys
 import tempfile
 import time
@@ -72,6 +73,23 @@ def derivation_table() -> dict:
     table("Derivation and emission per preset (s; best of 3 cold runs) and CSE operation counts",
           ["robot", "derive", "numpy", "derive+numpy", "latex", *functions], rows)
     return mecanum
+
+
+def cold_table() -> None:
+    """``symkin derive ROBOT --emit all`` in a fresh process per preset (imports included):
+    what a user waits for. Best of 3."""
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in list_presets():
+            times = []
+            for _ in range(3):
+                start = time.perf_counter()
+                subprocess.run([sys.executable, "-m", "symkin", "derive", name, "--emit", "all",
+                                "--out", tmp, "--quiet"], check=True, capture_output=True)
+                times.append(time.perf_counter() - start)
+            rows.append([name, f"{min(times):.2f}"])
+    table("Cold start: symkin derive ROBOT --emit all in a new process (s, best of 3)",
+          ["robot", "seconds"], rows)
 
 
 def jsharp_table(mecanum_ops: dict) -> None:
@@ -263,6 +281,7 @@ def main() -> int:
     print(f"symkin benchmarks (Python {sys.version.split()[0]}, NumPy {np.__version__}, "
           f"SymPy {sp.__version__})")
     mecanum_ops = derivation_table()
+    cold_table()
     jsharp_table(mecanum_ops)
     numpy_table()
     casadi_table()
