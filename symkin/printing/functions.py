@@ -10,8 +10,9 @@
     dfdq(pose, u)              df/dq                             (..., 3, 3)
     dfdu(pose, u)              df/du                             (..., 3, N)
 
-Robots with steered wheels: the IK also returns the steering angles (the last entries of u),
-and the matrix functions also take the steering angles (``steering``, (..., n_steered)): in
+Robots with steered wheels: the IK also returns the steering inputs (the last entries of u:
+each independently steered wheel's angle, or a declared input that coupled wheels follow),
+and the matrix functions also take them (``steering``, (..., n_steering)): in
 NumPy as a required keyword after ``params``, in C as the argument after the parameters.
 """
 
@@ -51,7 +52,8 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
     u = Argument("u", model.inputs, model.input_units,
                  "inputs: driven-wheel speeds" + (", then steering angles" if steered else ""))
     steering = Argument("steering", model.steers, ("rad",) * len(model.steers),
-                        "steering angles of the steered wheels", keyword=True)
+                        "steering inputs (angles of the steered wheels, or the inputs "
+                        "coupled wheels follow)", keyword=True)
     u_out = OutputSpec("u", (n_in,), "inputs", input_names, model.input_units)
     twist_out = OutputSpec("twist", (3,), "body twist", _TWIST_NAMES, TWIST_UNITS)
     qdot_out = OutputSpec("pose_dot", (3,), "world velocity", ("xdot", "ydot", "thetadot"),
