@@ -21,8 +21,8 @@ def test_list_shows_presets_with_type_and_wheel_count(capsys):
     code, out, _ = run(capsys, "list")
     assert code == 0
     lines = {line.split()[0]: line.split() for line in out.splitlines()[1:]}
-    assert set(lines) == {"ackermann", "diffdrive", "mecanum", "omni3", "omni4", "swerve4",
-                          "tricycle"}
+    assert set(lines) == {"ackermann", "car4", "diffdrive", "mecanum", "omni3", "omni4",
+                          "skid4", "skid6", "swerve4", "tricycle"}
     assert lines["mecanum"][1:5] == ["(3,0)", "holonomic", "4", "4"]
     assert lines["ackermann"][1:5] == ["(1,1)", "non-holonomic", "3", "2"]
     assert lines["swerve4"][1] == "(1,2)"
@@ -34,6 +34,19 @@ def test_show_prints_the_model(capsys):
     assert "type (2,0)" in out and "J# =" in out and "v_left [m/s]" in out
     code, out, _ = run(capsys, "show", "mecanum", "--misaligned")
     assert code == 0 and "_g00 = _j00**2 + _j10**2" in out and "sin(delta_front_left)" in out
+
+
+def test_show_states_the_effective_track_and_the_coupled_wheels(capsys):
+    code, out, _ = run(capsys, "show", "skid4")
+    assert code == 0
+    chi = 1 + 0.512**2 / 0.555**2  # the preset's wheelbase and track, lateral_weight 1
+    assert (f"chi = L**2*lateral_weight/T**2 + 1 = {chi:.4g} at the nominal values" in out
+            and "wheel_separation_multiplier" in out and "A^T A + w B^T B" in out)
+    code, out, _ = run(capsys, "show", "car4")
+    assert code == 0
+    assert ("steering input steer: the angle of a virtual wheel at (W, 0); coupled wheels: "
+            "front_left = atan2(W*sin(steer), -T*sin(steer)/2 + W*cos(steer))") in out
+    assert "inputs u: v_rear_left [m/s], v_rear_right [m/s], steer [rad]" in out
 
 
 def test_show_draws_a_large_nominal_form_through_its_named_terms(capsys):
@@ -265,3 +278,135 @@ def test_signed_option_values_reach_the_validation(capsys):
     code, _, err = run(capsys, "simulate", "diffdrive", "--trajectory", "circle",
                        "--misalign-spread", "-1deg")
     assert code == 2 and "--misalign-spread must be a positive angle" in err
+
+
+def test_simulate_model_contact_rolls_a_parallel_yaw_sideways_and_says_so(capsys):
+    """Both wheels turned by +2 deg, 0.5 m/s for 10 s: the contact model rolls the robot 5 m
+    along the wheels (5 sin 2 deg = 0.174497 m to the left), the paper model 5 / cos 2 deg
+    along x."""
+    common = ("simulate", "diffdrive", "--primitive", "forward", "--set", "delta_left=2deg",
+              "--set", "delta_right=2deg")
+    code, out, _ = run(capsys, *common, "--model", "contact")
+    assert code == 0
+    assert out.splitlines() == [
+        "final pose: x = 4.996954 m, y = 0.174497 m, theta = 0.000000 rad",
+        "simulated with the contact model (forward = contact: J# = (A^T A + w B^T B)^-1 A^T: "
+        "the twist minimising the squared contact-velocity residuals (rolling rows A of the "
+        "driven wheels, sliding rows B of the fixed and steered wheels at their actual angles, "
+        "weighted by w = lateral_weight))"]
+    code, out, _ = run(capsys, *common, "--model", "paper")
+    assert code == 0 and out.splitlines() == [
+        "final pose: x = 5.003048 m, y = 0.000000 m, theta = 0.000000 rad",
+        "simulated with the paper model (forward = least-squares: J# = Sigma (J Sigma)^-1: "
+        "admissible motions xi = Sigma eta)"]
+    code, out, _ = run(capsys, *common)  # the description's own rule, stated as before
+    assert code == 0 and out == "final pose: x = 5.003048 m, y = 0.000000 m, theta = " \
+        "0.000000 rad\n"
+    # the contact model's own parameter can be set
+    code, out, _ = run(capsys, *common, "--model", "contact", "--set", "lateral_weight=4")
+    assert code == 0 and "y = 0.174497 m" in out
+    code, _, err = run(capsys, *common, "--set", "lateral_weight=4")
+    assert code == 2 and "has no parameter 'lateral_weight'" in err
+
+
+def _statistics(out: str) -> str:
+    return next(line for line in out.splitlines() if line.startswith("  mean "))
+
+
+def test_monte_carlo_states_the_model_it_simulates(capsys):
+    common = ("--trajectory", "circle", "--misalign-spread", "1deg", "--samples", "200", "-q")
+    code, out, _ = run(capsys, "simulate", "diffdrive", *common)
+    assert code == 0 and out.splitlines()[-1] == (
+        "  simulated with the paper model (forward = least-squares: J# = Sigma (J Sigma)^-1: "
+        "admissible motions xi = Sigma eta)")
+    paper_stats = _statistics(out)
+    code, out, _ = run(capsys, "simulate", "diffdrive", *common, "--model", "contact")
+    assert code == 0 and out.splitlines()[-1].startswith(
+        "  simulated with the contact model (forward = contact: J# = (A^T A + w B^T B)^-1")
+    assert _statistics(out) != paper_stats  # the misaligned wheels slip sideways
+    # a skid-steer's own rule is the contact model; --model paper takes least squares
+    code, out, _ = run(capsys, "simulate", "skid4", *common)
+    assert code == 0 and "simulated with the contact model (forward = contact" in out
+    code, out, _ = run(capsys, "simulate", "skid4", *common, "--model", "paper")
+    assert code == 0 and "simulated with the paper model (forward = least-squares" in out
+
+
+@pytest.mark.parametrize("robot", ["mecanum", "omni3"])
+def test_monte_carlo_of_a_consistent_robot_is_the_same_under_both_models(capsys, robot):
+    stats = {}
+    for model in ("paper", "contact"):
+        code, out, _ = run(capsys, "simulate", robot, "--trajectory", "circle",
+                           "--misalign-spread", "2deg", "--samples", "300", "-q", "--model",
+                           model)
+        assert code == 0 and f"simulated with the {model} model" in out
+        stats[model] = [float(v.split()[1]) for v in _statistics(out).split(",")]
+    assert np.allclose(stats["paper"], stats["contact"], rtol=1e-12, atol=0)
+    assert stats["paper"][0] > 1e-3
+
+
+def test_model_is_refused_with_the_mujoco_engine(capsys):
+    code, _, err = run(capsys, "simulate", "diffdrive", "--primitive", "forward", "--engine",
+                       "mujoco", "--model", "contact")
+    assert code == 2 and err.count("\n") == 1 and "--model chooses the kinematic model" in err
+
+
+def test_paper_model_option_reaches_the_monte_carlo_and_is_stated(capsys, monkeypatch,
+                                                                  tmp_path):
+    from symkin.sim import paper
+
+    seen = []
+
+    def fake(out, settings, progress):
+        seen.append(settings)
+        return out / "report.md"
+
+    monkeypatch.setattr(paper, "write_paper", fake)
+    code, out, err = run(capsys, "paper", "--out", str(tmp_path), "--model", "contact")
+    assert code == 0 and out == f"{tmp_path / 'report.md'}\n"
+    assert seen[-1].model == "contact" and seen[-1].monte_carlo_model() == "contact model"
+    assert "Table 6 under the paper and the contact model, the Monte Carlo analysis under " \
+        "the contact model" in err
+    code, _, err = run(capsys, "paper", "--out", str(tmp_path))
+    assert code == 0 and seen[-1].model is None and "analysis under the paper model" in err
+    code, _, err = run(capsys, "paper", "--out", str(tmp_path), "-q")
+    assert code == 0 and err == ""
+
+
+def test_simulate_car4_arc_ends_where_the_closed_form_says(capsys, tmp_path):
+    """One Ackermann steering input at half its 35 deg limit: the bicycle's circle of radius
+    W / tan(17.5 deg), W = 0.6 m, at 0.5 m/s for 10 s (exact arcs)."""
+    csv, figure = tmp_path / "arc.csv", tmp_path / "arc.svg"
+    code, out, _ = run(capsys, "simulate", "car4", "--primitive", "left_17.5deg",
+                       "--integrator", "exact", "--csv", str(csv), "--plot", str(figure))
+    assert code == 0
+    radius = 0.6 / np.tan(np.radians(17.5))
+    theta = 0.5 * 10 / radius
+    x, y = radius * np.sin(theta), radius * (1 - np.cos(theta))
+    assert out.splitlines()[0] == (f"final pose: x = {x:.6f} m, y = {y:.6f} m, theta = "
+                                   f"{theta:.6f} rad")
+    assert (x, y, theta) == pytest.approx((0.935786, 3.559927, 2.627490), abs=1e-6)
+    data = np.genfromtxt(csv, delimiter=",", names=True)
+    assert (data["x"][-1], data["y"][-1], data["theta"][-1]) == pytest.approx((x, y, theta),
+                                                                             abs=1e-8)
+    assert b'id="path-0"' in figure.read_bytes()
+    code, out, _ = run(capsys, "simulate", "car4", "--trajectory", "circle", "--csv",
+                       str(csv), "--plot", str(figure), "--model", "contact")
+    assert code == 0 and "car4, circle, euler, dt = 0.01 s: position RMSE 4.441e-03 m" in out
+    assert "simulated with the contact model" in out
+    code, _, err = run(capsys, "simulate", "car4", "--trajectory", "lemniscate")
+    assert code == 2 and err.count("\n") == 1
+    assert "steering input steer would need a steering angle of 38.6 deg, its limit is " \
+        "35.0 deg" in err
+
+
+def test_simulate_skid4_turns_in_place_with_its_contact_model(capsys, tmp_path):
+    csv, figure = tmp_path / "turn.csv", tmp_path / "turn.png"
+    code, out, _ = run(capsys, "simulate", "skid4", "--primitive", "rotate_ccw", "--csv",
+                       str(csv), "--plot", str(figure))
+    assert code == 0 and out.splitlines() == [
+        "final pose: x = 0.000000 m, y = 0.000000 m, theta = 5.000000 rad", str(csv),
+        str(figure)]
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    code, _, err = run(capsys, "simulate", "skid4", "--primitive", "rotate_ccw", "--model",
+                       "paper")
+    assert code == 2 and "(available: forward, backward)" in err

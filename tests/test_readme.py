@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from symkin import list_presets
 from tests.conftest import ROOT, require_tool
 
 README = ROOT / "README.md"
@@ -222,5 +223,6 @@ def test_the_readme_starts_with_the_two_commands_and_make_demo_runs(tmp_path):
                             cwd=ROOT, capture_output=True, text=True, timeout=1200,
                             env=_environment())
     assert result.returncode == 0, result.stderr[-3000:] + result.stdout[-3000:]
-    assert result.stdout.count("all ") >= 7  # one "all N checks pass" per preset
-    assert len(list(tmp_path.glob("*/*.pdf"))) == 7
+    presets = len(list_presets())
+    assert result.stdout.count("all ") >= presets  # one "all N checks pass" per preset
+    assert len(list(tmp_path.glob("*/*.pdf"))) == presets

@@ -6,12 +6,15 @@ it settle for ``SETTLE`` s with the wheels held and the steering at its first co
 it in motion with the reference's initial twist (the kinematic model has no acceleration
 phase: a start from rest would measure the motors' torque limit, not the kinematics), then
 feeds the commands u(t_k) at the study's ticks t_k = k dt (held over each tick, as the
-kinematic integrators do): wheel speeds through the velocity servos (joint speed = wheel speed
-/ the radius the commanding model assumes, as a motor controller converts them), steering
-angles through the position servos. The pose after each tick is the free joint's position and
-yaw, expressed relative to the settled start pose and composed with the run's initial pose, so
-the kinematic and physics runs start at the same q0. MuJoCo is deterministic: the same run
-gives the same poses, bit for bit.
+kinematic integrators do): wheel speeds through the velocity servos (joint speed = wheel
+speed / the radius the commanding model assumes, as a motor controller converts them),
+steering through the position servos: each steered wheel's servo target is its steering angle
+at the commanded steering inputs (its own input, or its coupling, e.g. exact Ackermann
+geometry, evaluated at the simulated robot's parameters: the linkage is part of the physical
+robot). The pose after each tick is the free joint's position and yaw, expressed relative to
+the settled start pose and composed with the run's initial pose, so the kinematic and physics
+runs start at the same q0. MuJoCo is deterministic: the same run gives the same poses, bit
+for bit.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ import sympy as sp
 from symkin.derivation.model import KinematicModel
 from symkin.description.schema import WheelType
 from symkin.errors import SymkinError
+from symkin.physics.layout import Steering
 from symkin.physics.mjcf import drive_actuator, mjcf_xml, physical_model, steer_actuator
 from symkin.sim.integrators import step_count
 from symkin.sim.primitives import Primitive
@@ -94,6 +98,7 @@ class Simulator:
                 for w in robot.steered]
         self._actuators = np.array(ids, dtype=int)
         self._speeds = len(robot.driven)
+        self._steering = Steering(robot, values)  # steering inputs -> the wheels' angles
         self._layout = physical_model(model, values)[0]
         joint = {w.name: mujoco.mj_name2id(self.mj, mujoco.mjtObj.mjOBJ_JOINT, f"spin_{w.name}")
                  for w in self._layout.wheels if w.type is not WheelType.CASTOR}
@@ -103,21 +108,32 @@ class Simulator:
     def timestep(self) -> float:
         return float(self.mj.opt.timestep)
 
+    def wheel_speeds(self) -> np.ndarray:
+        """The driven wheels' tangential speeds now (spin rate x the physical radius, m/s;
+        rad/s for a model with angular wheel speeds), in ``robot.driven``'s order."""
+        radii = {w.name: w.radius for w in self._layout.wheels}
+        angular = self.model.wheel_speed == "angular"
+        return np.array([self.data.qvel[self._spin_dof[w.name]]
+                         * (1.0 if angular else radii[w.name]) for w in self.model.robot.driven])
+
     def _apply(self, u: np.ndarray) -> None:
         u = np.asarray(u, dtype=float)
-        ctrl = np.concatenate([u[:self._speeds] * self._scale, u[self._speeds:]])
+        ctrl = np.concatenate([u[:self._speeds] * self._scale,
+                               self._steering.angles(u[self._speeds:])])
         self.data.ctrl[self._actuators] = ctrl
 
     def _launch(self, twist: np.ndarray, u: np.ndarray) -> None:
         """Start moving with the body twist (vx, vy, omega) at the commands u: the chassis'
-        velocity, and every wheel's spin to roll with it (driven wheels at their command)."""
+        velocity, and every wheel's spin to roll with it (driven wheels at their command,
+        steered wheels at their actual angles)."""
         vx, vy, omega = (float(v) for v in twist)
         yaw = self._pose()[2]
         c, s = math.cos(yaw), math.sin(yaw)
         self.data.qvel[0:2] = (c * vx - s * vy, s * vx + c * vy)  # world frame
         self.data.qvel[5] = omega  # body frame (level chassis)
         driven = {w.name: i for i, w in enumerate(self.model.robot.driven)}
-        steering = dict(zip((w.name for w in self.model.robot.steered), u[self._speeds:]))
+        steering = dict(zip((w.name for w in self.model.robot.steered),
+                            self._steering.angles(u[self._speeds:])))
         for w in self._layout.wheels:
             if w.name not in self._spin_dof:
                 continue
@@ -155,11 +171,13 @@ class Simulator:
 
     def run(self, commands: Callable[[float], np.ndarray], dt: float, duration: float,
             q0: np.ndarray | None = None, twist0: np.ndarray | None = None,
-            progress: Callable[[float, float], None] | None = None
+            progress: Callable[[float, float], None] | None = None,
+            observe: Callable[[float], None] | None = None
             ) -> tuple[np.ndarray, np.ndarray]:
         """Times (K + 1,) and poses (K + 1, 3) of ``duration`` s commanded every ``dt`` s,
         starting at pose ``q0`` (default 0) with body twist ``twist0`` (m/s, m/s, rad/s;
-        default at rest)."""
+        default at rest). ``observe(t)`` is called after every tick (e.g. to read
+        ``wheel_speeds()``)."""
         steps = step_count(dt, duration)
         substeps = int(round(dt / self.timestep))
         if substeps < 1 or abs(substeps * self.timestep - dt) > 1e-9 * dt:
@@ -170,13 +188,14 @@ class Simulator:
         # MuJoCo's own warnings go to stderr; _require_stable reads its counters instead
         mujoco.set_mju_user_warning(lambda message: None)
         try:
-            return self._run(commands, dt, steps, substeps, q0, twist0, progress)
+            return self._run(commands, dt, steps, substeps, q0, twist0, progress, observe)
         finally:
             mujoco.set_mju_user_warning(None)
 
     def _run(self, commands: Callable[[float], np.ndarray], dt: float, steps: int,
              substeps: int, q0: np.ndarray | None, twist0: np.ndarray | None,
-             progress: Callable[[float, float], None] | None
+             progress: Callable[[float, float], None] | None,
+             observe: Callable[[float], None] | None = None
              ) -> tuple[np.ndarray, np.ndarray]:
         first = np.asarray(commands(0.0), dtype=float)
         self._apply(np.concatenate([np.zeros(self._speeds), first[self._speeds:]]))
@@ -204,6 +223,8 @@ class Simulator:
             bx, by = c0 * dx + s0 * dy, -s0 * dx + c0 * dy  # in the settled start frame
             poses[k] = (start[0] + cs * bx - ss * by, start[1] + ss * bx + cs * by,
                         start[2] + yaw + 2 * math.pi * turns - yaw0)
+            if observe is not None:
+                observe(k * dt)
             if progress is not None and k % report == 0:
                 progress(k * dt, steps * dt)
         if not np.all(np.isfinite(poses)):

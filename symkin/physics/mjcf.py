@@ -5,11 +5,13 @@ Bodies: a chassis on a free joint whose frame is the model's body frame at groun
 theta). Each wheel body sits above its contact point at its radius, oriented with x along its
 rolling direction d and y along its spin axis n (see ``layout``), misalignment included;
 driven wheels carry velocity servos with armature, steered wheels a knuckle (vertical hinge
-under a position servo) between chassis and wheel, castors and the supports of a robot whose
-wheels stand on one line are frictionless balls, and Swedish wheels carry passive rollers:
-chains of spheres with a barrel profile, so that the wheel's envelope is a cylinder of its
-radius. Only robot-floor contacts exist (robot geoms ``contype=1 conaffinity=0``, floor
-``conaffinity=1``): overlapping rollers never touch each other.
+under a position servo, one per wheel, also for wheels coupled to a shared steering input:
+the engine sets each one's target from the coupling) between chassis and wheel, castors and
+the supports of a robot whose wheels stand on one line are frictionless balls, and Swedish
+wheels carry passive rollers: chains of spheres with a barrel profile, so that the wheel's
+envelope is a cylinder of its radius. Only robot-floor contacts exist (robot geoms
+``contype=1 conaffinity=0``, floor ``conaffinity=1``): overlapping rollers never touch each
+other.
 """
 
 from __future__ import annotations
@@ -94,7 +96,8 @@ def _rollers(wheel: WheelLayout, phys: WheelPhysics) -> list[dict]:
     return out
 
 
-def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSettings) -> dict:
+def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSettings,
+                   coupling: sp.Expr | None = None) -> dict:
     d, n = wheel.rolling, wheel.axle
     swedish = wheel.type is WheelType.SWEDISH
     hub_mass = phys.mass * (0.5 if swedish else 1.0)
@@ -117,6 +120,9 @@ def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSett
         "steered": wheel.type is WheelType.STEERED,
         "steer_damping": _f(2 * math.sqrt(settings.steer_gain * steer_inertia)),
         "steer_range": _f(wheel.steer_limit if wheel.steer_limit is not None else math.pi),
+        # a coupled wheel's angle over the steering inputs (for the reader: the engine
+        # evaluates the description's expression, not this text)
+        "coupling": None if coupling is None else _comment(sp.sstr(coupling)),
         "rollers": _rollers(wheel, phys) if swedish else [],
         "hub": _vec((0.3 * wheel.radius, phys.width / 4)),  # drawn only
     }
@@ -148,6 +154,7 @@ def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = N
     wheels = [w for w in layout.wheels if w.type is not WheelType.CASTOR]
     castors = [w for w in layout.wheels if w.type is WheelType.CASTOR]
     phys = dict(zip((w.name for w in robot.wheels), settings.wheels))
+    coupling = {w.name: w.coupling for w in robot.wheels}
     length, width = settings.footprint
     chassis = settings.chassis_mass
     ix = chassis * (width**2 + CHASSIS_HEIGHT**2) / 12
@@ -168,6 +175,8 @@ def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = N
         title=_comment(robot.title), source=_comment(provenance(model)["source"]),
         settings=settings,
         timestep=_f(settings.timestep), solref=_vec(settings.solref),
+        solimp=_vec(settings.solimp), impratio=_f(settings.impratio),
+        margin=_f(settings.margin),
         friction=_vec((settings.friction, 0.005, 0.0001)),
         chassis={"pos": _vec((*layout.centre, top + CHASSIS_HEIGHT / 2)),
                  "size": _vec((length / 2, width / 2, CHASSIS_HEIGHT / 2)),
@@ -175,7 +184,7 @@ def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = N
                  "mass": _f(chassis),
                  "inertia": _vec((ix, iy, settings.inertia_z))},
         start_height=_f(0.002),
-        wheels=[_wheel_context(w, phys[w.name], settings) for w in wheels],
+        wheels=[_wheel_context(w, phys[w.name], settings, coupling[w.name]) for w in wheels],
         balls=balls,
         drive=drive_actuator, steer=steer_actuator,
         servo_gain=_f(settings.servo_gain), steer_gain=_f(settings.steer_gain),

@@ -15,8 +15,9 @@ key                 meaning                                                     
                                                                                 least a wheel
                                                                                 diameter + 0.1
 ``timestep``        simulator step, s                                           0.002 (0.001
-                                                                                with rollers)
-``servo_gain``      wheel velocity servo gain kv, N m s / rad                   20
+                                                                                with rollers
+                                                                                or scrubbing)
+``servo_gain``      wheel velocity servo gain kv, N m s / rad                   20 (see below)
 ``steer_gain``      steering position servo gain kp, N m / rad (its damping     200
                     kv = 2 sqrt(kp I) is critical for the knuckle's inertia I)
 ``armature``        rotor inertia of each driven wheel joint, kg m^2            0.005
@@ -29,14 +30,35 @@ chassis. A step in the commands (the study's trajectories start at full speed) i
 followed within about 0.3 s, with the wheels slipping meanwhile: a physical effect the study
 reports, not an artefact.
 
+A robot that turns by scrubbing (its fixed wheels' sliding constraints, at their nominal
+mounting, leave it no rotation: rank >= 2, e.g. a skid-steer's two or three axles) must make
+its wheels slide sideways to turn, against friction: its motors get the full friction torque,
+friction mass g r / (driven wheels), and a servo that reaches it at 1 % of 1 m/s of speed
+error, kv = torque_limit r / (0.01 m/s) (a quarter of the torque cannot turn a skid-steer at
+all, and kv = 20 would let the wheels lag their commands by 10 %); its timestep is 0.001 s
+(the wheels slide fast against each other).
+
 Wheel (``[wheels.physics]``): ``mass`` (kg; default a fifth of the robot's mass shared by its
 wheels), ``width`` (m, 0.25 radius; the contact is
 an ellipsoid so the width changes inertia and looks, not the contact point), ``inertia`` (spin
 inertia, kg m^2, m r^2 / 2), ``rollers`` (Swedish wheels: passive rollers per wheel, 12) and
 ``roller_radius`` (their largest radius, m, 0.4 wheel radius: roller axes at 0.6 R).
 
-The contact: ``solref = 0.005 1`` (MuJoCo's default 0.02 lets a wheel sink 0.2 mm, a 0.2 %
-radius error) and ``solimp`` MuJoCo's default; the floor and the wheels share ``friction``.
+The contact (every robot): ``solref = 0.005 1`` (MuJoCo's default 0.02 lets a wheel sink
+more), ``solimp = 0 0.95 0.001`` (a tyre's: soft at first touch, 0.95 from 1 mm of
+penetration), an elliptic friction cone with ``impratio = 10`` and a ``margin`` of 0.22 mm on
+every geom (the floor's and the wheel's add up to 0.44 mm); the floor and the wheels share
+``friction``. Why: with MuJoCo's default ``solimp`` (0.9 at zero penetration) the solver
+raises a sliding contact's normal force to get the friction it wants, so wheels that slide
+sideways (a skid-steer turning, a toe-in axle) hop off the floor, losing contact a third to
+half of the time, and the measured motion is that artefact's. Soft at first touch, the normal
+force comes from the penetration alone, and every wheel stays on the floor; ``impratio``
+keeps the friction as stiff as before (a rolling wheel does not creep sideways). A loaded
+wheel then sinks 0.42-0.52 mm (the soft start; MuJoCo's sink does not depend on the load,
+it differs between robots by their mass distribution over the contacts), and the margin moves
+the contact's zero up by about as much: a wheel's effective rolling radius (to the contact
+point, half way through the penetration) is its radius within +0.01/-0.04 mm (0.03 % of a
+0.15 m wheel; the differential drive's straight 5 m end 0.5 mm long).
 """
 
 from __future__ import annotations
@@ -45,8 +67,10 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+import numpy as np
 import sympy as sp
 
+from symkin.derivation.wheels import plane_angle
 from symkin.description.schema import Robot, Wheel, WheelType
 from symkin.errors import SymkinError
 
@@ -57,13 +81,18 @@ ROBOT_DEFAULTS = {"mass": 10.0, "friction": 1.0, "servo_gain": 20.0, "steer_gain
                   "armature": 0.005}
 GRAVITY = 9.81  # m/s^2
 TRACTION = 0.25  # default motor torque: a quarter of what friction can transmit
+SCRUB_TRACTION = 1.0  # a robot that turns by scrubbing: all that friction can transmit
+SCRUB_SPEED_ERROR = 0.01  # m/s: its wheel servos reach the torque limit at this speed error
 WHEEL_DEFAULTS = {"rollers": 12}
 WIDTH_OF_RADIUS = 0.25  # default wheel width / radius
 KNUCKLE_MASS = 0.1  # kg, each steered wheel's knuckle (part of the total mass)
 WHEELS_SHARE = 0.2  # default: the wheels together are a fifth of the robot's mass
 TIMESTEP = 0.002  # s; 0.001 for robots with rollers
-ROLLER_TIMESTEP = 0.001
+ROLLER_TIMESTEP = 0.001  # also for robots that turn by scrubbing
 SOLREF = (0.005, 1.0)
+SOLIMP = (0.0, 0.95, 0.001)  # soft at first touch: no normal force from friction alone
+IMPRATIO = 10.0  # friction as stiff as with MuJoCo's default solimp
+MARGIN = 0.00022  # m, every geom's: the floor's and the wheel's add up to the sink
 
 
 @dataclass(frozen=True)
@@ -91,7 +120,11 @@ class PhysicsSettings:
     armature: float
     torque_limit: float
     wheels: tuple[WheelPhysics, ...]  # in the description's order
+    scrubbing: bool = False  # turns by sliding its fixed wheels sideways (skid-steer)
     solref: tuple[float, float] = SOLREF
+    solimp: tuple[float, float, float] = SOLIMP
+    impratio: float = IMPRATIO
+    margin: float = MARGIN
 
     def rows(self) -> list[tuple[str, str]]:
         """(setting, value with unit) for reports."""
@@ -105,6 +138,9 @@ class PhysicsSettings:
             ("steering servo kp", f"{self.steer_gain:g} N m/rad, critically damped"),
             ("wheel armature", f"{self.armature:g} kg m^2"),
             ("contact solref", f"{self.solref[0]:g} {self.solref[1]:g}"),
+            ("contact solimp", " ".join(f"{v:g}" for v in self.solimp)),
+            ("friction cone", f"elliptic, impratio {self.impratio:g}"),
+            ("contact margin", f"{self.margin * 1000:g} mm per geom"),
         ]
 
 
@@ -131,6 +167,23 @@ def _wheel_physics(wheel: Wheel, radius: float, values: Mapping[sp.Symbol, float
         rollers=int(given.get("rollers", WHEEL_DEFAULTS["rollers"])),
         roller_radius=given.get("roller_radius", 0.4 * radius),
     )
+
+
+def scrubs(robot: Robot, values: Mapping[sp.Symbol, float]) -> bool:
+    """Whether ``robot`` turns only by sliding wheels sideways: the sliding rows of its fixed
+    standard wheels at their nominal mounting, [cos psi, sin psi, x sin psi - y cos psi],
+    have rank 2 or more (they leave no rotation; a differential drive's one axle: rank 1)."""
+    rows = []
+    for w in robot.wheels:
+        if w.type is not WheelType.FIXED:
+            continue
+        psi = _number(plane_angle(w), values)
+        x, y = _number(w.x, values), _number(w.y, values)
+        rows.append([math.cos(psi), math.sin(psi), x * math.sin(psi) - y * math.cos(psi)])
+    if len(rows) < 2:
+        return False
+    singular = np.linalg.svd(np.array(rows), compute_uv=False)
+    return bool(singular[1] > 1e-9 * max(1.0, singular[0]))
 
 
 def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
@@ -163,19 +216,26 @@ def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
         raise SymkinError(f"{robot.source}: physics.mass: {mass:g} kg is not more than the "
                           f"wheels' and knuckles' {moving:g} kg")
     rollers = any(w.type is WheelType.SWEDISH for w in robot.wheels)
+    scrubbing = scrubs(robot, values)
+    mean_radius = sum(radii) / len(radii)
+    friction = given.get("friction", ROBOT_DEFAULTS["friction"])
+    traction = SCRUB_TRACTION if scrubbing else TRACTION
+    torque = given.get("torque_limit", traction * friction * mass * GRAVITY * mean_radius
+                       / max(1, sum(w.driven for w in robot.wheels)))
+    gain = torque * mean_radius / SCRUB_SPEED_ERROR if scrubbing else ROBOT_DEFAULTS[
+        "servo_gain"]
     return PhysicsSettings(
         mass=mass,
         chassis_mass=chassis,
         inertia_z=given.get("inertia_z", chassis * (length**2 + width**2) / 12),
-        com_height=given.get("com_height", sum(radii) / len(radii)),
-        friction=given.get("friction", ROBOT_DEFAULTS["friction"]),
+        com_height=given.get("com_height", mean_radius),
+        friction=friction,
         footprint=(length, width),
-        timestep=given.get("timestep", ROLLER_TIMESTEP if rollers else TIMESTEP),
-        servo_gain=given.get("servo_gain", ROBOT_DEFAULTS["servo_gain"]),
+        timestep=given.get("timestep", ROLLER_TIMESTEP if rollers or scrubbing else TIMESTEP),
+        servo_gain=given.get("servo_gain", gain),
         steer_gain=given.get("steer_gain", ROBOT_DEFAULTS["steer_gain"]),
         armature=given.get("armature", ROBOT_DEFAULTS["armature"]),
-        torque_limit=given.get("torque_limit", TRACTION * given.get(
-            "friction", ROBOT_DEFAULTS["friction"]) * mass * GRAVITY * (sum(radii) / len(radii))
-            / max(1, sum(w.driven for w in robot.wheels))),
+        torque_limit=torque,
         wheels=wheels,
+        scrubbing=scrubbing,
     )

@@ -25,6 +25,7 @@ from symkin import __version__
 from symkin.derivation import derive
 from symkin.derivation.model import KinematicModel
 from symkin.description import load_robot
+from symkin.description.schema import WheelType
 from symkin.files import write_set
 from symkin.physics import engine, referee
 from symkin.physics.mjcf import physical_model
@@ -56,6 +57,13 @@ class PaperSettings:
     misalignment: tuple[float, float] = (math.radians(5.0), math.radians(2.0))  # delta_L, _R
     monte_carlo_spread: float = math.radians(1.0)
     monte_carlo_samples: int = 2000
+    # the forward model of the Monte Carlo analysis (study.MODELS; None: each preset's own
+    # rule, the paper model for the four presets); Table 6 is computed under both models
+    model: str | None = None
+
+    def monte_carlo_model(self) -> str:
+        """The Monte Carlo analysis' model in words."""
+        return "contact model" if self.model == "contact" else "paper model"
 
 
 def _num(value: float) -> str:
@@ -101,16 +109,35 @@ def geometry_rows(model: KinematicModel) -> list[tuple[str, str, str, str]]:
             for p in model.robot.parameters]
 
 
+def _limit(limit: sp.Expr | None, values: dict) -> str:
+    """", limit 40 deg" for a steering limit (rad), "" for none."""
+    if limit is None:
+        return ""
+    return f", limit {_short(math.degrees(float(sp.sympify(limit).xreplace(values))))} deg"
+
+
+def _steering_cell(model: KinematicModel, wheel, values: dict) -> str:
+    """How a wheel steers: its own input and limit, the coupling that makes it follow
+    declared steering inputs (and their limits), or "-"."""
+    robot = model.robot
+    if wheel.type is not WheelType.STEERED:
+        return "-"
+    if wheel.steer is not None:
+        return f"input {wheel.steer.name}" + _limit(wheel.steer_limit, values)
+    limits = robot.steer_limits
+    inputs = [s for s in robot.steer_inputs if wheel.coupling.has(s)]
+    return (f"coupled to input {', '.join(s.name for s in inputs)}: "
+            f"{sp.sstr(wheel.coupling)}" + "".join(_limit(limits[s], values) for s in inputs))
+
+
 def wheel_rows(model: KinematicModel) -> list[tuple[str, ...]]:
     """One row per wheel at the nominal values: number, name, type, driven, x, y [m], alpha,
-    beta, gamma [deg], radius [m], steering (input and limit, or "-")."""
+    beta, gamma [deg], radius [m], steering (input and limit, the coupling of a wheel that
+    follows declared steering inputs, or "-")."""
     values = model.robot.nominal()
     rows = []
     for number, w in enumerate(model.robot.wheels, start=1):
-        steering = "-" if w.steer is None else (
-            f"input {w.steer.name}" + ("" if w.steer_limit is None else
-                                       f", limit {_short(math.degrees(float(w.steer_limit)))}"
-                                       " deg"))
+        steering = _steering_cell(model, w, values)
         rows.append((str(number), w.name, str(w.type), "yes" if w.driven else "no",
                      _value(w.x, values), _value(w.y, values),
                      _value(w.alpha, values, True), _value(w.beta, values, True),
@@ -208,8 +235,8 @@ def _primitives(models: Models, modules: Modules, robots: Robots, settings: Pape
 
 def _steering(model: KinematicModel, module: ModuleType, trajectory: Trajectory,
               times: np.ndarray) -> np.ndarray | None:
-    """The open-loop steering commands (K, n_steered) rad along the reference, or None."""
-    if not model.robot.steered:
+    """The open-loop steering inputs (K, n_inputs) rad along the reference, or None."""
+    if not model.steers:
         return None
     u = study.open_loop_commands(module, trajectory, {})(times)
     return np.asarray(u, dtype=float)[:, len(model.speeds):]
@@ -222,14 +249,14 @@ def _trajectories(models: Models, modules: Modules, robots: Robots,
     integrator comparison and Figures 13-14 (with their CSV data, into ``files``)."""
     tr_c, tr_l = trajectories["circle"], trajectories["lemniscate"]
     car, car_module = models["ackermann"], modules["ackermann"]
-    front = car.robot.steered[0]
-    limit = math.degrees(float(front.steer_limit))
-    need = {t: math.degrees(study.required_steering(car, car_module, tr, {})[front.name])
+    front = car.robot.steer_inputs[0].name  # the front wheel's steering input
+    limit = math.degrees(study.steering_limits(car)[front])
+    need = {t: math.degrees(study.required_steering(car, car_module, tr, {})[front])
             for t, tr in trajectories.items()}
     a, b, phase = (tr_l.parameters[k] for k in ("a", "b", "phase"))
     narrow = lemniscate(a=NARROW_A, b=b, phase=phase, duration=tr_l.duration)
     narrow_need = math.degrees(
-        study.required_steering(car, car_module, narrow, {})[front.name])
+        study.required_steering(car, car_module, narrow, {})[front])
     crossing, _ = lemniscate(a=a, b=b, phase=0.0, duration=tr_l.duration).state(0.0)
     starts = "; ".join(f"{t}: {_pose(tr.state(0.0)[0])}" for t, tr in trajectories.items())
     md = [
@@ -337,8 +364,11 @@ def _trajectories(models: Models, modules: Modules, robots: Robots,
 
 
 def _misalignment(models: Models, modules: Modules, trajectory: Trajectory,
-                  settings: PaperSettings, files: Files) -> list[str]:
-    """Section 5.3: what misalignment means in the model, Table 6 and Figure 15."""
+                  settings: PaperSettings, files: Files,
+                  contact: tuple[KinematicModel, ModuleType] | None = None) -> list[str]:
+    """Section 5.3: what misalignment means in the model, Table 6 and Figure 15 (the paper
+    model), and with ``contact`` (the differential drive's contact model and its module)
+    Table 6c: the same cases under the contact model."""
     d_left, d_right = settings.misalignment
     true = {"delta_left": d_left, "delta_right": d_right}
     model, mod = models["diffdrive"], modules["diffdrive"]
@@ -353,6 +383,9 @@ def _misalignment(models: Models, modules: Modules, trajectory: Trajectory,
              for label, setup in setups.items()}
     physics = {label: engine.run_trajectory(model, mod, trajectory, dt, *setup)
                for label, setup in setups.items()}
+    contact_cases = {} if contact is None else {
+        label: study.run_trajectory(*contact, trajectory, dt, "euler", *setup)
+        for label, setup in setups.items()}
     ik = [f"{s.name} = {sp.sstr(e)}" for s, e in zip(model.speeds, model.ik.expanded())]
     fk = [f"{s} = {sp.sstr(e)}" for s, e in zip(
         model.twist, sp.Matrix(model.jsharp.expanded()) * sp.Matrix(model.speeds))]
@@ -418,23 +451,114 @@ def _misalignment(models: Models, modules: Modules, trajectory: Trajectory,
     files["fig15_misalignment.csv"] = study.csv_text(
         ["t", "ideal_x", "ideal_y", "ideal_theta",
          *[f"{key}_{c}" for key in keys for c in ("x", "y", "theta")],
-         *[f"physics_{key}_{c}" for key in keys for c in ("x", "y", "theta")]],
+         *[f"physics_{key}_{c}" for key in keys for c in ("x", "y", "theta")],
+         *[f"contact_{key}_{c}" for key in keys if contact_cases for c in ("x", "y", "theta")]],
         [reference.times, *[reference.reference[:, k] for k in range(3)],
          *[run.poses[:, k] for run in cases.values() for k in range(3)],
-         *[run.poses[:, k] for run in physics.values() for k in range(3)]])
+         *[run.poses[:, k] for run in physics.values() for k in range(3)],
+         *[run.poses[:, k] for run in contact_cases.values() for k in range(3)]])
     md += ["", "![Figure 15](fig15_misalignment.png)",
            "*Figure 15. Left: the kinematic runs; right: the same cases in MuJoCo. In each, "
            "the ideal path (black, dashed) and the three cases (nominal mounting: wide blue "
            "band; misalignment modelled: orange circles; neglected: green triangles), the "
            "misaligned robot (wheels at +5 and +2 deg) drawn along the last; under each, the "
            "position errors over time. Data: columns nominal_*, modelled_*, neglected_* "
-           "(kinematic) and physics_* of `fig15_misalignment.csv`.*"]
+           "(kinematic, paper model), physics_* "
+           + ("and contact_* (kinematic, contact model: Table 6c) " if contact_cases else "")
+           + "of `fig15_misalignment.csv`.*"]
+    if contact is not None:
+        md += _misalignment_contact(contact[0], cases, physics, contact_cases)
     return md
+
+
+def _contact_fk(model: KinematicModel) -> list[str]:
+    """The contact model's FK xi = J# u at lateral_weight = 1, as text (sin^2 = 1 - cos^2 of
+    the misalignments, cancelled and factored: the short form of its expanded entries)."""
+    weight = model.robot.lateral_weight
+    squares = {sp.sin(d) ** 2: 1 - sp.cos(d) ** 2 for d in model.robot.misalignments}
+    fk = sp.Matrix(model.jsharp.expanded()) * sp.Matrix(model.speeds)
+    return [f"{s} = {sp.sstr(sp.factor(sp.cancel(e.xreplace({weight: 1}).xreplace(squares))))}"
+            for s, e in zip(model.twist, fk)]
+
+
+def _misalignment_contact(model: KinematicModel, cases: dict[str, study.Run],
+                          physics: dict[str, study.Run], contact: dict[str, study.Run]
+                          ) -> list[str]:
+    """Table 6c: the cases of Table 6 under the contact model, against the physics runs."""
+    def versus(run: study.Run, other: study.Run) -> float:
+        return float(np.sqrt(np.mean(study.position_errors(run.poses, other.poses) ** 2)))
+
+    md = ["", f"**Table 6c.** The cases of Table 6 under the contact model (`--model "
+          f"contact`: the differential drive with forward = \"contact\", lateral_weight = "
+          "1): every wheel's rolling and sliding rows at its actual, misaligned angle, the body "
+          "twist the least-squares fit of the contact-point velocities, "
+          f"`{'`, `'.join(_contact_fk(model))}`. The commands are Table 6's (the IK u = J xi "
+          "is the same in both models), the physics column is Table 6's. *Model vs physics*: "
+          "the position RMSE [m] between the kinematic and the physics run of a case (the "
+          "model's prediction error), under each model; *final y*: the lateral position at "
+          "the end (the circle ends at y = 0).", "",
+          "| case | kinematic, contact model | physics | final error, contact model [m] | "
+          "final y, contact model [m] | final y, paper model [m] | final y, physics [m] | "
+          "contact model vs physics | paper model vs physics |",
+          "|---|---|---|---|---|---|---|---|---|"]
+    rmse = {}
+    for label, run in contact.items():
+        m, p = run.metrics(), physics[label].metrics()
+        rmse[label] = float(m["rmse"])
+        md.append(f"| {label} | {float(m['rmse']):.3e} | {float(p['rmse']):.3e} | "
+                  f"{float(m['final']):.3e} | {_metres(run.poses[-1, 1])} | "
+                  f"{_metres(cases[label].poses[-1, 1])} | "
+                  f"{_metres(physics[label].poses[-1, 1])} | "
+                  f"{versus(run, physics[label]):.3e} | "
+                  f"{versus(cases[label], physics[label]):.3e} |")
+    nominal, modelled, neglected = (rmse[k] for k in contact)
+    misaligned = list(contact)[1:]  # the cases after nominal mounting
+    better = [label for label in misaligned
+              if versus(contact[label], physics[label]) < versus(cases[label], physics[label])]
+    left = [label for label in misaligned if contact[label].poses[-1, 1] > 1e-6
+            and physics[label].poses[-1, 1] > 1e-6]
+    removes = modelled < 2.0 * nominal
+    md += ["", "Under the contact model the finding " + (
+        "holds too: modelled, the misalignment's error is removed "
+        f"(RMSE {modelled:.3e} m, nominal mounting {nominal:.3e} m; neglected "
+        f"{neglected:.3e} m)." if removes else
+        f"does not hold: modelled in the IK, the misalignment leaves an RMSE of "
+        f"{modelled:.3e} m, {modelled / nominal:.1f} times the ideal-mounting error (neglected: "
+        f"{neglected:.3e} m). The IK corrects only the rolling rows (each wheel's speed for its "
+        "turned plane); the sliding rows of the turned wheels still push the body sideways, "
+        "and no commands cancel that: the two wheel speeds reach a plane of body twists that "
+        "holds the sideways-free twists of a single turning radius only.") + (
+        f" With nominal mounting both models are the same run. With the misalignment, the "
+        f"contact model is closer to the physics run than the paper model in {len(better)} "
+        f"of the {len(misaligned)} cases" + (f" ({'; '.join(better)})" if better else "")
+        + (f"; like the physics run, it ends to the left of the start (final y > 0) in "
+           f"{len(left)} of them, while the paper model has no sideways velocity at all "
+           "(vy = 0)." if left else "."))]
+    return md
+
+
+def _metres(value: float) -> str:
+    """A length to 4 significant digits, rounded to 1e-9 m (rounding noise is 0)."""
+    return _short(round(float(value), 9))
+
+
+def _derived(robot, rule: str | None = None) -> tuple[KinematicModel, ModuleType]:
+    """A robot's model (under forward ``rule``, default its own) and its generated NumPy
+    module, for the referee's extra models."""
+    from symkin.description.loader import with_forward
+
+    model = derive(robot if rule is None else with_forward(robot, rule))
+    return model, numpy_target(model, None)
+
+
+def _explained(value: float | None) -> str:
+    return "-" if value is None else f"{value:.2f}"
 
 
 def _referee(models: Models, modules: Modules, trajectory: Trajectory,
              settings: PaperSettings) -> list[str]:
-    """Beyond the paper: the physics runs as the referee of the misaligned models."""
+    """Beyond the paper: the physics runs as the referee of the misaligned models, the
+    paper (ideal) model against the contact model; then skid-steer turning."""
     angle = REFEREE_ANGLE
     d_left, d_right = settings.misalignment
     md = ["", "## Beyond the paper: which kinematic model to trust with misaligned wheels", "",
@@ -449,21 +573,31 @@ def _referee(models: Models, modules: Modules, trajectory: Trajectory,
           "error*: the RMSE between the effect the kinematic model with the misalignment "
           "predicts (its misaligned run minus its nominal run, both integrated exactly) and "
           "the physical effect; *explained*: 1 - model error / effect (1: the model predicts "
-          "the effect, 0: it predicts none of it).", "",
+          "the effect, 0: it predicts none of it, negative: worse than none). The paper model "
+          "first, then the contact-consistent model (`forward = \"contact\"`, lateral_weight "
+          "= 1: least squares over every wheel's contact-velocity residual at its actual, "
+          "misaligned angle), fed the same commands.", "",
           "| robot | case | misalignment [deg] | physics vs ideal | effect | model error | "
-          "explained | contact-consistent model |",
-          "|---|---|---|---|---|---|---|---|"]
+          "explained | contact model error | contact model explained |",
+          "|---|---|---|---|---|---|---|---|---|"]
     table6 = {"diffdrive": {f"Table 6 ({math.degrees(d_left):+g}, {math.degrees(d_right):+g})":
                             {"delta_left": d_left, "delta_right": d_right}}}
     explained: dict[str, list[tuple[str, float]]] = {}
+    contact_explained: dict[str, list[tuple[str, float]]] = {}
+    contacts = {}
+    circle_runs: dict[str, tuple[study.Run, ...]] = {}  # diffdrive: physics, contact, paper
     for name in ("diffdrive", "mecanum"):
+        contacts[name] = _derived(models[name].robot, "contact")
         for row in referee.referee(models[name], modules[name], trajectory, angle, settings.dt,
-                                   table6.get(name)):
+                                   table6.get(name), contact=contacts[name]):
             deltas = ", ".join(f"{math.degrees(v):+g}" for v in row.misalignment.values())
             md.append(f"| {name} | {row.case} | {deltas} | {row.physics_vs_ideal:.3e} | "
                       f"{row.effect:.3e} | {row.model_error:.3e} | {row.explained:.2f} | "
-                      "not yet derived |")
+                      f"{row.contact_error:.3e} | {_explained(row.contact_explained)} |")
             explained.setdefault(name, []).append((row.case, row.explained))
+            contact_explained.setdefault(name, []).append((row.case, row.contact_explained))
+            if name == "diffdrive" and row.case in referee.SIGN_CASES:
+                circle_runs[row.case] = (row.physics, row.contact_prediction, row.prediction)
     verdicts = []
     for name, cases in explained.items():
         good = [c for c, e in cases if e >= 0.8]
@@ -472,14 +606,166 @@ def _referee(models: Models, modules: Modules, trajectory: Trajectory,
                         + (f"the effect of {', '.join(good)}" if good else "none of the effects")
                         + (f" but not of {', '.join(bad)}" if good and bad else "")
                         + ".")
+    better = {name: [c for (c, e), (_, k) in zip(explained[name], contact_explained[name])
+                     if k > e] for name in explained}
+    worse = {name: [c for (c, e), (_, k) in zip(explained[name], contact_explained[name])
+                    if k < e] for name in explained}
+    contact_verdicts = [
+        f"{name}: the contact model explains more of the effect than the paper model in "
+        f"{len(better[name])} of {len(explained[name])} cases"
+        + (f" ({', '.join(better[name])})" if better[name] else "")
+        + (f" and less in {', '.join(worse[name])}" if worse[name] else "")
+        + (" (it is the paper model here: Swedish wheels have no sliding rows, and their "
+           "rolling rows are at the actual angles in both)"
+           if not better[name] and not worse[name] else "") + "."
+        for name in explained]
+    offsets = {case: tuple(_path_offsets(run) for run in runs)
+               for case, runs in circle_runs.items()}
+    along = "; ".join(
+        f"{case}: physics {1000 * o[0][0]:+.0f} mm along, {1000 * o[0][1]:+.0f} mm across, "
+        f"the contact model {1000 * o[1][0]:+.0f} and {1000 * o[1][1]:+.0f} mm, the paper "
+        f"model {1000 * o[2][0]:+.0f} and {1000 * o[2][1]:+.0f} mm"
+        for case, o in offsets.items())
     md += ["", " ".join(verdicts) + " For fixed wheels the model takes Sigma from the "
            "nominal wheels, so a misalignment enters its FK only through cos(delta) "
            "(0.06 % for 2 deg) while the robot physically scrubs or drifts; a Swedish wheel's "
            "rolling row carries the misalignment to first order, which is why a parallel "
            "yaw of the mecanum wheels is predicted, but the rollers' fight under toe-in and "
-           "toe-out is not. The contact-consistent model (least squares over every wheel's "
-           "contact-velocity residual, symkin's next model for over-constrained robots) is "
-           "the candidate to close the gap; its column is filled when it exists."]
+           "toe-out is not.", "",
+           " ".join(contact_verdicts) + " Along the circle neither model matches the "
+           "physics run well. Half way round (t = T/2), the differential drive's offset from "
+           "the reference, along the path (positive: ahead) and across it (positive: "
+           f"outwards), is {along}. With toe-in and toe-out the wheels fight with saturated, "
+           "sliding friction while the robot is pulled round the circle: a dynamic effect "
+           "(the contact model is kinematic: each wheel's residual weighed like a viscous "
+           "contact, no inertia). What the contact model does get is what the misalignment "
+           "does to the rolling direction, as the straight run shows:"]
+    md += _straight_table(models["diffdrive"], modules["diffdrive"], contacts["diffdrive"],
+                          angle, settings.dt)
+    md += _skid_section(settings.dt)
+    return md
+
+
+def _path_offsets(run: study.Run) -> tuple[float, float]:
+    """A run's offset [m] from its circular reference half way through: along the path
+    (positive: ahead, the angle about the circle's centre times its radius) and across it
+    (positive: outside the circle)."""
+    centre = np.mean(run.reference[:, :2], axis=0)
+    k = (len(run.times) - 1) // 2
+    p, r = run.poses[k, :2] - centre, run.reference[k, :2] - centre
+    radius = float(np.hypot(*r))
+    turn = math.atan2(r[0] * p[1] - r[1] * p[0], float(r @ p))
+    direction = math.copysign(1.0, float(run.reference[-1, 2] - run.reference[0, 2]))
+    return direction * turn * radius, float(np.hypot(*p)) - radius
+
+
+def _straight_table(model: KinematicModel, module: ModuleType,
+                    contact: tuple[KinematicModel, ModuleType], angle: float, dt: float
+                    ) -> list[str]:
+    """The differential drive's sign cases on a straight run: final pose in physics and
+    under both models."""
+    speed, duration = 0.5, 10.0
+    rows = referee.straight_runs(model, module, contact, angle, speed, duration, dt)
+    md = ["", f"**Straight run.** The differential drive commanded straight ahead at {speed:g} "
+          f"m/s for {duration:g} s (the nominal IK, {_short(speed * duration)} m), each sign "
+          f"case at {math.degrees(angle):g} deg: the final pose, x and the lateral drift y "
+          "[m], heading theta [rad], in physics and under both models (exact arcs).", "",
+          "| case | x, physics | x, paper model | x, contact model | y, physics | "
+          "y, paper model | y, contact model | theta, physics | theta, paper model | "
+          "theta, contact model |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        md.append(f"| {r.case} | " + " | ".join(
+            f"{float(run[k]):.5f}" if k == 0 else _metres(run[k])
+            for k in range(3) for run in (r.physics, r.ideal, r.contact)) + " |")
+    nominal = rows[0].physics
+    cases = {r.case: r for r in rows[1:]}
+    drift = cases["parallel yaw"]
+    scrub = cases["toe-in"]
+    # the physics distance relative to the nominal run's (the engine's own offset cancels)
+    loss = scrub.physics[0] / nominal[0] - 1.0
+    commanded = speed * duration
+    # which model is closer to physics, in x (relative to the nominal runs) and y
+    relative = [referee.StraightRow(r.case, r.misalignment,
+                                    r.physics * np.array([commanded / nominal[0], 1, 1]),
+                                    r.ideal, r.contact) for r in rows[1:]]
+    closer = {k: [r.closer(k) for r in relative] for k in (0, 1)}
+    heading = max(abs(float(r.physics[2])) for r in rows)
+    md += ["", f"A parallel yaw rolls the robot along the turned wheels: physics drifts "
+           f"{_metres(drift.physics[1])} m to the left, the contact model "
+           f"{_metres(drift.contact[1])} m ({commanded:g} m x sin "
+           f"{math.degrees(angle):g} deg = {_metres(commanded * math.sin(angle))} m), "
+           f"the paper model {_metres(drift.ideal[1])} m. Toe-in and toe-out do not drift "
+           "(the wheels' sideways pushes cancel) but cost distance: physics covers "
+           f"{100 * loss:+.2f} % against the nominal run, the contact model "
+           f"{100 * (scrub.contact[0] / commanded - 1):+.2f} % (v cos delta: the wheels' "
+           f"rolling rows), the paper model {100 * (scrub.ideal[0] / commanded - 1):+.2f} % "
+           "(v / cos delta: the IK's correction read backwards). Closer to physics (x against "
+           f"the nominal run): in x the contact model in {closer[0].count('contact')} of "
+           f"{len(relative)} cases (the paper model in {closer[0].count('ideal')}), in y the "
+           f"contact model in {closer[1].count('contact')} (the paper model in "
+           f"{closer[1].count('ideal')}, the rest ties at 0); the physics heading stays "
+           f"within {heading:.1e} rad of 0, as both models' (the cases are symmetric)."]
+    return md
+
+
+def _skid_section(dt: float) -> list[str]:
+    """Skid-steer turning: skid4 and skid6 with the left wheels at 0.5 m/s and the right
+    ones at 1.0 m/s, in physics and under both models."""
+    v_left, v_right, duration = 0.5, 1.0, 8.0
+    md = ["", "## Beyond the paper: skid-steer turning", "",
+          f"A skid-steer's fixed wheels on two or three axles forbid any rotation: it turns by "
+          f"sliding them sideways. The presets skid4 (Husky geometry, 50 kg) and skid6 (60 "
+          f"kg) commanded with the left wheels at {v_left:g} m/s and the right ones at "
+          f"{v_right:g} m/s: the paper (ideal) model (least squares, Sigma from the sliding "
+          "rows) has no rotation to give, omega = 0; the contact model (the presets' own "
+          "rule, lateral_weight = 1) turns at omega = (v_R - v_L) / (chi T); MuJoCo measures "
+          f"the steady turn (the means over the last {duration / 2:g} of {duration:g} s). "
+          "*Effective track* (v_R - v_L) / omega [m] from the commanded speeds and, for "
+          "physics, from the wheels' measured speeds; *chi* = effective track / T (physics: "
+          "from the measured speeds).", "",
+          "| robot | T [m] | omega, physics [rad/s] | omega, paper model | omega, contact "
+          "model | effective track, physics (commanded / measured speeds) [m] | effective "
+          "track, contact model [m] | chi, physics | chi, contact model | forward speed, "
+          "physics [m/s] | forward speed, models [m/s] |",
+          "|---|---|---|---|---|---|---|---|---|---|---|"]
+    rows, skids = [], []
+    for name in ("skid4", "skid6"):
+        model, module = _derived(load_robot(name))
+        ideal = _derived(model.robot, "least-squares")
+        row = referee.skid_turn(model, module, ideal, (model, module), v_left, v_right,
+                                duration, dt)
+        rows.append(row)
+        skids.append(model)
+        chi = "-" if row.chi is None else f"{row.chi:.4f}"
+        md.append(f"| {name} | {row.track:g} | {row.omega_physics:.4f} | "
+                  f"{row.omega_ideal:.4f} | {row.omega_contact:.4f} | "
+                  f"{row.track_physics:.4f} / {row.track_measured:.4f} | "
+                  f"{row.track_contact:.4f} | {row.chi_physics:.4f} | {chi} | "
+                  f"{row.speed_physics:.4f} | {row.speed_contact:.4f} |")
+    notes = []
+    for r, model in zip(rows, skids):
+        error = abs(r.omega_contact - r.omega_physics) / r.omega_physics
+        ideal = abs(r.omega_ideal - r.omega_physics) / r.omega_physics
+        geometric = (r.v_right - r.v_left) / r.track
+        values = {p.symbol: float(p.value) for p in model.robot.parameters}
+        phys = physical_model(model, values)[1]
+        notes.append(f"{r.robot} turns at {r.omega_physics:.3f} rad/s, "
+                     f"{100 * r.omega_physics / geometric:.0f} % of the geometric "
+                     f"(v_R - v_L) / T = {geometric:.3f} rad/s, its wheels measured at "
+                     f"{r.wheels_left:.4f} and {r.wheels_right:.4f} m/s (motor torque limit "
+                     f"{phys.torque_limit:.3g} N m, servo kv {phys.servo_gain:.3g} N m s/rad: "
+                     "the full friction torque of a robot that turns by scrubbing); the contact "
+                     f"model's omega is {100 * error:.1f} % off the physics run's, the paper "
+                     f"model's {100 * ideal:.0f} %.")
+    closest = all(abs(r.omega_contact - r.omega_physics) < abs(r.omega_ideal - r.omega_physics)
+                  for r in rows)
+    md += ["", " ".join(notes) + (" The contact model is the closer one for both robots: "
+           if closest else " The contact model is not the closer one for every robot: ")
+           + "the paper model's omega = 0 is the rigid constraints' answer, which a robot "
+           "that must slip to turn does not follow. The contact model's chi = 1 + w L^2 / T^2 "
+           "(skid4; 1 + (2/3) w L^2 / T^2 with a middle axle) at w = 1 is the "
+           "isotropic-friction estimate; the measured chi is the number to calibrate w "
+           "against (ROS 2's wheel_separation_multiplier)."]
     return md
 
 
@@ -508,9 +794,18 @@ def _settings_rows(model: KinematicModel) -> list[tuple[str, str]]:
 
 def _monte_carlo(models: Models, modules: Modules, trajectories: dict[str, Trajectory],
                  settings: PaperSettings) -> list[str]:
-    """The Monte Carlo tolerance table: final errors and RMSEs, their statistics, m."""
+    """The Monte Carlo tolerance table: final errors and RMSEs, their statistics, m; the
+    robots are simulated with ``models`` (the models of ``settings.model``)."""
     spread, samples = settings.monte_carlo_spread, settings.monte_carlo_samples
+    rules = ", ".join(f"{name} {models[name].robot.forward.value}" for name in ROBOTS)
+    which = settings.monte_carlo_model()
     md = ["", "## Beyond the paper: mounting tolerance (Monte Carlo)", "",
+          f"Model: the robots are simulated with the {which} (`symkin paper --model "
+          f"{which.split()[0]}`; forward rules: {rules})"
+          + (", every wheel's rolling and sliding rows at its misaligned angle, so a "
+             "misalignment also makes the robot slip sideways. " if settings.model == "contact"
+             else ", the fixed wheels' sliding constraints at their nominal angle (`--model "
+             "contact` takes them at the misaligned angle). "),
           f"{samples} robots per row, every wheel's misalignment drawn from N(0, "
           f"({math.degrees(spread):g} deg)^2) and unknown to the (nominal) IK, as one batched "
           "rollout. Per robot: the final position error and the position RMSE over the run "
@@ -530,6 +825,13 @@ def _monte_carlo(models: Models, modules: Modules, trajectories: dict[str, Traje
                 cells += [f"{stats[k]:.3e}" for k in ("mean", "median", "p95", "max")]
             md.append(f"| {name} | {tname} | " + " | ".join(cells) + " |")
     return md
+
+
+def _variant(model: KinematicModel, which: str | None) -> KinematicModel:
+    """The model of the same robot under ``which`` (study.model_robot): ``model`` itself
+    when the rule stays."""
+    robot = study.model_robot(model.robot, which)
+    return model if robot is model.robot else derive(robot, wheel_speed=model.wheel_speed)
 
 
 def write_paper(out: Path, settings: PaperSettings = PaperSettings(),
@@ -565,12 +867,17 @@ def write_paper(out: Path, settings: PaperSettings = PaperSettings(),
     md += _physics_settings(models)
     progress("trajectories")
     md += _trajectories(models, modules, robots, trajectories, settings, files)
-    progress("misalignment study")
-    md += _misalignment(models, modules, trajectories["circle"], settings, files)
+    progress("misalignment study (paper and contact model)")
+    contact = _variant(models["diffdrive"], "contact")
+    md += _misalignment(models, modules, trajectories["circle"], settings, files,
+                        contact=(contact, numpy_target(contact, None)))
     progress("misalignment referee (physics)")
     md += _referee(models, modules, trajectories["circle"], settings)
-    progress("Monte Carlo tolerance analysis")
-    md += _monte_carlo(models, modules, trajectories, settings)
+    progress(f"Monte Carlo tolerance analysis ({settings.monte_carlo_model()})")
+    mc_models = {name: _variant(models[name], settings.model) for name in ROBOTS}
+    mc_modules = {name: modules[name] if mc_models[name] is models[name]
+                  else numpy_target(mc_models[name], None) for name in ROBOTS}
+    md += _monte_carlo(mc_models, mc_modules, trajectories, settings)
     files["report.md"] = "\n".join(md) + "\n"
     progress(f"writing {len(files)} files")
     write_set([(out / name, data) for name, data in files.items()])

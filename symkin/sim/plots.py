@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import io
 import math
+import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,7 +32,7 @@ import sympy as sp
 from symkin import __version__
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
-from symkin.physics.layout import robot_layout
+from symkin.physics.layout import Steering, robot_layout
 from symkin.physics.settings import WIDTH_OF_RADIUS
 from symkin.sim.study import position_errors
 
@@ -68,8 +69,9 @@ _MARKERS = 10  # markers per styled curve
 
 class Curve(NamedTuple):
     """A labelled run to draw. ``poses`` (K, 3): x [m], y [m], theta [rad]; ``times`` (K,) s
-    (the error and heading panels need them); ``steer`` (K, n_steered) rad: the steering
-    angles along the run, for the robot drawn on it (None: straight ahead)."""
+    (the error and heading panels need them); ``steer`` (K, n_inputs) rad: the steering
+    inputs along the run (the last entries of u, ``robot.steer_inputs``), for the robot drawn
+    on it (None: straight ahead)."""
 
     label: str
     poses: np.ndarray
@@ -94,7 +96,7 @@ class WheelShape:
     diameter: float
     width: float
     gamma: float = 0.0  # roller angle of a Swedish wheel, rad
-    steered: int | None = None  # index among the steered wheels (their steering inputs)
+    steered: int | None = None  # index among the steered wheels (robot.steered)
 
     def outline(self, steer: float = 0.0, misaligned: bool = True) -> np.ndarray:
         """Corners (4, 2) of the rectangle in the body frame, m, at steering angle ``steer``
@@ -110,22 +112,33 @@ class WheelShape:
 @dataclass(frozen=True)
 class Footprint:
     """A robot as drawn in its body frame: the body outline (M, 2) m, closed implicitly, and
-    its wheels."""
+    its wheels; ``steering`` maps the steering inputs to the steered wheels' angles (each
+    wheel's ``w.steering`` evaluated numerically: its own input, or its coupling; None: the
+    inputs are the steered wheels' angles, one each)."""
 
     robot: str
     body: np.ndarray
     wheels: tuple[WheelShape, ...]
+    steering: Steering | None = None
 
     @property
     def front(self) -> float:
         """Length of the heading tick: from the body origin to the body's front, m."""
         return float(max(self.body[:, 0].max(), 0.5 * np.abs(self.body).max()))
 
+    def steer_angles(self, steer: np.ndarray | None) -> np.ndarray | None:
+        """The steered wheels' angles (n_steered,) rad at the steering inputs ``steer``."""
+        if steer is None or self.steering is None:
+            return steer
+        return self.steering.angles(steer)
+
     def wheel_outlines(self, steer: np.ndarray | None = None) -> list[np.ndarray]:
-        """Every wheel's corners (4, 2), body frame, m, steered wheels at ``steer``
-        (n_steered,) rad (None: 0)."""
-        return [w.outline(0.0 if steer is None or w.steered is None else float(steer[w.steered]))
-                for w in self.wheels]
+        """Every wheel's corners (4, 2), body frame, m, steered wheels at the steering
+        inputs ``steer`` (robot.steer_inputs,) rad (None: 0): each at its own angle, a
+        coupled wheel at its coupling's value."""
+        angles = self.steer_angles(steer)
+        return [w.outline(0.0 if angles is None or w.steered is None
+                          else float(angles[w.steered])) for w in self.wheels]
 
 
 def figure_format(path: str | Path, option: str = "--plot") -> str:
@@ -181,7 +194,8 @@ def footprint(model: KinematicModel, params: dict | None = None) -> Footprint:
             y=shape.position[1], heading=shape.psi - math.pi / 2,
             delta=values[w.delta], diameter=2 * shape.radius, width=width,
             gamma=shape.gamma, steered=steered.get(w.name)))
-    return Footprint(robot.name, _body(wheels), tuple(wheels))
+    steering = Steering(robot, values) if robot.steered else None
+    return Footprint(robot.name, _body(wheels), tuple(wheels), steering)
 
 
 def _is_reference(curve: Curve) -> bool:
@@ -552,7 +566,8 @@ def _panels_figure(title: str, panels: list[Panel], footprints: int, fmt: str) -
             else:
                 _draw_layout(ax, panel.robot)
                 ax.set_title("the simulated robot")
-    fig.suptitle(title)
+    # a title wider than the figure is wrapped (about 12 characters per inch at its size)
+    fig.suptitle(textwrap.fill(title, max(30, int(12 * fig.get_figwidth()))))
     return _render(fig, fmt)
 
 

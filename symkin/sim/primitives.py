@@ -18,12 +18,21 @@ model (``derived_primitives``), as body twists for its IK:
 * rotation at 0.5 rad/s, ``rotate_ccw``/``rotate_cw``: about the admissible centre nearest to
   the body origin (the origin itself for a holonomic robot, the axle's midpoint for a (2,0)
   robot whose origin is off the axle);
-* a robot with steered wheels also gets arcs ``left_<A>deg``/``right_<A>deg``: forward at
-  0.5 m/s and turning until the steering angle that changes most from straight ahead changes by
-  A = min(30 deg, half the smallest ``steer_limit``);
-* a candidate is kept only if the IK's inputs respect every ``steer_limit`` and the FK maps
+* a robot with steering inputs also gets arcs ``left_<A>deg``/``right_<A>deg``: forward at
+  0.5 m/s and turning until the steering input that changes most from straight ahead changes
+  by A = min(30 deg, half the smallest steering limit); a steering input is an independently
+  steered wheel's own or a declared input that coupled wheels follow (``robot.steer_inputs``,
+  limits ``robot.steer_limits``);
+* a candidate is kept only if the IK's inputs respect every steering limit and the FK maps
   them back to the twist (the driven wheels realise it): a car's rotation in place (steering
   90 deg) is dropped, a (2,0) robot never gets ``left``.
+
+A robot under the contact model (``forward = "contact"``) without steering inputs moves by
+slipping where its constraints conflict (a skid-steer turns): its admissible twists are the
+range of its FK J# at the nominal parameters instead, and a candidate the IK's inputs do not
+realise (the IK is every wheel rolling without slip, u = J xi) takes the least-norm inputs
+the FK maps to it, u = pinv(J#) xi: a skid-steer's rotation in place turns its wheels chi
+times faster than the rolling IK would.
 
 Letters a, b, ... label the derived primitives in this order.
 """
@@ -36,14 +45,15 @@ from dataclasses import dataclass
 from types import ModuleType
 
 import numpy as np
+import sympy as sp
 
 from symkin.derivation.evaluate import numeric_matrix
 from symkin.derivation.model import KinematicModel
 from symkin.derivation.wheels import sliding_row
-from symkin.description.schema import WheelType
+from symkin.description.schema import ForwardRule, WheelType
 
 __all__ = ["Primitive", "PRIMITIVES", "SPEED", "TURN_RATE", "ARC_STEER", "primitives_for",
-           "derived_primitives"]
+           "derived_primitives", "steering_limits"]
 
 SPEED = 0.5  # m/s, translations and arcs of derived primitives
 TURN_RATE = 0.5  # rad/s, rotations of derived primitives
@@ -109,12 +119,42 @@ def primitives_for(model: KinematicModel, module: ModuleType) -> list[Primitive]
     return derived_primitives(model, module)
 
 
+def steering_limits(model: KinematicModel) -> dict[str, float]:
+    """Steering input name -> its limit (rad) at the nominal parameters, for the limited
+    inputs (``robot.steer_limits``: an independently steered wheel's ``steer_limit``, a
+    declared input's ``limit``)."""
+    values = model.robot.nominal()
+    return {s.name: float(sp.sympify(limit).xreplace(values))
+            for s, limit in model.robot.steer_limits.items() if limit is not None}
+
+
 def _fixed_rows(model: KinematicModel) -> np.ndarray:
     """C1f (n_fixed, 3): the fixed wheels' no-slip rows at the nominal parameters."""
     values = model.robot.nominal()
     rows = [numeric_matrix(sliding_row(w, misaligned=False), values)
             for w in model.robot.wheels if w.type is WheelType.FIXED]
     return np.vstack(rows) if rows else np.zeros((0, 3))
+
+
+def _slipping(model: KinematicModel) -> bool:
+    """The contact model of a robot without steering inputs: its motions are its FK's range."""
+    return model.robot.forward is ForwardRule.CONTACT and not model.robot.steer_inputs
+
+
+def _fk_matrix(module: ModuleType) -> np.ndarray:
+    """J# (3, n_driven) at the module's default parameters (a robot without steering)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return np.asarray(module.jacobian_fk(), dtype=float)
+
+
+def _range_rows(module: ModuleType) -> np.ndarray:
+    """Rows (3 - rank J#, 3) spanning the complement of J#'s range: the twists the FK can
+    produce are those they annihilate (C1f's role for a robot that slips)."""
+    u, singular, _ = np.linalg.svd(_fk_matrix(module))
+    rank = int(np.sum(singular > 1e-9 * max(singular[0], 1e-300))) if singular.size else 0
+    rows = u[:, rank:].T
+    return np.where(np.abs(rows) < 1e-12, 0.0, rows)
 
 
 def _translations(c1f: np.ndarray) -> np.ndarray:
@@ -160,24 +200,45 @@ def _ik(module: ModuleType, twist: np.ndarray) -> np.ndarray:
         return np.asarray(module.ik_local(twist), dtype=float)
 
 
-def _feasible(model: KinematicModel, module: ModuleType, twist: np.ndarray) -> bool:
-    """The IK's inputs stay within every steering limit and the FK gives the twist back."""
-    u = _ik(module, twist)
+def _realises(module: ModuleType, u: np.ndarray, twist: np.ndarray) -> bool:
+    """The FK maps the inputs u to the twist."""
     if not np.all(np.isfinite(u)):
         return False
-    n = len(model.speeds)
-    for i, wheel in enumerate(model.robot.steered):
-        limit = wheel.steer_limit
-        if limit is not None and abs(u[n + i]) > float(limit) + 1e-12:
-            return False
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         back = np.asarray(module.fk_local(u), dtype=float)
     return bool(np.all(np.abs(back - twist) <= 1e-9 * (1.0 + np.abs(twist).max())))
 
 
+def _inputs(model: KinematicModel, module: ModuleType, twist: np.ndarray
+            ) -> tuple[np.ndarray | None, bool]:
+    """(u, from the IK) for a candidate twist: the IK's inputs when they stay within every
+    steering limit and the FK gives the twist back; else, for a robot that slips
+    (``_slipping``), the least-norm inputs the FK maps to the twist; (None, False) if
+    neither."""
+    u = _ik(module, twist)
+    limits = steering_limits(model)
+    n = len(model.speeds)
+    within = all(abs(u[n + i]) <= limits[s.name] + 1e-12
+                 for i, s in enumerate(model.robot.steer_inputs) if s.name in limits)
+    if within and _realises(module, u, twist):
+        return u, True
+    if _slipping(model):
+        u = np.linalg.pinv(_fk_matrix(module)) @ twist
+        u = np.where(np.abs(u) < 1e-15, 0.0, u)
+        if _realises(module, u, twist):
+            return u, False
+    return None, False
+
+
+def _feasible(model: KinematicModel, module: ModuleType, twist: np.ndarray) -> bool:
+    """The IK's inputs stay within every steering limit and the FK gives the twist back (or,
+    for a robot that slips, some inputs give it)."""
+    return _inputs(model, module, twist)[0] is not None
+
+
 def _steering(model: KinematicModel, module: ModuleType, twist: np.ndarray) -> np.ndarray:
-    """Steering angles (n_steered,) rad that the IK gives for the twist."""
+    """Steering inputs (robot.steer_inputs,) rad that the IK gives for the twist."""
     return _ik(module, twist)[len(model.speeds):]
 
 
@@ -206,7 +267,7 @@ def _arc_curvature(model: KinematicModel, module: ModuleType, forward: np.ndarra
 def derived_primitives(model: KinematicModel, module: ModuleType) -> list[Primitive]:
     """Unit motions along each admissible direction of the model, as body twists (see the
     module docstring); ``module`` is the robot's generated NumPy module (its IK and FK)."""
-    c1f = _fixed_rows(model)
+    c1f = _range_rows(module) if _slipping(model) else _fixed_rows(model)
     candidates: list[tuple[str, str, np.ndarray]] = []
     translations = _translations(c1f)
     for direction in translations:
@@ -220,9 +281,8 @@ def derived_primitives(model: KinematicModel, module: ModuleType) -> list[Primit
         candidates += [("rotate_ccw", f"rotation, counter-clockwise{about}",
                         TURN_RATE * rotation),
                        ("rotate_cw", f"rotation, clockwise{about}", -TURN_RATE * rotation)]
-    if model.robot.steered and rotation is not None and len(translations):
-        limits = [float(w.steer_limit) for w in model.robot.steered
-                  if w.steer_limit is not None]
+    if model.robot.steer_inputs and rotation is not None and len(translations):
+        limits = steering_limits(model).values()
         angle = min(ARC_STEER, min(limits, default=math.inf) / 2)
         forward = np.append(translations[0], 0.0)
         kappa = _arc_curvature(model, module, forward, rotation, angle)
@@ -234,7 +294,15 @@ def derived_primitives(model: KinematicModel, module: ModuleType) -> list[Primit
                 candidates.append((f"{side}_{degrees}deg",
                                    f"{side} arc, steering {sign * math.degrees(angle):+.3g} "
                                    f"deg, radius {radius:.3g} m", twist))
-    kept = [c for c in candidates if _feasible(model, module, c[2])]
+    kept = []
+    for name, description, twist in candidates:
+        u, by_ik = _inputs(model, module, twist)
+        if u is None:
+            continue
+        if not by_ik:  # the wheels slip: the inputs are the contact model's, not the IK's
+            description += " (slipping: inputs from the contact FK)"
+        kept.append((name, description, twist, None if by_ik else u))
     return [Primitive(chr(ord("a") + i), name, description,
+                      u=None if u is None else tuple(float(v) + 0.0 for v in u),
                       twist=tuple(float(v) + 0.0 for v in twist))
-            for i, (name, description, twist) in enumerate(kept)]
+            for i, (name, description, twist, u) in enumerate(kept)]

@@ -11,17 +11,46 @@ from types import ModuleType
 import numpy as np
 
 from symkin.derivation.model import KinematicModel
+from symkin.description.loader import with_forward
+from symkin.description.schema import ForwardRule, Robot
 from symkin.errors import SymkinError
 from symkin.sim.integrators import integrate, poses_over_time, step_count
-from symkin.sim.primitives import Primitive, primitives_for
+from symkin.sim.primitives import Primitive, primitives_for, steering_limits
 from symkin.sim.trajectories import Trajectory
 
 __all__ = ["Run", "CHUNK", "position_errors", "run_primitive", "run_trajectory", "primitive",
            "primitive_inputs", "open_loop_commands", "required_steering", "check_steering",
            "monte_carlo", "monte_carlo_errors", "MonteCarloErrors", "misalignment_names",
-           "misalignment_draws", "error_statistics", "available_memory", "csv_text"]
+           "misalignment_draws", "error_statistics", "available_memory", "csv_text",
+           "steering_limits", "MODELS", "model_robot", "model_name", "model_label"]
 
 CHUNK = 10_000  # Monte Carlo rollouts computed together
+MODELS = ("paper", "contact")  # the forward models the study integrates (--model)
+
+
+def model_robot(robot: Robot, which: str | None = None) -> Robot:
+    """The robot whose forward kinematics the study integrates: ``None``, the description's
+    own rule; ``"paper"``, the ideal model (the description's rule, least squares when that
+    is the contact model); ``"contact"``, the contact model (``with_forward``)."""
+    if which is None:
+        return robot
+    if which == "paper":
+        return (with_forward(robot, ForwardRule.LEAST_SQUARES)
+                if robot.forward is ForwardRule.CONTACT else robot)
+    if which == "contact":
+        return with_forward(robot, ForwardRule.CONTACT)
+    raise ValueError(f"model must be one of {MODELS}, got {which!r}")
+
+
+def model_name(model: KinematicModel) -> str:
+    """"contact" for the contact model, "paper" for the ideal model of the other rules."""
+    return "contact" if model.robot.forward is ForwardRule.CONTACT else "paper"
+
+
+def model_label(model: KinematicModel) -> str:
+    """The model in words: "paper model (forward = least-squares: J# = ...)"."""
+    return f"{model_name(model)} model (forward = {model.robot.forward.value}: " \
+        f"{model.forward.rule})"
 
 
 @dataclass(frozen=True)
@@ -86,11 +115,13 @@ def open_loop_commands(module: ModuleType, trajectory: Trajectory, params: dict 
 
 def required_steering(model: KinematicModel, module: ModuleType, trajectory: Trajectory,
                       params: dict | None, samples: int = 2001) -> dict[str, float]:
-    """The largest |steering angle| (rad) the global IK gives each steered wheel along the
-    trajectory (``samples`` times over [0, T]), by wheel name; {} for a robot without steered
-    wheels. The steering limit is not applied (``check_steering`` refuses on it)."""
-    steered = model.robot.steered
-    if not steered:
+    """The largest |steering input| (rad) the global IK gives along the trajectory
+    (``samples`` times over [0, T]), by steering input name (``robot.steer_inputs``: an
+    independently steered wheel's own input, or a declared input that coupled wheels follow);
+    {} for a robot without steering. The steering limits are not applied (``check_steering``
+    refuses on them)."""
+    inputs = model.robot.steer_inputs
+    if not inputs:
         return {}
     t = np.linspace(0.0, trajectory.duration, samples)
     q, qdot = trajectory.state(t)
@@ -98,22 +129,21 @@ def required_steering(model: KinematicModel, module: ModuleType, trajectory: Tra
         warnings.simplefilter("ignore")
         u = np.asarray(module.ik_global(q, qdot, params), dtype=float)
     n = len(model.speeds)
-    return {wheel.name: float(np.max(np.abs(u[:, n + i]))) for i, wheel in enumerate(steered)}
+    return {s.name: float(np.max(np.abs(u[:, n + i]))) for i, s in enumerate(inputs)}
 
 
 def check_steering(model: KinematicModel, module: ModuleType, trajectory: Trajectory,
                    params: dict | None, samples: int = 2001) -> None:
-    """Refuse a trajectory whose IK steering angles exceed a wheel's steering limit."""
-    limits = {w.name: float(w.steer_limit) for w in model.robot.steered
-              if w.steer_limit is not None}
+    """Refuse a trajectory whose IK steering inputs exceed their limits."""
+    limits = steering_limits(model)
     if not limits:
         return
     for name, need in required_steering(model, module, trajectory, params, samples).items():
         if name in limits and need > limits[name]:
             raise SymkinError(
-                f"{trajectory.name} is infeasible for {model.robot.name}: wheel {name} "
-                f"would need a steering angle of {np.degrees(need):.1f} deg, its limit is "
-                f"{np.degrees(limits[name]):.1f} deg"
+                f"{trajectory.name} is infeasible for {model.robot.name}: steering input "
+                f"{name} would need a steering angle of {np.degrees(need):.1f} deg, its limit "
+                f"is {np.degrees(limits[name]):.1f} deg"
             )
 
 
@@ -194,7 +224,9 @@ def monte_carlo(model: KinematicModel, module: ModuleType, spread: float, sample
     wheel's delta ~ N(0, spread^2), rad) execute the nominal commands of the trajectory (open
     loop) or of the primitive (for ``duration`` s). Returns their final position errors
     (samples,) m against the reference's end (the trajectory's, or the nominal robot's);
-    ``monte_carlo_errors`` also gives each rollout's RMSE over time.
+    ``monte_carlo_errors`` also gives each rollout's RMSE over time. The robots move as
+    ``model``'s forward kinematics says: derive it from ``model_robot(robot, "contact")`` for
+    the contact model (misaligned fixed wheels also slip sideways), "paper" for the ideal one.
 
     The rollouts run ``chunk`` (default CHUNK) at a time, keeping only each chunk's current
     poses (chunk, 3): memory is the final errors plus a few chunks, whatever ``samples`` and

@@ -1,17 +1,19 @@
 """The MJCF target against the model: the wheels read back from the compiled MuJoCo model
 must be the model's.
 
-From MuJoCo's compiled model at its initial state (chassis level, every joint at 0, i.e. the
-steering angles 0): each wheel's contact point is its body's position, projected on the
-ground; its spin axis n is its spin hinge's axis and its rolling direction d = n x z (a
-positive spin rolls it along d); a Swedish wheel's constrained direction is the axis of its
-bottom roller. The rows d . v_contact / cos(gamma) (rolling, one per driven wheel) and
-n . v_contact (sliding, one per fixed or steered standard wheel), written over the body
-twist, must equal the model's J and the wheels' sliding rows at the nominal parameters,
-misalignments included. Beside the rows: every wheel's centre height and contact geometry
-are its radius, every roller of a Swedish wheel is its bottom roller turned about the hub
-axis, each steering hinge is vertical, and each input's actuator drives its own joint with
-gear 1 (``mjcf_problems``).
+From MuJoCo's compiled model at its initial state (chassis level, every joint at 0) with the
+steering hinges at the wheels' angles for steering inputs 0 (0 for an independently steered
+wheel, its coupling at 0 for a coupled one): each wheel's contact point is its body's
+position, projected on the ground; its spin axis n is its spin hinge's axis and its rolling
+direction d = n x z (a positive spin rolls it along d); a Swedish wheel's constrained
+direction is the axis of its bottom roller. The rows d . v_contact / cos(gamma) (rolling, one
+per driven wheel) and n . v_contact (sliding, one per fixed or steered standard wheel),
+written over the body twist, must equal the model's J and the wheels' sliding rows at the
+nominal parameters, misalignments included. Beside the rows: every wheel's centre height and
+contact geometry are its radius, every roller of a Swedish wheel is its bottom roller turned
+about the hub axis, each steering hinge is vertical with the wheel's range (its input's
+limit, or the reach of its coupling within its inputs' limits) on the hinge and its servo,
+and each input's actuator drives its own joint with gear 1 (``mjcf_problems``).
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ from symkin.derivation.model import KinematicModel
 from symkin.derivation.wheels import sliding_row
 from symkin.description.schema import WheelType
 from symkin.errors import SymkinError
+from symkin.physics.layout import Steering, steer_range
 from symkin.physics.mjcf import drive_actuator, steer_actuator
 from symkin.verify.reference import relative_error
 
@@ -44,7 +47,7 @@ def _row(direction: np.ndarray, point: np.ndarray) -> np.ndarray:
 class _Compiled:
     """The MJCF file compiled and at its initial state, with lookups that fail loudly."""
 
-    def __init__(self, path: Path):
+    def __init__(self, path: Path, model: KinematicModel):
         from symkin.physics.engine import mujoco_module
 
         self.mujoco = mujoco = mujoco_module()
@@ -55,6 +58,10 @@ class _Compiled:
             first = str(exc).strip().splitlines()[0] if str(exc).strip() else "error"
             raise SymkinError(f"{path}: MuJoCo cannot load it: {first}") from None
         self.data = mujoco.MjData(self.mj)
+        robot = model.robot
+        angles = _zero_input_angles(model)
+        for w, angle in zip(robot.steered, angles):  # the wheels at steering inputs 0
+            self.data.qpos[self.mj.jnt_qposadr[self.id("joint", f"steer_{w.name}")]] = angle
         mujoco.mj_forward(self.mj, self.data)
         self.base = self.data.xpos[self.id("body", "chassis")].copy()
 
@@ -73,6 +80,15 @@ class _Compiled:
 
     def centre(self, body: str) -> np.ndarray:
         return self.data.xpos[self.id("body", body)] - self.base
+
+
+def _nominal(model: KinematicModel) -> dict[sp.Symbol, float]:
+    return {k: float(v) for k, v in model.robot.nominal(misaligned=True).items()}
+
+
+def _zero_input_angles(model: KinematicModel) -> np.ndarray:
+    """The steered wheels' angles (rad) at steering inputs 0 and the nominal parameters."""
+    return Steering(model.robot, _nominal(model)).angles(np.zeros(len(model.steers)))
 
 
 def _rows(model: KinematicModel, c: _Compiled) -> np.ndarray:
@@ -97,7 +113,7 @@ def _rows(model: KinematicModel, c: _Compiled) -> np.ndarray:
 def mjcf_rows(model: KinematicModel, path: Path) -> np.ndarray:
     """Rolling rows of the driven wheels, then sliding rows of the fixed and steered wheels,
     read from the MJCF file at ``path`` (needs MuJoCo), shape (rows, 3)."""
-    return _rows(model, _Compiled(path))
+    return _rows(model, _Compiled(path, model))
 
 
 def _rotate(vector: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
@@ -108,9 +124,9 @@ def _rotate(vector: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
 
 def mjcf_problems(model: KinematicModel, path: Path) -> list[str]:
     """What in the MJCF model is not the robot beyond its rows (empty when all is well)."""
-    c = _Compiled(path)
+    c = _Compiled(path, model)
     mujoco, mj = c.mujoco, c.mj
-    values = {k: float(v) for k, v in model.robot.nominal(misaligned=True).items()}
+    values = _nominal(model)
     problems = []
     for w in model.robot.wheels:
         if w.type is WheelType.CASTOR:
@@ -147,6 +163,19 @@ def mjcf_problems(model: KinematicModel, path: Path) -> list[str]:
         if w.type is WheelType.STEERED:
             if np.max(np.abs(c.axis(f"steer_{w.name}") - _Z)) > 1e-9:
                 problems.append(f"wheel {w.name}: the steering hinge is not vertical (+z)")
+            reach = steer_range(model.robot, w, values)
+            reach = math.pi if reach is None else reach
+            joint = c.id("joint", f"steer_{w.name}")
+            servo = c.id("actuator", steer_actuator(w.name))
+            for what, limited, lo_hi in (
+                    ("hinge range", mj.jnt_limited[joint], mj.jnt_range[joint]),
+                    ("servo ctrlrange", mj.actuator_ctrllimited[servo],
+                     mj.actuator_ctrlrange[servo])):
+                if not limited or max(abs(lo_hi[0] + reach), abs(lo_hi[1] - reach)) > \
+                        1e-8 * max(1.0, reach):
+                    problems.append(f"wheel {w.name}: steering {what} "
+                                    f"[{lo_hi[0]:.9g}, {lo_hi[1]:.9g}] rad, the wheel's "
+                                    f"is +-{reach:.9g} rad")
     inputs = [(drive_actuator(w.name), f"spin_{w.name}") for w in model.robot.driven]
     inputs += [(steer_actuator(w.name), f"steer_{w.name}") for w in model.robot.steered]
     for actuator, joint in inputs:
@@ -160,16 +189,16 @@ def mjcf_problems(model: KinematicModel, path: Path) -> list[str]:
 
 def model_rows(model: KinematicModel) -> np.ndarray:
     """The model's J (tangential speeds) and the wheels' sliding rows, both at the nominal
-    parameters with the misalignments mounted and steering angles 0, in the order of
+    parameters with the misalignments mounted and steering inputs 0, in the order of
     ``mjcf_rows``, shape (rows, 3). (The model's own C1 is the nominal one: Sigma comes from
     the nominal wheels; the MJCF model is the physical robot.)"""
-    values = {k: float(v) for k, v in model.robot.nominal(misaligned=True).items()}
-    values.update({s: 0.0 for s in model.steers})
+    values: dict[sp.Symbol, float] = {**_nominal(model), **{s: 0.0 for s in model.steers}}
     j = numeric_matrix(model.J, values)
     if model.wheel_speed == "angular":  # rows of r phi_dot: undo the division by the radius
         radii = np.array([float(w.radius.xreplace(values)) for w in model.robot.driven])
         j = j * radii[:, None]
-    sliding = [numeric_matrix(sliding_row(w, steer=sp.Integer(0)), values)
+    # steered wheels at their angle for steering inputs 0 (a coupling's at 0; 0 otherwise)
+    sliding = [numeric_matrix(sliding_row(w), values)
                for w in model.robot.wheels if w.type in (WheelType.FIXED, WheelType.STEERED)]
     return np.vstack([j, *sliding])
 

@@ -2,6 +2,8 @@
 
 import math
 
+import numpy as np
+
 from symkin.sim.trajectories import circle
 from tests.conftest import model_of, require_module
 
@@ -30,7 +32,9 @@ def test_the_kinematic_model_misses_what_the_misalignment_does_physically(numpy_
     rows = {r.case: r for r in referee(model_of("diffdrive"), numpy_of("diffdrive"),
                                        circle(), math.radians(2))}
     assert set(rows) == {"toe-in", "toe-out", "parallel yaw"}
-    assert abs(rows["toe-in"].effect - rows["parallel yaw"].effect) > 0.01
+    # opposite signs: toe-in makes the robot lag along the circle, parallel yaw lead
+    apart = rows["toe-in"].physics.poses[:, :2] - rows["parallel yaw"].physics.poses[:, :2]
+    assert np.sqrt(np.mean(np.sum(apart**2, axis=1))) > 0.04
     for r in rows.values():
         assert r.effect > 0.02 and abs(r.explained) < 0.2
     mecanum = {r.case: r for r in referee(model_of("mecanum"), numpy_of("mecanum"), circle(),

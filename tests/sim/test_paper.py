@@ -85,7 +85,7 @@ def test_figures_and_their_data_exist(report):
 
 def test_misalignment_table_shows_the_papers_finding(report):
     _, text = report
-    table6 = text.split("**Table 6.**")[1]
+    table6 = text.split("**Table 6.**")[1].split("**Table 6c.**")[0]  # the paper model's
     values = dict(re.findall(r"\| (misalignment [^|]*?|nominal mounting) \| ([0-9.e+-]+) \|",
                              table6))
     modelled = float(values["misalignment modelled in the IK"])
@@ -128,8 +128,9 @@ def test_referee_table_has_every_sign_case_for_both_robots(report):
     for r in rows:
         physics, effect, error = (float(c) for c in r.split("|")[4:7])
         assert physics > 0.01 and effect > 0.01
-    # fixed wheels: the model predicts (almost) none of what the misalignment does
-    assert all(abs(e) < 0.2 for e in explained.values())
+    # fixed wheels: the paper model explains (almost) none of what the misalignment does
+    # (a negative share: its prediction is further from physics than no prediction)
+    assert all(e < 0.2 for e in explained.values())
     mecanum = [r for r in rows if r.startswith("| mecanum | parallel yaw")][0]
     assert float(mecanum.split("|")[7]) > 0.8  # Swedish rows carry delta to first order
     assert "mecanum: the current model predicts the effect of parallel yaw but not" in text
@@ -250,3 +251,62 @@ def test_primitive_panels_are_titled_in_words_with_heading_panels_for_rotations(
     model, mod = model_of("ackermann"), numpy_of("ackermann")
     panels, _ = paper.primitive_panels(model, mod, plots.footprint(model), 0.01, 10.0)
     assert panels[3].curves[0].steer[0] == pytest.approx([math.radians(30)])
+
+
+def test_table6_is_also_computed_under_the_contact_model(report):
+    _, text = report
+    paper_rows = _table(text, "**Table 6.**")
+    rows = _table(text, "**Table 6c.**")
+    assert [r[0] for r in rows] == [r[0] for r in paper_rows] == [
+        "nominal mounting", "misalignment modelled in the IK",
+        "misalignment present, neglected in the IK"]
+    cells = {r[0]: r for r in rows}
+    # nominal mounting: the same run in both models; the physics runs are Table 6's
+    assert cells["nominal mounting"][1] == paper_rows[0][1] == "4.441e-03"
+    assert [r[2] for r in rows] == [r[2] for r in paper_rows]
+    assert cells["nominal mounting"][-1] == cells["nominal mounting"][-2]
+    # modelled in the IK, the contact model leaves the circle and ends to its left (final
+    # y > 0, as the physics run); the paper model stays on it (tests/sim/test_models.py)
+    modelled = cells["misalignment modelled in the IK"]
+    assert (modelled[1], modelled[3], modelled[4], modelled[5]) == (
+        "1.074e-01", "7.150e-02", "0.006346", "0")
+    assert cells["misalignment present, neglected in the IK"][1] == "8.925e-02"
+    assert "Under the contact model the finding does not hold" in text
+    assert ("`vy = (v_left*sin(delta_left) + v_right*sin(delta_right))/2`" in
+            text.split("**Table 6c.**")[1])
+    header = np.genfromtxt(Path(report[0]) / "fig15_misalignment.csv", delimiter=",",
+                           names=True).dtype.names
+    assert "contact_modelled_y" in header and "physics_modelled_y" in header
+
+
+def test_monte_carlo_section_states_its_model(report):
+    _, text = report
+    section = text.split("## Beyond the paper: mounting tolerance")[1]
+    assert "Model: the robots are simulated with the paper model" in section
+    assert "forward rules: diffdrive least-squares, ackermann mean, omni3 least-squares, " \
+        "mecanum least-squares" in section
+
+
+def test_monte_carlo_under_the_contact_model(numpy_of):
+    settings = PaperSettings(model="contact", monte_carlo_samples=20)
+    models = {name: paper._variant(model_of(name), "contact") for name in paper.ROBOTS}
+    from symkin.verify.check import numpy_target
+
+    modules = {name: numpy_target(m, None) for name, m in models.items()}
+    trajectories = {"circle": paper.circle()}
+    md = "\n".join(paper._monte_carlo(models, modules, trajectories, settings))
+    assert "Model: the robots are simulated with the contact model (`symkin paper --model " \
+        "contact`; forward rules: diffdrive contact, ackermann contact" in md
+    rows = {r[0]: r[2:] for r in _table(md, "## Beyond the paper: mounting tolerance")}
+    for name in ("diffdrive", "mecanum"):
+        errors = study.monte_carlo_errors(models[name], modules[name], math.radians(1.0), 20,
+                                          seed=1, trajectory=paper.circle())
+        expected = [f"{study.error_statistics(v)[k]:.3e}" for v in (errors.final, errors.rmse)
+                    for k in ("mean", "median", "p95", "max")]
+        assert rows[name] == expected
+    # Swedish wheels have no sliding rows: the same numbers as the paper model
+    ideal = study.monte_carlo_errors(model_of("mecanum"), numpy_of("mecanum"),
+                                     math.radians(1.0), 20, seed=1, trajectory=paper.circle())
+    assert rows["mecanum"][0] == f"{study.error_statistics(ideal.final)['mean']:.3e}"
+    assert paper._variant(model_of("diffdrive"), None) is model_of("diffdrive")
+    assert paper._variant(model_of("diffdrive"), "paper") is model_of("diffdrive")

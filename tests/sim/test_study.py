@@ -153,12 +153,12 @@ def test_required_steering_is_the_bicycles_at_the_largest_curvature(numpy_of):
     for (a, b), expected in (((3.0, 2.0), 38.6), ((1.0, 2.0), 78.7), ((1.0, 1.0), 70.8)):
         for phase in (0.0, math.pi / 4):  # the phase moves the start, not the path
             need = study.required_steering(model, mod, lemniscate(a=a, b=b, phase=phase), {})
-            assert list(need) == ["front"]
-            assert math.degrees(need["front"]) == pytest.approx(expected, abs=0.05)
-            assert math.degrees(need["front"]) == pytest.approx(
+            assert list(need) == ["steer"]  # by steering input
+            assert math.degrees(need["steer"]) == pytest.approx(expected, abs=0.05)
+            assert math.degrees(need["steer"]) == pytest.approx(
                 _steering_from_curvature(a, b), abs=0.05)
     # on the circle of radius 1 m: atan(W / R)
-    need = study.required_steering(model, mod, circle(), {})["front"]
+    need = study.required_steering(model, mod, circle(), {})["steer"]
     assert need == pytest.approx(math.atan(0.6), abs=1e-9)
     assert study.required_steering(model_of("diffdrive"), numpy_of("diffdrive"), circle(),
                                    {}) == {}
