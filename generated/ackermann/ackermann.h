@@ -338,7 +338,7 @@ static inline ACKERMANN_NONNULL int ackermann_fk_global(const ackermann_params_t
  * \f$ J \f$
  *
  * @param[in]  p  parameters
- * @param[in]  steering  steering angles of the steered wheels (1): steer [rad]
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer [rad]
  * @param[out] J  IK Jacobian (2 x 3, row-major)
  * @return ACKERMANN_OK;
  *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
@@ -385,7 +385,7 @@ static inline ACKERMANN_NONNULL int ackermann_jacobian_ik(const ackermann_params
  * \f$ J^{\#} = \Sigma\,(\mathbf{1}^\top J \Sigma)^{-1}\,\mathbf{1}^\top \f$
  *
  * @param[in]  p  parameters
- * @param[in]  steering  steering angles of the steered wheels (1): steer [rad]
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer [rad]
  * @param[out] Jsharp  FK matrix (3 x 2, row-major)
  * @return ACKERMANN_OK;
  *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;

@@ -394,7 +394,7 @@ def jacobian_ik(params=None, steering=None):
     r"""IK Jacobian (wheel speeds per body twist): J.
 
     Args:
-        steering: (..., 1) steering angles of the steered wheels: [steer rad]
+        steering: (..., 1) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
             defaults).
 
@@ -425,7 +425,7 @@ def jacobian_fk(params=None, steering=None):
     r"""FK matrix (body twist per wheel speed): J# = Sigma (1^T J Sigma)^-1 1^T: admissible motions xi = Sigma eta, eta from the sum of the driven wheels' equations (the paper's rule): J^{\#} = \Sigma\,(\mathbf{1}^\top J \Sigma)^{-1}\,\mathbf{1}^\top.
 
     Args:
-        steering: (..., 1) steering angles of the steered wheels: [steer rad]
+        steering: (..., 1) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
             defaults).
 

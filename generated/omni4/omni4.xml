@@ -8,7 +8,9 @@
   Body frame = the kinematic model's (x forward, y left, z up) at ground level: the free
   joint "base" gives the pose q = (x, y, theta). Inputs: actuators "drive_<wheel>" (velocity
   servos on the joints "spin_<wheel>", rad/s = wheel speed / radius) and "steer_<wheel>"
-  (position servos on "steer_<wheel>", rad). Only robot-floor contacts exist.
+  (position servos on "steer_<wheel>", rad: the wheel's steering angle; a wheel coupled to a
+  shared steering input gets the angle its coupling gives, written at the wheel). Only
+  robot-floor contacts exist.
 
   Parameters:
     r = 0.05 m
@@ -17,16 +19,16 @@
     delta_w2 = 0 rad
     delta_w3 = 0 rad
     delta_w4 = 0 rad
-  Physics: total mass 10 kg; chassis yaw inertia 0.4485 kg m^2; centre of mass height 0.05 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad, critically damped; wheel armature 0.005 kg m^2; contact solref 0.005 1.
+  Physics: total mass 10 kg; chassis yaw inertia 0.4485 kg m^2; centre of mass height 0.05 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad, critically damped; wheel armature 0.005 kg m^2; contact solref 0.005 1; contact solimp 0 0.95 0.001; friction cone elliptic, impratio 10; contact margin 0.22 mm per geom.
 -->
 <mujoco model="omni4">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.001" integrator="implicitfast"/>
+  <option timestep="0.001" integrator="implicitfast" cone="elliptic" impratio="10"/>
   <visual>
     <global offwidth="1280" offheight="960"/>
   </visual>
   <default>
-    <geom contype="1" conaffinity="0" condim="3" friction="1 0.005 0.0001" solref="0.005 1"/>
+    <geom contype="1" conaffinity="0" condim="3" friction="1 0.005 0.0001" solref="0.005 1" solimp="0 0.95 0.001" margin="0.00022"/>
   </default>
   <worldbody>
     <light pos="0 0 4" dir="0 0 -1" directional="true"/>

@@ -450,7 +450,7 @@ static inline SWERVE4_NONNULL int swerve4_fk_global(const swerve4_params_t *p, c
  * \f$ J \f$
  *
  * @param[in]  p  parameters
- * @param[in]  steering  steering angles of the steered wheels (4): steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (4): steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] J  IK Jacobian (4 x 3, row-major)
  * @return SWERVE4_OK;
  *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
@@ -515,7 +515,7 @@ static inline SWERVE4_NONNULL int swerve4_jacobian_ik(const swerve4_params_t *p,
  * \f$ J^{\#} = (B^\top B)^{-1} J^\top,\quad B = \begin{bmatrix} J \\ C_1 \end{bmatrix} \f$
  *
  * @param[in]  p  parameters
- * @param[in]  steering  steering angles of the steered wheels (4): steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (4): steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
  * @param[out] Jsharp  FK matrix (3 x 4, row-major)
  * @return SWERVE4_OK;
  *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a

@@ -449,7 +449,7 @@ def jacobian_ik(params=None, steering=None):
     r"""IK Jacobian (wheel speeds per body twist): J.
 
     Args:
-        steering: (..., 4) steering angles of the steered wheels: [steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
+        steering: (..., 4) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
             defaults).
 
@@ -491,7 +491,7 @@ def jacobian_fk(params=None, steering=None):
     r"""FK matrix (body twist per wheel speed): least squares over all rolling and sliding constraints: J# = (B^T B)^-1 J^T, B = [J; C1] (independently steered wheels): J^{\#} = (B^\top B)^{-1} J^\top,\quad B = \begin{bmatrix} J \\ C_1 \end{bmatrix}.
 
     Args:
-        steering: (..., 4) steering angles of the steered wheels: [steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
+        steering: (..., 4) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
             defaults).
 

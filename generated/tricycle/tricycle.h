@@ -306,7 +306,7 @@ static inline TRICYCLE_NONNULL int tricycle_fk_global(const tricycle_params_t *p
  * \f$ J \f$
  *
  * @param[in]  p  parameters
- * @param[in]  steering  steering angles of the steered wheels (1): steer_front [rad]
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer_front [rad]
  * @param[out] J  IK Jacobian (1 x 3, row-major)
  * @return TRICYCLE_OK;
  *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
@@ -345,7 +345,7 @@ static inline TRICYCLE_NONNULL int tricycle_jacobian_ik(const tricycle_params_t 
  * \f$ J^{\#} = \Sigma\,(J \Sigma)^{-1} \f$
  *
  * @param[in]  p  parameters
- * @param[in]  steering  steering angles of the steered wheels (1): steer_front [rad]
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer_front [rad]
  * @param[out] Jsharp  FK matrix (3 x 1, row-major)
  * @return TRICYCLE_OK;
  *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;

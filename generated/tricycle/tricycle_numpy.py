@@ -367,7 +367,7 @@ def jacobian_ik(params=None, steering=None):
     r"""IK Jacobian (wheel speeds per body twist): J.
 
     Args:
-        steering: (..., 1) steering angles of the steered wheels: [steer_front rad]
+        steering: (..., 1) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer_front rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
             defaults).
 
@@ -397,7 +397,7 @@ def jacobian_fk(params=None, steering=None):
     r"""FK matrix (body twist per wheel speed): J# = Sigma (J Sigma)^-1: admissible motions xi = Sigma eta: J^{\#} = \Sigma\,(J \Sigma)^{-1}.
 
     Args:
-        steering: (..., 1) steering angles of the steered wheels: [steer_front rad]
+        steering: (..., 1) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer_front rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
             defaults).
 
