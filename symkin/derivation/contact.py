@@ -34,11 +34,11 @@ __all__ = ["ContactRows", "contact_jsharp", "effective_track"]
 @dataclass(frozen=True)
 class ContactRows:
     """The residual rows of the contact model: ``A`` (n_driven, 3) rolling rows (tangential,
-    m/s per twist), ``scale`` (n_driven,) the factor from an input to its tangential speed
+    m/s per twist), ``scale`` (1, n_driven) the factor from an input to its tangential speed
     (1, or r_i for rad/s), ``B`` (n_sliding, 3) sliding rows, ``weight`` the symbol w."""
 
     A: sp.ImmutableMatrix
-    scale: tuple[sp.Expr, ...]
+    scale: sp.ImmutableMatrix
     B: sp.ImmutableMatrix
     weight: sp.Symbol
 

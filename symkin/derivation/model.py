@@ -413,7 +413,8 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
     if contact and actual_sliding.rows:
         rows = ContactRows(
             A=sp.ImmutableMatrix(sp.Matrix.vstack(*[rolling_row(w) for w in robot.driven])),
-            scale=tuple(1 / _speed_scale(wheel_speed, w.radius) for w in robot.driven),
+            scale=sp.ImmutableMatrix([[1 / _speed_scale(wheel_speed, w.radius)
+                                       for w in robot.driven]]),
             B=sp.ImmutableMatrix(actual_sliding), weight=robot.lateral_weight)
         jsharp, forward = _contact_forward(robot, rows, namer, generic)
     else:

@@ -67,10 +67,10 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-import numpy as np
 import sympy as sp
 
-from symkin.derivation.wheels import plane_angle
+from symkin.derivation.structure import numeric_rank
+from symkin.derivation.wheels import sliding_row
 from symkin.description.schema import Robot, Wheel, WheelType
 from symkin.errors import SymkinError
 
@@ -171,19 +171,11 @@ def _wheel_physics(wheel: Wheel, radius: float, values: Mapping[sp.Symbol, float
 
 def scrubs(robot: Robot, values: Mapping[sp.Symbol, float]) -> bool:
     """Whether ``robot`` turns only by sliding wheels sideways: the sliding rows of its fixed
-    standard wheels at their nominal mounting, [cos psi, sin psi, x sin psi - y cos psi],
-    have rank 2 or more (they leave no rotation; a differential drive's one axle: rank 1)."""
-    rows = []
-    for w in robot.wheels:
-        if w.type is not WheelType.FIXED:
-            continue
-        psi = _number(plane_angle(w), values)
-        x, y = _number(w.x, values), _number(w.y, values)
-        rows.append([math.cos(psi), math.sin(psi), x * math.sin(psi) - y * math.cos(psi)])
-    if len(rows) < 2:
-        return False
-    singular = np.linalg.svd(np.array(rows), compute_uv=False)
-    return bool(singular[1] > 1e-9 * max(1.0, singular[0]))
+    standard wheels at their nominal mounting have rank 2 or more (they leave no rotation; a
+    differential drive's one axle: rank 1)."""
+    rows = [sliding_row(w, misaligned=False) for w in robot.wheels
+            if w.type is WheelType.FIXED]
+    return len(rows) >= 2 and numeric_rank(sp.Matrix.vstack(*rows), values) >= 2
 
 
 def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],

@@ -194,7 +194,7 @@ def _translation_names(direction: np.ndarray) -> tuple[tuple[str, str], tuple[st
 
 def _ik(module: ModuleType, twist: np.ndarray) -> np.ndarray:
     """The IK's inputs (N,) for a candidate twist; the module's warnings (a steering limit, a
-    singular configuration) are not shown: the candidate is judged by ``_feasible``."""
+    singular configuration) are not shown: the candidate is judged by ``_inputs``."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return np.asarray(module.ik_local(twist), dtype=float)
@@ -229,12 +229,6 @@ def _inputs(model: KinematicModel, module: ModuleType, twist: np.ndarray
         if _realises(module, u, twist):
             return u, False
     return None, False
-
-
-def _feasible(model: KinematicModel, module: ModuleType, twist: np.ndarray) -> bool:
-    """The IK's inputs stay within every steering limit and the FK gives the twist back (or,
-    for a robot that slips, some inputs give it)."""
-    return _inputs(model, module, twist)[0] is not None
 
 
 def _steering(model: KinematicModel, module: ModuleType, twist: np.ndarray) -> np.ndarray:

@@ -10,7 +10,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from sympy import Matrix as sp_matrix
 
 from symkin.derivation.evaluate import numeric_matrix
 from symkin.derivation.model import KinematicModel
@@ -214,7 +213,7 @@ def _contact_identities(model: KinematicModel, mod, sample, kappa: float, record
     def numeric(params: dict, steering) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
         values = {q.symbol: params[q.name] for q in model.robot.parameters}
         values.update(dict(zip(model.steers, np.ravel(steering))))
-        scale = numeric_matrix(sp_matrix([list(rows.scale)]), values)[0]
+        scale = numeric_matrix(rows.scale, values)[0]
         return (numeric_matrix(rows.A, values), numeric_matrix(rows.B, values),
                 values[rows.weight], scale)
 
