@@ -18,6 +18,7 @@ import sympy as sp
 from symkin.derivation.model import KinematicModel
 from symkin.printing.c_printer import CCodePrinter
 from symkin.printing.cse import LoweredFunction, count_ops, divides
+from symkin.printing.prepare import parameter_stage
 from symkin.printing.steps import lowered_functions
 from symkin.targets.render import provenance, render_template
 
@@ -55,10 +56,13 @@ class _Body:
     finite_checks: list[str]
 
 
-def _body(fn: LoweredFunction, printer: CCodePrinter, read: set[sp.Symbol]) -> _Body:
+def _body(fn: LoweredFunction, printer: CCodePrinter, read: set[sp.Symbol],
+          context: str = "p", trusted: frozenset[sp.Symbol] = frozenset()) -> _Body:
     """Statements, output assignments (index, value), operation count and the values to test
     with isfinite(); ``read``: argument components to read even if no result needs them
-    (steering inputs with a limit, which are tested).
+    (steering inputs with a limit, which are tested); ``context``: the pointer the parameters
+    (or the prepared values) are read from; ``trusted``: values ``<robot>_prepare`` has already
+    tested (a result that is one of them needs no test).
 
     Matrix-vector products are unrolled (zero entries vanish, unit entries need no product),
     then definitions nothing reads are dropped (C warns about unused locals). Every result
@@ -114,9 +118,10 @@ def _body(fn: LoweredFunction, printer: CCodePrinter, read: set[sp.Symbol]) -> _
             needed |= expr.free_symbols
     kept.reverse()
 
-    reads = [f"const {real} {s.name} = p->{s.name};" for s in fn.parameters if s in needed]
+    reads = [f"const {real} {s.name} = {context}->{s.name};"
+             for s in fn.parameters if s in needed]
     if not any(s in needed for s in fn.parameters):
-        reads.append("(void)p;")
+        reads.append(f"(void){context};")
     for arg in fn.spec.arguments:
         used = [(i, c) for i, c in enumerate(arg.components) if c in needed or c in read]
         reads += [f"const {real} {c.name} = {arg.name}[{i}];" for i, c in used]
@@ -132,6 +137,9 @@ def _body(fn: LoweredFunction, printer: CCodePrinter, read: set[sp.Symbol]) -> _
             continue
         if e.is_Symbol:  # a local already
             name = e.name
+            if e in trusted:
+                outputs.append((k, name))
+                continue
         else:
             name = f"_out{k}"
             kept.append((sp.Symbol(name, real=True), e))
@@ -157,10 +165,13 @@ def _limit(limit: sp.Expr, printer: CCodePrinter) -> tuple[str, str]:
     return printer.doprint(value), format(math.degrees(float(value)), ".6g")
 
 
-def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]:
+def _functions(model: KinematicModel, printer: CCodePrinter,
+               lowered: list[LoweredFunction] | tuple[LoweredFunction, ...],
+               context: str = "p", trusted: frozenset[sp.Symbol] = frozenset()
+               ) -> list[_CFunction]:
     out = []
     limits = {s: limit for s, limit in model.robot.steer_limits.items() if limit is not None}
-    for fn in lowered_functions(model):
+    for fn in lowered:
         spec = fn.spec
         input_checks = []
         for arg in spec.arguments:
@@ -170,10 +181,10 @@ def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]
                     input_checks.append({"value": c.name, "name": c.name, "limit": literal,
                                          "degrees": degrees})
         body = _body(fn, printer, {c for arg in spec.arguments for c in arg.components
-                                   if c in limits})
+                                   if c in limits}, context, trusted)
         values = dict(body.outputs)
         steer_checks = []
-        if spec.name in ("ik_local", "ik_global"):
+        if spec.name.removesuffix("_prepared") in ("ik_local", "ik_global"):
             for k, s in enumerate(model.inputs):
                 if s in limits:
                     literal, degrees = _limit(limits[s], printer)
@@ -206,6 +217,14 @@ def _functions(model: KinematicModel, printer: CCodePrinter) -> list[_CFunction]
     return out
 
 
+def _prepare(model: KinematicModel, printer: CCodePrinter) -> dict:
+    """The ``<robot>_prepare`` function and the fields of ``<robot>_prepared_t``."""
+    stage = parameter_stage(model)
+    (fn,) = _functions(model, printer, [stage.prepare])
+    fields = [{"name": f.symbol.name, "description": f.description} for f in stage.fields]
+    return {"function": fn, "fields": fields}
+
+
 def render(model: KinematicModel, precision: str = "double") -> list[tuple[str, str]]:
     """[(file name, text)] of the C header; ``precision`` is the default of <ROBOT>_REAL."""
     if precision not in PRECISIONS:
@@ -218,20 +237,32 @@ def render(model: KinematicModel, precision: str = "double") -> list[tuple[str, 
          "value": printer.doprint(sp.Float(p.value.evalf(25), 20) if p.value != 0 else sp.Float(0))}
         for p in robot.parameters
     ]
-    functions = _functions(model, printer)
+    functions = _functions(model, printer, lowered_functions(model))
+    stage = parameter_stage(model)
+    prepared = _functions(model, printer, stage.functions, "pp",
+                          frozenset(f.symbol for f in stage.fields))
+    prepare = _prepare(model, printer)
     return [render_template(
         "c", "ROBOT.h.jinja", robot.name,
         robot=robot, model=model, info=provenance(model), prefix=prefix, lower=robot.name,
-        precision=precision, params=params, functions=functions,
+        precision=precision, params=params, functions=functions, prepared=prepared,
+        prepare=prepare,
         n_inputs=len(model.inputs), n_speeds=len(model.speeds), n_steers=len(model.steers),
         inputs=[f"{s.name} [{u}]" for s, u in zip(model.inputs, model.input_units)],
         total_ops=sum(f.ops for f in functions),
+        prepared_ops=sum(f.ops for f in prepared),
         steer_limits=[f"{s.name} +-{_limit(limit, printer)[1]} deg"
                       for s, limit in robot.steer_limits.items() if limit is not None],
     )]
 
 
-def operation_counts(model: KinematicModel) -> dict[str, int]:
-    """Operations (after CSE, matrix products unrolled) of each C function."""
+def operation_counts(model: KinematicModel, prepared: bool = False) -> dict[str, int]:
+    """Operations (after CSE, matrix products unrolled) of each C function; ``prepared``: of
+    the ``_prepared`` variants, and of ``prepare`` itself."""
     printer = CCodePrinter(model.robot.name.upper())
-    return {f.name: f.ops for f in _functions(model, printer)}
+    if not prepared:
+        return {f.name: f.ops for f in _functions(model, printer, lowered_functions(model))}
+    stage = parameter_stage(model)
+    counts = {f.name: f.ops for f in _functions(model, printer, stage.functions, "pp",
+                                                frozenset(f.symbol for f in stage.fields))}
+    return {"prepare": _prepare(model, printer)["function"].ops, **counts}

@@ -20,6 +20,7 @@ import numpy as np
 from symkin.derivation.model import KinematicModel
 from symkin.files import write_files
 from symkin.printing.functions import function_specs
+from symkin.printing.prepare import parameter_stage
 from symkin.printing.spec import FunctionSpec
 
 __all__ = ["load_module", "NumpyRunner", "CasadiRunner", "CRunner", "CCompileError",
@@ -86,7 +87,8 @@ def find_c_compiler() -> str | None:
 
 def wrapper_source(model: KinematicModel, prefix: str = "sk_") -> str:
     """Exported (non-inline) wrappers ``<prefix><function>`` around the header's static inline
-    functions, so a shared library or an object file carries each of them."""
+    functions (the prepared variants and ``prepare`` included), so a shared library or an
+    object file carries each of them."""
     name, real = model.robot.name, f"{model.robot.name.upper()}_REAL"
     lines = [f'#include "{name}.h"']
     signatures = [
@@ -96,9 +98,21 @@ def wrapper_source(model: KinematicModel, prefix: str = "sk_") -> str:
          "p" + "".join(f", {a.name}" for a in spec.arguments) + ", out")
         for spec in function_specs(model)
     ]
+    signatures += [
+        (f"{spec.name}_prepared",
+         f"const {name}_prepared_t *pp" + "".join(f", const {real} *{a.name}"
+                                                  for a in spec.arguments) + f", {real} *out",
+         "pp" + "".join(f", {a.name}" for a in spec.arguments) + ", out")
+        for spec in function_specs(model)
+    ]
     signatures.append(("euler_step",
                        f"const {name}_params_t *p, {real} *pose, const {real} *u, {real} dt",
                        "p, pose, u, dt"))
+    signatures.append(("euler_step_prepared",
+                       f"const {name}_prepared_t *pp, {real} *pose, const {real} *u, {real} dt",
+                       "pp, pose, u, dt"))
+    signatures.append(("prepare", f"const {name}_params_t *p, {name}_prepared_t *out",
+                       "p, out"))
     for function, params, call in signatures:
         lines.append(f"int {prefix}{function}({params});")
         lines.append(f"int {prefix}{function}({params}) {{ return {name}_{function}({call}); }}")
@@ -166,6 +180,9 @@ class CRunner:
         self.lib = ctypes.CDLL(str(lib))
         self.Params = type("Params", (ctypes.Structure,), {
             "_fields_": [(p.name, self.real) for p in model.robot.parameters]})
+        fields = [f.symbol.name for f in parameter_stage(model).fields] or ["unused"]
+        self.Prepared = type("Prepared", (ctypes.Structure,), {
+            "_fields_": [(name, self.real) for name in fields]})
 
     def params(self, values: dict | None = None):
         p = self.Params()
@@ -174,22 +191,43 @@ class CRunner:
             setattr(p, k, float(v))
         return p
 
+    def prepare(self, values: dict | None = None) -> tuple[int, ctypes.Structure]:
+        """(status of ``<robot>_prepare``, the prepared values) for these parameters."""
+        pp = self.Prepared()
+        status = self.lib.sk_prepare(ctypes.byref(self.params(values)), ctypes.byref(pp))
+        return int(status), pp
+
     def _ptr(self, array: np.ndarray):
         return array.ctypes.data_as(ctypes.POINTER(self.real))
 
     def call(self, spec: FunctionSpec, args: list, params: dict | None,
-             fill: float = np.nan) -> tuple[int, np.ndarray]:
+             fill: float = np.nan, prepared: bool = False) -> tuple[int, np.ndarray]:
         """(status, output); the output array starts as ``fill`` (NaN: an output the function
-        did not write fails every comparison)."""
+        did not write fails every comparison). ``prepared``: ``<robot>_prepare`` then the
+        function's ``_prepared`` variant (a failing prepare's status is returned)."""
         out = np.full(int(np.prod(spec.output.shape)), fill, dtype=self.dtype)
         arrays = [np.ascontiguousarray(a, dtype=self.dtype) for a in args]
-        status = getattr(self.lib, f"sk_{spec.name}")(
-            ctypes.byref(self.params(params)), *[self._ptr(a) for a in arrays], self._ptr(out))
+        if prepared:
+            status, pp = self.prepare(params)
+            if status == 0:
+                status = getattr(self.lib, f"sk_{spec.name}_prepared")(
+                    ctypes.byref(pp), *[self._ptr(a) for a in arrays], self._ptr(out))
+        else:
+            status = getattr(self.lib, f"sk_{spec.name}")(
+                ctypes.byref(self.params(params)), *[self._ptr(a) for a in arrays],
+                self._ptr(out))
         return int(status), out.reshape(spec.output.shape).astype(np.float64)
 
-    def euler_step(self, pose, u, dt, params=None) -> tuple[int, np.ndarray]:
+    def euler_step(self, pose, u, dt, params=None, prepared: bool = False
+                   ) -> tuple[int, np.ndarray]:
         pose = np.ascontiguousarray(pose, dtype=self.dtype).copy()
         u = np.ascontiguousarray(u, dtype=self.dtype)
-        status = self.lib.sk_euler_step(ctypes.byref(self.params(params)), self._ptr(pose),
-                                        self._ptr(u), self.real(dt))
+        if prepared:
+            status, pp = self.prepare(params)
+            if status == 0:
+                status = self.lib.sk_euler_step_prepared(ctypes.byref(pp), self._ptr(pose),
+                                                         self._ptr(u), self.real(dt))
+        else:
+            status = self.lib.sk_euler_step(ctypes.byref(self.params(params)),
+                                            self._ptr(pose), self._ptr(u), self.real(dt))
         return int(status), pose.astype(np.float64)

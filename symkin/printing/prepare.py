@@ -1,0 +1,201 @@
+"""The parameter stage: what depends only on the parameters, computed once.
+
+A robot's parameters (geometry, radii, misalignments) are constant for hours while its wheel
+speeds and pose change every control tick. The split is a binding-time analysis of the function
+specs, the same for every target:
+
+* a subexpression is *static* when every symbol it reads is a parameter or a static named term
+  (``_j00 = sin(delta) + cos(delta)``, the Gram matrix, its inverse ...);
+* each function's expressions are rewritten with their maximal static subexpressions replaced
+  by *fields* (an Add or Mul with static and dynamic operands has its static operands grouped
+  into one field: ``L*W*omega`` reads the field ``L*W``);
+* ``prepare`` computes every field of every function from the parameters (one CSE over all of
+  them), and the ``<function>_prepared`` variants read the fields instead of the parameters.
+
+For a robot without steering, ``J`` and ``J#`` are entirely static, so ``fk_local_prepared`` is
+a matrix-vector product with the prepared entries of ``J#`` (21 operations for a mecanum robot,
+misaligned or not). Fields that are whole entries of a matrix are named after it
+(``jsharp_0_1``), a parameter read as it is keeps its name, and other factors are ``k<n>``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import sympy as sp
+
+from symkin.derivation.model import KinematicModel
+from symkin.derivation.staged import Staged, Term
+from symkin.printing.cse import LoweredFunction, lower
+from symkin.printing.functions import function_specs
+from symkin.printing.spec import Block, FunctionSpec, OutputSpec
+
+__all__ = ["Field", "ParameterStage", "parameter_stage"]
+
+
+@dataclass(frozen=True)
+class Field:
+    """One prepared value: ``symbol`` (its name in every target) = ``expr`` of the parameters
+    (and of the model's static named terms)."""
+
+    symbol: sp.Symbol
+    expr: sp.Expr
+    description: str
+
+
+@dataclass(frozen=True)
+class ParameterStage:
+    fields: tuple[Field, ...]
+    prepare: LoweredFunction  # parameters -> every field, in order
+    functions: tuple[LoweredFunction, ...]  # the prepared variants, in function_specs order
+
+    @property
+    def size(self) -> int:
+        return len(self.fields)
+
+
+class _Fields:
+    """Static subexpression -> field symbol, numbered in order of first use."""
+
+    def __init__(self, parameters: tuple[sp.Symbol, ...], reserved: set[str]):
+        self._parameters = set(parameters)
+        self._reserved = set(reserved)
+        self.by_expr: dict[sp.Expr, Field] = {}
+        self._factors = 0
+
+    def _name(self, wanted: str) -> str:
+        name = wanted
+        while name in self._reserved:
+            name += "_"
+        self._reserved.add(name)
+        return name
+
+    def of(self, expr: sp.Expr, entry: tuple[str, str] | None = None) -> sp.Expr:
+        """The field that holds ``expr`` (numbers stay numbers); ``entry``: (name, what) when
+        ``expr`` is a whole entry of a named matrix, so the field is named after it."""
+        if expr.is_number:
+            return expr
+        field = self.by_expr.get(expr)
+        if field is None:
+            if expr in self._parameters:
+                symbol, what = expr, f"the parameter {expr.name}"
+            elif entry is not None:
+                symbol, what = sp.Symbol(self._name(entry[0]), real=True), entry[1]
+            else:
+                symbol = sp.Symbol(self._name(f"k{self._factors}"), real=True)
+                self._factors += 1
+                shown = str(expr)
+                what = (shown if expr.free_symbols <= self._parameters and len(shown) <= 60
+                        else "a value of the parameters")
+            field = Field(symbol, expr, what)
+            self.by_expr[expr] = field
+        return field.symbol
+
+
+class _Splitter:
+    """Rewrites expressions with their maximal static subexpressions replaced by fields."""
+
+    def __init__(self, static: set[sp.Symbol], fields: _Fields):
+        self.static = static
+        self.fields = fields
+        self._is_static: dict[sp.Basic, bool] = {}
+
+    def is_static(self, expr: sp.Basic) -> bool:
+        known = self._is_static.get(expr)
+        if known is None:
+            if expr.is_Atom:
+                known = expr.is_number or expr in self.static
+            else:
+                known = all(self.is_static(a) for a in expr.args)
+            self._is_static[expr] = known
+        return known
+
+    def split(self, expr: sp.Expr, entry: tuple[str, str] | None = None) -> sp.Expr:
+        if self.is_static(expr):
+            return self.fields.of(expr, entry)
+        if expr.is_Atom:
+            return expr
+        args = [self.split(a) for a in expr.args if not self.is_static(a)]
+        static = [a for a in expr.args if self.is_static(a)]
+        if static and (expr.is_Add or expr.is_Mul):
+            # group the static operands into one field (numbers alone stay inline)
+            return expr.func(self.fields.of(expr.func(*static)), *args)
+        if static:
+            args = [self.split(a) if not self.is_static(a) else self.fields.of(a)
+                    for a in expr.args]
+        return expr.func(*args)
+
+
+def _static_terms(specs: list[FunctionSpec], parameters: tuple[sp.Symbol, ...]
+                  ) -> tuple[list[Term], set[sp.Symbol]]:
+    """Every named term of the specs, in order, and the static symbols (parameters and the
+    terms that read only static symbols)."""
+    terms: dict[sp.Symbol, Term] = {}
+    for spec in specs:
+        for step in spec.steps:
+            if isinstance(step, Block):
+                for t in step.staged.terms:
+                    terms.setdefault(t.symbol, t)
+    static = set(parameters)
+    for t in terms.values():
+        if t.expr.free_symbols <= static:
+            static.add(t.symbol)
+    return [t for t in terms.values() if t.symbol in static], static
+
+
+def _entry_name(step: Block, spec: FunctionSpec, index: int) -> tuple[str, str] | None:
+    """(field name, description) for entry ``index`` of a block that is a matrix local or the
+    function's returned matrix; None for bound locals."""
+    if step.bind is not None:
+        return None
+    label = step.matrix or (spec.output.name if len(spec.output.shape) == 2 else None)
+    if label is None:
+        return None
+    rows, cols = step.staged.shape
+    i, j = divmod(index, cols)
+    shown = {"Jsharp": "J#"}.get(label, label)
+    return f"{label.lower()}_{i}_{j}", f"{shown}[{i}][{j}]"
+
+
+def _prepared_spec(spec: FunctionSpec, splitter: _Splitter) -> FunctionSpec:
+    steps = []
+    for step in spec.steps:
+        if not isinstance(step, Block):
+            steps.append(step)
+            continue
+        staged = step.staged
+        terms = tuple(Term(t.symbol, splitter.split(t.expr), t.latex)
+                      for t in staged.terms if not splitter.is_static(t.symbol))
+        value = [splitter.split(e, _entry_name(step, spec, k)) for k, e in enumerate(staged.value)]
+        steps.append(replace(step, staged=Staged.of(sp.Matrix(*staged.shape, value), terms)))
+    return replace(spec, name=f"{spec.name}_prepared", steps=tuple(steps))
+
+
+def parameter_stage(model: KinematicModel) -> ParameterStage:
+    """The fields, ``prepare`` and the prepared variant of every function (cached per model)."""
+    if "parameter_stage" in model._cache:
+        return model._cache["parameter_stage"]
+    specs = function_specs(model)
+    parameters = model.parameters
+    static_terms, static = _static_terms(specs, parameters)
+    reserved = {s.name for s in parameters}
+    for spec in specs:
+        reserved |= {c.name for a in spec.arguments for c in a.components}
+    fields = _Fields(parameters, reserved)
+    splitter = _Splitter(static, fields)
+    prepared = [_prepared_spec(spec, splitter) for spec in specs]
+    field_list = tuple(fields.by_expr.values())
+    symbols = tuple(f.symbol for f in field_list)
+    value = Staged.of(sp.Matrix(len(field_list), 1, [f.expr for f in field_list]), static_terms)
+    prepare_spec = FunctionSpec(
+        "prepare", "Parameter stage: every value that depends only on the parameters",
+        r"k = k(p)", (), OutputSpec("prepared", (len(field_list),), "prepared values",
+                                    tuple(s.name for s in symbols)),
+        (Block(value),), value)
+    stage = ParameterStage(
+        fields=field_list,
+        prepare=lower(prepare_spec, parameters),
+        functions=tuple(lower(spec, symbols) for spec in prepared),
+    )
+    model._cache["parameter_stage"] = stage
+    return stage
