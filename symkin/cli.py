@@ -402,7 +402,8 @@ def _simulate(args: argparse.Namespace) -> int:
     if not np.all(np.isfinite(run.poses)):
         raise SymkinError("the simulation produced non-finite poses (singular parameters?)")
     end = run.poses[-1]
-    print(f"final pose: x = {end[0]:.6f} m, y = {end[1]:.6f} m, theta = {end[2]:.6f} rad")
+    x, y, theta = (round(float(v), 6) + 0.0 for v in end)  # no "-0.000000" for a rounding error
+    print(f"final pose: x = {x:.6f} m, y = {y:.6f} m, theta = {theta:.6f} rad")
     if args.model is not None:
         print(f"simulated with the {study.model_label(model)}")
     outputs: list[tuple[Path, str | bytes]] = []  # rendered first, then written as one set

@@ -187,8 +187,8 @@ def test_check_names_a_broken_casadi_or_c_target(capsys, monkeypatch, target, ru
     cls = getattr(runners, runner)
     original = cls.call
 
-    def broken(self, spec, args, params):
-        status, value = original(self, spec, args, params)
+    def broken(self, spec, args, params, prepared=False):
+        status, value = original(self, spec, args, params, prepared=prepared)
         return status, value * (1 + 1e-8) if spec.name == "dfdu" else value
 
     monkeypatch.setattr(cls, "call", broken)
@@ -253,8 +253,8 @@ def test_check_fails_a_nan_and_does_not_pass_it(capsys, monkeypatch):
 
     original = runners.NumpyRunner.call
 
-    def nan_fk(self, spec, args, params):
-        status, value = original(self, spec, args, params)
+    def nan_fk(self, spec, args, params, prepared=False):
+        status, value = original(self, spec, args, params, prepared=prepared)
         return status, value * np.nan if spec.name == "fk_global" else value
 
     monkeypatch.setattr(runners.NumpyRunner, "call", nan_fk)

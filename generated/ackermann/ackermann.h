@@ -559,6 +559,546 @@ static inline ACKERMANN_NONNULL int ackermann_dfdu(const ackermann_params_t *p, 
 }
 
 
+/* ---- Parameter stage: compute once what depends only on the parameters ------------------
+ *
+ *   ackermann_prepared_t pp;
+ *   if (ackermann_prepare(&p, &pp) != ACKERMANN_OK) { ... a singular geometry ... }
+ *   ... every tick: ackermann_fk_global_prepared(&pp, pose, u, pose_dot); ...
+ *
+ * Each <name>_prepared function takes the prepared values in place of the parameters and
+ * returns what <name> returns; a singular geometry fails once, in ackermann_prepare.
+ * Operation count of the prepared functions (after CSE, all): 152.
+ */
+
+/** Prepared values: every parameter-only value the functions read (filled by ackermann_prepare). */
+typedef struct {
+    ACKERMANN_REAL k0; /**< cos(delta_front) */
+    ACKERMANN_REAL k1; /**< sin(delta_front) */
+    ACKERMANN_REAL k2; /**< W*sin(delta_front) */
+    ACKERMANN_REAL k3; /**< -sin(delta_front) */
+    ACKERMANN_REAL k4; /**< W*cos(delta_front) */
+    ACKERMANN_REAL k5; /**< cos(delta_rear_left) */
+    ACKERMANN_REAL k6; /**< sin(delta_rear_left) */
+    ACKERMANN_REAL k7; /**< -L*cos(delta_rear_left)/2 */
+    ACKERMANN_REAL k8; /**< cos(delta_rear_right) */
+    ACKERMANN_REAL k9; /**< sin(delta_rear_right) */
+    ACKERMANN_REAL k10; /**< L*cos(delta_rear_right)/2 */
+    ACKERMANN_REAL delta_front; /**< the parameter delta_front */
+    ACKERMANN_REAL k11; /**< L*cos(delta_rear_right)/(2*W) */
+    ACKERMANN_REAL k12; /**< -L*cos(delta_rear_left)/(2*W) */
+    ACKERMANN_REAL k13; /**< cos(delta_rear_left) + cos(delta_rear_right) */
+    ACKERMANN_REAL k14; /**< 1/W */
+    ACKERMANN_REAL k15; /**< L*cos(delta_rear_left)/(2*W) */
+    ACKERMANN_REAL k16; /**< -L*cos(delta_rear_right)/(2*W) */
+} ackermann_prepared_t;
+
+/**
+ * @brief Parameter stage: compute every value that depends only on the parameters, once.
+ *
+ * The <name>_prepared functions read these instead of the parameters: call this when the
+ * parameters change (at start-up, after a calibration), not every control tick.
+ *
+ * @param[in]  p    parameters
+ * @param[out] out  prepared values
+ * @return ACKERMANN_OK; ACKERMANN_ERR_SINGULAR if a prepared value is not finite (a singular
+ *         geometry, or a NaN or infinite parameter). @p out is written only on success.
+ *
+ * Operations: 19 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_prepare(const ackermann_params_t *p, ackermann_prepared_t *out)
+{
+    const ACKERMANN_REAL L = p->L;
+    const ACKERMANN_REAL W = p->W;
+    const ACKERMANN_REAL delta_rear_left = p->delta_rear_left;
+    const ACKERMANN_REAL delta_rear_right = p->delta_rear_right;
+    const ACKERMANN_REAL delta_front = p->delta_front;
+    const ACKERMANN_REAL _x0 = ACKERMANN_COS(delta_front);
+    const ACKERMANN_REAL _x1 = ACKERMANN_SIN(delta_front);
+    const ACKERMANN_REAL _x2 = ACKERMANN_COS(delta_rear_left);
+    const ACKERMANN_REAL _x3 = (ACKERMANN_LIT(1.0)/ACKERMANN_LIT(2.0))*L;
+    const ACKERMANN_REAL _x4 = _x2*_x3;
+    const ACKERMANN_REAL _x5 = ACKERMANN_COS(delta_rear_right);
+    const ACKERMANN_REAL _x6 = _x3*_x5;
+    const ACKERMANN_REAL _x7 = ACKERMANN_LIT(1.0)/W;
+    const ACKERMANN_REAL _x8 = _x6*_x7;
+    const ACKERMANN_REAL _x9 = _x4*_x7;
+    const ACKERMANN_REAL _out2 = W*_x1;
+    const ACKERMANN_REAL _out3 = -_x1;
+    const ACKERMANN_REAL _out4 = W*_x0;
+    const ACKERMANN_REAL _out6 = ACKERMANN_SIN(delta_rear_left);
+    const ACKERMANN_REAL _out7 = -_x4;
+    const ACKERMANN_REAL _out9 = ACKERMANN_SIN(delta_rear_right);
+    const ACKERMANN_REAL _out13 = -_x9;
+    const ACKERMANN_REAL _out14 = _x2 + _x5;
+    const ACKERMANN_REAL _out17 = -_x8;
+    /* every prepared value, and every value that divides, must be finite */
+    if (!(isfinite(_x7) && isfinite(_x0) && isfinite(_x1) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(_x2) && isfinite(_out6)
+          && isfinite(_out7) && isfinite(_x5) && isfinite(_out9) && isfinite(_x6)
+          && isfinite(delta_front) && isfinite(_x8) && isfinite(_out13) && isfinite(_out14)
+          && isfinite(_x9) && isfinite(_out17))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    out->k0 = _x0;
+    out->k1 = _x1;
+    out->k2 = _out2;
+    out->k3 = _out3;
+    out->k4 = _out4;
+    out->k5 = _x2;
+    out->k6 = _out6;
+    out->k7 = _out7;
+    out->k8 = _x5;
+    out->k9 = _out9;
+    out->k10 = _x6;
+    out->delta_front = delta_front;
+    out->k11 = _x8;
+    out->k12 = _out13;
+    out->k13 = _out14;
+    out->k14 = _x7;
+    out->k15 = _x9;
+    out->k16 = _out17;
+    return ACKERMANN_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics in the body frame.
+ *
+ * \f$ u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix} \f$
+ *
+ * ackermann_ik_local from the prepared values (ackermann_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (ackermann_prepare)
+ * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @param[out] u  inputs (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if the computed steer would exceed +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
+ *
+ * Operations: 26 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_ik_local_prepared(const ackermann_prepared_t *pp, const ACKERMANN_REAL twist[3], ACKERMANN_REAL u[3])
+{
+    const ACKERMANN_REAL k0 = pp->k0;
+    const ACKERMANN_REAL k1 = pp->k1;
+    const ACKERMANN_REAL k2 = pp->k2;
+    const ACKERMANN_REAL k3 = pp->k3;
+    const ACKERMANN_REAL k4 = pp->k4;
+    const ACKERMANN_REAL k5 = pp->k5;
+    const ACKERMANN_REAL k6 = pp->k6;
+    const ACKERMANN_REAL k7 = pp->k7;
+    const ACKERMANN_REAL k8 = pp->k8;
+    const ACKERMANN_REAL k9 = pp->k9;
+    const ACKERMANN_REAL k10 = pp->k10;
+    const ACKERMANN_REAL vx = twist[0];
+    const ACKERMANN_REAL vy = twist[1];
+    const ACKERMANN_REAL omega = twist[2];
+    const ACKERMANN_REAL _vpar_front = k0*vx + k1*vy + k2*omega;
+    const ACKERMANN_REAL _vperp_front = k0*vy + k3*vx + k4*omega;
+    const ACKERMANN_REAL _sign_front = ACKERMANN_LIT(2.0)*((_vpar_front) >= ACKERMANN_LIT(0.0) ? ACKERMANN_LIT(1.0) : ACKERMANN_LIT(0.0)) + ACKERMANN_LIT(-1.0);
+    const ACKERMANN_REAL _steer_front = ACKERMANN_ATAN2(_sign_front*_vperp_front, _sign_front*_vpar_front);
+    const ACKERMANN_REAL _out0 = k5*vx + k6*vy + k7*omega;
+    const ACKERMANN_REAL _out1 = k10*omega + k8*vx + k9*vy;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_steer_front))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    if (ACKERMANN_FABS(_steer_front) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _steer_front;
+    return ACKERMANN_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics from the world-frame velocity.
+ *
+ * \f$ u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ \xi = R(\theta)^\top \dot q \f$
+ *
+ * ackermann_ik_global from the prepared values (ackermann_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (ackermann_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @param[out] u  inputs (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if the computed steer would exceed +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
+ *
+ * Operations: 34 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_ik_global_prepared(const ackermann_prepared_t *pp, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL pose_dot[3], ACKERMANN_REAL u[3])
+{
+    const ACKERMANN_REAL k0 = pp->k0;
+    const ACKERMANN_REAL k1 = pp->k1;
+    const ACKERMANN_REAL k2 = pp->k2;
+    const ACKERMANN_REAL k3 = pp->k3;
+    const ACKERMANN_REAL k4 = pp->k4;
+    const ACKERMANN_REAL k5 = pp->k5;
+    const ACKERMANN_REAL k6 = pp->k6;
+    const ACKERMANN_REAL k7 = pp->k7;
+    const ACKERMANN_REAL k8 = pp->k8;
+    const ACKERMANN_REAL k9 = pp->k9;
+    const ACKERMANN_REAL k10 = pp->k10;
+    const ACKERMANN_REAL theta = pose[2];
+    const ACKERMANN_REAL xdot = pose_dot[0];
+    const ACKERMANN_REAL ydot = pose_dot[1];
+    const ACKERMANN_REAL thetadot = pose_dot[2];
+    const ACKERMANN_REAL _x0 = ACKERMANN_COS(theta);
+    const ACKERMANN_REAL _x1 = ACKERMANN_SIN(theta);
+    const ACKERMANN_REAL _vx_body = _x0*xdot + _x1*ydot;
+    const ACKERMANN_REAL _vy_body = _x0*ydot - _x1*xdot;
+    const ACKERMANN_REAL _vpar_front = _vx_body*k0 + _vy_body*k1 + k2*thetadot;
+    const ACKERMANN_REAL _vperp_front = _vx_body*k3 + _vy_body*k0 + k4*thetadot;
+    const ACKERMANN_REAL _sign_front = ACKERMANN_LIT(2.0)*((_vpar_front) >= ACKERMANN_LIT(0.0) ? ACKERMANN_LIT(1.0) : ACKERMANN_LIT(0.0)) + ACKERMANN_LIT(-1.0);
+    const ACKERMANN_REAL _steer_front = ACKERMANN_ATAN2(_sign_front*_vperp_front, _sign_front*_vpar_front);
+    const ACKERMANN_REAL _out0 = _vx_body*k5 + _vy_body*k6 + k7*thetadot;
+    const ACKERMANN_REAL _out1 = _vx_body*k8 + _vy_body*k9 + k10*thetadot;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_steer_front))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    if (ACKERMANN_FABS(_steer_front) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _steer_front;
+    return ACKERMANN_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the body frame.
+ *
+ * \f$ \xi = J^{\#} u \f$
+ *
+ * ackermann_fk_local from the prepared values (ackermann_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (ackermann_prepare)
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+ * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 15 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_fk_local_prepared(const ackermann_prepared_t *pp, const ACKERMANN_REAL u[3], ACKERMANN_REAL twist[3])
+{
+    const ACKERMANN_REAL delta_front = pp->delta_front;
+    const ACKERMANN_REAL k11 = pp->k11;
+    const ACKERMANN_REAL k12 = pp->k12;
+    const ACKERMANN_REAL k13 = pp->k13;
+    const ACKERMANN_REAL k14 = pp->k14;
+    const ACKERMANN_REAL v_rear_left = u[0];
+    const ACKERMANN_REAL v_rear_right = u[1];
+    const ACKERMANN_REAL steer = u[2];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
+    const ACKERMANN_REAL _x0 = ACKERMANN_TAN(delta_front + steer);
+    const ACKERMANN_REAL _x1 = ACKERMANN_LIT(1.0)/(_x0*k11 + _x0*k12 + k13);
+    const ACKERMANN_REAL _x2 = _x0*_x1*k14;
+    const ACKERMANN_REAL _out0 = _x1*v_rear_left + _x1*v_rear_right;
+    const ACKERMANN_REAL _out2 = _x2*v_rear_left + _x2*v_rear_right;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x0) && isfinite(_x1) && isfinite(_out0) && isfinite(_out2))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    twist[0] = _out0;
+    twist[1] = ACKERMANN_LIT(0.0);
+    twist[2] = _out2;
+    return ACKERMANN_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the world frame.
+ *
+ * \f$ \dot q = f(q, u) = R(\theta) J^{\#} u \f$
+ *
+ * ackermann_fk_global from the prepared values (ackermann_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (ackermann_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+ * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 19 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_fk_global_prepared(const ackermann_prepared_t *pp, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL pose_dot[3])
+{
+    const ACKERMANN_REAL delta_front = pp->delta_front;
+    const ACKERMANN_REAL k11 = pp->k11;
+    const ACKERMANN_REAL k12 = pp->k12;
+    const ACKERMANN_REAL k13 = pp->k13;
+    const ACKERMANN_REAL k14 = pp->k14;
+    const ACKERMANN_REAL theta = pose[2];
+    const ACKERMANN_REAL v_rear_left = u[0];
+    const ACKERMANN_REAL v_rear_right = u[1];
+    const ACKERMANN_REAL steer = u[2];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
+    const ACKERMANN_REAL _x0 = ACKERMANN_TAN(delta_front + steer);
+    const ACKERMANN_REAL _x1 = ACKERMANN_LIT(1.0)/(_x0*k11 + _x0*k12 + k13);
+    const ACKERMANN_REAL _x2 = _x0*_x1*k14;
+    const ACKERMANN_REAL vx = _x1*v_rear_left + _x1*v_rear_right;
+    const ACKERMANN_REAL omega = _x2*v_rear_left + _x2*v_rear_right;
+    const ACKERMANN_REAL _x3 = ACKERMANN_COS(theta);
+    const ACKERMANN_REAL _x4 = ACKERMANN_SIN(theta);
+    const ACKERMANN_REAL _out0 = _x3*vx;
+    const ACKERMANN_REAL _out1 = _x4*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x0) && isfinite(_x1) && isfinite(_out0) && isfinite(_out1)
+          && isfinite(omega))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
+    pose_dot[2] = omega;
+    return ACKERMANN_OK;
+}
+
+
+/**
+ * @brief IK Jacobian (wheel speeds per body twist).
+ *
+ * \f$ J \f$
+ *
+ * ackermann_jacobian_ik from the prepared values (ackermann_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (ackermann_prepare)
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer [rad]
+ * @param[out] J  IK Jacobian (2 x 3, row-major)
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         The output is written only on success.
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_jacobian_ik_prepared(const ackermann_prepared_t *pp, const ACKERMANN_REAL steering[1], ACKERMANN_REAL J[6])
+{
+    const ACKERMANN_REAL k5 = pp->k5;
+    const ACKERMANN_REAL k6 = pp->k6;
+    const ACKERMANN_REAL k7 = pp->k7;
+    const ACKERMANN_REAL k8 = pp->k8;
+    const ACKERMANN_REAL k9 = pp->k9;
+    const ACKERMANN_REAL k10 = pp->k10;
+    const ACKERMANN_REAL steer = steering[0];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
+    J[0] = k5;
+    J[1] = k6;
+    J[2] = k7;
+    J[3] = k8;
+    J[4] = k9;
+    J[5] = k10;
+    return ACKERMANN_OK;
+}
+
+
+/**
+ * @brief FK matrix (body twist per wheel speed): J# = Sigma (1^T J Sigma)^-1 1^T: admissible motions xi = Sigma eta, eta from the sum of the driven wheels' equations (the paper's rule).
+ *
+ * \f$ J^{\#} = \Sigma\,(\mathbf{1}^\top J \Sigma)^{-1}\,\mathbf{1}^\top \f$
+ *
+ * ackermann_jacobian_fk from the prepared values (ackermann_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (ackermann_prepare)
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer [rad]
+ * @param[out] Jsharp  FK matrix (3 x 2, row-major)
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 9 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_jacobian_fk_prepared(const ackermann_prepared_t *pp, const ACKERMANN_REAL steering[1], ACKERMANN_REAL Jsharp[6])
+{
+    const ACKERMANN_REAL delta_front = pp->delta_front;
+    const ACKERMANN_REAL k11 = pp->k11;
+    const ACKERMANN_REAL k12 = pp->k12;
+    const ACKERMANN_REAL k13 = pp->k13;
+    const ACKERMANN_REAL k14 = pp->k14;
+    const ACKERMANN_REAL steer = steering[0];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
+    const ACKERMANN_REAL _x0 = ACKERMANN_TAN(delta_front + steer);
+    const ACKERMANN_REAL _x1 = ACKERMANN_LIT(1.0)/(_x0*k11 + _x0*k12 + k13);
+    const ACKERMANN_REAL _x2 = _x0*_x1*k14;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x0) && isfinite(_x1) && isfinite(_x2))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    Jsharp[0] = _x1;
+    Jsharp[1] = _x1;
+    Jsharp[2] = ACKERMANN_LIT(0.0);
+    Jsharp[3] = ACKERMANN_LIT(0.0);
+    Jsharp[4] = _x2;
+    Jsharp[5] = _x2;
+    return ACKERMANN_OK;
+}
+
+
+/**
+ * @brief State Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial q \f$
+ *
+ * ackermann_dfdq from the prepared values (ackermann_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (ackermann_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+ * @param[out] A  df/dq (3 x 3, row-major)
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 15 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_dfdq_prepared(const ackermann_prepared_t *pp, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL A[9])
+{
+    const ACKERMANN_REAL delta_front = pp->delta_front;
+    const ACKERMANN_REAL k11 = pp->k11;
+    const ACKERMANN_REAL k12 = pp->k12;
+    const ACKERMANN_REAL k13 = pp->k13;
+    const ACKERMANN_REAL theta = pose[2];
+    const ACKERMANN_REAL v_rear_left = u[0];
+    const ACKERMANN_REAL v_rear_right = u[1];
+    const ACKERMANN_REAL steer = u[2];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
+    const ACKERMANN_REAL _x0 = ACKERMANN_TAN(delta_front + steer);
+    const ACKERMANN_REAL _x1 = ACKERMANN_LIT(1.0)/(_x0*k11 + _x0*k12 + k13);
+    const ACKERMANN_REAL vx = _x1*v_rear_left + _x1*v_rear_right;
+    const ACKERMANN_REAL _x3 = ACKERMANN_SIN(theta);
+    const ACKERMANN_REAL _x4 = ACKERMANN_COS(theta);
+    const ACKERMANN_REAL _out2 = -_x3*vx;
+    const ACKERMANN_REAL _out5 = _x4*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x0) && isfinite(_x1) && isfinite(_out2) && isfinite(_out5))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    A[0] = ACKERMANN_LIT(0.0);
+    A[1] = ACKERMANN_LIT(0.0);
+    A[2] = _out2;
+    A[3] = ACKERMANN_LIT(0.0);
+    A[4] = ACKERMANN_LIT(0.0);
+    A[5] = _out5;
+    A[6] = ACKERMANN_LIT(0.0);
+    A[7] = ACKERMANN_LIT(0.0);
+    A[8] = ACKERMANN_LIT(0.0);
+    return ACKERMANN_OK;
+}
+
+
+/**
+ * @brief Input Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial u \f$
+ *
+ * ackermann_dfdu from the prepared values (ackermann_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (ackermann_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+ * @param[out] B  df/du (3 x 3, row-major)
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 34 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_dfdu_prepared(const ackermann_prepared_t *pp, const ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL B[9])
+{
+    const ACKERMANN_REAL delta_front = pp->delta_front;
+    const ACKERMANN_REAL k11 = pp->k11;
+    const ACKERMANN_REAL k12 = pp->k12;
+    const ACKERMANN_REAL k13 = pp->k13;
+    const ACKERMANN_REAL k14 = pp->k14;
+    const ACKERMANN_REAL k15 = pp->k15;
+    const ACKERMANN_REAL k16 = pp->k16;
+    const ACKERMANN_REAL theta = pose[2];
+    const ACKERMANN_REAL v_rear_left = u[0];
+    const ACKERMANN_REAL v_rear_right = u[1];
+    const ACKERMANN_REAL steer = u[2];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
+    const ACKERMANN_REAL _x0 = ACKERMANN_COS(theta);
+    const ACKERMANN_REAL _x1 = ACKERMANN_TAN(delta_front + steer);
+    const ACKERMANN_REAL _x2 = _x1*k11 + _x1*k12 + k13;
+    const ACKERMANN_REAL _x3 = ACKERMANN_LIT(1.0)/_x2;
+    const ACKERMANN_REAL _x4 = _x0*_x3;
+    const ACKERMANN_REAL _x5 = (_x1*_x1) + ACKERMANN_LIT(1.0);
+    const ACKERMANN_REAL _x6 = (_x5*k15 + _x5*k16)/(_x2*_x2);
+    const ACKERMANN_REAL _x7 = _x6*v_rear_left;
+    const ACKERMANN_REAL _x8 = _x6*v_rear_right;
+    const ACKERMANN_REAL _x9 = _x7 + _x8;
+    const ACKERMANN_REAL _x10 = ACKERMANN_SIN(theta);
+    const ACKERMANN_REAL _x11 = _x10*_x3;
+    const ACKERMANN_REAL _x12 = _x3*k14;
+    const ACKERMANN_REAL _x13 = _x1*_x12;
+    const ACKERMANN_REAL _x14 = _x12*_x5;
+    const ACKERMANN_REAL _x15 = _x1*k14;
+    const ACKERMANN_REAL _out2 = _x0*_x9;
+    const ACKERMANN_REAL _out5 = _x10*_x9;
+    const ACKERMANN_REAL _out8 = _x14*v_rear_left + _x14*v_rear_right + _x15*_x7 + _x15*_x8;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x1) && isfinite(_x3) && isfinite(_x6) && isfinite(_x4)
+          && isfinite(_out2) && isfinite(_x11) && isfinite(_out5) && isfinite(_x13)
+          && isfinite(_out8))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    B[0] = _x4;
+    B[1] = _x4;
+    B[2] = _out2;
+    B[3] = _x11;
+    B[4] = _x11;
+    B[5] = _out5;
+    B[6] = _x13;
+    B[7] = _x13;
+    B[8] = _out8;
+    return ACKERMANN_OK;
+}
+
+
 /**
  * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
  *
@@ -590,6 +1130,40 @@ static inline ACKERMANN_NONNULL int ackermann_euler_step(const ackermann_params_
     pose[2] = theta_next;
     return ACKERMANN_OK;
 }
+
+
+/**
+ * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
+ *
+ * \f$ q_{k+1} = q_k + \Delta t \, R(\theta_k) J^{\#} u_k \f$
+ *
+ * Operations: those of ackermann_fk_global_prepared plus 6.
+ * @param[in]     pp    prepared values (ackermann_prepare)
+ * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
+ * @param[in]     u     inputs (3)
+ * @param[in]     dt    time step [s]
+ * @return ACKERMANN_OK; the error of ackermann_fk_global_prepared; ACKERMANN_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
+ */
+static inline ACKERMANN_NONNULL int ackermann_euler_step_prepared(const ackermann_prepared_t *pp, ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL dt)
+{
+    ACKERMANN_REAL pose_dot[3];
+    const int status = ackermann_fk_global_prepared(pp, pose, u, pose_dot);
+    if (status != ACKERMANN_OK) {
+        return status;
+    }
+    const ACKERMANN_REAL x_next = pose[0] + dt * pose_dot[0];
+    const ACKERMANN_REAL y_next = pose[1] + dt * pose_dot[1];
+    const ACKERMANN_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
+    return ACKERMANN_OK;
+}
+
 
 #ifdef __cplusplus
 }

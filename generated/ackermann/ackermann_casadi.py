@@ -12,6 +12,13 @@ Forward kinematics: J# = Sigma (1^T J Sigma)^-1 1^T: admissible motions xi = Sig
 The functions have the NumPy module's names and argument order, with the parameters as one
 vector ``params`` (see ``params_vector``), plus ``euler_step(pose, u, dt, params)``:
 ik_local, ik_global, fk_local, fk_global, jacobian_ik, jacobian_fk, dfdq, dfdu, euler_step.
+
+Parameter stage: ``prepare(params)`` computes once every value that depends only on the
+parameters (the vector ``prepared``, PREPARED_NAMES); each function has a ``<name>_prepared``
+variant (``euler_step_prepared`` too) that takes ``prepared`` in place of ``params``, so an
+MPC with fixed parameters evaluates no parameter term at its shooting nodes:
+``fk_global_prepared(pose, u, prepare(params_vector()))``. The prepared variants are plain
+``casadi.Function`` objects: ``prepared`` must be given.
 They are built from SX symbols at import; ``functions("MX")`` builds MX versions, and
 ``save(folder)`` writes each as a ``.casadi`` file for C++ or MATLAB.
 
@@ -58,6 +65,9 @@ N_PARAMS = 6
 INPUT_NAMES = ('v_rear_left', 'v_rear_right', 'steer')
 INPUT_UNITS = ('m/s', 'm/s', 'rad')
 N_INPUTS = 3
+# the parameter stage: prepare(params) -> the values the _prepared functions read
+PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'delta_front', 'k11', 'k12', 'k13', 'k14', 'k15', 'k16')
+N_PREPARED = len(PREPARED_NAMES)
 STEER_NAMES = ('steer',)
 
 
@@ -428,21 +438,294 @@ def _build_dfdu(sym):
     )
 
 
-def _build_euler_step(sym, fk_global):
+def _build_prepare(sym):
+    r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 19 (after CSE)."""
+    params = sym.sym("params", N_PARAMS)
+    L = params[1]
+    W = params[2]
+    delta_rear_left = params[3]
+    delta_rear_right = params[4]
+    delta_front = params[5]
+    _x0 = ca.cos(delta_front)
+    _x1 = ca.sin(delta_front)
+    _x2 = ca.cos(delta_rear_left)
+    _x3 = (1/2)*L
+    _x4 = _x2*_x3
+    _x5 = ca.cos(delta_rear_right)
+    _x6 = _x3*_x5
+    _x7 = 1/W
+    _x8 = _x6*_x7
+    _x9 = _x4*_x7
+    out = ca.vertcat(_x0, _x1, W*_x1, -_x1, W*_x0, _x2, ca.sin(delta_rear_left), -_x4, _x5, ca.sin(delta_rear_right), _x6, delta_front, _x8, -_x9, _x2 + _x5, _x7, _x9, -_x8)
+    return ca.Function(
+        "prepare",
+        [params],
+        [out],
+        ["params"],
+        ["prepared"],
+    )
+
+
+def _build_ik_local_prepared(sym):
+    r"""Inverse kinematics in the body frame: u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix}. Operations: 26 (after CSE)."""
+    twist = sym.sym("twist", 3)  # vx [m/s], vy [m/s], omega [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    k0 = prepared[0]
+    k1 = prepared[1]
+    k2 = prepared[2]
+    k3 = prepared[3]
+    k4 = prepared[4]
+    k5 = prepared[5]
+    k6 = prepared[6]
+    k7 = prepared[7]
+    k8 = prepared[8]
+    k9 = prepared[9]
+    k10 = prepared[10]
+    vx = twist[0]
+    vy = twist[1]
+    omega = twist[2]
+    _vpar_front = k0*vx + k1*vy + k2*omega
+    _vperp_front = k0*vy + k3*vx + k4*omega
+    _sign_front = 2*ca.if_else(_vpar_front >= 0, 1, 0) - 1
+    _steer_front = ca.atan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
+    out = ca.vertcat(k5*vx + k6*vy + k7*omega, k10*omega + k8*vx + k9*vy, _steer_front)
+    return ca.Function(
+        "ik_local_prepared",
+        [twist, prepared],
+        [out],
+        ["twist", "prepared"],
+        ["u"],
+    )
+
+
+def _build_ik_global_prepared(sym):
+    r"""Inverse kinematics from the world-frame velocity: u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ \xi = R(\theta)^\top \dot q. Operations: 34 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    pose_dot = sym.sym("pose_dot", 3)  # xdot [m/s], ydot [m/s], thetadot [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    k0 = prepared[0]
+    k1 = prepared[1]
+    k2 = prepared[2]
+    k3 = prepared[3]
+    k4 = prepared[4]
+    k5 = prepared[5]
+    k6 = prepared[6]
+    k7 = prepared[7]
+    k8 = prepared[8]
+    k9 = prepared[9]
+    k10 = prepared[10]
+    theta = pose[2]
+    xdot = pose_dot[0]
+    ydot = pose_dot[1]
+    thetadot = pose_dot[2]
+    _x0 = ca.cos(theta)
+    _x1 = ca.sin(theta)
+    _vx_body = _x0*xdot + _x1*ydot
+    _vy_body = _x0*ydot - _x1*xdot
+    _omega_body = thetadot
+    _vpar_front = _omega_body*k2 + _vx_body*k0 + _vy_body*k1
+    _vperp_front = _omega_body*k4 + _vx_body*k3 + _vy_body*k0
+    _sign_front = 2*ca.if_else(_vpar_front >= 0, 1, 0) - 1
+    _steer_front = ca.atan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
+    out = ca.vertcat(_omega_body*k7 + _vx_body*k5 + _vy_body*k6, _omega_body*k10 + _vx_body*k8 + _vy_body*k9, _steer_front)
+    return ca.Function(
+        "ik_global_prepared",
+        [pose, pose_dot, prepared],
+        [out],
+        ["pose", "pose_dot", "prepared"],
+        ["u"],
+    )
+
+
+def _build_fk_local_prepared(sym):
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 18 (after CSE)."""
+    u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    delta_front = prepared[11]
+    k11 = prepared[12]
+    k12 = prepared[13]
+    k13 = prepared[14]
+    k14 = prepared[15]
+    steer = u[2]
+    _x0 = ca.tan(delta_front + steer)
+    _x1 = 1/(_x0*k11 + _x0*k12 + k13)
+    _x2 = _x0*_x1*k14
+    Jsharp = _matrix([[_x1, _x1], [0, 0], [_x2, _x2]])
+    out = ca.mtimes(Jsharp, u[0:2])
+    return ca.Function(
+        "fk_local_prepared",
+        [u, prepared],
+        [out],
+        ["u", "prepared"],
+        ["twist"],
+    )
+
+
+def _build_fk_global_prepared(sym):
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 26 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    delta_front = prepared[11]
+    k11 = prepared[12]
+    k12 = prepared[13]
+    k13 = prepared[14]
+    k14 = prepared[15]
+    theta = pose[2]
+    steer = u[2]
+    _x0 = ca.tan(delta_front + steer)
+    _x1 = 1/(_x0*k11 + _x0*k12 + k13)
+    _x2 = _x0*_x1*k14
+    Jsharp = _matrix([[_x1, _x1], [0, 0], [_x2, _x2]])
+    _product = ca.mtimes(Jsharp, u[0:2])
+    vx = _product[0]
+    vy = _product[1]
+    omega = _product[2]
+    _x3 = ca.cos(theta)
+    _x4 = ca.sin(theta)
+    out = ca.vertcat(_x3*vx - _x4*vy, _x3*vy + _x4*vx, omega)
+    return ca.Function(
+        "fk_global_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["pose_dot"],
+    )
+
+
+def _build_jacobian_ik_prepared(sym):
+    r"""IK Jacobian (wheel speeds per body twist): J. Operations: 0 (after CSE)."""
+    prepared = sym.sym("prepared", N_PREPARED)
+    steering = sym.sym("steering", 1)  # steer [rad]
+    k5 = prepared[5]
+    k6 = prepared[6]
+    k7 = prepared[7]
+    k8 = prepared[8]
+    k9 = prepared[9]
+    k10 = prepared[10]
+    out = _matrix([[k5, k6, k7], [k8, k9, k10]])
+    return ca.Function(
+        "jacobian_ik_prepared",
+        [prepared, steering],
+        [out],
+        ["prepared", "steering"],
+        ["J"],
+    )
+
+
+def _build_jacobian_fk_prepared(sym):
+    r"""FK matrix (body twist per wheel speed): J# = Sigma (1^T J Sigma)^-1 1^T: admissible motions xi = Sigma eta, eta from the sum of the driven wheels' equations (the paper's rule): J^{\#} = \Sigma\,(\mathbf{1}^\top J \Sigma)^{-1}\,\mathbf{1}^\top. Operations: 9 (after CSE)."""
+    prepared = sym.sym("prepared", N_PREPARED)
+    steering = sym.sym("steering", 1)  # steer [rad]
+    delta_front = prepared[11]
+    k11 = prepared[12]
+    k12 = prepared[13]
+    k13 = prepared[14]
+    k14 = prepared[15]
+    steer = steering[0]
+    _x0 = ca.tan(delta_front + steer)
+    _x1 = 1/(_x0*k11 + _x0*k12 + k13)
+    _x2 = _x0*_x1*k14
+    out = _matrix([[_x1, _x1], [0, 0], [_x2, _x2]])
+    return ca.Function(
+        "jacobian_fk_prepared",
+        [prepared, steering],
+        [out],
+        ["prepared", "steering"],
+        ["Jsharp"],
+    )
+
+
+def _build_dfdq_prepared(sym):
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 27 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    delta_front = prepared[11]
+    k11 = prepared[12]
+    k12 = prepared[13]
+    k13 = prepared[14]
+    k14 = prepared[15]
+    theta = pose[2]
+    steer = u[2]
+    _x0 = ca.tan(delta_front + steer)
+    _x1 = 1/(_x0*k11 + _x0*k12 + k13)
+    _x2 = _x0*_x1*k14
+    Jsharp = _matrix([[_x1, _x1], [0, 0], [_x2, _x2]])
+    _product = ca.mtimes(Jsharp, u[0:2])
+    vx = _product[0]
+    vy = _product[1]
+    _x3 = ca.sin(theta)
+    _x4 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x3*vx - _x4*vy], [0, 0, -_x3*vy + _x4*vx], [0, 0, 0]])
+    return ca.Function(
+        "dfdq_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["A"],
+    )
+
+
+def _build_dfdu_prepared(sym):
+    r"""Input Jacobian of q_dot = f(q, u): \partial f / \partial u. Operations: 34 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    delta_front = prepared[11]
+    k11 = prepared[12]
+    k12 = prepared[13]
+    k13 = prepared[14]
+    k14 = prepared[15]
+    k15 = prepared[16]
+    k16 = prepared[17]
+    theta = pose[2]
+    v_rear_left = u[0]
+    v_rear_right = u[1]
+    steer = u[2]
+    _x0 = ca.cos(theta)
+    _x1 = ca.tan(delta_front + steer)
+    _x2 = _x1*k11 + _x1*k12 + k13
+    _x3 = 1/_x2
+    _x4 = _x0*_x3
+    _x5 = _x1**2 + 1
+    _x6 = (_x5*k15 + _x5*k16)/_x2**2
+    _x7 = _x6*v_rear_left
+    _x8 = _x6*v_rear_right
+    _x9 = _x7 + _x8
+    _x10 = ca.sin(theta)
+    _x11 = _x10*_x3
+    _x12 = _x3*k14
+    _x13 = _x1*_x12
+    _x14 = _x12*_x5
+    _x15 = _x1*k14
+    out = _matrix([[_x4, _x4, _x0*_x9], [_x11, _x11, _x10*_x9], [_x13, _x13, _x14*v_rear_left + _x14*v_rear_right + _x15*_x7 + _x15*_x8]])
+    return ca.Function(
+        "dfdu_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["B"],
+    )
+
+
+def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
     dt = sym.sym("dt")
-    params = sym.sym("params", N_PARAMS)
-    pose_next = pose + dt * fk_global(pose, u, params)
-    return ca.Function("euler_step", [pose, u, dt, params], [pose_next],
-                       ["pose", "u", "dt", "params"], ["pose_next"])
+    values = sym.sym(context, size)
+    pose_next = pose + dt * fk_global(pose, u, values)
+    return ca.Function(name, [pose, u, dt, values], [pose_next],
+                       ["pose", "u", "dt", context], ["pose_next"])
 
 
 _CACHE = {}
 
 
 def functions(kind="SX"):
-    """{name: casadi.Function} (KinematicsFunction) built from SX (default) or MX symbols."""
+    """{name: casadi.Function} built from SX (default) or MX symbols: a KinematicsFunction
+    for each function that takes ``params`` (``prepare`` included), a plain Function for each
+    ``_prepared`` variant."""
     if kind not in ("SX", "MX"):
         raise ValueError(f"kind must be 'SX' or 'MX', got {kind!r}")
     if kind not in _CACHE:
@@ -458,7 +741,21 @@ def functions(kind="SX"):
             "dfdu": _build_dfdu(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
-        _CACHE[kind] = {name: KinematicsFunction(f) for name, f in built.items()}
+        built["prepare"] = _build_prepare(sym)
+        wrapped = {name: KinematicsFunction(f) for name, f in built.items()}
+        prepared = {
+            "ik_local_prepared": _build_ik_local_prepared(sym),
+            "ik_global_prepared": _build_ik_global_prepared(sym),
+            "fk_local_prepared": _build_fk_local_prepared(sym),
+            "fk_global_prepared": _build_fk_global_prepared(sym),
+            "jacobian_ik_prepared": _build_jacobian_ik_prepared(sym),
+            "jacobian_fk_prepared": _build_jacobian_fk_prepared(sym),
+            "dfdq_prepared": _build_dfdq_prepared(sym),
+            "dfdu_prepared": _build_dfdu_prepared(sym),
+        }
+        prepared["euler_step_prepared"] = _build_euler_step(
+            sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED)
+        _CACHE[kind] = {**wrapped, **prepared}
     return _CACHE[kind]
 
 
@@ -486,3 +783,13 @@ jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
 euler_step = _SX["euler_step"]
+prepare = _SX["prepare"]
+ik_local_prepared = _SX["ik_local_prepared"]
+ik_global_prepared = _SX["ik_global_prepared"]
+fk_local_prepared = _SX["fk_local_prepared"]
+fk_global_prepared = _SX["fk_global_prepared"]
+jacobian_ik_prepared = _SX["jacobian_ik_prepared"]
+jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
+dfdq_prepared = _SX["dfdq_prepared"]
+dfdu_prepared = _SX["dfdu_prepared"]
+euler_step_prepared = _SX["euler_step_prepared"]

@@ -42,6 +42,7 @@ Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unche
 import numbers
 import warnings
 from collections.abc import Mapping
+from typing import NamedTuple
 
 import numpy as np
 
@@ -194,15 +195,95 @@ def _assemble(entries, shape, *like):
     return out.reshape(out.shape[:-1] + shape)
 
 
-def _matvec(matrix, vector):
-    # a matrix shared by the whole batch (scalar parameters): one BLAS call
-    if matrix.ndim == 2:
-        return vector @ matrix.T
-    return np.matmul(matrix, vector[..., None])[..., 0]
+def _matvec(entries, shape, vector):
+    """The matrix of ``entries`` (row-major, ``shape``) times ``vector`` (..., shape[1]), as
+    an array (..., shape[0])."""
+    if all(np.ndim(e) == 0 for e in entries):
+        # one matrix for the whole batch (scalar parameters): one BLAS call
+        return vector @ np.array(entries, dtype=np.float64).reshape(shape).T
+    return _vector(*_matvec_rows(entries, shape, vector))
+
+
+def _matvec_rows(entries, shape, vector):
+    """The same product as a list of its rows (each of the batch shape)."""
+    rows, cols = shape
+    if all(np.ndim(e) == 0 for e in entries):
+        matrix = np.array(entries, dtype=np.float64).reshape(shape)
+        return list(np.tensordot(matrix, vector, axes=([1], [vector.ndim - 1])))
+    # per-sample entries: row by row, never an (..., rows, cols) array
+    columns = [vector[..., j] for j in range(cols)]
+    products = []
+    for i in range(rows):
+        total = None
+        for e, column in zip(entries[i * cols:(i + 1) * cols], columns):
+            if type(e) is int and e == 0:
+                continue
+            total = e * column if total is None else total + e * column
+        products.append(0.0 * columns[0] if total is None else total)
+    return products
 
 
 def _vector(*entries):
     return np.stack(np.broadcast_arrays(*entries), axis=-1)
+
+
+class Prepared(NamedTuple):
+    """The parameter stage (``prepare(params)``): every value that depends only on the
+    parameters, computed once. Every function takes it in place of ``params``; each field is a
+    number, or an array when a parameter is one (per-sample parameters)."""
+
+    k0: float  # cos(delta_front)
+    k1: float  # sin(delta_front)
+    k2: float  # W*sin(delta_front)
+    k3: float  # -sin(delta_front)
+    k4: float  # W*cos(delta_front)
+    k5: float  # cos(delta_rear_left)
+    k6: float  # sin(delta_rear_left)
+    k7: float  # -L*cos(delta_rear_left)/2
+    k8: float  # cos(delta_rear_right)
+    k9: float  # sin(delta_rear_right)
+    k10: float  # L*cos(delta_rear_right)/2
+    delta_front: float  # the parameter delta_front
+    k11: float  # L*cos(delta_rear_right)/(2*W)
+    k12: float  # -L*cos(delta_rear_left)/(2*W)
+    k13: float  # cos(delta_rear_left) + cos(delta_rear_right)
+    k14: float  # 1/W
+    k15: float  # L*cos(delta_rear_left)/(2*W)
+    k16: float  # -L*cos(delta_rear_right)/(2*W)
+
+
+def prepare(params=None):
+    """The Prepared values of ``params`` (a mapping as every function takes; None: the
+    defaults): call it when the parameters change, pass the result in place of ``params``.
+    Operations: 19 (after CSE).
+
+    Warns:
+        SingularWarning: a prepared value is not finite (a singular geometry); it is kept as
+            NaN or inf (C's ackermann_prepare returns ERR_SINGULAR).
+    """
+    p = _params(params)
+    L = p["L"]
+    W = p["W"]
+    delta_rear_left = p["delta_rear_left"]
+    delta_rear_right = p["delta_rear_right"]
+    delta_front = p["delta_front"]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_front)
+        _x1 = np.sin(delta_front)
+        _x2 = np.cos(delta_rear_left)
+        _x3 = (1/2)*L
+        _x4 = _x2*_x3
+        _x5 = np.cos(delta_rear_right)
+        _x6 = _x3*_x5
+        _x7 = 1/W
+        _x8 = _x6*_x7
+        _x9 = _x4*_x7
+        prepared = Prepared(_x0, _x1, W*_x1, -_x1, W*_x0, _x2, np.sin(delta_rear_left), -_x4, _x5, np.sin(delta_rear_right), _x6, delta_front, _x8, -_x9, _x2 + _x5, _x7, _x9, -_x8)
+    if not all(np.isfinite(value).all() for value in prepared
+               if isinstance(value, (float, np.ndarray))):
+        warnings.warn("prepare: singular geometry, some prepared values are not finite",
+                      SingularWarning, stacklevel=2)
+    return prepared
 
 
 def ik_local(twist, params=None):
@@ -211,7 +292,7 @@ def ik_local(twist, params=None):
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) inputs: [v_rear_left m/s, v_rear_right m/s, steer rad]
@@ -224,6 +305,8 @@ def ik_local(twist, params=None):
 
     Operations: 35 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_local_prepared(twist, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -247,6 +330,30 @@ def ik_local(twist, params=None):
     u = _assemble((-_x3*_x4 + _x3*vx + vy*np.sin(delta_rear_left), _x4*_x5 + _x5*vx + vy*np.sin(delta_rear_right), _steer_front,), (3,), twist[..., 0])
     _steering_limits("ik_local", "angle", u, _LIMITED_U)
     return u
+def _ik_local_prepared(twist, pp):
+    """ik_local from the prepared values (prepare(params)). Operations: 26."""
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    k5 = pp.k5
+    k6 = pp.k6
+    k7 = pp.k7
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    twist = _array(twist, 3, "twist")
+    vx = twist[..., 0]
+    vy = twist[..., 1]
+    omega = twist[..., 2]
+    _vpar_front = k0*vx + k1*vy + k2*omega
+    _vperp_front = k0*vy + k3*vx + k4*omega
+    _sign_front = 2*np.where(_vpar_front >= 0, 1.0, 0.0) - 1
+    _steer_front = np.arctan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
+    u = _assemble((k5*vx + k6*vy + k7*omega, k10*omega + k8*vx + k9*vy, _steer_front,), (3,), twist[..., 0])
+    _steering_limits("ik_local", "angle", u, _LIMITED_U)
+    return u
 
 
 def ik_global(pose, pose_dot, params=None):
@@ -256,7 +363,7 @@ def ik_global(pose, pose_dot, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) inputs: [v_rear_left m/s, v_rear_right m/s, steer rad]
@@ -269,6 +376,8 @@ def ik_global(pose, pose_dot, params=None):
 
     Operations: 43 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_global_prepared(pose, pose_dot, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -299,6 +408,37 @@ def ik_global(pose, pose_dot, params=None):
     u = _assemble((_vx_body*_x5 + _vy_body*np.sin(delta_rear_left) - _x5*_x6, _vx_body*_x7 + _vy_body*np.sin(delta_rear_right) + _x6*_x7, _steer_front,), (3,), pose[..., 0], pose_dot[..., 0])
     _steering_limits("ik_global", "angle", u, _LIMITED_U)
     return u
+def _ik_global_prepared(pose, pose_dot, pp):
+    """ik_global from the prepared values (prepare(params)). Operations: 34."""
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    k5 = pp.k5
+    k6 = pp.k6
+    k7 = pp.k7
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    pose_dot = _array(pose_dot, 3, "pose_dot")
+    xdot = pose_dot[..., 0]
+    ydot = pose_dot[..., 1]
+    thetadot = pose_dot[..., 2]
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    _vx_body = _x0*xdot + _x1*ydot
+    _vy_body = _x0*ydot - _x1*xdot
+    _omega_body = thetadot
+    _vpar_front = _omega_body*k2 + _vx_body*k0 + _vy_body*k1
+    _vperp_front = _omega_body*k4 + _vx_body*k3 + _vy_body*k0
+    _sign_front = 2*np.where(_vpar_front >= 0, 1.0, 0.0) - 1
+    _steer_front = np.arctan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
+    u = _assemble((_omega_body*k7 + _vx_body*k5 + _vy_body*k6, _omega_body*k10 + _vx_body*k8 + _vy_body*k9, _steer_front,), (3,), pose[..., 0], pose_dot[..., 0])
+    _steering_limits("ik_global", "angle", u, _LIMITED_U)
+    return u
 
 
 def fk_local(u, params=None):
@@ -307,7 +447,7 @@ def fk_local(u, params=None):
     Args:
         u: (..., 3) inputs: driven-wheel speeds, then steering angles: [v_rear_left m/s, v_rear_right m/s, steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
@@ -320,6 +460,8 @@ def fk_local(u, params=None):
 
     Operations: 23 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_local_prepared(u, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -336,8 +478,25 @@ def fk_local(u, params=None):
         _x3 = (1/2)*L*_x2
         _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
         _x5 = _x2*_x4
-        Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2))
-        twist = _matvec(Jsharp, u[..., 0:2])
+        Jsharp = (_x4, _x4, 0, 0, _x5, _x5,)  # row-major 3 x 2
+        twist = _matvec(Jsharp, (3, 2), u[..., 0:2])
+    return _finite("fk_local", twist, 1, u)
+def _fk_local_prepared(u, pp):
+    """fk_local from the prepared values (prepare(params)). Operations: 18."""
+    delta_front = pp.delta_front
+    k11 = pp.k11
+    k12 = pp.k12
+    k13 = pp.k13
+    k14 = pp.k14
+    u = _array(u, 3, "u")
+    steer = u[..., 2]
+    _steering_limits("fk_local", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.tan(delta_front + steer)
+        _x1 = 1/(_x0*k11 + _x0*k12 + k13)
+        _x2 = _x0*_x1*k14
+        Jsharp = (_x1, _x1, 0, 0, _x2, _x2,)  # row-major 3 x 2
+        twist = _matvec(Jsharp, (3, 2), u[..., 0:2])
     return _finite("fk_local", twist, 1, u)
 
 
@@ -348,7 +507,7 @@ def fk_global(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds, then steering angles: [v_rear_left m/s, v_rear_right m/s, steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
@@ -361,6 +520,8 @@ def fk_global(pose, u, params=None):
 
     Operations: 31 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_global_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -379,14 +540,33 @@ def fk_global(pose, u, params=None):
         _x3 = (1/2)*L*_x2
         _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
         _x5 = _x2*_x4
-        Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2))
-        _product = _matvec(Jsharp, u[..., 0:2])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
-        omega = _product[..., 2]
+        Jsharp = (_x4, _x4, 0, 0, _x5, _x5,)  # row-major 3 x 2
+        vx, vy, omega, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
         _x6 = np.cos(theta)
         _x7 = np.sin(theta)
         pose_dot = _assemble((_x6*vx - _x7*vy, _x6*vy + _x7*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    return _finite("fk_global", pose_dot, 1, pose, u)
+def _fk_global_prepared(pose, u, pp):
+    """fk_global from the prepared values (prepare(params)). Operations: 26."""
+    delta_front = pp.delta_front
+    k11 = pp.k11
+    k12 = pp.k12
+    k13 = pp.k13
+    k14 = pp.k14
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 3, "u")
+    steer = u[..., 2]
+    _steering_limits("fk_global", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.tan(delta_front + steer)
+        _x1 = 1/(_x0*k11 + _x0*k12 + k13)
+        _x2 = _x0*_x1*k14
+        Jsharp = (_x1, _x1, 0, 0, _x2, _x2,)  # row-major 3 x 2
+        vx, vy, omega, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
+        _x3 = np.cos(theta)
+        _x4 = np.sin(theta)
+        pose_dot = _assemble((_x3*vx - _x4*vy, _x3*vy + _x4*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 
 
@@ -396,7 +576,7 @@ def jacobian_ik(params=None, steering=None):
     Args:
         steering: (..., 1) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 2, 3) IK Jacobian
@@ -407,6 +587,8 @@ def jacobian_ik(params=None, steering=None):
 
     Operations: 8 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_ik_prepared(params, steering)
     p = _params(params)
     L = p["L"]
     delta_rear_left = p["delta_rear_left"]
@@ -419,6 +601,19 @@ def jacobian_ik(params=None, steering=None):
     _x1 = (1/2)*L
     _x2 = np.cos(delta_rear_right)
     return _assemble((_x0, np.sin(delta_rear_left), -_x0*_x1, _x2, np.sin(delta_rear_right), _x1*_x2,), (2, 3), steering[..., 0])
+def _jacobian_ik_prepared(pp, steering):
+    """jacobian_ik from the prepared values (prepare(params)). Operations: 0."""
+    k5 = pp.k5
+    k6 = pp.k6
+    k7 = pp.k7
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    if steering is None:
+        raise TypeError("jacobian_ik() needs steering= for this robot")
+    steering = _array(steering, 1, "steering")
+    _steering_limits("jacobian_ik", "input", steering, _LIMITED_STEERING)
+    return _assemble((k5, k6, k7, k8, k9, k10,), (2, 3), steering[..., 0])
 
 
 def jacobian_fk(params=None, steering=None):
@@ -427,7 +622,7 @@ def jacobian_fk(params=None, steering=None):
     Args:
         steering: (..., 1) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 2) FK matrix
@@ -440,6 +635,8 @@ def jacobian_fk(params=None, steering=None):
 
     Operations: 14 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_fk_prepared(params, steering)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -460,6 +657,24 @@ def jacobian_fk(params=None, steering=None):
         _x5 = _x2*_x4
         Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2), steering[..., 0])
     return _finite("jacobian_fk", Jsharp, 2, steering)
+def _jacobian_fk_prepared(pp, steering):
+    """jacobian_fk from the prepared values (prepare(params)). Operations: 9."""
+    delta_front = pp.delta_front
+    k11 = pp.k11
+    k12 = pp.k12
+    k13 = pp.k13
+    k14 = pp.k14
+    if steering is None:
+        raise TypeError("jacobian_fk() needs steering= for this robot")
+    steering = _array(steering, 1, "steering")
+    steer = steering[..., 0]
+    _steering_limits("jacobian_fk", "input", steering, _LIMITED_STEERING)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.tan(delta_front + steer)
+        _x1 = 1/(_x0*k11 + _x0*k12 + k13)
+        _x2 = _x0*_x1*k14
+        Jsharp = _assemble((_x1, _x1, 0, 0, _x2, _x2,), (3, 2), steering[..., 0])
+    return _finite("jacobian_fk", Jsharp, 2, steering)
 
 
 def dfdq(pose, u, params=None):
@@ -469,7 +684,7 @@ def dfdq(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds, then steering angles: [v_rear_left m/s, v_rear_right m/s, steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) df/dq
@@ -482,6 +697,8 @@ def dfdq(pose, u, params=None):
 
     Operations: 32 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdq_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -500,13 +717,33 @@ def dfdq(pose, u, params=None):
         _x3 = (1/2)*L*_x2
         _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
         _x5 = _x2*_x4
-        Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2))
-        _product = _matvec(Jsharp, u[..., 0:2])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
+        Jsharp = (_x4, _x4, 0, 0, _x5, _x5,)  # row-major 3 x 2
+        vx, vy, _, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
         _x6 = np.sin(theta)
         _x7 = np.cos(theta)
         A = _assemble((0, 0, -_x6*vx - _x7*vy, 0, 0, -_x6*vy + _x7*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdq", A, 2, pose, u)
+def _dfdq_prepared(pose, u, pp):
+    """dfdq from the prepared values (prepare(params)). Operations: 27."""
+    delta_front = pp.delta_front
+    k11 = pp.k11
+    k12 = pp.k12
+    k13 = pp.k13
+    k14 = pp.k14
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 3, "u")
+    steer = u[..., 2]
+    _steering_limits("dfdq", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.tan(delta_front + steer)
+        _x1 = 1/(_x0*k11 + _x0*k12 + k13)
+        _x2 = _x0*_x1*k14
+        Jsharp = (_x1, _x1, 0, 0, _x2, _x2,)  # row-major 3 x 2
+        vx, vy, _, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
+        _x3 = np.sin(theta)
+        _x4 = np.cos(theta)
+        A = _assemble((0, 0, -_x3*vx - _x4*vy, 0, 0, -_x3*vy + _x4*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 
 
@@ -517,7 +754,7 @@ def dfdu(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds, then steering angles: [v_rear_left m/s, v_rear_right m/s, steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) df/du
@@ -530,6 +767,8 @@ def dfdu(pose, u, params=None):
 
     Operations: 42 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdu_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -567,4 +806,39 @@ def dfdu(pose, u, params=None):
         _x20 = _x19*_x4
         _x21 = _x11*_x19
         B = _assemble((_x10, _x10, _x0*_x16, _x18, _x18, _x16*_x17, _x20, _x20, _x14*_x5 + _x15*_x5 + _x21*v_rear_left + _x21*v_rear_right,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdu", B, 2, pose, u)
+def _dfdu_prepared(pose, u, pp):
+    """dfdu from the prepared values (prepare(params)). Operations: 34."""
+    delta_front = pp.delta_front
+    k11 = pp.k11
+    k12 = pp.k12
+    k13 = pp.k13
+    k14 = pp.k14
+    k15 = pp.k15
+    k16 = pp.k16
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 3, "u")
+    v_rear_left = u[..., 0]
+    v_rear_right = u[..., 1]
+    steer = u[..., 2]
+    _steering_limits("dfdu", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(theta)
+        _x1 = np.tan(delta_front + steer)
+        _x2 = _x1*k11 + _x1*k12 + k13
+        _x3 = 1/_x2
+        _x4 = _x0*_x3
+        _x5 = _x1**2 + 1
+        _x6 = (_x5*k15 + _x5*k16)/_x2**2
+        _x7 = _x6*v_rear_left
+        _x8 = _x6*v_rear_right
+        _x9 = _x7 + _x8
+        _x10 = np.sin(theta)
+        _x11 = _x10*_x3
+        _x12 = _x3*k14
+        _x13 = _x1*_x12
+        _x14 = _x12*_x5
+        _x15 = _x1*k14
+        B = _assemble((_x4, _x4, _x0*_x9, _x11, _x11, _x10*_x9, _x13, _x13, _x14*v_rear_left + _x14*v_rear_right + _x15*_x7 + _x15*_x8,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdu", B, 2, pose, u)

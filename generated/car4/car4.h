@@ -548,6 +548,519 @@ static inline CAR4_NONNULL int car4_dfdu(const car4_params_t *p, const CAR4_REAL
 }
 
 
+/* ---- Parameter stage: compute once what depends only on the parameters ------------------
+ *
+ *   car4_prepared_t pp;
+ *   if (car4_prepare(&p, &pp) != CAR4_OK) { ... a singular geometry ... }
+ *   ... every tick: car4_fk_global_prepared(&pp, pose, u, pose_dot); ...
+ *
+ * Each <name>_prepared function takes the prepared values in place of the parameters and
+ * returns what <name> returns; a singular geometry fails once, in car4_prepare.
+ * Operation count of the prepared functions (after CSE, all): 131.
+ */
+
+/** Prepared values: every parameter-only value the functions read (filled by car4_prepare). */
+typedef struct {
+    CAR4_REAL W; /**< the parameter W */
+    CAR4_REAL k0; /**< -T/2 */
+    CAR4_REAL k1; /**< T/2 */
+    CAR4_REAL k2; /**< cos(delta_rear_left) */
+    CAR4_REAL k3; /**< sin(delta_rear_left) */
+    CAR4_REAL k4; /**< -T*cos(delta_rear_left)/2 */
+    CAR4_REAL k5; /**< cos(delta_rear_right) */
+    CAR4_REAL k6; /**< sin(delta_rear_right) */
+    CAR4_REAL k7; /**< T*cos(delta_rear_right)/2 */
+    CAR4_REAL k8; /**< T*cos(delta_rear_right)/(2*W) */
+    CAR4_REAL k9; /**< -T*cos(delta_rear_left)/(2*W) */
+    CAR4_REAL k10; /**< cos(delta_rear_left) + cos(delta_rear_right) */
+    CAR4_REAL k11; /**< 1/W */
+    CAR4_REAL k12; /**< T*cos(delta_rear_left)/(2*W) */
+    CAR4_REAL k13; /**< -T*cos(delta_rear_right)/(2*W) */
+} car4_prepared_t;
+
+/**
+ * @brief Parameter stage: compute every value that depends only on the parameters, once.
+ *
+ * The <name>_prepared functions read these instead of the parameters: call this when the
+ * parameters change (at start-up, after a calibration), not every control tick.
+ *
+ * @param[in]  p    parameters
+ * @param[out] out  prepared values
+ * @return CAR4_OK; CAR4_ERR_SINGULAR if a prepared value is not finite (a singular
+ *         geometry, or a NaN or infinite parameter). @p out is written only on success.
+ *
+ * Operations: 15 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_prepare(const car4_params_t *p, car4_prepared_t *out)
+{
+    const CAR4_REAL T = p->T;
+    const CAR4_REAL W = p->W;
+    const CAR4_REAL delta_rear_left = p->delta_rear_left;
+    const CAR4_REAL delta_rear_right = p->delta_rear_right;
+    const CAR4_REAL _x0 = (CAR4_LIT(1.0)/CAR4_LIT(2.0))*T;
+    const CAR4_REAL _x1 = CAR4_COS(delta_rear_left);
+    const CAR4_REAL _x2 = _x0*_x1;
+    const CAR4_REAL _x3 = CAR4_COS(delta_rear_right);
+    const CAR4_REAL _x4 = _x0*_x3;
+    const CAR4_REAL _x5 = CAR4_LIT(1.0)/W;
+    const CAR4_REAL _x6 = _x4*_x5;
+    const CAR4_REAL _x7 = _x2*_x5;
+    const CAR4_REAL _out1 = -_x0;
+    const CAR4_REAL _out4 = CAR4_SIN(delta_rear_left);
+    const CAR4_REAL _out5 = -_x2;
+    const CAR4_REAL _out7 = CAR4_SIN(delta_rear_right);
+    const CAR4_REAL _out10 = -_x7;
+    const CAR4_REAL _out11 = _x1 + _x3;
+    const CAR4_REAL _out14 = -_x6;
+    /* every prepared value, and every value that divides, must be finite */
+    if (!(isfinite(_x5) && isfinite(W) && isfinite(_out1) && isfinite(_x0)
+          && isfinite(_x1) && isfinite(_out4) && isfinite(_out5) && isfinite(_x3)
+          && isfinite(_out7) && isfinite(_x4) && isfinite(_x6) && isfinite(_out10)
+          && isfinite(_out11) && isfinite(_x7) && isfinite(_out14))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    out->W = W;
+    out->k0 = _out1;
+    out->k1 = _x0;
+    out->k2 = _x1;
+    out->k3 = _out4;
+    out->k4 = _out5;
+    out->k5 = _x3;
+    out->k6 = _out7;
+    out->k7 = _x4;
+    out->k8 = _x6;
+    out->k9 = _out10;
+    out->k10 = _out11;
+    out->k11 = _x5;
+    out->k12 = _x7;
+    out->k13 = _out14;
+    return CAR4_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics in the body frame.
+ *
+ * \f$ u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix} \f$
+ *
+ * car4_ik_local from the prepared values (car4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (car4_prepare)
+ * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @param[out] u  inputs (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+ * @return CAR4_OK;
+ *         CAR4_ERR_STEER_LIMIT if the computed steer would exceed +-35 deg;
+ *         CAR4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
+ *
+ * Operations: 18 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_ik_local_prepared(const car4_prepared_t *pp, const CAR4_REAL twist[3], CAR4_REAL u[3])
+{
+    const CAR4_REAL W = pp->W;
+    const CAR4_REAL k2 = pp->k2;
+    const CAR4_REAL k3 = pp->k3;
+    const CAR4_REAL k4 = pp->k4;
+    const CAR4_REAL k5 = pp->k5;
+    const CAR4_REAL k6 = pp->k6;
+    const CAR4_REAL k7 = pp->k7;
+    const CAR4_REAL vx = twist[0];
+    const CAR4_REAL vy = twist[1];
+    const CAR4_REAL omega = twist[2];
+    const CAR4_REAL _vperp_steer = W*omega + vy;
+    const CAR4_REAL _sign_steer = CAR4_LIT(2.0)*((vx) >= CAR4_LIT(0.0) ? CAR4_LIT(1.0) : CAR4_LIT(0.0)) + CAR4_LIT(-1.0);
+    const CAR4_REAL _steer_steer = CAR4_ATAN2(_sign_steer*_vperp_steer, _sign_steer*vx);
+    const CAR4_REAL _out0 = k2*vx + k3*vy + k4*omega;
+    const CAR4_REAL _out1 = k5*vx + k6*vy + k7*omega;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_steer_steer))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    if (CAR4_FABS(_steer_steer) > CAR4_LIT(0.6108652381980153)) {
+        return CAR4_ERR_STEER_LIMIT; /* steer beyond +-35 deg */
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _steer_steer;
+    return CAR4_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics from the world-frame velocity.
+ *
+ * \f$ u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ \xi = R(\theta)^\top \dot q \f$
+ *
+ * car4_ik_global from the prepared values (car4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (car4_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @param[out] u  inputs (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+ * @return CAR4_OK;
+ *         CAR4_ERR_STEER_LIMIT if the computed steer would exceed +-35 deg;
+ *         CAR4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
+ *
+ * Operations: 26 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_ik_global_prepared(const car4_prepared_t *pp, const CAR4_REAL pose[3], const CAR4_REAL pose_dot[3], CAR4_REAL u[3])
+{
+    const CAR4_REAL W = pp->W;
+    const CAR4_REAL k2 = pp->k2;
+    const CAR4_REAL k3 = pp->k3;
+    const CAR4_REAL k4 = pp->k4;
+    const CAR4_REAL k5 = pp->k5;
+    const CAR4_REAL k6 = pp->k6;
+    const CAR4_REAL k7 = pp->k7;
+    const CAR4_REAL theta = pose[2];
+    const CAR4_REAL xdot = pose_dot[0];
+    const CAR4_REAL ydot = pose_dot[1];
+    const CAR4_REAL thetadot = pose_dot[2];
+    const CAR4_REAL _x0 = CAR4_COS(theta);
+    const CAR4_REAL _x1 = CAR4_SIN(theta);
+    const CAR4_REAL _vx_body = _x0*xdot + _x1*ydot;
+    const CAR4_REAL _vy_body = _x0*ydot - _x1*xdot;
+    const CAR4_REAL _vperp_steer = W*thetadot + _vy_body;
+    const CAR4_REAL _sign_steer = CAR4_LIT(2.0)*((_vx_body) >= CAR4_LIT(0.0) ? CAR4_LIT(1.0) : CAR4_LIT(0.0)) + CAR4_LIT(-1.0);
+    const CAR4_REAL _steer_steer = CAR4_ATAN2(_sign_steer*_vperp_steer, _sign_steer*_vx_body);
+    const CAR4_REAL _out0 = _vx_body*k2 + _vy_body*k3 + k4*thetadot;
+    const CAR4_REAL _out1 = _vx_body*k5 + _vy_body*k6 + k7*thetadot;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_steer_steer))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    if (CAR4_FABS(_steer_steer) > CAR4_LIT(0.6108652381980153)) {
+        return CAR4_ERR_STEER_LIMIT; /* steer beyond +-35 deg */
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _steer_steer;
+    return CAR4_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the body frame.
+ *
+ * \f$ \xi = J^{\#} u \f$
+ *
+ * car4_fk_local from the prepared values (car4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (car4_prepare)
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+ * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @return CAR4_OK;
+ *         CAR4_ERR_STEER_LIMIT if steer exceeds +-35 deg;
+ *         CAR4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 14 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_fk_local_prepared(const car4_prepared_t *pp, const CAR4_REAL u[3], CAR4_REAL twist[3])
+{
+    const CAR4_REAL k8 = pp->k8;
+    const CAR4_REAL k9 = pp->k9;
+    const CAR4_REAL k10 = pp->k10;
+    const CAR4_REAL k11 = pp->k11;
+    const CAR4_REAL v_rear_left = u[0];
+    const CAR4_REAL v_rear_right = u[1];
+    const CAR4_REAL steer = u[2];
+    if (CAR4_FABS(steer) > CAR4_LIT(0.6108652381980153)) {
+        return CAR4_ERR_STEER_LIMIT; /* steer beyond +-35 deg */
+    }
+    const CAR4_REAL _x0 = CAR4_TAN(steer);
+    const CAR4_REAL _x1 = CAR4_LIT(1.0)/(_x0*k8 + _x0*k9 + k10);
+    const CAR4_REAL _x2 = _x0*_x1*k11;
+    const CAR4_REAL _out0 = _x1*v_rear_left + _x1*v_rear_right;
+    const CAR4_REAL _out2 = _x2*v_rear_left + _x2*v_rear_right;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x0) && isfinite(_x1) && isfinite(_out0) && isfinite(_out2))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    twist[0] = _out0;
+    twist[1] = CAR4_LIT(0.0);
+    twist[2] = _out2;
+    return CAR4_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the world frame.
+ *
+ * \f$ \dot q = f(q, u) = R(\theta) J^{\#} u \f$
+ *
+ * car4_fk_global from the prepared values (car4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (car4_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+ * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @return CAR4_OK;
+ *         CAR4_ERR_STEER_LIMIT if steer exceeds +-35 deg;
+ *         CAR4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 18 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_fk_global_prepared(const car4_prepared_t *pp, const CAR4_REAL pose[3], const CAR4_REAL u[3], CAR4_REAL pose_dot[3])
+{
+    const CAR4_REAL k8 = pp->k8;
+    const CAR4_REAL k9 = pp->k9;
+    const CAR4_REAL k10 = pp->k10;
+    const CAR4_REAL k11 = pp->k11;
+    const CAR4_REAL theta = pose[2];
+    const CAR4_REAL v_rear_left = u[0];
+    const CAR4_REAL v_rear_right = u[1];
+    const CAR4_REAL steer = u[2];
+    if (CAR4_FABS(steer) > CAR4_LIT(0.6108652381980153)) {
+        return CAR4_ERR_STEER_LIMIT; /* steer beyond +-35 deg */
+    }
+    const CAR4_REAL _x0 = CAR4_TAN(steer);
+    const CAR4_REAL _x1 = CAR4_LIT(1.0)/(_x0*k8 + _x0*k9 + k10);
+    const CAR4_REAL _x2 = _x0*_x1*k11;
+    const CAR4_REAL vx = _x1*v_rear_left + _x1*v_rear_right;
+    const CAR4_REAL omega = _x2*v_rear_left + _x2*v_rear_right;
+    const CAR4_REAL _x3 = CAR4_COS(theta);
+    const CAR4_REAL _x4 = CAR4_SIN(theta);
+    const CAR4_REAL _out0 = _x3*vx;
+    const CAR4_REAL _out1 = _x4*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x0) && isfinite(_x1) && isfinite(_out0) && isfinite(_out1)
+          && isfinite(omega))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
+    pose_dot[2] = omega;
+    return CAR4_OK;
+}
+
+
+/**
+ * @brief IK Jacobian (wheel speeds per body twist).
+ *
+ * \f$ J \f$
+ *
+ * car4_jacobian_ik from the prepared values (car4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (car4_prepare)
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer [rad]
+ * @param[out] J  IK Jacobian (2 x 3, row-major)
+ * @return CAR4_OK;
+ *         CAR4_ERR_STEER_LIMIT if steer exceeds +-35 deg;
+ *         The output is written only on success.
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_jacobian_ik_prepared(const car4_prepared_t *pp, const CAR4_REAL steering[1], CAR4_REAL J[6])
+{
+    const CAR4_REAL k2 = pp->k2;
+    const CAR4_REAL k3 = pp->k3;
+    const CAR4_REAL k4 = pp->k4;
+    const CAR4_REAL k5 = pp->k5;
+    const CAR4_REAL k6 = pp->k6;
+    const CAR4_REAL k7 = pp->k7;
+    const CAR4_REAL steer = steering[0];
+    if (CAR4_FABS(steer) > CAR4_LIT(0.6108652381980153)) {
+        return CAR4_ERR_STEER_LIMIT; /* steer beyond +-35 deg */
+    }
+    J[0] = k2;
+    J[1] = k3;
+    J[2] = k4;
+    J[3] = k5;
+    J[4] = k6;
+    J[5] = k7;
+    return CAR4_OK;
+}
+
+
+/**
+ * @brief FK matrix (body twist per wheel speed): J# = Sigma (1^T J Sigma)^-1 1^T: admissible motions xi = Sigma eta, eta from the sum of the driven wheels' equations (the paper's rule).
+ *
+ * \f$ J^{\#} = \Sigma\,(\mathbf{1}^\top J \Sigma)^{-1}\,\mathbf{1}^\top \f$
+ *
+ * car4_jacobian_fk from the prepared values (car4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (car4_prepare)
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer [rad]
+ * @param[out] Jsharp  FK matrix (3 x 2, row-major)
+ * @return CAR4_OK;
+ *         CAR4_ERR_STEER_LIMIT if steer exceeds +-35 deg;
+ *         CAR4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 8 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_jacobian_fk_prepared(const car4_prepared_t *pp, const CAR4_REAL steering[1], CAR4_REAL Jsharp[6])
+{
+    const CAR4_REAL k8 = pp->k8;
+    const CAR4_REAL k9 = pp->k9;
+    const CAR4_REAL k10 = pp->k10;
+    const CAR4_REAL k11 = pp->k11;
+    const CAR4_REAL steer = steering[0];
+    if (CAR4_FABS(steer) > CAR4_LIT(0.6108652381980153)) {
+        return CAR4_ERR_STEER_LIMIT; /* steer beyond +-35 deg */
+    }
+    const CAR4_REAL _x0 = CAR4_TAN(steer);
+    const CAR4_REAL _x1 = CAR4_LIT(1.0)/(_x0*k8 + _x0*k9 + k10);
+    const CAR4_REAL _x2 = _x0*_x1*k11;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x0) && isfinite(_x1) && isfinite(_x2))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    Jsharp[0] = _x1;
+    Jsharp[1] = _x1;
+    Jsharp[2] = CAR4_LIT(0.0);
+    Jsharp[3] = CAR4_LIT(0.0);
+    Jsharp[4] = _x2;
+    Jsharp[5] = _x2;
+    return CAR4_OK;
+}
+
+
+/**
+ * @brief State Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial q \f$
+ *
+ * car4_dfdq from the prepared values (car4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (car4_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+ * @param[out] A  df/dq (3 x 3, row-major)
+ * @return CAR4_OK;
+ *         CAR4_ERR_STEER_LIMIT if steer exceeds +-35 deg;
+ *         CAR4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 14 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_dfdq_prepared(const car4_prepared_t *pp, const CAR4_REAL pose[3], const CAR4_REAL u[3], CAR4_REAL A[9])
+{
+    const CAR4_REAL k8 = pp->k8;
+    const CAR4_REAL k9 = pp->k9;
+    const CAR4_REAL k10 = pp->k10;
+    const CAR4_REAL theta = pose[2];
+    const CAR4_REAL v_rear_left = u[0];
+    const CAR4_REAL v_rear_right = u[1];
+    const CAR4_REAL steer = u[2];
+    if (CAR4_FABS(steer) > CAR4_LIT(0.6108652381980153)) {
+        return CAR4_ERR_STEER_LIMIT; /* steer beyond +-35 deg */
+    }
+    const CAR4_REAL _x0 = CAR4_TAN(steer);
+    const CAR4_REAL _x1 = CAR4_LIT(1.0)/(_x0*k8 + _x0*k9 + k10);
+    const CAR4_REAL vx = _x1*v_rear_left + _x1*v_rear_right;
+    const CAR4_REAL _x3 = CAR4_SIN(theta);
+    const CAR4_REAL _x4 = CAR4_COS(theta);
+    const CAR4_REAL _out2 = -_x3*vx;
+    const CAR4_REAL _out5 = _x4*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x0) && isfinite(_x1) && isfinite(_out2) && isfinite(_out5))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    A[0] = CAR4_LIT(0.0);
+    A[1] = CAR4_LIT(0.0);
+    A[2] = _out2;
+    A[3] = CAR4_LIT(0.0);
+    A[4] = CAR4_LIT(0.0);
+    A[5] = _out5;
+    A[6] = CAR4_LIT(0.0);
+    A[7] = CAR4_LIT(0.0);
+    A[8] = CAR4_LIT(0.0);
+    return CAR4_OK;
+}
+
+
+/**
+ * @brief Input Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial u \f$
+ *
+ * car4_dfdu from the prepared values (car4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (car4_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (3): v_rear_left [m/s], v_rear_right [m/s], steer [rad]
+ * @param[out] B  df/du (3 x 3, row-major)
+ * @return CAR4_OK;
+ *         CAR4_ERR_STEER_LIMIT if steer exceeds +-35 deg;
+ *         CAR4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 33 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_dfdu_prepared(const car4_prepared_t *pp, const CAR4_REAL pose[3], const CAR4_REAL u[3], CAR4_REAL B[9])
+{
+    const CAR4_REAL k8 = pp->k8;
+    const CAR4_REAL k9 = pp->k9;
+    const CAR4_REAL k10 = pp->k10;
+    const CAR4_REAL k11 = pp->k11;
+    const CAR4_REAL k12 = pp->k12;
+    const CAR4_REAL k13 = pp->k13;
+    const CAR4_REAL theta = pose[2];
+    const CAR4_REAL v_rear_left = u[0];
+    const CAR4_REAL v_rear_right = u[1];
+    const CAR4_REAL steer = u[2];
+    if (CAR4_FABS(steer) > CAR4_LIT(0.6108652381980153)) {
+        return CAR4_ERR_STEER_LIMIT; /* steer beyond +-35 deg */
+    }
+    const CAR4_REAL _x0 = CAR4_COS(theta);
+    const CAR4_REAL _x1 = CAR4_TAN(steer);
+    const CAR4_REAL _x2 = _x1*k8 + _x1*k9 + k10;
+    const CAR4_REAL _x3 = CAR4_LIT(1.0)/_x2;
+    const CAR4_REAL _x4 = _x0*_x3;
+    const CAR4_REAL _x5 = (_x1*_x1) + CAR4_LIT(1.0);
+    const CAR4_REAL _x6 = (_x5*k12 + _x5*k13)/(_x2*_x2);
+    const CAR4_REAL _x7 = _x6*v_rear_left;
+    const CAR4_REAL _x8 = _x6*v_rear_right;
+    const CAR4_REAL _x9 = _x7 + _x8;
+    const CAR4_REAL _x10 = CAR4_SIN(theta);
+    const CAR4_REAL _x11 = _x10*_x3;
+    const CAR4_REAL _x12 = _x3*k11;
+    const CAR4_REAL _x13 = _x1*_x12;
+    const CAR4_REAL _x14 = _x12*_x5;
+    const CAR4_REAL _x15 = _x1*k11;
+    const CAR4_REAL _out2 = _x0*_x9;
+    const CAR4_REAL _out5 = _x10*_x9;
+    const CAR4_REAL _out8 = _x14*v_rear_left + _x14*v_rear_right + _x15*_x7 + _x15*_x8;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x1) && isfinite(_x3) && isfinite(_x6) && isfinite(_x4)
+          && isfinite(_out2) && isfinite(_x11) && isfinite(_out5) && isfinite(_x13)
+          && isfinite(_out8))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    B[0] = _x4;
+    B[1] = _x4;
+    B[2] = _out2;
+    B[3] = _x11;
+    B[4] = _x11;
+    B[5] = _out5;
+    B[6] = _x13;
+    B[7] = _x13;
+    B[8] = _out8;
+    return CAR4_OK;
+}
+
+
 /**
  * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
  *
@@ -579,6 +1092,40 @@ static inline CAR4_NONNULL int car4_euler_step(const car4_params_t *p, CAR4_REAL
     pose[2] = theta_next;
     return CAR4_OK;
 }
+
+
+/**
+ * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
+ *
+ * \f$ q_{k+1} = q_k + \Delta t \, R(\theta_k) J^{\#} u_k \f$
+ *
+ * Operations: those of car4_fk_global_prepared plus 6.
+ * @param[in]     pp    prepared values (car4_prepare)
+ * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
+ * @param[in]     u     inputs (3)
+ * @param[in]     dt    time step [s]
+ * @return CAR4_OK; the error of car4_fk_global_prepared; CAR4_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
+ */
+static inline CAR4_NONNULL int car4_euler_step_prepared(const car4_prepared_t *pp, CAR4_REAL pose[3], const CAR4_REAL u[3], CAR4_REAL dt)
+{
+    CAR4_REAL pose_dot[3];
+    const int status = car4_fk_global_prepared(pp, pose, u, pose_dot);
+    if (status != CAR4_OK) {
+        return status;
+    }
+    const CAR4_REAL x_next = pose[0] + dt * pose_dot[0];
+    const CAR4_REAL y_next = pose[1] + dt * pose_dot[1];
+    const CAR4_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
+    return CAR4_OK;
+}
+
 
 #ifdef __cplusplus
 }

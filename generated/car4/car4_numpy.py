@@ -43,6 +43,7 @@ Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unche
 import numbers
 import warnings
 from collections.abc import Mapping
+from typing import NamedTuple
 
 import numpy as np
 
@@ -196,15 +197,89 @@ def _assemble(entries, shape, *like):
     return out.reshape(out.shape[:-1] + shape)
 
 
-def _matvec(matrix, vector):
-    # a matrix shared by the whole batch (scalar parameters): one BLAS call
-    if matrix.ndim == 2:
-        return vector @ matrix.T
-    return np.matmul(matrix, vector[..., None])[..., 0]
+def _matvec(entries, shape, vector):
+    """The matrix of ``entries`` (row-major, ``shape``) times ``vector`` (..., shape[1]), as
+    an array (..., shape[0])."""
+    if all(np.ndim(e) == 0 for e in entries):
+        # one matrix for the whole batch (scalar parameters): one BLAS call
+        return vector @ np.array(entries, dtype=np.float64).reshape(shape).T
+    return _vector(*_matvec_rows(entries, shape, vector))
+
+
+def _matvec_rows(entries, shape, vector):
+    """The same product as a list of its rows (each of the batch shape)."""
+    rows, cols = shape
+    if all(np.ndim(e) == 0 for e in entries):
+        matrix = np.array(entries, dtype=np.float64).reshape(shape)
+        return list(np.tensordot(matrix, vector, axes=([1], [vector.ndim - 1])))
+    # per-sample entries: row by row, never an (..., rows, cols) array
+    columns = [vector[..., j] for j in range(cols)]
+    products = []
+    for i in range(rows):
+        total = None
+        for e, column in zip(entries[i * cols:(i + 1) * cols], columns):
+            if type(e) is int and e == 0:
+                continue
+            total = e * column if total is None else total + e * column
+        products.append(0.0 * columns[0] if total is None else total)
+    return products
 
 
 def _vector(*entries):
     return np.stack(np.broadcast_arrays(*entries), axis=-1)
+
+
+class Prepared(NamedTuple):
+    """The parameter stage (``prepare(params)``): every value that depends only on the
+    parameters, computed once. Every function takes it in place of ``params``; each field is a
+    number, or an array when a parameter is one (per-sample parameters)."""
+
+    W: float  # the parameter W
+    k0: float  # -T/2
+    k1: float  # T/2
+    k2: float  # cos(delta_rear_left)
+    k3: float  # sin(delta_rear_left)
+    k4: float  # -T*cos(delta_rear_left)/2
+    k5: float  # cos(delta_rear_right)
+    k6: float  # sin(delta_rear_right)
+    k7: float  # T*cos(delta_rear_right)/2
+    k8: float  # T*cos(delta_rear_right)/(2*W)
+    k9: float  # -T*cos(delta_rear_left)/(2*W)
+    k10: float  # cos(delta_rear_left) + cos(delta_rear_right)
+    k11: float  # 1/W
+    k12: float  # T*cos(delta_rear_left)/(2*W)
+    k13: float  # -T*cos(delta_rear_right)/(2*W)
+
+
+def prepare(params=None):
+    """The Prepared values of ``params`` (a mapping as every function takes; None: the
+    defaults): call it when the parameters change, pass the result in place of ``params``.
+    Operations: 15 (after CSE).
+
+    Warns:
+        SingularWarning: a prepared value is not finite (a singular geometry); it is kept as
+            NaN or inf (C's car4_prepare returns ERR_SINGULAR).
+    """
+    p = _params(params)
+    T = p["T"]
+    W = p["W"]
+    delta_rear_left = p["delta_rear_left"]
+    delta_rear_right = p["delta_rear_right"]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = (1/2)*T
+        _x1 = np.cos(delta_rear_left)
+        _x2 = _x0*_x1
+        _x3 = np.cos(delta_rear_right)
+        _x4 = _x0*_x3
+        _x5 = 1/W
+        _x6 = _x4*_x5
+        _x7 = _x2*_x5
+        prepared = Prepared(W, -_x0, _x0, _x1, np.sin(delta_rear_left), -_x2, _x3, np.sin(delta_rear_right), _x4, _x6, -_x7, _x1 + _x3, _x5, _x7, -_x6)
+    if not all(np.isfinite(value).all() for value in prepared
+               if isinstance(value, (float, np.ndarray))):
+        warnings.warn("prepare: singular geometry, some prepared values are not finite",
+                      SingularWarning, stacklevel=2)
+    return prepared
 
 
 def ik_local(twist, params=None):
@@ -213,7 +288,7 @@ def ik_local(twist, params=None):
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) inputs: [v_rear_left m/s, v_rear_right m/s, steer rad]
@@ -226,6 +301,8 @@ def ik_local(twist, params=None):
 
     Operations: 24 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_local_prepared(twist, params)
     p = _params(params)
     T = p["T"]
     W = p["W"]
@@ -246,6 +323,26 @@ def ik_local(twist, params=None):
     u = _assemble((-_x5*_x6 + _x5*vx + vy*np.sin(delta_rear_left), _x6*_x7 + _x7*vx + vy*np.sin(delta_rear_right), _steer_steer,), (3,), twist[..., 0])
     _steering_limits("ik_local", "angle", u, _LIMITED_U)
     return u
+def _ik_local_prepared(twist, pp):
+    """ik_local from the prepared values (prepare(params)). Operations: 18."""
+    W = pp.W
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    k5 = pp.k5
+    k6 = pp.k6
+    k7 = pp.k7
+    twist = _array(twist, 3, "twist")
+    vx = twist[..., 0]
+    vy = twist[..., 1]
+    omega = twist[..., 2]
+    _vpar_steer = vx
+    _vperp_steer = W*omega + vy
+    _sign_steer = 2*np.where(_vpar_steer >= 0, 1.0, 0.0) - 1
+    _steer_steer = np.arctan2(_sign_steer*_vperp_steer, _sign_steer*_vpar_steer)
+    u = _assemble((k2*vx + k3*vy + k4*omega, k5*vx + k6*vy + k7*omega, _steer_steer,), (3,), twist[..., 0])
+    _steering_limits("ik_local", "angle", u, _LIMITED_U)
+    return u
 
 
 def ik_global(pose, pose_dot, params=None):
@@ -255,7 +352,7 @@ def ik_global(pose, pose_dot, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) inputs: [v_rear_left m/s, v_rear_right m/s, steer rad]
@@ -268,6 +365,8 @@ def ik_global(pose, pose_dot, params=None):
 
     Operations: 32 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_global_prepared(pose, pose_dot, params)
     p = _params(params)
     T = p["T"]
     W = p["W"]
@@ -295,6 +394,33 @@ def ik_global(pose, pose_dot, params=None):
     u = _assemble((_vx_body*_x7 + _vy_body*np.sin(delta_rear_left) - _x7*_x8, _vx_body*_x9 + _vy_body*np.sin(delta_rear_right) + _x8*_x9, _steer_steer,), (3,), pose[..., 0], pose_dot[..., 0])
     _steering_limits("ik_global", "angle", u, _LIMITED_U)
     return u
+def _ik_global_prepared(pose, pose_dot, pp):
+    """ik_global from the prepared values (prepare(params)). Operations: 26."""
+    W = pp.W
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    k5 = pp.k5
+    k6 = pp.k6
+    k7 = pp.k7
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    pose_dot = _array(pose_dot, 3, "pose_dot")
+    xdot = pose_dot[..., 0]
+    ydot = pose_dot[..., 1]
+    thetadot = pose_dot[..., 2]
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    _vx_body = _x0*xdot + _x1*ydot
+    _vy_body = _x0*ydot - _x1*xdot
+    _omega_body = thetadot
+    _vpar_steer = _vx_body
+    _vperp_steer = W*_omega_body + _vy_body
+    _sign_steer = 2*np.where(_vpar_steer >= 0, 1.0, 0.0) - 1
+    _steer_steer = np.arctan2(_sign_steer*_vperp_steer, _sign_steer*_vpar_steer)
+    u = _assemble((_omega_body*k4 + _vx_body*k2 + _vy_body*k3, _omega_body*k7 + _vx_body*k5 + _vy_body*k6, _steer_steer,), (3,), pose[..., 0], pose_dot[..., 0])
+    _steering_limits("ik_global", "angle", u, _LIMITED_U)
+    return u
 
 
 def fk_local(u, params=None):
@@ -303,7 +429,7 @@ def fk_local(u, params=None):
     Args:
         u: (..., 3) inputs: driven-wheel speeds, then steering angles: [v_rear_left m/s, v_rear_right m/s, steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
@@ -316,6 +442,8 @@ def fk_local(u, params=None):
 
     Operations: 22 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_local_prepared(u, params)
     p = _params(params)
     T = p["T"]
     W = p["W"]
@@ -331,8 +459,24 @@ def fk_local(u, params=None):
         _x3 = (1/2)*T*_x2
         _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
         _x5 = _x2*_x4
-        Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2))
-        twist = _matvec(Jsharp, u[..., 0:2])
+        Jsharp = (_x4, _x4, 0, 0, _x5, _x5,)  # row-major 3 x 2
+        twist = _matvec(Jsharp, (3, 2), u[..., 0:2])
+    return _finite("fk_local", twist, 1, u)
+def _fk_local_prepared(u, pp):
+    """fk_local from the prepared values (prepare(params)). Operations: 17."""
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    k11 = pp.k11
+    u = _array(u, 3, "u")
+    steer = u[..., 2]
+    _steering_limits("fk_local", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.tan(steer)
+        _x1 = 1/(_x0*k8 + _x0*k9 + k10)
+        _x2 = _x0*_x1*k11
+        Jsharp = (_x1, _x1, 0, 0, _x2, _x2,)  # row-major 3 x 2
+        twist = _matvec(Jsharp, (3, 2), u[..., 0:2])
     return _finite("fk_local", twist, 1, u)
 
 
@@ -343,7 +487,7 @@ def fk_global(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds, then steering angles: [v_rear_left m/s, v_rear_right m/s, steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
@@ -356,6 +500,8 @@ def fk_global(pose, u, params=None):
 
     Operations: 30 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_global_prepared(pose, u, params)
     p = _params(params)
     T = p["T"]
     W = p["W"]
@@ -373,14 +519,32 @@ def fk_global(pose, u, params=None):
         _x3 = (1/2)*T*_x2
         _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
         _x5 = _x2*_x4
-        Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2))
-        _product = _matvec(Jsharp, u[..., 0:2])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
-        omega = _product[..., 2]
+        Jsharp = (_x4, _x4, 0, 0, _x5, _x5,)  # row-major 3 x 2
+        vx, vy, omega, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
         _x6 = np.cos(theta)
         _x7 = np.sin(theta)
         pose_dot = _assemble((_x6*vx - _x7*vy, _x6*vy + _x7*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    return _finite("fk_global", pose_dot, 1, pose, u)
+def _fk_global_prepared(pose, u, pp):
+    """fk_global from the prepared values (prepare(params)). Operations: 25."""
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    k11 = pp.k11
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 3, "u")
+    steer = u[..., 2]
+    _steering_limits("fk_global", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.tan(steer)
+        _x1 = 1/(_x0*k8 + _x0*k9 + k10)
+        _x2 = _x0*_x1*k11
+        Jsharp = (_x1, _x1, 0, 0, _x2, _x2,)  # row-major 3 x 2
+        vx, vy, omega, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
+        _x3 = np.cos(theta)
+        _x4 = np.sin(theta)
+        pose_dot = _assemble((_x3*vx - _x4*vy, _x3*vy + _x4*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 
 
@@ -390,7 +554,7 @@ def jacobian_ik(params=None, steering=None):
     Args:
         steering: (..., 1) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 2, 3) IK Jacobian
@@ -401,6 +565,8 @@ def jacobian_ik(params=None, steering=None):
 
     Operations: 8 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_ik_prepared(params, steering)
     p = _params(params)
     T = p["T"]
     delta_rear_left = p["delta_rear_left"]
@@ -413,6 +579,19 @@ def jacobian_ik(params=None, steering=None):
     _x1 = (1/2)*T
     _x2 = np.cos(delta_rear_right)
     return _assemble((_x0, np.sin(delta_rear_left), -_x0*_x1, _x2, np.sin(delta_rear_right), _x1*_x2,), (2, 3), steering[..., 0])
+def _jacobian_ik_prepared(pp, steering):
+    """jacobian_ik from the prepared values (prepare(params)). Operations: 0."""
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    k5 = pp.k5
+    k6 = pp.k6
+    k7 = pp.k7
+    if steering is None:
+        raise TypeError("jacobian_ik() needs steering= for this robot")
+    steering = _array(steering, 1, "steering")
+    _steering_limits("jacobian_ik", "input", steering, _LIMITED_STEERING)
+    return _assemble((k2, k3, k4, k5, k6, k7,), (2, 3), steering[..., 0])
 
 
 def jacobian_fk(params=None, steering=None):
@@ -421,7 +600,7 @@ def jacobian_fk(params=None, steering=None):
     Args:
         steering: (..., 1) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 2) FK matrix
@@ -434,6 +613,8 @@ def jacobian_fk(params=None, steering=None):
 
     Operations: 13 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_fk_prepared(params, steering)
     p = _params(params)
     T = p["T"]
     W = p["W"]
@@ -453,6 +634,23 @@ def jacobian_fk(params=None, steering=None):
         _x5 = _x2*_x4
         Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2), steering[..., 0])
     return _finite("jacobian_fk", Jsharp, 2, steering)
+def _jacobian_fk_prepared(pp, steering):
+    """jacobian_fk from the prepared values (prepare(params)). Operations: 8."""
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    k11 = pp.k11
+    if steering is None:
+        raise TypeError("jacobian_fk() needs steering= for this robot")
+    steering = _array(steering, 1, "steering")
+    steer = steering[..., 0]
+    _steering_limits("jacobian_fk", "input", steering, _LIMITED_STEERING)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.tan(steer)
+        _x1 = 1/(_x0*k8 + _x0*k9 + k10)
+        _x2 = _x0*_x1*k11
+        Jsharp = _assemble((_x1, _x1, 0, 0, _x2, _x2,), (3, 2), steering[..., 0])
+    return _finite("jacobian_fk", Jsharp, 2, steering)
 
 
 def dfdq(pose, u, params=None):
@@ -462,7 +660,7 @@ def dfdq(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds, then steering angles: [v_rear_left m/s, v_rear_right m/s, steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) df/dq
@@ -475,6 +673,8 @@ def dfdq(pose, u, params=None):
 
     Operations: 31 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdq_prepared(pose, u, params)
     p = _params(params)
     T = p["T"]
     W = p["W"]
@@ -492,13 +692,32 @@ def dfdq(pose, u, params=None):
         _x3 = (1/2)*T*_x2
         _x4 = 1/(-_x0*_x3 + _x0 + _x1*_x3 + _x1)
         _x5 = _x2*_x4
-        Jsharp = _assemble((_x4, _x4, 0, 0, _x5, _x5,), (3, 2))
-        _product = _matvec(Jsharp, u[..., 0:2])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
+        Jsharp = (_x4, _x4, 0, 0, _x5, _x5,)  # row-major 3 x 2
+        vx, vy, _, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
         _x6 = np.sin(theta)
         _x7 = np.cos(theta)
         A = _assemble((0, 0, -_x6*vx - _x7*vy, 0, 0, -_x6*vy + _x7*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdq", A, 2, pose, u)
+def _dfdq_prepared(pose, u, pp):
+    """dfdq from the prepared values (prepare(params)). Operations: 26."""
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    k11 = pp.k11
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 3, "u")
+    steer = u[..., 2]
+    _steering_limits("dfdq", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.tan(steer)
+        _x1 = 1/(_x0*k8 + _x0*k9 + k10)
+        _x2 = _x0*_x1*k11
+        Jsharp = (_x1, _x1, 0, 0, _x2, _x2,)  # row-major 3 x 2
+        vx, vy, _, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
+        _x3 = np.sin(theta)
+        _x4 = np.cos(theta)
+        A = _assemble((0, 0, -_x3*vx - _x4*vy, 0, 0, -_x3*vy + _x4*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 
 
@@ -509,7 +728,7 @@ def dfdu(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds, then steering angles: [v_rear_left m/s, v_rear_right m/s, steer rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) df/du
@@ -522,6 +741,8 @@ def dfdu(pose, u, params=None):
 
     Operations: 41 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdu_prepared(pose, u, params)
     p = _params(params)
     T = p["T"]
     W = p["W"]
@@ -558,4 +779,38 @@ def dfdu(pose, u, params=None):
         _x20 = _x19*_x4
         _x21 = _x11*_x19
         B = _assemble((_x10, _x10, _x0*_x16, _x18, _x18, _x16*_x17, _x20, _x20, _x14*_x5 + _x15*_x5 + _x21*v_rear_left + _x21*v_rear_right,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdu", B, 2, pose, u)
+def _dfdu_prepared(pose, u, pp):
+    """dfdu from the prepared values (prepare(params)). Operations: 33."""
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    k11 = pp.k11
+    k12 = pp.k12
+    k13 = pp.k13
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 3, "u")
+    v_rear_left = u[..., 0]
+    v_rear_right = u[..., 1]
+    steer = u[..., 2]
+    _steering_limits("dfdu", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(theta)
+        _x1 = np.tan(steer)
+        _x2 = _x1*k8 + _x1*k9 + k10
+        _x3 = 1/_x2
+        _x4 = _x0*_x3
+        _x5 = _x1**2 + 1
+        _x6 = (_x5*k12 + _x5*k13)/_x2**2
+        _x7 = _x6*v_rear_left
+        _x8 = _x6*v_rear_right
+        _x9 = _x7 + _x8
+        _x10 = np.sin(theta)
+        _x11 = _x10*_x3
+        _x12 = _x3*k11
+        _x13 = _x1*_x12
+        _x14 = _x12*_x5
+        _x15 = _x1*k11
+        B = _assemble((_x4, _x4, _x0*_x9, _x11, _x11, _x10*_x9, _x13, _x13, _x14*v_rear_left + _x14*v_rear_right + _x15*_x7 + _x15*_x8,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdu", B, 2, pose, u)

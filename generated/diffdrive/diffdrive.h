@@ -494,6 +494,411 @@ static inline DIFFDRIVE_NONNULL int diffdrive_dfdu(const diffdrive_params_t *p, 
 }
 
 
+/* ---- Parameter stage: compute once what depends only on the parameters ------------------
+ *
+ *   diffdrive_prepared_t pp;
+ *   if (diffdrive_prepare(&p, &pp) != DIFFDRIVE_OK) { ... a singular geometry ... }
+ *   ... every tick: diffdrive_fk_global_prepared(&pp, pose, u, pose_dot); ...
+ *
+ * Each <name>_prepared function takes the prepared values in place of the parameters and
+ * returns what <name> returns; a singular geometry fails once, in diffdrive_prepare.
+ * Operation count of the prepared functions (after CSE, all): 58.
+ */
+
+/** Prepared values: every parameter-only value the functions read (filled by diffdrive_prepare). */
+typedef struct {
+    DIFFDRIVE_REAL j_0_0; /**< J[0][0] */
+    DIFFDRIVE_REAL j_0_1; /**< J[0][1] */
+    DIFFDRIVE_REAL j_0_2; /**< J[0][2] */
+    DIFFDRIVE_REAL j_1_0; /**< J[1][0] */
+    DIFFDRIVE_REAL j_1_1; /**< J[1][1] */
+    DIFFDRIVE_REAL j_1_2; /**< J[1][2] */
+    DIFFDRIVE_REAL jsharp_0_0; /**< J#[0][0] */
+    DIFFDRIVE_REAL jsharp_0_1; /**< J#[0][1] */
+    DIFFDRIVE_REAL jsharp_2_0; /**< J#[2][0] */
+    DIFFDRIVE_REAL jsharp_2_1; /**< J#[2][1] */
+} diffdrive_prepared_t;
+
+/**
+ * @brief Parameter stage: compute every value that depends only on the parameters, once.
+ *
+ * The <name>_prepared functions read these instead of the parameters: call this when the
+ * parameters change (at start-up, after a calibration), not every control tick.
+ *
+ * @param[in]  p    parameters
+ * @param[out] out  prepared values
+ * @return DIFFDRIVE_OK; DIFFDRIVE_ERR_SINGULAR if a prepared value is not finite (a singular
+ *         geometry, or a NaN or infinite parameter). @p out is written only on success.
+ *
+ * Operations: 18 (after CSE).
+ */
+static inline DIFFDRIVE_NONNULL int diffdrive_prepare(const diffdrive_params_t *p, diffdrive_prepared_t *out)
+{
+    const DIFFDRIVE_REAL L = p->L;
+    const DIFFDRIVE_REAL delta_left = p->delta_left;
+    const DIFFDRIVE_REAL delta_right = p->delta_right;
+    const DIFFDRIVE_REAL _x0 = DIFFDRIVE_COS(delta_left);
+    const DIFFDRIVE_REAL _x1 = (DIFFDRIVE_LIT(1.0)/DIFFDRIVE_LIT(2.0))*L;
+    const DIFFDRIVE_REAL _x2 = -_x0*_x1;
+    const DIFFDRIVE_REAL _x3 = DIFFDRIVE_COS(delta_right);
+    const DIFFDRIVE_REAL _x4 = _x1*_x3;
+    const DIFFDRIVE_REAL _det = _x0*_x4 - _x2*_x3;
+    const DIFFDRIVE_REAL _x5 = DIFFDRIVE_LIT(1.0)/_det;
+    const DIFFDRIVE_REAL _out1 = DIFFDRIVE_SIN(delta_left);
+    const DIFFDRIVE_REAL _out4 = DIFFDRIVE_SIN(delta_right);
+    const DIFFDRIVE_REAL _out6 = _x4*_x5;
+    const DIFFDRIVE_REAL _out7 = -_x2*_x5;
+    const DIFFDRIVE_REAL _out8 = -_x3*_x5;
+    const DIFFDRIVE_REAL _out9 = _x0*_x5;
+    /* every prepared value, and every value that divides, must be finite */
+    if (!(isfinite(_x5) && isfinite(_x0) && isfinite(_out1) && isfinite(_x2)
+          && isfinite(_x3) && isfinite(_out4) && isfinite(_x4) && isfinite(_out6)
+          && isfinite(_out7) && isfinite(_out8) && isfinite(_out9))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    out->j_0_0 = _x0;
+    out->j_0_1 = _out1;
+    out->j_0_2 = _x2;
+    out->j_1_0 = _x3;
+    out->j_1_1 = _out4;
+    out->j_1_2 = _x4;
+    out->jsharp_0_0 = _out6;
+    out->jsharp_0_1 = _out7;
+    out->jsharp_2_0 = _out8;
+    out->jsharp_2_1 = _out9;
+    return DIFFDRIVE_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics in the body frame.
+ *
+ * \f$ u = J \xi \f$
+ *
+ * diffdrive_ik_local from the prepared values (diffdrive_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (diffdrive_prepare)
+ * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @param[out] u  inputs (2): v_left [m/s], v_right [m/s]
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 10 (after CSE).
+ */
+static inline DIFFDRIVE_NONNULL int diffdrive_ik_local_prepared(const diffdrive_prepared_t *pp, const DIFFDRIVE_REAL twist[3], DIFFDRIVE_REAL u[2])
+{
+    const DIFFDRIVE_REAL j_0_0 = pp->j_0_0;
+    const DIFFDRIVE_REAL j_0_1 = pp->j_0_1;
+    const DIFFDRIVE_REAL j_0_2 = pp->j_0_2;
+    const DIFFDRIVE_REAL j_1_0 = pp->j_1_0;
+    const DIFFDRIVE_REAL j_1_1 = pp->j_1_1;
+    const DIFFDRIVE_REAL j_1_2 = pp->j_1_2;
+    const DIFFDRIVE_REAL vx = twist[0];
+    const DIFFDRIVE_REAL vy = twist[1];
+    const DIFFDRIVE_REAL omega = twist[2];
+    const DIFFDRIVE_REAL _out0 = j_0_0*vx + j_0_1*vy + j_0_2*omega;
+    const DIFFDRIVE_REAL _out1 = j_1_0*vx + j_1_1*vy + j_1_2*omega;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    return DIFFDRIVE_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics from the world-frame velocity.
+ *
+ * \f$ u = J R(\theta)^\top \dot q \f$
+ *
+ * diffdrive_ik_global from the prepared values (diffdrive_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (diffdrive_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @param[out] u  inputs (2): v_left [m/s], v_right [m/s]
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 18 (after CSE).
+ */
+static inline DIFFDRIVE_NONNULL int diffdrive_ik_global_prepared(const diffdrive_prepared_t *pp, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL pose_dot[3], DIFFDRIVE_REAL u[2])
+{
+    const DIFFDRIVE_REAL j_0_0 = pp->j_0_0;
+    const DIFFDRIVE_REAL j_0_1 = pp->j_0_1;
+    const DIFFDRIVE_REAL j_0_2 = pp->j_0_2;
+    const DIFFDRIVE_REAL j_1_0 = pp->j_1_0;
+    const DIFFDRIVE_REAL j_1_1 = pp->j_1_1;
+    const DIFFDRIVE_REAL j_1_2 = pp->j_1_2;
+    const DIFFDRIVE_REAL theta = pose[2];
+    const DIFFDRIVE_REAL xdot = pose_dot[0];
+    const DIFFDRIVE_REAL ydot = pose_dot[1];
+    const DIFFDRIVE_REAL thetadot = pose_dot[2];
+    const DIFFDRIVE_REAL _x0 = DIFFDRIVE_COS(theta);
+    const DIFFDRIVE_REAL _x1 = DIFFDRIVE_SIN(theta);
+    const DIFFDRIVE_REAL vx = _x0*xdot + _x1*ydot;
+    const DIFFDRIVE_REAL vy = _x0*ydot - _x1*xdot;
+    const DIFFDRIVE_REAL _out0 = j_0_0*vx + j_0_1*vy + j_0_2*thetadot;
+    const DIFFDRIVE_REAL _out1 = j_1_0*vx + j_1_1*vy + j_1_2*thetadot;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    return DIFFDRIVE_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the body frame.
+ *
+ * \f$ \xi = J^{\#} u \f$
+ *
+ * diffdrive_fk_local from the prepared values (diffdrive_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (diffdrive_prepare)
+ * @param[in]  u  inputs: driven-wheel speeds (2): v_left [m/s], v_right [m/s]
+ * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 6 (after CSE).
+ */
+static inline DIFFDRIVE_NONNULL int diffdrive_fk_local_prepared(const diffdrive_prepared_t *pp, const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL twist[3])
+{
+    const DIFFDRIVE_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const DIFFDRIVE_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const DIFFDRIVE_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const DIFFDRIVE_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const DIFFDRIVE_REAL v_left = u[0];
+    const DIFFDRIVE_REAL v_right = u[1];
+    const DIFFDRIVE_REAL _out0 = jsharp_0_0*v_left + jsharp_0_1*v_right;
+    const DIFFDRIVE_REAL _out2 = jsharp_2_0*v_left + jsharp_2_1*v_right;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out2))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    twist[0] = _out0;
+    twist[1] = DIFFDRIVE_LIT(0.0);
+    twist[2] = _out2;
+    return DIFFDRIVE_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the world frame.
+ *
+ * \f$ \dot q = f(q, u) = R(\theta) J^{\#} u \f$
+ *
+ * diffdrive_fk_global from the prepared values (diffdrive_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (diffdrive_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds (2): v_left [m/s], v_right [m/s]
+ * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 10 (after CSE).
+ */
+static inline DIFFDRIVE_NONNULL int diffdrive_fk_global_prepared(const diffdrive_prepared_t *pp, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL pose_dot[3])
+{
+    const DIFFDRIVE_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const DIFFDRIVE_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const DIFFDRIVE_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const DIFFDRIVE_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const DIFFDRIVE_REAL theta = pose[2];
+    const DIFFDRIVE_REAL v_left = u[0];
+    const DIFFDRIVE_REAL v_right = u[1];
+    const DIFFDRIVE_REAL vx = jsharp_0_0*v_left + jsharp_0_1*v_right;
+    const DIFFDRIVE_REAL omega = jsharp_2_0*v_left + jsharp_2_1*v_right;
+    const DIFFDRIVE_REAL _x0 = DIFFDRIVE_COS(theta);
+    const DIFFDRIVE_REAL _x1 = DIFFDRIVE_SIN(theta);
+    const DIFFDRIVE_REAL _out0 = _x0*vx;
+    const DIFFDRIVE_REAL _out1 = _x1*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
+    pose_dot[2] = omega;
+    return DIFFDRIVE_OK;
+}
+
+
+/**
+ * @brief IK Jacobian (wheel speeds per body twist).
+ *
+ * \f$ J \f$
+ *
+ * diffdrive_jacobian_ik from the prepared values (diffdrive_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (diffdrive_prepare)
+ * @param[out] J  IK Jacobian (2 x 3, row-major)
+ * @return DIFFDRIVE_OK (every result is a constant: cannot fail).
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline DIFFDRIVE_NONNULL int diffdrive_jacobian_ik_prepared(const diffdrive_prepared_t *pp, DIFFDRIVE_REAL J[6])
+{
+    const DIFFDRIVE_REAL j_0_0 = pp->j_0_0;
+    const DIFFDRIVE_REAL j_0_1 = pp->j_0_1;
+    const DIFFDRIVE_REAL j_0_2 = pp->j_0_2;
+    const DIFFDRIVE_REAL j_1_0 = pp->j_1_0;
+    const DIFFDRIVE_REAL j_1_1 = pp->j_1_1;
+    const DIFFDRIVE_REAL j_1_2 = pp->j_1_2;
+    J[0] = j_0_0;
+    J[1] = j_0_1;
+    J[2] = j_0_2;
+    J[3] = j_1_0;
+    J[4] = j_1_1;
+    J[5] = j_1_2;
+    return DIFFDRIVE_OK;
+}
+
+
+/**
+ * @brief FK matrix (body twist per wheel speed): J# = Sigma (J Sigma)^-1: admissible motions xi = Sigma eta.
+ *
+ * \f$ J^{\#} = \Sigma\,(J \Sigma)^{-1} \f$
+ *
+ * diffdrive_jacobian_fk from the prepared values (diffdrive_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (diffdrive_prepare)
+ * @param[out] Jsharp  FK matrix (3 x 2, row-major)
+ * @return DIFFDRIVE_OK (every result is a constant: cannot fail).
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline DIFFDRIVE_NONNULL int diffdrive_jacobian_fk_prepared(const diffdrive_prepared_t *pp, DIFFDRIVE_REAL Jsharp[6])
+{
+    const DIFFDRIVE_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const DIFFDRIVE_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const DIFFDRIVE_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const DIFFDRIVE_REAL jsharp_2_1 = pp->jsharp_2_1;
+    Jsharp[0] = jsharp_0_0;
+    Jsharp[1] = jsharp_0_1;
+    Jsharp[2] = DIFFDRIVE_LIT(0.0);
+    Jsharp[3] = DIFFDRIVE_LIT(0.0);
+    Jsharp[4] = jsharp_2_0;
+    Jsharp[5] = jsharp_2_1;
+    return DIFFDRIVE_OK;
+}
+
+
+/**
+ * @brief State Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial q \f$
+ *
+ * diffdrive_dfdq from the prepared values (diffdrive_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (diffdrive_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds (2): v_left [m/s], v_right [m/s]
+ * @param[out] A  df/dq (3 x 3, row-major)
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 8 (after CSE).
+ */
+static inline DIFFDRIVE_NONNULL int diffdrive_dfdq_prepared(const diffdrive_prepared_t *pp, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL A[9])
+{
+    const DIFFDRIVE_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const DIFFDRIVE_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const DIFFDRIVE_REAL theta = pose[2];
+    const DIFFDRIVE_REAL v_left = u[0];
+    const DIFFDRIVE_REAL v_right = u[1];
+    const DIFFDRIVE_REAL vx = jsharp_0_0*v_left + jsharp_0_1*v_right;
+    const DIFFDRIVE_REAL _x0 = DIFFDRIVE_SIN(theta);
+    const DIFFDRIVE_REAL _x1 = DIFFDRIVE_COS(theta);
+    const DIFFDRIVE_REAL _out2 = -_x0*vx;
+    const DIFFDRIVE_REAL _out5 = _x1*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out2) && isfinite(_out5))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    A[0] = DIFFDRIVE_LIT(0.0);
+    A[1] = DIFFDRIVE_LIT(0.0);
+    A[2] = _out2;
+    A[3] = DIFFDRIVE_LIT(0.0);
+    A[4] = DIFFDRIVE_LIT(0.0);
+    A[5] = _out5;
+    A[6] = DIFFDRIVE_LIT(0.0);
+    A[7] = DIFFDRIVE_LIT(0.0);
+    A[8] = DIFFDRIVE_LIT(0.0);
+    return DIFFDRIVE_OK;
+}
+
+
+/**
+ * @brief Input Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial u \f$
+ *
+ * diffdrive_dfdu from the prepared values (diffdrive_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (diffdrive_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds (2): v_left [m/s], v_right [m/s]
+ * @param[out] B  df/du (3 x 2, row-major)
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 6 (after CSE).
+ */
+static inline DIFFDRIVE_NONNULL int diffdrive_dfdu_prepared(const diffdrive_prepared_t *pp, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL B[6])
+{
+    const DIFFDRIVE_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const DIFFDRIVE_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const DIFFDRIVE_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const DIFFDRIVE_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const DIFFDRIVE_REAL theta = pose[2];
+    (void)u;
+    const DIFFDRIVE_REAL _x0 = DIFFDRIVE_COS(theta);
+    const DIFFDRIVE_REAL _x1 = DIFFDRIVE_SIN(theta);
+    const DIFFDRIVE_REAL _out0 = _x0*jsharp_0_0;
+    const DIFFDRIVE_REAL _out1 = _x0*jsharp_0_1;
+    const DIFFDRIVE_REAL _out2 = _x1*jsharp_0_0;
+    const DIFFDRIVE_REAL _out3 = _x1*jsharp_0_1;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    B[0] = _out0;
+    B[1] = _out1;
+    B[2] = _out2;
+    B[3] = _out3;
+    B[4] = jsharp_2_0;
+    B[5] = jsharp_2_1;
+    return DIFFDRIVE_OK;
+}
+
+
 /**
  * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
  *
@@ -525,6 +930,40 @@ static inline DIFFDRIVE_NONNULL int diffdrive_euler_step(const diffdrive_params_
     pose[2] = theta_next;
     return DIFFDRIVE_OK;
 }
+
+
+/**
+ * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
+ *
+ * \f$ q_{k+1} = q_k + \Delta t \, R(\theta_k) J^{\#} u_k \f$
+ *
+ * Operations: those of diffdrive_fk_global_prepared plus 6.
+ * @param[in]     pp    prepared values (diffdrive_prepare)
+ * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
+ * @param[in]     u     inputs (2)
+ * @param[in]     dt    time step [s]
+ * @return DIFFDRIVE_OK; the error of diffdrive_fk_global_prepared; DIFFDRIVE_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
+ */
+static inline DIFFDRIVE_NONNULL int diffdrive_euler_step_prepared(const diffdrive_prepared_t *pp, DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL dt)
+{
+    DIFFDRIVE_REAL pose_dot[3];
+    const int status = diffdrive_fk_global_prepared(pp, pose, u, pose_dot);
+    if (status != DIFFDRIVE_OK) {
+        return status;
+    }
+    const DIFFDRIVE_REAL x_next = pose[0] + dt * pose_dot[0];
+    const DIFFDRIVE_REAL y_next = pose[1] + dt * pose_dot[1];
+    const DIFFDRIVE_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
+    return DIFFDRIVE_OK;
+}
+
 
 #ifdef __cplusplus
 }

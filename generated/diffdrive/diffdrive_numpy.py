@@ -37,6 +37,7 @@ Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unche
 import numbers
 import warnings
 from collections.abc import Mapping
+from typing import NamedTuple
 
 import numpy as np
 
@@ -157,15 +158,86 @@ def _assemble(entries, shape, *like):
     return out.reshape(out.shape[:-1] + shape)
 
 
-def _matvec(matrix, vector):
-    # a matrix shared by the whole batch (scalar parameters): one BLAS call
-    if matrix.ndim == 2:
-        return vector @ matrix.T
-    return np.matmul(matrix, vector[..., None])[..., 0]
+def _matvec(entries, shape, vector):
+    """The matrix of ``entries`` (row-major, ``shape``) times ``vector`` (..., shape[1]), as
+    an array (..., shape[0])."""
+    if all(np.ndim(e) == 0 for e in entries):
+        # one matrix for the whole batch (scalar parameters): one BLAS call
+        return vector @ np.array(entries, dtype=np.float64).reshape(shape).T
+    return _vector(*_matvec_rows(entries, shape, vector))
+
+
+def _matvec_rows(entries, shape, vector):
+    """The same product as a list of its rows (each of the batch shape)."""
+    rows, cols = shape
+    if all(np.ndim(e) == 0 for e in entries):
+        matrix = np.array(entries, dtype=np.float64).reshape(shape)
+        return list(np.tensordot(matrix, vector, axes=([1], [vector.ndim - 1])))
+    # per-sample entries: row by row, never an (..., rows, cols) array
+    columns = [vector[..., j] for j in range(cols)]
+    products = []
+    for i in range(rows):
+        total = None
+        for e, column in zip(entries[i * cols:(i + 1) * cols], columns):
+            if type(e) is int and e == 0:
+                continue
+            total = e * column if total is None else total + e * column
+        products.append(0.0 * columns[0] if total is None else total)
+    return products
 
 
 def _vector(*entries):
     return np.stack(np.broadcast_arrays(*entries), axis=-1)
+
+
+class Prepared(NamedTuple):
+    """The parameter stage (``prepare(params)``): every value that depends only on the
+    parameters, computed once. Every function takes it in place of ``params``; each field is a
+    number, or an array when a parameter is one (per-sample parameters)."""
+
+    j_0_0: float  # J[0][0]
+    j_0_1: float  # J[0][1]
+    j_0_2: float  # J[0][2]
+    j_1_0: float  # J[1][0]
+    j_1_1: float  # J[1][1]
+    j_1_2: float  # J[1][2]
+    jsharp_0_0: float  # J#[0][0]
+    jsharp_0_1: float  # J#[0][1]
+    jsharp_2_0: float  # J#[2][0]
+    jsharp_2_1: float  # J#[2][1]
+
+
+def prepare(params=None):
+    """The Prepared values of ``params`` (a mapping as every function takes; None: the
+    defaults): call it when the parameters change, pass the result in place of ``params``.
+    Operations: 18 (after CSE).
+
+    Warns:
+        SingularWarning: a prepared value is not finite (a singular geometry); it is kept as
+            NaN or inf (C's diffdrive_prepare returns ERR_SINGULAR).
+    """
+    p = _params(params)
+    L = p["L"]
+    delta_left = p["delta_left"]
+    delta_right = p["delta_right"]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_left)
+        _x1 = (1/2)*L
+        _x2 = -_x0*_x1
+        _x3 = np.cos(delta_right)
+        _x4 = _x1*_x3
+        _a00 = _x0
+        _a01 = _x2
+        _a10 = _x3
+        _a11 = _x4
+        _det = _a00*_a11 - _a01*_a10
+        _x5 = 1/_det
+        prepared = Prepared(_x0, np.sin(delta_left), _x2, _x3, np.sin(delta_right), _x4, _a11*_x5, -_a01*_x5, -_a10*_x5, _a00*_x5)
+    if not all(np.isfinite(value).all() for value in prepared
+               if isinstance(value, (float, np.ndarray))):
+        warnings.warn("prepare: singular geometry, some prepared values are not finite",
+                      SingularWarning, stacklevel=2)
+    return prepared
 
 
 def ik_local(twist, params=None):
@@ -174,13 +246,15 @@ def ik_local(twist, params=None):
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 2) inputs: [v_left m/s, v_right m/s]
 
     Operations: 18 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_local_prepared(twist, params)
     p = _params(params)
     L = p["L"]
     delta_left = p["delta_left"]
@@ -189,8 +263,19 @@ def ik_local(twist, params=None):
     _x0 = np.cos(delta_left)
     _x1 = (1/2)*L
     _x2 = np.cos(delta_right)
-    J = _assemble((_x0, np.sin(delta_left), -_x0*_x1, _x2, np.sin(delta_right), _x1*_x2,), (2, 3))
-    return _matvec(J, twist[..., 0:3])
+    J = (_x0, np.sin(delta_left), -_x0*_x1, _x2, np.sin(delta_right), _x1*_x2,)  # row-major 2 x 3
+    return _matvec(J, (2, 3), twist[..., 0:3])
+def _ik_local_prepared(twist, pp):
+    """ik_local from the prepared values (prepare(params)). Operations: 10."""
+    j_0_0 = pp.j_0_0
+    j_0_1 = pp.j_0_1
+    j_0_2 = pp.j_0_2
+    j_1_0 = pp.j_1_0
+    j_1_1 = pp.j_1_1
+    j_1_2 = pp.j_1_2
+    twist = _array(twist, 3, "twist")
+    J = (j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2,)  # row-major 2 x 3
+    return _matvec(J, (2, 3), twist[..., 0:3])
 
 
 def ik_global(pose, pose_dot, params=None):
@@ -200,13 +285,15 @@ def ik_global(pose, pose_dot, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 2) inputs: [v_left m/s, v_right m/s]
 
     Operations: 26 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_global_prepared(pose, pose_dot, params)
     p = _params(params)
     L = p["L"]
     delta_left = p["delta_left"]
@@ -225,8 +312,29 @@ def ik_global(pose, pose_dot, params=None):
     _x2 = np.cos(delta_left)
     _x3 = (1/2)*L
     _x4 = np.cos(delta_right)
-    J = _assemble((_x2, np.sin(delta_left), -_x2*_x3, _x4, np.sin(delta_right), _x3*_x4,), (2, 3))
-    return _matvec(J, _vector(vx, vy, omega))
+    J = (_x2, np.sin(delta_left), -_x2*_x3, _x4, np.sin(delta_right), _x3*_x4,)  # row-major 2 x 3
+    return _matvec(J, (2, 3), _vector(vx, vy, omega))
+def _ik_global_prepared(pose, pose_dot, pp):
+    """ik_global from the prepared values (prepare(params)). Operations: 18."""
+    j_0_0 = pp.j_0_0
+    j_0_1 = pp.j_0_1
+    j_0_2 = pp.j_0_2
+    j_1_0 = pp.j_1_0
+    j_1_1 = pp.j_1_1
+    j_1_2 = pp.j_1_2
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    pose_dot = _array(pose_dot, 3, "pose_dot")
+    xdot = pose_dot[..., 0]
+    ydot = pose_dot[..., 1]
+    thetadot = pose_dot[..., 2]
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    vx = _x0*xdot + _x1*ydot
+    vy = _x0*ydot - _x1*xdot
+    omega = thetadot
+    J = (j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2,)  # row-major 2 x 3
+    return _matvec(J, (2, 3), _vector(vx, vy, omega))
 
 
 def fk_local(u, params=None):
@@ -235,7 +343,7 @@ def fk_local(u, params=None):
     Args:
         u: (..., 2) inputs: driven-wheel speeds: [v_left m/s, v_right m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
@@ -246,6 +354,8 @@ def fk_local(u, params=None):
 
     Operations: 25 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_local_prepared(u, params)
     p = _params(params)
     L = p["L"]
     delta_left = p["delta_left"]
@@ -261,9 +371,18 @@ def fk_local(u, params=None):
         _a11 = _x1*_x2
         _det = _a00*_a11 - _a01*_a10
         _x3 = 1/_det
-        Jsharp = _assemble((_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,), (3, 2))
-        twist = _matvec(Jsharp, u[..., 0:2])
+        Jsharp = (_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,)  # row-major 3 x 2
+        twist = _matvec(Jsharp, (3, 2), u[..., 0:2])
     return _finite("fk_local", twist, 1, u)
+def _fk_local_prepared(u, pp):
+    """fk_local from the prepared values (prepare(params)). Operations: 9."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    u = _array(u, 2, "u")
+    Jsharp = (jsharp_0_0, jsharp_0_1, 0, 0, jsharp_2_0, jsharp_2_1,)  # row-major 3 x 2
+    return _matvec(Jsharp, (3, 2), u[..., 0:2])
 
 
 def fk_global(pose, u, params=None):
@@ -273,7 +392,7 @@ def fk_global(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 2) inputs: driven-wheel speeds: [v_left m/s, v_right m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
@@ -284,6 +403,8 @@ def fk_global(pose, u, params=None):
 
     Operations: 33 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_global_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     delta_left = p["delta_left"]
@@ -301,15 +422,26 @@ def fk_global(pose, u, params=None):
         _a11 = _x1*_x2
         _det = _a00*_a11 - _a01*_a10
         _x3 = 1/_det
-        Jsharp = _assemble((_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,), (3, 2))
-        _product = _matvec(Jsharp, u[..., 0:2])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
-        omega = _product[..., 2]
+        Jsharp = (_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,)  # row-major 3 x 2
+        vx, vy, omega, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
         _x4 = np.cos(theta)
         _x5 = np.sin(theta)
         pose_dot = _assemble((_x4*vx - _x5*vy, _x4*vy + _x5*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
+def _fk_global_prepared(pose, u, pp):
+    """fk_global from the prepared values (prepare(params)). Operations: 17."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 2, "u")
+    Jsharp = (jsharp_0_0, jsharp_0_1, 0, 0, jsharp_2_0, jsharp_2_1,)  # row-major 3 x 2
+    vx, vy, omega, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    return _assemble((_x0*vx - _x1*vy, _x0*vy + _x1*vx, omega,), (3,), pose[..., 0], u[..., 0])
 
 
 def jacobian_ik(params=None):
@@ -317,13 +449,15 @@ def jacobian_ik(params=None):
 
     Args:
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 2, 3) IK Jacobian
 
     Operations: 8 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_ik_prepared(params)
     p = _params(params)
     L = p["L"]
     delta_left = p["delta_left"]
@@ -332,6 +466,15 @@ def jacobian_ik(params=None):
     _x1 = (1/2)*L
     _x2 = np.cos(delta_right)
     return _assemble((_x0, np.sin(delta_left), -_x0*_x1, _x2, np.sin(delta_right), _x1*_x2,), (2, 3))
+def _jacobian_ik_prepared(pp):
+    """jacobian_ik from the prepared values (prepare(params)). Operations: 0."""
+    j_0_0 = pp.j_0_0
+    j_0_1 = pp.j_0_1
+    j_0_2 = pp.j_0_2
+    j_1_0 = pp.j_1_0
+    j_1_1 = pp.j_1_1
+    j_1_2 = pp.j_1_2
+    return _assemble((j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2,), (2, 3))
 
 
 def jacobian_fk(params=None):
@@ -339,7 +482,7 @@ def jacobian_fk(params=None):
 
     Args:
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 2) FK matrix
@@ -350,6 +493,8 @@ def jacobian_fk(params=None):
 
     Operations: 16 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_fk_prepared(params)
     p = _params(params)
     L = p["L"]
     delta_left = p["delta_left"]
@@ -366,6 +511,13 @@ def jacobian_fk(params=None):
         _x3 = 1/_det
         Jsharp = _assemble((_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,), (3, 2))
     return _finite("jacobian_fk", Jsharp, 2)
+def _jacobian_fk_prepared(pp):
+    """jacobian_fk from the prepared values (prepare(params)). Operations: 0."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    return _assemble((jsharp_0_0, jsharp_0_1, 0, 0, jsharp_2_0, jsharp_2_1,), (3, 2))
 
 
 def dfdq(pose, u, params=None):
@@ -375,7 +527,7 @@ def dfdq(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 2) inputs: driven-wheel speeds: [v_left m/s, v_right m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) df/dq
@@ -386,6 +538,8 @@ def dfdq(pose, u, params=None):
 
     Operations: 34 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdq_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     delta_left = p["delta_left"]
@@ -403,14 +557,26 @@ def dfdq(pose, u, params=None):
         _a11 = _x1*_x2
         _det = _a00*_a11 - _a01*_a10
         _x3 = 1/_det
-        Jsharp = _assemble((_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,), (3, 2))
-        _product = _matvec(Jsharp, u[..., 0:2])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
+        Jsharp = (_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,)  # row-major 3 x 2
+        vx, vy, _, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
         _x4 = np.sin(theta)
         _x5 = np.cos(theta)
         A = _assemble((0, 0, -_x4*vx - _x5*vy, 0, 0, -_x4*vy + _x5*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
+def _dfdq_prepared(pose, u, pp):
+    """dfdq from the prepared values (prepare(params)). Operations: 18."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 2, "u")
+    Jsharp = (jsharp_0_0, jsharp_0_1, 0, 0, jsharp_2_0, jsharp_2_1,)  # row-major 3 x 2
+    vx, vy, _, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
+    _x0 = np.sin(theta)
+    _x1 = np.cos(theta)
+    return _assemble((0, 0, -_x0*vx - _x1*vy, 0, 0, -_x0*vy + _x1*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
 
 
 def dfdu(pose, u, params=None):
@@ -420,7 +586,7 @@ def dfdu(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 2) inputs: driven-wheel speeds: [v_left m/s, v_right m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 2) df/du
@@ -431,6 +597,8 @@ def dfdu(pose, u, params=None):
 
     Operations: 23 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdu_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     delta_left = p["delta_left"]
@@ -452,3 +620,15 @@ def dfdu(pose, u, params=None):
         _x5 = _x3*np.sin(theta)
         B = _assemble((_a11*_x4, -_a01*_x4, _a11*_x5, -_a01*_x5, -_a10*_x3, _a00*_x3,), (3, 2), pose[..., 0], u[..., 0])
     return _finite("dfdu", B, 2, pose, u)
+def _dfdu_prepared(pose, u, pp):
+    """dfdu from the prepared values (prepare(params)). Operations: 6."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 2, "u")
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    return _assemble((_x0*jsharp_0_0, _x0*jsharp_0_1, _x1*jsharp_0_0, _x1*jsharp_0_1, jsharp_2_0, jsharp_2_1,), (3, 2), pose[..., 0], u[..., 0])

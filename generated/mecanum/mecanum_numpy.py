@@ -42,6 +42,7 @@ Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unche
 import numbers
 import warnings
 from collections.abc import Mapping
+from typing import NamedTuple
 
 import numpy as np
 
@@ -165,15 +166,148 @@ def _assemble(entries, shape, *like):
     return out.reshape(out.shape[:-1] + shape)
 
 
-def _matvec(matrix, vector):
-    # a matrix shared by the whole batch (scalar parameters): one BLAS call
-    if matrix.ndim == 2:
-        return vector @ matrix.T
-    return np.matmul(matrix, vector[..., None])[..., 0]
+def _matvec(entries, shape, vector):
+    """The matrix of ``entries`` (row-major, ``shape``) times ``vector`` (..., shape[1]), as
+    an array (..., shape[0])."""
+    if all(np.ndim(e) == 0 for e in entries):
+        # one matrix for the whole batch (scalar parameters): one BLAS call
+        return vector @ np.array(entries, dtype=np.float64).reshape(shape).T
+    return _vector(*_matvec_rows(entries, shape, vector))
+
+
+def _matvec_rows(entries, shape, vector):
+    """The same product as a list of its rows (each of the batch shape)."""
+    rows, cols = shape
+    if all(np.ndim(e) == 0 for e in entries):
+        matrix = np.array(entries, dtype=np.float64).reshape(shape)
+        return list(np.tensordot(matrix, vector, axes=([1], [vector.ndim - 1])))
+    # per-sample entries: row by row, never an (..., rows, cols) array
+    columns = [vector[..., j] for j in range(cols)]
+    products = []
+    for i in range(rows):
+        total = None
+        for e, column in zip(entries[i * cols:(i + 1) * cols], columns):
+            if type(e) is int and e == 0:
+                continue
+            total = e * column if total is None else total + e * column
+        products.append(0.0 * columns[0] if total is None else total)
+    return products
 
 
 def _vector(*entries):
     return np.stack(np.broadcast_arrays(*entries), axis=-1)
+
+
+class Prepared(NamedTuple):
+    """The parameter stage (``prepare(params)``): every value that depends only on the
+    parameters, computed once. Every function takes it in place of ``params``; each field is a
+    number, or an array when a parameter is one (per-sample parameters)."""
+
+    j_0_0: float  # J[0][0]
+    j_0_1: float  # J[0][1]
+    j_0_2: float  # J[0][2]
+    j_1_0: float  # J[1][0]
+    j_1_1: float  # J[1][1]
+    j_1_2: float  # J[1][2]
+    j_2_0: float  # J[2][0]
+    j_2_1: float  # J[2][1]
+    j_2_2: float  # J[2][2]
+    j_3_0: float  # J[3][0]
+    j_3_1: float  # J[3][1]
+    j_3_2: float  # J[3][2]
+    jsharp_0_0: float  # J#[0][0]
+    jsharp_0_1: float  # J#[0][1]
+    jsharp_0_2: float  # J#[0][2]
+    jsharp_0_3: float  # J#[0][3]
+    jsharp_1_0: float  # J#[1][0]
+    jsharp_1_1: float  # J#[1][1]
+    jsharp_1_2: float  # J#[1][2]
+    jsharp_1_3: float  # J#[1][3]
+    jsharp_2_0: float  # J#[2][0]
+    jsharp_2_1: float  # J#[2][1]
+    jsharp_2_2: float  # J#[2][2]
+    jsharp_2_3: float  # J#[2][3]
+    k0: float  # a value of the parameters
+    k1: float  # a value of the parameters
+    k2: float  # a value of the parameters
+    k3: float  # a value of the parameters
+
+
+def prepare(params=None):
+    """The Prepared values of ``params`` (a mapping as every function takes; None: the
+    defaults): call it when the parameters change, pass the result in place of ``params``.
+    Operations: 193 (after CSE).
+
+    Warns:
+        SingularWarning: a prepared value is not finite (a singular geometry); it is kept as
+            NaN or inf (C's mecanum_prepare returns ERR_SINGULAR).
+    """
+    p = _params(params)
+    L = p["L"]
+    W = p["W"]
+    delta_front_left = p["delta_front_left"]
+    delta_front_right = p["delta_front_right"]
+    delta_rear_left = p["delta_rear_left"]
+    delta_rear_right = p["delta_rear_right"]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.sin(delta_front_left)
+        _x1 = np.cos(delta_front_left)
+        _x2 = _x0 + _x1
+        _x3 = _x0 - _x1
+        _x4 = np.sin(delta_front_right)
+        _x5 = np.cos(delta_front_right)
+        _x6 = -_x4 + _x5
+        _x7 = _x4 + _x5
+        _x8 = np.sin(delta_rear_left)
+        _x9 = np.cos(delta_rear_left)
+        _x10 = -_x8 + _x9
+        _x11 = _x8 + _x9
+        _x12 = np.sin(delta_rear_right)
+        _x13 = np.cos(delta_rear_right)
+        _x14 = _x12 + _x13
+        _x15 = _x12 - _x13
+        _j00 = _x2
+        _j01 = _x3
+        _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
+        _j10 = _x6
+        _j11 = _x7
+        _j12 = L*_x4 + L*_x5 - W*_x4 + W*_x5
+        _j20 = _x10
+        _j21 = _x11
+        _j22 = -L*_x8 - L*_x9 + W*_x8 - W*_x9
+        _j30 = _x14
+        _j31 = _x15
+        _j32 = -L*_x12 + L*_x13 + W*_x12 + W*_x13
+        _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
+        _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
+        _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
+        _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
+        _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
+        _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
+        _c00 = _g11*_g22 - _g12**2
+        _c01 = -_g01*_g22 + _g02*_g12
+        _c02 = _g01*_g12 - _g02*_g11
+        _c11 = _g00*_g22 - _g02**2
+        _c12 = -_g00*_g12 + _g01*_g02
+        _c22 = _g00*_g11 - _g01**2
+        _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+        _x16 = 1/_det
+        _x17 = _c00*_x16
+        _x18 = _c01*_x16
+        _x19 = _c02*_x16
+        _x20 = _c11*_x16
+        _x21 = _c12*_x16
+        _x22 = _j00*_x18 + _j01*_x20 + _j02*_x21
+        _x23 = _j10*_x18 + _j11*_x20 + _j12*_x21
+        _x24 = _j20*_x18 + _j21*_x20 + _j22*_x21
+        _x25 = _j30*_x18 + _j31*_x20 + _j32*_x21
+        _x26 = _c22*_x16
+        prepared = Prepared(_x2, _x3, L*_x3 - W*_x2, _x6, _x7, L*_x7 + W*_x6, _x10, _x11, -L*_x11 - W*_x10, _x14, _x15, -L*_x15 + W*_x14, _j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19, _x22, _x23, _x24, _x25, _j00*_x19 + _j01*_x21 + _j02*_x26, _j10*_x19 + _j11*_x21 + _j12*_x26, _j20*_x19 + _j21*_x21 + _j22*_x26, _j30*_x19 + _j31*_x21 + _j32*_x26, -_x22, -_x23, -_x24, -_x25)
+    if not all(np.isfinite(value).all() for value in prepared
+               if isinstance(value, (float, np.ndarray))):
+        warnings.warn("prepare: singular geometry, some prepared values are not finite",
+                      SingularWarning, stacklevel=2)
+    return prepared
 
 
 def ik_local(twist, params=None):
@@ -182,13 +316,15 @@ def ik_local(twist, params=None):
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 4) inputs: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s]
 
     Operations: 49 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_local_prepared(twist, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -213,8 +349,25 @@ def ik_local(twist, params=None):
     _x13 = np.cos(delta_rear_right)
     _x14 = _x12 + _x13
     _x15 = _x12 - _x13
-    J = _assemble((_x2, _x3, L*_x3 - W*_x2, _x6, _x7, L*_x7 + W*_x6, _x10, _x11, -L*_x11 - W*_x10, _x14, _x15, -L*_x15 + W*_x14,), (4, 3))
-    return _matvec(J, twist[..., 0:3])
+    J = (_x2, _x3, L*_x3 - W*_x2, _x6, _x7, L*_x7 + W*_x6, _x10, _x11, -L*_x11 - W*_x10, _x14, _x15, -L*_x15 + W*_x14,)  # row-major 4 x 3
+    return _matvec(J, (4, 3), twist[..., 0:3])
+def _ik_local_prepared(twist, pp):
+    """ik_local from the prepared values (prepare(params)). Operations: 20."""
+    j_0_0 = pp.j_0_0
+    j_0_1 = pp.j_0_1
+    j_0_2 = pp.j_0_2
+    j_1_0 = pp.j_1_0
+    j_1_1 = pp.j_1_1
+    j_1_2 = pp.j_1_2
+    j_2_0 = pp.j_2_0
+    j_2_1 = pp.j_2_1
+    j_2_2 = pp.j_2_2
+    j_3_0 = pp.j_3_0
+    j_3_1 = pp.j_3_1
+    j_3_2 = pp.j_3_2
+    twist = _array(twist, 3, "twist")
+    J = (j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2, j_3_0, j_3_1, j_3_2,)  # row-major 4 x 3
+    return _matvec(J, (4, 3), twist[..., 0:3])
 
 
 def ik_global(pose, pose_dot, params=None):
@@ -224,13 +377,15 @@ def ik_global(pose, pose_dot, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 4) inputs: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s]
 
     Operations: 57 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_global_prepared(pose, pose_dot, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -265,8 +420,35 @@ def ik_global(pose, pose_dot, params=None):
     _x15 = np.cos(delta_rear_right)
     _x16 = _x14 + _x15
     _x17 = _x14 - _x15
-    J = _assemble((_x4, _x5, L*_x5 - W*_x4, _x8, _x9, L*_x9 + W*_x8, _x12, _x13, -L*_x13 - W*_x12, _x16, _x17, -L*_x17 + W*_x16,), (4, 3))
-    return _matvec(J, _vector(vx, vy, omega))
+    J = (_x4, _x5, L*_x5 - W*_x4, _x8, _x9, L*_x9 + W*_x8, _x12, _x13, -L*_x13 - W*_x12, _x16, _x17, -L*_x17 + W*_x16,)  # row-major 4 x 3
+    return _matvec(J, (4, 3), _vector(vx, vy, omega))
+def _ik_global_prepared(pose, pose_dot, pp):
+    """ik_global from the prepared values (prepare(params)). Operations: 28."""
+    j_0_0 = pp.j_0_0
+    j_0_1 = pp.j_0_1
+    j_0_2 = pp.j_0_2
+    j_1_0 = pp.j_1_0
+    j_1_1 = pp.j_1_1
+    j_1_2 = pp.j_1_2
+    j_2_0 = pp.j_2_0
+    j_2_1 = pp.j_2_1
+    j_2_2 = pp.j_2_2
+    j_3_0 = pp.j_3_0
+    j_3_1 = pp.j_3_1
+    j_3_2 = pp.j_3_2
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    pose_dot = _array(pose_dot, 3, "pose_dot")
+    xdot = pose_dot[..., 0]
+    ydot = pose_dot[..., 1]
+    thetadot = pose_dot[..., 2]
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    vx = _x0*xdot + _x1*ydot
+    vy = _x0*ydot - _x1*xdot
+    omega = thetadot
+    J = (j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2, j_3_0, j_3_1, j_3_2,)  # row-major 4 x 3
+    return _matvec(J, (4, 3), _vector(vx, vy, omega))
 
 
 def fk_local(u, params=None):
@@ -275,7 +457,7 @@ def fk_local(u, params=None):
     Args:
         u: (..., 4) inputs: driven-wheel speeds: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
@@ -286,6 +468,8 @@ def fk_local(u, params=None):
 
     Operations: 197 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_local_prepared(u, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -335,9 +519,26 @@ def fk_local(u, params=None):
         _x12 = _c11*_x8
         _x13 = _c12*_x8
         _x14 = _c22*_x8
-        Jsharp = _assemble((_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11, _j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13, _j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14,), (3, 4))
-        twist = _matvec(Jsharp, u[..., 0:4])
+        Jsharp = (_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11, _j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13, _j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14,)  # row-major 3 x 4
+        twist = _matvec(Jsharp, (3, 4), u[..., 0:4])
     return _finite("fk_local", twist, 1, u)
+def _fk_local_prepared(u, pp):
+    """fk_local from the prepared values (prepare(params)). Operations: 21."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_0_3 = pp.jsharp_0_3
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_1_3 = pp.jsharp_1_3
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    jsharp_2_3 = pp.jsharp_2_3
+    u = _array(u, 4, "u")
+    Jsharp = (jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,)  # row-major 3 x 4
+    return _matvec(Jsharp, (3, 4), u[..., 0:4])
 
 
 def fk_global(pose, u, params=None):
@@ -347,7 +548,7 @@ def fk_global(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 4) inputs: driven-wheel speeds: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
@@ -358,6 +559,8 @@ def fk_global(pose, u, params=None):
 
     Operations: 205 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_global_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -409,15 +612,34 @@ def fk_global(pose, u, params=None):
         _x12 = _c11*_x8
         _x13 = _c12*_x8
         _x14 = _c22*_x8
-        Jsharp = _assemble((_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11, _j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13, _j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14,), (3, 4))
-        _product = _matvec(Jsharp, u[..., 0:4])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
-        omega = _product[..., 2]
+        Jsharp = (_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11, _j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13, _j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14,)  # row-major 3 x 4
+        vx, vy, omega, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
         _x15 = np.cos(theta)
         _x16 = np.sin(theta)
         pose_dot = _assemble((_x15*vx - _x16*vy, _x15*vy + _x16*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
+def _fk_global_prepared(pose, u, pp):
+    """fk_global from the prepared values (prepare(params)). Operations: 29."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_0_3 = pp.jsharp_0_3
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_1_3 = pp.jsharp_1_3
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    jsharp_2_3 = pp.jsharp_2_3
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 4, "u")
+    Jsharp = (jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,)  # row-major 3 x 4
+    vx, vy, omega, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    return _assemble((_x0*vx - _x1*vy, _x0*vy + _x1*vx, omega,), (3,), pose[..., 0], u[..., 0])
 
 
 def jacobian_ik(params=None):
@@ -425,13 +647,15 @@ def jacobian_ik(params=None):
 
     Args:
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 4, 3) IK Jacobian
 
     Operations: 29 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_ik_prepared(params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -456,6 +680,21 @@ def jacobian_ik(params=None):
     _x14 = _x12 + _x13
     _x15 = _x12 - _x13
     return _assemble((_x2, _x3, L*_x3 - W*_x2, _x6, _x7, L*_x7 + W*_x6, _x10, _x11, -L*_x11 - W*_x10, _x14, _x15, -L*_x15 + W*_x14,), (4, 3))
+def _jacobian_ik_prepared(pp):
+    """jacobian_ik from the prepared values (prepare(params)). Operations: 0."""
+    j_0_0 = pp.j_0_0
+    j_0_1 = pp.j_0_1
+    j_0_2 = pp.j_0_2
+    j_1_0 = pp.j_1_0
+    j_1_1 = pp.j_1_1
+    j_1_2 = pp.j_1_2
+    j_2_0 = pp.j_2_0
+    j_2_1 = pp.j_2_1
+    j_2_2 = pp.j_2_2
+    j_3_0 = pp.j_3_0
+    j_3_1 = pp.j_3_1
+    j_3_2 = pp.j_3_2
+    return _assemble((j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2, j_3_0, j_3_1, j_3_2,), (4, 3))
 
 
 def jacobian_fk(params=None):
@@ -463,7 +702,7 @@ def jacobian_fk(params=None):
 
     Args:
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 4) FK matrix
@@ -474,6 +713,8 @@ def jacobian_fk(params=None):
 
     Operations: 176 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_fk_prepared(params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -524,6 +765,21 @@ def jacobian_fk(params=None):
         _x14 = _c22*_x8
         Jsharp = _assemble((_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11, _j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13, _j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14,), (3, 4))
     return _finite("jacobian_fk", Jsharp, 2)
+def _jacobian_fk_prepared(pp):
+    """jacobian_fk from the prepared values (prepare(params)). Operations: 0."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_0_3 = pp.jsharp_0_3
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_1_3 = pp.jsharp_1_3
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    jsharp_2_3 = pp.jsharp_2_3
+    return _assemble((jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,), (3, 4))
 
 
 def dfdq(pose, u, params=None):
@@ -533,7 +789,7 @@ def dfdq(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 4) inputs: driven-wheel speeds: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) df/dq
@@ -544,6 +800,8 @@ def dfdq(pose, u, params=None):
 
     Operations: 206 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdq_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -595,14 +853,34 @@ def dfdq(pose, u, params=None):
         _x12 = _c11*_x8
         _x13 = _c12*_x8
         _x14 = _c22*_x8
-        Jsharp = _assemble((_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11, _j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13, _j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14,), (3, 4))
-        _product = _matvec(Jsharp, u[..., 0:4])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
+        Jsharp = (_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11, _j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13, _j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14,)  # row-major 3 x 4
+        vx, vy, _, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
         _x15 = np.sin(theta)
         _x16 = np.cos(theta)
         A = _assemble((0, 0, -_x15*vx - _x16*vy, 0, 0, -_x15*vy + _x16*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
+def _dfdq_prepared(pose, u, pp):
+    """dfdq from the prepared values (prepare(params)). Operations: 30."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_0_3 = pp.jsharp_0_3
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_1_3 = pp.jsharp_1_3
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    jsharp_2_3 = pp.jsharp_2_3
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 4, "u")
+    Jsharp = (jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,)  # row-major 3 x 4
+    vx, vy, _, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
+    _x0 = np.sin(theta)
+    _x1 = np.cos(theta)
+    return _assemble((0, 0, -_x0*vx - _x1*vy, 0, 0, -_x0*vy + _x1*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
 
 
 def dfdu(pose, u, params=None):
@@ -612,7 +890,7 @@ def dfdu(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 4) inputs: driven-wheel speeds: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 4) df/du
@@ -623,6 +901,8 @@ def dfdu(pose, u, params=None):
 
     Operations: 208 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdu_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -692,3 +972,27 @@ def dfdu(pose, u, params=None):
         _x30 = _c01*_x26 + _c11*_x27 + _c12*_x28
         B = _assemble((_x13*_x8 - _x14*_x15, -_x14*_x20 + _x19*_x8, -_x14*_x25 + _x24*_x8, -_x14*_x30 + _x29*_x8, _x13*_x14 + _x15*_x8, _x14*_x19 + _x20*_x8, _x14*_x24 + _x25*_x8, _x14*_x29 + _x30*_x8, _c02*_x10 + _c12*_x11 + _c22*_x12, _c02*_x16 + _c12*_x17 + _c22*_x18, _c02*_x21 + _c12*_x22 + _c22*_x23, _c02*_x26 + _c12*_x27 + _c22*_x28,), (3, 4), pose[..., 0], u[..., 0])
     return _finite("dfdu", B, 2, pose, u)
+def _dfdu_prepared(pose, u, pp):
+    """dfdu from the prepared values (prepare(params)). Operations: 26."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_0_3 = pp.jsharp_0_3
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_1_3 = pp.jsharp_1_3
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    jsharp_2_3 = pp.jsharp_2_3
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    k3 = pp.k3
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 4, "u")
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    return _assemble((_x0*jsharp_0_0 + _x1*k0, _x0*jsharp_0_1 + _x1*k1, _x0*jsharp_0_2 + _x1*k2, _x0*jsharp_0_3 + _x1*k3, _x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,), (3, 4), pose[..., 0], u[..., 0])

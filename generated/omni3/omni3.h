@@ -663,6 +663,523 @@ static inline OMNI3_NONNULL int omni3_dfdu(const omni3_params_t *p, const OMNI3_
 }
 
 
+/* ---- Parameter stage: compute once what depends only on the parameters ------------------
+ *
+ *   omni3_prepared_t pp;
+ *   if (omni3_prepare(&p, &pp) != OMNI3_OK) { ... a singular geometry ... }
+ *   ... every tick: omni3_fk_global_prepared(&pp, pose, u, pose_dot); ...
+ *
+ * Each <name>_prepared function takes the prepared values in place of the parameters and
+ * returns what <name> returns; a singular geometry fails once, in omni3_prepare.
+ * Operation count of the prepared functions (after CSE, all): 115.
+ */
+
+/** Prepared values: every parameter-only value the functions read (filled by omni3_prepare). */
+typedef struct {
+    OMNI3_REAL j_0_0; /**< J[0][0] */
+    OMNI3_REAL j_0_1; /**< J[0][1] */
+    OMNI3_REAL j_0_2; /**< J[0][2] */
+    OMNI3_REAL j_1_0; /**< J[1][0] */
+    OMNI3_REAL j_1_1; /**< J[1][1] */
+    OMNI3_REAL j_1_2; /**< J[1][2] */
+    OMNI3_REAL j_2_0; /**< J[2][0] */
+    OMNI3_REAL j_2_1; /**< J[2][1] */
+    OMNI3_REAL j_2_2; /**< J[2][2] */
+    OMNI3_REAL jsharp_0_0; /**< J#[0][0] */
+    OMNI3_REAL jsharp_0_1; /**< J#[0][1] */
+    OMNI3_REAL jsharp_0_2; /**< J#[0][2] */
+    OMNI3_REAL jsharp_1_0; /**< J#[1][0] */
+    OMNI3_REAL jsharp_1_1; /**< J#[1][1] */
+    OMNI3_REAL jsharp_1_2; /**< J#[1][2] */
+    OMNI3_REAL jsharp_2_0; /**< J#[2][0] */
+    OMNI3_REAL jsharp_2_1; /**< J#[2][1] */
+    OMNI3_REAL jsharp_2_2; /**< J#[2][2] */
+    OMNI3_REAL k0; /**< a value of the parameters */
+    OMNI3_REAL k1; /**< a value of the parameters */
+    OMNI3_REAL k2; /**< a value of the parameters */
+} omni3_prepared_t;
+
+/**
+ * @brief Parameter stage: compute every value that depends only on the parameters, once.
+ *
+ * The <name>_prepared functions read these instead of the parameters: call this when the
+ * parameters change (at start-up, after a calibration), not every control tick.
+ *
+ * @param[in]  p    parameters
+ * @param[out] out  prepared values
+ * @return OMNI3_OK; OMNI3_ERR_SINGULAR if a prepared value is not finite (a singular
+ *         geometry, or a NaN or infinite parameter). @p out is written only on success.
+ *
+ * Operations: 91 (after CSE).
+ */
+static inline OMNI3_NONNULL int omni3_prepare(const omni3_params_t *p, omni3_prepared_t *out)
+{
+    const OMNI3_REAL L = p->L;
+    const OMNI3_REAL delta_w1 = p->delta_w1;
+    const OMNI3_REAL delta_w2 = p->delta_w2;
+    const OMNI3_REAL delta_w3 = p->delta_w3;
+    const OMNI3_REAL _x0 = -OMNI3_SIN(delta_w1);
+    const OMNI3_REAL _x1 = OMNI3_COS(delta_w1);
+    const OMNI3_REAL _x2 = L*_x1;
+    const OMNI3_REAL _x3 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w2);
+    const OMNI3_REAL _x5 = OMNI3_COS(delta_w2);
+    const OMNI3_REAL _x6 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*_x5;
+    const OMNI3_REAL _x7 = _x3 - OMNI3_LIT(1.7320508075688772)*_x6;
+    const OMNI3_REAL _x8 = -OMNI3_LIT(1.7320508075688772)*_x3 - _x6;
+    const OMNI3_REAL _x9 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*OMNI3_SIN(delta_w3);
+    const OMNI3_REAL _x10 = OMNI3_COS(delta_w3);
+    const OMNI3_REAL _x11 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*_x10;
+    const OMNI3_REAL _x12 = OMNI3_LIT(1.7320508075688772)*_x11 + _x9;
+    const OMNI3_REAL _x13 = -_x11 + OMNI3_LIT(1.7320508075688772)*_x9;
+    const OMNI3_REAL _x14 = (OMNI3_LIT(1.0)/OMNI3_LIT(2.0))*L;
+    const OMNI3_REAL _j12 = L*_x5;
+    const OMNI3_REAL _j22 = L*_x10;
+    const OMNI3_REAL _c00 = -_j12*_x13 + _j22*_x8;
+    const OMNI3_REAL _c01 = _j12*_x12 - _j22*_x7;
+    const OMNI3_REAL _c02 = -_x12*_x8 + _x13*_x7;
+    const OMNI3_REAL _c10 = -_j22*_x1 + _x13*_x2;
+    const OMNI3_REAL _c11 = _j22*_x0 - _x12*_x2;
+    const OMNI3_REAL _c12 = -_x0*_x13 + _x1*_x12;
+    const OMNI3_REAL _c20 = _j12*_x1 - _x2*_x8;
+    const OMNI3_REAL _c21 = -_j12*_x0 + _x2*_x7;
+    const OMNI3_REAL _c22 = _x0*_x8 - _x1*_x7;
+    const OMNI3_REAL _det = _c00*_x0 + _c01*_x1 + _c02*_x2;
+    const OMNI3_REAL _x15 = OMNI3_LIT(1.0)/_det;
+    const OMNI3_REAL _x16 = _c01*_x15;
+    const OMNI3_REAL _x17 = _c11*_x15;
+    const OMNI3_REAL _x18 = _c21*_x15;
+    const OMNI3_REAL _out5 = -OMNI3_LIT(1.7320508075688772)*_x14*_x7 - _x14*_x8;
+    const OMNI3_REAL _out8 = OMNI3_LIT(0.8660254037844386)*L*_x12 - _x13*_x14;
+    const OMNI3_REAL _out9 = _c00*_x15;
+    const OMNI3_REAL _out10 = _c10*_x15;
+    const OMNI3_REAL _out11 = _c20*_x15;
+    const OMNI3_REAL _out15 = _c02*_x15;
+    const OMNI3_REAL _out16 = _c12*_x15;
+    const OMNI3_REAL _out17 = _c22*_x15;
+    const OMNI3_REAL _out18 = -_x16;
+    const OMNI3_REAL _out19 = -_x17;
+    const OMNI3_REAL _out20 = -_x18;
+    /* every prepared value, and every value that divides, must be finite */
+    if (!(isfinite(_x15) && isfinite(_x0) && isfinite(_x1) && isfinite(_x2)
+          && isfinite(_x7) && isfinite(_x8) && isfinite(_out5) && isfinite(_x12)
+          && isfinite(_x13) && isfinite(_out8) && isfinite(_out9) && isfinite(_out10)
+          && isfinite(_out11) && isfinite(_x16) && isfinite(_x17) && isfinite(_x18)
+          && isfinite(_out15) && isfinite(_out16) && isfinite(_out17) && isfinite(_out18)
+          && isfinite(_out19) && isfinite(_out20))) {
+        return OMNI3_ERR_SINGULAR;
+    }
+    out->j_0_0 = _x0;
+    out->j_0_1 = _x1;
+    out->j_0_2 = _x2;
+    out->j_1_0 = _x7;
+    out->j_1_1 = _x8;
+    out->j_1_2 = _out5;
+    out->j_2_0 = _x12;
+    out->j_2_1 = _x13;
+    out->j_2_2 = _out8;
+    out->jsharp_0_0 = _out9;
+    out->jsharp_0_1 = _out10;
+    out->jsharp_0_2 = _out11;
+    out->jsharp_1_0 = _x16;
+    out->jsharp_1_1 = _x17;
+    out->jsharp_1_2 = _x18;
+    out->jsharp_2_0 = _out15;
+    out->jsharp_2_1 = _out16;
+    out->jsharp_2_2 = _out17;
+    out->k0 = _out18;
+    out->k1 = _out19;
+    out->k2 = _out20;
+    return OMNI3_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics in the body frame.
+ *
+ * \f$ u = J \xi \f$
+ *
+ * omni3_ik_local from the prepared values (omni3_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni3_prepare)
+ * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @param[out] u  inputs (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 15 (after CSE).
+ */
+static inline OMNI3_NONNULL int omni3_ik_local_prepared(const omni3_prepared_t *pp, const OMNI3_REAL twist[3], OMNI3_REAL u[3])
+{
+    const OMNI3_REAL j_0_0 = pp->j_0_0;
+    const OMNI3_REAL j_0_1 = pp->j_0_1;
+    const OMNI3_REAL j_0_2 = pp->j_0_2;
+    const OMNI3_REAL j_1_0 = pp->j_1_0;
+    const OMNI3_REAL j_1_1 = pp->j_1_1;
+    const OMNI3_REAL j_1_2 = pp->j_1_2;
+    const OMNI3_REAL j_2_0 = pp->j_2_0;
+    const OMNI3_REAL j_2_1 = pp->j_2_1;
+    const OMNI3_REAL j_2_2 = pp->j_2_2;
+    const OMNI3_REAL vx = twist[0];
+    const OMNI3_REAL vy = twist[1];
+    const OMNI3_REAL omega = twist[2];
+    const OMNI3_REAL _out0 = j_0_0*vx + j_0_1*vy + j_0_2*omega;
+    const OMNI3_REAL _out1 = j_1_0*vx + j_1_1*vy + j_1_2*omega;
+    const OMNI3_REAL _out2 = j_2_0*vx + j_2_1*vy + j_2_2*omega;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
+        return OMNI3_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    return OMNI3_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics from the world-frame velocity.
+ *
+ * \f$ u = J R(\theta)^\top \dot q \f$
+ *
+ * omni3_ik_global from the prepared values (omni3_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni3_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @param[out] u  inputs (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 23 (after CSE).
+ */
+static inline OMNI3_NONNULL int omni3_ik_global_prepared(const omni3_prepared_t *pp, const OMNI3_REAL pose[3], const OMNI3_REAL pose_dot[3], OMNI3_REAL u[3])
+{
+    const OMNI3_REAL j_0_0 = pp->j_0_0;
+    const OMNI3_REAL j_0_1 = pp->j_0_1;
+    const OMNI3_REAL j_0_2 = pp->j_0_2;
+    const OMNI3_REAL j_1_0 = pp->j_1_0;
+    const OMNI3_REAL j_1_1 = pp->j_1_1;
+    const OMNI3_REAL j_1_2 = pp->j_1_2;
+    const OMNI3_REAL j_2_0 = pp->j_2_0;
+    const OMNI3_REAL j_2_1 = pp->j_2_1;
+    const OMNI3_REAL j_2_2 = pp->j_2_2;
+    const OMNI3_REAL theta = pose[2];
+    const OMNI3_REAL xdot = pose_dot[0];
+    const OMNI3_REAL ydot = pose_dot[1];
+    const OMNI3_REAL thetadot = pose_dot[2];
+    const OMNI3_REAL _x0 = OMNI3_COS(theta);
+    const OMNI3_REAL _x1 = OMNI3_SIN(theta);
+    const OMNI3_REAL vx = _x0*xdot + _x1*ydot;
+    const OMNI3_REAL vy = _x0*ydot - _x1*xdot;
+    const OMNI3_REAL _out0 = j_0_0*vx + j_0_1*vy + j_0_2*thetadot;
+    const OMNI3_REAL _out1 = j_1_0*vx + j_1_1*vy + j_1_2*thetadot;
+    const OMNI3_REAL _out2 = j_2_0*vx + j_2_1*vy + j_2_2*thetadot;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
+        return OMNI3_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    return OMNI3_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the body frame.
+ *
+ * \f$ \xi = J^{\#} u \f$
+ *
+ * omni3_fk_local from the prepared values (omni3_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni3_prepare)
+ * @param[in]  u  inputs: driven-wheel speeds (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
+ * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 15 (after CSE).
+ */
+static inline OMNI3_NONNULL int omni3_fk_local_prepared(const omni3_prepared_t *pp, const OMNI3_REAL u[3], OMNI3_REAL twist[3])
+{
+    const OMNI3_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const OMNI3_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const OMNI3_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const OMNI3_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const OMNI3_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const OMNI3_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const OMNI3_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const OMNI3_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const OMNI3_REAL jsharp_2_2 = pp->jsharp_2_2;
+    const OMNI3_REAL v_w1 = u[0];
+    const OMNI3_REAL v_w2 = u[1];
+    const OMNI3_REAL v_w3 = u[2];
+    const OMNI3_REAL _out0 = jsharp_0_0*v_w1 + jsharp_0_1*v_w2 + jsharp_0_2*v_w3;
+    const OMNI3_REAL _out1 = jsharp_1_0*v_w1 + jsharp_1_1*v_w2 + jsharp_1_2*v_w3;
+    const OMNI3_REAL _out2 = jsharp_2_0*v_w1 + jsharp_2_1*v_w2 + jsharp_2_2*v_w3;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
+        return OMNI3_ERR_SINGULAR;
+    }
+    twist[0] = _out0;
+    twist[1] = _out1;
+    twist[2] = _out2;
+    return OMNI3_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the world frame.
+ *
+ * \f$ \dot q = f(q, u) = R(\theta) J^{\#} u \f$
+ *
+ * omni3_fk_global from the prepared values (omni3_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni3_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
+ * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 23 (after CSE).
+ */
+static inline OMNI3_NONNULL int omni3_fk_global_prepared(const omni3_prepared_t *pp, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL pose_dot[3])
+{
+    const OMNI3_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const OMNI3_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const OMNI3_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const OMNI3_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const OMNI3_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const OMNI3_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const OMNI3_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const OMNI3_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const OMNI3_REAL jsharp_2_2 = pp->jsharp_2_2;
+    const OMNI3_REAL theta = pose[2];
+    const OMNI3_REAL v_w1 = u[0];
+    const OMNI3_REAL v_w2 = u[1];
+    const OMNI3_REAL v_w3 = u[2];
+    const OMNI3_REAL vx = jsharp_0_0*v_w1 + jsharp_0_1*v_w2 + jsharp_0_2*v_w3;
+    const OMNI3_REAL vy = jsharp_1_0*v_w1 + jsharp_1_1*v_w2 + jsharp_1_2*v_w3;
+    const OMNI3_REAL omega = jsharp_2_0*v_w1 + jsharp_2_1*v_w2 + jsharp_2_2*v_w3;
+    const OMNI3_REAL _x0 = OMNI3_COS(theta);
+    const OMNI3_REAL _x1 = OMNI3_SIN(theta);
+    const OMNI3_REAL _out0 = _x0*vx - _x1*vy;
+    const OMNI3_REAL _out1 = _x0*vy + _x1*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
+        return OMNI3_ERR_SINGULAR;
+    }
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
+    pose_dot[2] = omega;
+    return OMNI3_OK;
+}
+
+
+/**
+ * @brief IK Jacobian (wheel speeds per body twist).
+ *
+ * \f$ J \f$
+ *
+ * omni3_jacobian_ik from the prepared values (omni3_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni3_prepare)
+ * @param[out] J  IK Jacobian (3 x 3, row-major)
+ * @return OMNI3_OK (every result is a constant: cannot fail).
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline OMNI3_NONNULL int omni3_jacobian_ik_prepared(const omni3_prepared_t *pp, OMNI3_REAL J[9])
+{
+    const OMNI3_REAL j_0_0 = pp->j_0_0;
+    const OMNI3_REAL j_0_1 = pp->j_0_1;
+    const OMNI3_REAL j_0_2 = pp->j_0_2;
+    const OMNI3_REAL j_1_0 = pp->j_1_0;
+    const OMNI3_REAL j_1_1 = pp->j_1_1;
+    const OMNI3_REAL j_1_2 = pp->j_1_2;
+    const OMNI3_REAL j_2_0 = pp->j_2_0;
+    const OMNI3_REAL j_2_1 = pp->j_2_1;
+    const OMNI3_REAL j_2_2 = pp->j_2_2;
+    J[0] = j_0_0;
+    J[1] = j_0_1;
+    J[2] = j_0_2;
+    J[3] = j_1_0;
+    J[4] = j_1_1;
+    J[5] = j_1_2;
+    J[6] = j_2_0;
+    J[7] = j_2_1;
+    J[8] = j_2_2;
+    return OMNI3_OK;
+}
+
+
+/**
+ * @brief FK matrix (body twist per wheel speed): J# = J^-1 (J is square).
+ *
+ * \f$ J^{\#} = J^{-1} \f$
+ *
+ * omni3_jacobian_fk from the prepared values (omni3_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni3_prepare)
+ * @param[out] Jsharp  FK matrix (3 x 3, row-major)
+ * @return OMNI3_OK (every result is a constant: cannot fail).
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline OMNI3_NONNULL int omni3_jacobian_fk_prepared(const omni3_prepared_t *pp, OMNI3_REAL Jsharp[9])
+{
+    const OMNI3_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const OMNI3_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const OMNI3_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const OMNI3_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const OMNI3_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const OMNI3_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const OMNI3_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const OMNI3_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const OMNI3_REAL jsharp_2_2 = pp->jsharp_2_2;
+    Jsharp[0] = jsharp_0_0;
+    Jsharp[1] = jsharp_0_1;
+    Jsharp[2] = jsharp_0_2;
+    Jsharp[3] = jsharp_1_0;
+    Jsharp[4] = jsharp_1_1;
+    Jsharp[5] = jsharp_1_2;
+    Jsharp[6] = jsharp_2_0;
+    Jsharp[7] = jsharp_2_1;
+    Jsharp[8] = jsharp_2_2;
+    return OMNI3_OK;
+}
+
+
+/**
+ * @brief State Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial q \f$
+ *
+ * omni3_dfdq from the prepared values (omni3_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni3_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
+ * @param[out] A  df/dq (3 x 3, row-major)
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 19 (after CSE).
+ */
+static inline OMNI3_NONNULL int omni3_dfdq_prepared(const omni3_prepared_t *pp, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL A[9])
+{
+    const OMNI3_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const OMNI3_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const OMNI3_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const OMNI3_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const OMNI3_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const OMNI3_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const OMNI3_REAL theta = pose[2];
+    const OMNI3_REAL v_w1 = u[0];
+    const OMNI3_REAL v_w2 = u[1];
+    const OMNI3_REAL v_w3 = u[2];
+    const OMNI3_REAL vx = jsharp_0_0*v_w1 + jsharp_0_1*v_w2 + jsharp_0_2*v_w3;
+    const OMNI3_REAL vy = jsharp_1_0*v_w1 + jsharp_1_1*v_w2 + jsharp_1_2*v_w3;
+    const OMNI3_REAL _x0 = OMNI3_SIN(theta);
+    const OMNI3_REAL _x1 = OMNI3_COS(theta);
+    const OMNI3_REAL _out2 = -_x0*vx - _x1*vy;
+    const OMNI3_REAL _out5 = -_x0*vy + _x1*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out2) && isfinite(_out5))) {
+        return OMNI3_ERR_SINGULAR;
+    }
+    A[0] = OMNI3_LIT(0.0);
+    A[1] = OMNI3_LIT(0.0);
+    A[2] = _out2;
+    A[3] = OMNI3_LIT(0.0);
+    A[4] = OMNI3_LIT(0.0);
+    A[5] = _out5;
+    A[6] = OMNI3_LIT(0.0);
+    A[7] = OMNI3_LIT(0.0);
+    A[8] = OMNI3_LIT(0.0);
+    return OMNI3_OK;
+}
+
+
+/**
+ * @brief Input Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial u \f$
+ *
+ * omni3_dfdu from the prepared values (omni3_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni3_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
+ * @param[out] B  df/du (3 x 3, row-major)
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 20 (after CSE).
+ */
+static inline OMNI3_NONNULL int omni3_dfdu_prepared(const omni3_prepared_t *pp, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL B[9])
+{
+    const OMNI3_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const OMNI3_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const OMNI3_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const OMNI3_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const OMNI3_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const OMNI3_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const OMNI3_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const OMNI3_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const OMNI3_REAL jsharp_2_2 = pp->jsharp_2_2;
+    const OMNI3_REAL k0 = pp->k0;
+    const OMNI3_REAL k1 = pp->k1;
+    const OMNI3_REAL k2 = pp->k2;
+    const OMNI3_REAL theta = pose[2];
+    (void)u;
+    const OMNI3_REAL _x0 = OMNI3_COS(theta);
+    const OMNI3_REAL _x1 = OMNI3_SIN(theta);
+    const OMNI3_REAL _out0 = _x0*jsharp_0_0 + _x1*k0;
+    const OMNI3_REAL _out1 = _x0*jsharp_0_1 + _x1*k1;
+    const OMNI3_REAL _out2 = _x0*jsharp_0_2 + _x1*k2;
+    const OMNI3_REAL _out3 = _x0*jsharp_1_0 + _x1*jsharp_0_0;
+    const OMNI3_REAL _out4 = _x0*jsharp_1_1 + _x1*jsharp_0_1;
+    const OMNI3_REAL _out5 = _x0*jsharp_1_2 + _x1*jsharp_0_2;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_out4) && isfinite(_out5))) {
+        return OMNI3_ERR_SINGULAR;
+    }
+    B[0] = _out0;
+    B[1] = _out1;
+    B[2] = _out2;
+    B[3] = _out3;
+    B[4] = _out4;
+    B[5] = _out5;
+    B[6] = jsharp_2_0;
+    B[7] = jsharp_2_1;
+    B[8] = jsharp_2_2;
+    return OMNI3_OK;
+}
+
+
 /**
  * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
  *
@@ -694,6 +1211,40 @@ static inline OMNI3_NONNULL int omni3_euler_step(const omni3_params_t *p, OMNI3_
     pose[2] = theta_next;
     return OMNI3_OK;
 }
+
+
+/**
+ * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
+ *
+ * \f$ q_{k+1} = q_k + \Delta t \, R(\theta_k) J^{\#} u_k \f$
+ *
+ * Operations: those of omni3_fk_global_prepared plus 6.
+ * @param[in]     pp    prepared values (omni3_prepare)
+ * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
+ * @param[in]     u     inputs (3)
+ * @param[in]     dt    time step [s]
+ * @return OMNI3_OK; the error of omni3_fk_global_prepared; OMNI3_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
+ */
+static inline OMNI3_NONNULL int omni3_euler_step_prepared(const omni3_prepared_t *pp, OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL dt)
+{
+    OMNI3_REAL pose_dot[3];
+    const int status = omni3_fk_global_prepared(pp, pose, u, pose_dot);
+    if (status != OMNI3_OK) {
+        return status;
+    }
+    const OMNI3_REAL x_next = pose[0] + dt * pose_dot[0];
+    const OMNI3_REAL y_next = pose[1] + dt * pose_dot[1];
+    const OMNI3_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return OMNI3_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
+    return OMNI3_OK;
+}
+
 
 #ifdef __cplusplus
 }

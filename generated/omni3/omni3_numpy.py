@@ -39,6 +39,7 @@ Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unche
 import numbers
 import warnings
 from collections.abc import Mapping
+from typing import NamedTuple
 
 import numpy as np
 
@@ -160,15 +161,125 @@ def _assemble(entries, shape, *like):
     return out.reshape(out.shape[:-1] + shape)
 
 
-def _matvec(matrix, vector):
-    # a matrix shared by the whole batch (scalar parameters): one BLAS call
-    if matrix.ndim == 2:
-        return vector @ matrix.T
-    return np.matmul(matrix, vector[..., None])[..., 0]
+def _matvec(entries, shape, vector):
+    """The matrix of ``entries`` (row-major, ``shape``) times ``vector`` (..., shape[1]), as
+    an array (..., shape[0])."""
+    if all(np.ndim(e) == 0 for e in entries):
+        # one matrix for the whole batch (scalar parameters): one BLAS call
+        return vector @ np.array(entries, dtype=np.float64).reshape(shape).T
+    return _vector(*_matvec_rows(entries, shape, vector))
+
+
+def _matvec_rows(entries, shape, vector):
+    """The same product as a list of its rows (each of the batch shape)."""
+    rows, cols = shape
+    if all(np.ndim(e) == 0 for e in entries):
+        matrix = np.array(entries, dtype=np.float64).reshape(shape)
+        return list(np.tensordot(matrix, vector, axes=([1], [vector.ndim - 1])))
+    # per-sample entries: row by row, never an (..., rows, cols) array
+    columns = [vector[..., j] for j in range(cols)]
+    products = []
+    for i in range(rows):
+        total = None
+        for e, column in zip(entries[i * cols:(i + 1) * cols], columns):
+            if type(e) is int and e == 0:
+                continue
+            total = e * column if total is None else total + e * column
+        products.append(0.0 * columns[0] if total is None else total)
+    return products
 
 
 def _vector(*entries):
     return np.stack(np.broadcast_arrays(*entries), axis=-1)
+
+
+class Prepared(NamedTuple):
+    """The parameter stage (``prepare(params)``): every value that depends only on the
+    parameters, computed once. Every function takes it in place of ``params``; each field is a
+    number, or an array when a parameter is one (per-sample parameters)."""
+
+    j_0_0: float  # J[0][0]
+    j_0_1: float  # J[0][1]
+    j_0_2: float  # J[0][2]
+    j_1_0: float  # J[1][0]
+    j_1_1: float  # J[1][1]
+    j_1_2: float  # J[1][2]
+    j_2_0: float  # J[2][0]
+    j_2_1: float  # J[2][1]
+    j_2_2: float  # J[2][2]
+    jsharp_0_0: float  # J#[0][0]
+    jsharp_0_1: float  # J#[0][1]
+    jsharp_0_2: float  # J#[0][2]
+    jsharp_1_0: float  # J#[1][0]
+    jsharp_1_1: float  # J#[1][1]
+    jsharp_1_2: float  # J#[1][2]
+    jsharp_2_0: float  # J#[2][0]
+    jsharp_2_1: float  # J#[2][1]
+    jsharp_2_2: float  # J#[2][2]
+    k0: float  # a value of the parameters
+    k1: float  # a value of the parameters
+    k2: float  # a value of the parameters
+
+
+def prepare(params=None):
+    """The Prepared values of ``params`` (a mapping as every function takes; None: the
+    defaults): call it when the parameters change, pass the result in place of ``params``.
+    Operations: 81 (after CSE).
+
+    Warns:
+        SingularWarning: a prepared value is not finite (a singular geometry); it is kept as
+            NaN or inf (C's omni3_prepare returns ERR_SINGULAR).
+    """
+    p = _params(params)
+    L = p["L"]
+    delta_w1 = p["delta_w1"]
+    delta_w2 = p["delta_w2"]
+    delta_w3 = p["delta_w3"]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = -np.sin(delta_w1)
+        _x1 = np.cos(delta_w1)
+        _x2 = L*_x1
+        _x3 = (1/2)*np.sin(delta_w2)
+        _x4 = np.sqrt(3)
+        _x5 = np.cos(delta_w2)
+        _x6 = (1/2)*_x5
+        _x7 = _x3 - _x4*_x6
+        _x8 = -_x3*_x4 - _x6
+        _x9 = (1/2)*np.sin(delta_w3)
+        _x10 = np.cos(delta_w3)
+        _x11 = (1/2)*_x10
+        _x12 = _x11*_x4 + _x9
+        _x13 = -_x11 + _x4*_x9
+        _x14 = (1/2)*L
+        _j00 = _x0
+        _j01 = _x1
+        _j02 = _x2
+        _j10 = _x7
+        _j11 = _x8
+        _j12 = L*_x5
+        _j20 = _x12
+        _j21 = _x13
+        _j22 = L*_x10
+        _c00 = _j11*_j22 - _j12*_j21
+        _c01 = -_j10*_j22 + _j12*_j20
+        _c02 = _j10*_j21 - _j11*_j20
+        _c10 = -_j01*_j22 + _j02*_j21
+        _c11 = _j00*_j22 - _j02*_j20
+        _c12 = -_j00*_j21 + _j01*_j20
+        _c20 = _j01*_j12 - _j02*_j11
+        _c21 = -_j00*_j12 + _j02*_j10
+        _c22 = _j00*_j11 - _j01*_j10
+        _det = _c00*_j00 + _c01*_j01 + _c02*_j02
+        _x15 = 1/_det
+        _x16 = _c01*_x15
+        _x17 = _c11*_x15
+        _x18 = _c21*_x15
+        prepared = Prepared(_x0, _x1, _x2, _x7, _x8, -_x14*_x4*_x7 - _x14*_x8, _x12, _x13, (1/2)*L*_x12*_x4 - _x13*_x14, _c00*_x15, _c10*_x15, _c20*_x15, _x16, _x17, _x18, _c02*_x15, _c12*_x15, _c22*_x15, -_x16, -_x17, -_x18)
+    if not all(np.isfinite(value).all() for value in prepared
+               if isinstance(value, (float, np.ndarray))):
+        warnings.warn("prepare: singular geometry, some prepared values are not finite",
+                      SingularWarning, stacklevel=2)
+    return prepared
 
 
 def ik_local(twist, params=None):
@@ -177,13 +288,15 @@ def ik_local(twist, params=None):
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) inputs: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
 
     Operations: 49 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_local_prepared(twist, params)
     p = _params(params)
     L = p["L"]
     delta_w1 = p["delta_w1"]
@@ -201,8 +314,22 @@ def ik_local(twist, params=None):
     _x8 = (1/2)*np.cos(delta_w3)
     _x9 = _x2*_x8 + _x7
     _x10 = _x2*_x7 - _x8
-    J = _assemble((-np.sin(delta_w1), _x0, L*_x0, _x4, _x5, -_x2*_x4*_x6 - _x5*_x6, _x9, _x10, (1/2)*L*_x2*_x9 - _x10*_x6,), (3, 3))
-    return _matvec(J, twist[..., 0:3])
+    J = (-np.sin(delta_w1), _x0, L*_x0, _x4, _x5, -_x2*_x4*_x6 - _x5*_x6, _x9, _x10, (1/2)*L*_x2*_x9 - _x10*_x6,)  # row-major 3 x 3
+    return _matvec(J, (3, 3), twist[..., 0:3])
+def _ik_local_prepared(twist, pp):
+    """ik_local from the prepared values (prepare(params)). Operations: 15."""
+    j_0_0 = pp.j_0_0
+    j_0_1 = pp.j_0_1
+    j_0_2 = pp.j_0_2
+    j_1_0 = pp.j_1_0
+    j_1_1 = pp.j_1_1
+    j_1_2 = pp.j_1_2
+    j_2_0 = pp.j_2_0
+    j_2_1 = pp.j_2_1
+    j_2_2 = pp.j_2_2
+    twist = _array(twist, 3, "twist")
+    J = (j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2,)  # row-major 3 x 3
+    return _matvec(J, (3, 3), twist[..., 0:3])
 
 
 def ik_global(pose, pose_dot, params=None):
@@ -212,13 +339,15 @@ def ik_global(pose, pose_dot, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) inputs: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
 
     Operations: 57 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_global_prepared(pose, pose_dot, params)
     p = _params(params)
     L = p["L"]
     delta_w1 = p["delta_w1"]
@@ -246,8 +375,32 @@ def ik_global(pose, pose_dot, params=None):
     _x10 = (1/2)*np.cos(delta_w3)
     _x11 = _x10*_x4 + _x9
     _x12 = -_x10 + _x4*_x9
-    J = _assemble((-np.sin(delta_w1), _x2, L*_x2, _x6, _x7, -_x4*_x6*_x8 - _x7*_x8, _x11, _x12, (1/2)*L*_x11*_x4 - _x12*_x8,), (3, 3))
-    return _matvec(J, _vector(vx, vy, omega))
+    J = (-np.sin(delta_w1), _x2, L*_x2, _x6, _x7, -_x4*_x6*_x8 - _x7*_x8, _x11, _x12, (1/2)*L*_x11*_x4 - _x12*_x8,)  # row-major 3 x 3
+    return _matvec(J, (3, 3), _vector(vx, vy, omega))
+def _ik_global_prepared(pose, pose_dot, pp):
+    """ik_global from the prepared values (prepare(params)). Operations: 23."""
+    j_0_0 = pp.j_0_0
+    j_0_1 = pp.j_0_1
+    j_0_2 = pp.j_0_2
+    j_1_0 = pp.j_1_0
+    j_1_1 = pp.j_1_1
+    j_1_2 = pp.j_1_2
+    j_2_0 = pp.j_2_0
+    j_2_1 = pp.j_2_1
+    j_2_2 = pp.j_2_2
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    pose_dot = _array(pose_dot, 3, "pose_dot")
+    xdot = pose_dot[..., 0]
+    ydot = pose_dot[..., 1]
+    thetadot = pose_dot[..., 2]
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    vx = _x0*xdot + _x1*ydot
+    vy = _x0*ydot - _x1*xdot
+    omega = thetadot
+    J = (j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2,)  # row-major 3 x 3
+    return _matvec(J, (3, 3), _vector(vx, vy, omega))
 
 
 def fk_local(u, params=None):
@@ -256,7 +409,7 @@ def fk_local(u, params=None):
     Args:
         u: (..., 3) inputs: driven-wheel speeds: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
@@ -267,6 +420,8 @@ def fk_local(u, params=None):
 
     Operations: 82 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_local_prepared(u, params)
     p = _params(params)
     L = p["L"]
     delta_w1 = p["delta_w1"]
@@ -302,9 +457,23 @@ def fk_local(u, params=None):
         _c22 = _j00*_j11 - _j01*_j10
         _det = _c00*_j00 + _c01*_j01 + _c02*_j02
         _x8 = 1/_det
-        Jsharp = _assemble((_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3))
-        twist = _matvec(Jsharp, u[..., 0:3])
+        Jsharp = (_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,)  # row-major 3 x 3
+        twist = _matvec(Jsharp, (3, 3), u[..., 0:3])
     return _finite("fk_local", twist, 1, u)
+def _fk_local_prepared(u, pp):
+    """fk_local from the prepared values (prepare(params)). Operations: 15."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    u = _array(u, 3, "u")
+    Jsharp = (jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_2_0, jsharp_2_1, jsharp_2_2,)  # row-major 3 x 3
+    return _matvec(Jsharp, (3, 3), u[..., 0:3])
 
 
 def fk_global(pose, u, params=None):
@@ -314,7 +483,7 @@ def fk_global(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
@@ -325,6 +494,8 @@ def fk_global(pose, u, params=None):
 
     Operations: 90 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_global_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     delta_w1 = p["delta_w1"]
@@ -362,15 +533,31 @@ def fk_global(pose, u, params=None):
         _c22 = _j00*_j11 - _j01*_j10
         _det = _c00*_j00 + _c01*_j01 + _c02*_j02
         _x8 = 1/_det
-        Jsharp = _assemble((_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3))
-        _product = _matvec(Jsharp, u[..., 0:3])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
-        omega = _product[..., 2]
+        Jsharp = (_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,)  # row-major 3 x 3
+        vx, vy, omega, = _matvec_rows(Jsharp, (3, 3), u[..., 0:3])
         _x9 = np.cos(theta)
         _x10 = np.sin(theta)
         pose_dot = _assemble((-_x10*vy + _x9*vx, _x10*vx + _x9*vy, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
+def _fk_global_prepared(pose, u, pp):
+    """fk_global from the prepared values (prepare(params)). Operations: 23."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 3, "u")
+    Jsharp = (jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_2_0, jsharp_2_1, jsharp_2_2,)  # row-major 3 x 3
+    vx, vy, omega, = _matvec_rows(Jsharp, (3, 3), u[..., 0:3])
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    return _assemble((_x0*vx - _x1*vy, _x0*vy + _x1*vx, omega,), (3,), pose[..., 0], u[..., 0])
 
 
 def jacobian_ik(params=None):
@@ -378,13 +565,15 @@ def jacobian_ik(params=None):
 
     Args:
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) IK Jacobian
 
     Operations: 34 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_ik_prepared(params)
     p = _params(params)
     L = p["L"]
     delta_w1 = p["delta_w1"]
@@ -402,6 +591,18 @@ def jacobian_ik(params=None):
     _x9 = _x2*_x8 + _x7
     _x10 = _x2*_x7 - _x8
     return _assemble((-np.sin(delta_w1), _x0, L*_x0, _x4, _x5, -_x2*_x4*_x6 - _x5*_x6, _x9, _x10, (1/2)*L*_x2*_x9 - _x10*_x6,), (3, 3))
+def _jacobian_ik_prepared(pp):
+    """jacobian_ik from the prepared values (prepare(params)). Operations: 0."""
+    j_0_0 = pp.j_0_0
+    j_0_1 = pp.j_0_1
+    j_0_2 = pp.j_0_2
+    j_1_0 = pp.j_1_0
+    j_1_1 = pp.j_1_1
+    j_1_2 = pp.j_1_2
+    j_2_0 = pp.j_2_0
+    j_2_1 = pp.j_2_1
+    j_2_2 = pp.j_2_2
+    return _assemble((j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2,), (3, 3))
 
 
 def jacobian_fk(params=None):
@@ -409,7 +610,7 @@ def jacobian_fk(params=None):
 
     Args:
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) FK matrix
@@ -420,6 +621,8 @@ def jacobian_fk(params=None):
 
     Operations: 67 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_fk_prepared(params)
     p = _params(params)
     L = p["L"]
     delta_w1 = p["delta_w1"]
@@ -456,6 +659,18 @@ def jacobian_fk(params=None):
         _x8 = 1/_det
         Jsharp = _assemble((_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3))
     return _finite("jacobian_fk", Jsharp, 2)
+def _jacobian_fk_prepared(pp):
+    """jacobian_fk from the prepared values (prepare(params)). Operations: 0."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    return _assemble((jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_2_0, jsharp_2_1, jsharp_2_2,), (3, 3))
 
 
 def dfdq(pose, u, params=None):
@@ -465,7 +680,7 @@ def dfdq(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) df/dq
@@ -476,6 +691,8 @@ def dfdq(pose, u, params=None):
 
     Operations: 91 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdq_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     delta_w1 = p["delta_w1"]
@@ -513,14 +730,31 @@ def dfdq(pose, u, params=None):
         _c22 = _j00*_j11 - _j01*_j10
         _det = _c00*_j00 + _c01*_j01 + _c02*_j02
         _x8 = 1/_det
-        Jsharp = _assemble((_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3))
-        _product = _matvec(Jsharp, u[..., 0:3])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
+        Jsharp = (_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,)  # row-major 3 x 3
+        vx, vy, _, = _matvec_rows(Jsharp, (3, 3), u[..., 0:3])
         _x9 = np.sin(theta)
         _x10 = np.cos(theta)
         A = _assemble((0, 0, -_x10*vy - _x9*vx, 0, 0, _x10*vx - _x9*vy, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
+def _dfdq_prepared(pose, u, pp):
+    """dfdq from the prepared values (prepare(params)). Operations: 24."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 3, "u")
+    Jsharp = (jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_2_0, jsharp_2_1, jsharp_2_2,)  # row-major 3 x 3
+    vx, vy, _, = _matvec_rows(Jsharp, (3, 3), u[..., 0:3])
+    _x0 = np.sin(theta)
+    _x1 = np.cos(theta)
+    return _assemble((0, 0, -_x0*vx - _x1*vy, 0, 0, -_x0*vy + _x1*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
 
 
 def dfdu(pose, u, params=None):
@@ -530,7 +764,7 @@ def dfdu(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 3) inputs: driven-wheel speeds: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) df/du
@@ -541,6 +775,8 @@ def dfdu(pose, u, params=None):
 
     Operations: 83 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdu_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     delta_w1 = p["delta_w1"]
@@ -582,3 +818,23 @@ def dfdu(pose, u, params=None):
         _x10 = _x8*np.sin(theta)
         B = _assemble((_c00*_x9 - _c01*_x10, _c10*_x9 - _c11*_x10, _c20*_x9 - _c21*_x10, _c00*_x10 + _c01*_x9, _c10*_x10 + _c11*_x9, _c20*_x10 + _c21*_x9, _c02*_x8, _c12*_x8, _c22*_x8,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdu", B, 2, pose, u)
+def _dfdu_prepared(pose, u, pp):
+    """dfdu from the prepared values (prepare(params)). Operations: 20."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 3, "u")
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    return _assemble((_x0*jsharp_0_0 + _x1*k0, _x0*jsharp_0_1 + _x1*k1, _x0*jsharp_0_2 + _x1*k2, _x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, jsharp_2_0, jsharp_2_1, jsharp_2_2,), (3, 3), pose[..., 0], u[..., 0])

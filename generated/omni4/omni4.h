@@ -760,6 +760,591 @@ static inline OMNI4_NONNULL int omni4_dfdu(const omni4_params_t *p, const OMNI4_
 }
 
 
+/* ---- Parameter stage: compute once what depends only on the parameters ------------------
+ *
+ *   omni4_prepared_t pp;
+ *   if (omni4_prepare(&p, &pp) != OMNI4_OK) { ... a singular geometry ... }
+ *   ... every tick: omni4_fk_global_prepared(&pp, pose, u, pose_dot); ...
+ *
+ * Each <name>_prepared function takes the prepared values in place of the parameters and
+ * returns what <name> returns; a singular geometry fails once, in omni4_prepare.
+ * Operation count of the prepared functions (after CSE, all): 147.
+ */
+
+/** Prepared values: every parameter-only value the functions read (filled by omni4_prepare). */
+typedef struct {
+    OMNI4_REAL j_0_0; /**< J[0][0] */
+    OMNI4_REAL j_0_1; /**< J[0][1] */
+    OMNI4_REAL j_0_2; /**< J[0][2] */
+    OMNI4_REAL j_1_0; /**< J[1][0] */
+    OMNI4_REAL j_1_1; /**< J[1][1] */
+    OMNI4_REAL j_1_2; /**< J[1][2] */
+    OMNI4_REAL j_2_0; /**< J[2][0] */
+    OMNI4_REAL j_2_1; /**< J[2][1] */
+    OMNI4_REAL j_2_2; /**< J[2][2] */
+    OMNI4_REAL j_3_0; /**< J[3][0] */
+    OMNI4_REAL j_3_1; /**< J[3][1] */
+    OMNI4_REAL j_3_2; /**< J[3][2] */
+    OMNI4_REAL jsharp_0_0; /**< J#[0][0] */
+    OMNI4_REAL jsharp_0_1; /**< J#[0][1] */
+    OMNI4_REAL jsharp_0_2; /**< J#[0][2] */
+    OMNI4_REAL jsharp_0_3; /**< J#[0][3] */
+    OMNI4_REAL jsharp_1_0; /**< J#[1][0] */
+    OMNI4_REAL jsharp_1_1; /**< J#[1][1] */
+    OMNI4_REAL jsharp_1_2; /**< J#[1][2] */
+    OMNI4_REAL jsharp_1_3; /**< J#[1][3] */
+    OMNI4_REAL jsharp_2_0; /**< J#[2][0] */
+    OMNI4_REAL jsharp_2_1; /**< J#[2][1] */
+    OMNI4_REAL jsharp_2_2; /**< J#[2][2] */
+    OMNI4_REAL jsharp_2_3; /**< J#[2][3] */
+    OMNI4_REAL k0; /**< a value of the parameters */
+    OMNI4_REAL k1; /**< a value of the parameters */
+    OMNI4_REAL k2; /**< a value of the parameters */
+    OMNI4_REAL k3; /**< a value of the parameters */
+} omni4_prepared_t;
+
+/**
+ * @brief Parameter stage: compute every value that depends only on the parameters, once.
+ *
+ * The <name>_prepared functions read these instead of the parameters: call this when the
+ * parameters change (at start-up, after a calibration), not every control tick.
+ *
+ * @param[in]  p    parameters
+ * @param[out] out  prepared values
+ * @return OMNI4_OK; OMNI4_ERR_SINGULAR if a prepared value is not finite (a singular
+ *         geometry, or a NaN or infinite parameter). @p out is written only on success.
+ *
+ * Operations: 152 (after CSE).
+ */
+static inline OMNI4_NONNULL int omni4_prepare(const omni4_params_t *p, omni4_prepared_t *out)
+{
+    const OMNI4_REAL L = p->L;
+    const OMNI4_REAL delta_w1 = p->delta_w1;
+    const OMNI4_REAL delta_w2 = p->delta_w2;
+    const OMNI4_REAL delta_w3 = p->delta_w3;
+    const OMNI4_REAL delta_w4 = p->delta_w4;
+    const OMNI4_REAL _x0 = -OMNI4_SIN(delta_w1);
+    const OMNI4_REAL _x1 = OMNI4_COS(delta_w1);
+    const OMNI4_REAL _x2 = L*_x1;
+    const OMNI4_REAL _x3 = OMNI4_COS(delta_w2);
+    const OMNI4_REAL _x4 = -_x3;
+    const OMNI4_REAL _x5 = -OMNI4_SIN(delta_w2);
+    const OMNI4_REAL _x6 = L*_x3;
+    const OMNI4_REAL _x7 = OMNI4_SIN(delta_w3);
+    const OMNI4_REAL _x8 = OMNI4_COS(delta_w3);
+    const OMNI4_REAL _x9 = -_x8;
+    const OMNI4_REAL _x10 = L*_x8;
+    const OMNI4_REAL _x11 = OMNI4_COS(delta_w4);
+    const OMNI4_REAL _x12 = OMNI4_SIN(delta_w4);
+    const OMNI4_REAL _x13 = L*_x11;
+    const OMNI4_REAL _g00 = (_x0*_x0) + (_x11*_x11) + (_x4*_x4) + (_x7*_x7);
+    const OMNI4_REAL _g01 = _x0*_x1 + _x11*_x12 + _x4*_x5 + _x7*_x9;
+    const OMNI4_REAL _g02 = _x0*_x2 + _x10*_x7 + _x11*_x13 + _x4*_x6;
+    const OMNI4_REAL _g11 = (_x1*_x1) + (_x12*_x12) + (_x5*_x5) + (_x9*_x9);
+    const OMNI4_REAL _g12 = _x1*_x2 + _x10*_x9 + _x12*_x13 + _x5*_x6;
+    const OMNI4_REAL _g22 = (_x10*_x10) + (_x13*_x13) + (_x2*_x2) + (_x6*_x6);
+    const OMNI4_REAL _c00 = _g11*_g22 - (_g12*_g12);
+    const OMNI4_REAL _c01 = -_g01*_g22 + _g02*_g12;
+    const OMNI4_REAL _c02 = _g01*_g12 - _g02*_g11;
+    const OMNI4_REAL _c11 = _g00*_g22 - (_g02*_g02);
+    const OMNI4_REAL _c12 = -_g00*_g12 + _g01*_g02;
+    const OMNI4_REAL _c22 = _g00*_g11 - (_g01*_g01);
+    const OMNI4_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
+    const OMNI4_REAL _x14 = OMNI4_LIT(1.0)/_det;
+    const OMNI4_REAL _x15 = _c00*_x14;
+    const OMNI4_REAL _x16 = _c01*_x14;
+    const OMNI4_REAL _x17 = _c02*_x14;
+    const OMNI4_REAL _x18 = _c11*_x14;
+    const OMNI4_REAL _x19 = _c12*_x14;
+    const OMNI4_REAL _x20 = _x0*_x16 + _x1*_x18 + _x19*_x2;
+    const OMNI4_REAL _x21 = _x16*_x4 + _x18*_x5 + _x19*_x6;
+    const OMNI4_REAL _x22 = _x10*_x19 + _x16*_x7 + _x18*_x9;
+    const OMNI4_REAL _x23 = _x11*_x16 + _x12*_x18 + _x13*_x19;
+    const OMNI4_REAL _x24 = _c22*_x14;
+    const OMNI4_REAL _out12 = _x0*_x15 + _x1*_x16 + _x17*_x2;
+    const OMNI4_REAL _out13 = _x15*_x4 + _x16*_x5 + _x17*_x6;
+    const OMNI4_REAL _out14 = _x10*_x17 + _x15*_x7 + _x16*_x9;
+    const OMNI4_REAL _out15 = _x11*_x15 + _x12*_x16 + _x13*_x17;
+    const OMNI4_REAL _out20 = _x0*_x17 + _x1*_x19 + _x2*_x24;
+    const OMNI4_REAL _out21 = _x17*_x4 + _x19*_x5 + _x24*_x6;
+    const OMNI4_REAL _out22 = _x10*_x24 + _x17*_x7 + _x19*_x9;
+    const OMNI4_REAL _out23 = _x11*_x17 + _x12*_x19 + _x13*_x24;
+    const OMNI4_REAL _out24 = -_x20;
+    const OMNI4_REAL _out25 = -_x21;
+    const OMNI4_REAL _out26 = -_x22;
+    const OMNI4_REAL _out27 = -_x23;
+    /* every prepared value, and every value that divides, must be finite */
+    if (!(isfinite(_x14) && isfinite(_x0) && isfinite(_x1) && isfinite(_x2)
+          && isfinite(_x4) && isfinite(_x5) && isfinite(_x6) && isfinite(_x7)
+          && isfinite(_x9) && isfinite(_x10) && isfinite(_x11) && isfinite(_x12)
+          && isfinite(_x13) && isfinite(_out12) && isfinite(_out13) && isfinite(_out14)
+          && isfinite(_out15) && isfinite(_x20) && isfinite(_x21) && isfinite(_x22)
+          && isfinite(_x23) && isfinite(_out20) && isfinite(_out21) && isfinite(_out22)
+          && isfinite(_out23) && isfinite(_out24) && isfinite(_out25) && isfinite(_out26)
+          && isfinite(_out27))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    out->j_0_0 = _x0;
+    out->j_0_1 = _x1;
+    out->j_0_2 = _x2;
+    out->j_1_0 = _x4;
+    out->j_1_1 = _x5;
+    out->j_1_2 = _x6;
+    out->j_2_0 = _x7;
+    out->j_2_1 = _x9;
+    out->j_2_2 = _x10;
+    out->j_3_0 = _x11;
+    out->j_3_1 = _x12;
+    out->j_3_2 = _x13;
+    out->jsharp_0_0 = _out12;
+    out->jsharp_0_1 = _out13;
+    out->jsharp_0_2 = _out14;
+    out->jsharp_0_3 = _out15;
+    out->jsharp_1_0 = _x20;
+    out->jsharp_1_1 = _x21;
+    out->jsharp_1_2 = _x22;
+    out->jsharp_1_3 = _x23;
+    out->jsharp_2_0 = _out20;
+    out->jsharp_2_1 = _out21;
+    out->jsharp_2_2 = _out22;
+    out->jsharp_2_3 = _out23;
+    out->k0 = _out24;
+    out->k1 = _out25;
+    out->k2 = _out26;
+    out->k3 = _out27;
+    return OMNI4_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics in the body frame.
+ *
+ * \f$ u = J \xi \f$
+ *
+ * omni4_ik_local from the prepared values (omni4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni4_prepare)
+ * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @param[out] u  inputs (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 20 (after CSE).
+ */
+static inline OMNI4_NONNULL int omni4_ik_local_prepared(const omni4_prepared_t *pp, const OMNI4_REAL twist[3], OMNI4_REAL u[4])
+{
+    const OMNI4_REAL j_0_0 = pp->j_0_0;
+    const OMNI4_REAL j_0_1 = pp->j_0_1;
+    const OMNI4_REAL j_0_2 = pp->j_0_2;
+    const OMNI4_REAL j_1_0 = pp->j_1_0;
+    const OMNI4_REAL j_1_1 = pp->j_1_1;
+    const OMNI4_REAL j_1_2 = pp->j_1_2;
+    const OMNI4_REAL j_2_0 = pp->j_2_0;
+    const OMNI4_REAL j_2_1 = pp->j_2_1;
+    const OMNI4_REAL j_2_2 = pp->j_2_2;
+    const OMNI4_REAL j_3_0 = pp->j_3_0;
+    const OMNI4_REAL j_3_1 = pp->j_3_1;
+    const OMNI4_REAL j_3_2 = pp->j_3_2;
+    const OMNI4_REAL vx = twist[0];
+    const OMNI4_REAL vy = twist[1];
+    const OMNI4_REAL omega = twist[2];
+    const OMNI4_REAL _out0 = j_0_0*vx + j_0_1*vy + j_0_2*omega;
+    const OMNI4_REAL _out1 = j_1_0*vx + j_1_1*vy + j_1_2*omega;
+    const OMNI4_REAL _out2 = j_2_0*vx + j_2_1*vy + j_2_2*omega;
+    const OMNI4_REAL _out3 = j_3_0*vx + j_3_1*vy + j_3_2*omega;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    u[3] = _out3;
+    return OMNI4_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics from the world-frame velocity.
+ *
+ * \f$ u = J R(\theta)^\top \dot q \f$
+ *
+ * omni4_ik_global from the prepared values (omni4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni4_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @param[out] u  inputs (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 28 (after CSE).
+ */
+static inline OMNI4_NONNULL int omni4_ik_global_prepared(const omni4_prepared_t *pp, const OMNI4_REAL pose[3], const OMNI4_REAL pose_dot[3], OMNI4_REAL u[4])
+{
+    const OMNI4_REAL j_0_0 = pp->j_0_0;
+    const OMNI4_REAL j_0_1 = pp->j_0_1;
+    const OMNI4_REAL j_0_2 = pp->j_0_2;
+    const OMNI4_REAL j_1_0 = pp->j_1_0;
+    const OMNI4_REAL j_1_1 = pp->j_1_1;
+    const OMNI4_REAL j_1_2 = pp->j_1_2;
+    const OMNI4_REAL j_2_0 = pp->j_2_0;
+    const OMNI4_REAL j_2_1 = pp->j_2_1;
+    const OMNI4_REAL j_2_2 = pp->j_2_2;
+    const OMNI4_REAL j_3_0 = pp->j_3_0;
+    const OMNI4_REAL j_3_1 = pp->j_3_1;
+    const OMNI4_REAL j_3_2 = pp->j_3_2;
+    const OMNI4_REAL theta = pose[2];
+    const OMNI4_REAL xdot = pose_dot[0];
+    const OMNI4_REAL ydot = pose_dot[1];
+    const OMNI4_REAL thetadot = pose_dot[2];
+    const OMNI4_REAL _x0 = OMNI4_COS(theta);
+    const OMNI4_REAL _x1 = OMNI4_SIN(theta);
+    const OMNI4_REAL vx = _x0*xdot + _x1*ydot;
+    const OMNI4_REAL vy = _x0*ydot - _x1*xdot;
+    const OMNI4_REAL _out0 = j_0_0*vx + j_0_1*vy + j_0_2*thetadot;
+    const OMNI4_REAL _out1 = j_1_0*vx + j_1_1*vy + j_1_2*thetadot;
+    const OMNI4_REAL _out2 = j_2_0*vx + j_2_1*vy + j_2_2*thetadot;
+    const OMNI4_REAL _out3 = j_3_0*vx + j_3_1*vy + j_3_2*thetadot;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    u[3] = _out3;
+    return OMNI4_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the body frame.
+ *
+ * \f$ \xi = J^{\#} u \f$
+ *
+ * omni4_fk_local from the prepared values (omni4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni4_prepare)
+ * @param[in]  u  inputs: driven-wheel speeds (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
+ * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 21 (after CSE).
+ */
+static inline OMNI4_NONNULL int omni4_fk_local_prepared(const omni4_prepared_t *pp, const OMNI4_REAL u[4], OMNI4_REAL twist[3])
+{
+    const OMNI4_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const OMNI4_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const OMNI4_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const OMNI4_REAL jsharp_0_3 = pp->jsharp_0_3;
+    const OMNI4_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const OMNI4_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const OMNI4_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const OMNI4_REAL jsharp_1_3 = pp->jsharp_1_3;
+    const OMNI4_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const OMNI4_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const OMNI4_REAL jsharp_2_2 = pp->jsharp_2_2;
+    const OMNI4_REAL jsharp_2_3 = pp->jsharp_2_3;
+    const OMNI4_REAL v_w1 = u[0];
+    const OMNI4_REAL v_w2 = u[1];
+    const OMNI4_REAL v_w3 = u[2];
+    const OMNI4_REAL v_w4 = u[3];
+    const OMNI4_REAL _out0 = jsharp_0_0*v_w1 + jsharp_0_1*v_w2 + jsharp_0_2*v_w3 + jsharp_0_3*v_w4;
+    const OMNI4_REAL _out1 = jsharp_1_0*v_w1 + jsharp_1_1*v_w2 + jsharp_1_2*v_w3 + jsharp_1_3*v_w4;
+    const OMNI4_REAL _out2 = jsharp_2_0*v_w1 + jsharp_2_1*v_w2 + jsharp_2_2*v_w3 + jsharp_2_3*v_w4;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    twist[0] = _out0;
+    twist[1] = _out1;
+    twist[2] = _out2;
+    return OMNI4_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the world frame.
+ *
+ * \f$ \dot q = f(q, u) = R(\theta) J^{\#} u \f$
+ *
+ * omni4_fk_global from the prepared values (omni4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni4_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
+ * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 29 (after CSE).
+ */
+static inline OMNI4_NONNULL int omni4_fk_global_prepared(const omni4_prepared_t *pp, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL pose_dot[3])
+{
+    const OMNI4_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const OMNI4_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const OMNI4_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const OMNI4_REAL jsharp_0_3 = pp->jsharp_0_3;
+    const OMNI4_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const OMNI4_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const OMNI4_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const OMNI4_REAL jsharp_1_3 = pp->jsharp_1_3;
+    const OMNI4_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const OMNI4_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const OMNI4_REAL jsharp_2_2 = pp->jsharp_2_2;
+    const OMNI4_REAL jsharp_2_3 = pp->jsharp_2_3;
+    const OMNI4_REAL theta = pose[2];
+    const OMNI4_REAL v_w1 = u[0];
+    const OMNI4_REAL v_w2 = u[1];
+    const OMNI4_REAL v_w3 = u[2];
+    const OMNI4_REAL v_w4 = u[3];
+    const OMNI4_REAL vx = jsharp_0_0*v_w1 + jsharp_0_1*v_w2 + jsharp_0_2*v_w3 + jsharp_0_3*v_w4;
+    const OMNI4_REAL vy = jsharp_1_0*v_w1 + jsharp_1_1*v_w2 + jsharp_1_2*v_w3 + jsharp_1_3*v_w4;
+    const OMNI4_REAL omega = jsharp_2_0*v_w1 + jsharp_2_1*v_w2 + jsharp_2_2*v_w3 + jsharp_2_3*v_w4;
+    const OMNI4_REAL _x0 = OMNI4_COS(theta);
+    const OMNI4_REAL _x1 = OMNI4_SIN(theta);
+    const OMNI4_REAL _out0 = _x0*vx - _x1*vy;
+    const OMNI4_REAL _out1 = _x0*vy + _x1*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
+    pose_dot[2] = omega;
+    return OMNI4_OK;
+}
+
+
+/**
+ * @brief IK Jacobian (wheel speeds per body twist).
+ *
+ * \f$ J \f$
+ *
+ * omni4_jacobian_ik from the prepared values (omni4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni4_prepare)
+ * @param[out] J  IK Jacobian (4 x 3, row-major)
+ * @return OMNI4_OK (every result is a constant: cannot fail).
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline OMNI4_NONNULL int omni4_jacobian_ik_prepared(const omni4_prepared_t *pp, OMNI4_REAL J[12])
+{
+    const OMNI4_REAL j_0_0 = pp->j_0_0;
+    const OMNI4_REAL j_0_1 = pp->j_0_1;
+    const OMNI4_REAL j_0_2 = pp->j_0_2;
+    const OMNI4_REAL j_1_0 = pp->j_1_0;
+    const OMNI4_REAL j_1_1 = pp->j_1_1;
+    const OMNI4_REAL j_1_2 = pp->j_1_2;
+    const OMNI4_REAL j_2_0 = pp->j_2_0;
+    const OMNI4_REAL j_2_1 = pp->j_2_1;
+    const OMNI4_REAL j_2_2 = pp->j_2_2;
+    const OMNI4_REAL j_3_0 = pp->j_3_0;
+    const OMNI4_REAL j_3_1 = pp->j_3_1;
+    const OMNI4_REAL j_3_2 = pp->j_3_2;
+    J[0] = j_0_0;
+    J[1] = j_0_1;
+    J[2] = j_0_2;
+    J[3] = j_1_0;
+    J[4] = j_1_1;
+    J[5] = j_1_2;
+    J[6] = j_2_0;
+    J[7] = j_2_1;
+    J[8] = j_2_2;
+    J[9] = j_3_0;
+    J[10] = j_3_1;
+    J[11] = j_3_2;
+    return OMNI4_OK;
+}
+
+
+/**
+ * @brief FK matrix (body twist per wheel speed): J# = J^+ = (J^T J)^-1 J^T (least squares: the robot is redundant).
+ *
+ * \f$ J^{\#} = J^{+} = (J^\top J)^{-1} J^\top \f$
+ *
+ * omni4_jacobian_fk from the prepared values (omni4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni4_prepare)
+ * @param[out] Jsharp  FK matrix (3 x 4, row-major)
+ * @return OMNI4_OK (every result is a constant: cannot fail).
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline OMNI4_NONNULL int omni4_jacobian_fk_prepared(const omni4_prepared_t *pp, OMNI4_REAL Jsharp[12])
+{
+    const OMNI4_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const OMNI4_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const OMNI4_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const OMNI4_REAL jsharp_0_3 = pp->jsharp_0_3;
+    const OMNI4_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const OMNI4_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const OMNI4_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const OMNI4_REAL jsharp_1_3 = pp->jsharp_1_3;
+    const OMNI4_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const OMNI4_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const OMNI4_REAL jsharp_2_2 = pp->jsharp_2_2;
+    const OMNI4_REAL jsharp_2_3 = pp->jsharp_2_3;
+    Jsharp[0] = jsharp_0_0;
+    Jsharp[1] = jsharp_0_1;
+    Jsharp[2] = jsharp_0_2;
+    Jsharp[3] = jsharp_0_3;
+    Jsharp[4] = jsharp_1_0;
+    Jsharp[5] = jsharp_1_1;
+    Jsharp[6] = jsharp_1_2;
+    Jsharp[7] = jsharp_1_3;
+    Jsharp[8] = jsharp_2_0;
+    Jsharp[9] = jsharp_2_1;
+    Jsharp[10] = jsharp_2_2;
+    Jsharp[11] = jsharp_2_3;
+    return OMNI4_OK;
+}
+
+
+/**
+ * @brief State Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial q \f$
+ *
+ * omni4_dfdq from the prepared values (omni4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni4_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
+ * @param[out] A  df/dq (3 x 3, row-major)
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 23 (after CSE).
+ */
+static inline OMNI4_NONNULL int omni4_dfdq_prepared(const omni4_prepared_t *pp, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL A[9])
+{
+    const OMNI4_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const OMNI4_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const OMNI4_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const OMNI4_REAL jsharp_0_3 = pp->jsharp_0_3;
+    const OMNI4_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const OMNI4_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const OMNI4_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const OMNI4_REAL jsharp_1_3 = pp->jsharp_1_3;
+    const OMNI4_REAL theta = pose[2];
+    const OMNI4_REAL v_w1 = u[0];
+    const OMNI4_REAL v_w2 = u[1];
+    const OMNI4_REAL v_w3 = u[2];
+    const OMNI4_REAL v_w4 = u[3];
+    const OMNI4_REAL vx = jsharp_0_0*v_w1 + jsharp_0_1*v_w2 + jsharp_0_2*v_w3 + jsharp_0_3*v_w4;
+    const OMNI4_REAL vy = jsharp_1_0*v_w1 + jsharp_1_1*v_w2 + jsharp_1_2*v_w3 + jsharp_1_3*v_w4;
+    const OMNI4_REAL _x0 = OMNI4_SIN(theta);
+    const OMNI4_REAL _x1 = OMNI4_COS(theta);
+    const OMNI4_REAL _out2 = -_x0*vx - _x1*vy;
+    const OMNI4_REAL _out5 = -_x0*vy + _x1*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out2) && isfinite(_out5))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    A[0] = OMNI4_LIT(0.0);
+    A[1] = OMNI4_LIT(0.0);
+    A[2] = _out2;
+    A[3] = OMNI4_LIT(0.0);
+    A[4] = OMNI4_LIT(0.0);
+    A[5] = _out5;
+    A[6] = OMNI4_LIT(0.0);
+    A[7] = OMNI4_LIT(0.0);
+    A[8] = OMNI4_LIT(0.0);
+    return OMNI4_OK;
+}
+
+
+/**
+ * @brief Input Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial u \f$
+ *
+ * omni4_dfdu from the prepared values (omni4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni4_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
+ * @param[out] B  df/du (3 x 4, row-major)
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 26 (after CSE).
+ */
+static inline OMNI4_NONNULL int omni4_dfdu_prepared(const omni4_prepared_t *pp, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL B[12])
+{
+    const OMNI4_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const OMNI4_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const OMNI4_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const OMNI4_REAL jsharp_0_3 = pp->jsharp_0_3;
+    const OMNI4_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const OMNI4_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const OMNI4_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const OMNI4_REAL jsharp_1_3 = pp->jsharp_1_3;
+    const OMNI4_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const OMNI4_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const OMNI4_REAL jsharp_2_2 = pp->jsharp_2_2;
+    const OMNI4_REAL jsharp_2_3 = pp->jsharp_2_3;
+    const OMNI4_REAL k0 = pp->k0;
+    const OMNI4_REAL k1 = pp->k1;
+    const OMNI4_REAL k2 = pp->k2;
+    const OMNI4_REAL k3 = pp->k3;
+    const OMNI4_REAL theta = pose[2];
+    (void)u;
+    const OMNI4_REAL _x0 = OMNI4_COS(theta);
+    const OMNI4_REAL _x1 = OMNI4_SIN(theta);
+    const OMNI4_REAL _out0 = _x0*jsharp_0_0 + _x1*k0;
+    const OMNI4_REAL _out1 = _x0*jsharp_0_1 + _x1*k1;
+    const OMNI4_REAL _out2 = _x0*jsharp_0_2 + _x1*k2;
+    const OMNI4_REAL _out3 = _x0*jsharp_0_3 + _x1*k3;
+    const OMNI4_REAL _out4 = _x0*jsharp_1_0 + _x1*jsharp_0_0;
+    const OMNI4_REAL _out5 = _x0*jsharp_1_1 + _x1*jsharp_0_1;
+    const OMNI4_REAL _out6 = _x0*jsharp_1_2 + _x1*jsharp_0_2;
+    const OMNI4_REAL _out7 = _x0*jsharp_1_3 + _x1*jsharp_0_3;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_out4) && isfinite(_out5) && isfinite(_out6) && isfinite(_out7))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    B[0] = _out0;
+    B[1] = _out1;
+    B[2] = _out2;
+    B[3] = _out3;
+    B[4] = _out4;
+    B[5] = _out5;
+    B[6] = _out6;
+    B[7] = _out7;
+    B[8] = jsharp_2_0;
+    B[9] = jsharp_2_1;
+    B[10] = jsharp_2_2;
+    B[11] = jsharp_2_3;
+    return OMNI4_OK;
+}
+
+
 /**
  * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
  *
@@ -791,6 +1376,40 @@ static inline OMNI4_NONNULL int omni4_euler_step(const omni4_params_t *p, OMNI4_
     pose[2] = theta_next;
     return OMNI4_OK;
 }
+
+
+/**
+ * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
+ *
+ * \f$ q_{k+1} = q_k + \Delta t \, R(\theta_k) J^{\#} u_k \f$
+ *
+ * Operations: those of omni4_fk_global_prepared plus 6.
+ * @param[in]     pp    prepared values (omni4_prepare)
+ * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
+ * @param[in]     u     inputs (4)
+ * @param[in]     dt    time step [s]
+ * @return OMNI4_OK; the error of omni4_fk_global_prepared; OMNI4_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
+ */
+static inline OMNI4_NONNULL int omni4_euler_step_prepared(const omni4_prepared_t *pp, OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL dt)
+{
+    OMNI4_REAL pose_dot[3];
+    const int status = omni4_fk_global_prepared(pp, pose, u, pose_dot);
+    if (status != OMNI4_OK) {
+        return status;
+    }
+    const OMNI4_REAL x_next = pose[0] + dt * pose_dot[0];
+    const OMNI4_REAL y_next = pose[1] + dt * pose_dot[1];
+    const OMNI4_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
+    return OMNI4_OK;
+}
+
 
 #ifdef __cplusplus
 }

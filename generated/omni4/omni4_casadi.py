@@ -12,6 +12,13 @@ Forward kinematics: J# = J^+ = (J^T J)^-1 J^T (least squares: the robot is redun
 The functions have the NumPy module's names and argument order, with the parameters as one
 vector ``params`` (see ``params_vector``), plus ``euler_step(pose, u, dt, params)``:
 ik_local, ik_global, fk_local, fk_global, jacobian_ik, jacobian_fk, dfdq, dfdu, euler_step.
+
+Parameter stage: ``prepare(params)`` computes once every value that depends only on the
+parameters (the vector ``prepared``, PREPARED_NAMES); each function has a ``<name>_prepared``
+variant (``euler_step_prepared`` too) that takes ``prepared`` in place of ``params``, so an
+MPC with fixed parameters evaluates no parameter term at its shooting nodes:
+``fk_global_prepared(pose, u, prepare(params_vector()))``. The prepared variants are plain
+``casadi.Function`` objects: ``prepared`` must be given.
 They are built from SX symbols at import; ``functions("MX")`` builds MX versions, and
 ``save(folder)`` writes each as a ``.casadi`` file for C++ or MATLAB.
 
@@ -57,6 +64,9 @@ N_PARAMS = 6
 INPUT_NAMES = ('v_w1', 'v_w2', 'v_w3', 'v_w4')
 INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s')
 N_INPUTS = 4
+# the parameter stage: prepare(params) -> the values the _prepared functions read
+PREPARED_NAMES = ('j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'k0', 'k1', 'k2', 'k3')
+N_PREPARED = len(PREPARED_NAMES)
 
 
 def params_vector(params=None):
@@ -557,21 +567,335 @@ def _build_dfdu(sym):
     )
 
 
-def _build_euler_step(sym, fk_global):
+def _build_prepare(sym):
+    r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 152 (after CSE)."""
+    params = sym.sym("params", N_PARAMS)
+    L = params[1]
+    delta_w1 = params[2]
+    delta_w2 = params[3]
+    delta_w3 = params[4]
+    delta_w4 = params[5]
+    _x0 = -ca.sin(delta_w1)
+    _x1 = ca.cos(delta_w1)
+    _x2 = L*_x1
+    _x3 = ca.cos(delta_w2)
+    _x4 = -_x3
+    _x5 = -ca.sin(delta_w2)
+    _x6 = L*_x3
+    _x7 = ca.sin(delta_w3)
+    _x8 = ca.cos(delta_w3)
+    _x9 = -_x8
+    _x10 = L*_x8
+    _x11 = ca.cos(delta_w4)
+    _x12 = ca.sin(delta_w4)
+    _x13 = L*_x11
+    _j00 = _x0
+    _j01 = _x1
+    _j02 = _x2
+    _j10 = _x4
+    _j11 = _x5
+    _j12 = _x6
+    _j20 = _x7
+    _j21 = _x9
+    _j22 = _x10
+    _j30 = _x11
+    _j31 = _x12
+    _j32 = _x13
+    _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
+    _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
+    _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
+    _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
+    _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
+    _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
+    _c00 = _g11*_g22 - _g12**2
+    _c01 = -_g01*_g22 + _g02*_g12
+    _c02 = _g01*_g12 - _g02*_g11
+    _c11 = _g00*_g22 - _g02**2
+    _c12 = -_g00*_g12 + _g01*_g02
+    _c22 = _g00*_g11 - _g01**2
+    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+    _x14 = 1/_det
+    _x15 = _c00*_x14
+    _x16 = _c01*_x14
+    _x17 = _c02*_x14
+    _x18 = _c11*_x14
+    _x19 = _c12*_x14
+    _x20 = _j00*_x16 + _j01*_x18 + _j02*_x19
+    _x21 = _j10*_x16 + _j11*_x18 + _j12*_x19
+    _x22 = _j20*_x16 + _j21*_x18 + _j22*_x19
+    _x23 = _j30*_x16 + _j31*_x18 + _j32*_x19
+    _x24 = _c22*_x14
+    out = ca.vertcat(_x0, _x1, _x2, _x4, _x5, _x6, _x7, _x9, _x10, _x11, _x12, _x13, _j00*_x15 + _j01*_x16 + _j02*_x17, _j10*_x15 + _j11*_x16 + _j12*_x17, _j20*_x15 + _j21*_x16 + _j22*_x17, _j30*_x15 + _j31*_x16 + _j32*_x17, _x20, _x21, _x22, _x23, _j00*_x17 + _j01*_x19 + _j02*_x24, _j10*_x17 + _j11*_x19 + _j12*_x24, _j20*_x17 + _j21*_x19 + _j22*_x24, _j30*_x17 + _j31*_x19 + _j32*_x24, -_x20, -_x21, -_x22, -_x23)
+    return ca.Function(
+        "prepare",
+        [params],
+        [out],
+        ["params"],
+        ["prepared"],
+    )
+
+
+def _build_ik_local_prepared(sym):
+    r"""Inverse kinematics in the body frame: u = J \xi. Operations: 20 (after CSE)."""
+    twist = sym.sym("twist", 3)  # vx [m/s], vy [m/s], omega [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    j_0_0 = prepared[0]
+    j_0_1 = prepared[1]
+    j_0_2 = prepared[2]
+    j_1_0 = prepared[3]
+    j_1_1 = prepared[4]
+    j_1_2 = prepared[5]
+    j_2_0 = prepared[6]
+    j_2_1 = prepared[7]
+    j_2_2 = prepared[8]
+    j_3_0 = prepared[9]
+    j_3_1 = prepared[10]
+    j_3_2 = prepared[11]
+    J = _matrix([[j_0_0, j_0_1, j_0_2], [j_1_0, j_1_1, j_1_2], [j_2_0, j_2_1, j_2_2], [j_3_0, j_3_1, j_3_2]])
+    out = ca.mtimes(J, twist[0:3])
+    return ca.Function(
+        "ik_local_prepared",
+        [twist, prepared],
+        [out],
+        ["twist", "prepared"],
+        ["u"],
+    )
+
+
+def _build_ik_global_prepared(sym):
+    r"""Inverse kinematics from the world-frame velocity: u = J R(\theta)^\top \dot q. Operations: 28 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    pose_dot = sym.sym("pose_dot", 3)  # xdot [m/s], ydot [m/s], thetadot [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    j_0_0 = prepared[0]
+    j_0_1 = prepared[1]
+    j_0_2 = prepared[2]
+    j_1_0 = prepared[3]
+    j_1_1 = prepared[4]
+    j_1_2 = prepared[5]
+    j_2_0 = prepared[6]
+    j_2_1 = prepared[7]
+    j_2_2 = prepared[8]
+    j_3_0 = prepared[9]
+    j_3_1 = prepared[10]
+    j_3_2 = prepared[11]
+    theta = pose[2]
+    xdot = pose_dot[0]
+    ydot = pose_dot[1]
+    thetadot = pose_dot[2]
+    _x0 = ca.cos(theta)
+    _x1 = ca.sin(theta)
+    vx = _x0*xdot + _x1*ydot
+    vy = _x0*ydot - _x1*xdot
+    omega = thetadot
+    J = _matrix([[j_0_0, j_0_1, j_0_2], [j_1_0, j_1_1, j_1_2], [j_2_0, j_2_1, j_2_2], [j_3_0, j_3_1, j_3_2]])
+    out = ca.mtimes(J, ca.vertcat(vx, vy, omega))
+    return ca.Function(
+        "ik_global_prepared",
+        [pose, pose_dot, prepared],
+        [out],
+        ["pose", "pose_dot", "prepared"],
+        ["u"],
+    )
+
+
+def _build_fk_local_prepared(sym):
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 21 (after CSE)."""
+    u = sym.sym("u", 4)  # v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    jsharp_0_0 = prepared[12]
+    jsharp_0_1 = prepared[13]
+    jsharp_0_2 = prepared[14]
+    jsharp_0_3 = prepared[15]
+    jsharp_1_0 = prepared[16]
+    jsharp_1_1 = prepared[17]
+    jsharp_1_2 = prepared[18]
+    jsharp_1_3 = prepared[19]
+    jsharp_2_0 = prepared[20]
+    jsharp_2_1 = prepared[21]
+    jsharp_2_2 = prepared[22]
+    jsharp_2_3 = prepared[23]
+    Jsharp = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3]])
+    out = ca.mtimes(Jsharp, u[0:4])
+    return ca.Function(
+        "fk_local_prepared",
+        [u, prepared],
+        [out],
+        ["u", "prepared"],
+        ["twist"],
+    )
+
+
+def _build_fk_global_prepared(sym):
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 29 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 4)  # v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    jsharp_0_0 = prepared[12]
+    jsharp_0_1 = prepared[13]
+    jsharp_0_2 = prepared[14]
+    jsharp_0_3 = prepared[15]
+    jsharp_1_0 = prepared[16]
+    jsharp_1_1 = prepared[17]
+    jsharp_1_2 = prepared[18]
+    jsharp_1_3 = prepared[19]
+    jsharp_2_0 = prepared[20]
+    jsharp_2_1 = prepared[21]
+    jsharp_2_2 = prepared[22]
+    jsharp_2_3 = prepared[23]
+    theta = pose[2]
+    Jsharp = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3]])
+    _product = ca.mtimes(Jsharp, u[0:4])
+    vx = _product[0]
+    vy = _product[1]
+    omega = _product[2]
+    _x0 = ca.cos(theta)
+    _x1 = ca.sin(theta)
+    out = ca.vertcat(_x0*vx - _x1*vy, _x0*vy + _x1*vx, omega)
+    return ca.Function(
+        "fk_global_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["pose_dot"],
+    )
+
+
+def _build_jacobian_ik_prepared(sym):
+    r"""IK Jacobian (wheel speeds per body twist): J. Operations: 0 (after CSE)."""
+    prepared = sym.sym("prepared", N_PREPARED)
+    j_0_0 = prepared[0]
+    j_0_1 = prepared[1]
+    j_0_2 = prepared[2]
+    j_1_0 = prepared[3]
+    j_1_1 = prepared[4]
+    j_1_2 = prepared[5]
+    j_2_0 = prepared[6]
+    j_2_1 = prepared[7]
+    j_2_2 = prepared[8]
+    j_3_0 = prepared[9]
+    j_3_1 = prepared[10]
+    j_3_2 = prepared[11]
+    out = _matrix([[j_0_0, j_0_1, j_0_2], [j_1_0, j_1_1, j_1_2], [j_2_0, j_2_1, j_2_2], [j_3_0, j_3_1, j_3_2]])
+    return ca.Function(
+        "jacobian_ik_prepared",
+        [prepared],
+        [out],
+        ["prepared"],
+        ["J"],
+    )
+
+
+def _build_jacobian_fk_prepared(sym):
+    r"""FK matrix (body twist per wheel speed): J# = J^+ = (J^T J)^-1 J^T (least squares: the robot is redundant): J^{\#} = J^{+} = (J^\top J)^{-1} J^\top. Operations: 0 (after CSE)."""
+    prepared = sym.sym("prepared", N_PREPARED)
+    jsharp_0_0 = prepared[12]
+    jsharp_0_1 = prepared[13]
+    jsharp_0_2 = prepared[14]
+    jsharp_0_3 = prepared[15]
+    jsharp_1_0 = prepared[16]
+    jsharp_1_1 = prepared[17]
+    jsharp_1_2 = prepared[18]
+    jsharp_1_3 = prepared[19]
+    jsharp_2_0 = prepared[20]
+    jsharp_2_1 = prepared[21]
+    jsharp_2_2 = prepared[22]
+    jsharp_2_3 = prepared[23]
+    out = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3]])
+    return ca.Function(
+        "jacobian_fk_prepared",
+        [prepared],
+        [out],
+        ["prepared"],
+        ["Jsharp"],
+    )
+
+
+def _build_dfdq_prepared(sym):
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 30 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 4)  # v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    jsharp_0_0 = prepared[12]
+    jsharp_0_1 = prepared[13]
+    jsharp_0_2 = prepared[14]
+    jsharp_0_3 = prepared[15]
+    jsharp_1_0 = prepared[16]
+    jsharp_1_1 = prepared[17]
+    jsharp_1_2 = prepared[18]
+    jsharp_1_3 = prepared[19]
+    jsharp_2_0 = prepared[20]
+    jsharp_2_1 = prepared[21]
+    jsharp_2_2 = prepared[22]
+    jsharp_2_3 = prepared[23]
+    theta = pose[2]
+    Jsharp = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3]])
+    _product = ca.mtimes(Jsharp, u[0:4])
+    vx = _product[0]
+    vy = _product[1]
+    _x0 = ca.sin(theta)
+    _x1 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x0*vx - _x1*vy], [0, 0, -_x0*vy + _x1*vx], [0, 0, 0]])
+    return ca.Function(
+        "dfdq_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["A"],
+    )
+
+
+def _build_dfdu_prepared(sym):
+    r"""Input Jacobian of q_dot = f(q, u): \partial f / \partial u. Operations: 26 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 4)  # v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    jsharp_0_0 = prepared[12]
+    jsharp_0_1 = prepared[13]
+    jsharp_0_2 = prepared[14]
+    jsharp_0_3 = prepared[15]
+    jsharp_1_0 = prepared[16]
+    jsharp_1_1 = prepared[17]
+    jsharp_1_2 = prepared[18]
+    jsharp_1_3 = prepared[19]
+    jsharp_2_0 = prepared[20]
+    jsharp_2_1 = prepared[21]
+    jsharp_2_2 = prepared[22]
+    jsharp_2_3 = prepared[23]
+    k0 = prepared[24]
+    k1 = prepared[25]
+    k2 = prepared[26]
+    k3 = prepared[27]
+    theta = pose[2]
+    _x0 = ca.cos(theta)
+    _x1 = ca.sin(theta)
+    out = _matrix([[_x0*jsharp_0_0 + _x1*k0, _x0*jsharp_0_1 + _x1*k1, _x0*jsharp_0_2 + _x1*k2, _x0*jsharp_0_3 + _x1*k3], [_x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3]])
+    return ca.Function(
+        "dfdu_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["B"],
+    )
+
+
+def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
     dt = sym.sym("dt")
-    params = sym.sym("params", N_PARAMS)
-    pose_next = pose + dt * fk_global(pose, u, params)
-    return ca.Function("euler_step", [pose, u, dt, params], [pose_next],
-                       ["pose", "u", "dt", "params"], ["pose_next"])
+    values = sym.sym(context, size)
+    pose_next = pose + dt * fk_global(pose, u, values)
+    return ca.Function(name, [pose, u, dt, values], [pose_next],
+                       ["pose", "u", "dt", context], ["pose_next"])
 
 
 _CACHE = {}
 
 
 def functions(kind="SX"):
-    """{name: casadi.Function} (KinematicsFunction) built from SX (default) or MX symbols."""
+    """{name: casadi.Function} built from SX (default) or MX symbols: a KinematicsFunction
+    for each function that takes ``params`` (``prepare`` included), a plain Function for each
+    ``_prepared`` variant."""
     if kind not in ("SX", "MX"):
         raise ValueError(f"kind must be 'SX' or 'MX', got {kind!r}")
     if kind not in _CACHE:
@@ -587,7 +911,21 @@ def functions(kind="SX"):
             "dfdu": _build_dfdu(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
-        _CACHE[kind] = {name: KinematicsFunction(f) for name, f in built.items()}
+        built["prepare"] = _build_prepare(sym)
+        wrapped = {name: KinematicsFunction(f) for name, f in built.items()}
+        prepared = {
+            "ik_local_prepared": _build_ik_local_prepared(sym),
+            "ik_global_prepared": _build_ik_global_prepared(sym),
+            "fk_local_prepared": _build_fk_local_prepared(sym),
+            "fk_global_prepared": _build_fk_global_prepared(sym),
+            "jacobian_ik_prepared": _build_jacobian_ik_prepared(sym),
+            "jacobian_fk_prepared": _build_jacobian_fk_prepared(sym),
+            "dfdq_prepared": _build_dfdq_prepared(sym),
+            "dfdu_prepared": _build_dfdu_prepared(sym),
+        }
+        prepared["euler_step_prepared"] = _build_euler_step(
+            sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED)
+        _CACHE[kind] = {**wrapped, **prepared}
     return _CACHE[kind]
 
 
@@ -615,3 +953,13 @@ jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
 euler_step = _SX["euler_step"]
+prepare = _SX["prepare"]
+ik_local_prepared = _SX["ik_local_prepared"]
+ik_global_prepared = _SX["ik_global_prepared"]
+fk_local_prepared = _SX["fk_local_prepared"]
+fk_global_prepared = _SX["fk_global_prepared"]
+jacobian_ik_prepared = _SX["jacobian_ik_prepared"]
+jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
+dfdq_prepared = _SX["dfdq_prepared"]
+dfdu_prepared = _SX["dfdu_prepared"]
+euler_step_prepared = _SX["euler_step_prepared"]

@@ -43,6 +43,7 @@ Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unche
 import numbers
 import warnings
 from collections.abc import Mapping
+from typing import NamedTuple
 
 import numpy as np
 
@@ -167,15 +168,159 @@ def _assemble(entries, shape, *like):
     return out.reshape(out.shape[:-1] + shape)
 
 
-def _matvec(matrix, vector):
-    # a matrix shared by the whole batch (scalar parameters): one BLAS call
-    if matrix.ndim == 2:
-        return vector @ matrix.T
-    return np.matmul(matrix, vector[..., None])[..., 0]
+def _matvec(entries, shape, vector):
+    """The matrix of ``entries`` (row-major, ``shape``) times ``vector`` (..., shape[1]), as
+    an array (..., shape[0])."""
+    if all(np.ndim(e) == 0 for e in entries):
+        # one matrix for the whole batch (scalar parameters): one BLAS call
+        return vector @ np.array(entries, dtype=np.float64).reshape(shape).T
+    return _vector(*_matvec_rows(entries, shape, vector))
+
+
+def _matvec_rows(entries, shape, vector):
+    """The same product as a list of its rows (each of the batch shape)."""
+    rows, cols = shape
+    if all(np.ndim(e) == 0 for e in entries):
+        matrix = np.array(entries, dtype=np.float64).reshape(shape)
+        return list(np.tensordot(matrix, vector, axes=([1], [vector.ndim - 1])))
+    # per-sample entries: row by row, never an (..., rows, cols) array
+    columns = [vector[..., j] for j in range(cols)]
+    products = []
+    for i in range(rows):
+        total = None
+        for e, column in zip(entries[i * cols:(i + 1) * cols], columns):
+            if type(e) is int and e == 0:
+                continue
+            total = e * column if total is None else total + e * column
+        products.append(0.0 * columns[0] if total is None else total)
+    return products
 
 
 def _vector(*entries):
     return np.stack(np.broadcast_arrays(*entries), axis=-1)
+
+
+class Prepared(NamedTuple):
+    """The parameter stage (``prepare(params)``): every value that depends only on the
+    parameters, computed once. Every function takes it in place of ``params``; each field is a
+    number, or an array when a parameter is one (per-sample parameters)."""
+
+    j_0_0: float  # J[0][0]
+    j_0_1: float  # J[0][1]
+    j_0_2: float  # J[0][2]
+    j_1_0: float  # J[1][0]
+    j_1_1: float  # J[1][1]
+    j_1_2: float  # J[1][2]
+    j_2_0: float  # J[2][0]
+    j_2_1: float  # J[2][1]
+    j_2_2: float  # J[2][2]
+    j_3_0: float  # J[3][0]
+    j_3_1: float  # J[3][1]
+    j_3_2: float  # J[3][2]
+    jsharp_0_0: float  # J#[0][0]
+    jsharp_0_1: float  # J#[0][1]
+    jsharp_0_2: float  # J#[0][2]
+    jsharp_0_3: float  # J#[0][3]
+    jsharp_1_0: float  # J#[1][0]
+    jsharp_1_1: float  # J#[1][1]
+    jsharp_1_2: float  # J#[1][2]
+    jsharp_1_3: float  # J#[1][3]
+    jsharp_2_0: float  # J#[2][0]
+    jsharp_2_1: float  # J#[2][1]
+    jsharp_2_2: float  # J#[2][2]
+    jsharp_2_3: float  # J#[2][3]
+    k0: float  # a value of the parameters
+    k1: float  # a value of the parameters
+    k2: float  # a value of the parameters
+    k3: float  # a value of the parameters
+
+
+def prepare(params=None):
+    """The Prepared values of ``params`` (a mapping as every function takes; None: the
+    defaults): call it when the parameters change, pass the result in place of ``params``.
+    Operations: 232 (after CSE).
+
+    Warns:
+        SingularWarning: a prepared value is not finite (a singular geometry); it is kept as
+            NaN or inf (C's skid4_prepare returns ERR_SINGULAR).
+    """
+    p = _params(params)
+    L = p["L"]
+    T = p["T"]
+    lateral_weight = p["lateral_weight"]
+    delta_front_left = p["delta_front_left"]
+    delta_rear_left = p["delta_rear_left"]
+    delta_front_right = p["delta_front_right"]
+    delta_rear_right = p["delta_rear_right"]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_front_left)
+        _x1 = np.sin(delta_front_left)
+        _x2 = (1/2)*L
+        _x3 = (1/2)*T
+        _x4 = -_x0*_x3 + _x1*_x2
+        _x5 = np.cos(delta_rear_left)
+        _x6 = np.sin(delta_rear_left)
+        _x7 = -_x2*_x6 - _x3*_x5
+        _x8 = np.cos(delta_front_right)
+        _x9 = np.sin(delta_front_right)
+        _x10 = _x2*_x9 + _x3*_x8
+        _x11 = np.cos(delta_rear_right)
+        _x12 = np.sin(delta_rear_right)
+        _x13 = (1/2)*T*_x11 - _x12*_x2
+        _k00 = _x0
+        _k01 = _x1
+        _k02 = _x4
+        _k10 = _x5
+        _k11 = _x6
+        _k12 = _x7
+        _k20 = _x8
+        _k21 = _x9
+        _k22 = _x10
+        _k30 = _x11
+        _k31 = _x12
+        _k32 = _x13
+        _k40 = -_x1
+        _k41 = _x0
+        _k42 = _x0*_x2 + _x1*_x3
+        _k50 = -_x6
+        _k51 = _x5
+        _k52 = (1/2)*T*_x6 - _x2*_x5
+        _k60 = -_x9
+        _k61 = _x8
+        _k62 = _x2*_x8 - _x3*_x9
+        _k70 = -_x12
+        _k71 = _x11
+        _k72 = -_x11*_x2 - _x12*_x3
+        _g00 = _k00**2 + _k10**2 + _k20**2 + _k30**2 + lateral_weight*(_k40**2 + _k50**2 + _k60**2 + _k70**2)
+        _g01 = _k00*_k01 + _k10*_k11 + _k20*_k21 + _k30*_k31 + lateral_weight*(_k40*_k41 + _k50*_k51 + _k60*_k61 + _k70*_k71)
+        _g02 = _k00*_k02 + _k10*_k12 + _k20*_k22 + _k30*_k32 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72)
+        _g11 = _k01**2 + _k11**2 + _k21**2 + _k31**2 + lateral_weight*(_k41**2 + _k51**2 + _k61**2 + _k71**2)
+        _g12 = _k01*_k02 + _k11*_k12 + _k21*_k22 + _k31*_k32 + lateral_weight*(_k41*_k42 + _k51*_k52 + _k61*_k62 + _k71*_k72)
+        _g22 = _k02**2 + _k12**2 + _k22**2 + _k32**2 + lateral_weight*(_k42**2 + _k52**2 + _k62**2 + _k72**2)
+        _c00 = _g11*_g22 - _g12**2
+        _c01 = -_g01*_g22 + _g02*_g12
+        _c02 = _g01*_g12 - _g02*_g11
+        _c11 = _g00*_g22 - _g02**2
+        _c12 = -_g00*_g12 + _g01*_g02
+        _c22 = _g00*_g11 - _g01**2
+        _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+        _x14 = 1/_det
+        _x15 = _c00*_x14
+        _x16 = _c01*_x14
+        _x17 = _c02*_x14
+        _x18 = _c11*_x14
+        _x19 = _c12*_x14
+        _x20 = _k00*_x16 + _k01*_x18 + _k02*_x19
+        _x21 = _k10*_x16 + _k11*_x18 + _k12*_x19
+        _x22 = _k20*_x16 + _k21*_x18 + _k22*_x19
+        _x23 = _k30*_x16 + _k31*_x18 + _k32*_x19
+        _x24 = _c22*_x14
+        prepared = Prepared(_x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, _k00*_x15 + _k01*_x16 + _k02*_x17, _k10*_x15 + _k11*_x16 + _k12*_x17, _k20*_x15 + _k21*_x16 + _k22*_x17, _k30*_x15 + _k31*_x16 + _k32*_x17, _x20, _x21, _x22, _x23, _k00*_x17 + _k01*_x19 + _k02*_x24, _k10*_x17 + _k11*_x19 + _k12*_x24, _k20*_x17 + _k21*_x19 + _k22*_x24, _k30*_x17 + _k31*_x19 + _k32*_x24, -_x20, -_x21, -_x22, -_x23)
+    if not all(np.isfinite(value).all() for value in prepared
+               if isinstance(value, (float, np.ndarray))):
+        warnings.warn("prepare: singular geometry, some prepared values are not finite",
+                      SingularWarning, stacklevel=2)
+    return prepared
 
 
 def ik_local(twist, params=None):
@@ -184,13 +329,15 @@ def ik_local(twist, params=None):
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 4) inputs: [v_front_left m/s, v_rear_left m/s, v_front_right m/s, v_rear_right m/s]
 
     Operations: 44 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_local_prepared(twist, params)
     p = _params(params)
     L = p["L"]
     T = p["T"]
@@ -209,8 +356,25 @@ def ik_local(twist, params=None):
     _x7 = np.sin(delta_front_right)
     _x8 = np.cos(delta_rear_right)
     _x9 = np.sin(delta_rear_right)
-    J = _assemble((_x0, _x1, -_x0*_x3 + _x1*_x2, _x4, _x5, -_x2*_x5 - _x3*_x4, _x6, _x7, _x2*_x7 + _x3*_x6, _x8, _x9, (1/2)*T*_x8 - _x2*_x9,), (4, 3))
-    return _matvec(J, twist[..., 0:3])
+    J = (_x0, _x1, -_x0*_x3 + _x1*_x2, _x4, _x5, -_x2*_x5 - _x3*_x4, _x6, _x7, _x2*_x7 + _x3*_x6, _x8, _x9, (1/2)*T*_x8 - _x2*_x9,)  # row-major 4 x 3
+    return _matvec(J, (4, 3), twist[..., 0:3])
+def _ik_local_prepared(twist, pp):
+    """ik_local from the prepared values (prepare(params)). Operations: 20."""
+    j_0_0 = pp.j_0_0
+    j_0_1 = pp.j_0_1
+    j_0_2 = pp.j_0_2
+    j_1_0 = pp.j_1_0
+    j_1_1 = pp.j_1_1
+    j_1_2 = pp.j_1_2
+    j_2_0 = pp.j_2_0
+    j_2_1 = pp.j_2_1
+    j_2_2 = pp.j_2_2
+    j_3_0 = pp.j_3_0
+    j_3_1 = pp.j_3_1
+    j_3_2 = pp.j_3_2
+    twist = _array(twist, 3, "twist")
+    J = (j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2, j_3_0, j_3_1, j_3_2,)  # row-major 4 x 3
+    return _matvec(J, (4, 3), twist[..., 0:3])
 
 
 def ik_global(pose, pose_dot, params=None):
@@ -220,13 +384,15 @@ def ik_global(pose, pose_dot, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 4) inputs: [v_front_left m/s, v_rear_left m/s, v_front_right m/s, v_rear_right m/s]
 
     Operations: 52 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_global_prepared(pose, pose_dot, params)
     p = _params(params)
     L = p["L"]
     T = p["T"]
@@ -255,8 +421,35 @@ def ik_global(pose, pose_dot, params=None):
     _x9 = np.sin(delta_front_right)
     _x10 = np.cos(delta_rear_right)
     _x11 = np.sin(delta_rear_right)
-    J = _assemble((_x2, _x3, -_x2*_x5 + _x3*_x4, _x6, _x7, -_x4*_x7 - _x5*_x6, _x8, _x9, _x4*_x9 + _x5*_x8, _x10, _x11, (1/2)*T*_x10 - _x11*_x4,), (4, 3))
-    return _matvec(J, _vector(vx, vy, omega))
+    J = (_x2, _x3, -_x2*_x5 + _x3*_x4, _x6, _x7, -_x4*_x7 - _x5*_x6, _x8, _x9, _x4*_x9 + _x5*_x8, _x10, _x11, (1/2)*T*_x10 - _x11*_x4,)  # row-major 4 x 3
+    return _matvec(J, (4, 3), _vector(vx, vy, omega))
+def _ik_global_prepared(pose, pose_dot, pp):
+    """ik_global from the prepared values (prepare(params)). Operations: 28."""
+    j_0_0 = pp.j_0_0
+    j_0_1 = pp.j_0_1
+    j_0_2 = pp.j_0_2
+    j_1_0 = pp.j_1_0
+    j_1_1 = pp.j_1_1
+    j_1_2 = pp.j_1_2
+    j_2_0 = pp.j_2_0
+    j_2_1 = pp.j_2_1
+    j_2_2 = pp.j_2_2
+    j_3_0 = pp.j_3_0
+    j_3_1 = pp.j_3_1
+    j_3_2 = pp.j_3_2
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    pose_dot = _array(pose_dot, 3, "pose_dot")
+    xdot = pose_dot[..., 0]
+    ydot = pose_dot[..., 1]
+    thetadot = pose_dot[..., 2]
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    vx = _x0*xdot + _x1*ydot
+    vy = _x0*ydot - _x1*xdot
+    omega = thetadot
+    J = (j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2, j_3_0, j_3_1, j_3_2,)  # row-major 4 x 3
+    return _matvec(J, (4, 3), _vector(vx, vy, omega))
 
 
 def fk_local(u, params=None):
@@ -265,7 +458,7 @@ def fk_local(u, params=None):
     Args:
         u: (..., 4) inputs: driven-wheel speeds: [v_front_left m/s, v_rear_left m/s, v_front_right m/s, v_rear_right m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
@@ -276,6 +469,8 @@ def fk_local(u, params=None):
 
     Operations: 249 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_local_prepared(u, params)
     p = _params(params)
     L = p["L"]
     T = p["T"]
@@ -340,9 +535,26 @@ def fk_local(u, params=None):
         _x14 = _c11*_x10
         _x15 = _c12*_x10
         _x16 = _c22*_x10
-        Jsharp = _assemble((_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13, _k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15, _k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16,), (3, 4))
-        twist = _matvec(Jsharp, u[..., 0:4])
+        Jsharp = (_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13, _k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15, _k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16,)  # row-major 3 x 4
+        twist = _matvec(Jsharp, (3, 4), u[..., 0:4])
     return _finite("fk_local", twist, 1, u)
+def _fk_local_prepared(u, pp):
+    """fk_local from the prepared values (prepare(params)). Operations: 21."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_0_3 = pp.jsharp_0_3
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_1_3 = pp.jsharp_1_3
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    jsharp_2_3 = pp.jsharp_2_3
+    u = _array(u, 4, "u")
+    Jsharp = (jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,)  # row-major 3 x 4
+    return _matvec(Jsharp, (3, 4), u[..., 0:4])
 
 
 def fk_global(pose, u, params=None):
@@ -352,7 +564,7 @@ def fk_global(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 4) inputs: driven-wheel speeds: [v_front_left m/s, v_rear_left m/s, v_front_right m/s, v_rear_right m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
@@ -363,6 +575,8 @@ def fk_global(pose, u, params=None):
 
     Operations: 257 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_global_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     T = p["T"]
@@ -429,15 +643,34 @@ def fk_global(pose, u, params=None):
         _x14 = _c11*_x10
         _x15 = _c12*_x10
         _x16 = _c22*_x10
-        Jsharp = _assemble((_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13, _k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15, _k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16,), (3, 4))
-        _product = _matvec(Jsharp, u[..., 0:4])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
-        omega = _product[..., 2]
+        Jsharp = (_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13, _k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15, _k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16,)  # row-major 3 x 4
+        vx, vy, omega, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
         _x17 = np.cos(theta)
         _x18 = np.sin(theta)
         pose_dot = _assemble((_x17*vx - _x18*vy, _x17*vy + _x18*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
+def _fk_global_prepared(pose, u, pp):
+    """fk_global from the prepared values (prepare(params)). Operations: 29."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_0_3 = pp.jsharp_0_3
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_1_3 = pp.jsharp_1_3
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    jsharp_2_3 = pp.jsharp_2_3
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 4, "u")
+    Jsharp = (jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,)  # row-major 3 x 4
+    vx, vy, omega, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    return _assemble((_x0*vx - _x1*vy, _x0*vy + _x1*vx, omega,), (3,), pose[..., 0], u[..., 0])
 
 
 def jacobian_ik(params=None):
@@ -445,13 +678,15 @@ def jacobian_ik(params=None):
 
     Args:
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 4, 3) IK Jacobian
 
     Operations: 24 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_ik_prepared(params)
     p = _params(params)
     L = p["L"]
     T = p["T"]
@@ -470,6 +705,21 @@ def jacobian_ik(params=None):
     _x8 = np.cos(delta_rear_right)
     _x9 = np.sin(delta_rear_right)
     return _assemble((_x0, _x1, -_x0*_x3 + _x1*_x2, _x4, _x5, -_x2*_x5 - _x3*_x4, _x6, _x7, _x2*_x7 + _x3*_x6, _x8, _x9, (1/2)*T*_x8 - _x2*_x9,), (4, 3))
+def _jacobian_ik_prepared(pp):
+    """jacobian_ik from the prepared values (prepare(params)). Operations: 0."""
+    j_0_0 = pp.j_0_0
+    j_0_1 = pp.j_0_1
+    j_0_2 = pp.j_0_2
+    j_1_0 = pp.j_1_0
+    j_1_1 = pp.j_1_1
+    j_1_2 = pp.j_1_2
+    j_2_0 = pp.j_2_0
+    j_2_1 = pp.j_2_1
+    j_2_2 = pp.j_2_2
+    j_3_0 = pp.j_3_0
+    j_3_1 = pp.j_3_1
+    j_3_2 = pp.j_3_2
+    return _assemble((j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2, j_3_0, j_3_1, j_3_2,), (4, 3))
 
 
 def jacobian_fk(params=None):
@@ -477,7 +727,7 @@ def jacobian_fk(params=None):
 
     Args:
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 4) FK matrix
@@ -488,6 +738,8 @@ def jacobian_fk(params=None):
 
     Operations: 228 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_fk_prepared(params)
     p = _params(params)
     L = p["L"]
     T = p["T"]
@@ -553,6 +805,21 @@ def jacobian_fk(params=None):
         _x16 = _c22*_x10
         Jsharp = _assemble((_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13, _k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15, _k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16,), (3, 4))
     return _finite("jacobian_fk", Jsharp, 2)
+def _jacobian_fk_prepared(pp):
+    """jacobian_fk from the prepared values (prepare(params)). Operations: 0."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_0_3 = pp.jsharp_0_3
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_1_3 = pp.jsharp_1_3
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    jsharp_2_3 = pp.jsharp_2_3
+    return _assemble((jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,), (3, 4))
 
 
 def dfdq(pose, u, params=None):
@@ -562,7 +829,7 @@ def dfdq(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 4) inputs: driven-wheel speeds: [v_front_left m/s, v_rear_left m/s, v_front_right m/s, v_rear_right m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) df/dq
@@ -573,6 +840,8 @@ def dfdq(pose, u, params=None):
 
     Operations: 258 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdq_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     T = p["T"]
@@ -639,14 +908,34 @@ def dfdq(pose, u, params=None):
         _x14 = _c11*_x10
         _x15 = _c12*_x10
         _x16 = _c22*_x10
-        Jsharp = _assemble((_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13, _k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15, _k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16,), (3, 4))
-        _product = _matvec(Jsharp, u[..., 0:4])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
+        Jsharp = (_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13, _k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15, _k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16,)  # row-major 3 x 4
+        vx, vy, _, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
         _x17 = np.sin(theta)
         _x18 = np.cos(theta)
         A = _assemble((0, 0, -_x17*vx - _x18*vy, 0, 0, -_x17*vy + _x18*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
+def _dfdq_prepared(pose, u, pp):
+    """dfdq from the prepared values (prepare(params)). Operations: 30."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_0_3 = pp.jsharp_0_3
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_1_3 = pp.jsharp_1_3
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    jsharp_2_3 = pp.jsharp_2_3
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 4, "u")
+    Jsharp = (jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,)  # row-major 3 x 4
+    vx, vy, _, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
+    _x0 = np.sin(theta)
+    _x1 = np.cos(theta)
+    return _assemble((0, 0, -_x0*vx - _x1*vy, 0, 0, -_x0*vy + _x1*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
 
 
 def dfdu(pose, u, params=None):
@@ -656,7 +945,7 @@ def dfdu(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 4) inputs: driven-wheel speeds: [v_front_left m/s, v_rear_left m/s, v_front_right m/s, v_rear_right m/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 4) df/du
@@ -667,6 +956,8 @@ def dfdu(pose, u, params=None):
 
     Operations: 260 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdu_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     T = p["T"]
@@ -751,3 +1042,27 @@ def dfdu(pose, u, params=None):
         _x32 = _c01*_x28 + _c11*_x29 + _c12*_x30
         B = _assemble((_x10*_x15 - _x16*_x17, _x10*_x21 - _x16*_x22, _x10*_x26 - _x16*_x27, _x10*_x31 - _x16*_x32, _x10*_x17 + _x15*_x16, _x10*_x22 + _x16*_x21, _x10*_x27 + _x16*_x26, _x10*_x32 + _x16*_x31, _c02*_x12 + _c12*_x13 + _c22*_x14, _c02*_x18 + _c12*_x19 + _c22*_x20, _c02*_x23 + _c12*_x24 + _c22*_x25, _c02*_x28 + _c12*_x29 + _c22*_x30,), (3, 4), pose[..., 0], u[..., 0])
     return _finite("dfdu", B, 2, pose, u)
+def _dfdu_prepared(pose, u, pp):
+    """dfdu from the prepared values (prepare(params)). Operations: 26."""
+    jsharp_0_0 = pp.jsharp_0_0
+    jsharp_0_1 = pp.jsharp_0_1
+    jsharp_0_2 = pp.jsharp_0_2
+    jsharp_0_3 = pp.jsharp_0_3
+    jsharp_1_0 = pp.jsharp_1_0
+    jsharp_1_1 = pp.jsharp_1_1
+    jsharp_1_2 = pp.jsharp_1_2
+    jsharp_1_3 = pp.jsharp_1_3
+    jsharp_2_0 = pp.jsharp_2_0
+    jsharp_2_1 = pp.jsharp_2_1
+    jsharp_2_2 = pp.jsharp_2_2
+    jsharp_2_3 = pp.jsharp_2_3
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    k3 = pp.k3
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 4, "u")
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    return _assemble((_x0*jsharp_0_0 + _x1*k0, _x0*jsharp_0_1 + _x1*k1, _x0*jsharp_0_2 + _x1*k2, _x0*jsharp_0_3 + _x1*k3, _x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,), (3, 4), pose[..., 0], u[..., 0])

@@ -983,6 +983,739 @@ static inline SKID6_NONNULL int skid6_dfdu(const skid6_params_t *p, const SKID6_
 }
 
 
+/* ---- Parameter stage: compute once what depends only on the parameters ------------------
+ *
+ *   skid6_prepared_t pp;
+ *   if (skid6_prepare(&p, &pp) != SKID6_OK) { ... a singular geometry ... }
+ *   ... every tick: skid6_fk_global_prepared(&pp, pose, u, pose_dot); ...
+ *
+ * Each <name>_prepared function takes the prepared values in place of the parameters and
+ * returns what <name> returns; a singular geometry fails once, in skid6_prepare.
+ * Operation count of the prepared functions (after CSE, all): 211.
+ */
+
+/** Prepared values: every parameter-only value the functions read (filled by skid6_prepare). */
+typedef struct {
+    SKID6_REAL j_0_0; /**< J[0][0] */
+    SKID6_REAL j_0_1; /**< J[0][1] */
+    SKID6_REAL j_0_2; /**< J[0][2] */
+    SKID6_REAL j_1_0; /**< J[1][0] */
+    SKID6_REAL j_1_1; /**< J[1][1] */
+    SKID6_REAL j_1_2; /**< J[1][2] */
+    SKID6_REAL j_2_0; /**< J[2][0] */
+    SKID6_REAL j_2_1; /**< J[2][1] */
+    SKID6_REAL j_2_2; /**< J[2][2] */
+    SKID6_REAL j_3_0; /**< J[3][0] */
+    SKID6_REAL j_3_1; /**< J[3][1] */
+    SKID6_REAL j_3_2; /**< J[3][2] */
+    SKID6_REAL j_4_0; /**< J[4][0] */
+    SKID6_REAL j_4_1; /**< J[4][1] */
+    SKID6_REAL j_4_2; /**< J[4][2] */
+    SKID6_REAL j_5_0; /**< J[5][0] */
+    SKID6_REAL j_5_1; /**< J[5][1] */
+    SKID6_REAL j_5_2; /**< J[5][2] */
+    SKID6_REAL jsharp_0_0; /**< J#[0][0] */
+    SKID6_REAL jsharp_0_1; /**< J#[0][1] */
+    SKID6_REAL jsharp_0_2; /**< J#[0][2] */
+    SKID6_REAL jsharp_0_3; /**< J#[0][3] */
+    SKID6_REAL jsharp_0_4; /**< J#[0][4] */
+    SKID6_REAL jsharp_0_5; /**< J#[0][5] */
+    SKID6_REAL jsharp_1_0; /**< J#[1][0] */
+    SKID6_REAL jsharp_1_1; /**< J#[1][1] */
+    SKID6_REAL jsharp_1_2; /**< J#[1][2] */
+    SKID6_REAL jsharp_1_3; /**< J#[1][3] */
+    SKID6_REAL jsharp_1_4; /**< J#[1][4] */
+    SKID6_REAL jsharp_1_5; /**< J#[1][5] */
+    SKID6_REAL jsharp_2_0; /**< J#[2][0] */
+    SKID6_REAL jsharp_2_1; /**< J#[2][1] */
+    SKID6_REAL jsharp_2_2; /**< J#[2][2] */
+    SKID6_REAL jsharp_2_3; /**< J#[2][3] */
+    SKID6_REAL jsharp_2_4; /**< J#[2][4] */
+    SKID6_REAL jsharp_2_5; /**< J#[2][5] */
+    SKID6_REAL k0; /**< a value of the parameters */
+    SKID6_REAL k1; /**< a value of the parameters */
+    SKID6_REAL k2; /**< a value of the parameters */
+    SKID6_REAL k3; /**< a value of the parameters */
+    SKID6_REAL k4; /**< a value of the parameters */
+    SKID6_REAL k5; /**< a value of the parameters */
+} skid6_prepared_t;
+
+/**
+ * @brief Parameter stage: compute every value that depends only on the parameters, once.
+ *
+ * The <name>_prepared functions read these instead of the parameters: call this when the
+ * parameters change (at start-up, after a calibration), not every control tick.
+ *
+ * @param[in]  p    parameters
+ * @param[out] out  prepared values
+ * @return SKID6_OK; SKID6_ERR_SINGULAR if a prepared value is not finite (a singular
+ *         geometry, or a NaN or infinite parameter). @p out is written only on success.
+ *
+ * Operations: 324 (after CSE).
+ */
+static inline SKID6_NONNULL int skid6_prepare(const skid6_params_t *p, skid6_prepared_t *out)
+{
+    const SKID6_REAL L = p->L;
+    const SKID6_REAL T = p->T;
+    const SKID6_REAL lateral_weight = p->lateral_weight;
+    const SKID6_REAL delta_front_left = p->delta_front_left;
+    const SKID6_REAL delta_middle_left = p->delta_middle_left;
+    const SKID6_REAL delta_rear_left = p->delta_rear_left;
+    const SKID6_REAL delta_front_right = p->delta_front_right;
+    const SKID6_REAL delta_middle_right = p->delta_middle_right;
+    const SKID6_REAL delta_rear_right = p->delta_rear_right;
+    const SKID6_REAL _x0 = SKID6_COS(delta_front_left);
+    const SKID6_REAL _x1 = SKID6_SIN(delta_front_left);
+    const SKID6_REAL _x2 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*L;
+    const SKID6_REAL _x3 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*T;
+    const SKID6_REAL _x4 = -_x0*_x3 + _x1*_x2;
+    const SKID6_REAL _x5 = SKID6_COS(delta_middle_left);
+    const SKID6_REAL _x6 = SKID6_SIN(delta_middle_left);
+    const SKID6_REAL _x7 = -_x3*_x5;
+    const SKID6_REAL _x8 = SKID6_COS(delta_rear_left);
+    const SKID6_REAL _x9 = SKID6_SIN(delta_rear_left);
+    const SKID6_REAL _x10 = -_x2*_x9 - _x3*_x8;
+    const SKID6_REAL _x11 = SKID6_COS(delta_front_right);
+    const SKID6_REAL _x12 = SKID6_SIN(delta_front_right);
+    const SKID6_REAL _x13 = _x11*_x3 + _x12*_x2;
+    const SKID6_REAL _x14 = SKID6_COS(delta_middle_right);
+    const SKID6_REAL _x15 = SKID6_SIN(delta_middle_right);
+    const SKID6_REAL _x16 = _x14*_x3;
+    const SKID6_REAL _x17 = SKID6_COS(delta_rear_right);
+    const SKID6_REAL _x18 = SKID6_SIN(delta_rear_right);
+    const SKID6_REAL _x19 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*T*_x17 - _x18*_x2;
+    const SKID6_REAL _k60 = -_x1;
+    const SKID6_REAL _k62 = _x0*_x2 + _x1*_x3;
+    const SKID6_REAL _k70 = -_x6;
+    const SKID6_REAL _k72 = _x3*_x6;
+    const SKID6_REAL _k80 = -_x9;
+    const SKID6_REAL _k82 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*T*_x9 - _x2*_x8;
+    const SKID6_REAL _k90 = -_x12;
+    const SKID6_REAL _k92 = _x11*_x2 - _x12*_x3;
+    const SKID6_REAL _k100 = -_x15;
+    const SKID6_REAL _k102 = -_x15*_x3;
+    const SKID6_REAL _k110 = -_x18;
+    const SKID6_REAL _k112 = -_x17*_x2 - _x18*_x3;
+    const SKID6_REAL _g00 = (_x0*_x0) + (_x11*_x11) + (_x14*_x14) + (_x17*_x17) + (_x5*_x5) + (_x8*_x8) + lateral_weight*((_k100*_k100) + (_k110*_k110) + (_k60*_k60) + (_k70*_k70) + (_k80*_k80) + (_k90*_k90));
+    const SKID6_REAL _g01 = _x0*_x1 + _x11*_x12 + _x14*_x15 + _x17*_x18 + _x5*_x6 + _x8*_x9 + lateral_weight*(_k100*_x14 + _k110*_x17 + _k60*_x0 + _k70*_x5 + _k80*_x8 + _k90*_x11);
+    const SKID6_REAL _g02 = _x0*_x4 + _x10*_x8 + _x11*_x13 + _x14*_x16 + _x17*_x19 + _x5*_x7 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92);
+    const SKID6_REAL _g11 = (_x1*_x1) + (_x12*_x12) + (_x15*_x15) + (_x18*_x18) + (_x6*_x6) + (_x9*_x9) + lateral_weight*((_x0*_x0) + (_x11*_x11) + (_x14*_x14) + (_x17*_x17) + (_x5*_x5) + (_x8*_x8));
+    const SKID6_REAL _g12 = _x1*_x4 + _x10*_x9 + _x12*_x13 + _x15*_x16 + _x18*_x19 + _x6*_x7 + lateral_weight*(_k102*_x14 + _k112*_x17 + _k62*_x0 + _k72*_x5 + _k82*_x8 + _k92*_x11);
+    const SKID6_REAL _g22 = (_x10*_x10) + (_x13*_x13) + (_x16*_x16) + (_x19*_x19) + (_x4*_x4) + (_x7*_x7) + lateral_weight*((_k102*_k102) + (_k112*_k112) + (_k62*_k62) + (_k72*_k72) + (_k82*_k82) + (_k92*_k92));
+    const SKID6_REAL _c00 = _g11*_g22 - (_g12*_g12);
+    const SKID6_REAL _c01 = -_g01*_g22 + _g02*_g12;
+    const SKID6_REAL _c02 = _g01*_g12 - _g02*_g11;
+    const SKID6_REAL _c11 = _g00*_g22 - (_g02*_g02);
+    const SKID6_REAL _c12 = -_g00*_g12 + _g01*_g02;
+    const SKID6_REAL _c22 = _g00*_g11 - (_g01*_g01);
+    const SKID6_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
+    const SKID6_REAL _x20 = SKID6_LIT(1.0)/_det;
+    const SKID6_REAL _x21 = _c00*_x20;
+    const SKID6_REAL _x22 = _c01*_x20;
+    const SKID6_REAL _x23 = _c02*_x20;
+    const SKID6_REAL _x24 = _c11*_x20;
+    const SKID6_REAL _x25 = _c12*_x20;
+    const SKID6_REAL _x26 = _x0*_x22 + _x1*_x24 + _x25*_x4;
+    const SKID6_REAL _x27 = _x22*_x5 + _x24*_x6 + _x25*_x7;
+    const SKID6_REAL _x28 = _x10*_x25 + _x22*_x8 + _x24*_x9;
+    const SKID6_REAL _x29 = _x11*_x22 + _x12*_x24 + _x13*_x25;
+    const SKID6_REAL _x30 = _x14*_x22 + _x15*_x24 + _x16*_x25;
+    const SKID6_REAL _x31 = _x17*_x22 + _x18*_x24 + _x19*_x25;
+    const SKID6_REAL _x32 = _c22*_x20;
+    const SKID6_REAL _out18 = _x0*_x21 + _x1*_x22 + _x23*_x4;
+    const SKID6_REAL _out19 = _x21*_x5 + _x22*_x6 + _x23*_x7;
+    const SKID6_REAL _out20 = _x10*_x23 + _x21*_x8 + _x22*_x9;
+    const SKID6_REAL _out21 = _x11*_x21 + _x12*_x22 + _x13*_x23;
+    const SKID6_REAL _out22 = _x14*_x21 + _x15*_x22 + _x16*_x23;
+    const SKID6_REAL _out23 = _x17*_x21 + _x18*_x22 + _x19*_x23;
+    const SKID6_REAL _out30 = _x0*_x23 + _x1*_x25 + _x32*_x4;
+    const SKID6_REAL _out31 = _x23*_x5 + _x25*_x6 + _x32*_x7;
+    const SKID6_REAL _out32 = _x10*_x32 + _x23*_x8 + _x25*_x9;
+    const SKID6_REAL _out33 = _x11*_x23 + _x12*_x25 + _x13*_x32;
+    const SKID6_REAL _out34 = _x14*_x23 + _x15*_x25 + _x16*_x32;
+    const SKID6_REAL _out35 = _x17*_x23 + _x18*_x25 + _x19*_x32;
+    const SKID6_REAL _out36 = -_x26;
+    const SKID6_REAL _out37 = -_x27;
+    const SKID6_REAL _out38 = -_x28;
+    const SKID6_REAL _out39 = -_x29;
+    const SKID6_REAL _out40 = -_x30;
+    const SKID6_REAL _out41 = -_x31;
+    /* every prepared value, and every value that divides, must be finite */
+    if (!(isfinite(_x20) && isfinite(_x0) && isfinite(_x1) && isfinite(_x4)
+          && isfinite(_x5) && isfinite(_x6) && isfinite(_x7) && isfinite(_x8)
+          && isfinite(_x9) && isfinite(_x10) && isfinite(_x11) && isfinite(_x12)
+          && isfinite(_x13) && isfinite(_x14) && isfinite(_x15) && isfinite(_x16)
+          && isfinite(_x17) && isfinite(_x18) && isfinite(_x19) && isfinite(_out18)
+          && isfinite(_out19) && isfinite(_out20) && isfinite(_out21) && isfinite(_out22)
+          && isfinite(_out23) && isfinite(_x26) && isfinite(_x27) && isfinite(_x28)
+          && isfinite(_x29) && isfinite(_x30) && isfinite(_x31) && isfinite(_out30)
+          && isfinite(_out31) && isfinite(_out32) && isfinite(_out33) && isfinite(_out34)
+          && isfinite(_out35) && isfinite(_out36) && isfinite(_out37) && isfinite(_out38)
+          && isfinite(_out39) && isfinite(_out40) && isfinite(_out41))) {
+        return SKID6_ERR_SINGULAR;
+    }
+    out->j_0_0 = _x0;
+    out->j_0_1 = _x1;
+    out->j_0_2 = _x4;
+    out->j_1_0 = _x5;
+    out->j_1_1 = _x6;
+    out->j_1_2 = _x7;
+    out->j_2_0 = _x8;
+    out->j_2_1 = _x9;
+    out->j_2_2 = _x10;
+    out->j_3_0 = _x11;
+    out->j_3_1 = _x12;
+    out->j_3_2 = _x13;
+    out->j_4_0 = _x14;
+    out->j_4_1 = _x15;
+    out->j_4_2 = _x16;
+    out->j_5_0 = _x17;
+    out->j_5_1 = _x18;
+    out->j_5_2 = _x19;
+    out->jsharp_0_0 = _out18;
+    out->jsharp_0_1 = _out19;
+    out->jsharp_0_2 = _out20;
+    out->jsharp_0_3 = _out21;
+    out->jsharp_0_4 = _out22;
+    out->jsharp_0_5 = _out23;
+    out->jsharp_1_0 = _x26;
+    out->jsharp_1_1 = _x27;
+    out->jsharp_1_2 = _x28;
+    out->jsharp_1_3 = _x29;
+    out->jsharp_1_4 = _x30;
+    out->jsharp_1_5 = _x31;
+    out->jsharp_2_0 = _out30;
+    out->jsharp_2_1 = _out31;
+    out->jsharp_2_2 = _out32;
+    out->jsharp_2_3 = _out33;
+    out->jsharp_2_4 = _out34;
+    out->jsharp_2_5 = _out35;
+    out->k0 = _out36;
+    out->k1 = _out37;
+    out->k2 = _out38;
+    out->k3 = _out39;
+    out->k4 = _out40;
+    out->k5 = _out41;
+    return SKID6_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics in the body frame.
+ *
+ * \f$ u = J \xi \f$
+ *
+ * skid6_ik_local from the prepared values (skid6_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (skid6_prepare)
+ * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @param[out] u  inputs (6): v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
+ * @return SKID6_OK;
+ *         SKID6_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 30 (after CSE).
+ */
+static inline SKID6_NONNULL int skid6_ik_local_prepared(const skid6_prepared_t *pp, const SKID6_REAL twist[3], SKID6_REAL u[6])
+{
+    const SKID6_REAL j_0_0 = pp->j_0_0;
+    const SKID6_REAL j_0_1 = pp->j_0_1;
+    const SKID6_REAL j_0_2 = pp->j_0_2;
+    const SKID6_REAL j_1_0 = pp->j_1_0;
+    const SKID6_REAL j_1_1 = pp->j_1_1;
+    const SKID6_REAL j_1_2 = pp->j_1_2;
+    const SKID6_REAL j_2_0 = pp->j_2_0;
+    const SKID6_REAL j_2_1 = pp->j_2_1;
+    const SKID6_REAL j_2_2 = pp->j_2_2;
+    const SKID6_REAL j_3_0 = pp->j_3_0;
+    const SKID6_REAL j_3_1 = pp->j_3_1;
+    const SKID6_REAL j_3_2 = pp->j_3_2;
+    const SKID6_REAL j_4_0 = pp->j_4_0;
+    const SKID6_REAL j_4_1 = pp->j_4_1;
+    const SKID6_REAL j_4_2 = pp->j_4_2;
+    const SKID6_REAL j_5_0 = pp->j_5_0;
+    const SKID6_REAL j_5_1 = pp->j_5_1;
+    const SKID6_REAL j_5_2 = pp->j_5_2;
+    const SKID6_REAL vx = twist[0];
+    const SKID6_REAL vy = twist[1];
+    const SKID6_REAL omega = twist[2];
+    const SKID6_REAL _out0 = j_0_0*vx + j_0_1*vy + j_0_2*omega;
+    const SKID6_REAL _out1 = j_1_0*vx + j_1_1*vy + j_1_2*omega;
+    const SKID6_REAL _out2 = j_2_0*vx + j_2_1*vy + j_2_2*omega;
+    const SKID6_REAL _out3 = j_3_0*vx + j_3_1*vy + j_3_2*omega;
+    const SKID6_REAL _out4 = j_4_0*vx + j_4_1*vy + j_4_2*omega;
+    const SKID6_REAL _out5 = j_5_0*vx + j_5_1*vy + j_5_2*omega;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_out4) && isfinite(_out5))) {
+        return SKID6_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    u[3] = _out3;
+    u[4] = _out4;
+    u[5] = _out5;
+    return SKID6_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics from the world-frame velocity.
+ *
+ * \f$ u = J R(\theta)^\top \dot q \f$
+ *
+ * skid6_ik_global from the prepared values (skid6_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (skid6_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @param[out] u  inputs (6): v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
+ * @return SKID6_OK;
+ *         SKID6_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 38 (after CSE).
+ */
+static inline SKID6_NONNULL int skid6_ik_global_prepared(const skid6_prepared_t *pp, const SKID6_REAL pose[3], const SKID6_REAL pose_dot[3], SKID6_REAL u[6])
+{
+    const SKID6_REAL j_0_0 = pp->j_0_0;
+    const SKID6_REAL j_0_1 = pp->j_0_1;
+    const SKID6_REAL j_0_2 = pp->j_0_2;
+    const SKID6_REAL j_1_0 = pp->j_1_0;
+    const SKID6_REAL j_1_1 = pp->j_1_1;
+    const SKID6_REAL j_1_2 = pp->j_1_2;
+    const SKID6_REAL j_2_0 = pp->j_2_0;
+    const SKID6_REAL j_2_1 = pp->j_2_1;
+    const SKID6_REAL j_2_2 = pp->j_2_2;
+    const SKID6_REAL j_3_0 = pp->j_3_0;
+    const SKID6_REAL j_3_1 = pp->j_3_1;
+    const SKID6_REAL j_3_2 = pp->j_3_2;
+    const SKID6_REAL j_4_0 = pp->j_4_0;
+    const SKID6_REAL j_4_1 = pp->j_4_1;
+    const SKID6_REAL j_4_2 = pp->j_4_2;
+    const SKID6_REAL j_5_0 = pp->j_5_0;
+    const SKID6_REAL j_5_1 = pp->j_5_1;
+    const SKID6_REAL j_5_2 = pp->j_5_2;
+    const SKID6_REAL theta = pose[2];
+    const SKID6_REAL xdot = pose_dot[0];
+    const SKID6_REAL ydot = pose_dot[1];
+    const SKID6_REAL thetadot = pose_dot[2];
+    const SKID6_REAL _x0 = SKID6_COS(theta);
+    const SKID6_REAL _x1 = SKID6_SIN(theta);
+    const SKID6_REAL vx = _x0*xdot + _x1*ydot;
+    const SKID6_REAL vy = _x0*ydot - _x1*xdot;
+    const SKID6_REAL _out0 = j_0_0*vx + j_0_1*vy + j_0_2*thetadot;
+    const SKID6_REAL _out1 = j_1_0*vx + j_1_1*vy + j_1_2*thetadot;
+    const SKID6_REAL _out2 = j_2_0*vx + j_2_1*vy + j_2_2*thetadot;
+    const SKID6_REAL _out3 = j_3_0*vx + j_3_1*vy + j_3_2*thetadot;
+    const SKID6_REAL _out4 = j_4_0*vx + j_4_1*vy + j_4_2*thetadot;
+    const SKID6_REAL _out5 = j_5_0*vx + j_5_1*vy + j_5_2*thetadot;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_out4) && isfinite(_out5))) {
+        return SKID6_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    u[3] = _out3;
+    u[4] = _out4;
+    u[5] = _out5;
+    return SKID6_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the body frame.
+ *
+ * \f$ \xi = J^{\#} u \f$
+ *
+ * skid6_fk_local from the prepared values (skid6_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (skid6_prepare)
+ * @param[in]  u  inputs: driven-wheel speeds (6): v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
+ * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @return SKID6_OK;
+ *         SKID6_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 33 (after CSE).
+ */
+static inline SKID6_NONNULL int skid6_fk_local_prepared(const skid6_prepared_t *pp, const SKID6_REAL u[6], SKID6_REAL twist[3])
+{
+    const SKID6_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const SKID6_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const SKID6_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const SKID6_REAL jsharp_0_3 = pp->jsharp_0_3;
+    const SKID6_REAL jsharp_0_4 = pp->jsharp_0_4;
+    const SKID6_REAL jsharp_0_5 = pp->jsharp_0_5;
+    const SKID6_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const SKID6_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const SKID6_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const SKID6_REAL jsharp_1_3 = pp->jsharp_1_3;
+    const SKID6_REAL jsharp_1_4 = pp->jsharp_1_4;
+    const SKID6_REAL jsharp_1_5 = pp->jsharp_1_5;
+    const SKID6_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const SKID6_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const SKID6_REAL jsharp_2_2 = pp->jsharp_2_2;
+    const SKID6_REAL jsharp_2_3 = pp->jsharp_2_3;
+    const SKID6_REAL jsharp_2_4 = pp->jsharp_2_4;
+    const SKID6_REAL jsharp_2_5 = pp->jsharp_2_5;
+    const SKID6_REAL v_front_left = u[0];
+    const SKID6_REAL v_middle_left = u[1];
+    const SKID6_REAL v_rear_left = u[2];
+    const SKID6_REAL v_front_right = u[3];
+    const SKID6_REAL v_middle_right = u[4];
+    const SKID6_REAL v_rear_right = u[5];
+    const SKID6_REAL _out0 = jsharp_0_0*v_front_left + jsharp_0_1*v_middle_left + jsharp_0_2*v_rear_left + jsharp_0_3*v_front_right + jsharp_0_4*v_middle_right + jsharp_0_5*v_rear_right;
+    const SKID6_REAL _out1 = jsharp_1_0*v_front_left + jsharp_1_1*v_middle_left + jsharp_1_2*v_rear_left + jsharp_1_3*v_front_right + jsharp_1_4*v_middle_right + jsharp_1_5*v_rear_right;
+    const SKID6_REAL _out2 = jsharp_2_0*v_front_left + jsharp_2_1*v_middle_left + jsharp_2_2*v_rear_left + jsharp_2_3*v_front_right + jsharp_2_4*v_middle_right + jsharp_2_5*v_rear_right;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
+        return SKID6_ERR_SINGULAR;
+    }
+    twist[0] = _out0;
+    twist[1] = _out1;
+    twist[2] = _out2;
+    return SKID6_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the world frame.
+ *
+ * \f$ \dot q = f(q, u) = R(\theta) J^{\#} u \f$
+ *
+ * skid6_fk_global from the prepared values (skid6_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (skid6_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds (6): v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
+ * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @return SKID6_OK;
+ *         SKID6_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 41 (after CSE).
+ */
+static inline SKID6_NONNULL int skid6_fk_global_prepared(const skid6_prepared_t *pp, const SKID6_REAL pose[3], const SKID6_REAL u[6], SKID6_REAL pose_dot[3])
+{
+    const SKID6_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const SKID6_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const SKID6_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const SKID6_REAL jsharp_0_3 = pp->jsharp_0_3;
+    const SKID6_REAL jsharp_0_4 = pp->jsharp_0_4;
+    const SKID6_REAL jsharp_0_5 = pp->jsharp_0_5;
+    const SKID6_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const SKID6_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const SKID6_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const SKID6_REAL jsharp_1_3 = pp->jsharp_1_3;
+    const SKID6_REAL jsharp_1_4 = pp->jsharp_1_4;
+    const SKID6_REAL jsharp_1_5 = pp->jsharp_1_5;
+    const SKID6_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const SKID6_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const SKID6_REAL jsharp_2_2 = pp->jsharp_2_2;
+    const SKID6_REAL jsharp_2_3 = pp->jsharp_2_3;
+    const SKID6_REAL jsharp_2_4 = pp->jsharp_2_4;
+    const SKID6_REAL jsharp_2_5 = pp->jsharp_2_5;
+    const SKID6_REAL theta = pose[2];
+    const SKID6_REAL v_front_left = u[0];
+    const SKID6_REAL v_middle_left = u[1];
+    const SKID6_REAL v_rear_left = u[2];
+    const SKID6_REAL v_front_right = u[3];
+    const SKID6_REAL v_middle_right = u[4];
+    const SKID6_REAL v_rear_right = u[5];
+    const SKID6_REAL vx = jsharp_0_0*v_front_left + jsharp_0_1*v_middle_left + jsharp_0_2*v_rear_left + jsharp_0_3*v_front_right + jsharp_0_4*v_middle_right + jsharp_0_5*v_rear_right;
+    const SKID6_REAL vy = jsharp_1_0*v_front_left + jsharp_1_1*v_middle_left + jsharp_1_2*v_rear_left + jsharp_1_3*v_front_right + jsharp_1_4*v_middle_right + jsharp_1_5*v_rear_right;
+    const SKID6_REAL omega = jsharp_2_0*v_front_left + jsharp_2_1*v_middle_left + jsharp_2_2*v_rear_left + jsharp_2_3*v_front_right + jsharp_2_4*v_middle_right + jsharp_2_5*v_rear_right;
+    const SKID6_REAL _x0 = SKID6_COS(theta);
+    const SKID6_REAL _x1 = SKID6_SIN(theta);
+    const SKID6_REAL _out0 = _x0*vx - _x1*vy;
+    const SKID6_REAL _out1 = _x0*vy + _x1*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
+        return SKID6_ERR_SINGULAR;
+    }
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
+    pose_dot[2] = omega;
+    return SKID6_OK;
+}
+
+
+/**
+ * @brief IK Jacobian (wheel speeds per body twist).
+ *
+ * \f$ J \f$
+ *
+ * skid6_jacobian_ik from the prepared values (skid6_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (skid6_prepare)
+ * @param[out] J  IK Jacobian (6 x 3, row-major)
+ * @return SKID6_OK (every result is a constant: cannot fail).
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline SKID6_NONNULL int skid6_jacobian_ik_prepared(const skid6_prepared_t *pp, SKID6_REAL J[18])
+{
+    const SKID6_REAL j_0_0 = pp->j_0_0;
+    const SKID6_REAL j_0_1 = pp->j_0_1;
+    const SKID6_REAL j_0_2 = pp->j_0_2;
+    const SKID6_REAL j_1_0 = pp->j_1_0;
+    const SKID6_REAL j_1_1 = pp->j_1_1;
+    const SKID6_REAL j_1_2 = pp->j_1_2;
+    const SKID6_REAL j_2_0 = pp->j_2_0;
+    const SKID6_REAL j_2_1 = pp->j_2_1;
+    const SKID6_REAL j_2_2 = pp->j_2_2;
+    const SKID6_REAL j_3_0 = pp->j_3_0;
+    const SKID6_REAL j_3_1 = pp->j_3_1;
+    const SKID6_REAL j_3_2 = pp->j_3_2;
+    const SKID6_REAL j_4_0 = pp->j_4_0;
+    const SKID6_REAL j_4_1 = pp->j_4_1;
+    const SKID6_REAL j_4_2 = pp->j_4_2;
+    const SKID6_REAL j_5_0 = pp->j_5_0;
+    const SKID6_REAL j_5_1 = pp->j_5_1;
+    const SKID6_REAL j_5_2 = pp->j_5_2;
+    J[0] = j_0_0;
+    J[1] = j_0_1;
+    J[2] = j_0_2;
+    J[3] = j_1_0;
+    J[4] = j_1_1;
+    J[5] = j_1_2;
+    J[6] = j_2_0;
+    J[7] = j_2_1;
+    J[8] = j_2_2;
+    J[9] = j_3_0;
+    J[10] = j_3_1;
+    J[11] = j_3_2;
+    J[12] = j_4_0;
+    J[13] = j_4_1;
+    J[14] = j_4_2;
+    J[15] = j_5_0;
+    J[16] = j_5_1;
+    J[17] = j_5_2;
+    return SKID6_OK;
+}
+
+
+/**
+ * @brief FK matrix (body twist per wheel speed): J# = (A^T A + w B^T B)^-1 A^T: the twist minimising the squared contact-velocity residuals (rolling rows A of the driven wheels, sliding rows B of the fixed and steered wheels at their actual angles, weighted by w = lateral_weight).
+ *
+ * \f$ J^{\#} = (A^\top A + w_{\perp} B^\top B)^{-1} A^\top \f$
+ *
+ * skid6_jacobian_fk from the prepared values (skid6_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (skid6_prepare)
+ * @param[out] Jsharp  FK matrix (3 x 6, row-major)
+ * @return SKID6_OK (every result is a constant: cannot fail).
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline SKID6_NONNULL int skid6_jacobian_fk_prepared(const skid6_prepared_t *pp, SKID6_REAL Jsharp[18])
+{
+    const SKID6_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const SKID6_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const SKID6_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const SKID6_REAL jsharp_0_3 = pp->jsharp_0_3;
+    const SKID6_REAL jsharp_0_4 = pp->jsharp_0_4;
+    const SKID6_REAL jsharp_0_5 = pp->jsharp_0_5;
+    const SKID6_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const SKID6_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const SKID6_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const SKID6_REAL jsharp_1_3 = pp->jsharp_1_3;
+    const SKID6_REAL jsharp_1_4 = pp->jsharp_1_4;
+    const SKID6_REAL jsharp_1_5 = pp->jsharp_1_5;
+    const SKID6_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const SKID6_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const SKID6_REAL jsharp_2_2 = pp->jsharp_2_2;
+    const SKID6_REAL jsharp_2_3 = pp->jsharp_2_3;
+    const SKID6_REAL jsharp_2_4 = pp->jsharp_2_4;
+    const SKID6_REAL jsharp_2_5 = pp->jsharp_2_5;
+    Jsharp[0] = jsharp_0_0;
+    Jsharp[1] = jsharp_0_1;
+    Jsharp[2] = jsharp_0_2;
+    Jsharp[3] = jsharp_0_3;
+    Jsharp[4] = jsharp_0_4;
+    Jsharp[5] = jsharp_0_5;
+    Jsharp[6] = jsharp_1_0;
+    Jsharp[7] = jsharp_1_1;
+    Jsharp[8] = jsharp_1_2;
+    Jsharp[9] = jsharp_1_3;
+    Jsharp[10] = jsharp_1_4;
+    Jsharp[11] = jsharp_1_5;
+    Jsharp[12] = jsharp_2_0;
+    Jsharp[13] = jsharp_2_1;
+    Jsharp[14] = jsharp_2_2;
+    Jsharp[15] = jsharp_2_3;
+    Jsharp[16] = jsharp_2_4;
+    Jsharp[17] = jsharp_2_5;
+    return SKID6_OK;
+}
+
+
+/**
+ * @brief State Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial q \f$
+ *
+ * skid6_dfdq from the prepared values (skid6_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (skid6_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds (6): v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
+ * @param[out] A  df/dq (3 x 3, row-major)
+ * @return SKID6_OK;
+ *         SKID6_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 31 (after CSE).
+ */
+static inline SKID6_NONNULL int skid6_dfdq_prepared(const skid6_prepared_t *pp, const SKID6_REAL pose[3], const SKID6_REAL u[6], SKID6_REAL A[9])
+{
+    const SKID6_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const SKID6_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const SKID6_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const SKID6_REAL jsharp_0_3 = pp->jsharp_0_3;
+    const SKID6_REAL jsharp_0_4 = pp->jsharp_0_4;
+    const SKID6_REAL jsharp_0_5 = pp->jsharp_0_5;
+    const SKID6_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const SKID6_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const SKID6_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const SKID6_REAL jsharp_1_3 = pp->jsharp_1_3;
+    const SKID6_REAL jsharp_1_4 = pp->jsharp_1_4;
+    const SKID6_REAL jsharp_1_5 = pp->jsharp_1_5;
+    const SKID6_REAL theta = pose[2];
+    const SKID6_REAL v_front_left = u[0];
+    const SKID6_REAL v_middle_left = u[1];
+    const SKID6_REAL v_rear_left = u[2];
+    const SKID6_REAL v_front_right = u[3];
+    const SKID6_REAL v_middle_right = u[4];
+    const SKID6_REAL v_rear_right = u[5];
+    const SKID6_REAL vx = jsharp_0_0*v_front_left + jsharp_0_1*v_middle_left + jsharp_0_2*v_rear_left + jsharp_0_3*v_front_right + jsharp_0_4*v_middle_right + jsharp_0_5*v_rear_right;
+    const SKID6_REAL vy = jsharp_1_0*v_front_left + jsharp_1_1*v_middle_left + jsharp_1_2*v_rear_left + jsharp_1_3*v_front_right + jsharp_1_4*v_middle_right + jsharp_1_5*v_rear_right;
+    const SKID6_REAL _x0 = SKID6_SIN(theta);
+    const SKID6_REAL _x1 = SKID6_COS(theta);
+    const SKID6_REAL _out2 = -_x0*vx - _x1*vy;
+    const SKID6_REAL _out5 = -_x0*vy + _x1*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out2) && isfinite(_out5))) {
+        return SKID6_ERR_SINGULAR;
+    }
+    A[0] = SKID6_LIT(0.0);
+    A[1] = SKID6_LIT(0.0);
+    A[2] = _out2;
+    A[3] = SKID6_LIT(0.0);
+    A[4] = SKID6_LIT(0.0);
+    A[5] = _out5;
+    A[6] = SKID6_LIT(0.0);
+    A[7] = SKID6_LIT(0.0);
+    A[8] = SKID6_LIT(0.0);
+    return SKID6_OK;
+}
+
+
+/**
+ * @brief Input Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial u \f$
+ *
+ * skid6_dfdu from the prepared values (skid6_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (skid6_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds (6): v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
+ * @param[out] B  df/du (3 x 6, row-major)
+ * @return SKID6_OK;
+ *         SKID6_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 38 (after CSE).
+ */
+static inline SKID6_NONNULL int skid6_dfdu_prepared(const skid6_prepared_t *pp, const SKID6_REAL pose[3], const SKID6_REAL u[6], SKID6_REAL B[18])
+{
+    const SKID6_REAL jsharp_0_0 = pp->jsharp_0_0;
+    const SKID6_REAL jsharp_0_1 = pp->jsharp_0_1;
+    const SKID6_REAL jsharp_0_2 = pp->jsharp_0_2;
+    const SKID6_REAL jsharp_0_3 = pp->jsharp_0_3;
+    const SKID6_REAL jsharp_0_4 = pp->jsharp_0_4;
+    const SKID6_REAL jsharp_0_5 = pp->jsharp_0_5;
+    const SKID6_REAL jsharp_1_0 = pp->jsharp_1_0;
+    const SKID6_REAL jsharp_1_1 = pp->jsharp_1_1;
+    const SKID6_REAL jsharp_1_2 = pp->jsharp_1_2;
+    const SKID6_REAL jsharp_1_3 = pp->jsharp_1_3;
+    const SKID6_REAL jsharp_1_4 = pp->jsharp_1_4;
+    const SKID6_REAL jsharp_1_5 = pp->jsharp_1_5;
+    const SKID6_REAL jsharp_2_0 = pp->jsharp_2_0;
+    const SKID6_REAL jsharp_2_1 = pp->jsharp_2_1;
+    const SKID6_REAL jsharp_2_2 = pp->jsharp_2_2;
+    const SKID6_REAL jsharp_2_3 = pp->jsharp_2_3;
+    const SKID6_REAL jsharp_2_4 = pp->jsharp_2_4;
+    const SKID6_REAL jsharp_2_5 = pp->jsharp_2_5;
+    const SKID6_REAL k0 = pp->k0;
+    const SKID6_REAL k1 = pp->k1;
+    const SKID6_REAL k2 = pp->k2;
+    const SKID6_REAL k3 = pp->k3;
+    const SKID6_REAL k4 = pp->k4;
+    const SKID6_REAL k5 = pp->k5;
+    const SKID6_REAL theta = pose[2];
+    (void)u;
+    const SKID6_REAL _x0 = SKID6_COS(theta);
+    const SKID6_REAL _x1 = SKID6_SIN(theta);
+    const SKID6_REAL _out0 = _x0*jsharp_0_0 + _x1*k0;
+    const SKID6_REAL _out1 = _x0*jsharp_0_1 + _x1*k1;
+    const SKID6_REAL _out2 = _x0*jsharp_0_2 + _x1*k2;
+    const SKID6_REAL _out3 = _x0*jsharp_0_3 + _x1*k3;
+    const SKID6_REAL _out4 = _x0*jsharp_0_4 + _x1*k4;
+    const SKID6_REAL _out5 = _x0*jsharp_0_5 + _x1*k5;
+    const SKID6_REAL _out6 = _x0*jsharp_1_0 + _x1*jsharp_0_0;
+    const SKID6_REAL _out7 = _x0*jsharp_1_1 + _x1*jsharp_0_1;
+    const SKID6_REAL _out8 = _x0*jsharp_1_2 + _x1*jsharp_0_2;
+    const SKID6_REAL _out9 = _x0*jsharp_1_3 + _x1*jsharp_0_3;
+    const SKID6_REAL _out10 = _x0*jsharp_1_4 + _x1*jsharp_0_4;
+    const SKID6_REAL _out11 = _x0*jsharp_1_5 + _x1*jsharp_0_5;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_out4) && isfinite(_out5) && isfinite(_out6) && isfinite(_out7)
+          && isfinite(_out8) && isfinite(_out9) && isfinite(_out10) && isfinite(_out11))) {
+        return SKID6_ERR_SINGULAR;
+    }
+    B[0] = _out0;
+    B[1] = _out1;
+    B[2] = _out2;
+    B[3] = _out3;
+    B[4] = _out4;
+    B[5] = _out5;
+    B[6] = _out6;
+    B[7] = _out7;
+    B[8] = _out8;
+    B[9] = _out9;
+    B[10] = _out10;
+    B[11] = _out11;
+    B[12] = jsharp_2_0;
+    B[13] = jsharp_2_1;
+    B[14] = jsharp_2_2;
+    B[15] = jsharp_2_3;
+    B[16] = jsharp_2_4;
+    B[17] = jsharp_2_5;
+    return SKID6_OK;
+}
+
+
 /**
  * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
  *
@@ -1014,6 +1747,40 @@ static inline SKID6_NONNULL int skid6_euler_step(const skid6_params_t *p, SKID6_
     pose[2] = theta_next;
     return SKID6_OK;
 }
+
+
+/**
+ * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
+ *
+ * \f$ q_{k+1} = q_k + \Delta t \, R(\theta_k) J^{\#} u_k \f$
+ *
+ * Operations: those of skid6_fk_global_prepared plus 6.
+ * @param[in]     pp    prepared values (skid6_prepare)
+ * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
+ * @param[in]     u     inputs (6)
+ * @param[in]     dt    time step [s]
+ * @return SKID6_OK; the error of skid6_fk_global_prepared; SKID6_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
+ */
+static inline SKID6_NONNULL int skid6_euler_step_prepared(const skid6_prepared_t *pp, SKID6_REAL pose[3], const SKID6_REAL u[6], SKID6_REAL dt)
+{
+    SKID6_REAL pose_dot[3];
+    const int status = skid6_fk_global_prepared(pp, pose, u, pose_dot);
+    if (status != SKID6_OK) {
+        return status;
+    }
+    const SKID6_REAL x_next = pose[0] + dt * pose_dot[0];
+    const SKID6_REAL y_next = pose[1] + dt * pose_dot[1];
+    const SKID6_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return SKID6_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
+    return SKID6_OK;
+}
+
 
 #ifdef __cplusplus
 }

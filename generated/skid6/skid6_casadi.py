@@ -12,6 +12,13 @@ Forward kinematics: J# = (A^T A + w B^T B)^-1 A^T: the twist minimising the squa
 The functions have the NumPy module's names and argument order, with the parameters as one
 vector ``params`` (see ``params_vector``), plus ``euler_step(pose, u, dt, params)``:
 ik_local, ik_global, fk_local, fk_global, jacobian_ik, jacobian_fk, dfdq, dfdu, euler_step.
+
+Parameter stage: ``prepare(params)`` computes once every value that depends only on the
+parameters (the vector ``prepared``, PREPARED_NAMES); each function has a ``<name>_prepared``
+variant (``euler_step_prepared`` too) that takes ``prepared`` in place of ``params``, so an
+MPC with fixed parameters evaluates no parameter term at its shooting nodes:
+``fk_global_prepared(pose, u, prepare(params_vector()))``. The prepared variants are plain
+``casadi.Function`` objects: ``prepared`` must be given.
 They are built from SX symbols at import; ``functions("MX")`` builds MX versions, and
 ``save(folder)`` writes each as a ``.casadi`` file for C++ or MATLAB.
 
@@ -67,6 +74,9 @@ N_PARAMS = 10
 INPUT_NAMES = ('v_front_left', 'v_middle_left', 'v_rear_left', 'v_front_right', 'v_middle_right', 'v_rear_right')
 INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s', 'm/s', 'm/s')
 N_INPUTS = 6
+# the parameter stage: prepare(params) -> the values the _prepared functions read
+PREPARED_NAMES = ('j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'j_4_0', 'j_4_1', 'j_4_2', 'j_5_0', 'j_5_1', 'j_5_2', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_0_4', 'jsharp_0_5', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_1_4', 'jsharp_1_5', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'jsharp_2_4', 'jsharp_2_5', 'k0', 'k1', 'k2', 'k3', 'k4', 'k5')
+N_PREPARED = len(PREPARED_NAMES)
 
 
 def params_vector(params=None):
@@ -800,21 +810,421 @@ def _build_dfdu(sym):
     )
 
 
-def _build_euler_step(sym, fk_global):
+def _build_prepare(sym):
+    r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 324 (after CSE)."""
+    params = sym.sym("params", N_PARAMS)
+    L = params[1]
+    T = params[2]
+    lateral_weight = params[3]
+    delta_front_left = params[4]
+    delta_middle_left = params[5]
+    delta_rear_left = params[6]
+    delta_front_right = params[7]
+    delta_middle_right = params[8]
+    delta_rear_right = params[9]
+    _x0 = ca.cos(delta_front_left)
+    _x1 = ca.sin(delta_front_left)
+    _x2 = (1/2)*L
+    _x3 = (1/2)*T
+    _x4 = -_x0*_x3 + _x1*_x2
+    _x5 = ca.cos(delta_middle_left)
+    _x6 = ca.sin(delta_middle_left)
+    _x7 = -_x3*_x5
+    _x8 = ca.cos(delta_rear_left)
+    _x9 = ca.sin(delta_rear_left)
+    _x10 = -_x2*_x9 - _x3*_x8
+    _x11 = ca.cos(delta_front_right)
+    _x12 = ca.sin(delta_front_right)
+    _x13 = _x11*_x3 + _x12*_x2
+    _x14 = ca.cos(delta_middle_right)
+    _x15 = ca.sin(delta_middle_right)
+    _x16 = _x14*_x3
+    _x17 = ca.cos(delta_rear_right)
+    _x18 = ca.sin(delta_rear_right)
+    _x19 = (1/2)*T*_x17 - _x18*_x2
+    _k00 = _x0
+    _k01 = _x1
+    _k02 = _x4
+    _k10 = _x5
+    _k11 = _x6
+    _k12 = _x7
+    _k20 = _x8
+    _k21 = _x9
+    _k22 = _x10
+    _k30 = _x11
+    _k31 = _x12
+    _k32 = _x13
+    _k40 = _x14
+    _k41 = _x15
+    _k42 = _x16
+    _k50 = _x17
+    _k51 = _x18
+    _k52 = _x19
+    _k60 = -_x1
+    _k61 = _x0
+    _k62 = _x0*_x2 + _x1*_x3
+    _k70 = -_x6
+    _k71 = _x5
+    _k72 = _x3*_x6
+    _k80 = -_x9
+    _k81 = _x8
+    _k82 = (1/2)*T*_x9 - _x2*_x8
+    _k90 = -_x12
+    _k91 = _x11
+    _k92 = _x11*_x2 - _x12*_x3
+    _k100 = -_x15
+    _k101 = _x14
+    _k102 = -_x15*_x3
+    _k110 = -_x18
+    _k111 = _x17
+    _k112 = -_x17*_x2 - _x18*_x3
+    _g00 = _k00**2 + _k10**2 + _k20**2 + _k30**2 + _k40**2 + _k50**2 + lateral_weight*(_k100**2 + _k110**2 + _k60**2 + _k70**2 + _k80**2 + _k90**2)
+    _g01 = _k00*_k01 + _k10*_k11 + _k20*_k21 + _k30*_k31 + _k40*_k41 + _k50*_k51 + lateral_weight*(_k100*_k101 + _k110*_k111 + _k60*_k61 + _k70*_k71 + _k80*_k81 + _k90*_k91)
+    _g02 = _k00*_k02 + _k10*_k12 + _k20*_k22 + _k30*_k32 + _k40*_k42 + _k50*_k52 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92)
+    _g11 = _k01**2 + _k11**2 + _k21**2 + _k31**2 + _k41**2 + _k51**2 + lateral_weight*(_k101**2 + _k111**2 + _k61**2 + _k71**2 + _k81**2 + _k91**2)
+    _g12 = _k01*_k02 + _k11*_k12 + _k21*_k22 + _k31*_k32 + _k41*_k42 + _k51*_k52 + lateral_weight*(_k101*_k102 + _k111*_k112 + _k61*_k62 + _k71*_k72 + _k81*_k82 + _k91*_k92)
+    _g22 = _k02**2 + _k12**2 + _k22**2 + _k32**2 + _k42**2 + _k52**2 + lateral_weight*(_k102**2 + _k112**2 + _k62**2 + _k72**2 + _k82**2 + _k92**2)
+    _c00 = _g11*_g22 - _g12**2
+    _c01 = -_g01*_g22 + _g02*_g12
+    _c02 = _g01*_g12 - _g02*_g11
+    _c11 = _g00*_g22 - _g02**2
+    _c12 = -_g00*_g12 + _g01*_g02
+    _c22 = _g00*_g11 - _g01**2
+    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+    _x20 = 1/_det
+    _x21 = _c00*_x20
+    _x22 = _c01*_x20
+    _x23 = _c02*_x20
+    _x24 = _c11*_x20
+    _x25 = _c12*_x20
+    _x26 = _k00*_x22 + _k01*_x24 + _k02*_x25
+    _x27 = _k10*_x22 + _k11*_x24 + _k12*_x25
+    _x28 = _k20*_x22 + _k21*_x24 + _k22*_x25
+    _x29 = _k30*_x22 + _k31*_x24 + _k32*_x25
+    _x30 = _k40*_x22 + _k41*_x24 + _k42*_x25
+    _x31 = _k50*_x22 + _k51*_x24 + _k52*_x25
+    _x32 = _c22*_x20
+    out = ca.vertcat(_x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, _x14, _x15, _x16, _x17, _x18, _x19, _k00*_x21 + _k01*_x22 + _k02*_x23, _k10*_x21 + _k11*_x22 + _k12*_x23, _k20*_x21 + _k21*_x22 + _k22*_x23, _k30*_x21 + _k31*_x22 + _k32*_x23, _k40*_x21 + _k41*_x22 + _k42*_x23, _k50*_x21 + _k51*_x22 + _k52*_x23, _x26, _x27, _x28, _x29, _x30, _x31, _k00*_x23 + _k01*_x25 + _k02*_x32, _k10*_x23 + _k11*_x25 + _k12*_x32, _k20*_x23 + _k21*_x25 + _k22*_x32, _k30*_x23 + _k31*_x25 + _k32*_x32, _k40*_x23 + _k41*_x25 + _k42*_x32, _k50*_x23 + _k51*_x25 + _k52*_x32, -_x26, -_x27, -_x28, -_x29, -_x30, -_x31)
+    return ca.Function(
+        "prepare",
+        [params],
+        [out],
+        ["params"],
+        ["prepared"],
+    )
+
+
+def _build_ik_local_prepared(sym):
+    r"""Inverse kinematics in the body frame: u = J \xi. Operations: 30 (after CSE)."""
+    twist = sym.sym("twist", 3)  # vx [m/s], vy [m/s], omega [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    j_0_0 = prepared[0]
+    j_0_1 = prepared[1]
+    j_0_2 = prepared[2]
+    j_1_0 = prepared[3]
+    j_1_1 = prepared[4]
+    j_1_2 = prepared[5]
+    j_2_0 = prepared[6]
+    j_2_1 = prepared[7]
+    j_2_2 = prepared[8]
+    j_3_0 = prepared[9]
+    j_3_1 = prepared[10]
+    j_3_2 = prepared[11]
+    j_4_0 = prepared[12]
+    j_4_1 = prepared[13]
+    j_4_2 = prepared[14]
+    j_5_0 = prepared[15]
+    j_5_1 = prepared[16]
+    j_5_2 = prepared[17]
+    J = _matrix([[j_0_0, j_0_1, j_0_2], [j_1_0, j_1_1, j_1_2], [j_2_0, j_2_1, j_2_2], [j_3_0, j_3_1, j_3_2], [j_4_0, j_4_1, j_4_2], [j_5_0, j_5_1, j_5_2]])
+    out = ca.mtimes(J, twist[0:3])
+    return ca.Function(
+        "ik_local_prepared",
+        [twist, prepared],
+        [out],
+        ["twist", "prepared"],
+        ["u"],
+    )
+
+
+def _build_ik_global_prepared(sym):
+    r"""Inverse kinematics from the world-frame velocity: u = J R(\theta)^\top \dot q. Operations: 38 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    pose_dot = sym.sym("pose_dot", 3)  # xdot [m/s], ydot [m/s], thetadot [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    j_0_0 = prepared[0]
+    j_0_1 = prepared[1]
+    j_0_2 = prepared[2]
+    j_1_0 = prepared[3]
+    j_1_1 = prepared[4]
+    j_1_2 = prepared[5]
+    j_2_0 = prepared[6]
+    j_2_1 = prepared[7]
+    j_2_2 = prepared[8]
+    j_3_0 = prepared[9]
+    j_3_1 = prepared[10]
+    j_3_2 = prepared[11]
+    j_4_0 = prepared[12]
+    j_4_1 = prepared[13]
+    j_4_2 = prepared[14]
+    j_5_0 = prepared[15]
+    j_5_1 = prepared[16]
+    j_5_2 = prepared[17]
+    theta = pose[2]
+    xdot = pose_dot[0]
+    ydot = pose_dot[1]
+    thetadot = pose_dot[2]
+    _x0 = ca.cos(theta)
+    _x1 = ca.sin(theta)
+    vx = _x0*xdot + _x1*ydot
+    vy = _x0*ydot - _x1*xdot
+    omega = thetadot
+    J = _matrix([[j_0_0, j_0_1, j_0_2], [j_1_0, j_1_1, j_1_2], [j_2_0, j_2_1, j_2_2], [j_3_0, j_3_1, j_3_2], [j_4_0, j_4_1, j_4_2], [j_5_0, j_5_1, j_5_2]])
+    out = ca.mtimes(J, ca.vertcat(vx, vy, omega))
+    return ca.Function(
+        "ik_global_prepared",
+        [pose, pose_dot, prepared],
+        [out],
+        ["pose", "pose_dot", "prepared"],
+        ["u"],
+    )
+
+
+def _build_fk_local_prepared(sym):
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 33 (after CSE)."""
+    u = sym.sym("u", 6)  # v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    jsharp_0_0 = prepared[18]
+    jsharp_0_1 = prepared[19]
+    jsharp_0_2 = prepared[20]
+    jsharp_0_3 = prepared[21]
+    jsharp_0_4 = prepared[22]
+    jsharp_0_5 = prepared[23]
+    jsharp_1_0 = prepared[24]
+    jsharp_1_1 = prepared[25]
+    jsharp_1_2 = prepared[26]
+    jsharp_1_3 = prepared[27]
+    jsharp_1_4 = prepared[28]
+    jsharp_1_5 = prepared[29]
+    jsharp_2_0 = prepared[30]
+    jsharp_2_1 = prepared[31]
+    jsharp_2_2 = prepared[32]
+    jsharp_2_3 = prepared[33]
+    jsharp_2_4 = prepared[34]
+    jsharp_2_5 = prepared[35]
+    Jsharp = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_0_4, jsharp_0_5], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_1_4, jsharp_1_5], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5]])
+    out = ca.mtimes(Jsharp, u[0:6])
+    return ca.Function(
+        "fk_local_prepared",
+        [u, prepared],
+        [out],
+        ["u", "prepared"],
+        ["twist"],
+    )
+
+
+def _build_fk_global_prepared(sym):
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 41 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 6)  # v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    jsharp_0_0 = prepared[18]
+    jsharp_0_1 = prepared[19]
+    jsharp_0_2 = prepared[20]
+    jsharp_0_3 = prepared[21]
+    jsharp_0_4 = prepared[22]
+    jsharp_0_5 = prepared[23]
+    jsharp_1_0 = prepared[24]
+    jsharp_1_1 = prepared[25]
+    jsharp_1_2 = prepared[26]
+    jsharp_1_3 = prepared[27]
+    jsharp_1_4 = prepared[28]
+    jsharp_1_5 = prepared[29]
+    jsharp_2_0 = prepared[30]
+    jsharp_2_1 = prepared[31]
+    jsharp_2_2 = prepared[32]
+    jsharp_2_3 = prepared[33]
+    jsharp_2_4 = prepared[34]
+    jsharp_2_5 = prepared[35]
+    theta = pose[2]
+    Jsharp = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_0_4, jsharp_0_5], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_1_4, jsharp_1_5], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5]])
+    _product = ca.mtimes(Jsharp, u[0:6])
+    vx = _product[0]
+    vy = _product[1]
+    omega = _product[2]
+    _x0 = ca.cos(theta)
+    _x1 = ca.sin(theta)
+    out = ca.vertcat(_x0*vx - _x1*vy, _x0*vy + _x1*vx, omega)
+    return ca.Function(
+        "fk_global_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["pose_dot"],
+    )
+
+
+def _build_jacobian_ik_prepared(sym):
+    r"""IK Jacobian (wheel speeds per body twist): J. Operations: 0 (after CSE)."""
+    prepared = sym.sym("prepared", N_PREPARED)
+    j_0_0 = prepared[0]
+    j_0_1 = prepared[1]
+    j_0_2 = prepared[2]
+    j_1_0 = prepared[3]
+    j_1_1 = prepared[4]
+    j_1_2 = prepared[5]
+    j_2_0 = prepared[6]
+    j_2_1 = prepared[7]
+    j_2_2 = prepared[8]
+    j_3_0 = prepared[9]
+    j_3_1 = prepared[10]
+    j_3_2 = prepared[11]
+    j_4_0 = prepared[12]
+    j_4_1 = prepared[13]
+    j_4_2 = prepared[14]
+    j_5_0 = prepared[15]
+    j_5_1 = prepared[16]
+    j_5_2 = prepared[17]
+    out = _matrix([[j_0_0, j_0_1, j_0_2], [j_1_0, j_1_1, j_1_2], [j_2_0, j_2_1, j_2_2], [j_3_0, j_3_1, j_3_2], [j_4_0, j_4_1, j_4_2], [j_5_0, j_5_1, j_5_2]])
+    return ca.Function(
+        "jacobian_ik_prepared",
+        [prepared],
+        [out],
+        ["prepared"],
+        ["J"],
+    )
+
+
+def _build_jacobian_fk_prepared(sym):
+    r"""FK matrix (body twist per wheel speed): J# = (A^T A + w B^T B)^-1 A^T: the twist minimising the squared contact-velocity residuals (rolling rows A of the driven wheels, sliding rows B of the fixed and steered wheels at their actual angles, weighted by w = lateral_weight): J^{\#} = (A^\top A + w_{\perp} B^\top B)^{-1} A^\top. Operations: 0 (after CSE)."""
+    prepared = sym.sym("prepared", N_PREPARED)
+    jsharp_0_0 = prepared[18]
+    jsharp_0_1 = prepared[19]
+    jsharp_0_2 = prepared[20]
+    jsharp_0_3 = prepared[21]
+    jsharp_0_4 = prepared[22]
+    jsharp_0_5 = prepared[23]
+    jsharp_1_0 = prepared[24]
+    jsharp_1_1 = prepared[25]
+    jsharp_1_2 = prepared[26]
+    jsharp_1_3 = prepared[27]
+    jsharp_1_4 = prepared[28]
+    jsharp_1_5 = prepared[29]
+    jsharp_2_0 = prepared[30]
+    jsharp_2_1 = prepared[31]
+    jsharp_2_2 = prepared[32]
+    jsharp_2_3 = prepared[33]
+    jsharp_2_4 = prepared[34]
+    jsharp_2_5 = prepared[35]
+    out = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_0_4, jsharp_0_5], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_1_4, jsharp_1_5], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5]])
+    return ca.Function(
+        "jacobian_fk_prepared",
+        [prepared],
+        [out],
+        ["prepared"],
+        ["Jsharp"],
+    )
+
+
+def _build_dfdq_prepared(sym):
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 42 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 6)  # v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    jsharp_0_0 = prepared[18]
+    jsharp_0_1 = prepared[19]
+    jsharp_0_2 = prepared[20]
+    jsharp_0_3 = prepared[21]
+    jsharp_0_4 = prepared[22]
+    jsharp_0_5 = prepared[23]
+    jsharp_1_0 = prepared[24]
+    jsharp_1_1 = prepared[25]
+    jsharp_1_2 = prepared[26]
+    jsharp_1_3 = prepared[27]
+    jsharp_1_4 = prepared[28]
+    jsharp_1_5 = prepared[29]
+    jsharp_2_0 = prepared[30]
+    jsharp_2_1 = prepared[31]
+    jsharp_2_2 = prepared[32]
+    jsharp_2_3 = prepared[33]
+    jsharp_2_4 = prepared[34]
+    jsharp_2_5 = prepared[35]
+    theta = pose[2]
+    Jsharp = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_0_4, jsharp_0_5], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_1_4, jsharp_1_5], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5]])
+    _product = ca.mtimes(Jsharp, u[0:6])
+    vx = _product[0]
+    vy = _product[1]
+    _x0 = ca.sin(theta)
+    _x1 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x0*vx - _x1*vy], [0, 0, -_x0*vy + _x1*vx], [0, 0, 0]])
+    return ca.Function(
+        "dfdq_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["A"],
+    )
+
+
+def _build_dfdu_prepared(sym):
+    r"""Input Jacobian of q_dot = f(q, u): \partial f / \partial u. Operations: 38 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 6)  # v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    jsharp_0_0 = prepared[18]
+    jsharp_0_1 = prepared[19]
+    jsharp_0_2 = prepared[20]
+    jsharp_0_3 = prepared[21]
+    jsharp_0_4 = prepared[22]
+    jsharp_0_5 = prepared[23]
+    jsharp_1_0 = prepared[24]
+    jsharp_1_1 = prepared[25]
+    jsharp_1_2 = prepared[26]
+    jsharp_1_3 = prepared[27]
+    jsharp_1_4 = prepared[28]
+    jsharp_1_5 = prepared[29]
+    jsharp_2_0 = prepared[30]
+    jsharp_2_1 = prepared[31]
+    jsharp_2_2 = prepared[32]
+    jsharp_2_3 = prepared[33]
+    jsharp_2_4 = prepared[34]
+    jsharp_2_5 = prepared[35]
+    k0 = prepared[36]
+    k1 = prepared[37]
+    k2 = prepared[38]
+    k3 = prepared[39]
+    k4 = prepared[40]
+    k5 = prepared[41]
+    theta = pose[2]
+    _x0 = ca.cos(theta)
+    _x1 = ca.sin(theta)
+    out = _matrix([[_x0*jsharp_0_0 + _x1*k0, _x0*jsharp_0_1 + _x1*k1, _x0*jsharp_0_2 + _x1*k2, _x0*jsharp_0_3 + _x1*k3, _x0*jsharp_0_4 + _x1*k4, _x0*jsharp_0_5 + _x1*k5], [_x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, _x0*jsharp_1_4 + _x1*jsharp_0_4, _x0*jsharp_1_5 + _x1*jsharp_0_5], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5]])
+    return ca.Function(
+        "dfdu_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["B"],
+    )
+
+
+def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
     dt = sym.sym("dt")
-    params = sym.sym("params", N_PARAMS)
-    pose_next = pose + dt * fk_global(pose, u, params)
-    return ca.Function("euler_step", [pose, u, dt, params], [pose_next],
-                       ["pose", "u", "dt", "params"], ["pose_next"])
+    values = sym.sym(context, size)
+    pose_next = pose + dt * fk_global(pose, u, values)
+    return ca.Function(name, [pose, u, dt, values], [pose_next],
+                       ["pose", "u", "dt", context], ["pose_next"])
 
 
 _CACHE = {}
 
 
 def functions(kind="SX"):
-    """{name: casadi.Function} (KinematicsFunction) built from SX (default) or MX symbols."""
+    """{name: casadi.Function} built from SX (default) or MX symbols: a KinematicsFunction
+    for each function that takes ``params`` (``prepare`` included), a plain Function for each
+    ``_prepared`` variant."""
     if kind not in ("SX", "MX"):
         raise ValueError(f"kind must be 'SX' or 'MX', got {kind!r}")
     if kind not in _CACHE:
@@ -830,7 +1240,21 @@ def functions(kind="SX"):
             "dfdu": _build_dfdu(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
-        _CACHE[kind] = {name: KinematicsFunction(f) for name, f in built.items()}
+        built["prepare"] = _build_prepare(sym)
+        wrapped = {name: KinematicsFunction(f) for name, f in built.items()}
+        prepared = {
+            "ik_local_prepared": _build_ik_local_prepared(sym),
+            "ik_global_prepared": _build_ik_global_prepared(sym),
+            "fk_local_prepared": _build_fk_local_prepared(sym),
+            "fk_global_prepared": _build_fk_global_prepared(sym),
+            "jacobian_ik_prepared": _build_jacobian_ik_prepared(sym),
+            "jacobian_fk_prepared": _build_jacobian_fk_prepared(sym),
+            "dfdq_prepared": _build_dfdq_prepared(sym),
+            "dfdu_prepared": _build_dfdu_prepared(sym),
+        }
+        prepared["euler_step_prepared"] = _build_euler_step(
+            sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED)
+        _CACHE[kind] = {**wrapped, **prepared}
     return _CACHE[kind]
 
 
@@ -858,3 +1282,13 @@ jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
 euler_step = _SX["euler_step"]
+prepare = _SX["prepare"]
+ik_local_prepared = _SX["ik_local_prepared"]
+ik_global_prepared = _SX["ik_global_prepared"]
+fk_local_prepared = _SX["fk_local_prepared"]
+fk_global_prepared = _SX["fk_global_prepared"]
+jacobian_ik_prepared = _SX["jacobian_ik_prepared"]
+jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
+dfdq_prepared = _SX["dfdq_prepared"]
+dfdu_prepared = _SX["dfdu_prepared"]
+euler_step_prepared = _SX["euler_step_prepared"]

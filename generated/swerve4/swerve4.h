@@ -817,6 +817,905 @@ static inline SWERVE4_NONNULL int swerve4_dfdu(const swerve4_params_t *p, const 
 }
 
 
+/* ---- Parameter stage: compute once what depends only on the parameters ------------------
+ *
+ *   swerve4_prepared_t pp;
+ *   if (swerve4_prepare(&p, &pp) != SWERVE4_OK) { ... a singular geometry ... }
+ *   ... every tick: swerve4_fk_global_prepared(&pp, pose, u, pose_dot); ...
+ *
+ * Each <name>_prepared function takes the prepared values in place of the parameters and
+ * returns what <name> returns; a singular geometry fails once, in swerve4_prepare.
+ * Operation count of the prepared functions (after CSE, all): 547.
+ */
+
+/** Prepared values: every parameter-only value the functions read (filled by swerve4_prepare). */
+typedef struct {
+    SWERVE4_REAL k0; /**< cos(delta_front_left) */
+    SWERVE4_REAL k1; /**< sin(delta_front_left) */
+    SWERVE4_REAL k2; /**< L*sin(delta_front_left) */
+    SWERVE4_REAL k3; /**< -W*cos(delta_front_left) */
+    SWERVE4_REAL k4; /**< -sin(delta_front_left) */
+    SWERVE4_REAL k5; /**< L*cos(delta_front_left) */
+    SWERVE4_REAL k6; /**< W*sin(delta_front_left) */
+    SWERVE4_REAL k7; /**< cos(delta_front_right) */
+    SWERVE4_REAL k8; /**< sin(delta_front_right) */
+    SWERVE4_REAL k9; /**< L*sin(delta_front_right) */
+    SWERVE4_REAL k10; /**< W*cos(delta_front_right) */
+    SWERVE4_REAL k11; /**< -sin(delta_front_right) */
+    SWERVE4_REAL k12; /**< L*cos(delta_front_right) */
+    SWERVE4_REAL k13; /**< -W*sin(delta_front_right) */
+    SWERVE4_REAL k14; /**< cos(delta_rear_left) */
+    SWERVE4_REAL k15; /**< sin(delta_rear_left) */
+    SWERVE4_REAL k16; /**< -L*sin(delta_rear_left) */
+    SWERVE4_REAL k17; /**< -W*cos(delta_rear_left) */
+    SWERVE4_REAL k18; /**< -sin(delta_rear_left) */
+    SWERVE4_REAL k19; /**< W*sin(delta_rear_left) */
+    SWERVE4_REAL k20; /**< -L*cos(delta_rear_left) */
+    SWERVE4_REAL k21; /**< cos(delta_rear_right) */
+    SWERVE4_REAL k22; /**< sin(delta_rear_right) */
+    SWERVE4_REAL k23; /**< W*cos(delta_rear_right) */
+    SWERVE4_REAL k24; /**< -L*sin(delta_rear_right) */
+    SWERVE4_REAL k25; /**< -sin(delta_rear_right) */
+    SWERVE4_REAL k26; /**< -L*cos(delta_rear_right) */
+    SWERVE4_REAL k27; /**< -W*sin(delta_rear_right) */
+    SWERVE4_REAL delta_front_left; /**< the parameter delta_front_left */
+    SWERVE4_REAL L; /**< the parameter L */
+    SWERVE4_REAL k28; /**< -W */
+    SWERVE4_REAL delta_front_right; /**< the parameter delta_front_right */
+    SWERVE4_REAL W; /**< the parameter W */
+    SWERVE4_REAL delta_rear_left; /**< the parameter delta_rear_left */
+    SWERVE4_REAL k29; /**< -L */
+    SWERVE4_REAL delta_rear_right; /**< the parameter delta_rear_right */
+    SWERVE4_REAL k30; /**< a value of the parameters */
+    SWERVE4_REAL k31; /**< a value of the parameters */
+    SWERVE4_REAL k32; /**< a value of the parameters */
+    SWERVE4_REAL k33; /**< a value of the parameters */
+} swerve4_prepared_t;
+
+/**
+ * @brief Parameter stage: compute every value that depends only on the parameters, once.
+ *
+ * The <name>_prepared functions read these instead of the parameters: call this when the
+ * parameters change (at start-up, after a calibration), not every control tick.
+ *
+ * @param[in]  p    parameters
+ * @param[out] out  prepared values
+ * @return SWERVE4_OK; SWERVE4_ERR_SINGULAR if a prepared value is not finite (a singular
+ *         geometry, or a NaN or infinite parameter). @p out is written only on success.
+ *
+ * Operations: 50 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_prepare(const swerve4_params_t *p, swerve4_prepared_t *out)
+{
+    const SWERVE4_REAL L = p->L;
+    const SWERVE4_REAL W = p->W;
+    const SWERVE4_REAL delta_front_left = p->delta_front_left;
+    const SWERVE4_REAL delta_front_right = p->delta_front_right;
+    const SWERVE4_REAL delta_rear_left = p->delta_rear_left;
+    const SWERVE4_REAL delta_rear_right = p->delta_rear_right;
+    const SWERVE4_REAL _x1 = SWERVE4_COS(delta_front_left);
+    const SWERVE4_REAL _x2 = SWERVE4_SIN(delta_front_left);
+    const SWERVE4_REAL _x3 = SWERVE4_COS(delta_front_right);
+    const SWERVE4_REAL _x4 = SWERVE4_SIN(delta_front_right);
+    const SWERVE4_REAL _x5 = SWERVE4_COS(delta_rear_left);
+    const SWERVE4_REAL _x6 = SWERVE4_SIN(delta_rear_left);
+    const SWERVE4_REAL _x7 = SWERVE4_COS(delta_rear_right);
+    const SWERVE4_REAL _x8 = SWERVE4_SIN(delta_rear_right);
+    const SWERVE4_REAL _g22 = SWERVE4_LIT(4.0)*(L*L) + SWERVE4_LIT(4.0)*(W*W);
+    const SWERVE4_REAL _x0 = SWERVE4_LIT(4.0)*_g22;
+    const SWERVE4_REAL _det = SWERVE4_LIT(4.0)*_x0;
+    const SWERVE4_REAL _x9 = SWERVE4_LIT(1.0)/_det;
+    const SWERVE4_REAL _x10 = _x0*_x9;
+    const SWERVE4_REAL _out2 = L*_x2;
+    const SWERVE4_REAL _out3 = -W*_x1;
+    const SWERVE4_REAL _out4 = -_x2;
+    const SWERVE4_REAL _out5 = L*_x1;
+    const SWERVE4_REAL _out6 = W*_x2;
+    const SWERVE4_REAL _out9 = L*_x4;
+    const SWERVE4_REAL _out10 = W*_x3;
+    const SWERVE4_REAL _out11 = -_x4;
+    const SWERVE4_REAL _out12 = L*_x3;
+    const SWERVE4_REAL _out13 = -W*_x4;
+    const SWERVE4_REAL _out16 = -L*_x6;
+    const SWERVE4_REAL _out17 = -W*_x5;
+    const SWERVE4_REAL _out18 = -_x6;
+    const SWERVE4_REAL _out19 = W*_x6;
+    const SWERVE4_REAL _out20 = -L*_x5;
+    const SWERVE4_REAL _out23 = W*_x7;
+    const SWERVE4_REAL _out24 = -L*_x8;
+    const SWERVE4_REAL _out25 = -_x8;
+    const SWERVE4_REAL _out26 = -L*_x7;
+    const SWERVE4_REAL _out27 = -W*_x8;
+    const SWERVE4_REAL _out30 = -W;
+    const SWERVE4_REAL _out34 = -L;
+    const SWERVE4_REAL _out36 = _x0*_x9;
+    const SWERVE4_REAL _out38 = SWERVE4_LIT(16.0)*_x9;
+    const SWERVE4_REAL _out39 = -_x10;
+    /* every prepared value, and every value that divides, must be finite */
+    if (!(isfinite(_x9) && isfinite(_x1) && isfinite(_x2) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
+          && isfinite(_x3) && isfinite(_x4) && isfinite(_out9) && isfinite(_out10)
+          && isfinite(_out11) && isfinite(_out12) && isfinite(_out13) && isfinite(_x5)
+          && isfinite(_x6) && isfinite(_out16) && isfinite(_out17) && isfinite(_out18)
+          && isfinite(_out19) && isfinite(_out20) && isfinite(_x7) && isfinite(_x8)
+          && isfinite(_out23) && isfinite(_out24) && isfinite(_out25) && isfinite(_out26)
+          && isfinite(_out27) && isfinite(delta_front_left) && isfinite(L) && isfinite(_out30)
+          && isfinite(delta_front_right) && isfinite(W) && isfinite(delta_rear_left) && isfinite(_out34)
+          && isfinite(delta_rear_right) && isfinite(_out36) && isfinite(_x10) && isfinite(_out38)
+          && isfinite(_out39))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    out->k0 = _x1;
+    out->k1 = _x2;
+    out->k2 = _out2;
+    out->k3 = _out3;
+    out->k4 = _out4;
+    out->k5 = _out5;
+    out->k6 = _out6;
+    out->k7 = _x3;
+    out->k8 = _x4;
+    out->k9 = _out9;
+    out->k10 = _out10;
+    out->k11 = _out11;
+    out->k12 = _out12;
+    out->k13 = _out13;
+    out->k14 = _x5;
+    out->k15 = _x6;
+    out->k16 = _out16;
+    out->k17 = _out17;
+    out->k18 = _out18;
+    out->k19 = _out19;
+    out->k20 = _out20;
+    out->k21 = _x7;
+    out->k22 = _x8;
+    out->k23 = _out23;
+    out->k24 = _out24;
+    out->k25 = _out25;
+    out->k26 = _out26;
+    out->k27 = _out27;
+    out->delta_front_left = delta_front_left;
+    out->L = L;
+    out->k28 = _out30;
+    out->delta_front_right = delta_front_right;
+    out->W = W;
+    out->delta_rear_left = delta_rear_left;
+    out->k29 = _out34;
+    out->delta_rear_right = delta_rear_right;
+    out->k30 = _out36;
+    out->k31 = _x10;
+    out->k32 = _out38;
+    out->k33 = _out39;
+    return SWERVE4_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics in the body frame.
+ *
+ * \f$ u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix} \f$
+ *
+ * swerve4_ik_local from the prepared values (swerve4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (swerve4_prepare)
+ * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @param[out] u  inputs (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
+ *
+ * Operations: 100 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_ik_local_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL twist[3], SWERVE4_REAL u[8])
+{
+    const SWERVE4_REAL k0 = pp->k0;
+    const SWERVE4_REAL k1 = pp->k1;
+    const SWERVE4_REAL k2 = pp->k2;
+    const SWERVE4_REAL k3 = pp->k3;
+    const SWERVE4_REAL k4 = pp->k4;
+    const SWERVE4_REAL k5 = pp->k5;
+    const SWERVE4_REAL k6 = pp->k6;
+    const SWERVE4_REAL k7 = pp->k7;
+    const SWERVE4_REAL k8 = pp->k8;
+    const SWERVE4_REAL k9 = pp->k9;
+    const SWERVE4_REAL k10 = pp->k10;
+    const SWERVE4_REAL k11 = pp->k11;
+    const SWERVE4_REAL k12 = pp->k12;
+    const SWERVE4_REAL k13 = pp->k13;
+    const SWERVE4_REAL k14 = pp->k14;
+    const SWERVE4_REAL k15 = pp->k15;
+    const SWERVE4_REAL k16 = pp->k16;
+    const SWERVE4_REAL k17 = pp->k17;
+    const SWERVE4_REAL k18 = pp->k18;
+    const SWERVE4_REAL k19 = pp->k19;
+    const SWERVE4_REAL k20 = pp->k20;
+    const SWERVE4_REAL k21 = pp->k21;
+    const SWERVE4_REAL k22 = pp->k22;
+    const SWERVE4_REAL k23 = pp->k23;
+    const SWERVE4_REAL k24 = pp->k24;
+    const SWERVE4_REAL k25 = pp->k25;
+    const SWERVE4_REAL k26 = pp->k26;
+    const SWERVE4_REAL k27 = pp->k27;
+    const SWERVE4_REAL vx = twist[0];
+    const SWERVE4_REAL vy = twist[1];
+    const SWERVE4_REAL omega = twist[2];
+    const SWERVE4_REAL _vpar_front_left = k0*vx + k1*vy + k2*omega + k3*omega;
+    const SWERVE4_REAL _vperp_front_left = k0*vy + k4*vx + k5*omega + k6*omega;
+    const SWERVE4_REAL _sign_front_left = SWERVE4_LIT(2.0)*((_vpar_front_left) >= SWERVE4_LIT(0.0) ? SWERVE4_LIT(1.0) : SWERVE4_LIT(0.0)) + SWERVE4_LIT(-1.0);
+    const SWERVE4_REAL _steer_front_left = SWERVE4_ATAN2(_sign_front_left*_vperp_front_left, _sign_front_left*_vpar_front_left);
+    const SWERVE4_REAL _vpar_front_right = k10*omega + k7*vx + k8*vy + k9*omega;
+    const SWERVE4_REAL _vperp_front_right = k11*vx + k12*omega + k13*omega + k7*vy;
+    const SWERVE4_REAL _sign_front_right = SWERVE4_LIT(2.0)*((_vpar_front_right) >= SWERVE4_LIT(0.0) ? SWERVE4_LIT(1.0) : SWERVE4_LIT(0.0)) + SWERVE4_LIT(-1.0);
+    const SWERVE4_REAL _steer_front_right = SWERVE4_ATAN2(_sign_front_right*_vperp_front_right, _sign_front_right*_vpar_front_right);
+    const SWERVE4_REAL _vpar_rear_left = k14*vx + k15*vy + k16*omega + k17*omega;
+    const SWERVE4_REAL _vperp_rear_left = k14*vy + k18*vx + k19*omega + k20*omega;
+    const SWERVE4_REAL _sign_rear_left = SWERVE4_LIT(2.0)*((_vpar_rear_left) >= SWERVE4_LIT(0.0) ? SWERVE4_LIT(1.0) : SWERVE4_LIT(0.0)) + SWERVE4_LIT(-1.0);
+    const SWERVE4_REAL _steer_rear_left = SWERVE4_ATAN2(_sign_rear_left*_vperp_rear_left, _sign_rear_left*_vpar_rear_left);
+    const SWERVE4_REAL _vpar_rear_right = k21*vx + k22*vy + k23*omega + k24*omega;
+    const SWERVE4_REAL _vperp_rear_right = k21*vy + k25*vx + k26*omega + k27*omega;
+    const SWERVE4_REAL _sign_rear_right = SWERVE4_LIT(2.0)*((_vpar_rear_right) >= SWERVE4_LIT(0.0) ? SWERVE4_LIT(1.0) : SWERVE4_LIT(0.0)) + SWERVE4_LIT(-1.0);
+    const SWERVE4_REAL _steer_rear_right = SWERVE4_ATAN2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right);
+    const SWERVE4_REAL _out0 = _vpar_front_left*SWERVE4_COS(_steer_front_left) + _vperp_front_left*SWERVE4_SIN(_steer_front_left);
+    const SWERVE4_REAL _out1 = _vpar_front_right*SWERVE4_COS(_steer_front_right) + _vperp_front_right*SWERVE4_SIN(_steer_front_right);
+    const SWERVE4_REAL _out2 = _vpar_rear_left*SWERVE4_COS(_steer_rear_left) + _vperp_rear_left*SWERVE4_SIN(_steer_rear_left);
+    const SWERVE4_REAL _out3 = _vpar_rear_right*SWERVE4_COS(_steer_rear_right) + _vperp_rear_right*SWERVE4_SIN(_steer_rear_right);
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_steer_front_left) && isfinite(_steer_front_right) && isfinite(_steer_rear_left) && isfinite(_steer_rear_right))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    u[3] = _out3;
+    u[4] = _steer_front_left;
+    u[5] = _steer_front_right;
+    u[6] = _steer_rear_left;
+    u[7] = _steer_rear_right;
+    return SWERVE4_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics from the world-frame velocity.
+ *
+ * \f$ u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ \xi = R(\theta)^\top \dot q \f$
+ *
+ * swerve4_ik_global from the prepared values (swerve4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (swerve4_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @param[out] u  inputs (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
+ *
+ * Operations: 108 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_ik_global_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL pose[3], const SWERVE4_REAL pose_dot[3], SWERVE4_REAL u[8])
+{
+    const SWERVE4_REAL k0 = pp->k0;
+    const SWERVE4_REAL k1 = pp->k1;
+    const SWERVE4_REAL k2 = pp->k2;
+    const SWERVE4_REAL k3 = pp->k3;
+    const SWERVE4_REAL k4 = pp->k4;
+    const SWERVE4_REAL k5 = pp->k5;
+    const SWERVE4_REAL k6 = pp->k6;
+    const SWERVE4_REAL k7 = pp->k7;
+    const SWERVE4_REAL k8 = pp->k8;
+    const SWERVE4_REAL k9 = pp->k9;
+    const SWERVE4_REAL k10 = pp->k10;
+    const SWERVE4_REAL k11 = pp->k11;
+    const SWERVE4_REAL k12 = pp->k12;
+    const SWERVE4_REAL k13 = pp->k13;
+    const SWERVE4_REAL k14 = pp->k14;
+    const SWERVE4_REAL k15 = pp->k15;
+    const SWERVE4_REAL k16 = pp->k16;
+    const SWERVE4_REAL k17 = pp->k17;
+    const SWERVE4_REAL k18 = pp->k18;
+    const SWERVE4_REAL k19 = pp->k19;
+    const SWERVE4_REAL k20 = pp->k20;
+    const SWERVE4_REAL k21 = pp->k21;
+    const SWERVE4_REAL k22 = pp->k22;
+    const SWERVE4_REAL k23 = pp->k23;
+    const SWERVE4_REAL k24 = pp->k24;
+    const SWERVE4_REAL k25 = pp->k25;
+    const SWERVE4_REAL k26 = pp->k26;
+    const SWERVE4_REAL k27 = pp->k27;
+    const SWERVE4_REAL theta = pose[2];
+    const SWERVE4_REAL xdot = pose_dot[0];
+    const SWERVE4_REAL ydot = pose_dot[1];
+    const SWERVE4_REAL thetadot = pose_dot[2];
+    const SWERVE4_REAL _x0 = SWERVE4_COS(theta);
+    const SWERVE4_REAL _x1 = SWERVE4_SIN(theta);
+    const SWERVE4_REAL _vx_body = _x0*xdot + _x1*ydot;
+    const SWERVE4_REAL _vy_body = _x0*ydot - _x1*xdot;
+    const SWERVE4_REAL _vpar_front_left = _vx_body*k0 + _vy_body*k1 + k2*thetadot + k3*thetadot;
+    const SWERVE4_REAL _vperp_front_left = _vx_body*k4 + _vy_body*k0 + k5*thetadot + k6*thetadot;
+    const SWERVE4_REAL _sign_front_left = SWERVE4_LIT(2.0)*((_vpar_front_left) >= SWERVE4_LIT(0.0) ? SWERVE4_LIT(1.0) : SWERVE4_LIT(0.0)) + SWERVE4_LIT(-1.0);
+    const SWERVE4_REAL _steer_front_left = SWERVE4_ATAN2(_sign_front_left*_vperp_front_left, _sign_front_left*_vpar_front_left);
+    const SWERVE4_REAL _vpar_front_right = _vx_body*k7 + _vy_body*k8 + k10*thetadot + k9*thetadot;
+    const SWERVE4_REAL _vperp_front_right = _vx_body*k11 + _vy_body*k7 + k12*thetadot + k13*thetadot;
+    const SWERVE4_REAL _sign_front_right = SWERVE4_LIT(2.0)*((_vpar_front_right) >= SWERVE4_LIT(0.0) ? SWERVE4_LIT(1.0) : SWERVE4_LIT(0.0)) + SWERVE4_LIT(-1.0);
+    const SWERVE4_REAL _steer_front_right = SWERVE4_ATAN2(_sign_front_right*_vperp_front_right, _sign_front_right*_vpar_front_right);
+    const SWERVE4_REAL _vpar_rear_left = _vx_body*k14 + _vy_body*k15 + k16*thetadot + k17*thetadot;
+    const SWERVE4_REAL _vperp_rear_left = _vx_body*k18 + _vy_body*k14 + k19*thetadot + k20*thetadot;
+    const SWERVE4_REAL _sign_rear_left = SWERVE4_LIT(2.0)*((_vpar_rear_left) >= SWERVE4_LIT(0.0) ? SWERVE4_LIT(1.0) : SWERVE4_LIT(0.0)) + SWERVE4_LIT(-1.0);
+    const SWERVE4_REAL _steer_rear_left = SWERVE4_ATAN2(_sign_rear_left*_vperp_rear_left, _sign_rear_left*_vpar_rear_left);
+    const SWERVE4_REAL _vpar_rear_right = _vx_body*k21 + _vy_body*k22 + k23*thetadot + k24*thetadot;
+    const SWERVE4_REAL _vperp_rear_right = _vx_body*k25 + _vy_body*k21 + k26*thetadot + k27*thetadot;
+    const SWERVE4_REAL _sign_rear_right = SWERVE4_LIT(2.0)*((_vpar_rear_right) >= SWERVE4_LIT(0.0) ? SWERVE4_LIT(1.0) : SWERVE4_LIT(0.0)) + SWERVE4_LIT(-1.0);
+    const SWERVE4_REAL _steer_rear_right = SWERVE4_ATAN2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right);
+    const SWERVE4_REAL _out0 = _vpar_front_left*SWERVE4_COS(_steer_front_left) + _vperp_front_left*SWERVE4_SIN(_steer_front_left);
+    const SWERVE4_REAL _out1 = _vpar_front_right*SWERVE4_COS(_steer_front_right) + _vperp_front_right*SWERVE4_SIN(_steer_front_right);
+    const SWERVE4_REAL _out2 = _vpar_rear_left*SWERVE4_COS(_steer_rear_left) + _vperp_rear_left*SWERVE4_SIN(_steer_rear_left);
+    const SWERVE4_REAL _out3 = _vpar_rear_right*SWERVE4_COS(_steer_rear_right) + _vperp_rear_right*SWERVE4_SIN(_steer_rear_right);
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_steer_front_left) && isfinite(_steer_front_right) && isfinite(_steer_rear_left) && isfinite(_steer_rear_right))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    u[0] = _out0;
+    u[1] = _out1;
+    u[2] = _out2;
+    u[3] = _out3;
+    u[4] = _steer_front_left;
+    u[5] = _steer_front_right;
+    u[6] = _steer_rear_left;
+    u[7] = _steer_rear_right;
+    return SWERVE4_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the body frame.
+ *
+ * \f$ \xi = J^{\#} u \f$
+ *
+ * swerve4_fk_local from the prepared values (swerve4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (swerve4_prepare)
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+ * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 57 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_fk_local_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL u[8], SWERVE4_REAL twist[3])
+{
+    const SWERVE4_REAL delta_front_left = pp->delta_front_left;
+    const SWERVE4_REAL L = pp->L;
+    const SWERVE4_REAL k28 = pp->k28;
+    const SWERVE4_REAL delta_front_right = pp->delta_front_right;
+    const SWERVE4_REAL W = pp->W;
+    const SWERVE4_REAL delta_rear_left = pp->delta_rear_left;
+    const SWERVE4_REAL k29 = pp->k29;
+    const SWERVE4_REAL delta_rear_right = pp->delta_rear_right;
+    const SWERVE4_REAL k30 = pp->k30;
+    const SWERVE4_REAL k31 = pp->k31;
+    const SWERVE4_REAL k32 = pp->k32;
+    const SWERVE4_REAL v_front_left = u[0];
+    const SWERVE4_REAL v_front_right = u[1];
+    const SWERVE4_REAL v_rear_left = u[2];
+    const SWERVE4_REAL v_rear_right = u[3];
+    const SWERVE4_REAL steer_front_left = u[4];
+    const SWERVE4_REAL steer_front_right = u[5];
+    const SWERVE4_REAL steer_rear_left = u[6];
+    const SWERVE4_REAL steer_rear_right = u[7];
+    const SWERVE4_REAL _x0 = delta_front_left + steer_front_left;
+    const SWERVE4_REAL _x1 = SWERVE4_COS(_x0);
+    const SWERVE4_REAL _x2 = SWERVE4_SIN(_x0);
+    const SWERVE4_REAL _x3 = delta_front_right + steer_front_right;
+    const SWERVE4_REAL _x4 = SWERVE4_COS(_x3);
+    const SWERVE4_REAL _x5 = SWERVE4_SIN(_x3);
+    const SWERVE4_REAL _x6 = delta_rear_left + steer_rear_left;
+    const SWERVE4_REAL _x7 = SWERVE4_COS(_x6);
+    const SWERVE4_REAL _x8 = SWERVE4_SIN(_x6);
+    const SWERVE4_REAL _x9 = delta_rear_right + steer_rear_right;
+    const SWERVE4_REAL _x10 = SWERVE4_COS(_x9);
+    const SWERVE4_REAL _x11 = SWERVE4_SIN(_x9);
+    const SWERVE4_REAL _b02 = L*_x2 + _x1*k28;
+    const SWERVE4_REAL _b12 = L*_x5 + W*_x4;
+    const SWERVE4_REAL _b22 = _x7*k28 + _x8*k29;
+    const SWERVE4_REAL _b32 = W*_x10 + _x11*k29;
+    const SWERVE4_REAL _jsharp_0_0 = _x1*k30;
+    const SWERVE4_REAL _jsharp_0_1 = _x4*k30;
+    const SWERVE4_REAL _jsharp_0_2 = _x7*k30;
+    const SWERVE4_REAL _jsharp_0_3 = _x10*k30;
+    const SWERVE4_REAL _jsharp_1_0 = _x2*k31;
+    const SWERVE4_REAL _jsharp_1_1 = _x5*k31;
+    const SWERVE4_REAL _jsharp_1_2 = _x8*k31;
+    const SWERVE4_REAL _jsharp_1_3 = _x11*k31;
+    const SWERVE4_REAL _jsharp_2_0 = _b02*k32;
+    const SWERVE4_REAL _jsharp_2_1 = _b12*k32;
+    const SWERVE4_REAL _jsharp_2_2 = _b22*k32;
+    const SWERVE4_REAL _jsharp_2_3 = _b32*k32;
+    const SWERVE4_REAL _out0 = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
+    const SWERVE4_REAL _out1 = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
+    const SWERVE4_REAL _out2 = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    twist[0] = _out0;
+    twist[1] = _out1;
+    twist[2] = _out2;
+    return SWERVE4_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the world frame.
+ *
+ * \f$ \dot q = f(q, u) = R(\theta) J^{\#} u \f$
+ *
+ * swerve4_fk_global from the prepared values (swerve4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (swerve4_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+ * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 65 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_fk_global_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL pose_dot[3])
+{
+    const SWERVE4_REAL delta_front_left = pp->delta_front_left;
+    const SWERVE4_REAL L = pp->L;
+    const SWERVE4_REAL k28 = pp->k28;
+    const SWERVE4_REAL delta_front_right = pp->delta_front_right;
+    const SWERVE4_REAL W = pp->W;
+    const SWERVE4_REAL delta_rear_left = pp->delta_rear_left;
+    const SWERVE4_REAL k29 = pp->k29;
+    const SWERVE4_REAL delta_rear_right = pp->delta_rear_right;
+    const SWERVE4_REAL k30 = pp->k30;
+    const SWERVE4_REAL k31 = pp->k31;
+    const SWERVE4_REAL k32 = pp->k32;
+    const SWERVE4_REAL theta = pose[2];
+    const SWERVE4_REAL v_front_left = u[0];
+    const SWERVE4_REAL v_front_right = u[1];
+    const SWERVE4_REAL v_rear_left = u[2];
+    const SWERVE4_REAL v_rear_right = u[3];
+    const SWERVE4_REAL steer_front_left = u[4];
+    const SWERVE4_REAL steer_front_right = u[5];
+    const SWERVE4_REAL steer_rear_left = u[6];
+    const SWERVE4_REAL steer_rear_right = u[7];
+    const SWERVE4_REAL _x0 = delta_front_left + steer_front_left;
+    const SWERVE4_REAL _x1 = SWERVE4_COS(_x0);
+    const SWERVE4_REAL _x2 = SWERVE4_SIN(_x0);
+    const SWERVE4_REAL _x3 = delta_front_right + steer_front_right;
+    const SWERVE4_REAL _x4 = SWERVE4_COS(_x3);
+    const SWERVE4_REAL _x5 = SWERVE4_SIN(_x3);
+    const SWERVE4_REAL _x6 = delta_rear_left + steer_rear_left;
+    const SWERVE4_REAL _x7 = SWERVE4_COS(_x6);
+    const SWERVE4_REAL _x8 = SWERVE4_SIN(_x6);
+    const SWERVE4_REAL _x9 = delta_rear_right + steer_rear_right;
+    const SWERVE4_REAL _x10 = SWERVE4_COS(_x9);
+    const SWERVE4_REAL _x11 = SWERVE4_SIN(_x9);
+    const SWERVE4_REAL _b02 = L*_x2 + _x1*k28;
+    const SWERVE4_REAL _b12 = L*_x5 + W*_x4;
+    const SWERVE4_REAL _b22 = _x7*k28 + _x8*k29;
+    const SWERVE4_REAL _b32 = W*_x10 + _x11*k29;
+    const SWERVE4_REAL _jsharp_0_0 = _x1*k30;
+    const SWERVE4_REAL _jsharp_0_1 = _x4*k30;
+    const SWERVE4_REAL _jsharp_0_2 = _x7*k30;
+    const SWERVE4_REAL _jsharp_0_3 = _x10*k30;
+    const SWERVE4_REAL _jsharp_1_0 = _x2*k31;
+    const SWERVE4_REAL _jsharp_1_1 = _x5*k31;
+    const SWERVE4_REAL _jsharp_1_2 = _x8*k31;
+    const SWERVE4_REAL _jsharp_1_3 = _x11*k31;
+    const SWERVE4_REAL _jsharp_2_0 = _b02*k32;
+    const SWERVE4_REAL _jsharp_2_1 = _b12*k32;
+    const SWERVE4_REAL _jsharp_2_2 = _b22*k32;
+    const SWERVE4_REAL _jsharp_2_3 = _b32*k32;
+    const SWERVE4_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
+    const SWERVE4_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
+    const SWERVE4_REAL omega = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
+    const SWERVE4_REAL _x12 = SWERVE4_COS(theta);
+    const SWERVE4_REAL _x13 = SWERVE4_SIN(theta);
+    const SWERVE4_REAL _out0 = _x12*vx - _x13*vy;
+    const SWERVE4_REAL _out1 = _x12*vy + _x13*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
+    pose_dot[2] = omega;
+    return SWERVE4_OK;
+}
+
+
+/**
+ * @brief IK Jacobian (wheel speeds per body twist).
+ *
+ * \f$ J \f$
+ *
+ * swerve4_jacobian_ik from the prepared values (swerve4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (swerve4_prepare)
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (4): steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+ * @param[out] J  IK Jacobian (4 x 3, row-major)
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 24 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_jacobian_ik_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL steering[4], SWERVE4_REAL J[12])
+{
+    const SWERVE4_REAL delta_front_left = pp->delta_front_left;
+    const SWERVE4_REAL L = pp->L;
+    const SWERVE4_REAL k28 = pp->k28;
+    const SWERVE4_REAL delta_front_right = pp->delta_front_right;
+    const SWERVE4_REAL W = pp->W;
+    const SWERVE4_REAL delta_rear_left = pp->delta_rear_left;
+    const SWERVE4_REAL k29 = pp->k29;
+    const SWERVE4_REAL delta_rear_right = pp->delta_rear_right;
+    const SWERVE4_REAL steer_front_left = steering[0];
+    const SWERVE4_REAL steer_front_right = steering[1];
+    const SWERVE4_REAL steer_rear_left = steering[2];
+    const SWERVE4_REAL steer_rear_right = steering[3];
+    const SWERVE4_REAL _x0 = delta_front_left + steer_front_left;
+    const SWERVE4_REAL _x1 = SWERVE4_COS(_x0);
+    const SWERVE4_REAL _x2 = SWERVE4_SIN(_x0);
+    const SWERVE4_REAL _x3 = delta_front_right + steer_front_right;
+    const SWERVE4_REAL _x4 = SWERVE4_COS(_x3);
+    const SWERVE4_REAL _x5 = SWERVE4_SIN(_x3);
+    const SWERVE4_REAL _x6 = delta_rear_left + steer_rear_left;
+    const SWERVE4_REAL _x7 = SWERVE4_COS(_x6);
+    const SWERVE4_REAL _x8 = SWERVE4_SIN(_x6);
+    const SWERVE4_REAL _x9 = delta_rear_right + steer_rear_right;
+    const SWERVE4_REAL _x10 = SWERVE4_COS(_x9);
+    const SWERVE4_REAL _x11 = SWERVE4_SIN(_x9);
+    const SWERVE4_REAL _out2 = L*_x2 + _x1*k28;
+    const SWERVE4_REAL _out5 = L*_x5 + W*_x4;
+    const SWERVE4_REAL _out8 = _x7*k28 + _x8*k29;
+    const SWERVE4_REAL _out11 = W*_x10 + _x11*k29;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x1) && isfinite(_x2) && isfinite(_out2) && isfinite(_x4)
+          && isfinite(_x5) && isfinite(_out5) && isfinite(_x7) && isfinite(_x8)
+          && isfinite(_out8) && isfinite(_x10) && isfinite(_x11) && isfinite(_out11))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    J[0] = _x1;
+    J[1] = _x2;
+    J[2] = _out2;
+    J[3] = _x4;
+    J[4] = _x5;
+    J[5] = _out5;
+    J[6] = _x7;
+    J[7] = _x8;
+    J[8] = _out8;
+    J[9] = _x10;
+    J[10] = _x11;
+    J[11] = _out11;
+    return SWERVE4_OK;
+}
+
+
+/**
+ * @brief FK matrix (body twist per wheel speed): least squares over all rolling and sliding constraints: J# = (B^T B)^-1 J^T, B = [J; C1] (independently steered wheels).
+ *
+ * \f$ J^{\#} = (B^\top B)^{-1} J^\top,\quad B = \begin{bmatrix} J \\ C_1 \end{bmatrix} \f$
+ *
+ * swerve4_jacobian_fk from the prepared values (swerve4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (swerve4_prepare)
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (4): steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+ * @param[out] Jsharp  FK matrix (3 x 4, row-major)
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 36 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_jacobian_fk_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL steering[4], SWERVE4_REAL Jsharp[12])
+{
+    const SWERVE4_REAL delta_front_left = pp->delta_front_left;
+    const SWERVE4_REAL L = pp->L;
+    const SWERVE4_REAL k28 = pp->k28;
+    const SWERVE4_REAL delta_front_right = pp->delta_front_right;
+    const SWERVE4_REAL W = pp->W;
+    const SWERVE4_REAL delta_rear_left = pp->delta_rear_left;
+    const SWERVE4_REAL k29 = pp->k29;
+    const SWERVE4_REAL delta_rear_right = pp->delta_rear_right;
+    const SWERVE4_REAL k30 = pp->k30;
+    const SWERVE4_REAL k31 = pp->k31;
+    const SWERVE4_REAL k32 = pp->k32;
+    const SWERVE4_REAL steer_front_left = steering[0];
+    const SWERVE4_REAL steer_front_right = steering[1];
+    const SWERVE4_REAL steer_rear_left = steering[2];
+    const SWERVE4_REAL steer_rear_right = steering[3];
+    const SWERVE4_REAL _x0 = delta_front_left + steer_front_left;
+    const SWERVE4_REAL _x1 = SWERVE4_COS(_x0);
+    const SWERVE4_REAL _x2 = SWERVE4_SIN(_x0);
+    const SWERVE4_REAL _x3 = delta_front_right + steer_front_right;
+    const SWERVE4_REAL _x4 = SWERVE4_COS(_x3);
+    const SWERVE4_REAL _x5 = SWERVE4_SIN(_x3);
+    const SWERVE4_REAL _x6 = delta_rear_left + steer_rear_left;
+    const SWERVE4_REAL _x7 = SWERVE4_COS(_x6);
+    const SWERVE4_REAL _x8 = SWERVE4_SIN(_x6);
+    const SWERVE4_REAL _x9 = delta_rear_right + steer_rear_right;
+    const SWERVE4_REAL _x10 = SWERVE4_COS(_x9);
+    const SWERVE4_REAL _x11 = SWERVE4_SIN(_x9);
+    const SWERVE4_REAL _b02 = L*_x2 + _x1*k28;
+    const SWERVE4_REAL _b12 = L*_x5 + W*_x4;
+    const SWERVE4_REAL _b22 = _x7*k28 + _x8*k29;
+    const SWERVE4_REAL _b32 = W*_x10 + _x11*k29;
+    const SWERVE4_REAL _out0 = _x1*k30;
+    const SWERVE4_REAL _out1 = _x4*k30;
+    const SWERVE4_REAL _out2 = _x7*k30;
+    const SWERVE4_REAL _out3 = _x10*k30;
+    const SWERVE4_REAL _out4 = _x2*k31;
+    const SWERVE4_REAL _out5 = _x5*k31;
+    const SWERVE4_REAL _out6 = _x8*k31;
+    const SWERVE4_REAL _out7 = _x11*k31;
+    const SWERVE4_REAL _out8 = _b02*k32;
+    const SWERVE4_REAL _out9 = _b12*k32;
+    const SWERVE4_REAL _out10 = _b22*k32;
+    const SWERVE4_REAL _out11 = _b32*k32;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_out4) && isfinite(_out5) && isfinite(_out6) && isfinite(_out7)
+          && isfinite(_out8) && isfinite(_out9) && isfinite(_out10) && isfinite(_out11))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    Jsharp[0] = _out0;
+    Jsharp[1] = _out1;
+    Jsharp[2] = _out2;
+    Jsharp[3] = _out3;
+    Jsharp[4] = _out4;
+    Jsharp[5] = _out5;
+    Jsharp[6] = _out6;
+    Jsharp[7] = _out7;
+    Jsharp[8] = _out8;
+    Jsharp[9] = _out9;
+    Jsharp[10] = _out10;
+    Jsharp[11] = _out11;
+    return SWERVE4_OK;
+}
+
+
+/**
+ * @brief State Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial q \f$
+ *
+ * swerve4_dfdq from the prepared values (swerve4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (swerve4_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+ * @param[out] A  df/dq (3 x 3, row-major)
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 43 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_dfdq_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL A[9])
+{
+    const SWERVE4_REAL delta_front_left = pp->delta_front_left;
+    const SWERVE4_REAL delta_front_right = pp->delta_front_right;
+    const SWERVE4_REAL delta_rear_left = pp->delta_rear_left;
+    const SWERVE4_REAL delta_rear_right = pp->delta_rear_right;
+    const SWERVE4_REAL k30 = pp->k30;
+    const SWERVE4_REAL k31 = pp->k31;
+    const SWERVE4_REAL theta = pose[2];
+    const SWERVE4_REAL v_front_left = u[0];
+    const SWERVE4_REAL v_front_right = u[1];
+    const SWERVE4_REAL v_rear_left = u[2];
+    const SWERVE4_REAL v_rear_right = u[3];
+    const SWERVE4_REAL steer_front_left = u[4];
+    const SWERVE4_REAL steer_front_right = u[5];
+    const SWERVE4_REAL steer_rear_left = u[6];
+    const SWERVE4_REAL steer_rear_right = u[7];
+    const SWERVE4_REAL _x0 = delta_front_left + steer_front_left;
+    const SWERVE4_REAL _x1 = SWERVE4_COS(_x0);
+    const SWERVE4_REAL _x2 = SWERVE4_SIN(_x0);
+    const SWERVE4_REAL _x3 = delta_front_right + steer_front_right;
+    const SWERVE4_REAL _x4 = SWERVE4_COS(_x3);
+    const SWERVE4_REAL _x5 = SWERVE4_SIN(_x3);
+    const SWERVE4_REAL _x6 = delta_rear_left + steer_rear_left;
+    const SWERVE4_REAL _x7 = SWERVE4_COS(_x6);
+    const SWERVE4_REAL _x8 = SWERVE4_SIN(_x6);
+    const SWERVE4_REAL _x9 = delta_rear_right + steer_rear_right;
+    const SWERVE4_REAL _x10 = SWERVE4_COS(_x9);
+    const SWERVE4_REAL _x11 = SWERVE4_SIN(_x9);
+    const SWERVE4_REAL _jsharp_0_0 = _x1*k30;
+    const SWERVE4_REAL _jsharp_0_1 = _x4*k30;
+    const SWERVE4_REAL _jsharp_0_2 = _x7*k30;
+    const SWERVE4_REAL _jsharp_0_3 = _x10*k30;
+    const SWERVE4_REAL _jsharp_1_0 = _x2*k31;
+    const SWERVE4_REAL _jsharp_1_1 = _x5*k31;
+    const SWERVE4_REAL _jsharp_1_2 = _x8*k31;
+    const SWERVE4_REAL _jsharp_1_3 = _x11*k31;
+    const SWERVE4_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
+    const SWERVE4_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
+    const SWERVE4_REAL _x12 = SWERVE4_SIN(theta);
+    const SWERVE4_REAL _x13 = SWERVE4_COS(theta);
+    const SWERVE4_REAL _out2 = -_x12*vx - _x13*vy;
+    const SWERVE4_REAL _out5 = -_x12*vy + _x13*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out2) && isfinite(_out5))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    A[0] = SWERVE4_LIT(0.0);
+    A[1] = SWERVE4_LIT(0.0);
+    A[2] = _out2;
+    A[3] = SWERVE4_LIT(0.0);
+    A[4] = SWERVE4_LIT(0.0);
+    A[5] = _out5;
+    A[6] = SWERVE4_LIT(0.0);
+    A[7] = SWERVE4_LIT(0.0);
+    A[8] = SWERVE4_LIT(0.0);
+    return SWERVE4_OK;
+}
+
+
+/**
+ * @brief Input Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial u \f$
+ *
+ * swerve4_dfdu from the prepared values (swerve4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (swerve4_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (8): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+ * @param[out] B  df/du (3 x 8, row-major)
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 114 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_dfdu_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL B[24])
+{
+    const SWERVE4_REAL delta_front_left = pp->delta_front_left;
+    const SWERVE4_REAL L = pp->L;
+    const SWERVE4_REAL k28 = pp->k28;
+    const SWERVE4_REAL delta_front_right = pp->delta_front_right;
+    const SWERVE4_REAL W = pp->W;
+    const SWERVE4_REAL delta_rear_left = pp->delta_rear_left;
+    const SWERVE4_REAL k29 = pp->k29;
+    const SWERVE4_REAL delta_rear_right = pp->delta_rear_right;
+    const SWERVE4_REAL k30 = pp->k30;
+    const SWERVE4_REAL k31 = pp->k31;
+    const SWERVE4_REAL k32 = pp->k32;
+    const SWERVE4_REAL k33 = pp->k33;
+    const SWERVE4_REAL theta = pose[2];
+    const SWERVE4_REAL v_front_left = u[0];
+    const SWERVE4_REAL v_front_right = u[1];
+    const SWERVE4_REAL v_rear_left = u[2];
+    const SWERVE4_REAL v_rear_right = u[3];
+    const SWERVE4_REAL steer_front_left = u[4];
+    const SWERVE4_REAL steer_front_right = u[5];
+    const SWERVE4_REAL steer_rear_left = u[6];
+    const SWERVE4_REAL steer_rear_right = u[7];
+    const SWERVE4_REAL _x0 = delta_front_left + steer_front_left;
+    const SWERVE4_REAL _x1 = SWERVE4_COS(_x0);
+    const SWERVE4_REAL _x2 = SWERVE4_SIN(_x0);
+    const SWERVE4_REAL _x3 = delta_front_right + steer_front_right;
+    const SWERVE4_REAL _x4 = SWERVE4_COS(_x3);
+    const SWERVE4_REAL _x5 = SWERVE4_SIN(_x3);
+    const SWERVE4_REAL _x6 = delta_rear_left + steer_rear_left;
+    const SWERVE4_REAL _x7 = SWERVE4_COS(_x6);
+    const SWERVE4_REAL _x8 = SWERVE4_SIN(_x6);
+    const SWERVE4_REAL _x9 = delta_rear_right + steer_rear_right;
+    const SWERVE4_REAL _x10 = SWERVE4_COS(_x9);
+    const SWERVE4_REAL _x11 = SWERVE4_SIN(_x9);
+    const SWERVE4_REAL _x12 = -_x2;
+    const SWERVE4_REAL _x13 = L*_x1 + W*_x2;
+    const SWERVE4_REAL _x14 = -_x5;
+    const SWERVE4_REAL _x15 = L*_x4 + _x5*k28;
+    const SWERVE4_REAL _x16 = -_x8;
+    const SWERVE4_REAL _x17 = W*_x8 + _x7*k29;
+    const SWERVE4_REAL _x18 = -_x11;
+    const SWERVE4_REAL _x19 = _x10*k29 + _x11*k28;
+    const SWERVE4_REAL _x20 = SWERVE4_COS(theta);
+    const SWERVE4_REAL _x21 = _x20*k30;
+    const SWERVE4_REAL _x22 = SWERVE4_SIN(theta);
+    const SWERVE4_REAL _x23 = _x22*k33;
+    const SWERVE4_REAL _x32 = _x22*k30;
+    const SWERVE4_REAL _x33 = _x20*k31;
+    const SWERVE4_REAL _b02 = L*_x2 + _x1*k28;
+    const SWERVE4_REAL _b12 = L*_x5 + W*_x4;
+    const SWERVE4_REAL _b22 = _x7*k28 + _x8*k29;
+    const SWERVE4_REAL _b32 = W*_x10 + _x11*k29;
+    const SWERVE4_REAL _x24 = _x12*v_front_left;
+    const SWERVE4_REAL _x25 = _x1*v_front_left;
+    const SWERVE4_REAL _x26 = _x14*v_front_right;
+    const SWERVE4_REAL _x27 = _x4*v_front_right;
+    const SWERVE4_REAL _x28 = _x16*v_rear_left;
+    const SWERVE4_REAL _x29 = _x7*v_rear_left;
+    const SWERVE4_REAL _x30 = _x18*v_rear_right;
+    const SWERVE4_REAL _x31 = _x10*v_rear_right;
+    const SWERVE4_REAL _out0 = _x1*_x21 + _x2*_x23;
+    const SWERVE4_REAL _out1 = _x21*_x4 + _x23*_x5;
+    const SWERVE4_REAL _out2 = _x21*_x7 + _x23*_x8;
+    const SWERVE4_REAL _out3 = _x10*_x21 + _x11*_x23;
+    const SWERVE4_REAL _out4 = _x21*_x24 + _x23*_x25;
+    const SWERVE4_REAL _out5 = _x21*_x26 + _x23*_x27;
+    const SWERVE4_REAL _out6 = _x21*_x28 + _x23*_x29;
+    const SWERVE4_REAL _out7 = _x21*_x30 + _x23*_x31;
+    const SWERVE4_REAL _out8 = _x1*_x32 + _x2*_x33;
+    const SWERVE4_REAL _out9 = _x32*_x4 + _x33*_x5;
+    const SWERVE4_REAL _out10 = _x32*_x7 + _x33*_x8;
+    const SWERVE4_REAL _out11 = _x10*_x32 + _x11*_x33;
+    const SWERVE4_REAL _out12 = _x24*_x32 + _x25*_x33;
+    const SWERVE4_REAL _out13 = _x26*_x32 + _x27*_x33;
+    const SWERVE4_REAL _out14 = _x28*_x32 + _x29*_x33;
+    const SWERVE4_REAL _out15 = _x30*_x32 + _x31*_x33;
+    const SWERVE4_REAL _out16 = _b02*k32;
+    const SWERVE4_REAL _out17 = _b12*k32;
+    const SWERVE4_REAL _out18 = _b22*k32;
+    const SWERVE4_REAL _out19 = _b32*k32;
+    const SWERVE4_REAL _out20 = _x13*k32*v_front_left;
+    const SWERVE4_REAL _out21 = _x15*k32*v_front_right;
+    const SWERVE4_REAL _out22 = _x17*k32*v_rear_left;
+    const SWERVE4_REAL _out23 = _x19*k32*v_rear_right;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_out4) && isfinite(_out5) && isfinite(_out6) && isfinite(_out7)
+          && isfinite(_out8) && isfinite(_out9) && isfinite(_out10) && isfinite(_out11)
+          && isfinite(_out12) && isfinite(_out13) && isfinite(_out14) && isfinite(_out15)
+          && isfinite(_out16) && isfinite(_out17) && isfinite(_out18) && isfinite(_out19)
+          && isfinite(_out20) && isfinite(_out21) && isfinite(_out22) && isfinite(_out23))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    B[0] = _out0;
+    B[1] = _out1;
+    B[2] = _out2;
+    B[3] = _out3;
+    B[4] = _out4;
+    B[5] = _out5;
+    B[6] = _out6;
+    B[7] = _out7;
+    B[8] = _out8;
+    B[9] = _out9;
+    B[10] = _out10;
+    B[11] = _out11;
+    B[12] = _out12;
+    B[13] = _out13;
+    B[14] = _out14;
+    B[15] = _out15;
+    B[16] = _out16;
+    B[17] = _out17;
+    B[18] = _out18;
+    B[19] = _out19;
+    B[20] = _out20;
+    B[21] = _out21;
+    B[22] = _out22;
+    B[23] = _out23;
+    return SWERVE4_OK;
+}
+
+
 /**
  * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
  *
@@ -848,6 +1747,40 @@ static inline SWERVE4_NONNULL int swerve4_euler_step(const swerve4_params_t *p, 
     pose[2] = theta_next;
     return SWERVE4_OK;
 }
+
+
+/**
+ * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
+ *
+ * \f$ q_{k+1} = q_k + \Delta t \, R(\theta_k) J^{\#} u_k \f$
+ *
+ * Operations: those of swerve4_fk_global_prepared plus 6.
+ * @param[in]     pp    prepared values (swerve4_prepare)
+ * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
+ * @param[in]     u     inputs (8)
+ * @param[in]     dt    time step [s]
+ * @return SWERVE4_OK; the error of swerve4_fk_global_prepared; SWERVE4_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
+ */
+static inline SWERVE4_NONNULL int swerve4_euler_step_prepared(const swerve4_prepared_t *pp, SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL dt)
+{
+    SWERVE4_REAL pose_dot[3];
+    const int status = swerve4_fk_global_prepared(pp, pose, u, pose_dot);
+    if (status != SWERVE4_OK) {
+        return status;
+    }
+    const SWERVE4_REAL x_next = pose[0] + dt * pose_dot[0];
+    const SWERVE4_REAL y_next = pose[1] + dt * pose_dot[1];
+    const SWERVE4_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
+    return SWERVE4_OK;
+}
+
 
 #ifdef __cplusplus
 }

@@ -12,6 +12,13 @@ Forward kinematics: least squares over all rolling and sliding constraints: J# =
 The functions have the NumPy module's names and argument order, with the parameters as one
 vector ``params`` (see ``params_vector``), plus ``euler_step(pose, u, dt, params)``:
 ik_local, ik_global, fk_local, fk_global, jacobian_ik, jacobian_fk, dfdq, dfdu, euler_step.
+
+Parameter stage: ``prepare(params)`` computes once every value that depends only on the
+parameters (the vector ``prepared``, PREPARED_NAMES); each function has a ``<name>_prepared``
+variant (``euler_step_prepared`` too) that takes ``prepared`` in place of ``params``, so an
+MPC with fixed parameters evaluates no parameter term at its shooting nodes:
+``fk_global_prepared(pose, u, prepare(params_vector()))``. The prepared variants are plain
+``casadi.Function`` objects: ``prepared`` must be given.
 They are built from SX symbols at import; ``functions("MX")`` builds MX versions, and
 ``save(folder)`` writes each as a ``.casadi`` file for C++ or MATLAB.
 
@@ -65,6 +72,9 @@ N_PARAMS = 7
 INPUT_NAMES = ('v_front_left', 'v_front_right', 'v_rear_left', 'v_rear_right', 'steer_front_left', 'steer_front_right', 'steer_rear_left', 'steer_rear_right')
 INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s', 'rad', 'rad', 'rad', 'rad')
 N_INPUTS = 8
+# the parameter stage: prepare(params) -> the values the _prepared functions read
+PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'k11', 'k12', 'k13', 'k14', 'k15', 'k16', 'k17', 'k18', 'k19', 'k20', 'k21', 'k22', 'k23', 'k24', 'k25', 'k26', 'k27', 'delta_front_left', 'L', 'k28', 'delta_front_right', 'W', 'delta_rear_left', 'k29', 'delta_rear_right', 'k30', 'k31', 'k32', 'k33')
+N_PREPARED = len(PREPARED_NAMES)
 STEER_NAMES = ('steer_front_left', 'steer_front_right', 'steer_rear_left', 'steer_rear_right')
 
 
@@ -663,21 +673,548 @@ def _build_dfdu(sym):
     )
 
 
-def _build_euler_step(sym, fk_global):
+def _build_prepare(sym):
+    r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 50 (after CSE)."""
+    params = sym.sym("params", N_PARAMS)
+    L = params[1]
+    W = params[2]
+    delta_front_left = params[3]
+    delta_front_right = params[4]
+    delta_rear_left = params[5]
+    delta_rear_right = params[6]
+    _x1 = ca.cos(delta_front_left)
+    _x2 = ca.sin(delta_front_left)
+    _x3 = ca.cos(delta_front_right)
+    _x4 = ca.sin(delta_front_right)
+    _x5 = ca.cos(delta_rear_left)
+    _x6 = ca.sin(delta_rear_left)
+    _x7 = ca.cos(delta_rear_right)
+    _x8 = ca.sin(delta_rear_right)
+    _g22 = 4*L**2 + 4*W**2
+    _x0 = 4*_g22
+    _c00 = _x0
+    _c11 = _x0
+    _det = 4*_c00
+    _x9 = 1/_det
+    _x10 = _c11*_x9
+    out = ca.vertcat(_x1, _x2, L*_x2, -W*_x1, -_x2, L*_x1, W*_x2, _x3, _x4, L*_x4, W*_x3, -_x4, L*_x3, -W*_x4, _x5, _x6, -L*_x6, -W*_x5, -_x6, W*_x6, -L*_x5, _x7, _x8, W*_x7, -L*_x8, -_x8, -L*_x7, -W*_x8, delta_front_left, L, -W, delta_front_right, W, delta_rear_left, -L, delta_rear_right, _c00*_x9, _x10, 16*_x9, -_x10)
+    return ca.Function(
+        "prepare",
+        [params],
+        [out],
+        ["params"],
+        ["prepared"],
+    )
+
+
+def _build_ik_local_prepared(sym):
+    r"""Inverse kinematics in the body frame: u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix}. Operations: 100 (after CSE)."""
+    twist = sym.sym("twist", 3)  # vx [m/s], vy [m/s], omega [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    k0 = prepared[0]
+    k1 = prepared[1]
+    k2 = prepared[2]
+    k3 = prepared[3]
+    k4 = prepared[4]
+    k5 = prepared[5]
+    k6 = prepared[6]
+    k7 = prepared[7]
+    k8 = prepared[8]
+    k9 = prepared[9]
+    k10 = prepared[10]
+    k11 = prepared[11]
+    k12 = prepared[12]
+    k13 = prepared[13]
+    k14 = prepared[14]
+    k15 = prepared[15]
+    k16 = prepared[16]
+    k17 = prepared[17]
+    k18 = prepared[18]
+    k19 = prepared[19]
+    k20 = prepared[20]
+    k21 = prepared[21]
+    k22 = prepared[22]
+    k23 = prepared[23]
+    k24 = prepared[24]
+    k25 = prepared[25]
+    k26 = prepared[26]
+    k27 = prepared[27]
+    vx = twist[0]
+    vy = twist[1]
+    omega = twist[2]
+    _vpar_front_left = k0*vx + k1*vy + k2*omega + k3*omega
+    _vperp_front_left = k0*vy + k4*vx + k5*omega + k6*omega
+    _sign_front_left = 2*ca.if_else(_vpar_front_left >= 0, 1, 0) - 1
+    _steer_front_left = ca.atan2(_sign_front_left*_vperp_front_left, _sign_front_left*_vpar_front_left)
+    _vpar_front_right = k10*omega + k7*vx + k8*vy + k9*omega
+    _vperp_front_right = k11*vx + k12*omega + k13*omega + k7*vy
+    _sign_front_right = 2*ca.if_else(_vpar_front_right >= 0, 1, 0) - 1
+    _steer_front_right = ca.atan2(_sign_front_right*_vperp_front_right, _sign_front_right*_vpar_front_right)
+    _vpar_rear_left = k14*vx + k15*vy + k16*omega + k17*omega
+    _vperp_rear_left = k14*vy + k18*vx + k19*omega + k20*omega
+    _sign_rear_left = 2*ca.if_else(_vpar_rear_left >= 0, 1, 0) - 1
+    _steer_rear_left = ca.atan2(_sign_rear_left*_vperp_rear_left, _sign_rear_left*_vpar_rear_left)
+    _vpar_rear_right = k21*vx + k22*vy + k23*omega + k24*omega
+    _vperp_rear_right = k21*vy + k25*vx + k26*omega + k27*omega
+    _sign_rear_right = 2*ca.if_else(_vpar_rear_right >= 0, 1, 0) - 1
+    _steer_rear_right = ca.atan2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right)
+    out = ca.vertcat(_vpar_front_left*ca.cos(_steer_front_left) + _vperp_front_left*ca.sin(_steer_front_left), _vpar_front_right*ca.cos(_steer_front_right) + _vperp_front_right*ca.sin(_steer_front_right), _vpar_rear_left*ca.cos(_steer_rear_left) + _vperp_rear_left*ca.sin(_steer_rear_left), _vpar_rear_right*ca.cos(_steer_rear_right) + _vperp_rear_right*ca.sin(_steer_rear_right), _steer_front_left, _steer_front_right, _steer_rear_left, _steer_rear_right)
+    return ca.Function(
+        "ik_local_prepared",
+        [twist, prepared],
+        [out],
+        ["twist", "prepared"],
+        ["u"],
+    )
+
+
+def _build_ik_global_prepared(sym):
+    r"""Inverse kinematics from the world-frame velocity: u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ \xi = R(\theta)^\top \dot q. Operations: 108 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    pose_dot = sym.sym("pose_dot", 3)  # xdot [m/s], ydot [m/s], thetadot [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    k0 = prepared[0]
+    k1 = prepared[1]
+    k2 = prepared[2]
+    k3 = prepared[3]
+    k4 = prepared[4]
+    k5 = prepared[5]
+    k6 = prepared[6]
+    k7 = prepared[7]
+    k8 = prepared[8]
+    k9 = prepared[9]
+    k10 = prepared[10]
+    k11 = prepared[11]
+    k12 = prepared[12]
+    k13 = prepared[13]
+    k14 = prepared[14]
+    k15 = prepared[15]
+    k16 = prepared[16]
+    k17 = prepared[17]
+    k18 = prepared[18]
+    k19 = prepared[19]
+    k20 = prepared[20]
+    k21 = prepared[21]
+    k22 = prepared[22]
+    k23 = prepared[23]
+    k24 = prepared[24]
+    k25 = prepared[25]
+    k26 = prepared[26]
+    k27 = prepared[27]
+    theta = pose[2]
+    xdot = pose_dot[0]
+    ydot = pose_dot[1]
+    thetadot = pose_dot[2]
+    _x0 = ca.cos(theta)
+    _x1 = ca.sin(theta)
+    _vx_body = _x0*xdot + _x1*ydot
+    _vy_body = _x0*ydot - _x1*xdot
+    _omega_body = thetadot
+    _vpar_front_left = _omega_body*k2 + _omega_body*k3 + _vx_body*k0 + _vy_body*k1
+    _vperp_front_left = _omega_body*k5 + _omega_body*k6 + _vx_body*k4 + _vy_body*k0
+    _sign_front_left = 2*ca.if_else(_vpar_front_left >= 0, 1, 0) - 1
+    _steer_front_left = ca.atan2(_sign_front_left*_vperp_front_left, _sign_front_left*_vpar_front_left)
+    _vpar_front_right = _omega_body*k10 + _omega_body*k9 + _vx_body*k7 + _vy_body*k8
+    _vperp_front_right = _omega_body*k12 + _omega_body*k13 + _vx_body*k11 + _vy_body*k7
+    _sign_front_right = 2*ca.if_else(_vpar_front_right >= 0, 1, 0) - 1
+    _steer_front_right = ca.atan2(_sign_front_right*_vperp_front_right, _sign_front_right*_vpar_front_right)
+    _vpar_rear_left = _omega_body*k16 + _omega_body*k17 + _vx_body*k14 + _vy_body*k15
+    _vperp_rear_left = _omega_body*k19 + _omega_body*k20 + _vx_body*k18 + _vy_body*k14
+    _sign_rear_left = 2*ca.if_else(_vpar_rear_left >= 0, 1, 0) - 1
+    _steer_rear_left = ca.atan2(_sign_rear_left*_vperp_rear_left, _sign_rear_left*_vpar_rear_left)
+    _vpar_rear_right = _omega_body*k23 + _omega_body*k24 + _vx_body*k21 + _vy_body*k22
+    _vperp_rear_right = _omega_body*k26 + _omega_body*k27 + _vx_body*k25 + _vy_body*k21
+    _sign_rear_right = 2*ca.if_else(_vpar_rear_right >= 0, 1, 0) - 1
+    _steer_rear_right = ca.atan2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right)
+    out = ca.vertcat(_vpar_front_left*ca.cos(_steer_front_left) + _vperp_front_left*ca.sin(_steer_front_left), _vpar_front_right*ca.cos(_steer_front_right) + _vperp_front_right*ca.sin(_steer_front_right), _vpar_rear_left*ca.cos(_steer_rear_left) + _vperp_rear_left*ca.sin(_steer_rear_left), _vpar_rear_right*ca.cos(_steer_rear_right) + _vperp_rear_right*ca.sin(_steer_rear_right), _steer_front_left, _steer_front_right, _steer_rear_left, _steer_rear_right)
+    return ca.Function(
+        "ik_global_prepared",
+        [pose, pose_dot, prepared],
+        [out],
+        ["pose", "pose_dot", "prepared"],
+        ["u"],
+    )
+
+
+def _build_fk_local_prepared(sym):
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 57 (after CSE)."""
+    u = sym.sym("u", 8)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    delta_front_left = prepared[28]
+    L = prepared[29]
+    k28 = prepared[30]
+    delta_front_right = prepared[31]
+    W = prepared[32]
+    delta_rear_left = prepared[33]
+    k29 = prepared[34]
+    delta_rear_right = prepared[35]
+    k30 = prepared[36]
+    k31 = prepared[37]
+    k32 = prepared[38]
+    steer_front_left = u[4]
+    steer_front_right = u[5]
+    steer_rear_left = u[6]
+    steer_rear_right = u[7]
+    _x0 = delta_front_left + steer_front_left
+    _x1 = ca.cos(_x0)
+    _x2 = ca.sin(_x0)
+    _x3 = delta_front_right + steer_front_right
+    _x4 = ca.cos(_x3)
+    _x5 = ca.sin(_x3)
+    _x6 = delta_rear_left + steer_rear_left
+    _x7 = ca.cos(_x6)
+    _x8 = ca.sin(_x6)
+    _x9 = delta_rear_right + steer_rear_right
+    _x10 = ca.cos(_x9)
+    _x11 = ca.sin(_x9)
+    _b00 = _x1
+    _b01 = _x2
+    _b02 = L*_x2 + _x1*k28
+    _b10 = _x4
+    _b11 = _x5
+    _b12 = L*_x5 + W*_x4
+    _b20 = _x7
+    _b21 = _x8
+    _b22 = _x7*k28 + _x8*k29
+    _b30 = _x10
+    _b31 = _x11
+    _b32 = W*_x10 + _x11*k29
+    Jsharp = _matrix([[_b00*k30, _b10*k30, _b20*k30, _b30*k30], [_b01*k31, _b11*k31, _b21*k31, _b31*k31], [_b02*k32, _b12*k32, _b22*k32, _b32*k32]])
+    out = ca.mtimes(Jsharp, u[0:4])
+    return ca.Function(
+        "fk_local_prepared",
+        [u, prepared],
+        [out],
+        ["u", "prepared"],
+        ["twist"],
+    )
+
+
+def _build_fk_global_prepared(sym):
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 65 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 8)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    delta_front_left = prepared[28]
+    L = prepared[29]
+    k28 = prepared[30]
+    delta_front_right = prepared[31]
+    W = prepared[32]
+    delta_rear_left = prepared[33]
+    k29 = prepared[34]
+    delta_rear_right = prepared[35]
+    k30 = prepared[36]
+    k31 = prepared[37]
+    k32 = prepared[38]
+    theta = pose[2]
+    steer_front_left = u[4]
+    steer_front_right = u[5]
+    steer_rear_left = u[6]
+    steer_rear_right = u[7]
+    _x0 = delta_front_left + steer_front_left
+    _x1 = ca.cos(_x0)
+    _x2 = ca.sin(_x0)
+    _x3 = delta_front_right + steer_front_right
+    _x4 = ca.cos(_x3)
+    _x5 = ca.sin(_x3)
+    _x6 = delta_rear_left + steer_rear_left
+    _x7 = ca.cos(_x6)
+    _x8 = ca.sin(_x6)
+    _x9 = delta_rear_right + steer_rear_right
+    _x10 = ca.cos(_x9)
+    _x11 = ca.sin(_x9)
+    _b00 = _x1
+    _b01 = _x2
+    _b02 = L*_x2 + _x1*k28
+    _b10 = _x4
+    _b11 = _x5
+    _b12 = L*_x5 + W*_x4
+    _b20 = _x7
+    _b21 = _x8
+    _b22 = _x7*k28 + _x8*k29
+    _b30 = _x10
+    _b31 = _x11
+    _b32 = W*_x10 + _x11*k29
+    Jsharp = _matrix([[_b00*k30, _b10*k30, _b20*k30, _b30*k30], [_b01*k31, _b11*k31, _b21*k31, _b31*k31], [_b02*k32, _b12*k32, _b22*k32, _b32*k32]])
+    _product = ca.mtimes(Jsharp, u[0:4])
+    vx = _product[0]
+    vy = _product[1]
+    omega = _product[2]
+    _x12 = ca.cos(theta)
+    _x13 = ca.sin(theta)
+    out = ca.vertcat(_x12*vx - _x13*vy, _x12*vy + _x13*vx, omega)
+    return ca.Function(
+        "fk_global_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["pose_dot"],
+    )
+
+
+def _build_jacobian_ik_prepared(sym):
+    r"""IK Jacobian (wheel speeds per body twist): J. Operations: 24 (after CSE)."""
+    prepared = sym.sym("prepared", N_PREPARED)
+    steering = sym.sym("steering", 4)  # steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+    delta_front_left = prepared[28]
+    L = prepared[29]
+    k28 = prepared[30]
+    delta_front_right = prepared[31]
+    W = prepared[32]
+    delta_rear_left = prepared[33]
+    k29 = prepared[34]
+    delta_rear_right = prepared[35]
+    steer_front_left = steering[0]
+    steer_front_right = steering[1]
+    steer_rear_left = steering[2]
+    steer_rear_right = steering[3]
+    _x0 = delta_front_left + steer_front_left
+    _x1 = ca.cos(_x0)
+    _x2 = ca.sin(_x0)
+    _x3 = delta_front_right + steer_front_right
+    _x4 = ca.cos(_x3)
+    _x5 = ca.sin(_x3)
+    _x6 = delta_rear_left + steer_rear_left
+    _x7 = ca.cos(_x6)
+    _x8 = ca.sin(_x6)
+    _x9 = delta_rear_right + steer_rear_right
+    _x10 = ca.cos(_x9)
+    _x11 = ca.sin(_x9)
+    out = _matrix([[_x1, _x2, L*_x2 + _x1*k28], [_x4, _x5, L*_x5 + W*_x4], [_x7, _x8, _x7*k28 + _x8*k29], [_x10, _x11, W*_x10 + _x11*k29]])
+    return ca.Function(
+        "jacobian_ik_prepared",
+        [prepared, steering],
+        [out],
+        ["prepared", "steering"],
+        ["J"],
+    )
+
+
+def _build_jacobian_fk_prepared(sym):
+    r"""FK matrix (body twist per wheel speed): least squares over all rolling and sliding constraints: J# = (B^T B)^-1 J^T, B = [J; C1] (independently steered wheels): J^{\#} = (B^\top B)^{-1} J^\top,\quad B = \begin{bmatrix} J \\ C_1 \end{bmatrix}. Operations: 36 (after CSE)."""
+    prepared = sym.sym("prepared", N_PREPARED)
+    steering = sym.sym("steering", 4)  # steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+    delta_front_left = prepared[28]
+    L = prepared[29]
+    k28 = prepared[30]
+    delta_front_right = prepared[31]
+    W = prepared[32]
+    delta_rear_left = prepared[33]
+    k29 = prepared[34]
+    delta_rear_right = prepared[35]
+    k30 = prepared[36]
+    k31 = prepared[37]
+    k32 = prepared[38]
+    steer_front_left = steering[0]
+    steer_front_right = steering[1]
+    steer_rear_left = steering[2]
+    steer_rear_right = steering[3]
+    _x0 = delta_front_left + steer_front_left
+    _x1 = ca.cos(_x0)
+    _x2 = ca.sin(_x0)
+    _x3 = delta_front_right + steer_front_right
+    _x4 = ca.cos(_x3)
+    _x5 = ca.sin(_x3)
+    _x6 = delta_rear_left + steer_rear_left
+    _x7 = ca.cos(_x6)
+    _x8 = ca.sin(_x6)
+    _x9 = delta_rear_right + steer_rear_right
+    _x10 = ca.cos(_x9)
+    _x11 = ca.sin(_x9)
+    _b00 = _x1
+    _b01 = _x2
+    _b02 = L*_x2 + _x1*k28
+    _b10 = _x4
+    _b11 = _x5
+    _b12 = L*_x5 + W*_x4
+    _b20 = _x7
+    _b21 = _x8
+    _b22 = _x7*k28 + _x8*k29
+    _b30 = _x10
+    _b31 = _x11
+    _b32 = W*_x10 + _x11*k29
+    out = _matrix([[_b00*k30, _b10*k30, _b20*k30, _b30*k30], [_b01*k31, _b11*k31, _b21*k31, _b31*k31], [_b02*k32, _b12*k32, _b22*k32, _b32*k32]])
+    return ca.Function(
+        "jacobian_fk_prepared",
+        [prepared, steering],
+        [out],
+        ["prepared", "steering"],
+        ["Jsharp"],
+    )
+
+
+def _build_dfdq_prepared(sym):
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 66 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 8)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    delta_front_left = prepared[28]
+    L = prepared[29]
+    k28 = prepared[30]
+    delta_front_right = prepared[31]
+    W = prepared[32]
+    delta_rear_left = prepared[33]
+    k29 = prepared[34]
+    delta_rear_right = prepared[35]
+    k30 = prepared[36]
+    k31 = prepared[37]
+    k32 = prepared[38]
+    theta = pose[2]
+    steer_front_left = u[4]
+    steer_front_right = u[5]
+    steer_rear_left = u[6]
+    steer_rear_right = u[7]
+    _x0 = delta_front_left + steer_front_left
+    _x1 = ca.cos(_x0)
+    _x2 = ca.sin(_x0)
+    _x3 = delta_front_right + steer_front_right
+    _x4 = ca.cos(_x3)
+    _x5 = ca.sin(_x3)
+    _x6 = delta_rear_left + steer_rear_left
+    _x7 = ca.cos(_x6)
+    _x8 = ca.sin(_x6)
+    _x9 = delta_rear_right + steer_rear_right
+    _x10 = ca.cos(_x9)
+    _x11 = ca.sin(_x9)
+    _b00 = _x1
+    _b01 = _x2
+    _b02 = L*_x2 + _x1*k28
+    _b10 = _x4
+    _b11 = _x5
+    _b12 = L*_x5 + W*_x4
+    _b20 = _x7
+    _b21 = _x8
+    _b22 = _x7*k28 + _x8*k29
+    _b30 = _x10
+    _b31 = _x11
+    _b32 = W*_x10 + _x11*k29
+    Jsharp = _matrix([[_b00*k30, _b10*k30, _b20*k30, _b30*k30], [_b01*k31, _b11*k31, _b21*k31, _b31*k31], [_b02*k32, _b12*k32, _b22*k32, _b32*k32]])
+    _product = ca.mtimes(Jsharp, u[0:4])
+    vx = _product[0]
+    vy = _product[1]
+    _x12 = ca.sin(theta)
+    _x13 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x12*vx - _x13*vy], [0, 0, -_x12*vy + _x13*vx], [0, 0, 0]])
+    return ca.Function(
+        "dfdq_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["A"],
+    )
+
+
+def _build_dfdu_prepared(sym):
+    r"""Input Jacobian of q_dot = f(q, u): \partial f / \partial u. Operations: 114 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 8)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    delta_front_left = prepared[28]
+    L = prepared[29]
+    k28 = prepared[30]
+    delta_front_right = prepared[31]
+    W = prepared[32]
+    delta_rear_left = prepared[33]
+    k29 = prepared[34]
+    delta_rear_right = prepared[35]
+    k30 = prepared[36]
+    k31 = prepared[37]
+    k32 = prepared[38]
+    k33 = prepared[39]
+    theta = pose[2]
+    v_front_left = u[0]
+    v_front_right = u[1]
+    v_rear_left = u[2]
+    v_rear_right = u[3]
+    steer_front_left = u[4]
+    steer_front_right = u[5]
+    steer_rear_left = u[6]
+    steer_rear_right = u[7]
+    _x0 = delta_front_left + steer_front_left
+    _x1 = ca.cos(_x0)
+    _x2 = ca.sin(_x0)
+    _x3 = delta_front_right + steer_front_right
+    _x4 = ca.cos(_x3)
+    _x5 = ca.sin(_x3)
+    _x6 = delta_rear_left + steer_rear_left
+    _x7 = ca.cos(_x6)
+    _x8 = ca.sin(_x6)
+    _x9 = delta_rear_right + steer_rear_right
+    _x10 = ca.cos(_x9)
+    _x11 = ca.sin(_x9)
+    _x12 = -_x2
+    _x13 = L*_x1 + W*_x2
+    _x14 = -_x5
+    _x15 = L*_x4 + _x5*k28
+    _x16 = -_x8
+    _x17 = W*_x8 + _x7*k29
+    _x18 = -_x11
+    _x19 = _x10*k29 + _x11*k28
+    _x20 = ca.cos(theta)
+    _x21 = _x20*k30
+    _x22 = ca.sin(theta)
+    _x23 = _x22*k33
+    _x32 = _x22*k30
+    _x33 = _x20*k31
+    _b00 = _x1
+    _b01 = _x2
+    _b02 = L*_x2 + _x1*k28
+    _b10 = _x4
+    _b11 = _x5
+    _b12 = L*_x5 + W*_x4
+    _b20 = _x7
+    _b21 = _x8
+    _b22 = _x7*k28 + _x8*k29
+    _b30 = _x10
+    _b31 = _x11
+    _b32 = W*_x10 + _x11*k29
+    _db00_dsteer_front_left = _x12
+    _db01_dsteer_front_left = _x1
+    _db02_dsteer_front_left = _x13
+    _db10_dsteer_front_right = _x14
+    _db11_dsteer_front_right = _x4
+    _db12_dsteer_front_right = _x15
+    _db20_dsteer_rear_left = _x16
+    _db21_dsteer_rear_left = _x7
+    _db22_dsteer_rear_left = _x17
+    _db30_dsteer_rear_right = _x18
+    _db31_dsteer_rear_right = _x10
+    _db32_dsteer_rear_right = _x19
+    _x24 = _db00_dsteer_front_left*v_front_left
+    _x25 = _db01_dsteer_front_left*v_front_left
+    _x26 = _db10_dsteer_front_right*v_front_right
+    _x27 = _db11_dsteer_front_right*v_front_right
+    _x28 = _db20_dsteer_rear_left*v_rear_left
+    _x29 = _db21_dsteer_rear_left*v_rear_left
+    _x30 = _db30_dsteer_rear_right*v_rear_right
+    _x31 = _db31_dsteer_rear_right*v_rear_right
+    out = _matrix([[_b00*_x21 + _b01*_x23, _b10*_x21 + _b11*_x23, _b20*_x21 + _b21*_x23, _b30*_x21 + _b31*_x23, _x21*_x24 + _x23*_x25, _x21*_x26 + _x23*_x27, _x21*_x28 + _x23*_x29, _x21*_x30 + _x23*_x31], [_b00*_x32 + _b01*_x33, _b10*_x32 + _b11*_x33, _b20*_x32 + _b21*_x33, _b30*_x32 + _b31*_x33, _x24*_x32 + _x25*_x33, _x26*_x32 + _x27*_x33, _x28*_x32 + _x29*_x33, _x30*_x32 + _x31*_x33], [_b02*k32, _b12*k32, _b22*k32, _b32*k32, _db02_dsteer_front_left*k32*v_front_left, _db12_dsteer_front_right*k32*v_front_right, _db22_dsteer_rear_left*k32*v_rear_left, _db32_dsteer_rear_right*k32*v_rear_right]])
+    return ca.Function(
+        "dfdu_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["B"],
+    )
+
+
+def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
     dt = sym.sym("dt")
-    params = sym.sym("params", N_PARAMS)
-    pose_next = pose + dt * fk_global(pose, u, params)
-    return ca.Function("euler_step", [pose, u, dt, params], [pose_next],
-                       ["pose", "u", "dt", "params"], ["pose_next"])
+    values = sym.sym(context, size)
+    pose_next = pose + dt * fk_global(pose, u, values)
+    return ca.Function(name, [pose, u, dt, values], [pose_next],
+                       ["pose", "u", "dt", context], ["pose_next"])
 
 
 _CACHE = {}
 
 
 def functions(kind="SX"):
-    """{name: casadi.Function} (KinematicsFunction) built from SX (default) or MX symbols."""
+    """{name: casadi.Function} built from SX (default) or MX symbols: a KinematicsFunction
+    for each function that takes ``params`` (``prepare`` included), a plain Function for each
+    ``_prepared`` variant."""
     if kind not in ("SX", "MX"):
         raise ValueError(f"kind must be 'SX' or 'MX', got {kind!r}")
     if kind not in _CACHE:
@@ -693,7 +1230,21 @@ def functions(kind="SX"):
             "dfdu": _build_dfdu(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
-        _CACHE[kind] = {name: KinematicsFunction(f) for name, f in built.items()}
+        built["prepare"] = _build_prepare(sym)
+        wrapped = {name: KinematicsFunction(f) for name, f in built.items()}
+        prepared = {
+            "ik_local_prepared": _build_ik_local_prepared(sym),
+            "ik_global_prepared": _build_ik_global_prepared(sym),
+            "fk_local_prepared": _build_fk_local_prepared(sym),
+            "fk_global_prepared": _build_fk_global_prepared(sym),
+            "jacobian_ik_prepared": _build_jacobian_ik_prepared(sym),
+            "jacobian_fk_prepared": _build_jacobian_fk_prepared(sym),
+            "dfdq_prepared": _build_dfdq_prepared(sym),
+            "dfdu_prepared": _build_dfdu_prepared(sym),
+        }
+        prepared["euler_step_prepared"] = _build_euler_step(
+            sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED)
+        _CACHE[kind] = {**wrapped, **prepared}
     return _CACHE[kind]
 
 
@@ -721,3 +1272,13 @@ jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
 euler_step = _SX["euler_step"]
+prepare = _SX["prepare"]
+ik_local_prepared = _SX["ik_local_prepared"]
+ik_global_prepared = _SX["ik_global_prepared"]
+fk_local_prepared = _SX["fk_local_prepared"]
+fk_global_prepared = _SX["fk_global_prepared"]
+jacobian_ik_prepared = _SX["jacobian_ik_prepared"]
+jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
+dfdq_prepared = _SX["dfdq_prepared"]
+dfdu_prepared = _SX["dfdu_prepared"]
+euler_step_prepared = _SX["euler_step_prepared"]

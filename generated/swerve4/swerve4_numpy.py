@@ -46,6 +46,7 @@ Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unche
 import numbers
 import warnings
 from collections.abc import Mapping
+from typing import NamedTuple
 
 import numpy as np
 
@@ -171,15 +172,123 @@ def _assemble(entries, shape, *like):
     return out.reshape(out.shape[:-1] + shape)
 
 
-def _matvec(matrix, vector):
-    # a matrix shared by the whole batch (scalar parameters): one BLAS call
-    if matrix.ndim == 2:
-        return vector @ matrix.T
-    return np.matmul(matrix, vector[..., None])[..., 0]
+def _matvec(entries, shape, vector):
+    """The matrix of ``entries`` (row-major, ``shape``) times ``vector`` (..., shape[1]), as
+    an array (..., shape[0])."""
+    if all(np.ndim(e) == 0 for e in entries):
+        # one matrix for the whole batch (scalar parameters): one BLAS call
+        return vector @ np.array(entries, dtype=np.float64).reshape(shape).T
+    return _vector(*_matvec_rows(entries, shape, vector))
+
+
+def _matvec_rows(entries, shape, vector):
+    """The same product as a list of its rows (each of the batch shape)."""
+    rows, cols = shape
+    if all(np.ndim(e) == 0 for e in entries):
+        matrix = np.array(entries, dtype=np.float64).reshape(shape)
+        return list(np.tensordot(matrix, vector, axes=([1], [vector.ndim - 1])))
+    # per-sample entries: row by row, never an (..., rows, cols) array
+    columns = [vector[..., j] for j in range(cols)]
+    products = []
+    for i in range(rows):
+        total = None
+        for e, column in zip(entries[i * cols:(i + 1) * cols], columns):
+            if type(e) is int and e == 0:
+                continue
+            total = e * column if total is None else total + e * column
+        products.append(0.0 * columns[0] if total is None else total)
+    return products
 
 
 def _vector(*entries):
     return np.stack(np.broadcast_arrays(*entries), axis=-1)
+
+
+class Prepared(NamedTuple):
+    """The parameter stage (``prepare(params)``): every value that depends only on the
+    parameters, computed once. Every function takes it in place of ``params``; each field is a
+    number, or an array when a parameter is one (per-sample parameters)."""
+
+    k0: float  # cos(delta_front_left)
+    k1: float  # sin(delta_front_left)
+    k2: float  # L*sin(delta_front_left)
+    k3: float  # -W*cos(delta_front_left)
+    k4: float  # -sin(delta_front_left)
+    k5: float  # L*cos(delta_front_left)
+    k6: float  # W*sin(delta_front_left)
+    k7: float  # cos(delta_front_right)
+    k8: float  # sin(delta_front_right)
+    k9: float  # L*sin(delta_front_right)
+    k10: float  # W*cos(delta_front_right)
+    k11: float  # -sin(delta_front_right)
+    k12: float  # L*cos(delta_front_right)
+    k13: float  # -W*sin(delta_front_right)
+    k14: float  # cos(delta_rear_left)
+    k15: float  # sin(delta_rear_left)
+    k16: float  # -L*sin(delta_rear_left)
+    k17: float  # -W*cos(delta_rear_left)
+    k18: float  # -sin(delta_rear_left)
+    k19: float  # W*sin(delta_rear_left)
+    k20: float  # -L*cos(delta_rear_left)
+    k21: float  # cos(delta_rear_right)
+    k22: float  # sin(delta_rear_right)
+    k23: float  # W*cos(delta_rear_right)
+    k24: float  # -L*sin(delta_rear_right)
+    k25: float  # -sin(delta_rear_right)
+    k26: float  # -L*cos(delta_rear_right)
+    k27: float  # -W*sin(delta_rear_right)
+    delta_front_left: float  # the parameter delta_front_left
+    L: float  # the parameter L
+    k28: float  # -W
+    delta_front_right: float  # the parameter delta_front_right
+    W: float  # the parameter W
+    delta_rear_left: float  # the parameter delta_rear_left
+    k29: float  # -L
+    delta_rear_right: float  # the parameter delta_rear_right
+    k30: float  # a value of the parameters
+    k31: float  # a value of the parameters
+    k32: float  # a value of the parameters
+    k33: float  # a value of the parameters
+
+
+def prepare(params=None):
+    """The Prepared values of ``params`` (a mapping as every function takes; None: the
+    defaults): call it when the parameters change, pass the result in place of ``params``.
+    Operations: 50 (after CSE).
+
+    Warns:
+        SingularWarning: a prepared value is not finite (a singular geometry); it is kept as
+            NaN or inf (C's swerve4_prepare returns ERR_SINGULAR).
+    """
+    p = _params(params)
+    L = p["L"]
+    W = p["W"]
+    delta_front_left = p["delta_front_left"]
+    delta_front_right = p["delta_front_right"]
+    delta_rear_left = p["delta_rear_left"]
+    delta_rear_right = p["delta_rear_right"]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x1 = np.cos(delta_front_left)
+        _x2 = np.sin(delta_front_left)
+        _x3 = np.cos(delta_front_right)
+        _x4 = np.sin(delta_front_right)
+        _x5 = np.cos(delta_rear_left)
+        _x6 = np.sin(delta_rear_left)
+        _x7 = np.cos(delta_rear_right)
+        _x8 = np.sin(delta_rear_right)
+        _g22 = 4*L**2 + 4*W**2
+        _x0 = 4*_g22
+        _c00 = _x0
+        _c11 = _x0
+        _det = 4*_c00
+        _x9 = 1/_det
+        _x10 = _c11*_x9
+        prepared = Prepared(_x1, _x2, L*_x2, -W*_x1, -_x2, L*_x1, W*_x2, _x3, _x4, L*_x4, W*_x3, -_x4, L*_x3, -W*_x4, _x5, _x6, -L*_x6, -W*_x5, -_x6, W*_x6, -L*_x5, _x7, _x8, W*_x7, -L*_x8, -_x8, -L*_x7, -W*_x8, delta_front_left, L, -W, delta_front_right, W, delta_rear_left, -L, delta_rear_right, _c00*_x9, _x10, 16*_x9, -_x10)
+    if not all(np.isfinite(value).all() for value in prepared
+               if isinstance(value, (float, np.ndarray))):
+        warnings.warn("prepare: singular geometry, some prepared values are not finite",
+                      SingularWarning, stacklevel=2)
+    return prepared
 
 
 def ik_local(twist, params=None):
@@ -188,7 +297,7 @@ def ik_local(twist, params=None):
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 8) inputs: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
@@ -197,6 +306,8 @@ def ik_local(twist, params=None):
 
     Operations: 111 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_local_prepared(twist, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -235,6 +346,57 @@ def ik_local(twist, params=None):
     _sign_rear_right = 2*np.where(_vpar_rear_right >= 0, 1.0, 0.0) - 1
     _steer_rear_right = np.arctan2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right)
     return _assemble((_vpar_front_left*np.cos(_steer_front_left) + _vperp_front_left*np.sin(_steer_front_left), _vpar_front_right*np.cos(_steer_front_right) + _vperp_front_right*np.sin(_steer_front_right), _vpar_rear_left*np.cos(_steer_rear_left) + _vperp_rear_left*np.sin(_steer_rear_left), _vpar_rear_right*np.cos(_steer_rear_right) + _vperp_rear_right*np.sin(_steer_rear_right), _steer_front_left, _steer_front_right, _steer_rear_left, _steer_rear_right,), (8,), twist[..., 0])
+def _ik_local_prepared(twist, pp):
+    """ik_local from the prepared values (prepare(params)). Operations: 100."""
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    k5 = pp.k5
+    k6 = pp.k6
+    k7 = pp.k7
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    k11 = pp.k11
+    k12 = pp.k12
+    k13 = pp.k13
+    k14 = pp.k14
+    k15 = pp.k15
+    k16 = pp.k16
+    k17 = pp.k17
+    k18 = pp.k18
+    k19 = pp.k19
+    k20 = pp.k20
+    k21 = pp.k21
+    k22 = pp.k22
+    k23 = pp.k23
+    k24 = pp.k24
+    k25 = pp.k25
+    k26 = pp.k26
+    k27 = pp.k27
+    twist = _array(twist, 3, "twist")
+    vx = twist[..., 0]
+    vy = twist[..., 1]
+    omega = twist[..., 2]
+    _vpar_front_left = k0*vx + k1*vy + k2*omega + k3*omega
+    _vperp_front_left = k0*vy + k4*vx + k5*omega + k6*omega
+    _sign_front_left = 2*np.where(_vpar_front_left >= 0, 1.0, 0.0) - 1
+    _steer_front_left = np.arctan2(_sign_front_left*_vperp_front_left, _sign_front_left*_vpar_front_left)
+    _vpar_front_right = k10*omega + k7*vx + k8*vy + k9*omega
+    _vperp_front_right = k11*vx + k12*omega + k13*omega + k7*vy
+    _sign_front_right = 2*np.where(_vpar_front_right >= 0, 1.0, 0.0) - 1
+    _steer_front_right = np.arctan2(_sign_front_right*_vperp_front_right, _sign_front_right*_vpar_front_right)
+    _vpar_rear_left = k14*vx + k15*vy + k16*omega + k17*omega
+    _vperp_rear_left = k14*vy + k18*vx + k19*omega + k20*omega
+    _sign_rear_left = 2*np.where(_vpar_rear_left >= 0, 1.0, 0.0) - 1
+    _steer_rear_left = np.arctan2(_sign_rear_left*_vperp_rear_left, _sign_rear_left*_vpar_rear_left)
+    _vpar_rear_right = k21*vx + k22*vy + k23*omega + k24*omega
+    _vperp_rear_right = k21*vy + k25*vx + k26*omega + k27*omega
+    _sign_rear_right = 2*np.where(_vpar_rear_right >= 0, 1.0, 0.0) - 1
+    _steer_rear_right = np.arctan2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right)
+    return _assemble((_vpar_front_left*np.cos(_steer_front_left) + _vperp_front_left*np.sin(_steer_front_left), _vpar_front_right*np.cos(_steer_front_right) + _vperp_front_right*np.sin(_steer_front_right), _vpar_rear_left*np.cos(_steer_rear_left) + _vperp_rear_left*np.sin(_steer_rear_left), _vpar_rear_right*np.cos(_steer_rear_right) + _vperp_rear_right*np.sin(_steer_rear_right), _steer_front_left, _steer_front_right, _steer_rear_left, _steer_rear_right,), (8,), twist[..., 0])
 
 
 def ik_global(pose, pose_dot, params=None):
@@ -244,7 +406,7 @@ def ik_global(pose, pose_dot, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 8) inputs: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
@@ -253,6 +415,8 @@ def ik_global(pose, pose_dot, params=None):
 
     Operations: 119 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_global_prepared(pose, pose_dot, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -298,6 +462,64 @@ def ik_global(pose, pose_dot, params=None):
     _sign_rear_right = 2*np.where(_vpar_rear_right >= 0, 1.0, 0.0) - 1
     _steer_rear_right = np.arctan2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right)
     return _assemble((_vpar_front_left*np.cos(_steer_front_left) + _vperp_front_left*np.sin(_steer_front_left), _vpar_front_right*np.cos(_steer_front_right) + _vperp_front_right*np.sin(_steer_front_right), _vpar_rear_left*np.cos(_steer_rear_left) + _vperp_rear_left*np.sin(_steer_rear_left), _vpar_rear_right*np.cos(_steer_rear_right) + _vperp_rear_right*np.sin(_steer_rear_right), _steer_front_left, _steer_front_right, _steer_rear_left, _steer_rear_right,), (8,), pose[..., 0], pose_dot[..., 0])
+def _ik_global_prepared(pose, pose_dot, pp):
+    """ik_global from the prepared values (prepare(params)). Operations: 108."""
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    k5 = pp.k5
+    k6 = pp.k6
+    k7 = pp.k7
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    k11 = pp.k11
+    k12 = pp.k12
+    k13 = pp.k13
+    k14 = pp.k14
+    k15 = pp.k15
+    k16 = pp.k16
+    k17 = pp.k17
+    k18 = pp.k18
+    k19 = pp.k19
+    k20 = pp.k20
+    k21 = pp.k21
+    k22 = pp.k22
+    k23 = pp.k23
+    k24 = pp.k24
+    k25 = pp.k25
+    k26 = pp.k26
+    k27 = pp.k27
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    pose_dot = _array(pose_dot, 3, "pose_dot")
+    xdot = pose_dot[..., 0]
+    ydot = pose_dot[..., 1]
+    thetadot = pose_dot[..., 2]
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    _vx_body = _x0*xdot + _x1*ydot
+    _vy_body = _x0*ydot - _x1*xdot
+    _omega_body = thetadot
+    _vpar_front_left = _omega_body*k2 + _omega_body*k3 + _vx_body*k0 + _vy_body*k1
+    _vperp_front_left = _omega_body*k5 + _omega_body*k6 + _vx_body*k4 + _vy_body*k0
+    _sign_front_left = 2*np.where(_vpar_front_left >= 0, 1.0, 0.0) - 1
+    _steer_front_left = np.arctan2(_sign_front_left*_vperp_front_left, _sign_front_left*_vpar_front_left)
+    _vpar_front_right = _omega_body*k10 + _omega_body*k9 + _vx_body*k7 + _vy_body*k8
+    _vperp_front_right = _omega_body*k12 + _omega_body*k13 + _vx_body*k11 + _vy_body*k7
+    _sign_front_right = 2*np.where(_vpar_front_right >= 0, 1.0, 0.0) - 1
+    _steer_front_right = np.arctan2(_sign_front_right*_vperp_front_right, _sign_front_right*_vpar_front_right)
+    _vpar_rear_left = _omega_body*k16 + _omega_body*k17 + _vx_body*k14 + _vy_body*k15
+    _vperp_rear_left = _omega_body*k19 + _omega_body*k20 + _vx_body*k18 + _vy_body*k14
+    _sign_rear_left = 2*np.where(_vpar_rear_left >= 0, 1.0, 0.0) - 1
+    _steer_rear_left = np.arctan2(_sign_rear_left*_vperp_rear_left, _sign_rear_left*_vpar_rear_left)
+    _vpar_rear_right = _omega_body*k23 + _omega_body*k24 + _vx_body*k21 + _vy_body*k22
+    _vperp_rear_right = _omega_body*k26 + _omega_body*k27 + _vx_body*k25 + _vy_body*k21
+    _sign_rear_right = 2*np.where(_vpar_rear_right >= 0, 1.0, 0.0) - 1
+    _steer_rear_right = np.arctan2(_sign_rear_right*_vperp_rear_right, _sign_rear_right*_vpar_rear_right)
+    return _assemble((_vpar_front_left*np.cos(_steer_front_left) + _vperp_front_left*np.sin(_steer_front_left), _vpar_front_right*np.cos(_steer_front_right) + _vperp_front_right*np.sin(_steer_front_right), _vpar_rear_left*np.cos(_steer_rear_left) + _vperp_rear_left*np.sin(_steer_rear_left), _vpar_rear_right*np.cos(_steer_rear_right) + _vperp_rear_right*np.sin(_steer_rear_right), _steer_front_left, _steer_front_right, _steer_rear_left, _steer_rear_right,), (8,), pose[..., 0], pose_dot[..., 0])
 
 
 def fk_local(u, params=None):
@@ -306,7 +528,7 @@ def fk_local(u, params=None):
     Args:
         u: (..., 8) inputs: driven-wheel speeds, then steering angles: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
@@ -317,6 +539,8 @@ def fk_local(u, params=None):
 
     Operations: 69 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_local_prepared(u, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -363,9 +587,53 @@ def fk_local(u, params=None):
         _x14 = _c00*_x13
         _x15 = _c11*_x13
         _x16 = 16*_x13
-        Jsharp = _assemble((_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,), (3, 4))
-        twist = _matvec(Jsharp, u[..., 0:4])
+        Jsharp = (_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,)  # row-major 3 x 4
+        twist = _matvec(Jsharp, (3, 4), u[..., 0:4])
     return _finite("fk_local", twist, 1, u)
+def _fk_local_prepared(u, pp):
+    """fk_local from the prepared values (prepare(params)). Operations: 57."""
+    delta_front_left = pp.delta_front_left
+    L = pp.L
+    k28 = pp.k28
+    delta_front_right = pp.delta_front_right
+    W = pp.W
+    delta_rear_left = pp.delta_rear_left
+    k29 = pp.k29
+    delta_rear_right = pp.delta_rear_right
+    k30 = pp.k30
+    k31 = pp.k31
+    k32 = pp.k32
+    u = _array(u, 8, "u")
+    steer_front_left = u[..., 4]
+    steer_front_right = u[..., 5]
+    steer_rear_left = u[..., 6]
+    steer_rear_right = u[..., 7]
+    _x0 = delta_front_left + steer_front_left
+    _x1 = np.cos(_x0)
+    _x2 = np.sin(_x0)
+    _x3 = delta_front_right + steer_front_right
+    _x4 = np.cos(_x3)
+    _x5 = np.sin(_x3)
+    _x6 = delta_rear_left + steer_rear_left
+    _x7 = np.cos(_x6)
+    _x8 = np.sin(_x6)
+    _x9 = delta_rear_right + steer_rear_right
+    _x10 = np.cos(_x9)
+    _x11 = np.sin(_x9)
+    _b00 = _x1
+    _b01 = _x2
+    _b02 = L*_x2 + _x1*k28
+    _b10 = _x4
+    _b11 = _x5
+    _b12 = L*_x5 + W*_x4
+    _b20 = _x7
+    _b21 = _x8
+    _b22 = _x7*k28 + _x8*k29
+    _b30 = _x10
+    _b31 = _x11
+    _b32 = W*_x10 + _x11*k29
+    Jsharp = (_b00*k30, _b10*k30, _b20*k30, _b30*k30, _b01*k31, _b11*k31, _b21*k31, _b31*k31, _b02*k32, _b12*k32, _b22*k32, _b32*k32,)  # row-major 3 x 4
+    return _matvec(Jsharp, (3, 4), u[..., 0:4])
 
 
 def fk_global(pose, u, params=None):
@@ -375,7 +643,7 @@ def fk_global(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 8) inputs: driven-wheel speeds, then steering angles: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
@@ -386,6 +654,8 @@ def fk_global(pose, u, params=None):
 
     Operations: 77 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_global_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -434,15 +704,61 @@ def fk_global(pose, u, params=None):
         _x14 = _c00*_x13
         _x15 = _c11*_x13
         _x16 = 16*_x13
-        Jsharp = _assemble((_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,), (3, 4))
-        _product = _matvec(Jsharp, u[..., 0:4])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
-        omega = _product[..., 2]
+        Jsharp = (_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,)  # row-major 3 x 4
+        vx, vy, omega, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
         _x17 = np.cos(theta)
         _x18 = np.sin(theta)
         pose_dot = _assemble((_x17*vx - _x18*vy, _x17*vy + _x18*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
+def _fk_global_prepared(pose, u, pp):
+    """fk_global from the prepared values (prepare(params)). Operations: 65."""
+    delta_front_left = pp.delta_front_left
+    L = pp.L
+    k28 = pp.k28
+    delta_front_right = pp.delta_front_right
+    W = pp.W
+    delta_rear_left = pp.delta_rear_left
+    k29 = pp.k29
+    delta_rear_right = pp.delta_rear_right
+    k30 = pp.k30
+    k31 = pp.k31
+    k32 = pp.k32
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 8, "u")
+    steer_front_left = u[..., 4]
+    steer_front_right = u[..., 5]
+    steer_rear_left = u[..., 6]
+    steer_rear_right = u[..., 7]
+    _x0 = delta_front_left + steer_front_left
+    _x1 = np.cos(_x0)
+    _x2 = np.sin(_x0)
+    _x3 = delta_front_right + steer_front_right
+    _x4 = np.cos(_x3)
+    _x5 = np.sin(_x3)
+    _x6 = delta_rear_left + steer_rear_left
+    _x7 = np.cos(_x6)
+    _x8 = np.sin(_x6)
+    _x9 = delta_rear_right + steer_rear_right
+    _x10 = np.cos(_x9)
+    _x11 = np.sin(_x9)
+    _b00 = _x1
+    _b01 = _x2
+    _b02 = L*_x2 + _x1*k28
+    _b10 = _x4
+    _b11 = _x5
+    _b12 = L*_x5 + W*_x4
+    _b20 = _x7
+    _b21 = _x8
+    _b22 = _x7*k28 + _x8*k29
+    _b30 = _x10
+    _b31 = _x11
+    _b32 = W*_x10 + _x11*k29
+    Jsharp = (_b00*k30, _b10*k30, _b20*k30, _b30*k30, _b01*k31, _b11*k31, _b21*k31, _b31*k31, _b02*k32, _b12*k32, _b22*k32, _b32*k32,)  # row-major 3 x 4
+    vx, vy, omega, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
+    _x12 = np.cos(theta)
+    _x13 = np.sin(theta)
+    return _assemble((_x12*vx - _x13*vy, _x12*vy + _x13*vx, omega,), (3,), pose[..., 0], u[..., 0])
 
 
 def jacobian_ik(params=None, steering=None):
@@ -451,13 +767,15 @@ def jacobian_ik(params=None, steering=None):
     Args:
         steering: (..., 4) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 4, 3) IK Jacobian
 
     Operations: 25 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_ik_prepared(params, steering)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -485,6 +803,36 @@ def jacobian_ik(params=None, steering=None):
     _x10 = np.cos(_x9)
     _x11 = np.sin(_x9)
     return _assemble((_x1, _x2, L*_x2 - W*_x1, _x4, _x5, L*_x5 + W*_x4, _x7, _x8, -L*_x8 - W*_x7, _x10, _x11, -L*_x11 + W*_x10,), (4, 3), steering[..., 0])
+def _jacobian_ik_prepared(pp, steering):
+    """jacobian_ik from the prepared values (prepare(params)). Operations: 24."""
+    delta_front_left = pp.delta_front_left
+    L = pp.L
+    k28 = pp.k28
+    delta_front_right = pp.delta_front_right
+    W = pp.W
+    delta_rear_left = pp.delta_rear_left
+    k29 = pp.k29
+    delta_rear_right = pp.delta_rear_right
+    if steering is None:
+        raise TypeError("jacobian_ik() needs steering= for this robot")
+    steering = _array(steering, 4, "steering")
+    steer_front_left = steering[..., 0]
+    steer_front_right = steering[..., 1]
+    steer_rear_left = steering[..., 2]
+    steer_rear_right = steering[..., 3]
+    _x0 = delta_front_left + steer_front_left
+    _x1 = np.cos(_x0)
+    _x2 = np.sin(_x0)
+    _x3 = delta_front_right + steer_front_right
+    _x4 = np.cos(_x3)
+    _x5 = np.sin(_x3)
+    _x6 = delta_rear_left + steer_rear_left
+    _x7 = np.cos(_x6)
+    _x8 = np.sin(_x6)
+    _x9 = delta_rear_right + steer_rear_right
+    _x10 = np.cos(_x9)
+    _x11 = np.sin(_x9)
+    return _assemble((_x1, _x2, L*_x2 + _x1*k28, _x4, _x5, L*_x5 + W*_x4, _x7, _x8, _x7*k28 + _x8*k29, _x10, _x11, W*_x10 + _x11*k29,), (4, 3), steering[..., 0])
 
 
 def jacobian_fk(params=None, steering=None):
@@ -493,7 +841,7 @@ def jacobian_fk(params=None, steering=None):
     Args:
         steering: (..., 4) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 4) FK matrix
@@ -504,6 +852,8 @@ def jacobian_fk(params=None, steering=None):
 
     Operations: 48 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_fk_prepared(params, steering)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -554,6 +904,51 @@ def jacobian_fk(params=None, steering=None):
         _x16 = 16*_x13
         Jsharp = _assemble((_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,), (3, 4), steering[..., 0])
     return _finite("jacobian_fk", Jsharp, 2, steering)
+def _jacobian_fk_prepared(pp, steering):
+    """jacobian_fk from the prepared values (prepare(params)). Operations: 36."""
+    delta_front_left = pp.delta_front_left
+    L = pp.L
+    k28 = pp.k28
+    delta_front_right = pp.delta_front_right
+    W = pp.W
+    delta_rear_left = pp.delta_rear_left
+    k29 = pp.k29
+    delta_rear_right = pp.delta_rear_right
+    k30 = pp.k30
+    k31 = pp.k31
+    k32 = pp.k32
+    if steering is None:
+        raise TypeError("jacobian_fk() needs steering= for this robot")
+    steering = _array(steering, 4, "steering")
+    steer_front_left = steering[..., 0]
+    steer_front_right = steering[..., 1]
+    steer_rear_left = steering[..., 2]
+    steer_rear_right = steering[..., 3]
+    _x0 = delta_front_left + steer_front_left
+    _x1 = np.cos(_x0)
+    _x2 = np.sin(_x0)
+    _x3 = delta_front_right + steer_front_right
+    _x4 = np.cos(_x3)
+    _x5 = np.sin(_x3)
+    _x6 = delta_rear_left + steer_rear_left
+    _x7 = np.cos(_x6)
+    _x8 = np.sin(_x6)
+    _x9 = delta_rear_right + steer_rear_right
+    _x10 = np.cos(_x9)
+    _x11 = np.sin(_x9)
+    _b00 = _x1
+    _b01 = _x2
+    _b02 = L*_x2 + _x1*k28
+    _b10 = _x4
+    _b11 = _x5
+    _b12 = L*_x5 + W*_x4
+    _b20 = _x7
+    _b21 = _x8
+    _b22 = _x7*k28 + _x8*k29
+    _b30 = _x10
+    _b31 = _x11
+    _b32 = W*_x10 + _x11*k29
+    return _assemble((_b00*k30, _b10*k30, _b20*k30, _b30*k30, _b01*k31, _b11*k31, _b21*k31, _b31*k31, _b02*k32, _b12*k32, _b22*k32, _b32*k32,), (3, 4), steering[..., 0])
 
 
 def dfdq(pose, u, params=None):
@@ -563,7 +958,7 @@ def dfdq(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 8) inputs: driven-wheel speeds, then steering angles: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) df/dq
@@ -574,6 +969,8 @@ def dfdq(pose, u, params=None):
 
     Operations: 78 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdq_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -622,14 +1019,61 @@ def dfdq(pose, u, params=None):
         _x14 = _c00*_x13
         _x15 = _c11*_x13
         _x16 = 16*_x13
-        Jsharp = _assemble((_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,), (3, 4))
-        _product = _matvec(Jsharp, u[..., 0:4])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
+        Jsharp = (_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,)  # row-major 3 x 4
+        vx, vy, _, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
         _x17 = np.sin(theta)
         _x18 = np.cos(theta)
         A = _assemble((0, 0, -_x17*vx - _x18*vy, 0, 0, -_x17*vy + _x18*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
+def _dfdq_prepared(pose, u, pp):
+    """dfdq from the prepared values (prepare(params)). Operations: 66."""
+    delta_front_left = pp.delta_front_left
+    L = pp.L
+    k28 = pp.k28
+    delta_front_right = pp.delta_front_right
+    W = pp.W
+    delta_rear_left = pp.delta_rear_left
+    k29 = pp.k29
+    delta_rear_right = pp.delta_rear_right
+    k30 = pp.k30
+    k31 = pp.k31
+    k32 = pp.k32
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 8, "u")
+    steer_front_left = u[..., 4]
+    steer_front_right = u[..., 5]
+    steer_rear_left = u[..., 6]
+    steer_rear_right = u[..., 7]
+    _x0 = delta_front_left + steer_front_left
+    _x1 = np.cos(_x0)
+    _x2 = np.sin(_x0)
+    _x3 = delta_front_right + steer_front_right
+    _x4 = np.cos(_x3)
+    _x5 = np.sin(_x3)
+    _x6 = delta_rear_left + steer_rear_left
+    _x7 = np.cos(_x6)
+    _x8 = np.sin(_x6)
+    _x9 = delta_rear_right + steer_rear_right
+    _x10 = np.cos(_x9)
+    _x11 = np.sin(_x9)
+    _b00 = _x1
+    _b01 = _x2
+    _b02 = L*_x2 + _x1*k28
+    _b10 = _x4
+    _b11 = _x5
+    _b12 = L*_x5 + W*_x4
+    _b20 = _x7
+    _b21 = _x8
+    _b22 = _x7*k28 + _x8*k29
+    _b30 = _x10
+    _b31 = _x11
+    _b32 = W*_x10 + _x11*k29
+    Jsharp = (_b00*k30, _b10*k30, _b20*k30, _b30*k30, _b01*k31, _b11*k31, _b21*k31, _b31*k31, _b02*k32, _b12*k32, _b22*k32, _b32*k32,)  # row-major 3 x 4
+    vx, vy, _, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
+    _x12 = np.sin(theta)
+    _x13 = np.cos(theta)
+    return _assemble((0, 0, -_x12*vx - _x13*vy, 0, 0, -_x12*vy + _x13*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
 
 
 def dfdu(pose, u, params=None):
@@ -639,7 +1083,7 @@ def dfdu(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 8) inputs: driven-wheel speeds, then steering angles: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s, steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 8) df/du
@@ -650,6 +1094,8 @@ def dfdu(pose, u, params=None):
 
     Operations: 129 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdu_prepared(pose, u, params)
     p = _params(params)
     L = p["L"]
     W = p["W"]
@@ -741,3 +1187,87 @@ def dfdu(pose, u, params=None):
         _x41 = 16*_x25
         B = _assemble((_b00*_x27 - _x28*_x29, _b10*_x27 - _b11*_x30, _b20*_x27 - _b21*_x30, _b30*_x27 - _b31*_x30, _x27*_x31 - _x30*_x32, _x27*_x33 - _x30*_x34, _x27*_x35 - _x30*_x36, _x27*_x37 - _x30*_x38, _b00*_x39 + _x26*_x29, _b10*_x39 + _b11*_x40, _b20*_x39 + _b21*_x40, _b30*_x39 + _b31*_x40, _x31*_x39 + _x32*_x40, _x33*_x39 + _x34*_x40, _x35*_x39 + _x36*_x40, _x37*_x39 + _x38*_x40, _b02*_x41, _b12*_x41, _b22*_x41, _b32*_x41, _db02_dsteer_front_left*_x41*v_front_left, _db12_dsteer_front_right*_x41*v_front_right, _db22_dsteer_rear_left*_x41*v_rear_left, _db32_dsteer_rear_right*_x41*v_rear_right,), (3, 8), pose[..., 0], u[..., 0])
     return _finite("dfdu", B, 2, pose, u)
+def _dfdu_prepared(pose, u, pp):
+    """dfdu from the prepared values (prepare(params)). Operations: 114."""
+    delta_front_left = pp.delta_front_left
+    L = pp.L
+    k28 = pp.k28
+    delta_front_right = pp.delta_front_right
+    W = pp.W
+    delta_rear_left = pp.delta_rear_left
+    k29 = pp.k29
+    delta_rear_right = pp.delta_rear_right
+    k30 = pp.k30
+    k31 = pp.k31
+    k32 = pp.k32
+    k33 = pp.k33
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 8, "u")
+    v_front_left = u[..., 0]
+    v_front_right = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_rear_right = u[..., 3]
+    steer_front_left = u[..., 4]
+    steer_front_right = u[..., 5]
+    steer_rear_left = u[..., 6]
+    steer_rear_right = u[..., 7]
+    _x0 = delta_front_left + steer_front_left
+    _x1 = np.cos(_x0)
+    _x2 = np.sin(_x0)
+    _x3 = delta_front_right + steer_front_right
+    _x4 = np.cos(_x3)
+    _x5 = np.sin(_x3)
+    _x6 = delta_rear_left + steer_rear_left
+    _x7 = np.cos(_x6)
+    _x8 = np.sin(_x6)
+    _x9 = delta_rear_right + steer_rear_right
+    _x10 = np.cos(_x9)
+    _x11 = np.sin(_x9)
+    _x12 = -_x2
+    _x13 = L*_x1 + W*_x2
+    _x14 = -_x5
+    _x15 = L*_x4 + _x5*k28
+    _x16 = -_x8
+    _x17 = W*_x8 + _x7*k29
+    _x18 = -_x11
+    _x19 = _x10*k29 + _x11*k28
+    _x20 = np.cos(theta)
+    _x21 = _x20*k30
+    _x22 = np.sin(theta)
+    _x23 = _x22*k33
+    _x32 = _x22*k30
+    _x33 = _x20*k31
+    _b00 = _x1
+    _b01 = _x2
+    _b02 = L*_x2 + _x1*k28
+    _b10 = _x4
+    _b11 = _x5
+    _b12 = L*_x5 + W*_x4
+    _b20 = _x7
+    _b21 = _x8
+    _b22 = _x7*k28 + _x8*k29
+    _b30 = _x10
+    _b31 = _x11
+    _b32 = W*_x10 + _x11*k29
+    _db00_dsteer_front_left = _x12
+    _db01_dsteer_front_left = _x1
+    _db02_dsteer_front_left = _x13
+    _db10_dsteer_front_right = _x14
+    _db11_dsteer_front_right = _x4
+    _db12_dsteer_front_right = _x15
+    _db20_dsteer_rear_left = _x16
+    _db21_dsteer_rear_left = _x7
+    _db22_dsteer_rear_left = _x17
+    _db30_dsteer_rear_right = _x18
+    _db31_dsteer_rear_right = _x10
+    _db32_dsteer_rear_right = _x19
+    _x24 = _db00_dsteer_front_left*v_front_left
+    _x25 = _db01_dsteer_front_left*v_front_left
+    _x26 = _db10_dsteer_front_right*v_front_right
+    _x27 = _db11_dsteer_front_right*v_front_right
+    _x28 = _db20_dsteer_rear_left*v_rear_left
+    _x29 = _db21_dsteer_rear_left*v_rear_left
+    _x30 = _db30_dsteer_rear_right*v_rear_right
+    _x31 = _db31_dsteer_rear_right*v_rear_right
+    return _assemble((_b00*_x21 + _b01*_x23, _b10*_x21 + _b11*_x23, _b20*_x21 + _b21*_x23, _b30*_x21 + _b31*_x23, _x21*_x24 + _x23*_x25, _x21*_x26 + _x23*_x27, _x21*_x28 + _x23*_x29, _x21*_x30 + _x23*_x31, _b00*_x32 + _b01*_x33, _b10*_x32 + _b11*_x33, _b20*_x32 + _b21*_x33, _b30*_x32 + _b31*_x33, _x24*_x32 + _x25*_x33, _x26*_x32 + _x27*_x33, _x28*_x32 + _x29*_x33, _x30*_x32 + _x31*_x33, _b02*k32, _b12*k32, _b22*k32, _b32*k32, _db02_dsteer_front_left*k32*v_front_left, _db12_dsteer_front_right*k32*v_front_right, _db22_dsteer_rear_left*k32*v_rear_left, _db32_dsteer_rear_right*k32*v_rear_right,), (3, 8), pose[..., 0], u[..., 0])

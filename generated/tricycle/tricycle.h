@@ -484,6 +484,465 @@ static inline TRICYCLE_NONNULL int tricycle_dfdu(const tricycle_params_t *p, con
 }
 
 
+/* ---- Parameter stage: compute once what depends only on the parameters ------------------
+ *
+ *   tricycle_prepared_t pp;
+ *   if (tricycle_prepare(&p, &pp) != TRICYCLE_OK) { ... a singular geometry ... }
+ *   ... every tick: tricycle_fk_global_prepared(&pp, pose, u, pose_dot); ...
+ *
+ * Each <name>_prepared function takes the prepared values in place of the parameters and
+ * returns what <name> returns; a singular geometry fails once, in tricycle_prepare.
+ * Operation count of the prepared functions (after CSE, all): 107.
+ */
+
+/** Prepared values: every parameter-only value the functions read (filled by tricycle_prepare). */
+typedef struct {
+    TRICYCLE_REAL k0; /**< cos(delta_front) */
+    TRICYCLE_REAL k1; /**< sin(delta_front) */
+    TRICYCLE_REAL k2; /**< W*sin(delta_front) */
+    TRICYCLE_REAL k3; /**< -sin(delta_front) */
+    TRICYCLE_REAL k4; /**< W*cos(delta_front) */
+    TRICYCLE_REAL delta_front; /**< the parameter delta_front */
+    TRICYCLE_REAL k5; /**< 1/W */
+    TRICYCLE_REAL W; /**< the parameter W */
+    TRICYCLE_REAL k6; /**< -1/W */
+} tricycle_prepared_t;
+
+/**
+ * @brief Parameter stage: compute every value that depends only on the parameters, once.
+ *
+ * The <name>_prepared functions read these instead of the parameters: call this when the
+ * parameters change (at start-up, after a calibration), not every control tick.
+ *
+ * @param[in]  p    parameters
+ * @param[out] out  prepared values
+ * @return TRICYCLE_OK; TRICYCLE_ERR_SINGULAR if a prepared value is not finite (a singular
+ *         geometry, or a NaN or infinite parameter). @p out is written only on success.
+ *
+ * Operations: 7 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_prepare(const tricycle_params_t *p, tricycle_prepared_t *out)
+{
+    const TRICYCLE_REAL W = p->W;
+    const TRICYCLE_REAL delta_front = p->delta_front;
+    const TRICYCLE_REAL _x0 = TRICYCLE_COS(delta_front);
+    const TRICYCLE_REAL _x1 = TRICYCLE_SIN(delta_front);
+    const TRICYCLE_REAL _x2 = TRICYCLE_LIT(1.0)/W;
+    const TRICYCLE_REAL _out2 = W*_x1;
+    const TRICYCLE_REAL _out3 = -_x1;
+    const TRICYCLE_REAL _out4 = W*_x0;
+    const TRICYCLE_REAL _out8 = -_x2;
+    /* every prepared value, and every value that divides, must be finite */
+    if (!(isfinite(_x2) && isfinite(_x0) && isfinite(_x1) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(delta_front) && isfinite(W)
+          && isfinite(_out8))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    out->k0 = _x0;
+    out->k1 = _x1;
+    out->k2 = _out2;
+    out->k3 = _out3;
+    out->k4 = _out4;
+    out->delta_front = delta_front;
+    out->k5 = _x2;
+    out->W = W;
+    out->k6 = _out8;
+    return TRICYCLE_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics in the body frame.
+ *
+ * \f$ u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix} \f$
+ *
+ * tricycle_ik_local from the prepared values (tricycle_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (tricycle_prepare)
+ * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @param[out] u  inputs (2): v_front [m/s], steer_front [rad]
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if the computed steer_front would exceed +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
+ *
+ * Operations: 21 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_ik_local_prepared(const tricycle_prepared_t *pp, const TRICYCLE_REAL twist[3], TRICYCLE_REAL u[2])
+{
+    const TRICYCLE_REAL k0 = pp->k0;
+    const TRICYCLE_REAL k1 = pp->k1;
+    const TRICYCLE_REAL k2 = pp->k2;
+    const TRICYCLE_REAL k3 = pp->k3;
+    const TRICYCLE_REAL k4 = pp->k4;
+    const TRICYCLE_REAL vx = twist[0];
+    const TRICYCLE_REAL vy = twist[1];
+    const TRICYCLE_REAL omega = twist[2];
+    const TRICYCLE_REAL _vpar_front = k0*vx + k1*vy + k2*omega;
+    const TRICYCLE_REAL _vperp_front = k0*vy + k3*vx + k4*omega;
+    const TRICYCLE_REAL _sign_front = TRICYCLE_LIT(2.0)*((_vpar_front) >= TRICYCLE_LIT(0.0) ? TRICYCLE_LIT(1.0) : TRICYCLE_LIT(0.0)) + TRICYCLE_LIT(-1.0);
+    const TRICYCLE_REAL _steer_front = TRICYCLE_ATAN2(_sign_front*_vperp_front, _sign_front*_vpar_front);
+    const TRICYCLE_REAL _out0 = _vpar_front*TRICYCLE_COS(_steer_front) + _vperp_front*TRICYCLE_SIN(_steer_front);
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_steer_front))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    if (TRICYCLE_FABS(_steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
+    u[0] = _out0;
+    u[1] = _steer_front;
+    return TRICYCLE_OK;
+}
+
+
+/**
+ * @brief Inverse kinematics from the world-frame velocity.
+ *
+ * \f$ u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ \xi = R(\theta)^\top \dot q \f$
+ *
+ * tricycle_ik_global from the prepared values (tricycle_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (tricycle_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  pose_dot  world velocity [xdot, ydot, thetadot] (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @param[out] u  inputs (2): v_front [m/s], steer_front [rad]
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if the computed steer_front would exceed +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *         Note: the steering angle of a wheel whose contact point moves only along its axle is +-90 deg.
+ *
+ * Operations: 29 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_ik_global_prepared(const tricycle_prepared_t *pp, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL pose_dot[3], TRICYCLE_REAL u[2])
+{
+    const TRICYCLE_REAL k0 = pp->k0;
+    const TRICYCLE_REAL k1 = pp->k1;
+    const TRICYCLE_REAL k2 = pp->k2;
+    const TRICYCLE_REAL k3 = pp->k3;
+    const TRICYCLE_REAL k4 = pp->k4;
+    const TRICYCLE_REAL theta = pose[2];
+    const TRICYCLE_REAL xdot = pose_dot[0];
+    const TRICYCLE_REAL ydot = pose_dot[1];
+    const TRICYCLE_REAL thetadot = pose_dot[2];
+    const TRICYCLE_REAL _x0 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _x1 = TRICYCLE_SIN(theta);
+    const TRICYCLE_REAL _vx_body = _x0*xdot + _x1*ydot;
+    const TRICYCLE_REAL _vy_body = _x0*ydot - _x1*xdot;
+    const TRICYCLE_REAL _vpar_front = _vx_body*k0 + _vy_body*k1 + k2*thetadot;
+    const TRICYCLE_REAL _vperp_front = _vx_body*k3 + _vy_body*k0 + k4*thetadot;
+    const TRICYCLE_REAL _sign_front = TRICYCLE_LIT(2.0)*((_vpar_front) >= TRICYCLE_LIT(0.0) ? TRICYCLE_LIT(1.0) : TRICYCLE_LIT(0.0)) + TRICYCLE_LIT(-1.0);
+    const TRICYCLE_REAL _steer_front = TRICYCLE_ATAN2(_sign_front*_vperp_front, _sign_front*_vpar_front);
+    const TRICYCLE_REAL _out0 = _vpar_front*TRICYCLE_COS(_steer_front) + _vperp_front*TRICYCLE_SIN(_steer_front);
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_steer_front))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    if (TRICYCLE_FABS(_steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
+    u[0] = _out0;
+    u[1] = _steer_front;
+    return TRICYCLE_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the body frame.
+ *
+ * \f$ \xi = J^{\#} u \f$
+ *
+ * tricycle_fk_local from the prepared values (tricycle_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (tricycle_prepare)
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (2): v_front [m/s], steer_front [rad]
+ * @param[out] twist  body twist (3): vx [m/s], vy [m/s], omega [rad/s]
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 7 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_fk_local_prepared(const tricycle_prepared_t *pp, const TRICYCLE_REAL u[2], TRICYCLE_REAL twist[3])
+{
+    const TRICYCLE_REAL delta_front = pp->delta_front;
+    const TRICYCLE_REAL k5 = pp->k5;
+    const TRICYCLE_REAL v_front = u[0];
+    const TRICYCLE_REAL steer_front = u[1];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
+    const TRICYCLE_REAL _x0 = delta_front + steer_front;
+    const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
+    const TRICYCLE_REAL _jsharp_2_0 = _x1*k5*TRICYCLE_TAN(_x0);
+    const TRICYCLE_REAL _out0 = _x1*v_front;
+    const TRICYCLE_REAL _out2 = _jsharp_2_0*v_front;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_jsharp_2_0) && isfinite(_out0) && isfinite(_out2))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    twist[0] = _out0;
+    twist[1] = TRICYCLE_LIT(0.0);
+    twist[2] = _out2;
+    return TRICYCLE_OK;
+}
+
+
+/**
+ * @brief Forward kinematics in the world frame.
+ *
+ * \f$ \dot q = f(q, u) = R(\theta) J^{\#} u \f$
+ *
+ * tricycle_fk_global from the prepared values (tricycle_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (tricycle_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (2): v_front [m/s], steer_front [rad]
+ * @param[out] pose_dot  world velocity (3): xdot [m/s], ydot [m/s], thetadot [rad/s]
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 11 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_fk_global_prepared(const tricycle_prepared_t *pp, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL pose_dot[3])
+{
+    const TRICYCLE_REAL delta_front = pp->delta_front;
+    const TRICYCLE_REAL k5 = pp->k5;
+    const TRICYCLE_REAL theta = pose[2];
+    const TRICYCLE_REAL v_front = u[0];
+    const TRICYCLE_REAL steer_front = u[1];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
+    const TRICYCLE_REAL _x0 = delta_front + steer_front;
+    const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
+    const TRICYCLE_REAL _jsharp_2_0 = _x1*k5*TRICYCLE_TAN(_x0);
+    const TRICYCLE_REAL vx = _x1*v_front;
+    const TRICYCLE_REAL omega = _jsharp_2_0*v_front;
+    const TRICYCLE_REAL _x2 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _x3 = TRICYCLE_SIN(theta);
+    const TRICYCLE_REAL _out0 = _x2*vx;
+    const TRICYCLE_REAL _out1 = _x3*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_jsharp_2_0) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    pose_dot[0] = _out0;
+    pose_dot[1] = _out1;
+    pose_dot[2] = omega;
+    return TRICYCLE_OK;
+}
+
+
+/**
+ * @brief IK Jacobian (wheel speeds per body twist).
+ *
+ * \f$ J \f$
+ *
+ * tricycle_jacobian_ik from the prepared values (tricycle_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (tricycle_prepare)
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer_front [rad]
+ * @param[out] J  IK Jacobian (1 x 3, row-major)
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 4 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_jacobian_ik_prepared(const tricycle_prepared_t *pp, const TRICYCLE_REAL steering[1], TRICYCLE_REAL J[3])
+{
+    const TRICYCLE_REAL delta_front = pp->delta_front;
+    const TRICYCLE_REAL W = pp->W;
+    const TRICYCLE_REAL steer_front = steering[0];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
+    const TRICYCLE_REAL _x0 = delta_front + steer_front;
+    const TRICYCLE_REAL _x1 = TRICYCLE_SIN(_x0);
+    const TRICYCLE_REAL _out0 = TRICYCLE_COS(_x0);
+    const TRICYCLE_REAL _out2 = W*_x1;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_x1) && isfinite(_out2))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    J[0] = _out0;
+    J[1] = _x1;
+    J[2] = _out2;
+    return TRICYCLE_OK;
+}
+
+
+/**
+ * @brief FK matrix (body twist per wheel speed): J# = Sigma (J Sigma)^-1: admissible motions xi = Sigma eta.
+ *
+ * \f$ J^{\#} = \Sigma\,(J \Sigma)^{-1} \f$
+ *
+ * tricycle_jacobian_fk from the prepared values (tricycle_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (tricycle_prepare)
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer_front [rad]
+ * @param[out] Jsharp  FK matrix (3 x 1, row-major)
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 5 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_jacobian_fk_prepared(const tricycle_prepared_t *pp, const TRICYCLE_REAL steering[1], TRICYCLE_REAL Jsharp[3])
+{
+    const TRICYCLE_REAL delta_front = pp->delta_front;
+    const TRICYCLE_REAL k5 = pp->k5;
+    const TRICYCLE_REAL steer_front = steering[0];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
+    const TRICYCLE_REAL _x0 = delta_front + steer_front;
+    const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
+    const TRICYCLE_REAL _out2 = _x1*k5*TRICYCLE_TAN(_x0);
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x1) && isfinite(_out2))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    Jsharp[0] = _x1;
+    Jsharp[1] = TRICYCLE_LIT(0.0);
+    Jsharp[2] = _out2;
+    return TRICYCLE_OK;
+}
+
+
+/**
+ * @brief State Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial q \f$
+ *
+ * tricycle_dfdq from the prepared values (tricycle_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (tricycle_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (2): v_front [m/s], steer_front [rad]
+ * @param[out] A  df/dq (3 x 3, row-major)
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 8 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_dfdq_prepared(const tricycle_prepared_t *pp, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL A[9])
+{
+    const TRICYCLE_REAL delta_front = pp->delta_front;
+    const TRICYCLE_REAL theta = pose[2];
+    const TRICYCLE_REAL v_front = u[0];
+    const TRICYCLE_REAL steer_front = u[1];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
+    const TRICYCLE_REAL _x0 = delta_front + steer_front;
+    const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
+    const TRICYCLE_REAL vx = _x1*v_front;
+    const TRICYCLE_REAL _x2 = TRICYCLE_SIN(theta);
+    const TRICYCLE_REAL _x3 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _out2 = -_x2*vx;
+    const TRICYCLE_REAL _out5 = _x3*vx;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out2) && isfinite(_out5))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    A[0] = TRICYCLE_LIT(0.0);
+    A[1] = TRICYCLE_LIT(0.0);
+    A[2] = _out2;
+    A[3] = TRICYCLE_LIT(0.0);
+    A[4] = TRICYCLE_LIT(0.0);
+    A[5] = _out5;
+    A[6] = TRICYCLE_LIT(0.0);
+    A[7] = TRICYCLE_LIT(0.0);
+    A[8] = TRICYCLE_LIT(0.0);
+    return TRICYCLE_OK;
+}
+
+
+/**
+ * @brief Input Jacobian of q_dot = f(q, u).
+ *
+ * \f$ \partial f / \partial u \f$
+ *
+ * tricycle_dfdu from the prepared values (tricycle_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (tricycle_prepare)
+ * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
+ * @param[in]  u  inputs: driven-wheel speeds, then steering angles (2): v_front [m/s], steer_front [rad]
+ * @param[out] B  df/du (3 x 2, row-major)
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * Operations: 22 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_dfdu_prepared(const tricycle_prepared_t *pp, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL B[6])
+{
+    const TRICYCLE_REAL delta_front = pp->delta_front;
+    const TRICYCLE_REAL k5 = pp->k5;
+    const TRICYCLE_REAL k6 = pp->k6;
+    const TRICYCLE_REAL theta = pose[2];
+    const TRICYCLE_REAL v_front = u[0];
+    const TRICYCLE_REAL steer_front = u[1];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
+    const TRICYCLE_REAL _x0 = delta_front + steer_front;
+    const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
+    const TRICYCLE_REAL _x2 = TRICYCLE_SIN(_x0);
+    const TRICYCLE_REAL _x3 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _x4 = _x2*v_front;
+    const TRICYCLE_REAL _x5 = TRICYCLE_SIN(theta);
+    const TRICYCLE_REAL _x6 = TRICYCLE_TAN(_x0);
+    const TRICYCLE_REAL _x7 = _x1*k5;
+    const TRICYCLE_REAL _out0 = _x1*_x3;
+    const TRICYCLE_REAL _out1 = -_x3*_x4;
+    const TRICYCLE_REAL _out2 = _x1*_x5;
+    const TRICYCLE_REAL _out3 = -_x4*_x5;
+    const TRICYCLE_REAL _out4 = _x6*_x7;
+    const TRICYCLE_REAL _out5 = _x4*_x6*k6 + _x7*v_front*((_x6*_x6) + TRICYCLE_LIT(1.0));
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_x6) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+          && isfinite(_out3) && isfinite(_out4) && isfinite(_out5))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    B[0] = _out0;
+    B[1] = _out1;
+    B[2] = _out2;
+    B[3] = _out3;
+    B[4] = _out4;
+    B[5] = _out5;
+    return TRICYCLE_OK;
+}
+
+
 /**
  * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
  *
@@ -515,6 +974,40 @@ static inline TRICYCLE_NONNULL int tricycle_euler_step(const tricycle_params_t *
     pose[2] = theta_next;
     return TRICYCLE_OK;
 }
+
+
+/**
+ * @brief Explicit Euler (odometry) step: pose += dt * f(pose, u), in place.
+ *
+ * \f$ q_{k+1} = q_k + \Delta t \, R(\theta_k) J^{\#} u_k \f$
+ *
+ * Operations: those of tricycle_fk_global_prepared plus 6.
+ * @param[in]     pp    prepared values (tricycle_prepare)
+ * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
+ * @param[in]     u     inputs (2)
+ * @param[in]     dt    time step [s]
+ * @return TRICYCLE_OK; the error of tricycle_fk_global_prepared; TRICYCLE_ERR_SINGULAR if dt or an
+ *         entry of the new pose is not finite. The pose is written only on success.
+ */
+static inline TRICYCLE_NONNULL int tricycle_euler_step_prepared(const tricycle_prepared_t *pp, TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL dt)
+{
+    TRICYCLE_REAL pose_dot[3];
+    const int status = tricycle_fk_global_prepared(pp, pose, u, pose_dot);
+    if (status != TRICYCLE_OK) {
+        return status;
+    }
+    const TRICYCLE_REAL x_next = pose[0] + dt * pose_dot[0];
+    const TRICYCLE_REAL y_next = pose[1] + dt * pose_dot[1];
+    const TRICYCLE_REAL theta_next = pose[2] + dt * pose_dot[2];
+    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    pose[0] = x_next;
+    pose[1] = y_next;
+    pose[2] = theta_next;
+    return TRICYCLE_OK;
+}
+
 
 #ifdef __cplusplus
 }

@@ -12,6 +12,13 @@ Forward kinematics: J# = Sigma (J Sigma)^-1: admissible motions xi = Sigma eta.
 The functions have the NumPy module's names and argument order, with the parameters as one
 vector ``params`` (see ``params_vector``), plus ``euler_step(pose, u, dt, params)``:
 ik_local, ik_global, fk_local, fk_global, jacobian_ik, jacobian_fk, dfdq, dfdu, euler_step.
+
+Parameter stage: ``prepare(params)`` computes once every value that depends only on the
+parameters (the vector ``prepared``, PREPARED_NAMES); each function has a ``<name>_prepared``
+variant (``euler_step_prepared`` too) that takes ``prepared`` in place of ``params``, so an
+MPC with fixed parameters evaluates no parameter term at its shooting nodes:
+``fk_global_prepared(pose, u, prepare(params_vector()))``. The prepared variants are plain
+``casadi.Function`` objects: ``prepared`` must be given.
 They are built from SX symbols at import; ``functions("MX")`` builds MX versions, and
 ``save(folder)`` writes each as a ``.casadi`` file for C++ or MATLAB.
 
@@ -57,6 +64,9 @@ N_PARAMS = 6
 INPUT_NAMES = ('v_front', 'steer_front')
 INPUT_UNITS = ('m/s', 'rad')
 N_INPUTS = 2
+# the parameter stage: prepare(params) -> the values the _prepared functions read
+PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'delta_front', 'k5', 'W', 'k6')
+N_PREPARED = len(PREPARED_NAMES)
 STEER_NAMES = ('steer_front',)
 
 
@@ -369,21 +379,242 @@ def _build_dfdu(sym):
     )
 
 
-def _build_euler_step(sym, fk_global):
+def _build_prepare(sym):
+    r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 7 (after CSE)."""
+    params = sym.sym("params", N_PARAMS)
+    W = params[2]
+    delta_front = params[3]
+    _x0 = ca.cos(delta_front)
+    _x1 = ca.sin(delta_front)
+    _x2 = 1/W
+    out = ca.vertcat(_x0, _x1, W*_x1, -_x1, W*_x0, delta_front, _x2, W, -_x2)
+    return ca.Function(
+        "prepare",
+        [params],
+        [out],
+        ["params"],
+        ["prepared"],
+    )
+
+
+def _build_ik_local_prepared(sym):
+    r"""Inverse kinematics in the body frame: u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix}. Operations: 21 (after CSE)."""
+    twist = sym.sym("twist", 3)  # vx [m/s], vy [m/s], omega [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    k0 = prepared[0]
+    k1 = prepared[1]
+    k2 = prepared[2]
+    k3 = prepared[3]
+    k4 = prepared[4]
+    vx = twist[0]
+    vy = twist[1]
+    omega = twist[2]
+    _vpar_front = k0*vx + k1*vy + k2*omega
+    _vperp_front = k0*vy + k3*vx + k4*omega
+    _sign_front = 2*ca.if_else(_vpar_front >= 0, 1, 0) - 1
+    _steer_front = ca.atan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
+    out = ca.vertcat(_vpar_front*ca.cos(_steer_front) + _vperp_front*ca.sin(_steer_front), _steer_front)
+    return ca.Function(
+        "ik_local_prepared",
+        [twist, prepared],
+        [out],
+        ["twist", "prepared"],
+        ["u"],
+    )
+
+
+def _build_ik_global_prepared(sym):
+    r"""Inverse kinematics from the world-frame velocity: u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ \xi = R(\theta)^\top \dot q. Operations: 29 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    pose_dot = sym.sym("pose_dot", 3)  # xdot [m/s], ydot [m/s], thetadot [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    k0 = prepared[0]
+    k1 = prepared[1]
+    k2 = prepared[2]
+    k3 = prepared[3]
+    k4 = prepared[4]
+    theta = pose[2]
+    xdot = pose_dot[0]
+    ydot = pose_dot[1]
+    thetadot = pose_dot[2]
+    _x0 = ca.cos(theta)
+    _x1 = ca.sin(theta)
+    _vx_body = _x0*xdot + _x1*ydot
+    _vy_body = _x0*ydot - _x1*xdot
+    _omega_body = thetadot
+    _vpar_front = _omega_body*k2 + _vx_body*k0 + _vy_body*k1
+    _vperp_front = _omega_body*k4 + _vx_body*k3 + _vy_body*k0
+    _sign_front = 2*ca.if_else(_vpar_front >= 0, 1, 0) - 1
+    _steer_front = ca.atan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
+    out = ca.vertcat(_vpar_front*ca.cos(_steer_front) + _vperp_front*ca.sin(_steer_front), _steer_front)
+    return ca.Function(
+        "ik_global_prepared",
+        [pose, pose_dot, prepared],
+        [out],
+        ["pose", "pose_dot", "prepared"],
+        ["u"],
+    )
+
+
+def _build_fk_local_prepared(sym):
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 8 (after CSE)."""
+    u = sym.sym("u", 2)  # v_front [m/s], steer_front [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    delta_front = prepared[5]
+    k5 = prepared[6]
+    steer_front = u[1]
+    _x0 = delta_front + steer_front
+    _x1 = ca.cos(_x0)
+    Jsharp = _matrix([[_x1], [0], [_x1*k5*ca.tan(_x0)]])
+    out = ca.mtimes(Jsharp, u[0:1])
+    return ca.Function(
+        "fk_local_prepared",
+        [u, prepared],
+        [out],
+        ["u", "prepared"],
+        ["twist"],
+    )
+
+
+def _build_fk_global_prepared(sym):
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 16 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 2)  # v_front [m/s], steer_front [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    delta_front = prepared[5]
+    k5 = prepared[6]
+    theta = pose[2]
+    steer_front = u[1]
+    _x0 = delta_front + steer_front
+    _x1 = ca.cos(_x0)
+    Jsharp = _matrix([[_x1], [0], [_x1*k5*ca.tan(_x0)]])
+    _product = ca.mtimes(Jsharp, u[0:1])
+    vx = _product[0]
+    vy = _product[1]
+    omega = _product[2]
+    _x2 = ca.cos(theta)
+    _x3 = ca.sin(theta)
+    out = ca.vertcat(_x2*vx - _x3*vy, _x2*vy + _x3*vx, omega)
+    return ca.Function(
+        "fk_global_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["pose_dot"],
+    )
+
+
+def _build_jacobian_ik_prepared(sym):
+    r"""IK Jacobian (wheel speeds per body twist): J. Operations: 4 (after CSE)."""
+    prepared = sym.sym("prepared", N_PREPARED)
+    steering = sym.sym("steering", 1)  # steer_front [rad]
+    delta_front = prepared[5]
+    W = prepared[7]
+    steer_front = steering[0]
+    _x0 = delta_front + steer_front
+    _x1 = ca.sin(_x0)
+    out = _matrix([[ca.cos(_x0), _x1, W*_x1]])
+    return ca.Function(
+        "jacobian_ik_prepared",
+        [prepared, steering],
+        [out],
+        ["prepared", "steering"],
+        ["J"],
+    )
+
+
+def _build_jacobian_fk_prepared(sym):
+    r"""FK matrix (body twist per wheel speed): J# = Sigma (J Sigma)^-1: admissible motions xi = Sigma eta: J^{\#} = \Sigma\,(J \Sigma)^{-1}. Operations: 5 (after CSE)."""
+    prepared = sym.sym("prepared", N_PREPARED)
+    steering = sym.sym("steering", 1)  # steer_front [rad]
+    delta_front = prepared[5]
+    k5 = prepared[6]
+    steer_front = steering[0]
+    _x0 = delta_front + steer_front
+    _x1 = ca.cos(_x0)
+    out = _matrix([[_x1], [0], [_x1*k5*ca.tan(_x0)]])
+    return ca.Function(
+        "jacobian_fk_prepared",
+        [prepared, steering],
+        [out],
+        ["prepared", "steering"],
+        ["Jsharp"],
+    )
+
+
+def _build_dfdq_prepared(sym):
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 17 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 2)  # v_front [m/s], steer_front [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    delta_front = prepared[5]
+    k5 = prepared[6]
+    theta = pose[2]
+    steer_front = u[1]
+    _x0 = delta_front + steer_front
+    _x1 = ca.cos(_x0)
+    Jsharp = _matrix([[_x1], [0], [_x1*k5*ca.tan(_x0)]])
+    _product = ca.mtimes(Jsharp, u[0:1])
+    vx = _product[0]
+    vy = _product[1]
+    _x2 = ca.sin(theta)
+    _x3 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x2*vx - _x3*vy], [0, 0, -_x2*vy + _x3*vx], [0, 0, 0]])
+    return ca.Function(
+        "dfdq_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["A"],
+    )
+
+
+def _build_dfdu_prepared(sym):
+    r"""Input Jacobian of q_dot = f(q, u): \partial f / \partial u. Operations: 22 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 2)  # v_front [m/s], steer_front [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    delta_front = prepared[5]
+    k5 = prepared[6]
+    k6 = prepared[8]
+    theta = pose[2]
+    v_front = u[0]
+    steer_front = u[1]
+    _x0 = delta_front + steer_front
+    _x1 = ca.cos(_x0)
+    _x2 = ca.sin(_x0)
+    _x3 = ca.cos(theta)
+    _x4 = _x2*v_front
+    _x5 = ca.sin(theta)
+    _x6 = ca.tan(_x0)
+    _x7 = _x1*k5
+    out = _matrix([[_x1*_x3, -_x3*_x4], [_x1*_x5, -_x4*_x5], [_x6*_x7, _x4*_x6*k6 + _x7*v_front*(_x6**2 + 1)]])
+    return ca.Function(
+        "dfdu_prepared",
+        [pose, u, prepared],
+        [out],
+        ["pose", "u", "prepared"],
+        ["B"],
+    )
+
+
+def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
     dt = sym.sym("dt")
-    params = sym.sym("params", N_PARAMS)
-    pose_next = pose + dt * fk_global(pose, u, params)
-    return ca.Function("euler_step", [pose, u, dt, params], [pose_next],
-                       ["pose", "u", "dt", "params"], ["pose_next"])
+    values = sym.sym(context, size)
+    pose_next = pose + dt * fk_global(pose, u, values)
+    return ca.Function(name, [pose, u, dt, values], [pose_next],
+                       ["pose", "u", "dt", context], ["pose_next"])
 
 
 _CACHE = {}
 
 
 def functions(kind="SX"):
-    """{name: casadi.Function} (KinematicsFunction) built from SX (default) or MX symbols."""
+    """{name: casadi.Function} built from SX (default) or MX symbols: a KinematicsFunction
+    for each function that takes ``params`` (``prepare`` included), a plain Function for each
+    ``_prepared`` variant."""
     if kind not in ("SX", "MX"):
         raise ValueError(f"kind must be 'SX' or 'MX', got {kind!r}")
     if kind not in _CACHE:
@@ -399,7 +630,21 @@ def functions(kind="SX"):
             "dfdu": _build_dfdu(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
-        _CACHE[kind] = {name: KinematicsFunction(f) for name, f in built.items()}
+        built["prepare"] = _build_prepare(sym)
+        wrapped = {name: KinematicsFunction(f) for name, f in built.items()}
+        prepared = {
+            "ik_local_prepared": _build_ik_local_prepared(sym),
+            "ik_global_prepared": _build_ik_global_prepared(sym),
+            "fk_local_prepared": _build_fk_local_prepared(sym),
+            "fk_global_prepared": _build_fk_global_prepared(sym),
+            "jacobian_ik_prepared": _build_jacobian_ik_prepared(sym),
+            "jacobian_fk_prepared": _build_jacobian_fk_prepared(sym),
+            "dfdq_prepared": _build_dfdq_prepared(sym),
+            "dfdu_prepared": _build_dfdu_prepared(sym),
+        }
+        prepared["euler_step_prepared"] = _build_euler_step(
+            sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED)
+        _CACHE[kind] = {**wrapped, **prepared}
     return _CACHE[kind]
 
 
@@ -427,3 +672,13 @@ jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
 euler_step = _SX["euler_step"]
+prepare = _SX["prepare"]
+ik_local_prepared = _SX["ik_local_prepared"]
+ik_global_prepared = _SX["ik_global_prepared"]
+fk_local_prepared = _SX["fk_local_prepared"]
+fk_global_prepared = _SX["fk_global_prepared"]
+jacobian_ik_prepared = _SX["jacobian_ik_prepared"]
+jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
+dfdq_prepared = _SX["dfdq_prepared"]
+dfdu_prepared = _SX["dfdu_prepared"]
+euler_step_prepared = _SX["euler_step_prepared"]

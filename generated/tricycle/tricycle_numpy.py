@@ -41,6 +41,7 @@ Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unche
 import numbers
 import warnings
 from collections.abc import Mapping
+from typing import NamedTuple
 
 import numpy as np
 
@@ -193,15 +194,76 @@ def _assemble(entries, shape, *like):
     return out.reshape(out.shape[:-1] + shape)
 
 
-def _matvec(matrix, vector):
-    # a matrix shared by the whole batch (scalar parameters): one BLAS call
-    if matrix.ndim == 2:
-        return vector @ matrix.T
-    return np.matmul(matrix, vector[..., None])[..., 0]
+def _matvec(entries, shape, vector):
+    """The matrix of ``entries`` (row-major, ``shape``) times ``vector`` (..., shape[1]), as
+    an array (..., shape[0])."""
+    if all(np.ndim(e) == 0 for e in entries):
+        # one matrix for the whole batch (scalar parameters): one BLAS call
+        return vector @ np.array(entries, dtype=np.float64).reshape(shape).T
+    return _vector(*_matvec_rows(entries, shape, vector))
+
+
+def _matvec_rows(entries, shape, vector):
+    """The same product as a list of its rows (each of the batch shape)."""
+    rows, cols = shape
+    if all(np.ndim(e) == 0 for e in entries):
+        matrix = np.array(entries, dtype=np.float64).reshape(shape)
+        return list(np.tensordot(matrix, vector, axes=([1], [vector.ndim - 1])))
+    # per-sample entries: row by row, never an (..., rows, cols) array
+    columns = [vector[..., j] for j in range(cols)]
+    products = []
+    for i in range(rows):
+        total = None
+        for e, column in zip(entries[i * cols:(i + 1) * cols], columns):
+            if type(e) is int and e == 0:
+                continue
+            total = e * column if total is None else total + e * column
+        products.append(0.0 * columns[0] if total is None else total)
+    return products
 
 
 def _vector(*entries):
     return np.stack(np.broadcast_arrays(*entries), axis=-1)
+
+
+class Prepared(NamedTuple):
+    """The parameter stage (``prepare(params)``): every value that depends only on the
+    parameters, computed once. Every function takes it in place of ``params``; each field is a
+    number, or an array when a parameter is one (per-sample parameters)."""
+
+    k0: float  # cos(delta_front)
+    k1: float  # sin(delta_front)
+    k2: float  # W*sin(delta_front)
+    k3: float  # -sin(delta_front)
+    k4: float  # W*cos(delta_front)
+    delta_front: float  # the parameter delta_front
+    k5: float  # 1/W
+    W: float  # the parameter W
+    k6: float  # -1/W
+
+
+def prepare(params=None):
+    """The Prepared values of ``params`` (a mapping as every function takes; None: the
+    defaults): call it when the parameters change, pass the result in place of ``params``.
+    Operations: 7 (after CSE).
+
+    Warns:
+        SingularWarning: a prepared value is not finite (a singular geometry); it is kept as
+            NaN or inf (C's tricycle_prepare returns ERR_SINGULAR).
+    """
+    p = _params(params)
+    W = p["W"]
+    delta_front = p["delta_front"]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_front)
+        _x1 = np.sin(delta_front)
+        _x2 = 1/W
+        prepared = Prepared(_x0, _x1, W*_x1, -_x1, W*_x0, delta_front, _x2, W, -_x2)
+    if not all(np.isfinite(value).all() for value in prepared
+               if isinstance(value, (float, np.ndarray))):
+        warnings.warn("prepare: singular geometry, some prepared values are not finite",
+                      SingularWarning, stacklevel=2)
+    return prepared
 
 
 def ik_local(twist, params=None):
@@ -210,7 +272,7 @@ def ik_local(twist, params=None):
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 2) inputs: [v_front m/s, steer_front rad]
@@ -223,6 +285,8 @@ def ik_local(twist, params=None):
 
     Operations: 24 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_local_prepared(twist, params)
     p = _params(params)
     W = p["W"]
     delta_front = p["delta_front"]
@@ -240,6 +304,24 @@ def ik_local(twist, params=None):
     u = _assemble((_vpar_front*np.cos(_steer_front) + _vperp_front*np.sin(_steer_front), _steer_front,), (2,), twist[..., 0])
     _steering_limits("ik_local", "angle", u, _LIMITED_U)
     return u
+def _ik_local_prepared(twist, pp):
+    """ik_local from the prepared values (prepare(params)). Operations: 21."""
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    twist = _array(twist, 3, "twist")
+    vx = twist[..., 0]
+    vy = twist[..., 1]
+    omega = twist[..., 2]
+    _vpar_front = k0*vx + k1*vy + k2*omega
+    _vperp_front = k0*vy + k3*vx + k4*omega
+    _sign_front = 2*np.where(_vpar_front >= 0, 1.0, 0.0) - 1
+    _steer_front = np.arctan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
+    u = _assemble((_vpar_front*np.cos(_steer_front) + _vperp_front*np.sin(_steer_front), _steer_front,), (2,), twist[..., 0])
+    _steering_limits("ik_local", "angle", u, _LIMITED_U)
+    return u
 
 
 def ik_global(pose, pose_dot, params=None):
@@ -249,7 +331,7 @@ def ik_global(pose, pose_dot, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         pose_dot: (..., 3) world velocity [xdot, ydot, thetadot]: [xdot m/s, ydot m/s, thetadot rad/s]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 2) inputs: [v_front m/s, steer_front rad]
@@ -262,6 +344,8 @@ def ik_global(pose, pose_dot, params=None):
 
     Operations: 32 (after CSE).
     """
+    if type(params) is Prepared:
+        return _ik_global_prepared(pose, pose_dot, params)
     p = _params(params)
     W = p["W"]
     delta_front = p["delta_front"]
@@ -286,6 +370,31 @@ def ik_global(pose, pose_dot, params=None):
     u = _assemble((_vpar_front*np.cos(_steer_front) + _vperp_front*np.sin(_steer_front), _steer_front,), (2,), pose[..., 0], pose_dot[..., 0])
     _steering_limits("ik_global", "angle", u, _LIMITED_U)
     return u
+def _ik_global_prepared(pose, pose_dot, pp):
+    """ik_global from the prepared values (prepare(params)). Operations: 29."""
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    pose_dot = _array(pose_dot, 3, "pose_dot")
+    xdot = pose_dot[..., 0]
+    ydot = pose_dot[..., 1]
+    thetadot = pose_dot[..., 2]
+    _x0 = np.cos(theta)
+    _x1 = np.sin(theta)
+    _vx_body = _x0*xdot + _x1*ydot
+    _vy_body = _x0*ydot - _x1*xdot
+    _omega_body = thetadot
+    _vpar_front = _omega_body*k2 + _vx_body*k0 + _vy_body*k1
+    _vperp_front = _omega_body*k4 + _vx_body*k3 + _vy_body*k0
+    _sign_front = 2*np.where(_vpar_front >= 0, 1.0, 0.0) - 1
+    _steer_front = np.arctan2(_sign_front*_vperp_front, _sign_front*_vpar_front)
+    u = _assemble((_vpar_front*np.cos(_steer_front) + _vperp_front*np.sin(_steer_front), _steer_front,), (2,), pose[..., 0], pose_dot[..., 0])
+    _steering_limits("ik_global", "angle", u, _LIMITED_U)
+    return u
 
 
 def fk_local(u, params=None):
@@ -294,7 +403,7 @@ def fk_local(u, params=None):
     Args:
         u: (..., 2) inputs: driven-wheel speeds, then steering angles: [v_front m/s, steer_front rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) body twist: [vx m/s, vy m/s, omega rad/s]
@@ -307,6 +416,8 @@ def fk_local(u, params=None):
 
     Operations: 8 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_local_prepared(u, params)
     p = _params(params)
     W = p["W"]
     delta_front = p["delta_front"]
@@ -316,8 +427,21 @@ def fk_local(u, params=None):
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = delta_front + steer_front
         _x1 = np.cos(_x0)
-        Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
-        twist = _matvec(Jsharp, u[..., 0:1])
+        Jsharp = (_x1, 0, _x1*np.tan(_x0)/W,)  # row-major 3 x 1
+        twist = _matvec(Jsharp, (3, 1), u[..., 0:1])
+    return _finite("fk_local", twist, 1, u)
+def _fk_local_prepared(u, pp):
+    """fk_local from the prepared values (prepare(params)). Operations: 8."""
+    delta_front = pp.delta_front
+    k5 = pp.k5
+    u = _array(u, 2, "u")
+    steer_front = u[..., 1]
+    _steering_limits("fk_local", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front + steer_front
+        _x1 = np.cos(_x0)
+        Jsharp = (_x1, 0, _x1*k5*np.tan(_x0),)  # row-major 3 x 1
+        twist = _matvec(Jsharp, (3, 1), u[..., 0:1])
     return _finite("fk_local", twist, 1, u)
 
 
@@ -328,7 +452,7 @@ def fk_global(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 2) inputs: driven-wheel speeds, then steering angles: [v_front m/s, steer_front rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3) world velocity: [xdot m/s, ydot m/s, thetadot rad/s]
@@ -341,6 +465,8 @@ def fk_global(pose, u, params=None):
 
     Operations: 16 (after CSE).
     """
+    if type(params) is Prepared:
+        return _fk_global_prepared(pose, u, params)
     p = _params(params)
     W = p["W"]
     delta_front = p["delta_front"]
@@ -352,11 +478,26 @@ def fk_global(pose, u, params=None):
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = delta_front + steer_front
         _x1 = np.cos(_x0)
-        Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
-        _product = _matvec(Jsharp, u[..., 0:1])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
-        omega = _product[..., 2]
+        Jsharp = (_x1, 0, _x1*np.tan(_x0)/W,)  # row-major 3 x 1
+        vx, vy, omega, = _matvec_rows(Jsharp, (3, 1), u[..., 0:1])
+        _x2 = np.cos(theta)
+        _x3 = np.sin(theta)
+        pose_dot = _assemble((_x2*vx - _x3*vy, _x2*vy + _x3*vx, omega,), (3,), pose[..., 0], u[..., 0])
+    return _finite("fk_global", pose_dot, 1, pose, u)
+def _fk_global_prepared(pose, u, pp):
+    """fk_global from the prepared values (prepare(params)). Operations: 16."""
+    delta_front = pp.delta_front
+    k5 = pp.k5
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 2, "u")
+    steer_front = u[..., 1]
+    _steering_limits("fk_global", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front + steer_front
+        _x1 = np.cos(_x0)
+        Jsharp = (_x1, 0, _x1*k5*np.tan(_x0),)  # row-major 3 x 1
+        vx, vy, omega, = _matvec_rows(Jsharp, (3, 1), u[..., 0:1])
         _x2 = np.cos(theta)
         _x3 = np.sin(theta)
         pose_dot = _assemble((_x2*vx - _x3*vy, _x2*vy + _x3*vx, omega,), (3,), pose[..., 0], u[..., 0])
@@ -369,7 +510,7 @@ def jacobian_ik(params=None, steering=None):
     Args:
         steering: (..., 1) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer_front rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 1, 3) IK Jacobian
@@ -380,9 +521,23 @@ def jacobian_ik(params=None, steering=None):
 
     Operations: 4 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_ik_prepared(params, steering)
     p = _params(params)
     W = p["W"]
     delta_front = p["delta_front"]
+    if steering is None:
+        raise TypeError("jacobian_ik() needs steering= for this robot")
+    steering = _array(steering, 1, "steering")
+    steer_front = steering[..., 0]
+    _steering_limits("jacobian_ik", "input", steering, _LIMITED_STEERING)
+    _x0 = delta_front + steer_front
+    _x1 = np.sin(_x0)
+    return _assemble((np.cos(_x0), _x1, W*_x1,), (1, 3), steering[..., 0])
+def _jacobian_ik_prepared(pp, steering):
+    """jacobian_ik from the prepared values (prepare(params)). Operations: 4."""
+    delta_front = pp.delta_front
+    W = pp.W
     if steering is None:
         raise TypeError("jacobian_ik() needs steering= for this robot")
     steering = _array(steering, 1, "steering")
@@ -399,7 +554,7 @@ def jacobian_fk(params=None, steering=None):
     Args:
         steering: (..., 1) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer_front rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 1) FK matrix
@@ -412,6 +567,8 @@ def jacobian_fk(params=None, steering=None):
 
     Operations: 5 (after CSE).
     """
+    if type(params) is Prepared:
+        return _jacobian_fk_prepared(params, steering)
     p = _params(params)
     W = p["W"]
     delta_front = p["delta_front"]
@@ -425,6 +582,20 @@ def jacobian_fk(params=None, steering=None):
         _x1 = np.cos(_x0)
         Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1), steering[..., 0])
     return _finite("jacobian_fk", Jsharp, 2, steering)
+def _jacobian_fk_prepared(pp, steering):
+    """jacobian_fk from the prepared values (prepare(params)). Operations: 5."""
+    delta_front = pp.delta_front
+    k5 = pp.k5
+    if steering is None:
+        raise TypeError("jacobian_fk() needs steering= for this robot")
+    steering = _array(steering, 1, "steering")
+    steer_front = steering[..., 0]
+    _steering_limits("jacobian_fk", "input", steering, _LIMITED_STEERING)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front + steer_front
+        _x1 = np.cos(_x0)
+        Jsharp = _assemble((_x1, 0, _x1*k5*np.tan(_x0),), (3, 1), steering[..., 0])
+    return _finite("jacobian_fk", Jsharp, 2, steering)
 
 
 def dfdq(pose, u, params=None):
@@ -434,7 +605,7 @@ def dfdq(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 2) inputs: driven-wheel speeds, then steering angles: [v_front m/s, steer_front rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 3) df/dq
@@ -447,6 +618,8 @@ def dfdq(pose, u, params=None):
 
     Operations: 17 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdq_prepared(pose, u, params)
     p = _params(params)
     W = p["W"]
     delta_front = p["delta_front"]
@@ -458,10 +631,26 @@ def dfdq(pose, u, params=None):
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = delta_front + steer_front
         _x1 = np.cos(_x0)
-        Jsharp = _assemble((_x1, 0, _x1*np.tan(_x0)/W,), (3, 1))
-        _product = _matvec(Jsharp, u[..., 0:1])
-        vx = _product[..., 0]
-        vy = _product[..., 1]
+        Jsharp = (_x1, 0, _x1*np.tan(_x0)/W,)  # row-major 3 x 1
+        vx, vy, _, = _matvec_rows(Jsharp, (3, 1), u[..., 0:1])
+        _x2 = np.sin(theta)
+        _x3 = np.cos(theta)
+        A = _assemble((0, 0, -_x2*vx - _x3*vy, 0, 0, -_x2*vy + _x3*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+    return _finite("dfdq", A, 2, pose, u)
+def _dfdq_prepared(pose, u, pp):
+    """dfdq from the prepared values (prepare(params)). Operations: 17."""
+    delta_front = pp.delta_front
+    k5 = pp.k5
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 2, "u")
+    steer_front = u[..., 1]
+    _steering_limits("dfdq", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front + steer_front
+        _x1 = np.cos(_x0)
+        Jsharp = (_x1, 0, _x1*k5*np.tan(_x0),)  # row-major 3 x 1
+        vx, vy, _, = _matvec_rows(Jsharp, (3, 1), u[..., 0:1])
         _x2 = np.sin(theta)
         _x3 = np.cos(theta)
         A = _assemble((0, 0, -_x2*vx - _x3*vy, 0, 0, -_x2*vy + _x3*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
@@ -475,7 +664,7 @@ def dfdu(pose, u, params=None):
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
         u: (..., 2) inputs: driven-wheel speeds, then steering angles: [v_front m/s, steer_front rad]
         params: mapping {name: number or array} of parameter values (missing keys take the
-            defaults).
+            defaults), or the Prepared values of ``prepare(params)``.
 
     Returns:
         (..., 3, 2) df/du
@@ -488,6 +677,8 @@ def dfdu(pose, u, params=None):
 
     Operations: 23 (after CSE).
     """
+    if type(params) is Prepared:
+        return _dfdu_prepared(pose, u, params)
     p = _params(params)
     W = p["W"]
     delta_front = p["delta_front"]
@@ -508,4 +699,26 @@ def dfdu(pose, u, params=None):
         _x7 = 1/W
         _x8 = _x1*_x7
         B = _assemble((_x1*_x3, -_x3*_x4, _x1*_x5, -_x4*_x5, _x6*_x8, -_x4*_x6*_x7 + _x8*v_front*(_x6**2 + 1),), (3, 2), pose[..., 0], u[..., 0])
+    return _finite("dfdu", B, 2, pose, u)
+def _dfdu_prepared(pose, u, pp):
+    """dfdu from the prepared values (prepare(params)). Operations: 22."""
+    delta_front = pp.delta_front
+    k5 = pp.k5
+    k6 = pp.k6
+    pose = _array(pose, 3, "pose")
+    theta = pose[..., 2]
+    u = _array(u, 2, "u")
+    v_front = u[..., 0]
+    steer_front = u[..., 1]
+    _steering_limits("dfdu", "input", u, _LIMITED_U)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = delta_front + steer_front
+        _x1 = np.cos(_x0)
+        _x2 = np.sin(_x0)
+        _x3 = np.cos(theta)
+        _x4 = _x2*v_front
+        _x5 = np.sin(theta)
+        _x6 = np.tan(_x0)
+        _x7 = _x1*k5
+        B = _assemble((_x1*_x3, -_x3*_x4, _x1*_x5, -_x4*_x5, _x6*_x7, _x4*_x6*k6 + _x7*v_front*(_x6**2 + 1),), (3, 2), pose[..., 0], u[..., 0])
     return _finite("dfdu", B, 2, pose, u)

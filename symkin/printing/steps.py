@@ -24,7 +24,8 @@ class PrintedStep:
     kind: str  # "block" or "matvec"
     assignments: list[tuple[str, str]]  # (local, printed expression)
     entries: list[str]  # block: printed result entries, row-major
-    shape: tuple[int, ...]  # block: the result's shape (the output's shape when returned)
+    shape: tuple[int, ...]  # the result's shape (the output's when returned); a product: the
+    # matrix's
     bind: list[str] | None  # locals the result is bound to
     matrix: str | None  # matrix local (block result or matvec operand)
     vector: str  # matvec: the printed vector operand
@@ -60,7 +61,9 @@ def print_steps(
             kind=step.kind,
             assignments=[(a.symbol.name, code(a.expr)) for a in step.assignments],
             entries=[code(e) for e in step.entries],
-            shape=fn.spec.output.shape if returned else step.shape,
+            # a product: the matrix's shape (rows, len(vector))
+            shape=(fn.spec.output.shape if returned else
+                   (step.shape[0], len(step.vector)) if step.kind == "matvec" else step.shape),
             bind=[s.name for s in step.bind] if step.bind is not None else None,
             matrix=step.matrix,
             vector=vector,

@@ -5,23 +5,28 @@ from __future__ import annotations
 
 from symkin.derivation.model import KinematicModel
 from symkin.printing.casadi_printer import casadi_code
+from symkin.printing.cse import LoweredFunction
+from symkin.printing.prepare import parameter_stage
 from symkin.printing.steps import lowered_functions, print_steps, read_names
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["render"]
 
 
+def _function(fn: LoweredFunction) -> dict:
+    return {"fn": fn, "read": read_names(fn), "steps": print_steps(
+        fn, casadi_code,
+        argument_slice_code=lambda name, start, stop: f"{name}[{start}:{stop}]",
+        locals_vector_code=lambda names: f"ca.vertcat({', '.join(names)})")}
+
+
 def render(model: KinematicModel) -> list[tuple[str, str]]:
     """[(file name, text)] of the CasADi module."""
     robot = model.robot
-    functions = [
-        {"fn": fn, "steps": print_steps(
-            fn, casadi_code,
-            argument_slice_code=lambda name, start, stop: f"{name}[{start}:{stop}]",
-            locals_vector_code=lambda names: f"ca.vertcat({', '.join(names)})"),
-         "read": read_names(fn)}
-        for fn in lowered_functions(model)
-    ]
+    functions = [_function(fn) for fn in lowered_functions(model)]
+    stage = parameter_stage(model)
+    prepared = [_function(fn) for fn in stage.functions]
+    names = [f.symbol.name for f in stage.fields]
     params = [{"name": p.name, "value": repr(float(p.value)), "unit": p.unit,
                "description": p.description} for p in robot.parameters]
     example = robot.parameters[0]
@@ -30,7 +35,9 @@ def render(model: KinematicModel) -> list[tuple[str, str]]:
         robot=robot, model=model, info=provenance(model), params=params,
         param_index={p.name: i for i, p in enumerate(robot.parameters)},
         inputs=[{"name": s.name, "unit": u} for s, u in zip(model.inputs, model.input_units)],
-        functions=functions,
+        functions=functions, prepared=prepared, prepare=_function(stage.prepare),
+        prepared_index={name: i for i, name in enumerate(names)},
+        prepared_names=repr(tuple(names)),
         param_names=repr(tuple(p.name for p in robot.parameters)),
         param_units=repr(tuple(p.unit for p in robot.parameters)),
         params_example=repr({example.name: float(example.value)}),

@@ -16,6 +16,7 @@ import textwrap
 from symkin.derivation.model import KinematicModel
 from symkin.printing.cse import LoweredFunction, divides
 from symkin.printing.numpy_printer import numpy_code
+from symkin.printing.prepare import parameter_stage
 from symkin.printing.steps import PrintedStep, lowered_functions, print_steps, read_names
 from symkin.targets.render import provenance, render_template
 
@@ -48,10 +49,12 @@ def _function(model: KinematicModel, fn: LoweredFunction) -> dict:
         steer_in.append({"name": "steering", "limits": "_LIMITED_STEERING"})
     return {
         "fn": fn,
+        "name": fn.spec.name.removesuffix("_prepared"),
         "steps": _steps(fn),
         "read": read_names(fn),
         "singular": _can_be_singular(fn),
-        "steer_out": limited and fn.spec.name in ("ik_local", "ik_global"),
+        "steer_out": limited and fn.spec.name.removesuffix("_prepared") in ("ik_local",
+                                                                              "ik_global"),
         "steer_in": steer_in,
     }
 
@@ -60,6 +63,12 @@ def render(model: KinematicModel) -> list[tuple[str, str]]:
     """[(file name, text)] of the NumPy module."""
     robot = model.robot
     functions = [_function(model, fn) for fn in lowered_functions(model)]
+    stage = parameter_stage(model)
+    prepared = [_function(model, fn) for fn in stage.functions]
+    (step,) = _steps(stage.prepare)
+    prepare = {"fn": stage.prepare, "step": step, "singular": _can_be_singular(stage.prepare),
+               "fields": [{"name": f.symbol.name, "description": f.description}
+                          for f in stage.fields]}
     params = [
         {"name": p.name, "value": repr(float(p.value)), "unit": p.unit,
          "description": p.description}
@@ -70,7 +79,7 @@ def render(model: KinematicModel) -> list[tuple[str, str]]:
         "numpy", "ROBOT_numpy.py.jinja", robot.name,
         robot=robot, model=model, info=provenance(model), params=params,
         inputs=[{"name": s.name, "unit": u} for s, u in zip(model.inputs, model.input_units)],
-        functions=functions,
+        functions=functions, prepared=prepared, prepare=prepare,
         total_ops=sum(f["fn"].ops for f in functions),
         singular_functions=textwrap.wrap(
             ", ".join(f["fn"].spec.name for f in functions if f["singular"]), 70),

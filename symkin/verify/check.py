@@ -156,7 +156,7 @@ class _Broken:
     def __init__(self, name: str):
         self.name = name
 
-    def call(self, spec, args, params):
+    def call(self, spec, args, params, prepared: bool = False):
         return -99, np.full(spec.output.shape, np.nan)
 
 
@@ -345,19 +345,22 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
     with temporary_folder("symkin-check-") as tmp:
         runners = _runners(model, targets, generated, tmp, notices)
         _check_defaults(model, runners, generated)
-        for spec in specs:
+        # every function, then its _prepared variant (prepare(params) in place of params)
+        for prepared, spec in [(p, spec) for p in (False, True) for spec in specs]:
             refs = [reference_output(model, spec, s) for s in draws]
             for runner in runners:
                 worst = (0.0, TOLERANCE)
                 for s, ref, kappa in zip(draws, refs, kappas):
-                    status, value = runner.call(spec, call_args(spec, s), s.params)
+                    status, value = runner.call(spec, call_args(spec, s), s.params,
+                                                prepared=prepared)
                     if status == CRunner.ERR_STEER_LIMIT and _beyond_steering_limit(
                             model, spec, ref, call_args(spec, s)):
                         continue  # the C target refuses it, as it must
                     err = relative_error(value, ref) if status == 0 else float("inf")
                     if err / (TOLERANCE * kappa) > worst[0] / worst[1]:
                         worst = (err, TOLERANCE * kappa)
-                rows.append(CheckRow(spec.name, runner.name, *worst))
+                rows.append(CheckRow(spec.name + ("_prepared" if prepared else ""),
+                                     runner.name, *worst))
         if "mjcf" in targets:
             rows += _mjcf_rows(model, generated, tmp, notices)
         numpy_runner = next((r for r in runners if r.name == "numpy"), None)

@@ -48,7 +48,9 @@ class NumpyRunner:
     def __init__(self, module: ModuleType):
         self.module = module
 
-    def call(self, spec: FunctionSpec, args: list, params: dict) -> tuple[int, np.ndarray]:
+    def call(self, spec: FunctionSpec, args: list, params: dict, prepared: bool = False
+             ) -> tuple[int, np.ndarray]:
+        """(0, value); ``prepared``: called with ``prepare(params)`` in place of params."""
         import warnings
 
         fn = getattr(self.module, spec.name)
@@ -59,6 +61,8 @@ class NumpyRunner:
             for category in ("SteeringLimitWarning", "SingularWarning"):
                 if hasattr(self.module, category):
                     warnings.simplefilter("ignore", getattr(self.module, category))
+            if prepared:
+                params = self.module.prepare(params)
             value = fn(**{a.name: v for a, v in zip(spec.arguments, args)}, params=params)
         return 0, np.asarray(value, dtype=float)
 
@@ -69,11 +73,17 @@ class CasadiRunner:
     def __init__(self, module: ModuleType):
         self.module = module
 
-    def call(self, spec: FunctionSpec, args: list, params: dict) -> tuple[int, np.ndarray]:
-        fn = getattr(self.module, spec.name)
+    def call(self, spec: FunctionSpec, args: list, params: dict, prepared: bool = False
+             ) -> tuple[int, np.ndarray]:
+        """(0, value); ``prepared``: ``<name>_prepared`` with ``prepare(params)``."""
         positional = [v for a, v in zip(spec.arguments, args) if not a.keyword]
         keyword = [v for a, v in zip(spec.arguments, args) if a.keyword]
-        value = fn(*positional, self.module.params_vector(params), *keyword)
+        values = self.module.params_vector(params)
+        if prepared:
+            fn, values = getattr(self.module, f"{spec.name}_prepared"), self.module.prepare(values)
+        else:
+            fn = getattr(self.module, spec.name)
+        value = fn(*positional, values, *keyword)
         return 0, np.array(value, dtype=float).reshape(spec.output.shape)
 
 

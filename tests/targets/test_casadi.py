@@ -150,6 +150,8 @@ def test_defaults_give_the_numbers_of_params_vector_in_every_function(name, casa
     p = mod.params_vector()
     for function in mod.functions().values():
         names = function.name_in()
+        if "params" not in names:  # a _prepared variant: takes prepare(params) instead
+            continue
         args = [s.arrays.get(n, 0.1) for n in names]  # dt = 0.1
         index = names.index("params")
         given = [p if k == index else a for k, a in enumerate(args)]
@@ -195,10 +197,15 @@ def test_mx_functions_and_saved_files_give_the_same_values(casadi_of, tmp_path):
     assert np.allclose(np.array(mx["dfdu"](s.arrays["pose"], s.arrays["u"], pv)), sx_value,
                        rtol=1e-14, atol=1e-15)
     paths = mod.save(tmp_path)
-    assert sorted(p.name for p in paths)[0] == "swerve4_dfdq.casadi" and len(paths) == 9
+    # the nine functions, prepare, and the nine _prepared variants
+    assert sorted(p.name for p in paths)[0] == "swerve4_dfdq.casadi" and len(paths) == 19
     loaded = ca.Function.load(str(tmp_path / "swerve4_dfdu.casadi"))
     assert np.allclose(np.array(loaded(s.arrays["pose"], s.arrays["u"], pv)), sx_value,
                        rtol=1e-14, atol=1e-15)
+    prepare = ca.Function.load(str(tmp_path / "swerve4_prepare.casadi"))
+    prepared = ca.Function.load(str(tmp_path / "swerve4_dfdu_prepared.casadi"))
+    assert np.allclose(np.array(prepared(s.arrays["pose"], s.arrays["u"], prepare(pv))),
+                       sx_value, rtol=1e-14, atol=1e-15)
 
 
 def test_opti_tracks_the_circle_with_the_differential_drive(casadi_of, capsys):
