@@ -70,8 +70,8 @@ def _params(params):
     if params is None:
         return DEFAULT_PARAMS
     if not isinstance(params, Mapping):
-        raise TypeError("params must be a mapping {name: number or array}, e.g. "
-                        "{'r': 0.075}, "
+        raise TypeError("params must be a mapping {name: number or array} or the result "
+                        "of prepare(), e.g. {'r': 0.075}, "
                         f"got {type(params).__name__} {_shown(params)}")
     values = dict(DEFAULT_PARAMS)
     for name, value in params.items():

@@ -38,12 +38,13 @@ macros the compiler predefines            ``linux``, ``unix``, ``i386`` (gcc and
 C library functions                       the math functions the header calls (``sin``,
                                           ``isfinite``, ...), their relatives, and common C
                                           library names (``NULL``, ``errno``, ``malloc``, ...)
-names of the generated C functions        their arguments and locals (``p``, ``u``, ``twist``,
+names of the generated C functions        their arguments and locals (``p``, ``pp``, ``u``, ``twist``,
                                           ``pose``, ``dt``, ``status``, the pose and twist
                                           components ``x``, ``vx``, ...)
 names of the generated Python modules     the NumPy and CasADi modules' globals and imports,
                                           the names their generated functions bind beside the
-                                          user's (``p``, ``params``, ``sym``, ``out``) and what
+                                          user's (``p``, ``pp``, ``params``, ``prepared``,
+                                          ``sym``, ``out``) and what
                                           their public functions bind (``kind``, ``folder``):
                                           ``np``, ``ca``, ``fk_local``, ``warnings``, ...
 the expression language                   ``pi`` and the functions ``sqrt sin cos tan atan2``
@@ -60,8 +61,8 @@ upper case, ``<robot>`` as written):
                                           any it may define later)
 ``<robot>_params_t``, ...                 the header's types and functions: ``_params_t``,
                                           ``_params_default``, ``_<function>`` for every
-                                          generated function and ``_euler_step``; reserved for
-                                          the parameter stage: ``_prepared_t``, ``_prepare``,
+                                          generated function and ``_euler_step``, and the
+                                          parameter stage's ``_prepared_t``, ``_prepare``,
                                           ``_<function>_prepared``
 ========================================  =======================================================
 
@@ -182,7 +183,7 @@ _C_LIBRARY = _words(
 )
 # the generated C functions' arguments and locals (the header's own pose/twist components)
 _GENERATED_C = _words(
-    "p u twist pose pose_dot steering J Jsharp A B dt status "
+    "p pp u twist pose pose_dot steering J Jsharp A B dt status "
     "x y theta vx vy omega xdot ydot thetadot"
 )
 GENERATED_FUNCTIONS = ("ik_local", "ik_global", "fk_local", "fk_global", "jacobian_ik",
@@ -196,8 +197,9 @@ _GENERATED_PY = _words(
     "DEFAULT_PARAMS N_PARAMS INPUT_NAMES INPUT_UNITS N_INPUTS STEER_NAMES STEER_LIMITS "
     "SingularWarning SteeringLimitWarning KinematicsFunction params_vector functions save "
     "params p sym out kind built folder suffix paths path name function unknown values "
-    "pose_next real result"
-) | frozenset(GENERATED_FUNCTIONS)
+    "pose_next real result pp prepared Prepared prepare NamedTuple N_PREPARED PREPARED_NAMES "
+    "wrapped"
+) | frozenset(GENERATED_FUNCTIONS) | frozenset(f"{f}_prepared" for f in GENERATED_FUNCTIONS)
 # the description's expression language (symkin.description.expressions)
 _EXPRESSIONS = _words("pi sqrt sin cos tan atan2")
 
@@ -266,15 +268,15 @@ def header_macros(robot_name: str) -> frozenset[str]:
 
 
 def generated_identifiers(robot_name: str) -> dict[str, str]:
-    """{identifier: what it is} for the lower-case identifiers of ``<robot_name>.h``, those
-    reserved for the planned parameter stage included."""
+    """{identifier: what it is} for the lower-case identifiers of ``<robot_name>.h``, the
+    parameter stage's included."""
     r = robot_name
     names = {f"{r}_params_t": "the parameter type", f"{r}_params_default": "a function",
-             f"{r}_prepared_t": "a name for the planned parameter stage",
-             f"{r}_prepare": "a name for the planned parameter stage"}
+             f"{r}_prepared_t": "the prepared-values type (parameter stage)",
+             f"{r}_prepare": "the parameter stage"}
     for function in GENERATED_FUNCTIONS:
         names[f"{r}_{function}"] = "a function"
-        names[f"{r}_{function}_prepared"] = "a name for the planned parameter stage"
+        names[f"{r}_{function}_prepared"] = "a prepared function (parameter stage)"
     return names
 
 

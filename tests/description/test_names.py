@@ -127,12 +127,12 @@ def test_names_that_only_resemble_reserved_ones_are_legal(name):
                        "mybot.h"),
     ("mybot_euler_step", "'mybot_euler_step' is reserved: a function of the generated header "
                          "mybot.h"),
-    ("mybot_prepared_t", "'mybot_prepared_t' is reserved: a name for the planned parameter "
-                         "stage of the generated header mybot.h"),
-    ("mybot_prepare", "'mybot_prepare' is reserved: a name for the planned parameter stage "
-                      "of the generated header mybot.h"),
-    ("mybot_dfdu_prepared", "'mybot_dfdu_prepared' is reserved: a name for the planned "
-                            "parameter stage of the generated header mybot.h"),
+    ("mybot_prepared_t", "'mybot_prepared_t' is reserved: the prepared-values type "
+                         "(parameter stage) of the generated header mybot.h"),
+    ("mybot_prepare", "'mybot_prepare' is reserved: the parameter stage of the generated "
+                      "header mybot.h"),
+    ("mybot_dfdu_prepared", "'mybot_dfdu_prepared' is reserved: a prepared function "
+                            "(parameter stage) of the generated header mybot.h"),
 ])
 def test_the_generated_headers_own_names_are_refused(name, message):
     assert check_generated_clash(name, "mybot") == message
@@ -219,7 +219,7 @@ def test_the_python_modules_globals_and_public_locals_are_reserved(template, exp
 
 @pytest.mark.parametrize(("template", "expected"), [
     ("numpy/macros.jinja", {"p"}),
-    ("casadi/macros.jinja", {"sym", "params", "out"}),
+    ("casadi/macros.jinja", {"sym", "out"}),
 ])
 def test_every_name_the_generated_python_functions_bind_is_reserved(template, expected):
     """The generated functions bind the user's names as locals: their other names must be
@@ -227,3 +227,5 @@ def test_every_name_the_generated_python_functions_bind_is_reserved(template, ex
     bound = _bound(_without_docstrings((ROOT / "templates" / template).read_text()))
     assert expected <= bound
     assert sorted(n for n in bound if n not in RESERVED) == []
+    # what the builders bind through a template variable: the parameters or prepared values
+    assert {"params", "prepared", "pp"} <= RESERVED

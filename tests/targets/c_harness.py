@@ -29,8 +29,8 @@ class CLibrary(CRunner):
         super().__init__(model, folder, precision, header=header)
         self.specs = {s.name: s for s in function_specs(model)}
 
-    def call(self, name, *args, params=None, fill=np.nan):  # type: ignore[override]
-        return super().call(self.specs[name], list(args), params, fill)
+    def call(self, name, *args, params=None, fill=np.nan, prepared=False):  # type: ignore[override]
+        return super().call(self.specs[name], list(args), params, fill, prepared=prepared)
 
 
 def beyond_steering_limit(model, spec, args, expected) -> bool:

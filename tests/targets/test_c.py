@@ -184,9 +184,12 @@ def test_header_contract(tmp_path):
 
 # the NumPy module warns about IK angles beyond a limit, which C refuses: expected here
 @pytest.mark.filterwarnings("ignore:.*beyond its limit")
+@pytest.mark.parametrize("prepared", [False, True], ids=["direct", "prepared"])
 @pytest.mark.parametrize("precision", ["double", "float"])
 @pytest.mark.parametrize("name", PRESETS)
-def test_c_matches_numpy_with_random_misalignment(name, precision, libraries, numpy_of):
+def test_c_matches_numpy_with_random_misalignment(name, precision, prepared, libraries,
+                                                  numpy_of):
+    """Every function, and its _prepared variant after <robot>_prepare, against NumPy."""
     lib, mod = libraries(name, precision), numpy_of(name)
     model = model_of(name)
     checked = 0
@@ -199,7 +202,7 @@ def test_c_matches_numpy_with_random_misalignment(name, precision, libraries, nu
             if precision == "float":
                 args = [a.astype(np.float32).astype(np.float64) for a in args]
             expected = call_numpy(getattr(mod, spec.name), spec, args, params)
-            status, value = lib.call(spec.name, *args, params=params)
+            status, value = lib.call(spec.name, *args, params=params, prepared=prepared)
             if beyond_steering_limit(model, spec, args, expected):
                 assert status == lib.ERR_STEER_LIMIT, spec.name
                 continue
@@ -238,9 +241,46 @@ def test_singular_configuration_returns_an_error_and_writes_nothing(libraries):
     assert status == mec.ERR_SINGULAR and _untouched(out)  # k = L + W = 0
 
 
+def test_a_singular_geometry_fails_once_in_prepare(libraries):
+    """mecanum with L + W = 0: J has a zero column, J^T J is singular. <robot>_prepare returns
+    ERR_SINGULAR and leaves the prepared values alone; the prepared defaults are the
+    values the direct functions use."""
+    import ctypes
+
+    mec = libraries("mecanum", "double")
+    pp = mec.Prepared()
+    for field, _ in pp._fields_:
+        setattr(pp, field, SENTINEL)
+    status = mec.lib.sk_prepare(ctypes.byref(mec.params({"L": 0.2, "W": -0.2})),
+                                ctypes.byref(pp))
+    assert status == mec.ERR_SINGULAR
+    assert all(getattr(pp, field) == SENTINEL for field, _ in pp._fields_)
+    status, pp = mec.prepare({"delta_front_left": 0.02})
+    assert status == mec.OK
+    u = np.array([0.4, 0.5, 0.6, 0.1])
+    assert np.array_equal(mec.call("fk_local", u, params={"delta_front_left": 0.02})[1],
+                          mec.call("fk_local", u, params={"delta_front_left": 0.02},
+                                   prepared=True)[1])
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_euler_step_prepared_is_euler_step(precision, libraries):
+    lib = libraries("ackermann", precision)
+    pose, u, dt = np.array([0.3, -0.2, 0.7]), np.array([0.4, 0.5, 0.2]), 0.01
+    params = {"delta_rear_left": 0.01}
+    direct = lib.euler_step(pose, u, dt, params)
+    prepared = lib.euler_step(pose, u, dt, params, prepared=True)
+    assert direct[0] == prepared[0] == lib.OK
+    assert np.allclose(direct[1], prepared[1], rtol=TOLERANCE[precision], atol=0)
+    beyond = np.array([0.4, 0.5, 1.2])  # 69 deg: beyond the 40 deg limit
+    status, new = lib.euler_step(pose, beyond, dt, prepared=True)
+    assert status == lib.ERR_STEER_LIMIT and np.array_equal(new, pose.astype(lib.dtype))
+
+
+@pytest.mark.parametrize("prepared", [False, True], ids=["direct", "prepared"])
 @pytest.mark.parametrize("name", PRESETS)
 def test_a_nan_or_infinity_in_any_input_is_refused_and_nothing_is_written(
-        name, libraries, numpy_of):
+        name, prepared, libraries, numpy_of):
     """Every function tests every result, not only the values that divide: a NaN or an
     infinity in any argument component gives ERR_SINGULAR with the output untouched whenever
     the model's value (the NumPy module's) is not finite, and the unchanged value when the
@@ -262,7 +302,7 @@ def test_a_nan_or_infinity_in_any_input_is_refused_and_nothing_is_written(
                         expected = np.asarray(call_numpy(getattr(mod, spec.name), spec, args,
                                                          sample.params), dtype=float)
                     status, out = lib.call(spec.name, *args, params=sample.params,
-                                           fill=SENTINEL)
+                                           fill=SENTINEL, prepared=prepared)
                     where = (spec.name, component.name, bad)
                     outcomes[status] += 1
                     if component in limited and math.isinf(bad):

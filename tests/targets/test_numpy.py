@@ -169,6 +169,72 @@ def test_dask_arrays_run_unchanged_and_stay_lazy(numpy_of):
     assert np.allclose(B.compute(), mod.dfdu(pose, u_np, numpy_params), atol=1e-14)
 
 
+def test_prepared_values_replace_params_in_every_function(numpy_of):
+    """prepare(params) in place of params: the same values for scalar, per-sample (NumPy) and
+    lazy (dask) parameters; the result of another robot's prepare is refused."""
+    da = pytest.importorskip("dask.array")
+    mod = numpy_of("ackermann")
+    model = model_of("ackermann")
+    samples = draw_samples(model, 6, seed=9)
+    deltas = np.linspace(-0.05, 0.05, 6)
+    for params in ({}, {"delta_front": 0.03, "L": 0.4}, {"delta_front": deltas},
+                   {"delta_front": da.from_array(deltas, chunks=3)}):
+        pp = mod.prepare(params)
+        for spec in function_specs(model):
+            args = [np.stack([s.arrays[a.name] for s in samples]) for a in spec.arguments]
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", mod.SteeringLimitWarning)
+                direct = call_numpy(getattr(mod, spec.name), spec, args, params)
+                prepared = call_numpy(getattr(mod, spec.name), spec, args, pp)
+            assert type(prepared) is type(direct), spec.name  # dask stays lazy
+            assert np.allclose(np.asarray(prepared), np.asarray(direct), rtol=1e-14,
+                               atol=1e-15), spec.name
+    with pytest.raises(TypeError, match="or the result of prepare"):
+        mod.fk_local(np.zeros(3), numpy_of("mecanum").prepare())
+
+
+def test_prepare_warns_of_a_singular_geometry(numpy_of):
+    mod = numpy_of("mecanum")
+    with pytest.warns(mod.SingularWarning, match="prepare: singular geometry"):
+        pp = mod.prepare({"L": 0.2, "W": -0.2})  # L + W = 0: J^T J is singular
+    assert not np.all(np.isfinite(np.array(pp, dtype=float)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mod.prepare({"L": 0.2, "W": 0.3})
+
+
+def test_per_sample_parameters_build_no_matrix_per_sample(numpy_of, monkeypatch):
+    """With per-sample misalignments, fk_global multiplies J# and u row by row: no array of
+    the functions' making has more dimensions than the batch plus one (no (N, 3, 4))."""
+    mod = numpy_of("mecanum")
+    n = 50
+    rng = np.random.default_rng(4)
+    pose, u = rng.normal(size=(n, 3)), rng.normal(size=(n, 4))
+    params = {name: rng.uniform(-0.05, 0.05, n) for name in mod.PARAM_NAMES
+              if name.startswith("delta")}
+    shapes = []
+
+    class Recording:
+        def __getattr__(self, name):
+            attribute = getattr(np, name)
+            if not callable(attribute) or isinstance(attribute, type):
+                return attribute
+
+            def recorded(*args, **kwargs):
+                value = attribute(*args, **kwargs)
+                for v in value if isinstance(value, (list, tuple)) else (value,):
+                    shapes.append(np.shape(v))
+                return value
+            return recorded
+
+    expected = mod.fk_global(pose, u, params)
+    monkeypatch.setattr(mod, "np", Recording())
+    for values in (params, mod.prepare(params)):
+        shapes.clear()
+        assert np.allclose(mod.fk_global(pose, u, values), expected, rtol=1e-14, atol=1e-15)
+        assert shapes and max(len(s) for s in shapes) <= 2, shapes
+
+
 def test_angular_wheel_speed_module(numpy_of):
     tangential, angular = numpy_of("omni3"), numpy_of("omni3", "angular")
     twist = np.array([0.3, -0.2, 0.5])
@@ -256,8 +322,9 @@ def test_a_parameter_value_that_is_not_a_finite_real_number_is_refused(value, er
 
 def test_params_must_be_a_mapping(numpy_of):
     mod = numpy_of("diffdrive")
-    with pytest.raises(TypeError, match=r"^params must be a mapping \{name: number or array\}, "
-                                        r"e\.g\. \{'r': 0\.1\}, got list \[0\.1, 0\.2\]$"):
+    with pytest.raises(TypeError, match=r"^params must be a mapping \{name: number or array\} "
+                                        r"or the result of prepare\(\), e\.g\. \{'r': 0\.1\}, "
+                                        r"got list \[0\.1, 0\.2\]$"):
         mod.fk_local([1.0, 2.0], [0.1, 0.2])
     with pytest.raises(TypeError, match=r"params must be a mapping .* got tuple \(0\.4,\)"):
         mod.jacobian_fk((0.4,))
