@@ -38,9 +38,9 @@ macros the compiler predefines            ``linux``, ``unix``, ``i386`` (gcc and
 C library functions                       the math functions the header calls (``sin``,
                                           ``isfinite``, ...), their relatives, and common C
                                           library names (``NULL``, ``errno``, ``malloc``, ...)
-names of the generated C functions        their arguments and locals (``p``, ``pp``, ``u``, ``twist``,
-                                          ``pose``, ``dt``, ``status``, the pose and twist
-                                          components ``x``, ``vx``, ...)
+names of the generated C functions        their arguments and locals (``p``, ``pp``, ``u``,
+                                          ``twist``, ``pose``, ``dt``, ``status``, the pose
+                                          and twist components ``x``, ``vx``, ...)
 names of the generated Python modules     the NumPy and CasADi modules' globals and imports,
                                           the names their generated functions bind beside the
                                           user's (``p``, ``pp``, ``params``, ``prepared``,
