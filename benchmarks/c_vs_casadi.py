@@ -1,5 +1,10 @@
 """symkin's C against the C that CasADi generates for the same functions, timed in one program.
 
+Each function is timed three ways in alternating rounds: symkin's ``<robot>_<function>``,
+CasADi's C of the same expressions, and symkin's ``<robot>_<function>_prepared`` with the
+prepared values of the same parameter set (``<robot>_prepare`` runs once per set, untimed:
+parameters are constant between control ticks).
+
 CasADi receives the model's own staged expression graph (our named terms, the most favourable
 starting point) with its CSE applied, and generates C with ``casadi.CodeGenerator``; both are
 compiled with the same flags into one timing program, so their ns/call come from one run.
@@ -99,10 +104,13 @@ def _timing_program(model: KinematicModel, specs: list[FunctionSpec], real: str)
                              for s in samples)
             lines.append(f"static const {real} {spec.name}_a{k}[{SETS}][{arg.size}] = {{{rows}}};")
     lines += ["int main(void) {", f"    {name}_params_t ps[{SETS}];",
+              f"    static {name}_prepared_t pps[{SETS}];",
               "    static casadi_real w[8192]; static casadi_int iw[512];", "    int i, j;",
               f"    for (i = 0; i < {SETS}; ++i) {{"]
     lines += [f"        ps[i].{p.name} = P[i][{j}];"
               for j, p in enumerate(model.robot.parameters)]
+    # the parameter stage runs once per parameter set, outside the timed loops
+    lines.append(f"        if ({name}_prepare(&ps[i], &pps[i]) != 0) return 1;")
     lines.append("    }")
     # warm-up: let the core reach its steady clock before the first measurement
     lines.append("    { double t = now(); volatile double x = 0; while (now() - t < 2e8) x += 1; }")
@@ -112,7 +120,8 @@ def _timing_program(model: KinematicModel, specs: list[FunctionSpec], real: str)
         # rounds alternate between the two implementations; the best round of each counts
         lines += [
             "    {",
-            f"        {real} out[{size}]; double t0, best_ours = 1e300, best_ca = 1e300; int r;",
+            f"        {real} out[{size}]; double t0, best_ours = 1e300, best_ca = 1e300;",
+            "        double best_prepared = 1e300; int r;",
             "        const casadi_real *arg[8]; casadi_real *res[1];",
             f"        for (r = 0; r < {ROUNDS}; ++r) {{",
             "        t0 = now();",
@@ -133,9 +142,15 @@ def _timing_program(model: KinematicModel, specs: list[FunctionSpec], real: str)
             f"            sink += out[i % {size}];",
             "        }",
             "        t0 = now() - t0; if (t0 < best_ca) best_ca = t0;",
+            "        t0 = now();",
+            f"        for (i = 0; i < {CALLS // ROUNDS}; ++i) {{",
+            f"            {name}_{spec.name}_prepared(&pps[i % {SETS}]{ours_args}, out);",
+            f"            sink += out[i % {size}];",
             "        }",
-            f'        printf("{spec.name} %.2f %.2f\\n", best_ours / {CALLS // ROUNDS}.0,'
-            f" best_ca / {CALLS // ROUNDS}.0);",
+            "        t0 = now() - t0; if (t0 < best_prepared) best_prepared = t0;",
+            "        }",
+            f'        printf("{spec.name} %.2f %.2f %.2f\\n", best_ours / {CALLS // ROUNDS}.0,'
+            f" best_ca / {CALLS // ROUNDS}.0, best_prepared / {CALLS // ROUNDS}.0);",
             "    }",
         ]
     lines += ['    (void)j; printf("sink %g\\n", (double)sink);', "    return 0;", "}"]
@@ -147,7 +162,9 @@ def compare(model: KinematicModel) -> list[dict]:
     specs = function_specs(model)
     functions = [casadi_function(model, s) for s in specs]
     c_ops = c_target.operation_counts(model)
-    rows = {s.name: {"function": s.name, "ops": c_ops[s.name], "casadi_ops": casadi_ops(f)}
+    prepared_ops = c_target.operation_counts(model, prepared=True)
+    rows = {s.name: {"function": s.name, "ops": c_ops[s.name], "casadi_ops": casadi_ops(f),
+                     "prepared_ops": prepared_ops[f"{s.name}_prepared"]}
             for s, f in zip(specs, functions)}
     for real in ("double", "float"):
         folder = Path(tempfile.mkdtemp(prefix=f"symkin-bench-c-{real}-"))
@@ -167,4 +184,5 @@ def compare(model: KinematicModel) -> list[dict]:
             if parts[0] in rows:
                 rows[parts[0]][f"ns_{real}"] = float(parts[1])
                 rows[parts[0]][f"casadi_ns_{real}"] = float(parts[2])
+                rows[parts[0]][f"prepared_ns_{real}"] = float(parts[3])
     return list(rows.values())

@@ -90,3 +90,10 @@ def test_lowered_functions_are_unchanged_by_the_stage():
     before = [fn.ops for fn in lowered_functions(model)]
     parameter_stage(model)
     assert [fn.ops for fn in lowered_functions(model)] == before
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_no_prepared_function_costs_more_than_its_direct_form(name):
+    model = model_of(name)
+    direct, prepared = operation_counts(model), operation_counts(model, prepared=True)
+    assert all(prepared[f"{fn}_prepared"] <= ops for fn, ops in direct.items()), prepared
