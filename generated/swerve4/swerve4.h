@@ -883,7 +883,7 @@ typedef struct {
  * @return SWERVE4_OK; SWERVE4_ERR_SINGULAR if a prepared value is not finite (a singular
  *         geometry, or a NaN or infinite parameter). @p out is written only on success.
  *
- * Operations: 50 (after CSE).
+ * Operations: 49 (after CSE).
  */
 static inline SWERVE4_NONNULL int swerve4_prepare(const swerve4_params_t *p, swerve4_prepared_t *out)
 {
@@ -928,7 +928,6 @@ static inline SWERVE4_NONNULL int swerve4_prepare(const swerve4_params_t *p, swe
     const SWERVE4_REAL _out27 = -W*_x8;
     const SWERVE4_REAL _out30 = -W;
     const SWERVE4_REAL _out34 = -L;
-    const SWERVE4_REAL _out36 = _x0*_x9;
     const SWERVE4_REAL _out38 = SWERVE4_LIT(16.0)*_x9;
     const SWERVE4_REAL _out39 = -_x10;
     /* every prepared value, and every value that divides, must be finite */
@@ -941,8 +940,7 @@ static inline SWERVE4_NONNULL int swerve4_prepare(const swerve4_params_t *p, swe
           && isfinite(_out23) && isfinite(_out24) && isfinite(_out25) && isfinite(_out26)
           && isfinite(_out27) && isfinite(delta_front_left) && isfinite(L) && isfinite(_out30)
           && isfinite(delta_front_right) && isfinite(W) && isfinite(delta_rear_left) && isfinite(_out34)
-          && isfinite(delta_rear_right) && isfinite(_out36) && isfinite(_x10) && isfinite(_out38)
-          && isfinite(_out39))) {
+          && isfinite(delta_rear_right) && isfinite(_x10) && isfinite(_out38) && isfinite(_out39))) {
         return SWERVE4_ERR_SINGULAR;
     }
     out->k0 = _x1;
@@ -981,7 +979,7 @@ static inline SWERVE4_NONNULL int swerve4_prepare(const swerve4_params_t *p, swe
     out->delta_rear_left = delta_rear_left;
     out->k29 = _out34;
     out->delta_rear_right = delta_rear_right;
-    out->k30 = _out36;
+    out->k30 = _x10;
     out->k31 = _x10;
     out->k32 = _out38;
     out->k33 = _out39;

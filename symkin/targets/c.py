@@ -131,10 +131,14 @@ def _body(fn: LoweredFunction, printer: CCodePrinter, read: set[sp.Symbol],
     # later operation hides (atan of an infinity) is still a singular configuration
     checks = [sym.name for sym, expr in kept if divides(expr)]
     outputs: list[tuple[int, str]] = []
+    # a result equal to a local already defined (constant propagation can make one) is that
+    # local: no second definition, no second test
+    defined = {expr: sym for sym, expr in kept}
     for k, e in enumerate(results):
         if e.is_number:  # a constant entry (0, 1, ...) is finite
             outputs.append((k, printer.doprint(e)))
             continue
+        e = defined.get(e, e)
         if e.is_Symbol:  # a local already
             name = e.name
             if e in trusted:
@@ -142,7 +146,9 @@ def _body(fn: LoweredFunction, printer: CCodePrinter, read: set[sp.Symbol],
                 continue
         else:
             name = f"_out{k}"
-            kept.append((sp.Symbol(name, real=True), e))
+            symbol = sp.Symbol(name, real=True)
+            kept.append((symbol, e))
+            defined[e] = symbol
         outputs.append((k, name))
         if name not in checks:
             checks.append(name)

@@ -52,9 +52,10 @@ def _c_array(values) -> str:
 
 
 def check_program(model, numpy_module, samples, tolerance: float) -> str:
-    """A C program that calls every function on ``samples`` and compares each output with the
-    NumPy module's value (embedded as literals); prints one line and exits with the number of
-    mismatches. Samples beyond a steering limit (given or computed) expect the error code."""
+    """A C program that calls every function and its _prepared variant on ``samples`` and
+    compares each output with the NumPy module's value (embedded as literals); prints one line
+    and exits with the number of mismatches. Samples beyond a steering limit (given or
+    computed) expect the error code."""
     name = model.robot.name
     prefix = name.upper()
     real = f"{prefix}_REAL"
@@ -63,7 +64,10 @@ def check_program(model, numpy_module, samples, tolerance: float) -> str:
         params = s.params
         body.append(f"    {name}_params_default(&p);")
         body += [f"    p.{pn} = ({real}){format(v, '.17g')};" for pn, v in params.items()]
-        for spec in function_specs(model):
+        body.append(f"    if ({name}_prepare(&p, &pp) != {prefix}_OK) {{ fails++; "
+                    f'printf("prepare sample {k} failed\\n"); }}')
+        for spec, variant in [(spec, v) for spec in function_specs(model)
+                              for v in ("", "_prepared")]:
             args = [np.asarray(a, float) for a in (s.arrays[a.name] for a in spec.arguments)]
             expected = np.ravel(call_numpy(getattr(numpy_module, spec.name), spec, args, params))
             limit_hit = beyond_steering_limit(model, spec, args, expected)
@@ -73,17 +77,18 @@ def check_program(model, numpy_module, samples, tolerance: float) -> str:
             body += ["    {"] + ["        " + d for d in decl]
             body.append(f"        static const double e[] = {_c_array(expected)};")
             body.append(f"        {real} out[{expected.size}];")
-            call = ", ".join(["&p"] + [f"a{k}_{spec.name}_{i}" for i in range(len(args))]
+            context = "&pp" if variant else "&p"
+            call = ", ".join([context] + [f"a{k}_{spec.name}_{i}" for i in range(len(args))]
                              + ["out"])
-            body.append(f"        int status = {name}_{spec.name}({call});")
+            body.append(f"        int status = {name}_{spec.name}{variant}({call});")
             if limit_hit:
                 body.append(f'        if (status != {prefix}_ERR_STEER_LIMIT) {{ fails++; '
-                            f'printf("{spec.name} sample {k}: status %d\\n", status); }}')
+                            f'printf("{spec.name}{variant} sample {k}: status %d\\n", status); }}')
             else:
                 body.append(f"        if (status != {prefix}_OK || "
                             f"max_rel(out, e, {expected.size}) > {tolerance!r}) {{ fails++; "
-                            f'printf("{spec.name} sample {k}: status %d err %g\\n", status, '
-                            f"max_rel(out, e, {expected.size})); }}")
+                            f'printf("{spec.name}{variant} sample {k}: status %d err %g\\n", '
+                            f"status, max_rel(out, e, {expected.size})); }}")
             body.append("        checks++;")
             body.append("    }")
     return "\n".join([
@@ -98,7 +103,7 @@ def check_program(model, numpy_module, samples, tolerance: float) -> str:
         "    return err / scale;",
         "}",
         "int main(void) {",
-        f"    {name}_params_t p; int fails = 0, checks = 0;",
+        f"    {name}_params_t p; {name}_prepared_t pp; int fails = 0, checks = 0;",
         *body,
         f'    printf("{name}: %d checks, %d mismatches\\n", checks, fails);',
         "    return fails;",

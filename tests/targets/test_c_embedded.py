@@ -48,7 +48,8 @@ def cortex_m_sizes(model, folder, precision="float"):
 @pytest.mark.parametrize("name", PRESETS)
 def test_cross_compiles_for_cortex_m4f_and_reports_code_size(name, tmp_path, capsys):
     sizes = cortex_m_sizes(model_of(name), tmp_path)
-    expected = {s.name for s in function_specs(model_of(name))} | {"euler_step"}
+    functions = {s.name for s in function_specs(model_of(name))} | {"euler_step"}
+    expected = functions | {f"{f}_prepared" for f in functions} | {"prepare"}
     assert set(sizes) == expected
     assert all(size > 0 for size in sizes.values())
     with capsys.disabled():
@@ -80,7 +81,7 @@ def test_arm_build_checks_its_numbers_under_qemu(name, tmp_path):
     result = subprocess.run([qemu, str(binary)], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stdout
     checks = int(re.search(r"(\d+) checks, 0 mismatches", result.stdout).group(1))
-    assert checks == 4 * len(function_specs(model_of(name)))
+    assert checks == 4 * 2 * len(function_specs(model_of(name)))  # direct and prepared
 
 
 def test_arm_float_build_checks_its_numbers_under_qemu(tmp_path):
