@@ -7,6 +7,7 @@ with code 2; no traceback.
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import re
 import signal
@@ -570,7 +571,24 @@ def _join_signed_values(argv: list[str]) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The ``symkin`` command; ``argv`` None: this process is the command (its arguments
+    are ``sys.argv``), and it ends when ``main`` returns."""
+    program = argv is None
     argv = sys.argv[1:] if argv is None else list(argv)
+    if program:
+        # what is alive now (modules, SymPy's tables) lives until the process ends: the
+        # collector need not traverse it again and again while a model is derived
+        gc.freeze()
+    try:
+        return _main(argv)
+    finally:
+        if program:
+            # nor once more at exit (a tenth of a second for a derived model): the process
+            # ends now and the system frees its memory
+            gc.freeze()
+
+
+def _main(argv: list[str]) -> int:
     args = _parser().parse_args(_join_signed_values(argv))
     # SIGTERM unwinds like SIGINT does, so temporary files and folders are removed
     signal.signal(signal.SIGTERM, raise_terminated)
