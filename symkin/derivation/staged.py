@@ -45,6 +45,12 @@ class TermNamer:
         return Term(sp.Symbol(symbol_name, real=True), sp.sympify(expr), latex)
 
 
+def _diff(matrix: sp.MatrixBase, var: sp.Symbol) -> sp.ImmutableMatrix:
+    """d matrix / d var entry by entry: what ``sp.diff`` of a matrix returns, without its
+    array-derivative machinery (which imports sympy.tensor on first use)."""
+    return sp.ImmutableMatrix(*matrix.shape, [e.diff(var) for e in matrix])
+
+
 @dataclass(frozen=True)
 class Staged:
     """``value`` (a Matrix) expressed over ``terms`` (each may use the earlier ones)."""
@@ -131,8 +137,8 @@ class Staged:
                                      r"\partial_{%s} %s" % (sp.latex(var), t.latex), d)
                         new_terms.append(term)
                         derivs[t.symbol] = term.symbol
-            col = sp.diff(self.value, var)
+            col = _diff(self.value, var)
             for s, ds in derivs.items():
-                col += sp.diff(self.value, s) * ds
+                col += _diff(self.value, s) * ds
             columns.append(col)
         return self.then(sp.Matrix.hstack(*columns), new_terms)
