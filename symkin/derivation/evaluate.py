@@ -13,12 +13,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING
 
 import mpmath
-import numpy as np
 import sympy as sp
 
-__all__ = ["evaluate_exprs", "numeric_matrix", "GUARD"]
+if TYPE_CHECKING:
+    import numpy as np
+
+__all__ = ["evaluate_exprs", "numeric_matrix", "numeric_rows", "GUARD"]
 
 GUARD = 30  # extra decimal digits of working precision
 
@@ -143,11 +146,25 @@ def evaluate_exprs(steps: Iterable[tuple[sp.Symbol | None, sp.Basic]],
         return out
 
 
+def _floats(matrix: sp.MatrixBase, values: Mapping[sp.Basic, object], digits: int
+            ) -> list[float]:
+    out = evaluate_exprs([(None, e) for e in matrix], values, digits)
+    return [float(v) if isinstance(v, mpmath.mpf) else float(v.real) if v.imag == 0
+            else math.nan for v in out]
+
+
 def numeric_matrix(matrix: sp.MatrixBase, values: Mapping[sp.Basic, object],
                    digits: int = 20) -> np.ndarray:
     """``matrix`` at ``values`` as a float64 array of the same shape, evaluated with
     ``digits`` significant digits; an entry that is not real there is NaN."""
-    out = evaluate_exprs([(None, e) for e in matrix], values, digits)
-    flat = [float(v) if isinstance(v, mpmath.mpf) else float(v.real) if v.imag == 0
-            else math.nan for v in out]
-    return np.array(flat, dtype=float).reshape(matrix.shape)
+    import numpy as np  # not at import: deriving a model does not need NumPy
+
+    return np.array(_floats(matrix, values, digits), dtype=float).reshape(matrix.shape)
+
+
+def numeric_rows(matrix: sp.MatrixBase, values: Mapping[sp.Basic, object],
+                 digits: int = 20) -> list[list[float]]:
+    """``numeric_matrix`` as a list of rows of floats (for derivation.numeric)."""
+    flat = _floats(matrix, values, digits)
+    cols = matrix.shape[1]
+    return [flat[i:i + cols] for i in range(0, len(flat), cols)]

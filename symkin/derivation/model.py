@@ -25,11 +25,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import numpy as np
 import sympy as sp
 
+from symkin.derivation import numeric
 from symkin.derivation.contact import ContactRows, contact_jsharp
-from symkin.derivation.evaluate import numeric_matrix
+from symkin.derivation.evaluate import numeric_rows
 from symkin.derivation.inverse import entry_terms, gram, inverse
 from symkin.derivation.simplify import fewer_ops, tidy_matrix
 from symkin.derivation.staged import Staged, Term, TermNamer
@@ -126,9 +126,9 @@ class KinematicModel:
         """What a user must know before trusting the model (``derive`` and ``show`` print it):
         a body motion the model can never produce although real robots of this kind do."""
         values = generic_values(list(self.steers), self.robot.nominal())
-        jsharp = np.array(self.jsharp.evaluate(values, 20).tolist(), dtype=float)
+        jsharp = self.jsharp.evaluate(values, 20)
         out = []
-        if np.all(np.abs(jsharp[2]) < 1e-12):
+        if all(abs(float(v)) < 1e-12 for v in jsharp.row(2)):
             out.append(
                 "omega is identically 0: the fixed wheels' sliding constraints forbid every "
                 "rotation, so this model drives circles as straight lines (a skid-steer robot "
@@ -192,7 +192,7 @@ def _admissible_basis(
         pivots = [j for j in range(3) if j not in free]
         block = sub.extract(list(range(rank)), pivots)
         ok = all(
-            abs(np.linalg.det(numeric_matrix(block, v))) > 1e-9
+            abs(numeric.determinant(numeric_rows(block, v))) > 1e-9
             for v in (nominal, generic)
         )
         if not ok:
@@ -221,8 +221,8 @@ def _require_conditioned(robot: Robot, matrix: sp.Matrix, generic: dict, what: s
     """Refuse a robot whose forward kinematics inverts a nearly singular matrix: its results
     would be dominated by rounding (e.g. rollers almost parallel to the axle, wheels almost
     on one line)."""
-    m = numeric_matrix(matrix, generic)
-    cond = float(np.linalg.cond(m)) if np.all(np.isfinite(m)) else float("inf")
+    m = numeric_rows(matrix, generic)
+    cond = numeric.condition(m) if numeric.isfinite(m) else float("inf")
     if not cond <= COND_LIMIT:
         raise SymkinError(
             f"{robot.source}: wheels: {what} is nearly singular at the nominal values "
@@ -236,18 +236,16 @@ def _determined_by_driven_wheels(robot: Robot, J: sp.Matrix, fixed_rows: sp.Matr
     admit (e.g. a driven wheel at the only centre of rotation): least squares over all
     constraints would then return a motion the wheel speeds do not determine."""
     if fixed_rows.rows:
-        rows = numeric_matrix(fixed_rows, generic)
-        _, singular, vt = np.linalg.svd(rows)
-        basis = vt[int(np.sum(singular > 1e-9 * max(1.0, singular[0]))):].T
+        basis = numeric.null_space(numeric_rows(fixed_rows, generic), 1e-9)
     else:
-        basis = np.eye(3)
-    if basis.shape[1] == 0:
+        basis = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    if not basis:
         return
-    j = numeric_matrix(J, generic)
-    if np.linalg.matrix_rank(j @ basis, tol=1e-9) < basis.shape[1]:
+    j = numeric_rows(J, generic)
+    if numeric.rank(numeric.product(j, [list(c) for c in zip(*basis)]), tol=1e-9) < len(basis):
         raise SymkinError(
             f"{robot.source}: wheels: the driven wheels do not determine the motion "
-            f"(the fixed wheels admit {basis.shape[1]} independent motion(s), the driven "
+            f"(the fixed wheels admit {len(basis)} independent motion(s), the driven "
             "wheels' speeds tell fewer apart)")
 
 

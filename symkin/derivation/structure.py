@@ -10,10 +10,10 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass
 
-import numpy as np
 import sympy as sp
 
-from symkin.derivation.evaluate import numeric_matrix
+from symkin.derivation import numeric
+from symkin.derivation.evaluate import numeric_rows
 
 __all__ = ["StructuralClass", "classify", "numeric_rank", "generic_values"]
 
@@ -73,10 +73,10 @@ def generic_values(symbols: list[sp.Symbol], nominal: dict, seed: int = 7) -> di
 def numeric_rank(rows: sp.Matrix, values: dict) -> int:
     if rows.shape[0] == 0:
         return 0
-    m = numeric_matrix(rows, values)
-    if not np.all(np.isfinite(m)):  # the description's domain checks make this unreachable
+    m = numeric_rows(rows, values)
+    if not numeric.isfinite(m):  # the description's domain checks make this unreachable
         raise ValueError("constraint rows are not finite at the nominal parameter values")
-    return int(np.linalg.matrix_rank(m, tol=1e-9))
+    return numeric.rank(m, tol=1e-9)
 
 
 def classify(c1_fixed: sp.Matrix, c1_steered: sp.Matrix, values: dict) -> StructuralClass:
