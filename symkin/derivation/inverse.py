@@ -7,8 +7,10 @@ milliseconds and CSEs to fewer operations than SymForce's output.
 
 from __future__ import annotations
 
+import mpmath
 import sympy as sp
 
+from symkin.derivation.evaluate import evaluate_exprs
 from symkin.derivation.simplify import node_count
 from symkin.derivation.staged import Staged, Term, TermNamer
 
@@ -29,6 +31,71 @@ def _pythagoras(expr: sp.Expr) -> sp.Expr:
     matrix of swerve modules constant."""
     squares = {sp.sin(f.args[0]) ** 2: 1 - sp.cos(f.args[0]) ** 2 for f in expr.atoms(sp.sin)}
     return sp.expand(expr.xreplace(squares)) if squares else expr
+
+
+_CIRCLE_DIGITS = 30
+
+
+def _circle_values(entries: list[sp.Expr]) -> list[list] | None:
+    """The values of ``entries`` at two points that differ only in the values of their sines
+    and cosines: every sin(u), cos(u) taken as an independent point on the unit circle, every
+    other symbol at a fixed value its assumptions allow. None when that does not model what
+    expansion does to them (a sine inside anything but sums, products and integer powers, an
+    argument that expansion would rewrite, a symbol that is not a plain real)."""
+    trig = set().union(*(e.atoms(sp.sin, sp.cos) for e in entries))
+    arguments = sorted({f.args[0] for f in trig}, key=sp.default_sort_key)
+    if not arguments or any(sp.expand(u) != u for u in arguments):
+        return None
+
+    def polynomial(e: sp.Expr) -> bool:  # sines and cosines only as polynomial variables
+        if isinstance(e, (sp.sin, sp.cos)) or not e.has(sp.sin, sp.cos):
+            return True
+        if e.is_Add or e.is_Mul or (e.is_Pow and e.exp.is_Integer):
+            return all(polynomial(a) for a in e.args)
+        return False
+
+    if not all(polynomial(e) for e in entries):
+        return None
+    symbols = sorted(set().union(*(e.free_symbols for e in entries)), key=sp.default_sort_key)
+    fixed: dict[sp.Basic, object] = {}
+    for k, x in enumerate(symbols):
+        if not x.is_real or any(getattr(x, f"is_{a}") is not None
+                                for a in ("integer", "rational", "algebraic")):
+            return None
+        magnitude = sp.Rational(5 + 3 * k % 7, 8)  # in (1/2, 3/2), distinct
+        fixed[x] = -magnitude if (x.is_negative or x.is_nonpositive) else magnitude
+    out = []
+    for shift in (sp.Rational(3, 10), sp.Rational(19, 10)):
+        env = dict(fixed)
+        for k, u in enumerate(arguments):
+            angle = shift + sp.Rational(7 * k, 10)
+            env[sp.sin(u)], env[sp.cos(u)] = sp.sin(angle), sp.cos(angle)
+        out.append(evaluate_exprs([(None, e) for e in entries], env, _CIRCLE_DIGITS))
+    return out
+
+
+def _trigonometry_stays(a: sp.Matrix, weights: list[sp.Expr], i: int, j: int) -> bool:
+    """Whether sin or cos certainly remain in ``_pythagoras(expand(sum_r w_r a_ri a_rj))``,
+    decided without expanding: that expansion is a polynomial in the sines and cosines with
+    sin^2 written 1 - cos^2, which is the sum's value wherever every sine and cosine is on
+    the unit circle; a value that changes when only they move there is a polynomial that keeps
+    some of them. False when the test does not apply or cannot tell (then one expands)."""
+    rows = range(a.shape[0])
+    entries = [a[r, c] for r in rows for c in (i, j)] + list(weights)
+    points = _circle_values(entries)
+    if points is None:
+        return False
+    n = 2 * len(rows)
+    with mpmath.workdps(_CIRCLE_DIGITS):
+        sums, scale = [], mpmath.mpf(1)
+        for values in points:
+            if any(not mpmath.isfinite(v) for v in values):
+                return False
+            products = [values[n + r] * values[2 * r] * values[2 * r + 1] for r in rows]
+            scale = max([scale] + [abs(p) for p in products])
+            sums.append(mpmath.fsum(products))
+        # far above the rounding of the evaluation (_CIRCLE_DIGITS + GUARD digits)
+        return abs(sums[0] - sums[1]) > mpmath.mpf(10) ** -20 * scale
 
 
 def entry_terms(a: sp.Matrix, namer: TermNamer, stem: str, latex: str) -> Staged:
@@ -68,7 +135,8 @@ def gram(a_staged: Staged, namer: TermNamer, stem: str = "g", latex: str = "G",
                        sp.Integer(0))
             small = all(node_count(a[r, c], _PYTHAGORAS_NODES) <= _PYTHAGORAS_NODES
                         for r in rows for c in (i, j))
-            if a.shape[0] <= _PYTHAGORAS_ROWS and small:
+            if a.shape[0] <= _PYTHAGORAS_ROWS and small and \
+                    not _trigonometry_stays(a, w, i, j):
                 expanded = _pythagoras(sp.expand(sum((w[r] * a[r, i] * a[r, j] for r in rows),
                                                      sp.Integer(0))))
                 if not expanded.has(sp.sin, sp.cos):
