@@ -1,0 +1,38 @@
+"""Import discipline of the cold start: ``symkin derive`` to C, NumPy or LaTeX imports SymPy,
+Jinja2 and symkin's own derivation and printing, never the simulation, physics or
+verification stacks (CasADi, Matplotlib, MuJoCo, NumPy, SciPy). Each case runs the command in
+a fresh interpreter, as a user's shell does (no timing here: timings belong in benchmarks)."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+# sys.argv as the shell gives it, main() without arguments (the installed command's path),
+# then the modules the process holds
+_SCRIPT = """
+import json, sys
+sys.argv = ["symkin", "derive", "mecanum", "--emit", sys.argv[1], "--out", sys.argv[2], "-q"]
+from symkin.cli import main
+code = main()
+with open(sys.argv[-2] + "/modules.json", "w") as f:
+    json.dump({"code": code, "modules": sorted(sys.modules)}, f)
+"""
+_FORBIDDEN = ("casadi", "matplotlib", "mujoco", "numpy", "scipy",
+              "symkin.sim", "symkin.physics", "symkin.verify", "symkin.targets.casadi",
+              "symkin.targets.mjcf")
+
+
+@pytest.mark.parametrize("emit", ["c", "numpy", "latex", "c,numpy,latex"])
+def test_derive_imports_no_simulation_or_numeric_stack(emit, tmp_path):
+    out = tmp_path / "out"
+    subprocess.run([sys.executable, "-c", _SCRIPT, emit, str(out)], check=True, cwd=tmp_path,
+                   stdout=subprocess.DEVNULL, timeout=300)
+    result = json.loads((out / "modules.json").read_text())
+    assert result["code"] == 0
+    found = sorted({f for m in result["modules"] for f in _FORBIDDEN
+                    if m == f or m.startswith(f + ".")})
+    assert found == [], f"symkin derive --emit {emit} imported {found}"
+    assert "sympy" in result["modules"] and "jinja2" in result["modules"]
+    assert (out / "mecanum").is_dir()
