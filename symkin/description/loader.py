@@ -12,7 +12,6 @@ import dataclasses
 import math
 import re
 import tomllib
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -59,7 +58,9 @@ _ROBOT_PHYSICS_KEYS = {"mass", "inertia_z", "com_height", "friction", "footprint
 
 
 def _presets_dir() -> Path:
-    return Path(str(resources.files("symkin.description") / "presets"))
+    # this package's folder (what importlib.resources.files would return, without importing
+    # it: 25 ms of a cold start)
+    return Path(__file__).parent / "presets"
 
 
 def list_presets() -> list[str]:

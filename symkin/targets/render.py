@@ -5,7 +5,6 @@ from __future__ import annotations
 import hashlib
 import re
 from functools import cache
-from importlib import resources
 from pathlib import Path
 
 import jinja2
@@ -17,7 +16,9 @@ __all__ = ["template_root", "environment", "render_template", "provenance"]
 
 def template_root() -> Path:
     """``symkin/templates`` inside an installed wheel, ``templates/`` in a source checkout."""
-    packaged = Path(str(resources.files("symkin"))) / "templates"
+    # the package's folder (what importlib.resources.files would return, without importing
+    # it: 25 ms of a cold start)
+    packaged = Path(__file__).parents[1] / "templates"
     if packaged.is_dir():
         return packaged
     return Path(__file__).resolve().parents[2] / "templates"
