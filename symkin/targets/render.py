@@ -33,6 +33,10 @@ def environment() -> jinja2.Environment:
         lstrip_blocks=True,
         keep_trailing_newline=True,
         autoescape=False,
+        # constant folding at compile time: each template is rendered once or twice per
+        # process, so folding costs more (some 7 ms of a cold start) than it saves
+        optimized=False,
+        auto_reload=False,  # nor re-read a template whose file changed since it was loaded
     )
 
 
