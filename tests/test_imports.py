@@ -36,3 +36,15 @@ def test_derive_imports_no_simulation_or_numeric_stack(emit, tmp_path):
     assert found == [], f"symkin derive --emit {emit} imported {found}"
     assert "sympy" in result["modules"] and "jinja2" in result["modules"]
     assert (out / "mecanum").is_dir()
+
+
+@pytest.mark.parametrize("argv0, command", [("symkin", True), ("-c", False),
+                                            ("/usr/bin/my_program.py", False)])
+def test_only_the_symkin_command_tunes_the_collector(argv0, command, tmp_path):
+    """The command freezes what its imports made (no collector pass traverses it again); a
+    program that imports symkin keeps its collector as it was."""
+    code = (f"import sys; sys.argv[0] = {argv0!r}; import gc; gc.disable(); import symkin; "
+            "print(gc.get_freeze_count() > 0, gc.isenabled())")
+    out = subprocess.run([sys.executable, "-c", code], check=True, cwd=tmp_path,
+                         capture_output=True, text=True, timeout=300).stdout.split()
+    assert out == ([str(True), str(True)] if command else [str(False), str(False)])
