@@ -10,7 +10,7 @@ from __future__ import annotations
 import mpmath
 import sympy as sp
 
-from symkin.derivation.evaluate import evaluate_exprs
+from symkin.derivation.evaluate import GUARD, evaluate_exprs
 from symkin.derivation.simplify import node_count
 from symkin.derivation.staged import Staged, Term, TermNamer
 
@@ -65,11 +65,12 @@ def _circle_values(entries: list[sp.Expr]) -> list[list] | None:
         magnitude = sp.Rational(5 + 3 * k % 7, 8)  # in (1/2, 3/2), distinct
         fixed[x] = -magnitude if (x.is_negative or x.is_nonpositive) else magnitude
     out = []
-    for shift in (sp.Rational(3, 10), sp.Rational(19, 10)):
+    for shift in (3, 19):
         env = dict(fixed)
-        for k, u in enumerate(arguments):
-            angle = shift + sp.Rational(7 * k, 10)
-            env[sp.sin(u)], env[sp.cos(u)] = sp.sin(angle), sp.cos(angle)
+        with mpmath.workdps(_CIRCLE_DIGITS + GUARD):
+            for k, u in enumerate(arguments):
+                angle = mpmath.mpf(shift + 7 * k) / 10
+                env[sp.sin(u)], env[sp.cos(u)] = mpmath.sin(angle), mpmath.cos(angle)
         out.append(evaluate_exprs([(None, e) for e in entries], env, _CIRCLE_DIGITS))
     return out
 
