@@ -11,6 +11,8 @@ import sympy as sp
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.precedence import PRECEDENCE
 
+from symkin.printing.term_order import OrderedTerms
+
 __all__ = ["CCodePrinter", "MATH_FUNCTIONS"]
 
 MATH_FUNCTIONS = ("sin", "cos", "tan", "atan", "atan2", "sqrt", "fabs")
@@ -23,7 +25,14 @@ def _literal_digits(value: float) -> str:
     return text
 
 
-class CCodePrinter(C99CodePrinter):
+def _has_irrational_constant(expr: sp.Basic) -> bool:
+    """Whether ``expr`` holds pi, E, a root or a function of numbers (what doprint rewrites as
+    literals); a cheap test that spares the rewrite for the usual expression."""
+    return bool(expr.atoms(sp.NumberSymbol)) or any(
+        a.is_number for a in expr.atoms(sp.Pow, sp.Function))
+
+
+class CCodePrinter(OrderedTerms, C99CodePrinter):
     """C99 expressions over the macros of one generated header (``prefix``: e.g. MECANUM)."""
 
     def __init__(self, prefix: str) -> None:
@@ -38,11 +47,12 @@ class CCodePrinter(C99CodePrinter):
     def doprint(self, expr: object, assign_to: object = None) -> str:
         expr = sp.sympify(expr)
         # irrational constants (pi, sqrt(3), ...) as 17-digit literals
-        expr = expr.replace(
-            lambda e: e.is_number and not e.is_Rational and (e.is_Pow or e.is_NumberSymbol
-                                                              or e.is_Function or e.is_Mul),
-            lambda e: sp.Float(e.evalf(25), 25),
-        )
+        if _has_irrational_constant(expr):
+            expr = expr.replace(
+                lambda e: e.is_number and not e.is_Rational and (e.is_Pow or e.is_NumberSymbol
+                                                                  or e.is_Function or e.is_Mul),
+                lambda e: sp.Float(e.evalf(25), 25),
+            )
         return super().doprint(expr, assign_to)
 
     def _print_Float(self, expr: sp.Float) -> str:

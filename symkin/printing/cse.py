@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
-from itertools import count
+from functools import lru_cache
 
 import sympy as sp
 
@@ -21,8 +21,10 @@ __all__ = ["Assignment", "LoweredStep", "LoweredFunction", "lower", "cse_staged"
            "divides"]
 
 
+@lru_cache(maxsize=1 << 16)
 def count_ops(expr: sp.Expr) -> int:
-    """Operations in one expression (SymPy's count: +, -, *, /, powers and calls each 1)."""
+    """Operations in one expression (SymPy's count: +, -, *, /, powers and calls each 1);
+    memoised (the lowering and the C target count the same expressions)."""
     return int(sp.count_ops(expr))
 
 
@@ -69,12 +71,34 @@ def _toposort(assignments: list[Assignment]) -> list[Assignment]:
     return ordered
 
 
-def cse_staged(staged: Staged, temps: Iterator[sp.Symbol]
-               ) -> tuple[list[Assignment], list[sp.Expr]]:
-    """CSE over a staged matrix's terms and entries (row-major); returns the ordered
-    assignments and the reduced entries. Terms unused by the entries are dropped."""
+def temporary(k: int) -> sp.Symbol:
+    """The CSE temporary number ``k``: ``_x<k>``."""
+    return sp.Symbol(f"_x{k}", real=True)
+
+
+def cse_staged(staged: Staged, start: int = 0
+               ) -> tuple[list[Assignment], list[sp.Expr], int]:
+    """CSE over a staged matrix's terms and entries (row-major), temporaries numbered from
+    ``start``; returns the ordered assignments, the reduced entries and the next free number.
+    Terms unused by the entries are dropped. Memoised: the same block (J# in fk_local,
+    fk_global, dfdq, jacobian_fk) is reduced once."""
+    assignments, entries, stop = _cse_staged(staged, start)
+    return list(assignments), list(entries), stop
+
+
+@lru_cache(maxsize=256)
+def _cse_staged(staged: Staged, start: int
+                ) -> tuple[tuple[Assignment, ...], tuple[sp.Expr, ...], int]:
     exprs = [t.expr for t in staged.terms] + list(staged.value)
-    replacements, reduced = sp.cse(exprs, symbols=temps, order="canonical")
+    drawn = [start]
+
+    def temps() -> Iterator[sp.Symbol]:
+        while True:  # counts what sp.cse draws, used or not
+            k = drawn[0]
+            drawn[0] += 1
+            yield temporary(k)
+
+    replacements, reduced = sp.cse(exprs, symbols=temps(), order="canonical")
     n = len(staged.terms)
     assignments = [Assignment(s, e) for s, e in replacements]
     assignments += [Assignment(t.symbol, reduced[i]) for i, t in enumerate(staged.terms)]
@@ -86,7 +110,7 @@ def cse_staged(staged: Staged, temps: Iterator[sp.Symbol]
         if a.symbol in needed:
             kept.append(a)
             needed |= a.expr.free_symbols
-    return list(reversed(kept)), entries
+    return tuple(reversed(kept)), tuple(entries), drawn[0]
 
 
 @dataclass(frozen=True)
@@ -114,12 +138,12 @@ class LoweredFunction:
 
 def lower(spec: FunctionSpec, parameters: tuple[sp.Symbol, ...]) -> LoweredFunction:
     """CSE every step of ``spec`` and collect what the body reads."""
-    temps = (sp.Symbol(f"_x{k}", real=True) for k in count())
+    next_temp = 0
     steps: list[LoweredStep] = []
     used: set[sp.Symbol] = set()
     for step in spec.steps:
         if isinstance(step, Block):
-            assignments, entries = cse_staged(step.staged, temps)
+            assignments, entries, next_temp = cse_staged(step.staged, next_temp)
             ops = sum(count_ops(a.expr) for a in assignments) + sum(count_ops(e) for e in entries)
             for expr in [a.expr for a in assignments] + entries:
                 used |= expr.free_symbols

@@ -5,10 +5,12 @@ from __future__ import annotations
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
+from symkin.printing.term_order import OrderedTerms
+
 __all__ = ["NumpyCodePrinter", "numpy_code"]
 
 
-class NumpyCodePrinter(NumPyPrinter):
+class NumpyCodePrinter(OrderedTerms, NumPyPrinter):
     """Prints ``np.sin(x)`` (not ``numpy.sin``), and ``1/x`` / ``1/x**2`` for negative powers."""
 
     def __init__(self) -> None:
