@@ -33,7 +33,7 @@
  * MECANUM_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 1096.
+ * Operation count (after CSE, all functions): 1021.
  */
 #ifndef MECANUM_H
 #define MECANUM_H
@@ -263,7 +263,7 @@ static inline MECANUM_NONNULL int mecanum_ik_global(const mecanum_params_t *p, c
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 197 (after CSE).
+ * Operations: 182 (after CSE).
  */
 static inline MECANUM_NONNULL int mecanum_fk_local(const mecanum_params_t *p, const MECANUM_REAL u[4], MECANUM_REAL twist[3])
 {
@@ -279,29 +279,29 @@ static inline MECANUM_NONNULL int mecanum_fk_local(const mecanum_params_t *p, co
     const MECANUM_REAL v_rear_right = u[3];
     const MECANUM_REAL _x0 = MECANUM_SIN(delta_front_left);
     const MECANUM_REAL _x1 = MECANUM_COS(delta_front_left);
-    const MECANUM_REAL _x2 = MECANUM_SIN(delta_front_right);
-    const MECANUM_REAL _x3 = MECANUM_COS(delta_front_right);
-    const MECANUM_REAL _x4 = MECANUM_SIN(delta_rear_left);
-    const MECANUM_REAL _x5 = MECANUM_COS(delta_rear_left);
-    const MECANUM_REAL _x6 = MECANUM_SIN(delta_rear_right);
-    const MECANUM_REAL _x7 = MECANUM_COS(delta_rear_right);
-    const MECANUM_REAL _j00 = _x0 + _x1;
-    const MECANUM_REAL _j01 = _x0 - _x1;
-    const MECANUM_REAL _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1;
-    const MECANUM_REAL _j10 = -_x2 + _x3;
-    const MECANUM_REAL _j11 = _x2 + _x3;
-    const MECANUM_REAL _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3;
-    const MECANUM_REAL _j20 = -_x4 + _x5;
-    const MECANUM_REAL _j21 = _x4 + _x5;
-    const MECANUM_REAL _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5;
-    const MECANUM_REAL _j30 = _x6 + _x7;
-    const MECANUM_REAL _j31 = _x6 - _x7;
-    const MECANUM_REAL _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7;
-    const MECANUM_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_j30*_j30);
-    const MECANUM_REAL _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31;
-    const MECANUM_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32;
-    const MECANUM_REAL _g11 = (_j01*_j01) + (_j11*_j11) + (_j21*_j21) + (_j31*_j31);
-    const MECANUM_REAL _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32;
+    const MECANUM_REAL _x2 = _x0 + _x1;
+    const MECANUM_REAL _x3 = _x0 - _x1;
+    const MECANUM_REAL _x4 = MECANUM_SIN(delta_front_right);
+    const MECANUM_REAL _x5 = MECANUM_COS(delta_front_right);
+    const MECANUM_REAL _x6 = -_x4 + _x5;
+    const MECANUM_REAL _x7 = _x4 + _x5;
+    const MECANUM_REAL _x8 = MECANUM_SIN(delta_rear_left);
+    const MECANUM_REAL _x9 = MECANUM_COS(delta_rear_left);
+    const MECANUM_REAL _x10 = -_x8 + _x9;
+    const MECANUM_REAL _x11 = _x8 + _x9;
+    const MECANUM_REAL _x12 = MECANUM_SIN(delta_rear_right);
+    const MECANUM_REAL _x13 = MECANUM_COS(delta_rear_right);
+    const MECANUM_REAL _x14 = _x12 + _x13;
+    const MECANUM_REAL _x15 = _x12 - _x13;
+    const MECANUM_REAL _j02 = L*_x3 - W*_x2;
+    const MECANUM_REAL _j12 = L*_x7 + W*_x6;
+    const MECANUM_REAL _j22 = -L*_x11 - W*_x10;
+    const MECANUM_REAL _j32 = -L*_x15 + W*_x14;
+    const MECANUM_REAL _g00 = (_x10*_x10) + (_x14*_x14) + (_x2*_x2) + (_x6*_x6);
+    const MECANUM_REAL _g01 = _x10*_x11 + _x14*_x15 + _x2*_x3 + _x6*_x7;
+    const MECANUM_REAL _g02 = _j02*_x2 + _j12*_x6 + _j22*_x10 + _j32*_x14;
+    const MECANUM_REAL _g11 = (_x11*_x11) + (_x15*_x15) + (_x3*_x3) + (_x7*_x7);
+    const MECANUM_REAL _g12 = _j02*_x3 + _j12*_x7 + _j22*_x11 + _j32*_x15;
     const MECANUM_REAL _g22 = (_j02*_j02) + (_j12*_j12) + (_j22*_j22) + (_j32*_j32);
     const MECANUM_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const MECANUM_REAL _c01 = -_g01*_g22 + _g02*_g12;
@@ -310,30 +310,30 @@ static inline MECANUM_NONNULL int mecanum_fk_local(const mecanum_params_t *p, co
     const MECANUM_REAL _c12 = -_g00*_g12 + _g01*_g02;
     const MECANUM_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const MECANUM_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
-    const MECANUM_REAL _x8 = MECANUM_LIT(1.0)/_det;
-    const MECANUM_REAL _x9 = _c00*_x8;
-    const MECANUM_REAL _x10 = _c01*_x8;
-    const MECANUM_REAL _x11 = _c02*_x8;
-    const MECANUM_REAL _x12 = _c11*_x8;
-    const MECANUM_REAL _x13 = _c12*_x8;
-    const MECANUM_REAL _x14 = _c22*_x8;
-    const MECANUM_REAL _jsharp_0_0 = _j00*_x9 + _j01*_x10 + _j02*_x11;
-    const MECANUM_REAL _jsharp_0_1 = _j10*_x9 + _j11*_x10 + _j12*_x11;
-    const MECANUM_REAL _jsharp_0_2 = _j20*_x9 + _j21*_x10 + _j22*_x11;
-    const MECANUM_REAL _jsharp_0_3 = _j30*_x9 + _j31*_x10 + _j32*_x11;
-    const MECANUM_REAL _jsharp_1_0 = _j00*_x10 + _j01*_x12 + _j02*_x13;
-    const MECANUM_REAL _jsharp_1_1 = _j10*_x10 + _j11*_x12 + _j12*_x13;
-    const MECANUM_REAL _jsharp_1_2 = _j20*_x10 + _j21*_x12 + _j22*_x13;
-    const MECANUM_REAL _jsharp_1_3 = _j30*_x10 + _j31*_x12 + _j32*_x13;
-    const MECANUM_REAL _jsharp_2_0 = _j00*_x11 + _j01*_x13 + _j02*_x14;
-    const MECANUM_REAL _jsharp_2_1 = _j10*_x11 + _j11*_x13 + _j12*_x14;
-    const MECANUM_REAL _jsharp_2_2 = _j20*_x11 + _j21*_x13 + _j22*_x14;
-    const MECANUM_REAL _jsharp_2_3 = _j30*_x11 + _j31*_x13 + _j32*_x14;
+    const MECANUM_REAL _x16 = MECANUM_LIT(1.0)/_det;
+    const MECANUM_REAL _x17 = _c00*_x16;
+    const MECANUM_REAL _x18 = _c01*_x16;
+    const MECANUM_REAL _x19 = _c02*_x16;
+    const MECANUM_REAL _x20 = _c11*_x16;
+    const MECANUM_REAL _x21 = _c12*_x16;
+    const MECANUM_REAL _x22 = _c22*_x16;
+    const MECANUM_REAL _jsharp_0_0 = _j02*_x19 + _x17*_x2 + _x18*_x3;
+    const MECANUM_REAL _jsharp_0_1 = _j12*_x19 + _x17*_x6 + _x18*_x7;
+    const MECANUM_REAL _jsharp_0_2 = _j22*_x19 + _x10*_x17 + _x11*_x18;
+    const MECANUM_REAL _jsharp_0_3 = _j32*_x19 + _x14*_x17 + _x15*_x18;
+    const MECANUM_REAL _jsharp_1_0 = _j02*_x21 + _x18*_x2 + _x20*_x3;
+    const MECANUM_REAL _jsharp_1_1 = _j12*_x21 + _x18*_x6 + _x20*_x7;
+    const MECANUM_REAL _jsharp_1_2 = _j22*_x21 + _x10*_x18 + _x11*_x20;
+    const MECANUM_REAL _jsharp_1_3 = _j32*_x21 + _x14*_x18 + _x15*_x20;
+    const MECANUM_REAL _jsharp_2_0 = _j02*_x22 + _x19*_x2 + _x21*_x3;
+    const MECANUM_REAL _jsharp_2_1 = _j12*_x22 + _x19*_x6 + _x21*_x7;
+    const MECANUM_REAL _jsharp_2_2 = _j22*_x22 + _x10*_x19 + _x11*_x21;
+    const MECANUM_REAL _jsharp_2_3 = _j32*_x22 + _x14*_x19 + _x15*_x21;
     const MECANUM_REAL _out0 = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
     const MECANUM_REAL _out1 = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
     const MECANUM_REAL _out2 = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
+    if (!(isfinite(_x16) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return MECANUM_ERR_SINGULAR;
     }
     twist[0] = _out0;
@@ -357,7 +357,7 @@ static inline MECANUM_NONNULL int mecanum_fk_local(const mecanum_params_t *p, co
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 205 (after CSE).
+ * Operations: 190 (after CSE).
  */
 static inline MECANUM_NONNULL int mecanum_fk_global(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL pose_dot[3])
 {
@@ -374,29 +374,29 @@ static inline MECANUM_NONNULL int mecanum_fk_global(const mecanum_params_t *p, c
     const MECANUM_REAL v_rear_right = u[3];
     const MECANUM_REAL _x0 = MECANUM_SIN(delta_front_left);
     const MECANUM_REAL _x1 = MECANUM_COS(delta_front_left);
-    const MECANUM_REAL _x2 = MECANUM_SIN(delta_front_right);
-    const MECANUM_REAL _x3 = MECANUM_COS(delta_front_right);
-    const MECANUM_REAL _x4 = MECANUM_SIN(delta_rear_left);
-    const MECANUM_REAL _x5 = MECANUM_COS(delta_rear_left);
-    const MECANUM_REAL _x6 = MECANUM_SIN(delta_rear_right);
-    const MECANUM_REAL _x7 = MECANUM_COS(delta_rear_right);
-    const MECANUM_REAL _j00 = _x0 + _x1;
-    const MECANUM_REAL _j01 = _x0 - _x1;
-    const MECANUM_REAL _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1;
-    const MECANUM_REAL _j10 = -_x2 + _x3;
-    const MECANUM_REAL _j11 = _x2 + _x3;
-    const MECANUM_REAL _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3;
-    const MECANUM_REAL _j20 = -_x4 + _x5;
-    const MECANUM_REAL _j21 = _x4 + _x5;
-    const MECANUM_REAL _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5;
-    const MECANUM_REAL _j30 = _x6 + _x7;
-    const MECANUM_REAL _j31 = _x6 - _x7;
-    const MECANUM_REAL _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7;
-    const MECANUM_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_j30*_j30);
-    const MECANUM_REAL _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31;
-    const MECANUM_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32;
-    const MECANUM_REAL _g11 = (_j01*_j01) + (_j11*_j11) + (_j21*_j21) + (_j31*_j31);
-    const MECANUM_REAL _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32;
+    const MECANUM_REAL _x2 = _x0 + _x1;
+    const MECANUM_REAL _x3 = _x0 - _x1;
+    const MECANUM_REAL _x4 = MECANUM_SIN(delta_front_right);
+    const MECANUM_REAL _x5 = MECANUM_COS(delta_front_right);
+    const MECANUM_REAL _x6 = -_x4 + _x5;
+    const MECANUM_REAL _x7 = _x4 + _x5;
+    const MECANUM_REAL _x8 = MECANUM_SIN(delta_rear_left);
+    const MECANUM_REAL _x9 = MECANUM_COS(delta_rear_left);
+    const MECANUM_REAL _x10 = -_x8 + _x9;
+    const MECANUM_REAL _x11 = _x8 + _x9;
+    const MECANUM_REAL _x12 = MECANUM_SIN(delta_rear_right);
+    const MECANUM_REAL _x13 = MECANUM_COS(delta_rear_right);
+    const MECANUM_REAL _x14 = _x12 + _x13;
+    const MECANUM_REAL _x15 = _x12 - _x13;
+    const MECANUM_REAL _j02 = L*_x3 - W*_x2;
+    const MECANUM_REAL _j12 = L*_x7 + W*_x6;
+    const MECANUM_REAL _j22 = -L*_x11 - W*_x10;
+    const MECANUM_REAL _j32 = -L*_x15 + W*_x14;
+    const MECANUM_REAL _g00 = (_x10*_x10) + (_x14*_x14) + (_x2*_x2) + (_x6*_x6);
+    const MECANUM_REAL _g01 = _x10*_x11 + _x14*_x15 + _x2*_x3 + _x6*_x7;
+    const MECANUM_REAL _g02 = _j02*_x2 + _j12*_x6 + _j22*_x10 + _j32*_x14;
+    const MECANUM_REAL _g11 = (_x11*_x11) + (_x15*_x15) + (_x3*_x3) + (_x7*_x7);
+    const MECANUM_REAL _g12 = _j02*_x3 + _j12*_x7 + _j22*_x11 + _j32*_x15;
     const MECANUM_REAL _g22 = (_j02*_j02) + (_j12*_j12) + (_j22*_j22) + (_j32*_j32);
     const MECANUM_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const MECANUM_REAL _c01 = -_g01*_g22 + _g02*_g12;
@@ -405,34 +405,34 @@ static inline MECANUM_NONNULL int mecanum_fk_global(const mecanum_params_t *p, c
     const MECANUM_REAL _c12 = -_g00*_g12 + _g01*_g02;
     const MECANUM_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const MECANUM_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
-    const MECANUM_REAL _x8 = MECANUM_LIT(1.0)/_det;
-    const MECANUM_REAL _x9 = _c00*_x8;
-    const MECANUM_REAL _x10 = _c01*_x8;
-    const MECANUM_REAL _x11 = _c02*_x8;
-    const MECANUM_REAL _x12 = _c11*_x8;
-    const MECANUM_REAL _x13 = _c12*_x8;
-    const MECANUM_REAL _x14 = _c22*_x8;
-    const MECANUM_REAL _jsharp_0_0 = _j00*_x9 + _j01*_x10 + _j02*_x11;
-    const MECANUM_REAL _jsharp_0_1 = _j10*_x9 + _j11*_x10 + _j12*_x11;
-    const MECANUM_REAL _jsharp_0_2 = _j20*_x9 + _j21*_x10 + _j22*_x11;
-    const MECANUM_REAL _jsharp_0_3 = _j30*_x9 + _j31*_x10 + _j32*_x11;
-    const MECANUM_REAL _jsharp_1_0 = _j00*_x10 + _j01*_x12 + _j02*_x13;
-    const MECANUM_REAL _jsharp_1_1 = _j10*_x10 + _j11*_x12 + _j12*_x13;
-    const MECANUM_REAL _jsharp_1_2 = _j20*_x10 + _j21*_x12 + _j22*_x13;
-    const MECANUM_REAL _jsharp_1_3 = _j30*_x10 + _j31*_x12 + _j32*_x13;
-    const MECANUM_REAL _jsharp_2_0 = _j00*_x11 + _j01*_x13 + _j02*_x14;
-    const MECANUM_REAL _jsharp_2_1 = _j10*_x11 + _j11*_x13 + _j12*_x14;
-    const MECANUM_REAL _jsharp_2_2 = _j20*_x11 + _j21*_x13 + _j22*_x14;
-    const MECANUM_REAL _jsharp_2_3 = _j30*_x11 + _j31*_x13 + _j32*_x14;
+    const MECANUM_REAL _x16 = MECANUM_LIT(1.0)/_det;
+    const MECANUM_REAL _x17 = _c00*_x16;
+    const MECANUM_REAL _x18 = _c01*_x16;
+    const MECANUM_REAL _x19 = _c02*_x16;
+    const MECANUM_REAL _x20 = _c11*_x16;
+    const MECANUM_REAL _x21 = _c12*_x16;
+    const MECANUM_REAL _x22 = _c22*_x16;
+    const MECANUM_REAL _jsharp_0_0 = _j02*_x19 + _x17*_x2 + _x18*_x3;
+    const MECANUM_REAL _jsharp_0_1 = _j12*_x19 + _x17*_x6 + _x18*_x7;
+    const MECANUM_REAL _jsharp_0_2 = _j22*_x19 + _x10*_x17 + _x11*_x18;
+    const MECANUM_REAL _jsharp_0_3 = _j32*_x19 + _x14*_x17 + _x15*_x18;
+    const MECANUM_REAL _jsharp_1_0 = _j02*_x21 + _x18*_x2 + _x20*_x3;
+    const MECANUM_REAL _jsharp_1_1 = _j12*_x21 + _x18*_x6 + _x20*_x7;
+    const MECANUM_REAL _jsharp_1_2 = _j22*_x21 + _x10*_x18 + _x11*_x20;
+    const MECANUM_REAL _jsharp_1_3 = _j32*_x21 + _x14*_x18 + _x15*_x20;
+    const MECANUM_REAL _jsharp_2_0 = _j02*_x22 + _x19*_x2 + _x21*_x3;
+    const MECANUM_REAL _jsharp_2_1 = _j12*_x22 + _x19*_x6 + _x21*_x7;
+    const MECANUM_REAL _jsharp_2_2 = _j22*_x22 + _x10*_x19 + _x11*_x21;
+    const MECANUM_REAL _jsharp_2_3 = _j32*_x22 + _x14*_x19 + _x15*_x21;
     const MECANUM_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
     const MECANUM_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
     const MECANUM_REAL omega = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
-    const MECANUM_REAL _x15 = MECANUM_COS(theta);
-    const MECANUM_REAL _x16 = MECANUM_SIN(theta);
-    const MECANUM_REAL _out0 = _x15*vx - _x16*vy;
-    const MECANUM_REAL _out1 = _x15*vy + _x16*vx;
+    const MECANUM_REAL _x23 = MECANUM_COS(theta);
+    const MECANUM_REAL _x24 = MECANUM_SIN(theta);
+    const MECANUM_REAL _out0 = _x23*vx - _x24*vy;
+    const MECANUM_REAL _out1 = _x23*vy + _x24*vx;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
+    if (!(isfinite(_x16) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return MECANUM_ERR_SINGULAR;
     }
     pose_dot[0] = _out0;
@@ -518,7 +518,7 @@ static inline MECANUM_NONNULL int mecanum_jacobian_ik(const mecanum_params_t *p,
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 176 (after CSE).
+ * Operations: 161 (after CSE).
  */
 static inline MECANUM_NONNULL int mecanum_jacobian_fk(const mecanum_params_t *p, MECANUM_REAL Jsharp[12])
 {
@@ -530,29 +530,29 @@ static inline MECANUM_NONNULL int mecanum_jacobian_fk(const mecanum_params_t *p,
     const MECANUM_REAL delta_rear_right = p->delta_rear_right;
     const MECANUM_REAL _x0 = MECANUM_SIN(delta_front_left);
     const MECANUM_REAL _x1 = MECANUM_COS(delta_front_left);
-    const MECANUM_REAL _x2 = MECANUM_SIN(delta_front_right);
-    const MECANUM_REAL _x3 = MECANUM_COS(delta_front_right);
-    const MECANUM_REAL _x4 = MECANUM_SIN(delta_rear_left);
-    const MECANUM_REAL _x5 = MECANUM_COS(delta_rear_left);
-    const MECANUM_REAL _x6 = MECANUM_SIN(delta_rear_right);
-    const MECANUM_REAL _x7 = MECANUM_COS(delta_rear_right);
-    const MECANUM_REAL _j00 = _x0 + _x1;
-    const MECANUM_REAL _j01 = _x0 - _x1;
-    const MECANUM_REAL _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1;
-    const MECANUM_REAL _j10 = -_x2 + _x3;
-    const MECANUM_REAL _j11 = _x2 + _x3;
-    const MECANUM_REAL _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3;
-    const MECANUM_REAL _j20 = -_x4 + _x5;
-    const MECANUM_REAL _j21 = _x4 + _x5;
-    const MECANUM_REAL _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5;
-    const MECANUM_REAL _j30 = _x6 + _x7;
-    const MECANUM_REAL _j31 = _x6 - _x7;
-    const MECANUM_REAL _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7;
-    const MECANUM_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_j30*_j30);
-    const MECANUM_REAL _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31;
-    const MECANUM_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32;
-    const MECANUM_REAL _g11 = (_j01*_j01) + (_j11*_j11) + (_j21*_j21) + (_j31*_j31);
-    const MECANUM_REAL _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32;
+    const MECANUM_REAL _x2 = _x0 + _x1;
+    const MECANUM_REAL _x3 = _x0 - _x1;
+    const MECANUM_REAL _x4 = MECANUM_SIN(delta_front_right);
+    const MECANUM_REAL _x5 = MECANUM_COS(delta_front_right);
+    const MECANUM_REAL _x6 = -_x4 + _x5;
+    const MECANUM_REAL _x7 = _x4 + _x5;
+    const MECANUM_REAL _x8 = MECANUM_SIN(delta_rear_left);
+    const MECANUM_REAL _x9 = MECANUM_COS(delta_rear_left);
+    const MECANUM_REAL _x10 = -_x8 + _x9;
+    const MECANUM_REAL _x11 = _x8 + _x9;
+    const MECANUM_REAL _x12 = MECANUM_SIN(delta_rear_right);
+    const MECANUM_REAL _x13 = MECANUM_COS(delta_rear_right);
+    const MECANUM_REAL _x14 = _x12 + _x13;
+    const MECANUM_REAL _x15 = _x12 - _x13;
+    const MECANUM_REAL _j02 = L*_x3 - W*_x2;
+    const MECANUM_REAL _j12 = L*_x7 + W*_x6;
+    const MECANUM_REAL _j22 = -L*_x11 - W*_x10;
+    const MECANUM_REAL _j32 = -L*_x15 + W*_x14;
+    const MECANUM_REAL _g00 = (_x10*_x10) + (_x14*_x14) + (_x2*_x2) + (_x6*_x6);
+    const MECANUM_REAL _g01 = _x10*_x11 + _x14*_x15 + _x2*_x3 + _x6*_x7;
+    const MECANUM_REAL _g02 = _j02*_x2 + _j12*_x6 + _j22*_x10 + _j32*_x14;
+    const MECANUM_REAL _g11 = (_x11*_x11) + (_x15*_x15) + (_x3*_x3) + (_x7*_x7);
+    const MECANUM_REAL _g12 = _j02*_x3 + _j12*_x7 + _j22*_x11 + _j32*_x15;
     const MECANUM_REAL _g22 = (_j02*_j02) + (_j12*_j12) + (_j22*_j22) + (_j32*_j32);
     const MECANUM_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const MECANUM_REAL _c01 = -_g01*_g22 + _g02*_g12;
@@ -561,27 +561,27 @@ static inline MECANUM_NONNULL int mecanum_jacobian_fk(const mecanum_params_t *p,
     const MECANUM_REAL _c12 = -_g00*_g12 + _g01*_g02;
     const MECANUM_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const MECANUM_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
-    const MECANUM_REAL _x8 = MECANUM_LIT(1.0)/_det;
-    const MECANUM_REAL _x9 = _c00*_x8;
-    const MECANUM_REAL _x10 = _c01*_x8;
-    const MECANUM_REAL _x11 = _c02*_x8;
-    const MECANUM_REAL _x12 = _c11*_x8;
-    const MECANUM_REAL _x13 = _c12*_x8;
-    const MECANUM_REAL _x14 = _c22*_x8;
-    const MECANUM_REAL _out0 = _j00*_x9 + _j01*_x10 + _j02*_x11;
-    const MECANUM_REAL _out1 = _j10*_x9 + _j11*_x10 + _j12*_x11;
-    const MECANUM_REAL _out2 = _j20*_x9 + _j21*_x10 + _j22*_x11;
-    const MECANUM_REAL _out3 = _j30*_x9 + _j31*_x10 + _j32*_x11;
-    const MECANUM_REAL _out4 = _j00*_x10 + _j01*_x12 + _j02*_x13;
-    const MECANUM_REAL _out5 = _j10*_x10 + _j11*_x12 + _j12*_x13;
-    const MECANUM_REAL _out6 = _j20*_x10 + _j21*_x12 + _j22*_x13;
-    const MECANUM_REAL _out7 = _j30*_x10 + _j31*_x12 + _j32*_x13;
-    const MECANUM_REAL _out8 = _j00*_x11 + _j01*_x13 + _j02*_x14;
-    const MECANUM_REAL _out9 = _j10*_x11 + _j11*_x13 + _j12*_x14;
-    const MECANUM_REAL _out10 = _j20*_x11 + _j21*_x13 + _j22*_x14;
-    const MECANUM_REAL _out11 = _j30*_x11 + _j31*_x13 + _j32*_x14;
+    const MECANUM_REAL _x16 = MECANUM_LIT(1.0)/_det;
+    const MECANUM_REAL _x17 = _c00*_x16;
+    const MECANUM_REAL _x18 = _c01*_x16;
+    const MECANUM_REAL _x19 = _c02*_x16;
+    const MECANUM_REAL _x20 = _c11*_x16;
+    const MECANUM_REAL _x21 = _c12*_x16;
+    const MECANUM_REAL _x22 = _c22*_x16;
+    const MECANUM_REAL _out0 = _j02*_x19 + _x17*_x2 + _x18*_x3;
+    const MECANUM_REAL _out1 = _j12*_x19 + _x17*_x6 + _x18*_x7;
+    const MECANUM_REAL _out2 = _j22*_x19 + _x10*_x17 + _x11*_x18;
+    const MECANUM_REAL _out3 = _j32*_x19 + _x14*_x17 + _x15*_x18;
+    const MECANUM_REAL _out4 = _j02*_x21 + _x18*_x2 + _x20*_x3;
+    const MECANUM_REAL _out5 = _j12*_x21 + _x18*_x6 + _x20*_x7;
+    const MECANUM_REAL _out6 = _j22*_x21 + _x10*_x18 + _x11*_x20;
+    const MECANUM_REAL _out7 = _j32*_x21 + _x14*_x18 + _x15*_x20;
+    const MECANUM_REAL _out8 = _j02*_x22 + _x19*_x2 + _x21*_x3;
+    const MECANUM_REAL _out9 = _j12*_x22 + _x19*_x6 + _x21*_x7;
+    const MECANUM_REAL _out10 = _j22*_x22 + _x10*_x19 + _x11*_x21;
+    const MECANUM_REAL _out11 = _j32*_x22 + _x14*_x19 + _x15*_x21;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+    if (!(isfinite(_x16) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
           && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
           && isfinite(_out7) && isfinite(_out8) && isfinite(_out9) && isfinite(_out10)
           && isfinite(_out11))) {
@@ -617,7 +617,7 @@ static inline MECANUM_NONNULL int mecanum_jacobian_fk(const mecanum_params_t *p,
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 175 (after CSE).
+ * Operations: 160 (after CSE).
  */
 static inline MECANUM_NONNULL int mecanum_dfdq(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL A[9])
 {
@@ -634,29 +634,29 @@ static inline MECANUM_NONNULL int mecanum_dfdq(const mecanum_params_t *p, const 
     const MECANUM_REAL v_rear_right = u[3];
     const MECANUM_REAL _x0 = MECANUM_SIN(delta_front_left);
     const MECANUM_REAL _x1 = MECANUM_COS(delta_front_left);
-    const MECANUM_REAL _x2 = MECANUM_SIN(delta_front_right);
-    const MECANUM_REAL _x3 = MECANUM_COS(delta_front_right);
-    const MECANUM_REAL _x4 = MECANUM_SIN(delta_rear_left);
-    const MECANUM_REAL _x5 = MECANUM_COS(delta_rear_left);
-    const MECANUM_REAL _x6 = MECANUM_SIN(delta_rear_right);
-    const MECANUM_REAL _x7 = MECANUM_COS(delta_rear_right);
-    const MECANUM_REAL _j00 = _x0 + _x1;
-    const MECANUM_REAL _j01 = _x0 - _x1;
-    const MECANUM_REAL _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1;
-    const MECANUM_REAL _j10 = -_x2 + _x3;
-    const MECANUM_REAL _j11 = _x2 + _x3;
-    const MECANUM_REAL _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3;
-    const MECANUM_REAL _j20 = -_x4 + _x5;
-    const MECANUM_REAL _j21 = _x4 + _x5;
-    const MECANUM_REAL _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5;
-    const MECANUM_REAL _j30 = _x6 + _x7;
-    const MECANUM_REAL _j31 = _x6 - _x7;
-    const MECANUM_REAL _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7;
-    const MECANUM_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_j30*_j30);
-    const MECANUM_REAL _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31;
-    const MECANUM_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32;
-    const MECANUM_REAL _g11 = (_j01*_j01) + (_j11*_j11) + (_j21*_j21) + (_j31*_j31);
-    const MECANUM_REAL _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32;
+    const MECANUM_REAL _x2 = _x0 + _x1;
+    const MECANUM_REAL _x3 = _x0 - _x1;
+    const MECANUM_REAL _x4 = MECANUM_SIN(delta_front_right);
+    const MECANUM_REAL _x5 = MECANUM_COS(delta_front_right);
+    const MECANUM_REAL _x6 = -_x4 + _x5;
+    const MECANUM_REAL _x7 = _x4 + _x5;
+    const MECANUM_REAL _x8 = MECANUM_SIN(delta_rear_left);
+    const MECANUM_REAL _x9 = MECANUM_COS(delta_rear_left);
+    const MECANUM_REAL _x10 = -_x8 + _x9;
+    const MECANUM_REAL _x11 = _x8 + _x9;
+    const MECANUM_REAL _x12 = MECANUM_SIN(delta_rear_right);
+    const MECANUM_REAL _x13 = MECANUM_COS(delta_rear_right);
+    const MECANUM_REAL _x14 = _x12 + _x13;
+    const MECANUM_REAL _x15 = _x12 - _x13;
+    const MECANUM_REAL _j02 = L*_x3 - W*_x2;
+    const MECANUM_REAL _j12 = L*_x7 + W*_x6;
+    const MECANUM_REAL _j22 = -L*_x11 - W*_x10;
+    const MECANUM_REAL _j32 = -L*_x15 + W*_x14;
+    const MECANUM_REAL _g00 = (_x10*_x10) + (_x14*_x14) + (_x2*_x2) + (_x6*_x6);
+    const MECANUM_REAL _g01 = _x10*_x11 + _x14*_x15 + _x2*_x3 + _x6*_x7;
+    const MECANUM_REAL _g02 = _j02*_x2 + _j12*_x6 + _j22*_x10 + _j32*_x14;
+    const MECANUM_REAL _g11 = (_x11*_x11) + (_x15*_x15) + (_x3*_x3) + (_x7*_x7);
+    const MECANUM_REAL _g12 = _j02*_x3 + _j12*_x7 + _j22*_x11 + _j32*_x15;
     const MECANUM_REAL _g22 = (_j02*_j02) + (_j12*_j12) + (_j22*_j22) + (_j32*_j32);
     const MECANUM_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const MECANUM_REAL _c01 = -_g01*_g22 + _g02*_g12;
@@ -664,28 +664,28 @@ static inline MECANUM_NONNULL int mecanum_dfdq(const mecanum_params_t *p, const 
     const MECANUM_REAL _c11 = _g00*_g22 - (_g02*_g02);
     const MECANUM_REAL _c12 = -_g00*_g12 + _g01*_g02;
     const MECANUM_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
-    const MECANUM_REAL _x8 = MECANUM_LIT(1.0)/_det;
-    const MECANUM_REAL _x9 = _c00*_x8;
-    const MECANUM_REAL _x10 = _c01*_x8;
-    const MECANUM_REAL _x11 = _c02*_x8;
-    const MECANUM_REAL _x12 = _c11*_x8;
-    const MECANUM_REAL _x13 = _c12*_x8;
-    const MECANUM_REAL _jsharp_0_0 = _j00*_x9 + _j01*_x10 + _j02*_x11;
-    const MECANUM_REAL _jsharp_0_1 = _j10*_x9 + _j11*_x10 + _j12*_x11;
-    const MECANUM_REAL _jsharp_0_2 = _j20*_x9 + _j21*_x10 + _j22*_x11;
-    const MECANUM_REAL _jsharp_0_3 = _j30*_x9 + _j31*_x10 + _j32*_x11;
-    const MECANUM_REAL _jsharp_1_0 = _j00*_x10 + _j01*_x12 + _j02*_x13;
-    const MECANUM_REAL _jsharp_1_1 = _j10*_x10 + _j11*_x12 + _j12*_x13;
-    const MECANUM_REAL _jsharp_1_2 = _j20*_x10 + _j21*_x12 + _j22*_x13;
-    const MECANUM_REAL _jsharp_1_3 = _j30*_x10 + _j31*_x12 + _j32*_x13;
+    const MECANUM_REAL _x16 = MECANUM_LIT(1.0)/_det;
+    const MECANUM_REAL _x17 = _c00*_x16;
+    const MECANUM_REAL _x18 = _c01*_x16;
+    const MECANUM_REAL _x19 = _c02*_x16;
+    const MECANUM_REAL _x20 = _c11*_x16;
+    const MECANUM_REAL _x21 = _c12*_x16;
+    const MECANUM_REAL _jsharp_0_0 = _j02*_x19 + _x17*_x2 + _x18*_x3;
+    const MECANUM_REAL _jsharp_0_1 = _j12*_x19 + _x17*_x6 + _x18*_x7;
+    const MECANUM_REAL _jsharp_0_2 = _j22*_x19 + _x10*_x17 + _x11*_x18;
+    const MECANUM_REAL _jsharp_0_3 = _j32*_x19 + _x14*_x17 + _x15*_x18;
+    const MECANUM_REAL _jsharp_1_0 = _j02*_x21 + _x18*_x2 + _x20*_x3;
+    const MECANUM_REAL _jsharp_1_1 = _j12*_x21 + _x18*_x6 + _x20*_x7;
+    const MECANUM_REAL _jsharp_1_2 = _j22*_x21 + _x10*_x18 + _x11*_x20;
+    const MECANUM_REAL _jsharp_1_3 = _j32*_x21 + _x14*_x18 + _x15*_x20;
     const MECANUM_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
     const MECANUM_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    const MECANUM_REAL _x15 = MECANUM_SIN(theta);
-    const MECANUM_REAL _x16 = MECANUM_COS(theta);
-    const MECANUM_REAL _out2 = -_x15*vx - _x16*vy;
-    const MECANUM_REAL _out5 = -_x15*vy + _x16*vx;
+    const MECANUM_REAL _x23 = MECANUM_SIN(theta);
+    const MECANUM_REAL _x24 = MECANUM_COS(theta);
+    const MECANUM_REAL _out2 = -_x23*vx - _x24*vy;
+    const MECANUM_REAL _out5 = -_x23*vy + _x24*vx;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_x8) && isfinite(_out2) && isfinite(_out5))) {
+    if (!(isfinite(_x16) && isfinite(_out2) && isfinite(_out5))) {
         return MECANUM_ERR_SINGULAR;
     }
     A[0] = MECANUM_LIT(0.0);
@@ -715,7 +715,7 @@ static inline MECANUM_NONNULL int mecanum_dfdq(const mecanum_params_t *p, const 
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 208 (after CSE).
+ * Operations: 193 (after CSE).
  */
 static inline MECANUM_NONNULL int mecanum_dfdu(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL B[12])
 {
@@ -729,31 +729,31 @@ static inline MECANUM_NONNULL int mecanum_dfdu(const mecanum_params_t *p, const 
     (void)u;
     const MECANUM_REAL _x0 = MECANUM_SIN(delta_front_left);
     const MECANUM_REAL _x1 = MECANUM_COS(delta_front_left);
-    const MECANUM_REAL _x2 = MECANUM_SIN(delta_front_right);
-    const MECANUM_REAL _x3 = MECANUM_COS(delta_front_right);
-    const MECANUM_REAL _x4 = MECANUM_SIN(delta_rear_left);
-    const MECANUM_REAL _x5 = MECANUM_COS(delta_rear_left);
-    const MECANUM_REAL _x6 = MECANUM_SIN(delta_rear_right);
-    const MECANUM_REAL _x7 = MECANUM_COS(delta_rear_right);
-    const MECANUM_REAL _x8 = MECANUM_COS(theta);
-    const MECANUM_REAL _x14 = MECANUM_SIN(theta);
-    const MECANUM_REAL _j00 = _x0 + _x1;
-    const MECANUM_REAL _j01 = _x0 - _x1;
-    const MECANUM_REAL _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1;
-    const MECANUM_REAL _j10 = -_x2 + _x3;
-    const MECANUM_REAL _j11 = _x2 + _x3;
-    const MECANUM_REAL _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3;
-    const MECANUM_REAL _j20 = -_x4 + _x5;
-    const MECANUM_REAL _j21 = _x4 + _x5;
-    const MECANUM_REAL _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5;
-    const MECANUM_REAL _j30 = _x6 + _x7;
-    const MECANUM_REAL _j31 = _x6 - _x7;
-    const MECANUM_REAL _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7;
-    const MECANUM_REAL _g00 = (_j00*_j00) + (_j10*_j10) + (_j20*_j20) + (_j30*_j30);
-    const MECANUM_REAL _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31;
-    const MECANUM_REAL _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32;
-    const MECANUM_REAL _g11 = (_j01*_j01) + (_j11*_j11) + (_j21*_j21) + (_j31*_j31);
-    const MECANUM_REAL _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32;
+    const MECANUM_REAL _x2 = _x0 + _x1;
+    const MECANUM_REAL _x3 = _x0 - _x1;
+    const MECANUM_REAL _x4 = MECANUM_SIN(delta_front_right);
+    const MECANUM_REAL _x5 = MECANUM_COS(delta_front_right);
+    const MECANUM_REAL _x6 = -_x4 + _x5;
+    const MECANUM_REAL _x7 = _x4 + _x5;
+    const MECANUM_REAL _x8 = MECANUM_SIN(delta_rear_left);
+    const MECANUM_REAL _x9 = MECANUM_COS(delta_rear_left);
+    const MECANUM_REAL _x10 = -_x8 + _x9;
+    const MECANUM_REAL _x11 = _x8 + _x9;
+    const MECANUM_REAL _x12 = MECANUM_SIN(delta_rear_right);
+    const MECANUM_REAL _x13 = MECANUM_COS(delta_rear_right);
+    const MECANUM_REAL _x14 = _x12 + _x13;
+    const MECANUM_REAL _x15 = _x12 - _x13;
+    const MECANUM_REAL _x16 = MECANUM_COS(theta);
+    const MECANUM_REAL _x22 = MECANUM_SIN(theta);
+    const MECANUM_REAL _j02 = L*_x3 - W*_x2;
+    const MECANUM_REAL _j12 = L*_x7 + W*_x6;
+    const MECANUM_REAL _j22 = -L*_x11 - W*_x10;
+    const MECANUM_REAL _j32 = -L*_x15 + W*_x14;
+    const MECANUM_REAL _g00 = (_x10*_x10) + (_x14*_x14) + (_x2*_x2) + (_x6*_x6);
+    const MECANUM_REAL _g01 = _x10*_x11 + _x14*_x15 + _x2*_x3 + _x6*_x7;
+    const MECANUM_REAL _g02 = _j02*_x2 + _j12*_x6 + _j22*_x10 + _j32*_x14;
+    const MECANUM_REAL _g11 = (_x11*_x11) + (_x15*_x15) + (_x3*_x3) + (_x7*_x7);
+    const MECANUM_REAL _g12 = _j02*_x3 + _j12*_x7 + _j22*_x11 + _j32*_x15;
     const MECANUM_REAL _g22 = (_j02*_j02) + (_j12*_j12) + (_j22*_j22) + (_j32*_j32);
     const MECANUM_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const MECANUM_REAL _c01 = -_g01*_g22 + _g02*_g12;
@@ -762,41 +762,41 @@ static inline MECANUM_NONNULL int mecanum_dfdu(const mecanum_params_t *p, const 
     const MECANUM_REAL _c12 = -_g00*_g12 + _g01*_g02;
     const MECANUM_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const MECANUM_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
-    const MECANUM_REAL _x9 = MECANUM_LIT(1.0)/_det;
-    const MECANUM_REAL _x10 = _j00*_x9;
-    const MECANUM_REAL _x11 = _j01*_x9;
-    const MECANUM_REAL _x12 = _j02*_x9;
-    const MECANUM_REAL _x13 = _c00*_x10 + _c01*_x11 + _c02*_x12;
-    const MECANUM_REAL _x15 = _c01*_x10 + _c11*_x11 + _c12*_x12;
-    const MECANUM_REAL _x16 = _j10*_x9;
-    const MECANUM_REAL _x17 = _j11*_x9;
-    const MECANUM_REAL _x18 = _j12*_x9;
-    const MECANUM_REAL _x19 = _c00*_x16 + _c01*_x17 + _c02*_x18;
-    const MECANUM_REAL _x20 = _c01*_x16 + _c11*_x17 + _c12*_x18;
-    const MECANUM_REAL _x21 = _j20*_x9;
-    const MECANUM_REAL _x22 = _j21*_x9;
-    const MECANUM_REAL _x23 = _j22*_x9;
-    const MECANUM_REAL _x24 = _c00*_x21 + _c01*_x22 + _c02*_x23;
-    const MECANUM_REAL _x25 = _c01*_x21 + _c11*_x22 + _c12*_x23;
-    const MECANUM_REAL _x26 = _j30*_x9;
-    const MECANUM_REAL _x27 = _j31*_x9;
-    const MECANUM_REAL _x28 = _j32*_x9;
-    const MECANUM_REAL _x29 = _c00*_x26 + _c01*_x27 + _c02*_x28;
-    const MECANUM_REAL _x30 = _c01*_x26 + _c11*_x27 + _c12*_x28;
-    const MECANUM_REAL _out0 = _x13*_x8 - _x14*_x15;
-    const MECANUM_REAL _out1 = -_x14*_x20 + _x19*_x8;
-    const MECANUM_REAL _out2 = -_x14*_x25 + _x24*_x8;
-    const MECANUM_REAL _out3 = -_x14*_x30 + _x29*_x8;
-    const MECANUM_REAL _out4 = _x13*_x14 + _x15*_x8;
-    const MECANUM_REAL _out5 = _x14*_x19 + _x20*_x8;
-    const MECANUM_REAL _out6 = _x14*_x24 + _x25*_x8;
-    const MECANUM_REAL _out7 = _x14*_x29 + _x30*_x8;
-    const MECANUM_REAL _out8 = _c02*_x10 + _c12*_x11 + _c22*_x12;
-    const MECANUM_REAL _out9 = _c02*_x16 + _c12*_x17 + _c22*_x18;
-    const MECANUM_REAL _out10 = _c02*_x21 + _c12*_x22 + _c22*_x23;
-    const MECANUM_REAL _out11 = _c02*_x26 + _c12*_x27 + _c22*_x28;
+    const MECANUM_REAL _x17 = MECANUM_LIT(1.0)/_det;
+    const MECANUM_REAL _x18 = _x17*_x2;
+    const MECANUM_REAL _x19 = _x17*_x3;
+    const MECANUM_REAL _x20 = _j02*_x17;
+    const MECANUM_REAL _x21 = _c00*_x18 + _c01*_x19 + _c02*_x20;
+    const MECANUM_REAL _x23 = _c01*_x18 + _c11*_x19 + _c12*_x20;
+    const MECANUM_REAL _x24 = _x17*_x6;
+    const MECANUM_REAL _x25 = _x17*_x7;
+    const MECANUM_REAL _x26 = _j12*_x17;
+    const MECANUM_REAL _x27 = _c00*_x24 + _c01*_x25 + _c02*_x26;
+    const MECANUM_REAL _x28 = _c01*_x24 + _c11*_x25 + _c12*_x26;
+    const MECANUM_REAL _x29 = _x10*_x17;
+    const MECANUM_REAL _x30 = _x11*_x17;
+    const MECANUM_REAL _x31 = _j22*_x17;
+    const MECANUM_REAL _x32 = _c00*_x29 + _c01*_x30 + _c02*_x31;
+    const MECANUM_REAL _x33 = _c01*_x29 + _c11*_x30 + _c12*_x31;
+    const MECANUM_REAL _x34 = _x14*_x17;
+    const MECANUM_REAL _x35 = _x15*_x17;
+    const MECANUM_REAL _x36 = _j32*_x17;
+    const MECANUM_REAL _x37 = _c00*_x34 + _c01*_x35 + _c02*_x36;
+    const MECANUM_REAL _x38 = _c01*_x34 + _c11*_x35 + _c12*_x36;
+    const MECANUM_REAL _out0 = _x16*_x21 - _x22*_x23;
+    const MECANUM_REAL _out1 = _x16*_x27 - _x22*_x28;
+    const MECANUM_REAL _out2 = _x16*_x32 - _x22*_x33;
+    const MECANUM_REAL _out3 = _x16*_x37 - _x22*_x38;
+    const MECANUM_REAL _out4 = _x16*_x23 + _x21*_x22;
+    const MECANUM_REAL _out5 = _x16*_x28 + _x22*_x27;
+    const MECANUM_REAL _out6 = _x16*_x33 + _x22*_x32;
+    const MECANUM_REAL _out7 = _x16*_x38 + _x22*_x37;
+    const MECANUM_REAL _out8 = _c02*_x18 + _c12*_x19 + _c22*_x20;
+    const MECANUM_REAL _out9 = _c02*_x24 + _c12*_x25 + _c22*_x26;
+    const MECANUM_REAL _out10 = _c02*_x29 + _c12*_x30 + _c22*_x31;
+    const MECANUM_REAL _out11 = _c02*_x34 + _c12*_x35 + _c22*_x36;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_x9) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
+    if (!(isfinite(_x17) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2)
           && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
           && isfinite(_out7) && isfinite(_out8) && isfinite(_out9) && isfinite(_out10)
           && isfinite(_out11))) {
@@ -872,7 +872,7 @@ typedef struct {
  * @return MECANUM_OK; MECANUM_ERR_SINGULAR if a prepared value is not finite (a singular
  *         geometry, or a NaN or infinite parameter). @p out is written only on success.
  *
- * Operations: 193 (after CSE).
+ * Operations: 165 (after CSE).
  */
 static inline MECANUM_NONNULL int mecanum_prepare(const mecanum_params_t *p, mecanum_prepared_t *out)
 {
@@ -886,28 +886,28 @@ static inline MECANUM_NONNULL int mecanum_prepare(const mecanum_params_t *p, mec
     const MECANUM_REAL _x1 = MECANUM_COS(delta_front_left);
     const MECANUM_REAL _x2 = _x0 + _x1;
     const MECANUM_REAL _x3 = _x0 - _x1;
-    const MECANUM_REAL _x4 = MECANUM_SIN(delta_front_right);
-    const MECANUM_REAL _x5 = MECANUM_COS(delta_front_right);
-    const MECANUM_REAL _x6 = -_x4 + _x5;
-    const MECANUM_REAL _x7 = _x4 + _x5;
-    const MECANUM_REAL _x8 = MECANUM_SIN(delta_rear_left);
-    const MECANUM_REAL _x9 = MECANUM_COS(delta_rear_left);
-    const MECANUM_REAL _x10 = -_x8 + _x9;
-    const MECANUM_REAL _x11 = _x8 + _x9;
-    const MECANUM_REAL _x12 = MECANUM_SIN(delta_rear_right);
-    const MECANUM_REAL _x13 = MECANUM_COS(delta_rear_right);
-    const MECANUM_REAL _x14 = _x12 + _x13;
-    const MECANUM_REAL _x15 = _x12 - _x13;
-    const MECANUM_REAL _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1;
-    const MECANUM_REAL _j12 = L*_x4 + L*_x5 - W*_x4 + W*_x5;
-    const MECANUM_REAL _j22 = -L*_x8 - L*_x9 + W*_x8 - W*_x9;
-    const MECANUM_REAL _j32 = -L*_x12 + L*_x13 + W*_x12 + W*_x13;
-    const MECANUM_REAL _g00 = (_x10*_x10) + (_x14*_x14) + (_x2*_x2) + (_x6*_x6);
-    const MECANUM_REAL _g01 = _x10*_x11 + _x14*_x15 + _x2*_x3 + _x6*_x7;
-    const MECANUM_REAL _g02 = _j02*_x2 + _j12*_x6 + _j22*_x10 + _j32*_x14;
-    const MECANUM_REAL _g11 = (_x11*_x11) + (_x15*_x15) + (_x3*_x3) + (_x7*_x7);
-    const MECANUM_REAL _g12 = _j02*_x3 + _j12*_x7 + _j22*_x11 + _j32*_x15;
-    const MECANUM_REAL _g22 = (_j02*_j02) + (_j12*_j12) + (_j22*_j22) + (_j32*_j32);
+    const MECANUM_REAL _x4 = L*_x3 - W*_x2;
+    const MECANUM_REAL _x5 = MECANUM_SIN(delta_front_right);
+    const MECANUM_REAL _x6 = MECANUM_COS(delta_front_right);
+    const MECANUM_REAL _x7 = -_x5 + _x6;
+    const MECANUM_REAL _x8 = _x5 + _x6;
+    const MECANUM_REAL _x9 = L*_x8 + W*_x7;
+    const MECANUM_REAL _x10 = MECANUM_SIN(delta_rear_left);
+    const MECANUM_REAL _x11 = MECANUM_COS(delta_rear_left);
+    const MECANUM_REAL _x12 = -_x10 + _x11;
+    const MECANUM_REAL _x13 = _x10 + _x11;
+    const MECANUM_REAL _x14 = -L*_x13 - W*_x12;
+    const MECANUM_REAL _x15 = MECANUM_SIN(delta_rear_right);
+    const MECANUM_REAL _x16 = MECANUM_COS(delta_rear_right);
+    const MECANUM_REAL _x17 = _x15 + _x16;
+    const MECANUM_REAL _x18 = _x15 - _x16;
+    const MECANUM_REAL _x19 = -L*_x18 + W*_x17;
+    const MECANUM_REAL _g00 = (_x12*_x12) + (_x17*_x17) + (_x2*_x2) + (_x7*_x7);
+    const MECANUM_REAL _g01 = _x12*_x13 + _x17*_x18 + _x2*_x3 + _x7*_x8;
+    const MECANUM_REAL _g02 = _x12*_x14 + _x17*_x19 + _x2*_x4 + _x7*_x9;
+    const MECANUM_REAL _g11 = (_x13*_x13) + (_x18*_x18) + (_x3*_x3) + (_x8*_x8);
+    const MECANUM_REAL _g12 = _x13*_x14 + _x18*_x19 + _x3*_x4 + _x8*_x9;
+    const MECANUM_REAL _g22 = (_x14*_x14) + (_x19*_x19) + (_x4*_x4) + (_x9*_x9);
     const MECANUM_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const MECANUM_REAL _c01 = -_g01*_g22 + _g02*_g12;
     const MECANUM_REAL _c02 = _g01*_g12 - _g02*_g11;
@@ -915,64 +915,60 @@ static inline MECANUM_NONNULL int mecanum_prepare(const mecanum_params_t *p, mec
     const MECANUM_REAL _c12 = -_g00*_g12 + _g01*_g02;
     const MECANUM_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const MECANUM_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
-    const MECANUM_REAL _x16 = MECANUM_LIT(1.0)/_det;
-    const MECANUM_REAL _x17 = _c00*_x16;
-    const MECANUM_REAL _x18 = _c01*_x16;
-    const MECANUM_REAL _x19 = _c02*_x16;
-    const MECANUM_REAL _x20 = _c11*_x16;
-    const MECANUM_REAL _x21 = _c12*_x16;
-    const MECANUM_REAL _x22 = _j02*_x21 + _x18*_x2 + _x20*_x3;
-    const MECANUM_REAL _x23 = _j12*_x21 + _x18*_x6 + _x20*_x7;
-    const MECANUM_REAL _x24 = _j22*_x21 + _x10*_x18 + _x11*_x20;
-    const MECANUM_REAL _x25 = _j32*_x21 + _x14*_x18 + _x15*_x20;
-    const MECANUM_REAL _x26 = _c22*_x16;
-    const MECANUM_REAL _out2 = L*_x3 - W*_x2;
-    const MECANUM_REAL _out5 = L*_x7 + W*_x6;
-    const MECANUM_REAL _out8 = -L*_x11 - W*_x10;
-    const MECANUM_REAL _out11 = -L*_x15 + W*_x14;
-    const MECANUM_REAL _out12 = _j02*_x19 + _x17*_x2 + _x18*_x3;
-    const MECANUM_REAL _out13 = _j12*_x19 + _x17*_x6 + _x18*_x7;
-    const MECANUM_REAL _out14 = _j22*_x19 + _x10*_x17 + _x11*_x18;
-    const MECANUM_REAL _out15 = _j32*_x19 + _x14*_x17 + _x15*_x18;
-    const MECANUM_REAL _out20 = _j02*_x26 + _x19*_x2 + _x21*_x3;
-    const MECANUM_REAL _out21 = _j12*_x26 + _x19*_x6 + _x21*_x7;
-    const MECANUM_REAL _out22 = _j22*_x26 + _x10*_x19 + _x11*_x21;
-    const MECANUM_REAL _out23 = _j32*_x26 + _x14*_x19 + _x15*_x21;
-    const MECANUM_REAL _out24 = -_x22;
-    const MECANUM_REAL _out25 = -_x23;
-    const MECANUM_REAL _out26 = -_x24;
-    const MECANUM_REAL _out27 = -_x25;
+    const MECANUM_REAL _x20 = MECANUM_LIT(1.0)/_det;
+    const MECANUM_REAL _x21 = _c00*_x20;
+    const MECANUM_REAL _x22 = _c01*_x20;
+    const MECANUM_REAL _x23 = _c02*_x20;
+    const MECANUM_REAL _x24 = _c11*_x20;
+    const MECANUM_REAL _x25 = _c12*_x20;
+    const MECANUM_REAL _x26 = _x2*_x22 + _x24*_x3 + _x25*_x4;
+    const MECANUM_REAL _x27 = _x22*_x7 + _x24*_x8 + _x25*_x9;
+    const MECANUM_REAL _x28 = _x12*_x22 + _x13*_x24 + _x14*_x25;
+    const MECANUM_REAL _x29 = _x17*_x22 + _x18*_x24 + _x19*_x25;
+    const MECANUM_REAL _x30 = _c22*_x20;
+    const MECANUM_REAL _out12 = _x2*_x21 + _x22*_x3 + _x23*_x4;
+    const MECANUM_REAL _out13 = _x21*_x7 + _x22*_x8 + _x23*_x9;
+    const MECANUM_REAL _out14 = _x12*_x21 + _x13*_x22 + _x14*_x23;
+    const MECANUM_REAL _out15 = _x17*_x21 + _x18*_x22 + _x19*_x23;
+    const MECANUM_REAL _out20 = _x2*_x23 + _x25*_x3 + _x30*_x4;
+    const MECANUM_REAL _out21 = _x23*_x7 + _x25*_x8 + _x30*_x9;
+    const MECANUM_REAL _out22 = _x12*_x23 + _x13*_x25 + _x14*_x30;
+    const MECANUM_REAL _out23 = _x17*_x23 + _x18*_x25 + _x19*_x30;
+    const MECANUM_REAL _out24 = -_x26;
+    const MECANUM_REAL _out25 = -_x27;
+    const MECANUM_REAL _out26 = -_x28;
+    const MECANUM_REAL _out27 = -_x29;
     /* every prepared value, and every value that divides, must be finite */
-    if (!(isfinite(_x16) && isfinite(_x2) && isfinite(_x3) && isfinite(_out2)
-          && isfinite(_x6) && isfinite(_x7) && isfinite(_out5) && isfinite(_x10)
-          && isfinite(_x11) && isfinite(_out8) && isfinite(_x14) && isfinite(_x15)
-          && isfinite(_out11) && isfinite(_out12) && isfinite(_out13) && isfinite(_out14)
-          && isfinite(_out15) && isfinite(_x22) && isfinite(_x23) && isfinite(_x24)
-          && isfinite(_x25) && isfinite(_out20) && isfinite(_out21) && isfinite(_out22)
+    if (!(isfinite(_x20) && isfinite(_x2) && isfinite(_x3) && isfinite(_x4)
+          && isfinite(_x7) && isfinite(_x8) && isfinite(_x9) && isfinite(_x12)
+          && isfinite(_x13) && isfinite(_x14) && isfinite(_x17) && isfinite(_x18)
+          && isfinite(_x19) && isfinite(_out12) && isfinite(_out13) && isfinite(_out14)
+          && isfinite(_out15) && isfinite(_x26) && isfinite(_x27) && isfinite(_x28)
+          && isfinite(_x29) && isfinite(_out20) && isfinite(_out21) && isfinite(_out22)
           && isfinite(_out23) && isfinite(_out24) && isfinite(_out25) && isfinite(_out26)
           && isfinite(_out27))) {
         return MECANUM_ERR_SINGULAR;
     }
     out->j_0_0 = _x2;
     out->j_0_1 = _x3;
-    out->j_0_2 = _out2;
-    out->j_1_0 = _x6;
-    out->j_1_1 = _x7;
-    out->j_1_2 = _out5;
-    out->j_2_0 = _x10;
-    out->j_2_1 = _x11;
-    out->j_2_2 = _out8;
-    out->j_3_0 = _x14;
-    out->j_3_1 = _x15;
-    out->j_3_2 = _out11;
+    out->j_0_2 = _x4;
+    out->j_1_0 = _x7;
+    out->j_1_1 = _x8;
+    out->j_1_2 = _x9;
+    out->j_2_0 = _x12;
+    out->j_2_1 = _x13;
+    out->j_2_2 = _x14;
+    out->j_3_0 = _x17;
+    out->j_3_1 = _x18;
+    out->j_3_2 = _x19;
     out->jsharp_0_0 = _out12;
     out->jsharp_0_1 = _out13;
     out->jsharp_0_2 = _out14;
     out->jsharp_0_3 = _out15;
-    out->jsharp_1_0 = _x22;
-    out->jsharp_1_1 = _x23;
-    out->jsharp_1_2 = _x24;
-    out->jsharp_1_3 = _x25;
+    out->jsharp_1_0 = _x26;
+    out->jsharp_1_1 = _x27;
+    out->jsharp_1_2 = _x28;
+    out->jsharp_1_3 = _x29;
     out->jsharp_2_0 = _out20;
     out->jsharp_2_1 = _out21;
     out->jsharp_2_2 = _out22;

@@ -264,7 +264,7 @@ def _build_ik_global(sym):
 
 
 def _build_fk_local(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 197 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 182 (after CSE)."""
     u = sym.sym("u", 4)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
@@ -275,24 +275,32 @@ def _build_fk_local(sym):
     delta_rear_right = params[6]
     _x0 = ca.sin(delta_front_left)
     _x1 = ca.cos(delta_front_left)
-    _x2 = ca.sin(delta_front_right)
-    _x3 = ca.cos(delta_front_right)
-    _x4 = ca.sin(delta_rear_left)
-    _x5 = ca.cos(delta_rear_left)
-    _x6 = ca.sin(delta_rear_right)
-    _x7 = ca.cos(delta_rear_right)
-    _j00 = _x0 + _x1
-    _j01 = _x0 - _x1
-    _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
-    _j10 = -_x2 + _x3
-    _j11 = _x2 + _x3
-    _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3
-    _j20 = -_x4 + _x5
-    _j21 = _x4 + _x5
-    _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5
-    _j30 = _x6 + _x7
-    _j31 = _x6 - _x7
-    _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7
+    _x2 = _x0 + _x1
+    _x3 = _x0 - _x1
+    _x4 = ca.sin(delta_front_right)
+    _x5 = ca.cos(delta_front_right)
+    _x6 = -_x4 + _x5
+    _x7 = _x4 + _x5
+    _x8 = ca.sin(delta_rear_left)
+    _x9 = ca.cos(delta_rear_left)
+    _x10 = -_x8 + _x9
+    _x11 = _x8 + _x9
+    _x12 = ca.sin(delta_rear_right)
+    _x13 = ca.cos(delta_rear_right)
+    _x14 = _x12 + _x13
+    _x15 = _x12 - _x13
+    _j00 = _x2
+    _j01 = _x3
+    _j02 = L*_x3 - W*_x2
+    _j10 = _x6
+    _j11 = _x7
+    _j12 = L*_x7 + W*_x6
+    _j20 = _x10
+    _j21 = _x11
+    _j22 = -L*_x11 - W*_x10
+    _j30 = _x14
+    _j31 = _x15
+    _j32 = -L*_x15 + W*_x14
     _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
     _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
     _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
@@ -306,14 +314,14 @@ def _build_fk_local(sym):
     _c12 = -_g00*_g12 + _g01*_g02
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-    _x8 = 1/_det
-    _x9 = _c00*_x8
-    _x10 = _c01*_x8
-    _x11 = _c02*_x8
-    _x12 = _c11*_x8
-    _x13 = _c12*_x8
-    _x14 = _c22*_x8
-    Jsharp = _matrix([[_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11], [_j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13], [_j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14]])
+    _x16 = 1/_det
+    _x17 = _c00*_x16
+    _x18 = _c01*_x16
+    _x19 = _c02*_x16
+    _x20 = _c11*_x16
+    _x21 = _c12*_x16
+    _x22 = _c22*_x16
+    Jsharp = _matrix([[_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19], [_j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21], [_j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22]])
     out = ca.mtimes(Jsharp, u[0:4])
     return ca.Function(
         "fk_local",
@@ -325,7 +333,7 @@ def _build_fk_local(sym):
 
 
 def _build_fk_global(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 205 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 190 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 4)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -338,24 +346,32 @@ def _build_fk_global(sym):
     theta = pose[2]
     _x0 = ca.sin(delta_front_left)
     _x1 = ca.cos(delta_front_left)
-    _x2 = ca.sin(delta_front_right)
-    _x3 = ca.cos(delta_front_right)
-    _x4 = ca.sin(delta_rear_left)
-    _x5 = ca.cos(delta_rear_left)
-    _x6 = ca.sin(delta_rear_right)
-    _x7 = ca.cos(delta_rear_right)
-    _j00 = _x0 + _x1
-    _j01 = _x0 - _x1
-    _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
-    _j10 = -_x2 + _x3
-    _j11 = _x2 + _x3
-    _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3
-    _j20 = -_x4 + _x5
-    _j21 = _x4 + _x5
-    _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5
-    _j30 = _x6 + _x7
-    _j31 = _x6 - _x7
-    _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7
+    _x2 = _x0 + _x1
+    _x3 = _x0 - _x1
+    _x4 = ca.sin(delta_front_right)
+    _x5 = ca.cos(delta_front_right)
+    _x6 = -_x4 + _x5
+    _x7 = _x4 + _x5
+    _x8 = ca.sin(delta_rear_left)
+    _x9 = ca.cos(delta_rear_left)
+    _x10 = -_x8 + _x9
+    _x11 = _x8 + _x9
+    _x12 = ca.sin(delta_rear_right)
+    _x13 = ca.cos(delta_rear_right)
+    _x14 = _x12 + _x13
+    _x15 = _x12 - _x13
+    _j00 = _x2
+    _j01 = _x3
+    _j02 = L*_x3 - W*_x2
+    _j10 = _x6
+    _j11 = _x7
+    _j12 = L*_x7 + W*_x6
+    _j20 = _x10
+    _j21 = _x11
+    _j22 = -L*_x11 - W*_x10
+    _j30 = _x14
+    _j31 = _x15
+    _j32 = -L*_x15 + W*_x14
     _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
     _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
     _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
@@ -369,21 +385,21 @@ def _build_fk_global(sym):
     _c12 = -_g00*_g12 + _g01*_g02
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-    _x8 = 1/_det
-    _x9 = _c00*_x8
-    _x10 = _c01*_x8
-    _x11 = _c02*_x8
-    _x12 = _c11*_x8
-    _x13 = _c12*_x8
-    _x14 = _c22*_x8
-    Jsharp = _matrix([[_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11], [_j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13], [_j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14]])
+    _x16 = 1/_det
+    _x17 = _c00*_x16
+    _x18 = _c01*_x16
+    _x19 = _c02*_x16
+    _x20 = _c11*_x16
+    _x21 = _c12*_x16
+    _x22 = _c22*_x16
+    Jsharp = _matrix([[_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19], [_j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21], [_j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22]])
     _product = ca.mtimes(Jsharp, u[0:4])
     vx = _product[0]
     vy = _product[1]
     omega = _product[2]
-    _x15 = ca.cos(theta)
-    _x16 = ca.sin(theta)
-    out = ca.vertcat(_x15*vx - _x16*vy, _x15*vy + _x16*vx, omega)
+    _x23 = ca.cos(theta)
+    _x24 = ca.sin(theta)
+    out = ca.vertcat(_x23*vx - _x24*vy, _x23*vy + _x24*vx, omega)
     return ca.Function(
         "fk_global",
         [pose, u, params],
@@ -429,212 +445,7 @@ def _build_jacobian_ik(sym):
 
 
 def _build_jacobian_fk(sym):
-    r"""FK matrix (body twist per wheel speed): J# = J^+ = (J^T J)^-1 J^T (least squares: the robot is redundant): J^{\#} = J^{+} = (J^\top J)^{-1} J^\top. Operations: 176 (after CSE)."""
-    params = sym.sym("params", N_PARAMS)
-    L = params[1]
-    W = params[2]
-    delta_front_left = params[3]
-    delta_front_right = params[4]
-    delta_rear_left = params[5]
-    delta_rear_right = params[6]
-    _x0 = ca.sin(delta_front_left)
-    _x1 = ca.cos(delta_front_left)
-    _x2 = ca.sin(delta_front_right)
-    _x3 = ca.cos(delta_front_right)
-    _x4 = ca.sin(delta_rear_left)
-    _x5 = ca.cos(delta_rear_left)
-    _x6 = ca.sin(delta_rear_right)
-    _x7 = ca.cos(delta_rear_right)
-    _j00 = _x0 + _x1
-    _j01 = _x0 - _x1
-    _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
-    _j10 = -_x2 + _x3
-    _j11 = _x2 + _x3
-    _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3
-    _j20 = -_x4 + _x5
-    _j21 = _x4 + _x5
-    _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5
-    _j30 = _x6 + _x7
-    _j31 = _x6 - _x7
-    _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7
-    _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
-    _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
-    _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
-    _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
-    _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
-    _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
-    _c00 = _g11*_g22 - _g12**2
-    _c01 = -_g01*_g22 + _g02*_g12
-    _c02 = _g01*_g12 - _g02*_g11
-    _c11 = _g00*_g22 - _g02**2
-    _c12 = -_g00*_g12 + _g01*_g02
-    _c22 = _g00*_g11 - _g01**2
-    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-    _x8 = 1/_det
-    _x9 = _c00*_x8
-    _x10 = _c01*_x8
-    _x11 = _c02*_x8
-    _x12 = _c11*_x8
-    _x13 = _c12*_x8
-    _x14 = _c22*_x8
-    out = _matrix([[_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11], [_j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13], [_j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14]])
-    return ca.Function(
-        "jacobian_fk",
-        [params],
-        [out],
-        ["params"],
-        ["Jsharp"],
-    )
-
-
-def _build_dfdq(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 206 (after CSE)."""
-    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
-    u = sym.sym("u", 4)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
-    params = sym.sym("params", N_PARAMS)
-    L = params[1]
-    W = params[2]
-    delta_front_left = params[3]
-    delta_front_right = params[4]
-    delta_rear_left = params[5]
-    delta_rear_right = params[6]
-    theta = pose[2]
-    _x0 = ca.sin(delta_front_left)
-    _x1 = ca.cos(delta_front_left)
-    _x2 = ca.sin(delta_front_right)
-    _x3 = ca.cos(delta_front_right)
-    _x4 = ca.sin(delta_rear_left)
-    _x5 = ca.cos(delta_rear_left)
-    _x6 = ca.sin(delta_rear_right)
-    _x7 = ca.cos(delta_rear_right)
-    _j00 = _x0 + _x1
-    _j01 = _x0 - _x1
-    _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
-    _j10 = -_x2 + _x3
-    _j11 = _x2 + _x3
-    _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3
-    _j20 = -_x4 + _x5
-    _j21 = _x4 + _x5
-    _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5
-    _j30 = _x6 + _x7
-    _j31 = _x6 - _x7
-    _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7
-    _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
-    _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
-    _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
-    _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
-    _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
-    _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
-    _c00 = _g11*_g22 - _g12**2
-    _c01 = -_g01*_g22 + _g02*_g12
-    _c02 = _g01*_g12 - _g02*_g11
-    _c11 = _g00*_g22 - _g02**2
-    _c12 = -_g00*_g12 + _g01*_g02
-    _c22 = _g00*_g11 - _g01**2
-    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-    _x8 = 1/_det
-    _x9 = _c00*_x8
-    _x10 = _c01*_x8
-    _x11 = _c02*_x8
-    _x12 = _c11*_x8
-    _x13 = _c12*_x8
-    _x14 = _c22*_x8
-    Jsharp = _matrix([[_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11], [_j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13], [_j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14]])
-    _product = ca.mtimes(Jsharp, u[0:4])
-    vx = _product[0]
-    vy = _product[1]
-    _x15 = ca.sin(theta)
-    _x16 = ca.cos(theta)
-    out = _matrix([[0, 0, -_x15*vx - _x16*vy], [0, 0, -_x15*vy + _x16*vx], [0, 0, 0]])
-    return ca.Function(
-        "dfdq",
-        [pose, u, params],
-        [out],
-        ["pose", "u", "params"],
-        ["A"],
-    )
-
-
-def _build_dfdu(sym):
-    r"""Input Jacobian of q_dot = f(q, u): \partial f / \partial u. Operations: 208 (after CSE)."""
-    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
-    u = sym.sym("u", 4)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
-    params = sym.sym("params", N_PARAMS)
-    L = params[1]
-    W = params[2]
-    delta_front_left = params[3]
-    delta_front_right = params[4]
-    delta_rear_left = params[5]
-    delta_rear_right = params[6]
-    theta = pose[2]
-    _x0 = ca.sin(delta_front_left)
-    _x1 = ca.cos(delta_front_left)
-    _x2 = ca.sin(delta_front_right)
-    _x3 = ca.cos(delta_front_right)
-    _x4 = ca.sin(delta_rear_left)
-    _x5 = ca.cos(delta_rear_left)
-    _x6 = ca.sin(delta_rear_right)
-    _x7 = ca.cos(delta_rear_right)
-    _x8 = ca.cos(theta)
-    _x14 = ca.sin(theta)
-    _j00 = _x0 + _x1
-    _j01 = _x0 - _x1
-    _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
-    _j10 = -_x2 + _x3
-    _j11 = _x2 + _x3
-    _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3
-    _j20 = -_x4 + _x5
-    _j21 = _x4 + _x5
-    _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5
-    _j30 = _x6 + _x7
-    _j31 = _x6 - _x7
-    _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7
-    _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
-    _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
-    _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
-    _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
-    _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
-    _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
-    _c00 = _g11*_g22 - _g12**2
-    _c01 = -_g01*_g22 + _g02*_g12
-    _c02 = _g01*_g12 - _g02*_g11
-    _c11 = _g00*_g22 - _g02**2
-    _c12 = -_g00*_g12 + _g01*_g02
-    _c22 = _g00*_g11 - _g01**2
-    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-    _x9 = 1/_det
-    _x10 = _j00*_x9
-    _x11 = _j01*_x9
-    _x12 = _j02*_x9
-    _x13 = _c00*_x10 + _c01*_x11 + _c02*_x12
-    _x15 = _c01*_x10 + _c11*_x11 + _c12*_x12
-    _x16 = _j10*_x9
-    _x17 = _j11*_x9
-    _x18 = _j12*_x9
-    _x19 = _c00*_x16 + _c01*_x17 + _c02*_x18
-    _x20 = _c01*_x16 + _c11*_x17 + _c12*_x18
-    _x21 = _j20*_x9
-    _x22 = _j21*_x9
-    _x23 = _j22*_x9
-    _x24 = _c00*_x21 + _c01*_x22 + _c02*_x23
-    _x25 = _c01*_x21 + _c11*_x22 + _c12*_x23
-    _x26 = _j30*_x9
-    _x27 = _j31*_x9
-    _x28 = _j32*_x9
-    _x29 = _c00*_x26 + _c01*_x27 + _c02*_x28
-    _x30 = _c01*_x26 + _c11*_x27 + _c12*_x28
-    out = _matrix([[_x13*_x8 - _x14*_x15, -_x14*_x20 + _x19*_x8, -_x14*_x25 + _x24*_x8, -_x14*_x30 + _x29*_x8], [_x13*_x14 + _x15*_x8, _x14*_x19 + _x20*_x8, _x14*_x24 + _x25*_x8, _x14*_x29 + _x30*_x8], [_c02*_x10 + _c12*_x11 + _c22*_x12, _c02*_x16 + _c12*_x17 + _c22*_x18, _c02*_x21 + _c12*_x22 + _c22*_x23, _c02*_x26 + _c12*_x27 + _c22*_x28]])
-    return ca.Function(
-        "dfdu",
-        [pose, u, params],
-        [out],
-        ["pose", "u", "params"],
-        ["B"],
-    )
-
-
-def _build_prepare(sym):
-    r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 193 (after CSE)."""
+    r"""FK matrix (body twist per wheel speed): J# = J^+ = (J^T J)^-1 J^T (least squares: the robot is redundant): J^{\#} = J^{+} = (J^\top J)^{-1} J^\top. Operations: 161 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
     L = params[1]
     W = params[2]
@@ -660,16 +471,16 @@ def _build_prepare(sym):
     _x15 = _x12 - _x13
     _j00 = _x2
     _j01 = _x3
-    _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
+    _j02 = L*_x3 - W*_x2
     _j10 = _x6
     _j11 = _x7
-    _j12 = L*_x4 + L*_x5 - W*_x4 + W*_x5
+    _j12 = L*_x7 + W*_x6
     _j20 = _x10
     _j21 = _x11
-    _j22 = -L*_x8 - L*_x9 + W*_x8 - W*_x9
+    _j22 = -L*_x11 - W*_x10
     _j30 = _x14
     _j31 = _x15
-    _j32 = -L*_x12 + L*_x13 + W*_x12 + W*_x13
+    _j32 = -L*_x15 + W*_x14
     _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
     _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
     _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
@@ -689,12 +500,245 @@ def _build_prepare(sym):
     _x19 = _c02*_x16
     _x20 = _c11*_x16
     _x21 = _c12*_x16
-    _x22 = _j00*_x18 + _j01*_x20 + _j02*_x21
-    _x23 = _j10*_x18 + _j11*_x20 + _j12*_x21
-    _x24 = _j20*_x18 + _j21*_x20 + _j22*_x21
-    _x25 = _j30*_x18 + _j31*_x20 + _j32*_x21
-    _x26 = _c22*_x16
-    out = ca.vertcat(_x2, _x3, L*_x3 - W*_x2, _x6, _x7, L*_x7 + W*_x6, _x10, _x11, -L*_x11 - W*_x10, _x14, _x15, -L*_x15 + W*_x14, _j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19, _x22, _x23, _x24, _x25, _j00*_x19 + _j01*_x21 + _j02*_x26, _j10*_x19 + _j11*_x21 + _j12*_x26, _j20*_x19 + _j21*_x21 + _j22*_x26, _j30*_x19 + _j31*_x21 + _j32*_x26, -_x22, -_x23, -_x24, -_x25)
+    _x22 = _c22*_x16
+    out = _matrix([[_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19], [_j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21], [_j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22]])
+    return ca.Function(
+        "jacobian_fk",
+        [params],
+        [out],
+        ["params"],
+        ["Jsharp"],
+    )
+
+
+def _build_dfdq(sym):
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 191 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 4)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
+    params = sym.sym("params", N_PARAMS)
+    L = params[1]
+    W = params[2]
+    delta_front_left = params[3]
+    delta_front_right = params[4]
+    delta_rear_left = params[5]
+    delta_rear_right = params[6]
+    theta = pose[2]
+    _x0 = ca.sin(delta_front_left)
+    _x1 = ca.cos(delta_front_left)
+    _x2 = _x0 + _x1
+    _x3 = _x0 - _x1
+    _x4 = ca.sin(delta_front_right)
+    _x5 = ca.cos(delta_front_right)
+    _x6 = -_x4 + _x5
+    _x7 = _x4 + _x5
+    _x8 = ca.sin(delta_rear_left)
+    _x9 = ca.cos(delta_rear_left)
+    _x10 = -_x8 + _x9
+    _x11 = _x8 + _x9
+    _x12 = ca.sin(delta_rear_right)
+    _x13 = ca.cos(delta_rear_right)
+    _x14 = _x12 + _x13
+    _x15 = _x12 - _x13
+    _j00 = _x2
+    _j01 = _x3
+    _j02 = L*_x3 - W*_x2
+    _j10 = _x6
+    _j11 = _x7
+    _j12 = L*_x7 + W*_x6
+    _j20 = _x10
+    _j21 = _x11
+    _j22 = -L*_x11 - W*_x10
+    _j30 = _x14
+    _j31 = _x15
+    _j32 = -L*_x15 + W*_x14
+    _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
+    _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
+    _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
+    _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
+    _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
+    _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
+    _c00 = _g11*_g22 - _g12**2
+    _c01 = -_g01*_g22 + _g02*_g12
+    _c02 = _g01*_g12 - _g02*_g11
+    _c11 = _g00*_g22 - _g02**2
+    _c12 = -_g00*_g12 + _g01*_g02
+    _c22 = _g00*_g11 - _g01**2
+    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+    _x16 = 1/_det
+    _x17 = _c00*_x16
+    _x18 = _c01*_x16
+    _x19 = _c02*_x16
+    _x20 = _c11*_x16
+    _x21 = _c12*_x16
+    _x22 = _c22*_x16
+    Jsharp = _matrix([[_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19], [_j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21], [_j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22]])
+    _product = ca.mtimes(Jsharp, u[0:4])
+    vx = _product[0]
+    vy = _product[1]
+    _x23 = ca.sin(theta)
+    _x24 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x23*vx - _x24*vy], [0, 0, -_x23*vy + _x24*vx], [0, 0, 0]])
+    return ca.Function(
+        "dfdq",
+        [pose, u, params],
+        [out],
+        ["pose", "u", "params"],
+        ["A"],
+    )
+
+
+def _build_dfdu(sym):
+    r"""Input Jacobian of q_dot = f(q, u): \partial f / \partial u. Operations: 193 (after CSE)."""
+    pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
+    u = sym.sym("u", 4)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
+    params = sym.sym("params", N_PARAMS)
+    L = params[1]
+    W = params[2]
+    delta_front_left = params[3]
+    delta_front_right = params[4]
+    delta_rear_left = params[5]
+    delta_rear_right = params[6]
+    theta = pose[2]
+    _x0 = ca.sin(delta_front_left)
+    _x1 = ca.cos(delta_front_left)
+    _x2 = _x0 + _x1
+    _x3 = _x0 - _x1
+    _x4 = ca.sin(delta_front_right)
+    _x5 = ca.cos(delta_front_right)
+    _x6 = -_x4 + _x5
+    _x7 = _x4 + _x5
+    _x8 = ca.sin(delta_rear_left)
+    _x9 = ca.cos(delta_rear_left)
+    _x10 = -_x8 + _x9
+    _x11 = _x8 + _x9
+    _x12 = ca.sin(delta_rear_right)
+    _x13 = ca.cos(delta_rear_right)
+    _x14 = _x12 + _x13
+    _x15 = _x12 - _x13
+    _x16 = ca.cos(theta)
+    _x22 = ca.sin(theta)
+    _j00 = _x2
+    _j01 = _x3
+    _j02 = L*_x3 - W*_x2
+    _j10 = _x6
+    _j11 = _x7
+    _j12 = L*_x7 + W*_x6
+    _j20 = _x10
+    _j21 = _x11
+    _j22 = -L*_x11 - W*_x10
+    _j30 = _x14
+    _j31 = _x15
+    _j32 = -L*_x15 + W*_x14
+    _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
+    _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
+    _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
+    _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
+    _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
+    _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
+    _c00 = _g11*_g22 - _g12**2
+    _c01 = -_g01*_g22 + _g02*_g12
+    _c02 = _g01*_g12 - _g02*_g11
+    _c11 = _g00*_g22 - _g02**2
+    _c12 = -_g00*_g12 + _g01*_g02
+    _c22 = _g00*_g11 - _g01**2
+    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+    _x17 = 1/_det
+    _x18 = _j00*_x17
+    _x19 = _j01*_x17
+    _x20 = _j02*_x17
+    _x21 = _c00*_x18 + _c01*_x19 + _c02*_x20
+    _x23 = _c01*_x18 + _c11*_x19 + _c12*_x20
+    _x24 = _j10*_x17
+    _x25 = _j11*_x17
+    _x26 = _j12*_x17
+    _x27 = _c00*_x24 + _c01*_x25 + _c02*_x26
+    _x28 = _c01*_x24 + _c11*_x25 + _c12*_x26
+    _x29 = _j20*_x17
+    _x30 = _j21*_x17
+    _x31 = _j22*_x17
+    _x32 = _c00*_x29 + _c01*_x30 + _c02*_x31
+    _x33 = _c01*_x29 + _c11*_x30 + _c12*_x31
+    _x34 = _j30*_x17
+    _x35 = _j31*_x17
+    _x36 = _j32*_x17
+    _x37 = _c00*_x34 + _c01*_x35 + _c02*_x36
+    _x38 = _c01*_x34 + _c11*_x35 + _c12*_x36
+    out = _matrix([[_x16*_x21 - _x22*_x23, _x16*_x27 - _x22*_x28, _x16*_x32 - _x22*_x33, _x16*_x37 - _x22*_x38], [_x16*_x23 + _x21*_x22, _x16*_x28 + _x22*_x27, _x16*_x33 + _x22*_x32, _x16*_x38 + _x22*_x37], [_c02*_x18 + _c12*_x19 + _c22*_x20, _c02*_x24 + _c12*_x25 + _c22*_x26, _c02*_x29 + _c12*_x30 + _c22*_x31, _c02*_x34 + _c12*_x35 + _c22*_x36]])
+    return ca.Function(
+        "dfdu",
+        [pose, u, params],
+        [out],
+        ["pose", "u", "params"],
+        ["B"],
+    )
+
+
+def _build_prepare(sym):
+    r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 165 (after CSE)."""
+    params = sym.sym("params", N_PARAMS)
+    L = params[1]
+    W = params[2]
+    delta_front_left = params[3]
+    delta_front_right = params[4]
+    delta_rear_left = params[5]
+    delta_rear_right = params[6]
+    _x0 = ca.sin(delta_front_left)
+    _x1 = ca.cos(delta_front_left)
+    _x2 = _x0 + _x1
+    _x3 = _x0 - _x1
+    _x4 = L*_x3 - W*_x2
+    _x5 = ca.sin(delta_front_right)
+    _x6 = ca.cos(delta_front_right)
+    _x7 = -_x5 + _x6
+    _x8 = _x5 + _x6
+    _x9 = L*_x8 + W*_x7
+    _x10 = ca.sin(delta_rear_left)
+    _x11 = ca.cos(delta_rear_left)
+    _x12 = -_x10 + _x11
+    _x13 = _x10 + _x11
+    _x14 = -L*_x13 - W*_x12
+    _x15 = ca.sin(delta_rear_right)
+    _x16 = ca.cos(delta_rear_right)
+    _x17 = _x15 + _x16
+    _x18 = _x15 - _x16
+    _x19 = -L*_x18 + W*_x17
+    _j00 = _x2
+    _j01 = _x3
+    _j02 = _x4
+    _j10 = _x7
+    _j11 = _x8
+    _j12 = _x9
+    _j20 = _x12
+    _j21 = _x13
+    _j22 = _x14
+    _j30 = _x17
+    _j31 = _x18
+    _j32 = _x19
+    _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
+    _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
+    _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
+    _g11 = _j01**2 + _j11**2 + _j21**2 + _j31**2
+    _g12 = _j01*_j02 + _j11*_j12 + _j21*_j22 + _j31*_j32
+    _g22 = _j02**2 + _j12**2 + _j22**2 + _j32**2
+    _c00 = _g11*_g22 - _g12**2
+    _c01 = -_g01*_g22 + _g02*_g12
+    _c02 = _g01*_g12 - _g02*_g11
+    _c11 = _g00*_g22 - _g02**2
+    _c12 = -_g00*_g12 + _g01*_g02
+    _c22 = _g00*_g11 - _g01**2
+    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+    _x20 = 1/_det
+    _x21 = _c00*_x20
+    _x22 = _c01*_x20
+    _x23 = _c02*_x20
+    _x24 = _c11*_x20
+    _x25 = _c12*_x20
+    _x26 = _j00*_x22 + _j01*_x24 + _j02*_x25
+    _x27 = _j10*_x22 + _j11*_x24 + _j12*_x25
+    _x28 = _j20*_x22 + _j21*_x24 + _j22*_x25
+    _x29 = _j30*_x22 + _j31*_x24 + _j32*_x25
+    _x30 = _c22*_x20
+    out = ca.vertcat(_x2, _x3, _x4, _x7, _x8, _x9, _x12, _x13, _x14, _x17, _x18, _x19, _j00*_x21 + _j01*_x22 + _j02*_x23, _j10*_x21 + _j11*_x22 + _j12*_x23, _j20*_x21 + _j21*_x22 + _j22*_x23, _j30*_x21 + _j31*_x22 + _j32*_x23, _x26, _x27, _x28, _x29, _j00*_x23 + _j01*_x25 + _j02*_x30, _j10*_x23 + _j11*_x25 + _j12*_x30, _j20*_x23 + _j21*_x25 + _j22*_x30, _j30*_x23 + _j31*_x25 + _j32*_x30, -_x26, -_x27, -_x28, -_x29)
     return ca.Function(
         "prepare",
         [params],

@@ -27,7 +27,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 {name: number or array} whose missing keys take the defaults and whose values may be arrays
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
-call. Operation count (after CSE): 1127.
+call. Operation count (after CSE): 1052.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -236,7 +236,7 @@ class Prepared(NamedTuple):
 def prepare(params=None):
     """The Prepared values of ``params`` (a mapping as every function takes; None: the
     defaults): call it when the parameters change, pass the result in place of ``params``.
-    Operations: 193 (after CSE).
+    Operations: 165 (after CSE).
 
     Warns:
         SingularWarning: a prepared value is not finite (a singular geometry); it is kept as
@@ -254,30 +254,34 @@ def prepare(params=None):
         _x1 = np.cos(delta_front_left)
         _x2 = _x0 + _x1
         _x3 = _x0 - _x1
-        _x4 = np.sin(delta_front_right)
-        _x5 = np.cos(delta_front_right)
-        _x6 = -_x4 + _x5
-        _x7 = _x4 + _x5
-        _x8 = np.sin(delta_rear_left)
-        _x9 = np.cos(delta_rear_left)
-        _x10 = -_x8 + _x9
-        _x11 = _x8 + _x9
-        _x12 = np.sin(delta_rear_right)
-        _x13 = np.cos(delta_rear_right)
-        _x14 = _x12 + _x13
-        _x15 = _x12 - _x13
+        _x4 = L*_x3 - W*_x2
+        _x5 = np.sin(delta_front_right)
+        _x6 = np.cos(delta_front_right)
+        _x7 = -_x5 + _x6
+        _x8 = _x5 + _x6
+        _x9 = L*_x8 + W*_x7
+        _x10 = np.sin(delta_rear_left)
+        _x11 = np.cos(delta_rear_left)
+        _x12 = -_x10 + _x11
+        _x13 = _x10 + _x11
+        _x14 = -L*_x13 - W*_x12
+        _x15 = np.sin(delta_rear_right)
+        _x16 = np.cos(delta_rear_right)
+        _x17 = _x15 + _x16
+        _x18 = _x15 - _x16
+        _x19 = -L*_x18 + W*_x17
         _j00 = _x2
         _j01 = _x3
-        _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
-        _j10 = _x6
-        _j11 = _x7
-        _j12 = L*_x4 + L*_x5 - W*_x4 + W*_x5
-        _j20 = _x10
-        _j21 = _x11
-        _j22 = -L*_x8 - L*_x9 + W*_x8 - W*_x9
-        _j30 = _x14
-        _j31 = _x15
-        _j32 = -L*_x12 + L*_x13 + W*_x12 + W*_x13
+        _j02 = _x4
+        _j10 = _x7
+        _j11 = _x8
+        _j12 = _x9
+        _j20 = _x12
+        _j21 = _x13
+        _j22 = _x14
+        _j30 = _x17
+        _j31 = _x18
+        _j32 = _x19
         _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
         _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
         _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
@@ -291,18 +295,18 @@ def prepare(params=None):
         _c12 = -_g00*_g12 + _g01*_g02
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-        _x16 = 1/_det
-        _x17 = _c00*_x16
-        _x18 = _c01*_x16
-        _x19 = _c02*_x16
-        _x20 = _c11*_x16
-        _x21 = _c12*_x16
-        _x22 = _j00*_x18 + _j01*_x20 + _j02*_x21
-        _x23 = _j10*_x18 + _j11*_x20 + _j12*_x21
-        _x24 = _j20*_x18 + _j21*_x20 + _j22*_x21
-        _x25 = _j30*_x18 + _j31*_x20 + _j32*_x21
-        _x26 = _c22*_x16
-        prepared = Prepared(_x2, _x3, L*_x3 - W*_x2, _x6, _x7, L*_x7 + W*_x6, _x10, _x11, -L*_x11 - W*_x10, _x14, _x15, -L*_x15 + W*_x14, _j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19, _x22, _x23, _x24, _x25, _j00*_x19 + _j01*_x21 + _j02*_x26, _j10*_x19 + _j11*_x21 + _j12*_x26, _j20*_x19 + _j21*_x21 + _j22*_x26, _j30*_x19 + _j31*_x21 + _j32*_x26, -_x22, -_x23, -_x24, -_x25)
+        _x20 = 1/_det
+        _x21 = _c00*_x20
+        _x22 = _c01*_x20
+        _x23 = _c02*_x20
+        _x24 = _c11*_x20
+        _x25 = _c12*_x20
+        _x26 = _j00*_x22 + _j01*_x24 + _j02*_x25
+        _x27 = _j10*_x22 + _j11*_x24 + _j12*_x25
+        _x28 = _j20*_x22 + _j21*_x24 + _j22*_x25
+        _x29 = _j30*_x22 + _j31*_x24 + _j32*_x25
+        _x30 = _c22*_x20
+        prepared = Prepared(_x2, _x3, _x4, _x7, _x8, _x9, _x12, _x13, _x14, _x17, _x18, _x19, _j00*_x21 + _j01*_x22 + _j02*_x23, _j10*_x21 + _j11*_x22 + _j12*_x23, _j20*_x21 + _j21*_x22 + _j22*_x23, _j30*_x21 + _j31*_x22 + _j32*_x23, _x26, _x27, _x28, _x29, _j00*_x23 + _j01*_x25 + _j02*_x30, _j10*_x23 + _j11*_x25 + _j12*_x30, _j20*_x23 + _j21*_x25 + _j22*_x30, _j30*_x23 + _j31*_x25 + _j32*_x30, -_x26, -_x27, -_x28, -_x29)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -466,7 +470,7 @@ def fk_local(u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 197 (after CSE).
+    Operations: 182 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_local_prepared(u, params)
@@ -481,24 +485,32 @@ def fk_local(u, params=None):
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.sin(delta_front_left)
         _x1 = np.cos(delta_front_left)
-        _x2 = np.sin(delta_front_right)
-        _x3 = np.cos(delta_front_right)
-        _x4 = np.sin(delta_rear_left)
-        _x5 = np.cos(delta_rear_left)
-        _x6 = np.sin(delta_rear_right)
-        _x7 = np.cos(delta_rear_right)
-        _j00 = _x0 + _x1
-        _j01 = _x0 - _x1
-        _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
-        _j10 = -_x2 + _x3
-        _j11 = _x2 + _x3
-        _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3
-        _j20 = -_x4 + _x5
-        _j21 = _x4 + _x5
-        _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5
-        _j30 = _x6 + _x7
-        _j31 = _x6 - _x7
-        _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7
+        _x2 = _x0 + _x1
+        _x3 = _x0 - _x1
+        _x4 = np.sin(delta_front_right)
+        _x5 = np.cos(delta_front_right)
+        _x6 = -_x4 + _x5
+        _x7 = _x4 + _x5
+        _x8 = np.sin(delta_rear_left)
+        _x9 = np.cos(delta_rear_left)
+        _x10 = -_x8 + _x9
+        _x11 = _x8 + _x9
+        _x12 = np.sin(delta_rear_right)
+        _x13 = np.cos(delta_rear_right)
+        _x14 = _x12 + _x13
+        _x15 = _x12 - _x13
+        _j00 = _x2
+        _j01 = _x3
+        _j02 = L*_x3 - W*_x2
+        _j10 = _x6
+        _j11 = _x7
+        _j12 = L*_x7 + W*_x6
+        _j20 = _x10
+        _j21 = _x11
+        _j22 = -L*_x11 - W*_x10
+        _j30 = _x14
+        _j31 = _x15
+        _j32 = -L*_x15 + W*_x14
         _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
         _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
         _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
@@ -512,14 +524,14 @@ def fk_local(u, params=None):
         _c12 = -_g00*_g12 + _g01*_g02
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-        _x8 = 1/_det
-        _x9 = _c00*_x8
-        _x10 = _c01*_x8
-        _x11 = _c02*_x8
-        _x12 = _c11*_x8
-        _x13 = _c12*_x8
-        _x14 = _c22*_x8
-        Jsharp = (_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11, _j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13, _j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14,)  # row-major 3 x 4
+        _x16 = 1/_det
+        _x17 = _c00*_x16
+        _x18 = _c01*_x16
+        _x19 = _c02*_x16
+        _x20 = _c11*_x16
+        _x21 = _c12*_x16
+        _x22 = _c22*_x16
+        Jsharp = (_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19, _j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21, _j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22,)  # row-major 3 x 4
         twist = _matvec(Jsharp, (3, 4), u[..., 0:4])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
@@ -557,7 +569,7 @@ def fk_global(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 205 (after CSE).
+    Operations: 190 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_global_prepared(pose, u, params)
@@ -574,24 +586,32 @@ def fk_global(pose, u, params=None):
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.sin(delta_front_left)
         _x1 = np.cos(delta_front_left)
-        _x2 = np.sin(delta_front_right)
-        _x3 = np.cos(delta_front_right)
-        _x4 = np.sin(delta_rear_left)
-        _x5 = np.cos(delta_rear_left)
-        _x6 = np.sin(delta_rear_right)
-        _x7 = np.cos(delta_rear_right)
-        _j00 = _x0 + _x1
-        _j01 = _x0 - _x1
-        _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
-        _j10 = -_x2 + _x3
-        _j11 = _x2 + _x3
-        _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3
-        _j20 = -_x4 + _x5
-        _j21 = _x4 + _x5
-        _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5
-        _j30 = _x6 + _x7
-        _j31 = _x6 - _x7
-        _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7
+        _x2 = _x0 + _x1
+        _x3 = _x0 - _x1
+        _x4 = np.sin(delta_front_right)
+        _x5 = np.cos(delta_front_right)
+        _x6 = -_x4 + _x5
+        _x7 = _x4 + _x5
+        _x8 = np.sin(delta_rear_left)
+        _x9 = np.cos(delta_rear_left)
+        _x10 = -_x8 + _x9
+        _x11 = _x8 + _x9
+        _x12 = np.sin(delta_rear_right)
+        _x13 = np.cos(delta_rear_right)
+        _x14 = _x12 + _x13
+        _x15 = _x12 - _x13
+        _j00 = _x2
+        _j01 = _x3
+        _j02 = L*_x3 - W*_x2
+        _j10 = _x6
+        _j11 = _x7
+        _j12 = L*_x7 + W*_x6
+        _j20 = _x10
+        _j21 = _x11
+        _j22 = -L*_x11 - W*_x10
+        _j30 = _x14
+        _j31 = _x15
+        _j32 = -L*_x15 + W*_x14
         _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
         _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
         _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
@@ -605,18 +625,18 @@ def fk_global(pose, u, params=None):
         _c12 = -_g00*_g12 + _g01*_g02
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-        _x8 = 1/_det
-        _x9 = _c00*_x8
-        _x10 = _c01*_x8
-        _x11 = _c02*_x8
-        _x12 = _c11*_x8
-        _x13 = _c12*_x8
-        _x14 = _c22*_x8
-        Jsharp = (_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11, _j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13, _j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14,)  # row-major 3 x 4
+        _x16 = 1/_det
+        _x17 = _c00*_x16
+        _x18 = _c01*_x16
+        _x19 = _c02*_x16
+        _x20 = _c11*_x16
+        _x21 = _c12*_x16
+        _x22 = _c22*_x16
+        Jsharp = (_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19, _j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21, _j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22,)  # row-major 3 x 4
         vx, vy, omega, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
-        _x15 = np.cos(theta)
-        _x16 = np.sin(theta)
-        pose_dot = _assemble((_x15*vx - _x16*vy, _x15*vy + _x16*vx, omega,), (3,), pose[..., 0], u[..., 0])
+        _x23 = np.cos(theta)
+        _x24 = np.sin(theta)
+        pose_dot = _assemble((_x23*vx - _x24*vy, _x23*vy + _x24*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 def _fk_global_prepared(pose, u, pp):
     """fk_global from the prepared values (prepare(params)). Operations: 29."""
@@ -711,7 +731,7 @@ def jacobian_fk(params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 176 (after CSE).
+    Operations: 161 (after CSE).
     """
     if type(params) is Prepared:
         return _jacobian_fk_prepared(params)
@@ -725,24 +745,32 @@ def jacobian_fk(params=None):
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.sin(delta_front_left)
         _x1 = np.cos(delta_front_left)
-        _x2 = np.sin(delta_front_right)
-        _x3 = np.cos(delta_front_right)
-        _x4 = np.sin(delta_rear_left)
-        _x5 = np.cos(delta_rear_left)
-        _x6 = np.sin(delta_rear_right)
-        _x7 = np.cos(delta_rear_right)
-        _j00 = _x0 + _x1
-        _j01 = _x0 - _x1
-        _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
-        _j10 = -_x2 + _x3
-        _j11 = _x2 + _x3
-        _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3
-        _j20 = -_x4 + _x5
-        _j21 = _x4 + _x5
-        _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5
-        _j30 = _x6 + _x7
-        _j31 = _x6 - _x7
-        _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7
+        _x2 = _x0 + _x1
+        _x3 = _x0 - _x1
+        _x4 = np.sin(delta_front_right)
+        _x5 = np.cos(delta_front_right)
+        _x6 = -_x4 + _x5
+        _x7 = _x4 + _x5
+        _x8 = np.sin(delta_rear_left)
+        _x9 = np.cos(delta_rear_left)
+        _x10 = -_x8 + _x9
+        _x11 = _x8 + _x9
+        _x12 = np.sin(delta_rear_right)
+        _x13 = np.cos(delta_rear_right)
+        _x14 = _x12 + _x13
+        _x15 = _x12 - _x13
+        _j00 = _x2
+        _j01 = _x3
+        _j02 = L*_x3 - W*_x2
+        _j10 = _x6
+        _j11 = _x7
+        _j12 = L*_x7 + W*_x6
+        _j20 = _x10
+        _j21 = _x11
+        _j22 = -L*_x11 - W*_x10
+        _j30 = _x14
+        _j31 = _x15
+        _j32 = -L*_x15 + W*_x14
         _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
         _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
         _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
@@ -756,14 +784,14 @@ def jacobian_fk(params=None):
         _c12 = -_g00*_g12 + _g01*_g02
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-        _x8 = 1/_det
-        _x9 = _c00*_x8
-        _x10 = _c01*_x8
-        _x11 = _c02*_x8
-        _x12 = _c11*_x8
-        _x13 = _c12*_x8
-        _x14 = _c22*_x8
-        Jsharp = _assemble((_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11, _j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13, _j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14,), (3, 4))
+        _x16 = 1/_det
+        _x17 = _c00*_x16
+        _x18 = _c01*_x16
+        _x19 = _c02*_x16
+        _x20 = _c11*_x16
+        _x21 = _c12*_x16
+        _x22 = _c22*_x16
+        Jsharp = _assemble((_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19, _j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21, _j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22,), (3, 4))
     return _finite("jacobian_fk", Jsharp, 2)
 def _jacobian_fk_prepared(pp):
     """jacobian_fk from the prepared values (prepare(params)). Operations: 0."""
@@ -798,7 +826,7 @@ def dfdq(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 206 (after CSE).
+    Operations: 191 (after CSE).
     """
     if type(params) is Prepared:
         return _dfdq_prepared(pose, u, params)
@@ -815,24 +843,32 @@ def dfdq(pose, u, params=None):
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.sin(delta_front_left)
         _x1 = np.cos(delta_front_left)
-        _x2 = np.sin(delta_front_right)
-        _x3 = np.cos(delta_front_right)
-        _x4 = np.sin(delta_rear_left)
-        _x5 = np.cos(delta_rear_left)
-        _x6 = np.sin(delta_rear_right)
-        _x7 = np.cos(delta_rear_right)
-        _j00 = _x0 + _x1
-        _j01 = _x0 - _x1
-        _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
-        _j10 = -_x2 + _x3
-        _j11 = _x2 + _x3
-        _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3
-        _j20 = -_x4 + _x5
-        _j21 = _x4 + _x5
-        _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5
-        _j30 = _x6 + _x7
-        _j31 = _x6 - _x7
-        _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7
+        _x2 = _x0 + _x1
+        _x3 = _x0 - _x1
+        _x4 = np.sin(delta_front_right)
+        _x5 = np.cos(delta_front_right)
+        _x6 = -_x4 + _x5
+        _x7 = _x4 + _x5
+        _x8 = np.sin(delta_rear_left)
+        _x9 = np.cos(delta_rear_left)
+        _x10 = -_x8 + _x9
+        _x11 = _x8 + _x9
+        _x12 = np.sin(delta_rear_right)
+        _x13 = np.cos(delta_rear_right)
+        _x14 = _x12 + _x13
+        _x15 = _x12 - _x13
+        _j00 = _x2
+        _j01 = _x3
+        _j02 = L*_x3 - W*_x2
+        _j10 = _x6
+        _j11 = _x7
+        _j12 = L*_x7 + W*_x6
+        _j20 = _x10
+        _j21 = _x11
+        _j22 = -L*_x11 - W*_x10
+        _j30 = _x14
+        _j31 = _x15
+        _j32 = -L*_x15 + W*_x14
         _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
         _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
         _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
@@ -846,18 +882,18 @@ def dfdq(pose, u, params=None):
         _c12 = -_g00*_g12 + _g01*_g02
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-        _x8 = 1/_det
-        _x9 = _c00*_x8
-        _x10 = _c01*_x8
-        _x11 = _c02*_x8
-        _x12 = _c11*_x8
-        _x13 = _c12*_x8
-        _x14 = _c22*_x8
-        Jsharp = (_j00*_x9 + _j01*_x10 + _j02*_x11, _j10*_x9 + _j11*_x10 + _j12*_x11, _j20*_x9 + _j21*_x10 + _j22*_x11, _j30*_x9 + _j31*_x10 + _j32*_x11, _j00*_x10 + _j01*_x12 + _j02*_x13, _j10*_x10 + _j11*_x12 + _j12*_x13, _j20*_x10 + _j21*_x12 + _j22*_x13, _j30*_x10 + _j31*_x12 + _j32*_x13, _j00*_x11 + _j01*_x13 + _j02*_x14, _j10*_x11 + _j11*_x13 + _j12*_x14, _j20*_x11 + _j21*_x13 + _j22*_x14, _j30*_x11 + _j31*_x13 + _j32*_x14,)  # row-major 3 x 4
+        _x16 = 1/_det
+        _x17 = _c00*_x16
+        _x18 = _c01*_x16
+        _x19 = _c02*_x16
+        _x20 = _c11*_x16
+        _x21 = _c12*_x16
+        _x22 = _c22*_x16
+        Jsharp = (_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19, _j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21, _j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22,)  # row-major 3 x 4
         vx, vy, _, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
-        _x15 = np.sin(theta)
-        _x16 = np.cos(theta)
-        A = _assemble((0, 0, -_x15*vx - _x16*vy, 0, 0, -_x15*vy + _x16*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+        _x23 = np.sin(theta)
+        _x24 = np.cos(theta)
+        A = _assemble((0, 0, -_x23*vx - _x24*vy, 0, 0, -_x23*vy + _x24*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 def _dfdq_prepared(pose, u, pp):
     """dfdq from the prepared values (prepare(params)). Operations: 30."""
@@ -899,7 +935,7 @@ def dfdu(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 208 (after CSE).
+    Operations: 193 (after CSE).
     """
     if type(params) is Prepared:
         return _dfdu_prepared(pose, u, params)
@@ -916,26 +952,34 @@ def dfdu(pose, u, params=None):
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.sin(delta_front_left)
         _x1 = np.cos(delta_front_left)
-        _x2 = np.sin(delta_front_right)
-        _x3 = np.cos(delta_front_right)
-        _x4 = np.sin(delta_rear_left)
-        _x5 = np.cos(delta_rear_left)
-        _x6 = np.sin(delta_rear_right)
-        _x7 = np.cos(delta_rear_right)
-        _x8 = np.cos(theta)
-        _x14 = np.sin(theta)
-        _j00 = _x0 + _x1
-        _j01 = _x0 - _x1
-        _j02 = L*_x0 - L*_x1 - W*_x0 - W*_x1
-        _j10 = -_x2 + _x3
-        _j11 = _x2 + _x3
-        _j12 = L*_x2 + L*_x3 - W*_x2 + W*_x3
-        _j20 = -_x4 + _x5
-        _j21 = _x4 + _x5
-        _j22 = -L*_x4 - L*_x5 + W*_x4 - W*_x5
-        _j30 = _x6 + _x7
-        _j31 = _x6 - _x7
-        _j32 = -L*_x6 + L*_x7 + W*_x6 + W*_x7
+        _x2 = _x0 + _x1
+        _x3 = _x0 - _x1
+        _x4 = np.sin(delta_front_right)
+        _x5 = np.cos(delta_front_right)
+        _x6 = -_x4 + _x5
+        _x7 = _x4 + _x5
+        _x8 = np.sin(delta_rear_left)
+        _x9 = np.cos(delta_rear_left)
+        _x10 = -_x8 + _x9
+        _x11 = _x8 + _x9
+        _x12 = np.sin(delta_rear_right)
+        _x13 = np.cos(delta_rear_right)
+        _x14 = _x12 + _x13
+        _x15 = _x12 - _x13
+        _x16 = np.cos(theta)
+        _x22 = np.sin(theta)
+        _j00 = _x2
+        _j01 = _x3
+        _j02 = L*_x3 - W*_x2
+        _j10 = _x6
+        _j11 = _x7
+        _j12 = L*_x7 + W*_x6
+        _j20 = _x10
+        _j21 = _x11
+        _j22 = -L*_x11 - W*_x10
+        _j30 = _x14
+        _j31 = _x15
+        _j32 = -L*_x15 + W*_x14
         _g00 = _j00**2 + _j10**2 + _j20**2 + _j30**2
         _g01 = _j00*_j01 + _j10*_j11 + _j20*_j21 + _j30*_j31
         _g02 = _j00*_j02 + _j10*_j12 + _j20*_j22 + _j30*_j32
@@ -949,28 +993,28 @@ def dfdu(pose, u, params=None):
         _c12 = -_g00*_g12 + _g01*_g02
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-        _x9 = 1/_det
-        _x10 = _j00*_x9
-        _x11 = _j01*_x9
-        _x12 = _j02*_x9
-        _x13 = _c00*_x10 + _c01*_x11 + _c02*_x12
-        _x15 = _c01*_x10 + _c11*_x11 + _c12*_x12
-        _x16 = _j10*_x9
-        _x17 = _j11*_x9
-        _x18 = _j12*_x9
-        _x19 = _c00*_x16 + _c01*_x17 + _c02*_x18
-        _x20 = _c01*_x16 + _c11*_x17 + _c12*_x18
-        _x21 = _j20*_x9
-        _x22 = _j21*_x9
-        _x23 = _j22*_x9
-        _x24 = _c00*_x21 + _c01*_x22 + _c02*_x23
-        _x25 = _c01*_x21 + _c11*_x22 + _c12*_x23
-        _x26 = _j30*_x9
-        _x27 = _j31*_x9
-        _x28 = _j32*_x9
-        _x29 = _c00*_x26 + _c01*_x27 + _c02*_x28
-        _x30 = _c01*_x26 + _c11*_x27 + _c12*_x28
-        B = _assemble((_x13*_x8 - _x14*_x15, -_x14*_x20 + _x19*_x8, -_x14*_x25 + _x24*_x8, -_x14*_x30 + _x29*_x8, _x13*_x14 + _x15*_x8, _x14*_x19 + _x20*_x8, _x14*_x24 + _x25*_x8, _x14*_x29 + _x30*_x8, _c02*_x10 + _c12*_x11 + _c22*_x12, _c02*_x16 + _c12*_x17 + _c22*_x18, _c02*_x21 + _c12*_x22 + _c22*_x23, _c02*_x26 + _c12*_x27 + _c22*_x28,), (3, 4), pose[..., 0], u[..., 0])
+        _x17 = 1/_det
+        _x18 = _j00*_x17
+        _x19 = _j01*_x17
+        _x20 = _j02*_x17
+        _x21 = _c00*_x18 + _c01*_x19 + _c02*_x20
+        _x23 = _c01*_x18 + _c11*_x19 + _c12*_x20
+        _x24 = _j10*_x17
+        _x25 = _j11*_x17
+        _x26 = _j12*_x17
+        _x27 = _c00*_x24 + _c01*_x25 + _c02*_x26
+        _x28 = _c01*_x24 + _c11*_x25 + _c12*_x26
+        _x29 = _j20*_x17
+        _x30 = _j21*_x17
+        _x31 = _j22*_x17
+        _x32 = _c00*_x29 + _c01*_x30 + _c02*_x31
+        _x33 = _c01*_x29 + _c11*_x30 + _c12*_x31
+        _x34 = _j30*_x17
+        _x35 = _j31*_x17
+        _x36 = _j32*_x17
+        _x37 = _c00*_x34 + _c01*_x35 + _c02*_x36
+        _x38 = _c01*_x34 + _c11*_x35 + _c12*_x36
+        B = _assemble((_x16*_x21 - _x22*_x23, _x16*_x27 - _x22*_x28, _x16*_x32 - _x22*_x33, _x16*_x37 - _x22*_x38, _x16*_x23 + _x21*_x22, _x16*_x28 + _x22*_x27, _x16*_x33 + _x22*_x32, _x16*_x38 + _x22*_x37, _c02*_x18 + _c12*_x19 + _c22*_x20, _c02*_x24 + _c12*_x25 + _c22*_x26, _c02*_x29 + _c12*_x30 + _c22*_x31, _c02*_x34 + _c12*_x35 + _c22*_x36,), (3, 4), pose[..., 0], u[..., 0])
     return _finite("dfdu", B, 2, pose, u)
 def _dfdu_prepared(pose, u, pp):
     """dfdu from the prepared values (prepare(params)). Operations: 26."""

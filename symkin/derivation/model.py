@@ -272,7 +272,7 @@ def _forward(
             "B = [J; C1] (independently steered wheels)",
             r"J^{\#} = (B^\top B)^{-1} J^\top,\quad B = \begin{bmatrix} J \\ C_1 \end{bmatrix}",
         )
-    a = sp.Matrix(J * sigma).applyfunc(lambda e: fewer_ops(sp.expand(e)))
+    a = sp.Matrix(J * sigma).applyfunc(lambda e: fewer_ops(_shorter(e, sp.expand(e))))
     k = sigma.cols
     if numeric_rank(a, generic) < k:
         raise SymkinError(
@@ -319,6 +319,12 @@ def _forward(
         "motions xi = Sigma eta",
         r"J^{\#} = \Sigma\,\big((J\Sigma)^\top J \Sigma\big)^{-1} (J\Sigma)^\top",
     )
+
+
+def _shorter(expr: sp.Expr, expanded: sp.Expr) -> sp.Expr:
+    """The form with fewer operations: a row's ``x b - y a`` stays over a and b (which CSE
+    shares with the row's other entries) unless expanding removes something."""
+    return expr if sp.count_ops(expr) < sp.count_ops(expanded) else expanded
 
 
 def _require_consistent_coupling(robot: Robot, c1: sp.Matrix, generic: dict) -> None:
