@@ -3,6 +3,7 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
+BENCH_STAMP := $(VENV)/.bench-stamp
 SOURCES := pyproject.toml $(shell find symkin templates -type f -not -name '*.pyc' 2>/dev/null)
 PRESETS := $(sort $(basename $(notdir $(wildcard symkin/description/presets/*.toml))))
 DEMO_OUT := build/demo
@@ -46,8 +47,14 @@ generate: $(STAMP)
 	done
 	@echo "generated/ updated"
 
-## bench: derivation, emission and evaluation timings with ratios measured in one run
-bench: $(STAMP)
+# the bench group (SymForce) on top of the test and physics extras
+$(BENCH_STAMP): $(STAMP)
+	$(PY) -m pip install --quiet ".[test,physics,bench]"
+	touch $(BENCH_STAMP)
+
+## bench: timings and operation counts with ratios measured in one run, SymForce side by side,
+## the scaling study; writes benchmarks/results.md and benchmarks/scaling.png
+bench: $(BENCH_STAMP)
 	$(PY) -m benchmarks.run
 
 ## system-deps: install the system tools with apt (needs root; CI runs it)
