@@ -1,0 +1,240 @@
+"""Scaling study: an n-omniwheel robot, n = 3 ... 16, every wheel with its own misalignment.
+
+The wheels sit evenly on a circle of radius L (alpha_k = 2 pi k / n), each tangential to it
+(beta = pi) with Swedish 90-degree rollers (gamma = 0), as in the omni3 / omni4 presets; the
+loader gives every wheel its misalignment parameter delta_wk. The description is written as
+TOML into a temporary folder and loaded with ``symkin.load_robot(path)``.
+
+Per n: derivation time (``symkin.derive``), emission time of each target
+(``symkin.targets.render_targets``: c, numpy, casadi, latex), the C operation counts of J#
+(``jacobian_fk``) and df/dq (``symkin.targets.c.operation_counts``), and the memory peak of
+deriving and emitting the four targets (tracemalloc peak and ru_maxrss, in a new process per
+n). Growth exponents are least-squares slopes of log(cost) against log(n), over all n and
+over the upper half of the range (n >= 10, where constant offsets matter least).
+
+``python -m benchmarks.scaling --memory N`` is the per-n memory process (prints JSON).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+from sympy.core.cache import clear_cache
+
+N_VALUES = tuple(range(3, 17))
+UPPER_FROM = 10  # the upper half of 3 ... 16
+TARGETS = ("c", "numpy", "casadi", "latex")
+PNG = Path(__file__).resolve().parent / "scaling.png"
+
+
+def description(n: int) -> str:
+    """The TOML description of the n-omniwheel robot."""
+    if n < 3:
+        raise ValueError(f"n = {n}: a holonomic omniwheel platform needs at least 3 wheels")
+    lines = [
+        "[robot]",
+        f'name = "omni{n}_ring"',
+        f'title = "{n}-omniwheel platform (scaling study)"',
+        f'summary = "{n} omniwheels (gamma = 0) evenly on a circle, each with its own '
+        'misalignment."',
+        "",
+        "[parameters.r]", "value = 0.05", 'unit = "m"', 'latex = "r"',
+        'description = "wheel radius"', "",
+        "[parameters.L]", "value = 0.20", 'unit = "m"', 'latex = "L"',
+        'description = "distance from the centre to each wheel contact point"',
+    ]
+    for k in range(n):
+        lines += ["", "[[wheels]]", f'name = "w{k + 1}"', f'label = "{k + 1}"',
+                  'type = "swedish"', f'alpha = "{2 * k}*pi/{n}"', 'l = "L"', 'beta = "pi"',
+                  "gamma = 0", 'radius = "r"', "driven = true"]
+    return "\n".join(lines) + "\n"
+
+
+def write_description(n: int, folder: Path) -> Path:
+    path = Path(folder) / f"omni{n}_ring.toml"
+    path.write_text(description(n))
+    return path
+
+
+def load(n: int, folder: Path):
+    from symkin import load_robot
+
+    return load_robot(write_description(n, folder))
+
+
+def clear_caches() -> None:
+    """SymPy's expression cache and symkin's own memo tables (the lru_caches of
+    symkin.derivation.simplify): every timed run starts as cold as in a new process."""
+    from symkin.derivation import simplify
+
+    clear_cache()
+    for obj in vars(simplify).values():
+        if callable(getattr(obj, "cache_clear", None)):
+            obj.cache_clear()
+
+
+def _warm_up(folder: Path) -> None:
+    """Imports, templates and first-call caches, so that n = 3 is not charged for them."""
+    from symkin import derive
+    from symkin.targets import render_targets
+
+    render_targets(derive(load(3, folder)), list(TARGETS))
+    clear_caches()
+
+
+def measure(n: int, folder: Path, repeat: int = 2) -> dict:
+    """Times (s, best of ``repeat``) and operation counts of the n-wheel robot.
+
+    Each emission is timed on a model derived just before it with the caches cleared first
+    (the model memoises the lowered functions the C, NumPy and CasADi targets share), as
+    ``symkin derive --emit TARGET`` does it in a new process, minus the imports; every such
+    derivation is a sample of the derivation time."""
+    from symkin import derive
+    from symkin.targets import render_targets
+    from symkin.targets.c import operation_counts
+
+    robot = load(n, folder)
+    derive_times: list[float] = []
+    emit_times: dict[str, list[float]] = {t: [] for t in TARGETS}
+    for _ in range(repeat):
+        for target in TARGETS:
+            clear_caches()
+            start = time.perf_counter()
+            model = derive(robot)
+            derive_times.append(time.perf_counter() - start)
+            start = time.perf_counter()
+            render_targets(model, [target])
+            emit_times[target].append(time.perf_counter() - start)
+    ops = operation_counts(model)
+    return {"n": n, "derive": min(derive_times), **{t: min(v) for t, v in emit_times.items()},
+            "ops_jsharp": ops["jacobian_fk"], "ops_dfdq": ops["dfdq"]}
+
+
+def memory_peak(n: int) -> dict:
+    """Memory of deriving and emitting the four targets (in this process: call it in a new
+    one). tracemalloc traces from after the imports and a warm-up; ru_maxrss is the whole
+    process's high-water mark, imports included."""
+    from symkin import derive
+    from symkin.targets import render_targets
+
+    with tempfile.TemporaryDirectory() as tmp:
+        _warm_up(Path(tmp))
+        robot = load(n, Path(tmp))
+        tracemalloc.start()
+        render_targets(derive(robot), list(TARGETS))
+        _, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+    maxrss_kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # KiB on Linux
+    return {"n": n, "tracemalloc_mib": peak / 2**20, "maxrss_mib": maxrss_kib / 2**10}
+
+
+def memory_in_subprocess(n: int) -> dict:
+    root = Path(__file__).resolve().parents[1]
+    out = subprocess.run([sys.executable, "-m", "benchmarks.scaling", "--memory", str(n)],
+                         check=True, capture_output=True, text=True, cwd=root).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def exponent(ns, values, lower: int | None = None) -> float:
+    """Least-squares slope of log(value) against log(n) (over n >= ``lower`` if given)."""
+    ns, values = np.asarray(ns, float), np.asarray(values, float)
+    keep = ns >= lower if lower is not None else np.ones(len(ns), bool)
+    slope, _ = np.polyfit(np.log(ns[keep]), np.log(values[keep]), 1)
+    return float(slope)
+
+
+STAGES = ("derive", *TARGETS, "ops_jsharp", "ops_dfdq", "tracemalloc_mib")
+TIMED = ("derive", *TARGETS)  # the stages the quadratic target is about
+
+
+def study(ns=N_VALUES, repeat: int = 2, memory: bool = True, png: Path | None = PNG) -> dict:
+    """Every n's row, the exponents per stage (all n, upper half), and the PNG.
+
+    The timings run first, one n after the other; then the memory processes (tracing slows
+    them about 5x), two at a time: they measure memory, not time."""
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        _warm_up(Path(tmp))
+        for n in ns:
+            rows.append(measure(n, Path(tmp), repeat))
+    if memory:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=2) as pool:
+            for row, peak in zip(rows, pool.map(memory_in_subprocess, ns)):
+                row.update({k: v for k, v in peak.items() if k != "n"})
+    stages = [s for s in STAGES if s in rows[0]]
+    ns = [r["n"] for r in rows]
+    upper = UPPER_FROM if sum(n >= UPPER_FROM for n in ns) >= 2 else None
+    exponents = {s: {"all": exponent(ns, [r[s] for r in rows]),
+                     "upper": exponent(ns, [r[s] for r in rows], upper)} for s in stages}
+    if png is not None:
+        plot(rows, exponents, png)
+    return {"rows": rows, "exponents": exponents, "upper_from": upper, "png": png}
+
+
+def plot(rows: list[dict], exponents: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ns = np.array([r["n"] for r in rows], float)
+    fig, (ax_t, ax_c) = plt.subplots(1, 2, figsize=(12, 5))
+    labels = {"derive": "derive", "c": "emit C", "numpy": "emit NumPy",
+              "casadi": "emit CasADi", "latex": "emit LaTeX", "ops_jsharp": "ops of J#",
+              "ops_dfdq": "ops of df/dq", "tracemalloc_mib": "memory peak (MiB)"}
+    for ax, stages in ((ax_t, TIMED), (ax_c, ("ops_jsharp", "ops_dfdq", "tracemalloc_mib"))):
+        for stage in stages:
+            if stage not in rows[0]:
+                continue
+            e = exponents[stage]
+            ax.loglog(ns, [r[stage] for r in rows], "o-", ms=4,
+                      label=f"{labels[stage]}: n^{e['all']:.2f} (n>={UPPER_FROM}: "
+                            f"n^{e['upper']:.2f})")
+        ax.set_xlabel("wheels n")
+        ax.set_xticks([3, 4, 6, 8, 12, 16], ["3", "4", "6", "8", "12", "16"])
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    # reference slopes from the first point: linear and quadratic
+    t0 = min(rows[0][s] for s in TIMED)
+    ax_t.loglog(ns, t0 * (ns / ns[0]), "k:", lw=1, label="n^1")
+    ax_t.loglog(ns, t0 * (ns / ns[0]) ** 2, "k--", lw=1, label="n^2")
+    ax_t.legend(fontsize=8)
+    ax_t.set_ylabel("seconds (best of repeats)")
+    ax_t.set_title("derivation and emission time")
+    ax_c.set_ylabel("operations after CSE / MiB")
+    ax_c.set_title("C operation counts and memory peak")
+    fig.suptitle("symkin scaling: n-omniwheel robot, every wheel misaligned "
+                 "(fitted growth exponents in the legend)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--memory", type=int, metavar="N",
+                        help="print the memory peak of the N-wheel robot as JSON")
+    args = parser.parse_args(argv)
+    if args.memory is not None:
+        print(json.dumps(memory_peak(args.memory)))
+        return 0
+    result = study()
+    for row in result["rows"]:
+        print(row)
+    print(json.dumps(result["exponents"], indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
