@@ -1,16 +1,23 @@
-"""`make bench`: derivation and emission times, operation counts, NumPy evaluation speed.
+"""`make bench`: derivation and emission times, operation counts, NumPy evaluation speed,
+SymForce measured side by side, the scaling study.
 
 All ratios are measured in this one run (the machine is small and noisy: compare ratios,
-not absolute times). Timings are the best of several repeats.
+not absolute times). Timings are the best of several repeats. Every table is printed and
+recorded; at the end the record is written to benchmarks/results.md (``RESULTS``: a list of
+(title, header, rows) in the order printed, then ``write_results``).
 """
 
 from __future__ import annotations
 
+import datetime
+import os
+import platform
 import subprocess
 import sys
 import tempfile
 import time
 import timeit
+from importlib import metadata
 from pathlib import Path
 
 import numpy as np
@@ -24,15 +31,28 @@ from symkin.targets import latex as latex_target
 from symkin.targets import numpy as numpy_target
 from symkin.verify.runners import load_module
 
-SYMFORCE_MECANUM_JSHARP_OPS = 233  # SymForce 0.x, misaligned mecanum J# (design/anchors.md)
 BATCH = 100_000
+RESULTS_MD = Path(__file__).resolve().parent / "results.md"
+# every table printed, in order: (title, header, rows); write_results renders it
+RESULTS: list[tuple[str, list[str], list[list[str]]]] = []
+
+
+def clear_caches() -> None:
+    """SymPy's expression cache and symkin's memo tables (symkin.derivation.simplify)."""
+    from symkin.derivation import simplify
+
+    clear_cache()
+    for obj in vars(simplify).values():
+        if callable(getattr(obj, "cache_clear", None)):
+            obj.cache_clear()
 
 
 def best(fn, repeat: int = 3) -> float:
-    """Best of ``repeat`` cold runs (SymPy's expression cache cleared before each)."""
+    """Best of ``repeat`` cold runs (SymPy's cache and symkin's memo tables cleared before
+    each)."""
     times = []
     for _ in range(repeat):
-        clear_cache()
+        clear_caches()
         start = time.perf_counter()
         fn()
         times.append(time.perf_counter() - start)
@@ -44,6 +64,9 @@ def per_call(fn, number: int = 20, repeat: int = 5) -> float:
 
 
 def table(title: str, header: list[str], rows: list[list[str]]) -> None:
+    """Print a table and record it for results.md."""
+    rows = [[str(c) for c in r] for r in rows]
+    RESULTS.append((title, list(header), rows))
     widths = [max(len(str(r[i])) for r in rows + [header]) for i in range(len(header))]
     print(f"\n{title}")
     print("  ".join(h.rjust(w) if i else h.ljust(w)
@@ -54,25 +77,36 @@ def table(title: str, header: list[str], rows: list[list[str]]) -> None:
                         for i, (c, w) in enumerate(zip(row, widths))))
 
 
-def derivation_table() -> dict:
-    rows, functions, mecanum = [], None, {}
+def best_render(robot, render, repeat: int = 3) -> float:
+    """Best of ``repeat`` renderings, each of a model derived just before it (untimed) from
+    cleared caches: the model memoises its lowered functions, so rendering the same model
+    again would time the templates only."""
+    times = []
+    for _ in range(repeat):
+        clear_caches()
+        model = derive(robot)
+        start = time.perf_counter()
+        render(model)
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def derivation_table() -> None:
+    rows, functions = [], None
     for name in list_presets():
         robot = load_robot(name)
         t_derive = best(lambda r=robot: derive(r))
-        model = derive(robot)
-        t_numpy = best(lambda m=model: numpy_target.render(m))
-        t_latex = best(lambda m=model: latex_target.render(m), repeat=1)
-        lowered = lowered_functions(model)
+        t_numpy = best_render(robot, numpy_target.render)
+        t_latex = best_render(robot, latex_target.render, repeat=1)
+        lowered = lowered_functions(derive(robot))
         if functions is None:
             functions = [fn.spec.name for fn in lowered]
         ops = [str(fn.ops) for fn in lowered]
         rows.append([name, f"{t_derive:.3f}", f"{t_numpy:.3f}", f"{t_derive + t_numpy:.3f}",
                      f"{t_latex:.2f}", *ops])
-        if name == "mecanum":
-            mecanum = {fn.spec.name: fn.ops for fn in lowered}
-    table("Derivation and emission per preset (s; best of 3 cold runs) and CSE operation counts",
+    table("Derivation and emission per preset (s; best of 3 cold runs, each emission of a "
+          "freshly derived model) and CSE operation counts",
           ["robot", "derive", "numpy", "derive+numpy", "latex", *functions], rows)
-    return mecanum
 
 
 def cold_table() -> None:
@@ -92,12 +126,153 @@ def cold_table() -> None:
           ["robot", "seconds"], rows)
 
 
-def jsharp_table(mecanum_ops: dict) -> None:
-    ours = mecanum_ops["jacobian_fk"]
-    table("Misaligned mecanum J# (4 misalignments), operations after CSE",
-          ["implementation", "ops", "ratio to SymForce"],
-          [["symkin jacobian_fk", str(ours), f"{ours / SYMFORCE_MECANUM_JSHARP_OPS:.2f}"],
-           ["SymForce (quoted, anchors.md)", str(SYMFORCE_MECANUM_JSHARP_OPS), "1.00"]])
+def _tool_version(argv: list[str]) -> str:
+    try:
+        out = subprocess.run(argv, capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return "not found"
+    return out.splitlines()[0].strip() if out else "?"
+
+
+def _package_version(name: str) -> str:
+    try:
+        return metadata.version(name)
+    except metadata.PackageNotFoundError:
+        return "not installed"
+
+
+def machine_facts() -> dict[str, str]:
+    cpu = platform.processor() or "?"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {
+        "date": datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z"),
+        "machine": f"{platform.system()} {platform.release()}, {platform.machine()}, "
+                   f"{os.cpu_count()} cores ({cpu})",
+        "python": sys.version.split()[0],
+        "numpy": np.__version__,
+        "sympy": sp.__version__,
+        "symforce": _package_version("symforce"),
+        "casadi": _package_version("casadi"),
+        "gcc": _tool_version(["gcc", "--version"]),
+        "g++": _tool_version(["g++", "--version"]),
+    }
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|")
+
+
+def write_results(path: Path = RESULTS_MD, facts: dict[str, str] | None = None) -> Path:
+    """Every recorded table as Markdown, under a header with the date and the machine."""
+    facts = facts or machine_facts()
+    lines = ["# symkin benchmarks: results", "",
+             "Written by `make bench` (`python -m benchmarks.run`); every number below was "
+             "measured in that one run. The machine is small and noisy: compare the ratios, "
+             "not the absolute times.", ""]
+    lines += [f"- {key}: {value}" for key, value in facts.items()]
+    for title, header, rows in RESULTS:
+        lines += ["", f"## {_cell(title)}", "",
+                  "| " + " | ".join(_cell(h) for h in header) + " |",
+                  "|" + "|".join(":---" if i == 0 else "---:" for i in range(len(header))) + "|"]
+        lines += ["| " + " | ".join(_cell(c) for c in row) + " |" for row in rows]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _symforce_missing() -> str | None:
+    try:
+        import symforce  # noqa: F401
+    except ImportError as exc:
+        return f"SymForce is not installed ({exc}): pip install -e '.[bench]'"
+    return None
+
+
+def symforce_table() -> None:
+    """SymForce measured in this run on the same eight functions of the misaligned mecanum:
+    operation counts (both row forms), cold generation, compiled ns/call."""
+    missing = _symforce_missing()
+    if missing:
+        table("SymForce comparison", ["skipped"], [[missing]])
+        return
+    from benchmarks import symforce_reference as ref
+    from benchmarks.c_vs_casadi import CALLS, CFLAGS
+
+    counts = ref.op_counts()
+    rows = []
+    for name, c in counts.items():
+        rows.append([name, c["symkin"], c["symforce_symkin"], c["symforce_natural"],
+                     f"{c['symkin'] / c['symforce_symkin']:.2f}",
+                     f"{c['symkin'] / c['symforce_natural']:.2f}"])
+    jsharp = counts["jacobian_fk"]
+    met = "met" if jsharp["symkin"] <= jsharp["symforce_symkin"] else (
+        f"missed by {jsharp['symkin'] - jsharp['symforce_symkin']} ops")
+    table("Misaligned mecanum, operations after CSE: symkin's C (operation_counts) vs "
+          "SymForce's own count (\"Total ops\" in its generated C++), symkin's rows and the "
+          f"natural rows; target J# (jacobian_fk) <= SymForce with the same rows: {met}",
+          ["function", "symkin", "symforce, symkin rows", "symforce, natural rows",
+           "ratio (same rows)", "ratio (natural)"], rows)
+
+    cold = ref.cold_generation(repeat=5)
+    base = cold["symforce (symkin rows), C++"]
+    target = cold["symkin --emit c,numpy,latex"] / base
+    rows = [[label, f"{t:.2f}", f"{t / base:.2f}"] for label, t in cold.items()]
+    table("Cold generation, whole process (s, best of 5, the commands alternating): SymForce "
+          "importing itself, building the eight functions and generating C++, vs symkin "
+          "derive mecanum; ratio to SymForce (symkin rows); target symkin --emit "
+          f"c,numpy,latex <= 1.0x: {'met' if target <= 1.0 else f'missed, {target:.2f}x'}",
+          ["process", "seconds", "ratio"], rows)
+
+    rows = []
+    for r in ref.c_comparison():
+        for real in ("double", "float"):
+            ns = {impl: r[f"{impl}_ns_{real}"] for impl in ref.C_IMPLEMENTATIONS}
+            worst = max(r[f"{impl}_diff_{real}"] for impl in ref.C_IMPLEMENTATIONS)
+            tolerance = 1e-12 if real == "double" else 1e-5
+            assert worst < tolerance, f"{r['function']} ({real}): implementations disagree"
+            rows.append([r["function"], real, *(f"{ns[i]:.1f}" for i in ref.C_IMPLEMENTATIONS),
+                         *(f"{ns['symkin'] / ns[i]:.2f}" for i in ref.C_IMPLEMENTATIONS[1:]),
+                         f"{worst:.1e}"])
+    table(f"C, misaligned mecanum: ns/call (-O2 as in CFLAGS {' '.join(CFLAGS)}; C++17 for "
+          f"SymForce's templates), {CALLS:,} calls over random inputs; each implementation in "
+          "its own translation unit behind one call; CasADi's C from symkin's staged graph; "
+          "ratio = symkin / other (< 1: symkin faster); max rel. difference to symkin's C",
+          ["function", "real", "symkin", "casadi", "symforce (symkin rows)",
+           "symforce (natural)", "vs casadi", "vs symforce (symkin rows)",
+           "vs symforce (natural)", "max diff"], rows)
+
+
+def scaling_table() -> None:
+    """The n-omniwheel scaling study (benchmarks/scaling.py): a few minutes."""
+    from benchmarks import scaling
+
+    result = scaling.study()
+    rows = []
+    for r in result["rows"]:
+        rows.append([r["n"], *(f"{r[s]:.3f}" for s in scaling.TIMED), r["ops_jsharp"],
+                     r["ops_dfdq"], f"{r['tracemalloc_mib']:.1f}", f"{r['maxrss_mib']:.0f}"])
+    table("Scaling: n-omniwheel robot (wheels evenly on a circle, every wheel misaligned): "
+          "derivation and emission per target (s, best of 2, caches cleared), C operation "
+          "counts, memory peak of derive + all four targets (tracemalloc, MiB; ru_maxrss of "
+          "the process, MiB)",
+          ["n", "derive", "c", "numpy", "casadi", "latex", "ops J#", "ops dfdq",
+           "peak MiB", "maxrss MiB"], rows)
+    rows = []
+    for stage, e in result["exponents"].items():
+        verdict = ""
+        if stage in scaling.TIMED:
+            worst = max(e["all"], e["upper"])
+            verdict = "met" if worst <= 2.0 else f"missed ({worst:.2f})"
+        rows.append([stage, f"{e['all']:.2f}", f"{e['upper']:.2f}", verdict])
+    table(f"Scaling: growth exponents (least-squares slope of log cost vs log n), n = 3..16 and "
+          f"n = {result['upper_from']}..16; target for derivation and emission <= 2 "
+          f"(plot: {Path(result['png']).name})",
+          ["stage", "n = 3..16", f"n = {result['upper_from']}..16", "target <= 2"], rows)
 
 
 def hand_fk(u, L=0.2, W=0.225):
@@ -268,26 +443,26 @@ def c_table() -> None:
                 f"{r['ns_float']:.1f}", f"{r['casadi_ns_float']:.1f}",
                 f"{r['ns_float'] / r['casadi_ns_float']:.2f}",
                 str(r["ops"]), str(r["casadi_ops"]),
-                str(SYMFORCE_MECANUM_JSHARP_OPS) if (name, r["function"]) == (
-                    "mecanum", "jacobian_fk") else "",
             ])
         table(f"C, {name}: ns/call (gcc {' '.join(CFLAGS)}, {CALLS:,} calls over random "
               "inputs), symkin vs the C CasADi generates; ratio < 1: symkin faster",
               ["function", "double", "casadi", "ratio", "float", "casadi", "ratio", "ops",
-               "casadi ops", "symforce ops"], rows)
+               "casadi ops"], rows)
 
 
 def main() -> int:
-    print(f"symkin benchmarks (Python {sys.version.split()[0]}, NumPy {np.__version__}, "
-          f"SymPy {sp.__version__})")
-    mecanum_ops = derivation_table()
+    facts = machine_facts()
+    print("symkin benchmarks (" + ", ".join(f"{k} {v}" for k, v in facts.items()) + ")")
+    derivation_table()
     cold_table()
-    jsharp_table(mecanum_ops)
+    symforce_table()
     numpy_table()
     casadi_table()
     simulation_table()
     physics_table()
     c_table()
+    scaling_table()
+    print(f"\nresults: {write_results(RESULTS_MD, facts)}")
     return 0
 
 
