@@ -255,13 +255,13 @@ def scaling_table() -> None:
     rows = []
     for r in result["rows"]:
         rows.append([r["n"], *(f"{r[s]:.3f}" for s in scaling.TIMED), r["ops_jsharp"],
-                     r["ops_dfdq"], f"{r['tracemalloc_mib']:.1f}", f"{r['maxrss_mib']:.0f}"])
+                     r["ops_dfdq"], f"{r['tracemalloc_mib']:.1f}", f"{r['hwm_mib']:.0f}"])
     table("Scaling: n-omniwheel robot (wheels evenly on a circle, every wheel misaligned): "
           "derivation and emission per target (s, best of 2, caches cleared), C operation "
-          "counts, memory peak of derive + all four targets (tracemalloc, MiB; ru_maxrss of "
-          "the process, MiB)",
+          "counts, memory peak of derive + all four targets (tracemalloc, MiB; the process's "
+          "peak resident memory VmHWM, imports included, MiB)",
           ["n", "derive", "c", "numpy", "casadi", "latex", "ops J#", "ops dfdq",
-           "peak MiB", "maxrss MiB"], rows)
+           "peak MiB", "VmHWM MiB"], rows)
     rows = []
     for stage, e in result["exponents"].items():
         verdict = ""

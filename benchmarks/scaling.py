@@ -8,9 +8,15 @@ TOML into a temporary folder and loaded with ``symkin.load_robot(path)``.
 Per n: derivation time (``symkin.derive``), emission time of each target
 (``symkin.targets.render_targets``: c, numpy, casadi, latex), the C operation counts of J#
 (``jacobian_fk``) and df/dq (``symkin.targets.c.operation_counts``), and the memory peak of
-deriving and emitting the four targets (tracemalloc peak and ru_maxrss, in a new process per
-n). Growth exponents are least-squares slopes of log(cost) against log(n), over all n and
-over the upper half of the range (n >= 10, where constant offsets matter least).
+deriving and emitting the four targets (tracemalloc peak, and the process's peak resident
+memory, in a new process per n). Growth exponents are least-squares slopes of log(cost)
+against log(n), over all n and over the upper half of the range (n >= 10, where constant
+offsets matter least).
+
+The wheels' constants cos(2 pi k / n) depend on n's arithmetic: SymPy writes them as
+radicals of sqrt(5) for n = 5, 10, 15 (nested, with sqrt(3), for 15) and as nested square
+roots for n = 16, keeps cos(2 pi / 7) and the like as functions, and the radicals make these n
+costlier than their neighbours; the fits run through that scatter.
 
 ``python -m benchmarks.scaling --memory N`` is the per-n memory process (prints JSON).
 """
@@ -121,8 +127,8 @@ def measure(n: int, folder: Path, repeat: int = 2) -> dict:
 
 def memory_peak(n: int) -> dict:
     """Memory of deriving and emitting the four targets (in this process: call it in a new
-    one). tracemalloc traces from after the imports and a warm-up; ru_maxrss is the whole
-    process's high-water mark, imports included."""
+    one). tracemalloc traces from after the imports and a warm-up; the high-water mark is the
+    whole process's, imports included."""
     from symkin import derive
     from symkin.targets import render_targets
 
@@ -133,8 +139,20 @@ def memory_peak(n: int) -> dict:
         render_targets(derive(robot), list(TARGETS))
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
-    maxrss_kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # KiB on Linux
-    return {"n": n, "tracemalloc_mib": peak / 2**20, "maxrss_mib": maxrss_kib / 2**10}
+    return {"n": n, "tracemalloc_mib": peak / 2**20, "hwm_mib": _high_water_mib()}
+
+
+def _high_water_mib() -> float:
+    """This process's peak resident memory (MiB), imports included: VmHWM on Linux, which
+    belongs to the process's own address space (ru_maxrss is not: Linux carries it over
+    fork and exec, so a child of a large parent reports the parent's peak)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 2**10  # kB
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**10
 
 
 def memory_in_subprocess(n: int) -> dict:
@@ -187,6 +205,7 @@ def plot(rows: list[dict], exponents: dict, path: Path) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
 
     ns = np.array([r["n"] for r in rows], float)
     fig, (ax_t, ax_c) = plt.subplots(1, 2, figsize=(12, 5))
@@ -201,21 +220,24 @@ def plot(rows: list[dict], exponents: dict, path: Path) -> None:
             ax.loglog(ns, [r[stage] for r in rows], "o-", ms=4,
                       label=f"{labels[stage]}: n^{e['all']:.2f} (n>={UPPER_FROM}: "
                             f"n^{e['upper']:.2f})")
-        ax.set_xlabel("wheels n")
-        ax.set_xticks([3, 4, 6, 8, 12, 16], ["3", "4", "6", "8", "12", "16"])
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
-    # reference slopes from the first point: linear and quadratic
+    # reference slopes from the lowest first point: linear and quadratic
     t0 = min(rows[0][s] for s in TIMED)
     ax_t.loglog(ns, t0 * (ns / ns[0]), "k:", lw=1, label="n^1")
     ax_t.loglog(ns, t0 * (ns / ns[0]) ** 2, "k--", lw=1, label="n^2")
-    ax_t.legend(fontsize=8)
+    for ax in (ax_t, ax_c):
+        ax.set_xlabel("wheels n")
+        ax.xaxis.set_major_locator(FixedLocator([3, 4, 5, 6, 8, 10, 12, 16]))
+        ax.xaxis.set_major_formatter(ScalarFormatter())
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
     ax_t.set_ylabel("seconds (best of repeats)")
     ax_t.set_title("derivation and emission time")
     ax_c.set_ylabel("operations after CSE / MiB")
     ax_c.set_title("C operation counts and memory peak")
-    fig.suptitle("symkin scaling: n-omniwheel robot, every wheel misaligned "
-                 "(fitted growth exponents in the legend)")
+    fig.suptitle("symkin scaling: n-omniwheel robot, every wheel misaligned (fitted growth "
+                 "exponents in the legend)\nn = 5, 10, 15, 16: the constants cos(2 pi k / n) are "
+                 "(nested) radicals, longer than the other n's")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
