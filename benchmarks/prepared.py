@@ -116,8 +116,8 @@ def casadi_rows() -> list[list[str]]:
         reps = [ca.repmat(ca.DM(a), 1, batch) for a in args]
         mapped_d, mapped_p = plain.map(batch), prepared.map(batch)
         pv_rep, pp_rep = ca.repmat(pv, 1, batch), ca.repmat(pp, 1, batch)
-        t_map_d = _best(lambda: mapped_d(*reps, pv_rep), number=3, repeat=3)
-        t_map_p = _best(lambda: mapped_p(*reps, pp_rep), number=3, repeat=3)
+        t_map_d = _best(lambda f=mapped_d, a=reps, v=pv_rep: f(*a, v), number=3, repeat=3)
+        t_map_p = _best(lambda f=mapped_p, a=reps, v=pp_rep: f(*a, v), number=3, repeat=3)
         rows.append([name, str(plain.n_instructions()), str(prepared.n_instructions()),
                      f"{t_direct * 1e6:.2f}", f"{t_prepared * 1e6:.2f}",
                      f"{t_prepared / t_direct:.2f}", f"{t_map_d / batch * 1e9:.0f}",

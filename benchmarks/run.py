@@ -35,6 +35,9 @@ BATCH = 100_000
 RESULTS_MD = Path(__file__).resolve().parent / "results.md"
 # every table printed, in order: (title, header, rows); write_results renders it
 RESULTS: list[tuple[str, list[str], list[list[str]]]] = []
+# issue 11's targets as they are measured: (what, limit, ratio); targets_table prints them
+TARGETS: list[tuple[str, str, float]] = []
+FLOORS: dict[str, float] = {}
 
 
 def clear_caches() -> None:
@@ -210,6 +213,8 @@ def symforce_table() -> None:
                      f"{c['symkin'] / c['symforce_symkin']:.2f}",
                      f"{c['symkin'] / c['symforce_natural']:.2f}"])
     jsharp = counts["jacobian_fk"]
+    TARGETS.append(("op count of the misaligned mecanum J#, symkin / SymForce (same rows)",
+                    "<= 1.0", jsharp["symkin"] / jsharp["symforce_symkin"]))
     met = "met" if jsharp["symkin"] <= jsharp["symforce_symkin"] else (
         f"missed by {jsharp['symkin'] - jsharp['symforce_symkin']} ops")
     table("Misaligned mecanum, operations after CSE: symkin's C (operation_counts) vs "
@@ -221,6 +226,8 @@ def symforce_table() -> None:
     cold = ref.cold_generation(repeat=5)
     base = cold["symforce (symkin rows), C++"]
     target = cold["symkin --emit c,numpy,latex"] / base
+    TARGETS.append(("cold derive mecanum --emit c,numpy,latex / SymForce's cold generation "
+                    "(paired whole processes)", "<= 1.0", target))
     rows = [[label, f"{t:.2f}", f"{t / base:.2f}"] for label, t in cold.items()]
     table("Cold generation, whole process (s, best of 5, the commands alternating): SymForce "
           "importing itself, building the eight functions and generating C++, vs symkin "
@@ -268,6 +275,8 @@ def scaling_table() -> None:
         if stage in scaling.TIMED:
             worst = max(e["all"], e["upper"])
             verdict = "met" if worst <= 2.0 else f"missed ({worst:.2f})"
+            TARGETS.append((f"growth exponent of {stage} in the number of wheels, n <= 16 "
+                            "(worst of both fits)", "<= 2", worst))
         rows.append([stage, f"{e['all']:.2f}", f"{e['upper']:.2f}", verdict])
     table(f"Scaling: growth exponents (least-squares slope of log cost vs log n), n = 3..16 and "
           f"n = {result['upper_from']}..16; target for derivation and emission <= 2 "
@@ -434,6 +443,7 @@ def physics_table() -> None:
 def c_table() -> None:
     from benchmarks.c_vs_casadi import CALLS, CFLAGS, compare
 
+    worst = (0.0, "")
     for name in list_presets():
         rows = []
         for r in compare(derive(load_robot(name))):
@@ -442,12 +452,70 @@ def c_table() -> None:
                 f"{r['ns_double'] / r['casadi_ns_double']:.2f}",
                 f"{r['ns_float']:.1f}", f"{r['casadi_ns_float']:.1f}",
                 f"{r['ns_float'] / r['casadi_ns_float']:.2f}",
-                str(r["ops"]), str(r["casadi_ops"]),
+                f"{r['prepared_ns_double']:.1f}",
+                f"{r['prepared_ns_double'] / r['casadi_ns_double']:.2f}",
+                f"{r['prepared_ns_float']:.1f}",
+                f"{r['prepared_ns_float'] / r['casadi_ns_float']:.2f}",
+                str(r["ops"]), str(r["prepared_ops"]), str(r["casadi_ops"]),
             ])
+            for real in ("double", "float"):
+                ratio = r[f"ns_{real}"] / r[f"casadi_ns_{real}"]
+                if ratio > worst[0]:
+                    worst = (ratio, f"{name} {r['function']} ({real})")
+                if name == "mecanum" and r["function"] in ("fk_local", "fk_global"):
+                    TARGETS.append((
+                        f"C {r['function']}_prepared / CasADi {r['function']}, misaligned "
+                        f"mecanum, {real}", "<= 0.25",
+                        r[f"prepared_ns_{real}"] / r[f"casadi_ns_{real}"]))
         table(f"C, {name}: ns/call (gcc {' '.join(CFLAGS)}, {CALLS:,} calls over random "
-              "inputs), symkin vs the C CasADi generates; ratio < 1: symkin faster",
-              ["function", "double", "casadi", "ratio", "float", "casadi", "ratio", "ops",
+              "inputs), symkin vs the C CasADi generates, and symkin's _prepared variant "
+              "(prepare once per parameter set, untimed); ratio = symkin / CasADi, < 1: symkin "
+              "faster",
+              ["function", "double", "casadi", "ratio", "float", "casadi", "ratio",
+               "prepared double", "ratio", "prepared float", "ratio", "ops", "prepared ops",
                "casadi ops"], rows)
+    TARGETS.append((f"C direct functions / CasADi, worst of every function of every preset "
+                    f"({worst[1]})", "<= 1.0", worst[0]))
+
+
+def prepared_numpy_table() -> None:
+    from benchmarks import prepared
+
+    result = prepared.numpy_rows()
+    ns = result["ns"]
+    hand = ns["hand-written eq. (93) rotated, nominal"]
+    lam = ns["lambdify(cse=True), per-sample misalignments"]
+    rows = [[name, f"{v:.1f}", f"{v / hand:.2f}", f"{v / lam:.2f}"] for name, v in ns.items()]
+    table(f"NumPy, mecanum fk_global at a batch of {result['batch']:,}: ns/sample (best of "
+          "repeats, the implementations alternating); ratios to the hand-written nominal form "
+          "and to lambdify(cse=True) with per-sample misalignments",
+          ["implementation", "ns/sample", "vs hand-written", "vs lambdify"], rows)
+    TARGETS.append(("NumPy fk_global, prepare(nominal) / hand-written nominal closed form",
+                    "<= 0.5", ns["symkin fk_global, prepare(nominal)"] / hand))
+    TARGETS.append(("NumPy fk_global, per-sample misalignments / lambdify(cse=True)", "<= 1.0",
+                    ns["symkin fk_global, per-sample misalignments"] / lam))
+    FLOORS["numpy_trig"] = ns["np.cos(theta) and np.sin(theta) alone"] / hand
+
+
+def prepared_casadi_table() -> None:
+    from benchmarks import prepared
+
+    table("CasADi, mecanum: the direct Function and its _prepared variant (what an MPC with "
+          "fixed parameters evaluates at each shooting node): instructions, us per call, and "
+          "ns per sample of map over 10,000",
+          ["function", "instructions", "prepared", "us/call", "prepared", "ratio",
+           "map ns/sample", "prepared", "ratio"], prepared.casadi_rows())
+
+
+def targets_table() -> None:
+    """Every target of issue 11 with the ratio this run measured."""
+    rows = []
+    for what, target, value in TARGETS:
+        limit = float(target.split()[-1])
+        verdict = "met" if value <= limit else f"missed by {value / limit:.2f}x"
+        rows.append([what, target, f"{value:.2f}", verdict])
+    table("Targets (issue 11), each a ratio measured in this run", ["target", "limit", "ratio",
+                                                                    "verdict"], rows)
 
 
 def main() -> int:
@@ -461,7 +529,10 @@ def main() -> int:
     simulation_table()
     physics_table()
     c_table()
+    prepared_numpy_table()
+    prepared_casadi_table()
     scaling_table()
+    targets_table()
     print(f"\nresults: {write_results(RESULTS_MD, facts)}")
     return 0
 
