@@ -3,7 +3,6 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
-BENCH_STAMP := $(VENV)/.bench-stamp
 SOURCES := pyproject.toml $(shell find symkin templates -type f -not -name '*.pyc' 2>/dev/null)
 PRESETS := $(sort $(basename $(notdir $(wildcard symkin/description/presets/*.toml))))
 DEMO_OUT := build/demo
@@ -17,7 +16,7 @@ SYSTEM_PACKAGES := make gcc g++ texlive-latex-base cppcheck qemu-user \
 $(STAMP): $(SOURCES)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet ".[test,physics]"
+	$(PY) -m pip install --quiet ".[test,physics,bench]"
 	touch $(STAMP)
 
 ## demo: derive every preset to every target, then check every target against the model
@@ -47,14 +46,9 @@ generate: $(STAMP)
 	done
 	@echo "generated/ updated"
 
-# the bench group (SymForce) on top of the test and physics extras
-$(BENCH_STAMP): $(STAMP)
-	$(PY) -m pip install --quiet ".[test,physics,bench]"
-	touch $(BENCH_STAMP)
-
 ## bench: timings and operation counts with ratios measured in one run, SymForce side by side,
 ## the scaling study; writes benchmarks/results.md and benchmarks/scaling.png
-bench: $(BENCH_STAMP)
+bench: $(STAMP)
 	$(PY) -m benchmarks.run
 
 ## system-deps: install the system tools with apt (needs root; CI runs it)

@@ -3,7 +3,8 @@
 * the scaling study's n-omniwheel description loads and derives, and its J# inverts J;
 * SymForce's reference functions (benchmarks/symforce_reference.py) are symkin's functions:
   the same rows as symkin's J, and the same values as symkin's NumPy module on random inputs
-  (SymForce is in the optional ``bench`` group only: skipped without it);
+  (SymForce is in the optional ``bench`` group, which ``make test`` installs: skipped on a
+  user's machine without it, failing in CI);
 * the fitted exponents and the results.md rendering.
 """
 
@@ -17,7 +18,7 @@ import pytest
 
 from benchmarks import run, scaling
 from symkin import derive
-from tests.conftest import model_of
+from tests.conftest import model_of, require_module
 
 
 def _values(model, rng, deltas: float = 0.1) -> dict:
@@ -85,8 +86,8 @@ def test_results_markdown(tmp_path, monkeypatch):
 
 @pytest.fixture(scope="module")
 def reference():
-    pytest.importorskip("symforce", reason="SymForce is in the optional bench group: "
-                                           "pip install -e '.[bench]'")
+    # the bench group (make test installs it): skipped without it, failing in CI
+    require_module("symforce")
     from benchmarks import symforce_reference
 
     return symforce_reference
