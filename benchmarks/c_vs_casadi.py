@@ -83,6 +83,18 @@ def casadi_ops(fn: ca.Function) -> int:
                if fn.instruction_id(k) not in _ARITHMETIC_EXCLUDED)
 
 
+def argument_arrays(spec: FunctionSpec, samples: list, real: str) -> list[str]:
+    """C arrays ``<function>_a<k>[sets][size]`` of each argument's value at every sample."""
+    lines = []
+    for k, arg in enumerate(spec.arguments):
+        rows = ", ".join("{" + ", ".join(format(float(v), ".17g")
+                                         for v in call_args(spec, s)[k]) + "}"
+                         for s in samples)
+        lines.append(f"static const {real} {spec.name}_a{k}[{len(samples)}][{arg.size}] = "
+                     f"{{{rows}}};")
+    return lines
+
+
 def _timing_program(model: KinematicModel, specs: list[FunctionSpec], real: str) -> str:
     name = model.robot.name
     samples = draw_samples(model, SETS, seed=99)
@@ -98,11 +110,7 @@ def _timing_program(model: KinematicModel, specs: list[FunctionSpec], real: str)
                            for s in samples)
     lines.append(f"static const {real} P[{SETS}][{n_params}] = {{{param_rows}}};")
     for spec in specs:
-        for k, arg in enumerate(spec.arguments):
-            rows = ", ".join("{" + ", ".join(format(float(v), ".17g")
-                                             for v in call_args(spec, s)[k]) + "}"
-                             for s in samples)
-            lines.append(f"static const {real} {spec.name}_a{k}[{SETS}][{arg.size}] = {{{rows}}};")
+        lines += argument_arrays(spec, samples, real)
     lines += ["int main(void) {", f"    {name}_params_t ps[{SETS}];",
               f"    static {name}_prepared_t pps[{SETS}];",
               "    static casadi_real w[8192]; static casadi_int iw[512];", "    int i, j;",

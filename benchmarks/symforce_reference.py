@@ -214,7 +214,8 @@ def _eigen_include() -> Path:
 def _c_program(model, specs, real: str, sets: int, calls: int, rounds: int) -> dict[str, str]:
     """The sources of the timing program: one translation unit per implementation (each
     called through one non-inlined function call) and the C++ main that times them."""
-    from symkin.verify.reference import call_args, draw_samples
+    from benchmarks.c_vs_casadi import argument_arrays
+    from symkin.verify.reference import draw_samples
 
     name = model.robot.name
     params = [p.name for p in model.robot.parameters]
@@ -267,11 +268,7 @@ def _c_program(model, specs, real: str, sets: int, calls: int, rounds: int) -> d
         for rows in ROW_FORMS:
             main.append(f'extern "C" int sf_{rows}_{spec.name}(const {real} *p{args}, '
                         f"{real} *out);")
-        for k, arg in enumerate(spec.arguments):
-            data = ", ".join("{" + ", ".join(format(float(v), ".17g")
-                                             for v in call_args(spec, s)[k]) + "}"
-                             for s in samples)
-            main.append(f"static const {real} {spec.name}_a{k}[{sets}][{arg.size}] = {{{data}}};")
+        main += argument_arrays(spec, samples, real)
     main += ["int main() {", f"    static {name}_params_t ps[{sets}];",
              "    static casadi_real w[8192]; static casadi_int iw[512];", "    int i;",
              f"    for (i = 0; i < {sets}; ++i) {{"]

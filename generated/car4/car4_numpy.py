@@ -26,7 +26,8 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 {name: number or array} whose missing keys take the defaults and whose values may be arrays
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
-call. Operation count (after CSE): 201.
+call; ``prepare(params)`` does it once for every later call (pass its result in place of
+``params``). Operation count (after CSE): 201.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):

@@ -64,9 +64,12 @@ class _Fields:
         self._factors = 0
 
     def _name(self, wanted: str) -> str:
-        name = wanted
+        """``wanted``, or ``wanted_2``, ``wanted_3``, ... if a parameter or an argument
+        component already has that name (no ``__``, which C++ reserves)."""
+        name, n = wanted, 1
         while name in self._reserved:
-            name += "_"
+            n += 1
+            name = f"{wanted}_{n}"
         self._reserved.add(name)
         return name
 

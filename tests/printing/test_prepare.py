@@ -97,3 +97,33 @@ def test_no_prepared_function_costs_more_than_its_direct_form(name):
     model = model_of(name)
     direct, prepared = operation_counts(model), operation_counts(model, prepared=True)
     assert all(prepared[f"{fn}_prepared"] <= ops for fn, ops in direct.items()), prepared
+
+
+def test_prepared_names_never_take_a_users_name(tmp_path):
+    """Parameters named like the stage's own fields (k0, k1) keep their names; the factors
+    are renamed around them, and the prepared functions still compute the direct ones."""
+    import re
+
+    from symkin import derive, load_robot
+    from symkin.files import write_files
+    from symkin.targets import numpy as numpy_target
+    from symkin.verify.runners import load_module
+    from tests.conftest import ROOT
+
+    text = (ROOT / "symkin" / "description" / "presets" / "ackermann.toml").read_text()
+    text = re.sub(r"\bW\b", "k0", re.sub(r"\bL\b", "k1", text))
+    (tmp_path / "ackermann.toml").write_text(text)
+    model = derive(load_robot(tmp_path / "ackermann.toml"))
+    stage = parameter_stage(model)
+    names = [f.symbol.name for f in stage.fields]
+    assert len(set(names)) == len(names)
+    for f in stage.fields:
+        if f.symbol.name in ("k0", "k1"):  # the parameter itself, read as it is
+            assert f.expr == f.symbol
+    assert {"k0_2", "k1_2"} <= set(names) and not any("__" in name for name in names)
+    (path,) = write_files(tmp_path / "out", numpy_target.render(model))
+    mod = load_module(path)
+    twist = np.array([[0.3, 0.1, 0.2], [0.5, -0.2, 0.1]])
+    params = {"k0": 0.7, "delta_front": 0.02}
+    assert np.allclose(mod.ik_local(twist, mod.prepare(params)), mod.ik_local(twist, params),
+                       rtol=1e-15, atol=1e-15)
