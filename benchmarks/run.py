@@ -35,9 +35,8 @@ BATCH = 100_000
 RESULTS_MD = Path(__file__).resolve().parent / "results.md"
 # every table printed, in order: (title, header, rows); write_results renders it
 RESULTS: list[tuple[str, list[str], list[list[str]]]] = []
-# issue 11's targets as they are measured: (what, limit, ratio); targets_table prints them
-TARGETS: list[tuple[str, str, float]] = []
-FLOORS: dict[str, float] = {}
+# issue 11's targets as they are measured: (what, limit, ratio, why when missed)
+TARGETS: list[tuple[str, str, float, str]] = []
 
 
 def clear_caches() -> None:
@@ -214,7 +213,7 @@ def symforce_table() -> None:
                      f"{c['symkin'] / c['symforce_natural']:.2f}"])
     jsharp = counts["jacobian_fk"]
     TARGETS.append(("op count of the misaligned mecanum J#, symkin / SymForce (same rows)",
-                    "<= 1.0", jsharp["symkin"] / jsharp["symforce_symkin"]))
+                    "<= 1.0", jsharp["symkin"] / jsharp["symforce_symkin"], ""))
     met = "met" if jsharp["symkin"] <= jsharp["symforce_symkin"] else (
         f"missed by {jsharp['symkin'] - jsharp['symforce_symkin']} ops")
     table("Misaligned mecanum, operations after CSE: symkin's C (operation_counts) vs "
@@ -227,7 +226,7 @@ def symforce_table() -> None:
     base = cold["symforce (symkin rows), C++"]
     target = cold["symkin --emit c,numpy,latex"] / base
     TARGETS.append(("cold derive mecanum --emit c,numpy,latex / SymForce's cold generation "
-                    "(paired whole processes)", "<= 1.0", target))
+                    "(paired whole processes)", "<= 1.0", target, ""))
     rows = [[label, f"{t:.2f}", f"{t / base:.2f}"] for label, t in cold.items()]
     table("Cold generation, whole process (s, best of 5, the commands alternating): SymForce "
           "importing itself, building the eight functions and generating C++, vs symkin "
@@ -276,7 +275,7 @@ def scaling_table() -> None:
             worst = max(e["all"], e["upper"])
             verdict = "met" if worst <= 2.0 else f"missed ({worst:.2f})"
             TARGETS.append((f"growth exponent of {stage} in the number of wheels, n <= 16 "
-                            "(worst of both fits)", "<= 2", worst))
+                            "(worst of both fits)", "<= 2", worst, ""))
         rows.append([stage, f"{e['all']:.2f}", f"{e['upper']:.2f}", verdict])
     table(f"Scaling: growth exponents (least-squares slope of log cost vs log n), n = 3..16 and "
           f"n = {result['upper_from']}..16; target for derivation and emission <= 2 "
@@ -443,7 +442,7 @@ def physics_table() -> None:
 def c_table() -> None:
     from benchmarks.c_vs_casadi import CALLS, CFLAGS, compare
 
-    worst = (0.0, "")
+    worst, over, total = (0.0, ""), [], 0
     for name in list_presets():
         rows = []
         for r in compare(derive(load_robot(name))):
@@ -460,13 +459,16 @@ def c_table() -> None:
             ])
             for real in ("double", "float"):
                 ratio = r[f"ns_{real}"] / r[f"casadi_ns_{real}"]
+                total += 1
+                if ratio > 1.0:
+                    over.append((r["ops"], real))
                 if ratio > worst[0]:
                     worst = (ratio, f"{name} {r['function']} ({real})")
                 if name == "mecanum" and r["function"] in ("fk_local", "fk_global"):
                     TARGETS.append((
                         f"C {r['function']}_prepared / CasADi {r['function']}, misaligned "
                         f"mecanum, {real}", "<= 0.25",
-                        r[f"prepared_ns_{real}"] / r[f"casadi_ns_{real}"]))
+                        r[f"prepared_ns_{real}"] / r[f"casadi_ns_{real}"], ""))
         table(f"C, {name}: ns/call (gcc {' '.join(CFLAGS)}, {CALLS:,} calls over random "
               "inputs), symkin vs the C CasADi generates, and symkin's _prepared variant "
               "(prepare once per parameter set, untimed); ratio = symkin / CasADi, < 1: symkin "
@@ -474,8 +476,19 @@ def c_table() -> None:
               ["function", "double", "casadi", "ratio", "float", "casadi", "ratio",
                "prepared double", "ratio", "prepared float", "ratio", "ops", "prepared ops",
                "casadi ops"], rows)
+    reals = " and ".join(sorted({real for _, real in over})) or "-"
+    largest = max((ops for ops, _ in over), default=0)
+    why = (f"{len(over)} of {total} (function, precision) pairs are above 1.0, all in "
+           f"{reals}, in functions of at most {largest} operations: there the header's "
+           "isfinite() test of every result and divisor and its steering-limit tests, which "
+           "CasADi's C does not make, are a visible share of a call of a few tens of ns; a "
+           "single function's ratio in one run is also the noisiest number here (compare the "
+           "other rows of its table)")
     TARGETS.append((f"C direct functions / CasADi, worst of every function of every preset "
-                    f"({worst[1]})", "<= 1.0", worst[0]))
+                    f"({worst[1]})", "<= 1.0", worst[0], why))
+
+
+_PREPARED_PER_SAMPLE = "symkin fk_global, prepare(per-sample misalignments)"
 
 
 def prepared_numpy_table() -> None:
@@ -490,11 +503,21 @@ def prepared_numpy_table() -> None:
           "repeats, the implementations alternating); ratios to the hand-written nominal form "
           "and to lambdify(cse=True) with per-sample misalignments",
           ["implementation", "ns/sample", "vs hand-written", "vs lambdify"], rows)
-    TARGETS.append(("NumPy fk_global, prepare(nominal) / hand-written nominal closed form",
-                    "<= 0.5", ns["symkin fk_global, prepare(nominal)"] / hand))
-    TARGETS.append(("NumPy fk_global, per-sample misalignments / lambdify(cse=True)", "<= 1.0",
-                    ns["symkin fk_global, per-sample misalignments"] / lam))
-    FLOORS["numpy_trig"] = ns["np.cos(theta) and np.sin(theta) alone"] / hand
+    trig = ns["np.cos(theta) and np.sin(theta) alone"] / hand
+    TARGETS.append((
+        "NumPy fk_global, prepare(nominal) / hand-written nominal closed form", "<= 0.5",
+        ns["symkin fk_global, prepare(nominal)"] / hand,
+        f"np.cos and np.sin of theta alone take {trig:.2f}x the hand-written form's time; both "
+        "compute them per sample, so no implementation gets below that floor plus the 3 x 4 "
+        "product and the output (the prepared fk_local, without the rotation, is one BLAS "
+        "product)"))
+    TARGETS.append((
+        "NumPy fk_global, per-sample misalignments / lambdify(cse=True)", "<= 1.0",
+        ns["symkin fk_global, per-sample misalignments"] / lam,
+        "the same expression graph (no per-sample matrix is assembled); the difference is what "
+        "the module checks and lambdify does not: every per-sample parameter array tested "
+        "for finite values, the result tested for the SingularWarning; prepare() on the same "
+        f"per-sample parameters is {ns[_PREPARED_PER_SAMPLE] / lam:.2f}x lambdify"))
 
 
 def prepared_casadi_table() -> None:
@@ -510,12 +533,13 @@ def prepared_casadi_table() -> None:
 def targets_table() -> None:
     """Every target of issue 11 with the ratio this run measured."""
     rows = []
-    for what, target, value in TARGETS:
+    for what, target, value, why in TARGETS:
         limit = float(target.split()[-1])
-        verdict = "met" if value <= limit else f"missed by {value / limit:.2f}x"
-        rows.append([what, target, f"{value:.2f}", verdict])
-    table("Targets (issue 11), each a ratio measured in this run", ["target", "limit", "ratio",
-                                                                    "verdict"], rows)
+        met = value <= limit
+        verdict = "met" if met else f"missed by {value / limit:.2f}x"
+        rows.append([what, target, f"{value:.2f}", verdict, "" if met else why])
+    table("Targets (issue 11), each a ratio measured in this run; where one is missed, why",
+          ["target", "limit", "ratio", "verdict", "why"], rows)
 
 
 def main() -> int:
