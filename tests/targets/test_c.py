@@ -258,9 +258,11 @@ def test_a_singular_geometry_fails_once_in_prepare(libraries):
     status, pp = mec.prepare({"delta_front_left": 0.02})
     assert status == mec.OK
     u = np.array([0.4, 0.5, 0.6, 0.1])
-    assert np.array_equal(mec.call("fk_local", u, params={"delta_front_left": 0.02})[1],
-                          mec.call("fk_local", u, params={"delta_front_left": 0.02},
-                                   prepared=True)[1])
+    # the same values (not necessarily the same rounding: the product is associated
+    # differently once J# is a prepared value)
+    assert np.allclose(mec.call("fk_local", u, params={"delta_front_left": 0.02})[1],
+                       mec.call("fk_local", u, params={"delta_front_left": 0.02},
+                                prepared=True)[1], rtol=1e-14, atol=1e-15)
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
