@@ -434,8 +434,10 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
     theta = POSE[2]
     R = rotation(theta)
     fk_global = fk.then(R * fk.value)
-    body = [namer(f"{n}_body", r"%s^{m}" % sp.latex(s), e)
-            for n, s, e in zip(("vx", "vy", "omega"), TWIST, R.T * sp.Matrix(POSE_DOT))]
+    # the body twist R(theta)^T q_dot, named apart from the twist symbols it stands for
+    body = [namer(f"{n}_body", tex, e) for n, tex, e in
+            zip(("vx", "vy", "omega"), (r"\tilde{v}_{x}", r"\tilde{v}_{y}", r"\tilde{\omega}"),
+                R.T * sp.Matrix(POSE_DOT))]
     ik_global = Staged(
         tuple(body) + tuple(Term(t.symbol, t.expr.xreplace(
             {TWIST[i]: body[i].symbol for i in range(3)}), t.latex) for t in ik.terms),

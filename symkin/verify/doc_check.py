@@ -1,0 +1,652 @@
+r"""``symkin verify-doc``: the marked equations of a document against the derived model.
+
+What a marker's KIND claims (the symbols a relation computes are bound to the model's values
+of them, everything else is an input drawn at random):
+
+==================  ====================================================================
+``J`` ``jsharp``    matrix equations: ``J``, ``J^{\#}`` (``J^{+}``, ``J^{-1}``), ``\Sigma``,
+``Sigma`` ``C1``    ``C_1``, ``B``, ``\frac{\partial f}{\partial q}``,
+``B`` ``dfdq``      ``\frac{\partial f}{\partial u}`` are the model's wherever they appear,
+``dfdu``            as are ``R(\theta)``, ``R(\theta)^\top`` (products, ``^\top``, ``^{-1}``)
+``ik``              the wheel speeds (and steering angles) from the body twist: ``u``,
+                    ``v_1`` ... are the model's ``u = J \xi_m``
+``fk``              the body twist from the inputs: ``\xi_m``, ``\dot{x}_m``, ``\omega``
+``fk_global``       the world-frame rates ``\dot q``, ``\dot{x}``, ``\dot{\theta}``
+``ik_global``       the inputs from the pose and its rates
+``coupling``        a coupled wheel's steering angle ``\beta_{sX}`` from the steering inputs
+``effective_track`` the skid-steer multiplier ``\chi``
+``define``          ``NAME = EXPR``: a symbol of the document for the equations after it
+==================  ====================================================================
+
+Options: ``delta=0`` sets every misalignment (``delta=EXPR`` likewise), ``NAME=EXPR`` sets a
+parameter or an input by its description name, or defines a document symbol by its LaTeX
+spelling (``k=L+W``, ``\delta=steer``); EXPR is a description expression
+(symkin.description.expressions), never evaluated as code.
+
+Equality: symbolically where both sides are small (an expanded difference that is 0), else
+numerically at ``POINTS`` seeded random samples (parameters within the description's domain,
+as ``check`` draws them) at 30 digits, entry by entry, relative tolerance ``TOLERANCE``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mpmath
+import sympy as sp
+
+from symkin.derivation.model import KinematicModel
+from symkin.description.expressions import ExpressionError, parse_expression
+from symkin.description.schema import Robot
+from symkin.errors import SymkinError
+from symkin.printing.latex_printer import LatexNames
+from symkin.verify.doc_scan import Equation, Marker, scan
+from symkin.verify.latex_math import (
+    Item,
+    MathError,
+    Spellings,
+    canonical_symbol,
+    evaluate,
+    read_side,
+    split_top,
+    strip_layout,
+)
+from symkin.verify.reference import draw_samples
+
+__all__ = ["KINDS", "Result", "verify_document", "format_report", "POINTS", "TOLERANCE"]
+
+POINTS = 5
+TOLERANCE = mpmath.mpf("1e-15")
+DIGITS = 30
+SYMBOLIC_OPS = 300  # a difference is expanded symbolically only below this many operations
+
+KINDS = ("J", "jsharp", "Sigma", "C1", "B", "ik", "fk", "fk_global", "ik_global", "dfdq",
+         "dfdu", "coupling", "effective_track", "define")
+# the model vector each kind binds, and the named vector of it
+_OUTPUTS = {"ik": ("ik", "inputs"), "fk": ("fk", "twist"), "fk_global": ("fk_global",
+            "pose_dot"), "ik_global": ("ik_global", "inputs")}
+
+
+@dataclass(frozen=True)
+class Result:
+    """One marked equation: ``status`` "ok", "mismatch" or "unreadable"; ``detail`` says
+    how it was decided or what differs."""
+
+    line: int
+    marker: Marker
+    status: str
+    detail: str
+
+
+@dataclass
+class _Definition:
+    symbol: sp.Symbol
+    expr: sp.Expr
+    overrides: list[tuple[list[sp.Symbol], sp.Expr]]
+
+
+@dataclass
+class _Robot:
+    """A robot's model and the document's symbols and definitions for it."""
+
+    model: KinematicModel
+    spellings: Spellings
+    named: set[str]
+    expression_names: dict[str, sp.Expr]
+    definitions: list[_Definition] = field(default_factory=list)
+    doc_symbols: dict[str, sp.Symbol] = field(default_factory=dict)
+    samples: list[dict[sp.Symbol, sp.Float]] | None = None
+    outputs: dict[str, dict] = field(default_factory=dict)  # kind -> bound symbols
+    cache: dict = field(default_factory=dict)
+
+
+def _spellings(model: KinematicModel) -> Spellings:
+    names = LatexNames(model).names
+    spellings: dict[str, sp.Symbol] = {}
+    terms = {t.symbol for s in (model.jsharp, model.ik, model.ik_global, model.dfdq,
+                                model.dfdu) for t in s.terms}
+    for symbol, tex in names.items():
+        if symbol in terms:
+            continue  # a document defines the intermediate terms it uses
+        try:
+            spellings[canonical_symbol(tex)] = symbol
+        except MathError:
+            continue
+    aliases = {"v_{x}": model.twist[0], "v_{y}": model.twist[1]}
+    for i, symbol in enumerate(model.inputs):
+        aliases[f"u_{{{i + 1}}}"] = symbol
+    for p in model.robot.parameters:
+        try:
+            aliases[canonical_symbol(p.name)] = p.symbol
+        except MathError:
+            pass
+    for spelling, symbol in aliases.items():
+        spellings.setdefault(spelling, symbol)
+    return Spellings(spellings)
+
+
+def _named(model: KinematicModel, spellings: Spellings) -> set[str]:
+    """The named quantities the document may use; a spelling the robot uses for a symbol
+    (a parameter called J) stays that symbol."""
+    named = {"J", "jsharp", "R", "R_T", "dfdq", "dfdu", "twist", "pose", "pose_dot", "inputs"}
+    if model.sigma is not None:
+        named.add("Sigma")
+    if model.C1.rows:
+        named.add("C1")
+    if model.contact is not None:
+        named.add("B")
+    taken = {"J": ("J", "jsharp"), "R": ("R", "R_T"), "B": ("B",), "u": ("inputs",),
+             "q": ("pose",), "C_{1}": ("C1",)}
+    for spelling, names in taken.items():
+        if spellings.get(spelling) is not None:
+            named -= set(names)
+    return named
+
+
+def _prepare(model: KinematicModel) -> _Robot:
+    spellings = _spellings(model)
+    robot = model.robot
+    expression_names: dict[str, sp.Expr] = {p.name: p.symbol for p in robot.parameters}
+    expression_names.update({s.name: s for s in model.inputs})
+    expression_names.update({s.name: s.symbol for s in robot.steering})
+    return _Robot(model, spellings, _named(model, spellings), expression_names)
+
+
+# ---------------------------------------------------------------------------------------------
+# options
+
+
+def _options(state: _Robot, marker: Marker) -> list[tuple[list[sp.Symbol], sp.Expr]]:
+    """The marker's NAME=EXPR options as (symbols set, value expression)."""
+    robot = state.model.robot
+    out = []
+    for option in marker.options:
+        name, sep, text = option.partition("=")
+        if not sep or not name or not text:
+            raise MathError(f"option {option!r}: write NAME=EXPR (e.g. delta=0, k=L+W)")
+        try:
+            value = parse_expression(text, state.expression_names)
+        except ExpressionError as exc:
+            raise MathError(f"option {option!r}: {exc}") from None
+        if name == "delta":
+            targets = list(robot.misalignments)
+        elif name in state.expression_names:
+            targets = [state.expression_names[name]]
+        else:
+            try:
+                spelling = canonical_symbol(name)
+            except MathError:
+                raise MathError(f"option {option!r}: {name!r} is neither a parameter or input "
+                                "of the robot nor one LaTeX symbol") from None
+            symbol = state.spellings.get(spelling)
+            if symbol is None:
+                symbol = _document_symbol(state, spelling)
+            targets = [symbol]
+        out.append((targets, value))
+    return out
+
+
+def _document_symbol(state: _Robot, spelling: str) -> sp.Symbol:
+    if spelling not in state.doc_symbols:
+        state.doc_symbols[spelling] = sp.Symbol(f"doc[{spelling}]", real=True)
+        state.spellings.names[spelling] = state.doc_symbols[spelling]
+    return state.doc_symbols[spelling]
+
+
+# ---------------------------------------------------------------------------------------------
+# samples and model values
+
+
+def _samples(state: _Robot) -> list[dict[sp.Symbol, sp.Float]]:
+    if state.samples is None:
+        model = state.model
+        out = []
+        for s in draw_samples(model, POINTS, seed=20261217):
+            values: dict[sp.Symbol, sp.Float] = {
+                p.symbol: sp.Float(repr(s.params[p.name]), DIGITS)
+                for p in model.robot.parameters}
+            for symbols, array in ((model.twist, s.arrays["twist"]),
+                                   (model.pose, s.arrays["pose"]),
+                                   (model.pose_dot, s.arrays["pose_dot"]),
+                                   (model.inputs, s.arrays["u"])):
+                for sym, v in zip(symbols, array):
+                    values[sym] = sp.Float(repr(float(v)), DIGITS)
+            for st, v in zip(model.robot.steering, s.arrays["steering"]):
+                values.setdefault(st.symbol, sp.Float(repr(float(v)), DIGITS))
+            out.append(values)
+        state.samples = out
+    return state.samples
+
+
+def _quantity(model: KinematicModel, name: str) -> sp.MatrixBase | object:
+    if name == "R" or name == "R_T":
+        theta = model.pose[2]
+        rotation = sp.Matrix([[sp.cos(theta), -sp.sin(theta), 0],
+                              [sp.sin(theta), sp.cos(theta), 0], [0, 0, 1]])
+        return rotation if name == "R" else rotation.T
+    if name == "Sigma":
+        return model.sigma
+    if name == "B":
+        return model.contact.B
+    if name in ("twist", "pose", "pose_dot", "inputs"):
+        return sp.Matrix(getattr(model, name))
+    return getattr(model, name)
+
+
+def _model_value(state: _Robot, name: str, values: dict) -> mpmath.matrix:
+    """The model quantity ``name`` at the sample ``values`` (30 digits)."""
+    key = (name, tuple(sorted((str(k), str(v)) for k, v in values.items())))
+    if key not in state.cache:
+        quantity = _quantity(state.model, name)
+        if hasattr(quantity, "evaluate"):
+            matrix = quantity.evaluate(values, DIGITS)
+        else:
+            matrix = sp.Matrix(quantity).xreplace(values).evalf(DIGITS)
+        out = mpmath.matrix(matrix.rows, matrix.cols)
+        for i in range(matrix.rows):
+            for j in range(matrix.cols):
+                entry = matrix[i, j]
+                if not entry.is_real or not entry.is_finite:
+                    raise MathError(f"the model's {name} is not real at the sample point")
+                out[i, j] = mpmath.mpf(sp.Float(entry, DIGITS)._mpf_)
+        state.cache[key] = out
+    return state.cache[key]
+
+
+# ---------------------------------------------------------------------------------------------
+# evaluating a side
+
+
+@dataclass
+class _Context:
+    state: _Robot
+    kind: str
+    values: dict[sp.Symbol, sp.Float]  # the sample, options applied (model symbols)
+    env: dict[sp.Symbol, mpmath.mpf]  # every symbol a document expression may use
+
+
+def _context(state: _Robot, kind: str, sample: dict, options: list) -> _Context:
+    values = dict(sample)
+    env = {k: mpmath.mpf(v._mpf_) for k, v in values.items()}
+    for symbols, expr in options:
+        value = evaluate(expr, env)
+        for s in symbols:
+            env[s] = value
+            if s in values:
+                values[s] = sp.Float(mpmath.nstr(value, DIGITS + 5), DIGITS)
+    ctx = _Context(state, kind, values, env)
+    # what the relation computes: bound to the model's values
+    if kind in _OUTPUTS:
+        quantity, vector = _OUTPUTS[kind]
+        bound = _model_value(state, quantity, values)
+        symbols = getattr(state.model, vector)
+        for i, s in enumerate(symbols):
+            env[s] = bound[i, 0]
+    elif kind == "coupling":
+        for spelling, expr in _couplings(state).items():
+            env[_document_symbol(state, spelling)] = evaluate(expr, env)
+    elif kind == "effective_track":
+        from symkin.derivation.contact import effective_track
+
+        found = effective_track(state.model.robot)
+        if found is None:
+            raise MathError("this robot has no skid-steer effective track")
+        env[_document_symbol(state, r"\chi")] = evaluate(found[1], env)
+    for d in state.definitions:  # in document order: a definition may use an earlier one
+        local = dict(env)
+        for symbols, expr in d.overrides:
+            for s in symbols:
+                local[s] = evaluate(expr, local)
+        try:
+            env[d.symbol] = evaluate(d.expr, local)
+        except MathError:
+            continue  # an equation that uses it says "has no value"
+    return ctx
+
+
+def _couplings(state: _Robot) -> dict[str, sp.Expr]:
+    return {r"\beta_{s%s}" % w.label: w.coupling for w in state.model.robot.steered
+            if w.coupling is not None}
+
+
+def _value(items: list[Item], ctx: _Context) -> mpmath.matrix:
+    """The product of ``items`` at the context (a 1x1 matrix for a scalar)."""
+    out: mpmath.matrix | None = None
+    scale = mpmath.mpf(1)
+    for item in items:
+        if item.kind == "scalar":
+            scale *= evaluate(item.value, ctx.env)
+            continue
+        if item.kind == "matrix":
+            rows = item.value
+            m = mpmath.matrix(len(rows), len(rows[0]))
+            for i, row in enumerate(rows):
+                for j, (expr, _) in enumerate(row):
+                    m[i, j] = evaluate(expr, ctx.env)
+        elif item.kind == "group":
+            m = _value(item.value, ctx)
+        else:
+            m = _named_value(item.value, ctx)
+        for op in item.post:
+            if op == "T":
+                m = m.T
+            else:
+                if m.rows != m.cols:
+                    raise MathError(f"{item.text!r}: the inverse of a {m.rows}x{m.cols} matrix")
+                try:
+                    m = mpmath.inverse(m)
+                except ZeroDivisionError:
+                    raise MathError(f"{item.text!r} is singular at the sample point") from None
+        if out is None:
+            out = m
+        else:
+            if out.cols != m.rows:
+                raise MathError(f"cannot multiply a {out.rows}x{out.cols} matrix by "
+                                f"{item.text!r}, {m.rows}x{m.cols}")
+            out = out * m
+    if out is None:
+        out = mpmath.matrix([[1]])
+    return out * scale
+
+
+def _named_value(name: str, ctx: _Context) -> mpmath.matrix:
+    model = ctx.state.model
+    if name in ("twist", "pose", "pose_dot", "inputs"):
+        symbols = getattr(model, name)
+        return mpmath.matrix([[ctx.env[s]] for s in symbols])
+    return _model_value(ctx.state, name, ctx.values)
+
+
+# ---------------------------------------------------------------------------------------------
+# one equation
+
+
+def _sides(state: _Robot, text: str) -> list[tuple[str, list[Item]]]:
+    text = strip_layout(text)
+    parts = [p.strip() for p in split_top(text, "=")]
+    if len(parts) < 2 or not all(parts):
+        raise MathError("not an equation 'LEFT = RIGHT'")
+    return [(p, read_side(p, state.spellings, state.named)) for p in parts]
+
+
+def _symbols_of(items: list[Item]) -> set[sp.Symbol]:
+    out: set[sp.Symbol] = set()
+    for item in items:
+        if item.kind == "scalar":
+            out |= item.value.free_symbols
+        elif item.kind == "matrix":
+            for row in item.value:
+                for expr, _ in row:
+                    out |= expr.free_symbols
+        elif item.kind == "group":
+            out |= _symbols_of(item.value)
+    return out
+
+
+def _entry_text(items: list[Item], text: str, i: int, j: int, shape: tuple[int, int]) -> str:
+    """How the document writes entry (i, j) of a side."""
+    matrices = [it for it in items if it.kind == "matrix"]
+    if len(matrices) == 1 and all(it.kind == "scalar" for it in items if it is not matrices[0]):
+        factor = " ".join(it.text for it in items if it.kind == "scalar")
+        entry = matrices[0].value[i][j][1]
+        return f"{factor} \\cdot ({entry})" if factor else entry
+    if shape == (1, 1):
+        return text
+    return f"({text})[{i + 1},{j + 1}]"
+
+
+def _where(i: int, j: int, shape: tuple[int, int]) -> str:
+    if shape == (1, 1):
+        return ""
+    if shape[1] == 1:
+        return f"row {i + 1}"
+    return f"row {i + 1}, column {j + 1}"
+
+
+def _sample_text(ctx: _Context, used: set[sp.Symbol]) -> str:
+    """The sample point: the robot's parameters (misalignments where not 0), the relation's
+    inputs, and the other symbols the equation uses (not those the relation computes)."""
+    model = ctx.state.model
+    names = dict(LatexNames(model).names)
+    names.update({s: spelling for spelling, s in ctx.state.doc_symbols.items()})
+    outputs = set(getattr(model, _OUTPUTS[ctx.kind][1])) if ctx.kind in _OUTPUTS else set()
+    inputs = {"ik": model.twist, "fk": model.inputs, "fk_global": model.pose[2:] +
+              model.inputs, "ik_global": model.pose[2:] + model.pose_dot}.get(ctx.kind, ())
+    defined = {d.symbol for d in ctx.state.definitions}
+    shown = [s for s in model.robot.symbols if ctx.env.get(s, 0) != 0 or s in used]
+    for s in (*inputs, *sorted(used, key=str)):
+        if s not in shown and s not in outputs and s not in defined and s in ctx.env:
+            shown.append(s)
+    return ", ".join(f"{names.get(s, s.name)} = {mpmath.nstr(ctx.env[s], 6)}" for s in shown)
+
+
+def _check_equation(state: _Robot, equation: Equation) -> tuple[str, str]:
+    marker = equation.marker
+    kind = marker.kind
+    options = _options(state, marker)
+    if kind == "define":
+        return _define(state, equation, options)
+    if kind == "coupling":  # the symbols the relation computes, named by the document
+        for spelling in _couplings(state):
+            _document_symbol(state, spelling)
+    elif kind == "effective_track":
+        _document_symbol(state, r"\chi")
+    sides = _sides(state, equation.text)
+    used: set[sp.Symbol] = set()
+    for _, items in sides:
+        used |= _symbols_of(items)
+    used |= {d.symbol for d in state.definitions}  # a definition may use another
+    symbolic = _symbolic(state, kind, sides, options)
+    if symbolic:
+        return "ok", "symbolic"
+    checked = 0
+    for sample in _samples(state):
+        ctx = _context(state, kind, sample, options)
+        values = [(text, items, _value(items, ctx)) for text, items in sides]
+        first_text, first_items, first = values[0]
+        for text, items, value in values[1:]:
+            if (value.rows, value.cols) != (first.rows, first.cols):
+                raise MathError(f"{first_text!r} is {first.rows}x{first.cols} but {text!r} is "
+                                f"{value.rows}x{value.cols}")
+            for i in range(first.rows):
+                for j in range(first.cols):
+                    a, b = first[i, j], value[i, j]
+                    if abs(a - b) > TOLERANCE * max(1, abs(a), abs(b)):
+                        shape = (first.rows, first.cols)
+                        where = _where(i, j, shape)
+                        left = _entry_text(first_items, first_text, i, j, shape)
+                        right = _entry_text(items, text, i, j, shape)
+                        return "mismatch", (
+                            f"{where + ': ' if where else ''}{left} = {mpmath.nstr(a, 10)} "
+                            f"but {right} = {mpmath.nstr(b, 10)} at {_sample_text(ctx, used)}"
+                            + _hint(state, used, options))
+        checked += 1
+    entries = first.rows * first.cols
+    return "ok", f"{entries} entr{'y' if entries == 1 else 'ies'}, numeric at {checked} points"
+
+
+def _hint(state: _Robot, used: set[sp.Symbol], options: list) -> str:
+    robot = state.model.robot
+    set_ = {s for symbols, _ in options for s in symbols}
+    if not any(d in used or d in set_ for d in robot.misalignments):
+        return " (the equation has no misalignment: add delta=0 to the marker to check the " \
+               "nominal form)"
+    return ""
+
+
+def _define(state: _Robot, equation: Equation, options: list) -> tuple[str, str]:
+    text = strip_layout(equation.text)
+    parts = [p.strip() for p in split_top(text, "=")]
+    if len(parts) != 2:
+        raise MathError("a definition is 'SYMBOL = EXPR'")
+    try:
+        spelling = canonical_symbol(parts[0])
+    except MathError:
+        raise MathError(f"a definition's left side is one symbol, not {parts[0]!r}") from None
+    if state.spellings.get(spelling) is not None and spelling not in state.doc_symbols:
+        raise MathError(f"{spelling} is the robot's symbol: a definition cannot change it")
+    items = read_side(parts[1], state.spellings, set())
+    if len(items) != 1 or items[0].kind != "scalar":
+        raise MathError("a definition's right side is a scalar expression")
+    symbol = _document_symbol(state, spelling)
+    state.definitions.append(_Definition(symbol, items[0].value, options))
+    return "ok", f"defines {spelling}"
+
+
+# ---------------------------------------------------------------------------------------------
+# symbolic equality where cheap
+
+
+def _small(expr: sp.Basic) -> bool:
+    for node in sp.preorder_traversal(expr):
+        if isinstance(node, sp.Pow):
+            exponent = node.args[1]
+            if not (exponent.is_Rational and abs(exponent) <= 8):
+                return False
+    return sp.count_ops(expr) <= SYMBOLIC_OPS
+
+
+def _symbolic(state: _Robot, kind: str, sides: list, options: list) -> bool:
+    """Both sides as exact matrices when they are small and bind nothing (matrix equations of
+    J, Sigma, C_1, B and entries of them), and every entry's expanded difference is 0."""
+    if kind in _OUTPUTS or kind in ("coupling", "effective_track"):
+        return False
+    subs: dict[sp.Symbol, sp.Expr] = {}
+    for symbols, expr in options:
+        for s in symbols:
+            subs[s] = expr
+    definitions = {}
+    for d in state.definitions:
+        definitions[d.symbol] = d.expr.xreplace(definitions)
+    matrices = []
+    for _, items in sides:
+        m = _exact(state, items)
+        if m is None:
+            return False
+        matrices.append(m.xreplace(definitions).xreplace(subs))
+    first = matrices[0]
+    for m in matrices[1:]:
+        if m.shape != first.shape:
+            return False
+        for a, b in zip(first, m):
+            difference = sp.Add(a, -b)
+            if not _small(difference):
+                return False
+            with sp.evaluate(True):
+                if sp.expand(difference.doit()) != 0:
+                    return False
+    return True
+
+
+def _exact(state: _Robot, items: list[Item]) -> sp.Matrix | None:
+    out = None
+    scale = sp.Integer(1)
+    for item in items:
+        if item.kind == "scalar":
+            scale = scale * item.value
+            continue
+        if item.post:
+            return None
+        if item.kind == "matrix":
+            m = sp.Matrix([[e for e, _ in row] for row in item.value])
+        elif item.kind == "named" and item.value in ("J", "C1", "Sigma", "B"):
+            m = sp.Matrix(_quantity(state.model, item.value))
+        else:
+            return None
+        if out is None:
+            out = m
+        elif out.cols == m.rows:
+            out = out * m
+        else:
+            return None
+    if out is None:
+        out = sp.Matrix([[1]])
+    return out * scale
+
+
+# ---------------------------------------------------------------------------------------------
+# the document
+
+
+def verify_document(path: Path, load: Callable[[str], Robot],
+                    derive: Callable[[Robot], KinematicModel]) -> tuple[list[Result],
+                                                                        list[Equation]]:
+    """Every marked equation of the document at ``path`` checked; returns (results, the
+    equations no marker asks about). ``load(name)`` gives the robot a marker names."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SymkinError(f"{path}: cannot read the document ({exc})") from None
+    equations = scan(path, text)
+    robots: dict[str, _Robot] = {}
+    results: list[Result] = []
+    for eq in equations:
+        marker = eq.marker
+        if marker is None:
+            continue
+        if marker.kind not in KINDS:
+            results.append(Result(eq.line, marker, "unreadable",
+                                  f"unknown kind {marker.kind!r} (one of {', '.join(KINDS)})"))
+            continue
+        if marker.robot not in robots:
+            robots[marker.robot] = _prepare(derive(load(marker.robot)))
+        state = robots[marker.robot]
+        try:
+            with mpmath.workdps(DIGITS):
+                status, detail = _check_equation(state, eq)
+        except MathError as exc:
+            status, detail = "unreadable", str(exc)
+        results.append(Result(eq.line, marker, status, detail))
+    return results, [eq for eq in equations if eq.marker is None]
+
+
+_SUGGEST = [("J", "J"), (r"J^{\#}", "jsharp"), (r"J^\#", "jsharp"), (r"J^{+}", "jsharp"),
+            (r"\Sigma", "Sigma"), ("C_1", "C1"), (r"\dot q", "fk_global"),
+            (r"\dot{q}", "fk_global"), (r"\dot{x}_", "fk"), (r"\dot x_", "fk"), (r"\omega", "fk"),
+            (r"\dot{x}", "fk_global"), (r"\dot x", "fk_global"), ("v_", "ik"), ("u", "ik")]
+
+
+def _suggest(text: str) -> str:
+    left = text.split("=", 1)[0].strip()
+    for start, kind in _SUGGEST:
+        if left.startswith(start) or left.startswith(r"\begin{bmatrix} " + start):
+            return kind
+    return "KIND"
+
+
+def format_report(path: Path, results: list[Result], unmarked: list[Equation], markdown: bool,
+                  robot: str | None) -> tuple[str, bool]:
+    """The report's lines and whether the document passed (every marked equation ok and at
+    least one marked)."""
+    lines = []
+    for r in results:
+        word = {"ok": "ok", "mismatch": "MISMATCH", "unreadable": "UNREADABLE"}[r.status]
+        lines.append(f"{path}:{r.line}: {word} [{r.marker.label}] {r.detail}")
+    bad = [r for r in results if r.status != "ok"]
+    checked = [r for r in results if r.marker.kind != "define"]
+    if not results:
+        displays = [eq for eq in unmarked if eq.display and "=" in eq.text]
+        lines.append(f"{path}: no equation is marked for checking ({len(displays)} display "
+                     "equations found)")
+        name = robot or "ROBOT"
+        for eq in displays[:8]:
+            marker = f"symkin: {name} {_suggest(eq.text)}"
+            marker = f"<!-- {marker} -->" if markdown else f"% {marker}"
+            lines.append(f"  line {eq.line}: put '{marker}' on the line before it "
+                         f"({_short(eq.text)})")
+        lines.append("  kinds: " + ", ".join(KINDS) + "; options: delta=0, NAME=EXPR "
+                     "(symkin verify-doc --help)")
+        return "\n".join(lines), False
+    summary = (f"{path}: {len(checked)} equations checked: "
+               f"{sum(r.status == 'ok' for r in checked)} ok, "
+               f"{sum(r.status == 'mismatch' for r in results)} mismatched, "
+               f"{sum(r.status == 'unreadable' for r in results)} unreadable")
+    lines.append(summary)
+    return "\n".join(lines), not bad and bool(checked)
+
+
+def _short(text: str) -> str:
+    flat = " ".join(text.split())
+    return flat if len(flat) <= 60 else flat[:57] + "..."
