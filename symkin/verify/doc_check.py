@@ -602,7 +602,7 @@ def verify_document(path: Path, load: Callable[[str], Robot],
     return results, [eq for eq in equations if eq.marker is None]
 
 
-_SUGGEST = [("J", "J"), (r"J^{\#}", "jsharp"), (r"J^\#", "jsharp"), (r"J^{+}", "jsharp"),
+_SUGGEST = [(r"J^{\#}", "jsharp"), (r"J^\#", "jsharp"), (r"J^{+}", "jsharp"), ("J", "J"),
             (r"\Sigma", "Sigma"), ("C_1", "C1"), (r"\dot q", "fk_global"),
             (r"\dot{q}", "fk_global"), (r"\dot{x}_", "fk"), (r"\dot x_", "fk"), (r"\omega", "fk"),
             (r"\dot{x}", "fk_global"), (r"\dot x", "fk_global"), ("v_", "ik"), ("u", "ik")]
@@ -634,8 +634,8 @@ def format_report(path: Path, results: list[Result], unmarked: list[Equation], m
         for eq in displays[:8]:
             marker = f"symkin: {name} {_suggest(eq.text)}"
             marker = f"<!-- {marker} -->" if markdown else f"% {marker}"
-            lines.append(f"  line {eq.line}: put '{marker}' on the line before it "
-                         f"({_short(eq.text)})")
+            lines.append(f"  line {eq.line} ({_short(eq.text)}): mark it with '{marker}' on "
+                         "a line before it")
         lines.append("  kinds: " + ", ".join(KINDS) + "; options: delta=0, NAME=EXPR "
                      "(symkin verify-doc --help)")
         return "\n".join(lines), False

@@ -444,6 +444,11 @@ def parse_scalar(text: str, spellings: Spellings) -> sp.Expr:
     text = text.strip()
     if not text:
         raise MathError("an empty entry")
+    depth = 0
+    for c in text:
+        depth += {"{": 1, "}": -1, "(": 1, ")": -1}.get(c, 0)
+        if depth > MAX_DEPTH:
+            raise MathError(f"braces nested deeper than {MAX_DEPTH} levels")
     text = re.sub(r"\\[dt]frac", r"\\frac", text)
     text, found = _placeholders(text, spellings)
     # "\tan \theta / (2W)": a function written without braces takes the symbol after it

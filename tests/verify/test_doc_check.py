@@ -1,0 +1,276 @@
+r"""``symkin verify-doc`` on documents typed by hand: the paper's closed forms (eqs. 42, 60, 78
+and 93, in the paper's notation) pass; one flipped sign, one swapped index or one exchanged
+wheel row fails and the report names that entry; equivalent forms pass; what cannot be read
+is said in one line, and nothing a document says runs away."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from symkin import derive, load_robot
+from symkin.cli import main
+from symkin.verify.doc_check import format_report, verify_document
+
+# The paper's equations as its authors typed them: eq. (42) the differential drive's global
+# forward kinematics, (60) the bicycle model's forward kinematics with the steering angle
+# delta, (78) the three-wheel omni robot's inverse Jacobian, (93) the mecanum robot's
+# pseudo-inverse with k = L + W and its inverse kinematics.
+PAPER_TEX = r"""\documentclass{article}
+\usepackage{amsmath}
+\begin{document}
+Differential drive, eq.~(42):
+% symkin: diffdrive fk_global delta=0
+\begin{align}
+  \dot{x} &= \frac{v_L + v_R}{2} \cos\theta, \\
+  \dot{y} &= \frac{v_L + v_R}{2} \sin\theta, \\
+  \dot{\theta} &= \frac{v_R - v_L}{L}.
+\end{align}
+Ackermann (bicycle model), eq.~(60), $\delta$ the steering angle:
+% symkin: ackermann fk delta=0 \delta=steer
+\begin{equation}
+  \begin{bmatrix} \dot{x}_m \\ \dot{y}_m \\ \omega \end{bmatrix} =
+  \begin{bmatrix} \frac{v_L + v_R}{2} \\ 0 \\ \frac{(v_L + v_R)\tan\delta}{2W} \end{bmatrix}
+\end{equation}
+Three omniwheels, eq.~(78):
+% symkin: omni3 jsharp delta=0
+\[
+  J^{-1} = \frac{1}{3}
+  \begin{bmatrix}
+    0 & -\sqrt{3} & \sqrt{3} \\
+    2 & -1 & -1 \\
+    \frac{1}{L} & \frac{1}{L} & \frac{1}{L}
+  \end{bmatrix}
+\]
+Mecanum, eq.~(93), with
+% symkin: mecanum define
+$k = L + W$:
+% symkin: mecanum jsharp delta=0
+\begin{equation}
+  J^{\#} = J^{+} = \frac{1}{4}
+  \begin{bmatrix}
+    1 & 1 & 1 & 1 \\
+    -1 & 1 & 1 & -1 \\
+    -\frac{1}{k} & \frac{1}{k} & -\frac{1}{k} & \frac{1}{k}
+  \end{bmatrix}
+\end{equation}
+and its inverse kinematics
+% symkin: mecanum ik delta=0
+\begin{align}
+  v_1 &= \dot{x}_m - \dot{y}_m - k\omega \\
+  v_2 &= \dot{x}_m + \dot{y}_m + k\omega \\
+  v_3 &= \dot{x}_m + \dot{y}_m - k\omega \\
+  v_4 &= \dot{x}_m - \dot{y}_m + k\omega
+\end{align}
+\end{document}
+"""
+
+# the same equations in a README (GitHub-flavoured Markdown)
+PAPER_MD = r"""# Our robots
+
+The differential drive (eq. 42):
+
+<!-- symkin: diffdrive fk_global delta=0 -->
+```math
+\begin{bmatrix} \dot x \\ \dot y \\ \dot\theta \end{bmatrix} =
+\begin{bmatrix} \frac{v_L + v_R}{2} \cos\theta \\ \frac{v_L + v_R}{2} \sin\theta \\
+\frac{v_R - v_L}{L} \end{bmatrix}
+```
+
+The omni robot (eq. 78), `$not math in code$`:
+
+<!-- symkin: omni3 jsharp delta=0 -->
+$$
+J^{-1} = \frac{1}{3}\begin{bmatrix} 0 & -\sqrt{3} & \sqrt{3} \\ 2 & -1 & -1 \\
+\frac{1}{L} & \frac{1}{L} & \frac{1}{L} \end{bmatrix}
+$$
+
+The mecanum robot (eq. 93), with <!-- symkin: mecanum define --> $k = L + W$,
+
+<!-- symkin: mecanum jsharp delta=0 -->
+$$ J^{\#} = \frac{1}{4}\begin{bmatrix} 1 & 1 & 1 & 1 \\ -1 & 1 & 1 & -1 \\
+-\frac{1}{k} & \frac{1}{k} & -\frac{1}{k} & \frac{1}{k} \end{bmatrix} $$
+
+and wheel 1 turns at <!-- symkin: mecanum ik delta=0 --> $v_1 = v_x - v_y - (L+W)\omega$.
+"""
+
+
+def verify(tmp_path: Path, text: str, name: str = "doc.tex"):
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    results, unmarked = verify_document(path, load_robot, derive)
+    return results, unmarked
+
+
+def statuses(results):
+    return [(r.line, r.marker.kind, r.status) for r in results]
+
+
+def test_the_papers_closed_forms_pass_in_latex(tmp_path):
+    results, _ = verify(tmp_path, PAPER_TEX)
+    lines = PAPER_TEX.splitlines()
+    checked = [r for r in results if r.marker.kind != "define"]
+    assert [r.status for r in results] == ["ok"] * len(results), statuses(results)
+    # every row of an align is its own equation, at its own line
+    assert [lines[r.line - 1].strip()[:8] for r in checked] == [
+        r"\dot{x} ", r"\dot{y} ", r"\dot{\th", r"\begin{b", r"J^{-1} =", r"J^{\#} =",
+        "v_1 &= \\", "v_2 &= \\", "v_3 &= \\", "v_4 &= \\"]
+    report, passed = format_report(tmp_path / "doc.tex", results, [], False, None)
+    assert passed and report.endswith("10 equations checked: 10 ok, 0 mismatched, 0 unreadable")
+
+
+def test_the_papers_closed_forms_pass_in_markdown(tmp_path):
+    results, unmarked = verify(tmp_path, PAPER_MD, "README.md")
+    assert [r.status for r in results] == ["ok"] * 5, statuses(results)
+    assert [r.line for r in results] == [7, 16, 20, 23, 26]
+    assert unmarked == []  # the code span is not math
+
+
+@pytest.mark.parametrize("mutation, line, named", [
+    # one sign flipped: J#[3,3] of eq. (93)
+    ((r"-\frac{1}{k} & \frac{1}{k} & -\frac{1}{k} & \frac{1}{k}",
+      r"-\frac{1}{k} & \frac{1}{k} & \frac{1}{k} & \frac{1}{k}"), 32, "row 3, column 3"),
+    # one index swapped: v_4 written v_3 ...
+    ((r"v_4 &= \dot{x}_m - \dot{y}_m + k\omega", r"v_3 &= \dot{x}_m - \dot{y}_m + k\omega"),
+     45, "v_3 = "),
+    # ... and L for W in eq. (60)
+    ((r"\tan\delta}{2W}", r"\tan\delta}{2L}"), 14, "row 3: \\omega"),
+    # one wheel's row exchanged: eq. (78), wheel 1's column with wheel 2's
+    ((r"0 & -\sqrt{3} & \sqrt{3} \\", r"-\sqrt{3} & 0 & \sqrt{3} \\"), 20, "row 1, column 1"),
+    # eq. (42): the rotation's sign
+    ((r"\frac{v_R - v_L}{L}", r"\frac{v_L - v_R}{L}"), 9, r"\dot{\theta} = "),
+])
+def test_one_wrong_entry_fails_and_is_named(tmp_path, mutation, line, named):
+    old, new = mutation
+    assert PAPER_TEX.count(old) == 1
+    results, _ = verify(tmp_path, PAPER_TEX.replace(old, new))
+    bad = [r for r in results if r.status != "ok"]
+    assert [(r.line, r.status) for r in bad] == [(line, "mismatch")], statuses(results)
+    assert named in bad[0].detail
+    # both values, at the sample point
+    values = re.findall(r"= (-?[0-9.]+(?:e-?[0-9]+)?)", bad[0].detail)
+    assert len(values) >= 3 and " at " in bad[0].detail
+
+
+def test_the_cli_reports_line_numbers_and_exits_non_zero_on_a_mismatch(tmp_path, capsys):
+    path = tmp_path / "paper.tex"
+    path.write_text(PAPER_TEX.replace(r"v_2 &= \dot{x}_m + \dot{y}_m + k\omega",
+                                      r"v_2 &= \dot{x}_m + \dot{y}_m - k\omega"))
+    assert main(["verify-doc", str(path), "-q"]) == 1
+    out = capsys.readouterr().out.splitlines()
+    assert out[-1] == f"{path}: 10 equations checked: 9 ok, 1 mismatched, 0 unreadable"
+    mismatch = [line for line in out if "MISMATCH" in line]
+    assert len(mismatch) == 1 and mismatch[0].startswith(f"{path}:43: MISMATCH [mecanum ik "
+                                                         "delta=0] v_2 = ")
+    path.write_text(PAPER_TEX)
+    assert main(["verify-doc", str(path), "-q"]) == 0
+
+
+EQUIVALENT = r"""
+% symkin: diffdrive fk_global delta=0
+\[ \dot{x} = \frac{v_L + v_R}{2} \left(2\cos^{2}\left(\frac{\theta}{2}\right) - 1\right) \]
+% symkin: diffdrive fk_global delta=0
+\[ \dot{\theta} = \frac{v_R}{L} - \frac{v_L}{L} \]
+% symkin: mecanum J delta=0
+\[ J = \begin{bmatrix} 1 & -1 & -L - W \\ 1 & 1 & L + W \\ 1 & 1 & -(W + L) \\
+   1 & -1 & W + L \end{bmatrix} \]
+% symkin: mecanum fk_global delta=0
+\[ \dot q = R(\theta) J^{\#} u \]
+% symkin: mecanum jsharp delta=0
+\[ J^{\#} = (J^\top J)^{-1} J^\top \]
+% symkin: diffdrive J
+\[ J(\delta) = \begin{bmatrix} \cos\delta_L & \sin\delta_L & -\frac{L}{2}\cos\delta_L \\
+   \cos\delta_R & \sin\delta_R & \frac{L}{2}\cos\delta_R \end{bmatrix} \]
+% symkin: diffdrive fk_global delta=0 L=0.4
+\[ \dot{\theta} = 2.5 (v_R - v_L) \]
+"""
+
+
+def test_equivalent_forms_named_results_and_substitutions_pass(tmp_path):
+    """A trigonometric identity, an expanded and a reordered form, R(theta) J# u, the
+    pseudo-inverse formula, the misaligned rows of the framework, and L = 0.4 substituted."""
+    results, _ = verify(tmp_path, EQUIVALENT)
+    assert [r.status for r in results] == ["ok"] * 7, [(r.line, r.detail) for r in results]
+    assert results[2].detail == "symbolic"  # J: exact, expanded difference 0
+    assert results[0].detail == "1 entry, numeric at 5 points"
+
+
+def test_a_nominal_form_without_delta_0_fails_with_the_hint(tmp_path):
+    results, _ = verify(tmp_path, EQUIVALENT.replace("% symkin: mecanum J delta=0",
+                                                     "% symkin: mecanum J"))
+    (bad,) = [r for r in results if r.status != "ok"]
+    assert bad.status == "mismatch" and "add delta=0 to the marker" in bad.detail
+
+
+@pytest.mark.parametrize("equation, says", [
+    (r"\dot{x} = z \cos\theta", "unknown symbol z"),
+    (r"\dot{x} = \int v_L \, dt", "cannot"),
+    (r"\dot{x} = 10^{10^{10}}", "beyond"),
+    (r"\dot{x} = 1" + "0" * 40, "more than 30 digits"),
+    (r"\dot{x} = " + "{" * 80 + "1" + "}" * 80, "nested deeper"),
+    (r"\dot{x} = \frac{1}{" + "v_L + " * 4000 + "v_R}", "longer than"),
+    (r"\dot{x} \cos\theta", "not an equation"),
+    (r"\begin{bmatrix} \dot{x} \\ \dot{y} \end{bmatrix} = \begin{bmatrix} 1 \\ 2 \\ 3 "
+     r"\end{bmatrix}", "is 2x1 but"),
+])
+def test_what_cannot_be_read_is_said_in_one_line(tmp_path, equation, says):
+    results, _ = verify(tmp_path, f"% symkin: diffdrive fk_global delta=0\n\\[ {equation} \\]\n")
+    (result,) = results
+    assert result.status == "unreadable" and says in result.detail, result.detail
+    assert "\n" not in result.detail
+
+
+def test_options_and_kinds_are_checked(tmp_path):
+    results, _ = verify(tmp_path, "% symkin: diffdrive inverse\n\\[ J = 1 \\]\n"
+                        "% symkin: diffdrive J L=\n\\[ J = 1 \\]\n"
+                        "% symkin: diffdrive J L=open('x')\n\\[ J = 1 \\]\n")
+    assert [r.status for r in results] == ["unreadable"] * 3
+    assert "unknown kind 'inverse'" in results[0].detail
+    assert "write NAME=EXPR" in results[1].detail
+    assert "option \"L=open('x')\"" in results[2].detail
+
+
+def test_an_unmarked_document_gets_a_hint(tmp_path, capsys):
+    path = tmp_path / "notes.md"
+    path.write_text("# Notes\n\n$$\nJ^{\\#} = \\frac{1}{4} M\n$$\n\nand $$v_1 = v_x$$\n")
+    assert main(["verify-doc", str(path), "--robot", "mecanum", "-q"]) == 1
+    out = capsys.readouterr().out
+    assert "no equation is marked for checking (2 display equations found)" in out
+    assert ("line 4 (J^{\\#} = \\frac{1}{4} M): mark it with '<!-- symkin: mecanum jsharp -->' "
+            "on a line before it") in out
+    assert "line 7 (v_1 = v_x): mark it with '<!-- symkin: mecanum ik -->'" in out
+
+
+def test_bad_documents_are_refused_in_one_line(tmp_path, capsys):
+    cases = {
+        "a.txt": ("x", "not a Markdown (.md) or LaTeX (.tex) document"),
+        "b.md": ("<!-- symkin: mecanum -->\n$$J = 1$$\n", "b.md:1: a symkin marker names a "
+                 "robot and what the equation is"),
+        "c.md": ("text\n<!-- symkin: mecanum J -->\n", "c.md:2: a symkin marker with no "
+                 "equation after it"),
+        "d.md": ("<!-- symkin: rover J -->\n$$J = 1$$\n", "a marker names the robot 'rover', "
+                 "which is no preset"),
+        "e.md": ("<!-- symkin: omni3 J -->\n$$J = 1$$\n", "a marker names the robot 'omni3' "
+                 "but --robot is 'mecanum'"),
+    }
+    for name, (text, says) in cases.items():
+        path = tmp_path / name
+        path.write_text(text)
+        extra = ["--robot", "mecanum"] if name == "e.md" else []
+        assert main(["verify-doc", str(path), "-q", *extra]) == 2, name
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and says in err, (name, err)
+    assert main(["verify-doc", str(tmp_path / "missing.md"), "-q"]) == 2
+    assert "no such document" in capsys.readouterr().err
+
+
+def test_a_robot_beside_the_document_is_found(tmp_path, capsys):
+    """A marker names a description next to the document (rover.toml)."""
+    toml = (Path(__file__).parents[2] / "symkin/description/presets/diffdrive.toml").read_text()
+    (tmp_path / "rover.toml").write_text(toml.replace('name = "diffdrive"', 'name = "rover"'))
+    doc = tmp_path / "rover.md"
+    doc.write_text("<!-- symkin: rover ik delta=0 -->\n$$v_L = \\dot{x}_m - \\frac{L}{2}\\omega$$\n")
+    assert main(["verify-doc", str(doc), "-q"]) == 0
+    assert "1 equations checked: 1 ok" in capsys.readouterr().out
