@@ -639,7 +639,7 @@ def format_report(path: Path, results: list[Result], unmarked: list[Equation], m
         lines.append("  kinds: " + ", ".join(KINDS) + "; options: delta=0, NAME=EXPR "
                      "(symkin verify-doc --help)")
         return "\n".join(lines), False
-    summary = (f"{path}: {len(checked)} equations checked: "
+    summary = (f"{path}: {len(checked)} equation{'' if len(checked) == 1 else 's'} checked: "
                f"{sum(r.status == 'ok' for r in checked)} ok, "
                f"{sum(r.status == 'mismatch' for r in results)} mismatched, "
                f"{sum(r.status == 'unreadable' for r in results)} unreadable")

@@ -271,6 +271,7 @@ def test_a_robot_beside_the_document_is_found(tmp_path, capsys):
     toml = (Path(__file__).parents[2] / "symkin/description/presets/diffdrive.toml").read_text()
     (tmp_path / "rover.toml").write_text(toml.replace('name = "diffdrive"', 'name = "rover"'))
     doc = tmp_path / "rover.md"
-    doc.write_text("<!-- symkin: rover ik delta=0 -->\n$$v_L = \\dot{x}_m - \\frac{L}{2}\\omega$$\n")
+    doc.write_text("<!-- symkin: rover ik delta=0 -->\n"
+                   "$$v_L = \\dot{x}_m - \\frac{L}{2}\\omega$$\n")
     assert main(["verify-doc", str(doc), "-q"]) == 0
-    assert "1 equations checked: 1 ok" in capsys.readouterr().out
+    assert "1 equation checked: 1 ok" in capsys.readouterr().out
