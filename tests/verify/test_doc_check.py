@@ -6,9 +6,12 @@ is said in one line, and nothing a document says runs away."""
 from __future__ import annotations
 
 import re
+import tempfile
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
 
 from symkin import derive, load_robot
 from symkin.cli import main
@@ -275,3 +278,36 @@ def test_a_robot_beside_the_document_is_found(tmp_path, capsys):
                    "$$v_L = \\dot{x}_m - \\frac{L}{2}\\omega$$\n")
     assert main(["verify-doc", str(doc), "-q"]) == 0
     assert "1 equation checked: 1 ok" in capsys.readouterr().out
+
+
+_TOKENS = [r"\dot{x}", r"\dot{\theta}", "v_L", "v_R", "L", "r", r"\theta", r"\delta_L", "2",
+           "0.5", "+", "-", "=", "(", ")", "{", "}", "^", "_", r"\frac", r"\sqrt", r"\cos",
+           r"\sin", r"\tan", r"\operatorname{atan}_2", ",", "&", r"\\", r"\begin{bmatrix}",
+           r"\end{bmatrix}", "J", r"J^{\#}", "u", r"\dot q", r"R(\theta)", r"\left(",
+           r"\right)", "^{-1}", r"^\top", "H", "k", " ", r"\int", "10^{99}", "/", r"\cdot"]
+
+
+@settings(max_examples=150, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(st.sampled_from(_TOKENS), min_size=1, max_size=30),
+       st.sampled_from(["fk_global delta=0", "J", "define", "ik delta=0 k=L"]))
+def test_any_equation_is_checked_or_refused_never_a_crash(tokens, kind):
+    """Whatever a document writes between the delimiters, verify-doc says ok, mismatch or
+    unreadable (a one-line reason): no exception, no hang."""
+    path = Path(tempfile.mkdtemp()) / "fuzz.tex"
+    text = f"% symkin: diffdrive {kind}\n\\[ {''.join(tokens)} \\]\n"
+    path.write_text(text, encoding="utf-8")
+    results, _ = verify_document(path, load_robot, _derived)
+    (result,) = results
+    event(result.status)
+    assert result.status in ("ok", "mismatch", "unreadable")
+    assert "\n" not in result.detail
+
+
+_MODELS: dict = {}
+
+
+def _derived(robot):
+    if robot.name not in _MODELS:
+        _MODELS[robot.name] = derive(robot)
+    return _MODELS[robot.name]
