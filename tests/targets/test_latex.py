@@ -21,11 +21,40 @@ from tests.conftest import PRESETS, ROOT, model_of, require_tool
 parse_latex = pytest.importorskip("sympy.parsing.latex").parse_latex
 pytest.importorskip("antlr4")
 
-_TERM = re.compile(r"% symkin-term: (\S+) (\S+)\n\\\[ \\fitwidth\{(.*?) = (.*)\} \\\]\n")
+# a marker line (the contract with symkin verify-doc: ROBOT KIND [OPTIONS]) and its display
+_DISPLAY = re.compile(r"^% symkin: (\S+) (\S+)((?: \S+)*)\n(\\\[ .*? \\\])$", re.M | re.S)
+_TERM = re.compile(r"\\\[ \\fitwidth\{(.*?) = (.*)\} \\\]")
 # an equation: the matrix, after an optional scalar factor on its own line (\frac{1}{\Delta})
-_EQ = re.compile(r"% symkin-eq: (\S+)\n\\\[ \\fitwidth\{[^\n]*? =\n(?:(\\frac[^\n]*)\n)?"
+_EQ = re.compile(r"\\\[ \\fitwidth\{[^\n]*? =\n(?:(\\frac[^\n]*)\n)?"
                  r"\\begin\{bmatrix\}\n(.*?)\n\\end\{bmatrix\}\n\} \\\]", re.S)
 _UNPARSEABLE = ("\\operatorname", "H\\left")  # atan2 and the unit step: compared as text
+
+
+def displays(text):
+    """(robot, kind, options, display) for every marker line, in document order."""
+    return [(robot, kind, options.split(), shown)
+            for robot, kind, options, shown in _DISPLAY.findall(text)]
+
+
+def parse_displays(model, text):
+    """key -> (factor, matrix body) of every equation, and key -> [(term LaTeX, definition)]
+    of the terms displayed before it (kind define, with the equation's options)."""
+    equations, terms, pending = {}, {}, []
+    for robot, kind, options, shown in displays(text):
+        assert robot == model.robot.name
+        if kind == "define":
+            pending.append((options, *_TERM.fullmatch(shown).groups()))
+        elif kind not in ("coupling", "effective_track"):
+            assert options in ([], ["delta=0"]), (kind, options)
+            key = kind if options else f"{kind}_misaligned"
+            assert key not in equations and all(o == options for o, _, _ in pending), key
+            terms[key] = [(lhs, definition) for _, lhs, definition in pending]
+            pending = []
+            equations[key] = _EQ.fullmatch(shown).groups()
+        else:
+            assert options == [] and not pending, kind
+    assert not pending
+    return equations, terms
 
 
 def model_quantities(model):
@@ -107,10 +136,7 @@ def check_parse_back(model, text, keys=None, points=3, seed=5):
     it with the model at ``points`` random points; returns the number of entries compared."""
     parse = Parser(model)
     names = parse.names
-    terms = {}
-    for key, sym_name, _lhs, definition in _TERM.findall(text):
-        terms.setdefault(key, []).append((sym_name, definition))
-    equations = {key: (factor, body) for key, factor, body in _EQ.findall(text)}
+    equations, terms = parse_displays(model, text)
     expected = model_quantities(model)
     assert set(equations) == set(expected)
     rng = np.random.default_rng(seed)
@@ -124,8 +150,8 @@ def check_parse_back(model, text, keys=None, points=3, seed=5):
         for _ in range(points):
             values = random_values(model, nominal, rng)
             env = dict(values)
-            for sym_name, definition in terms.get(key, []):
-                sym = next(t.symbol for t in staged.terms if t.symbol.name == sym_name)
+            for lhs, definition in terms[key]:
+                sym = next(t.symbol for t in staged.terms if names.names[t.symbol] == lhs)
                 if any(u in definition for u in _UNPARSEABLE):
                     term = next(t for t in (staged.subs(zero) if nominal else staged).terms
                                 if t.symbol == sym)
@@ -166,7 +192,7 @@ def test_effective_track_parses_back_to_the_closed_form(name):
 
     model = model_of(name)
     ((_, text),) = latex.render(model)
-    block = text[text.index("% symkin-eq: effective_track"):]
+    block = text[text.index(f"% symkin: {name} effective_track\n"):]
     shown = block[block.index(r"\chi = ") + len(r"\chi = "):block.index(r" \]")]
     parse = Parser(model)
     chi = effective_track(model.robot)[1]
@@ -182,7 +208,7 @@ def test_misaligned_jsharp_has_the_determinant_in_front():
     multiplies it in (a wrong factor fails there)."""
     for name in ("omni3", "mecanum", "swerve4"):
         ((_, text),) = latex.render(model_of(name))
-        block = text[text.index("% symkin-eq: jsharp_misaligned"):]
+        block = text[text.index(f"% symkin: {name} jsharp\n"):]
         block = block[:block.index("\\end{bmatrix}")]
         assert "\\frac{1}{\\Delta}\n\\begin{bmatrix}" in block, name
         matrix = block[block.index("\\begin{bmatrix}"):]
@@ -260,7 +286,7 @@ def test_latex_of_uneven_and_many_wheel_omnis_is_bounded_and_right(tmp_path, mon
         assert elapsed < 30.0, (name, elapsed)  # hang guard: the regression was > 60 s
         assert check_parse_back(model, text, keys={"J", "jsharp"}, points=1) >= 2 * 3 * len(
             angles)
-        assert "e-3" not in text.split("% symkin-eq: J_misaligned")[0]  # no float noise
+        assert "e-3" not in text.split(f"% symkin: {name} J\n")[0]  # no float noise
 
 
 def test_latex_is_deterministic_across_runs_and_hash_seeds(tmp_path):
