@@ -739,8 +739,8 @@ def _parser() -> argparse.ArgumentParser:
                        help="derive a robot and write code for the chosen targets")
     p.add_argument("robot", help=robot_help)
     p.add_argument("--emit", default="all", metavar="TARGETS",
-                   help="comma-separated targets (numpy,c,casadi,latex,mjcf,ros2) or 'all' "
-                   "(default: every target that applies to the robot)")
+                   help="comma-separated targets (numpy,c,casadi,latex,markdown,mjcf,ros2) or "
+                   "'all' (default: every target that applies to the robot)")
     p.add_argument("--out", default="generated", metavar="DIR",
                    help="output folder; files go to DIR/<robot>/ (default: generated)")
     p.add_argument("--wheel-speed", choices=WHEEL_SPEEDS, default="tangential",

@@ -63,7 +63,7 @@ def test_derive_writes_every_target_into_robot_folder(capsys, tmp_path):
     code, out, err = run(capsys, "derive", "omni3", "--emit", "all", "--out", str(tmp_path))
     assert code == 0
     assert sorted(p.name for p in (tmp_path / "omni3").iterdir()) == [
-        "omni3.h", "omni3.tex", "omni3.xml", "omni3_casadi.py", "omni3_numpy.py"]
+        "omni3.h", "omni3.md", "omni3.tex", "omni3.xml", "omni3_casadi.py", "omni3_numpy.py"]
     assert "deriving omni3" in err and "rendering latex" in err
     assert str(tmp_path / "omni3" / "omni3_numpy.py") in out
     # no temporary files are left behind

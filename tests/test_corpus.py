@@ -107,7 +107,8 @@ def test_good_description_derives_to_every_target_and_passes_check(path, capsys,
     ros2 = {f"{name}_ros2_controllers.yaml"} if inapplicable(load_robot(path), "ros2") is None \
         else set()
     assert {p.name for p in (out / name).iterdir()} == {
-        f"{name}.h", f"{name}_numpy.py", f"{name}_casadi.py", f"{name}.tex", f"{name}.xml"} | ros2
+        f"{name}.h", f"{name}_numpy.py", f"{name}_casadi.py", f"{name}.tex", f"{name}.md",
+        f"{name}.xml"} | ros2
     capsys.readouterr()
     assert main(["check", str(path), "--generated", str(out), "-q"]) == 0
     report = capsys.readouterr().out

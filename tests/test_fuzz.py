@@ -404,7 +404,7 @@ def test_any_robot_is_refused_or_passes_check(doc):
             return
         event(f"checked: {len(model.robot.wheels)} wheels, type "
               f"{model.structure.campion_type}")
-        files = render_targets(model, ["numpy", "casadi", "c", "latex", "mjcf"])
+        files = render_targets(model, ["numpy", "casadi", "c", "latex", "markdown", "mjcf"])
         write_files(folder, files)
         for module in ("fuzz_numpy.py", "fuzz_casadi.py"):
             load_module(folder / module)

@@ -24,7 +24,7 @@ _FORBIDDEN = ("casadi", "matplotlib", "mujoco", "numpy", "scipy",
               "symkin.targets.mjcf")
 
 
-@pytest.mark.parametrize("emit", ["c", "numpy", "latex", "c,numpy,latex"])
+@pytest.mark.parametrize("emit", ["c", "numpy", "latex", "markdown", "c,numpy,latex"])
 def test_derive_imports_no_simulation_or_numeric_stack(emit, tmp_path):
     out = tmp_path / "out"
     subprocess.run([sys.executable, "-c", _SCRIPT, emit, str(out)], check=True, cwd=tmp_path,

@@ -171,8 +171,8 @@ def test_paper_interrupted_midway_leaves_no_partial_set(tmp_path):
 
 
 DERIVE = ["derive", "mecanum", "--emit", "all", "--out", "out", "-q"]
-DERIVED = {"mecanum.h", "mecanum_numpy.py", "mecanum_casadi.py", "mecanum.tex", "mecanum.xml",
-           "mecanum_ros2_controllers.yaml"}
+DERIVED = {"mecanum.h", "mecanum_numpy.py", "mecanum_casadi.py", "mecanum.tex", "mecanum.md",
+           "mecanum.xml", "mecanum_ros2_controllers.yaml"}
 
 
 def _derived_set(folder: Path, reference: dict[str, bytes]) -> bool:

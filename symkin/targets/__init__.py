@@ -35,6 +35,12 @@ def _latex(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]
     return latex.render(model)
 
 
+def _markdown(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
+    from symkin.targets import markdown
+
+    return markdown.render(model)
+
+
 def _c(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
     from symkin.targets import c
 
@@ -62,6 +68,7 @@ def _ros2(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
 TARGETS: dict[str, Callable[[KinematicModel, EmitOptions], list[tuple[str, str]]]] = {
     "numpy": _numpy,
     "latex": _latex,
+    "markdown": _markdown,
     "c": _c,
     "casadi": _casadi,
     "mjcf": _mjcf,

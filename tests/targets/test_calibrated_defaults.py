@@ -18,7 +18,7 @@ PREAMBLE = "Calibrated: the parameter defaults carry values calibrated from run1
 def calibrated(tmp_path_factory):
     folder = tmp_path_factory.mktemp("calibrated")
     model = derive(load_robot(calibrated_diffdrive(folder)))
-    files = render_targets(model, ["numpy", "casadi", "c", "latex", "mjcf", "ros2"])
+    files = render_targets(model, ["numpy", "casadi", "c", "latex", "markdown", "mjcf", "ros2"])
     paths = {path.name: path for path in write_files(folder / "out", files)}
     return model, paths
 
@@ -81,3 +81,5 @@ def test_mjcf_and_latex_carry_the_calibrated_values(calibrated):
     assert "at\n  its calibrated parameters;" in xml and "radius_left = 0.1008 m" in xml
     tex = paths["diffdrive.tex"].read_text()
     assert "Calibrated values (from run1.csv)" in tex and "r_{L} = 0.1008$~m" in tex
+    md = paths["diffdrive.md"].read_text()
+    assert "Calibrated values (from run1.csv)" in md and "$r_{L} = 0.1008$ m," in md

@@ -569,7 +569,7 @@ def test_emit_all_skips_ros2_with_a_notice_and_writes_the_rest(tmp_path, capsys)
                                                           "ROS 2 controller drives omni3: ")]
     assert len(err) == 1
     assert sorted(p.name for p in (out / "omni3").iterdir()) == [
-        "omni3.h", "omni3.tex", "omni3.xml", "omni3_casadi.py", "omni3_numpy.py"]
+        "omni3.h", "omni3.md", "omni3.tex", "omni3.xml", "omni3_casadi.py", "omni3_numpy.py"]
     assert main(["derive", "diffdrive", "--emit", "all", "--out", str(out), "-q"]) == 0
     assert capsys.readouterr().err == ""
     assert (out / "diffdrive" / "diffdrive_ros2_controllers.yaml").is_file()
