@@ -30,7 +30,7 @@ __all__ = ["MathError", "canonical_symbol", "Spellings", "Item", "read_side", "p
 
 MAX_LENGTH = 20_000
 MAX_DEPTH = 60
-MAX_DIGITS = 30
+MAX_DIGITS = 40  # a 30-digit float as symkin prints one, with room
 MAX_NODES = 20_000
 MAX_MAGNITUDE = mpmath.mpf(10) ** 100
 

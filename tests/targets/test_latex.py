@@ -6,20 +6,18 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
-import numpy as np
 import pytest
 import sympy as sp
 
 from symkin import derive, load_robot
 from symkin.derivation.simplify import LIMITS, fewer_ops, tidy
-from symkin.printing.latex_printer import TYPESETTABLE, LatexNames, escape_text
+from symkin.printing.latex_printer import TYPESETTABLE, escape_text
 from symkin.targets import latex
 from tests.conftest import PRESETS, ROOT, model_of, require_tool
-
-parse_latex = pytest.importorskip("sympy.parsing.latex").parse_latex
-pytest.importorskip("antlr4")
 
 # a marker line (the contract with symkin verify-doc: ROBOT KIND [OPTIONS]) and its display
 _DISPLAY = re.compile(r"^% symkin: (\S+) (\S+)((?: \S+)*)\n(\\\[ .*? \\\])$", re.M | re.S)
@@ -27,7 +25,6 @@ _TERM = re.compile(r"\\\[ \\fitwidth\{(.*?) = (.*)\} \\\]")
 # an equation: the matrix, after an optional scalar factor on its own line (\frac{1}{\Delta})
 _EQ = re.compile(r"\\\[ \\fitwidth\{[^\n]*? =\n(?:(\\frac[^\n]*)\n)?"
                  r"\\begin\{bmatrix\}\n(.*?)\n\\end\{bmatrix\}\n\} \\\]", re.S)
-_UNPARSEABLE = ("\\operatorname", "H\\left")  # atan2 and the unit step: compared as text
 
 
 def displays(text):
@@ -75,106 +72,25 @@ def model_quantities(model):
     return out
 
 
-_FUNCTION = re.compile(r"\\(?:sin|cos|tan|arctan)(?:\^\{\d+\})?\{")
+def check_parse_back(model, text, keys=None):
+    """Every marked display of the LaTeX ``text`` checked by ``symkin verify-doc`` against
+    ``model`` (the document must state every model quantity once, each ok); returns the
+    number of entries of the equations ``keys`` (default: all)."""
+    from symkin.verify.doc_check import verify_document
 
-
-def group_functions(text):
-    """Wrap every ``\\cos{...}`` call in braces: SymPy's parser otherwise reads
-    ``\\cos{(a)} \\tan{(b)}`` as cos(a tan(b))."""
-    out, i = [], 0
-    while True:
-        match = _FUNCTION.search(text, i)
-        if match is None:
-            return "".join(out) + text[i:]
-        depth, j = 1, match.end()
-        while depth:
-            depth += {"{": 1, "}": -1}.get(text[j], 0)
-            j += 1
-        inner = group_functions(text[match.end():j - 1])
-        out.append(text[i:match.start()] + "{" + text[match.start():match.end()] + inner + "}}")
-        i = j
-
-
-class Parser:
-    """parse_latex with the document's compound symbols replaced by placeholders."""
-
-    def __init__(self, model):
-        self.names = LatexNames(model)
-        self.placeholders = {}
-        self.by_name = {"pi": sp.pi}  # parse_latex reads \pi as a symbol
-        for i, (sym, tex) in enumerate(sorted(self.names.names.items(),
-                                              key=lambda kv: -len(kv[1]))):
-            if re.fullmatch(r"[A-Za-z]", tex):
-                self.by_name[tex] = sym
-            else:
-                self.placeholders[tex] = f"z_{{{i}}}"
-                self.by_name[f"z_{{{i}}}"] = sym
-
-    def __call__(self, text):
-        for tex, placeholder in self.placeholders.items():
-            text = text.replace(tex, placeholder)
-        # "W \\left(a + b\\right)" is a product, not a call of a function W
-        text = re.sub(r"(?<=[A-Za-z0-9}])\s+\\left\(", r" \\cdot \\left(", text)
-        expr = parse_latex(group_functions(text))
-        return expr.xreplace({s: self.by_name[s.name] for s in expr.free_symbols})
-
-
-def random_values(model, nominal, rng):
-    values = {}
-    for p in model.robot.parameters:
-        if p.misalignment_of is not None:
-            values[p.symbol] = 0.0 if nominal else rng.uniform(-0.15, 0.15)
-        else:
-            values[p.symbol] = float(p.value) * rng.uniform(0.8, 1.2)
-    for sym in (*model.twist, *model.pose, *model.pose_dot, *model.inputs):
-        values.setdefault(sym, rng.uniform(-1, 1))
-    return {k: sp.Float(v, 30) for k, v in values.items()}
-
-
-def check_parse_back(model, text, keys=None, points=3, seed=5):
-    """Parse every displayed entry of the equations ``keys`` (default: all) back and compare
-    it with the model at ``points`` random points; returns the number of entries compared."""
-    parse = Parser(model)
-    names = parse.names
-    equations, terms = parse_displays(model, text)
-    expected = model_quantities(model)
-    assert set(equations) == set(expected)
-    rng = np.random.default_rng(seed)
-    checked = 0
-    for key, (quantity, nominal) in expected.items():
-        if keys is not None and key not in keys:
-            continue
-        staged = quantity if hasattr(quantity, "terms") else None
-        zero = {d: 0 for d in model.robot.misalignments}
-        factor_text, body = equations[key]
-        for _ in range(points):
-            values = random_values(model, nominal, rng)
-            env = dict(values)
-            for lhs, definition in terms[key]:
-                sym = next(t.symbol for t in staged.terms if names.names[t.symbol] == lhs)
-                if any(u in definition for u in _UNPARSEABLE):
-                    term = next(t for t in (staged.subs(zero) if nominal else staged).terms
-                                if t.symbol == sym)
-                    assert definition == names(term.expr) or nominal
-                    env[sym] = term.expr.xreplace(env).evalf(30)
-                else:
-                    env[sym] = parse(definition).xreplace(env).evalf(30)
-            factor = parse(factor_text).xreplace(env).evalf(30) if factor_text else 1
-            rows = [r.split(" & ") for r in body.split(" \\\\\n")]
-            if staged is not None:
-                reference = (staged.subs(zero) if nominal else staged).evaluate(values)
-            else:
-                reference = sp.Matrix(quantity).xreplace(values).evalf(30)
-            assert (len(rows), len(rows[0])) == reference.shape, key
-            for i, row in enumerate(rows):
-                for j, entry in enumerate(row):
-                    if any(u in entry for u in _UNPARSEABLE):
-                        continue
-                    value = factor * parse(entry).xreplace(env).evalf(30)
-                    ref = reference[i, j]
-                    assert abs(value - ref) <= 1e-20 * max(1, abs(ref)), (key, i, j, entry)
-                    checked += 1
-    return checked
+    equations, _ = parse_displays(model, text)
+    assert set(equations) == set(model_quantities(model))
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / f"{model.robot.name}.tex"
+        path.write_text(text, encoding="utf-8")
+        results, _ = verify_document(path, lambda name: model.robot, lambda robot: model)
+    assert [(r.line, r.detail) for r in results if r.status != "ok"] == []
+    entries = 0
+    for key, (_, body) in equations.items():
+        if keys is None or key in keys:
+            rows = body.split(" \\\\\n")
+            entries += len(rows) * len(rows[0].split(" & "))
+    return entries
 
 
 @pytest.mark.parametrize("name", PRESETS)
@@ -185,22 +101,22 @@ def test_every_equation_parses_back_to_the_model(name):
 
 
 @pytest.mark.parametrize("name", ["skid4", "skid6"])
-def test_effective_track_parses_back_to_the_closed_form(name):
-    """The skid-steer presets state chi (omega = (v_R - v_L) / (chi T)); it parses back to
-    derivation.contact's closed form, and at the nominal values to the model's omega."""
-    from symkin.derivation.contact import effective_track
+def test_effective_track_parses_back_to_the_closed_form(name, tmp_path):
+    """The skid-steer presets state chi (omega = (v_R - v_L) / (chi T)); verify-doc finds it
+    equal to derivation.contact's closed form (kind effective_track), and a wrong one not."""
+    from symkin.verify.doc_check import verify_document
 
     model = model_of(name)
     ((_, text),) = latex.render(model)
-    block = text[text.index(f"% symkin: {name} effective_track\n"):]
-    shown = block[block.index(r"\chi = ") + len(r"\chi = "):block.index(r" \]")]
-    parse = Parser(model)
-    chi = effective_track(model.robot)[1]
-    rng = np.random.default_rng(2)
-    values = {model.robot.parameter(n).symbol: v for n, v in
-              zip(("L", "T", "lateral_weight"), rng.uniform(0.3, 2.0, 3))}
-    assert abs(parse(shown).xreplace(values) - chi.xreplace(values)) < 1e-25
     assert "wheel\\_separation\\_multiplier" in text
+    block = text[text.index(f"% symkin: {name} effective_track\n"):]
+    block = block[:block.index(" \\]") + 3]
+    wrong = block.replace(r"\chi = ", r"\chi = 2 + ", 1)
+    for shown, status in ((block, "ok"), (wrong, "mismatch")):
+        path = tmp_path / "chi.tex"
+        path.write_text(shown)
+        (result,) = verify_document(path, lambda _: model.robot, lambda _: model)[0]
+        assert (result.marker.kind, result.status) == ("effective_track", status)
 
 
 def test_misaligned_jsharp_has_the_determinant_in_front():
@@ -284,7 +200,7 @@ def test_latex_of_uneven_and_many_wheel_omnis_is_bounded_and_right(tmp_path, mon
             ((_, text),) = latex.render(model)
             elapsed = time.perf_counter() - start
         assert elapsed < 30.0, (name, elapsed)  # hang guard: the regression was > 60 s
-        assert check_parse_back(model, text, keys={"J", "jsharp"}, points=1) >= 2 * 3 * len(
+        assert check_parse_back(model, text, keys={"J", "jsharp"}) >= 2 * 3 * len(
             angles)
         assert "e-3" not in text.split(f"% symkin: {name} J\n")[0]  # no float noise
 

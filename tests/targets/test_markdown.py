@@ -96,7 +96,7 @@ def test_markdown_math_parses_back_to_the_model(name):
         end = "\n}" if "\n" in math else "}"  # an equation's brace on a line of its own
         marker = " ".join([robot, kind, *options])
         rebuilt += f"% symkin: {marker}\n\\[ \\fitwidth{{{math}{end} \\]\n"
-    assert check_parse_back(model, rebuilt, points=1) > 20
+    assert check_parse_back(model, rebuilt) > 20
 
 
 @pytest.mark.parametrize("name", PRESETS)

@@ -211,7 +211,7 @@ def test_a_nominal_form_without_delta_0_fails_with_the_hint(tmp_path):
     (r"\dot{x} = z \cos\theta", "unknown symbol z"),
     (r"\dot{x} = \int v_L \, dt", "cannot"),
     (r"\dot{x} = 10^{10^{10}}", "beyond"),
-    (r"\dot{x} = 1" + "0" * 40, "more than 30 digits"),
+    (r"\dot{x} = 1" + "0" * 50, "more than 40 digits"),
     (r"\dot{x} = " + "{" * 80 + "1" + "}" * 80, "nested deeper"),
     (r"\dot{x} = \frac{1}{" + "v_L + " * 4000 + "v_R}", "longer than"),
     (r"\dot{x} \cos\theta", "not an equation"),
