@@ -48,7 +48,7 @@ def scratch(tmp_path_factory) -> Path:
     folder = tmp_path_factory.mktemp("readme")
     # the examples a reader runs from a checkout (examples/urdf/rover.urdf.xacro,
     # examples/calibration/diffdrive_squares.csv)
-    for example in ("urdf", "calibration"):
+    for example in ("urdf", "calibration", "docs"):
         shutil.copytree(ROOT / "examples" / example, folder / "examples" / example)
     for _, block in blocks("toml"):
         name = re.search(r'^name = "(\w+)"', block, re.M).group(1)
