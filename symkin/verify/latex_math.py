@@ -244,12 +244,19 @@ def read_side(text: str, spellings: Spellings, named: set[str]) -> list[Item]:
     document may use (J, jsharp, ...): a name the robot also uses as a symbol stays a symbol."""
     if len(text) > MAX_LENGTH:
         raise MathError(f"longer than {MAX_LENGTH} characters")
+    # bold for vectors and matrices (\mathbf{J}, \boldsymbol{\xi}) is the same quantity, and
+    # SymPy's own matrix printing, \left[\begin{matrix} ... \end{matrix}\right], a matrix
+    text = re.sub(r"\\(?:mathbf|boldsymbol|bm)\{([^{}]*)\}", r"\1", text)
+    text = re.sub(r"\\left\s*\[\s*(\\begin\{)", r"\1", text)
+    text = re.sub(r"(\\end\{[a-zA-Z]*matrix\})\s*\\right\s*\]", r"\1", text)
     items: list[Item] = []
     scalar: list[str] = []
     i = 0
 
     def flush() -> None:
-        chunk = "".join(scalar).strip()
+        # a product sign between factors (J \cdot \xi_m) is the product itself
+        chunk = re.sub(r"^\s*\\(?:cdot|times)(?![A-Za-z])|\\(?:cdot|times)\s*$", "",
+                       "".join(scalar)).strip()
         scalar.clear()
         if not chunk:
             return

@@ -311,3 +311,24 @@ def _derived(robot):
     if robot.name not in _MODELS:
         _MODELS[robot.name] = derive(robot)
     return _MODELS[robot.name]
+
+
+def test_the_other_ways_people_write_matrices(tmp_path):
+    r"""SymPy's own printing (\left[\begin{matrix} ... \right]), pmatrix, bold quantities and
+    \cdot between factors."""
+    import sympy as sp
+
+    model = derive(load_robot("omni3"))
+    nominal = model.J.xreplace({d: 0 for d in model.robot.misalignments})
+    printed = sp.latex(nominal)  # what a user pastes from SymPy
+    text = (f"% symkin: omni3 J delta=0\n\\[ \\mathbf{{J}} = {printed} \\]\n"
+            "% symkin: omni3 ik delta=0\n\\[ \\mathbf{u} = \\mathbf{J} \\cdot \\boldsymbol{\\xi}_m"
+            " \\]\n"
+            "% symkin: omni3 jsharp delta=0\n\\[ J^{-1} = \\frac{1}{3} \\begin{pmatrix} 0 & "
+            "-\\sqrt{3} & \\sqrt{3} \\\\ 2 & -1 & -1 \\\\ \\frac{1}{L} & \\frac{1}{L} & "
+            "\\frac{1}{L} \\end{pmatrix} \\]\n")
+    assert r"\left[\begin{matrix}" in text
+    results, _ = verify(tmp_path, text)
+    assert [(r.status, r.detail) for r in results] == [
+        ("ok", "symbolic"), ("ok", "3 entries, numeric at 5 points"),
+        ("ok", "9 entries, numeric at 5 points")]
