@@ -98,7 +98,6 @@ class _Robot:
     definitions: list[_Definition] = field(default_factory=list)
     doc_symbols: dict[str, sp.Symbol] = field(default_factory=dict)
     samples: list[dict[sp.Symbol, sp.Float]] | None = None
-    outputs: dict[str, dict] = field(default_factory=dict)  # kind -> bound symbols
     cache: dict = field(default_factory=dict)
 
 
