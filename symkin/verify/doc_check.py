@@ -393,7 +393,7 @@ def _entry_text(items: list[Item], text: str, i: int, j: int, shape: tuple[int, 
         return f"{factor} \\cdot ({entry})" if factor else entry
     if shape == (1, 1):
         return text
-    return f"({text})[{i + 1},{j + 1}]"
+    return f"({text})[{i + 1},{j + 1}]" if " " in text else f"{text}[{i + 1},{j + 1}]"
 
 
 def _where(i: int, j: int, shape: tuple[int, int]) -> str:

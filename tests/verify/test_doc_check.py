@@ -332,3 +332,16 @@ def test_the_other_ways_people_write_matrices(tmp_path):
     assert [(r.status, r.detail) for r in results] == [
         ("ok", "symbolic"), ("ok", "3 entries, numeric at 5 points"),
         ("ok", "9 entries, numeric at 5 points")]
+
+
+def test_two_wheels_rows_exchanged_in_j_fail_at_the_first_wheel(tmp_path):
+    """The mecanum J with the front-left and front-right rows exchanged (a wheel order other
+    libraries use): the first differing entry is wheel 1's."""
+    right = (r"J = \begin{bmatrix} 1 & -1 & -(L + W) \\ 1 & 1 & L + W \\ 1 & 1 & -(L + W) \\"
+             r" 1 & -1 & L + W \end{bmatrix}")
+    swapped = (r"J = \begin{bmatrix} 1 & 1 & L + W \\ 1 & -1 & -(L + W) \\ 1 & 1 & -(L + W) \\"
+               r" 1 & -1 & L + W \end{bmatrix}")
+    results, _ = verify(tmp_path, f"% symkin: mecanum J delta=0\n\\[ {right} \\]\n"
+                        f"% symkin: mecanum J delta=0\n\\[ {swapped} \\]\n")
+    assert [r.status for r in results] == ["ok", "mismatch"]
+    assert results[1].detail.startswith("row 1, column 2: J[1,2] = -1.0 but 1 = 1.0 at ")
