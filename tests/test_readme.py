@@ -17,7 +17,6 @@ use what an earlier one wrote, as a reader would):
 
 from __future__ import annotations
 
-import os
 import re
 import shutil
 import subprocess
@@ -27,103 +26,37 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from docs._ext.readme_examples import (
+    blocks,
+    commands,
+    environment,
+    matches,
+    prepare_scratch,
+)
 from symkin import list_presets
 from tests.conftest import ROOT, require_tool
-
-README = ROOT / "README.md"
-FENCE = re.compile(r"^```(\w+)\n(.*?)^```", re.S | re.M)
-TIMING = re.compile(r"\d+\.\d+ s\b")
-
-
-def blocks(lang: str) -> list[tuple[int, str]]:
-    text = README.read_text(encoding="utf-8")
-    return [(text[:m.start()].count("\n") + 1, m.group(2)) for m in FENCE.finditer(text)
-            if m.group(1) == lang]
 
 
 @pytest.fixture(scope="module")
 def scratch(tmp_path_factory) -> Path:
     """The folder a reader works in, as a checkout: the README's robot descriptions are
     written there, beside a copy of examples/urdf/ and examples/calibration/."""
-    folder = tmp_path_factory.mktemp("readme")
-    # the examples a reader runs from a checkout (examples/urdf/rover.urdf.xacro,
-    # examples/calibration/diffdrive_squares.csv)
-    for example in ("urdf", "calibration"):
-        shutil.copytree(ROOT / "examples" / example, folder / "examples" / example)
-    for _, block in blocks("toml"):
-        name = re.search(r'^name = "(\w+)"', block, re.M).group(1)
-        (folder / f"{name}.toml").write_text(block, encoding="utf-8")
-    return folder
-
-
-def _environment() -> dict[str, str]:
-    env = dict(os.environ)
-    env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env['PATH']}"
-    env["MPLBACKEND"] = "Agg"
-    return env
-
-
-def _commands(block: str) -> list[tuple[str, list[str]]]:
-    """[(command, expected output lines)] of a console block."""
-    out: list[tuple[str, list[str]]] = []
-    lines = block.splitlines()
-    i = 0
-    while i < len(lines):
-        line = lines[i]
-        if not line.startswith("$ "):
-            i += 1
-            continue
-        command = line[2:]
-        while command.endswith("\\"):
-            i += 1
-            command = command[:-1] + " " + lines[i].strip()
-        i += 1
-        expected = []
-        while i < len(lines) and not lines[i].startswith("$ "):
-            expected.append(lines[i])
-            i += 1
-        out.append((command, expected))
-    return out
-
-
-def _line_pattern(line: str) -> str:
-    parts = re.split(r"(\.\.\.|\d+\.\d+ s\b)", line.rstrip())
-    return "".join(".*" if p == "..." else r"[0-9.]+ s" if TIMING.fullmatch(p) else re.escape(p)
-                   for p in parts)
-
-
-def _matches(expected: list[str], actual: list[str]) -> bool:
-    """Expected lines appear in order in actual; a line '...' skips any lines, '...' inside a
-    line matches anything, and timings match any time."""
-    pos, skip = 0, False
-    for line in expected:
-        if line.strip() == "...":
-            skip = True
-            continue
-        pattern = _line_pattern(line)
-        while pos < len(actual) and not re.fullmatch(pattern, actual[pos].rstrip()):
-            if not skip:
-                return False
-            pos += 1
-        if pos == len(actual):
-            return False
-        pos, skip = pos + 1, False
-    return True
+    return prepare_scratch(tmp_path_factory.mktemp("readme"))
 
 
 CONSOLE = [(line, command, expected) for line, block in blocks("console")
-           for command, expected in _commands(block)]
+           for command, expected in commands(block)]
 
 
 @pytest.mark.parametrize(("line", "command", "expected"), CONSOLE,
                          ids=[f"line{line}-{c.split()[1]}" for line, c, _ in CONSOLE])
 def test_console_example(line, command, expected, scratch):
-    result = subprocess.run(command, shell=True, cwd=scratch, env=_environment(),
+    result = subprocess.run(command, shell=True, cwd=scratch, env=environment(),
                             capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, f"README line {line}: {command}\n{result.stderr}"
     actual = (result.stderr + result.stdout).splitlines()
     ordered = result.stdout.splitlines()
-    assert _matches(expected, ordered) or _matches(expected, actual), (
+    assert matches(expected, ordered) or matches(expected, actual), (
         f"README line {line}: {command}\nexpected:\n" + "\n".join(expected)
         + "\ngot:\n" + result.stderr + result.stdout)
 
@@ -207,7 +140,7 @@ def test_c_example(line, block, tmp_path):
 
 
 def test_toml_examples_derive_and_check(scratch, tmp_path):
-    env = _environment()
+    env = environment()
     for path in sorted(scratch.glob("*.toml")):
         for argv in (["derive", str(path), "--out", str(tmp_path)],
                      ["check", str(path), "--generated", str(tmp_path)]):
@@ -226,7 +159,7 @@ def test_the_readme_starts_with_the_two_commands_and_make_demo_runs(tmp_path):
     result = subprocess.run([make, "--no-print-directory", "demo", f"DEMO_OUT={tmp_path}",
                              f"PY={sys.executable}", f"VENV={Path(sys.executable).parent.parent}"],
                             cwd=ROOT, capture_output=True, text=True, timeout=1200,
-                            env=_environment())
+                            env=environment())
     assert result.returncode == 0, result.stderr[-3000:] + result.stdout[-3000:]
     presets = len(list_presets())
     assert result.stdout.count("all ") >= presets  # one "all N checks pass" per preset

@@ -519,7 +519,7 @@ def test_skid_steer_needs_the_contact_model(tmp_path):
 def test_parallel_steering_is_not_what_ackermann_steering_controller_commands():
     import re
 
-    from tests.test_readme import README
+    from docs._ext.readme_examples import README
 
     kart = next(b for b in re.findall(r"```toml\n(.*?)```", README.read_text(), re.S)
                 if 'name = "kart"' in b)
