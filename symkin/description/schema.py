@@ -40,7 +40,7 @@ class WheelType(StrEnum):
 class ForwardRule(StrEnum):
     """How the forward kinematics resolves more wheel equations than admissible motions.
 
-    ``least-squares``: eta = argmin |J Sigma eta - u|  (exact inverse when J Sigma is square).
+    ``least-squares``: eta = argmin ``|J Sigma eta - u|``  (exact inverse when J Sigma is square).
     ``mean``: one admissible motion (delta_m = 1) whose coordinate is estimated from the
     unweighted sum of the driven wheels' equations; for the Ackermann bicycle this is the
     paper's eq. (60), x_dot_m = (v_L + v_R) / 2.

@@ -62,18 +62,18 @@ class Run:
     reference: np.ndarray | None = None
 
     def errors(self) -> np.ndarray:
-        """Position error |p - p_ref| at every time, m, (K, ...)."""
+        """Position error ``|p - p_ref|`` at every time, m, (K, ...)."""
         return position_errors(self.poses, self.reference)
 
     def metrics(self) -> dict[str, np.ndarray]:
-        """RMSE = sqrt(mean_k |p_k - p_ref(t_k)|^2) over all K samples (t = 0 included),
+        """RMSE = ``sqrt(mean_k |p_k - p_ref(t_k)|^2)`` over all K samples (t = 0 included),
         final and maximum position error, all in m."""
         e = self.errors()
         return {"rmse": np.sqrt(np.mean(e**2, axis=0)), "final": e[-1], "max": e.max(axis=0)}
 
 
 def position_errors(poses: np.ndarray, reference: np.ndarray) -> np.ndarray:
-    """|p - p_ref| of poses (..., 3) against reference poses (broadcasting), m, (...)."""
+    """``|p - p_ref|`` of poses (..., 3) against reference poses (broadcasting), m, (...)."""
     return np.linalg.norm(poses[..., :2] - reference[..., :2], axis=-1)
 
 
@@ -115,7 +115,7 @@ def open_loop_commands(module: ModuleType, trajectory: Trajectory, params: dict 
 
 def required_steering(model: KinematicModel, module: ModuleType, trajectory: Trajectory,
                       params: dict | None, samples: int = 2001) -> dict[str, float]:
-    """The largest |steering input| (rad) the global IK gives along the trajectory
+    """The largest ``|steering input|`` (rad) the global IK gives along the trajectory
     (``samples`` times over [0, T]), by steering input name (``robot.steer_inputs``: an
     independently steered wheel's own input, or a declared input that coupled wheels follow);
     {} for a robot without steering. The steering limits are not applied (``check_steering``
@@ -208,7 +208,7 @@ def _check_memory(samples: int, arrays: int = 1) -> None:
 @dataclass(frozen=True)
 class MonteCarloErrors:
     """Per-rollout position errors, m, (samples,) each: at the end (``final``) and the RMSE
-    over time, sqrt((1/K) sum_k |p_k - p_ref(t_k)|^2) over all K = steps + 1 samples (t = 0
+    over time, ``sqrt((1/K) sum_k |p_k - p_ref(t_k)|^2)`` over all K = steps + 1 samples (t = 0
     included, as ``Run.metrics``)."""
 
     final: np.ndarray
