@@ -7,16 +7,17 @@ SOURCES := pyproject.toml $(shell find symkin templates -type f -not -name '*.py
 PRESETS := $(sort $(basename $(notdir $(wildcard symkin/description/presets/*.toml))))
 DEMO_OUT := build/demo
 
-# system tools the C and LaTeX tests use (they skip without them, but fail when CI=true)
+# system tools the C, LaTeX and documentation tests use (they skip without them, but fail when CI=true)
 SYSTEM_PACKAGES := make gcc g++ texlive-latex-base cppcheck qemu-user \
-	gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-arm-linux-gnueabihf libc6-dev-armhf-cross
+	gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-arm-linux-gnueabihf libc6-dev-armhf-cross \
+	chromium libjs-mathjax fonts-mathjax
 
-.PHONY: demo test generate bench lint clean system-deps
+.PHONY: demo test docs generate bench lint clean system-deps
 
 $(STAMP): $(SOURCES)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet ".[test,physics,bench]"
+	$(PY) -m pip install --quiet ".[test,physics,bench,docs]"
 	touch $(STAMP)
 
 ## demo: derive every preset to every target, then check every target against the model
@@ -39,6 +40,10 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -q
 
+## docs: the documentation (Sphinx, MyST Markdown) into build/docs/; a warning is an error
+docs: $(STAMP)
+	$(PY) -m sphinx -W --keep-going -b html docs build/docs
+
 ## generate: rewrite generated/ (the committed output of every preset)
 generate: $(STAMP)
 	@for robot in $(PRESETS); do \
@@ -56,7 +61,7 @@ system-deps:
 	apt-get install -y -qq --no-install-recommends $(SYSTEM_PACKAGES)
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check symkin tests benchmarks
+	$(VENV)/bin/ruff check symkin tests benchmarks docs
 
 clean:
 	rm -rf $(VENV) build .pytest_cache

@@ -35,7 +35,7 @@ def test_ruff_clean():
     ruff = str(beside) if beside.exists() else shutil.which("ruff")
     if ruff is None:
         pytest.skip("ruff not installed (it is in the test extras)")
-    result = subprocess.run([ruff, "check", "symkin", "tests", "benchmarks"], cwd=ROOT,
+    result = subprocess.run([ruff, "check", "symkin", "tests", "benchmarks", "docs"], cwd=ROOT,
                             capture_output=True, text=True)
     assert result.returncode == 0, result.stdout
 

@@ -1,0 +1,69 @@
+"""Sphinx configuration of symkin's documentation (``make docs``).
+
+Pages are MyST Markdown. ``_ext/symkin_docs.py`` writes what is generated at build time: the
+Markdown derivation of every preset (``presets/``), the CLI reference from argparse, the
+figures of the conventions and the README's console examples with their real output
+(``_generated/``). MathJax is served from the build itself when Debian's libjs-mathjax is
+installed (no network needed), from Sphinx's default CDN otherwise.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+DOCS = Path(__file__).resolve().parent
+ROOT = DOCS.parent
+sys.path.insert(0, str(DOCS / "_ext"))
+if str(ROOT) not in sys.path:
+    sys.path.insert(1, str(ROOT))  # a checkout without the project installed
+
+import symkin  # noqa: E402
+
+project = "symkin"
+author = "the symkin authors"
+copyright = "2026, the symkin authors"  # noqa: A001 - Sphinx's name
+release = version = symkin.__version__
+
+extensions = [
+    "myst_parser",
+    "sphinx.ext.autodoc",
+    "sphinx.ext.mathjax",
+    "symkin_docs",
+]
+
+source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
+root_doc = "index"
+# _generated/ holds pieces the pages include, not pages of their own
+exclude_patterns = ["_build", "_generated", "_ext", "README.md"]
+templates_path: list[str] = []
+
+myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
+# the generated derivations write display math as GitHub does, in ```math fences
+myst_fence_as_directive = ["math"]
+myst_heading_anchors = 3
+
+autodoc_member_order = "bysource"
+autodoc_typehints = "description"
+autodoc_default_options = {"members": True, "show-inheritance": False}
+
+html_theme = "furo"
+html_title = f"symkin {release}"
+html_static_path: list[str] = []
+html_show_sourcelink = False
+html_copy_source = False
+html_last_updated_fmt = None
+
+# MathJax offline: Debian's libjs-mathjax (MathJax 2.7) copied into the build's _static/
+MATHJAX_SYSTEM = Path("/usr/share/javascript/mathjax")
+if (MATHJAX_SYSTEM / "MathJax.js").is_file():
+    mathjax_path = "mathjax/MathJax.js?config=TeX-AMS_CHTML"
+    mathjax2_config = {
+        "tex2jax": {"inlineMath": [["\\(", "\\)"]], "displayMath": [["\\[", "\\]"]],
+                    "processEscapes": True, "processClass": "math|output_area",
+                    "ignoreClass": "document"},
+        "CommonHTML": {"linebreaks": {"automatic": True}},
+        "messageStyle": "none",
+        "menuSettings": {"zoom": "None"},
+    }
+    symkin_mathjax_source = str(MATHJAX_SYSTEM)
