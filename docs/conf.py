@@ -63,6 +63,9 @@ if (MATHJAX_SYSTEM / "MathJax.js").is_file():
                     "processEscapes": True, "processClass": "math|output_area",
                     "ignoreClass": "document"},
         "CommonHTML": {"linebreaks": {"automatic": True}},
+        # a TeX error shows as an error (merror), not as its source: the browser check
+        # (tests/docs) finds it
+        "TeX": {"noErrors": {"disabled": True}, "noUndefined": {"disabled": True}},
         "messageStyle": "none",
         "menuSettings": {"zoom": "None"},
     }

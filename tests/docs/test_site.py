@@ -1,0 +1,136 @@
+"""The documentation builds without a warning (``make docs``), and in a real browser every
+formula is typeset and every link leads somewhere.
+
+The site is built once (``sphinx-build -W``, as ``make docs``) into a temporary folder, served
+on 127.0.0.1 and rendered page by page by headless Chromium (the system's; skipped without it
+on a user's machine, failing in CI). A last test breaks a copy of a page on purpose and sees
+the checks catch each fault.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from symkin import list_presets
+from tests.conftest import ROOT, require_module, require_tool
+from tests.docs import browser
+
+
+@pytest.fixture(scope="session")
+def site(tmp_path_factory) -> Path:
+    """The documentation built as ``make docs`` builds it (warnings are errors)."""
+    for module in ("sphinx", "myst_parser", "furo"):
+        require_module(module)
+    out = tmp_path_factory.mktemp("docs")
+    start = time.perf_counter()
+    result = subprocess.run(
+        [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-b", "html",
+         "-d", str(out / "doctrees"), str(ROOT / "docs"), str(out / "html")],
+        cwd=ROOT, capture_output=True, text=True, timeout=900)
+    print(f"sphinx-build: {time.perf_counter() - start:.1f} s")
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-6000:]
+    assert "WARNING" not in result.stderr, result.stderr[-6000:]
+    return out / "html"
+
+
+def _pages(site: Path) -> list[str]:
+    return sorted(str(p.relative_to(site)) for p in site.rglob("*.html")
+                  if "_static" not in p.parts)
+
+
+@pytest.fixture(scope="session")
+def rendered(site) -> dict[str, str]:
+    """``{page: DOM after MathJax}`` of every page of the site, and no request unanswered."""
+    chromium = require_tool("chromium")
+    pages = _pages(site)
+    start = time.perf_counter()
+    with browser.serve(site) as (base, missing):
+        doms = browser.dump_doms(chromium, [base + p for p in pages])
+    print(f"chromium: {len(pages)} pages in {time.perf_counter() - start:.1f} s")
+    assert not missing, f"requests the site could not answer: {sorted(set(missing))}"
+    return {page: doms[base + page] for page in pages}
+
+
+def test_the_documentation_builds_without_warnings(site):
+    assert (site / "index.html").is_file()
+    for page in ("guide/conventions.html", "guide/commands.html", "guide/examples.html",
+                 "api.html", "presets/index.html"):
+        assert (site / page).is_file(), page
+    assert list((site / "_images").glob("*.svg")), "the conventions' figures"
+
+
+def test_every_preset_has_a_page_with_typeset_math(site, rendered):
+    for robot in list_presets():
+        page = f"presets/{robot}.html"
+        assert page in rendered, f"no page for preset {robot}"
+        parsed = browser.parse(rendered[page])
+        assert len(parsed.math) >= 3, f"{page}: {len(parsed.math)} formulas"
+        assert all(m.typeset for m in parsed.math), browser.math_problems(parsed)
+
+
+def test_every_formula_renders(rendered):
+    problems = {page: browser.math_problems(browser.parse(dom))
+                for page, dom in rendered.items()}
+    problems = {page: found for page, found in problems.items() if found}
+    assert not problems, problems
+    assert sum(len(browser.parse(dom).math) for dom in rendered.values()) > 50
+
+
+def test_every_link_resolves(site, rendered):
+    ids = {page: browser.parse(dom).ids for page, dom in rendered.items()}
+
+    def ids_of(path: str) -> set[str]:
+        return ids.get(path) or browser.parse((site / path).read_text(encoding="utf-8")).ids
+
+    problems, external = {}, set()
+    for page, dom in rendered.items():
+        found, links = browser.link_problems(site, page, browser.parse(dom), ids_of)
+        if found:
+            problems[page] = found
+        external.update(links)
+    assert not problems, problems
+    print("external links (not fetched):", *sorted(external), sep="\n  ")
+
+
+BROKEN = r"""
+<p><a href="no-such-page.html">gone</a> <a href="index.html#no-such-section">nowhere</a>
+<img src="_static/no-such-figure.svg" alt="missing"></p>
+<p><span class="math notranslate nohighlight">\(\frac{1}{\undefinedcommand}\)</span></p>
+<p><span class="math notranslate nohighlight tex2jax_ignore">\(x_{never}\)</span></p>
+<p>$$ y = \sin x $$</p>
+"""
+
+
+def test_the_checks_catch_a_broken_link_and_broken_math(site, tmp_path):
+    chromium = require_tool("chromium")
+    copy = tmp_path / "site"
+    shutil.copytree(site, copy)
+    page = copy / "guide" / "install.html"
+    html = page.read_text(encoding="utf-8")
+    end = "</article>" if "</article>" in html else "</body>"
+    page.write_text(html.replace(end, BROKEN.replace("index.html", "../index.html") + end, 1),
+                    encoding="utf-8")
+    with browser.serve(copy) as (base, missing):
+        dom = browser.dump_dom(chromium, base + "guide/install.html")
+    parsed = browser.parse(dom)
+    links, _ = browser.link_problems(
+        copy, "guide/install.html", parsed,
+        lambda path: browser.parse((copy / path).read_text(encoding="utf-8")).ids)
+    assert any("no-such-page.html" in p for p in links), links
+    assert any("no-such-section" in p for p in links), links
+    assert any("no-such-figure.svg" in p for p in links), links
+    assert "/guide/_static/no-such-figure.svg" in missing or \
+        any("no-such-figure" in m for m in missing), missing
+    math = browser.math_problems(parsed)
+    assert any(p.startswith("MathJax error") for p in math), math
+    assert any(p.startswith("math not typeset") and "x_{never}" in p for p in math), math
+    assert any("$$ y = \\sin x $$" in p for p in math), math
+    # the page as built has none of these
+    clean = browser.parse(browser.dump_dom(chromium, (site / "guide" / "install.html").as_uri()))
+    assert not browser.math_problems(clean)
