@@ -109,10 +109,10 @@ class _Reader(HTMLParser):
             math.source += data
         if "Math Processing Error" in data:
             self.page.errors.append("Math Processing Error")
-        if not self._raw():
-            for found in _UNRENDERED.finditer(data):
-                start = max(0, found.start() - 30)
-                self.page.raw_tex.append(data[start:found.end() + 30].strip())
+        found = None if self._raw() else _UNRENDERED.search(data)
+        if found:
+            start = max(0, found.start() - 30)
+            self.page.raw_tex.append(data[start:found.end() + 30].strip())
 
 
 def parse(html: str) -> Page:

@@ -102,7 +102,7 @@ BROKEN = r"""
 <p><a href="no-such-page.html">gone</a> <a href="index.html#no-such-section">nowhere</a>
 <img src="_static/no-such-figure.svg" alt="missing"></p>
 <p><span class="math notranslate nohighlight">\(\frac{1}{\undefinedcommand}\)</span></p>
-<p><span class="math notranslate nohighlight tex2jax_ignore">\(x_{never}\)</span></p>
+<p><span class="math notranslate nohighlight">x_{never}</span></p>
 <p>$$ y = \sin x $$</p>
 """
 
@@ -111,16 +111,16 @@ def test_the_checks_catch_a_broken_link_and_broken_math(site, tmp_path):
     chromium = require_tool("chromium")
     copy = tmp_path / "site"
     shutil.copytree(site, copy)
-    page = copy / "guide" / "install.html"
+    page = copy / "guide" / "conventions.html"  # a page with math: MathJax loads
     html = page.read_text(encoding="utf-8")
     end = "</article>" if "</article>" in html else "</body>"
     page.write_text(html.replace(end, BROKEN.replace("index.html", "../index.html") + end, 1),
                     encoding="utf-8")
     with browser.serve(copy) as (base, missing):
-        dom = browser.dump_dom(chromium, base + "guide/install.html")
+        dom = browser.dump_dom(chromium, base + "guide/conventions.html")
     parsed = browser.parse(dom)
     links, _ = browser.link_problems(
-        copy, "guide/install.html", parsed,
+        copy, "guide/conventions.html", parsed,
         lambda path: browser.parse((copy / path).read_text(encoding="utf-8")).ids)
     assert any("no-such-page.html" in p for p in links), links
     assert any("no-such-section" in p for p in links), links
@@ -130,7 +130,8 @@ def test_the_checks_catch_a_broken_link_and_broken_math(site, tmp_path):
     math = browser.math_problems(parsed)
     assert any(p.startswith("MathJax error") for p in math), math
     assert any(p.startswith("math not typeset") and "x_{never}" in p for p in math), math
-    assert any("$$ y = \\sin x $$" in p for p in math), math
+    assert any(p.startswith("TeX left in the text") and "$$ y = " in p for p in math), math
     # the page as built has none of these
-    clean = browser.parse(browser.dump_dom(chromium, (site / "guide" / "install.html").as_uri()))
-    assert not browser.math_problems(clean)
+    with browser.serve(site) as (base, missing):
+        clean = browser.parse(browser.dump_dom(chromium, base + "guide/conventions.html"))
+    assert not browser.math_problems(clean) and not missing
