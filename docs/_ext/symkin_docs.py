@@ -108,13 +108,13 @@ def write_presets() -> list[str]:
 
 
 def write_cli_reference() -> list[str]:
-    """``_generated/cli/<command>.txt``: each subcommand's ``--help``, 96 columns wide."""
+    """``_generated/cli/<command>.txt``: each subcommand's ``--help``, 80 columns wide."""
     import argparse
 
     from symkin.cli import _parser
 
     previous = os.environ.get("COLUMNS")
-    os.environ["COLUMNS"] = "96"
+    os.environ["COLUMNS"] = "80"
     try:
         parser = _parser()
         write_if_changed(GENERATED / "cli" / "symkin.txt", parser.format_help())
