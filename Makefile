@@ -64,4 +64,4 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff check symkin tests benchmarks docs
 
 clean:
-	rm -rf $(VENV) build .pytest_cache
+	rm -rf $(VENV) build .pytest_cache docs/presets docs/_generated
