@@ -99,7 +99,8 @@ def write_presets() -> list[str]:
              "model.", "",
              "| robot | description |", "|---|---|"]
     lines += [f"| [{robot}]({robot}.md) | {titles[robot]} |" for robot in robots]
-    lines += ["", "```{toctree}", ":hidden:", "", *robots, "```", ""]
+    lines += ["", "```{toctree}", ":hidden:", "", *(f"{r} <{r}>" for r in robots), "```",
+              ""]
     write_if_changed(PRESETS / "index.md", "\n".join(lines))
     return robots
 
