@@ -78,6 +78,11 @@ def write_presets() -> list[str]:
                              "(symkin derive ROBOT --emit markdown), which this checkout "
                              "does not have")
     robots = list_presets()
+    # derived again only when the sources changed (an incremental build skips ~10 s)
+    key, stamp = _sources_key(), PRESETS / ".sources"
+    if stamp.is_file() and stamp.read_text() == key and all(
+            (PRESETS / f"{robot}.md").is_file() for robot in [*robots, "index"]):
+        return robots
     titles = {}
     for robot in robots:
         description = load_robot(robot)
@@ -102,6 +107,7 @@ def write_presets() -> list[str]:
     lines += ["", "```{toctree}", ":hidden:", "", *(f"{r} <{r}>" for r in robots), "```",
               ""]
     write_if_changed(PRESETS / "index.md", "\n".join(lines))
+    stamp.write_text(key)
     return robots
 
 
@@ -142,7 +148,7 @@ def write_figures() -> None:
 
 
 def _sources_key() -> str:
-    """A hash of everything the examples' output depends on: the README, the package, its
+    """A hash of everything the generated pages depend on: the README, the package, its
     templates, the examples they use, and the interpreter."""
     digest = hashlib.sha256(os.fsencode(sys.executable))
     paths = [readme_examples.README]
