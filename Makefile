@@ -20,13 +20,20 @@ $(STAMP): $(SOURCES)
 	$(PY) -m pip install --quiet ".[test,physics,bench,docs]"
 	touch $(STAMP)
 
-## demo: derive every preset to every target, then check every target against the model
+## demo: derive every preset to every target, then check every target against the model and
+## verify every equation of its LaTeX and Markdown documents
 demo: $(STAMP)
 	@for robot in $(PRESETS); do \
 		$(VENV)/bin/symkin derive $$robot --emit all --out $(DEMO_OUT) || exit 1; \
 	done
 	@for robot in $(PRESETS); do \
 		$(VENV)/bin/symkin check $$robot --generated $(DEMO_OUT) || exit 1; \
+	done
+	@for robot in $(PRESETS); do \
+		for doc in $(DEMO_OUT)/$$robot/$$robot.md $(DEMO_OUT)/$$robot/$$robot.tex; do \
+			out=$$($(VENV)/bin/symkin verify-doc $$doc -q) || { echo "$$out"; exit 1; }; \
+			echo "$$out" | tail -n 1; \
+		done; \
 	done
 	@if command -v pdflatex > /dev/null; then \
 		for robot in $(PRESETS); do \

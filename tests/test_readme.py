@@ -164,3 +164,7 @@ def test_the_readme_starts_with_the_two_commands_and_make_demo_runs(tmp_path):
     presets = len(list_presets())
     assert result.stdout.count("all ") >= presets  # one "all N checks pass" per preset
     assert len(list(tmp_path.glob("*/*.pdf"))) == presets
+    # every preset's Markdown and LaTeX document verified
+    verified = re.findall(r"^\S+\.(md|tex): \d+ equations checked: (\d+) ok, 0 mismatched, "
+                          r"0 unreadable$", result.stdout, re.M)
+    assert len(verified) == 2 * presets

@@ -3,20 +3,19 @@ r"""``symkin verify-doc``: the marked equations of a document against the derive
 What a marker's KIND claims (the symbols a relation computes are bound to the model's values
 of them, everything else is an input drawn at random):
 
-==================  ====================================================================
-``J`` ``jsharp``    matrix equations: ``J``, ``J^{\#}`` (``J^{+}``, ``J^{-1}``), ``\Sigma``,
-``Sigma`` ``C1``    ``C_1``, ``B``, ``\frac{\partial f}{\partial q}``,
-``B`` ``dfdq``      ``\frac{\partial f}{\partial u}`` are the model's wherever they appear,
-``dfdu``            as are ``R(\theta)``, ``R(\theta)^\top`` (products, ``^\top``, ``^{-1}``)
-``ik``              the wheel speeds (and steering angles) from the body twist: ``u``,
-                    ``v_1`` ... are the model's ``u = J \xi_m``
-``fk``              the body twist from the inputs: ``\xi_m``, ``\dot{x}_m``, ``\omega``
-``fk_global``       the world-frame rates ``\dot q``, ``\dot{x}``, ``\dot{\theta}``
-``ik_global``       the inputs from the pose and its rates
-``coupling``        a coupled wheel's steering angle ``\beta_{sX}`` from the steering inputs
-``effective_track`` the skid-steer multiplier ``\chi``
-``define``          ``NAME = EXPR``: a symbol of the document for the equations after it
-==================  ====================================================================
+* ``J``, ``jsharp``, ``Sigma``, ``C1``, ``B``, ``dfdq``, ``dfdu``: matrix equations.
+  ``J``, ``J^{\#}`` (``J^{+}``, ``J^{-1}``), ``\Sigma``, ``C_1``, ``B``,
+  ``\frac{\partial f}{\partial q}``, ``\frac{\partial f}{\partial u}`` are the model's
+  wherever they appear, as are ``R(\theta)`` and ``R(\theta)^\top`` (products, ``^\top``,
+  ``^{-1}``).
+* ``ik``: the wheel speeds (and steering angles) from the body twist: ``u``, ``v_1``, ... are
+  the model's ``u = J xi_m``.
+* ``fk``: the body twist from the inputs (``\xi_m``, ``\dot{x}_m``, ``\omega``).
+* ``fk_global``: the world-frame rates (``\dot q``, ``\dot{x}``, ``\dot{\theta}``).
+* ``ik_global``: the inputs from the pose and its rates.
+* ``coupling``: a coupled wheel's steering angle ``\beta_{sX}`` from the steering inputs.
+* ``effective_track``: the skid-steer multiplier ``\chi``.
+* ``define``: ``NAME = EXPR``, a symbol of the document for the equations after it.
 
 Options: ``delta=0`` sets every misalignment (``delta=EXPR`` likewise), ``NAME=EXPR`` sets a
 parameter or an input by its description name, or defines a document symbol by its LaTeX

@@ -5,7 +5,7 @@ A marker is a comment the document keeps, on its own line before the equation it
     <!-- symkin: ROBOT KIND [OPTION ...] -->      (Markdown)
     % symkin: ROBOT KIND [OPTION ...]            (LaTeX)
 
-It marks the next equation after it. Markdown equations: ```` ```math ```` fences, ``$$ ... $$``
+It marks the next equation after it. Markdown equations: fenced ``math`` blocks, ``$$ ... $$``
 and ``$ ... $`` (not in code); LaTeX: ``equation``, ``align``, ``gather``, ``multline`` (and
 their starred forms), ``\[ \]``, ``$$ $$``, ``\( \)`` and ``$ $`` (not in comments or
 ``verbatim``). A line of an ``align`` that starts with ``=`` continues the equation above it;
