@@ -87,7 +87,16 @@ def _written(p: Parameter, names: LatexNames) -> str:
 
 def equations(model: KinematicModel) -> list[dict]:
     """The displayed equations: key, left-hand side, display (terms + matrix), caption, and
-    the markers of the equation and of its terms."""
+    the markers of the equation and of its terms. Built once per model (the LaTeX and the
+    Markdown document show the same; the bounded simplification of the displays is most of a
+    document's time)."""
+    key = ("document", "equations")
+    if key not in model._cache:
+        model._cache[key] = _equations(model)
+    return model._cache[key]
+
+
+def _equations(model: KinematicModel) -> list[dict]:
     names = LatexNames(model)
     zero = {d: sp.Integer(0) for d in model.robot.misalignments}
     speeds = r"\begin{bmatrix} %s \end{bmatrix}" % r" \\ ".join(
