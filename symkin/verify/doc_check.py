@@ -60,6 +60,7 @@ POINTS = 5
 TOLERANCE = mpmath.mpf("1e-15")
 DIGITS = 30
 SYMBOLIC_OPS = 300  # a difference is expanded symbolically only below this many operations
+SYMBOLIC_TERMS = 2000  # ... and this many terms once multiplied out
 
 KINDS = ("J", "jsharp", "Sigma", "C1", "B", "ik", "fk", "fk_global", "ik_global", "dfdq",
          "dfdu", "coupling", "effective_track", "define")
@@ -497,13 +498,33 @@ def _define(state: _Robot, equation: Equation, options: list) -> tuple[str, str]
 # symbolic equality where cheap
 
 
+def _expanded_terms(expr: sp.Basic) -> int:
+    """An upper bound of the terms ``expand`` makes of ``expr`` (a product of sums multiplies
+    out, a power of a sum is a product of it)."""
+    if isinstance(expr, sp.Add):
+        return sum(_expanded_terms(a) for a in expr.args)
+    if isinstance(expr, sp.Mul):
+        out = 1
+        for a in expr.args:
+            out *= _expanded_terms(a)
+            if out > SYMBOLIC_TERMS:
+                return out
+        return out
+    if isinstance(expr, sp.Pow) and expr.args[1].is_Integer and expr.args[1] > 0:
+        return _expanded_terms(expr.args[0]) ** min(int(expr.args[1]), 64)
+    if expr.args and max(_expanded_terms(a) for a in expr.args) > SYMBOLIC_TERMS:
+        return SYMBOLIC_TERMS + 1  # a function of a large argument
+    return 1
+
+
 def _small(expr: sp.Basic) -> bool:
+    """Cheap to expand: small exponents, few operations, few terms once multiplied out."""
     for node in sp.preorder_traversal(expr):
         if isinstance(node, sp.Pow):
             exponent = node.args[1]
             if not (exponent.is_Rational and abs(exponent) <= 8):
                 return False
-    return sp.count_ops(expr) <= SYMBOLIC_OPS
+    return sp.count_ops(expr) <= SYMBOLIC_OPS and _expanded_terms(expr) <= SYMBOLIC_TERMS
 
 
 def _symbolic(state: _Robot, kind: str, sides: list, options: list) -> bool:

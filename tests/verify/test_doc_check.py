@@ -345,3 +345,22 @@ def test_two_wheels_rows_exchanged_in_j_fail_at_the_first_wheel(tmp_path):
                         f"% symkin: mecanum J delta=0\n\\[ {swapped} \\]\n")
     assert [r.status for r in results] == ["ok", "mismatch"]
     assert results[1].detail.startswith("row 1, column 2: J[1,2] = -1.0 but 1 = 1.0 at ")
+
+
+def test_a_product_of_powers_is_decided_numerically_not_expanded(tmp_path):
+    """(a+b+c+d)^8 (..)^8 (..)^8 (..)^8 multiplies out to some 10^8 terms: symbolic
+    expansion is not tried (it would not finish), the samples decide."""
+    import sympy as sp
+
+    from symkin.verify.doc_check import SYMBOLIC_TERMS, _small
+
+    L, W, r = sp.symbols("L W r")
+    product = sp.Mul(*[sp.Pow(L + W + r + k, 8) for k in range(1, 5)])
+    assert not _small(product) and sp.count_ops(product) < 300
+    entry = "(L+W+r+1)^{8} (L+W+r+2)^{8} (L+W+r+3)^{8} (L+W+r+4)^{8}"
+    results, _ = verify(tmp_path, "% symkin: mecanum J delta=0\n\\[ J = \\begin{bmatrix} "
+                        f"{entry} & -1 & -(L + W) \\\\ 1 & 1 & L + W \\\\ 1 & 1 & -(L + W) "
+                        "\\\\ 1 & -1 & L + W \\end{bmatrix} \\]\n")
+    assert [r.status for r in results] == ["mismatch"]
+    assert results[0].detail.startswith("row 1, column 1: J[1,1] = 1.0 but ")
+    assert SYMBOLIC_TERMS == 2000
