@@ -617,6 +617,8 @@ def verify_document(path: Path, load: Callable[[str], Robot],
                 status, detail = _check_equation(state, eq)
         except MathError as exc:
             status, detail = "unreadable", str(exc)
+        except RecursionError:  # a tree deeper than Python's stack (the parser's own limit)
+            status, detail = "unreadable", "nested too deeply to read"
         results.append(Result(eq.line, marker, status, detail))
     return results, [eq for eq in equations if eq.marker is None]
 

@@ -251,9 +251,12 @@ def read_side(text: str, spellings: Spellings, named: set[str]) -> list[Item]:
     text = re.sub(r"(\\end\{[a-zA-Z]*matrix\})\s*\\right\s*\]", r"\1", text)
     items: list[Item] = []
     scalar: list[str] = []
+    depth = 0  # of braces in the scalar text so far: named quantities count only outside
     i = 0
 
     def flush() -> None:
+        nonlocal depth
+        depth = 0
         # a product sign between factors (J \cdot \xi_m) is the product itself
         chunk = re.sub(r"^\s*\\(?:cdot|times)(?![A-Za-z])|\\(?:cdot|times)\s*$", "",
                        "".join(scalar)).strip()
@@ -293,7 +296,6 @@ def read_side(text: str, spellings: Spellings, named: set[str]) -> list[Item]:
             i = j
             continue
         hit = None
-        depth = sum({"{": 1, "}": -1}.get(c, 0) for c in scalar)
         if depth == 0 and not (scalar and (scalar[-1].isalnum() or scalar[-1] in "_\\")):
             for pattern, name in NAMED:
                 m = pattern.match(text, i)
@@ -311,7 +313,9 @@ def read_side(text: str, spellings: Spellings, named: set[str]) -> list[Item]:
             start = i + (6 if text.startswith(r"\left(", i) else 1)
             close = _close_paren(text, i)
             inner = text[start:close]
-            inner_items = _try_items(inner, spellings, named)
+            # a parenthesised product of matrices, (J^\top J)^{-1}; plain scalars stay text
+            inner_items = _try_items(inner, spellings, named) if _matrix_level(inner, named) \
+                else None
             if inner_items is not None and any(it.kind != "scalar" for it in inner_items):
                 flush()
                 j = close + (7 if text.startswith(r"\right)", close) else 1)
@@ -320,11 +324,18 @@ def read_side(text: str, spellings: Spellings, named: set[str]) -> list[Item]:
                 i = j
                 continue
         scalar.append(text[i])
+        depth += {"{": 1, "}": -1}.get(text[i], 0)
         i += 1
     flush()
     if not items:
         raise MathError("an empty side")
     return items
+
+
+def _matrix_level(text: str, named: set[str]) -> bool:
+    """Whether ``text`` may hold a matrix or a named quantity (else it is a scalar)."""
+    return r"\begin{" in text or any(name in named and pattern.search(text)
+                                      for pattern, name in NAMED)
 
 
 def _try_items(text: str, spellings: Spellings, named: set[str]) -> list[Item] | None:

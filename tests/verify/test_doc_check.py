@@ -364,3 +364,23 @@ def test_a_product_of_powers_is_decided_numerically_not_expanded(tmp_path):
     assert [r.status for r in results] == ["mismatch"]
     assert results[0].detail.startswith("row 1, column 1: J[1,1] = 1.0 but ")
     assert SYMBOLIC_TERMS == 2000
+
+
+def test_long_equations_are_read_in_bounded_time(tmp_path):
+    """A side of 300 parenthesised terms is read once, not re-parsed per parenthesis (a hang
+    guard, far above the expected few seconds); one of 1,200 is beyond what SymPy's parser
+    can nest, and is refused in one line, not with a traceback."""
+    import time
+
+    def document(n):
+        terms = " + ".join(["(v_R)"] * n) + " - " + " - ".join(["(v_L)"] * n)
+        return ("% symkin: diffdrive fk_global delta=0\n"
+                f"\\[ \\dot{{\\theta}} = \\frac{{{terms}}}{{{n} L}} \\]\n")
+
+    start = time.perf_counter()
+    results, _ = verify(tmp_path, document(150))
+    assert [(r.status, r.detail) for r in results] == [("ok", "1 entry, numeric at 5 points")]
+    assert time.perf_counter() - start < 120
+    results, _ = verify(tmp_path, document(600))
+    assert [r.status for r in results] == ["unreadable"]
+    assert "\n" not in results[0].detail
