@@ -36,7 +36,7 @@ from pathlib import Path
 import mpmath
 import sympy as sp
 
-from symkin.derivation.model import KinematicModel
+from symkin.derivation.model import KinematicModel, rotation
 from symkin.description.expressions import ExpressionError, parse_expression
 from symkin.description.schema import Robot
 from symkin.errors import SymkinError
@@ -221,10 +221,8 @@ def _samples(state: _Robot) -> list[dict[sp.Symbol, sp.Float]]:
 
 def _quantity(model: KinematicModel, name: str) -> sp.MatrixBase | object:
     if name == "R" or name == "R_T":
-        theta = model.pose[2]
-        rotation = sp.Matrix([[sp.cos(theta), -sp.sin(theta), 0],
-                              [sp.sin(theta), sp.cos(theta), 0], [0, 0, 1]])
-        return rotation if name == "R" else rotation.T
+        matrix = rotation(model.pose[2])
+        return matrix if name == "R" else matrix.T
     if name == "Sigma":
         return model.sigma
     if name == "B":
