@@ -4,55 +4,33 @@ Pipeline (one sub-package per stage)::
 
     description/  TOML robot description -> Robot (validated, symbolic values)
     urdf/         URDF/xacro -> description (symkin import)
+    load          a preset, .toml, .urdf or .xacro -> Robot (above both)
+    wheels/       one class per wheel kind: its fields, checks and constraint rows
     derivation/   Robot -> KinematicModel (J, C1, Sigma, J#, global forms, Jacobians, class)
     printing/     KinematicModel -> function specs -> CSE -> target-language strings
     targets/      strings -> Jinja2 templates (templates/<target>/) -> (filename, text) pairs
+
+The public names below are imported on first use: ``import symkin`` imports no SymPy, so that
+the ``symkin`` command (``symkin._startup``) decides how its imports run, and a program that
+imports symkin keeps its own settings.
 """
 
-import gc as _gc
-import os as _os
-import sys as _sys
+from __future__ import annotations
 
+import importlib
 
-def _is_command() -> bool:
-    """Whether this process is the ``symkin`` command (its installed script, or
-    ``python -m symkin``), which ends after one command, rather than a program that imports
-    symkin."""
-    if _os.path.basename(_sys.argv[0]).partition(".")[0] in ("symkin", "symkin-script"):
-        return True
-    argv = list(getattr(_sys, "orig_argv", ()))[1:]  # the interpreter's own options first
-    while argv:
-        option = argv.pop(0)
-        if option == "-m":
-            return argv[:1] == ["symkin"]
-        if option.startswith("-m"):
-            return option == "-msymkin"
-        if option in ("-X", "-W", "--check-hash-based-pycs"):
-            argv = argv[1:]
-        elif option == "-c" or not option.startswith("-"):
-            return False
-    return False
-
-
-if _is_command():
-    # Importing SymPy creates about a million objects and no garbage: the cyclic collector's
-    # passes over them (some 0.07 s of a cold start) find nothing to free. The command
-    # pauses it during the imports, then moves what they made to the permanent generation,
-    # which no later pass traverses (a program that imports symkin keeps its own settings).
-    _gc.disable()
-    try:
-        from symkin.derivation import KinematicModel, derive
-        from symkin.description import Robot, list_presets, load_robot
-        from symkin.errors import SymkinError
-    finally:
-        _gc.freeze()
-        _gc.enable()
-else:
-    from symkin.derivation import KinematicModel, derive
-    from symkin.description import Robot, list_presets, load_robot
-    from symkin.errors import SymkinError
+from symkin.errors import SymkinError
 
 __version__ = "0.1.0"
+
+# public name -> the module that defines it
+_LAZY = {
+    "KinematicModel": "symkin.derivation",
+    "derive": "symkin.derivation",
+    "Robot": "symkin.description",
+    "list_presets": "symkin.description",
+    "load_robot": "symkin.load",
+}
 
 __all__ = [
     "KinematicModel",
@@ -63,3 +41,15 @@ __all__ = [
     "load_robot",
     "__version__",
 ]
+
+
+def __getattr__(name: str) -> object:
+    if name not in _LAZY:
+        raise AttributeError(f"module 'symkin' has no attribute {name!r}")
+    value = getattr(importlib.import_module(_LAZY[name]), name)
+    globals()[name] = value  # the next look-up is an ordinary attribute
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))

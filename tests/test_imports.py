@@ -38,13 +38,48 @@ def test_derive_imports_no_simulation_or_numeric_stack(emit, tmp_path):
     assert (out / "mecanum").is_dir()
 
 
-@pytest.mark.parametrize("argv0, command", [("symkin", True), ("-c", False),
-                                            ("/usr/bin/my_program.py", False)])
-def test_only_the_symkin_command_tunes_the_collector(argv0, command, tmp_path):
-    """The command freezes what its imports made (no collector pass traverses it again); a
-    program that imports symkin keeps its collector as it was."""
+@pytest.mark.parametrize("argv0", ["symkin", "-c", "/usr/bin/my_program.py"])
+def test_importing_symkin_leaves_the_collector_alone(argv0, tmp_path):
+    """A program that imports symkin (whatever its name) and uses its API keeps its collector
+    as it was: nothing frozen, a paused collector still paused. ``import symkin`` alone
+    imports no SymPy (the API is imported on first use), so the command's entry runs first."""
     code = (f"import sys; sys.argv[0] = {argv0!r}; import gc; gc.disable(); import symkin; "
+            "print('sympy' in sys.modules); symkin.derive, symkin.load_robot; "
             "print(gc.get_freeze_count() > 0, gc.isenabled())")
     out = subprocess.run([sys.executable, "-c", code], check=True, cwd=tmp_path,
                          capture_output=True, text=True, timeout=300).stdout.split()
-    assert out == ([str(True), str(True)] if command else [str(False), str(False)])
+    assert out == [str(False), str(False), str(False)]
+
+
+# the collections that start before symkin.cli has finished importing (its main defined)
+_COMMAND = """
+import gc, json, sys
+during = []
+gc.callbacks.append(lambda phase, info: phase == "start"
+                    and not hasattr(sys.modules.get("symkin.cli"), "main") and during.append(1))
+sys.argv = ["symkin", "--version"]
+from symkin import _startup
+during.clear()  # from here on: the command's imports
+try:
+    if {paused}:
+        code = _startup.main()
+    else:
+        from symkin.cli import main
+        code = main()
+except SystemExit as exc:  # --version exits from the parser
+    code = exc.code
+print(json.dumps([code, len(during), gc.get_freeze_count() > 0, gc.isenabled()]))
+"""
+
+
+@pytest.mark.parametrize("paused", [True, False])
+def test_only_the_symkin_command_tunes_the_collector(paused, tmp_path):
+    """The command (``symkin._startup.main``) imports with the collector paused (no collection
+    runs before its CLI is imported; without the pause some do), freezes what its imports
+    made and leaves the collector running; ``import symkin`` alone does none of it (above)."""
+    code = _COMMAND.replace("{paused}", str(paused))
+    out = subprocess.run([sys.executable, "-c", code], check=True, cwd=tmp_path,
+                         capture_output=True, text=True, timeout=300).stdout.splitlines()
+    status, collections, frozen, enabled = json.loads(out[-1])
+    assert status == 0 and frozen and enabled
+    assert (collections == 0) if paused else (collections > 0)

@@ -77,8 +77,8 @@ def preset_path(name: str) -> Path:
 
 
 def load_robot(spec: str | Path) -> Robot:
-    """Load a preset by name, a description file by path, or a URDF/xacro file (imported
-    with the default options: ``symkin.urdf.load_urdf`` takes them).
+    """Load a preset by name or a description (TOML) file by path (``symkin.load_robot``
+    also takes a URDF or xacro file: this layer does not import URDF).
 
     Raises SymkinError (one line) for an unknown robot or an invalid description.
     """
@@ -86,12 +86,6 @@ def load_robot(spec: str | Path) -> Robot:
         raise SymkinError("no robot given: name a preset (" + ", ".join(list_presets())
                           + ") or a .toml description")
     path = Path(spec)
-    from symkin.urdf import is_urdf
-
-    if is_urdf(path) and not (isinstance(spec, str) and spec in list_presets()):
-        from symkin.urdf import load_urdf  # with the importer's default options
-
-        return load_urdf(path)[0]
     if isinstance(spec, str) and spec in list_presets():
         path = preset_path(spec)
         source = f"preset {spec}"
