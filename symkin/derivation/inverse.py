@@ -11,7 +11,7 @@ import mpmath
 import sympy as sp
 
 from symkin.derivation.evaluate import GUARD, evaluate_exprs
-from symkin.derivation.simplify import node_count
+from symkin.derivation.measure import node_count
 from symkin.derivation.staged import Staged, Term, TermNamer
 
 __all__ = ["entry_terms", "gram", "inverse"]

@@ -28,184 +28,40 @@ term (the resolution of 30-digit floats) is 0 and a value that close to an integ
 integer (``L (cos^2 + sin^2)`` of a folded angle reads ``L``, not ``1.0 L``). An exact
 constant that stays longer than ``LIMITS["number_ops"]`` after expansion (nested radicals of
 cos(pi/20)) is shown as a 30-digit float too.
+
+The measures and the choice between candidates are ``derivation.measure``; the masking and
+evaluation of floats ``derivation.floats``.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from functools import lru_cache
 
-import mpmath
 import sympy as sp
 from sympy.core.mul import _keep_coeff
 
+from symkin.derivation.floats import (
+    FloatMask,
+    evaluated,
+    mask_floats,
+    with_masks,
+    without_masks,
+)
+from symkin.derivation.measure import (
+    LIMITS,
+    TRIG,
+    angles_of,
+    bits,
+    cheapest,
+    expanded_terms,
+    generators,
+    node_count,
+    operations,
+)
 from symkin.derivation.staged import Staged, Term
 
 __all__ = ["tidy", "tidy_matrix", "tidy_staged", "tidy_expanded", "fewer_ops", "node_count",
            "operations", "LIMITS"]
-
-LIMITS = {
-    "nodes": 600,  # tree nodes of an entry above which it is left as it is
-    "terms": 150,  # terms of an expanded numerator or denominator
-    "angles": 6,  # distinct arguments of sin/cos/tan for the trigonometric passes
-    "trig_nodes": 200,  # tree nodes for the trigonometric passes
-    "cancel_nodes": 80,  # tree nodes of an entry with a sum in a denominator for cancel
-    "generators": 32,  # symbols, function calls, radicals and floats for cancel
-    "bits": 512,  # bits of the largest rational coefficient for cancel
-    "factor_generators": 4,  # factor() only on polynomials this small ...
-    "factor_degree": 4,
-    "factor_terms": 10,
-    "factor_bits": 32,
-    "group_terms": 40,  # terms of an entry for the alternative groupings (per angle, linear)
-    "inline_ops": 4,  # a nominal term this short is substituted into the following ones
-    "number_nodes": 3000,  # a constant subexpression is expanded up to this size ...
-    "number_terms": 1000,  # ... and this many terms
-    "number_ops": 24,  # an exact constant still longer than this is shown as a 30-digit float
-}
-_DIGITS = 30
-# a constant with floats that evaluates below this fraction of its largest term is 0 (the
-# rounding of 30-digit floats); an exact constant is evaluated to 50 digits against 1e-45
-_MP_ZERO = mpmath.mpf("1e-28")
-_EXACT_ZERO = sp.Float("1e-45")
-_TRIG = (sp.sin, sp.cos, sp.tan)
-
-
-def node_count(expr: sp.Basic, limit: int) -> int:
-    """Nodes of ``expr``'s tree; counting stops above ``limit`` (cheap on huge trees)."""
-    count, stack = 0, [expr]
-    while stack:
-        count += 1
-        if count > limit:
-            return count
-        stack.extend(stack.pop().args)
-    return count
-
-
-def _expanded_terms(expr: sp.Basic, limit: int) -> int:
-    """An upper bound of the number of terms of ``expr`` expanded (numerators and
-    denominators alike), capped just above ``limit``."""
-    if expr.is_Add:
-        return min(limit + 1, sum(_expanded_terms(a, limit) for a in expr.args))
-    if expr.is_Mul:
-        total = 1
-        for a in expr.args:
-            total = min(limit + 1, total * _expanded_terms(a, limit))
-        return total
-    if expr.is_Pow and expr.exp.is_Integer:
-        base, n = _expanded_terms(expr.base, limit), abs(int(expr.exp))
-        if base == 1:
-            return 1
-        size = limit + 1 if n > 64 or base**n > limit else base**n
-        # a denominator is expanded on its own: one factor of each numerator term
-        return size if expr.exp > 0 or size > limit else 1
-    return 1
-
-
-def _bits(expr: sp.Basic) -> int:
-    return max((max(int(r.p).bit_length(), int(r.q).bit_length())
-                for r in expr.atoms(sp.Rational)), default=0)
-
-
-def _generators(expr: sp.Basic) -> int:
-    radicals = {p for p in expr.atoms(sp.Pow) if not p.exp.is_Integer}
-    return len(expr.atoms(sp.Symbol, sp.Function, sp.Float)) + len(radicals)
-
-
-def _angles(expr: sp.Basic) -> set[sp.Expr]:
-    return {f.args[0] for f in expr.atoms(*_TRIG)}
-
-
-def operations(expr: sp.Basic) -> int:
-    """Arithmetic operations and function calls of ``expr`` as printed (SymPy's ``count_ops``
-    is much slower): a sum or product of n arguments counts n - 1, a power, a call, a fraction
-    or a negative number one; a constant part with floats counts nothing (it prints as one
-    number)."""
-    return _operations(expr)[0]
-
-
-def _operations(expr: sp.Basic) -> tuple[int, str]:
-    """(operations, kind): kind "float" (a constant with floats), "exact" or "variable"."""
-    if expr.is_Atom:
-        if expr.is_Float or expr in _SYMBOL_FLOATS:
-            return 0, "float"
-        if expr.is_Rational:
-            return int(expr.q != 1) + int(expr.p < 0), "exact"
-        return 0, "variable" if isinstance(expr, sp.Symbol) else "exact"
-    parts = [_operations(a) for a in expr.args]
-    kinds = {kind for _, kind in parts}
-    if kinds == {"float"} or kinds == {"float", "exact"}:
-        return 0, "float"
-    own = len(expr.args) - 1 if expr.is_Add or expr.is_Mul else 1
-    return own + sum(n for n, _ in parts), "exact" if kinds == {"exact"} else "variable"
-
-
-def _best(candidates: list[sp.Expr], angles: set[sp.Expr] | None = None,
-          measure: Callable[[sp.Basic], int] = operations) -> sp.Expr:
-    """The cheapest candidate (over ``angles`` only, if given; the first candidate is the
-    original): fewest operations, then fewest tree nodes, then SymPy's canonical order."""
-    unique = list(dict.fromkeys(candidates))
-    allowed = [c for c in unique
-               if angles is None or c is unique[0] or _angles(c) <= angles]
-    if len(allowed) == 1:
-        return allowed[0]
-    ops = [measure(c) for c in allowed]
-    fewest = [c for c, n in zip(allowed, ops) if n == min(ops)]
-    if len(fewest) == 1:
-        return fewest[0]
-    return min(fewest, key=lambda c: (node_count(c, 10**6), sp.default_sort_key(c)))
-
-
-def _mask_floats(expr: sp.Expr) -> tuple[sp.Expr, dict[sp.Basic, sp.Basic]]:
-    """Floats as opaque symbols (polynomial passes would otherwise work over inexact reals);
-    the masked expression and the map back."""
-    floats = sorted(expr.atoms(sp.Float), key=sp.default_sort_key)
-    if not floats:
-        return expr, {}
-    masks = {f: sp.Dummy(f"float{i}") for i, f in enumerate(floats)}
-    return expr.xreplace(masks), {d: f for f, d in masks.items()}
-
-
-# floats as stable symbols while terms are substituted into each other (the same float is
-# always the same symbol, so tidy's cache still applies across displays)
-_FLOAT_SYMBOLS: dict[sp.Basic, sp.Basic] = {}
-_SYMBOL_FLOATS: dict[sp.Basic, sp.Basic] = {}
-
-
-def _masked(expr: sp.Expr) -> sp.Expr:
-    floats = expr.atoms(sp.Float)
-    if not floats:
-        return expr
-    for f in floats:
-        if f not in _FLOAT_SYMBOLS:
-            # named by value and precision: the order of generators never depends on history
-            symbol = sp.Dummy(f"float_{f._prec}_{sp.sstr(f, full_prec=True)}")
-            _FLOAT_SYMBOLS[f], _SYMBOL_FLOATS[symbol] = symbol, f
-    return expr.xreplace({f: _FLOAT_SYMBOLS[f] for f in floats})
-
-
-def _unmasked(expr: sp.Expr) -> sp.Expr:
-    """``expr`` with its masked floats back; every maximal constant part over them evaluated
-    once (``_float_value``), so that float sums that cancel are 0, not 1e-31."""
-    if not any(s in _SYMBOL_FLOATS for s in expr.free_symbols):
-        return expr
-
-    def visit(e: sp.Expr) -> tuple[sp.Expr, bool]:
-        if e.is_Atom:
-            return e, e in _SYMBOL_FLOATS or not isinstance(e, sp.Symbol)
-        results = [visit(a) for a in e.args]
-        if all(constant for _, constant in results):
-            return e, True
-        args = [constant_value(a) if constant else a for a, constant in results]
-        return (e.func(*args) if args != list(e.args) else e), False
-
-    def constant_value(e: sp.Expr) -> sp.Expr:
-        if not any(s in _SYMBOL_FLOATS for s in e.free_symbols):
-            return e
-        value = _float_value(e, _SYMBOL_FLOATS)
-        return e.xreplace(_SYMBOL_FLOATS) if value is None else _as_number(value)
-
-    new, constant = visit(expr)
-    return constant_value(new) if constant else new
 
 
 def _is_monomial(expr: sp.Expr) -> bool:
@@ -218,27 +74,23 @@ def _expand(expr: sp.Expr) -> sp.Expr | None:
     products without sums inside), else None."""
     if all(_is_monomial(t) for t in sp.Add.make_args(expr)):
         return expr
-    if _expanded_terms(expr, LIMITS["terms"]) > LIMITS["terms"]:
+    if expanded_terms(expr, LIMITS["terms"]) > LIMITS["terms"]:
         return None
     return sp.expand(expr)
 
-
-def _sum_denominator(expanded: sp.Expr) -> bool:
-    return any(p.exp.is_negative and p.base.is_Add and not p.base.is_number
-               for p in expanded.atoms(sp.Pow))
 
 
 def _cancelled(expr: sp.Expr) -> sp.Expr | None:
     """``cancel(together(expr))`` when its coefficients, generators and the expansion it
     implies are small, else None."""
-    if _generators(expr) > LIMITS["generators"] or _bits(expr) > LIMITS["bits"]:
+    if generators(expr) > LIMITS["generators"] or bits(expr) > LIMITS["bits"]:
         return None
     combined = sp.together(expr)
     if node_count(combined, 4 * LIMITS["nodes"]) > 4 * LIMITS["nodes"]:
         return None
     num, den = sp.fraction(combined)
     limit = LIMITS["terms"]
-    if _expanded_terms(num, limit) > limit or _expanded_terms(den, limit) > limit:
+    if expanded_terms(num, limit) > limit or expanded_terms(den, limit) > limit:
         return None
     return sp.cancel(combined)
 
@@ -248,8 +100,8 @@ def _small_factor(poly: sp.Expr) -> sp.Expr:
     terms, small coefficients, no floats): there its run time is bounded."""
     if poly.is_number or not poly.is_Add or poly.has(sp.Float, sp.Dummy):
         return poly
-    if (len(poly.args) > LIMITS["factor_terms"] or _bits(poly) > LIMITS["factor_bits"]
-            or _generators(poly) > LIMITS["factor_generators"]):
+    if (len(poly.args) > LIMITS["factor_terms"] or bits(poly) > LIMITS["factor_bits"]
+            or generators(poly) > LIMITS["factor_generators"]):
         return poly
     try:
         degree = sp.Poly(poly).total_degree()
@@ -315,7 +167,7 @@ def _grouped(expanded: sp.Expr, keys: set[sp.Expr] | None = None) -> sp.Expr:
         key, rest = [], []
         for f in sp.Mul.make_args(t):
             base = f.as_base_exp()[0]
-            keyed = (isinstance(base, _TRIG) and not base.is_number) if keys is None \
+            keyed = (isinstance(base, TRIG) and not base.is_number) if keys is None \
                 else base in keys
             (key if keyed else rest).append(f)
         groups.setdefault(sp.Mul(*key), []).append(sp.Mul(*rest))
@@ -336,7 +188,7 @@ def _linear_symbols(terms: tuple[sp.Expr, ...]) -> set[sp.Expr]:
         here = set()
         for f in sp.Mul.make_args(t):
             base, exp = f.as_base_exp()
-            if base.is_Symbol and base not in _SYMBOL_FLOATS:
+            if base.is_Symbol and not isinstance(base, FloatMask):
                 (here.add(base) if exp == 1 else bad.add(base))
         per_term.append(here)
         for b in here:
@@ -372,10 +224,10 @@ def _groupings(expanded: sp.Expr) -> list[sp.Expr]:
     if len(terms) <= 2:  # nothing to group: the common factors only
         return [_factor_out(expanded)]
     if len(terms) <= LIMITS["group_terms"]:
-        variable = sorted({a for a in _angles(expanded) if not a.is_number},
+        variable = sorted({a for a in angles_of(expanded) if not a.is_number},
                           key=sp.default_sort_key)
         if 1 < len(variable) <= LIMITS["angles"]:
-            choices += [{f(a) for f in _TRIG} for a in variable]
+            choices += [{f(a) for f in TRIG} for a in variable]
         linear = _linear_symbols(terms)
         if linear:
             choices.append(linear)
@@ -414,7 +266,7 @@ def _pythagoras(poly: sp.Expr, angles: list[sp.Expr]) -> sp.Expr:
     by angle (``poly`` is an expanded polynomial of few terms)."""
     for a in angles:
         s, c = sp.sin(a), sp.cos(a)
-        poly = _best([poly, _reduce_power(poly, s, c), _reduce_power(poly, c, s)])
+        poly = cheapest([poly, _reduce_power(poly, s, c), _reduce_power(poly, c, s)])
     return poly
 
 
@@ -446,14 +298,14 @@ def _to_tan(expr: sp.Expr) -> sp.Expr:
 def _needs_trig(expanded: sp.Expr) -> bool:
     """tan, a trigonometric denominator or a square: the trigonometric passes may shorten."""
     for p in expanded.atoms(sp.Pow):
-        if isinstance(p.base, _TRIG) and (p.exp.is_negative or p.exp >= 2):
+        if isinstance(p.base, TRIG) and (p.exp.is_negative or p.exp >= 2):
             return True
     return expanded.has(sp.tan)
 
 
 def _trig_forms(expr: sp.Expr, display: bool) -> list[sp.Expr]:
     """tan -> sin/cos, cancelled, the Pythagorean identity either way, sin/cos -> tan."""
-    angles = sorted(_angles(expr), key=sp.default_sort_key)
+    angles = sorted(angles_of(expr), key=sp.default_sort_key)
     if len(angles) > LIMITS["angles"] or node_count(
             expr, LIMITS["trig_nodes"]) > LIMITS["trig_nodes"]:
         return []
@@ -530,7 +382,7 @@ def _tidy_masked(expr: sp.Expr) -> sp.Expr:
     if any(isinstance(p.base, (sp.sin, sp.cos)) and p.exp.is_negative
            for p in expanded.atoms(sp.Pow)):  # a sine over a cosine may become a tangent
         candidates += [_to_tan(c) for c in candidates[1:]]
-    return _best(candidates, _angles(expr))
+    return cheapest(candidates, angles_of(expr))
 
 
 def _fold_constants(expr: sp.Expr) -> tuple[sp.Expr, bool]:
@@ -557,74 +409,7 @@ def _tidy(expr: sp.Expr) -> sp.Expr:
     if node_count(expr, LIMITS["nodes"]) > LIMITS["nodes"]:
         return expr
     # floats (also those folding just made) as symbols; tidy() evaluates their parts at the end
-    return _tidy_masked(_masked(expr))
-
-
-def _float_value(expr: sp.Expr, floats: dict[sp.Basic, sp.Basic]) -> mpmath.mpf | None:
-    """A constant (its floats possibly masked, ``floats`` maps them back) evaluated bottom up
-    in mpmath with a few digits more than ``_DIGITS``; a sum that cancels to below
-    ``_MP_ZERO`` of its largest term (what 30-digit floats can resolve) is 0, a value that
-    close to an integer is that integer. None if it does not evaluate to a real number."""
-    with mpmath.workdps(_DIGITS + 5):
-        return _mp_value(expr, floats)
-
-
-def _snapped(value: mpmath.mpf, scale: mpmath.mpf) -> mpmath.mpf:
-    if abs(value) <= _MP_ZERO * scale:
-        return mpmath.mpf(0)
-    nearest = mpmath.nint(value)
-    return nearest if nearest != 0 and abs(value - nearest) <= _MP_ZERO * scale else value
-
-
-def _mp_value(expr: sp.Expr, floats: dict[sp.Basic, sp.Basic]) -> mpmath.mpf | None:
-    if expr in floats or expr.is_Float:
-        value = mpmath.mpf(floats.get(expr, expr)._mpf_)
-        return _snapped(value, abs(value))
-    if expr.is_Rational:
-        return mpmath.mpf(int(expr.p)) / int(expr.q)
-    if not expr.free_symbols:
-        exact = _exact_value(expr)
-        return None if exact is None else mpmath.mpf(exact._mpf_)
-    values = [_mp_value(a, floats) for a in expr.args]
-    if any(v is None for v in values):
-        return None
-    if expr.is_Add:
-        return _snapped(mpmath.fsum(values), max(abs(v) for v in values))
-    if expr.is_Mul:
-        return mpmath.fprod(values)
-    if expr.is_Pow:
-        base, exp = values
-        if base < 0 and exp != mpmath.nint(exp):
-            return None
-        return base**exp if base != 0 or exp > 0 else None
-    value = expr.func(*[sp.Float(v, _DIGITS + 5) for v in values]).evalf(_DIGITS + 5)
-    return mpmath.mpf(value._mpf_) if value.is_Float else None
-
-
-def _as_number(value: mpmath.mpf) -> sp.Expr:
-    return sp.Integer(int(value)) if value == mpmath.nint(value) else sp.Float(value, _DIGITS)
-
-
-@lru_cache(maxsize=8192)
-def _exact_value(expr: sp.Expr) -> sp.Float | None:
-    """An exact constant (sqrt(5), pi/3) evaluated to a few digits more than ``_DIGITS``."""
-    value = expr.evalf(_DIGITS + 5)
-    return value if value.is_Float else None
-
-
-def _evaluated(expr: sp.Expr, exact: bool) -> sp.Expr:
-    """A constant as one 30-digit float (0 or an integer when it cancels to rounding level,
-    see ``_float_value``); ``expr`` itself if it does not evaluate to a real number. An exact
-    constant is evaluated to 50 digits and is 0 only below ``_EXACT_ZERO`` of its terms."""
-    if exact:
-        value = expr.evalf(50)
-        if not value.is_Float:
-            return expr
-        scale = max(abs(t.evalf(50)) for t in sp.Add.make_args(expr))
-        return sp.Integer(0) if abs(value) <= _EXACT_ZERO * scale else sp.Float(value, _DIGITS)
-    value = _float_value(expr, {})
-    return expr if value is None else _as_number(value)
-
+    return _tidy_masked(with_masks(expr))
 
 @lru_cache(maxsize=8192)
 def _tidy_number(expr: sp.Expr) -> sp.Expr:
@@ -634,20 +419,20 @@ def _tidy_number(expr: sp.Expr) -> sp.Expr:
     if expr.is_Atom:
         return expr
     if expr.has(sp.Float):
-        return _evaluated(expr, exact=False)
+        return evaluated(expr, exact=False)
     best = expr
     if (node_count(expr, LIMITS["number_nodes"]) <= LIMITS["number_nodes"]
-            and _expanded_terms(expr, LIMITS["number_terms"]) <= LIMITS["number_terms"]):
+            and expanded_terms(expr, LIMITS["number_terms"]) <= LIMITS["number_terms"]):
         expanded = sp.expand(expr)
         candidates = [expr, expanded]
         if (any(p.exp.is_negative and not p.base.is_Rational for p in expanded.atoms(sp.Pow))
                 and node_count(expanded, 80) <= 80):
             candidates.append(sp.radsimp(expanded))
-        best = _best(candidates)
+        best = cheapest(candidates)
     if best.is_Rational or (operations(best) <= LIMITS["number_ops"]
                             and not _nested_radical(best)):
         return best
-    return _evaluated(best, exact=True)
+    return evaluated(best, exact=True)
 
 
 def _nested_radical(expr: sp.Expr) -> bool:
@@ -661,12 +446,12 @@ def tidy(expr: sp.Expr) -> sp.Expr:
     """A readable form of one entry (bounded passes, see the module docstring): rational
     functions cancelled, sums grouped over sin/cos of the variables with common factors in
     front, small trigonometric entries rewritten (sin/cos -> tan, sin^2 + cos^2 = 1)."""
-    return _unmasked(_tidy(_masked(sp.sympify(expr))))
+    return without_masks(_tidy(with_masks(sp.sympify(expr))))
 
 
 def _tidy_entry(masked: sp.Expr) -> sp.Expr:
     """``tidy`` of an expression whose floats are masked already."""
-    return _unmasked(_tidy(masked))
+    return without_masks(_tidy(masked))
 
 
 def tidy_matrix(matrix: sp.MatrixBase) -> sp.Matrix:
@@ -680,18 +465,18 @@ def tidy_staged(staged: Staged, mapping: dict | None = None, value: bool = True,
     another short expression (``-(L + W)``) are substituted into what follows and dropped, so
     that what cancels between them does (G_13 = J_13 + J_23 + J_33 + J_43 = 0; with folded
     30-digit constants, 0 rather than 1e-31)."""
-    folded: dict[sp.Basic, sp.Basic] = {k: _masked(sp.sympify(v))
+    folded: dict[sp.Basic, sp.Basic] = {k: with_masks(sp.sympify(v))
                                         for k, v in (mapping or {}).items()}
     terms: list[Term] = []
     for t in staged.terms:
-        expr = _tidy_entry(_masked(t.expr).xreplace(folded))
+        expr = _tidy_entry(with_masks(t.expr).xreplace(folded))
         if expr.is_number or expr.is_Symbol or (
                 inline and operations(expr) <= LIMITS["inline_ops"]):
-            folded[t.symbol] = _masked(expr)
+            folded[t.symbol] = with_masks(expr)
         else:
             terms.append(Term(t.symbol, expr, t.latex))
-    matrix = sp.Matrix(_masked(staged.value).xreplace(folded))
-    matrix = matrix.applyfunc(_tidy_entry if value else _unmasked)
+    matrix = sp.Matrix(with_masks(staged.value).xreplace(folded))
+    matrix = matrix.applyfunc(_tidy_entry if value else without_masks)
     return Staged(tuple(terms), sp.ImmutableMatrix(matrix))
 
 
@@ -700,8 +485,8 @@ def tidy_expanded(staged: Staged) -> sp.Matrix | None:
     None when an entry grows beyond ``LIMITS["nodes"]``."""
     resolved: dict[sp.Basic, sp.Basic] = {}
     for t in staged.terms:
-        resolved[t.symbol] = _masked(t.expr).xreplace(resolved)
-    entries = [_masked(e).xreplace(resolved) for e in staged.value]
+        resolved[t.symbol] = with_masks(t.expr).xreplace(resolved)
+    entries = [with_masks(e).xreplace(resolved) for e in staged.value]
     if any(node_count(e, LIMITS["nodes"]) > LIMITS["nodes"] for e in entries):
         return None
     rows, cols = staged.value.shape
@@ -713,17 +498,17 @@ def fewer_ops(expr: sp.Expr, limit: int = 40) -> sp.Expr:
     display): cos(s) + sin(s) tan(s) -> 1/cos(s). Entries above ``limit`` operations, and
     rewrites that change the angles (they would break the sharing of sin, cos between
     entries), are left alone; so are numeric contents inside sums (the rows' own form)."""
-    if not expr.has(*_TRIG) or node_count(expr, 4 * limit) > 4 * limit:
+    if not expr.has(*TRIG) or node_count(expr, 4 * limit) > 4 * limit:
         return expr
     ops = sp.count_ops(expr)
     if ops > limit or not _needs_trig(expr):
         return expr
-    masked, unmask = _mask_floats(expr)
+    masked, unmask = mask_floats(expr)
     candidates = [masked, _to_tan(masked)]
     common = sp.factor_terms(masked)
     if abs(common.as_coeff_Mul()[0]) == 1:
         candidates.append(common)
     candidates += _trig_forms(masked, display=False)
-    best = _best(candidates, _angles(masked), sp.count_ops)
+    best = cheapest(candidates, angles_of(masked), sp.count_ops)
     best = best.xreplace(unmask) if unmask else best
     return best if sp.count_ops(best) < ops else expr

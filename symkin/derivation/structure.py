@@ -42,10 +42,6 @@ class StructuralClass:
         """Omnidirectional: every body twist is admissible (delta_m = 3)."""
         return self.mobility == 3
 
-    @property
-    def maneuverability(self) -> int:
-        return self.mobility + self.steerability
-
     def describe(self, latex: bool = False) -> str:
         """The class in words: ``type (2,0): delta_m = 2, delta_s = 0, non-holonomic``; with
         ``latex``, the type and the degrees in math mode."""

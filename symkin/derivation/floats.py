@@ -1,0 +1,165 @@
+"""Floats in the simplification passes: masked as symbols while the passes run, and every
+constant part over them evaluated once at the end.
+
+Floats (constants folded to 30 digits) are never rationalised: polynomial passes would work
+over inexact reals. Each float is masked by a ``FloatMask``, the same symbol for the same float
+(so that cached results apply across calls) without a table that grows for the life of the
+process: the mask carries its float. At the end each maximal constant part is evaluated in
+mpmath, where a sum that cancels to below 10^-28 of its largest term (the resolution of
+30-digit floats) is 0 and a value that close to an integer is that integer.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import mpmath
+import sympy as sp
+
+__all__ = ["FloatMask", "with_masks", "without_masks", "mask_floats", "float_value", "as_number",
+           "evaluated", "DIGITS"]
+
+DIGITS = 30
+# a constant with floats that evaluates below this fraction of its largest term is 0 (the
+# rounding of 30-digit floats); an exact constant is evaluated to 50 digits against 1e-45
+_MP_ZERO = mpmath.mpf("1e-28")
+_EXACT_ZERO = sp.Float("1e-45")
+
+
+class FloatMask(sp.Dummy):
+    """A float as an opaque symbol: equal masks for equal floats, named by value and
+    precision (so the order of generators never depends on history), ``value`` the float."""
+
+    __slots__ = ("value",)
+    value: sp.Float
+
+    def __new__(cls, value: sp.Float) -> FloatMask:
+        # the index tells apart floats whose printed value is the same (not their history)
+        index = hash((value._mpf_, value._prec))
+        obj = super().__new__(cls, f"float_{value._prec}_{sp.sstr(value, full_prec=True)}",
+                              dummy_index=index)
+        obj.value = value
+        return obj
+
+    def __getnewargs_ex__(self) -> tuple[tuple[sp.Float], dict]:
+        return (self.value,), {}
+
+
+# SymPy orders atoms by their class's name (Basic.compare, class_key): a mask sorts exactly
+# as the Dummy of the same name would, so masking never changes the order of terms
+FloatMask.__name__ = "Dummy"
+
+_mask = lru_cache(maxsize=4096)(FloatMask)  # bounded: a mask made again equals the old one
+
+
+def with_masks(expr: sp.Expr) -> sp.Expr:
+    """``expr`` with every float as its ``FloatMask``."""
+    floats = expr.atoms(sp.Float)
+    if not floats:
+        return expr
+    return expr.xreplace({f: _mask(f) for f in floats})
+
+
+def _floats_of(expr: sp.Expr) -> dict[sp.Basic, sp.Basic]:
+    return {s: s.value for s in expr.free_symbols if isinstance(s, FloatMask)}
+
+
+def without_masks(expr: sp.Expr) -> sp.Expr:
+    """``expr`` with its masked floats back; every maximal constant part over them evaluated
+    once (``float_value``), so that float sums that cancel are 0, not 1e-31."""
+    if not _floats_of(expr):
+        return expr
+
+    def visit(e: sp.Expr) -> tuple[sp.Expr, bool]:
+        if e.is_Atom:
+            return e, isinstance(e, FloatMask) or not isinstance(e, sp.Symbol)
+        results = [visit(a) for a in e.args]
+        if all(constant for _, constant in results):
+            return e, True
+        args = [constant_value(a) if constant else a for a, constant in results]
+        return (e.func(*args) if args != list(e.args) else e), False
+
+    def constant_value(e: sp.Expr) -> sp.Expr:
+        floats = _floats_of(e)
+        if not floats:
+            return e
+        value = float_value(e, floats)
+        return e.xreplace(floats) if value is None else as_number(value)
+
+    new, constant = visit(expr)
+    return constant_value(new) if constant else new
+
+
+def mask_floats(expr: sp.Expr) -> tuple[sp.Expr, dict[sp.Basic, sp.Basic]]:
+    """Floats as opaque symbols (polynomial passes would otherwise work over inexact reals);
+    the masked expression and the map back."""
+    floats = sorted(expr.atoms(sp.Float), key=sp.default_sort_key)
+    if not floats:
+        return expr, {}
+    masks = {f: sp.Dummy(f"float{i}") for i, f in enumerate(floats)}
+    return expr.xreplace(masks), {d: f for f, d in masks.items()}
+
+def float_value(expr: sp.Expr, floats: dict[sp.Basic, sp.Basic]) -> mpmath.mpf | None:
+    """A constant (its floats possibly masked, ``floats`` maps them back) evaluated bottom up
+    in mpmath with a few digits more than ``DIGITS``; a sum that cancels to below
+    ``_MP_ZERO`` of its largest term (what 30-digit floats can resolve) is 0, a value that
+    close to an integer is that integer. None if it does not evaluate to a real number."""
+    with mpmath.workdps(DIGITS + 5):
+        return _mp_value(expr, floats)
+
+
+def _snapped(value: mpmath.mpf, scale: mpmath.mpf) -> mpmath.mpf:
+    if abs(value) <= _MP_ZERO * scale:
+        return mpmath.mpf(0)
+    nearest = mpmath.nint(value)
+    return nearest if nearest != 0 and abs(value - nearest) <= _MP_ZERO * scale else value
+
+
+def _mp_value(expr: sp.Expr, floats: dict[sp.Basic, sp.Basic]) -> mpmath.mpf | None:
+    if expr in floats or expr.is_Float:
+        value = mpmath.mpf(floats.get(expr, expr)._mpf_)
+        return _snapped(value, abs(value))
+    if expr.is_Rational:
+        return mpmath.mpf(int(expr.p)) / int(expr.q)
+    if not expr.free_symbols:
+        exact = _exact_value(expr)
+        return None if exact is None else mpmath.mpf(exact._mpf_)
+    values = [_mp_value(a, floats) for a in expr.args]
+    if any(v is None for v in values):
+        return None
+    if expr.is_Add:
+        return _snapped(mpmath.fsum(values), max(abs(v) for v in values))
+    if expr.is_Mul:
+        return mpmath.fprod(values)
+    if expr.is_Pow:
+        base, exp = values
+        if base < 0 and exp != mpmath.nint(exp):
+            return None
+        return base**exp if base != 0 or exp > 0 else None
+    value = expr.func(*[sp.Float(v, DIGITS + 5) for v in values]).evalf(DIGITS + 5)
+    return mpmath.mpf(value._mpf_) if value.is_Float else None
+
+
+def as_number(value: mpmath.mpf) -> sp.Expr:
+    return sp.Integer(int(value)) if value == mpmath.nint(value) else sp.Float(value, DIGITS)
+
+
+@lru_cache(maxsize=8192)
+def _exact_value(expr: sp.Expr) -> sp.Float | None:
+    """An exact constant (sqrt(5), pi/3) evaluated to a few digits more than ``DIGITS``."""
+    value = expr.evalf(DIGITS + 5)
+    return value if value.is_Float else None
+
+
+def evaluated(expr: sp.Expr, exact: bool) -> sp.Expr:
+    """A constant as one 30-digit float (0 or an integer when it cancels to rounding level,
+    see ``float_value``); ``expr`` itself if it does not evaluate to a real number. An exact
+    constant is evaluated to 50 digits and is 0 only below ``_EXACT_ZERO`` of its terms."""
+    if exact:
+        value = expr.evalf(50)
+        if not value.is_Float:
+            return expr
+        scale = max(abs(t.evalf(50)) for t in sp.Add.make_args(expr))
+        return sp.Integer(0) if abs(value) <= _EXACT_ZERO * scale else sp.Float(value, DIGITS)
+    value = float_value(expr, {})
+    return expr if value is None else as_number(value)
