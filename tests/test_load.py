@@ -75,8 +75,11 @@ def _packages(modules: set[str]) -> set[str]:
 
 
 @pytest.mark.parametrize("package, allowed", [
-    ("description", {"symkin.description", "symkin.errors", "symkin.wheels"}),
-    ("urdf", {"symkin.urdf", "symkin.description", "symkin.errors"}),
+    ("description", {"symkin.description", "symkin.wheels", "symkin.constants",
+                     "symkin.errors"}),
+    ("wheels", {"symkin.wheels", "symkin.constants", "symkin.errors"}),
+    ("urdf", {"symkin.urdf", "symkin.description", "symkin.wheels", "symkin.constants",
+              "symkin.errors"}),
 ])
 def test_layers_import_only_below_themselves(package, allowed):
     assert Path(ROOT / "symkin" / package).is_dir()

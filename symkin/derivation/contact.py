@@ -26,7 +26,7 @@ import sympy as sp
 
 from symkin.derivation.inverse import entry_terms, gram, inverse
 from symkin.derivation.staged import Staged, TermNamer
-from symkin.description.schema import Robot, WheelType
+from symkin.description.schema import Robot
 
 __all__ = ["ContactRows", "contact_jsharp", "effective_track"]
 
@@ -67,7 +67,7 @@ def effective_track(robot: Robot) -> tuple[sp.Expr, sp.Expr] | None:
     """
     w = robot.lateral_weight
     wheels = robot.wheels
-    if w is None or not all(x.type is WheelType.FIXED and x.driven for x in wheels):
+    if w is None or not all(x.kind.fixed_axle and x.driven for x in wheels):
         return None
     nominal = {k: float(v) for k, v in robot.nominal().items()}
     for wheel in wheels:  # rolling forward along +x: rows [sin psi, -cos psi, ..] = [1, 0, ..]

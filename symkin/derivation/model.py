@@ -45,7 +45,7 @@ from symkin.derivation.wheels import (
     sliding_row,
     virtual_wheel,
 )
-from symkin.description.schema import ForwardRule, Robot, WheelType
+from symkin.description.schema import ForwardRule, Robot
 from symkin.errors import SymkinError
 
 __all__ = ["KinematicModel", "derive", "TWIST", "POSE", "POSE_DOT", "WHEEL_SPEEDS"]
@@ -382,17 +382,17 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
     J = sp.Matrix.vstack(*[
         rolling_row(w) * _speed_scale(wheel_speed, w.radius) for w in robot.driven
     ])
-    standard = [w for w in robot.wheels if w.type in (WheelType.FIXED, WheelType.STEERED)]
+    standard = [w for w in robot.wheels if w.kind.slides]  # the wheels with a sliding row
     virtual = [virtual_wheel(s) for s in robot.steering]
     # the ideal constraints: fixed wheels at their nominal angle, independently steered ones at
     # their actual angle, coupled wheels through their input's virtual wheel
-    constrained_rows = [sliding_row(w, misaligned=w.type is WheelType.STEERED)
+    constrained_rows = [sliding_row(w, misaligned=w.kind.steers)
                         for w in standard if w.coupling is None]
     constrained_rows += [sliding_row(v, False) for v in virtual]
     C1 = sp.Matrix.vstack(sp.zeros(0, 3), *constrained_rows)
-    fixed_rows = [sliding_row(w, False) for w in standard if w.type is WheelType.FIXED]
+    fixed_rows = [sliding_row(w, False) for w in standard if w.kind.fixed_axle]
     steered_rows = [sliding_row(w, False) for w in standard
-                    if w.type is WheelType.STEERED and w.coupling is None]
+                    if w.kind.steers and w.coupling is None]
     steered_rows += [sliding_row(v, False) for v in virtual]
     structure = classify(
         sp.Matrix.vstack(sp.zeros(0, 3), *fixed_rows),
@@ -494,7 +494,7 @@ def _inverse_kinematics(
             components[w.name] = (t_par.symbol, t_perp.symbol)
     rows = []
     for i, w in enumerate(robot.driven):
-        if w.type is WheelType.STEERED:
+        if w.kind.steers:
             v_par, v_perp = components[w.name]
             s = wheel_angle[w.name]
             scale = _speed_scale(wheel_speed, w.radius)

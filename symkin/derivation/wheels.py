@@ -1,57 +1,20 @@
-"""The rolling and sliding constraint rows of one wheel (Siegwart et al., ch. 3).
+"""The constraint rows of one wheel, as its kind writes them (``symkin.wheels``), and the
+wheels the derivation adds: a declared steering input's virtual wheel.
 
-With the wheel at (x, y) = l (cos alpha, sin alpha) and its plane at the absolute angle
-psi = alpha + beta (+ steering angle) (+ misalignment delta), the table of framework.md reads
-
-    rolling (standard):  [ sin psi, -cos psi, -(x cos psi + y sin psi)] . xi = r phi_dot
-    sliding (standard):  [ cos psi,  sin psi,   x sin psi - y cos psi ] . xi = 0
-    rolling (Swedish):   [ sin phi, -cos phi, -(x cos phi + y sin phi)] . xi = r phi_dot cos gamma,
-                         phi = psi + gamma
-
-since l cos(beta) = x cos psi + y sin psi and l sin(beta) = x sin psi - y cos psi. Working in
-(x, y, psi) avoids atan2/sqrt in the rows: for the mecanum wheels alpha cancels exactly.
-Misalignment enters as psi0 + delta, expanded with exact sin/cos of the nominal angle.
+Rows are (1, 3) matrices over the body twist xi = [vx, vy, omega]: rolling a . xi = r phi_dot
+(m/s), sliding b . xi = 0.
 """
 
 from __future__ import annotations
 
 import sympy as sp
 
-from symkin.description.expressions import compact_constant
+from symkin.constants import fold_constants
 from symkin.description.schema import SteeringInput, Wheel, WheelType
+from symkin.wheels import plane_angle, sin_cos
 
 __all__ = ["plane_angle", "sin_cos", "rolling_row", "sliding_row", "contact_components",
            "fold_constants", "virtual_wheel"]
-
-
-def fold_constants(expr: sp.Expr) -> sp.Expr:
-    """Trigonometry of constant angles that SymPy leaves unevaluated (``cos(5 pi/18)``) as
-    30-digit floats, so that ``L (cos(5 pi/18) cos(41 pi/18) + sin(5 pi/18)^2)`` reads ``1.0 L``;
-    exact values (``sin(pi/3) = sqrt(3)/2``) stay exact."""
-    atoms = [f for f in expr.atoms(sp.sin, sp.cos, sp.tan, sp.atan, sp.atan2) if f.is_number]
-    return expr.xreplace({f: sp.Float(f.evalf(30), 30) for f in atoms}) if atoms else expr
-
-
-def plane_angle(wheel: Wheel) -> sp.Expr:
-    """Nominal absolute angle psi0 = alpha + beta of the wheel plane (steer 0, delta 0), rad."""
-    return wheel.alpha + wheel.beta
-
-
-def sin_cos(angle0: sp.Expr, shift: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
-    """(sin, cos) of angle0 + shift, with the trigonometry of angle0 evaluated exactly."""
-    s0, c0 = compact_constant(sp.sin(angle0)), compact_constant(sp.cos(angle0))
-    if shift == 0:
-        return s0, c0
-    return s0 * sp.cos(shift) + c0 * sp.sin(shift), c0 * sp.cos(shift) - s0 * sp.sin(shift)
-
-
-def _shift(wheel: Wheel, misaligned: bool, steer: sp.Expr | None) -> sp.Expr:
-    shift: sp.Expr = sp.Integer(0)
-    if wheel.type is WheelType.STEERED:
-        shift += wheel.steering if steer is None else steer
-    if misaligned:
-        shift += wheel.delta
-    return shift
 
 
 def rolling_row(wheel: Wheel, misaligned: bool = True, steer: sp.Expr | None = None
@@ -60,22 +23,14 @@ def rolling_row(wheel: Wheel, misaligned: bool = True, steer: sp.Expr | None = N
 
     ``steer`` overrides the steering symbol of a steered wheel (e.g. 0 for its nominal frame).
     """
-    angle0 = plane_angle(wheel) + wheel.gamma
-    s, c = sin_cos(angle0, _shift(wheel, misaligned, steer))
-    a, b = s, -c
-    if wheel.type is WheelType.SWEDISH and wheel.gamma != 0:
-        a, b = sp.expand(a / sp.cos(wheel.gamma)), sp.expand(b / sp.cos(wheel.gamma))
-    # -(x cos phi + y sin phi) / cos gamma, written over a and b so CSE shares them
-    return sp.Matrix([[a, b, wheel.x * b - wheel.y * a]]).applyfunc(fold_constants)
+    return wheel.kind.rolling_row(wheel, misaligned, steer)
 
 
 def sliding_row(wheel: Wheel, misaligned: bool = True, steer: sp.Expr | None = None
                 ) -> sp.Matrix:
-    """Row b with b . xi = 0 (no side slip) of a fixed or steered standard wheel, shape (1, 3)."""
-    if wheel.type not in (WheelType.FIXED, WheelType.STEERED):
-        raise ValueError(f"wheel {wheel.name} ({wheel.type.value}) has no sliding constraint")
-    s, c = sin_cos(plane_angle(wheel), _shift(wheel, misaligned, steer))
-    return sp.Matrix([[c, s, wheel.x * s - wheel.y * c]]).applyfunc(fold_constants)
+    """Row b with b . xi = 0 (no side slip) of a wheel that has one, shape (1, 3); ValueError
+    for a wheel without (castor, Swedish)."""
+    return wheel.kind.sliding_row(wheel, misaligned, steer)
 
 
 def virtual_wheel(steering: SteeringInput) -> Wheel:

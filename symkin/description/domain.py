@@ -20,7 +20,8 @@ from collections.abc import Mapping
 import sympy as sp
 
 from symkin.description.expressions import MAX_MAGNITUDE
-from symkin.description.schema import Parameter, Robot, Wheel, WheelType
+from symkin.description.schema import Parameter, Robot, Wheel
+from symkin.wheels import ROLLER_MARGIN
 
 __all__ = ["domain_problems", "numeric", "LENGTH_LIMIT", "MIN_RADIUS", "ANGLE_LIMIT",
            "ROLLER_MARGIN", "parameter_problem"]
@@ -28,7 +29,6 @@ __all__ = ["domain_problems", "numeric", "LENGTH_LIMIT", "MIN_RADIUS", "ANGLE_LI
 LENGTH_LIMIT = 1e4
 MIN_RADIUS = 1e-6
 ANGLE_LIMIT = 4 * math.pi
-ROLLER_MARGIN = 1e-3
 ORIGIN_TOLERANCE = 1e-9  # m: a Cartesian wheel this close to the origin has no direction
 
 
@@ -118,20 +118,12 @@ def _wheel_problems(w: Wheel, where: str, values: Mapping[sp.Symbol, object]
                              f"got {radius:g} m"))
         elif _length(radius, "a radius"):
             problems.append((f"{where}.radius", _length(radius, "a radius")))
-    if w.type is WheelType.SWEDISH:
-        gamma = value_of("gamma", w.gamma)
-        if gamma is not None:
-            if _angle(gamma):
-                problems.append((f"{where}.gamma", _angle(gamma)))
-            elif abs(math.cos(gamma)) < math.sin(ROLLER_MARGIN):
-                problems.append((f"{where}.gamma", f"{math.degrees(gamma):g} deg: the rollers are "
-                                 "(numerically) parallel to the wheel axis, so the wheel gives no "
-                                 "traction (keep |gamma| at most "
-                                 f"{90 - math.degrees(ROLLER_MARGIN):.2f} deg)"))
-    if w.type is WheelType.CASTOR:
-        offset = value_of("offset", w.offset)
-        if offset is not None and _length(offset):
-            problems.append((f"{where}.offset", _length(offset)))
+    checks = {"angle": _angle, "length": _length}
+    for key, expr, quantity in w.kind.own_values(w):
+        v = value_of(key, expr)
+        problem = None if v is None else checks[quantity](v) or w.kind.value_problem(key, v)
+        if problem:
+            problems.append((f"{where}.{key}", problem))
     if w.steer_limit is not None:
         limit = value_of("steer_limit", w.steer_limit)
         if limit is not None and not 0 < limit <= math.pi:

@@ -17,9 +17,10 @@ Bounds (so that no text can make the parser, or anything after it, run away): at
 magnitude at most ``MAX_EXPONENT``; every number the parser builds (a literal, or a constant
 subexpression such as ``10^20 * 10^20``) is zero or has a magnitude within
 [1/``MAX_MAGNITUDE``, ``MAX_MAGNITUDE``], and is real and finite. Rational constants with more
-than 15 digits, and exact constants whose tree has more than ``MAX_EXACT_NODES`` nodes
-(``cos(219deg)`` in radicals), are kept as 30-digit floats: exact fractions of that size
-print as literals no target can read, and radicals of that size slow every later step.
+than 15 digits, and exact constants whose tree has more than
+``symkin.constants.MAX_EXACT_NODES`` nodes (``cos(219deg)`` in radicals), are kept as
+30-digit floats: exact fractions of that size print as literals no target can read, and
+radicals of that size slow every later step.
 """
 
 from __future__ import annotations
@@ -31,6 +32,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from symkin.constants import compact_constant
+
 __all__ = ["ExpressionError", "parse_expression", "FUNCTIONS", "Degrees", "MAX_MAGNITUDE",
            "compact_constant"]
 
@@ -39,7 +42,6 @@ MAX_DEPTH = 40
 MAX_EXPONENT = 64
 MAX_MAGNITUDE = 1e30
 _EXACT_DIGITS = 15  # rationals with larger numerators or denominators become floats
-MAX_EXACT_NODES = 16  # exact constants larger than this (as a tree) become floats
 
 
 class ExpressionError(ValueError):
@@ -118,20 +120,6 @@ def _magnitude_problem(value: sp.Expr) -> str | None:
             number != 0 and number < 1 / MAX_MAGNITUDE):
         return f"is out of range (magnitudes {1 / MAX_MAGNITUDE:g} to {MAX_MAGNITUDE:g})"
     return None
-
-
-def compact_constant(value: sp.Expr) -> sp.Expr:
-    """A constant as a 30-digit float when its exact form is large: SymPy writes ``cos(219
-    deg)`` as nested radicals of 80 operations, which every later step would carry (and
-    expand); ``sqrt(3)/2`` and ``sqrt(2)/4 + sqrt(6)/4`` stay exact."""
-    if not value.is_number or value.is_Rational or value.is_Float:
-        return value
-    nodes = 0
-    for _ in sp.preorder_traversal(value):
-        nodes += 1
-        if nodes > MAX_EXACT_NODES:
-            return sp.Float(value.evalf(30), 30)
-    return value
 
 
 def _float_large_rationals(expr: sp.Expr) -> sp.Expr:

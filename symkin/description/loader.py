@@ -19,11 +19,10 @@ from typing import Any
 import sympy as sp
 
 from symkin.description.domain import domain_problems, numeric, parameter_problem
-from symkin.description.expressions import ExpressionError, parse_expression
+from symkin.description.fields import Context, WheelFields, latex_name
 from symkin.description.names import check_generated_clash, check_identifier
 from symkin.description.schema import (
     LATERAL_WEIGHT,
-    TYPESETTABLE,
     ForwardRule,
     Parameter,
     Robot,
@@ -32,13 +31,10 @@ from symkin.description.schema import (
     WheelType,
 )
 from symkin.errors import SymkinError
+from symkin.wheels import kind_of
 
 __all__ = ["load_robot", "list_presets", "parse_robot", "preset_path", "with_forward"]
 
-# one line of text every target can carry: what pdflatex typesets (printable ASCII, Latin-1,
-# a few typographic marks) without the characters that end a string or a comment in generated
-# code (backslash, double quote, backtick); no control, bidi or other characters
-_PLAIN = TYPESETTABLE - set('\\"`')
 _UNIT = re.compile(r"[A-Za-z0-9 /*^.-]{1,20}")
 # units a value may not be in (values are SI): what to write instead
 _NON_SI = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "in": ("m", 0.0254),
@@ -111,119 +107,9 @@ def load_robot(spec: str | Path) -> Robot:
     return parse_robot(data, source)
 
 
-class _Context:
-    """Error reporting with the file and field path; ``nominal`` holds the values of the
-    parameters declared so far (every expression must be a finite real number at them)."""
-
-    def __init__(self, source: str):
-        self.source = source
-        self.nominal: dict[sp.Symbol, sp.Expr] = {}
-
-    def fail(self, where: str, message: str) -> SymkinError:
-        return SymkinError(f"{self.source}: {where}: {message}")
-
-    def table(self, value: Any, where: str) -> dict[str, Any]:
-        if not isinstance(value, dict):
-            raise self.fail(where, f"expected a table, got {type(value).__name__}")
-        return value
-
-    def keys(self, table: dict[str, Any], allowed: set[str], where: str) -> None:
-        unknown = sorted(set(table) - allowed)
-        if unknown:
-            raise self.fail(
-                f"{where}.{unknown[0]}" if where else unknown[0],
-                f"unknown field (allowed: {', '.join(sorted(allowed))})",
-            )
-
-    def text(self, table: dict[str, Any], key: str, where: str, default: str | None = None
-             ) -> str:
-        """A string field of plain text (it reaches comments and docstrings of generated code
-        and the LaTeX document): one line of printable characters, no backslash, quote or
-        '*/', no control or bidi characters, nothing pdflatex cannot typeset."""
-        if key not in table:
-            if default is None:
-                raise self.fail(f"{where}.{key}", "missing (required)")
-            return default
-        value = table[key]
-        if not isinstance(value, str):
-            raise self.fail(f"{where}.{key}", f"expected a string, got {type(value).__name__}")
-        if len(value) > 300:
-            raise self.fail(f"{where}.{key}", "longer than 300 characters")
-        bad = next((c for c in value if c not in _PLAIN), None)
-        if bad is not None:
-            raise self.fail(f"{where}.{key}", f"character {bad!r} (U+{ord(bad):04X}) is not "
-                            "allowed: must be one line of plain text (letters, digits, Latin-1 "
-                            "letters, punctuation except backslash, double quote and backtick)")
-        if "*/" in value:
-            raise self.fail(f"{where}.{key}", "must not contain '*/'")
-        return value
-
-    def latex(self, table: dict[str, Any], key: str, where: str, default: str) -> str:
-        """A LaTeX math fragment (a symbol or subscript): letters, digits, braces, '_', '^',
-        and commands from a short list (Greek letters, accents, math fonts)."""
-        if key not in table:
-            return default
-        value = table[key]
-        if not isinstance(value, str):
-            raise self.fail(f"{where}.{key}", f"expected a string, got {type(value).__name__}")
-        problem = _latex_problem(value)
-        if problem:
-            raise self.fail(f"{where}.{key}", problem)
-        return value
-
-    def identifier(self, table: dict[str, Any], key: str, where: str) -> str:
-        name = self.text(table, key, where)
-        problem = check_identifier(name)
-        if problem:
-            raise self.fail(f"{where}.{key}", problem)
-        return name
-
-    def expression(self, value: Any, where: str, names: dict[str, sp.Expr]) -> sp.Expr:
-        """Parse a value (over ``names``); it must be a finite real number at the nominal
-        values of the parameters it uses."""
-        try:
-            expr = parse_expression(value, names)
-        except ExpressionError as exc:
-            shown = f" in {value!r}" if isinstance(value, str) else ""
-            raise self.fail(where, f"{exc}{shown}") from None
-        at_nominal = numeric(expr, self.nominal)
-        if isinstance(at_nominal, str):
-            shown = f"{value!r}" if isinstance(value, str) else "the value"
-            raise self.fail(where, f"{shown} {at_nominal} at the nominal parameter values")
-        return expr
-
-
-_LATEX_COMMANDS = frozenset(
-    "alpha beta gamma delta epsilon varepsilon zeta eta theta vartheta iota kappa lambda mu nu "
-    "xi pi varpi rho varrho sigma varsigma tau upsilon phi varphi chi psi omega Gamma Delta "
-    "Theta Lambda Xi Pi Sigma Upsilon Phi Psi Omega ell prime mathrm mathit mathbf mathsf "
-    "mathcal mathtt dot ddot hat bar tilde vec check breve acute grave perp parallel _ , ;"
-    .split()
-)
-
-
-def _latex_problem(text: str) -> str | None:
-    """What makes ``text`` unsafe or invalid as a LaTeX math fragment (None if fine)."""
-    if len(text) > 80:
-        return "longer than 80 characters"
-    if not re.fullmatch(r"[A-Za-z0-9 _^{}\\,;.'+\-()\[\]|/*=<>]*", text):
-        return ("only letters, digits, spaces, braces, '_', '^', '\\' commands and "
-                "punctuation are allowed in LaTeX")
-    for command in re.findall(r"\\([A-Za-z]+|.)", text):
-        if command not in _LATEX_COMMANDS:
-            return (f"the LaTeX command '\\{command}' is not allowed (Greek letters, accents "
-                    "such as \\dot and \\hat, and \\mathrm-style fonts are)")
-    depth = 0
-    for c in text:
-        depth += {"{": 1, "}": -1}.get(c, 0)
-        if depth < 0:
-            return "unbalanced braces"
-    return "unbalanced braces" if depth else None
-
-
 def parse_robot(data: dict[str, Any], source: str) -> Robot:
     """Validate a parsed TOML document and build the symbolic Robot."""
-    ctx = _Context(source)
+    ctx = Context(source)
     ctx.keys(data, _TOP_KEYS, "")
     robot_table = ctx.table(data.get("robot"), "robot") if "robot" in data else None
     if robot_table is None:
@@ -298,7 +184,7 @@ def with_forward(robot: Robot, rule: ForwardRule | str) -> Robot:
     if rule is ForwardRule.CONTACT:
         names: dict[str, sp.Expr] = {p.name: p.symbol for p in parameters}
         user = [p for p in parameters if p.misalignment_of is None and p.radius_of is None]
-        _lateral_weight(_Context(robot.source), user, names, rule)
+        _lateral_weight(Context(robot.source), user, names, rule)
         parameters = user + [p for p in parameters if p.radius_of is not None] \
             + [p for p in parameters if p.misalignment_of is not None]
     calibration = {k: v for k, v in robot.calibration.items()
@@ -307,7 +193,7 @@ def with_forward(robot: Robot, rule: ForwardRule | str) -> Robot:
                                calibration=calibration)
 
 
-def _check_generated_names(ctx: _Context, robot: Robot) -> None:
+def _check_generated_names(ctx: Context, robot: Robot) -> None:
     """Every name that reaches generated code must not collide with the generated code's own
     identifiers for this robot (the header's macros and functions)."""
     named = [(f"calibration.{p.name}" if p.radius_of else f"parameters.{p.name}", p.name)
@@ -326,7 +212,7 @@ def _check_generated_names(ctx: _Context, robot: Robot) -> None:
             raise ctx.fail(where, problem)
 
 
-def _parse_parameters(ctx: _Context, raw: Any) -> tuple[list[Parameter], dict[str, sp.Expr]]:
+def _parse_parameters(ctx: Context, raw: Any) -> tuple[list[Parameter], dict[str, sp.Expr]]:
     table = ctx.table(raw, "parameters")
     parameters: list[Parameter] = []
     names: dict[str, sp.Expr] = {}
@@ -366,7 +252,7 @@ def _parse_parameters(ctx: _Context, raw: Any) -> tuple[list[Parameter], dict[st
                 value=value,
                 written=spec["value"],
                 unit=unit,
-                latex=ctx.latex(spec, "latex", where, _latex_name(pname)),
+                latex=ctx.latex(spec, "latex", where, latex_name(pname)),
                 description=ctx.text(spec, "description", where, ""),
             )
         )
@@ -375,7 +261,7 @@ def _parse_parameters(ctx: _Context, raw: Any) -> tuple[list[Parameter], dict[st
     return parameters, names
 
 
-def _lateral_weight(ctx: _Context, parameters: list[Parameter], names: dict[str, sp.Expr],
+def _lateral_weight(ctx: Context, parameters: list[Parameter], names: dict[str, sp.Expr],
                     forward: ForwardRule) -> None:
     """The contact model's weight of the sliding rows: declared in [parameters] or 1 (equal
     lateral and longitudinal contact stiffness); only the contact model has it."""
@@ -401,7 +287,7 @@ def _lateral_weight(ctx: _Context, parameters: list[Parameter], names: dict[str,
     ctx.nominal[symbol] = sp.Integer(1)
 
 
-def _parse_steering(ctx: _Context, raw: Any, names: dict[str, sp.Expr]
+def _parse_steering(ctx: Context, raw: Any, names: dict[str, sp.Expr]
                     ) -> list[SteeringInput]:
     """Declared steering inputs ([steering.<name>]): each is the angle of a virtual steered
     wheel at (x, y) that coupled wheels follow through their steer_angle."""
@@ -431,16 +317,19 @@ def _parse_steering(ctx: _Context, raw: Any, names: dict[str, sp.Expr]
             name=name, symbol=symbol,
             x=ctx.expression(spec["x"], f"{where}.x", names),
             y=ctx.expression(spec["y"], f"{where}.y", names),
-            limit=limit, latex=ctx.latex(spec, "latex", where, _latex_name(name)),
+            limit=limit, latex=ctx.latex(spec, "latex", where, latex_name(name)),
             description=ctx.text(spec, "description", where, "")))
         ctx.nominal[symbol] = sp.Integer(0)
     return out
 
 
 def _parse_wheel(
-    ctx: _Context, raw: Any, index: int, names: dict[str, sp.Expr], taken: set[str],
+    ctx: Context, raw: Any, index: int, names: dict[str, sp.Expr], taken: set[str],
     inputs: dict[str, sp.Symbol],
 ) -> tuple[Wheel, Parameter]:
+    """One ``[[wheels]]`` table: the fields every wheel has here, its kind's own fields
+    (roller angle, offset, steering: ``symkin.wheels``) in between, in the order a
+    description's reader meets them."""
     where = f"wheels[{index}]"
     table = ctx.table(raw, where)
     wname = ctx.identifier(table, "name", where)
@@ -457,100 +346,40 @@ def _parse_wheel(
         allowed = ", ".join(t.value for t in WheelType)
         raise ctx.fail(f"{where}.type",
                        f"unknown wheel type {type_text!r} (allowed: {allowed})") from None
-
-    def expr(key: str, default: Any = None) -> sp.Expr:
-        if key not in table:
-            if default is None:
-                raise ctx.fail(f"{where}.{key}", "missing (required)")
-            return parse_expression(default, names)
-        return ctx.expression(table[key], f"{where}.{key}", names)
+    kind = kind_of(wtype)
+    fields = WheelFields(ctx, table, where, wname, names, taken, inputs)
 
     polar = {"alpha", "l"} & set(table)
     cartesian = {"x", "y"} & set(table)
     if polar and cartesian:
         raise ctx.fail(where, "give the position either as alpha/l (polar) or as x/y, not both")
     if cartesian:
-        x, y = expr("x"), expr("y")
+        x, y = fields.expression("x"), fields.expression("y")
         if x == 0 and y == 0:
             alpha, length = sp.Integer(0), sp.Integer(0)
         else:
             alpha, length = sp.atan2(y, x), sp.sqrt(x**2 + y**2)
         form = "cartesian"
     elif polar:
-        alpha, length = expr("alpha"), expr("l")
+        alpha, length = fields.expression("alpha"), fields.expression("l")
         x, y = length * sp.cos(alpha), length * sp.sin(alpha)
         form = "polar"
     else:
         raise ctx.fail(where, "missing position (alpha and l, or x and y)")
 
-    beta = expr("beta")
-    radius = expr("radius")  # positive at every parameter value: see description.domain
-    if wtype is WheelType.SWEDISH:
-        gamma = expr("gamma")
-    elif "gamma" in table:
-        raise ctx.fail(f"{where}.gamma", "only Swedish wheels have a roller angle")
-    else:
-        gamma = sp.Integer(0)
-    if wtype is WheelType.CASTOR:
-        offset = expr("offset")
-    elif "offset" in table:
-        raise ctx.fail(f"{where}.offset", "only castor wheels have an offset")
-    else:
-        offset = sp.Integer(0)
-
+    beta = fields.expression("beta")
+    radius = fields.expression("radius")  # positive at every parameter value: see domain
+    gamma = kind.roller_angle(fields)
+    offset = kind.offset(fields)
     driven = table.get("driven")
     if not isinstance(driven, bool):
         raise ctx.fail(f"{where}.driven", "missing or not true/false")
-    if driven and wtype is WheelType.CASTOR:
-        raise ctx.fail(f"{where}.driven", "a castor wheel cannot be driven in this framework")
-
-    steer = steer_limit = coupling = None
-    if wtype is WheelType.STEERED and "steer_angle" in table:
-        for key in ("steer_input", "steer_limit"):
-            if key in table:
-                raise ctx.fail(f"{where}.{key}", "a wheel with a steer_angle follows declared "
-                               "steering inputs (their limit is in [steering])")
-        coupling = ctx.expression(table["steer_angle"], f"{where}.steer_angle",
-                                  {**names, **inputs})
-        if not any(coupling.has(s) for s in inputs.values()):
-            raise ctx.fail(f"{where}.steer_angle", "uses no declared steering input "
-                           "([steering.<name>]); give steer_input for a wheel steered on its "
-                           "own")
-    elif wtype is WheelType.STEERED:
-        steer_name = table.get("steer_input", f"steer_{wname}")
-        problem = check_identifier(steer_name)
-        if problem:
-            raise ctx.fail(f"{where}.steer_input", problem)
-        if steer_name in taken:
-            raise ctx.fail(f"{where}.steer_input", f"{steer_name!r} is already used")
-        taken.add(steer_name)
-        steer = sp.Symbol(steer_name, real=True)
-        if "steer_limit" in table:  # a number (the firmware compares with it)
-            steer_limit = ctx.expression(table["steer_limit"], f"{where}.steer_limit", {})
-            if not steer_limit.is_positive:
-                raise ctx.fail(f"{where}.steer_limit", "must be a positive angle")
-    else:
-        for key in ("steer_input", "steer_limit", "steer_angle"):
-            if key in table:
-                raise ctx.fail(f"{where}.{key}", "only steered wheels have a steering input")
+    if driven and kind.not_driven:
+        raise ctx.fail(f"{where}.driven", kind.not_driven)
+    steering = kind.steering(fields)
 
     label = ctx.latex(table, "label", where, r"\mathrm{%s}" % wname.replace("_", r"\_"))
-    delta_name = f"delta_{wname}"
-    if delta_name in taken:
-        raise ctx.fail(f"{where}.name", f"misalignment name {delta_name!r} is already used")
-    taken.add(delta_name)
-    delta_value = (ctx.expression(table["delta"], f"{where}.delta", {}) if "delta" in table
-                   else sp.Integer(0))
-    delta = Parameter(
-        name=delta_name,
-        symbol=sp.Symbol(delta_name, real=True),
-        value=delta_value,
-        written=table.get("delta", 0),
-        unit="rad",
-        latex=r"\delta_{%s}" % label,
-        description=f"mounting misalignment of wheel {wname} (beta -> beta + delta)",
-        misalignment_of=wname,
-    )
+    delta = _misalignment(ctx, table, where, wname, label, taken)
     physics = _parse_numbers(
         ctx, table.get("physics", {}), f"{where}.physics", names, _WHEEL_PHYSICS_KEYS
     )
@@ -561,8 +390,7 @@ def _parse_wheel(
             raise ctx.fail(f"{where}.physics.roller_radius", f"{rollers:g} m is not less "
                            f"than 0.9 x the wheel's radius {wheel_radius:g} m")
     joints = {key: _joint_name(ctx, table, key, where) for key in ("joint", "steer_joint")}
-    if joints["steer_joint"] is not None and wtype is not WheelType.STEERED:
-        raise ctx.fail(f"{where}.steer_joint", "only steered wheels have a steering joint")
+    kind.steer_joint(fields, joints["steer_joint"])
     if joints["steer_joint"] is not None and joints["steer_joint"] == joints["joint"]:
         raise ctx.fail(f"{where}.steer_joint", "is the wheel's own joint")
     reversed_ = table.get("steer_joint_reversed", False)
@@ -573,13 +401,34 @@ def _parse_wheel(
     wheel = Wheel(
         name=wname, type=wtype, label=label, x=x, y=y, alpha=alpha, l=length, beta=beta,
         radius=radius, gamma=gamma, offset=offset, driven=driven, delta=delta.symbol,
-        steer=steer, steer_limit=steer_limit, position_form=form, physics=physics,
-        coupling=coupling, steer_joint_reversed=reversed_, **joints,
+        steer=steering.steer, steer_limit=steering.limit, position_form=form, physics=physics,
+        coupling=steering.coupling, steer_joint_reversed=reversed_, **joints,
     )
     return wheel, delta
 
 
-def _joint_name(ctx: _Context, table: dict[str, Any], key: str, where: str) -> str | None:
+def _misalignment(ctx: Context, table: dict[str, Any], where: str, wname: str, label: str,
+                  taken: set[str]) -> Parameter:
+    """The wheel's misalignment parameter delta_<wheel> (rad): beta -> beta + delta."""
+    delta_name = f"delta_{wname}"
+    if delta_name in taken:
+        raise ctx.fail(f"{where}.name", f"misalignment name {delta_name!r} is already used")
+    taken.add(delta_name)
+    delta_value = (ctx.expression(table["delta"], f"{where}.delta", {}) if "delta" in table
+                   else sp.Integer(0))
+    return Parameter(
+        name=delta_name,
+        symbol=sp.Symbol(delta_name, real=True),
+        value=delta_value,
+        written=table.get("delta", 0),
+        unit="rad",
+        latex=r"\delta_{%s}" % label,
+        description=f"mounting misalignment of wheel {wname} (beta -> beta + delta)",
+        misalignment_of=wname,
+    )
+
+
+def _joint_name(ctx: Context, table: dict[str, Any], key: str, where: str) -> str | None:
     """A URDF joint name (``joint``, ``steer_joint``): what a ROS 2 controller's parameters
     carry, so a ROS name (letters, digits, ``_ . / : -``, at most 100 characters)."""
     if key not in table:
@@ -591,7 +440,7 @@ def _joint_name(ctx: _Context, table: dict[str, Any], key: str, where: str) -> s
     return name
 
 
-def _check_joint_names(ctx: _Context, wheels: list[Wheel]) -> None:
+def _check_joint_names(ctx: Context, wheels: list[Wheel]) -> None:
     """Each URDF joint belongs to one wheel, as its spin or its steering joint."""
     seen: dict[str, str] = {}
     for index, w in enumerate(wheels):
@@ -605,7 +454,7 @@ def _check_joint_names(ctx: _Context, wheels: list[Wheel]) -> None:
             seen[name] = f"wheels ({w.name}).{key}"
 
 
-def _check_input_names(ctx: _Context, wheels: list[Wheel], names: dict[str, sp.Expr],
+def _check_input_names(ctx: Context, wheels: list[Wheel], names: dict[str, sp.Expr],
                        steering: list[SteeringInput]) -> None:
     """The driven wheels' speed inputs (v_<wheel>, phidot_<wheel>) must not clash with a
     steering input, a parameter or a wheel."""
@@ -621,16 +470,6 @@ def _check_input_names(ctx: _Context, wheels: list[Wheel], names: dict[str, sp.E
                                "clashes with a parameter, wheel or steering input")
 
 
-def _latex_name(name: str) -> str:
-    """LaTeX for a parameter without an explicit symbol: the name itself if it is one letter
-    (optionally with a digit subscript), else upright text."""
-    if re.fullmatch(r"[A-Za-z]", name):
-        return name
-    if re.fullmatch(r"[A-Za-z][0-9]+", name):
-        return f"{name[0]}_{{{name[1:]}}}"
-    return r"\mathrm{%s}" % name.replace("_", r"\_")
-
-
 _NON_NEGATIVE = {"com_height"}  # physical quantities that may be zero; the others are positive
 _WHOLE = {"rollers"}  # counts
 # bounds beyond positivity, (low, high) inclusive: a simulator step the 0.01 s control tick
@@ -639,7 +478,7 @@ _BOUNDS = {"timestep": (1e-5, 0.01), "rollers": (2, 64), "friction": (1e-3, 10.0
 
 
 def _parse_numbers(
-    ctx: _Context, raw: Any, where: str, names: dict[str, sp.Expr], allowed: set[str]
+    ctx: Context, raw: Any, where: str, names: dict[str, sp.Expr], allowed: set[str]
 ) -> dict[str, sp.Expr]:
     """A table of physical quantities (SI units): positive numbers (or expressions over the
     parameters, positive at their nominal values); ``com_height`` may be 0; counts are whole."""
@@ -665,7 +504,7 @@ def _parse_numbers(
     return out
 
 
-def _radius_parameters(ctx: _Context, raw: Any, wheels: list[Wheel], names: dict[str, sp.Expr],
+def _radius_parameters(ctx: Context, raw: Any, wheels: list[Wheel], names: dict[str, sp.Expr],
                        taken: set[str]) -> tuple[list[Wheel], list[Parameter]]:
     """The ``[calibration]`` keys ``radius_<wheel>`` that name no declared parameter: each
     gives the driven wheel ``<wheel>`` its own radius parameter (m), whose nominal value is
@@ -700,7 +539,7 @@ def _radius_parameters(ctx: _Context, raw: Any, wheels: list[Wheel], names: dict
     return out, radii
 
 
-def _parse_calibration(ctx: _Context, raw: Any, robot: Robot
+def _parse_calibration(ctx: Context, raw: Any, robot: Robot
                        ) -> tuple[dict[str, sp.Expr], str | None]:
     """Measured parameter values (SI units) and their ``source`` text (None if not given):
     each value must be valid for its parameter, and the robot with all of them must be

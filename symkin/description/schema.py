@@ -14,6 +14,8 @@ from enum import StrEnum
 
 import sympy as sp
 
+from symkin.wheels import WheelKind, WheelType, kind_of
+
 __all__ = ["WheelType", "ForwardRule", "Parameter", "Wheel", "Robot", "SteeringInput",
            "TYPESETTABLE", "LATERAL_WEIGHT"]
 
@@ -28,13 +30,6 @@ TYPESETTABLE: frozenset[str] = frozenset(
     [chr(c) for c in range(0x20, 0x7F)] + [chr(c) for c in range(0xA0, 0x100)]
     + list("\u2013\u2014\u2018\u2019\u201c\u201d\u2026")
 )
-
-
-class WheelType(StrEnum):
-    FIXED = "fixed"
-    STEERED = "steered"
-    CASTOR = "castor"
-    SWEDISH = "swedish"
 
 
 class ForwardRule(StrEnum):
@@ -107,6 +102,11 @@ class Wheel:
         """The wheel's steering angle (rad): its own input, or its coupling expression."""
         return self.steer if self.steer is not None else self.coupling
 
+    @property
+    def kind(self) -> WheelKind:
+        """What its type has: fields, checks, constraint rows (``symkin.wheels``)."""
+        return kind_of(self.type)
+
 
 @dataclass(frozen=True)
 class SteeringInput:
@@ -176,7 +176,7 @@ class Robot:
 
     @property
     def steered(self) -> tuple[Wheel, ...]:
-        return tuple(w for w in self.wheels if w.type is WheelType.STEERED)
+        return tuple(w for w in self.wheels if w.kind.steers)
 
     @property
     def symbols(self) -> tuple[sp.Symbol, ...]:

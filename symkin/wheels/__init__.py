@@ -1,0 +1,35 @@
+"""Wheel kinds: one class per wheel type (fixed, steered, castor, Swedish), each carrying the
+fields of its ``[[wheels]]`` table and their checks, and its rolling and sliding rows.
+
+A new wheel type is a ``WheelType`` member and one ``WheelKind`` subclass registered in
+``KINDS``; the description's loader, its domain checks and the derivation ask the kind.
+This package imports nothing of symkin's layers above it (description, urdf, derivation).
+"""
+
+from __future__ import annotations
+
+from symkin.wheels.castor import CastorWheel
+from symkin.wheels.fixed import FixedWheel
+from symkin.wheels.kind import (
+    Steering,
+    WheelGeometry,
+    WheelKind,
+    WheelTable,
+    WheelType,
+    plane_angle,
+    sin_cos,
+)
+from symkin.wheels.steered import SteeredWheel
+from symkin.wheels.swedish import ROLLER_MARGIN, SwedishWheel
+
+__all__ = ["KINDS", "kind_of", "WheelType", "WheelKind", "WheelTable", "WheelGeometry",
+           "Steering", "FixedWheel", "SteeredWheel", "CastorWheel", "SwedishWheel",
+           "ROLLER_MARGIN", "plane_angle", "sin_cos"]
+
+KINDS: dict[WheelType, WheelKind] = {
+    kind.type: kind for kind in (FixedWheel(), SteeredWheel(), CastorWheel(), SwedishWheel())}
+
+
+def kind_of(wheel_type: WheelType | str) -> WheelKind:
+    """The kind of a wheel type (``Wheel.kind`` is the same for a wheel)."""
+    return KINDS[WheelType(wheel_type)]
