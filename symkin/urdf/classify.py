@@ -35,6 +35,7 @@ import numpy as np
 
 from symkin.errors import SymkinError
 from symkin.urdf.tree import ROUNDING, STEP, Geometry, Joint, UrdfTree
+from symkin.wheels import WheelKind, WheelType, kind_of
 
 __all__ = ["FoundWheel", "Classified", "classify", "HORIZONTAL", "AXLE"]
 
@@ -49,7 +50,7 @@ class FoundWheel:
     """A wheel of the imported robot, in the base frame (m, rad)."""
 
     name: str  # the URDF joint: its spin joint, or a ball castor's fixed joint
-    kind: str  # fixed | steered | castor | swedish
+    type: WheelType
     joint: str | None  # the spin joint (None: a castor on a fixed joint)
     center: np.ndarray
     radius: float
@@ -62,6 +63,10 @@ class FoundWheel:
     steer_limit: float | None = None
     castor_offset: float = 0.0
     gamma: str | None = None  # roller angle (description grammar), Swedish wheels
+
+    @property
+    def kind(self) -> WheelKind:
+        return kind_of(self.type)
 
 
 @dataclass
@@ -224,7 +229,7 @@ def classify(tree: UrdfTree, *, base: str | None = None,
                             "the ground plane (camber): the planar model leaves it out")
         elif tilt:
             rounded.setdefault(f"axes tilted {_deg(tilt)}", []).append(joint.name)
-        wheel = FoundWheel(joint.name, "fixed", joint.name, center, shape.radius, psi, rest,
+        wheel = FoundWheel(joint.name, WheelType.FIXED, joint.name, center, shape.radius, psi, rest,
                            joint.index)
         if rest:
             notes.append(f"joint {joint.name}: rolls {_deg(rest)} off {_deg(psi)}: kept as "
@@ -296,12 +301,12 @@ def _steering(tree: UrdfTree, joint: Joint, wheel: FoundWheel, base: str,
         why = "not actuated" if passive else "actuated" if actuated is not None else \
             "a revolute joint"
     if passive:  # placed at its swivel axis, the wheel trailing by the offset
-        wheel.kind, wheel.castor_offset = "castor", offset
+        wheel.type, wheel.castor_offset = WheelType.CASTOR, offset
         wheel.center = np.array([pivot[0], pivot[1], wheel.center[2]])
         notes.append(f"joint {joint.name}: a castor wheel (the {steer.type} vertical-axis "
                      f"joint {steer.name} above it: {why}), offset {offset:.6g} m")
         return steer.name
-    wheel.kind, wheel.steer_joint = "steered", steer.name
+    wheel.type, wheel.steer_joint = WheelType.STEERED, steer.name
     wheel.steer_sign = 1 if axis[2] > 0 else -1
     if lean > ROUNDING:
         warnings.append(f"joint {steer.name}: the steering axis leans {_deg(lean)} from the "
@@ -354,7 +359,7 @@ def _fixed_castors(tree: UrdfTree, joints: list[Joint], base: str, ground: float
             radius = max(center[2] - bottom, 1e-3)
         if abs(bottom - ground) > _touch(radius) or extent > 0.3:
             continue
-        out.append(FoundWheel(joint.name, "castor", None, center, float(radius), 0.0, 0.0,
+        out.append(FoundWheel(joint.name, WheelType.CASTOR, None, center, float(radius), 0.0, 0.0,
                               joint.index))
         notes.append(f"joint {joint.name}: a castor (fixed, link {joint.child} is a "
                      f"{shape.kind} touching the ground), no constraint")
@@ -378,7 +383,7 @@ def _drive(tree: UrdfTree, wheels: list[FoundWheel], driven: Sequence[str] | Non
         chosen = joints
         how = "the file says nothing about actuation: every wheel"
     for w in wheels:
-        w.driven = w.joint in chosen and w.kind != "castor"
+        w.driven = w.joint in chosen and w.kind.not_driven is None
     names = [w.joint for w in wheels if w.driven]
     notes.append(f"driven: {', '.join(names) or 'none'} ({how})")
     if not names:
@@ -406,7 +411,7 @@ def _rollers(wheels: list[FoundWheel], swedish: Mapping[str, str], notes: list[s
                               f"{', '.join(sorted(by_joint))})")
     for w in wheels:
         text = swedish.get(w.joint or "", None)
-        if text is None and pattern is not None and w.kind != "castor":
+        if text is None and pattern is not None and w.kind.constrains:
             x, y = float(w.center[0]), float(w.center[1])
             if abs(x) < 1e-9 or abs(y) < 1e-9:
                 raise SymkinError(f"--swedish {pattern}: wheel {w.joint} is on an axis of the "
@@ -416,10 +421,10 @@ def _rollers(wheels: list[FoundWheel], swedish: Mapping[str, str], notes: list[s
             text = _negated(pattern) if x * y > 0 else pattern
         if text is None:
             continue
-        if w.kind != "fixed":
-            raise SymkinError(f"--swedish {w.joint}: the wheel is {w.kind}; only wheels fixed "
+        if not w.kind.fixed_axle:
+            raise SymkinError(f"--swedish {w.joint}: the wheel is {w.type}; only wheels fixed "
                               "to the chassis can be Swedish in this framework")
-        w.kind, w.gamma = "swedish", text
+        w.type, w.gamma = WheelType.SWEDISH, text
         notes.append(f"joint {w.joint}: Swedish wheel, roller angle gamma = {text} (--swedish)")
 
 

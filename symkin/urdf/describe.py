@@ -256,7 +256,7 @@ def _overconstrained(wheels: list[FoundWheel]) -> bool:
     nominal lines: a misaligned axle is the misalignment model's (delta), as in the presets."""
     lines: list[tuple[np.ndarray, np.ndarray]] = []
     for w in wheels:
-        if w.kind != "fixed":
+        if not w.kind.fixed_axle:
             continue
         direction = np.array([math.cos(w.psi), math.sin(w.psi)])
         axle = np.array([-direction[1], direction[0]])
@@ -270,8 +270,8 @@ def _overconstrained(wheels: list[FoundWheel]) -> bool:
 def _ackermann(wheels: list[FoundWheel], xe: list[str], ye: list[str]) -> dict | None:
     """Two steered wheels on one axle, symmetric about x, with one axle of fixed wheels
     behind or ahead: the car a steering controller commands with exact Ackermann geometry."""
-    steered = [i for i, w in enumerate(wheels) if w.kind == "steered"]
-    fixed = [i for i, w in enumerate(wheels) if w.kind == "fixed"]
+    steered = [i for i, w in enumerate(wheels) if w.kind.steers]
+    fixed = [i for i, w in enumerate(wheels) if w.kind.fixed_axle]
     if len(steered) != 2 or not fixed:
         return None
     a, b = (wheels[i] for i in steered)
@@ -306,7 +306,7 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
     """The description TOML of the imported robot; ``command``: how it was imported (for
     the comment at the top)."""
     wheels = classified.wheels
-    rolling = [i for i, w in enumerate(wheels) if w.kind != "castor"]
+    rolling = [i for i, w in enumerate(wheels) if w.kind.constrains]
     xs = [float(wheels[i].center[0]) for i in rolling]
     ys = [float(wheels[i].center[1]) for i in rolling]
     taken: set[str] = set()
@@ -319,7 +319,7 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
     car = _ackermann(rolling_wheels, x_exprs, y_exprs)
     contact = _overconstrained(wheels)
     names = _wheel_names(wheels, taken)
-    labels = _labels(names, [w.kind == "castor" for w in wheels])
+    labels = _labels(names, [not w.kind.constrains for w in wheels])
 
     lines = [f"# Imported from {_plain(source)} by: {_plain(command)}",
              "# Every decision of the importer (edit this file to change them):"]
@@ -356,7 +356,7 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
         front, rear, track = car["front"], car["rear"], car["track"]
         a = rolling_wheels[car["steered"][0]]
         b = rolling_wheels[car["steered"][1]]
-        rear_wheel = next(w for w in rolling_wheels if w.kind == "fixed")
+        rear_wheel = next(w for w in rolling_wheels if w.kind.fixed_axle)
         wb = float(a.center[0] - rear_wheel.center[0])
         half = abs(float(a.center[1]))
         inner = min(a.steer_limit, b.steer_limit)
@@ -374,8 +374,8 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
         lines.append("")
         lines.append("[[wheels]]")
         lines += [f"name = {json.dumps(wname)}", f"label = {json.dumps(label)}",
-                  f"type = {json.dumps(w.kind)}"]
-        if w.kind == "castor":
+                  f"type = {json.dumps(w.type.value)}"]
+        if not w.kind.constrains:  # no parameters: its place and offset as numbers
             x, y = float(w.center[0]), float(w.center[1])
             lines += [f"x = {_number(x)}", f"y = {_number(y)}", "beta = 0",
                       f"radius = {_number(w.radius)}", f"offset = {_number(w.castor_offset)}",
@@ -392,12 +392,12 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
             if w.misalignment:
                 lines.append(f"delta = {_number(w.misalignment)}   # "
                              f"{math.degrees(w.misalignment):.4g} deg, from the URDF's origin")
-            if w.kind == "steered" and car is not None:
+            if w.kind.steers and car is not None:
                 sign = "-" if w.center[1] > 0 else "+"
                 wb, tr = steer_input["wb"], steer_input["track"]
                 lines.append(f'steer_angle = "atan2({wb}*sin(steer), {wb}*cos(steer) {sign} '
                              f'{tr}/2*sin(steer))"')
-            elif w.kind == "steered":
+            elif w.kind.steers:
                 lines.append(f"steer_input = {json.dumps('steer_' + wname)}")
                 if w.steer_limit is not None:
                     lines.append(f"steer_limit = {math.floor(w.steer_limit * 1e9) / 1e9!r}")
