@@ -9,12 +9,10 @@ from __future__ import annotations
 
 import sympy as sp
 
-from symkin.constants import fold_constants
 from symkin.description.schema import SteeringInput, Wheel, WheelType
-from symkin.wheels import plane_angle, sin_cos
+from symkin.wheels import plane_angle  # physics.layout reads it here (re-export)
 
-__all__ = ["plane_angle", "sin_cos", "rolling_row", "sliding_row", "contact_components",
-           "fold_constants", "virtual_wheel"]
+__all__ = ["plane_angle", "rolling_row", "sliding_row", "contact_components", "virtual_wheel"]
 
 
 def rolling_row(wheel: Wheel, misaligned: bool = True, steer: sp.Expr | None = None

@@ -8,8 +8,9 @@ whose every wheel has a finite, real geometry of sane size.
 
 Limits (SI units): lengths within ``LENGTH_LIMIT`` m, radii at least ``MIN_RADIUS`` m, angles
 within ``ANGLE_LIMIT`` rad (±720°), misalignments below 90°, steering limits in (0°, 180°], and
-Swedish rollers at least ``ROLLER_MARGIN`` rad away from the wheel axis (the roller factor
-1/cos(gamma) is at most 1/sin(ROLLER_MARGIN), about 1000).
+Swedish rollers at least ``symkin.wheels.ROLLER_MARGIN`` rad away from the wheel axis (the
+roller factor 1/cos(gamma) is at most 1/sin(ROLLER_MARGIN), about 1000): each wheel kind
+checks its own fields (``WheelKind.own_values``).
 """
 
 from __future__ import annotations
@@ -21,10 +22,9 @@ import sympy as sp
 
 from symkin.description.expressions import MAX_MAGNITUDE
 from symkin.description.schema import Parameter, Robot, Wheel
-from symkin.wheels import ROLLER_MARGIN
 
 __all__ = ["domain_problems", "numeric", "LENGTH_LIMIT", "MIN_RADIUS", "ANGLE_LIMIT",
-           "ROLLER_MARGIN", "parameter_problem"]
+           "parameter_problem"]
 
 LENGTH_LIMIT = 1e4
 MIN_RADIUS = 1e-6

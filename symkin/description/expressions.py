@@ -34,8 +34,7 @@ import sympy as sp
 
 from symkin.constants import compact_constant
 
-__all__ = ["ExpressionError", "parse_expression", "FUNCTIONS", "Degrees", "MAX_MAGNITUDE",
-           "compact_constant"]
+__all__ = ["ExpressionError", "parse_expression", "FUNCTIONS", "Degrees", "MAX_MAGNITUDE"]
 
 MAX_LENGTH = 1000
 MAX_DEPTH = 40
