@@ -1,10 +1,11 @@
 """Sphinx configuration of symkin's documentation (``make docs``).
 
 Pages are MyST Markdown. ``_ext/symkin_docs.py`` writes what is generated at build time: the
-Markdown derivation of every preset (``presets/``), the CLI reference from argparse, the
-figures of the conventions and the README's console examples with their real output
-(``_generated/``). MathJax is served from the build itself when Debian's libjs-mathjax is
-installed (no network needed), from Sphinx's default CDN otherwise.
+Markdown derivation of every preset (``presets/``), the CLI reference from argparse and the
+figures of the conventions (``_generated/``). The pages' examples are rendered as written: the
+tests run each of them once (``tests/docs/test_pages.py``). MathJax is served from the build
+itself when Debian's libjs-mathjax is installed (no network needed), from Sphinx's default CDN
+otherwise.
 """
 
 from __future__ import annotations

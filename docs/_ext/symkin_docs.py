@@ -6,9 +6,10 @@ rereads nothing that did not change):
 * ``presets/<robot>.md`` and ``presets/index.md``: the Markdown derivation of every preset
   (the ``markdown`` target, i.e. ``symkin derive ROBOT --emit markdown``);
 * ``_generated/cli/<command>.txt``: ``symkin <command> --help``, from the argparse parser;
-* ``_generated/figures/*.svg``: the pictures of the conventions (``conventions_figures``);
-* ``_generated/examples.md``: the README's console examples, run in a scratch folder, with the
-  output they print. A command that fails stops the build with its README line and output.
+* ``_generated/figures/*.svg``: the pictures of the conventions (``conventions_figures``).
+
+The pages' examples (console, Python, C blocks) are rendered as they are written: the tests
+run each of them once and compare its output (``tests/docs/test_pages.py``).
 
 On ``build-finished`` it copies the system's MathJax (``symkin_mathjax_source``, set by
 ``conf.py`` when Debian's libjs-mathjax is installed) into the build, so math renders offline.
@@ -17,19 +18,14 @@ On ``build-finished`` it copies the system's MathJax (``symkin_mathjax_source``,
 from __future__ import annotations
 
 import hashlib
-import json
 import os
 import re
 import shutil
-import subprocess
 import sys
-import tempfile
 import time
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import conventions_figures
-import readme_examples
 from sphinx.errors import ExtensionError
 from sphinx.util import logging
 
@@ -38,13 +34,6 @@ DOCS = Path(__file__).resolve().parents[1]
 ROOT = DOCS.parent
 GENERATED = DOCS / "_generated"
 PRESETS = DOCS / "presets"
-
-# README commands the documentation does not run, and why (the tests run every one)
-SKIPPED = {
-    "symkin paper": "reproduces the paper's whole Section 5 (every preset, MuJoCo runs, "
-                    "Monte Carlo): about a minute on its own",
-}
-COMMAND_TIMEOUT = 120  # s; a README command the documentation runs takes a few seconds
 
 
 def write_if_changed(path: Path, text: str | bytes) -> bool:
@@ -144,108 +133,21 @@ def write_figures() -> None:
         write_if_changed(GENERATED / "figures" / name, draw())
 
 
-# ------------------------------------------------------------------ README examples
+# ------------------------------------------------------------------ what the pages depend on
 
 
 def _sources_key() -> str:
-    """A hash of everything the generated pages depend on: the README, the package, its
-    templates, the examples they use, and the interpreter."""
+    """A hash of everything the preset derivations depend on: the package, its templates and
+    the interpreter."""
     digest = hashlib.sha256(os.fsencode(sys.executable))
-    paths = [readme_examples.README]
-    for folder in ("symkin", "templates", "examples/urdf", "examples/calibration"):
+    paths = []
+    for folder in ("symkin", "templates"):
         paths += sorted(p for p in (ROOT / folder).rglob("*")
                         if p.is_file() and "__pycache__" not in p.parts)
     for path in paths:
         digest.update(os.fsencode(path.relative_to(ROOT)))
         digest.update(path.read_bytes())
     return digest.hexdigest()
-
-
-def _section(text: str, line: int) -> str:
-    """The README heading above ``line``."""
-    headings = [m for m in re.finditer(r"^## (.+)$", text, re.M)
-                if text[:m.start()].count("\n") + 1 < line]
-    return headings[-1].group(1) if headings else "Introduction"
-
-
-def _run_block(scratch: Path, line: int, block: str) -> list[dict]:
-    """Run a console block's commands in order; each result's command, output, seconds."""
-    results = []
-    for command, _ in readme_examples.commands(block):
-        skipped = next((why for prefix, why in SKIPPED.items()
-                        if command.startswith(prefix)), None)
-        if skipped:
-            results.append({"command": command, "skipped": skipped})
-            continue
-        start = time.perf_counter()
-        try:
-            run = subprocess.run(command, shell=True, cwd=scratch,
-                                 env=readme_examples.environment(), stdout=subprocess.PIPE,
-                                 stderr=subprocess.STDOUT, text=True, timeout=COMMAND_TIMEOUT)
-        except subprocess.TimeoutExpired:
-            raise ExtensionError(f"README.md line {line}: {command}: no result within "
-                                 f"{COMMAND_TIMEOUT} s") from None
-        output = run.stdout.replace(f"{scratch}{os.sep}", "").replace(str(scratch), ".")
-        if run.returncode != 0:
-            raise ExtensionError(f"README.md line {line}: {command}: exit code "
-                                 f"{run.returncode}\n{output}")
-        results.append({"command": command, "output": output,
-                        "seconds": round(time.perf_counter() - start, 1)})
-    return results
-
-
-def run_examples(cache: Path) -> list[dict]:
-    """Every README console block run in one scratch folder (blocks in parallel, each
-    block's commands in order), or the cached results for the same sources."""
-    key = _sources_key()
-    if cache.is_file():
-        saved = json.loads(cache.read_text(encoding="utf-8"))
-        if saved.get("key") == key:
-            return saved["blocks"]
-    text = readme_examples.README.read_text(encoding="utf-8")
-    found = readme_examples.blocks("console", text)
-    with tempfile.TemporaryDirectory(prefix="symkin-docs-") as folder:
-        scratch = readme_examples.prepare_scratch(Path(folder))
-        with ThreadPoolExecutor(max_workers=min(4, os.cpu_count() or 2)) as pool:
-            runs = list(pool.map(lambda item: _run_block(scratch, *item), found))
-    blocks = [{"line": line, "section": _section(text, line), "commands": commands}
-              for (line, _), commands in zip(found, runs)]
-    cache.parent.mkdir(parents=True, exist_ok=True)
-    cache.write_text(json.dumps({"key": key, "blocks": blocks}, indent=1), encoding="utf-8")
-    return blocks
-
-
-def _fence(text: str) -> str:
-    """A code fence longer than any run of backticks in ``text``."""
-    return "`" * max([3] + [len(m) + 1 for m in re.findall(r"`{3,}", text)])
-
-
-def write_examples(cache: Path) -> None:
-    blocks = run_examples(cache)
-    out: list[str] = []
-    section = None
-    skipped = []
-    for block in blocks:
-        if block["section"] != section:
-            section = block["section"]
-            out += [f"## {section}", ""]
-        lines = []
-        for result in block["commands"]:
-            if "skipped" in result:
-                skipped.append((block["line"], result))
-                lines += [f"$ {result['command']}", "(not run here: see below)"]
-                continue
-            lines += [f"$ {result['command']}", *result["output"].rstrip("\n").splitlines()]
-        body = "\n".join(lines)
-        fence = _fence(body)
-        seconds = sum(r.get("seconds", 0) for r in block["commands"])
-        out += [f"README.md line {block['line']}, {seconds:.1f} s:", "",
-                f"{fence}text", body, fence, ""]
-    out += ["## Not run here", ""]
-    out += [f"* `{result['command']}` (README.md line {line}): {result['skipped']}."
-            for line, result in skipped]
-    out.append("")
-    write_if_changed(GENERATED / "examples.md", "\n".join(out))
 
 
 # ------------------------------------------------------------------ Sphinx hooks
@@ -260,7 +162,6 @@ def generate(app) -> None:
             LOG.warning("docs/guide/commands.md does not document 'symkin %s' (include "
                         "_generated/cli/%s.txt there)", name, name)
     write_figures()
-    write_examples(Path(app.doctreedir) / "symkin-readme-examples.json")
     LOG.info("symkin_docs: generated pages in %.1f s", time.perf_counter() - start)
 
 

@@ -517,12 +517,9 @@ def test_skid_steer_needs_the_contact_model(tmp_path):
 
 
 def test_parallel_steering_is_not_what_ackermann_steering_controller_commands():
-    import re
+    from tests.docs.examples import toml_blocks
 
-    from docs._ext.readme_examples import README
-
-    kart = next(b for b in re.findall(r"```toml\n(.*?)```", README.read_text(), re.S)
-                if 'name = "kart"' in b)
+    kart = next(b for b in toml_blocks() if 'name = "kart"' in b)  # docs/guide/describing.md
     robot = load_robot_text(kart)
     with pytest.raises(TargetNotApplicable, match="not exact Ackermann"):
         controller_for(robot)
