@@ -127,31 +127,33 @@ def test_the_description_example_has_what_it_explains(tmp_path):
 
 # ------------------------------------------------------------------ prose said once
 
+RUN_OF_WORDS = 10  # words in a row that two places may not share
 
-def _sentences(page: Path) -> list[str]:
-    """The page's prose (no code blocks, tables or headings), sentence by sentence,
-    whitespace and Markdown emphasis normalised."""
+
+def _words(page: Path) -> list[str]:
+    """The page's prose (no code blocks, directives, tables or headings; links as their
+    text), as lower-case words."""
     text = examples.FENCE.sub("", page.read_text(encoding="utf-8"))
-    text = re.sub(r"^```\{.*?^```", "", text, flags=re.S | re.M)  # directives
+    text = re.sub(r"^```\{.*?^```", "", text, flags=re.S | re.M)
+    text = re.sub(r"\[([^\]]*)\]\([^)]*\)", r"\1", text)
     prose = [line for line in text.splitlines()
              if not line.lstrip().startswith(("|", "#", "<!--"))]
-    flat = re.sub(r"[`*_]", "", re.sub(r"\s+", " ", " ".join(prose)))
-    return [s.strip() for s in re.split(r"(?<=[.;:!?])\s+", flat)]
+    return re.sub(r"[^\w ]|_", " ", " ".join(prose).lower()).split()
 
 
-def test_no_sentence_is_written_twice():
-    """Each thing is said in one place: no sentence of 60 characters or more appears twice,
-    on one page or across the README and the pages."""
-    seen: dict[str, str] = {}
+def test_nothing_is_said_twice():
+    """Each thing is said in one place: no run of ten words appears twice, on one page or
+    across the README and the pages (a phrase repeated within a run's length of itself is
+    one phrase)."""
+    seen: dict[str, tuple[str, int]] = {}
     twice = []
     for page in examples.pages():
-        for sentence in _sentences(page):
-            if len(sentence) < 60:
-                continue
-            key = sentence.lower()
-            if key in seen:
-                twice.append(f"{seen[key]} and {examples.name(page)}: {sentence}")
-            seen.setdefault(key, examples.name(page))
+        words = _words(page)
+        for i in range(len(words) - RUN_OF_WORDS + 1):
+            run = " ".join(words[i:i + RUN_OF_WORDS])
+            where = seen.setdefault(run, (examples.name(page), i))
+            if where[0] != examples.name(page) or i - where[1] >= RUN_OF_WORDS:
+                twice.append(f"{where[0]} and {examples.name(page)}: ... {run} ...")
     assert not twice, "\n".join(twice)
 
 
