@@ -29,8 +29,8 @@ from symkin.calibration.log import Log
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
 from symkin.files import write_files
+from symkin.runtime import load_module
 from symkin.targets import casadi as casadi_target
-from symkin.verify.runners import load_module
 
 __all__ = ["casadi_module", "Windows", "Odometry", "arc_increments", "integrate"]
 

@@ -29,12 +29,12 @@ import sympy as sp
 from symkin.derivation.model import KinematicModel
 from symkin.description.schema import WheelType
 from symkin.errors import SymkinError
-from symkin.physics.layout import Steering
-from symkin.physics.mjcf import drive_actuator, mjcf_xml, physical_model, steer_actuator
 from symkin.sim.integrators import step_count
 from symkin.sim.primitives import Primitive
 from symkin.sim.study import Run, check_steering, open_loop_commands, primitive_inputs
 from symkin.sim.trajectories import Trajectory
+from symkin.targets.mjcf.layout import Steering
+from symkin.targets.mjcf.writer import drive_actuator, mjcf_xml, physical_model, steer_actuator
 
 __all__ = ["SETTLE", "mujoco_module", "mujoco_version", "Simulator", "run_trajectory",
            "run_primitive"]

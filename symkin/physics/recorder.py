@@ -45,7 +45,7 @@ def record_log(model: KinematicModel, trajectory_or_commands: Trajectory
     if isinstance(trajectory_or_commands, Trajectory):
         trajectory = trajectory_or_commands
         if module is None:
-            from symkin.verify.check import numpy_target
+            from symkin.runtime import numpy_module as numpy_target
 
             module = numpy_target(model, None)
         check_steering(model, module, trajectory, command_params)

@@ -30,7 +30,7 @@ from symkin.printing.cse import LoweredFunction, lower
 from symkin.printing.functions import function_specs
 from symkin.printing.spec import Block, FunctionSpec, OutputSpec
 
-__all__ = ["Field", "ParameterStage", "parameter_stage"]
+__all__ = ["Field", "ParameterStage", "parameter_stage", "build_parameter_stage"]
 
 
 @dataclass(frozen=True)
@@ -175,9 +175,15 @@ def _prepared_spec(spec: FunctionSpec, splitter: _Splitter) -> FunctionSpec:
 
 
 def parameter_stage(model: KinematicModel) -> ParameterStage:
-    """The fields, ``prepare`` and the prepared variant of every function (cached per model)."""
-    if "parameter_stage" in model._cache:
-        return model._cache["parameter_stage"]
+    """The fields, ``prepare`` and the prepared variant of every function (shared with the
+    model's ``printing.lowered.Lowered``)."""
+    from symkin.printing.lowered import lowered
+
+    return lowered(model).stage
+
+
+def build_parameter_stage(model: KinematicModel) -> ParameterStage:
+    """The parameter stage of ``model``, computed (``parameter_stage`` shares it)."""
     specs = function_specs(model)
     parameters = model.parameters
     static_terms, static = _static_terms(specs, parameters)
@@ -195,10 +201,8 @@ def parameter_stage(model: KinematicModel) -> ParameterStage:
         r"k = k(p)", (), OutputSpec("prepared", (len(field_list),), "prepared values",
                                     tuple(s.name for s in symbols)),
         (Block(value),), value)
-    stage = ParameterStage(
+    return ParameterStage(
         fields=field_list,
         prepare=lower(prepare_spec, parameters),
         functions=tuple(lower(spec, symbols) for spec in prepared),
     )
-    model._cache["parameter_stage"] = stage
-    return stage

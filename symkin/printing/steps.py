@@ -13,8 +13,8 @@ from dataclasses import dataclass
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
-from symkin.printing.cse import LoweredFunction, argument_slice, lower
-from symkin.printing.functions import function_specs
+from symkin.printing.cse import LoweredFunction, argument_slice
+from symkin.printing.lowered import lowered
 
 __all__ = ["PrintedStep", "lowered_functions", "print_steps", "read_names"]
 
@@ -32,11 +32,9 @@ class PrintedStep:
 
 
 def lowered_functions(model: KinematicModel) -> list[LoweredFunction]:
-    """Every function of the model, CSE'd (see printing.functions and printing.cse); done once
-    per model, whatever number of targets print it."""
-    if "lowered" not in model._cache:
-        model._cache["lowered"] = [lower(spec, model.parameters) for spec in function_specs(model)]
-    return model._cache["lowered"]
+    """Every function of the model, CSE'd (see printing.functions and printing.cse); shared
+    with the model's ``printing.lowered.Lowered``, whatever number of targets print it."""
+    return list(lowered(model).functions)
 
 
 def print_steps(

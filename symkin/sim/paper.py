@@ -28,12 +28,12 @@ from symkin.description import load_robot
 from symkin.description.schema import WheelType
 from symkin.files import write_set
 from symkin.physics import engine, referee
-from symkin.physics.mjcf import physical_model
+from symkin.runtime import numpy_module as numpy_target
 from symkin.sim import plots, study
 from symkin.sim.plots import Curve, Panel
 from symkin.sim.primitives import PRIMITIVES
 from symkin.sim.trajectories import Trajectory, circle, lemniscate
-from symkin.verify.check import numpy_target
+from symkin.targets.mjcf.writer import physical_model
 
 __all__ = ["PaperSettings", "write_paper", "geometry_rows", "wheel_rows", "primitive_panels",
            "input_names"]

@@ -32,9 +32,9 @@ import sympy as sp
 from symkin import __version__
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
-from symkin.physics.layout import Steering, robot_layout
-from symkin.physics.settings import WIDTH_OF_RADIUS
 from symkin.sim.study import position_errors
+from symkin.targets.mjcf.layout import Steering, robot_layout
+from symkin.targets.mjcf.settings import WIDTH_OF_RADIUS
 
 __all__ = ["FORMATS", "REFERENCE", "WHEEL_WIDTH", "STILL", "Curve", "Panel", "WheelShape",
            "Footprint", "figure_format", "footprint", "turns_in_place", "curve_errors",

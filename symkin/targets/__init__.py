@@ -1,79 +1,64 @@
-"""Code-generation targets: each turns a KinematicModel into [(file name, text)] pairs."""
+"""Code-generation targets: each turns a KinematicModel into [(file name, text)] pairs.
+
+One folder per target (``symkin/targets/<name>/``: the ``Target``, its printer, its runner for
+``symkin check``); the contract and the registry are ``symkin.targets.base``, how to add a
+target is ``symkin/targets/README.md``.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from symkin.derivation.model import KinematicModel
-from symkin.description.schema import Robot
 from symkin.errors import SymkinError
+from symkin.targets.base import (
+    Target,
+    TargetNotApplicable,
+    check_names,
+    entry,
+    get,
+    names,
+    register,
+)
 
-__all__ = ["TARGETS", "EmitOptions", "TargetNotApplicable", "render_targets", "parse_targets",
-           "means_all", "inapplicable"]
+if TYPE_CHECKING:
+    from symkin.derivation.model import KinematicModel
+    from symkin.description.schema import Robot
 
-
-class TargetNotApplicable(SymkinError):
-    """A target that cannot describe this robot (no ROS 2 controller drives it): the message
-    says why, in one line. ``--emit all`` skips such a target with a notice."""
+__all__ = ["TARGETS", "EmitOptions", "TargetNotApplicable", "Target", "render_targets",
+           "parse_targets", "means_all", "inapplicable", "register", "emit_help", "check_help",
+           "CHECK_DEFAULT"]
 
 
 @dataclass(frozen=True)
 class EmitOptions:
+    """Every target's options by name, as ``derive`` takes them; each target takes the fields
+    its ``Options`` has (``Target.options``)."""
+
     precision: str = "double"  # default real type of the C header
 
 
-def _numpy(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
-    from symkin.targets import numpy
+class _Targets(Mapping[str, Target]):
+    """name -> Target, in the registry's order; a target's module is imported when it is
+    looked up, not when it is listed."""
 
-    return numpy.render(model)
+    def __getitem__(self, name: str) -> Target:
+        if name not in names():
+            raise KeyError(name)
+        return get(name)
 
+    def __iter__(self) -> Iterator[str]:
+        return iter(names())
 
-def _latex(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
-    from symkin.targets import latex
+    def __len__(self) -> int:
+        return len(names())
 
-    return latex.render(model)
-
-
-def _markdown(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
-    from symkin.targets import markdown
-
-    return markdown.render(model)
-
-
-def _c(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
-    from symkin.targets import c
-
-    return c.render(model, precision=options.precision)
+    def __contains__(self, name: object) -> bool:
+        return name in names()
 
 
-def _casadi(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
-    from symkin.targets import casadi
-
-    return casadi.render(model)
-
-
-def _mjcf(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
-    from symkin.targets import mjcf
-
-    return mjcf.render(model)
-
-
-def _ros2(model: KinematicModel, options: EmitOptions) -> list[tuple[str, str]]:
-    from symkin.targets import ros2
-
-    return ros2.render(model)
-
-
-TARGETS: dict[str, Callable[[KinematicModel, EmitOptions], list[tuple[str, str]]]] = {
-    "numpy": _numpy,
-    "latex": _latex,
-    "markdown": _markdown,
-    "c": _c,
-    "casadi": _casadi,
-    "mjcf": _mjcf,
-    "ros2": _ros2,
-}
+TARGETS: Mapping[str, Target] = _Targets()
 
 
 def means_all(text: str) -> bool:
@@ -81,45 +66,57 @@ def means_all(text: str) -> bool:
     return [t.strip() for t in text.split(",")] == ["all"]
 
 
-def _ros2_applies(robot: Robot) -> str | None:
-    from symkin.targets import ros2
-
-    try:
-        ros2.controller_for(robot)
-    except TargetNotApplicable as exc:
-        return str(exc)
-    return None
-
-
-# the targets that describe only some robots: target -> why not this one (None: it does)
-APPLIES: dict[str, Callable[[Robot], str | None]] = {"ros2": _ros2_applies}
-
-
 def inapplicable(robot: Robot, target: str) -> str | None:
     """Why ``target`` cannot describe ``robot`` (one line), or None if it can (ros2: a robot
     no ROS 2 controller drives). Decided from the description alone, before any derivation."""
-    check = APPLIES.get(target)
-    return None if check is None else check(robot)
+    return get(target).applies(robot)
 
 
 def parse_targets(text: str) -> list[str]:
     """``"numpy,latex"`` or ``"all"`` -> target names, in the order given."""
-    names = [t.strip() for t in text.split(",")]
+    given = [t.strip() for t in text.split(",")]
     if means_all(text):
-        names = list(TARGETS)
-    elif "all" in names:
+        given = names()
+    elif "all" in given:
         raise SymkinError(f"--emit {text!r}: 'all' stands alone (it means every target)")
-    for name in names:
-        if name not in TARGETS:
-            raise SymkinError(
-                f"unknown target {name!r} (available: {', '.join(TARGETS)}, or all)"
-            )
-    return list(dict.fromkeys(names))
+    for name in given:
+        entry(name)  # an unknown name: SymkinError naming the available ones
+    return list(dict.fromkeys(given))
 
 
 def render_targets(model: KinematicModel, targets: list[str],
                    options: EmitOptions | None = None) -> list[tuple[str, str]]:
+    """The files of ``targets`` for ``model``, in that order (the lowering shared)."""
+    from symkin.printing.lowered import lowered
+
+    options = options or EmitOptions()
+    shared = lowered(model)
     files: list[tuple[str, str]] = []
     for name in targets:
-        files += TARGETS[name](model, options or EmitOptions())
+        target = get(name)
+        files += target.files(shared, target.options(options))
     return files
+
+
+CHECK_DEFAULT_NOTE = ("C is compiled with the system compiler, skipped with a notice if "
+                      "there is none; MJCF needs MuJoCo")
+
+
+def emit_help() -> str:
+    """The help of ``derive --emit``: the registered targets (no target module imported)."""
+    return (f"comma-separated targets ({','.join(names())}) or 'all' (default: every target "
+            "that applies to the robot)")
+
+
+def check_default() -> str:
+    """The default of ``check --targets``: every target with a runner, in check's order."""
+    return ",".join(check_names())
+
+
+CHECK_DEFAULT = check_default()  # the built-in ones (check_default() follows registrations)
+
+
+def check_help() -> str:
+    """The help of ``check --targets``."""
+    return (f"comma-separated targets to check (default {check_default()}; "
+            f"{CHECK_DEFAULT_NOTE})")

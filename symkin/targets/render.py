@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import re
+from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
@@ -11,7 +12,8 @@ import jinja2
 
 from symkin.derivation.model import KinematicModel
 
-__all__ = ["template_root", "environment", "render_template", "provenance"]
+__all__ = ["template_root", "environment", "render_template", "provenance", "Provenance",
+           "read_provenance", "PREAMBLE"]
 
 
 def template_root() -> Path:
@@ -79,3 +81,33 @@ def provenance(model: KinematicModel) -> dict[str, str]:
         "wheel_speed": model.wheel_speed,
         "calibration": calibration_preamble(robot),
     }
+
+
+# The preamble's provenance, as every target writes it in its first comment (the comment's
+# markers and line breaks aside): "... from SOURCE (sha256 DIGEST) ..." with DIGEST 16
+# lowercase hex digits, the first such parenthesis of the file's first PREAMBLE characters;
+# and, where the file states it, "Wheel speeds are CONVENTION" (tangential or angular).
+PREAMBLE = 4000
+_DIGEST = re.compile(r"\(sha256 ([0-9a-f]{16})\)")
+_WHEEL_SPEED = re.compile(r"Wheel speeds are (tangential|angular)\b")
+
+
+@dataclass(frozen=True)
+class Provenance:
+    """What a generated file's preamble says it was generated from: the description's
+    ``digest`` (``provenance(model)["digest"]``) and the ``wheel_speed`` convention (None
+    where the file does not say: the documents of a robot without it, MJCF, ROS 2)."""
+
+    digest: str
+    wheel_speed: str | None
+
+
+def read_provenance(text: str) -> Provenance | None:
+    """The provenance of a generated file's ``text`` (its preamble is enough), None if it has
+    none (not a file symkin generated)."""
+    head = text[:PREAMBLE]
+    digest = _DIGEST.search(head)
+    if digest is None:
+        return None
+    speed = _WHEEL_SPEED.search(head)
+    return Provenance(digest.group(1), speed.group(1) if speed else None)

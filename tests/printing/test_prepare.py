@@ -106,8 +106,8 @@ def test_prepared_names_never_take_a_users_name(tmp_path):
 
     from symkin import derive, load_robot
     from symkin.files import write_files
+    from symkin.runtime import load_module
     from symkin.targets import numpy as numpy_target
-    from symkin.verify.runners import load_module
     from tests.conftest import ROOT
 
     text = (ROOT / "symkin" / "description" / "presets" / "ackermann.toml").read_text()

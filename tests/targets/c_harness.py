@@ -9,9 +9,9 @@ import numpy as np
 from symkin.files import write_files
 from symkin.printing.functions import function_specs
 from symkin.targets import c as c_target
+from symkin.targets.c.runner import STRICT_C_FLAGS as STRICT
+from symkin.targets.c.runner import CRunner
 from symkin.verify.reference import call_numpy
-from symkin.verify.runners import STRICT_C_FLAGS as STRICT
-from symkin.verify.runners import CRunner
 
 __all__ = ["STRICT", "CLibrary", "write_header", "check_program", "beyond_steering_limit"]
 

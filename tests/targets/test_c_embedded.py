@@ -7,8 +7,8 @@ import subprocess
 import pytest
 
 from symkin.printing.functions import function_specs
+from symkin.targets.c.runner import wrapper_source
 from symkin.verify.reference import draw_samples
-from symkin.verify.runners import wrapper_source
 from tests.conftest import PRESETS, ROOT, model_of, require_tool
 from tests.targets.c_harness import check_program, write_header
 

@@ -5,8 +5,9 @@ import yaml
 
 from symkin import derive, load_robot
 from symkin.files import write_files
+from symkin.runtime import load_module
 from symkin.targets import render_targets
-from symkin.verify.runners import CRunner, load_module
+from symkin.targets.c.runner import CRunner
 from tests.conftest import calibrated_diffdrive, require_tool
 
 CALIBRATED = {"r": 0.1, "L": 0.405, "radius_left": 0.1008, "radius_right": 0.0995,

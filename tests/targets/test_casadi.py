@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from symkin.files import write_files
+from symkin.runtime import load_module
 from symkin.targets import casadi as casadi_target
 from symkin.verify.check import run_check
 from symkin.verify.reference import draw_samples
-from symkin.verify.runners import load_module
 from tests.conftest import PRESETS, model_of
 
 ca = pytest.importorskip("casadi")

@@ -15,8 +15,8 @@ import sympy as sp
 
 from symkin import derive, load_robot
 from symkin.derivation.simplify import LIMITS, fewer_ops, tidy
-from symkin.printing.latex_printer import TYPESETTABLE, escape_text
 from symkin.targets import latex
+from symkin.targets.latex.printer import TYPESETTABLE, escape_text
 from tests.conftest import PRESETS, ROOT, model_of, require_tool
 
 # a marker line (the contract with symkin verify-doc: ROBOT KIND [OPTIONS]) and its display

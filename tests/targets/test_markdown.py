@@ -13,9 +13,9 @@ import pytest
 from symkin import derive, load_robot
 from symkin.cli import main
 from symkin.description.loader import preset_path
-from symkin.printing.document import content, equations
-from symkin.printing.latex_printer import escape_text
 from symkin.targets import latex, markdown
+from symkin.targets.latex.document import content, equations
+from symkin.targets.latex.printer import escape_text
 from symkin.targets.markdown import escape_markdown, inline_math, prose
 from symkin.targets.render import provenance
 from tests.conftest import PRESETS, ROOT, model_of

@@ -257,8 +257,8 @@ def test_user_names_like_cse_temporaries_do_not_collide(tmp_path):
     from symkin import derive, load_robot
     from symkin.description import preset_path
     from symkin.files import write_files
+    from symkin.runtime import load_module
     from symkin.targets import numpy as numpy_target
-    from symkin.verify.runners import load_module
 
     text = preset_path("mecanum").read_text()
     text = text.replace("[parameters.L]", "[parameters.x0]").replace("[parameters.W]",

@@ -13,10 +13,10 @@ from symkin import derive, load_robot
 from symkin.cli import main
 from symkin.derivation.contact import effective_track
 from symkin.files import write_files
+from symkin.runtime import load_module
 from symkin.targets import TARGETS, TargetNotApplicable, inapplicable, render_targets
 from symkin.targets import numpy as numpy_target
 from symkin.targets.ros2 import _number, controller_for, render
-from symkin.verify.runners import load_module
 from tests.conftest import PRESETS, model_of
 
 DRIVEN = {"diffdrive": "diff_drive_controller", "skid4": "diff_drive_controller",

@@ -12,8 +12,8 @@ with the model. Parameter values are printed as the description wrote them (``0.
 from __future__ import annotations
 
 from symkin.derivation.model import KinematicModel
-from symkin.printing.document import content, equations
-from symkin.printing.latex_printer import escape_text
+from symkin.targets.latex.document import content, equations
+from symkin.targets.latex.printer import escape_text
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["render", "equations"]

@@ -29,8 +29,9 @@ from symkin.derivation.contact import effective_track
 from symkin.derivation.model import KinematicModel
 from symkin.description.expressions import ExpressionError, parse_expression
 from symkin.description.schema import Parameter, WheelType
-from symkin.printing.latex_printer import LatexNames, display
+from symkin.printing.lowered import lowered
 from symkin.printing.spec import default_values
+from symkin.targets.latex.printer import LatexNames, display
 
 __all__ = ["content", "equations", "marker", "NOMINAL"]
 
@@ -90,10 +91,7 @@ def equations(model: KinematicModel) -> list[dict]:
     the markers of the equation and of its terms. Built once per model (the LaTeX and the
     Markdown document show the same; the bounded simplification of the displays is most of a
     document's time)."""
-    key = ("document", "equations")
-    if key not in model._cache:
-        model._cache[key] = _equations(model)
-    return model._cache[key]
+    return lowered(model).part("document equations", _equations)
 
 
 def _equations(model: KinematicModel) -> list[dict]:

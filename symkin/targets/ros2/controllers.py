@@ -47,7 +47,7 @@ from symkin.derivation.contact import effective_track
 from symkin.derivation.model import KinematicModel
 from symkin.derivation.wheels import rolling_row
 from symkin.description.schema import ForwardRule, Robot, Wheel, WheelType
-from symkin.targets import TargetNotApplicable
+from symkin.targets.base import TargetNotApplicable
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["render", "controller_for", "Controller", "DISTRIBUTION"]

@@ -8,8 +8,8 @@ import pytest
 
 from symkin.cli import main
 from symkin.description.schema import WheelType
-from symkin.physics.layout import robot_layout
-from symkin.physics.mjcf import mjcf_xml
+from symkin.targets.mjcf.layout import robot_layout
+from symkin.targets.mjcf.writer import mjcf_xml
 from symkin.verify.mjcf import mjcf_geometry_error, mjcf_rows, model_rows
 from tests.conftest import PRESETS, ROOT, model_of, require_module
 

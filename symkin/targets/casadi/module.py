@@ -4,11 +4,11 @@ default, MX on request) from the same CSE'd expressions as every other target.""
 from __future__ import annotations
 
 from symkin.derivation.model import KinematicModel
-from symkin.printing.casadi_printer import casadi_code
 from symkin.printing.cse import LoweredFunction
 from symkin.printing.prepare import parameter_stage
 from symkin.printing.spec import default_values
 from symkin.printing.steps import lowered_functions, print_steps, read_names
+from symkin.targets.casadi.printer import casadi_code
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["render"]

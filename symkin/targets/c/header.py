@@ -16,11 +16,11 @@ from dataclasses import dataclass
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
-from symkin.printing.c_printer import CCodePrinter
 from symkin.printing.cse import LoweredFunction, count_ops, divides
 from symkin.printing.prepare import parameter_stage
 from symkin.printing.spec import default_values
 from symkin.printing.steps import lowered_functions
+from symkin.targets.c.printer import CCodePrinter
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["render", "PRECISIONS", "operation_counts"]

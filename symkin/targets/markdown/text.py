@@ -13,7 +13,7 @@ from __future__ import annotations
 import re
 
 from symkin.derivation.model import KinematicModel
-from symkin.printing.document import content
+from symkin.targets.latex.document import content
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["render", "escape_markdown", "inline_math", "prose"]

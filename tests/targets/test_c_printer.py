@@ -1,6 +1,6 @@
 import sympy as sp
 
-from symkin.printing.c_printer import CCodePrinter
+from symkin.targets.c.printer import CCodePrinter
 
 x, y = sp.symbols("x y", real=True)
 P = CCodePrinter("R")

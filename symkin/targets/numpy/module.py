@@ -15,10 +15,10 @@ import textwrap
 
 from symkin.derivation.model import KinematicModel
 from symkin.printing.cse import LoweredFunction, divides
-from symkin.printing.numpy_printer import numpy_code
 from symkin.printing.prepare import parameter_stage
 from symkin.printing.spec import default_values
 from symkin.printing.steps import PrintedStep, lowered_functions, print_steps, read_names
+from symkin.targets.numpy.printer import numpy_code
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["render"]

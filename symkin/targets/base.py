@@ -1,0 +1,264 @@
+"""The Target contract and the registry of targets.
+
+A target turns a derived model into files (``Target.files``). It may refuse a robot it cannot
+describe (``Target.applies``: the one-line reason, or None), reserve names a user may not
+give (``Target.reserved``), take options (``Target.Options``, a frozen dataclass) and offer
+a runner to ``symkin check`` (``Target.runner``): an object that calls the generated
+functions one sample at a time, or compares what the file says with the model.
+
+The registry is ordered: ``--emit all`` renders in this order and ``generated/`` depends on it.
+It maps a name to the module that defines the target's ``TARGET``, imported only when the
+target is used, so ``derive --emit c`` imports neither CasADi's target nor MuJoCo's; the help
+texts and ``CHECK_TARGETS`` come from the entries alone (no import).
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import sys
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol
+
+from symkin.errors import SymkinError
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from symkin.derivation.model import KinematicModel
+    from symkin.description.schema import Robot
+    from symkin.printing.lowered import Lowered
+    from symkin.printing.spec import FunctionSpec
+
+__all__ = ["Target", "TargetNotApplicable", "NoOptions", "Runner", "BrokenRunner", "Comparison",
+           "Entry",
+           "register", "unregister", "names", "entry", "get", "check_names", "Files",
+           "load_module"]
+
+Files = list[tuple[str, str]]  # (file name, text), the name relative to DIR/<robot>/
+
+
+class TargetNotApplicable(SymkinError):
+    """A target that cannot describe this robot (no ROS 2 controller drives it): the message
+    says why, in one line. ``--emit all`` skips such a target with a notice."""
+
+
+@dataclass(frozen=True)
+class NoOptions:
+    """The options of a target that takes none."""
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One row of ``symkin check`` that a runner computes itself: ``got`` (what the file says)
+    against ``expected`` (the model's), within ``tolerance`` (relative, max-norm); any
+    ``problems`` (one line each) make the row fail and are shown as notices."""
+
+    check: str
+    got: Any  # np.ndarray
+    expected: Any  # np.ndarray
+    tolerance: float
+    problems: tuple[str, ...] = ()
+
+
+class Runner(Protocol):
+    """What ``symkin check`` needs of a target's runner. ``name`` is its column in the table.
+
+    A runner of generated functions sets ``functions = True`` and implements ``call``: one
+    sample of ``spec`` (arguments in its order, parameters by name), returning (status,
+    value), status 0 on success (else the C error code). ``comparisons`` returns the rows it
+    checks itself (MJCF: the wheel rows read back), ``defaults`` the parameter defaults the
+    file carries (None: it carries none).
+    """
+
+    name: str
+    functions: bool
+
+    def call(self, spec: FunctionSpec, args: list, params: dict, prepared: bool = False
+             ) -> tuple[int, np.ndarray]: ...
+
+    def comparisons(self) -> list[Comparison]: ...
+
+    def defaults(self) -> dict[str, float] | None: ...
+
+
+class Target:
+    """One target. Subclass it, set the class attributes and implement ``files``.
+
+    ``name``: what ``--emit`` takes; ``summary``: one line for documentation; ``Options``: a
+    frozen dataclass of the target's options (its fields are taken by name from
+    ``EmitOptions``); ``reserved``: (why, names) groups a user name may not take because the
+    target's output binds them; ``check_file``: the file ``check`` reads back (None: the
+    target has no runner).
+    """
+
+    name: ClassVar[str]
+    summary: ClassVar[str] = ""
+    Options: ClassVar[type] = NoOptions
+    reserved: ClassVar[tuple[tuple[str, frozenset[str]], ...]] = ()
+    # text every file of this symkin's version contains, which check requires of a file it
+    # reads back (files from before the parameter stage lack its prepare function)
+    marker: ClassVar[str | None] = None
+
+    def files(self, lowered: Lowered, options: Any) -> Files:
+        """The files of this target for ``lowered.model``, with ``options`` (an ``Options``)."""
+        raise NotImplementedError
+
+    def applies(self, robot: Robot) -> str | None:
+        """Why this target cannot describe ``robot`` (one line), or None if it can; decided
+        from the description alone, before any derivation."""
+        return None
+
+    def check_file(self, robot_name: str) -> str | None:
+        """The file ``symkin check`` reads back (in ``DIR/<robot>/``), None without a runner."""
+        return None
+
+    def runners(self, model: KinematicModel, path: Path, folder: Path,
+                notices: list[str]) -> list[Runner]:
+        """The runners of the file at ``path`` (``folder``: scratch space for the check's
+        duration); an unavailable one (no compiler, no MuJoCo) is left out with a line in
+        ``notices``."""
+        return []
+
+    def options(self, given: object) -> Any:
+        """This target's ``Options`` from the fields of ``given`` that it has (``EmitOptions``
+        or anything with the same attributes)."""
+        from dataclasses import fields
+
+        return self.Options(**{f.name: getattr(given, f.name) for f in fields(self.Options)
+                               if hasattr(given, f.name)})
+
+
+class BrokenRunner:
+    """The runner of a file that could not be built (a header that does not compile): every
+    call fails, so every row of its column does."""
+
+    functions = True
+
+    def __init__(self, name: str):
+        self.name = name
+
+    def call(self, spec: FunctionSpec, args: list, params: dict, prepared: bool = False
+             ) -> tuple[int, np.ndarray]:
+        import numpy as np
+
+        return -99, np.full(spec.output.shape, np.nan)
+
+    def comparisons(self) -> list[Comparison]:
+        return []
+
+    def defaults(self) -> None:
+        return None
+
+
+@dataclass(frozen=True)
+class Entry:
+    """A registered target: ``module`` defines ``TARGET`` (a ``Target``); ``check``: its place
+    in ``symkin check``'s default order, None if check does not run it. Known without
+    importing ``module``."""
+
+    name: str
+    module: str
+    check: int | None = None
+
+
+# the built-in targets, in --emit all's order (generated/ and its golden test depend on it)
+_ENTRIES: dict[str, Entry] = {e.name: e for e in (
+    Entry("numpy", "symkin.targets.numpy", check=0),
+    Entry("latex", "symkin.targets.latex"),
+    Entry("markdown", "symkin.targets.markdown"),
+    Entry("c", "symkin.targets.c", check=2),
+    Entry("casadi", "symkin.targets.casadi", check=1),
+    Entry("mjcf", "symkin.targets.mjcf", check=3),
+    Entry("ros2", "symkin.targets.ros2"),
+)}
+
+
+def register(name: str, module: str, check: int | None = None) -> None:
+    """Add a target after the built-in ones: ``module`` (importable by that name) defines
+    ``TARGET``, a ``Target`` whose ``name`` is ``name``; ``check``: its place among check's
+    targets (None: check does not run it). Registering a name again replaces its entry."""
+    if not name.isidentifier() or name == "all":
+        raise SymkinError(f"target name {name!r}: an identifier other than 'all'")
+    _ENTRIES[name] = Entry(name, module, check)
+
+
+def unregister(name: str) -> None:
+    """Remove a target registered with ``register``."""
+    _ENTRIES.pop(name, None)
+
+
+def names() -> list[str]:
+    """Every target's name, in the registry's order."""
+    return list(_ENTRIES)
+
+
+def entry(name: str) -> Entry:
+    try:
+        return _ENTRIES[name]
+    except KeyError:
+        raise SymkinError(f"unknown target {name!r} (available: {', '.join(_ENTRIES)}, "
+                          "or all)") from None
+
+
+def get(name: str) -> Target:
+    """The target ``name`` (its module imported on first use)."""
+    e = entry(name)
+    target = importlib.import_module(e.module).TARGET
+    if target.name != name:
+        raise SymkinError(f"{e.module}.TARGET is named {target.name!r}, registered as {name!r}")
+    return target
+
+
+def check_names() -> list[str]:
+    """The targets ``symkin check`` runs, in its order."""
+    checked = [e for e in _ENTRIES.values() if e.check is not None]
+    return [e.name for e in sorted(checked, key=lambda e: e.check)]
+
+
+def load_module(path: Path) -> ModuleType:
+    """Import a generated Python module from its file. The module is not left in
+    ``sys.modules`` (it is there only while it executes, as ``dataclasses`` and ``typing``
+    expect): importing a thousand generated files holds none of them once they are dropped."""
+    name = f"_symkin_generated_{path.stem}_{abs(hash(str(path.resolve())))}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"cannot import {path}")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    try:
+        spec.loader.exec_module(module)
+    finally:
+        del sys.modules[name]
+    return module
+
+
+class LiveNames(Sequence[str]):
+    """A tuple-like view of registry names that follows registrations (``CHECK_TARGETS``)."""
+
+    def __init__(self, source: Any):
+        self._source = source
+
+    def __getitem__(self, index: Any) -> Any:
+        return tuple(self._source())[index]
+
+    def __len__(self) -> int:
+        return len(self._source())
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._source())
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._source()
+
+    def __eq__(self, other: object) -> bool:
+        return tuple(self) == (tuple(other) if isinstance(other, Sequence) else other)
+
+    def __hash__(self) -> int:
+        return hash(tuple(self))
+
+    def __repr__(self) -> str:
+        return repr(tuple(self))

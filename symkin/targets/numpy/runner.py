@@ -1,0 +1,43 @@
+"""``symkin check``'s runner of the NumPy module: one sample through the imported module."""
+
+from __future__ import annotations
+
+from types import ModuleType
+
+import numpy as np
+
+from symkin.printing.spec import FunctionSpec
+
+__all__ = ["NumpyRunner"]
+
+
+class NumpyRunner:
+    name = "numpy"
+    functions = True
+
+    def __init__(self, module: ModuleType):
+        self.module = module
+
+    def call(self, spec: FunctionSpec, args: list, params: dict, prepared: bool = False
+             ) -> tuple[int, np.ndarray]:
+        """(0, value); ``prepared``: called with ``prepare(params)`` in place of params."""
+        import warnings
+
+        fn = getattr(self.module, spec.name)
+        with warnings.catch_warnings():
+            # the check compares the values the module returns: an IK angle beyond a steering
+            # limit (which C refuses, and the check then skips) or a non-finite result (which
+            # fails the check) need no warning on top
+            for category in ("SteeringLimitWarning", "SingularWarning"):
+                if hasattr(self.module, category):
+                    warnings.simplefilter("ignore", getattr(self.module, category))
+            if prepared:
+                params = self.module.prepare(params)
+            value = fn(**{a.name: v for a, v in zip(spec.arguments, args)}, params=params)
+        return 0, np.asarray(value, dtype=float)
+
+    def defaults(self) -> dict[str, float]:
+        return dict(self.module.DEFAULT_PARAMS)
+
+    def comparisons(self) -> list:
+        return []
