@@ -69,9 +69,10 @@ class Runner(Protocol):
 
     A runner of generated functions sets ``functions = True`` and implements ``call``: one
     sample of ``spec`` (arguments in its order, parameters by name), returning (status,
-    value), status 0 on success (else the C error code). ``comparisons`` returns the rows it
-    checks itself (MJCF: the wheel rows read back), ``defaults`` the parameter defaults the
-    file carries (None: it carries none).
+    value), status 0 on success (else the C error code). ``comparisons`` (optional) returns
+    the rows it checks itself (MJCF: the wheel rows read back), ``defaults`` (optional) the
+    parameter defaults the file carries (None: it carries none), which must be the
+    description's.
     """
 
     name: str

@@ -55,7 +55,7 @@ def _check_defaults(model: KinematicModel, runners: list, source: Path | None) -
     the nominal values, calibrated ones where [calibration] gives them)."""
     expected = model.robot.defaults()
     for runner in runners:
-        defaults = runner.defaults()
+        defaults = runner.defaults() if hasattr(runner, "defaults") else None
         if defaults is None:
             continue
         for p in model.robot.parameters:
@@ -282,7 +282,7 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
             refs = [reference_output(model, spec, s) for s in draws]
             for runner in runners:
                 worst = (0.0, TOLERANCE)
-                if not runner.functions:
+                if not getattr(runner, "functions", False):
                     continue
                 for s, ref, kappa in zip(draws, refs, kappas):
                     status, value = runner.call(spec, call_args(spec, s), s.params,
@@ -311,7 +311,7 @@ def _comparison_rows(runners: list, notices: list[str]) -> list[CheckRow]:
     with problems fails, and its problems become notices."""
     rows = []
     for runner in runners:
-        for c in runner.comparisons():
+        for c in runner.comparisons() if hasattr(runner, "comparisons") else ():
             notices += [f"{runner.name}: {problem}" for problem in c.problems]
             error = math.inf if c.problems else relative_error(c.got, c.expected)
             rows.append(CheckRow(c.check, runner.name, error, c.tolerance))
