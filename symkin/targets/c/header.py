@@ -16,9 +16,10 @@ from dataclasses import dataclass
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
-from symkin.printing.cse import LoweredFunction, count_ops, divides
+from symkin.printing.cse import LoweredFunction
 from symkin.printing.prepare import parameter_stage
 from symkin.printing.spec import default_values
+from symkin.printing.statements import statements
 from symkin.printing.steps import lowered_functions
 from symkin.targets.c.printer import CCodePrinter
 from symkin.targets.render import provenance, render_template
@@ -59,103 +60,24 @@ class _Body:
 
 def _body(fn: LoweredFunction, printer: CCodePrinter, read: set[sp.Symbol],
           context: str = "p", trusted: frozenset[sp.Symbol] = frozenset()) -> _Body:
-    """Statements, output assignments (index, value), operation count and the values to test
-    with isfinite(); ``read``: argument components to read even if no result needs them
-    (steering inputs with a limit, which are tested); ``context``: the pointer the parameters
-    (or the prepared values) are read from; ``trusted``: values ``<robot>_prepare`` has already
-    tested (a result that is one of them needs no test).
-
-    Matrix-vector products are unrolled (zero entries vanish, unit entries need no product),
-    then definitions nothing reads are dropped (C warns about unused locals). Every result
-    that is not a constant is held in a local (a CSE local already, or ``_out<k>``) so that it
-    can be tested before any output is written.
-    """
+    """The C of ``fn``'s scalar statements (``printing.statements``): the reads of parameters
+    (from the pointer ``context``: the parameters or the prepared values) and argument
+    components, the locals, the output assignments (index, value), the operation count and the
+    values to test with isfinite(). ``read`` and ``trusted`` are ``statements``'."""
     real = f"{printer.prefix}_REAL"
-    defs: list[tuple[sp.Symbol, sp.Expr]] = []
-    results: list[sp.Expr] = []
-    matrices: dict[str, sp.Matrix] = {}
-    for step in fn.steps:
-        defs += [(a.symbol, a.expr) for a in step.assignments]
-        if step.kind == "block":
-            rows, cols = step.shape
-            entries = list(step.entries)
-            if step.bind is not None:
-                defs += list(zip(step.bind, entries))
-            elif step.matrix is not None:
-                matrix = sp.zeros(rows, cols)
-                for k, e in enumerate(entries):
-                    i, j = divmod(k, cols)
-                    if e.is_number or e.is_Symbol:
-                        matrix[i, j] = e
-                    else:
-                        local = sp.Symbol(f"_{step.matrix.lower()}_{i}_{j}", real=True)
-                        defs.append((local, e))
-                        matrix[i, j] = local
-                matrices[step.matrix] = matrix
-            else:
-                results = entries
-        else:
-            product = list(matrices[step.matrix] * sp.Matrix(step.vector))
-            if step.bind is not None:
-                defs += list(zip(step.bind, product))
-            else:
-                results = product
-    # constant propagation: a local bound to a number or another symbol is substituted
-    env: dict[sp.Symbol, sp.Expr] = {}
-    propagated: list[tuple[sp.Symbol, sp.Expr]] = []
-    for sym, expr in defs:
-        expr = expr.xreplace(env)
-        if expr.is_number or expr.is_Symbol:
-            env[sym] = expr
-        else:
-            propagated.append((sym, expr))
-    defs = propagated
-    results = [sp.expand(r.xreplace(env)) if env else r for r in results]
-    needed: set[sp.Symbol] = set().union(*(e.free_symbols for e in results))
-    kept: list[tuple[sp.Symbol, sp.Expr]] = []
-    for sym, expr in reversed(defs):
-        if sym in needed:
-            kept.append((sym, expr))
-            needed |= expr.free_symbols
-    kept.reverse()
-
-    reads = [f"const {real} {s.name} = {context}->{s.name};"
-             for s in fn.parameters if s in needed]
-    if not any(s in needed for s in fn.parameters):
+    body = statements(fn, read, trusted)
+    reads = [f"const {real} {s.name} = {context}->{s.name};" for s in body.parameters]
+    if not body.parameters:
         reads.append(f"(void){context};")
     for arg in fn.spec.arguments:
-        used = [(i, c) for i, c in enumerate(arg.components) if c in needed or c in read]
+        used = body.components[arg.name]
         reads += [f"const {real} {c.name} = {arg.name}[{i}];" for i, c in used]
         if not used:
             reads.append(f"(void){arg.name};")
-    # the values that divide are tested as well as the results: a division by zero that a
-    # later operation hides (atan of an infinity) is still a singular configuration
-    checks = [sym.name for sym, expr in kept if divides(expr)]
-    outputs: list[tuple[int, str]] = []
-    # a result equal to a local already defined (constant propagation can make one) is that
-    # local: no second definition, no second test
-    defined = {expr: sym for sym, expr in kept}
-    for k, e in enumerate(results):
-        if e.is_number:  # a constant entry (0, 1, ...) is finite
-            outputs.append((k, printer.doprint(e)))
-            continue
-        e = defined.get(e, e)
-        if e.is_Symbol:  # a local already
-            name = e.name
-            if e in trusted:
-                outputs.append((k, name))
-                continue
-        else:
-            name = f"_out{k}"
-            symbol = sp.Symbol(name, real=True)
-            kept.append((symbol, e))
-            defined[e] = symbol
-        outputs.append((k, name))
-        if name not in checks:
-            checks.append(name)
-    lines = [f"const {real} {sym.name} = {printer.doprint(expr)};" for sym, expr in kept]
-    ops = sum(count_ops(e) for _, e in kept)
-    return _Body(reads, lines, outputs, ops, checks)
+    lines = [f"const {real} {sym.name} = {printer.doprint(expr)};"
+             for sym, expr in body.definitions]
+    outputs = [(k, v.name if v.is_Symbol else printer.doprint(v)) for k, v in body.outputs]
+    return _Body(reads, lines, outputs, body.ops, [s.name for s in body.finite_checks])
 
 
 def _condition(checks: list[str], indent: int = 10) -> str:
