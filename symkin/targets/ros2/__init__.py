@@ -1,18 +1,14 @@
 """The ROS 2 target: ``<robot>_ros2_controllers.yaml``, the parameters of the ros2_controllers
-controller that drives the robot (``controllers``: which one, from the robot's structure, and
-its values); the layout of the file is its template's."""
+controller that drives the robot. Which controller, and its values, is decided here in Python
+(``controllers``, ``steering``, ``values``); the file's layout is its template's
+(``templates/ros2``, filled by ``file``)."""
 
 from __future__ import annotations
 
 from symkin.targets.base import Files, Target, TargetNotApplicable
-from symkin.targets.ros2.controllers import (
-    DISTRIBUTION,
-    Controller,
-    Line,
-    _number,
-    controller_for,
-    render,
-)
+from symkin.targets.ros2.controllers import controller_for
+from symkin.targets.ros2.file import render
+from symkin.targets.ros2.values import DISTRIBUTION, Controller, Line, _number
 
 __all__ = ["TARGET", "Ros2Target", "render", "controller_for", "Controller", "Line",
            "DISTRIBUTION", "_number"]
