@@ -76,8 +76,11 @@ from __future__ import annotations
 import builtins
 import keyword
 import re
+import tomllib
+from pathlib import Path
 
 __all__ = ["check_identifier", "check_generated_clash", "reserved_reason", "header_macros",
+           "read_reserved", "reserve",
            "generated_identifiers", "RESERVED", "RESERVED_GROUPS", "GENERATED_FUNCTIONS",
            "HEADER_MACRO_SUFFIXES", "MAX_LENGTH"]
 
@@ -85,156 +88,83 @@ _IDENTIFIER = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 MAX_LENGTH = 40
 
 
-def _words(text: str) -> frozenset[str]:
-    return frozenset(text.split())
+# Each target's reserved names are data in its folder (symkin/targets/<target>/reserved.toml),
+# read here without importing the target (targets import description, never the reverse);
+# a target registered from outside symkin adds its groups through ``reserve``.
+_TARGETS = Path(__file__).resolve().parents[1] / "targets"
 
 
-def _variants(bases: str, suffixes: tuple[str, ...]) -> frozenset[str]:
-    """Every base name with every suffix (glibc's per-type variants of a constant)."""
-    return frozenset(base + suffix for base in bases.split() for suffix in suffixes)
+def read_reserved(path: Path) -> tuple[tuple[tuple[str, frozenset[str]], ...], dict]:
+    """The (why, names) groups of a target's ``reserved.toml``, in order, and its ``[header]``
+    table ({} if none).
+
+    Grammar: an array of tables ``[[reserved]]``, each with ``why`` (what a refusal says, "a C
+    keyword") and any of ``names`` (a whitespace-separated string), ``[[reserved.variants]]``
+    (``bases``, a whitespace-separated string, and ``suffixes``, a list: every base with every
+    suffix, glibc's per-type variants of a constant), ``python_keywords = true`` (the running
+    interpreter's keywords) and ``interpreter_builtins = true`` (the running interpreter's
+    builtins that do not start with '_', beside the listed ones). Any other key is an error.
+    """
+    with path.open("rb") as f:
+        data = tomllib.load(f)
+    groups = []
+    for group in data.get("reserved", []):
+        unknown = set(group) - {"why", "names", "variants", "python_keywords",
+                                "interpreter_builtins"}
+        if unknown:
+            raise ValueError(f"{path}: unknown keys {sorted(unknown)} in a [[reserved]] group")
+        found = set(group.get("names", "").split())
+        for variant in group.get("variants", []):
+            found |= {b + s for b in variant["bases"].split() for s in variant["suffixes"]}
+        if group.get("python_keywords"):
+            found |= set(keyword.kwlist)
+        if group.get("interpreter_builtins"):
+            found |= {n for n in dir(builtins) if not n.startswith("_")}
+        groups.append((group["why"], frozenset(found)))
+    return tuple(groups), data.get("header", {})
 
 
-_C_KEYWORDS = _words(
-    "auto break case char const continue default do double else enum extern float for goto "
-    "if inline int long register restrict return short signed sizeof static struct switch "
-    "typedef union unsigned void volatile while "
-    # C23 (alignas ... thread_local are also C++ keywords), GNU C
-    "alignas alignof bool constexpr false nullptr static_assert thread_local true typeof "
-    "typeof_unqual asm"
-)
-_CPP_KEYWORDS = _words(
-    "alignas alignof and and_eq asm bitand bitor bool catch char8_t char16_t char32_t class "
-    "compl concept consteval constexpr constinit const_cast co_await co_return co_yield "
-    "decltype delete dynamic_cast explicit export false friend mutable namespace new noexcept "
-    "not not_eq nullptr operator or or_eq private protected public reinterpret_cast requires "
-    "static_assert static_cast template this thread_local throw true try typeid typename "
-    "using virtual wchar_t xor xor_eq"
-)
-_PYTHON_KEYWORDS = frozenset(keyword.kwlist)
-# dir(builtins) of Python 3.11 to 3.13 without the names starting with '_' (impossible anyway);
-# the running interpreter's builtins are added, and a test keeps this list complete
-_PYTHON_BUILTINS_LISTED = _words(
-    "ArithmeticError AssertionError AttributeError BaseException BaseExceptionGroup "
-    "BlockingIOError BrokenPipeError BufferError BytesWarning ChildProcessError "
-    "ConnectionAbortedError ConnectionError ConnectionRefusedError ConnectionResetError "
-    "DeprecationWarning EOFError Ellipsis EncodingWarning EnvironmentError Exception "
-    "ExceptionGroup False FileExistsError FileNotFoundError FloatingPointError FutureWarning "
-    "GeneratorExit IOError ImportError ImportWarning IndentationError IndexError "
-    "InterruptedError IsADirectoryError KeyError KeyboardInterrupt LookupError MemoryError "
-    "ModuleNotFoundError NameError None NotADirectoryError NotImplemented NotImplementedError "
-    "OSError OverflowError PendingDeprecationWarning PermissionError ProcessLookupError "
-    "PythonFinalizationError RecursionError ReferenceError ResourceWarning RuntimeError "
-    "RuntimeWarning StopAsyncIteration StopIteration SyntaxError SyntaxWarning SystemError "
-    "SystemExit TabError TimeoutError True TypeError UnboundLocalError UnicodeDecodeError "
-    "UnicodeEncodeError UnicodeError UnicodeTranslateError UnicodeWarning UserWarning "
-    "ValueError Warning ZeroDivisionError abs aiter all anext any ascii bin bool breakpoint "
-    "bytearray bytes callable chr classmethod compile complex copyright credits delattr dict "
-    "dir divmod enumerate eval exec exit filter float format frozenset getattr globals "
-    "hasattr hash help hex id input int isinstance issubclass iter len license list locals "
-    "map max memoryview min next object oct open ord pow print property quit range repr "
-    "reversed round set setattr slice sorted staticmethod str sum super tuple type vars zip"
-)
-_PYTHON_BUILTINS = _PYTHON_BUILTINS_LISTED | frozenset(
-    n for n in dir(builtins) if not n.startswith("_"))
+def _builtin_groups() -> tuple[tuple[str, frozenset[str]], ...]:
+    """The built-in targets' groups (their folders in name order: c, numpy), then the
+    description's own: the expression language."""
+    groups: tuple[tuple[str, frozenset[str]], ...] = ()
+    for path in sorted(_TARGETS.glob("*/reserved.toml")):
+        groups += read_reserved(path)[0]
+    # the description's expression language (symkin.description.expressions)
+    return groups + (("a name of the expression language",
+                      frozenset("pi sqrt sin cos tan atan2".split())),)
 
-# <math.h> in ISO C modes (gcc -std=c99 / -std=c11, glibc)
-_MATH_ISO = _words(
-    "FP_ILOGB0 FP_ILOGBNAN FP_INFINITE FP_NAN FP_NORMAL FP_SUBNORMAL FP_ZERO HUGE_VAL "
-    "HUGE_VALF HUGE_VALL INFINITY MATH_ERREXCEPT MATH_ERRNO NAN math_errhandling"
-)
-# <math.h> in GNU/POSIX modes (gnu17 default, _GNU_SOURCE, _DEFAULT_SOURCE, _XOPEN_SOURCE):
-# the M_ constants and their per-type variants (M_PIf, M_PIl, M_PIf128, ...), SNAN*, ...
-_TYPE_SUFFIXES = ("", "f", "l", "f16", "f32", "f64", "f128", "f32x", "f64x", "f128x")
-_MATH_GNU_POSIX = (
-    _variants("M_E M_LOG2E M_LOG10E M_LN2 M_LN10 M_PI M_PI_2 M_PI_4 M_1_PI M_2_PI "
-              "M_2_SQRTPI M_SQRT2 M_SQRT1_2", _TYPE_SUFFIXES)
-    | _variants("SNAN", tuple(s.upper() for s in _TYPE_SUFFIXES))
-    | _variants("HUGE_VAL_", ("F16", "F32", "F64", "F128", "F32X", "F64X", "F128X"))
-    | _words("MAXFLOAT FP_INT_DOWNWARD FP_INT_TONEAREST FP_INT_TONEARESTFROMZERO "
-             "FP_INT_TOWARDZERO FP_INT_UPWARD FP_LLOGB0 FP_LLOGBNAN")
-)
-# <math.h> in C++: libstdc++'s <cmath> includes <stdlib.h> (and, in GNU mode, its POSIX parts)
-_MATH_CPP = _words(
-    "BIG_ENDIAN BYTE_ORDER EXIT_FAILURE EXIT_SUCCESS FD_SETSIZE LITTLE_ENDIAN MB_CUR_MAX "
-    "NFDBITS PDP_ENDIAN RAND_MAX WCONTINUED WEXITED WNOHANG WNOWAIT WSTOPPED WUNTRACED"
-)
-# newlib's <math.h> (arm-none-eabi-gcc, the firmware toolchain) in its default mode
-_MATH_NEWLIB = _words(
-    "M_3PI_4 M_INVLN2 M_IVLN10 M_LN2HI M_LN2LO M_LOG2_E M_SQRT3 M_SQRTPI M_TWOPI signgam"
-)
-# other C libraries' <math.h>: older glibc and macOS (SVID), aarch64 glibc, MSVC
-_MATH_OTHER = _words(
-    "HUGE DOMAIN SING OVERFLOW UNDERFLOW TLOSS PLOSS X_TLOSS FP_FAST_FMA FP_FAST_FMAF "
-    "FP_FAST_FMAL FP_QNAN FP_SNAN FP_SUPERNORMAL EDOM ERANGE EILSEQ"
-)
-# object-like macros the compilers predefine without an underscore
-_PREDEFINED = _words("linux unix i386 HAVE_INITFINI_ARRAY")
-
-# the math functions the header calls (a local of that name breaks the call in C++), their
-# relatives, and C library names a reader expects to mean the library's
-_C_LIBRARY = _words(
-    "sin cos tan atan atan2 sqrt fabs pow sinf cosf tanf atanf atan2f sqrtf fabsf powf "
-    "isfinite exp log acos acosh asin asinh atanh cbrt ceil copysign cosh erf erfc exp2 expm1 "
-    "fdim floor fma fmax fmin fmod frexp hypot ilogb ldexp lgamma llrint llround log10 log1p "
-    "log2 logb lrint lround modf nan nearbyint nextafter nexttoward remainder remquo rint "
-    "round scalbln scalbn sinh tanh tgamma trunc j0 j1 jn y0 y1 yn gamma isnan isinf isnormal "
-    "signbit fpclassify isgreater isless NULL errno abs div labs exit free main malloc printf "
-    "size_t"
-)
-# the generated C functions' arguments and locals (the header's own pose/twist components)
-_GENERATED_C = _words(
-    "p pp u twist pose pose_dot steering J Jsharp A B dt status "
-    "x y theta vx vy omega xdot ydot thetadot"
-)
-GENERATED_FUNCTIONS = ("ik_local", "ik_global", "fk_local", "fk_global", "jacobian_ik",
-                       "jacobian_fk", "dfdq", "dfdu", "euler_step")
-# the NumPy and CasADi modules (templates/numpy, templates/casadi): imports and globals, the
-# names the generated functions bind beside the user's, the public functions' arguments and
-# locals (tests/description/test_names.py reads the templates and keeps this list complete;
-# the private helpers' locals share no scope with a user's name)
-_GENERATED_PY = _words(
-    "np numpy ca casadi math warnings numbers functools Mapping Path PARAM_NAMES PARAM_UNITS "
-    "DEFAULT_PARAMS N_PARAMS INPUT_NAMES INPUT_UNITS N_INPUTS STEER_NAMES STEER_LIMITS "
-    "SingularWarning SteeringLimitWarning KinematicsFunction params_vector functions save "
-    "params p sym out kind built folder suffix paths path name function unknown values "
-    "pose_next real result pp prepared Prepared prepare NamedTuple N_PREPARED PREPARED_NAMES "
-    "wrapped"
-) | frozenset(GENERATED_FUNCTIONS) | frozenset(f"{f}_prepared" for f in GENERATED_FUNCTIONS)
-# the description's expression language (symkin.description.expressions)
-_EXPRESSIONS = _words("pi sqrt sin cos tan atan2")
 
 #: (why, names) in the order the message picks the first group a name is in
-RESERVED_GROUPS: tuple[tuple[str, frozenset[str]], ...] = (
-    ("a C keyword", _C_KEYWORDS),
-    ("a C++ keyword", _CPP_KEYWORDS),
-    ("a Python keyword", _PYTHON_KEYWORDS),
-    ("a macro of <math.h> (ISO C)", _MATH_ISO),
-    ("a macro of <math.h> (GNU/POSIX)", _MATH_GNU_POSIX),
-    ("a macro of <math.h> in C++ (via <stdlib.h>)", _MATH_CPP),
-    ("a macro of newlib's <math.h> (arm-none-eabi)", _MATH_NEWLIB),
-    ("a macro of <math.h> in other C libraries (older glibc, macOS, MSVC)", _MATH_OTHER),
-    ("a macro the compiler predefines (GNU modes)", _PREDEFINED),
-    ("a C library function or name", _C_LIBRARY),
-    ("a name of the expression language", _EXPRESSIONS),
-    ("a Python builtin", _PYTHON_BUILTINS),
-    ("an argument or local of the generated C functions", _GENERATED_C),
-    ("a name of the generated NumPy/CasADi modules", _GENERATED_PY),
-)
+RESERVED_GROUPS: tuple[tuple[str, frozenset[str]], ...] = _builtin_groups()
 
 RESERVED = frozenset().union(*(names for _, names in RESERVED_GROUPS))
 
+_HEADER = read_reserved(_TARGETS / "c" / "reserved.toml")[1]
+GENERATED_FUNCTIONS: tuple[str, ...] = tuple(_HEADER["functions"])
 #: what the generated header appends to ``<ROBOT>_`` in its macros (templates/c/ROBOT.h.jinja)
-HEADER_MACRO_SUFFIXES = (
-    "H", "REAL", "LIT", "SIN", "COS", "TAN", "ATAN", "ATAN2", "SQRT", "FABS", "POW",
-    "OK", "ERR_SINGULAR", "ERR_STEER_LIMIT", "N_INPUTS", "N_WHEEL_SPEEDS", "N_STEERING",
-    "PRIV_CAT_", "PRIV_CAT", "PRIV_IS_FLOAT_float", "PRIV_IS_FLOAT_double",
-    "ALLOW_FINITE_MATH", "NONNULL",
-)
+HEADER_MACRO_SUFFIXES: tuple[str, ...] = tuple(_HEADER["macro_suffixes"])
+# the listed Python builtins (a test keeps them complete for the running interpreter)
+_PYTHON_BUILTINS_LISTED = frozenset(next(
+    g["names"] for g in tomllib.loads((_TARGETS / "numpy" / "reserved.toml").read_text())
+    ["reserved"] if g["why"] == "a Python builtin").split())
+
+# groups of targets registered from outside symkin (symkin.targets.register)
+_REGISTERED: dict[str, tuple[tuple[str, frozenset[str]], ...]] = {}
+
+
+def reserve(target: str, groups: tuple[tuple[str, frozenset[str]], ...]) -> None:
+    """Reserve ``groups`` ((why, names), checked after the built-in ones) for ``target``, a
+    target registered from outside symkin; an empty ``groups`` removes its reservation."""
+    if groups:
+        _REGISTERED[target] = tuple(groups)
+    else:
+        _REGISTERED.pop(target, None)
 
 
 def reserved_reason(name: str) -> str | None:
     """Why ``name`` is reserved for every robot ("a C++ keyword", ...), or None."""
-    for why, names in RESERVED_GROUPS:
+    for why, names in RESERVED_GROUPS + tuple(g for gs in _REGISTERED.values() for g in gs):
         if name in names:
             return why
     return None

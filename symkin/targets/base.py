@@ -92,8 +92,9 @@ class Target:
     ``name``: what ``--emit`` takes; ``summary``: one line for documentation; ``Options``: a
     frozen dataclass of the target's options (its fields are taken by name from
     ``EmitOptions``); ``reserved``: (why, names) groups a user name may not take because the
-    target's output binds them; ``check_file``: the file ``check`` reads back (None: the
-    target has no runner).
+    target's output binds them (a built-in target reads them from its folder's
+    ``reserved.toml``, which ``symkin.description.names`` reads too); ``marker``: text every
+    current file of the target contains (check refuses a file without it).
     """
 
     name: ClassVar[str]
@@ -181,15 +182,32 @@ _ENTRIES: dict[str, Entry] = {e.name: e for e in (
 def register(name: str, module: str, check: int | None = None) -> None:
     """Add a target after the built-in ones: ``module`` (importable by that name) defines
     ``TARGET``, a ``Target`` whose ``name`` is ``name``; ``check``: its place among check's
-    targets (None: check does not run it). Registering a name again replaces its entry."""
+    targets (None: check does not run it). Registering a name again replaces its entry.
+
+    The module is imported now: its ``reserved`` names are refused in descriptions from here
+    on (the built-in targets' are read from their folders' ``reserved.toml``)."""
+    from symkin.description import names as identifiers
+
     if not name.isidentifier() or name == "all":
         raise SymkinError(f"target name {name!r}: an identifier other than 'all'")
+    previous = _ENTRIES.get(name)
     _ENTRIES[name] = Entry(name, module, check)
+    try:
+        identifiers.reserve(name, get(name).reserved)
+    except BaseException:  # not a target: the registry stays as it was
+        if previous is None:
+            del _ENTRIES[name]
+        else:
+            _ENTRIES[name] = previous
+        raise
 
 
 def unregister(name: str) -> None:
-    """Remove a target registered with ``register``."""
+    """Remove a target registered with ``register`` (and its reserved names)."""
+    from symkin.description import names as identifiers
+
     _ENTRIES.pop(name, None)
+    identifiers.reserve(name, ())
 
 
 def names() -> list[str]:

@@ -13,7 +13,6 @@ import pytest
 from symkin import targets
 from symkin.cli import main
 from symkin.errors import SymkinError
-from symkin.targets import base
 from symkin.verify.check import CHECK_TARGETS
 
 _TOY = textwrap.dedent('''
@@ -46,6 +45,7 @@ _TOY = textwrap.dedent('''
     class ToyTarget(Target):
         name = "toy"
         summary = "the number of driven wheels"
+        reserved = (("a name of the toy target", frozenset({"toyname"})),)
 
         def files(self, lowered, options):
             model = lowered.model
@@ -112,6 +112,24 @@ def test_a_registered_target_is_in_the_help_in_derive_and_in_check(toy, tmp_path
     assert "FAIL" in capsys.readouterr().out
 
 
+def test_a_registered_target_reserves_its_names(toy):
+    from symkin.description.names import check_identifier
+
+    assert check_identifier("toyname") == "'toyname' is reserved: a name of the toy target"
+    targets.base.unregister("toy")
+    assert check_identifier("toyname") is None
+
+
+def test_the_built_in_targets_reserved_names_are_the_descriptions():
+    """Each target's groups (read from its folder) are refused by the description's check."""
+    from symkin.description.names import RESERVED_GROUPS
+
+    for name in targets.TARGETS:
+        for group in targets.TARGETS[name].reserved:
+            assert group in RESERVED_GROUPS
+    assert [w for w, _ in targets.TARGETS["c"].reserved][0] == "a C keyword"
+
+
 def test_an_unknown_target_names_the_registered_ones(toy):
     with pytest.raises(SymkinError,
                        match="available: numpy, latex, markdown, c, casadi, mjcf, ros2, toy"):
@@ -121,12 +139,11 @@ def test_an_unknown_target_names_the_registered_ones(toy):
 def test_a_target_module_must_define_the_registered_name(tmp_path, monkeypatch):
     (tmp_path / "misnamed.py").write_text(_TOY)
     monkeypatch.syspath_prepend(str(tmp_path))
-    targets.register("other", "misnamed")
     try:
         with pytest.raises(SymkinError, match="named 'toy', registered as 'other'"):
-            base.get("other")
+            targets.register("other", "misnamed")
+        assert "other" not in targets.TARGETS
     finally:
-        base.unregister("other")
         sys.modules.pop("misnamed", None)
 
 

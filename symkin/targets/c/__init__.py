@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from symkin.description.names import read_reserved
 from symkin.targets.base import BrokenRunner, Files, Target
 from symkin.targets.c.header import PRECISIONS, operation_counts, render
 
@@ -20,6 +21,7 @@ class COptions:
 class CTarget(Target):
     name = "c"
     summary = "a header-only C99 library (no allocation, no globals), in double or float"
+    reserved = read_reserved(Path(__file__).parent / "reserved.toml")[0]
     marker = "_prepare(const "
     Options = COptions
 

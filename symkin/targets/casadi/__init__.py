@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from symkin.description.names import read_reserved
 from symkin.targets.base import Files, Target, load_module
 from symkin.targets.casadi.module import render
 
@@ -14,6 +15,8 @@ __all__ = ["TARGET", "CasadiTarget", "render"]
 class CasadiTarget(Target):
     name = "casadi"
     summary = "a Python module that builds casadi.Function objects (SX, or MX on request)"
+    # the NumPy and CasADi modules share one group of names (numpy/reserved.toml)
+    reserved = read_reserved(Path(__file__).parents[1] / "numpy" / "reserved.toml")[0]
     marker = "\ndef _build_prepare("
 
     def files(self, lowered, options) -> Files:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from symkin.description.names import read_reserved
 from symkin.targets.base import Files, Target, load_module
 from symkin.targets.numpy.module import render
 
@@ -14,6 +15,7 @@ __all__ = ["TARGET", "NumpyTarget", "render"]
 class NumpyTarget(Target):
     name = "numpy"
     summary = "a Python module that imports only NumPy, broadcasting over batch dimensions"
+    reserved = read_reserved(Path(__file__).parent / "reserved.toml")[0]
     marker = "\ndef prepare("
 
     def files(self, lowered, options) -> Files:
