@@ -32,6 +32,7 @@ if TYPE_CHECKING:
     from symkin.description.schema import Robot
     from symkin.printing.lowered import Lowered
     from symkin.printing.spec import FunctionSpec
+    from symkin.targets.render import Provenance
 
 __all__ = ["Target", "TargetNotApplicable", "NoOptions", "Runner", "BrokenRunner", "Comparison",
            "Entry",
@@ -117,6 +118,13 @@ class Target:
     def check_file(self, robot_name: str) -> str | None:
         """The file ``symkin check`` reads back (in ``DIR/<robot>/``), None without a runner."""
         return None
+
+    def read_provenance(self, text: str) -> Provenance | None:
+        """What a file of this target says it was generated from (its preamble); the shared
+        grammar of ``targets.render.read_provenance`` unless the target writes another."""
+        from symkin.targets.render import read_provenance
+
+        return read_provenance(text)
 
     def runners(self, model: KinematicModel, path: Path, folder: Path,
                 notices: list[str]) -> list[Runner]:

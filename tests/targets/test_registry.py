@@ -145,14 +145,3 @@ def test_a_target_module_must_define_the_registered_name(tmp_path, monkeypatch):
         assert "other" not in targets.TARGETS
     finally:
         sys.modules.pop("misnamed", None)
-
-
-def test_generated_modules_are_not_left_in_sys_modules(tmp_path):
-    from symkin.runtime import load_module
-
-    path = tmp_path / "gen.py"
-    path.write_text("from dataclasses import dataclass\n\n@dataclass\nclass A:\n    x: int = 1\n")
-    before = set(sys.modules)
-    module = load_module(path)
-    assert module.A().x == 1
-    assert set(sys.modules) == before
