@@ -26,7 +26,7 @@ class CTarget(Target):
     Options = COptions
 
     def files(self, lowered, options: COptions) -> Files:
-        return render(lowered.model, precision=options.precision)
+        return render(lowered.model, precision=options.precision, lowered=lowered)
 
     def check_file(self, robot_name: str) -> str:
         return f"{robot_name}.h"

@@ -17,10 +17,11 @@ import sympy as sp
 
 from symkin.derivation.model import KinematicModel
 from symkin.printing.cse import LoweredFunction
-from symkin.printing.prepare import parameter_stage
+from symkin.printing.lowered import Lowered
+from symkin.printing.lowered import lowered as lowered_of
+from symkin.printing.prepare import ParameterStage
 from symkin.printing.spec import default_values
 from symkin.printing.statements import statements
-from symkin.printing.steps import lowered_functions
 from symkin.targets.c.printer import CCodePrinter
 from symkin.targets.render import provenance, render_template
 
@@ -146,16 +147,17 @@ def _functions(model: KinematicModel, printer: CCodePrinter,
     return out
 
 
-def _prepare(model: KinematicModel, printer: CCodePrinter) -> dict:
+def _prepare(model: KinematicModel, printer: CCodePrinter, stage: ParameterStage) -> dict:
     """The ``<robot>_prepare`` function and the fields of ``<robot>_prepared_t``."""
-    stage = parameter_stage(model)
     (fn,) = _functions(model, printer, [stage.prepare])
     fields = [{"name": f.symbol.name, "description": f.description} for f in stage.fields]
     return {"function": fn, "fields": fields}
 
 
-def render(model: KinematicModel, precision: str = "double") -> list[tuple[str, str]]:
-    """[(file name, text)] of the C header; ``precision`` is the default of <ROBOT>_REAL."""
+def render(model: KinematicModel, precision: str = "double", lowered: Lowered | None = None
+           ) -> list[tuple[str, str]]:
+    """[(file name, text)] of the C header; ``precision`` is the default of <ROBOT>_REAL;
+    ``lowered``: the model's (``printing.lowered``), if the caller has it."""
     if precision not in PRECISIONS:
         raise ValueError(f"precision must be one of {PRECISIONS}")
     robot = model.robot
@@ -168,11 +170,12 @@ def render(model: KinematicModel, precision: str = "double") -> list[tuple[str, 
                                   else sp.Float(0))}
         for d in default_values(robot)
     ]
-    functions = _functions(model, printer, lowered_functions(model))
-    stage = parameter_stage(model)
+    lowered = lowered or lowered_of(model)
+    functions = _functions(model, printer, lowered.functions)
+    stage = lowered.stage
     prepared = _functions(model, printer, stage.functions, "pp",
                           frozenset(f.symbol for f in stage.fields))
-    prepare = _prepare(model, printer)
+    prepare = _prepare(model, printer, stage)
     return [render_template(
         "c", "ROBOT.h.jinja", robot.name,
         robot=robot, model=model, info=provenance(model), prefix=prefix, lower=robot.name,
@@ -191,9 +194,10 @@ def operation_counts(model: KinematicModel, prepared: bool = False) -> dict[str,
     """Operations (after CSE, matrix products unrolled) of each C function; ``prepared``: of
     the ``_prepared`` variants, and of ``prepare`` itself."""
     printer = CCodePrinter(model.robot.name.upper())
+    lowered = lowered_of(model)
     if not prepared:
-        return {f.name: f.ops for f in _functions(model, printer, lowered_functions(model))}
-    stage = parameter_stage(model)
+        return {f.name: f.ops for f in _functions(model, printer, lowered.functions)}
+    stage = lowered.stage
     counts = {f.name: f.ops for f in _functions(model, printer, stage.functions, "pp",
                                                 frozenset(f.symbol for f in stage.fields))}
-    return {"prepare": _prepare(model, printer)["function"].ops, **counts}
+    return {"prepare": _prepare(model, printer, stage)["function"].ops, **counts}

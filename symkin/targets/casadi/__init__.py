@@ -20,7 +20,7 @@ class CasadiTarget(Target):
     marker = "\ndef _build_prepare("
 
     def files(self, lowered, options) -> Files:
-        return render(lowered.model)
+        return render(lowered.model, lowered=lowered)
 
     def check_file(self, robot_name: str) -> str:
         return f"{robot_name}_casadi.py"

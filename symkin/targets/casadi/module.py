@@ -5,9 +5,10 @@ from __future__ import annotations
 
 from symkin.derivation.model import KinematicModel
 from symkin.printing.cse import LoweredFunction
-from symkin.printing.prepare import parameter_stage
+from symkin.printing.lowered import Lowered
+from symkin.printing.lowered import lowered as lowered_of
 from symkin.printing.spec import default_values
-from symkin.printing.steps import lowered_functions, print_steps, read_names
+from symkin.printing.steps import print_steps, read_names
 from symkin.targets.casadi.printer import casadi_code
 from symkin.targets.render import provenance, render_template
 
@@ -21,11 +22,13 @@ def _function(fn: LoweredFunction) -> dict:
         locals_vector_code=lambda names: f"ca.vertcat({', '.join(names)})")}
 
 
-def render(model: KinematicModel) -> list[tuple[str, str]]:
-    """[(file name, text)] of the CasADi module."""
+def render(model: KinematicModel, lowered: Lowered | None = None) -> list[tuple[str, str]]:
+    """[(file name, text)] of the CasADi module; ``lowered``: the model's
+    (``printing.lowered``), if the caller has it."""
     robot = model.robot
-    functions = [_function(fn) for fn in lowered_functions(model)]
-    stage = parameter_stage(model)
+    lowered = lowered or lowered_of(model)
+    functions = [_function(fn) for fn in lowered.functions]
+    stage = lowered.stage
     prepared = [_function(fn) for fn in stage.functions]
     names = [f.symbol.name for f in stage.fields]
     params = [{"name": d.parameter.name, "value": repr(float(d.value)),

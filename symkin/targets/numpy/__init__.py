@@ -19,7 +19,7 @@ class NumpyTarget(Target):
     marker = "\ndef prepare("
 
     def files(self, lowered, options) -> Files:
-        return render(lowered.model)
+        return render(lowered.model, lowered=lowered)
 
     def check_file(self, robot_name: str) -> str:
         return f"{robot_name}_numpy.py"

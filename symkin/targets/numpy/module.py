@@ -15,9 +15,10 @@ import textwrap
 
 from symkin.derivation.model import KinematicModel
 from symkin.printing.cse import LoweredFunction, divides
-from symkin.printing.prepare import parameter_stage
+from symkin.printing.lowered import Lowered
+from symkin.printing.lowered import lowered as lowered_of
 from symkin.printing.spec import default_values
-from symkin.printing.steps import PrintedStep, lowered_functions, print_steps, read_names
+from symkin.printing.steps import PrintedStep, print_steps, read_names
 from symkin.targets.numpy.printer import numpy_code
 from symkin.targets.render import provenance, render_template
 
@@ -60,11 +61,13 @@ def _function(model: KinematicModel, fn: LoweredFunction) -> dict:
     }
 
 
-def render(model: KinematicModel) -> list[tuple[str, str]]:
-    """[(file name, text)] of the NumPy module."""
+def render(model: KinematicModel, lowered: Lowered | None = None) -> list[tuple[str, str]]:
+    """[(file name, text)] of the NumPy module; ``lowered``: the model's (``printing.lowered``),
+    if the caller has it."""
     robot = model.robot
-    functions = [_function(model, fn) for fn in lowered_functions(model)]
-    stage = parameter_stage(model)
+    lowered = lowered or lowered_of(model)
+    functions = [_function(model, fn) for fn in lowered.functions]
+    stage = lowered.stage
     prepared = [_function(model, fn) for fn in stage.functions]
     (step,) = _steps(stage.prepare)
     prepare = {"fn": stage.prepare, "step": step, "singular": _can_be_singular(stage.prepare),
