@@ -3,8 +3,9 @@
 A target turns a derived model into files (``Target.files``). It may refuse a robot it cannot
 describe (``Target.applies``: the one-line reason, or None), reserve names a user may not
 give (``Target.reserved``), take options (``Target.Options``, a frozen dataclass) and offer
-a runner to ``symkin check`` (``Target.runner``): an object that calls the generated
-functions one sample at a time, or compares what the file says with the model.
+runners to ``symkin check`` (``Target.runners``): objects that call the generated functions
+one sample at a time, or compare what the file says with the model. How to add a target:
+``symkin/targets/README.md``.
 
 The registry is ordered: ``--emit all`` renders in this order and ``generated/`` depends on it.
 It maps a name to the module that defines the target's ``TARGET``, imported only when the
@@ -18,7 +19,7 @@ import importlib
 import importlib.util
 import sys
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 from types import ModuleType
 from typing import TYPE_CHECKING, Any, ClassVar, Protocol
@@ -35,9 +36,8 @@ if TYPE_CHECKING:
     from symkin.targets.render import Provenance
 
 __all__ = ["Target", "TargetNotApplicable", "NoOptions", "Runner", "BrokenRunner", "Comparison",
-           "Entry",
-           "register", "unregister", "names", "entry", "get", "check_names", "Files",
-           "load_module"]
+           "Entry", "register", "unregister", "names", "entry", "get", "check_names", "Files",
+           "load_module", "LiveNames"]
 
 Files = list[tuple[str, str]]  # (file name, text), the name relative to DIR/<robot>/
 
@@ -136,8 +136,6 @@ class Target:
     def options(self, given: object) -> Any:
         """This target's ``Options`` from the fields of ``given`` that it has (``EmitOptions``
         or anything with the same attributes)."""
-        from dataclasses import fields
-
         return self.Options(**{f.name: getattr(given, f.name) for f in fields(self.Options)
                                if hasattr(given, f.name)})
 
