@@ -40,7 +40,7 @@ def test_skid_steer_turns_slower_than_its_track_says_and_the_contact_model_is_cl
     (v_R - v_L) / T (its wheels slide sideways); the ideal model (least squares, Sigma from
     the sliding rows) gives omega = 0, the contact model (v_R - v_L) / (chi T). Measured:
     skid4 0.475 rad/s (contact 0.487, geometric 0.901), skid6 0.403 (contact 0.381, 0.833)."""
-    from symkin.physics import referee
+    from symkin.paper import referee
 
     model, module = model_of(name), numpy_of(name)
     ideal = _with_module(with_forward(model.robot, "least-squares"), module_root)
@@ -63,7 +63,8 @@ def test_a_skid_steer_turn_keeps_every_wheel_on_the_floor(numpy_of):
     """Wheels sliding sideways must not hop (MuJoCo's default solimp lets the solver raise a
     sliding contact's normal force: the robot bounced on 1-2 of its 4 wheels and barely
     turned): every tick of a skid4 turn has its four wheel contacts."""
-    from symkin.physics import engine, referee
+    from symkin.paper import referee
+    from symkin.physics import engine
 
     model, module = model_of("skid4"), numpy_of("skid4")
     u = referee.side_speeds(model, 0.5, 1.0)
@@ -168,7 +169,7 @@ def test_parallel_yaw_drift_is_the_contact_models_not_the_ideal_ones(numpy_of, m
     sin 2 deg = 0.1745 m left, the contact model the same within 1 %, the ideal model 0.
     Toe-in: no drift in any, but physics loses distance (0.18 %) as the contact model does
     (v cos delta), while the ideal model gains (v / cos delta)."""
-    from symkin.physics import referee
+    from symkin.paper import referee
 
     model, module = model_of("diffdrive"), numpy_of("diffdrive")
     contact = _with_module(with_forward(model.robot, "contact"), module_root)
@@ -203,7 +204,7 @@ def test_skid_and_car_simulate_with_mujoco(capsys):
 def test_the_referee_scores_the_contact_model_on_the_circle(numpy_of, module_root):
     """Diff drive, 1 m circle, every wheel +2 deg: the contact model predicts about half of
     the physical effect (measured 0.52), the ideal model none of it (0.02)."""
-    from symkin.physics import referee
+    from symkin.paper import referee
     from symkin.sim.trajectories import circle
 
     model, module = model_of("diffdrive"), numpy_of("diffdrive")

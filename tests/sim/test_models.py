@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from symkin import SymkinError, derive, load_robot
+from symkin import SymkinError, derive, load_robot, paper
 from symkin.description.schema import ForwardRule
-from symkin.sim import paper, plots, study
+from symkin.sim import plots, study
 from symkin.sim.primitives import primitives_for
 from symkin.sim.trajectories import circle, lemniscate
 from symkin.verify.check import numpy_target

@@ -9,9 +9,12 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from symkin.sim import paper, plots, study
-from symkin.sim.paper import PaperSettings, write_paper
+from symkin.paper import PaperSettings, primitive_panels, tolerance, variants, write_paper
+from symkin.paper import report as report_module
+from symkin.paper.settings import ROBOTS
+from symkin.sim import plots, study
 from symkin.sim.primitives import PRIMITIVES
+from symkin.sim.trajectories import circle
 from tests.conftest import model_of, require_module
 
 WRITES: list[list[Path]] = []  # the paths of every write_set call of the module's paper run
@@ -21,14 +24,14 @@ WRITES: list[list[Path]] = []  # the paths of every write_set call of the module
 def report(tmp_path_factory):
     require_module("mujoco")
     out = tmp_path_factory.mktemp("paper") / "out"
-    real = paper.write_set
+    real = report_module.write_set
 
     def recording(files):
         WRITES.append([Path(path) for path, _ in files])
         return real(files)
 
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(paper, "write_set", recording)
+        patch.setattr(report_module, "write_set", recording)
         path = write_paper(out, PaperSettings(monte_carlo_samples=100))
     return out, path.read_text()
 
@@ -157,7 +160,7 @@ def _table(text: str, start: str) -> list[list[str]]:
 
 def test_geometry_tables_list_every_parameter_and_wheel_of_each_robot(report):
     _, text = report
-    for index, name in enumerate(paper.ROBOTS, start=1):
+    for index, name in enumerate(ROBOTS, start=1):
         robot = model_of(name).robot
         rows = _table(text, f"**Table A{index}.**")
         assert [r[0] for r in rows] == [p.name for p in robot.parameters], name
@@ -217,7 +220,7 @@ def test_misalignment_is_explained_from_the_model(report):
 def test_monte_carlo_table_reports_final_errors_and_rmse(report):
     _, text = report
     rows = _table(text, "## Beyond the paper: mounting tolerance")
-    assert [(r[0], r[1]) for r in rows] == [(n, t) for n in paper.ROBOTS
+    assert [(r[0], r[1]) for r in rows] == [(n, t) for n in ROBOTS
                                             for t in ("circle", "lemniscate")]
     section = text.split("## Beyond the paper: mounting tolerance")[1]
     header = section.split("| robot")[1].splitlines()[0]
@@ -226,16 +229,16 @@ def test_monte_carlo_table_reports_final_errors_and_rmse(report):
     from symkin.verify.check import numpy_target
 
     errors = study.monte_carlo_errors(model, numpy_target(model, None), math.radians(1.0),
-                                      100, seed=1, trajectory=paper.circle())
+                                      100, seed=1, trajectory=circle())
     expected = [f"{study.error_statistics(v)[k]:.3e}" for v in (errors.final, errors.rmse)
                 for k in ("mean", "median", "p95", "max")]
     assert rows[0][2:] == expected
 
 
 def test_primitive_panels_are_titled_in_words_with_heading_panels_for_rotations(numpy_of):
-    for name in paper.ROBOTS:
+    for name in ROBOTS:
         model, mod = model_of(name), numpy_of(name)
-        panels, runs = paper.primitive_panels(model, mod, plots.footprint(model), 0.01, 10.0)
+        panels, runs = primitive_panels(model, mod, plots.footprint(model), 0.01, 10.0)
         assert [p.title for p in panels] == [f"({p.label}) {p.description}"
                                              for p in PRIMITIVES[name]]
         assert all("_" not in p.title for p in panels)
@@ -249,7 +252,7 @@ def test_primitive_panels_are_titled_in_words_with_heading_panels_for_rotations(
             assert np.array_equal(curve.poses, run.poses)
     # the Ackermann robot is drawn with its front wheel at the primitive's steering angle
     model, mod = model_of("ackermann"), numpy_of("ackermann")
-    panels, _ = paper.primitive_panels(model, mod, plots.footprint(model), 0.01, 10.0)
+    panels, _ = primitive_panels(model, mod, plots.footprint(model), 0.01, 10.0)
     assert panels[3].curves[0].steer[0] == pytest.approx([math.radians(30)])
 
 
@@ -289,24 +292,24 @@ def test_monte_carlo_section_states_its_model(report):
 
 def test_monte_carlo_under_the_contact_model(numpy_of):
     settings = PaperSettings(model="contact", monte_carlo_samples=20)
-    models = {name: paper._variant(model_of(name), "contact") for name in paper.ROBOTS}
+    models = {name: variants.variant(model_of(name), "contact") for name in ROBOTS}
     from symkin.verify.check import numpy_target
 
     modules = {name: numpy_target(m, None) for name, m in models.items()}
-    trajectories = {"circle": paper.circle()}
-    md = "\n".join(paper._monte_carlo(models, modules, trajectories, settings))
+    trajectories = {"circle": circle()}
+    md = "\n".join(tolerance.section(models, modules, trajectories, settings))
     assert "Model: the robots are simulated with the contact model (`symkin paper --model " \
         "contact`; forward rules: diffdrive contact, ackermann contact" in md
     rows = {r[0]: r[2:] for r in _table(md, "## Beyond the paper: mounting tolerance")}
     for name in ("diffdrive", "mecanum"):
         errors = study.monte_carlo_errors(models[name], modules[name], math.radians(1.0), 20,
-                                          seed=1, trajectory=paper.circle())
+                                          seed=1, trajectory=circle())
         expected = [f"{study.error_statistics(v)[k]:.3e}" for v in (errors.final, errors.rmse)
                     for k in ("mean", "median", "p95", "max")]
         assert rows[name] == expected
     # Swedish wheels have no sliding rows: the same numbers as the paper model
     ideal = study.monte_carlo_errors(model_of("mecanum"), numpy_of("mecanum"),
-                                     math.radians(1.0), 20, seed=1, trajectory=paper.circle())
+                                     math.radians(1.0), 20, seed=1, trajectory=circle())
     assert rows["mecanum"][0] == f"{study.error_statistics(ideal.final)['mean']:.3e}"
-    assert paper._variant(model_of("diffdrive"), None) is model_of("diffdrive")
-    assert paper._variant(model_of("diffdrive"), "paper") is model_of("diffdrive")
+    assert variants.variant(model_of("diffdrive"), None) is model_of("diffdrive")
+    assert variants.variant(model_of("diffdrive"), "paper") is model_of("diffdrive")

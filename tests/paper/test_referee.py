@@ -9,7 +9,7 @@ from tests.conftest import model_of, require_module
 
 
 def test_sign_cases_follow_the_wheels_side():
-    from symkin.physics.referee import misalignment_cases
+    from symkin.paper.referee import misalignment_cases
 
     a = math.radians(2)
     cases = misalignment_cases(model_of("mecanum"), a)
@@ -27,7 +27,7 @@ def test_the_kinematic_model_misses_what_the_misalignment_does_physically(numpy_
     predicts almost none of them (Sigma from the nominal wheels). Mecanum, parallel yaw: the
     Swedish rows carry delta, the model predicts the effect within 20 %."""
     require_module("mujoco")
-    from symkin.physics.referee import referee
+    from symkin.paper.referee import referee
 
     rows = {r.case: r for r in referee(model_of("diffdrive"), numpy_of("diffdrive"),
                                        circle(), math.radians(2))}

@@ -1,0 +1,192 @@
+"""Section 5.3, wheel misalignment: Table 6 and Figure 15 under the paper model, Table 6c
+under the contact model."""
+
+from __future__ import annotations
+
+import math
+from types import ModuleType
+
+import numpy as np
+import sympy as sp
+
+from symkin.derivation.model import KinematicModel
+from symkin.paper import numbers
+from symkin.paper.settings import Files, Models, Modules, PaperSettings
+from symkin.physics import engine
+from symkin.sim import plots, study
+from symkin.sim.plots import Curve, Panel
+from symkin.sim.trajectories import Trajectory
+
+
+def section(models: Models, modules: Modules, trajectory: Trajectory,
+                  settings: PaperSettings, files: Files,
+                  contact: tuple[KinematicModel, ModuleType] | None = None) -> list[str]:
+    """Section 5.3: what misalignment means in the model, Table 6 and Figure 15 (the paper
+    model), and with ``contact`` (the differential drive's contact model and its module)
+    Table 6c: the same cases under the contact model."""
+    d_left, d_right = settings.misalignment
+    true = {"delta_left": d_left, "delta_right": d_right}
+    model, mod = models["diffdrive"], modules["diffdrive"]
+    dt = settings.dt
+    # case -> (the simulated robot's parameters, the IK's parameters)
+    setups = {
+        "nominal mounting": (None, None),
+        "misalignment modelled in the IK": (true, None),
+        "misalignment present, neglected in the IK": (true, {}),
+    }
+    cases = {label: study.run_trajectory(model, mod, trajectory, dt, "euler", *setup)
+             for label, setup in setups.items()}
+    physics = {label: engine.run_trajectory(model, mod, trajectory, dt, *setup)
+               for label, setup in setups.items()}
+    contact_cases = {} if contact is None else {
+        label: study.run_trajectory(*contact, trajectory, dt, "euler", *setup)
+        for label, setup in setups.items()}
+    ik = [f"{s.name} = {sp.sstr(e)}" for s, e in zip(model.speeds, model.ik.expanded())]
+    fk = [f"{s} = {sp.sstr(e)}" for s, e in zip(
+        model.twist, sp.Matrix(model.jsharp.expanded()) * sp.Matrix(model.speeds))]
+    sigma = sp.sstr(model.sigma.tolist())
+    md = ["", "## 5.3 Wheel misalignment", "",
+          f"Differential drive on the circle; mounting misalignments delta_L = "
+          f"{math.degrees(d_left):g} deg and delta_R = {math.degrees(d_right):g} deg "
+          "(exaggerated on purpose, as in the paper) in the simulated robot, and either "
+          "modelled in the IK that computes the commands or neglected (nominal IK).", "",
+          "**What misalignment means in the model.** A wheel's misalignment delta is added "
+          "to its wheel-plane angle, beta -> beta + delta (rad). A positive delta turns the "
+          "wheel counter-clockwise seen from above: with delta_L = "
+          f"{math.degrees(d_left):+g} deg and delta_R = {math.degrees(d_right):+g} deg both "
+          "wheels point to the left of straight ahead (Figure 15, right: nominal mounting "
+          "dashed). The misalignment enters the rolling rows J, so the IK with the "
+          f"misalignment modelled (the paper's local IK of Section 5.3) is `{'`, `'.join(ik)}`. "
+          "The admissible motions Sigma keep the fixed wheels' no-sideways-slip constraints "
+          f"at their nominal mounting, Sigma = {sigma} (vy = 0): exactly misaligned fixed "
+          "wheels would over-constrain the body (a real robot resolves the conflict by "
+          "slip). The simulated robot's FK is then J# = Sigma (J Sigma)^-1: "
+          f"`{'`, `'.join(fk)}`: each wheel drives the body as if its speed were v / cos(delta) "
+          "along x; its sideways component is the slip the ideal model leaves out. Modelled, "
+          "the IK's cos(delta) cancels it; neglected, each side runs 1/cos(delta) too fast "
+          f"({1 / math.cos(d_left):.5f} and {1 / math.cos(d_right):.5f}), and the unequal "
+          "factors turn the robot off the circle.", "",
+          "**Table 6.** Position RMSE [m] of the misalignment cases: the kinematic model "
+          "integrated with Euler, and the robot built with the same misalignment in MuJoCo, "
+          "both fed the same open-loop commands.", "",
+          "| case | kinematic | physics | final error, kinematic [m] | final error, physics "
+          "[m] |", "|---|---|---|---|---|"]
+    rmse = {}
+    for label, run in cases.items():
+        m, p = run.metrics(), physics[label].metrics()
+        rmse[label] = (float(m["rmse"]), float(p["rmse"]))
+        md.append(f"| {label} | {float(m['rmse']):.3e} | {float(p['rmse']):.3e} | "
+                  f"{float(m['final']):.3e} | {float(p['final']):.3e} |")
+    nominal, modelled, neglected = (rmse[k] for k in cases)
+    ratio = neglected[0] / modelled[0]
+    ratio_physics = neglected[1] / modelled[1]
+    holds = ratio_physics > 2.0 and modelled[1] < 2.0 * nominal[1]
+    md += ["", f"Neglecting the misalignment multiplies the kinematic RMSE by {ratio:.1f}; "
+           "modelled, it is the ideal-mounting error (integration only), the paper's finding. "
+           f"In physics the factor is {ratio_physics:.1f} (modelled {modelled[1]:.3e} m, "
+           f"neglected {neglected[1]:.3e} m, nominal mounting {nominal[1]:.3e} m): the "
+           "finding " + ("holds in physics too." if holds else
+                         "does not hold in physics: modelled or neglected, the robot is far "
+                         "from the ideal-mounting error, because the model's correction (the "
+                         "IK's cos delta) leaves out the sideways slip that misaligned fixed "
+                         "wheels force on the body; the physics run has it (both wheels "
+                         "turned to the left make the robot drift to the left).")]
+    reference = cases["nominal mounting"]
+    robot = plots.footprint(model, true)
+    panels = []
+    for title, runs in (("kinematic", cases), ("physics (MuJoCo)", physics)):
+        curves = [Curve("ideal", reference.reference, reference.times)] + [
+            Curve(label, run.poses, run.times) for label, run in runs.items()]
+        panels.append(Panel(title, curves, robot,
+                            robot_on="misalignment present, neglected in the IK",
+                            layout=runs is physics))
+    files["fig15_misalignment.png"] = plots.plot_panels(
+        "Figure 15: differential drive, circle, wheel misalignment", panels, footprints=3)
+    keys = ("nominal", "modelled", "neglected")
+    files["fig15_misalignment.csv"] = study.csv_text(
+        ["t", "ideal_x", "ideal_y", "ideal_theta",
+         *[f"{key}_{c}" for key in keys for c in ("x", "y", "theta")],
+         *[f"physics_{key}_{c}" for key in keys for c in ("x", "y", "theta")],
+         *[f"contact_{key}_{c}" for key in keys if contact_cases for c in ("x", "y", "theta")]],
+        [reference.times, *[reference.reference[:, k] for k in range(3)],
+         *[run.poses[:, k] for run in cases.values() for k in range(3)],
+         *[run.poses[:, k] for run in physics.values() for k in range(3)],
+         *[run.poses[:, k] for run in contact_cases.values() for k in range(3)]])
+    md += ["", "![Figure 15](fig15_misalignment.png)",
+           "*Figure 15. Left: the kinematic runs; right: the same cases in MuJoCo. In each, "
+           "the ideal path (black, dashed) and the three cases (nominal mounting: wide blue "
+           "band; misalignment modelled: orange circles; neglected: green triangles), the "
+           "misaligned robot (wheels at +5 and +2 deg) drawn along the last; under each, the "
+           "position errors over time. Data: columns nominal_*, modelled_*, neglected_* "
+           "(kinematic, paper model), physics_* "
+           + ("and contact_* (kinematic, contact model: Table 6c) " if contact_cases else "")
+           + "of `fig15_misalignment.csv`.*"]
+    if contact is not None:
+        md += _misalignment_contact(contact[0], cases, physics, contact_cases)
+    return md
+
+
+def _contact_fk(model: KinematicModel) -> list[str]:
+    """The contact model's FK xi = J# u at lateral_weight = 1, as text (sin^2 = 1 - cos^2 of
+    the misalignments, cancelled and factored: the short form of its expanded entries)."""
+    weight = model.robot.lateral_weight
+    squares = {sp.sin(d) ** 2: 1 - sp.cos(d) ** 2 for d in model.robot.misalignments}
+    fk = sp.Matrix(model.jsharp.expanded()) * sp.Matrix(model.speeds)
+    return [f"{s} = {sp.sstr(sp.factor(sp.cancel(e.xreplace({weight: 1}).xreplace(squares))))}"
+            for s, e in zip(model.twist, fk)]
+
+
+def _misalignment_contact(model: KinematicModel, cases: dict[str, study.Run],
+                          physics: dict[str, study.Run], contact: dict[str, study.Run]
+                          ) -> list[str]:
+    """Table 6c: the cases of Table 6 under the contact model, against the physics runs."""
+    def versus(run: study.Run, other: study.Run) -> float:
+        return float(np.sqrt(np.mean(study.position_errors(run.poses, other.poses) ** 2)))
+
+    md = ["", f"**Table 6c.** The cases of Table 6 under the contact model (`--model "
+          f"contact`: the differential drive with forward = \"contact\", lateral_weight = "
+          "1): every wheel's rolling and sliding rows at its actual, misaligned angle, the body "
+          "twist the least-squares fit of the contact-point velocities, "
+          f"`{'`, `'.join(_contact_fk(model))}`. The commands are Table 6's (the IK u = J xi "
+          "is the same in both models), the physics column is Table 6's. *Model vs physics*: "
+          "the position RMSE [m] between the kinematic and the physics run of a case (the "
+          "model's prediction error), under each model; *final y*: the lateral position at "
+          "the end (the circle ends at y = 0).", "",
+          "| case | kinematic, contact model | physics | final error, contact model [m] | "
+          "final y, contact model [m] | final y, paper model [m] | final y, physics [m] | "
+          "contact model vs physics | paper model vs physics |",
+          "|---|---|---|---|---|---|---|---|---|"]
+    rmse = {}
+    for label, run in contact.items():
+        m, p = run.metrics(), physics[label].metrics()
+        rmse[label] = float(m["rmse"])
+        md.append(f"| {label} | {float(m['rmse']):.3e} | {float(p['rmse']):.3e} | "
+                  f"{float(m['final']):.3e} | {numbers.metres(run.poses[-1, 1])} | "
+                  f"{numbers.metres(cases[label].poses[-1, 1])} | "
+                  f"{numbers.metres(physics[label].poses[-1, 1])} | "
+                  f"{versus(run, physics[label]):.3e} | "
+                  f"{versus(cases[label], physics[label]):.3e} |")
+    nominal, modelled, neglected = (rmse[k] for k in contact)
+    misaligned = list(contact)[1:]  # the cases after nominal mounting
+    better = [label for label in misaligned
+              if versus(contact[label], physics[label]) < versus(cases[label], physics[label])]
+    left = [label for label in misaligned if contact[label].poses[-1, 1] > 1e-6
+            and physics[label].poses[-1, 1] > 1e-6]
+    removes = modelled < 2.0 * nominal
+    md += ["", "Under the contact model the finding " + (
+        "holds too: modelled, the misalignment's error is removed "
+        f"(RMSE {modelled:.3e} m, nominal mounting {nominal:.3e} m; neglected "
+        f"{neglected:.3e} m)." if removes else
+        f"does not hold: modelled in the IK, the misalignment leaves an RMSE of "
+        f"{modelled:.3e} m, {modelled / nominal:.1f} times the ideal-mounting error (neglected: "
+        f"{neglected:.3e} m). The IK corrects only the rolling rows (each wheel's speed for its "
+        "turned plane); the sliding rows of the turned wheels still push the body sideways, "
+        "and no commands cancel that: the two wheel speeds reach a plane of body twists that "
+        "holds the sideways-free twists of a single turning radius only.") + (
+        f" With nominal mounting both models are the same run. With the misalignment, the "
+        f"contact model is closer to the physics run than the paper model in {len(better)} "
+        f"of the {len(misaligned)} cases" + (f" ({'; '.join(better)})" if better else "")
+        + (f"; like the physics run, it ends to the left of the start (final y > 0) in "
+           f"{len(left)} of them, while the paper model has no sideways velocity at all "
+           "(vy = 0)." if left else "."))]
+    return md
