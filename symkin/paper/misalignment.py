@@ -36,7 +36,8 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
     }
     cases = {label: study.run_trajectory(model, mod, trajectory, dt, "euler", *setup)
              for label, setup in setups.items()}
-    physics = {label: engine.run_trajectory(model, mod, trajectory, dt, *setup)
+    physics = {label: study.run_trajectory_in(engine.Simulator, model, mod, trajectory, dt,
+                                               *setup)
                for label, setup in setups.items()}
     contact_cases = {} if contact is None else {
         label: study.run_trajectory(*contact, trajectory, dt, "euler", *setup)

@@ -82,8 +82,8 @@ def section(models: Models, modules: Modules, robots: Robots,
                 integrator: study.run_trajectory(models[name], modules[name], trajectory,
                                                  settings.dt, integrator)
                 for integrator in ("euler", "rk4", "exact")}
-            runs[name, tname]["physics"] = engine.run_trajectory(
-                models[name], modules[name], trajectory, settings.dt)
+            runs[name, tname]["physics"] = study.run_trajectory_in(
+                engine.Simulator, models[name], modules[name], trajectory, settings.dt)
         rmse = {(t, k): float(runs[name, t][k].metrics()["rmse"])
                 for t in trajectories for k in ("euler", "physics")}
         md.append(f"| {name} | {rmse['circle', 'euler']:.3e} | {rmse['circle', 'physics']:.3e} "

@@ -107,14 +107,14 @@ def referee(model: KinematicModel, module: ModuleType, trajectory: Trajectory, a
     under the same commands (``module``'s nominal IK), misaligned minus nominal."""
     rows = []
     cases = {**misalignment_cases(model, angle), **(extra or {})}
-    nominal_physics = engine.run_trajectory(model, module, trajectory, dt)
+    nominal_physics = study.run_trajectory_in(engine.Simulator, model, module, trajectory, dt)
     nominal_model = study.run_trajectory(model, module, trajectory, dt, "exact")
     commands = study.open_loop_commands(module, trajectory, {})
     nominal_contact = (None if contact is None else
                        _commanded_run(contact[1], commands, trajectory, dt, {}))
     for case, delta in cases.items():
-        physics = engine.run_trajectory(model, module, trajectory, dt, params=delta,
-                                        command_params={})
+        physics = study.run_trajectory_in(engine.Simulator, model, module, trajectory, dt,
+                                          params=delta, command_params={})
         prediction = study.run_trajectory(model, module, trajectory, dt, "exact",
                                           params=delta, command_params={})
         effect = physics.poses - nominal_physics.poses

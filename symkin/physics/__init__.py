@@ -1,4 +1,5 @@
-"""Physics-based execution in MuJoCo: the robot description as an MJCF model (``mjcf``), its
-numeric layout and physical settings (``layout``, ``settings``), and open-loop runs of the
-study's wheel commands with the pose read from the simulator (``engine``; needs the optional
-``physics`` dependencies, i.e. the ``mujoco`` bindings)."""
+"""Physics-based execution in MuJoCo: open-loop wheel and steering commands applied to the
+robot's generated MJCF model, the pose read from the simulator (``engine``; needs the
+optional ``physics`` dependencies, i.e. the ``mujoco`` bindings). physics does not import
+``symkin.sim``: the study passes its commands in (``sim.study.run_trajectory_in`` with
+``engine.Simulator``)."""

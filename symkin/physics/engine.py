@@ -1,4 +1,4 @@
-"""Open-loop execution in MuJoCo: the study's wheel commands applied to the joints of the
+"""Open-loop execution in MuJoCo: the wheel commands applied to the joints of the
 generated MJCF model, the pose read from the simulator.
 
 A run compiles the robot at the simulated parameters (misalignments mounted physically), lets
@@ -31,10 +31,7 @@ from symkin.description.schema import WheelType
 from symkin.errors import SymkinError
 from symkin.physics.layout import Steering
 from symkin.physics.mjcf import drive_actuator, mjcf_xml, physical_model, steer_actuator
-from symkin.sim.integrators import step_count
-from symkin.sim.primitives import Primitive
-from symkin.sim.study import Run, check_steering, open_loop_commands, primitive_inputs
-from symkin.sim.trajectories import Trajectory
+from symkin.timegrid import step_count
 
 __all__ = ["SETTLE", "mujoco_module", "mujoco_version", "Simulator", "run_trajectory",
            "run_primitive"]
@@ -244,32 +241,18 @@ class Simulator:
         return np.arange(steps + 1) * dt, poses
 
 
-def run_trajectory(model: KinematicModel, module: ModuleType, trajectory: Trajectory,
-                   dt: float = 0.01, params: Mapping[str, float] | None = None,
-                   command_params: Mapping[str, float] | None = None,
-                   progress: Callable[[float, float], None] | None = None) -> Run:
-    """Open-loop execution of ``trajectory`` in MuJoCo: the commands of
-    ``study.run_trajectory`` (the global IK along the reference with ``command_params``,
-    default ``params``) applied to the robot built at ``params``."""
-    command_params = params if command_params is None else command_params
-    check_steering(model, module, trajectory, command_params)
-    commands = open_loop_commands(module, trajectory, command_params)
-    q0, qdot0 = trajectory.state(0.0)
-    c, s = math.cos(q0[2]), math.sin(q0[2])
-    twist0 = np.array([c * qdot0[0] + s * qdot0[1], -s * qdot0[0] + c * qdot0[1], qdot0[2]])
-    sim = Simulator(model, params, command_params)
-    times, poses = sim.run(commands, dt, trajectory.duration, q0, twist0, progress)
-    reference, _ = trajectory.state(times)
-    return Run(times, poses, reference)
+# Kept for symkin/cli.py, which imports them from here: the integrator points cli at
+# symkin.sim.study.run_trajectory_in / run_primitive_in (with Simulator) and removes both,
+# and with them the only imports of sim in physics (function-level).
+def run_trajectory(*args, **kwargs):
+    """``symkin.sim.study.run_trajectory_in(Simulator, ...)``."""
+    from symkin.sim.study import run_trajectory_in
+
+    return run_trajectory_in(Simulator, *args, **kwargs)
 
 
-def run_primitive(model: KinematicModel, module: ModuleType, prim: Primitive,
-                  dt: float = 0.01, duration: float = 10.0,
-                  params: Mapping[str, float] | None = None,
-                  progress: Callable[[float, float], None] | None = None) -> Run:
-    """A motion primitive's constant inputs applied for ``duration`` s from q0 = 0."""
-    u = primitive_inputs(module, prim, params)
-    sim = Simulator(model, params)
-    twist0 = module.fk_local(u, params)  # what the kinematic run moves with from t = 0
-    times, poses = sim.run(lambda t: u, dt, duration, None, twist0, progress)
-    return Run(times, poses)
+def run_primitive(*args, **kwargs):
+    """``symkin.sim.study.run_primitive_in(Simulator, ...)``."""
+    from symkin.sim.study import run_primitive_in
+
+    return run_primitive_in(Simulator, *args, **kwargs)

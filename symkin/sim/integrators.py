@@ -18,11 +18,12 @@ from types import ModuleType
 
 import numpy as np
 
+from symkin.timegrid import MAX_STEPS, step_count
+
 __all__ = ["INTEGRATORS", "MAX_STEPS", "step_count", "poses_over_time", "integrate",
            "integrate_final", "arc_step"]
 
 INTEGRATORS = ("euler", "rk4", "exact")
-MAX_STEPS = 10_000_000
 
 
 def arc_step(pose: np.ndarray, twist: np.ndarray, dt: float) -> np.ndarray:
@@ -40,18 +41,6 @@ def arc_step(pose: np.ndarray, twist: np.ndarray, dt: float) -> np.ndarray:
     c, s = np.cos(theta), np.sin(theta)
     return np.stack([x + c * dx_body - s * dy_body, y + s * dx_body + c * dy_body,
                      theta + phi], axis=-1)
-
-
-def step_count(dt: float, duration: float) -> int:
-    """The number of steps of ``duration`` s with ``dt`` s (a whole number, at most MAX_STEPS)."""
-    if not (np.isfinite(dt) and np.isfinite(duration) and dt > 0 and duration > 0):
-        raise ValueError(f"dt and duration must be finite and positive, got {dt}, {duration}")
-    steps = int(round(duration / dt))
-    if steps < 1 or abs(steps * dt - duration) > 1e-9 * duration:
-        raise ValueError(f"the duration {duration} s is not a whole number of steps of {dt} s")
-    if steps > MAX_STEPS:
-        raise ValueError(f"{steps} steps is more than {MAX_STEPS}")
-    return steps
 
 
 def poses_over_time(module: ModuleType, q0: np.ndarray,

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import os
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from types import ModuleType
+from typing import Protocol
 
 import numpy as np
 
@@ -22,7 +23,8 @@ __all__ = ["Run", "CHUNK", "position_errors", "run_primitive", "run_trajectory",
            "primitive_inputs", "open_loop_commands", "required_steering", "check_steering",
            "monte_carlo", "monte_carlo_errors", "MonteCarloErrors", "misalignment_names",
            "misalignment_draws", "error_statistics", "available_memory", "csv_text",
-           "steering_limits", "MODELS", "model_robot", "model_name", "model_label"]
+           "steering_limits", "MODELS", "model_robot", "model_name", "model_label", "Engine",
+           "EngineFactory", "run_trajectory_in", "run_primitive_in"]
 
 CHUNK = 10_000  # Monte Carlo rollouts computed together
 MODELS = ("paper", "contact")  # the forward models the study integrates (--model)
@@ -160,6 +162,58 @@ def run_trajectory(model: KinematicModel, module: ModuleType, trajectory: Trajec
     reference, _ = trajectory.state(times)
     ref = reference.reshape(reference.shape[:1] + (1,) * (poses.ndim - 2) + (3,))
     return Run(times, poses, np.broadcast_to(ref, poses.shape))
+
+
+class Engine(Protocol):
+    """A simulator that executes open-loop commands on a robot: ``run`` gives the times
+    (K + 1,) and poses (K + 1, 3) of ``duration`` s commanded every ``dt`` s by
+    ``commands(t)`` -> u (N,), from pose ``q0`` (default 0) with body twist ``twist0`` (m/s,
+    m/s, rad/s; default at rest). ``symkin.physics.engine.Simulator`` is one; the caller
+    passes it in, so that sim and physics do not import each other."""
+
+    def run(self, commands: Callable[[float], np.ndarray], dt: float, duration: float,
+            q0: np.ndarray | None = None, twist0: np.ndarray | None = None,
+            progress: Callable[[float, float], None] | None = None
+            ) -> tuple[np.ndarray, np.ndarray]: ...
+
+
+# builds an Engine for a model's robot at ``params``, commanded with ``command_params``
+# (name -> value; None: the defaults, or ``params``), e.g. physics.engine.Simulator
+EngineFactory = Callable[[KinematicModel, Mapping[str, float] | None,
+                          Mapping[str, float] | None], Engine]
+
+
+def run_trajectory_in(engine: EngineFactory, model: KinematicModel, module: ModuleType,
+                      trajectory: Trajectory, dt: float = 0.01,
+                      params: Mapping[str, float] | None = None,
+                      command_params: Mapping[str, float] | None = None,
+                      progress: Callable[[float, float], None] | None = None) -> Run:
+    """Open-loop execution of ``trajectory`` in ``engine``: the commands of
+    ``run_trajectory`` (the global IK along the reference with ``command_params``, default
+    ``params``) applied to the robot built at ``params``, started at the reference's q0 with
+    its initial twist."""
+    command_params = params if command_params is None else command_params
+    check_steering(model, module, trajectory, command_params)
+    commands = open_loop_commands(module, trajectory, command_params)
+    q0, _ = trajectory.state(0.0)
+    sim = engine(model, params, command_params)
+    times, poses = sim.run(commands, dt, trajectory.duration, q0, trajectory.initial_twist(),
+                           progress)
+    reference, _ = trajectory.state(times)
+    return Run(times, poses, reference)
+
+
+def run_primitive_in(engine: EngineFactory, model: KinematicModel, module: ModuleType,
+                     prim: Primitive, dt: float = 0.01, duration: float = 10.0,
+                     params: Mapping[str, float] | None = None,
+                     progress: Callable[[float, float], None] | None = None) -> Run:
+    """A motion primitive's constant inputs applied in ``engine`` for ``duration`` s from
+    q0 = 0, started at the twist the kinematic run moves with from t = 0."""
+    u = primitive_inputs(module, prim, params)
+    sim = engine(model, params, None)
+    twist0 = module.fk_local(u, params)
+    times, poses = sim.run(lambda t: u, dt, duration, None, twist0, progress)
+    return Run(times, poses)
 
 
 def misalignment_names(model: KinematicModel) -> list[str]:

@@ -54,6 +54,13 @@ class Trajectory:
             theta, dtheta = np.zeros_like(x), np.zeros_like(x)
         return np.stack([x, y, theta], -1), np.stack([dx, dy, dtheta], -1)
 
+    def initial_twist(self) -> np.ndarray:
+        """The body twist (vx, vy, omega) (m/s, m/s, rad/s; body frame) at t = 0: what a
+        run that starts on the reference moves with."""
+        q0, qdot0 = self.state(0.0)
+        c, s = math.cos(q0[2]), math.sin(q0[2])
+        return np.array([c * qdot0[0] + s * qdot0[1], -s * qdot0[0] + c * qdot0[1], qdot0[2]])
+
 
 @dataclass(frozen=True)
 class _Circle(Trajectory):

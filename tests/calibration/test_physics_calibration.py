@@ -32,7 +32,7 @@ def _part(log: Log, start: float, end: float) -> Log:
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     require_module("mujoco")
-    from symkin.physics.recorder import record_log
+    from symkin.calibration.recorder import record_log
     from symkin.verify.check import numpy_target
 
     physical = derive(load_robot(str(_diffdrive_radii(tmp_path_factory.mktemp("phys")))))

@@ -104,7 +104,7 @@ def mujoco_runs(tmp_path_factory):
     """The calibration squares (4 m, once each way), a fresh validation square (3 m,
     clockwise), all commanded with the nominal values, in MuJoCo."""
     require_module("mujoco")
-    from symkin.physics.recorder import record_log
+    from symkin.calibration.recorder import record_log
     from symkin.verify.check import numpy_target
 
     model = derive(load_robot(str(_diffdrive_radii(tmp_path_factory.mktemp("umbmark")))))

@@ -81,8 +81,10 @@ def test_misaligned_diffdrive_drifts_with_parallel_yaw_and_scrubs_with_toe_in(nu
     parallel = {"delta_left": d, "delta_right": d}
     toe_in = {"delta_left": -d, "delta_right": d}
     engine = _engine()
-    drift = engine.run_primitive(model, module, prim, 0.01, 10.0, params=parallel).poses[-1]
-    scrub = engine.run_primitive(model, module, prim, 0.01, 10.0, params=toe_in).poses[-1]
+    drift = study.run_primitive_in(engine.Simulator, model, module, prim, 0.01, 10.0,
+                                   params=parallel).poses[-1]
+    scrub = study.run_primitive_in(engine.Simulator, model, module, prim, 0.01, 10.0,
+                                   params=toe_in).poses[-1]
     assert drift[1] == pytest.approx(5.0 * math.sin(d), rel=0.02)
     assert drift[0] == pytest.approx(5.0 * math.cos(d), rel=0.01)
     assert abs(scrub[1]) < 1e-3 and 4.5 < scrub[0] < 5.0 * math.cos(d)

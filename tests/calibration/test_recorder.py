@@ -17,7 +17,7 @@ def _mujoco():
 
 
 def test_a_straight_run_logs_wheel_angles_of_distance_over_radius():
-    from symkin.physics.recorder import record_log
+    from symkin.calibration.recorder import record_log
 
     model = model_of("diffdrive")
     log = record_log(model, lambda t: np.array([0.5, 0.5]), 0.01, None, None, "straight",
@@ -31,7 +31,7 @@ def test_a_straight_run_logs_wheel_angles_of_distance_over_radius():
 
 
 def test_a_car_logs_its_steering_inputs(numpy_of):
-    from symkin.physics.recorder import record_log
+    from symkin.calibration.recorder import record_log
 
     model, module = model_of("ackermann"), numpy_of("ackermann")
     log = record_log(model, circle(2.0, 20.0), 0.01, None, None, "circle", module=module)
