@@ -43,10 +43,10 @@ from symkin.errors import SymkinError
 from symkin.sim.primitives import (
     SPEED,
     TURN_RATE,
-    _arc_curvature,
-    _fixed_rows,
-    _rotation,
-    _translations,
+    admissible_rotation,
+    admissible_translations,
+    arc_curvature,
+    fixed_rows,
     steering_limits,
 )
 from symkin.sim.trajectories import Trajectory
@@ -413,9 +413,9 @@ def _steered(builder: _Builder, model: KinematicModel, module: ModuleType, kinds
              side: float, speed: float, turn_rate: float) -> None:
     """A straight run, then full circles left and right at STEER_FRACTIONS of the steering
     limit, at a constant speed with smooth curvature changes."""
-    c1f = _fixed_rows(model)
-    translations = _translations(c1f)
-    rotation = _rotation(c1f)
+    c1f = fixed_rows(model)
+    translations = admissible_translations(c1f)
+    rotation = admissible_rotation(c1f)
     if rotation is None or not len(translations):
         raise SymkinError(f"{model.robot.name}: no forward motion and turn to drive circles")
     forward = np.append(translations[0], 0.0)
@@ -432,7 +432,7 @@ def _steered(builder: _Builder, model: KinematicModel, module: ModuleType, kinds
                 kinds.radii + kinds.misalignments, speed0=speed, speed1=speed, **common)
     for fraction in STEER_FRACTIONS:
         angle = fraction * top
-        k = _arc_curvature(model, module, forward, rotation, angle)
+        k = arc_curvature(model, module, forward, rotation, angle)
         if k is None:
             continue
         # the yaw rate v k at most turn_rate: slower on tight circles

@@ -53,7 +53,8 @@ from symkin.derivation.wheels import sliding_row
 from symkin.description.schema import ForwardRule, WheelType
 
 __all__ = ["Primitive", "PRIMITIVES", "SPEED", "TURN_RATE", "ARC_STEER", "primitives_for",
-           "derived_primitives", "steering_limits"]
+           "derived_primitives", "steering_limits", "fixed_rows", "admissible_translations",
+           "admissible_rotation", "arc_curvature"]
 
 SPEED = 0.5  # m/s, translations and arcs of derived primitives
 TURN_RATE = 0.5  # rad/s, rotations of derived primitives
@@ -128,8 +129,10 @@ def steering_limits(model: KinematicModel) -> dict[str, float]:
             for s, limit in model.robot.steer_limits.items() if limit is not None}
 
 
-def _fixed_rows(model: KinematicModel) -> np.ndarray:
-    """C1f (n_fixed, 3): the fixed wheels' no-slip rows at the nominal parameters."""
+def fixed_rows(model: KinematicModel) -> np.ndarray:
+    """C1f (n_fixed, 3): the fixed wheels' no-slip rows at the nominal parameters (nominal
+    mounting: misalignments left out), in the description's order; (0, 3) without fixed
+    wheels. The admissible body twists xi = (vx, vy, omega) are those with C1f xi = 0."""
     values = model.robot.nominal()
     rows = [numeric_matrix(sliding_row(w, misaligned=False), values)
             for w in model.robot.wheels if w.type is WheelType.FIXED]
@@ -157,7 +160,7 @@ def _range_rows(module: ModuleType) -> np.ndarray:
     return np.where(np.abs(rows) < 1e-12, 0.0, rows)
 
 
-def _translations(c1f: np.ndarray) -> np.ndarray:
+def admissible_translations(c1f: np.ndarray) -> np.ndarray:
     """Unit directions (k, 2) of admissible translations in the body plane: the null space of
     the (x, y) columns of C1f; +x and +y when it is the whole plane. Each points forward (or
     left, if it has no x component)."""
@@ -171,7 +174,7 @@ def _translations(c1f: np.ndarray) -> np.ndarray:
                     ).reshape(-1, 2)
 
 
-def _rotation(c1f: np.ndarray) -> np.ndarray | None:
+def admissible_rotation(c1f: np.ndarray) -> np.ndarray | None:
     """The admissible twist (3,) with omega = 1 whose centre is nearest the body origin
     (C1f [p; 1] = 0 with |p| minimal), or None if the robot cannot turn."""
     if len(c1f) == 0:
@@ -236,11 +239,12 @@ def _steering(model: KinematicModel, module: ModuleType, twist: np.ndarray) -> n
     return _ik(module, twist)[len(model.speeds):]
 
 
-def _arc_curvature(model: KinematicModel, module: ModuleType, forward: np.ndarray,
+def arc_curvature(model: KinematicModel, module: ModuleType, forward: np.ndarray,
                    rotation: np.ndarray, angle: float) -> float | None:
-    """kappa > 0 with max_i |steer_i(forward + kappa rotation) - steer_i(forward)| = angle (the
-    twist's direction sets the steering), by bisection; None if no kappa up to 1e6 turns the
-    wheels that far."""
+    """The curvature kappa > 0 (1/m for a unit ``forward`` translation (2,) + 0 omega, i.e.
+    twists (3,) in m/s and rad/s) with max_i |steer_i(forward + kappa rotation) -
+    steer_i(forward)| = ``angle`` (rad; the twist's direction sets the steering, read from
+    ``module``'s IK), by bisection; None if no kappa up to 1e6 turns the wheels that far."""
     straight = _steering(model, module, forward)
 
     def change(kappa: float) -> float:
@@ -261,14 +265,14 @@ def _arc_curvature(model: KinematicModel, module: ModuleType, forward: np.ndarra
 def derived_primitives(model: KinematicModel, module: ModuleType) -> list[Primitive]:
     """Unit motions along each admissible direction of the model, as body twists (see the
     module docstring); ``module`` is the robot's generated NumPy module (its IK and FK)."""
-    c1f = _range_rows(module) if _slipping(model) else _fixed_rows(model)
+    c1f = _range_rows(module) if _slipping(model) else fixed_rows(model)
     candidates: list[tuple[str, str, np.ndarray]] = []
-    translations = _translations(c1f)
+    translations = admissible_translations(c1f)
     for direction in translations:
         (plus, plus_text), (minus, minus_text) = _translation_names(direction)
         twist = SPEED * np.append(direction, 0.0)
         candidates += [(plus, plus_text, twist), (minus, minus_text, -twist)]
-    rotation = _rotation(c1f)
+    rotation = admissible_rotation(c1f)
     if rotation is not None:
         about = "" if not rotation[:2].any() else \
             f" about ({-rotation[1]:.3g}, {rotation[0]:.3g}) m"
@@ -279,7 +283,7 @@ def derived_primitives(model: KinematicModel, module: ModuleType) -> list[Primit
         limits = steering_limits(model).values()
         angle = min(ARC_STEER, min(limits, default=math.inf) / 2)
         forward = np.append(translations[0], 0.0)
-        kappa = _arc_curvature(model, module, forward, rotation, angle)
+        kappa = arc_curvature(model, module, forward, rotation, angle)
         if kappa is not None:
             degrees = f"{math.degrees(angle):.3g}"
             for side, sign in (("left", 1.0), ("right", -1.0)):
