@@ -89,7 +89,7 @@ def _table(rows: list[tuple[str, ...]]) -> list[str]:
 def residual_figure(cal: Calibration, fmt: str = "png") -> bytes:
     """The figure: the window residuals x, y, heading over time, nominal and calibrated, and
     the dead-reckoned paths against the reference; the file's bytes in ``fmt``."""
-    from symkin.sim.plots import figure_fonts, new_figure, render_figure
+    from symkin.sim.figure_output import figure_fonts, new_figure, render_figure
 
     with figure_fonts():
         fig = new_figure(figsize=(10.0, 6.2), layout="constrained")
