@@ -25,48 +25,56 @@ spelling (``k=L+W``, ``\delta=steer``); EXPR is a description expression
 Equality: symbolically where both sides are small (an expanded difference that is 0), else
 numerically at ``POINTS`` seeded random samples (parameters within the description's domain,
 as ``check`` draws them) at 30 digits, entry by entry, relative tolerance ``TOLERANCE``.
+
+The modules: ``doc_model`` (the derived model as the document sees it: spellings, samples,
+values at 30 digits), ``doc_symbolic`` (symbolic equality where it is cheap), this one (an
+equation's sides evaluated and compared, the report).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import mpmath
 import sympy as sp
 
-from symkin.derivation.model import KinematicModel, rotation
-from symkin.description.expressions import ExpressionError, parse_expression
+from symkin.derivation.model import KinematicModel
 from symkin.description.schema import Robot
 from symkin.errors import SymkinError
 from symkin.printing.latex_printer import LatexNames
+from symkin.verify.doc_model import (
+    DIGITS,
+    OUTPUTS,
+    POINTS,
+    Definition,
+    RobotState,
+    couplings,
+    document_symbol,
+    marker_options,
+    model_value,
+    prepare,
+    sample_points,
+)
 from symkin.verify.doc_scan import Equation, Marker, scan
+from symkin.verify.doc_symbolic import symbolically_equal
 from symkin.verify.latex_math import (
     Item,
     MathError,
-    Spellings,
     canonical_symbol,
     evaluate,
     read_side,
     split_top,
     strip_layout,
 )
-from symkin.verify.reference import draw_samples
 
 __all__ = ["KINDS", "Result", "verify_document", "format_report", "POINTS", "TOLERANCE"]
 
-POINTS = 5
 TOLERANCE = mpmath.mpf("1e-15")
-DIGITS = 30
-SYMBOLIC_OPS = 300  # a difference is expanded symbolically only below this many operations
-SYMBOLIC_TERMS = 2000  # ... and this many terms once multiplied out
 
 KINDS = ("J", "jsharp", "Sigma", "C1", "B", "ik", "fk", "fk_global", "ik_global", "dfdq",
          "dfdu", "coupling", "effective_track", "define")
-# the model vector each kind binds, and the named vector of it
-_OUTPUTS = {"ik": ("ik", "inputs"), "fk": ("fk", "twist"), "fk_global": ("fk_global",
-            "pose_dot"), "ik_global": ("ik_global", "inputs")}
 
 
 @dataclass(frozen=True)
@@ -80,191 +88,19 @@ class Result:
     detail: str
 
 
-@dataclass
-class _Definition:
-    symbol: sp.Symbol
-    expr: sp.Expr
-    overrides: list[tuple[list[sp.Symbol], sp.Expr]]
-
-
-@dataclass
-class _Robot:
-    """A robot's model and the document's symbols and definitions for it."""
-
-    model: KinematicModel
-    spellings: Spellings
-    named: set[str]
-    expression_names: dict[str, sp.Expr]
-    definitions: list[_Definition] = field(default_factory=list)
-    doc_symbols: dict[str, sp.Symbol] = field(default_factory=dict)
-    samples: list[dict[sp.Symbol, sp.Float]] | None = None
-    cache: dict = field(default_factory=dict)
-
-
-def _spellings(model: KinematicModel) -> Spellings:
-    names = LatexNames(model).names
-    spellings: dict[str, sp.Symbol] = {}
-    terms = {t.symbol for s in (model.jsharp, model.ik, model.ik_global, model.dfdq,
-                                model.dfdu) for t in s.terms}
-    for symbol, tex in names.items():
-        if symbol in terms:
-            continue  # a document defines the intermediate terms it uses
-        try:
-            spellings[canonical_symbol(tex)] = symbol
-        except MathError:
-            continue
-    aliases = {"v_{x}": model.twist[0], "v_{y}": model.twist[1]}
-    for i, symbol in enumerate(model.inputs):
-        aliases[f"u_{{{i + 1}}}"] = symbol
-    for p in model.robot.parameters:
-        try:
-            aliases[canonical_symbol(p.name)] = p.symbol
-        except MathError:
-            pass
-    for spelling, symbol in aliases.items():
-        spellings.setdefault(spelling, symbol)
-    return Spellings(spellings)
-
-
-def _named(model: KinematicModel, spellings: Spellings) -> set[str]:
-    """The named quantities the document may use; a spelling the robot uses for a symbol
-    (a parameter called J) stays that symbol."""
-    named = {"J", "jsharp", "R", "R_T", "dfdq", "dfdu", "twist", "pose", "pose_dot", "inputs"}
-    if model.sigma is not None:
-        named.add("Sigma")
-    if model.C1.rows:
-        named.add("C1")
-    if model.contact is not None:
-        named.add("B")
-    taken = {"J": ("J", "jsharp"), "R": ("R", "R_T"), "B": ("B",), "u": ("inputs",),
-             "q": ("pose",), "C_{1}": ("C1",)}
-    for spelling, names in taken.items():
-        if spellings.get(spelling) is not None:
-            named -= set(names)
-    return named
-
-
-def _prepare(model: KinematicModel) -> _Robot:
-    spellings = _spellings(model)
-    robot = model.robot
-    expression_names: dict[str, sp.Expr] = {p.name: p.symbol for p in robot.parameters}
-    expression_names.update({s.name: s for s in model.inputs})
-    expression_names.update({s.name: s.symbol for s in robot.steering})
-    return _Robot(model, spellings, _named(model, spellings), expression_names)
-
-
-# ---------------------------------------------------------------------------------------------
-# options
-
-
-def _options(state: _Robot, marker: Marker) -> list[tuple[list[sp.Symbol], sp.Expr]]:
-    """The marker's NAME=EXPR options as (symbols set, value expression)."""
-    robot = state.model.robot
-    out = []
-    for option in marker.options:
-        name, sep, text = option.partition("=")
-        if not sep or not name or not text:
-            raise MathError(f"option {option!r}: write NAME=EXPR (e.g. delta=0, k=L+W)")
-        try:
-            value = parse_expression(text, state.expression_names)
-        except ExpressionError as exc:
-            raise MathError(f"option {option!r}: {exc}") from None
-        if name == "delta":
-            targets = list(robot.misalignments)
-        elif name in state.expression_names:
-            targets = [state.expression_names[name]]
-        else:
-            try:
-                spelling = canonical_symbol(name)
-            except MathError:
-                raise MathError(f"option {option!r}: {name!r} is neither a parameter or input "
-                                "of the robot nor one LaTeX symbol") from None
-            symbol = state.spellings.get(spelling)
-            if symbol is None:
-                symbol = _document_symbol(state, spelling)
-            targets = [symbol]
-        out.append((targets, value))
-    return out
-
-
-def _document_symbol(state: _Robot, spelling: str) -> sp.Symbol:
-    if spelling not in state.doc_symbols:
-        state.doc_symbols[spelling] = sp.Symbol(f"doc[{spelling}]", real=True)
-        state.spellings.names[spelling] = state.doc_symbols[spelling]
-    return state.doc_symbols[spelling]
-
-
-# ---------------------------------------------------------------------------------------------
-# samples and model values
-
-
-def _samples(state: _Robot) -> list[dict[sp.Symbol, sp.Float]]:
-    if state.samples is None:
-        model = state.model
-        out = []
-        for s in draw_samples(model, POINTS, seed=20261217):
-            values: dict[sp.Symbol, sp.Float] = {
-                p.symbol: sp.Float(repr(s.params[p.name]), DIGITS)
-                for p in model.robot.parameters}
-            for symbols, array in ((model.twist, s.arrays["twist"]),
-                                   (model.pose, s.arrays["pose"]),
-                                   (model.pose_dot, s.arrays["pose_dot"]),
-                                   (model.inputs, s.arrays["u"])):
-                for sym, v in zip(symbols, array):
-                    values[sym] = sp.Float(repr(float(v)), DIGITS)
-            for st, v in zip(model.robot.steering, s.arrays["steering"]):
-                values.setdefault(st.symbol, sp.Float(repr(float(v)), DIGITS))
-            out.append(values)
-        state.samples = out
-    return state.samples
-
-
-def _quantity(model: KinematicModel, name: str) -> sp.MatrixBase | object:
-    if name == "R" or name == "R_T":
-        matrix = rotation(model.pose[2])
-        return matrix if name == "R" else matrix.T
-    if name == "Sigma":
-        return model.sigma
-    if name == "B":
-        return model.contact.B
-    if name in ("twist", "pose", "pose_dot", "inputs"):
-        return sp.Matrix(getattr(model, name))
-    return getattr(model, name)
-
-
-def _model_value(state: _Robot, name: str, values: dict) -> mpmath.matrix:
-    """The model quantity ``name`` at the sample ``values`` (30 digits)."""
-    key = (name, tuple(sorted((str(k), str(v)) for k, v in values.items())))
-    if key not in state.cache:
-        quantity = _quantity(state.model, name)
-        if hasattr(quantity, "evaluate"):
-            matrix = quantity.evaluate(values, DIGITS)
-        else:
-            matrix = sp.Matrix(quantity).xreplace(values).evalf(DIGITS)
-        out = mpmath.matrix(matrix.rows, matrix.cols)
-        for i in range(matrix.rows):
-            for j in range(matrix.cols):
-                entry = matrix[i, j]
-                if not entry.is_real or not entry.is_finite:
-                    raise MathError(f"the model's {name} is not real at the sample point")
-                out[i, j] = mpmath.mpf(sp.Float(entry, DIGITS)._mpf_)
-        state.cache[key] = out
-    return state.cache[key]
-
-
 # ---------------------------------------------------------------------------------------------
 # evaluating a side
 
 
 @dataclass
 class _Context:
-    state: _Robot
+    state: RobotState
     kind: str
     values: dict[sp.Symbol, sp.Float]  # the sample, options applied (model symbols)
     env: dict[sp.Symbol, mpmath.mpf]  # every symbol a document expression may use
 
 
-def _context(state: _Robot, kind: str, sample: dict, options: list) -> _Context:
+def _context(state: RobotState, kind: str, sample: dict, options: list) -> _Context:
     values = dict(sample)
     env = {k: mpmath.mpf(v._mpf_) for k, v in values.items()}
     for symbols, expr in options:
@@ -275,22 +111,22 @@ def _context(state: _Robot, kind: str, sample: dict, options: list) -> _Context:
                 values[s] = sp.Float(mpmath.nstr(value, DIGITS + 5), DIGITS)
     ctx = _Context(state, kind, values, env)
     # what the relation computes: bound to the model's values
-    if kind in _OUTPUTS:
-        quantity, vector = _OUTPUTS[kind]
-        bound = _model_value(state, quantity, values)
+    if kind in OUTPUTS:
+        quantity, vector = OUTPUTS[kind]
+        bound = model_value(state, quantity, values)
         symbols = getattr(state.model, vector)
         for i, s in enumerate(symbols):
             env[s] = bound[i, 0]
     elif kind == "coupling":
-        for spelling, expr in _couplings(state).items():
-            env[_document_symbol(state, spelling)] = evaluate(expr, env)
+        for spelling, expr in couplings(state).items():
+            env[document_symbol(state, spelling)] = evaluate(expr, env)
     elif kind == "effective_track":
         from symkin.derivation.contact import effective_track
 
         found = effective_track(state.model.robot)
         if found is None:
             raise MathError("this robot has no skid-steer effective track")
-        env[_document_symbol(state, r"\chi")] = evaluate(found[1], env)
+        env[document_symbol(state, r"\chi")] = evaluate(found[1], env)
     for d in state.definitions:  # in document order: a definition may use an earlier one
         local = dict(env)
         for symbols, expr in d.overrides:
@@ -301,11 +137,6 @@ def _context(state: _Robot, kind: str, sample: dict, options: list) -> _Context:
         except MathError:
             continue  # an equation that uses it says "has no value"
     return ctx
-
-
-def _couplings(state: _Robot) -> dict[str, sp.Expr]:
-    return {r"\beta_{s%s}" % w.label: w.coupling for w in state.model.robot.steered
-            if w.coupling is not None}
 
 
 def _value(items: list[Item], ctx: _Context) -> mpmath.matrix:
@@ -353,14 +184,14 @@ def _named_value(name: str, ctx: _Context) -> mpmath.matrix:
     if name in ("twist", "pose", "pose_dot", "inputs"):
         symbols = getattr(model, name)
         return mpmath.matrix([[ctx.env[s]] for s in symbols])
-    return _model_value(ctx.state, name, ctx.values)
+    return model_value(ctx.state, name, ctx.values)
 
 
 # ---------------------------------------------------------------------------------------------
 # one equation
 
 
-def _sides(state: _Robot, text: str) -> list[tuple[str, list[Item]]]:
+def _sides(state: RobotState, text: str) -> list[tuple[str, list[Item]]]:
     text = strip_layout(text)
     parts = [p.strip() for p in split_top(text, "=")]
     if len(parts) < 2 or not all(parts):
@@ -408,7 +239,7 @@ def _sample_text(ctx: _Context, used: set[sp.Symbol]) -> str:
     model = ctx.state.model
     names = dict(LatexNames(model).names)
     names.update({s: spelling for spelling, s in ctx.state.doc_symbols.items()})
-    outputs = set(getattr(model, _OUTPUTS[ctx.kind][1])) if ctx.kind in _OUTPUTS else set()
+    outputs = set(getattr(model, OUTPUTS[ctx.kind][1])) if ctx.kind in OUTPUTS else set()
     inputs = {"ik": model.twist, "fk": model.inputs, "fk_global": model.pose[2:] +
               model.inputs, "ik_global": model.pose[2:] + model.pose_dot}.get(ctx.kind, ())
     defined = {d.symbol for d in ctx.state.definitions}
@@ -419,27 +250,27 @@ def _sample_text(ctx: _Context, used: set[sp.Symbol]) -> str:
     return ", ".join(f"{names.get(s, s.name)} = {mpmath.nstr(ctx.env[s], 6)}" for s in shown)
 
 
-def _check_equation(state: _Robot, equation: Equation) -> tuple[str, str]:
+def _check_equation(state: RobotState, equation: Equation) -> tuple[str, str]:
     marker = equation.marker
     kind = marker.kind
-    options = _options(state, marker)
+    options = marker_options(state, marker)
     if kind == "define":
         return _define(state, equation, options)
     if kind == "coupling":  # the symbols the relation computes, named by the document
-        for spelling in _couplings(state):
-            _document_symbol(state, spelling)
+        for spelling in couplings(state):
+            document_symbol(state, spelling)
     elif kind == "effective_track":
-        _document_symbol(state, r"\chi")
+        document_symbol(state, r"\chi")
     sides = _sides(state, equation.text)
     used: set[sp.Symbol] = set()
     for _, items in sides:
         used |= _symbols_of(items)
     used |= {d.symbol for d in state.definitions}  # a definition may use another
-    symbolic = _symbolic(state, kind, sides, options)
+    symbolic = symbolically_equal(state, kind, sides, options)
     if symbolic:
         return "ok", "symbolic"
     checked = 0
-    for sample in _samples(state):
+    for sample in sample_points(state):
         ctx = _context(state, kind, sample, options)
         values = [(text, items, _value(items, ctx)) for text, items in sides]
         first_text, first_items, first = values[0]
@@ -464,7 +295,7 @@ def _check_equation(state: _Robot, equation: Equation) -> tuple[str, str]:
     return "ok", f"{entries} entr{'y' if entries == 1 else 'ies'}, numeric at {checked} points"
 
 
-def _hint(state: _Robot, used: set[sp.Symbol], options: list) -> str:
+def _hint(state: RobotState, used: set[sp.Symbol], options: list) -> str:
     robot = state.model.robot
     set_ = {s for symbols, _ in options for s in symbols}
     if not any(d in used or d in set_ for d in robot.misalignments):
@@ -473,7 +304,7 @@ def _hint(state: _Robot, used: set[sp.Symbol], options: list) -> str:
     return ""
 
 
-def _define(state: _Robot, equation: Equation, options: list) -> tuple[str, str]:
+def _define(state: RobotState, equation: Equation, options: list) -> tuple[str, str]:
     text = strip_layout(equation.text)
     parts = [p.strip() for p in split_top(text, "=")]
     if len(parts) != 2:
@@ -487,100 +318,9 @@ def _define(state: _Robot, equation: Equation, options: list) -> tuple[str, str]
     items = read_side(parts[1], state.spellings, set())
     if len(items) != 1 or items[0].kind != "scalar":
         raise MathError("a definition's right side is a scalar expression")
-    symbol = _document_symbol(state, spelling)
-    state.definitions.append(_Definition(symbol, items[0].value, options))
+    symbol = document_symbol(state, spelling)
+    state.definitions.append(Definition(symbol, items[0].value, options))
     return "ok", f"defines {spelling}"
-
-
-# ---------------------------------------------------------------------------------------------
-# symbolic equality where cheap
-
-
-def _expanded_terms(expr: sp.Basic) -> int:
-    """An upper bound of the terms ``expand`` makes of ``expr`` (a product of sums multiplies
-    out, a power of a sum is a product of it)."""
-    if isinstance(expr, sp.Add):
-        return sum(_expanded_terms(a) for a in expr.args)
-    if isinstance(expr, sp.Mul):
-        out = 1
-        for a in expr.args:
-            out *= _expanded_terms(a)
-            if out > SYMBOLIC_TERMS:
-                return out
-        return out
-    if isinstance(expr, sp.Pow) and expr.args[1].is_Integer and expr.args[1] > 0:
-        return _expanded_terms(expr.args[0]) ** min(int(expr.args[1]), 64)
-    if expr.args and max(_expanded_terms(a) for a in expr.args) > SYMBOLIC_TERMS:
-        return SYMBOLIC_TERMS + 1  # a function of a large argument
-    return 1
-
-
-def _small(expr: sp.Basic) -> bool:
-    """Cheap to expand: small exponents, few operations, few terms once multiplied out."""
-    for node in sp.preorder_traversal(expr):
-        if isinstance(node, sp.Pow):
-            exponent = node.args[1]
-            if not (exponent.is_Rational and abs(exponent) <= 8):
-                return False
-    return sp.count_ops(expr) <= SYMBOLIC_OPS and _expanded_terms(expr) <= SYMBOLIC_TERMS
-
-
-def _symbolic(state: _Robot, kind: str, sides: list, options: list) -> bool:
-    """Both sides as exact matrices when they are small and bind nothing (matrix equations of
-    J, Sigma, C_1, B and entries of them), and every entry's expanded difference is 0."""
-    if kind in _OUTPUTS or kind in ("coupling", "effective_track"):
-        return False
-    subs: dict[sp.Symbol, sp.Expr] = {}
-    for symbols, expr in options:
-        for s in symbols:
-            subs[s] = expr
-    definitions = {}
-    for d in state.definitions:
-        definitions[d.symbol] = d.expr.xreplace(definitions)
-    matrices = []
-    for _, items in sides:
-        m = _exact(state, items)
-        if m is None:
-            return False
-        matrices.append(m.xreplace(definitions).xreplace(subs))
-    first = matrices[0]
-    for m in matrices[1:]:
-        if m.shape != first.shape:
-            return False
-        for a, b in zip(first, m):
-            difference = sp.Add(a, -b)
-            if not _small(difference):
-                return False
-            with sp.evaluate(True):
-                if sp.expand(difference.doit()) != 0:
-                    return False
-    return True
-
-
-def _exact(state: _Robot, items: list[Item]) -> sp.Matrix | None:
-    out = None
-    scale = sp.Integer(1)
-    for item in items:
-        if item.kind == "scalar":
-            scale = scale * item.value
-            continue
-        if item.post:
-            return None
-        if item.kind == "matrix":
-            m = sp.Matrix([[e for e, _ in row] for row in item.value])
-        elif item.kind == "named" and item.value in ("J", "C1", "Sigma", "B"):
-            m = sp.Matrix(_quantity(state.model, item.value))
-        else:
-            return None
-        if out is None:
-            out = m
-        elif out.cols == m.rows:
-            out = out * m
-        else:
-            return None
-    if out is None:
-        out = sp.Matrix([[1]])
-    return out * scale
 
 
 # ---------------------------------------------------------------------------------------------
@@ -597,7 +337,7 @@ def verify_document(path: Path, load: Callable[[str], Robot],
     except (OSError, UnicodeDecodeError) as exc:
         raise SymkinError(f"{path}: cannot read the document ({exc})") from None
     equations = scan(path, text)
-    robots: dict[str, _Robot] = {}
+    robots: dict[str, RobotState] = {}
     results: list[Result] = []
     for eq in equations:
         marker = eq.marker
@@ -608,7 +348,7 @@ def verify_document(path: Path, load: Callable[[str], Robot],
                                   f"unknown kind {marker.kind!r} (one of {', '.join(KINDS)})"))
             continue
         if marker.robot not in robots:
-            robots[marker.robot] = _prepare(derive(load(marker.robot)))
+            robots[marker.robot] = prepare(derive(load(marker.robot)))
         state = robots[marker.robot]
         try:
             with mpmath.workdps(DIGITS):

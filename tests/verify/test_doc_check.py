@@ -352,11 +352,11 @@ def test_a_product_of_powers_is_decided_numerically_not_expanded(tmp_path):
     expansion is not tried (it would not finish), the samples decide."""
     import sympy as sp
 
-    from symkin.verify.doc_check import SYMBOLIC_TERMS, _small
+    from symkin.verify.doc_symbolic import SYMBOLIC_TERMS, is_small
 
     L, W, r = sp.symbols("L W r")
     product = sp.Mul(*[sp.Pow(L + W + r + k, 8) for k in range(1, 5)])
-    assert not _small(product) and sp.count_ops(product) < 300
+    assert not is_small(product) and sp.count_ops(product) < 300
     entry = "(L+W+r+1)^{8} (L+W+r+2)^{8} (L+W+r+3)^{8} (L+W+r+4)^{8}"
     results, _ = verify(tmp_path, "% symkin: mecanum J delta=0\n\\[ J = \\begin{bmatrix} "
                         f"{entry} & -1 & -(L + W) \\\\ 1 & 1 & L + W \\\\ 1 & 1 & -(L + W) "
