@@ -59,15 +59,9 @@ from symkin.verify.doc_model import (
 )
 from symkin.verify.doc_scan import Equation, Marker, scan
 from symkin.verify.doc_symbolic import symbolically_equal
-from symkin.verify.latex_math import (
-    Item,
-    MathError,
-    canonical_symbol,
-    evaluate,
-    read_side,
-    split_top,
-    strip_layout,
-)
+from symkin.verify.latex_math import Item, read_side
+from symkin.verify.latex_scalars import evaluate
+from symkin.verify.latex_symbols import MathError, canonical_symbol, split_top, strip_layout
 
 __all__ = ["KINDS", "Result", "verify_document", "format_report", "POINTS", "TOLERANCE"]
 

@@ -16,7 +16,7 @@ from symkin.derivation.model import KinematicModel, rotation
 from symkin.description.expressions import ExpressionError, parse_expression
 from symkin.printing.latex_printer import LatexNames
 from symkin.verify.doc_scan import Marker
-from symkin.verify.latex_math import MathError, Spellings, canonical_symbol
+from symkin.verify.latex_symbols import MathError, Spellings, canonical_symbol
 from symkin.verify.reference import draw_samples
 
 __all__ = ["POINTS", "DIGITS", "OUTPUTS", "Definition", "RobotState", "prepare",

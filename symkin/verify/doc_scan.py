@@ -186,7 +186,7 @@ def _latex(text: str, source: str) -> list[tuple]:
 def _align_lines(body: str, first_line: int, line: int) -> list[tuple[int, str]]:
     """The equations of an ``align`` body: rows split at ``\\\\``, alignment ``&`` removed, a
     row that starts with ``=`` joined to the one above; (line offset from ``line``, text)."""
-    from symkin.verify.latex_math import split_top
+    from symkin.verify.latex_symbols import split_top
 
     out: list[tuple[int, str]] = []
     offset = 0

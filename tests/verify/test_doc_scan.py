@@ -8,7 +8,8 @@ import sympy as sp
 
 from symkin.errors import SymkinError
 from symkin.verify.doc_scan import scan
-from symkin.verify.latex_math import MathError, Spellings, canonical_symbol, parse_scalar
+from symkin.verify.latex_scalars import parse_scalar
+from symkin.verify.latex_symbols import MathError, Spellings, canonical_symbol
 
 
 def found(name, text):
