@@ -164,3 +164,44 @@ def test_required_steering_is_the_bicycles_at_the_largest_curvature(numpy_of):
                                    {}) == {}
     with pytest.raises(SymkinError, match=r"would need a steering angle of 78\.7 deg"):
         study.check_steering(model, mod, lemniscate(a=1.0, b=2.0), {})
+
+
+
+class _KinematicEngine:
+    """An Engine for ``study.run_*_in`` without MuJoCo: ``module`` integrated exactly, the
+    call recorded (the engine receives the commands, the start pose and the start twist)."""
+
+    def __init__(self, module, params, call: dict):
+        self.module, self.params, self.call = module, params, call
+
+    def run(self, commands, dt, duration, q0=None, twist0=None, progress=None):
+        self.call.update(q0=q0, twist0=twist0, duration=duration)
+        start = np.zeros(3) if q0 is None else q0
+        return integrate(self.module, start, commands, dt, duration, "exact", self.params)
+
+
+def test_an_engine_given_to_the_study_runs_its_open_loop_commands(numpy_of):
+    """sim does not import physics: the caller hands it the engine (physics.engine.Simulator
+    in the CLI and the report); a kinematic stand-in gives the kinematic run back."""
+    model, module = model_of("diffdrive"), numpy_of("diffdrive")
+    calls: list[dict] = []
+
+    def engine(built, params, command_params):
+        assert built is model
+        calls.append({"params": params, "command_params": command_params})
+        return _KinematicEngine(module, params, calls[-1])
+
+    trajectory = circle()
+    run = study.run_trajectory_in(engine, model, module, trajectory, 0.01, command_params={})
+    assert calls[-1]["params"] is None and calls[-1]["command_params"] == {}
+    assert calls[-1]["duration"] == trajectory.duration
+    assert np.allclose(calls[-1]["twist0"], [2 * math.pi / 10.0, 0.0, 2 * math.pi / 10.0])
+    assert np.array_equal(calls[-1]["twist0"], trajectory.initial_twist())
+    kinematic = run_trajectory(model, module, trajectory, 0.01, "exact")
+    assert np.array_equal(run.poses, kinematic.poses)
+    assert np.array_equal(run.reference, kinematic.reference)
+    prim = study.primitive(model, module, "forward")
+    run = study.run_primitive_in(engine, model, module, prim, 0.01, 2.0)
+    assert calls[-1]["q0"] is None and calls[-1]["command_params"] is None
+    assert np.allclose(calls[-1]["twist0"], [0.5, 0.0, 0.0])
+    assert np.allclose(run.poses[-1], [1.0, 0.0, 0.0], atol=1e-12)
