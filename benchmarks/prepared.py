@@ -20,8 +20,8 @@ import sympy as sp
 from symkin import derive, load_robot
 from symkin.derivation.model import POSE
 from symkin.files import write_files
+from symkin.runtime import load_module
 from symkin.targets import numpy as numpy_target
-from symkin.verify.runners import load_module
 
 NUMPY_BATCH = 1_000_000
 

@@ -27,9 +27,9 @@ from sympy.core.cache import clear_cache
 from symkin import derive, list_presets, load_robot
 from symkin.files import write_files
 from symkin.printing.steps import lowered_functions
+from symkin.runtime import load_module
 from symkin.targets import latex as latex_target
 from symkin.targets import numpy as numpy_target
-from symkin.verify.runners import load_module
 
 BATCH = 100_000
 RESULTS_MD = Path(__file__).resolve().parent / "results.md"

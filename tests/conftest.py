@@ -11,8 +11,8 @@ import pytest
 
 from symkin import derive, list_presets, load_robot
 from symkin.files import write_files
+from symkin.runtime import load_module
 from symkin.targets import numpy as numpy_target
-from symkin.verify.runners import load_module
 
 PRESETS = list_presets()
 ROOT = Path(__file__).resolve().parents[1]

@@ -40,9 +40,10 @@ from hypothesis import strategies as st
 from symkin import SymkinError, derive, load_robot
 from symkin.description import parse_robot
 from symkin.files import write_files
+from symkin.runtime import load_module
 from symkin.targets import render_targets
+from symkin.targets.c.runner import STRICT_C_FLAGS, find_c_compiler
 from symkin.verify.check import run_check
-from symkin.verify.runners import STRICT_C_FLAGS, find_c_compiler, load_module
 from tests.conftest import require_module, require_tool
 
 SCALE = float(os.environ.get("SYMKIN_FUZZ_EXAMPLES", "1"))

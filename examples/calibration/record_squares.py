@@ -15,10 +15,10 @@ from pathlib import Path
 
 from symkin import derive, load_robot
 from symkin.calibration.plan import excitation_plan
+from symkin.calibration.recorder import record_log
 from symkin.description.loader import preset_path
 from symkin.files import write_set
-from symkin.physics.recorder import record_log
-from symkin.verify.check import numpy_target
+from symkin.runtime import numpy_module as numpy_target
 
 HERE = Path(__file__).resolve().parent
 PHYSICAL = {"r_left": 0.1008, "r_right": 0.0995, "L": 0.405,

@@ -1,5 +1,5 @@
-"""The MJCF target against the model (the read-back itself is ``symkin.targets.mjcf.readback``,
-re-exported here until every import follows)."""
+"""The MJCF target against the model: one number for how far the compiled model's wheel rows
+are from the derivation's (the read-back itself is ``symkin.targets.mjcf.readback``)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from symkin.derivation.model import KinematicModel
 from symkin.targets.mjcf.readback import mjcf_problems, mjcf_rows, model_rows
 from symkin.verify.reference import relative_error
 
-__all__ = ["mjcf_rows", "model_rows", "mjcf_problems", "mjcf_geometry_error"]
+__all__ = ["mjcf_geometry_error"]
 
 
 def mjcf_geometry_error(model: KinematicModel, path: Path) -> float:

@@ -9,8 +9,9 @@ import pytest
 from symkin.cli import main
 from symkin.description.schema import WheelType
 from symkin.targets.mjcf.layout import robot_layout
+from symkin.targets.mjcf.readback import mjcf_rows, model_rows
 from symkin.targets.mjcf.writer import mjcf_xml
-from symkin.verify.mjcf import mjcf_geometry_error, mjcf_rows, model_rows
+from symkin.verify.mjcf import mjcf_geometry_error
 from tests.conftest import PRESETS, ROOT, model_of, require_module
 
 

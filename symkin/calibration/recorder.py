@@ -11,7 +11,6 @@ messages.
 
 from __future__ import annotations
 
-import math
 import warnings
 from collections.abc import Callable, Mapping
 from types import ModuleType
@@ -50,11 +49,9 @@ def record_log(model: KinematicModel, trajectory_or_commands: Trajectory
             module = numpy_target(model, None)
         check_steering(model, module, trajectory, command_params)
         commands = open_loop_commands(module, trajectory, command_params)
-        q0, qdot0 = trajectory.state(0.0)
-        c, s = math.cos(q0[2]), math.sin(q0[2])
-        twist0 = np.array([c * qdot0[0] + s * qdot0[1], -s * qdot0[0] + c * qdot0[1],
-                           qdot0[2]])
-        if not np.any(twist0):
+        q0, _ = trajectory.state(0.0)
+        twist0 = trajectory.initial_twist()
+        if not np.any(twist0):  # a reference that starts at rest: no launch
             twist0 = None
         duration = trajectory.duration
     else:
