@@ -20,12 +20,14 @@ import signal
 import sys
 import tempfile
 import threading
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["write_set", "write_atomic", "write_files", "deferred_signals", "temporary_folder",
-           "Terminated", "raise_terminated", "redeliver_swallowed_signals"]
+from symkin.errors import SymkinError
+
+__all__ = ["write_set", "write_atomic", "write_files", "check_destinations", "deferred_signals",
+           "temporary_folder", "Terminated", "raise_terminated", "redeliver_swallowed_signals"]
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
@@ -223,3 +225,63 @@ def write_atomic(path: Path, text: str | bytes) -> None:
 def write_files(folder: Path, files: Sequence[tuple[str, str | bytes]]) -> list[Path]:
     """Write [(file name, text)] into ``folder`` as one set; returns the paths written."""
     return write_set([(Path(folder) / name, text) for name, text in files])
+
+
+def check_destinations(files: Mapping[str, str | None] | None = None,
+                       folders: Mapping[str, str | None] | None = None) -> None:
+    """Refuse, before any work, destinations a command could not write: ``files`` and
+    ``folders`` map an option (``"--csv"``) to the path it was given (None: not given).
+
+    Refused, as a SymkinError of one line naming the option and the path: an empty path, a
+    folder where a file is needed and a file where a folder is needed, a path whose nearest
+    existing ancestor is a file or a folder this process cannot write (or on a read-only file
+    system), and two file options naming the same file. Nothing is created.
+    """
+    seen: dict[Path, str] = {}
+    for kind, given in (("file", files or {}), ("folder", folders or {})):
+        for option, text in given.items():
+            if text is None:
+                continue
+            problem = _destination_problem(str(text), kind)
+            if problem:
+                shown = text if text.strip() else repr(text)
+                raise SymkinError(f"{option} {shown}: {problem}")
+            if kind == "file":
+                resolved = Path(text).resolve()
+                if resolved in seen:
+                    raise SymkinError(f"{seen[resolved]} and {option} name the same file "
+                                      f"{text!r}")
+                seen[resolved] = option
+
+
+def _destination_problem(text: str, kind: str) -> str | None:
+    """What keeps ``text`` from being written as a ``kind`` ("file" or "folder"), or None."""
+    if not text.strip():
+        return f"an empty path (name a {kind})"
+    path = Path(text)
+    if kind == "file" and (text.endswith(os.sep) or path.name in ("", ".", "..")):
+        return "names a folder, not a file"
+    if path.exists():
+        if kind == "file" and path.is_dir():
+            return "is a folder, not a file"
+        if kind == "folder" and not path.is_dir():
+            return "is a file, not a folder"
+    # the folder that receives the new entry: the file's folder, or the folder itself
+    folder = path if kind == "folder" else path.parent
+    probe = folder.absolute()
+    while not probe.exists() and probe.parent != probe:
+        probe = probe.parent
+    if not probe.is_dir():
+        return f"{probe} is a file, not a folder"
+    if not os.access(probe, os.W_OK | os.X_OK) or _read_only(probe):
+        return f"{probe} is not writable"
+    return None
+
+
+def _read_only(folder: Path) -> bool:
+    """True if ``folder`` is on a file system mounted read-only (root may write anywhere
+    else, so os.access alone does not tell)."""
+    try:
+        return bool(os.statvfs(folder).f_flag & os.ST_RDONLY)
+    except OSError:
+        return False

@@ -122,3 +122,50 @@ except Terminated:
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             timeout=60)
     assert result.stdout.strip() == "terminated" and "Exception ignored" not in result.stderr
+
+
+def test_destinations_that_can_be_written_pass_and_nothing_is_created(tmp_path):
+    from symkin.files import check_destinations
+
+    (tmp_path / "old.csv").write_text("x")
+    check_destinations(files={"--csv": str(tmp_path / "old.csv"),
+                              "--plot": str(tmp_path / "new" / "deeper" / "fig.png"),
+                              "--out": None},
+                       folders={"--dir": str(tmp_path / "gen" / "sub"), "--here": "."})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["old.csv"]
+
+
+@pytest.mark.parametrize(("files", "folders", "message"), [
+    ({"--csv": " "}, {}, "--csv ' ': an empty path (name a file)"),
+    ({}, {"--out": ""}, "--out '': an empty path (name a folder)"),
+    ({"--csv": "d"}, {}, "--csv d: is a folder, not a file"),
+    ({"--csv": "d/.."}, {}, "--csv d/..: names a folder, not a file"),
+    ({}, {"--out": "f"}, "--out f: is a file, not a folder"),
+    ({}, {"--out": "f/a/b"}, "--out f/a/b: {tmp}/f is a file, not a folder"),
+    ({"--a": "x.csv", "--b": "d/../x.csv"}, {}, "--a and --b name the same file 'd/../x.csv'"),
+])
+def test_destinations_that_cannot_be_written_are_refused_in_one_line(tmp_path, monkeypatch,
+                                                                     files, folders, message):
+    from symkin.errors import SymkinError
+    from symkin.files import check_destinations
+
+    (tmp_path / "d").mkdir()
+    (tmp_path / "f").write_text("x")
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SymkinError) as info:
+        check_destinations(files=files, folders=folders)
+    assert str(info.value) == message.format(tmp=tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d", "f"]
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into a read-only folder")
+def test_a_read_only_folder_is_refused(tmp_path):
+    from symkin.errors import SymkinError
+    from symkin.files import check_destinations
+
+    (tmp_path / "ro").mkdir(mode=0o555)
+    try:
+        with pytest.raises(SymkinError, match="ro is not writable"):
+            check_destinations(files={"--csv": str(tmp_path / "ro" / "new" / "x.csv")})
+    finally:
+        (tmp_path / "ro").chmod(0o755)
