@@ -118,12 +118,12 @@ def write_cli_reference() -> list[str]:
     """``_generated/cli/<command>.txt``: each subcommand's ``--help``, 80 columns wide."""
     import argparse
 
-    from symkin.cli import _parser
+    from symkin.cli import build_parser
 
     previous = os.environ.get("COLUMNS")
     os.environ["COLUMNS"] = "80"
     try:
-        parser = _parser()
+        parser = build_parser()
         write_if_changed(GENERATED / "cli" / "symkin.txt", parser.format_help())
         sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
         for name, command in sub.choices.items():

@@ -121,7 +121,8 @@ def test_csv_and_plot_are_written_together_or_not_at_all(capsys, tmp_path):
             "--plot", str(plot), "-q"]
     code = main(argv)
     out, err = capsys.readouterr()
-    assert code == 2 and err == f"symkin: error: {plot}: exists and is not a file\n"
+    # refused before the simulation (symkin.files.check_destinations), naming the option
+    assert code == 2 and err == f"symkin: error: --plot {plot}: is a folder, not a file\n"
     assert not csv.exists() and list(plot.iterdir()) == [] and _leftovers(tmp_path) == []
     plot.rmdir()
     assert main(argv) == 0

@@ -1,0 +1,142 @@
+"""``symkin simulate ROBOT``: a motion primitive or an open-loop trajectory, integrated or run
+in MuJoCo, or a Monte Carlo tolerance analysis (the work is ``symkin.simulate``'s)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from symkin.cli.common import Parents, Progress, load_robot_argument
+from symkin.errors import SymkinError
+from symkin.files import check_destinations
+from symkin.simulate import ENGINES, INTEGRATORS, TRAJECTORY_NAMES, Setup, SimulateOptions
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
+    p = sub.add_parser("simulate", parents=[parents.robot, parents.model, parents.quiet],
+                       help="integrate q_dot = f(q, u) for a motion primitive or an open-loop "
+                       "reference trajectory",
+                       epilog="--model applies to the kinematic engine.")
+    p.add_argument("--primitive", metavar="NAME", help="a motion primitive (name or letter): "
+                   "the paper's Tables 1-4 for its four presets, derived from the model for any "
+                   "other robot (an unknown name lists them)")
+    p.add_argument("--trajectory", choices=TRAJECTORY_NAMES,
+                   help="open-loop execution of a reference trajectory (commands from the IK)")
+    p.add_argument("--dt", type=float, default=0.01, help="integration step, s (default 0.01)")
+    p.add_argument("--T", type=float, default=None,
+                   help="duration, s (default: 10 for primitives, the trajectory's own)")
+    p.add_argument("--integrator", choices=INTEGRATORS, default=None,
+                   help="explicit Euler (the paper's ode1, default), RK4, or the exact arc "
+                   "(kinematic engine only)")
+    p.add_argument("--engine", choices=ENGINES, default="kinematic",
+                   help="integrate the kinematic model (default) or run the robot's MJCF "
+                   "model in MuJoCo with the same commands (needs symkin[physics])")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="a parameter of the simulated robot, e.g. delta_left=2deg (repeatable)")
+    p.add_argument("--neglect-misalignment", action="store_true",
+                   help="compute the commands with the nominal model (the --set values act on "
+                   "the robot only)")
+    p.add_argument("--hold-heading", action="store_true",
+                   help="hold theta = 0 along the trajectory (holonomic robots)")
+    p.add_argument("--misalign-spread", metavar="ANGLE",
+                   help="Monte Carlo tolerance analysis: every wheel's mounting error drawn "
+                   "from N(0, ANGLE^2) (e.g. 1deg), unknown to the commands")
+    p.add_argument("--samples", type=int, default=1000,
+                   help="Monte Carlo rollouts (default 1000), computed in batches of 10,000 "
+                   "with a progress line per batch")
+    p.add_argument("--seed", type=int, default=0, help="Monte Carlo seed (default 0)")
+    p.add_argument("--csv", metavar="FILE", help="write t, pose (and reference) as CSV")
+    p.add_argument("--plot", metavar="FILE", help="write a figure of the path, PNG, PDF or "
+                   "SVG as the suffix says (with --csv: both or neither are written)")
+    p.set_defaults(func=run)
+
+
+def _options(args: argparse.Namespace) -> SimulateOptions:
+    return SimulateOptions(
+        primitive=args.primitive, trajectory=args.trajectory, dt=args.dt, duration=args.T,
+        integrator=args.integrator, engine=args.engine, assignments=tuple(args.set),
+        neglect_misalignment=args.neglect_misalignment, hold_heading=args.hold_heading,
+        misalign_spread=args.misalign_spread, samples=args.samples, seed=args.seed,
+        model=args.model)
+
+
+def run(args: argparse.Namespace) -> int:
+    try:
+        return _run(args)
+    except ValueError as exc:  # e.g. a duration that is not a whole number of steps
+        raise SymkinError(str(exc)) from None
+
+
+def _run(args: argparse.Namespace) -> int:
+    from symkin import simulate
+
+    check_destinations(files={"--csv": args.csv, "--plot": args.plot})
+    options = _options(args)
+    plot_format = None
+    if args.plot:
+        from symkin.sim.plots import figure_format
+
+        plot_format = figure_format(args.plot)
+    simulate.validate(options, outputs=[o for o, v in (("--csv", args.csv),
+                                                       ("--plot", args.plot)) if v])
+    setup = simulate.prepare(load_robot_argument(args), options)
+    model = setup.model
+    if options.monte_carlo:
+        return _monte_carlo(args, options, setup)
+    result = simulate.simulate(setup, options, Progress(args.quiet).step)
+    if result.trajectory is not None:
+        m = result.run.metrics()
+        print(f"{model.robot.name}, {result.trajectory}, {result.how}, dt = {options.dt} s: "
+              f"position RMSE {float(m['rmse']):.3e} m, final {float(m['final']):.3e} m, "
+              f"max {float(m['max']):.3e} m")
+    x, y, theta = (round(float(v), 6) + 0.0 for v in result.run.poses[-1])  # no "-0.000000"
+    print(f"final pose: x = {x:.6f} m, y = {y:.6f} m, theta = {theta:.6f} rad")
+    if options.model is not None:
+        from symkin.sim.study import model_label
+
+        print(f"simulated with the {model_label(model)}")
+    outputs: list[tuple[Path, str | bytes]] = []  # rendered first, then written as one set
+    if args.csv:
+        outputs.append((Path(args.csv), result.csv_text()))
+    if plot_format:
+        outputs.append((Path(args.plot), result.figure(plot_format)))
+    if outputs:
+        from symkin.files import write_set
+
+        write_set(outputs)
+        for name in (args.csv, args.plot):
+            if name:
+                print(name)
+    return 0
+
+
+def _monte_carlo(args: argparse.Namespace, options: SimulateOptions, setup: Setup) -> int:
+    import numpy as np
+
+    from symkin import simulate
+    from symkin.sim.study import model_label
+
+    spread = simulate.misalignment_spread(options)
+    start = time.perf_counter()
+
+    def progress(done: int, total: int) -> None:  # one line per chunk of rollouts
+        if not args.quiet:
+            elapsed = time.perf_counter() - start
+            print(f"  rollouts {done:,}/{total:,}: {elapsed:.1f} s, about "
+                  f"{elapsed * (total - done) / done:.0f} s left", file=sys.stderr, flush=True)
+
+    if not args.quiet:
+        print(f"  {options.samples:,} rollouts with delta ~ N(0, ({np.degrees(spread):g} "
+              f"deg)^2), {simulate.monte_carlo_chunk(options):,} at a time", file=sys.stderr,
+              flush=True)
+    summary = simulate.monte_carlo(setup, options, progress)
+    print(f"{setup.model.robot.name}: final position error of {summary.samples} robots with "
+          f"random mounting errors (sigma {np.degrees(spread):g} deg per wheel, not "
+          "modelled):")
+    print("  " + ", ".join(f"{key} {value:.4e} m" for key, value in summary.statistics.items()))
+    print(f"  simulated with the {model_label(setup.model)}")
+    return 0
