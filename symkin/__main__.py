@@ -1,3 +1,3 @@
-from symkin.cli import main
+from symkin._startup import main
 
 raise SystemExit(main())

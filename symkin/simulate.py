@@ -93,7 +93,7 @@ class SimulateOptions:
 def _check_times(options: SimulateOptions) -> None:
     """A positive step and duration, a whole number of steps within the integrator's limit,
     a valid seed and sample count."""
-    from symkin.sim.integrators import MAX_STEPS
+    from symkin.timegrid import MAX_STEPS
 
     dt, duration = options.dt, options.duration
     if not (math.isfinite(dt) and dt > 0):
@@ -171,8 +171,8 @@ class Setup:
 def prepare(robot: Robot, options: SimulateOptions) -> Setup:
     """Derive the robot's model and read the assignments against it."""
     from symkin.description.assignments import parse_assignments
+    from symkin.runtime import numpy_module as numpy_target
     from symkin.sim import study
-    from symkin.verify.check import numpy_target
 
     model = derivation.derive(study.model_robot(robot, options.model))
     module = numpy_target(model, None)
@@ -240,7 +240,8 @@ def simulate(setup: Setup, options: SimulateOptions, step: Step = _quiet) -> Sim
         prim = study.primitive(model, module, options.primitive)
         with step(f"  {verb} {prim.name}"):
             if mujoco:
-                run = engine.run_primitive(model, module, prim, options.dt, duration, params)
+                run = study.run_primitive_in(engine.Simulator, model, module, prim, options.dt,
+                                             duration, params)
             else:
                 run = study.run_primitive(module, prim, options.dt, duration, integrator,
                                           params)
@@ -262,8 +263,8 @@ def simulate(setup: Setup, options: SimulateOptions, step: Step = _quiet) -> Sim
     study.check_steering(model, module, trajectory, command_params)  # before any output
     with step(f"  {verb} the {trajectory.name}"):
         if mujoco:
-            run = engine.run_trajectory(model, module, trajectory, options.dt, params,
-                                        command_params)
+            run = study.run_trajectory_in(engine.Simulator, model, module, trajectory,
+                                              options.dt, params, command_params)
         else:
             run = study.run_trajectory(model, module, trajectory, options.dt, integrator,
                                        params, command_params)

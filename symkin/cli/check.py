@@ -12,29 +12,22 @@ from symkin.errors import SymkinError
 __all__ = ["add_parser", "run"]
 
 
-def _check_targets() -> tuple[str, ...]:
-    from symkin.verify.check import CHECK_TARGETS  # symkin.verify: not imported at start-up
-
-    return tuple(CHECK_TARGETS)
-
-
 def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
+    from symkin.targets import check_help
+
     p = sub.add_parser("check", parents=[parents.robot, parents.wheel_speed, parents.quiet],
                        help="compare every generated function with the SymPy model "
                        "in 30-digit precision, and check the model's identities")
     p.add_argument("--samples", type=int, default=20, help="random samples (default 20)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.add_argument("--targets", default=None, metavar="TARGETS", help=LazyHelp(
-        lambda: f"comma-separated targets to check (default {','.join(_check_targets())}; C "
-        "is compiled with the system compiler, skipped with a notice if there is none; MJCF "
-        "needs MuJoCo)"))
+    p.add_argument("--targets", default=None, metavar="TARGETS", help=LazyHelp(check_help))
     p.add_argument("--generated", metavar="DIR",
                    help="check the files in DIR/<robot>/ instead of freshly rendered ones")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from symkin.targets import parse_targets
+    from symkin.targets import check_default, parse_targets
     from symkin.verify.check import format_table, run_check
 
     if args.samples < 1 or args.seed < 0:
@@ -45,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
     if generated is not None and not (generated / model.robot.name).is_dir():
         raise SymkinError(f"{generated / model.robot.name}: no generated files for "
                           f"{model.robot.name} (run 'symkin derive' first)")
-    available = _check_targets()
+    available = check_default().split(",")
     targets = parse_targets(args.targets if args.targets is not None else ",".join(available))
     unknown = [t for t in targets if t not in available]
     if unknown:

@@ -15,13 +15,12 @@ __all__ = ["add_parser", "run"]
 
 
 def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
-    from symkin.targets import TARGETS
+    from symkin.targets import emit_help
 
     p = sub.add_parser("derive", parents=[parents.robot, parents.wheel_speed, parents.quiet],
                        help="derive a robot and write code for the chosen targets")
     p.add_argument("--emit", default="all", metavar="TARGETS",
-                   help=f"comma-separated targets ({','.join(TARGETS)}) or 'all' (default: "
-                   "every target that applies to the robot)")
+                   help=emit_help())
     p.add_argument("--out", default="generated", metavar="DIR",
                    help="output folder; files go to DIR/<robot>/ (default: generated)")
     p.add_argument("--precision", choices=("double", "float"), default="double",

@@ -1,5 +1,5 @@
 """``symkin paper --out DIR``: the kinematic part of the paper's Section 5 (the work is
-``symkin.sim.paper``'s)."""
+``symkin.paper``'s)."""
 
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symkin.sim.paper import PaperSettings, write_paper
+    from symkin.paper import PaperSettings, write_paper
 
     check_destinations(folders={"--out": args.out})
 

@@ -33,8 +33,7 @@ from symkin.targets.mjcf.readback import mujoco_module
 from symkin.targets.mjcf.writer import drive_actuator, mjcf_xml, physical_model, steer_actuator
 from symkin.timegrid import step_count
 
-__all__ = ["SETTLE", "mujoco_module", "mujoco_version", "Simulator", "run_trajectory",
-           "run_primitive"]
+__all__ = ["SETTLE", "mujoco_module", "mujoco_version", "Simulator"]
 
 SETTLE = 0.3  # s the robot rests on its wheels before the first command
 MAX_TILT = math.radians(30.0)  # a chassis tilted more has tipped over
@@ -229,20 +228,3 @@ class Simulator:
             raise SymkinError(f"{self.model.robot.name}: the physics simulation became "
                               "unstable (non-finite poses)")
         return np.arange(steps + 1) * dt, poses
-
-
-# Kept for symkin/cli.py, which imports them from here: the integrator points cli at
-# symkin.sim.study.run_trajectory_in / run_primitive_in (with Simulator) and removes both,
-# and with them the only imports of sim in physics (function-level).
-def run_trajectory(*args, **kwargs):
-    """``symkin.sim.study.run_trajectory_in(Simulator, ...)``."""
-    from symkin.sim.study import run_trajectory_in
-
-    return run_trajectory_in(Simulator, *args, **kwargs)
-
-
-def run_primitive(*args, **kwargs):
-    """``symkin.sim.study.run_primitive_in(Simulator, ...)``."""
-    from symkin.sim.study import run_primitive_in
-
-    return run_primitive_in(Simulator, *args, **kwargs)

@@ -40,14 +40,14 @@ def no_work(monkeypatch):
     destination is refused before any of them (at once, whatever the work would cost)."""
     import symkin.calibration
     import symkin.derivation
-    import symkin.sim.paper
+    import symkin.paper
     import symkin.urdf
 
     def work(*args, **kwargs):
         raise AssertionError("work was done before the destinations were checked")
 
     for module, name in ((symkin.derivation, "derive"), (symkin.urdf, "load_urdf"),
-                         (symkin.sim.paper, "write_paper"), (symkin.calibration, "calibrate")):
+                         (symkin.paper, "write_paper"), (symkin.calibration, "calibrate")):
         monkeypatch.setattr(module, name, work)
 
 

@@ -32,9 +32,11 @@ def test_check_fails_naming_function_and_target_when_a_target_is_broken(capsys, 
 
 @pytest.mark.parametrize(("target", "runner"), [("casadi", "CasadiRunner"), ("c", "CRunner")])
 def test_check_names_a_broken_casadi_or_c_target(capsys, monkeypatch, target, runner):
-    from symkin.verify import runners
+    from symkin.targets.c.runner import CRunner
+    from symkin.targets.casadi.runner import CasadiRunner
 
-    cls = getattr(runners, runner)
+    cls = {"CasadiRunner": CasadiRunner, "CRunner": CRunner}[runner]
+
     original = cls.call
 
     def broken(self, spec, args, params, prepared=False):
@@ -47,15 +49,15 @@ def test_check_names_a_broken_casadi_or_c_target(capsys, monkeypatch, target, ru
 
 
 def test_check_fails_a_nan_and_does_not_pass_it(capsys, monkeypatch):
-    from symkin.verify import runners
+    from symkin.targets.numpy.runner import NumpyRunner
 
-    original = runners.NumpyRunner.call
+    original = NumpyRunner.call
 
     def nan_fk(self, spec, args, params, prepared=False):
         status, value = original(self, spec, args, params, prepared=prepared)
         return status, value * np.nan if spec.name == "fk_global" else value
 
-    monkeypatch.setattr(runners.NumpyRunner, "call", nan_fk)
+    monkeypatch.setattr(NumpyRunner, "call", nan_fk)
     code, out, _ = run(capsys, "check", "diffdrive", "--samples", "2", "--targets", "numpy",
                        "-q")
     assert code == 1 and "fk_global (numpy)" in out.splitlines()[-1]

@@ -7,7 +7,7 @@ from tests.cli.conftest import assert_refused, run
 
 def test_paper_model_option_reaches_the_monte_carlo_and_is_stated(capsys, monkeypatch,
                                                                   tmp_path):
-    from symkin.sim import paper
+    from symkin import paper
 
     seen = []
 

@@ -92,6 +92,12 @@ def test_the_built_in_targets_in_their_order():
 
 def test_a_registered_target_is_in_the_help_in_derive_and_in_check(toy, tmp_path, capsys):
     assert "toy" in targets.emit_help() and "toy" in targets.check_help()
+    # the commands' own help, as a user reads it
+    for command, listed in (("derive", "numpy,latex,markdown,c,casadi,mjcf,ros2,toy"),
+                            ("check", targets.check_default())):
+        with pytest.raises(SystemExit):
+            main([command, "--help"])
+        assert "toy" in listed and listed in " ".join(capsys.readouterr().out.split())
     assert "toy" in targets.TARGETS and "toy" in CHECK_TARGETS
     assert targets.parse_targets("all")[-1] == "toy"
 
