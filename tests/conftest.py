@@ -1,4 +1,8 @@
-"""Shared fixtures: derived presets and their generated NumPy modules (built once per run)."""
+"""Shared fixtures: derived presets and their generated NumPy modules (built once per run).
+
+Importing tests.hypothesis_profiles here registers the Hypothesis profiles before Hypothesis
+reads ``--hypothesis-profile``.
+"""
 
 from __future__ import annotations
 
@@ -13,6 +17,7 @@ from symkin import derive, list_presets, load_robot
 from symkin.files import write_files
 from symkin.targets import numpy as numpy_target
 from symkin.verify.runners import load_module
+from tests import hypothesis_profiles  # noqa: F401 - registers the profiles
 
 PRESETS = list_presets()
 ROOT = Path(__file__).resolve().parents[1]

@@ -12,21 +12,24 @@ Two properties, so that CI runs a few thousand examples within its time budget:
   milliseconds each);
 * ``test_any_robot_is_refused_or_passes_check``: plausible robots (2-6 wheels of every type,
   positions polar or Cartesian, expressions over parameters, misalignments, roller angles,
-  steering limits): refused, or rendered to NumPy, CasADi, C, LaTeX and MJCF, the C compiled
-  with the strict flags (C99 double, float with -Wdouble-promotion, C++17), every function of
-  every target checked against the 30-digit model, and the MJCF model loaded in MuJoCo with
-  its wheels checked against the model's rows.
+  steering limits): refused, or rendered to NumPy, CasADi, C, LaTeX, Markdown and MJCF, the
+  C compiled with the strict flags (C99 double by the check, which runs it; float and C++17 in
+  one compile here, see ``_compile``), every function of every target checked against the
+  30-digit model, and the MJCF model loaded in MuJoCo with its wheels checked against the
+  model's rows. One test per kind of robot, so that pytest-xdist spreads them over workers.
 
 An example that takes longer than a minute (two for an end-to-end robot) fails: a hang is a
 finding, not a slow test.
 
-``SYMKIN_FUZZ_EXAMPLES`` scales both (default: 2000 and 500 examples).
+The example counts come from tests/hypothesis_profiles.py: 2000 and 500 under the ``ci``
+profile, five times as many under ``fuzz`` (``make fuzz``).
 """
 
 from __future__ import annotations
 
 import contextlib
 import functools
+import math
 import os
 import signal
 import subprocess
@@ -34,6 +37,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, Phase, event, given, settings
 from hypothesis import strategies as st
 
@@ -42,16 +46,15 @@ from symkin.description import parse_robot
 from symkin.files import write_files
 from symkin.targets import render_targets
 from symkin.verify.check import run_check
-from symkin.verify.runners import STRICT_C_FLAGS, find_c_compiler, load_module
+from symkin.verify.runners import load_module
 from tests.conftest import require_module, require_tool
+from tests.hypothesis_profiles import examples
 
-SCALE = float(os.environ.get("SYMKIN_FUZZ_EXAMPLES", "1"))
 EXAMPLE_SECONDS = 60  # an example that takes longer is a failure (a hang), not a slow test
 # CI reports a failing example as found (shrinking can take longer than CI's budget)
 PHASES = tuple(p for p in Phase if p not in (Phase.shrink, Phase.explain)) \
     if os.environ.get("CI") == "true" else tuple(Phase)
-DOCUMENTS = max(20, int(2000 * SCALE))
-ROBOTS = max(10, int(500 * SCALE))
+KINDS = ["axle", "omni", "car", "swerve", "mix", "skid", "coupled"]
 
 PARAM_NAMES = ["r", "L", "W", "a", "b", "d", "track", "r2", "off", "x0"]
 BAD_NAMES = ["M_E", "np", "class", "len", "FUZZ_OK", "fuzz_ik_local", "_x", "delta_w1", "2x",
@@ -193,7 +196,7 @@ def documents(draw) -> dict:
     return doc
 
 
-@settings(max_examples=DOCUMENTS, deadline=None, derandomize=True, phases=PHASES,
+@settings(max_examples=examples("documents"), deadline=None, derandomize=True, phases=PHASES,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(documents())
 def test_any_document_is_refused_or_derives(doc):
@@ -246,11 +249,12 @@ def _forward_beta(x: str, y: str) -> str:
 
 
 @st.composite
-def robots(draw) -> dict:
+def robots(draw, kind: str | None = None) -> dict:
     """Plausible robots of the kinds users build (axle + castors or omniwheels, omni and
     mecanum platforms with any roller angles, cars with one or two steered wheels, swerve,
     skid-steer, cars with coupled Ackermann or parallel steering), with random geometry, radii,
-    misalignments and steering limits, a quarter under the contact model, and random mixes."""
+    misalignments and steering limits, a quarter under the contact model, and random mixes;
+    ``kind`` (one of ``KINDS``) drawn unless given."""
     parameters = {
         "r": {"value": draw(st.sampled_from([0.05, 0.1, 0.0895, 0.2])), "unit": "m"},
         "L": {"value": draw(st.floats(0.05, 1.0)), "unit": "m"},
@@ -259,7 +263,7 @@ def robots(draw) -> dict:
     extra = draw(st.sampled_from(["", "M_E2", "E", "PI", "track", "x0"]))
     if extra:
         parameters[extra] = {"value": draw(st.floats(0.1, 2.0)), "unit": "1"}
-    kind = draw(st.sampled_from(["axle", "omni", "car", "swerve", "mix", "skid", "coupled"]))
+    kind = kind or draw(st.sampled_from(KINDS))
     wheels: list[dict] = []
     steering: dict = {}
     forward = draw(st.sampled_from([None, None, None, "contact"]))
@@ -374,24 +378,35 @@ def to_toml(doc: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _compile(header: Path, lang: str, real: str) -> None:
-    compiler = "g++" if lang == "c++" else find_c_compiler()
-    flags = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wshadow"] \
-        if lang == "c++" else [*STRICT_C_FLAGS] + (["-Wdouble-promotion"] if real == "float"
-                                                   else [])
+def _compile(header: Path) -> None:
+    """The header compiled once besides the check's build (C99 double, which it runs): as C++17
+    in float. ``-nostdinc++`` gives C++ the C library's <math.h> (the only header it includes)
+    rather than libstdc++'s, which overloads sin(float) and the like: a float calling a double
+    function then narrows and fails (-Wconversion) as it does in C with -Wdouble-promotion, so
+    this one compile keeps both former checks (C float, C++17 double) and costs a third of
+    the C++ one alone."""
+    flags = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wshadow",
+             "-Wconversion", "-Wdouble-promotion", "-nostdinc++"]
     result = subprocess.run(
-        [compiler, *flags, f"-DFUZZ_REAL={real}", "-fsyntax-only", "-x", lang, str(header)],
+        ["g++", *flags, "-DFUZZ_REAL=float", "-fsyntax-only", "-x", "c++", str(header)],
         capture_output=True, text=True)
     assert result.returncode == 0, result.stderr[:3000]
 
 
-@settings(max_examples=ROBOTS, deadline=None, derandomize=True, phases=PHASES,
+# the ci profile's robots shared out over the kinds (at least as many as one test drew)
+@pytest.mark.parametrize("kind", KINDS)
+@settings(max_examples=math.ceil(examples("robots") / len(KINDS)), deadline=None,
+          derandomize=True, phases=PHASES,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-@given(robots())
-def test_any_robot_is_refused_or_passes_check(doc):
+@given(data=st.data())
+def test_any_robot_is_refused_or_passes_check(kind, data):
     require_tool("gcc")
     require_tool("g++")
     require_module("mujoco")
+    _robot_is_refused_or_passes_check(data.draw(robots(kind), label="robot"))
+
+
+def _robot_is_refused_or_passes_check(doc: dict) -> None:
     with tempfile.TemporaryDirectory() as tmp, _time_limit(2 * EXAMPLE_SECONDS):
         folder = Path(tmp)
         path = folder / "fuzz.toml"
@@ -405,15 +420,15 @@ def test_any_robot_is_refused_or_passes_check(doc):
         event(f"checked: {len(model.robot.wheels)} wheels, type "
               f"{model.structure.campion_type}")
         files = render_targets(model, ["numpy", "casadi", "c", "latex", "markdown", "mjcf"])
-        write_files(folder, files)
+        generated = folder / "generated"  # as symkin derive --out writes: <out>/<robot>/
+        write_files(generated / "fuzz", files)
         for module in ("fuzz_numpy.py", "fuzz_casadi.py"):
-            load_module(folder / module)
-        # C99 double is compiled strictly by the check itself (as a shared library)
-        for lang, real in (("c", "float"), ("c++", "double")):
-            _compile(folder / "fuzz.h", lang, real)
+            load_module(generated / "fuzz" / module)
+        _compile(generated / "fuzz" / "fuzz.h")
         notices: list[str] = []
-        rows = run_check(model, samples=3, seed=1, targets=["numpy", "casadi", "c", "mjcf"],
-                         notices=notices)
+        # the files just written are checked (their provenance too), not rendered again
+        rows = run_check(model, samples=3, seed=1, generated=generated,
+                         targets=["numpy", "casadi", "c", "mjcf"], notices=notices)
         failed = [f"{r.check} ({r.target}): {r.error:.2e}" for r in rows if not r.passed]
         assert not failed, f"{failed} {notices}"
         assert {r.target for r in rows} == {"numpy", "casadi", "c", "mjcf"}

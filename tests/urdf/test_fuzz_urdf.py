@@ -11,7 +11,6 @@ is either imported that way or refused with one SymkinError line (never another 
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 import sympy as sp
@@ -23,9 +22,7 @@ from symkin.derivation.wheels import rolling_row
 from symkin.urdf import ImportOptions, import_description, load_urdf
 from symkin.urdf.describe import SAME
 from symkin.urdf.tree import ROUNDING, STEP, rpy_matrix
-
-SCALE = float(os.environ.get("SYMKIN_FUZZ_EXAMPLES", "1"))
-EXAMPLES = max(10, int(100 * SCALE))
+from tests.hypothesis_profiles import examples
 
 
 def _rpy(rotation: np.ndarray) -> tuple[float, float, float]:
@@ -112,7 +109,7 @@ def _expected_psi(psi: float) -> float:
     return psi - rest if abs(rest) <= ROUNDING else psi
 
 
-@settings(max_examples=EXAMPLES, deadline=None, derandomize=True,
+@settings(max_examples=examples("urdf"), deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
                                  HealthCheck.function_scoped_fixture])
 @given(robots(), st.tuples(*[st.floats(-2, 2)] * 3))

@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 from symkin import derive, load_robot
 from symkin.cli import main
 from symkin.verify.doc_check import format_report, verify_document
+from tests.hypothesis_profiles import examples
 
 # The paper's equations as its authors typed them: eq. (42) the differential drive's global
 # forward kinematics, (60) the bicycle model's forward kinematics with the steering angle
@@ -287,7 +288,7 @@ _TOKENS = [r"\dot{x}", r"\dot{\theta}", "v_L", "v_R", "L", "r", r"\theta", r"\de
            r"\right)", "^{-1}", r"^\top", "H", "k", " ", r"\int", "10^{99}", "/", r"\cdot"]
 
 
-@settings(max_examples=150, deadline=None, derandomize=True,
+@settings(max_examples=examples("equations"), deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(st.sampled_from(_TOKENS), min_size=1, max_size=30),
        st.sampled_from(["fk_global delta=0", "J", "define", "ik delta=0 k=L"]))
