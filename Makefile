@@ -6,13 +6,15 @@ STAMP  := $(VENV)/.installed-stamp
 SOURCES := pyproject.toml $(shell find symkin templates -type f -not -name '*.pyc' 2>/dev/null)
 PRESETS := $(sort $(basename $(notdir $(wildcard symkin/description/presets/*.toml))))
 DEMO_OUT := build/demo
+# pytest-xdist: a worker per core, the groups and order tests/conftest.py gives
+XDIST := -n auto --dist loadgroup --no-loadscope-reorder
 
 # system tools the C, LaTeX and documentation tests use (they skip without them, but fail when CI=true)
 SYSTEM_PACKAGES := make gcc g++ texlive-latex-base cppcheck qemu-user \
 	gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-arm-linux-gnueabihf libc6-dev-armhf-cross \
 	chromium libjs-mathjax fonts-mathjax
 
-.PHONY: demo test docs generate bench lint clean system-deps
+.PHONY: demo test fuzz docs generate bench lint clean system-deps
 
 $(STAMP): $(SOURCES)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -43,9 +45,15 @@ demo: $(STAMP)
 		done; \
 	else echo "pdflatex not installed: LaTeX documents not compiled"; fi
 
-## test: the full test suite
+## test: the full test suite, in parallel (pytest-xdist, one worker per core, a module's tests
+## on one worker, the longest first: see tests/conftest.py), then the 15 slowest tests
 test: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest $(XDIST) -q --durations=15
+
+## fuzz: the long fuzz: every Hypothesis property (the robot, document, URDF and equation
+## fuzzers) with five times CI's examples (the profile fuzz of tests/hypothesis_profiles.py)
+fuzz: $(STAMP)
+	$(PY) -m pytest $(XDIST) -q --durations=15 -m hypothesis --hypothesis-profile fuzz
 
 ## docs: the documentation (Sphinx, MyST Markdown) into build/docs/; a warning is an error
 docs: $(STAMP)

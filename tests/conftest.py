@@ -1,4 +1,5 @@
-"""Shared fixtures: derived presets and their generated NumPy modules (built once per run).
+"""Shared fixtures: derived presets and their generated NumPy modules (built once per run, per
+pytest-xdist worker: every worker is a process with its own caches and temporary folders).
 
 Importing tests.hypothesis_profiles here registers the Hypothesis profiles before Hypothesis
 reads ``--hypothesis-profile``.
@@ -7,8 +8,10 @@ reads ``--hypothesis-profile``.
 from __future__ import annotations
 
 import functools
+import importlib.machinery
 import os
 import shutil
+import sys
 from pathlib import Path
 
 import pytest
@@ -48,6 +51,47 @@ def module_root(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def numpy_of(module_root):
     return lambda name, wheel_speed="tangential": numpy_module(name, module_root, wheel_speed)
+
+
+# pytest-xdist (make test: --dist loadgroup --no-loadscope-reorder) runs the tests of one
+# module on one worker, so that its module fixtures are built once, except in SPREAD, whose
+# tests are long and independent; the longest (HEAVY) are scheduled first so that the workers
+# finish together (a test of minutes started last would run after the other worker stopped)
+SPREAD = ("tests/test_fuzz.py",)
+HEAVY = ("tests/test_fuzz.py::", "tests/docs/", "tests/test_readme.py::",
+         "tests/targets/test_latex.py::", "tests/sim/test_paper.py::",
+         "tests/targets/test_c_embedded.py::")
+
+
+def pytest_collection_modifyitems(config, items):
+    items.sort(key=lambda item: not item.nodeid.startswith(HEAVY))
+    for item in items:
+        module = item.nodeid.split("::")[0]
+        if module not in SPREAD and item.get_closest_marker("xdist_group") is None:
+            item.add_marker(pytest.mark.xdist_group(module))
+
+
+@functools.cache
+def _importable(module: str) -> bool:
+    """Whether another process can import ``module`` by its name (not a module loaded from a
+    file, as the generated ones are, which only the process that loaded it has)."""
+    top = module.partition(".")[0]
+    return (top in sys.builtin_module_names or importlib.machinery.FrozenImporter.find_spec(top)
+            is not None or importlib.machinery.PathFinder.find_spec(top) is not None)
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_warning_recorded(warning_message, when, nodeid, location):
+    """A warning of a generated module's class (SteeringLimitWarning, SingularWarning) as its
+    importable base class, named in the text: a pytest-xdist worker sends the warning's class
+    by module name, and the controller, which cannot import a generated module, would stop."""
+    category = type(warning_message.message)
+    if "PYTEST_XDIST_WORKER" in os.environ and isinstance(warning_message.message, Warning) \
+            and not _importable(category.__module__):
+        base = next(c for c in category.__mro__ if _importable(c.__module__))
+        warning_message.message = base(f"{category.__module__}.{category.__qualname__}: "
+                                       f"{warning_message.message}")
+        warning_message.category = base
 
 
 def require_tool(name: str) -> str:
