@@ -176,7 +176,7 @@ def admissible_translations(c1f: np.ndarray) -> np.ndarray:
 
 def admissible_rotation(c1f: np.ndarray) -> np.ndarray | None:
     """The admissible twist (3,) with omega = 1 whose centre is nearest the body origin
-    (C1f [p; 1] = 0 with |p| minimal), or None if the robot cannot turn."""
+    (C1f [p; 1] = 0 with ``|p|`` minimal), or None if the robot cannot turn."""
     if len(c1f) == 0:
         return np.array([0.0, 0.0, 1.0])
     p = -np.linalg.pinv(c1f[:, :2]) @ c1f[:, 2]
@@ -242,8 +242,8 @@ def _steering(model: KinematicModel, module: ModuleType, twist: np.ndarray) -> n
 def arc_curvature(model: KinematicModel, module: ModuleType, forward: np.ndarray,
                    rotation: np.ndarray, angle: float) -> float | None:
     """The curvature kappa > 0 (1/m for a unit ``forward`` translation (2,) + 0 omega, i.e.
-    twists (3,) in m/s and rad/s) with max_i |steer_i(forward + kappa rotation) -
-    steer_i(forward)| = ``angle`` (rad; the twist's direction sets the steering, read from
+    twists (3,) in m/s and rad/s) with
+    ``max_i |steer_i(forward + kappa rotation) - steer_i(forward)|`` = ``angle`` (rad; the twist's direction sets the steering, read from
     ``module``'s IK), by bisection; None if no kappa up to 1e6 turns the wheels that far."""
     straight = _steering(model, module, forward)
 
