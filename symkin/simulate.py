@@ -292,7 +292,7 @@ def _require_finite(run: Run, message: str) -> None:
 @dataclass(frozen=True)
 class MonteCarloSummary:
     """The final position errors' statistics (m, by name: mean, p95, ...) of ``samples``
-    robots whose wheels are misaligned by N(0, ``spread``^2) rad each, unknown to the
+    robots whose wheels are misaligned by ``N(0, spread**2)`` (rad) each, unknown to the
     commands."""
 
     samples: int

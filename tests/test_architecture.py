@@ -12,6 +12,12 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1] / "symkin"
 MAX_LINES = 600
 
+# the packages from the bottom up: each imports only those below it (docs/guide/development.md
+# draws the same order; ``symkin`` is the root's ``__version__``, its public names load lazily)
+LAYERS = ["errors", "constants", "timegrid", "files", "symkin", "wheels", "description", "urdf",
+          "load", "derivation", "printing", "targets", "runtime", "verify", "sim", "physics",
+          "simulate", "calibration", "paper", "cli", "_startup", "__main__"]
+
 
 def _modules() -> dict[str, Path]:
     """Dotted module name -> file, for every module of the package."""
@@ -127,6 +133,16 @@ def test_no_import_cycle_between_packages():
                 for where in graph.get(a, {}).get(b, [])[:3]:
                     lines.append(f"  {a} -> {b}: {where}")
     assert cycles == [], "\n".join(lines)
+
+
+def test_every_package_imports_only_those_below_it():
+    graph = _graph()
+    assert set(graph) | {u for edges in graph.values() for u in edges} <= set(LAYERS), \
+        "a new package: give it its place in LAYERS"
+    upward = [f"{a} -> {b}: {where}" for a, edges in sorted(graph.items())
+              for b, wheres in sorted(edges.items()) if LAYERS.index(b) > LAYERS.index(a)
+              for where in wheres[:3]]
+    assert upward == [], "\n".join(upward)
 
 
 def test_a_cycle_is_found_when_there_is_one():

@@ -1,7 +1,7 @@
 """Read a TOML robot description (a file or a built-in preset) into a validated Robot.
 
 Every problem is reported as one SymkinError line: ``<file>: <field>: <what is wrong>``.
-The format (see README "Describing a robot") has room for what later stages need: ``[physics]``
+The format (see docs/guide/describing.md) has room for what later stages need: ``[physics]``
 and per-wheel ``physics`` tables (masses, wheel width, roller count), per-wheel
 ``steer_limit``, and ``[calibration]`` (measured parameter values, the generated code's
 defaults: ``Robot.defaults``; a ``radius_<wheel>`` key gives a driven wheel its own radius).

@@ -243,8 +243,9 @@ def arc_curvature(model: KinematicModel, module: ModuleType, forward: np.ndarray
                    rotation: np.ndarray, angle: float) -> float | None:
     """The curvature kappa > 0 (1/m for a unit ``forward`` translation (2,) + 0 omega, i.e.
     twists (3,) in m/s and rad/s) with
-    ``max_i |steer_i(forward + kappa rotation) - steer_i(forward)|`` = ``angle`` (rad; the twist's direction sets the steering, read from
-    ``module``'s IK), by bisection; None if no kappa up to 1e6 turns the wheels that far."""
+    ``max_i |steer_i(forward + kappa rotation) - steer_i(forward)|`` = ``angle`` (rad; the
+    twist's direction sets the steering, read from ``module``'s IK), by bisection; None if no
+    kappa up to 1e6 turns the wheels that far."""
     straight = _steering(model, module, forward)
 
     def change(kappa: float) -> float:

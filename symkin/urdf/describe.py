@@ -167,7 +167,8 @@ def _radius_parameters(radii: list[float], xs: list[float], taken: set[str]
 
 def _beta(x: float, y: float, xe: str, ye: str, psi: float) -> str:
     """The description's beta for a wheel at (x, y) rolling along psi: beta = psi + pi/2 -
-    alpha (README "Wheel angles"), alpha = atan2(y, x) written out when it is not exact."""
+    alpha (docs/guide/conventions.md, "A wheel's position and angles"), alpha = atan2(y, x)
+    written out when it is not exact."""
     turn = Fraction(round(psi / STEP), 12)
     if xe == "0" and ye == "0":
         return _pi_text(turn + Fraction(1, 2))

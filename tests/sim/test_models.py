@@ -64,7 +64,7 @@ def test_parallel_yaw_drifts_sideways_under_the_contact_model_only():
 
 
 def _contact_twist(u: np.ndarray, d_left: float, d_right: float, length: float = 0.4):
-    """The misaligned differential drive's contact FK at w = 1 (README, closed form)."""
+    """The misaligned differential drive's contact FK at w = 1, docs/guide/model.md."""
     v_left, v_right = u
     return np.array([(math.cos(d_left) * v_left + math.cos(d_right) * v_right) / 2,
                      (math.sin(d_left) * v_left + math.sin(d_right) * v_right) / 2,

@@ -133,7 +133,7 @@ def test_misaligned_jsharp_has_the_determinant_in_front():
 
 def _omni(name, angles):
     """A description of Swedish omniwheels (gamma = 0) tangential to a circle of radius L at
-    the polar angles ``angles`` (README "Describing a robot" format)."""
+    the polar angles ``angles`` (docs/guide/describing.md format)."""
     wheels = "".join(f"""
 [[wheels]]
 name = "w{i + 1}"
