@@ -129,11 +129,12 @@ def _mostly(valid: st.SearchStrategy, other: st.SearchStrategy) -> st.SearchStra
 
 
 @st.composite
-def documents(draw) -> dict:
+def documents(draw, hostile: bool | None = None) -> dict:
     """A TOML document as parsed: every field valid nine times in ten, else hostile (a bad
     name, an expression with huge, tiny, complex or undefined values, a wrong type); half of
-    the documents are hostile only in their values (expressions and numbers)."""
-    hostile = draw(st.booleans())
+    the documents are hostile only in their values (expressions and numbers); ``hostile``
+    drawn unless given."""
+    hostile = draw(st.booleans()) if hostile is None else hostile
 
     def rare(n: int) -> bool:
         return hostile and draw(st.integers(0, n)) == n
@@ -196,10 +197,14 @@ def documents(draw) -> dict:
     return doc
 
 
-@settings(max_examples=examples("documents"), deadline=None, derandomize=True, phases=PHASES,
+# half of the examples each (hostile was drawn half of the time): two tests that xdist spreads
+@pytest.mark.parametrize("hostile", [False, True])
+@settings(max_examples=math.ceil(examples("documents") / 2), deadline=None, derandomize=True,
+          phases=PHASES,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-@given(documents())
-def test_any_document_is_refused_or_derives(doc):
+@given(data=st.data())
+def test_any_document_is_refused_or_derives(hostile, data):
+    doc = data.draw(documents(hostile), label="document")
     try:
         with _time_limit(EXAMPLE_SECONDS):
             robot = parse_robot(doc, "fuzz.toml")
