@@ -25,7 +25,6 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
 
 def run(args: argparse.Namespace) -> int:
     import symkin.derivation as derivation
-    from symkin.description import WheelType
     from symkin.files import write_set
     from symkin.urdf import load_urdf
 
@@ -40,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
     for warning in model.warnings():
         warn(f"{robot.name}: {warning}")
     if not args.quiet:
-        castors = sum(w.type is WheelType.CASTOR for w in robot.wheels)
+        castors = sum(not w.kind.constrains for w in robot.wheels)
         print(f"  {robot.name}: {len(robot.wheels) - castors} wheels ({len(robot.driven)} "
               f"driven) and {castors} castor{'s' * (castors != 1)}, structural class "
               f"{model.structure.describe()}", file=sys.stderr)

@@ -7,7 +7,6 @@ import math
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
-from symkin.description.schema import WheelType
 from symkin.paper import numbers
 from symkin.paper.settings import ROBOTS, Files, Models, PaperSettings, Robots
 from symkin.sim import plots
@@ -46,7 +45,7 @@ def _steering_cell(model: KinematicModel, wheel, values: dict) -> str:
     """How a wheel steers: its own input and limit, the coupling that makes it follow
     declared steering inputs (and their limits), or "-"."""
     robot = model.robot
-    if wheel.type is not WheelType.STEERED:
+    if not wheel.kind.steers:
         return "-"
     if wheel.steer is not None:
         return f"input {wheel.steer.name}" + _limit(wheel.steer_limit, values)

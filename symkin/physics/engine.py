@@ -26,12 +26,12 @@ import numpy as np
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
-from symkin.description.schema import WheelType
 from symkin.errors import SymkinError
 from symkin.targets.mjcf.layout import Steering
 from symkin.targets.mjcf.readback import mujoco_module
 from symkin.targets.mjcf.writer import drive_actuator, mjcf_xml, physical_model, steer_actuator
 from symkin.timegrid import step_count
+from symkin.wheels import WheelBody
 
 __all__ = ["SETTLE", "mujoco_module", "mujoco_version", "Simulator"]
 
@@ -91,7 +91,7 @@ class Simulator:
         self._steering = Steering(robot, values)  # steering inputs -> the wheels' angles
         self._layout = physical_model(model, values)[0]
         joint = {w.name: mujoco.mj_name2id(self.mj, mujoco.mjtObj.mjOBJ_JOINT, f"spin_{w.name}")
-                 for w in self._layout.wheels if w.type is not WheelType.CASTOR}
+                 for w in self._layout.wheels if w.kind.body is not WheelBody.BALL}
         self._spin_dof = {name: int(self.mj.jnt_dofadr[j]) for name, j in joint.items()}
         self._spin_qpos = {name: int(self.mj.jnt_qposadr[j]) for name, j in joint.items()}
 

@@ -50,7 +50,7 @@ import sympy as sp
 from symkin.derivation.evaluate import numeric_matrix
 from symkin.derivation.model import KinematicModel
 from symkin.derivation.wheels import sliding_row
-from symkin.description.schema import ForwardRule, WheelType
+from symkin.description.schema import ForwardRule
 
 __all__ = ["Primitive", "PRIMITIVES", "SPEED", "TURN_RATE", "ARC_STEER", "primitives_for",
            "derived_primitives", "steering_limits", "fixed_rows", "admissible_translations",
@@ -135,7 +135,7 @@ def fixed_rows(model: KinematicModel) -> np.ndarray:
     wheels. The admissible body twists xi = (vx, vy, omega) are those with C1f xi = 0."""
     values = model.robot.nominal()
     rows = [numeric_matrix(sliding_row(w, misaligned=False), values)
-            for w in model.robot.wheels if w.type is WheelType.FIXED]
+            for w in model.robot.wheels if w.kind.fixed_axle]
     return np.vstack(rows) if rows else np.zeros((0, 3))
 
 
@@ -243,8 +243,9 @@ def arc_curvature(model: KinematicModel, module: ModuleType, forward: np.ndarray
                    rotation: np.ndarray, angle: float) -> float | None:
     """The curvature kappa > 0 (1/m for a unit ``forward`` translation (2,) + 0 omega, i.e.
     twists (3,) in m/s and rad/s) with
-    ``max_i |steer_i(forward + kappa rotation) - steer_i(forward)|`` = ``angle`` (rad; the twist's direction sets the steering, read from
-    ``module``'s IK), by bisection; None if no kappa up to 1e6 turns the wheels that far."""
+    ``max_i |steer_i(forward + kappa rotation) - steer_i(forward)|`` = ``angle`` (rad; the
+    twist's direction sets the steering, read from ``module``'s IK), by bisection; None if
+    no kappa up to 1e6 turns the wheels that far."""
     straight = _steering(model, module, forward)
 
     def change(kappa: float) -> float:

@@ -113,9 +113,8 @@ def _fixed_admissible_twist(model: KinematicModel, sample) -> np.ndarray | None:
     """A twist the fixed wheels (at their actual, misaligned angles) allow: a combination of
     the null space of their sliding rows at the sample's parameters; None if only 0 is."""
     from symkin.derivation.wheels import sliding_row
-    from symkin.description.schema import WheelType
 
-    fixed = [w for w in model.robot.wheels if w.type is WheelType.FIXED]
+    fixed = [w for w in model.robot.wheels if w.kind.fixed_axle]
     values = {p.symbol: sample.params[p.name] for p in model.robot.parameters}
     if not fixed:
         return sample.arrays["twist"]

@@ -1,8 +1,11 @@
 """Wheel kinds: one class per wheel type (fixed, steered, castor, Swedish), each carrying the
-fields of its ``[[wheels]]`` table and their checks, and its rolling and sliding rows.
+fields of its ``[[wheels]]`` table and their checks, its rolling and sliding rows, and the
+hints (plain data) the targets and the physics read: whether it steers, slides, has rollers,
+what a physical model builds for it (``WheelBody``).
 
 A new wheel type is a ``WheelType`` member and one ``WheelKind`` subclass registered in
-``KINDS``; the description's loader, its domain checks and the derivation ask the kind.
+``KINDS``; the description's loader, its domain checks, the derivation, the targets and the
+physics ask the kind (no module outside this package compares a type with a member).
 This package imports nothing of symkin's layers above it (description, urdf, derivation).
 """
 
@@ -12,6 +15,7 @@ from symkin.wheels.castor import CastorWheel
 from symkin.wheels.fixed import FixedWheel
 from symkin.wheels.kind import (
     Steering,
+    WheelBody,
     WheelGeometry,
     WheelKind,
     WheelTable,
@@ -22,7 +26,7 @@ from symkin.wheels.kind import (
 from symkin.wheels.steered import SteeredWheel
 from symkin.wheels.swedish import ROLLER_MARGIN, SwedishWheel
 
-__all__ = ["KINDS", "kind_of", "WheelType", "WheelKind", "WheelTable", "WheelGeometry",
+__all__ = ["KINDS", "kind_of", "WheelType", "WheelBody", "WheelKind", "WheelTable", "WheelGeometry",
            "Steering", "FixedWheel", "SteeredWheel", "CastorWheel", "SwedishWheel",
            "ROLLER_MARGIN", "plane_angle", "sin_cos"]
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from symkin.wheels.kind import WheelGeometry, WheelKind, WheelTable, WheelType
+from symkin.wheels.kind import WheelBody, WheelGeometry, WheelKind, WheelTable, WheelType
 
 __all__ = ["CastorWheel"]
 
@@ -18,6 +18,7 @@ class CastorWheel(WheelKind):
     slides = False
     constrains = False
     not_driven = "a castor wheel cannot be driven in this framework"
+    body = WheelBody.BALL  # its swivel and spin are free: physically, a frictionless ball
 
     def offset(self, table: WheelTable) -> sp.Expr:
         """d (m), required."""

@@ -29,8 +29,8 @@ import sympy as sp
 from symkin.constants import compact_constant, fold_constants
 from symkin.errors import SymkinError
 
-__all__ = ["WheelType", "WheelKind", "WheelTable", "WheelGeometry", "Steering", "plane_angle",
-           "sin_cos"]
+__all__ = ["WheelType", "WheelBody", "WheelKind", "WheelTable", "WheelGeometry", "Steering",
+           "plane_angle", "sin_cos"]
 
 
 class WheelType(StrEnum):
@@ -38,6 +38,15 @@ class WheelType(StrEnum):
     STEERED = "steered"
     CASTOR = "castor"
     SWEDISH = "swedish"
+
+
+class WheelBody(StrEnum):
+    """What a physical model (the MJCF target, the engine, the readback of ``check``) builds
+    for a wheel; the targets interpret it."""
+
+    DISC = "disc"  # a hub on a spin hinge, its rim on the ground
+    ROLLERS = "rollers"  # a half-mass hub on a spin hinge, passive rollers round it on the ground
+    BALL = "ball"  # a frictionless ball of the chassis: no joint, no mass of its own
 
 
 class WheelGeometry(Protocol):
@@ -113,14 +122,21 @@ def sin_cos(angle0: sp.Expr, shift: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
 
 class WheelKind:
     """A wheel type: the defaults are a standard wheel on a fixed axle (no roller, no offset,
-    no steering); each kind overrides what it has."""
+    no steering); each kind overrides what it has.
+
+    The class attributes are what the layers above read instead of the type: the kinematics
+    (``steers``, ``slides``, ``constrains``, ``has_rollers``, ``fixed_axle``) decide the
+    derivation, the document and the ROS 2 controller; ``body`` the physical model."""
 
     type: ClassVar[WheelType]
     steers: ClassVar[bool] = False  # its plane turns (its own input or a coupling)
     slides: ClassVar[bool] = True  # it has a sliding constraint (no side slip)
     constrains: ClassVar[bool] = True  # it constrains the motion at all (a castor does not)
+    # rollers at the angle gamma (a required field) to its plane let it slip along them
+    has_rollers: ClassVar[bool] = False
     # why it may not be driven (None: it may)
     not_driven: ClassVar[str | None] = None
+    body: ClassVar[WheelBody] = WheelBody.DISC  # what a physical model builds for it
 
     @property
     def fixed_axle(self) -> bool:
@@ -130,7 +146,10 @@ class WheelKind:
     # ---- the description's fields, in the order the loader reads them ----
 
     def roller_angle(self, table: WheelTable) -> sp.Expr:
-        """gamma (rad): the roller angle of a Swedish wheel, 0 for the others."""
+        """gamma (rad): the roller angle of a wheel with rollers (required), 0 for the
+        others."""
+        if self.has_rollers:
+            return table.expression("gamma")
         if table.has("gamma"):
             raise table.fail("gamma", "only Swedish wheels have a roller angle")
         return sp.Integer(0)

@@ -8,7 +8,7 @@ import math
 
 import sympy as sp
 
-from symkin.wheels.kind import WheelGeometry, WheelKind, WheelTable, WheelType
+from symkin.wheels.kind import WheelBody, WheelGeometry, WheelKind, WheelType
 
 __all__ = ["SwedishWheel", "ROLLER_MARGIN"]
 
@@ -20,10 +20,8 @@ ROLLER_MARGIN = 1e-3
 class SwedishWheel(WheelKind):
     type = WheelType.SWEDISH
     slides = False
-
-    def roller_angle(self, table: WheelTable) -> sp.Expr:
-        """gamma (rad), required."""
-        return table.expression("gamma")
+    has_rollers = True
+    body = WheelBody.ROLLERS
 
     def own_values(self, wheel: WheelGeometry) -> tuple[tuple[str, sp.Expr, str], ...]:
         return (("gamma", wheel.gamma, "angle"),)

@@ -28,7 +28,7 @@ import sympy as sp
 from symkin.derivation.contact import effective_track
 from symkin.derivation.model import KinematicModel
 from symkin.description.expressions import ExpressionError, parse_expression
-from symkin.description.schema import Parameter, WheelType
+from symkin.description.schema import Parameter
 from symkin.printing.lowered import lowered
 from symkin.printing.spec import default_values
 from symkin.targets.latex.printer import LatexNames, display
@@ -165,17 +165,17 @@ def _limit(limit: sp.Expr | None, names: LatexNames) -> str | None:
 def _wheel_rows(model: KinematicModel, names: LatexNames, text: Callable[[str], str]
                 ) -> list[dict]:
     """One row a wheel: name (text), type (prose), the geometry (math; gamma None unless
-    Swedish), driven (text), the steering limit (math, None: none) or coupled."""
+    it has rollers), driven (text), the steering limit (math, None: none) or coupled."""
     rows = []
     for w in model.robot.wheels:
         rows.append({
             "name": text(w.name),
-            "type": w.type.value + (r" ($\gamma$)" if w.type is WheelType.SWEDISH else ""),
+            "type": w.type.value + (r" ($\gamma$)" if w.kind.has_rollers else ""),
             "x": names(w.x), "y": names(w.y),
             "beta": names(w.beta) + (f" + {names(w.steering)}" if w.steer is not None else
                                      r" + \beta_{s%s}" % w.label if w.coupling is not None
                                      else ""),
-            "gamma": names(w.gamma) if w.type is WheelType.SWEDISH else None,
+            "gamma": names(w.gamma) if w.kind.has_rollers else None,
             "radius": names(w.radius),
             "driven": "yes" if w.driven else "no",
             "delta": names(w.delta),

@@ -28,6 +28,7 @@ from symkin.derivation.evaluate import evaluate_exprs
 from symkin.derivation.wheels import plane_angle
 from symkin.description.schema import Robot, Wheel, WheelType
 from symkin.errors import SymkinError
+from symkin.wheels import WheelKind, kind_of
 
 __all__ = ["WheelLayout", "Layout", "robot_layout", "SUPPORT_RADIUS", "Steering",
            "steer_range"]
@@ -46,6 +47,11 @@ class WheelLayout:
     gamma: float  # roller angle, rad (0 unless Swedish)
     driven: bool
     steer_limit: float | None  # the steering hinge's range |angle| <= steer_limit, rad
+
+    @property
+    def kind(self) -> WheelKind:
+        """What its type has (``symkin.wheels``): ``kind.body`` is what the model builds."""
+        return kind_of(self.type)
 
     @property
     def rolling(self) -> tuple[float, float]:
@@ -162,7 +168,7 @@ def steer_range(robot: Robot, wheel: Wheel, values: Mapping[sp.Symbol, float]
     None for a wheel that is not steered): its input's limit, or for a coupled wheel the
     largest |angle| its coupling reaches within its inputs' limits at parameter ``values``
     (None when an input is unlimited or the reach is pi or more)."""
-    if wheel.type is not WheelType.STEERED:
+    if not wheel.kind.steers:
         return None
     if wheel.steer is not None:
         return None if wheel.steer_limit is None else _value(wheel.steer_limit, values)

@@ -28,10 +28,10 @@ import sympy as sp
 from symkin.derivation.evaluate import numeric_matrix
 from symkin.derivation.model import KinematicModel
 from symkin.derivation.wheels import sliding_row
-from symkin.description.schema import WheelType
 from symkin.errors import SymkinError
 from symkin.targets.mjcf.layout import Steering, steer_range
 from symkin.targets.mjcf.writer import drive_actuator, steer_actuator
+from symkin.wheels import WheelBody
 
 __all__ = ["mjcf_rows", "model_rows", "mjcf_problems", "mujoco_module"]
 
@@ -102,12 +102,12 @@ def _zero_input_angles(model: KinematicModel) -> np.ndarray:
 def _rows(model: KinematicModel, c: _Compiled) -> np.ndarray:
     rolling, sliding = [], []
     for w in model.robot.wheels:
-        if w.type is WheelType.CASTOR:
+        if w.kind.body is WheelBody.BALL:
             continue
         n = c.axis(f"spin_{w.name}")
         d = np.cross(n, _Z)
         contact = c.centre(f"wheel_{w.name}")
-        if w.type is WheelType.SWEDISH:
+        if w.kind.body is WheelBody.ROLLERS:
             axis = c.axis(f"roller0_{w.name}")  # the bottom roller
             if w.driven:
                 rolling.append(_row(axis, contact) / float(axis @ d))
@@ -137,14 +137,14 @@ def mjcf_problems(model: KinematicModel, path: Path) -> list[str]:
     values = _nominal(model)
     problems = []
     for w in model.robot.wheels:
-        if w.type is WheelType.CASTOR:
+        if w.kind.body is WheelBody.BALL:
             continue
         radius = float(w.radius.xreplace(values))
         centre = c.centre(f"wheel_{w.name}")
         if abs(centre[2] - radius) > 1e-8 * max(1.0, radius):
             problems.append(f"wheel {w.name}: centre {centre[2]:.9g} m above the ground, "
                             f"radius {radius:.9g} m")
-        if w.type is WheelType.SWEDISH:
+        if w.kind.body is WheelBody.ROLLERS:
             n = c.axis(f"spin_{w.name}")
             bottom = c.axis(f"roller0_{w.name}")
             for k in range(1, 1000):
@@ -168,7 +168,7 @@ def mjcf_problems(model: KinematicModel, path: Path) -> list[str]:
                     1e-8 * max(1.0, radius):
                 problems.append(f"wheel {w.name}: contact geometry of radius {size[0]:.9g} "
                                 f"m, the wheel's is {radius:.9g} m")
-        if w.type is WheelType.STEERED:
+        if w.kind.steers:
             if np.max(np.abs(c.axis(f"steer_{w.name}") - _Z)) > 1e-9:
                 problems.append(f"wheel {w.name}: the steering hinge is not vertical (+z)")
             reach = steer_range(model.robot, w, values)
@@ -207,5 +207,5 @@ def model_rows(model: KinematicModel) -> np.ndarray:
         j = j * radii[:, None]
     # steered wheels at their angle for steering inputs 0 (a coupling's at 0; 0 otherwise)
     sliding = [numeric_matrix(sliding_row(w), values)
-               for w in model.robot.wheels if w.type in (WheelType.FIXED, WheelType.STEERED)]
+               for w in model.robot.wheels if w.kind.slides]
     return np.vstack([j, *sliding])

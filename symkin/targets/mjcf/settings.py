@@ -71,8 +71,9 @@ import sympy as sp
 
 from symkin.derivation.structure import numeric_rank
 from symkin.derivation.wheels import sliding_row
-from symkin.description.schema import Robot, Wheel, WheelType
+from symkin.description.schema import Robot, Wheel
 from symkin.errors import SymkinError
+from symkin.wheels import WheelBody
 
 __all__ = ["PhysicsSettings", "WheelPhysics", "physics_settings", "ROBOT_DEFAULTS",
            "WHEEL_DEFAULTS"]
@@ -173,8 +174,7 @@ def scrubs(robot: Robot, values: Mapping[sp.Symbol, float]) -> bool:
     """Whether ``robot`` turns only by sliding wheels sideways: the sliding rows of its fixed
     standard wheels at their nominal mounting have rank 2 or more (they leave no rotation; a
     differential drive's one axle: rank 1)."""
-    rows = [sliding_row(w, misaligned=False) for w in robot.wheels
-            if w.type is WheelType.FIXED]
+    rows = [sliding_row(w, misaligned=False) for w in robot.wheels if w.kind.fixed_axle]
     return len(rows) >= 2 and numeric_rank(sp.Matrix.vstack(*rows), values) >= 2
 
 
@@ -191,7 +191,7 @@ def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
                               "values, must be positive")
     mass = given.get("mass", ROBOT_DEFAULTS["mass"])
     # castors are frictionless balls of the chassis: the wheels' share goes to the others
-    bodies = [w for w in robot.wheels if w.type is not WheelType.CASTOR] or list(robot.wheels)
+    bodies = [w for w in robot.wheels if w.kind.body is not WheelBody.BALL] or list(robot.wheels)
     wheel_mass = WHEELS_SHARE * mass / len(bodies)
     wheels = tuple(_wheel_physics(w, r, values, wheel_mass,
                                   f"{robot.source}: wheels[{i}] ({w.name})")
@@ -201,13 +201,14 @@ def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
     deepest = 2 * max(radii) + 0.1
     length = given.get("footprint_length", max(1.2 * (max(xs) - min(xs)) + 0.1, deepest))
     width = given.get("footprint_width", max(1.2 * (max(ys) - min(ys)) + 0.1, deepest))
-    moving = sum(w.mass for w, d in zip(wheels, robot.wheels) if d.type is not WheelType.CASTOR)
+    moving = sum(w.mass for w, d in zip(wheels, robot.wheels)
+                 if d.kind.body is not WheelBody.BALL)
     moving += KNUCKLE_MASS * len(robot.steered)
     chassis = mass - moving
     if chassis <= 0:
         raise SymkinError(f"{robot.source}: physics.mass: {mass:g} kg is not more than the "
                           f"wheels' and knuckles' {moving:g} kg")
-    rollers = any(w.type is WheelType.SWEDISH for w in robot.wheels)
+    rollers = any(w.kind.body is WheelBody.ROLLERS for w in robot.wheels)
     scrubbing = scrubs(robot, values)
     mean_radius = sum(radii) / len(radii)
     friction = given.get("friction", ROBOT_DEFAULTS["friction"])

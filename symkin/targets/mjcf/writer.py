@@ -23,7 +23,6 @@ import numpy as np
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
-from symkin.description.schema import WheelType
 from symkin.targets.mjcf.layout import SUPPORT_RADIUS, Layout, WheelLayout, robot_layout
 from symkin.targets.mjcf.settings import (
     KNUCKLE_MASS,
@@ -32,6 +31,7 @@ from symkin.targets.mjcf.settings import (
     physics_settings,
 )
 from symkin.targets.render import provenance, render_template
+from symkin.wheels import WheelBody
 
 __all__ = ["mjcf_xml", "physical_model", "ROLLER_SPHERES", "ROLLER_OVERLAP",
            "drive_actuator", "steer_actuator"]
@@ -99,8 +99,8 @@ def _rollers(wheel: WheelLayout, phys: WheelPhysics) -> list[dict]:
 def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSettings,
                    coupling: sp.Expr | None = None) -> dict:
     d, n = wheel.rolling, wheel.axle
-    swedish = wheel.type is WheelType.SWEDISH
-    hub_mass = phys.mass * (0.5 if swedish else 1.0)
+    rollers = wheel.kind.body is WheelBody.ROLLERS
+    hub_mass = phys.mass * (0.5 if rollers else 1.0)
     transverse = phys.inertia / 2 + phys.mass * phys.width**2 / 12
     # the steering servo critically damped for what it turns: knuckle, armature, wheel
     steer_inertia = KNUCKLE_INERTIA + KNUCKLE_ARMATURE + transverse
@@ -117,13 +117,13 @@ def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSett
         "inertia": _vec((transverse, phys.inertia, transverse)),
         "driven": wheel.driven,
         "armature": _f(settings.armature if wheel.driven else 1e-4),
-        "steered": wheel.type is WheelType.STEERED,
+        "steered": wheel.kind.steers,
         "steer_damping": _f(2 * math.sqrt(settings.steer_gain * steer_inertia)),
         "steer_range": _f(wheel.steer_limit if wheel.steer_limit is not None else math.pi),
         # a coupled wheel's angle over the steering inputs (for the reader: the engine
         # evaluates the description's expression, not this text)
         "coupling": None if coupling is None else _comment(sp.sstr(coupling)),
-        "rollers": _rollers(wheel, phys) if swedish else [],
+        "rollers": _rollers(wheel, phys) if rollers else [],
         "hub": _vec((0.3 * wheel.radius, phys.width / 4)),  # drawn only
     }
 
@@ -156,8 +156,8 @@ def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = N
             label = "calibrated parameters"
     label = label or "nominal parameters"
     layout, settings = physical_model(model, values)
-    wheels = [w for w in layout.wheels if w.type is not WheelType.CASTOR]
-    castors = [w for w in layout.wheels if w.type is WheelType.CASTOR]
+    wheels = [w for w in layout.wheels if w.kind.body is not WheelBody.BALL]
+    castors = [w for w in layout.wheels if w.kind.body is WheelBody.BALL]
     phys = dict(zip((w.name for w in robot.wheels), settings.wheels))
     coupling = {w.name: w.coupling for w in robot.wheels}
     length, width = settings.footprint

@@ -43,7 +43,7 @@ import sympy as sp
 
 from symkin.derivation.contact import effective_track
 from symkin.derivation.wheels import rolling_row
-from symkin.description.schema import ForwardRule, Robot, WheelType
+from symkin.description.schema import ForwardRule, Robot, Wheel
 from symkin.targets.ros2.steering import _steering
 from symkin.targets.ros2.values import (
     Controller,
@@ -95,7 +95,7 @@ def controller_for(robot: Robot) -> Controller:
     """The controller of ros2_controllers (Jazzy) that drives ``robot``, with its parameters;
     raises TargetNotApplicable (one line: why none does)."""
     values = _Values(robot)
-    swedish = [w for w in robot.driven if w.type is WheelType.SWEDISH]
+    swedish = [w for w in robot.driven if w.kind.has_rollers]
     if robot.steered:
         controller = _steering(robot, values)
     elif swedish:
@@ -132,9 +132,14 @@ def _check_joint_names(robot: Robot, controller: Controller) -> None:
     controller.joints = list(seen)
 
 
+def _inert(wheel: Wheel) -> bool:
+    """A passive wheel without a sliding row (a castor, a free Swedish wheel): it constrains
+    nothing (only a driven wheel has a rolling row)."""
+    return not wheel.driven and not wheel.kind.slides
+
+
 def _passive_notes(robot: Robot, controller: Controller) -> list[str]:
-    passive = [w.name for w in robot.wheels if not w.driven and w.type in (WheelType.CASTOR,
-                                                                           WheelType.SWEDISH)]
+    passive = [w.name for w in robot.wheels if _inert(w)]
     if not passive:
         return []
     return [f"Passive wheels {', '.join(passive)} (castor or free Swedish) constrain nothing: "
@@ -145,13 +150,13 @@ def _misalignment_notes(robot: Robot, values: _Values, controller: Controller) -
     """A mounting misalignment (nominal or calibrated) no controller parameter expresses."""
     notes = []
     for w in robot.wheels:
-        if not w.driven and w.type in (WheelType.CASTOR, WheelType.SWEDISH):
+        if _inert(w):
             continue
         delta = values.cal(w.delta)
         if delta == 0:
             continue
         kind = "calibrated" if w.delta.name in robot.calibration else "nominal"
-        if w.type is WheelType.STEERED:
+        if w.kind.steers:
             effect = (f"a steering offset of {w.name}: zero its steering joint at the wheel's "
                       "actual straight-ahead angle (hardware or URDF calibration) instead")
         else:
@@ -165,7 +170,7 @@ def _misalignment_notes(robot: Robot, values: _Values, controller: Controller) -
 def _differential(robot: Robot, values: _Values) -> Controller:
     what = "diff_drive_controller"
     for w in robot.wheels:
-        if not w.driven and w.type is WheelType.FIXED:
+        if not w.driven and w.kind.fixed_axle:
             raise _refuse(robot, f"wheel {w.name} is a passive fixed wheel: {what} drives robots "
                           "whose fixed wheels are all driven")
     driven = [_geometry(values, w) for w in robot.driven]
@@ -263,11 +268,11 @@ def _differential(robot: Robot, values: _Values) -> Controller:
 
 def _swedish(robot: Robot, values: _Values) -> Controller:
     driven = [_geometry(values, w) for w in robot.driven]
-    others = [g.wheel.name for g in driven if g.wheel.type is not WheelType.SWEDISH]
+    others = [g.wheel.name for g in driven if not g.wheel.kind.has_rollers]
     if others:
         raise _refuse(robot, f"it mixes driven Swedish wheels with driven {', '.join(others)}")
     for w in robot.wheels:
-        if not w.driven and w.type is WheelType.FIXED:
+        if not w.driven and w.kind.fixed_axle:
             raise _refuse(robot, f"wheel {w.name} is a passive fixed wheel beside Swedish ones")
     if any(not _close(g.radius, driven[0].radius) for g in driven):
         raise _refuse(robot, "the driven wheels' radii differ "

@@ -8,7 +8,7 @@ import math
 
 import sympy as sp
 
-from symkin.description.schema import Robot, Wheel, WheelType
+from symkin.description.schema import Robot, Wheel
 from symkin.targets.ros2.values import (
     _EPS,
     Controller,
@@ -39,8 +39,8 @@ _STEERING_HUMBLE = ("Jazzy before ros2_controllers 4.24.0 and Humble: rear_wheel
 
 def _steering(robot: Robot, values: _Values) -> Controller:
     steered = [_geometry(values, w) for w in robot.steered]
-    fixed = [_geometry(values, w) for w in robot.wheels if w.type is WheelType.FIXED]
-    swedish = [w.name for w in robot.driven if w.type is WheelType.SWEDISH]
+    fixed = [_geometry(values, w) for w in robot.wheels if w.kind.fixed_axle]
+    swedish = [w.name for w in robot.driven if w.kind.has_rollers]
     if swedish:
         raise _refuse(robot, f"it mixes steered wheels with driven Swedish {', '.join(swedish)}")
     reversed_ = [g.wheel.steer_joint for g in steered if g.wheel.steer_joint_reversed]

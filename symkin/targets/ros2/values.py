@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from symkin.description.schema import Robot, Wheel, WheelType
+from symkin.description.schema import Robot, Wheel
 from symkin.targets.base import TargetNotApplicable
 
 DISTRIBUTION = "Jazzy"
@@ -176,7 +176,7 @@ def _rolls_forward(robot: Robot, g: _Geometry, what: str) -> None:
         raise _refuse(robot, f"wheel {g.wheel.name}'s positive speed drives the robot backward "
                       f"(its plane at {_deg(g.psi)}): {what} expects every wheel joint to drive "
                       "it forward (add pi to its beta, and turn its URDF joint axis round)")
-    at = " at zero steering" if g.wheel.type is WheelType.STEERED else ""
+    at = " at zero steering" if g.wheel.kind.steers else ""
     raise _refuse(robot, f"wheel {g.wheel.name} does not roll along the body x axis{at} (its "
                   f"plane at {_deg(g.psi)}, not 90 deg): not what {what} assumes")
 
