@@ -5,7 +5,10 @@ what a physical model builds for it (``WheelBody``).
 
 A new wheel type is a ``WheelType`` member and one ``WheelKind`` subclass registered in
 ``KINDS``; the description's loader, its domain checks, the derivation, the targets and the
-physics ask the kind (no module outside this package compares a type with a member).
+physics ask the kind (no module outside this package compares a type with a member). The
+subclass sets the hints it differs in (``steers``, ``slides``, ``constrains``, ``has_rollers``,
+``not_driven``, ``body``) and overrides the fields it reads (``offset``, ``steering``, ...)
+and, if its rows differ, ``shift`` or ``rolling_direction``.
 This package imports nothing of symkin's layers above it (description, urdf, derivation).
 """
 

@@ -45,7 +45,7 @@ class WheelBody(StrEnum):
     for a wheel; the targets interpret it."""
 
     DISC = "disc"  # a hub on a spin hinge, its rim on the ground
-    ROLLERS = "rollers"  # a half-mass hub on a spin hinge, passive rollers round it on the ground
+    ROLLERS = "rollers"  # a hub on a spin hinge, passive rollers round it on the ground
     BALL = "ball"  # a frictionless ball of the chassis: no joint, no mass of its own
 
 
