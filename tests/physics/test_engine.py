@@ -33,11 +33,11 @@ def _primitive(name, numpy_of, prim_name):
 
 def test_diffdrive_straight_and_1m_arc_follow_the_kinematic_path_within_millimetres(numpy_of):
     model, module, prim = _primitive("diffdrive", numpy_of, "forward")
-    physics = _engine().run_primitive(model, module, prim, 0.01, 10.0)
+    physics = study.run_primitive_in(_engine().Simulator, model, module, prim, 0.01, 10.0)
     exact = study.run_primitive(module, prim, 0.01, 10.0, "exact")
     assert np.max(study.position_errors(physics.poses, exact.poses)) < 1e-3
     # the 1 m circle: commands from the IK; the exact arc integrates the same held commands
-    run = _engine().run_trajectory(model, module, circle(1.0, 10.0))
+    run = study.run_trajectory_in(_engine().Simulator, model, module, circle(1.0, 10.0))
     kinematic = study.run_trajectory(model, module, circle(1.0, 10.0), 0.01, "exact")
     assert np.max(study.position_errors(run.poses, kinematic.poses)) < 5e-3
     assert float(run.metrics()["rmse"]) < 5e-3
@@ -48,7 +48,7 @@ def test_lateral_moves_reach_95_percent_without_drift_or_yaw(name, prim_name, nu
     """Real passive rollers: the commanded distance (3 m, 5 m) at 95 % or more (measured:
     99.9 % omni3, 98.3 % mecanum with 12 rollers), sideways drift under 1 % of it."""
     model, module, prim = _primitive(name, numpy_of, prim_name)
-    end = _engine().run_primitive(model, module, prim, 0.01, 10.0).poses[-1]
+    end = study.run_primitive_in(_engine().Simulator, model, module, prim, 0.01, 10.0).poses[-1]
     commanded = study.run_primitive(module, prim, 0.01, 10.0, "exact").poses[-1]
     assert commanded[1] > 2.9 and abs(commanded[0]) < 1e-9
     assert end[1] >= 0.95 * commanded[1]
@@ -95,7 +95,8 @@ def test_misaligned_diffdrive_drifts_with_parallel_yaw_and_scrubs_with_toe_in(nu
 
 def test_two_identical_runs_give_identical_poses(numpy_of):
     model, module = model_of("mecanum"), numpy_of("mecanum")
-    runs = [_engine().run_trajectory(model, module, circle(1.0, 2.0)).poses for _ in range(2)]
+    runs = [study.run_trajectory_in(_engine().Simulator, model, module, circle(1.0, 2.0)).poses
+            for _ in range(2)]
     assert np.array_equal(runs[0], runs[1])
 
 
