@@ -36,8 +36,8 @@ if TYPE_CHECKING:
     from symkin.targets.render import Provenance
 
 __all__ = ["Target", "TargetNotApplicable", "NoOptions", "Runner", "BrokenRunner", "Comparison",
-           "Entry", "register", "unregister", "names", "entry", "get", "check_names", "Files",
-           "load_module", "LiveNames"]
+           "Entry", "discover", "register", "unregister", "names", "entry", "get", "check_names",
+           "Files", "load_module", "LiveNames"]
 
 Files = list[tuple[str, str]]  # (file name, text), the name relative to DIR/<robot>/
 
@@ -173,16 +173,29 @@ class Entry:
     check: int | None = None
 
 
+def discover(folder: Path, package: str) -> dict[str, Entry]:
+    """The targets of a package (``folder``, importable as ``package``): every sub-folder
+    with a ``target.toml`` (its ``order`` in ``--emit all``, and ``check``, its place in
+    check's default order if check runs it), read without importing the target. This is how
+    symkin finds its own targets: a new built-in target is its folder alone."""
+    import tomllib
+
+    found = []
+    for path in sorted(folder.glob("*/target.toml")):
+        name = path.parent.name
+        try:
+            table = tomllib.loads(path.read_text(encoding="utf-8"))
+            order, check = table["order"], table.get("check")
+            if not isinstance(order, int) or not (check is None or isinstance(check, int)):
+                raise ValueError("order and check are whole numbers")
+        except (OSError, KeyError, ValueError) as exc:
+            raise SymkinError(f"{path}: not a target's description ({exc})") from None
+        found.append((order, Entry(name, f"{package}.{name}", check)))
+    return {e.name: e for _, e in sorted(found, key=lambda pair: pair[0])}
+
+
 # the built-in targets, in --emit all's order (generated/ and its golden test depend on it)
-_ENTRIES: dict[str, Entry] = {e.name: e for e in (
-    Entry("numpy", "symkin.targets.numpy", check=0),
-    Entry("latex", "symkin.targets.latex"),
-    Entry("markdown", "symkin.targets.markdown"),
-    Entry("c", "symkin.targets.c", check=2),
-    Entry("casadi", "symkin.targets.casadi", check=1),
-    Entry("mjcf", "symkin.targets.mjcf", check=3),
-    Entry("ros2", "symkin.targets.ros2"),
-)}
+_ENTRIES: dict[str, Entry] = discover(Path(__file__).parent, __package__)
 
 
 def register(name: str, module: str, check: int | None = None) -> None:

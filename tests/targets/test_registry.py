@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import sys
 import textwrap
+from pathlib import Path
 
 import pytest
 
@@ -151,3 +152,26 @@ def test_a_target_module_must_define_the_registered_name(tmp_path, monkeypatch):
         assert "other" not in targets.TARGETS
     finally:
         sys.modules.pop("misnamed", None)
+
+
+def test_a_target_folder_with_its_target_toml_is_found_without_importing_it(tmp_path):
+    """A built-in target is its folder alone: ``discover`` reads each folder's
+    ``target.toml`` (the built-in ones are found the same way), in ``order``."""
+    for name, toml in (("late", "order = 20\n"), ("early", "order = 10\ncheck = 5\n")):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "__init__.py").write_text("raise ImportError('imported')\n")
+        (tmp_path / name / "target.toml").write_text(toml)
+    (tmp_path / "not_a_target").mkdir()  # no target.toml: not a target
+    found = targets.base.discover(tmp_path, "plugins")
+    assert list(found.values()) == [targets.base.Entry("early", "plugins.early", 5),
+                                    targets.base.Entry("late", "plugins.late", None)]
+    built_in = targets.base.discover(Path(targets.base.__file__).parent, "symkin.targets")
+    assert list(built_in) == list(targets.TARGETS)[:7]
+
+
+@pytest.mark.parametrize("toml", ["check = 1\n", "order = 'first'\n", "order = [\n"])
+def test_a_broken_target_toml_is_one_line_naming_the_file(tmp_path, toml):
+    (tmp_path / "toy").mkdir()
+    (tmp_path / "toy" / "target.toml").write_text(toml)
+    with pytest.raises(SymkinError, match=r"toy/target\.toml: not a target's description"):
+        targets.base.discover(tmp_path, "plugins")
