@@ -57,9 +57,9 @@ def numpy_of(module_root):
 # module on one worker, so that its module fixtures are built once, except in SPREAD, whose
 # tests are long and independent; the longest (HEAVY) are scheduled first so that the workers
 # finish together (a test of minutes started last would run after the other worker stopped)
-SPREAD = ("tests/test_fuzz.py",)
+SPREAD = ("tests/test_fuzz.py", "tests/docs/test_pages.py")  # each page in a scratch copy
 HEAVY = ("tests/test_fuzz.py::", "tests/docs/", "tests/test_readme.py::",
-         "tests/targets/test_latex.py::", "tests/sim/test_paper.py::",
+         "tests/targets/test_latex.py::", "tests/paper/test_paper.py::",
          "tests/targets/test_c_embedded.py::")
 
 
