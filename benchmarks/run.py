@@ -534,10 +534,10 @@ def calibration_table() -> None:
     """Issue 13: calibrating a 10-minute log at 100 Hz (synthetic: the model's own motion
     with pose noise) within 30 s, per robot and model; with the estimates' errors."""
     from symkin.calibration import Options, calibrate
-    from symkin.calibration.odometry import casadi_module
     from symkin.calibration.synthetic import synthetic_log
     from symkin.calibration.unknowns import nominal_radii
     from symkin.description.loader import with_forward
+    from symkin.runtime import casadi_module
 
     rows = []
     worst = 0.0

@@ -20,7 +20,8 @@ from symkin.targets import render_targets
 from symkin.targets.base import get, load_module
 from symkin.targets.render import provenance
 
-__all__ = ["load_module", "target_file", "generated_module", "numpy_module", "check_provenance"]
+__all__ = ["load_module", "target_file", "generated_module", "numpy_module", "casadi_module",
+           "check_provenance"]
 
 
 def check_provenance(model: KinematicModel, path: Path, target: str, generated: Path) -> None:
@@ -77,3 +78,9 @@ def generated_module(model: KinematicModel, target: str = "numpy",
 def numpy_module(model: KinematicModel, generated: Path | None = None) -> ModuleType:
     """The generated NumPy module of ``model`` (``generated_module`` of the numpy target)."""
     return generated_module(model, "numpy", generated)
+
+
+def casadi_module(model: KinematicModel, generated: Path | None = None) -> ModuleType:
+    """The generated CasADi module of ``model`` (``generated_module`` of the casadi target;
+    calibration builds its windows' SX functions from it)."""
+    return generated_module(model, "casadi", generated)

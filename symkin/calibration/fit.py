@@ -28,7 +28,7 @@ import numpy as np
 
 from symkin.calibration.identify import Held, identifiable, on_log
 from symkin.calibration.log import Log
-from symkin.calibration.odometry import Odometry, casadi_module, integrate
+from symkin.calibration.odometry import Odometry, integrate
 from symkin.calibration.unknowns import (
     TIME_OFFSET,
     Unknown,
@@ -39,6 +39,7 @@ from symkin.calibration.unknowns import (
 )
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
+from symkin.runtime import casadi_module
 
 __all__ = ["Options", "Residuals", "Calibration", "calibrate", "odometry_path", "HUBER"]
 

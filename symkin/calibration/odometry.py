@@ -16,10 +16,8 @@ noise (the fit's covariance treats each window as one independent cluster).
 
 from __future__ import annotations
 
-import tempfile
 from dataclasses import dataclass
 from functools import cached_property
-from pathlib import Path
 from types import ModuleType
 
 import casadi as ca
@@ -28,21 +26,10 @@ import numpy as np
 from symkin.calibration.log import Log
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
-from symkin.files import write_files
-from symkin.runtime import load_module
-from symkin.targets import casadi as casadi_target
 
-__all__ = ["casadi_module", "Windows", "Odometry", "arc_increments", "integrate"]
+__all__ = ["Windows", "Odometry", "arc_increments", "integrate"]
 
 _SMALL_TURN = 1e-4  # rad per interval: below it the arc's series replaces sin(phi)/phi
-
-
-def casadi_module(model: KinematicModel) -> ModuleType:
-    """The model's generated CasADi module (rendered to a temporary folder and imported)."""
-    with tempfile.TemporaryDirectory(prefix="symkin-calibrate-") as folder:
-        files = casadi_target.render(model)
-        write_files(Path(folder), files)
-        return load_module(Path(folder) / files[0][0])
 
 
 @dataclass(frozen=True)

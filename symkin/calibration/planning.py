@@ -47,9 +47,9 @@ def plan_run(model: KinematicModel, options: PlanOptions) -> RunPlan:
     """The excitation run for ``model`` and what it cannot identify (an unknown parameter
     name is a SymkinError)."""
     from symkin.calibration.identify import identifiable
-    from symkin.calibration.odometry import casadi_module
     from symkin.calibration.plan import excitation_plan
     from symkin.calibration.unknowns import default_unknowns, resolve_unknowns
+    from symkin.runtime import casadi_module
 
     module = casadi_module(model)
     wanted = (default_unknowns(model, offset=False) if options.params is None

@@ -17,9 +17,10 @@ from types import ModuleType
 import numpy as np
 
 from symkin.calibration.log import Log, PoseStream, SteeringStream, WheelStream
-from symkin.calibration.odometry import casadi_module, integrate
+from symkin.calibration.odometry import integrate
 from symkin.calibration.unknowns import nominal_radii
 from symkin.derivation.model import KinematicModel
+from symkin.runtime import casadi_module
 
 __all__ = ["excitation_twist", "synthetic_log"]
 

@@ -13,10 +13,11 @@ from symkin import derive, load_robot
 from symkin.calibration import Options, calibrate
 from symkin.calibration.identify import identifiable
 from symkin.calibration.log import Log, PoseStream, WheelStream
-from symkin.calibration.odometry import arc_increments, casadi_module, integrate
+from symkin.calibration.odometry import arc_increments, integrate
 from symkin.calibration.synthetic import synthetic_log
 from symkin.calibration.unknowns import default_unknowns, nominal_radii
 from symkin.errors import SymkinError
+from symkin.runtime import casadi_module
 
 
 class _Robot:
