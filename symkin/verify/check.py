@@ -266,19 +266,20 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
     targets = list(targets or CHECK_TARGETS)
     draws = draw_samples(model, samples, seed)
     specs = function_specs(model)
-    by_name = {spec.name: spec for spec in specs}
+    # every function and its _prepared variant are compared with the same references
+    references = {spec.name: [reference_output(model, spec, s) for s in draws]
+                  for spec in specs}
     # the rounding a double evaluation may honestly have grows with the conditioning of the
     # matrix J# inverts (wheels almost on one line, a wheel near the centre of rotation)
-    kappas = [max(1.0, float(np.linalg.norm(reference_output(model, by_name["jacobian_ik"], s), 2)
-                             * np.linalg.norm(reference_output(model, by_name["jacobian_fk"], s),
-                                              2))) for s in draws]
+    kappas = [max(1.0, float(np.linalg.norm(ik, 2) * np.linalg.norm(fk, 2)))
+              for ik, fk in zip(references["jacobian_ik"], references["jacobian_fk"])]
     rows = []
     with temporary_folder("symkin-check-") as tmp:
         runners = _runners(model, targets, generated, tmp, notices)
         _check_defaults(model, runners, generated)
         # every function, then its _prepared variant (prepare(params) in place of params)
         for prepared, spec in [(p, spec) for p in (False, True) for spec in specs]:
-            refs = [reference_output(model, spec, s) for s in draws]
+            refs = references[spec.name]
             for runner in runners:
                 worst = (0.0, TOLERANCE)
                 if not getattr(runner, "functions", False):
