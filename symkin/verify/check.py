@@ -5,6 +5,7 @@ plus the model's identities, as a table of max relative errors.
 from __future__ import annotations
 
 import math
+import re
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -274,34 +275,56 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
                                               2))) for s in draws]
     rows = []
     with temporary_folder("symkin-check-") as tmp:
-        runners = _runners(model, targets, generated, tmp, notices)
-        _check_defaults(model, runners, generated)
-        # every function, then its _prepared variant (prepare(params) in place of params)
-        for prepared, spec in [(p, spec) for p in (False, True) for spec in specs]:
-            refs = [reference_output(model, spec, s) for s in draws]
-            for runner in runners:
-                worst = (0.0, TOLERANCE)
-                if not getattr(runner, "functions", False):
-                    continue
-                for s, ref, kappa in zip(draws, refs, kappas):
-                    status, value = runner.call(spec, call_args(spec, s), s.params,
-                                                prepared=prepared)
-                    if status == CRunner.ERR_STEER_LIMIT and _beyond_steering_limit(
-                            model, spec, ref, call_args(spec, s)):
-                        continue  # the C target refuses it, as it must
-                    err = relative_error(value, ref) if status == 0 else float("inf")
-                    if err / (TOLERANCE * kappa) > worst[0] / worst[1]:
-                        worst = (err, TOLERANCE * kappa)
-                rows.append(CheckRow(spec.name + ("_prepared" if prepared else ""),
-                                     runner.name, *worst))
-        rows += _comparison_rows(runners, notices)
-        numpy_runner = next((r for r in runners if r.name == "numpy"), None)
-        if numpy_runner is not None:
-            with warnings.catch_warnings():
-                # the identities hold beyond steering limits too (an admissible twist may need
-                # more steering than a wheel allows): the module's flag is not a failure here
-                warnings.simplefilter("ignore", numpy_runner.module.SteeringLimitWarning)
-                rows += _identities(model, numpy_runner.module, draws)
+        try:
+            rows = _check_in(model, draws, specs, kappas, targets, generated, tmp, notices)
+        except SymkinError as exc:  # the user never saw the temporary folder: name the file
+            raise SymkinError(_untemporary(str(exc), tmp, model)) from None
+        finally:
+            notices[:] = [_untemporary(n, tmp, model) for n in notices]
+    return rows
+
+
+def _untemporary(text: str, tmp: Path, model: KinematicModel) -> str:
+    """``text`` with each path in the temporary folder ``tmp`` written as the file's name
+    and where it was rendered from (the description)."""
+    source = model.robot.source
+    return re.sub(re.escape(str(tmp)) + r"[/\\]?([^\s:'\"]*)",
+                  lambda m: f"{m.group(1) or 'the files'} (rendered from {source})", text)
+
+
+def _check_in(model: KinematicModel, draws: list, specs: list, kappas: list[float],
+              targets: list[str], generated: Path | None, tmp: Path, notices: list[str]
+              ) -> list[CheckRow]:
+    """``run_check``'s comparisons, with ``tmp`` the folder the targets are rendered into."""
+    rows: list[CheckRow] = []
+    runners = _runners(model, targets, generated, tmp, notices)
+    _check_defaults(model, runners, generated)
+    # every function, then its _prepared variant (prepare(params) in place of params)
+    for prepared, spec in [(p, spec) for p in (False, True) for spec in specs]:
+        refs = [reference_output(model, spec, s) for s in draws]
+        for runner in runners:
+            worst = (0.0, TOLERANCE)
+            if not getattr(runner, "functions", False):
+                continue
+            for s, ref, kappa in zip(draws, refs, kappas):
+                status, value = runner.call(spec, call_args(spec, s), s.params,
+                                            prepared=prepared)
+                if status == CRunner.ERR_STEER_LIMIT and _beyond_steering_limit(
+                        model, spec, ref, call_args(spec, s)):
+                    continue  # the C target refuses it, as it must
+                err = relative_error(value, ref) if status == 0 else float("inf")
+                if err / (TOLERANCE * kappa) > worst[0] / worst[1]:
+                    worst = (err, TOLERANCE * kappa)
+            rows.append(CheckRow(spec.name + ("_prepared" if prepared else ""),
+                                 runner.name, *worst))
+    rows += _comparison_rows(runners, notices)
+    numpy_runner = next((r for r in runners if r.name == "numpy"), None)
+    if numpy_runner is not None:
+        with warnings.catch_warnings():
+            # the identities hold beyond steering limits too (an admissible twist may need
+            # more steering than a wheel allows): the module's flag is not a failure here
+            warnings.simplefilter("ignore", numpy_runner.module.SteeringLimitWarning)
+            rows += _identities(model, numpy_runner.module, draws)
     return rows
 
 

@@ -41,6 +41,13 @@ ROLLER_OVERLAP = 1.15  # each roller covers 15 % more than its share of the circ
 CHASSIS_HEIGHT = 0.08  # m, drawn box (the inertia is the settings')
 KNUCKLE_INERTIA = 1e-4  # kg m^2 about each axis (mass: settings.KNUCKLE_MASS)
 KNUCKLE_ARMATURE = 1e-3  # kg m^2, the steering motor's rotor
+# MuJoCo refuses a moving body whose mass or an inertia is below mjMINVAL (1e-15), and a
+# principal inertia larger than the other two's sum: a 1 um wheel's m r^2 / 2 is 7e-13 kg m^2,
+# a 10 km robot's chassis has A + B = C within 1e-11. Masses and inertias (physics only: the
+# kinematics, positions, axes and radii, are written as they are) are raised to these floors
+# and balanced after rounding; every value the description's checks accept then loads.
+MIN_MASS = 1e-9  # kg
+MIN_INERTIA = 1e-12  # kg m^2
 
 
 def _f(value: float) -> str:
@@ -51,6 +58,28 @@ def _f(value: float) -> str:
 
 def _vec(values) -> str:
     return " ".join(_f(float(v)) for v in values)
+
+
+def _mass(value: float) -> str:
+    """A body's mass as MJCF text, at least ``MIN_MASS`` (9 significant digits)."""
+    return f"{max(value, MIN_MASS):.9g}"
+
+
+def _inertia(values: tuple[float, float, float]) -> str:
+    """Principal inertias as MJCF text: each at least ``MIN_INERTIA``, and as written (rounded
+    to 9 digits) each at most the sum of the other two, as MuJoCo checks (the two smaller ones
+    raised by the shortfall plus 1e-8 of the largest where rounding or a given yaw inertia
+    breaks it)."""
+    inertia = [max(float(v), MIN_INERTIA) for v in values]
+    for _ in range(3):
+        written = [float(f"{v:.9g}") for v in inertia]
+        k = written.index(max(written))
+        shortfall = written[k] - (sum(written) - written[k])
+        if shortfall <= 0:
+            break
+        inertia = [v if i == k else v + (shortfall + 1e-8 * written[k]) / 2
+                   for i, v in enumerate(inertia)]
+    return " ".join(f"{v:.9g}" for v in inertia)
 
 
 def _comment(text: str) -> str:
@@ -76,8 +105,8 @@ def _rollers(wheel: WheelLayout, phys: WheelPhysics) -> list[dict]:
     half = ROLLER_OVERLAP * rho * math.tan(math.pi / n) / max(abs(cos_g), 1e-3)
     # keep the end spheres real: their centres stay inside the wheel's radius
     half = min(half, 0.95 * math.sqrt(max(big_r**2 - rho**2, 0.0)) / max(abs(cos_g), 1e-3))
-    mass = 0.5 * phys.mass / n
-    inertia = 0.4 * mass * phys.roller_radius**2
+    mass = max(0.5 * phys.mass / n, MIN_MASS)
+    inertia = max(0.4 * mass * phys.roller_radius**2, MIN_INERTIA)
     out = []
     for k in range(n):
         phi = 2 * math.pi * k / n
@@ -89,8 +118,8 @@ def _rollers(wheel: WheelLayout, phys: WheelPhysics) -> list[dict]:
             radius = big_r - math.sqrt(rho**2 + (s * cos_g) ** 2)
             spheres.append({"pos": _vec(s * axis), "radius": _f(radius)})
         out.append({"name": f"roller{k}_{wheel.name}", "pos": _vec(centre),
-                    "axis": _vec(axis), "mass": _f(mass),
-                    "inertia": _f(inertia), "spheres": spheres,
+                    "axis": _vec(axis), "mass": _mass(mass),
+                    "inertia": f"{inertia:.9g}", "spheres": spheres,
                     # a passive roller's rotor terms stay small against its own inertia
                     "armature": _f(0.01 * inertia), "damping": _f(0.01 * inertia)})
     return out
@@ -111,10 +140,9 @@ def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSett
         "xyaxes": _vec((d[0], d[1], 0.0, n[0], n[1], 0.0)),
         "radius": _f(wheel.radius),
         "size": _vec((wheel.radius, phys.width / 2, wheel.radius)),
-        "mass": _f(hub_mass),
+        "mass": _mass(hub_mass),
         # spin inertia about the axle (y); about the other axes a disc's of the wheel's width
-        # (strictly more than half the spin inertia: MuJoCo's A + B >= C holds with rounding)
-        "inertia": _vec((transverse, phys.inertia, transverse)),
+        "inertia": _inertia((transverse, phys.inertia, transverse)),
         "driven": wheel.driven,
         "armature": _f(settings.armature if wheel.driven else 1e-4),
         "steered": wheel.kind.steers,
@@ -165,7 +193,7 @@ def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = N
     ix = chassis * (width**2 + CHASSIS_HEIGHT**2) / 12
     iy = chassis * (length**2 + CHASSIS_HEIGHT**2) / 12
     # a given yaw inertia larger than the box's: roll and pitch grow with it (MuJoCo needs
-    # every two principal inertias to sum to at least the third)
+    # every two principal inertias to sum to at least the third; _inertia checks it rounded)
     spare = settings.inertia_z - (ix + iy)
     if spare > 0:
         ix, iy = ix + spare / 2 + 1e-9, iy + spare / 2 + 1e-9
@@ -187,8 +215,8 @@ def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = N
         chassis={"pos": _vec((*layout.centre, top + CHASSIS_HEIGHT / 2)),
                  "size": _vec((length / 2, width / 2, CHASSIS_HEIGHT / 2)),
                  "com": _vec((*layout.centre, settings.com_height)),
-                 "mass": _f(chassis),
-                 "inertia": _vec((ix, iy, settings.inertia_z))},
+                 "mass": _mass(chassis),
+                 "inertia": _inertia((ix, iy, settings.inertia_z))},
         start_height=_f(0.002),
         wheels=[_wheel_context(w, phys[w.name], settings, coupling[w.name]) for w in wheels],
         balls=balls,
