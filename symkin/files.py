@@ -1,10 +1,12 @@
 """Writing output files as one set: everything is rendered first, then committed together.
 
 ``write_set`` writes each file to a temporary sibling, then renames them all into place. If
-anything fails (a destination that is a folder, a full disk, a signal), every file of the set
-is restored to what it was before (new files removed, replaced files put back, folders this
-run created removed) and no temporary file is left. SIGINT and SIGTERM that arrive while a
-set is written are held until the set is complete (or rolled back), then delivered. Writers of
+anything fails (a destination that is a folder, a full disk), every file of the set is
+restored to what it was before (new files removed, replaced files put back, folders this run
+created removed) and no temporary file is left. SIGINT and SIGTERM that arrive while a set is
+written are held until the set is complete (or rolled back after a failure), then delivered:
+an interrupt leaves the previous files (it came before ``write_set``) or the complete new set
+(it came during it), never a mix (tests/test_interrupts.py, with slowed renames). Writers of
 one folder take an exclusive lock on it for the commit, so two concurrent runs never leave a
 mix of their files.
 """

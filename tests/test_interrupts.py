@@ -213,3 +213,46 @@ def test_check_interrupted_leaves_no_temporary_folder(tmp_path):
                                    (signal.SIGINT, 2.5), (signal.SIGTERM, 3.5))]
     for case, outcome in zip(cases, _in_parallel(cases)):
         _check_signal_outcome(outcome, case[2])
+
+
+RENAME = "symkin-test: rename"
+# every rename into out/ (a file of the set taking its place) slowed down, announced first: a
+# signal sent after the first one arrives while the set is half renamed into place
+SLOW_RENAME = f"""
+import os, sys, time
+_replace = os.replace
+def _slow_replace(src, dst, **kw):
+    if os.path.abspath(dst).startswith(os.path.abspath("out") + os.sep) and \\
+            str(src).endswith(".tmp"):
+        sys.stderr.write({RENAME!r} + "\\n")
+        sys.stderr.flush()
+        time.sleep(0.3)
+    _replace(src, dst, **kw)
+os.replace = _slow_replace
+""" + DRIVER
+
+
+def test_an_interrupt_leaves_the_previous_set_or_the_complete_new_one(tmp_path):
+    """The promise of docs/guide/commands.md over files that were there before: a signal
+    before the renames leaves the previous files byte for byte; a signal while the set is
+    renamed into place (slowed to 0.3 s a file) is held until the whole new set is in, then
+    ends the run (130, 143): never a mix of old and new files."""
+    done = _run(tmp_path / "reference", DERIVE, signal.SIGINT, READY, 600.0)
+    assert done.returncode == 0, done.stderr
+    new = {p.name: p.read_bytes() for p in (done.folder / "out" / "mecanum").iterdir()}
+    old = {name: f"the previous {name}\n".encode() for name in new}
+    cases = [(tmp_path / f"{signum.name}-{when}", DERIVE, signum, after, delay, SLOW_RENAME)
+             for signum in (signal.SIGINT, signal.SIGTERM)
+             for when, after, delay in (("before", READY, 0.05), ("renaming", RENAME, 0.05))]
+    for folder, *_ in cases:
+        (folder / "out" / "mecanum").mkdir(parents=True)
+        for name, data in old.items():
+            (folder / "out" / "mecanum" / name).write_bytes(data)
+    for case, outcome in zip(cases, _in_parallel(cases)):
+        assert _check_signal_outcome(outcome, case[2]), outcome.stderr  # it did interrupt
+        robot = outcome.folder / "out" / "mecanum"
+        left = {p.name: p.read_bytes() for p in robot.iterdir()}
+        renaming = case[3] == RENAME
+        assert left == (new if renaming else old), (case[0].name, sorted(
+            name for name in left if left[name] == new[name]))
+        assert outcome.stderr.count(RENAME) == (len(new) if renaming else 0)
