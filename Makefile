@@ -3,6 +3,7 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
+DEMO_STAMP := $(VENV)/.installed-demo-stamp
 SOURCES := pyproject.toml $(shell find symkin templates -type f -not -name '*.pyc' 2>/dev/null)
 PRESETS := $(sort $(basename $(notdir $(wildcard symkin/description/presets/*.toml))))
 DEMO_OUT := build/demo
@@ -16,15 +17,24 @@ SYSTEM_PACKAGES := make gcc g++ texlive-latex-base cppcheck qemu-user \
 
 .PHONY: demo test fuzz docs generate bench lint clean system-deps
 
+NEW_VENV := test -x $(PY) || $(PYTHON) -m venv $(VENV); $(PY) -m pip install --quiet --upgrade pip
+
+# everything (test, lint, docs, bench): every extra, which includes what the demo needs
 $(STAMP): $(SOURCES)
-	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
+	$(NEW_VENV)
 	$(PY) -m pip install --quiet ".[test,physics,bench,docs]"
-	touch $(STAMP)
+	touch $(STAMP) $(DEMO_STAMP)
+
+# the demo: the dependencies and the physics extra only (check's default targets include mjcf,
+# which loads the model in MuJoCo); no pytest, Sphinx or SymForce
+$(DEMO_STAMP): $(SOURCES)
+	$(NEW_VENV)
+	$(PY) -m pip install --quiet ".[physics]"
+	touch $(DEMO_STAMP)
 
 ## demo: derive every preset to every target, then check every target against the model and
-## verify every equation of its LaTeX and Markdown documents
-demo: $(STAMP)
+## verify every equation of its LaTeX and Markdown documents (installs only what that needs)
+demo: $(DEMO_STAMP)
 	@for robot in $(PRESETS); do \
 		$(VENV)/bin/symkin derive $$robot --emit all --out $(DEMO_OUT) || exit 1; \
 	done

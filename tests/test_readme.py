@@ -48,11 +48,17 @@ def test_make_demo_runs(tmp_path):
     make = require_tool("make")
     if shutil.which("pdflatex") is None:
         require_tool("pdflatex")
+    # the demo in this interpreter's environment, installed already (which the stamp, made
+    # now, newer than every source, says): make installs nothing into it
+    stamp = tmp_path / "installed-demo-stamp"
+    stamp.touch()
     result = subprocess.run([make, "--no-print-directory", "demo", f"DEMO_OUT={tmp_path}",
-                             f"PY={sys.executable}", f"VENV={Path(sys.executable).parent.parent}"],
+                             f"PY={sys.executable}", f"VENV={Path(sys.executable).parent.parent}",
+                             f"DEMO_STAMP={stamp}"],
                             cwd=ROOT, capture_output=True, text=True, timeout=1200,
                             env=examples.environment())
     assert result.returncode == 0, result.stderr[-3000:] + result.stdout[-3000:]
+    assert "pip install" not in result.stdout + result.stderr
     presets = len(list_presets())
     assert result.stdout.count("all ") >= presets  # one "all N checks pass" per preset
     assert len(list(tmp_path.glob("*/*.pdf"))) == presets
@@ -60,3 +66,19 @@ def test_make_demo_runs(tmp_path):
     verified = re.findall(r"^\S+\.(md|tex): \d+ equations checked: (\d+) ok, 0 mismatched, "
                           r"0 unreadable$", result.stdout, re.M)
     assert len(verified) == 2 * presets
+
+
+def test_make_demo_installs_only_what_the_demo_runs(tmp_path):
+    """On a fresh clone (no .venv yet), make demo installs the dependencies and the physics
+    extra (check's mjcf target loads MuJoCo), not the test, bench and docs extras (pytest,
+    SymForce, Sphinx: minutes of installing); make test installs every extra."""
+    make = require_tool("make")
+
+    def installs(target: str) -> list[str]:
+        dry = subprocess.run([make, "--no-print-directory", "-n", target,
+                              f"VENV={tmp_path / 'venv'}"], cwd=ROOT, capture_output=True,
+                             text=True, timeout=60, check=True).stdout
+        return re.findall(r"-m pip install --quiet (.+)$", dry, re.M)
+
+    assert installs("demo") == ["--upgrade pip", '".[physics]"']
+    assert installs("test") == ["--upgrade pip", '".[test,physics,bench,docs]"']
