@@ -10,8 +10,8 @@ build only renders the pages: an example runs once, here.
   (a line ``...`` stands for any lines, ``...`` inside a line for anything, and a timing such
   as ``0.38 s`` for any time);
 * ``python``: executed; a comment that follows an expression (at the end of its line, or on
-  the next line) and shows a value (``# array([...])``, ``# (1000, 3)``) is that expression's
-  expected value;
+  the next line) and shows a value (``# array([...])``, ``# (1000, 3)``) is what that
+  expression prints (its ``repr``, digit for digit; line breaks and spaces aside);
 * ``toml``: a robot description, written to ``<robot name>.toml`` before the page runs (and
   derived to every target and checked on its own);
 * ``c``: written to the file its first line names (``/* demo.c: ... */``) before the page

@@ -23,9 +23,11 @@ PAGES = [page for page in examples.pages()
 
 
 def _expect(value, text: str) -> None:
-    expected = eval(text, {"array": np.array})  # noqa: S307 - our own page's literal
-    np.testing.assert_allclose(np.asarray(value, dtype=float),
-                               np.asarray(expected, dtype=float), rtol=0, atol=1e-7)
+    """``value`` prints as the page shows it (``repr``, as the interpreter echoes it: the
+    same digits, the line breaks and spaces aside), not merely close to it."""
+    printed = repr(value)
+    assert "".join(printed.split()) == "".join(text.split()), \
+        f"it prints {printed}, the page shows {text}"
 
 
 def _run_console(where: str, block: str, scratch: Path) -> None:
@@ -97,6 +99,17 @@ def test_python_examples_check_their_printed_values():
     checks = sum(examples.instrumented(body).count("_expect(")
                  for page in examples.pages() for _, _, body in examples.blocks(page, "python"))
     assert checks >= 7
+
+
+def test_a_shown_value_is_what_the_example_prints_not_a_rounding_of_it():
+    """The CasADi example's _prepared result printed 5.00050008e-01 under a page that showed
+    0.50005, and passed within 1e-7."""
+    _expect(np.array([0.500050008, 0.0, -2.50041673e-04]),
+            "array([ 5.00050008e-01,  0.00000000e+00,\n -2.50041673e-04])")
+    with pytest.raises(AssertionError, match="it prints array"):
+        _expect(np.array([0.500050008, 0.0, -2.50041673e-04]), "array([ 0.50005,  0., -0.00025])")
+    with pytest.raises(AssertionError):
+        _expect((1000, 3), "(1000, 4)")
 
 
 def test_toml_examples_derive_and_check(tmp_path):
