@@ -42,28 +42,33 @@ def _description(tmp_path, preset: str, values: dict[str, float], physics: str =
 
 CASES = [
     # the smallest radius: a wheel of 1 um, whose inertia m r^2 / 2 was written as 0
-    ("diffdrive", {"r": MIN_RADIUS}, ""),
-    ("omni3", {"r": MIN_RADIUS}, ""),  # rollers, their inertia 1e-13 kg m^2
-    ("ackermann", {"r": MIN_RADIUS}, ""),  # steered: knuckles
+    ("diffdrive", {"r": MIN_RADIUS}, "", ""),
+    ("omni3", {"r": MIN_RADIUS}, "", ""),  # rollers, their inertia 1e-13 kg m^2
+    ("ackermann", {"r": MIN_RADIUS}, "", ""),  # steered: knuckles
     # the largest: its chassis' A + B = C lost in the rounding to 9 digits
-    ("ackermann", {"r": LENGTH_LIMIT}, ""),
-    ("omni3", {"r": LENGTH_LIMIT, "L": LENGTH_LIMIT}, ""),
+    ("ackermann", {"r": LENGTH_LIMIT}, "", ""),
+    ("omni3", {"r": LENGTH_LIMIT, "L": LENGTH_LIMIT}, "", ""),
     # a track 1e10 times the wheel radius, and a 1 um track
-    ("diffdrive", {"r": MIN_RADIUS, "L": LENGTH_LIMIT}, ""),
-    ("diffdrive", {"r": MIN_RADIUS, "L": MIN_RADIUS}, ""),
-    # physics values at the smallest the checks accept (positive): floored, not written 0
-    ("diffdrive", {}, "inertia_z = 1e-30\n"),
-    ("mecanum", {"r": MIN_RADIUS}, "mass = 1e-20\n"),
+    ("diffdrive", {"r": MIN_RADIUS, "L": LENGTH_LIMIT}, "", ""),
+    ("diffdrive", {"r": MIN_RADIUS, "L": MIN_RADIUS}, "", ""),
+    # physics values at the smallest and largest the checks accept (positive, |v| <= 1e30):
+    # floored (a chassis box 1e-30 m wide was a geom of size 0), not written 0
+    ("diffdrive", {}, "inertia_z = 1e-30\n", ""),
+    ("diffdrive", {}, "inertia_z = 1e30\nmass = 1e30\n", ""),
+    ("diffdrive", {}, "footprint_width = 1e-30\ntorque_limit = 1e-30\n", ""),
+    ("mecanum", {"r": MIN_RADIUS}, "mass = 1e-20\n", ""),
+    ("omni3", {}, "", "width = 1e-30, mass = 1e-30"),  # a hub of size 0
 ]
 ROLLERS = [2, 64]  # the fewest and the most rollers a Swedish wheel may have
 
 
-@pytest.mark.parametrize(("preset", "values", "physics"), CASES, ids=[
-    "-".join([p] + [f"{k}={v:g}" for k, v in v.items()] + ph.split()[:1]) for p, v, ph in CASES])
+@pytest.mark.parametrize(("preset", "values", "physics", "wheel"), CASES, ids=[
+    "-".join([p] + [f"{k}={v:g}" for k, v in v.items()] + ph.split()[::3] + w.split()[:1])
+    for p, v, ph, w in CASES])
 def test_values_at_the_bounds_give_files_that_load_and_check(tmp_path, capsys, preset, values,
-                                                             physics):
+                                                             physics, wheel):
     mujoco = require_module("mujoco")
-    path = _description(tmp_path, preset, values, physics)
+    path = _description(tmp_path, preset, values, physics, wheel)
     out = tmp_path / "out"
     assert main(["derive", str(path), "--emit", "all", "--out", str(out), "-q"]) == 0
     mj = mujoco.MjModel.from_xml_path(str(out / preset / f"{preset}.xml"))

@@ -43,11 +43,13 @@ KNUCKLE_INERTIA = 1e-4  # kg m^2 about each axis (mass: settings.KNUCKLE_MASS)
 KNUCKLE_ARMATURE = 1e-3  # kg m^2, the steering motor's rotor
 # MuJoCo refuses a moving body whose mass or an inertia is below mjMINVAL (1e-15), and a
 # principal inertia larger than the other two's sum: a 1 um wheel's m r^2 / 2 is 7e-13 kg m^2,
-# a 10 km robot's chassis has A + B = C within 1e-11. Masses and inertias (physics only: the
-# kinematics, positions, axes and radii, are written as they are) are raised to these floors
-# and balanced after rounding; every value the description's checks accept then loads.
+# a 10 km robot's chassis has A + B = C within 1e-11; a geom's size must be positive. Masses,
+# inertias and the sizes of what only has looks or inertia (the chassis box, a wheel's width;
+# the kinematics, positions, axes and radii, are written as they are) are raised to these
+# floors, inertias balanced after rounding: every value the description's checks accept loads.
 MIN_MASS = 1e-9  # kg
 MIN_INERTIA = 1e-12  # kg m^2
+MIN_SIZE = 1e-9  # m
 
 
 def _f(value: float) -> str:
@@ -58,6 +60,11 @@ def _f(value: float) -> str:
 
 def _vec(values) -> str:
     return " ".join(_f(float(v)) for v in values)
+
+
+def _sizes(values) -> str:
+    """Geom sizes as MJCF text, each at least ``MIN_SIZE`` (9 significant digits)."""
+    return " ".join(f"{max(float(v), MIN_SIZE):.9g}" for v in values)
 
 
 def _mass(value: float) -> str:
@@ -74,7 +81,8 @@ def _inertia(values: tuple[float, float, float]) -> str:
     for _ in range(3):
         written = [float(f"{v:.9g}") for v in inertia]
         k = written.index(max(written))
-        shortfall = written[k] - (sum(written) - written[k])
+        a, b = (v for i, v in enumerate(written) if i != k)
+        shortfall = written[k] - (a + b)  # in doubles, as MuJoCo adds them
         if shortfall <= 0:
             break
         inertia = [v if i == k else v + (shortfall + 1e-8 * written[k]) / 2
@@ -139,7 +147,7 @@ def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSett
         "pos": _vec((wheel.position[0], wheel.position[1], wheel.radius)),
         "xyaxes": _vec((d[0], d[1], 0.0, n[0], n[1], 0.0)),
         "radius": _f(wheel.radius),
-        "size": _vec((wheel.radius, phys.width / 2, wheel.radius)),
+        "size": _sizes((wheel.radius, phys.width / 2, wheel.radius)),
         "mass": _mass(hub_mass),
         # spin inertia about the axle (y); about the other axes a disc's of the wheel's width
         "inertia": _inertia((transverse, phys.inertia, transverse)),
@@ -152,7 +160,7 @@ def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSett
         # evaluates the description's expression, not this text)
         "coupling": None if coupling is None else _comment(sp.sstr(coupling)),
         "rollers": _rollers(wheel, phys) if rollers else [],
-        "hub": _vec((0.3 * wheel.radius, phys.width / 4)),  # drawn only
+        "hub": _sizes((0.3 * wheel.radius, phys.width / 4)),  # drawn only
     }
 
 
@@ -213,7 +221,7 @@ def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = N
         margin=_f(settings.margin),
         friction=_vec((settings.friction, 0.005, 0.0001)),
         chassis={"pos": _vec((*layout.centre, top + CHASSIS_HEIGHT / 2)),
-                 "size": _vec((length / 2, width / 2, CHASSIS_HEIGHT / 2)),
+                 "size": _sizes((length / 2, width / 2, CHASSIS_HEIGHT / 2)),
                  "com": _vec((*layout.centre, settings.com_height)),
                  "mass": _mass(chassis),
                  "inertia": _inertia((ix, iy, settings.inertia_z))},
