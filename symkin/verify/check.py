@@ -279,16 +279,21 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
             rows = _check_in(model, draws, specs, kappas, targets, generated, tmp, notices)
         except SymkinError as exc:  # the user never saw the temporary folder: name the file
             raise SymkinError(_untemporary(str(exc), tmp, model)) from None
+        except OSError as exc:  # e.g. a full $TMPDIR while rendering or compiling
+            text = f"{exc.filename or tmp}: {exc.strerror or exc}"
+            raise SymkinError(_untemporary(text, tmp, model)) from None
         finally:
             notices[:] = [_untemporary(n, tmp, model) for n in notices]
     return rows
 
 
 def _untemporary(text: str, tmp: Path, model: KinematicModel) -> str:
-    """``text`` with each path in the temporary folder ``tmp`` written as the file's name
-    and where it was rendered from (the description)."""
+    """``text`` with each path in a temporary folder of symkin's (``tmp``, or one a target's
+    runner made beside it: ``$TMPDIR/symkin-*``) written as the file's name and the
+    description it was rendered from."""
     source = model.robot.source
-    return re.sub(re.escape(str(tmp)) + r"[/\\]?([^\s:'\"]*)",
+    folder = re.escape(str(tmp.parent)) + r"[/\\]symkin-[^/\\\s:'\"]+"
+    return re.sub(folder + r"[/\\]?([^\s:'\"]*)",
                   lambda m: f"{m.group(1) or 'the files'} (rendered from {source})", text)
 
 

@@ -120,3 +120,19 @@ def test_check_never_names_its_temporary_folder(capsys, monkeypatch):
     assert err.startswith("symkin: error: diffdrive.xml (rendered from ") and \
         "): MuJoCo cannot load it: Error: mass and inertia of moving bodies must be larger " \
         "than mjMINVAL" in err and len(err.splitlines()) == 1, err
+
+
+def test_check_names_no_temporary_file_when_the_disk_is_full(capsys, monkeypatch):
+    """A full $TMPDIR while check renders: the line says which file, not where it was."""
+    import errno
+
+    import symkin.files
+
+    def full(path, data):
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
+
+    monkeypatch.setattr(symkin.files, "_write_temporary", full)
+    assert main(["check", "diffdrive", "--targets", "numpy", "-q"]) == 2
+    err = capsys.readouterr().err
+    assert err == "symkin: error: diffdrive_numpy.py (rendered from preset diffdrive): No space " \
+        "left on device\n", err
