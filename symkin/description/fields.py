@@ -67,8 +67,6 @@ class Context:
             raise self.fail(f"{where}.{key}", f"character {bad!r} (U+{ord(bad):04X}) is not "
                             "allowed: must be one line of plain text (letters, digits, Latin-1 "
                             "letters, punctuation except backslash, double quote and backtick)")
-        if "*/" in value:
-            raise self.fail(f"{where}.{key}", "must not contain '*/'")
         return value
 
     def latex(self, table: dict[str, Any], key: str, where: str, default: str) -> str:

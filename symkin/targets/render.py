@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -42,14 +43,19 @@ def environment() -> jinja2.Environment:
     )
 
 
-def render_template(target: str, template: str, robot_name: str, **context: object
+def render_template(target: str, template: str, robot_name: str,
+                    filters: dict[str, Callable[[str], str]] | None = None, **context: object
                     ) -> tuple[str, str]:
     """Render ``templates/<target>/<template>``; returns (file name, text).
 
     The template's file name carries the placeholder ROBOT and the suffix .jinja.
+    ``filters``: the target's Jinja filters (its comment escaping, ``c_comment``), named after
+    the target since the environment is shared; registered before the template is compiled.
     """
     name = f"{target}/{template}"
-    text = environment().get_template(name).render(template_name=name, **context)
+    env = environment()
+    env.filters.update(filters or {})
+    text = env.get_template(name).render(template_name=name, **context)
     return template.replace("ROBOT", robot_name).removesuffix(".jinja"), text
 
 

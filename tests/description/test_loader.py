@@ -165,7 +165,7 @@ def test_calibration_must_name_a_parameter(tmp_path):
 @pytest.mark.parametrize(("change", "field", "message"), [
     (('name = "mybot"', 'name = "mybot"\ntitle = "x\\"\\"\\"\\nimport os"', 1), "robot.title",
      "one line of plain text"),
-    (('name = "mybot"', 'name = "mybot"\nsummary = "ends */ here"', 1), "robot.summary", "*/"),
+    (('name = "mybot"', 'name = "mybot"\nsummary = "a `tick`"', 1), "robot.summary", "'`'"),
     (('value = 0.3', 'value = inf', 1), "parameters.L.value", "not a finite number"),
     (('value = 0.3', 'value = nan', 1), "parameters.L.value", "not a finite number"),
     (('beta = "pi"', 'beta = "atan2(0, 0)"', 1), "wheels[1] (right).beta", "undefined"),

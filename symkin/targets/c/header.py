@@ -22,7 +22,7 @@ from symkin.printing.lowered import lowered as lowered_of
 from symkin.printing.prepare import ParameterStage
 from symkin.printing.spec import default_values
 from symkin.printing.statements import statements
-from symkin.targets.c.printer import CCodePrinter
+from symkin.targets.c.printer import CCodePrinter, comment_text
 from symkin.targets.render import provenance, render_template
 
 __all__ = ["render", "PRECISIONS", "operation_counts"]
@@ -177,7 +177,7 @@ def render(model: KinematicModel, precision: str = "double", lowered: Lowered | 
                           frozenset(f.symbol for f in stage.fields))
     prepare = _prepare(model, printer, stage)
     return [render_template(
-        "c", "ROBOT.h.jinja", robot.name,
+        "c", "ROBOT.h.jinja", robot.name, filters={"c_comment": comment_text},
         robot=robot, model=model, info=provenance(model), prefix=prefix, lower=robot.name,
         precision=precision, params=params, functions=functions, prepared=prepared,
         prepare=prepare,

@@ -7,15 +7,31 @@ become products and irrational constants become literals (no ``M_PI``, not stric
 
 from __future__ import annotations
 
+import re
+
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.precedence import PRECEDENCE
 
 from symkin.printing.term_order import OrderedTerms
 
-__all__ = ["CCodePrinter", "MATH_FUNCTIONS"]
+__all__ = ["CCodePrinter", "MATH_FUNCTIONS", "comment_text"]
 
 MATH_FUNCTIONS = ("sin", "cos", "tan", "atan", "atan2", "sqrt", "fabs")
+
+
+# what would end or nest a /* */ comment, or turn into a trigraph under -std=c99 (??/ is a
+# backslash: a line splice at a line's end; -Wtrigraphs warns of any in C++17)
+_COMMENT_HAZARD = re.compile(r"/(?=\*)|\*(?=/)|\?(?=\?)")
+
+
+def comment_text(text: str) -> str:
+    """User text (a title, a unit, a description) made safe inside a C ``/* */`` comment and
+    readable: a space parts ``/*``, ``*/`` and ``??`` (``/ *``, ``* /``, ``? ?``); line
+    breaks become spaces and a backslash at the end (a line splice where the text ends a
+    line) is dropped, both of which the loader refuses anyway."""
+    text = " ".join(text.splitlines()).rstrip("\\")
+    return _COMMENT_HAZARD.sub(lambda m: m.group() + " ", text)
 
 
 def _literal_digits(value: float) -> str:
