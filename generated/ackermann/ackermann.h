@@ -25,7 +25,9 @@
  *   ACKERMANN_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
  *     given (u, steering) or computed (IK). Limits: steer +-40 deg.
  *   ACKERMANN_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
- *     infinite input or parameter (in euler_step also dt or the new pose).
+ *     infinite input or parameter (in euler_step also the new pose).
+ *   ACKERMANN_ERR_TIME_STEP: euler_step's dt is negative or not finite (a clock that ran
+ *     backwards or a broken timer: dt = 0 is a valid, empty step).
  * Checked by every function: each result with isfinite() (and each value that divides),
  * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
  * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
@@ -91,6 +93,7 @@ extern "C" {
 #define ACKERMANN_OK 0
 #define ACKERMANN_ERR_SINGULAR (-1)
 #define ACKERMANN_ERR_STEER_LIMIT (-2)
+#define ACKERMANN_ERR_TIME_STEP (-3)
 #define ACKERMANN_N_INPUTS 3
 #define ACKERMANN_N_WHEEL_SPEEDS 2
 #define ACKERMANN_N_STEERING 1
@@ -1108,12 +1111,17 @@ static inline ACKERMANN_NONNULL int ackermann_dfdu_prepared(const ackermann_prep
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (3)
- * @param[in]     dt    time step [s]
- * @return ACKERMANN_OK; the error of ackermann_fk_global; ACKERMANN_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return ACKERMANN_OK; ACKERMANN_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of ackermann_fk_global; ACKERMANN_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline ACKERMANN_NONNULL int ackermann_euler_step(const ackermann_params_t *p, ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= ACKERMANN_LIT(0.0))) {
+        return ACKERMANN_ERR_TIME_STEP;
+    }
     ACKERMANN_REAL pose_dot[3];
     const int status = ackermann_fk_global(p, pose, u, pose_dot);
     if (status != ACKERMANN_OK) {
@@ -1122,7 +1130,7 @@ static inline ACKERMANN_NONNULL int ackermann_euler_step(const ackermann_params_
     const ACKERMANN_REAL x_next = pose[0] + dt * pose_dot[0];
     const ACKERMANN_REAL y_next = pose[1] + dt * pose_dot[1];
     const ACKERMANN_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     pose[0] = x_next;
@@ -1141,12 +1149,17 @@ static inline ACKERMANN_NONNULL int ackermann_euler_step(const ackermann_params_
  * @param[in]     pp    prepared values (ackermann_prepare)
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (3)
- * @param[in]     dt    time step [s]
- * @return ACKERMANN_OK; the error of ackermann_fk_global_prepared; ACKERMANN_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return ACKERMANN_OK; ACKERMANN_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of ackermann_fk_global_prepared; ACKERMANN_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline ACKERMANN_NONNULL int ackermann_euler_step_prepared(const ackermann_prepared_t *pp, ACKERMANN_REAL pose[3], const ACKERMANN_REAL u[3], ACKERMANN_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= ACKERMANN_LIT(0.0))) {
+        return ACKERMANN_ERR_TIME_STEP;
+    }
     ACKERMANN_REAL pose_dot[3];
     const int status = ackermann_fk_global_prepared(pp, pose, u, pose_dot);
     if (status != ACKERMANN_OK) {
@@ -1155,7 +1168,7 @@ static inline ACKERMANN_NONNULL int ackermann_euler_step_prepared(const ackerman
     const ACKERMANN_REAL x_next = pose[0] + dt * pose_dot[0];
     const ACKERMANN_REAL y_next = pose[1] + dt * pose_dot[1];
     const ACKERMANN_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     pose[0] = x_next;

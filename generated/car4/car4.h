@@ -25,7 +25,9 @@
  *   CAR4_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
  *     given (u, steering) or computed (IK). Limits: steer +-35 deg.
  *   CAR4_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
- *     infinite input or parameter (in euler_step also dt or the new pose).
+ *     infinite input or parameter (in euler_step also the new pose).
+ *   CAR4_ERR_TIME_STEP: euler_step's dt is negative or not finite (a clock that ran
+ *     backwards or a broken timer: dt = 0 is a valid, empty step).
  * Checked by every function: each result with isfinite() (and each value that divides),
  * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
  * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
@@ -91,6 +93,7 @@ extern "C" {
 #define CAR4_OK 0
 #define CAR4_ERR_SINGULAR (-1)
 #define CAR4_ERR_STEER_LIMIT (-2)
+#define CAR4_ERR_TIME_STEP (-3)
 #define CAR4_N_INPUTS 3
 #define CAR4_N_WHEEL_SPEEDS 2
 #define CAR4_N_STEERING 1
@@ -1070,12 +1073,17 @@ static inline CAR4_NONNULL int car4_dfdu_prepared(const car4_prepared_t *pp, con
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (3)
- * @param[in]     dt    time step [s]
- * @return CAR4_OK; the error of car4_fk_global; CAR4_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return CAR4_OK; CAR4_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of car4_fk_global; CAR4_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline CAR4_NONNULL int car4_euler_step(const car4_params_t *p, CAR4_REAL pose[3], const CAR4_REAL u[3], CAR4_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= CAR4_LIT(0.0))) {
+        return CAR4_ERR_TIME_STEP;
+    }
     CAR4_REAL pose_dot[3];
     const int status = car4_fk_global(p, pose, u, pose_dot);
     if (status != CAR4_OK) {
@@ -1084,7 +1092,7 @@ static inline CAR4_NONNULL int car4_euler_step(const car4_params_t *p, CAR4_REAL
     const CAR4_REAL x_next = pose[0] + dt * pose_dot[0];
     const CAR4_REAL y_next = pose[1] + dt * pose_dot[1];
     const CAR4_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return CAR4_ERR_SINGULAR;
     }
     pose[0] = x_next;
@@ -1103,12 +1111,17 @@ static inline CAR4_NONNULL int car4_euler_step(const car4_params_t *p, CAR4_REAL
  * @param[in]     pp    prepared values (car4_prepare)
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (3)
- * @param[in]     dt    time step [s]
- * @return CAR4_OK; the error of car4_fk_global_prepared; CAR4_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return CAR4_OK; CAR4_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of car4_fk_global_prepared; CAR4_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline CAR4_NONNULL int car4_euler_step_prepared(const car4_prepared_t *pp, CAR4_REAL pose[3], const CAR4_REAL u[3], CAR4_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= CAR4_LIT(0.0))) {
+        return CAR4_ERR_TIME_STEP;
+    }
     CAR4_REAL pose_dot[3];
     const int status = car4_fk_global_prepared(pp, pose, u, pose_dot);
     if (status != CAR4_OK) {
@@ -1117,7 +1130,7 @@ static inline CAR4_NONNULL int car4_euler_step_prepared(const car4_prepared_t *p
     const CAR4_REAL x_next = pose[0] + dt * pose_dot[0];
     const CAR4_REAL y_next = pose[1] + dt * pose_dot[1];
     const CAR4_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return CAR4_ERR_SINGULAR;
     }
     pose[0] = x_next;

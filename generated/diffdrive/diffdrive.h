@@ -24,7 +24,9 @@
  *   DIFFDRIVE_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
  *     given (u, steering) or computed (IK). Limits: none declared.
  *   DIFFDRIVE_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
- *     infinite input or parameter (in euler_step also dt or the new pose).
+ *     infinite input or parameter (in euler_step also the new pose).
+ *   DIFFDRIVE_ERR_TIME_STEP: euler_step's dt is negative or not finite (a clock that ran
+ *     backwards or a broken timer: dt = 0 is a valid, empty step).
  * Checked by every function: each result with isfinite() (and each value that divides),
  * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
  * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
@@ -90,6 +92,7 @@ extern "C" {
 #define DIFFDRIVE_OK 0
 #define DIFFDRIVE_ERR_SINGULAR (-1)
 #define DIFFDRIVE_ERR_STEER_LIMIT (-2)
+#define DIFFDRIVE_ERR_TIME_STEP (-3)
 #define DIFFDRIVE_N_INPUTS 2
 #define DIFFDRIVE_N_WHEEL_SPEEDS 2
 #define DIFFDRIVE_N_STEERING 0
@@ -908,12 +911,17 @@ static inline DIFFDRIVE_NONNULL int diffdrive_dfdu_prepared(const diffdrive_prep
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (2)
- * @param[in]     dt    time step [s]
- * @return DIFFDRIVE_OK; the error of diffdrive_fk_global; DIFFDRIVE_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return DIFFDRIVE_OK; DIFFDRIVE_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of diffdrive_fk_global; DIFFDRIVE_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline DIFFDRIVE_NONNULL int diffdrive_euler_step(const diffdrive_params_t *p, DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= DIFFDRIVE_LIT(0.0))) {
+        return DIFFDRIVE_ERR_TIME_STEP;
+    }
     DIFFDRIVE_REAL pose_dot[3];
     const int status = diffdrive_fk_global(p, pose, u, pose_dot);
     if (status != DIFFDRIVE_OK) {
@@ -922,7 +930,7 @@ static inline DIFFDRIVE_NONNULL int diffdrive_euler_step(const diffdrive_params_
     const DIFFDRIVE_REAL x_next = pose[0] + dt * pose_dot[0];
     const DIFFDRIVE_REAL y_next = pose[1] + dt * pose_dot[1];
     const DIFFDRIVE_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     pose[0] = x_next;
@@ -941,12 +949,17 @@ static inline DIFFDRIVE_NONNULL int diffdrive_euler_step(const diffdrive_params_
  * @param[in]     pp    prepared values (diffdrive_prepare)
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (2)
- * @param[in]     dt    time step [s]
- * @return DIFFDRIVE_OK; the error of diffdrive_fk_global_prepared; DIFFDRIVE_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return DIFFDRIVE_OK; DIFFDRIVE_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of diffdrive_fk_global_prepared; DIFFDRIVE_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline DIFFDRIVE_NONNULL int diffdrive_euler_step_prepared(const diffdrive_prepared_t *pp, DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= DIFFDRIVE_LIT(0.0))) {
+        return DIFFDRIVE_ERR_TIME_STEP;
+    }
     DIFFDRIVE_REAL pose_dot[3];
     const int status = diffdrive_fk_global_prepared(pp, pose, u, pose_dot);
     if (status != DIFFDRIVE_OK) {
@@ -955,7 +968,7 @@ static inline DIFFDRIVE_NONNULL int diffdrive_euler_step_prepared(const diffdriv
     const DIFFDRIVE_REAL x_next = pose[0] + dt * pose_dot[0];
     const DIFFDRIVE_REAL y_next = pose[1] + dt * pose_dot[1];
     const DIFFDRIVE_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     pose[0] = x_next;

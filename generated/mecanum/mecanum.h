@@ -26,7 +26,9 @@
  *   MECANUM_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
  *     given (u, steering) or computed (IK). Limits: none declared.
  *   MECANUM_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
- *     infinite input or parameter (in euler_step also dt or the new pose).
+ *     infinite input or parameter (in euler_step also the new pose).
+ *   MECANUM_ERR_TIME_STEP: euler_step's dt is negative or not finite (a clock that ran
+ *     backwards or a broken timer: dt = 0 is a valid, empty step).
  * Checked by every function: each result with isfinite() (and each value that divides),
  * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
  * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
@@ -92,6 +94,7 @@ extern "C" {
 #define MECANUM_OK 0
 #define MECANUM_ERR_SINGULAR (-1)
 #define MECANUM_ERR_STEER_LIMIT (-2)
+#define MECANUM_ERR_TIME_STEP (-3)
 #define MECANUM_N_INPUTS 4
 #define MECANUM_N_WHEEL_SPEEDS 4
 #define MECANUM_N_STEERING 0
@@ -1419,12 +1422,17 @@ static inline MECANUM_NONNULL int mecanum_dfdu_prepared(const mecanum_prepared_t
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (4)
- * @param[in]     dt    time step [s]
- * @return MECANUM_OK; the error of mecanum_fk_global; MECANUM_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return MECANUM_OK; MECANUM_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of mecanum_fk_global; MECANUM_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline MECANUM_NONNULL int mecanum_euler_step(const mecanum_params_t *p, MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= MECANUM_LIT(0.0))) {
+        return MECANUM_ERR_TIME_STEP;
+    }
     MECANUM_REAL pose_dot[3];
     const int status = mecanum_fk_global(p, pose, u, pose_dot);
     if (status != MECANUM_OK) {
@@ -1433,7 +1441,7 @@ static inline MECANUM_NONNULL int mecanum_euler_step(const mecanum_params_t *p, 
     const MECANUM_REAL x_next = pose[0] + dt * pose_dot[0];
     const MECANUM_REAL y_next = pose[1] + dt * pose_dot[1];
     const MECANUM_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return MECANUM_ERR_SINGULAR;
     }
     pose[0] = x_next;
@@ -1452,12 +1460,17 @@ static inline MECANUM_NONNULL int mecanum_euler_step(const mecanum_params_t *p, 
  * @param[in]     pp    prepared values (mecanum_prepare)
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (4)
- * @param[in]     dt    time step [s]
- * @return MECANUM_OK; the error of mecanum_fk_global_prepared; MECANUM_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return MECANUM_OK; MECANUM_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of mecanum_fk_global_prepared; MECANUM_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline MECANUM_NONNULL int mecanum_euler_step_prepared(const mecanum_prepared_t *pp, MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= MECANUM_LIT(0.0))) {
+        return MECANUM_ERR_TIME_STEP;
+    }
     MECANUM_REAL pose_dot[3];
     const int status = mecanum_fk_global_prepared(pp, pose, u, pose_dot);
     if (status != MECANUM_OK) {
@@ -1466,7 +1479,7 @@ static inline MECANUM_NONNULL int mecanum_euler_step_prepared(const mecanum_prep
     const MECANUM_REAL x_next = pose[0] + dt * pose_dot[0];
     const MECANUM_REAL y_next = pose[1] + dt * pose_dot[1];
     const MECANUM_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return MECANUM_ERR_SINGULAR;
     }
     pose[0] = x_next;

@@ -25,7 +25,9 @@
  *   OMNI3_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
  *     given (u, steering) or computed (IK). Limits: none declared.
  *   OMNI3_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
- *     infinite input or parameter (in euler_step also dt or the new pose).
+ *     infinite input or parameter (in euler_step also the new pose).
+ *   OMNI3_ERR_TIME_STEP: euler_step's dt is negative or not finite (a clock that ran
+ *     backwards or a broken timer: dt = 0 is a valid, empty step).
  * Checked by every function: each result with isfinite() (and each value that divides),
  * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
  * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
@@ -91,6 +93,7 @@ extern "C" {
 #define OMNI3_OK 0
 #define OMNI3_ERR_SINGULAR (-1)
 #define OMNI3_ERR_STEER_LIMIT (-2)
+#define OMNI3_ERR_TIME_STEP (-3)
 #define OMNI3_N_INPUTS 3
 #define OMNI3_N_WHEEL_SPEEDS 3
 #define OMNI3_N_STEERING 0
@@ -1189,12 +1192,17 @@ static inline OMNI3_NONNULL int omni3_dfdu_prepared(const omni3_prepared_t *pp, 
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (3)
- * @param[in]     dt    time step [s]
- * @return OMNI3_OK; the error of omni3_fk_global; OMNI3_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return OMNI3_OK; OMNI3_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of omni3_fk_global; OMNI3_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline OMNI3_NONNULL int omni3_euler_step(const omni3_params_t *p, OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= OMNI3_LIT(0.0))) {
+        return OMNI3_ERR_TIME_STEP;
+    }
     OMNI3_REAL pose_dot[3];
     const int status = omni3_fk_global(p, pose, u, pose_dot);
     if (status != OMNI3_OK) {
@@ -1203,7 +1211,7 @@ static inline OMNI3_NONNULL int omni3_euler_step(const omni3_params_t *p, OMNI3_
     const OMNI3_REAL x_next = pose[0] + dt * pose_dot[0];
     const OMNI3_REAL y_next = pose[1] + dt * pose_dot[1];
     const OMNI3_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return OMNI3_ERR_SINGULAR;
     }
     pose[0] = x_next;
@@ -1222,12 +1230,17 @@ static inline OMNI3_NONNULL int omni3_euler_step(const omni3_params_t *p, OMNI3_
  * @param[in]     pp    prepared values (omni3_prepare)
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (3)
- * @param[in]     dt    time step [s]
- * @return OMNI3_OK; the error of omni3_fk_global_prepared; OMNI3_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return OMNI3_OK; OMNI3_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of omni3_fk_global_prepared; OMNI3_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline OMNI3_NONNULL int omni3_euler_step_prepared(const omni3_prepared_t *pp, OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= OMNI3_LIT(0.0))) {
+        return OMNI3_ERR_TIME_STEP;
+    }
     OMNI3_REAL pose_dot[3];
     const int status = omni3_fk_global_prepared(pp, pose, u, pose_dot);
     if (status != OMNI3_OK) {
@@ -1236,7 +1249,7 @@ static inline OMNI3_NONNULL int omni3_euler_step_prepared(const omni3_prepared_t
     const OMNI3_REAL x_next = pose[0] + dt * pose_dot[0];
     const OMNI3_REAL y_next = pose[1] + dt * pose_dot[1];
     const OMNI3_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return OMNI3_ERR_SINGULAR;
     }
     pose[0] = x_next;

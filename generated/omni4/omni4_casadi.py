@@ -12,6 +12,8 @@ Forward kinematics: J# = J^+ = (J^T J)^-1 J^T (least squares: the robot is redun
 The functions have the NumPy module's names and argument order, with the parameters as one
 vector ``params`` (see ``params_vector``), plus ``euler_step(pose, u, dt, params)``:
 ik_local, ik_global, fk_local, fk_global, jacobian_ik, jacobian_fk, dfdq, dfdu, euler_step.
+A numeric ``dt`` must be finite and >= 0 (ValueError otherwise, as the C header's
+ERR_TIME_STEP); a symbolic one is left to the optimiser's bounds.
 
 Parameter stage: ``prepare(params)`` computes once every value that depends only on the
 parameters (the vector ``prepared``, PREPARED_NAMES); each function has a ``<name>_prepared``
@@ -137,6 +139,7 @@ class KinematicsFunction(ca.Function):
             if len(args) != n or any(a is None for k, a in enumerate(args) if k != index):
                 raise TypeError(self._usage(given))
             args[index] = _params_input(args[index])
+        _check_time_step(self, args)
         return ca.Function.call(self, args, *options)
 
     def __call__(self, *args, **kwargs):
@@ -156,6 +159,38 @@ class KinematicsFunction(ca.Function):
         return (f"{self.name()}({', '.join(names)}) takes {len(names)} inputs (None only for "
                 f"params), got {given}: {hint}; params is "
                 "params_vector({...}) or a dict of parameter values")
+
+
+class StepFunction(ca.Function):
+    """``euler_step_prepared``: a plain casadi.Function whose numeric ``dt`` is checked as
+    ``euler_step``'s is (``_check_time_step``)."""
+
+    def call(self, args, *options):
+        _check_time_step(self, args)
+        return ca.Function.call(self, args, *options)
+
+
+def _check_time_step(function, args):
+    """A negative or non-finite ``dt`` given as a number raises ValueError, as the C header's
+    euler_step returns ERR_TIME_STEP: a step backwards in time is a clock that ran backwards,
+    not a request to integrate backwards (dt = 0 is a valid, empty step). A symbolic dt (an
+    MPC's decision variable) is the optimiser's to bound."""
+    names = function.__dict__.get("_names")
+    if names is None:
+        names = function._names = function.name_in()
+    if "dt" not in names:
+        return
+    value = args.get("dt") if isinstance(args, dict) else args[names.index("dt")]
+    if isinstance(value, ca.DM) and value.is_scalar():
+        number = float(value)
+    elif isinstance(value, numbers.Real):
+        number = float(value)
+    elif getattr(value, "shape", None) in ((), (1,), (1, 1)) and hasattr(value, "item"):
+        number = float(value.item())  # a NumPy scalar or one-element array
+    else:
+        return  # a symbol, or not a scalar (CasADi says what is wrong with it)
+    if not (math.isfinite(number) and number >= 0):
+        raise ValueError(f"dt: expected a finite time step >= 0 (s), got {_shown(value)}")
 
 
 def _params_input(value):
@@ -923,8 +958,8 @@ def functions(kind="SX"):
             "dfdq_prepared": _build_dfdq_prepared(sym),
             "dfdu_prepared": _build_dfdu_prepared(sym),
         }
-        prepared["euler_step_prepared"] = _build_euler_step(
-            sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED)
+        prepared["euler_step_prepared"] = StepFunction(_build_euler_step(
+            sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
         _CACHE[kind] = {**wrapped, **prepared}
     return _CACHE[kind]
 

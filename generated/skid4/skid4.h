@@ -26,7 +26,9 @@
  *   SKID4_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
  *     given (u, steering) or computed (IK). Limits: none declared.
  *   SKID4_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
- *     infinite input or parameter (in euler_step also dt or the new pose).
+ *     infinite input or parameter (in euler_step also the new pose).
+ *   SKID4_ERR_TIME_STEP: euler_step's dt is negative or not finite (a clock that ran
+ *     backwards or a broken timer: dt = 0 is a valid, empty step).
  * Checked by every function: each result with isfinite() (and each value that divides),
  * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
  * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
@@ -92,6 +94,7 @@ extern "C" {
 #define SKID4_OK 0
 #define SKID4_ERR_SINGULAR (-1)
 #define SKID4_ERR_STEER_LIMIT (-2)
+#define SKID4_ERR_TIME_STEP (-3)
 #define SKID4_N_INPUTS 4
 #define SKID4_N_WHEEL_SPEEDS 4
 #define SKID4_N_STEERING 0
@@ -1421,12 +1424,17 @@ static inline SKID4_NONNULL int skid4_dfdu_prepared(const skid4_prepared_t *pp, 
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (4)
- * @param[in]     dt    time step [s]
- * @return SKID4_OK; the error of skid4_fk_global; SKID4_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return SKID4_OK; SKID4_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of skid4_fk_global; SKID4_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline SKID4_NONNULL int skid4_euler_step(const skid4_params_t *p, SKID4_REAL pose[3], const SKID4_REAL u[4], SKID4_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= SKID4_LIT(0.0))) {
+        return SKID4_ERR_TIME_STEP;
+    }
     SKID4_REAL pose_dot[3];
     const int status = skid4_fk_global(p, pose, u, pose_dot);
     if (status != SKID4_OK) {
@@ -1435,7 +1443,7 @@ static inline SKID4_NONNULL int skid4_euler_step(const skid4_params_t *p, SKID4_
     const SKID4_REAL x_next = pose[0] + dt * pose_dot[0];
     const SKID4_REAL y_next = pose[1] + dt * pose_dot[1];
     const SKID4_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return SKID4_ERR_SINGULAR;
     }
     pose[0] = x_next;
@@ -1454,12 +1462,17 @@ static inline SKID4_NONNULL int skid4_euler_step(const skid4_params_t *p, SKID4_
  * @param[in]     pp    prepared values (skid4_prepare)
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (4)
- * @param[in]     dt    time step [s]
- * @return SKID4_OK; the error of skid4_fk_global_prepared; SKID4_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return SKID4_OK; SKID4_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of skid4_fk_global_prepared; SKID4_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline SKID4_NONNULL int skid4_euler_step_prepared(const skid4_prepared_t *pp, SKID4_REAL pose[3], const SKID4_REAL u[4], SKID4_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= SKID4_LIT(0.0))) {
+        return SKID4_ERR_TIME_STEP;
+    }
     SKID4_REAL pose_dot[3];
     const int status = skid4_fk_global_prepared(pp, pose, u, pose_dot);
     if (status != SKID4_OK) {
@@ -1468,7 +1481,7 @@ static inline SKID4_NONNULL int skid4_euler_step_prepared(const skid4_prepared_t
     const SKID4_REAL x_next = pose[0] + dt * pose_dot[0];
     const SKID4_REAL y_next = pose[1] + dt * pose_dot[1];
     const SKID4_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return SKID4_ERR_SINGULAR;
     }
     pose[0] = x_next;

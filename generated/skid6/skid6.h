@@ -28,7 +28,9 @@
  *   SKID6_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
  *     given (u, steering) or computed (IK). Limits: none declared.
  *   SKID6_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
- *     infinite input or parameter (in euler_step also dt or the new pose).
+ *     infinite input or parameter (in euler_step also the new pose).
+ *   SKID6_ERR_TIME_STEP: euler_step's dt is negative or not finite (a clock that ran
+ *     backwards or a broken timer: dt = 0 is a valid, empty step).
  * Checked by every function: each result with isfinite() (and each value that divides),
  * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
  * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
@@ -94,6 +96,7 @@ extern "C" {
 #define SKID6_OK 0
 #define SKID6_ERR_SINGULAR (-1)
 #define SKID6_ERR_STEER_LIMIT (-2)
+#define SKID6_ERR_TIME_STEP (-3)
 #define SKID6_N_INPUTS 6
 #define SKID6_N_WHEEL_SPEEDS 6
 #define SKID6_N_STEERING 0
@@ -1725,12 +1728,17 @@ static inline SKID6_NONNULL int skid6_dfdu_prepared(const skid6_prepared_t *pp, 
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (6)
- * @param[in]     dt    time step [s]
- * @return SKID6_OK; the error of skid6_fk_global; SKID6_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return SKID6_OK; SKID6_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of skid6_fk_global; SKID6_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline SKID6_NONNULL int skid6_euler_step(const skid6_params_t *p, SKID6_REAL pose[3], const SKID6_REAL u[6], SKID6_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= SKID6_LIT(0.0))) {
+        return SKID6_ERR_TIME_STEP;
+    }
     SKID6_REAL pose_dot[3];
     const int status = skid6_fk_global(p, pose, u, pose_dot);
     if (status != SKID6_OK) {
@@ -1739,7 +1747,7 @@ static inline SKID6_NONNULL int skid6_euler_step(const skid6_params_t *p, SKID6_
     const SKID6_REAL x_next = pose[0] + dt * pose_dot[0];
     const SKID6_REAL y_next = pose[1] + dt * pose_dot[1];
     const SKID6_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return SKID6_ERR_SINGULAR;
     }
     pose[0] = x_next;
@@ -1758,12 +1766,17 @@ static inline SKID6_NONNULL int skid6_euler_step(const skid6_params_t *p, SKID6_
  * @param[in]     pp    prepared values (skid6_prepare)
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (6)
- * @param[in]     dt    time step [s]
- * @return SKID6_OK; the error of skid6_fk_global_prepared; SKID6_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return SKID6_OK; SKID6_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of skid6_fk_global_prepared; SKID6_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline SKID6_NONNULL int skid6_euler_step_prepared(const skid6_prepared_t *pp, SKID6_REAL pose[3], const SKID6_REAL u[6], SKID6_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= SKID6_LIT(0.0))) {
+        return SKID6_ERR_TIME_STEP;
+    }
     SKID6_REAL pose_dot[3];
     const int status = skid6_fk_global_prepared(pp, pose, u, pose_dot);
     if (status != SKID6_OK) {
@@ -1772,7 +1785,7 @@ static inline SKID6_NONNULL int skid6_euler_step_prepared(const skid6_prepared_t
     const SKID6_REAL x_next = pose[0] + dt * pose_dot[0];
     const SKID6_REAL y_next = pose[1] + dt * pose_dot[1];
     const SKID6_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return SKID6_ERR_SINGULAR;
     }
     pose[0] = x_next;

@@ -30,7 +30,9 @@
  *   SWERVE4_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
  *     given (u, steering) or computed (IK). Limits: none declared.
  *   SWERVE4_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
- *     infinite input or parameter (in euler_step also dt or the new pose).
+ *     infinite input or parameter (in euler_step also the new pose).
+ *   SWERVE4_ERR_TIME_STEP: euler_step's dt is negative or not finite (a clock that ran
+ *     backwards or a broken timer: dt = 0 is a valid, empty step).
  * Checked by every function: each result with isfinite() (and each value that divides),
  * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
  * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
@@ -96,6 +98,7 @@ extern "C" {
 #define SWERVE4_OK 0
 #define SWERVE4_ERR_SINGULAR (-1)
 #define SWERVE4_ERR_STEER_LIMIT (-2)
+#define SWERVE4_ERR_TIME_STEP (-3)
 #define SWERVE4_N_INPUTS 8
 #define SWERVE4_N_WHEEL_SPEEDS 4
 #define SWERVE4_N_STEERING 4
@@ -1723,12 +1726,17 @@ static inline SWERVE4_NONNULL int swerve4_dfdu_prepared(const swerve4_prepared_t
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (8)
- * @param[in]     dt    time step [s]
- * @return SWERVE4_OK; the error of swerve4_fk_global; SWERVE4_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return SWERVE4_OK; SWERVE4_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of swerve4_fk_global; SWERVE4_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline SWERVE4_NONNULL int swerve4_euler_step(const swerve4_params_t *p, SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= SWERVE4_LIT(0.0))) {
+        return SWERVE4_ERR_TIME_STEP;
+    }
     SWERVE4_REAL pose_dot[3];
     const int status = swerve4_fk_global(p, pose, u, pose_dot);
     if (status != SWERVE4_OK) {
@@ -1737,7 +1745,7 @@ static inline SWERVE4_NONNULL int swerve4_euler_step(const swerve4_params_t *p, 
     const SWERVE4_REAL x_next = pose[0] + dt * pose_dot[0];
     const SWERVE4_REAL y_next = pose[1] + dt * pose_dot[1];
     const SWERVE4_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return SWERVE4_ERR_SINGULAR;
     }
     pose[0] = x_next;
@@ -1756,12 +1764,17 @@ static inline SWERVE4_NONNULL int swerve4_euler_step(const swerve4_params_t *p, 
  * @param[in]     pp    prepared values (swerve4_prepare)
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (8)
- * @param[in]     dt    time step [s]
- * @return SWERVE4_OK; the error of swerve4_fk_global_prepared; SWERVE4_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return SWERVE4_OK; SWERVE4_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of swerve4_fk_global_prepared; SWERVE4_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline SWERVE4_NONNULL int swerve4_euler_step_prepared(const swerve4_prepared_t *pp, SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= SWERVE4_LIT(0.0))) {
+        return SWERVE4_ERR_TIME_STEP;
+    }
     SWERVE4_REAL pose_dot[3];
     const int status = swerve4_fk_global_prepared(pp, pose, u, pose_dot);
     if (status != SWERVE4_OK) {
@@ -1770,7 +1783,7 @@ static inline SWERVE4_NONNULL int swerve4_euler_step_prepared(const swerve4_prep
     const SWERVE4_REAL x_next = pose[0] + dt * pose_dot[0];
     const SWERVE4_REAL y_next = pose[1] + dt * pose_dot[1];
     const SWERVE4_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return SWERVE4_ERR_SINGULAR;
     }
     pose[0] = x_next;

@@ -24,7 +24,9 @@
  *   TRICYCLE_ERR_STEER_LIMIT: a steering angle beyond its wheel's limit (|angle| > limit),
  *     given (u, steering) or computed (IK). Limits: steer_front +-80 deg.
  *   TRICYCLE_ERR_SINGULAR: a result is not finite: a singular configuration, or a NaN or
- *     infinite input or parameter (in euler_step also dt or the new pose).
+ *     infinite input or parameter (in euler_step also the new pose).
+ *   TRICYCLE_ERR_TIME_STEP: euler_step's dt is negative or not finite (a clock that ran
+ *     backwards or a broken timer: dt = 0 is a valid, empty step).
  * Checked by every function: each result with isfinite() (and each value that divides),
  * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
  * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
@@ -90,6 +92,7 @@ extern "C" {
 #define TRICYCLE_OK 0
 #define TRICYCLE_ERR_SINGULAR (-1)
 #define TRICYCLE_ERR_STEER_LIMIT (-2)
+#define TRICYCLE_ERR_TIME_STEP (-3)
 #define TRICYCLE_N_INPUTS 2
 #define TRICYCLE_N_WHEEL_SPEEDS 1
 #define TRICYCLE_N_STEERING 1
@@ -952,12 +955,17 @@ static inline TRICYCLE_NONNULL int tricycle_dfdu_prepared(const tricycle_prepare
  * @param[in]     p     parameters
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (2)
- * @param[in]     dt    time step [s]
- * @return TRICYCLE_OK; the error of tricycle_fk_global; TRICYCLE_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return TRICYCLE_OK; TRICYCLE_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of tricycle_fk_global; TRICYCLE_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline TRICYCLE_NONNULL int tricycle_euler_step(const tricycle_params_t *p, TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= TRICYCLE_LIT(0.0))) {
+        return TRICYCLE_ERR_TIME_STEP;
+    }
     TRICYCLE_REAL pose_dot[3];
     const int status = tricycle_fk_global(p, pose, u, pose_dot);
     if (status != TRICYCLE_OK) {
@@ -966,7 +974,7 @@ static inline TRICYCLE_NONNULL int tricycle_euler_step(const tricycle_params_t *
     const TRICYCLE_REAL x_next = pose[0] + dt * pose_dot[0];
     const TRICYCLE_REAL y_next = pose[1] + dt * pose_dot[1];
     const TRICYCLE_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     pose[0] = x_next;
@@ -985,12 +993,17 @@ static inline TRICYCLE_NONNULL int tricycle_euler_step(const tricycle_params_t *
  * @param[in]     pp    prepared values (tricycle_prepare)
  * @param[in,out] pose  world pose [x m, y m, theta rad] (3); theta is not wrapped
  * @param[in]     u     inputs (2)
- * @param[in]     dt    time step [s]
- * @return TRICYCLE_OK; the error of tricycle_fk_global_prepared; TRICYCLE_ERR_SINGULAR if dt or an
- *         entry of the new pose is not finite. The pose is written only on success.
+ * @param[in]     dt    time step [s], finite and >= 0 (0: the pose stays)
+ * @return TRICYCLE_OK; TRICYCLE_ERR_TIME_STEP if dt is negative or not finite (checked
+ *         first); the error of tricycle_fk_global_prepared; TRICYCLE_ERR_SINGULAR if an entry
+ *         of the new pose is not finite. The pose is written only on success.
  */
 static inline TRICYCLE_NONNULL int tricycle_euler_step_prepared(const tricycle_prepared_t *pp, TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL dt)
 {
+    /* a negative dt is a clock that ran backwards: refused, not integrated backwards */
+    if (!(isfinite(dt) && dt >= TRICYCLE_LIT(0.0))) {
+        return TRICYCLE_ERR_TIME_STEP;
+    }
     TRICYCLE_REAL pose_dot[3];
     const int status = tricycle_fk_global_prepared(pp, pose, u, pose_dot);
     if (status != TRICYCLE_OK) {
@@ -999,7 +1012,7 @@ static inline TRICYCLE_NONNULL int tricycle_euler_step_prepared(const tricycle_p
     const TRICYCLE_REAL x_next = pose[0] + dt * pose_dot[0];
     const TRICYCLE_REAL y_next = pose[1] + dt * pose_dot[1];
     const TRICYCLE_REAL theta_next = pose[2] + dt * pose_dot[2];
-    if (!(isfinite(dt) && isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
+    if (!(isfinite(x_next) && isfinite(y_next) && isfinite(theta_next))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     pose[0] = x_next;

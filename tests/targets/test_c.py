@@ -331,21 +331,42 @@ def test_a_nan_parameter_is_refused(name, libraries):
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
-def test_euler_step_refuses_a_non_finite_dt_or_pose_and_leaves_the_pose(precision, libraries):
+def test_euler_step_refuses_a_non_finite_pose_and_leaves_the_pose(precision, libraries):
     lib = libraries("mecanum", precision)
     u = np.array([0.4, 0.5, 0.6, 0.1])
     pose = np.array([0.3, -0.2, 0.7])
-    for bad_pose, dt in (([0.3, -0.2, math.inf], 0.01),  # cos(inf): fk_global refuses
-                         ([math.inf, -0.2, 0.7], 0.01),  # x is no input of fk_global
-                         ([0.3, -0.2, 0.7], math.nan),
-                         ([0.3, -0.2, 0.7], math.inf),
-                         ([0.3, -0.2, 0.7], -math.inf)):
-        status, new = lib.euler_step(np.array(bad_pose), u, dt)
-        assert status == lib.ERR_SINGULAR, (bad_pose, dt)
+    for bad_pose in ([0.3, -0.2, math.inf],  # cos(inf): fk_global refuses
+                     [math.inf, -0.2, 0.7]):  # x is no input of fk_global
+        status, new = lib.euler_step(np.array(bad_pose), u, 0.01)
+        assert status == lib.ERR_SINGULAR, bad_pose
         as_given = np.array(bad_pose).astype(lib.dtype).astype(np.float64)
-        assert np.array_equal(new, as_given), (bad_pose, dt)
+        assert np.array_equal(new, as_given), bad_pose
     status, new = lib.euler_step(pose, u, 0.0)  # dt = 0 is a valid (empty) step
     assert status == lib.OK and np.allclose(new, pose, rtol=0, atol=1e-7)
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("prepared", [False, True])
+def test_euler_step_refuses_a_negative_or_non_finite_dt(precision, prepared, libraries):
+    """A negative dt is a clock that ran backwards: ERR_TIME_STEP, the pose untouched, before
+    anything else is checked (a steering input beyond its limit too)."""
+    lib = libraries("ackermann", precision)
+    pose = np.array([0.3, -0.2, 0.7])
+    as_given = pose.astype(lib.dtype).astype(np.float64)
+    for dt in (-1.0, -1e-30, -math.inf, math.inf, math.nan):
+        for steer in (0.2, math.pi / 2):  # within and beyond the 40 deg limit
+            status, new = lib.euler_step(pose, np.array([1.0, 1.0, steer]), dt,
+                                         prepared=prepared)
+            assert status == lib.ERR_TIME_STEP == -3, (dt, steer)
+            assert np.array_equal(new, as_given), (dt, steer)
+    # dt = 0 and -0.0: the pose as it was; a positive dt: the Euler step, x += dt * v cos(theta)
+    for dt in (0.0, -0.0):
+        status, new = lib.euler_step(pose, np.array([1.0, 1.0, 0.2]), dt, prepared=prepared)
+        assert status == lib.OK and np.array_equal(new, as_given), dt
+    status, new = lib.euler_step(pose, np.array([1.0, 1.0, 0.0]), 0.5, prepared=prepared)
+    assert status == lib.OK
+    assert new == pytest.approx([0.3 + 0.5 * math.cos(0.7), -0.2 + 0.5 * math.sin(0.7), 0.7],
+                                rel=TOLERANCE[precision])
 
 
 STEERING_FUNCTIONS = ("fk_local", "fk_global", "jacobian_ik", "jacobian_fk", "dfdq", "dfdu")

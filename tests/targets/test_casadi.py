@@ -242,3 +242,31 @@ def test_opti_tracks_the_circle_with_the_differential_drive(casadi_of, capsys):
     L = mod.DEFAULT_PARAMS["L"]
     assert np.allclose(speeds.mean(axis=1), [radius * w - L / 2 * w, radius * w + L / 2 * w],
                        atol=0.02)
+
+
+def test_euler_step_refuses_a_negative_or_non_finite_dt_as_the_c_header_does(casadi_of):
+    """A numeric dt < 0 or not finite raises ValueError (C: ERR_TIME_STEP), in euler_step and
+    euler_step_prepared, positionally or by name; dt = 0 is the pose as it was; a symbolic dt
+    (an MPC's decision variable) builds the expression, the optimiser bounds it."""
+    mod = casadi_of("diffdrive")
+    pose, u = [0.0, 0.0, np.pi / 2], [1.0, 2.0]
+    prepared = mod.prepare(mod.params_vector())
+    calls = (lambda dt: mod.euler_step(pose, u, dt),
+             lambda dt: mod.euler_step(pose=pose, u=u, dt=dt),
+             lambda dt: mod.euler_step_prepared(pose, u, dt, prepared))
+    for call in calls:
+        for dt in (-1, -1e-30, -math.inf, math.inf, math.nan, ca.DM(-0.5), np.float64(-2.0),
+                   np.array([-1.0])):
+            with pytest.raises(ValueError, match=r"^dt: expected a finite time step >= 0 \(s\)"):
+                call(dt)
+        for dt in (0, 0.0, -0.0):
+            step = call(dt)
+            step = step["pose_next"] if isinstance(step, dict) else step
+            assert np.array_equal(np.array(step).ravel(), pose)
+    # theta += dt * (v_R - v_L) / L = 0.1 * 1 / 0.4
+    assert np.allclose(np.array(calls[2](0.1)).ravel(), [0.0, 0.15, np.pi / 2 + 0.25],
+                       atol=1e-15)
+    dt = ca.MX.sym("dt")
+    symbolic = ca.Function("f", [dt], [mod.euler_step(pose, u, dt)])
+    assert np.allclose(np.array(symbolic(0.1)).ravel(), [0.0, 0.15, np.pi / 2 + 0.25],
+                       atol=1e-15)
