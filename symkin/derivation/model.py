@@ -32,6 +32,7 @@ from symkin.derivation.contact import ContactRows, contact_jsharp
 from symkin.derivation.evaluate import numeric_rows
 from symkin.derivation.inverse import entry_terms, gram, inverse
 from symkin.derivation.simplify import fewer_ops, tidy_matrix
+from symkin.derivation.singular import require_regular_steering
 from symkin.derivation.staged import Staged, Term, TermNamer
 from symkin.derivation.structure import (
     StructuralClass,
@@ -429,6 +430,7 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
                 forward.kind, forward.rule + " (the contact model: no wheel has a sliding "
                 "constraint, so this is its minimiser)", forward.latex)
 
+    require_regular_steering(robot, jsharp)  # no pole within a steering limit
     ik = _inverse_kinematics(robot, J, twist, speeds, wheel_speed, namer)
     fk = jsharp.then(jsharp.value * sp.Matrix(speeds))
     theta = POSE[2]
