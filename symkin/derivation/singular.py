@@ -58,9 +58,25 @@ def _values(exprs: list[sp.Expr], s: sp.Symbol, x: object) -> list[float]:
     return out
 
 
-def _bisect(f, a: float, b: float, fa: float) -> mpmath.mpf:
-    """A point of a sign change of ``f`` in [a, b] (``fa`` = f(a)), to 1e-25 of its width."""
-    lo, hi, sign = mpmath.mpf(a), mpmath.mpf(b), fa > 0
+def _floats(exprs: list[sp.Expr], s: sp.Symbol, x: float, fast) -> list[float]:
+    """``exprs`` at ``s = x`` in double (``fast``: their lambdified "math" form, the grid's
+    thousands of points), in mpmath where double fails (a square root of a negative, 1/0)."""
+    try:
+        return [float(v) for v in fast(x)]
+    except (ValueError, ZeroDivisionError, OverflowError, TypeError):
+        return _values(exprs, s, x)
+
+
+def _bisect(f, a: float, b: float) -> mpmath.mpf | None:
+    """A point of a sign change of ``f`` in [a, b], to 1e-27 of its width (None: no sign
+    change at the working precision)."""
+    lo, hi = mpmath.mpf(a), mpmath.mpf(b)
+    fa, fb = f(lo), f(hi)
+    if fa == 0 or fb == 0:
+        return lo if fa == 0 else hi
+    if (fa > 0) == (fb > 0):
+        return None
+    sign = fa > 0
     for _ in range(90):
         mid = (lo + hi) / 2
         value = f(mid)
@@ -73,35 +89,45 @@ def _bisect(f, a: float, b: float, fa: float) -> mpmath.mpf:
     return (lo + hi) / 2
 
 
-def _zeros(g: sp.Expr, s: sp.Symbol, exact: sp.Expr) -> list[float]:
-    """Zeros of ``g`` in [-exact, exact]: the end points tested exactly (at 30 digits, an
-    exact zero such as cos(pi/2) is 0), then the sign changes and the minima near 0 of a
-    grid, refined by mpmath."""
+def _zeros(divisors: list[sp.Expr], s: sp.Symbol, exact: sp.Expr) -> list[float]:
+    """Zeros of the ``divisors`` in [-exact, exact]: the end points tested exactly (at 30
+    digits an exact zero such as cos(pi/2) is 0), then the sign changes and the minima near 0
+    of a grid (every divisor evaluated at once per point), refined by mpmath."""
     limit = float(exact)
-    found = [sign * limit for sign in (-1, 1)
+    found = [sign * limit for g in divisors for sign in (-1, 1)
              if abs(_values([g.subs(s, sign * exact)], s, 0)[0]) < 1e-25]
     n = max(2, math.ceil(2 * limit / _STEP)) + 1
     grid = [-limit + 2 * limit * k / (n - 1) for k in range(n)]
-    values = [_values([g], s, x)[0] for x in grid]
-    finite = [abs(v) for v in values if math.isfinite(v)]
-    scale = max(finite, default=1.0)
+    table = [_floats(divisors, s, x, fast) for fast in [sp.lambdify(s, divisors, "math")]
+             for x in grid]
+    for j, g in enumerate(divisors):
+        values = [row[j] for row in table]
+        scale = max((abs(v) for v in values if math.isfinite(v)), default=1.0)
+        found += _refined(g, s, grid, values, scale, limit)
+    return found
+
+
+def _refined(g: sp.Expr, s: sp.Symbol, grid: list[float], values: list[float], scale: float,
+             limit: float) -> list[float]:
+    """The zeros of ``g`` its ``values`` on ``grid`` show: exact zeros, sign changes
+    (bisected; a sign change through a pole of ``g`` is none) and minima of |g| near 0 (a
+    zero whose sign does not change, a square as in a determinant: the root of g')."""
+    found = []
     with mpmath.workdps(_DIGITS):
         def at(x: mpmath.mpf) -> mpmath.mpf:
             return mpmath.mpf(_values([g], s, x)[0])
 
-        for k in range(n - 1):
+        for k in range(len(grid) - 1):
             a, b = values[k], values[k + 1]
-            if not math.isfinite(a):
-                found.append(grid[k])
-            elif a == 0:
+            if not math.isfinite(a) or a == 0:
                 found.append(grid[k])
             elif math.isfinite(b) and a * b < 0:
-                x = _bisect(at, grid[k], grid[k + 1], a)
-                if abs(at(x)) < 1e-20 * scale:  # not a pole of g, where its sign changes too
+                # the grid's neighbours too: the double sign may be wrong next to the zero
+                x = _bisect(at, grid[max(k - 1, 0)], grid[min(k + 2, len(grid) - 1)])
+                if x is not None and abs(at(x)) < 1e-20 * scale:
                     found.append(float(x))
-        # a zero whose sign does not change (a square, as in a determinant): |g|'s minima
         slope = g.diff(s)
-        for k in range(1, n - 1):
+        for k in range(1, len(grid) - 1):
             here = abs(values[k])
             if not (here <= abs(values[k - 1]) and here <= abs(values[k + 1])
                     and here < 1e-3 * scale):
@@ -111,7 +137,7 @@ def _zeros(g: sp.Expr, s: sp.Symbol, exact: sp.Expr) -> list[float]:
                                           (grid[k - 1], grid[k + 1]), solver="anderson"))
             except (ValueError, ZeroDivisionError):
                 continue
-            if -limit <= x <= limit and abs(_values([g], s, x)[0]) < 1e-20 * scale:
+            if -limit <= x <= limit and abs(at(x)) < 1e-20 * scale:
                 found.append(x)
     return found
 
@@ -146,8 +172,8 @@ def steering_poles(robot: Robot, jsharp: Staged) -> dict[sp.Symbol, list[float]]
         swept = jsharp.subs(values)
         entries = [e for e in swept.expanded() if e.has(s)]
         divisors = list(dict.fromkeys(g for e in entries for g in _divisors(e, s)))
-        candidates = sorted({round(x, 12) for g in divisors for x in _zeros(g, s, exact)},
-                            key=lambda x: (abs(x), -x))
+        candidates = sorted({round(x, 12) for x in _zeros(divisors, s, exact)},
+                            key=lambda x: (abs(x), -x)) if divisors else []
         found = [x for x in candidates if _grows(swept, s, x, bound)]
         if found:
             poles[s] = found

@@ -12,10 +12,12 @@ import warnings
 
 import numpy as np
 import pytest
+import sympy as sp
 
 from symkin import SymkinError, derive, load_robot
 from symkin.cli import main
 from symkin.derivation.singular import require_regular_steering, steering_poles
+from symkin.derivation.staged import Staged
 from symkin.description import preset_path
 from symkin.files import write_files
 from symkin.runtime import load_module
@@ -154,3 +156,23 @@ def test_a_removable_singularity_at_90_deg_is_exact_in_every_target(generated):
     assert status == 0 and caught == []
     for value in (c, numpy_value, casadi_value):
         assert value == pytest.approx([0.0, 0.0, 2.0], abs=1e-12)
+
+
+@pytest.mark.parametrize(("entry", "poles"), [
+    (lambda s: sp.tan(s), [math.pi / 2, -math.pi / 2]),
+    (lambda s: 1 / sp.cos(s) ** 2, [math.pi / 2, -math.pi / 2]),
+    # a divisor that touches 0 without a sign change, between grid points
+    (lambda s: 1 / (1 - sp.cos(s - sp.Rational(30001, 100000))), [0.30001]),
+    (lambda s: 1 / (s - sp.Rational(30001, 100000)), [0.30001]),  # between grid points
+    (lambda s: 1 / (sp.sin(s) - sp.Rational(1, 2)) ** 2, [math.pi / 6, 5 * math.pi / 6]),
+    (lambda s: sp.sin(s) / s, []),  # removable
+    (lambda s: sp.cos(s) * sp.tan(s), []),  # removable
+    (lambda s: 1 / (2 + sp.cos(s)), []),  # a divisor without a zero
+])
+def test_poles_of_a_given_j_sharp(tmp_path, entry, poles):
+    """steering_poles on a J# given in closed form (the unlimited bicycle's steering input,
+    +-180 deg): every pole, removable singularities left out."""
+    robot = load_robot(variant(tmp_path, "ackermann", LIMIT + "\n", ""))
+    (s,) = robot.steer_inputs
+    found = steering_poles(robot, Staged.of(sp.Matrix([[entry(s), 1]])))
+    assert sorted(found.get(s, [])) == pytest.approx(sorted(poles), abs=1e-12)
