@@ -51,8 +51,10 @@ class Context:
     def text(self, table: dict[str, Any], key: str, where: str, default: str | None = None
              ) -> str:
         """A string field of plain text (it reaches comments and docstrings of generated code
-        and the LaTeX document): one line of printable characters, no backslash, quote or
-        '*/', no control or bidi characters, nothing pdflatex cannot typeset."""
+        and the LaTeX document): one line of printable characters, no backslash, double quote
+        or backtick, no control or bidi characters, nothing pdflatex cannot typeset. What
+        would end or nest a comment of one language (``*/``, ``--``) is that target's to
+        escape (``targets.c.printer.comment_text``, the MJCF and Markdown comments)."""
         if key not in table:
             if default is None:
                 raise self.fail(f"{where}.{key}", "missing (required)")
