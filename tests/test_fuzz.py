@@ -44,7 +44,6 @@ from hypothesis import strategies as st
 from symkin import SymkinError, derive, load_robot
 from symkin.description import parse_robot
 from symkin.files import write_files
-from symkin.runtime import load_module
 from symkin.targets import render_targets
 from symkin.verify.check import run_check
 from tests.conftest import require_module, require_tool
@@ -427,11 +426,10 @@ def _robot_is_refused_or_passes_check(doc: dict) -> None:
         files = render_targets(model, ["numpy", "casadi", "c", "latex", "markdown", "mjcf"])
         generated = folder / "generated"  # as symkin derive --out writes: <out>/<robot>/
         write_files(generated / "fuzz", files)
-        for module in ("fuzz_numpy.py", "fuzz_casadi.py"):
-            load_module(generated / "fuzz" / module)
         _compile(generated / "fuzz" / "fuzz.h")
         notices: list[str] = []
-        # the files just written are checked (their provenance too), not rendered again
+        # the files just written are checked (their provenance too), not rendered again: the
+        # check imports the NumPy and CasADi modules, compiles and runs the C, loads the MJCF
         rows = run_check(model, samples=3, seed=1, generated=generated,
                          targets=["numpy", "casadi", "c", "mjcf"], notices=notices)
         failed = [f"{r.check} ({r.target}): {r.error:.2e}" for r in rows if not r.passed]

@@ -19,6 +19,10 @@ build only renders the pages: an example runs once, here.
 * ``sh`` (the Makefile's targets and the installation) and ``text`` (illustrations) are not
   run: ``make demo`` is run by ``tests/test_readme.py``, ``make docs`` is the build
   ``tests/docs/test_site.py`` makes, ``make test`` is this suite.
+
+A console command in ``ELSEWHERE`` is run, verbatim and against the output its page shows,
+by the test module named there (whose assertions then read what it wrote) instead of by the
+page's test: the paper's study takes most of a minute, and runs once.
 """
 
 from __future__ import annotations
@@ -37,6 +41,10 @@ TIMING = re.compile(r"\d+\.\d+ s\b")
 RUN = ("console", "python", "toml", "c")
 NOT_RUN = ("sh", "text")
 C_FILE = re.compile(r"\A\s*/[*/]\s*([\w.-]+\.c)\b")
+# (page, command) -> the test module that runs the command as the page shows it
+ELSEWHERE = {
+    ("docs/guide/simulation.md", "symkin paper --out paper/ -q"): "tests/paper/test_paper.py",
+}
 
 
 def pages() -> list[Path]:
@@ -215,3 +223,12 @@ def link_problem(page: Path, link: str) -> str | None:
     if anchor and (target.suffix != ".md" or anchor not in anchors(target)):
         return f"{link}: no heading #{anchor} in {shown}"
     return None
+
+
+def documented(page: str, command: str) -> list[str]:
+    """The output lines ``page`` (as ``name`` gives it) shows below console ``command``."""
+    for _, _, body in blocks(ROOT / page, "console"):
+        for shown, expected in commands(body):
+            if shown == command:
+                return expected
+    raise LookupError(f"{page} shows no console command {command!r}")

@@ -31,7 +31,10 @@ def _expect(value, text: str) -> None:
 
 
 def _run_console(where: str, block: str, scratch: Path) -> None:
+    page = where.rpartition(":")[0]
     for command, expected in examples.commands(block):
+        if (page, command) in examples.ELSEWHERE:
+            continue  # run once, by the test module that reads its output
         if command.split()[0] in ("cc", "gcc"):
             require_tool(command.split()[0])
         result = subprocess.run(command, shell=True, cwd=scratch, env=examples.environment(),
@@ -68,6 +71,15 @@ def test_page_examples_run_and_print_what_they_show(page, tmp_path, monkeypatch)
             _run_console(where, body, scratch)
         elif lang == "python":
             _run_python(where, body, scratch, monkeypatch)
+
+
+@pytest.mark.parametrize("page, command", list(examples.ELSEWHERE))
+def test_a_command_run_elsewhere_is_on_its_page_and_run_there(page, command):
+    examples.documented(page, command)  # raises if the page no longer shows it
+    runner = examples.ROOT / examples.ELSEWHERE[page, command]
+    text = runner.read_text()
+    assert f'"{page}"' in text and f'"{command}"' in text and "examples.documented(" in text, \
+        runner
 
 
 def test_every_block_is_of_a_known_kind():

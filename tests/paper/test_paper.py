@@ -1,39 +1,54 @@
 """`symkin paper`: every table filled (the physics columns from MuJoCo), every figure written,
 and what the report states computed from the models and the physics runs."""
 
+import contextlib
+import io
 import math
 import re
+import shlex
 from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy as sp
 
-from symkin.paper import PaperSettings, primitive_panels, tolerance, variants, write_paper
+from symkin.cli import main
+from symkin.paper import PaperSettings, primitive_panels, tolerance, variants
 from symkin.paper import report as report_module
 from symkin.paper.settings import ROBOTS
 from symkin.sim import plots, study
 from symkin.sim.primitives import PRIMITIVES
 from symkin.sim.trajectories import circle
 from tests.conftest import model_of, require_module
+from tests.docs import examples
 
 WRITES: list[list[Path]] = []  # the paths of every write_set call of the module's paper run
+
+
+# docs/guide/simulation.md's command, run here (once) as the page shows it
+PAGE, COMMAND = "docs/guide/simulation.md", "symkin paper --out paper/ -q"
 
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     require_module("mujoco")
-    out = tmp_path_factory.mktemp("paper") / "out"
+    expected = examples.documented(PAGE, COMMAND)
+    folder = tmp_path_factory.mktemp("paper")
     real = report_module.write_set
 
     def recording(files):
-        WRITES.append([Path(path) for path, _ in files])
+        WRITES.append([Path(path).absolute() for path, _ in files])  # the cwd is folder
         return real(files)
 
-    with pytest.MonkeyPatch.context() as patch:
+    printed = io.StringIO()
+    with pytest.MonkeyPatch.context() as patch, contextlib.redirect_stdout(printed):
         patch.setattr(report_module, "write_set", recording)
-        path = write_paper(out, PaperSettings(monte_carlo_samples=100))
-    return out, path.read_text()
+        patch.chdir(folder)
+        status = main(shlex.split(COMMAND)[1:])
+    assert status == 0 and examples.matches(expected, printed.getvalue().splitlines()), \
+        f"{PAGE}: {COMMAND}\nexpected:\n" + "\n".join(expected) + "\ngot:\n" + printed.getvalue()
+    out = folder / "paper"
+    return out, (out / "report.md").read_text()
 
 
 def test_every_output_is_written_in_one_set_at_the_end(report):
@@ -228,8 +243,10 @@ def test_monte_carlo_table_reports_final_errors_and_rmse(report):
     model = model_of("diffdrive")
     from symkin.verify.check import numpy_target
 
+    # the documented command's samples: the default
     errors = study.monte_carlo_errors(model, numpy_target(model, None), math.radians(1.0),
-                                      100, seed=1, trajectory=circle())
+                                      PaperSettings().monte_carlo_samples, seed=1,
+                                      trajectory=circle())
     expected = [f"{study.error_statistics(v)[k]:.3e}" for v in (errors.final, errors.rmse)
                 for k in ("mean", "median", "p95", "max")]
     assert rows[0][2:] == expected
