@@ -41,12 +41,11 @@ demo: $(DEMO_STAMP)
 	@for robot in $(PRESETS); do \
 		$(VENV)/bin/symkin check $$robot --generated $(DEMO_OUT) || exit 1; \
 	done
-	@for robot in $(PRESETS); do \
-		for doc in $(DEMO_OUT)/$$robot/$$robot.md $(DEMO_OUT)/$$robot/$$robot.tex; do \
-			out=$$($(VENV)/bin/symkin verify-doc $$doc -q) || { echo "$$out"; exit 1; }; \
-			echo "$$out" | tail -n 1; \
-		done; \
-	done
+	@docs=""; for robot in $(PRESETS); do \
+		docs="$$docs $(DEMO_OUT)/$$robot/$$robot.md $(DEMO_OUT)/$$robot/$$robot.tex"; \
+	done; \
+	out=$$($(VENV)/bin/symkin verify-doc $$docs -q) || { echo "$$out"; exit 1; }; \
+	echo "$$out" | grep -E '^[^ ]+: [0-9]+ equations checked: '
 	@if command -v pdflatex > /dev/null; then \
 		for robot in $(PRESETS); do \
 			(cd $(DEMO_OUT)/$$robot && pdflatex -interaction=nonstopmode -halt-on-error \

@@ -1,4 +1,4 @@
-"""``symkin verify-doc FILE``: the marked equations of a document against the derived model."""
+"""``symkin verify-doc FILE...``: the marked equations of documents against the derived model."""
 
 from __future__ import annotations
 
@@ -15,19 +15,21 @@ __all__ = ["add_parser", "run"]
 
 def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
     p = sub.add_parser("verify-doc", parents=[parents.urdf, parents.quiet],
-                       help="check the equations of a Markdown or LaTeX document, where "
+                       help="check the equations of Markdown or LaTeX documents, where "
                        "marked, against the derived model",
-                       description="Check the marked equations of a Markdown (.md) or LaTeX "
-                       "(.tex) document against the derived model. Mark an equation with a "
+                       description="Check the marked equations of Markdown (.md) or LaTeX "
+                       "(.tex) documents against the derived model (one report per document, "
+                       "each robot derived once). Mark an equation with a "
                        "comment on the line before it: '<!-- symkin: ROBOT KIND [OPTIONS] -->' "
                        "in Markdown, '%% symkin: ROBOT KIND [OPTIONS]' in LaTeX. KIND: J, "
                        "jsharp, Sigma, C1, B, ik, fk, fk_global, ik_global, dfdq, dfdu, "
                        "coupling, effective_track, or define (a symbol for the equations "
                        "after it). OPTIONS: delta=0 (every misalignment), NAME=EXPR (a "
                        "parameter or input by name, or a symbol of the document by its LaTeX "
-                       "spelling, e.g. k=L+W). Exit 0 when every marked equation holds, 1 on "
-                       "a mismatch, an unreadable equation or none marked.")
-    p.add_argument("file", metavar="FILE", help="the document (.md or .tex)")
+                       "spelling, e.g. k=L+W). Exit 0 when every marked equation of every "
+                       "document holds, 1 on a mismatch, an unreadable equation or a document "
+                       "with none marked.")
+    p.add_argument("files", metavar="FILE", nargs="+", help="a document (.md or .tex)")
     p.add_argument("--robot", help="the robot the markers name: " + ROBOT_HELP +
                    " (default: the preset, or ROBOT.toml beside the document)")
     p.set_defaults(func=run)
@@ -39,26 +41,14 @@ def run(args: argparse.Namespace) -> int:
     from symkin.verify.doc_check import format_report, verify_document
     from symkin.verify.doc_scan import document_format
 
-    path = Path(args.file)
-    markdown = document_format(path) == "markdown"  # refuses other files before any work
-    if not path.is_file():
-        raise SymkinError(f"{path}: no such document")
+    paths = [Path(f) for f in args.files]
+    formats = {}
+    for path in paths:  # every document refused before any work
+        formats[path] = document_format(path)
+        if not path.is_file():
+            raise SymkinError(f"{path}: no such document")
     given = load_robot_argument(args) if args.robot else None
     models: dict[str, KinematicModel] = {}
-
-    def load(name: str) -> Robot:
-        if given is not None:
-            if name != given.name:
-                raise SymkinError(f"{path}: a marker names the robot {name!r} but --robot "
-                                  f"is {given.name!r}")
-            return given
-        if name in list_presets():
-            return load_robot(name)
-        beside = path.parent / f"{name}.toml"
-        if beside.is_file():
-            return load_robot(str(beside))
-        raise SymkinError(f"{path}: a marker names the robot {name!r}, which is no preset and "
-                          f"has no {beside}: give --robot DESCRIPTION")
 
     def derive_once(robot: Robot) -> KinematicModel:
         if robot.name not in models:
@@ -66,8 +56,25 @@ def run(args: argparse.Namespace) -> int:
                 models[robot.name] = derivation.derive(robot)
         return models[robot.name]
 
-    results, unmarked = verify_document(path, load, derive_once)
-    report, passed = format_report(path, results, unmarked, markdown,
+    passed = True
+    for path in paths:
+        def load(name: str, path: Path = path) -> Robot:
+            if given is not None:
+                if name != given.name:
+                    raise SymkinError(f"{path}: a marker names the robot {name!r} but "
+                                      f"--robot is {given.name!r}")
+                return given
+            if name in list_presets():
+                return load_robot(name)
+            beside = path.parent / f"{name}.toml"
+            if beside.is_file():
+                return load_robot(str(beside))
+            raise SymkinError(f"{path}: a marker names the robot {name!r}, which is no preset "
+                              f"and has no {beside}: give --robot DESCRIPTION")
+
+        results, unmarked = verify_document(path, load, derive_once)
+        report, ok = format_report(path, results, unmarked, formats[path] == "markdown",
                                    given.name if given else None)
-    print(report)
+        print(report)
+        passed = passed and ok
     return 0 if passed else 1

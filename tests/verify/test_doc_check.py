@@ -172,6 +172,24 @@ def test_the_cli_reports_line_numbers_and_exits_non_zero_on_a_mismatch(tmp_path,
     assert main(["verify-doc", str(path), "-q"]) == 0
 
 
+def test_several_documents_get_a_report_each_and_fail_if_one_fails(tmp_path, capsys):
+    good, bad = tmp_path / "good.tex", tmp_path / "bad.tex"
+    good.write_text(PAPER_TEX)
+    bad.write_text(PAPER_TEX.replace(r"v_2 &= \dot{x}_m + \dot{y}_m + k\omega",
+                                     r"v_2 &= \dot{x}_m + \dot{y}_m - k\omega"))
+    assert main(["verify-doc", str(good), str(bad), "-q"]) == 1
+    summaries = [line for line in capsys.readouterr().out.splitlines()
+                 if " equations checked: " in line]
+    assert summaries == [f"{good}: 10 equations checked: 10 ok, 0 mismatched, 0 unreadable",
+                         f"{bad}: 10 equations checked: 9 ok, 1 mismatched, 0 unreadable"]
+    assert main(["verify-doc", str(good), str(good), "-q"]) == 0
+    assert capsys.readouterr().out.count(" equations checked: 10 ok") == 2
+    # a missing or unknown document among them: refused before any report
+    for other in (tmp_path / "missing.tex", tmp_path / "notes.txt"):
+        assert main(["verify-doc", str(good), str(other), "-q"]) == 2
+        assert " equations checked: " not in capsys.readouterr().out
+
+
 EQUIVALENT = r"""
 % symkin: diffdrive fk_global delta=0
 \[ \dot{x} = \frac{v_L + v_R}{2} \left(2\cos^{2}\left(\frac{\theta}{2}\right) - 1\right) \]
