@@ -25,7 +25,7 @@ OPTIONS = {
                    "--out", "--params", "--plan", "--plot", "--pose-topic", "--quiet", "--side",
                    "--time-offset", "--window", *URDF], ["robot", "log"]),
     "paper": (["--model", "--out", "--quiet"], []),
-    "verify-doc": (["--quiet", "--robot", *URDF], ["file"]),
+    "verify-doc": (["--quiet", "--robot", *URDF], ["files"]),
     "check": (["--generated", "--quiet", "--samples", "--seed", "--targets", "--wheel-speed",
                *URDF], ["robot"]),
 }

@@ -301,6 +301,7 @@ y = 0
 beta = "pi/2"
 radius = "r"
 driven = false
+steer_limit = "60deg"
 steer_joint = "fork"
 """)
     model = derive(load_robot(path))
