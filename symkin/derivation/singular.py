@@ -35,17 +35,26 @@ _GROWTH = 100.0  # |J#| at 1e-12 from a pole over |J#| at 1e-6: 1e6 for a simple
 
 
 def _divisors(expr: sp.Expr, s: sp.Symbol) -> list[sp.Expr]:
-    """The expressions in ``s`` whose zeros may make ``expr`` unbounded."""
-    out = []
-    for node in sp.preorder_traversal(expr):
-        if not isinstance(node, sp.Basic) or not node.has(s):
-            continue
-        if isinstance(node, (sp.tan, sp.sec)):
-            out.append(sp.cos(node.args[0]))
-        elif isinstance(node, (sp.cot, sp.csc)):
-            out.append(sp.sin(node.args[0]))
-        elif node.is_Pow and node.exp.is_negative:
-            out.append(node.base)
+    """The expressions in ``s`` whose zeros may make ``expr`` unbounded (one walk of the
+    tree: whether a node has ``s`` is known from its arguments)."""
+    out: list[sp.Expr] = []
+    has: dict[sp.Basic, bool] = {}
+
+    def visit(node: sp.Basic) -> bool:
+        if node in has:
+            return has[node]
+        found = node == s if node.is_Atom else any([visit(a) for a in node.args])
+        has[node] = found
+        if found:
+            if isinstance(node, (sp.tan, sp.sec)):
+                out.append(sp.cos(node.args[0]))
+            elif isinstance(node, (sp.cot, sp.csc)):
+                out.append(sp.sin(node.args[0]))
+            elif node.is_Pow and node.exp.is_negative:
+                out.append(node.base)
+        return found
+
+    visit(expr)
     return list(dict.fromkeys(out))
 
 
@@ -126,12 +135,13 @@ def _refined(g: sp.Expr, s: sp.Symbol, grid: list[float], values: list[float], s
                 x = _bisect(at, grid[max(k - 1, 0)], grid[min(k + 2, len(grid) - 1)])
                 if x is not None and abs(at(x)) < 1e-20 * scale:
                     found.append(float(x))
-        slope = g.diff(s)
+        slope = None  # g', differentiated only for a minimum to refine (most g have none)
         for k in range(1, len(grid) - 1):
             here = abs(values[k])
             if not (here <= abs(values[k - 1]) and here <= abs(values[k + 1])
                     and here < 1e-3 * scale):
                 continue
+            slope = g.diff(s) if slope is None else slope
             try:
                 x = float(mpmath.findroot(lambda x: mpmath.mpf(_values([slope], s, x)[0]),
                                           (grid[k - 1], grid[k + 1]), solver="anderson"))
