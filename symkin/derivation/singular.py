@@ -143,7 +143,7 @@ def _refined(g: sp.Expr, s: sp.Symbol, grid: list[float], values: list[float], s
                 continue
             slope = g.diff(s) if slope is None else slope
             try:
-                x = float(mpmath.findroot(lambda x: mpmath.mpf(_values([slope], s, x)[0]),
+                x = float(mpmath.findroot(lambda x, d=slope: mpmath.mpf(_values([d], s, x)[0]),
                                           (grid[k - 1], grid[k + 1]), solver="anderson"))
             except (ValueError, ZeroDivisionError):
                 continue
