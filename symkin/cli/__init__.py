@@ -103,3 +103,24 @@ def _main(argv: list[str]) -> int:
     except Terminated:
         print("symkin: terminated", file=sys.stderr)
         return 143
+    except RuntimeError as exc:
+        # a signal while a module is imported may come out wrapped: Python turns what a
+        # class body's __set_name__ raises (a dataclass field) into a RuntimeError
+        signalled = _signal_behind(exc)
+        if signalled is None:
+            raise
+        interrupted = isinstance(signalled, KeyboardInterrupt)
+        print(f"symkin: {'interrupted' if interrupted else 'terminated'}", file=sys.stderr)
+        return 130 if interrupted else 143
+
+
+def _signal_behind(exc: BaseException) -> BaseException | None:
+    """The KeyboardInterrupt or Terminated that caused ``exc`` (through its causes), if any."""
+    seen: set[int] = set()
+    cause = exc.__cause__ or exc.__context__
+    while cause is not None and id(cause) not in seen:
+        if isinstance(cause, (KeyboardInterrupt, Terminated)):
+            return cause
+        seen.add(id(cause))
+        cause = cause.__cause__ or cause.__context__
+    return None

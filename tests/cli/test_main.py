@@ -64,3 +64,29 @@ def test_bad_calibration_keys_exit_2_with_one_line(capsys, tmp_path, table, frag
         code, _, err = run(capsys, command, str(path))
         lines = [line for line in err.splitlines() if not line.startswith(("deriving", "  "))]
         assert code == 2 and len(lines) == 1 and fragment in lines[0], err
+
+
+def test_an_interrupt_while_a_module_is_imported_exits_130_without_a_traceback(
+        monkeypatch, capsys):
+    """A SIGINT that lands in a class body's __set_name__ (a dataclass field of a module the
+    command imports late) reaches the CLI as the RuntimeError Python 3.11 wraps it in."""
+    import symkin.cli.list_ as list_command
+
+    class Interrupting:
+        def __set_name__(self, owner, name):
+            raise KeyboardInterrupt
+
+    def importing(args):
+        type("ImportOptions", (), {"xacro_args": Interrupting()})  # as the import would
+        return 0
+
+    monkeypatch.setattr(list_command, "run", importing)
+    assert main(["list"]) == 130
+    assert capsys.readouterr().err == "symkin: interrupted\n"
+
+    def failing(args):
+        raise RuntimeError("a bug, not a signal")
+
+    monkeypatch.setattr(list_command, "run", failing)
+    with pytest.raises(RuntimeError, match="a bug"):
+        main(["list"])
