@@ -14,13 +14,17 @@ vector ``params`` (see ``params_vector``), plus ``euler_step(pose, u, dt, params
 ik_local, ik_global, fk_local, fk_global, jacobian_ik, jacobian_fk, dfdq, dfdu, euler_step.
 A numeric ``dt`` must be finite and >= 0 (ValueError otherwise, as the C header's
 ERR_TIME_STEP); a symbolic one is left to the optimiser's bounds.
+A numeric steering angle beyond its limit (STEER_LIMITS), given in ``u`` or ``steering`` or
+returned by the IK, gives one SteeringLimitWarning (the C header's ERR_STEER_LIMIT); symbolic
+ones are the optimiser's to bound.
 
 Parameter stage: ``prepare(params)`` computes once every value that depends only on the
 parameters (the vector ``prepared``, PREPARED_NAMES); each function has a ``<name>_prepared``
 variant (``euler_step_prepared`` too) that takes ``prepared`` in place of ``params``, so an
 MPC with fixed parameters evaluates no parameter term at its shooting nodes:
-``fk_global_prepared(pose, u, prepare(params_vector()))``. The prepared variants are plain
-``casadi.Function`` objects: ``prepared`` must be given.
+``fk_global_prepared(pose, u, prepare(params_vector()))``. The prepared variants are
+``casadi.Function`` objects (``PreparedFunction``) whose every input, ``prepared`` too, must
+be given.
 They are built from SX symbols at import; ``functions("MX")`` builds MX versions, and
 ``save(folder)`` writes each as a ``.casadi`` file for C++ or MATLAB.
 
@@ -49,6 +53,7 @@ Parameters (the order of ``params``; defaults are the nominal values, SI units):
 import functools
 import math
 import numbers
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -73,6 +78,21 @@ N_INPUTS = 3
 PREPARED_NAMES = ('W', 'k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'k11', 'k12', 'k13')
 N_PREPARED = len(PREPARED_NAMES)
 STEER_NAMES = ('steer',)
+STEER_LIMITS = {'steer': 0.6108652381980153}  # rad; None: unlimited
+# (position, name, limit) of each limited steering angle in the vectors that hold them: u (an
+# input, and the IK's result) and steering (the matrix functions' input)
+_LIMITED = {
+    "u": tuple((INPUT_NAMES.index(name), name, limit)
+               for name, limit in STEER_LIMITS.items() if limit is not None),
+    "steering": tuple((STEER_NAMES.index(name), name, limit)
+                      for name, limit in STEER_LIMITS.items() if limit is not None),
+}
+
+
+class SteeringLimitWarning(UserWarning):
+    """A steering angle (an IK result or a steering input) exceeds its wheel's steer_limit in
+    a numeric call (as the NumPy module warns and the C header returns ERR_STEER_LIMIT); a
+    symbolic one, an optimiser's, is the optimiser's to bound (with STEER_LIMITS)."""
 
 
 def params_vector(params=None):
@@ -143,8 +163,7 @@ class KinematicsFunction(ca.Function):
             if len(args) != n or any(a is None for k, a in enumerate(args) if k != index):
                 raise TypeError(self._usage(given))
             args[index] = _params_input(args[index])
-        _check_time_step(self, args)
-        return ca.Function.call(self, args, *options)
+        return _checked_call(self, args, options)
 
     def __call__(self, *args, **kwargs):
         if not args and not kwargs:  # f() is f(None) where params is the only input
@@ -165,13 +184,57 @@ class KinematicsFunction(ca.Function):
                 "params_vector({...}) or a dict of parameter values")
 
 
-class StepFunction(ca.Function):
-    """``euler_step_prepared``: a plain casadi.Function whose numeric ``dt`` is checked as
-    ``euler_step``'s is (``_check_time_step``)."""
+class PreparedFunction(ca.Function):
+    """A ``_prepared`` variant: a plain casadi.Function (every input given) whose numeric
+    ``dt`` and steering angles are checked as the other functions' are."""
 
     def call(self, args, *options):
-        _check_time_step(self, args)
-        return ca.Function.call(self, args, *options)
+        return _checked_call(self, args, options)
+
+
+def _checked_call(function, args, options):
+    """``function``'s call, with a numeric ``dt`` checked (``_check_time_step``) and each numeric steering angle against its limit (``_check_steering``)."""
+    _check_time_step(function, args)
+    result = ca.Function.call(function, args, *options)
+    _check_steering(function, args, result)
+    return result
+
+
+def _angles(value, size):
+    """The numbers of ``value`` (a DM, a number or a sequence of ``size`` of them), or None
+    for a symbol or anything else (CasADi says what is wrong with it)."""
+    if isinstance(value, (ca.SX, ca.MX)):
+        return None
+    try:
+        numbers = ca.DM(value)
+    except (NotImplementedError, RuntimeError, TypeError):
+        return None
+    return numbers.elements() if numbers.numel() == size else None
+
+
+def _check_steering(function, args, result):
+    """One SteeringLimitWarning naming every numeric steering angle beyond its limit: in the
+    inputs ``u`` and ``steering``, and in the result ``u`` (the IK's)."""
+    names_in = function.__dict__.get("_names")
+    if names_in is None:
+        names_in = function._names = function.name_in()
+    given = args if isinstance(args, dict) else dict(zip(names_in, args))
+    values = [("input", name, given.get(name)) for name in ("u", "steering")]
+    if "u" in function.name_out():
+        got = result if isinstance(result, dict) else dict(zip(function.name_out(), result))
+        values.append(("angle", "u", got.get("u")))
+    beyond = []
+    for role, vector, value in values:
+        limited = _LIMITED.get(vector) if value is not None else None
+        angles = _angles(value, N_INPUTS if vector == "u" else len(STEER_NAMES)) \
+            if limited else None
+        for position, name, limit in (limited if angles is not None else ()):
+            if abs(angles[position]) > limit:  # NaN is not beyond a limit
+                beyond.append(f"{role} {name} = {math.degrees(angles[position]):.2f} deg beyond "
+                              f"its limit of {math.degrees(limit):.2f} deg")
+    if beyond:
+        warnings.warn(f"{function.name()}: steering {'; '.join(beyond)}", SteeringLimitWarning,
+                      stacklevel=4)
 
 
 def _check_time_step(function, args):
@@ -734,8 +797,8 @@ _CACHE = {}
 
 def functions(kind="SX"):
     """{name: casadi.Function} built from SX (default) or MX symbols: a KinematicsFunction
-    for each function that takes ``params`` (``prepare`` included), a plain Function for each
-    ``_prepared`` variant."""
+    for each function that takes ``params`` (``prepare`` included), a PreparedFunction for
+    each ``_prepared`` variant."""
     if kind not in ("SX", "MX"):
         raise ValueError(f"kind must be 'SX' or 'MX', got {kind!r}")
     if kind not in _CACHE:
@@ -754,16 +817,16 @@ def functions(kind="SX"):
         built["prepare"] = _build_prepare(sym)
         wrapped = {name: KinematicsFunction(f) for name, f in built.items()}
         prepared = {
-            "ik_local_prepared": _build_ik_local_prepared(sym),
-            "ik_global_prepared": _build_ik_global_prepared(sym),
-            "fk_local_prepared": _build_fk_local_prepared(sym),
-            "fk_global_prepared": _build_fk_global_prepared(sym),
-            "jacobian_ik_prepared": _build_jacobian_ik_prepared(sym),
-            "jacobian_fk_prepared": _build_jacobian_fk_prepared(sym),
-            "dfdq_prepared": _build_dfdq_prepared(sym),
-            "dfdu_prepared": _build_dfdu_prepared(sym),
+            "ik_local_prepared": PreparedFunction(_build_ik_local_prepared(sym)),
+            "ik_global_prepared": PreparedFunction(_build_ik_global_prepared(sym)),
+            "fk_local_prepared": PreparedFunction(_build_fk_local_prepared(sym)),
+            "fk_global_prepared": PreparedFunction(_build_fk_global_prepared(sym)),
+            "jacobian_ik_prepared": PreparedFunction(_build_jacobian_ik_prepared(sym)),
+            "jacobian_fk_prepared": PreparedFunction(_build_jacobian_fk_prepared(sym)),
+            "dfdq_prepared": PreparedFunction(_build_dfdq_prepared(sym)),
+            "dfdu_prepared": PreparedFunction(_build_dfdu_prepared(sym)),
         }
-        prepared["euler_step_prepared"] = StepFunction(_build_euler_step(
+        prepared["euler_step_prepared"] = PreparedFunction(_build_euler_step(
             sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
         _CACHE[kind] = {**wrapped, **prepared}
     return _CACHE[kind]

@@ -19,8 +19,9 @@ Parameter stage: ``prepare(params)`` computes once every value that depends only
 parameters (the vector ``prepared``, PREPARED_NAMES); each function has a ``<name>_prepared``
 variant (``euler_step_prepared`` too) that takes ``prepared`` in place of ``params``, so an
 MPC with fixed parameters evaluates no parameter term at its shooting nodes:
-``fk_global_prepared(pose, u, prepare(params_vector()))``. The prepared variants are plain
-``casadi.Function`` objects: ``prepared`` must be given.
+``fk_global_prepared(pose, u, prepare(params_vector()))``. The prepared variants are
+``casadi.Function`` objects (``PreparedFunction``) whose every input, ``prepared`` too, must
+be given.
 They are built from SX symbols at import; ``functions("MX")`` builds MX versions, and
 ``save(folder)`` writes each as a ``.casadi`` file for C++ or MATLAB.
 
@@ -141,8 +142,7 @@ class KinematicsFunction(ca.Function):
             if len(args) != n or any(a is None for k, a in enumerate(args) if k != index):
                 raise TypeError(self._usage(given))
             args[index] = _params_input(args[index])
-        _check_time_step(self, args)
-        return ca.Function.call(self, args, *options)
+        return _checked_call(self, args, options)
 
     def __call__(self, *args, **kwargs):
         if not args and not kwargs:  # f() is f(None) where params is the only input
@@ -163,13 +163,19 @@ class KinematicsFunction(ca.Function):
                 "params_vector({...}) or a dict of parameter values")
 
 
-class StepFunction(ca.Function):
-    """``euler_step_prepared``: a plain casadi.Function whose numeric ``dt`` is checked as
-    ``euler_step``'s is (``_check_time_step``)."""
+class PreparedFunction(ca.Function):
+    """A ``_prepared`` variant: a plain casadi.Function (every input given) whose numeric
+    ``dt`` and steering angles are checked as the other functions' are."""
 
     def call(self, args, *options):
-        _check_time_step(self, args)
-        return ca.Function.call(self, args, *options)
+        return _checked_call(self, args, options)
+
+
+def _checked_call(function, args, options):
+    """``function``'s call, with a numeric ``dt`` checked (``_check_time_step``)."""
+    _check_time_step(function, args)
+    result = ca.Function.call(function, args, *options)
+    return result
 
 
 def _check_time_step(function, args):
@@ -1042,8 +1048,8 @@ _CACHE = {}
 
 def functions(kind="SX"):
     """{name: casadi.Function} built from SX (default) or MX symbols: a KinematicsFunction
-    for each function that takes ``params`` (``prepare`` included), a plain Function for each
-    ``_prepared`` variant."""
+    for each function that takes ``params`` (``prepare`` included), a PreparedFunction for
+    each ``_prepared`` variant."""
     if kind not in ("SX", "MX"):
         raise ValueError(f"kind must be 'SX' or 'MX', got {kind!r}")
     if kind not in _CACHE:
@@ -1062,16 +1068,16 @@ def functions(kind="SX"):
         built["prepare"] = _build_prepare(sym)
         wrapped = {name: KinematicsFunction(f) for name, f in built.items()}
         prepared = {
-            "ik_local_prepared": _build_ik_local_prepared(sym),
-            "ik_global_prepared": _build_ik_global_prepared(sym),
-            "fk_local_prepared": _build_fk_local_prepared(sym),
-            "fk_global_prepared": _build_fk_global_prepared(sym),
-            "jacobian_ik_prepared": _build_jacobian_ik_prepared(sym),
-            "jacobian_fk_prepared": _build_jacobian_fk_prepared(sym),
-            "dfdq_prepared": _build_dfdq_prepared(sym),
-            "dfdu_prepared": _build_dfdu_prepared(sym),
+            "ik_local_prepared": PreparedFunction(_build_ik_local_prepared(sym)),
+            "ik_global_prepared": PreparedFunction(_build_ik_global_prepared(sym)),
+            "fk_local_prepared": PreparedFunction(_build_fk_local_prepared(sym)),
+            "fk_global_prepared": PreparedFunction(_build_fk_global_prepared(sym)),
+            "jacobian_ik_prepared": PreparedFunction(_build_jacobian_ik_prepared(sym)),
+            "jacobian_fk_prepared": PreparedFunction(_build_jacobian_fk_prepared(sym)),
+            "dfdq_prepared": PreparedFunction(_build_dfdq_prepared(sym)),
+            "dfdu_prepared": PreparedFunction(_build_dfdu_prepared(sym)),
         }
-        prepared["euler_step_prepared"] = StepFunction(_build_euler_step(
+        prepared["euler_step_prepared"] = PreparedFunction(_build_euler_step(
             sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
         _CACHE[kind] = {**wrapped, **prepared}
     return _CACHE[kind]

@@ -22,7 +22,7 @@ from symkin.derivation.staged import Staged
 from symkin.description.schema import Parameter, Robot
 
 __all__ = ["Argument", "Block", "MatVec", "FunctionSpec", "OutputSpec", "DefaultValue",
-           "default_values", "calibration_preamble"]
+           "default_values", "steer_limit_values", "calibration_preamble"]
 
 
 @dataclass(frozen=True)
@@ -60,6 +60,13 @@ def default_values(robot: Robot) -> list[DefaultValue]:
     return [DefaultValue(p, defaults[p.symbol],
                          robot.calibrated_from if p.name in robot.calibration else None)
             for p in robot.parameters]
+
+
+def steer_limit_values(robot: Robot) -> dict[str, float | None]:
+    """Steering input name -> its limit in rad (None: unlimited), as the Python modules state
+    them (STEER_LIMITS)."""
+    return {s.name: None if limit is None else float(limit)
+            for s, limit in robot.steer_limits.items()}
 
 
 def calibration_preamble(robot: Robot) -> str:

@@ -15,9 +15,11 @@ texts and ``CHECK_TARGETS`` come from the entries alone (no import).
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import importlib.util
 import sys
+import warnings
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, fields
 from pathlib import Path
@@ -37,7 +39,7 @@ if TYPE_CHECKING:
 
 __all__ = ["Target", "TargetNotApplicable", "NoOptions", "Runner", "BrokenRunner", "Comparison",
            "Entry", "discover", "register", "unregister", "names", "entry", "get", "check_names",
-           "Files", "load_module", "LiveNames"]
+           "Files", "load_module", "LiveNames", "flags_ignored"]
 
 Files = list[tuple[str, str]]  # (file name, text), the name relative to DIR/<robot>/
 
@@ -300,3 +302,16 @@ class LiveNames(Sequence[str]):
 
     def __repr__(self) -> str:
         return repr(tuple(self))
+
+
+@contextlib.contextmanager
+def flags_ignored(module: ModuleType) -> Iterator[None]:
+    """A generated Python module's own warnings ignored (SteeringLimitWarning, SingularWarning,
+    where it has them): ``symkin check`` compares the values it returns, so an IK angle beyond
+    a steering limit (which C refuses, and the check then skips) or a non-finite result (which
+    fails the check) need no warning on top."""
+    with warnings.catch_warnings():
+        for category in ("SteeringLimitWarning", "SingularWarning"):
+            if hasattr(module, category):
+                warnings.simplefilter("ignore", getattr(module, category))
+        yield

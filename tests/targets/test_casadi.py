@@ -9,6 +9,7 @@ import pytest
 from symkin.files import write_files
 from symkin.runtime import load_module
 from symkin.targets import casadi as casadi_target
+from symkin.targets.base import flags_ignored
 from symkin.verify.check import run_check
 from symkin.verify.reference import draw_samples
 from tests.conftest import PRESETS, model_of
@@ -156,8 +157,9 @@ def test_defaults_give_the_numbers_of_params_vector_in_every_function(name, casa
         index = names.index("params")
         given = [p if k == index else a for k, a in enumerate(args)]
         left = [None if k == index else a for k, a in enumerate(args)]
-        assert np.array_equal(np.array(function(*left)), np.array(function(*given))), \
-            function.name()
+        with flags_ignored(mod):  # the sample's twist may need more steering than allowed
+            assert np.array_equal(np.array(function(*left)), np.array(function(*given))), \
+                function.name()
 
 
 @pytest.mark.parametrize("name", ["diffdrive", "mecanum", "ackermann", "swerve4"])
@@ -270,3 +272,56 @@ def test_euler_step_refuses_a_negative_or_non_finite_dt_as_the_c_header_does(cas
     symbolic = ca.Function("f", [dt], [mod.euler_step(pose, u, dt)])
     assert np.allclose(np.array(symbolic(0.1)).ravel(), [0.0, 0.15, np.pi / 2 + 0.25],
                        atol=1e-15)
+
+
+LIMITED = [name for name in PRESETS
+           if any(limit is not None for limit in model_of(name).robot.steer_limits.values())]
+
+
+@pytest.mark.parametrize("name", LIMITED)
+def test_steering_beyond_a_limit_warns_as_numpy_does_and_symbols_do_not(name, casadi_of):
+    """A numeric call warns (SteeringLimitWarning, once) exactly where the 30-digit IK result
+    or a steering input exceeds its limit, where C returns ERR_STEER_LIMIT; in every function,
+    its _prepared variant too; a symbolic call (an optimiser's) never does."""
+    import warnings
+
+    from symkin.printing.functions import function_specs
+    from symkin.verify.reference import call_args, reference_output
+
+    model, mod = model_of(name), casadi_of(name)
+    limits = {s.name: float(v) for s, v in model.robot.steer_limits.items() if v is not None}
+    beyond = 0
+    for s in draw_samples(model, 12, seed=42):
+        params = mod.params_vector(s.params)
+        prepared = mod.prepare(params)
+        for spec in function_specs(model):
+            args = dict(zip([a.name for a in spec.arguments], call_args(spec, s)))
+            steering = {**dict(zip(mod.INPUT_NAMES, args.get("u", []))),
+                        **dict(zip(mod.STEER_NAMES, args.get("steering", [])))}
+            ref = reference_output(model, spec, s).ravel()
+            if spec.name.startswith("ik"):
+                steering.update(zip(mod.INPUT_NAMES, ref))
+            expected = any(abs(steering.get(n, 0.0)) > lim for n, lim in limits.items())
+            beyond += expected
+            # the sample's own angles, then one input pushed 10 % beyond its limit
+            cases = [(args, expected)]
+            for vector, names in (("u", mod.INPUT_NAMES), ("steering", mod.STEER_NAMES)):
+                if vector in args and not spec.name.startswith("ik"):
+                    pushed = np.array(args[vector], dtype=float)
+                    n = next(iter(limits))
+                    pushed[names.index(n)] = -1.1 * limits[n]
+                    cases.append(({**args, vector: pushed}, True))
+            for given, warns in cases:
+                for fn, values in ((getattr(mod, spec.name), params),
+                                   (getattr(mod, spec.name + "_prepared"), prepared)):
+                    stage = "params" if fn is getattr(mod, spec.name) else "prepared"
+                    with warnings.catch_warnings(record=True) as caught:
+                        warnings.simplefilter("always")
+                        fn(**given, **{stage: values})
+                    assert [w.category for w in caught] == [mod.SteeringLimitWarning] * warns, (
+                        spec.name, stage, [str(w.message) for w in caught])
+    assert beyond >= (5 if name == "ackermann" else 0)  # random twists need > 40 deg there
+    u = ca.SX.sym("u", mod.N_INPUTS)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mod.fk_local(u)  # symbolic: the optimiser's to bound

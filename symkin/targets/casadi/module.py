@@ -7,7 +7,7 @@ from symkin.derivation.model import KinematicModel
 from symkin.printing.cse import LoweredFunction
 from symkin.printing.lowered import Lowered
 from symkin.printing.lowered import lowered as lowered_of
-from symkin.printing.spec import default_values
+from symkin.printing.spec import default_values, steer_limit_values
 from symkin.printing.steps import print_steps, read_names
 from symkin.targets.casadi.printer import casadi_code
 from symkin.targets.render import provenance, render_template
@@ -49,4 +49,6 @@ def render(model: KinematicModel, lowered: Lowered | None = None) -> list[tuple[
         input_names=repr(tuple(s.name for s in model.inputs)),
         input_units=repr(tuple(model.input_units)),
         steer_names=repr(tuple(s.name for s in model.steers)),
+        steer_limits=repr(steer_limit_values(robot)),
+        limited=any(limit is not None for limit in steer_limit_values(robot).values()),
     )]

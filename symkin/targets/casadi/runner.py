@@ -7,6 +7,7 @@ from types import ModuleType
 import numpy as np
 
 from symkin.printing.spec import FunctionSpec
+from symkin.targets.base import flags_ignored
 
 __all__ = ["CasadiRunner"]
 
@@ -28,7 +29,8 @@ class CasadiRunner:
             fn, values = getattr(self.module, f"{spec.name}_prepared"), self.module.prepare(values)
         else:
             fn = getattr(self.module, spec.name)
-        value = fn(*positional, values, *keyword)
+        with flags_ignored(self.module):
+            value = fn(*positional, values, *keyword)
         return 0, np.array(value, dtype=float).reshape(spec.output.shape)
 
     def defaults(self) -> dict[str, float]:

@@ -17,7 +17,7 @@ from symkin.derivation.model import KinematicModel
 from symkin.printing.cse import LoweredFunction, divides
 from symkin.printing.lowered import Lowered
 from symkin.printing.lowered import lowered as lowered_of
-from symkin.printing.spec import default_values
+from symkin.printing.spec import default_values, steer_limit_values
 from symkin.printing.steps import PrintedStep, print_steps, read_names
 from symkin.targets.numpy.printer import numpy_code
 from symkin.targets.render import provenance, render_template
@@ -87,13 +87,12 @@ def render(model: KinematicModel, lowered: Lowered | None = None) -> list[tuple[
         total_ops=sum(f["fn"].ops for f in functions),
         singular_functions=textwrap.wrap(
             ", ".join(f["fn"].spec.name for f in functions if f["singular"]), 70),
-        limited=any(limit is not None for limit in robot.steer_limits.values()),
+        limited=any(limit is not None for limit in steer_limit_values(robot).values()),
         params_example=repr({example.name: float(example.value)}),
         param_names=repr(tuple(p.name for p in robot.parameters)),
         param_units=repr(tuple(p.unit for p in robot.parameters)),
         input_names=repr(tuple(s.name for s in model.inputs)),
         input_units=repr(tuple(model.input_units)),
         steer_names=repr(tuple(s.name for s in model.steers)),
-        steer_limits=repr({s.name: None if limit is None else float(limit)
-                           for s, limit in robot.steer_limits.items()}),
+        steer_limits=repr(steer_limit_values(robot)),
     )]

@@ -7,6 +7,7 @@ from types import ModuleType
 import numpy as np
 
 from symkin.printing.spec import FunctionSpec
+from symkin.targets.base import flags_ignored
 
 __all__ = ["NumpyRunner"]
 
@@ -21,16 +22,8 @@ class NumpyRunner:
     def call(self, spec: FunctionSpec, args: list, params: dict, prepared: bool = False
              ) -> tuple[int, np.ndarray]:
         """(0, value); ``prepared``: called with ``prepare(params)`` in place of params."""
-        import warnings
-
         fn = getattr(self.module, spec.name)
-        with warnings.catch_warnings():
-            # the check compares the values the module returns: an IK angle beyond a steering
-            # limit (which C refuses, and the check then skips) or a non-finite result (which
-            # fails the check) need no warning on top
-            for category in ("SteeringLimitWarning", "SingularWarning"):
-                if hasattr(self.module, category):
-                    warnings.simplefilter("ignore", getattr(self.module, category))
+        with flags_ignored(self.module):
             if prepared:
                 params = self.module.prepare(params)
             value = fn(**{a.name: v for a, v in zip(spec.arguments, args)}, params=params)
