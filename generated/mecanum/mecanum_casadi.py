@@ -178,14 +178,20 @@ def _checked_call(function, args, options):
     return result
 
 
+def _names(function):
+    """(input names, output names) of ``function``, asked of CasADi once (microseconds)."""
+    names = function.__dict__.get("_names")
+    if names is None:
+        names = function._names = (function.name_in(), function.name_out())
+    return names
+
+
 def _check_time_step(function, args):
     """A negative or non-finite ``dt`` given as a number raises ValueError, as the C header's
     euler_step returns ERR_TIME_STEP: a step backwards in time is a clock that ran backwards,
     not a request to integrate backwards (dt = 0 is a valid, empty step). A symbolic dt (an
     MPC's decision variable) is the optimiser's to bound."""
-    names = function.__dict__.get("_names")
-    if names is None:
-        names = function._names = function.name_in()
+    names = _names(function)[0]
     if "dt" not in names:
         return
     value = args.get("dt") if isinstance(args, dict) else args[names.index("dt")]

@@ -78,6 +78,7 @@ STEER_NAMES = ('steer_front',)
 STEER_LIMITS = {'steer_front': 1.3962634015954636}  # rad; None: unlimited
 # (position, name, limit) of each limited steering angle in the vectors that hold them: u (an
 # input, and the IK's result) and steering (the matrix functions' input)
+_VECTORS = {"u": INPUT_NAMES, "steering": STEER_NAMES}
 _LIMITED = {
     "u": tuple((INPUT_NAMES.index(name), name, limit)
                for name, limit in STEER_LIMITS.items() if limit is not None),
@@ -212,20 +213,15 @@ def _angles(value, size):
 def _check_steering(function, args, result):
     """One SteeringLimitWarning naming every numeric steering angle beyond its limit: in the
     inputs ``u`` and ``steering``, and in the result ``u`` (the IK's)."""
-    names_in = function.__dict__.get("_names")
-    if names_in is None:
-        names_in = function._names = function.name_in()
+    names_in, names_out = _names(function)
     given = args if isinstance(args, dict) else dict(zip(names_in, args))
-    values = [("input", name, given.get(name)) for name in ("u", "steering")]
-    if "u" in function.name_out():
-        got = result if isinstance(result, dict) else dict(zip(function.name_out(), result))
-        values.append(("angle", "u", got.get("u")))
+    got = result if isinstance(result, dict) else dict(zip(names_out, result))
+    values = [("input", "u", given.get("u")), ("input", "steering", given.get("steering")),
+              ("angle", "u", got.get("u"))]
     beyond = []
     for role, vector, value in values:
-        limited = _LIMITED.get(vector) if value is not None else None
-        angles = _angles(value, N_INPUTS if vector == "u" else len(STEER_NAMES)) \
-            if limited else None
-        for position, name, limit in (limited if angles is not None else ()):
+        angles = None if value is None else _angles(value, len(_VECTORS[vector]))
+        for position, name, limit in (_LIMITED[vector] if angles is not None else ()):
             if abs(angles[position]) > limit:  # NaN is not beyond a limit
                 beyond.append(f"{role} {name} = {math.degrees(angles[position]):.2f} deg beyond "
                               f"its limit of {math.degrees(limit):.2f} deg")
@@ -234,14 +230,20 @@ def _check_steering(function, args, result):
                       stacklevel=4)
 
 
+def _names(function):
+    """(input names, output names) of ``function``, asked of CasADi once (microseconds)."""
+    names = function.__dict__.get("_names")
+    if names is None:
+        names = function._names = (function.name_in(), function.name_out())
+    return names
+
+
 def _check_time_step(function, args):
     """A negative or non-finite ``dt`` given as a number raises ValueError, as the C header's
     euler_step returns ERR_TIME_STEP: a step backwards in time is a clock that ran backwards,
     not a request to integrate backwards (dt = 0 is a valid, empty step). A symbolic dt (an
     MPC's decision variable) is the optimiser's to bound."""
-    names = function.__dict__.get("_names")
-    if names is None:
-        names = function._names = function.name_in()
+    names = _names(function)[0]
     if "dt" not in names:
         return
     value = args.get("dt") if isinstance(args, dict) else args[names.index("dt")]
