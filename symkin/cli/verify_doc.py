@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from pathlib import Path
 
 from symkin.cli.common import ROBOT_HELP, Parents, Progress, load_robot_argument
@@ -37,7 +38,6 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
 
 def run(args: argparse.Namespace) -> int:
     import symkin.derivation as derivation
-    from symkin.description import list_presets, load_robot
     from symkin.verify.doc_check import format_report, verify_document
     from symkin.verify.doc_scan import document_format
 
@@ -58,23 +58,31 @@ def run(args: argparse.Namespace) -> int:
 
     passed = True
     for path in paths:
-        def load(name: str, path: Path = path) -> Robot:
-            if given is not None:
-                if name != given.name:
-                    raise SymkinError(f"{path}: a marker names the robot {name!r} but "
-                                      f"--robot is {given.name!r}")
-                return given
-            if name in list_presets():
-                return load_robot(name)
-            beside = path.parent / f"{name}.toml"
-            if beside.is_file():
-                return load_robot(str(beside))
-            raise SymkinError(f"{path}: a marker names the robot {name!r}, which is no preset "
-                              f"and has no {beside}: give --robot DESCRIPTION")
-
-        results, unmarked = verify_document(path, load, derive_once)
+        results, unmarked = verify_document(path, _loader(path, given), derive_once)
         report, ok = format_report(path, results, unmarked, formats[path] == "markdown",
                                    given.name if given else None)
         print(report)
         passed = passed and ok
     return 0 if passed else 1
+
+
+def _loader(path: Path, given: Robot | None) -> Callable[[str], Robot]:
+    """The robot a marker of document ``path`` names: ``--robot``'s (``given``), else a
+    preset, else ``<name>.toml`` beside the document."""
+    from symkin.description import list_presets, load_robot
+
+    def load(name: str) -> Robot:
+        if given is not None:
+            if name != given.name:
+                raise SymkinError(f"{path}: a marker names the robot {name!r} but --robot "
+                                  f"is {given.name!r}")
+            return given
+        if name in list_presets():
+            return load_robot(name)
+        beside = path.parent / f"{name}.toml"
+        if beside.is_file():
+            return load_robot(str(beside))
+        raise SymkinError(f"{path}: a marker names the robot {name!r}, which is no preset and "
+                          f"has no {beside}: give --robot DESCRIPTION")
+
+    return load
