@@ -480,17 +480,25 @@ def tidy_staged(staged: Staged, mapping: dict | None = None, value: bool = True,
     return Staged(tuple(terms), sp.ImmutableMatrix(matrix))
 
 
-def tidy_expanded(staged: Staged) -> sp.Matrix | None:
+def tidy_expanded(staged: Staged, budget: int | None = None) -> sp.Matrix | None:
     """The value of a (tidied) ``staged`` with every term substituted, each entry tidied;
-    None when an entry grows beyond ``LIMITS["nodes"]``."""
+    None when an entry grows beyond ``LIMITS["nodes"]``, or when the tidied entries so far
+    have more than ``budget`` operations (a caller that would refuse that form need not
+    tidy the rest: tidying never adds operations)."""
     resolved: dict[sp.Basic, sp.Basic] = {}
     for t in staged.terms:
         resolved[t.symbol] = with_masks(t.expr).xreplace(resolved)
     entries = [with_masks(e).xreplace(resolved) for e in staged.value]
     if any(node_count(e, LIMITS["nodes"]) > LIMITS["nodes"] for e in entries):
         return None
+    tidied, ops = [], 0
+    for e in entries:
+        tidied.append(_tidy_entry(e))
+        ops += operations(tidied[-1])
+        if budget is not None and ops > budget:
+            return None
     rows, cols = staged.value.shape
-    return sp.Matrix(rows, cols, [_tidy_entry(e) for e in entries])
+    return sp.Matrix(rows, cols, tidied)
 
 
 def fewer_ops(expr: sp.Expr, limit: int = 40) -> sp.Expr:

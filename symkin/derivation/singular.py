@@ -141,6 +141,8 @@ def _refined(g: sp.Expr, s: sp.Symbol, grid: list[float], values: list[float], s
             if not (here <= abs(values[k - 1]) and here <= abs(values[k + 1])
                     and here < 1e-3 * scale):
                 continue
+            if values[k - 1] * values[k] < 0 or values[k] * values[k + 1] < 0:
+                continue  # a sign change beside it: the loop above bisected that zero
             slope = g.diff(s) if slope is None else slope
             try:
                 x = float(mpmath.findroot(lambda x, d=slope: mpmath.mpf(_values([d], s, x)[0]),

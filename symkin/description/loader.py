@@ -18,6 +18,7 @@ from typing import Any
 
 import sympy as sp
 
+from symkin.constants import compact_constant
 from symkin.description.domain import domain_problems, numeric, parameter_problem
 from symkin.description.fields import Context, WheelFields, latex_name
 from symkin.description.names import check_generated_clash, check_identifier
@@ -362,7 +363,8 @@ def _parse_wheel(
         form = "cartesian"
     elif polar:
         alpha, length = fields.expression("alpha"), fields.expression("l")
-        x, y = length * sp.cos(alpha), length * sp.sin(alpha)
+        # large exact trigonometry (cos(3 pi/20): nested radicals) as the plane angle's is
+        x, y = length * compact_constant(sp.cos(alpha)), length * compact_constant(sp.sin(alpha))
         form = "polar"
     else:
         raise ctx.fail(where, "missing position (alpha and l, or x and y)")

@@ -137,12 +137,15 @@ def _direct(staged: Staged) -> tuple[sp.Matrix | None, Staged]:
     otherwise); and ``staged`` with its value tidied."""
     from symkin.derivation.simplify import operations, tidy_expanded
 
-    direct = tidy_expanded(staged)
+    terms = sum(operations(t.expr) for t in staged.terms)
+    # the tidied value has at most the operations of the untidied one: a direct form above
+    # this budget loses both comparisons below
+    budget = max(_DIRECT_LIMIT, terms + _ops(staged.value))
+    direct = tidy_expanded(staged, budget)
     if direct is None:
         return None, _tidy_value(staged)
     ops = _ops(direct)
-    terms = sum(operations(t.expr) for t in staged.terms)
-    if ops <= max(_DIRECT_LIMIT, terms + _ops(staged.value)):
+    if ops <= budget:
         return direct, staged
     staged = _tidy_value(staged)  # compared with the value as it would be shown
     return (direct if ops <= terms + _ops(staged.value) else None), staged
