@@ -85,6 +85,17 @@ def _bisect(f, a: float, b: float) -> mpmath.mpf | None:
         return lo if fa == 0 else hi
     if (fa > 0) == (fb > 0):
         return None
+    # a bracketing secant (Illinois) takes a few steps where g is smooth; its point is kept
+    # if g changes sign within 1e-27 of the width around it, else (a sign change through a
+    # pole of g, no convergence) bisection decides
+    width = (hi - lo) * mpmath.mpf(10) ** -27
+    try:
+        x = mpmath.findroot(f, (lo, hi), solver="illinois", tol=width, maxsteps=60,
+                            verify=False)
+        if lo <= x <= hi and (f(x) == 0 or (f(x - width) > 0) != (f(x + width) > 0)):
+            return x
+    except (ValueError, ZeroDivisionError):
+        pass
     sign = fa > 0
     for _ in range(90):
         mid = (lo + hi) / 2
