@@ -34,6 +34,9 @@
  * ACKERMANN_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
+ * ackermann_wheel_angles(p, steering, angles): the steering angle of each steered wheel
+ * (front; rad) from the steering inputs, a coupled wheel's steer_angle or an independently
+ * steered wheel's own input (robots without steered wheels have no such function).
  * Operation count (after CSE, all functions): 207.
  */
 #ifndef ACKERMANN_H
@@ -558,6 +561,44 @@ static inline ACKERMANN_NONNULL int ackermann_dfdu(const ackermann_params_t *p, 
     B[6] = _x20;
     B[7] = _x20;
     B[8] = _out8;
+    return ACKERMANN_OK;
+}
+
+
+/**
+ * @brief Steering angle of each steered wheel from the steering inputs.
+ *
+ * \f$ \beta_{s,i} = \beta_{s,i}(\sigma) \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer [rad]
+ * @param[out] angles  steering angles of the steered wheels (1): front [rad]
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+ * independently steered wheel's its own input: the angle its steering joint is set to (the
+ * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+ * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+ * against them, not the angles.
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_wheel_angles(const ackermann_params_t *p, const ACKERMANN_REAL steering[1], ACKERMANN_REAL angles[1])
+{
+    (void)p;
+    const ACKERMANN_REAL steer = steering[0];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(steer))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    angles[0] = steer;
     return ACKERMANN_OK;
 }
 
@@ -1098,6 +1139,47 @@ static inline ACKERMANN_NONNULL int ackermann_dfdu_prepared(const ackermann_prep
     B[6] = _x13;
     B[7] = _x13;
     B[8] = _out8;
+    return ACKERMANN_OK;
+}
+
+
+/**
+ * @brief Steering angle of each steered wheel from the steering inputs.
+ *
+ * \f$ \beta_{s,i} = \beta_{s,i}(\sigma) \f$
+ *
+ * ackermann_wheel_angles from the prepared values (ackermann_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (ackermann_prepare)
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer [rad]
+ * @param[out] angles  steering angles of the steered wheels (1): front [rad]
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_STEER_LIMIT if steer exceeds +-40 deg;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+ * independently steered wheel's its own input: the angle its steering joint is set to (the
+ * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+ * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+ * against them, not the angles.
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_wheel_angles_prepared(const ackermann_prepared_t *pp, const ACKERMANN_REAL steering[1], ACKERMANN_REAL angles[1])
+{
+    (void)pp;
+    const ACKERMANN_REAL steer = steering[0];
+    if (ACKERMANN_FABS(steer) > ACKERMANN_LIT(0.69813170079773179)) {
+        return ACKERMANN_ERR_STEER_LIMIT; /* steer beyond +-40 deg */
+    }
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(steer))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    angles[0] = steer;
     return ACKERMANN_OK;
 }
 

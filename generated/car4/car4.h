@@ -34,7 +34,11 @@
  * CAR4_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 180.
+ * car4_wheel_angles(p, steering, angles): the steering angle of each steered wheel
+ * (front_left, front_right; rad) from the steering inputs, a coupled wheel's steer_angle or an
+ * independently steered wheel's own input (robots without steered wheels have no such
+ * function).
+ * Operation count (after CSE, all functions): 191.
  */
 #ifndef CAR4_H
 #define CAR4_H
@@ -551,6 +555,52 @@ static inline CAR4_NONNULL int car4_dfdu(const car4_params_t *p, const CAR4_REAL
 }
 
 
+/**
+ * @brief Steering angle of each steered wheel from the steering inputs.
+ *
+ * \f$ \beta_{s,i} = \beta_{s,i}(\sigma) \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer [rad]
+ * @param[out] angles  steering angles of the steered wheels (2): front_left [rad], front_right [rad]
+ * @return CAR4_OK;
+ *         CAR4_ERR_STEER_LIMIT if steer exceeds +-35 deg;
+ *         CAR4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+ * independently steered wheel's its own input: the angle its steering joint is set to (the
+ * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+ * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+ * against them, not the angles.
+ *
+ * Operations: 11 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_wheel_angles(const car4_params_t *p, const CAR4_REAL steering[1], CAR4_REAL angles[2])
+{
+    const CAR4_REAL T = p->T;
+    const CAR4_REAL W = p->W;
+    const CAR4_REAL steer = steering[0];
+    if (CAR4_FABS(steer) > CAR4_LIT(0.6108652381980153)) {
+        return CAR4_ERR_STEER_LIMIT; /* steer beyond +-35 deg */
+    }
+    const CAR4_REAL _x0 = CAR4_SIN(steer);
+    const CAR4_REAL _x1 = W*_x0;
+    const CAR4_REAL _x2 = (CAR4_LIT(1.0)/CAR4_LIT(2.0))*T*_x0;
+    const CAR4_REAL _x3 = CAR4_COS(steer);
+    const CAR4_REAL _out0 = CAR4_ATAN2(_x1, W*_x3 - _x2);
+    const CAR4_REAL _out1 = CAR4_ATAN2(_x1, W*_x3 + _x2);
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    angles[0] = _out0;
+    angles[1] = _out1;
+    return CAR4_OK;
+}
+
+
 /* ---- Parameter stage: compute once what depends only on the parameters ------------------
  *
  *   car4_prepared_t pp;
@@ -559,7 +609,7 @@ static inline CAR4_NONNULL int car4_dfdu(const car4_params_t *p, const CAR4_REAL
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in car4_prepare.
- * Operation count of the prepared functions (after CSE, all): 131.
+ * Operation count of the prepared functions (after CSE, all): 141.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by car4_prepare). */
@@ -1060,6 +1110,55 @@ static inline CAR4_NONNULL int car4_dfdu_prepared(const car4_prepared_t *pp, con
     B[6] = _x13;
     B[7] = _x13;
     B[8] = _out8;
+    return CAR4_OK;
+}
+
+
+/**
+ * @brief Steering angle of each steered wheel from the steering inputs.
+ *
+ * \f$ \beta_{s,i} = \beta_{s,i}(\sigma) \f$
+ *
+ * car4_wheel_angles from the prepared values (car4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (car4_prepare)
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer [rad]
+ * @param[out] angles  steering angles of the steered wheels (2): front_left [rad], front_right [rad]
+ * @return CAR4_OK;
+ *         CAR4_ERR_STEER_LIMIT if steer exceeds +-35 deg;
+ *         CAR4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+ * independently steered wheel's its own input: the angle its steering joint is set to (the
+ * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+ * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+ * against them, not the angles.
+ *
+ * Operations: 10 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_wheel_angles_prepared(const car4_prepared_t *pp, const CAR4_REAL steering[1], CAR4_REAL angles[2])
+{
+    const CAR4_REAL W = pp->W;
+    const CAR4_REAL k0 = pp->k0;
+    const CAR4_REAL k1 = pp->k1;
+    const CAR4_REAL steer = steering[0];
+    if (CAR4_FABS(steer) > CAR4_LIT(0.6108652381980153)) {
+        return CAR4_ERR_STEER_LIMIT; /* steer beyond +-35 deg */
+    }
+    const CAR4_REAL _x0 = CAR4_SIN(steer);
+    const CAR4_REAL _x1 = W*_x0;
+    const CAR4_REAL _x2 = W*CAR4_COS(steer);
+    const CAR4_REAL _out0 = CAR4_ATAN2(_x1, _x0*k0 + _x2);
+    const CAR4_REAL _out1 = CAR4_ATAN2(_x1, _x0*k1 + _x2);
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    angles[0] = _out0;
+    angles[1] = _out1;
     return CAR4_OK;
 }
 

@@ -12,6 +12,9 @@ Forward kinematics: J# = Sigma (1^T J Sigma)^-1 1^T: admissible motions xi = Sig
 The functions have the NumPy module's names and argument order, with the parameters as one
 vector ``params`` (see ``params_vector``), plus ``euler_step(pose, u, dt, params)``:
 ik_local, ik_global, fk_local, fk_global, jacobian_ik, jacobian_fk, dfdq, dfdu, euler_step.
+``wheel_angles(steering, params)``: the steering angle of each steered wheel (front_left,
+front_right; rad) from the steering inputs, a coupled wheel's steer_angle or an independently
+steered wheel's own input (robots without steered wheels have no such function).
 A numeric ``dt`` must be finite and >= 0 (ValueError otherwise, as the C header's
 ERR_TIME_STEP); a symbolic one is left to the optimiser's bounds.
 A numeric steering angle beyond its limit (STEER_LIMITS), given in ``u`` or ``steering`` or
@@ -529,6 +532,34 @@ def _build_dfdu(sym):
     )
 
 
+def _build_wheel_angles(sym):
+    r"""Steering angle of each steered wheel from the steering inputs: \beta_{s,i} = \beta_{s,i}(\sigma). Operations: 11 (after CSE).
+
+    A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+    independently steered wheel's its own input: the angle its steering joint is set to (the
+    wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+    inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+    against them, not the angles.
+    """
+    steering = sym.sym("steering", 1)  # steer [rad]
+    params = sym.sym("params", N_PARAMS)
+    T = params[1]
+    W = params[2]
+    steer = steering[0]
+    _x0 = ca.sin(steer)
+    _x1 = W*_x0
+    _x2 = (1/2)*T*_x0
+    _x3 = ca.cos(steer)
+    out = ca.vertcat(ca.atan2(_x1, W*_x3 - _x2), ca.atan2(_x1, W*_x3 + _x2))
+    return ca.Function(
+        "wheel_angles",
+        [steering, params],
+        [out],
+        ["steering", "params"],
+        ["angles"],
+    )
+
+
 def _build_prepare(sym):
     r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 15 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
@@ -784,6 +815,34 @@ def _build_dfdu_prepared(sym):
     )
 
 
+def _build_wheel_angles_prepared(sym):
+    r"""Steering angle of each steered wheel from the steering inputs: \beta_{s,i} = \beta_{s,i}(\sigma). Operations: 10 (after CSE).
+
+    A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+    independently steered wheel's its own input: the angle its steering joint is set to (the
+    wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+    inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+    against them, not the angles.
+    """
+    steering = sym.sym("steering", 1)  # steer [rad]
+    prepared = sym.sym("prepared", N_PREPARED)
+    W = prepared[0]
+    k0 = prepared[1]
+    k1 = prepared[2]
+    steer = steering[0]
+    _x0 = ca.sin(steer)
+    _x1 = W*_x0
+    _x2 = W*ca.cos(steer)
+    out = ca.vertcat(ca.atan2(_x1, _x0*k0 + _x2), ca.atan2(_x1, _x0*k1 + _x2))
+    return ca.Function(
+        "wheel_angles_prepared",
+        [steering, prepared],
+        [out],
+        ["steering", "prepared"],
+        ["angles"],
+    )
+
+
 def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
@@ -814,6 +873,7 @@ def functions(kind="SX"):
             "jacobian_fk": _build_jacobian_fk(sym),
             "dfdq": _build_dfdq(sym),
             "dfdu": _build_dfdu(sym),
+            "wheel_angles": _build_wheel_angles(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
         built["prepare"] = _build_prepare(sym)
@@ -827,6 +887,7 @@ def functions(kind="SX"):
             "jacobian_fk_prepared": PreparedFunction(_build_jacobian_fk_prepared(sym)),
             "dfdq_prepared": PreparedFunction(_build_dfdq_prepared(sym)),
             "dfdu_prepared": PreparedFunction(_build_dfdu_prepared(sym)),
+            "wheel_angles_prepared": PreparedFunction(_build_wheel_angles_prepared(sym)),
         }
         prepared["euler_step_prepared"] = PreparedFunction(_build_euler_step(
             sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
@@ -857,6 +918,7 @@ jacobian_ik = _SX["jacobian_ik"]
 jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
+wheel_angles = _SX["wheel_angles"]
 euler_step = _SX["euler_step"]
 prepare = _SX["prepare"]
 ik_local_prepared = _SX["ik_local_prepared"]
@@ -867,4 +929,5 @@ jacobian_ik_prepared = _SX["jacobian_ik_prepared"]
 jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
 dfdq_prepared = _SX["dfdq_prepared"]
 dfdu_prepared = _SX["dfdu_prepared"]
+wheel_angles_prepared = _SX["wheel_angles_prepared"]
 euler_step_prepared = _SX["euler_step_prepared"]

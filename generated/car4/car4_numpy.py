@@ -27,7 +27,11 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 201.
+``params``). Operation count (after CSE): 212.
+
+wheel_angles(steering, params=None): the steering angle of each steered wheel (front_left,
+front_right; rad) from the steering inputs, a coupled wheel's steer_angle or an independently
+steered wheel's own input (robots without steered wheels have no such function).
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -815,3 +819,53 @@ def _dfdu_prepared(pose, u, pp):
         _x15 = _x1*k11
         B = _assemble((_x4, _x4, _x0*_x9, _x11, _x11, _x10*_x9, _x13, _x13, _x14*v_rear_left + _x14*v_rear_right + _x15*_x7 + _x15*_x8,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdu", B, 2, pose, u)
+
+
+def wheel_angles(steering, params=None):
+    r"""Steering angle of each steered wheel from the steering inputs: \beta_{s,i} = \beta_{s,i}(\sigma).
+
+    Args:
+        steering: (..., 1) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer rad]
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults), or the Prepared values of ``prepare(params)``.
+
+    Returns:
+        (..., 2) steering angles of the steered wheels: [front_left rad, front_right rad]
+
+    Warns:
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
+
+    A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+    independently steered wheel's its own input: the angle its steering joint is set to (the
+    wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+    inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+    against them, not the angles.
+
+    Operations: 11 (after CSE).
+    """
+    if type(params) is Prepared:
+        return _wheel_angles_prepared(steering, params)
+    p = _params(params)
+    T = p["T"]
+    W = p["W"]
+    steering = _array(steering, 1, "steering")
+    steer = steering[..., 0]
+    _steering_limits("wheel_angles", "input", steering, _LIMITED_STEERING)
+    _x0 = np.sin(steer)
+    _x1 = W*_x0
+    _x2 = (1/2)*T*_x0
+    _x3 = np.cos(steer)
+    return _assemble((np.arctan2(_x1, W*_x3 - _x2), np.arctan2(_x1, W*_x3 + _x2),), (2,), steering[..., 0])
+def _wheel_angles_prepared(steering, pp):
+    """wheel_angles from the prepared values (prepare(params)). Operations: 10."""
+    W = pp.W
+    k0 = pp.k0
+    k1 = pp.k1
+    steering = _array(steering, 1, "steering")
+    steer = steering[..., 0]
+    _steering_limits("wheel_angles", "input", steering, _LIMITED_STEERING)
+    _x0 = np.sin(steer)
+    _x1 = W*_x0
+    _x2 = W*np.cos(steer)
+    return _assemble((np.arctan2(_x1, _x0*k0 + _x2), np.arctan2(_x1, _x0*k1 + _x2),), (2,), steering[..., 0])

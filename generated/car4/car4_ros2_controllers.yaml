@@ -32,7 +32,8 @@
 # writes them from a URDF.
 #
 # The controller steers each front wheel to its exact-Ackermann angle (steering_odometry.cpp,
-# get_commands), which is this description's geometry.
+# get_commands), which is this description's geometry: from wheelbase and steering_track_width,
+# the angles the generated wheel_angles function returns.
 #
 # Steering joints: a positive position turns the robot towards +z (REP-103), as symkin's
 # steering angles do; the controller commands traction joints in rad/s (speed / radius).

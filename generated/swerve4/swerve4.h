@@ -39,6 +39,10 @@
  * SWERVE4_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
+ * swerve4_wheel_angles(p, steering, angles): the steering angle of each steered wheel
+ * (front_left, front_right, rear_left, rear_right; rad) from the steering inputs, a coupled
+ * wheel's steer_angle or an independently steered wheel's own input (robots without steered
+ * wheels have no such function).
  * Operation count (after CSE, all functions): 631.
  */
 #ifndef SWERVE4_H
@@ -816,6 +820,46 @@ static inline SWERVE4_NONNULL int swerve4_dfdu(const swerve4_params_t *p, const 
     B[21] = _out21;
     B[22] = _out22;
     B[23] = _out23;
+    return SWERVE4_OK;
+}
+
+
+/**
+ * @brief Steering angle of each steered wheel from the steering inputs.
+ *
+ * \f$ \beta_{s,i} = \beta_{s,i}(\sigma) \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (4): steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+ * @param[out] angles  steering angles of the steered wheels (4): front_left [rad], front_right [rad], rear_left [rad], rear_right [rad]
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+ * independently steered wheel's its own input: the angle its steering joint is set to (the
+ * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+ * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+ * against them, not the angles.
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_wheel_angles(const swerve4_params_t *p, const SWERVE4_REAL steering[4], SWERVE4_REAL angles[4])
+{
+    (void)p;
+    const SWERVE4_REAL steer_front_left = steering[0];
+    const SWERVE4_REAL steer_front_right = steering[1];
+    const SWERVE4_REAL steer_rear_left = steering[2];
+    const SWERVE4_REAL steer_rear_right = steering[3];
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(steer_front_left) && isfinite(steer_front_right) && isfinite(steer_rear_left) && isfinite(steer_rear_right))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    angles[0] = steer_front_left;
+    angles[1] = steer_front_right;
+    angles[2] = steer_rear_left;
+    angles[3] = steer_rear_right;
     return SWERVE4_OK;
 }
 
@@ -1713,6 +1757,49 @@ static inline SWERVE4_NONNULL int swerve4_dfdu_prepared(const swerve4_prepared_t
     B[21] = _out21;
     B[22] = _out22;
     B[23] = _out23;
+    return SWERVE4_OK;
+}
+
+
+/**
+ * @brief Steering angle of each steered wheel from the steering inputs.
+ *
+ * \f$ \beta_{s,i} = \beta_{s,i}(\sigma) \f$
+ *
+ * swerve4_wheel_angles from the prepared values (swerve4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (swerve4_prepare)
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (4): steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
+ * @param[out] angles  steering angles of the steered wheels (4): front_left [rad], front_right [rad], rear_left [rad], rear_right [rad]
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+ * independently steered wheel's its own input: the angle its steering joint is set to (the
+ * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+ * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+ * against them, not the angles.
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_wheel_angles_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL steering[4], SWERVE4_REAL angles[4])
+{
+    (void)pp;
+    const SWERVE4_REAL steer_front_left = steering[0];
+    const SWERVE4_REAL steer_front_right = steering[1];
+    const SWERVE4_REAL steer_rear_left = steering[2];
+    const SWERVE4_REAL steer_rear_right = steering[3];
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(steer_front_left) && isfinite(steer_front_right) && isfinite(steer_rear_left) && isfinite(steer_rear_right))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    angles[0] = steer_front_left;
+    angles[1] = steer_front_right;
+    angles[2] = steer_rear_left;
+    angles[3] = steer_rear_right;
     return SWERVE4_OK;
 }
 

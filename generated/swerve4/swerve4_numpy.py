@@ -34,6 +34,11 @@ them, raises TypeError or ValueError naming the key. Parameter-only work is done
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
 ``params``). Operation count (after CSE): 656.
 
+wheel_angles(steering, params=None): the steering angle of each steered wheel (front_left,
+front_right, rear_left, rear_right; rad) from the steering inputs, a coupled wheel's
+steer_angle or an independently steered wheel's own input (robots without steered wheels have
+no such function).
+
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
 
@@ -1272,3 +1277,41 @@ def _dfdu_prepared(pose, u, pp):
     _x30 = _db30_dsteer_rear_right*v_rear_right
     _x31 = _db31_dsteer_rear_right*v_rear_right
     return _assemble((_b00*_x21 + _b01*_x23, _b10*_x21 + _b11*_x23, _b20*_x21 + _b21*_x23, _b30*_x21 + _b31*_x23, _x21*_x24 + _x23*_x25, _x21*_x26 + _x23*_x27, _x21*_x28 + _x23*_x29, _x21*_x30 + _x23*_x31, _b00*_x32 + _b01*_x33, _b10*_x32 + _b11*_x33, _b20*_x32 + _b21*_x33, _b30*_x32 + _b31*_x33, _x24*_x32 + _x25*_x33, _x26*_x32 + _x27*_x33, _x28*_x32 + _x29*_x33, _x30*_x32 + _x31*_x33, _b02*k32, _b12*k32, _b22*k32, _b32*k32, _db02_dsteer_front_left*k32*v_front_left, _db12_dsteer_front_right*k32*v_front_right, _db22_dsteer_rear_left*k32*v_rear_left, _db32_dsteer_rear_right*k32*v_rear_right,), (3, 8), pose[..., 0], u[..., 0])
+
+
+def wheel_angles(steering, params=None):
+    r"""Steering angle of each steered wheel from the steering inputs: \beta_{s,i} = \beta_{s,i}(\sigma).
+
+    Args:
+        steering: (..., 4) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer_front_left rad, steer_front_right rad, steer_rear_left rad, steer_rear_right rad]
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults), or the Prepared values of ``prepare(params)``.
+
+    Returns:
+        (..., 4) steering angles of the steered wheels: [front_left rad, front_right rad, rear_left rad, rear_right rad]
+
+    A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+    independently steered wheel's its own input: the angle its steering joint is set to (the
+    wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+    inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+    against them, not the angles.
+
+    Operations: 0 (after CSE).
+    """
+    if type(params) is Prepared:
+        return _wheel_angles_prepared(steering, params)
+    _params(params)  # validates the values; this function uses no parameter
+    steering = _array(steering, 4, "steering")
+    steer_front_left = steering[..., 0]
+    steer_front_right = steering[..., 1]
+    steer_rear_left = steering[..., 2]
+    steer_rear_right = steering[..., 3]
+    return _assemble((steer_front_left, steer_front_right, steer_rear_left, steer_rear_right,), (4,), steering[..., 0])
+def _wheel_angles_prepared(steering, pp):
+    """wheel_angles from the prepared values (prepare(params)). Operations: 0."""
+    steering = _array(steering, 4, "steering")
+    steer_front_left = steering[..., 0]
+    steer_front_right = steering[..., 1]
+    steer_rear_left = steering[..., 2]
+    steer_rear_right = steering[..., 3]
+    return _assemble((steer_front_left, steer_front_right, steer_rear_left, steer_rear_right,), (4,), steering[..., 0])

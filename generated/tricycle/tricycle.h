@@ -33,6 +33,9 @@
  * TRICYCLE_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
+ * tricycle_wheel_angles(p, steering, angles): the steering angle of each steered wheel (front;
+ * rad) from the steering inputs, a coupled wheel's steer_angle or an independently steered
+ * wheel's own input (robots without steered wheels have no such function).
  * Operation count (after CSE, all functions): 114.
  */
 #ifndef TRICYCLE_H
@@ -483,6 +486,44 @@ static inline TRICYCLE_NONNULL int tricycle_dfdu(const tricycle_params_t *p, con
     B[3] = _out3;
     B[4] = _out4;
     B[5] = _out5;
+    return TRICYCLE_OK;
+}
+
+
+/**
+ * @brief Steering angle of each steered wheel from the steering inputs.
+ *
+ * \f$ \beta_{s,i} = \beta_{s,i}(\sigma) \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer_front [rad]
+ * @param[out] angles  steering angles of the steered wheels (1): front [rad]
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+ * independently steered wheel's its own input: the angle its steering joint is set to (the
+ * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+ * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+ * against them, not the angles.
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_wheel_angles(const tricycle_params_t *p, const TRICYCLE_REAL steering[1], TRICYCLE_REAL angles[1])
+{
+    (void)p;
+    const TRICYCLE_REAL steer_front = steering[0];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(steer_front))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    angles[0] = steer_front;
     return TRICYCLE_OK;
 }
 
@@ -942,6 +983,47 @@ static inline TRICYCLE_NONNULL int tricycle_dfdu_prepared(const tricycle_prepare
     B[3] = _out3;
     B[4] = _out4;
     B[5] = _out5;
+    return TRICYCLE_OK;
+}
+
+
+/**
+ * @brief Steering angle of each steered wheel from the steering inputs.
+ *
+ * \f$ \beta_{s,i} = \beta_{s,i}(\sigma) \f$
+ *
+ * tricycle_wheel_angles from the prepared values (tricycle_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (tricycle_prepare)
+ * @param[in]  steering  steering inputs (angles of the steered wheels, or the inputs coupled wheels follow) (1): steer_front [rad]
+ * @param[out] angles  steering angles of the steered wheels (1): front [rad]
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_STEER_LIMIT if steer_front exceeds +-80 deg;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+ * independently steered wheel's its own input: the angle its steering joint is set to (the
+ * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+ * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+ * against them, not the angles.
+ *
+ * Operations: 0 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_wheel_angles_prepared(const tricycle_prepared_t *pp, const TRICYCLE_REAL steering[1], TRICYCLE_REAL angles[1])
+{
+    (void)pp;
+    const TRICYCLE_REAL steer_front = steering[0];
+    if (TRICYCLE_FABS(steer_front) > TRICYCLE_LIT(1.3962634015954636)) {
+        return TRICYCLE_ERR_STEER_LIMIT; /* steer_front beyond +-80 deg */
+    }
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(steer_front))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    angles[0] = steer_front;
     return TRICYCLE_OK;
 }
 

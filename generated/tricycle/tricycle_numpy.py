@@ -27,6 +27,10 @@ them, raises TypeError or ValueError naming the key. Parameter-only work is done
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
 ``params``). Operation count (after CSE): 129.
 
+wheel_angles(steering, params=None): the steering angle of each steered wheel (front; rad)
+from the steering inputs, a coupled wheel's steer_angle or an independently steered wheel's
+own input (robots without steered wheels have no such function).
+
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
 
@@ -723,3 +727,41 @@ def _dfdu_prepared(pose, u, pp):
         _x7 = _x1*k5
         B = _assemble((_x1*_x3, -_x3*_x4, _x1*_x5, -_x4*_x5, _x6*_x7, _x4*_x6*k6 + _x7*v_front*(_x6**2 + 1),), (3, 2), pose[..., 0], u[..., 0])
     return _finite("dfdu", B, 2, pose, u)
+
+
+def wheel_angles(steering, params=None):
+    r"""Steering angle of each steered wheel from the steering inputs: \beta_{s,i} = \beta_{s,i}(\sigma).
+
+    Args:
+        steering: (..., 1) steering inputs (angles of the steered wheels, or the inputs coupled wheels follow): [steer_front rad]
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults), or the Prepared values of ``prepare(params)``.
+
+    Returns:
+        (..., 1) steering angles of the steered wheels: [front rad]
+
+    Warns:
+        SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
+            result is computed from it all the same (C returns ERR_STEER_LIMIT).
+
+    A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
+    independently steered wheel's its own input: the angle its steering joint is set to (the
+    wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
+    inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
+    against them, not the angles.
+
+    Operations: 0 (after CSE).
+    """
+    if type(params) is Prepared:
+        return _wheel_angles_prepared(steering, params)
+    _params(params)  # validates the values; this function uses no parameter
+    steering = _array(steering, 1, "steering")
+    steer_front = steering[..., 0]
+    _steering_limits("wheel_angles", "input", steering, _LIMITED_STEERING)
+    return _assemble((steer_front,), (1,), steering[..., 0])
+def _wheel_angles_prepared(steering, pp):
+    """wheel_angles from the prepared values (prepare(params)). Operations: 0."""
+    steering = _array(steering, 1, "steering")
+    steer_front = steering[..., 0]
+    _steering_limits("wheel_angles", "input", steering, _LIMITED_STEERING)
+    return _assemble((steer_front,), (1,), steering[..., 0])

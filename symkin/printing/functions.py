@@ -9,14 +9,23 @@
     (steering: only for robots with steered wheels)
     dfdq(pose, u)              df/dq                             (..., 3, 3)
     dfdu(pose, u)              df/du                             (..., 3, N)
+    wheel_angles(steering)     each steered wheel's angle        (..., n_steered)
+    (only for robots with steered wheels)
 
 Robots with steered wheels: the IK also returns the steering inputs (the last entries of u:
 each independently steered wheel's angle, or a declared input that coupled wheels follow),
 and the matrix functions also take them (``steering``, (..., n_steering)): in
 NumPy as a required keyword after ``params``, in C as the argument after the parameters.
+``wheel_angles`` takes them first (as ``ik_local`` takes the twist) and returns the steering
+angle of every steered wheel, in the description's order: a coupled wheel's ``steer_angle``
+(e.g. exact Ackermann), an independently steered wheel's own input. It is the angle its
+steering joint is set to (the wheel plane at beta + angle + delta: the mounting misalignment
+delta is not commanded). Robots without steered wheels have no such function.
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import sympy as sp
 
@@ -35,11 +44,18 @@ from symkin.printing.spec import Argument, Block, FunctionSpec, MatVec, OutputSp
 __all__ = ["function_specs"]
 
 _TWIST_NAMES = ("vx", "vy", "omega")
+_WHEEL_ANGLES_NOTE = (
+    "A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an "
+    "independently steered wheel's its own input: the angle its steering joint is set to (the "
+    "wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the "
+    "inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested "
+    "against them, not the angles.")
 _POSE_DOT_UNITS = ("m/s", "m/s", "rad/s")
 
 
 def function_specs(model: KinematicModel) -> list[FunctionSpec]:
-    """The eight functions of the model, in the documented order."""
+    """The functions of the model, in the documented order (eight, and ``wheel_angles`` for
+    a robot with steered wheels)."""
     n_in = len(model.inputs)
     n_drv = len(model.speeds)
     steered = bool(model.steers)
@@ -109,4 +125,22 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
     specs.append(FunctionSpec(
         "dfdu", "Input Jacobian of q_dot = f(q, u)", r"\partial f / \partial u",
         (pose, u), OutputSpec("B", (3, n_in), "df/du"), (Block(model.dfdu),), model.dfdu))
+    if steered:
+        specs.append(_wheel_angles(model, replace(steering, keyword=False)))
     return specs
+
+
+def _wheel_angles(model: KinematicModel, steering: Argument) -> FunctionSpec:
+    """Each steered wheel's steering angle from the steering inputs (``Wheel.steering``: a
+    coupled wheel's expression, an independently steered wheel's input). The only limits the
+    description declares are the inputs' (a wheel with a ``steer_angle`` has no
+    ``steer_limit``: the loader refuses one), so the targets test the inputs, not the angles
+    (the inner wheel of exact Ackermann legitimately turns further than the input)."""
+    wheels = model.robot.steered
+    angles = Staged.of(sp.Matrix([w.steering for w in wheels]))
+    return FunctionSpec(
+        "wheel_angles", "Steering angle of each steered wheel from the steering inputs",
+        r"\beta_{s,i} = \beta_{s,i}(\sigma)", (steering,),
+        OutputSpec("angles", (len(wheels),), "steering angles of the steered wheels",
+                   tuple(w.name for w in wheels), ("rad",) * len(wheels)),
+        (Block(angles),), angles, note=_WHEEL_ANGLES_NOTE)

@@ -125,3 +125,4 @@ class FunctionSpec:
     steps: tuple[Block | MatVec, ...]
     reference: Staged  # the model quantity the function computes (for verification)
     can_fail: str = ""  # when the result is undefined (documented; C returns an error code)
+    note: str = ""  # what every target's documentation of the function adds (one sentence)

@@ -167,10 +167,14 @@ def test_no_robot_name_makes_a_header_macro_that_a_library_defines():
     assert clashes == []
 
 
-@pytest.mark.parametrize("name", ["diffdrive", "swerve4"])
-def test_generated_functions_are_the_specs_and_euler_step(name):
+@pytest.mark.parametrize("name, steered", [("diffdrive", False), ("swerve4", True)])
+def test_generated_functions_are_the_specs_and_euler_step(name, steered):
+    """The header's functions are the specs' and euler_step; wheel_angles exists for robots
+    with steered wheels only (its name is reserved for every robot)."""
     specs = [s.name for s in function_specs(model_of(name))]
-    assert list(GENERATED_FUNCTIONS) == [*specs, "euler_step"]
+    expected = [f for f in GENERATED_FUNCTIONS if steered or f != "wheel_angles"]
+    assert expected == [*specs, "euler_step"]
+    assert ("wheel_angles" in specs) is steered
 
 
 def _bound(text: str) -> set[str]:

@@ -6,6 +6,8 @@ on success. ``<ROBOT>_ERR_STEER_LIMIT``: a steering angle beyond its wheel's dec
 whether the caller gives it (``u``, ``steering``) or the function computes it (IK).
 ``<ROBOT>_ERR_SINGULAR``: a result is not finite (a singular configuration, or a NaN or
 infinite input or parameter); every result is tested, and so is every value that divides.
+``<robot>_wheel_angles(p, steering, angles)``, each steered wheel's steering angle, exists for
+robots with steered wheels only (``printing.functions``), as in every target.
 """
 
 from __future__ import annotations
@@ -45,6 +47,7 @@ class _CFunction:
     size: int
     ops: int
     can_fail: str
+    note: str  # what the function's comment adds (FunctionSpec.note)
     steer_checks: list[dict]  # computed steering angles with a limit (IK outputs)
     finite_checks: list[str]  # every non-constant result and every value that divides
     finite_condition: str  # the finite_checks as one (wrapped) condition
@@ -140,7 +143,7 @@ def _functions(model: KinematicModel, printer: CCodePrinter,
                     "components": [f"{c} [{u}]" for c, u in
                                    zip(spec.output.components, spec.output.units)]},
             reads=body.reads, input_checks=input_checks, lines=body.lines,
-            outputs=body.outputs, size=size, ops=body.ops, can_fail=spec.can_fail,
+            outputs=body.outputs, size=size, ops=body.ops, can_fail=spec.can_fail, note=spec.note,
             steer_checks=steer_checks, finite_checks=body.finite_checks,
             finite_condition=_condition(body.finite_checks),
         ))

@@ -1,5 +1,7 @@
 """CasADi target: ``<robot>_casadi.py``, a module that builds ``casadi.Function`` objects (SX by
-default, MX on request) from the same CSE'd expressions as every other target."""
+default, MX on request) from the same CSE'd expressions as every other target.
+``wheel_angles(steering, params)``, each steered wheel's steering angle, exists for robots with
+steered wheels only (``printing.functions``), as in every target."""
 
 from __future__ import annotations
 

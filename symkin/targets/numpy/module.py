@@ -6,7 +6,8 @@ missing keys default and whose values may be arrays, and works unchanged on dask
 Where the C header returns an error code the module warns instead and returns the values:
 ``SingularWarning`` when a result of a function that divides is not finite,
 ``SteeringLimitWarning`` when a steering angle (an IK result or a steering input) exceeds its
-wheel's limit.
+wheel's limit. ``wheel_angles(steering, params=None)``, each steered wheel's steering angle,
+exists for robots with steered wheels only (``printing.functions``), as in every target.
 """
 
 from __future__ import annotations

@@ -229,7 +229,9 @@ def _ackermann_steering(robot: Robot, values: _Values, steered: list[_Geometry],
     _radius(c, "traction_wheels_radius", _traction_radius(robot, values, fixed))
     c.notes.append("The controller steers each front wheel to its exact-Ackermann angle "
                    "(steering_odometry.cpp, get_commands), which is this description's "
-                   "geometry.")
+                   "geometry" + (": from wheelbase and steering_track_width, the angles "
+                                 "the generated wheel_angles function returns."
+                                 if all(cp is not None for cp in couplings) else "."))
     return _library_notes(robot, values, c)
 
 
