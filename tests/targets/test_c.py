@@ -369,7 +369,8 @@ def test_euler_step_refuses_a_negative_or_non_finite_dt(precision, prepared, lib
                                 rel=TOLERANCE[precision])
 
 
-STEERING_FUNCTIONS = ("fk_local", "fk_global", "jacobian_ik", "jacobian_fk", "dfdq", "dfdu")
+STEERING_FUNCTIONS = ("fk_local", "fk_global", "jacobian_ik", "jacobian_fk", "dfdq", "dfdu",
+                      "wheel_angles")
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])

@@ -206,6 +206,8 @@ def _ros_steering_commands(p, v, omega, config, track=None):
     ws = v / radius
     if config == "bicycle":
         return [ws], [phi]
+    if abs(phi) < 1e-6:  # the controller's shortcut (no division by zero), straight ahead
+        return [ws, ws], [phi] if config == "tricycle" else [phi, phi]
     turning = wheelbase / math.tan(phi)
     traction = [ws * (turning + track * 0.5) / turning, ws * (turning - track * 0.5) / turning]
     if config == "tricycle":
@@ -230,14 +232,19 @@ def test_car4_ackermann_steering_controller(numpy_of):
     wheels = {w.name: w for w in robot.wheels}
     steer = robot.steering[0].symbol
     nominal = robot.nominal()
-    for v, omega in [(0.8, 0.3), (1.2, -0.9), (-0.5, 0.4)]:
+    for v, omega in [(0.8, 0.3), (1.2, -0.9), (-0.5, 0.4), (1.0, 0.0)]:
         traction, steering = _ros_steering_commands(p, v, omega, "ackermann",
                                                     p["traction_track_width"])
         v_left, v_right, sigma = mod.ik_local([v, 0.0, omega])
         np.testing.assert_allclose(np.array([v_right, v_left]) / 0.15, traction, rtol=1e-12)
         coupled = [float(wheels[n].coupling.xreplace({**nominal, steer: sp.Float(sigma, 30)}))
                    for n in ("front_right", "front_left")]
-        np.testing.assert_allclose(coupled, steering, rtol=1e-12)
+        np.testing.assert_allclose(coupled, steering, rtol=1e-12, atol=1e-15)
+        # the generated wheel_angles ([front_left, front_right]) are what the controller
+        # commands the steering joints ([right, left])
+        left, right = mod.wheel_angles([sigma])
+        np.testing.assert_allclose([right, left], steering, rtol=1e-13, atol=1e-15)
+    assert "the angles the generated wheel_angles function returns" in text_of(model_of("car4"))
 
 
 def test_ackermann_preset_is_a_tricycle_steering_controller(numpy_of):
