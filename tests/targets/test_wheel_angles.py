@@ -183,3 +183,18 @@ def test_check_compares_wheel_angles_in_every_target():
     assert set(found) == {(f, t) for f in ("wheel_angles", "wheel_angles_prepared")
                           for t in ("numpy", "casadi", "c")}
     assert all(r.passed and r.error < 1e-15 for r in found.values()), found
+
+
+@pytest.mark.parametrize("name", ["car4", "swerve4"])
+def test_wheel_angles_are_what_the_mujoco_servos_are_set_to(name, numpy_of):
+    """The physics engine steers each wheel's hinge to ``mjcf.layout.Steering``'s angle (the
+    coupling evaluated numerically, no generated code): the same angles."""
+    from symkin.targets.mjcf.layout import Steering
+
+    robot = model_of(name).robot
+    values = {k: float(v) for k, v in robot.nominal().items()}
+    servo = Steering(robot, values)
+    rng = np.random.default_rng(5)
+    for steering in rng.uniform(-0.55, 0.55, (6, len(robot.steer_inputs))):
+        np.testing.assert_allclose(numpy_of(name).wheel_angles(steering),
+                                   servo.angles(steering), rtol=1e-15, atol=1e-16)
