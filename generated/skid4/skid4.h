@@ -14,6 +14,7 @@
  * q_dot = R(theta) xi. Wheel speeds are tangential (m/s).
  * Structural class: type (1,0): delta_m = 1, delta_s = 0, non-holonomic, not one of Campion's five types.
  * Forward kinematics: J# = (A^T A + w B^T B)^-1 A^T: the twist minimising the squared contact-velocity residuals (rolling rows A of the driven wheels, sliding rows B of the fixed and steered wheels at their actual angles, weighted by w = lateral_weight).
+ * Inverse kinematics: u = K_S^+ S xi = K_S^T (K_S K_S^T)^-1 S xi with S selecting vx, omega (rank K = 2: K = S^T K_S at nominal, the other components are never produced; the least-norm wheel speeds); a twist outside the range of K gives the achievable twist K K^+ xi nearest to it.
  *
  * Inputs u[4], in order:
  *   0  v_front_left [m/s]
@@ -29,13 +30,17 @@
  *     infinite input or parameter (in euler_step also the new pose).
  *   SKID4_ERR_TIME_STEP: euler_step's dt is negative or not finite (a clock that ran
  *     backwards or a broken timer: dt = 0 is a valid, empty step).
+ *   SKID4_ERR_UNACHIEVABLE: the IK was asked for a velocity the robot cannot achieve
+ *     (FK of the result misses it by more than SKID4_ACHIEVABLE_RTOL relative): the
+ *     exception to the rule above, the output is written, the inputs of the nearest
+ *     achievable velocity (least squares over [vx, vy, omega]).
  * Checked by every function: each result with isfinite() (and each value that divides),
  * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
  * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
  * SKID4_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 1341.
+ * Operation count (after CSE, all functions): 2174.
  */
 #ifndef SKID4_H
 #define SKID4_H
@@ -71,6 +76,7 @@ extern "C" {
 #define SKID4_PRIV_IS_FLOAT_double 0
 #if SKID4_PRIV_CAT(SKID4_PRIV_IS_FLOAT_, SKID4_REAL)
 #define SKID4_LIT(x) x##F
+#define SKID4_ACHIEVABLE_RTOL SKID4_LIT(1e-4)
 #define SKID4_SIN sinf
 #define SKID4_COS cosf
 #define SKID4_TAN tanf
@@ -81,6 +87,7 @@ extern "C" {
 #define SKID4_POW powf
 #else
 #define SKID4_LIT(x) x
+#define SKID4_ACHIEVABLE_RTOL SKID4_LIT(1e-9)
 #define SKID4_SIN sin
 #define SKID4_COS cos
 #define SKID4_TAN tan
@@ -95,6 +102,7 @@ extern "C" {
 #define SKID4_ERR_SINGULAR (-1)
 #define SKID4_ERR_STEER_LIMIT (-2)
 #define SKID4_ERR_TIME_STEP (-3)
+#define SKID4_ERR_UNACHIEVABLE (-4)
 #define SKID4_N_INPUTS 4
 #define SKID4_N_WHEEL_SPEEDS 4
 #define SKID4_N_STEERING 0
@@ -125,10 +133,14 @@ static inline SKID4_NONNULL void skid4_params_default(skid4_params_t *p)
 }
 
 
+/* the inverse kinematics tests its result with the forward kinematics, defined below */
+static inline SKID4_NONNULL int skid4_fk_local(const skid4_params_t *p, const SKID4_REAL u[4], SKID4_REAL twist[3]);
+static inline SKID4_NONNULL int skid4_fk_global(const skid4_params_t *p, const SKID4_REAL pose[3], const SKID4_REAL u[4], SKID4_REAL pose_dot[3]);
+
 /**
  * @brief Inverse kinematics in the body frame.
  *
- * \f$ u = J \xi \f$
+ * \f$ u = K_S^\top (K_S K_S^\top)^{-1} S \xi \f$
  *
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
@@ -136,20 +148,24 @@ static inline SKID4_NONNULL void skid4_params_default(skid4_params_t *p)
  * @return SKID4_OK;
  *         SKID4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
  *         NaN or infinite input or parameter).
- *         The output is written only on success.
+ *         SKID4_ERR_UNACHIEVABLE if the velocity asked for is not achievable: the
+ *         forward kinematics of the result misses it by more than SKID4_ACHIEVABLE_RTOL
+ *         relative (Euclidean norm over [vx, vy, omega]); the output is then written all
+ *         the same, the inputs of the nearest achievable velocity (least squares).
+ *         Otherwise the output is written only on success.
  *
- * Operations: 44 (after CSE).
+ * Operations: 462 (after CSE).
  */
 static inline SKID4_NONNULL int skid4_ik_local(const skid4_params_t *p, const SKID4_REAL twist[3], SKID4_REAL u[4])
 {
     const SKID4_REAL L = p->L;
     const SKID4_REAL T = p->T;
+    const SKID4_REAL lateral_weight = p->lateral_weight;
     const SKID4_REAL delta_front_left = p->delta_front_left;
     const SKID4_REAL delta_rear_left = p->delta_rear_left;
     const SKID4_REAL delta_front_right = p->delta_front_right;
     const SKID4_REAL delta_rear_right = p->delta_rear_right;
     const SKID4_REAL vx = twist[0];
-    const SKID4_REAL vy = twist[1];
     const SKID4_REAL omega = twist[2];
     const SKID4_REAL _x0 = SKID4_COS(delta_front_left);
     const SKID4_REAL _x1 = SKID4_SIN(delta_front_left);
@@ -161,22 +177,129 @@ static inline SKID4_NONNULL int skid4_ik_local(const skid4_params_t *p, const SK
     const SKID4_REAL _x7 = SKID4_SIN(delta_front_right);
     const SKID4_REAL _x8 = SKID4_COS(delta_rear_right);
     const SKID4_REAL _x9 = SKID4_SIN(delta_rear_right);
-    const SKID4_REAL _j_0_2 = -_x0*_x3 + _x1*_x2;
-    const SKID4_REAL _j_1_2 = -_x2*_x5 - _x3*_x4;
-    const SKID4_REAL _j_2_2 = _x2*_x7 + _x3*_x6;
-    const SKID4_REAL _j_3_2 = (SKID4_LIT(1.0)/SKID4_LIT(2.0))*T*_x8 - _x2*_x9;
-    const SKID4_REAL _out0 = _j_0_2*omega + _x0*vx + _x1*vy;
-    const SKID4_REAL _out1 = _j_1_2*omega + _x4*vx + _x5*vy;
-    const SKID4_REAL _out2 = _j_2_2*omega + _x6*vx + _x7*vy;
-    const SKID4_REAL _out3 = _j_3_2*omega + _x8*vx + _x9*vy;
+    const SKID4_REAL _k02 = -_x0*_x3 + _x1*_x2;
+    const SKID4_REAL _k12 = -_x2*_x5 - _x3*_x4;
+    const SKID4_REAL _k22 = _x2*_x7 + _x3*_x6;
+    const SKID4_REAL _k32 = (SKID4_LIT(1.0)/SKID4_LIT(2.0))*T*_x8 - _x2*_x9;
+    const SKID4_REAL _k40 = -_x1;
+    const SKID4_REAL _k42 = _x0*_x2 + _x1*_x3;
+    const SKID4_REAL _k50 = -_x5;
+    const SKID4_REAL _k52 = (SKID4_LIT(1.0)/SKID4_LIT(2.0))*T*_x5 - _x2*_x4;
+    const SKID4_REAL _k60 = -_x7;
+    const SKID4_REAL _k62 = _x2*_x6 - _x3*_x7;
+    const SKID4_REAL _k70 = -_x9;
+    const SKID4_REAL _k72 = -_x2*_x8 - _x3*_x9;
+    const SKID4_REAL _x10 = (_x0*_x0);
+    const SKID4_REAL _x11 = (_x4*_x4);
+    const SKID4_REAL _x12 = (_x6*_x6);
+    const SKID4_REAL _x13 = (_x8*_x8);
+    const SKID4_REAL _x14 = _x0*_x1;
+    const SKID4_REAL _x15 = _x4*_x5;
+    const SKID4_REAL _x16 = _x6*_x7;
+    const SKID4_REAL _x17 = _x8*_x9;
+    const SKID4_REAL _x18 = _k02*_x0;
+    const SKID4_REAL _x19 = _k12*_x4;
+    const SKID4_REAL _x20 = _k22*_x6;
+    const SKID4_REAL _x21 = _k32*_x8;
+    const SKID4_REAL _x22 = (_x1*_x1);
+    const SKID4_REAL _x23 = (_x5*_x5);
+    const SKID4_REAL _x24 = (_x7*_x7);
+    const SKID4_REAL _x25 = (_x9*_x9);
+    const SKID4_REAL _x26 = _k02*_x1;
+    const SKID4_REAL _x27 = _k12*_x5;
+    const SKID4_REAL _x28 = _k22*_x7;
+    const SKID4_REAL _x29 = _k32*_x9;
+    const SKID4_REAL _x30 = (_k02*_k02);
+    const SKID4_REAL _x31 = (_k12*_k12);
+    const SKID4_REAL _x32 = (_k22*_k22);
+    const SKID4_REAL _x33 = (_k32*_k32);
+    const SKID4_REAL _x41 = SKID4_LIT(2.0)*_x14;
+    const SKID4_REAL _g00 = _x10 + _x11 + _x12 + _x13 + lateral_weight*((_k40*_k40) + (_k50*_k50) + (_k60*_k60) + (_k70*_k70));
+    const SKID4_REAL _g01 = _x14 + _x15 + _x16 + _x17 + lateral_weight*(_k40*_x0 + _k50*_x4 + _k60*_x6 + _k70*_x8);
+    const SKID4_REAL _g02 = _x18 + _x19 + _x20 + _x21 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72);
+    const SKID4_REAL _g11 = _x22 + _x23 + _x24 + _x25 + lateral_weight*((_x0*_x0) + (_x4*_x4) + (_x6*_x6) + (_x8*_x8));
+    const SKID4_REAL _g12 = _x26 + _x27 + _x28 + _x29 + lateral_weight*(_k42*_x0 + _k52*_x4 + _k62*_x6 + _k72*_x8);
+    const SKID4_REAL _g22 = _x30 + _x31 + _x32 + _x33 + lateral_weight*((_k42*_k42) + (_k52*_k52) + (_k62*_k62) + (_k72*_k72));
+    const SKID4_REAL _c00 = _g11*_g22 - (_g12*_g12);
+    const SKID4_REAL _c01 = -_g01*_g22 + _g02*_g12;
+    const SKID4_REAL _c02 = _g01*_g12 - _g02*_g11;
+    const SKID4_REAL _c12 = -_g00*_g12 + _g01*_g02;
+    const SKID4_REAL _c22 = _g00*_g11 - (_g01*_g01);
+    const SKID4_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
+    const SKID4_REAL _x34 = SKID4_LIT(1.0)/_det;
+    const SKID4_REAL _x35 = _c00*_x34;
+    const SKID4_REAL _x36 = _c01*_x34;
+    const SKID4_REAL _x37 = _c02*_x34;
+    const SKID4_REAL _x39 = _c12*_x34;
+    const SKID4_REAL _x40 = _c22*_x34;
+    const SKID4_REAL _x42 = SKID4_LIT(1.0)/(_det*_det);
+    const SKID4_REAL _x43 = _c00*_c01*_x42;
+    const SKID4_REAL _x44 = SKID4_LIT(2.0)*_x43;
+    const SKID4_REAL _x45 = _c02*_x42;
+    const SKID4_REAL _x46 = _c00*_x45;
+    const SKID4_REAL _x47 = SKID4_LIT(2.0)*_x46;
+    const SKID4_REAL _x48 = _c01*_x45;
+    const SKID4_REAL _x49 = SKID4_LIT(2.0)*_x48;
+    const SKID4_REAL _x50 = (_c00*_c00)*_x42;
+    const SKID4_REAL _x51 = (_c01*_c01)*_x42;
+    const SKID4_REAL _x52 = (_c02*_c02)*_x42;
+    const SKID4_REAL _x53 = _c12*_x42;
+    const SKID4_REAL _x54 = _c00*_x53;
+    const SKID4_REAL _x55 = _c22*_x42;
+    const SKID4_REAL _x56 = _c00*_x55;
+    const SKID4_REAL _x57 = _c01*_x55;
+    const SKID4_REAL _x58 = _c12*_x45;
+    const SKID4_REAL _x59 = _c01*_x53;
+    const SKID4_REAL _x60 = _c22*_x45;
+    const SKID4_REAL _x61 = SKID4_LIT(2.0)*_x58;
+    const SKID4_REAL _x62 = SKID4_LIT(2.0)*_x60;
+    const SKID4_REAL _x63 = SKID4_LIT(2.0)*_c22*_x53;
+    const SKID4_REAL _x64 = (_c12*_c12)*_x42;
+    const SKID4_REAL _x65 = (_c22*_c22)*_x42;
+    const SKID4_REAL _kk00 = _k02*_x37 + _x0*_x35 + _x1*_x36;
+    const SKID4_REAL _kk01 = _k12*_x37 + _x35*_x4 + _x36*_x5;
+    const SKID4_REAL _kk02 = _k22*_x37 + _x35*_x6 + _x36*_x7;
+    const SKID4_REAL _kk03 = _k32*_x37 + _x35*_x8 + _x36*_x9;
+    const SKID4_REAL _kk20 = _k02*_x40 + _x0*_x37 + _x1*_x39;
+    const SKID4_REAL _kk21 = _k12*_x40 + _x37*_x4 + _x39*_x5;
+    const SKID4_REAL _kk22 = _k22*_x40 + _x37*_x6 + _x39*_x7;
+    const SKID4_REAL _kk23 = _k32*_x40 + _x37*_x8 + _x39*_x9;
+    const SKID4_REAL _ks00 = _x10*_x50 + _x11*_x50 + _x12*_x50 + _x13*_x50 + _x15*_x44 + _x16*_x44 + _x17*_x44 + _x18*_x47 + _x19*_x47 + _x20*_x47 + _x21*_x47 + _x22*_x51 + _x23*_x51 + _x24*_x51 + _x25*_x51 + _x26*_x49 + _x27*_x49 + _x28*_x49 + _x29*_x49 + _x30*_x52 + _x31*_x52 + _x32*_x52 + _x33*_x52 + _x41*_x43;
+    const SKID4_REAL _ks01 = _x10*_x46 + _x11*_x46 + _x12*_x46 + _x13*_x46 + _x14*_x48 + _x14*_x54 + _x15*_x48 + _x15*_x54 + _x16*_x48 + _x16*_x54 + _x17*_x48 + _x17*_x54 + _x18*_x52 + _x18*_x56 + _x19*_x52 + _x19*_x56 + _x20*_x52 + _x20*_x56 + _x21*_x52 + _x21*_x56 + _x22*_x59 + _x23*_x59 + _x24*_x59 + _x25*_x59 + _x26*_x57 + _x26*_x58 + _x27*_x57 + _x27*_x58 + _x28*_x57 + _x28*_x58 + _x29*_x57 + _x29*_x58 + _x30*_x60 + _x31*_x60 + _x32*_x60 + _x33*_x60;
+    const SKID4_REAL _ks11 = _x10*_x52 + _x11*_x52 + _x12*_x52 + _x13*_x52 + _x15*_x61 + _x16*_x61 + _x17*_x61 + _x18*_x62 + _x19*_x62 + _x20*_x62 + _x21*_x62 + _x22*_x64 + _x23*_x64 + _x24*_x64 + _x25*_x64 + _x26*_x63 + _x27*_x63 + _x28*_x63 + _x29*_x63 + _x30*_x65 + _x31*_x65 + _x32*_x65 + _x33*_x65 + _x41*_x58;
+    const SKID4_REAL _ksdet = _ks00*_ks11 - (_ks01*_ks01);
+    const SKID4_REAL _x66 = SKID4_LIT(1.0)/_ksdet;
+    const SKID4_REAL _x67 = _kk00*_x66;
+    const SKID4_REAL _x68 = _kk01*_x66;
+    const SKID4_REAL _x69 = _kk02*_x66;
+    const SKID4_REAL _x70 = _kk03*_x66;
+    const SKID4_REAL _out0 = _kk20*_ks00*_x66*omega - _kk20*_ks01*_x66*vx - _ks01*_x67*omega + _ks11*_x67*vx;
+    const SKID4_REAL _out1 = _kk21*_ks00*_x66*omega - _kk21*_ks01*_x66*vx - _ks01*_x68*omega + _ks11*_x68*vx;
+    const SKID4_REAL _out2 = _kk22*_ks00*_x66*omega - _kk22*_ks01*_x66*vx - _ks01*_x69*omega + _ks11*_x69*vx;
+    const SKID4_REAL _out3 = _kk23*_ks00*_x66*omega - _kk23*_ks01*_x66*vx - _ks01*_x70*omega + _ks11*_x70*vx;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+    if (!(isfinite(_x34) && isfinite(_x42) && isfinite(_x66) && isfinite(_out0)
+          && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
         return SKID4_ERR_SINGULAR;
     }
     u[0] = _out0;
     u[1] = _out1;
     u[2] = _out2;
     u[3] = _out3;
+    /* the velocity these inputs give: another than the one asked for is not achievable */
+    SKID4_REAL _achieved[3];
+    const int _status = skid4_fk_local(p, u, _achieved);
+    if (_status != SKID4_OK) {
+        return _status;
+    }
+    const SKID4_REAL _miss0 = twist[0] - _achieved[0];
+    const SKID4_REAL _miss1 = twist[1] - _achieved[1];
+    const SKID4_REAL _miss2 = twist[2] - _achieved[2];
+    if (_miss0 * _miss0 + _miss1 * _miss1 + _miss2 * _miss2
+        > SKID4_ACHIEVABLE_RTOL * SKID4_ACHIEVABLE_RTOL
+          * (twist[0] * twist[0] + twist[1] * twist[1] + twist[2] * twist[2])) {
+        return SKID4_ERR_UNACHIEVABLE;
+    }
     return SKID4_OK;
 }
 
@@ -184,7 +307,7 @@ static inline SKID4_NONNULL int skid4_ik_local(const skid4_params_t *p, const SK
 /**
  * @brief Inverse kinematics from the world-frame velocity.
  *
- * \f$ u = J R(\theta)^\top \dot q \f$
+ * \f$ u = K_S^\top (K_S K_S^\top)^{-1} S \xi,\ \xi = R(\theta)^\top \dot q \f$
  *
  * @param[in]  p  parameters
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
@@ -193,14 +316,19 @@ static inline SKID4_NONNULL int skid4_ik_local(const skid4_params_t *p, const SK
  * @return SKID4_OK;
  *         SKID4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
  *         NaN or infinite input or parameter).
- *         The output is written only on success.
+ *         SKID4_ERR_UNACHIEVABLE if the velocity asked for is not achievable: the
+ *         forward kinematics of the result misses it by more than SKID4_ACHIEVABLE_RTOL
+ *         relative (Euclidean norm over [vx, vy, omega]); the output is then written all
+ *         the same, the inputs of the nearest achievable velocity (least squares).
+ *         Otherwise the output is written only on success.
  *
- * Operations: 52 (after CSE).
+ * Operations: 467 (after CSE).
  */
 static inline SKID4_NONNULL int skid4_ik_global(const skid4_params_t *p, const SKID4_REAL pose[3], const SKID4_REAL pose_dot[3], SKID4_REAL u[4])
 {
     const SKID4_REAL L = p->L;
     const SKID4_REAL T = p->T;
+    const SKID4_REAL lateral_weight = p->lateral_weight;
     const SKID4_REAL delta_front_left = p->delta_front_left;
     const SKID4_REAL delta_rear_left = p->delta_rear_left;
     const SKID4_REAL delta_front_right = p->delta_front_right;
@@ -211,8 +339,6 @@ static inline SKID4_NONNULL int skid4_ik_global(const skid4_params_t *p, const S
     const SKID4_REAL thetadot = pose_dot[2];
     const SKID4_REAL _x0 = SKID4_COS(theta);
     const SKID4_REAL _x1 = SKID4_SIN(theta);
-    const SKID4_REAL vx = _x0*xdot + _x1*ydot;
-    const SKID4_REAL vy = _x0*ydot - _x1*xdot;
     const SKID4_REAL _x2 = SKID4_COS(delta_front_left);
     const SKID4_REAL _x3 = SKID4_SIN(delta_front_left);
     const SKID4_REAL _x4 = (SKID4_LIT(1.0)/SKID4_LIT(2.0))*L;
@@ -223,22 +349,130 @@ static inline SKID4_NONNULL int skid4_ik_global(const skid4_params_t *p, const S
     const SKID4_REAL _x9 = SKID4_SIN(delta_front_right);
     const SKID4_REAL _x10 = SKID4_COS(delta_rear_right);
     const SKID4_REAL _x11 = SKID4_SIN(delta_rear_right);
-    const SKID4_REAL _j_0_2 = -_x2*_x5 + _x3*_x4;
-    const SKID4_REAL _j_1_2 = -_x4*_x7 - _x5*_x6;
-    const SKID4_REAL _j_2_2 = _x4*_x9 + _x5*_x8;
-    const SKID4_REAL _j_3_2 = (SKID4_LIT(1.0)/SKID4_LIT(2.0))*T*_x10 - _x11*_x4;
-    const SKID4_REAL _out0 = _j_0_2*thetadot + _x2*vx + _x3*vy;
-    const SKID4_REAL _out1 = _j_1_2*thetadot + _x6*vx + _x7*vy;
-    const SKID4_REAL _out2 = _j_2_2*thetadot + _x8*vx + _x9*vy;
-    const SKID4_REAL _out3 = _j_3_2*thetadot + _x10*vx + _x11*vy;
+    const SKID4_REAL _vx_body = _x0*xdot + _x1*ydot;
+    const SKID4_REAL _k02 = -_x2*_x5 + _x3*_x4;
+    const SKID4_REAL _k12 = -_x4*_x7 - _x5*_x6;
+    const SKID4_REAL _k22 = _x4*_x9 + _x5*_x8;
+    const SKID4_REAL _k32 = (SKID4_LIT(1.0)/SKID4_LIT(2.0))*T*_x10 - _x11*_x4;
+    const SKID4_REAL _k40 = -_x3;
+    const SKID4_REAL _k42 = _x2*_x4 + _x3*_x5;
+    const SKID4_REAL _k50 = -_x7;
+    const SKID4_REAL _k52 = (SKID4_LIT(1.0)/SKID4_LIT(2.0))*T*_x7 - _x4*_x6;
+    const SKID4_REAL _k60 = -_x9;
+    const SKID4_REAL _k62 = _x4*_x8 - _x5*_x9;
+    const SKID4_REAL _k70 = -_x11;
+    const SKID4_REAL _k72 = -_x10*_x4 - _x11*_x5;
+    const SKID4_REAL _x12 = (_x2*_x2);
+    const SKID4_REAL _x13 = (_x6*_x6);
+    const SKID4_REAL _x14 = (_x8*_x8);
+    const SKID4_REAL _x15 = (_x10*_x10);
+    const SKID4_REAL _x16 = _x2*_x3;
+    const SKID4_REAL _x17 = _x6*_x7;
+    const SKID4_REAL _x18 = _x8*_x9;
+    const SKID4_REAL _x19 = _x10*_x11;
+    const SKID4_REAL _x20 = _k02*_x2;
+    const SKID4_REAL _x21 = _k12*_x6;
+    const SKID4_REAL _x22 = _k22*_x8;
+    const SKID4_REAL _x23 = _k32*_x10;
+    const SKID4_REAL _x24 = (_x3*_x3);
+    const SKID4_REAL _x25 = (_x7*_x7);
+    const SKID4_REAL _x26 = (_x9*_x9);
+    const SKID4_REAL _x27 = (_x11*_x11);
+    const SKID4_REAL _x28 = _k02*_x3;
+    const SKID4_REAL _x29 = _k12*_x7;
+    const SKID4_REAL _x30 = _k22*_x9;
+    const SKID4_REAL _x31 = _k32*_x11;
+    const SKID4_REAL _x32 = (_k02*_k02);
+    const SKID4_REAL _x33 = (_k12*_k12);
+    const SKID4_REAL _x34 = (_k22*_k22);
+    const SKID4_REAL _x35 = (_k32*_k32);
+    const SKID4_REAL _x43 = SKID4_LIT(2.0)*_x16;
+    const SKID4_REAL _g00 = _x12 + _x13 + _x14 + _x15 + lateral_weight*((_k40*_k40) + (_k50*_k50) + (_k60*_k60) + (_k70*_k70));
+    const SKID4_REAL _g01 = _x16 + _x17 + _x18 + _x19 + lateral_weight*(_k40*_x2 + _k50*_x6 + _k60*_x8 + _k70*_x10);
+    const SKID4_REAL _g02 = _x20 + _x21 + _x22 + _x23 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72);
+    const SKID4_REAL _g11 = _x24 + _x25 + _x26 + _x27 + lateral_weight*((_x10*_x10) + (_x2*_x2) + (_x6*_x6) + (_x8*_x8));
+    const SKID4_REAL _g12 = _x28 + _x29 + _x30 + _x31 + lateral_weight*(_k42*_x2 + _k52*_x6 + _k62*_x8 + _k72*_x10);
+    const SKID4_REAL _g22 = _x32 + _x33 + _x34 + _x35 + lateral_weight*((_k42*_k42) + (_k52*_k52) + (_k62*_k62) + (_k72*_k72));
+    const SKID4_REAL _c00 = _g11*_g22 - (_g12*_g12);
+    const SKID4_REAL _c01 = -_g01*_g22 + _g02*_g12;
+    const SKID4_REAL _c02 = _g01*_g12 - _g02*_g11;
+    const SKID4_REAL _c12 = -_g00*_g12 + _g01*_g02;
+    const SKID4_REAL _c22 = _g00*_g11 - (_g01*_g01);
+    const SKID4_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
+    const SKID4_REAL _x36 = SKID4_LIT(1.0)/_det;
+    const SKID4_REAL _x37 = _c00*_x36;
+    const SKID4_REAL _x38 = _c01*_x36;
+    const SKID4_REAL _x39 = _c02*_x36;
+    const SKID4_REAL _x41 = _c12*_x36;
+    const SKID4_REAL _x42 = _c22*_x36;
+    const SKID4_REAL _x44 = SKID4_LIT(1.0)/(_det*_det);
+    const SKID4_REAL _x45 = _c00*_c01*_x44;
+    const SKID4_REAL _x46 = SKID4_LIT(2.0)*_x45;
+    const SKID4_REAL _x47 = _c02*_x44;
+    const SKID4_REAL _x48 = _c00*_x47;
+    const SKID4_REAL _x49 = SKID4_LIT(2.0)*_x48;
+    const SKID4_REAL _x50 = _c01*_x47;
+    const SKID4_REAL _x51 = SKID4_LIT(2.0)*_x50;
+    const SKID4_REAL _x52 = (_c00*_c00)*_x44;
+    const SKID4_REAL _x53 = (_c01*_c01)*_x44;
+    const SKID4_REAL _x54 = (_c02*_c02)*_x44;
+    const SKID4_REAL _x55 = _c12*_x44;
+    const SKID4_REAL _x56 = _c00*_x55;
+    const SKID4_REAL _x57 = _c22*_x44;
+    const SKID4_REAL _x58 = _c00*_x57;
+    const SKID4_REAL _x59 = _c01*_x57;
+    const SKID4_REAL _x60 = _c12*_x47;
+    const SKID4_REAL _x61 = _c01*_x55;
+    const SKID4_REAL _x62 = _c22*_x47;
+    const SKID4_REAL _x63 = SKID4_LIT(2.0)*_x60;
+    const SKID4_REAL _x64 = SKID4_LIT(2.0)*_x62;
+    const SKID4_REAL _x65 = SKID4_LIT(2.0)*_c22*_x55;
+    const SKID4_REAL _x66 = (_c12*_c12)*_x44;
+    const SKID4_REAL _x67 = (_c22*_c22)*_x44;
+    const SKID4_REAL _kk00 = _k02*_x39 + _x2*_x37 + _x3*_x38;
+    const SKID4_REAL _kk01 = _k12*_x39 + _x37*_x6 + _x38*_x7;
+    const SKID4_REAL _kk02 = _k22*_x39 + _x37*_x8 + _x38*_x9;
+    const SKID4_REAL _kk03 = _k32*_x39 + _x10*_x37 + _x11*_x38;
+    const SKID4_REAL _kk20 = _k02*_x42 + _x2*_x39 + _x3*_x41;
+    const SKID4_REAL _kk21 = _k12*_x42 + _x39*_x6 + _x41*_x7;
+    const SKID4_REAL _kk22 = _k22*_x42 + _x39*_x8 + _x41*_x9;
+    const SKID4_REAL _kk23 = _k32*_x42 + _x10*_x39 + _x11*_x41;
+    const SKID4_REAL _ks00 = _x12*_x52 + _x13*_x52 + _x14*_x52 + _x15*_x52 + _x17*_x46 + _x18*_x46 + _x19*_x46 + _x20*_x49 + _x21*_x49 + _x22*_x49 + _x23*_x49 + _x24*_x53 + _x25*_x53 + _x26*_x53 + _x27*_x53 + _x28*_x51 + _x29*_x51 + _x30*_x51 + _x31*_x51 + _x32*_x54 + _x33*_x54 + _x34*_x54 + _x35*_x54 + _x43*_x45;
+    const SKID4_REAL _ks01 = _x12*_x48 + _x13*_x48 + _x14*_x48 + _x15*_x48 + _x16*_x50 + _x16*_x56 + _x17*_x50 + _x17*_x56 + _x18*_x50 + _x18*_x56 + _x19*_x50 + _x19*_x56 + _x20*_x54 + _x20*_x58 + _x21*_x54 + _x21*_x58 + _x22*_x54 + _x22*_x58 + _x23*_x54 + _x23*_x58 + _x24*_x61 + _x25*_x61 + _x26*_x61 + _x27*_x61 + _x28*_x59 + _x28*_x60 + _x29*_x59 + _x29*_x60 + _x30*_x59 + _x30*_x60 + _x31*_x59 + _x31*_x60 + _x32*_x62 + _x33*_x62 + _x34*_x62 + _x35*_x62;
+    const SKID4_REAL _ks11 = _x12*_x54 + _x13*_x54 + _x14*_x54 + _x15*_x54 + _x17*_x63 + _x18*_x63 + _x19*_x63 + _x20*_x64 + _x21*_x64 + _x22*_x64 + _x23*_x64 + _x24*_x66 + _x25*_x66 + _x26*_x66 + _x27*_x66 + _x28*_x65 + _x29*_x65 + _x30*_x65 + _x31*_x65 + _x32*_x67 + _x33*_x67 + _x34*_x67 + _x35*_x67 + _x43*_x60;
+    const SKID4_REAL _ksdet = _ks00*_ks11 - (_ks01*_ks01);
+    const SKID4_REAL _x68 = SKID4_LIT(1.0)/_ksdet;
+    const SKID4_REAL _x69 = _kk00*_x68;
+    const SKID4_REAL _x70 = _kk01*_x68;
+    const SKID4_REAL _x71 = _kk02*_x68;
+    const SKID4_REAL _x72 = _kk03*_x68;
+    const SKID4_REAL _out0 = _kk20*_ks00*_x68*thetadot - _kk20*_ks01*_vx_body*_x68 - _ks01*_x69*thetadot + _ks11*_vx_body*_x69;
+    const SKID4_REAL _out1 = _kk21*_ks00*_x68*thetadot - _kk21*_ks01*_vx_body*_x68 - _ks01*_x70*thetadot + _ks11*_vx_body*_x70;
+    const SKID4_REAL _out2 = _kk22*_ks00*_x68*thetadot - _kk22*_ks01*_vx_body*_x68 - _ks01*_x71*thetadot + _ks11*_vx_body*_x71;
+    const SKID4_REAL _out3 = _kk23*_ks00*_x68*thetadot - _kk23*_ks01*_vx_body*_x68 - _ks01*_x72*thetadot + _ks11*_vx_body*_x72;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+    if (!(isfinite(_x36) && isfinite(_x44) && isfinite(_x68) && isfinite(_out0)
+          && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
         return SKID4_ERR_SINGULAR;
     }
     u[0] = _out0;
     u[1] = _out1;
     u[2] = _out2;
     u[3] = _out3;
+    /* the velocity these inputs give: another than the one asked for is not achievable */
+    SKID4_REAL _achieved[3];
+    const int _status = skid4_fk_global(p, pose, u, _achieved);
+    if (_status != SKID4_OK) {
+        return _status;
+    }
+    const SKID4_REAL _miss0 = pose_dot[0] - _achieved[0];
+    const SKID4_REAL _miss1 = pose_dot[1] - _achieved[1];
+    const SKID4_REAL _miss2 = pose_dot[2] - _achieved[2];
+    if (_miss0 * _miss0 + _miss1 * _miss1 + _miss2 * _miss2
+        > SKID4_ACHIEVABLE_RTOL * SKID4_ACHIEVABLE_RTOL
+          * (pose_dot[0] * pose_dot[0] + pose_dot[1] * pose_dot[1] + pose_dot[2] * pose_dot[2])) {
+        return SKID4_ERR_UNACHIEVABLE;
+    }
     return SKID4_OK;
 }
 
@@ -828,23 +1062,19 @@ static inline SKID4_NONNULL int skid4_dfdu(const skid4_params_t *p, const SKID4_
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in skid4_prepare.
- * Operation count of the prepared functions (after CSE, all): 147.
+ * Operation count of the prepared functions (after CSE, all): 128.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by skid4_prepare). */
 typedef struct {
-    SKID4_REAL j_0_0; /**< J[0][0] */
-    SKID4_REAL j_0_1; /**< J[0][1] */
-    SKID4_REAL j_0_2; /**< J[0][2] */
-    SKID4_REAL j_1_0; /**< J[1][0] */
-    SKID4_REAL j_1_1; /**< J[1][1] */
-    SKID4_REAL j_1_2; /**< J[1][2] */
-    SKID4_REAL j_2_0; /**< J[2][0] */
-    SKID4_REAL j_2_1; /**< J[2][1] */
-    SKID4_REAL j_2_2; /**< J[2][2] */
-    SKID4_REAL j_3_0; /**< J[3][0] */
-    SKID4_REAL j_3_1; /**< J[3][1] */
-    SKID4_REAL j_3_2; /**< J[3][2] */
+    SKID4_REAL k0; /**< a value of the parameters */
+    SKID4_REAL k1; /**< a value of the parameters */
+    SKID4_REAL k2; /**< a value of the parameters */
+    SKID4_REAL k3; /**< a value of the parameters */
+    SKID4_REAL k4; /**< a value of the parameters */
+    SKID4_REAL k5; /**< a value of the parameters */
+    SKID4_REAL k6; /**< a value of the parameters */
+    SKID4_REAL k7; /**< a value of the parameters */
     SKID4_REAL jsharp_0_0; /**< J#[0][0] */
     SKID4_REAL jsharp_0_1; /**< J#[0][1] */
     SKID4_REAL jsharp_0_2; /**< J#[0][2] */
@@ -857,10 +1087,22 @@ typedef struct {
     SKID4_REAL jsharp_2_1; /**< J#[2][1] */
     SKID4_REAL jsharp_2_2; /**< J#[2][2] */
     SKID4_REAL jsharp_2_3; /**< J#[2][3] */
-    SKID4_REAL k0; /**< a value of the parameters */
-    SKID4_REAL k1; /**< a value of the parameters */
-    SKID4_REAL k2; /**< a value of the parameters */
-    SKID4_REAL k3; /**< a value of the parameters */
+    SKID4_REAL j_0_0; /**< J[0][0] */
+    SKID4_REAL j_0_1; /**< J[0][1] */
+    SKID4_REAL j_0_2; /**< J[0][2] */
+    SKID4_REAL j_1_0; /**< J[1][0] */
+    SKID4_REAL j_1_1; /**< J[1][1] */
+    SKID4_REAL j_1_2; /**< J[1][2] */
+    SKID4_REAL j_2_0; /**< J[2][0] */
+    SKID4_REAL j_2_1; /**< J[2][1] */
+    SKID4_REAL j_2_2; /**< J[2][2] */
+    SKID4_REAL j_3_0; /**< J[3][0] */
+    SKID4_REAL j_3_1; /**< J[3][1] */
+    SKID4_REAL j_3_2; /**< J[3][2] */
+    SKID4_REAL k8; /**< a value of the parameters */
+    SKID4_REAL k9; /**< a value of the parameters */
+    SKID4_REAL k10; /**< a value of the parameters */
+    SKID4_REAL k11; /**< a value of the parameters */
 } skid4_prepared_t;
 
 /**
@@ -874,7 +1116,7 @@ typedef struct {
  * @return SKID4_OK; SKID4_ERR_SINGULAR if a prepared value is not finite (a singular
  *         geometry, or a NaN or infinite parameter). @p out is written only on success.
  *
- * Operations: 232 (after CSE).
+ * Operations: 470 (after CSE).
  */
 static inline SKID4_NONNULL int skid4_prepare(const skid4_params_t *p, skid4_prepared_t *out)
 {
@@ -907,12 +1149,37 @@ static inline SKID4_NONNULL int skid4_prepare(const skid4_params_t *p, skid4_pre
     const SKID4_REAL _k62 = _x2*_x8 - _x3*_x9;
     const SKID4_REAL _k70 = -_x12;
     const SKID4_REAL _k72 = -_x11*_x2 - _x12*_x3;
-    const SKID4_REAL _g00 = (_x0*_x0) + (_x11*_x11) + (_x5*_x5) + (_x8*_x8) + lateral_weight*((_k40*_k40) + (_k50*_k50) + (_k60*_k60) + (_k70*_k70));
-    const SKID4_REAL _g01 = _x0*_x1 + _x11*_x12 + _x5*_x6 + _x8*_x9 + lateral_weight*(_k40*_x0 + _k50*_x5 + _k60*_x8 + _k70*_x11);
-    const SKID4_REAL _g02 = _x0*_x4 + _x10*_x8 + _x11*_x13 + _x5*_x7 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72);
-    const SKID4_REAL _g11 = (_x1*_x1) + (_x12*_x12) + (_x6*_x6) + (_x9*_x9) + lateral_weight*((_x0*_x0) + (_x11*_x11) + (_x5*_x5) + (_x8*_x8));
-    const SKID4_REAL _g12 = _x1*_x4 + _x10*_x9 + _x12*_x13 + _x6*_x7 + lateral_weight*(_k42*_x0 + _k52*_x5 + _k62*_x8 + _k72*_x11);
-    const SKID4_REAL _g22 = (_x10*_x10) + (_x13*_x13) + (_x4*_x4) + (_x7*_x7) + lateral_weight*((_k42*_k42) + (_k52*_k52) + (_k62*_k62) + (_k72*_k72));
+    const SKID4_REAL _x14 = (_x0*_x0);
+    const SKID4_REAL _x15 = (_x5*_x5);
+    const SKID4_REAL _x16 = (_x8*_x8);
+    const SKID4_REAL _x17 = (_x11*_x11);
+    const SKID4_REAL _x18 = _x0*_x1;
+    const SKID4_REAL _x19 = _x5*_x6;
+    const SKID4_REAL _x20 = _x8*_x9;
+    const SKID4_REAL _x21 = _x11*_x12;
+    const SKID4_REAL _x22 = _x0*_x4;
+    const SKID4_REAL _x23 = _x5*_x7;
+    const SKID4_REAL _x24 = _x10*_x8;
+    const SKID4_REAL _x25 = _x11*_x13;
+    const SKID4_REAL _x26 = (_x1*_x1);
+    const SKID4_REAL _x27 = (_x6*_x6);
+    const SKID4_REAL _x28 = (_x9*_x9);
+    const SKID4_REAL _x29 = (_x12*_x12);
+    const SKID4_REAL _x30 = _x1*_x4;
+    const SKID4_REAL _x31 = _x6*_x7;
+    const SKID4_REAL _x32 = _x10*_x9;
+    const SKID4_REAL _x33 = _x12*_x13;
+    const SKID4_REAL _x34 = (_x4*_x4);
+    const SKID4_REAL _x35 = (_x7*_x7);
+    const SKID4_REAL _x36 = (_x10*_x10);
+    const SKID4_REAL _x37 = (_x13*_x13);
+    const SKID4_REAL _x57 = SKID4_LIT(2.0)*_x18;
+    const SKID4_REAL _g00 = _x14 + _x15 + _x16 + _x17 + lateral_weight*((_k40*_k40) + (_k50*_k50) + (_k60*_k60) + (_k70*_k70));
+    const SKID4_REAL _g01 = _x18 + _x19 + _x20 + _x21 + lateral_weight*(_k40*_x0 + _k50*_x5 + _k60*_x8 + _k70*_x11);
+    const SKID4_REAL _g02 = _x22 + _x23 + _x24 + _x25 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72);
+    const SKID4_REAL _g11 = _x26 + _x27 + _x28 + _x29 + lateral_weight*((_x0*_x0) + (_x11*_x11) + (_x5*_x5) + (_x8*_x8));
+    const SKID4_REAL _g12 = _x30 + _x31 + _x32 + _x33 + lateral_weight*(_k42*_x0 + _k52*_x5 + _k62*_x8 + _k72*_x11);
+    const SKID4_REAL _g22 = _x34 + _x35 + _x36 + _x37 + lateral_weight*((_k42*_k42) + (_k52*_k52) + (_k62*_k62) + (_k72*_k72));
     const SKID4_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const SKID4_REAL _c01 = -_g01*_g22 + _g02*_g12;
     const SKID4_REAL _c02 = _g01*_g12 - _g02*_g11;
@@ -920,40 +1187,103 @@ static inline SKID4_NONNULL int skid4_prepare(const skid4_params_t *p, skid4_pre
     const SKID4_REAL _c12 = -_g00*_g12 + _g01*_g02;
     const SKID4_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const SKID4_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
-    const SKID4_REAL _x14 = SKID4_LIT(1.0)/_det;
-    const SKID4_REAL _x15 = _c00*_x14;
-    const SKID4_REAL _x16 = _c01*_x14;
-    const SKID4_REAL _x17 = _c02*_x14;
-    const SKID4_REAL _x18 = _c11*_x14;
-    const SKID4_REAL _x19 = _c12*_x14;
-    const SKID4_REAL _x20 = _x0*_x16 + _x1*_x18 + _x19*_x4;
-    const SKID4_REAL _x21 = _x16*_x5 + _x18*_x6 + _x19*_x7;
-    const SKID4_REAL _x22 = _x10*_x19 + _x16*_x8 + _x18*_x9;
-    const SKID4_REAL _x23 = _x11*_x16 + _x12*_x18 + _x13*_x19;
-    const SKID4_REAL _x24 = _c22*_x14;
-    const SKID4_REAL _out12 = _x0*_x15 + _x1*_x16 + _x17*_x4;
-    const SKID4_REAL _out13 = _x15*_x5 + _x16*_x6 + _x17*_x7;
-    const SKID4_REAL _out14 = _x10*_x17 + _x15*_x8 + _x16*_x9;
-    const SKID4_REAL _out15 = _x11*_x15 + _x12*_x16 + _x13*_x17;
-    const SKID4_REAL _out20 = _x0*_x17 + _x1*_x19 + _x24*_x4;
-    const SKID4_REAL _out21 = _x17*_x5 + _x19*_x6 + _x24*_x7;
-    const SKID4_REAL _out22 = _x10*_x24 + _x17*_x8 + _x19*_x9;
-    const SKID4_REAL _out23 = _x11*_x17 + _x12*_x19 + _x13*_x24;
-    const SKID4_REAL _out24 = -_x20;
-    const SKID4_REAL _out25 = -_x21;
-    const SKID4_REAL _out26 = -_x22;
-    const SKID4_REAL _out27 = -_x23;
+    const SKID4_REAL _x38 = SKID4_LIT(1.0)/_det;
+    const SKID4_REAL _x39 = _c00*_x38;
+    const SKID4_REAL _x40 = _c01*_x38;
+    const SKID4_REAL _x41 = _c02*_x38;
+    const SKID4_REAL _x42 = _x0*_x39 + _x1*_x40 + _x4*_x41;
+    const SKID4_REAL _x43 = _x39*_x5 + _x40*_x6 + _x41*_x7;
+    const SKID4_REAL _x44 = _x10*_x41 + _x39*_x8 + _x40*_x9;
+    const SKID4_REAL _x45 = _x11*_x39 + _x12*_x40 + _x13*_x41;
+    const SKID4_REAL _x46 = _c11*_x38;
+    const SKID4_REAL _x47 = _c12*_x38;
+    const SKID4_REAL _x48 = _x0*_x40 + _x1*_x46 + _x4*_x47;
+    const SKID4_REAL _x49 = _x40*_x5 + _x46*_x6 + _x47*_x7;
+    const SKID4_REAL _x50 = _x10*_x47 + _x40*_x8 + _x46*_x9;
+    const SKID4_REAL _x51 = _x11*_x40 + _x12*_x46 + _x13*_x47;
+    const SKID4_REAL _x52 = _c22*_x38;
+    const SKID4_REAL _x53 = _x0*_x41 + _x1*_x47 + _x4*_x52;
+    const SKID4_REAL _x54 = _x41*_x5 + _x47*_x6 + _x52*_x7;
+    const SKID4_REAL _x55 = _x10*_x52 + _x41*_x8 + _x47*_x9;
+    const SKID4_REAL _x56 = _x11*_x41 + _x12*_x47 + _x13*_x52;
+    const SKID4_REAL _x58 = SKID4_LIT(1.0)/(_det*_det);
+    const SKID4_REAL _x59 = _c00*_c01*_x58;
+    const SKID4_REAL _x60 = SKID4_LIT(2.0)*_x59;
+    const SKID4_REAL _x61 = _c02*_x58;
+    const SKID4_REAL _x62 = _c00*_x61;
+    const SKID4_REAL _x63 = SKID4_LIT(2.0)*_x62;
+    const SKID4_REAL _x64 = _c01*_x61;
+    const SKID4_REAL _x65 = SKID4_LIT(2.0)*_x64;
+    const SKID4_REAL _x66 = (_c00*_c00)*_x58;
+    const SKID4_REAL _x67 = (_c01*_c01)*_x58;
+    const SKID4_REAL _x68 = (_c02*_c02)*_x58;
+    const SKID4_REAL _x69 = _c12*_x58;
+    const SKID4_REAL _x70 = _c00*_x69;
+    const SKID4_REAL _x71 = _c22*_x58;
+    const SKID4_REAL _x72 = _c00*_x71;
+    const SKID4_REAL _x73 = _c01*_x71;
+    const SKID4_REAL _x74 = _c12*_x61;
+    const SKID4_REAL _x75 = _c01*_x69;
+    const SKID4_REAL _x76 = _c22*_x61;
+    const SKID4_REAL _x77 = SKID4_LIT(2.0)*_x74;
+    const SKID4_REAL _x78 = SKID4_LIT(2.0)*_x76;
+    const SKID4_REAL _x79 = SKID4_LIT(2.0)*_c22*_x69;
+    const SKID4_REAL _x80 = (_c12*_c12)*_x58;
+    const SKID4_REAL _x81 = (_c22*_c22)*_x58;
+    const SKID4_REAL _ks00 = _x14*_x66 + _x15*_x66 + _x16*_x66 + _x17*_x66 + _x19*_x60 + _x20*_x60 + _x21*_x60 + _x22*_x63 + _x23*_x63 + _x24*_x63 + _x25*_x63 + _x26*_x67 + _x27*_x67 + _x28*_x67 + _x29*_x67 + _x30*_x65 + _x31*_x65 + _x32*_x65 + _x33*_x65 + _x34*_x68 + _x35*_x68 + _x36*_x68 + _x37*_x68 + _x57*_x59;
+    const SKID4_REAL _ks01 = _x14*_x62 + _x15*_x62 + _x16*_x62 + _x17*_x62 + _x18*_x64 + _x18*_x70 + _x19*_x64 + _x19*_x70 + _x20*_x64 + _x20*_x70 + _x21*_x64 + _x21*_x70 + _x22*_x68 + _x22*_x72 + _x23*_x68 + _x23*_x72 + _x24*_x68 + _x24*_x72 + _x25*_x68 + _x25*_x72 + _x26*_x75 + _x27*_x75 + _x28*_x75 + _x29*_x75 + _x30*_x73 + _x30*_x74 + _x31*_x73 + _x31*_x74 + _x32*_x73 + _x32*_x74 + _x33*_x73 + _x33*_x74 + _x34*_x76 + _x35*_x76 + _x36*_x76 + _x37*_x76;
+    const SKID4_REAL _ks11 = _x14*_x68 + _x15*_x68 + _x16*_x68 + _x17*_x68 + _x19*_x77 + _x20*_x77 + _x21*_x77 + _x22*_x78 + _x23*_x78 + _x24*_x78 + _x25*_x78 + _x26*_x80 + _x27*_x80 + _x28*_x80 + _x29*_x80 + _x30*_x79 + _x31*_x79 + _x32*_x79 + _x33*_x79 + _x34*_x81 + _x35*_x81 + _x36*_x81 + _x37*_x81 + _x57*_x74;
+    const SKID4_REAL _ksdet = _ks00*_ks11 - (_ks01*_ks01);
+    const SKID4_REAL _x82 = SKID4_LIT(1.0)/_ksdet;
+    const SKID4_REAL _x83 = _x42*_x82;
+    const SKID4_REAL _x84 = _x43*_x82;
+    const SKID4_REAL _x85 = _x44*_x82;
+    const SKID4_REAL _x86 = _x45*_x82;
+    const SKID4_REAL _out0 = _ks00*_x53*_x82 - _ks01*_x83;
+    const SKID4_REAL _out1 = -_ks01*_x53*_x82 + _ks11*_x83;
+    const SKID4_REAL _out2 = _ks00*_x54*_x82 - _ks01*_x84;
+    const SKID4_REAL _out3 = -_ks01*_x54*_x82 + _ks11*_x84;
+    const SKID4_REAL _out4 = _ks00*_x55*_x82 - _ks01*_x85;
+    const SKID4_REAL _out5 = -_ks01*_x55*_x82 + _ks11*_x85;
+    const SKID4_REAL _out6 = _ks00*_x56*_x82 - _ks01*_x86;
+    const SKID4_REAL _out7 = -_ks01*_x56*_x82 + _ks11*_x86;
+    const SKID4_REAL _out32 = -_x48;
+    const SKID4_REAL _out33 = -_x49;
+    const SKID4_REAL _out34 = -_x50;
+    const SKID4_REAL _out35 = -_x51;
     /* every prepared value, and every value that divides, must be finite */
-    if (!(isfinite(_x14) && isfinite(_x0) && isfinite(_x1) && isfinite(_x4)
-          && isfinite(_x5) && isfinite(_x6) && isfinite(_x7) && isfinite(_x8)
-          && isfinite(_x9) && isfinite(_x10) && isfinite(_x11) && isfinite(_x12)
-          && isfinite(_x13) && isfinite(_out12) && isfinite(_out13) && isfinite(_out14)
-          && isfinite(_out15) && isfinite(_x20) && isfinite(_x21) && isfinite(_x22)
-          && isfinite(_x23) && isfinite(_out20) && isfinite(_out21) && isfinite(_out22)
-          && isfinite(_out23) && isfinite(_out24) && isfinite(_out25) && isfinite(_out26)
-          && isfinite(_out27))) {
+    if (!(isfinite(_x38) && isfinite(_x58) && isfinite(_x82) && isfinite(_out0)
+          && isfinite(_out1) && isfinite(_out2) && isfinite(_out3) && isfinite(_out4)
+          && isfinite(_out5) && isfinite(_out6) && isfinite(_out7) && isfinite(_x42)
+          && isfinite(_x43) && isfinite(_x44) && isfinite(_x45) && isfinite(_x48)
+          && isfinite(_x49) && isfinite(_x50) && isfinite(_x51) && isfinite(_x53)
+          && isfinite(_x54) && isfinite(_x55) && isfinite(_x56) && isfinite(_x0)
+          && isfinite(_x1) && isfinite(_x4) && isfinite(_x5) && isfinite(_x6)
+          && isfinite(_x7) && isfinite(_x8) && isfinite(_x9) && isfinite(_x10)
+          && isfinite(_x11) && isfinite(_x12) && isfinite(_x13) && isfinite(_out32)
+          && isfinite(_out33) && isfinite(_out34) && isfinite(_out35))) {
         return SKID4_ERR_SINGULAR;
     }
+    out->k0 = _out0;
+    out->k1 = _out1;
+    out->k2 = _out2;
+    out->k3 = _out3;
+    out->k4 = _out4;
+    out->k5 = _out5;
+    out->k6 = _out6;
+    out->k7 = _out7;
+    out->jsharp_0_0 = _x42;
+    out->jsharp_0_1 = _x43;
+    out->jsharp_0_2 = _x44;
+    out->jsharp_0_3 = _x45;
+    out->jsharp_1_0 = _x48;
+    out->jsharp_1_1 = _x49;
+    out->jsharp_1_2 = _x50;
+    out->jsharp_1_3 = _x51;
+    out->jsharp_2_0 = _x53;
+    out->jsharp_2_1 = _x54;
+    out->jsharp_2_2 = _x55;
+    out->jsharp_2_3 = _x56;
     out->j_0_0 = _x0;
     out->j_0_1 = _x1;
     out->j_0_2 = _x4;
@@ -966,30 +1296,22 @@ static inline SKID4_NONNULL int skid4_prepare(const skid4_params_t *p, skid4_pre
     out->j_3_0 = _x11;
     out->j_3_1 = _x12;
     out->j_3_2 = _x13;
-    out->jsharp_0_0 = _out12;
-    out->jsharp_0_1 = _out13;
-    out->jsharp_0_2 = _out14;
-    out->jsharp_0_3 = _out15;
-    out->jsharp_1_0 = _x20;
-    out->jsharp_1_1 = _x21;
-    out->jsharp_1_2 = _x22;
-    out->jsharp_1_3 = _x23;
-    out->jsharp_2_0 = _out20;
-    out->jsharp_2_1 = _out21;
-    out->jsharp_2_2 = _out22;
-    out->jsharp_2_3 = _out23;
-    out->k0 = _out24;
-    out->k1 = _out25;
-    out->k2 = _out26;
-    out->k3 = _out27;
+    out->k8 = _out32;
+    out->k9 = _out33;
+    out->k10 = _out34;
+    out->k11 = _out35;
     return SKID4_OK;
 }
 
 
+/* the inverse kinematics tests its result with the forward kinematics, defined below */
+static inline SKID4_NONNULL int skid4_fk_local_prepared(const skid4_prepared_t *pp, const SKID4_REAL u[4], SKID4_REAL twist[3]);
+static inline SKID4_NONNULL int skid4_fk_global_prepared(const skid4_prepared_t *pp, const SKID4_REAL pose[3], const SKID4_REAL u[4], SKID4_REAL pose_dot[3]);
+
 /**
  * @brief Inverse kinematics in the body frame.
  *
- * \f$ u = J \xi \f$
+ * \f$ u = K_S^\top (K_S K_S^\top)^{-1} S \xi \f$
  *
  * skid4_ik_local from the prepared values (skid4_prepare), without the
  * parameter-only work.
@@ -1000,31 +1322,30 @@ static inline SKID4_NONNULL int skid4_prepare(const skid4_params_t *p, skid4_pre
  * @return SKID4_OK;
  *         SKID4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
  *         NaN or infinite input or parameter).
- *         The output is written only on success.
+ *         SKID4_ERR_UNACHIEVABLE if the velocity asked for is not achievable: the
+ *         forward kinematics of the result misses it by more than SKID4_ACHIEVABLE_RTOL
+ *         relative (Euclidean norm over [vx, vy, omega]); the output is then written all
+ *         the same, the inputs of the nearest achievable velocity (least squares).
+ *         Otherwise the output is written only on success.
  *
- * Operations: 20 (after CSE).
+ * Operations: 12 (after CSE).
  */
 static inline SKID4_NONNULL int skid4_ik_local_prepared(const skid4_prepared_t *pp, const SKID4_REAL twist[3], SKID4_REAL u[4])
 {
-    const SKID4_REAL j_0_0 = pp->j_0_0;
-    const SKID4_REAL j_0_1 = pp->j_0_1;
-    const SKID4_REAL j_0_2 = pp->j_0_2;
-    const SKID4_REAL j_1_0 = pp->j_1_0;
-    const SKID4_REAL j_1_1 = pp->j_1_1;
-    const SKID4_REAL j_1_2 = pp->j_1_2;
-    const SKID4_REAL j_2_0 = pp->j_2_0;
-    const SKID4_REAL j_2_1 = pp->j_2_1;
-    const SKID4_REAL j_2_2 = pp->j_2_2;
-    const SKID4_REAL j_3_0 = pp->j_3_0;
-    const SKID4_REAL j_3_1 = pp->j_3_1;
-    const SKID4_REAL j_3_2 = pp->j_3_2;
+    const SKID4_REAL k0 = pp->k0;
+    const SKID4_REAL k1 = pp->k1;
+    const SKID4_REAL k2 = pp->k2;
+    const SKID4_REAL k3 = pp->k3;
+    const SKID4_REAL k4 = pp->k4;
+    const SKID4_REAL k5 = pp->k5;
+    const SKID4_REAL k6 = pp->k6;
+    const SKID4_REAL k7 = pp->k7;
     const SKID4_REAL vx = twist[0];
-    const SKID4_REAL vy = twist[1];
     const SKID4_REAL omega = twist[2];
-    const SKID4_REAL _out0 = j_0_0*vx + j_0_1*vy + j_0_2*omega;
-    const SKID4_REAL _out1 = j_1_0*vx + j_1_1*vy + j_1_2*omega;
-    const SKID4_REAL _out2 = j_2_0*vx + j_2_1*vy + j_2_2*omega;
-    const SKID4_REAL _out3 = j_3_0*vx + j_3_1*vy + j_3_2*omega;
+    const SKID4_REAL _out0 = k0*omega + k1*vx;
+    const SKID4_REAL _out1 = k2*omega + k3*vx;
+    const SKID4_REAL _out2 = k4*omega + k5*vx;
+    const SKID4_REAL _out3 = k6*omega + k7*vx;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
         return SKID4_ERR_SINGULAR;
@@ -1033,6 +1354,20 @@ static inline SKID4_NONNULL int skid4_ik_local_prepared(const skid4_prepared_t *
     u[1] = _out1;
     u[2] = _out2;
     u[3] = _out3;
+    /* the velocity these inputs give: another than the one asked for is not achievable */
+    SKID4_REAL _achieved[3];
+    const int _status = skid4_fk_local_prepared(pp, u, _achieved);
+    if (_status != SKID4_OK) {
+        return _status;
+    }
+    const SKID4_REAL _miss0 = twist[0] - _achieved[0];
+    const SKID4_REAL _miss1 = twist[1] - _achieved[1];
+    const SKID4_REAL _miss2 = twist[2] - _achieved[2];
+    if (_miss0 * _miss0 + _miss1 * _miss1 + _miss2 * _miss2
+        > SKID4_ACHIEVABLE_RTOL * SKID4_ACHIEVABLE_RTOL
+          * (twist[0] * twist[0] + twist[1] * twist[1] + twist[2] * twist[2])) {
+        return SKID4_ERR_UNACHIEVABLE;
+    }
     return SKID4_OK;
 }
 
@@ -1040,7 +1375,7 @@ static inline SKID4_NONNULL int skid4_ik_local_prepared(const skid4_prepared_t *
 /**
  * @brief Inverse kinematics from the world-frame velocity.
  *
- * \f$ u = J R(\theta)^\top \dot q \f$
+ * \f$ u = K_S^\top (K_S K_S^\top)^{-1} S \xi,\ \xi = R(\theta)^\top \dot q \f$
  *
  * skid4_ik_global from the prepared values (skid4_prepare), without the
  * parameter-only work.
@@ -1052,36 +1387,35 @@ static inline SKID4_NONNULL int skid4_ik_local_prepared(const skid4_prepared_t *
  * @return SKID4_OK;
  *         SKID4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
  *         NaN or infinite input or parameter).
- *         The output is written only on success.
+ *         SKID4_ERR_UNACHIEVABLE if the velocity asked for is not achievable: the
+ *         forward kinematics of the result misses it by more than SKID4_ACHIEVABLE_RTOL
+ *         relative (Euclidean norm over [vx, vy, omega]); the output is then written all
+ *         the same, the inputs of the nearest achievable velocity (least squares).
+ *         Otherwise the output is written only on success.
  *
- * Operations: 28 (after CSE).
+ * Operations: 17 (after CSE).
  */
 static inline SKID4_NONNULL int skid4_ik_global_prepared(const skid4_prepared_t *pp, const SKID4_REAL pose[3], const SKID4_REAL pose_dot[3], SKID4_REAL u[4])
 {
-    const SKID4_REAL j_0_0 = pp->j_0_0;
-    const SKID4_REAL j_0_1 = pp->j_0_1;
-    const SKID4_REAL j_0_2 = pp->j_0_2;
-    const SKID4_REAL j_1_0 = pp->j_1_0;
-    const SKID4_REAL j_1_1 = pp->j_1_1;
-    const SKID4_REAL j_1_2 = pp->j_1_2;
-    const SKID4_REAL j_2_0 = pp->j_2_0;
-    const SKID4_REAL j_2_1 = pp->j_2_1;
-    const SKID4_REAL j_2_2 = pp->j_2_2;
-    const SKID4_REAL j_3_0 = pp->j_3_0;
-    const SKID4_REAL j_3_1 = pp->j_3_1;
-    const SKID4_REAL j_3_2 = pp->j_3_2;
+    const SKID4_REAL k0 = pp->k0;
+    const SKID4_REAL k1 = pp->k1;
+    const SKID4_REAL k2 = pp->k2;
+    const SKID4_REAL k3 = pp->k3;
+    const SKID4_REAL k4 = pp->k4;
+    const SKID4_REAL k5 = pp->k5;
+    const SKID4_REAL k6 = pp->k6;
+    const SKID4_REAL k7 = pp->k7;
     const SKID4_REAL theta = pose[2];
     const SKID4_REAL xdot = pose_dot[0];
     const SKID4_REAL ydot = pose_dot[1];
     const SKID4_REAL thetadot = pose_dot[2];
     const SKID4_REAL _x0 = SKID4_COS(theta);
     const SKID4_REAL _x1 = SKID4_SIN(theta);
-    const SKID4_REAL vx = _x0*xdot + _x1*ydot;
-    const SKID4_REAL vy = _x0*ydot - _x1*xdot;
-    const SKID4_REAL _out0 = j_0_0*vx + j_0_1*vy + j_0_2*thetadot;
-    const SKID4_REAL _out1 = j_1_0*vx + j_1_1*vy + j_1_2*thetadot;
-    const SKID4_REAL _out2 = j_2_0*vx + j_2_1*vy + j_2_2*thetadot;
-    const SKID4_REAL _out3 = j_3_0*vx + j_3_1*vy + j_3_2*thetadot;
+    const SKID4_REAL _vx_body = _x0*xdot + _x1*ydot;
+    const SKID4_REAL _out0 = _vx_body*k1 + k0*thetadot;
+    const SKID4_REAL _out1 = _vx_body*k3 + k2*thetadot;
+    const SKID4_REAL _out2 = _vx_body*k5 + k4*thetadot;
+    const SKID4_REAL _out3 = _vx_body*k7 + k6*thetadot;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
         return SKID4_ERR_SINGULAR;
@@ -1090,6 +1424,20 @@ static inline SKID4_NONNULL int skid4_ik_global_prepared(const skid4_prepared_t 
     u[1] = _out1;
     u[2] = _out2;
     u[3] = _out3;
+    /* the velocity these inputs give: another than the one asked for is not achievable */
+    SKID4_REAL _achieved[3];
+    const int _status = skid4_fk_global_prepared(pp, pose, u, _achieved);
+    if (_status != SKID4_OK) {
+        return _status;
+    }
+    const SKID4_REAL _miss0 = pose_dot[0] - _achieved[0];
+    const SKID4_REAL _miss1 = pose_dot[1] - _achieved[1];
+    const SKID4_REAL _miss2 = pose_dot[2] - _achieved[2];
+    if (_miss0 * _miss0 + _miss1 * _miss1 + _miss2 * _miss2
+        > SKID4_ACHIEVABLE_RTOL * SKID4_ACHIEVABLE_RTOL
+          * (pose_dot[0] * pose_dot[0] + pose_dot[1] * pose_dot[1] + pose_dot[2] * pose_dot[2])) {
+        return SKID4_ERR_UNACHIEVABLE;
+    }
     return SKID4_OK;
 }
 
@@ -1378,18 +1726,18 @@ static inline SKID4_NONNULL int skid4_dfdu_prepared(const skid4_prepared_t *pp, 
     const SKID4_REAL jsharp_2_1 = pp->jsharp_2_1;
     const SKID4_REAL jsharp_2_2 = pp->jsharp_2_2;
     const SKID4_REAL jsharp_2_3 = pp->jsharp_2_3;
-    const SKID4_REAL k0 = pp->k0;
-    const SKID4_REAL k1 = pp->k1;
-    const SKID4_REAL k2 = pp->k2;
-    const SKID4_REAL k3 = pp->k3;
+    const SKID4_REAL k8 = pp->k8;
+    const SKID4_REAL k9 = pp->k9;
+    const SKID4_REAL k10 = pp->k10;
+    const SKID4_REAL k11 = pp->k11;
     const SKID4_REAL theta = pose[2];
     (void)u;
     const SKID4_REAL _x0 = SKID4_COS(theta);
     const SKID4_REAL _x1 = SKID4_SIN(theta);
-    const SKID4_REAL _out0 = _x0*jsharp_0_0 + _x1*k0;
-    const SKID4_REAL _out1 = _x0*jsharp_0_1 + _x1*k1;
-    const SKID4_REAL _out2 = _x0*jsharp_0_2 + _x1*k2;
-    const SKID4_REAL _out3 = _x0*jsharp_0_3 + _x1*k3;
+    const SKID4_REAL _out0 = _x0*jsharp_0_0 + _x1*k8;
+    const SKID4_REAL _out1 = _x0*jsharp_0_1 + _x1*k9;
+    const SKID4_REAL _out2 = _x0*jsharp_0_2 + _x1*k10;
+    const SKID4_REAL _out3 = _x0*jsharp_0_3 + _x1*k11;
     const SKID4_REAL _out4 = _x0*jsharp_1_0 + _x1*jsharp_0_0;
     const SKID4_REAL _out5 = _x0*jsharp_1_1 + _x1*jsharp_0_1;
     const SKID4_REAL _out6 = _x0*jsharp_1_2 + _x1*jsharp_0_2;

@@ -8,12 +8,18 @@ xi = [vx, vy, omega] (m/s, m/s, rad/s), x forward, y left, counter-clockwise pos
 q_dot = R(theta) xi. Wheel speeds are tangential (m/s).
 Structural class: type (1,0): delta_m = 1, delta_s = 0, non-holonomic, not one of Campion's five types.
 Forward kinematics: J# = (A^T A + w B^T B)^-1 A^T: the twist minimising the squared contact-velocity residuals (rolling rows A of the driven wheels, sliding rows B of the fixed and steered wheels at their actual angles, weighted by w = lateral_weight).
+Inverse kinematics: u = K_S^+ S xi = K_S^T (K_S K_S^T)^-1 S xi with S selecting vx, omega (rank K = 2: K = S^T K_S at nominal, the other components are never produced; the least-norm wheel speeds); a twist outside the range of K gives the achievable twist K K^+ xi nearest to it.
 
 The functions have the NumPy module's names and argument order, with the parameters as one
 vector ``params`` (see ``params_vector``), plus ``euler_step(pose, u, dt, params)``:
 ik_local, ik_global, fk_local, fk_global, jacobian_ik, jacobian_fk, dfdq, dfdu, euler_step.
 A numeric ``dt`` must be finite and >= 0 (ValueError otherwise, as the C header's
 ERR_TIME_STEP); a symbolic one is left to the optimiser's bounds.
+A numeric call of ik_local or ik_global (or its _prepared variant) asking for a velocity the
+robot cannot achieve (|xi - FK(IK(xi))| > ACHIEVABLE_RTOL |xi|, Euclidean over [vx, vy,
+omega]) gives one TwistNotAchievableWarning (the C header's ERR_UNACHIEVABLE); the result is
+the inputs of the nearest achievable velocity (least squares), and the residual is
+``twist - fk_local(ik_local(twist))``.
 
 Parameter stage: ``prepare(params)`` computes once every value that depends only on the
 parameters (the vector ``prepared``, PREPARED_NAMES); each function has a ``<name>_prepared``
@@ -50,6 +56,7 @@ Parameters (the order of ``params``; defaults are the nominal values, SI units):
 import functools
 import math
 import numbers
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -72,8 +79,17 @@ INPUT_NAMES = ('v_front_left', 'v_rear_left', 'v_front_right', 'v_rear_right')
 INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s')
 N_INPUTS = 4
 # the parameter stage: prepare(params) -> the values the _prepared functions read
-PREPARED_NAMES = ('j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'k0', 'k1', 'k2', 'k3')
+PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'k8', 'k9', 'k10', 'k11')
 N_PREPARED = len(PREPARED_NAMES)
+
+
+class TwistNotAchievableWarning(UserWarning):
+    """A numeric call of the IK asked for a velocity the robot cannot achieve: it returns the
+    inputs of the nearest achievable one (least squares over [vx, vy, omega])."""
+
+
+# relative tolerance of the achievability test: |xi - FK(IK(xi))| <= ACHIEVABLE_RTOL |xi|
+ACHIEVABLE_RTOL = 1e-9
 
 
 def params_vector(params=None):
@@ -177,7 +193,48 @@ def _checked_call(function, args, options):
     """``function``'s call, with a numeric ``dt`` checked (``_check_time_step``)."""
     _check_time_step(function, args)
     result = ca.Function.call(function, args, *options)
+    _check_achievable(function, args, result)
     return result
+
+
+def _angles(value, size):
+    """The numbers of ``value`` (a DM, a number or a sequence of ``size`` of them), or None
+    for a symbol or anything else (CasADi says what is wrong with it)."""
+    if isinstance(value, (ca.SX, ca.MX)):
+        return None
+    try:
+        numbers = ca.DM(value)
+    except (NotImplementedError, RuntimeError, TypeError):
+        return None
+    return numbers.elements() if numbers.numel() == size else None
+
+
+def _check_achievable(function, args, result):
+    """One TwistNotAchievableWarning when a numeric call of the IK asks for a velocity that
+    the forward kinematics of its result misses by more than ACHIEVABLE_RTOL relative."""
+    name = function.name()
+    base = name.removesuffix("_prepared")
+    if base not in ("ik_local", "ik_global"):
+        return
+    names_in, names_out = _names(function)
+    given = args if isinstance(args, dict) else dict(zip(names_in, args))
+    got = result if isinstance(result, dict) else dict(zip(names_out, result))
+    local = base == "ik_local"
+    asked = _angles(given.get("twist" if local else "pose_dot"), 3)
+    u = _angles(got.get("u"), N_INPUTS)
+    pose = None if local else _angles(given.get("pose"), 3)
+    context = given.get("params" if name == base else "prepared")
+    if asked is None or u is None or (pose is None and not local) or \
+            isinstance(context, (ca.SX, ca.MX)):
+        return  # symbolic: the optimiser's to constrain
+    fk = functions("SX")[("fk_local" if local else "fk_global") + name[len(base):]]
+    achieved = (fk(u, context) if local else fk(pose, u, context)).elements()
+    miss = math.sqrt(sum((a - b) ** 2 for a, b in zip(asked, achieved)))
+    size = math.sqrt(sum(a * a for a in asked))
+    if miss > ACHIEVABLE_RTOL * size:  # NaN is not beyond it
+        warnings.warn(f"{name}: velocity not achievable (relative residual "
+                      f"{miss / size:.3g}): returned the inputs of the nearest achievable one",
+                      TwistNotAchievableWarning, stacklevel=4)
 
 
 def _names(function):
@@ -229,15 +286,18 @@ def _matrix(rows):
 
 
 def _build_ik_local(sym):
-    r"""Inverse kinematics in the body frame: u = J \xi. Operations: 44 (after CSE)."""
+    r"""Inverse kinematics in the body frame: u = K_S^\top (K_S K_S^\top)^{-1} S \xi. Operations: 454 (after CSE)."""
     twist = sym.sym("twist", 3)  # vx [m/s], vy [m/s], omega [rad/s]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
     T = params[2]
+    lateral_weight = params[3]
     delta_front_left = params[4]
     delta_rear_left = params[5]
     delta_front_right = params[6]
     delta_rear_right = params[7]
+    vx = twist[0]
+    omega = twist[2]
     _x0 = ca.cos(delta_front_left)
     _x1 = ca.sin(delta_front_left)
     _x2 = (1/2)*L
@@ -248,8 +308,115 @@ def _build_ik_local(sym):
     _x7 = ca.sin(delta_front_right)
     _x8 = ca.cos(delta_rear_right)
     _x9 = ca.sin(delta_rear_right)
-    J = _matrix([[_x0, _x1, -_x0*_x3 + _x1*_x2], [_x4, _x5, -_x2*_x5 - _x3*_x4], [_x6, _x7, _x2*_x7 + _x3*_x6], [_x8, _x9, (1/2)*T*_x8 - _x2*_x9]])
-    out = ca.mtimes(J, twist[0:3])
+    _k00 = _x0
+    _k01 = _x1
+    _k02 = -_x0*_x3 + _x1*_x2
+    _k10 = _x4
+    _k11 = _x5
+    _k12 = -_x2*_x5 - _x3*_x4
+    _k20 = _x6
+    _k21 = _x7
+    _k22 = _x2*_x7 + _x3*_x6
+    _k30 = _x8
+    _k31 = _x9
+    _k32 = (1/2)*T*_x8 - _x2*_x9
+    _k40 = -_x1
+    _k41 = _x0
+    _k42 = _x0*_x2 + _x1*_x3
+    _k50 = -_x5
+    _k51 = _x4
+    _k52 = (1/2)*T*_x5 - _x2*_x4
+    _k60 = -_x7
+    _k61 = _x6
+    _k62 = _x2*_x6 - _x3*_x7
+    _k70 = -_x9
+    _k71 = _x8
+    _k72 = -_x2*_x8 - _x3*_x9
+    _x10 = _k00**2
+    _x11 = _k10**2
+    _x12 = _k20**2
+    _x13 = _k30**2
+    _x14 = _k00*_k01
+    _x15 = _k10*_k11
+    _x16 = _k20*_k21
+    _x17 = _k30*_k31
+    _x18 = _k00*_k02
+    _x19 = _k10*_k12
+    _x20 = _k20*_k22
+    _x21 = _k30*_k32
+    _x22 = _k01**2
+    _x23 = _k11**2
+    _x24 = _k21**2
+    _x25 = _k31**2
+    _x26 = _k01*_k02
+    _x27 = _k11*_k12
+    _x28 = _k21*_k22
+    _x29 = _k31*_k32
+    _x30 = _k02**2
+    _x31 = _k12**2
+    _x32 = _k22**2
+    _x33 = _k32**2
+    _x41 = 2*_x14
+    _g00 = _x10 + _x11 + _x12 + _x13 + lateral_weight*(_k40**2 + _k50**2 + _k60**2 + _k70**2)
+    _g01 = _x14 + _x15 + _x16 + _x17 + lateral_weight*(_k40*_k41 + _k50*_k51 + _k60*_k61 + _k70*_k71)
+    _g02 = _x18 + _x19 + _x20 + _x21 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72)
+    _g11 = _x22 + _x23 + _x24 + _x25 + lateral_weight*(_k41**2 + _k51**2 + _k61**2 + _k71**2)
+    _g12 = _x26 + _x27 + _x28 + _x29 + lateral_weight*(_k41*_k42 + _k51*_k52 + _k61*_k62 + _k71*_k72)
+    _g22 = _x30 + _x31 + _x32 + _x33 + lateral_weight*(_k42**2 + _k52**2 + _k62**2 + _k72**2)
+    _c00 = _g11*_g22 - _g12**2
+    _c01 = -_g01*_g22 + _g02*_g12
+    _c02 = _g01*_g12 - _g02*_g11
+    _c12 = -_g00*_g12 + _g01*_g02
+    _c22 = _g00*_g11 - _g01**2
+    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+    _x34 = 1/_det
+    _x35 = _c00*_x34
+    _x36 = _c01*_x34
+    _x37 = _c02*_x34
+    _x39 = _c12*_x34
+    _x40 = _c22*_x34
+    _x42 = 1/(_det**2)
+    _x43 = _c00*_c01*_x42
+    _x44 = 2*_x43
+    _x45 = _c02*_x42
+    _x46 = _c00*_x45
+    _x47 = 2*_x46
+    _x48 = _c01*_x45
+    _x49 = 2*_x48
+    _x50 = _c00**2*_x42
+    _x51 = _c01**2*_x42
+    _x52 = _c02**2*_x42
+    _x53 = _c12*_x42
+    _x54 = _c00*_x53
+    _x55 = _c22*_x42
+    _x56 = _c00*_x55
+    _x57 = _c01*_x55
+    _x58 = _c12*_x45
+    _x59 = _c01*_x53
+    _x60 = _c22*_x45
+    _x61 = 2*_x58
+    _x62 = 2*_x60
+    _x63 = 2*_c22*_x53
+    _x64 = _c12**2*_x42
+    _x65 = _c22**2*_x42
+    _kk00 = _k00*_x35 + _k01*_x36 + _k02*_x37
+    _kk01 = _k10*_x35 + _k11*_x36 + _k12*_x37
+    _kk02 = _k20*_x35 + _k21*_x36 + _k22*_x37
+    _kk03 = _k30*_x35 + _k31*_x36 + _k32*_x37
+    _kk20 = _k00*_x37 + _k01*_x39 + _k02*_x40
+    _kk21 = _k10*_x37 + _k11*_x39 + _k12*_x40
+    _kk22 = _k20*_x37 + _k21*_x39 + _k22*_x40
+    _kk23 = _k30*_x37 + _k31*_x39 + _k32*_x40
+    _ks00 = _x10*_x50 + _x11*_x50 + _x12*_x50 + _x13*_x50 + _x15*_x44 + _x16*_x44 + _x17*_x44 + _x18*_x47 + _x19*_x47 + _x20*_x47 + _x21*_x47 + _x22*_x51 + _x23*_x51 + _x24*_x51 + _x25*_x51 + _x26*_x49 + _x27*_x49 + _x28*_x49 + _x29*_x49 + _x30*_x52 + _x31*_x52 + _x32*_x52 + _x33*_x52 + _x41*_x43
+    _ks01 = _x10*_x46 + _x11*_x46 + _x12*_x46 + _x13*_x46 + _x14*_x48 + _x14*_x54 + _x15*_x48 + _x15*_x54 + _x16*_x48 + _x16*_x54 + _x17*_x48 + _x17*_x54 + _x18*_x52 + _x18*_x56 + _x19*_x52 + _x19*_x56 + _x20*_x52 + _x20*_x56 + _x21*_x52 + _x21*_x56 + _x22*_x59 + _x23*_x59 + _x24*_x59 + _x25*_x59 + _x26*_x57 + _x26*_x58 + _x27*_x57 + _x27*_x58 + _x28*_x57 + _x28*_x58 + _x29*_x57 + _x29*_x58 + _x30*_x60 + _x31*_x60 + _x32*_x60 + _x33*_x60
+    _ks11 = _x10*_x52 + _x11*_x52 + _x12*_x52 + _x13*_x52 + _x15*_x61 + _x16*_x61 + _x17*_x61 + _x18*_x62 + _x19*_x62 + _x20*_x62 + _x21*_x62 + _x22*_x64 + _x23*_x64 + _x24*_x64 + _x25*_x64 + _x26*_x63 + _x27*_x63 + _x28*_x63 + _x29*_x63 + _x30*_x65 + _x31*_x65 + _x32*_x65 + _x33*_x65 + _x41*_x58
+    _ksdet = _ks00*_ks11 - _ks01**2
+    _x66 = 1/_ksdet
+    _x67 = _kk00*_x66
+    _x68 = _kk01*_x66
+    _x69 = _kk02*_x66
+    _x70 = _kk03*_x66
+    out = ca.vertcat(omega*(_kk20*_ks00*_x66 - _ks01*_x67) + vx*(-_kk20*_ks01*_x66 + _ks11*_x67), omega*(_kk21*_ks00*_x66 - _ks01*_x68) + vx*(-_kk21*_ks01*_x66 + _ks11*_x68), omega*(_kk22*_ks00*_x66 - _ks01*_x69) + vx*(-_kk22*_ks01*_x66 + _ks11*_x69), omega*(_kk23*_ks00*_x66 - _ks01*_x70) + vx*(-_kk23*_ks01*_x66 + _ks11*_x70))
     return ca.Function(
         "ik_local",
         [twist, params],
@@ -260,12 +427,13 @@ def _build_ik_local(sym):
 
 
 def _build_ik_global(sym):
-    r"""Inverse kinematics from the world-frame velocity: u = J R(\theta)^\top \dot q. Operations: 52 (after CSE)."""
+    r"""Inverse kinematics from the world-frame velocity: u = K_S^\top (K_S K_S^\top)^{-1} S \xi,\ \xi = R(\theta)^\top \dot q. Operations: 459 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     pose_dot = sym.sym("pose_dot", 3)  # xdot [m/s], ydot [m/s], thetadot [rad/s]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
     T = params[2]
+    lateral_weight = params[3]
     delta_front_left = params[4]
     delta_rear_left = params[5]
     delta_front_right = params[6]
@@ -276,9 +444,6 @@ def _build_ik_global(sym):
     thetadot = pose_dot[2]
     _x0 = ca.cos(theta)
     _x1 = ca.sin(theta)
-    vx = _x0*xdot + _x1*ydot
-    vy = _x0*ydot - _x1*xdot
-    omega = thetadot
     _x2 = ca.cos(delta_front_left)
     _x3 = ca.sin(delta_front_left)
     _x4 = (1/2)*L
@@ -289,8 +454,117 @@ def _build_ik_global(sym):
     _x9 = ca.sin(delta_front_right)
     _x10 = ca.cos(delta_rear_right)
     _x11 = ca.sin(delta_rear_right)
-    J = _matrix([[_x2, _x3, -_x2*_x5 + _x3*_x4], [_x6, _x7, -_x4*_x7 - _x5*_x6], [_x8, _x9, _x4*_x9 + _x5*_x8], [_x10, _x11, (1/2)*T*_x10 - _x11*_x4]])
-    out = ca.mtimes(J, ca.vertcat(vx, vy, omega))
+    _vx_body = _x0*xdot + _x1*ydot
+    _omega_body = thetadot
+    _k00 = _x2
+    _k01 = _x3
+    _k02 = -_x2*_x5 + _x3*_x4
+    _k10 = _x6
+    _k11 = _x7
+    _k12 = -_x4*_x7 - _x5*_x6
+    _k20 = _x8
+    _k21 = _x9
+    _k22 = _x4*_x9 + _x5*_x8
+    _k30 = _x10
+    _k31 = _x11
+    _k32 = (1/2)*T*_x10 - _x11*_x4
+    _k40 = -_x3
+    _k41 = _x2
+    _k42 = _x2*_x4 + _x3*_x5
+    _k50 = -_x7
+    _k51 = _x6
+    _k52 = (1/2)*T*_x7 - _x4*_x6
+    _k60 = -_x9
+    _k61 = _x8
+    _k62 = _x4*_x8 - _x5*_x9
+    _k70 = -_x11
+    _k71 = _x10
+    _k72 = -_x10*_x4 - _x11*_x5
+    _x12 = _k00**2
+    _x13 = _k10**2
+    _x14 = _k20**2
+    _x15 = _k30**2
+    _x16 = _k00*_k01
+    _x17 = _k10*_k11
+    _x18 = _k20*_k21
+    _x19 = _k30*_k31
+    _x20 = _k00*_k02
+    _x21 = _k10*_k12
+    _x22 = _k20*_k22
+    _x23 = _k30*_k32
+    _x24 = _k01**2
+    _x25 = _k11**2
+    _x26 = _k21**2
+    _x27 = _k31**2
+    _x28 = _k01*_k02
+    _x29 = _k11*_k12
+    _x30 = _k21*_k22
+    _x31 = _k31*_k32
+    _x32 = _k02**2
+    _x33 = _k12**2
+    _x34 = _k22**2
+    _x35 = _k32**2
+    _x43 = 2*_x16
+    _g00 = _x12 + _x13 + _x14 + _x15 + lateral_weight*(_k40**2 + _k50**2 + _k60**2 + _k70**2)
+    _g01 = _x16 + _x17 + _x18 + _x19 + lateral_weight*(_k40*_k41 + _k50*_k51 + _k60*_k61 + _k70*_k71)
+    _g02 = _x20 + _x21 + _x22 + _x23 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72)
+    _g11 = _x24 + _x25 + _x26 + _x27 + lateral_weight*(_k41**2 + _k51**2 + _k61**2 + _k71**2)
+    _g12 = _x28 + _x29 + _x30 + _x31 + lateral_weight*(_k41*_k42 + _k51*_k52 + _k61*_k62 + _k71*_k72)
+    _g22 = _x32 + _x33 + _x34 + _x35 + lateral_weight*(_k42**2 + _k52**2 + _k62**2 + _k72**2)
+    _c00 = _g11*_g22 - _g12**2
+    _c01 = -_g01*_g22 + _g02*_g12
+    _c02 = _g01*_g12 - _g02*_g11
+    _c12 = -_g00*_g12 + _g01*_g02
+    _c22 = _g00*_g11 - _g01**2
+    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+    _x36 = 1/_det
+    _x37 = _c00*_x36
+    _x38 = _c01*_x36
+    _x39 = _c02*_x36
+    _x41 = _c12*_x36
+    _x42 = _c22*_x36
+    _x44 = 1/(_det**2)
+    _x45 = _c00*_c01*_x44
+    _x46 = 2*_x45
+    _x47 = _c02*_x44
+    _x48 = _c00*_x47
+    _x49 = 2*_x48
+    _x50 = _c01*_x47
+    _x51 = 2*_x50
+    _x52 = _c00**2*_x44
+    _x53 = _c01**2*_x44
+    _x54 = _c02**2*_x44
+    _x55 = _c12*_x44
+    _x56 = _c00*_x55
+    _x57 = _c22*_x44
+    _x58 = _c00*_x57
+    _x59 = _c01*_x57
+    _x60 = _c12*_x47
+    _x61 = _c01*_x55
+    _x62 = _c22*_x47
+    _x63 = 2*_x60
+    _x64 = 2*_x62
+    _x65 = 2*_c22*_x55
+    _x66 = _c12**2*_x44
+    _x67 = _c22**2*_x44
+    _kk00 = _k00*_x37 + _k01*_x38 + _k02*_x39
+    _kk01 = _k10*_x37 + _k11*_x38 + _k12*_x39
+    _kk02 = _k20*_x37 + _k21*_x38 + _k22*_x39
+    _kk03 = _k30*_x37 + _k31*_x38 + _k32*_x39
+    _kk20 = _k00*_x39 + _k01*_x41 + _k02*_x42
+    _kk21 = _k10*_x39 + _k11*_x41 + _k12*_x42
+    _kk22 = _k20*_x39 + _k21*_x41 + _k22*_x42
+    _kk23 = _k30*_x39 + _k31*_x41 + _k32*_x42
+    _ks00 = _x12*_x52 + _x13*_x52 + _x14*_x52 + _x15*_x52 + _x17*_x46 + _x18*_x46 + _x19*_x46 + _x20*_x49 + _x21*_x49 + _x22*_x49 + _x23*_x49 + _x24*_x53 + _x25*_x53 + _x26*_x53 + _x27*_x53 + _x28*_x51 + _x29*_x51 + _x30*_x51 + _x31*_x51 + _x32*_x54 + _x33*_x54 + _x34*_x54 + _x35*_x54 + _x43*_x45
+    _ks01 = _x12*_x48 + _x13*_x48 + _x14*_x48 + _x15*_x48 + _x16*_x50 + _x16*_x56 + _x17*_x50 + _x17*_x56 + _x18*_x50 + _x18*_x56 + _x19*_x50 + _x19*_x56 + _x20*_x54 + _x20*_x58 + _x21*_x54 + _x21*_x58 + _x22*_x54 + _x22*_x58 + _x23*_x54 + _x23*_x58 + _x24*_x61 + _x25*_x61 + _x26*_x61 + _x27*_x61 + _x28*_x59 + _x28*_x60 + _x29*_x59 + _x29*_x60 + _x30*_x59 + _x30*_x60 + _x31*_x59 + _x31*_x60 + _x32*_x62 + _x33*_x62 + _x34*_x62 + _x35*_x62
+    _ks11 = _x12*_x54 + _x13*_x54 + _x14*_x54 + _x15*_x54 + _x17*_x63 + _x18*_x63 + _x19*_x63 + _x20*_x64 + _x21*_x64 + _x22*_x64 + _x23*_x64 + _x24*_x66 + _x25*_x66 + _x26*_x66 + _x27*_x66 + _x28*_x65 + _x29*_x65 + _x30*_x65 + _x31*_x65 + _x32*_x67 + _x33*_x67 + _x34*_x67 + _x35*_x67 + _x43*_x60
+    _ksdet = _ks00*_ks11 - _ks01**2
+    _x68 = 1/_ksdet
+    _x69 = _kk00*_x68
+    _x70 = _kk01*_x68
+    _x71 = _kk02*_x68
+    _x72 = _kk03*_x68
+    out = ca.vertcat(_omega_body*(_kk20*_ks00*_x68 - _ks01*_x69) + _vx_body*(-_kk20*_ks01*_x68 + _ks11*_x69), _omega_body*(_kk21*_ks00*_x68 - _ks01*_x70) + _vx_body*(-_kk21*_ks01*_x68 + _ks11*_x70), _omega_body*(_kk22*_ks00*_x68 - _ks01*_x71) + _vx_body*(-_kk22*_ks01*_x68 + _ks11*_x71), _omega_body*(_kk23*_ks00*_x68 - _ks01*_x72) + _vx_body*(-_kk23*_ks01*_x68 + _ks11*_x72))
     return ca.Function(
         "ik_global",
         [pose, pose_dot, params],
@@ -740,7 +1014,7 @@ def _build_dfdu(sym):
 
 
 def _build_prepare(sym):
-    r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 232 (after CSE)."""
+    r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 470 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
     L = params[1]
     T = params[2]
@@ -787,12 +1061,37 @@ def _build_prepare(sym):
     _k70 = -_x12
     _k71 = _x11
     _k72 = -_x11*_x2 - _x12*_x3
-    _g00 = _k00**2 + _k10**2 + _k20**2 + _k30**2 + lateral_weight*(_k40**2 + _k50**2 + _k60**2 + _k70**2)
-    _g01 = _k00*_k01 + _k10*_k11 + _k20*_k21 + _k30*_k31 + lateral_weight*(_k40*_k41 + _k50*_k51 + _k60*_k61 + _k70*_k71)
-    _g02 = _k00*_k02 + _k10*_k12 + _k20*_k22 + _k30*_k32 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72)
-    _g11 = _k01**2 + _k11**2 + _k21**2 + _k31**2 + lateral_weight*(_k41**2 + _k51**2 + _k61**2 + _k71**2)
-    _g12 = _k01*_k02 + _k11*_k12 + _k21*_k22 + _k31*_k32 + lateral_weight*(_k41*_k42 + _k51*_k52 + _k61*_k62 + _k71*_k72)
-    _g22 = _k02**2 + _k12**2 + _k22**2 + _k32**2 + lateral_weight*(_k42**2 + _k52**2 + _k62**2 + _k72**2)
+    _x14 = _k00**2
+    _x15 = _k10**2
+    _x16 = _k20**2
+    _x17 = _k30**2
+    _x18 = _k00*_k01
+    _x19 = _k10*_k11
+    _x20 = _k20*_k21
+    _x21 = _k30*_k31
+    _x22 = _k00*_k02
+    _x23 = _k10*_k12
+    _x24 = _k20*_k22
+    _x25 = _k30*_k32
+    _x26 = _k01**2
+    _x27 = _k11**2
+    _x28 = _k21**2
+    _x29 = _k31**2
+    _x30 = _k01*_k02
+    _x31 = _k11*_k12
+    _x32 = _k21*_k22
+    _x33 = _k31*_k32
+    _x34 = _k02**2
+    _x35 = _k12**2
+    _x36 = _k22**2
+    _x37 = _k32**2
+    _x57 = 2*_x18
+    _g00 = _x14 + _x15 + _x16 + _x17 + lateral_weight*(_k40**2 + _k50**2 + _k60**2 + _k70**2)
+    _g01 = _x18 + _x19 + _x20 + _x21 + lateral_weight*(_k40*_k41 + _k50*_k51 + _k60*_k61 + _k70*_k71)
+    _g02 = _x22 + _x23 + _x24 + _x25 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72)
+    _g11 = _x26 + _x27 + _x28 + _x29 + lateral_weight*(_k41**2 + _k51**2 + _k61**2 + _k71**2)
+    _g12 = _x30 + _x31 + _x32 + _x33 + lateral_weight*(_k41*_k42 + _k51*_k52 + _k61*_k62 + _k71*_k72)
+    _g22 = _x34 + _x35 + _x36 + _x37 + lateral_weight*(_k42**2 + _k52**2 + _k62**2 + _k72**2)
     _c00 = _g11*_g22 - _g12**2
     _c01 = -_g01*_g22 + _g02*_g12
     _c02 = _g01*_g12 - _g02*_g11
@@ -800,18 +1099,67 @@ def _build_prepare(sym):
     _c12 = -_g00*_g12 + _g01*_g02
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-    _x14 = 1/_det
-    _x15 = _c00*_x14
-    _x16 = _c01*_x14
-    _x17 = _c02*_x14
-    _x18 = _c11*_x14
-    _x19 = _c12*_x14
-    _x20 = _k00*_x16 + _k01*_x18 + _k02*_x19
-    _x21 = _k10*_x16 + _k11*_x18 + _k12*_x19
-    _x22 = _k20*_x16 + _k21*_x18 + _k22*_x19
-    _x23 = _k30*_x16 + _k31*_x18 + _k32*_x19
-    _x24 = _c22*_x14
-    out = ca.vertcat(_x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, _k00*_x15 + _k01*_x16 + _k02*_x17, _k10*_x15 + _k11*_x16 + _k12*_x17, _k20*_x15 + _k21*_x16 + _k22*_x17, _k30*_x15 + _k31*_x16 + _k32*_x17, _x20, _x21, _x22, _x23, _k00*_x17 + _k01*_x19 + _k02*_x24, _k10*_x17 + _k11*_x19 + _k12*_x24, _k20*_x17 + _k21*_x19 + _k22*_x24, _k30*_x17 + _k31*_x19 + _k32*_x24, -_x20, -_x21, -_x22, -_x23)
+    _x38 = 1/_det
+    _x39 = _c00*_x38
+    _x40 = _c01*_x38
+    _x41 = _c02*_x38
+    _x42 = _k00*_x39 + _k01*_x40 + _k02*_x41
+    _x43 = _k10*_x39 + _k11*_x40 + _k12*_x41
+    _x44 = _k20*_x39 + _k21*_x40 + _k22*_x41
+    _x45 = _k30*_x39 + _k31*_x40 + _k32*_x41
+    _x46 = _c11*_x38
+    _x47 = _c12*_x38
+    _x48 = _k00*_x40 + _k01*_x46 + _k02*_x47
+    _x49 = _k10*_x40 + _k11*_x46 + _k12*_x47
+    _x50 = _k20*_x40 + _k21*_x46 + _k22*_x47
+    _x51 = _k30*_x40 + _k31*_x46 + _k32*_x47
+    _x52 = _c22*_x38
+    _x53 = _k00*_x41 + _k01*_x47 + _k02*_x52
+    _x54 = _k10*_x41 + _k11*_x47 + _k12*_x52
+    _x55 = _k20*_x41 + _k21*_x47 + _k22*_x52
+    _x56 = _k30*_x41 + _k31*_x47 + _k32*_x52
+    _x58 = 1/(_det**2)
+    _x59 = _c00*_c01*_x58
+    _x60 = 2*_x59
+    _x61 = _c02*_x58
+    _x62 = _c00*_x61
+    _x63 = 2*_x62
+    _x64 = _c01*_x61
+    _x65 = 2*_x64
+    _x66 = _c00**2*_x58
+    _x67 = _c01**2*_x58
+    _x68 = _c02**2*_x58
+    _x69 = _c12*_x58
+    _x70 = _c00*_x69
+    _x71 = _c22*_x58
+    _x72 = _c00*_x71
+    _x73 = _c01*_x71
+    _x74 = _c12*_x61
+    _x75 = _c01*_x69
+    _x76 = _c22*_x61
+    _x77 = 2*_x74
+    _x78 = 2*_x76
+    _x79 = 2*_c22*_x69
+    _x80 = _c12**2*_x58
+    _x81 = _c22**2*_x58
+    _kk00 = _x42
+    _kk01 = _x43
+    _kk02 = _x44
+    _kk03 = _x45
+    _kk20 = _x53
+    _kk21 = _x54
+    _kk22 = _x55
+    _kk23 = _x56
+    _ks00 = _x14*_x66 + _x15*_x66 + _x16*_x66 + _x17*_x66 + _x19*_x60 + _x20*_x60 + _x21*_x60 + _x22*_x63 + _x23*_x63 + _x24*_x63 + _x25*_x63 + _x26*_x67 + _x27*_x67 + _x28*_x67 + _x29*_x67 + _x30*_x65 + _x31*_x65 + _x32*_x65 + _x33*_x65 + _x34*_x68 + _x35*_x68 + _x36*_x68 + _x37*_x68 + _x57*_x59
+    _ks01 = _x14*_x62 + _x15*_x62 + _x16*_x62 + _x17*_x62 + _x18*_x64 + _x18*_x70 + _x19*_x64 + _x19*_x70 + _x20*_x64 + _x20*_x70 + _x21*_x64 + _x21*_x70 + _x22*_x68 + _x22*_x72 + _x23*_x68 + _x23*_x72 + _x24*_x68 + _x24*_x72 + _x25*_x68 + _x25*_x72 + _x26*_x75 + _x27*_x75 + _x28*_x75 + _x29*_x75 + _x30*_x73 + _x30*_x74 + _x31*_x73 + _x31*_x74 + _x32*_x73 + _x32*_x74 + _x33*_x73 + _x33*_x74 + _x34*_x76 + _x35*_x76 + _x36*_x76 + _x37*_x76
+    _ks11 = _x14*_x68 + _x15*_x68 + _x16*_x68 + _x17*_x68 + _x19*_x77 + _x20*_x77 + _x21*_x77 + _x22*_x78 + _x23*_x78 + _x24*_x78 + _x25*_x78 + _x26*_x80 + _x27*_x80 + _x28*_x80 + _x29*_x80 + _x30*_x79 + _x31*_x79 + _x32*_x79 + _x33*_x79 + _x34*_x81 + _x35*_x81 + _x36*_x81 + _x37*_x81 + _x57*_x74
+    _ksdet = _ks00*_ks11 - _ks01**2
+    _x82 = 1/_ksdet
+    _x83 = _kk00*_x82
+    _x84 = _kk01*_x82
+    _x85 = _kk02*_x82
+    _x86 = _kk03*_x82
+    out = ca.vertcat(_kk20*_ks00*_x82 - _ks01*_x83, -_kk20*_ks01*_x82 + _ks11*_x83, _kk21*_ks00*_x82 - _ks01*_x84, -_kk21*_ks01*_x82 + _ks11*_x84, _kk22*_ks00*_x82 - _ks01*_x85, -_kk22*_ks01*_x82 + _ks11*_x85, _kk23*_ks00*_x82 - _ks01*_x86, -_kk23*_ks01*_x82 + _ks11*_x86, _x42, _x43, _x44, _x45, _x48, _x49, _x50, _x51, _x53, _x54, _x55, _x56, _x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, -_x48, -_x49, -_x50, -_x51)
     return ca.Function(
         "prepare",
         [params],
@@ -822,23 +1170,20 @@ def _build_prepare(sym):
 
 
 def _build_ik_local_prepared(sym):
-    r"""Inverse kinematics in the body frame: u = J \xi. Operations: 20 (after CSE)."""
+    r"""Inverse kinematics in the body frame: u = K_S^\top (K_S K_S^\top)^{-1} S \xi. Operations: 12 (after CSE)."""
     twist = sym.sym("twist", 3)  # vx [m/s], vy [m/s], omega [rad/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    j_0_0 = prepared[0]
-    j_0_1 = prepared[1]
-    j_0_2 = prepared[2]
-    j_1_0 = prepared[3]
-    j_1_1 = prepared[4]
-    j_1_2 = prepared[5]
-    j_2_0 = prepared[6]
-    j_2_1 = prepared[7]
-    j_2_2 = prepared[8]
-    j_3_0 = prepared[9]
-    j_3_1 = prepared[10]
-    j_3_2 = prepared[11]
-    J = _matrix([[j_0_0, j_0_1, j_0_2], [j_1_0, j_1_1, j_1_2], [j_2_0, j_2_1, j_2_2], [j_3_0, j_3_1, j_3_2]])
-    out = ca.mtimes(J, twist[0:3])
+    k0 = prepared[0]
+    k1 = prepared[1]
+    k2 = prepared[2]
+    k3 = prepared[3]
+    k4 = prepared[4]
+    k5 = prepared[5]
+    k6 = prepared[6]
+    k7 = prepared[7]
+    vx = twist[0]
+    omega = twist[2]
+    out = ca.vertcat(k0*omega + k1*vx, k2*omega + k3*vx, k4*omega + k5*vx, k6*omega + k7*vx)
     return ca.Function(
         "ik_local_prepared",
         [twist, prepared],
@@ -849,33 +1194,27 @@ def _build_ik_local_prepared(sym):
 
 
 def _build_ik_global_prepared(sym):
-    r"""Inverse kinematics from the world-frame velocity: u = J R(\theta)^\top \dot q. Operations: 28 (after CSE)."""
+    r"""Inverse kinematics from the world-frame velocity: u = K_S^\top (K_S K_S^\top)^{-1} S \xi,\ \xi = R(\theta)^\top \dot q. Operations: 17 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     pose_dot = sym.sym("pose_dot", 3)  # xdot [m/s], ydot [m/s], thetadot [rad/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    j_0_0 = prepared[0]
-    j_0_1 = prepared[1]
-    j_0_2 = prepared[2]
-    j_1_0 = prepared[3]
-    j_1_1 = prepared[4]
-    j_1_2 = prepared[5]
-    j_2_0 = prepared[6]
-    j_2_1 = prepared[7]
-    j_2_2 = prepared[8]
-    j_3_0 = prepared[9]
-    j_3_1 = prepared[10]
-    j_3_2 = prepared[11]
+    k0 = prepared[0]
+    k1 = prepared[1]
+    k2 = prepared[2]
+    k3 = prepared[3]
+    k4 = prepared[4]
+    k5 = prepared[5]
+    k6 = prepared[6]
+    k7 = prepared[7]
     theta = pose[2]
     xdot = pose_dot[0]
     ydot = pose_dot[1]
     thetadot = pose_dot[2]
     _x0 = ca.cos(theta)
     _x1 = ca.sin(theta)
-    vx = _x0*xdot + _x1*ydot
-    vy = _x0*ydot - _x1*xdot
-    omega = thetadot
-    J = _matrix([[j_0_0, j_0_1, j_0_2], [j_1_0, j_1_1, j_1_2], [j_2_0, j_2_1, j_2_2], [j_3_0, j_3_1, j_3_2]])
-    out = ca.mtimes(J, ca.vertcat(vx, vy, omega))
+    _vx_body = _x0*xdot + _x1*ydot
+    _omega_body = thetadot
+    out = ca.vertcat(_omega_body*k0 + _vx_body*k1, _omega_body*k2 + _vx_body*k3, _omega_body*k4 + _vx_body*k5, _omega_body*k6 + _vx_body*k7)
     return ca.Function(
         "ik_global_prepared",
         [pose, pose_dot, prepared],
@@ -889,18 +1228,18 @@ def _build_fk_local_prepared(sym):
     r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 21 (after CSE)."""
     u = sym.sym("u", 4)  # v_front_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_rear_right [m/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    jsharp_0_0 = prepared[12]
-    jsharp_0_1 = prepared[13]
-    jsharp_0_2 = prepared[14]
-    jsharp_0_3 = prepared[15]
-    jsharp_1_0 = prepared[16]
-    jsharp_1_1 = prepared[17]
-    jsharp_1_2 = prepared[18]
-    jsharp_1_3 = prepared[19]
-    jsharp_2_0 = prepared[20]
-    jsharp_2_1 = prepared[21]
-    jsharp_2_2 = prepared[22]
-    jsharp_2_3 = prepared[23]
+    jsharp_0_0 = prepared[8]
+    jsharp_0_1 = prepared[9]
+    jsharp_0_2 = prepared[10]
+    jsharp_0_3 = prepared[11]
+    jsharp_1_0 = prepared[12]
+    jsharp_1_1 = prepared[13]
+    jsharp_1_2 = prepared[14]
+    jsharp_1_3 = prepared[15]
+    jsharp_2_0 = prepared[16]
+    jsharp_2_1 = prepared[17]
+    jsharp_2_2 = prepared[18]
+    jsharp_2_3 = prepared[19]
     Jsharp = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3]])
     out = ca.mtimes(Jsharp, u[0:4])
     return ca.Function(
@@ -917,18 +1256,18 @@ def _build_fk_global_prepared(sym):
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 4)  # v_front_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_rear_right [m/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    jsharp_0_0 = prepared[12]
-    jsharp_0_1 = prepared[13]
-    jsharp_0_2 = prepared[14]
-    jsharp_0_3 = prepared[15]
-    jsharp_1_0 = prepared[16]
-    jsharp_1_1 = prepared[17]
-    jsharp_1_2 = prepared[18]
-    jsharp_1_3 = prepared[19]
-    jsharp_2_0 = prepared[20]
-    jsharp_2_1 = prepared[21]
-    jsharp_2_2 = prepared[22]
-    jsharp_2_3 = prepared[23]
+    jsharp_0_0 = prepared[8]
+    jsharp_0_1 = prepared[9]
+    jsharp_0_2 = prepared[10]
+    jsharp_0_3 = prepared[11]
+    jsharp_1_0 = prepared[12]
+    jsharp_1_1 = prepared[13]
+    jsharp_1_2 = prepared[14]
+    jsharp_1_3 = prepared[15]
+    jsharp_2_0 = prepared[16]
+    jsharp_2_1 = prepared[17]
+    jsharp_2_2 = prepared[18]
+    jsharp_2_3 = prepared[19]
     theta = pose[2]
     Jsharp = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3]])
     _product = ca.mtimes(Jsharp, u[0:4])
@@ -950,18 +1289,18 @@ def _build_fk_global_prepared(sym):
 def _build_jacobian_ik_prepared(sym):
     r"""IK Jacobian (wheel speeds per body twist): J. Operations: 0 (after CSE)."""
     prepared = sym.sym("prepared", N_PREPARED)
-    j_0_0 = prepared[0]
-    j_0_1 = prepared[1]
-    j_0_2 = prepared[2]
-    j_1_0 = prepared[3]
-    j_1_1 = prepared[4]
-    j_1_2 = prepared[5]
-    j_2_0 = prepared[6]
-    j_2_1 = prepared[7]
-    j_2_2 = prepared[8]
-    j_3_0 = prepared[9]
-    j_3_1 = prepared[10]
-    j_3_2 = prepared[11]
+    j_0_0 = prepared[20]
+    j_0_1 = prepared[21]
+    j_0_2 = prepared[22]
+    j_1_0 = prepared[23]
+    j_1_1 = prepared[24]
+    j_1_2 = prepared[25]
+    j_2_0 = prepared[26]
+    j_2_1 = prepared[27]
+    j_2_2 = prepared[28]
+    j_3_0 = prepared[29]
+    j_3_1 = prepared[30]
+    j_3_2 = prepared[31]
     out = _matrix([[j_0_0, j_0_1, j_0_2], [j_1_0, j_1_1, j_1_2], [j_2_0, j_2_1, j_2_2], [j_3_0, j_3_1, j_3_2]])
     return ca.Function(
         "jacobian_ik_prepared",
@@ -975,18 +1314,18 @@ def _build_jacobian_ik_prepared(sym):
 def _build_jacobian_fk_prepared(sym):
     r"""FK matrix (body twist per wheel speed): J# = (A^T A + w B^T B)^-1 A^T: the twist minimising the squared contact-velocity residuals (rolling rows A of the driven wheels, sliding rows B of the fixed and steered wheels at their actual angles, weighted by w = lateral_weight): J^{\#} = (A^\top A + w_{\perp} B^\top B)^{-1} A^\top. Operations: 0 (after CSE)."""
     prepared = sym.sym("prepared", N_PREPARED)
-    jsharp_0_0 = prepared[12]
-    jsharp_0_1 = prepared[13]
-    jsharp_0_2 = prepared[14]
-    jsharp_0_3 = prepared[15]
-    jsharp_1_0 = prepared[16]
-    jsharp_1_1 = prepared[17]
-    jsharp_1_2 = prepared[18]
-    jsharp_1_3 = prepared[19]
-    jsharp_2_0 = prepared[20]
-    jsharp_2_1 = prepared[21]
-    jsharp_2_2 = prepared[22]
-    jsharp_2_3 = prepared[23]
+    jsharp_0_0 = prepared[8]
+    jsharp_0_1 = prepared[9]
+    jsharp_0_2 = prepared[10]
+    jsharp_0_3 = prepared[11]
+    jsharp_1_0 = prepared[12]
+    jsharp_1_1 = prepared[13]
+    jsharp_1_2 = prepared[14]
+    jsharp_1_3 = prepared[15]
+    jsharp_2_0 = prepared[16]
+    jsharp_2_1 = prepared[17]
+    jsharp_2_2 = prepared[18]
+    jsharp_2_3 = prepared[19]
     out = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3]])
     return ca.Function(
         "jacobian_fk_prepared",
@@ -1002,18 +1341,18 @@ def _build_dfdq_prepared(sym):
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 4)  # v_front_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_rear_right [m/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    jsharp_0_0 = prepared[12]
-    jsharp_0_1 = prepared[13]
-    jsharp_0_2 = prepared[14]
-    jsharp_0_3 = prepared[15]
-    jsharp_1_0 = prepared[16]
-    jsharp_1_1 = prepared[17]
-    jsharp_1_2 = prepared[18]
-    jsharp_1_3 = prepared[19]
-    jsharp_2_0 = prepared[20]
-    jsharp_2_1 = prepared[21]
-    jsharp_2_2 = prepared[22]
-    jsharp_2_3 = prepared[23]
+    jsharp_0_0 = prepared[8]
+    jsharp_0_1 = prepared[9]
+    jsharp_0_2 = prepared[10]
+    jsharp_0_3 = prepared[11]
+    jsharp_1_0 = prepared[12]
+    jsharp_1_1 = prepared[13]
+    jsharp_1_2 = prepared[14]
+    jsharp_1_3 = prepared[15]
+    jsharp_2_0 = prepared[16]
+    jsharp_2_1 = prepared[17]
+    jsharp_2_2 = prepared[18]
+    jsharp_2_3 = prepared[19]
     theta = pose[2]
     Jsharp = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3]])
     _product = ca.mtimes(Jsharp, u[0:4])
@@ -1036,26 +1375,26 @@ def _build_dfdu_prepared(sym):
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 4)  # v_front_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_rear_right [m/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    jsharp_0_0 = prepared[12]
-    jsharp_0_1 = prepared[13]
-    jsharp_0_2 = prepared[14]
-    jsharp_0_3 = prepared[15]
-    jsharp_1_0 = prepared[16]
-    jsharp_1_1 = prepared[17]
-    jsharp_1_2 = prepared[18]
-    jsharp_1_3 = prepared[19]
-    jsharp_2_0 = prepared[20]
-    jsharp_2_1 = prepared[21]
-    jsharp_2_2 = prepared[22]
-    jsharp_2_3 = prepared[23]
-    k0 = prepared[24]
-    k1 = prepared[25]
-    k2 = prepared[26]
-    k3 = prepared[27]
+    jsharp_0_0 = prepared[8]
+    jsharp_0_1 = prepared[9]
+    jsharp_0_2 = prepared[10]
+    jsharp_0_3 = prepared[11]
+    jsharp_1_0 = prepared[12]
+    jsharp_1_1 = prepared[13]
+    jsharp_1_2 = prepared[14]
+    jsharp_1_3 = prepared[15]
+    jsharp_2_0 = prepared[16]
+    jsharp_2_1 = prepared[17]
+    jsharp_2_2 = prepared[18]
+    jsharp_2_3 = prepared[19]
+    k8 = prepared[32]
+    k9 = prepared[33]
+    k10 = prepared[34]
+    k11 = prepared[35]
     theta = pose[2]
     _x0 = ca.cos(theta)
     _x1 = ca.sin(theta)
-    out = _matrix([[_x0*jsharp_0_0 + _x1*k0, _x0*jsharp_0_1 + _x1*k1, _x0*jsharp_0_2 + _x1*k2, _x0*jsharp_0_3 + _x1*k3], [_x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3]])
+    out = _matrix([[_x0*jsharp_0_0 + _x1*k8, _x0*jsharp_0_1 + _x1*k9, _x0*jsharp_0_2 + _x1*k10, _x0*jsharp_0_3 + _x1*k11], [_x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3]])
     return ca.Function(
         "dfdu_prepared",
         [pose, u, prepared],

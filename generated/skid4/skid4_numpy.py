@@ -8,6 +8,7 @@ xi = [vx, vy, omega] (m/s, m/s, rad/s), x forward, y left, counter-clockwise pos
 q_dot = R(theta) xi. Wheel speeds are tangential (m/s).
 Structural class: type (1,0): delta_m = 1, delta_s = 0, non-holonomic, not one of Campion's five types.
 Forward kinematics: J# = (A^T A + w B^T B)^-1 A^T: the twist minimising the squared contact-velocity residuals (rolling rows A of the driven wheels, sliding rows B of the fixed and steered wheels at their actual angles, weighted by w = lateral_weight).
+Inverse kinematics: u = K_S^+ S xi = K_S^T (K_S K_S^T)^-1 S xi with S selecting vx, omega (rank K = 2: K = S^T K_S at nominal, the other components are never produced; the least-norm wheel speeds); a twist outside the range of K gives the achievable twist K K^+ xi nearest to it.
 
 Inputs u, in order:
     0  v_front_left [m/s]
@@ -29,14 +30,19 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 1372.
+``params``). Operation count (after CSE): 2189.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
 
     SingularWarning       a result is not finite although the inputs are (a singular
                           configuration, e.g. a zero length); functions that can be singular:
-                          fk_local, fk_global, jacobian_fk, dfdq, dfdu
+                          ik_local, ik_global, fk_local, fk_global, jacobian_fk, dfdq, dfdu
+    TwistNotAchievableWarning  ik_local, ik_global: the velocity asked for is not achievable
+                          (|xi - FK(IK(xi))| > ACHIEVABLE_RTOL |xi|, Euclidean over
+                          [vx, vy, omega]); the inputs of the nearest achievable one
+                          (least squares) are returned, the residual is
+                          twist - fk_local(ik_local(twist))
 
 Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unchecked.
 """
@@ -71,6 +77,15 @@ class SingularWarning(RuntimeWarning):
 
 class SteeringLimitWarning(UserWarning):
     """A steering angle (an IK result or a steering input) exceeds its wheel's steer_limit."""
+
+
+class TwistNotAchievableWarning(UserWarning):
+    """The IK was asked for a velocity the robot cannot achieve: it returns the inputs of the
+    nearest achievable one (least squares over [vx, vy, omega])."""
+
+
+# relative tolerance of the achievability test: |xi - FK(IK(xi))| <= ACHIEVABLE_RTOL |xi|
+ACHIEVABLE_RTOL = 1e-9
 
 
 def _params(params):
@@ -162,6 +177,22 @@ def _finite(function, result, core, *inputs):
     return result
 
 
+def _achievable(function, asked, achieved):
+    """One TwistNotAchievableWarning if FK of the IK's result (``achieved``) misses the
+    velocity ``asked`` by more than ACHIEVABLE_RTOL relative; lazy arrays are not inspected."""
+    if not isinstance(asked, np.ndarray) or not isinstance(achieved, np.ndarray):
+        return
+    miss = np.linalg.norm(asked - achieved, axis=-1)
+    size = np.linalg.norm(asked, axis=-1)
+    over = miss > ACHIEVABLE_RTOL * size  # NaN is not beyond it (SingularWarning says so)
+    if over.any():
+        worst = np.max(np.where(over, miss / np.where(size > 0, size, 1.0), 0.0))
+        warnings.warn(f"{function}: velocity not achievable in {np.count_nonzero(over)} of "
+                      f"{over.size} samples (worst relative residual {worst:.3g}): returned "
+                      "the inputs of the nearest achievable one", TwistNotAchievableWarning,
+                      stacklevel=3)
+
+
 def _assemble(entries, shape, *like):
     # broadcast every entry (constants included) to the batch shape, then stack
     arrays = np.broadcast_arrays(*entries, *like)[: len(entries)]
@@ -206,18 +237,14 @@ class Prepared(NamedTuple):
     parameters, computed once. Every function takes it in place of ``params``; each field is a
     number, or an array when a parameter is one (per-sample parameters)."""
 
-    j_0_0: float  # J[0][0]
-    j_0_1: float  # J[0][1]
-    j_0_2: float  # J[0][2]
-    j_1_0: float  # J[1][0]
-    j_1_1: float  # J[1][1]
-    j_1_2: float  # J[1][2]
-    j_2_0: float  # J[2][0]
-    j_2_1: float  # J[2][1]
-    j_2_2: float  # J[2][2]
-    j_3_0: float  # J[3][0]
-    j_3_1: float  # J[3][1]
-    j_3_2: float  # J[3][2]
+    k0: float  # a value of the parameters
+    k1: float  # a value of the parameters
+    k2: float  # a value of the parameters
+    k3: float  # a value of the parameters
+    k4: float  # a value of the parameters
+    k5: float  # a value of the parameters
+    k6: float  # a value of the parameters
+    k7: float  # a value of the parameters
     jsharp_0_0: float  # J#[0][0]
     jsharp_0_1: float  # J#[0][1]
     jsharp_0_2: float  # J#[0][2]
@@ -230,16 +257,28 @@ class Prepared(NamedTuple):
     jsharp_2_1: float  # J#[2][1]
     jsharp_2_2: float  # J#[2][2]
     jsharp_2_3: float  # J#[2][3]
-    k0: float  # a value of the parameters
-    k1: float  # a value of the parameters
-    k2: float  # a value of the parameters
-    k3: float  # a value of the parameters
+    j_0_0: float  # J[0][0]
+    j_0_1: float  # J[0][1]
+    j_0_2: float  # J[0][2]
+    j_1_0: float  # J[1][0]
+    j_1_1: float  # J[1][1]
+    j_1_2: float  # J[1][2]
+    j_2_0: float  # J[2][0]
+    j_2_1: float  # J[2][1]
+    j_2_2: float  # J[2][2]
+    j_3_0: float  # J[3][0]
+    j_3_1: float  # J[3][1]
+    j_3_2: float  # J[3][2]
+    k8: float  # a value of the parameters
+    k9: float  # a value of the parameters
+    k10: float  # a value of the parameters
+    k11: float  # a value of the parameters
 
 
 def prepare(params=None):
     """The Prepared values of ``params`` (a mapping as every function takes; None: the
     defaults): call it when the parameters change, pass the result in place of ``params``.
-    Operations: 232 (after CSE).
+    Operations: 470 (after CSE).
 
     Warns:
         SingularWarning: a prepared value is not finite (a singular geometry); it is kept as
@@ -292,12 +331,37 @@ def prepare(params=None):
         _k70 = -_x12
         _k71 = _x11
         _k72 = -_x11*_x2 - _x12*_x3
-        _g00 = _k00**2 + _k10**2 + _k20**2 + _k30**2 + lateral_weight*(_k40**2 + _k50**2 + _k60**2 + _k70**2)
-        _g01 = _k00*_k01 + _k10*_k11 + _k20*_k21 + _k30*_k31 + lateral_weight*(_k40*_k41 + _k50*_k51 + _k60*_k61 + _k70*_k71)
-        _g02 = _k00*_k02 + _k10*_k12 + _k20*_k22 + _k30*_k32 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72)
-        _g11 = _k01**2 + _k11**2 + _k21**2 + _k31**2 + lateral_weight*(_k41**2 + _k51**2 + _k61**2 + _k71**2)
-        _g12 = _k01*_k02 + _k11*_k12 + _k21*_k22 + _k31*_k32 + lateral_weight*(_k41*_k42 + _k51*_k52 + _k61*_k62 + _k71*_k72)
-        _g22 = _k02**2 + _k12**2 + _k22**2 + _k32**2 + lateral_weight*(_k42**2 + _k52**2 + _k62**2 + _k72**2)
+        _x14 = _k00**2
+        _x15 = _k10**2
+        _x16 = _k20**2
+        _x17 = _k30**2
+        _x18 = _k00*_k01
+        _x19 = _k10*_k11
+        _x20 = _k20*_k21
+        _x21 = _k30*_k31
+        _x22 = _k00*_k02
+        _x23 = _k10*_k12
+        _x24 = _k20*_k22
+        _x25 = _k30*_k32
+        _x26 = _k01**2
+        _x27 = _k11**2
+        _x28 = _k21**2
+        _x29 = _k31**2
+        _x30 = _k01*_k02
+        _x31 = _k11*_k12
+        _x32 = _k21*_k22
+        _x33 = _k31*_k32
+        _x34 = _k02**2
+        _x35 = _k12**2
+        _x36 = _k22**2
+        _x37 = _k32**2
+        _x57 = 2*_x18
+        _g00 = _x14 + _x15 + _x16 + _x17 + lateral_weight*(_k40**2 + _k50**2 + _k60**2 + _k70**2)
+        _g01 = _x18 + _x19 + _x20 + _x21 + lateral_weight*(_k40*_k41 + _k50*_k51 + _k60*_k61 + _k70*_k71)
+        _g02 = _x22 + _x23 + _x24 + _x25 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72)
+        _g11 = _x26 + _x27 + _x28 + _x29 + lateral_weight*(_k41**2 + _k51**2 + _k61**2 + _k71**2)
+        _g12 = _x30 + _x31 + _x32 + _x33 + lateral_weight*(_k41*_k42 + _k51*_k52 + _k61*_k62 + _k71*_k72)
+        _g22 = _x34 + _x35 + _x36 + _x37 + lateral_weight*(_k42**2 + _k52**2 + _k62**2 + _k72**2)
         _c00 = _g11*_g22 - _g12**2
         _c01 = -_g01*_g22 + _g02*_g12
         _c02 = _g01*_g12 - _g02*_g11
@@ -305,18 +369,67 @@ def prepare(params=None):
         _c12 = -_g00*_g12 + _g01*_g02
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-        _x14 = 1/_det
-        _x15 = _c00*_x14
-        _x16 = _c01*_x14
-        _x17 = _c02*_x14
-        _x18 = _c11*_x14
-        _x19 = _c12*_x14
-        _x20 = _k00*_x16 + _k01*_x18 + _k02*_x19
-        _x21 = _k10*_x16 + _k11*_x18 + _k12*_x19
-        _x22 = _k20*_x16 + _k21*_x18 + _k22*_x19
-        _x23 = _k30*_x16 + _k31*_x18 + _k32*_x19
-        _x24 = _c22*_x14
-        prepared = Prepared(_x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, _k00*_x15 + _k01*_x16 + _k02*_x17, _k10*_x15 + _k11*_x16 + _k12*_x17, _k20*_x15 + _k21*_x16 + _k22*_x17, _k30*_x15 + _k31*_x16 + _k32*_x17, _x20, _x21, _x22, _x23, _k00*_x17 + _k01*_x19 + _k02*_x24, _k10*_x17 + _k11*_x19 + _k12*_x24, _k20*_x17 + _k21*_x19 + _k22*_x24, _k30*_x17 + _k31*_x19 + _k32*_x24, -_x20, -_x21, -_x22, -_x23)
+        _x38 = 1/_det
+        _x39 = _c00*_x38
+        _x40 = _c01*_x38
+        _x41 = _c02*_x38
+        _x42 = _k00*_x39 + _k01*_x40 + _k02*_x41
+        _x43 = _k10*_x39 + _k11*_x40 + _k12*_x41
+        _x44 = _k20*_x39 + _k21*_x40 + _k22*_x41
+        _x45 = _k30*_x39 + _k31*_x40 + _k32*_x41
+        _x46 = _c11*_x38
+        _x47 = _c12*_x38
+        _x48 = _k00*_x40 + _k01*_x46 + _k02*_x47
+        _x49 = _k10*_x40 + _k11*_x46 + _k12*_x47
+        _x50 = _k20*_x40 + _k21*_x46 + _k22*_x47
+        _x51 = _k30*_x40 + _k31*_x46 + _k32*_x47
+        _x52 = _c22*_x38
+        _x53 = _k00*_x41 + _k01*_x47 + _k02*_x52
+        _x54 = _k10*_x41 + _k11*_x47 + _k12*_x52
+        _x55 = _k20*_x41 + _k21*_x47 + _k22*_x52
+        _x56 = _k30*_x41 + _k31*_x47 + _k32*_x52
+        _x58 = 1/_det**2
+        _x59 = _c00*_c01*_x58
+        _x60 = 2*_x59
+        _x61 = _c02*_x58
+        _x62 = _c00*_x61
+        _x63 = 2*_x62
+        _x64 = _c01*_x61
+        _x65 = 2*_x64
+        _x66 = _c00**2*_x58
+        _x67 = _c01**2*_x58
+        _x68 = _c02**2*_x58
+        _x69 = _c12*_x58
+        _x70 = _c00*_x69
+        _x71 = _c22*_x58
+        _x72 = _c00*_x71
+        _x73 = _c01*_x71
+        _x74 = _c12*_x61
+        _x75 = _c01*_x69
+        _x76 = _c22*_x61
+        _x77 = 2*_x74
+        _x78 = 2*_x76
+        _x79 = 2*_c22*_x69
+        _x80 = _c12**2*_x58
+        _x81 = _c22**2*_x58
+        _kk00 = _x42
+        _kk01 = _x43
+        _kk02 = _x44
+        _kk03 = _x45
+        _kk20 = _x53
+        _kk21 = _x54
+        _kk22 = _x55
+        _kk23 = _x56
+        _ks00 = _x14*_x66 + _x15*_x66 + _x16*_x66 + _x17*_x66 + _x19*_x60 + _x20*_x60 + _x21*_x60 + _x22*_x63 + _x23*_x63 + _x24*_x63 + _x25*_x63 + _x26*_x67 + _x27*_x67 + _x28*_x67 + _x29*_x67 + _x30*_x65 + _x31*_x65 + _x32*_x65 + _x33*_x65 + _x34*_x68 + _x35*_x68 + _x36*_x68 + _x37*_x68 + _x57*_x59
+        _ks01 = _x14*_x62 + _x15*_x62 + _x16*_x62 + _x17*_x62 + _x18*_x64 + _x18*_x70 + _x19*_x64 + _x19*_x70 + _x20*_x64 + _x20*_x70 + _x21*_x64 + _x21*_x70 + _x22*_x68 + _x22*_x72 + _x23*_x68 + _x23*_x72 + _x24*_x68 + _x24*_x72 + _x25*_x68 + _x25*_x72 + _x26*_x75 + _x27*_x75 + _x28*_x75 + _x29*_x75 + _x30*_x73 + _x30*_x74 + _x31*_x73 + _x31*_x74 + _x32*_x73 + _x32*_x74 + _x33*_x73 + _x33*_x74 + _x34*_x76 + _x35*_x76 + _x36*_x76 + _x37*_x76
+        _ks11 = _x14*_x68 + _x15*_x68 + _x16*_x68 + _x17*_x68 + _x19*_x77 + _x20*_x77 + _x21*_x77 + _x22*_x78 + _x23*_x78 + _x24*_x78 + _x25*_x78 + _x26*_x80 + _x27*_x80 + _x28*_x80 + _x29*_x80 + _x30*_x79 + _x31*_x79 + _x32*_x79 + _x33*_x79 + _x34*_x81 + _x35*_x81 + _x36*_x81 + _x37*_x81 + _x57*_x74
+        _ksdet = _ks00*_ks11 - _ks01**2
+        _x82 = 1/_ksdet
+        _x83 = _kk00*_x82
+        _x84 = _kk01*_x82
+        _x85 = _kk02*_x82
+        _x86 = _kk03*_x82
+        prepared = Prepared(_kk20*_ks00*_x82 - _ks01*_x83, -_kk20*_ks01*_x82 + _ks11*_x83, _kk21*_ks00*_x82 - _ks01*_x84, -_kk21*_ks01*_x82 + _ks11*_x84, _kk22*_ks00*_x82 - _ks01*_x85, -_kk22*_ks01*_x82 + _ks11*_x85, _kk23*_ks00*_x82 - _ks01*_x86, -_kk23*_ks01*_x82 + _ks11*_x86, _x42, _x43, _x44, _x45, _x48, _x49, _x50, _x51, _x53, _x54, _x55, _x56, _x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, -_x48, -_x49, -_x50, -_x51)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -325,7 +438,7 @@ def prepare(params=None):
 
 
 def ik_local(twist, params=None):
-    r"""Inverse kinematics in the body frame: u = J \xi.
+    r"""Inverse kinematics in the body frame: u = K_S^\top (K_S K_S^\top)^{-1} S \xi.
 
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
@@ -335,51 +448,170 @@ def ik_local(twist, params=None):
     Returns:
         (..., 4) inputs: [v_front_left m/s, v_rear_left m/s, v_front_right m/s, v_rear_right m/s]
 
-    Operations: 44 (after CSE).
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        TwistNotAchievableWarning: the requested velocity is not achievable (FK of the result
+            misses it by more than ACHIEVABLE_RTOL relative); the result gives the achievable
+            one nearest to it, in the least-squares sense (C returns ERR_UNACHIEVABLE).
+
+    Operations: 454 (after CSE).
     """
     if type(params) is Prepared:
         return _ik_local_prepared(twist, params)
     p = _params(params)
     L = p["L"]
     T = p["T"]
+    lateral_weight = p["lateral_weight"]
     delta_front_left = p["delta_front_left"]
     delta_rear_left = p["delta_rear_left"]
     delta_front_right = p["delta_front_right"]
     delta_rear_right = p["delta_rear_right"]
     twist = _array(twist, 3, "twist")
-    _x0 = np.cos(delta_front_left)
-    _x1 = np.sin(delta_front_left)
-    _x2 = (1/2)*L
-    _x3 = (1/2)*T
-    _x4 = np.cos(delta_rear_left)
-    _x5 = np.sin(delta_rear_left)
-    _x6 = np.cos(delta_front_right)
-    _x7 = np.sin(delta_front_right)
-    _x8 = np.cos(delta_rear_right)
-    _x9 = np.sin(delta_rear_right)
-    J = (_x0, _x1, -_x0*_x3 + _x1*_x2, _x4, _x5, -_x2*_x5 - _x3*_x4, _x6, _x7, _x2*_x7 + _x3*_x6, _x8, _x9, (1/2)*T*_x8 - _x2*_x9,)  # row-major 4 x 3
-    return _matvec(J, (4, 3), twist[..., 0:3])
+    vx = twist[..., 0]
+    omega = twist[..., 2]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_front_left)
+        _x1 = np.sin(delta_front_left)
+        _x2 = (1/2)*L
+        _x3 = (1/2)*T
+        _x4 = np.cos(delta_rear_left)
+        _x5 = np.sin(delta_rear_left)
+        _x6 = np.cos(delta_front_right)
+        _x7 = np.sin(delta_front_right)
+        _x8 = np.cos(delta_rear_right)
+        _x9 = np.sin(delta_rear_right)
+        _k00 = _x0
+        _k01 = _x1
+        _k02 = -_x0*_x3 + _x1*_x2
+        _k10 = _x4
+        _k11 = _x5
+        _k12 = -_x2*_x5 - _x3*_x4
+        _k20 = _x6
+        _k21 = _x7
+        _k22 = _x2*_x7 + _x3*_x6
+        _k30 = _x8
+        _k31 = _x9
+        _k32 = (1/2)*T*_x8 - _x2*_x9
+        _k40 = -_x1
+        _k41 = _x0
+        _k42 = _x0*_x2 + _x1*_x3
+        _k50 = -_x5
+        _k51 = _x4
+        _k52 = (1/2)*T*_x5 - _x2*_x4
+        _k60 = -_x7
+        _k61 = _x6
+        _k62 = _x2*_x6 - _x3*_x7
+        _k70 = -_x9
+        _k71 = _x8
+        _k72 = -_x2*_x8 - _x3*_x9
+        _x10 = _k00**2
+        _x11 = _k10**2
+        _x12 = _k20**2
+        _x13 = _k30**2
+        _x14 = _k00*_k01
+        _x15 = _k10*_k11
+        _x16 = _k20*_k21
+        _x17 = _k30*_k31
+        _x18 = _k00*_k02
+        _x19 = _k10*_k12
+        _x20 = _k20*_k22
+        _x21 = _k30*_k32
+        _x22 = _k01**2
+        _x23 = _k11**2
+        _x24 = _k21**2
+        _x25 = _k31**2
+        _x26 = _k01*_k02
+        _x27 = _k11*_k12
+        _x28 = _k21*_k22
+        _x29 = _k31*_k32
+        _x30 = _k02**2
+        _x31 = _k12**2
+        _x32 = _k22**2
+        _x33 = _k32**2
+        _x41 = 2*_x14
+        _g00 = _x10 + _x11 + _x12 + _x13 + lateral_weight*(_k40**2 + _k50**2 + _k60**2 + _k70**2)
+        _g01 = _x14 + _x15 + _x16 + _x17 + lateral_weight*(_k40*_k41 + _k50*_k51 + _k60*_k61 + _k70*_k71)
+        _g02 = _x18 + _x19 + _x20 + _x21 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72)
+        _g11 = _x22 + _x23 + _x24 + _x25 + lateral_weight*(_k41**2 + _k51**2 + _k61**2 + _k71**2)
+        _g12 = _x26 + _x27 + _x28 + _x29 + lateral_weight*(_k41*_k42 + _k51*_k52 + _k61*_k62 + _k71*_k72)
+        _g22 = _x30 + _x31 + _x32 + _x33 + lateral_weight*(_k42**2 + _k52**2 + _k62**2 + _k72**2)
+        _c00 = _g11*_g22 - _g12**2
+        _c01 = -_g01*_g22 + _g02*_g12
+        _c02 = _g01*_g12 - _g02*_g11
+        _c12 = -_g00*_g12 + _g01*_g02
+        _c22 = _g00*_g11 - _g01**2
+        _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+        _x34 = 1/_det
+        _x35 = _c00*_x34
+        _x36 = _c01*_x34
+        _x37 = _c02*_x34
+        _x39 = _c12*_x34
+        _x40 = _c22*_x34
+        _x42 = 1/_det**2
+        _x43 = _c00*_c01*_x42
+        _x44 = 2*_x43
+        _x45 = _c02*_x42
+        _x46 = _c00*_x45
+        _x47 = 2*_x46
+        _x48 = _c01*_x45
+        _x49 = 2*_x48
+        _x50 = _c00**2*_x42
+        _x51 = _c01**2*_x42
+        _x52 = _c02**2*_x42
+        _x53 = _c12*_x42
+        _x54 = _c00*_x53
+        _x55 = _c22*_x42
+        _x56 = _c00*_x55
+        _x57 = _c01*_x55
+        _x58 = _c12*_x45
+        _x59 = _c01*_x53
+        _x60 = _c22*_x45
+        _x61 = 2*_x58
+        _x62 = 2*_x60
+        _x63 = 2*_c22*_x53
+        _x64 = _c12**2*_x42
+        _x65 = _c22**2*_x42
+        _kk00 = _k00*_x35 + _k01*_x36 + _k02*_x37
+        _kk01 = _k10*_x35 + _k11*_x36 + _k12*_x37
+        _kk02 = _k20*_x35 + _k21*_x36 + _k22*_x37
+        _kk03 = _k30*_x35 + _k31*_x36 + _k32*_x37
+        _kk20 = _k00*_x37 + _k01*_x39 + _k02*_x40
+        _kk21 = _k10*_x37 + _k11*_x39 + _k12*_x40
+        _kk22 = _k20*_x37 + _k21*_x39 + _k22*_x40
+        _kk23 = _k30*_x37 + _k31*_x39 + _k32*_x40
+        _ks00 = _x10*_x50 + _x11*_x50 + _x12*_x50 + _x13*_x50 + _x15*_x44 + _x16*_x44 + _x17*_x44 + _x18*_x47 + _x19*_x47 + _x20*_x47 + _x21*_x47 + _x22*_x51 + _x23*_x51 + _x24*_x51 + _x25*_x51 + _x26*_x49 + _x27*_x49 + _x28*_x49 + _x29*_x49 + _x30*_x52 + _x31*_x52 + _x32*_x52 + _x33*_x52 + _x41*_x43
+        _ks01 = _x10*_x46 + _x11*_x46 + _x12*_x46 + _x13*_x46 + _x14*_x48 + _x14*_x54 + _x15*_x48 + _x15*_x54 + _x16*_x48 + _x16*_x54 + _x17*_x48 + _x17*_x54 + _x18*_x52 + _x18*_x56 + _x19*_x52 + _x19*_x56 + _x20*_x52 + _x20*_x56 + _x21*_x52 + _x21*_x56 + _x22*_x59 + _x23*_x59 + _x24*_x59 + _x25*_x59 + _x26*_x57 + _x26*_x58 + _x27*_x57 + _x27*_x58 + _x28*_x57 + _x28*_x58 + _x29*_x57 + _x29*_x58 + _x30*_x60 + _x31*_x60 + _x32*_x60 + _x33*_x60
+        _ks11 = _x10*_x52 + _x11*_x52 + _x12*_x52 + _x13*_x52 + _x15*_x61 + _x16*_x61 + _x17*_x61 + _x18*_x62 + _x19*_x62 + _x20*_x62 + _x21*_x62 + _x22*_x64 + _x23*_x64 + _x24*_x64 + _x25*_x64 + _x26*_x63 + _x27*_x63 + _x28*_x63 + _x29*_x63 + _x30*_x65 + _x31*_x65 + _x32*_x65 + _x33*_x65 + _x41*_x58
+        _ksdet = _ks00*_ks11 - _ks01**2
+        _x66 = 1/_ksdet
+        _x67 = _kk00*_x66
+        _x68 = _kk01*_x66
+        _x69 = _kk02*_x66
+        _x70 = _kk03*_x66
+        u = _assemble((omega*(_kk20*_ks00*_x66 - _ks01*_x67) + vx*(-_kk20*_ks01*_x66 + _ks11*_x67), omega*(_kk21*_ks00*_x66 - _ks01*_x68) + vx*(-_kk21*_ks01*_x66 + _ks11*_x68), omega*(_kk22*_ks00*_x66 - _ks01*_x69) + vx*(-_kk22*_ks01*_x66 + _ks11*_x69), omega*(_kk23*_ks00*_x66 - _ks01*_x70) + vx*(-_kk23*_ks01*_x66 + _ks11*_x70),), (4,), twist[..., 0])
+    _achievable("ik_local", twist, fk_local(u, params))
+    return _finite("ik_local", u, 1, twist)
 def _ik_local_prepared(twist, pp):
-    """ik_local from the prepared values (prepare(params)). Operations: 20."""
-    j_0_0 = pp.j_0_0
-    j_0_1 = pp.j_0_1
-    j_0_2 = pp.j_0_2
-    j_1_0 = pp.j_1_0
-    j_1_1 = pp.j_1_1
-    j_1_2 = pp.j_1_2
-    j_2_0 = pp.j_2_0
-    j_2_1 = pp.j_2_1
-    j_2_2 = pp.j_2_2
-    j_3_0 = pp.j_3_0
-    j_3_1 = pp.j_3_1
-    j_3_2 = pp.j_3_2
+    """ik_local from the prepared values (prepare(params)). Operations: 12."""
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    k5 = pp.k5
+    k6 = pp.k6
+    k7 = pp.k7
     twist = _array(twist, 3, "twist")
-    J = (j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2, j_3_0, j_3_1, j_3_2,)  # row-major 4 x 3
-    return _matvec(J, (4, 3), twist[..., 0:3])
+    vx = twist[..., 0]
+    omega = twist[..., 2]
+    u = _assemble((k0*omega + k1*vx, k2*omega + k3*vx, k4*omega + k5*vx, k6*omega + k7*vx,), (4,), twist[..., 0])
+    _achievable("ik_local", twist, _fk_local_prepared(u, pp))
+    return u
 
 
 def ik_global(pose, pose_dot, params=None):
-    r"""Inverse kinematics from the world-frame velocity: u = J R(\theta)^\top \dot q.
+    r"""Inverse kinematics from the world-frame velocity: u = K_S^\top (K_S K_S^\top)^{-1} S \xi,\ \xi = R(\theta)^\top \dot q.
 
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
@@ -390,13 +622,21 @@ def ik_global(pose, pose_dot, params=None):
     Returns:
         (..., 4) inputs: [v_front_left m/s, v_rear_left m/s, v_front_right m/s, v_rear_right m/s]
 
-    Operations: 52 (after CSE).
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        TwistNotAchievableWarning: the requested velocity is not achievable (FK of the result
+            misses it by more than ACHIEVABLE_RTOL relative); the result gives the achievable
+            one nearest to it, in the least-squares sense (C returns ERR_UNACHIEVABLE).
+
+    Operations: 459 (after CSE).
     """
     if type(params) is Prepared:
         return _ik_global_prepared(pose, pose_dot, params)
     p = _params(params)
     L = p["L"]
     T = p["T"]
+    lateral_weight = p["lateral_weight"]
     delta_front_left = p["delta_front_left"]
     delta_rear_left = p["delta_rear_left"]
     delta_front_right = p["delta_front_right"]
@@ -407,37 +647,142 @@ def ik_global(pose, pose_dot, params=None):
     xdot = pose_dot[..., 0]
     ydot = pose_dot[..., 1]
     thetadot = pose_dot[..., 2]
-    _x0 = np.cos(theta)
-    _x1 = np.sin(theta)
-    vx = _x0*xdot + _x1*ydot
-    vy = _x0*ydot - _x1*xdot
-    omega = thetadot
-    _x2 = np.cos(delta_front_left)
-    _x3 = np.sin(delta_front_left)
-    _x4 = (1/2)*L
-    _x5 = (1/2)*T
-    _x6 = np.cos(delta_rear_left)
-    _x7 = np.sin(delta_rear_left)
-    _x8 = np.cos(delta_front_right)
-    _x9 = np.sin(delta_front_right)
-    _x10 = np.cos(delta_rear_right)
-    _x11 = np.sin(delta_rear_right)
-    J = (_x2, _x3, -_x2*_x5 + _x3*_x4, _x6, _x7, -_x4*_x7 - _x5*_x6, _x8, _x9, _x4*_x9 + _x5*_x8, _x10, _x11, (1/2)*T*_x10 - _x11*_x4,)  # row-major 4 x 3
-    return _matvec(J, (4, 3), _vector(vx, vy, omega))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(theta)
+        _x1 = np.sin(theta)
+        _x2 = np.cos(delta_front_left)
+        _x3 = np.sin(delta_front_left)
+        _x4 = (1/2)*L
+        _x5 = (1/2)*T
+        _x6 = np.cos(delta_rear_left)
+        _x7 = np.sin(delta_rear_left)
+        _x8 = np.cos(delta_front_right)
+        _x9 = np.sin(delta_front_right)
+        _x10 = np.cos(delta_rear_right)
+        _x11 = np.sin(delta_rear_right)
+        _vx_body = _x0*xdot + _x1*ydot
+        _omega_body = thetadot
+        _k00 = _x2
+        _k01 = _x3
+        _k02 = -_x2*_x5 + _x3*_x4
+        _k10 = _x6
+        _k11 = _x7
+        _k12 = -_x4*_x7 - _x5*_x6
+        _k20 = _x8
+        _k21 = _x9
+        _k22 = _x4*_x9 + _x5*_x8
+        _k30 = _x10
+        _k31 = _x11
+        _k32 = (1/2)*T*_x10 - _x11*_x4
+        _k40 = -_x3
+        _k41 = _x2
+        _k42 = _x2*_x4 + _x3*_x5
+        _k50 = -_x7
+        _k51 = _x6
+        _k52 = (1/2)*T*_x7 - _x4*_x6
+        _k60 = -_x9
+        _k61 = _x8
+        _k62 = _x4*_x8 - _x5*_x9
+        _k70 = -_x11
+        _k71 = _x10
+        _k72 = -_x10*_x4 - _x11*_x5
+        _x12 = _k00**2
+        _x13 = _k10**2
+        _x14 = _k20**2
+        _x15 = _k30**2
+        _x16 = _k00*_k01
+        _x17 = _k10*_k11
+        _x18 = _k20*_k21
+        _x19 = _k30*_k31
+        _x20 = _k00*_k02
+        _x21 = _k10*_k12
+        _x22 = _k20*_k22
+        _x23 = _k30*_k32
+        _x24 = _k01**2
+        _x25 = _k11**2
+        _x26 = _k21**2
+        _x27 = _k31**2
+        _x28 = _k01*_k02
+        _x29 = _k11*_k12
+        _x30 = _k21*_k22
+        _x31 = _k31*_k32
+        _x32 = _k02**2
+        _x33 = _k12**2
+        _x34 = _k22**2
+        _x35 = _k32**2
+        _x43 = 2*_x16
+        _g00 = _x12 + _x13 + _x14 + _x15 + lateral_weight*(_k40**2 + _k50**2 + _k60**2 + _k70**2)
+        _g01 = _x16 + _x17 + _x18 + _x19 + lateral_weight*(_k40*_k41 + _k50*_k51 + _k60*_k61 + _k70*_k71)
+        _g02 = _x20 + _x21 + _x22 + _x23 + lateral_weight*(_k40*_k42 + _k50*_k52 + _k60*_k62 + _k70*_k72)
+        _g11 = _x24 + _x25 + _x26 + _x27 + lateral_weight*(_k41**2 + _k51**2 + _k61**2 + _k71**2)
+        _g12 = _x28 + _x29 + _x30 + _x31 + lateral_weight*(_k41*_k42 + _k51*_k52 + _k61*_k62 + _k71*_k72)
+        _g22 = _x32 + _x33 + _x34 + _x35 + lateral_weight*(_k42**2 + _k52**2 + _k62**2 + _k72**2)
+        _c00 = _g11*_g22 - _g12**2
+        _c01 = -_g01*_g22 + _g02*_g12
+        _c02 = _g01*_g12 - _g02*_g11
+        _c12 = -_g00*_g12 + _g01*_g02
+        _c22 = _g00*_g11 - _g01**2
+        _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+        _x36 = 1/_det
+        _x37 = _c00*_x36
+        _x38 = _c01*_x36
+        _x39 = _c02*_x36
+        _x41 = _c12*_x36
+        _x42 = _c22*_x36
+        _x44 = 1/_det**2
+        _x45 = _c00*_c01*_x44
+        _x46 = 2*_x45
+        _x47 = _c02*_x44
+        _x48 = _c00*_x47
+        _x49 = 2*_x48
+        _x50 = _c01*_x47
+        _x51 = 2*_x50
+        _x52 = _c00**2*_x44
+        _x53 = _c01**2*_x44
+        _x54 = _c02**2*_x44
+        _x55 = _c12*_x44
+        _x56 = _c00*_x55
+        _x57 = _c22*_x44
+        _x58 = _c00*_x57
+        _x59 = _c01*_x57
+        _x60 = _c12*_x47
+        _x61 = _c01*_x55
+        _x62 = _c22*_x47
+        _x63 = 2*_x60
+        _x64 = 2*_x62
+        _x65 = 2*_c22*_x55
+        _x66 = _c12**2*_x44
+        _x67 = _c22**2*_x44
+        _kk00 = _k00*_x37 + _k01*_x38 + _k02*_x39
+        _kk01 = _k10*_x37 + _k11*_x38 + _k12*_x39
+        _kk02 = _k20*_x37 + _k21*_x38 + _k22*_x39
+        _kk03 = _k30*_x37 + _k31*_x38 + _k32*_x39
+        _kk20 = _k00*_x39 + _k01*_x41 + _k02*_x42
+        _kk21 = _k10*_x39 + _k11*_x41 + _k12*_x42
+        _kk22 = _k20*_x39 + _k21*_x41 + _k22*_x42
+        _kk23 = _k30*_x39 + _k31*_x41 + _k32*_x42
+        _ks00 = _x12*_x52 + _x13*_x52 + _x14*_x52 + _x15*_x52 + _x17*_x46 + _x18*_x46 + _x19*_x46 + _x20*_x49 + _x21*_x49 + _x22*_x49 + _x23*_x49 + _x24*_x53 + _x25*_x53 + _x26*_x53 + _x27*_x53 + _x28*_x51 + _x29*_x51 + _x30*_x51 + _x31*_x51 + _x32*_x54 + _x33*_x54 + _x34*_x54 + _x35*_x54 + _x43*_x45
+        _ks01 = _x12*_x48 + _x13*_x48 + _x14*_x48 + _x15*_x48 + _x16*_x50 + _x16*_x56 + _x17*_x50 + _x17*_x56 + _x18*_x50 + _x18*_x56 + _x19*_x50 + _x19*_x56 + _x20*_x54 + _x20*_x58 + _x21*_x54 + _x21*_x58 + _x22*_x54 + _x22*_x58 + _x23*_x54 + _x23*_x58 + _x24*_x61 + _x25*_x61 + _x26*_x61 + _x27*_x61 + _x28*_x59 + _x28*_x60 + _x29*_x59 + _x29*_x60 + _x30*_x59 + _x30*_x60 + _x31*_x59 + _x31*_x60 + _x32*_x62 + _x33*_x62 + _x34*_x62 + _x35*_x62
+        _ks11 = _x12*_x54 + _x13*_x54 + _x14*_x54 + _x15*_x54 + _x17*_x63 + _x18*_x63 + _x19*_x63 + _x20*_x64 + _x21*_x64 + _x22*_x64 + _x23*_x64 + _x24*_x66 + _x25*_x66 + _x26*_x66 + _x27*_x66 + _x28*_x65 + _x29*_x65 + _x30*_x65 + _x31*_x65 + _x32*_x67 + _x33*_x67 + _x34*_x67 + _x35*_x67 + _x43*_x60
+        _ksdet = _ks00*_ks11 - _ks01**2
+        _x68 = 1/_ksdet
+        _x69 = _kk00*_x68
+        _x70 = _kk01*_x68
+        _x71 = _kk02*_x68
+        _x72 = _kk03*_x68
+        u = _assemble((_omega_body*(_kk20*_ks00*_x68 - _ks01*_x69) + _vx_body*(-_kk20*_ks01*_x68 + _ks11*_x69), _omega_body*(_kk21*_ks00*_x68 - _ks01*_x70) + _vx_body*(-_kk21*_ks01*_x68 + _ks11*_x70), _omega_body*(_kk22*_ks00*_x68 - _ks01*_x71) + _vx_body*(-_kk22*_ks01*_x68 + _ks11*_x71), _omega_body*(_kk23*_ks00*_x68 - _ks01*_x72) + _vx_body*(-_kk23*_ks01*_x68 + _ks11*_x72),), (4,), pose[..., 0], pose_dot[..., 0])
+    _achievable("ik_global", pose_dot, fk_global(pose, u, params))
+    return _finite("ik_global", u, 1, pose, pose_dot)
 def _ik_global_prepared(pose, pose_dot, pp):
-    """ik_global from the prepared values (prepare(params)). Operations: 28."""
-    j_0_0 = pp.j_0_0
-    j_0_1 = pp.j_0_1
-    j_0_2 = pp.j_0_2
-    j_1_0 = pp.j_1_0
-    j_1_1 = pp.j_1_1
-    j_1_2 = pp.j_1_2
-    j_2_0 = pp.j_2_0
-    j_2_1 = pp.j_2_1
-    j_2_2 = pp.j_2_2
-    j_3_0 = pp.j_3_0
-    j_3_1 = pp.j_3_1
-    j_3_2 = pp.j_3_2
+    """ik_global from the prepared values (prepare(params)). Operations: 17."""
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    k5 = pp.k5
+    k6 = pp.k6
+    k7 = pp.k7
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     pose_dot = _array(pose_dot, 3, "pose_dot")
@@ -446,11 +791,11 @@ def _ik_global_prepared(pose, pose_dot, pp):
     thetadot = pose_dot[..., 2]
     _x0 = np.cos(theta)
     _x1 = np.sin(theta)
-    vx = _x0*xdot + _x1*ydot
-    vy = _x0*ydot - _x1*xdot
-    omega = thetadot
-    J = (j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2, j_3_0, j_3_1, j_3_2,)  # row-major 4 x 3
-    return _matvec(J, (4, 3), _vector(vx, vy, omega))
+    _vx_body = _x0*xdot + _x1*ydot
+    _omega_body = thetadot
+    u = _assemble((_omega_body*k0 + _vx_body*k1, _omega_body*k2 + _vx_body*k3, _omega_body*k4 + _vx_body*k5, _omega_body*k6 + _vx_body*k7,), (4,), pose[..., 0], pose_dot[..., 0])
+    _achievable("ik_global", pose_dot, _fk_global_prepared(pose, u, pp))
+    return u
 
 
 def fk_local(u, params=None):
@@ -1057,13 +1402,13 @@ def _dfdu_prepared(pose, u, pp):
     jsharp_2_1 = pp.jsharp_2_1
     jsharp_2_2 = pp.jsharp_2_2
     jsharp_2_3 = pp.jsharp_2_3
-    k0 = pp.k0
-    k1 = pp.k1
-    k2 = pp.k2
-    k3 = pp.k3
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    k11 = pp.k11
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 4, "u")
     _x0 = np.cos(theta)
     _x1 = np.sin(theta)
-    return _assemble((_x0*jsharp_0_0 + _x1*k0, _x0*jsharp_0_1 + _x1*k1, _x0*jsharp_0_2 + _x1*k2, _x0*jsharp_0_3 + _x1*k3, _x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,), (3, 4), pose[..., 0], u[..., 0])
+    return _assemble((_x0*jsharp_0_0 + _x1*k8, _x0*jsharp_0_1 + _x1*k9, _x0*jsharp_0_2 + _x1*k10, _x0*jsharp_0_3 + _x1*k11, _x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,), (3, 4), pose[..., 0], u[..., 0])

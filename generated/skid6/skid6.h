@@ -14,6 +14,7 @@
  * q_dot = R(theta) xi. Wheel speeds are tangential (m/s).
  * Structural class: type (1,0): delta_m = 1, delta_s = 0, non-holonomic, not one of Campion's five types.
  * Forward kinematics: J# = (A^T A + w B^T B)^-1 A^T: the twist minimising the squared contact-velocity residuals (rolling rows A of the driven wheels, sliding rows B of the fixed and steered wheels at their actual angles, weighted by w = lateral_weight).
+ * Inverse kinematics: u = K_S^+ S xi = K_S^T (K_S K_S^T)^-1 S xi with S selecting vx, omega (rank K = 2: K = S^T K_S at nominal, the other components are never produced; the least-norm wheel speeds); a twist outside the range of K gives the achievable twist K K^+ xi nearest to it.
  *
  * Inputs u[6], in order:
  *   0  v_front_left [m/s]
@@ -31,13 +32,17 @@
  *     infinite input or parameter (in euler_step also the new pose).
  *   SKID6_ERR_TIME_STEP: euler_step's dt is negative or not finite (a clock that ran
  *     backwards or a broken timer: dt = 0 is a valid, empty step).
+ *   SKID6_ERR_UNACHIEVABLE: the IK was asked for a velocity the robot cannot achieve
+ *     (FK of the result misses it by more than SKID6_ACHIEVABLE_RTOL relative): the
+ *     exception to the rule above, the output is written, the inputs of the nearest
+ *     achievable velocity (least squares over [vx, vy, omega]).
  * Checked by every function: each result with isfinite() (and each value that divides),
  * each steering angle against its limit. The caller's duty: valid pointers to arrays of the
  * documented sizes (NULL is the caller's error and is not checked; with GCC and Clang,
  * SKID6_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 1872.
+ * Operation count (after CSE, all functions): 3055.
  */
 #ifndef SKID6_H
 #define SKID6_H
@@ -73,6 +78,7 @@ extern "C" {
 #define SKID6_PRIV_IS_FLOAT_double 0
 #if SKID6_PRIV_CAT(SKID6_PRIV_IS_FLOAT_, SKID6_REAL)
 #define SKID6_LIT(x) x##F
+#define SKID6_ACHIEVABLE_RTOL SKID6_LIT(1e-4)
 #define SKID6_SIN sinf
 #define SKID6_COS cosf
 #define SKID6_TAN tanf
@@ -83,6 +89,7 @@ extern "C" {
 #define SKID6_POW powf
 #else
 #define SKID6_LIT(x) x
+#define SKID6_ACHIEVABLE_RTOL SKID6_LIT(1e-9)
 #define SKID6_SIN sin
 #define SKID6_COS cos
 #define SKID6_TAN tan
@@ -97,6 +104,7 @@ extern "C" {
 #define SKID6_ERR_SINGULAR (-1)
 #define SKID6_ERR_STEER_LIMIT (-2)
 #define SKID6_ERR_TIME_STEP (-3)
+#define SKID6_ERR_UNACHIEVABLE (-4)
 #define SKID6_N_INPUTS 6
 #define SKID6_N_WHEEL_SPEEDS 6
 #define SKID6_N_STEERING 0
@@ -131,10 +139,14 @@ static inline SKID6_NONNULL void skid6_params_default(skid6_params_t *p)
 }
 
 
+/* the inverse kinematics tests its result with the forward kinematics, defined below */
+static inline SKID6_NONNULL int skid6_fk_local(const skid6_params_t *p, const SKID6_REAL u[6], SKID6_REAL twist[3]);
+static inline SKID6_NONNULL int skid6_fk_global(const skid6_params_t *p, const SKID6_REAL pose[3], const SKID6_REAL u[6], SKID6_REAL pose_dot[3]);
+
 /**
  * @brief Inverse kinematics in the body frame.
  *
- * \f$ u = J \xi \f$
+ * \f$ u = K_S^\top (K_S K_S^\top)^{-1} S \xi \f$
  *
  * @param[in]  p  parameters
  * @param[in]  twist  body twist [vx, vy, omega] (3): vx [m/s], vy [m/s], omega [rad/s]
@@ -142,14 +154,19 @@ static inline SKID6_NONNULL void skid6_params_default(skid6_params_t *p)
  * @return SKID6_OK;
  *         SKID6_ERR_SINGULAR if a result is not finite (a singular configuration, or a
  *         NaN or infinite input or parameter).
- *         The output is written only on success.
+ *         SKID6_ERR_UNACHIEVABLE if the velocity asked for is not achievable: the
+ *         forward kinematics of the result misses it by more than SKID6_ACHIEVABLE_RTOL
+ *         relative (Euclidean norm over [vx, vy, omega]); the output is then written all
+ *         the same, the inputs of the nearest achievable velocity (least squares).
+ *         Otherwise the output is written only on success.
  *
- * Operations: 61 (after CSE).
+ * Operations: 654 (after CSE).
  */
 static inline SKID6_NONNULL int skid6_ik_local(const skid6_params_t *p, const SKID6_REAL twist[3], SKID6_REAL u[6])
 {
     const SKID6_REAL L = p->L;
     const SKID6_REAL T = p->T;
+    const SKID6_REAL lateral_weight = p->lateral_weight;
     const SKID6_REAL delta_front_left = p->delta_front_left;
     const SKID6_REAL delta_middle_left = p->delta_middle_left;
     const SKID6_REAL delta_rear_left = p->delta_rear_left;
@@ -157,37 +174,151 @@ static inline SKID6_NONNULL int skid6_ik_local(const skid6_params_t *p, const SK
     const SKID6_REAL delta_middle_right = p->delta_middle_right;
     const SKID6_REAL delta_rear_right = p->delta_rear_right;
     const SKID6_REAL vx = twist[0];
-    const SKID6_REAL vy = twist[1];
     const SKID6_REAL omega = twist[2];
     const SKID6_REAL _x0 = SKID6_COS(delta_front_left);
     const SKID6_REAL _x1 = SKID6_SIN(delta_front_left);
     const SKID6_REAL _x2 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*L;
     const SKID6_REAL _x3 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*T;
     const SKID6_REAL _x4 = SKID6_COS(delta_middle_left);
-    const SKID6_REAL _x5 = SKID6_COS(delta_rear_left);
-    const SKID6_REAL _x6 = SKID6_SIN(delta_rear_left);
-    const SKID6_REAL _x7 = SKID6_COS(delta_front_right);
-    const SKID6_REAL _x8 = SKID6_SIN(delta_front_right);
-    const SKID6_REAL _x9 = SKID6_COS(delta_middle_right);
-    const SKID6_REAL _x10 = SKID6_COS(delta_rear_right);
-    const SKID6_REAL _x11 = SKID6_SIN(delta_rear_right);
-    const SKID6_REAL _j_0_2 = -_x0*_x3 + _x1*_x2;
-    const SKID6_REAL _j_1_1 = SKID6_SIN(delta_middle_left);
-    const SKID6_REAL _j_1_2 = -_x3*_x4;
-    const SKID6_REAL _j_2_2 = -_x2*_x6 - _x3*_x5;
-    const SKID6_REAL _j_3_2 = _x2*_x8 + _x3*_x7;
-    const SKID6_REAL _j_4_1 = SKID6_SIN(delta_middle_right);
-    const SKID6_REAL _j_4_2 = _x3*_x9;
-    const SKID6_REAL _j_5_2 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*T*_x10 - _x11*_x2;
-    const SKID6_REAL _out0 = _j_0_2*omega + _x0*vx + _x1*vy;
-    const SKID6_REAL _out1 = _j_1_1*vy + _j_1_2*omega + _x4*vx;
-    const SKID6_REAL _out2 = _j_2_2*omega + _x5*vx + _x6*vy;
-    const SKID6_REAL _out3 = _j_3_2*omega + _x7*vx + _x8*vy;
-    const SKID6_REAL _out4 = _j_4_1*vy + _j_4_2*omega + _x9*vx;
-    const SKID6_REAL _out5 = _j_5_2*omega + _x10*vx + _x11*vy;
+    const SKID6_REAL _x5 = SKID6_SIN(delta_middle_left);
+    const SKID6_REAL _x6 = SKID6_COS(delta_rear_left);
+    const SKID6_REAL _x7 = SKID6_SIN(delta_rear_left);
+    const SKID6_REAL _x8 = SKID6_COS(delta_front_right);
+    const SKID6_REAL _x9 = SKID6_SIN(delta_front_right);
+    const SKID6_REAL _x10 = SKID6_COS(delta_middle_right);
+    const SKID6_REAL _x11 = SKID6_SIN(delta_middle_right);
+    const SKID6_REAL _x12 = SKID6_COS(delta_rear_right);
+    const SKID6_REAL _x13 = SKID6_SIN(delta_rear_right);
+    const SKID6_REAL _k02 = -_x0*_x3 + _x1*_x2;
+    const SKID6_REAL _k12 = -_x3*_x4;
+    const SKID6_REAL _k22 = -_x2*_x7 - _x3*_x6;
+    const SKID6_REAL _k32 = _x2*_x9 + _x3*_x8;
+    const SKID6_REAL _k42 = _x10*_x3;
+    const SKID6_REAL _k52 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*T*_x12 - _x13*_x2;
+    const SKID6_REAL _k60 = -_x1;
+    const SKID6_REAL _k62 = _x0*_x2 + _x1*_x3;
+    const SKID6_REAL _k70 = -_x5;
+    const SKID6_REAL _k72 = _x3*_x5;
+    const SKID6_REAL _k80 = -_x7;
+    const SKID6_REAL _k82 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*T*_x7 - _x2*_x6;
+    const SKID6_REAL _k90 = -_x9;
+    const SKID6_REAL _k92 = _x2*_x8 - _x3*_x9;
+    const SKID6_REAL _k100 = -_x11;
+    const SKID6_REAL _k102 = -_x11*_x3;
+    const SKID6_REAL _k110 = -_x13;
+    const SKID6_REAL _k112 = -_x12*_x2 - _x13*_x3;
+    const SKID6_REAL _x14 = (_x0*_x0);
+    const SKID6_REAL _x15 = (_x4*_x4);
+    const SKID6_REAL _x16 = (_x6*_x6);
+    const SKID6_REAL _x17 = (_x8*_x8);
+    const SKID6_REAL _x18 = (_x10*_x10);
+    const SKID6_REAL _x19 = (_x12*_x12);
+    const SKID6_REAL _x20 = _x0*_x1;
+    const SKID6_REAL _x21 = _x4*_x5;
+    const SKID6_REAL _x22 = _x6*_x7;
+    const SKID6_REAL _x23 = _x8*_x9;
+    const SKID6_REAL _x24 = _x10*_x11;
+    const SKID6_REAL _x25 = _x12*_x13;
+    const SKID6_REAL _x26 = _k02*_x0;
+    const SKID6_REAL _x27 = _k12*_x4;
+    const SKID6_REAL _x28 = _k22*_x6;
+    const SKID6_REAL _x29 = _k32*_x8;
+    const SKID6_REAL _x30 = _k42*_x10;
+    const SKID6_REAL _x31 = _k52*_x12;
+    const SKID6_REAL _x32 = (_x1*_x1);
+    const SKID6_REAL _x33 = (_x5*_x5);
+    const SKID6_REAL _x34 = (_x7*_x7);
+    const SKID6_REAL _x35 = (_x9*_x9);
+    const SKID6_REAL _x36 = (_x11*_x11);
+    const SKID6_REAL _x37 = (_x13*_x13);
+    const SKID6_REAL _x38 = _k02*_x1;
+    const SKID6_REAL _x39 = _k12*_x5;
+    const SKID6_REAL _x40 = _k22*_x7;
+    const SKID6_REAL _x41 = _k32*_x9;
+    const SKID6_REAL _x42 = _k42*_x11;
+    const SKID6_REAL _x43 = _k52*_x13;
+    const SKID6_REAL _x44 = (_k02*_k02);
+    const SKID6_REAL _x45 = (_k12*_k12);
+    const SKID6_REAL _x46 = (_k22*_k22);
+    const SKID6_REAL _x47 = (_k32*_k32);
+    const SKID6_REAL _x48 = (_k42*_k42);
+    const SKID6_REAL _x49 = (_k52*_k52);
+    const SKID6_REAL _x57 = SKID6_LIT(2.0)*_x20;
+    const SKID6_REAL _g00 = _x14 + _x15 + _x16 + _x17 + _x18 + _x19 + lateral_weight*((_k100*_k100) + (_k110*_k110) + (_k60*_k60) + (_k70*_k70) + (_k80*_k80) + (_k90*_k90));
+    const SKID6_REAL _g01 = _x20 + _x21 + _x22 + _x23 + _x24 + _x25 + lateral_weight*(_k100*_x10 + _k110*_x12 + _k60*_x0 + _k70*_x4 + _k80*_x6 + _k90*_x8);
+    const SKID6_REAL _g02 = _x26 + _x27 + _x28 + _x29 + _x30 + _x31 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92);
+    const SKID6_REAL _g11 = _x32 + _x33 + _x34 + _x35 + _x36 + _x37 + lateral_weight*((_x0*_x0) + (_x10*_x10) + (_x12*_x12) + (_x4*_x4) + (_x6*_x6) + (_x8*_x8));
+    const SKID6_REAL _g12 = _x38 + _x39 + _x40 + _x41 + _x42 + _x43 + lateral_weight*(_k102*_x10 + _k112*_x12 + _k62*_x0 + _k72*_x4 + _k82*_x6 + _k92*_x8);
+    const SKID6_REAL _g22 = _x44 + _x45 + _x46 + _x47 + _x48 + _x49 + lateral_weight*((_k102*_k102) + (_k112*_k112) + (_k62*_k62) + (_k72*_k72) + (_k82*_k82) + (_k92*_k92));
+    const SKID6_REAL _c00 = _g11*_g22 - (_g12*_g12);
+    const SKID6_REAL _c01 = -_g01*_g22 + _g02*_g12;
+    const SKID6_REAL _c02 = _g01*_g12 - _g02*_g11;
+    const SKID6_REAL _c12 = -_g00*_g12 + _g01*_g02;
+    const SKID6_REAL _c22 = _g00*_g11 - (_g01*_g01);
+    const SKID6_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
+    const SKID6_REAL _x50 = SKID6_LIT(1.0)/_det;
+    const SKID6_REAL _x51 = _c00*_x50;
+    const SKID6_REAL _x52 = _c01*_x50;
+    const SKID6_REAL _x53 = _c02*_x50;
+    const SKID6_REAL _x55 = _c12*_x50;
+    const SKID6_REAL _x56 = _c22*_x50;
+    const SKID6_REAL _x58 = SKID6_LIT(1.0)/(_det*_det);
+    const SKID6_REAL _x59 = _c00*_c01*_x58;
+    const SKID6_REAL _x60 = SKID6_LIT(2.0)*_x59;
+    const SKID6_REAL _x61 = _c02*_x58;
+    const SKID6_REAL _x62 = _c00*_x61;
+    const SKID6_REAL _x63 = SKID6_LIT(2.0)*_x62;
+    const SKID6_REAL _x64 = _c01*_x61;
+    const SKID6_REAL _x65 = SKID6_LIT(2.0)*_x64;
+    const SKID6_REAL _x66 = (_c00*_c00)*_x58;
+    const SKID6_REAL _x67 = (_c01*_c01)*_x58;
+    const SKID6_REAL _x68 = (_c02*_c02)*_x58;
+    const SKID6_REAL _x69 = _c12*_x58;
+    const SKID6_REAL _x70 = _c00*_x69;
+    const SKID6_REAL _x71 = _c22*_x58;
+    const SKID6_REAL _x72 = _c00*_x71;
+    const SKID6_REAL _x73 = _c01*_x71;
+    const SKID6_REAL _x74 = _c12*_x61;
+    const SKID6_REAL _x75 = _c01*_x69;
+    const SKID6_REAL _x76 = _c22*_x61;
+    const SKID6_REAL _x77 = SKID6_LIT(2.0)*_x74;
+    const SKID6_REAL _x78 = SKID6_LIT(2.0)*_x76;
+    const SKID6_REAL _x79 = SKID6_LIT(2.0)*_c22*_x69;
+    const SKID6_REAL _x80 = (_c12*_c12)*_x58;
+    const SKID6_REAL _x81 = (_c22*_c22)*_x58;
+    const SKID6_REAL _kk00 = _k02*_x53 + _x0*_x51 + _x1*_x52;
+    const SKID6_REAL _kk01 = _k12*_x53 + _x4*_x51 + _x5*_x52;
+    const SKID6_REAL _kk02 = _k22*_x53 + _x51*_x6 + _x52*_x7;
+    const SKID6_REAL _kk03 = _k32*_x53 + _x51*_x8 + _x52*_x9;
+    const SKID6_REAL _kk04 = _k42*_x53 + _x10*_x51 + _x11*_x52;
+    const SKID6_REAL _kk05 = _k52*_x53 + _x12*_x51 + _x13*_x52;
+    const SKID6_REAL _kk20 = _k02*_x56 + _x0*_x53 + _x1*_x55;
+    const SKID6_REAL _kk21 = _k12*_x56 + _x4*_x53 + _x5*_x55;
+    const SKID6_REAL _kk22 = _k22*_x56 + _x53*_x6 + _x55*_x7;
+    const SKID6_REAL _kk23 = _k32*_x56 + _x53*_x8 + _x55*_x9;
+    const SKID6_REAL _kk24 = _k42*_x56 + _x10*_x53 + _x11*_x55;
+    const SKID6_REAL _kk25 = _k52*_x56 + _x12*_x53 + _x13*_x55;
+    const SKID6_REAL _ks00 = _x14*_x66 + _x15*_x66 + _x16*_x66 + _x17*_x66 + _x18*_x66 + _x19*_x66 + _x21*_x60 + _x22*_x60 + _x23*_x60 + _x24*_x60 + _x25*_x60 + _x26*_x63 + _x27*_x63 + _x28*_x63 + _x29*_x63 + _x30*_x63 + _x31*_x63 + _x32*_x67 + _x33*_x67 + _x34*_x67 + _x35*_x67 + _x36*_x67 + _x37*_x67 + _x38*_x65 + _x39*_x65 + _x40*_x65 + _x41*_x65 + _x42*_x65 + _x43*_x65 + _x44*_x68 + _x45*_x68 + _x46*_x68 + _x47*_x68 + _x48*_x68 + _x49*_x68 + _x57*_x59;
+    const SKID6_REAL _ks01 = _x14*_x62 + _x15*_x62 + _x16*_x62 + _x17*_x62 + _x18*_x62 + _x19*_x62 + _x20*_x64 + _x20*_x70 + _x21*_x64 + _x21*_x70 + _x22*_x64 + _x22*_x70 + _x23*_x64 + _x23*_x70 + _x24*_x64 + _x24*_x70 + _x25*_x64 + _x25*_x70 + _x26*_x68 + _x26*_x72 + _x27*_x68 + _x27*_x72 + _x28*_x68 + _x28*_x72 + _x29*_x68 + _x29*_x72 + _x30*_x68 + _x30*_x72 + _x31*_x68 + _x31*_x72 + _x32*_x75 + _x33*_x75 + _x34*_x75 + _x35*_x75 + _x36*_x75 + _x37*_x75 + _x38*_x73 + _x38*_x74 + _x39*_x73 + _x39*_x74 + _x40*_x73 + _x40*_x74 + _x41*_x73 + _x41*_x74 + _x42*_x73 + _x42*_x74 + _x43*_x73 + _x43*_x74 + _x44*_x76 + _x45*_x76 + _x46*_x76 + _x47*_x76 + _x48*_x76 + _x49*_x76;
+    const SKID6_REAL _ks11 = _x14*_x68 + _x15*_x68 + _x16*_x68 + _x17*_x68 + _x18*_x68 + _x19*_x68 + _x21*_x77 + _x22*_x77 + _x23*_x77 + _x24*_x77 + _x25*_x77 + _x26*_x78 + _x27*_x78 + _x28*_x78 + _x29*_x78 + _x30*_x78 + _x31*_x78 + _x32*_x80 + _x33*_x80 + _x34*_x80 + _x35*_x80 + _x36*_x80 + _x37*_x80 + _x38*_x79 + _x39*_x79 + _x40*_x79 + _x41*_x79 + _x42*_x79 + _x43*_x79 + _x44*_x81 + _x45*_x81 + _x46*_x81 + _x47*_x81 + _x48*_x81 + _x49*_x81 + _x57*_x74;
+    const SKID6_REAL _ksdet = _ks00*_ks11 - (_ks01*_ks01);
+    const SKID6_REAL _x82 = SKID6_LIT(1.0)/_ksdet;
+    const SKID6_REAL _x83 = _kk00*_x82;
+    const SKID6_REAL _x84 = _kk01*_x82;
+    const SKID6_REAL _x85 = _kk02*_x82;
+    const SKID6_REAL _x86 = _kk03*_x82;
+    const SKID6_REAL _x87 = _kk04*_x82;
+    const SKID6_REAL _x88 = _kk05*_x82;
+    const SKID6_REAL _out0 = _kk20*_ks00*_x82*omega - _kk20*_ks01*_x82*vx - _ks01*_x83*omega + _ks11*_x83*vx;
+    const SKID6_REAL _out1 = _kk21*_ks00*_x82*omega - _kk21*_ks01*_x82*vx - _ks01*_x84*omega + _ks11*_x84*vx;
+    const SKID6_REAL _out2 = _kk22*_ks00*_x82*omega - _kk22*_ks01*_x82*vx - _ks01*_x85*omega + _ks11*_x85*vx;
+    const SKID6_REAL _out3 = _kk23*_ks00*_x82*omega - _kk23*_ks01*_x82*vx - _ks01*_x86*omega + _ks11*_x86*vx;
+    const SKID6_REAL _out4 = _kk24*_ks00*_x82*omega - _kk24*_ks01*_x82*vx - _ks01*_x87*omega + _ks11*_x87*vx;
+    const SKID6_REAL _out5 = _kk25*_ks00*_x82*omega - _kk25*_ks01*_x82*vx - _ks01*_x88*omega + _ks11*_x88*vx;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
-          && isfinite(_out4) && isfinite(_out5))) {
+    if (!(isfinite(_x50) && isfinite(_x58) && isfinite(_x82) && isfinite(_out0)
+          && isfinite(_out1) && isfinite(_out2) && isfinite(_out3) && isfinite(_out4)
+          && isfinite(_out5))) {
         return SKID6_ERR_SINGULAR;
     }
     u[0] = _out0;
@@ -196,6 +327,20 @@ static inline SKID6_NONNULL int skid6_ik_local(const skid6_params_t *p, const SK
     u[3] = _out3;
     u[4] = _out4;
     u[5] = _out5;
+    /* the velocity these inputs give: another than the one asked for is not achievable */
+    SKID6_REAL _achieved[3];
+    const int _status = skid6_fk_local(p, u, _achieved);
+    if (_status != SKID6_OK) {
+        return _status;
+    }
+    const SKID6_REAL _miss0 = twist[0] - _achieved[0];
+    const SKID6_REAL _miss1 = twist[1] - _achieved[1];
+    const SKID6_REAL _miss2 = twist[2] - _achieved[2];
+    if (_miss0 * _miss0 + _miss1 * _miss1 + _miss2 * _miss2
+        > SKID6_ACHIEVABLE_RTOL * SKID6_ACHIEVABLE_RTOL
+          * (twist[0] * twist[0] + twist[1] * twist[1] + twist[2] * twist[2])) {
+        return SKID6_ERR_UNACHIEVABLE;
+    }
     return SKID6_OK;
 }
 
@@ -203,7 +348,7 @@ static inline SKID6_NONNULL int skid6_ik_local(const skid6_params_t *p, const SK
 /**
  * @brief Inverse kinematics from the world-frame velocity.
  *
- * \f$ u = J R(\theta)^\top \dot q \f$
+ * \f$ u = K_S^\top (K_S K_S^\top)^{-1} S \xi,\ \xi = R(\theta)^\top \dot q \f$
  *
  * @param[in]  p  parameters
  * @param[in]  pose  world pose [x, y, theta] (3): x [m], y [m], theta [rad]
@@ -212,14 +357,19 @@ static inline SKID6_NONNULL int skid6_ik_local(const skid6_params_t *p, const SK
  * @return SKID6_OK;
  *         SKID6_ERR_SINGULAR if a result is not finite (a singular configuration, or a
  *         NaN or infinite input or parameter).
- *         The output is written only on success.
+ *         SKID6_ERR_UNACHIEVABLE if the velocity asked for is not achievable: the
+ *         forward kinematics of the result misses it by more than SKID6_ACHIEVABLE_RTOL
+ *         relative (Euclidean norm over [vx, vy, omega]); the output is then written all
+ *         the same, the inputs of the nearest achievable velocity (least squares).
+ *         Otherwise the output is written only on success.
  *
- * Operations: 69 (after CSE).
+ * Operations: 659 (after CSE).
  */
 static inline SKID6_NONNULL int skid6_ik_global(const skid6_params_t *p, const SKID6_REAL pose[3], const SKID6_REAL pose_dot[3], SKID6_REAL u[6])
 {
     const SKID6_REAL L = p->L;
     const SKID6_REAL T = p->T;
+    const SKID6_REAL lateral_weight = p->lateral_weight;
     const SKID6_REAL delta_front_left = p->delta_front_left;
     const SKID6_REAL delta_middle_left = p->delta_middle_left;
     const SKID6_REAL delta_rear_left = p->delta_rear_left;
@@ -232,37 +382,151 @@ static inline SKID6_NONNULL int skid6_ik_global(const skid6_params_t *p, const S
     const SKID6_REAL thetadot = pose_dot[2];
     const SKID6_REAL _x0 = SKID6_COS(theta);
     const SKID6_REAL _x1 = SKID6_SIN(theta);
-    const SKID6_REAL vx = _x0*xdot + _x1*ydot;
-    const SKID6_REAL vy = _x0*ydot - _x1*xdot;
     const SKID6_REAL _x2 = SKID6_COS(delta_front_left);
     const SKID6_REAL _x3 = SKID6_SIN(delta_front_left);
     const SKID6_REAL _x4 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*L;
     const SKID6_REAL _x5 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*T;
     const SKID6_REAL _x6 = SKID6_COS(delta_middle_left);
-    const SKID6_REAL _x7 = SKID6_COS(delta_rear_left);
-    const SKID6_REAL _x8 = SKID6_SIN(delta_rear_left);
-    const SKID6_REAL _x9 = SKID6_COS(delta_front_right);
-    const SKID6_REAL _x10 = SKID6_SIN(delta_front_right);
-    const SKID6_REAL _x11 = SKID6_COS(delta_middle_right);
-    const SKID6_REAL _x12 = SKID6_COS(delta_rear_right);
-    const SKID6_REAL _x13 = SKID6_SIN(delta_rear_right);
-    const SKID6_REAL _j_0_2 = -_x2*_x5 + _x3*_x4;
-    const SKID6_REAL _j_1_1 = SKID6_SIN(delta_middle_left);
-    const SKID6_REAL _j_1_2 = -_x5*_x6;
-    const SKID6_REAL _j_2_2 = -_x4*_x8 - _x5*_x7;
-    const SKID6_REAL _j_3_2 = _x10*_x4 + _x5*_x9;
-    const SKID6_REAL _j_4_1 = SKID6_SIN(delta_middle_right);
-    const SKID6_REAL _j_4_2 = _x11*_x5;
-    const SKID6_REAL _j_5_2 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*T*_x12 - _x13*_x4;
-    const SKID6_REAL _out0 = _j_0_2*thetadot + _x2*vx + _x3*vy;
-    const SKID6_REAL _out1 = _j_1_1*vy + _j_1_2*thetadot + _x6*vx;
-    const SKID6_REAL _out2 = _j_2_2*thetadot + _x7*vx + _x8*vy;
-    const SKID6_REAL _out3 = _j_3_2*thetadot + _x10*vy + _x9*vx;
-    const SKID6_REAL _out4 = _j_4_1*vy + _j_4_2*thetadot + _x11*vx;
-    const SKID6_REAL _out5 = _j_5_2*thetadot + _x12*vx + _x13*vy;
+    const SKID6_REAL _x7 = SKID6_SIN(delta_middle_left);
+    const SKID6_REAL _x8 = SKID6_COS(delta_rear_left);
+    const SKID6_REAL _x9 = SKID6_SIN(delta_rear_left);
+    const SKID6_REAL _x10 = SKID6_COS(delta_front_right);
+    const SKID6_REAL _x11 = SKID6_SIN(delta_front_right);
+    const SKID6_REAL _x12 = SKID6_COS(delta_middle_right);
+    const SKID6_REAL _x13 = SKID6_SIN(delta_middle_right);
+    const SKID6_REAL _x14 = SKID6_COS(delta_rear_right);
+    const SKID6_REAL _x15 = SKID6_SIN(delta_rear_right);
+    const SKID6_REAL _vx_body = _x0*xdot + _x1*ydot;
+    const SKID6_REAL _k02 = -_x2*_x5 + _x3*_x4;
+    const SKID6_REAL _k12 = -_x5*_x6;
+    const SKID6_REAL _k22 = -_x4*_x9 - _x5*_x8;
+    const SKID6_REAL _k32 = _x10*_x5 + _x11*_x4;
+    const SKID6_REAL _k42 = _x12*_x5;
+    const SKID6_REAL _k52 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*T*_x14 - _x15*_x4;
+    const SKID6_REAL _k60 = -_x3;
+    const SKID6_REAL _k62 = _x2*_x4 + _x3*_x5;
+    const SKID6_REAL _k70 = -_x7;
+    const SKID6_REAL _k72 = _x5*_x7;
+    const SKID6_REAL _k80 = -_x9;
+    const SKID6_REAL _k82 = (SKID6_LIT(1.0)/SKID6_LIT(2.0))*T*_x9 - _x4*_x8;
+    const SKID6_REAL _k90 = -_x11;
+    const SKID6_REAL _k92 = _x10*_x4 - _x11*_x5;
+    const SKID6_REAL _k100 = -_x13;
+    const SKID6_REAL _k102 = -_x13*_x5;
+    const SKID6_REAL _k110 = -_x15;
+    const SKID6_REAL _k112 = -_x14*_x4 - _x15*_x5;
+    const SKID6_REAL _x16 = (_x2*_x2);
+    const SKID6_REAL _x17 = (_x6*_x6);
+    const SKID6_REAL _x18 = (_x8*_x8);
+    const SKID6_REAL _x19 = (_x10*_x10);
+    const SKID6_REAL _x20 = (_x12*_x12);
+    const SKID6_REAL _x21 = (_x14*_x14);
+    const SKID6_REAL _x22 = _x2*_x3;
+    const SKID6_REAL _x23 = _x6*_x7;
+    const SKID6_REAL _x24 = _x8*_x9;
+    const SKID6_REAL _x25 = _x10*_x11;
+    const SKID6_REAL _x26 = _x12*_x13;
+    const SKID6_REAL _x27 = _x14*_x15;
+    const SKID6_REAL _x28 = _k02*_x2;
+    const SKID6_REAL _x29 = _k12*_x6;
+    const SKID6_REAL _x30 = _k22*_x8;
+    const SKID6_REAL _x31 = _k32*_x10;
+    const SKID6_REAL _x32 = _k42*_x12;
+    const SKID6_REAL _x33 = _k52*_x14;
+    const SKID6_REAL _x34 = (_x3*_x3);
+    const SKID6_REAL _x35 = (_x7*_x7);
+    const SKID6_REAL _x36 = (_x9*_x9);
+    const SKID6_REAL _x37 = (_x11*_x11);
+    const SKID6_REAL _x38 = (_x13*_x13);
+    const SKID6_REAL _x39 = (_x15*_x15);
+    const SKID6_REAL _x40 = _k02*_x3;
+    const SKID6_REAL _x41 = _k12*_x7;
+    const SKID6_REAL _x42 = _k22*_x9;
+    const SKID6_REAL _x43 = _k32*_x11;
+    const SKID6_REAL _x44 = _k42*_x13;
+    const SKID6_REAL _x45 = _k52*_x15;
+    const SKID6_REAL _x46 = (_k02*_k02);
+    const SKID6_REAL _x47 = (_k12*_k12);
+    const SKID6_REAL _x48 = (_k22*_k22);
+    const SKID6_REAL _x49 = (_k32*_k32);
+    const SKID6_REAL _x50 = (_k42*_k42);
+    const SKID6_REAL _x51 = (_k52*_k52);
+    const SKID6_REAL _x59 = SKID6_LIT(2.0)*_x22;
+    const SKID6_REAL _g00 = _x16 + _x17 + _x18 + _x19 + _x20 + _x21 + lateral_weight*((_k100*_k100) + (_k110*_k110) + (_k60*_k60) + (_k70*_k70) + (_k80*_k80) + (_k90*_k90));
+    const SKID6_REAL _g01 = _x22 + _x23 + _x24 + _x25 + _x26 + _x27 + lateral_weight*(_k100*_x12 + _k110*_x14 + _k60*_x2 + _k70*_x6 + _k80*_x8 + _k90*_x10);
+    const SKID6_REAL _g02 = _x28 + _x29 + _x30 + _x31 + _x32 + _x33 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92);
+    const SKID6_REAL _g11 = _x34 + _x35 + _x36 + _x37 + _x38 + _x39 + lateral_weight*((_x10*_x10) + (_x12*_x12) + (_x14*_x14) + (_x2*_x2) + (_x6*_x6) + (_x8*_x8));
+    const SKID6_REAL _g12 = _x40 + _x41 + _x42 + _x43 + _x44 + _x45 + lateral_weight*(_k102*_x12 + _k112*_x14 + _k62*_x2 + _k72*_x6 + _k82*_x8 + _k92*_x10);
+    const SKID6_REAL _g22 = _x46 + _x47 + _x48 + _x49 + _x50 + _x51 + lateral_weight*((_k102*_k102) + (_k112*_k112) + (_k62*_k62) + (_k72*_k72) + (_k82*_k82) + (_k92*_k92));
+    const SKID6_REAL _c00 = _g11*_g22 - (_g12*_g12);
+    const SKID6_REAL _c01 = -_g01*_g22 + _g02*_g12;
+    const SKID6_REAL _c02 = _g01*_g12 - _g02*_g11;
+    const SKID6_REAL _c12 = -_g00*_g12 + _g01*_g02;
+    const SKID6_REAL _c22 = _g00*_g11 - (_g01*_g01);
+    const SKID6_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
+    const SKID6_REAL _x52 = SKID6_LIT(1.0)/_det;
+    const SKID6_REAL _x53 = _c00*_x52;
+    const SKID6_REAL _x54 = _c01*_x52;
+    const SKID6_REAL _x55 = _c02*_x52;
+    const SKID6_REAL _x57 = _c12*_x52;
+    const SKID6_REAL _x58 = _c22*_x52;
+    const SKID6_REAL _x60 = SKID6_LIT(1.0)/(_det*_det);
+    const SKID6_REAL _x61 = _c00*_c01*_x60;
+    const SKID6_REAL _x62 = SKID6_LIT(2.0)*_x61;
+    const SKID6_REAL _x63 = _c02*_x60;
+    const SKID6_REAL _x64 = _c00*_x63;
+    const SKID6_REAL _x65 = SKID6_LIT(2.0)*_x64;
+    const SKID6_REAL _x66 = _c01*_x63;
+    const SKID6_REAL _x67 = SKID6_LIT(2.0)*_x66;
+    const SKID6_REAL _x68 = (_c00*_c00)*_x60;
+    const SKID6_REAL _x69 = (_c01*_c01)*_x60;
+    const SKID6_REAL _x70 = (_c02*_c02)*_x60;
+    const SKID6_REAL _x71 = _c12*_x60;
+    const SKID6_REAL _x72 = _c00*_x71;
+    const SKID6_REAL _x73 = _c22*_x60;
+    const SKID6_REAL _x74 = _c00*_x73;
+    const SKID6_REAL _x75 = _c01*_x73;
+    const SKID6_REAL _x76 = _c12*_x63;
+    const SKID6_REAL _x77 = _c01*_x71;
+    const SKID6_REAL _x78 = _c22*_x63;
+    const SKID6_REAL _x79 = SKID6_LIT(2.0)*_x76;
+    const SKID6_REAL _x80 = SKID6_LIT(2.0)*_x78;
+    const SKID6_REAL _x81 = SKID6_LIT(2.0)*_c22*_x71;
+    const SKID6_REAL _x82 = (_c12*_c12)*_x60;
+    const SKID6_REAL _x83 = (_c22*_c22)*_x60;
+    const SKID6_REAL _kk00 = _k02*_x55 + _x2*_x53 + _x3*_x54;
+    const SKID6_REAL _kk01 = _k12*_x55 + _x53*_x6 + _x54*_x7;
+    const SKID6_REAL _kk02 = _k22*_x55 + _x53*_x8 + _x54*_x9;
+    const SKID6_REAL _kk03 = _k32*_x55 + _x10*_x53 + _x11*_x54;
+    const SKID6_REAL _kk04 = _k42*_x55 + _x12*_x53 + _x13*_x54;
+    const SKID6_REAL _kk05 = _k52*_x55 + _x14*_x53 + _x15*_x54;
+    const SKID6_REAL _kk20 = _k02*_x58 + _x2*_x55 + _x3*_x57;
+    const SKID6_REAL _kk21 = _k12*_x58 + _x55*_x6 + _x57*_x7;
+    const SKID6_REAL _kk22 = _k22*_x58 + _x55*_x8 + _x57*_x9;
+    const SKID6_REAL _kk23 = _k32*_x58 + _x10*_x55 + _x11*_x57;
+    const SKID6_REAL _kk24 = _k42*_x58 + _x12*_x55 + _x13*_x57;
+    const SKID6_REAL _kk25 = _k52*_x58 + _x14*_x55 + _x15*_x57;
+    const SKID6_REAL _ks00 = _x16*_x68 + _x17*_x68 + _x18*_x68 + _x19*_x68 + _x20*_x68 + _x21*_x68 + _x23*_x62 + _x24*_x62 + _x25*_x62 + _x26*_x62 + _x27*_x62 + _x28*_x65 + _x29*_x65 + _x30*_x65 + _x31*_x65 + _x32*_x65 + _x33*_x65 + _x34*_x69 + _x35*_x69 + _x36*_x69 + _x37*_x69 + _x38*_x69 + _x39*_x69 + _x40*_x67 + _x41*_x67 + _x42*_x67 + _x43*_x67 + _x44*_x67 + _x45*_x67 + _x46*_x70 + _x47*_x70 + _x48*_x70 + _x49*_x70 + _x50*_x70 + _x51*_x70 + _x59*_x61;
+    const SKID6_REAL _ks01 = _x16*_x64 + _x17*_x64 + _x18*_x64 + _x19*_x64 + _x20*_x64 + _x21*_x64 + _x22*_x66 + _x22*_x72 + _x23*_x66 + _x23*_x72 + _x24*_x66 + _x24*_x72 + _x25*_x66 + _x25*_x72 + _x26*_x66 + _x26*_x72 + _x27*_x66 + _x27*_x72 + _x28*_x70 + _x28*_x74 + _x29*_x70 + _x29*_x74 + _x30*_x70 + _x30*_x74 + _x31*_x70 + _x31*_x74 + _x32*_x70 + _x32*_x74 + _x33*_x70 + _x33*_x74 + _x34*_x77 + _x35*_x77 + _x36*_x77 + _x37*_x77 + _x38*_x77 + _x39*_x77 + _x40*_x75 + _x40*_x76 + _x41*_x75 + _x41*_x76 + _x42*_x75 + _x42*_x76 + _x43*_x75 + _x43*_x76 + _x44*_x75 + _x44*_x76 + _x45*_x75 + _x45*_x76 + _x46*_x78 + _x47*_x78 + _x48*_x78 + _x49*_x78 + _x50*_x78 + _x51*_x78;
+    const SKID6_REAL _ks11 = _x16*_x70 + _x17*_x70 + _x18*_x70 + _x19*_x70 + _x20*_x70 + _x21*_x70 + _x23*_x79 + _x24*_x79 + _x25*_x79 + _x26*_x79 + _x27*_x79 + _x28*_x80 + _x29*_x80 + _x30*_x80 + _x31*_x80 + _x32*_x80 + _x33*_x80 + _x34*_x82 + _x35*_x82 + _x36*_x82 + _x37*_x82 + _x38*_x82 + _x39*_x82 + _x40*_x81 + _x41*_x81 + _x42*_x81 + _x43*_x81 + _x44*_x81 + _x45*_x81 + _x46*_x83 + _x47*_x83 + _x48*_x83 + _x49*_x83 + _x50*_x83 + _x51*_x83 + _x59*_x76;
+    const SKID6_REAL _ksdet = _ks00*_ks11 - (_ks01*_ks01);
+    const SKID6_REAL _x84 = SKID6_LIT(1.0)/_ksdet;
+    const SKID6_REAL _x85 = _kk00*_x84;
+    const SKID6_REAL _x86 = _kk01*_x84;
+    const SKID6_REAL _x87 = _kk02*_x84;
+    const SKID6_REAL _x88 = _kk03*_x84;
+    const SKID6_REAL _x89 = _kk04*_x84;
+    const SKID6_REAL _x90 = _kk05*_x84;
+    const SKID6_REAL _out0 = _kk20*_ks00*_x84*thetadot - _kk20*_ks01*_vx_body*_x84 - _ks01*_x85*thetadot + _ks11*_vx_body*_x85;
+    const SKID6_REAL _out1 = _kk21*_ks00*_x84*thetadot - _kk21*_ks01*_vx_body*_x84 - _ks01*_x86*thetadot + _ks11*_vx_body*_x86;
+    const SKID6_REAL _out2 = _kk22*_ks00*_x84*thetadot - _kk22*_ks01*_vx_body*_x84 - _ks01*_x87*thetadot + _ks11*_vx_body*_x87;
+    const SKID6_REAL _out3 = _kk23*_ks00*_x84*thetadot - _kk23*_ks01*_vx_body*_x84 - _ks01*_x88*thetadot + _ks11*_vx_body*_x88;
+    const SKID6_REAL _out4 = _kk24*_ks00*_x84*thetadot - _kk24*_ks01*_vx_body*_x84 - _ks01*_x89*thetadot + _ks11*_vx_body*_x89;
+    const SKID6_REAL _out5 = _kk25*_ks00*_x84*thetadot - _kk25*_ks01*_vx_body*_x84 - _ks01*_x90*thetadot + _ks11*_vx_body*_x90;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
-          && isfinite(_out4) && isfinite(_out5))) {
+    if (!(isfinite(_x52) && isfinite(_x60) && isfinite(_x84) && isfinite(_out0)
+          && isfinite(_out1) && isfinite(_out2) && isfinite(_out3) && isfinite(_out4)
+          && isfinite(_out5))) {
         return SKID6_ERR_SINGULAR;
     }
     u[0] = _out0;
@@ -271,6 +535,20 @@ static inline SKID6_NONNULL int skid6_ik_global(const skid6_params_t *p, const S
     u[3] = _out3;
     u[4] = _out4;
     u[5] = _out5;
+    /* the velocity these inputs give: another than the one asked for is not achievable */
+    SKID6_REAL _achieved[3];
+    const int _status = skid6_fk_global(p, pose, u, _achieved);
+    if (_status != SKID6_OK) {
+        return _status;
+    }
+    const SKID6_REAL _miss0 = pose_dot[0] - _achieved[0];
+    const SKID6_REAL _miss1 = pose_dot[1] - _achieved[1];
+    const SKID6_REAL _miss2 = pose_dot[2] - _achieved[2];
+    if (_miss0 * _miss0 + _miss1 * _miss1 + _miss2 * _miss2
+        > SKID6_ACHIEVABLE_RTOL * SKID6_ACHIEVABLE_RTOL
+          * (pose_dot[0] * pose_dot[0] + pose_dot[1] * pose_dot[1] + pose_dot[2] * pose_dot[2])) {
+        return SKID6_ERR_UNACHIEVABLE;
+    }
     return SKID6_OK;
 }
 
@@ -994,29 +1272,23 @@ static inline SKID6_NONNULL int skid6_dfdu(const skid6_params_t *p, const SKID6_
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in skid6_prepare.
- * Operation count of the prepared functions (after CSE, all): 211.
+ * Operation count of the prepared functions (after CSE, all): 184.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by skid6_prepare). */
 typedef struct {
-    SKID6_REAL j_0_0; /**< J[0][0] */
-    SKID6_REAL j_0_1; /**< J[0][1] */
-    SKID6_REAL j_0_2; /**< J[0][2] */
-    SKID6_REAL j_1_0; /**< J[1][0] */
-    SKID6_REAL j_1_1; /**< J[1][1] */
-    SKID6_REAL j_1_2; /**< J[1][2] */
-    SKID6_REAL j_2_0; /**< J[2][0] */
-    SKID6_REAL j_2_1; /**< J[2][1] */
-    SKID6_REAL j_2_2; /**< J[2][2] */
-    SKID6_REAL j_3_0; /**< J[3][0] */
-    SKID6_REAL j_3_1; /**< J[3][1] */
-    SKID6_REAL j_3_2; /**< J[3][2] */
-    SKID6_REAL j_4_0; /**< J[4][0] */
-    SKID6_REAL j_4_1; /**< J[4][1] */
-    SKID6_REAL j_4_2; /**< J[4][2] */
-    SKID6_REAL j_5_0; /**< J[5][0] */
-    SKID6_REAL j_5_1; /**< J[5][1] */
-    SKID6_REAL j_5_2; /**< J[5][2] */
+    SKID6_REAL k0; /**< a value of the parameters */
+    SKID6_REAL k1; /**< a value of the parameters */
+    SKID6_REAL k2; /**< a value of the parameters */
+    SKID6_REAL k3; /**< a value of the parameters */
+    SKID6_REAL k4; /**< a value of the parameters */
+    SKID6_REAL k5; /**< a value of the parameters */
+    SKID6_REAL k6; /**< a value of the parameters */
+    SKID6_REAL k7; /**< a value of the parameters */
+    SKID6_REAL k8; /**< a value of the parameters */
+    SKID6_REAL k9; /**< a value of the parameters */
+    SKID6_REAL k10; /**< a value of the parameters */
+    SKID6_REAL k11; /**< a value of the parameters */
     SKID6_REAL jsharp_0_0; /**< J#[0][0] */
     SKID6_REAL jsharp_0_1; /**< J#[0][1] */
     SKID6_REAL jsharp_0_2; /**< J#[0][2] */
@@ -1035,12 +1307,30 @@ typedef struct {
     SKID6_REAL jsharp_2_3; /**< J#[2][3] */
     SKID6_REAL jsharp_2_4; /**< J#[2][4] */
     SKID6_REAL jsharp_2_5; /**< J#[2][5] */
-    SKID6_REAL k0; /**< a value of the parameters */
-    SKID6_REAL k1; /**< a value of the parameters */
-    SKID6_REAL k2; /**< a value of the parameters */
-    SKID6_REAL k3; /**< a value of the parameters */
-    SKID6_REAL k4; /**< a value of the parameters */
-    SKID6_REAL k5; /**< a value of the parameters */
+    SKID6_REAL j_0_0; /**< J[0][0] */
+    SKID6_REAL j_0_1; /**< J[0][1] */
+    SKID6_REAL j_0_2; /**< J[0][2] */
+    SKID6_REAL j_1_0; /**< J[1][0] */
+    SKID6_REAL j_1_1; /**< J[1][1] */
+    SKID6_REAL j_1_2; /**< J[1][2] */
+    SKID6_REAL j_2_0; /**< J[2][0] */
+    SKID6_REAL j_2_1; /**< J[2][1] */
+    SKID6_REAL j_2_2; /**< J[2][2] */
+    SKID6_REAL j_3_0; /**< J[3][0] */
+    SKID6_REAL j_3_1; /**< J[3][1] */
+    SKID6_REAL j_3_2; /**< J[3][2] */
+    SKID6_REAL j_4_0; /**< J[4][0] */
+    SKID6_REAL j_4_1; /**< J[4][1] */
+    SKID6_REAL j_4_2; /**< J[4][2] */
+    SKID6_REAL j_5_0; /**< J[5][0] */
+    SKID6_REAL j_5_1; /**< J[5][1] */
+    SKID6_REAL j_5_2; /**< J[5][2] */
+    SKID6_REAL k12; /**< a value of the parameters */
+    SKID6_REAL k13; /**< a value of the parameters */
+    SKID6_REAL k14; /**< a value of the parameters */
+    SKID6_REAL k15; /**< a value of the parameters */
+    SKID6_REAL k16; /**< a value of the parameters */
+    SKID6_REAL k17; /**< a value of the parameters */
 } skid6_prepared_t;
 
 /**
@@ -1054,7 +1344,7 @@ typedef struct {
  * @return SKID6_OK; SKID6_ERR_SINGULAR if a prepared value is not finite (a singular
  *         geometry, or a NaN or infinite parameter). @p out is written only on success.
  *
- * Operations: 324 (after CSE).
+ * Operations: 664 (after CSE).
  */
 static inline SKID6_NONNULL int skid6_prepare(const skid6_params_t *p, skid6_prepared_t *out)
 {
@@ -1099,12 +1389,49 @@ static inline SKID6_NONNULL int skid6_prepare(const skid6_params_t *p, skid6_pre
     const SKID6_REAL _k102 = -_x15*_x3;
     const SKID6_REAL _k110 = -_x18;
     const SKID6_REAL _k112 = -_x17*_x2 - _x18*_x3;
-    const SKID6_REAL _g00 = (_x0*_x0) + (_x11*_x11) + (_x14*_x14) + (_x17*_x17) + (_x5*_x5) + (_x8*_x8) + lateral_weight*((_k100*_k100) + (_k110*_k110) + (_k60*_k60) + (_k70*_k70) + (_k80*_k80) + (_k90*_k90));
-    const SKID6_REAL _g01 = _x0*_x1 + _x11*_x12 + _x14*_x15 + _x17*_x18 + _x5*_x6 + _x8*_x9 + lateral_weight*(_k100*_x14 + _k110*_x17 + _k60*_x0 + _k70*_x5 + _k80*_x8 + _k90*_x11);
-    const SKID6_REAL _g02 = _x0*_x4 + _x10*_x8 + _x11*_x13 + _x14*_x16 + _x17*_x19 + _x5*_x7 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92);
-    const SKID6_REAL _g11 = (_x1*_x1) + (_x12*_x12) + (_x15*_x15) + (_x18*_x18) + (_x6*_x6) + (_x9*_x9) + lateral_weight*((_x0*_x0) + (_x11*_x11) + (_x14*_x14) + (_x17*_x17) + (_x5*_x5) + (_x8*_x8));
-    const SKID6_REAL _g12 = _x1*_x4 + _x10*_x9 + _x12*_x13 + _x15*_x16 + _x18*_x19 + _x6*_x7 + lateral_weight*(_k102*_x14 + _k112*_x17 + _k62*_x0 + _k72*_x5 + _k82*_x8 + _k92*_x11);
-    const SKID6_REAL _g22 = (_x10*_x10) + (_x13*_x13) + (_x16*_x16) + (_x19*_x19) + (_x4*_x4) + (_x7*_x7) + lateral_weight*((_k102*_k102) + (_k112*_k112) + (_k62*_k62) + (_k72*_k72) + (_k82*_k82) + (_k92*_k92));
+    const SKID6_REAL _x20 = (_x0*_x0);
+    const SKID6_REAL _x21 = (_x5*_x5);
+    const SKID6_REAL _x22 = (_x8*_x8);
+    const SKID6_REAL _x23 = (_x11*_x11);
+    const SKID6_REAL _x24 = (_x14*_x14);
+    const SKID6_REAL _x25 = (_x17*_x17);
+    const SKID6_REAL _x26 = _x0*_x1;
+    const SKID6_REAL _x27 = _x5*_x6;
+    const SKID6_REAL _x28 = _x8*_x9;
+    const SKID6_REAL _x29 = _x11*_x12;
+    const SKID6_REAL _x30 = _x14*_x15;
+    const SKID6_REAL _x31 = _x17*_x18;
+    const SKID6_REAL _x32 = _x0*_x4;
+    const SKID6_REAL _x33 = _x5*_x7;
+    const SKID6_REAL _x34 = _x10*_x8;
+    const SKID6_REAL _x35 = _x11*_x13;
+    const SKID6_REAL _x36 = _x14*_x16;
+    const SKID6_REAL _x37 = _x17*_x19;
+    const SKID6_REAL _x38 = (_x1*_x1);
+    const SKID6_REAL _x39 = (_x6*_x6);
+    const SKID6_REAL _x40 = (_x9*_x9);
+    const SKID6_REAL _x41 = (_x12*_x12);
+    const SKID6_REAL _x42 = (_x15*_x15);
+    const SKID6_REAL _x43 = (_x18*_x18);
+    const SKID6_REAL _x44 = _x1*_x4;
+    const SKID6_REAL _x45 = _x6*_x7;
+    const SKID6_REAL _x46 = _x10*_x9;
+    const SKID6_REAL _x47 = _x12*_x13;
+    const SKID6_REAL _x48 = _x15*_x16;
+    const SKID6_REAL _x49 = _x18*_x19;
+    const SKID6_REAL _x50 = (_x4*_x4);
+    const SKID6_REAL _x51 = (_x7*_x7);
+    const SKID6_REAL _x52 = (_x10*_x10);
+    const SKID6_REAL _x53 = (_x13*_x13);
+    const SKID6_REAL _x54 = (_x16*_x16);
+    const SKID6_REAL _x55 = (_x19*_x19);
+    const SKID6_REAL _x81 = SKID6_LIT(2.0)*_x26;
+    const SKID6_REAL _g00 = _x20 + _x21 + _x22 + _x23 + _x24 + _x25 + lateral_weight*((_k100*_k100) + (_k110*_k110) + (_k60*_k60) + (_k70*_k70) + (_k80*_k80) + (_k90*_k90));
+    const SKID6_REAL _g01 = _x26 + _x27 + _x28 + _x29 + _x30 + _x31 + lateral_weight*(_k100*_x14 + _k110*_x17 + _k60*_x0 + _k70*_x5 + _k80*_x8 + _k90*_x11);
+    const SKID6_REAL _g02 = _x32 + _x33 + _x34 + _x35 + _x36 + _x37 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92);
+    const SKID6_REAL _g11 = _x38 + _x39 + _x40 + _x41 + _x42 + _x43 + lateral_weight*((_x0*_x0) + (_x11*_x11) + (_x14*_x14) + (_x17*_x17) + (_x5*_x5) + (_x8*_x8));
+    const SKID6_REAL _g12 = _x44 + _x45 + _x46 + _x47 + _x48 + _x49 + lateral_weight*(_k102*_x14 + _k112*_x17 + _k62*_x0 + _k72*_x5 + _k82*_x8 + _k92*_x11);
+    const SKID6_REAL _g22 = _x50 + _x51 + _x52 + _x53 + _x54 + _x55 + lateral_weight*((_k102*_k102) + (_k112*_k112) + (_k62*_k62) + (_k72*_k72) + (_k82*_k82) + (_k92*_k92));
     const SKID6_REAL _c00 = _g11*_g22 - (_g12*_g12);
     const SKID6_REAL _c01 = -_g01*_g22 + _g02*_g12;
     const SKID6_REAL _c02 = _g01*_g12 - _g02*_g11;
@@ -1112,51 +1439,132 @@ static inline SKID6_NONNULL int skid6_prepare(const skid6_params_t *p, skid6_pre
     const SKID6_REAL _c12 = -_g00*_g12 + _g01*_g02;
     const SKID6_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const SKID6_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
-    const SKID6_REAL _x20 = SKID6_LIT(1.0)/_det;
-    const SKID6_REAL _x21 = _c00*_x20;
-    const SKID6_REAL _x22 = _c01*_x20;
-    const SKID6_REAL _x23 = _c02*_x20;
-    const SKID6_REAL _x24 = _c11*_x20;
-    const SKID6_REAL _x25 = _c12*_x20;
-    const SKID6_REAL _x26 = _x0*_x22 + _x1*_x24 + _x25*_x4;
-    const SKID6_REAL _x27 = _x22*_x5 + _x24*_x6 + _x25*_x7;
-    const SKID6_REAL _x28 = _x10*_x25 + _x22*_x8 + _x24*_x9;
-    const SKID6_REAL _x29 = _x11*_x22 + _x12*_x24 + _x13*_x25;
-    const SKID6_REAL _x30 = _x14*_x22 + _x15*_x24 + _x16*_x25;
-    const SKID6_REAL _x31 = _x17*_x22 + _x18*_x24 + _x19*_x25;
-    const SKID6_REAL _x32 = _c22*_x20;
-    const SKID6_REAL _out18 = _x0*_x21 + _x1*_x22 + _x23*_x4;
-    const SKID6_REAL _out19 = _x21*_x5 + _x22*_x6 + _x23*_x7;
-    const SKID6_REAL _out20 = _x10*_x23 + _x21*_x8 + _x22*_x9;
-    const SKID6_REAL _out21 = _x11*_x21 + _x12*_x22 + _x13*_x23;
-    const SKID6_REAL _out22 = _x14*_x21 + _x15*_x22 + _x16*_x23;
-    const SKID6_REAL _out23 = _x17*_x21 + _x18*_x22 + _x19*_x23;
-    const SKID6_REAL _out30 = _x0*_x23 + _x1*_x25 + _x32*_x4;
-    const SKID6_REAL _out31 = _x23*_x5 + _x25*_x6 + _x32*_x7;
-    const SKID6_REAL _out32 = _x10*_x32 + _x23*_x8 + _x25*_x9;
-    const SKID6_REAL _out33 = _x11*_x23 + _x12*_x25 + _x13*_x32;
-    const SKID6_REAL _out34 = _x14*_x23 + _x15*_x25 + _x16*_x32;
-    const SKID6_REAL _out35 = _x17*_x23 + _x18*_x25 + _x19*_x32;
-    const SKID6_REAL _out36 = -_x26;
-    const SKID6_REAL _out37 = -_x27;
-    const SKID6_REAL _out38 = -_x28;
-    const SKID6_REAL _out39 = -_x29;
-    const SKID6_REAL _out40 = -_x30;
-    const SKID6_REAL _out41 = -_x31;
+    const SKID6_REAL _x56 = SKID6_LIT(1.0)/_det;
+    const SKID6_REAL _x57 = _c00*_x56;
+    const SKID6_REAL _x58 = _c01*_x56;
+    const SKID6_REAL _x59 = _c02*_x56;
+    const SKID6_REAL _x60 = _x0*_x57 + _x1*_x58 + _x4*_x59;
+    const SKID6_REAL _x61 = _x5*_x57 + _x58*_x6 + _x59*_x7;
+    const SKID6_REAL _x62 = _x10*_x59 + _x57*_x8 + _x58*_x9;
+    const SKID6_REAL _x63 = _x11*_x57 + _x12*_x58 + _x13*_x59;
+    const SKID6_REAL _x64 = _x14*_x57 + _x15*_x58 + _x16*_x59;
+    const SKID6_REAL _x65 = _x17*_x57 + _x18*_x58 + _x19*_x59;
+    const SKID6_REAL _x66 = _c11*_x56;
+    const SKID6_REAL _x67 = _c12*_x56;
+    const SKID6_REAL _x68 = _x0*_x58 + _x1*_x66 + _x4*_x67;
+    const SKID6_REAL _x69 = _x5*_x58 + _x6*_x66 + _x67*_x7;
+    const SKID6_REAL _x70 = _x10*_x67 + _x58*_x8 + _x66*_x9;
+    const SKID6_REAL _x71 = _x11*_x58 + _x12*_x66 + _x13*_x67;
+    const SKID6_REAL _x72 = _x14*_x58 + _x15*_x66 + _x16*_x67;
+    const SKID6_REAL _x73 = _x17*_x58 + _x18*_x66 + _x19*_x67;
+    const SKID6_REAL _x74 = _c22*_x56;
+    const SKID6_REAL _x75 = _x0*_x59 + _x1*_x67 + _x4*_x74;
+    const SKID6_REAL _x76 = _x5*_x59 + _x6*_x67 + _x7*_x74;
+    const SKID6_REAL _x77 = _x10*_x74 + _x59*_x8 + _x67*_x9;
+    const SKID6_REAL _x78 = _x11*_x59 + _x12*_x67 + _x13*_x74;
+    const SKID6_REAL _x79 = _x14*_x59 + _x15*_x67 + _x16*_x74;
+    const SKID6_REAL _x80 = _x17*_x59 + _x18*_x67 + _x19*_x74;
+    const SKID6_REAL _x82 = SKID6_LIT(1.0)/(_det*_det);
+    const SKID6_REAL _x83 = _c00*_c01*_x82;
+    const SKID6_REAL _x84 = SKID6_LIT(2.0)*_x83;
+    const SKID6_REAL _x85 = _c02*_x82;
+    const SKID6_REAL _x86 = _c00*_x85;
+    const SKID6_REAL _x87 = SKID6_LIT(2.0)*_x86;
+    const SKID6_REAL _x88 = _c01*_x85;
+    const SKID6_REAL _x89 = SKID6_LIT(2.0)*_x88;
+    const SKID6_REAL _x90 = (_c00*_c00)*_x82;
+    const SKID6_REAL _x91 = (_c01*_c01)*_x82;
+    const SKID6_REAL _x92 = (_c02*_c02)*_x82;
+    const SKID6_REAL _x93 = _c12*_x82;
+    const SKID6_REAL _x94 = _c00*_x93;
+    const SKID6_REAL _x95 = _c22*_x82;
+    const SKID6_REAL _x96 = _c00*_x95;
+    const SKID6_REAL _x97 = _c01*_x95;
+    const SKID6_REAL _x98 = _c12*_x85;
+    const SKID6_REAL _x99 = _c01*_x93;
+    const SKID6_REAL _x100 = _c22*_x85;
+    const SKID6_REAL _x101 = SKID6_LIT(2.0)*_x98;
+    const SKID6_REAL _x102 = SKID6_LIT(2.0)*_x100;
+    const SKID6_REAL _x103 = SKID6_LIT(2.0)*_c22*_x93;
+    const SKID6_REAL _x104 = (_c12*_c12)*_x82;
+    const SKID6_REAL _x105 = (_c22*_c22)*_x82;
+    const SKID6_REAL _ks00 = _x20*_x90 + _x21*_x90 + _x22*_x90 + _x23*_x90 + _x24*_x90 + _x25*_x90 + _x27*_x84 + _x28*_x84 + _x29*_x84 + _x30*_x84 + _x31*_x84 + _x32*_x87 + _x33*_x87 + _x34*_x87 + _x35*_x87 + _x36*_x87 + _x37*_x87 + _x38*_x91 + _x39*_x91 + _x40*_x91 + _x41*_x91 + _x42*_x91 + _x43*_x91 + _x44*_x89 + _x45*_x89 + _x46*_x89 + _x47*_x89 + _x48*_x89 + _x49*_x89 + _x50*_x92 + _x51*_x92 + _x52*_x92 + _x53*_x92 + _x54*_x92 + _x55*_x92 + _x81*_x83;
+    const SKID6_REAL _ks01 = _x100*_x50 + _x100*_x51 + _x100*_x52 + _x100*_x53 + _x100*_x54 + _x100*_x55 + _x20*_x86 + _x21*_x86 + _x22*_x86 + _x23*_x86 + _x24*_x86 + _x25*_x86 + _x26*_x88 + _x26*_x94 + _x27*_x88 + _x27*_x94 + _x28*_x88 + _x28*_x94 + _x29*_x88 + _x29*_x94 + _x30*_x88 + _x30*_x94 + _x31*_x88 + _x31*_x94 + _x32*_x92 + _x32*_x96 + _x33*_x92 + _x33*_x96 + _x34*_x92 + _x34*_x96 + _x35*_x92 + _x35*_x96 + _x36*_x92 + _x36*_x96 + _x37*_x92 + _x37*_x96 + _x38*_x99 + _x39*_x99 + _x40*_x99 + _x41*_x99 + _x42*_x99 + _x43*_x99 + _x44*_x97 + _x44*_x98 + _x45*_x97 + _x45*_x98 + _x46*_x97 + _x46*_x98 + _x47*_x97 + _x47*_x98 + _x48*_x97 + _x48*_x98 + _x49*_x97 + _x49*_x98;
+    const SKID6_REAL _ks11 = _x101*_x27 + _x101*_x28 + _x101*_x29 + _x101*_x30 + _x101*_x31 + _x102*_x32 + _x102*_x33 + _x102*_x34 + _x102*_x35 + _x102*_x36 + _x102*_x37 + _x103*_x44 + _x103*_x45 + _x103*_x46 + _x103*_x47 + _x103*_x48 + _x103*_x49 + _x104*_x38 + _x104*_x39 + _x104*_x40 + _x104*_x41 + _x104*_x42 + _x104*_x43 + _x105*_x50 + _x105*_x51 + _x105*_x52 + _x105*_x53 + _x105*_x54 + _x105*_x55 + _x20*_x92 + _x21*_x92 + _x22*_x92 + _x23*_x92 + _x24*_x92 + _x25*_x92 + _x81*_x98;
+    const SKID6_REAL _ksdet = _ks00*_ks11 - (_ks01*_ks01);
+    const SKID6_REAL _x106 = SKID6_LIT(1.0)/_ksdet;
+    const SKID6_REAL _x107 = _x106*_x60;
+    const SKID6_REAL _x108 = _x106*_x61;
+    const SKID6_REAL _x109 = _x106*_x62;
+    const SKID6_REAL _x110 = _x106*_x63;
+    const SKID6_REAL _x111 = _x106*_x64;
+    const SKID6_REAL _x112 = _x106*_x65;
+    const SKID6_REAL _out0 = _ks00*_x106*_x75 - _ks01*_x107;
+    const SKID6_REAL _out1 = -_ks01*_x106*_x75 + _ks11*_x107;
+    const SKID6_REAL _out2 = _ks00*_x106*_x76 - _ks01*_x108;
+    const SKID6_REAL _out3 = -_ks01*_x106*_x76 + _ks11*_x108;
+    const SKID6_REAL _out4 = _ks00*_x106*_x77 - _ks01*_x109;
+    const SKID6_REAL _out5 = -_ks01*_x106*_x77 + _ks11*_x109;
+    const SKID6_REAL _out6 = _ks00*_x106*_x78 - _ks01*_x110;
+    const SKID6_REAL _out7 = -_ks01*_x106*_x78 + _ks11*_x110;
+    const SKID6_REAL _out8 = _ks00*_x106*_x79 - _ks01*_x111;
+    const SKID6_REAL _out9 = -_ks01*_x106*_x79 + _ks11*_x111;
+    const SKID6_REAL _out10 = _ks00*_x106*_x80 - _ks01*_x112;
+    const SKID6_REAL _out11 = -_ks01*_x106*_x80 + _ks11*_x112;
+    const SKID6_REAL _out48 = -_x68;
+    const SKID6_REAL _out49 = -_x69;
+    const SKID6_REAL _out50 = -_x70;
+    const SKID6_REAL _out51 = -_x71;
+    const SKID6_REAL _out52 = -_x72;
+    const SKID6_REAL _out53 = -_x73;
     /* every prepared value, and every value that divides, must be finite */
-    if (!(isfinite(_x20) && isfinite(_x0) && isfinite(_x1) && isfinite(_x4)
+    if (!(isfinite(_x56) && isfinite(_x82) && isfinite(_x106) && isfinite(_out0)
+          && isfinite(_out1) && isfinite(_out2) && isfinite(_out3) && isfinite(_out4)
+          && isfinite(_out5) && isfinite(_out6) && isfinite(_out7) && isfinite(_out8)
+          && isfinite(_out9) && isfinite(_out10) && isfinite(_out11) && isfinite(_x60)
+          && isfinite(_x61) && isfinite(_x62) && isfinite(_x63) && isfinite(_x64)
+          && isfinite(_x65) && isfinite(_x68) && isfinite(_x69) && isfinite(_x70)
+          && isfinite(_x71) && isfinite(_x72) && isfinite(_x73) && isfinite(_x75)
+          && isfinite(_x76) && isfinite(_x77) && isfinite(_x78) && isfinite(_x79)
+          && isfinite(_x80) && isfinite(_x0) && isfinite(_x1) && isfinite(_x4)
           && isfinite(_x5) && isfinite(_x6) && isfinite(_x7) && isfinite(_x8)
           && isfinite(_x9) && isfinite(_x10) && isfinite(_x11) && isfinite(_x12)
           && isfinite(_x13) && isfinite(_x14) && isfinite(_x15) && isfinite(_x16)
-          && isfinite(_x17) && isfinite(_x18) && isfinite(_x19) && isfinite(_out18)
-          && isfinite(_out19) && isfinite(_out20) && isfinite(_out21) && isfinite(_out22)
-          && isfinite(_out23) && isfinite(_x26) && isfinite(_x27) && isfinite(_x28)
-          && isfinite(_x29) && isfinite(_x30) && isfinite(_x31) && isfinite(_out30)
-          && isfinite(_out31) && isfinite(_out32) && isfinite(_out33) && isfinite(_out34)
-          && isfinite(_out35) && isfinite(_out36) && isfinite(_out37) && isfinite(_out38)
-          && isfinite(_out39) && isfinite(_out40) && isfinite(_out41))) {
+          && isfinite(_x17) && isfinite(_x18) && isfinite(_x19) && isfinite(_out48)
+          && isfinite(_out49) && isfinite(_out50) && isfinite(_out51) && isfinite(_out52)
+          && isfinite(_out53))) {
         return SKID6_ERR_SINGULAR;
     }
+    out->k0 = _out0;
+    out->k1 = _out1;
+    out->k2 = _out2;
+    out->k3 = _out3;
+    out->k4 = _out4;
+    out->k5 = _out5;
+    out->k6 = _out6;
+    out->k7 = _out7;
+    out->k8 = _out8;
+    out->k9 = _out9;
+    out->k10 = _out10;
+    out->k11 = _out11;
+    out->jsharp_0_0 = _x60;
+    out->jsharp_0_1 = _x61;
+    out->jsharp_0_2 = _x62;
+    out->jsharp_0_3 = _x63;
+    out->jsharp_0_4 = _x64;
+    out->jsharp_0_5 = _x65;
+    out->jsharp_1_0 = _x68;
+    out->jsharp_1_1 = _x69;
+    out->jsharp_1_2 = _x70;
+    out->jsharp_1_3 = _x71;
+    out->jsharp_1_4 = _x72;
+    out->jsharp_1_5 = _x73;
+    out->jsharp_2_0 = _x75;
+    out->jsharp_2_1 = _x76;
+    out->jsharp_2_2 = _x77;
+    out->jsharp_2_3 = _x78;
+    out->jsharp_2_4 = _x79;
+    out->jsharp_2_5 = _x80;
     out->j_0_0 = _x0;
     out->j_0_1 = _x1;
     out->j_0_2 = _x4;
@@ -1175,38 +1583,24 @@ static inline SKID6_NONNULL int skid6_prepare(const skid6_params_t *p, skid6_pre
     out->j_5_0 = _x17;
     out->j_5_1 = _x18;
     out->j_5_2 = _x19;
-    out->jsharp_0_0 = _out18;
-    out->jsharp_0_1 = _out19;
-    out->jsharp_0_2 = _out20;
-    out->jsharp_0_3 = _out21;
-    out->jsharp_0_4 = _out22;
-    out->jsharp_0_5 = _out23;
-    out->jsharp_1_0 = _x26;
-    out->jsharp_1_1 = _x27;
-    out->jsharp_1_2 = _x28;
-    out->jsharp_1_3 = _x29;
-    out->jsharp_1_4 = _x30;
-    out->jsharp_1_5 = _x31;
-    out->jsharp_2_0 = _out30;
-    out->jsharp_2_1 = _out31;
-    out->jsharp_2_2 = _out32;
-    out->jsharp_2_3 = _out33;
-    out->jsharp_2_4 = _out34;
-    out->jsharp_2_5 = _out35;
-    out->k0 = _out36;
-    out->k1 = _out37;
-    out->k2 = _out38;
-    out->k3 = _out39;
-    out->k4 = _out40;
-    out->k5 = _out41;
+    out->k12 = _out48;
+    out->k13 = _out49;
+    out->k14 = _out50;
+    out->k15 = _out51;
+    out->k16 = _out52;
+    out->k17 = _out53;
     return SKID6_OK;
 }
 
 
+/* the inverse kinematics tests its result with the forward kinematics, defined below */
+static inline SKID6_NONNULL int skid6_fk_local_prepared(const skid6_prepared_t *pp, const SKID6_REAL u[6], SKID6_REAL twist[3]);
+static inline SKID6_NONNULL int skid6_fk_global_prepared(const skid6_prepared_t *pp, const SKID6_REAL pose[3], const SKID6_REAL u[6], SKID6_REAL pose_dot[3]);
+
 /**
  * @brief Inverse kinematics in the body frame.
  *
- * \f$ u = J \xi \f$
+ * \f$ u = K_S^\top (K_S K_S^\top)^{-1} S \xi \f$
  *
  * skid6_ik_local from the prepared values (skid6_prepare), without the
  * parameter-only work.
@@ -1217,39 +1611,36 @@ static inline SKID6_NONNULL int skid6_prepare(const skid6_params_t *p, skid6_pre
  * @return SKID6_OK;
  *         SKID6_ERR_SINGULAR if a result is not finite (a singular configuration, or a
  *         NaN or infinite input or parameter).
- *         The output is written only on success.
+ *         SKID6_ERR_UNACHIEVABLE if the velocity asked for is not achievable: the
+ *         forward kinematics of the result misses it by more than SKID6_ACHIEVABLE_RTOL
+ *         relative (Euclidean norm over [vx, vy, omega]); the output is then written all
+ *         the same, the inputs of the nearest achievable velocity (least squares).
+ *         Otherwise the output is written only on success.
  *
- * Operations: 30 (after CSE).
+ * Operations: 18 (after CSE).
  */
 static inline SKID6_NONNULL int skid6_ik_local_prepared(const skid6_prepared_t *pp, const SKID6_REAL twist[3], SKID6_REAL u[6])
 {
-    const SKID6_REAL j_0_0 = pp->j_0_0;
-    const SKID6_REAL j_0_1 = pp->j_0_1;
-    const SKID6_REAL j_0_2 = pp->j_0_2;
-    const SKID6_REAL j_1_0 = pp->j_1_0;
-    const SKID6_REAL j_1_1 = pp->j_1_1;
-    const SKID6_REAL j_1_2 = pp->j_1_2;
-    const SKID6_REAL j_2_0 = pp->j_2_0;
-    const SKID6_REAL j_2_1 = pp->j_2_1;
-    const SKID6_REAL j_2_2 = pp->j_2_2;
-    const SKID6_REAL j_3_0 = pp->j_3_0;
-    const SKID6_REAL j_3_1 = pp->j_3_1;
-    const SKID6_REAL j_3_2 = pp->j_3_2;
-    const SKID6_REAL j_4_0 = pp->j_4_0;
-    const SKID6_REAL j_4_1 = pp->j_4_1;
-    const SKID6_REAL j_4_2 = pp->j_4_2;
-    const SKID6_REAL j_5_0 = pp->j_5_0;
-    const SKID6_REAL j_5_1 = pp->j_5_1;
-    const SKID6_REAL j_5_2 = pp->j_5_2;
+    const SKID6_REAL k0 = pp->k0;
+    const SKID6_REAL k1 = pp->k1;
+    const SKID6_REAL k2 = pp->k2;
+    const SKID6_REAL k3 = pp->k3;
+    const SKID6_REAL k4 = pp->k4;
+    const SKID6_REAL k5 = pp->k5;
+    const SKID6_REAL k6 = pp->k6;
+    const SKID6_REAL k7 = pp->k7;
+    const SKID6_REAL k8 = pp->k8;
+    const SKID6_REAL k9 = pp->k9;
+    const SKID6_REAL k10 = pp->k10;
+    const SKID6_REAL k11 = pp->k11;
     const SKID6_REAL vx = twist[0];
-    const SKID6_REAL vy = twist[1];
     const SKID6_REAL omega = twist[2];
-    const SKID6_REAL _out0 = j_0_0*vx + j_0_1*vy + j_0_2*omega;
-    const SKID6_REAL _out1 = j_1_0*vx + j_1_1*vy + j_1_2*omega;
-    const SKID6_REAL _out2 = j_2_0*vx + j_2_1*vy + j_2_2*omega;
-    const SKID6_REAL _out3 = j_3_0*vx + j_3_1*vy + j_3_2*omega;
-    const SKID6_REAL _out4 = j_4_0*vx + j_4_1*vy + j_4_2*omega;
-    const SKID6_REAL _out5 = j_5_0*vx + j_5_1*vy + j_5_2*omega;
+    const SKID6_REAL _out0 = k0*omega + k1*vx;
+    const SKID6_REAL _out1 = k2*omega + k3*vx;
+    const SKID6_REAL _out2 = k4*omega + k5*vx;
+    const SKID6_REAL _out3 = k6*omega + k7*vx;
+    const SKID6_REAL _out4 = k8*omega + k9*vx;
+    const SKID6_REAL _out5 = k10*omega + k11*vx;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
           && isfinite(_out4) && isfinite(_out5))) {
@@ -1261,6 +1652,20 @@ static inline SKID6_NONNULL int skid6_ik_local_prepared(const skid6_prepared_t *
     u[3] = _out3;
     u[4] = _out4;
     u[5] = _out5;
+    /* the velocity these inputs give: another than the one asked for is not achievable */
+    SKID6_REAL _achieved[3];
+    const int _status = skid6_fk_local_prepared(pp, u, _achieved);
+    if (_status != SKID6_OK) {
+        return _status;
+    }
+    const SKID6_REAL _miss0 = twist[0] - _achieved[0];
+    const SKID6_REAL _miss1 = twist[1] - _achieved[1];
+    const SKID6_REAL _miss2 = twist[2] - _achieved[2];
+    if (_miss0 * _miss0 + _miss1 * _miss1 + _miss2 * _miss2
+        > SKID6_ACHIEVABLE_RTOL * SKID6_ACHIEVABLE_RTOL
+          * (twist[0] * twist[0] + twist[1] * twist[1] + twist[2] * twist[2])) {
+        return SKID6_ERR_UNACHIEVABLE;
+    }
     return SKID6_OK;
 }
 
@@ -1268,7 +1673,7 @@ static inline SKID6_NONNULL int skid6_ik_local_prepared(const skid6_prepared_t *
 /**
  * @brief Inverse kinematics from the world-frame velocity.
  *
- * \f$ u = J R(\theta)^\top \dot q \f$
+ * \f$ u = K_S^\top (K_S K_S^\top)^{-1} S \xi,\ \xi = R(\theta)^\top \dot q \f$
  *
  * skid6_ik_global from the prepared values (skid6_prepare), without the
  * parameter-only work.
@@ -1280,44 +1685,41 @@ static inline SKID6_NONNULL int skid6_ik_local_prepared(const skid6_prepared_t *
  * @return SKID6_OK;
  *         SKID6_ERR_SINGULAR if a result is not finite (a singular configuration, or a
  *         NaN or infinite input or parameter).
- *         The output is written only on success.
+ *         SKID6_ERR_UNACHIEVABLE if the velocity asked for is not achievable: the
+ *         forward kinematics of the result misses it by more than SKID6_ACHIEVABLE_RTOL
+ *         relative (Euclidean norm over [vx, vy, omega]); the output is then written all
+ *         the same, the inputs of the nearest achievable velocity (least squares).
+ *         Otherwise the output is written only on success.
  *
- * Operations: 38 (after CSE).
+ * Operations: 23 (after CSE).
  */
 static inline SKID6_NONNULL int skid6_ik_global_prepared(const skid6_prepared_t *pp, const SKID6_REAL pose[3], const SKID6_REAL pose_dot[3], SKID6_REAL u[6])
 {
-    const SKID6_REAL j_0_0 = pp->j_0_0;
-    const SKID6_REAL j_0_1 = pp->j_0_1;
-    const SKID6_REAL j_0_2 = pp->j_0_2;
-    const SKID6_REAL j_1_0 = pp->j_1_0;
-    const SKID6_REAL j_1_1 = pp->j_1_1;
-    const SKID6_REAL j_1_2 = pp->j_1_2;
-    const SKID6_REAL j_2_0 = pp->j_2_0;
-    const SKID6_REAL j_2_1 = pp->j_2_1;
-    const SKID6_REAL j_2_2 = pp->j_2_2;
-    const SKID6_REAL j_3_0 = pp->j_3_0;
-    const SKID6_REAL j_3_1 = pp->j_3_1;
-    const SKID6_REAL j_3_2 = pp->j_3_2;
-    const SKID6_REAL j_4_0 = pp->j_4_0;
-    const SKID6_REAL j_4_1 = pp->j_4_1;
-    const SKID6_REAL j_4_2 = pp->j_4_2;
-    const SKID6_REAL j_5_0 = pp->j_5_0;
-    const SKID6_REAL j_5_1 = pp->j_5_1;
-    const SKID6_REAL j_5_2 = pp->j_5_2;
+    const SKID6_REAL k0 = pp->k0;
+    const SKID6_REAL k1 = pp->k1;
+    const SKID6_REAL k2 = pp->k2;
+    const SKID6_REAL k3 = pp->k3;
+    const SKID6_REAL k4 = pp->k4;
+    const SKID6_REAL k5 = pp->k5;
+    const SKID6_REAL k6 = pp->k6;
+    const SKID6_REAL k7 = pp->k7;
+    const SKID6_REAL k8 = pp->k8;
+    const SKID6_REAL k9 = pp->k9;
+    const SKID6_REAL k10 = pp->k10;
+    const SKID6_REAL k11 = pp->k11;
     const SKID6_REAL theta = pose[2];
     const SKID6_REAL xdot = pose_dot[0];
     const SKID6_REAL ydot = pose_dot[1];
     const SKID6_REAL thetadot = pose_dot[2];
     const SKID6_REAL _x0 = SKID6_COS(theta);
     const SKID6_REAL _x1 = SKID6_SIN(theta);
-    const SKID6_REAL vx = _x0*xdot + _x1*ydot;
-    const SKID6_REAL vy = _x0*ydot - _x1*xdot;
-    const SKID6_REAL _out0 = j_0_0*vx + j_0_1*vy + j_0_2*thetadot;
-    const SKID6_REAL _out1 = j_1_0*vx + j_1_1*vy + j_1_2*thetadot;
-    const SKID6_REAL _out2 = j_2_0*vx + j_2_1*vy + j_2_2*thetadot;
-    const SKID6_REAL _out3 = j_3_0*vx + j_3_1*vy + j_3_2*thetadot;
-    const SKID6_REAL _out4 = j_4_0*vx + j_4_1*vy + j_4_2*thetadot;
-    const SKID6_REAL _out5 = j_5_0*vx + j_5_1*vy + j_5_2*thetadot;
+    const SKID6_REAL _vx_body = _x0*xdot + _x1*ydot;
+    const SKID6_REAL _out0 = _vx_body*k1 + k0*thetadot;
+    const SKID6_REAL _out1 = _vx_body*k3 + k2*thetadot;
+    const SKID6_REAL _out2 = _vx_body*k5 + k4*thetadot;
+    const SKID6_REAL _out3 = _vx_body*k7 + k6*thetadot;
+    const SKID6_REAL _out4 = _vx_body*k9 + k8*thetadot;
+    const SKID6_REAL _out5 = _vx_body*k11 + k10*thetadot;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
           && isfinite(_out4) && isfinite(_out5))) {
@@ -1329,6 +1731,20 @@ static inline SKID6_NONNULL int skid6_ik_global_prepared(const skid6_prepared_t 
     u[3] = _out3;
     u[4] = _out4;
     u[5] = _out5;
+    /* the velocity these inputs give: another than the one asked for is not achievable */
+    SKID6_REAL _achieved[3];
+    const int _status = skid6_fk_global_prepared(pp, pose, u, _achieved);
+    if (_status != SKID6_OK) {
+        return _status;
+    }
+    const SKID6_REAL _miss0 = pose_dot[0] - _achieved[0];
+    const SKID6_REAL _miss1 = pose_dot[1] - _achieved[1];
+    const SKID6_REAL _miss2 = pose_dot[2] - _achieved[2];
+    if (_miss0 * _miss0 + _miss1 * _miss1 + _miss2 * _miss2
+        > SKID6_ACHIEVABLE_RTOL * SKID6_ACHIEVABLE_RTOL
+          * (pose_dot[0] * pose_dot[0] + pose_dot[1] * pose_dot[1] + pose_dot[2] * pose_dot[2])) {
+        return SKID6_ERR_UNACHIEVABLE;
+    }
     return SKID6_OK;
 }
 
@@ -1669,22 +2085,22 @@ static inline SKID6_NONNULL int skid6_dfdu_prepared(const skid6_prepared_t *pp, 
     const SKID6_REAL jsharp_2_3 = pp->jsharp_2_3;
     const SKID6_REAL jsharp_2_4 = pp->jsharp_2_4;
     const SKID6_REAL jsharp_2_5 = pp->jsharp_2_5;
-    const SKID6_REAL k0 = pp->k0;
-    const SKID6_REAL k1 = pp->k1;
-    const SKID6_REAL k2 = pp->k2;
-    const SKID6_REAL k3 = pp->k3;
-    const SKID6_REAL k4 = pp->k4;
-    const SKID6_REAL k5 = pp->k5;
+    const SKID6_REAL k12 = pp->k12;
+    const SKID6_REAL k13 = pp->k13;
+    const SKID6_REAL k14 = pp->k14;
+    const SKID6_REAL k15 = pp->k15;
+    const SKID6_REAL k16 = pp->k16;
+    const SKID6_REAL k17 = pp->k17;
     const SKID6_REAL theta = pose[2];
     (void)u;
     const SKID6_REAL _x0 = SKID6_COS(theta);
     const SKID6_REAL _x1 = SKID6_SIN(theta);
-    const SKID6_REAL _out0 = _x0*jsharp_0_0 + _x1*k0;
-    const SKID6_REAL _out1 = _x0*jsharp_0_1 + _x1*k1;
-    const SKID6_REAL _out2 = _x0*jsharp_0_2 + _x1*k2;
-    const SKID6_REAL _out3 = _x0*jsharp_0_3 + _x1*k3;
-    const SKID6_REAL _out4 = _x0*jsharp_0_4 + _x1*k4;
-    const SKID6_REAL _out5 = _x0*jsharp_0_5 + _x1*k5;
+    const SKID6_REAL _out0 = _x0*jsharp_0_0 + _x1*k12;
+    const SKID6_REAL _out1 = _x0*jsharp_0_1 + _x1*k13;
+    const SKID6_REAL _out2 = _x0*jsharp_0_2 + _x1*k14;
+    const SKID6_REAL _out3 = _x0*jsharp_0_3 + _x1*k15;
+    const SKID6_REAL _out4 = _x0*jsharp_0_4 + _x1*k16;
+    const SKID6_REAL _out5 = _x0*jsharp_0_5 + _x1*k17;
     const SKID6_REAL _out6 = _x0*jsharp_1_0 + _x1*jsharp_0_0;
     const SKID6_REAL _out7 = _x0*jsharp_1_1 + _x1*jsharp_0_1;
     const SKID6_REAL _out8 = _x0*jsharp_1_2 + _x1*jsharp_0_2;

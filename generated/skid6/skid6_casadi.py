@@ -8,12 +8,18 @@ xi = [vx, vy, omega] (m/s, m/s, rad/s), x forward, y left, counter-clockwise pos
 q_dot = R(theta) xi. Wheel speeds are tangential (m/s).
 Structural class: type (1,0): delta_m = 1, delta_s = 0, non-holonomic, not one of Campion's five types.
 Forward kinematics: J# = (A^T A + w B^T B)^-1 A^T: the twist minimising the squared contact-velocity residuals (rolling rows A of the driven wheels, sliding rows B of the fixed and steered wheels at their actual angles, weighted by w = lateral_weight).
+Inverse kinematics: u = K_S^+ S xi = K_S^T (K_S K_S^T)^-1 S xi with S selecting vx, omega (rank K = 2: K = S^T K_S at nominal, the other components are never produced; the least-norm wheel speeds); a twist outside the range of K gives the achievable twist K K^+ xi nearest to it.
 
 The functions have the NumPy module's names and argument order, with the parameters as one
 vector ``params`` (see ``params_vector``), plus ``euler_step(pose, u, dt, params)``:
 ik_local, ik_global, fk_local, fk_global, jacobian_ik, jacobian_fk, dfdq, dfdu, euler_step.
 A numeric ``dt`` must be finite and >= 0 (ValueError otherwise, as the C header's
 ERR_TIME_STEP); a symbolic one is left to the optimiser's bounds.
+A numeric call of ik_local or ik_global (or its _prepared variant) asking for a velocity the
+robot cannot achieve (|xi - FK(IK(xi))| > ACHIEVABLE_RTOL |xi|, Euclidean over [vx, vy,
+omega]) gives one TwistNotAchievableWarning (the C header's ERR_UNACHIEVABLE); the result is
+the inputs of the nearest achievable velocity (least squares), and the residual is
+``twist - fk_local(ik_local(twist))``.
 
 Parameter stage: ``prepare(params)`` computes once every value that depends only on the
 parameters (the vector ``prepared``, PREPARED_NAMES); each function has a ``<name>_prepared``
@@ -54,6 +60,7 @@ Parameters (the order of ``params``; defaults are the nominal values, SI units):
 import functools
 import math
 import numbers
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -78,8 +85,17 @@ INPUT_NAMES = ('v_front_left', 'v_middle_left', 'v_rear_left', 'v_front_right', 
 INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s', 'm/s', 'm/s')
 N_INPUTS = 6
 # the parameter stage: prepare(params) -> the values the _prepared functions read
-PREPARED_NAMES = ('j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'j_4_0', 'j_4_1', 'j_4_2', 'j_5_0', 'j_5_1', 'j_5_2', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_0_4', 'jsharp_0_5', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_1_4', 'jsharp_1_5', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'jsharp_2_4', 'jsharp_2_5', 'k0', 'k1', 'k2', 'k3', 'k4', 'k5')
+PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'k11', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_0_4', 'jsharp_0_5', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_1_4', 'jsharp_1_5', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'jsharp_2_4', 'jsharp_2_5', 'j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'j_4_0', 'j_4_1', 'j_4_2', 'j_5_0', 'j_5_1', 'j_5_2', 'k12', 'k13', 'k14', 'k15', 'k16', 'k17')
 N_PREPARED = len(PREPARED_NAMES)
+
+
+class TwistNotAchievableWarning(UserWarning):
+    """A numeric call of the IK asked for a velocity the robot cannot achieve: it returns the
+    inputs of the nearest achievable one (least squares over [vx, vy, omega])."""
+
+
+# relative tolerance of the achievability test: |xi - FK(IK(xi))| <= ACHIEVABLE_RTOL |xi|
+ACHIEVABLE_RTOL = 1e-9
 
 
 def params_vector(params=None):
@@ -183,7 +199,48 @@ def _checked_call(function, args, options):
     """``function``'s call, with a numeric ``dt`` checked (``_check_time_step``)."""
     _check_time_step(function, args)
     result = ca.Function.call(function, args, *options)
+    _check_achievable(function, args, result)
     return result
+
+
+def _angles(value, size):
+    """The numbers of ``value`` (a DM, a number or a sequence of ``size`` of them), or None
+    for a symbol or anything else (CasADi says what is wrong with it)."""
+    if isinstance(value, (ca.SX, ca.MX)):
+        return None
+    try:
+        numbers = ca.DM(value)
+    except (NotImplementedError, RuntimeError, TypeError):
+        return None
+    return numbers.elements() if numbers.numel() == size else None
+
+
+def _check_achievable(function, args, result):
+    """One TwistNotAchievableWarning when a numeric call of the IK asks for a velocity that
+    the forward kinematics of its result misses by more than ACHIEVABLE_RTOL relative."""
+    name = function.name()
+    base = name.removesuffix("_prepared")
+    if base not in ("ik_local", "ik_global"):
+        return
+    names_in, names_out = _names(function)
+    given = args if isinstance(args, dict) else dict(zip(names_in, args))
+    got = result if isinstance(result, dict) else dict(zip(names_out, result))
+    local = base == "ik_local"
+    asked = _angles(given.get("twist" if local else "pose_dot"), 3)
+    u = _angles(got.get("u"), N_INPUTS)
+    pose = None if local else _angles(given.get("pose"), 3)
+    context = given.get("params" if name == base else "prepared")
+    if asked is None or u is None or (pose is None and not local) or \
+            isinstance(context, (ca.SX, ca.MX)):
+        return  # symbolic: the optimiser's to constrain
+    fk = functions("SX")[("fk_local" if local else "fk_global") + name[len(base):]]
+    achieved = (fk(u, context) if local else fk(pose, u, context)).elements()
+    miss = math.sqrt(sum((a - b) ** 2 for a, b in zip(asked, achieved)))
+    size = math.sqrt(sum(a * a for a in asked))
+    if miss > ACHIEVABLE_RTOL * size:  # NaN is not beyond it
+        warnings.warn(f"{name}: velocity not achievable (relative residual "
+                      f"{miss / size:.3g}): returned the inputs of the nearest achievable one",
+                      TwistNotAchievableWarning, stacklevel=4)
 
 
 def _names(function):
@@ -235,31 +292,173 @@ def _matrix(rows):
 
 
 def _build_ik_local(sym):
-    r"""Inverse kinematics in the body frame: u = J \xi. Operations: 61 (after CSE)."""
+    r"""Inverse kinematics in the body frame: u = K_S^\top (K_S K_S^\top)^{-1} S \xi. Operations: 642 (after CSE)."""
     twist = sym.sym("twist", 3)  # vx [m/s], vy [m/s], omega [rad/s]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
     T = params[2]
+    lateral_weight = params[3]
     delta_front_left = params[4]
     delta_middle_left = params[5]
     delta_rear_left = params[6]
     delta_front_right = params[7]
     delta_middle_right = params[8]
     delta_rear_right = params[9]
+    vx = twist[0]
+    omega = twist[2]
     _x0 = ca.cos(delta_front_left)
     _x1 = ca.sin(delta_front_left)
     _x2 = (1/2)*L
     _x3 = (1/2)*T
     _x4 = ca.cos(delta_middle_left)
-    _x5 = ca.cos(delta_rear_left)
-    _x6 = ca.sin(delta_rear_left)
-    _x7 = ca.cos(delta_front_right)
-    _x8 = ca.sin(delta_front_right)
-    _x9 = ca.cos(delta_middle_right)
-    _x10 = ca.cos(delta_rear_right)
-    _x11 = ca.sin(delta_rear_right)
-    J = _matrix([[_x0, _x1, -_x0*_x3 + _x1*_x2], [_x4, ca.sin(delta_middle_left), -_x3*_x4], [_x5, _x6, -_x2*_x6 - _x3*_x5], [_x7, _x8, _x2*_x8 + _x3*_x7], [_x9, ca.sin(delta_middle_right), _x3*_x9], [_x10, _x11, (1/2)*T*_x10 - _x11*_x2]])
-    out = ca.mtimes(J, twist[0:3])
+    _x5 = ca.sin(delta_middle_left)
+    _x6 = ca.cos(delta_rear_left)
+    _x7 = ca.sin(delta_rear_left)
+    _x8 = ca.cos(delta_front_right)
+    _x9 = ca.sin(delta_front_right)
+    _x10 = ca.cos(delta_middle_right)
+    _x11 = ca.sin(delta_middle_right)
+    _x12 = ca.cos(delta_rear_right)
+    _x13 = ca.sin(delta_rear_right)
+    _k00 = _x0
+    _k01 = _x1
+    _k02 = -_x0*_x3 + _x1*_x2
+    _k10 = _x4
+    _k11 = _x5
+    _k12 = -_x3*_x4
+    _k20 = _x6
+    _k21 = _x7
+    _k22 = -_x2*_x7 - _x3*_x6
+    _k30 = _x8
+    _k31 = _x9
+    _k32 = _x2*_x9 + _x3*_x8
+    _k40 = _x10
+    _k41 = _x11
+    _k42 = _x10*_x3
+    _k50 = _x12
+    _k51 = _x13
+    _k52 = (1/2)*T*_x12 - _x13*_x2
+    _k60 = -_x1
+    _k61 = _x0
+    _k62 = _x0*_x2 + _x1*_x3
+    _k70 = -_x5
+    _k71 = _x4
+    _k72 = _x3*_x5
+    _k80 = -_x7
+    _k81 = _x6
+    _k82 = (1/2)*T*_x7 - _x2*_x6
+    _k90 = -_x9
+    _k91 = _x8
+    _k92 = _x2*_x8 - _x3*_x9
+    _k100 = -_x11
+    _k101 = _x10
+    _k102 = -_x11*_x3
+    _k110 = -_x13
+    _k111 = _x12
+    _k112 = -_x12*_x2 - _x13*_x3
+    _x14 = _k00**2
+    _x15 = _k10**2
+    _x16 = _k20**2
+    _x17 = _k30**2
+    _x18 = _k40**2
+    _x19 = _k50**2
+    _x20 = _k00*_k01
+    _x21 = _k10*_k11
+    _x22 = _k20*_k21
+    _x23 = _k30*_k31
+    _x24 = _k40*_k41
+    _x25 = _k50*_k51
+    _x26 = _k00*_k02
+    _x27 = _k10*_k12
+    _x28 = _k20*_k22
+    _x29 = _k30*_k32
+    _x30 = _k40*_k42
+    _x31 = _k50*_k52
+    _x32 = _k01**2
+    _x33 = _k11**2
+    _x34 = _k21**2
+    _x35 = _k31**2
+    _x36 = _k41**2
+    _x37 = _k51**2
+    _x38 = _k01*_k02
+    _x39 = _k11*_k12
+    _x40 = _k21*_k22
+    _x41 = _k31*_k32
+    _x42 = _k41*_k42
+    _x43 = _k51*_k52
+    _x44 = _k02**2
+    _x45 = _k12**2
+    _x46 = _k22**2
+    _x47 = _k32**2
+    _x48 = _k42**2
+    _x49 = _k52**2
+    _x57 = 2*_x20
+    _g00 = _x14 + _x15 + _x16 + _x17 + _x18 + _x19 + lateral_weight*(_k100**2 + _k110**2 + _k60**2 + _k70**2 + _k80**2 + _k90**2)
+    _g01 = _x20 + _x21 + _x22 + _x23 + _x24 + _x25 + lateral_weight*(_k100*_k101 + _k110*_k111 + _k60*_k61 + _k70*_k71 + _k80*_k81 + _k90*_k91)
+    _g02 = _x26 + _x27 + _x28 + _x29 + _x30 + _x31 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92)
+    _g11 = _x32 + _x33 + _x34 + _x35 + _x36 + _x37 + lateral_weight*(_k101**2 + _k111**2 + _k61**2 + _k71**2 + _k81**2 + _k91**2)
+    _g12 = _x38 + _x39 + _x40 + _x41 + _x42 + _x43 + lateral_weight*(_k101*_k102 + _k111*_k112 + _k61*_k62 + _k71*_k72 + _k81*_k82 + _k91*_k92)
+    _g22 = _x44 + _x45 + _x46 + _x47 + _x48 + _x49 + lateral_weight*(_k102**2 + _k112**2 + _k62**2 + _k72**2 + _k82**2 + _k92**2)
+    _c00 = _g11*_g22 - _g12**2
+    _c01 = -_g01*_g22 + _g02*_g12
+    _c02 = _g01*_g12 - _g02*_g11
+    _c12 = -_g00*_g12 + _g01*_g02
+    _c22 = _g00*_g11 - _g01**2
+    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+    _x50 = 1/_det
+    _x51 = _c00*_x50
+    _x52 = _c01*_x50
+    _x53 = _c02*_x50
+    _x55 = _c12*_x50
+    _x56 = _c22*_x50
+    _x58 = 1/(_det**2)
+    _x59 = _c00*_c01*_x58
+    _x60 = 2*_x59
+    _x61 = _c02*_x58
+    _x62 = _c00*_x61
+    _x63 = 2*_x62
+    _x64 = _c01*_x61
+    _x65 = 2*_x64
+    _x66 = _c00**2*_x58
+    _x67 = _c01**2*_x58
+    _x68 = _c02**2*_x58
+    _x69 = _c12*_x58
+    _x70 = _c00*_x69
+    _x71 = _c22*_x58
+    _x72 = _c00*_x71
+    _x73 = _c01*_x71
+    _x74 = _c12*_x61
+    _x75 = _c01*_x69
+    _x76 = _c22*_x61
+    _x77 = 2*_x74
+    _x78 = 2*_x76
+    _x79 = 2*_c22*_x69
+    _x80 = _c12**2*_x58
+    _x81 = _c22**2*_x58
+    _kk00 = _k00*_x51 + _k01*_x52 + _k02*_x53
+    _kk01 = _k10*_x51 + _k11*_x52 + _k12*_x53
+    _kk02 = _k20*_x51 + _k21*_x52 + _k22*_x53
+    _kk03 = _k30*_x51 + _k31*_x52 + _k32*_x53
+    _kk04 = _k40*_x51 + _k41*_x52 + _k42*_x53
+    _kk05 = _k50*_x51 + _k51*_x52 + _k52*_x53
+    _kk20 = _k00*_x53 + _k01*_x55 + _k02*_x56
+    _kk21 = _k10*_x53 + _k11*_x55 + _k12*_x56
+    _kk22 = _k20*_x53 + _k21*_x55 + _k22*_x56
+    _kk23 = _k30*_x53 + _k31*_x55 + _k32*_x56
+    _kk24 = _k40*_x53 + _k41*_x55 + _k42*_x56
+    _kk25 = _k50*_x53 + _k51*_x55 + _k52*_x56
+    _ks00 = _x14*_x66 + _x15*_x66 + _x16*_x66 + _x17*_x66 + _x18*_x66 + _x19*_x66 + _x21*_x60 + _x22*_x60 + _x23*_x60 + _x24*_x60 + _x25*_x60 + _x26*_x63 + _x27*_x63 + _x28*_x63 + _x29*_x63 + _x30*_x63 + _x31*_x63 + _x32*_x67 + _x33*_x67 + _x34*_x67 + _x35*_x67 + _x36*_x67 + _x37*_x67 + _x38*_x65 + _x39*_x65 + _x40*_x65 + _x41*_x65 + _x42*_x65 + _x43*_x65 + _x44*_x68 + _x45*_x68 + _x46*_x68 + _x47*_x68 + _x48*_x68 + _x49*_x68 + _x57*_x59
+    _ks01 = _x14*_x62 + _x15*_x62 + _x16*_x62 + _x17*_x62 + _x18*_x62 + _x19*_x62 + _x20*_x64 + _x20*_x70 + _x21*_x64 + _x21*_x70 + _x22*_x64 + _x22*_x70 + _x23*_x64 + _x23*_x70 + _x24*_x64 + _x24*_x70 + _x25*_x64 + _x25*_x70 + _x26*_x68 + _x26*_x72 + _x27*_x68 + _x27*_x72 + _x28*_x68 + _x28*_x72 + _x29*_x68 + _x29*_x72 + _x30*_x68 + _x30*_x72 + _x31*_x68 + _x31*_x72 + _x32*_x75 + _x33*_x75 + _x34*_x75 + _x35*_x75 + _x36*_x75 + _x37*_x75 + _x38*_x73 + _x38*_x74 + _x39*_x73 + _x39*_x74 + _x40*_x73 + _x40*_x74 + _x41*_x73 + _x41*_x74 + _x42*_x73 + _x42*_x74 + _x43*_x73 + _x43*_x74 + _x44*_x76 + _x45*_x76 + _x46*_x76 + _x47*_x76 + _x48*_x76 + _x49*_x76
+    _ks11 = _x14*_x68 + _x15*_x68 + _x16*_x68 + _x17*_x68 + _x18*_x68 + _x19*_x68 + _x21*_x77 + _x22*_x77 + _x23*_x77 + _x24*_x77 + _x25*_x77 + _x26*_x78 + _x27*_x78 + _x28*_x78 + _x29*_x78 + _x30*_x78 + _x31*_x78 + _x32*_x80 + _x33*_x80 + _x34*_x80 + _x35*_x80 + _x36*_x80 + _x37*_x80 + _x38*_x79 + _x39*_x79 + _x40*_x79 + _x41*_x79 + _x42*_x79 + _x43*_x79 + _x44*_x81 + _x45*_x81 + _x46*_x81 + _x47*_x81 + _x48*_x81 + _x49*_x81 + _x57*_x74
+    _ksdet = _ks00*_ks11 - _ks01**2
+    _x82 = 1/_ksdet
+    _x83 = _kk00*_x82
+    _x84 = _kk01*_x82
+    _x85 = _kk02*_x82
+    _x86 = _kk03*_x82
+    _x87 = _kk04*_x82
+    _x88 = _kk05*_x82
+    out = ca.vertcat(omega*(_kk20*_ks00*_x82 - _ks01*_x83) + vx*(-_kk20*_ks01*_x82 + _ks11*_x83), omega*(_kk21*_ks00*_x82 - _ks01*_x84) + vx*(-_kk21*_ks01*_x82 + _ks11*_x84), omega*(_kk22*_ks00*_x82 - _ks01*_x85) + vx*(-_kk22*_ks01*_x82 + _ks11*_x85), omega*(_kk23*_ks00*_x82 - _ks01*_x86) + vx*(-_kk23*_ks01*_x82 + _ks11*_x86), omega*(_kk24*_ks00*_x82 - _ks01*_x87) + vx*(-_kk24*_ks01*_x82 + _ks11*_x87), omega*(_kk25*_ks00*_x82 - _ks01*_x88) + vx*(-_kk25*_ks01*_x82 + _ks11*_x88))
     return ca.Function(
         "ik_local",
         [twist, params],
@@ -270,12 +469,13 @@ def _build_ik_local(sym):
 
 
 def _build_ik_global(sym):
-    r"""Inverse kinematics from the world-frame velocity: u = J R(\theta)^\top \dot q. Operations: 69 (after CSE)."""
+    r"""Inverse kinematics from the world-frame velocity: u = K_S^\top (K_S K_S^\top)^{-1} S \xi,\ \xi = R(\theta)^\top \dot q. Operations: 647 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     pose_dot = sym.sym("pose_dot", 3)  # xdot [m/s], ydot [m/s], thetadot [rad/s]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
     T = params[2]
+    lateral_weight = params[3]
     delta_front_left = params[4]
     delta_middle_left = params[5]
     delta_rear_left = params[6]
@@ -288,23 +488,161 @@ def _build_ik_global(sym):
     thetadot = pose_dot[2]
     _x0 = ca.cos(theta)
     _x1 = ca.sin(theta)
-    vx = _x0*xdot + _x1*ydot
-    vy = _x0*ydot - _x1*xdot
-    omega = thetadot
     _x2 = ca.cos(delta_front_left)
     _x3 = ca.sin(delta_front_left)
     _x4 = (1/2)*L
     _x5 = (1/2)*T
     _x6 = ca.cos(delta_middle_left)
-    _x7 = ca.cos(delta_rear_left)
-    _x8 = ca.sin(delta_rear_left)
-    _x9 = ca.cos(delta_front_right)
-    _x10 = ca.sin(delta_front_right)
-    _x11 = ca.cos(delta_middle_right)
-    _x12 = ca.cos(delta_rear_right)
-    _x13 = ca.sin(delta_rear_right)
-    J = _matrix([[_x2, _x3, -_x2*_x5 + _x3*_x4], [_x6, ca.sin(delta_middle_left), -_x5*_x6], [_x7, _x8, -_x4*_x8 - _x5*_x7], [_x9, _x10, _x10*_x4 + _x5*_x9], [_x11, ca.sin(delta_middle_right), _x11*_x5], [_x12, _x13, (1/2)*T*_x12 - _x13*_x4]])
-    out = ca.mtimes(J, ca.vertcat(vx, vy, omega))
+    _x7 = ca.sin(delta_middle_left)
+    _x8 = ca.cos(delta_rear_left)
+    _x9 = ca.sin(delta_rear_left)
+    _x10 = ca.cos(delta_front_right)
+    _x11 = ca.sin(delta_front_right)
+    _x12 = ca.cos(delta_middle_right)
+    _x13 = ca.sin(delta_middle_right)
+    _x14 = ca.cos(delta_rear_right)
+    _x15 = ca.sin(delta_rear_right)
+    _vx_body = _x0*xdot + _x1*ydot
+    _omega_body = thetadot
+    _k00 = _x2
+    _k01 = _x3
+    _k02 = -_x2*_x5 + _x3*_x4
+    _k10 = _x6
+    _k11 = _x7
+    _k12 = -_x5*_x6
+    _k20 = _x8
+    _k21 = _x9
+    _k22 = -_x4*_x9 - _x5*_x8
+    _k30 = _x10
+    _k31 = _x11
+    _k32 = _x10*_x5 + _x11*_x4
+    _k40 = _x12
+    _k41 = _x13
+    _k42 = _x12*_x5
+    _k50 = _x14
+    _k51 = _x15
+    _k52 = (1/2)*T*_x14 - _x15*_x4
+    _k60 = -_x3
+    _k61 = _x2
+    _k62 = _x2*_x4 + _x3*_x5
+    _k70 = -_x7
+    _k71 = _x6
+    _k72 = _x5*_x7
+    _k80 = -_x9
+    _k81 = _x8
+    _k82 = (1/2)*T*_x9 - _x4*_x8
+    _k90 = -_x11
+    _k91 = _x10
+    _k92 = _x10*_x4 - _x11*_x5
+    _k100 = -_x13
+    _k101 = _x12
+    _k102 = -_x13*_x5
+    _k110 = -_x15
+    _k111 = _x14
+    _k112 = -_x14*_x4 - _x15*_x5
+    _x16 = _k00**2
+    _x17 = _k10**2
+    _x18 = _k20**2
+    _x19 = _k30**2
+    _x20 = _k40**2
+    _x21 = _k50**2
+    _x22 = _k00*_k01
+    _x23 = _k10*_k11
+    _x24 = _k20*_k21
+    _x25 = _k30*_k31
+    _x26 = _k40*_k41
+    _x27 = _k50*_k51
+    _x28 = _k00*_k02
+    _x29 = _k10*_k12
+    _x30 = _k20*_k22
+    _x31 = _k30*_k32
+    _x32 = _k40*_k42
+    _x33 = _k50*_k52
+    _x34 = _k01**2
+    _x35 = _k11**2
+    _x36 = _k21**2
+    _x37 = _k31**2
+    _x38 = _k41**2
+    _x39 = _k51**2
+    _x40 = _k01*_k02
+    _x41 = _k11*_k12
+    _x42 = _k21*_k22
+    _x43 = _k31*_k32
+    _x44 = _k41*_k42
+    _x45 = _k51*_k52
+    _x46 = _k02**2
+    _x47 = _k12**2
+    _x48 = _k22**2
+    _x49 = _k32**2
+    _x50 = _k42**2
+    _x51 = _k52**2
+    _x59 = 2*_x22
+    _g00 = _x16 + _x17 + _x18 + _x19 + _x20 + _x21 + lateral_weight*(_k100**2 + _k110**2 + _k60**2 + _k70**2 + _k80**2 + _k90**2)
+    _g01 = _x22 + _x23 + _x24 + _x25 + _x26 + _x27 + lateral_weight*(_k100*_k101 + _k110*_k111 + _k60*_k61 + _k70*_k71 + _k80*_k81 + _k90*_k91)
+    _g02 = _x28 + _x29 + _x30 + _x31 + _x32 + _x33 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92)
+    _g11 = _x34 + _x35 + _x36 + _x37 + _x38 + _x39 + lateral_weight*(_k101**2 + _k111**2 + _k61**2 + _k71**2 + _k81**2 + _k91**2)
+    _g12 = _x40 + _x41 + _x42 + _x43 + _x44 + _x45 + lateral_weight*(_k101*_k102 + _k111*_k112 + _k61*_k62 + _k71*_k72 + _k81*_k82 + _k91*_k92)
+    _g22 = _x46 + _x47 + _x48 + _x49 + _x50 + _x51 + lateral_weight*(_k102**2 + _k112**2 + _k62**2 + _k72**2 + _k82**2 + _k92**2)
+    _c00 = _g11*_g22 - _g12**2
+    _c01 = -_g01*_g22 + _g02*_g12
+    _c02 = _g01*_g12 - _g02*_g11
+    _c12 = -_g00*_g12 + _g01*_g02
+    _c22 = _g00*_g11 - _g01**2
+    _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+    _x52 = 1/_det
+    _x53 = _c00*_x52
+    _x54 = _c01*_x52
+    _x55 = _c02*_x52
+    _x57 = _c12*_x52
+    _x58 = _c22*_x52
+    _x60 = 1/(_det**2)
+    _x61 = _c00*_c01*_x60
+    _x62 = 2*_x61
+    _x63 = _c02*_x60
+    _x64 = _c00*_x63
+    _x65 = 2*_x64
+    _x66 = _c01*_x63
+    _x67 = 2*_x66
+    _x68 = _c00**2*_x60
+    _x69 = _c01**2*_x60
+    _x70 = _c02**2*_x60
+    _x71 = _c12*_x60
+    _x72 = _c00*_x71
+    _x73 = _c22*_x60
+    _x74 = _c00*_x73
+    _x75 = _c01*_x73
+    _x76 = _c12*_x63
+    _x77 = _c01*_x71
+    _x78 = _c22*_x63
+    _x79 = 2*_x76
+    _x80 = 2*_x78
+    _x81 = 2*_c22*_x71
+    _x82 = _c12**2*_x60
+    _x83 = _c22**2*_x60
+    _kk00 = _k00*_x53 + _k01*_x54 + _k02*_x55
+    _kk01 = _k10*_x53 + _k11*_x54 + _k12*_x55
+    _kk02 = _k20*_x53 + _k21*_x54 + _k22*_x55
+    _kk03 = _k30*_x53 + _k31*_x54 + _k32*_x55
+    _kk04 = _k40*_x53 + _k41*_x54 + _k42*_x55
+    _kk05 = _k50*_x53 + _k51*_x54 + _k52*_x55
+    _kk20 = _k00*_x55 + _k01*_x57 + _k02*_x58
+    _kk21 = _k10*_x55 + _k11*_x57 + _k12*_x58
+    _kk22 = _k20*_x55 + _k21*_x57 + _k22*_x58
+    _kk23 = _k30*_x55 + _k31*_x57 + _k32*_x58
+    _kk24 = _k40*_x55 + _k41*_x57 + _k42*_x58
+    _kk25 = _k50*_x55 + _k51*_x57 + _k52*_x58
+    _ks00 = _x16*_x68 + _x17*_x68 + _x18*_x68 + _x19*_x68 + _x20*_x68 + _x21*_x68 + _x23*_x62 + _x24*_x62 + _x25*_x62 + _x26*_x62 + _x27*_x62 + _x28*_x65 + _x29*_x65 + _x30*_x65 + _x31*_x65 + _x32*_x65 + _x33*_x65 + _x34*_x69 + _x35*_x69 + _x36*_x69 + _x37*_x69 + _x38*_x69 + _x39*_x69 + _x40*_x67 + _x41*_x67 + _x42*_x67 + _x43*_x67 + _x44*_x67 + _x45*_x67 + _x46*_x70 + _x47*_x70 + _x48*_x70 + _x49*_x70 + _x50*_x70 + _x51*_x70 + _x59*_x61
+    _ks01 = _x16*_x64 + _x17*_x64 + _x18*_x64 + _x19*_x64 + _x20*_x64 + _x21*_x64 + _x22*_x66 + _x22*_x72 + _x23*_x66 + _x23*_x72 + _x24*_x66 + _x24*_x72 + _x25*_x66 + _x25*_x72 + _x26*_x66 + _x26*_x72 + _x27*_x66 + _x27*_x72 + _x28*_x70 + _x28*_x74 + _x29*_x70 + _x29*_x74 + _x30*_x70 + _x30*_x74 + _x31*_x70 + _x31*_x74 + _x32*_x70 + _x32*_x74 + _x33*_x70 + _x33*_x74 + _x34*_x77 + _x35*_x77 + _x36*_x77 + _x37*_x77 + _x38*_x77 + _x39*_x77 + _x40*_x75 + _x40*_x76 + _x41*_x75 + _x41*_x76 + _x42*_x75 + _x42*_x76 + _x43*_x75 + _x43*_x76 + _x44*_x75 + _x44*_x76 + _x45*_x75 + _x45*_x76 + _x46*_x78 + _x47*_x78 + _x48*_x78 + _x49*_x78 + _x50*_x78 + _x51*_x78
+    _ks11 = _x16*_x70 + _x17*_x70 + _x18*_x70 + _x19*_x70 + _x20*_x70 + _x21*_x70 + _x23*_x79 + _x24*_x79 + _x25*_x79 + _x26*_x79 + _x27*_x79 + _x28*_x80 + _x29*_x80 + _x30*_x80 + _x31*_x80 + _x32*_x80 + _x33*_x80 + _x34*_x82 + _x35*_x82 + _x36*_x82 + _x37*_x82 + _x38*_x82 + _x39*_x82 + _x40*_x81 + _x41*_x81 + _x42*_x81 + _x43*_x81 + _x44*_x81 + _x45*_x81 + _x46*_x83 + _x47*_x83 + _x48*_x83 + _x49*_x83 + _x50*_x83 + _x51*_x83 + _x59*_x76
+    _ksdet = _ks00*_ks11 - _ks01**2
+    _x84 = 1/_ksdet
+    _x85 = _kk00*_x84
+    _x86 = _kk01*_x84
+    _x87 = _kk02*_x84
+    _x88 = _kk03*_x84
+    _x89 = _kk04*_x84
+    _x90 = _kk05*_x84
+    out = ca.vertcat(_omega_body*(_kk20*_ks00*_x84 - _ks01*_x85) + _vx_body*(-_kk20*_ks01*_x84 + _ks11*_x85), _omega_body*(_kk21*_ks00*_x84 - _ks01*_x86) + _vx_body*(-_kk21*_ks01*_x84 + _ks11*_x86), _omega_body*(_kk22*_ks00*_x84 - _ks01*_x87) + _vx_body*(-_kk22*_ks01*_x84 + _ks11*_x87), _omega_body*(_kk23*_ks00*_x84 - _ks01*_x88) + _vx_body*(-_kk23*_ks01*_x84 + _ks11*_x88), _omega_body*(_kk24*_ks00*_x84 - _ks01*_x89) + _vx_body*(-_kk24*_ks01*_x84 + _ks11*_x89), _omega_body*(_kk25*_ks00*_x84 - _ks01*_x90) + _vx_body*(-_kk25*_ks01*_x84 + _ks11*_x90))
     return ca.Function(
         "ik_global",
         [pose, pose_dot, params],
@@ -858,7 +1196,7 @@ def _build_dfdu(sym):
 
 
 def _build_prepare(sym):
-    r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 324 (after CSE)."""
+    r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 664 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
     L = params[1]
     T = params[2]
@@ -925,12 +1263,49 @@ def _build_prepare(sym):
     _k110 = -_x18
     _k111 = _x17
     _k112 = -_x17*_x2 - _x18*_x3
-    _g00 = _k00**2 + _k10**2 + _k20**2 + _k30**2 + _k40**2 + _k50**2 + lateral_weight*(_k100**2 + _k110**2 + _k60**2 + _k70**2 + _k80**2 + _k90**2)
-    _g01 = _k00*_k01 + _k10*_k11 + _k20*_k21 + _k30*_k31 + _k40*_k41 + _k50*_k51 + lateral_weight*(_k100*_k101 + _k110*_k111 + _k60*_k61 + _k70*_k71 + _k80*_k81 + _k90*_k91)
-    _g02 = _k00*_k02 + _k10*_k12 + _k20*_k22 + _k30*_k32 + _k40*_k42 + _k50*_k52 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92)
-    _g11 = _k01**2 + _k11**2 + _k21**2 + _k31**2 + _k41**2 + _k51**2 + lateral_weight*(_k101**2 + _k111**2 + _k61**2 + _k71**2 + _k81**2 + _k91**2)
-    _g12 = _k01*_k02 + _k11*_k12 + _k21*_k22 + _k31*_k32 + _k41*_k42 + _k51*_k52 + lateral_weight*(_k101*_k102 + _k111*_k112 + _k61*_k62 + _k71*_k72 + _k81*_k82 + _k91*_k92)
-    _g22 = _k02**2 + _k12**2 + _k22**2 + _k32**2 + _k42**2 + _k52**2 + lateral_weight*(_k102**2 + _k112**2 + _k62**2 + _k72**2 + _k82**2 + _k92**2)
+    _x20 = _k00**2
+    _x21 = _k10**2
+    _x22 = _k20**2
+    _x23 = _k30**2
+    _x24 = _k40**2
+    _x25 = _k50**2
+    _x26 = _k00*_k01
+    _x27 = _k10*_k11
+    _x28 = _k20*_k21
+    _x29 = _k30*_k31
+    _x30 = _k40*_k41
+    _x31 = _k50*_k51
+    _x32 = _k00*_k02
+    _x33 = _k10*_k12
+    _x34 = _k20*_k22
+    _x35 = _k30*_k32
+    _x36 = _k40*_k42
+    _x37 = _k50*_k52
+    _x38 = _k01**2
+    _x39 = _k11**2
+    _x40 = _k21**2
+    _x41 = _k31**2
+    _x42 = _k41**2
+    _x43 = _k51**2
+    _x44 = _k01*_k02
+    _x45 = _k11*_k12
+    _x46 = _k21*_k22
+    _x47 = _k31*_k32
+    _x48 = _k41*_k42
+    _x49 = _k51*_k52
+    _x50 = _k02**2
+    _x51 = _k12**2
+    _x52 = _k22**2
+    _x53 = _k32**2
+    _x54 = _k42**2
+    _x55 = _k52**2
+    _x81 = 2*_x26
+    _g00 = _x20 + _x21 + _x22 + _x23 + _x24 + _x25 + lateral_weight*(_k100**2 + _k110**2 + _k60**2 + _k70**2 + _k80**2 + _k90**2)
+    _g01 = _x26 + _x27 + _x28 + _x29 + _x30 + _x31 + lateral_weight*(_k100*_k101 + _k110*_k111 + _k60*_k61 + _k70*_k71 + _k80*_k81 + _k90*_k91)
+    _g02 = _x32 + _x33 + _x34 + _x35 + _x36 + _x37 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92)
+    _g11 = _x38 + _x39 + _x40 + _x41 + _x42 + _x43 + lateral_weight*(_k101**2 + _k111**2 + _k61**2 + _k71**2 + _k81**2 + _k91**2)
+    _g12 = _x44 + _x45 + _x46 + _x47 + _x48 + _x49 + lateral_weight*(_k101*_k102 + _k111*_k112 + _k61*_k62 + _k71*_k72 + _k81*_k82 + _k91*_k92)
+    _g22 = _x50 + _x51 + _x52 + _x53 + _x54 + _x55 + lateral_weight*(_k102**2 + _k112**2 + _k62**2 + _k72**2 + _k82**2 + _k92**2)
     _c00 = _g11*_g22 - _g12**2
     _c01 = -_g01*_g22 + _g02*_g12
     _c02 = _g01*_g12 - _g02*_g11
@@ -938,20 +1313,79 @@ def _build_prepare(sym):
     _c12 = -_g00*_g12 + _g01*_g02
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-    _x20 = 1/_det
-    _x21 = _c00*_x20
-    _x22 = _c01*_x20
-    _x23 = _c02*_x20
-    _x24 = _c11*_x20
-    _x25 = _c12*_x20
-    _x26 = _k00*_x22 + _k01*_x24 + _k02*_x25
-    _x27 = _k10*_x22 + _k11*_x24 + _k12*_x25
-    _x28 = _k20*_x22 + _k21*_x24 + _k22*_x25
-    _x29 = _k30*_x22 + _k31*_x24 + _k32*_x25
-    _x30 = _k40*_x22 + _k41*_x24 + _k42*_x25
-    _x31 = _k50*_x22 + _k51*_x24 + _k52*_x25
-    _x32 = _c22*_x20
-    out = ca.vertcat(_x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, _x14, _x15, _x16, _x17, _x18, _x19, _k00*_x21 + _k01*_x22 + _k02*_x23, _k10*_x21 + _k11*_x22 + _k12*_x23, _k20*_x21 + _k21*_x22 + _k22*_x23, _k30*_x21 + _k31*_x22 + _k32*_x23, _k40*_x21 + _k41*_x22 + _k42*_x23, _k50*_x21 + _k51*_x22 + _k52*_x23, _x26, _x27, _x28, _x29, _x30, _x31, _k00*_x23 + _k01*_x25 + _k02*_x32, _k10*_x23 + _k11*_x25 + _k12*_x32, _k20*_x23 + _k21*_x25 + _k22*_x32, _k30*_x23 + _k31*_x25 + _k32*_x32, _k40*_x23 + _k41*_x25 + _k42*_x32, _k50*_x23 + _k51*_x25 + _k52*_x32, -_x26, -_x27, -_x28, -_x29, -_x30, -_x31)
+    _x56 = 1/_det
+    _x57 = _c00*_x56
+    _x58 = _c01*_x56
+    _x59 = _c02*_x56
+    _x60 = _k00*_x57 + _k01*_x58 + _k02*_x59
+    _x61 = _k10*_x57 + _k11*_x58 + _k12*_x59
+    _x62 = _k20*_x57 + _k21*_x58 + _k22*_x59
+    _x63 = _k30*_x57 + _k31*_x58 + _k32*_x59
+    _x64 = _k40*_x57 + _k41*_x58 + _k42*_x59
+    _x65 = _k50*_x57 + _k51*_x58 + _k52*_x59
+    _x66 = _c11*_x56
+    _x67 = _c12*_x56
+    _x68 = _k00*_x58 + _k01*_x66 + _k02*_x67
+    _x69 = _k10*_x58 + _k11*_x66 + _k12*_x67
+    _x70 = _k20*_x58 + _k21*_x66 + _k22*_x67
+    _x71 = _k30*_x58 + _k31*_x66 + _k32*_x67
+    _x72 = _k40*_x58 + _k41*_x66 + _k42*_x67
+    _x73 = _k50*_x58 + _k51*_x66 + _k52*_x67
+    _x74 = _c22*_x56
+    _x75 = _k00*_x59 + _k01*_x67 + _k02*_x74
+    _x76 = _k10*_x59 + _k11*_x67 + _k12*_x74
+    _x77 = _k20*_x59 + _k21*_x67 + _k22*_x74
+    _x78 = _k30*_x59 + _k31*_x67 + _k32*_x74
+    _x79 = _k40*_x59 + _k41*_x67 + _k42*_x74
+    _x80 = _k50*_x59 + _k51*_x67 + _k52*_x74
+    _x82 = 1/(_det**2)
+    _x83 = _c00*_c01*_x82
+    _x84 = 2*_x83
+    _x85 = _c02*_x82
+    _x86 = _c00*_x85
+    _x87 = 2*_x86
+    _x88 = _c01*_x85
+    _x89 = 2*_x88
+    _x90 = _c00**2*_x82
+    _x91 = _c01**2*_x82
+    _x92 = _c02**2*_x82
+    _x93 = _c12*_x82
+    _x94 = _c00*_x93
+    _x95 = _c22*_x82
+    _x96 = _c00*_x95
+    _x97 = _c01*_x95
+    _x98 = _c12*_x85
+    _x99 = _c01*_x93
+    _x100 = _c22*_x85
+    _x101 = 2*_x98
+    _x102 = 2*_x100
+    _x103 = 2*_c22*_x93
+    _x104 = _c12**2*_x82
+    _x105 = _c22**2*_x82
+    _kk00 = _x60
+    _kk01 = _x61
+    _kk02 = _x62
+    _kk03 = _x63
+    _kk04 = _x64
+    _kk05 = _x65
+    _kk20 = _x75
+    _kk21 = _x76
+    _kk22 = _x77
+    _kk23 = _x78
+    _kk24 = _x79
+    _kk25 = _x80
+    _ks00 = _x20*_x90 + _x21*_x90 + _x22*_x90 + _x23*_x90 + _x24*_x90 + _x25*_x90 + _x27*_x84 + _x28*_x84 + _x29*_x84 + _x30*_x84 + _x31*_x84 + _x32*_x87 + _x33*_x87 + _x34*_x87 + _x35*_x87 + _x36*_x87 + _x37*_x87 + _x38*_x91 + _x39*_x91 + _x40*_x91 + _x41*_x91 + _x42*_x91 + _x43*_x91 + _x44*_x89 + _x45*_x89 + _x46*_x89 + _x47*_x89 + _x48*_x89 + _x49*_x89 + _x50*_x92 + _x51*_x92 + _x52*_x92 + _x53*_x92 + _x54*_x92 + _x55*_x92 + _x81*_x83
+    _ks01 = _x100*_x50 + _x100*_x51 + _x100*_x52 + _x100*_x53 + _x100*_x54 + _x100*_x55 + _x20*_x86 + _x21*_x86 + _x22*_x86 + _x23*_x86 + _x24*_x86 + _x25*_x86 + _x26*_x88 + _x26*_x94 + _x27*_x88 + _x27*_x94 + _x28*_x88 + _x28*_x94 + _x29*_x88 + _x29*_x94 + _x30*_x88 + _x30*_x94 + _x31*_x88 + _x31*_x94 + _x32*_x92 + _x32*_x96 + _x33*_x92 + _x33*_x96 + _x34*_x92 + _x34*_x96 + _x35*_x92 + _x35*_x96 + _x36*_x92 + _x36*_x96 + _x37*_x92 + _x37*_x96 + _x38*_x99 + _x39*_x99 + _x40*_x99 + _x41*_x99 + _x42*_x99 + _x43*_x99 + _x44*_x97 + _x44*_x98 + _x45*_x97 + _x45*_x98 + _x46*_x97 + _x46*_x98 + _x47*_x97 + _x47*_x98 + _x48*_x97 + _x48*_x98 + _x49*_x97 + _x49*_x98
+    _ks11 = _x101*_x27 + _x101*_x28 + _x101*_x29 + _x101*_x30 + _x101*_x31 + _x102*_x32 + _x102*_x33 + _x102*_x34 + _x102*_x35 + _x102*_x36 + _x102*_x37 + _x103*_x44 + _x103*_x45 + _x103*_x46 + _x103*_x47 + _x103*_x48 + _x103*_x49 + _x104*_x38 + _x104*_x39 + _x104*_x40 + _x104*_x41 + _x104*_x42 + _x104*_x43 + _x105*_x50 + _x105*_x51 + _x105*_x52 + _x105*_x53 + _x105*_x54 + _x105*_x55 + _x20*_x92 + _x21*_x92 + _x22*_x92 + _x23*_x92 + _x24*_x92 + _x25*_x92 + _x81*_x98
+    _ksdet = _ks00*_ks11 - _ks01**2
+    _x106 = 1/_ksdet
+    _x107 = _kk00*_x106
+    _x108 = _kk01*_x106
+    _x109 = _kk02*_x106
+    _x110 = _kk03*_x106
+    _x111 = _kk04*_x106
+    _x112 = _kk05*_x106
+    out = ca.vertcat(_kk20*_ks00*_x106 - _ks01*_x107, -_kk20*_ks01*_x106 + _ks11*_x107, _kk21*_ks00*_x106 - _ks01*_x108, -_kk21*_ks01*_x106 + _ks11*_x108, _kk22*_ks00*_x106 - _ks01*_x109, -_kk22*_ks01*_x106 + _ks11*_x109, _kk23*_ks00*_x106 - _ks01*_x110, -_kk23*_ks01*_x106 + _ks11*_x110, _kk24*_ks00*_x106 - _ks01*_x111, -_kk24*_ks01*_x106 + _ks11*_x111, _kk25*_ks00*_x106 - _ks01*_x112, -_kk25*_ks01*_x106 + _ks11*_x112, _x60, _x61, _x62, _x63, _x64, _x65, _x68, _x69, _x70, _x71, _x72, _x73, _x75, _x76, _x77, _x78, _x79, _x80, _x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, _x14, _x15, _x16, _x17, _x18, _x19, -_x68, -_x69, -_x70, -_x71, -_x72, -_x73)
     return ca.Function(
         "prepare",
         [params],
@@ -962,29 +1396,24 @@ def _build_prepare(sym):
 
 
 def _build_ik_local_prepared(sym):
-    r"""Inverse kinematics in the body frame: u = J \xi. Operations: 30 (after CSE)."""
+    r"""Inverse kinematics in the body frame: u = K_S^\top (K_S K_S^\top)^{-1} S \xi. Operations: 18 (after CSE)."""
     twist = sym.sym("twist", 3)  # vx [m/s], vy [m/s], omega [rad/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    j_0_0 = prepared[0]
-    j_0_1 = prepared[1]
-    j_0_2 = prepared[2]
-    j_1_0 = prepared[3]
-    j_1_1 = prepared[4]
-    j_1_2 = prepared[5]
-    j_2_0 = prepared[6]
-    j_2_1 = prepared[7]
-    j_2_2 = prepared[8]
-    j_3_0 = prepared[9]
-    j_3_1 = prepared[10]
-    j_3_2 = prepared[11]
-    j_4_0 = prepared[12]
-    j_4_1 = prepared[13]
-    j_4_2 = prepared[14]
-    j_5_0 = prepared[15]
-    j_5_1 = prepared[16]
-    j_5_2 = prepared[17]
-    J = _matrix([[j_0_0, j_0_1, j_0_2], [j_1_0, j_1_1, j_1_2], [j_2_0, j_2_1, j_2_2], [j_3_0, j_3_1, j_3_2], [j_4_0, j_4_1, j_4_2], [j_5_0, j_5_1, j_5_2]])
-    out = ca.mtimes(J, twist[0:3])
+    k0 = prepared[0]
+    k1 = prepared[1]
+    k2 = prepared[2]
+    k3 = prepared[3]
+    k4 = prepared[4]
+    k5 = prepared[5]
+    k6 = prepared[6]
+    k7 = prepared[7]
+    k8 = prepared[8]
+    k9 = prepared[9]
+    k10 = prepared[10]
+    k11 = prepared[11]
+    vx = twist[0]
+    omega = twist[2]
+    out = ca.vertcat(k0*omega + k1*vx, k2*omega + k3*vx, k4*omega + k5*vx, k6*omega + k7*vx, k8*omega + k9*vx, k10*omega + k11*vx)
     return ca.Function(
         "ik_local_prepared",
         [twist, prepared],
@@ -995,39 +1424,31 @@ def _build_ik_local_prepared(sym):
 
 
 def _build_ik_global_prepared(sym):
-    r"""Inverse kinematics from the world-frame velocity: u = J R(\theta)^\top \dot q. Operations: 38 (after CSE)."""
+    r"""Inverse kinematics from the world-frame velocity: u = K_S^\top (K_S K_S^\top)^{-1} S \xi,\ \xi = R(\theta)^\top \dot q. Operations: 23 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     pose_dot = sym.sym("pose_dot", 3)  # xdot [m/s], ydot [m/s], thetadot [rad/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    j_0_0 = prepared[0]
-    j_0_1 = prepared[1]
-    j_0_2 = prepared[2]
-    j_1_0 = prepared[3]
-    j_1_1 = prepared[4]
-    j_1_2 = prepared[5]
-    j_2_0 = prepared[6]
-    j_2_1 = prepared[7]
-    j_2_2 = prepared[8]
-    j_3_0 = prepared[9]
-    j_3_1 = prepared[10]
-    j_3_2 = prepared[11]
-    j_4_0 = prepared[12]
-    j_4_1 = prepared[13]
-    j_4_2 = prepared[14]
-    j_5_0 = prepared[15]
-    j_5_1 = prepared[16]
-    j_5_2 = prepared[17]
+    k0 = prepared[0]
+    k1 = prepared[1]
+    k2 = prepared[2]
+    k3 = prepared[3]
+    k4 = prepared[4]
+    k5 = prepared[5]
+    k6 = prepared[6]
+    k7 = prepared[7]
+    k8 = prepared[8]
+    k9 = prepared[9]
+    k10 = prepared[10]
+    k11 = prepared[11]
     theta = pose[2]
     xdot = pose_dot[0]
     ydot = pose_dot[1]
     thetadot = pose_dot[2]
     _x0 = ca.cos(theta)
     _x1 = ca.sin(theta)
-    vx = _x0*xdot + _x1*ydot
-    vy = _x0*ydot - _x1*xdot
-    omega = thetadot
-    J = _matrix([[j_0_0, j_0_1, j_0_2], [j_1_0, j_1_1, j_1_2], [j_2_0, j_2_1, j_2_2], [j_3_0, j_3_1, j_3_2], [j_4_0, j_4_1, j_4_2], [j_5_0, j_5_1, j_5_2]])
-    out = ca.mtimes(J, ca.vertcat(vx, vy, omega))
+    _vx_body = _x0*xdot + _x1*ydot
+    _omega_body = thetadot
+    out = ca.vertcat(_omega_body*k0 + _vx_body*k1, _omega_body*k2 + _vx_body*k3, _omega_body*k4 + _vx_body*k5, _omega_body*k6 + _vx_body*k7, _omega_body*k8 + _vx_body*k9, _omega_body*k10 + _vx_body*k11)
     return ca.Function(
         "ik_global_prepared",
         [pose, pose_dot, prepared],
@@ -1041,24 +1462,24 @@ def _build_fk_local_prepared(sym):
     r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 33 (after CSE)."""
     u = sym.sym("u", 6)  # v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    jsharp_0_0 = prepared[18]
-    jsharp_0_1 = prepared[19]
-    jsharp_0_2 = prepared[20]
-    jsharp_0_3 = prepared[21]
-    jsharp_0_4 = prepared[22]
-    jsharp_0_5 = prepared[23]
-    jsharp_1_0 = prepared[24]
-    jsharp_1_1 = prepared[25]
-    jsharp_1_2 = prepared[26]
-    jsharp_1_3 = prepared[27]
-    jsharp_1_4 = prepared[28]
-    jsharp_1_5 = prepared[29]
-    jsharp_2_0 = prepared[30]
-    jsharp_2_1 = prepared[31]
-    jsharp_2_2 = prepared[32]
-    jsharp_2_3 = prepared[33]
-    jsharp_2_4 = prepared[34]
-    jsharp_2_5 = prepared[35]
+    jsharp_0_0 = prepared[12]
+    jsharp_0_1 = prepared[13]
+    jsharp_0_2 = prepared[14]
+    jsharp_0_3 = prepared[15]
+    jsharp_0_4 = prepared[16]
+    jsharp_0_5 = prepared[17]
+    jsharp_1_0 = prepared[18]
+    jsharp_1_1 = prepared[19]
+    jsharp_1_2 = prepared[20]
+    jsharp_1_3 = prepared[21]
+    jsharp_1_4 = prepared[22]
+    jsharp_1_5 = prepared[23]
+    jsharp_2_0 = prepared[24]
+    jsharp_2_1 = prepared[25]
+    jsharp_2_2 = prepared[26]
+    jsharp_2_3 = prepared[27]
+    jsharp_2_4 = prepared[28]
+    jsharp_2_5 = prepared[29]
     Jsharp = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_0_4, jsharp_0_5], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_1_4, jsharp_1_5], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5]])
     out = ca.mtimes(Jsharp, u[0:6])
     return ca.Function(
@@ -1075,24 +1496,24 @@ def _build_fk_global_prepared(sym):
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 6)  # v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    jsharp_0_0 = prepared[18]
-    jsharp_0_1 = prepared[19]
-    jsharp_0_2 = prepared[20]
-    jsharp_0_3 = prepared[21]
-    jsharp_0_4 = prepared[22]
-    jsharp_0_5 = prepared[23]
-    jsharp_1_0 = prepared[24]
-    jsharp_1_1 = prepared[25]
-    jsharp_1_2 = prepared[26]
-    jsharp_1_3 = prepared[27]
-    jsharp_1_4 = prepared[28]
-    jsharp_1_5 = prepared[29]
-    jsharp_2_0 = prepared[30]
-    jsharp_2_1 = prepared[31]
-    jsharp_2_2 = prepared[32]
-    jsharp_2_3 = prepared[33]
-    jsharp_2_4 = prepared[34]
-    jsharp_2_5 = prepared[35]
+    jsharp_0_0 = prepared[12]
+    jsharp_0_1 = prepared[13]
+    jsharp_0_2 = prepared[14]
+    jsharp_0_3 = prepared[15]
+    jsharp_0_4 = prepared[16]
+    jsharp_0_5 = prepared[17]
+    jsharp_1_0 = prepared[18]
+    jsharp_1_1 = prepared[19]
+    jsharp_1_2 = prepared[20]
+    jsharp_1_3 = prepared[21]
+    jsharp_1_4 = prepared[22]
+    jsharp_1_5 = prepared[23]
+    jsharp_2_0 = prepared[24]
+    jsharp_2_1 = prepared[25]
+    jsharp_2_2 = prepared[26]
+    jsharp_2_3 = prepared[27]
+    jsharp_2_4 = prepared[28]
+    jsharp_2_5 = prepared[29]
     theta = pose[2]
     Jsharp = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_0_4, jsharp_0_5], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_1_4, jsharp_1_5], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5]])
     _product = ca.mtimes(Jsharp, u[0:6])
@@ -1114,24 +1535,24 @@ def _build_fk_global_prepared(sym):
 def _build_jacobian_ik_prepared(sym):
     r"""IK Jacobian (wheel speeds per body twist): J. Operations: 0 (after CSE)."""
     prepared = sym.sym("prepared", N_PREPARED)
-    j_0_0 = prepared[0]
-    j_0_1 = prepared[1]
-    j_0_2 = prepared[2]
-    j_1_0 = prepared[3]
-    j_1_1 = prepared[4]
-    j_1_2 = prepared[5]
-    j_2_0 = prepared[6]
-    j_2_1 = prepared[7]
-    j_2_2 = prepared[8]
-    j_3_0 = prepared[9]
-    j_3_1 = prepared[10]
-    j_3_2 = prepared[11]
-    j_4_0 = prepared[12]
-    j_4_1 = prepared[13]
-    j_4_2 = prepared[14]
-    j_5_0 = prepared[15]
-    j_5_1 = prepared[16]
-    j_5_2 = prepared[17]
+    j_0_0 = prepared[30]
+    j_0_1 = prepared[31]
+    j_0_2 = prepared[32]
+    j_1_0 = prepared[33]
+    j_1_1 = prepared[34]
+    j_1_2 = prepared[35]
+    j_2_0 = prepared[36]
+    j_2_1 = prepared[37]
+    j_2_2 = prepared[38]
+    j_3_0 = prepared[39]
+    j_3_1 = prepared[40]
+    j_3_2 = prepared[41]
+    j_4_0 = prepared[42]
+    j_4_1 = prepared[43]
+    j_4_2 = prepared[44]
+    j_5_0 = prepared[45]
+    j_5_1 = prepared[46]
+    j_5_2 = prepared[47]
     out = _matrix([[j_0_0, j_0_1, j_0_2], [j_1_0, j_1_1, j_1_2], [j_2_0, j_2_1, j_2_2], [j_3_0, j_3_1, j_3_2], [j_4_0, j_4_1, j_4_2], [j_5_0, j_5_1, j_5_2]])
     return ca.Function(
         "jacobian_ik_prepared",
@@ -1145,24 +1566,24 @@ def _build_jacobian_ik_prepared(sym):
 def _build_jacobian_fk_prepared(sym):
     r"""FK matrix (body twist per wheel speed): J# = (A^T A + w B^T B)^-1 A^T: the twist minimising the squared contact-velocity residuals (rolling rows A of the driven wheels, sliding rows B of the fixed and steered wheels at their actual angles, weighted by w = lateral_weight): J^{\#} = (A^\top A + w_{\perp} B^\top B)^{-1} A^\top. Operations: 0 (after CSE)."""
     prepared = sym.sym("prepared", N_PREPARED)
-    jsharp_0_0 = prepared[18]
-    jsharp_0_1 = prepared[19]
-    jsharp_0_2 = prepared[20]
-    jsharp_0_3 = prepared[21]
-    jsharp_0_4 = prepared[22]
-    jsharp_0_5 = prepared[23]
-    jsharp_1_0 = prepared[24]
-    jsharp_1_1 = prepared[25]
-    jsharp_1_2 = prepared[26]
-    jsharp_1_3 = prepared[27]
-    jsharp_1_4 = prepared[28]
-    jsharp_1_5 = prepared[29]
-    jsharp_2_0 = prepared[30]
-    jsharp_2_1 = prepared[31]
-    jsharp_2_2 = prepared[32]
-    jsharp_2_3 = prepared[33]
-    jsharp_2_4 = prepared[34]
-    jsharp_2_5 = prepared[35]
+    jsharp_0_0 = prepared[12]
+    jsharp_0_1 = prepared[13]
+    jsharp_0_2 = prepared[14]
+    jsharp_0_3 = prepared[15]
+    jsharp_0_4 = prepared[16]
+    jsharp_0_5 = prepared[17]
+    jsharp_1_0 = prepared[18]
+    jsharp_1_1 = prepared[19]
+    jsharp_1_2 = prepared[20]
+    jsharp_1_3 = prepared[21]
+    jsharp_1_4 = prepared[22]
+    jsharp_1_5 = prepared[23]
+    jsharp_2_0 = prepared[24]
+    jsharp_2_1 = prepared[25]
+    jsharp_2_2 = prepared[26]
+    jsharp_2_3 = prepared[27]
+    jsharp_2_4 = prepared[28]
+    jsharp_2_5 = prepared[29]
     out = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_0_4, jsharp_0_5], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_1_4, jsharp_1_5], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5]])
     return ca.Function(
         "jacobian_fk_prepared",
@@ -1178,24 +1599,24 @@ def _build_dfdq_prepared(sym):
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 6)  # v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    jsharp_0_0 = prepared[18]
-    jsharp_0_1 = prepared[19]
-    jsharp_0_2 = prepared[20]
-    jsharp_0_3 = prepared[21]
-    jsharp_0_4 = prepared[22]
-    jsharp_0_5 = prepared[23]
-    jsharp_1_0 = prepared[24]
-    jsharp_1_1 = prepared[25]
-    jsharp_1_2 = prepared[26]
-    jsharp_1_3 = prepared[27]
-    jsharp_1_4 = prepared[28]
-    jsharp_1_5 = prepared[29]
-    jsharp_2_0 = prepared[30]
-    jsharp_2_1 = prepared[31]
-    jsharp_2_2 = prepared[32]
-    jsharp_2_3 = prepared[33]
-    jsharp_2_4 = prepared[34]
-    jsharp_2_5 = prepared[35]
+    jsharp_0_0 = prepared[12]
+    jsharp_0_1 = prepared[13]
+    jsharp_0_2 = prepared[14]
+    jsharp_0_3 = prepared[15]
+    jsharp_0_4 = prepared[16]
+    jsharp_0_5 = prepared[17]
+    jsharp_1_0 = prepared[18]
+    jsharp_1_1 = prepared[19]
+    jsharp_1_2 = prepared[20]
+    jsharp_1_3 = prepared[21]
+    jsharp_1_4 = prepared[22]
+    jsharp_1_5 = prepared[23]
+    jsharp_2_0 = prepared[24]
+    jsharp_2_1 = prepared[25]
+    jsharp_2_2 = prepared[26]
+    jsharp_2_3 = prepared[27]
+    jsharp_2_4 = prepared[28]
+    jsharp_2_5 = prepared[29]
     theta = pose[2]
     Jsharp = _matrix([[jsharp_0_0, jsharp_0_1, jsharp_0_2, jsharp_0_3, jsharp_0_4, jsharp_0_5], [jsharp_1_0, jsharp_1_1, jsharp_1_2, jsharp_1_3, jsharp_1_4, jsharp_1_5], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5]])
     _product = ca.mtimes(Jsharp, u[0:6])
@@ -1218,34 +1639,34 @@ def _build_dfdu_prepared(sym):
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 6)  # v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    jsharp_0_0 = prepared[18]
-    jsharp_0_1 = prepared[19]
-    jsharp_0_2 = prepared[20]
-    jsharp_0_3 = prepared[21]
-    jsharp_0_4 = prepared[22]
-    jsharp_0_5 = prepared[23]
-    jsharp_1_0 = prepared[24]
-    jsharp_1_1 = prepared[25]
-    jsharp_1_2 = prepared[26]
-    jsharp_1_3 = prepared[27]
-    jsharp_1_4 = prepared[28]
-    jsharp_1_5 = prepared[29]
-    jsharp_2_0 = prepared[30]
-    jsharp_2_1 = prepared[31]
-    jsharp_2_2 = prepared[32]
-    jsharp_2_3 = prepared[33]
-    jsharp_2_4 = prepared[34]
-    jsharp_2_5 = prepared[35]
-    k0 = prepared[36]
-    k1 = prepared[37]
-    k2 = prepared[38]
-    k3 = prepared[39]
-    k4 = prepared[40]
-    k5 = prepared[41]
+    jsharp_0_0 = prepared[12]
+    jsharp_0_1 = prepared[13]
+    jsharp_0_2 = prepared[14]
+    jsharp_0_3 = prepared[15]
+    jsharp_0_4 = prepared[16]
+    jsharp_0_5 = prepared[17]
+    jsharp_1_0 = prepared[18]
+    jsharp_1_1 = prepared[19]
+    jsharp_1_2 = prepared[20]
+    jsharp_1_3 = prepared[21]
+    jsharp_1_4 = prepared[22]
+    jsharp_1_5 = prepared[23]
+    jsharp_2_0 = prepared[24]
+    jsharp_2_1 = prepared[25]
+    jsharp_2_2 = prepared[26]
+    jsharp_2_3 = prepared[27]
+    jsharp_2_4 = prepared[28]
+    jsharp_2_5 = prepared[29]
+    k12 = prepared[48]
+    k13 = prepared[49]
+    k14 = prepared[50]
+    k15 = prepared[51]
+    k16 = prepared[52]
+    k17 = prepared[53]
     theta = pose[2]
     _x0 = ca.cos(theta)
     _x1 = ca.sin(theta)
-    out = _matrix([[_x0*jsharp_0_0 + _x1*k0, _x0*jsharp_0_1 + _x1*k1, _x0*jsharp_0_2 + _x1*k2, _x0*jsharp_0_3 + _x1*k3, _x0*jsharp_0_4 + _x1*k4, _x0*jsharp_0_5 + _x1*k5], [_x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, _x0*jsharp_1_4 + _x1*jsharp_0_4, _x0*jsharp_1_5 + _x1*jsharp_0_5], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5]])
+    out = _matrix([[_x0*jsharp_0_0 + _x1*k12, _x0*jsharp_0_1 + _x1*k13, _x0*jsharp_0_2 + _x1*k14, _x0*jsharp_0_3 + _x1*k15, _x0*jsharp_0_4 + _x1*k16, _x0*jsharp_0_5 + _x1*k17], [_x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, _x0*jsharp_1_4 + _x1*jsharp_0_4, _x0*jsharp_1_5 + _x1*jsharp_0_5], [jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5]])
     return ca.Function(
         "dfdu_prepared",
         [pose, u, prepared],

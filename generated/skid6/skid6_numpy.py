@@ -8,6 +8,7 @@ xi = [vx, vy, omega] (m/s, m/s, rad/s), x forward, y left, counter-clockwise pos
 q_dot = R(theta) xi. Wheel speeds are tangential (m/s).
 Structural class: type (1,0): delta_m = 1, delta_s = 0, non-holonomic, not one of Campion's five types.
 Forward kinematics: J# = (A^T A + w B^T B)^-1 A^T: the twist minimising the squared contact-velocity residuals (rolling rows A of the driven wheels, sliding rows B of the fixed and steered wheels at their actual angles, weighted by w = lateral_weight).
+Inverse kinematics: u = K_S^+ S xi = K_S^T (K_S K_S^T)^-1 S xi with S selecting vx, omega (rank K = 2: K = S^T K_S at nominal, the other components are never produced; the least-norm wheel speeds); a twist outside the range of K gives the achievable twist K K^+ xi nearest to it.
 
 Inputs u, in order:
     0  v_front_left [m/s]
@@ -33,14 +34,19 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 1917.
+``params``). Operation count (after CSE): 3076.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
 
     SingularWarning       a result is not finite although the inputs are (a singular
                           configuration, e.g. a zero length); functions that can be singular:
-                          fk_local, fk_global, jacobian_fk, dfdq, dfdu
+                          ik_local, ik_global, fk_local, fk_global, jacobian_fk, dfdq, dfdu
+    TwistNotAchievableWarning  ik_local, ik_global: the velocity asked for is not achievable
+                          (|xi - FK(IK(xi))| > ACHIEVABLE_RTOL |xi|, Euclidean over
+                          [vx, vy, omega]); the inputs of the nearest achievable one
+                          (least squares) are returned, the residual is
+                          twist - fk_local(ik_local(twist))
 
 Only NumPy arrays are inspected: dask (or other lazy) arrays stay lazy and unchecked.
 """
@@ -77,6 +83,15 @@ class SingularWarning(RuntimeWarning):
 
 class SteeringLimitWarning(UserWarning):
     """A steering angle (an IK result or a steering input) exceeds its wheel's steer_limit."""
+
+
+class TwistNotAchievableWarning(UserWarning):
+    """The IK was asked for a velocity the robot cannot achieve: it returns the inputs of the
+    nearest achievable one (least squares over [vx, vy, omega])."""
+
+
+# relative tolerance of the achievability test: |xi - FK(IK(xi))| <= ACHIEVABLE_RTOL |xi|
+ACHIEVABLE_RTOL = 1e-9
 
 
 def _params(params):
@@ -168,6 +183,22 @@ def _finite(function, result, core, *inputs):
     return result
 
 
+def _achievable(function, asked, achieved):
+    """One TwistNotAchievableWarning if FK of the IK's result (``achieved``) misses the
+    velocity ``asked`` by more than ACHIEVABLE_RTOL relative; lazy arrays are not inspected."""
+    if not isinstance(asked, np.ndarray) or not isinstance(achieved, np.ndarray):
+        return
+    miss = np.linalg.norm(asked - achieved, axis=-1)
+    size = np.linalg.norm(asked, axis=-1)
+    over = miss > ACHIEVABLE_RTOL * size  # NaN is not beyond it (SingularWarning says so)
+    if over.any():
+        worst = np.max(np.where(over, miss / np.where(size > 0, size, 1.0), 0.0))
+        warnings.warn(f"{function}: velocity not achievable in {np.count_nonzero(over)} of "
+                      f"{over.size} samples (worst relative residual {worst:.3g}): returned "
+                      "the inputs of the nearest achievable one", TwistNotAchievableWarning,
+                      stacklevel=3)
+
+
 def _assemble(entries, shape, *like):
     # broadcast every entry (constants included) to the batch shape, then stack
     arrays = np.broadcast_arrays(*entries, *like)[: len(entries)]
@@ -212,24 +243,18 @@ class Prepared(NamedTuple):
     parameters, computed once. Every function takes it in place of ``params``; each field is a
     number, or an array when a parameter is one (per-sample parameters)."""
 
-    j_0_0: float  # J[0][0]
-    j_0_1: float  # J[0][1]
-    j_0_2: float  # J[0][2]
-    j_1_0: float  # J[1][0]
-    j_1_1: float  # J[1][1]
-    j_1_2: float  # J[1][2]
-    j_2_0: float  # J[2][0]
-    j_2_1: float  # J[2][1]
-    j_2_2: float  # J[2][2]
-    j_3_0: float  # J[3][0]
-    j_3_1: float  # J[3][1]
-    j_3_2: float  # J[3][2]
-    j_4_0: float  # J[4][0]
-    j_4_1: float  # J[4][1]
-    j_4_2: float  # J[4][2]
-    j_5_0: float  # J[5][0]
-    j_5_1: float  # J[5][1]
-    j_5_2: float  # J[5][2]
+    k0: float  # a value of the parameters
+    k1: float  # a value of the parameters
+    k2: float  # a value of the parameters
+    k3: float  # a value of the parameters
+    k4: float  # a value of the parameters
+    k5: float  # a value of the parameters
+    k6: float  # a value of the parameters
+    k7: float  # a value of the parameters
+    k8: float  # a value of the parameters
+    k9: float  # a value of the parameters
+    k10: float  # a value of the parameters
+    k11: float  # a value of the parameters
     jsharp_0_0: float  # J#[0][0]
     jsharp_0_1: float  # J#[0][1]
     jsharp_0_2: float  # J#[0][2]
@@ -248,18 +273,36 @@ class Prepared(NamedTuple):
     jsharp_2_3: float  # J#[2][3]
     jsharp_2_4: float  # J#[2][4]
     jsharp_2_5: float  # J#[2][5]
-    k0: float  # a value of the parameters
-    k1: float  # a value of the parameters
-    k2: float  # a value of the parameters
-    k3: float  # a value of the parameters
-    k4: float  # a value of the parameters
-    k5: float  # a value of the parameters
+    j_0_0: float  # J[0][0]
+    j_0_1: float  # J[0][1]
+    j_0_2: float  # J[0][2]
+    j_1_0: float  # J[1][0]
+    j_1_1: float  # J[1][1]
+    j_1_2: float  # J[1][2]
+    j_2_0: float  # J[2][0]
+    j_2_1: float  # J[2][1]
+    j_2_2: float  # J[2][2]
+    j_3_0: float  # J[3][0]
+    j_3_1: float  # J[3][1]
+    j_3_2: float  # J[3][2]
+    j_4_0: float  # J[4][0]
+    j_4_1: float  # J[4][1]
+    j_4_2: float  # J[4][2]
+    j_5_0: float  # J[5][0]
+    j_5_1: float  # J[5][1]
+    j_5_2: float  # J[5][2]
+    k12: float  # a value of the parameters
+    k13: float  # a value of the parameters
+    k14: float  # a value of the parameters
+    k15: float  # a value of the parameters
+    k16: float  # a value of the parameters
+    k17: float  # a value of the parameters
 
 
 def prepare(params=None):
     """The Prepared values of ``params`` (a mapping as every function takes; None: the
     defaults): call it when the parameters change, pass the result in place of ``params``.
-    Operations: 324 (after CSE).
+    Operations: 664 (after CSE).
 
     Warns:
         SingularWarning: a prepared value is not finite (a singular geometry); it is kept as
@@ -332,12 +375,49 @@ def prepare(params=None):
         _k110 = -_x18
         _k111 = _x17
         _k112 = -_x17*_x2 - _x18*_x3
-        _g00 = _k00**2 + _k10**2 + _k20**2 + _k30**2 + _k40**2 + _k50**2 + lateral_weight*(_k100**2 + _k110**2 + _k60**2 + _k70**2 + _k80**2 + _k90**2)
-        _g01 = _k00*_k01 + _k10*_k11 + _k20*_k21 + _k30*_k31 + _k40*_k41 + _k50*_k51 + lateral_weight*(_k100*_k101 + _k110*_k111 + _k60*_k61 + _k70*_k71 + _k80*_k81 + _k90*_k91)
-        _g02 = _k00*_k02 + _k10*_k12 + _k20*_k22 + _k30*_k32 + _k40*_k42 + _k50*_k52 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92)
-        _g11 = _k01**2 + _k11**2 + _k21**2 + _k31**2 + _k41**2 + _k51**2 + lateral_weight*(_k101**2 + _k111**2 + _k61**2 + _k71**2 + _k81**2 + _k91**2)
-        _g12 = _k01*_k02 + _k11*_k12 + _k21*_k22 + _k31*_k32 + _k41*_k42 + _k51*_k52 + lateral_weight*(_k101*_k102 + _k111*_k112 + _k61*_k62 + _k71*_k72 + _k81*_k82 + _k91*_k92)
-        _g22 = _k02**2 + _k12**2 + _k22**2 + _k32**2 + _k42**2 + _k52**2 + lateral_weight*(_k102**2 + _k112**2 + _k62**2 + _k72**2 + _k82**2 + _k92**2)
+        _x20 = _k00**2
+        _x21 = _k10**2
+        _x22 = _k20**2
+        _x23 = _k30**2
+        _x24 = _k40**2
+        _x25 = _k50**2
+        _x26 = _k00*_k01
+        _x27 = _k10*_k11
+        _x28 = _k20*_k21
+        _x29 = _k30*_k31
+        _x30 = _k40*_k41
+        _x31 = _k50*_k51
+        _x32 = _k00*_k02
+        _x33 = _k10*_k12
+        _x34 = _k20*_k22
+        _x35 = _k30*_k32
+        _x36 = _k40*_k42
+        _x37 = _k50*_k52
+        _x38 = _k01**2
+        _x39 = _k11**2
+        _x40 = _k21**2
+        _x41 = _k31**2
+        _x42 = _k41**2
+        _x43 = _k51**2
+        _x44 = _k01*_k02
+        _x45 = _k11*_k12
+        _x46 = _k21*_k22
+        _x47 = _k31*_k32
+        _x48 = _k41*_k42
+        _x49 = _k51*_k52
+        _x50 = _k02**2
+        _x51 = _k12**2
+        _x52 = _k22**2
+        _x53 = _k32**2
+        _x54 = _k42**2
+        _x55 = _k52**2
+        _x81 = 2*_x26
+        _g00 = _x20 + _x21 + _x22 + _x23 + _x24 + _x25 + lateral_weight*(_k100**2 + _k110**2 + _k60**2 + _k70**2 + _k80**2 + _k90**2)
+        _g01 = _x26 + _x27 + _x28 + _x29 + _x30 + _x31 + lateral_weight*(_k100*_k101 + _k110*_k111 + _k60*_k61 + _k70*_k71 + _k80*_k81 + _k90*_k91)
+        _g02 = _x32 + _x33 + _x34 + _x35 + _x36 + _x37 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92)
+        _g11 = _x38 + _x39 + _x40 + _x41 + _x42 + _x43 + lateral_weight*(_k101**2 + _k111**2 + _k61**2 + _k71**2 + _k81**2 + _k91**2)
+        _g12 = _x44 + _x45 + _x46 + _x47 + _x48 + _x49 + lateral_weight*(_k101*_k102 + _k111*_k112 + _k61*_k62 + _k71*_k72 + _k81*_k82 + _k91*_k92)
+        _g22 = _x50 + _x51 + _x52 + _x53 + _x54 + _x55 + lateral_weight*(_k102**2 + _k112**2 + _k62**2 + _k72**2 + _k82**2 + _k92**2)
         _c00 = _g11*_g22 - _g12**2
         _c01 = -_g01*_g22 + _g02*_g12
         _c02 = _g01*_g12 - _g02*_g11
@@ -345,20 +425,79 @@ def prepare(params=None):
         _c12 = -_g00*_g12 + _g01*_g02
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
-        _x20 = 1/_det
-        _x21 = _c00*_x20
-        _x22 = _c01*_x20
-        _x23 = _c02*_x20
-        _x24 = _c11*_x20
-        _x25 = _c12*_x20
-        _x26 = _k00*_x22 + _k01*_x24 + _k02*_x25
-        _x27 = _k10*_x22 + _k11*_x24 + _k12*_x25
-        _x28 = _k20*_x22 + _k21*_x24 + _k22*_x25
-        _x29 = _k30*_x22 + _k31*_x24 + _k32*_x25
-        _x30 = _k40*_x22 + _k41*_x24 + _k42*_x25
-        _x31 = _k50*_x22 + _k51*_x24 + _k52*_x25
-        _x32 = _c22*_x20
-        prepared = Prepared(_x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, _x14, _x15, _x16, _x17, _x18, _x19, _k00*_x21 + _k01*_x22 + _k02*_x23, _k10*_x21 + _k11*_x22 + _k12*_x23, _k20*_x21 + _k21*_x22 + _k22*_x23, _k30*_x21 + _k31*_x22 + _k32*_x23, _k40*_x21 + _k41*_x22 + _k42*_x23, _k50*_x21 + _k51*_x22 + _k52*_x23, _x26, _x27, _x28, _x29, _x30, _x31, _k00*_x23 + _k01*_x25 + _k02*_x32, _k10*_x23 + _k11*_x25 + _k12*_x32, _k20*_x23 + _k21*_x25 + _k22*_x32, _k30*_x23 + _k31*_x25 + _k32*_x32, _k40*_x23 + _k41*_x25 + _k42*_x32, _k50*_x23 + _k51*_x25 + _k52*_x32, -_x26, -_x27, -_x28, -_x29, -_x30, -_x31)
+        _x56 = 1/_det
+        _x57 = _c00*_x56
+        _x58 = _c01*_x56
+        _x59 = _c02*_x56
+        _x60 = _k00*_x57 + _k01*_x58 + _k02*_x59
+        _x61 = _k10*_x57 + _k11*_x58 + _k12*_x59
+        _x62 = _k20*_x57 + _k21*_x58 + _k22*_x59
+        _x63 = _k30*_x57 + _k31*_x58 + _k32*_x59
+        _x64 = _k40*_x57 + _k41*_x58 + _k42*_x59
+        _x65 = _k50*_x57 + _k51*_x58 + _k52*_x59
+        _x66 = _c11*_x56
+        _x67 = _c12*_x56
+        _x68 = _k00*_x58 + _k01*_x66 + _k02*_x67
+        _x69 = _k10*_x58 + _k11*_x66 + _k12*_x67
+        _x70 = _k20*_x58 + _k21*_x66 + _k22*_x67
+        _x71 = _k30*_x58 + _k31*_x66 + _k32*_x67
+        _x72 = _k40*_x58 + _k41*_x66 + _k42*_x67
+        _x73 = _k50*_x58 + _k51*_x66 + _k52*_x67
+        _x74 = _c22*_x56
+        _x75 = _k00*_x59 + _k01*_x67 + _k02*_x74
+        _x76 = _k10*_x59 + _k11*_x67 + _k12*_x74
+        _x77 = _k20*_x59 + _k21*_x67 + _k22*_x74
+        _x78 = _k30*_x59 + _k31*_x67 + _k32*_x74
+        _x79 = _k40*_x59 + _k41*_x67 + _k42*_x74
+        _x80 = _k50*_x59 + _k51*_x67 + _k52*_x74
+        _x82 = 1/_det**2
+        _x83 = _c00*_c01*_x82
+        _x84 = 2*_x83
+        _x85 = _c02*_x82
+        _x86 = _c00*_x85
+        _x87 = 2*_x86
+        _x88 = _c01*_x85
+        _x89 = 2*_x88
+        _x90 = _c00**2*_x82
+        _x91 = _c01**2*_x82
+        _x92 = _c02**2*_x82
+        _x93 = _c12*_x82
+        _x94 = _c00*_x93
+        _x95 = _c22*_x82
+        _x96 = _c00*_x95
+        _x97 = _c01*_x95
+        _x98 = _c12*_x85
+        _x99 = _c01*_x93
+        _x100 = _c22*_x85
+        _x101 = 2*_x98
+        _x102 = 2*_x100
+        _x103 = 2*_c22*_x93
+        _x104 = _c12**2*_x82
+        _x105 = _c22**2*_x82
+        _kk00 = _x60
+        _kk01 = _x61
+        _kk02 = _x62
+        _kk03 = _x63
+        _kk04 = _x64
+        _kk05 = _x65
+        _kk20 = _x75
+        _kk21 = _x76
+        _kk22 = _x77
+        _kk23 = _x78
+        _kk24 = _x79
+        _kk25 = _x80
+        _ks00 = _x20*_x90 + _x21*_x90 + _x22*_x90 + _x23*_x90 + _x24*_x90 + _x25*_x90 + _x27*_x84 + _x28*_x84 + _x29*_x84 + _x30*_x84 + _x31*_x84 + _x32*_x87 + _x33*_x87 + _x34*_x87 + _x35*_x87 + _x36*_x87 + _x37*_x87 + _x38*_x91 + _x39*_x91 + _x40*_x91 + _x41*_x91 + _x42*_x91 + _x43*_x91 + _x44*_x89 + _x45*_x89 + _x46*_x89 + _x47*_x89 + _x48*_x89 + _x49*_x89 + _x50*_x92 + _x51*_x92 + _x52*_x92 + _x53*_x92 + _x54*_x92 + _x55*_x92 + _x81*_x83
+        _ks01 = _x100*_x50 + _x100*_x51 + _x100*_x52 + _x100*_x53 + _x100*_x54 + _x100*_x55 + _x20*_x86 + _x21*_x86 + _x22*_x86 + _x23*_x86 + _x24*_x86 + _x25*_x86 + _x26*_x88 + _x26*_x94 + _x27*_x88 + _x27*_x94 + _x28*_x88 + _x28*_x94 + _x29*_x88 + _x29*_x94 + _x30*_x88 + _x30*_x94 + _x31*_x88 + _x31*_x94 + _x32*_x92 + _x32*_x96 + _x33*_x92 + _x33*_x96 + _x34*_x92 + _x34*_x96 + _x35*_x92 + _x35*_x96 + _x36*_x92 + _x36*_x96 + _x37*_x92 + _x37*_x96 + _x38*_x99 + _x39*_x99 + _x40*_x99 + _x41*_x99 + _x42*_x99 + _x43*_x99 + _x44*_x97 + _x44*_x98 + _x45*_x97 + _x45*_x98 + _x46*_x97 + _x46*_x98 + _x47*_x97 + _x47*_x98 + _x48*_x97 + _x48*_x98 + _x49*_x97 + _x49*_x98
+        _ks11 = _x101*_x27 + _x101*_x28 + _x101*_x29 + _x101*_x30 + _x101*_x31 + _x102*_x32 + _x102*_x33 + _x102*_x34 + _x102*_x35 + _x102*_x36 + _x102*_x37 + _x103*_x44 + _x103*_x45 + _x103*_x46 + _x103*_x47 + _x103*_x48 + _x103*_x49 + _x104*_x38 + _x104*_x39 + _x104*_x40 + _x104*_x41 + _x104*_x42 + _x104*_x43 + _x105*_x50 + _x105*_x51 + _x105*_x52 + _x105*_x53 + _x105*_x54 + _x105*_x55 + _x20*_x92 + _x21*_x92 + _x22*_x92 + _x23*_x92 + _x24*_x92 + _x25*_x92 + _x81*_x98
+        _ksdet = _ks00*_ks11 - _ks01**2
+        _x106 = 1/_ksdet
+        _x107 = _kk00*_x106
+        _x108 = _kk01*_x106
+        _x109 = _kk02*_x106
+        _x110 = _kk03*_x106
+        _x111 = _kk04*_x106
+        _x112 = _kk05*_x106
+        prepared = Prepared(_kk20*_ks00*_x106 - _ks01*_x107, -_kk20*_ks01*_x106 + _ks11*_x107, _kk21*_ks00*_x106 - _ks01*_x108, -_kk21*_ks01*_x106 + _ks11*_x108, _kk22*_ks00*_x106 - _ks01*_x109, -_kk22*_ks01*_x106 + _ks11*_x109, _kk23*_ks00*_x106 - _ks01*_x110, -_kk23*_ks01*_x106 + _ks11*_x110, _kk24*_ks00*_x106 - _ks01*_x111, -_kk24*_ks01*_x106 + _ks11*_x111, _kk25*_ks00*_x106 - _ks01*_x112, -_kk25*_ks01*_x106 + _ks11*_x112, _x60, _x61, _x62, _x63, _x64, _x65, _x68, _x69, _x70, _x71, _x72, _x73, _x75, _x76, _x77, _x78, _x79, _x80, _x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, _x14, _x15, _x16, _x17, _x18, _x19, -_x68, -_x69, -_x70, -_x71, -_x72, -_x73)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -367,7 +506,7 @@ def prepare(params=None):
 
 
 def ik_local(twist, params=None):
-    r"""Inverse kinematics in the body frame: u = J \xi.
+    r"""Inverse kinematics in the body frame: u = K_S^\top (K_S K_S^\top)^{-1} S \xi.
 
     Args:
         twist: (..., 3) body twist [vx, vy, omega]: [vx m/s, vy m/s, omega rad/s]
@@ -377,13 +516,21 @@ def ik_local(twist, params=None):
     Returns:
         (..., 6) inputs: [v_front_left m/s, v_middle_left m/s, v_rear_left m/s, v_front_right m/s, v_middle_right m/s, v_rear_right m/s]
 
-    Operations: 61 (after CSE).
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        TwistNotAchievableWarning: the requested velocity is not achievable (FK of the result
+            misses it by more than ACHIEVABLE_RTOL relative); the result gives the achievable
+            one nearest to it, in the least-squares sense (C returns ERR_UNACHIEVABLE).
+
+    Operations: 642 (after CSE).
     """
     if type(params) is Prepared:
         return _ik_local_prepared(twist, params)
     p = _params(params)
     L = p["L"]
     T = p["T"]
+    lateral_weight = p["lateral_weight"]
     delta_front_left = p["delta_front_left"]
     delta_middle_left = p["delta_middle_left"]
     delta_rear_left = p["delta_rear_left"]
@@ -391,47 +538,188 @@ def ik_local(twist, params=None):
     delta_middle_right = p["delta_middle_right"]
     delta_rear_right = p["delta_rear_right"]
     twist = _array(twist, 3, "twist")
-    _x0 = np.cos(delta_front_left)
-    _x1 = np.sin(delta_front_left)
-    _x2 = (1/2)*L
-    _x3 = (1/2)*T
-    _x4 = np.cos(delta_middle_left)
-    _x5 = np.cos(delta_rear_left)
-    _x6 = np.sin(delta_rear_left)
-    _x7 = np.cos(delta_front_right)
-    _x8 = np.sin(delta_front_right)
-    _x9 = np.cos(delta_middle_right)
-    _x10 = np.cos(delta_rear_right)
-    _x11 = np.sin(delta_rear_right)
-    J = (_x0, _x1, -_x0*_x3 + _x1*_x2, _x4, np.sin(delta_middle_left), -_x3*_x4, _x5, _x6, -_x2*_x6 - _x3*_x5, _x7, _x8, _x2*_x8 + _x3*_x7, _x9, np.sin(delta_middle_right), _x3*_x9, _x10, _x11, (1/2)*T*_x10 - _x11*_x2,)  # row-major 6 x 3
-    return _matvec(J, (6, 3), twist[..., 0:3])
+    vx = twist[..., 0]
+    omega = twist[..., 2]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(delta_front_left)
+        _x1 = np.sin(delta_front_left)
+        _x2 = (1/2)*L
+        _x3 = (1/2)*T
+        _x4 = np.cos(delta_middle_left)
+        _x5 = np.sin(delta_middle_left)
+        _x6 = np.cos(delta_rear_left)
+        _x7 = np.sin(delta_rear_left)
+        _x8 = np.cos(delta_front_right)
+        _x9 = np.sin(delta_front_right)
+        _x10 = np.cos(delta_middle_right)
+        _x11 = np.sin(delta_middle_right)
+        _x12 = np.cos(delta_rear_right)
+        _x13 = np.sin(delta_rear_right)
+        _k00 = _x0
+        _k01 = _x1
+        _k02 = -_x0*_x3 + _x1*_x2
+        _k10 = _x4
+        _k11 = _x5
+        _k12 = -_x3*_x4
+        _k20 = _x6
+        _k21 = _x7
+        _k22 = -_x2*_x7 - _x3*_x6
+        _k30 = _x8
+        _k31 = _x9
+        _k32 = _x2*_x9 + _x3*_x8
+        _k40 = _x10
+        _k41 = _x11
+        _k42 = _x10*_x3
+        _k50 = _x12
+        _k51 = _x13
+        _k52 = (1/2)*T*_x12 - _x13*_x2
+        _k60 = -_x1
+        _k61 = _x0
+        _k62 = _x0*_x2 + _x1*_x3
+        _k70 = -_x5
+        _k71 = _x4
+        _k72 = _x3*_x5
+        _k80 = -_x7
+        _k81 = _x6
+        _k82 = (1/2)*T*_x7 - _x2*_x6
+        _k90 = -_x9
+        _k91 = _x8
+        _k92 = _x2*_x8 - _x3*_x9
+        _k100 = -_x11
+        _k101 = _x10
+        _k102 = -_x11*_x3
+        _k110 = -_x13
+        _k111 = _x12
+        _k112 = -_x12*_x2 - _x13*_x3
+        _x14 = _k00**2
+        _x15 = _k10**2
+        _x16 = _k20**2
+        _x17 = _k30**2
+        _x18 = _k40**2
+        _x19 = _k50**2
+        _x20 = _k00*_k01
+        _x21 = _k10*_k11
+        _x22 = _k20*_k21
+        _x23 = _k30*_k31
+        _x24 = _k40*_k41
+        _x25 = _k50*_k51
+        _x26 = _k00*_k02
+        _x27 = _k10*_k12
+        _x28 = _k20*_k22
+        _x29 = _k30*_k32
+        _x30 = _k40*_k42
+        _x31 = _k50*_k52
+        _x32 = _k01**2
+        _x33 = _k11**2
+        _x34 = _k21**2
+        _x35 = _k31**2
+        _x36 = _k41**2
+        _x37 = _k51**2
+        _x38 = _k01*_k02
+        _x39 = _k11*_k12
+        _x40 = _k21*_k22
+        _x41 = _k31*_k32
+        _x42 = _k41*_k42
+        _x43 = _k51*_k52
+        _x44 = _k02**2
+        _x45 = _k12**2
+        _x46 = _k22**2
+        _x47 = _k32**2
+        _x48 = _k42**2
+        _x49 = _k52**2
+        _x57 = 2*_x20
+        _g00 = _x14 + _x15 + _x16 + _x17 + _x18 + _x19 + lateral_weight*(_k100**2 + _k110**2 + _k60**2 + _k70**2 + _k80**2 + _k90**2)
+        _g01 = _x20 + _x21 + _x22 + _x23 + _x24 + _x25 + lateral_weight*(_k100*_k101 + _k110*_k111 + _k60*_k61 + _k70*_k71 + _k80*_k81 + _k90*_k91)
+        _g02 = _x26 + _x27 + _x28 + _x29 + _x30 + _x31 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92)
+        _g11 = _x32 + _x33 + _x34 + _x35 + _x36 + _x37 + lateral_weight*(_k101**2 + _k111**2 + _k61**2 + _k71**2 + _k81**2 + _k91**2)
+        _g12 = _x38 + _x39 + _x40 + _x41 + _x42 + _x43 + lateral_weight*(_k101*_k102 + _k111*_k112 + _k61*_k62 + _k71*_k72 + _k81*_k82 + _k91*_k92)
+        _g22 = _x44 + _x45 + _x46 + _x47 + _x48 + _x49 + lateral_weight*(_k102**2 + _k112**2 + _k62**2 + _k72**2 + _k82**2 + _k92**2)
+        _c00 = _g11*_g22 - _g12**2
+        _c01 = -_g01*_g22 + _g02*_g12
+        _c02 = _g01*_g12 - _g02*_g11
+        _c12 = -_g00*_g12 + _g01*_g02
+        _c22 = _g00*_g11 - _g01**2
+        _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+        _x50 = 1/_det
+        _x51 = _c00*_x50
+        _x52 = _c01*_x50
+        _x53 = _c02*_x50
+        _x55 = _c12*_x50
+        _x56 = _c22*_x50
+        _x58 = 1/_det**2
+        _x59 = _c00*_c01*_x58
+        _x60 = 2*_x59
+        _x61 = _c02*_x58
+        _x62 = _c00*_x61
+        _x63 = 2*_x62
+        _x64 = _c01*_x61
+        _x65 = 2*_x64
+        _x66 = _c00**2*_x58
+        _x67 = _c01**2*_x58
+        _x68 = _c02**2*_x58
+        _x69 = _c12*_x58
+        _x70 = _c00*_x69
+        _x71 = _c22*_x58
+        _x72 = _c00*_x71
+        _x73 = _c01*_x71
+        _x74 = _c12*_x61
+        _x75 = _c01*_x69
+        _x76 = _c22*_x61
+        _x77 = 2*_x74
+        _x78 = 2*_x76
+        _x79 = 2*_c22*_x69
+        _x80 = _c12**2*_x58
+        _x81 = _c22**2*_x58
+        _kk00 = _k00*_x51 + _k01*_x52 + _k02*_x53
+        _kk01 = _k10*_x51 + _k11*_x52 + _k12*_x53
+        _kk02 = _k20*_x51 + _k21*_x52 + _k22*_x53
+        _kk03 = _k30*_x51 + _k31*_x52 + _k32*_x53
+        _kk04 = _k40*_x51 + _k41*_x52 + _k42*_x53
+        _kk05 = _k50*_x51 + _k51*_x52 + _k52*_x53
+        _kk20 = _k00*_x53 + _k01*_x55 + _k02*_x56
+        _kk21 = _k10*_x53 + _k11*_x55 + _k12*_x56
+        _kk22 = _k20*_x53 + _k21*_x55 + _k22*_x56
+        _kk23 = _k30*_x53 + _k31*_x55 + _k32*_x56
+        _kk24 = _k40*_x53 + _k41*_x55 + _k42*_x56
+        _kk25 = _k50*_x53 + _k51*_x55 + _k52*_x56
+        _ks00 = _x14*_x66 + _x15*_x66 + _x16*_x66 + _x17*_x66 + _x18*_x66 + _x19*_x66 + _x21*_x60 + _x22*_x60 + _x23*_x60 + _x24*_x60 + _x25*_x60 + _x26*_x63 + _x27*_x63 + _x28*_x63 + _x29*_x63 + _x30*_x63 + _x31*_x63 + _x32*_x67 + _x33*_x67 + _x34*_x67 + _x35*_x67 + _x36*_x67 + _x37*_x67 + _x38*_x65 + _x39*_x65 + _x40*_x65 + _x41*_x65 + _x42*_x65 + _x43*_x65 + _x44*_x68 + _x45*_x68 + _x46*_x68 + _x47*_x68 + _x48*_x68 + _x49*_x68 + _x57*_x59
+        _ks01 = _x14*_x62 + _x15*_x62 + _x16*_x62 + _x17*_x62 + _x18*_x62 + _x19*_x62 + _x20*_x64 + _x20*_x70 + _x21*_x64 + _x21*_x70 + _x22*_x64 + _x22*_x70 + _x23*_x64 + _x23*_x70 + _x24*_x64 + _x24*_x70 + _x25*_x64 + _x25*_x70 + _x26*_x68 + _x26*_x72 + _x27*_x68 + _x27*_x72 + _x28*_x68 + _x28*_x72 + _x29*_x68 + _x29*_x72 + _x30*_x68 + _x30*_x72 + _x31*_x68 + _x31*_x72 + _x32*_x75 + _x33*_x75 + _x34*_x75 + _x35*_x75 + _x36*_x75 + _x37*_x75 + _x38*_x73 + _x38*_x74 + _x39*_x73 + _x39*_x74 + _x40*_x73 + _x40*_x74 + _x41*_x73 + _x41*_x74 + _x42*_x73 + _x42*_x74 + _x43*_x73 + _x43*_x74 + _x44*_x76 + _x45*_x76 + _x46*_x76 + _x47*_x76 + _x48*_x76 + _x49*_x76
+        _ks11 = _x14*_x68 + _x15*_x68 + _x16*_x68 + _x17*_x68 + _x18*_x68 + _x19*_x68 + _x21*_x77 + _x22*_x77 + _x23*_x77 + _x24*_x77 + _x25*_x77 + _x26*_x78 + _x27*_x78 + _x28*_x78 + _x29*_x78 + _x30*_x78 + _x31*_x78 + _x32*_x80 + _x33*_x80 + _x34*_x80 + _x35*_x80 + _x36*_x80 + _x37*_x80 + _x38*_x79 + _x39*_x79 + _x40*_x79 + _x41*_x79 + _x42*_x79 + _x43*_x79 + _x44*_x81 + _x45*_x81 + _x46*_x81 + _x47*_x81 + _x48*_x81 + _x49*_x81 + _x57*_x74
+        _ksdet = _ks00*_ks11 - _ks01**2
+        _x82 = 1/_ksdet
+        _x83 = _kk00*_x82
+        _x84 = _kk01*_x82
+        _x85 = _kk02*_x82
+        _x86 = _kk03*_x82
+        _x87 = _kk04*_x82
+        _x88 = _kk05*_x82
+        u = _assemble((omega*(_kk20*_ks00*_x82 - _ks01*_x83) + vx*(-_kk20*_ks01*_x82 + _ks11*_x83), omega*(_kk21*_ks00*_x82 - _ks01*_x84) + vx*(-_kk21*_ks01*_x82 + _ks11*_x84), omega*(_kk22*_ks00*_x82 - _ks01*_x85) + vx*(-_kk22*_ks01*_x82 + _ks11*_x85), omega*(_kk23*_ks00*_x82 - _ks01*_x86) + vx*(-_kk23*_ks01*_x82 + _ks11*_x86), omega*(_kk24*_ks00*_x82 - _ks01*_x87) + vx*(-_kk24*_ks01*_x82 + _ks11*_x87), omega*(_kk25*_ks00*_x82 - _ks01*_x88) + vx*(-_kk25*_ks01*_x82 + _ks11*_x88),), (6,), twist[..., 0])
+    _achievable("ik_local", twist, fk_local(u, params))
+    return _finite("ik_local", u, 1, twist)
 def _ik_local_prepared(twist, pp):
-    """ik_local from the prepared values (prepare(params)). Operations: 30."""
-    j_0_0 = pp.j_0_0
-    j_0_1 = pp.j_0_1
-    j_0_2 = pp.j_0_2
-    j_1_0 = pp.j_1_0
-    j_1_1 = pp.j_1_1
-    j_1_2 = pp.j_1_2
-    j_2_0 = pp.j_2_0
-    j_2_1 = pp.j_2_1
-    j_2_2 = pp.j_2_2
-    j_3_0 = pp.j_3_0
-    j_3_1 = pp.j_3_1
-    j_3_2 = pp.j_3_2
-    j_4_0 = pp.j_4_0
-    j_4_1 = pp.j_4_1
-    j_4_2 = pp.j_4_2
-    j_5_0 = pp.j_5_0
-    j_5_1 = pp.j_5_1
-    j_5_2 = pp.j_5_2
+    """ik_local from the prepared values (prepare(params)). Operations: 18."""
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    k5 = pp.k5
+    k6 = pp.k6
+    k7 = pp.k7
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    k11 = pp.k11
     twist = _array(twist, 3, "twist")
-    J = (j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2, j_3_0, j_3_1, j_3_2, j_4_0, j_4_1, j_4_2, j_5_0, j_5_1, j_5_2,)  # row-major 6 x 3
-    return _matvec(J, (6, 3), twist[..., 0:3])
+    vx = twist[..., 0]
+    omega = twist[..., 2]
+    u = _assemble((k0*omega + k1*vx, k2*omega + k3*vx, k4*omega + k5*vx, k6*omega + k7*vx, k8*omega + k9*vx, k10*omega + k11*vx,), (6,), twist[..., 0])
+    _achievable("ik_local", twist, _fk_local_prepared(u, pp))
+    return u
 
 
 def ik_global(pose, pose_dot, params=None):
-    r"""Inverse kinematics from the world-frame velocity: u = J R(\theta)^\top \dot q.
+    r"""Inverse kinematics from the world-frame velocity: u = K_S^\top (K_S K_S^\top)^{-1} S \xi,\ \xi = R(\theta)^\top \dot q.
 
     Args:
         pose: (..., 3) world pose [x, y, theta]: [x m, y m, theta rad]
@@ -442,13 +730,21 @@ def ik_global(pose, pose_dot, params=None):
     Returns:
         (..., 6) inputs: [v_front_left m/s, v_middle_left m/s, v_rear_left m/s, v_front_right m/s, v_middle_right m/s, v_rear_right m/s]
 
-    Operations: 69 (after CSE).
+    Warns:
+        SingularWarning: some results are not finite although the inputs are (a singular
+            configuration); they are returned as NaN or inf.
+        TwistNotAchievableWarning: the requested velocity is not achievable (FK of the result
+            misses it by more than ACHIEVABLE_RTOL relative); the result gives the achievable
+            one nearest to it, in the least-squares sense (C returns ERR_UNACHIEVABLE).
+
+    Operations: 647 (after CSE).
     """
     if type(params) is Prepared:
         return _ik_global_prepared(pose, pose_dot, params)
     p = _params(params)
     L = p["L"]
     T = p["T"]
+    lateral_weight = p["lateral_weight"]
     delta_front_left = p["delta_front_left"]
     delta_middle_left = p["delta_middle_left"]
     delta_rear_left = p["delta_rear_left"]
@@ -461,45 +757,180 @@ def ik_global(pose, pose_dot, params=None):
     xdot = pose_dot[..., 0]
     ydot = pose_dot[..., 1]
     thetadot = pose_dot[..., 2]
-    _x0 = np.cos(theta)
-    _x1 = np.sin(theta)
-    vx = _x0*xdot + _x1*ydot
-    vy = _x0*ydot - _x1*xdot
-    omega = thetadot
-    _x2 = np.cos(delta_front_left)
-    _x3 = np.sin(delta_front_left)
-    _x4 = (1/2)*L
-    _x5 = (1/2)*T
-    _x6 = np.cos(delta_middle_left)
-    _x7 = np.cos(delta_rear_left)
-    _x8 = np.sin(delta_rear_left)
-    _x9 = np.cos(delta_front_right)
-    _x10 = np.sin(delta_front_right)
-    _x11 = np.cos(delta_middle_right)
-    _x12 = np.cos(delta_rear_right)
-    _x13 = np.sin(delta_rear_right)
-    J = (_x2, _x3, -_x2*_x5 + _x3*_x4, _x6, np.sin(delta_middle_left), -_x5*_x6, _x7, _x8, -_x4*_x8 - _x5*_x7, _x9, _x10, _x10*_x4 + _x5*_x9, _x11, np.sin(delta_middle_right), _x11*_x5, _x12, _x13, (1/2)*T*_x12 - _x13*_x4,)  # row-major 6 x 3
-    return _matvec(J, (6, 3), _vector(vx, vy, omega))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _x0 = np.cos(theta)
+        _x1 = np.sin(theta)
+        _x2 = np.cos(delta_front_left)
+        _x3 = np.sin(delta_front_left)
+        _x4 = (1/2)*L
+        _x5 = (1/2)*T
+        _x6 = np.cos(delta_middle_left)
+        _x7 = np.sin(delta_middle_left)
+        _x8 = np.cos(delta_rear_left)
+        _x9 = np.sin(delta_rear_left)
+        _x10 = np.cos(delta_front_right)
+        _x11 = np.sin(delta_front_right)
+        _x12 = np.cos(delta_middle_right)
+        _x13 = np.sin(delta_middle_right)
+        _x14 = np.cos(delta_rear_right)
+        _x15 = np.sin(delta_rear_right)
+        _vx_body = _x0*xdot + _x1*ydot
+        _omega_body = thetadot
+        _k00 = _x2
+        _k01 = _x3
+        _k02 = -_x2*_x5 + _x3*_x4
+        _k10 = _x6
+        _k11 = _x7
+        _k12 = -_x5*_x6
+        _k20 = _x8
+        _k21 = _x9
+        _k22 = -_x4*_x9 - _x5*_x8
+        _k30 = _x10
+        _k31 = _x11
+        _k32 = _x10*_x5 + _x11*_x4
+        _k40 = _x12
+        _k41 = _x13
+        _k42 = _x12*_x5
+        _k50 = _x14
+        _k51 = _x15
+        _k52 = (1/2)*T*_x14 - _x15*_x4
+        _k60 = -_x3
+        _k61 = _x2
+        _k62 = _x2*_x4 + _x3*_x5
+        _k70 = -_x7
+        _k71 = _x6
+        _k72 = _x5*_x7
+        _k80 = -_x9
+        _k81 = _x8
+        _k82 = (1/2)*T*_x9 - _x4*_x8
+        _k90 = -_x11
+        _k91 = _x10
+        _k92 = _x10*_x4 - _x11*_x5
+        _k100 = -_x13
+        _k101 = _x12
+        _k102 = -_x13*_x5
+        _k110 = -_x15
+        _k111 = _x14
+        _k112 = -_x14*_x4 - _x15*_x5
+        _x16 = _k00**2
+        _x17 = _k10**2
+        _x18 = _k20**2
+        _x19 = _k30**2
+        _x20 = _k40**2
+        _x21 = _k50**2
+        _x22 = _k00*_k01
+        _x23 = _k10*_k11
+        _x24 = _k20*_k21
+        _x25 = _k30*_k31
+        _x26 = _k40*_k41
+        _x27 = _k50*_k51
+        _x28 = _k00*_k02
+        _x29 = _k10*_k12
+        _x30 = _k20*_k22
+        _x31 = _k30*_k32
+        _x32 = _k40*_k42
+        _x33 = _k50*_k52
+        _x34 = _k01**2
+        _x35 = _k11**2
+        _x36 = _k21**2
+        _x37 = _k31**2
+        _x38 = _k41**2
+        _x39 = _k51**2
+        _x40 = _k01*_k02
+        _x41 = _k11*_k12
+        _x42 = _k21*_k22
+        _x43 = _k31*_k32
+        _x44 = _k41*_k42
+        _x45 = _k51*_k52
+        _x46 = _k02**2
+        _x47 = _k12**2
+        _x48 = _k22**2
+        _x49 = _k32**2
+        _x50 = _k42**2
+        _x51 = _k52**2
+        _x59 = 2*_x22
+        _g00 = _x16 + _x17 + _x18 + _x19 + _x20 + _x21 + lateral_weight*(_k100**2 + _k110**2 + _k60**2 + _k70**2 + _k80**2 + _k90**2)
+        _g01 = _x22 + _x23 + _x24 + _x25 + _x26 + _x27 + lateral_weight*(_k100*_k101 + _k110*_k111 + _k60*_k61 + _k70*_k71 + _k80*_k81 + _k90*_k91)
+        _g02 = _x28 + _x29 + _x30 + _x31 + _x32 + _x33 + lateral_weight*(_k100*_k102 + _k110*_k112 + _k60*_k62 + _k70*_k72 + _k80*_k82 + _k90*_k92)
+        _g11 = _x34 + _x35 + _x36 + _x37 + _x38 + _x39 + lateral_weight*(_k101**2 + _k111**2 + _k61**2 + _k71**2 + _k81**2 + _k91**2)
+        _g12 = _x40 + _x41 + _x42 + _x43 + _x44 + _x45 + lateral_weight*(_k101*_k102 + _k111*_k112 + _k61*_k62 + _k71*_k72 + _k81*_k82 + _k91*_k92)
+        _g22 = _x46 + _x47 + _x48 + _x49 + _x50 + _x51 + lateral_weight*(_k102**2 + _k112**2 + _k62**2 + _k72**2 + _k82**2 + _k92**2)
+        _c00 = _g11*_g22 - _g12**2
+        _c01 = -_g01*_g22 + _g02*_g12
+        _c02 = _g01*_g12 - _g02*_g11
+        _c12 = -_g00*_g12 + _g01*_g02
+        _c22 = _g00*_g11 - _g01**2
+        _det = _c00*_g00 + _c01*_g01 + _c02*_g02
+        _x52 = 1/_det
+        _x53 = _c00*_x52
+        _x54 = _c01*_x52
+        _x55 = _c02*_x52
+        _x57 = _c12*_x52
+        _x58 = _c22*_x52
+        _x60 = 1/_det**2
+        _x61 = _c00*_c01*_x60
+        _x62 = 2*_x61
+        _x63 = _c02*_x60
+        _x64 = _c00*_x63
+        _x65 = 2*_x64
+        _x66 = _c01*_x63
+        _x67 = 2*_x66
+        _x68 = _c00**2*_x60
+        _x69 = _c01**2*_x60
+        _x70 = _c02**2*_x60
+        _x71 = _c12*_x60
+        _x72 = _c00*_x71
+        _x73 = _c22*_x60
+        _x74 = _c00*_x73
+        _x75 = _c01*_x73
+        _x76 = _c12*_x63
+        _x77 = _c01*_x71
+        _x78 = _c22*_x63
+        _x79 = 2*_x76
+        _x80 = 2*_x78
+        _x81 = 2*_c22*_x71
+        _x82 = _c12**2*_x60
+        _x83 = _c22**2*_x60
+        _kk00 = _k00*_x53 + _k01*_x54 + _k02*_x55
+        _kk01 = _k10*_x53 + _k11*_x54 + _k12*_x55
+        _kk02 = _k20*_x53 + _k21*_x54 + _k22*_x55
+        _kk03 = _k30*_x53 + _k31*_x54 + _k32*_x55
+        _kk04 = _k40*_x53 + _k41*_x54 + _k42*_x55
+        _kk05 = _k50*_x53 + _k51*_x54 + _k52*_x55
+        _kk20 = _k00*_x55 + _k01*_x57 + _k02*_x58
+        _kk21 = _k10*_x55 + _k11*_x57 + _k12*_x58
+        _kk22 = _k20*_x55 + _k21*_x57 + _k22*_x58
+        _kk23 = _k30*_x55 + _k31*_x57 + _k32*_x58
+        _kk24 = _k40*_x55 + _k41*_x57 + _k42*_x58
+        _kk25 = _k50*_x55 + _k51*_x57 + _k52*_x58
+        _ks00 = _x16*_x68 + _x17*_x68 + _x18*_x68 + _x19*_x68 + _x20*_x68 + _x21*_x68 + _x23*_x62 + _x24*_x62 + _x25*_x62 + _x26*_x62 + _x27*_x62 + _x28*_x65 + _x29*_x65 + _x30*_x65 + _x31*_x65 + _x32*_x65 + _x33*_x65 + _x34*_x69 + _x35*_x69 + _x36*_x69 + _x37*_x69 + _x38*_x69 + _x39*_x69 + _x40*_x67 + _x41*_x67 + _x42*_x67 + _x43*_x67 + _x44*_x67 + _x45*_x67 + _x46*_x70 + _x47*_x70 + _x48*_x70 + _x49*_x70 + _x50*_x70 + _x51*_x70 + _x59*_x61
+        _ks01 = _x16*_x64 + _x17*_x64 + _x18*_x64 + _x19*_x64 + _x20*_x64 + _x21*_x64 + _x22*_x66 + _x22*_x72 + _x23*_x66 + _x23*_x72 + _x24*_x66 + _x24*_x72 + _x25*_x66 + _x25*_x72 + _x26*_x66 + _x26*_x72 + _x27*_x66 + _x27*_x72 + _x28*_x70 + _x28*_x74 + _x29*_x70 + _x29*_x74 + _x30*_x70 + _x30*_x74 + _x31*_x70 + _x31*_x74 + _x32*_x70 + _x32*_x74 + _x33*_x70 + _x33*_x74 + _x34*_x77 + _x35*_x77 + _x36*_x77 + _x37*_x77 + _x38*_x77 + _x39*_x77 + _x40*_x75 + _x40*_x76 + _x41*_x75 + _x41*_x76 + _x42*_x75 + _x42*_x76 + _x43*_x75 + _x43*_x76 + _x44*_x75 + _x44*_x76 + _x45*_x75 + _x45*_x76 + _x46*_x78 + _x47*_x78 + _x48*_x78 + _x49*_x78 + _x50*_x78 + _x51*_x78
+        _ks11 = _x16*_x70 + _x17*_x70 + _x18*_x70 + _x19*_x70 + _x20*_x70 + _x21*_x70 + _x23*_x79 + _x24*_x79 + _x25*_x79 + _x26*_x79 + _x27*_x79 + _x28*_x80 + _x29*_x80 + _x30*_x80 + _x31*_x80 + _x32*_x80 + _x33*_x80 + _x34*_x82 + _x35*_x82 + _x36*_x82 + _x37*_x82 + _x38*_x82 + _x39*_x82 + _x40*_x81 + _x41*_x81 + _x42*_x81 + _x43*_x81 + _x44*_x81 + _x45*_x81 + _x46*_x83 + _x47*_x83 + _x48*_x83 + _x49*_x83 + _x50*_x83 + _x51*_x83 + _x59*_x76
+        _ksdet = _ks00*_ks11 - _ks01**2
+        _x84 = 1/_ksdet
+        _x85 = _kk00*_x84
+        _x86 = _kk01*_x84
+        _x87 = _kk02*_x84
+        _x88 = _kk03*_x84
+        _x89 = _kk04*_x84
+        _x90 = _kk05*_x84
+        u = _assemble((_omega_body*(_kk20*_ks00*_x84 - _ks01*_x85) + _vx_body*(-_kk20*_ks01*_x84 + _ks11*_x85), _omega_body*(_kk21*_ks00*_x84 - _ks01*_x86) + _vx_body*(-_kk21*_ks01*_x84 + _ks11*_x86), _omega_body*(_kk22*_ks00*_x84 - _ks01*_x87) + _vx_body*(-_kk22*_ks01*_x84 + _ks11*_x87), _omega_body*(_kk23*_ks00*_x84 - _ks01*_x88) + _vx_body*(-_kk23*_ks01*_x84 + _ks11*_x88), _omega_body*(_kk24*_ks00*_x84 - _ks01*_x89) + _vx_body*(-_kk24*_ks01*_x84 + _ks11*_x89), _omega_body*(_kk25*_ks00*_x84 - _ks01*_x90) + _vx_body*(-_kk25*_ks01*_x84 + _ks11*_x90),), (6,), pose[..., 0], pose_dot[..., 0])
+    _achievable("ik_global", pose_dot, fk_global(pose, u, params))
+    return _finite("ik_global", u, 1, pose, pose_dot)
 def _ik_global_prepared(pose, pose_dot, pp):
-    """ik_global from the prepared values (prepare(params)). Operations: 38."""
-    j_0_0 = pp.j_0_0
-    j_0_1 = pp.j_0_1
-    j_0_2 = pp.j_0_2
-    j_1_0 = pp.j_1_0
-    j_1_1 = pp.j_1_1
-    j_1_2 = pp.j_1_2
-    j_2_0 = pp.j_2_0
-    j_2_1 = pp.j_2_1
-    j_2_2 = pp.j_2_2
-    j_3_0 = pp.j_3_0
-    j_3_1 = pp.j_3_1
-    j_3_2 = pp.j_3_2
-    j_4_0 = pp.j_4_0
-    j_4_1 = pp.j_4_1
-    j_4_2 = pp.j_4_2
-    j_5_0 = pp.j_5_0
-    j_5_1 = pp.j_5_1
-    j_5_2 = pp.j_5_2
+    """ik_global from the prepared values (prepare(params)). Operations: 23."""
+    k0 = pp.k0
+    k1 = pp.k1
+    k2 = pp.k2
+    k3 = pp.k3
+    k4 = pp.k4
+    k5 = pp.k5
+    k6 = pp.k6
+    k7 = pp.k7
+    k8 = pp.k8
+    k9 = pp.k9
+    k10 = pp.k10
+    k11 = pp.k11
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     pose_dot = _array(pose_dot, 3, "pose_dot")
@@ -508,11 +939,11 @@ def _ik_global_prepared(pose, pose_dot, pp):
     thetadot = pose_dot[..., 2]
     _x0 = np.cos(theta)
     _x1 = np.sin(theta)
-    vx = _x0*xdot + _x1*ydot
-    vy = _x0*ydot - _x1*xdot
-    omega = thetadot
-    J = (j_0_0, j_0_1, j_0_2, j_1_0, j_1_1, j_1_2, j_2_0, j_2_1, j_2_2, j_3_0, j_3_1, j_3_2, j_4_0, j_4_1, j_4_2, j_5_0, j_5_1, j_5_2,)  # row-major 6 x 3
-    return _matvec(J, (6, 3), _vector(vx, vy, omega))
+    _vx_body = _x0*xdot + _x1*ydot
+    _omega_body = thetadot
+    u = _assemble((_omega_body*k0 + _vx_body*k1, _omega_body*k2 + _vx_body*k3, _omega_body*k4 + _vx_body*k5, _omega_body*k6 + _vx_body*k7, _omega_body*k8 + _vx_body*k9, _omega_body*k10 + _vx_body*k11,), (6,), pose[..., 0], pose_dot[..., 0])
+    _achievable("ik_global", pose_dot, _fk_global_prepared(pose, u, pp))
+    return u
 
 
 def fk_local(u, params=None):
@@ -1259,15 +1690,15 @@ def _dfdu_prepared(pose, u, pp):
     jsharp_2_3 = pp.jsharp_2_3
     jsharp_2_4 = pp.jsharp_2_4
     jsharp_2_5 = pp.jsharp_2_5
-    k0 = pp.k0
-    k1 = pp.k1
-    k2 = pp.k2
-    k3 = pp.k3
-    k4 = pp.k4
-    k5 = pp.k5
+    k12 = pp.k12
+    k13 = pp.k13
+    k14 = pp.k14
+    k15 = pp.k15
+    k16 = pp.k16
+    k17 = pp.k17
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 6, "u")
     _x0 = np.cos(theta)
     _x1 = np.sin(theta)
-    return _assemble((_x0*jsharp_0_0 + _x1*k0, _x0*jsharp_0_1 + _x1*k1, _x0*jsharp_0_2 + _x1*k2, _x0*jsharp_0_3 + _x1*k3, _x0*jsharp_0_4 + _x1*k4, _x0*jsharp_0_5 + _x1*k5, _x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, _x0*jsharp_1_4 + _x1*jsharp_0_4, _x0*jsharp_1_5 + _x1*jsharp_0_5, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5,), (3, 6), pose[..., 0], u[..., 0])
+    return _assemble((_x0*jsharp_0_0 + _x1*k12, _x0*jsharp_0_1 + _x1*k13, _x0*jsharp_0_2 + _x1*k14, _x0*jsharp_0_3 + _x1*k15, _x0*jsharp_0_4 + _x1*k16, _x0*jsharp_0_5 + _x1*k17, _x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, _x0*jsharp_1_4 + _x1*jsharp_0_4, _x0*jsharp_1_5 + _x1*jsharp_0_5, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5,), (3, 6), pose[..., 0], u[..., 0])

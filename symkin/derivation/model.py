@@ -29,6 +29,7 @@ import sympy as sp
 
 from symkin.derivation import numeric
 from symkin.derivation.contact import ContactRows, contact_jsharp
+from symkin.derivation.contact_inverse import ROLLING, InverseSolution, contact_inverse
 from symkin.derivation.evaluate import numeric_rows
 from symkin.derivation.inverse import entry_terms, gram, inverse
 from symkin.derivation.simplify import fewer_ops, tidy_matrix
@@ -46,7 +47,7 @@ from symkin.derivation.wheels import (
     sliding_row,
     virtual_wheel,
 )
-from symkin.description.schema import ForwardRule, Robot
+from symkin.description.schema import ForwardRule, InverseRule, Robot
 from symkin.errors import SymkinError
 
 __all__ = ["KinematicModel", "derive", "TWIST", "POSE", "POSE_DOT", "WHEEL_SPEEDS"]
@@ -101,6 +102,7 @@ class KinematicModel:
     dfdu: Staged
     structure: StructuralClass
     contact: ContactRows | None = None  # the residual rows of forward = "contact"
+    inverse: InverseSolution = ROLLING  # how ``ik`` is derived (robot.inverse)
     _cache: dict = field(default_factory=dict, compare=False, repr=False)
 
     twist = TWIST
@@ -431,7 +433,11 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
                 "constraint, so this is its minimiser)", forward.latex)
 
     require_regular_steering(robot, jsharp)  # no pole within a steering limit
-    ik = _inverse_kinematics(robot, J, twist, speeds, wheel_speed, namer)
+    inverse = ROLLING
+    if robot.inverse is InverseRule.CONTACT and rows is not None:
+        ik, inverse = contact_inverse(jsharp, namer, generic, twist)
+    else:
+        ik = _inverse_kinematics(robot, J, twist, speeds, wheel_speed, namer)
     fk = jsharp.then(jsharp.value * sp.Matrix(speeds))
     theta = POSE[2]
     R = rotation(theta)
@@ -454,6 +460,7 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
         sigma=None if sigma is None else sp.ImmutableMatrix(sigma), free=free,
         forward=forward, jsharp=jsharp, ik=ik, fk=fk, fk_global=fk_global,
         ik_global=ik_global, dfdq=dfdq, dfdu=dfdu, structure=structure, contact=rows,
+        inverse=inverse,
     )
 
 

@@ -24,6 +24,7 @@ from symkin.description.names import check_generated_clash, check_identifier
 from symkin.description.schema import (
     LATERAL_WEIGHT,
     ForwardRule,
+    InverseRule,
     Parameter,
     Robot,
     SteeringInput,
@@ -42,7 +43,7 @@ _NON_SI = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "in": ("m", 0
            "degree": ("rad", math.pi / 180), "degrees": ("rad", math.pi / 180)}
 _TOP_KEYS = {"robot", "parameters", "steering", "wheels", "physics", "calibration"}
 _STEERING_KEYS = {"x", "y", "limit", "latex", "description"}
-_ROBOT_KEYS = {"name", "title", "summary", "reference", "forward"}
+_ROBOT_KEYS = {"name", "title", "summary", "reference", "forward", "inverse"}
 _PARAM_KEYS = {"value", "unit", "latex", "description", "positive"}
 _WHEEL_KEYS = {
     "name", "type", "label", "alpha", "l", "x", "y", "beta", "radius", "gamma", "offset",
@@ -123,6 +124,8 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
         allowed = ", ".join(r.value for r in ForwardRule)
         raise ctx.fail("robot.forward",
                        f"unknown rule {forward_text!r} (allowed: {allowed})") from None
+    inverse_text = ctx.text(robot_table, "inverse", "robot") if "inverse" in robot_table \
+        else None
 
     parameters, names = _parse_parameters(ctx, data.get("parameters", {}))
     _lateral_weight(ctx, parameters, names, forward)
@@ -163,6 +166,7 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
         physics=physics,
         steering=tuple(steering),
     )
+    robot = dataclasses.replace(robot, inverse=_inverse_rule(ctx, inverse_text, robot))
     _check_generated_names(ctx, robot)
     problems = domain_problems(robot)
     if problems:
@@ -174,9 +178,33 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
                                calibration_source=calibration_source)
 
 
+def _inverse_rule(ctx: Context, text: str | None, robot: Robot) -> InverseRule:
+    """``[robot] inverse``: the IK rule, by default the forward model's kind (the contact
+    inverse for a contact robot without steering inputs, the rolling one otherwise)."""
+    contact = robot.forward is ForwardRule.CONTACT
+    if text is None:
+        return InverseRule.CONTACT if contact and not robot.steered else InverseRule.ROLLING
+    try:
+        rule = InverseRule(text)
+    except ValueError:
+        allowed = ", ".join(r.value for r in InverseRule)
+        raise ctx.fail("robot.inverse",
+                       f"unknown rule {text!r} (allowed: {allowed})") from None
+    if rule is InverseRule.CONTACT and not contact:
+        raise ctx.fail("robot.inverse", "'contact' inverts the contact model: it needs "
+                       "robot.forward = 'contact'")
+    if rule is InverseRule.CONTACT and robot.steered:
+        raise ctx.fail("robot.inverse", "'contact' is derived for robots without steered "
+                       "wheels only (their steering angles come from the rolling model): "
+                       "remove it, or set inverse = 'rolling'")
+    return rule
+
+
 def with_forward(robot: Robot, rule: ForwardRule | str) -> Robot:
     """``robot`` with another forward rule (e.g. the study's ``--model contact``): switching to
-    ``contact`` adds ``lateral_weight`` = 1 unless declared; switching away from it drops it."""
+    ``contact`` adds ``lateral_weight`` = 1 unless declared; switching away from it drops it.
+    The IK stays the rolling one unless the robot's already was the contact inverse and the
+    rule stays ``contact`` (the contact inverse needs the contact FK)."""
     rule = ForwardRule(rule)
     if rule is robot.forward:
         return robot
@@ -189,8 +217,9 @@ def with_forward(robot: Robot, rule: ForwardRule | str) -> Robot:
             + [p for p in parameters if p.misalignment_of is not None]
     calibration = {k: v for k, v in robot.calibration.items()
                    if any(p.name == k for p in parameters)}
+    inverse = robot.inverse if rule is ForwardRule.CONTACT else InverseRule.ROLLING
     return dataclasses.replace(robot, forward=rule, parameters=tuple(parameters),
-                               calibration=calibration)
+                               calibration=calibration, inverse=inverse)
 
 
 def _check_generated_names(ctx: Context, robot: Robot) -> None:

@@ -16,8 +16,8 @@ import sympy as sp
 
 from symkin.wheels import WheelKind, WheelType, kind_of
 
-__all__ = ["WheelType", "ForwardRule", "Parameter", "Wheel", "Robot", "SteeringInput",
-           "TYPESETTABLE", "LATERAL_WEIGHT"]
+__all__ = ["WheelType", "ForwardRule", "InverseRule", "Parameter", "Wheel", "Robot",
+           "SteeringInput", "TYPESETTABLE", "LATERAL_WEIGHT"]
 
 # the parameter that weighs the sliding rows of the contact model (robot.forward = "contact")
 LATERAL_WEIGHT = "lateral_weight"
@@ -47,6 +47,21 @@ class ForwardRule(StrEnum):
 
     LEAST_SQUARES = "least-squares"
     MEAN = "mean"
+    CONTACT = "contact"
+
+
+class InverseRule(StrEnum):
+    """How the inverse kinematics is derived (``[robot] inverse``; default: the forward
+    model's kind).
+
+    ``rolling``: u = J xi, the rolling constraints of the driven wheels as if none slipped
+    (steering angles from the sliding constraints).
+    ``contact``: u = K^+ xi, the Moore-Penrose inverse of the contact FK xi = K u
+    (``forward = "contact"`` only): FK(IK(xi)) = xi for every achievable twist, the nearest
+    achievable twist otherwise (``derivation.contact_inverse``).
+    """
+
+    ROLLING = "rolling"
     CONTACT = "contact"
 
 
@@ -142,6 +157,7 @@ class Robot:
     steering: tuple[SteeringInput, ...] = ()  # declared inputs of coupled wheels
     # the description text when ``source`` is a URDF or xacro file it was imported from
     imported: str | None = None
+    inverse: InverseRule = InverseRule.ROLLING  # how the IK is derived ([robot] inverse)
 
     @property
     def steer_inputs(self) -> tuple[sp.Symbol, ...]:

@@ -1,7 +1,7 @@
 """The function set every target emits, built once from the derived model.
 
-    ik_local(twist)            u = J xi                          (..., N)
-    ik_global(pose, pose_dot)  u = J R(theta)^T q_dot            (..., N)
+    ik_local(twist)            u = J xi, or K^+ xi               (..., N)
+    ik_global(pose, pose_dot)  u = J R(theta)^T q_dot, or K^+ ..  (..., N)
     fk_local(u)                xi = J# u                         (..., 3)
     fk_global(pose, u)         q_dot = f(q, u) = R(theta) J# u   (..., 3)
     jacobian_ik([steering])    J                                 (..., n_driven, 3)
@@ -14,6 +14,9 @@ Robots with steered wheels: the IK also returns the steering inputs (the last en
 each independently steered wheel's angle, or a declared input that coupled wheels follow),
 and the matrix functions also take them (``steering``, (..., n_steering)): in
 NumPy as a required keyword after ``params``, in C as the argument after the parameters.
+Robots with ``inverse = "contact"`` (derivation.contact_inverse): the IK is u = K^+ xi, the
+Moore-Penrose inverse of the contact FK xi = K u; where K has rank < 3 the IK functions are
+marked ``unachievable`` (the targets report a twist FK(IK(xi)) misses).
 """
 
 from __future__ import annotations
@@ -64,7 +67,8 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
     matrix_args = (steering,) if steered else ()
     specs: list[FunctionSpec] = []
 
-    if steered:
+    contact_ik = model.inverse.kind == "contact"
+    if steered or contact_ik:
         ik_steps: tuple = (Block(model.ik),)
         ik_global_steps: tuple = (Block(model.ik_global),)
     else:
@@ -76,16 +80,23 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
         "steering angle of a wheel whose contact point moves only along its axle is +-90 deg"
         if steered else ""
     )
-    ik_eq = (r"u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix}" if steered
-             else r"u = J \xi")
-    ik_global_eq = (r"u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix},\ "
-                    r"\xi = R(\theta)^\top \dot q" if steered else r"u = J R(\theta)^\top \dot q")
+    body_twist = r"\xi = R(\theta)^\top \dot q"
+    if contact_ik:  # the formula without its side condition (K = S^T K_S, K = F C)
+        ik_eq = model.inverse.latex.split(r",\quad")[0]
+        ik_global_eq = ik_eq + r",\ " + body_twist
+    elif steered:
+        ik_eq = r"u = \begin{bmatrix} J(\beta_s) \xi \\ \beta_s(\xi) \end{bmatrix}"
+        ik_global_eq = ik_eq + r",\ " + body_twist
+    else:
+        ik_eq, ik_global_eq = r"u = J \xi", r"u = J R(\theta)^\top \dot q"
+    partial = model.inverse.partial
     specs.append(FunctionSpec(
         "ik_local", "Inverse kinematics in the body frame", ik_eq,
-        (twist,), u_out, ik_steps, model.ik, fail_ik))
+        (twist,), u_out, ik_steps, model.ik, fail_ik, unachievable=partial))
     specs.append(FunctionSpec(
         "ik_global", "Inverse kinematics from the world-frame velocity", ik_global_eq,
-        (pose, pose_dot), u_out, ik_global_steps, model.ik_global, fail_ik))
+        (pose, pose_dot), u_out, ik_global_steps, model.ik_global, fail_ik,
+        unachievable=partial))
     specs.append(FunctionSpec(
         "fk_local", "Forward kinematics in the body frame", r"\xi = J^{\#} u",
         (u,), twist_out, (jsharp, MatVec("Jsharp", model.speeds)), model.fk))

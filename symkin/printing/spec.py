@@ -125,3 +125,7 @@ class FunctionSpec:
     steps: tuple[Block | MatVec, ...]
     reference: Staged  # the model quantity the function computes (for verification)
     can_fail: str = ""  # when the result is undefined (documented; C returns an error code)
+    # an IK that returns the nearest achievable twist's inputs where the twist is not
+    # achievable: every target compares FK of its result with the request and reports it
+    # (NumPy/CasADi TwistNotAchievableWarning, C <ROBOT>_ERR_UNACHIEVABLE)
+    unachievable: bool = False

@@ -30,9 +30,10 @@ model (``derived_primitives``), as body twists for its IK:
 A robot under the contact model (``forward = "contact"``) without steering inputs moves by
 slipping where its constraints conflict (a skid-steer turns): its admissible twists are the
 range of its FK J# at the nominal parameters instead, and a candidate the IK's inputs do not
-realise (the IK is every wheel rolling without slip, u = J xi) takes the least-norm inputs
-the FK maps to it, u = pinv(J#) xi: a skid-steer's rotation in place turns its wheels chi
-times faster than the rolling IK would.
+realise (with ``inverse = "rolling"`` the IK is every wheel rolling without slip, u = J xi)
+takes the least-norm inputs the FK maps to it, u = pinv(J#) xi: a skid-steer's rotation in
+place turns its wheels chi times faster than the rolling IK would (what its default IK, the
+contact inverse, gives itself).
 
 Letters a, b, ... label the derived primitives in this order.
 """

@@ -307,11 +307,12 @@ class LiveNames(Sequence[str]):
 @contextlib.contextmanager
 def flags_ignored(module: ModuleType) -> Iterator[None]:
     """A generated Python module's own warnings ignored (SteeringLimitWarning, SingularWarning,
-    where it has them): ``symkin check`` compares the values it returns, so an IK angle beyond
-    a steering limit (which C refuses, and the check then skips) or a non-finite result (which
-    fails the check) need no warning on top."""
+    TwistNotAchievableWarning, where it has them): ``symkin check`` compares the values it
+    returns, so an IK angle beyond a steering limit (which C refuses, and the check then
+    skips), a non-finite result (which fails the check) or a twist the contact IK cannot
+    achieve (whose report check tests on its own) need no warning on top."""
     with warnings.catch_warnings():
-        for category in ("SteeringLimitWarning", "SingularWarning"):
+        for category in ("SteeringLimitWarning", "SingularWarning", "TwistNotAchievableWarning"):
             if hasattr(module, category):
                 warnings.simplefilter("ignore", getattr(module, category))
         yield

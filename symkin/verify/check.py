@@ -21,6 +21,7 @@ from symkin.runtime import generated_module, target_file
 from symkin.targets.base import LiveNames, check_names, get
 from symkin.targets.c.runner import CRunner
 from symkin.targets.numpy.runner import NumpyRunner
+from symkin.verify.achievable import achievability_rows
 from symkin.verify.reference import (
     Sample,
     call_args,
@@ -321,11 +322,15 @@ def _check_in(model: KinematicModel, draws: list, specs: list,
                 if status == CRunner.ERR_STEER_LIMIT and _beyond_steering_limit(
                         model, spec, ref, call_args(spec, s)):
                     continue  # the C target refuses it, as it must
+                if status == CRunner.ERR_UNACHIEVABLE and spec.unachievable:
+                    status = 0  # the nearest achievable twist's inputs, written all the same
                 err = relative_error(value, ref) if status == 0 else float("inf")
                 if err / (TOLERANCE * kappa) > worst[0] / worst[1]:
                     worst = (err, TOLERANCE * kappa)
             rows.append(CheckRow(spec.name + ("_prepared" if prepared else ""),
                                  runner.name, *worst))
+    rows += [CheckRow(*row) for row in achievability_rows(model, runners, draws, kappas,
+                                                          TOLERANCE)]
     rows += _comparison_rows(runners, notices)
     numpy_runner = next((r for r in runners if r.name == "numpy"), None)
     if numpy_runner is not None:

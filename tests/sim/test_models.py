@@ -194,8 +194,9 @@ def test_car4_is_drawn_with_each_front_wheel_at_its_ackermann_angle():
 
 def test_skid4_rotates_in_place_with_the_contact_models_inputs():
     """The skid-steer's contact model turns it at omega = (v_R - v_L) / (chi T), chi = 1 +
-    w L^2 / T^2: rotating in place at 0.5 rad/s needs each side at -+ chi (T/2) 0.5, chi times
-    what the rolling IK gives; the paper model cannot turn it at all."""
+    w L^2 / T^2: rotating in place at 0.5 rad/s needs each side at -+ chi (T/2) 0.5, what its
+    IK (the contact inverse, issue 23) gives, chi times the rolling IK's; the paper model
+    cannot turn it at all."""
     model, mod = variant("skid4")
     table = {p.name: p for p in primitives_for(model, mod)}
     assert list(table) == ["forward", "backward", "rotate_ccw", "rotate_cw"]
@@ -205,9 +206,10 @@ def test_skid4_rotates_in_place_with_the_contact_models_inputs():
     u = study.primitive_inputs(mod, table["rotate_ccw"])
     assert u == pytest.approx([-side, -side, side, side], abs=1e-12)
     assert np.asarray(mod.ik_local(table["rotate_ccw"].twist)) == pytest.approx(
-        [-side / chi, -side / chi, side / chi, side / chi], abs=1e-12)
+        [-side, -side, side, side], abs=1e-12)
     assert study.run_primitive(mod, table["rotate_ccw"], 0.01, T, "euler").poses[-1] == \
         pytest.approx([0, 0, 5], abs=1e-12)
-    assert "slipping" in table["rotate_ccw"].description
+    # the IK's own inputs now (the contact inverse): no fallback to the FK's pseudo-inverse
+    assert table["rotate_ccw"].u is None and "slipping" not in table["rotate_ccw"].description
     ideal, ideal_mod = variant("skid4", "paper")
     assert [p.name for p in primitives_for(ideal, ideal_mod)] == ["forward", "backward"]

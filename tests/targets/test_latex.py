@@ -69,6 +69,8 @@ def model_quantities(model):
     if model.steers:
         out["ik"] = (model.ik, True)
         out["ik_misaligned"] = (model.ik, False)
+    elif model.inverse.kind == "contact":  # the contact inverse K^+ xi, at nominal
+        out["ik"] = (model.ik, True)
     return out
 
 

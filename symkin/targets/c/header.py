@@ -10,6 +10,7 @@ infinite input or parameter); every result is tested, and so is every value that
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -48,6 +49,10 @@ class _CFunction:
     steer_checks: list[dict]  # computed steering angles with a limit (IK outputs)
     finite_checks: list[str]  # every non-constant result and every value that divides
     finite_condition: str  # the finite_checks as one (wrapped) condition
+    # the contact IK's test of its result (spec.unachievable): the FK function, its inputs
+    # and the argument asked for; the FK functions declared before this one
+    achieved: dict | None = None
+    declare: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -143,7 +148,37 @@ def _functions(model: KinematicModel, printer: CCodePrinter,
             outputs=body.outputs, size=size, ops=body.ops, can_fail=spec.can_fail,
             steer_checks=steer_checks, finite_checks=body.finite_checks,
             finite_condition=_condition(body.finite_checks),
+            achieved=_achieved(spec),
         ))
+    return _declared(out)
+
+
+def _achieved(spec) -> dict | None:
+    """What an IK whose twist may not be achievable calls to test its result: the FK of the
+    same variant (plain or _prepared), its inputs and the argument it must reproduce."""
+    if not spec.unachievable:
+        return None
+    suffix = "_prepared" if spec.name.endswith("_prepared") else ""
+    if spec.name.startswith("ik_local"):
+        return {"function": "fk_local" + suffix, "inputs": "u", "asked": "twist"}
+    return {"function": "fk_global" + suffix, "inputs": "pose, u", "asked": "pose_dot"}
+
+
+def _declared(functions: list[_CFunction]) -> list[_CFunction]:
+    """``functions`` with the FK functions an IK calls declared before the first IK that
+    calls them (they are defined after it)."""
+    by_name = {f.name: f for f in functions}
+    declared: set[str] = set()
+    out = []
+    for f in functions:
+        if f.achieved is not None:
+            later = [by_name[name] for name in
+                     (f.name.replace("ik_local", "fk_local").replace("ik_global", "fk_local"),
+                      f.name.replace("ik_local", "fk_global").replace("ik_global", "fk_global"))
+                     if name in by_name and name not in declared]
+            declared.update(g.name for g in later)
+            f = dataclasses.replace(f, declare=tuple(later))
+        out.append(f)
     return out
 
 
@@ -185,6 +220,7 @@ def render(model: KinematicModel, precision: str = "double", lowered: Lowered | 
         inputs=[f"{s.name} [{u}]" for s, u in zip(model.inputs, model.input_units)],
         total_ops=sum(f.ops for f in functions),
         prepared_ops=sum(f.ops for f in prepared),
+        partial=model.inverse.partial,
         steer_limits=[f"{s.name} +-{_limit(limit, printer)[1]} deg"
                       for s, limit in robot.steer_limits.items() if limit is not None],
     )]

@@ -81,7 +81,7 @@ class CCompileError(RuntimeError):
 class CRunner:
     """The C header compiled (strict warnings as errors) into a shared library."""
 
-    OK, ERR_SINGULAR, ERR_STEER_LIMIT, ERR_TIME_STEP = 0, -1, -2, -3
+    OK, ERR_SINGULAR, ERR_STEER_LIMIT, ERR_TIME_STEP, ERR_UNACHIEVABLE = 0, -1, -2, -3, -4
     functions = True
     ERROR_LINES = 15  # compiler lines that error_lines shows
 

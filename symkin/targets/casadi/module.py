@@ -51,4 +51,5 @@ def render(model: KinematicModel, lowered: Lowered | None = None) -> list[tuple[
         steer_names=repr(tuple(s.name for s in model.steers)),
         steer_limits=repr(steer_limit_values(robot)),
         limited=any(limit is not None for limit in steer_limit_values(robot).values()),
+        partial=model.inverse.partial,
     )]

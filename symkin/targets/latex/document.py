@@ -73,6 +73,19 @@ def _rule(model: KinematicModel) -> str:
     return f"${forward.latex}$" + (f" ({note})" if note else "")
 
 
+def _inverse_rule(model: KinematicModel) -> str:
+    """The contact inverse as prose ("" for the rolling IK, which the equations show)."""
+    inverse = model.inverse
+    if inverse.kind != "contact":
+        return ""
+    return (f"${inverse.latex}$, the Moore-Penrose inverse of the contact model's "
+            f"$\\xi_m = K u$ ($K = J^{{\\#}}$, of rank {inverse.rank} at nominal "
+            "misalignment): the least-norm inputs that give an achievable twist"
+            + ("; for a twist outside the range of $K$, the inputs of the nearest achievable "
+               "one (least squares), which the generated code reports" if inverse.partial
+               else ""))
+
+
 def _written(p: Parameter, names: LatexNames) -> str:
     r"""A parameter's nominal value as the description wrote it (``0.0895``, ``30^\circ``,
     ``pi/2``); the exact value when the writing is not available."""
@@ -127,14 +140,19 @@ def _equations(model: KinematicModel) -> list[dict]:
     if model.sigma is not None:
         add("Sigma", r"\Sigma", model.sigma, True,
             r"Admissible-motion basis, $\xi_m = \Sigma \eta$, $C_1 \Sigma = 0$.")
+    contact_ik = model.inverse.kind == "contact"
     if model.steers:
         add("ik", speeds, model.ik, True,
             "Inverse kinematics with the steering angles." + steering_note, expand=False)
+    elif contact_ik:
+        add("ik", speeds, model.ik, True,
+            f"Inverse kinematics of the contact model, ${model.inverse.latex}$.")
     add("jsharp", r"J^{\#}", model.jsharp, True,
         f"Forward kinematics $\\xi_m = J^{{\\#}} u$; rule: ${model.forward.latex}$.")
     add("fk_global", r"\begin{bmatrix} \dot{x} \\ \dot{y} \\ \dot{\theta} \end{bmatrix}",
         model.fk_global, True, r"Global forward kinematics $\dot q = R(\theta) J^{\#} u$.")
     add("ik_global", speeds, model.ik_global, True,
+        r"Global inverse kinematics $u = K^{+} R(\theta)^\top \dot q$." if contact_ik else
         r"Global inverse kinematics $u = J R(\theta)^\top \dot q$.",
         expand=not model.steers)
     add("dfdq", r"\frac{\partial f}{\partial q}", model.dfdq, True,
@@ -238,6 +256,7 @@ def content(model: KinematicModel, text: Callable[[str], str],
         "title": text(robot.title), "summary": text(robot.summary),
         "reference": text(robot.reference),
         "speed_unit": unit(model.speed_unit), "rule": _rule(model),
+        "inverse_rule": _inverse_rule(model),
         "structure": model.structure.describe_latex(),
         "params": params, "wheels": _wheel_rows(model, names, text), "inputs": inputs,
         "equations": equations(model), "track": _effective_track(model, names),

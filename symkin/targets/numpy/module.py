@@ -6,7 +6,8 @@ missing keys default and whose values may be arrays, and works unchanged on dask
 Where the C header returns an error code the module warns instead and returns the values:
 ``SingularWarning`` when a result of a function that divides is not finite,
 ``SteeringLimitWarning`` when a steering angle (an IK result or a steering input) exceeds its
-wheel's limit.
+wheel's limit, ``TwistNotAchievableWarning`` when the contact IK is asked for a velocity the
+robot cannot achieve (it returns the inputs of the nearest achievable one).
 """
 
 from __future__ import annotations
@@ -49,9 +50,19 @@ def _function(model: KinematicModel, fn: LoweredFunction) -> dict:
         steer_in.append({"name": "u", "limits": "_LIMITED_U"})
     if limited and "steering" in names:
         steer_in.append({"name": "steering", "limits": "_LIMITED_STEERING"})
+    name = fn.spec.name.removesuffix("_prepared")
+    achieved = ""
+    if fn.spec.unachievable:  # FK of the result, beside what was asked
+        prepared = fn.spec.name != name
+        fk = ("_" if prepared else "") + ("fk_local" if name == "ik_local" else "fk_global") \
+            + ("_prepared" if prepared else "")
+        context = "pp" if prepared else "params"
+        achieved = (f"twist, {fk}(u, {context})" if name == "ik_local"
+                    else f"pose_dot, {fk}(pose, u, {context})")
     return {
         "fn": fn,
-        "name": fn.spec.name.removesuffix("_prepared"),
+        "name": name,
+        "achieved": achieved,
         "steps": _steps(fn),
         "read": read_names(fn),
         "singular": _can_be_singular(fn),
@@ -88,6 +99,7 @@ def render(model: KinematicModel, lowered: Lowered | None = None) -> list[tuple[
         singular_functions=textwrap.wrap(
             ", ".join(f["fn"].spec.name for f in functions if f["singular"]), 70),
         limited=any(limit is not None for limit in steer_limit_values(robot).values()),
+        partial=model.inverse.partial,
         params_example=repr({example.name: float(example.value)}),
         param_names=repr(tuple(p.name for p in robot.parameters)),
         param_units=repr(tuple(p.unit for p in robot.parameters)),
