@@ -13,7 +13,8 @@ from symkin.targets.c.runner import STRICT_C_FLAGS as STRICT
 from symkin.targets.c.runner import CRunner
 from symkin.verify.reference import call_numpy
 
-__all__ = ["STRICT", "CLibrary", "write_header", "check_program", "beyond_steering_limit"]
+__all__ = ["STRICT", "CLibrary", "write_header", "check_program", "beyond_steering_limit",
+           "not_achievable"]
 
 
 def write_header(model, folder: Path, precision: str = "double") -> Path:
@@ -47,6 +48,19 @@ def beyond_steering_limit(model, spec, args, expected) -> bool:
         abs(float(np.ravel(expected)[inputs.index(s)])) > limit for s, limit in limits.items())
 
 
+def not_achievable(numpy_module, spec, args, expected, params) -> bool:
+    """Whether the C IK must return ERR_UNACHIEVABLE (outputs written): the contact inverse
+    asked for a twist that FK of its result (``expected``, the NumPy module's) misses by far
+    more than either precision's tolerance."""
+    if not spec.unachievable:
+        return False
+    if spec.name == "ik_local":
+        asked, got = args[0], numpy_module.fk_local(expected, params)
+    else:
+        asked, got = args[1], numpy_module.fk_global(args[0], expected, params)
+    return bool(np.linalg.norm(asked - got) > 1e-3 * np.linalg.norm(asked))
+
+
 def _c_array(values) -> str:
     return "{" + ", ".join(format(float(v), ".17g") for v in np.ravel(values)) + "}"
 
@@ -71,6 +85,7 @@ def check_program(model, numpy_module, samples, tolerance: float) -> str:
             args = [np.asarray(a, float) for a in (s.arrays[a.name] for a in spec.arguments)]
             expected = np.ravel(call_numpy(getattr(numpy_module, spec.name), spec, args, params))
             limit_hit = beyond_steering_limit(model, spec, args, expected)
+            missed = not_achievable(numpy_module, spec, args, expected, params)
             decl = []
             for i, a in enumerate(args):
                 decl.append(f"static const {real} a{k}_{spec.name}_{i}[] = {_c_array(a)};")
@@ -85,7 +100,8 @@ def check_program(model, numpy_module, samples, tolerance: float) -> str:
                 body.append(f'        if (status != {prefix}_ERR_STEER_LIMIT) {{ fails++; '
                             f'printf("{spec.name}{variant} sample {k}: status %d\\n", status); }}')
             else:
-                body.append(f"        if (status != {prefix}_OK || "
+                ok = f"{prefix}_ERR_UNACHIEVABLE" if missed else f"{prefix}_OK"
+                body.append(f"        if (status != {ok} || "
                             f"max_rel(out, e, {expected.size}) > {tolerance!r}) {{ fails++; "
                             f'printf("{spec.name}{variant} sample {k}: status %d err %g\\n", '
                             f"status, max_rel(out, e, {expected.size})); }}")

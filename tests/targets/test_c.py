@@ -11,7 +11,13 @@ import pytest
 from symkin.printing.functions import function_specs
 from symkin.verify.reference import call_args, call_numpy, draw_samples, relative_error
 from tests.conftest import PRESETS, model_of, require_tool
-from tests.targets.c_harness import STRICT, CLibrary, beyond_steering_limit, write_header
+from tests.targets.c_harness import (
+    STRICT,
+    CLibrary,
+    beyond_steering_limit,
+    not_achievable,
+    write_header,
+)
 
 TOLERANCE = {"double": 1e-12, "float": 1e-5}
 
@@ -182,8 +188,10 @@ def test_header_contract(tmp_path):
     assert "#define MECANUM_REAL float" in float_text
 
 
-# the NumPy module warns about IK angles beyond a limit, which C refuses: expected here
+# the NumPy module warns about IK angles beyond a limit, which C refuses, and about twists the
+# contact IK cannot achieve, which C reports: expected here
 @pytest.mark.filterwarnings("ignore:.*beyond its limit")
+@pytest.mark.filterwarnings("ignore:.*not achievable")
 @pytest.mark.parametrize("prepared", [False, True], ids=["direct", "prepared"])
 @pytest.mark.parametrize("precision", ["double", "float"])
 @pytest.mark.parametrize("name", PRESETS)
@@ -206,7 +214,8 @@ def test_c_matches_numpy_with_random_misalignment(name, precision, prepared, lib
             if beyond_steering_limit(model, spec, args, expected):
                 assert status == lib.ERR_STEER_LIMIT, spec.name
                 continue
-            assert status == lib.OK, (spec.name, status)
+            missed = not_achievable(mod, spec, args, expected, params)
+            assert status == (lib.ERR_UNACHIEVABLE if missed else lib.OK), (spec.name, status)
             err = relative_error(value, expected)
             assert err <= TOLERANCE[precision], (spec.name, err)
             checked += 1
@@ -292,7 +301,8 @@ def test_a_nan_or_infinity_in_any_input_is_refused_and_nothing_is_written(
     lib, mod, model = libraries(name, "double"), numpy_of(name), model_of(name)
     limited = {s for s, limit in model.robot.steer_limits.items() if limit is not None}
     (sample,) = draw_samples(model, 1, seed=5)
-    outcomes = {lib.OK: 0, lib.ERR_SINGULAR: 0, lib.ERR_STEER_LIMIT: 0}
+    outcomes = {lib.OK: 0, lib.ERR_SINGULAR: 0, lib.ERR_STEER_LIMIT: 0,
+                lib.ERR_UNACHIEVABLE: 0}
     for spec in function_specs(model):
         for k, arg in enumerate(spec.arguments):
             for index, component in enumerate(arg.components):
@@ -314,9 +324,11 @@ def test_a_nan_or_infinity_in_any_input_is_refused_and_nothing_is_written(
                     elif beyond_steering_limit(model, spec, args, expected):  # the IK's angle
                         assert status == lib.ERR_STEER_LIMIT and _untouched(out), where
                     else:  # a component the function does not read (x, y of fk_global)
-                        assert status == lib.OK, where
+                        missed = not_achievable(mod, spec, args, expected, sample.params)
+                        assert status == (lib.ERR_UNACHIEVABLE if missed else lib.OK), where
                         assert relative_error(out, expected) <= 1e-12, where
-    assert outcomes[lib.ERR_SINGULAR] >= 30 and outcomes[lib.OK] >= 6
+    assert outcomes[lib.ERR_SINGULAR] >= 30 and \
+        outcomes[lib.OK] + outcomes[lib.ERR_UNACHIEVABLE] >= 6
 
 
 @pytest.mark.parametrize("name", ["mecanum", "ackermann"])
