@@ -13,7 +13,7 @@ import sympy as sp
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.precedence import PRECEDENCE
 
-from symkin.printing.term_order import OrderedTerms
+from symkin.printing.code_printing import CodePrinting
 
 __all__ = ["CCodePrinter", "MATH_FUNCTIONS", "comment_text"]
 
@@ -48,7 +48,7 @@ def _has_irrational_constant(expr: sp.Basic) -> bool:
         a.is_number for a in expr.atoms(sp.Pow, sp.Function))
 
 
-class CCodePrinter(OrderedTerms, C99CodePrinter):
+class CCodePrinter(CodePrinting, C99CodePrinter):
     """C99 expressions over the macros of one generated header (``prefix``: e.g. MECANUM)."""
 
     def __init__(self, prefix: str) -> None:

@@ -5,12 +5,12 @@ from __future__ import annotations
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-from symkin.printing.term_order import OrderedTerms
+from symkin.printing.code_printing import CodePrinting
 
 __all__ = ["CasadiCodePrinter", "casadi_code"]
 
 
-class CasadiCodePrinter(OrderedTerms, PythonCodePrinter):
+class CasadiCodePrinter(CodePrinting, PythonCodePrinter):
     """Prints ``ca.sin(x)``, ``ca.atan2(y, x)``, ``ca.if_else(x >= 0, 1, 0)``; works for SX and
     MX symbols alike."""
 

@@ -5,12 +5,12 @@ from __future__ import annotations
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
-from symkin.printing.term_order import OrderedTerms
+from symkin.printing.code_printing import CodePrinting
 
 __all__ = ["NumpyCodePrinter", "numpy_code"]
 
 
-class NumpyCodePrinter(OrderedTerms, NumPyPrinter):
+class NumpyCodePrinter(CodePrinting, NumPyPrinter):
     """Prints ``np.sin(x)`` (not ``numpy.sin``), and ``1/x`` / ``1/x**2`` for negative powers."""
 
     def __init__(self) -> None:
