@@ -154,7 +154,11 @@ def test_header_macros_lists_every_macro_the_header_defines(name, precision):
     tested = set(re.findall(r"^#if(?:n?def)? (\w+)", text, re.MULTILINE)) | set(
         re.findall(r"defined\((\w+)\)", text))  # the macros a user may define
     prefixed = {m for m in tested if m.startswith(f"{name.upper()}_")}
-    assert defined | prefixed == set(header_macros(name))
+    # the contact IK's status and tolerance exist where some twist is not achievable only
+    partial = {f"{name.upper()}_{m}" for m in ("ERR_UNACHIEVABLE", "ACHIEVABLE_RTOL")}
+    if any(spec.unachievable for spec in function_specs(model_of(name))):
+        partial = set()
+    assert defined | prefixed == set(header_macros(name)) - partial
     assert all(m.startswith(f"{name.upper()}_") for m in defined)
 
 

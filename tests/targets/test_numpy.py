@@ -35,26 +35,48 @@ def _beyond_steering_limit(model, spec, ref) -> bool:
         for s, limit in model.robot.steer_limits.items())
 
 
+def _missed(mod, spec, args, ref, params) -> bool:
+    """Whether the contact IK's result (the 30-digit ``ref``) misses the asked twist: FK of it
+    (the module's, checked against the model elsewhere) off by more than 1e-6 relative; a miss
+    between the module's tolerance (1e-9) and that would make the warning ambiguous."""
+    if not spec.unachievable:
+        return False
+    if spec.name == "ik_local":
+        asked, got = args[0], mod.fk_local(ref, params)
+    else:
+        asked, got = args[1], mod.fk_global(args[0], ref, params)
+    miss = np.linalg.norm(asked - got) / np.linalg.norm(asked)
+    assert not 1e-9 < miss <= 1e-6, (spec.name, miss)
+    return bool(miss > 1e-6)
+
+
 @pytest.mark.parametrize("name", PRESETS)
 def test_every_function_matches_the_30_digit_model_with_random_misalignment(name, numpy_of):
-    """Random twists ask the IK for angles beyond a steering limit too: the module returns
-    them, and warns exactly for those (where C returns ERR_STEER_LIMIT)."""
+    """Random twists ask the IK for angles beyond a steering limit too, and a misaligned
+    skid-steer's contact IK for twists it cannot achieve: the module returns them, and warns
+    exactly for those (where C returns ERR_STEER_LIMIT, ERR_UNACHIEVABLE)."""
     model, mod = model_of(name), numpy_of(name)
     samples = draw_samples(model, 12, seed=42)
-    beyond = 0
+    beyond = missed = 0
     for spec in function_specs(model):
         fn = getattr(mod, spec.name)
         for s in samples:
             ref = reference_output(model, spec, s)
-            value, caught = _recorded(call_numpy, fn, spec, call_args(spec, s), s.params)
+            args = call_args(spec, s)
+            value, caught = _recorded(call_numpy, fn, spec, args, s.params)
             err = relative_error(value, ref)
             assert err <= 1e-12, (spec.name, err)
-            expected = _beyond_steering_limit(model, spec, ref)
-            assert [w.category for w in caught] == [mod.SteeringLimitWarning] * expected, (
+            limit = _beyond_steering_limit(model, spec, ref)
+            miss = _missed(mod, spec, [np.asarray(a, float) for a in args], ref, s.params)
+            expected = [mod.SteeringLimitWarning] * limit + (
+                [mod.TwistNotAchievableWarning] if miss else [])
+            assert sorted((w.category for w in caught), key=str) == sorted(expected, key=str), (
                 spec.name, [str(w.message) for w in caught])
-            beyond += expected
+            beyond, missed = beyond + limit, missed + miss
     if name == "ackermann":  # random twists often need more than its 40 deg
         assert beyond >= 5
+    if name in ("skid4", "skid6"):  # a misaligned skid-steer crabs: vy is not free
+        assert missed >= 5
 
 
 @pytest.mark.parametrize("name", PRESETS)
