@@ -30,8 +30,9 @@ if TYPE_CHECKING:
     from symkin.sim.study import Run
 
 __all__ = ["SimulateOptions", "Setup", "Simulation", "MonteCarloSummary", "ENGINES",
-           "INTEGRATORS", "TRAJECTORY_NAMES", "FORWARD_MODELS", "DEFAULT_DURATION", "validate",
-           "prepare", "simulate", "monte_carlo", "monte_carlo_chunk", "misalignment_spread"]
+           "INTEGRATORS", "TRAJECTORY_NAMES", "FORWARD_MODELS", "IK_RULES", "DEFAULT_DURATION",
+           "validate", "prepare", "simulate", "monte_carlo", "monte_carlo_chunk",
+           "misalignment_spread"]
 
 # the choices, named here without importing the NumPy stack (the command line offers them at
 # every start); the same as symkin.sim's own (tests/cli/test_simulate.py says so)
@@ -39,6 +40,7 @@ ENGINES = ("kinematic", "mujoco")
 INTEGRATORS = ("euler", "rk4", "exact")  # symkin.sim.integrators.INTEGRATORS
 TRAJECTORY_NAMES = ("circle", "lemniscate")  # symkin.sim.trajectories.TRAJECTORIES
 FORWARD_MODELS = ("paper", "contact")  # symkin.sim.study.MODELS
+IK_RULES = ("rolling", "contact")  # symkin.sim.study.IK_RULES
 DEFAULT_DURATION = 10.0  # s, of a primitive
 PROGRESS_STEPS = 100_000  # a kinematic run of fewer steps is quick: no progress line
 
@@ -55,7 +57,10 @@ class SimulateOptions:
     from the nominal model; ``hold_heading``: theta = 0 along the trajectory.
     ``misalign_spread`` (an angle, e.g. "1deg"): a Monte Carlo run of ``samples`` robots,
     seeded with ``seed``. ``model``: the forward kinematics simulated (None: the robot's own
-    rule, "paper" or "contact", see ``symkin.sim.study.model_robot``)."""
+    rule, "paper" or "contact", see ``symkin.sim.study.model_robot``). ``ik``: the inverse
+    that computes the commands (None: the contact inverse whenever the simulated model is the
+    contact model and the robot has no steered wheels, unless its description says
+    inverse = "rolling"; "rolling": u = J xi, today's commands; "contact": u = K^+ xi)."""
 
     primitive: str | None = None
     trajectory: str | None = None
@@ -70,6 +75,7 @@ class SimulateOptions:
     samples: int = 1000
     seed: int = 0
     model: str | None = None
+    ik: str | None = None
 
     @property
     def mujoco(self) -> bool:
@@ -174,7 +180,7 @@ def prepare(robot: Robot, options: SimulateOptions) -> Setup:
     from symkin.runtime import numpy_module as numpy_target
     from symkin.sim import study
 
-    model = derivation.derive(study.model_robot(robot, options.model))
+    model = derivation.derive(study.model_robot(robot, options.model, options.ik))
     module = numpy_target(model, None)
     return Setup(model, module, parse_assignments(model.robot, options.assignments, "--set"))
 
@@ -183,7 +189,11 @@ def prepare(robot: Robot, options: SimulateOptions) -> Setup:
 class Simulation:
     """A finished run: ``run`` (times (K,) s, poses (K, 3), reference (K, 3) or None), the
     figure's ``title`` and ``curves``, how it was integrated (``how``: "mujoco" or the
-    integrator), and for a trajectory its name."""
+    integrator), and for a trajectory its name and ``crab_angle``: None, or the angle beta
+    (rad) at t = 0 by which the commanded heading is offset from the path's tangent
+    (``symkin.sim.study.commanded_trajectory``), and under the contact inverse
+    ``twist_residual``: the largest relative miss of the reference twist by the commands'
+    FK (``symkin.sim.study.twist_residual``; None under the rolling IK)."""
 
     setup: Setup
     run: Run
@@ -191,6 +201,8 @@ class Simulation:
     curves: list[Curve]
     how: str
     trajectory: str | None = None
+    crab_angle: float | None = None
+    twist_residual: float | None = None
 
     def csv_text(self) -> str:
         """t, x, y, theta (and x_ref, y_ref, theta_ref) as CSV."""
@@ -260,6 +272,8 @@ def simulate(setup: Setup, options: SimulateOptions, step: Step = _quiet) -> Sim
         raise SymkinError(f"--hold-heading needs a holonomic robot; {model.robot.name} is "
                           f"type {model.structure.campion_type}")
     command_params = {} if options.neglect_misalignment else params
+    tangent = trajectory
+    trajectory = study.commanded_trajectory(model, module, trajectory, command_params)
     study.check_steering(model, module, trajectory, command_params)  # before any output
     with step(f"  {verb} the {trajectory.name}"):
         if mujoco:
@@ -278,8 +292,12 @@ def simulate(setup: Setup, options: SimulateOptions, step: Step = _quiet) -> Sim
                 run.times), dtype=float)
         steer = u[:, len(model.speeds):]
     curves = [plots.Curve("ideal", run.reference), plots.Curve(label, run.poses, None, steer)]
+    crab = None if trajectory.crab is None else float(
+        tangent.state(0.0)[0][2] - trajectory.state(0.0)[0][2])
+    residual = (study.twist_residual(module, trajectory, command_params)
+                if model.inverse.kind == "contact" else None)
     return Simulation(setup, run, f"{model.robot.name}: {trajectory.name}, open loop", curves,
-                      how, trajectory.name)
+                      how, trajectory.name, crab, residual)
 
 
 def _require_finite(run: Run, message: str) -> None:

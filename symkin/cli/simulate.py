@@ -11,7 +11,14 @@ from pathlib import Path
 from symkin.cli.common import Parents, Progress, load_robot_argument
 from symkin.errors import SymkinError
 from symkin.files import check_destinations
-from symkin.simulate import ENGINES, INTEGRATORS, TRAJECTORY_NAMES, Setup, SimulateOptions
+from symkin.simulate import (
+    ENGINES,
+    IK_RULES,
+    INTEGRATORS,
+    TRAJECTORY_NAMES,
+    Setup,
+    SimulateOptions,
+)
 
 __all__ = ["add_parser", "run"]
 
@@ -35,6 +42,11 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
     p.add_argument("--engine", choices=ENGINES, default="kinematic",
                    help="integrate the kinematic model (default) or run the robot's MJCF "
                    "model in MuJoCo with the same commands (needs symkin[physics])")
+    p.add_argument("--ik", choices=IK_RULES, default=None,
+                   help="the inverse that computes the commands: 'contact' (u = K^+ xi, the "
+                   "default whenever the simulated model is the contact model and no wheel is "
+                   "steered; a trajectory's heading is then offset by the crab angle) or "
+                   "'rolling' (u = J xi, no wheel slips)")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="a parameter of the simulated robot, e.g. delta_left=2deg (repeatable)")
     p.add_argument("--neglect-misalignment", action="store_true",
@@ -61,7 +73,7 @@ def _options(args: argparse.Namespace) -> SimulateOptions:
         integrator=args.integrator, engine=args.engine, assignments=tuple(args.set),
         neglect_misalignment=args.neglect_misalignment, hold_heading=args.hold_heading,
         misalign_spread=args.misalign_spread, samples=args.samples, seed=args.seed,
-        model=args.model)
+        model=args.model, ik=args.ik)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -93,6 +105,8 @@ def _run(args: argparse.Namespace) -> int:
         print(f"{model.robot.name}, {result.trajectory}, {result.how}, dt = {options.dt} s: "
               f"position RMSE {float(m['rmse']):.3e} m, final {float(m['final']):.3e} m, "
               f"max {float(m['max']):.3e} m")
+        if model.inverse.kind == "contact":
+            print(_contact_commands(result.crab_angle, result.twist_residual))
     x, y, theta = (round(float(v), 6) + 0.0 for v in result.run.poses[-1])  # no "-0.000000"
     print(f"final pose: x = {x:.6f} m, y = {y:.6f} m, theta = {theta:.6f} rad")
     if options.model is not None:
@@ -112,6 +126,19 @@ def _run(args: argparse.Namespace) -> int:
             if name:
                 print(name)
     return 0
+
+
+def _contact_commands(crab_angle: float | None, residual: float | None) -> str:
+    """The line that says the commands invert the contact model, the crab heading and how
+    closely the commands' FK gives the reference twist."""
+    import math
+
+    line = "commands from the contact inverse (u = K^+ xi), heading " + (
+        "along the tangent" if crab_angle is None else
+        f"offset from the tangent by the crab angle ({math.degrees(crab_angle):.3f} deg at "
+        "t = 0; started at it)")
+    return line + f"; FK of the commands misses the reference twist by at most {residual:.1e} " \
+        "(relative)"
 
 
 def _monte_carlo(args: argparse.Namespace, options: SimulateOptions, setup: Setup) -> int:

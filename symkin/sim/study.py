@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import warnings
 from collections.abc import Callable, Iterator, Mapping
@@ -13,7 +14,7 @@ import numpy as np
 
 from symkin.derivation.model import KinematicModel
 from symkin.description.loader import with_forward
-from symkin.description.schema import ForwardRule, Robot
+from symkin.description.schema import ForwardRule, InverseRule, Robot
 from symkin.errors import SymkinError
 from symkin.sim.integrators import integrate, poses_over_time, step_count
 from symkin.sim.primitives import Primitive, primitives_for, steering_limits
@@ -24,24 +25,80 @@ __all__ = ["Run", "CHUNK", "position_errors", "run_primitive", "run_trajectory",
            "monte_carlo", "monte_carlo_errors", "MonteCarloErrors", "misalignment_names",
            "misalignment_draws", "error_statistics", "available_memory", "csv_text",
            "steering_limits", "MODELS", "model_robot", "model_name", "model_label", "Engine",
-           "EngineFactory", "run_trajectory_in", "run_primitive_in"]
+           "EngineFactory", "run_trajectory_in", "run_primitive_in", "IK_RULES",
+           "twist_normal", "commanded_trajectory", "twist_residual"]
 
 CHUNK = 10_000  # Monte Carlo rollouts computed together
 MODELS = ("paper", "contact")  # the forward models the study integrates (--model)
+IK_RULES = ("rolling", "contact")  # the inverses that compute the commands (--ik)
+_NULL_TOL = 1e-9  # relative singular value below which K's twist plane is taken as exact
+_IDEAL_TOL = 1e-12  # |n_x|, |n_omega| below which the twist plane is the ideal vy = 0
 
 
-def model_robot(robot: Robot, which: str | None = None) -> Robot:
-    """The robot whose forward kinematics the study integrates: ``None``, the description's
-    own rule; ``"paper"``, the ideal model (the description's rule, least squares when that
-    is the contact model); ``"contact"``, the contact model (``with_forward``)."""
-    if which is None:
-        return robot
+def model_robot(robot: Robot, which: str | None = None, ik: str | None = None) -> Robot:
+    """The robot whose forward kinematics the study integrates: ``which`` ``None``, the
+    description's own rule; ``"paper"``, the ideal model (the description's rule, least
+    squares when that is the contact model); ``"contact"``, the contact model
+    (``with_forward``). Its IK (the commands): ``ik`` ``None``, the description's own under
+    its own model, the contact inverse under ``"contact"`` for a robot without steered wheels
+    (the rolling one otherwise and under ``"paper"``); ``"rolling"`` or ``"contact"`` that
+    inverse (SymkinError where the contact inverse cannot be derived: a model other than the
+    contact model, or steered wheels)."""
+    if which not in (None, *MODELS):
+        raise ValueError(f"model must be one of {MODELS}, got {which!r}")
+    if ik not in (None, *IK_RULES):
+        raise ValueError(f"ik must be one of {IK_RULES}, got {ik!r}")
     if which == "paper":
-        return (with_forward(robot, ForwardRule.LEAST_SQUARES)
-                if robot.forward is ForwardRule.CONTACT else robot)
-    if which == "contact":
-        return with_forward(robot, ForwardRule.CONTACT)
-    raise ValueError(f"model must be one of {MODELS}, got {which!r}")
+        robot = (with_forward(robot, ForwardRule.LEAST_SQUARES)
+                 if robot.forward is ForwardRule.CONTACT else robot)
+    elif which == "contact":
+        own = robot.forward is ForwardRule.CONTACT
+        robot = with_forward(robot, ForwardRule.CONTACT)
+        if ik is None and not own and not robot.steered:
+            ik = "contact"
+    if ik is None or InverseRule(ik) is robot.inverse:
+        return robot
+    if ik == "contact" and robot.forward is not ForwardRule.CONTACT:
+        raise SymkinError(f"{robot.name}: --ik contact inverts the contact model, and "
+                          f"{robot.name} is simulated with forward = {robot.forward.value!r} "
+                          "(give --model contact)")
+    if ik == "contact" and robot.steered:
+        raise SymkinError(f"{robot.name}: --ik contact is derived for robots without steered "
+                          "wheels only (their steering angles come from the rolling model)")
+    return dataclasses.replace(robot, inverse=InverseRule(ik))
+
+
+def twist_normal(model: KinematicModel, module: ModuleType, params: Mapping[str, float] | None
+                 ) -> np.ndarray | None:
+    """The unit normal n (3,) of the plane n . (vx, vy, omega) = 0 of the body twists that
+    the contact inverse realises at ``params``: K's left null vector, with K (3 x N) the
+    module's contact FK ``fk_local`` of the unit wheel-speed vectors. None (no crab angle)
+    for the rolling IK, for rank K != 2 (every twist achievable, or no plane) and for the
+    ideal plane vy = 0."""
+    if model.inverse.kind != "contact":
+        return None
+    k = np.column_stack([np.asarray(module.fk_local(e, params), dtype=float)
+                         for e in np.eye(module.N_INPUTS)])
+    left, values, _ = np.linalg.svd(k)
+    rank = int(np.sum(values > _NULL_TOL * values[0]))
+    if rank != 2:
+        return None
+    normal = left[:, 2]
+    if abs(normal[0]) < _IDEAL_TOL and abs(normal[2]) < _IDEAL_TOL:
+        return None
+    return normal
+
+
+def commanded_trajectory(model: KinematicModel, module: ModuleType, trajectory: Trajectory,
+                         params: Mapping[str, float] | None) -> Trajectory:
+    """The reference as the commands follow it: with a tangent heading, offset by the crab
+    angle of the twist plane that the IK at ``params`` realises (``twist_normal``), so that
+    the reference twist is achievable (on a circle exactly) and the run starts at that
+    heading; else ``trajectory`` itself."""
+    if not trajectory.tangent_heading or trajectory.crab is not None:
+        return trajectory
+    normal = twist_normal(model, module, params)
+    return trajectory if normal is None else trajectory.crabbing(normal)
 
 
 def model_name(model: KinematicModel) -> str:
@@ -108,11 +165,36 @@ def run_primitive(module: ModuleType, prim: Primitive, dt: float = 0.01, duratio
 
 
 def open_loop_commands(module: ModuleType, trajectory: Trajectory, params: dict | None):
-    """u(t) from the global IK along the reference (no feedback)."""
+    """u(t) from the global IK along the reference (no feedback). The contact inverse's
+    TwistNotAchievableWarning is not repeated at every step: ``twist_residual`` measures it
+    along the whole reference once."""
+    unachievable = getattr(module, "TwistNotAchievableWarning", None)
+
     def commands(t: float) -> np.ndarray:
         q, qdot = trajectory.state(t)
-        return module.ik_global(q, qdot, params)
+        if unachievable is None:
+            return module.ik_global(q, qdot, params)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", unachievable)
+            return module.ik_global(q, qdot, params)
     return commands
+
+
+def twist_residual(module: ModuleType, trajectory: Trajectory, params: dict | None,
+                   samples: int = 2001) -> float:
+    """The largest relative miss |FK(IK(xi)) - xi| / |xi| of the reference's body twist xi
+    over ``samples`` times in [0, T]: 0 up to rounding where the reference is achievable (a
+    circle at its crab heading), small for the quasi-static crab heading on a varying turn
+    (the lemniscate)."""
+    t = np.linspace(0.0, trajectory.duration, samples)
+    q, qdot = trajectory.state(t)
+    u = open_loop_commands(module, trajectory, params)(t)
+    c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
+    twist = np.stack([c * qdot[:, 0] + s * qdot[:, 1], -s * qdot[:, 0] + c * qdot[:, 1],
+                      qdot[:, 2]], -1)
+    achieved = np.asarray(module.fk_local(u, params), dtype=float)
+    miss = np.linalg.norm(achieved - twist, axis=-1)
+    return float(np.max(miss / np.maximum(np.linalg.norm(twist, axis=-1), 1e-300)))
 
 
 def required_steering(model: KinematicModel, module: ModuleType, trajectory: Trajectory,
@@ -153,8 +235,11 @@ def run_trajectory(model: KinematicModel, module: ModuleType, trajectory: Trajec
                    dt: float = 0.01, integrator: str = "euler", params: dict | None = None,
                    command_params: dict | None = None) -> Run:
     """Open-loop execution: commands from the IK with ``command_params`` (default: the same
-    parameters as the simulated robot, ``params``)."""
+    parameters as the simulated robot, ``params``) along ``commanded_trajectory`` (the
+    heading offset by the crab angle under the contact inverse), started on it; the run's
+    reference is that trajectory."""
     command_params = params if command_params is None else command_params
+    trajectory = commanded_trajectory(model, module, trajectory, command_params)
     check_steering(model, module, trajectory, command_params)
     commands = open_loop_commands(module, trajectory, command_params)
     q0, _ = trajectory.state(0.0)
@@ -191,8 +276,9 @@ def run_trajectory_in(engine: EngineFactory, model: KinematicModel, module: Modu
     """Open-loop execution of ``trajectory`` in ``engine``: the commands of
     ``run_trajectory`` (the global IK along the reference with ``command_params``, default
     ``params``) applied to the robot built at ``params``, started at the reference's q0 with
-    its initial twist."""
+    its initial twist (both of ``commanded_trajectory``: at the crab heading)."""
     command_params = params if command_params is None else command_params
+    trajectory = commanded_trajectory(model, module, trajectory, command_params)
     check_steering(model, module, trajectory, command_params)
     commands = open_loop_commands(module, trajectory, command_params)
     q0, _ = trajectory.state(0.0)
@@ -321,6 +407,7 @@ def _monte_carlo(model: KinematicModel, module: ModuleType, spread: float, sampl
         raise ValueError(f"samples and chunk must be positive, got {samples}, {chunk}")
     _check_memory(samples, 2 if with_rmse else 1)
     if trajectory is not None:
+        trajectory = commanded_trajectory(model, module, trajectory, {})
         check_steering(model, module, trajectory, {})
         commands = open_loop_commands(module, trajectory, {})
         steps = step_count(dt, trajectory.duration)

@@ -13,46 +13,84 @@ crossing point heading atan2(b, a), 33.7 deg for a = 3 m, b = 2 m.) The phase mo
 starting point: the path, and with it the curvature a car must steer, is the same.
 
 Heading: along the tangent (non-holonomic robots must), or held at 0 (an option for holonomic
-robots).
+robots), or offset from the tangent by the crab angle of a robot whose achievable body twists
+are a plane n . xi = 0 other than the ideal vy = 0 (``Trajectory.crabbing``): a misaligned axle
+under the contact model moves at an angle beta to its x axis, so its heading must be
+theta = psi - beta (psi the tangent angle) for the reference twist to be achievable.
+``crab_angle`` gives the quasi-static beta, the root nearest 0 of
+n_x s cos(beta) + n_y s sin(beta) + n_omega psi_dot = 0 at the path's speed s and turn rate
+psi_dot: constant along a circle, where the reference twist is then exactly achievable. (The
+exact heading ODE theta_dot = omega(theta) is unstable forward for the Table 6 robot, see
+docs/guide/simulation.md.)
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Trajectory", "circle", "lemniscate", "TRAJECTORIES", "LEMNISCATE_PHASE"]
+__all__ = ["Trajectory", "circle", "lemniscate", "TRAJECTORIES", "LEMNISCATE_PHASE",
+           "crab_angle"]
 
 LEMNISCATE_PHASE = math.pi / 4  # rad: the lemniscate starts heading +x (see the docstring)
 
 
 @dataclass(frozen=True)
 class Trajectory:
-    """A reference path over [0, ``duration``] s with its parameters (m, rad) and whether
-    the heading follows the tangent."""
+    """A reference path over [0, ``duration``] s with its parameters (m, rad), whether
+    the heading follows the tangent, and ``crab``: None, or the unit normal n = (n_x, n_y,
+    n_omega) of the plane n . (vx, vy, omega) = 0 of the robot's achievable body twists, whose
+    crab angle then offsets the tangent heading (``crabbing``)."""
 
     name: str
     duration: float  # s
     parameters: dict[str, float]
     tangent_heading: bool
+    crab: tuple[float, float, float] | None = None
 
     def position(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                    np.ndarray, np.ndarray]:
         """x, y and their first and second time derivatives at times t (m, m/s, m/s^2)."""
         raise NotImplementedError
 
+    def third_derivative(self, t) -> tuple[np.ndarray, np.ndarray]:
+        """The third time derivatives of x and y at times t (m/s^3), for the crab angle's
+        rate."""
+        raise NotImplementedError
+
+    def crabbing(self, normal: np.ndarray | None) -> Trajectory:
+        """This reference with its tangent heading offset by the crab angle of the twist plane
+        n . xi = 0 (``normal`` (3,); None: the tangent heading itself)."""
+        crab = None if normal is None else tuple(float(v) for v in normal)
+        return dataclasses.replace(self, crab=crab)
+
     def state(self, t) -> tuple[np.ndarray, np.ndarray]:
-        """Reference pose q(t) and velocity q_dot(t), each (..., 3)."""
+        """Reference pose q(t) and velocity q_dot(t), each (..., 3). With ``crab``, the
+        heading is psi - beta and its rate psi_dot - beta_dot (``crab_angle``)."""
         t = np.asarray(t, dtype=float)
         x, y, dx, dy, ddx, ddy = self.position(t)
         if self.tangent_heading:
             theta = np.unwrap(np.arctan2(dy, dx)) if t.ndim else np.arctan2(dy, dx)
             dtheta = (dx * ddy - dy * ddx) / (dx**2 + dy**2)
+            if self.crab is not None:
+                beta, dbeta = self._crab_angle(dx, dy, ddx, ddy, *self.third_derivative(t))
+                theta, dtheta = theta - beta, dtheta - dbeta
         else:
             theta, dtheta = np.zeros_like(x), np.zeros_like(x)
         return np.stack([x, y, theta], -1), np.stack([dx, dy, dtheta], -1)
+
+    def _crab_angle(self, dx, dy, ddx, ddy, dddx, dddy) -> tuple[np.ndarray, np.ndarray]:
+        """beta (rad) and beta_dot (rad/s) from the path's derivatives."""
+        s2 = dx**2 + dy**2
+        speed = np.sqrt(s2)
+        cross = dx * ddy - dy * ddx
+        turn = cross / s2  # psi_dot
+        speed_dot = (dx * ddx + dy * ddy) / speed
+        turn_dot = (dx * dddy - dy * dddx) / s2 - 2 * cross * (dx * ddx + dy * ddy) / s2**2
+        return crab_angle(self.crab, speed, turn, speed_dot, turn_dot, self.name)
 
     def initial_twist(self) -> np.ndarray:
         """The body twist (vx, vy, omega) (m/s, m/s, rad/s; body frame) at t = 0: what a
@@ -69,6 +107,10 @@ class _Circle(Trajectory):
         s, c = np.sin(w * t), np.cos(w * t)
         return (R * s, R * (1 - c), R * w * c, R * w * s, -R * w**2 * s, R * w**2 * c)
 
+    def third_derivative(self, t):
+        R, w = self.parameters["radius"], 2 * np.pi / self.duration
+        return -R * w**3 * np.cos(w * t), -R * w**3 * np.sin(w * t)
+
 
 @dataclass(frozen=True)
 class _Lemniscate(Trajectory):
@@ -80,6 +122,37 @@ class _Lemniscate(Trajectory):
         y = b / 2 * np.sin(2 * arg) - b / 2 * np.sin(2 * phi)
         return (x, y, a * w * np.cos(arg), b * w * np.cos(2 * arg),
                 -a * w**2 * np.sin(arg), -2 * b * w**2 * np.sin(2 * arg))
+
+    def third_derivative(self, t):
+        a, b, phi = (self.parameters[k] for k in ("a", "b", "phase"))
+        w = 2 * np.pi / self.duration
+        arg = w * t + phi
+        return -a * w**3 * np.cos(arg), -4 * b * w**3 * np.cos(2 * arg)
+
+
+def crab_angle(normal, speed, turn, speed_dot=0.0, turn_dot=0.0, what: str = "the path"
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """The quasi-static crab angle beta (rad) of a robot whose achievable body twists satisfy
+    n . (vx, vy, omega) = 0 (``normal`` (3,)), moving at ``speed`` s > 0 (m/s) along a path
+    turning at ``turn`` = psi_dot (rad/s): the root nearest 0 of
+    n_x s cos(beta) + n_y s sin(beta) + n_omega psi_dot = 0, so that the body velocity
+    (vx, vy) = s (cos beta, sin beta) with omega = psi_dot is achievable; and beta_dot (rad/s)
+    from ``speed_dot`` (m/s^2) and ``turn_dot`` (rad/s^2) by implicit differentiation.
+    Arrays broadcast. Refused (ValueError) where no beta exists (a turn too tight for the
+    speed)."""
+    nx, ny, nw = (float(v) for v in normal)
+    speed = np.asarray(speed, dtype=float)
+    cosine = -nw * np.asarray(turn, dtype=float) / (math.hypot(nx, ny) * speed)
+    if np.any(~(np.abs(cosine) <= 1.0)):
+        raise ValueError(f"{what} turns too tightly for its speed: no heading makes the "
+                         "robot's velocity achievable (n . xi = 0)")
+    phi, gap = math.atan2(ny, nx), np.arccos(cosine)
+    roots = [np.angle(np.exp(1j * (phi + sign * gap))) for sign in (1.0, -1.0)]
+    beta = np.where(np.abs(roots[0]) <= np.abs(roots[1]), roots[0], roots[1])
+    # F(beta, s, psi_dot) = 0 along the path: beta_dot = -(F_s s_dot + F_psidot psi_ddot) / F_beta
+    f_beta = speed * (-nx * np.sin(beta) + ny * np.cos(beta))
+    f_speed = nx * np.cos(beta) + ny * np.sin(beta)
+    return beta, -(f_speed * speed_dot + nw * turn_dot) / f_beta
 
 
 def circle(radius: float = 1.0, duration: float = 10.0, tangent_heading: bool = True

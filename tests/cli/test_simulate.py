@@ -36,6 +36,11 @@ def test_simulate_monte_carlo(capsys):
      "would need a steering angle"),
     (["simulate", "diffdrive", "--trajectory", "circle", "--hold-heading"],
      "needs a holonomic robot"),
+    (["simulate", "diffdrive", "--trajectory", "circle", "--ik", "contact"],
+     "diffdrive: --ik contact inverts the contact model, and diffdrive is simulated with "
+     "forward = 'least-squares' (give --model contact)"),
+    (["simulate", "car4", "--trajectory", "circle", "--model", "contact", "--ik", "contact"],
+     "car4: --ik contact is derived for robots without steered wheels only"),
 ])
 def test_simulate_mistakes_are_one_line(capsys, argv, message):
     code, _, err = run(capsys, *argv)
@@ -93,6 +98,32 @@ def test_simulate_model_contact_rolls_a_parallel_yaw_sideways_and_says_so(capsys
     assert code == 0 and "y = 0.174497 m" in out
     code, _, err = run(capsys, *common, "--set", "lateral_weight=4")
     assert code == 2 and "has no parameter 'lateral_weight'" in err
+
+
+def test_simulate_inverts_the_contact_model_at_the_crab_heading_unless_ik_rolling(capsys):
+    """Table 6's misalignment (+5, +2 deg) under --model contact: the contact inverse at the
+    crab angle follows the circle within the Euler error (4.441e-3 m, the aligned robot's);
+    --ik rolling gives the commands that ignore the drift (0.107 m)."""
+    common = ("simulate", "diffdrive", "--trajectory", "circle", "--set", "delta_left=5deg",
+              "--set", "delta_right=2deg", "--model", "contact")
+    code, out, _ = run(capsys, *common)
+    lines = out.splitlines()
+    assert code == 0 and "position RMSE 4.441e-03 m" in lines[0]
+    assert lines[1].startswith("commands from the contact inverse (u = K^+ xi), heading offset "
+                               "from the tangent by the crab angle (3.202 deg at t = 0; started "
+                               "at it); FK of the commands misses the reference twist by at "
+                               "most ")
+    assert float(lines[1].split("at most ")[1].split()[0]) < 1e-12
+    for ik in ("rolling", "contact"):  # explicit
+        code, out, _ = run(capsys, *common, "--ik", ik)
+        rmse = "1.074e-01" if ik == "rolling" else "4.441e-03"
+        assert code == 0 and f"position RMSE {rmse} m" in out
+        assert ("commands from the contact inverse" in out) == (ik == "contact")
+    # skid4's own model is the contact model: its inverse by default, no crab
+    code, out, _ = run(capsys, "simulate", "skid4", "--trajectory", "circle")
+    assert code == 0 and "position RMSE 4.441e-03 m" in out and "heading along the tangent" in out
+    code, out, _ = run(capsys, "simulate", "skid4", "--trajectory", "circle", "--ik", "rolling")
+    assert code == 0 and "position RMSE 2.252e+00 m" in out
 
 
 def _statistics(out: str) -> str:
@@ -203,3 +234,4 @@ def test_the_command_line_choices_are_the_simulations_own():
     assert simulate.INTEGRATORS == integrators.INTEGRATORS
     assert simulate.TRAJECTORY_NAMES == tuple(trajectories.TRAJECTORIES)
     assert simulate.FORWARD_MODELS == study.MODELS
+    assert simulate.IK_RULES == study.IK_RULES
