@@ -1,5 +1,7 @@
-"""Section 5.3, wheel misalignment: Table 6 and Figure 15 under the paper model, Table 6c
-under the contact model."""
+"""Section 5.3, wheel misalignment: Table 6 and Figure 15 under the paper model with, beside the
+paper's cos delta correction and the misalignment neglected, the consistent case (the
+misalignment modelled by the contact model and inverted, at the crab heading); Table 6c: the
+paper's cases under the contact model."""
 
 from __future__ import annotations
 
@@ -17,13 +19,19 @@ from symkin.sim import plots, study
 from symkin.sim.plots import Curve, Panel
 from symkin.sim.trajectories import Trajectory
 
+INVERTED = "misalignment modelled by the contact model, inverted"  # Table 6's last row
+
 
 def section(models: Models, modules: Modules, trajectory: Trajectory,
-                  settings: PaperSettings, files: Files,
-                  contact: tuple[KinematicModel, ModuleType] | None = None) -> list[str]:
+            settings: PaperSettings, files: Files,
+            contact: tuple[KinematicModel, ModuleType] | None = None,
+            inverted: tuple[KinematicModel, ModuleType] | None = None) -> list[str]:
     """Section 5.3: what misalignment means in the model, Table 6 and Figure 15 (the paper
-    model), and with ``contact`` (the differential drive's contact model and its module)
-    Table 6c: the same cases under the contact model."""
+    model); with ``inverted`` (the differential drive under the contact model with its
+    contact inverse, and its module) Table 6's consistent case: the contact IK at the true
+    delta along the crab heading, started at it, kinematic (the contact model) and physics;
+    with ``contact`` (the contact model with the rolling IK, Table 6's commands) Table 6c:
+    the paper's cases under the contact model."""
     d_left, d_right = settings.misalignment
     true = {"delta_left": d_left, "delta_right": d_right}
     model, mod = models["diffdrive"], modules["diffdrive"]
@@ -42,6 +50,9 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
     contact_cases = {} if contact is None else {
         label: study.run_trajectory(*contact, trajectory, dt, "euler", *setup)
         for label, setup in setups.items()}
+    consistent = {} if inverted is None else {
+        "kinematic": study.run_trajectory(*inverted, trajectory, dt, "euler", true),
+        "physics": study.run_trajectory_in(engine.Simulator, *inverted, trajectory, dt, true)}
     ik = [f"{s.name} = {sp.sstr(e)}" for s, e in zip(model.speeds, model.ik.expanded())]
     fk = [f"{s} = {sp.sstr(e)}" for s, e in zip(
         model.twist, sp.Matrix(model.jsharp.expanded()) * sp.Matrix(model.speeds))]
@@ -69,7 +80,9 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
           "factors turn the robot off the circle.", "",
           "**Table 6.** Position RMSE [m] of the misalignment cases: the kinematic model "
           "integrated with Euler, and the robot built with the same misalignment in MuJoCo, "
-          "both fed the same open-loop commands.", "",
+          "both fed the same open-loop commands."
+          + ("" if inverted is None else _inverted_caption(inverted, trajectory, true)),
+          "",
           "| case | kinematic | physics | final error, kinematic [m] | final error, physics "
           "[m] |", "|---|---|---|---|---|"]
     rmse = {}
@@ -78,26 +91,20 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
         rmse[label] = (float(m["rmse"]), float(p["rmse"]))
         md.append(f"| {label} | {float(m['rmse']):.3e} | {float(p['rmse']):.3e} | "
                   f"{float(m['final']):.3e} | {float(p['final']):.3e} |")
-    nominal, modelled, neglected = (rmse[k] for k in cases)
-    ratio = neglected[0] / modelled[0]
-    ratio_physics = neglected[1] / modelled[1]
-    holds = ratio_physics > 2.0 and modelled[1] < 2.0 * nominal[1]
-    md += ["", f"Neglecting the misalignment multiplies the kinematic RMSE by {ratio:.1f}; "
-           "modelled, it is the ideal-mounting error (integration only), the paper's finding. "
-           f"In physics the factor is {ratio_physics:.1f} (modelled {modelled[1]:.3e} m, "
-           f"neglected {neglected[1]:.3e} m, nominal mounting {nominal[1]:.3e} m): the "
-           "finding " + ("holds in physics too." if holds else
-                         "does not hold in physics: modelled or neglected, the robot is far "
-                         "from the ideal-mounting error, because the model's correction (the "
-                         "IK's cos delta) leaves out the sideways slip that misaligned fixed "
-                         "wheels force on the body; the physics run has it (both wheels "
-                         "turned to the left make the robot drift to the left).")]
+    if consistent:
+        m, p = consistent["kinematic"].metrics(), consistent["physics"].metrics()
+        md.append(f"| {INVERTED} | {float(m['rmse']):.3e} | {float(p['rmse']):.3e} | "
+                  f"{float(m['final']):.3e} | {float(p['final']):.3e} |")
+    md += ["", *_verdict(rmse, consistent)]
     reference = cases["nominal mounting"]
     robot = plots.footprint(model, true)
     panels = []
-    for title, runs in (("kinematic", cases), ("physics (MuJoCo)", physics)):
+    for title, runs, extra in (("kinematic", cases, consistent.get("kinematic")),
+                               ("physics (MuJoCo)", physics, consistent.get("physics"))):
         curves = [Curve("ideal", reference.reference, reference.times)] + [
             Curve(label, run.poses, run.times) for label, run in runs.items()]
+        if extra is not None:
+            curves.append(Curve(INVERTED, extra.poses, extra.times))
         panels.append(Panel(title, curves, robot,
                             robot_on="misalignment present, neglected in the IK",
                             layout=runs is physics))
@@ -108,23 +115,90 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
         ["t", "ideal_x", "ideal_y", "ideal_theta",
          *[f"{key}_{c}" for key in keys for c in ("x", "y", "theta")],
          *[f"physics_{key}_{c}" for key in keys for c in ("x", "y", "theta")],
-         *[f"contact_{key}_{c}" for key in keys if contact_cases for c in ("x", "y", "theta")]],
+         *[f"contact_{key}_{c}" for key in keys if contact_cases for c in ("x", "y", "theta")],
+         *[f"{key}_inverted_{c}" for key in consistent for c in ("x", "y", "theta")]],
         [reference.times, *[reference.reference[:, k] for k in range(3)],
          *[run.poses[:, k] for run in cases.values() for k in range(3)],
          *[run.poses[:, k] for run in physics.values() for k in range(3)],
-         *[run.poses[:, k] for run in contact_cases.values() for k in range(3)]])
+         *[run.poses[:, k] for run in contact_cases.values() for k in range(3)],
+         *[run.poses[:, k] for run in consistent.values() for k in range(3)]])
     md += ["", "![Figure 15](fig15_misalignment.png)",
            "*Figure 15. Left: the kinematic runs; right: the same cases in MuJoCo. In each, "
-           "the ideal path (black, dashed) and the three cases (nominal mounting: wide blue "
-           "band; misalignment modelled: orange circles; neglected: green triangles), the "
-           "misaligned robot (wheels at +5 and +2 deg) drawn along the last; under each, the "
-           "position errors over time. Data: columns nominal_*, modelled_*, neglected_* "
-           "(kinematic, paper model), physics_* "
+           "the ideal path (black, dashed) and the cases (nominal mounting: wide blue "
+           "band; misalignment modelled (cos delta): orange circles; neglected: green "
+           "triangles"
+           + ("; modelled by the contact model, inverted: red squares" if consistent else "")
+           + "), the misaligned robot (wheels at +5 and +2 deg) drawn along the neglected "
+           "case; under each, the position errors over time. Data: columns nominal_*, "
+           "modelled_*, neglected_* (kinematic, paper model), physics_* "
            + ("and contact_* (kinematic, contact model: Table 6c) " if contact_cases else "")
+           + ("and kinematic_inverted_* (contact model), physics_inverted_* "
+              if consistent else "")
            + "of `fig15_misalignment.csv`.*"]
     if contact is not None:
-        md += _misalignment_contact(contact[0], cases, physics, contact_cases)
+        md += _misalignment_contact(contact[0], cases, physics, contact_cases, consistent)
     return md
+
+
+def _inverted_caption(inverted: tuple[KinematicModel, ModuleType], trajectory: Trajectory,
+                      true: dict[str, float]) -> str:
+    """What Table 6's last row runs: the contact IK at the true delta along the crab
+    heading (its angle at t = 0), started at it."""
+    model, module = inverted
+    crabbed = study.commanded_trajectory(model, module, trajectory, true)
+    crab = float(trajectory.state(0.0)[0][2] - crabbed.state(0.0)[0][2])
+    return (f" The last row is the consistent case: the differential drive described with "
+            f"forward = \"contact\" (lateral_weight = 1, as Table 6c), its contact inverse "
+            f"u = K^+ xi evaluated at the true delta, along the circle with the heading "
+            f"offset from the tangent by the crab angle {math.degrees(crab):.2f} deg (the angle "
+            "between the body's velocity and its x axis that the contact model predicts for "
+            "this turn), started at that heading; its kinematic column integrates the contact "
+            "model, its physics column is MuJoCo fed these commands.")
+
+
+def _verdict(rmse: dict[str, tuple[float, float]], consistent: dict[str, study.Run]
+             ) -> list[str]:
+    """Table 6's finding, recomputed from its numbers (kinematic, physics RMSE by case)."""
+    nominal, modelled, neglected = rmse.values()
+    ratio, ratio_physics = neglected[0] / modelled[0], neglected[1] / modelled[1]
+    holds = ratio_physics > 2.0 and modelled[1] < 2.0 * nominal[1]
+    text = (f"Neglecting the misalignment multiplies the kinematic RMSE by {ratio:.1f}; "
+            "modelled (cos delta), it is the ideal-mounting error. That kinematic result holds "
+            "by construction: the IK and the FK that integrates its commands come from the "
+            "same idealised model (J and J# = Sigma (J Sigma)^-1 at the same delta), so "
+            "FK(IK(xi)) = xi whatever delta is, and the row measures the integration only. "
+            f"In physics the factor is {ratio_physics:.1f} (modelled {modelled[1]:.3e} m, "
+            f"neglected {neglected[1]:.3e} m, nominal mounting {nominal[1]:.3e} m): the "
+            "paper's finding " + ("holds in physics too." if holds else
+                                  "does not hold in physics: with the cos delta correction "
+                                  "the error is "
+                                  + ("lower" if modelled[1] < neglected[1] else "higher")
+                                  + " than neglected and far from the ideal-mounting error, "
+                                  "because the correction leaves out the sideways slip that "
+                                  "misaligned fixed wheels force on the body; the physics run "
+                                  "has it (both wheels turned to the left make the robot "
+                                  "drift to the left)."))
+    if not consistent:
+        return [text]
+    kinematic = float(consistent["kinematic"].metrics()["rmse"])
+    physics = float(consistent["physics"].metrics()["rmse"])
+    removes = physics < 2.0 * nominal[1]
+    best = physics < min(modelled[1], neglected[1])
+    text += (f" Modelled by the contact model and inverted, the kinematic RMSE is "
+             f"{kinematic:.3e} m (under the contact model, {kinematic / nominal[0]:.2f} times "
+             "the ideal-mounting run's: IK and FK come from the same contact model too, so this "
+             "shows only that the crab heading makes the reference achievable), and in physics "
+             f"{physics:.3e} m: {neglected[1] / physics:.1f} times less than neglected and "
+             f"{modelled[1] / physics:.1f} times less than the cos delta correction"
+             + ("" if best else " (not the smallest physics error of the three)")
+             + (", within twice the ideal-mounting error." if removes else
+                f", but still {physics / nominal[1]:.1f} times the ideal-mounting error "
+                f"{nominal[1]:.3e} m.")
+             + " On this robot, this circle and this misalignment, "
+             + ("modelling the misalignment pays in physics only when the inverted model "
+                "includes the sideways slip." if best and not holds else
+                "the numbers are as the table shows."))
+    return [text]
 
 
 def _contact_fk(model: KinematicModel) -> list[str]:
@@ -138,8 +212,8 @@ def _contact_fk(model: KinematicModel) -> list[str]:
 
 
 def _misalignment_contact(model: KinematicModel, cases: dict[str, study.Run],
-                          physics: dict[str, study.Run], contact: dict[str, study.Run]
-                          ) -> list[str]:
+                          physics: dict[str, study.Run], contact: dict[str, study.Run],
+                          consistent: dict[str, study.Run]) -> list[str]:
     """Table 6c: the cases of Table 6 under the contact model, against the physics runs."""
     def versus(run: study.Run, other: study.Run) -> float:
         return float(np.sqrt(np.mean(study.position_errors(run.poses, other.poses) ** 2)))
@@ -148,8 +222,10 @@ def _misalignment_contact(model: KinematicModel, cases: dict[str, study.Run],
           f"contact`: the differential drive with forward = \"contact\", lateral_weight = "
           "1): every wheel's rolling and sliding rows at its actual, misaligned angle, the body "
           "twist the least-squares fit of the contact-point velocities, "
-          f"`{'`, `'.join(_contact_fk(model))}`. The commands are Table 6's (the IK u = J xi "
-          "is the same in both models), the physics column is Table 6's. *Model vs physics*: "
+          f"`{'`, `'.join(_contact_fk(model))}`. The commands are those of Table 6's first "
+          "three rows (the rolling IK u = J xi, `--ik rolling`, the same in both models; the "
+          "contact model's own inverse is Table 6's last row), the physics column is Table "
+          "6's. *Model vs physics*: "
           "the position RMSE [m] between the kinematic and the physics run of a case (the "
           "model's prediction error), under each model; *final y*: the lateral position at "
           "the end (the circle ends at y = 0).", "",
@@ -174,16 +250,23 @@ def _misalignment_contact(model: KinematicModel, cases: dict[str, study.Run],
     left = [label for label in misaligned if contact[label].poses[-1, 1] > 1e-6
             and physics[label].poses[-1, 1] > 1e-6]
     removes = modelled < 2.0 * nominal
-    md += ["", "Under the contact model the finding " + (
-        "holds too: modelled, the misalignment's error is removed "
-        f"(RMSE {modelled:.3e} m, nominal mounting {nominal:.3e} m; neglected "
+    md += ["", "Under the contact model the paper's correction " + (
+        "removes the error too: modelled in the rolling IK, the misalignment leaves "
+        f"an RMSE of {modelled:.3e} m (nominal mounting {nominal:.3e} m; neglected "
         f"{neglected:.3e} m)." if removes else
-        f"does not hold: modelled in the IK, the misalignment leaves an RMSE of "
+        f"does not remove the error: modelled in the rolling IK (cos delta), the "
+        f"misalignment leaves an RMSE of "
         f"{modelled:.3e} m, {modelled / nominal:.1f} times the ideal-mounting error (neglected: "
-        f"{neglected:.3e} m). The IK corrects only the rolling rows (each wheel's speed for its "
-        "turned plane); the sliding rows of the turned wheels still push the body sideways, "
-        "and no commands cancel that: the two wheel speeds reach a plane of body twists that "
-        "holds the sideways-free twists of a single turning radius only.") + (
+        f"{neglected:.3e} m). The rolling IK corrects only the rolling rows (each wheel's speed "
+        "for its turned plane); the sliding rows of the turned wheels still push the body "
+        "sideways, and no wheel speeds cancel that at the tangent heading: the two wheel "
+        "speeds reach a plane of body twists that holds the sideways-free twists of a single "
+        "turning radius only."
+        + ("" if not consistent else
+           " The contact model's inverse turns the heading instead, by the crab angle, so that "
+           "the sideways velocity it predicts lies along the path: Table 6's last row, "
+           f"{float(consistent['kinematic'].metrics()['rmse']):.3e} m under the contact "
+           "model.")) + (
         f" With nominal mounting both models are the same run. With the misalignment, the "
         f"contact model is closer to the physics run than the paper model in {len(better)} "
         f"of the {len(misaligned)} cases" + (f" ({'; '.join(better)})" if better else "")

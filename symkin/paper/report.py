@@ -61,9 +61,11 @@ def write_paper(out: Path, settings: PaperSettings = DEFAULTS,
     progress("trajectories")
     md += open_loop.section(models, modules, robots, trajectories, settings, files)
     progress("misalignment study (paper and contact model)")
-    contact = variants.variant(models["diffdrive"], "contact")
+    contact = variants.variant(models["diffdrive"], "contact", "rolling")  # Table 6's commands
+    inverted = variants.variant(models["diffdrive"], "contact", "contact")  # u = K^+ xi
     md += misalignment.section(models, modules, trajectories["circle"], settings, files,
-                        contact=(contact, numpy_target(contact, None)))
+                               contact=(contact, numpy_target(contact, None)),
+                               inverted=(inverted, numpy_target(inverted, None)))
     progress("misalignment referee (physics)")
     md += model_referee.section(models, modules, trajectories["circle"], settings)
     progress(f"Monte Carlo tolerance analysis ({settings.monte_carlo_model()})")

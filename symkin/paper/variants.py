@@ -20,8 +20,9 @@ def derived(robot: Robot, rule: str | None = None) -> tuple[KinematicModel, Modu
     return model, numpy_target(model, None)
 
 
-def variant(model: KinematicModel, which: str | None) -> KinematicModel:
-    """The model of the same robot under ``which`` (study.model_robot): ``model`` itself
-    when the rule stays."""
-    robot = study.model_robot(model.robot, which)
+def variant(model: KinematicModel, which: str | None, ik: str | None = None
+            ) -> KinematicModel:
+    """The model of the same robot under ``which`` with the inverse ``ik``
+    (study.model_robot): ``model`` itself when the rules stay."""
+    robot = study.model_robot(model.robot, which, ik)
     return model if robot is model.robot else derive(robot, wheel_speed=model.wheel_speed)

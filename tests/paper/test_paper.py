@@ -117,7 +117,17 @@ def test_misalignment_table_shows_the_papers_finding(report):
     assert float(physics["nominal mounting"]) < 5e-3
     assert float(physics["misalignment modelled in the IK"]) > 10 * float(
         physics["nominal mounting"])
-    assert "the finding does not hold in physics" in table6
+    assert "the paper's finding does not hold in physics" in table6
+    assert "That kinematic result holds by construction" in table6
+    # the consistent case: the contact inverse at the crab heading (3.20 deg), started at it
+    inverted = "misalignment modelled by the contact model, inverted"
+    assert float(values[inverted]) == pytest.approx(float(values["nominal mounting"]), rel=1e-6)
+    assert float(physics[inverted]) < 0.04  # measured 2.230e-02 m
+    assert float(physics[inverted]) < 0.5 * min(float(physics[k]) for k in (
+        "misalignment modelled in the IK", "misalignment present, neglected in the IK"))
+    assert "offset from the tangent by the crab angle 3.20 deg" in table6
+    assert ("modelling the misalignment pays in physics only when the inverted model "
+            "includes the sideways slip") in table6
 
 
 def test_physics_is_stated_as_mujoco_with_its_version_and_settings(report):
@@ -277,6 +287,9 @@ def test_table6_is_also_computed_under_the_contact_model(report):
     _, text = report
     paper_rows = _table(text, "**Table 6.**")
     rows = _table(text, "**Table 6c.**")
+    assert [r[0] for r in paper_rows[3:]] == [
+        "misalignment modelled by the contact model, inverted"]
+    paper_rows = paper_rows[:3]  # the cases whose commands Table 6c shares
     assert [r[0] for r in rows] == [r[0] for r in paper_rows] == [
         "nominal mounting", "misalignment modelled in the IK",
         "misalignment present, neglected in the IK"]
@@ -291,12 +304,14 @@ def test_table6_is_also_computed_under_the_contact_model(report):
     assert (modelled[1], modelled[3], modelled[4], modelled[5]) == (
         "1.074e-01", "7.150e-02", "0.006346", "0")
     assert cells["misalignment present, neglected in the IK"][1] == "8.925e-02"
-    assert "Under the contact model the finding does not hold" in text
+    assert "Under the contact model the paper's correction does not remove the error" in text
+    assert "no commands cancel" not in text  # the contact inverse does: Table 6's last row
     assert ("`vy = (v_left*sin(delta_left) + v_right*sin(delta_right))/2`" in
             text.split("**Table 6c.**")[1])
     header = np.genfromtxt(Path(report[0]) / "fig15_misalignment.csv", delimiter=",",
                            names=True).dtype.names
     assert "contact_modelled_y" in header and "physics_modelled_y" in header
+    assert "kinematic_inverted_y" in header and "physics_inverted_y" in header
 
 
 def test_monte_carlo_section_states_its_model(report):

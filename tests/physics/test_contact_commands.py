@@ -34,8 +34,8 @@ def test_skid4_follows_the_circle_in_mujoco_within_15cm(numpy_of):
 
 
 def test_the_misaligned_diffdrive_follows_the_circle_in_mujoco_within_40mm():
-    """0.110 m with the rolling IK; 22.3 mm with the contact inverse at the crab heading
-    (3.2 deg), started at it."""
+    """0.117 m with the rolling IK (Table 6's cos delta row; the issue quoted 0.110 m);
+    22.3 mm with the contact inverse at the crab heading (3.2 deg), started at it."""
     model = derive(study.model_robot(load_robot("diffdrive"), "contact"))
     module = numpy_module(model, None)
     run = study.run_trajectory_in(_simulator(), model, module, circle(), 0.01, TABLE6)

@@ -19,9 +19,10 @@ DEG = math.pi / 180
 
 
 @functools.cache
-def variant(name: str, which: str | None = None):
-    """(model, module) of the preset ``name`` under ``which`` (study.model_robot)."""
-    model = derive(study.model_robot(load_robot(name), which))
+def variant(name: str, which: str | None = None, ik: str | None = None):
+    """(model, module) of the preset ``name`` under ``which`` with the inverse ``ik``
+    (study.model_robot)."""
+    model = derive(study.model_robot(load_robot(name), which, ik))
     return model, numpy_target(model, None)
 
 
@@ -85,8 +86,9 @@ def _euler(twist: np.ndarray, steps: int = 1000, dt: float = 0.01) -> np.ndarray
 
 @pytest.mark.parametrize("case", ["modelled", "neglected"])
 def test_table6_cases_under_the_contact_model_match_its_closed_form(case):
-    """Table 6's robot (delta_L = +5, delta_R = +2 deg) on the circle. The IK is the same in
-    both models: modelled, v_i = cos(delta_i) (v -+ L omega / 2); neglected, v -+ L omega / 2.
+    """Table 6's robot (delta_L = +5, delta_R = +2 deg) on the circle, commanded with the
+    rolling IK (Table 6c; the contact inverse is tests/sim/test_crab.py's), the same in both
+    models: modelled, v_i = cos(delta_i) (v -+ L omega / 2); neglected, v -+ L omega / 2.
     The circle's twist is constant (v = omega = 2 pi / 10), so the run is Euler's on the
     contact FK's constant twist: it leaves the circle and ends to its left, while the paper
     model with the misalignment modelled is the ideal-mounting run."""
@@ -97,8 +99,8 @@ def test_table6_cases_under_the_contact_model_match_its_closed_form(case):
     cos = (math.cos(d_left), math.cos(d_right)) if case == "modelled" else (1.0, 1.0)
     u = np.array([cos[0] * (v - 0.2 * omega), cos[1] * (v + 0.2 * omega)])
     expected = _euler(_contact_twist(u, d_left, d_right))
-    runs = {which: study.run_trajectory(*variant("diffdrive", which), circle(), 0.01, "euler",
-                                        true, command) for which in study.MODELS}
+    runs = {which: study.run_trajectory(*variant("diffdrive", which, "rolling"), circle(), 0.01,
+                                        "euler", true, command) for which in study.MODELS}
     assert np.allclose(runs["contact"].poses, expected, atol=1e-12)
     final_y = {"modelled": 0.0063462122, "neglected": 0.0025567765}[case]
     assert runs["contact"].poses[-1, 1] == pytest.approx(final_y, abs=1e-9)
