@@ -61,7 +61,7 @@ def model_robot(robot: Robot, which: str | None = None, ik: str | None = None) -
     if ik == "contact" and robot.forward is not ForwardRule.CONTACT:
         raise SymkinError(f"{robot.name}: --ik contact inverts the contact model, and "
                           f"{robot.name} is simulated with forward = {robot.forward.value!r} "
-                          "(give --model contact)")
+                          "(give --model contact, or describe it with forward = 'contact')")
     if ik == "contact" and robot.steered:
         raise SymkinError(f"{robot.name}: --ik contact is derived for robots without steered "
                           "wheels only (their steering angles come from the rolling model)")

@@ -49,7 +49,8 @@ class Trajectory:
     duration: float  # s
     parameters: dict[str, float]
     tangent_heading: bool
-    crab: tuple[float, float, float] | None = None
+    # keyword-only: subclasses (calibration.plan.PlanTrajectory) add positional fields
+    crab: tuple[float, float, float] | None = dataclasses.field(default=None, kw_only=True)
 
     def position(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                    np.ndarray, np.ndarray]:

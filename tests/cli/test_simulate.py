@@ -38,7 +38,8 @@ def test_simulate_monte_carlo(capsys):
      "needs a holonomic robot"),
     (["simulate", "diffdrive", "--trajectory", "circle", "--ik", "contact"],
      "diffdrive: --ik contact inverts the contact model, and diffdrive is simulated with "
-     "forward = 'least-squares' (give --model contact)"),
+     "forward = 'least-squares' (give --model contact, or describe it with forward = "
+     "'contact')"),
     (["simulate", "car4", "--trajectory", "circle", "--model", "contact", "--ik", "contact"],
      "car4: --ik contact is derived for robots without steered wheels only"),
 ])
