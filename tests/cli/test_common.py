@@ -17,7 +17,7 @@ OPTIONS = {
     "show": (["--misaligned", "--wheel-speed", *URDF], ["robot"]),
     "derive": (["--emit", "--out", "--precision", "--quiet", "--wheel-speed", *URDF],
                ["robot"]),
-    "simulate": (["--T", "--csv", "--dt", "--engine", "--hold-heading", "--integrator",
+    "simulate": (["--T", "--csv", "--dt", "--engine", "--hold-heading", "--ik", "--integrator",
                   "--misalign-spread", "--model", "--neglect-misalignment", "--plot",
                   "--primitive", "--quiet", "--samples", "--seed", "--set", "--trajectory",
                   *URDF], ["robot"]),
