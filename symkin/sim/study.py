@@ -182,7 +182,7 @@ def open_loop_commands(module: ModuleType, trajectory: Trajectory, params: dict 
 
 def twist_residual(module: ModuleType, trajectory: Trajectory, params: dict | None,
                    samples: int = 2001) -> float:
-    """The largest relative miss |FK(IK(xi)) - xi| / |xi| of the reference's body twist xi
+    """The largest relative miss ``|FK(IK(xi)) - xi| / |xi|`` of the reference's body twist xi
     over ``samples`` times in [0, T]: 0 up to rounding where the reference is achievable (a
     circle at its crab heading), small for the quasi-static crab heading on a varying turn
     (the lemniscate)."""
