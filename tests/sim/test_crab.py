@@ -177,3 +177,23 @@ def test_the_ik_choice_is_refused_where_the_contact_inverse_cannot_be_derived():
     assert study.model_robot(robot, "contact", "rolling").inverse.value == "rolling"
     assert study.model_robot(load_robot("car4"), "contact").inverse.value == "rolling"
     assert study.model_robot(load_robot("skid4"), None, "rolling").inverse.value == "rolling"
+
+
+def test_a_parallel_yaw_crabs_by_its_yaw_angle_on_any_path():
+    """Both wheels turned by +2 deg: the contact model's twists satisfy vy = tan(2 deg) vx with
+    no omega term (n_omega = 0), so the crab angle is the yaw itself, constant, whatever the
+    turn, and the lemniscate is then exactly achievable too."""
+    model, module = _model("diffdrive", "contact")
+    yaw = {"delta_left": math.radians(2.0), "delta_right": math.radians(2.0)}
+    normal = study.twist_normal(model, module, yaw)
+    assert abs(normal[2]) < 1e-12
+    for trajectory in (circle(), lemniscate()):
+        commanded = study.commanded_trajectory(model, module, trajectory, yaw)
+        t = np.linspace(0.0, trajectory.duration, 501)
+        beta = trajectory.state(t)[0][:, 2] - commanded.state(t)[0][:, 2]
+        assert np.allclose(beta, math.radians(2.0), rtol=0, atol=1e-12)
+        assert study.twist_residual(module, commanded, yaw) < 1e-12
+        run = study.run_trajectory(model, module, trajectory, 0.01, "euler", yaw)
+        aligned = study.run_trajectory(model, module, trajectory, 0.01, "euler")
+        assert float(run.metrics()["rmse"]) == pytest.approx(float(aligned.metrics()["rmse"]),
+                                                             rel=1e-6)
