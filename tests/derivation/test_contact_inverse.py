@@ -15,7 +15,8 @@ from symkin.derivation.model import derive
 from symkin.description.loader import load_robot, parse_robot, preset_path
 from symkin.printing.functions import function_specs
 from symkin.runtime import casadi_module, numpy_module
-from symkin.targets.c.runner import CRunner, find_c_compiler
+from symkin.targets.c.runner import CRunner
+from tests.conftest import require_tool
 
 # a differential drive whose wheels are yawed by delta_left = +5 deg, delta_right = +2 deg
 # (Table 6's case), under the contact model, with a castor that has no constraint row
@@ -173,8 +174,7 @@ def test_inverse_rolling_keeps_todays_ik():
 
 
 def _c_runners(model, tmp_path):
-    if find_c_compiler() is None:
-        pytest.skip("no C compiler")
+    require_tool("gcc")  # skips without it on a user's machine, fails when CI=true
     return [CRunner(model, tmp_path / precision, precision) for precision in ("double",
                                                                                "float")]
 
