@@ -52,8 +52,13 @@ FloatMask.__name__ = "Dummy"
 _mask = lru_cache(maxsize=4096)(FloatMask)  # bounded: a mask made again equals the old one
 
 
+# with_masks and without_masks are memoised (bounded): the display passes mask and unmask the
+# same entries several times (a term, its substituted value, the tidied entry). Both are pure
+# functions of the expression, and SymPy's equality is structural (a float's precision
+# included), so a cached result is the one the walk would give
+@lru_cache(maxsize=8192)
 def with_masks(expr: sp.Expr) -> sp.Expr:
-    """``expr`` with every float as its ``FloatMask``."""
+    """``expr`` with every float as its ``FloatMask`` (memoised)."""
     floats = expr.atoms(sp.Float)
     if not floats:
         return expr
@@ -64,9 +69,10 @@ def _floats_of(expr: sp.Expr) -> dict[sp.Basic, sp.Basic]:
     return {s: s.value for s in expr.free_symbols if isinstance(s, FloatMask)}
 
 
+@lru_cache(maxsize=8192)
 def without_masks(expr: sp.Expr) -> sp.Expr:
     """``expr`` with its masked floats back; every maximal constant part over them evaluated
-    once (``float_value``), so that float sums that cancel are 0, not 1e-31."""
+    once (``float_value``), so that float sums that cancel are 0, not 1e-31 (memoised)."""
     if not _floats_of(expr):
         return expr
 

@@ -20,6 +20,7 @@ import sympy as sp
 from sympy.printing.latex import LatexPrinter
 
 from symkin.description.schema import TYPESETTABLE
+from symkin.printing.code_printing import TermOrder
 
 if TYPE_CHECKING:
     from symkin.derivation.model import KinematicModel
@@ -72,8 +73,9 @@ def escape_text(text: str) -> str:
     return "".join(out)
 
 
-class _Printer(LatexPrinter):
-    """SymPy's LaTeX printer; the unit step is H (theta is the robot's heading here)."""
+class _Printer(TermOrder, LatexPrinter):
+    """SymPy's LaTeX printer (the order of a sum's terms memoised); the unit step is H
+    (theta is the robot's heading here)."""
 
     def _print_Heaviside(self, expr: sp.Heaviside, exp: object = None) -> str:
         text = r"H\left(%s\right)" % self._print(expr.args[0])
