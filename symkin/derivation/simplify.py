@@ -40,6 +40,7 @@ from functools import lru_cache
 import sympy as sp
 from sympy.core.mul import _keep_coeff
 
+from symkin.derivation.expansion import expand
 from symkin.derivation.floats import (
     FloatMask,
     evaluated,
@@ -76,7 +77,7 @@ def _expand(expr: sp.Expr) -> sp.Expr | None:
         return expr
     if expanded_terms(expr, LIMITS["terms"]) > LIMITS["terms"]:
         return None
-    return sp.expand(expr)
+    return expand(expr)  # sp.expand's result, faster on sums of products (derivation.expansion)
 
 
 
