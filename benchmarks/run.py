@@ -281,6 +281,11 @@ def scaling_table() -> None:
           f"n = {result['upper_from']}..16; target for derivation and emission <= 2 "
           f"(plot: {Path(result['png']).name})",
           ["stage", "n = 3..16", f"n = {result['upper_from']}..16", "target <= 2"], rows)
+    stress = result["latex_stress"]
+    table(f"Scaling: the LaTeX of the {stress['n']}-wheel robot (tests' omni40), s, best of 2, "
+          "caches cleared; issue 22's goal: under 1 s CPU on a quiet machine",
+          ["n", "latex (wall)", "latex (CPU)"],
+          [[stress["n"], f"{stress['latex']:.3f}", f"{stress['latex_cpu']:.3f}"]])
 
 
 def hand_fk(u, L=0.2, W=0.225):

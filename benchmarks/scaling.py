@@ -18,6 +18,11 @@ radicals of sqrt(5) for n = 5, 10, 15 (nested, with sqrt(3), for 15) and as nest
 roots for n = 16, keeps cos(2 pi / 7) and the like as functions, and the radicals make these n
 costlier than their neighbours; the fits run through that scatter.
 
+Beyond the fit, the LaTeX document of the 40-wheel robot (the stress robot omni40 of
+tests/targets/test_latex.py, wheels at k pi / 20): its emission time, wall and CPU
+(``time.process_time``), best of 2 with the caches cleared (issue 22's goal: under 1 s of CPU
+on a quiet machine), in the same run as the table.
+
 ``python -m benchmarks.scaling --memory N`` is the per-n memory process (prints JSON).
 """
 
@@ -38,6 +43,7 @@ from sympy.core.cache import clear_cache
 
 N_VALUES = tuple(range(3, 17))
 UPPER_FROM = 10  # the upper half of 3 ... 16
+STRESS_N = 40  # the LaTeX of the 40-wheel robot, timed beyond the fit
 TARGETS = ("c", "numpy", "casadi", "latex")
 PNG = Path(__file__).resolve().parent / "scaling.png"
 
@@ -79,13 +85,16 @@ def load(n: int, folder: Path):
 
 def clear_caches() -> None:
     """SymPy's expression cache and symkin's own memo tables (the lru_caches of
-    symkin.derivation.simplify): every timed run starts as cold as in a new process."""
-    from symkin.derivation import simplify
+    symkin.derivation.simplify and floats, and the printers' term order): every timed run
+    starts as cold as in a new process."""
+    from symkin.derivation import floats, simplify
+    from symkin.printing import code_printing
 
     clear_cache()
-    for obj in vars(simplify).values():
-        if callable(getattr(obj, "cache_clear", None)):
-            obj.cache_clear()
+    for module in (simplify, floats, code_printing):
+        for obj in vars(module).values():
+            if callable(getattr(obj, "cache_clear", None)):
+                obj.cache_clear()
 
 
 def _warm_up(folder: Path) -> None:
@@ -123,6 +132,24 @@ def measure(n: int, folder: Path, repeat: int = 2) -> dict:
     ops = operation_counts(model)
     return {"n": n, "derive": min(derive_times), **{t: min(v) for t, v in emit_times.items()},
             "ops_jsharp": ops["jacobian_fk"], "ops_dfdq": ops["dfdq"]}
+
+
+def latex_stress(folder: Path, n: int = STRESS_N, repeat: int = 2) -> dict:
+    """The LaTeX emission of the n-wheel robot: wall and CPU seconds, best of ``repeat``,
+    each on a model derived just before it (untimed) with the caches cleared first."""
+    from symkin import derive
+    from symkin.targets import render_targets
+
+    robot = load(n, folder)
+    wall, cpu = [], []
+    for _ in range(repeat):
+        clear_caches()
+        model = derive(robot)
+        start, start_cpu = time.perf_counter(), time.process_time()
+        render_targets(model, ["latex"])
+        wall.append(time.perf_counter() - start)
+        cpu.append(time.process_time() - start_cpu)
+    return {"n": n, "latex": min(wall), "latex_cpu": min(cpu)}
 
 
 def memory_peak(n: int) -> dict:
@@ -184,6 +211,7 @@ def study(ns=N_VALUES, repeat: int = 2, memory: bool = True, png: Path | None = 
         _warm_up(Path(tmp))
         for n in ns:
             rows.append(measure(n, Path(tmp), repeat))
+        stress = latex_stress(Path(tmp), repeat=repeat)
     if memory:
         from concurrent.futures import ThreadPoolExecutor
 
@@ -197,7 +225,8 @@ def study(ns=N_VALUES, repeat: int = 2, memory: bool = True, png: Path | None = 
                      "upper": exponent(ns, [r[s] for r in rows], upper)} for s in stages}
     if png is not None:
         plot(rows, exponents, png)
-    return {"rows": rows, "exponents": exponents, "upper_from": upper, "png": png}
+    return {"rows": rows, "exponents": exponents, "upper_from": upper, "png": png,
+            "latex_stress": stress}
 
 
 def plot(rows: list[dict], exponents: dict, path: Path) -> None:
@@ -255,6 +284,7 @@ def main(argv: list[str] | None = None) -> int:
     for row in result["rows"]:
         print(row)
     print(json.dumps(result["exponents"], indent=1))
+    print(result["latex_stress"])
     return 0
 
 
