@@ -154,3 +154,34 @@ def test_symforce_functions_agree_with_symkin_numpy(reference, generated_python,
         got = np.asarray(theirs(*(args[a] for a in names), params["L"], params["W"], delta))
         np.testing.assert_allclose(got.reshape(expected.shape), expected, rtol=1e-11,
                                    atol=1e-12)
+
+
+def test_latex_stress_robot_is_the_latex_tests_omni40(tmp_path):
+    """benchmarks.scaling's 40-wheel robot is the stress robot of tests/targets/test_latex.py:
+    the same wheels (placement, orientation, rollers) and parameter values."""
+    from symkin import load_robot
+    from tests.targets.test_latex import STRESS, _omni
+
+    path = tmp_path / "omni40.toml"
+    path.write_text(_omni("omni40", STRESS["omni40"]))
+    ours, theirs = scaling.load(scaling.STRESS_N, tmp_path), load_robot(str(path))
+    assert len(ours.wheels) == len(theirs.wheels) == 40
+    for a, b in zip(ours.wheels, theirs.wheels):
+        assert (a.alpha - b.alpha).equals(0) and a.beta == b.beta and a.gamma == b.gamma
+        assert str(a.l) == str(b.l) and str(a.radius) == str(b.radius)
+    assert {p.name: p.value for p in ours.parameters if p.misalignment_of is None} == {
+        p.name: p.value for p in theirs.parameters if p.misalignment_of is None}
+
+
+def test_clear_caches_empties_the_display_memo_tables():
+    """Every timed run starts cold: the masks' and the printers' memo tables are emptied too."""
+    import sympy as sp
+
+    from symkin.derivation.floats import with_masks, without_masks
+    from symkin.printing.code_printing import ordered_terms
+
+    x = sp.Symbol("x")
+    without_masks(with_masks(sp.Float("0.5", 30) * x + 1))
+    ordered_terms(x + 1, "lex")
+    scaling.clear_caches()
+    assert all(f.cache_info().currsize == 0 for f in (with_masks, without_masks, ordered_terms))

@@ -30,7 +30,8 @@ constant that stays longer than ``LIMITS["number_ops"]`` after expansion (nested
 cos(pi/20)) is shown as a 30-digit float too.
 
 The measures and the choice between candidates are ``derivation.measure``; the masking and
-evaluation of floats ``derivation.floats``.
+evaluation of floats ``derivation.floats``; expansion ``derivation.expansion`` (SymPy's
+``expand`` result, by plain distribution where that is all it would do).
 """
 
 from __future__ import annotations
