@@ -30,7 +30,8 @@ constant that stays longer than ``LIMITS["number_ops"]`` after expansion (nested
 cos(pi/20)) is shown as a 30-digit float too.
 
 The measures and the choice between candidates are ``derivation.measure``; the masking and
-evaluation of floats ``derivation.floats``.
+evaluation of floats ``derivation.floats``; expansion ``derivation.expansion`` (SymPy's
+``expand`` result, by plain distribution where that is all it would do).
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ from functools import lru_cache
 import sympy as sp
 from sympy.core.mul import _keep_coeff
 
+from symkin.derivation.expansion import expand
 from symkin.derivation.floats import (
     FloatMask,
     evaluated,
@@ -76,7 +78,7 @@ def _expand(expr: sp.Expr) -> sp.Expr | None:
         return expr
     if expanded_terms(expr, LIMITS["terms"]) > LIMITS["terms"]:
         return None
-    return sp.expand(expr)
+    return expand(expr)  # sp.expand's result, faster on sums of products (derivation.expansion)
 
 
 
