@@ -9,21 +9,18 @@ recorded; at the end the record is written to benchmarks/results.md (``RESULTS``
 
 from __future__ import annotations
 
-import datetime
-import os
-import platform
 import subprocess
 import sys
 import tempfile
 import time
 import timeit
-from importlib import metadata
 from pathlib import Path
 
 import numpy as np
 import sympy as sp
 from sympy.core.cache import clear_cache
 
+from benchmarks.machine import machine_facts
 from symkin import derive, list_presets, load_robot
 from symkin.files import write_files
 from symkin.printing.steps import lowered_functions
@@ -126,44 +123,6 @@ def cold_table() -> None:
             rows.append([name, f"{min(times):.2f}"])
     table("Cold start: symkin derive ROBOT --emit all in a new process (s, best of 3)",
           ["robot", "seconds"], rows)
-
-
-def _tool_version(argv: list[str]) -> str:
-    try:
-        out = subprocess.run(argv, capture_output=True, text=True, check=True).stdout
-    except (OSError, subprocess.CalledProcessError):
-        return "not found"
-    return out.splitlines()[0].strip() if out else "?"
-
-
-def _package_version(name: str) -> str:
-    try:
-        return metadata.version(name)
-    except metadata.PackageNotFoundError:
-        return "not installed"
-
-
-def machine_facts() -> dict[str, str]:
-    cpu = platform.processor() or "?"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return {
-        "date": datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z"),
-        "machine": f"{platform.system()} {platform.release()}, {platform.machine()}, "
-                   f"{os.cpu_count()} cores ({cpu})",
-        "python": sys.version.split()[0],
-        "numpy": np.__version__,
-        "sympy": sp.__version__,
-        "symforce": _package_version("symforce"),
-        "casadi": _package_version("casadi"),
-        "gcc": _tool_version(["gcc", "--version"]),
-        "g++": _tool_version(["g++", "--version"]),
-    }
 
 
 def _cell(text: str) -> str:
