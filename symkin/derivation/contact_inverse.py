@@ -43,12 +43,14 @@ _TWIST = ("vx", "vy", "omega")
 class InverseSolution:
     """How the IK is derived: ``kind`` "rolling" (u = J xi) or "contact" (u = K^+ xi),
     ``rank`` the structural rank of K (3 for the rolling IK), ``rule`` and ``latex`` the
-    formula (printed in every output)."""
+    formula (printed in every output), ``steps`` the Newton steps on the steering of a
+    steered contact robot (``derivation.steered_inverse``; 0 otherwise)."""
 
     kind: str
     rank: int
     rule: str
     latex: str
+    steps: int = 0
 
     @property
     def partial(self) -> bool:

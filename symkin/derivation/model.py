@@ -35,6 +35,7 @@ from symkin.derivation.inverse import entry_terms, gram, inverse
 from symkin.derivation.simplify import fewer_ops, tidy_matrix
 from symkin.derivation.singular import require_regular_steering
 from symkin.derivation.staged import Staged, Term, TermNamer
+from symkin.derivation.steered_inverse import steered_contact_inverse
 from symkin.derivation.structure import (
     StructuralClass,
     classify,
@@ -434,7 +435,11 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
 
     require_regular_steering(robot, jsharp)  # no pole within a steering limit
     inverse = ROLLING
-    if robot.inverse is InverseRule.CONTACT and rows is not None:
+    if robot.inverse is InverseRule.CONTACT and rows is not None and steers:
+        rolling = _inverse_kinematics(robot, J, twist, speeds, wheel_speed, namer)
+        ik, inverse = steered_contact_inverse(robot, rows, jsharp, rolling, namer, generic,
+                                              twist)
+    elif robot.inverse is InverseRule.CONTACT and rows is not None:
         ik, inverse = contact_inverse(jsharp, namer, generic, twist)
     else:
         ik = _inverse_kinematics(robot, J, twist, speeds, wheel_speed, namer)

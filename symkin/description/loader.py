@@ -181,10 +181,11 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
 
 def _inverse_rule(ctx: Context, text: str | None, robot: Robot) -> InverseRule:
     """``[robot] inverse``: the IK rule, by default the forward model's kind (the contact
-    inverse for a contact robot without steering inputs, the rolling one otherwise)."""
+    inverse for a contact robot but a steered one with one driven wheel, whose K has rank 1)."""
     contact = robot.forward is ForwardRule.CONTACT
+    single = bool(robot.steered) and len(robot.driven) < 2
     if text is None:
-        return InverseRule.CONTACT if contact and not robot.steered else InverseRule.ROLLING
+        return InverseRule.CONTACT if contact and not single else InverseRule.ROLLING
     try:
         rule = InverseRule(text)
     except ValueError:
@@ -194,10 +195,9 @@ def _inverse_rule(ctx: Context, text: str | None, robot: Robot) -> InverseRule:
     if rule is InverseRule.CONTACT and not contact:
         raise ctx.fail("robot.inverse", "'contact' inverts the contact model: it needs "
                        "robot.forward = 'contact'")
-    if rule is InverseRule.CONTACT and robot.steered:
-        raise ctx.fail("robot.inverse", "'contact' is derived for robots without steered "
-                       "wheels only (their steering angles come from the rolling model): "
-                       "remove it, or set inverse = 'rolling'")
+    if rule is InverseRule.CONTACT and single:
+        raise ctx.fail("robot.inverse", "'contact' with steered wheels needs two driven wheels "
+                       "or more (one gives a contact FK of rank 1): set inverse = 'rolling'")
     return rule
 
 

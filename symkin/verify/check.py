@@ -171,7 +171,9 @@ def _contact_identities(model: KinematicModel, mod, sample, kappa: float, record
     for params, twist in candidates():
         if twist is None:
             continue
-        u = mod.ik_local(twist, params)
+        with warnings.catch_warnings():  # a steered contact IK may find it unachievable
+            warnings.simplefilter("ignore")
+            u = mod.ik_local(twist, params)
         A, B, w, scale = numeric(params, u[n_drv:])
         if B.size and np.max(np.abs(B @ twist)) > 1e-9 * max(1.0, np.max(np.abs(twist))):
             continue  # IK cannot satisfy every constraint here (e.g. parallel steering)

@@ -1,0 +1,297 @@
+"""The inverse of the contact model for robots with steering inputs (issue 23, point 5).
+
+The contact FK xi = K(sigma) u (``derivation.contact``) depends on the m steering inputs
+sigma. The IK returns the steering sigma* within the limits that minimises the residual
+
+    r(sigma; xi) = min_u || K(sigma) u - xi ||^2 = || (I - K K^+) xi ||^2
+
+(Euclidean over [vx, vy, omega] in SI units) and the least-norm wheel speeds for it,
+u = K(sigma*)^+ xi (``derivation.contact_inverse``), so FK(IK(xi)) = xi wherever xi is
+achievable and the nearest achievable twist elsewhere (which the targets report).
+
+For rank K = 2 the residual has a closed form without any inverse. K = M^-1 A^T D with
+M = A^T A + w B^T B symmetric, so v is in the range of K iff M v is in the range of A^T, i.e.
+iff (M n_A) . v = 0 with n_A = a_i x a_j (two independent rolling rows): the range's normal is
+n = M n_A, a trigonometric polynomial in sigma, and
+
+    r = p^2 / q,   p = n . xi,   q = n . n.
+
+Its stationarity condition is solved by a fixed number of safeguarded Newton steps on
+dr/dsigma (``STEPS``; gradient and m x m Hessian symbolic, unrolled into named terms so that
+every target runs them as straight-line code), started at the rolling IK's steering (the
+virtual wheel's angle) clipped to the limits:
+
+    H_s  = H + mu I,  mu = max(0, c |xi|^2 - min_i (H_ii - sum_{j != i} |H_ij|))  (Gershgorin:
+           H_s is positive definite, so the step descends)
+    step = -H_s^-1 g, each component within +-STEP_CAP rad, sigma within its limit (an
+           unlimited input within +-pi/2).
+
+For rank K = 3 every twist is achievable at any steering: sigma* is the rolling IK's steering
+clipped to the limits. Rank 1 (a single driven wheel) is refused.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import sympy as sp
+
+from symkin.derivation import numeric
+from symkin.derivation.contact import ContactRows
+from symkin.derivation.contact_inverse import InverseSolution, contact_inverse, structural_rank
+from symkin.derivation.inverse import inverse
+from symkin.derivation.staged import Staged, Term, TermNamer
+from symkin.description.schema import Robot
+from symkin.errors import SymkinError
+
+__all__ = ["STEPS", "steered_contact_inverse"]
+
+GRID = {1: 8, 2: 4}  # grid points per steering input of the start, by m (else none)
+STEPS = 6  # Newton steps (measured on the kart: see tests/derivation/test_steered_inverse.py)
+STEP_CAP = 0.3  # rad: the largest change of a steering input in one step
+_FLOOR = 1e-6  # c: the Hessian's smallest eigenvalue kept, per |xi|^2
+_TINY = 1e-30  # keeps the floor positive at xi = 0 (representable in float)
+
+
+def _max(a: sp.Expr, b: sp.Expr) -> sp.Expr:
+    """max(a, b) through the Heaviside step every target prints (H(0) = 1)."""
+    return b + sp.Heaviside(a - b, 1) * (a - b)
+
+
+def _min(a: sp.Expr, b: sp.Expr) -> sp.Expr:
+    return a - sp.Heaviside(a - b, 1) * (a - b)
+
+
+def _clip(x: sp.Expr, bound: sp.Expr) -> sp.Expr:
+    return _min(_max(x, -bound), bound)
+
+
+def _normal(rows: ContactRows, generic: dict, source: str) -> sp.Matrix:
+    """n = M n_A (3 x 1): the normal of K's range (rank 2), over the steering symbols."""
+    a = rows.A
+    values = {**generic, rows.weight: generic.get(rows.weight, 1.0)}
+    numeric_rows = [[float(sp.N(e.xreplace(values), 20)) for e in a.row(i)]
+                    for i in range(a.rows)]
+    chosen: list[int] = []
+    for i in range(a.rows):
+        if numeric.rank([numeric_rows[j] for j in chosen + [i]], tol=1e-9) > len(chosen):
+            chosen.append(i)
+    if len(chosen) != 2:
+        raise SymkinError(f"{source}: robot.inverse: the driven wheels' rolling rows have rank "
+                          f"{len(chosen)}, the contact FK rank 2: not a steered contact robot "
+                          "this inverse is derived for (set inverse = 'rolling')")
+    n_a = sp.Matrix(a.row(chosen[0])).T.cross(sp.Matrix(a.row(chosen[1])).T)
+    m = a.T * a + rows.weight * rows.B.T * rows.B
+    return sp.Matrix([sp.expand(e) for e in m * n_a])
+
+
+def _bounds(robot: Robot) -> list[sp.Expr]:
+    limits = robot.steer_limits
+    return [limits[s] if limits.get(s) is not None else sp.pi / 2 for s in robot.steer_inputs]
+
+
+def _newton_step(k: int, sigma: list[sp.Symbol], steers: tuple[sp.Symbol, ...],
+                 n: sp.Matrix, twist: sp.Matrix, bounds: list[sp.Expr], namer: TermNamer
+                 ) -> tuple[list[Term], list[sp.Symbol]]:
+    """The terms of step ``k`` from ``sigma`` (the current steering terms) and the next."""
+    m = len(steers)
+    at = dict(zip(steers, sigma))
+    terms: list[Term] = []
+
+    def name(stem: str, latex: str, expr: sp.Expr) -> sp.Symbol:
+        term = namer(f"{stem}{k}", latex % k, expr)
+        terms.append(term)
+        return term.symbol
+
+    nk = [name(f"n{i}_", r"n_{%d,%%d}" % i, n[i].xreplace(at)) for i in range(3)]
+    dn = [[name(f"dn{i}{c}_", r"\partial_{%d} n_{%d,%%d}" % (i, c), n[c].diff(s).xreplace(at))
+           for c in range(3)] for i, s in enumerate(steers)]
+    d2n = {}
+    for i in range(m):
+        for j in range(i, m):
+            d2n[i, j] = d2n[j, i] = [
+                name(f"ddn{i}{j}{c}_", r"\partial_{%d%d} n_{%d,%%d}" % (i, j, c),
+                     n[c].diff(steers[i], steers[j]).xreplace(at)) for c in range(3)]
+
+    def dot(x: list, y: list) -> sp.Expr:
+        return sum((a * b for a, b in zip(x, y)), sp.Integer(0))
+
+    xi = list(twist)
+    p = name("p", r"p_{%d}", dot(nk, xi))
+    q = name("q", r"q_{%d}", dot(nk, nk))
+    r = name("r", r"r_{%d}", p**2 / q)
+    pi_ = [name(f"p{i}_", r"p_{%d,%%d}" % i, dot(dn[i], xi)) for i in range(m)]
+    qi = [name(f"q{i}_", r"q_{%d,%%d}" % i, 2 * dot(nk, dn[i])) for i in range(m)]
+    g = [name(f"g{i}_", r"g_{%d,%%d}" % i, (2 * p * pi_[i] - r * qi[i]) / q) for i in range(m)]
+    hess = sp.zeros(m, m)
+    for i in range(m):
+        for j in range(i, m):
+            pij = dot(d2n[i, j], xi)
+            qij = 2 * (dot(dn[i], dn[j]) + dot(nk, d2n[i, j]))
+            hess[i, j] = hess[j, i] = name(
+                f"h{i}{j}_", r"H_{%d%d,%%d}" % (i, j),
+                (2 * (pi_[i] * pi_[j] + p * pij) - g[i] * qi[j] - g[j] * qi[i] - r * qij) / q)
+    floor = _FLOOR * (dot(xi, xi) + _TINY)
+    lowest = None
+    for i in range(m):
+        bound = hess[i, i] - sum((sp.Abs(hess[i, j]) for j in range(m) if j != i),
+                                 sp.Integer(0))
+        lowest = bound if lowest is None else _min(lowest, bound)
+    mu = name("mu", r"\mu_{%d}", _max(floor - lowest, sp.Integer(0)))
+    safe = Staged.of(hess + mu * sp.eye(m))
+    inv = inverse(safe, namer, f"hi{k}_")
+    terms += inv.terms
+    step = -inv.value * sp.Matrix(g)
+    nxt = [name(f"sigma{i}_", r"\sigma_{%d,%%d}" % i,
+                _clip(sigma[i] + _clip(step[i], sp.Float(STEP_CAP)), bounds[i]))
+           for i in range(m)]
+    return terms, nxt
+
+
+def _residual(n: sp.Matrix, twist: sp.Matrix) -> sp.Expr:
+    """r = (n . xi)^2 / |n|^2 (n over the steering symbols)."""
+    p = (n.T * twist)[0]
+    return p**2 / (n.T * n)[0]
+
+
+def harmonic(n: sp.Matrix, steer: sp.Symbol, generic: dict) -> list[sp.Matrix] | None:
+    """[N0, N1, N2] with n(sigma) = N0 + N1 cos 2 sigma + N2 sin 2 sigma where that holds
+    (checked at generic values; parallel steering: every wheel at sigma + const), else None."""
+    at = [n.xreplace({steer: a}) for a in (0, sp.pi / 4, sp.pi / 2)]
+    parts = [(at[0] + at[2]) / 2, (at[0] - at[2]) / 2, at[1] - (at[0] + at[2]) / 2]
+    values = {k: v for k, v in generic.items() if k != steer}
+    for angle in (0.37, -1.21):
+        model = parts[0] + parts[1] * sp.cos(2 * angle) + parts[2] * sp.sin(2 * angle)
+        gap = (n.xreplace({steer: angle}) - model).xreplace(values)
+        scale = 1 + max(abs(float(sp.N(e, 20))) for e in n.xreplace({steer: angle, **values}))
+        if max(abs(float(sp.N(e, 20))) for e in gap) > 1e-12 * scale:
+            return None
+    return [sp.Matrix([sp.expand(e) for e in part]) for part in parts]
+
+
+def _roots(parts: list[sp.Matrix], twist: sp.Matrix, bound: sp.Expr, namer: TermNamer
+           ) -> tuple[list[Term], list[sp.Symbol]]:
+    """The two roots of p = P0 + P1 cos 2s + P2 sin 2s (where |P0| > R = |(P1, P2)|: where p
+    is nearest 0), each in [-pi/2, pi/2) and then within the limit: 2 s = phi +- acos(-P0/R),
+    phi = atan2(P2, P1), acos(c) written atan2(sqrt(1 - c^2), c)."""
+    p0, p1, p2 = (namer(f"ph{k}", r"P_{%d}" % k, (part.T * twist)[0])
+                  for k, part in enumerate(parts))
+    radius = namer("phr", "R", sp.sqrt(p1.symbol**2 + p2.symbol**2))
+    c = namer("phc", "c", _clip(-p0.symbol / (radius.symbol + _TINY), sp.Integer(1)))
+    phi = namer("phphi", r"\varphi", sp.atan2(p2.symbol, p1.symbol))
+    half = namer("phacos", r"\alpha", sp.atan2(sp.sqrt(1 - c.symbol**2), c.symbol))
+    terms = [p0, p1, p2, radius, c, phi, half]
+    out = []
+    for k, sign in enumerate((1, -1)):
+        x = (phi.symbol + sign * half.symbol) / 2  # in [-pi, pi]
+        wrapped = x + sp.pi * sp.Heaviside(-sp.pi / 2 - x, 1) \
+            - sp.pi * (1 - sp.Heaviside(sp.pi / 2 - x, 1))
+        root = namer(f"sroot{k}", r"\sigma_{p%d}" % k, _clip(wrapped, bound))
+        terms.append(root)
+        out.append(root.symbol)
+    return terms, out
+
+
+def _grid_start(sigma: list[sp.Symbol], steers: tuple[sp.Symbol, ...], n: sp.Matrix,
+                twist: sp.Matrix, bounds: list[sp.Expr], namer: TermNamer, generic: dict
+                ) -> tuple[list[Term], list[sp.Symbol]]:
+    """The start of the Newton steps: of the rolling IK's steering ``sigma``, the roots of
+    the residual in closed form where n is harmonic in 2 sigma (m = 1) and a grid of
+    ``GRID[m]`` points per input across the limits, the one of least residual (the earlier
+    on a tie). The rolling IK's angle can be far off where the wheels slip much (the kart
+    spinning on opposite rear wheel speeds: 0.5 rad and more)."""
+    m = len(steers)
+    count = GRID[m] if m in GRID else 1
+    terms: list[Term] = []
+    residual = _residual(n, twist)
+    best_r = namer("rgrid0", r"r_{g,0}", residual.xreplace(dict(zip(steers, sigma))))
+    terms.append(best_r)
+    best = list(sigma)
+    candidates = list(itertools.product(
+        *[[b * (2 * sp.Integer(j) + 1 - count) / count for j in range(count)] for b in bounds]))
+    parts = harmonic(n, steers[0], generic) if m == 1 else None
+    if parts is not None:
+        root_terms, roots = _roots(parts, twist, bounds[0], namer)
+        terms += root_terms
+        candidates = [(root,) for root in roots] + candidates
+    for index, point in enumerate(candidates, start=1):
+        r = residual.xreplace(dict(zip(steers, point)))
+        # 1 where r < best, 0 on a tie or above (H(0) = 1)
+        better = namer(f"better{index}", r"b_{%d}" % index,
+                       1 - sp.Heaviside(r - best_r.symbol, 1))
+        new_best = [namer(f"sgrid{i}_{index}", r"\sigma_{g%d,%d}" % (i, index),
+                          best[i] + better.symbol * (point[i] - best[i])) for i in range(m)]
+        new_r = namer(f"rgrid{index}", r"r_{g,%d}" % index,
+                      best_r.symbol + better.symbol * (r - best_r.symbol))
+        terms += [better, *new_best, new_r]
+        best, best_r = [t.symbol for t in new_best], new_r
+    return terms, best
+
+
+def _depends(terms: tuple[Term, ...], symbols: set[sp.Symbol]) -> set[sp.Symbol]:
+    """The terms of ``terms`` that read ``symbols``, directly or through earlier terms."""
+    out: set[sp.Symbol] = set()
+    for t in terms:
+        if t.expr.free_symbols & (symbols | out):
+            out.add(t.symbol)
+    return out
+
+
+def steered_contact_inverse(robot: Robot, rows: ContactRows, jsharp: Staged, rolling: Staged,
+                            namer: TermNamer, generic: dict, twist: sp.Matrix
+                            ) -> tuple[Staged, InverseSolution]:
+    """[u; sigma*] ((n_driven + m) x 1) over named terms: sigma* minimising the residual by
+    ``STEPS`` Newton steps from ``rolling``'s steering (its last m rows), u = K(sigma*)^+ xi;
+    ``jsharp`` K over the steering symbols, ``generic`` nominal parameters and generic
+    steering."""
+    steers = robot.steer_inputs
+    m = len(steers)
+    rank, _ = structural_rank(jsharp, generic)
+    if rank < 2:
+        raise SymkinError(f"{robot.source}: robot.inverse: the contact FK has rank {rank} "
+                          "(one driven wheel): the steered contact inverse needs rank 2 or 3 "
+                          "(set inverse = 'rolling')")
+    bounds = _bounds(robot)
+    n_u = len(rolling.value) - m
+    terms: list[Term] = list(rolling.terms)
+    start = [namer(f"sigma{i}_0", r"\sigma_{%d,0}" % i, _clip(rolling.value[n_u + i], bounds[i]))
+             for i in range(m)]
+    terms += start
+    sigma = [t.symbol for t in start]
+    steps = 0
+    if rank == 2:
+        n = _normal(rows, generic, robot.source)
+        grid, sigma = _grid_start(sigma, steers, n, twist, bounds, namer, generic)
+        terms += grid
+        for k in range(1, STEPS + 1):
+            new, sigma = _newton_step(k, sigma, steers, n, twist, bounds, namer)
+            terms += new
+        steps = STEPS
+    u, solution = contact_inverse(jsharp, namer, generic, twist)
+    # K's terms at sigma*: those that read the steering get their own symbols in the IK (the
+    # FK's terms of the same name read the steering input)
+    shared = {t.symbol for t in jsharp.terms}
+    moved = _depends(u.terms, set(steers))
+    mapping: dict[sp.Basic, sp.Basic] = dict(zip(steers, sigma))
+    for t in u.terms:
+        expr = t.expr.xreplace(mapping)
+        if t.symbol in moved and t.symbol in shared:
+            renamed = namer(t.symbol.name[1:], t.latex, expr)
+            mapping[t.symbol] = renamed.symbol
+            terms.append(renamed)
+        else:
+            terms.append(Term(t.symbol, expr, t.latex))
+    value = sp.Matrix.vstack(u.value.xreplace(mapping), sp.Matrix(sigma))
+    if rank == 2:
+        rule = (f"sigma* = argmin_sigma ||(I - K K^+) xi||^2 = (n . xi)^2 / |n|^2, n = M n_A "
+                f"(M = A^T A + w B^T B, n_A the normal of the driven wheels' rolling rows), by "
+                f"{steps} safeguarded Newton steps from the rolling IK's steering within the "
+                f"limits; u = K(sigma*)^+ xi: " + solution.rule)
+        latex = (r"\sigma^* = \arg\min_{|\sigma| \le \sigma_{\max}} \frac{(n^\top \xi)^2}"
+                 r"{n^\top n},\ n = M n_A,\ u = K(\sigma^*)^{+} \xi")
+    else:
+        rule = ("sigma* = the rolling IK's steering within the limits (K has rank 3: every "
+                "twist is achievable); u = K(sigma*)^+ xi: " + solution.rule)
+        latex = r"\sigma^* = \beta_s(\xi),\ u = K(\sigma^*)^{+} \xi"
+    return Staged(tuple(terms), sp.ImmutableMatrix(value)), InverseSolution(
+        "contact", rank, rule, latex, steps)
