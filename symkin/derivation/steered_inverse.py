@@ -48,7 +48,7 @@ __all__ = ["STEPS", "steered_contact_inverse"]
 
 GRID = {1: 8, 2: 4}  # grid points per steering input of the start, by m (else none)
 STEPS = 6  # Newton steps (measured on the kart: see tests/derivation/test_steered_inverse.py)
-STEP_CAP = 0.3  # rad: the largest change of a steering input in one step
+STEP_CAP = sp.Rational(3, 10)  # rad: the largest change of a steering input in one step
 _FLOOR = 1e-6  # c: the Hessian's smallest eigenvalue kept, per |xi|^2
 _TINY = 1e-30  # keeps the floor positive at xi = 0 (representable in float)
 
@@ -62,8 +62,13 @@ def _min(a: sp.Expr, b: sp.Expr) -> sp.Expr:
     return a - sp.Heaviside(a - b, 1) * (a - b)
 
 
-def _clip(x: sp.Expr, bound: sp.Expr) -> sp.Expr:
-    return _min(_max(x, -bound), bound)
+def _clip(x: sp.Expr, bound: sp.Expr, namer: TermNamer, stem: str, latex: str
+          ) -> list[Term]:
+    """Terms for x, max(x, -bound) and min(that, bound) (the last one is x within +-bound;
+    named apart so that no printed expression repeats x)."""
+    raw = namer(f"{stem}raw", latex + r"^{\prime}", x)
+    low = namer(f"{stem}low", latex + r"^{\prime\prime}", _max(raw.symbol, -bound))
+    return [raw, low, namer(stem, latex, _min(low.symbol, bound))]
 
 
 def _normal(rows: ContactRows, generic: dict, source: str) -> sp.Matrix:
@@ -142,9 +147,13 @@ def _newton_step(k: int, sigma: list[sp.Symbol], steers: tuple[sp.Symbol, ...],
     inv = inverse(safe, namer, f"hi{k}_")
     terms += inv.terms
     step = -inv.value * sp.Matrix(g)
-    nxt = [name(f"sigma{i}_", r"\sigma_{%d,%%d}" % i,
-                _clip(sigma[i] + _clip(step[i], sp.Float(STEP_CAP)), bounds[i]))
-           for i in range(m)]
+    nxt = []
+    for i in range(m):
+        capped = _clip(step[i], STEP_CAP, namer, f"step{i}_{k}", r"\Delta_{%d,%d}" % (i, k))
+        moved = _clip(sigma[i] + capped[-1].symbol, bounds[i], namer, f"sigma{i}_{k}",
+                      r"\sigma_{%d,%d}" % (i, k))
+        terms += capped + moved
+        nxt.append(moved[-1].symbol)
     return terms, nxt
 
 
@@ -177,18 +186,19 @@ def _roots(parts: list[sp.Matrix], twist: sp.Matrix, bound: sp.Expr, namer: Term
     p0, p1, p2 = (namer(f"ph{k}", r"P_{%d}" % k, (part.T * twist)[0])
                   for k, part in enumerate(parts))
     radius = namer("phr", "R", sp.sqrt(p1.symbol**2 + p2.symbol**2))
-    c = namer("phc", "c", _clip(-p0.symbol / (radius.symbol + _TINY), sp.Integer(1)))
+    clipped = _clip(-p0.symbol / (radius.symbol + _TINY), sp.Integer(1), namer, "phc", "c")
+    c = clipped[-1]
     phi = namer("phphi", r"\varphi", sp.atan2(p2.symbol, p1.symbol))
     half = namer("phacos", r"\alpha", sp.atan2(sp.sqrt(1 - c.symbol**2), c.symbol))
-    terms = [p0, p1, p2, radius, c, phi, half]
+    terms = [p0, p1, p2, radius, *clipped, phi, half]
     out = []
     for k, sign in enumerate((1, -1)):
         x = (phi.symbol + sign * half.symbol) / 2  # in [-pi, pi]
         wrapped = x + sp.pi * sp.Heaviside(-sp.pi / 2 - x, 1) \
             - sp.pi * (1 - sp.Heaviside(sp.pi / 2 - x, 1))
-        root = namer(f"sroot{k}", r"\sigma_{p%d}" % k, _clip(wrapped, bound))
-        terms.append(root)
-        out.append(root.symbol)
+        root = _clip(wrapped, bound, namer, f"sroot{k}", r"\sigma_{p%d}" % k)
+        terms += root
+        out.append(root[-1].symbol)
     return terms, out
 
 
@@ -254,10 +264,12 @@ def steered_contact_inverse(robot: Robot, rows: ContactRows, jsharp: Staged, rol
     bounds = _bounds(robot)
     n_u = len(rolling.value) - m
     terms: list[Term] = list(rolling.terms)
-    start = [namer(f"sigma{i}_0", r"\sigma_{%d,0}" % i, _clip(rolling.value[n_u + i], bounds[i]))
-             for i in range(m)]
-    terms += start
-    sigma = [t.symbol for t in start]
+    sigma = []
+    for i in range(m):
+        start = _clip(rolling.value[n_u + i], bounds[i], namer, f"sigma{i}_0",
+                      r"\sigma_{%d,0}" % i)
+        terms += start
+        sigma.append(start[-1].symbol)
     steps = 0
     if rank == 2:
         n = _normal(rows, generic, robot.source)

@@ -78,6 +78,20 @@ def _inverse_rule(model: KinematicModel) -> str:
     inverse = model.inverse
     if inverse.kind != "contact":
         return ""
+    if model.steers:  # derivation.steered_inverse
+        search = (f"the steering $\\sigma^*$ within the limits of least residual "
+                  f"$\\lVert (I - K K^{{+}}) \\xi \\rVert^2 = (n^\\top \\xi)^2 / n^\\top n$ "
+                  f"($M = A^\\top A + w_{{\\perp}} B^\\top B$, $n_A$ the normal of two "
+                  f"independent rolling rows), from the best of the rolling IK's steering, "
+                  f"the roots of $n^\\top \\xi$ where they have a closed form and a grid, "
+                  f"refined by {inverse.steps} safeguarded Newton steps; then "
+                  if inverse.rank == 2 else
+                  "the rolling IK's steering within the limits ($K$ of rank 3: every twist "
+                  "is achievable); then ")
+        return (f"${inverse.latex}$: " + search + "the least-norm wheel speeds "
+                f"$K(\\sigma^*)^{{+}} \\xi$ of the contact model's $\\xi_m = K u$ "
+                f"($K = J^{{\\#}}$, of rank {inverse.rank}); for a twist no steering achieves, "
+                "the inputs of the nearest achievable one, which the generated code reports")
     return (f"${inverse.latex}$, the Moore-Penrose inverse of the contact model's "
             f"$\\xi_m = K u$ ($K = J^{{\\#}}$, of rank {inverse.rank} at nominal "
             "misalignment): the least-norm inputs that give an achievable twist"
