@@ -27,7 +27,10 @@ virtual wheel's angle) clipped to the limits:
            unlimited input within +-pi/2).
 
 For rank K = 3 every twist is achievable at any steering: sigma* is the rolling IK's steering
-clipped to the limits. Rank 1 (a single driven wheel) is refused.
+clipped to the limits. Rank 1 (a single driven wheel) is refused. The steps are written for
+m inputs, but the loader refuses m > 1 (``robot.inverse``): on a kart with independently
+steered front wheels (m = 2, the zero set of the residual a curve) only 39 of 100 achievable
+twists reached FK(IK(xi)) = xi within 1e-9 (the others within 1.3e-7).
 """
 
 from __future__ import annotations

@@ -180,12 +180,11 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
 
 
 def _inverse_rule(ctx: Context, text: str | None, robot: Robot) -> InverseRule:
-    """``[robot] inverse``: the IK rule, by default the forward model's kind (the contact
-    inverse for a contact robot but a steered one with one driven wheel, whose K has rank 1)."""
+    """``[robot] inverse``: the IK rule, by default the forward model's kind where derived."""
     contact = robot.forward is ForwardRule.CONTACT
-    single = bool(robot.steered) and len(robot.driven) < 2
+    unsupported = bool(robot.steered) and (len(robot.driven) < 2 or len(robot.steer_inputs) > 1)
     if text is None:
-        return InverseRule.CONTACT if contact and not single else InverseRule.ROLLING
+        return InverseRule.CONTACT if contact and not unsupported else InverseRule.ROLLING
     try:
         rule = InverseRule(text)
     except ValueError:
@@ -195,9 +194,10 @@ def _inverse_rule(ctx: Context, text: str | None, robot: Robot) -> InverseRule:
     if rule is InverseRule.CONTACT and not contact:
         raise ctx.fail("robot.inverse", "'contact' inverts the contact model: it needs "
                        "robot.forward = 'contact'")
-    if rule is InverseRule.CONTACT and single:
-        raise ctx.fail("robot.inverse", "'contact' with steered wheels needs two driven wheels "
-                       "or more (one gives a contact FK of rank 1): set inverse = 'rolling'")
+    if rule is InverseRule.CONTACT and unsupported:
+        raise ctx.fail("robot.inverse", "'contact' with steered wheels is derived for one "
+                       f"steering input and two driven wheels or more (this robot: "
+                       f"{len(robot.steer_inputs)}, {len(robot.driven)}): set inverse = 'rolling'")
     return rule
 
 
