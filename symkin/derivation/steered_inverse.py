@@ -18,8 +18,10 @@ n = M n_A, a trigonometric polynomial in sigma, and
 
 Its stationarity condition is solved by a fixed number of safeguarded Newton steps on
 dr/dsigma (``STEPS``; gradient and m x m Hessian symbolic, unrolled into named terms so that
-every target runs them as straight-line code), started at the rolling IK's steering (the
-virtual wheel's angle) clipped to the limits:
+every target runs them as straight-line code), started at the least-residual one of the
+rolling IK's steering (the virtual wheel's angle, clipped to the limits), a grid across the
+limits and, where n is harmonic in 2 sigma (m = 1, parallel steering), the two roots of
+n . xi in closed form (which make every achievable twist exact before any step):
 
     H_s  = H + mu I,  mu = max(0, c |xi|^2 - min_i (H_ii - sum_{j != i} |H_ij|))  (Gershgorin:
            H_s is positive definite, so the step descends)
@@ -27,10 +29,12 @@ virtual wheel's angle) clipped to the limits:
            unlimited input within +-pi/2).
 
 For rank K = 3 every twist is achievable at any steering: sigma* is the rolling IK's steering
-clipped to the limits. Rank 1 (a single driven wheel) is refused. The steps are written for
-m inputs, but the loader refuses m > 1 (``robot.inverse``): on a kart with independently
-steered front wheels (m = 2, the zero set of the residual a curve) only 39 of 100 achievable
-twists reached FK(IK(xi)) = xi within 1e-9 (the others within 1.3e-7).
+clipped to the limits. Rank 1 (a single driven wheel) is refused. For m > 1 the zero set of
+the residual is a curve, along which the Hessian of r is singular: each step also tries the
+least-norm step onto the zero set of p (-p grad p / |grad p|^2, Gauss-Newton on p) and keeps
+the one of the two of least residual (also for m = 1 without the closed-form roots). The
+steps are written for any m; the loader allows m <= 2 (tested on the kart with independently
+steered front wheels: tests/derivation/test_steered_inverse.py).
 """
 
 from __future__ import annotations
@@ -99,9 +103,11 @@ def _bounds(robot: Robot) -> list[sp.Expr]:
 
 
 def _newton_step(k: int, sigma: list[sp.Symbol], steers: tuple[sp.Symbol, ...],
-                 n: sp.Matrix, twist: sp.Matrix, bounds: list[sp.Expr], namer: TermNamer
-                 ) -> tuple[list[Term], list[sp.Symbol]]:
-    """The terms of step ``k`` from ``sigma`` (the current steering terms) and the next."""
+                 n: sp.Matrix, twist: sp.Matrix, bounds: list[sp.Expr], namer: TermNamer,
+                 root_step: bool) -> tuple[list[Term], list[sp.Symbol]]:
+    """The terms of step ``k`` from ``sigma`` (the current steering terms) and the next: the
+    Newton step, or with ``root_step`` the one of it and the root step on p of least
+    residual."""
     m = len(steers)
     at = dict(zip(steers, sigma))
     terms: list[Term] = []
@@ -139,6 +145,16 @@ def _newton_step(k: int, sigma: list[sp.Symbol], steers: tuple[sp.Symbol, ...],
             hess[i, j] = hess[j, i] = name(
                 f"h{i}{j}_", r"H_{%d%d,%%d}" % (i, j),
                 (2 * (pi_[i] * pi_[j] + p * pij) - g[i] * qi[j] - g[j] * qi[i] - r * qij) / q)
+    grad = sp.Matrix(g)
+    if m > 1:  # projected Newton: an input held at its bound by the gradient stays out of
+        # the system (else the free inputs' steps assume it moves, and stall off the minimum)
+        free = [name(f"free{i}_", r"f_{%d,%%d}" % i,
+                     1 - sp.Heaviside(sigma[i] - bounds[i], 1) * sp.Heaviside(-g[i], 1)
+                     - sp.Heaviside(-bounds[i] - sigma[i], 1) * sp.Heaviside(g[i], 1))
+                for i in range(m)]
+        mask = sp.diag(*free)
+        hess = mask * hess * mask + sp.eye(m) - mask
+        grad = mask * grad
     floor = _FLOOR * (dot(xi, xi) + _TINY)
     lowest = None
     for i in range(m):
@@ -149,15 +165,33 @@ def _newton_step(k: int, sigma: list[sp.Symbol], steers: tuple[sp.Symbol, ...],
     safe = Staged.of(hess + mu * sp.eye(m))
     inv = inverse(safe, namer, f"hi{k}_")
     terms += inv.terms
-    step = -inv.value * sp.Matrix(g)
-    nxt = []
-    for i in range(m):
-        capped = _clip(step[i], STEP_CAP, namer, f"step{i}_{k}", r"\Delta_{%d,%d}" % (i, k))
-        moved = _clip(sigma[i] + capped[-1].symbol, bounds[i], namer, f"sigma{i}_{k}",
-                      r"\sigma_{%d,%d}" % (i, k))
+    newton = _moved(sigma, -inv.value * grad, bounds, namer, f"{k}n", terms)
+    # the least-norm step onto the zero set of p (Gauss-Newton on p): quadratic where the
+    # zero set is a curve (m > 1), where the Hessian of r is singular along it
+    if not root_step:
+        return terms, newton
+    residual = _residual(n, twist)
+    gradient = sp.Matrix(pi_)
+    norm = name("pn", r"|\nabla p|_{%d}^2", (gradient.T * gradient)[0] + _TINY)
+    root = _moved(sigma, -p * gradient / norm, bounds, namer, f"{k}p", terms)
+    r_newton = name("rn", r"r_{%d,n}", residual.xreplace(dict(zip(steers, newton))))
+    chosen, best, _ = _better(newton, r_newton, root, residual.xreplace(dict(zip(steers, root))),
+                              namer, f"{k}p")
+    return terms + chosen, best
+
+
+def _moved(sigma: list[sp.Symbol], step: sp.Matrix, bounds: list[sp.Expr], namer: TermNamer,
+           tag: str, terms: list[Term]) -> list[sp.Symbol]:
+    """sigma + step, each component of the step within +-STEP_CAP and of the result within
+    its bound (the terms appended to ``terms``)."""
+    out = []
+    for i in range(len(sigma)):
+        capped = _clip(step[i], STEP_CAP, namer, f"step{i}_{tag}", r"\Delta_{%d,%s}" % (i, tag))
+        moved = _clip(sigma[i] + capped[-1].symbol, bounds[i], namer, f"sigma{i}_{tag}",
+                      r"\sigma_{%d,%s}" % (i, tag))
         terms += capped + moved
-        nxt.append(moved[-1].symbol)
-    return terms, nxt
+        out.append(moved[-1].symbol)
+    return out
 
 
 def _residual(n: sp.Matrix, twist: sp.Matrix) -> sp.Expr:
@@ -207,7 +241,7 @@ def _roots(parts: list[sp.Matrix], twist: sp.Matrix, bound: sp.Expr, namer: Term
 
 def _grid_start(sigma: list[sp.Symbol], steers: tuple[sp.Symbol, ...], n: sp.Matrix,
                 twist: sp.Matrix, bounds: list[sp.Expr], namer: TermNamer, generic: dict
-                ) -> tuple[list[Term], list[sp.Symbol]]:
+                ) -> tuple[list[Term], list[sp.Symbol], bool]:
     """The start of the Newton steps: of the rolling IK's steering ``sigma``, the roots of
     the residual in closed form where n is harmonic in 2 sigma (m = 1) and a grid of
     ``GRID[m]`` points per input across the limits, the one of least residual (the earlier
@@ -227,18 +261,27 @@ def _grid_start(sigma: list[sp.Symbol], steers: tuple[sp.Symbol, ...], n: sp.Mat
         root_terms, roots = _roots(parts, twist, bounds[0], namer)
         terms += root_terms
         candidates = [(root,) for root in roots] + candidates
+    best_r_symbol = best_r.symbol
     for index, point in enumerate(candidates, start=1):
         r = residual.xreplace(dict(zip(steers, point)))
-        # 1 where r < best, 0 on a tie or above (H(0) = 1)
-        better = namer(f"better{index}", r"b_{%d}" % index,
-                       1 - sp.Heaviside(r - best_r.symbol, 1))
-        new_best = [namer(f"sgrid{i}_{index}", r"\sigma_{g%d,%d}" % (i, index),
-                          best[i] + better.symbol * (point[i] - best[i])) for i in range(m)]
-        new_r = namer(f"rgrid{index}", r"r_{g,%d}" % index,
-                      best_r.symbol + better.symbol * (r - best_r.symbol))
-        terms += [better, *new_best, new_r]
-        best, best_r = [t.symbol for t in new_best], new_r
-    return terms, best
+        chosen, best, best_r_symbol = _better(best, best_r_symbol, list(point), r, namer,
+                                              f"g{index}")
+        terms += chosen
+    return terms, best, parts is not None
+
+
+def _better(best: list, best_r: sp.Expr, point: list, r: sp.Expr, namer: TermNamer, tag: str
+            ) -> tuple[list[Term], list[sp.Symbol], sp.Symbol]:
+    """Terms for the better of (``best``, its residual ``best_r``) and (``point``, ``r``):
+    ``point`` where r < best_r, else ``best`` (the earlier on a tie)."""
+    r_term = namer(f"r{tag}", r"r_{%s}" % tag, r)
+    # 1 where r < best, 0 on a tie or above (H(0) = 1)
+    better = namer(f"better{tag}", r"b_{%s}" % tag, 1 - sp.Heaviside(r_term.symbol - best_r, 1))
+    chosen = [namer(f"s{i}{tag}", r"\sigma_{%d,%s}" % (i, tag),
+                    best[i] + better.symbol * (point[i] - best[i])) for i in range(len(best))]
+    kept = namer(f"rbest{tag}", r"r^*_{%s}" % tag,
+                 best_r + better.symbol * (r_term.symbol - best_r))
+    return [r_term, better, *chosen, kept], [t.symbol for t in chosen], kept.symbol
 
 
 def _depends(terms: tuple[Term, ...], symbols: set[sp.Symbol]) -> set[sp.Symbol]:
@@ -276,10 +319,10 @@ def steered_contact_inverse(robot: Robot, rows: ContactRows, jsharp: Staged, rol
     steps = 0
     if rank == 2:
         n = _normal(rows, generic, robot.source)
-        grid, sigma = _grid_start(sigma, steers, n, twist, bounds, namer, generic)
+        grid, sigma, closed = _grid_start(sigma, steers, n, twist, bounds, namer, generic)
         terms += grid
         for k in range(1, STEPS + 1):
-            new, sigma = _newton_step(k, sigma, steers, n, twist, bounds, namer)
+            new, sigma = _newton_step(k, sigma, steers, n, twist, bounds, namer, not closed)
             terms += new
         steps = STEPS
     u, solution = contact_inverse(jsharp, namer, generic, twist)

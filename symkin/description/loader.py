@@ -182,7 +182,7 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
 def _inverse_rule(ctx: Context, text: str | None, robot: Robot) -> InverseRule:
     """``[robot] inverse``: the IK rule, by default the forward model's kind where derived."""
     contact = robot.forward is ForwardRule.CONTACT
-    unsupported = bool(robot.steered) and (len(robot.driven) < 2 or len(robot.steer_inputs) > 1)
+    unsupported = bool(robot.steered) and (len(robot.driven) < 2 or len(robot.steer_inputs) > 2)
     if text is None:
         return InverseRule.CONTACT if contact and not unsupported else InverseRule.ROLLING
     try:
@@ -195,8 +195,8 @@ def _inverse_rule(ctx: Context, text: str | None, robot: Robot) -> InverseRule:
         raise ctx.fail("robot.inverse", "'contact' inverts the contact model: it needs "
                        "robot.forward = 'contact'")
     if rule is InverseRule.CONTACT and unsupported:
-        raise ctx.fail("robot.inverse", "'contact' with steered wheels is derived for one "
-                       f"steering input and two driven wheels or more (this robot: "
+        raise ctx.fail("robot.inverse", "'contact' with steered wheels is derived for one or "
+                       f"two steering inputs and two driven wheels or more (this robot: "
                        f"{len(robot.steer_inputs)}, {len(robot.driven)}): set inverse = 'rolling'")
     return rule
 

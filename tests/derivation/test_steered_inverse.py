@@ -164,3 +164,104 @@ def test_c_and_casadi_agree_with_the_reference(kart, tmp_path):
                 else:
                     assert status == CRunner.ERR_UNACHIEVABLE
                 np.testing.assert_allclose(u, expected, atol=2e-3 if single else 1e-9)
+
+
+
+# ------------------------------------------------ two steering inputs (m = 2)
+
+def _two_inputs() -> str:
+    """The kart with each front wheel on its own steering input (s_left, s_right)."""
+    text = KART.read_text(encoding="utf-8")
+    text = text[:text.index("[steering.steer]")] + text[text.index("[[wheels]]"):]
+    text = text.replace('name = "kart"', 'name = "kart2"')
+    for side in ("left", "right"):
+        text = text.replace(f'name = "front_{side}"\n',
+                            f'name = "front_{side}"\nsteer_input = "s_{side}"\n')
+    return text.replace('steer_angle = "steer"', 'steer_limit = "30deg"')
+
+
+def hand_K2(left: float, right: float) -> np.ndarray:
+    """hand_K with the front wheels at their own angles."""
+    def rows(x, y, psi):
+        c, s = math.cos(psi), math.sin(psi)
+        return [c, s, x * s - y * c], [-s, c, x * c + y * s]
+    (a_l, b_l), (a_r, b_r) = rows(0, T / 2, 0), rows(0, -T / 2, 0)
+    (_, b_fl), (_, b_fr) = rows(W, T / 2, left), rows(W, -T / 2, right)
+    A, B = np.array([a_l, a_r]), np.array([b_l, b_r, b_fl, b_fr])
+    return np.linalg.solve(A.T @ A + WEIGHT * B.T @ B, A.T)
+
+
+def _residual2(sigma, twist) -> float:
+    K = hand_K2(*sigma)
+    u, *_ = np.linalg.lstsq(K, twist, rcond=None)
+    return float(np.sum((K @ u - twist) ** 2))
+
+
+def _golden(f, lo: float, hi: float) -> float:
+    ratio = (math.sqrt(5) - 1) / 2
+    for _ in range(60):
+        a, b = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
+        lo, hi = (lo, b) if f(a) <= f(b) else (a, hi)
+    return (lo + hi) / 2
+
+
+def brute_force2(twist: np.ndarray) -> float:
+    """The least residual over a 61 x 61 grid of both steering inputs, refined by
+    coordinate-wise golden-section search (8 rounds, each on a 4 times narrower bracket)."""
+    grid = np.linspace(-LIMIT, LIMIT, 61)
+    best, *sigma = min((_residual2((a, b), twist), a, b) for a in grid for b in grid)
+    width = grid[1] - grid[0]
+    for _ in range(8):
+        for axis in (0, 1):
+            def along(v, axis=axis):
+                return _residual2([v if k == axis else sigma[k] for k in (0, 1)], twist)
+            v = _golden(along, max(sigma[axis] - width, -LIMIT), min(sigma[axis] + width, LIMIT))
+            if along(v) < best:
+                sigma[axis], best = v, along(v)
+        width /= 4
+    return best
+
+
+@pytest.fixture(scope="module")
+def kart2(tmp_path_factory):
+    path = tmp_path_factory.mktemp("kart2") / "kart2.toml"
+    path.write_text(_two_inputs(), encoding="utf-8")
+    model = derive(load_robot(path))
+    return model, numpy_module(model)
+
+
+def test_two_steering_inputs_drive_achievable_twists_exactly(kart2):
+    model, mod = kart2
+    assert [s.name for s in model.steers] == ["s_left", "s_right"]
+    assert (model.inverse.kind, model.inverse.rank) == ("contact", 2)
+    np.testing.assert_allclose(mod.jacobian_fk(steering=[0.2, -0.1]), hand_K2(0.2, -0.1),
+                               atol=1e-13)
+    rng = np.random.default_rng(6)
+    for _ in range(30):
+        sigma, u0 = rng.uniform(-LIMIT, LIMIT, 2), rng.uniform(-1, 1, 2)
+        twist = hand_K2(*sigma) @ u0
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            u = mod.ik_local(twist)
+        assert np.all(np.abs(u[2:]) <= LIMIT)
+        np.testing.assert_allclose(hand_K2(*u[2:]) @ u[:2], twist, atol=1e-9)
+        np.testing.assert_allclose(
+            u[:2], np.linalg.lstsq(hand_K2(*u[2:]), twist, rcond=None)[0], atol=1e-9)
+
+
+def test_two_steering_inputs_reach_the_brute_force_minimum(kart2, tmp_path):
+    model, mod = kart2
+    spec = next(s for s in function_specs(model) if s.name == "ik_local")
+    runner = CRunner(model, tmp_path / "double", "double") if find_c_compiler() else None
+    for twist in NOT_ACHIEVABLE[:5]:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            u = mod.ik_local(twist)
+        assert [w.category.__name__ for w in caught] == ["TwistNotAchievableWarning"]
+        got = float(np.sum((mod.fk_local(u) - twist) ** 2))
+        assert got == pytest.approx(brute_force2(twist), rel=1e-7, abs=1e-14)
+        if runner is not None:
+            for prepared in (False, True):
+                status, c_u = runner.call(spec, [twist], None, prepared=prepared)
+                assert status == CRunner.ERR_UNACHIEVABLE
+                np.testing.assert_allclose(c_u, u, atol=1e-9)
