@@ -94,7 +94,7 @@ def _normal(rows: ContactRows, generic: dict, source: str) -> sp.Matrix:
                           "this inverse is derived for (set inverse = 'rolling')")
     n_a = sp.Matrix(a.row(chosen[0])).T.cross(sp.Matrix(a.row(chosen[1])).T)
     m = a.T * a + rows.weight * rows.B.T * rows.B
-    return sp.Matrix([sp.expand(e) for e in m * n_a])
+    return sp.Matrix(m * n_a)  # unexpanded: expanding misaligned rows multiplies the terms
 
 
 def _bounds(robot: Robot) -> list[sp.Expr]:
@@ -212,7 +212,7 @@ def harmonic(n: sp.Matrix, steer: sp.Symbol, generic: dict) -> list[sp.Matrix] |
         scale = 1 + max(abs(float(sp.N(e, 20))) for e in n.xreplace({steer: angle, **values}))
         if max(abs(float(sp.N(e, 20))) for e in gap) > 1e-12 * scale:
             return None
-    return [sp.Matrix([sp.expand(e) for e in part]) for part in parts]
+    return [sp.Matrix(part) for part in parts]
 
 
 def _roots(parts: list[sp.Matrix], twist: sp.Matrix, bound: sp.Expr, namer: TermNamer

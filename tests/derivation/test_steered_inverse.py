@@ -29,18 +29,23 @@ def kart():
     return model, numpy_module(model)
 
 
-def hand_K(sigma: float) -> np.ndarray:
+def hand_K2(left: float, right: float) -> np.ndarray:
     """K = (A^T A + w B^T B)^-1 A^T (3 x 2) from the geometry: a wheel at (x, y) rolling
     along the angle psi has the rolling row [cos psi, sin psi, x sin psi - y cos psi] and the
-    sliding row [-sin psi, cos psi, x cos psi + y sin psi]; rear wheels at psi = 0, front
-    wheels at psi = sigma."""
+    sliding row [-sin psi, cos psi, x cos psi + y sin psi]; rear wheels at psi = 0, the front
+    wheels at psi = left, right."""
     def rows(x, y, psi):
         c, s = math.cos(psi), math.sin(psi)
         return [c, s, x * s - y * c], [-s, c, x * c + y * s]
     (a_l, b_l), (a_r, b_r) = rows(0, T / 2, 0), rows(0, -T / 2, 0)
-    (_, b_fl), (_, b_fr) = rows(W, T / 2, sigma), rows(W, -T / 2, sigma)
+    (_, b_fl), (_, b_fr) = rows(W, T / 2, left), rows(W, -T / 2, right)
     A, B = np.array([a_l, a_r]), np.array([b_l, b_r, b_fl, b_fr])
     return np.linalg.solve(A.T @ A + WEIGHT * B.T @ B, A.T)
+
+
+def hand_K(sigma: float) -> np.ndarray:
+    """The kart's K: both front wheels at sigma (parallel steering)."""
+    return hand_K2(sigma, sigma)
 
 
 def _residual(sigma: float, twist: np.ndarray) -> float:
@@ -178,17 +183,6 @@ def _two_inputs() -> str:
         text = text.replace(f'name = "front_{side}"\n',
                             f'name = "front_{side}"\nsteer_input = "s_{side}"\n')
     return text.replace('steer_angle = "steer"', 'steer_limit = "30deg"')
-
-
-def hand_K2(left: float, right: float) -> np.ndarray:
-    """hand_K with the front wheels at their own angles."""
-    def rows(x, y, psi):
-        c, s = math.cos(psi), math.sin(psi)
-        return [c, s, x * s - y * c], [-s, c, x * c + y * s]
-    (a_l, b_l), (a_r, b_r) = rows(0, T / 2, 0), rows(0, -T / 2, 0)
-    (_, b_fl), (_, b_fr) = rows(W, T / 2, left), rows(W, -T / 2, right)
-    A, B = np.array([a_l, a_r]), np.array([b_l, b_r, b_fl, b_fr])
-    return np.linalg.solve(A.T @ A + WEIGHT * B.T @ B, A.T)
 
 
 def _residual2(sigma, twist) -> float:

@@ -178,7 +178,7 @@ def _equations(model: KinematicModel) -> list[dict]:
         simplify=True)
     add("jsharp_misaligned", r"J^{\#}(\delta)", model.jsharp, False,
         "Forward kinematics with mounting misalignments, through named terms.")
-    if model.steers:
+    if model.steers and not contact_ik:  # the steered contact IK's steps: the prose rule
         add("ik_misaligned", speeds, model.ik, False,
             "Inverse kinematics with mounting misalignments.")
     return eqs
