@@ -350,6 +350,16 @@ def test_document_compiles_with_pdflatex(name, tmp_path):
     assert _compile(tmp_path, filename, text) > 10_000
 
 
+def test_the_steered_contact_inverse_document_compiles_and_states_its_rule(tmp_path):
+    """The kart's IK is unrolled Newton steps: the document states the rule (residual, start,
+    steps) and leaves out the misaligned unrolled IK, whose terms overflowed TeX."""
+    model = derive(load_robot(ROOT / "tests" / "corpus" / "good" / "kart.toml"))
+    ((filename, text),) = latex.render(model)
+    assert "safeguarded Newton steps" in text and r"K(\sigma^*)^{+} \xi" in text
+    assert "Inverse kinematics with mounting misalignments" not in text
+    assert _compile(tmp_path, filename, text) > 10_000
+
+
 def test_every_typesettable_character_compiles(tmp_path):
     """Title, summary, reference and parameter descriptions with every non-ASCII character
     the loader admits (Latin-1 and the typographic dashes, quotes and ellipsis), loaded from a
