@@ -180,11 +180,11 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
 
 
 def _inverse_rule(ctx: Context, text: str | None, robot: Robot) -> InverseRule:
-    """``[robot] inverse``: the IK rule, by default the forward model's kind where derived."""
+    """``[robot] inverse``: the IK rule, by default contact for a contact robot unsteered."""
     contact = robot.forward is ForwardRule.CONTACT
     unsupported = bool(robot.steered) and (len(robot.driven) < 2 or len(robot.steer_inputs) > 2)
     if text is None:
-        return InverseRule.CONTACT if contact and not unsupported else InverseRule.ROLLING
+        return InverseRule.CONTACT if contact and not robot.steered else InverseRule.ROLLING
     try:
         rule = InverseRule(text)
     except ValueError:

@@ -96,6 +96,14 @@ def test_the_hand_contact_matrix_is_the_kart_fk(kart):
     assert (model.inverse.kind, model.inverse.rank) == ("contact", 2)
 
 
+def test_the_steered_contact_inverse_is_on_request(tmp_path):
+    """Without ``inverse = "contact"`` a steered contact robot keeps the rolling IK."""
+    path = tmp_path / "kart.toml"
+    path.write_text(KART.read_text(encoding="utf-8").replace('inverse = "contact"', ""),
+                    encoding="utf-8")
+    assert derive(load_robot(path)).inverse.kind == "rolling"
+
+
 def test_achievable_twists_are_driven_exactly(kart):
     _, mod = kart
     for twist in _achievable(np.random.default_rng(3), 40):
