@@ -23,7 +23,8 @@ steering joint is set to (the wheel plane at beta + angle + delta: the mounting 
 delta is not commanded). Robots without steered wheels have no such function.
 Robots with ``inverse = "contact"`` (derivation.contact_inverse): the IK is u = K^+ xi, the
 Moore-Penrose inverse of the contact FK xi = K u; where K has rank < 3 the IK functions are
-marked ``unachievable`` (the targets report a twist FK(IK(xi)) misses).
+marked ``unachievable`` (the targets report a twist FK(IK(xi)) misses). With steering inputs
+the IK returns [u; sigma*], sigma* the steering of least residual (derivation.steered_inverse).
 """
 
 from __future__ import annotations
