@@ -180,9 +180,9 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
 
 
 def _inverse_rule(ctx: Context, text: str | None, robot: Robot) -> InverseRule:
-    """``[robot] inverse``: the IK rule, by default the forward model's kind (the contact
-    inverse for a contact robot without steering inputs, the rolling one otherwise)."""
+    """``[robot] inverse``: the IK rule, by default contact for a contact robot unsteered."""
     contact = robot.forward is ForwardRule.CONTACT
+    unsupported = bool(robot.steered) and (len(robot.driven) < 2 or len(robot.steer_inputs) > 2)
     if text is None:
         return InverseRule.CONTACT if contact and not robot.steered else InverseRule.ROLLING
     try:
@@ -194,10 +194,10 @@ def _inverse_rule(ctx: Context, text: str | None, robot: Robot) -> InverseRule:
     if rule is InverseRule.CONTACT and not contact:
         raise ctx.fail("robot.inverse", "'contact' inverts the contact model: it needs "
                        "robot.forward = 'contact'")
-    if rule is InverseRule.CONTACT and robot.steered:
-        raise ctx.fail("robot.inverse", "'contact' is derived for robots without steered "
-                       "wheels only (their steering angles come from the rolling model): "
-                       "remove it, or set inverse = 'rolling'")
+    if rule is InverseRule.CONTACT and unsupported:
+        raise ctx.fail("robot.inverse", "'contact' with steered wheels is derived for one or "
+                       f"two steering inputs and two driven wheels or more (this robot: "
+                       f"{len(robot.steer_inputs)}, {len(robot.driven)}): set inverse = 'rolling'")
     return rule
 
 
