@@ -6,7 +6,8 @@ as its kind (``symkin.wheels``) reads it."""
 from __future__ import annotations
 
 import re
-from typing import Any
+from enum import Enum
+from typing import Any, TypeVar
 
 import sympy as sp
 
@@ -15,6 +16,8 @@ from symkin.description.expressions import ExpressionError, parse_expression
 from symkin.description.names import check_identifier
 from symkin.description.schema import TYPESETTABLE
 from symkin.errors import SymkinError
+
+E = TypeVar("E", bound=Enum)
 
 __all__ = ["Context", "WheelFields", "latex_name"]
 
@@ -47,6 +50,15 @@ class Context:
                 f"{where}.{unknown[0]}" if where else unknown[0],
                 f"unknown field (allowed: {', '.join(sorted(allowed))})",
             )
+
+    def choice(self, text: str, kind: type[E], field: str, what: str) -> E:
+        """``text`` as a member of the enum ``kind`` (by value), or one line naming ``field``:
+        "unknown <what> 'text' (allowed: ...)"."""
+        try:
+            return kind(text)
+        except ValueError:
+            allowed = ", ".join(member.value for member in kind)
+            raise self.fail(field, f"unknown {what} {text!r} (allowed: {allowed})") from None
 
     def text(self, table: dict[str, Any], key: str, where: str, default: str | None = None
              ) -> str:

@@ -119,12 +119,7 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
     ctx.keys(robot_table, _ROBOT_KEYS, "robot")
     name = ctx.identifier(robot_table, "name", "robot")
     forward_text = ctx.text(robot_table, "forward", "robot", ForwardRule.LEAST_SQUARES.value)
-    try:
-        forward = ForwardRule(forward_text)
-    except ValueError:
-        allowed = ", ".join(r.value for r in ForwardRule)
-        raise ctx.fail("robot.forward",
-                       f"unknown rule {forward_text!r} (allowed: {allowed})") from None
+    forward = ctx.choice(forward_text, ForwardRule, "robot.forward", "rule")
     inverse_text = ctx.text(robot_table, "inverse", "robot") if "inverse" in robot_table \
         else None
 
@@ -185,12 +180,7 @@ def _inverse_rule(ctx: Context, text: str | None, robot: Robot) -> InverseRule:
     unsupported = bool(robot.steered) and (len(robot.driven) < 2 or len(robot.steer_inputs) > 2)
     if text is None:
         return InverseRule.CONTACT if contact and not robot.steered else InverseRule.ROLLING
-    try:
-        rule = InverseRule(text)
-    except ValueError:
-        allowed = ", ".join(r.value for r in InverseRule)
-        raise ctx.fail("robot.inverse",
-                       f"unknown rule {text!r} (allowed: {allowed})") from None
+    rule = ctx.choice(text, InverseRule, "robot.inverse", "rule")
     if rule is InverseRule.CONTACT and not contact:
         raise ctx.fail("robot.inverse", "'contact' inverts the contact model: it needs "
                        "robot.forward = 'contact'")
@@ -370,12 +360,7 @@ def _parse_wheel(
     ctx.keys(table, _WHEEL_KEYS, where)
 
     type_text = ctx.text(table, "type", where)
-    try:
-        wtype = WheelType(type_text)
-    except ValueError:
-        allowed = ", ".join(t.value for t in WheelType)
-        raise ctx.fail(f"{where}.type",
-                       f"unknown wheel type {type_text!r} (allowed: {allowed})") from None
+    wtype = ctx.choice(type_text, WheelType, f"{where}.type", "wheel type")
     kind = kind_of(wtype)
     fields = WheelFields(ctx, table, where, wname, names, taken, inputs)
 

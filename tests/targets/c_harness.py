@@ -14,7 +14,7 @@ from symkin.targets.c.runner import CRunner
 from symkin.verify.reference import call_numpy
 
 __all__ = ["STRICT", "CLibrary", "write_header", "check_program", "beyond_steering_limit",
-           "not_achievable"]
+           "not_achievable", "twist_miss"]
 
 
 def write_header(model, folder: Path, precision: str = "double") -> Path:
@@ -48,17 +48,23 @@ def beyond_steering_limit(model, spec, args, expected) -> bool:
         abs(float(np.ravel(expected)[inputs.index(s)])) > limit for s, limit in limits.items())
 
 
+def twist_miss(numpy_module, spec, args, result, params) -> float:
+    """How far FK of an IK ``result`` misses the twist the IK was asked for, relative (the
+    NumPy module's FK, checked against the model elsewhere); 0 for an IK that cannot miss."""
+    if not spec.unachievable:
+        return 0.0
+    if spec.name == "ik_local":
+        asked, got = args[0], numpy_module.fk_local(result, params)
+    else:
+        asked, got = args[1], numpy_module.fk_global(args[0], result, params)
+    return float(np.linalg.norm(asked - got) / np.linalg.norm(asked))
+
+
 def not_achievable(numpy_module, spec, args, expected, params) -> bool:
     """Whether the C IK must return ERR_UNACHIEVABLE (outputs written): the contact inverse
     asked for a twist that FK of its result (``expected``, the NumPy module's) misses by far
     more than either precision's tolerance."""
-    if not spec.unachievable:
-        return False
-    if spec.name == "ik_local":
-        asked, got = args[0], numpy_module.fk_local(expected, params)
-    else:
-        asked, got = args[1], numpy_module.fk_global(args[0], expected, params)
-    return bool(np.linalg.norm(asked - got) > 1e-3 * np.linalg.norm(asked))
+    return twist_miss(numpy_module, spec, args, expected, params) > 1e-3
 
 
 def _c_array(values) -> str:

@@ -18,6 +18,7 @@ from symkin.verify.reference import (
     relative_error,
 )
 from tests.conftest import PRESETS, model_of
+from tests.targets.c_harness import twist_miss
 
 
 def _recorded(fn, *args, **kwargs):
@@ -36,18 +37,12 @@ def _beyond_steering_limit(model, spec, ref) -> bool:
 
 
 def _missed(mod, spec, args, ref, params) -> bool:
-    """Whether the contact IK's result (the 30-digit ``ref``) misses the asked twist: FK of it
-    (the module's, checked against the model elsewhere) off by more than 1e-6 relative; a miss
-    between the module's tolerance (1e-9) and that would make the warning ambiguous."""
-    if not spec.unachievable:
-        return False
-    if spec.name == "ik_local":
-        asked, got = args[0], mod.fk_local(ref, params)
-    else:
-        asked, got = args[1], mod.fk_global(args[0], ref, params)
-    miss = np.linalg.norm(asked - got) / np.linalg.norm(asked)
+    """Whether the contact IK's result (the 30-digit ``ref``) misses the asked twist by more
+    than 1e-6 relative; a miss between the module's tolerance (1e-9) and that would make the
+    warning ambiguous."""
+    miss = twist_miss(mod, spec, args, ref, params)
     assert not 1e-9 < miss <= 1e-6, (spec.name, miss)
-    return bool(miss > 1e-6)
+    return miss > 1e-6
 
 
 @pytest.mark.parametrize("name", PRESETS)
