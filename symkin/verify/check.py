@@ -277,11 +277,14 @@ def run_check(model: KinematicModel, samples: int = 20, seed: int = 0,
     # matrix J# inverts (wheels almost on one line, a wheel near the centre of rotation)
     kappas = [max(1.0, float(np.linalg.norm(ik, 2) * np.linalg.norm(fk, 2)))
               for ik, fk in zip(references["jacobian_ik"], references["jacobian_fk"])]
+    kappas_ik = kappas if model.inverse.kind != "contact" else [
+        max(kappa, _normal_equations_condition(fk, model.inverse.rank))
+        for kappa, fk in zip(kappas, references["jacobian_fk"])]
     rows = []
     with temporary_folder("symkin-check-") as tmp:
         try:
-            rows = _check_in(model, draws, specs, references, kappas, targets, generated,
-                             tmp, notices)
+            rows = _check_in(model, draws, specs, references, (kappas, kappas_ik), targets,
+                             generated, tmp, notices)
         except SymkinError as exc:  # the user never saw the temporary folder: name the file
             raise SymkinError(_untemporary(str(exc), tmp, model)) from None
         except OSError as exc:  # e.g. a full $TMPDIR while rendering or compiling
@@ -302,12 +305,22 @@ def _untemporary(text: str, tmp: Path, model: KinematicModel) -> str:
                   lambda m: f"{m.group(1) or 'the files'} (rendered from {source})", text)
 
 
+def _normal_equations_condition(jsharp: np.ndarray, rank: int) -> float:
+    """kappa(K)^2 over K's ``rank`` largest singular values, K = J# the contact FK (3 x n): the
+    contact inverse solves normal equations ((K^T K)^-1 K^T, K^T (K K^T)^-1), whose rounding
+    grows with the square of K's condition."""
+    singular = np.linalg.svd(np.asarray(jsharp, dtype=float), compute_uv=False)[:rank]
+    return float((singular[0] / singular[-1]) ** 2)
+
+
 def _check_in(model: KinematicModel, draws: list, specs: list,
-              references: dict[str, list[np.ndarray]], kappas: list[float],
-              targets: list[str], generated: Path | None, tmp: Path, notices: list[str]
-              ) -> list[CheckRow]:
-    """``run_check``'s comparisons, with ``tmp`` the folder the targets are rendered into
-    and ``references`` each function's reference outputs at ``draws``."""
+              references: dict[str, list[np.ndarray]],
+              conditions: tuple[list[float], list[float]], targets: list[str],
+              generated: Path | None, tmp: Path, notices: list[str]) -> list[CheckRow]:
+    """``run_check``'s comparisons, with ``tmp`` the folder the targets are rendered into,
+    ``references`` each function's reference outputs at ``draws`` and ``conditions`` the
+    samples' kappas: of every function, and of the IK (the contact inverse's are squared)."""
+    kappas, kappas_ik = conditions
     rows: list[CheckRow] = []
     runners = _runners(model, targets, generated, tmp, notices)
     _check_defaults(model, runners, generated)
@@ -318,7 +331,8 @@ def _check_in(model: KinematicModel, draws: list, specs: list,
             worst = (0.0, TOLERANCE)
             if not getattr(runner, "functions", False):
                 continue
-            for s, ref, kappa in zip(draws, refs, kappas):
+            conditions = kappas_ik if spec.name in ("ik_local", "ik_global") else kappas
+            for s, ref, kappa in zip(draws, refs, conditions):
                 status, value = runner.call(spec, call_args(spec, s), s.params,
                                             prepared=prepared)
                 if status == CRunner.ERR_STEER_LIMIT and _beyond_steering_limit(
@@ -331,7 +345,7 @@ def _check_in(model: KinematicModel, draws: list, specs: list,
                     worst = (err, TOLERANCE * kappa)
             rows.append(CheckRow(spec.name + ("_prepared" if prepared else ""),
                                  runner.name, *worst))
-    rows += [CheckRow(*row) for row in achievability_rows(model, runners, draws, kappas,
+    rows += [CheckRow(*row) for row in achievability_rows(model, runners, draws, kappas_ik,
                                                           TOLERANCE)]
     rows += _comparison_rows(runners, notices)
     numpy_runner = next((r for r in runners if r.name == "numpy"), None)
@@ -376,9 +390,10 @@ def format_table(model: KinematicModel, rows: list[CheckRow]) -> str:
             tolerance = r.tolerance
             line += f"  {r.error:>10.2e} {'ok' if r.passed else 'FAIL':>5}"
         lines.append(line + f"  {tolerance:9.0e}")
-    lines.append("  (tolerance 1e-12 x kappa, kappa = |J|_2 |J#|_2 at the worst sample; finite "
-                 "differences 1e-6 x kappa" + ("; MJCF 1e-8, 9 digits" if "mjcf" in targets
-                                               else "") + ")")
+    contact = "; the contact IK: kappa(K)^2, K = J#" if model.inverse.kind == "contact" else ""
+    lines.append("  (tolerance 1e-12 x kappa, kappa = |J|_2 |J#|_2 at the worst sample" + contact
+                 + "; finite differences 1e-6 x kappa" + ("; MJCF 1e-8, 9 digits" if "mjcf"
+                                                           in targets else "") + ")")
     failed = [r for r in rows if not r.passed]
     lines.append(f"  all {len(rows)} checks pass" if not failed else
                  "  {} of {} checks FAIL: {}".format(
