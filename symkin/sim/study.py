@@ -63,8 +63,9 @@ def model_robot(robot: Robot, which: str | None = None, ik: str | None = None) -
                           f"{robot.name} is simulated with forward = {robot.forward.value!r} "
                           "(give --model contact, or describe it with forward = 'contact')")
     if ik == "contact" and robot.steered:
-        raise SymkinError(f"{robot.name}: --ik contact is derived for robots without steered "
-                          "wheels only (their steering angles come from the rolling model)")
+        raise SymkinError(f"{robot.name}: --ik contact is for robots without steered wheels "
+                          "(a steered robot's contact inverse is asked for in its description: "
+                          "[robot] inverse = 'contact')")
     return dataclasses.replace(robot, inverse=InverseRule(ik))
 
 
@@ -73,12 +74,13 @@ def twist_normal(model: KinematicModel, module: ModuleType, params: Mapping[str,
     """The unit normal n (3,) of the plane n . (vx, vy, omega) = 0 of the body twists that
     the contact inverse realises at ``params``: K's left null vector, with K (3 x N) the
     module's contact FK ``fk_local`` of the unit wheel-speed vectors. None (no crab angle)
-    for the rolling IK, for rank K != 2 (every twist achievable, or no plane) and for the
-    ideal plane vy = 0."""
-    if model.inverse.kind != "contact":
+    for the rolling IK, for rank K != 2 (every twist achievable, or no plane), for the
+    ideal plane vy = 0 and for a robot with steering inputs (its contact inverse chooses the
+    steering, so its twists form no fixed plane: the heading follows the tangent)."""
+    if model.inverse.kind != "contact" or model.steers:
         return None
     k = np.column_stack([np.asarray(module.fk_local(e, params), dtype=float)
-                         for e in np.eye(module.N_INPUTS)])
+                         for e in np.eye(len(model.speeds))])
     left, values, _ = np.linalg.svd(k)
     rank = int(np.sum(values > _NULL_TOL * values[0]))
     if rank != 2:

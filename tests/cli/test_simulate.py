@@ -41,7 +41,8 @@ def test_simulate_monte_carlo(capsys):
      "forward = 'least-squares' (give --model contact, or describe it with forward = "
      "'contact')"),
     (["simulate", "car4", "--trajectory", "circle", "--model", "contact", "--ik", "contact"],
-     "car4: --ik contact is derived for robots without steered wheels only"),
+     "car4: --ik contact is for robots without steered wheels (a steered robot's contact "
+     "inverse is asked for in its description: [robot] inverse = 'contact')"),
 ])
 def test_simulate_mistakes_are_one_line(capsys, argv, message):
     code, _, err = run(capsys, *argv)

@@ -171,7 +171,7 @@ def test_the_ik_choice_is_refused_where_the_contact_inverse_cannot_be_derived():
     robot = load_robot("diffdrive")
     with pytest.raises(SymkinError, match="--ik contact inverts the contact model"):
         study.model_robot(robot, None, "contact")
-    with pytest.raises(SymkinError, match="without steered wheels only"):
+    with pytest.raises(SymkinError, match="is for robots without steered wheels"):
         study.model_robot(load_robot("car4"), "contact", "contact")
     assert study.model_robot(robot, "contact").inverse.value == "contact"
     assert study.model_robot(robot, "contact", "rolling").inverse.value == "rolling"
@@ -197,3 +197,20 @@ def test_a_parallel_yaw_crabs_by_its_yaw_angle_on_any_path():
         aligned = study.run_trajectory(model, module, trajectory, 0.01, "euler")
         assert float(run.metrics()["rmse"]) == pytest.approx(float(aligned.metrics()["rmse"]),
                                                              rel=1e-6)
+
+
+def test_a_steered_contact_inverse_gets_no_crab_plane_from_its_steering_input():
+    """The kart's contact inverse chooses its steering: its twists form no fixed plane, and its
+    steering input is not a wheel speed to build K from (that read 1 rad of steering, beyond
+    the 30 deg limit, and offset the heading by a plane that does not exist)."""
+    import warnings
+
+    from tests.conftest import ROOT
+
+    model = derive(load_robot(ROOT / "tests" / "corpus" / "good" / "kart.toml"))
+    assert model.inverse.kind == "contact" and model.steers
+    module = numpy_module(model)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no steering-limit warning from building K
+        assert study.twist_normal(model, module, {}) is None
+        assert study.commanded_trajectory(model, module, circle(), {}) == circle()
