@@ -118,8 +118,9 @@ def _zeros(divisors: list[sp.Expr], s: sp.Symbol, exact: sp.Expr) -> list[float]
              if abs(_values([g.subs(s, sign * exact)], s, 0)[0]) < 1e-25]
     n = max(2, math.ceil(2 * limit / _STEP)) + 1
     grid = [-limit + 2 * limit * k / (n - 1) for k in range(n)]
-    table = [_floats(divisors, s, x, fast) for fast in [sp.lambdify(s, divisors, "math")]
-             for x in grid]
+    # docstring_limit=0: lambdify would otherwise print every divisor into a docstring
+    fast = sp.lambdify(s, divisors, "math", docstring_limit=0)
+    table = [_floats(divisors, s, x, fast) for x in grid]
     for j, g in enumerate(divisors):
         values = [row[j] for row in table]
         scale = max((abs(v) for v in values if math.isfinite(v)), default=1.0)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import warnings
 
+import mpmath
 import numpy as np
 import pytest
 import sympy as sp
@@ -176,3 +177,32 @@ def test_poles_of_a_given_j_sharp(tmp_path, entry, poles):
     (s,) = robot.steer_inputs
     found = steering_poles(robot, Staged.of(sp.Matrix([[entry(s), 1]])))
     assert sorted(found.get(s, [])) == pytest.approx(sorted(poles), abs=1e-12)
+
+
+# -- the search's fallbacks, directly (the robot fuzz reached them only with its long run) ----
+
+def test_a_divisor_double_cannot_evaluate_is_evaluated_in_mpmath():
+    """The grid evaluates the divisors in double; a square root of a negative (ValueError) or a
+    division by zero (ZeroDivisionError) sends the whole point to mpmath, where what is not
+    real is NaN and the rest keep their values."""
+    from symkin.derivation.singular import _floats
+
+    s = sp.Symbol("s", real=True)
+    exprs = [sp.sqrt(s), 1 / s, sp.cos(s)]
+    fast = sp.lambdify(s, exprs, "math")
+    below = _floats(exprs, s, -1.0, fast)
+    assert math.isnan(below[0]) and below[1:] == [-1.0, pytest.approx(math.cos(1.0), abs=1e-15)]
+    at_zero = _floats(exprs, s, 0.0, fast)
+    assert at_zero[0] == 0.0 and math.isnan(at_zero[1]) and at_zero[2] == 1.0
+    assert _floats(exprs, s, 4.0, fast) == [2.0, 0.25, pytest.approx(math.cos(4.0), abs=1e-15)]
+
+
+def test_a_bracket_with_a_zero_at_an_end_returns_that_end():
+    from symkin.derivation.singular import _bisect
+
+    assert _bisect(lambda x: x, 0, 1) == 0
+    assert _bisect(lambda x: x - 1, 0, 1) == 1
+    assert _bisect(lambda x: x * x + 1, -1, 1) is None  # no sign change: no zero claimed
+    with mpmath.workdps(30):  # as the search runs it
+        root = _bisect(lambda x: x * x - 2, 0, 2)
+        assert abs(root - mpmath.sqrt(2)) < mpmath.mpf(10) ** -25

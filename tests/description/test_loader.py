@@ -224,3 +224,75 @@ def test_wheels_carry_their_urdf_joints(tmp_path):
         ("ns/wheel_left_joint", None), (None, None)]
     swerve = load_robot("swerve4")
     assert all(w.joint is None and w.steer_joint is None for w in swerve.wheels)
+
+
+# -- refusals the robot and document fuzz reached only with their long run, directly ---------
+
+_P = {"r": {"value": 0.05, "unit": "m"}, "W": {"value": 0.2, "unit": "m"}}
+
+
+def _fixed(name, x, y, beta, **extra):
+    return {"name": name, "type": "fixed", "x": x, "y": y, "beta": beta, "radius": "r",
+            "driven": True, **extra}
+
+
+_AXLE = [_fixed("l", "0", "W", "0"), _fixed("rr", "0", "-W", "pi")]
+
+
+def _steered(**extra):
+    return {"name": "s", "type": "steered", "x": "W", "y": "0", "beta": "pi/2", "radius": "r",
+            "driven": False, "steer_limit": "30deg", **extra}
+
+
+@pytest.mark.parametrize("doc, message", [
+    ({"robot": 3, "parameters": _P, "wheels": _AXLE}, "robot: expected a table, got int"),
+    ({"robot": {"name": "t"}, "parameters": 3, "wheels": _AXLE},
+     "parameters: expected a table, got int"),
+    ({"robot": {"name": "t"}, "parameters": {"r": {**_P["r"], "description": 5}},
+      "wheels": _AXLE}, "parameters.r.description: expected a string, got int"),
+    ({"robot": {"name": "t"}, "parameters": _P, "wheels": [*_AXLE, _steered(steer_input="2x")]},
+     "wheels[2] (s).steer_input: '2x' is not an identifier (letters, digits and '_', "
+     "starting with a letter)"),
+    ({"robot": {"name": "t"}, "parameters": _P, "wheels": [*_AXLE, _steered(steer_input=5)]},
+     "wheels[2] (s).steer_input: expected a string, got int"),
+    ({"robot": {"name": "t"}, "parameters": _P,
+      "wheels": [_fixed("l", "0", "W", "0", radius="r +"), _AXLE[1]]},
+     "wheels[0] (l).radius: expected a number, name or '(' at column 3, found end of text in "
+     "'r +'"),
+    ({"robot": {"name": "t"}, "parameters": _P,
+      "wheels": [_fixed("l", "0", "W", "atan2(W W)"), _AXLE[1]]},
+     "wheels[0] (l).beta: expected ')' at column 8, found 'W'"),
+    ({"robot": {"name": "t"}, "parameters": _P,
+      "wheels": [_fixed("l", "0", "W", "atan2(W, )"), _AXLE[1]]},
+     "wheels[0] (l).beta: expected a number, name or '(' at column 9, found ')'"),
+    # three fixed wheels whose axles meet in no common point: not even a rotation is left
+    ({"robot": {"name": "t"}, "parameters": _P, "wheels": [
+        _fixed("a", "W", "0", "0"), _fixed("b", "-W", "W", "0"), _fixed("c", "0", "-W", "pi/2")]},
+     "wheels: the fixed wheels allow no motion at all (set robot.forward = 'contact' to model "
+     "a robot that moves by slipping)"),
+    ({"robot": {"name": "t"}, "parameters": _P,
+      "wheels": [*_AXLE, {**_steered(), "x": "0", "y": "0"}]},
+     "wheels: the admissible motions have no regular parametrisation at the nominal "
+     "configuration (e.g. a steered wheel on the axle of the fixed wheels)"),
+])
+def test_a_wrong_document_is_refused_in_one_line_naming_the_field(doc, message):
+    from symkin import derive
+    from symkin.description import parse_robot
+
+    with pytest.raises(SymkinError) as refused:
+        derive(parse_robot(doc, "f.toml"))
+    assert str(refused.value).startswith("f.toml: ") and "\n" not in str(refused.value)
+    assert str(refused.value).removeprefix("f.toml: ").split(" in 'atan2")[0] == message
+
+
+def test_the_contact_model_needs_no_regular_parametrisation_of_the_ideal_motions():
+    """The last document above under the contact model: no Sigma, a contact FK all the same
+    (2 driven wheels: a 3 x 2 J#)."""
+    from symkin import derive
+    from symkin.description import parse_robot
+
+    doc = {"robot": {"name": "t", "forward": "contact"}, "parameters": _P,
+           "wheels": [*_AXLE, {**_steered(), "x": "0", "y": "0"}]}
+    model = derive(parse_robot(doc, "f.toml"))
+    assert model.sigma is None and model.contact is not None
+    assert model.jsharp.value.shape == (3, 2)

@@ -110,13 +110,18 @@ def test_host_program_is_clean_under_address_and_undefined_sanitizers(name, tmp_
     assert "runtime error" not in result.stderr and "0 mismatches" in result.stdout
 
 
+@pytest.mark.parametrize("precision", ["double", "float"])
 @pytest.mark.parametrize("name", PRESETS)
-def test_cppcheck_reports_nothing(name, tmp_path):
+def test_cppcheck_reports_nothing(name, precision, tmp_path):
+    """cppcheck in each precision the header is built in (one configuration each: left to
+    itself, cppcheck analyses every combination of the header's #if's it finds, a third
+    longer than these two together, and never with the precision set to float)."""
     cppcheck = require_tool("cppcheck")
     header = write_header(model_of(name), tmp_path)
     result = subprocess.run(
         [cppcheck, "--enable=warning,style,performance,portability", "--std=c99",
-         "--language=c", "--error-exitcode=1", "--inline-suppr", "--quiet", str(header)],
+         "--language=c", f"-D{name.upper()}_REAL={precision}", "--error-exitcode=1",
+         "--inline-suppr", "--quiet", str(header)],
         capture_output=True, text=True)
     assert result.returncode == 0 and result.stderr.strip() == "", result.stderr
 
