@@ -20,7 +20,7 @@ import importlib
 import importlib.util
 import sys
 import warnings
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, fields
 from pathlib import Path
 from types import ModuleType
@@ -39,7 +39,7 @@ if TYPE_CHECKING:
 
 __all__ = ["Target", "TargetNotApplicable", "NoOptions", "Runner", "BrokenRunner", "Comparison",
            "Entry", "discover", "register", "unregister", "names", "entry", "get", "check_names",
-           "Files", "load_module", "LiveNames", "flags_ignored"]
+           "Files", "load_module", "LiveNames", "flags_ignored", "warns_unachievable"]
 
 Files = list[tuple[str, str]]  # (file name, text), the name relative to DIR/<robot>/
 
@@ -87,6 +87,13 @@ class Runner(Protocol):
     def comparisons(self) -> list[Comparison]: ...
 
     def defaults(self) -> dict[str, float] | None: ...
+
+    def reports_unachievable(self, spec: FunctionSpec, args: list, params: dict,
+                             prepared: bool = False) -> bool:
+        """Whether the target says that the IK ``spec`` at this sample was asked for a twist
+        its contact inverse cannot achieve (C: ``ERR_UNACHIEVABLE``; the Python modules:
+        ``TwistNotAchievableWarning``). Only a runner of a contact inverse is asked."""
+        ...
 
 
 class Target:
@@ -302,6 +309,14 @@ class LiveNames(Sequence[str]):
 
     def __repr__(self) -> str:
         return repr(tuple(self))
+
+
+def warns_unachievable(module: ModuleType, call: Callable[[], object]) -> bool:
+    """Whether ``call()`` warns the generated ``module``'s ``TwistNotAchievableWarning``."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        call()
+    return any(issubclass(w.category, module.TwistNotAchievableWarning) for w in caught)
 
 
 @contextlib.contextmanager

@@ -11,9 +11,6 @@ there; the other forms are exact at every sample.
 from __future__ import annotations
 
 import math
-import warnings
-
-import numpy as np
 
 from symkin.derivation.model import KinematicModel
 from symkin.printing.functions import function_specs
@@ -30,23 +27,6 @@ def _parameters(model: KinematicModel, params: dict[str, float]) -> dict[str, fl
         return params
     return {**params, **{p.name: 0.0 for p in model.robot.parameters
                          if p.misalignment_of is not None}}
-
-
-def _reported(runner, twist: np.ndarray, params: dict, prepared: bool, spec) -> bool:
-    """Whether ``runner`` reports ``twist`` to its IK as not achievable."""
-    if hasattr(runner, "ERR_UNACHIEVABLE"):  # C: the status code
-        return runner.call(spec, [twist], params, prepared=prepared)[0] == \
-            runner.ERR_UNACHIEVABLE
-    module = runner.module
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        if runner.name == "numpy":
-            module.ik_local(twist, module.prepare(params) if prepared else params)
-        elif prepared:
-            module.ik_local_prepared(twist, module.prepare(module.params_vector(params)))
-        else:
-            module.ik_local(twist, module.params_vector(params))
-    return any(issubclass(w.category, module.TwistNotAchievableWarning) for w in caught)
 
 
 def achievability_rows(model: KinematicModel, runners: list, draws: list, kappas: list[float],
@@ -77,7 +57,7 @@ def achievability_rows(model: KinematicModel, runners: list, draws: list, kappas
                     status, u = runner.call(ik, [twist], p, prepared=prepared)
                     status, got = runner.call(fk, [u], p, prepared=prepared)
                     off = relative_error(got, twist) > UNACHIEVABLE_AT
-                    if off and not _reported(runner, twist, p, prepared, ik):
+                    if off and not runner.reports_unachievable(ik, [twist], p, prepared=prepared):
                         missed += 1
             rows.append((f"FK(IK(xi)) = xi, xi = FK(u){suffix}", runner.name, *worst))
             if model.inverse.partial:

@@ -164,6 +164,10 @@ class CRunner:
                 self._ptr(out))
         return int(status), out.reshape(spec.output.shape).astype(np.float64)
 
+    def reports_unachievable(self, spec: FunctionSpec, args: list, params: dict | None,
+                             prepared: bool = False) -> bool:
+        return self.call(spec, args, params, prepared=prepared)[0] == self.ERR_UNACHIEVABLE
+
     def euler_step(self, pose, u, dt, params=None, prepared: bool = False
                    ) -> tuple[int, np.ndarray]:
         pose = np.ascontiguousarray(pose, dtype=self.dtype).copy()

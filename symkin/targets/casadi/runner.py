@@ -7,7 +7,7 @@ from types import ModuleType
 import numpy as np
 
 from symkin.printing.spec import FunctionSpec
-from symkin.targets.base import flags_ignored
+from symkin.targets.base import flags_ignored, warns_unachievable
 
 __all__ = ["CasadiRunner"]
 
@@ -22,6 +22,16 @@ class CasadiRunner:
     def call(self, spec: FunctionSpec, args: list, params: dict, prepared: bool = False
              ) -> tuple[int, np.ndarray]:
         """(0, value); ``prepared``: ``<name>_prepared`` with ``prepare(params)``."""
+        with flags_ignored(self.module):
+            value = self._invoke(spec, args, params, prepared)
+        return 0, np.array(value, dtype=float).reshape(spec.output.shape)
+
+    def reports_unachievable(self, spec: FunctionSpec, args: list, params: dict,
+                             prepared: bool = False) -> bool:
+        return warns_unachievable(self.module,
+                                  lambda: self._invoke(spec, args, params, prepared))
+
+    def _invoke(self, spec: FunctionSpec, args: list, params: dict, prepared: bool):
         positional = [v for a, v in zip(spec.arguments, args) if not a.keyword]
         keyword = [v for a, v in zip(spec.arguments, args) if a.keyword]
         values = self.module.params_vector(params)
@@ -29,9 +39,7 @@ class CasadiRunner:
             fn, values = getattr(self.module, f"{spec.name}_prepared"), self.module.prepare(values)
         else:
             fn = getattr(self.module, spec.name)
-        with flags_ignored(self.module):
-            value = fn(*positional, values, *keyword)
-        return 0, np.array(value, dtype=float).reshape(spec.output.shape)
+        return fn(*positional, values, *keyword)
 
     def defaults(self) -> dict[str, float]:
         return dict(self.module.DEFAULT_PARAMS)

@@ -7,7 +7,7 @@ from types import ModuleType
 import numpy as np
 
 from symkin.printing.spec import FunctionSpec
-from symkin.targets.base import flags_ignored
+from symkin.targets.base import flags_ignored, warns_unachievable
 
 __all__ = ["NumpyRunner"]
 
@@ -22,12 +22,20 @@ class NumpyRunner:
     def call(self, spec: FunctionSpec, args: list, params: dict, prepared: bool = False
              ) -> tuple[int, np.ndarray]:
         """(0, value); ``prepared``: called with ``prepare(params)`` in place of params."""
-        fn = getattr(self.module, spec.name)
         with flags_ignored(self.module):
-            if prepared:
-                params = self.module.prepare(params)
-            value = fn(**{a.name: v for a, v in zip(spec.arguments, args)}, params=params)
+            value = self._invoke(spec, args, params, prepared)
         return 0, np.asarray(value, dtype=float)
+
+    def reports_unachievable(self, spec: FunctionSpec, args: list, params: dict,
+                             prepared: bool = False) -> bool:
+        return warns_unachievable(self.module,
+                                  lambda: self._invoke(spec, args, params, prepared))
+
+    def _invoke(self, spec: FunctionSpec, args: list, params: dict, prepared: bool):
+        if prepared:
+            params = self.module.prepare(params)
+        return getattr(self.module, spec.name)(
+            **{a.name: v for a, v in zip(spec.arguments, args)}, params=params)
 
     def defaults(self) -> dict[str, float]:
         return dict(self.module.DEFAULT_PARAMS)
