@@ -44,7 +44,31 @@ def parse_scalar(text: str, spellings: Spellings) -> sp.Expr:
     text = re.sub(r"(\\(?:sin|cos|tan|cot|sec|csc|arcsin|arccos|arctan|sinh|cosh|tanh|exp|ln|log)"
                   r"(?:\^\{[^{}]*\}|\^[0-9])?)\s+(z_\{[0-9]+\})", r"{\1{\2}}", text)
     text = group_functions(text)
-    return _resolve(_parsed(" ".join(text.split())), found, spellings)
+    text, numbers = _number_placeholders(text, len(found))
+    return _resolve(_parsed(" ".join(text.split())), {**found, **numbers}, spellings)
+
+
+# a number as SymPy's grammar reads one (DIGIT+ ('.' DIGIT+)?), not after \frac, whose
+# unbraced operands are single digits, nor in a subscript (the placeholders z_{N}, y_{0}),
+# after a letter, or inside a number with thousands commas
+_NUMBER_TEXT = re.compile(r"(?<![A-Za-z0-9,.])(?<!\\frac)(?<!\\frac )(?<!_\{)(?<!_)"
+                          r"[0-9]+(?:\.[0-9]+)?(?![0-9]|,[0-9]{3})")
+_NUMBER = "#"  # marks a number placeholder's spelling (no symbol's spelling starts with it)
+
+
+def _number_placeholders(text: str, start: int) -> tuple[str, dict[str, str]]:
+    """Every number of ``text`` as a placeholder ``z_{N}``, N from ``start``; returns (text,
+    placeholder -> '#' + the number). The grammar's ``number`` rule reads a number digit by
+    digit with full-context prediction: a 30-digit float took SymPy's ANTLR parser about a
+    tenth of a second, most of the time of checking a document with many of them."""
+    numbers: dict[str, str] = {}
+
+    def placeholder(match: re.Match) -> str:
+        name = "z_{%d}" % (start + len(numbers))
+        numbers[name] = _NUMBER + match.group(0)
+        return f" {name} "
+
+    return _NUMBER_TEXT.sub(placeholder, text), numbers
 
 
 @functools.lru_cache(maxsize=4096)
@@ -102,6 +126,8 @@ def _resolve(tree: sp.Basic, found: dict[str, str], spellings: Spellings) -> sp.
             spelling = found.get(node.name)
             if spelling is None:
                 raise MathError(f"cannot read {node.name!r}")
+            if spelling.startswith(_NUMBER):  # as the grammar converts it: sympy.Number
+                return sp.Number(spelling.removeprefix(_NUMBER))
             symbol = spellings.get(spelling)
             if symbol is None:
                 unknown.append(spelling)
@@ -113,6 +139,10 @@ def _resolve(tree: sp.Basic, found: dict[str, str], spellings: Spellings) -> sp.
             if name == ATAN2_NAME and len(args) == 2:
                 return sp.atan2(*args, evaluate=False)
             spelling = found.get(name)
+            if spelling is not None and spelling.startswith(_NUMBER) and len(args) == 1:
+                # "2 (a + b)": the parser reads a letter before a parenthesis as a call
+                return sp.Mul(sp.Number(spelling.removeprefix(_NUMBER)), args[0],
+                              evaluate=False)
             if spelling is not None and len(args) == 1:
                 symbol = spellings.get(spelling)
                 if symbol is None and spelling == "H":

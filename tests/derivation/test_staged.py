@@ -31,3 +31,14 @@ def test_term_names_start_with_underscore_and_are_unique():
     namer = TermNamer()
     a, b = namer("g", "G", sp.Integer(1)), namer("g", "G", sp.Integer(2))
     assert a.symbol.name == "_g" and b.symbol.name == "_g_2"
+
+
+def test_a_three_by_three_inverse_with_a_constant_determinant_divides_by_it_directly():
+    """A 3 x 3 whose determinant is a number (here 2) is inverted without a Delta term."""
+    from symkin.derivation.inverse import inverse
+
+    x = sp.Symbol("x", real=True)
+    a = sp.Matrix([[1, x, 0], [0, 1, 0], [0, 0, 2]])
+    inv = inverse(Staged.of(a), TermNamer())
+    assert not any(t.symbol.name.endswith("det") for t in inv.terms)
+    assert sp.simplify(inv.expanded() - a.inv()) == sp.zeros(3, 3)

@@ -250,6 +250,21 @@ def _steered(**extra):
      "parameters: expected a table, got int"),
     ({"robot": {"name": "t"}, "parameters": {"r": {**_P["r"], "description": 5}},
       "wheels": _AXLE}, "parameters.r.description: expected a string, got int"),
+    ({"robot": {"name": "t"}, "parameters": {"r": {**_P["r"], "latex": 5}}, "wheels": _AXLE},
+     "parameters.r.latex: expected a string, got int"),
+    ({"robot": {"name": "t"}, "parameters": {**_P, "delta_x": {"value": 1, "unit": "1"}},
+      "wheels": _AXLE}, "parameters.delta_x: names 'delta_*' are reserved for wheel "
+     "misalignments"),
+    ({"robot": {"name": "t"}, "parameters": _P, "wheels": []},
+     "wheels: missing or empty (need an array of [[wheels]] tables)"),
+    ({"robot": {"name": "t"}, "parameters": _P, "wheels": _AXLE, "physics": 3},
+     "physics: expected a table, got int"),
+    ({"robot": {"name": "t"}, "parameters": _P, "wheels": _AXLE, "physics": {"bogus": 1}},
+     "physics.bogus: unknown field (allowed: armature, com_height, footprint_length, "
+     "footprint_width, friction, inertia_z, mass, servo_gain, steer_gain, timestep, "
+     "torque_limit)"),
+    ({"robot": {"name": "t", "forward": "bogus"}, "parameters": _P, "wheels": _AXLE},
+     "robot.forward: unknown rule 'bogus' (allowed: least-squares, mean, contact)"),
     ({"robot": {"name": "t"}, "parameters": _P, "wheels": [*_AXLE, _steered(steer_input="2x")]},
      "wheels[2] (s).steer_input: '2x' is not an identifier (letters, digits and '_', "
      "starting with a letter)"),
