@@ -57,10 +57,16 @@ def numpy_of(module_root):
 # module on one worker, so that its module fixtures are built once, except in SPREAD, whose
 # tests are long and independent; the longest (HEAVY) are scheduled first so that the workers
 # finish together (a test of minutes started last would run after the other worker stopped)
-SPREAD = ("tests/test_fuzz.py", "tests/docs/test_pages.py")  # each page in a scratch copy
+SPREAD = ("tests/test_fuzz.py", "tests/docs/test_pages.py",  # each page in a scratch copy
+          "tests/targets/test_c_embedded.py")  # one compiler or cppcheck run per test
+# the modules of more than about 20 s (make test's durations), so that none is left to run
+# alone at the end
 HEAVY = ("tests/test_fuzz.py::", "tests/docs/", "tests/test_readme.py::",
          "tests/targets/test_latex.py::", "tests/paper/test_paper.py::",
-         "tests/targets/test_c_embedded.py::")
+         "tests/targets/test_c_embedded.py::", "tests/test_corpus.py::",
+         "tests/derivation/test_steered_inverse.py::", "tests/calibration/",
+         "tests/targets/test_c.py::", "tests/test_interrupts.py::", "tests/sim/",
+         "tests/targets/test_numpy.py::")
 
 
 def pytest_collection_modifyitems(config, items):
