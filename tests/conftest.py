@@ -55,22 +55,26 @@ def numpy_of(module_root):
 
 # pytest-xdist (make test: --dist loadgroup --no-loadscope-reorder) runs the tests of one
 # module on one worker, so that its module fixtures are built once, except in SPREAD, whose
-# tests are long and independent; the longest (HEAVY) are scheduled first so that the workers
-# finish together (a test of minutes started last would run after the other worker stopped)
+# tests are long and independent. HEAVY lists the modules of more than about 20 s (make test's
+# durations), the longest first, and they are scheduled in that order before the rest
+# (longest first: the workers finish together instead of one running a long module alone at
+# the end); the fuzz's and test_c_embedded's single tests then fill in
 SPREAD = ("tests/test_fuzz.py", "tests/docs/test_pages.py",  # each page in a scratch copy
           "tests/targets/test_c_embedded.py")  # one compiler or cppcheck run per test
-# the modules of more than about 20 s (make test's durations), so that none is left to run
-# alone at the end
-HEAVY = ("tests/test_fuzz.py::", "tests/docs/", "tests/test_readme.py::",
-         "tests/targets/test_latex.py::", "tests/paper/test_paper.py::",
-         "tests/targets/test_c_embedded.py::", "tests/test_corpus.py::",
+HEAVY = ("tests/paper/test_paper.py::", "tests/targets/test_latex.py::", "tests/docs/",
+         "tests/test_readme.py::", "tests/test_corpus.py::",
          "tests/derivation/test_steered_inverse.py::", "tests/calibration/",
+         "tests/test_fuzz.py::", "tests/targets/test_c_embedded.py::",
          "tests/targets/test_c.py::", "tests/test_interrupts.py::", "tests/sim/",
          "tests/targets/test_numpy.py::")
 
 
+def _rank(nodeid: str) -> int:
+    return next((i for i, prefix in enumerate(HEAVY) if nodeid.startswith(prefix)), len(HEAVY))
+
+
 def pytest_collection_modifyitems(config, items):
-    items.sort(key=lambda item: not item.nodeid.startswith(HEAVY))
+    items.sort(key=lambda item: _rank(item.nodeid))
     for item in items:
         module = item.nodeid.split("::")[0]
         if module not in SPREAD and item.get_closest_marker("xdist_group") is None:
