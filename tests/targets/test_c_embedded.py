@@ -113,9 +113,9 @@ def test_host_program_is_clean_under_address_and_undefined_sanitizers(name, tmp_
 @pytest.mark.parametrize("precision", ["double", "float"])
 @pytest.mark.parametrize("name", PRESETS)
 def test_cppcheck_reports_nothing(name, precision, tmp_path):
-    """cppcheck in each precision the header is built in (one configuration each: left to
-    itself, cppcheck analyses every combination of the header's #if's it finds, a third
-    longer than these two together, and never with the precision set to float)."""
+    """cppcheck in each precision the header is built in, one configuration each (left to
+    itself, cppcheck analyses the combinations of the header's #if's it finds, none of them
+    with the precision set to float)."""
     cppcheck = require_tool("cppcheck")
     header = write_header(model_of(name), tmp_path)
     result = subprocess.run(
