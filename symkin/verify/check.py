@@ -331,8 +331,8 @@ def _check_in(model: KinematicModel, draws: list, specs: list,
             worst = (0.0, TOLERANCE)
             if not getattr(runner, "functions", False):
                 continue
-            conditions = kappas_ik if spec.name in ("ik_local", "ik_global") else kappas
-            for s, ref, kappa in zip(draws, refs, conditions):
+            spec_kappas = kappas_ik if spec.name in ("ik_local", "ik_global") else kappas
+            for s, ref, kappa in zip(draws, refs, spec_kappas):
                 status, value = runner.call(spec, call_args(spec, s), s.params,
                                             prepared=prepared)
                 if status == CRunner.ERR_STEER_LIMIT and _beyond_steering_limit(
