@@ -34,8 +34,8 @@ from symkin.derivation.evaluate import numeric_rows
 from symkin.derivation.inverse import entry_terms, gram, inverse
 from symkin.derivation.simplify import fewer_ops, tidy_matrix
 from symkin.derivation.singular import require_regular_steering
-from symkin.derivation.staged import Staged, Term, TermNamer
-from symkin.derivation.steered_inverse import steered_contact_inverse
+from symkin.derivation.staged import Iterated, Staged, Term, TermNamer
+from symkin.derivation.steered_inverse import NotDerived, steered_contact_inverse
 from symkin.derivation.structure import (
     StructuralClass,
     classify,
@@ -104,6 +104,9 @@ class KinematicModel:
     structure: StructuralClass
     contact: ContactRows | None = None  # the residual rows of forward = "contact"
     inverse: InverseSolution = ROLLING  # how ``ik`` is derived (robot.inverse)
+    # ``ik`` with its fixed iteration as a loop (the steered contact inverse; else None): what
+    # the targets print, ``ik`` being the same unrolled
+    ik_iterated: Iterated | None = None
     _cache: dict = field(default_factory=dict, compare=False, repr=False)
 
     twist = TWIST
@@ -435,10 +438,15 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
 
     require_regular_steering(robot, jsharp)  # no pole within a steering limit
     inverse = ROLLING
+    iterated = None
     if robot.inverse is InverseRule.CONTACT and rows is not None and steers:
-        rolling = _inverse_kinematics(robot, J, twist, speeds, wheel_speed, namer)
-        ik, inverse = steered_contact_inverse(robot, rows, jsharp, rolling, namer, generic,
-                                              twist)
+        ik = _inverse_kinematics(robot, J, twist, speeds, wheel_speed, namer)
+        try:
+            ik, inverse, iterated = steered_contact_inverse(robot, rows, jsharp, ik, namer,
+                                                            generic, twist)
+        except NotDerived:
+            if robot.inverse_declared:
+                raise  # asked for; only the default falls back to the rolling IK
     elif robot.inverse is InverseRule.CONTACT and rows is not None:
         ik, inverse = contact_inverse(jsharp, namer, generic, twist)
     else:
@@ -465,7 +473,7 @@ def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
         sigma=None if sigma is None else sp.ImmutableMatrix(sigma), free=free,
         forward=forward, jsharp=jsharp, ik=ik, fk=fk, fk_global=fk_global,
         ik_global=ik_global, dfdq=dfdq, dfdu=dfdu, structure=structure, contact=rows,
-        inverse=inverse,
+        inverse=inverse, ik_iterated=iterated,
     )
 
 

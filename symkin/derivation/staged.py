@@ -17,7 +17,7 @@ import sympy as sp
 
 from symkin.derivation.evaluate import evaluate_exprs
 
-__all__ = ["Term", "Staged", "TermNamer"]
+__all__ = ["Term", "Staged", "TermNamer", "Iterated"]
 
 
 @dataclass(frozen=True)
@@ -36,13 +36,18 @@ class TermNamer:
         self._used: set[str] = set()
 
     def __call__(self, name: str, latex: str, expr: sp.Expr) -> Term:
+        return Term(self.symbol(name), sp.sympify(expr), latex)
+
+    def symbol(self, name: str) -> sp.Symbol:
+        """A fresh symbol ``_name`` (``_name_2``, ... when taken): a term's, or a local that
+        no term defines (the state of an ``Iterated``)."""
         base, n = f"_{name}", 1
         symbol_name = base
         while symbol_name in self._used:
             n += 1
             symbol_name = f"{base}_{n}"
         self._used.add(symbol_name)
-        return Term(sp.Symbol(symbol_name, real=True), sp.sympify(expr), latex)
+        return sp.Symbol(symbol_name, real=True)
 
 
 def _diff(matrix: sp.MatrixBase, var: sp.Symbol) -> sp.ImmutableMatrix:
@@ -142,3 +147,36 @@ class Staged:
                 col += _diff(self.value, s) * ds
             columns.append(col)
         return self.then(sp.Matrix.hstack(*columns), new_terms)
+
+
+@dataclass(frozen=True)
+class Iterated:
+    """A column computed by a fixed iteration: ``before`` (its value: the start of ``state``),
+    ``count`` repetitions of ``body`` (its value: the next ``state``; its terms read the
+    state, the arguments and the parameters), then ``after`` (over the final state). The
+    targets print the repetitions as a loop (``note``: what they do, for its comment);
+    ``unrolled`` is the same computation as one ``Staged``."""
+
+    before: Staged
+    state: tuple[sp.Symbol, ...]
+    body: Staged
+    count: int
+    after: Staged
+    note: str
+
+    def unrolled(self, namer: TermNamer) -> Staged:
+        """The repetitions one after the other (repetition k's terms renamed ``_<name>_k``,
+        LaTeX ``<latex>^{(k)}``), then ``after``."""
+        terms = list(self.before.terms)
+        current = list(self.before.value)
+        for k in range(1, self.count + 1):
+            mapping: dict[sp.Basic, sp.Basic] = dict(zip(self.state, current))
+            for t in self.body.terms:
+                renamed = namer(f"{t.symbol.name[1:]}_{k}", f"{{{t.latex}}}^{{({k})}}",
+                                t.expr.xreplace(mapping))
+                mapping[t.symbol] = renamed.symbol
+                terms.append(renamed)
+            current = [e.xreplace(mapping) for e in self.body.value]
+        final = dict(zip(self.state, current))
+        terms += [Term(t.symbol, t.expr.xreplace(final), t.latex) for t in self.after.terms]
+        return Staged(tuple(terms), sp.ImmutableMatrix(self.after.value.xreplace(final)))

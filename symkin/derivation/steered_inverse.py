@@ -28,11 +28,15 @@ n . xi in closed form (which make every achievable twist exact before any step):
     step = -H_s^-1 g, each component within +-STEP_CAP rad, sigma within its limit (an
            unlimited input within +-pi/2).
 
-For rank K = 3 every twist is achievable at any steering: sigma* is the rolling IK's steering
-clipped to the limits. Rank 1 (a single driven wheel) is refused. For m > 1 the zero set of
-the residual is a curve, along which the Hessian of r is singular: each step also tries the
-least-norm step onto the zero set of p (-p grad p / |grad p|^2, Gauss-Newton on p) and keeps
-the one of the two of least residual (also for m = 1 without the closed-form roots). The
+Only rank K = 2 is derived (``NotDerived`` otherwise): with a single driven wheel K has rank
+1; with rank 3, K(sigma) is singular where the driven wheels' rolling rows line up (driving
+straight, for a steered driven wheel beside a fixed axle), where K^-1 xi has no value. For
+m > 1 the zero set of the residual is a curve, along which the Hessian of r is singular: each
+step also tries the least-norm step onto the zero set of p (-p grad p / |grad p|^2,
+Gauss-Newton on p) and keeps the one of the two of least residual (also for m = 1 without
+the closed-form roots). Residuals within ``TIE`` |xi|^2 are a tie, which the earlier candidate
+wins (the closed-form root nearer the rolling IK's steering first): two exact steerings are
+not told apart by rounding. The targets print the steps as a loop (``Iterated``). The
 steps are written for any m; the loader allows m <= 2 (tested on the kart with independently
 steered front wheels: tests/derivation/test_steered_inverse.py).
 """
@@ -47,17 +51,23 @@ from symkin.derivation import numeric
 from symkin.derivation.contact import ContactRows
 from symkin.derivation.contact_inverse import InverseSolution, contact_inverse, structural_rank
 from symkin.derivation.inverse import inverse
-from symkin.derivation.staged import Staged, Term, TermNamer
+from symkin.derivation.staged import Iterated, Staged, Term, TermNamer
 from symkin.description.schema import Robot
 from symkin.errors import SymkinError
 
-__all__ = ["STEPS", "steered_contact_inverse"]
+__all__ = ["STEPS", "NotDerived", "steered_contact_inverse"]
 
 GRID = {1: 8, 2: 4}  # grid points per steering input of the start, by m (else none)
 STEPS = 6  # Newton steps (measured on the kart: see tests/derivation/test_steered_inverse.py)
 STEP_CAP = sp.Rational(3, 10)  # rad: the largest change of a steering input in one step
 _FLOOR = 1e-6  # c: the Hessian's smallest eigenvalue kept, per |xi|^2
+TIE = 1e-20  # residuals within TIE |xi|^2 are equal (relative residual 1e-10: exact)
 _TINY = 1e-30  # keeps the floor positive at xi = 0 (representable in float)
+
+
+class NotDerived(SymkinError):
+    """The steered contact inverse does not apply to this robot (why, in the message): an
+    error where the description asks for it, the rolling IK where it is only the default."""
 
 
 def _max(a: sp.Expr, b: sp.Expr) -> sp.Expr:
@@ -89,7 +99,7 @@ def _normal(rows: ContactRows, generic: dict, source: str) -> sp.Matrix:
         if numeric.rank([numeric_rows[j] for j in chosen + [i]], tol=1e-9) > len(chosen):
             chosen.append(i)
     if len(chosen) != 2:
-        raise SymkinError(f"{source}: robot.inverse: the driven wheels' rolling rows have rank "
+        raise NotDerived(f"{source}: robot.inverse: the driven wheels' rolling rows have rank "
                           f"{len(chosen)}, the contact FK rank 2: not a steered contact robot "
                           "this inverse is derived for (set inverse = 'rolling')")
     n_a = sp.Matrix(a.row(chosen[0])).T.cross(sp.Matrix(a.row(chosen[1])).T)
@@ -102,53 +112,53 @@ def _bounds(robot: Robot) -> list[sp.Expr]:
     return [limits[s] if limits.get(s) is not None else sp.pi / 2 for s in robot.steer_inputs]
 
 
-def _newton_step(k: int, sigma: list[sp.Symbol], steers: tuple[sp.Symbol, ...],
+def _newton_step(sigma: tuple[sp.Symbol, ...], steers: tuple[sp.Symbol, ...],
                  n: sp.Matrix, twist: sp.Matrix, bounds: list[sp.Expr], namer: TermNamer,
                  root_step: bool) -> tuple[list[Term], list[sp.Symbol]]:
-    """The terms of step ``k`` from ``sigma`` (the current steering terms) and the next: the
-    Newton step, or with ``root_step`` the one of it and the root step on p of least
-    residual."""
+    """The terms of one step from the steering ``sigma`` (the loop's state) and the next
+    steering: the Newton step, or with ``root_step`` the one of it and the root step on p of
+    least residual (LaTeX names carry the step's index k)."""
     m = len(steers)
     at = dict(zip(steers, sigma))
     terms: list[Term] = []
 
     def name(stem: str, latex: str, expr: sp.Expr) -> sp.Symbol:
-        term = namer(f"{stem}{k}", latex % k, expr)
+        term = namer(stem, latex, expr)
         terms.append(term)
         return term.symbol
 
-    nk = [name(f"n{i}_", r"n_{%d,%%d}" % i, n[i].xreplace(at)) for i in range(3)]
-    dn = [[name(f"dn{i}{c}_", r"\partial_{%d} n_{%d,%%d}" % (i, c), n[c].diff(s).xreplace(at))
+    nk = [name(f"n{i}", r"n_{%d,k}" % i, n[i].xreplace(at)) for i in range(3)]
+    dn = [[name(f"dn{i}{c}", r"\partial_{%d} n_{%d,k}" % (i, c), n[c].diff(s).xreplace(at))
            for c in range(3)] for i, s in enumerate(steers)]
     d2n = {}
     for i in range(m):
         for j in range(i, m):
             d2n[i, j] = d2n[j, i] = [
-                name(f"ddn{i}{j}{c}_", r"\partial_{%d%d} n_{%d,%%d}" % (i, j, c),
+                name(f"ddn{i}{j}{c}", r"\partial_{%d%d} n_{%d,k}" % (i, j, c),
                      n[c].diff(steers[i], steers[j]).xreplace(at)) for c in range(3)]
 
     def dot(x: list, y: list) -> sp.Expr:
         return sum((a * b for a, b in zip(x, y)), sp.Integer(0))
 
     xi = list(twist)
-    p = name("p", r"p_{%d}", dot(nk, xi))
-    q = name("q", r"q_{%d}", dot(nk, nk))
-    r = name("r", r"r_{%d}", p**2 / q)
-    pi_ = [name(f"p{i}_", r"p_{%d,%%d}" % i, dot(dn[i], xi)) for i in range(m)]
-    qi = [name(f"q{i}_", r"q_{%d,%%d}" % i, 2 * dot(nk, dn[i])) for i in range(m)]
-    g = [name(f"g{i}_", r"g_{%d,%%d}" % i, (2 * p * pi_[i] - r * qi[i]) / q) for i in range(m)]
+    p = name("p", r"p_{k}", dot(nk, xi))
+    q = name("q", r"q_{k}", dot(nk, nk))
+    r = name("r", r"r_{k}", p**2 / q)
+    pi_ = [name(f"p{i}", r"p_{%d,k}" % i, dot(dn[i], xi)) for i in range(m)]
+    qi = [name(f"q{i}", r"q_{%d,k}" % i, 2 * dot(nk, dn[i])) for i in range(m)]
+    g = [name(f"g{i}", r"g_{%d,k}" % i, (2 * p * pi_[i] - r * qi[i]) / q) for i in range(m)]
     hess = sp.zeros(m, m)
     for i in range(m):
         for j in range(i, m):
             pij = dot(d2n[i, j], xi)
             qij = 2 * (dot(dn[i], dn[j]) + dot(nk, d2n[i, j]))
             hess[i, j] = hess[j, i] = name(
-                f"h{i}{j}_", r"H_{%d%d,%%d}" % (i, j),
+                f"h{i}{j}", r"H_{%d%d,k}" % (i, j),
                 (2 * (pi_[i] * pi_[j] + p * pij) - g[i] * qi[j] - g[j] * qi[i] - r * qij) / q)
     grad = sp.Matrix(g)
     if m > 1:  # projected Newton: an input held at its bound by the gradient stays out of
         # the system (else the free inputs' steps assume it moves, and stall off the minimum)
-        free = [name(f"free{i}_", r"f_{%d,%%d}" % i,
+        free = [name(f"free{i}", r"f_{%d,k}" % i,
                      1 - sp.Heaviside(sigma[i] - bounds[i], 1) * sp.Heaviside(-g[i], 1)
                      - sp.Heaviside(-bounds[i] - sigma[i], 1) * sp.Heaviside(g[i], 1))
                 for i in range(m)]
@@ -161,22 +171,22 @@ def _newton_step(k: int, sigma: list[sp.Symbol], steers: tuple[sp.Symbol, ...],
         bound = hess[i, i] - sum((sp.Abs(hess[i, j]) for j in range(m) if j != i),
                                  sp.Integer(0))
         lowest = bound if lowest is None else _min(lowest, bound)
-    mu = name("mu", r"\mu_{%d}", _max(floor - lowest, sp.Integer(0)))
+    mu = name("mu", r"\mu_{k}", _max(floor - lowest, sp.Integer(0)))
     safe = Staged.of(hess + mu * sp.eye(m))
-    inv = inverse(safe, namer, f"hi{k}_")
+    inv = inverse(safe, namer, "hi")
     terms += inv.terms
-    newton = _moved(sigma, -inv.value * grad, bounds, namer, f"{k}n", terms)
+    newton = _moved(sigma, -inv.value * grad, bounds, namer, "n", terms)
     # the least-norm step onto the zero set of p (Gauss-Newton on p): quadratic where the
     # zero set is a curve (m > 1), where the Hessian of r is singular along it
     if not root_step:
         return terms, newton
     residual = _residual(n, twist)
     gradient = sp.Matrix(pi_)
-    norm = name("pn", r"|\nabla p|_{%d}^2", (gradient.T * gradient)[0] + _TINY)
-    root = _moved(sigma, -p * gradient / norm, bounds, namer, f"{k}p", terms)
-    r_newton = name("rn", r"r_{%d,n}", residual.xreplace(dict(zip(steers, newton))))
+    norm = name("pn", r"|\nabla p|_{k}^2", (gradient.T * gradient)[0] + _TINY)
+    root = _moved(sigma, -p * gradient / norm, bounds, namer, "p", terms)
+    r_newton = name("rn", r"r_{k,n}", residual.xreplace(dict(zip(steers, newton))))
     chosen, best, _ = _better(newton, r_newton, root, residual.xreplace(dict(zip(steers, root))),
-                              namer, f"{k}p")
+                              namer, "p", _tie(twist))
     return terms + chosen, best
 
 
@@ -260,23 +270,39 @@ def _grid_start(sigma: list[sp.Symbol], steers: tuple[sp.Symbol, ...], n: sp.Mat
     if parts is not None:
         root_terms, roots = _roots(parts, twist, bounds[0], namer)
         terms += root_terms
-        candidates = [(root,) for root in roots] + candidates
+        # the root nearer the rolling IK's steering first: of two exact steerings (a tie),
+        # the one nearer the kinematic angle
+        far = namer("rootfar", r"h_{p}", sp.Heaviside(
+            sp.Abs(roots[0] - sigma[0]) - sp.Abs(roots[1] - sigma[0]) - _TINY, 1))
+        near = namer("snear", r"\sigma_{p}", roots[0] + far.symbol * (roots[1] - roots[0]))
+        other = namer("sfar", r"\sigma_{p}'", roots[1] - far.symbol * (roots[1] - roots[0]))
+        terms += [far, near, other]
+        candidates = [(near.symbol,), (other.symbol,)] + candidates
     best_r_symbol = best_r.symbol
+    tie = _tie(twist)
     for index, point in enumerate(candidates, start=1):
         r = residual.xreplace(dict(zip(steers, point)))
         chosen, best, best_r_symbol = _better(best, best_r_symbol, list(point), r, namer,
-                                              f"g{index}")
+                                              f"g{index}", tie)
         terms += chosen
     return terms, best, parts is not None
 
 
-def _better(best: list, best_r: sp.Expr, point: list, r: sp.Expr, namer: TermNamer, tag: str
-            ) -> tuple[list[Term], list[sp.Symbol], sp.Symbol]:
+def _tie(twist: sp.Matrix) -> sp.Expr:
+    """Residuals closer than this are a tie: ``TIE`` |xi|^2 + ``_TINY`` (rounding makes the
+    residual of an exact steering ~1e-32 |xi|^2 in double; two exact steerings must not be
+    told apart by it, or the targets and the 30-digit reference choose different ones)."""
+    return TIE * (twist.T * twist)[0] + _TINY
+
+
+def _better(best: list, best_r: sp.Expr, point: list, r: sp.Expr, namer: TermNamer, tag: str,
+            tie: sp.Expr) -> tuple[list[Term], list[sp.Symbol], sp.Symbol]:
     """Terms for the better of (``best``, its residual ``best_r``) and (``point``, ``r``):
-    ``point`` where r < best_r, else ``best`` (the earlier on a tie)."""
+    ``point`` where r < best_r - tie, else ``best`` (the earlier on a tie)."""
     r_term = namer(f"r{tag}", r"r_{%s}" % tag, r)
-    # 1 where r < best, 0 on a tie or above (H(0) = 1)
-    better = namer(f"better{tag}", r"b_{%s}" % tag, 1 - sp.Heaviside(r_term.symbol - best_r, 1))
+    # 1 where r < best - tie, 0 on a tie or above (H(0) = 1)
+    better = namer(f"better{tag}", r"b_{%s}" % tag,
+                   1 - sp.Heaviside(r_term.symbol - best_r + tie, 1))
     chosen = [namer(f"s{i}{tag}", r"\sigma_{%d,%s}" % (i, tag),
                     best[i] + better.symbol * (point[i] - best[i])) for i in range(len(best))]
     kept = namer(f"rbest{tag}", r"r^*_{%s}" % tag,
@@ -295,61 +321,62 @@ def _depends(terms: tuple[Term, ...], symbols: set[sp.Symbol]) -> set[sp.Symbol]
 
 def steered_contact_inverse(robot: Robot, rows: ContactRows, jsharp: Staged, rolling: Staged,
                             namer: TermNamer, generic: dict, twist: sp.Matrix
-                            ) -> tuple[Staged, InverseSolution]:
-    """[u; sigma*] ((n_driven + m) x 1) over named terms: sigma* minimising the residual by
-    ``STEPS`` Newton steps from ``rolling``'s steering (its last m rows), u = K(sigma*)^+ xi;
-    ``jsharp`` K over the steering symbols, ``generic`` nominal parameters and generic
-    steering."""
+                            ) -> tuple[Staged, InverseSolution, Iterated]:
+    """[u; sigma*] ((n_driven + m) x 1): sigma* minimising the residual by ``STEPS`` Newton
+    steps from ``rolling``'s steering (its last m rows), u = K(sigma*)^+ xi; ``jsharp`` K over
+    the steering symbols, ``generic`` nominal parameters and generic steering. Returned as
+    one Staged with the steps unrolled (the reference ``check`` evaluates), the solution, and
+    the same as an ``Iterated`` (the start, one step, the wheel speeds: what the targets
+    print, the steps as a loop). ``NotDerived`` where K has not rank 2."""
     steers = robot.steer_inputs
     m = len(steers)
     rank, _ = structural_rank(jsharp, generic)
-    if rank < 2:
-        raise SymkinError(f"{robot.source}: robot.inverse: the contact FK has rank {rank} "
-                          "(one driven wheel): the steered contact inverse needs rank 2 or 3 "
-                          "(set inverse = 'rolling')")
+    if rank != 2:
+        raise NotDerived(
+            f"{robot.source}: robot.inverse: the contact FK has rank {rank}: the steered "
+            "contact inverse is derived for rank 2 " + (
+                "(one driven wheel)" if rank < 2 else
+                "(with rank 3, K(sigma) is singular where the driven wheels' rolling rows "
+                "line up, e.g. driving straight, and K^-1 xi has no value there)")
+            + ": set inverse = 'rolling'")
     bounds = _bounds(robot)
     n_u = len(rolling.value) - m
     terms: list[Term] = list(rolling.terms)
-    sigma = []
+    sigma: list[sp.Expr] = []
     for i in range(m):
         start = _clip(rolling.value[n_u + i], bounds[i], namer, f"sigma{i}_0",
                       r"\sigma_{%d,0}" % i)
         terms += start
         sigma.append(start[-1].symbol)
-    steps = 0
-    if rank == 2:
-        n = _normal(rows, generic, robot.source)
-        grid, sigma, closed = _grid_start(sigma, steers, n, twist, bounds, namer, generic)
-        terms += grid
-        for k in range(1, STEPS + 1):
-            new, sigma = _newton_step(k, sigma, steers, n, twist, bounds, namer, not closed)
-            terms += new
-        steps = STEPS
+    state = tuple(namer.symbol(f"sigma{i}") for i in range(m))  # the loop's steering
+    n = _normal(rows, generic, robot.source)
+    grid, sigma, closed = _grid_start(sigma, steers, n, twist, bounds, namer, generic)
+    terms += grid
+    step_terms, following = _newton_step(state, steers, n, twist, bounds, namer, not closed)
+    body = Staged.of(sp.Matrix(following), step_terms)
+    before = Staged.of(sp.Matrix(sigma), terms)
     u, solution = contact_inverse(jsharp, namer, generic, twist)
     # K's terms at sigma*: those that read the steering get their own symbols in the IK (the
     # FK's terms of the same name read the steering input)
     shared = {t.symbol for t in jsharp.terms}
     moved = _depends(u.terms, set(steers))
-    mapping: dict[sp.Basic, sp.Basic] = dict(zip(steers, sigma))
+    mapping: dict[sp.Basic, sp.Basic] = dict(zip(steers, state))
+    after_terms = []
     for t in u.terms:
         expr = t.expr.xreplace(mapping)
         if t.symbol in moved and t.symbol in shared:
             renamed = namer(t.symbol.name[1:], t.latex, expr)
             mapping[t.symbol] = renamed.symbol
-            terms.append(renamed)
+            after_terms.append(renamed)
         else:
-            terms.append(Term(t.symbol, expr, t.latex))
-    value = sp.Matrix.vstack(u.value.xreplace(mapping), sp.Matrix(sigma))
-    if rank == 2:
-        rule = (f"sigma* = argmin_sigma ||(I - K K^+) xi||^2 = (n . xi)^2 / |n|^2, n = M n_A "
-                f"(M = A^T A + w B^T B, n_A the normal of the driven wheels' rolling rows), by "
-                f"{steps} safeguarded Newton steps from the rolling IK's steering within the "
-                f"limits; u = K(sigma*)^+ xi: " + solution.rule)
-        latex = (r"\sigma^* = \arg\min_{|\sigma| \le \sigma_{\max}} \frac{(n^\top \xi)^2}"
-                 r"{n^\top n},\ n = M n_A,\ u = K(\sigma^*)^{+} \xi")
-    else:
-        rule = ("sigma* = the rolling IK's steering within the limits (K has rank 3: every "
-                "twist is achievable); u = K(sigma*)^+ xi: " + solution.rule)
-        latex = r"\sigma^* = \beta_s(\xi),\ u = K(\sigma^*)^{+} \xi"
-    return Staged(tuple(terms), sp.ImmutableMatrix(value)), InverseSolution(
-        "contact", rank, rule, latex, steps)
+            after_terms.append(Term(t.symbol, expr, t.latex))
+    after = Staged.of(sp.Matrix.vstack(u.value.xreplace(mapping), sp.Matrix(state)), after_terms)
+    iterated = Iterated(before, state, body, STEPS, after,
+                        f"{STEPS} safeguarded Newton steps on the residual")
+    rule = (f"sigma* = argmin_sigma ||(I - K K^+) xi||^2 = (n . xi)^2 / |n|^2, n = M n_A "
+            f"(M = A^T A + w B^T B, n_A the normal of the driven wheels' rolling rows), by "
+            f"{STEPS} safeguarded Newton steps from the rolling IK's steering within the "
+            f"limits; u = K(sigma*)^+ xi: " + solution.rule)
+    latex = (r"\sigma^* = \arg\min_{|\sigma| \le \sigma_{\max}} \frac{(n^\top \xi)^2}"
+             r"{n^\top n},\ n = M n_A,\ u = K(\sigma^*)^{+} \xi")
+    return iterated.unrolled(namer), InverseSolution("contact", 2, rule, latex, STEPS), iterated

@@ -35,7 +35,8 @@ from symkin.description.schema import (
 from symkin.errors import SymkinError
 from symkin.wheels import kind_of
 
-__all__ = ["load_robot", "list_presets", "parse_robot", "preset_path", "with_forward"]
+__all__ = ["load_robot", "list_presets", "parse_robot", "preset_path", "with_forward",
+           "steered_contact_refusal"]
 
 _UNIT = re.compile(r"[A-Za-z0-9 /*^.-]{1,20}")
 # units a value may not be in (values are SI): what to write instead
@@ -162,7 +163,8 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
         physics=physics,
         steering=tuple(steering),
     )
-    robot = dataclasses.replace(robot, inverse=_inverse_rule(ctx, inverse_text, robot))
+    robot = dataclasses.replace(robot, inverse=_inverse_rule(ctx, inverse_text, robot),
+                                inverse_declared=inverse_text is not None)
     _check_generated_names(ctx, robot)
     problems = domain_problems(robot)
     if problems:
@@ -174,20 +176,30 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
                                calibration_source=calibration_source)
 
 
+def steered_contact_refusal(robot: Robot) -> str | None:
+    """Why the contact inverse is not derived for ``robot``'s steering (None: it is, or the
+    robot has no steered wheels): it is derived for one or two steering inputs and two
+    driven wheels or more."""
+    if robot.steered and (len(robot.driven) < 2 or len(robot.steer_inputs) > 2):
+        return ("'contact' with steered wheels is derived for one or two steering inputs and "
+                "two driven wheels or more (this robot: "
+                f"{len(robot.steer_inputs)}, {len(robot.driven)})")
+    return None
+
+
 def _inverse_rule(ctx: Context, text: str | None, robot: Robot) -> InverseRule:
-    """``[robot] inverse``: the IK rule, by default contact for a contact robot unsteered."""
+    """``[robot] inverse``: the IK rule; by default the forward model's kind (contact for a
+    contact robot, where ``steered_contact_refusal`` allows it; else rolling)."""
     contact = robot.forward is ForwardRule.CONTACT
-    unsupported = bool(robot.steered) and (len(robot.driven) < 2 or len(robot.steer_inputs) > 2)
+    refusal = steered_contact_refusal(robot)
     if text is None:
-        return InverseRule.CONTACT if contact and not robot.steered else InverseRule.ROLLING
+        return InverseRule.CONTACT if contact and refusal is None else InverseRule.ROLLING
     rule = ctx.choice(text, InverseRule, "robot.inverse", "rule")
     if rule is InverseRule.CONTACT and not contact:
         raise ctx.fail("robot.inverse", "'contact' inverts the contact model: it needs "
                        "robot.forward = 'contact'")
-    if rule is InverseRule.CONTACT and unsupported:
-        raise ctx.fail("robot.inverse", "'contact' with steered wheels is derived for one or "
-                       f"two steering inputs and two driven wheels or more (this robot: "
-                       f"{len(robot.steer_inputs)}, {len(robot.driven)}): set inverse = 'rolling'")
+    if rule is InverseRule.CONTACT and refusal is not None:
+        raise ctx.fail("robot.inverse", refusal + ": set inverse = 'rolling'")
     return rule
 
 

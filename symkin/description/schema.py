@@ -158,6 +158,9 @@ class Robot:
     # the description text when ``source`` is a URDF or xacro file it was imported from
     imported: str | None = None
     inverse: InverseRule = InverseRule.ROLLING  # how the IK is derived ([robot] inverse)
+    # whether the description (or the caller: ``simulate --ik``) chose ``inverse``; a
+    # default contact inverse that does not apply falls back to the rolling one
+    inverse_declared: bool = False
 
     @property
     def steer_inputs(self) -> tuple[sp.Symbol, ...]:

@@ -15,7 +15,7 @@ from functools import lru_cache
 import sympy as sp
 
 from symkin.derivation.staged import Staged
-from symkin.printing.spec import Argument, Block, FunctionSpec, MatVec
+from symkin.printing.spec import Argument, Block, FunctionSpec, Loop, MatVec
 
 __all__ = ["Assignment", "LoweredStep", "LoweredFunction", "lower", "cse_staged", "count_ops",
            "divides"]
@@ -81,16 +81,21 @@ def cse_staged(staged: Staged, start: int = 0
     """CSE over a staged matrix's terms and entries (row-major), temporaries numbered from
     ``start``; returns the ordered assignments, the reduced entries and the next free number.
     Terms unused by the entries are dropped. Memoised: the same block (J# in fk_local,
-    fk_global, dfdq, jacobian_fk) is reduced once."""
-    assignments, entries, stop = _cse_staged(staged, start)
-    return list(assignments), list(entries), stop
+    fk_global, dfdq, jacobian_fk; the steered contact IK in ik_local and ik_global) is
+    reduced once, its temporaries renumbered."""
+    assignments, entries, drawn = _cse_staged(staged)
+    if start:
+        shift = {temporary(k): temporary(k + start) for k in range(drawn)}
+        assignments = tuple(Assignment(shift.get(a.symbol, a.symbol), a.expr.xreplace(shift))
+                            for a in assignments)
+        entries = tuple(e.xreplace(shift) for e in entries)
+    return list(assignments), list(entries), drawn + start
 
 
 @lru_cache(maxsize=256)
-def _cse_staged(staged: Staged, start: int
-                ) -> tuple[tuple[Assignment, ...], tuple[sp.Expr, ...], int]:
+def _cse_staged(staged: Staged) -> tuple[tuple[Assignment, ...], tuple[sp.Expr, ...], int]:
     exprs = [t.expr for t in staged.terms] + list(staged.value)
-    drawn = [start]
+    drawn = [0]
 
     def temps() -> Iterator[sp.Symbol]:
         while True:  # counts what sp.cse draws, used or not
@@ -115,14 +120,16 @@ def _cse_staged(staged: Staged, start: int
 
 @dataclass(frozen=True)
 class LoweredStep:
-    kind: str  # "block" or "matvec"
-    assignments: tuple[Assignment, ...]
-    entries: tuple[sp.Expr, ...]  # block: result entries (row-major)
+    kind: str  # "block", "matvec" or "loop"
+    assignments: tuple[Assignment, ...]  # a loop: one pass's
+    entries: tuple[sp.Expr, ...]  # block: result entries (row-major); loop: the next state
     shape: tuple[int, int]
-    bind: tuple[sp.Symbol, ...] | None  # locals the result is bound to
+    bind: tuple[sp.Symbol, ...] | None  # locals the result is bound to (a loop: its state)
     matrix: str | None  # matrix local (block result, or matvec operand)
     vector: tuple[sp.Symbol, ...] = ()  # matvec operand
-    ops: int = 0
+    ops: int = 0  # operations executed (a loop: every pass)
+    count: int = 0  # a loop's passes
+    note: str = ""  # what a loop does
 
 
 @dataclass(frozen=True)
@@ -149,6 +156,25 @@ def lower(spec: FunctionSpec, parameters: tuple[sp.Symbol, ...]) -> LoweredFunct
                 used |= expr.free_symbols
             steps.append(LoweredStep("block", tuple(assignments), tuple(entries),
                                      step.staged.shape, step.bind, step.matrix, ops=ops))
+        elif isinstance(step, Loop):
+            assignments, entries, next_temp = cse_staged(step.body, next_temp)
+            for expr in [a.expr for a in assignments] + entries:
+                used |= expr.free_symbols
+            # what no pass changes (parameters, the arguments) is computed once, before
+            variant, passes, invariant = set(step.state), [], []
+            for a in assignments:
+                if a.expr.free_symbols & variant:
+                    variant.add(a.symbol)
+                    passes.append(a)
+                else:
+                    invariant.append(a)
+            if invariant:
+                steps.append(LoweredStep("block", tuple(invariant), (), (0, 1), (), None,
+                                         ops=sum(count_ops(a.expr) for a in invariant)))
+            ops = sum(count_ops(a.expr) for a in passes) + sum(count_ops(e) for e in entries)
+            steps.append(LoweredStep("loop", tuple(passes), tuple(entries),
+                                     step.body.shape, step.state, None, ops=step.count * ops,
+                                     count=step.count, note=step.note))
         elif isinstance(step, MatVec):
             rows = next(s.shape[0] for s in steps if s.matrix == step.matrix)
             if not any(argument_slice(a, step.vector) for a in spec.arguments):

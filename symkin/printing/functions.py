@@ -43,7 +43,7 @@ from symkin.derivation.model import (
     rotation,
 )
 from symkin.derivation.staged import Staged
-from symkin.printing.spec import Argument, Block, FunctionSpec, MatVec, OutputSpec
+from symkin.printing.spec import Argument, Block, FunctionSpec, Loop, MatVec, OutputSpec
 
 __all__ = ["function_specs"]
 
@@ -85,12 +85,18 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
     specs: list[FunctionSpec] = []
 
     contact_ik = model.inverse.kind == "contact"
-    if steered or contact_ik:
-        ik_steps: tuple = (Block(model.ik),)
-        ik_global_steps: tuple = (Block(model.ik_global),)
+    body = Block(Staged.of(R.T * sp.Matrix(POSE_DOT)), bind=TWIST)
+    iterated = model.ik_iterated
+    if iterated is not None:  # the start, the loop, the result; in ik_global from R^T q_dot
+        ik_steps: tuple = (Block(iterated.before, bind=iterated.state),
+                           Loop(iterated.state, iterated.body, iterated.count, iterated.note),
+                           Block(iterated.after))
+        ik_global_steps: tuple = (body, *ik_steps)
+    elif steered or contact_ik:
+        ik_steps = (Block(model.ik),)
+        ik_global_steps = (Block(model.ik_global),)
     else:
         J = Block(Staged.of(model.J), matrix="J")
-        body = Block(Staged.of(R.T * sp.Matrix(POSE_DOT)), bind=TWIST)
         ik_steps = (J, MatVec("J", TWIST))
         ik_global_steps = (body, J, MatVec("J", TWIST))
     fail_ik = (

@@ -28,7 +28,7 @@ from symkin.derivation.model import KinematicModel
 from symkin.derivation.staged import Staged, Term
 from symkin.printing.cse import LoweredFunction, lower
 from symkin.printing.functions import function_specs
-from symkin.printing.spec import Block, FunctionSpec, OutputSpec
+from symkin.printing.spec import Block, FunctionSpec, Loop, MatVec, OutputSpec
 
 __all__ = ["Field", "ParameterStage", "parameter_stage", "build_parameter_stage"]
 
@@ -52,6 +52,19 @@ class ParameterStage:
     @property
     def size(self) -> int:
         return len(self.fields)
+
+
+# an expression of more nodes prints in more than 60 characters (most nodes are leaves of a
+# character or more): not printed to find out
+_SHOWN_NODES = 200
+
+
+def _nodes_within(expr: sp.Expr, limit: int) -> bool:
+    """Whether ``expr`` has at most ``limit`` nodes (stops counting there)."""
+    for count, _ in enumerate(sp.preorder_traversal(expr), start=1):
+        if count > limit:
+            return False
+    return True
 
 
 class _Fields:
@@ -87,9 +100,9 @@ class _Fields:
             else:
                 symbol = sp.Symbol(self._name(f"k{self._factors}"), real=True)
                 self._factors += 1
-                shown = str(expr)
-                what = (shown if expr.free_symbols <= self._parameters and len(shown) <= 60
-                        else "a value of the parameters")
+                shown = str(expr) if _nodes_within(expr, _SHOWN_NODES) else ""
+                what = (shown if shown and expr.free_symbols <= self._parameters
+                        and len(shown) <= 60 else "a value of the parameters")
             field = Field(symbol, expr, what)
             self.by_expr[expr] = field
         return field.symbol
@@ -136,9 +149,10 @@ def _static_terms(specs: list[FunctionSpec], parameters: tuple[sp.Symbol, ...]
     terms: dict[sp.Symbol, Term] = {}
     for spec in specs:
         for step in spec.steps:
-            if isinstance(step, Block):
-                for t in step.staged.terms:
-                    terms.setdefault(t.symbol, t)
+            staged = step.staged if isinstance(step, Block) else \
+                step.body if isinstance(step, Loop) else None
+            for t in staged.terms if staged is not None else ():
+                terms.setdefault(t.symbol, t)
     static = set(parameters)
     for t in terms.values():
         if t.expr.free_symbols <= static:
@@ -163,14 +177,17 @@ def _entry_name(step: Block, spec: FunctionSpec, index: int) -> tuple[str, str] 
 def _prepared_spec(spec: FunctionSpec, splitter: _Splitter) -> FunctionSpec:
     steps = []
     for step in spec.steps:
-        if not isinstance(step, Block):
+        if isinstance(step, MatVec):
             steps.append(step)
             continue
-        staged = step.staged
+        staged = step.staged if isinstance(step, Block) else step.body
         terms = tuple(Term(t.symbol, splitter.split(t.expr), t.latex)
                       for t in staged.terms if not splitter.is_static(t.symbol))
-        value = [splitter.split(e, _entry_name(step, spec, k)) for k, e in enumerate(staged.value)]
-        steps.append(replace(step, staged=Staged.of(sp.Matrix(*staged.shape, value), terms)))
+        value = [splitter.split(e, _entry_name(step, spec, k) if isinstance(step, Block)
+                                else None) for k, e in enumerate(staged.value)]
+        split = Staged.of(sp.Matrix(*staged.shape, value), terms)
+        steps.append(replace(step, staged=split) if isinstance(step, Block)
+                     else replace(step, body=split))
     return replace(spec, name=f"{spec.name}_prepared", steps=tuple(steps))
 
 

@@ -4,7 +4,9 @@ A function is a sequence of steps over named arguments:
 
 * ``Block``: evaluate a staged matrix (after CSE) and either bind its entries (a column) to
   named locals, assemble it into a named matrix local, or return it;
-* ``MatVec``: multiply a matrix local by a vector (an argument slice or locals).
+* ``MatVec``: multiply a matrix local by a vector (an argument slice or locals);
+* ``Loop``: repeat a staged column a fixed number of times, each time assigning it to the
+  state locals it reads (bound by an earlier block): a fixed iteration, printed as a loop.
 
 Every target prints the same specs, so the function set, argument order and the split between
 parameter-only work (done once per call) and per-sample work are decided here, once; so are the
@@ -21,7 +23,7 @@ import sympy as sp
 from symkin.derivation.staged import Staged
 from symkin.description.schema import Parameter, Robot
 
-__all__ = ["Argument", "Block", "MatVec", "FunctionSpec", "OutputSpec", "DefaultValue",
+__all__ = ["Argument", "Block", "MatVec", "Loop", "FunctionSpec", "OutputSpec", "DefaultValue",
            "default_values", "steer_limit_values", "calibration_preamble"]
 
 
@@ -116,13 +118,21 @@ class MatVec:
 
 
 @dataclass(frozen=True)
+class Loop:
+    state: tuple[sp.Symbol, ...]  # locals bound before the loop, reassigned by each pass
+    body: Staged  # one pass: its value (a column) is the next state
+    count: int
+    note: str  # what the passes do (the loop's comment)
+
+
+@dataclass(frozen=True)
 class FunctionSpec:
     name: str
     summary: str
     equation: str  # LaTeX
     arguments: tuple[Argument, ...]
     output: OutputSpec
-    steps: tuple[Block | MatVec, ...]
+    steps: tuple[Block | MatVec | Loop, ...]
     reference: Staged  # the model quantity the function computes (for verification)
     can_fail: str = ""  # when the result is undefined (documented; C returns an error code)
     note: str = ""  # what every target's documentation of the function adds (one sentence)

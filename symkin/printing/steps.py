@@ -21,14 +21,16 @@ __all__ = ["PrintedStep", "lowered_functions", "print_steps", "read_names"]
 
 @dataclass(frozen=True)
 class PrintedStep:
-    kind: str  # "block" or "matvec"
-    assignments: list[tuple[str, str]]  # (local, printed expression)
-    entries: list[str]  # block: printed result entries, row-major
+    kind: str  # "block", "matvec" or "loop"
+    assignments: list[tuple[str, str]]  # (local, printed expression); a loop: one pass's
+    entries: list[str]  # block: printed result entries, row-major; loop: the next state
     shape: tuple[int, ...]  # the result's shape (the output's when returned); a product: the
     # matrix's
-    bind: list[str] | None  # locals the result is bound to
+    bind: list[str] | None  # locals the result is bound to (a loop: its state)
     matrix: str | None  # matrix local (block result or matvec operand)
     vector: str  # matvec: the printed vector operand
+    count: int = 0  # a loop's passes
+    note: str = ""  # what a loop does
 
 
 def lowered_functions(model: KinematicModel) -> list[LoweredFunction]:
@@ -65,6 +67,8 @@ def print_steps(
             bind=[s.name for s in step.bind] if step.bind is not None else None,
             matrix=step.matrix,
             vector=vector,
+            count=step.count,
+            note=step.note,
         ))
     return steps
 

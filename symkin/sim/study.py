@@ -13,7 +13,7 @@ from typing import Protocol
 import numpy as np
 
 from symkin.derivation.model import KinematicModel
-from symkin.description.loader import with_forward
+from symkin.description.loader import steered_contact_refusal, with_forward
 from symkin.description.schema import ForwardRule, InverseRule, Robot
 from symkin.errors import SymkinError
 from symkin.sim.integrators import integrate, poses_over_time, step_count
@@ -40,10 +40,10 @@ def model_robot(robot: Robot, which: str | None = None, ik: str | None = None) -
     description's own rule; ``"paper"``, the ideal model (the description's rule, least
     squares when that is the contact model); ``"contact"``, the contact model
     (``with_forward``). Its IK (the commands): ``ik`` ``None``, the description's own under
-    its own model, the contact inverse under ``"contact"`` for a robot without steered wheels
-    (the rolling one otherwise and under ``"paper"``); ``"rolling"`` or ``"contact"`` that
-    inverse (SymkinError where the contact inverse cannot be derived: a model other than the
-    contact model, or steered wheels)."""
+    its own model, the contact inverse under ``"contact"`` where it is derived
+    (``steered_contact_refusal``; the rolling one otherwise and under ``"paper"``);
+    ``"rolling"`` or ``"contact"`` that inverse (SymkinError where the contact inverse cannot
+    be derived: a model other than the contact model, or steering it is not derived for)."""
     if which not in (None, *MODELS):
         raise ValueError(f"model must be one of {MODELS}, got {which!r}")
     if ik not in (None, *IK_RULES):
@@ -54,7 +54,7 @@ def model_robot(robot: Robot, which: str | None = None, ik: str | None = None) -
     elif which == "contact":
         own = robot.forward is ForwardRule.CONTACT
         robot = with_forward(robot, ForwardRule.CONTACT)
-        if ik is None and not own and not robot.steered:
+        if ik is None and not own and steered_contact_refusal(robot) is None:
             ik = "contact"
     if ik is None or InverseRule(ik) is robot.inverse:
         return robot
@@ -62,11 +62,10 @@ def model_robot(robot: Robot, which: str | None = None, ik: str | None = None) -
         raise SymkinError(f"{robot.name}: --ik contact inverts the contact model, and "
                           f"{robot.name} is simulated with forward = {robot.forward.value!r} "
                           "(give --model contact, or describe it with forward = 'contact')")
-    if ik == "contact" and robot.steered:
-        raise SymkinError(f"{robot.name}: --ik contact is for robots without steered wheels "
-                          "(a steered robot's contact inverse is asked for in its description: "
-                          "[robot] inverse = 'contact')")
-    return dataclasses.replace(robot, inverse=InverseRule(ik))
+    refusal = steered_contact_refusal(robot)
+    if ik == "contact" and refusal is not None:
+        raise SymkinError(f"{robot.name}: --ik contact: {refusal}")
+    return dataclasses.replace(robot, inverse=InverseRule(ik), inverse_declared=True)
 
 
 def twist_normal(model: KinematicModel, module: ModuleType, params: Mapping[str, float] | None

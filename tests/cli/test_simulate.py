@@ -40,9 +40,9 @@ def test_simulate_monte_carlo(capsys):
      "diffdrive: --ik contact inverts the contact model, and diffdrive is simulated with "
      "forward = 'least-squares' (give --model contact, or describe it with forward = "
      "'contact')"),
-    (["simulate", "car4", "--trajectory", "circle", "--model", "contact", "--ik", "contact"],
-     "car4: --ik contact is for robots without steered wheels (a steered robot's contact "
-     "inverse is asked for in its description: [robot] inverse = 'contact')"),
+    (["simulate", "swerve4", "--trajectory", "circle", "--model", "contact", "--ik", "contact"],
+     "swerve4: --ik contact: 'contact' with steered wheels is derived for one or two steering "
+     "inputs and two driven wheels or more (this robot: 4, 4)"),
 ])
 def test_simulate_mistakes_are_one_line(capsys, argv, message):
     code, _, err = run(capsys, *argv)

@@ -1,6 +1,9 @@
+import math
+
+import pytest
 import sympy as sp
 
-from symkin.derivation.staged import Staged, TermNamer
+from symkin.derivation.staged import Iterated, Staged, TermNamer
 
 
 def test_jacobian_through_terms_equals_direct_differentiation():
@@ -42,3 +45,24 @@ def test_a_three_by_three_inverse_with_a_constant_determinant_divides_by_it_dire
     inv = inverse(Staged.of(a), TermNamer())
     assert not any(t.symbol.name.endswith("det") for t in inv.terms)
     assert sp.simplify(inv.expanded() - a.inv()) == sp.zeros(3, 3)
+
+
+def test_an_iteration_unrolled_is_the_same_steps_one_after_the_other():
+    """Heron's method for sqrt(a), x <- (x + a/x) / 2 five times from x = a: the unrolled
+    Staged evaluates to the iterates computed here in floats, which converge to sqrt(2)."""
+    namer = TermNamer()
+    a = sp.Symbol("a", real=True)
+    x = namer.symbol("x")
+    half = namer("half", "h", (x + a / x) / 2)
+    iterated = Iterated(Staged.of(sp.Matrix([a])), (x,), Staged.of(sp.Matrix([half.symbol]),
+                                                                   [half]),
+                        5, Staged.of(sp.Matrix([x, x**2])), "Heron's steps")
+    unrolled = iterated.unrolled(namer)
+    assert [t.symbol.name for t in unrolled.terms] == [f"_half_{k}" for k in range(1, 6)]
+    value = 2.0
+    for _ in range(5):
+        value = (value + 2.0 / value) / 2
+    got = [float(v) for v in unrolled.evaluate({a: 2})]
+    assert got[0] == pytest.approx(value, rel=1e-15) and abs(value - math.sqrt(2)) < 1e-15
+    assert got[1] == pytest.approx(2.0, rel=1e-15)
+    assert namer.symbol("x").name == "_x_2"  # a state symbol is reserved like a term's name

@@ -14,9 +14,11 @@ import numpy as np
 import pytest
 
 from symkin.derivation.model import derive
-from symkin.description.loader import load_robot
+from symkin.derivation.steered_inverse import STEPS
+from symkin.description.loader import load_robot, preset_path
 from symkin.printing.functions import function_specs
 from symkin.runtime import casadi_module, numpy_module
+from symkin.targets import render_targets
 from symkin.targets.c.runner import CRunner, find_c_compiler
 
 KART = Path(__file__).parents[1] / "corpus" / "good" / "kart.toml"
@@ -96,12 +98,22 @@ def test_the_hand_contact_matrix_is_the_kart_fk(kart):
     assert (model.inverse.kind, model.inverse.rank) == ("contact", 2)
 
 
-def test_the_steered_contact_inverse_is_on_request(tmp_path):
-    """Without ``inverse = "contact"`` a steered contact robot keeps the rolling IK."""
-    path = tmp_path / "kart.toml"
-    path.write_text(KART.read_text(encoding="utf-8").replace('inverse = "contact"', ""),
-                    encoding="utf-8")
-    assert derive(load_robot(path)).inverse.kind == "rolling"
+def test_the_steered_contact_inverse_is_the_default_of_a_contact_robot(tmp_path):
+    """Without ``inverse``, a steered contact robot gets the contact inverse (the forward
+    model's kind), the same IK as asked for; ``inverse = "rolling"`` keeps the rolling one;
+    four steering inputs (not derived) default to the rolling one."""
+    text = KART.read_text(encoding="utf-8")
+    for rule, expected in (("", "contact"), ('inverse = "rolling"', "rolling")):
+        path = tmp_path / "kart.toml"
+        path.write_text(text.replace('inverse = "contact"', rule), encoding="utf-8")
+        assert derive(load_robot(path)).inverse.kind == expected
+    swerve = load_robot("swerve4")
+    path = tmp_path / "swerve.toml"
+    path.write_text(preset_path("swerve4").read_text(encoding="utf-8").replace(
+        "[robot]\n", '[robot]\nforward = "contact"\n', 1), encoding="utf-8")
+    contact = load_robot(path)
+    assert (swerve.inverse.value, contact.forward.value, contact.inverse.value) == (
+        "rolling", "contact", "rolling")
 
 
 def test_achievable_twists_are_driven_exactly(kart):
@@ -143,6 +155,21 @@ def test_a_batch_is_the_samples_one_by_one(kart):
         batch = mod.ik_local(twists)
         single = np.array([mod.ik_local(t) for t in twists])
     np.testing.assert_allclose(batch, single, atol=1e-15)
+
+
+def test_every_target_runs_the_steps_as_one_loop(kart):
+    """The Newton steps are a loop of STEPS passes in NumPy, CasADi and C (ik_local and
+    ik_global, direct and prepared), never unrolled; the reference check evaluates unrolled
+    (model.ik: the same steps one after the other)."""
+    model, _ = kart
+    files = dict(render_targets(model, ["numpy", "casadi", "c"]))
+    loops = {"kart_numpy.py": f"for _ in range({STEPS}):",
+             "kart_casadi.py": f"for _ in range({STEPS}):",
+             "kart.h": f"for (int _pass = 0; _pass < {STEPS}; ++_pass) {{"}
+    for name, loop in loops.items():
+        assert files[name].count(loop) == 4, name
+        assert "_n0_1 " not in files[name] and "_n0 " in files[name]
+    assert sum(t.symbol.name.startswith("_n0_") for t in model.ik.terms) == STEPS
 
 
 def test_c_and_casadi_agree_with_the_reference(kart, tmp_path):

@@ -171,11 +171,15 @@ def test_the_ik_choice_is_refused_where_the_contact_inverse_cannot_be_derived():
     robot = load_robot("diffdrive")
     with pytest.raises(SymkinError, match="--ik contact inverts the contact model"):
         study.model_robot(robot, None, "contact")
-    with pytest.raises(SymkinError, match="is for robots without steered wheels"):
-        study.model_robot(load_robot("car4"), "contact", "contact")
+    with pytest.raises(SymkinError, match="derived for one or two steering inputs and two "
+                       r"driven wheels or more \(this robot: 4, 4\)"):
+        study.model_robot(load_robot("swerve4"), "contact", "contact")
     assert study.model_robot(robot, "contact").inverse.value == "contact"
     assert study.model_robot(robot, "contact", "rolling").inverse.value == "rolling"
-    assert study.model_robot(load_robot("car4"), "contact").inverse.value == "rolling"
+    # a steered robot: the contact inverse chooses the steering (one input, two driven wheels)
+    assert study.model_robot(load_robot("car4"), "contact").inverse.value == "contact"
+    assert study.model_robot(load_robot("car4"), "contact", "rolling").inverse.value == "rolling"
+    assert study.model_robot(load_robot("swerve4"), "contact").inverse.value == "rolling"
     assert study.model_robot(load_robot("skid4"), None, "rolling").inverse.value == "rolling"
 
 

@@ -351,12 +351,16 @@ def test_document_compiles_with_pdflatex(name, tmp_path):
 
 
 def test_the_steered_contact_inverse_document_compiles_and_states_its_rule(tmp_path):
-    """The kart's IK is unrolled Newton steps: the document states the rule (residual, start,
-    steps) and leaves out the misaligned unrolled IK, whose terms overflowed TeX."""
+    """The kart's IK is Newton steps: the document states the rule (residual, start, steps)
+    and displays no IK (the steps as a display are hundreds of terms: the misaligned one
+    overflowed TeX); every other display is there."""
     model = derive(load_robot(ROOT / "tests" / "corpus" / "good" / "kart.toml"))
     ((filename, text),) = latex.render(model)
     assert "safeguarded Newton steps" in text and r"K(\sigma^*)^{+} \xi" in text
-    assert "Inverse kinematics with mounting misalignments" not in text
+    markers = set(re.findall(r"^% symkin: kart (\w+)", text, flags=re.M))
+    assert markers == {"J", "C1", "B", "Sigma", "jsharp", "fk_global", "dfdq", "dfdu",
+                       "coupling", "define"}
+    assert "Inverse kinematics" not in text.replace("Inverse kinematics:", "")
     assert _compile(tmp_path, filename, text) > 10_000
 
 

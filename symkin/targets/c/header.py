@@ -24,7 +24,7 @@ from symkin.printing.lowered import Lowered
 from symkin.printing.lowered import lowered as lowered_of
 from symkin.printing.prepare import ParameterStage
 from symkin.printing.spec import default_values
-from symkin.printing.statements import statements
+from symkin.printing.statements import LoopStatements, statements
 from symkin.targets.c.printer import CCodePrinter, comment_text
 from symkin.targets.render import provenance, render_template
 
@@ -83,10 +83,31 @@ def _body(fn: LoweredFunction, printer: CCodePrinter, read: set[sp.Symbol],
         reads += [f"const {real} {c.name} = {arg.name}[{i}];" for i, c in used]
         if not used:
             reads.append(f"(void){arg.name};")
-    lines = [f"const {real} {sym.name} = {printer.doprint(expr)};"
-             for sym, expr in body.definitions]
+    lines = []
+    for item in body.definitions:
+        if isinstance(item, LoopStatements):
+            lines += _loop_lines(item, printer)
+        else:
+            sym, expr = item
+            const = "" if sym in body.state else "const "  # a loop reassigns its state
+            lines.append(f"{const}{real} {sym.name} = {printer.doprint(expr)};")
     outputs = [(k, v.name if v.is_Symbol else printer.doprint(v)) for k, v in body.outputs]
     return _Body(reads, lines, outputs, body.ops, [s.name for s in body.finite_checks])
+
+
+def _loop_lines(loop: LoopStatements, printer: CCodePrinter) -> list[str]:
+    """A fixed loop: its pass's locals, the test of those that divide (every pass), then the
+    state reassigned."""
+    real = f"{printer.prefix}_REAL"
+    lines = [f"for (int _pass = 0; _pass < {loop.count}; ++_pass) {{ /* "
+             f"{comment_text(loop.note)} */"]
+    lines += [f"    const {real} {sym.name} = {printer.doprint(expr)};"
+              for sym, expr in loop.definitions]
+    if loop.finite_checks:
+        lines += [f"    if (!({_condition([s.name for s in loop.finite_checks], 14)})) {{",
+                  f"        return {printer.prefix}_ERR_SINGULAR;", "    }"]
+    lines += [f"    {s.name} = {v.name};" for s, v in zip(loop.state, loop.next)]
+    return lines + ["}"]
 
 
 def _condition(checks: list[str], indent: int = 10) -> str:

@@ -84,10 +84,8 @@ def _inverse_rule(model: KinematicModel) -> str:
                   f"($M = A^\\top A + w_{{\\perp}} B^\\top B$, $n_A$ the normal of two "
                   f"independent rolling rows), from the best of the rolling IK's steering, "
                   f"the roots of $n^\\top \\xi$ where they have a closed form and a grid, "
-                  f"refined by {inverse.steps} safeguarded Newton steps; then "
-                  if inverse.rank == 2 else
-                  "the rolling IK's steering within the limits ($K$ of rank 3: every twist "
-                  "is achievable); then ")
+                  f"refined by {inverse.steps} safeguarded Newton steps (a loop in the "
+                  "generated code); then ")
         return (f"${inverse.latex}$: " + search + "the least-norm wheel speeds "
                 f"$K(\\sigma^*)^{{+}} \\xi$ of the contact model's $\\xi_m = K u$ "
                 f"($K = J^{{\\#}}$, of rank {inverse.rank}); for a twist no steering achieves, "
@@ -155,20 +153,24 @@ def _equations(model: KinematicModel) -> list[dict]:
         add("Sigma", r"\Sigma", model.sigma, True,
             r"Admissible-motion basis, $\xi_m = \Sigma \eta$, $C_1 \Sigma = 0$.")
     contact_ik = model.inverse.kind == "contact"
-    if model.steers:
+    # the steered contact IK's Newton steps are stated as a rule (``_inverse_rule``), not
+    # printed: as a display they are hundreds of terms that say less than the rule
+    searched = model.ik_iterated is not None
+    if model.steers and not searched:
         add("ik", speeds, model.ik, True,
             "Inverse kinematics with the steering angles." + steering_note, expand=False)
-    elif contact_ik:
+    elif contact_ik and not searched:
         add("ik", speeds, model.ik, True,
             f"Inverse kinematics of the contact model, ${model.inverse.latex}$.")
     add("jsharp", r"J^{\#}", model.jsharp, True,
         f"Forward kinematics $\\xi_m = J^{{\\#}} u$; rule: ${model.forward.latex}$.")
     add("fk_global", r"\begin{bmatrix} \dot{x} \\ \dot{y} \\ \dot{\theta} \end{bmatrix}",
         model.fk_global, True, r"Global forward kinematics $\dot q = R(\theta) J^{\#} u$.")
-    add("ik_global", speeds, model.ik_global, True,
-        r"Global inverse kinematics $u = K^{+} R(\theta)^\top \dot q$." if contact_ik else
-        r"Global inverse kinematics $u = J R(\theta)^\top \dot q$.",
-        expand=not model.steers)
+    if not searched:
+        add("ik_global", speeds, model.ik_global, True,
+            r"Global inverse kinematics $u = K^{+} R(\theta)^\top \dot q$." if contact_ik
+            else r"Global inverse kinematics $u = J R(\theta)^\top \dot q$.",
+            expand=not model.steers)
     add("dfdq", r"\frac{\partial f}{\partial q}", model.dfdq, True,
         r"State Jacobian of $\dot q = f(q, u)$.")
     add("dfdu", r"\frac{\partial f}{\partial u}", model.dfdu, True,
