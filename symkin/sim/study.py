@@ -16,6 +16,7 @@ from symkin.derivation.model import KinematicModel
 from symkin.description.loader import steered_contact_refusal, with_forward
 from symkin.description.schema import ForwardRule, InverseRule, Robot
 from symkin.errors import SymkinError
+from symkin.sim.crab import steered_planes
 from symkin.sim.integrators import integrate, poses_over_time, step_count
 from symkin.sim.primitives import Primitive, primitives_for, steering_limits
 from symkin.sim.trajectories import Trajectory
@@ -75,7 +76,7 @@ def twist_normal(model: KinematicModel, module: ModuleType, params: Mapping[str,
     module's contact FK ``fk_local`` of the unit wheel-speed vectors. None (no crab angle)
     for the rolling IK, for rank K != 2 (every twist achievable, or no plane), for the
     ideal plane vy = 0 and for a robot with steering inputs (its contact inverse chooses the
-    steering, so its twists form no fixed plane: the heading follows the tangent)."""
+    steering, so its twists form no fixed plane: ``sim.crab``)."""
     if model.inverse.kind != "contact" or model.steers:
         return None
     k = np.column_stack([np.asarray(module.fk_local(e, params), dtype=float)
@@ -93,11 +94,14 @@ def twist_normal(model: KinematicModel, module: ModuleType, params: Mapping[str,
 def commanded_trajectory(model: KinematicModel, module: ModuleType, trajectory: Trajectory,
                          params: Mapping[str, float] | None) -> Trajectory:
     """The reference as the commands follow it: with a tangent heading, offset by the crab
-    angle of the twist plane that the IK at ``params`` realises (``twist_normal``), so that
-    the reference twist is achievable (on a circle exactly) and the run starts at that
-    heading; else ``trajectory`` itself."""
+    angle of the twist plane that the IK at ``params`` realises (``twist_normal``; with
+    steering inputs, the plane of least offset among those the steering chooses from:
+    ``sim.crab``), so that the reference twist is achievable (on a circle exactly) and the
+    run starts at that heading; else ``trajectory`` itself."""
     if not trajectory.tangent_heading or trajectory.crab is not None:
         return trajectory
+    if model.inverse.kind == "contact" and model.steers:
+        return trajectory.crabbing(steered_planes(module, params, module.STEER_LIMITS))
     normal = twist_normal(model, module, params)
     return trajectory if normal is None else trajectory.crabbing(normal)
 

@@ -29,13 +29,22 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["Trajectory", "circle", "lemniscate", "TRAJECTORIES", "LEMNISCATE_PHASE",
-           "crab_angle"]
+__all__ = ["Trajectory", "Planes", "circle", "lemniscate", "TRAJECTORIES",
+           "LEMNISCATE_PHASE", "crab_angle", "plane_crab", "plane_crab_rate"]
 
 LEMNISCATE_PHASE = math.pi / 4  # rad: the lemniscate starts heading +x (see the docstring)
+
+
+@runtime_checkable
+class Planes(Protocol):
+    """Achievable twist planes that a steering chooses from (``sim.crab.SteeredPlanes``)."""
+
+    def angle(self, speed, turn, speed_dot, turn_dot, what: str
+              ) -> tuple[np.ndarray, np.ndarray]: ...
 
 
 @dataclass(frozen=True)
@@ -50,7 +59,8 @@ class Trajectory:
     parameters: dict[str, float]
     tangent_heading: bool
     # keyword-only: subclasses (calibration.plan.PlanTrajectory) add positional fields
-    crab: tuple[float, float, float] | None = dataclasses.field(default=None, kw_only=True)
+    crab: tuple[float, float, float] | Planes | None = dataclasses.field(default=None,
+                                                                         kw_only=True)
 
     def position(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                    np.ndarray, np.ndarray]:
@@ -62,10 +72,12 @@ class Trajectory:
         rate."""
         raise NotImplementedError
 
-    def crabbing(self, normal: np.ndarray | None) -> Trajectory:
+    def crabbing(self, normal: np.ndarray | Planes | None) -> Trajectory:
         """This reference with its tangent heading offset by the crab angle of the twist plane
-        n . xi = 0 (``normal`` (3,); None: the tangent heading itself)."""
-        crab = None if normal is None else tuple(float(v) for v in normal)
+        n . xi = 0 (``normal`` (3,)), or of the planes a steering chooses from (``Planes``:
+        sim.crab); None: the tangent heading itself."""
+        crab = normal if normal is None or isinstance(normal, Planes) else \
+            tuple(float(v) for v in normal)
         return dataclasses.replace(self, crab=crab)
 
     def state(self, t) -> tuple[np.ndarray, np.ndarray]:
@@ -91,7 +103,9 @@ class Trajectory:
         turn = cross / s2  # psi_dot
         speed_dot = (dx * ddx + dy * ddy) / speed
         turn_dot = (dx * dddy - dy * dddx) / s2 - 2 * cross * (dx * ddx + dy * ddy) / s2**2
-        return crab_angle(self.crab, speed, turn, speed_dot, turn_dot, self.name)
+        if isinstance(self.crab, tuple):
+            return crab_angle(self.crab, speed, turn, speed_dot, turn_dot, self.name)
+        return self.crab.angle(speed, turn, speed_dot, turn_dot, self.name)
 
     def initial_twist(self) -> np.ndarray:
         """The body twist (vx, vy, omega) (m/s, m/s, rad/s; body frame) at t = 0: what a
@@ -142,18 +156,35 @@ def crab_angle(normal, speed, turn, speed_dot=0.0, turn_dot=0.0, what: str = "th
     Arrays broadcast. Refused (ValueError) where no beta exists (a turn too tight for the
     speed)."""
     nx, ny, nw = (float(v) for v in normal)
-    speed = np.asarray(speed, dtype=float)
-    cosine = -nw * np.asarray(turn, dtype=float) / (math.hypot(nx, ny) * speed)
-    if np.any(~(np.abs(cosine) <= 1.0)):
+    beta = plane_crab(np.array([nx, ny, nw]), speed, turn)
+    if np.any(np.isnan(beta)):
         raise ValueError(f"{what} turns too tightly for its speed: no heading makes the "
                          "robot's velocity achievable (n . xi = 0)")
-    phi, gap = math.atan2(ny, nx), np.arccos(cosine)
+    return beta, plane_crab_rate(np.array([nx, ny, nw]), beta, speed, speed_dot, turn_dot)
+
+
+def plane_crab(normal: np.ndarray, speed, turn) -> np.ndarray:
+    """The root nearest 0 of n_x s cos(beta) + n_y s sin(beta) + n_omega psi_dot = 0 (rad;
+    NaN where there is none); ``normal`` (..., 3) broadcasts with ``speed`` and ``turn``."""
+    normal = np.asarray(normal, dtype=float)
+    nx, ny, nw = normal[..., 0], normal[..., 1], normal[..., 2]
+    speed = np.asarray(speed, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cosine = -nw * np.asarray(turn, dtype=float) / (np.hypot(nx, ny) * speed)
+    phi, gap = np.arctan2(ny, nx), np.arccos(np.clip(cosine, -1.0, 1.0))
     roots = [np.angle(np.exp(1j * (phi + sign * gap))) for sign in (1.0, -1.0)]
     beta = np.where(np.abs(roots[0]) <= np.abs(roots[1]), roots[0], roots[1])
-    # F(beta, s, psi_dot) = 0 along the path: beta_dot = -(F_s s_dot + F_psidot psi_ddot) / F_beta
+    return np.where(np.abs(cosine) <= 1.0, beta, np.nan)
+
+
+def plane_crab_rate(normal: np.ndarray, beta, speed, speed_dot, turn_dot) -> np.ndarray:
+    """beta_dot (rad/s) keeping n . xi(beta) = 0 as the speed and the turn change (the plane
+    held): F(beta, s, psi_dot) = 0, beta_dot = -(F_s s_dot + F_psidot psi_ddot) / F_beta."""
+    normal = np.asarray(normal, dtype=float)
+    nx, ny, nw = normal[..., 0], normal[..., 1], normal[..., 2]
     f_beta = speed * (-nx * np.sin(beta) + ny * np.cos(beta))
     f_speed = nx * np.cos(beta) + ny * np.sin(beta)
-    return beta, -(f_speed * speed_dot + nw * turn_dot) / f_beta
+    return -(f_speed * speed_dot + nw * turn_dot) / f_beta
 
 
 def circle(radius: float = 1.0, duration: float = 10.0, tangent_heading: bool = True

@@ -203,10 +203,32 @@ def test_a_parallel_yaw_crabs_by_its_yaw_angle_on_any_path():
                                                              rel=1e-6)
 
 
-def test_a_steered_contact_inverse_gets_no_crab_plane_from_its_steering_input():
-    """The kart's contact inverse chooses its steering: its twists form no fixed plane, and its
-    steering input is not a wheel speed to build K from (that read 1 rad of steering, beyond
-    the 30 deg limit, and offset the heading by a plane that does not exist)."""
+def _kart_crab(speed: float, turn: float) -> float:
+    """The kart's least crab angle, independently: for 20001 steerings within +-30 deg the
+    normal of the plane of K(sigma) (the cross product of hand_K's columns) and the root
+    nearest 0 of n . (s cos b, s sin b, psi_dot) = 0 in closed form, the least |b|."""
+    from tests.derivation.test_steered_inverse import LIMIT, hand_K
+
+    best = math.inf
+    for sigma in np.linspace(-LIMIT, LIMIT, 20001):
+        k = hand_K(sigma)
+        n = np.cross(k[:, 0], k[:, 1])
+        c = -n[2] * turn / (math.hypot(n[0], n[1]) * speed)
+        if abs(c) > 1:
+            continue
+        phi, gap = math.atan2(n[1], n[0]), math.acos(c)
+        for root in (phi + gap, phi - gap):
+            root = math.atan2(math.sin(root), math.cos(root))
+            best = root if abs(root) < abs(best) else best
+    return best
+
+
+def test_a_steered_contact_robot_follows_the_circle_at_its_crab_heading():
+    """The kart (parallel steering) cannot turn without crabbing: of the planes its steerings
+    choose from, the heading nearest the tangent is the least crab angle (an independent
+    search over the hand-derived K), constant on the circle, where the reference twist is
+    then achievable and the circle followed to the Euler error of an aligned robot; no
+    fixed plane (twist_normal) and no steering-limit warning from building the planes."""
     import warnings
 
     from tests.conftest import ROOT
@@ -214,7 +236,28 @@ def test_a_steered_contact_inverse_gets_no_crab_plane_from_its_steering_input():
     model = derive(load_robot(ROOT / "tests" / "corpus" / "good" / "kart.toml"))
     assert model.inverse.kind == "contact" and model.steers
     module = numpy_module(model)
+    reference = circle()
     with warnings.catch_warnings():
-        warnings.simplefilter("error")  # no steering-limit warning from building K
+        warnings.simplefilter("error")
         assert study.twist_normal(model, module, {}) is None
-        assert study.commanded_trajectory(model, module, circle(), {}) == circle()
+        commanded = study.commanded_trajectory(model, module, reference, {})
+    t = np.linspace(0.0, reference.duration, 101)
+    beta = reference.state(t)[0][:, 2] - commanded.state(t)[0][:, 2]
+    speed, turn = 2 * math.pi / reference.duration, 2 * math.pi / reference.duration
+    assert np.allclose(beta, _kart_crab(speed, turn), rtol=0, atol=1e-4)
+    assert abs(beta[0]) > math.radians(5)  # a real crab: about 8 deg
+    assert study.twist_residual(module, commanded, {}) < 1e-12
+    run = study.run_trajectory(model, module, reference, 0.01, "euler", {})
+    tangent = study.run_trajectory(model, module, reference.crabbing(np.array([0, -1.0, 0])),
+                                   0.01, "euler", {})
+    assert float(run.metrics()["rmse"]) < 0.005 < 0.3 < float(tangent.metrics()["rmse"])
+
+
+def test_exact_ackermann_under_the_contact_model_keeps_the_tangent_heading():
+    """car4's steering achieves the tangent twist of any turn within its limit: no crab."""
+    model, module = _model("car4", "contact")
+    assert model.inverse.kind == "contact"
+    commanded = study.commanded_trajectory(model, module, circle(radius=3.0), None)
+    t = np.linspace(0.0, 10.0, 51)
+    assert np.allclose(commanded.state(t)[0], circle(radius=3.0).state(t)[0], atol=1e-15)
+    assert study.twist_residual(module, commanded, None) < 1e-12
