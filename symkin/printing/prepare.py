@@ -24,6 +24,7 @@ from dataclasses import dataclass, replace
 
 import sympy as sp
 
+from symkin.derivation.measure import node_count
 from symkin.derivation.model import KinematicModel
 from symkin.derivation.staged import Staged, Term
 from symkin.printing.cse import LoweredFunction, lower
@@ -59,14 +60,6 @@ class ParameterStage:
 _SHOWN_NODES = 200
 
 
-def _nodes_within(expr: sp.Expr, limit: int) -> bool:
-    """Whether ``expr`` has at most ``limit`` nodes (stops counting there)."""
-    for count, _ in enumerate(sp.preorder_traversal(expr), start=1):
-        if count > limit:
-            return False
-    return True
-
-
 class _Fields:
     """Static subexpression -> field symbol, numbered in order of first use."""
 
@@ -100,7 +93,7 @@ class _Fields:
             else:
                 symbol = sp.Symbol(self._name(f"k{self._factors}"), real=True)
                 self._factors += 1
-                shown = str(expr) if _nodes_within(expr, _SHOWN_NODES) else ""
+                shown = str(expr) if node_count(expr, _SHOWN_NODES) <= _SHOWN_NODES else ""
                 what = (shown if shown and expr.free_symbols <= self._parameters
                         and len(shown) <= 60 else "a value of the parameters")
             field = Field(symbol, expr, what)

@@ -7,7 +7,10 @@ substituted (constant propagation), definitions nothing reads are dropped (C war
 locals), and every result that is not a constant is held in a local (a CSE local already, or
 ``_out<k>``) so that it can be tested before any output is written. The values to test for
 finiteness are every result and every value that divides (a division by zero that a later
-operation hides, atan of an infinity, is still a singular configuration).
+operation hides, atan of an infinity, is still a singular configuration). A fixed loop
+(``printing.spec.Loop``) stays one item, ``LoopStatements``: its pass propagated and pruned on
+its own, its dividing values tested in every pass, and the state it reassigns never
+propagated as a constant.
 """
 
 from __future__ import annotations
