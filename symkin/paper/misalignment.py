@@ -95,7 +95,8 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
         m, p = consistent["kinematic"].metrics(), consistent["physics"].metrics()
         md.append(f"| {INVERTED} | {float(m['rmse']):.3e} | {float(p['rmse']):.3e} | "
                   f"{float(m['final']):.3e} | {float(p['final']):.3e} |")
-    md += ["", *_verdict(rmse, consistent)]
+    md += ["", *_verdict(rmse, consistent, _drift(
+        (d_left, d_right), physics["misalignment present, neglected in the IK"]))]
     reference = cases["nominal mounting"]
     robot = plots.footprint(model, true)
     panels = []
@@ -128,7 +129,8 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
            "band; misalignment modelled (cos delta): orange circles; neglected: green "
            "triangles"
            + ("; modelled by the contact model, inverted: red squares" if consistent else "")
-           + "), the misaligned robot (wheels at +5 and +2 deg) drawn along the neglected "
+           + f"), the misaligned robot (wheels at {math.degrees(d_left):+g} and "
+           f"{math.degrees(d_right):+g} deg) drawn along the neglected "
            "case; under each, the position errors over time. Data: columns nominal_*, "
            "modelled_*, neglected_* (kinematic, paper model), physics_* "
            + ("and contact_* (kinematic, contact model: Table 6c) " if contact_cases else "")
@@ -156,8 +158,19 @@ def _inverted_caption(inverted: tuple[KinematicModel, ModuleType], trajectory: T
             "model, its physics column is MuJoCo fed these commands.")
 
 
-def _verdict(rmse: dict[str, tuple[float, float]], consistent: dict[str, study.Run]
-             ) -> list[str]:
+def _drift(deltas: tuple[float, float], run: study.Run) -> str:
+    """Which way the misaligned wheels point and which way the physics run drifts (its final
+    y, m), in words."""
+    turned = ("both wheels turned to the left" if min(deltas) > 0 else
+              "both wheels turned to the right" if max(deltas) < 0 else
+              "the wheels turned opposite ways")
+    side = "left" if run.poses[-1, 1] > 0 else "right"
+    return f"{turned} make the robot drift to the {side}, final y = " \
+        f"{numbers.metres(run.poses[-1, 1])} m"
+
+
+def _verdict(rmse: dict[str, tuple[float, float]], consistent: dict[str, study.Run],
+             drift: str) -> list[str]:
     """Table 6's finding, recomputed from its numbers (kinematic, physics RMSE by case)."""
     nominal, modelled, neglected = rmse.values()
     ratio, ratio_physics = neglected[0] / modelled[0], neglected[1] / modelled[1]
@@ -176,8 +189,7 @@ def _verdict(rmse: dict[str, tuple[float, float]], consistent: dict[str, study.R
                                   + " than neglected and far from the ideal-mounting error, "
                                   "because the correction leaves out the sideways slip that "
                                   "misaligned fixed wheels force on the body; the physics run "
-                                  "has it (both wheels turned to the left make the robot "
-                                  "drift to the left)."))
+                                  f"has it ({drift})."))
     if not consistent:
         return [text]
     kinematic = float(consistent["kinematic"].metrics()["rmse"])

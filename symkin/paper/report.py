@@ -57,7 +57,7 @@ def write_paper(out: Path, settings: PaperSettings = DEFAULTS,
     md += geometry.section(models, robots, settings, files)
     progress("primitives")
     md += motion_primitives.section(models, modules, robots, settings, files)
-    md += physics_settings.section(models)
+    md += physics_settings.section(models, settings.dt)
     progress("trajectories")
     md += open_loop.section(models, modules, robots, trajectories, settings, files)
     progress("misalignment study (paper and contact model)")
