@@ -33,10 +33,9 @@ _CROSSING = 0.01  # rad: a sign change of beta between neighbours smaller than t
 
 @dataclass(frozen=True, eq=False)
 class SteeredPlanes:
-    """The twist planes of a steered robot at ``grid`` (k, m) steerings: ``normals`` (k, 3)
-    unit normals, ``shape`` the grid's points per input."""
+    """The twist planes of a steered robot at a grid of steerings: ``normals`` (k, 3) unit
+    normals, the grid's points in row-major order, ``shape`` its points per input."""
 
-    grid: np.ndarray
     normals: np.ndarray
     shape: tuple[int, ...]
 
@@ -87,4 +86,4 @@ def steered_planes(module: ModuleType, params: Mapping[str, float] | None,
     with warnings.catch_warnings():  # the grid's ends are the limits themselves
         warnings.simplefilter("ignore")
         k = np.asarray(module.jacobian_fk(params=params, steering=grid), dtype=float)
-    return SteeredPlanes(grid, np.linalg.svd(k)[0][..., :, 2], (points,) * len(bounds))
+    return SteeredPlanes(np.linalg.svd(k)[0][..., :, 2], (points,) * len(bounds))
