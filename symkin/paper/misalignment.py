@@ -84,17 +84,18 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
           + ("" if inverted is None else _inverted_caption(inverted, trajectory, true)),
           "",
           "| case | kinematic | physics | final error, kinematic [m] | final error, physics "
-          "[m] |", "|---|---|---|---|---|"]
+          "[m] | cross-track, kinematic [m] | cross-track, physics [m] | heading, kinematic "
+          "[deg] | heading, physics [deg] |", "|---|---|---|---|---|---|---|---|---|"]
     rmse = {}
-    for label, run in cases.items():
-        m, p = run.metrics(), physics[label].metrics()
-        rmse[label] = (float(m["rmse"]), float(p["rmse"]))
+    rows = list(cases.items()) + ([(INVERTED, consistent["kinematic"])] if consistent else [])
+    for label, run in rows:
+        other = consistent["physics"] if label == INVERTED else physics[label]
+        m, p = run.metrics(), other.metrics()
+        if label != INVERTED:
+            rmse[label] = (float(m["rmse"]), float(p["rmse"]))
         md.append(f"| {label} | {float(m['rmse']):.3e} | {float(p['rmse']):.3e} | "
-                  f"{float(m['final']):.3e} | {float(p['final']):.3e} |")
-    if consistent:
-        m, p = consistent["kinematic"].metrics(), consistent["physics"].metrics()
-        md.append(f"| {INVERTED} | {float(m['rmse']):.3e} | {float(p['rmse']):.3e} | "
-                  f"{float(m['final']):.3e} | {float(p['final']):.3e} |")
+                  f"{float(m['final']):.3e} | {float(p['final']):.3e} | "
+                  + _path_columns(run, other) + " |")
     md += ["", *_verdict(rmse, consistent, _drift(
         (d_left, d_right), physics["misalignment present, neglected in the IK"]))]
     reference = cases["nominal mounting"]
@@ -156,6 +157,14 @@ def _inverted_caption(inverted: tuple[KinematicModel, ModuleType], trajectory: T
             "between the body's velocity and its x axis that the contact model predicts for "
             "this turn), started at that heading; its kinematic column integrates the contact "
             "model, its physics column is MuJoCo fed these commands.")
+
+
+def _path_columns(kinematic: study.Run, physics: study.Run) -> str:
+    """Table 6's cross-track RMSE (m) and heading RMSE (deg) cells, kinematic then physics."""
+    k, p = kinematic.path_metrics(), physics.path_metrics()
+    return (f"{float(k['cross_track']):.3e} | {float(p['cross_track']):.3e} | "
+            f"{math.degrees(float(k['heading'])):.3g} | "
+            f"{math.degrees(float(p['heading'])):.3g}")
 
 
 def _drift(deltas: tuple[float, float], run: study.Run) -> str:

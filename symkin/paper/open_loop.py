@@ -88,6 +88,21 @@ def section(models: Models, modules: Modules, robots: Robots,
                 for t in trajectories for k in ("euler", "physics")}
         md.append(f"| {name} | {rmse['circle', 'euler']:.3e} | {rmse['circle', 'physics']:.3e} "
                   f"| {rmse['lemniscate', 'euler']:.3e} | {rmse['lemniscate', 'physics']:.3e} |")
+    md += ["", "**Table 5b.** The same runs by kind of error: position RMSE against the "
+           "reference at the same time (a robot on the path but late counts its lag), "
+           "cross-track RMSE (distance to the reference path, wherever along it), heading "
+           "RMSE and the final position error.", "",
+           "| robot | trajectory | run | position RMSE [m] | cross-track RMSE [m] | "
+           "heading RMSE [deg] | final error [m] |", "|---|---|---|---|---|---|---|"]
+    for name in ROBOTS:
+        for tname in trajectories:
+            for label, key in (("kinematic", "euler"), ("physics", "physics")):
+                run = runs[name, tname][key]
+                m, p = run.metrics(), run.path_metrics()
+                md.append(f"| {name} | {tname} | {label} | {float(m['rmse']):.3e} | "
+                          f"{float(p['cross_track']):.3e} | "
+                          f"{math.degrees(float(p['heading'])):.3g} | "
+                          f"{float(m['final']):.3e} |")
     larger = sum(float(runs[n, t]["physics"].metrics()["rmse"])
                  > float(runs[n, t]["euler"].metrics()["rmse"])
                  for n in ROBOTS for t in trajectories)

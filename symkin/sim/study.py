@@ -21,8 +21,9 @@ from symkin.sim.integrators import integrate, poses_over_time, step_count
 from symkin.sim.primitives import Primitive, primitives_for, steering_limits
 from symkin.sim.trajectories import Trajectory
 
-__all__ = ["Run", "CHUNK", "position_errors", "run_primitive", "run_trajectory", "primitive",
-           "primitive_inputs", "open_loop_commands", "required_steering", "check_steering",
+__all__ = ["Run", "CHUNK", "position_errors", "cross_track_errors", "run_primitive",
+           "run_trajectory", "primitive", "primitive_inputs", "open_loop_commands",
+           "required_steering", "check_steering",
            "monte_carlo", "monte_carlo_errors", "MonteCarloErrors", "misalignment_names",
            "misalignment_draws", "error_statistics", "available_memory", "csv_text",
            "steering_limits", "MODELS", "model_robot", "model_name", "model_label", "Engine",
@@ -131,9 +132,77 @@ class Run:
 
     def metrics(self) -> dict[str, np.ndarray]:
         """RMSE = ``sqrt(mean_k |p_k - p_ref(t_k)|^2)`` over all K samples (t = 0 included),
-        final and maximum position error, all in m."""
+        final and maximum position error, all in m (time-synchronised: a robot on the path
+        but late counts its lag)."""
         e = self.errors()
         return {"rmse": np.sqrt(np.mean(e**2, axis=0)), "final": e[-1], "max": e.max(axis=0)}
+
+    def path_metrics(self) -> dict[str, np.ndarray]:
+        """``cross_track``: the RMS distance to the reference path (m, ``cross_track_errors``:
+        a lag along the path does not count); ``heading``: the RMS heading error (rad,
+        wrapped to (-pi, pi])."""
+        track = cross_track_errors(self.poses, self.reference)
+        heading = np.angle(np.exp(1j * (self.poses[..., 2] - self.reference[..., 2])))
+        return {"cross_track": np.sqrt(np.mean(track**2, axis=0)),
+                "heading": np.sqrt(np.mean(heading**2, axis=0))}
+
+
+_NEAREST = 64  # vertices of the reference path whose segments each point tests first
+_PAIRS = 1 << 21  # point-vertex pairs a chunk of cross_track_errors holds (about 16 MB)
+
+
+def cross_track_errors(poses: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """The distance (m) of every position of ``poses`` (K, ..., 3) to the reference path, the
+    polyline through the positions of ``reference`` (K, ..., 3) in time order, (K, ...):
+    the nearest point of any segment, wherever along the path it is. Exact: a segment nearer
+    than the nearest vertex d has an end within d + (the longest segment), so the segments
+    of the ``_NEAREST`` nearest vertices are enough where those include every such end; the
+    other points (equidistant from much of the path, as a circle's centre) test them all."""
+    points = poses[..., :2]
+    path = np.broadcast_to(reference[..., :2], points.shape)
+    batch = points.reshape(len(points), -1, 2)
+    paths = path.reshape(len(points), -1, 2)
+    out = np.empty(batch.shape[:2])
+    for b in range(batch.shape[1]):
+        out[:, b] = _to_polyline(batch[:, b], paths[:, b])
+    return out.reshape(points.shape[:-1])
+
+
+def _segment_distances(q: np.ndarray, start: np.ndarray, step: np.ndarray) -> np.ndarray:
+    """Distances of points q (..., 2) to segments start + [0, 1] step (..., 2)."""
+    length2 = np.sum(step**2, axis=-1)
+    along = np.sum((q - start) * step, axis=-1) / np.where(length2 > 0, length2, 1.0)
+    gap = q - start - np.clip(along, 0.0, 1.0)[..., None] * step
+    return np.sqrt(np.sum(gap**2, axis=-1))
+
+
+def _to_polyline(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
+    """``cross_track_errors`` of points (n, 2) to the polyline through vertices (K, 2)."""
+    if len(vertices) == 1:
+        return np.linalg.norm(points - vertices[0], axis=-1)
+    start, step = vertices[:-1], np.diff(vertices, axis=0)
+    longest = float(np.sqrt(np.max(np.sum(step**2, axis=-1))))
+    nearest = min(_NEAREST, len(vertices))
+    squares = np.sum(vertices**2, axis=1)
+    scale = float(np.max(np.abs(vertices))) + float(np.max(np.abs(points)))
+    margin = 1e-6 * max(scale, 1.0)  # m: far above the product's rounding
+    out = np.empty(len(points))
+    rows = max(1, _PAIRS // len(vertices))
+    for k in range(0, len(points), rows):
+        q = points[k:k + rows]
+        # |q - v|^2 by one matrix product (c, K): only to choose vertices, so its rounding
+        # (1e-16 of |q|^2) is met by a margin in the test below
+        d2 = np.sum(q**2, axis=1)[:, None] + squares[None] - 2.0 * (q @ vertices.T)
+        index = np.argpartition(d2, nearest - 1, axis=1)[:, :nearest]
+        near = np.sqrt(np.maximum(np.take_along_axis(d2, index, axis=1), 0.0))
+        segments = np.clip(np.concatenate([index - 1, index], axis=1), 0, len(step) - 1)
+        found = np.min(_segment_distances(q[:, None], start[segments], step[segments]), axis=1)
+        exact = (nearest == len(vertices)) | (near.max(axis=1) > near.min(axis=1) + longest
+                                               + margin)
+        for i in np.flatnonzero(~exact):  # every segment
+            found[i] = np.min(_segment_distances(q[i], start, step))
+        out[k:k + rows] = found
+    return out
 
 
 def position_errors(poses: np.ndarray, reference: np.ndarray) -> np.ndarray:

@@ -86,6 +86,20 @@ def test_report_has_tables_1_to_6_filled(report):
     assert values["ackermann"][3] > values["ackermann"][2]
     larger = sum(v[1] > v[0] for v in values.values()) + sum(v[3] > v[2] for v in values.values())
     assert f"larger than the kinematic one in {larger} of 8 runs" in text
+    # Table 5b: the same runs by kind of error; the distance to the path is never more than
+    # the distance to the reference at the same time, sample by sample, so neither its RMS
+    rows5b = _table(text, "**Table 5b.**")
+    assert len(rows5b) == 16
+    for name, trajectory, run, rmse, track, heading, _final in rows5b:
+        assert float(track) <= float(rmse) * (1 + 1e-12), (name, trajectory, run)
+        assert 0 <= float(heading) < 90
+        if run == "kinematic":
+            assert float(rmse) == pytest.approx(values[name][0 if trajectory == "circle"
+                                                             else 2], rel=1e-3)
+    rows6 = _table(text, "**Table 6.**")
+    for row in rows6:
+        assert float(row[5]) <= float(row[1]) * (1 + 1e-12)  # cross-track <= RMSE, kinematic
+        assert float(row[6]) <= float(row[2]) * (1 + 1e-12)  # and physics
 
 
 def test_figures_and_their_data_exist(report):

@@ -205,3 +205,33 @@ def test_an_engine_given_to_the_study_runs_its_open_loop_commands(numpy_of):
     assert calls[-1]["q0"] is None and calls[-1]["command_params"] is None
     assert np.allclose(calls[-1]["twist0"], [0.5, 0.0, 0.0])
     assert np.allclose(run.poses[-1], [1.0, 0.0, 0.0], atol=1e-12)
+
+
+def test_cross_track_and_heading_errors_are_the_closed_forms_of_a_circle():
+    """A robot 1 s late on the reference circle (R = 1 m, T = 10 s): its time-synchronised
+    position RMSE is the chord of the lag, 2 R sin(pi / 10), its cross-track error 0 (up to
+    the polyline's chord sagitta, R (1 - cos(pi / 1000))), its heading RMSE the lag's angle;
+    a robot on a concentric circle 0.1 m outside, on time, has cross-track 0.1 m."""
+    from symkin.sim.study import Run, cross_track_errors
+
+    t = np.linspace(0.0, 10.0, 1001)
+    w, radius = 2 * np.pi / 10.0, 1.0
+
+    def on_circle(r: float, lag: float) -> np.ndarray:
+        a = w * (t - lag)
+        return np.stack([r * np.sin(a), radius - r * np.cos(a), a], -1)
+
+    reference = on_circle(radius, 0.0)
+    late = Run(t, on_circle(radius, 1.0), reference)  # once round: every point on the path
+    assert float(late.metrics()["rmse"]) == pytest.approx(2 * radius * np.sin(np.pi / 10),
+                                                          rel=1e-12)
+    path = late.path_metrics()
+    assert float(path["cross_track"]) < radius * (1 - np.cos(np.pi / 1000)) + 1e-15
+    assert float(path["heading"]) == pytest.approx(w * 1.0, rel=1e-12)
+    outside = cross_track_errors(on_circle(radius + 0.1, 0.0), reference)
+    np.testing.assert_allclose(outside, 0.1, rtol=0, atol=1e-12)
+    # a batch of runs (K, 2, 3) is each run against its own reference
+    both = cross_track_errors(np.stack([reference, on_circle(radius + 0.1, 0.0)], 1),
+                              np.stack([reference, reference], 1))
+    np.testing.assert_allclose(both[:, 1], 0.1, rtol=0, atol=1e-12)
+    assert float(np.max(both[:, 0])) < 1e-15
