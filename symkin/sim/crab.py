@@ -54,9 +54,9 @@ class SteeredPlanes:
             raise ValueError(f"{what} turns too tightly for its speed: no steering within "
                              "the limits makes the robot's velocity achievable")
         best = np.argmin(size, axis=0)  # (T,)
-        normal = self.normals[best]  # (T, 3)
-        chosen = plane_crab(normal, s, w)
-        rate = plane_crab_rate(normal, chosen, s, speed_dot.ravel(), turn_dot.ravel())
+        chosen = beta[best, np.arange(len(s))]
+        rate = plane_crab_rate(self.normals[best], chosen, s, speed_dot.ravel(),
+                               turn_dot.ravel())
         zero = self._crosses(beta)
         chosen, rate = np.where(zero, 0.0, chosen), np.where(zero, 0.0, rate)
         return chosen.reshape(shape), rate.reshape(shape)

@@ -155,12 +155,12 @@ def crab_angle(normal, speed, turn, speed_dot=0.0, turn_dot=0.0, what: str = "th
     from ``speed_dot`` (m/s^2) and ``turn_dot`` (rad/s^2) by implicit differentiation.
     Arrays broadcast. Refused (ValueError) where no beta exists (a turn too tight for the
     speed)."""
-    nx, ny, nw = (float(v) for v in normal)
-    beta = plane_crab(np.array([nx, ny, nw]), speed, turn)
+    normal = np.array([float(v) for v in normal])
+    beta = plane_crab(normal, speed, turn)
     if np.any(np.isnan(beta)):
         raise ValueError(f"{what} turns too tightly for its speed: no heading makes the "
                          "robot's velocity achievable (n . xi = 0)")
-    return beta, plane_crab_rate(np.array([nx, ny, nw]), beta, speed, speed_dot, turn_dot)
+    return beta, plane_crab_rate(normal, beta, speed, speed_dot, turn_dot)
 
 
 def plane_crab(normal: np.ndarray, speed, turn) -> np.ndarray:
