@@ -103,9 +103,10 @@ def _main(argv: list[str]) -> int:
     except Terminated:
         print("symkin: terminated", file=sys.stderr)
         return 143
-    except RuntimeError as exc:
+    except Exception as exc:
         # a signal while a module is imported may come out wrapped: Python turns what a
-        # class body's __set_name__ raises (a dataclass field) into a RuntimeError
+        # class body's __set_name__ raises (a dataclass field) into a RuntimeError, and what
+        # interrupts a C extension's initialisation (matplotlib._image) into an ImportError
         signalled = _signal_behind(exc)
         if signalled is None:
             raise

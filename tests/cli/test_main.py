@@ -1,11 +1,13 @@
 """``symkin``: exit codes, one-line errors, help and version for every command."""
 
+import signal
 import subprocess
 import sys
 
 import pytest
 
 from symkin.cli import main
+from symkin.files import Terminated
 from tests.cli.conftest import run
 
 
@@ -66,10 +68,11 @@ def test_bad_calibration_keys_exit_2_with_one_line(capsys, tmp_path, table, frag
         assert code == 2 and len(lines) == 1 and fragment in lines[0], err
 
 
-def test_an_interrupt_while_a_module_is_imported_exits_130_without_a_traceback(
+def test_a_signal_while_a_module_is_imported_ends_the_run_without_a_traceback(
         monkeypatch, capsys):
     """A SIGINT that lands in a class body's __set_name__ (a dataclass field of a module the
-    command imports late) reaches the CLI as the RuntimeError Python 3.11 wraps it in."""
+    command imports late) reaches the CLI as the RuntimeError Python 3.11 wraps it in; a
+    SIGTERM during a C extension's initialisation as an ImportError."""
     import symkin.cli.list_ as list_command
 
     class Interrupting:
@@ -83,6 +86,16 @@ def test_an_interrupt_while_a_module_is_imported_exits_130_without_a_traceback(
     monkeypatch.setattr(list_command, "run", importing)
     assert main(["list"]) == 130
     assert capsys.readouterr().err == "symkin: interrupted\n"
+
+    def extension(args):  # what CPython raises when a C extension's init is interrupted
+        try:
+            raise Terminated(signal.SIGTERM)
+        except Terminated as exc:
+            raise ImportError("initialization failed") from exc
+
+    monkeypatch.setattr(list_command, "run", extension)
+    assert main(["list"]) == 143
+    assert capsys.readouterr().err == "symkin: terminated\n"
 
     def failing(args):
         raise RuntimeError("a bug, not a signal")
