@@ -12,6 +12,7 @@ options (``--dt``, ``--T``, ``--set``, ...), which the options' fields mirror.
 from __future__ import annotations
 
 import contextlib
+import functools
 import math
 import warnings
 from collections.abc import Callable, Sequence
@@ -30,7 +31,8 @@ if TYPE_CHECKING:
     from symkin.sim.study import Run
 
 __all__ = ["SimulateOptions", "Setup", "Simulation", "MonteCarloSummary", "ENGINES",
-           "INTEGRATORS", "TRAJECTORY_NAMES", "FORWARD_MODELS", "IK_RULES", "DEFAULT_DURATION",
+           "INTEGRATORS", "TRAJECTORY_NAMES", "FORWARD_MODELS", "IK_RULES", "STARTS",
+           "SWEDISH_CONTACTS", "DEFAULT_DURATION",
            "validate", "prepare", "simulate", "monte_carlo", "monte_carlo_chunk",
            "misalignment_spread"]
 
@@ -41,6 +43,8 @@ INTEGRATORS = ("euler", "rk4", "exact")  # symkin.sim.integrators.INTEGRATORS
 TRAJECTORY_NAMES = ("circle", "lemniscate")  # symkin.sim.trajectories.TRAJECTORIES
 FORWARD_MODELS = ("paper", "contact")  # symkin.sim.study.MODELS
 IK_RULES = ("rolling", "contact")  # symkin.sim.study.IK_RULES
+STARTS = ("rest", "moving")  # symkin.sim.study.STARTS
+SWEDISH_CONTACTS = ("rollers", "ideal")  # symkin.description.schema.SwedishContact
 DEFAULT_DURATION = 10.0  # s, of a primitive
 PROGRESS_STEPS = 100_000  # a kinematic run of fewer steps is quick: no progress line
 
@@ -60,7 +64,10 @@ class SimulateOptions:
     rule, "paper" or "contact", see ``symkin.sim.study.model_robot``). ``ik``: the inverse
     that computes the commands (None: the contact inverse whenever the simulated model is the
     contact model and the robot has no steered wheels, unless its description says
-    inverse = "rolling"; "rolling": u = J xi, today's commands; "contact": u = K^+ xi)."""
+    inverse = "rolling"; "rolling": u = J xi, today's commands; "contact": u = K^+ xi).
+    MuJoCo only: ``start`` (None: "rest"; "moving": at the reference's initial twist, see
+    ``symkin.sim.study.run_trajectory_in``) and ``swedish_contact`` (None: the description's
+    ``[physics] swedish_contact``; "rollers" or "ideal")."""
 
     primitive: str | None = None
     trajectory: str | None = None
@@ -76,6 +83,8 @@ class SimulateOptions:
     seed: int = 0
     model: str | None = None
     ik: str | None = None
+    start: str | None = None
+    swedish_contact: str | None = None
 
     @property
     def mujoco(self) -> bool:
@@ -156,6 +165,11 @@ def validate(options: SimulateOptions, outputs: Sequence[str] = ()) -> None:
     if options.mujoco and options.model is not None:
         raise SymkinError("--model chooses the kinematic model's forward kinematics; MuJoCo "
                           "simulates the robot's wheel contacts (--engine kinematic)")
+    for flag, value in (("--start", options.start),
+                        ("--swedish-contact", options.swedish_contact)):
+        if value is not None and not options.mujoco:
+            raise SymkinError(f"{flag} applies to the physics engine (--engine mujoco): the "
+                              "kinematic model has neither acceleration nor wheel contacts")
     if options.mujoco:
         from symkin.physics import engine
 
@@ -244,6 +258,9 @@ def simulate(setup: Setup, options: SimulateOptions, step: Step = _quiet) -> Sim
         step = _quiet
     if mujoco:
         from symkin.physics import engine
+
+        simulator = functools.partial(engine.Simulator, swedish_contact=options.swedish_contact)
+        start = options.start or "rest"
     verb = "simulating" if mujoco else "integrating"
     label = "physics (MuJoCo)" if mujoco else f"kinematic ({integrator})"
     how = "mujoco" if mujoco else integrator
@@ -252,8 +269,8 @@ def simulate(setup: Setup, options: SimulateOptions, step: Step = _quiet) -> Sim
         prim = study.primitive(model, module, options.primitive)
         with step(f"  {verb} {prim.name}"):
             if mujoco:
-                run = study.run_primitive_in(engine.Simulator, model, module, prim, options.dt,
-                                             duration, params)
+                run = study.run_primitive_in(simulator, model, module, prim, options.dt,
+                                             duration, params, start=start)
             else:
                 run = study.run_primitive(module, prim, options.dt, duration, integrator,
                                           params)
@@ -277,8 +294,8 @@ def simulate(setup: Setup, options: SimulateOptions, step: Step = _quiet) -> Sim
     study.check_steering(model, module, trajectory, command_params)  # before any output
     with step(f"  {verb} the {trajectory.name}"):
         if mujoco:
-            run = study.run_trajectory_in(engine.Simulator, model, module, trajectory,
-                                              options.dt, params, command_params)
+            run = study.run_trajectory_in(simulator, model, module, trajectory,
+                                          options.dt, params, command_params, start=start)
         else:
             run = study.run_trajectory(model, module, trajectory, options.dt, integrator,
                                        params, command_params)

@@ -21,7 +21,7 @@ Two properties, so that CI runs a few thousand examples within its time budget:
 An example that takes longer than a minute (two for an end-to-end robot) fails: a hang is a
 finding, not a slow test.
 
-The example counts come from tests/hypothesis_profiles.py: 300 and 105 under the ``ci``
+The example counts come from tests/hypothesis_profiles.py: 300 and 70 under the ``ci``
 profile, five times as many under ``fuzz`` (``make fuzz``).
 """
 

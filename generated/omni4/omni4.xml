@@ -19,7 +19,7 @@
     delta_w2 = 0 rad
     delta_w3 = 0 rad
     delta_w4 = 0 rad
-  Physics: total mass 10 kg; chassis yaw inertia 0.4485 kg m^2; centre of mass height 0.05 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad, critically damped; wheel armature 0.005 kg m^2; contact solref 0.005 1; contact solimp 0 0.95 0.001; friction cone elliptic, impratio 10; contact margin 0.22 mm per geom.
+  Physics: total mass 10 kg; chassis yaw inertia 0.4485 kg m^2; centre of mass height 0.05 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 20 N m s/rad; steering servo kp 200 N m/rad, critically damped; wheel armature 0.005 kg m^2; contact solref 0.005 1; contact solimp 0 0.95 0.001; friction cone elliptic, impratio 10; contact margin 0.22 mm per geom; motor torque limit 0.307 N m; Swedish wheel contact rollers: 12 passive rollers per wheel.
 -->
 <mujoco model="omni4">
   <compiler angle="radian" autolimits="true"/>

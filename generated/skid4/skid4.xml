@@ -21,7 +21,7 @@
     delta_rear_left = 0 rad
     delta_front_right = 0 rad
     delta_rear_right = 0 rad
-  Physics: total mass 50 kg; chassis yaw inertia 3.657 kg m^2; centre of mass height 0.165 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 333.847 N m s/rad; steering servo kp 200 N m/rad, critically damped; wheel armature 0.005 kg m^2; contact solref 0.005 1; contact solimp 0 0.95 0.001; friction cone elliptic, impratio 10; contact margin 0.22 mm per geom.
+  Physics: total mass 50 kg; chassis yaw inertia 3.657 kg m^2; centre of mass height 0.165 m; wheel-ground friction 1; timestep 1 ms (implicitfast); wheel velocity servo kv 333.847 N m s/rad; steering servo kp 200 N m/rad, critically damped; wheel armature 0.005 kg m^2; contact solref 0.005 1; contact solimp 0 0.95 0.001; friction cone elliptic, impratio 10; contact margin 0.22 mm per geom; motor torque limit 20.2 N m; Swedish wheel contact none.
 -->
 <mujoco model="skid4">
   <compiler angle="radian" autolimits="true"/>

@@ -16,7 +16,7 @@ from symkin.derivation.model import WHEEL_SPEEDS, KinematicModel
 from symkin.description import load_robot
 from symkin.description.schema import Robot
 from symkin.errors import SymkinError
-from symkin.simulate import FORWARD_MODELS
+from symkin.simulate import FORWARD_MODELS, STARTS, SWEDISH_CONTACTS
 
 if TYPE_CHECKING:
     from symkin.urdf import ImportOptions
@@ -78,14 +78,16 @@ class LazyHelp(str):
 @dataclass(frozen=True)
 class Parents:
     """The parent parsers: ``quiet`` (-q), ``wheel_speed``, ``model`` (the forward
-    kinematics), ``urdf`` (the URDF/xacro import options, one heading), and ``robot`` (the
-    ROBOT argument with the URDF options)."""
+    kinematics), ``urdf`` (the URDF/xacro import options, one heading), ``robot`` (the
+    ROBOT argument with the URDF options) and ``physics`` (how a MuJoCo run starts and
+    models Swedish wheels)."""
 
     quiet: argparse.ArgumentParser
     wheel_speed: argparse.ArgumentParser
     model: argparse.ArgumentParser
     urdf: argparse.ArgumentParser
     robot: argparse.ArgumentParser
+    physics: argparse.ArgumentParser
 
 
 def _parent() -> argparse.ArgumentParser:
@@ -147,7 +149,18 @@ def parents() -> Parents:
     urdf = _urdf_parser()
     robot = argparse.ArgumentParser(add_help=False, parents=[urdf])
     robot.add_argument("robot", help=ROBOT_HELP)
-    return Parents(quiet, wheel_speed, model, urdf, robot)
+    physics = _parent()
+    physics.add_argument("--start", choices=STARTS, default=None,
+                         help="how a physics run starts: at rest (default; as a robot spawned "
+                         "in a simulator: the motors' torque limit and the wheels' slip while "
+                         "it accelerates count) or moving at the reference's initial twist "
+                         "(what the kinematic model assumes)")
+    physics.add_argument("--swedish-contact", choices=SWEDISH_CONTACTS, default=None,
+                         help="how a physics run models Swedish wheels: passive rollers (the "
+                         "description's roller count) or one ideal contact per wheel with "
+                         "friction along the roller axis only (default: the description's "
+                         "[physics] swedish_contact, else rollers)")
+    return Parents(quiet, wheel_speed, model, urdf, robot, physics)
 
 
 def import_options(args: argparse.Namespace) -> ImportOptions:

@@ -15,12 +15,15 @@ __all__ = ["add_parser", "run"]
 
 
 def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
-    p = sub.add_parser("paper", parents=[parents.model, parents.quiet],
+    p = sub.add_parser("paper", parents=[parents.model, parents.physics, parents.quiet],
                        help="reproduce the kinematic part of the paper's Section 5: "
                        "report.md with Tables 1-6, figures and their CSV data",
                        epilog="--model: the forward kinematics of the Monte Carlo tolerance "
                        "analysis (default: each preset's own rule, the paper model); Table 6 "
-                       "is computed under both.")
+                       "is computed under both. --start: the physics runs of Table 5b, "
+                       "Figures 13-15 and Table 6's other columns (Tables 5 and 6 give both "
+                       "starts); --swedish-contact: the physics runs' Swedish wheels (the "
+                       "Swedish wheel table gives both).")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
     p.set_defaults(func=run)
 
@@ -35,7 +38,8 @@ def run(args: argparse.Namespace) -> int:
             print(f"  {message} ...", file=sys.stderr, flush=True)
 
     start = time.perf_counter()
-    settings = PaperSettings(model=args.model)
+    settings = PaperSettings(model=args.model, start=args.start or "rest",
+                             swedish_contact=args.swedish_contact)
     report = write_paper(Path(args.out), settings, progress=progress)
     if not args.quiet:
         print(f"  done in {time.perf_counter() - start:.1f} s: Table 6 under the paper and "

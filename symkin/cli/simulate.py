@@ -24,7 +24,8 @@ __all__ = ["add_parser", "run"]
 
 
 def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
-    p = sub.add_parser("simulate", parents=[parents.robot, parents.model, parents.quiet],
+    p = sub.add_parser("simulate", parents=[parents.robot, parents.model, parents.physics,
+                                            parents.quiet],
                        help="integrate q_dot = f(q, u) for a motion primitive or an open-loop "
                        "reference trajectory",
                        epilog="--model applies to the kinematic engine.")
@@ -73,7 +74,8 @@ def _options(args: argparse.Namespace) -> SimulateOptions:
         integrator=args.integrator, engine=args.engine, assignments=tuple(args.set),
         neglect_misalignment=args.neglect_misalignment, hold_heading=args.hold_heading,
         misalign_spread=args.misalign_spread, samples=args.samples, seed=args.seed,
-        model=args.model, ik=args.ik)
+        model=args.model, ik=args.ik, start=args.start,
+        swedish_contact=args.swedish_contact)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -101,12 +103,15 @@ def _run(args: argparse.Namespace) -> int:
         return _monte_carlo(args, options, setup)
     result = simulate.simulate(setup, options, Progress(args.quiet).step)
     if result.trajectory is not None:
-        m = result.run.metrics()
+        m, path = result.run.metrics(), result.run.path_metrics()
         print(f"{model.robot.name}, {result.trajectory}, {result.how}, dt = {options.dt} s: "
               f"position RMSE {float(m['rmse']):.3e} m, final {float(m['final']):.3e} m, "
-              f"max {float(m['max']):.3e} m")
+              f"max {float(m['max']):.3e} m; cross-track RMS {float(path['cross_track']):.3e} "
+              f"m, heading RMS {float(path['heading']):.3e} rad")
         if model.inverse.kind == "contact":
             print(_contact_commands(result.crab_angle, result.twist_residual))
+    if options.mujoco:
+        print(_physics_line(model, options))
     x, y, theta = (round(float(v), 6) + 0.0 for v in result.run.poses[-1])  # no "-0.000000"
     print(f"final pose: x = {x:.6f} m, y = {y:.6f} m, theta = {theta:.6f} rad")
     if options.model is not None:
@@ -126,6 +131,18 @@ def _run(args: argparse.Namespace) -> int:
             if name:
                 print(name)
     return 0
+
+
+def _physics_line(model, options: SimulateOptions) -> str:
+    """How the physics run started, and (for a robot with Swedish wheels) their contact."""
+    from symkin.wheels import WheelBody
+
+    line = ("physics run started moving at the reference's initial twist"
+            if options.start == "moving" else "physics run started at rest")
+    if any(w.kind.body is WheelBody.ROLLERS for w in model.robot.wheels):
+        contact = options.swedish_contact or model.robot.swedish_contact.value
+        line += f"; Swedish wheels modelled with {contact} contact"
+    return line
 
 
 def _contact_commands(crab_angle: float | None, residual: float | None) -> str:

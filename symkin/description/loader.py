@@ -22,6 +22,7 @@ from symkin.constants import compact_constant
 from symkin.description.domain import domain_problems, numeric, parameter_problem
 from symkin.description.fields import Context, WheelFields, latex_name
 from symkin.description.names import check_generated_clash, check_identifier
+from symkin.description.physics_table import parse_robot_physics, parse_wheel_physics
 from symkin.description.schema import (
     LATERAL_WEIGHT,
     ForwardRule,
@@ -54,10 +55,6 @@ _WHEEL_KEYS = {
 }
 # a URDF joint name as ROS 2 uses it (a name with namespaces)
 JOINT_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_./:-]{0,99}")
-_WHEEL_PHYSICS_KEYS = {"mass", "width", "rollers", "roller_radius", "inertia"}
-_ROBOT_PHYSICS_KEYS = {"mass", "inertia_z", "com_height", "friction", "footprint_length",
-                       "footprint_width", "timestep", "servo_gain", "steer_gain", "armature",
-                       "torque_limit"}
 
 
 def _presets_dir() -> Path:
@@ -150,7 +147,7 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
         if not any(w.coupling is not None and w.coupling.has(s.symbol) for w in wheels):
             raise ctx.fail(f"steering.{s.name}", "no wheel's steer_angle uses this input")
 
-    physics = _parse_numbers(ctx, data.get("physics", {}), "physics", names, _ROBOT_PHYSICS_KEYS)
+    physics, contact = parse_robot_physics(ctx, data.get("physics", {}), names)
     robot = Robot(
         name=name,
         title=ctx.text(robot_table, "title", "robot", name),
@@ -162,6 +159,7 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
         forward=forward,
         physics=physics,
         steering=tuple(steering),
+        swedish_contact=contact,
     )
     robot = dataclasses.replace(robot, inverse=_inverse_rule(ctx, inverse_text, robot),
                                 inverse_declared=inverse_text is not None)
@@ -408,8 +406,8 @@ def _parse_wheel(
 
     label = ctx.latex(table, "label", where, r"\mathrm{%s}" % wname.replace("_", r"\_"))
     delta = _misalignment(ctx, table, where, wname, label, taken)
-    physics = _parse_numbers(
-        ctx, table.get("physics", {}), f"{where}.physics", names, _WHEEL_PHYSICS_KEYS
+    physics = parse_wheel_physics(
+        ctx, table.get("physics", {}), f"{where}.physics", names
     )
     if "roller_radius" in physics:  # a hub must be left inside the rollers
         rollers, wheel_radius = (numeric(e, ctx.nominal) for e in (physics["roller_radius"],
@@ -496,40 +494,6 @@ def _check_input_names(ctx: Context, wheels: list[Wheel], names: dict[str, sp.Ex
             if name in taken:
                 raise ctx.fail(f"wheels[{index}] ({w.name})", f"its speed input {name!r} "
                                "clashes with a parameter, wheel or steering input")
-
-
-_NON_NEGATIVE = {"com_height"}  # physical quantities that may be zero; the others are positive
-_WHOLE = {"rollers"}  # counts
-# bounds beyond positivity, (low, high) inclusive: a simulator step the 0.01 s control tick
-# can hold, and a roller count MuJoCo builds in reasonable time
-_BOUNDS = {"timestep": (1e-5, 0.01), "rollers": (2, 64), "friction": (1e-3, 10.0)}
-
-
-def _parse_numbers(
-    ctx: Context, raw: Any, where: str, names: dict[str, sp.Expr], allowed: set[str]
-) -> dict[str, sp.Expr]:
-    """A table of physical quantities (SI units): positive numbers (or expressions over the
-    parameters, positive at their nominal values); ``com_height`` may be 0; counts are whole."""
-    table = ctx.table(raw, where)
-    ctx.keys(table, allowed, where)
-    out = {}
-    for key, raw_value in table.items():
-        value = ctx.expression(raw_value, f"{where}.{key}", names)
-        number = numeric(value, ctx.nominal)
-        assert isinstance(number, float)  # ctx.expression checked it
-        if key in _WHOLE and not (number == int(number) and number >= 2):
-            raise ctx.fail(f"{where}.{key}", f"must be a whole number of at least 2, got "
-                           f"{number:g}")
-        if key in _NON_NEGATIVE and not number >= 0:
-            raise ctx.fail(f"{where}.{key}", f"must not be negative, got {number:g}")
-        if key not in _NON_NEGATIVE and not number > 0:
-            raise ctx.fail(f"{where}.{key}", f"must be positive, got {number:g}")
-        low, high = _BOUNDS.get(key, (-math.inf, math.inf))
-        if not low <= number <= high:
-            raise ctx.fail(f"{where}.{key}", f"must be between {low:g} and {high:g}, got "
-                           f"{number:g}")
-        out[key] = value
-    return out
 
 
 def _radius_parameters(ctx: Context, raw: Any, wheels: list[Wheel], names: dict[str, sp.Expr],

@@ -32,6 +32,16 @@ TYPESETTABLE: frozenset[str] = frozenset(
 )
 
 
+class SwedishContact(StrEnum):
+    """How the physics simulation models a Swedish wheel's contact (``[physics]
+    swedish_contact``): ``rollers``, passive rollers round the hub (the roller count decides a
+    geometric speed loss); ``ideal``, one contact per wheel with friction along the roller
+    axis only (no roller geometry; what Gazebo's mecanum demo does)."""
+
+    ROLLERS = "rollers"
+    IDEAL = "ideal"
+
+
 class ForwardRule(StrEnum):
     """How the forward kinematics resolves more wheel equations than admissible motions.
 
@@ -161,6 +171,7 @@ class Robot:
     # whether the description (or the caller: ``simulate --ik``) chose ``inverse``; a
     # default contact inverse that does not apply falls back to the rolling one
     inverse_declared: bool = False
+    swedish_contact: SwedishContact = SwedishContact.ROLLERS  # [physics] swedish_contact
 
     @property
     def steer_inputs(self) -> tuple[sp.Symbol, ...]:

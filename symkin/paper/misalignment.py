@@ -13,10 +13,11 @@ import sympy as sp
 
 from symkin.derivation.model import KinematicModel
 from symkin.paper import numbers
+from symkin.paper.physics_settings import START_WORDS, simulator
 from symkin.paper.settings import Files, Models, Modules, PaperSettings
-from symkin.physics import engine
 from symkin.sim import plots, study
 from symkin.sim.plots import Curve, Panel
+from symkin.sim.study import STARTS
 from symkin.sim.trajectories import Trajectory
 
 INVERTED = "misalignment modelled by the contact model, inverted"  # Table 6's last row
@@ -44,15 +45,23 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
     }
     cases = {label: study.run_trajectory(model, mod, trajectory, dt, "euler", *setup)
              for label, setup in setups.items()}
-    physics = {label: study.run_trajectory_in(engine.Simulator, model, mod, trajectory, dt,
-                                               *setup)
-               for label, setup in setups.items()}
+    simulate = simulator(settings)
+    by_start = {start: {label: study.run_trajectory_in(simulate, model, mod, trajectory, dt,
+                                                       *setup, start=start)
+                        for label, setup in setups.items()} for start in STARTS}
+    physics = dict(by_start[settings.start])  # Table 6c, the figure and its data
     contact_cases = {} if contact is None else {
         label: study.run_trajectory(*contact, trajectory, dt, "euler", *setup)
         for label, setup in setups.items()}
     consistent = {} if inverted is None else {
         "kinematic": study.run_trajectory(*inverted, trajectory, dt, "euler", true),
-        "physics": study.run_trajectory_in(engine.Simulator, *inverted, trajectory, dt, true)}
+        "physics": study.run_trajectory_in(simulate, *inverted, trajectory, dt, true,
+                                           start=settings.start)}
+    if consistent:  # Table 6's RMSE columns of both starts
+        other = settings.other_start
+        by_start[settings.start][INVERTED] = consistent["physics"]
+        by_start[other][INVERTED] = study.run_trajectory_in(simulate, *inverted, trajectory,
+                                                            dt, true, start=other)
     ik = [f"{s.name} = {sp.sstr(e)}" for s, e in zip(model.speeds, model.ik.expanded())]
     fk = [f"{s} = {sp.sstr(e)}" for s, e in zip(
         model.twist, sp.Matrix(model.jsharp.expanded()) * sp.Matrix(model.speeds))]
@@ -80,23 +89,31 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
           "factors turn the robot off the circle.", "",
           "**Table 6.** Position RMSE [m] of the misalignment cases: the kinematic model "
           "integrated with Euler, and the robot built with the same misalignment in MuJoCo, "
-          "both fed the same open-loop commands."
+          "both fed the same open-loop commands; the physics runs started "
+          f"{START_WORDS['rest']} and {START_WORDS['moving']}, the other physics columns "
+          f"of the runs started {START_WORDS[settings.start]}."
           + ("" if inverted is None else _inverted_caption(inverted, trajectory, true)),
           "",
-          "| case | kinematic | physics | final error, kinematic [m] | final error, physics "
-          "[m] | cross-track, kinematic [m] | cross-track, physics [m] | heading, kinematic "
-          "[deg] | heading, physics [deg] |", "|---|---|---|---|---|---|---|---|---|"]
+          "| case | kinematic | physics from rest | physics moving | final error, kinematic "
+          "[m] | final error, physics [m] | cross-track, kinematic [m] | cross-track, physics "
+          "[m] | heading, kinematic [deg] | heading, physics [deg] |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
     rmse = {}
     rows = list(cases.items()) + ([(INVERTED, consistent["kinematic"])] if consistent else [])
     for label, run in rows:
         other = consistent["physics"] if label == INVERTED else physics[label]
         m, p = run.metrics(), other.metrics()
-        if label != INVERTED:
-            rmse[label] = (float(m["rmse"]), float(p["rmse"]))
-        md.append(f"| {label} | {float(m['rmse']):.3e} | {float(p['rmse']):.3e} | "
+        if label != INVERTED:  # the verdict's: physics started moving (see _verdict)
+            rmse[label] = (float(m["rmse"]),
+                           float(by_start["moving"][label].metrics()["rmse"]))
+        starts = " | ".join(f"{float(by_start[k][label].metrics()['rmse']):.3e}"
+                            for k in STARTS)
+        md.append(f"| {label} | {float(m['rmse']):.3e} | {starts} | "
                   f"{float(m['final']):.3e} | {float(p['final']):.3e} | "
                   + _path_columns(run, other) + " |")
-    md += ["", *_verdict(rmse, consistent, _drift(
+    moving = {} if not consistent else {"kinematic": consistent["kinematic"],
+                                        "physics": by_start["moving"][INVERTED]}
+    md += ["", *_verdict(rmse, moving, _drift(
         (d_left, d_right), physics["misalignment present, neglected in the IK"]))]
     reference = cases["nominal mounting"]
     robot = plots.footprint(model, true)
@@ -180,7 +197,9 @@ def _drift(deltas: tuple[float, float], run: study.Run) -> str:
 
 def _verdict(rmse: dict[str, tuple[float, float]], consistent: dict[str, study.Run],
              drift: str) -> list[str]:
-    """Table 6's finding, recomputed from its numbers (kinematic, physics RMSE by case)."""
+    """Table 6's finding, recomputed from its numbers (kinematic, physics RMSE by case; the
+    physics runs started moving: from rest, the lag while the robot accelerates would hide
+    what the misalignment does)."""
     nominal, modelled, neglected = rmse.values()
     ratio, ratio_physics = neglected[0] / modelled[0], neglected[1] / modelled[1]
     holds = ratio_physics > 2.0 and modelled[1] < 2.0 * nominal[1]
@@ -189,7 +208,9 @@ def _verdict(rmse: dict[str, tuple[float, float]], consistent: dict[str, study.R
             "by construction: the IK and the FK that integrates its commands come from the "
             "same idealised model (J and J# = Sigma (J Sigma)^-1 at the same delta), so "
             "FK(IK(xi)) = xi whatever delta is, and the row measures the integration only. "
-            f"In physics the factor is {ratio_physics:.1f} (modelled {modelled[1]:.3e} m, "
+            "In physics (the runs started moving: from rest, the lag while the robot "
+            "accelerates would hide what the misalignment does) the factor is "
+            f"{ratio_physics:.1f} (modelled {modelled[1]:.3e} m, "
             f"neglected {neglected[1]:.3e} m, nominal mounting {nominal[1]:.3e} m): the "
             "paper's finding " + ("holds in physics too." if holds else
                                   "does not hold in physics: with the cos delta correction "

@@ -10,10 +10,11 @@ import numpy as np
 
 from symkin.derivation.model import KinematicModel
 from symkin.paper import numbers
+from symkin.paper.physics_settings import START_WORDS, simulator
 from symkin.paper.settings import NARROW_A, ROBOTS, Files, Models, Modules, PaperSettings, Robots
-from symkin.physics import engine
 from symkin.sim import plots, study
 from symkin.sim.plots import Curve, Panel
+from symkin.sim.study import STARTS
 from symkin.sim.trajectories import Trajectory, lemniscate
 
 
@@ -69,12 +70,17 @@ def section(models: Models, modules: Modules, robots: Robots,
         f"lemniscate with a = {NARROW_A:g} m (b = {b:g} m) would need {narrow_need:.1f} deg"
         + (" and is refused." if narrow_need > limit else "."),
         "",
-        "**Table 5.** Position RMSE [m] against the ideal path.",
+        f"**Table 5.** Position RMSE [m] against the ideal path. Physics runs started "
+        f"{START_WORDS['rest']} (the robot at rest on its wheels) and "
+        f"{START_WORDS['moving']} (at the reference's initial twist, as the kinematic model "
+        f"assumes); Table 5b and Figures 13-14 show the runs started "
+        f"{START_WORDS[settings.start]} (`--start {settings.start}`).",
         "",
-        "| robot | circle, kinematic | circle, physics | lemniscate, kinematic | "
-        "lemniscate, physics |",
-        "|---|---|---|---|---|",
+        "| robot | circle, kinematic | circle, physics from rest | circle, physics moving | "
+        "lemniscate, kinematic | lemniscate, physics from rest | lemniscate, physics moving |",
+        "|---|---|---|---|---|---|---|",
     ]
+    simulate = simulator(settings)
     runs: dict[tuple[str, str], dict[str, study.Run]] = {}
     for name in ROBOTS:
         for tname, trajectory in trajectories.items():
@@ -82,12 +88,15 @@ def section(models: Models, modules: Modules, robots: Robots,
                 integrator: study.run_trajectory(models[name], modules[name], trajectory,
                                                  settings.dt, integrator)
                 for integrator in ("euler", "rk4", "exact")}
-            runs[name, tname]["physics"] = study.run_trajectory_in(
-                engine.Simulator, models[name], modules[name], trajectory, settings.dt)
+            for start in STARTS:
+                runs[name, tname][start] = study.run_trajectory_in(
+                    simulate, models[name], modules[name], trajectory, settings.dt,
+                    start=start)
+            runs[name, tname]["physics"] = runs[name, tname][settings.start]
         rmse = {(t, k): float(runs[name, t][k].metrics()["rmse"])
-                for t in trajectories for k in ("euler", "physics")}
-        md.append(f"| {name} | {rmse['circle', 'euler']:.3e} | {rmse['circle', 'physics']:.3e} "
-                  f"| {rmse['lemniscate', 'euler']:.3e} | {rmse['lemniscate', 'physics']:.3e} |")
+                for t in trajectories for k in ("euler", *STARTS)}
+        md.append(f"| {name} | " + " | ".join(
+            f"{rmse[t, k]:.3e}" for t in trajectories for k in ("euler", *STARTS)) + " |")
     md += ["", "**Table 5b.** The same runs by kind of error: position RMSE against the "
            "reference at the same time (a robot on the path but late counts its lag), "
            "cross-track RMSE (distance to the reference path, wherever along it), heading "
@@ -96,7 +105,8 @@ def section(models: Models, modules: Modules, robots: Robots,
            "heading RMSE [deg] | final error [m] |", "|---|---|---|---|---|---|---|"]
     for name in ROBOTS:
         for tname in trajectories:
-            for label, key in (("kinematic", "euler"), ("physics", "physics")):
+            for label, key in (("kinematic", "euler"),
+                               *((f"physics {START_WORDS[k]}", k) for k in STARTS)):
                 run = runs[name, tname][key]
                 m, p = run.metrics(), run.path_metrics()
                 md.append(f"| {name} | {tname} | {label} | {float(m['rmse']):.3e} | "
@@ -109,7 +119,8 @@ def section(models: Models, modules: Modules, robots: Robots,
     referee_rmse = {(n, t): float(math.sqrt(np.mean(study.position_errors(
         runs[n, t]["physics"].poses, runs[n, t]["exact"].poses) ** 2)))
         for n in ROBOTS for t in trajectories}
-    md += ["", f"The physics error is larger than the kinematic one in {larger} of "
+    md += ["", f"The physics error (runs started {START_WORDS[settings.start]}) is larger "
+           f"than the kinematic one in {larger} of "
            f"{2 * len(ROBOTS)} runs. The kinematic column is Euler's error alone (next "
            "table); the physics column is what the engine's wheel-ground contact, servo lag "
            "and, for the Swedish wheels, the rollers add to a robot that integrates its motion "
@@ -126,7 +137,8 @@ def section(models: Models, modules: Modules, robots: Robots,
            "| robot | trajectory | Euler (ode1) | RK4 | exact arc |", "|---|---|---|---|---|"]
     for name in ROBOTS:
         for tname in trajectories:
-            m = {k: float(r.metrics()["rmse"]) for k, r in runs[name, tname].items()}
+            m = {k: float(runs[name, tname][k].metrics()["rmse"])
+                 for k in ("euler", "rk4", "exact")}
             md.append(f"| {name} | {tname} | {m['euler']:.3e} | {m['rk4']:.3e} | "
                       f"{m['exact']:.3e} |")
     for number, tname in ((13, "circle"), (14, "lemniscate")):

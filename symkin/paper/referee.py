@@ -104,17 +104,20 @@ def referee(model: KinematicModel, module: ModuleType, trajectory: Trajectory, a
     """One row per sign case of ``misalignment_cases(model, angle)``, then one per ``extra``
     case (name -> misalignment parameter -> rad). With ``contact`` (the contact model of the
     same robot and its module), each row also has the contact model's prediction: its run
-    under the same commands (``module``'s nominal IK), misaligned minus nominal."""
+    under the same commands (``module``'s nominal IK), misaligned minus nominal. The physics
+    runs start moving at the reference's initial twist: the effect is the misalignment's
+    alone, not the start's."""
     rows = []
     cases = {**misalignment_cases(model, angle), **(extra or {})}
-    nominal_physics = study.run_trajectory_in(engine.Simulator, model, module, trajectory, dt)
+    nominal_physics = study.run_trajectory_in(engine.Simulator, model, module, trajectory, dt,
+                                              start="moving")
     nominal_model = study.run_trajectory(model, module, trajectory, dt, "exact")
     commands = study.open_loop_commands(module, trajectory, {})
     nominal_contact = (None if contact is None else
                        _commanded_run(contact[1], commands, trajectory, dt, {}))
     for case, delta in cases.items():
         physics = study.run_trajectory_in(engine.Simulator, model, module, trajectory, dt,
-                                          params=delta, command_params={})
+                                          params=delta, command_params={}, start="moving")
         prediction = study.run_trajectory(model, module, trajectory, dt, "exact",
                                           params=delta, command_params={})
         effect = physics.poses - nominal_physics.poses

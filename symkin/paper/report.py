@@ -16,6 +16,7 @@ from symkin.paper import (
     motion_primitives,
     open_loop,
     physics_settings,
+    swedish,
     tolerance,
     variants,
 )
@@ -57,9 +58,11 @@ def write_paper(out: Path, settings: PaperSettings = DEFAULTS,
     md += geometry.section(models, robots, settings, files)
     progress("primitives")
     md += motion_primitives.section(models, modules, robots, settings, files)
-    md += physics_settings.section(models, settings.dt)
+    md += physics_settings.section(models, settings)
     progress("trajectories")
     md += open_loop.section(models, modules, robots, trajectories, settings, files)
+    progress("Swedish wheels: rollers and ideal contact")
+    md += swedish.section(models, modules, trajectories["lemniscate"], settings)
     progress("misalignment study (paper and contact model)")
     contact = variants.variant(models["diffdrive"], "contact", "rolling")  # Table 6's commands
     inverted = variants.variant(models["diffdrive"], "contact", "contact")  # u = K^+ xi

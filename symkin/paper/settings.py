@@ -34,6 +34,17 @@ class PaperSettings:
     # the forward model of the Monte Carlo analysis (study.MODELS; None: each preset's own
     # rule, the paper model for the four presets); Table 6 is computed under both models
     model: str | None = None
+    # how the physics runs start (study.STARTS): Tables 5 and 6 give both starts, everything
+    # else this one
+    start: str = "rest"
+    # the Swedish wheels' contact in the physics runs (None: each description's, rollers);
+    # the Swedish wheel table gives both
+    swedish_contact: str | None = None
+
+    @property
+    def other_start(self) -> str:
+        """The start Tables 5 and 6 give beside ``start``."""
+        return "moving" if self.start == "rest" else "rest"
 
     def monte_carlo_model(self) -> str:
         """The Monte Carlo analysis' model in words."""

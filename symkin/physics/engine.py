@@ -26,10 +26,17 @@ import numpy as np
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
+from symkin.description.schema import SwedishContact
 from symkin.errors import SymkinError
 from symkin.targets.mjcf.layout import Steering
 from symkin.targets.mjcf.readback import mujoco_module
-from symkin.targets.mjcf.writer import drive_actuator, mjcf_xml, physical_model, steer_actuator
+from symkin.targets.mjcf.writer import (
+    drive_actuator,
+    mjcf_xml,
+    physical_model,
+    spin_ratio,
+    steer_actuator,
+)
 from symkin.timegrid import step_count
 from symkin.wheels import WheelBody
 
@@ -64,11 +71,13 @@ class Simulator:
     speeds)."""
 
     def __init__(self, model: KinematicModel, params: Mapping[str, float] | None = None,
-                 command_params: Mapping[str, float] | None = None) -> None:
+                 command_params: Mapping[str, float] | None = None,
+                 swedish_contact: SwedishContact | None = None) -> None:
         mujoco = mujoco_module()
         self.model = model
         values = _values(model, params)
-        self.xml = mjcf_xml(model, values, label="simulated parameters")
+        self.xml = mjcf_xml(model, values, label="simulated parameters",
+                            swedish_contact=swedish_contact)
         try:
             self.mj = mujoco.MjModel.from_xml_string(self.xml)
         except ValueError as exc:  # a model MuJoCo refuses: say what, in one line
@@ -89,9 +98,11 @@ class Simulator:
         self._actuators = np.array(ids, dtype=int)
         self._speeds = len(robot.driven)
         self._steering = Steering(robot, values)  # steering inputs -> the wheels' angles
-        self._layout = physical_model(model, values)[0]
+        self._layout, self.settings = physical_model(model, values, swedish_contact)
         joint = {w.name: mujoco.mj_name2id(self.mj, mujoco.mjtObj.mjOBJ_JOINT, f"spin_{w.name}")
                  for w in self._layout.wheels if w.kind.body is not WheelBody.BALL}
+        # spin hinge rate / wheel rate (an ideal Swedish wheel's hinge turns slower)
+        self._ratio = {w.name: spin_ratio(w, self.settings) for w in self._layout.wheels}
         self._spin_dof = {name: int(self.mj.jnt_dofadr[j]) for name, j in joint.items()}
         self._spin_qpos = {name: int(self.mj.jnt_qposadr[j]) for name, j in joint.items()}
 
@@ -104,13 +115,13 @@ class Simulator:
         rad/s for a model with angular wheel speeds), in ``robot.driven``'s order."""
         radii = {w.name: w.radius for w in self._layout.wheels}
         angular = self.model.wheel_speed == "angular"
-        return np.array([self.data.qvel[self._spin_dof[w.name]]
+        return np.array([self.data.qvel[self._spin_dof[w.name]] / self._ratio[w.name]
                          * (1.0 if angular else radii[w.name]) for w in self.model.robot.driven])
 
     def wheel_angles(self) -> np.ndarray:
         """The driven wheels' spin-joint positions now (rad, unwrapped: hinge joints
         accumulate), in ``robot.driven``'s order: what their encoders read."""
-        return np.array([self.data.qpos[self._spin_qpos[w.name]]
+        return np.array([self.data.qpos[self._spin_qpos[w.name]] / self._ratio[w.name]
                          for w in self.model.robot.driven])
 
     def _apply(self, u: np.ndarray) -> None:
@@ -141,7 +152,7 @@ class Simulator:
                 px, py = w.position
                 spin = (math.sin(angle) * (vx - omega * py) - math.cos(angle)
                         * (vy + omega * px)) / (w.radius * math.cos(w.gamma))
-            self.data.qvel[self._spin_dof[w.name]] = spin
+            self.data.qvel[self._spin_dof[w.name]] = spin * self._ratio[w.name]
 
     def _require_stable(self) -> None:
         """A SymkinError when the simulation went wrong: MuJoCo resets a state whose

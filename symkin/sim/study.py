@@ -27,12 +27,13 @@ __all__ = ["Run", "CHUNK", "position_errors", "cross_track_errors", "run_primiti
            "monte_carlo", "monte_carlo_errors", "MonteCarloErrors", "misalignment_names",
            "misalignment_draws", "error_statistics", "available_memory", "csv_text",
            "steering_limits", "MODELS", "model_robot", "model_name", "model_label", "Engine",
-           "EngineFactory", "run_trajectory_in", "run_primitive_in", "IK_RULES",
+           "EngineFactory", "run_trajectory_in", "run_primitive_in", "IK_RULES", "STARTS",
            "twist_normal", "commanded_trajectory", "twist_residual"]
 
 CHUNK = 10_000  # Monte Carlo rollouts computed together
 MODELS = ("paper", "contact")  # the forward models the study integrates (--model)
 IK_RULES = ("rolling", "contact")  # the inverses that compute the commands (--ik)
+STARTS = ("rest", "moving")  # how an engine run starts (--start)
 _NULL_TOL = 1e-9  # relative singular value below which K's twist plane is taken as exact
 _IDEAL_TOL = 1e-12  # |n_x|, |n_omega| below which the twist plane is the ideal vy = 0
 
@@ -342,23 +343,34 @@ EngineFactory = Callable[[KinematicModel, Mapping[str, float] | None,
                           Mapping[str, float] | None], Engine]
 
 
+def _launch(start: str, twist: np.ndarray) -> np.ndarray | None:
+    """The body twist an engine run starts with: None (at rest) or ``twist`` ("moving")."""
+    if start not in STARTS:
+        raise ValueError(f"start must be one of {STARTS}, got {start!r}")
+    return twist if start == "moving" else None
+
+
 def run_trajectory_in(engine: EngineFactory, model: KinematicModel, module: ModuleType,
                       trajectory: Trajectory, dt: float = 0.01,
                       params: Mapping[str, float] | None = None,
                       command_params: Mapping[str, float] | None = None,
-                      progress: Callable[[float, float], None] | None = None) -> Run:
+                      progress: Callable[[float, float], None] | None = None,
+                      start: str = "rest") -> Run:
     """Open-loop execution of ``trajectory`` in ``engine``: the commands of
     ``run_trajectory`` (the global IK along the reference with ``command_params``, default
-    ``params``) applied to the robot built at ``params``, started at the reference's q0 with
-    its initial twist (both of ``commanded_trajectory``: at the crab heading)."""
+    ``params``) applied to the robot built at ``params``, started at the reference's q0 (of
+    ``commanded_trajectory``: at the crab heading), at rest (``start`` "rest", as a robot
+    spawned in a simulator starts: the motors' torque limit and the wheels' slip while it
+    accelerates count) or moving with the reference's initial twist ("moving": what the
+    kinematic model assumes, which measures the kinematics alone)."""
     command_params = params if command_params is None else command_params
     trajectory = commanded_trajectory(model, module, trajectory, command_params)
     check_steering(model, module, trajectory, command_params)
     commands = open_loop_commands(module, trajectory, command_params)
     q0, _ = trajectory.state(0.0)
     sim = engine(model, params, command_params)
-    times, poses = sim.run(commands, dt, trajectory.duration, q0, trajectory.initial_twist(),
-                           progress)
+    times, poses = sim.run(commands, dt, trajectory.duration, q0,
+                           _launch(start, trajectory.initial_twist()), progress)
     reference, _ = trajectory.state(times)
     return Run(times, poses, reference)
 
@@ -366,12 +378,14 @@ def run_trajectory_in(engine: EngineFactory, model: KinematicModel, module: Modu
 def run_primitive_in(engine: EngineFactory, model: KinematicModel, module: ModuleType,
                      prim: Primitive, dt: float = 0.01, duration: float = 10.0,
                      params: Mapping[str, float] | None = None,
-                     progress: Callable[[float, float], None] | None = None) -> Run:
+                     progress: Callable[[float, float], None] | None = None,
+                     start: str = "rest") -> Run:
     """A motion primitive's constant inputs applied in ``engine`` for ``duration`` s from
-    q0 = 0, started at the twist the kinematic run moves with from t = 0."""
+    q0 = 0, started at rest or (``start`` "moving") at the twist the kinematic run moves with
+    from t = 0 (``run_trajectory_in``)."""
     u = primitive_inputs(module, prim, params)
     sim = engine(model, params, None)
-    twist0 = module.fk_local(u, params)
+    twist0 = _launch(start, np.asarray(module.fk_local(u, params), dtype=float))
     times, poses = sim.run(lambda t: u, dt, duration, None, twist0, progress)
     return Run(times, poses)
 

@@ -5,6 +5,7 @@ import sympy as sp
 
 from symkin import SymkinError, list_presets, load_robot
 from symkin.description import WheelType
+from symkin.description.schema import SwedishContact
 
 BASE = """
 [robot]
@@ -102,6 +103,11 @@ def test_user_file_loads_with_misalignment_steering_limit_physics_and_calibratio
     assert float(robot.parameter("delta_left").value) == pytest.approx(math.radians(1.5))
     assert float(robot.wheels[0].physics["width"]) == 0.02
     assert float(robot.physics["mass"]) == 4.5
+    assert robot.swedish_contact is SwedishContact.ROLLERS  # the default
+    ideal = load_robot(write(tmp_path, text.replace("mass = 4.5\n",
+                                                    'mass = 4.5\nswedish_contact = "ideal"\n')))
+    assert ideal.swedish_contact is SwedishContact.IDEAL and "swedish_contact" not in \
+        ideal.physics
     assert float(robot.calibration["delta_right"]) == pytest.approx(math.radians(-0.5))
     assert float(robot.calibration["L"]) == 0.305
 
@@ -125,6 +131,13 @@ def test_user_file_loads_with_misalignment_steering_limit_physics_and_calibratio
         (('alpha = "pi/2"', 'x = 0', 1), "wheels[0] (left)", "either as alpha/l"),
         (('beta = 0\n', 'beta = 0\ngamma = 0.1\n', 1), "wheels[0] (left).gamma",
          "only Swedish"),
+        (('[[wheels]]', '[physics]\nswedish_contact = "perfect"\n\n[[wheels]]', 1),
+         "physics.swedish_contact", "unknown Swedish wheel contact 'perfect' (allowed: "
+         "rollers, ideal)"),
+        (('[[wheels]]', '[physics]\nswedish_contact = 1\n\n[[wheels]]', 1),
+         "physics.swedish_contact", "expected a string"),
+        (('[[wheels]]', '[physics]\nswedish = "ideal"\n\n[[wheels]]', 1),
+         "physics.swedish", "unknown field (allowed: armature, com_height"),
     ],
 )
 def test_bad_description_gives_one_line_naming_file_and_field(tmp_path, change, field, message):
@@ -261,8 +274,8 @@ def _steered(**extra):
      "physics: expected a table, got int"),
     ({"robot": {"name": "t"}, "parameters": _P, "wheels": _AXLE, "physics": {"bogus": 1}},
      "physics.bogus: unknown field (allowed: armature, com_height, footprint_length, "
-     "footprint_width, friction, inertia_z, mass, servo_gain, steer_gain, timestep, "
-     "torque_limit)"),
+     "footprint_width, friction, inertia_z, mass, servo_gain, steer_gain, swedish_contact, "
+     "timestep, torque_limit)"),
     ({"robot": {"name": "t", "forward": "bogus"}, "parameters": _P, "wheels": _AXLE},
      "robot.forward: unknown rule 'bogus' (allowed: least-squares, mean, contact)"),
     ({"robot": {"name": "t"}, "parameters": _P, "wheels": [*_AXLE, _steered(steer_input="2x")]},

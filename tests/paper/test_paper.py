@@ -72,34 +72,42 @@ def test_report_has_tables_1_to_6_filled(report):
     for line in rows:
         cells = [c.strip() for c in line.strip("|").split("|")]
         assert all(cells), line  # no empty cell
-    # Table 5: robot, then kinematic and physics RMSE for the circle and the lemniscate
-    table5 = text.split("**Table 5.**")[1].split("\n\n")[1].splitlines()[2:]
-    values = {r.split("|")[1].strip(): [float(c) for c in r.split("|")[2:6]] for r in table5}
+    # Table 5: robot, then the kinematic RMSE and the physics RMSE started from rest and
+    # started moving, for the circle and the lemniscate
+    table5 = text.split("**Table 5.**")[1].split("\n\n")[1].splitlines()
+    assert table5[0].startswith("| robot | circle, kinematic | circle, physics from rest | "
+                                "circle, physics moving | lemniscate, kinematic |")
+    values = {r.split("|")[1].strip(): [float(c) for c in r.split("|")[2:8]]
+              for r in table5[2:]}
     assert set(values) == {"diffdrive", "ackermann", "omni3", "mecanum"}
-    for name, (kin_c, phys_c, kin_l, phys_l) in values.items():
+    for name, (kin_c, rest_c, phys_c, kin_l, rest_l, phys_l) in values.items():
         assert kin_c == pytest.approx(4.441e-3, rel=1e-3)  # Euler's error, every robot
         assert kin_l == pytest.approx(6.035e-3, rel=1e-3)
         assert 5e-4 < phys_c < 0.2 and 5e-4 < phys_l < 0.3, name
-    # the rollers, and the car on the lemniscate: larger than the integration error
+        # from rest the robot lags while it accelerates (the diff drive's circle: 208 mm)
+        assert rest_c > 2 * phys_c and rest_l > phys_l, name
+    # started moving: the rollers, and the car on the lemniscate, larger than the
+    # integration error
     for name in ("omni3", "mecanum"):
-        assert values[name][1] > values[name][0] and values[name][3] > values[name][2]
-    assert values["ackermann"][3] > values["ackermann"][2]
-    larger = sum(v[1] > v[0] for v in values.values()) + sum(v[3] > v[2] for v in values.values())
-    assert f"larger than the kinematic one in {larger} of 8 runs" in text
+        assert values[name][2] > values[name][0] and values[name][5] > values[name][3]
+    assert values["ackermann"][5] > values["ackermann"][3]
+    larger = sum(v[1] > v[0] for v in values.values()) + sum(v[4] > v[3] for v in values.values())
+    assert f"(runs started from rest) is larger than the kinematic one in {larger} of 8 runs" \
+        in text
     # Table 5b: the same runs by kind of error; the distance to the path is never more than
     # the distance to the reference at the same time, sample by sample, so neither its RMS
     rows5b = _table(text, "**Table 5b.**")
-    assert len(rows5b) == 16
+    assert len(rows5b) == 24
+    column = {"kinematic": 0, "physics from rest": 1, "physics moving": 2}
     for name, trajectory, run, rmse, track, heading, _final in rows5b:
         assert float(track) <= float(rmse) * (1 + 1e-12), (name, trajectory, run)
         assert 0 <= float(heading) < 90
-        if run == "kinematic":
-            assert float(rmse) == pytest.approx(values[name][0 if trajectory == "circle"
-                                                             else 2], rel=1e-3)
+        assert float(rmse) == pytest.approx(values[name][column[run] + (
+            0 if trajectory == "circle" else 3)], rel=1e-3)
     rows6 = _table(text, "**Table 6.**")
     for row in rows6:
-        assert float(row[5]) <= float(row[1]) * (1 + 1e-12)  # cross-track <= RMSE, kinematic
-        assert float(row[6]) <= float(row[2]) * (1 + 1e-12)  # and physics
+        assert float(row[6]) <= float(row[1]) * (1 + 1e-12)  # cross-track <= RMSE, kinematic
+        assert float(row[7]) <= float(row[2]) * (1 + 1e-12)  # and physics (from rest)
 
 
 def test_figures_and_their_data_exist(report):
@@ -124,8 +132,9 @@ def test_misalignment_table_shows_the_papers_finding(report):
     neglected = float(values["misalignment present, neglected in the IK"])
     assert modelled == pytest.approx(float(values["nominal mounting"]), rel=1e-6)
     assert neglected > 5 * modelled
+    # the verdict's physics column: the runs started moving (from rest: the start's lag)
     physics = dict(re.findall(r"\| (misalignment [^|]*?|nominal mounting) \| [0-9.e+-]+ \| "
-                              r"([0-9.e+-]+) \|", table6))
+                              r"[0-9.e+-]+ \| ([0-9.e+-]+) \|", table6))
     # physically, both wheels turned left make the robot drift whatever the IK does: the
     # verdict printed is the one the numbers give
     assert float(physics["nominal mounting"]) < 5e-3

@@ -10,7 +10,7 @@ from symkin.derivation import derive
 from symkin.description import load_robot
 from symkin.description.loader import preset_path
 from symkin.paper import misalignment, physics_settings
-from symkin.paper.settings import ROBOTS
+from symkin.paper.settings import ROBOTS, PaperSettings
 from symkin.physics import engine
 from symkin.sim.study import Run
 from symkin.targets.mjcf.writer import physical_model
@@ -24,9 +24,21 @@ def test_the_physics_paragraph_prints_the_settings_it_is_given(tmp_path, monkeyp
     models = {name: derive(load_robot(name)) for name in ROBOTS}
     models["mecanum"] = derive(load_robot(path))
     monkeypatch.setattr(engine, "SETTLE", 0.45)
-    md = "\n".join(physics_settings.section(models, 0.02))
+    md = "\n".join(physics_settings.section(models, PaperSettings(dt=0.02)))
     assert "held over each 0.02 s tick" in md and "settles the robot for 0.45 s" in md
-    assert "per wheel: omni3 12, mecanum 8" in md and "12 passive rollers" not in md
+    assert "then starts at rest, standing on its wheels" in md and "`--start rest`" in md
+    assert "also give the runs started moving" in md
+    assert "per wheel: omni3 12, mecanum 8" in md
+    rows = {line.split("|")[1].strip(): line for line in md.splitlines() if line.startswith("| ")}
+    assert rows["mecanum"].endswith("| rollers: 8 passive rollers per wheel |")
+    assert rows["omni3"].endswith("| rollers: 12 passive rollers per wheel |")
+    assert rows["diffdrive"].endswith("| none |")
+    other = "\n".join(physics_settings.section(models, PaperSettings(
+        start="moving", swedish_contact="ideal")))
+    assert "then starts moving at the reference's initial twist" in other
+    assert "also give the runs started from rest" in other
+    assert "the Swedish wheels of omni3, mecanum are ideal" in other
+    assert "| ideal: one contact per wheel, friction along the roller axis only |" in other
     assert "diffdrive stands on 2 frictionless balls" in md
     # the torque limit, as the MJCF model of the robot has it
     values = {k: float(v) for k, v in models["diffdrive"].robot.defaults().items()}

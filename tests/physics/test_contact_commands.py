@@ -29,7 +29,7 @@ def _simulator():
 def test_skid4_follows_the_circle_in_mujoco_within_15cm(numpy_of):
     """2.37 m with the rolling IK; 0.127 m with the contact inverse (v_R - v_L = chi T omega)."""
     model, module = model_of("skid4"), numpy_of("skid4")
-    run = study.run_trajectory_in(_simulator(), model, module, circle(), 0.01)
+    run = study.run_trajectory_in(_simulator(), model, module, circle(), 0.01, start="moving")
     assert float(run.metrics()["rmse"]) < 0.15
 
 
@@ -38,6 +38,7 @@ def test_the_misaligned_diffdrive_follows_the_circle_in_mujoco_within_40mm():
     22.3 mm with the contact inverse at the crab heading (3.2 deg), started at it."""
     model = derive(study.model_robot(load_robot("diffdrive"), "contact"))
     module = numpy_module(model, None)
-    run = study.run_trajectory_in(_simulator(), model, module, circle(), 0.01, TABLE6)
+    run = study.run_trajectory_in(_simulator(), model, module, circle(), 0.01, TABLE6,
+                                  start="moving")
     assert float(run.metrics()["rmse"]) < 0.04
     assert run.poses[0, 2] == pytest.approx(-math.radians(3.2018), abs=1e-5)

@@ -194,7 +194,7 @@ def test_skid_and_car_simulate_with_mujoco(capsys):
         assert main(["simulate", name, "--primitive", primitive, "--engine", "mujoco",
                      "-q"]) == 0
     assert main(["simulate", "car4", "--trajectory", "circle", "--engine", "mujoco",
-                 "-q"]) == 0
+                 "--start", "moving", "-q"]) == 0
     out = capsys.readouterr().out
     assert "car4, circle, mujoco" in out
     rmse = float(out.split("car4, circle, mujoco")[1].split("RMSE ")[1].split(" m")[0])

@@ -192,7 +192,10 @@ def test_an_engine_given_to_the_study_runs_its_open_loop_commands(numpy_of):
         return _KinematicEngine(module, params, calls[-1])
 
     trajectory = circle()
-    run = study.run_trajectory_in(engine, model, module, trajectory, 0.01, command_params={})
+    study.run_trajectory_in(engine, model, module, trajectory, 0.01, command_params={})
+    assert calls[-1]["twist0"] is None  # by default a run starts at rest
+    run = study.run_trajectory_in(engine, model, module, trajectory, 0.01, command_params={},
+                                  start="moving")
     assert calls[-1]["params"] is None and calls[-1]["command_params"] == {}
     assert calls[-1]["duration"] == trajectory.duration
     assert np.allclose(calls[-1]["twist0"], [2 * math.pi / 10.0, 0.0, 2 * math.pi / 10.0])
@@ -201,7 +204,9 @@ def test_an_engine_given_to_the_study_runs_its_open_loop_commands(numpy_of):
     assert np.array_equal(run.poses, kinematic.poses)
     assert np.array_equal(run.reference, kinematic.reference)
     prim = study.primitive(model, module, "forward")
-    run = study.run_primitive_in(engine, model, module, prim, 0.01, 2.0)
+    study.run_primitive_in(engine, model, module, prim, 0.01, 2.0)
+    assert calls[-1]["twist0"] is None
+    run = study.run_primitive_in(engine, model, module, prim, 0.01, 2.0, start="moving")
     assert calls[-1]["q0"] is None and calls[-1]["command_params"] is None
     assert np.allclose(calls[-1]["twist0"], [0.5, 0.0, 0.0])
     assert np.allclose(run.poses[-1], [1.0, 0.0, 0.0], atol=1e-12)

@@ -172,3 +172,55 @@ def test_an_mjcf_file_mujoco_cannot_load_is_one_line(tmp_path, capsys):
     assert main(["check", "diffdrive", "--generated", str(tmp_path), "--targets", "mjcf"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith(f"symkin: error: {path}: MuJoCo cannot load it")
+
+
+def _ideal(name: str):
+    """The preset ``name`` described with ``[physics] swedish_contact = "ideal"``."""
+    import dataclasses
+
+    from symkin.derivation.model import derive
+    from symkin.description.schema import SwedishContact
+
+    robot = dataclasses.replace(model_of(name).robot, swedish_contact=SwedishContact.IDEAL)
+    return derive(robot)
+
+
+IDEAL_MUTATIONS = {
+    "friction along the capsule": lambda x: x.replace('friction="1e-05 1 ', 'friction="1 1 '),
+    "no gear": lambda x: x.replace(' gear="1.41421356"', ""),
+    "capsule across the hinge": lambda x: x.replace(
+        'name="wheel_front_left" type="capsule" size="0.0895 0.0111875" zaxis="0 1 0"',
+        'name="wheel_front_left" type="capsule" size="0.0895 0.0111875" zaxis="1 0 0"'),
+    "the capsule collides with the floor directly": lambda x: x.replace(
+        'name="wheel_rear_left" type="capsule" size="0.0895 0.0111875" zaxis="0 1 0" '
+        'contype="0" conaffinity="0"', 'name="wheel_rear_left" type="capsule" '
+        'size="0.0895 0.0111875" zaxis="0 1 0"'),
+}
+
+
+@pytest.mark.parametrize("name", ["mecanum", "omni3", "omni4"])
+def test_ideal_swedish_wheels_are_the_models_rows_and_their_mistakes_are_found(name, tmp_path):
+    """swedish_contact = "ideal": each Swedish wheel is a capsule on a hinge along the
+    rollers' free direction with one contact pair (friction across the capsule only) and its
+    drive geared by 1 / cos(gamma); read back, its rows are the model's (the mecanum's the
+    textbook ones), and each way of getting that wrong is found."""
+    mujoco = require_module("mujoco")
+    model = _ideal(name)
+    xml = mjcf_xml(model)
+    assert "roller0_" not in xml and xml.count("<pair ") == len(model.robot.wheels)
+    path = tmp_path / f"{name}.xml"
+    path.write_text(xml)
+    assert mjcf_geometry_error(model, path) < 1e-8
+    mj = mujoco.MjModel.from_xml_path(str(path))
+    assert mj.nbody == 2 + len(model.robot.wheels) and mj.npair == len(model.robot.wheels)
+    if name != "mecanum":
+        return
+    values = {p.name: float(p.value) for p in model.robot.parameters}
+    k = values["L"] + values["W"]
+    expected = np.array([[1, -1, -k], [1, 1, k], [1, 1, -k], [1, -1, k]])
+    assert np.allclose(mjcf_rows(model, path), expected, atol=1e-9)
+    for what, mutate in IDEAL_MUTATIONS.items():
+        wrong = mutate(xml)
+        assert wrong != xml, what
+        path.write_text(wrong)
+        assert mjcf_geometry_error(model, path) > 1e-3, what

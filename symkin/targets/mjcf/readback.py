@@ -89,6 +89,14 @@ class _Compiled:
     def centre(self, body: str) -> np.ndarray:
         return self.data.xpos[self.id("body", body)] - self.base
 
+    def ideal(self, wheel: str) -> bool:
+        """Whether the wheel is an ideal Swedish wheel (a capsule on its spin hinge)."""
+        geom = self.mujoco.mj_name2id(self.mj, self.mujoco.mjtObj.mjOBJ_GEOM, f"wheel_{wheel}")
+        return geom >= 0 and int(self.mj.geom_type[geom]) == self.mujoco.mjtGeom.mjGEOM_CAPSULE
+
+    def gear(self, actuator: str) -> float:
+        return float(self.mj.actuator_gear[self.id("actuator", actuator), 0])
+
 
 def _nominal(model: KinematicModel) -> dict[sp.Symbol, float]:
     return {k: float(v) for k, v in model.robot.defaults().items()}
@@ -107,6 +115,12 @@ def _rows(model: KinematicModel, c: _Compiled) -> np.ndarray:
         n = c.axis(f"spin_{w.name}")
         d = np.cross(n, _Z)
         contact = c.centre(f"wheel_{w.name}")
+        if w.kind.body is WheelBody.ROLLERS and c.ideal(w.name):
+            # the hinge is the rollers' free direction, d their axis; the hinge turns at
+            # cos(gamma) times the wheel's rate, the actuator's gear 1 / cos(gamma)
+            if w.driven:
+                rolling.append(_row(d, contact) * c.gear(drive_actuator(w.name)))
+            continue
         if w.kind.body is WheelBody.ROLLERS:
             axis = c.axis(f"roller0_{w.name}")  # the bottom roller
             if w.driven:
@@ -144,7 +158,9 @@ def mjcf_problems(model: KinematicModel, path: Path) -> list[str]:
         if abs(centre[2] - radius) > 1e-8 * max(1.0, radius):
             problems.append(f"wheel {w.name}: centre {centre[2]:.9g} m above the ground, "
                             f"radius {radius:.9g} m")
-        if w.kind.body is WheelBody.ROLLERS:
+        if w.kind.body is WheelBody.ROLLERS and c.ideal(w.name):
+            problems += _ideal_problems(c, w.name, radius)
+        elif w.kind.body is WheelBody.ROLLERS:
             n = c.axis(f"spin_{w.name}")
             bottom = c.axis(f"roller0_{w.name}")
             for k in range(1, 1000):
@@ -186,12 +202,39 @@ def mjcf_problems(model: KinematicModel, path: Path) -> list[str]:
                                     f"is +-{reach:.9g} rad")
     inputs = [(drive_actuator(w.name), f"spin_{w.name}") for w in model.robot.driven]
     inputs += [(steer_actuator(w.name), f"steer_{w.name}") for w in model.robot.steered]
+    gears = {drive_actuator(w.name): 1.0 / math.cos(float(w.gamma.xreplace(values)))
+             for w in model.robot.driven
+             if w.kind.body is WheelBody.ROLLERS and c.ideal(w.name)}
     for actuator, joint in inputs:
         a = c.id("actuator", actuator)
+        gear = gears.get(actuator, 1.0)
         if (mj.actuator_trntype[a] != mujoco.mjtTrn.mjTRN_JOINT
                 or mj.actuator_trnid[a, 0] != c.id("joint", joint)
-                or abs(mj.actuator_gear[a, 0] - 1.0) > 1e-12):
-            problems.append(f"actuator {actuator} does not drive joint {joint} with gear 1")
+                or abs(mj.actuator_gear[a, 0] - gear) > 1e-8 * gear):
+            problems.append(f"actuator {actuator} does not drive joint {joint} with gear "
+                            f"{gear:.9g}")
+    return problems
+
+
+def _ideal_problems(c: _Compiled, wheel: str, radius: float) -> list[str]:
+    """An ideal Swedish wheel: a capsule of the wheel's radius along its spin hinge, touching
+    the floor only through one contact pair with friction across the capsule alone."""
+    mj = c.mj
+    geom = c.id("geom", f"wheel_{wheel}")
+    problems = []
+    if abs(mj.geom_size[geom][0] - radius) > 1e-8 * max(1.0, radius):
+        problems.append(f"wheel {wheel}: capsule of radius {mj.geom_size[geom][0]:.9g} m, "
+                        f"the wheel's is {radius:.9g} m")
+    along = c.data.geom_xmat[geom].reshape(3, 3)[:, 2]  # a capsule's axis is its z
+    if abs(abs(float(along @ c.axis(f"spin_{wheel}"))) - 1.0) > 1e-9:
+        problems.append(f"wheel {wheel}: the capsule is not along its spin hinge")
+    pairs = [i for i in range(mj.npair) if geom in (mj.pair_geom1[i], mj.pair_geom2[i])]
+    if mj.geom_contype[geom] or mj.geom_conaffinity[geom] or len(pairs) != 1:
+        problems.append(f"wheel {wheel}: not one explicit contact pair with the floor")
+    elif not (mj.pair_friction[pairs[0]][0] <= 1e-4 < mj.pair_friction[pairs[0]][1]):
+        problems.append(f"wheel {wheel}: its contact pair's friction "
+                        f"{mj.pair_friction[pairs[0]][:2]} is not free along the capsule "
+                        "and held across it")
     return problems
 
 

@@ -22,6 +22,7 @@ key                 meaning                                                     
                     kv = 2 sqrt(kp I) is critical for the knuckle's inertia I)
 ``armature``        rotor inertia of each driven wheel joint, kg m^2            0.005
 ``torque_limit``    wheel and steering motor torque limit, N m                  see below
+``swedish_contact`` Swedish wheels: "rollers" or "ideal" (``writer.ideal_swedish``)  rollers
 ==================  ==========================================================  ===========
 
 The default torque limit is a quarter of what friction can transmit, 0.25 friction mass g r /
@@ -71,7 +72,7 @@ import sympy as sp
 
 from symkin.derivation.structure import numeric_rank
 from symkin.derivation.wheels import sliding_row
-from symkin.description.schema import Robot, Wheel
+from symkin.description.schema import Robot, SwedishContact, Wheel
 from symkin.errors import SymkinError
 from symkin.wheels import WheelBody
 
@@ -122,6 +123,8 @@ class PhysicsSettings:
     torque_limit: float
     wheels: tuple[WheelPhysics, ...]  # in the description's order
     scrubbing: bool = False  # turns by sliding its fixed wheels sideways (skid-steer)
+    swedish_contact: SwedishContact = SwedishContact.ROLLERS  # for its Swedish wheels, if any
+    swedish: bool = False  # it has Swedish wheels
     solref: tuple[float, float] = SOLREF
     solimp: tuple[float, float, float] = SOLIMP
     impratio: float = IMPRATIO
@@ -142,7 +145,18 @@ class PhysicsSettings:
             ("contact solimp", " ".join(f"{v:g}" for v in self.solimp)),
             ("friction cone", f"elliptic, impratio {self.impratio:g}"),
             ("contact margin", f"{self.margin * 1000:g} mm per geom"),
+            ("motor torque limit", f"{self.torque_limit:.3g} N m"),
+            ("Swedish wheel contact", self.swedish_text()),
         ]
+
+    def swedish_text(self) -> str:
+        """The Swedish wheels' contact model in words ("none" without Swedish wheels)."""
+        if not self.swedish:
+            return "none"
+        if self.swedish_contact is SwedishContact.IDEAL:
+            return "ideal: one contact per wheel, friction along the roller axis only"
+        counts = sorted({w.rollers for w in self.wheels})
+        return f"rollers: {'/'.join(str(n) for n in counts)} passive rollers per wheel"
 
 
 def _number(expr: sp.Expr, values: Mapping[sp.Symbol, float]) -> float:
@@ -179,11 +193,14 @@ def scrubs(robot: Robot, values: Mapping[sp.Symbol, float]) -> bool:
 
 
 def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
-                     contacts: list[tuple[float, float]], radii: list[float]
-                     ) -> PhysicsSettings:
+                     contacts: list[tuple[float, float]], radii: list[float],
+                     swedish_contact: SwedishContact | None = None) -> PhysicsSettings:
     """The settings of ``robot`` at parameter ``values``; ``contacts`` and ``radii`` are the
     wheels' contact points (m, body frame) and radii (m), for the defaults that depend on
-    the geometry (footprint, inertia, centre-of-mass height)."""
+    the geometry (footprint, inertia, centre-of-mass height); ``swedish_contact`` replaces
+    the description's ``[physics] swedish_contact``."""
+    contact = robot.swedish_contact if swedish_contact is None else \
+        SwedishContact(swedish_contact)
     given = {k: _number(v, values) for k, v in robot.physics.items()}
     for key, value in given.items():
         if not (math.isfinite(value) and (value > 0 or key == "com_height" and value == 0)):
@@ -208,7 +225,8 @@ def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
     if chassis <= 0:
         raise SymkinError(f"{robot.source}: physics.mass: {mass:g} kg is not more than the "
                           f"wheels' and knuckles' {moving:g} kg")
-    rollers = any(w.kind.body is WheelBody.ROLLERS for w in robot.wheels)
+    swedish = any(w.kind.body is WheelBody.ROLLERS for w in robot.wheels)
+    rollers = swedish and contact is SwedishContact.ROLLERS
     scrubbing = scrubs(robot, values)
     mean_radius = sum(radii) / len(radii)
     friction = given.get("friction", ROBOT_DEFAULTS["friction"])
@@ -231,4 +249,6 @@ def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
         torque_limit=torque,
         wheels=wheels,
         scrubbing=scrubbing,
+        swedish_contact=contact,
+        swedish=swedish,
     )

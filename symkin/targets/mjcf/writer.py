@@ -19,11 +19,12 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
-import numpy as np
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
+from symkin.description.schema import SwedishContact
 from symkin.targets.mjcf.layout import SUPPORT_RADIUS, Layout, WheelLayout, robot_layout
+from symkin.targets.mjcf.rollers import ROLLER_OVERLAP, ROLLER_SPHERES, roller_geometry
 from symkin.targets.mjcf.settings import (
     KNUCKLE_MASS,
     PhysicsSettings,
@@ -34,10 +35,8 @@ from symkin.targets.render import provenance, render_template
 from symkin.wheels import WheelBody
 
 __all__ = ["mjcf_xml", "physical_model", "ROLLER_SPHERES", "ROLLER_OVERLAP",
-           "drive_actuator", "steer_actuator"]
+           "drive_actuator", "steer_actuator", "ideal_swedish", "spin_ratio", "FREE_FRICTION"]
 
-ROLLER_SPHERES = 5  # spheres per roller
-ROLLER_OVERLAP = 1.15  # each roller covers 15 % more than its share of the circumference
 CHASSIS_HEIGHT = 0.08  # m, drawn box (the inertia is the settings')
 KNUCKLE_INERTIA = 1e-4  # kg m^2 about each axis (mass: settings.KNUCKLE_MASS)
 KNUCKLE_ARMATURE = 1e-3  # kg m^2, the steering motor's rotor
@@ -50,6 +49,8 @@ KNUCKLE_ARMATURE = 1e-3  # kg m^2, the steering motor's rotor
 MIN_MASS = 1e-9  # kg
 MIN_INERTIA = 1e-12  # kg m^2
 MIN_SIZE = 1e-9  # m
+# an ideal Swedish wheel's friction along its rollers' free direction: MuJoCo's least (mjMINMU)
+FREE_FRICTION = 1e-5
 
 
 def _f(value: float) -> str:
@@ -107,36 +108,55 @@ def steer_actuator(wheel_name: str) -> str:
 
 def _rollers(wheel: WheelLayout, phys: WheelPhysics) -> list[dict]:
     """Roller bodies of a Swedish wheel, in the hub frame (x along d, y the spin axis)."""
-    big_r, n = wheel.radius, phys.rollers
-    rho = big_r - phys.roller_radius  # roller axes' distance from the hub axis
-    cos_g, sin_g = math.cos(wheel.gamma), math.sin(wheel.gamma)
-    half = ROLLER_OVERLAP * rho * math.tan(math.pi / n) / max(abs(cos_g), 1e-3)
-    # keep the end spheres real: their centres stay inside the wheel's radius
-    half = min(half, 0.95 * math.sqrt(max(big_r**2 - rho**2, 0.0)) / max(abs(cos_g), 1e-3))
+    n = phys.rollers
     mass = max(0.5 * phys.mass / n, MIN_MASS)
     inertia = max(0.4 * mass * phys.roller_radius**2, MIN_INERTIA)
     out = []
-    for k in range(n):
-        phi = 2 * math.pi * k / n
-        centre = -rho * np.array([math.sin(phi), 0.0, math.cos(phi)])
-        tangent = np.array([math.cos(phi), 0.0, -math.sin(phi)])
-        axis = cos_g * tangent + sin_g * np.array([0.0, 1.0, 0.0])
-        spheres = []
-        for s in np.linspace(-half, half, ROLLER_SPHERES):
-            radius = big_r - math.sqrt(rho**2 + (s * cos_g) ** 2)
-            spheres.append({"pos": _vec(s * axis), "radius": _f(radius)})
-        out.append({"name": f"roller{k}_{wheel.name}", "pos": _vec(centre),
-                    "axis": _vec(axis), "mass": _mass(mass),
+    for k, roller in enumerate(roller_geometry(wheel.radius, wheel.gamma, n,
+                                               phys.roller_radius)):
+        spheres = [{"pos": _vec(s * roller.axis), "radius": _f(float(r))}
+                   for s, r in zip(roller.offsets, roller.radii)]
+        out.append({"name": f"roller{k}_{wheel.name}", "pos": _vec(roller.centre),
+                    "axis": _vec(roller.axis), "mass": _mass(mass),
                     "inertia": f"{inertia:.9g}", "spheres": spheres,
                     # a passive roller's rotor terms stay small against its own inertia
                     "armature": _f(0.01 * inertia), "damping": _f(0.01 * inertia)})
     return out
 
 
+def ideal_swedish(wheel: WheelLayout, settings: PhysicsSettings) -> bool:
+    """Whether ``wheel`` is built as an ideal Swedish wheel (``swedish_contact = "ideal"``).
+
+    Its bottom roller's axis a = cos(gamma) d + sin(gamma) n takes friction; the roller rolls
+    freely along f = -sin(gamma) d + cos(gamma) n. The wheel is then the omni wheel that
+    spins about f: a capsule along f of the wheel's radius, on a hinge about f, touching the
+    floor through one contact pair whose friction is ``settings.friction`` across the capsule
+    (along a) and ``FREE_FRICTION`` along it (MuJoCo aligns a capsule-plane contact's first
+    tangent with the capsule's axis; google-deepmind/mujoco#67). Its contact point moves along
+    a at radius x hinge rate, so the hinge turns at cos(gamma) times the wheel's rate: the
+    drive actuator's gear is 1 / cos(gamma) (``spin_ratio``), so that it commands and reads
+    the wheel's own rate, and the spin inertia and armature are divided by cos^2(gamma), so
+    that the motor feels the wheel's."""
+    return wheel.kind.body is WheelBody.ROLLERS and \
+        settings.swedish_contact is SwedishContact.IDEAL
+
+
+def spin_ratio(wheel: WheelLayout, settings: PhysicsSettings) -> float:
+    """The spin hinge's rate over the wheel's spin rate: cos(gamma) for an ideal Swedish
+    wheel (``ideal_swedish``), 1 for every other."""
+    return math.cos(wheel.gamma) if ideal_swedish(wheel, settings) else 1.0
+
+
 def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSettings,
                    coupling: sp.Expr | None = None) -> dict:
     d, n = wheel.rolling, wheel.axle
-    rollers = wheel.kind.body is WheelBody.ROLLERS
+    ideal = ideal_swedish(wheel, settings)
+    ratio = spin_ratio(wheel, settings)
+    if ideal:  # x along the roller axis a, y (the hinge) along the free direction f
+        cos_g, sin_g = math.cos(wheel.gamma), math.sin(wheel.gamma)
+        d, n = ((cos_g * d[0] + sin_g * n[0], cos_g * d[1] + sin_g * n[1]),
+                (cos_g * n[0] - sin_g * d[0], cos_g * n[1] - sin_g * d[1]))
+    rollers = wheel.kind.body is WheelBody.ROLLERS and not ideal
     hub_mass = phys.mass * (0.5 if rollers else 1.0)
     transverse = phys.inertia / 2 + phys.mass * phys.width**2 / 12
     # the steering servo critically damped for what it turns: knuckle, armature, wheel
@@ -150,9 +170,14 @@ def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSett
         "size": _sizes((wheel.radius, phys.width / 2, wheel.radius)),
         "mass": _mass(hub_mass),
         # spin inertia about the axle (y); about the other axes a disc's of the wheel's width
-        "inertia": _inertia((transverse, phys.inertia, transverse)),
+        "inertia": _inertia((transverse, phys.inertia / ratio**2, transverse)),
         "driven": wheel.driven,
-        "armature": _f(settings.armature if wheel.driven else 1e-4),
+        "armature": _f((settings.armature if wheel.driven else 1e-4) / ratio**2),
+        "gear": _f(1.0 / ratio),
+        "ideal": ideal,
+        # the contact pair of an ideal Swedish wheel: friction across the capsule only
+        "capsule": _sizes((wheel.radius, phys.width / 2)),
+        "pair_friction": _vec((FREE_FRICTION, settings.friction, 0.005, 0.0001, 0.0001)),
         "steered": wheel.kind.steers,
         "steer_damping": _f(2 * math.sqrt(settings.steer_gain * steer_inertia)),
         "steer_range": _f(wheel.steer_limit if wheel.steer_limit is not None else math.pi),
@@ -164,14 +189,16 @@ def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSett
     }
 
 
-def physical_model(model: KinematicModel, values: Mapping[sp.Symbol, float]
+def physical_model(model: KinematicModel, values: Mapping[sp.Symbol, float],
+                   swedish_contact: SwedishContact | None = None
                    ) -> tuple[Layout, PhysicsSettings]:
     """The layout and the physical settings of ``model``'s robot at parameter ``values``
-    (symbol -> float, misalignments included)."""
+    (symbol -> float, misalignments included); ``swedish_contact`` replaces the
+    description's."""
     robot = model.robot
     layout = robot_layout(robot, values)
     settings = physics_settings(robot, values, layout.contacts(),
-                                [w.radius for w in layout.wheels])
+                                [w.radius for w in layout.wheels], swedish_contact)
     if layout.supports:  # supports at the chassis' edge along the normal to the wheels
         nx, ny = layout.normal
         length, width = settings.footprint
@@ -180,18 +207,19 @@ def physical_model(model: KinematicModel, values: Mapping[sp.Symbol, float]
 
 
 def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = None,
-             label: str | None = None) -> str:
+             label: str | None = None, swedish_contact: SwedishContact | None = None) -> str:
     """The MJCF text of ``model``'s robot at parameter ``values`` (SI units; default: the
     defaults, ``Robot.defaults``: the nominal values, misalignments included, calibrated
     ones where [calibration] gives them); ``label`` says in the preamble which values
-    (default: "nominal parameters", or "calibrated parameters" for a calibrated robot's)."""
+    (default: "nominal parameters", or "calibrated parameters" for a calibrated robot's);
+    ``swedish_contact`` replaces the description's ``[physics] swedish_contact``."""
     robot = model.robot
     if values is None:
         values = {k: float(v) for k, v in robot.defaults().items()}
         if label is None and robot.calibration:
             label = "calibrated parameters"
     label = label or "nominal parameters"
-    layout, settings = physical_model(model, values)
+    layout, settings = physical_model(model, values, swedish_contact)
     wheels = [w for w in layout.wheels if w.kind.body is not WheelBody.BALL]
     castors = [w for w in layout.wheels if w.kind.body is WheelBody.BALL]
     phys = dict(zip((w.name for w in robot.wheels), settings.wheels))
@@ -218,7 +246,8 @@ def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = N
         settings=settings,
         timestep=_f(settings.timestep), solref=_vec(settings.solref),
         solimp=_vec(settings.solimp), impratio=_f(settings.impratio),
-        margin=_f(settings.margin),
+        margin=_f(settings.margin), pair_margin=_f(2 * settings.margin),
+        free_friction=_f(FREE_FRICTION),
         friction=_vec((settings.friction, 0.005, 0.0001)),
         chassis={"pos": _vec((*layout.centre, top + CHASSIS_HEIGHT / 2)),
                  "size": _sizes((length / 2, width / 2, CHASSIS_HEIGHT / 2)),
