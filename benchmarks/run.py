@@ -382,6 +382,7 @@ def simulation_table() -> None:
 def physics_table() -> None:
     """MuJoCo: simulated seconds per wall second of the paper's trajectories (one core)."""
     from symkin.physics import engine
+    from symkin.sim import study
     from symkin.sim.trajectories import circle, lemniscate
 
     rows = []
@@ -393,14 +394,52 @@ def physics_table() -> None:
         sim = engine.Simulator(model)
         cells = [name, f"{sim.timestep * 1000:g}", str(sim.mj.ngeom)]
         for trajectory in (circle(), lemniscate()):
-            seconds = best(lambda m=model, mod=mod, tr=trajectory: engine.run_trajectory(
-                m, mod, tr), repeat=2)
+            seconds = best(lambda m=model, mod=mod, tr=trajectory: study.run_trajectory_in(
+                engine.Simulator, m, mod, tr), repeat=2)
             cells += [f"{seconds:.2f}", f"{trajectory.duration / seconds:.0f}"]
         rows.append(cells)
     table(f"Physics (MuJoCo {engine.mujoco_version()}), open-loop trajectories: wall time "
           "and simulated seconds per wall second",
           ["robot", "step ms", "geoms", "circle s", "x realtime", "lemniscate s",
            "x realtime"], rows)
+
+
+PHYSICS_SAMPLES = 16  # physics Monte Carlo samples per measurement
+
+
+def physics_samples_table() -> None:
+    """The physics Monte Carlo on dask.distributed: samples per second on a local cluster of
+    one and of two workers, against the same runs in a plain loop in this process."""
+    import math
+    import time
+
+    from symkin.physics import engine
+    from symkin.runtime import numpy_module
+    from symkin.sim import study
+    from symkin.sim.trajectories import circle
+    from symkin.sweep import cluster, tolerance
+
+    model = derive(load_robot("diffdrive"))
+    mod = numpy_module(model, None)
+    spread, n = math.radians(1.0), PHYSICS_SAMPLES
+    start = time.perf_counter()
+    for i in range(n):
+        study.run_trajectory_in(engine.Simulator, model, mod, circle(), 0.01,
+                                tolerance.sample_misalignments(model, spread, 0, i), {})
+    rates = {"loop": n / (time.perf_counter() - start)}
+    for workers in (1, 2):
+        with cluster.open_cluster(workers=workers) as client:
+            # every worker derives its module once: warm them up, then time
+            tolerance.physics_monte_carlo(client, model, spread, 2 * workers, 1, circle())
+            start = time.perf_counter()
+            tolerance.physics_monte_carlo(client, model, spread, n, 0, circle())
+            rates[workers] = n / (time.perf_counter() - start)
+    rows = [["plain loop, this process", f"{rates['loop']:.2f}", "1.00"]]
+    rows += [[f"dask, {w} worker{'s' * (w > 1)}", f"{rates[w]:.2f}",
+              f"{rates[w] / rates['loop']:.2f}"] for w in (1, 2)]
+    table(f"Physics Monte Carlo on dask.distributed: {n} misaligned diffdrive robots on the "
+          "circle in MuJoCo (samples per second; ratio to the plain loop, one run)",
+          ["engine", "samples/s", "ratio"], rows)
 
 
 def c_table() -> None:
@@ -556,6 +595,7 @@ def main() -> int:
     casadi_table()
     simulation_table()
     physics_table()
+    physics_samples_table()
     c_table()
     prepared_numpy_table()
     prepared_casadi_table()

@@ -34,6 +34,7 @@ __all__ = ["SimulateOptions", "Setup", "Simulation", "MonteCarloSummary", "ENGIN
            "INTEGRATORS", "TRAJECTORY_NAMES", "FORWARD_MODELS", "IK_RULES", "STARTS",
            "SWEDISH_CONTACTS", "DEFAULT_DURATION",
            "validate", "prepare", "simulate", "monte_carlo", "monte_carlo_chunk",
+           "check_nominal_commands",
            "misalignment_spread"]
 
 # the choices, named here without importing the NumPy stack (the command line offers them at
@@ -67,7 +68,9 @@ class SimulateOptions:
     inverse = "rolling"; "rolling": u = J xi, today's commands; "contact": u = K^+ xi).
     MuJoCo only: ``start`` (None: "rest"; "moving": at the reference's initial twist, see
     ``symkin.sim.study.run_trajectory_in``) and ``swedish_contact`` (None: the description's
-    ``[physics] swedish_contact``; "rollers" or "ideal")."""
+    ``[physics] swedish_contact``; "rollers" or "ideal"). A physics Monte Carlo run's samples
+    are tasks on dask.distributed (``symkin.sweep``): on a local cluster of ``workers``
+    processes (None: the machine's cores) or on the cluster of ``scheduler`` (an address)."""
 
     primitive: str | None = None
     trajectory: str | None = None
@@ -85,6 +88,8 @@ class SimulateOptions:
     ik: str | None = None
     start: str | None = None
     swedish_contact: str | None = None
+    workers: int | None = None
+    scheduler: str | None = None
 
     @property
     def mujoco(self) -> bool:
@@ -160,8 +165,16 @@ def validate(options: SimulateOptions, outputs: Sequence[str] = ()) -> None:
     if options.mujoco and options.integrator is not None:
         raise SymkinError("--integrator applies to the kinematic engine; MuJoCo integrates "
                           "with its own (implicitfast, physics.timestep)")
-    if options.mujoco and options.monte_carlo:
-        raise SymkinError("--misalign-spread runs the kinematic model only (--engine kinematic)")
+    if not (options.mujoco and options.monte_carlo):
+        for flag, value in (("--workers", options.workers), ("--scheduler", options.scheduler)):
+            if value is not None:
+                raise SymkinError(f"{flag} applies to a physics Monte Carlo run (--engine "
+                                  "mujoco --misalign-spread): its samples run on dask")
+    if options.workers is not None and options.scheduler is not None:
+        raise SymkinError("give --workers (a local cluster) or --scheduler (an existing "
+                          "cluster), not both")
+    if options.workers is not None and options.workers < 1:
+        raise SymkinError(f"--workers must be at least 1, got {options.workers}")
     if options.mujoco and options.model is not None:
         raise SymkinError("--model chooses the kinematic model's forward kinematics; MuJoCo "
                           "simulates the robot's wheel contacts (--engine kinematic)")
@@ -174,6 +187,10 @@ def validate(options: SimulateOptions, outputs: Sequence[str] = ()) -> None:
         from symkin.physics import engine
 
         engine.mujoco_module()  # says how to install it
+        if options.monte_carlo:
+            from symkin.sweep import cluster
+
+            cluster.distributed_module()
     if options.monte_carlo:
         misalignment_spread(options)
 
@@ -328,11 +345,15 @@ def _require_finite(run: Run, message: str) -> None:
 class MonteCarloSummary:
     """The final position errors' statistics (m, by name: mean, p95, ...) of ``samples``
     robots whose wheels are misaligned by ``N(0, spread**2)`` (rad) each, unknown to the
-    commands."""
+    commands. A physics run also gives ``more``: the statistics of the position RMSE and
+    the cross-track RMS (m) by metric, and ``failures``: (sample, its misalignments {name:
+    rad}, the message) of the samples that failed (their metrics are left out)."""
 
     samples: int
     spread: float
     statistics: dict[str, float] = field(default_factory=dict)
+    more: dict[str, dict[str, float]] = field(default_factory=dict)
+    failures: list[tuple[int, dict[str, float], str]] = field(default_factory=list)
 
 
 def monte_carlo_chunk(options: SimulateOptions) -> int:
@@ -351,6 +372,8 @@ def monte_carlo(setup: Setup, options: SimulateOptions,
 
     model, module = setup.model, setup.module
     spread = misalignment_spread(options)
+    if options.mujoco:
+        return _physics_monte_carlo(setup, options, spread, progress)
     integrator = options.integrator or "euler"
     if options.trajectory is not None:
         kwargs = {"duration": options.duration} if options.duration else {}
@@ -363,3 +386,40 @@ def monte_carlo(setup: Setup, options: SimulateOptions,
                                   dt=options.dt, duration=options.duration or DEFAULT_DURATION,
                                   integrator=integrator, progress=progress)
     return MonteCarloSummary(options.samples, spread, study.error_statistics(final))
+
+
+def check_nominal_commands(setup: Setup, options: SimulateOptions) -> None:
+    """Refuse a trajectory whose nominal commands steer beyond the limits (a Monte Carlo
+    run's robots are commanded with them), before any run."""
+    from symkin.sim import study
+    from symkin.sim.trajectories import TRAJECTORIES
+
+    if options.trajectory is None:
+        return
+    kwargs = {"duration": options.duration} if options.duration else {}
+    trajectory = study.commanded_trajectory(setup.model, setup.module,
+                                            TRAJECTORIES[options.trajectory](**kwargs), {})
+    study.check_steering(setup.model, setup.module, trajectory, {})
+
+
+def _physics_monte_carlo(setup: Setup, options: SimulateOptions, spread: float,
+                         progress: Callable[[int, int], None] | None) -> MonteCarloSummary:
+    """The samples as MuJoCo runs on a dask cluster (``symkin.sweep.tolerance``)."""
+    from symkin.sim.trajectories import TRAJECTORIES
+    from symkin.sweep import cluster, tolerance
+
+    trajectory = None
+    if options.trajectory is not None:
+        kwargs = {"duration": options.duration} if options.duration else {}
+        trajectory = TRAJECTORIES[options.trajectory](**kwargs)
+    check_nominal_commands(setup, options)  # before any cluster
+    with cluster.open_cluster(options.workers, options.scheduler) as client:
+        result = tolerance.physics_monte_carlo(
+            client, setup.model, spread, options.samples, options.seed, trajectory,
+            options.primitive, options.dt, options.duration or DEFAULT_DURATION,
+            options.start or "rest", options.swedish_contact, progress)
+    more = {"position RMSE": result.statistics("rmse")}
+    if trajectory is not None:  # a primitive's reference path may be a point
+        more["cross-track RMS"] = result.statistics("cross_track")
+    return MonteCarloSummary(options.samples, spread, result.statistics("final"), more,
+                             result.failures)

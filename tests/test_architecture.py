@@ -16,7 +16,7 @@ MAX_LINES = 600
 # draws the same order; ``symkin`` is the root's ``__version__``, its public names load lazily)
 LAYERS = ["errors", "constants", "timegrid", "files", "symkin", "wheels", "description", "urdf",
           "load", "derivation", "printing", "targets", "runtime", "verify", "sim", "physics",
-          "simulate", "calibration", "paper", "cli", "_startup", "__main__"]
+          "sweep", "simulate", "calibration", "paper", "cli", "_startup", "__main__"]
 
 
 def _modules() -> dict[str, Path]:

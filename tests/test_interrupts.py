@@ -14,10 +14,13 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from tests.conftest import require_module
 
 READY = "symkin-test: ready"
 COMMIT = "symkin-test: fsync"
@@ -256,3 +259,43 @@ def test_an_interrupt_leaves_the_previous_set_or_the_complete_new_one(tmp_path):
         assert left == (new if renaming else old), (case[0].name, sorted(
             name for name in left if left[name] == new[name]))
         assert outcome.stderr.count(RENAME) == (len(new) if renaming else 0)
+
+
+def _descendants_of_run(marker: str) -> list[int]:
+    """Processes still alive whose environment carries ``marker`` (the run and anything it
+    started: the dask workers)."""
+    found = []
+    for proc in Path("/proc").iterdir():
+        try:
+            if proc.name.isdigit() and marker.encode() in (proc / "environ").read_bytes():
+                found.append(int(proc.name))
+        except OSError:  # gone, or not ours to read
+            continue
+    return found
+
+
+def test_physics_monte_carlo_interrupted_from_the_terminal_stops_every_worker(tmp_path):
+    """Ctrl-C in a terminal signals the whole process group: the client exits 130 with one
+    line, the dask workers print nothing and are gone."""
+    require_module("distributed")
+    marker = f"SYMKIN_TEST_RUN={tmp_path.name}"
+    env = {**os.environ, "SYMKIN_TEST_RUN": tmp_path.name}
+    argv = ["simulate", "diffdrive", "--engine", "mujoco", "--trajectory", "circle",
+            "--misalign-spread", "1deg", "--samples", "40", "--workers", "2"]
+    process = subprocess.Popen([sys.executable, "-c", DRIVER, *argv], cwd=tmp_path, env=env,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                               start_new_session=True)  # its own group, as a terminal's job
+    lines = []
+    for line in process.stderr:  # the first finished sample: the workers are busy
+        lines.append(line)
+        if "physics runs [" in line:
+            break
+    os.killpg(process.pid, signal.SIGINT)
+    rest = process.stderr.read()
+    assert process.wait(60) == 130
+    stderr = "".join(lines) + rest
+    assert "Traceback" not in stderr and stderr.rstrip().endswith("symkin: interrupted"), stderr
+    deadline = time.monotonic() + 20
+    while _descendants_of_run(marker) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert _descendants_of_run(marker) == []

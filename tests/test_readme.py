@@ -8,6 +8,7 @@ import re
 import shutil
 import subprocess
 import sys
+import tomllib
 from pathlib import Path
 
 from symkin import list_presets
@@ -81,4 +82,7 @@ def test_make_demo_installs_only_what_the_demo_runs(tmp_path):
         return re.findall(r"-m pip install --quiet (.+)$", dry, re.M)
 
     assert installs("demo") == ["--upgrade pip", '".[physics]"']
-    assert installs("test") == ["--upgrade pip", '".[test,physics,bench,docs]"']
+    assert installs("test") == ["--upgrade pip", '".[test,physics,distributed,bench,docs]"']
+    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"]
+    assert set(extras) == {"test", "physics", "distributed", "bench", "docs"}  # all of them

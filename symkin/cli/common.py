@@ -79,8 +79,8 @@ class LazyHelp(str):
 class Parents:
     """The parent parsers: ``quiet`` (-q), ``wheel_speed``, ``model`` (the forward
     kinematics), ``urdf`` (the URDF/xacro import options, one heading), ``robot`` (the
-    ROBOT argument with the URDF options) and ``physics`` (how a MuJoCo run starts and
-    models Swedish wheels)."""
+    ROBOT argument with the URDF options), ``physics`` (how a MuJoCo run starts and
+    models Swedish wheels) and ``cluster`` (where physics runs by the hundred run: dask)."""
 
     quiet: argparse.ArgumentParser
     wheel_speed: argparse.ArgumentParser
@@ -88,6 +88,7 @@ class Parents:
     urdf: argparse.ArgumentParser
     robot: argparse.ArgumentParser
     physics: argparse.ArgumentParser
+    cluster: argparse.ArgumentParser
 
 
 def _parent() -> argparse.ArgumentParser:
@@ -160,7 +161,16 @@ def parents() -> Parents:
                          "description's roller count) or one ideal contact per wheel with "
                          "friction along the roller axis only (default: the description's "
                          "[physics] swedish_contact, else rollers)")
-    return Parents(quiet, wheel_speed, model, urdf, robot, physics)
+    cluster = _parent()
+    group = cluster.add_argument_group("where the physics runs run (dask.distributed, "
+                                       "symkin[distributed])")
+    group.add_argument("--workers", type=int, default=None, metavar="N",
+                       help="a local cluster of N worker processes (default: the machine's "
+                       "cores)")
+    group.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                       help="run on an existing dask cluster instead, e.g. "
+                       "tcp://10.0.0.5:8786 (any deployment dask supports)")
+    return Parents(quiet, wheel_speed, model, urdf, robot, physics, cluster)
 
 
 def import_options(args: argparse.Namespace) -> ImportOptions:

@@ -25,10 +25,12 @@ __all__ = ["add_parser", "run"]
 
 def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
     p = sub.add_parser("simulate", parents=[parents.robot, parents.model, parents.physics,
-                                            parents.quiet],
+                                            parents.cluster, parents.quiet],
                        help="integrate q_dot = f(q, u) for a motion primitive or an open-loop "
                        "reference trajectory",
-                       epilog="--model applies to the kinematic engine.")
+                       epilog="--model applies to the kinematic engine. With --engine "
+                       "mujoco, --misalign-spread runs every sample in MuJoCo, as tasks on a "
+                       "dask cluster (--workers, --scheduler).")
     p.add_argument("--primitive", metavar="NAME", help="a motion primitive (name or letter): "
                    "the paper's Tables 1-4 for its four presets, derived from the model for any "
                    "other robot (an unknown name lists them)")
@@ -59,8 +61,9 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
                    help="Monte Carlo tolerance analysis: every wheel's mounting error drawn "
                    "from N(0, ANGLE^2) (e.g. 1deg), unknown to the commands")
     p.add_argument("--samples", type=int, default=1000,
-                   help="Monte Carlo rollouts (default 1000), computed in batches of 10,000 "
-                   "with a progress line per batch")
+                   help="Monte Carlo rollouts (default 1000): kinematic ones in batches of "
+                   "10,000 with a progress line per batch, physics ones as one task each "
+                   "with a progress bar")
     p.add_argument("--seed", type=int, default=0, help="Monte Carlo seed (default 0)")
     p.add_argument("--csv", metavar="FILE", help="write t, pose (and reference) as CSV")
     p.add_argument("--plot", metavar="FILE", help="write a figure of the path, PNG, PDF or "
@@ -75,7 +78,7 @@ def _options(args: argparse.Namespace) -> SimulateOptions:
         neglect_misalignment=args.neglect_misalignment, hold_heading=args.hold_heading,
         misalign_spread=args.misalign_spread, samples=args.samples, seed=args.seed,
         model=args.model, ik=args.ik, start=args.start,
-        swedish_contact=args.swedish_contact)
+        swedish_contact=args.swedish_contact, workers=args.workers, scheduler=args.scheduler)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -165,6 +168,8 @@ def _monte_carlo(args: argparse.Namespace, options: SimulateOptions, setup: Setu
     from symkin.sim.study import model_label
 
     spread = simulate.misalignment_spread(options)
+    if options.mujoco:
+        return _physics_monte_carlo(args, options, setup, spread)
     start = time.perf_counter()
 
     def progress(done: int, total: int) -> None:  # one line per chunk of rollouts
@@ -183,4 +188,38 @@ def _monte_carlo(args: argparse.Namespace, options: SimulateOptions, setup: Setu
           "modelled):")
     print("  " + ", ".join(f"{key} {value:.4e} m" for key, value in summary.statistics.items()))
     print(f"  simulated with the {model_label(setup.model)}")
+    return 0
+
+
+def _physics_monte_carlo(args: argparse.Namespace, options: SimulateOptions, setup: Setup,
+                         spread: float) -> int:
+    """The physics Monte Carlo run on dask: a progress bar, then the statistics of the final
+    error, the RMSE and the cross-track error, and every failed sample."""
+    import math
+
+    from symkin import simulate
+    from symkin.sweep.cluster import ProgressBar
+
+    simulate.check_nominal_commands(setup, options)  # before the first progress line
+    where = (f"the dask cluster at {options.scheduler}" if options.scheduler else
+             f"a local dask cluster of {options.workers or 'one process per core'}"
+             + (" processes" if options.workers else ""))
+    if not args.quiet:
+        print(f"  {options.samples:,} physics runs with delta ~ N(0, "
+              f"({math.degrees(spread):g} deg)^2) on {where}", file=sys.stderr, flush=True)
+    summary = simulate.monte_carlo(setup, options, ProgressBar("physics runs", args.quiet))
+    name = setup.model.robot.name
+    ran = options.samples - len(summary.failures)
+    print(f"{name}: final position error of {ran} robots in MuJoCo with random mounting "
+          f"errors (sigma {math.degrees(spread):g} deg per wheel, not modelled), started "
+          f"{'moving' if options.start == 'moving' else 'at rest'}:")
+    print("  " + ", ".join(f"{k} {v:.4e} m" for k, v in summary.statistics.items()))
+    for what, stats in summary.more.items():
+        print(f"  {what}: " + ", ".join(f"{k} {v:.4e} m" for k, v in stats.items()))
+    if summary.failures:
+        print(f"  {len(summary.failures)} of {options.samples} samples failed (left out of "
+              "the statistics):")
+        for i, draws, message in summary.failures:
+            deltas = ", ".join(f"{k} = {math.degrees(v):.3f} deg" for k, v in draws.items())
+            print(f"    sample {i} ({deltas}): {message}")
     return 0

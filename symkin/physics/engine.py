@@ -30,6 +30,7 @@ from symkin.description.schema import SwedishContact
 from symkin.errors import SymkinError
 from symkin.targets.mjcf.layout import Steering
 from symkin.targets.mjcf.readback import mujoco_module
+from symkin.targets.mjcf.settings import Changes
 from symkin.targets.mjcf.writer import (
     drive_actuator,
     mjcf_xml,
@@ -68,16 +69,18 @@ class Simulator:
     """``model``'s robot in MuJoCo at parameters ``params`` (name -> value; default the
     nominal ones, misalignments included), commanded by a model with ``command_params``
     (default ``params``; only the radii matter here: they turn wheel speeds into joint
-    speeds)."""
+    speeds); ``swedish_contact`` replaces the description's, ``changes`` are made to the
+    physics settings (``symkin.targets.mjcf.settings.vary``)."""
 
     def __init__(self, model: KinematicModel, params: Mapping[str, float] | None = None,
                  command_params: Mapping[str, float] | None = None,
-                 swedish_contact: SwedishContact | None = None) -> None:
+                 swedish_contact: SwedishContact | None = None, changes: Changes = ()
+                 ) -> None:
         mujoco = mujoco_module()
         self.model = model
         values = _values(model, params)
         self.xml = mjcf_xml(model, values, label="simulated parameters",
-                            swedish_contact=swedish_contact)
+                            swedish_contact=swedish_contact, changes=changes)
         try:
             self.mj = mujoco.MjModel.from_xml_string(self.xml)
         except ValueError as exc:  # a model MuJoCo refuses: say what, in one line
@@ -98,7 +101,7 @@ class Simulator:
         self._actuators = np.array(ids, dtype=int)
         self._speeds = len(robot.driven)
         self._steering = Steering(robot, values)  # steering inputs -> the wheels' angles
-        self._layout, self.settings = physical_model(model, values, swedish_contact)
+        self._layout, self.settings = physical_model(model, values, swedish_contact, changes)
         joint = {w.name: mujoco.mj_name2id(self.mj, mujoco.mjtObj.mjOBJ_JOINT, f"spin_{w.name}")
                  for w in self._layout.wheels if w.kind.body is not WheelBody.BALL}
         # spin hinge rate / wheel rate (an ideal Swedish wheel's hinge turns slower)

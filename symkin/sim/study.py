@@ -379,13 +379,16 @@ def run_primitive_in(engine: EngineFactory, model: KinematicModel, module: Modul
                      prim: Primitive, dt: float = 0.01, duration: float = 10.0,
                      params: Mapping[str, float] | None = None,
                      progress: Callable[[float, float], None] | None = None,
-                     start: str = "rest") -> Run:
-    """A motion primitive's constant inputs applied in ``engine`` for ``duration`` s from
+                     start: str = "rest",
+                     command_params: Mapping[str, float] | None = None) -> Run:
+    """A motion primitive's constant inputs (computed with ``command_params``, default
+    ``params``) applied in ``engine`` to the robot built at ``params`` for ``duration`` s from
     q0 = 0, started at rest or (``start`` "moving") at the twist the kinematic run moves with
     from t = 0 (``run_trajectory_in``)."""
-    u = primitive_inputs(module, prim, params)
-    sim = engine(model, params, None)
-    twist0 = _launch(start, np.asarray(module.fk_local(u, params), dtype=float))
+    command_params = params if command_params is None else command_params
+    u = primitive_inputs(module, prim, command_params)
+    sim = engine(model, params, command_params)
+    twist0 = _launch(start, np.asarray(module.fk_local(u, command_params), dtype=float))
     times, poses = sim.run(lambda t: u, dt, duration, None, twist0, progress)
     return Run(times, poses)
 

@@ -34,6 +34,10 @@ def test_simulate_monte_carlo(capsys):
     (["simulate", "diffdrive", "--trajectory", "circle", "--set", "L"], "expected NAME=VALUE"),
     (["simulate", "ackermann", "--trajectory", "lemniscate", "--T", "40", "--set", "W=1.5"],
      "would need a steering angle"),
+    # a physics Monte Carlo run whose commands no sample can follow: before any cluster
+    (["simulate", "car4", "--engine", "mujoco", "--trajectory", "lemniscate",
+      "--misalign-spread", "1deg"], "lemniscate is infeasible for car4: steering input steer "
+     "would need a steering angle of 38.6 deg, its limit is 35.0 deg"),
     (["simulate", "diffdrive", "--trajectory", "circle", "--hold-heading"],
      "needs a holonomic robot"),
     (["simulate", "diffdrive", "--trajectory", "circle", "--ik", "contact"],
@@ -59,6 +63,14 @@ def test_simulate_mistakes_are_one_line(capsys, argv, message):
     (["--seed", "-1"], "--seed must be >= 0"),
     (["--set", "L=0"], "L must be positive"),
     (["--misalign-spread", "1deg", "--csv", "x.csv"], "--csv is not available"),
+    (["--workers", "2"], "--workers applies to a physics Monte Carlo run (--engine mujoco "
+     "--misalign-spread)"),
+    (["--misalign-spread", "1deg", "--scheduler", "tcp://127.0.0.1:8786"],
+     "--scheduler applies to a physics Monte Carlo run"),
+    (["--engine", "mujoco", "--misalign-spread", "1deg", "--workers", "0"],
+     "--workers must be at least 1, got 0"),
+    (["--engine", "mujoco", "--misalign-spread", "1deg", "--workers", "1", "--scheduler",
+      "tcp://127.0.0.1:8786"], "give --workers (a local cluster) or --scheduler"),
 ])
 def test_simulate_refuses_bad_numbers(capsys, argv, message):
     code, _, err = run(capsys, "simulate", "diffdrive", "--primitive", "forward", *argv)

@@ -224,3 +224,33 @@ def test_ideal_swedish_wheels_are_the_models_rows_and_their_mistakes_are_found(n
         assert wrong != xml, what
         path.write_text(wrong)
         assert mjcf_geometry_error(model, path) > 1e-3, what
+
+
+def test_a_sensitivity_change_reaches_the_mjcf_and_nothing_else():
+    """``settings.vary``: one setting changed, the XML's other numbers as they were."""
+    from symkin.targets.mjcf.settings import vary
+    from symkin.targets.mjcf.writer import physical_model
+
+    model = model_of("mecanum")
+    values = {k: float(v) for k, v in model.robot.defaults().items()}
+    nominal = physical_model(model, values)[1]
+    base = mjcf_xml(model, values)
+    for changes, old, new in (
+            ((("friction", 0.25),), 'friction="1 0.005 0.0001"',
+             'friction="0.25 0.005 0.0001"'),
+            ((("solref", 0.01),), 'solref="0.005 1"', 'solref="0.01 1"'),
+            ((("margin", 0.0),), 'margin="0.00022"', 'margin="0"'),
+            ((("torque_limit", 3.5),), re.search(r'forcerange="[^"]+"', base).group(0),
+             'forcerange="-3.5 3.5"')):
+        varied = mjcf_xml(model, values, changes=changes)
+        body, varied_body = base.split("-->", 1)[1], varied.split("-->", 1)[1]  # no preamble
+        assert body.count(old) > 0 and varied_body.count(new) == body.count(old), changes
+        assert varied_body.replace(new, old) == body, changes
+    sixteen = mjcf_xml(model, values, changes=(("rollers", 16),))
+    rollers = re.compile(r'<body name="roller\d+_')
+    assert len(rollers.findall(sixteen)) == 4 * 16 and len(rollers.findall(base)) == 4 * 12
+    for bad, message in (((("stiffness", 1.0),), "unknown physics setting 'stiffness'"),
+                         ((("rollers", 2),), "rollers = 2: a whole number of at least 3"),
+                         ((("friction", -1.0),), "friction = -1: must be positive")):
+        with pytest.raises(ValueError, match=message):
+            vary(nominal, bad)

@@ -64,6 +64,7 @@ point, half way through the penetration) is its radius within +0.01/-0.04 mm (0.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -76,8 +77,8 @@ from symkin.description.schema import Robot, SwedishContact, Wheel
 from symkin.errors import SymkinError
 from symkin.wheels import WheelBody
 
-__all__ = ["PhysicsSettings", "WheelPhysics", "physics_settings", "ROBOT_DEFAULTS",
-           "WHEEL_DEFAULTS"]
+__all__ = ["PhysicsSettings", "WheelPhysics", "physics_settings", "vary", "VARIABLE",
+           "Changes", "ROBOT_DEFAULTS", "WHEEL_DEFAULTS"]
 
 ROBOT_DEFAULTS = {"mass": 10.0, "friction": 1.0, "servo_gain": 20.0, "steer_gain": 200.0,
                   "armature": 0.005}
@@ -95,6 +96,11 @@ SOLREF = (0.005, 1.0)
 SOLIMP = (0.0, 0.95, 0.001)  # soft at first touch: no normal force from friction alone
 IMPRATIO = 10.0  # friction as stiff as with MuJoCo's default solimp
 MARGIN = 0.00022  # m, every geom's: the floor's and the wheel's add up to the sink
+
+# the settings a sensitivity study changes one at a time (``vary``), with their units
+VARIABLE = {"friction": "", "solref": "s", "margin": "m", "torque_limit": "N m",
+            "rollers": ""}
+Changes = tuple[tuple[str, float], ...]  # (setting of VARIABLE, its value), hashable
 
 
 @dataclass(frozen=True)
@@ -252,3 +258,29 @@ def physics_settings(robot: Robot, values: Mapping[sp.Symbol, float],
         swedish_contact=contact,
         swedish=swedish,
     )
+
+
+def vary(settings: PhysicsSettings, changes: Changes) -> PhysicsSettings:
+    """``settings`` with the ``changes`` made, everything else as it was (a servo gain
+    computed from the torque limit keeps its value): ``friction`` (the coefficient, floor and
+    wheels), ``solref`` (the contact's time constant, s; its damping ratio kept),
+    ``margin`` (m, every geom's), ``torque_limit`` (N m, wheel and steering motors),
+    ``rollers`` (passive rollers per Swedish wheel, a whole number >= 3). A ValueError names
+    an unknown setting or a value out of range."""
+    fields: dict[str, object] = {}
+    for name, value in changes:
+        value = float(value)
+        if name not in VARIABLE:
+            raise ValueError(f"unknown physics setting {name!r} (one of {', '.join(VARIABLE)})")
+        if not math.isfinite(value) or value < 0 or (value == 0 and name != "margin"):
+            raise ValueError(f"physics setting {name} = {value:g}: must be positive")
+        if name == "solref":
+            fields["solref"] = (value, settings.solref[1])
+        elif name == "rollers":
+            if value != int(value) or value < 3:
+                raise ValueError(f"rollers = {value:g}: a whole number of at least 3")
+            fields["wheels"] = tuple(dataclasses.replace(w, rollers=int(value))
+                                     for w in settings.wheels)
+        else:
+            fields[name] = value
+    return dataclasses.replace(settings, **fields)

@@ -27,9 +27,11 @@ from symkin.targets.mjcf.layout import SUPPORT_RADIUS, Layout, WheelLayout, robo
 from symkin.targets.mjcf.rollers import ROLLER_OVERLAP, ROLLER_SPHERES, roller_geometry
 from symkin.targets.mjcf.settings import (
     KNUCKLE_MASS,
+    Changes,
     PhysicsSettings,
     WheelPhysics,
     physics_settings,
+    vary,
 )
 from symkin.targets.render import provenance, render_template
 from symkin.wheels import WheelBody
@@ -190,15 +192,17 @@ def _wheel_context(wheel: WheelLayout, phys: WheelPhysics, settings: PhysicsSett
 
 
 def physical_model(model: KinematicModel, values: Mapping[sp.Symbol, float],
-                   swedish_contact: SwedishContact | None = None
+                   swedish_contact: SwedishContact | None = None, changes: Changes = ()
                    ) -> tuple[Layout, PhysicsSettings]:
     """The layout and the physical settings of ``model``'s robot at parameter ``values``
     (symbol -> float, misalignments included); ``swedish_contact`` replaces the
-    description's."""
+    description's; ``changes`` are made to the settings (``settings.vary``: a sensitivity
+    study's)."""
     robot = model.robot
     layout = robot_layout(robot, values)
-    settings = physics_settings(robot, values, layout.contacts(),
-                                [w.radius for w in layout.wheels], swedish_contact)
+    settings = vary(physics_settings(robot, values, layout.contacts(),
+                                     [w.radius for w in layout.wheels], swedish_contact),
+                    changes)
     if layout.supports:  # supports at the chassis' edge along the normal to the wheels
         nx, ny = layout.normal
         length, width = settings.footprint
@@ -207,19 +211,21 @@ def physical_model(model: KinematicModel, values: Mapping[sp.Symbol, float],
 
 
 def mjcf_xml(model: KinematicModel, values: Mapping[sp.Symbol, float] | None = None,
-             label: str | None = None, swedish_contact: SwedishContact | None = None) -> str:
+             label: str | None = None, swedish_contact: SwedishContact | None = None,
+             changes: Changes = ()) -> str:
     """The MJCF text of ``model``'s robot at parameter ``values`` (SI units; default: the
     defaults, ``Robot.defaults``: the nominal values, misalignments included, calibrated
     ones where [calibration] gives them); ``label`` says in the preamble which values
     (default: "nominal parameters", or "calibrated parameters" for a calibrated robot's);
-    ``swedish_contact`` replaces the description's ``[physics] swedish_contact``."""
+    ``swedish_contact`` replaces the description's ``[physics] swedish_contact``; ``changes``
+    are made to its settings (``settings.vary``)."""
     robot = model.robot
     if values is None:
         values = {k: float(v) for k, v in robot.defaults().items()}
         if label is None and robot.calibration:
             label = "calibrated parameters"
     label = label or "nominal parameters"
-    layout, settings = physical_model(model, values, swedish_contact)
+    layout, settings = physical_model(model, values, swedish_contact, changes)
     wheels = [w for w in layout.wheels if w.kind.body is not WheelBody.BALL]
     castors = [w for w in layout.wheels if w.kind.body is WheelBody.BALL]
     phys = dict(zip((w.name for w in robot.wheels), settings.wheels))
