@@ -55,7 +55,7 @@ EXIT = {signal.SIGINT: (130, "symkin: interrupted"), signal.SIGTERM: (143, "symk
 PAPER_FILES = {
     "report.md", "fig13_circle.csv", "fig13_circle.png", "fig14_lemniscate.csv",
     "fig14_lemniscate.png", "fig15_misalignment.csv", "fig15_misalignment.png",
-    "fig12_robots.png",
+    "fig12_robots.png", "fig12b_layouts.png", "fig16_sensitivity.png",
     *{f"fig{n:02d}_{robot}_primitives.{ext}"
       for n, robot in ((8, "diffdrive"), (9, "ackermann"), (10, "omni3"), (11, "mecanum"))
       for ext in ("csv", "png")},

@@ -9,13 +9,15 @@ import time
 from pathlib import Path
 
 from symkin.cli.common import Parents
+from symkin.errors import SymkinError
 from symkin.files import check_destinations
 
 __all__ = ["add_parser", "run"]
 
 
 def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
-    p = sub.add_parser("paper", parents=[parents.model, parents.physics, parents.quiet],
+    p = sub.add_parser("paper", parents=[parents.model, parents.physics, parents.cluster,
+                                         parents.quiet],
                        help="reproduce the kinematic part of the paper's Section 5: "
                        "report.md with Tables 1-6, figures and their CSV data",
                        epilog="--model: the forward kinematics of the Monte Carlo tolerance "
@@ -23,7 +25,8 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
                        "is computed under both. --start: the physics runs of Table 5b, "
                        "Figures 13-15 and Table 6's other columns (Tables 5 and 6 give both "
                        "starts); --swedish-contact: the physics runs' Swedish wheels (the "
-                       "Swedish wheel table gives both).")
+                       "Swedish wheel table gives both). --workers, --scheduler: where the "
+                       "sensitivity sweep's MuJoCo runs go (dask.distributed).")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
     p.set_defaults(func=run)
 
@@ -32,6 +35,16 @@ def run(args: argparse.Namespace) -> int:
     from symkin.paper import PaperSettings, write_paper
 
     check_destinations(folders={"--out": args.out})
+    if args.workers is not None and args.scheduler is not None:
+        raise SymkinError("give --workers (a local cluster) or --scheduler (an existing "
+                          "cluster), not both")
+    if args.workers is not None and args.workers < 1:
+        raise SymkinError(f"--workers must be at least 1, got {args.workers}")
+    from symkin.physics.engine import mujoco_module
+    from symkin.sweep.cluster import distributed_module
+
+    mujoco_module()  # the physics columns: say how to install what is missing, before work
+    distributed_module()
 
     def progress(message: str) -> None:
         if not args.quiet:
@@ -39,7 +52,8 @@ def run(args: argparse.Namespace) -> int:
 
     start = time.perf_counter()
     settings = PaperSettings(model=args.model, start=args.start or "rest",
-                             swedish_contact=args.swedish_contact)
+                             swedish_contact=args.swedish_contact, workers=args.workers,
+                             scheduler=args.scheduler)
     report = write_paper(Path(args.out), settings, progress=progress)
     if not args.quiet:
         print(f"  done in {time.perf_counter() - start:.1f} s: Table 6 under the paper and "

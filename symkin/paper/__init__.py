@@ -1,6 +1,6 @@
 """``symkin paper --out DIR``: the kinematic part of the paper's Section 5, reproduced with the
 generated models: the robots' geometry (the paper's Figure 12 and Appendix A), Tables 1-6 in
-``report.md``, Figures 8-15 as PNG, and the CSV data behind every figure. The physics columns
+``report.md``, Figures 8-16 as PNG, and the CSV data behind every figure. The physics columns
 (ROS 2 + Gazebo in the paper) come from MuJoCo (``symkin.physics``) running the robots' MJCF
 models with the same open-loop commands; a section beyond the paper uses those runs to
 referee the kinematic models of misaligned robots.
@@ -11,8 +11,10 @@ temporary file.
 
 The report sits above ``symkin.sim`` and ``symkin.physics`` (it uses both; neither imports
 it): one module per section (``geometry``, ``motion_primitives``, ``open_loop``,
-``misalignment``, ``model_referee``, ``skid_steer``, ``physics_settings``, ``tolerance``), the
-physics referee's computations (``referee``), and ``report``, which assembles them.
+``misalignment``, ``model_referee``, ``skid_steer``, ``physics_settings``, ``swedish``,
+``sensitivity``, ``tolerance``, ``claims``), the physics referee's computations
+(``referee``), and ``report``, which assembles them. The sensitivity sweep's MuJoCo runs are
+tasks on a dask cluster (``symkin.sweep``).
 """
 
 from symkin.paper.geometry import geometry_rows, input_names, wheel_rows

@@ -7,9 +7,12 @@ import math
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
+from symkin.description.schema import SwedishContact
 from symkin.paper import numbers
-from symkin.paper.settings import ROBOTS, Files, Models, PaperSettings, Robots
-from symkin.sim import plots
+from symkin.paper.settings import PHYSICS_ROBOTS, ROBOTS, Files, Models, PaperSettings, Robots
+from symkin.physics import outlines
+from symkin.sim import outline_plots, plots
+from symkin.targets.mjcf.writer import mjcf_xml
 
 
 def input_names(model: KinematicModel) -> str:
@@ -72,10 +75,21 @@ def wheel_rows(model: KinematicModel) -> list[tuple[str, ...]]:
 
 def section(models: Models, robots: Robots, settings: PaperSettings, files: Files
               ) -> list[str]:
-    """The robots section: Figure 12 (layouts) and a parameter and a wheel table per robot."""
-    files["fig12_robots.png"] = plots.plot_layouts(
-        "Figure 12: the four robots (body frame, nominal geometry)",
+    """The robots section: Figure 12 (the robots as simulated, from their MJCF models),
+    Figure 12b (the layouts, wheels numbered) and a parameter and a wheel table per robot."""
+    contact = None if settings.swedish_contact is None else SwedishContact(
+        settings.swedish_contact)
+    files["fig12_robots.png"] = outline_plots.plot_outlines(
+        "Figure 12: the robots as the physics runs simulate them (from above)",
+        [(f"{models[name].robot.title} ({name})",
+          [(o.kind, o.polygon) for o in outlines.top_view(mjcf_xml(
+              models[name], swedish_contact=contact))]) for name in PHYSICS_ROBOTS])
+    files["fig12b_layouts.png"] = plots.plot_layouts(
+        "Figure 12b: the four robots (body frame, nominal geometry)",
         [(models[name].robot.title, robots[name]) for name in ROBOTS])
+    swedish = "their Swedish wheels " + (
+        "as one ideal contact each (a capsule along the rollers' free direction)"
+        if contact is SwedishContact.IDEAL else "with every passive roller's spheres")
     d_left, d_right = (math.degrees(d) for d in settings.misalignment)
     md = ["## The robots (the paper's Figure 12 and Appendix A)", "",
           "The presets' geometry, every parameter at its nominal value (SI units). Wheel "
@@ -85,7 +99,13 @@ def section(models: Models, robots: Robots, settings: PaperSettings, files: File
           f"except in Section 5.3 (delta_left = {d_left:g} deg, delta_right = {d_right:g} deg) "
           "and in the Monte Carlo analysis.", "",
           "![Figure 12](fig12_robots.png)",
-          "*Figure 12. The four robots in their body frames (x_m red, y_m green): body "
+          "*Figure 12. The robots as MuJoCo simulates them, seen from above: every geom of "
+          "their MJCF models (`symkin derive ROBOT --emit mjcf`, with the physics settings "
+          "below) projected onto the ground in the body frame: the chassis box, the wheels "
+          f"(ellipsoids; hubs of Swedish wheels), {swedish}, and the frictionless balls that "
+          "hold up a robot on one axle (`diffdrive`).*", "",
+          "![Figure 12b](fig12b_layouts.png)",
+          "*Figure 12b. The four robots in their body frames (x_m red, y_m green): body "
           "outline, wheels as rectangles of their diameter by their width (the presets give "
           f"no width: drawn {plots.WHEEL_WIDTH:g} x the radius), numbered in the "
           "description's order (the order of the inputs). White strokes on a Swedish wheel: "

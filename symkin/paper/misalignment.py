@@ -14,7 +14,7 @@ import sympy as sp
 from symkin.derivation.model import KinematicModel
 from symkin.paper import numbers
 from symkin.paper.physics_settings import START_WORDS, simulator
-from symkin.paper.settings import Files, Models, Modules, PaperSettings
+from symkin.paper.settings import Files, Findings, Models, Modules, PaperSettings
 from symkin.sim import plots, study
 from symkin.sim.plots import Curve, Panel
 from symkin.sim.study import STARTS
@@ -26,13 +26,15 @@ INVERTED = "misalignment modelled by the contact model, inverted"  # Table 6's l
 def section(models: Models, modules: Modules, trajectory: Trajectory,
             settings: PaperSettings, files: Files,
             contact: tuple[KinematicModel, ModuleType] | None = None,
-            inverted: tuple[KinematicModel, ModuleType] | None = None) -> list[str]:
+            inverted: tuple[KinematicModel, ModuleType] | None = None,
+            findings: Findings | None = None) -> list[str]:
     """Section 5.3: what misalignment means in the model, Table 6 and Figure 15 (the paper
     model); with ``inverted`` (the differential drive under the contact model with its
     contact inverse, and its module) Table 6's consistent case: the contact IK at the true
     delta along the crab heading, started at it, kinematic (the contact model) and physics;
     with ``contact`` (the contact model with the rolling IK, Table 6's commands) Table 6c:
-    the paper's cases under the contact model."""
+    the paper's cases under the contact model. Table 6's RMSEs go into ``findings``
+    ("table6/<case>/<kinematic, rest or moving>")."""
     d_left, d_right = settings.misalignment
     true = {"delta_left": d_left, "delta_right": d_right}
     model, mod = models["diffdrive"], modules["diffdrive"]
@@ -74,9 +76,9 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
           "**What misalignment means in the model.** A wheel's misalignment delta is added "
           "to its wheel-plane angle, beta -> beta + delta (rad). A positive delta turns the "
           "wheel counter-clockwise seen from above: with delta_L = "
-          f"{math.degrees(d_left):+g} deg and delta_R = {math.degrees(d_right):+g} deg both "
-          "wheels point to the left of straight ahead (Figure 15, right: nominal mounting "
-          "dashed). The misalignment enters the rolling rows J, so the IK with the "
+          f"{math.degrees(d_left):+g} deg and delta_R = {math.degrees(d_right):+g} deg "
+          f"{_pointing(d_left, d_right)} (Figure 15, right: nominal mounting dashed). The "
+          "misalignment enters the rolling rows J, so the IK with the "
           f"misalignment modelled (the paper's local IK of Section 5.3) is `{'`, `'.join(ik)}`. "
           "The admissible motions Sigma keep the fixed wheels' no-sideways-slip constraints "
           f"at their nominal mounting, Sigma = {sigma} (vy = 0): exactly misaligned fixed "
@@ -108,6 +110,10 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
                            float(by_start["moving"][label].metrics()["rmse"]))
         starts = " | ".join(f"{float(by_start[k][label].metrics()['rmse']):.3e}"
                             for k in STARTS)
+        if findings is not None:
+            findings[f"table6/{label}/kinematic"] = float(m["rmse"])
+            findings.update({f"table6/{label}/{k}": float(by_start[k][label].metrics()["rmse"])
+                             for k in STARTS})
         md.append(f"| {label} | {float(m['rmse']):.3e} | {starts} | "
                   f"{float(m['final']):.3e} | {float(p['final']):.3e} | "
                   + _path_columns(run, other) + " |")
@@ -182,6 +188,17 @@ def _path_columns(kinematic: study.Run, physics: study.Run) -> str:
     return (f"{float(k['cross_track']):.3e} | {float(p['cross_track']):.3e} | "
             f"{math.degrees(float(k['heading'])):.3g} | "
             f"{math.degrees(float(p['heading'])):.3g}")
+
+
+def _pointing(d_left: float, d_right: float) -> str:
+    """Where the misaligned wheels point, in words."""
+    def side(d: float) -> str:
+        return "to the left of" if d > 0 else "to the right of" if d < 0 else "along"
+
+    if side(d_left) == side(d_right):
+        return f"both wheels point {side(d_left)} straight ahead"
+    return (f"the left wheel points {side(d_left)} straight ahead and the right one "
+            f"{side(d_right)} it")
 
 
 def _drift(deltas: tuple[float, float], run: study.Run) -> str:

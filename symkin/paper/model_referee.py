@@ -90,7 +90,8 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
         for case, o in offsets.items())
     md += ["", " ".join(verdicts) + " For fixed wheels the model takes Sigma from the "
            "nominal wheels, so a misalignment enters its FK only through cos(delta) "
-           "(0.06 % for 2 deg) while the robot physically scrubs or drifts; a Swedish wheel's "
+           f"({100 * (1 - math.cos(angle)):.2g} % for {math.degrees(angle):g} deg) while the "
+           "robot physically scrubs or drifts; a Swedish wheel's "
            "rolling row carries the misalignment to first order, which is why a parallel "
            "yaw of the mecanum wheels is predicted, but the rollers' fight under toe-in and "
            "toe-out is not.", "",

@@ -11,7 +11,18 @@ import numpy as np
 from symkin.derivation.model import KinematicModel
 from symkin.paper import numbers
 from symkin.paper.physics_settings import START_WORDS, simulator
-from symkin.paper.settings import NARROW_A, ROBOTS, Files, Models, Modules, PaperSettings, Robots
+from symkin.paper.settings import (
+    FOUR_WHEEL_CAR,
+    NARROW_A,
+    PHYSICS_ROBOTS,
+    ROBOTS,
+    Files,
+    Findings,
+    Models,
+    Modules,
+    PaperSettings,
+    Robots,
+)
 from symkin.sim import plots, study
 from symkin.sim.plots import Curve, Panel
 from symkin.sim.study import STARTS
@@ -29,9 +40,11 @@ def _steering(model: KinematicModel, module: ModuleType, trajectory: Trajectory,
 
 def section(models: Models, modules: Modules, robots: Robots,
                   trajectories: dict[str, Trajectory], settings: PaperSettings,
-                  files: Files) -> list[str]:
+                  files: Files, findings: Findings | None = None) -> list[str]:
     """Section 5.2: the references (phase, start poses, steering needed), Table 5, the
-    integrator comparison and Figures 13-14 (with their CSV data, into ``files``)."""
+    integrator comparison and Figures 13-14 (with their CSV data, into ``files``); the
+    RMSEs and cross-track errors of the runs go into ``findings`` ("robot/trajectory/run",
+    run: euler, exact, rest, moving, and track_<start>)."""
     tr_c, tr_l = trajectories["circle"], trajectories["lemniscate"]
     car, car_module = models["ackermann"], modules["ackermann"]
     front = car.robot.steer_inputs[0].name  # the front wheel's steering input
@@ -74,7 +87,11 @@ def section(models: Models, modules: Modules, robots: Robots,
         f"{START_WORDS['rest']} (the robot at rest on its wheels) and "
         f"{START_WORDS['moving']} (at the reference's initial twist, as the kinematic model "
         f"assumes); Table 5b and Figures 13-14 show the runs started "
-        f"{START_WORDS[settings.start]} (`--start {settings.start}`).",
+        f"{START_WORDS[settings.start]} (`--start {settings.start}`). {FOUR_WHEEL_CAR}: "
+        "the paper's Ackermann robot with its four wheels, beside its bicycle model "
+        f"(ackermann): the {FOUR_WHEEL_CAR} preset (two front wheels on one steering input "
+        "through exact Ackermann geometry, the same wheelbase, track and radii) at the "
+        "bicycle model's steering limit and mass.",
         "",
         "| robot | circle, kinematic | circle, physics from rest | circle, physics moving | "
         "lemniscate, kinematic | lemniscate, physics from rest | lemniscate, physics moving |",
@@ -82,7 +99,7 @@ def section(models: Models, modules: Modules, robots: Robots,
     ]
     simulate = simulator(settings)
     runs: dict[tuple[str, str], dict[str, study.Run]] = {}
-    for name in ROBOTS:
+    for name in PHYSICS_ROBOTS:
         for tname, trajectory in trajectories.items():
             runs[name, tname] = {
                 integrator: study.run_trajectory(models[name], modules[name], trajectory,
@@ -95,6 +112,12 @@ def section(models: Models, modules: Modules, robots: Robots,
             runs[name, tname]["physics"] = runs[name, tname][settings.start]
         rmse = {(t, k): float(runs[name, t][k].metrics()["rmse"])
                 for t in trajectories for k in ("euler", *STARTS)}
+        for t in trajectories:
+            if findings is not None:
+                findings.update({f"{name}/{t}/{k}": float(runs[name, t][k].metrics()["rmse"])
+                                 for k in ("euler", "exact", *STARTS)})
+                findings.update({f"{name}/{t}/track_{k}": float(
+                    runs[name, t][k].path_metrics()["cross_track"]) for k in STARTS})
         md.append(f"| {name} | " + " | ".join(
             f"{rmse[t, k]:.3e}" for t in trajectories for k in ("euler", *STARTS)) + " |")
     md += ["", "**Table 5b.** The same runs by kind of error: position RMSE against the "
@@ -103,7 +126,7 @@ def section(models: Models, modules: Modules, robots: Robots,
            "RMSE and the final position error.", "",
            "| robot | trajectory | run | position RMSE [m] | cross-track RMSE [m] | "
            "heading RMSE [deg] | final error [m] |", "|---|---|---|---|---|---|---|"]
-    for name in ROBOTS:
+    for name in PHYSICS_ROBOTS:
         for tname in trajectories:
             for label, key in (("kinematic", "euler"),
                                *((f"physics {START_WORDS[k]}", k) for k in STARTS)):
@@ -115,18 +138,19 @@ def section(models: Models, modules: Modules, robots: Robots,
                           f"{float(m['final']):.3e} |")
     larger = sum(float(runs[n, t]["physics"].metrics()["rmse"])
                  > float(runs[n, t]["euler"].metrics()["rmse"])
-                 for n in ROBOTS for t in trajectories)
+                 for n in PHYSICS_ROBOTS for t in trajectories)
     referee_rmse = {(n, t): float(math.sqrt(np.mean(study.position_errors(
         runs[n, t]["physics"].poses, runs[n, t]["exact"].poses) ** 2)))
-        for n in ROBOTS for t in trajectories}
+        for n in PHYSICS_ROBOTS for t in trajectories}
     md += ["", f"The physics error (runs started {START_WORDS[settings.start]}) is larger "
            f"than the kinematic one in {larger} of "
-           f"{2 * len(ROBOTS)} runs. The kinematic column is Euler's error alone (next "
-           "table); the physics column is what the engine's wheel-ground contact, servo lag "
-           "and, for the Swedish wheels, the rollers add to a robot that integrates its motion "
-           "exactly. Their own difference, the physics run against the exactly integrated "
-           "kinematic model (the model's prediction error), in m: "
-           + "; ".join(f"{n} {t} {referee_rmse[n, t]:.2e}" for n in ROBOTS for t in trajectories)
+           f"{len(PHYSICS_ROBOTS) * len(trajectories)} runs. The kinematic column is Euler's "
+           "error alone (next table); the physics column is what the engine's wheel-ground "
+           "contact, servo lag and, for the Swedish wheels, the rollers add to a robot that "
+           "integrates its motion exactly. Their own difference, the physics run against the "
+           "exactly integrated kinematic model (the model's prediction error), in m: "
+           + "; ".join(f"{n} {t} {referee_rmse[n, t]:.2e}" for n in PHYSICS_ROBOTS
+                       for t in trajectories)
            + "."]
     md += ["", "The kinematic errors are the same for every robot: each model's IK and FK invert "
            "exactly, so all four follow the same q_dot(t) and what remains is Euler's error on "

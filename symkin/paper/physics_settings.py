@@ -7,7 +7,7 @@ import functools
 
 from symkin.derivation.model import KinematicModel
 from symkin.description.schema import SwedishContact
-from symkin.paper.settings import ROBOTS, Models, PaperSettings
+from symkin.paper.settings import PHYSICS_ROBOTS, Models, PaperSettings
 from symkin.physics import engine
 from symkin.targets.mjcf.layout import Layout
 from symkin.targets.mjcf.settings import PhysicsSettings
@@ -34,8 +34,8 @@ def start_text(start: str) -> str:
 def section(models: Models, settings: PaperSettings) -> list[str]:
     """The MuJoCo model settings of every robot, for the report: how a run starts (the
     settings' ``start``) and each command is held (over each ``dt`` s tick)."""
-    physical = {name: _physical(models[name], settings) for name in ROBOTS}
-    rows = {name: physical[name][1].rows() for name in ROBOTS}
+    physical = {name: _physical(models[name], settings) for name in PHYSICS_ROBOTS}
+    rows = {name: physical[name][1].rows() for name in PHYSICS_ROBOTS}
     md = ["", f"**Physics.** The physics columns come from MuJoCo {engine.mujoco_version()} "
           "(not Gazebo: neither ROS 2 nor Gazebo is packaged for this platform), running each "
           "robot's MJCF model (`symkin derive ROBOT --emit mjcf`) with the same open-loop "
@@ -44,9 +44,9 @@ def section(models: Models, settings: PaperSettings) -> list[str]:
           f"{start_text(settings.start)} (`--start {settings.start}`); Tables 5 and 6 also "
           f"give the runs started {START_WORDS[settings.other_start]}. MuJoCo is "
           "deterministic: the same run gives the same numbers. Settings:", "",
-          "| robot | " + " | ".join(k for k, _ in rows[ROBOTS[0]]) + " |",
-          "|---|" + "---|" * len(rows[ROBOTS[0]])]
-    for name in ROBOTS:
+          "| robot | " + " | ".join(k for k, _ in rows[PHYSICS_ROBOTS[0]]) + " |",
+          "|---|" + "---|" * len(rows[PHYSICS_ROBOTS[0]])]
+    for name in PHYSICS_ROBOTS:
         md.append(f"| {name} | " + " | ".join(v for _, v in rows[name]) + " |")
     return md + ["", _wheels(models, physical)]
 
@@ -60,7 +60,7 @@ def _physical(model: KinematicModel, settings: PaperSettings
 def _wheels(models: Models, physical: dict[str, tuple[Layout, PhysicsSettings]]) -> str:
     """The wheels in words, from each robot's wheels, supports and settings."""
     rollers, ideal, supports = [], [], []
-    for name in ROBOTS:
+    for name in PHYSICS_ROBOTS:
         layout, settings = physical[name]
         counts = sorted({p.rollers for w, p in zip(models[name].robot.wheels, settings.wheels)
                          if w.kind.body is WheelBody.ROLLERS})

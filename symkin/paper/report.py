@@ -10,20 +10,23 @@ from symkin.derivation import derive
 from symkin.description import load_robot
 from symkin.files import write_set
 from symkin.paper import (
+    claims,
     geometry,
     misalignment,
     model_referee,
     motion_primitives,
     open_loop,
     physics_settings,
+    sensitivity,
     swedish,
     tolerance,
     variants,
 )
-from symkin.paper.settings import ROBOTS, Files, PaperSettings
+from symkin.paper.settings import FOUR_WHEEL_CAR, ROBOTS, Files, Findings, PaperSettings
 from symkin.runtime import numpy_module as numpy_target
 from symkin.sim import plots
 from symkin.sim.trajectories import circle, lemniscate
+from symkin.sweep.cluster import open_cluster
 
 DEFAULTS = PaperSettings()  # the report's settings unless the caller gives others
 
@@ -34,7 +37,8 @@ def write_paper(out: Path, settings: PaperSettings = DEFAULTS,
     end, as one set); returns the report's path."""
     files: Files = {}  # file name in ``out`` -> contents
     models = {name: derive(load_robot(name)) for name in ROBOTS}
-    modules = {name: numpy_target(models[name], None) for name in ROBOTS}
+    models[FOUR_WHEEL_CAR] = derive(variants.paper_car(models["ackermann"].robot))
+    modules = {name: numpy_target(model, None) for name, model in models.items()}
     robots = {name: plots.footprint(models[name]) for name in ROBOTS}
     trajectories = {"circle": circle(), "lemniscate": lemniscate()}
     md = [
@@ -60,15 +64,32 @@ def write_paper(out: Path, settings: PaperSettings = DEFAULTS,
     md += motion_primitives.section(models, modules, robots, settings, files)
     md += physics_settings.section(models, settings)
     progress("trajectories")
-    md += open_loop.section(models, modules, robots, trajectories, settings, files)
+    findings: Findings = {}  # the sections' numbers for the claims table
+    md += open_loop.section(models, modules, robots, trajectories, settings, files, findings)
     progress("Swedish wheels: rollers and ideal contact")
-    md += swedish.section(models, modules, trajectories["lemniscate"], settings)
+    md += swedish.section(models, modules, trajectories["lemniscate"], settings, findings)
     progress("misalignment study (paper and contact model)")
     contact = variants.variant(models["diffdrive"], "contact", "rolling")  # Table 6's commands
     inverted = variants.variant(models["diffdrive"], "contact", "contact")  # u = K^+ xi
     md += misalignment.section(models, modules, trajectories["circle"], settings, files,
                                contact=(contact, numpy_target(contact, None)),
-                               inverted=(inverted, numpy_target(inverted, None)))
+                               inverted=(inverted, numpy_target(inverted, None)),
+                               findings=findings)
+    runs = 0
+
+    def sweep_progress(done: int, total: int) -> None:  # a line at every tenth of the runs
+        nonlocal runs
+        if done * 10 // total > runs * 10 // total or done == total:
+            progress(f"sensitivity sweep: {done}/{total} physics runs")
+        runs = done
+
+    where = (f"the dask cluster at {settings.scheduler}" if settings.scheduler else
+             f"a local dask cluster of {settings.workers or 'one process per core'}"
+             + (" processes" if settings.workers else ""))
+    progress(f"sensitivity sweep on {where}")
+    with open_cluster(settings.workers, settings.scheduler) as client:
+        md += sensitivity.section(models, modules, trajectories, settings, files, client,
+                                  (contact, numpy_target(contact, None)), sweep_progress)
     progress("misalignment referee (physics)")
     md += model_referee.section(models, modules, trajectories["circle"], settings)
     progress(f"Monte Carlo tolerance analysis ({settings.monte_carlo_model()})")
@@ -76,6 +97,7 @@ def write_paper(out: Path, settings: PaperSettings = DEFAULTS,
     mc_modules = {name: modules[name] if mc_models[name] is models[name]
                   else numpy_target(mc_models[name], None) for name in ROBOTS}
     md += tolerance.section(mc_models, mc_modules, trajectories, settings)
+    md += claims.section(findings, trajectories, settings)
     files["report.md"] = "\n".join(md) + "\n"
     progress(f"writing {len(files)} files")
     write_set([(out / name, data) for name, data in files.items()])

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from symkin.derivation import derive
 from symkin.description import load_robot
+from symkin.description.schema import Robot
 from symkin.paper import referee, variants
 from symkin.targets.mjcf.writer import physical_model
 
@@ -11,10 +13,13 @@ def section(dt: float) -> list[str]:
     """Skid-steer turning: skid4 and skid6 with the left wheels at 0.5 m/s and the right
     ones at 1.0 m/s, in physics and under both models."""
     v_left, v_right, duration = 0.5, 1.0, 8.0
+    robots = {name: load_robot(name) for name in ("skid4", "skid6")}
+    masses = {name: _mass(robot) for name, robot in robots.items()}
     md = ["", "## Beyond the paper: skid-steer turning", "",
           f"A skid-steer's fixed wheels on two or three axles forbid any rotation: it turns by "
-          f"sliding them sideways. The presets skid4 (Husky geometry, 50 kg) and skid6 (60 "
-          f"kg) commanded with the left wheels at {v_left:g} m/s and the right ones at "
+          f"sliding them sideways. The presets skid4 (Husky geometry, {masses['skid4']:g} kg) "
+          f"and skid6 ({masses['skid6']:g} kg) commanded with the left wheels at {v_left:g} "
+          f"m/s and the right ones at "
           f"{v_right:g} m/s: the paper (ideal) model (least squares, Sigma from the sliding "
           "rows) has no rotation to give, omega = 0; the contact model (the presets' own "
           "rule, lateral_weight = 1) turns at omega = (v_R - v_L) / (chi T); MuJoCo measures "
@@ -28,8 +33,8 @@ def section(dt: float) -> list[str]:
           "physics [m/s] | forward speed, models [m/s] |",
           "|---|---|---|---|---|---|---|---|---|---|---|"]
     rows, skids = [], []
-    for name in ("skid4", "skid6"):
-        model, module = variants.derived(load_robot(name))
+    for name, robot in robots.items():
+        model, module = variants.derived(robot)
         ideal = variants.derived(model.robot, "least-squares")
         row = referee.skid_turn(model, module, ideal, (model, module), v_left, v_right,
                                 duration, dt)
@@ -66,3 +71,9 @@ def section(dt: float) -> list[str]:
            "isotropic-friction estimate; the measured chi is the number to calibrate w "
            "against (ROS 2's wheel_separation_multiplier)."]
     return md
+
+
+def _mass(robot: Robot) -> float:
+    """The robot's total mass in the physics runs, kg."""
+    values = {k: float(v) for k, v in robot.defaults().items()}
+    return physical_model(derive(robot), values)[1].mass

@@ -12,7 +12,7 @@ import numpy as np
 from symkin.derivation.model import KinematicModel
 from symkin.description.schema import SwedishContact
 from symkin.paper.physics_settings import START_WORDS
-from symkin.paper.settings import Models, Modules, PaperSettings
+from symkin.paper.settings import Findings, Models, Modules, PaperSettings
 from symkin.physics import engine
 from symkin.sim import study
 from symkin.sim.primitives import Primitive
@@ -59,7 +59,7 @@ def _fraction(run: study.Run, commanded: study.Run) -> float:
 
 
 def section(models: Models, modules: Modules, lemniscate: Trajectory,
-            settings: PaperSettings) -> list[str]:
+            settings: PaperSettings, findings: Findings | None = None) -> list[str]:
     """The Swedish wheel table: per robot and contact model, the sideways primitive's share
     reached (started moving: the kinematics alone), the geometric prediction, and the
     lemniscate's RMSE (started as ``settings.start``)."""
@@ -95,7 +95,12 @@ def section(models: Models, modules: Modules, lemniscate: Trajectory,
             model.robot.wheels, physical_model(model, values)[1].wheels)
             if w.kind.body is WheelBody.ROLLERS})
         rollers, ideal = cells[SwedishContact.ROLLERS], cells[SwedishContact.IDEAL]
+        predicted = geometric_fraction(model, module, prim)
+        if findings is not None:  # the shares of the sideways move, for the claims
+            findings.update({f"swedish/{name}/rollers": rollers[0],
+                             f"swedish/{name}/ideal": ideal[0],
+                             f"swedish/{name}/predicted": predicted})
         md.append(f"| {name} | {'/'.join(map(str, counts))} | {100 * rollers[0]:.2f} % | "
-                  f"{100 * geometric_fraction(model, module, prim):.2f} % | "
+                  f"{100 * predicted:.2f} % | "
                   f"{100 * ideal[0]:.2f} % | {rollers[1]:.3e} | {ideal[1]:.3e} |")
     return md

@@ -18,6 +18,7 @@ from symkin.targets.mjcf.layout import Steering, robot_layout
 from symkin.targets.mjcf.settings import WIDTH_OF_RADIUS
 
 __all__ = ["WHEEL_WIDTH", "WheelShape", "Footprint", "footprint", "draw_robot", "draw_layout",
+           "body_frame_axes",
            "plot_layouts"]
 
 WHEEL_WIDTH = WIDTH_OF_RADIUS  # wheel width / radius when the description gives no physics.width
@@ -219,7 +220,12 @@ def draw_layout(ax, robot: Footprint) -> None:
         ax.annotate(name, xy=vector, xytext=offset, textcoords="offset points", color=color,
                     fontsize=8, zorder=6)
     ax.plot(0.0, 0.0, "o", color="black", markersize=3, zorder=6)
-    centre, reach = (lo + hi) / 2, 1.8 * size
+    body_frame_axes(ax, (lo + hi) / 2, 1.8 * size)
+
+
+def body_frame_axes(ax, centre: np.ndarray, reach: float) -> None:
+    """A square panel in the body frame: ``centre`` (2,) +- ``reach`` m, equal scales,
+    labelled x_m, y_m, with a light grid."""
     ax.set_xlim(centre[0] - reach, centre[0] + reach)
     ax.set_ylim(centre[1] - reach, centre[1] + reach)
     ax.set_aspect("equal", adjustable="box")

@@ -171,8 +171,9 @@ def _travel_arrows(ax, poses: np.ndarray, fractions: Sequence[float], color: str
         if k <= back:
             continue
         ax.annotate("", xy=poses[k, :2], xytext=poses[back, :2], zorder=6,
-                    arrowprops={"arrowstyle": "-|>", "color": color, "linewidth": 0,
-                                "shrinkA": 0, "shrinkB": 0, "mutation_scale": 13})
+                    arrowprops={"arrowstyle": "-|>", "facecolor": color,
+                                "edgecolor": "white", "linewidth": 0.8,
+                                "shrinkA": 0, "shrinkB": 0, "mutation_scale": 20})
 
 
 def _footprint_samples(poses: np.ndarray, count: int, size: float) -> list[int]:
@@ -220,8 +221,51 @@ def _draw_paths(ax, panel: Panel, footprints: int, legend: bool = True) -> None:
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.grid(True, linewidth=0.3)
+    _zoom_on_the_ends(ax, styled)
     if legend:
         ax.legend(loc="best")
+
+
+INSET = 0.1  # the ends are zoomed when they lie within this share of the path's extent
+_PLACES = ((0.62, 0.62), (0.02, 0.62), (0.62, 0.02), (0.02, 0.02), (0.32, 0.32))
+_SIDE = 0.36  # of the panel, the inset's width and height
+
+
+def _emptiest_corner(ax, points: np.ndarray) -> tuple[float, float, float, float]:
+    """Where an inset covers the fewest of the panel's ``points`` (x, y) in m: a corner or
+    the middle (the inside of a closed path), in axes coordinates."""
+    ax.autoscale_view()
+    ax.apply_aspect()
+    inside = (ax.transData + ax.transAxes.inverted()).transform(points)
+    counts = [int(np.sum((inside[:, 0] > x) & (inside[:, 0] < x + _SIDE)
+                         & (inside[:, 1] > y) & (inside[:, 1] < y + _SIDE)))
+              for x, y in _PLACES]
+    x, y = _PLACES[counts.index(min(counts))]
+    return (x, y, _SIDE, _SIDE)
+
+
+def _zoom_on_the_ends(ax, styled: list[tuple[Curve, dict]]) -> None:
+    """An inset that zooms on where the runs end, when their end points lie so close (within
+    ``INSET`` of the paths' extent, but apart) that the curves overlap at the panel's
+    scale."""
+    ends = np.array([c.poses[-1, :2] for c, _ in styled])
+    points = np.concatenate([c.poses[:, :2] for c, _ in styled])
+    extent = float(np.max(np.ptp(points, axis=0)))
+    spread = float(np.max(np.ptp(ends, axis=0)))
+    if not (extent > 0 and 1e-4 * extent < spread < INSET * extent):
+        return
+    inset = ax.inset_axes(_emptiest_corner(ax, points))
+    for curve, style in styled:
+        inset.plot(curve.poses[:, 0], curve.poses[:, 1], **style)
+        inset.plot(*curve.poses[-1, :2], "s", color=style["color"], markerfacecolor="none",
+                   markersize=5)
+    middle, half = ends.mean(axis=0), 0.75 * spread + 0.01 * extent
+    inset.set_xlim(middle[0] - half, middle[0] + half)
+    inset.set_ylim(middle[1] - half, middle[1] + half)
+    inset.set_aspect("equal", adjustable="box")
+    inset.tick_params(labelsize=6)
+    inset.set_title("the ends, zoomed", fontsize=7)
+    ax.indicate_inset_zoom(inset, edgecolor="0.4")
 
 
 def _error_scale(panels: Sequence[Panel]) -> tuple[float, str]:
@@ -305,18 +349,18 @@ def _panels_figure(title: str, panels: list[Panel], footprints: int, fmt: str) -
             sub = grid[i // cols, i % cols].subgridspec(
                 len(panel_kinds), 1, height_ratios=[_HEIGHT[k] for k in panel_kinds])
             cells.append([sub[j, 0] for j in range(len(panel_kinds))])
+    legend: dict[str, object] = {}  # label -> its first handle, over every panel
     for index, (panel, panel_kinds, specs) in enumerate(zip(panels, kinds, cells)):
         for kind, spec in zip(panel_kinds, specs):
             ax = fig.add_subplot(spec)
             ax.set_gid(f"{kind}-{index}")
-            if kind == "path":  # a single panel: one legend for all, under the figure
-                _draw_paths(ax, panel, footprints, legend=not single)
+            if kind == "path":  # one legend for all the panels, under the figure
+                _draw_paths(ax, panel, footprints, legend=False)
                 ax.set_title(panel.title)
-                if single:
-                    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center",
-                               ncols=min(4, len(ax.get_lines())))
+                for handle, label in zip(*ax.get_legend_handles_labels()):
+                    legend.setdefault(label, handle)
             elif kind == "error":
-                _draw_errors(ax, panel, scale, legend=not single)
+                _draw_errors(ax, panel, scale, legend=False)
                 if single:
                     ax.set_title("position error against the ideal path")
             elif kind == "heading":
@@ -326,6 +370,10 @@ def _panels_figure(title: str, panels: list[Panel], footprints: int, fmt: str) -
             else:
                 draw_layout(ax, panel.robot)
                 ax.set_title("the simulated robot")
+    # as many columns as the figure's width holds (about 12 characters per inch)
+    width = max(len(label) for label in legend) + 6
+    fig.legend(list(legend.values()), list(legend), loc="outside lower center",
+               ncols=max(1, min(len(legend), int(12 * fig.get_figwidth()) // width)))
     # a title wider than the figure is wrapped (about 12 characters per inch at its size)
     fig.suptitle(textwrap.fill(title, max(30, int(12 * fig.get_figwidth()))))
     return render_figure(fig, fmt)

@@ -110,7 +110,10 @@ def run_tasks(client: Any, function: Callable[[T], R], tasks: Sequence[T],
               in_flight: int | None = None) -> list[R]:
     """``[function(t) for t in tasks]`` on the cluster (see the module docstring); ``label(i)``
     names task i in the error that reports it. ``function`` must be importable by the
-    workers (a module-level function of symkin)."""
+    workers (a module-level function of symkin). SIGINT and SIGTERM are held while dask
+    works and delivered between its calls (an exception raised inside them leaves dask's
+    event loop printing tracebacks): the tasks are cancelled, then the caller's handler
+    runs."""
     distributed = distributed_module()
     limit = in_flight or 2 * worker_count(client)
     run = uuid.uuid4().hex[:12]  # keys unique to this call: nothing reused from another run
@@ -127,26 +130,62 @@ def run_tasks(client: Any, function: Callable[[T], R], tasks: Sequence[T],
             index[future] = i
             finished.add(future)
 
-    for _ in range(limit):
-        submit()
     done = 0
-    try:
-        for future in finished:
-            i = index.pop(future)
-            if future.status != "finished":
-                exc = future.exception()
-                raise SymkinError(f"{label(i)} failed after {RETRIES} retries: "
-                                  f"{type(exc).__name__}: {_first_line(exc)}")
-            results[i] = future.result()
-            future.release()
-            done += 1
-            if progress is not None:
-                progress(done, len(tasks))
-            submit()
-    finally:
-        for future in index:  # an error or an interrupt: nothing left running
-            future.cancel()
+    with _held_signals() as received:
+        try:
+            for _ in range(limit):
+                submit()
+            while index and not received:
+                batch = finished.next_batch(block=False)
+                if not batch:
+                    time.sleep(_POLL)
+                for future in batch:
+                    i = index.pop(future)
+                    if future.status != "finished":
+                        exc = future.exception()
+                        raise SymkinError(f"{label(i)} failed after {RETRIES} retries: "
+                                          f"{type(exc).__name__}: {_first_line(exc)}")
+                    results[i] = future.result()
+                    future.release()
+                    done += 1
+                    if progress is not None:
+                        progress(done, len(tasks))
+                    submit()
+        finally:
+            if index:  # an error or a signal: nothing left running
+                client.cancel(list(index))
     return results
+
+
+_POLL = 0.05  # s between looks at the finished tasks
+
+
+@contextlib.contextmanager
+def _held_signals() -> Iterator[list[int]]:
+    """SIGINT and SIGTERM recorded (in the list yielded) instead of handled; when the block
+    ends, the handlers are restored and a recorded signal is raised again, to them. Outside
+    the main thread (no signal handlers there), nothing is held."""
+    import threading
+
+    received: list[int] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield received
+        return
+    signals = (signal.SIGINT, signal.SIGTERM)
+    previous = {s: signal.getsignal(s) for s in signals}
+
+    def record(signum: int, frame: object) -> None:
+        received.append(signum)
+
+    for s in signals:
+        signal.signal(s, record)
+    try:
+        yield received
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+        if received:
+            signal.raise_signal(received[0])
 
 
 class ProgressBar:

@@ -14,10 +14,9 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-import numpy as np
-
 from symkin.derivation.model import KinematicModel
 from symkin.description.schema import SwedishContact
+from symkin.errors import SymkinError
 from symkin.sim.trajectories import Trajectory
 from symkin.sweep import cluster, runs
 from symkin.targets.mjcf.settings import PhysicsSettings
@@ -67,7 +66,8 @@ def variations(settings: PhysicsSettings) -> list[Variation]:
 class Case:
     """A physics number to vary: ``model`` along ``trajectory``, started ``start``, robot
     built at ``params`` and commanded by the nominal model, Swedish wheels as
-    ``swedish_contact`` (None: the description's)."""
+    ``swedish_contact`` (None: the description's); ``vary``: also under every variation of
+    its settings (else the nominal run only)."""
 
     name: str  # e.g. "mecanum, lemniscate"
     model: KinematicModel
@@ -76,6 +76,7 @@ class Case:
     params: tuple[tuple[str, float], ...] = ()
     swedish_contact: str | None = None
     dt: float = 0.01
+    vary: bool = True
 
 
 @dataclass(frozen=True)
@@ -121,7 +122,7 @@ def sweep(client: object, cases: Sequence[Case],
         contact = None if case.swedish_contact is None else SwedishContact(case.swedish_contact)
         settings = physical_model(case.model, values, contact)[1]
         blob = runs.pack_model(case.model)
-        for variation in (None, *variations(settings)):
+        for variation in (None, *(variations(settings) if case.vary else ())):
             plan.append((i, variation))
             tasks.append(_run(case, blob, variation))
 
@@ -140,14 +141,6 @@ def sweep(client: object, cases: Sequence[Case],
             varied[i][variation] = m
     for i, m in nominal.items():
         if m.failed:
-            from symkin.errors import SymkinError
-
             raise SymkinError(f"{cases[i].name}: the nominal physics run failed: {m.error}")
     return [CaseResult(case, nominal[i], varied[i]) for i, case in enumerate(cases)]
 
-
-def relative_band(result: CaseResult, metric: str = "rmse") -> tuple[float, float]:
-    """The band of ``result`` relative to its nominal value (lo / nominal, hi / nominal)."""
-    lo, hi = result.band(metric)
-    base = getattr(result.nominal, metric)
-    return (lo / base, hi / base) if base > 0 else (np.nan, np.nan)

@@ -79,7 +79,7 @@ def test_report_has_tables_1_to_6_filled(report):
                                 "circle, physics moving | lemniscate, kinematic |")
     values = {r.split("|")[1].strip(): [float(c) for c in r.split("|")[2:8]]
               for r in table5[2:]}
-    assert set(values) == {"diffdrive", "ackermann", "omni3", "mecanum"}
+    assert set(values) == {"diffdrive", "ackermann", "car4", "omni3", "mecanum"}
     for name, (kin_c, rest_c, phys_c, kin_l, rest_l, phys_l) in values.items():
         assert kin_c == pytest.approx(4.441e-3, rel=1e-3)  # Euler's error, every robot
         assert kin_l == pytest.approx(6.035e-3, rel=1e-3)
@@ -91,13 +91,18 @@ def test_report_has_tables_1_to_6_filled(report):
     for name in ("omni3", "mecanum"):
         assert values[name][2] > values[name][0] and values[name][5] > values[name][3]
     assert values["ackermann"][5] > values["ackermann"][3]
+    # the four-wheel car beside its bicycle model: the same kinematics; in physics within
+    # 5 % from rest (the start decides), within 15 % started moving (millimetres)
+    assert values["car4"][0] == values["ackermann"][0]
+    for k, rel in ((1, 0.05), (4, 0.05), (2, 0.15), (5, 0.15)):
+        assert values["car4"][k] == pytest.approx(values["ackermann"][k], rel=rel), k
     larger = sum(v[1] > v[0] for v in values.values()) + sum(v[4] > v[3] for v in values.values())
-    assert f"(runs started from rest) is larger than the kinematic one in {larger} of 8 runs" \
+    assert f"(runs started from rest) is larger than the kinematic one in {larger} of 10 runs" \
         in text
     # Table 5b: the same runs by kind of error; the distance to the path is never more than
     # the distance to the reference at the same time, sample by sample, so neither its RMS
     rows5b = _table(text, "**Table 5b.**")
-    assert len(rows5b) == 24
+    assert len(rows5b) == 30
     column = {"kinematic": 0, "physics from rest": 1, "physics moving": 2}
     for name, trajectory, run, rmse, track, heading, _final in rows5b:
         assert float(track) <= float(rmse) * (1 + 1e-12), (name, trajectory, run)
@@ -115,7 +120,9 @@ def test_figures_and_their_data_exist(report):
     images = re.findall(r"!\[[^]]*\]\(([^)]+)\)", text)
     assert {"fig08_diffdrive_primitives.png", "fig09_ackermann_primitives.png",
             "fig10_omni3_primitives.png", "fig11_mecanum_primitives.png", "fig12_robots.png",
-            "fig13_circle.png", "fig14_lemniscate.png", "fig15_misalignment.png"} == set(images)
+            "fig12b_layouts.png",
+            "fig13_circle.png", "fig14_lemniscate.png", "fig15_misalignment.png",
+            "fig16_sensitivity.png"} == set(images)
     for name in images:
         data = (out / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000, name
@@ -161,8 +168,8 @@ def test_physics_is_stated_as_mujoco_with_its_version_and_settings(report):
     settings = text.split("**Physics.**")[1].split("\n\n")[1].splitlines()
     assert settings[0].startswith("| robot | total mass |")
     masses = {r.split("|")[1].strip(): r.split("|")[2].strip() for r in settings[2:]}
-    assert masses == {"diffdrive": "14.1 kg", "ackermann": "15.3 kg", "omni3": "10.9 kg",
-                      "mecanum": "15 kg"}
+    assert masses == {"diffdrive": "14.1 kg", "ackermann": "15.3 kg", "car4": "15.3 kg",
+                      "omni3": "10.9 kg", "mecanum": "15 kg"}
 
 
 def test_referee_table_has_every_sign_case_for_both_robots(report):
@@ -368,3 +375,89 @@ def test_monte_carlo_under_the_contact_model(numpy_of):
     assert rows["mecanum"][0] == f"{study.error_statistics(ideal.final)['mean']:.3e}"
     assert variants.variant(model_of("diffdrive"), None) is model_of("diffdrive")
     assert variants.variant(model_of("diffdrive"), "paper") is model_of("diffdrive")
+
+
+def test_every_physics_number_of_table_5_has_its_sensitivity_band(report):
+    _, text = report
+    table5 = {r[0]: r for r in _table(text, "**Table 5.**")}
+    rows = _table(text, "## Beyond the paper: sensitivity of the physics numbers")
+    assert [(r[0], r[1]) for r in rows] == [(n, t) for n in table5
+                                            for t in ("circle", "lemniscate")]
+    header = text.split("## Beyond the paper: sensitivity")[1].split("| robot |")[1]
+    assert "rollers per wheel (8/16)" in header.split("\n")[0]
+    largest: dict[int, float] = {}
+    for name, trajectory, rmse, band, *cells in rows:
+        # the nominal run is Table 5's (from rest), bit for bit: the same printed number
+        assert rmse == table5[name][2 if trajectory == "circle" else 5]
+        lo, hi = (float(v) for v in band.split(" - "))
+        nominal = float(rmse)
+        assert lo <= nominal <= hi
+        varied = []
+        for k, cell in enumerate(cells):
+            if cell == "-":  # rollers per wheel: robots with roller wheels only
+                assert k == 4 and name not in ("omni3", "mecanum")
+                continue
+            changes = [float(c) for c in cell.rstrip(" %").split(" / ")]
+            varied += [nominal * (1 + c / 100) for c in changes]
+            largest[k] = max(largest.get(k, 0.0), *(abs(c) for c in changes))
+        # the band is the extremes of the runs, each printed to 3 digits and 0.1 %
+        assert min(varied + [nominal]) == pytest.approx(lo, rel=2e-3, abs=1e-6)
+        assert max(varied + [nominal]) == pytest.approx(hi, rel=2e-3, abs=1e-6)
+    verdict = text.split("From the numbers: ")[1].split(". A setting")[0]
+    names = ["friction", "contact time constant", "contact margin", "torque limit",
+             "rollers per wheel"]
+    for k, name in enumerate(names):  # the verdict follows from the table
+        rank = ("matters" if largest[k] >= 10 else "moves the numbers a little"
+                if largest[k] >= 2 else "barely matters")
+        assert re.search(rf"the {name} {rank} \(at most {largest[k]:.1f} %", verdict), name
+    # from rest, the torque limit decides the numbers (the start's acceleration)
+    assert "the torque limit matters" in verdict
+
+
+def test_misalignment_size_runs_are_the_misaligned_robot_in_mujoco(report):
+    _, text = report
+    rows = _table(text, "**Misalignment size.**")
+    assert [(r[0], r[1]) for r in rows] == [(k, s) for k in ("toe-in", "parallel yaw")
+                                            for s in ("0.5", "1", "2", "5")]
+    from symkin.physics.engine import Simulator
+
+    model = model_of("diffdrive")
+    module = require_module("symkin.runtime").numpy_module(model, None)
+    angle = math.radians(2.0)
+    # toe-in: the fronts turn towards the centre line (left wheel clockwise), unknown to the
+    # commands; started moving
+    run = study.run_trajectory_in(Simulator, model, module, circle(), 0.01,
+                                  {"delta_left": -angle, "delta_right": angle}, {},
+                                  start="moving")
+    row = rows[2]
+    assert float(row[2]) == pytest.approx(float(run.metrics()["rmse"]), rel=1e-3)
+    assert float(row[3]) == pytest.approx(float(run.path_metrics()["cross_track"]), rel=1e-3)
+    physics = [float(r[2]) for r in rows]
+    assert physics[:4] == sorted(physics[:4]) and physics[4:] == sorted(physics[4:])  # grows
+
+
+def test_the_papers_claims_are_checked_from_the_tables(report):
+    _, text = report
+    rows = _table(text, "## The paper's claims, checked")
+    assert len(rows) == 10 and [r[0] for r in rows] == ["5.2"] * 6 + ["5.3"] * 3 + ["5.4"]
+    assert all(r[1].startswith('"') and r[1].endswith('"') for r in rows)  # quoted
+    verdicts = {r[1]: r[3] for r in rows}
+    table5 = {r[0]: [float(c) for c in r[1:]] for r in _table(text, "**Table 5.**")}
+    # the Ackermann robot deforms most on the lemniscate (physics from rest, the four robots)?
+    worst = max(("diffdrive", "ackermann", "omni3", "mecanum"), key=lambda n: table5[n][4])
+    claim = next(v for c, v in verdicts.items() if "Ackermann platform" in c)
+    assert claim == ("holds" if worst == "ackermann" else "does not hold")
+    # the kinematic RMSE grows from the circle to the lemniscate by a quarter or more
+    growth = table5["diffdrive"][3] / table5["diffdrive"][0] - 1
+    claim = next(v for c, v in verdicts.items() if "increase substantially" in c)
+    assert claim.startswith("kinematic: " + ("holds" if growth >= 0.25 else "does not hold"))
+    # physics significantly larger than kinematic: from rest every run at least twice
+    claim = next(v for c, v in verdicts.items() if "significantly larger deviations" in c)
+    rest = all(v[1] >= 2 * v[0] and v[4] >= 2 * v[3] for v in table5.values())
+    moving = all(v[2] >= 2 * v[0] and v[5] >= 2 * v[3] for v in table5.values())
+    assert claim == (f"{'holds' if rest else 'does not hold'} started from rest; "
+                     f"{'holds' if moving else 'does not hold'} started moving")
+    assert next(v for c, v in verdicts.items() if "remains bounded" in c) == "cannot be tested"
+    # the mecanum's effective constraint: the rollers' geometry, not an ideal wheel's
+    claim = next(v for c, v in verdicts.items() if "mecanum" in c)
+    assert claim == "holds with rollers, as their geometry predicts; not with ideal wheels"
