@@ -9,6 +9,10 @@ PRESETS := $(sort $(basename $(notdir $(wildcard symkin/description/presets/*.to
 DEMO_OUT := build/demo
 # pytest-xdist: a worker per core, the groups and order tests/conftest.py gives
 XDIST := -n auto --dist loadgroup --no-loadscope-reorder
+# one BLAS thread per process: the workers already take every core (OpenBLAS's own threads
+# only spin beside them: a MuJoCo run of the mecanum took 9 % more CPU with them, the
+# diffdrive's 55 % more)
+ONE_THREAD := OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 
 # system tools the C, LaTeX and documentation tests use (they skip without them, but fail when CI=true)
 SYSTEM_PACKAGES := make gcc g++ texlive-latex-base cppcheck qemu-user \
@@ -57,12 +61,12 @@ demo: $(DEMO_STAMP)
 ## test: the full test suite, in parallel (pytest-xdist, one worker per core, a module's tests
 ## on one worker, the longest first: see tests/conftest.py), then the 15 slowest tests
 test: $(STAMP)
-	$(PY) -m pytest $(XDIST) -q --durations=15
+	$(ONE_THREAD) $(PY) -m pytest $(XDIST) -q --durations=15
 
 ## fuzz: the long fuzz: every Hypothesis property (the robot, document, URDF and equation
 ## fuzzers) with five times CI's examples (the profile fuzz of tests/hypothesis_profiles.py)
 fuzz: $(STAMP)
-	$(PY) -m pytest $(XDIST) -q --durations=15 -m hypothesis --hypothesis-profile fuzz
+	$(ONE_THREAD) $(PY) -m pytest $(XDIST) -q --durations=15 -m hypothesis --hypothesis-profile fuzz
 
 ## docs: the documentation (Sphinx, MyST Markdown) into build/docs/; a warning is an error
 docs: $(STAMP)

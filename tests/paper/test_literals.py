@@ -6,7 +6,7 @@ import ast
 import math
 import re
 
-from symkin.paper import misalignment, physics_settings, variants
+from symkin.paper import misalignment, variants
 from symkin.paper.settings import PaperSettings
 from symkin.runtime import numpy_module
 from symkin.sim.trajectories import circle
@@ -60,12 +60,3 @@ def test_the_misalignment_section_says_the_misalignment_it_ran():
     for literal in ("+5", "+2 deg", "5 deg", "2 deg"):
         assert literal not in md, literal
 
-
-def test_the_physics_paragraph_says_the_settings_it_ran():
-    require_module("mujoco")
-    models = {name: model_of(name) for name in ("diffdrive", "ackermann", "omni3", "mecanum")}
-    models["car4"] = model_of("car4")
-    md = "\n".join(physics_settings.section(models, PaperSettings(
-        dt=0.02, start="moving", swedish_contact="ideal")))
-    assert "held over each 0.02 s tick" in md and "`--start moving`" in md
-    assert "ideal: one contact per wheel" in md and "passive rollers" not in md

@@ -11,6 +11,7 @@ from symkin.description import load_robot
 from symkin.description.loader import preset_path
 from symkin.paper import misalignment, physics_settings
 from symkin.paper.settings import ROBOTS, PaperSettings
+from symkin.paper.variants import paper_car
 from symkin.physics import engine
 from symkin.sim.study import Run
 from symkin.targets.mjcf.writer import physical_model
@@ -22,6 +23,7 @@ def test_the_physics_paragraph_prints_the_settings_it_is_given(tmp_path, monkeyp
     path = tmp_path / "mecanum.toml"
     path.write_text(text, encoding="utf-8")
     models = {name: derive(load_robot(name)) for name in ROBOTS}
+    models["car4"] = derive(paper_car(models["ackermann"].robot))
     models["mecanum"] = derive(load_robot(path))
     monkeypatch.setattr(engine, "SETTLE", 0.45)
     md = "\n".join(physics_settings.section(models, PaperSettings(dt=0.02)))

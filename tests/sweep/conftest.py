@@ -1,11 +1,12 @@
-"""A local dask cluster shared by the module's tests (two single-threaded worker processes)."""
+"""A local dask cluster shared by the package's tests (two single-threaded worker processes,
+started once per test process: each start imports symkin and MuJoCo in both)."""
 
 import pytest
 
 from tests.conftest import require_module
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def client():
     require_module("distributed")
     require_module("mujoco")
