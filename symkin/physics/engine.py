@@ -19,6 +19,7 @@ for bit.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Mapping
 
@@ -45,6 +46,15 @@ __all__ = ["SETTLE", "mujoco_module", "mujoco_version", "Simulator"]
 
 SETTLE = 0.3  # s the robot rests on its wheels before the first command
 MAX_TILT = math.radians(30.0)  # a chassis tilted more has tipped over
+
+
+@functools.cache
+def _blow_ups() -> tuple[tuple[str, int], ...]:
+    """MuJoCo's warnings of a state it reset (checked after every tick), with their
+    indices."""
+    warning = mujoco_module().mjtWarning
+    return tuple((name, int(getattr(warning, name)))
+                 for name in ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL"))
 
 
 def mujoco_version() -> str:
@@ -161,10 +171,9 @@ class Simulator:
         """A SymkinError when the simulation went wrong: MuJoCo resets a state whose
         accelerations, positions or velocities blew up (and says so only in its warning
         counters), and a chassis tilted beyond MAX_TILT has tipped over."""
-        mujoco = mujoco_module()
         name = self.model.robot.name
-        for warning in ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL"):
-            if self.data.warning[getattr(mujoco.mjtWarning, warning)].number:
+        for warning, index in _blow_ups():
+            if self.data.warning[index].number:
                 raise SymkinError(f"{name}: the physics simulation became unstable at "
                                   f"{self.data.time:.3f} s of simulated time ({warning[7:]}): "
                                   "lower physics.timestep or the servo gains")

@@ -366,13 +366,29 @@ def run_trajectory_in(engine: EngineFactory, model: KinematicModel, module: Modu
     command_params = params if command_params is None else command_params
     trajectory = commanded_trajectory(model, module, trajectory, command_params)
     check_steering(model, module, trajectory, command_params)
-    commands = open_loop_commands(module, trajectory, command_params)
+    commands = _tabulated(open_loop_commands(module, trajectory, command_params), dt,
+                          step_count(dt, trajectory.duration))
     q0, _ = trajectory.state(0.0)
     sim = engine(model, params, command_params)
     times, poses = sim.run(commands, dt, trajectory.duration, q0,
                            _launch(start, trajectory.initial_twist()), progress)
     reference, _ = trajectory.state(times)
     return Run(times, poses, reference)
+
+
+def _tabulated(commands: Callable[[np.ndarray], np.ndarray], dt: float, steps: int
+               ) -> Callable[[float], np.ndarray]:
+    """``commands`` evaluated once on the whole grid t_k = k dt, k < ``steps`` (one vectorised
+    call: a physics run asks for u(t_k) at every tick, and the IK's Python per call cost
+    several times MuJoCo's steps for a small robot), looked up by the tick's time."""
+    with warnings.catch_warnings():  # the steering was checked along the whole reference
+        warnings.simplefilter("ignore")
+        table = np.asarray(commands(np.arange(steps) * dt), dtype=float)
+
+    def tabulated(t: float) -> np.ndarray:
+        return table[int(round(t / dt))]
+
+    return tabulated
 
 
 def run_primitive_in(engine: EngineFactory, model: KinematicModel, module: ModuleType,

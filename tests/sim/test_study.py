@@ -201,7 +201,9 @@ def test_an_engine_given_to_the_study_runs_its_open_loop_commands(numpy_of):
     assert np.allclose(calls[-1]["twist0"], [2 * math.pi / 10.0, 0.0, 2 * math.pi / 10.0])
     assert np.array_equal(calls[-1]["twist0"], trajectory.initial_twist())
     kinematic = run_trajectory(model, module, trajectory, 0.01, "exact")
-    assert np.array_equal(run.poses, kinematic.poses)
+    # the engine gets the commands evaluated once on the whole grid (vectorised: within a
+    # rounding of the kinematic run's, which evaluates them step by step)
+    assert np.allclose(run.poses, kinematic.poses, rtol=0.0, atol=1e-12)
     assert np.array_equal(run.reference, kinematic.reference)
     prim = study.primitive(model, module, "forward")
     study.run_primitive_in(engine, model, module, prim, 0.01, 2.0)
