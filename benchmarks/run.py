@@ -91,21 +91,21 @@ def best_render(robot, render, repeat: int = 3) -> float:
 
 
 def derivation_table() -> None:
-    rows, functions = [], None
+    rows, functions = [], []  # functions: every preset's, in the order they first appear
     for name in list_presets():
         robot = load_robot(name)
         t_derive = best(lambda r=robot: derive(r))
         t_numpy = best_render(robot, numpy_target.render)
         t_latex = best_render(robot, latex_target.render, repeat=1)
-        lowered = lowered_functions(derive(robot))
-        if functions is None:
-            functions = [fn.spec.name for fn in lowered]
-        ops = [str(fn.ops) for fn in lowered]
-        rows.append([name, f"{t_derive:.3f}", f"{t_numpy:.3f}", f"{t_derive + t_numpy:.3f}",
-                     f"{t_latex:.2f}", *ops])
+        ops = {fn.spec.name: str(fn.ops) for fn in lowered_functions(derive(robot))}
+        functions += [f for f in ops if f not in functions]
+        rows.append(([name, f"{t_derive:.3f}", f"{t_numpy:.3f}", f"{t_derive + t_numpy:.3f}",
+                      f"{t_latex:.2f}"], ops))
+    # a function a preset does not have (wheel_angles without coupled steering): "-"
     table("Derivation and emission per preset (s; best of 3 cold runs, each emission of a "
           "freshly derived model) and CSE operation counts",
-          ["robot", "derive", "numpy", "derive+numpy", "latex", *functions], rows)
+          ["robot", "derive", "numpy", "derive+numpy", "latex", *functions],
+          [cells + [ops.get(f, "-") for f in functions] for cells, ops in rows])
 
 
 def cold_table() -> None:
