@@ -154,6 +154,9 @@ def run_tasks(client: Any, function: Callable[[T], R], tasks: Sequence[T],
         finally:
             if index:  # an error or a signal: nothing left running
                 client.cancel(list(index))
+    if received:  # the caller's handler let the signal pass: never a partial set of results
+        raise SymkinError(f"stopped by {signal.Signals(received[0]).name} with "
+                          f"{len(tasks) - done} of {len(tasks)} tasks not run")
     return results
 
 
@@ -171,13 +174,14 @@ def _held_signals() -> Iterator[list[int]]:
     if threading.current_thread() is not threading.main_thread():
         yield received
         return
-    signals = (signal.SIGINT, signal.SIGTERM)
-    previous = {s: signal.getsignal(s) for s in signals}
+    # a signal the process ignores (a background job's SIGINT) stays ignored
+    previous = {s: h for s in (signal.SIGINT, signal.SIGTERM)
+                if (h := signal.getsignal(s)) is not signal.SIG_IGN and h is not None}
 
     def record(signum: int, frame: object) -> None:
         received.append(signum)
 
-    for s in signals:
+    for s in previous:
         signal.signal(s, record)
     try:
         yield received

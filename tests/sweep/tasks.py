@@ -23,3 +23,8 @@ def fail_once(marker: str) -> str:
 
 def always_fail(x: int) -> int:
     raise ValueError(f"bad sample {x}")
+
+
+def slow(x: int) -> int:
+    time.sleep(0.4)
+    return x

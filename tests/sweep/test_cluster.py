@@ -2,6 +2,10 @@
 failure is retried, a lasting one is reported naming its task, at most ``in_flight`` tasks are
 out at a time, and the progress callback counts every task."""
 
+import os
+import signal
+import threading
+
 import pytest
 
 from symkin.errors import SymkinError
@@ -60,3 +64,19 @@ def test_no_cluster_options_that_cannot_work():
     with pytest.raises(SymkinError, match=r"^--scheduler tcp://127.0.0.1:9: cannot connect"):
         with cluster.open_cluster(scheduler="tcp://127.0.0.1:9", timeout=1):
             pass
+
+
+def test_a_signal_its_handler_lets_pass_leaves_no_partial_results(client):
+    """SIGINT is held while dask waits, then given to the caller's handler; one that does not
+    raise still stops the run, with an error instead of a list with holes."""
+    seen = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: seen.append(signum))
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    try:
+        timer.start()
+        with pytest.raises(SymkinError, match=r"^stopped by SIGINT with \d+ of 12 tasks not run$"):
+            cluster.run_tasks(client, tasks.slow, list(range(12)), str)
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGINT, previous)
+    assert seen == [signal.SIGINT]  # the caller's handler ran, once
