@@ -170,11 +170,9 @@ def validate(options: SimulateOptions, outputs: Sequence[str] = ()) -> None:
             if value is not None:
                 raise SymkinError(f"{flag} applies to a physics Monte Carlo run (--engine "
                                   "mujoco --misalign-spread): its samples run on dask")
-    if options.workers is not None and options.scheduler is not None:
-        raise SymkinError("give --workers (a local cluster) or --scheduler (an existing "
-                          "cluster), not both")
-    if options.workers is not None and options.workers < 1:
-        raise SymkinError(f"--workers must be at least 1, got {options.workers}")
+    from symkin.sweep.cluster import check_options
+
+    check_options(options.workers, options.scheduler)
     if options.mujoco and options.model is not None:
         raise SymkinError("--model chooses the kinematic model's forward kinematics; MuJoCo "
                           "simulates the robot's wheel contacts (--engine kinematic)")

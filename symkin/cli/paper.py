@@ -9,7 +9,6 @@ import time
 from pathlib import Path
 
 from symkin.cli.common import Parents
-from symkin.errors import SymkinError
 from symkin.files import check_destinations
 
 __all__ = ["add_parser", "run"]
@@ -35,13 +34,10 @@ def run(args: argparse.Namespace) -> int:
     from symkin.paper import PaperSettings, write_paper
 
     check_destinations(folders={"--out": args.out})
-    if args.workers is not None and args.scheduler is not None:
-        raise SymkinError("give --workers (a local cluster) or --scheduler (an existing "
-                          "cluster), not both")
-    if args.workers is not None and args.workers < 1:
-        raise SymkinError(f"--workers must be at least 1, got {args.workers}")
     from symkin.physics.engine import mujoco_module
-    from symkin.sweep.cluster import distributed_module
+    from symkin.sweep.cluster import check_options, distributed_module
+
+    check_options(args.workers, args.scheduler)
 
     mujoco_module()  # the physics columns: say how to install what is missing, before work
     distributed_module()

@@ -198,15 +198,13 @@ def _physics_monte_carlo(args: argparse.Namespace, options: SimulateOptions, set
     import math
 
     from symkin import simulate
-    from symkin.sweep.cluster import ProgressBar
+    from symkin.sweep.cluster import ProgressBar, where
 
     simulate.check_nominal_commands(setup, options)  # before the first progress line
-    where = (f"the dask cluster at {options.scheduler}" if options.scheduler else
-             f"a local dask cluster of {options.workers or 'one process per core'}"
-             + (" processes" if options.workers else ""))
     if not args.quiet:
+        cluster = where(options.workers, options.scheduler)
         print(f"  {options.samples:,} physics runs with delta ~ N(0, "
-              f"({math.degrees(spread):g} deg)^2) on {where}", file=sys.stderr, flush=True)
+              f"({math.degrees(spread):g} deg)^2) on {cluster}", file=sys.stderr, flush=True)
     summary = simulate.monte_carlo(setup, options, ProgressBar("physics runs", args.quiet))
     name = setup.model.robot.name
     ran = options.samples - len(summary.failures)

@@ -26,7 +26,7 @@ from symkin.paper.settings import FOUR_WHEEL_CAR, ROBOTS, Files, Findings, Paper
 from symkin.runtime import numpy_module as numpy_target
 from symkin.sim import plots
 from symkin.sim.trajectories import circle, lemniscate
-from symkin.sweep.cluster import open_cluster
+from symkin.sweep.cluster import open_cluster, where
 
 DEFAULTS = PaperSettings()  # the report's settings unless the caller gives others
 
@@ -83,10 +83,7 @@ def write_paper(out: Path, settings: PaperSettings = DEFAULTS,
             progress(f"sensitivity sweep: {done}/{total} physics runs")
         runs = done
 
-    where = (f"the dask cluster at {settings.scheduler}" if settings.scheduler else
-             f"a local dask cluster of {settings.workers or 'one process per core'}"
-             + (" processes" if settings.workers else ""))
-    progress(f"sensitivity sweep on {where}")
+    progress(f"sensitivity sweep on {where(settings.workers, settings.scheduler)}")
     with open_cluster(settings.workers, settings.scheduler) as client:
         md += sensitivity.section(models, modules, trajectories, settings, files, client,
                                   (contact, numpy_target(contact, None)), sweep_progress)

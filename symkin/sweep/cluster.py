@@ -28,8 +28,8 @@ from typing import Any, TypeVar
 
 from symkin.errors import SymkinError
 
-__all__ = ["RETRIES", "CONNECT_TIMEOUT", "distributed_module", "open_cluster", "run_tasks",
-           "worker_count", "ProgressBar"]
+__all__ = ["RETRIES", "CONNECT_TIMEOUT", "distributed_module", "check_options", "where",
+           "open_cluster", "run_tasks", "worker_count", "ProgressBar"]
 
 RETRIES = 2  # times a task that raised is run again before it is reported
 CONNECT_TIMEOUT = 30  # s to reach an external scheduler
@@ -47,6 +47,23 @@ def distributed_module() -> ModuleType:
     return distributed
 
 
+def check_options(workers: int | None, scheduler: str | None) -> None:
+    """Refuse ``--workers`` with ``--scheduler``, and fewer than one worker (SymkinError)."""
+    if workers is not None and scheduler is not None:
+        raise SymkinError("give --workers (a local cluster) or --scheduler (an existing "
+                          "cluster), not both")
+    if workers is not None and workers < 1:
+        raise SymkinError(f"--workers must be at least 1, got {workers}")
+
+
+def where(workers: int | None, scheduler: str | None) -> str:
+    """The cluster ``open_cluster`` opens, in words."""
+    if scheduler:
+        return f"the dask cluster at {scheduler}"
+    size = f"{workers} processes" if workers else "one process per core"
+    return f"a local dask cluster of {size}"
+
+
 @contextlib.contextmanager
 def open_cluster(workers: int | None = None, scheduler: str | None = None,
                  timeout: float = CONNECT_TIMEOUT) -> Iterator[Any]:
@@ -54,8 +71,7 @@ def open_cluster(workers: int | None = None, scheduler: str | None = None,
     machine's cores) or, with ``scheduler``, on that cluster (reached within ``timeout``
     s); closed (the local cluster shut down) when the block ends."""
     distributed = distributed_module()
-    if workers is not None and workers < 1:
-        raise SymkinError(f"--workers must be at least 1, got {workers}")
+    check_options(workers, scheduler)
     if scheduler is not None:
         try:
             client = distributed.Client(scheduler, timeout=timeout,
