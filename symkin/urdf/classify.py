@@ -5,15 +5,16 @@ Rules (each decision is recorded as a note that the imported description carries
 * **wheel**: a ``continuous`` or ``revolute`` joint whose axis is horizontal in the base frame
   (within ``HORIZONTAL``) and whose child link has a cylinder coaxial with the axis, or a
   sphere, as collision (visual if it has no collision shape); its radius is that shape's.
-* **steering joint**: a joint about the vertical axis (within ``HORIZONTAL`` of it) with a
-  wheel below it: a ``revolute`` one (its limits are the steering limit) or a ``continuous``
-  one the file actuates (ros2_control command interface or transmission).
-* **castor**: a wheel below an unactuated vertical-axis joint (a swivel; its offset is the
-  horizontal distance from the swivel axis to the wheel), or a leaf link on a ``fixed`` joint
-  whose sphere or box collision touches the wheels' ground plane (a ball or a skid). Castors
-  add no constraint to the model.
-* **driven**: the wheels whose joints the file actuates; every wheel if the file says
-  nothing about actuation; ``--driven`` chooses.
+* **wheel without a spin joint**: a vertical-axis joint whose child link is itself a
+  cylinder about a horizontal axis (a car's front wheel in the ros2_control demos): a steered
+  wheel (or a castor) that no joint spins, so it cannot be driven.
+* **steering joint, castor swivel** (``steering``): a joint about the vertical axis (within
+  ``HORIZONTAL`` of it) with a wheel below it; ``<mimic>`` couples steering joints.
+* **castor on a fixed joint** (``castors``): a ball, skid or puck touching the ground.
+  Castors add no constraint to the model.
+* **virtual wheels** (``virtual``): wheels that touch nothing and that real wheels follow
+  through ``<mimic>``; the model is the robot the file commands.
+* **driven, rollers, order** (``inputs``); what the user is told (``account``).
 
 Geometry at joint positions 0: a wheel's contact point lies below its centre; its rolling
 direction psi (the way the centre moves for a positive joint speed) is the direction of
@@ -29,74 +30,43 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from symkin.errors import SymkinError
-from symkin.urdf.tree import ROUNDING, STEP, Geometry, Joint, UrdfTree
-from symkin.wheels import WheelKind, WheelType, kind_of
+from symkin.urdf import account, inputs
+from symkin.urdf.castors import fixed_castors, touch
+from symkin.urdf.found import Classified, FoundWheel, deg
+from symkin.urdf.steering import couple, mimic_line, steer, vertical_above
+from symkin.urdf.tree import ROUNDING, STEP, Geometry, Joint, UrdfTree, shape_of
+from symkin.urdf.virtual import split_virtual
+from symkin.wheels import WheelType
 
 __all__ = ["FoundWheel", "Classified", "classify", "HORIZONTAL", "AXLE"]
 
 HORIZONTAL = math.radians(30)  # an axis this close to the ground plane is a wheel axis
 AXLE = math.radians(10)  # a wheel rolling this close to a body axis is misaligned from it
 COAXIAL = math.cos(math.radians(5))
-STEER_OFFSET = 1e-3  # m: a wheel farther than this from its steering axis is reported
 
 
 @dataclass
-class FoundWheel:
-    """A wheel of the imported robot, in the base frame (m, rad)."""
+class _Candidate:
+    """A joint that turns a round link about a horizontal axis: a wheel's spin joint, or the
+    vertical joint of a wheel that has none (``spinless``)."""
 
-    name: str  # the URDF joint: its spin joint, or a ball castor's fixed joint
-    type: WheelType
-    joint: str | None  # the spin joint (None: a castor on a fixed joint)
-    center: np.ndarray
-    radius: float
-    psi: float  # nominal rolling direction, a multiple of STEP
-    misalignment: float  # rolling direction - psi
-    index: int  # document position of its joint
-    driven: bool = False
-    steer_joint: str | None = None
-    steer_sign: int = 1  # +1: the steering joint turns about +z (counter-clockwise)
-    steer_limit: float | None = None
-    castor_offset: float = 0.0
-    gamma: str | None = None  # roller angle (description grammar), Swedish wheels
-
-    @property
-    def kind(self) -> WheelKind:
-        return kind_of(self.type)
-
-
-@dataclass
-class Classified:
-    """The wheels found, in the order of u, and what the importer decided and warns about."""
-
-    base: str
-    wheels: list[FoundWheel]
-    notes: list[str] = field(default_factory=list)  # every decision, for the description
-    warnings: list[str] = field(default_factory=list)  # what the user must know
-
-
-def _deg(angle: float) -> str:
-    return f"{math.degrees(angle):.3g} deg"
+    joint: Joint
+    shape: Geometry
+    where: str  # collision | visual
+    tilt: float  # rad, of the spin axis from the ground plane
+    axis: np.ndarray  # the spin axis in the base frame
+    center: np.ndarray  # m, base frame
+    spinless: bool = False
 
 
 def _frame(tree: UrdfTree, joint: Joint, base: str) -> tuple[np.ndarray, np.ndarray]:
     """The joint's frame (= its child link's at position 0) in the base frame."""
     return tree.pose(joint.child, base)
-
-
-def _shape(tree: UrdfTree, link: str, kinds: tuple[str, ...]) -> tuple[Geometry | None, str]:
-    found = tree.links[link]
-    for where, shapes in (("collision", found.collisions), ("visual", found.visuals)):
-        for g in shapes:
-            if g.kind in kinds:
-                return g, where
-        if shapes:  # a collision shape of another kind decides: the visual is not asked
-            return None, where
-    return None, "none"
 
 
 def _nominal_direction(angle: float) -> tuple[float, float]:
@@ -140,23 +110,11 @@ def _choose_base(tree: UrdfTree, base: str | None, notes: list[str]) -> str:
     return link
 
 
-def classify(tree: UrdfTree, *, base: str | None = None,
-             swedish: Mapping[str, str] | None = None, driven: Sequence[str] | None = None,
-             order: Sequence[str] | None = None, steered: Sequence[str] = (),
-             castors: Sequence[str] = ()) -> Classified:
-    """Find the wheels of ``tree`` (see the module docstring); ``swedish``: joint (or "*" for
-    the mecanum X pattern on every wheel) -> roller angle text; ``driven``: the driven wheel
-    joints; ``order``: the wheels' joints in the order of u; ``steered``/``castors``: vertical
-    joints the user says steer their wheel / swivel a castor."""
-    notes: list[str] = []
-    warnings: list[str] = []
-    base = _choose_base(tree, base, notes)
-    joints = list(tree.joints.values())  # every joint: the base need not be the root
-    frames = {joint.name: _frame(tree, joint, base) for joint in joints}
-    axes = {name: rotation @ tree.joints[name].axis for name, (rotation, _) in frames.items()}
-
-    # wheels: horizontal spin axes with a round child
-    candidates: list[tuple[Joint, Geometry, float]] = []
+def _spin_candidates(tree: UrdfTree, joints: list[Joint], frames: dict, axes: dict,
+                     skipped: list[str], notes: list[str]) -> list[_Candidate]:
+    """Horizontal spin axes with a round child (a cylinder coaxial with the axis, or a
+    sphere)."""
+    out = []
     for joint in joints:
         if joint.type not in ("continuous", "revolute"):
             continue
@@ -165,79 +123,189 @@ def classify(tree: UrdfTree, *, base: str | None = None,
         tilt = 0.0 if tilt < 1e-12 else tilt  # what composing exact rotations leaves
         if tilt > HORIZONTAL:
             continue
-        shape, where = _shape(tree, joint.child, ("cylinder", "sphere"))
+        shape, where = shape_of(tree, joint.child, ("cylinder", "sphere"))
         if shape is None:
             notes.append(f"joint {joint.name}: turns about a horizontal axis but link "
                          f"{joint.child} has no cylinder or sphere {where} shape: not a wheel")
+            skipped.append(f"{joint.name} (no cylinder or sphere on link {joint.child})")
             continue
-        rotation, _ = frames[joint.name]
+        rotation, position = frames[joint.name]
         if shape.kind == "cylinder":
             cylinder_axis = rotation @ shape.rotation @ np.array([0.0, 0.0, 1.0])
             if abs(float(cylinder_axis @ axis)) < COAXIAL:
                 notes.append(f"joint {joint.name}: the cylinder of link {joint.child} is not "
                              "coaxial with the joint axis: not a wheel")
+                skipped.append(f"{joint.name} (its cylinder is not coaxial with its axis)")
                 continue
-        if where == "visual":
-            notes.append(f"joint {joint.name}: link {joint.child} has no collision shape; "
-                         f"radius from its visual {shape.kind}")
-        candidates.append((joint, shape, tilt))
+        # on the axis, at the shape's centre
+        center = position + float((rotation @ shape.xyz) @ axis) * axis
+        out.append(_Candidate(joint, shape, where, tilt, axis, center))
+    return out
+
+
+def _spinless_candidates(tree: UrdfTree, joints: list[Joint], frames: dict, axes: dict,
+                         spun: set[str], base: str) -> list[_Candidate]:
+    """Vertical-axis joints whose child link is a cylinder about a horizontal axis, with no
+    spin joint below: a wheel steered (or swivelled) by the joint, spun by none."""
+    out = []
+    for joint in joints:
+        if joint.type not in ("continuous", "revolute"):
+            continue
+        if math.acos(min(1.0, abs(float(axes[joint.name][2])))) > HORIZONTAL:
+            continue
+        if any(j.name in spun for j in tree.subtree(joint.child)):
+            continue
+        shape, where = shape_of(tree, joint.child, ("cylinder",))
+        if shape is None:
+            continue
+        rotation, position = tree.pose(joint.child, base)
+        axis = rotation @ shape.rotation @ np.array([0.0, 0.0, 1.0])
+        tilt = math.asin(min(1.0, abs(float(axis[2]))))
+        tilt = 0.0 if tilt < 1e-12 else tilt
+        if tilt > HORIZONTAL:
+            continue  # a puck on a turntable, not a wheel
+        # no joint spins it: orient the axis so that it rolls forward (or to the left)
+        rolling = np.cross(axis, [0.0, 0.0, 1.0])
+        if rolling[0] < -1e-9 or (abs(rolling[0]) <= 1e-9 and rolling[1] < 0):
+            axis = -axis
+        out.append(_Candidate(joint, shape, where, tilt, axis, position + rotation @ shape.xyz,
+                              spinless=True))
+    return out
+
+
+def _wheel(tree: UrdfTree, c: _Candidate, rounded: dict[str, list[str]], notes: list[str],
+           warnings: list[str]) -> FoundWheel:
+    """The wheel of candidate ``c`` (rolling direction split into nominal and misalignment)."""
+    name = c.joint.name
+    horizontal = np.array([c.axis[0], c.axis[1], 0.0])
+    horizontal /= np.linalg.norm(horizontal)
+    rolling = np.cross(horizontal, [0.0, 0.0, 1.0])
+    direction = math.atan2(float(rolling[1]), float(rolling[0]))
+    psi, rest = _nominal_direction(direction)
+    if abs(rest) <= ROUNDING:
+        if abs(rest) > 1e-12:
+            rounded.setdefault(f"rolling directions off by {deg(rest)}", []).append(name)
+        rest = 0.0
+    if c.tilt > ROUNDING:
+        warnings.append(f"joint {name}: the wheel axis is tilted {deg(c.tilt)} from "
+                        "the ground plane (camber): the planar model leaves it out")
+    elif c.tilt:
+        rounded.setdefault(f"axes tilted {deg(c.tilt)}", []).append(name)
+    wheel = FoundWheel(name, WheelType.FIXED, None if c.spinless else name, c.center,
+                       c.shape.radius, psi, rest, c.joint.index,
+                       spin_velocity=None if c.spinless else c.joint.velocity)
+    if rest:
+        notes.append(f"joint {name}: rolls {deg(rest)} off {deg(psi)}: kept as "
+                     f"the misalignment delta = {rest:.9g} rad")
+    if c.spinless:
+        notes.append(f"joint {name}: turns link {c.joint.child}, a wheel with no spin joint "
+                     "(it cannot be driven)")
+    return wheel
+
+
+def _between(tree: UrdfTree, c: _Candidate, base: str, axes: dict, notes: list[str],
+             warnings: list[str]) -> list[Joint]:
+    """The vertical-axis joints that steer or swivel the wheel; the other moving joints
+    between it and the base are taken at position 0 (a planar or floating one refused)."""
+    above = _ancestors(tree, c.joint.parent, base)
+    vertical, others = vertical_above(tree, above, axes, HORIZONTAL)
+    if c.spinless:
+        vertical = [c.joint] + vertical
+    for other in others:
+        if other.type in ("planar", "floating"):
+            raise SymkinError(f"joint {other.name}: a {other.type} joint between the base and "
+                              f"wheel {c.joint.name}: the wheel would move freely on the "
+                              "chassis; symkin models wheels on rigid, revolute or prismatic "
+                              "mounts (or give --base the link below it)")
+        notes.append(f"joint {other.name} ({other.type}) between the base and wheel "
+                     f"{c.joint.name}: taken at position 0")
+        if other.mimic is not None:
+            warnings.append(f"joint {other.name}: a mimic of {other.mimic.joint} between "
+                            f"the base and wheel {c.joint.name}: taken at position 0")
+    return vertical
+
+
+def _effective_actuation(tree: UrdfTree) -> set[str] | None:
+    """The commanded joints, and those that follow one through mimic."""
+    if tree.actuated is None:
+        return None
+    return set(tree.actuated) | {j.name for j in tree.joints.values()
+                                 if j.mimic and mimic_line(tree, j.name)[0] in tree.actuated}
+
+
+def _stray_mimics(tree: UrdfTree, wheels: list[FoundWheel], left_out: set[str],
+                  warnings: list[str]) -> None:
+    """A <mimic> on a wheel's spin joint that follows no spin joint, or on a joint that is
+    neither a wheel's nor between a wheel and the base, is named."""
+    spin = {w.joint for w in wheels if w.joint} | left_out
+    steering = {w.steer_joint for w in wheels if w.steer_joint} | left_out
+    for joint in tree.joints.values():
+        if joint.mimic is None or joint.name in left_out:
+            continue
+        head = mimic_line(tree, joint.name)[0]
+        if joint.name in spin and head not in spin:
+            warnings.append(f"joint {joint.name}: a wheel's spin joint that mimics "
+                            f"{head}, which spins no wheel: its mimic is left out")
+        elif joint.name in steering and head not in steering:
+            pass  # steering.couple names it
+        elif joint.name not in spin and joint.name not in steering and (
+                head in spin or head in steering):
+            warnings.append(f"joint {joint.name}: mimics wheel joint {head} but turns no "
+                            "wheel: left out")
+
+
+def classify(tree: UrdfTree, *, base: str | None = None,
+             swedish: Mapping[str, str] | None = None, driven: Sequence[str] | None = None,
+             order: Sequence[str] | None = None, steered: Sequence[str] = (),
+             castors: Sequence[str] = ()) -> Classified:
+    """Find the wheels of ``tree`` (see the module docstring); ``swedish``: joint (or "*" for
+    the mecanum X pattern on every wheel) -> roller angle text; ``driven``: the driven wheel
+    joints; ``order``: the wheels' joints in the order of u; ``steered``/``castors``: vertical
+    joints the user says steer their wheel / swivel a castor."""
+    notes: list[str] = list(tree.notes)
+    warnings: list[str] = []
+    skipped: list[str] = []
+    base = _choose_base(tree, base, notes)
+    unmatched = account.unmatched_names(tree, warnings)
+    joints = list(tree.joints.values())  # every joint: the base need not be the root
+    frames = {joint.name: _frame(tree, joint, base) for joint in joints}
+    axes = {name: rotation @ tree.joints[name].axis for name, (rotation, _) in frames.items()}
+
+    candidates = _spin_candidates(tree, joints, frames, axes, skipped, notes)
+    spun = {c.joint.name for c in candidates}
+    candidates += _spinless_candidates(tree, joints, frames, axes, spun, base)
     if not candidates:
         near = [n for n in notes if "not a wheel" in n]
         hint = f" ({near[0]})" if near else ""
         raise SymkinError(f"no wheel found: no continuous or revolute joint turns about a "
                           f"horizontal axis with a cylinder or sphere below it{hint}")
-
-    centers = {}
-    for joint, shape, _ in candidates:
-        rotation, position = frames[joint.name]
-        axis = axes[joint.name]
-        # on the axis, at the shape's centre
-        centers[joint.name] = position + float((rotation @ shape.xyz) @ axis) * axis
     # the ground plane: the wheels' lowest points; a round link on a horizontal joint above it
     # (an arm's shoulder, a spinning sensor) is not a wheel
-    ground = min(centers[j.name][2] - shape.radius for j, shape, _ in candidates)
+    ground = min(c.center[2] - c.shape.radius for c in candidates)
     touching = []
-    for joint, shape, tilt in candidates:
-        height = centers[joint.name][2] - shape.radius - ground
-        if height > _touch(shape.radius):
-            notes.append(f"joint {joint.name}: turns about a horizontal axis with a "
-                         f"{shape.kind}, but {height:.3g} m above the ground the wheels touch: "
-                         "not a wheel")
-            warnings.append(f"joint {joint.name}: a round link on a horizontal axis {height:.3g}"
-                            " m above the ground, not taken as a wheel")
+    for c in candidates:
+        height = c.center[2] - c.shape.radius - ground
+        if height > touch(c.shape.radius):
+            notes.append(f"joint {c.joint.name}: turns about a horizontal axis with a "
+                         f"{c.shape.kind}, but {height:.3g} m above the ground the wheels "
+                         "touch: not a wheel")
+            skipped.append(f"{c.joint.name} ({height:.3g} m above the ground)")
+            warnings.append(f"joint {c.joint.name}: a round link on a horizontal axis "
+                            f"{height:.3g} m above the ground, not taken as a wheel")
             continue
-        touching.append((joint, shape, tilt))
+        touching.append(c)
 
     wheels: list[FoundWheel] = []
     rounded: dict[str, list[str]] = {}  # what rounding of the written rpy did, to which joints
     swivels: set[str] = set()  # the vertical-axis joints above wheels
-    for joint, shape, tilt in touching:
-        axis = axes[joint.name]
-        center = centers[joint.name]
-        horizontal = np.array([axis[0], axis[1], 0.0])
-        horizontal /= np.linalg.norm(horizontal)
-        rolling = np.cross(horizontal, [0.0, 0.0, 1.0])
-        direction = math.atan2(float(rolling[1]), float(rolling[0]))
-        psi, rest = _nominal_direction(direction)
-        if abs(rest) <= ROUNDING:
-            if abs(rest) > 1e-12:
-                rounded.setdefault(f"rolling directions off by {_deg(rest)}", []).append(
-                    joint.name)
-            rest = 0.0
-        if tilt > ROUNDING:
-            warnings.append(f"joint {joint.name}: the wheel axis is tilted {_deg(tilt)} from "
-                            "the ground plane (camber): the planar model leaves it out")
-        elif tilt:
-            rounded.setdefault(f"axes tilted {_deg(tilt)}", []).append(joint.name)
-        wheel = FoundWheel(joint.name, WheelType.FIXED, joint.name, center, shape.radius, psi, rest,
-                           joint.index)
-        if rest:
-            notes.append(f"joint {joint.name}: rolls {_deg(rest)} off {_deg(psi)}: kept as "
-                         f"the misalignment delta = {rest:.9g} rad")
-        vertical = _steering(tree, joint, wheel, base, axes, (steered, castors), notes,
-                             warnings)
-        if vertical is not None:
-            swivels.add(vertical)
+    actuated = _effective_actuation(tree)
+    for c in sorted(touching, key=lambda c: c.joint.index):
+        wheel = _wheel(tree, c, rounded, notes, warnings)
+        vertical = _between(tree, c, base, axes, notes, warnings)
+        joint = steer(tree, wheel, vertical, base, axes, (steered, castors), actuated, notes,
+                      warnings)
+        if joint is not None:
+            swivels.add(joint)
         wheels.append(wheel)
     for option, names in (("--steered", steered), ("--castor", castors)):
         for name in names:
@@ -248,201 +316,17 @@ def classify(tree: UrdfTree, *, base: str | None = None,
                   for what, where in tree.rounded.items()]
     notes[1:1] = [f"joints {', '.join(names)}: {what} (rounding of the written rpy), taken "
                   "as exact" for what, names in rounded.items()]
-    wheels += _fixed_castors(tree, joints, base, ground, notes)
-    _drive(tree, wheels, driven, notes)
-    _rollers(wheels, swedish or {}, notes)
-    wheels = _order(wheels, order, notes)
-    return Classified(base, wheels, notes, warnings)
-
-
-def _touch(radius: float) -> float:
-    """How far (m) above the ground plane a round part may end and still touch it: links are
-    drawn to a few millimetres, and tyres flatten."""
-    return max(0.01, 0.25 * radius)
-
-
-def _steering(tree: UrdfTree, joint: Joint, wheel: FoundWheel, base: str,
-              axes: dict[str, np.ndarray], chosen: tuple[Sequence[str], Sequence[str]],
-              notes: list[str], warnings: list[str]) -> str | None:
-    """A vertical-axis joint between the wheel and the base steers it, or swivels a castor
-    (``chosen``: the joints --steered and --castor name); returns that joint's name."""
-    above = _ancestors(tree, joint.parent, base)
-    vertical = [j for j in above if j.type in ("continuous", "revolute")
-                and math.acos(min(1.0, abs(float(axes[j.name][2])))) <= HORIZONTAL]
-    others = [j for j in above if j.type != "fixed" and j not in vertical]
-    for other in others:
-        notes.append(f"joint {other.name} ({other.type}) between the base and wheel "
-                     f"{joint.name}: taken at position 0")
-    if not vertical:
-        return None
-    if len(vertical) > 1:
-        raise SymkinError(f"joint {joint.name}: two vertical-axis joints above the wheel "
-                          f"({vertical[0].name}, {vertical[1].name}); symkin models one "
-                          "steering or swivel joint per wheel")
-    steer = vertical[0]
-    axis = axes[steer.name]
-    _, pivot = tree.pose(steer.child, base)
-    offset = float(np.hypot(*(wheel.center[:2] - pivot[:2])))
-    lean = math.acos(min(1.0, abs(float(axis[2]))))
-    actuated = tree.actuated
-    steered, castors = chosen
-    if steer.name in steered or steer.name in castors:
-        passive = steer.name in castors
-        why = "--castor" if passive else "--steered"
-    elif steer.type == "continuous" and actuated is None and offset <= STEER_OFFSET:
-        raise SymkinError(f"joint {steer.name}: a continuous vertical-axis joint right above "
-                          f"wheel {joint.name} (no trail), and the file says nothing about "
-                          f"actuation: a swerve module (give --steered {steer.name}) or a "
-                          f"castor (give --castor {steer.name})?")
-    else:
-        passive = (steer.type == "continuous" and (actuated is None or steer.name not in
-                                                   actuated)
-                   or (actuated is not None and steer.name not in actuated))
-        why = "not actuated" if passive else "actuated" if actuated is not None else \
-            "a revolute joint"
-    if passive:  # placed at its swivel axis, the wheel trailing by the offset
-        wheel.type, wheel.castor_offset = WheelType.CASTOR, offset
-        wheel.center = np.array([pivot[0], pivot[1], wheel.center[2]])
-        notes.append(f"joint {joint.name}: a castor wheel (the {steer.type} vertical-axis "
-                     f"joint {steer.name} above it: {why}), offset {offset:.6g} m")
-        return steer.name
-    wheel.type, wheel.steer_joint = WheelType.STEERED, steer.name
-    wheel.steer_sign = 1 if axis[2] > 0 else -1
-    if lean > ROUNDING:
-        warnings.append(f"joint {steer.name}: the steering axis leans {_deg(lean)} from the "
-                        "vertical (kingpin inclination): the planar model leaves it out")
-    if offset > STEER_OFFSET:
-        warnings.append(f"joint {joint.name}: the wheel is {offset:.3g} m from the axis of its "
-                        f"steering joint {steer.name}: modelled as steered about its own "
-                        "centre")
-    if steer.type == "revolute" and steer.lower is not None:
-        if not steer.lower < 0 < (steer.upper or 0.0):
-            raise SymkinError(f"joint {steer.name}: steering limits [{steer.lower:g}, "
-                              f"{steer.upper:g}] rad do not reach both sides of straight ahead "
-                              "(0): not a steering joint symkin can model")
-        limit = min(abs(steer.lower), abs(steer.upper or 0.0))
-        wheel.steer_limit = min(limit, math.pi)
-        note = f" (the smaller of {steer.lower:g}, {steer.upper:g})" \
-            if abs(steer.lower) != abs(steer.upper or 0.0) else ""
-        notes.append(f"joint {joint.name}: steered by joint {steer.name}, limit "
-                     f"{limit:.6g} rad{note}")
-    else:
-        notes.append(f"joint {joint.name}: steered by joint {steer.name} (no limit, {why})")
-    if wheel.steer_sign < 0:
-        warnings.append(f"joint {steer.name} turns about -z: its position is minus the "
-                        "steering angle (counter-clockwise positive, REP-103), and a ROS 2 "
-                        "steering controller's positive command turns it clockwise")
-    return steer.name
-
-
-def _fixed_castors(tree: UrdfTree, joints: list[Joint], base: str, ground: float,
-                   notes: list[str]) -> list[FoundWheel]:
-    """Balls and skids: leaf links on fixed joints whose sphere or box touches the ground
-    (small: at most 0.3 m across)."""
-    out = []
-    for joint in joints:
-        if joint.type != "fixed" or tree.children.get(joint.child):
-            continue
-        shape, _ = _shape(tree, joint.child, ("sphere", "box"))
-        if shape is None:
-            continue
-        rotation, position = tree.pose(joint.child, base)
-        center = position + rotation @ shape.xyz
-        if shape.kind == "sphere":
-            bottom, extent, radius = center[2] - shape.radius, 2 * shape.radius, shape.radius
-        else:
-            corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1)
-                                for sz in (-1, 1)]) * np.array(shape.size) / 2
-            points = (rotation @ shape.rotation @ corners.T).T + center
-            bottom = float(points[:, 2].min())
-            extent = float(max(np.ptp(points[:, 0]), np.ptp(points[:, 1])))
-            radius = max(center[2] - bottom, 1e-3)
-        if abs(bottom - ground) > _touch(radius) or extent > 0.3:
-            continue
-        out.append(FoundWheel(joint.name, WheelType.CASTOR, None, center, float(radius), 0.0, 0.0,
-                              joint.index))
-        notes.append(f"joint {joint.name}: a castor (fixed, link {joint.child} is a "
-                     f"{shape.kind} touching the ground), no constraint")
-    return out
-
-
-def _drive(tree: UrdfTree, wheels: list[FoundWheel], driven: Sequence[str] | None,
-           notes: list[str]) -> None:
-    joints = {w.joint for w in wheels if w.joint is not None}
-    if driven is not None:
-        for name in driven:
-            if name not in joints:
-                raise SymkinError(f"--driven {name}: not a wheel joint (wheel joints: "
-                                  f"{', '.join(sorted(joints))})")
-        chosen = set(driven)
-        how = "--driven"
-    elif tree.actuated is not None:
-        chosen = {j for j in joints if j in tree.actuated}
-        how = "the file's ros2_control/transmission joints"
-    else:
-        chosen = joints
-        how = "the file says nothing about actuation: every wheel"
-    for w in wheels:
-        w.driven = w.joint in chosen and w.kind.not_driven is None
-    names = [w.joint for w in wheels if w.driven]
-    notes.append(f"driven: {', '.join(names) or 'none'} ({how})")
-    if not names:
-        raise SymkinError("no wheel is driven: " + (
-            "the file's ros2_control/transmission actuates none of the wheel joints "
-            f"({', '.join(sorted(joints))}); give --driven JOINT,..." if driven is None else
-            "--driven names only castors"))
-
-
-def _negated(text: str) -> str:
-    """``-text`` in the description grammar (``-45deg`` -> ``45deg``)."""
-    if text.startswith("-") and not any(c in text[1:] for c in "+-"):
-        return text[1:]
-    return f"-{text}" if not any(c in text for c in "+-") else f"-({text})"
-
-
-def _rollers(wheels: list[FoundWheel], swedish: Mapping[str, str], notes: list[str]) -> None:
-    if not swedish:
-        return
-    by_joint = {w.joint: w for w in wheels if w.joint is not None}
-    pattern = swedish.get("*")
-    for name in swedish:
-        if name != "*" and name not in by_joint:
-            raise SymkinError(f"--swedish {name}: not a wheel joint (wheel joints: "
-                              f"{', '.join(sorted(by_joint))})")
-    for w in wheels:
-        text = swedish.get(w.joint or "", None)
-        if text is None and pattern is not None and w.kind.constrains:
-            x, y = float(w.center[0]), float(w.center[1])
-            if abs(x) < 1e-9 or abs(y) < 1e-9:
-                raise SymkinError(f"--swedish {pattern}: wheel {w.joint} is on an axis of the "
-                                  "base frame, so the mecanum X pattern gives it no roller "
-                                  f"direction: give --swedish {w.joint}=ANGLE")
-            # the X pattern: front-left and rear-right rollers at -angle, the others +angle
-            text = _negated(pattern) if x * y > 0 else pattern
-        if text is None:
-            continue
-        if not w.kind.fixed_axle:
-            raise SymkinError(f"--swedish {w.joint}: the wheel is {w.type}; only wheels fixed "
-                              "to the chassis can be Swedish in this framework")
-        w.type, w.gamma = WheelType.SWEDISH, text
-        notes.append(f"joint {w.joint}: Swedish wheel, roller angle gamma = {text} (--swedish)")
-
-
-def _order(wheels: list[FoundWheel], order: Sequence[str] | None, notes: list[str]
-           ) -> list[FoundWheel]:
-    by_index = sorted(wheels, key=lambda w: w.index)
-    if order is None:
-        notes.append("wheel order: the URDF's joint order")
-        return by_index
-    names = {w.name: w for w in wheels}
-    unknown = [n for n in order if n not in names]
-    if unknown:
-        raise SymkinError(f"--wheel-order {unknown[0]}: not a wheel (wheels: "
-                          f"{', '.join(names)})")
-    if len(set(order)) != len(order):
-        raise SymkinError("--wheel-order names a wheel twice")
-    rest = [w for w in by_index if w.name not in order]
-    notes.append("wheel order: " + ", ".join(order) + (" (--wheel-order), then the others in "
-                                                       "the URDF's order" if rest else
-                                                       " (--wheel-order)"))
-    return [names[n] for n in order] + rest
+    account.sides(wheels, warnings)
+    with_collision = {c.joint.name for c in touching if c.where == "collision"}
+    kept, virtual = split_virtual(tree, wheels, with_collision, notes)
+    left_out = {j for w in wheels if w not in kept for j in (w.joint, w.steer_joint) if j}
+    wheels = kept
+    inputs_ = couple(tree, wheels, virtual, notes, warnings)
+    _stray_mimics(tree, wheels, left_out, warnings)
+    wheels += fixed_castors(tree, joints, base, ground, notes)
+    inputs.drive(tree, wheels, driven, notes)
+    inputs.rollers(wheels, swedish or {}, notes)
+    account.swedish_hint(tree, wheels, bool(swedish), warnings)
+    account.require_determined(wheels, unmatched, skipped)
+    wheels = inputs.order(wheels, order, notes)
+    return Classified(base, wheels, notes, warnings, inputs_)

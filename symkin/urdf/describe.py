@@ -277,8 +277,7 @@ def _ackermann(wheels: list[FoundWheel], xe: list[str], ye: list[str]) -> dict |
         return None
     a, b = (wheels[i] for i in steered)
     if not (_same(a.center[0], b.center[0]) and _same(a.center[1], -b.center[1])
-            and abs(a.center[1]) > SAME and a.steer_limit is not None
-            and b.steer_limit is not None
+            and abs(a.center[1]) > SAME and a.coupling is None and b.coupling is None
             and abs(math.sin(a.psi)) < 1e-12 and abs(math.sin(b.psi)) < 1e-12
             and not a.misalignment and not b.misalignment):
         return None
@@ -300,6 +299,39 @@ def _wheelbase_text(front: str, rear: str) -> str:
     if rear.startswith("-"):
         return f"({front} + {rear[1:]})"
     return f"({front} - {rear})"
+
+
+def _line(name: str, multiplier: float, offset: float) -> str:
+    """``multiplier * name + offset`` in the description grammar, the ones left out."""
+    text = name if multiplier == 1 else f"-{name}" if multiplier == -1 else \
+        f"{_number(multiplier)}*{name}"
+    if offset:
+        text += f" + {_number(offset)}" if offset > 0 else f" - {_number(-offset)}"
+    return text
+
+
+def _coupled_inputs(classified: Classified, wheels: list[FoundWheel], names: list[str],
+                    rolling: list[int], x_exprs: list[str], y_exprs: list[str],
+                    taken: set[str]) -> dict[str, dict]:
+    """The declared steering inputs that mimic-coupled wheels follow, by leading joint: the
+    input's name, position (the leading wheel's expressions, or numbers for a virtual
+    wheel), limit and joint."""
+    out = {}
+    index = {w.name: k for k, w in enumerate(wheels)}
+    for spec in classified.inputs:
+        if spec.wheel is not None and spec.wheel in index:
+            k = index[spec.wheel]
+            name = f"steer_{names[k]}"
+            j = rolling.index(k)
+            x, y = x_exprs[j], y_exprs[j]
+        else:
+            name = _unique(_identifier("steer_" + re.sub(r"(_?joint)$", "", spec.joint),
+                                       "steer"), taken)
+            x, y = _number(float(spec.center[0])), _number(float(spec.center[1]))
+        taken.add(name)
+        out[spec.joint] = {"name": name, "x": x, "y": y, "limit": spec.limit,
+                           "joint": spec.joint}
+    return out
 
 
 def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
@@ -360,16 +392,31 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
         rear_wheel = next(w for w in rolling_wheels if w.kind.fixed_axle)
         wb = float(a.center[0] - rear_wheel.center[0])
         half = abs(float(a.center[1]))
-        inner = min(a.steer_limit, b.steer_limit)
-        # the bicycle angle at which the inner wheel reaches its joint limit: tan(inner) =
-        # W tan(sigma) / (W - (T/2) tan(sigma))
-        limit = math.atan2(wb * math.sin(inner), wb * math.cos(inner) + half * math.sin(inner))
         steer_input = {"wb": _wheelbase_text(front, rear), "track": track.split("/")[0]}
+        limited = a.steer_limit is not None and b.steer_limit is not None
         lines += ["", "# the virtual front wheel of the bicycle model: its angle is the "
-                  "steering input; its limit is where the inner wheel reaches its joint limit",
-                  "[steering.steer]", f"x = {json.dumps(front)}", "y = 0",
-                  f"limit = {math.floor(limit * 1e9) / 1e9!r}", 'latex = "\\\\sigma"',
+                  "steering input" + ("; its limit is where the inner wheel reaches its joint "
+                                      "limit" if limited else
+                                      " (the steering joints have no limits)"),
+                  "[steering.steer]", f"x = {json.dumps(front)}", "y = 0"]
+        if limited:
+            inner = min(a.steer_limit, b.steer_limit)
+            # the bicycle angle at which the inner wheel reaches its joint limit: tan(inner) =
+            # W tan(sigma) / (W - (T/2) tan(sigma))
+            limit = math.atan2(wb * math.sin(inner),
+                               wb * math.cos(inner) + half * math.sin(inner))
+            lines.append(f"limit = {math.floor(limit * 1e9) / 1e9!r}")
+        lines += ['latex = "\\\\sigma"',
                   'description = "bicycle steering angle at the centre of the front axle"']
+    coupled = _coupled_inputs(classified, wheels, names, rolling, x_exprs, y_exprs, taken)
+    for spec in coupled.values():
+        lines += ["", f"# steering input {spec['name']}: the angle of joint "
+                  f"{_plain(spec['joint'])}, which other wheels follow through mimic",
+                  f"[steering.{spec['name']}]", f"x = {json.dumps(spec['x'])}",
+                  f"y = {json.dumps(spec['y'])}"]
+        if spec["limit"] is not None:
+            lines.append(f"limit = {math.floor(spec['limit'] * 1e9) / 1e9!r}")
+        lines.append(f"description = {json.dumps(_plain('angle of joint ' + spec['joint']))}")
 
     for k, (w, wname, label) in enumerate(zip(wheels, names, labels)):
         lines.append("")
@@ -398,6 +445,10 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
                 wb, tr = steer_input["wb"], steer_input["track"]
                 lines.append(f'steer_angle = "atan2({wb}*sin(steer), {wb}*cos(steer) {sign} '
                              f'{tr}/2*sin(steer))"')
+            elif w.kind.steers and w.coupling is not None:
+                head, multiplier, offset = w.coupling
+                text = _line(coupled[head]["name"], multiplier, offset)
+                lines.append(f"steer_angle = {json.dumps(text)}   # mimic")
             elif w.kind.steers:
                 lines.append(f"steer_input = {json.dumps('steer_' + wname)}")
                 if w.steer_limit is not None:

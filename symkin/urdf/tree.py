@@ -17,14 +17,16 @@ import numpy as np
 
 from symkin.errors import SymkinError
 
-__all__ = ["Geometry", "Link", "Joint", "UrdfTree", "parse_tree", "rpy_matrix", "STEP",
-           "ROUNDING"]
+__all__ = ["Geometry", "Link", "Joint", "Mimic", "UrdfTree", "parse_tree", "rpy_matrix",
+           "shape_of", "STEP", "ROUNDING", "UNLIMITED"]
 
 STEP = math.pi / 12  # angles in URDFs are multiples of 15 degrees, written rounded or exact
 ROUNDING = 0.002  # rad: an angle this close to a multiple of STEP is that multiple, rounded
 MAX_LINKS = 2000
 MAX_CHAIN = 100  # joints from the root to a link (real robots: under 20)
 MAX_COORDINATE = 1e4  # m: no robot part is 10 km from its base
+UNLIMITED = 1e4  # a joint limit this large (files write 1e16 or 1.79e308) means "no limit"
+MAX_MIMIC = 1e3  # a mimic multiplier or offset beyond this is no mechanism
 JOINT_TYPES = {"fixed", "continuous", "revolute", "prismatic", "floating", "planar"}
 
 
@@ -39,6 +41,7 @@ class Geometry:
     radius: float = 0.0  # cylinder, sphere
     length: float = 0.0  # cylinder
     size: tuple[float, float, float] = (0.0, 0.0, 0.0)  # box
+    mesh: str = ""  # mesh: its filename as written
 
 
 @dataclass(frozen=True)
@@ -52,6 +55,16 @@ class Link:
 
 
 @dataclass(frozen=True)
+class Mimic:
+    """``<mimic joint= multiplier= offset=>``: this joint's position is multiplier times the
+    followed joint's plus offset (rad or m)."""
+
+    joint: str
+    multiplier: float = 1.0
+    offset: float = 0.0
+
+
+@dataclass(frozen=True)
 class Joint:
     name: str
     type: str
@@ -60,9 +73,11 @@ class Joint:
     xyz: np.ndarray  # m, the origin's translation in the parent link's frame
     rotation: np.ndarray  # of the origin's rpy
     axis: np.ndarray  # unit vector in the joint's frame
-    lower: float | None  # rad, revolute joints' limits
+    lower: float | None  # rad, revolute joints' limits (None: none written, or "unlimited")
     upper: float | None
     index: int  # position in the document
+    mimic: Mimic | None = None
+    velocity: float | None = None  # rad/s (m/s), <limit velocity=>, None: none or 0 (unset)
 
 
 @dataclass
@@ -75,6 +90,12 @@ class UrdfTree:
     joints: dict[str, Joint]  # in document order
     root: str
     actuated: set[str] | None  # joints with a command interface or transmission; None: unknown
+    # ros2_control and transmission joint names as written (typos included)
+    controlled: tuple[str, ...] = ()
+    # transmission joint -> (mechanical reduction, actuator name): joint = actuator / reduction
+    reductions: dict[str, tuple[float, str]] = field(default_factory=dict)
+    # what the reader decided that the description's notes carry (a limit taken as none, ...)
+    notes: list[str] = field(default_factory=list)
     # rpy angles written rounded (1.57), taken as the multiple of 15 deg they round: what was
     # written and what it became -> where
     rounded: dict[str, list[str]] = field(default_factory=dict)
@@ -111,6 +132,21 @@ class UrdfTree:
         return out
 
 
+def shape_of(tree: UrdfTree, link: str, kinds: tuple[str, ...]
+             ) -> tuple[Geometry | None, str]:
+    """(the first of ``link``'s shapes of one of ``kinds``, "collision" | "visual" | "none"):
+    its collision shapes, or its visual ones if it has no collision shape (a collision shape
+    of another kind decides: the visual is not asked)."""
+    found = tree.links[link]
+    for where, shapes in (("collision", found.collisions), ("visual", found.visuals)):
+        for g in shapes:
+            if g.kind in kinds:
+                return g, where
+        if shapes:
+            return None, where
+    return None, "none"
+
+
 def rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
     """Rz(yaw) Ry(pitch) Rx(roll)."""
     cr, sr, cp, sp_, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch),
@@ -126,6 +162,50 @@ class _Reader:
     def __init__(self, source: str):
         self.source = source
         self.rounded: dict[str, list[str]] = {}
+        self.notes: list[str] = []
+
+    def limits(self, limit, jtype: str, where: str
+               ) -> tuple[float | None, float | None, float | None]:
+        """(lower, upper, velocity) of a ``<limit>``: lower and upper for revolute joints only
+        (a continuous joint has none); a bound beyond ``UNLIMITED`` is none, as files write
+        +-1e16 for "no limit"; a velocity of 0 is "not set" (the URDF default)."""
+        if limit is None:
+            return None, None, None
+        values = {}
+        for key in ("lower", "upper", "velocity"):
+            text = limit.get(key, "0")
+            try:
+                values[key] = float(text)
+            except ValueError:
+                raise self.fail(f"{where} limit {key}", f"{text!r} is not a number") from None
+            if math.isnan(values[key]):
+                raise self.fail(f"{where} limit {key}", f"{text!r} is not a number")
+        velocity = abs(values["velocity"])
+        velocity = velocity if 0 < velocity < UNLIMITED else None
+        if jtype != "revolute":
+            return None, None, velocity
+        lower, upper = values["lower"], values["upper"]
+        if lower > upper:
+            raise self.fail(f"{where} limit", f"lower {lower:g} is above upper {upper:g}")
+        if abs(lower) >= UNLIMITED or abs(upper) >= UNLIMITED:
+            self.notes.append(f"{where}: limits [{lower:g}, {upper:g}] rad taken as no limit "
+                              f"(beyond {UNLIMITED:g}: the way files write none)")
+            return None, None, velocity
+        return lower, upper, velocity
+
+    def mimic(self, element, where: str) -> Mimic | None:
+        if element is None:
+            return None
+        followed = element.get("joint")
+        if not followed:
+            raise self.fail(f"{where} mimic", "has no joint=...")
+        values = []
+        for key, default in (("multiplier", "1"), ("offset", "0")):
+            (value,) = self.numbers(element, key, 1, f"{where} mimic", default)
+            if abs(value) > MAX_MIMIC:
+                raise self.fail(f"{where} mimic {key}", f"{value:g} is beyond {MAX_MIMIC:g}")
+            values.append(value)
+        return Mimic(followed, *values)
 
     def fail(self, where: str, message: str) -> SymkinError:
         return SymkinError(f"{self.source}: {where}: {message}")
@@ -187,7 +267,9 @@ class _Reader:
             if min(size) <= 0:
                 raise self.fail(f"{where} box size", "must be positive")
             return Geometry("box", xyz, rotation, size=tuple(size))
-        return Geometry("mesh" if kind == "mesh" else kind, xyz, rotation)
+        if kind == "mesh":
+            return Geometry("mesh", xyz, rotation, mesh=node.get("filename", "")[:300])
+        return Geometry(kind, xyz, rotation)
 
     def length(self, node, attribute: str, where: str) -> float:
         if node.get(attribute) is None:
@@ -213,6 +295,52 @@ def _actuated(root) -> set[str] | None:
             if joint.get("name"):
                 found.add(joint.get("name"))
     return found
+
+
+def _check_mimics(joints: dict[str, Joint], source: str) -> None:
+    """A mimic follows a joint of the file, not itself, and chains of mimics end."""
+    for joint in joints.values():
+        if joint.mimic is None:
+            continue
+        where = f"{source}: joint {joint.name!r} mimic"
+        if joint.mimic.joint not in joints:
+            raise SymkinError(f"{where}: joint {joint.mimic.joint!r} is not defined")
+        seen, current = {joint.name}, joints[joint.mimic.joint]
+        while current.mimic is not None:
+            if current.name in seen:
+                raise SymkinError(f"{where}: the mimic joints follow each other in a circle")
+            seen.add(current.name)
+            current = joints[current.mimic.joint]
+
+
+def _controlled(root, read: _Reader, source: str
+                ) -> tuple[tuple[str, ...], dict[str, tuple[float, str]]]:
+    """Every joint name a ros2_control or transmission block writes (in order, once each), and
+    each transmission's mechanical reduction (ros2_control ``<transmission>`` with
+    ``<joint><mechanical_reduction>``, or ROS 1 ``<actuator><mechanicalReduction>``)."""
+    names: list[str] = []
+    for control in root.iter("ros2_control"):
+        names += [j.get("name") for j in control.iter("joint") if j.get("name")]
+    reductions: dict[str, tuple[float, str]] = {}
+    for transmission in root.iter("transmission"):
+        joints = [j for j in transmission.iter("joint") if j.get("name")]
+        names += [j.get("name") for j in joints]
+        actuators = list(transmission.iter("actuator"))
+        texts = [node.text for part in (*joints, *actuators) for node in part.iter()
+                 if node.tag in ("mechanical_reduction", "mechanicalReduction") and node.text]
+        if len(joints) != 1 or not texts:
+            continue
+        where = f"transmission of joint {joints[0].get('name')!r} mechanical reduction"
+        try:
+            value = float(texts[0])
+        except ValueError:
+            raise read.fail(where, f"{texts[0].strip()[:40]!r} is not a number") from None
+        if not math.isfinite(value) or value == 0 or abs(value) > MAX_MIMIC:
+            raise read.fail(where, f"{value:g}: must be a non-zero number within "
+                            f"+-{MAX_MIMIC:g}")
+        actuator = actuators[0].get("name", "") if actuators else ""
+        reductions[joints[0].get("name")] = (value, actuator)
+    return tuple(dict.fromkeys(names)), reductions
 
 
 def parse_tree(xml: str, source: str) -> UrdfTree:
@@ -274,16 +402,14 @@ def parse_tree(xml: str, source: str) -> UrdfTree:
         norm = float(np.linalg.norm(axis))
         if jtype not in ("fixed", "floating", "planar") and not norm > 1e-9:
             raise read.fail(f"{where} axis", "is the zero vector")
-        limit = element.find("limit")
-        lower = upper = None
-        if limit is not None and jtype == "revolute":
-            lower = read.numbers(limit, "lower", 1, f"{where} limit", "0")[0]
-            upper = read.numbers(limit, "upper", 1, f"{where} limit", "0")[0]
-            if lower > upper:
-                raise read.fail(f"{where} limit", f"lower {lower:g} is above upper {upper:g}")
+        lower, upper, velocity = read.limits(element.find("limit"), jtype, where)
         joints[name] = Joint(name, jtype, ends["parent"], ends["child"], xyz, rotation,
-                             axis / norm if norm > 1e-9 else axis, lower, upper, index)
-    tree = UrdfTree(root.get("name", ""), links, joints, "", _actuated(root), read.rounded)
+                             axis / norm if norm > 1e-9 else axis, lower, upper, index,
+                             read.mimic(element.find("mimic"), where), velocity)
+    _check_mimics(joints, source)
+    controlled, reductions = _controlled(root, read, source)
+    tree = UrdfTree(root.get("name", ""), links, joints, "", _actuated(root), rounded=read.rounded,
+                    controlled=controlled, reductions=reductions, notes=read.notes)
     for joint in joints.values():
         if joint.child in tree.parent_joint:
             other = tree.parent_joint[joint.child]

@@ -248,7 +248,7 @@ def test_rear_steered_wheels_are_not_coupled_as_a_front_axle(tmp_path):
 
 
 def test_a_mecanum_pattern_negates_any_angle(tmp_path):
-    from symkin.urdf.classify import _negated
+    from symkin.urdf.inputs import negated as _negated
 
     assert [_negated(t) for t in ("45deg", "-45deg", "pi/4", "-40deg-5deg", "a+b")] == [
         "-45deg", "45deg", "-pi/4", "-(-40deg-5deg)", "-(a+b)"]

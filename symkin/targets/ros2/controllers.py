@@ -71,7 +71,8 @@ __all__ = ["controller_for"]
 
 def _assumed_note(robot: Robot, controller: Controller) -> list[str]:
     """The joint names symkin made up, and how to give the real ones."""
-    spin = [w.name for w in robot.wheels if w.joint is None and _joint(w) in controller.joints]
+    spin = [w.name for w in robot.wheels if w.joint is None and _joint(w) in controller.joints
+            and _joint(w) != w.steer_joint]  # a wheel with no spin joint of its own
     steer = [w.name for w in robot.wheels
              if w.steer_joint is None and _steer_joint(w) in controller.joints]
     if not spin and not steer:
