@@ -26,6 +26,23 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
     p.set_defaults(func=run)
 
 
+def _present(robot: str, generated: Path, available: list[str]) -> list[str]:
+    """The checkable targets whose files ``generated/<robot>/`` holds (a notice names the
+    others); refused when it holds none."""
+    from symkin.targets import get
+
+    present = [t for t in available if (generated / robot / get(t).check_file(robot)).is_file()]
+    if not present:
+        raise SymkinError(f"{generated / robot}: no file of a target check compares ("
+                          f"{', '.join(get(t).check_file(robot) for t in available)})")
+    missing = [t for t in available if t not in present]
+    if missing:
+        print(f"symkin: notice: checking {', '.join(present)} (the targets in "
+              f"{generated / robot}; not generated there: {', '.join(missing)})",
+              file=sys.stderr)
+    return present
+
+
 def run(args: argparse.Namespace) -> int:
     from symkin.targets import check_default, parse_targets
     from symkin.verify.check import format_table, run_check
@@ -39,6 +56,8 @@ def run(args: argparse.Namespace) -> int:
         raise SymkinError(f"{generated / model.robot.name}: no generated files for "
                           f"{model.robot.name} (run 'symkin derive' first)")
     available = check_default().split(",")
+    if generated is not None and args.targets is None:
+        available = _present(model.robot.name, generated, available)
     targets = parse_targets(args.targets if args.targets is not None else ",".join(available))
     unknown = [t for t in targets if t not in available]
     if unknown:

@@ -25,6 +25,9 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
                    help="output folder; files go to DIR/<robot>/ (default: generated)")
     p.add_argument("--precision", choices=("double", "float"), default="double",
                    help="default real type of the C header (<ROBOT>_REAL; default double)")
+    p.add_argument("--ros-distro", choices=("jazzy", "humble"), default="jazzy",
+                   help="parameter names of this ROS 2 distribution in the ros2 target "
+                   "(default jazzy)")
     p.set_defaults(func=run)
 
 
@@ -44,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
             raise SymkinError(reason)
     model = derive_model(args, report=True, robot=robot)
     progress = Progress(args.quiet)
-    options = EmitOptions(precision=args.precision)
+    options = EmitOptions(precision=args.precision, ros_distro=args.ros_distro)
     files: list[tuple[str, str]] = []
     for target in targets:
         if skipped[target] is not None:

@@ -53,7 +53,14 @@ def contact_jsharp(rows: ContactRows, namer: TermNamer) -> Staged:
     return inv.then(inv.value * a_t)
 
 
-def effective_track(robot: Robot) -> tuple[sp.Expr, sp.Expr] | None:
+def layout_centre(robot: Robot) -> tuple[sp.Expr, sp.Expr]:
+    """The mean contact point (x, y) of ``robot``'s wheels (symbolic, m)."""
+    n = len(robot.wheels)
+    return (sp.expand(sum((w.x for w in robot.wheels), sp.Integer(0)) / n),
+            sp.expand(sum((w.y for w in robot.wheels), sp.Integer(0)) / n))
+
+
+def effective_track(robot: Robot, centred: bool = False) -> tuple[sp.Expr, sp.Expr] | None:
     """(geometric track T, multiplier chi) of a skid-steer robot under the contact model,
     at zero misalignment: omega = (v_right - v_left) / (chi T) when every wheel of a side turns
     at that side's speed. ``None`` unless every wheel is fixed and driven, rolls along the body
@@ -64,6 +71,10 @@ def effective_track(robot: Robot) -> tuple[sp.Expr, sp.Expr] | None:
     n wheels a side, T = 2 Y / n and chi = n (sum y^2 + w sum x^2) / (2 Y^2): ROS 2's
     ``wheel_separation_multiplier``, the effective-track (ICR) coefficient of Mandow et al.
     (2007).
+
+    ``centred``: the layout is taken about its mean contact point (``layout_centre``), so a
+    layout that is off the origin (or slightly asymmetric, a 1 mm difference of front and rear
+    axle) is not refused; the caller says how far the centre is from the origin.
     """
     w = robot.lateral_weight
     wheels = robot.wheels
@@ -78,11 +89,12 @@ def effective_track(robot: Robot) -> tuple[sp.Expr, sp.Expr] | None:
     right = [x for x in wheels if float(x.y.xreplace(nominal)) < 0]
     if len(left) != len(right) or len(left) + len(right) != len(wheels):
         return None
-    sum_x = sp.expand(sum((x.x for x in wheels), sp.Integer(0)))
-    sum_y = sp.expand(sum((x.y for x in wheels), sp.Integer(0)))
-    if sum_x != 0 or sum_y != 0:
+    cx, cy = layout_centre(robot)
+    if not centred and (cx != 0 or cy != 0):
         return None
+    cx, cy = (cx, cy) if centred else (sp.Integer(0), sp.Integer(0))
     n = len(left)
-    y_left = sp.expand(sum((x.y for x in left), sp.Integer(0)))
-    squares = sp.expand(sum((x.y**2 + w * x.x**2 for x in wheels), sp.Integer(0)))
+    y_left = sp.expand(sum((x.y - cy for x in left), sp.Integer(0)))
+    squares = sp.expand(sum(((x.y - cy)**2 + w * (x.x - cx)**2 for x in wheels),
+                            sp.Integer(0)))
     return sp.expand(2 * y_left / n), sp.expand(n * squares / (2 * y_left**2))

@@ -46,12 +46,12 @@ _NON_SI = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "in": ("m", 0
            "degree": ("rad", math.pi / 180), "degrees": ("rad", math.pi / 180)}
 _TOP_KEYS = {"robot", "parameters", "steering", "wheels", "physics", "calibration"}
 _STEERING_KEYS = {"x", "y", "limit", "latex", "description"}
-_ROBOT_KEYS = {"name", "title", "summary", "reference", "forward", "inverse"}
+_ROBOT_KEYS = {"name", "title", "summary", "reference", "forward", "inverse", "base_frame"}
 _PARAM_KEYS = {"value", "unit", "latex", "description", "positive"}
 _WHEEL_KEYS = {
     "name", "type", "label", "alpha", "l", "x", "y", "beta", "radius", "gamma", "offset",
     "driven", "delta", "steer_input", "steer_limit", "steer_angle", "physics", "joint",
-    "steer_joint", "steer_joint_reversed",
+    "steer_joint", "steer_joint_reversed", "spin_rate_limit", "steer_rate_limit",
 }
 # a URDF joint name as ROS 2 uses it (a name with namespaces)
 JOINT_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_./:-]{0,99}")
@@ -160,6 +160,7 @@ def parse_robot(data: dict[str, Any], source: str) -> Robot:
         physics=physics,
         steering=tuple(steering),
         swedish_contact=contact,
+        base_frame=_joint_name(ctx, robot_table, "base_frame", "robot"),
     )
     robot = dataclasses.replace(robot, inverse=_inverse_rule(ctx, inverse_text, robot),
                                 inverse_declared=inverse_text is not None)
@@ -424,11 +425,15 @@ def _parse_wheel(
         raise ctx.fail(f"{where}.steer_joint_reversed", "expected true or false")
     if reversed_ and joints["steer_joint"] is None:
         raise ctx.fail(f"{where}.steer_joint_reversed", "needs the steer_joint it describes")
+    rates = {key: _rate(ctx, table, key, where) for key in ("spin_rate_limit",
+                                                            "steer_rate_limit")}
+    if rates["steer_rate_limit"] is not None and not kind.steers:
+        raise ctx.fail(f"{where}.steer_rate_limit", f"a {wtype.value} wheel is not steered")
     wheel = Wheel(
         name=wname, type=wtype, label=label, x=x, y=y, alpha=alpha, l=length, beta=beta,
         radius=radius, gamma=gamma, offset=offset, driven=driven, delta=delta.symbol,
         steer=steering.steer, steer_limit=steering.limit, position_form=form, physics=physics,
-        coupling=steering.coupling, steer_joint_reversed=reversed_, **joints,
+        coupling=steering.coupling, steer_joint_reversed=reversed_, **joints, **rates,
     )
     return wheel, delta
 
@@ -452,6 +457,17 @@ def _misalignment(ctx: Context, table: dict[str, Any], where: str, wname: str, l
         description=f"mounting misalignment of wheel {wname} (beta -> beta + delta)",
         misalignment_of=wname,
     )
+
+
+def _rate(ctx: Context, table: dict[str, Any], key: str, where: str) -> float | None:
+    """A joint velocity limit (rad/s, a positive number below 1e4), or None if not given."""
+    if key not in table:
+        return None
+    value = table[key]
+    if isinstance(value, bool) or not isinstance(value, int | float) \
+            or not 0 < value < 1e4:
+        raise ctx.fail(f"{where}.{key}", f"{value!r}: expected a number of rad/s in (0, 1e4)")
+    return float(value)
 
 
 def _joint_name(ctx: Context, table: dict[str, Any], key: str, where: str) -> str | None:

@@ -121,6 +121,10 @@ class Wheel:
     steer_joint: str | None = None
     # the steering joint turns about -z: its position is minus the steering angle
     steer_joint_reversed: bool = False
+    # rad/s: the spin joint's and the steering joint's velocity limits (a URDF's <limit
+    # velocity>); None: not given
+    spin_rate_limit: float | None = None
+    steer_rate_limit: float | None = None
 
     @property
     def steering(self) -> sp.Expr | None:
@@ -172,6 +176,9 @@ class Robot:
     # default contact inverse that does not apply falls back to the rolling one
     inverse_declared: bool = False
     swedish_contact: SwedishContact = SwedishContact.ROLLERS  # [physics] swedish_contact
+    # the frame the description's origin is (a URDF link: ROS 2's base_frame_id); None: not
+    # given (ROS 2 then assumes base_link)
+    base_frame: str | None = None
 
     @property
     def steer_inputs(self) -> tuple[sp.Symbol, ...]:

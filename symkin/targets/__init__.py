@@ -37,6 +37,7 @@ class EmitOptions:
     its ``Options`` has (``Target.options``)."""
 
     precision: str = "double"  # default real type of the C header
+    ros_distro: str = "jazzy"  # the ROS 2 parameter names (ros2)
 
 
 class _Targets(Mapping[str, Target]):

@@ -19,7 +19,7 @@ from fractions import Fraction
 import numpy as np
 
 from symkin.description.loader import JOINT_NAME
-from symkin.description.names import check_identifier
+from symkin.description.names import MAX_LENGTH, check_identifier
 from symkin.urdf.classify import Classified, FoundWheel
 from symkin.urdf.tree import STEP, UrdfTree
 
@@ -71,9 +71,11 @@ def _groups(values: list[float]) -> list[tuple[float, list[int]]]:
 
 
 def _unique(name: str, taken: set[str]) -> str:
+    """``name``, or ``name_2``, ``name_3``, ... (shortened to fit MAX_LENGTH) if taken."""
     out, n = name, 2
     while out in taken:
-        out, n = f"{name}_{n}", n + 1
+        suffix = f"_{n}"
+        out, n = f"{name[:MAX_LENGTH - len(suffix)].rstrip('_')}{suffix}", n + 1
     taken.add(out)
     return out
 
@@ -242,6 +244,20 @@ def _wheel_names(wheels: list[FoundWheel], taken: set[str]) -> list[str]:
     return out
 
 
+def _comment(text: str) -> str:
+    """Text for a TOML comment line: names as written in any script; what would end or
+    break the line (control characters) becomes ``?``; at most 2000 characters."""
+    text = "".join(c if c.isprintable() else "?" for c in text)
+    return text if len(text) <= 2000 else text[:1997] + "..."
+
+
+def _joint_problem(name: str) -> str:
+    """Why a joint name is left out of ``joint =`` (ROS 2 parameter values take these)."""
+    if len(name) > 100:
+        return f"{len(name)} characters, longer than the 100 a joint = field takes"
+    return "not a name ROS 2 parameters take (letters, digits, _ . / : -)"
+
+
 def _plain(text: str) -> str:
     """A one-line plain text field (the loader's rules) from URDF names."""
     return re.sub(r"[^A-Za-z0-9 ._:;/()+,='-]", "_", text)[:300]
@@ -354,25 +370,28 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
     names = _wheel_names(wheels, taken)
     labels = _labels(names, [not w.kind.constrains for w in wheels])
 
-    lines = [f"# Imported from {_plain(source)} by: {_plain(command)}",
+    lines = [f"# Imported from {_comment(source)} by: {_comment(command)}",
              "# Every decision of the importer (edit this file to change them):"]
-    lines += [f"#   {_plain(n)}" for n in classified.notes]
+    lines += [f"#   {_comment(n)}" for n in classified.notes]
     unnamed = sorted({j for w in wheels for j in (w.joint, w.steer_joint)
                       if j is not None and not JOINT_NAME.fullmatch(j)})
-    lines += [f"#   joint {_plain(repr(j))}: not a name ROS 2 parameters take (letters, digits, "
-              "_ . / : -), left out of joint =" for j in unnamed]
+    lines += [f"#   joint {_comment(repr(j))}: {_joint_problem(j)}, left out of joint ="
+              for j in unnamed]
     if car:
         lines.append("#   the two steered wheels turn through one input by exact Ackermann "
                      "geometry (as ackermann_steering_controller commands them)")
     if contact:
         lines.append("#   fixed wheels on more than one axle: the robot turns by slipping, "
                      "forward = 'contact'")
-    lines += [f"# warning: {_plain(w)}" for w in classified.warnings]
+    lines += [f"# warning: {_comment(w)}" for w in classified.warnings]
     lines += ["[robot]", f"name = {json.dumps(name)}",
               f"title = {json.dumps(_plain(f'{tree.name or name} (imported from URDF)'))}",
               f"summary = {json.dumps(_plain(f'{len(rolling)} wheels imported from {source}'))}"]
     if contact:
         lines.append('forward = "contact"')
+    if JOINT_NAME.fullmatch(classified.base):
+        lines.append(f"base_frame = {json.dumps(classified.base)}   # the URDF link of the "
+                     "origin")
     for p in params:
         lines += ["", f"[parameters.{p.name}]", f"value = {_number(p.value)}", 'unit = "m"']
         if p.latex:
@@ -411,7 +430,7 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
     coupled = _coupled_inputs(classified, wheels, names, rolling, x_exprs, y_exprs, taken)
     for spec in coupled.values():
         lines += ["", f"# steering input {spec['name']}: the angle of joint "
-                  f"{_plain(spec['joint'])}, which other wheels follow through mimic",
+                  f"{_comment(spec['joint'])}, which other wheels follow through mimic",
                   f"[steering.{spec['name']}]", f"x = {json.dumps(spec['x'])}",
                   f"y = {json.dumps(spec['y'])}"]
         if spec["limit"] is not None:
@@ -455,8 +474,14 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
                     lines.append(f"steer_limit = {math.floor(w.steer_limit * 1e9) / 1e9!r}")
         if w.joint is not None and w.joint not in unnamed:
             lines.append(f"joint = {json.dumps(w.joint)}")
+            if w.spin_velocity is not None and w.kind.constrains:
+                lines.append(f"spin_rate_limit = {_number(w.spin_velocity)}   # rad/s, the "
+                             "joint's velocity limit")
         if w.steer_joint is not None and w.steer_joint not in unnamed:
             lines.append(f"steer_joint = {json.dumps(w.steer_joint)}")
             if w.steer_sign < 0:
                 lines.append("steer_joint_reversed = true   # it turns about -z")
+            if w.steer_velocity is not None:
+                lines.append(f"steer_rate_limit = {_number(w.steer_velocity)}   # rad/s, the "
+                             "steering joint's velocity limit")
     return "\n".join(lines) + "\n"

@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import codecs
 import json
 import os
 import re
@@ -64,6 +65,18 @@ def _read(path: Path, source: str) -> bytes:
     return data
 
 
+def _text(data: bytes) -> str:
+    """The file's text: UTF-16 or UTF-32 by their byte-order marks (and UTF-8's), else
+    UTF-8; the XML declaration, whose encoding the text no longer has, is dropped."""
+    for bom, codec in ((codecs.BOM_UTF32_LE, "utf-32"), (codecs.BOM_UTF32_BE, "utf-32"),
+                       (codecs.BOM_UTF8, "utf-8-sig"), (codecs.BOM_UTF16_LE, "utf-16"),
+                       (codecs.BOM_UTF16_BE, "utf-16")):
+        if data.startswith(bom):
+            text = data.decode(codec, errors="replace")
+            return re.sub(r"^\s*<\?xml[^>]*\?>", "", text, count=1)
+    return data.decode("utf-8", errors="replace")
+
+
 def is_xacro(data: bytes) -> bool:
     """Whether a file needs xacro: the namespace, a macro element or a substitution."""
     return _XACRO_MARKUP.search(data) is not None
@@ -79,12 +92,12 @@ def read_urdf(path: Path, xacro_args: Mapping[str, str] | None = None,
     check_xml(data, source)
     xacro_args = dict(xacro_args or {})
     package_dirs = {k: Path(v) for k, v in (package_dirs or {}).items()}
-    if not is_xacro(data):
+    if not is_xacro(_text(data).encode("utf-8")):
         if xacro_args:
             name = next(iter(xacro_args))
             raise SymkinError(f"{source}: --xacro-arg {name}: the file is plain URDF (no "
                               "xacro markup), it has no arguments")
-        return data.decode("utf-8", errors="replace")
+        return _text(data)
     for package, folder in package_dirs.items():
         if not folder.is_dir():
             raise SymkinError(f"--package-dir {package}={folder}: not a folder")

@@ -45,6 +45,10 @@ def test_environment_errors_are_one_line_too(capsys, tmp_path):
     assert code == 2 and err.count("\n") == 1 and str(blocker) in err
     (tmp_path / "gen" / "diffdrive").mkdir(parents=True)
     code, _, err = run(capsys, "check", "diffdrive", "--generated", str(tmp_path / "gen"), "-q")
+    # an empty folder holds no target to check; one named by --targets must be there
+    assert code == 2 and err.count("\n") == 1 and "no file of a target check compares" in err
+    code, _, err = run(capsys, "check", "diffdrive", "--generated", str(tmp_path / "gen"),
+                       "--targets", "numpy", "-q")
     assert code == 2 and "diffdrive_numpy.py: not generated" in err
 
 

@@ -35,9 +35,23 @@ def text_of(model) -> str:
 def params_of(model) -> tuple[str, dict]:
     """(controller name, its ros__parameters) of the rendered file, loaded as YAML."""
     data = yaml.safe_load(text_of(model))
+    manager = data.pop("controller_manager")  # the controller registered by its real type
     ((controller, block),) = data.items()
     assert list(block) == ["ros__parameters"]
+    assert manager == {"ros__parameters": {controller: {"type": REGISTERED[controller]}}}
     return controller, block["ros__parameters"]
+
+
+# the pluginlib classes of ros2_controllers (each controller's plugin description XML)
+REGISTERED = {
+    "diff_drive_controller": "diff_drive_controller/DiffDriveController",
+    "mecanum_drive_controller": "mecanum_drive_controller/MecanumDriveController",
+    "omni_wheel_drive_controller": "omni_wheel_drive_controller/OmniWheelDriveController",
+    "ackermann_steering_controller": "ackermann_steering_controller/AckermannSteeringController",
+    "bicycle_steering_controller": "bicycle_steering_controller/BicycleSteeringController",
+    "tricycle_steering_controller": "tricycle_steering_controller/TricycleSteeringController",
+    "tricycle_controller": "tricycle_controller/TricycleController",
+}
 
 
 def module_of(model, folder):
@@ -69,17 +83,19 @@ def test_every_preset_is_matched_or_refused():
 def test_file_is_yaml_with_a_preamble_and_commented_values(name):
     model = model_of(name)
     text = text_of(model)
-    head = text.split(f"\n{DRIVEN[name]}:\n")[0]
+    head, rest = text.split("\ncontroller_manager:\n")
     assert head.startswith(f"# {model.robot.title}: parameters of the ROS 2 Jazzy controller")
     assert f"(sha256 {text.split('(sha256 ')[1][:16]})" in head and f"preset {name}" in head
     assert "template ros2/ROBOT_ros2_controllers.yaml.jinja" in head
     assert all(line.startswith("#") for line in head.splitlines())
-    for line in text.splitlines():
+    block = rest.split(f"\n{DRIVEN[name]}:\n")[1]
+    for line in block.splitlines():
         if line.startswith("    ") and not line.rstrip().endswith(":") and "  # " not in line:
             raise AssertionError(f"a value without its comment: {line}")
         if line.startswith("    ") and ": " in line.split("  # ")[0]:
             comment = line.split("  # ", 1)[1]
-            assert comment.startswith(("m;", "1;", "rad", "URDF")), line
+            assert comment.startswith(("m;", "1;", "rad", "URDF", "the controller's default",
+                                       "REP-105")), line
             if comment.startswith(("m;", "1;", "rad;")):
                 assert "nominal" in comment or "calibrated" in comment, line
     controller, _ = params_of(model)
@@ -315,7 +331,8 @@ steer_joint = "fork"
     controller, p = params_of(model)
     assert controller == "bicycle_steering_controller"
     assert p == {"traction_joints_names": ["rear_wheel"], "steering_joints_names": ["fork"],
-                 "wheelbase": 1.1, "traction_wheel_radius": 0.3}
+                 "wheelbase": 1.1, "traction_wheel_radius": 0.3,
+                 "base_frame_id": "base_link", "odom_frame_id": "odom"}
     assert "ASSUMED" not in text_of(model)
     mod = module_of(model, tmp_path / "bike")
     traction, steering = _ros_steering_commands(p, 0.9, 0.4, "bicycle")

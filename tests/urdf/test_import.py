@@ -288,7 +288,10 @@ def _ros2(entry_name: str, tmp_path, capsys, path: Path | None = None) -> tuple[
     assert main(["derive", str(path), *_cli_options(entry), "--emit", "ros2", "--out",
                  str(tmp_path), "-q"]) == 0
     (written,) = [Path(line) for line in capsys.readouterr().out.split()]
-    ((controller, block),) = yaml.safe_load(written.read_text()).items()
+    data = yaml.safe_load(written.read_text())
+    registered = data.pop("controller_manager")["ros__parameters"]
+    ((controller, block),) = data.items()
+    assert list(registered) == [controller] and "type" in registered[controller]
     return controller, block["ros__parameters"]
 
 

@@ -5,21 +5,29 @@ controller that drives the robot. Which controller, and its values, is decided h
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from symkin.targets.base import Files, Target, TargetNotApplicable
 from symkin.targets.ros2.controllers import controller_for
 from symkin.targets.ros2.file import render
-from symkin.targets.ros2.values import DISTRIBUTION, Controller, Line, _number
+from symkin.targets.ros2.values import DISTRIBUTION, DISTROS, Controller, Line, _number
 
-__all__ = ["TARGET", "Ros2Target", "render", "controller_for", "Controller", "Line",
-           "DISTRIBUTION", "_number"]
+__all__ = ["TARGET", "Ros2Target", "Ros2Options", "render", "controller_for", "Controller",
+           "Line", "DISTRIBUTION", "DISTROS", "_number"]
+
+
+@dataclass(frozen=True)
+class Ros2Options:
+    ros_distro: str = "jazzy"  # the parameter names of this ROS 2 distribution (DISTROS)
 
 
 class Ros2Target(Target):
     name = "ros2"
     summary = "the parameters of the ros2_controllers controller that drives the robot"
+    Options = Ros2Options
 
-    def files(self, lowered, options) -> Files:
-        return render(lowered.model)
+    def files(self, lowered, options: Ros2Options) -> Files:
+        return render(lowered.model, options.ros_distro)
 
     def applies(self, robot) -> str | None:
         try:

@@ -41,7 +41,7 @@ import math
 
 import sympy as sp
 
-from symkin.derivation.contact import effective_track
+from symkin.derivation.contact import effective_track, layout_centre
 from symkin.derivation.wheels import rolling_row
 from symkin.description.schema import ForwardRule, Robot, Wheel
 from symkin.targets.ros2.steering import _steering
@@ -106,6 +106,12 @@ def controller_for(robot: Robot) -> Controller:
     else:
         raise _refuse(robot, "it has no driven wheel")
     _check_joint_names(robot, controller)
+    frame = robot.base_frame
+    controller.lines += [
+        Line(0, "base_frame_id", _string(frame or "base_link"),
+             "the description's base_frame (the URDF link of its origin)" if frame else
+             "the controller's default: the description names no base_frame"),
+        Line(0, "odom_frame_id", _string("odom"), "REP-105's odometry frame")]
     controller.notes[:0] = _assumed_note(robot, controller)
     controller.notes += _misalignment_notes(robot, values, controller)
     controller.notes += _passive_notes(robot, controller)
@@ -168,6 +174,28 @@ def _misalignment_notes(robot: Robot, values: _Values, controller: Controller) -
     return notes
 
 
+SKID_TOLERANCE = 0.01  # a skid-steer's wheel centre this close to the origin (of the
+# wheelbase and track) is taken as centred: drawings and CAD leave millimetres of asymmetry
+
+
+def _near_centred(robot: Robot, values: _Values) -> tuple[float, float] | None:
+    """(x, y) of the wheels' centre (m) when it is off the origin by at most SKID_TOLERANCE of
+    the wheelbase (along x) and of the track (along y); None when further off, or when the
+    layout is not a skid-steer's at all."""
+    if effective_track(robot, centred=True) is None:
+        return None
+    cx, cy = (values.nom(e) for e in layout_centre(robot))
+    xs = [values.nom(w.x) for w in robot.wheels]
+    ys = [values.nom(w.y) for w in robot.wheels]
+    base, track = max(xs) - min(xs), max(ys) - min(ys)
+    if abs(cx) <= SKID_TOLERANCE * base and abs(cy) <= SKID_TOLERANCE * track:
+        return cx, cy
+    raise _refuse(robot, f"the wheels' centre is at x = {cx:+.4g} m, y = {cy:+.4g} m, beyond "
+                  f"{SKID_TOLERANCE:.0%} of the wheelbase ({base:.4g} m) and track "
+                  f"({track:.4g} m) from the origin: diff_drive_controller's skid-steer "
+                  "odometry is the centre's; put the description's origin there")
+
+
 def _differential(robot: Robot, values: _Values) -> Controller:
     what = "diff_drive_controller"
     for w in robot.wheels:
@@ -191,6 +219,7 @@ def _differential(robot: Robot, values: _Values) -> Controller:
                       "wheel_radius")
     n = len(left)
     offset_x = 0.0
+    c_notes: list[str] = []
     if n == 1:
         a, b = left[0], right[0]
         if not _close(a.x, b.x):
@@ -205,6 +234,9 @@ def _differential(robot: Robot, values: _Values) -> Controller:
         kind = "a differential drive: two driven fixed wheels on one axle"
     else:
         found = effective_track(robot)
+        offset = _near_centred(robot, values) if found is None else None
+        if offset is not None:
+            found = effective_track(robot, centred=True)
         if found is None:
             if robot.forward is not ForwardRule.CONTACT:
                 raise _refuse(robot, f"{n} driven wheels a side turn by slipping, and {what}'s "
@@ -215,6 +247,14 @@ def _differential(robot: Robot, values: _Values) -> Controller:
                           "driven, centred on the origin)")
         track, chi = found
         track_text = f"geometric track T = {values.source(track)} (effective_track)"
+        if offset is not None:
+            offset_x, offset_y = offset
+            note = (f"The wheels' centre is at x = {offset_x * 1e3:+.3g} mm, y = "
+                    f"{offset_y * 1e3:+.3g} mm from the description's origin (within "
+                    f"{SKID_TOLERANCE:.0%} of the wheelbase and track, an asymmetry of the "
+                    "layout): wheel_separation and its multiplier are those of the layout "
+                    "about that centre, whose motion the controller's odometry reports.")
+            c_notes.append(note)
         kind = (f"a skid-steer: {n} driven fixed wheels on each side, every one rolling along x, "
                 "the contact model's effective track")
     radius = driven[0].wheel.radius
@@ -224,9 +264,11 @@ def _differential(robot: Robot, values: _Values) -> Controller:
         since="4.0.0",
         humble=("Humble: the same names; Humble also declares wheels_per_side (unused there, "
                 f"removed for Jazzy by ros2_controllers #958), which would be {n}: the "
-                "controller counts each side's names."))
+                "controller counts each side's names."),
+        humble_lines=[Line(0, "wheels_per_side", str(n), "Humble only (unused there)")])
     if not _close(offset_x, 0):
         c.notes.append(_axle_note(offset_x, "the axle's centre"))
+    c.notes += c_notes
     for side, wheels in (("left", left), ("right", right)):
         c.lines.append(Line(0, f"{side}_wheel_names", _strings([_joint(g.wheel) for g in wheels]),
                             "URDF joints, " + _joint_comment([g.wheel for g in wheels])))
@@ -249,6 +291,7 @@ def _differential(robot: Robot, values: _Values) -> Controller:
         else:
             text += ", nominal"
     c.lines.append(Line(0, "wheel_separation_multiplier", _number(multiplier), text))
+    _twist_limits(c, values, driven, values.nom(chi * track))
     for side, wheels in (("left", left), ("right", right)):
         ratios = [values.cal(g.wheel.radius) / values.nom(g.wheel.radius) for g in wheels]
         names = values.calibrated_names(sum((g.wheel.radius for g in wheels), sp.Integer(0)))
@@ -265,6 +308,25 @@ def _differential(robot: Robot, values: _Values) -> Controller:
         c.lines.append(Line(0, f"{side}_wheel_radius_multiplier",
                             _number(sum(ratios) / len(ratios)), text))
     return c
+
+
+def _twist_limits(c: Controller, values: _Values, driven: list[_Geometry],
+                  separation: float) -> None:
+    """diff_drive_controller's linear.x and angular.z velocity limits from the driven joints'
+    velocity limits (rad/s): |v| <= r w_max (turning on the spot: |omega| <= 2 r w_max /
+    separation, the effective track for a skid-steer), when every driven joint has one."""
+    rates = [g.wheel.spin_rate_limit for g in driven]
+    if any(rate is None for rate in rates):
+        return
+    rate, radius = min(rates), values.nom(driven[0].wheel.radius)
+    source = f"the driven joints' velocity limit {_g(rate)} rad/s (spin_rate_limit)"
+    for axis, key, limit, how in (("linear", "x", radius * rate, "m/s; r w_max, "),
+                                  ("angular", "z", 2 * radius * rate / separation,
+                                   "rad/s; 2 r w_max / separation, ")):
+        c.lines += [Line(0, axis), Line(1, key),
+                    Line(2, "has_velocity_limits", "true"),
+                    Line(2, "max_velocity", _number(limit), how + source),
+                    Line(2, "min_velocity", _number(-limit), "the same backwards")]
 
 
 def _swedish(robot: Robot, values: _Values) -> Controller:
@@ -330,7 +392,7 @@ def _mecanum(robot: Robot, values: _Values, driven: list[_Geometry]) -> Controll
                           "(lx + ly from the front-left wheel): its rollers or its spin "
                           "direction are the other way round")
     c = Controller(
-        name=what, plugin="mecanum_drive_controller/MecanumDriveController",
+        name=what, plugin="mecanum_drive_controller/MecanumDriveController", humble_verified=False,
         why=("four driven mecanum wheels (rollers at 45 deg), one at each corner, whose rolling "
              "rows are the controller's (v_front_left = vx - vy - (lx + ly) omega and so on)"),
         source="mecanum_drive_controller/src/mecanum_drive_controller.yaml",
@@ -381,6 +443,7 @@ def _omni(robot: Robot, values: _Values, driven: list[_Geometry]) -> Controller:
                           f"assumes {_deg(step)} between neighbours")
     c = Controller(
         name=what, plugin="omni_wheel_drive_controller/OmniWheelDriveController",
+        humble_verified=False,
         why=(f"{len(driven)} driven omniwheels (rollers at 0) equally spaced on a circle about "
              "the origin, each rolling clockwise about the centre at positive speed"),
         source="omni_wheel_drive_controller/src/omni_wheel_drive_controller_parameters.yaml",

@@ -23,20 +23,28 @@ def _wrap(paragraphs: list[str]) -> list[str]:
     return lines
 
 
-def _header(model: KinematicModel, c: Controller) -> tuple[list[str], list[str]]:
+def _header(model: KinematicModel, c: Controller, distro: str) -> tuple[list[str], list[str]]:
     """The preamble's comment paragraphs after the provenance, wrapped: those before the
-    template's controller_manager snippet and those after it."""
+    controller_manager block and those after the controller's."""
     robot = model.robot
     added = ", the release that added it" if c.added else ""
-    before = [
-        f"Controller: {c.plugin}, chosen by the robot's structure: {c.why}.",
-        f"Parameter names, units and joint order as in {c.source} of ros2_controllers "
-        f"(github.com/{REPOSITORY}, branch jazzy): ROS 2 {DISTRIBUTION}, ros2_controllers "
-        f"{c.since} or later{added}.",
-    ]
-    if c.humble:
-        before.append(c.humble)
-    before.append("Register the controller in controller_manager's parameters:")
+    before = [f"Controller: {c.plugin}, chosen by the robot's structure: {c.why}."]
+    if distro == "jazzy":
+        before.append(f"Parameter names, units and joint order as in {c.source} of "
+                      f"ros2_controllers (github.com/{REPOSITORY}, branch jazzy): ROS 2 "
+                      f"{DISTRIBUTION}, ros2_controllers {c.since} or later{added}.")
+        if c.humble:
+            before.append(c.humble + " Or give --ros-distro humble.")
+    elif c.humble_verified:
+        before.append(f"Parameter names for ROS 2 Humble (--ros-distro humble): {c.source} "
+                      f"of ros2_controllers (github.com/{REPOSITORY}) with Humble's names; "
+                      "Jazzy's are the default of symkin derive.")
+    else:
+        before.append(f"ROS 2 Humble (--ros-distro humble): {c.name}'s names as in Jazzy "
+                      f"({c.source}); symkin has not read a Humble parameter file of it, so "
+                      "check that your Humble ros2_controllers has the controller.")
+    before.append("The controller_manager block registers the controller (its type); merge "
+                  "it with your controller_manager parameters (update_rate, ...).")
     after = []
     if robot.calibration:
         given = ", ".join(f"{k} = " + (_deg(float(v)) if robot.parameter(k).unit == "rad"
@@ -48,14 +56,16 @@ def _header(model: KinematicModel, c: Controller) -> tuple[list[str], list[str]]
     return _wrap(before), [line for text in after for line in ["", *_wrap([text])]]
 
 
-def render(model: KinematicModel) -> list[tuple[str, str]]:
-    """[(file name, text)] of the controller's parameters; TargetNotApplicable if no
-    controller of ros2_controllers drives the robot."""
+def render(model: KinematicModel, distro: str = "jazzy") -> list[tuple[str, str]]:
+    """[(file name, text)] of the controller's parameters for ROS 2 ``distro`` (``DISTROS``);
+    TargetNotApplicable if no controller of ros2_controllers drives the robot."""
     controller = controller_for(model.robot)
     info = provenance(model)
-    before, after = _header(model, controller)
+    before, after = _header(model, controller, distro)
     return [render_template(
         "ros2", "ROBOT_ros2_controllers.yaml.jinja", model.robot.name,
         info=info, title=model.robot.title, robot=model.robot.name, source=info["source"],
-        distribution=DISTRIBUTION, controller=controller, before=before, after=after,
+        distribution=distro.capitalize(), controller=controller, before=before, after=after,
+        lines=controller.for_distro(distro),
+        flag="" if distro == "jazzy" else f" --ros-distro {distro}",
     )]

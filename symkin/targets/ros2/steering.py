@@ -144,6 +144,22 @@ def _limit_note(robot: Robot, values: _Values, c: Controller) -> None:
                        "parameter for them; set them as the steering joints' limits.")
 
 
+# Humble's steering_controllers_library and controllers: Jazzy's key -> Humble's, per kind
+_HUMBLE_NAMES = {
+    "": {"traction_joints_names": "rear_wheels_names",
+         "steering_joints_names": "front_wheels_names"},
+    "ackermann": {"traction_track_width": "rear_wheel_track",
+                  "steering_track_width": "front_wheel_track",
+                  "traction_wheels_radius": "rear_wheels_radius"},
+    "tricycle": {"traction_track_width": "wheel_track",
+                 "traction_wheels_radius": "rear_wheels_radius"},
+    "bicycle": {"traction_wheel_radius": "rear_wheel_radius"},
+}
+# the radius of the steered wheels, which Humble's parameter files also declare
+_HUMBLE_FRONT_RADIUS = {"ackermann": "front_wheels_radius", "tricycle": "front_wheels_radius",
+                        "bicycle": "front_wheel_radius"}
+
+
 def _library_controller(kind: str, why: str, humble: str) -> Controller:
     """A controller of steering_controllers_library (``kind``: ackermann, tricycle, bicycle)."""
     name = f"{kind}_steering_controller"
@@ -151,10 +167,28 @@ def _library_controller(kind: str, why: str, humble: str) -> Controller:
         name=name, plugin=f"{name}/{kind.capitalize()}SteeringController", why=why,
         source=("steering_controllers_library/src/steering_controllers_library.yaml and "
                 f"{name}/src/{name}.yaml"),
-        since="4.24.0", humble=_STEERING_HUMBLE.format(extra=humble))
+        since="4.24.0", humble=_STEERING_HUMBLE.format(extra=humble),
+        humble_names={**_HUMBLE_NAMES[""], **_HUMBLE_NAMES[kind]},
+        humble_lines=[Line(0, "front_steering", "true", "the steered wheels are the front "
+                           "ones (Humble's steering_controllers_library)")])
+
+
+def _humble_front_radius(c: Controller, values: _Values, steered: Wheel) -> None:
+    kind = c.name.removesuffix("_steering_controller")
+    value, text = values.value(steered.radius)
+    c.humble_lines.append(Line(0, _HUMBLE_FRONT_RADIUS[kind], _number(value),
+                               f"m; the steered wheels' radius, {text}"))
 
 
 def _library_notes(robot: Robot, values: _Values, c: Controller) -> Controller:
+    rates = [f"{w.name} {_g(w.spin_rate_limit)} rad/s" for w in robot.driven
+             if w.spin_rate_limit is not None]
+    rates += [f"steering {w.name} {_g(w.steer_rate_limit)} rad/s" for w in robot.steered
+              if w.steer_rate_limit is not None]
+    if rates:
+        c.notes.append(f"Joint velocity limits ({', '.join(rates)}): {c.name} takes limits "
+                       "on the commanded twist (linear.x, angular.z) only from ros2_controllers "
+                       "releases after 4.x; the joints' own limits are ros2_control's.")
     c.notes.append("Steering joints: a positive position turns the robot towards +z (REP-103), "
                    "as symkin's steering angles do; the controller commands traction joints in "
                    "rad/s (speed / radius).")
@@ -181,6 +215,7 @@ def _tricycle_steering(robot: Robot, values: _Values, front: _Geometry,
     c.lines.append(Line(0, "traction_track_width", _number(value),
                         f"m; left wheel y - right wheel y = {text}"))
     _radius(c, "traction_wheels_radius", _traction_radius(robot, values, fixed))
+    _humble_front_radius(c, values, front.wheel)
     return _library_notes(robot, values, c)
 
 
@@ -193,6 +228,7 @@ def _bicycle_steering(robot: Robot, values: _Values, front: _Geometry,
     _steering_lines(c, [rear.wheel], [front.wheel], "")
     _wheelbase(c, values, front.wheel, axle)
     _radius(c, "traction_wheel_radius", values.value(rear.wheel.radius))
+    _humble_front_radius(c, values, front.wheel)
     return _library_notes(robot, values, c)
 
 
@@ -227,6 +263,7 @@ def _ackermann_steering(robot: Robot, values: _Values, steered: list[_Geometry],
     c.lines.append(Line(0, "steering_track_width", _number(value),
                         f"m; front left wheel y - front right wheel y = {text}"))
     _radius(c, "traction_wheels_radius", _traction_radius(robot, values, fixed))
+    _humble_front_radius(c, values, front_left.wheel)
     c.notes.append("The controller steers each front wheel to its exact-Ackermann angle "
                    "(steering_odometry.cpp, get_commands), which is this description's "
                    "geometry" + (": from wheelbase and steering_track_width, the angles "
@@ -286,11 +323,20 @@ def _tricycle_controller(robot: Robot, values: _Values, front: _Geometry,
     value, text = values.value(w.radius)
     c.lines.append(Line(0, "wheel_radius", _number(value),
                         f"m; radius of the steered driven wheel = {text}"))
-    if w.steer_limit is not None and w.steer is not None:
+    if w.spin_rate_limit is not None:
+        c.lines.append(Line(0, "traction"))
+        c.lines.append(Line(1, "max_velocity", _number(w.spin_rate_limit), "rad/s; the "
+                            "traction joint's velocity limit (spin_rate_limit); both directions"))
+    if (w.steer_limit is not None and w.steer is not None) or w.steer_rate_limit is not None:
         c.lines.append(Line(0, "steering"))
+    if w.steer_limit is not None and w.steer is not None:
         value, text = values.value(w.steer_limit)
         c.lines.append(Line(1, "max_position", _number(value), f"rad; steer_limit of wheel "
                             f"{w.name}, {_deg(value)} = {text}; both directions"))
+    if w.steer_rate_limit is not None:
+        c.lines.append(Line(1, "max_velocity", _number(w.steer_rate_limit), "rad/s; the "
+                            "steering joint's velocity limit (steer_rate_limit); both "
+                            "directions"))
     c.notes.append("The controller commands the traction joint at v / (r cos(steering)) rad/s "
                    "and the steering joint at atan(omega wheelbase / v), positive towards +z "
                    "(REP-103), as symkin's steering angle (tricycle_controller.cpp, "

@@ -14,6 +14,7 @@ from symkin.description.schema import Robot, Wheel
 from symkin.targets.base import TargetNotApplicable
 
 DISTRIBUTION = "Jazzy"
+DISTROS = ("jazzy", "humble")  # what --ros-distro takes
 REPOSITORY = "ros-controls/ros2_controllers"
 WIDTH = 96  # comment lines are wrapped to this many columns
 _EPS = 1e-9
@@ -49,6 +50,17 @@ class Controller:
     joints: list[str] = field(default_factory=list)  # every joint name written, in order
     notes: list[str] = field(default_factory=list)
     humble: str = ""  # how Humble's parameters differ, if they do
+    # Humble's names for Jazzy's keys that differ, and the lines Humble needs besides
+    humble_names: dict[str, str] = field(default_factory=dict)
+    humble_lines: list[Line] = field(default_factory=list)
+    humble_verified: bool = True  # Humble's parameter file was read for this controller
+
+    def for_distro(self, distro: str) -> list[Line]:
+        """The parameter lines for ROS 2 ``distro`` (``jazzy`` or ``humble``)."""
+        if distro == "jazzy":
+            return list(self.lines)
+        return [Line(line.depth, self.humble_names.get(line.key, line.key), line.value,
+                     line.comment) for line in self.lines] + self.humble_lines
 
 
 def _refuse(robot: Robot, why: str) -> TargetNotApplicable:
