@@ -19,7 +19,7 @@ from symkin.urdf.found import FoundWheel
 from symkin.urdf.tree import Joint, UrdfTree, shape_of
 from symkin.wheels import WheelType
 
-__all__ = ["fixed_castors", "SKID", "touch"]
+__all__ = ["fixed_castors", "fixed_wheel_bottoms", "SKID", "touch"]
 
 SKID = 0.3  # m: a ground-touching box wider than this is a bumper, not a skid
 _CASTOR_WORDS = re.compile(r"cast[eo]r|ball|skid|caster|support", re.IGNORECASE)
@@ -52,17 +52,34 @@ def _bottom(rotation: np.ndarray, center: np.ndarray, shape) -> tuple[float, flo
     return bottom, extent, max(float(center[2]) - bottom, 1e-3)
 
 
+def _fixed_leaves(tree: UrdfTree, joints: list[Joint]):
+    """(joint, shape) of each leaf link on a fixed joint with a sphere, box or cylinder."""
+    for joint in joints:
+        if joint.type != "fixed" or tree.children.get(joint.child):
+            continue
+        shape, _ = shape_of(tree, joint.child, ("sphere", "box", "cylinder"))
+        if shape is not None:
+            yield joint, shape
+
+
+def fixed_wheel_bottoms(tree: UrdfTree, joints: list[Joint], base: str) -> list[float]:
+    """The lowest points (z, m) of wheel-shaped links on fixed joints (cylinders about a
+    horizontal axis): a drive wheel declared fixed still stands on the ground."""
+    out = []
+    for joint, shape in _fixed_leaves(tree, joints):
+        rotation, position = tree.pose(joint.child, base)
+        axis = rotation @ shape.rotation @ np.array([0.0, 0.0, 1.0])
+        if shape.kind == "cylinder" and abs(float(axis[2])) < 0.5:
+            out.append(_bottom(rotation, position + rotation @ shape.xyz, shape)[0])
+    return out
+
+
 def fixed_castors(tree: UrdfTree, joints: list[Joint], base: str, ground: float,
                   notes: list[str]) -> list[FoundWheel]:
     """The castors on fixed joints (see the module docstring), with a note for every
     castor-like body."""
     out = []
-    for joint in joints:
-        if joint.type != "fixed" or tree.children.get(joint.child):
-            continue
-        shape, _ = shape_of(tree, joint.child, ("sphere", "box", "cylinder"))
-        if shape is None:
-            continue
+    for joint, shape in _fixed_leaves(tree, joints):
         rotation, position = tree.pose(joint.child, base)
         center = position + rotation @ shape.xyz
         bottom, extent, radius = _bottom(rotation, center, shape)

@@ -36,7 +36,7 @@ import numpy as np
 
 from symkin.errors import SymkinError
 from symkin.urdf import account, inputs
-from symkin.urdf.castors import fixed_castors, touch
+from symkin.urdf.castors import fixed_castors, fixed_wheel_bottoms, touch
 from symkin.urdf.found import Classified, FoundWheel, deg
 from symkin.urdf.steering import couple, mimic_line, steer, vertical_above
 from symkin.urdf.tree import ROUNDING, STEP, Geometry, Joint, UrdfTree, shape_of
@@ -281,7 +281,8 @@ def classify(tree: UrdfTree, *, base: str | None = None,
                           f"horizontal axis with a cylinder or sphere below it{hint}")
     # the ground plane: the wheels' lowest points; a round link on a horizontal joint above it
     # (an arm's shoulder, a spinning sensor) is not a wheel
-    ground = min(c.center[2] - c.shape.radius for c in candidates)
+    ground = min([c.center[2] - c.shape.radius for c in candidates]
+                 + fixed_wheel_bottoms(tree, joints, base))
     touching = []
     for c in candidates:
         height = c.center[2] - c.shape.radius - ground
@@ -299,10 +300,12 @@ def classify(tree: UrdfTree, *, base: str | None = None,
     rounded: dict[str, list[str]] = {}  # what rounding of the written rpy did, to which joints
     swivels: set[str] = set()  # the vertical-axis joints above wheels
     actuated = _effective_actuation(tree)
+    own_notes: dict[str, list[str]] = {}  # each wheel's decisions, kept if the wheel is
     for c in sorted(touching, key=lambda c: c.joint.index):
-        wheel = _wheel(tree, c, rounded, notes, warnings)
-        vertical = _between(tree, c, base, axes, notes, warnings)
-        joint = steer(tree, wheel, vertical, base, axes, (steered, castors), actuated, notes,
+        mine = own_notes.setdefault(c.joint.name, [])
+        wheel = _wheel(tree, c, rounded, mine, warnings)
+        vertical = _between(tree, c, base, axes, mine, warnings)
+        joint = steer(tree, wheel, vertical, base, axes, (steered, castors), actuated, mine,
                       warnings)
         if joint is not None:
             swivels.add(joint)
@@ -319,6 +322,8 @@ def classify(tree: UrdfTree, *, base: str | None = None,
     account.sides(wheels, warnings)
     with_collision = {c.joint.name for c in touching if c.where == "collision"}
     kept, virtual = split_virtual(tree, wheels, with_collision, notes)
+    # the model's wheels' own decisions (a left-out wheel's would only confuse)
+    notes += [n for w in kept for n in own_notes.get(w.name, [])]
     left_out = {j for w in wheels if w not in kept for j in (w.joint, w.steer_joint) if j}
     wheels = kept
     inputs_ = couple(tree, wheels, virtual, notes, warnings)

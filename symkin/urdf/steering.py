@@ -77,6 +77,8 @@ def steer(tree: UrdfTree, wheel: FoundWheel, vertical: list[Joint], base: str,
                      f"joint {joint.name} above it: {why}), offset {offset:.6g} m")
         return joint.name
     wheel.type, wheel.steer_joint = WheelType.STEERED, joint.name
+    by = "its own joint (the wheel link is its child)" if joint.name == label else \
+        f"joint {joint.name}"
     wheel.steer_sign = 1 if axis[2] > 0 else -1
     wheel.steer_velocity = joint.velocity
     if lean > ROUNDING:
@@ -95,10 +97,9 @@ def steer(tree: UrdfTree, wheel: FoundWheel, vertical: list[Joint], base: str,
         wheel.steer_limit = min(limit, math.pi)
         note = f" (the smaller of {joint.lower:g}, {joint.upper:g})" \
             if abs(joint.lower) != abs(joint.upper or 0.0) else ""
-        notes.append(f"joint {label}: steered by joint {joint.name}, limit "
-                     f"{limit:.6g} rad{note}")
+        notes.append(f"joint {label}: steered by {by}, limit {limit:.6g} rad{note}")
     else:
-        notes.append(f"joint {label}: steered by joint {joint.name} (no limit, {why})")
+        notes.append(f"joint {label}: steered by {by} (no limit, {why})")
     if wheel.steer_sign < 0:
         warnings.append(f"joint {joint.name} turns about -z: its position is minus the "
                         "steering angle (counter-clockwise positive, REP-103), and a ROS 2 "

@@ -55,6 +55,6 @@ def split_virtual(tree: UrdfTree, wheels: list[FoundWheel], touching: set[str],
         return [w for w in wheels if w in virtual or w not in followers], {}
     for v in virtual:
         notes.append(f"joint {v.name}: a virtual wheel (no collision shape, followed through "
-                     "<mimic>) the file does not command: left out of the model, the real "
+                     "mimic) the file does not command: left out of the model, the real "
                      "wheels are")
     return real, {v.steer_joint: v for v in virtual if v.steer_joint is not None}
