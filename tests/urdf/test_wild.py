@@ -299,8 +299,8 @@ def test_a_near_symmetric_skid_steer_is_accepted_with_its_asymmetry(tmp_path, ca
 def test_utf16_files_and_names_in_any_script_are_read_as_written(tmp_path):
     body = _wheel("räder_links", "base_link", "0 0.2 0") + \
         _wheel("колесо_право", "base_link", "0 -0.2 0")
-    text = f'<?xml version="1.0" encoding="UTF-16"?>\n<robot name="u16bot"><link name="base_link"/>' \
-           f"{body}</robot>"
+    text = ('<?xml version="1.0" encoding="UTF-16"?>\n<robot name="u16bot">'
+            f'<link name="base_link"/>{body}</robot>')
     path = tmp_path / "u16.urdf"
     path.write_bytes(text.encode("utf-16"))
     robot, imported = load_urdf(path)
