@@ -52,6 +52,7 @@ _WHEEL_KEYS = {
     "name", "type", "label", "alpha", "l", "x", "y", "beta", "radius", "gamma", "offset",
     "driven", "delta", "steer_input", "steer_limit", "steer_angle", "physics", "joint",
     "steer_joint", "steer_joint_reversed", "spin_rate_limit", "steer_rate_limit",
+    "transmission_reduction",
 }
 # a URDF joint name as ROS 2 uses it (a name with namespaces)
 JOINT_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_./:-]{0,99}")
@@ -427,6 +428,12 @@ def _parse_wheel(
         raise ctx.fail(f"{where}.steer_joint_reversed", "needs the steer_joint it describes")
     rates = {key: _rate(ctx, table, key, where) for key in ("spin_rate_limit",
                                                             "steer_rate_limit")}
+    reduction = table.get("transmission_reduction")
+    if reduction is not None and (isinstance(reduction, bool) or not isinstance(
+            reduction, int | float) or not 0 < abs(reduction) <= 1e3):
+        raise ctx.fail(f"{where}.transmission_reduction", f"{reduction!r}: expected a non-zero "
+                       "number within +-1000 (actuator turns per wheel turn)")
+    rates["transmission_reduction"] = None if reduction is None else float(reduction)
     if rates["steer_rate_limit"] is not None and not kind.steers:
         raise ctx.fail(f"{where}.steer_rate_limit", f"a {wtype.value} wheel is not steered")
     wheel = Wheel(

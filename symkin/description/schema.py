@@ -125,6 +125,9 @@ class Wheel:
     # velocity>); None: not given
     spin_rate_limit: float | None = None
     steer_rate_limit: float | None = None
+    # actuator turns per turn of the spin joint (a URDF transmission's mechanical reduction;
+    # negative: the actuator turns the other way); None: not given
+    transmission_reduction: float | None = None
 
     @property
     def steering(self) -> sp.Expr | None:

@@ -70,6 +70,7 @@ class Imported:
     name: str
     text: str  # the description TOML
     warnings: tuple[str, ...]
+    joints: tuple[str, ...] = ()  # the URDF joint of each [[wheels]] table, in order
 
 
 def import_description(path: Path, options: ImportOptions | None = None) -> Imported:
@@ -96,7 +97,8 @@ def import_description(path: Path, options: ImportOptions | None = None) -> Impo
         raise SymkinError(f"{path}: {exc}") from None
     text = describe(tree, classified, name=name, source=path.name,
                     command=options.command(path))
-    return Imported(name, text, tuple(classified.warnings))
+    return Imported(name, text, tuple(classified.warnings),
+                    tuple(w.name for w in classified.wheels))
 
 
 def load_urdf(path: Path, options: ImportOptions | None = None) -> tuple[Robot, Imported]:
@@ -104,5 +106,22 @@ def load_urdf(path: Path, options: ImportOptions | None = None) -> tuple[Robot, 
     from symkin.description.loader import parse_robot
 
     imported = import_description(path, options)
-    robot = parse_robot(tomllib.loads(imported.text), str(path))
+    try:
+        robot = parse_robot(tomllib.loads(imported.text), str(path))
+    except SymkinError as exc:  # in the file's terms: the URDF joint, not the table
+        raise SymkinError(_in_urdf_terms(str(exc), imported)) from None
     return dataclasses.replace(robot, imported=imported.text), imported
+
+
+def _in_urdf_terms(message: str, imported: Imported) -> str:
+    """A description error about ``wheels[N] (name).field`` said of the wheel's URDF joint."""
+    import re
+
+    def joint(match: re.Match) -> str:
+        index = int(match.group(1))
+        if index >= len(imported.joints):
+            return match.group(0)
+        field = f" {match.group(2)[1:]}" if match.group(2) else ""
+        return f"joint {imported.joints[index]}{field} (wheel {index + 1} as imported)"
+
+    return re.sub(r"wheels\[(\d+)\](?: \([^)]*\))?(\.[a-z_]+)?", joint, message)

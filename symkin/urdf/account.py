@@ -22,16 +22,20 @@ from symkin.urdf.found import FoundWheel
 from symkin.urdf.tree import UrdfTree
 from symkin.wheels import WheelType
 
-__all__ = ["unmatched_names", "sides", "swedish_hint", "require_determined", "MAX_LISTED"]
+__all__ = ["unmatched_names", "sides", "swedish_hint", "require_determined", "listed",
+           "MAX_LISTED"]
 
 MAX_LISTED = 8  # wheels, names or skipped joints a message lists before "and N more"
+MAX_ITEM = 160  # characters of one listed item (a joint name may have thousands)
 _SWEDISH_WORDS = re.compile(r"mecanum|omni|swedish|roller", re.IGNORECASE)
 _SIDES = {"left": "left", "right": "right", "fl": "left", "rl": "left", "bl": "left",
           "ml": "left", "fr": "right", "rr": "right", "br": "right", "mr": "right"}
 
 
-def _listed(items: list[str]) -> str:
-    head = items[:MAX_LISTED]
+def listed(items: list[str]) -> str:
+    """``items`` joined by commas, the first MAX_LISTED of them (each cut at MAX_ITEM
+    characters), and how many more."""
+    head = [i if len(i) <= MAX_ITEM else i[:MAX_ITEM - 3] + "..." for i in items[:MAX_LISTED]]
     more = len(items) - len(head)
     return ", ".join(head) + (f" and {more} more" if more else "")
 
@@ -47,7 +51,7 @@ def unmatched_names(tree: UrdfTree, warnings: list[str]) -> list[str]:
         out.append(f"{name!r}" + (f" (did you mean {near[0]!r}?)" if near else ""))
     if out:
         warnings.append(f"ros2_control/transmission joint{'s' * (len(out) > 1)} "
-                        f"{_listed(out)} match{'es' * (len(out) == 1)} no joint of the file")
+                        f"{listed(out)} match{'es' * (len(out) == 1)} no joint of the file")
     return out
 
 
@@ -83,7 +87,7 @@ def swedish_hint(tree: UrdfTree, wheels: list[FoundWheel], swedish: bool,
             named.append(w.name)
     directions = {round(math.remainder(w.psi, math.pi), 6) for w in rolling}
     if named:
-        warnings.append(f"joint{'s' * (len(named) > 1)} {_listed(named)}: names or meshes "
+        warnings.append(f"joint{'s' * (len(named) > 1)} {listed(named)}: names or meshes "
                         "say mecanum or omni, imported as plain wheels (no --swedish): give "
                         "--swedish ANGLE (the mecanum X pattern) or --swedish JOINT=ANGLE if "
                         "they have rollers")
@@ -152,11 +156,11 @@ def require_determined(wheels: list[FoundWheel], unmatched: list[str], skipped: 
             "other wheels allow is not seen by any driven wheel's speed)")
     if problem is None:
         return
-    parts = [problem, "wheels found: " + _listed([_wheel_line(w) for w in wheels])]
+    parts = [problem, "wheels found: " + listed([_wheel_line(w) for w in wheels])]
     if unmatched:
         parts.append("ros2_control/transmission joints matching no joint: " +
-                     _listed(unmatched))
+                     listed(unmatched))
     if skipped:
-        parts.append("skipped: " + _listed(skipped))
+        parts.append("skipped: " + listed(skipped))
     parts.append("give --driven JOINT,... to choose the driven wheels")
     raise SymkinError("; ".join(parts))

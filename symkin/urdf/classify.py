@@ -96,7 +96,7 @@ def _choose_base(tree: UrdfTree, base: str | None, notes: list[str]) -> str:
     if base is not None:
         if base not in tree.links:
             raise SymkinError(f"--base {base}: no such link (links: "
-                              f"{', '.join(list(tree.links)[:8])}...)")
+                              f"{account.listed(list(tree.links))})")
         notes.append(f"base frame: link {base} (--base; x forward, y left, z up)")
         return base
     link = tree.root
@@ -314,7 +314,7 @@ def classify(tree: UrdfTree, *, base: str | None = None,
         for name in names:
             if name not in swivels:
                 raise SymkinError(f"{option} {name}: not a vertical-axis joint above a wheel "
-                                  f"(those are: {', '.join(sorted(swivels)) or 'none'})")
+                                  f"(those are: {account.listed(sorted(swivels)) or 'none'})")
     notes[1:1] = [f"rpy {what} (written rounded, as 1.57 for pi/2): {', '.join(where)}"
                   for what, where in tree.rounded.items()]
     notes[1:1] = [f"joints {', '.join(names)}: {what} (rounding of the written rpy), taken "

@@ -474,6 +474,10 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
                     lines.append(f"steer_limit = {math.floor(w.steer_limit * 1e9) / 1e9!r}")
         if w.joint is not None and w.joint not in unnamed:
             lines.append(f"joint = {json.dumps(w.joint)}")
+            if w.joint in tree.reductions:
+                reduction, actuator = tree.reductions[w.joint]
+                lines.append(f"transmission_reduction = {_number(reduction)}   # actuator "
+                             f"{_comment(actuator) or '(unnamed)'} turns per wheel turn")
             if w.spin_velocity is not None and w.kind.constrains:
                 lines.append(f"spin_rate_limit = {_number(w.spin_velocity)}   # rad/s, the "
                              "joint's velocity limit")

@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from symkin.errors import SymkinError
+from symkin.urdf.account import listed
 from symkin.urdf.found import FoundWheel
 from symkin.urdf.steering import mimic_line
 from symkin.urdf.tree import UrdfTree
@@ -28,7 +29,7 @@ def drive(tree: UrdfTree, wheels: list[FoundWheel], driven: Sequence[str] | None
         for name in driven:
             if name not in joints:
                 raise SymkinError(f"--driven {name}: not a wheel joint (wheel joints: "
-                                  f"{', '.join(sorted(joints)) or 'none'})")
+                                  f"{listed(sorted(joints)) or 'none'})")
         chosen = set(driven)
         how = "--driven"
     elif tree.actuated is not None:
@@ -76,7 +77,7 @@ def rollers(wheels: list[FoundWheel], swedish: Mapping[str, str], notes: list[st
     for name in swedish:
         if name != "*" and name not in by_joint:
             raise SymkinError(f"--swedish {name}: not a wheel joint (wheel joints: "
-                              f"{', '.join(sorted(by_joint))})")
+                              f"{listed(sorted(by_joint))})")
     for w in wheels:
         text = swedish.get(w.joint or "", None)
         if text is None and pattern is not None and w.kind.constrains:
@@ -107,7 +108,7 @@ def order(wheels: list[FoundWheel], given: Sequence[str] | None, notes: list[str
     unknown = [n for n in given if n not in names]
     if unknown:
         raise SymkinError(f"--wheel-order {unknown[0]}: not a wheel (wheels: "
-                          f"{', '.join(names)})")
+                          f"{listed(list(names))})")
     if len(set(given)) != len(given):
         raise SymkinError("--wheel-order names a wheel twice")
     rest = [w for w in by_index if w.name not in given]

@@ -337,3 +337,31 @@ def test_check_generated_checks_the_targets_the_folder_holds(tmp_path, capsys):
     out, err = capsys.readouterr()
     assert "checking numpy (the targets in" in err and "not generated there: casadi" in err
     assert out.splitlines()[-1].strip().startswith("all") and "pass" in out.splitlines()[-1]
+
+
+def test_transmission_reductions_and_their_signs_reach_the_ros2_file(tmp_path, capsys):
+    body = _wheel("left", "base_link", "0 0.2 0") + _wheel("right", "base_link", "0 -0.2 0")
+    gears = "".join(f"""
+  <transmission name="t_{side}"><plugin>transmission_interface/SimpleTransmission</plugin>
+    <actuator name="{side}_motor" role="actuator1"/>
+    <joint name="{side}_joint" role="joint1"><mechanical_reduction>{n}</mechanical_reduction>
+    </joint></transmission>""" for side, n in (("left", 30), ("right", -30)))
+    control = f'<ros2_control name="c" type="system">{gears}' + "".join(
+        f'<joint name="{s}_joint"><command_interface name="velocity"/></joint>'
+        for s in ("left", "right")) + "</ros2_control>"
+    path = _write(tmp_path, body, control)
+    robot, imported = load_urdf(path)
+    assert [w.transmission_reduction for w in robot.wheels] == [30.0, -30.0]
+    assert "transmission_reduction = -30   # actuator right_motor turns per wheel turn" in \
+        imported.text
+    _, _, _ = _ros2([str(path)], tmp_path / "o", capsys)
+    text = next((tmp_path / "o").glob("*/*.yaml")).read_text()
+    assert "left_joint 30, right_joint -30" in " ".join(text.split())
+
+
+def test_long_lists_in_a_refusal_stay_short(tmp_path, capsys):
+    body = "".join(_wheel("w" * 200 + str(i), "base_link", f"0 {0.1 * i - 1} 0")
+                   for i in range(30))
+    assert main(["import", str(_write(tmp_path, body)), "--driven", "nope"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and len(err) < 2000 and "and 22 more" in err

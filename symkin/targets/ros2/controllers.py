@@ -113,6 +113,15 @@ def controller_for(robot: Robot) -> Controller:
              "the controller's default: the description names no base_frame"),
         Line(0, "odom_frame_id", _string("odom"), "REP-105's odometry frame")]
     controller.notes[:0] = _assumed_note(robot, controller)
+    geared = [f"{_joint(w)} {_g(w.transmission_reduction)}" for w in robot.driven
+              if w.transmission_reduction is not None]
+    if geared:
+        controller.notes.append(
+            f"Transmissions (actuator turns per wheel turn, the URDF's; negative: the actuator "
+            f"turns the other way): {', '.join(geared)}. The controller commands the joints in "
+            "the wheels' own rad/s; ros2_control's transmission interface turns them into "
+            "actuator speeds (a hardware interface that ignores transmissions must multiply "
+            "by the reduction itself).")
     controller.notes += _misalignment_notes(robot, values, controller)
     controller.notes += _passive_notes(robot, controller)
     unused = [k for k in robot.calibration
