@@ -16,13 +16,16 @@
 # Jazzy before ros2_controllers 4.24.0 and Humble: rear_wheels_names and front_wheels_names with
 # front_steering: true in place of traction_joints_names and steering_joints_names, wheel_track
 # for traction_track_width and rear_wheels_radius for traction_wheels_radius (renamed by
-# ros2_controllers #1166; the old names still work, deprecated, in Jazzy 4.24 and later).
+# ros2_controllers #1166; the old names still work, deprecated, in Jazzy 4.24 and later). Or
+# give --ros-distro humble.
 #
-# Register the controller in controller_manager's parameters:
-#   controller_manager:
-#     ros__parameters:
-#       tricycle_steering_controller:
-#         type: tricycle_steering_controller/TricycleSteeringController
+# The controller_manager block registers the controller (its type); merge it with your
+# controller_manager parameters (update_rate, ...).
+controller_manager:
+  ros__parameters:
+    tricycle_steering_controller:
+      type: tricycle_steering_controller/TricycleSteeringController
+
 #
 # Joint names ASSUMED (<wheel>_joint for rear_left, rear_right; <wheel>_steer_joint for front):
 # the description does not name these URDF joints. Give them as joint = "..." (the spin joint)
@@ -40,3 +43,5 @@ tricycle_steering_controller:
     wheelbase: 0.6  # m; from the fixed axle to the steered wheel: x difference = parameter W, nominal
     traction_track_width: 0.4  # m; left wheel y - right wheel y = parameter L, nominal
     traction_wheels_radius: 0.15  # m; parameter r, nominal
+    base_frame_id: "base_link"  # the controller's default: the description names no base_frame
+    odom_frame_id: "odom"  # REP-105's odometry frame

@@ -18,13 +18,15 @@
 # front_steering: true in place of traction_joints_names and steering_joints_names,
 # rear_wheel_track and front_wheel_track for traction_track_width and steering_track_width, and
 # rear_wheels_radius for traction_wheels_radius (renamed by ros2_controllers #1166; the old
-# names still work, deprecated, in Jazzy 4.24 and later).
+# names still work, deprecated, in Jazzy 4.24 and later). Or give --ros-distro humble.
 #
-# Register the controller in controller_manager's parameters:
-#   controller_manager:
-#     ros__parameters:
-#       ackermann_steering_controller:
-#         type: ackermann_steering_controller/AckermannSteeringController
+# The controller_manager block registers the controller (its type); merge it with your
+# controller_manager parameters (update_rate, ...).
+controller_manager:
+  ros__parameters:
+    ackermann_steering_controller:
+      type: ackermann_steering_controller/AckermannSteeringController
+
 #
 # Joint names ASSUMED (<wheel>_joint for rear_left, rear_right; <wheel>_steer_joint for
 # front_left, front_right): the description does not name these URDF joints. Give them as joint
@@ -48,3 +50,5 @@ ackermann_steering_controller:
     traction_track_width: 0.4  # m; rear left wheel y - rear right wheel y = parameter T, nominal
     steering_track_width: 0.4  # m; front left wheel y - front right wheel y = parameter T, nominal
     traction_wheels_radius: 0.15  # m; parameter r, nominal
+    base_frame_id: "base_link"  # the controller's default: the description names no base_frame
+    odom_frame_id: "odom"  # REP-105's odometry frame

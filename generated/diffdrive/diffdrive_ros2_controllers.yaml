@@ -12,13 +12,16 @@
 # or later.
 #
 # Humble: the same names; Humble also declares wheels_per_side (unused there, removed for Jazzy
-# by ros2_controllers #958), which would be 1: the controller counts each side's names.
+# by ros2_controllers #958), which would be 1: the controller counts each side's names. Or give
+# --ros-distro humble.
 #
-# Register the controller in controller_manager's parameters:
-#   controller_manager:
-#     ros__parameters:
-#       diff_drive_controller:
-#         type: diff_drive_controller/DiffDriveController
+# The controller_manager block registers the controller (its type); merge it with your
+# controller_manager parameters (update_rate, ...).
+controller_manager:
+  ros__parameters:
+    diff_drive_controller:
+      type: diff_drive_controller/DiffDriveController
+
 #
 # Joint names ASSUMED (<wheel>_joint for left, right): the description does not name these URDF
 # joints. Give them as joint = "..." (the spin joint) in each [[wheels]] table; symkin import
@@ -32,3 +35,5 @@ diff_drive_controller:
     wheel_separation_multiplier: 1.0  # 1; calibrated / nominal track, parameter L: not calibrated
     left_wheel_radius_multiplier: 1.0  # 1; calibrated / nominal radius of the left wheels, parameter r: not calibrated
     right_wheel_radius_multiplier: 1.0  # 1; calibrated / nominal radius of the right wheels, parameter r: not calibrated
+    base_frame_id: "base_link"  # the controller's default: the description names no base_frame
+    odom_frame_id: "odom"  # REP-105's odometry frame

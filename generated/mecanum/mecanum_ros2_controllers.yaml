@@ -12,11 +12,13 @@
 # (github.com/ros-controls/ros2_controllers, branch jazzy): ROS 2 Jazzy, ros2_controllers 4.17.0
 # or later, the release that added it.
 #
-# Register the controller in controller_manager's parameters:
-#   controller_manager:
-#     ros__parameters:
-#       mecanum_drive_controller:
-#         type: mecanum_drive_controller/MecanumDriveController
+# The controller_manager block registers the controller (its type); merge it with your
+# controller_manager parameters (update_rate, ...).
+controller_manager:
+  ros__parameters:
+    mecanum_drive_controller:
+      type: mecanum_drive_controller/MecanumDriveController
+
 #
 # Joint names ASSUMED (<wheel>_joint for front_left, front_right, rear_left, rear_right): the
 # description does not name these URDF joints. Give them as joint = "..." (the spin joint) in
@@ -34,3 +36,5 @@ mecanum_drive_controller:
         theta: 0.0  # rad; none: the rows above are about the description's origin, at the nominal values
       wheels_radius: 0.0895  # m; parameter r, nominal
       sum_of_robot_center_projection_on_X_Y_axis: 0.425  # m; lx + ly, x + y of the front-left wheel = L + W (parameters L, W), nominal
+    base_frame_id: "base_link"  # the controller's default: the description names no base_frame
+    odom_frame_id: "odom"  # REP-105's odometry frame

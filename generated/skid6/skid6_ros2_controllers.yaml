@@ -13,13 +13,16 @@
 # or later.
 #
 # Humble: the same names; Humble also declares wheels_per_side (unused there, removed for Jazzy
-# by ros2_controllers #958), which would be 3: the controller counts each side's names.
+# by ros2_controllers #958), which would be 3: the controller counts each side's names. Or give
+# --ros-distro humble.
 #
-# Register the controller in controller_manager's parameters:
-#   controller_manager:
-#     ros__parameters:
-#       diff_drive_controller:
-#         type: diff_drive_controller/DiffDriveController
+# The controller_manager block registers the controller (its type); merge it with your
+# controller_manager parameters (update_rate, ...).
+controller_manager:
+  ros__parameters:
+    diff_drive_controller:
+      type: diff_drive_controller/DiffDriveController
+
 #
 # Joint names ASSUMED (<wheel>_joint for front_left, middle_left, rear_left, front_right,
 # middle_right, rear_right): the description does not name these URDF joints. Give them as joint
@@ -33,3 +36,5 @@ diff_drive_controller:
     wheel_separation_multiplier: 2.185185185185185  # 1; chi = 2*L**2*lateral_weight/(3*T**2) + 1, the contact model's effective-track factor (omega = (v_right - v_left) / (chi T), symkin show), nominal
     left_wheel_radius_multiplier: 1.0  # 1; calibrated / nominal radius of the left wheels, parameter r: not calibrated
     right_wheel_radius_multiplier: 1.0  # 1; calibrated / nominal radius of the right wheels, parameter r: not calibrated
+    base_frame_id: "base_link"  # the controller's default: the description names no base_frame
+    odom_frame_id: "odom"  # REP-105's odometry frame

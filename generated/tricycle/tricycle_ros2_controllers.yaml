@@ -13,11 +13,13 @@
 # (github.com/ros-controls/ros2_controllers, branch jazzy): ROS 2 Jazzy, ros2_controllers 4.0.0
 # or later.
 #
-# Register the controller in controller_manager's parameters:
-#   controller_manager:
-#     ros__parameters:
-#       tricycle_controller:
-#         type: tricycle_controller/TricycleController
+# The controller_manager block registers the controller (its type); merge it with your
+# controller_manager parameters (update_rate, ...).
+controller_manager:
+  ros__parameters:
+    tricycle_controller:
+      type: tricycle_controller/TricycleController
+
 #
 # Joint names ASSUMED (<wheel>_joint for front; <wheel>_steer_joint for front): the description
 # does not name these URDF joints. Give them as joint = "..." (the spin joint) and steer_joint =
@@ -34,3 +36,5 @@ tricycle_controller:
     wheel_radius: 0.1  # m; radius of the steered driven wheel = parameter r, nominal
     steering:
       max_position: 1.3962634015954636  # rad; steer_limit of wheel front, 80 deg = 4*pi/9 as written, nominal; both directions
+    base_frame_id: "base_link"  # the controller's default: the description names no base_frame
+    odom_frame_id: "odom"  # REP-105's odometry frame

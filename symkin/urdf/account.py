@@ -20,7 +20,6 @@ import numpy as np
 from symkin.errors import SymkinError
 from symkin.urdf.found import FoundWheel
 from symkin.urdf.tree import UrdfTree
-from symkin.wheels import WheelType
 
 __all__ = ["unmatched_names", "sides", "swedish_hint", "require_determined", "listed",
            "MAX_LISTED"]
@@ -77,7 +76,7 @@ def swedish_hint(tree: UrdfTree, wheels: list[FoundWheel], swedish: bool,
     wheels roll in several directions (omniwheels drawn as plain wheels)."""
     if swedish:
         return
-    rolling = [w for w in wheels if w.type is WheelType.FIXED]
+    rolling = [w for w in wheels if w.kind.fixed_axle and not w.kind.has_rollers]
     named = []
     for w in rolling:
         link = tree.joints[w.joint].child if w.joint in tree.joints else ""

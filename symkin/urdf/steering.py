@@ -84,10 +84,6 @@ def steer(tree: UrdfTree, wheel: FoundWheel, vertical: list[Joint], base: str,
     if lean > ROUNDING:
         warnings.append(f"joint {joint.name}: the steering axis leans {deg(lean)} from the "
                         "vertical (kingpin inclination): the planar model leaves it out")
-    if offset > STEER_OFFSET:
-        warnings.append(f"joint {label}: the wheel is {offset:.3g} m from the axis of its "
-                        f"steering joint {joint.name}: modelled as steered about its own "
-                        "centre")
     if joint.type == "revolute" and joint.lower is not None:
         if not joint.lower < 0 < (joint.upper or 0.0):
             raise SymkinError(f"joint {joint.name}: steering limits [{joint.lower:g}, "
@@ -100,11 +96,37 @@ def steer(tree: UrdfTree, wheel: FoundWheel, vertical: list[Joint], base: str,
         notes.append(f"joint {label}: steered by {by}, limit {limit:.6g} rad{note}")
     else:
         notes.append(f"joint {label}: steered by {by} (no limit, {why})")
+    _place(wheel, joint, pivot, label, warnings)
     if wheel.steer_sign < 0:
         warnings.append(f"joint {joint.name} turns about -z: its position is minus the "
                         "steering angle (counter-clockwise positive, REP-103), and a ROS 2 "
                         "steering controller's positive command turns it clockwise")
     return joint.name
+
+
+# the steering range's half-width (rad) beyond which the pivot is, on average over the range,
+# nearer an off-centred wheel's contact than its position straight ahead: the mean of
+# 2 d |sin(b/2)| over [-L, L] is d at L = 2.22 rad
+PIVOT_RANGE = 2.22
+
+
+def _place(wheel: FoundWheel, joint: Joint, pivot: np.ndarray, label: str,
+           warnings: list[str]) -> None:
+    """Where an off-centred steered wheel is modelled: its centre straight ahead when its
+    steering range is limited (within PIVOT_RANGE: a car's kingpin offset), else at the
+    steering axis (a module that turns round: its contact circles the pivot)."""
+    offset = float(np.hypot(*(wheel.center[:2] - pivot[:2])))
+    if offset <= STEER_OFFSET:
+        return
+    if wheel.steer_limit is None or wheel.steer_limit > PIVOT_RANGE:
+        wheel.center = np.array([pivot[0], pivot[1], wheel.center[2]])
+        warnings.append(f"joint {label}: the wheel is {offset:.3g} m from the axis of its "
+                        f"steering joint {joint.name}, which turns it round: modelled as "
+                        "steered about that axis, the offset left out")
+        return
+    warnings.append(f"joint {label}: the wheel is {offset:.3g} m from the axis of its "
+                    f"steering joint {joint.name}: modelled as steered about its own centre "
+                    "(its place straight ahead)")
 
 
 def mimic_line(tree: UrdfTree, name: str) -> tuple[str, float, float]:

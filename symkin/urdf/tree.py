@@ -258,26 +258,38 @@ class _Reader:
         if kind == "cylinder":
             radius = self.length(node, "radius", f"{where} cylinder")
             length = self.length(node, "length", f"{where} cylinder")
+            if not radius or not length:
+                return self.empty(where, f"cylinder of radius {radius:g}, length {length:g}")
             return Geometry("cylinder", xyz, rotation, radius=radius, length=length)
         if kind == "sphere":
-            return Geometry("sphere", xyz, rotation,
-                            radius=self.length(node, "radius", f"{where} sphere"))
+            radius = self.length(node, "radius", f"{where} sphere")
+            if not radius:
+                return self.empty(where, "sphere of radius 0")
+            return Geometry("sphere", xyz, rotation, radius=radius)
         if kind == "box":
             size = self.numbers(node, "size", 3, f"{where} box", "")
-            if min(size) <= 0:
-                raise self.fail(f"{where} box size", "must be positive")
+            if min(size) < 0:
+                raise self.fail(f"{where} box size", "must not be negative")
+            if min(size) == 0:
+                return self.empty(where, f"box of size {' '.join(f'{v:g}' for v in size)}")
             return Geometry("box", xyz, rotation, size=tuple(size))
         if kind == "mesh":
             return Geometry("mesh", xyz, rotation, mesh=node.get("filename", "")[:300])
         return Geometry(kind, xyz, rotation)
 
     def length(self, node, attribute: str, where: str) -> float:
+        """A shape's size (m): 0 is allowed (a placeholder, as URDF parsers allow it)."""
         if node.get(attribute) is None:
             raise self.fail(f"{where} {attribute}", "missing")
         (value,) = self.numbers(node, attribute, 1, where, "")
-        if not value > 0:
-            raise self.fail(f"{where} {attribute}", f"must be positive, got {value:g}")
+        if not value >= 0:
+            raise self.fail(f"{where} {attribute}", f"must not be negative, got {value:g}")
         return value
+
+    def empty(self, where: str, what: str) -> None:
+        """A shape of size zero: no shape (placeholders in Gazebo-era files), with a note."""
+        self.notes.append(f"{where}: a {what}, taken as no shape")
+        return None
 
 
 def _actuated(root) -> set[str] | None:

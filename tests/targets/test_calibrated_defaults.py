@@ -69,7 +69,7 @@ def test_c_params_default_fills_the_calibrated_values(calibrated, tmp_path):
 def test_ros2_multipliers_are_calibrated_over_nominal(calibrated):
     _, paths = calibrated
     params = yaml.safe_load(paths["diffdrive_ros2_controllers.yaml"].read_text())
-    values = next(iter(params.values()))["ros__parameters"]
+    values = params["diff_drive_controller"]["ros__parameters"]
     assert values["left_wheel_radius_multiplier"] == pytest.approx(1.008, rel=1e-12)
     assert values["right_wheel_radius_multiplier"] == pytest.approx(0.995, rel=1e-12)
     assert values["wheel_separation_multiplier"] == pytest.approx(1.0125, rel=1e-12)

@@ -365,3 +365,48 @@ def test_long_lists_in_a_refusal_stay_short(tmp_path, capsys):
     assert main(["import", str(_write(tmp_path, body)), "--driven", "nope"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and len(err) < 2000 and "and 22 more" in err
+
+
+def test_shapes_of_size_zero_are_placeholders_not_errors(tmp_path):
+    # Pioneer 3-DX's description gives its hubcaps and sonar rings <box size="0 0 0"/>
+    body = _wheel("left", "base_link", "0 0.2 0") + _wheel("right", "base_link", "0 -0.2 0") + """
+  <joint name="cap_joint" type="fixed"><parent link="left"/><child link="hubcap"/></joint>
+  <link name="hubcap"><collision><geometry><box size="0 0 0"/></geometry></collision></link>"""
+    robot, imported = load_urdf(_write(tmp_path, body))
+    assert len(robot.wheels) == 2
+    assert "link 'hubcap' collision: a box of size 0 0 0, taken as no shape" in imported.text
+    with pytest.raises(SymkinError, match="box size: must not be negative"):
+        import_description(_write(tmp_path, body.replace('"0 0 0"', '"0 -1 0"'), name="n.urdf"))
+
+
+def test_a_module_that_turns_round_is_modelled_at_its_steering_axis(tmp_path):
+    # Neobotix MPO-700 style: continuous steering joints, each wheel 0.045 m to the side of
+    # its axis (the same side for all four): at the axes the layout is the file's +-0.18 m
+    corners = [("fl", 0.24, 0.18), ("fr", 0.24, -0.18), ("rl", -0.24, 0.18), ("rr", -0.24, -0.18)]
+    body = "".join(f"""
+  <joint name="{n}_caster_joint" type="continuous"><parent link="base_link"/>
+    <child link="{n}_module"/><origin xyz="{x} {y} 0"/><axis xyz="0 0 1"/></joint>
+  <link name="{n}_module"/>""" + _wheel(n, f"{n}_module", "0 -0.045 0") for n, x, y in corners)
+    control = _control(*[(f"{n}_caster_joint", "position") for n, _, _ in corners],
+                       *[(f"{n}_joint", "velocity") for n, _, _ in corners])
+    robot, imported = load_urdf(_write(tmp_path, body, control))
+    values = robot.nominal()
+    got = [c for w in robot.wheels for c in (numeric(w.x, values), numeric(w.y, values))]
+    assert got == pytest.approx([c for _, x, y in corners for c in (x, y)])
+    assert sum("which turns it round: modelled as steered about that axis" in w
+               for w in imported.warnings) == 4
+
+
+def test_a_mecanum_wheel_that_rolls_backward_is_named_as_such(tmp_path, capsys):
+    corners = [("front_left", "0.2 0.2 0", ""), ("front_right", "0.2 -0.2 0", "0 0 3.14159"),
+               ("rear_left", "-0.2 0.2 0", ""), ("rear_right", "-0.2 -0.2 0", "0 0 3.14159")]
+    body = "".join(f"""
+  <joint name="{n}_mount" type="fixed"><parent link="base_link"/><child link="{n}_hub"/>
+    <origin xyz="{xyz}" rpy="{rpy or '0 0 0'}"/></joint><link name="{n}_hub"/>"""
+                   + _wheel(n, f"{n}_hub", "0 0 0") for n, xyz, rpy in corners)
+    path = _write(tmp_path, body)
+    assert main(["derive", str(path), "--swedish", "45deg", "--emit", "ros2", "--out",
+                 str(tmp_path / "o"), "-q"]) == 2
+    err = capsys.readouterr().err
+    assert "wheel front_right gives v = -vx -vy" in err and "it rolls backward for a " \
+        "positive speed (its joint's axis points to the right, -y)" in err

@@ -396,10 +396,13 @@ def _mecanum(robot: Robot, values: _Values, driven: list[_Geometry]) -> Controll
         got = [values.nom(e) for e in rolling_row(g.wheel, misaligned=False)]
         want = [row[0], row[1], row[2] * k]
         if not all(_close(a, b) for a, b in zip(got, want)):
+            backward = all(_close(-a, b) for a, b in zip(got, want))
+            why = ("it rolls backward for a positive speed (its joint's axis points to the "
+                   "right, -y): turn the joint's axis round in the URDF" if backward else
+                   "its rollers or its spin direction are the other way round")
             raise _refuse(robot, f"wheel {g.wheel.name} gives v = {_row_text(*got)}, where {what}"
                           f"'s {name.replace('_', ' ')} wheel gives v = {_row_text(*want)} "
-                          "(lx + ly from the front-left wheel): its rollers or its spin "
-                          "direction are the other way round")
+                          f"(lx + ly from the front-left wheel): {why}")
     c = Controller(
         name=what, plugin="mecanum_drive_controller/MecanumDriveController", humble_verified=False,
         why=("four driven mecanum wheels (rollers at 45 deg), one at each corner, whose rolling "
