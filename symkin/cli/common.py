@@ -248,7 +248,15 @@ def derive_model(args: argparse.Namespace, report: bool = False, robot: Robot | 
     quiet = getattr(args, "quiet", True)
     robot = load_robot_argument(args) if robot is None else robot
     with Progress(quiet).step(f"deriving {robot.name}"):
-        model = derivation.derive(robot, wheel_speed=getattr(args, "wheel_speed", "tangential"))
+        try:
+            model = derivation.derive(robot, wheel_speed=getattr(args, "wheel_speed",
+                                                                 "tangential"))
+        except SymkinError as exc:
+            if robot.imported is None:
+                raise
+            from symkin.urdf import in_urdf_terms, wheel_joints
+
+            raise SymkinError(in_urdf_terms(str(exc), wheel_joints(robot))) from None
     if report and not quiet:
         print(f"  structural class: {model.structure.describe()}", file=sys.stderr)
     for warning in model.warnings():

@@ -26,14 +26,17 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
 def run(args: argparse.Namespace) -> int:
     import symkin.derivation as derivation
     from symkin.files import write_set
-    from symkin.urdf import load_urdf
+    from symkin.urdf import in_urdf_terms, load_urdf, wheel_joints
 
     check_destinations(files={"--out": args.out})
     if args.out is not None and Path(args.out).suffix != ".toml":
         raise SymkinError(f"--out {args.out}: a description is a .toml file")
     # the description it writes loads and derives (or the error is the model's, now)
     robot, imported = load_urdf(Path(args.robot), import_options(args))
-    model = derivation.derive(robot)
+    try:
+        model = derivation.derive(robot)
+    except SymkinError as exc:
+        raise SymkinError(in_urdf_terms(str(exc), wheel_joints(robot))) from None
     for warning in imported.warnings:
         warn(f"{args.robot}: {warning}")
     for warning in model.warnings():

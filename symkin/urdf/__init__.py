@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import tomllib
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -17,7 +18,7 @@ from symkin.description.schema import Robot
 from symkin.errors import SymkinError
 
 __all__ = ["ImportOptions", "Imported", "import_description", "load_urdf", "is_urdf",
-           "URDF_SUFFIXES"]
+           "in_urdf_terms", "wheel_joints", "URDF_SUFFIXES"]
 
 URDF_SUFFIXES = (".urdf", ".xacro")
 
@@ -70,7 +71,9 @@ class Imported:
     name: str
     text: str  # the description TOML
     warnings: tuple[str, ...]
-    joints: tuple[str, ...] = ()  # the URDF joint of each [[wheels]] table, in order
+    # the URDF (spin joint, steering joint) of each [[wheels]] table, in order; a castor on a
+    # fixed joint has that joint as its spin joint
+    joints: tuple[tuple[str | None, str | None], ...] = ()
 
 
 def import_description(path: Path, options: ImportOptions | None = None) -> Imported:
@@ -98,7 +101,8 @@ def import_description(path: Path, options: ImportOptions | None = None) -> Impo
     text = describe(tree, classified, name=name, source=path.name,
                     command=options.command(path))
     return Imported(name, text, tuple(classified.warnings),
-                    tuple(w.name for w in classified.wheels))
+                    tuple((w.joint or (w.name if w.steer_joint is None else None),
+                           w.steer_joint) for w in classified.wheels))
 
 
 def load_urdf(path: Path, options: ImportOptions | None = None) -> tuple[Robot, Imported]:
@@ -109,19 +113,28 @@ def load_urdf(path: Path, options: ImportOptions | None = None) -> tuple[Robot, 
     try:
         robot = parse_robot(tomllib.loads(imported.text), str(path))
     except SymkinError as exc:  # in the file's terms: the URDF joint, not the table
-        raise SymkinError(_in_urdf_terms(str(exc), imported)) from None
+        raise SymkinError(in_urdf_terms(str(exc), imported.joints)) from None
     return dataclasses.replace(robot, imported=imported.text), imported
 
 
-def _in_urdf_terms(message: str, imported: Imported) -> str:
-    """A description error about ``wheels[N] (name).field`` said of the wheel's URDF joint."""
+def in_urdf_terms(message: str, joints: Sequence[tuple[str | None, str | None]]) -> str:
+    """A description error about ``wheels[N] (name).field`` said of the wheel's URDF joint
+    (``joints``: each imported wheel's (spin joint, steering joint), in order): the steering
+    joint for a steering field, else the spin joint."""
     import re
 
     def joint(match: re.Match) -> str:
         index = int(match.group(1))
-        if index >= len(imported.joints):
+        field = match.group(2)[1:] if match.group(2) else ""
+        if index >= len(joints) or not any(joints[index]):
             return match.group(0)
-        field = f" {match.group(2)[1:]}" if match.group(2) else ""
-        return f"joint {imported.joints[index]}{field} (wheel {index + 1} as imported)"
+        spin, steer = joints[index]
+        name = steer if steer and (field.startswith("steer") or not spin) else spin
+        return f"joint {name}{' ' + field if field else ''} (wheel {index + 1} as imported)"
 
     return re.sub(r"wheels\[(\d+)\](?: \([^)]*\))?(\.[a-z_]+)?", joint, message)
+
+
+def wheel_joints(robot: Robot) -> tuple[tuple[str | None, str | None], ...]:
+    """Each wheel's URDF (spin joint, steering joint)."""
+    return tuple((w.joint, w.steer_joint) for w in robot.wheels)

@@ -367,6 +367,7 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
     rolling_wheels = [wheels[i] for i in rolling]
     car = _ackermann(rolling_wheels, x_exprs, y_exprs)
     contact = _overconstrained(wheels)
+    mimicked = any(w.coupling is not None for w in wheels)  # a mimic's line, not Ackermann's
     names = _wheel_names(wheels, taken)
     labels = _labels(names, [not w.kind.constrains for w in wheels])
 
@@ -383,6 +384,10 @@ def describe(tree: UrdfTree, classified: Classified, *, name: str, source: str,
     if contact:
         lines.append("#   fixed wheels on more than one axle: the robot turns by slipping, "
                      "forward = 'contact'")
+    elif mimicked:
+        lines.append("#   steering coupled through mimic (its multiplier and offset, not exact "
+                     "Ackermann geometry): the wheels slip when they turn, forward = 'contact'")
+    contact = contact or mimicked
     lines += [f"# warning: {_comment(w)}" for w in classified.warnings]
     lines += ["[robot]", f"name = {json.dumps(name)}",
               f"title = {json.dumps(_plain(f'{tree.name or name} (imported from URDF)'))}",

@@ -135,6 +135,15 @@ def test_a_knuckle_that_mimics_the_other_is_coupled_to_its_input(tmp_path):
     sigma = 0.3
     assert float(right.coupling.subs(steer, sigma)) == pytest.approx(0.8 * sigma + 0.05)
     assert 'steer_angle = "0.8*steer_front_left + 0.05"   # mimic' in imported.text
+    # the mimic's line is no Ackermann geometry: the wheels slip, and the contact model says how
+    assert robot.forward.value == "contact"
+    # without the offset both front wheels are straight at input 0: straight ahead no wheel
+    # slips, and the rear wheels roll at the speed
+    robot, _ = load_urdf(_write(tmp_path, body.replace(' offset="0.05"', ""), control,
+                                name="no_offset.urdf"))
+    module = numpy_target(derive(robot), None)
+    u = np.asarray(module.ik_local(np.array([0.6, 0.0, 0.0])), dtype=float)
+    np.testing.assert_allclose(u, [0.6, 0.6, 0.0], atol=1e-12)
 
 
 def test_continuous_knuckles_in_ackermann_geometry_turn_through_one_input(tmp_path):
@@ -410,3 +419,21 @@ def test_a_mecanum_wheel_that_rolls_backward_is_named_as_such(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "wheel front_right gives v = -vx -vy" in err and "it rolls backward for a " \
         "positive speed (its joint's axis points to the right, -y)" in err
+
+
+def test_a_model_error_names_the_urdf_joint(tmp_path, capsys):
+    # the loader's and the derivation's messages speak of [[wheels]] tables; for an imported
+    # robot they are said of the URDF joint: the steering joint for a steering field
+    body = _rear() + _knuckle("front_left", 0.2, 0.15) + _knuckle("front_right", 0.2, -0.15)
+    control = _control(("front_left_steer_joint", "position"),
+                       ("front_right_steer_joint", "position"),
+                       ("rear_left_joint", "velocity"), ("rear_right_joint", "velocity"))
+    path = _write(tmp_path, body, control)
+    from symkin.urdf import in_urdf_terms, wheel_joints
+
+    robot, _ = load_urdf(path)
+    message = "x.urdf: wheels[3] (front_right).steer_angle: not consistent"
+    assert in_urdf_terms(message, wheel_joints(robot)) == \
+        "x.urdf: joint front_right_steer_joint steer_angle (wheel 4 as imported): not consistent"
+    assert in_urdf_terms("wheels[0] (rear_left).radius: bad", wheel_joints(robot)) == \
+        "joint rear_left_joint radius (wheel 1 as imported): bad"
