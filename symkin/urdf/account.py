@@ -72,24 +72,36 @@ def sides(wheels: list[FoundWheel], warnings: list[str]) -> None:
 
 def swedish_hint(tree: UrdfTree, wheels: list[FoundWheel], swedish: bool,
                  warnings: list[str]) -> None:
-    """Without ``--swedish``: say when names or meshes suggest Swedish wheels, or when fixed
-    wheels roll in several directions (omniwheels drawn as plain wheels)."""
+    """Without ``--swedish``: say when names or meshes suggest Swedish wheels, or Gazebo's
+    friction or plugins do, or when fixed wheels roll in several directions (omniwheels drawn
+    as plain wheels)."""
     if swedish:
         return
     rolling = [w for w in wheels if w.kind.fixed_axle and not w.kind.has_rollers]
-    named = []
+    named, rubbing = [], []
     for w in rolling:
         link = tree.joints[w.joint].child if w.joint in tree.joints else ""
         meshes = [g.mesh for g in (*tree.links[link].collisions, *tree.links[link].visuals)] \
             if link else []
         if any(_SWEDISH_WORDS.search(text) for text in (w.name, link, *meshes)):
             named.append(w.name)
+        elif link in tree.one_way_friction:
+            rubbing.append(w.name)
     directions = {round(math.remainder(w.psi, math.pi), 6) for w in rolling}
+    advice = ("imported as plain wheels (no --swedish): give --swedish ANGLE (the mecanum X "
+              "pattern) or --swedish JOINT=ANGLE if they have rollers")
     if named:
         warnings.append(f"joint{'s' * (len(named) > 1)} {listed(named)}: names or meshes "
-                        "say mecanum or omni, imported as plain wheels (no --swedish): give "
-                        "--swedish ANGLE (the mecanum X pattern) or --swedish JOINT=ANGLE if "
-                        "they have rollers")
+                        f"say mecanum or omni, {advice}")
+    elif rubbing:
+        warnings.append(f"joint{'s' * (len(rubbing) > 1)} {listed(rubbing)}: the file's "
+                        "Gazebo friction is one-directional (fdir1 or a mu of 0, how Swedish "
+                        f"wheels are simulated), {advice}")
+    elif tree.holonomic_plugins and rolling:
+        warnings.append(f"the file's Gazebo plugin {tree.holonomic_plugins[0]} moves the "
+                        "body sideways, which plain fixed wheels cannot: if the wheels are "
+                        "mecanum or omni, give --swedish ANGLE (the mecanum X pattern) or "
+                        "--swedish JOINT=ANGLE")
     elif len(rolling) >= 3 and len(directions) >= 3:
         warnings.append(f"fixed wheels roll in {len(directions)} directions, which plain "
                         "wheels cannot do without slipping: if they are omniwheels, give "

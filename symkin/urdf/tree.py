@@ -11,6 +11,7 @@ numbers.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -96,6 +97,11 @@ class UrdfTree:
     reductions: dict[str, tuple[float, str]] = field(default_factory=dict)
     # what the reader decided that the description's notes carry (a limit taken as none, ...)
     notes: list[str] = field(default_factory=list)
+    # Gazebo's word on Swedish wheels: links whose friction is one-directional (fdir1, or a
+    # mu of 0: how mecanum wheels are simulated), and plugins that move the body sideways
+    # (planar move, force-based move, mecanum or omni drives)
+    one_way_friction: set[str] = field(default_factory=set)
+    holonomic_plugins: list[str] = field(default_factory=list)
     # rpy angles written rounded (1.57), taken as the multiple of 15 deg they round: what was
     # written and what it became -> where
     rounded: dict[str, list[str]] = field(default_factory=dict)
@@ -325,6 +331,28 @@ def _check_mimics(joints: dict[str, Joint], source: str) -> None:
             current = joints[current.mimic.joint]
 
 
+_HOLONOMIC = re.compile(r"planar.?move|force.?based.?move|mecanum|omni|holonomic",
+                        re.IGNORECASE)
+
+
+def _gazebo_hints(root) -> tuple[set[str], list[str]]:
+    """(links whose Gazebo friction is one-directional, the names of plugins that move the
+    body sideways) from the file's ``<gazebo>`` blocks (Gazebo Classic and gz-sim alike)."""
+    links: set[str] = set()
+    plugins: list[str] = []
+    for block in root.iter("gazebo"):
+        reference = block.get("reference")
+        nodes = {node.tag.split("}")[-1]: (node.text or "").strip() for node in block.iter()}
+        if reference and ("fdir1" in nodes or any(nodes.get(k) in ("0", "0.0", "0.00")
+                                                   for k in ("mu1", "mu2", "mu"))):
+            links.add(reference)
+        for plugin in block.iter("plugin"):
+            text = f"{plugin.get('name', '')} {plugin.get('filename', '')}"
+            if _HOLONOMIC.search(text):
+                plugins.append(plugin.get("filename") or plugin.get("name", ""))
+    return links, plugins
+
+
 def _controlled(root, read: _Reader, source: str
                 ) -> tuple[tuple[str, ...], dict[str, tuple[float, str]]]:
     """Every joint name a ros2_control or transmission block writes (in order, once each), and
@@ -420,8 +448,10 @@ def parse_tree(xml: str, source: str) -> UrdfTree:
                              read.mimic(element.find("mimic"), where), velocity)
     _check_mimics(joints, source)
     controlled, reductions = _controlled(root, read, source)
+    friction, plugins = _gazebo_hints(root)
     tree = UrdfTree(root.get("name", ""), links, joints, "", _actuated(root), rounded=read.rounded,
-                    controlled=controlled, reductions=reductions, notes=read.notes)
+                    controlled=controlled, reductions=reductions, notes=read.notes,
+                    one_way_friction=friction, holonomic_plugins=plugins)
     for joint in joints.values():
         if joint.child in tree.parent_joint:
             other = tree.parent_joint[joint.child]

@@ -437,3 +437,20 @@ def test_a_model_error_names_the_urdf_joint(tmp_path, capsys):
         "x.urdf: joint front_right_steer_joint steer_angle (wheel 4 as imported): not consistent"
     assert in_urdf_terms("wheels[0] (rear_left).radius: bad", wheel_joints(robot)) == \
         "joint rear_left_joint radius (wheel 1 as imported): bad"
+
+
+@pytest.mark.parametrize("gazebo, says", [
+    # Ridgeback style: each wheel's Gazebo friction one-directional
+    ("".join(f'<gazebo reference="{c}"><mu1>1.0</mu1><mu2>0.0</mu2>'
+             '<fdir1>1 -1 0</fdir1></gazebo>' for c in ("fl", "fr", "rl", "rr")),
+     "Gazebo friction is one-directional"),
+    # a holonomic Gazebo plugin moving a robot of plain wheels
+    ('<gazebo><plugin name="base_controller" filename="libgazebo_ros_planar_move.so">'
+     "</plugin></gazebo>", "Gazebo plugin libgazebo_ros_planar_move.so moves the body sideways")])
+def test_gazebo_tags_of_swedish_wheels_are_a_hint(tmp_path, gazebo, says):
+    body = "".join(_wheel(n, "base_link", xyz) for n, xyz in (
+        ("fl", "0.2 0.2 0"), ("fr", "0.2 -0.2 0"), ("rl", "-0.2 0.2 0"), ("rr", "-0.2 -0.2 0")))
+    _, imported = load_urdf(_write(tmp_path, body, gazebo))
+    assert [w for w in imported.warnings if says in w and "--swedish" in w]
+    _, plain = load_urdf(_write(tmp_path, body, name="plain.urdf"))
+    assert not [w for w in plain.warnings if "--swedish" in w]
