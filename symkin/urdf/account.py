@@ -95,8 +95,8 @@ def swedish_hint(tree: UrdfTree, wheels: list[FoundWheel], swedish: bool,
                         f"say mecanum or omni, {advice}")
     elif rubbing:
         warnings.append(f"joint{'s' * (len(rubbing) > 1)} {listed(rubbing)}: the file's "
-                        "Gazebo friction is one-directional (fdir1 or a mu of 0, how Swedish "
-                        f"wheels are simulated), {advice}")
+                        "Gazebo friction is one-directional (a mu of 0, how Swedish wheels are "
+                        f"simulated), {advice}")
     elif tree.holonomic_plugins and rolling:
         warnings.append(f"the file's Gazebo plugin {tree.holonomic_plugins[0]} moves the "
                         "body sideways, which plain fixed wheels cannot: if the wheels are "
@@ -173,5 +173,8 @@ def require_determined(wheels: list[FoundWheel], unmatched: list[str], skipped: 
                      listed(unmatched))
     if skipped:
         parts.append("skipped: " + listed(skipped))
-    parts.append("give --driven JOINT,... to choose the driven wheels")
+    if any(w.joint is not None for w in wheels):
+        parts.append("give --driven JOINT,... to choose the driven wheels")
+    else:
+        parts.append("no wheel found has a spin joint that could be driven")
     raise SymkinError("; ".join(parts))

@@ -38,7 +38,13 @@ from symkin.errors import SymkinError
 from symkin.urdf import account, inputs
 from symkin.urdf.castors import fixed_castors, fixed_wheel_bottoms, touch
 from symkin.urdf.found import Classified, FoundWheel, deg
-from symkin.urdf.steering import couple, mimic_line, steer, vertical_above
+from symkin.urdf.steering import (
+    couple,
+    mimic_line,
+    place_offset_wheels,
+    steer,
+    vertical_above,
+)
 from symkin.urdf.tree import ROUNDING, STEP, Geometry, Joint, UrdfTree, shape_of
 from symkin.urdf.virtual import split_virtual
 from symkin.wheels import WheelType
@@ -48,6 +54,7 @@ __all__ = ["FoundWheel", "Classified", "classify", "HORIZONTAL", "AXLE"]
 HORIZONTAL = math.radians(30)  # an axis this close to the ground plane is a wheel axis
 AXLE = math.radians(10)  # a wheel rolling this close to a body axis is misaligned from it
 COAXIAL = math.cos(math.radians(5))
+MIN_SPINLESS_RADIUS = 0.01  # m: a wheel that is its steering joint's child is at least this
 
 
 @dataclass
@@ -127,7 +134,8 @@ def _spin_candidates(tree: UrdfTree, joints: list[Joint], frames: dict, axes: di
         if shape is None:
             notes.append(f"joint {joint.name}: turns about a horizontal axis but link "
                          f"{joint.child} has no cylinder or sphere {where} shape: not a wheel")
-            skipped.append(f"{joint.name} (no cylinder or sphere on link {joint.child})")
+            skipped.append(f"{joint.name} (link {joint.child} has no cylinder or sphere "
+                           f"{where} shape: not a wheel)")
             continue
         rotation, position = frames[joint.name]
         if shape.kind == "cylinder":
@@ -156,8 +164,8 @@ def _spinless_candidates(tree: UrdfTree, joints: list[Joint], frames: dict, axes
         if any(j.name in spun for j in tree.subtree(joint.child)):
             continue
         shape, where = shape_of(tree, joint.child, ("cylinder",))
-        if shape is None:
-            continue
+        if shape is None or shape.radius < MIN_SPINLESS_RADIUS:
+            continue  # a knuckle or hinge pin drawn as a cylinder is not the wheel
         rotation, position = tree.pose(joint.child, base)
         axis = rotation @ shape.rotation @ np.array([0.0, 0.0, 1.0])
         tilt = math.asin(min(1.0, abs(float(axis[2]))))
@@ -262,10 +270,11 @@ def classify(tree: UrdfTree, *, base: str | None = None,
     the mecanum X pattern on every wheel) -> roller angle text; ``driven``: the driven wheel
     joints; ``order``: the wheels' joints in the order of u; ``steered``/``castors``: vertical
     joints the user says steer their wheel / swivel a castor."""
-    notes: list[str] = list(tree.notes)
+    notes: list[str] = []
     warnings: list[str] = []
     skipped: list[str] = []
     base = _choose_base(tree, base, notes)
+    notes += tree.notes
     unmatched = account.unmatched_names(tree, warnings)
     joints = list(tree.joints.values())  # every joint: the base need not be the root
     frames = {joint.name: _frame(tree, joint, base) for joint in joints}
@@ -275,8 +284,8 @@ def classify(tree: UrdfTree, *, base: str | None = None,
     spun = {c.joint.name for c in candidates}
     candidates += _spinless_candidates(tree, joints, frames, axes, spun, base)
     if not candidates:
-        near = [n for n in notes if "not a wheel" in n]
-        hint = f" ({near[0]})" if near else ""
+        hint = f" (skipped: {account.listed(skipped)}; a wheel drawn as a mesh needs a " \
+            "collision cylinder)" if skipped else ""
         raise SymkinError(f"no wheel found: no continuous or revolute joint turns about a "
                           f"horizontal axis with a cylinder or sphere below it{hint}")
     # the ground plane: the wheels' lowest points; a round link on a horizontal joint above it
@@ -300,13 +309,14 @@ def classify(tree: UrdfTree, *, base: str | None = None,
     rounded: dict[str, list[str]] = {}  # what rounding of the written rpy did, to which joints
     swivels: set[str] = set()  # the vertical-axis joints above wheels
     actuated = _effective_actuation(tree)
-    own_notes: dict[str, list[str]] = {}  # each wheel's decisions, kept if the wheel is
+    # each wheel's decisions and warnings, kept if the wheel is in the model
+    own: dict[str, tuple[list[str], list[str]]] = {}
     for c in sorted(touching, key=lambda c: c.joint.index):
-        mine = own_notes.setdefault(c.joint.name, [])
-        wheel = _wheel(tree, c, rounded, mine, warnings)
-        vertical = _between(tree, c, base, axes, mine, warnings)
+        mine, warned = own.setdefault(c.joint.name, ([], []))
+        wheel = _wheel(tree, c, rounded, mine, warned)
+        vertical = _between(tree, c, base, axes, mine, warned)
         joint = steer(tree, wheel, vertical, base, axes, (steered, castors), actuated, mine,
-                      warnings)
+                      warned)
         if joint is not None:
             swivels.add(joint)
         wheels.append(wheel)
@@ -319,12 +329,19 @@ def classify(tree: UrdfTree, *, base: str | None = None,
                   for what, where in tree.rounded.items()]
     notes[1:1] = [f"joints {', '.join(names)}: {what} (rounding of the written rpy), taken "
                   "as exact" for what, names in rounded.items()]
+    placed: list[str] = []
+    place_offset_wheels(wheels, placed)
+    for w in wheels:  # each wheel's placement line goes with its own warnings
+        own[w.name][1].extend(line for line in placed if line.startswith(
+            f"joint {w.joint or w.name}: "))
     account.sides(wheels, warnings)
     with_collision = {c.joint.name for c in touching if c.where == "collision"}
     kept, virtual = split_virtual(tree, wheels, with_collision, notes)
     # the model's wheels' own decisions (a left-out wheel's would only confuse)
-    notes += [n for w in kept for n in own_notes.get(w.name, [])]
-    left_out = {j for w in wheels if w not in kept for j in (w.joint, w.steer_joint) if j}
+    notes += [n for w in kept for n in own[w.name][0]]
+    warnings += [n for w in kept for n in own[w.name][1]]
+    left_out = {j for w in wheels if w not in kept
+                for j in (w.joint, w.steer_joint, w.swivel_joint) if j}
     wheels = kept
     inputs_ = couple(tree, wheels, virtual, notes, warnings)
     _stray_mimics(tree, wheels, left_out, warnings)

@@ -50,6 +50,7 @@ class FoundWheel:
     why: str = ""  # why it is (not) driven, or what it is, for messages
     steer_joint: str | None = None
     swivel_joint: str | None = None  # a castor's vertical-axis joint
+    pivot: np.ndarray | None = None  # an off-centred steered wheel's steering axis (m)
     steer_sign: int = 1  # +1: the steering joint turns about +z (counter-clockwise)
     steer_limit: float | None = None
     steer_velocity: float | None = None  # rad/s, the steering joint's <limit velocity>

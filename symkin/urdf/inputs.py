@@ -28,8 +28,11 @@ def drive(tree: UrdfTree, wheels: list[FoundWheel], driven: Sequence[str] | None
     if driven is not None:
         for name in driven:
             if name not in joints:
-                raise SymkinError(f"--driven {name}: not a wheel joint (wheel joints: "
-                                  f"{listed(sorted(joints)) or 'none'})")
+                spinless = [w.name for w in wheels if w.joint is None and w.steer_joint]
+                known = listed(sorted(joints)) or "none" + (
+                    f"; {listed(spinless)} steer wheels that no joint spins" if spinless else "")
+                raise SymkinError(f"--driven {name}: not a wheel joint (wheel spin joints: "
+                                  f"{known})")
         chosen = set(driven)
         how = "--driven"
     elif tree.actuated is not None:

@@ -22,7 +22,7 @@ from symkin.urdf.found import STEER_OFFSET, FoundWheel, SteeringInput, deg
 from symkin.urdf.tree import ROUNDING, Joint, UrdfTree
 from symkin.wheels import WheelType
 
-__all__ = ["steer", "vertical_above", "couple", "mimic_line"]
+__all__ = ["steer", "vertical_above", "couple", "mimic_line", "place_offset_wheels"]
 
 
 def vertical_above(tree: UrdfTree, above: list[Joint], axes: dict[str, np.ndarray],
@@ -96,7 +96,7 @@ def steer(tree: UrdfTree, wheel: FoundWheel, vertical: list[Joint], base: str,
         notes.append(f"joint {label}: steered by {by}, limit {limit:.6g} rad{note}")
     else:
         notes.append(f"joint {label}: steered by {by} (no limit, {why})")
-    _place(wheel, joint, pivot, label, warnings)
+    _place(wheel, pivot)
     if wheel.steer_sign < 0:
         warnings.append(f"joint {joint.name} turns about -z: its position is minus the "
                         "steering angle (counter-clockwise positive, REP-103), and a ROS 2 "
@@ -110,23 +110,40 @@ def steer(tree: UrdfTree, wheel: FoundWheel, vertical: list[Joint], base: str,
 PIVOT_RANGE = 2.22
 
 
-def _place(wheel: FoundWheel, joint: Joint, pivot: np.ndarray, label: str,
-           warnings: list[str]) -> None:
-    """Where an off-centred steered wheel is modelled: its centre straight ahead when its
+def _place(wheel: FoundWheel, pivot: np.ndarray) -> None:
+    """Record where an off-centred steered wheel's steering axis is (``place_offset_wheels``
+    decides where the wheel is modelled, once every wheel is known)."""
+    if float(np.hypot(*(wheel.center[:2] - pivot[:2]))) > STEER_OFFSET:
+        wheel.pivot = np.array([pivot[0], pivot[1], wheel.center[2]])
+
+
+def place_offset_wheels(wheels: list[FoundWheel], warnings: list[str]) -> None:
+    """Where each off-centred steered wheel is modelled: its centre straight ahead when its
     steering range is limited (within PIVOT_RANGE: a car's kingpin offset), else at the
-    steering axis (a module that turns round: its contact circles the pivot)."""
-    offset = float(np.hypot(*(wheel.center[:2] - pivot[:2])))
-    if offset <= STEER_OFFSET:
-        return
-    if wheel.steer_limit is None or wheel.steer_limit > PIVOT_RANGE:
-        wheel.center = np.array([pivot[0], pivot[1], wheel.center[2]])
-        warnings.append(f"joint {label}: the wheel is {offset:.3g} m from the axis of its "
-                        f"steering joint {joint.name}, which turns it round: modelled as "
-                        "steered about that axis, the offset left out")
-        return
-    warnings.append(f"joint {label}: the wheel is {offset:.3g} m from the axis of its "
-                    f"steering joint {joint.name}: modelled as steered about its own centre "
-                    "(its place straight ahead)")
+    steering axis (a module that turns round: its contact circles the pivot). Two wheels
+    mirrored about the x axis (an axle) are placed alike, by the more limited of them: a
+    file that writes one knuckle continuous and the other limited describes one axle."""
+    offset = [w for w in wheels if w.pivot is not None and w.steer_joint is not None]
+
+    def turns_round(w: FoundWheel) -> bool:
+        return w.steer_limit is None or w.steer_limit > PIVOT_RANGE
+
+    for w in offset:
+        mirror = next((m for m in offset if m is not w
+                       and np.allclose(m.pivot[:2], [w.pivot[0], -w.pivot[1]], atol=1e-6)),
+                      None)
+        at_pivot = turns_round(w) and (mirror is None or turns_round(mirror))
+        distance = float(np.hypot(*(w.center[:2] - w.pivot[:2])))
+        label = w.joint or w.name
+        if at_pivot:
+            w.center = w.pivot.copy()
+            warnings.append(f"joint {label}: the wheel is {distance:.3g} m from the axis of its "
+                            f"steering joint {w.steer_joint}, which turns it round: modelled as "
+                            "steered about that axis, the offset left out")
+        else:
+            warnings.append(f"joint {label}: the wheel is {distance:.3g} m from the axis of its "
+                            f"steering joint {w.steer_joint}: modelled as steered about its own "
+                            "centre (its place straight ahead)")
 
 
 def mimic_line(tree: UrdfTree, name: str) -> tuple[str, float, float]:

@@ -97,8 +97,8 @@ class UrdfTree:
     reductions: dict[str, tuple[float, str]] = field(default_factory=dict)
     # what the reader decided that the description's notes carry (a limit taken as none, ...)
     notes: list[str] = field(default_factory=list)
-    # Gazebo's word on Swedish wheels: links whose friction is one-directional (fdir1, or a
-    # mu of 0: how mecanum wheels are simulated), and plugins that move the body sideways
+    # Gazebo's word on Swedish wheels: links whose friction is one-directional (a mu of 0: how
+    # mecanum wheels are simulated), and plugins that move the body sideways
     # (planar move, force-based move, mecanum or omni drives)
     one_way_friction: set[str] = field(default_factory=set)
     holonomic_plugins: list[str] = field(default_factory=list)
@@ -342,9 +342,16 @@ def _gazebo_hints(root) -> tuple[set[str], list[str]]:
     plugins: list[str] = []
     for block in root.iter("gazebo"):
         reference = block.get("reference")
-        nodes = {node.tag.split("}")[-1]: (node.text or "").strip() for node in block.iter()}
-        if reference and ("fdir1" in nodes or any(nodes.get(k) in ("0", "0.0", "0.00")
-                                                   for k in ("mu1", "mu2", "mu"))):
+        mus = []
+        for node in block.iter():
+            if node.tag.split("}")[-1] in ("mu1", "mu2", "mu"):
+                try:
+                    mus.append(float((node.text or "").strip()))
+                except ValueError:
+                    continue
+        # one direction without friction (fdir1 then says which): a roller's free direction
+        # (all of them 0 is a frictionless castor, not a roller)
+        if reference and mus and min(mus) <= 1e-3 and (len(mus) == 1 or max(mus) > 1e-3):
             links.add(reference)
         for plugin in block.iter("plugin"):
             text = f"{plugin.get('name', '')} {plugin.get('filename', '')}"

@@ -372,5 +372,5 @@ def test_ros2_refuses_a_urdf_whose_wheel_joint_turns_backward(tmp_path, capsys):
                  str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith("symkin: error: no ROS 2 controller drives diffbot: wheel "
-                              "wheel_right's positive speed drives the robot backward")
+                              "wheel_right: a positive speed drives the robot backward")
     assert not any(tmp_path.iterdir())

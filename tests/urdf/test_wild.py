@@ -105,7 +105,7 @@ def test_the_car_demo_commanding_its_real_wheels_is_an_ackermann_car(tmp_path, c
 
 
 def _knuckle(name: str, x: float, y: float, joint: str = "revolute", mimic: str = "",
-             rpy: str = "-1.5707963267948966 0 0") -> str:
+             rpy: str = "-1.5707963267948966 0 0", outboard: float = 0.0) -> str:
     limit = '<limit lower="-0.6" upper="0.6" effort="5" velocity="3"/>' \
         if joint == "revolute" else '<limit effort="5" velocity="3"/>'
     return f"""
@@ -113,7 +113,8 @@ def _knuckle(name: str, x: float, y: float, joint: str = "revolute", mimic: str 
     <parent link="base_link"/><child link="{name}_knuckle"/>
     <origin xyz="{x} {y} 0"/><axis xyz="0 0 1"/>{limit}{mimic}
   </joint>
-  <link name="{name}_knuckle"/>""" + _wheel(name, f"{name}_knuckle", "0 0 0", rpy=rpy)
+  <link name="{name}_knuckle"/>""" + _wheel(name, f"{name}_knuckle",
+                                            f"0 {math.copysign(outboard, y)} 0", rpy=rpy)
 
 
 def _rear() -> str:
@@ -454,3 +455,60 @@ def test_gazebo_tags_of_swedish_wheels_are_a_hint(tmp_path, gazebo, says):
     assert [w for w in imported.warnings if says in w and "--swedish" in w]
     _, plain = load_urdf(_write(tmp_path, body, name="plain.urdf"))
     assert not [w for w in plain.warnings if "--swedish" in w]
+
+
+def test_mirrored_knuckles_written_one_continuous_are_placed_alike(tmp_path):
+    # MIT racecar style: the right hinge is continuous, the left limited; each wheel 0.0225 m
+    # outboard of its hinge: one axle, both at their wheel centres
+    left = _knuckle("front_left", 0.325, 0.1, outboard=0.0225)
+    right = _knuckle("front_right", 0.325, -0.1, "continuous", outboard=0.0225)
+    control = _control(("front_left_steer_joint", "position"),
+                       ("front_right_steer_joint", "position"),
+                       ("rear_left_joint", "velocity"), ("rear_right_joint", "velocity"))
+    robot, _ = load_urdf(_write(tmp_path, _rear() + left + right, control))
+    values = robot.nominal()
+    assert [numeric(w.y, values) for w in robot.wheels[2:]] == pytest.approx([0.1225, -0.1225])
+
+
+def test_equal_friction_with_a_direction_is_a_tyre_not_a_roller(tmp_path):
+    body = _wheel("left", "base_link", "0 0.2 0") + _wheel("right", "base_link", "0 -0.2 0")
+    tyres = "".join(f'<gazebo reference="{s}"><mu1>0.9</mu1><mu2>0.7</mu2>'
+                    "<fdir1>1 0 0</fdir1></gazebo>" for s in ("left", "right"))
+    _, imported = load_urdf(_write(tmp_path, body, tyres))
+    assert not [w for w in imported.warnings if "--swedish" in w]
+
+
+def test_a_hinge_pin_drawn_as_a_cylinder_is_not_a_wheel(tmp_path, capsys):
+    # Hunter 2 style: mesh-only wheels, 5 mm cylinders on the steering links
+    pins = "".join(f"""
+  <joint name="{s}_steer" type="revolute"><parent link="base_link"/><child link="{s}_pin"/>
+    <origin xyz="0.3 {y} 0"/><axis xyz="0 0 1"/><limit lower="-0.5" upper="0.5" effort="1"
+    velocity="1"/></joint>
+  <link name="{s}_pin"><collision><origin rpy="1.5707963 0 0"/><geometry>
+    <cylinder radius="0.005" length="0.01"/></geometry></collision></link>""" for s, y in (
+        ("left", 0.2), ("right", -0.2)))
+    meshes = "".join(f"""
+  <joint name="{s}_rear_joint" type="continuous"><parent link="base_link"/><child link="{s}_rear"/>
+    <origin xyz="-0.3 {y} 0"/><axis xyz="0 1 0"/></joint>
+  <link name="{s}_rear"><collision><geometry><mesh filename="w.stl"/></geometry></collision>
+  </link>""" for s, y in (("left", 0.2), ("right", -0.2)))
+    assert main(["import", str(_write(tmp_path, pins + meshes))]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "no wheel found" in err and "left_rear_joint (link " \
+        "left_rear has no cylinder or sphere collision shape: not a wheel)" in err and \
+        "a wheel drawn as a mesh needs a collision cylinder" in err
+
+
+def test_every_wheel_that_rolls_backward_is_named(tmp_path, capsys):
+    # AgileX Scout style: both left joints' axes written 0 -1 0
+    body = "".join(_wheel(n, "base_link", xyz, rpy=rpy) for n, xyz, rpy in (
+        ("front_left", "0.25 0.29 0", "1.5707963267948966 0 0"),
+        ("front_right", "0.25 -0.29 0", "1.5707963267948966 0 0"),
+        ("rear_left", "-0.25 0.29 0", "1.5707963267948966 0 0"),
+        ("rear_right", "-0.25 -0.29 0", "1.5707963267948966 0 0")))
+    path = _write(tmp_path, body.replace('<axis xyz="0 0 1"/>', '<axis xyz="0 0 -1"/>', 0))
+    assert main(["derive", str(path), "--emit", "ros2", "--out", str(tmp_path / "o"),
+                 "-q"]) == 2
+    err = capsys.readouterr().err
+    assert "wheels front_left, front_right, rear_left, rear_right: a positive speed drives " \
+        "the robot backward" in err

@@ -213,7 +213,7 @@ def _differential(robot: Robot, values: _Values) -> Controller:
                           "whose fixed wheels are all driven")
     driven = [_geometry(values, w) for w in robot.driven]
     for g in driven:
-        _rolls_forward(robot, g, what)
+        _rolls_forward(robot, g, what, driven)
         if _close(g.y, 0):
             raise _refuse(robot, f"wheel {g.wheel.name} is on the centre line (y = 0), on "
                           f"neither side of what {what} drives")

@@ -57,7 +57,7 @@ def _steering(robot: Robot, values: _Values) -> Controller:
                       "controller for independently steered wheels")
     what = "the steering controllers"
     for g in fixed:
-        _rolls_forward(robot, g, what)
+        _rolls_forward(robot, g, what, fixed + steered)
         if not _close(g.x, fixed[0].x):
             raise _refuse(robot, f"the fixed wheels are not on one axle (x = "
                           f"{', '.join(_g(h.x) for h in fixed)} m): {what} take one fixed axle")
@@ -75,7 +75,7 @@ def _steering(robot: Robot, values: _Values) -> Controller:
             if not _close(values.nom(g.wheel.coupling.xreplace(zero)), 0):
                 raise _refuse(robot, f"wheel {g.wheel.name} is not straight when its steering "
                               "input is 0")
-        _rolls_forward(robot, g, what)
+        _rolls_forward(robot, g, what, fixed + steered)
         if not (g.x > fixed[0].x and _close(g.x, steered[0].x)):
             raise _refuse(robot, f"the steered wheels are not on one axle ahead of the fixed "
                           f"one (x = {', '.join(_g(h.x) for h in steered)} m)")

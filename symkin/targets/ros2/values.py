@@ -179,15 +179,20 @@ def _same_angle(a: float, b: float) -> bool:
     return abs(math.remainder(a - b, 2 * math.pi)) <= _EPS
 
 
-def _rolls_forward(robot: Robot, g: _Geometry, what: str) -> None:
+def _rolls_forward(robot: Robot, g: _Geometry, what: str,
+                   among: list[_Geometry] | None = None) -> None:
     """A fixed or (at zero steering) steered wheel whose positive speed drives the robot along
-    +x, as every ROS 2 drive controller assumes of a wheel joint."""
+    +x, as every ROS 2 drive controller assumes of a wheel joint; a refusal names every wheel
+    of ``among`` (default: ``g``'s alone) that drives it backward."""
     if _same_angle(g.psi, math.pi / 2):
         return
     if _same_angle(g.psi, -math.pi / 2):
-        raise _refuse(robot, f"wheel {g.wheel.name}'s positive speed drives the robot backward "
-                      f"(its plane at {_deg(g.psi)}): {what} expects every wheel joint to drive "
-                      "it forward (add pi to its beta, and turn its URDF joint axis round)")
+        backward = [h.wheel.name for h in (among or [g]) if _same_angle(h.psi, -math.pi / 2)]
+        names = ", ".join(backward)
+        raise _refuse(robot, f"wheel{'s' * (len(backward) > 1)} {names}: a positive speed "
+                      f"drives the robot backward (plane at {_deg(g.psi)}): {what} expects "
+                      "every wheel joint to drive it forward (add pi to beta, and turn the "
+                      "URDF joint axis round)")
     at = " at zero steering" if g.wheel.kind.steers else ""
     raise _refuse(robot, f"wheel {g.wheel.name} does not roll along the body x axis{at} (its "
                   f"plane at {_deg(g.psi)}, not 90 deg): not what {what} assumes")
