@@ -18,14 +18,17 @@ __all__ = ["read_log", "calibrate", "Options", "Calibration", "Log"]
 
 
 def read_log(path: str, model: KinematicModel, counts_per_rev: float | None = None,
-             joint_topic: str | None = None, pose_topic: str | None = None) -> Log:
+             joint_topic: str | None = None, pose_topic: str | None = None,
+             counter_bits: int | None = None) -> Log:
     """A ``.csv`` file through ``csv_log``, anything else (a rosbag2 folder, ``.db3``,
-    ``.mcap``) through ``bag_log``; topic names only apply to bags."""
+    ``.mcap``) through ``bag_log``; topic names only apply to bags; ``counter_bits``: the
+    encoder counter's width, to unwrap its counts."""
     if Path(path).suffix.lower() == ".csv":
         from symkin.calibration.csv_log import read_csv_log
 
-        return read_csv_log(path, model, counts_per_rev)
+        return read_csv_log(path, model, counts_per_rev, counter_bits)
     from symkin.calibration import bag_log
 
     return bag_log.read_bag_log(path, model, joint_topic or bag_log.DEFAULT_JOINT_TOPIC,
-                                pose_topic or bag_log.DEFAULT_POSE_TOPIC, counts_per_rev)
+                                pose_topic or bag_log.DEFAULT_POSE_TOPIC, counts_per_rev,
+                                counter_bits)

@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from symkin.calibration.encoders import check_wheel_angles, unwrap_counts
 from symkin.calibration.log import Log, PoseStream, SteeringStream, WheelStream
 from symkin.calibration.unknowns import nominal_radii
 from symkin.derivation.model import KinematicModel
@@ -55,7 +56,7 @@ POSE_TYPES: dict[str, tuple[str, ...]] = {
 
 def read_bag_log(path: str, model: KinematicModel, joint_topic: str = DEFAULT_JOINT_TOPIC,
                  pose_topic: str = DEFAULT_POSE_TOPIC,
-                 counts_per_rev: float | None = None) -> Log:
+                 counts_per_rev: float | None = None, counter_bits: int | None = None) -> Log:
     """The validated ``Log`` of the bag at ``path`` for ``model``'s robot (see the module
     docstring for the topics and joints). ``counts_per_rev``: when given, the wheel joints'
     positions (velocities) are encoder counts (counts/s), angle = 2 pi counts /
@@ -90,10 +91,16 @@ def read_bag_log(path: str, model: KinematicModel, joint_topic: str = DEFAULT_JO
                           f"ROS 1 .bag file): {_one_line(err)}") from None
     wheel_time, positions, velocities, steer_time, steers = joints
 
+    if counter_bits is not None and counts_per_rev is None:
+        raise SymkinError(f"{path}: --counter-bits applies to encoder counts (give "
+                          "--counts-per-rev: the joint positions are then counts)")
     if np.isfinite(positions).all():
         kind, values = "angle", positions
+        if counter_bits is not None:
+            values = unwrap_counts(values, counter_bits)
         if counts_per_rev is not None:
             values = values * (2 * math.pi / counts_per_rev)
+        check_wheel_angles(path, wheel_time, values, tuple(wheel_joints), counts_per_rev)
     elif np.isfinite(velocities).all():
         kind, values = "speed", velocities * np.array(nominal_radii(model.robot))
         if counts_per_rev is not None:  # counts/s

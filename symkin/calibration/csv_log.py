@@ -32,6 +32,7 @@ from operator import itemgetter
 
 import numpy as np
 
+from symkin.calibration.encoders import check_wheel_angles, unwrap_counts
 from symkin.calibration.log import MIN_SAMPLES, Log, PoseStream, SteeringStream, WheelStream
 from symkin.calibration.unknowns import nominal_radii
 from symkin.derivation.model import KinematicModel
@@ -53,10 +54,12 @@ _NOT_FINITE = {"nan", "+nan", "-nan", "inf", "+inf", "-inf", "infinity", "+infin
                "-infinity"}
 
 
-def read_csv_log(path: str, model: KinematicModel, counts_per_rev: float | None = None) -> Log:
+def read_csv_log(path: str, model: KinematicModel, counts_per_rev: float | None = None,
+                 counter_bits: int | None = None) -> Log:
     """The validated ``Log`` of the CSV file ``path`` for ``model``'s robot (see the module
     docstring for the columns). ``counts_per_rev``: encoder counts per wheel revolution, needed
-    for ``ticks_<wheel>`` columns. Every stream shares the ``t`` column: wheels (N, n_driven)
+    for ``ticks_<wheel>`` columns; ``counter_bits``: their counter's width, to unwrap it
+    (``encoders``). Every stream shares the ``t`` column: wheels (N, n_driven)
     rad or m/s, steering (N, n_steer) rad, poses (N, 3) m, m, rad.
 
     Raises ``SymkinError`` with one line naming the file, the line and the column."""
@@ -83,8 +86,16 @@ def read_csv_log(path: str, model: KinematicModel, counts_per_rev: float | None 
 
     kind, names, scale = _wheel_columns(path, model, header, index, counts_per_rev)
     wheels = np.column_stack([_column(path, rows, plain, lines, index[n], n) for n in names])
+    ticks = names[0].startswith("ticks_")
+    if counter_bits is not None:
+        if not ticks:
+            raise SymkinError(f"{path}: --counter-bits applies to encoder counts (ticks_<wheel> "
+                              f"columns), and the wheels are given as {', '.join(names)}")
+        wheels = unwrap_counts(wheels, counter_bits)
     if scale is not None:
         wheels = wheels * scale
+    if kind == "angle":
+        check_wheel_angles(path, time, wheels, names, counts_per_rev if ticks else None)
     steering = None
     if model.steers:
         steer_names = tuple(str(s) for s in model.steers)

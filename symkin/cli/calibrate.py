@@ -41,6 +41,9 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
     p.add_argument("--counts-per-rev", type=float, metavar="N", help="encoder counts per "
                    "wheel revolution: the log's ticks_<wheel> columns (bags: joint positions) "
                    "are counts")
+    p.add_argument("--counter-bits", type=int, metavar="N", help="the encoder counter's "
+                   "width in bits: counts that wrap at 2^N are unwrapped (with "
+                   "--counts-per-rev)")
     p.add_argument("--joint-topic", metavar="TOPIC", help="bags: the sensor_msgs/JointState "
                    "topic (default /joint_states)")
     p.add_argument("--pose-topic", metavar="TOPIC", help="bags: the reference pose topic, "
@@ -110,11 +113,17 @@ def run(args: argparse.Namespace) -> int:
     _positive(args.window, "--window")
     _positive(args.max_offset, "--max-offset", allow_zero=True)
     _positive(args.counts_per_rev, "--counts-per-rev", unit="")
+    from symkin.calibration.encoders import MAX_BITS
+
+    if args.counter_bits is not None and not 2 <= args.counter_bits <= MAX_BITS:
+        raise SymkinError(f"--counter-bits {args.counter_bits}: expected a width of 2 to "
+                          f"{MAX_BITS} bits")
     offset = _time_offset(args)
     params = _params(args)
     robot = model_robot(load_robot_argument(args), args.model)
     model = derive_model(args, robot=robot)
-    log = read_log(args.log, model, args.counts_per_rev, args.joint_topic, args.pose_topic)
+    log = read_log(args.log, model, args.counts_per_rev, args.joint_topic, args.pose_topic,
+                   args.counter_bits)
     with Progress(args.quiet).step(f"calibrating {robot.name} from {args.log}"):
         cal = calibrate(model, log, Options(params=params, time_offset=offset,
                                             max_offset=args.max_offset, window=args.window))

@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import tomllib
 
+import numpy as np
 import pytest
 from rosbags.rosbag2 import StoragePlugin
 
@@ -226,3 +227,86 @@ def test_max_offset_zero_estimates_no_time_offset(capsys, diffdrive_log):
                                       "-q"])
     assert code == 0, err
     assert "time_offset" not in stdout
+
+
+def _ticks_csv(path, log, counts_per_rev: int, bits: int | None) -> None:
+    """The run as encoder counts; with ``bits``, read off a counter that wraps at 2^bits
+    (unsigned, as a microcontroller's timer counts)."""
+    rows = ["t,ticks_left,ticks_right,x,y,theta"]
+    for k in range(log.wheels.time.size):
+        counts = [round(v * counts_per_rev / (2 * math.pi)) for v in log.wheels.values[k]]
+        if bits is not None:
+            counts = [c % 2**bits for c in counts]
+        rows.append(",".join([f"{log.wheels.time[k]:.12g}", *map(str, counts),
+                              *(f"{v:.12g}" for v in log.pose.pose[k])]))
+    path.write_text("\n".join(rows) + "\n")
+
+
+def test_a_wrapping_counter_is_named_and_unwrapped_with_its_width(tmp_path, capsys,
+                                                                  diffdrive_log):
+    path, log = diffdrive_log
+    travel = float(np.max(np.abs(log.wheels.values - log.wheels.values[0]))) * 1024 / (
+        2 * math.pi)
+    assert travel > 2**14  # the 14-bit counter wraps during the run
+    wrapped = tmp_path / "wrapped.csv"
+    _ticks_csv(wrapped, log, 1024, 14)
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", str(wrapped), "--counts-per-rev",
+                                 "1024", "-q"])
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert "ticks_" in err and "jumps by" in err and "about 2^14: a 14-bit counter " \
+        "wrapping; give --counter-bits 14" in err
+    code, stdout, err = _run(capsys, ["calibrate", "diffdrive", str(wrapped), "--counts-per-rev",
+                                      "1024", "--counter-bits", "14", "-q"])
+    assert code == 0, err
+    unwrapped = tmp_path / "unwrapped.csv"
+    _ticks_csv(unwrapped, log, 1024, None)
+    code, reference, err = _run(capsys, ["calibrate", "diffdrive", str(unwrapped),
+                                         "--counts-per-rev", "1024", "-q"])
+    assert code == 0 and stdout == reference.replace(str(unwrapped), str(wrapped))
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["--counter-bits", "16"], "--counter-bits applies to encoder counts (ticks_<wheel> "
+     "columns)"),
+    (["--counter-bits", "99"], "--counter-bits 99: expected a width of 2 to 64 bits")])
+def test_counter_width_options_are_checked(capsys, diffdrive_log, argv, fragment):
+    path, _ = diffdrive_log
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", str(path), *argv, "-q"])
+    assert code == 2 and fragment in err and len(err.splitlines()) == 1, err
+
+
+def test_an_absurd_wheel_angle_is_refused(tmp_path, capsys, diffdrive_log):
+    path, _ = diffdrive_log
+    lines = path.read_text().splitlines()
+    cells = lines[40].split(",")
+    cells[1] = "1e300"
+    lines[40] = ",".join(cells)
+    bad = tmp_path / "absurd.csv"
+    bad.write_text("\n".join(lines) + "\n")
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", str(bad), "-q"])
+    assert code == 2 and len(err.splitlines()) == 1
+    assert "wheel sample 40: phi_left is 1e+300 rad" in err and "not a wheel angle" in err
+
+
+def test_a_bag_of_wrapping_counts_is_unwrapped_with_its_width(tmp_path, capsys, diffdrive_log):
+    """JointState positions as a 14-bit counter's readings (1024 counts a revolution)."""
+    _, log = diffdrive_log
+    t0 = 1_700_000_000 * 10**9
+    stamps = [t0 + int(round(t * 1e9)) for t in log.wheels.time]
+    counts = [[float(round(v * 1024 / (2 * math.pi)) % 2**14) for v in row]
+              for row in log.wheels.values]
+    joints = [(s, joint_state(s, ["left", "right"], position=c)) for s, c in zip(stamps, counts)]
+    poses = [(s, odometry(s, *map(float, p))) for s, p in zip(stamps, log.pose.pose)]
+    bag = write_bag(tmp_path / "counts_bag", StoragePlugin.MCAP,
+                    {"/joint_states": joints, "/ground_truth": poses})
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", str(bag), "--counts-per-rev", "1024",
+                                 "-q"])
+    assert code == 2 and "a 14-bit counter wrapping; give --counter-bits 14" in err
+    code, stdout, err = _run(capsys, ["calibrate", "diffdrive", str(bag), "--counts-per-rev",
+                                      "1024", "--counter-bits", "14", "-q"])
+    assert code == 0, err
+    line = next(x for x in stdout.splitlines() if x.strip().startswith("L "))
+    assert abs(float(line.split()[3]) - TRUTH["L"]) < 2e-3
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", str(bag), "--counter-bits", "14",
+                                 "-q"])
+    assert code == 2 and "--counter-bits applies to encoder counts (give --counts-per-rev" in err
