@@ -8,7 +8,7 @@ import math
 import sys
 from pathlib import Path
 
-from symkin.cli.common import Parents, Progress, derive_model, load_robot_argument
+from symkin.cli.common import Parents, Progress, derive_model, load_robot_argument, warn
 from symkin.errors import SymkinError
 from symkin.files import check_destinations
 
@@ -133,6 +133,10 @@ def run(args: argparse.Namespace) -> int:
     if fmt:
         files.append((Path(args.plot), residual_figure(cal, fmt)))
     sys.stdout.write(format_report(cal))
+    from symkin.calibration.plausible import implausible
+
+    for finding in implausible(cal, args.counts_per_rev):
+        warn(f"{args.log}: {finding}")
     for path in write_set(files):
         print(path)
     return 0

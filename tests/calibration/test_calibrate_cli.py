@@ -310,3 +310,21 @@ def test_a_bag_of_wrapping_counts_is_unwrapped_with_its_width(tmp_path, capsys, 
     code, _, err = _run(capsys, ["calibrate", "diffdrive", str(bag), "--counter-bits", "14",
                                  "-q"])
     assert code == 2 and "--counter-bits applies to encoder counts (give --counts-per-rev" in err
+
+
+def test_a_wrong_counts_per_revolution_is_named_as_the_likely_cause(tmp_path, capsys,
+                                                                    diffdrive_log):
+    """A 4096-count log read with --counts-per-rev 1024: the radii come out a quarter of
+    nominal, and the warning says which counts per revolution the log has."""
+    _, log = diffdrive_log
+    ticks = tmp_path / "ticks4096.csv"
+    _ticks_csv(ticks, log, 4096, None)
+    code, stdout, err = _run(capsys, ["calibrate", "diffdrive", str(ticks), "--counts-per-rev",
+                                      "1024", "-q"])
+    assert code == 0
+    (warning,) = [line for line in err.splitlines() if "radii came out" in line]
+    assert "0.25 x nominal" in warning and "a log of 4096 counts per revolution read with " \
+        "--counts-per-rev 1024" in warning
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", str(ticks), "--counts-per-rev",
+                                 "4096", "-q"])
+    assert code == 0 and "radii came out" not in err
