@@ -2,17 +2,26 @@
 wrong ``--counts-per-rev`` (the radii come out scaled by the ratio of the true to the given
 counts), angles in degrees read as radians, wheels in the wrong order or turning the wrong
 way (a radius that is not positive), or a calibrated model that fits the log worse than the
-nominal one. Each finding is one line; ``calibrate`` prints them as warnings."""
+nominal one; and whether its standard errors mean what they say: not from a handful of
+windows, not from residuals far below any sensor's noise (a noise-free log), not from a log
+sampled more coarsely than its windows. Each finding is one line; ``calibrate`` prints them
+as warnings."""
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from symkin.calibration.fit import Calibration
+from symkin.calibration.log import Log
 
 __all__ = ["implausible", "FAR"]
 
 FAR = 0.2  # an estimate this far (relative) from nominal is no manufacturing tolerance
+MIN_WINDOWS = 20  # fewer windows carry standard errors that mean little
+NOISE_FLOOR = (1e-5, 1e-5)  # m, rad per window: below any motion capture's noise
+COARSE = 0.25  # a sample interval beyond this fraction of the window is too coarse
 
 
 def _near(ratio: float, target: float, within: float = 0.05) -> bool:
@@ -36,9 +45,32 @@ def _scale_cause(ratio: float, counts_per_rev: float | None) -> str:
     return "check the wheel angles' units and scale"
 
 
-def implausible(cal: Calibration, counts_per_rev: float | None = None) -> list[str]:
-    """One line per finding (empty: nothing looks wrong)."""
+def _uncertainty(cal: Calibration, log: Log | None) -> list[str]:
     out = []
+    if cal.windows < MIN_WINDOWS:
+        out.append(f"the standard errors come from {cal.windows} windows of {cal.window:g} s "
+                   f"(at least {MIN_WINDOWS} carry them): record longer, or give a shorter "
+                   "--window")
+    if cal.sigma[0] < NOISE_FLOOR[0] and cal.sigma[1] < NOISE_FLOOR[1]:
+        out.append(f"the residuals are {cal.sigma[0] * 1e6:.3g} um and "
+                   f"{math.degrees(cal.sigma[1]) * 3600:.3g} arcsec per window, below any "
+                   "sensor's noise (a noise-free or simulated log?): the standard errors are "
+                   "not a measurement's")
+    if log is not None:
+        for what, time in (("wheel", log.wheels.time), ("pose", log.pose.time)):
+            step = float(np.median(np.diff(time)))
+            if step > COARSE * cal.window:
+                out.append(f"the {what} samples are {step:.3g} s apart under windows of "
+                           f"{cal.window:g} s: each window sees {cal.window / step:.2g} "
+                           "samples; give a --window of several sample intervals")
+    return out
+
+
+def implausible(cal: Calibration, counts_per_rev: float | None = None,
+                log: Log | None = None) -> list[str]:
+    """One line per finding (empty: nothing looks wrong); ``log``: the log ``cal`` came from
+    (for its sampling)."""
+    out = _uncertainty(cal, log)
     radii = [u for u in cal.unknowns if u.kind == "radius" and u.nominal > 0]
     bad = [u for u in radii if not cal.estimate[u.name] > 0]
     if bad:

@@ -135,7 +135,7 @@ def run(args: argparse.Namespace) -> int:
     sys.stdout.write(format_report(cal))
     from symkin.calibration.plausible import implausible
 
-    for finding in implausible(cal, args.counts_per_rev):
+    for finding in implausible(cal, args.counts_per_rev, log):
         warn(f"{args.log}: {finding}")
     for path in write_set(files):
         print(path)

@@ -328,3 +328,33 @@ def test_a_wrong_counts_per_revolution_is_named_as_the_likely_cause(tmp_path, ca
     code, _, err = _run(capsys, ["calibrate", "diffdrive", str(ticks), "--counts-per-rev",
                                  "4096", "-q"])
     assert code == 0 and "radii came out" not in err
+
+
+def _csv_of(path, log) -> None:
+    rows = ["t,phi_left,phi_right,x,y,theta"]
+    rows += [",".join(f"{v:.12g}" for v in (log.wheels.time[k], *log.wheels.values[k],
+                                             *log.pose.pose[k]))
+             for k in range(log.wheels.time.size)]
+    path.write_text("\n".join(rows) + "\n")
+
+
+@pytest.mark.parametrize("duration, rate, noise, fragment", [
+    (16.0, 50, (0.002, 0.002), "the standard errors come from 7 windows of 2 s (at least 20"),
+    (60.0, 50, (0.0, 0.0), "below any sensor's noise (a noise-free or simulated log?)"),
+    (80.0, 1.25, (0.002, 0.002), "the wheel samples are 0.8 s apart under windows of 2 s")])
+def test_standard_errors_that_mean_little_are_said_to(tmp_path, capsys, duration, rate, noise,
+                                                      fragment):
+    model = derive(load_robot("diffdrive"))
+    log = synthetic_log(model, TRUTH, duration, rate=rate, seed=5, pose_noise=noise)
+    path = tmp_path / "run.csv"
+    _csv_of(path, log)
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", str(path), "--time-offset", "0",
+                                 "-q"])
+    assert code == 0, err
+    assert any(fragment in line for line in err.splitlines()), err
+    # the ordinary log of the other tests carries none of these warnings
+    good = tmp_path / "good.csv"
+    _csv_of(good, synthetic_log(model, TRUTH, 60.0, rate=50, seed=5))
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", str(good), "--time-offset", "0",
+                                 "-q"])
+    assert code == 0 and "warning" not in err, err
