@@ -6,8 +6,9 @@ no encoder gives.
 * ``check_wheel_angles``: refuses, in one line naming the file, the wheel and the sample,
   a wheel angle beyond ``MAX_ANGLE`` (no robot turns a wheel 10^9 revolutions in a log) and a
   jump in one sample that is far larger than every other step of that wheel: a counter
-  wrapping (said with its likely width when the counts per revolution are known), or a
-  glitch. A silent result from either would be a wrong calibration.
+  wrapping (said with its likely width when the counts per revolution are known), a position
+  normalised to +-pi (a jump of one revolution), or a glitch. A silent result from any of
+  them would be a wrong calibration.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from symkin.errors import SymkinError
 __all__ = ["unwrap_counts", "check_wheel_angles", "MAX_ANGLE", "JUMP_FACTOR", "MAX_BITS"]
 
 MAX_ANGLE = 2 * math.pi * 1e9  # rad: a billion revolutions
-JUMP_FACTOR = 50.0  # a step this many times the wheel's 99th-percentile step is a jump
+JUMP_FACTOR = 50.0  # a step this many times the wheel's 90th-percentile step is a jump
 MAX_BITS = 64
 
 
@@ -59,14 +60,24 @@ def check_wheel_angles(source: str, time: np.ndarray, angles: np.ndarray,
         steps = np.abs(np.diff(column))
         if steps.size < 4:
             continue
-        typical = max(float(np.percentile(steps, 99)), 1e-12)
+        # the steps of most samples (a wrap every tenth sample would be a wheel at 10 turns
+        # a second at 100 Hz: wraps are rarer than that)
+        typical = max(float(np.percentile(steps, 90)), 1e-12)
         k = int(np.argmax(steps))
         largest = float(steps[k])
+        # a revolution's jump against steps 10 times smaller: an angle normalised to +-pi
+        if abs(largest - 2 * math.pi) <= 0.05 * 2 * math.pi and \
+                largest > 10 * max(float(np.median(steps)), 1e-12):
+            raise SymkinError(
+                f"{source}: wheel sample {k + 2} ({time[k + 1]:.6g} s): {name} jumps by "
+                f"{column[k + 1] - column[k]:+.6g} rad, about one revolution, in one sample: "
+                "positions that wrap at +-pi (normalised angles); record the joints' "
+                "cumulative positions, or their velocities")
         if not (largest > 2 * math.pi and largest > JUMP_FACTOR * typical):
             continue
         why = "" if counts_per_rev is None else _width(largest * counts_per_rev / (2 * math.pi))
         raise SymkinError(
             f"{source}: wheel sample {k + 2} ({time[k + 1]:.6g} s): {name} jumps by "
             f"{column[k + 1] - column[k]:+.6g} rad ({largest / (2 * math.pi):.4g} revolutions) "
-            f"in one sample, {largest / typical:.3g} times its 99th-percentile step"
+            f"in one sample, {largest / typical:.3g} times its 90th-percentile step"
             + (why or ": a counter wrapping (give --counter-bits N) or a glitch"))

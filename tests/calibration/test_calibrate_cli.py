@@ -358,3 +358,18 @@ def test_standard_errors_that_mean_little_are_said_to(tmp_path, capsys, duration
     code, _, err = _run(capsys, ["calibrate", "diffdrive", str(good), "--time-offset", "0",
                                  "-q"])
     assert code == 0 and "warning" not in err, err
+
+
+def test_wheel_positions_normalised_to_pi_are_refused(tmp_path, capsys, diffdrive_log):
+    """A driver that publishes wheel positions wrapped to [-pi, pi): one revolution's jump."""
+    _, log = diffdrive_log
+    wrapped = log.wheels.values.copy()
+    wrapped[:, 0] = np.remainder(wrapped[:, 0] + math.pi, 2 * math.pi) - math.pi
+    path = tmp_path / "normalised.csv"
+    rows = ["t,phi_left,phi_right,x,y,theta"]
+    rows += [",".join(f"{v:.12g}" for v in (log.wheels.time[k], *wrapped[k], *log.pose.pose[k]))
+             for k in range(log.wheels.time.size)]
+    path.write_text("\n".join(rows) + "\n")
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", str(path), "-q"])
+    assert code == 2 and len(err.splitlines()) == 1
+    assert "phi_left jumps by" in err and "positions that wrap at +-pi" in err
