@@ -39,6 +39,7 @@ from symkin.urdf import account, inputs
 from symkin.urdf.castors import fixed_castors, fixed_wheel_bottoms, touch
 from symkin.urdf.found import Classified, FoundWheel, deg
 from symkin.urdf.steering import (
+    actuated_through_mimic,
     couple,
     mimic_line,
     place_offset_wheels,
@@ -233,14 +234,6 @@ def _between(tree: UrdfTree, c: _Candidate, base: str, axes: dict, notes: list[s
     return vertical
 
 
-def _effective_actuation(tree: UrdfTree) -> set[str] | None:
-    """The commanded joints, and those that follow one through mimic."""
-    if tree.actuated is None:
-        return None
-    return set(tree.actuated) | {j.name for j in tree.joints.values()
-                                 if j.mimic and mimic_line(tree, j.name)[0] in tree.actuated}
-
-
 def _stray_mimics(tree: UrdfTree, wheels: list[FoundWheel], left_out: set[str],
                   warnings: list[str]) -> None:
     """A <mimic> on a wheel's spin joint that follows no spin joint, or on a joint that is
@@ -251,13 +244,11 @@ def _stray_mimics(tree: UrdfTree, wheels: list[FoundWheel], left_out: set[str],
         if joint.mimic is None or joint.name in left_out:
             continue
         head = mimic_line(tree, joint.name)[0]
+        # (a steering joint that follows no steering joint: steering.couple names it)
         if joint.name in spin and head not in spin:
             warnings.append(f"joint {joint.name}: a wheel's spin joint that mimics "
                             f"{head}, which spins no wheel: its mimic is left out")
-        elif joint.name in steering and head not in steering:
-            pass  # steering.couple names it
-        elif joint.name not in spin and joint.name not in steering and (
-                head in spin or head in steering):
+        elif joint.name not in spin | steering and head in spin | steering:
             warnings.append(f"joint {joint.name}: mimics wheel joint {head} but turns no "
                             "wheel: left out")
 
@@ -308,7 +299,7 @@ def classify(tree: UrdfTree, *, base: str | None = None,
     wheels: list[FoundWheel] = []
     rounded: dict[str, list[str]] = {}  # what rounding of the written rpy did, to which joints
     swivels: set[str] = set()  # the vertical-axis joints above wheels
-    actuated = _effective_actuation(tree)
+    actuated = actuated_through_mimic(tree)
     # each wheel's decisions and warnings, kept if the wheel is in the model
     own: dict[str, tuple[list[str], list[str]]] = {}
     for c in sorted(touching, key=lambda c: c.joint.index):

@@ -14,7 +14,7 @@ from collections.abc import Mapping, Sequence
 from symkin.errors import SymkinError
 from symkin.urdf.account import listed
 from symkin.urdf.found import FoundWheel
-from symkin.urdf.steering import mimic_line
+from symkin.urdf.steering import actuated_through_mimic, mimic_line
 from symkin.urdf.tree import UrdfTree
 from symkin.wheels import WheelType
 
@@ -36,8 +36,7 @@ def drive(tree: UrdfTree, wheels: list[FoundWheel], driven: Sequence[str] | None
         chosen = set(driven)
         how = "--driven"
     elif tree.actuated is not None:
-        chosen = {j for j in joints if j in tree.actuated
-                  or mimic_line(tree, j)[0] in tree.actuated}
+        chosen = joints & actuated_through_mimic(tree)
         how = "the file's ros2_control/transmission joints"
     else:
         chosen = joints

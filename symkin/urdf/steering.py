@@ -22,7 +22,8 @@ from symkin.urdf.found import STEER_OFFSET, FoundWheel, SteeringInput, deg
 from symkin.urdf.tree import ROUNDING, Joint, UrdfTree
 from symkin.wheels import WheelType
 
-__all__ = ["steer", "vertical_above", "couple", "mimic_line", "place_offset_wheels"]
+__all__ = ["steer", "vertical_above", "couple", "mimic_line", "place_offset_wheels",
+           "actuated_through_mimic"]
 
 
 def vertical_above(tree: UrdfTree, above: list[Joint], axes: dict[str, np.ndarray],
@@ -157,6 +158,15 @@ def mimic_line(tree: UrdfTree, name: str) -> tuple[str, float, float]:
                               multiplier * joint.mimic.offset + offset)
         joint = tree.joints[joint.mimic.joint]
     return joint.name, multiplier, offset
+
+
+def actuated_through_mimic(tree: UrdfTree) -> set[str] | None:
+    """The joints the file commands, and those that follow one through mimic (None: the file
+    says nothing about actuation)."""
+    if tree.actuated is None:
+        return None
+    return set(tree.actuated) | {j.name for j in tree.joints.values()
+                                 if j.mimic and mimic_line(tree, j.name)[0] in tree.actuated}
 
 
 def couple(tree: UrdfTree, wheels: list[FoundWheel], virtual: dict[str, FoundWheel],
