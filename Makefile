@@ -26,7 +26,7 @@ NEW_VENV := test -x $(PY) || $(PYTHON) -m venv $(VENV); $(PY) -m pip install --q
 # everything (test, lint, docs, bench): every extra, which includes what the demo needs
 $(STAMP): $(SOURCES)
 	$(NEW_VENV)
-	$(PY) -m pip install --quiet ".[test,physics,distributed,bench,docs]"
+	$(PY) -m pip install --quiet ".[test,physics,distributed,calibration,bench,docs]"
 	touch $(STAMP) $(DEMO_STAMP)
 
 # the demo: the dependencies and the physics extra only (check's default targets include mjcf,

@@ -26,9 +26,11 @@ from types import ModuleType
 
 import numpy as np
 
+from symkin.calibration.drift import Drift, straight_drift
 from symkin.calibration.identify import Held, identifiable, on_log
 from symkin.calibration.log import Log
 from symkin.calibration.odometry import Odometry, integrate
+from symkin.calibration.smoother import RunFit, smooth
 from symkin.calibration.unknowns import (
     TIME_OFFSET,
     Unknown,
@@ -58,7 +60,11 @@ class Options:
     time_offset: float | None = None
     max_offset: float = 0.5
     window: float = 2.0
-    huber: float | None = HUBER  # None: plain least squares (for comparison)
+    # None: plain least squares (for comparison; the whole-run fit unweighted too)
+    huber: float | None = HUBER
+    # "run": the windowed fit, then the whole-run smoother (``smoother``) from its estimate;
+    # "windows": the windowed fit alone
+    fit: str = "run"
 
 
 @dataclass(frozen=True)
@@ -103,6 +109,8 @@ class Calibration:
     downweighted: int  # windows with a Huber weight below 1
     iterations: int
     keys: dict[str, str] = field(default_factory=dict)  # unknown -> [calibration] key
+    run: RunFit | None = None  # the whole-run fit, when it ran (Options.fit "run")
+    drift: Drift | None = None  # the straight-run drift the covariance predicts
     # the description's [calibration] before this one (key -> value): the unknowns started
     # there, and the keys not estimated again are kept
     previous: dict = field(default_factory=dict)
@@ -119,6 +127,8 @@ def calibrate(model: KinematicModel, log: Log, options: Options = Options(),
     the model's generated CasADi module (default: rendered here)."""
     if model.wheel_speed != "tangential":
         raise SymkinError("calibration works on the model with tangential wheel speeds")
+    if options.fit not in ("run", "windows"):
+        raise SymkinError(f"--fit {options.fit!r}: expected run or windows")
     robot = model.robot
     module = casadi_module(model) if module is None else module
     defaults = {name: float(value) for name, value in module.DEFAULT_PARAMS.items()}
@@ -162,15 +172,21 @@ def calibrate(model: KinematicModel, log: Log, options: Options = Options(),
     residual, jac = odo.evaluate(values)
     rho = _huber(residual, sigma, options.huber)
     cov = _sandwich(residual, jac, sigma, rho)
-    stderr = {u.name: float(math.sqrt(max(cov[k, k], 0.0))) for k, u in enumerate(kept)}
-    d = np.sqrt(np.maximum(np.diag(cov), 1e-300))
-    correlation = cov / np.outer(d, d)
     if TIME_OFFSET in values and estimate_offset and abs(values[TIME_OFFSET]) >= (
             options.max_offset - 1e-9):
         raise SymkinError(f"{log.source}: the time offset between the wheel and pose streams "
                           f"reaches the search limit of {options.max_offset:g} s: the streams "
                           "are not synchronised; give --time-offset SECONDS or a larger "
                           "--max-offset")
+    run = None
+    if options.fit == "run":
+        run = smooth(odo, [u.name for u in kept], values, sigma,
+                     robust=options.huber is not None)
+        values.update(run.values)
+        cov = run.covariance
+    stderr = {u.name: float(math.sqrt(max(cov[k, k], 0.0))) for k, u in enumerate(kept)}
+    d = np.sqrt(np.maximum(np.diag(cov), 1e-300))
+    correlation = cov / np.outer(d, d)
     # before: the model as it was, no time offset either (unless one was given)
     nominal_values = dict(start, **{TIME_OFFSET: fixed_offset})
     nominal_values.update({u.name: u.nominal for u in kept if u.kind != "time_offset"})
@@ -185,7 +201,8 @@ def calibrate(model: KinematicModel, log: Log, options: Options = Options(),
         previous=dict(robot.calibration),
         windows=len(odo.windows), window=options.window,
         downweighted=int(np.sum(rho < 1.0)), iterations=iterations,
-        keys={u.name: calibration_key(robot, u) for u in kept})
+        keys={u.name: calibration_key(robot, u) for u in kept}, run=run,
+        drift=straight_drift(odo, values, cov, [u.name for u in kept]))
 
 
 def _noise_scales(residual: np.ndarray) -> tuple[float, float]:

@@ -107,6 +107,8 @@ class Odometry:
                               f"pose data hold no window of {window:g} s: record longer or "
                               "choose a shorter --window")
         self.reference = relative_poses(log.pose.pose, self.windows.starts, self.windows.ends)
+        # the increments' functions mapped over one number of intervals
+        self._mapped: tuple[int, ca.Function, ca.Function] | None = None
 
     # -- data on the intervals ----------------------------------------------------------
 
@@ -149,25 +151,8 @@ class Odometry:
         offset. The generated parameter stage (``prepare``) runs once per window and each
         interval evaluates ``fk_local_prepared``; SX keeps the evaluation a tight
         virtual-machine loop, mapped serially over the windows with z shared."""
-        fitted = [name for name in self.unknowns if name != "time_offset"]
-        z = ca.SX.sym("z", len(fitted))
-        params = ca.vertcat(*[z[fitted.index(n)] if n in fitted else self.defaults[n]
-                              for n in self.module.PARAM_NAMES])
         span = self.windows.span
-        n_speed = len(self.model.speeds)
-        U = ca.SX.sym("U", len(self.model.inputs), span)
-        dt = ca.SX.sym("dt", 1, span)
-        scale = ca.vertcat(*[
-            z[fitted.index(f"radius_{w.name}")] / self.radii[i]
-            if f"radius_{w.name}" in fitted else 1.0
-            for i, w in enumerate(self.model.robot.driven)])
-        speeds = U[:n_speed, :] * ca.repmat(scale, 1, span)
-        actual = ca.vertcat(speeds, U[n_speed:, :]) if self.model.steers else speeds
-        # the parameter stage once per window, then the cheap prepared forward kinematics
-        functions = self.module.functions("SX")
-        prepared = functions["prepare"](params)
-        fk = functions["fk_local_prepared"]
-        twist = ca.horzcat(*[fk(actual[:, j], prepared) for j in range(span)])
+        z, U, dt, twist = self._twists(span)
         dx, dy, dth = arc_increments(twist, dt)
         x = y = heading = 0
         for j in range(span):
@@ -181,6 +166,65 @@ class Odometry:
         only = ca.Function("window_end", [z, U, dt], [end]).map("ends", "serial", count,
                                                                  [0], [])
         return mapped, only
+
+    def _twists(self, span: int) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+        """Symbols z (the fitted unknowns but the time offset), U (n_inputs, span) and dt
+        (1, span), and the body twists (3, span) of the intervals: each wheel's speed times
+        its radius ratio, the generated parameter stage (``prepare``) once, then
+        ``fk_local_prepared`` per interval."""
+        fitted = [name for name in self.unknowns if name != "time_offset"]
+        z = ca.SX.sym("z", len(fitted))
+        params = ca.vertcat(*[z[fitted.index(n)] if n in fitted else self.defaults[n]
+                              for n in self.module.PARAM_NAMES])
+        n_speed = len(self.model.speeds)
+        U = ca.SX.sym("U", len(self.model.inputs), span)
+        dt = ca.SX.sym("dt", 1, span)
+        scale = ca.vertcat(*[
+            z[fitted.index(f"radius_{w.name}")] / self.radii[i]
+            if f"radius_{w.name}" in fitted else 1.0
+            for i, w in enumerate(self.model.robot.driven)])
+        speeds = U[:n_speed, :] * ca.repmat(scale, 1, span)
+        actual = ca.vertcat(speeds, U[n_speed:, :]) if self.model.steers else speeds
+        functions = self.module.functions("SX")
+        prepared = functions["prepare"](params)
+        fk = functions["fk_local_prepared"]
+        return z, U, dt, ca.horzcat(*[fk(actual[:, j], prepared) for j in range(span)])
+
+    @cached_property
+    def _increment_functions(self) -> tuple[ca.Function, ca.Function]:
+        """increment(z, u (n_inputs, 1), dt) -> the interval's SE(2) increment (3,) in its
+        start frame and d/dz (3, n_z); and the increment alone."""
+        z, U, dt, twist = self._twists(1)
+        d = ca.vertcat(*arc_increments(twist, dt))
+        return (ca.Function("increment", [z, U, dt], [d, ca.jacobian(d, z)]),
+                ca.Function("increment_only", [z, U, dt], [d]))
+
+    def increments(self, values: dict[str, float], intervals: np.ndarray,
+                   jacobians: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
+        """The SE(2) increments (3, n) (m, m, rad) of the pose intervals ``intervals`` (n,)
+        at ``values`` (the time offset applied to the data), each in its interval's start
+        frame, and (if ``jacobians``, else None) their derivatives (3, n, n_z) with respect
+        to the fitted unknowns but the time offset (in ``unknowns`` order)."""
+        U, dt = self.inputs(float(values.get("time_offset", 0.0)), intervals)
+        if self._mapped is None or self._mapped[0] != intervals.size:  # one size per fit
+            self._mapped = (intervals.size, *(f.map(intervals.size, "serial")
+                                              for f in self._increment_functions))
+        z = self._z(values)
+        if not jacobians:
+            return self._mapped[2](z, U, dt[None, :]).full(), None
+        inc, jac = self._mapped[1](z, U, dt[None, :])
+        jac = jac.full().reshape(3, intervals.size, z.size) if z.size else \
+            np.zeros((3, intervals.size, 0))
+        return inc.full(), jac
+
+    def twist_jacobian(self, values: dict[str, float], u: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray]:
+        """The body twist (3,) of the inputs ``u`` (n_inputs,) at ``values`` and its
+        derivatives (3, n_z) with respect to the fitted unknowns but the time offset."""
+        z, U, _, twist = self._twists(1)
+        f = ca.Function("twist", [z, U], [twist, ca.jacobian(twist, z)])
+        xi, jac = f(self._z(values), np.asarray(u, dtype=float).reshape(-1, 1))
+        return np.array(xi).ravel(), np.array(jac).reshape(3, -1)
 
     def _z(self, values: dict[str, float]) -> np.ndarray:
         return np.array([values[n] for n in self.unknowns if n != "time_offset"], dtype=float)

@@ -33,13 +33,47 @@ def _error(value: float, unit: str) -> str:
     return f"{value:.2g} {unit}"
 
 
+def _drift_lines(cal: Calibration) -> list[str]:
+    """The drift the standard errors predict on a straight run, and what would lower it."""
+    drift = cal.drift
+    if drift is None:
+        return []
+    far = max(drift.position)
+    lines = ["", "predicted drift of the calibrated odometry on a straight run (1 sigma, from "
+             "the standard errors):",
+             f"  heading {math.degrees(drift.heading):.3g} deg per m; position "
+             + ", ".join(f"{_length(e)} after {d:g} m" for d, e in drift.position.items())]
+    if cal.run is None:
+        lines.append("  the whole-run fit (--fit run) uses every pose sample and the path "
+                     "between them: on a long log it pins the radius ratio far closer")
+    elif drift.position[far] > 0.01 * far:
+        lines.append(f"  more than 1 % of {far:g} m: a log four times as long halves it (the "
+                     "standard errors fall as one over the square root of the travel); "
+                     "symkin calibrate --plan prints a run that excites every unknown")
+    return lines
+
+
+def _length(metres: float) -> str:
+    return f"{metres * 1e3:.3g} mm" if metres < 1 else f"{metres:.3g} m"
+
+
 def format_report(cal: Calibration) -> str:
     """The printed report (plain text, fixed-width tables)."""
     lines = [f"calibration of {cal.robot} from {cal.log}: {cal.windows} windows of "
              f"{cal.window:g} s, {cal.iterations} iterations; noise scales "
              f"{cal.sigma[0] * 1e3:.3g} mm and {math.degrees(cal.sigma[1]):.3g} deg per window"
              + (f", {cal.downweighted} windows down-weighted (Huber)" if cal.downweighted
-                else ""), ""]
+                else "")]
+    run = cal.run
+    if run is not None:
+        lines.append(
+            f"whole-run fit: {run.samples} pose samples on {run.keyframes} keyframes, "
+            f"{run.iterations} iterations; noise {run.sigma[0] * 1e3:.3g} mm and "
+            f"{math.degrees(run.sigma[1]):.3g} deg per sample, wheel slip "
+            f"{math.degrees(math.sqrt(run.process)):.3g} deg per sqrt(m) of travel"
+            + (f", {run.downweighted} samples down-weighted (robust)" if run.downweighted
+               else ""))
+    lines.append("")
     # a calibrated description starts from its calibration: "before", not "nominal"
     rows = [("parameter", "before" if cal.previous else "nominal", "estimate", "std. error",
              "change")]
@@ -78,6 +112,7 @@ def format_report(cal: Calibration) -> str:
               f"  dead reckoning over the whole log ({span:.4g} s): "
               f"RMS position error {b_path[0]:.4g} -> {a_path[0]:.4g} m, final "
               f"{b_path[1]:.4g} -> {a_path[1]:.4g} m"]
+    lines += _drift_lines(cal)
     return "\n".join(lines) + "\n"
 
 

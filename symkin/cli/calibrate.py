@@ -37,7 +37,11 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
     p.add_argument("--max-offset", type=float, default=0.5, metavar="SECONDS",
                    help="search range of the estimated time offset, +- s (default 0.5)")
     p.add_argument("--window", type=float, default=2.0, metavar="SECONDS",
-                   help="odometry window length, s (default 2)")
+                   help="odometry window length of the windowed fit, s (default 2)")
+    p.add_argument("--fit", choices=("run", "windows"), default="run",
+                   help="run (default): the windowed fit, then a factor graph over the whole "
+                   "run (every pose sample, the path estimated with the unknowns; needs "
+                   "GTSAM); windows: the windowed fit alone")
     p.add_argument("--counts-per-rev", type=float, metavar="N", help="encoder counts per "
                    "wheel revolution: the log's ticks_<wheel> columns (bags: joint positions) "
                    "are counts")
@@ -120,13 +124,18 @@ def run(args: argparse.Namespace) -> int:
                           f"{MAX_BITS} bits")
     offset = _time_offset(args)
     params = _params(args)
+    if args.fit == "run":  # before any work: the whole-run fit needs GTSAM
+        from symkin.calibration.smoother import require_gtsam
+
+        require_gtsam()
     robot = model_robot(load_robot_argument(args), args.model)
     model = derive_model(args, robot=robot)
     log = read_log(args.log, model, args.counts_per_rev, args.joint_topic, args.pose_topic,
                    args.counter_bits)
     with Progress(args.quiet).step(f"calibrating {robot.name} from {args.log}"):
         cal = calibrate(model, log, Options(params=params, time_offset=offset,
-                                            max_offset=args.max_offset, window=args.window))
+                                            max_offset=args.max_offset, window=args.window,
+                                            fit=args.fit))
     files: list[tuple[Path, str | bytes]] = []
     if args.out:
         files.append((Path(args.out), calibrated_description(robot, cal, args.log)))

@@ -23,7 +23,7 @@ OPTIONS = {
                   "--primitive", "--quiet", "--samples", "--scheduler", "--seed", "--set",
                   "--start", "--swedish-contact", "--trajectory", "--workers", *URDF],
                  ["robot"]),
-    "calibrate": (["--counter-bits", "--counts-per-rev", "--csv", "--joint-topic",
+    "calibrate": (["--counter-bits", "--counts-per-rev", "--csv", "--fit", "--joint-topic",
                    "--max-offset", "--model", "--out", "--params", "--plan", "--plot",
                    "--pose-topic", "--quiet", "--side",
                    "--time-offset", "--window", *URDF], ["robot", "log"]),

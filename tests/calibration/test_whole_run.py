@@ -1,0 +1,154 @@
+"""The whole-run fit (symkin.calibration.smoother) on logs of an independent simulator
+(tests/calibration/independent_sim.py: its own unicycle, Simpson integration, quantised
+encoders, motion-capture noise, delay and dropped samples; no symkin code): the calibrated
+odometry validated on a fresh drive the simulator computes from exact wheel angles."""
+
+from __future__ import annotations
+
+import math
+import tomllib
+
+import numpy as np
+import pytest
+
+from symkin import derive, load_robot
+from symkin.calibration import Options, calibrate, read_log
+from symkin.calibration.report import calibrated_description, format_report
+from tests.calibration import independent_sim as sim
+
+NOMINAL = """[robot]
+name = "tb3"
+title = "TurtleBot3 Burger (nominal)"
+
+[parameters.r]
+value = 0.033
+unit = "m"
+description = "wheel radius"
+
+[parameters.L]
+value = 0.158
+unit = "m"
+description = "track width"
+
+[[wheels]]
+name = "left"
+type = "fixed"
+alpha = "pi/2"
+l = "L/2"
+beta = 0
+radius = "r"
+driven = true
+
+[[wheels]]
+name = "right"
+type = "fixed"
+alpha = "-pi/2"
+l = "L/2"
+beta = "pi"
+radius = "r"
+driven = true
+"""
+
+TRUTH = sim.Truth()  # radii 33.5 / 33.0 mm, track 160 mm
+
+
+@pytest.fixture(scope="module")
+def model(tmp_path_factory):
+    path = tmp_path_factory.mktemp("tb3") / "tb3.toml"
+    path.write_text(NOMINAL)
+    return derive(load_robot(str(path)))
+
+
+def _log(tmp_path, squares: int, slip: float = 0.0, seed: int = 0) -> str:
+    run = sim.simulate(sim.umbmark_plan(squares), TRUTH, slip=slip, seed=seed)
+    path = tmp_path / f"umbmark_{squares}_{seed}.csv"
+    sim.write_csv(path, sim.log_rows(run, TRUTH, seed=seed + 100))
+    return str(path)
+
+
+def _z(cal, name: str, truth: float) -> float:
+    return (cal.estimate[name] - truth) / cal.stderr[name]
+
+
+def test_a_long_umbmark_log_validates_within_a_decimetre_over_a_fresh_drive(model, tmp_path):
+    """2,500 s of UMBmark squares (4096-count encoders, 2 mm and 0.5 deg motion capture at
+    100 Hz, 20 ms late, 1 % of samples dropped): with the default options the calibrated
+    description's radii and track dead-reckon a fresh 37 m drive (arcs, and one straight
+    line) within 0.1 m; every estimate within 3 standard errors; the noise found is the
+    simulator's; no slip found where there is none."""
+    path = _log(tmp_path, 25)
+    cal = calibrate(model, read_log(path, model, counts_per_rev=4096))
+    truth = {"radius_left": TRUTH.r_left, "radius_right": TRUTH.r_right, "L": TRUTH.track,
+             "time_offset": sim.Sensors().delay}
+    for name, value in truth.items():
+        assert abs(_z(cal, name, value)) < 3, (name, cal.estimate[name], cal.stderr[name])
+    run = cal.run
+    assert run is not None and run.samples > 240_000
+    assert run.sigma[0] == pytest.approx(0.002, rel=0.05)
+    assert run.sigma[1] == pytest.approx(math.radians(0.5), rel=0.05)
+    assert run.process == pytest.approx(1e-9)  # the floor: no slip in this log
+    text = calibrated_description(model.robot, cal, path)
+    written = tomllib.loads(text)["calibration"]
+    for seed in (7, None):  # arcs both ways; one straight line
+        drift = sim.validation_drift(TRUTH, written["radius_left"], written["radius_right"],
+                                     written["L"], seed=seed)
+        assert drift < 0.1, (seed, drift)
+    nominal = sim.validation_drift(TRUTH, 0.033, 0.033, 0.158)
+    assert nominal > 5.0  # what the calibration removes
+    report = format_report(cal)
+    assert "whole-run fit: " in report and "predicted drift" in report
+
+
+def test_slip_is_found_and_the_standard_errors_stay_honest(model, tmp_path):
+    """Wheels that slip as they roll (white noise of 0.02 rad/s/sqrt(Hz) at top speed): the
+    slip is found (its heading variance per metre of wheel travel near the simulator's),
+    and the estimates stay within 3 standard errors over three logs."""
+    worst = 0.0
+    for seed in range(3):
+        path = _log(tmp_path, 8, slip=0.02, seed=seed)
+        cal = calibrate(model, read_log(path, model, counts_per_rev=4096))
+        for name, value in (("radius_left", TRUTH.r_left), ("radius_right", TRUTH.r_right),
+                            ("L", TRUTH.track)):
+            worst = max(worst, abs(_z(cal, name, value)))
+        # per metre of mean wheel travel: 2 (r slip)^2 / (b^2 v_top) with v_top = r w_top
+        expected = 2 * (TRUTH.r_left * 0.02) ** 2 / TRUTH.track**2 / 0.22
+        assert cal.run.process == pytest.approx(expected, rel=0.5)
+    assert worst < 3
+
+
+def test_the_windowed_fit_alone_is_kept_and_said_to_be_looser(model, tmp_path):
+    """--fit windows: no whole-run fit, the report says what it would add; its standard
+    errors are larger than the whole run's on the same log."""
+    path = _log(tmp_path, 4)
+    log = read_log(path, model, counts_per_rev=4096)
+    windows = calibrate(model, log, Options(fit="windows"))
+    run = calibrate(model, log)
+    assert windows.run is None and run.run is not None
+    assert "--fit run" in format_report(windows)
+    for name in ("radius_left", "radius_right", "L"):
+        assert run.stderr[name] < 0.5 * windows.stderr[name], name
+    assert windows.drift is not None and run.drift is not None
+    assert run.drift.heading < windows.drift.heading
+
+
+def test_the_predicted_drift_is_the_covariance_through_a_straight_run(model, tmp_path):
+    """The report's straight-run drift is the covariance of the radii and track through a
+    differential drive's closed form (omega = (v_r - v_l) / b, per metre at 1 m/s, computed
+    here by hand): heading sigma per metre and the position sigma after 10 m."""
+    path = _log(tmp_path, 4)
+    cal = calibrate(model, read_log(path, model, counts_per_rev=4096))
+    names = [u.name for u in cal.unknowns]
+    k = [names.index(n) for n in ("radius_left", "radius_right", "L")]
+    S = (cal.correlation * np.outer([cal.stderr[n] for n in names],
+                                    [cal.stderr[n] for n in names]))[np.ix_(k, k)]
+    rl, rr, b = (cal.estimate[n] for n in ("radius_left", "radius_right", "L"))
+    # straight at 1 m/s nominally: both wheels' nominal tangential speed 1 m/s, scaled by
+    # the radius ratios; v = (sl + sr) / 2, omega = (sr - sl) / b with s = r / 0.033
+    sl, sr = rl / 0.033, rr / 0.033
+    G = np.array([[0.5 / 0.033, 0.5 / 0.033, 0.0], [0.0, 0.0, 0.0],
+                  [-1 / (0.033 * b), 1 / (0.033 * b), -(sr - sl) / b**2]])
+    C = G @ S @ G.T
+    assert cal.drift.heading == pytest.approx(math.sqrt(C[2, 2]), rel=1e-3)
+    D = 10.0
+    var = D**2 * (C[0, 0] + C[1, 1]) + D**3 * C[1, 2] + D**4 * C[2, 2] / 4
+    assert cal.drift.position[D] == pytest.approx(math.sqrt(var), rel=1e-3)
