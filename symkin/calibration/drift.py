@@ -35,9 +35,9 @@ class Drift:
 def straight_drift(odo: Odometry, values: dict[str, float], covariance: np.ndarray,
                    names: list[str]) -> Drift | None:
     """The drift predicted from ``covariance`` (n, n) of the unknowns ``names`` (the time
-    offset among them is left out: it shifts the path in time, not in shape); None when
-    the model has no straight motion or nothing was estimated."""
-    keep = [k for k, n in enumerate(names) if n != "time_offset"]
+    offset and the tracked body among them are left out: they move the reference, not the
+    odometry); None when the model has no straight motion or nothing was estimated."""
+    keep = [k for k, n in enumerate(names) if n in odo.model_unknowns]
     if not keep:
         return None
     module = odo.module

@@ -116,9 +116,10 @@ class Calibration:
     previous: dict = field(default_factory=dict)
 
     def values(self) -> dict[str, float]:
-        """The ``[calibration]`` table: key -> estimate (rad, m), time offset excluded."""
+        """The ``[calibration]`` table: key -> estimate (rad, m); the time offset and the
+        tracked body's pose (the log's, not the robot's) excluded."""
         return {self.keys[u.name]: self.estimate[u.name] for u in self.unknowns
-                if u.kind != "time_offset"}
+                if u.kind not in ("time_offset", "extrinsic")}
 
 
 def calibrate(model: KinematicModel, log: Log, options: Options = Options(),
@@ -135,9 +136,9 @@ def calibrate(model: KinematicModel, log: Log, options: Options = Options(),
     radii = np.array(nominal_radii(robot))
     estimate_offset = options.time_offset is None
     if options.params is None:
-        candidates = default_unknowns(model, estimate_offset)
+        candidates = default_unknowns(model, estimate_offset, body=True)
     else:
-        candidates = resolve_unknowns(model, options.params, estimate_offset)
+        candidates = resolve_unknowns(model, options.params, estimate_offset, body=True)
     candidates, held = identifiable(model, module, candidates)
     start = {u.name: u.nominal for u in candidates}
     start.update({n: defaults[n] for n in defaults if n not in start})

@@ -90,7 +90,9 @@ def structural(model, module, unknowns: list[Unknown], defaults: dict[str, float
                radii: np.ndarray, steer_limits: list[float], seed: int = 7
                ) -> tuple[list[Unknown], list[Held]]:
     """(the unknowns any log could separate, those held with the reason)."""
-    rest = [u for u in unknowns if u.kind != "time_offset"]
+    # the time offset and the tracked body are not the model's: the log decides them
+    outside = ("time_offset", "extrinsic")
+    rest = [u for u in unknowns if u.kind not in outside]
     if not rest:
         return list(unknowns), []
     fn = _sensitivity_function(model, module, rest, defaults, radii)
@@ -164,7 +166,7 @@ def structural(model, module, unknowns: list[Unknown], defaults: dict[str, float
             if rest[k].kind == "misalignment" and k not in absent:
                 reasons[k] = Held(h.name, h.reason + hint, h.partners)
     held = [reasons[k] for k in sorted(reasons)]
-    keep = [u for u in unknowns if u.kind == "time_offset"] + [rest[k] for k in admitted]
+    keep = [u for u in unknowns if u.kind in outside] + [rest[k] for k in admitted]
     return sorted(keep, key=lambda u: u.precedence), held
 
 
@@ -219,6 +221,17 @@ def _log_reason(u: Unknown, partners: tuple[str, ...], unknowns: list[Unknown],
                 "give --time-offset SECONDS")
     if facts.get("travel", 0.0) < 1e-3 and abs(turning) < 1.0:
         return "the robot does not move in the log"
+    if u.kind == "extrinsic":
+        if partners:
+            return (f"on this log its effect is the same as changing {_join(partners)}: a "
+                    "tracked body off the base frame would show in them (give --params "
+                    "without them to estimate the body's pose instead)")
+        if u.name == "body_yaw":
+            return ("the log barely drives: a yawed tracked body shows as the base moving "
+                    "off its heading; drive straight runs")
+        return (f"the log barely turns ({turning:.3g} deg of heading change in all): the "
+                "tracked body's offset from the base shows only as the base turns; drive "
+                "turns")
     if turning < 10.0 and (u.kind in ("parameter", "radius") or any(
             kinds.get(p) in ("parameter", "radius") for p in partners)):
         return (f"the log barely turns ({turning:.3g} deg of heading change in all): a "

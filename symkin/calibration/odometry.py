@@ -24,6 +24,7 @@ import casadi as ca
 import numpy as np
 
 from symkin.calibration.log import Log
+from symkin.calibration.unknowns import BODY
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
 
@@ -69,10 +70,11 @@ class Odometry:
     """The log's data on the pose intervals and the CasADi residual function.
 
     ``unknowns``: the names fitted, each a model parameter (by name), ``radius_<wheel>``
-    (a driven wheel's radius, m) or ``time_offset`` (s; applied to the data, not a CasADi
-    input). ``defaults``: every model parameter's value (name -> SI value) for what is not
-    fitted; ``radii``: the driven wheels' nominal radii (m), with which the log's travel was
-    computed."""
+    (a driven wheel's radius, m), ``time_offset`` (s; applied to the data, not a CasADi
+    input) or one of ``BODY`` (the tracked body's pose in the base frame: the windows
+    compare B^-1 (odometry) B with the reference). ``defaults``: every model parameter's
+    value (name -> SI value) for what is not fitted; ``radii``: the driven wheels' nominal
+    radii (m), with which the log's travel was computed."""
 
     def __init__(self, model: KinematicModel, module: ModuleType, log: Log,
                  unknowns: list[str], defaults: dict[str, float], radii: np.ndarray,
@@ -81,6 +83,8 @@ class Odometry:
         self.module = module
         self.log = log
         self.unknowns = list(unknowns)
+        # the model's unknowns (the forward kinematics' inputs): no time offset, no body pose
+        self.model_unknowns = [n for n in unknowns if n != "time_offset" and n not in BODY]
         self.defaults = dict(defaults)
         self.radii = np.asarray(radii, dtype=float)
         self.travel = log.travel(self.radii)
@@ -152,14 +156,21 @@ class Odometry:
         interval evaluates ``fk_local_prepared``; SX keeps the evaluation a tight
         virtual-machine loop, mapped serially over the windows with z shared."""
         span = self.windows.span
-        z, U, dt, twist = self._twists(span)
+        names = [n for n in self.unknowns if n != "time_offset"]
+        z, U, dt, twist = self._twists(span, names)
         dx, dy, dth = arc_increments(twist, dt)
         x = y = heading = 0
         for j in range(span):
             c, s = ca.cos(heading), ca.sin(heading)
             x, y = x + c * dx[j] - s * dy[j], y + s * dx[j] + c * dy[j]
             heading = heading + dth[j]
-        end = ca.vertcat(x, y, heading)
+        # the tracked body B (base frame) moves as B^-1 (base motion) B: its displacement is
+        # R(-yaw) (d + R(dtheta) b - b), its turn the base's
+        bx, by, yaw = (z[names.index(n)] if n in names else 0.0 for n in BODY)
+        rx = x + ca.cos(heading) * bx - ca.sin(heading) * by - bx
+        ry = y + ca.sin(heading) * bx + ca.cos(heading) * by - by
+        end = ca.vertcat(ca.cos(yaw) * rx + ca.sin(yaw) * ry,
+                         -ca.sin(yaw) * rx + ca.cos(yaw) * ry, heading)
         count = len(self.windows)
         window = ca.Function("window", [z, U, dt], [end, ca.jacobian(end, z)])
         mapped = window.map("windows", "serial", count, [0], [])
@@ -167,12 +178,13 @@ class Odometry:
                                                                  [0], [])
         return mapped, only
 
-    def _twists(self, span: int) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
-        """Symbols z (the fitted unknowns but the time offset), U (n_inputs, span) and dt
-        (1, span), and the body twists (3, span) of the intervals: each wheel's speed times
-        its radius ratio, the generated parameter stage (``prepare``) once, then
-        ``fk_local_prepared`` per interval."""
-        fitted = [name for name in self.unknowns if name != "time_offset"]
+    def _twists(self, span: int, fitted: list[str] | None = None
+                ) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+        """Symbols z (the unknowns ``fitted``, default the model's: no time offset, no
+        tracked body), U (n_inputs, span) and dt (1, span), and the body twists (3, span) of
+        the intervals: each wheel's speed times its radius ratio, the generated parameter
+        stage (``prepare``) once, then ``fk_local_prepared`` per interval."""
+        fitted = self.model_unknowns if fitted is None else fitted
         z = ca.SX.sym("z", len(fitted))
         params = ca.vertcat(*[z[fitted.index(n)] if n in fitted else self.defaults[n]
                               for n in self.module.PARAM_NAMES])
@@ -227,13 +239,18 @@ class Odometry:
         return np.array(xi).ravel(), np.array(jac).reshape(3, -1)
 
     def _z(self, values: dict[str, float]) -> np.ndarray:
+        """The model's unknowns (no time offset, no tracked body) at ``values``."""
+        return np.array([values[n] for n in self.model_unknowns], dtype=float)
+
+    def _window_z(self, values: dict[str, float]) -> np.ndarray:
+        """Every unknown but the time offset, in ``unknowns`` order (the windows' z)."""
         return np.array([values[n] for n in self.unknowns if n != "time_offset"], dtype=float)
 
     def evaluate_residual(self, values: dict[str, float]) -> tuple[np.ndarray, None]:
         """(3, n_windows) residuals only (m, m, rad), and None."""
         _, only = self._window_functions
         U, dt = self.inputs(float(values.get("time_offset", 0.0)))
-        return np.array(only(self._z(values), U, dt[None, :])) - self.reference, None
+        return np.array(only(self._window_z(values), U, dt[None, :])) - self.reference, None
 
     def path_twists(self, values: dict[str, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Dead reckoning over every pose interval from the first usable sample to the last:
@@ -255,7 +272,7 @@ class Odometry:
         the time offset's column by central differences (the data are piecewise linear in
         it)."""
         mapped, _ = self._window_functions
-        z = self._z(values)
+        z = self._window_z(values)
         offset = float(values.get("time_offset", 0.0))
         U, dt = self.inputs(offset)
         end, jac = mapped(z, U, dt[None, :])

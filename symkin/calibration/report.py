@@ -236,6 +236,11 @@ def calibrated_description(robot: Robot, cal: Calibration, log_name: str) -> str
             lines.append(f"# time offset of the pose stream: {cal.estimate[u.name]:.6g} s "
                          f"+- {cal.stderr[u.name]:.2g} s (not a model parameter)")
             continue
+        if u.kind == "extrinsic":
+            lines.append(f"# {u.name} of the tracked body: {cal.estimate[u.name]:.6g} "
+                         f"{u.unit} +- {cal.stderr[u.name]:.2g} {u.unit} (the log's, not a "
+                         "model parameter)")
+            continue
         key = cal.keys[u.name]
         lines.append(f"{key} = {cal.estimate[u.name]!r}  # +- {cal.stderr[u.name]:.3g} "
                      f"{u.unit} ({'before' if key in cal.previous else 'nominal'} "

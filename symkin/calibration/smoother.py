@@ -307,13 +307,21 @@ def _process_noise(odo: Odometry, values: dict[str, float]) -> float:
 
 def _quantum(odo: Odometry) -> float:
     """The wheels' travel resolution, m: the smallest step of a logged wheel angle (an
-    encoder's count, 2 pi / counts per revolution) times its radius; 0 for logged speeds."""
+    encoder's count, 2 pi / counts per revolution) times its radius, when the steps are
+    whole numbers of it; 0 for continuous angles and for logged speeds."""
     wheels = odo.log.wheels
     if wheels.kind != "angle":
         return 0.0
     steps = np.abs(np.diff(wheels.values, axis=0))
     steps = steps[steps > 1e-12]
-    return float(np.min(steps) * np.max(odo.radii)) if steps.size else 0.0
+    if not steps.size:
+        return 0.0
+    count = np.min(steps)
+    # quantised: (nearly) every step a whole number of the smallest (else continuous angles)
+    multiple = steps / count
+    if np.mean(np.abs(multiple - np.round(multiple)) < 0.01) < 0.99:
+        return 0.0
+    return float(count * np.max(odo.radii))
 
 
 def _lever(odo: Odometry) -> float:

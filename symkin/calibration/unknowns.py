@@ -19,8 +19,8 @@ from symkin.derivation.model import KinematicModel
 from symkin.description.schema import LATERAL_WEIGHT, Robot
 from symkin.errors import SymkinError
 
-__all__ = ["Unknown", "TIME_OFFSET", "default_unknowns", "resolve_unknowns", "nominal_radii",
-           "calibration_key"]
+__all__ = ["Unknown", "TIME_OFFSET", "BODY", "default_unknowns", "resolve_unknowns",
+           "nominal_radii", "calibration_key"]
 
 TIME_OFFSET = "time_offset"
 ANGLE_SCALE = math.radians(1.0)  # the size of a misalignment worth finding, rad
@@ -30,7 +30,12 @@ OFFSET_SCALE = 0.01  # ... of a time offset, s
 # the order in which unknowns are admitted: when two cannot be separated, the later one is
 # held at its nominal value (a radius is what a user measures and fixes; a misalignment
 # that acts only as a radius change is better reported as one)
-_PRECEDENCE = {"time_offset": 0, "radius": 1, "parameter": 2, "misalignment": 3}
+_PRECEDENCE = {"time_offset": 0, "radius": 1, "parameter": 2, "misalignment": 3,
+               "extrinsic": 4}
+# the tracked body's pose in the base frame (motion capture rarely marks the base exactly):
+# what the log's poses are of, not a property of the robot's kinematics
+BODY = ("body_x", "body_y", "body_yaw")
+BODY_SCALE = 0.01  # m: the size of a marker offset worth finding
 
 
 @dataclass(frozen=True)
@@ -82,13 +87,19 @@ def _all_unknowns(model: KinematicModel) -> dict[str, Unknown]:
                                           LENGTH_SCALE * r, f"radius of wheel {w.name}", i)
     out[TIME_OFFSET] = Unknown(TIME_OFFSET, "time_offset", "s", 0.0, OFFSET_SCALE,
                                "time offset of the pose stream behind the wheel stream")
+    for name, unit, scale, what in (
+            ("body_x", "m", BODY_SCALE, "x of the tracked body in the base frame"),
+            ("body_y", "m", BODY_SCALE, "y of the tracked body in the base frame"),
+            ("body_yaw", "rad", ANGLE_SCALE, "yaw of the tracked body from the base frame")):
+        out[name] = Unknown(name, "extrinsic", unit, 0.0, scale, what)
     return out
 
 
-def default_unknowns(model: KinematicModel, offset: bool) -> list[Unknown]:
+def default_unknowns(model: KinematicModel, offset: bool, body: bool = False
+                     ) -> list[Unknown]:
     """Every misalignment the forward kinematics depends on, each driven wheel's radius, the
-    lengths (unit m) the forward kinematics depends on, and the time offset if ``offset``;
-    in order of precedence."""
+    lengths (unit m) the forward kinematics depends on, the time offset if ``offset``, the
+    tracked body's pose (``BODY``) if ``body``; in order of precedence."""
     used = _fk_symbols(model)
     robot = model.robot
     symbol = {p.name: p.symbol for p in robot.parameters}
@@ -97,29 +108,43 @@ def default_unknowns(model: KinematicModel, offset: bool) -> list[Unknown]:
         if u.kind in ("misalignment", "parameter"):
             if symbol[u.name] not in used or (u.kind == "parameter" and u.unit != "m"):
                 continue
-        if u.kind == "time_offset" and not offset:
+        if (u.kind == "time_offset" and not offset) or (u.kind == "extrinsic" and not body):
             continue
         chosen.append(u)
     return sorted(chosen, key=lambda u: u.precedence)
 
 
-def resolve_unknowns(model: KinematicModel, names: list[str], offset: bool) -> list[Unknown]:
+def resolve_unknowns(model: KinematicModel, names: list[str], offset: bool,
+                     body: bool = False) -> list[Unknown]:
     """The unknowns named by ``--params`` (the time offset added if ``offset``), in order of
-    precedence; an unknown name is an error that lists the known ones."""
+    precedence; names with a leading ``-`` are taken from the defaults (with ``BODY`` if
+    ``body``), and when every name has one the rest of the defaults are the unknowns
+    (``-body_x,-body_y,-body_yaw``: the defaults without the tracked body). An unknown name
+    is an error that lists the known ones."""
     known = _all_unknowns(model)
     radius_params = {calibration_key(model.robot, u): u.name
                      for u in known.values() if u.kind == "radius"}
+    removed = {radius_params.get(n[1:], n[1:]) for n in names if n.startswith("-")}
+    for name in removed:
+        if name not in known:
+            listing = ", ".join(n for n in known if n != TIME_OFFSET)
+            raise SymkinError(f"--params: -{name}: {name!r} is not a parameter, misalignment, "
+                              f"wheel radius or body pose of {model.robot.name} (known: "
+                              f"{listing})")
+    names = [n for n in names if not n.startswith("-")]
     chosen: list[Unknown] = []
+    if not names:
+        chosen = [u for u in default_unknowns(model, False, body) if u.name not in removed]
     for name in names:
         name = radius_params.get(name, name)
         if name not in known:
             listing = ", ".join(n for n in known if n != TIME_OFFSET)
-            raise SymkinError(f"--params: {name!r} is not a parameter, misalignment or wheel "
-                              f"radius of {model.robot.name} (known: {listing})")
+            raise SymkinError(f"--params: {name!r} is not a parameter, misalignment, wheel "
+                              f"radius or body pose of {model.robot.name} (known: {listing})")
         if name == TIME_OFFSET:
             raise SymkinError("--params: the time offset is chosen with --time-offset "
                               "(auto estimates it)")
-        if known[name] not in chosen:
+        if known[name] not in chosen and name not in removed:
             chosen.append(known[name])
     if offset:
         chosen.append(known[TIME_OFFSET])

@@ -118,9 +118,10 @@ def test_the_plan_prints_what_no_run_identifies_and_its_csv_is_a_perfect_log(tmp
     assert csv.read_text().splitlines()[0] == "t,x,y,theta,v_left,v_right"
     model = derive(load_robot("diffdrive"))
     cal = calibrate(model, read_log(str(csv), model), Options(time_offset=0.0))
-    assert [u.name for u in cal.unknowns] == ["radius_left", "radius_right", "L"]
-    for u in cal.unknowns:
-        assert cal.estimate[u.name] == pytest.approx(u.nominal, rel=1e-5), u.name
+    assert [u.name for u in cal.unknowns] == ["radius_left", "radius_right", "L", "body_x",
+                                              "body_y", "body_yaw"]
+    for u in cal.unknowns:  # the tracked body is the base itself: nominal 0
+        assert cal.estimate[u.name] == pytest.approx(u.nominal, rel=1e-5, abs=1e-6), u.name
 
 
 @pytest.mark.parametrize("name", sorted(BAD_CSV))

@@ -119,7 +119,8 @@ def test_a_differential_drives_misalignment_is_named_as_not_identifiable():
     assert set(held) == {"delta_left", "delta_right"}
     assert held["delta_left"].partners == ("radius_left",)
     assert "sign of it has no effect" in held["delta_left"].reason
-    assert [u.name for u in cal.unknowns] == ["time_offset", "radius_left", "radius_right", "L"]
+    assert [u.name for u in cal.unknowns] == ["time_offset", "radius_left", "radius_right", "L",
+                                              "body_x", "body_y", "body_yaw"]
 
 
 def test_mecanum_half_lengths_enter_only_as_their_sum():
@@ -127,8 +128,11 @@ def test_mecanum_half_lengths_enter_only_as_their_sum():
     log = synthetic_log(r.model, _truth(r, "L"), 40.0, rate=50, seed=2, module=r.module)
     cal = calibrate(r.model, log, module=r.module)
     held = {h.name: h for h in cal.held}
-    assert set(held) == {"W"} and held["W"].partners == ("L",)
+    assert held["W"].partners == ("L",)
     assert "no log can separate them" in held["W"].reason
+    # the misalignments (admitted first) move the tracked point as a body offset would
+    assert set(held) == {"W", "body_x", "body_y", "body_yaw"}
+    assert all("delta_" in held[b].reason for b in ("body_x", "body_y", "body_yaw"))
 
 
 def test_a_straight_line_log_cannot_separate_radius_from_track():
@@ -184,8 +188,9 @@ def test_outliers_in_the_reference_are_downweighted():
     assert cal.downweighted >= 0.1 * cal.windows
     worst = 0.0
     for u in cal.unknowns:
-        assert abs(cal.estimate[u.name] - truth[u.name]) < 3 * cal.stderr[u.name], u.name
-        worst = max(worst, abs(plain.estimate[u.name] - truth[u.name]) / cal.stderr[u.name])
+        value = truth.get(u.name, u.nominal)  # the tracked body is the base: 0
+        assert abs(cal.estimate[u.name] - value) < 3 * cal.stderr[u.name], u.name
+        worst = max(worst, abs(plain.estimate[u.name] - value) / cal.stderr[u.name])
     assert worst > 5
     clean = calibrate(r.model, log, Options(time_offset=0.0), module=r.module)
     assert clean.downweighted <= 0.05 * clean.windows

@@ -152,3 +152,43 @@ def test_the_predicted_drift_is_the_covariance_through_a_straight_run(model, tmp
     D = 10.0
     var = D**2 * (C[0, 0] + C[1, 1]) + D**3 * C[1, 2] + D**4 * C[2, 2] / 4
     assert cal.drift.position[D] == pytest.approx(math.sqrt(var), rel=1e-3)
+
+
+def test_a_yawed_offset_tracked_body_is_estimated_and_the_radii_stay_unbiased(model, tmp_path):
+    """Motion-capture markers 50 mm ahead, 30 mm right of the base and yawed 3 deg: the
+    body's pose is estimated within 3 standard errors (windowed and whole-run fits alike),
+    the radii and track stay within 3 standard errors of the truth, and the body pose does
+    not reach the calibrated description. Excluded (--params -body_x,-body_y,-body_yaw),
+    the yaw biases the radii by many standard errors."""
+    truth = sim.Truth(body=(0.05, -0.03, math.radians(3.0)))
+    run = sim.simulate(sim.umbmark_plan(4), truth, seed=0)
+    path = tmp_path / "body.csv"
+    sim.write_csv(path, sim.log_rows(run, truth, seed=100))
+    log = read_log(str(path), model, counts_per_rev=4096)
+    expected = {"body_x": 0.05, "body_y": -0.03, "body_yaw": math.radians(3.0),
+                "radius_left": truth.r_left, "radius_right": truth.r_right, "L": truth.track}
+    for fit in ("run", "windows"):
+        cal = calibrate(model, log, Options(fit=fit))
+        for name, value in expected.items():
+            assert abs(_z(cal, name, value)) < 3, (fit, name, cal.estimate[name])
+    assert not set(cal.values()) & {"body_x", "body_y", "body_yaw"}
+    blind = calibrate(model, log, Options(params=["-body_x", "-body_y", "-body_yaw"]))
+    assert "body_yaw" not in blind.estimate
+    assert max(abs(_z(blind, n, expected[n])) for n in ("radius_left", "radius_right")) > 6
+
+
+def test_a_straight_log_holds_the_body_offset_and_says_why(model, tmp_path):
+    """Straight runs only (no turn): the tracked body's x and y are held with the reason;
+    its yaw (shown by the straight runs) is estimated."""
+    plan = sim.Plan([(10.3, 0.22, 0.0), (2.0, 0.0, 0.0), (10.3, -0.22, 0.0),
+                     (2.0, 0.0, 0.0)] * 6)
+    run = sim.simulate(plan, TRUTH, seed=3)
+    path = tmp_path / "straight.csv"
+    sim.write_csv(path, sim.log_rows(run, TRUTH, seed=103))
+    cal = calibrate(model, read_log(str(path), model, counts_per_rev=4096),
+                    Options(params=["radius_left", "radius_right", "body_x", "body_y",
+                                    "body_yaw"]))
+    held = {h.name: h.reason for h in cal.held}
+    assert {"body_x", "body_y"} <= set(held)
+    assert "barely turns" in held["body_x"]
+    assert abs(_z(cal, "body_yaw", 0.0)) < 3
