@@ -533,45 +533,6 @@ def prepared_casadi_table() -> None:
            "map ns/sample", "prepared", "ratio"], prepared.casadi_rows())
 
 
-def calibration_table() -> None:
-    """Issue 13: calibrating a 10-minute log at 100 Hz (synthetic: the model's own motion
-    with pose noise) within 30 s, per robot and model; with the estimates' errors."""
-    from symkin.calibration import Options, calibrate
-    from symkin.calibration.synthetic import synthetic_log
-    from symkin.calibration.unknowns import nominal_radii
-    from symkin.description.loader import with_forward
-    from symkin.runtime import casadi_module
-
-    rows = []
-    worst = 0.0
-    for name, contact in (("diffdrive", False), ("diffdrive", True), ("mecanum", False),
-                          ("ackermann", False)):
-        robot = load_robot(name)
-        model = derive(with_forward(robot, "contact") if contact else robot)
-        module = casadi_module(model)
-        truth = {f"radius_{w.name}": r * (1 + 0.01 * (-1) ** i)
-                 for i, (w, r) in enumerate(zip(model.robot.driven,
-                                                nominal_radii(model.robot)))}
-        log = synthetic_log(model, truth, 600.0, rate=100.0, seed=1, time_offset=0.02,
-                            module=module)
-        start = time.perf_counter()
-        cal = calibrate(model, log, Options(), module=module)
-        elapsed = time.perf_counter() - start
-        worst = max(worst, elapsed)
-        z = max(abs(cal.estimate[u.name] - truth.get(u.name, 0.02 if u.kind == "time_offset"
-                                                      else u.nominal)) / cal.stderr[u.name]
-                for u in cal.unknowns)
-        rows.append([f"{name}{' (contact)' if contact else ''}", f"{log.wheels.time.size:,}",
-                     str(len(cal.unknowns)), str(cal.windows), str(cal.iterations),
-                     f"{elapsed:.2f}", f"{elapsed / 30:.2f}", f"{z:.2f}"])
-    table("Calibration of a 10-minute log at 100 Hz (synthetic, 2 s windows), time / the "
-          "30 s budget; worst |estimate - truth| / standard error",
-          ["robot", "samples", "unknowns", "windows", "iterations", "s", "/ 30 s",
-           "worst z"], rows)
-    TARGETS.append(("calibration of a 10-minute 100 Hz log, worst robot, s / 30 s",
-                    "<= 1", worst / 30, "the machine is loaded (compare with the other rows)"))
-
-
 def targets_table() -> None:
     """Every target of issue 11 with the ratio this run measured."""
     rows = []
@@ -600,7 +561,10 @@ def main() -> int:
     prepared_numpy_table()
     prepared_casadi_table()
     scaling_table()
-    calibration_table()
+    from benchmarks import calibration
+
+    calibration.speed_table(table, TARGETS)
+    calibration.fits_table(table)
     targets_table()
     print(f"\nresults: {write_results(RESULTS_MD, facts)}")
     return 0

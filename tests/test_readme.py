@@ -82,7 +82,9 @@ def test_make_demo_installs_only_what_the_demo_runs(tmp_path):
         return re.findall(r"-m pip install --quiet (.+)$", dry, re.M)
 
     assert installs("demo") == ["--upgrade pip", '".[physics]"']
-    assert installs("test") == ["--upgrade pip", '".[test,physics,distributed,bench,docs]"']
+    assert installs("test") == ["--upgrade pip",
+                                '".[test,physics,distributed,calibration,bench,docs]"']
     extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
         "optional-dependencies"]
-    assert set(extras) == {"test", "physics", "distributed", "bench", "docs"}  # all of them
+    assert set(extras) == {"test", "physics", "distributed", "calibration", "bench",
+                           "docs"}  # all of them

@@ -37,7 +37,7 @@
  * ackermann_wheel_angles(p, steering, angles): the steering angle of each steered wheel
  * (front; rad) from the steering inputs, a coupled wheel's steer_angle or an independently
  * steered wheel's own input (robots without steered wheels have no such function).
- * Operation count (after CSE, all functions): 207.
+ * Operation count (after CSE, all functions): 209.
  */
 #ifndef ACKERMANN_H
 #define ACKERMANN_H
@@ -603,6 +603,42 @@ static inline ACKERMANN_NONNULL int ackermann_wheel_angles(const ackermann_param
 }
 
 
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  rates  driven wheels' angular rates (encoders) (2): phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (2): v_rear_left [m/s], v_rear_right [m/s]
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 2 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_wheel_speeds(const ackermann_params_t *p, const ACKERMANN_REAL rates[2], ACKERMANN_REAL speeds[2])
+{
+    const ACKERMANN_REAL r = p->r;
+    const ACKERMANN_REAL phidot_rear_left = rates[0];
+    const ACKERMANN_REAL phidot_rear_right = rates[1];
+    const ACKERMANN_REAL _out0 = phidot_rear_left*r;
+    const ACKERMANN_REAL _out1 = phidot_rear_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    return ACKERMANN_OK;
+}
+
+
 /* ---- Parameter stage: compute once what depends only on the parameters ------------------
  *
  *   ackermann_prepared_t pp;
@@ -611,7 +647,7 @@ static inline ACKERMANN_NONNULL int ackermann_wheel_angles(const ackermann_param
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in ackermann_prepare.
- * Operation count of the prepared functions (after CSE, all): 152.
+ * Operation count of the prepared functions (after CSE, all): 154.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by ackermann_prepare). */
@@ -634,6 +670,7 @@ typedef struct {
     ACKERMANN_REAL k14; /**< 1/W */
     ACKERMANN_REAL k15; /**< L*cos(delta_rear_left)/(2*W) */
     ACKERMANN_REAL k16; /**< -L*cos(delta_rear_right)/(2*W) */
+    ACKERMANN_REAL r; /**< the parameter r */
 } ackermann_prepared_t;
 
 /**
@@ -651,6 +688,7 @@ typedef struct {
  */
 static inline ACKERMANN_NONNULL int ackermann_prepare(const ackermann_params_t *p, ackermann_prepared_t *out)
 {
+    const ACKERMANN_REAL r = p->r;
     const ACKERMANN_REAL L = p->L;
     const ACKERMANN_REAL W = p->W;
     const ACKERMANN_REAL delta_rear_left = p->delta_rear_left;
@@ -680,7 +718,7 @@ static inline ACKERMANN_NONNULL int ackermann_prepare(const ackermann_params_t *
           && isfinite(_out3) && isfinite(_out4) && isfinite(_x2) && isfinite(_out6)
           && isfinite(_out7) && isfinite(_x5) && isfinite(_out9) && isfinite(_x6)
           && isfinite(delta_front) && isfinite(_x8) && isfinite(_out13) && isfinite(_out14)
-          && isfinite(_x9) && isfinite(_out17))) {
+          && isfinite(_x9) && isfinite(_out17) && isfinite(r))) {
         return ACKERMANN_ERR_SINGULAR;
     }
     out->k0 = _x0;
@@ -701,6 +739,7 @@ static inline ACKERMANN_NONNULL int ackermann_prepare(const ackermann_params_t *
     out->k14 = _x7;
     out->k15 = _x9;
     out->k16 = _out17;
+    out->r = r;
     return ACKERMANN_OK;
 }
 
@@ -1180,6 +1219,45 @@ static inline ACKERMANN_NONNULL int ackermann_wheel_angles_prepared(const ackerm
         return ACKERMANN_ERR_SINGULAR;
     }
     angles[0] = steer;
+    return ACKERMANN_OK;
+}
+
+
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * ackermann_wheel_speeds from the prepared values (ackermann_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (ackermann_prepare)
+ * @param[in]  rates  driven wheels' angular rates (encoders) (2): phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (2): v_rear_left [m/s], v_rear_right [m/s]
+ * @return ACKERMANN_OK;
+ *         ACKERMANN_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 2 (after CSE).
+ */
+static inline ACKERMANN_NONNULL int ackermann_wheel_speeds_prepared(const ackermann_prepared_t *pp, const ACKERMANN_REAL rates[2], ACKERMANN_REAL speeds[2])
+{
+    const ACKERMANN_REAL r = pp->r;
+    const ACKERMANN_REAL phidot_rear_left = rates[0];
+    const ACKERMANN_REAL phidot_rear_right = rates[1];
+    const ACKERMANN_REAL _out0 = phidot_rear_left*r;
+    const ACKERMANN_REAL _out1 = phidot_rear_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1))) {
+        return ACKERMANN_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
     return ACKERMANN_OK;
 }
 

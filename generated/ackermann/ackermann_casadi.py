@@ -76,7 +76,7 @@ INPUT_NAMES = ('v_rear_left', 'v_rear_right', 'steer')
 INPUT_UNITS = ('m/s', 'm/s', 'rad')
 N_INPUTS = 3
 # the parameter stage: prepare(params) -> the values the _prepared functions read
-PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'delta_front', 'k11', 'k12', 'k13', 'k14', 'k15', 'k16')
+PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'delta_front', 'k11', 'k12', 'k13', 'k14', 'k15', 'k16', 'r')
 N_PREPARED = len(PREPARED_NAMES)
 STEER_NAMES = ('steer',)
 STEER_LIMITS = {'steer': 0.6981317007977318}  # rad; None: unlimited
@@ -563,9 +563,32 @@ def _build_wheel_angles(sym):
     )
 
 
+def _build_wheel_speeds(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 2 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 2)  # phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+    params = sym.sym("params", N_PARAMS)
+    r = params[0]
+    phidot_rear_left = rates[0]
+    phidot_rear_right = rates[1]
+    out = ca.vertcat(phidot_rear_left*r, phidot_rear_right*r)
+    return ca.Function(
+        "wheel_speeds",
+        [rates, params],
+        [out],
+        ["rates", "params"],
+        ["speeds"],
+    )
+
+
 def _build_prepare(sym):
     r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 19 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
+    r = params[0]
     L = params[1]
     W = params[2]
     delta_rear_left = params[3]
@@ -581,7 +604,7 @@ def _build_prepare(sym):
     _x7 = 1/W
     _x8 = _x6*_x7
     _x9 = _x4*_x7
-    out = ca.vertcat(_x0, _x1, W*_x1, -_x1, W*_x0, _x2, ca.sin(delta_rear_left), -_x4, _x5, ca.sin(delta_rear_right), _x6, delta_front, _x8, -_x9, _x2 + _x5, _x7, _x9, -_x8)
+    out = ca.vertcat(_x0, _x1, W*_x1, -_x1, W*_x0, _x2, ca.sin(delta_rear_left), -_x4, _x5, ca.sin(delta_rear_right), _x6, delta_front, _x8, -_x9, _x2 + _x5, _x7, _x9, -_x8, r)
     return ca.Function(
         "prepare",
         [params],
@@ -856,6 +879,28 @@ def _build_wheel_angles_prepared(sym):
     )
 
 
+def _build_wheel_speeds_prepared(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 2 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 2)  # phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    r = prepared[18]
+    phidot_rear_left = rates[0]
+    phidot_rear_right = rates[1]
+    out = ca.vertcat(phidot_rear_left*r, phidot_rear_right*r)
+    return ca.Function(
+        "wheel_speeds_prepared",
+        [rates, prepared],
+        [out],
+        ["rates", "prepared"],
+        ["speeds"],
+    )
+
+
 def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
@@ -887,6 +932,7 @@ def functions(kind="SX"):
             "dfdq": _build_dfdq(sym),
             "dfdu": _build_dfdu(sym),
             "wheel_angles": _build_wheel_angles(sym),
+            "wheel_speeds": _build_wheel_speeds(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
         built["prepare"] = _build_prepare(sym)
@@ -901,6 +947,7 @@ def functions(kind="SX"):
             "dfdq_prepared": PreparedFunction(_build_dfdq_prepared(sym)),
             "dfdu_prepared": PreparedFunction(_build_dfdu_prepared(sym)),
             "wheel_angles_prepared": PreparedFunction(_build_wheel_angles_prepared(sym)),
+            "wheel_speeds_prepared": PreparedFunction(_build_wheel_speeds_prepared(sym)),
         }
         prepared["euler_step_prepared"] = PreparedFunction(_build_euler_step(
             sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
@@ -932,6 +979,7 @@ jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
 wheel_angles = _SX["wheel_angles"]
+wheel_speeds = _SX["wheel_speeds"]
 euler_step = _SX["euler_step"]
 prepare = _SX["prepare"]
 ik_local_prepared = _SX["ik_local_prepared"]
@@ -943,4 +991,5 @@ jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
 dfdq_prepared = _SX["dfdq_prepared"]
 dfdu_prepared = _SX["dfdu_prepared"]
 wheel_angles_prepared = _SX["wheel_angles_prepared"]
+wheel_speeds_prepared = _SX["wheel_speeds_prepared"]
 euler_step_prepared = _SX["euler_step_prepared"]

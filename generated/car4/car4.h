@@ -38,7 +38,7 @@
  * (front_left, front_right; rad) from the steering inputs, a coupled wheel's steer_angle or an
  * independently steered wheel's own input (robots without steered wheels have no such
  * function).
- * Operation count (after CSE, all functions): 191.
+ * Operation count (after CSE, all functions): 193.
  */
 #ifndef CAR4_H
 #define CAR4_H
@@ -601,6 +601,42 @@ static inline CAR4_NONNULL int car4_wheel_angles(const car4_params_t *p, const C
 }
 
 
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  rates  driven wheels' angular rates (encoders) (2): phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (2): v_rear_left [m/s], v_rear_right [m/s]
+ * @return CAR4_OK;
+ *         CAR4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 2 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_wheel_speeds(const car4_params_t *p, const CAR4_REAL rates[2], CAR4_REAL speeds[2])
+{
+    const CAR4_REAL r = p->r;
+    const CAR4_REAL phidot_rear_left = rates[0];
+    const CAR4_REAL phidot_rear_right = rates[1];
+    const CAR4_REAL _out0 = phidot_rear_left*r;
+    const CAR4_REAL _out1 = phidot_rear_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    return CAR4_OK;
+}
+
+
 /* ---- Parameter stage: compute once what depends only on the parameters ------------------
  *
  *   car4_prepared_t pp;
@@ -609,7 +645,7 @@ static inline CAR4_NONNULL int car4_wheel_angles(const car4_params_t *p, const C
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in car4_prepare.
- * Operation count of the prepared functions (after CSE, all): 141.
+ * Operation count of the prepared functions (after CSE, all): 143.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by car4_prepare). */
@@ -629,6 +665,7 @@ typedef struct {
     CAR4_REAL k11; /**< 1/W */
     CAR4_REAL k12; /**< T*cos(delta_rear_left)/(2*W) */
     CAR4_REAL k13; /**< -T*cos(delta_rear_right)/(2*W) */
+    CAR4_REAL r; /**< the parameter r */
 } car4_prepared_t;
 
 /**
@@ -646,6 +683,7 @@ typedef struct {
  */
 static inline CAR4_NONNULL int car4_prepare(const car4_params_t *p, car4_prepared_t *out)
 {
+    const CAR4_REAL r = p->r;
     const CAR4_REAL T = p->T;
     const CAR4_REAL W = p->W;
     const CAR4_REAL delta_rear_left = p->delta_rear_left;
@@ -669,7 +707,7 @@ static inline CAR4_NONNULL int car4_prepare(const car4_params_t *p, car4_prepare
     if (!(isfinite(_x5) && isfinite(W) && isfinite(_out1) && isfinite(_x0)
           && isfinite(_x1) && isfinite(_out4) && isfinite(_out5) && isfinite(_x3)
           && isfinite(_out7) && isfinite(_x4) && isfinite(_x6) && isfinite(_out10)
-          && isfinite(_out11) && isfinite(_x7) && isfinite(_out14))) {
+          && isfinite(_out11) && isfinite(_x7) && isfinite(_out14) && isfinite(r))) {
         return CAR4_ERR_SINGULAR;
     }
     out->W = W;
@@ -687,6 +725,7 @@ static inline CAR4_NONNULL int car4_prepare(const car4_params_t *p, car4_prepare
     out->k11 = _x5;
     out->k12 = _x7;
     out->k13 = _out14;
+    out->r = r;
     return CAR4_OK;
 }
 
@@ -1159,6 +1198,45 @@ static inline CAR4_NONNULL int car4_wheel_angles_prepared(const car4_prepared_t 
     }
     angles[0] = _out0;
     angles[1] = _out1;
+    return CAR4_OK;
+}
+
+
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * car4_wheel_speeds from the prepared values (car4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (car4_prepare)
+ * @param[in]  rates  driven wheels' angular rates (encoders) (2): phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (2): v_rear_left [m/s], v_rear_right [m/s]
+ * @return CAR4_OK;
+ *         CAR4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 2 (after CSE).
+ */
+static inline CAR4_NONNULL int car4_wheel_speeds_prepared(const car4_prepared_t *pp, const CAR4_REAL rates[2], CAR4_REAL speeds[2])
+{
+    const CAR4_REAL r = pp->r;
+    const CAR4_REAL phidot_rear_left = rates[0];
+    const CAR4_REAL phidot_rear_right = rates[1];
+    const CAR4_REAL _out0 = phidot_rear_left*r;
+    const CAR4_REAL _out1 = phidot_rear_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1))) {
+        return CAR4_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
     return CAR4_OK;
 }
 

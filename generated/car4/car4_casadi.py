@@ -78,7 +78,7 @@ INPUT_NAMES = ('v_rear_left', 'v_rear_right', 'steer')
 INPUT_UNITS = ('m/s', 'm/s', 'rad')
 N_INPUTS = 3
 # the parameter stage: prepare(params) -> the values the _prepared functions read
-PREPARED_NAMES = ('W', 'k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'k11', 'k12', 'k13')
+PREPARED_NAMES = ('W', 'k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'k11', 'k12', 'k13', 'r')
 N_PREPARED = len(PREPARED_NAMES)
 STEER_NAMES = ('steer',)
 STEER_LIMITS = {'steer': 0.6108652381980153}  # rad; None: unlimited
@@ -560,9 +560,32 @@ def _build_wheel_angles(sym):
     )
 
 
+def _build_wheel_speeds(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 2 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 2)  # phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+    params = sym.sym("params", N_PARAMS)
+    r = params[0]
+    phidot_rear_left = rates[0]
+    phidot_rear_right = rates[1]
+    out = ca.vertcat(phidot_rear_left*r, phidot_rear_right*r)
+    return ca.Function(
+        "wheel_speeds",
+        [rates, params],
+        [out],
+        ["rates", "params"],
+        ["speeds"],
+    )
+
+
 def _build_prepare(sym):
     r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 15 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
+    r = params[0]
     T = params[1]
     W = params[2]
     delta_rear_left = params[3]
@@ -575,7 +598,7 @@ def _build_prepare(sym):
     _x5 = 1/W
     _x6 = _x4*_x5
     _x7 = _x2*_x5
-    out = ca.vertcat(W, -_x0, _x0, _x1, ca.sin(delta_rear_left), -_x2, _x3, ca.sin(delta_rear_right), _x4, _x6, -_x7, _x1 + _x3, _x5, _x7, -_x6)
+    out = ca.vertcat(W, -_x0, _x0, _x1, ca.sin(delta_rear_left), -_x2, _x3, ca.sin(delta_rear_right), _x4, _x6, -_x7, _x1 + _x3, _x5, _x7, -_x6, r)
     return ca.Function(
         "prepare",
         [params],
@@ -843,6 +866,28 @@ def _build_wheel_angles_prepared(sym):
     )
 
 
+def _build_wheel_speeds_prepared(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 2 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 2)  # phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    r = prepared[15]
+    phidot_rear_left = rates[0]
+    phidot_rear_right = rates[1]
+    out = ca.vertcat(phidot_rear_left*r, phidot_rear_right*r)
+    return ca.Function(
+        "wheel_speeds_prepared",
+        [rates, prepared],
+        [out],
+        ["rates", "prepared"],
+        ["speeds"],
+    )
+
+
 def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
@@ -874,6 +919,7 @@ def functions(kind="SX"):
             "dfdq": _build_dfdq(sym),
             "dfdu": _build_dfdu(sym),
             "wheel_angles": _build_wheel_angles(sym),
+            "wheel_speeds": _build_wheel_speeds(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
         built["prepare"] = _build_prepare(sym)
@@ -888,6 +934,7 @@ def functions(kind="SX"):
             "dfdq_prepared": PreparedFunction(_build_dfdq_prepared(sym)),
             "dfdu_prepared": PreparedFunction(_build_dfdu_prepared(sym)),
             "wheel_angles_prepared": PreparedFunction(_build_wheel_angles_prepared(sym)),
+            "wheel_speeds_prepared": PreparedFunction(_build_wheel_speeds_prepared(sym)),
         }
         prepared["euler_step_prepared"] = PreparedFunction(_build_euler_step(
             sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
@@ -919,6 +966,7 @@ jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
 wheel_angles = _SX["wheel_angles"]
+wheel_speeds = _SX["wheel_speeds"]
 euler_step = _SX["euler_step"]
 prepare = _SX["prepare"]
 ik_local_prepared = _SX["ik_local_prepared"]
@@ -930,4 +978,5 @@ jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
 dfdq_prepared = _SX["dfdq_prepared"]
 dfdu_prepared = _SX["dfdu_prepared"]
 wheel_angles_prepared = _SX["wheel_angles_prepared"]
+wheel_speeds_prepared = _SX["wheel_speeds_prepared"]
 euler_step_prepared = _SX["euler_step_prepared"]

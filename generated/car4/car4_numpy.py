@@ -27,7 +27,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 212.
+``params``). Operation count (after CSE): 214.
 
 wheel_angles(steering, params=None): the steering angle of each steered wheel (front_left,
 front_right; rad) from the steering inputs, a coupled wheel's steer_angle or an independently
@@ -254,6 +254,7 @@ class Prepared(NamedTuple):
     k11: float  # 1/W
     k12: float  # T*cos(delta_rear_left)/(2*W)
     k13: float  # -T*cos(delta_rear_right)/(2*W)
+    r: float  # the parameter r
 
 
 def prepare(params=None):
@@ -266,6 +267,7 @@ def prepare(params=None):
             NaN or inf (C's car4_prepare returns ERR_SINGULAR).
     """
     p = _params(params)
+    r = p["r"]
     T = p["T"]
     W = p["W"]
     delta_rear_left = p["delta_rear_left"]
@@ -279,7 +281,7 @@ def prepare(params=None):
         _x5 = 1/W
         _x6 = _x4*_x5
         _x7 = _x2*_x5
-        prepared = Prepared(W, -_x0, _x0, _x1, np.sin(delta_rear_left), -_x2, _x3, np.sin(delta_rear_right), _x4, _x6, -_x7, _x1 + _x3, _x5, _x7, -_x6)
+        prepared = Prepared(W, -_x0, _x0, _x1, np.sin(delta_rear_left), -_x2, _x3, np.sin(delta_rear_right), _x4, _x6, -_x7, _x1 + _x3, _x5, _x7, -_x6, r)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -869,3 +871,37 @@ def _wheel_angles_prepared(steering, pp):
     _x1 = W*_x0
     _x2 = W*np.cos(steer)
     return _assemble((np.arctan2(_x1, _x0*k0 + _x2), np.arctan2(_x1, _x0*k1 + _x2),), (2,), steering[..., 0])
+
+
+def wheel_speeds(rates, params=None):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i.
+
+    Args:
+        rates: (..., 2) driven wheels' angular rates (encoders): [phidot_rear_left rad/s, phidot_rear_right rad/s]
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults), or the Prepared values of ``prepare(params)``.
+
+    Returns:
+        (..., 2) tangential speeds of the driven wheels: [v_rear_left m/s, v_rear_right m/s]
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+
+    Operations: 2 (after CSE).
+    """
+    if type(params) is Prepared:
+        return _wheel_speeds_prepared(rates, params)
+    p = _params(params)
+    r = p["r"]
+    rates = _array(rates, 2, "rates")
+    phidot_rear_left = rates[..., 0]
+    phidot_rear_right = rates[..., 1]
+    return _assemble((phidot_rear_left*r, phidot_rear_right*r,), (2,), rates[..., 0])
+def _wheel_speeds_prepared(rates, pp):
+    """wheel_speeds from the prepared values (prepare(params)). Operations: 2."""
+    r = pp.r
+    rates = _array(rates, 2, "rates")
+    phidot_rear_left = rates[..., 0]
+    phidot_rear_right = rates[..., 1]
+    return _assemble((phidot_rear_left*r, phidot_rear_right*r,), (2,), rates[..., 0])

@@ -33,7 +33,7 @@
  * DIFFDRIVE_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 160.
+ * Operation count (after CSE, all functions): 162.
  */
 #ifndef DIFFDRIVE_H
 #define DIFFDRIVE_H
@@ -497,6 +497,42 @@ static inline DIFFDRIVE_NONNULL int diffdrive_dfdu(const diffdrive_params_t *p, 
 }
 
 
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  rates  driven wheels' angular rates (encoders) (2): phidot_left [rad/s], phidot_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (2): v_left [m/s], v_right [m/s]
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 2 (after CSE).
+ */
+static inline DIFFDRIVE_NONNULL int diffdrive_wheel_speeds(const diffdrive_params_t *p, const DIFFDRIVE_REAL rates[2], DIFFDRIVE_REAL speeds[2])
+{
+    const DIFFDRIVE_REAL r = p->r;
+    const DIFFDRIVE_REAL phidot_left = rates[0];
+    const DIFFDRIVE_REAL phidot_right = rates[1];
+    const DIFFDRIVE_REAL _out0 = phidot_left*r;
+    const DIFFDRIVE_REAL _out1 = phidot_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    return DIFFDRIVE_OK;
+}
+
+
 /* ---- Parameter stage: compute once what depends only on the parameters ------------------
  *
  *   diffdrive_prepared_t pp;
@@ -505,7 +541,7 @@ static inline DIFFDRIVE_NONNULL int diffdrive_dfdu(const diffdrive_params_t *p, 
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in diffdrive_prepare.
- * Operation count of the prepared functions (after CSE, all): 58.
+ * Operation count of the prepared functions (after CSE, all): 60.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by diffdrive_prepare). */
@@ -520,6 +556,7 @@ typedef struct {
     DIFFDRIVE_REAL jsharp_0_1; /**< J#[0][1] */
     DIFFDRIVE_REAL jsharp_2_0; /**< J#[2][0] */
     DIFFDRIVE_REAL jsharp_2_1; /**< J#[2][1] */
+    DIFFDRIVE_REAL r; /**< the parameter r */
 } diffdrive_prepared_t;
 
 /**
@@ -537,6 +574,7 @@ typedef struct {
  */
 static inline DIFFDRIVE_NONNULL int diffdrive_prepare(const diffdrive_params_t *p, diffdrive_prepared_t *out)
 {
+    const DIFFDRIVE_REAL r = p->r;
     const DIFFDRIVE_REAL L = p->L;
     const DIFFDRIVE_REAL delta_left = p->delta_left;
     const DIFFDRIVE_REAL delta_right = p->delta_right;
@@ -556,7 +594,7 @@ static inline DIFFDRIVE_NONNULL int diffdrive_prepare(const diffdrive_params_t *
     /* every prepared value, and every value that divides, must be finite */
     if (!(isfinite(_x5) && isfinite(_x0) && isfinite(_out1) && isfinite(_x2)
           && isfinite(_x3) && isfinite(_out4) && isfinite(_x4) && isfinite(_out6)
-          && isfinite(_out7) && isfinite(_out8) && isfinite(_out9))) {
+          && isfinite(_out7) && isfinite(_out8) && isfinite(_out9) && isfinite(r))) {
         return DIFFDRIVE_ERR_SINGULAR;
     }
     out->j_0_0 = _x0;
@@ -569,6 +607,7 @@ static inline DIFFDRIVE_NONNULL int diffdrive_prepare(const diffdrive_params_t *
     out->jsharp_0_1 = _out7;
     out->jsharp_2_0 = _out8;
     out->jsharp_2_1 = _out9;
+    out->r = r;
     return DIFFDRIVE_OK;
 }
 
@@ -898,6 +937,45 @@ static inline DIFFDRIVE_NONNULL int diffdrive_dfdu_prepared(const diffdrive_prep
     B[3] = _out3;
     B[4] = jsharp_2_0;
     B[5] = jsharp_2_1;
+    return DIFFDRIVE_OK;
+}
+
+
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * diffdrive_wheel_speeds from the prepared values (diffdrive_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (diffdrive_prepare)
+ * @param[in]  rates  driven wheels' angular rates (encoders) (2): phidot_left [rad/s], phidot_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (2): v_left [m/s], v_right [m/s]
+ * @return DIFFDRIVE_OK;
+ *         DIFFDRIVE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 2 (after CSE).
+ */
+static inline DIFFDRIVE_NONNULL int diffdrive_wheel_speeds_prepared(const diffdrive_prepared_t *pp, const DIFFDRIVE_REAL rates[2], DIFFDRIVE_REAL speeds[2])
+{
+    const DIFFDRIVE_REAL r = pp->r;
+    const DIFFDRIVE_REAL phidot_left = rates[0];
+    const DIFFDRIVE_REAL phidot_right = rates[1];
+    const DIFFDRIVE_REAL _out0 = phidot_left*r;
+    const DIFFDRIVE_REAL _out1 = phidot_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1))) {
+        return DIFFDRIVE_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
     return DIFFDRIVE_OK;
 }
 

@@ -62,7 +62,7 @@ INPUT_NAMES = ('v_left', 'v_right')
 INPUT_UNITS = ('m/s', 'm/s')
 N_INPUTS = 2
 # the parameter stage: prepare(params) -> the values the _prepared functions read
-PREPARED_NAMES = ('j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_2_0', 'jsharp_2_1')
+PREPARED_NAMES = ('j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_2_0', 'jsharp_2_1', 'r')
 N_PREPARED = len(PREPARED_NAMES)
 
 
@@ -440,9 +440,32 @@ def _build_dfdu(sym):
     )
 
 
+def _build_wheel_speeds(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 2 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 2)  # phidot_left [rad/s], phidot_right [rad/s]
+    params = sym.sym("params", N_PARAMS)
+    r = params[0]
+    phidot_left = rates[0]
+    phidot_right = rates[1]
+    out = ca.vertcat(phidot_left*r, phidot_right*r)
+    return ca.Function(
+        "wheel_speeds",
+        [rates, params],
+        [out],
+        ["rates", "params"],
+        ["speeds"],
+    )
+
+
 def _build_prepare(sym):
     r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 18 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
+    r = params[0]
     L = params[1]
     delta_left = params[2]
     delta_right = params[3]
@@ -457,7 +480,7 @@ def _build_prepare(sym):
     _a11 = _x4
     _det = _a00*_a11 - _a01*_a10
     _x5 = 1/_det
-    out = ca.vertcat(_x0, ca.sin(delta_left), _x2, _x3, ca.sin(delta_right), _x4, _a11*_x5, -_a01*_x5, -_a10*_x5, _a00*_x5)
+    out = ca.vertcat(_x0, ca.sin(delta_left), _x2, _x3, ca.sin(delta_right), _x4, _a11*_x5, -_a01*_x5, -_a10*_x5, _a00*_x5, r)
     return ca.Function(
         "prepare",
         [params],
@@ -649,6 +672,28 @@ def _build_dfdu_prepared(sym):
     )
 
 
+def _build_wheel_speeds_prepared(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 2 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 2)  # phidot_left [rad/s], phidot_right [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    r = prepared[10]
+    phidot_left = rates[0]
+    phidot_right = rates[1]
+    out = ca.vertcat(phidot_left*r, phidot_right*r)
+    return ca.Function(
+        "wheel_speeds_prepared",
+        [rates, prepared],
+        [out],
+        ["rates", "prepared"],
+        ["speeds"],
+    )
+
+
 def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
@@ -679,6 +724,7 @@ def functions(kind="SX"):
             "jacobian_fk": _build_jacobian_fk(sym),
             "dfdq": _build_dfdq(sym),
             "dfdu": _build_dfdu(sym),
+            "wheel_speeds": _build_wheel_speeds(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
         built["prepare"] = _build_prepare(sym)
@@ -692,6 +738,7 @@ def functions(kind="SX"):
             "jacobian_fk_prepared": PreparedFunction(_build_jacobian_fk_prepared(sym)),
             "dfdq_prepared": PreparedFunction(_build_dfdq_prepared(sym)),
             "dfdu_prepared": PreparedFunction(_build_dfdu_prepared(sym)),
+            "wheel_speeds_prepared": PreparedFunction(_build_wheel_speeds_prepared(sym)),
         }
         prepared["euler_step_prepared"] = PreparedFunction(_build_euler_step(
             sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
@@ -722,6 +769,7 @@ jacobian_ik = _SX["jacobian_ik"]
 jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
+wheel_speeds = _SX["wheel_speeds"]
 euler_step = _SX["euler_step"]
 prepare = _SX["prepare"]
 ik_local_prepared = _SX["ik_local_prepared"]
@@ -732,4 +780,5 @@ jacobian_ik_prepared = _SX["jacobian_ik_prepared"]
 jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
 dfdq_prepared = _SX["dfdq_prepared"]
 dfdu_prepared = _SX["dfdu_prepared"]
+wheel_speeds_prepared = _SX["wheel_speeds_prepared"]
 euler_step_prepared = _SX["euler_step_prepared"]

@@ -23,7 +23,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 183.
+``params``). Operation count (after CSE): 185.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -206,6 +206,7 @@ class Prepared(NamedTuple):
     jsharp_0_1: float  # J#[0][1]
     jsharp_2_0: float  # J#[2][0]
     jsharp_2_1: float  # J#[2][1]
+    r: float  # the parameter r
 
 
 def prepare(params=None):
@@ -218,6 +219,7 @@ def prepare(params=None):
             NaN or inf (C's diffdrive_prepare returns ERR_SINGULAR).
     """
     p = _params(params)
+    r = p["r"]
     L = p["L"]
     delta_left = p["delta_left"]
     delta_right = p["delta_right"]
@@ -233,7 +235,7 @@ def prepare(params=None):
         _a11 = _x4
         _det = _a00*_a11 - _a01*_a10
         _x5 = 1/_det
-        prepared = Prepared(_x0, np.sin(delta_left), _x2, _x3, np.sin(delta_right), _x4, _a11*_x5, -_a01*_x5, -_a10*_x5, _a00*_x5)
+        prepared = Prepared(_x0, np.sin(delta_left), _x2, _x3, np.sin(delta_right), _x4, _a11*_x5, -_a01*_x5, -_a10*_x5, _a00*_x5, r)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -633,3 +635,37 @@ def _dfdu_prepared(pose, u, pp):
     _x0 = np.cos(theta)
     _x1 = np.sin(theta)
     return _assemble((_x0*jsharp_0_0, _x0*jsharp_0_1, _x1*jsharp_0_0, _x1*jsharp_0_1, jsharp_2_0, jsharp_2_1,), (3, 2), pose[..., 0], u[..., 0])
+
+
+def wheel_speeds(rates, params=None):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i.
+
+    Args:
+        rates: (..., 2) driven wheels' angular rates (encoders): [phidot_left rad/s, phidot_right rad/s]
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults), or the Prepared values of ``prepare(params)``.
+
+    Returns:
+        (..., 2) tangential speeds of the driven wheels: [v_left m/s, v_right m/s]
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+
+    Operations: 2 (after CSE).
+    """
+    if type(params) is Prepared:
+        return _wheel_speeds_prepared(rates, params)
+    p = _params(params)
+    r = p["r"]
+    rates = _array(rates, 2, "rates")
+    phidot_left = rates[..., 0]
+    phidot_right = rates[..., 1]
+    return _assemble((phidot_left*r, phidot_right*r,), (2,), rates[..., 0])
+def _wheel_speeds_prepared(rates, pp):
+    """wheel_speeds from the prepared values (prepare(params)). Operations: 2."""
+    r = pp.r
+    rates = _array(rates, 2, "rates")
+    phidot_left = rates[..., 0]
+    phidot_right = rates[..., 1]
+    return _assemble((phidot_left*r, phidot_right*r,), (2,), rates[..., 0])

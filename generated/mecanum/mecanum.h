@@ -35,7 +35,7 @@
  * MECANUM_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 1021.
+ * Operation count (after CSE, all functions): 1025.
  */
 #ifndef MECANUM_H
 #define MECANUM_H
@@ -821,6 +821,48 @@ static inline MECANUM_NONNULL int mecanum_dfdu(const mecanum_params_t *p, const 
 }
 
 
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  rates  driven wheels' angular rates (encoders) (4): phidot_front_left [rad/s], phidot_front_right [rad/s], phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
+ * @return MECANUM_OK;
+ *         MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 4 (after CSE).
+ */
+static inline MECANUM_NONNULL int mecanum_wheel_speeds(const mecanum_params_t *p, const MECANUM_REAL rates[4], MECANUM_REAL speeds[4])
+{
+    const MECANUM_REAL r = p->r;
+    const MECANUM_REAL phidot_front_left = rates[0];
+    const MECANUM_REAL phidot_front_right = rates[1];
+    const MECANUM_REAL phidot_rear_left = rates[2];
+    const MECANUM_REAL phidot_rear_right = rates[3];
+    const MECANUM_REAL _out0 = phidot_front_left*r;
+    const MECANUM_REAL _out1 = phidot_front_right*r;
+    const MECANUM_REAL _out2 = phidot_rear_left*r;
+    const MECANUM_REAL _out3 = phidot_rear_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return MECANUM_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    speeds[2] = _out2;
+    speeds[3] = _out3;
+    return MECANUM_OK;
+}
+
+
 /* ---- Parameter stage: compute once what depends only on the parameters ------------------
  *
  *   mecanum_prepared_t pp;
@@ -829,7 +871,7 @@ static inline MECANUM_NONNULL int mecanum_dfdu(const mecanum_params_t *p, const 
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in mecanum_prepare.
- * Operation count of the prepared functions (after CSE, all): 147.
+ * Operation count of the prepared functions (after CSE, all): 151.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by mecanum_prepare). */
@@ -862,6 +904,7 @@ typedef struct {
     MECANUM_REAL k1; /**< a value of the parameters */
     MECANUM_REAL k2; /**< a value of the parameters */
     MECANUM_REAL k3; /**< a value of the parameters */
+    MECANUM_REAL r; /**< the parameter r */
 } mecanum_prepared_t;
 
 /**
@@ -879,6 +922,7 @@ typedef struct {
  */
 static inline MECANUM_NONNULL int mecanum_prepare(const mecanum_params_t *p, mecanum_prepared_t *out)
 {
+    const MECANUM_REAL r = p->r;
     const MECANUM_REAL L = p->L;
     const MECANUM_REAL W = p->W;
     const MECANUM_REAL delta_front_left = p->delta_front_left;
@@ -949,7 +993,7 @@ static inline MECANUM_NONNULL int mecanum_prepare(const mecanum_params_t *p, mec
           && isfinite(_out15) && isfinite(_x26) && isfinite(_x27) && isfinite(_x28)
           && isfinite(_x29) && isfinite(_out20) && isfinite(_out21) && isfinite(_out22)
           && isfinite(_out23) && isfinite(_out24) && isfinite(_out25) && isfinite(_out26)
-          && isfinite(_out27))) {
+          && isfinite(_out27) && isfinite(r))) {
         return MECANUM_ERR_SINGULAR;
     }
     out->j_0_0 = _x2;
@@ -980,6 +1024,7 @@ static inline MECANUM_NONNULL int mecanum_prepare(const mecanum_params_t *p, mec
     out->k1 = _out25;
     out->k2 = _out26;
     out->k3 = _out27;
+    out->r = r;
     return MECANUM_OK;
 }
 
@@ -1409,6 +1454,51 @@ static inline MECANUM_NONNULL int mecanum_dfdu_prepared(const mecanum_prepared_t
     B[9] = jsharp_2_1;
     B[10] = jsharp_2_2;
     B[11] = jsharp_2_3;
+    return MECANUM_OK;
+}
+
+
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * mecanum_wheel_speeds from the prepared values (mecanum_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (mecanum_prepare)
+ * @param[in]  rates  driven wheels' angular rates (encoders) (4): phidot_front_left [rad/s], phidot_front_right [rad/s], phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
+ * @return MECANUM_OK;
+ *         MECANUM_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 4 (after CSE).
+ */
+static inline MECANUM_NONNULL int mecanum_wheel_speeds_prepared(const mecanum_prepared_t *pp, const MECANUM_REAL rates[4], MECANUM_REAL speeds[4])
+{
+    const MECANUM_REAL r = pp->r;
+    const MECANUM_REAL phidot_front_left = rates[0];
+    const MECANUM_REAL phidot_front_right = rates[1];
+    const MECANUM_REAL phidot_rear_left = rates[2];
+    const MECANUM_REAL phidot_rear_right = rates[3];
+    const MECANUM_REAL _out0 = phidot_front_left*r;
+    const MECANUM_REAL _out1 = phidot_front_right*r;
+    const MECANUM_REAL _out2 = phidot_rear_left*r;
+    const MECANUM_REAL _out3 = phidot_rear_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return MECANUM_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    speeds[2] = _out2;
+    speeds[3] = _out3;
     return MECANUM_OK;
 }
 

@@ -70,7 +70,7 @@ INPUT_NAMES = ('v_front_left', 'v_front_right', 'v_rear_left', 'v_rear_right')
 INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s')
 N_INPUTS = 4
 # the parameter stage: prepare(params) -> the values the _prepared functions read
-PREPARED_NAMES = ('j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'k0', 'k1', 'k2', 'k3')
+PREPARED_NAMES = ('j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'k0', 'k1', 'k2', 'k3', 'r')
 N_PREPARED = len(PREPARED_NAMES)
 
 
@@ -720,9 +720,34 @@ def _build_dfdu(sym):
     )
 
 
+def _build_wheel_speeds(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 4 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 4)  # phidot_front_left [rad/s], phidot_front_right [rad/s], phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+    params = sym.sym("params", N_PARAMS)
+    r = params[0]
+    phidot_front_left = rates[0]
+    phidot_front_right = rates[1]
+    phidot_rear_left = rates[2]
+    phidot_rear_right = rates[3]
+    out = ca.vertcat(phidot_front_left*r, phidot_front_right*r, phidot_rear_left*r, phidot_rear_right*r)
+    return ca.Function(
+        "wheel_speeds",
+        [rates, params],
+        [out],
+        ["rates", "params"],
+        ["speeds"],
+    )
+
+
 def _build_prepare(sym):
     r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 165 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
+    r = params[0]
     L = params[1]
     W = params[2]
     delta_front_left = params[3]
@@ -785,7 +810,7 @@ def _build_prepare(sym):
     _x28 = _j20*_x22 + _j21*_x24 + _j22*_x25
     _x29 = _j30*_x22 + _j31*_x24 + _j32*_x25
     _x30 = _c22*_x20
-    out = ca.vertcat(_x2, _x3, _x4, _x7, _x8, _x9, _x12, _x13, _x14, _x17, _x18, _x19, _j00*_x21 + _j01*_x22 + _j02*_x23, _j10*_x21 + _j11*_x22 + _j12*_x23, _j20*_x21 + _j21*_x22 + _j22*_x23, _j30*_x21 + _j31*_x22 + _j32*_x23, _x26, _x27, _x28, _x29, _j00*_x23 + _j01*_x25 + _j02*_x30, _j10*_x23 + _j11*_x25 + _j12*_x30, _j20*_x23 + _j21*_x25 + _j22*_x30, _j30*_x23 + _j31*_x25 + _j32*_x30, -_x26, -_x27, -_x28, -_x29)
+    out = ca.vertcat(_x2, _x3, _x4, _x7, _x8, _x9, _x12, _x13, _x14, _x17, _x18, _x19, _j00*_x21 + _j01*_x22 + _j02*_x23, _j10*_x21 + _j11*_x22 + _j12*_x23, _j20*_x21 + _j21*_x22 + _j22*_x23, _j30*_x21 + _j31*_x22 + _j32*_x23, _x26, _x27, _x28, _x29, _j00*_x23 + _j01*_x25 + _j02*_x30, _j10*_x23 + _j11*_x25 + _j12*_x30, _j20*_x23 + _j21*_x25 + _j22*_x30, _j30*_x23 + _j31*_x25 + _j32*_x30, -_x26, -_x27, -_x28, -_x29, r)
     return ca.Function(
         "prepare",
         [params],
@@ -1039,6 +1064,30 @@ def _build_dfdu_prepared(sym):
     )
 
 
+def _build_wheel_speeds_prepared(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 4 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 4)  # phidot_front_left [rad/s], phidot_front_right [rad/s], phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    r = prepared[28]
+    phidot_front_left = rates[0]
+    phidot_front_right = rates[1]
+    phidot_rear_left = rates[2]
+    phidot_rear_right = rates[3]
+    out = ca.vertcat(phidot_front_left*r, phidot_front_right*r, phidot_rear_left*r, phidot_rear_right*r)
+    return ca.Function(
+        "wheel_speeds_prepared",
+        [rates, prepared],
+        [out],
+        ["rates", "prepared"],
+        ["speeds"],
+    )
+
+
 def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
@@ -1069,6 +1118,7 @@ def functions(kind="SX"):
             "jacobian_fk": _build_jacobian_fk(sym),
             "dfdq": _build_dfdq(sym),
             "dfdu": _build_dfdu(sym),
+            "wheel_speeds": _build_wheel_speeds(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
         built["prepare"] = _build_prepare(sym)
@@ -1082,6 +1132,7 @@ def functions(kind="SX"):
             "jacobian_fk_prepared": PreparedFunction(_build_jacobian_fk_prepared(sym)),
             "dfdq_prepared": PreparedFunction(_build_dfdq_prepared(sym)),
             "dfdu_prepared": PreparedFunction(_build_dfdu_prepared(sym)),
+            "wheel_speeds_prepared": PreparedFunction(_build_wheel_speeds_prepared(sym)),
         }
         prepared["euler_step_prepared"] = PreparedFunction(_build_euler_step(
             sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
@@ -1112,6 +1163,7 @@ jacobian_ik = _SX["jacobian_ik"]
 jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
+wheel_speeds = _SX["wheel_speeds"]
 euler_step = _SX["euler_step"]
 prepare = _SX["prepare"]
 ik_local_prepared = _SX["ik_local_prepared"]
@@ -1122,4 +1174,5 @@ jacobian_ik_prepared = _SX["jacobian_ik_prepared"]
 jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
 dfdq_prepared = _SX["dfdq_prepared"]
 dfdu_prepared = _SX["dfdu_prepared"]
+wheel_speeds_prepared = _SX["wheel_speeds_prepared"]
 euler_step_prepared = _SX["euler_step_prepared"]

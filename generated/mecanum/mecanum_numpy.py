@@ -28,7 +28,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 1052.
+``params``). Operation count (after CSE): 1056.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -232,6 +232,7 @@ class Prepared(NamedTuple):
     k1: float  # a value of the parameters
     k2: float  # a value of the parameters
     k3: float  # a value of the parameters
+    r: float  # the parameter r
 
 
 def prepare(params=None):
@@ -244,6 +245,7 @@ def prepare(params=None):
             NaN or inf (C's mecanum_prepare returns ERR_SINGULAR).
     """
     p = _params(params)
+    r = p["r"]
     L = p["L"]
     W = p["W"]
     delta_front_left = p["delta_front_left"]
@@ -307,7 +309,7 @@ def prepare(params=None):
         _x28 = _j20*_x22 + _j21*_x24 + _j22*_x25
         _x29 = _j30*_x22 + _j31*_x24 + _j32*_x25
         _x30 = _c22*_x20
-        prepared = Prepared(_x2, _x3, _x4, _x7, _x8, _x9, _x12, _x13, _x14, _x17, _x18, _x19, _j00*_x21 + _j01*_x22 + _j02*_x23, _j10*_x21 + _j11*_x22 + _j12*_x23, _j20*_x21 + _j21*_x22 + _j22*_x23, _j30*_x21 + _j31*_x22 + _j32*_x23, _x26, _x27, _x28, _x29, _j00*_x23 + _j01*_x25 + _j02*_x30, _j10*_x23 + _j11*_x25 + _j12*_x30, _j20*_x23 + _j21*_x25 + _j22*_x30, _j30*_x23 + _j31*_x25 + _j32*_x30, -_x26, -_x27, -_x28, -_x29)
+        prepared = Prepared(_x2, _x3, _x4, _x7, _x8, _x9, _x12, _x13, _x14, _x17, _x18, _x19, _j00*_x21 + _j01*_x22 + _j02*_x23, _j10*_x21 + _j11*_x22 + _j12*_x23, _j20*_x21 + _j21*_x22 + _j22*_x23, _j30*_x21 + _j31*_x22 + _j32*_x23, _x26, _x27, _x28, _x29, _j00*_x23 + _j01*_x25 + _j02*_x30, _j10*_x23 + _j11*_x25 + _j12*_x30, _j20*_x23 + _j21*_x25 + _j22*_x30, _j30*_x23 + _j31*_x25 + _j32*_x30, -_x26, -_x27, -_x28, -_x29, r)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -1041,3 +1043,41 @@ def _dfdu_prepared(pose, u, pp):
     _x0 = np.cos(theta)
     _x1 = np.sin(theta)
     return _assemble((_x0*jsharp_0_0 + _x1*k0, _x0*jsharp_0_1 + _x1*k1, _x0*jsharp_0_2 + _x1*k2, _x0*jsharp_0_3 + _x1*k3, _x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,), (3, 4), pose[..., 0], u[..., 0])
+
+
+def wheel_speeds(rates, params=None):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i.
+
+    Args:
+        rates: (..., 4) driven wheels' angular rates (encoders): [phidot_front_left rad/s, phidot_front_right rad/s, phidot_rear_left rad/s, phidot_rear_right rad/s]
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults), or the Prepared values of ``prepare(params)``.
+
+    Returns:
+        (..., 4) tangential speeds of the driven wheels: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s]
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+
+    Operations: 4 (after CSE).
+    """
+    if type(params) is Prepared:
+        return _wheel_speeds_prepared(rates, params)
+    p = _params(params)
+    r = p["r"]
+    rates = _array(rates, 4, "rates")
+    phidot_front_left = rates[..., 0]
+    phidot_front_right = rates[..., 1]
+    phidot_rear_left = rates[..., 2]
+    phidot_rear_right = rates[..., 3]
+    return _assemble((phidot_front_left*r, phidot_front_right*r, phidot_rear_left*r, phidot_rear_right*r,), (4,), rates[..., 0])
+def _wheel_speeds_prepared(rates, pp):
+    """wheel_speeds from the prepared values (prepare(params)). Operations: 4."""
+    r = pp.r
+    rates = _array(rates, 4, "rates")
+    phidot_front_left = rates[..., 0]
+    phidot_front_right = rates[..., 1]
+    phidot_rear_left = rates[..., 2]
+    phidot_rear_right = rates[..., 3]
+    return _assemble((phidot_front_left*r, phidot_front_right*r, phidot_rear_left*r, phidot_rear_right*r,), (4,), rates[..., 0])

@@ -34,7 +34,7 @@
  * OMNI3_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 599.
+ * Operation count (after CSE, all functions): 602.
  */
 #ifndef OMNI3_H
 #define OMNI3_H
@@ -666,6 +666,45 @@ static inline OMNI3_NONNULL int omni3_dfdu(const omni3_params_t *p, const OMNI3_
 }
 
 
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  rates  driven wheels' angular rates (encoders) (3): phidot_w1 [rad/s], phidot_w2 [rad/s], phidot_w3 [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 3 (after CSE).
+ */
+static inline OMNI3_NONNULL int omni3_wheel_speeds(const omni3_params_t *p, const OMNI3_REAL rates[3], OMNI3_REAL speeds[3])
+{
+    const OMNI3_REAL r = p->r;
+    const OMNI3_REAL phidot_w1 = rates[0];
+    const OMNI3_REAL phidot_w2 = rates[1];
+    const OMNI3_REAL phidot_w3 = rates[2];
+    const OMNI3_REAL _out0 = phidot_w1*r;
+    const OMNI3_REAL _out1 = phidot_w2*r;
+    const OMNI3_REAL _out2 = phidot_w3*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
+        return OMNI3_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    speeds[2] = _out2;
+    return OMNI3_OK;
+}
+
+
 /* ---- Parameter stage: compute once what depends only on the parameters ------------------
  *
  *   omni3_prepared_t pp;
@@ -674,7 +713,7 @@ static inline OMNI3_NONNULL int omni3_dfdu(const omni3_params_t *p, const OMNI3_
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in omni3_prepare.
- * Operation count of the prepared functions (after CSE, all): 115.
+ * Operation count of the prepared functions (after CSE, all): 118.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by omni3_prepare). */
@@ -700,6 +739,7 @@ typedef struct {
     OMNI3_REAL k0; /**< a value of the parameters */
     OMNI3_REAL k1; /**< a value of the parameters */
     OMNI3_REAL k2; /**< a value of the parameters */
+    OMNI3_REAL r; /**< the parameter r */
 } omni3_prepared_t;
 
 /**
@@ -717,6 +757,7 @@ typedef struct {
  */
 static inline OMNI3_NONNULL int omni3_prepare(const omni3_params_t *p, omni3_prepared_t *out)
 {
+    const OMNI3_REAL r = p->r;
     const OMNI3_REAL L = p->L;
     const OMNI3_REAL delta_w1 = p->delta_w1;
     const OMNI3_REAL delta_w2 = p->delta_w2;
@@ -768,7 +809,7 @@ static inline OMNI3_NONNULL int omni3_prepare(const omni3_params_t *p, omni3_pre
           && isfinite(_x13) && isfinite(_out8) && isfinite(_out9) && isfinite(_out10)
           && isfinite(_out11) && isfinite(_x16) && isfinite(_x17) && isfinite(_x18)
           && isfinite(_out15) && isfinite(_out16) && isfinite(_out17) && isfinite(_out18)
-          && isfinite(_out19) && isfinite(_out20))) {
+          && isfinite(_out19) && isfinite(_out20) && isfinite(r))) {
         return OMNI3_ERR_SINGULAR;
     }
     out->j_0_0 = _x0;
@@ -792,6 +833,7 @@ static inline OMNI3_NONNULL int omni3_prepare(const omni3_params_t *p, omni3_pre
     out->k0 = _out18;
     out->k1 = _out19;
     out->k2 = _out20;
+    out->r = r;
     return OMNI3_OK;
 }
 
@@ -1179,6 +1221,48 @@ static inline OMNI3_NONNULL int omni3_dfdu_prepared(const omni3_prepared_t *pp, 
     B[6] = jsharp_2_0;
     B[7] = jsharp_2_1;
     B[8] = jsharp_2_2;
+    return OMNI3_OK;
+}
+
+
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * omni3_wheel_speeds from the prepared values (omni3_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni3_prepare)
+ * @param[in]  rates  driven wheels' angular rates (encoders) (3): phidot_w1 [rad/s], phidot_w2 [rad/s], phidot_w3 [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (3): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
+ * @return OMNI3_OK;
+ *         OMNI3_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 3 (after CSE).
+ */
+static inline OMNI3_NONNULL int omni3_wheel_speeds_prepared(const omni3_prepared_t *pp, const OMNI3_REAL rates[3], OMNI3_REAL speeds[3])
+{
+    const OMNI3_REAL r = pp->r;
+    const OMNI3_REAL phidot_w1 = rates[0];
+    const OMNI3_REAL phidot_w2 = rates[1];
+    const OMNI3_REAL phidot_w3 = rates[2];
+    const OMNI3_REAL _out0 = phidot_w1*r;
+    const OMNI3_REAL _out1 = phidot_w2*r;
+    const OMNI3_REAL _out2 = phidot_w3*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
+        return OMNI3_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    speeds[2] = _out2;
     return OMNI3_OK;
 }
 

@@ -25,7 +25,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 553.
+``params``). Operation count (after CSE): 556.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -220,6 +220,7 @@ class Prepared(NamedTuple):
     k0: float  # a value of the parameters
     k1: float  # a value of the parameters
     k2: float  # a value of the parameters
+    r: float  # the parameter r
 
 
 def prepare(params=None):
@@ -232,6 +233,7 @@ def prepare(params=None):
             NaN or inf (C's omni3_prepare returns ERR_SINGULAR).
     """
     p = _params(params)
+    r = p["r"]
     L = p["L"]
     delta_w1 = p["delta_w1"]
     delta_w2 = p["delta_w2"]
@@ -275,7 +277,7 @@ def prepare(params=None):
         _x16 = _c01*_x15
         _x17 = _c11*_x15
         _x18 = _c21*_x15
-        prepared = Prepared(_x0, _x1, _x2, _x7, _x8, -_x14*_x4*_x7 - _x14*_x8, _x12, _x13, (1/2)*L*_x12*_x4 - _x13*_x14, _c00*_x15, _c10*_x15, _c20*_x15, _x16, _x17, _x18, _c02*_x15, _c12*_x15, _c22*_x15, -_x16, -_x17, -_x18)
+        prepared = Prepared(_x0, _x1, _x2, _x7, _x8, -_x14*_x4*_x7 - _x14*_x8, _x12, _x13, (1/2)*L*_x12*_x4 - _x13*_x14, _c00*_x15, _c10*_x15, _c20*_x15, _x16, _x17, _x18, _c02*_x15, _c12*_x15, _c22*_x15, -_x16, -_x17, -_x18, r)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -839,3 +841,39 @@ def _dfdu_prepared(pose, u, pp):
     _x0 = np.cos(theta)
     _x1 = np.sin(theta)
     return _assemble((_x0*jsharp_0_0 + _x1*k0, _x0*jsharp_0_1 + _x1*k1, _x0*jsharp_0_2 + _x1*k2, _x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, jsharp_2_0, jsharp_2_1, jsharp_2_2,), (3, 3), pose[..., 0], u[..., 0])
+
+
+def wheel_speeds(rates, params=None):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i.
+
+    Args:
+        rates: (..., 3) driven wheels' angular rates (encoders): [phidot_w1 rad/s, phidot_w2 rad/s, phidot_w3 rad/s]
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults), or the Prepared values of ``prepare(params)``.
+
+    Returns:
+        (..., 3) tangential speeds of the driven wheels: [v_w1 m/s, v_w2 m/s, v_w3 m/s]
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+
+    Operations: 3 (after CSE).
+    """
+    if type(params) is Prepared:
+        return _wheel_speeds_prepared(rates, params)
+    p = _params(params)
+    r = p["r"]
+    rates = _array(rates, 3, "rates")
+    phidot_w1 = rates[..., 0]
+    phidot_w2 = rates[..., 1]
+    phidot_w3 = rates[..., 2]
+    return _assemble((phidot_w1*r, phidot_w2*r, phidot_w3*r,), (3,), rates[..., 0])
+def _wheel_speeds_prepared(rates, pp):
+    """wheel_speeds from the prepared values (prepare(params)). Operations: 3."""
+    r = pp.r
+    rates = _array(rates, 3, "rates")
+    phidot_w1 = rates[..., 0]
+    phidot_w2 = rates[..., 1]
+    phidot_w3 = rates[..., 2]
+    return _assemble((phidot_w1*r, phidot_w2*r, phidot_w3*r,), (3,), rates[..., 0])

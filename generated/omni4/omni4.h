@@ -35,7 +35,7 @@
  * OMNI4_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 917.
+ * Operation count (after CSE, all functions): 921.
  */
 #ifndef OMNI4_H
 #define OMNI4_H
@@ -763,6 +763,48 @@ static inline OMNI4_NONNULL int omni4_dfdu(const omni4_params_t *p, const OMNI4_
 }
 
 
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  rates  driven wheels' angular rates (encoders) (4): phidot_w1 [rad/s], phidot_w2 [rad/s], phidot_w3 [rad/s], phidot_w4 [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 4 (after CSE).
+ */
+static inline OMNI4_NONNULL int omni4_wheel_speeds(const omni4_params_t *p, const OMNI4_REAL rates[4], OMNI4_REAL speeds[4])
+{
+    const OMNI4_REAL r = p->r;
+    const OMNI4_REAL phidot_w1 = rates[0];
+    const OMNI4_REAL phidot_w2 = rates[1];
+    const OMNI4_REAL phidot_w3 = rates[2];
+    const OMNI4_REAL phidot_w4 = rates[3];
+    const OMNI4_REAL _out0 = phidot_w1*r;
+    const OMNI4_REAL _out1 = phidot_w2*r;
+    const OMNI4_REAL _out2 = phidot_w3*r;
+    const OMNI4_REAL _out3 = phidot_w4*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    speeds[2] = _out2;
+    speeds[3] = _out3;
+    return OMNI4_OK;
+}
+
+
 /* ---- Parameter stage: compute once what depends only on the parameters ------------------
  *
  *   omni4_prepared_t pp;
@@ -771,7 +813,7 @@ static inline OMNI4_NONNULL int omni4_dfdu(const omni4_params_t *p, const OMNI4_
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in omni4_prepare.
- * Operation count of the prepared functions (after CSE, all): 147.
+ * Operation count of the prepared functions (after CSE, all): 151.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by omni4_prepare). */
@@ -804,6 +846,7 @@ typedef struct {
     OMNI4_REAL k1; /**< a value of the parameters */
     OMNI4_REAL k2; /**< a value of the parameters */
     OMNI4_REAL k3; /**< a value of the parameters */
+    OMNI4_REAL r; /**< the parameter r */
 } omni4_prepared_t;
 
 /**
@@ -821,6 +864,7 @@ typedef struct {
  */
 static inline OMNI4_NONNULL int omni4_prepare(const omni4_params_t *p, omni4_prepared_t *out)
 {
+    const OMNI4_REAL r = p->r;
     const OMNI4_REAL L = p->L;
     const OMNI4_REAL delta_w1 = p->delta_w1;
     const OMNI4_REAL delta_w2 = p->delta_w2;
@@ -884,7 +928,7 @@ static inline OMNI4_NONNULL int omni4_prepare(const omni4_params_t *p, omni4_pre
           && isfinite(_out15) && isfinite(_x20) && isfinite(_x21) && isfinite(_x22)
           && isfinite(_x23) && isfinite(_out20) && isfinite(_out21) && isfinite(_out22)
           && isfinite(_out23) && isfinite(_out24) && isfinite(_out25) && isfinite(_out26)
-          && isfinite(_out27))) {
+          && isfinite(_out27) && isfinite(r))) {
         return OMNI4_ERR_SINGULAR;
     }
     out->j_0_0 = _x0;
@@ -915,6 +959,7 @@ static inline OMNI4_NONNULL int omni4_prepare(const omni4_params_t *p, omni4_pre
     out->k1 = _out25;
     out->k2 = _out26;
     out->k3 = _out27;
+    out->r = r;
     return OMNI4_OK;
 }
 
@@ -1344,6 +1389,51 @@ static inline OMNI4_NONNULL int omni4_dfdu_prepared(const omni4_prepared_t *pp, 
     B[9] = jsharp_2_1;
     B[10] = jsharp_2_2;
     B[11] = jsharp_2_3;
+    return OMNI4_OK;
+}
+
+
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * omni4_wheel_speeds from the prepared values (omni4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (omni4_prepare)
+ * @param[in]  rates  driven wheels' angular rates (encoders) (4): phidot_w1 [rad/s], phidot_w2 [rad/s], phidot_w3 [rad/s], phidot_w4 [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (4): v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
+ * @return OMNI4_OK;
+ *         OMNI4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 4 (after CSE).
+ */
+static inline OMNI4_NONNULL int omni4_wheel_speeds_prepared(const omni4_prepared_t *pp, const OMNI4_REAL rates[4], OMNI4_REAL speeds[4])
+{
+    const OMNI4_REAL r = pp->r;
+    const OMNI4_REAL phidot_w1 = rates[0];
+    const OMNI4_REAL phidot_w2 = rates[1];
+    const OMNI4_REAL phidot_w3 = rates[2];
+    const OMNI4_REAL phidot_w4 = rates[3];
+    const OMNI4_REAL _out0 = phidot_w1*r;
+    const OMNI4_REAL _out1 = phidot_w2*r;
+    const OMNI4_REAL _out2 = phidot_w3*r;
+    const OMNI4_REAL _out3 = phidot_w4*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return OMNI4_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    speeds[2] = _out2;
+    speeds[3] = _out3;
     return OMNI4_OK;
 }
 

@@ -68,7 +68,7 @@ INPUT_NAMES = ('v_w1', 'v_w2', 'v_w3', 'v_w4')
 INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s')
 N_INPUTS = 4
 # the parameter stage: prepare(params) -> the values the _prepared functions read
-PREPARED_NAMES = ('j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'k0', 'k1', 'k2', 'k3')
+PREPARED_NAMES = ('j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'k0', 'k1', 'k2', 'k3', 'r')
 N_PREPARED = len(PREPARED_NAMES)
 
 
@@ -614,9 +614,34 @@ def _build_dfdu(sym):
     )
 
 
+def _build_wheel_speeds(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 4 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 4)  # phidot_w1 [rad/s], phidot_w2 [rad/s], phidot_w3 [rad/s], phidot_w4 [rad/s]
+    params = sym.sym("params", N_PARAMS)
+    r = params[0]
+    phidot_w1 = rates[0]
+    phidot_w2 = rates[1]
+    phidot_w3 = rates[2]
+    phidot_w4 = rates[3]
+    out = ca.vertcat(phidot_w1*r, phidot_w2*r, phidot_w3*r, phidot_w4*r)
+    return ca.Function(
+        "wheel_speeds",
+        [rates, params],
+        [out],
+        ["rates", "params"],
+        ["speeds"],
+    )
+
+
 def _build_prepare(sym):
     r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 152 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
+    r = params[0]
     L = params[1]
     delta_w1 = params[2]
     delta_w2 = params[3]
@@ -672,7 +697,7 @@ def _build_prepare(sym):
     _x22 = _j20*_x16 + _j21*_x18 + _j22*_x19
     _x23 = _j30*_x16 + _j31*_x18 + _j32*_x19
     _x24 = _c22*_x14
-    out = ca.vertcat(_x0, _x1, _x2, _x4, _x5, _x6, _x7, _x9, _x10, _x11, _x12, _x13, _j00*_x15 + _j01*_x16 + _j02*_x17, _j10*_x15 + _j11*_x16 + _j12*_x17, _j20*_x15 + _j21*_x16 + _j22*_x17, _j30*_x15 + _j31*_x16 + _j32*_x17, _x20, _x21, _x22, _x23, _j00*_x17 + _j01*_x19 + _j02*_x24, _j10*_x17 + _j11*_x19 + _j12*_x24, _j20*_x17 + _j21*_x19 + _j22*_x24, _j30*_x17 + _j31*_x19 + _j32*_x24, -_x20, -_x21, -_x22, -_x23)
+    out = ca.vertcat(_x0, _x1, _x2, _x4, _x5, _x6, _x7, _x9, _x10, _x11, _x12, _x13, _j00*_x15 + _j01*_x16 + _j02*_x17, _j10*_x15 + _j11*_x16 + _j12*_x17, _j20*_x15 + _j21*_x16 + _j22*_x17, _j30*_x15 + _j31*_x16 + _j32*_x17, _x20, _x21, _x22, _x23, _j00*_x17 + _j01*_x19 + _j02*_x24, _j10*_x17 + _j11*_x19 + _j12*_x24, _j20*_x17 + _j21*_x19 + _j22*_x24, _j30*_x17 + _j31*_x19 + _j32*_x24, -_x20, -_x21, -_x22, -_x23, r)
     return ca.Function(
         "prepare",
         [params],
@@ -926,6 +951,30 @@ def _build_dfdu_prepared(sym):
     )
 
 
+def _build_wheel_speeds_prepared(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 4 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 4)  # phidot_w1 [rad/s], phidot_w2 [rad/s], phidot_w3 [rad/s], phidot_w4 [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    r = prepared[28]
+    phidot_w1 = rates[0]
+    phidot_w2 = rates[1]
+    phidot_w3 = rates[2]
+    phidot_w4 = rates[3]
+    out = ca.vertcat(phidot_w1*r, phidot_w2*r, phidot_w3*r, phidot_w4*r)
+    return ca.Function(
+        "wheel_speeds_prepared",
+        [rates, prepared],
+        [out],
+        ["rates", "prepared"],
+        ["speeds"],
+    )
+
+
 def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
@@ -956,6 +1005,7 @@ def functions(kind="SX"):
             "jacobian_fk": _build_jacobian_fk(sym),
             "dfdq": _build_dfdq(sym),
             "dfdu": _build_dfdu(sym),
+            "wheel_speeds": _build_wheel_speeds(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
         built["prepare"] = _build_prepare(sym)
@@ -969,6 +1019,7 @@ def functions(kind="SX"):
             "jacobian_fk_prepared": PreparedFunction(_build_jacobian_fk_prepared(sym)),
             "dfdq_prepared": PreparedFunction(_build_dfdq_prepared(sym)),
             "dfdu_prepared": PreparedFunction(_build_dfdu_prepared(sym)),
+            "wheel_speeds_prepared": PreparedFunction(_build_wheel_speeds_prepared(sym)),
         }
         prepared["euler_step_prepared"] = PreparedFunction(_build_euler_step(
             sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
@@ -999,6 +1050,7 @@ jacobian_ik = _SX["jacobian_ik"]
 jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
+wheel_speeds = _SX["wheel_speeds"]
 euler_step = _SX["euler_step"]
 prepare = _SX["prepare"]
 ik_local_prepared = _SX["ik_local_prepared"]
@@ -1009,4 +1061,5 @@ jacobian_ik_prepared = _SX["jacobian_ik_prepared"]
 jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
 dfdq_prepared = _SX["dfdq_prepared"]
 dfdu_prepared = _SX["dfdu_prepared"]
+wheel_speeds_prepared = _SX["wheel_speeds_prepared"]
 euler_step_prepared = _SX["euler_step_prepared"]

@@ -27,7 +27,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 948.
+``params``). Operation count (after CSE): 952.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -230,6 +230,7 @@ class Prepared(NamedTuple):
     k1: float  # a value of the parameters
     k2: float  # a value of the parameters
     k3: float  # a value of the parameters
+    r: float  # the parameter r
 
 
 def prepare(params=None):
@@ -242,6 +243,7 @@ def prepare(params=None):
             NaN or inf (C's omni4_prepare returns ERR_SINGULAR).
     """
     p = _params(params)
+    r = p["r"]
     L = p["L"]
     delta_w1 = p["delta_w1"]
     delta_w2 = p["delta_w2"]
@@ -298,7 +300,7 @@ def prepare(params=None):
         _x22 = _j20*_x16 + _j21*_x18 + _j22*_x19
         _x23 = _j30*_x16 + _j31*_x18 + _j32*_x19
         _x24 = _c22*_x14
-        prepared = Prepared(_x0, _x1, _x2, _x4, _x5, _x6, _x7, _x9, _x10, _x11, _x12, _x13, _j00*_x15 + _j01*_x16 + _j02*_x17, _j10*_x15 + _j11*_x16 + _j12*_x17, _j20*_x15 + _j21*_x16 + _j22*_x17, _j30*_x15 + _j31*_x16 + _j32*_x17, _x20, _x21, _x22, _x23, _j00*_x17 + _j01*_x19 + _j02*_x24, _j10*_x17 + _j11*_x19 + _j12*_x24, _j20*_x17 + _j21*_x19 + _j22*_x24, _j30*_x17 + _j31*_x19 + _j32*_x24, -_x20, -_x21, -_x22, -_x23)
+        prepared = Prepared(_x0, _x1, _x2, _x4, _x5, _x6, _x7, _x9, _x10, _x11, _x12, _x13, _j00*_x15 + _j01*_x16 + _j02*_x17, _j10*_x15 + _j11*_x16 + _j12*_x17, _j20*_x15 + _j21*_x16 + _j22*_x17, _j30*_x15 + _j31*_x16 + _j32*_x17, _x20, _x21, _x22, _x23, _j00*_x17 + _j01*_x19 + _j02*_x24, _j10*_x17 + _j11*_x19 + _j12*_x24, _j20*_x17 + _j21*_x19 + _j22*_x24, _j30*_x17 + _j31*_x19 + _j32*_x24, -_x20, -_x21, -_x22, -_x23, r)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -928,3 +930,41 @@ def _dfdu_prepared(pose, u, pp):
     _x0 = np.cos(theta)
     _x1 = np.sin(theta)
     return _assemble((_x0*jsharp_0_0 + _x1*k0, _x0*jsharp_0_1 + _x1*k1, _x0*jsharp_0_2 + _x1*k2, _x0*jsharp_0_3 + _x1*k3, _x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,), (3, 4), pose[..., 0], u[..., 0])
+
+
+def wheel_speeds(rates, params=None):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i.
+
+    Args:
+        rates: (..., 4) driven wheels' angular rates (encoders): [phidot_w1 rad/s, phidot_w2 rad/s, phidot_w3 rad/s, phidot_w4 rad/s]
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults), or the Prepared values of ``prepare(params)``.
+
+    Returns:
+        (..., 4) tangential speeds of the driven wheels: [v_w1 m/s, v_w2 m/s, v_w3 m/s, v_w4 m/s]
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+
+    Operations: 4 (after CSE).
+    """
+    if type(params) is Prepared:
+        return _wheel_speeds_prepared(rates, params)
+    p = _params(params)
+    r = p["r"]
+    rates = _array(rates, 4, "rates")
+    phidot_w1 = rates[..., 0]
+    phidot_w2 = rates[..., 1]
+    phidot_w3 = rates[..., 2]
+    phidot_w4 = rates[..., 3]
+    return _assemble((phidot_w1*r, phidot_w2*r, phidot_w3*r, phidot_w4*r,), (4,), rates[..., 0])
+def _wheel_speeds_prepared(rates, pp):
+    """wheel_speeds from the prepared values (prepare(params)). Operations: 4."""
+    r = pp.r
+    rates = _array(rates, 4, "rates")
+    phidot_w1 = rates[..., 0]
+    phidot_w2 = rates[..., 1]
+    phidot_w3 = rates[..., 2]
+    phidot_w4 = rates[..., 3]
+    return _assemble((phidot_w1*r, phidot_w2*r, phidot_w3*r, phidot_w4*r,), (4,), rates[..., 0])

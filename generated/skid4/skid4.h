@@ -40,7 +40,7 @@
  * SKID4_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 2174.
+ * Operation count (after CSE, all functions): 2178.
  */
 #ifndef SKID4_H
 #define SKID4_H
@@ -1054,6 +1054,48 @@ static inline SKID4_NONNULL int skid4_dfdu(const skid4_params_t *p, const SKID4_
 }
 
 
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  rates  driven wheels' angular rates (encoders) (4): phidot_front_left [rad/s], phidot_rear_left [rad/s], phidot_front_right [rad/s], phidot_rear_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (4): v_front_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_rear_right [m/s]
+ * @return SKID4_OK;
+ *         SKID4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 4 (after CSE).
+ */
+static inline SKID4_NONNULL int skid4_wheel_speeds(const skid4_params_t *p, const SKID4_REAL rates[4], SKID4_REAL speeds[4])
+{
+    const SKID4_REAL r = p->r;
+    const SKID4_REAL phidot_front_left = rates[0];
+    const SKID4_REAL phidot_rear_left = rates[1];
+    const SKID4_REAL phidot_front_right = rates[2];
+    const SKID4_REAL phidot_rear_right = rates[3];
+    const SKID4_REAL _out0 = phidot_front_left*r;
+    const SKID4_REAL _out1 = phidot_rear_left*r;
+    const SKID4_REAL _out2 = phidot_front_right*r;
+    const SKID4_REAL _out3 = phidot_rear_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return SKID4_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    speeds[2] = _out2;
+    speeds[3] = _out3;
+    return SKID4_OK;
+}
+
+
 /* ---- Parameter stage: compute once what depends only on the parameters ------------------
  *
  *   skid4_prepared_t pp;
@@ -1062,7 +1104,7 @@ static inline SKID4_NONNULL int skid4_dfdu(const skid4_params_t *p, const SKID4_
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in skid4_prepare.
- * Operation count of the prepared functions (after CSE, all): 128.
+ * Operation count of the prepared functions (after CSE, all): 132.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by skid4_prepare). */
@@ -1103,6 +1145,7 @@ typedef struct {
     SKID4_REAL k9; /**< a value of the parameters */
     SKID4_REAL k10; /**< a value of the parameters */
     SKID4_REAL k11; /**< a value of the parameters */
+    SKID4_REAL r; /**< the parameter r */
 } skid4_prepared_t;
 
 /**
@@ -1120,6 +1163,7 @@ typedef struct {
  */
 static inline SKID4_NONNULL int skid4_prepare(const skid4_params_t *p, skid4_prepared_t *out)
 {
+    const SKID4_REAL r = p->r;
     const SKID4_REAL L = p->L;
     const SKID4_REAL T = p->T;
     const SKID4_REAL lateral_weight = p->lateral_weight;
@@ -1261,7 +1305,7 @@ static inline SKID4_NONNULL int skid4_prepare(const skid4_params_t *p, skid4_pre
           && isfinite(_x1) && isfinite(_x4) && isfinite(_x5) && isfinite(_x6)
           && isfinite(_x7) && isfinite(_x8) && isfinite(_x9) && isfinite(_x10)
           && isfinite(_x11) && isfinite(_x12) && isfinite(_x13) && isfinite(_out32)
-          && isfinite(_out33) && isfinite(_out34) && isfinite(_out35))) {
+          && isfinite(_out33) && isfinite(_out34) && isfinite(_out35) && isfinite(r))) {
         return SKID4_ERR_SINGULAR;
     }
     out->k0 = _out0;
@@ -1300,6 +1344,7 @@ static inline SKID4_NONNULL int skid4_prepare(const skid4_params_t *p, skid4_pre
     out->k9 = _out33;
     out->k10 = _out34;
     out->k11 = _out35;
+    out->r = r;
     return SKID4_OK;
 }
 
@@ -1759,6 +1804,51 @@ static inline SKID4_NONNULL int skid4_dfdu_prepared(const skid4_prepared_t *pp, 
     B[9] = jsharp_2_1;
     B[10] = jsharp_2_2;
     B[11] = jsharp_2_3;
+    return SKID4_OK;
+}
+
+
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * skid4_wheel_speeds from the prepared values (skid4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (skid4_prepare)
+ * @param[in]  rates  driven wheels' angular rates (encoders) (4): phidot_front_left [rad/s], phidot_rear_left [rad/s], phidot_front_right [rad/s], phidot_rear_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (4): v_front_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_rear_right [m/s]
+ * @return SKID4_OK;
+ *         SKID4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 4 (after CSE).
+ */
+static inline SKID4_NONNULL int skid4_wheel_speeds_prepared(const skid4_prepared_t *pp, const SKID4_REAL rates[4], SKID4_REAL speeds[4])
+{
+    const SKID4_REAL r = pp->r;
+    const SKID4_REAL phidot_front_left = rates[0];
+    const SKID4_REAL phidot_rear_left = rates[1];
+    const SKID4_REAL phidot_front_right = rates[2];
+    const SKID4_REAL phidot_rear_right = rates[3];
+    const SKID4_REAL _out0 = phidot_front_left*r;
+    const SKID4_REAL _out1 = phidot_rear_left*r;
+    const SKID4_REAL _out2 = phidot_front_right*r;
+    const SKID4_REAL _out3 = phidot_rear_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return SKID4_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    speeds[2] = _out2;
+    speeds[3] = _out3;
     return SKID4_OK;
 }
 

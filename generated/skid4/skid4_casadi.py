@@ -79,7 +79,7 @@ INPUT_NAMES = ('v_front_left', 'v_rear_left', 'v_front_right', 'v_rear_right')
 INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s')
 N_INPUTS = 4
 # the parameter stage: prepare(params) -> the values the _prepared functions read
-PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'k8', 'k9', 'k10', 'k11')
+PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'k8', 'k9', 'k10', 'k11', 'r')
 N_PREPARED = len(PREPARED_NAMES)
 
 
@@ -1013,9 +1013,34 @@ def _build_dfdu(sym):
     )
 
 
+def _build_wheel_speeds(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 4 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 4)  # phidot_front_left [rad/s], phidot_rear_left [rad/s], phidot_front_right [rad/s], phidot_rear_right [rad/s]
+    params = sym.sym("params", N_PARAMS)
+    r = params[0]
+    phidot_front_left = rates[0]
+    phidot_rear_left = rates[1]
+    phidot_front_right = rates[2]
+    phidot_rear_right = rates[3]
+    out = ca.vertcat(phidot_front_left*r, phidot_rear_left*r, phidot_front_right*r, phidot_rear_right*r)
+    return ca.Function(
+        "wheel_speeds",
+        [rates, params],
+        [out],
+        ["rates", "params"],
+        ["speeds"],
+    )
+
+
 def _build_prepare(sym):
     r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 470 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
+    r = params[0]
     L = params[1]
     T = params[2]
     lateral_weight = params[3]
@@ -1159,7 +1184,7 @@ def _build_prepare(sym):
     _x84 = _kk01*_x82
     _x85 = _kk02*_x82
     _x86 = _kk03*_x82
-    out = ca.vertcat(_kk20*_ks00*_x82 - _ks01*_x83, -_kk20*_ks01*_x82 + _ks11*_x83, _kk21*_ks00*_x82 - _ks01*_x84, -_kk21*_ks01*_x82 + _ks11*_x84, _kk22*_ks00*_x82 - _ks01*_x85, -_kk22*_ks01*_x82 + _ks11*_x85, _kk23*_ks00*_x82 - _ks01*_x86, -_kk23*_ks01*_x82 + _ks11*_x86, _x42, _x43, _x44, _x45, _x48, _x49, _x50, _x51, _x53, _x54, _x55, _x56, _x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, -_x48, -_x49, -_x50, -_x51)
+    out = ca.vertcat(_kk20*_ks00*_x82 - _ks01*_x83, -_kk20*_ks01*_x82 + _ks11*_x83, _kk21*_ks00*_x82 - _ks01*_x84, -_kk21*_ks01*_x82 + _ks11*_x84, _kk22*_ks00*_x82 - _ks01*_x85, -_kk22*_ks01*_x82 + _ks11*_x85, _kk23*_ks00*_x82 - _ks01*_x86, -_kk23*_ks01*_x82 + _ks11*_x86, _x42, _x43, _x44, _x45, _x48, _x49, _x50, _x51, _x53, _x54, _x55, _x56, _x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, -_x48, -_x49, -_x50, -_x51, r)
     return ca.Function(
         "prepare",
         [params],
@@ -1404,6 +1429,30 @@ def _build_dfdu_prepared(sym):
     )
 
 
+def _build_wheel_speeds_prepared(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 4 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 4)  # phidot_front_left [rad/s], phidot_rear_left [rad/s], phidot_front_right [rad/s], phidot_rear_right [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    r = prepared[36]
+    phidot_front_left = rates[0]
+    phidot_rear_left = rates[1]
+    phidot_front_right = rates[2]
+    phidot_rear_right = rates[3]
+    out = ca.vertcat(phidot_front_left*r, phidot_rear_left*r, phidot_front_right*r, phidot_rear_right*r)
+    return ca.Function(
+        "wheel_speeds_prepared",
+        [rates, prepared],
+        [out],
+        ["rates", "prepared"],
+        ["speeds"],
+    )
+
+
 def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
@@ -1434,6 +1483,7 @@ def functions(kind="SX"):
             "jacobian_fk": _build_jacobian_fk(sym),
             "dfdq": _build_dfdq(sym),
             "dfdu": _build_dfdu(sym),
+            "wheel_speeds": _build_wheel_speeds(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
         built["prepare"] = _build_prepare(sym)
@@ -1447,6 +1497,7 @@ def functions(kind="SX"):
             "jacobian_fk_prepared": PreparedFunction(_build_jacobian_fk_prepared(sym)),
             "dfdq_prepared": PreparedFunction(_build_dfdq_prepared(sym)),
             "dfdu_prepared": PreparedFunction(_build_dfdu_prepared(sym)),
+            "wheel_speeds_prepared": PreparedFunction(_build_wheel_speeds_prepared(sym)),
         }
         prepared["euler_step_prepared"] = PreparedFunction(_build_euler_step(
             sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
@@ -1477,6 +1528,7 @@ jacobian_ik = _SX["jacobian_ik"]
 jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
+wheel_speeds = _SX["wheel_speeds"]
 euler_step = _SX["euler_step"]
 prepare = _SX["prepare"]
 ik_local_prepared = _SX["ik_local_prepared"]
@@ -1487,4 +1539,5 @@ jacobian_ik_prepared = _SX["jacobian_ik_prepared"]
 jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
 dfdq_prepared = _SX["dfdq_prepared"]
 dfdu_prepared = _SX["dfdu_prepared"]
+wheel_speeds_prepared = _SX["wheel_speeds_prepared"]
 euler_step_prepared = _SX["euler_step_prepared"]

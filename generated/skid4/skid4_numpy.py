@@ -30,7 +30,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 2189.
+``params``). Operation count (after CSE): 2193.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -273,6 +273,7 @@ class Prepared(NamedTuple):
     k9: float  # a value of the parameters
     k10: float  # a value of the parameters
     k11: float  # a value of the parameters
+    r: float  # the parameter r
 
 
 def prepare(params=None):
@@ -285,6 +286,7 @@ def prepare(params=None):
             NaN or inf (C's skid4_prepare returns ERR_SINGULAR).
     """
     p = _params(params)
+    r = p["r"]
     L = p["L"]
     T = p["T"]
     lateral_weight = p["lateral_weight"]
@@ -429,7 +431,7 @@ def prepare(params=None):
         _x84 = _kk01*_x82
         _x85 = _kk02*_x82
         _x86 = _kk03*_x82
-        prepared = Prepared(_kk20*_ks00*_x82 - _ks01*_x83, -_kk20*_ks01*_x82 + _ks11*_x83, _kk21*_ks00*_x82 - _ks01*_x84, -_kk21*_ks01*_x82 + _ks11*_x84, _kk22*_ks00*_x82 - _ks01*_x85, -_kk22*_ks01*_x82 + _ks11*_x85, _kk23*_ks00*_x82 - _ks01*_x86, -_kk23*_ks01*_x82 + _ks11*_x86, _x42, _x43, _x44, _x45, _x48, _x49, _x50, _x51, _x53, _x54, _x55, _x56, _x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, -_x48, -_x49, -_x50, -_x51)
+        prepared = Prepared(_kk20*_ks00*_x82 - _ks01*_x83, -_kk20*_ks01*_x82 + _ks11*_x83, _kk21*_ks00*_x82 - _ks01*_x84, -_kk21*_ks01*_x82 + _ks11*_x84, _kk22*_ks00*_x82 - _ks01*_x85, -_kk22*_ks01*_x82 + _ks11*_x85, _kk23*_ks00*_x82 - _ks01*_x86, -_kk23*_ks01*_x82 + _ks11*_x86, _x42, _x43, _x44, _x45, _x48, _x49, _x50, _x51, _x53, _x54, _x55, _x56, _x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, -_x48, -_x49, -_x50, -_x51, r)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -1412,3 +1414,41 @@ def _dfdu_prepared(pose, u, pp):
     _x0 = np.cos(theta)
     _x1 = np.sin(theta)
     return _assemble((_x0*jsharp_0_0 + _x1*k8, _x0*jsharp_0_1 + _x1*k9, _x0*jsharp_0_2 + _x1*k10, _x0*jsharp_0_3 + _x1*k11, _x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3,), (3, 4), pose[..., 0], u[..., 0])
+
+
+def wheel_speeds(rates, params=None):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i.
+
+    Args:
+        rates: (..., 4) driven wheels' angular rates (encoders): [phidot_front_left rad/s, phidot_rear_left rad/s, phidot_front_right rad/s, phidot_rear_right rad/s]
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults), or the Prepared values of ``prepare(params)``.
+
+    Returns:
+        (..., 4) tangential speeds of the driven wheels: [v_front_left m/s, v_rear_left m/s, v_front_right m/s, v_rear_right m/s]
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+
+    Operations: 4 (after CSE).
+    """
+    if type(params) is Prepared:
+        return _wheel_speeds_prepared(rates, params)
+    p = _params(params)
+    r = p["r"]
+    rates = _array(rates, 4, "rates")
+    phidot_front_left = rates[..., 0]
+    phidot_rear_left = rates[..., 1]
+    phidot_front_right = rates[..., 2]
+    phidot_rear_right = rates[..., 3]
+    return _assemble((phidot_front_left*r, phidot_rear_left*r, phidot_front_right*r, phidot_rear_right*r,), (4,), rates[..., 0])
+def _wheel_speeds_prepared(rates, pp):
+    """wheel_speeds from the prepared values (prepare(params)). Operations: 4."""
+    r = pp.r
+    rates = _array(rates, 4, "rates")
+    phidot_front_left = rates[..., 0]
+    phidot_rear_left = rates[..., 1]
+    phidot_front_right = rates[..., 2]
+    phidot_rear_right = rates[..., 3]
+    return _assemble((phidot_front_left*r, phidot_rear_left*r, phidot_front_right*r, phidot_rear_right*r,), (4,), rates[..., 0])

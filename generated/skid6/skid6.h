@@ -42,7 +42,7 @@
  * SKID6_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 3055.
+ * Operation count (after CSE, all functions): 3061.
  */
 #ifndef SKID6_H
 #define SKID6_H
@@ -1264,6 +1264,55 @@ static inline SKID6_NONNULL int skid6_dfdu(const skid6_params_t *p, const SKID6_
 }
 
 
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  rates  driven wheels' angular rates (encoders) (6): phidot_front_left [rad/s], phidot_middle_left [rad/s], phidot_rear_left [rad/s], phidot_front_right [rad/s], phidot_middle_right [rad/s], phidot_rear_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (6): v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
+ * @return SKID6_OK;
+ *         SKID6_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 6 (after CSE).
+ */
+static inline SKID6_NONNULL int skid6_wheel_speeds(const skid6_params_t *p, const SKID6_REAL rates[6], SKID6_REAL speeds[6])
+{
+    const SKID6_REAL r = p->r;
+    const SKID6_REAL phidot_front_left = rates[0];
+    const SKID6_REAL phidot_middle_left = rates[1];
+    const SKID6_REAL phidot_rear_left = rates[2];
+    const SKID6_REAL phidot_front_right = rates[3];
+    const SKID6_REAL phidot_middle_right = rates[4];
+    const SKID6_REAL phidot_rear_right = rates[5];
+    const SKID6_REAL _out0 = phidot_front_left*r;
+    const SKID6_REAL _out1 = phidot_middle_left*r;
+    const SKID6_REAL _out2 = phidot_rear_left*r;
+    const SKID6_REAL _out3 = phidot_front_right*r;
+    const SKID6_REAL _out4 = phidot_middle_right*r;
+    const SKID6_REAL _out5 = phidot_rear_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_out4) && isfinite(_out5))) {
+        return SKID6_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    speeds[2] = _out2;
+    speeds[3] = _out3;
+    speeds[4] = _out4;
+    speeds[5] = _out5;
+    return SKID6_OK;
+}
+
+
 /* ---- Parameter stage: compute once what depends only on the parameters ------------------
  *
  *   skid6_prepared_t pp;
@@ -1272,7 +1321,7 @@ static inline SKID6_NONNULL int skid6_dfdu(const skid6_params_t *p, const SKID6_
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in skid6_prepare.
- * Operation count of the prepared functions (after CSE, all): 184.
+ * Operation count of the prepared functions (after CSE, all): 190.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by skid6_prepare). */
@@ -1331,6 +1380,7 @@ typedef struct {
     SKID6_REAL k15; /**< a value of the parameters */
     SKID6_REAL k16; /**< a value of the parameters */
     SKID6_REAL k17; /**< a value of the parameters */
+    SKID6_REAL r; /**< the parameter r */
 } skid6_prepared_t;
 
 /**
@@ -1348,6 +1398,7 @@ typedef struct {
  */
 static inline SKID6_NONNULL int skid6_prepare(const skid6_params_t *p, skid6_prepared_t *out)
 {
+    const SKID6_REAL r = p->r;
     const SKID6_REAL L = p->L;
     const SKID6_REAL T = p->T;
     const SKID6_REAL lateral_weight = p->lateral_weight;
@@ -1532,7 +1583,7 @@ static inline SKID6_NONNULL int skid6_prepare(const skid6_params_t *p, skid6_pre
           && isfinite(_x13) && isfinite(_x14) && isfinite(_x15) && isfinite(_x16)
           && isfinite(_x17) && isfinite(_x18) && isfinite(_x19) && isfinite(_out48)
           && isfinite(_out49) && isfinite(_out50) && isfinite(_out51) && isfinite(_out52)
-          && isfinite(_out53))) {
+          && isfinite(_out53) && isfinite(r))) {
         return SKID6_ERR_SINGULAR;
     }
     out->k0 = _out0;
@@ -1589,6 +1640,7 @@ static inline SKID6_NONNULL int skid6_prepare(const skid6_params_t *p, skid6_pre
     out->k15 = _out51;
     out->k16 = _out52;
     out->k17 = _out53;
+    out->r = r;
     return SKID6_OK;
 }
 
@@ -2131,6 +2183,58 @@ static inline SKID6_NONNULL int skid6_dfdu_prepared(const skid6_prepared_t *pp, 
     B[15] = jsharp_2_3;
     B[16] = jsharp_2_4;
     B[17] = jsharp_2_5;
+    return SKID6_OK;
+}
+
+
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * skid6_wheel_speeds from the prepared values (skid6_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (skid6_prepare)
+ * @param[in]  rates  driven wheels' angular rates (encoders) (6): phidot_front_left [rad/s], phidot_middle_left [rad/s], phidot_rear_left [rad/s], phidot_front_right [rad/s], phidot_middle_right [rad/s], phidot_rear_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (6): v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
+ * @return SKID6_OK;
+ *         SKID6_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 6 (after CSE).
+ */
+static inline SKID6_NONNULL int skid6_wheel_speeds_prepared(const skid6_prepared_t *pp, const SKID6_REAL rates[6], SKID6_REAL speeds[6])
+{
+    const SKID6_REAL r = pp->r;
+    const SKID6_REAL phidot_front_left = rates[0];
+    const SKID6_REAL phidot_middle_left = rates[1];
+    const SKID6_REAL phidot_rear_left = rates[2];
+    const SKID6_REAL phidot_front_right = rates[3];
+    const SKID6_REAL phidot_middle_right = rates[4];
+    const SKID6_REAL phidot_rear_right = rates[5];
+    const SKID6_REAL _out0 = phidot_front_left*r;
+    const SKID6_REAL _out1 = phidot_middle_left*r;
+    const SKID6_REAL _out2 = phidot_rear_left*r;
+    const SKID6_REAL _out3 = phidot_front_right*r;
+    const SKID6_REAL _out4 = phidot_middle_right*r;
+    const SKID6_REAL _out5 = phidot_rear_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
+          && isfinite(_out4) && isfinite(_out5))) {
+        return SKID6_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    speeds[2] = _out2;
+    speeds[3] = _out3;
+    speeds[4] = _out4;
+    speeds[5] = _out5;
     return SKID6_OK;
 }
 

@@ -85,7 +85,7 @@ INPUT_NAMES = ('v_front_left', 'v_middle_left', 'v_rear_left', 'v_front_right', 
 INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s', 'm/s', 'm/s')
 N_INPUTS = 6
 # the parameter stage: prepare(params) -> the values the _prepared functions read
-PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'k11', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_0_4', 'jsharp_0_5', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_1_4', 'jsharp_1_5', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'jsharp_2_4', 'jsharp_2_5', 'j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'j_4_0', 'j_4_1', 'j_4_2', 'j_5_0', 'j_5_1', 'j_5_2', 'k12', 'k13', 'k14', 'k15', 'k16', 'k17')
+PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'k11', 'jsharp_0_0', 'jsharp_0_1', 'jsharp_0_2', 'jsharp_0_3', 'jsharp_0_4', 'jsharp_0_5', 'jsharp_1_0', 'jsharp_1_1', 'jsharp_1_2', 'jsharp_1_3', 'jsharp_1_4', 'jsharp_1_5', 'jsharp_2_0', 'jsharp_2_1', 'jsharp_2_2', 'jsharp_2_3', 'jsharp_2_4', 'jsharp_2_5', 'j_0_0', 'j_0_1', 'j_0_2', 'j_1_0', 'j_1_1', 'j_1_2', 'j_2_0', 'j_2_1', 'j_2_2', 'j_3_0', 'j_3_1', 'j_3_2', 'j_4_0', 'j_4_1', 'j_4_2', 'j_5_0', 'j_5_1', 'j_5_2', 'k12', 'k13', 'k14', 'k15', 'k16', 'k17', 'r')
 N_PREPARED = len(PREPARED_NAMES)
 
 
@@ -1195,9 +1195,36 @@ def _build_dfdu(sym):
     )
 
 
+def _build_wheel_speeds(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 6 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 6)  # phidot_front_left [rad/s], phidot_middle_left [rad/s], phidot_rear_left [rad/s], phidot_front_right [rad/s], phidot_middle_right [rad/s], phidot_rear_right [rad/s]
+    params = sym.sym("params", N_PARAMS)
+    r = params[0]
+    phidot_front_left = rates[0]
+    phidot_middle_left = rates[1]
+    phidot_rear_left = rates[2]
+    phidot_front_right = rates[3]
+    phidot_middle_right = rates[4]
+    phidot_rear_right = rates[5]
+    out = ca.vertcat(phidot_front_left*r, phidot_middle_left*r, phidot_rear_left*r, phidot_front_right*r, phidot_middle_right*r, phidot_rear_right*r)
+    return ca.Function(
+        "wheel_speeds",
+        [rates, params],
+        [out],
+        ["rates", "params"],
+        ["speeds"],
+    )
+
+
 def _build_prepare(sym):
     r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 664 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
+    r = params[0]
     L = params[1]
     T = params[2]
     lateral_weight = params[3]
@@ -1385,7 +1412,7 @@ def _build_prepare(sym):
     _x110 = _kk03*_x106
     _x111 = _kk04*_x106
     _x112 = _kk05*_x106
-    out = ca.vertcat(_kk20*_ks00*_x106 - _ks01*_x107, -_kk20*_ks01*_x106 + _ks11*_x107, _kk21*_ks00*_x106 - _ks01*_x108, -_kk21*_ks01*_x106 + _ks11*_x108, _kk22*_ks00*_x106 - _ks01*_x109, -_kk22*_ks01*_x106 + _ks11*_x109, _kk23*_ks00*_x106 - _ks01*_x110, -_kk23*_ks01*_x106 + _ks11*_x110, _kk24*_ks00*_x106 - _ks01*_x111, -_kk24*_ks01*_x106 + _ks11*_x111, _kk25*_ks00*_x106 - _ks01*_x112, -_kk25*_ks01*_x106 + _ks11*_x112, _x60, _x61, _x62, _x63, _x64, _x65, _x68, _x69, _x70, _x71, _x72, _x73, _x75, _x76, _x77, _x78, _x79, _x80, _x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, _x14, _x15, _x16, _x17, _x18, _x19, -_x68, -_x69, -_x70, -_x71, -_x72, -_x73)
+    out = ca.vertcat(_kk20*_ks00*_x106 - _ks01*_x107, -_kk20*_ks01*_x106 + _ks11*_x107, _kk21*_ks00*_x106 - _ks01*_x108, -_kk21*_ks01*_x106 + _ks11*_x108, _kk22*_ks00*_x106 - _ks01*_x109, -_kk22*_ks01*_x106 + _ks11*_x109, _kk23*_ks00*_x106 - _ks01*_x110, -_kk23*_ks01*_x106 + _ks11*_x110, _kk24*_ks00*_x106 - _ks01*_x111, -_kk24*_ks01*_x106 + _ks11*_x111, _kk25*_ks00*_x106 - _ks01*_x112, -_kk25*_ks01*_x106 + _ks11*_x112, _x60, _x61, _x62, _x63, _x64, _x65, _x68, _x69, _x70, _x71, _x72, _x73, _x75, _x76, _x77, _x78, _x79, _x80, _x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, _x14, _x15, _x16, _x17, _x18, _x19, -_x68, -_x69, -_x70, -_x71, -_x72, -_x73, r)
     return ca.Function(
         "prepare",
         [params],
@@ -1676,6 +1703,32 @@ def _build_dfdu_prepared(sym):
     )
 
 
+def _build_wheel_speeds_prepared(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 6 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 6)  # phidot_front_left [rad/s], phidot_middle_left [rad/s], phidot_rear_left [rad/s], phidot_front_right [rad/s], phidot_middle_right [rad/s], phidot_rear_right [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    r = prepared[54]
+    phidot_front_left = rates[0]
+    phidot_middle_left = rates[1]
+    phidot_rear_left = rates[2]
+    phidot_front_right = rates[3]
+    phidot_middle_right = rates[4]
+    phidot_rear_right = rates[5]
+    out = ca.vertcat(phidot_front_left*r, phidot_middle_left*r, phidot_rear_left*r, phidot_front_right*r, phidot_middle_right*r, phidot_rear_right*r)
+    return ca.Function(
+        "wheel_speeds_prepared",
+        [rates, prepared],
+        [out],
+        ["rates", "prepared"],
+        ["speeds"],
+    )
+
+
 def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
@@ -1706,6 +1759,7 @@ def functions(kind="SX"):
             "jacobian_fk": _build_jacobian_fk(sym),
             "dfdq": _build_dfdq(sym),
             "dfdu": _build_dfdu(sym),
+            "wheel_speeds": _build_wheel_speeds(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
         built["prepare"] = _build_prepare(sym)
@@ -1719,6 +1773,7 @@ def functions(kind="SX"):
             "jacobian_fk_prepared": PreparedFunction(_build_jacobian_fk_prepared(sym)),
             "dfdq_prepared": PreparedFunction(_build_dfdq_prepared(sym)),
             "dfdu_prepared": PreparedFunction(_build_dfdu_prepared(sym)),
+            "wheel_speeds_prepared": PreparedFunction(_build_wheel_speeds_prepared(sym)),
         }
         prepared["euler_step_prepared"] = PreparedFunction(_build_euler_step(
             sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
@@ -1749,6 +1804,7 @@ jacobian_ik = _SX["jacobian_ik"]
 jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
+wheel_speeds = _SX["wheel_speeds"]
 euler_step = _SX["euler_step"]
 prepare = _SX["prepare"]
 ik_local_prepared = _SX["ik_local_prepared"]
@@ -1759,4 +1815,5 @@ jacobian_ik_prepared = _SX["jacobian_ik_prepared"]
 jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
 dfdq_prepared = _SX["dfdq_prepared"]
 dfdu_prepared = _SX["dfdu_prepared"]
+wheel_speeds_prepared = _SX["wheel_speeds_prepared"]
 euler_step_prepared = _SX["euler_step_prepared"]

@@ -34,7 +34,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 3076.
+``params``). Operation count (after CSE): 3082.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -297,6 +297,7 @@ class Prepared(NamedTuple):
     k15: float  # a value of the parameters
     k16: float  # a value of the parameters
     k17: float  # a value of the parameters
+    r: float  # the parameter r
 
 
 def prepare(params=None):
@@ -309,6 +310,7 @@ def prepare(params=None):
             NaN or inf (C's skid6_prepare returns ERR_SINGULAR).
     """
     p = _params(params)
+    r = p["r"]
     L = p["L"]
     T = p["T"]
     lateral_weight = p["lateral_weight"]
@@ -497,7 +499,7 @@ def prepare(params=None):
         _x110 = _kk03*_x106
         _x111 = _kk04*_x106
         _x112 = _kk05*_x106
-        prepared = Prepared(_kk20*_ks00*_x106 - _ks01*_x107, -_kk20*_ks01*_x106 + _ks11*_x107, _kk21*_ks00*_x106 - _ks01*_x108, -_kk21*_ks01*_x106 + _ks11*_x108, _kk22*_ks00*_x106 - _ks01*_x109, -_kk22*_ks01*_x106 + _ks11*_x109, _kk23*_ks00*_x106 - _ks01*_x110, -_kk23*_ks01*_x106 + _ks11*_x110, _kk24*_ks00*_x106 - _ks01*_x111, -_kk24*_ks01*_x106 + _ks11*_x111, _kk25*_ks00*_x106 - _ks01*_x112, -_kk25*_ks01*_x106 + _ks11*_x112, _x60, _x61, _x62, _x63, _x64, _x65, _x68, _x69, _x70, _x71, _x72, _x73, _x75, _x76, _x77, _x78, _x79, _x80, _x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, _x14, _x15, _x16, _x17, _x18, _x19, -_x68, -_x69, -_x70, -_x71, -_x72, -_x73)
+        prepared = Prepared(_kk20*_ks00*_x106 - _ks01*_x107, -_kk20*_ks01*_x106 + _ks11*_x107, _kk21*_ks00*_x106 - _ks01*_x108, -_kk21*_ks01*_x106 + _ks11*_x108, _kk22*_ks00*_x106 - _ks01*_x109, -_kk22*_ks01*_x106 + _ks11*_x109, _kk23*_ks00*_x106 - _ks01*_x110, -_kk23*_ks01*_x106 + _ks11*_x110, _kk24*_ks00*_x106 - _ks01*_x111, -_kk24*_ks01*_x106 + _ks11*_x111, _kk25*_ks00*_x106 - _ks01*_x112, -_kk25*_ks01*_x106 + _ks11*_x112, _x60, _x61, _x62, _x63, _x64, _x65, _x68, _x69, _x70, _x71, _x72, _x73, _x75, _x76, _x77, _x78, _x79, _x80, _x0, _x1, _x4, _x5, _x6, _x7, _x8, _x9, _x10, _x11, _x12, _x13, _x14, _x15, _x16, _x17, _x18, _x19, -_x68, -_x69, -_x70, -_x71, -_x72, -_x73, r)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -1702,3 +1704,45 @@ def _dfdu_prepared(pose, u, pp):
     _x0 = np.cos(theta)
     _x1 = np.sin(theta)
     return _assemble((_x0*jsharp_0_0 + _x1*k12, _x0*jsharp_0_1 + _x1*k13, _x0*jsharp_0_2 + _x1*k14, _x0*jsharp_0_3 + _x1*k15, _x0*jsharp_0_4 + _x1*k16, _x0*jsharp_0_5 + _x1*k17, _x0*jsharp_1_0 + _x1*jsharp_0_0, _x0*jsharp_1_1 + _x1*jsharp_0_1, _x0*jsharp_1_2 + _x1*jsharp_0_2, _x0*jsharp_1_3 + _x1*jsharp_0_3, _x0*jsharp_1_4 + _x1*jsharp_0_4, _x0*jsharp_1_5 + _x1*jsharp_0_5, jsharp_2_0, jsharp_2_1, jsharp_2_2, jsharp_2_3, jsharp_2_4, jsharp_2_5,), (3, 6), pose[..., 0], u[..., 0])
+
+
+def wheel_speeds(rates, params=None):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i.
+
+    Args:
+        rates: (..., 6) driven wheels' angular rates (encoders): [phidot_front_left rad/s, phidot_middle_left rad/s, phidot_rear_left rad/s, phidot_front_right rad/s, phidot_middle_right rad/s, phidot_rear_right rad/s]
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults), or the Prepared values of ``prepare(params)``.
+
+    Returns:
+        (..., 6) tangential speeds of the driven wheels: [v_front_left m/s, v_middle_left m/s, v_rear_left m/s, v_front_right m/s, v_middle_right m/s, v_rear_right m/s]
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+
+    Operations: 6 (after CSE).
+    """
+    if type(params) is Prepared:
+        return _wheel_speeds_prepared(rates, params)
+    p = _params(params)
+    r = p["r"]
+    rates = _array(rates, 6, "rates")
+    phidot_front_left = rates[..., 0]
+    phidot_middle_left = rates[..., 1]
+    phidot_rear_left = rates[..., 2]
+    phidot_front_right = rates[..., 3]
+    phidot_middle_right = rates[..., 4]
+    phidot_rear_right = rates[..., 5]
+    return _assemble((phidot_front_left*r, phidot_middle_left*r, phidot_rear_left*r, phidot_front_right*r, phidot_middle_right*r, phidot_rear_right*r,), (6,), rates[..., 0])
+def _wheel_speeds_prepared(rates, pp):
+    """wheel_speeds from the prepared values (prepare(params)). Operations: 6."""
+    r = pp.r
+    rates = _array(rates, 6, "rates")
+    phidot_front_left = rates[..., 0]
+    phidot_middle_left = rates[..., 1]
+    phidot_rear_left = rates[..., 2]
+    phidot_front_right = rates[..., 3]
+    phidot_middle_right = rates[..., 4]
+    phidot_rear_right = rates[..., 5]
+    return _assemble((phidot_front_left*r, phidot_middle_left*r, phidot_rear_left*r, phidot_front_right*r, phidot_middle_right*r, phidot_rear_right*r,), (6,), rates[..., 0])

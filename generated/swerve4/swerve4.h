@@ -43,7 +43,7 @@
  * (front_left, front_right, rear_left, rear_right; rad) from the steering inputs, a coupled
  * wheel's steer_angle or an independently steered wheel's own input (robots without steered
  * wheels have no such function).
- * Operation count (after CSE, all functions): 631.
+ * Operation count (after CSE, all functions): 635.
  */
 #ifndef SWERVE4_H
 #define SWERVE4_H
@@ -864,6 +864,48 @@ static inline SWERVE4_NONNULL int swerve4_wheel_angles(const swerve4_params_t *p
 }
 
 
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  rates  driven wheels' angular rates (encoders) (4): phidot_front_left [rad/s], phidot_front_right [rad/s], phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 4 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_wheel_speeds(const swerve4_params_t *p, const SWERVE4_REAL rates[4], SWERVE4_REAL speeds[4])
+{
+    const SWERVE4_REAL r = p->r;
+    const SWERVE4_REAL phidot_front_left = rates[0];
+    const SWERVE4_REAL phidot_front_right = rates[1];
+    const SWERVE4_REAL phidot_rear_left = rates[2];
+    const SWERVE4_REAL phidot_rear_right = rates[3];
+    const SWERVE4_REAL _out0 = phidot_front_left*r;
+    const SWERVE4_REAL _out1 = phidot_front_right*r;
+    const SWERVE4_REAL _out2 = phidot_rear_left*r;
+    const SWERVE4_REAL _out3 = phidot_rear_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    speeds[2] = _out2;
+    speeds[3] = _out3;
+    return SWERVE4_OK;
+}
+
+
 /* ---- Parameter stage: compute once what depends only on the parameters ------------------
  *
  *   swerve4_prepared_t pp;
@@ -872,7 +914,7 @@ static inline SWERVE4_NONNULL int swerve4_wheel_angles(const swerve4_params_t *p
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in swerve4_prepare.
- * Operation count of the prepared functions (after CSE, all): 547.
+ * Operation count of the prepared functions (after CSE, all): 551.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by swerve4_prepare). */
@@ -917,6 +959,7 @@ typedef struct {
     SWERVE4_REAL k31; /**< a value of the parameters */
     SWERVE4_REAL k32; /**< a value of the parameters */
     SWERVE4_REAL k33; /**< a value of the parameters */
+    SWERVE4_REAL r; /**< the parameter r */
 } swerve4_prepared_t;
 
 /**
@@ -934,6 +977,7 @@ typedef struct {
  */
 static inline SWERVE4_NONNULL int swerve4_prepare(const swerve4_params_t *p, swerve4_prepared_t *out)
 {
+    const SWERVE4_REAL r = p->r;
     const SWERVE4_REAL L = p->L;
     const SWERVE4_REAL W = p->W;
     const SWERVE4_REAL delta_front_left = p->delta_front_left;
@@ -987,7 +1031,8 @@ static inline SWERVE4_NONNULL int swerve4_prepare(const swerve4_params_t *p, swe
           && isfinite(_out23) && isfinite(_out24) && isfinite(_out25) && isfinite(_out26)
           && isfinite(_out27) && isfinite(delta_front_left) && isfinite(L) && isfinite(_out30)
           && isfinite(delta_front_right) && isfinite(W) && isfinite(delta_rear_left) && isfinite(_out34)
-          && isfinite(delta_rear_right) && isfinite(_x10) && isfinite(_out38) && isfinite(_out39))) {
+          && isfinite(delta_rear_right) && isfinite(_x10) && isfinite(_out38) && isfinite(_out39)
+          && isfinite(r))) {
         return SWERVE4_ERR_SINGULAR;
     }
     out->k0 = _x1;
@@ -1030,6 +1075,7 @@ static inline SWERVE4_NONNULL int swerve4_prepare(const swerve4_params_t *p, swe
     out->k31 = _x10;
     out->k32 = _out38;
     out->k33 = _out39;
+    out->r = r;
     return SWERVE4_OK;
 }
 
@@ -1800,6 +1846,51 @@ static inline SWERVE4_NONNULL int swerve4_wheel_angles_prepared(const swerve4_pr
     angles[1] = steer_front_right;
     angles[2] = steer_rear_left;
     angles[3] = steer_rear_right;
+    return SWERVE4_OK;
+}
+
+
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * swerve4_wheel_speeds from the prepared values (swerve4_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (swerve4_prepare)
+ * @param[in]  rates  driven wheels' angular rates (encoders) (4): phidot_front_left [rad/s], phidot_front_right [rad/s], phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (4): v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
+ * @return SWERVE4_OK;
+ *         SWERVE4_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 4 (after CSE).
+ */
+static inline SWERVE4_NONNULL int swerve4_wheel_speeds_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL rates[4], SWERVE4_REAL speeds[4])
+{
+    const SWERVE4_REAL r = pp->r;
+    const SWERVE4_REAL phidot_front_left = rates[0];
+    const SWERVE4_REAL phidot_front_right = rates[1];
+    const SWERVE4_REAL phidot_rear_left = rates[2];
+    const SWERVE4_REAL phidot_rear_right = rates[3];
+    const SWERVE4_REAL _out0 = phidot_front_left*r;
+    const SWERVE4_REAL _out1 = phidot_front_right*r;
+    const SWERVE4_REAL _out2 = phidot_rear_left*r;
+    const SWERVE4_REAL _out3 = phidot_rear_right*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3))) {
+        return SWERVE4_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    speeds[1] = _out1;
+    speeds[2] = _out2;
+    speeds[3] = _out3;
     return SWERVE4_OK;
 }
 

@@ -80,7 +80,7 @@ INPUT_NAMES = ('v_front_left', 'v_front_right', 'v_rear_left', 'v_rear_right', '
 INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s', 'rad', 'rad', 'rad', 'rad')
 N_INPUTS = 8
 # the parameter stage: prepare(params) -> the values the _prepared functions read
-PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'k11', 'k12', 'k13', 'k14', 'k15', 'k16', 'k17', 'k18', 'k19', 'k20', 'k21', 'k22', 'k23', 'k24', 'k25', 'k26', 'k27', 'delta_front_left', 'L', 'k28', 'delta_front_right', 'W', 'delta_rear_left', 'k29', 'delta_rear_right', 'k30', 'k31', 'k32', 'k33')
+PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'k11', 'k12', 'k13', 'k14', 'k15', 'k16', 'k17', 'k18', 'k19', 'k20', 'k21', 'k22', 'k23', 'k24', 'k25', 'k26', 'k27', 'delta_front_left', 'L', 'k28', 'delta_front_right', 'W', 'delta_rear_left', 'k29', 'delta_rear_right', 'k30', 'k31', 'k32', 'k33', 'r')
 N_PREPARED = len(PREPARED_NAMES)
 STEER_NAMES = ('steer_front_left', 'steer_front_right', 'steer_rear_left', 'steer_rear_right')
 STEER_LIMITS = {'steer_front_left': None, 'steer_front_right': None, 'steer_rear_left': None, 'steer_rear_right': None}  # rad; None: unlimited
@@ -750,9 +750,34 @@ def _build_wheel_angles(sym):
     )
 
 
+def _build_wheel_speeds(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 4 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 4)  # phidot_front_left [rad/s], phidot_front_right [rad/s], phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+    params = sym.sym("params", N_PARAMS)
+    r = params[0]
+    phidot_front_left = rates[0]
+    phidot_front_right = rates[1]
+    phidot_rear_left = rates[2]
+    phidot_rear_right = rates[3]
+    out = ca.vertcat(phidot_front_left*r, phidot_front_right*r, phidot_rear_left*r, phidot_rear_right*r)
+    return ca.Function(
+        "wheel_speeds",
+        [rates, params],
+        [out],
+        ["rates", "params"],
+        ["speeds"],
+    )
+
+
 def _build_prepare(sym):
     r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 50 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
+    r = params[0]
     L = params[1]
     W = params[2]
     delta_front_left = params[3]
@@ -774,7 +799,7 @@ def _build_prepare(sym):
     _det = 4*_c00
     _x9 = 1/_det
     _x10 = _c11*_x9
-    out = ca.vertcat(_x1, _x2, L*_x2, -W*_x1, -_x2, L*_x1, W*_x2, _x3, _x4, L*_x4, W*_x3, -_x4, L*_x3, -W*_x4, _x5, _x6, -L*_x6, -W*_x5, -_x6, W*_x6, -L*_x5, _x7, _x8, W*_x7, -L*_x8, -_x8, -L*_x7, -W*_x8, delta_front_left, L, -W, delta_front_right, W, delta_rear_left, -L, delta_rear_right, _c00*_x9, _x10, 16*_x9, -_x10)
+    out = ca.vertcat(_x1, _x2, L*_x2, -W*_x1, -_x2, L*_x1, W*_x2, _x3, _x4, L*_x4, W*_x3, -_x4, L*_x3, -W*_x4, _x5, _x6, -L*_x6, -W*_x5, -_x6, W*_x6, -L*_x5, _x7, _x8, W*_x7, -L*_x8, -_x8, -L*_x7, -W*_x8, delta_front_left, L, -W, delta_front_right, W, delta_rear_left, -L, delta_rear_right, _c00*_x9, _x10, 16*_x9, -_x10, r)
     return ca.Function(
         "prepare",
         [params],
@@ -1300,6 +1325,30 @@ def _build_wheel_angles_prepared(sym):
     )
 
 
+def _build_wheel_speeds_prepared(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 4 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 4)  # phidot_front_left [rad/s], phidot_front_right [rad/s], phidot_rear_left [rad/s], phidot_rear_right [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    r = prepared[40]
+    phidot_front_left = rates[0]
+    phidot_front_right = rates[1]
+    phidot_rear_left = rates[2]
+    phidot_rear_right = rates[3]
+    out = ca.vertcat(phidot_front_left*r, phidot_front_right*r, phidot_rear_left*r, phidot_rear_right*r)
+    return ca.Function(
+        "wheel_speeds_prepared",
+        [rates, prepared],
+        [out],
+        ["rates", "prepared"],
+        ["speeds"],
+    )
+
+
 def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
@@ -1331,6 +1380,7 @@ def functions(kind="SX"):
             "dfdq": _build_dfdq(sym),
             "dfdu": _build_dfdu(sym),
             "wheel_angles": _build_wheel_angles(sym),
+            "wheel_speeds": _build_wheel_speeds(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
         built["prepare"] = _build_prepare(sym)
@@ -1345,6 +1395,7 @@ def functions(kind="SX"):
             "dfdq_prepared": PreparedFunction(_build_dfdq_prepared(sym)),
             "dfdu_prepared": PreparedFunction(_build_dfdu_prepared(sym)),
             "wheel_angles_prepared": PreparedFunction(_build_wheel_angles_prepared(sym)),
+            "wheel_speeds_prepared": PreparedFunction(_build_wheel_speeds_prepared(sym)),
         }
         prepared["euler_step_prepared"] = PreparedFunction(_build_euler_step(
             sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
@@ -1376,6 +1427,7 @@ jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
 wheel_angles = _SX["wheel_angles"]
+wheel_speeds = _SX["wheel_speeds"]
 euler_step = _SX["euler_step"]
 prepare = _SX["prepare"]
 ik_local_prepared = _SX["ik_local_prepared"]
@@ -1387,4 +1439,5 @@ jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
 dfdq_prepared = _SX["dfdq_prepared"]
 dfdu_prepared = _SX["dfdu_prepared"]
 wheel_angles_prepared = _SX["wheel_angles_prepared"]
+wheel_speeds_prepared = _SX["wheel_speeds_prepared"]
 euler_step_prepared = _SX["euler_step_prepared"]

@@ -32,7 +32,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 656.
+``params``). Operation count (after CSE): 660.
 
 wheel_angles(steering, params=None): the steering angle of each steered wheel (front_left,
 front_right, rear_left, rear_right; rad) from the steering inputs, a coupled wheel's
@@ -255,6 +255,7 @@ class Prepared(NamedTuple):
     k31: float  # a value of the parameters
     k32: float  # a value of the parameters
     k33: float  # a value of the parameters
+    r: float  # the parameter r
 
 
 def prepare(params=None):
@@ -267,6 +268,7 @@ def prepare(params=None):
             NaN or inf (C's swerve4_prepare returns ERR_SINGULAR).
     """
     p = _params(params)
+    r = p["r"]
     L = p["L"]
     W = p["W"]
     delta_front_left = p["delta_front_left"]
@@ -289,7 +291,7 @@ def prepare(params=None):
         _det = 4*_c00
         _x9 = 1/_det
         _x10 = _c11*_x9
-        prepared = Prepared(_x1, _x2, L*_x2, -W*_x1, -_x2, L*_x1, W*_x2, _x3, _x4, L*_x4, W*_x3, -_x4, L*_x3, -W*_x4, _x5, _x6, -L*_x6, -W*_x5, -_x6, W*_x6, -L*_x5, _x7, _x8, W*_x7, -L*_x8, -_x8, -L*_x7, -W*_x8, delta_front_left, L, -W, delta_front_right, W, delta_rear_left, -L, delta_rear_right, _c00*_x9, _x10, 16*_x9, -_x10)
+        prepared = Prepared(_x1, _x2, L*_x2, -W*_x1, -_x2, L*_x1, W*_x2, _x3, _x4, L*_x4, W*_x3, -_x4, L*_x3, -W*_x4, _x5, _x6, -L*_x6, -W*_x5, -_x6, W*_x6, -L*_x5, _x7, _x8, W*_x7, -L*_x8, -_x8, -L*_x7, -W*_x8, delta_front_left, L, -W, delta_front_right, W, delta_rear_left, -L, delta_rear_right, _c00*_x9, _x10, 16*_x9, -_x10, r)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -1315,3 +1317,41 @@ def _wheel_angles_prepared(steering, pp):
     steer_rear_left = steering[..., 2]
     steer_rear_right = steering[..., 3]
     return _assemble((steer_front_left, steer_front_right, steer_rear_left, steer_rear_right,), (4,), steering[..., 0])
+
+
+def wheel_speeds(rates, params=None):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i.
+
+    Args:
+        rates: (..., 4) driven wheels' angular rates (encoders): [phidot_front_left rad/s, phidot_front_right rad/s, phidot_rear_left rad/s, phidot_rear_right rad/s]
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults), or the Prepared values of ``prepare(params)``.
+
+    Returns:
+        (..., 4) tangential speeds of the driven wheels: [v_front_left m/s, v_front_right m/s, v_rear_left m/s, v_rear_right m/s]
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+
+    Operations: 4 (after CSE).
+    """
+    if type(params) is Prepared:
+        return _wheel_speeds_prepared(rates, params)
+    p = _params(params)
+    r = p["r"]
+    rates = _array(rates, 4, "rates")
+    phidot_front_left = rates[..., 0]
+    phidot_front_right = rates[..., 1]
+    phidot_rear_left = rates[..., 2]
+    phidot_rear_right = rates[..., 3]
+    return _assemble((phidot_front_left*r, phidot_front_right*r, phidot_rear_left*r, phidot_rear_right*r,), (4,), rates[..., 0])
+def _wheel_speeds_prepared(rates, pp):
+    """wheel_speeds from the prepared values (prepare(params)). Operations: 4."""
+    r = pp.r
+    rates = _array(rates, 4, "rates")
+    phidot_front_left = rates[..., 0]
+    phidot_front_right = rates[..., 1]
+    phidot_rear_left = rates[..., 2]
+    phidot_rear_right = rates[..., 3]
+    return _assemble((phidot_front_left*r, phidot_front_right*r, phidot_rear_left*r, phidot_rear_right*r,), (4,), rates[..., 0])

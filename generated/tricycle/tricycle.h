@@ -36,7 +36,7 @@
  * tricycle_wheel_angles(p, steering, angles): the steering angle of each steered wheel (front;
  * rad) from the steering inputs, a coupled wheel's steer_angle or an independently steered
  * wheel's own input (robots without steered wheels have no such function).
- * Operation count (after CSE, all functions): 114.
+ * Operation count (after CSE, all functions): 115.
  */
 #ifndef TRICYCLE_H
 #define TRICYCLE_H
@@ -528,6 +528,39 @@ static inline TRICYCLE_NONNULL int tricycle_wheel_angles(const tricycle_params_t
 }
 
 
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * @param[in]  p  parameters
+ * @param[in]  rates  driven wheels' angular rates (encoders) (1): phidot_front [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (1): v_front [m/s]
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 1 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_wheel_speeds(const tricycle_params_t *p, const TRICYCLE_REAL rates[1], TRICYCLE_REAL speeds[1])
+{
+    const TRICYCLE_REAL r = p->r;
+    const TRICYCLE_REAL phidot_front = rates[0];
+    const TRICYCLE_REAL _out0 = phidot_front*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
+    return TRICYCLE_OK;
+}
+
+
 /* ---- Parameter stage: compute once what depends only on the parameters ------------------
  *
  *   tricycle_prepared_t pp;
@@ -536,7 +569,7 @@ static inline TRICYCLE_NONNULL int tricycle_wheel_angles(const tricycle_params_t
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in tricycle_prepare.
- * Operation count of the prepared functions (after CSE, all): 107.
+ * Operation count of the prepared functions (after CSE, all): 108.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by tricycle_prepare). */
@@ -550,6 +583,7 @@ typedef struct {
     TRICYCLE_REAL k5; /**< 1/W */
     TRICYCLE_REAL W; /**< the parameter W */
     TRICYCLE_REAL k6; /**< -1/W */
+    TRICYCLE_REAL r; /**< the parameter r */
 } tricycle_prepared_t;
 
 /**
@@ -567,6 +601,7 @@ typedef struct {
  */
 static inline TRICYCLE_NONNULL int tricycle_prepare(const tricycle_params_t *p, tricycle_prepared_t *out)
 {
+    const TRICYCLE_REAL r = p->r;
     const TRICYCLE_REAL W = p->W;
     const TRICYCLE_REAL delta_front = p->delta_front;
     const TRICYCLE_REAL _x0 = TRICYCLE_COS(delta_front);
@@ -579,7 +614,7 @@ static inline TRICYCLE_NONNULL int tricycle_prepare(const tricycle_params_t *p, 
     /* every prepared value, and every value that divides, must be finite */
     if (!(isfinite(_x2) && isfinite(_x0) && isfinite(_x1) && isfinite(_out2)
           && isfinite(_out3) && isfinite(_out4) && isfinite(delta_front) && isfinite(W)
-          && isfinite(_out8))) {
+          && isfinite(_out8) && isfinite(r))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     out->k0 = _x0;
@@ -591,6 +626,7 @@ static inline TRICYCLE_NONNULL int tricycle_prepare(const tricycle_params_t *p, 
     out->k5 = _x2;
     out->W = W;
     out->k6 = _out8;
+    out->r = r;
     return TRICYCLE_OK;
 }
 
@@ -1024,6 +1060,42 @@ static inline TRICYCLE_NONNULL int tricycle_wheel_angles_prepared(const tricycle
         return TRICYCLE_ERR_SINGULAR;
     }
     angles[0] = steer_front;
+    return TRICYCLE_OK;
+}
+
+
+/**
+ * @brief Tangential speed of each driven wheel from its angular rate.
+ *
+ * \f$ v_i = r_i \dot\varphi_i \f$
+ *
+ * tricycle_wheel_speeds from the prepared values (tricycle_prepare), without the
+ * parameter-only work.
+ *
+ * @param[in]  pp  prepared values (tricycle_prepare)
+ * @param[in]  rates  driven wheels' angular rates (encoders) (1): phidot_front [rad/s]
+ * @param[out] speeds  tangential speeds of the driven wheels (1): v_front [m/s]
+ * @return TRICYCLE_OK;
+ *         TRICYCLE_ERR_SINGULAR if a result is not finite (a singular configuration, or a
+ *         NaN or infinite input or parameter).
+ *         The output is written only on success.
+ *
+ * The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+ * calibrated radius_<wheel> where the description has one), so that a calibration reaches
+ * the odometry through fk_local(wheel_speeds(rates)).
+ *
+ * Operations: 1 (after CSE).
+ */
+static inline TRICYCLE_NONNULL int tricycle_wheel_speeds_prepared(const tricycle_prepared_t *pp, const TRICYCLE_REAL rates[1], TRICYCLE_REAL speeds[1])
+{
+    const TRICYCLE_REAL r = pp->r;
+    const TRICYCLE_REAL phidot_front = rates[0];
+    const TRICYCLE_REAL _out0 = phidot_front*r;
+    /* every result, and every value that divides, must be finite before anything is written */
+    if (!(isfinite(_out0))) {
+        return TRICYCLE_ERR_SINGULAR;
+    }
+    speeds[0] = _out0;
     return TRICYCLE_OK;
 }
 

@@ -75,7 +75,7 @@ INPUT_NAMES = ('v_front', 'steer_front')
 INPUT_UNITS = ('m/s', 'rad')
 N_INPUTS = 2
 # the parameter stage: prepare(params) -> the values the _prepared functions read
-PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'delta_front', 'k5', 'W', 'k6')
+PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'delta_front', 'k5', 'W', 'k6', 'r')
 N_PREPARED = len(PREPARED_NAMES)
 STEER_NAMES = ('steer_front',)
 STEER_LIMITS = {'steer_front': 1.3962634015954636}  # rad; None: unlimited
@@ -504,15 +504,37 @@ def _build_wheel_angles(sym):
     )
 
 
+def _build_wheel_speeds(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 1 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 1)  # phidot_front [rad/s]
+    params = sym.sym("params", N_PARAMS)
+    r = params[0]
+    phidot_front = rates[0]
+    out = ca.vertcat(phidot_front*r)
+    return ca.Function(
+        "wheel_speeds",
+        [rates, params],
+        [out],
+        ["rates", "params"],
+        ["speeds"],
+    )
+
+
 def _build_prepare(sym):
     r"""Parameter stage: every value that depends only on the parameters: k = k(p). Operations: 7 (after CSE)."""
     params = sym.sym("params", N_PARAMS)
+    r = params[0]
     W = params[2]
     delta_front = params[3]
     _x0 = ca.cos(delta_front)
     _x1 = ca.sin(delta_front)
     _x2 = 1/W
-    out = ca.vertcat(_x0, _x1, W*_x1, -_x1, W*_x0, delta_front, _x2, W, -_x2)
+    out = ca.vertcat(_x0, _x1, W*_x1, -_x1, W*_x0, delta_front, _x2, W, -_x2, r)
     return ca.Function(
         "prepare",
         [params],
@@ -745,6 +767,27 @@ def _build_wheel_angles_prepared(sym):
     )
 
 
+def _build_wheel_speeds_prepared(sym):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i. Operations: 1 (after CSE).
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+    """
+    rates = sym.sym("rates", 1)  # phidot_front [rad/s]
+    prepared = sym.sym("prepared", N_PREPARED)
+    r = prepared[9]
+    phidot_front = rates[0]
+    out = ca.vertcat(phidot_front*r)
+    return ca.Function(
+        "wheel_speeds_prepared",
+        [rates, prepared],
+        [out],
+        ["rates", "prepared"],
+        ["speeds"],
+    )
+
+
 def _build_euler_step(sym, fk_global, name="euler_step", context="params", size=N_PARAMS):
     pose = sym.sym("pose", 3)
     u = sym.sym("u", N_INPUTS)
@@ -776,6 +819,7 @@ def functions(kind="SX"):
             "dfdq": _build_dfdq(sym),
             "dfdu": _build_dfdu(sym),
             "wheel_angles": _build_wheel_angles(sym),
+            "wheel_speeds": _build_wheel_speeds(sym),
         }
         built["euler_step"] = _build_euler_step(sym, built["fk_global"])
         built["prepare"] = _build_prepare(sym)
@@ -790,6 +834,7 @@ def functions(kind="SX"):
             "dfdq_prepared": PreparedFunction(_build_dfdq_prepared(sym)),
             "dfdu_prepared": PreparedFunction(_build_dfdu_prepared(sym)),
             "wheel_angles_prepared": PreparedFunction(_build_wheel_angles_prepared(sym)),
+            "wheel_speeds_prepared": PreparedFunction(_build_wheel_speeds_prepared(sym)),
         }
         prepared["euler_step_prepared"] = PreparedFunction(_build_euler_step(
             sym, prepared["fk_global_prepared"], "euler_step_prepared", "prepared", N_PREPARED))
@@ -821,6 +866,7 @@ jacobian_fk = _SX["jacobian_fk"]
 dfdq = _SX["dfdq"]
 dfdu = _SX["dfdu"]
 wheel_angles = _SX["wheel_angles"]
+wheel_speeds = _SX["wheel_speeds"]
 euler_step = _SX["euler_step"]
 prepare = _SX["prepare"]
 ik_local_prepared = _SX["ik_local_prepared"]
@@ -832,4 +878,5 @@ jacobian_fk_prepared = _SX["jacobian_fk_prepared"]
 dfdq_prepared = _SX["dfdq_prepared"]
 dfdu_prepared = _SX["dfdu_prepared"]
 wheel_angles_prepared = _SX["wheel_angles_prepared"]
+wheel_speeds_prepared = _SX["wheel_speeds_prepared"]
 euler_step_prepared = _SX["euler_step_prepared"]

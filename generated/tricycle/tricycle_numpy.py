@@ -25,7 +25,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 129.
+``params``). Operation count (after CSE): 130.
 
 wheel_angles(steering, params=None): the steering angle of each steered wheel (front; rad)
 from the steering inputs, a coupled wheel's steer_angle or an independently steered wheel's
@@ -245,6 +245,7 @@ class Prepared(NamedTuple):
     k5: float  # 1/W
     W: float  # the parameter W
     k6: float  # -1/W
+    r: float  # the parameter r
 
 
 def prepare(params=None):
@@ -257,13 +258,14 @@ def prepare(params=None):
             NaN or inf (C's tricycle_prepare returns ERR_SINGULAR).
     """
     p = _params(params)
+    r = p["r"]
     W = p["W"]
     delta_front = p["delta_front"]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_front)
         _x1 = np.sin(delta_front)
         _x2 = 1/W
-        prepared = Prepared(_x0, _x1, W*_x1, -_x1, W*_x0, delta_front, _x2, W, -_x2)
+        prepared = Prepared(_x0, _x1, W*_x1, -_x1, W*_x0, delta_front, _x2, W, -_x2, r)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -765,3 +767,35 @@ def _wheel_angles_prepared(steering, pp):
     steer_front = steering[..., 0]
     _steering_limits("wheel_angles", "input", steering, _LIMITED_STEERING)
     return _assemble((steer_front,), (1,), steering[..., 0])
+
+
+def wheel_speeds(rates, params=None):
+    r"""Tangential speed of each driven wheel from its angular rate: v_i = r_i \dot\varphi_i.
+
+    Args:
+        rates: (..., 1) driven wheels' angular rates (encoders): [phidot_front rad/s]
+        params: mapping {name: number or array} of parameter values (missing keys take the
+            defaults), or the Prepared values of ``prepare(params)``.
+
+    Returns:
+        (..., 1) tangential speeds of the driven wheels: [v_front m/s]
+
+    The one place encoder rates become wheel speeds: each rate times its wheel's radius (the
+    calibrated radius_<wheel> where the description has one), so that a calibration reaches
+    the odometry through fk_local(wheel_speeds(rates)).
+
+    Operations: 1 (after CSE).
+    """
+    if type(params) is Prepared:
+        return _wheel_speeds_prepared(rates, params)
+    p = _params(params)
+    r = p["r"]
+    rates = _array(rates, 1, "rates")
+    phidot_front = rates[..., 0]
+    return _assemble((phidot_front*r,), (1,), rates[..., 0])
+def _wheel_speeds_prepared(rates, pp):
+    """wheel_speeds from the prepared values (prepare(params)). Operations: 1."""
+    r = pp.r
+    rates = _array(rates, 1, "rates")
+    phidot_front = rates[..., 0]
+    return _assemble((phidot_front*r,), (1,), rates[..., 0])

@@ -47,7 +47,11 @@ def _scale_cause(ratio: float, counts_per_rev: float | None) -> str:
 
 def _uncertainty(cal: Calibration, log: Log | None) -> list[str]:
     out = []
-    if cal.windows < MIN_WINDOWS:
+    if cal.run is not None:  # the whole run's standard errors: its keyframes carry them
+        if cal.run.keyframes < MIN_WINDOWS:
+            out.append(f"the standard errors come from {cal.run.keyframes} keyframes of the "
+                       f"whole-run fit (at least {MIN_WINDOWS} carry them): record longer")
+    elif cal.windows < MIN_WINDOWS:
         out.append(f"the standard errors come from {cal.windows} windows of {cal.window:g} s "
                    f"(at least {MIN_WINDOWS} carry them): record longer, or give a shorter "
                    "--window")

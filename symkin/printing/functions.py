@@ -11,6 +11,7 @@
     dfdu(pose, u)              df/du                             (..., 3, N)
     wheel_angles(steering)     each steered wheel's angle        (..., n_steered)
     (only for robots with steered wheels)
+    wheel_speeds(rates)        each driven wheel's r_i phidot_i  (..., n_driven)
 
 Robots with steered wheels: the IK also returns the steering inputs (the last entries of u:
 each independently steered wheel's angle, or a declared input that coupled wheels follow),
@@ -55,6 +56,10 @@ _WHEEL_ANGLES_NOTE = (
     "inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested "
     "against them, not the angles.")
 _POSE_DOT_UNITS = ("m/s", "m/s", "rad/s")
+_WHEEL_SPEEDS_NOTE = (
+    "The one place encoder rates become wheel speeds: each rate times its wheel's radius "
+    "(the calibrated radius_<wheel> where the description has one), so that a calibration "
+    "reaches the odometry through fk_local(wheel_speeds(rates)).")
 
 
 def function_specs(model: KinematicModel) -> list[FunctionSpec]:
@@ -145,7 +150,27 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
         (pose, u), OutputSpec("B", (3, n_in), "df/du"), (Block(model.dfdu),), model.dfdu))
     if steered:
         specs.append(_wheel_angles(model, replace(steering, keyword=False)))
+    specs.append(_wheel_speeds(model))
     return specs
+
+
+def _wheel_speeds(model: KinematicModel) -> FunctionSpec:
+    """Each driven wheel's tangential speed (m/s) from its angular rate (rad/s, an encoder's
+    rate): the rate times the wheel's radius, a calibrated ``radius_<wheel>`` where the
+    description has one. The one place encoder rates become the speeds the kinematics take
+    (with tangential wheel speeds, the default, the radii appear nowhere else)."""
+    wheels = model.robot.driven
+    rates = tuple(sp.Symbol(f"phidot_{w.name}", real=True) for w in wheels)
+    speeds = Staged.of(sp.Matrix([sp.sympify(w.radius) * rate
+                                  for w, rate in zip(wheels, rates)]))
+    return FunctionSpec(
+        "wheel_speeds", "Tangential speed of each driven wheel from its angular rate",
+        r"v_i = r_i \dot\varphi_i",
+        (Argument("rates", rates, ("rad/s",) * len(wheels),
+                  "driven wheels' angular rates (encoders)"),),
+        OutputSpec("speeds", (len(wheels),), "tangential speeds of the driven wheels",
+                   tuple(f"v_{w.name}" for w in wheels), ("m/s",) * len(wheels)),
+        (Block(speeds),), speeds, note=_WHEEL_SPEEDS_NOTE)
 
 
 def _wheel_angles(model: KinematicModel, steering: Argument) -> FunctionSpec:

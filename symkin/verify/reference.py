@@ -63,6 +63,8 @@ def draw_samples(model: KinematicModel, n: int, seed: int) -> list[Sample]:
     """``n`` seeded samples inside the model's domain; steering angles stay within 90 % of a
     wheel's steering limit."""
     rng = np.random.default_rng(seed)
+    # the wheels' angular rates from a stream of their own: the other draws stay as they were
+    rates_rng = np.random.default_rng([seed, 1])
     robot = model.robot
     n_speeds = len(model.speeds)
     steer_bound = np.array([min(0.6, 0.9 * float(limit)) if limit is not None else 0.6
@@ -77,6 +79,7 @@ def draw_samples(model: KinematicModel, n: int, seed: int) -> list[Sample]:
             "pose_dot": rng.uniform(-1, 1, 3),
             "u": np.r_[rng.uniform(-1, 1, n_speeds), steering],
             "steering": steering,
+            "rates": rates_rng.uniform(-30, 30, n_speeds),  # rad/s, encoder rates
         }
         samples.append(Sample(params, arrays))
     return samples

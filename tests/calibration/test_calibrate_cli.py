@@ -339,18 +339,22 @@ def _csv_of(path, log) -> None:
     path.write_text("\n".join(rows) + "\n")
 
 
-@pytest.mark.parametrize("duration, rate, noise, fragment", [
-    (16.0, 50, (0.002, 0.002), "the standard errors come from 7 windows of 2 s (at least 20"),
-    (60.0, 50, (0.0, 0.0), "below any sensor's noise (a noise-free or simulated log?)"),
-    (80.0, 1.25, (0.002, 0.002), "the wheel samples are 0.8 s apart under windows of 2 s")])
+@pytest.mark.parametrize("duration, rate, noise, fit, fragment", [
+    (16.0, 50, (0.002, 0.002), "windows",
+     "the standard errors come from 7 windows of 2 s (at least 20"),
+    (8.0, 50, (0.002, 0.002), "run",
+     "the standard errors come from 17 keyframes of the whole-run fit (at least 20"),
+    (60.0, 50, (0.0, 0.0), "run", "below any sensor's noise (a noise-free or simulated log?)"),
+    (80.0, 1.25, (0.002, 0.002), "windows",
+     "the wheel samples are 0.8 s apart under windows of 2 s")])
 def test_standard_errors_that_mean_little_are_said_to(tmp_path, capsys, duration, rate, noise,
-                                                      fragment):
+                                                      fit, fragment):
     model = derive(load_robot("diffdrive"))
     log = synthetic_log(model, TRUTH, duration, rate=rate, seed=5, pose_noise=noise)
     path = tmp_path / "run.csv"
     _csv_of(path, log)
     code, _, err = _run(capsys, ["calibrate", "diffdrive", str(path), "--time-offset", "0",
-                                 "-q"])
+                                 "--fit", fit, "-q"])
     assert code == 0, err
     assert any(fragment in line for line in err.splitlines()), err
     # the ordinary log of the other tests carries none of these warnings

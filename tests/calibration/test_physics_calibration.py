@@ -60,7 +60,8 @@ def test_calibrated_odometry_beats_nominal_tenfold_and_umbmark(runs):
     acts only as a radius) calibrated from the excitation run recovers the physical radii,
     track and misalignments; on the fresh validation squares (end-point error, mean of
     clockwise and counter-clockwise) measured: nominal 0.83 m, UMBmark's one-shot
-    correction 0.23 m, symkin 0.9 mm (the true values: 1.3 mm)."""
+    correction 0.23 m, symkin 0.3 mm (the true values: 1.3 mm: the contact model is no exact
+    copy of MuJoCo's contacts, and the fit absorbs some of the difference)."""
     nominal, excitation, boundary, validation = runs
     contact = derive(with_forward(nominal.robot, "contact"))
     cal = calibrate(contact, excitation)

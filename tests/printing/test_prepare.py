@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from symkin.derivation.model import POSE, POSE_DOT, TWIST
 from symkin.printing.prepare import parameter_stage
 from symkin.printing.steps import lowered_functions
 from symkin.targets.c import operation_counts
@@ -38,8 +37,8 @@ def test_prepared_functions_read_only_prepared_values_and_their_arguments(name):
                                              if p in _read(stage.prepare))
     assert _read(stage.prepare) - {a.symbol for s in stage.prepare.steps
                                    for a in s.assignments} <= parameters
-    arguments = set(TWIST) | set(POSE) | set(POSE_DOT) | set(model.inputs)
     for fn in stage.functions:
+        arguments = {c for a in fn.spec.arguments for c in a.components}
         assert set(fn.parameters) <= fields
         local = {a.symbol for s in fn.steps for a in s.assignments}
         local |= {b for s in fn.steps if s.bind for b in s.bind}

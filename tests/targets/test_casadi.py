@@ -199,8 +199,9 @@ def test_mx_functions_and_saved_files_give_the_same_values(casadi_of, tmp_path):
     assert np.allclose(np.array(mx["dfdu"](s.arrays["pose"], s.arrays["u"], pv)), sx_value,
                        rtol=1e-14, atol=1e-15)
     paths = mod.save(tmp_path)
-    # the ten functions (wheel_angles: swerve4 steers), prepare, and the ten _prepared variants
-    assert sorted(p.name for p in paths)[0] == "swerve4_dfdq.casadi" and len(paths) == 21
+    # the eleven functions (wheel_angles: swerve4 steers; wheel_speeds), prepare, and the
+    # eleven _prepared variants
+    assert sorted(p.name for p in paths)[0] == "swerve4_dfdq.casadi" and len(paths) == 23
     loaded = ca.Function.load(str(tmp_path / "swerve4_dfdu.casadi"))
     assert np.allclose(np.array(loaded(s.arrays["pose"], s.arrays["u"], pv)), sx_value,
                        rtol=1e-14, atol=1e-15)
