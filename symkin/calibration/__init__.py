@@ -1,5 +1,6 @@
-"""Calibration from logged runs: misalignments, wheel radii and track estimated by
-nonlinear least squares over the integrated odometry.
+"""Calibration from logged runs: misalignments, wheel radii, track, the time offset and the
+tracked body's pose estimated by nonlinear least squares over the integrated odometry of
+windows (``fit``), then over the whole run as a factor graph (``smoother``).
 
 ``read_log`` (a CSV file or a ROS 2 bag) -> ``Log``; ``calibrate(model, log, Options())`` ->
 ``Calibration`` (estimates, standard errors, correlations, what the log cannot identify and

@@ -1,9 +1,14 @@
 """Read a calibration log from a CSV file (``read_csv_log``).
 
 The file starts with a header row; one data row per sample, all streams on the one ``t``
-column (s). Columns, by header name (extra columns are ignored, order is free):
+column (s), or each stream on its own clock. Columns, by header name (extra columns are
+ignored, order is free):
 
-* ``t``: time, s, strictly increasing;
+* ``t``: time, s, strictly increasing; or, instead, ``t_wheels``, ``t_pose`` and (for the
+  steering inputs, when they are not logged with the wheels) ``t_steering``: each stream's
+  time, s, strictly increasing over the rows that have one. A row is a sample of the streams
+  whose time cell it fills; its cells of the other streams stay empty (a motion-capture
+  system and the wheel encoders sampled on their own clocks, their rows interleaved);
 * per driven wheel, one of three forms, the same for every wheel: the model's speed input
   (``v_<wheel>``, tangential speed in m/s; ``phidot_<wheel>`` in rad/s for a model derived
   with angular wheel speeds, converted to m/s with the wheel's nominal radius), ``phi_<wheel>``
@@ -38,7 +43,11 @@ from symkin.calibration.unknowns import nominal_radii
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
 
-__all__ = ["read_csv_log", "MAX_BYTES"]
+__all__ = ["read_csv_log", "MAX_BYTES", "STREAM_CLOCKS"]
+
+# a log may give each stream its own clock (the streams' rows interleaved, each row's cells
+# of the other streams empty): the time columns by stream
+STREAM_CLOCKS = {"wheels": "t_wheels", "pose": "t_pose", "steering": "t_steering"}
 
 MAX_BYTES = 512 * 1024 * 1024  # a larger log is refused (read whole into memory)
 
@@ -76,16 +85,26 @@ def read_csv_log(path: str, model: KinematicModel, counts_per_rev: float | None 
             raise SymkinError(f"{path}: no column {name} ({what}) (header: {_show(header)})")
         return index[name]
 
-    time = _column(path, rows, plain, lines, need("t", "time, s"), "t")
-    steps = np.diff(time)
-    if (steps <= 0).any():
-        k = int(np.argmax(steps <= 0))
-        raise SymkinError(f"{path}: line {lines[k + 1]}: t {float(time[k + 1])!r} s does not "
-                          f"increase (previous line {float(time[k])!r} s): times must be "
-                          "strictly increasing")
+    clocks = [c for c in STREAM_CLOCKS.values() if c in index]
+    if clocks and "t" in index:
+        raise SymkinError(f"{path}: columns t and {clocks[0]}: give one time column t for "
+                          f"every stream, or one per stream ({', '.join(STREAM_CLOCKS.values())})")
+    streams = {}
+    for stream, clock in STREAM_CLOCKS.items():
+        if stream == "steering" and not model.steers:
+            continue
+        if not clocks:  # one clock for every stream
+            clock = "t"
+        elif stream == "steering" and clock not in index:  # logged with the wheels
+            clock = STREAM_CLOCKS["wheels"]
+        what = "time, s" if clock == "t" else f"the {stream} stream's time, s"
+        streams[stream] = _stream(path, rows, plain, lines, need(clock, what), clock,
+                                  bool(clocks))
 
     kind, names, scale = _wheel_columns(path, model, header, index, counts_per_rev)
-    wheels = np.column_stack([_column(path, rows, plain, lines, index[n], n) for n in names])
+    wheel_rows, wheel_lines, time = streams["wheels"]
+    wheels = np.column_stack([_column(path, wheel_rows, plain, wheel_lines, index[n], n)
+                              for n in names])
     ticks = names[0].startswith("ticks_")
     if counter_bits is not None:
         if not ticks:
@@ -99,16 +118,41 @@ def read_csv_log(path: str, model: KinematicModel, counts_per_rev: float | None 
     steering = None
     if model.steers:
         steer_names = tuple(str(s) for s in model.steers)
-        cols = [_column(path, rows, plain, lines, need(n, "steering input, rad"), n)
+        steer_rows, steer_lines, steer_time = streams["steering"]
+        cols = [_column(path, steer_rows, plain, steer_lines, need(n, "steering input, rad"), n)
                 for n in steer_names]
-        steering = SteeringStream(time, np.column_stack(cols), steer_names)
+        steering = SteeringStream(steer_time, np.column_stack(cols), steer_names)
+    pose_rows, pose_lines, pose_time = streams["pose"]
     pose = np.column_stack([
-        _column(path, rows, plain, lines, need("x", "reference x, m"), "x"),
-        _column(path, rows, plain, lines, need("y", "reference y, m"), "y"),
-        np.unwrap(_column(path, rows, plain, lines, need("theta", "reference heading, rad"),
-                          "theta")),
+        _column(path, pose_rows, plain, pose_lines, need("x", "reference x, m"), "x"),
+        _column(path, pose_rows, plain, pose_lines, need("y", "reference y, m"), "y"),
+        np.unwrap(_column(path, pose_rows, plain, pose_lines,
+                          need("theta", "reference heading, rad"), "theta")),
     ])
-    return Log(path, WheelStream(time, wheels, kind, names), PoseStream(time, pose), steering)
+    return Log(path, WheelStream(time, wheels, kind, names), PoseStream(pose_time, pose),
+               steering)
+
+
+def _stream(path: str, rows: list[list[str]], plain: bool, lines: Sequence[int], j: int,
+            clock: str, own: bool) -> tuple[list[list[str]], Sequence[int], np.ndarray]:
+    """A stream's rows, their line numbers and its times (strictly increasing) from its
+    time column ``j``; ``own``: the stream has a clock of its own, so that only the rows
+    with a time in that column are its samples (the others leave its cells empty)."""
+    if own:
+        keep = [k for k, r in enumerate(rows) if r[j].strip()]
+        if len(keep) < MIN_SAMPLES:
+            raise SymkinError(f"{path}: column {clock}: {len(keep)} samples, at least "
+                              f"{MIN_SAMPLES} are needed")
+        rows, lines = [rows[k] for k in keep], [lines[k] for k in keep]
+        plain = False  # the empty cells of the other streams are no plain numbers
+    time = _column(path, rows, plain, lines, j, clock)
+    steps = np.diff(time)
+    if (steps <= 0).any():
+        k = int(np.argmax(steps <= 0))
+        raise SymkinError(f"{path}: line {lines[k + 1]}: {clock} {float(time[k + 1])!r} s "
+                          f"does not increase (previous line {float(time[k])!r} s): times "
+                          "must be strictly increasing")
+    return rows, lines, time
 
 
 def _read_table(path: str) -> tuple[list[str], Sequence[int], list[list[str]], bool]:

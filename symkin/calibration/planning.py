@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
+from symkin.sim.primitives import SPEED, TURN_RATE
 
 if TYPE_CHECKING:
     from symkin.calibration.identify import Held
@@ -19,10 +20,12 @@ __all__ = ["PlanOptions", "RunPlan", "plan_run"]
 @dataclass(frozen=True)
 class PlanOptions:
     """``params``: the parameters to identify by name (None: the defaults of a calibration,
-    ``default_unknowns``); ``side``: the square's side, m (None: the plan's default)."""
+    ``default_unknowns``); ``side``: the square's side, m; ``speed``: the robot's top speed,
+    m/s (None: the plan's defaults)."""
 
     params: list[str] | None = None
     side: float | None = None
+    speed: float | None = None
 
 
 @dataclass(frozen=True)
@@ -43,6 +46,16 @@ class RunPlan:
         return self.plan
 
 
+def _reach(model: KinematicModel) -> float:
+    """The driven wheels' largest distance from the base origin, m: a turn on the spot at
+    omega rolls that wheel at omega times it."""
+    import sympy as sp
+
+    values = model.robot.defaults()
+    return max(max(float(sp.sympify(sp.sqrt(w.x**2 + w.y**2)).xreplace(values).evalf())
+                   for w in model.robot.driven), 1e-3)
+
+
 def plan_run(model: KinematicModel, options: PlanOptions) -> RunPlan:
     """The excitation run for ``model`` and what it cannot identify (an unknown parameter
     name is a SymkinError)."""
@@ -55,6 +68,11 @@ def plan_run(model: KinematicModel, options: PlanOptions) -> RunPlan:
     wanted = (default_unknowns(model, offset=False) if options.params is None
               else resolve_unknowns(model, options.params, offset=False))
     kept, held = identifiable(model, module, wanted)
-    plan = excitation_plan(model, [u.name for u in kept],
-                           **({"side": options.side} if options.side else {})) if kept else None
+    settings: dict[str, float] = {}
+    if options.side:
+        settings["side"] = options.side
+    if options.speed:
+        settings.update(speed=min(options.speed, SPEED),
+                        turn_rate=min(TURN_RATE, options.speed / _reach(model)))
+    plan = excitation_plan(model, [u.name for u in kept], **settings) if kept else None
     return RunPlan(model.robot.name, [u.name for u in wanted], list(held), plan)

@@ -4,8 +4,8 @@ counts), angles in degrees read as radians, wheels in the wrong order or turning
 way (a radius that is not positive), or a calibrated model that fits the log worse than the
 nominal one; and whether its standard errors mean what they say: not from a handful of
 windows, not from residuals far below any sensor's noise (a noise-free log), not from a log
-sampled more coarsely than its windows. Each finding is one line; ``calibrate`` prints them
-as warnings."""
+sampled more coarsely than its windows, not from speeds held between updates. Each finding
+is one line; ``calibrate`` prints them as warnings."""
 
 from __future__ import annotations
 
@@ -22,6 +22,7 @@ FAR = 0.2  # an estimate this far (relative) from nominal is no manufacturing to
 MIN_WINDOWS = 20  # fewer windows carry standard errors that mean little
 NOISE_FLOOR = (1e-5, 1e-5)  # m, rad per window: below any motion capture's noise
 COARSE = 0.25  # a sample interval beyond this fraction of the window is too coarse
+HELD = 0.3  # more than this fraction of moving samples repeating: speeds held, not sampled
 
 
 def _near(ratio: float, target: float, within: float = 0.05) -> bool:
@@ -60,6 +61,14 @@ def _uncertainty(cal: Calibration, log: Log | None) -> list[str]:
                    f"{math.degrees(cal.sigma[1]) * 3600:.3g} arcsec per window, below any "
                    "sensor's noise (a noise-free or simulated log?): the standard errors are "
                    "not a measurement's")
+    if log is not None and log.wheels.kind == "speed":
+        held = _held_fraction(log.wheels.values)
+        if held > HELD:
+            out.append(f"the wheel speeds repeat the previous sample in {held:.0%} of the "
+                       "samples while the robot moves: speeds held between updates (a "
+                       "slower controller loop, or a log resampled by holding); the fit "
+                       "takes each sample as fresh, so its standard errors are too small: "
+                       "log the encoder angles, or at the controller's own rate")
     if log is not None:
         for what, time in (("wheel", log.wheels.time), ("pose", log.pose.time)):
             step = float(np.median(np.diff(time)))
@@ -68,6 +77,19 @@ def _uncertainty(cal: Calibration, log: Log | None) -> list[str]:
                            f"{cal.window:g} s: each window sees {cal.window / step:.2g} "
                            "samples; give a --window of several sample intervals")
     return out
+
+
+def _held_fraction(speeds: np.ndarray) -> float:
+    """The fraction of samples (N, n) in which every wheel moving (|v| above 1 % of the
+    log's largest) repeats its previous value exactly."""
+    top = float(np.max(np.abs(speeds))) if speeds.size else 0.0
+    if top == 0.0 or speeds.shape[0] < 2:
+        return 0.0
+    moving = np.all(np.abs(speeds[1:]) > 0.01 * top, axis=1)
+    if not moving.any():
+        return 0.0
+    same = np.all(speeds[1:] == speeds[:-1], axis=1)
+    return float(np.mean(same[moving]))
 
 
 def implausible(cal: Calibration, counts_per_rev: float | None = None,

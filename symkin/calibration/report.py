@@ -16,6 +16,8 @@ from symkin.errors import SymkinError
 
 __all__ = ["format_report", "residual_figure", "calibrated_description", "description_text"]
 
+_SHOWN = 5  # outliers named in the report, the largest first
+
 
 def _value(value: float, unit: str) -> str:
     if unit == "rad":
@@ -73,6 +75,12 @@ def format_report(cal: Calibration) -> str:
             f"{math.degrees(math.sqrt(run.process)):.3g} deg per sqrt(m) of travel"
             + (f", {run.downweighted} samples down-weighted (robust)" if run.downweighted
                else ""))
+    if run is not None and run.outliers:
+        shown = ", ".join(f"{t:.2f} s ({_length(d)}, {math.degrees(h):+.2g} deg)"
+                          for t, d, h in run.outliers[:_SHOWN])
+        more = f" and {len(run.outliers) - _SHOWN} more" if len(run.outliers) > _SHOWN else ""
+        lines.append(f"{len(run.outliers)} pose samples off the smoothed path (tracking "
+                     f"glitches?), left out: at {shown}{more}")
     lines.append("")
     # a calibrated description starts from its calibration: "before", not "nominal"
     rows = [("parameter", "before" if cal.previous else "nominal", "estimate", "std. error",

@@ -49,7 +49,7 @@ import sympy as sp
 
 from symkin.calibration.odometry import Odometry
 from symkin.calibration.unknowns import TIME_OFFSET
-from symkin.errors import SymkinError
+from symkin.errors import SymkinError, optional_module
 
 __all__ = ["RunFit", "smooth", "require_gtsam", "KEYFRAME", "BODY"]
 
@@ -57,13 +57,13 @@ KEYFRAME = 0.5  # s between keyframes (the pose samples between them are all mea
 BODY = ("body_x", "body_y", "body_yaw")  # the tracked body's pose in the base frame
 _HUBER = 3.0  # on a factor's whitened residual norm (3 components)
 _MAX_ITER = 12
-_CONVERGED = 1e-6  # a step that lowers the cost by less than this fraction ends a stage
+_CONVERGED = 1e-5  # a step that lowers the cost by less than this fraction ends a stage
 _FLOOR_TRAVEL = 1e-4  # m: the process noise of a keyframe interval where no wheel rolls
 _Q_FLOOR = 1e-9  # rad^2 per m: far below any real wheel's slip
 # m and rad: the least noise credited to a sample or an odometry factor (a computed log's
 # rounding, far below any sensor), so that no factor outweighs the rest by orders
 _NOISE_FLOOR = 1e-6
-_OFFSET_STEP = 1e-3  # s: the central difference of the odometry in the time offset
+_OFFSET_STEP = 1e-3  # s: the forward difference of the odometry in the time offset
 _MIN_WINDOWS = 50  # windows of one length that give its variance (within about 20 %)
 
 
@@ -82,16 +82,15 @@ class RunFit:
     samples: int
     downweighted: int
     iterations: int
+    # pose samples far off the smoothed path (beyond twice the Huber threshold: tracking
+    # glitches), largest first: (time s, position m, heading rad) of each one's residual
+    outliers: tuple[tuple[float, float, float], ...] = ()
 
 
 def require_gtsam():
     """The gtsam module, or the one-line error saying how to install it."""
-    try:
-        import gtsam
-    except ImportError:
-        raise SymkinError("the whole-run fit needs GTSAM: pip install 'symkin[calibration]' "
-                          "(or gtsam>=4.3), or give --fit windows") from None
-    return gtsam
+    return optional_module("gtsam", "the whole-run fit needs GTSAM: pip install "
+                           "'symkin[calibration]' (or gtsam>=4.3), or give --fit windows")
 
 
 def _wrap(a: np.ndarray) -> np.ndarray:
@@ -160,9 +159,7 @@ class _Chain:
             h = _OFFSET_STEP
             up, _ = self.odo.increments(dict(values, time_offset=offset + h), self.intervals,
                                         False)
-            down, _ = self.odo.increments(dict(values, time_offset=offset - h),
-                                          self.intervals, False)
-            jac = np.concatenate([jac, ((up - down) / (2 * h))[..., None]], axis=2)
+            jac = np.concatenate([jac, ((up - inc) / h)[..., None]], axis=2)
         inc = inc.reshape(3, n, K)
         heading = np.concatenate([np.zeros((n, 1)), np.cumsum(inc[2], axis=1)], axis=1)
         c, s = np.cos(heading[:, :-1]), np.sin(heading[:, :-1])
@@ -352,7 +349,7 @@ def smooth(odo: Odometry, names: list[str], start: dict[str, float],
            sigma: tuple[float, float], spacing: float = KEYFRAME,
            robust: bool = True) -> RunFit:
     """The whole-run estimate of ``names``: the model's unknowns (``odo``'s, in its order),
-    the time offset if among them (the odometry's derivative in it by central differences),
+    the time offset if among them (the odometry's derivative in it by forward differences),
     any of ``BODY``; from ``start`` (every unknown, the time offset, ``BODY`` values,
     default 0); ``sigma``: the windowed fit's noise scales (m, rad per window, two pose
     samples' worth) to begin with; ``robust`` False: plain least squares (for comparison)."""
@@ -472,4 +469,16 @@ def smooth(odo: Odometry, names: list[str], start: dict[str, float],
     index = [order.index(name) for name in names]
     return RunFit(list(names), {name: values[name] for name in names},
                   covariance[np.ix_(index, index)], (float(sig[0]), float(sig[2])), q, n + 1,
-                  n * K, int(np.sum(wm < 1.0)), iterations)
+                  n * K, int(np.sum(wm < 1.0)), iterations, _outliers(chain, graph, state, sig))
+
+
+def _outliers(chain: _Chain, graph: _Graph, state: _State, sig: np.ndarray
+              ) -> tuple[tuple[float, float, float], ...]:
+    """The pose samples beyond twice the Huber threshold, largest first."""
+    e = graph.measurements(state)
+    norm = np.linalg.norm(e / sig, axis=-1)
+    far = np.argwhere(norm > 2 * _HUBER)
+    times = chain.odo.log.pose.time[chain.keyframes[:-1, None] + np.arange(chain.K)[None, :]]
+    found = sorted(((float(norm[k, i]), float(times[k, i]), float(np.hypot(*e[k, i, :2])),
+                     float(e[k, i, 2])) for k, i in far), reverse=True)
+    return tuple((t, d, h) for _, t, d, h in found)

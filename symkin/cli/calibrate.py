@@ -54,6 +54,9 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
                    "nav_msgs/Odometry or geometry_msgs/PoseStamped (default /ground_truth)")
     p.add_argument("--plan", action="store_true", help="print an excitation run that makes the "
                    "parameters identifiable (UMBmark squares for a differential drive)")
+    p.add_argument("--speed", type=float, metavar="M/S", help="--plan: the robot's top speed "
+                   "(default 0.5 m/s; a TurtleBot3 Burger's is 0.22): the plan's peak speed, "
+                   "its turns slowed so that no wheel rolls faster")
     p.add_argument("--side", type=float, metavar="METRES", help="--plan: the square's side "
                    "(default 4 m)")
     p.add_argument("--csv", metavar="FILE", help="--plan: write the run's trajectory and "
@@ -108,8 +111,10 @@ def run(args: argparse.Namespace) -> int:
     if args.log is None:
         raise SymkinError("calibrate: give a LOG (a .csv file or a ROS 2 bag) after the "
                           "robot, or --plan for the run to record")
-    if args.csv is not None or args.side is not None:
-        raise SymkinError(f"{'--csv' if args.csv is not None else '--side'} applies to "
+    plan_only = [o for o, v in (("--csv", args.csv), ("--side", args.side),
+                                ("--speed", args.speed)) if v is not None]
+    if plan_only:
+        raise SymkinError(f"{plan_only[0]} applies to "
                           "--plan only")
     if args.out is not None and Path(args.out).suffix != ".toml":
         raise SymkinError(f"--out {args.out}: a description is a .toml file")
@@ -164,10 +169,11 @@ def _plan(args: argparse.Namespace) -> int:
             raise SymkinError(f"--{option} applies to a calibration, not to --plan (--csv "
                               "writes the plan's trajectory)")
     _positive(args.side, "--side", unit="metres")
+    _positive(args.speed, "--speed", unit="m/s")
     robot = model_robot(load_robot_argument(args), args.model)
     model = derive_model(args, robot=robot)
     planned = plan_run(model, PlanOptions(params=_params(args) if args.params else None,
-                                          side=args.side))
+                                          side=args.side, speed=args.speed))
     for held in planned.held:
         print(f"no run identifies {held.name}: {held.reason}")
     plan = planned.require()

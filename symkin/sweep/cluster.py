@@ -26,7 +26,7 @@ from collections.abc import Callable, Iterator, Sequence
 from types import ModuleType
 from typing import Any, TypeVar
 
-from symkin.errors import SymkinError
+from symkin.errors import SymkinError, optional_module
 
 __all__ = ["RETRIES", "CONNECT_TIMEOUT", "distributed_module", "check_options", "where",
            "open_cluster", "run_tasks", "worker_count", "ProgressBar"]
@@ -39,12 +39,9 @@ R = TypeVar("R")
 
 def distributed_module() -> ModuleType:
     """``distributed``, or a SymkinError that says how to install it."""
-    try:
-        import distributed
-    except ImportError:
-        raise SymkinError("the physics Monte Carlo and sweeps run on dask.distributed, which "
-                          "is not installed: pip install 'symkin[distributed]'") from None
-    return distributed
+    return optional_module("distributed", "the physics Monte Carlo and sweeps run on "
+                           "dask.distributed, which is not installed: pip install "
+                           "'symkin[distributed]'")
 
 
 def check_options(workers: int | None, scheduler: str | None) -> None:

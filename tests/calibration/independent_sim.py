@@ -242,3 +242,20 @@ def validation_drift(truth: Truth, r_left: float, r_right: float, track: float,
     odometry = dead_reckoning(run.time, run.angles[:, 0], run.angles[:, 1], r_left, r_right,
                               track, run.pose[0])
     return float(np.hypot(*(odometry[-1, :2] - run.pose[-1, :2])))
+
+
+def write_csv_streams(path, rows: dict[str, np.ndarray]) -> None:
+    """Each stream on its own clock: ``t_wheels,ticks_left,ticks_right,t_pose,x,y,theta``,
+    the rows of the two streams merged in time order, each row's cells of the other stream
+    empty (one row for both where their times coincide)."""
+    events: dict[float, list[str]] = {}
+    for k, t in enumerate(rows["wheel_t"]):
+        events.setdefault(round(float(t), 6), ["", "", "", "", "", "", ""])[:3] = [
+            f"{t:.4f}", str(int(rows["left"][k])), str(int(rows["right"][k]))]
+    for k, t in enumerate(rows["pose_t"]):
+        events.setdefault(round(float(t), 6), ["", "", "", "", "", "", ""])[3:] = [
+            f"{t:.4f}", f"{rows['x'][k]:.6f}", f"{rows['y'][k]:.6f}", f"{rows['theta'][k]:.6f}"]
+    with open(path, "w") as f:
+        f.write("t_wheels,ticks_left,ticks_right,t_pose,x,y,theta\n")
+        for t in sorted(events):
+            f.write(",".join(events[t]) + "\n")

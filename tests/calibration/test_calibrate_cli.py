@@ -5,6 +5,7 @@ line with exit 2 and nothing written."""
 from __future__ import annotations
 
 import math
+import re
 import tomllib
 
 import numpy as np
@@ -378,3 +379,50 @@ def test_wheel_positions_normalised_to_pi_are_refused(tmp_path, capsys, diffdriv
     code, _, err = _run(capsys, ["calibrate", "diffdrive", str(path), "-q"])
     assert code == 2 and len(err.splitlines()) == 1
     assert "phi_left jumps by" in err and "positions that wrap at +-pi" in err
+
+
+def test_the_plan_keeps_to_the_robots_top_speed(tmp_path, capsys):
+    """--speed 0.22 (a TurtleBot3 Burger): no wheel of the plan rolls faster, straight or
+    turning; the run takes longer than at the default 0.5 m/s."""
+    fast, slow = tmp_path / "fast.csv", tmp_path / "slow.csv"
+    code, out_fast, err = _run(capsys, ["calibrate", "--plan", "diffdrive", "--csv", str(fast),
+                                        "-q"])
+    assert code == 0, err
+    code, out_slow, err = _run(capsys, ["calibrate", "--plan", "diffdrive", "--speed", "0.22",
+                                        "--csv", str(slow), "-q"])
+    assert code == 0, err
+    table = np.loadtxt(slow, delimiter=",", skiprows=1)
+    assert np.max(np.abs(table[:, 4:6])) <= 0.22 + 1e-9
+    assert np.max(np.abs(np.loadtxt(fast, delimiter=",", skiprows=1)[:, 4:6])) > 0.4
+    seconds = [float(re.search(r"; ([0-9.]+) s in all", o).group(1))
+               for o in (out_fast, out_slow)]
+    assert seconds[1] > 1.5 * seconds[0]
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", "log.csv", "--speed", "0.2", "-q"])
+    assert code == 2 and "--speed applies to --plan only" in err
+
+
+def test_wheel_speeds_held_between_updates_are_said_to_be(tmp_path, capsys):
+    """A log whose v_ columns hold each value for four samples (a 12.5 Hz controller logged
+    at 50 Hz): a warning naming the holding; the same log sampled fresh has none."""
+    model = derive(load_robot("diffdrive"))
+    log = synthetic_log(model, TRUTH, 60.0, rate=50, seed=5)
+    t = log.wheels.time
+    speeds = np.diff(log.wheels.values, axis=0) / np.diff(t)[:, None] * 0.1  # m/s, r = 0.1
+    speeds = np.vstack([speeds[:1], speeds])
+    held = speeds[(np.arange(t.size) // 4) * 4]
+
+    def write(path, v):
+        rows = ["t,v_left,v_right,x,y,theta"]
+        rows += [",".join(f"{x:.12g}" for x in (t[k], *v[k], *log.pose.pose[k]))
+                 for k in range(t.size)]
+        path.write_text("\n".join(rows) + "\n")
+
+    write(tmp_path / "held.csv", held)
+    write(tmp_path / "fresh.csv", speeds)
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", str(tmp_path / "held.csv"),
+                                 "--time-offset", "0", "-q"])
+    assert code == 0, err
+    assert "the wheel speeds repeat the previous sample in 75% of the samples" in err
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", str(tmp_path / "fresh.csv"),
+                                 "--time-offset", "0", "-q"])
+    assert code == 0 and "repeat the previous sample" not in err, err

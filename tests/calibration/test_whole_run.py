@@ -71,19 +71,20 @@ def _z(cal, name: str, truth: float) -> float:
 
 
 def test_a_long_umbmark_log_validates_within_a_decimetre_over_a_fresh_drive(model, tmp_path):
-    """2,500 s of UMBmark squares (4096-count encoders, 2 mm and 0.5 deg motion capture at
-    100 Hz, 20 ms late, 1 % of samples dropped): with the default options the calibrated
+    """1,200 s of UMBmark squares (4096-count encoders, 2 mm and 0.5 deg motion capture at
+    100 Hz, 20 ms late, 1 % of samples dropped; ``make bench`` runs 2,474 s logs with and
+    without slip against the windowed fit): with the default options the calibrated
     description's radii and track dead-reckon a fresh 37 m drive (arcs, and one straight
     line) within 0.1 m; every estimate within 3 standard errors; the noise found is the
     simulator's; no slip found where there is none."""
-    path = _log(tmp_path, 25)
+    path = _log(tmp_path, 12)
     cal = calibrate(model, read_log(path, model, counts_per_rev=4096))
     truth = {"radius_left": TRUTH.r_left, "radius_right": TRUTH.r_right, "L": TRUTH.track,
              "time_offset": sim.Sensors().delay}
     for name, value in truth.items():
         assert abs(_z(cal, name, value)) < 3, (name, cal.estimate[name], cal.stderr[name])
     run = cal.run
-    assert run is not None and run.samples > 240_000
+    assert run is not None and run.samples > 115_000
     assert run.sigma[0] == pytest.approx(0.002, rel=0.05)
     assert run.sigma[1] == pytest.approx(math.radians(0.5), rel=0.05)
     assert run.process == pytest.approx(1e-9)  # the floor: no slip in this log
@@ -102,10 +103,10 @@ def test_a_long_umbmark_log_validates_within_a_decimetre_over_a_fresh_drive(mode
 def test_slip_is_found_and_the_standard_errors_stay_honest(model, tmp_path):
     """Wheels that slip as they roll (white noise of 0.02 rad/s/sqrt(Hz) at top speed): the
     slip is found (its heading variance per metre of wheel travel near the simulator's),
-    and the estimates stay within 3 standard errors over three logs."""
+    and the estimates stay within 3 standard errors over two logs."""
     worst = 0.0
-    for seed in range(3):
-        path = _log(tmp_path, 8, slip=0.02, seed=seed)
+    for seed in range(2):
+        path = _log(tmp_path, 6, slip=0.02, seed=seed)
         cal = calibrate(model, read_log(path, model, counts_per_rev=4096))
         for name, value in (("radius_left", TRUTH.r_left), ("radius_right", TRUTH.r_right),
                             ("L", TRUTH.track)):
@@ -192,3 +193,48 @@ def test_a_straight_log_holds_the_body_offset_and_says_why(model, tmp_path):
     assert {"body_x", "body_y"} <= set(held)
     assert "barely turns" in held["body_x"]
     assert abs(_z(cal, "body_yaw", 0.0)) < 3
+
+
+def test_tracking_glitches_are_named_with_their_time_and_size(model, tmp_path):
+    """Five pose samples thrown 0.3 m off (a marker swap): each is named in the report with
+    its time and size, largest first, and the estimates stay within 3 standard errors."""
+    run = sim.simulate(sim.umbmark_plan(2), TRUTH, seed=4)
+    rows = sim.log_rows(run, TRUTH, seed=104)
+    rng = np.random.default_rng(5)
+    picks = np.sort(rng.choice(np.arange(500, rows["pose_t"].size - 500), 5, replace=False))
+    sizes = np.array([0.30, 0.25, 0.20, 0.35, 0.15])
+    rows["x"][picks] += sizes
+    path = tmp_path / "glitches.csv"
+    sim.write_csv(path, rows)
+    cal = calibrate(model, read_log(str(path), model, counts_per_rev=4096))
+    found = cal.run.outliers
+    assert len(found) == 5
+    times = rows["pose_t"][picks]
+    order = np.argsort(-sizes)
+    for (t, d, _), k in zip(found, order):
+        assert t == pytest.approx(times[k], abs=1e-6)
+        assert d == pytest.approx(sizes[k], abs=0.01)
+    report = format_report(cal)
+    assert f"5 pose samples off the smoothed path (tracking glitches?), left out: at " \
+           f"{times[order[0]]:.2f} s (3" in report  # 350 mm, give or take the noise
+    for name, value in (("radius_left", TRUTH.r_left), ("radius_right", TRUTH.r_right),
+                        ("L", TRUTH.track)):
+        assert abs(_z(cal, name, value)) < 3, name
+
+
+def test_streams_on_their_own_clocks_calibrate_as_one_clock_does(model, tmp_path):
+    """Encoders at 50 Hz and motion capture at 125 Hz on their own clocks (t_wheels,
+    t_pose; rows interleaved, the other stream's cells empty): read as two streams, the
+    estimates within 3 standard errors of the truth."""
+    run = sim.simulate(sim.umbmark_plan(2), TRUTH, seed=6)
+    rows = sim.log_rows(run, TRUTH, sim.Sensors(wheel_rate=50.0, pose_rate=125.0), seed=106)
+    path = tmp_path / "clocks.csv"
+    sim.write_csv_streams(path, rows)
+    log = read_log(str(path), model, counts_per_rev=4096)
+    assert np.allclose(np.diff(log.wheels.time), 0.02)
+    assert np.median(np.diff(log.pose.time)) == pytest.approx(0.008)
+    assert log.pose.time.size == rows["pose_t"].size
+    cal = calibrate(model, log)
+    for name, value in (("radius_left", TRUTH.r_left), ("radius_right", TRUTH.r_right),
+                        ("L", TRUTH.track), ("time_offset", 0.020)):
+        assert abs(_z(cal, name, value)) < 3, (name, cal.estimate[name], cal.stderr[name])

@@ -25,7 +25,7 @@ OPTIONS = {
                  ["robot"]),
     "calibrate": (["--counter-bits", "--counts-per-rev", "--csv", "--fit", "--joint-topic",
                    "--max-offset", "--model", "--out", "--params", "--plan", "--plot",
-                   "--pose-topic", "--quiet", "--side",
+                   "--pose-topic", "--quiet", "--side", "--speed",
                    "--time-offset", "--window", *URDF], ["robot", "log"]),
     "paper": (["--model", "--out", "--quiet", "--scheduler", "--start", "--swedish-contact",
                "--workers"], []),

@@ -28,7 +28,7 @@ import sympy as sp
 from symkin.derivation.evaluate import numeric_matrix
 from symkin.derivation.model import KinematicModel
 from symkin.derivation.wheels import sliding_row
-from symkin.errors import SymkinError
+from symkin.errors import SymkinError, optional_module
 from symkin.targets.mjcf.layout import Steering, steer_range
 from symkin.targets.mjcf.writer import drive_actuator, steer_actuator
 from symkin.wheels import WheelBody
@@ -40,12 +40,8 @@ _Z = np.array([0.0, 0.0, 1.0])
 
 def mujoco_module() -> ModuleType:
     """The ``mujoco`` bindings, or a SymkinError saying how to install them."""
-    try:
-        import mujoco
-    except ImportError:
-        raise SymkinError("the physics engine needs MuJoCo: pip install 'symkin[physics]' "
-                          "(the mujoco-core bindings)") from None
-    return mujoco
+    return optional_module("mujoco", "the physics engine needs MuJoCo: pip install "
+                           "'symkin[physics]' (the mujoco-core bindings)")
 
 
 def _row(direction: np.ndarray, point: np.ndarray) -> np.ndarray:
