@@ -38,7 +38,14 @@ from operator import itemgetter
 import numpy as np
 
 from symkin.calibration.encoders import check_wheel_angles, unwrap_counts
-from symkin.calibration.log import MIN_SAMPLES, Log, PoseStream, SteeringStream, WheelStream
+from symkin.calibration.log import (
+    MIN_SAMPLES,
+    Log,
+    PoseStream,
+    SteeringStream,
+    WheelStream,
+    first_not_increasing,
+)
 from symkin.calibration.unknowns import nominal_radii
 from symkin.derivation.model import KinematicModel
 from symkin.errors import SymkinError
@@ -146,9 +153,8 @@ def _stream(path: str, rows: list[list[str]], plain: bool, lines: Sequence[int],
         rows, lines = [rows[k] for k in keep], [lines[k] for k in keep]
         plain = False  # the empty cells of the other streams are no plain numbers
     time = _column(path, rows, plain, lines, j, clock)
-    steps = np.diff(time)
-    if (steps <= 0).any():
-        k = int(np.argmax(steps <= 0))
+    k = first_not_increasing(time)
+    if k is not None:
         raise SymkinError(f"{path}: line {lines[k + 1]}: {clock} {float(time[k + 1])!r} s "
                           f"does not increase (previous line {float(time[k])!r} s): times "
                           "must be strictly increasing")

@@ -18,7 +18,8 @@ import numpy as np
 
 from symkin.errors import SymkinError
 
-__all__ = ["WheelStream", "SteeringStream", "PoseStream", "Log", "MIN_SAMPLES"]
+__all__ = ["WheelStream", "SteeringStream", "PoseStream", "Log", "MIN_SAMPLES",
+           "first_not_increasing"]
 
 MIN_SAMPLES = 10  # fewer samples in a stream identify nothing
 
@@ -96,6 +97,12 @@ class Log:
         return np.vstack([np.zeros((1, w.values.shape[1])), np.cumsum(steps, axis=0)])
 
 
+def first_not_increasing(time: np.ndarray) -> int | None:
+    """The first k with time[k + 1] <= time[k] (None: strictly increasing)."""
+    steps = np.diff(time) <= 0
+    return int(np.argmax(steps)) if steps.any() else None
+
+
 def _span(time: np.ndarray) -> str:
     return f"{time[0]:.6g} s to {time[-1]:.6g} s"
 
@@ -119,9 +126,8 @@ def _check_stream(source: str, what: str, time: np.ndarray, values: np.ndarray,
             k = int(np.argmax(bad))
             raise SymkinError(f"{source}: {what} sample {k + 1}: {name} is {values[k, j]!r}, "
                               "not a finite number")
-    steps = np.diff(time)
-    if (steps <= 0).any():
-        k = int(np.argmax(steps <= 0))
+    k = first_not_increasing(time)
+    if k is not None:
         raise SymkinError(f"{source}: {what} sample {k + 2}: time {time[k + 1]!r} s does not "
                           f"increase (previous {time[k]!r} s): timestamps must be strictly "
                           "increasing")
