@@ -31,6 +31,7 @@ from symkin.calibration.identify import Held, identifiable, on_log
 from symkin.calibration.log import Log
 from symkin.calibration.odometry import Odometry, integrate
 from symkin.calibration.smoother import RunFit, smooth
+from symkin.calibration.squares import UmbmarkCheck, umbmark_check
 from symkin.calibration.unknowns import (
     TIME_OFFSET,
     Unknown,
@@ -111,6 +112,8 @@ class Calibration:
     keys: dict[str, str] = field(default_factory=dict)  # unknown -> [calibration] key
     run: RunFit | None = None  # the whole-run fit, when it ran (Options.fit "run")
     drift: Drift | None = None  # the straight-run drift the covariance predicts
+    # UMBmark on the log's squares beside the fit (a differential drive's log with squares)
+    umbmark: UmbmarkCheck | None = None
     # the description's [calibration] before this one (key -> value): the unknowns started
     # there, and the keys not estimated again are kept
     previous: dict = field(default_factory=dict)
@@ -203,7 +206,8 @@ def calibrate(model: KinematicModel, log: Log, options: Options = Options(),
         windows=len(odo.windows), window=options.window,
         downweighted=int(np.sum(rho < 1.0)), iterations=iterations,
         keys={u.name: calibration_key(robot, u) for u in kept}, run=run,
-        drift=straight_drift(odo, values, cov, [u.name for u in kept]))
+        drift=straight_drift(odo, values, cov, [u.name for u in kept]),
+        umbmark=umbmark_check(model, module, log, radii, values))
 
 
 def _noise_scales(residual: np.ndarray) -> tuple[float, float]:

@@ -254,15 +254,26 @@ class Odometry:
 
     def path_twists(self, values: dict[str, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Dead reckoning over every pose interval from the first usable sample to the last:
-        ((n + 1,) pose times (s), (3, n) body twists, (n,) durations (s))."""
+        ((n + 1,) pose times (s), (3, n) body twists, (n,) durations (s)).
+
+        The wheels' angular rates (the travel at the nominal radii over each interval, over
+        the radius) become speeds through the generated ``wheel_speeds`` (so a calibrated
+        description's radii apply as in firmware), times the ratio of a ``radius_<wheel>`` in
+        ``values`` to the model's radius (one fitted here, not yet in the description)."""
         j = np.arange(self.first, self.last)
         U, dt = self.inputs(float(values.get("time_offset", 0.0)), j)
         params = np.array([values.get(n, self.defaults[n]) for n in self.module.PARAM_NAMES])
+        functions = self.module.functions("SX")
+        n = len(self.radii)
+        wheel_speeds = functions["wheel_speeds"]
+        model_radii = np.array(wheel_speeds(np.ones(n), params)).ravel()
         scale = np.array([values.get(f"radius_{w.name}", r) / r
-                          for w, r in zip(self.model.robot.driven, self.radii)])
+                          for w, r in zip(self.model.robot.driven, model_radii)])
         U = U.copy()
-        U[:len(scale)] *= scale[:, None]
-        fk = self.module.functions("SX")["fk_local"].map(j.size, "serial")
+        rates = U[:n] / self.radii[:, None]
+        U[:n] = np.array(wheel_speeds.map(j.size, "serial")(
+            rates, np.repeat(params[:, None], j.size, axis=1))) * scale[:, None]
+        fk = functions["fk_local"].map(j.size, "serial")
         twists = np.array(fk(U, np.repeat(params[:, None], j.size, axis=1)))
         return self.log.pose.time[self.first:self.last + 1], twists, dt
 

@@ -121,7 +121,29 @@ def format_report(cal: Calibration) -> str:
               f"RMS position error {b_path[0]:.4g} -> {a_path[0]:.4g} m, final "
               f"{b_path[1]:.4g} -> {a_path[1]:.4g} m"]
     lines += _drift_lines(cal)
+    lines += _umbmark_lines(cal)
     return "\n".join(lines) + "\n"
+
+
+def _umbmark_lines(cal: Calibration) -> list[str]:
+    """UMBmark's correction from the log's squares, and E_max,syst at each set of values."""
+    check = cal.umbmark
+    if check is None:
+        return []
+    side = sum(s.side for s in check.squares) / len(check.squares)
+    lines = ["", f"UMBmark (Borenstein & Feng 1996) on the log's squares: {check.clockwise} "
+             f"clockwise and {check.counter_clockwise} counter-clockwise, side {side:.3g} m"]
+    if check.values:
+        shown = ", ".join(f"{cal.keys.get(n, n)} {v:.6f} m" for n, v in check.values.items())
+        lines.append(f"  its one-shot correction: {shown}")
+    else:
+        lines.append("  its correction needs squares in both directions")
+    e = check.e_max
+    lines.append("  return error E_max,syst (the larger centre of gravity of the two "
+                 f"directions): nominal {_length(e['nominal'])}"
+                 + (f", UMBmark {_length(e['umbmark'])}" if check.values else "")
+                 + f", this calibration {_length(e['fit'])}")
+    return lines
 
 
 def _table(rows: list[tuple[str, ...]]) -> list[str]:

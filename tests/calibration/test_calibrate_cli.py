@@ -123,6 +123,15 @@ def test_the_plan_prints_what_no_run_identifies_and_its_csv_is_a_perfect_log(tmp
                                               "body_y", "body_yaw"]
     for u in cal.unknowns:  # the tracked body is the base itself: nominal 0
         assert cal.estimate[u.name] == pytest.approx(u.nominal, rel=1e-5, abs=1e-6), u.name
+    # its squares (wheel speeds, no rests' noise): UMBmark finds the nominal robot too
+    check = cal.umbmark
+    assert (check.clockwise, check.counter_clockwise) == (5, 5)
+    assert [s.side for s in check.squares] == pytest.approx([2.0] * 10, rel=1e-6)
+    nominal = {u.name: u.nominal for u in cal.unknowns}
+    assert check.values.keys() == {"radius_left", "radius_right", "L"}
+    for name, value in check.values.items():
+        assert value == pytest.approx(nominal[name], rel=1e-5), name
+    assert check.e_max["nominal"] < 1e-4
 
 
 @pytest.mark.parametrize("name", sorted(BAD_CSV))

@@ -77,6 +77,11 @@ def test_calibrated_odometry_beats_nominal_tenfold_and_umbmark(runs):
     true = {"radius_left": PHYSICAL["r_left"], "radius_right": PHYSICAL["r_right"],
             "L": PHYSICAL["L"], "delta_left": PHYSICAL["delta_left"],
             "delta_right": PHYSICAL["delta_right"]}
+    # calibrate found the same squares and computed the same correction
+    check = cal.umbmark
+    assert (check.clockwise, check.counter_clockwise) == (1, 1)
+    for name, value in umb.items():
+        assert check.values[name] == pytest.approx(value, rel=1e-4), name
     cases = {"nominal": (nominal, {}), "umbmark": (nominal, umb),
              "symkin": (contact, {k: v for k, v in est.items() if k != "time_offset"}),
              "true": (contact, true)}

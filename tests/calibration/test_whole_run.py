@@ -13,6 +13,7 @@ import pytest
 
 from symkin import derive, load_robot
 from symkin.calibration import Options, calibrate, read_log
+from symkin.calibration.fit import odometry_path
 from symkin.calibration.report import calibrated_description, format_report
 from tests.calibration import independent_sim as sim
 
@@ -96,8 +97,35 @@ def test_a_long_umbmark_log_validates_within_a_decimetre_over_a_fresh_drive(mode
         assert drift < 0.1, (seed, drift)
     nominal = sim.validation_drift(TRUTH, 0.033, 0.033, 0.158)
     assert nominal > 5.0  # what the calibration removes
+    # symkin's own dead reckoning of a fresh logged drive with the calibrated description
+    # (its generated wheel_speeds turn the encoder rates into speeds) ends where the
+    # simulator's own odometry with the written values does, and near the truth
+    calibrated = tmp_path / "tb3_calibrated.toml"
+    calibrated.write_text(text)
+    fresh = sim.simulate(sim.drive_plan(), TRUTH)
+    rows = sim.log_rows(fresh, TRUTH, sim.Sensors(position_noise=0.0, heading_noise=0.0),
+                        seed=5)  # the path starts at the first reference pose: exact here
+    sim.write_csv(tmp_path / "fresh.csv", rows)
+    again = derive(load_robot(str(calibrated)))
+    log = read_log(str(tmp_path / "fresh.csv"), again, counts_per_rev=4096)
+    delay = sim.Sensors().delay
+    times, path, _ = odometry_path(again, log, {"time_offset": delay})
+    k0, k1 = np.searchsorted(rows["wheel_t"], times[[0, -1]] - delay - 1e-9)
+    angles = np.column_stack([rows["left"], rows["right"]])[k0:k1 + 1] * (2 * math.pi / 4096)
+    own = sim.dead_reckoning(rows["wheel_t"][k0:k1 + 1], angles[:, 0], angles[:, 1],
+                             written["radius_left"], written["radius_right"], written["L"],
+                             path[0])
+    assert np.hypot(*(path[-1, :2] - own[-1, :2])) < 0.005
+    truth_end = fresh.pose[np.searchsorted(fresh.time, times[-1] - delay - 1e-9)]
+    assert np.hypot(*(path[-1, :2] - truth_end[:2])) < 0.1
     report = format_report(cal)
     assert "whole-run fit: " in report and "predicted drift" in report
+    # UMBmark on the same log's squares (tests/calibration/test_squares.py checks its values):
+    # all twelve found; the calibration closes them far better than UMBmark's correction
+    assert "UMBmark (Borenstein & Feng 1996) on the log's squares: 6 clockwise and 6 " \
+        "counter-clockwise, side 4 m" in report
+    e = cal.umbmark.e_max
+    assert e["fit"] < 0.01 * e["umbmark"] and e["umbmark"] < e["nominal"]
 
 
 def test_slip_is_found_and_the_standard_errors_stay_honest(model, tmp_path):
