@@ -28,48 +28,101 @@ INTEGRATORS = ("euler", "rk4", "exact")
 
 def arc_step(pose: np.ndarray, twist: np.ndarray, dt: float) -> np.ndarray:
     """Pose after moving with the constant body twist for dt (SE(2) exponential), (..., 3)."""
-    x, y, theta = pose[..., 0], pose[..., 1], pose[..., 2]
-    vx, vy, omega = twist[..., 0], twist[..., 1], twist[..., 2]
-    phi = omega * dt
-    small = np.abs(phi) < 1e-9
-    safe = np.where(small, 1.0, phi)
-    # sin(phi)/phi and (1 - cos(phi))/phi, with their series where phi -> 0
-    a = np.where(small, 1.0 - phi**2 / 6.0, np.sin(safe) / safe)
-    b = np.where(small, phi / 2.0, (1.0 - np.cos(safe)) / safe)
-    dx_body = (a * vx - b * vy) * dt
-    dy_body = (b * vx + a * vy) * dt
-    c, s = np.cos(theta), np.sin(theta)
-    return np.stack([x + c * dx_body - s * dy_body, y + s * dx_body + c * dy_body,
-                     theta + phi], axis=-1)
+    dx, dy = _arc(pose[..., 2], twist[..., 0], twist[..., 1], twist[..., 2] * dt, dt)
+    return np.stack([pose[..., 0] + dx, pose[..., 1] + dy, pose[..., 2] + twist[..., 2] * dt],
+                    axis=-1)
 
 
 def poses_over_time(module: ModuleType, q0: np.ndarray,
                     commands: Callable[[float], np.ndarray], dt: float, steps: int,
                     integrator: str, params: dict | None) -> Iterator[np.ndarray]:
-    """The poses (..., 3) at t = 0, dt, ..., steps dt, one at a time."""
+    """The poses (..., 3) at t = 0, dt, ..., steps dt, one at a time.
+
+    The global model is q_dot = R(theta) xi with the body twist xi = fk_local(u) independent
+    of the pose, and every integrator here turns the heading by exactly dt omega per step
+    (rk4's stages too, the inputs being held). So the twists of ``_BLOCK`` steps come from
+    one ``fk_local`` call (their commands from one ``commands`` call on the block's times,
+    when ``commands`` takes an array of times), the headings are a cumulative sum, and the
+    positions the cumulative sum of each integrator's rotated increment."""
     if integrator not in INTEGRATORS:
         raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
-
-    def f(pose: np.ndarray, t: float) -> np.ndarray:
-        return module.fk_global(pose, commands(t), params)
-
     q0 = np.asarray(q0, dtype=float)
-    q = q0 + 0.0 * f(q0, 0.0)  # the batch shape of poses, commands and parameters
+    u0 = np.asarray(commands(0.0), dtype=float)
+    q = q0 + 0.0 * module.fk_global(q0, u0, params)  # the batch shape of poses, commands, params
     yield q
-    for k in range(steps):
-        t = k * dt
-        if integrator == "euler":
-            q = q + dt * f(q, t)
-        elif integrator == "rk4":
-            u = commands(t)
-            k1 = module.fk_global(q, u, params)
-            k2 = module.fk_global(q + dt / 2 * k1, u, params)
-            k3 = module.fk_global(q + dt / 2 * k2, u, params)
-            k4 = module.fk_global(q + dt * k3, u, params)
-            q = q + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        else:
-            q = arc_step(q, module.fk_local(commands(t), params), dt)
-        yield q
+    batch = q.shape[:-1]
+    block = max(1, min(_BLOCK, _ELEMENTS // max(1, int(np.prod(batch)))))
+    for first in range(0, steps, block):
+        count = min(block, steps - first)
+        times = (first + np.arange(count)) * dt
+        u = _block_commands(commands, times, u0.shape)
+        # the twists (count, ..., 3): the block's axis first, the batch's after it
+        u = u.reshape((count,) + (1,) * max(0, len(batch) - (u.ndim - 2)) + u.shape[1:])
+        xi = np.broadcast_to(np.asarray(module.fk_local(u, params), dtype=float),
+                             (count,) + batch + (3,))
+        poses = _block(q, xi, dt, integrator)
+        yield from poses
+        q = poses[-1].copy()  # not a view: the block is freed before the next one
+
+
+_BLOCK = 256  # steps per fk_local call at most ...
+_ELEMENTS = 2**18  # ... and at most this many poses per block (2 MB per array of them)
+
+
+def _block_commands(commands: Callable, times: np.ndarray, shape: tuple[int, ...]
+                    ) -> np.ndarray:
+    """The commands (count, ...) at ``times``: one call with the array where ``commands``
+    takes one (its result has the block's axis first, or is the same at every time), else
+    one call per time."""
+    try:
+        u = np.asarray(commands(times), dtype=float)
+    except (TypeError, ValueError):  # a callable of one time only
+        u = None
+    if u is not None and u.shape == (times.size,) + shape:
+        return u
+    if u is not None and u.shape == shape and times.size > 1:
+        second = np.asarray(commands(float(times[-1])), dtype=float)
+        if np.array_equal(second, u):  # constant: the same inputs at every time
+            return np.broadcast_to(u, (times.size,) + shape)
+    return np.stack([np.asarray(commands(float(t)), dtype=float) for t in times])
+
+
+def _block(q: np.ndarray, xi: np.ndarray, dt: float, integrator: str) -> np.ndarray:
+    """The poses (count, ..., 3) after each of ``count`` steps from ``q`` (..., 3) with the
+    body twists ``xi`` (count, ..., 3) held over each step of ``dt`` s."""
+    vx, vy, omega = xi[..., 0], xi[..., 1], xi[..., 2]
+    turn = dt * omega
+    # headings at the steps' starts: theta_0, theta_0 + dt w_0, ... (sequential sums)
+    theta = np.cumsum(np.concatenate([q[None, ..., 2], turn]), axis=0)
+    start, end = theta[:-1], theta[1:]
+    if integrator == "euler":
+        dx, dy = _rotated(start, vx, vy, dt)
+    elif integrator == "rk4":  # k2 = k3 at the mid-step heading, k4 at the step's end
+        mid = start + 0.5 * turn
+        k1, k2, k4 = (_rotated(h, vx, vy, 1.0) for h in (start, mid, end))
+        dx = dt / 6 * (k1[0] + 4 * k2[0] + k4[0])
+        dy = dt / 6 * (k1[1] + 4 * k2[1] + k4[1])
+    else:
+        dx, dy = _arc(start, vx, vy, turn, dt)
+    x = np.cumsum(np.concatenate([q[None, ..., 0], dx]), axis=0)[1:]
+    y = np.cumsum(np.concatenate([q[None, ..., 1], dy]), axis=0)[1:]
+    return np.stack([x, y, end], axis=-1)
+
+
+def _rotated(theta, vx, vy, dt):
+    """dt R(theta) (vx, vy): the world-frame displacement of a body velocity."""
+    c, s = np.cos(theta), np.sin(theta)
+    return dt * (c * vx - s * vy), dt * (s * vx + c * vy)
+
+
+def _arc(theta, vx, vy, phi, dt):
+    """The exact SE(2) displacement (world frame) of the body twist held for dt: an arc."""
+    small = np.abs(phi) < 1e-9
+    safe = np.where(small, 1.0, phi)
+    # sin(phi)/phi and (1 - cos(phi))/phi, with their series where phi -> 0
+    a = np.where(small, 1.0 - phi**2 / 6.0, np.sin(safe) / safe)
+    b = np.where(small, phi / 2.0, (1.0 - np.cos(safe)) / safe)
+    return _rotated(theta, a * vx - b * vy, b * vx + a * vy, dt)
 
 
 def integrate(module: ModuleType, q0: np.ndarray, commands: Callable[[float], np.ndarray],

@@ -15,7 +15,7 @@ import sympy as sp
 
 from symkin import SymkinError
 from symkin.cli import main
-from symkin.sim import study
+from symkin.sim import integrators, study
 from symkin.sim.primitives import Primitive
 from symkin.sim.trajectories import circle
 from tests.conftest import model_of
@@ -64,20 +64,24 @@ def _peak(function) -> int:
 
 
 def test_memory_does_not_grow_with_samples_or_steps_beyond_the_final_errors(numpy_of):
+    """Memory: the final errors (8 bytes a sample) plus the poses of two blocks of steps of
+    one chunk (integrators._BLOCK steps: the block being integrated and the one the caller
+    still holds a pose of), whatever the number of samples or steps."""
     model, mod, prim = _forward(numpy_of)
+    block = integrators._BLOCK
 
-    def run(samples, duration):
+    def run(samples, steps):
         return lambda: study.monte_carlo(model, mod, SPREAD, samples, prim=prim,
-                                         duration=duration, chunk=200)
+                                         duration=steps * 0.01, chunk=200)
 
-    _peak(run(200, 0.1))  # warm up (imports, caches)
-    _peak(run(1_000, 0.1))  # and NumPy's own caches for the batch shapes measured
-    small, large = _peak(run(1_000, 0.5)), _peak(run(9_000, 0.5))
-    assert large - small <= 8 * 8_000 + 4096  # the 8,000 more float64 final errors
-    short, long = _peak(run(1_000, 0.1)), _peak(run(1_000, 2.0))  # 10 vs 200 steps
-    assert abs(long - short) <= 4096
-    # and in absolute terms: the final errors plus a few chunks of (200, 3) poses
-    assert large < 8 * 9_000 + 400_000
+    _peak(run(200, 10))  # warm up (imports, caches)
+    _peak(run(1_000, 10))  # and NumPy's own caches for the batch shapes measured
+    small, large = _peak(run(1_000, 50)), _peak(run(41_000, 50))
+    assert large - small <= 1.05 * 8 * 40_000  # the 40,000 more float64 final errors
+    short, long = _peak(run(1_000, 3 * block)), _peak(run(1_000, 8 * block))
+    assert abs(long - short) <= 0.01 * short
+    # and in absolute terms: a pose array (block, chunk, 3) is 1.2 MB; a few of them
+    assert long < 8 * 1_000 + 6 * block * 200 * 3 * 8
 
 
 def test_more_samples_than_memory_is_refused(numpy_of, monkeypatch):
@@ -221,7 +225,12 @@ def _drifting(name: str = "delta_left"):
         vx, vy, omega = u[..., 0], u[..., 1] + drift, u[..., 2]
         return np.stack(np.broadcast_arrays(c * vx - s * vy, s * vx + c * vy, omega), axis=-1)
 
-    return SimpleNamespace(fk_global=fk_global)
+    def fk_local(u, params=None):
+        u = np.asarray(u, dtype=float)
+        drift = 0.0 if not params else np.asarray(params[name], dtype=float)
+        return np.stack(np.broadcast_arrays(u[..., 0], u[..., 1] + drift, u[..., 2]), axis=-1)
+
+    return SimpleNamespace(fk_global=fk_global, fk_local=fk_local)
 
 
 def test_a_constant_sideways_drift_on_a_closed_circle_keeps_its_rmse():
@@ -251,25 +260,29 @@ def test_a_constant_sideways_drift_on_a_closed_circle_keeps_its_rmse():
 
 
 def test_rmse_memory_does_not_grow_with_steps(numpy_of):
+    """As for the final errors: the RMSEs' 8 bytes a sample more, and two blocks of steps of a
+    chunk's poses, whatever the number of steps (a primitive, and along a trajectory)."""
     model, mod, prim = _forward(numpy_of)
+    block = integrators._BLOCK
 
-    def run(samples, duration):
+    def run(samples, steps):
         return lambda: study.monte_carlo_errors(model, mod, SPREAD, samples, prim=prim,
-                                                duration=duration, chunk=200)
+                                                duration=steps * 0.01, chunk=200)
 
-    _peak(run(200, 0.1))  # warm up
-    _peak(run(1_000, 0.1))  # and NumPy's own caches for the batch shapes measured
-    small, large = _peak(run(1_000, 0.5)), _peak(run(9_000, 0.5))
-    assert large - small <= 2 * 8 * 8_000 + 4096  # final errors and RMSEs of 8,000 more
-    short, long = _peak(run(1_000, 0.1)), _peak(run(1_000, 2.0))  # 10 vs 200 steps
-    assert abs(long - short) <= 4096
-    def along(duration):
+    _peak(run(200, 10))  # warm up
+    _peak(run(1_000, 10))  # and NumPy's own caches for the batch shapes measured
+    small, large = _peak(run(1_000, 50)), _peak(run(41_000, 50))
+    assert large - small <= 1.05 * 2 * 8 * 40_000  # final errors and RMSEs of 40,000 more
+    short, long = _peak(run(1_000, 3 * block)), _peak(run(1_000, 8 * block))
+    assert abs(long - short) <= 0.01 * short
+
+    def along(steps):
         return lambda: study.monte_carlo_errors(model, mod, SPREAD, 500, chunk=100,
-                                                trajectory=circle(duration=duration))
+                                                trajectory=circle(duration=steps * 0.01))
 
-    _peak(along(0.2))  # warm up
-    short, long = _peak(along(0.2)), _peak(along(2.0))  # 20 vs 200 steps
-    assert abs(long - short) <= 4096
+    _peak(along(20))  # warm up
+    short, long = _peak(along(3 * block)), _peak(along(8 * block))
+    assert abs(long - short) <= 0.01 * short
 
 
 def test_trajectory_rmse_is_the_runs_rmse_of_each_robot(numpy_of):
