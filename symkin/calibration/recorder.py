@@ -20,8 +20,9 @@ import numpy as np
 from symkin.calibration.log import Log, PoseStream, SteeringStream, WheelStream
 from symkin.derivation.model import KinematicModel
 from symkin.physics.engine import Simulator
-from symkin.sim.study import check_steering, open_loop_commands
+from symkin.sim.study import check_steering, open_loop_commands, tabulated_commands
 from symkin.sim.trajectories import Trajectory
+from symkin.timegrid import step_count
 
 __all__ = ["record_log"]
 
@@ -48,7 +49,10 @@ def record_log(model: KinematicModel, trajectory_or_commands: Trajectory
 
             module = numpy_target(model, None)
         check_steering(model, module, trajectory, command_params)
-        commands = open_loop_commands(module, trajectory, command_params)
+        # every tick's commands in one vectorised call (the physics run and the steering log
+        # look them up)
+        commands = tabulated_commands(open_loop_commands(module, trajectory, command_params),
+                                      dt, step_count(dt, trajectory.duration))
         q0, _ = trajectory.state(0.0)
         twist0 = trajectory.initial_twist()
         if not np.any(twist0):  # a reference that starts at rest: no launch

@@ -23,7 +23,7 @@ from symkin.sim.trajectories import Trajectory
 
 __all__ = ["Run", "CHUNK", "position_errors", "cross_track_errors", "run_primitive",
            "run_trajectory", "primitive", "primitive_inputs", "open_loop_commands",
-           "required_steering", "check_steering",
+           "required_steering", "check_steering", "tabulated_commands",
            "monte_carlo", "monte_carlo_errors", "MonteCarloErrors", "misalignment_names",
            "misalignment_draws", "error_statistics", "available_memory", "csv_text",
            "steering_limits", "MODELS", "model_robot", "model_name", "model_label", "Engine",
@@ -366,7 +366,7 @@ def run_trajectory_in(engine: EngineFactory, model: KinematicModel, module: Modu
     command_params = params if command_params is None else command_params
     trajectory = commanded_trajectory(model, module, trajectory, command_params)
     check_steering(model, module, trajectory, command_params)
-    commands = _tabulated(open_loop_commands(module, trajectory, command_params), dt,
+    commands = tabulated_commands(open_loop_commands(module, trajectory, command_params), dt,
                           step_count(dt, trajectory.duration))
     q0, _ = trajectory.state(0.0)
     sim = engine(model, params, command_params)
@@ -376,8 +376,8 @@ def run_trajectory_in(engine: EngineFactory, model: KinematicModel, module: Modu
     return Run(times, poses, reference)
 
 
-def _tabulated(commands: Callable[[np.ndarray], np.ndarray], dt: float, steps: int
-               ) -> Callable[[float], np.ndarray]:
+def tabulated_commands(commands: Callable[[np.ndarray], np.ndarray], dt: float, steps: int
+                       ) -> Callable[[float], np.ndarray]:
     """``commands`` evaluated once on the whole grid t_k = k dt, k < ``steps`` (one vectorised
     call: a physics run asks for u(t_k) at every tick, and the IK's Python per call cost
     several times MuJoCo's steps for a small robot), looked up by the tick's time."""
