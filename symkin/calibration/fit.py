@@ -33,10 +33,12 @@ from symkin.calibration.odometry import Odometry, integrate
 from symkin.calibration.smoother import RunFit, smooth
 from symkin.calibration.squares import UmbmarkCheck, umbmark_check
 from symkin.calibration.unknowns import (
+    LIKELY_CAUSES,
     TIME_OFFSET,
     Unknown,
     calibration_key,
     default_unknowns,
+    far_from_nominal,
     nominal_radii,
     resolve_unknowns,
 )
@@ -184,8 +186,17 @@ def calibrate(model: KinematicModel, log: Log, options: Options = Options(),
                           "--max-offset")
     run = None
     if options.fit == "run":
-        run = smooth(odo, [u.name for u in kept], values, sigma,
-                     robust=options.huber is not None)
+        try:
+            run = smooth(odo, [u.name for u in kept], values, sigma,
+                         robust=options.huber is not None)
+        except SymkinError:  # singular: name what the windowed fit found, if it is absurd
+            far = far_from_nominal(kept, values, {u.name: calibration_key(robot, u)
+                                                  for u in kept})
+            if not far:
+                raise
+            raise SymkinError(f"{log.source}: the windowed fit ends far from any tolerance "
+                              f"({', '.join(far)}) and the whole-run fit cannot start from "
+                              f"there: {LIKELY_CAUSES}") from None
         values.update(run.values)
         cov = run.covariance
     stderr = {u.name: float(math.sqrt(max(cov[k, k], 0.0))) for k, u in enumerate(kept)}

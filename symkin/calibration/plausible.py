@@ -1,8 +1,9 @@
 """Whether a calibration's result is believable, and the likely cause when it is not: a
 wrong ``--counts-per-rev`` (the radii come out scaled by the ratio of the true to the given
 counts), angles in degrees read as radians, wheels in the wrong order or turning the wrong
-way (a radius that is not positive), or a calibrated model that fits the log worse than the
-nominal one; and whether its standard errors mean what they say: not from a handful of
+way (a radius that is not positive), a length or tracked body beyond any tolerance (the wheel
+order, the angles' units, the streams' clocks), or a calibrated model that fits the log worse
+than the nominal one; and whether its standard errors mean what they say: not from a handful of
 windows, not from residuals far below any sensor's noise (a noise-free log), not from a log
 sampled more coarsely than its windows, not from speeds held between updates. Each finding
 is one line; ``calibrate`` prints them as warnings."""
@@ -15,6 +16,7 @@ import numpy as np
 
 from symkin.calibration.fit import Calibration
 from symkin.calibration.log import Log
+from symkin.calibration.unknowns import LIKELY_CAUSES, far_from_nominal
 
 __all__ = ["implausible", "FAR"]
 
@@ -110,6 +112,13 @@ def implausible(cal: Calibration, counts_per_rev: float | None = None,
             names = ", ".join(cal.keys.get(u.name, u.name) for u in radii)
             out.append(f"the radii came out {ratio:.3g} x nominal ({names}): "
                        f"{_scale_cause(ratio, counts_per_rev)}")
+    # radii scaled alike have their own cause above
+    scaled = bool(radii) and not bad and abs(sum(cal.estimate[u.name] / u.nominal
+                                                for u in radii) / len(radii) - 1) > FAR
+    far = far_from_nominal([u for u in cal.unknowns if not (scaled and u.kind == "radius")],
+                           cal.estimate, cal.keys)
+    if far and not bad:
+        out.append(f"{', '.join(far)}: far beyond any tolerance: {LIKELY_CAUSES}")
     before, after = cal.before.path_error(cal.reference), cal.after.path_error(cal.reference)
     if after[0] > before[0] * 1.05:
         out.append(f"the calibrated model dead-reckons the log worse than the nominal one (RMS "

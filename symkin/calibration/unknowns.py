@@ -20,7 +20,7 @@ from symkin.description.schema import LATERAL_WEIGHT, Robot
 from symkin.errors import SymkinError
 
 __all__ = ["Unknown", "TIME_OFFSET", "BODY", "default_unknowns", "resolve_unknowns",
-           "nominal_radii", "calibration_key"]
+           "nominal_radii", "calibration_key", "far_from_nominal", "ABSURD", "LIKELY_CAUSES"]
 
 TIME_OFFSET = "time_offset"
 ANGLE_SCALE = math.radians(1.0)  # the size of a misalignment worth finding, rad
@@ -36,6 +36,12 @@ _PRECEDENCE = {"time_offset": 0, "radius": 1, "parameter": 2, "misalignment": 3,
 # what the log's poses are of, not a property of the robot's kinematics
 BODY = ("body_x", "body_y", "body_yaw")
 BODY_SCALE = 0.01  # m: the size of a marker offset worth finding
+# a length or radius beyond this factor of its nominal value (or not positive), a tracked body
+# farther from the base than this factor of the robot's largest length: no tolerance, an error
+ABSURD = 2.0
+LIKELY_CAUSES = ("are the wheel columns in the robot's wheel order (swapped wheels turn the "
+                 "robot the other way), the wheel angles in radians at the right counts per "
+                 "revolution, and the wheel and pose streams on one clock?")
 
 
 @dataclass(frozen=True)
@@ -167,3 +173,28 @@ def calibration_key(robot: Robot, unknown: Unknown) -> str:
         if len(users) == 1 and not in_geometry:
             return radius.name
     return unknown.name
+
+
+def far_from_nominal(unknowns: list[Unknown], estimate: dict[str, float],
+                     keys: dict[str, str] | None = None) -> list[str]:
+    """The estimates no tolerance explains, each as "name value m (nominal value m)": a radius
+    or length not positive or beyond ``ABSURD`` times its nominal value, a tracked body
+    (``BODY``) farther from the base than ``ABSURD`` times the largest nominal length."""
+    keys = keys or {}
+    lengths = [u.nominal for u in unknowns if u.unit == "m" and u.kind in ("radius",
+                                                                            "parameter")]
+    size = max(lengths, default=0.0)
+    out = []
+    for u in unknowns:
+        value = estimate[u.name]
+        if u.unit != "m" or not math.isfinite(value):
+            continue
+        if u.kind in ("radius", "parameter") and u.nominal > 0:
+            far = not (u.nominal / ABSURD <= value <= ABSURD * u.nominal)
+        elif u.kind == "extrinsic" and size > 0:
+            far = abs(value) > ABSURD * size
+        else:
+            far = False
+        if far:
+            out.append(f"{keys.get(u.name, u.name)} {value:.6g} m (nominal {u.nominal:g} m)")
+    return out

@@ -435,3 +435,27 @@ def test_wheel_speeds_held_between_updates_are_said_to_be(tmp_path, capsys):
     code, _, err = _run(capsys, ["calibrate", "diffdrive", str(tmp_path / "fresh.csv"),
                                  "--time-offset", "0", "-q"])
     assert code == 0 and "repeat the previous sample" not in err, err
+
+
+def test_swapped_wheel_columns_are_named_as_the_likely_cause(tmp_path, capsys, diffdrive_log):
+    """The left and right wheel columns swapped: the robot seems to turn the other way, the
+    windowed fit lands kilometres from nominal and the whole run cannot start there; one line
+    (exit 2) names the estimates and the wheel order; --fit windows warns the same."""
+    _, log = diffdrive_log
+    swapped = tmp_path / "swapped.csv"
+    rows = ["t,phi_left,phi_right,x,y,theta"]
+    rows += [",".join(f"{v:.12g}" for v in (log.wheels.time[k], *log.wheels.values[k][::-1],
+                                             *log.pose.pose[k]))
+             for k in range(log.wheels.time.size)]
+    swapped.write_text("\n".join(rows) + "\n")
+    code, stdout, err = _run(capsys, ["calibrate", "diffdrive", str(swapped), "-q"])
+    assert code == 2 and stdout == ""
+    (line,) = err.strip().splitlines()
+    assert line.startswith(f"symkin: error: {swapped}: the windowed fit ends far from any "
+                           "tolerance (")
+    assert "in the robot's wheel order" in line and "L " in line
+    code, _, err = _run(capsys, ["calibrate", "diffdrive", str(swapped), "--fit", "windows",
+                                 "-q"])
+    assert code == 0
+    (warning,) = [x for x in err.splitlines() if "far beyond any tolerance" in x]
+    assert "in the robot's wheel order" in warning
