@@ -74,19 +74,42 @@ def model_quantities(model):
     return out
 
 
-def check_parse_back(model, text, keys=None):
-    """Every marked display of the LaTeX ``text`` checked by ``symkin verify-doc`` against
-    ``model`` (the document must state every model quantity once, each ok); returns the
-    number of entries of the equations ``keys`` (default: all)."""
+def _only(text: str, kinds: set[str]) -> str:
+    """The document with only its nominal (delta=0) displays of ``kinds`` marked, with the
+    defines just before each (everything before the first marker kept)."""
+    lines = text.splitlines(keepends=True)
+    starts = [i for i, line in enumerate(lines) if line.startswith("% symkin: ")]
+    kept, pending = lines[:starts[0]], []
+    for a, b in zip(starts, starts[1:] + [len(lines)]):
+        kind, *options = lines[a].split()[3:]
+        if kind == "define":
+            pending.append(lines[a:b])
+        elif kind in kinds and options == ["delta=0"]:
+            kept += [line for block in pending for line in block] + lines[a:b]
+            pending = []
+        else:
+            pending = []
+    return "".join(kept)
+
+
+def check_parse_back(model, text, keys=None, only=None):
+    """Every marked display of the LaTeX ``text`` (``only``: those of these kinds at delta=0)
+    checked by ``symkin verify-doc`` against ``model`` (the document must state every model
+    quantity once, each ok); returns the number of entries of the equations ``keys``
+    (default: all)."""
     from symkin.verify.doc_check import verify_document
 
     equations, _ = parse_displays(model, text)
     assert set(equations) == set(model_quantities(model))
+    if only is not None:
+        text = _only(text, only)
+        assert {key for key, _ in parse_displays(model, text)[0].items()} == set(only)
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / f"{model.robot.name}.tex"
         path.write_text(text, encoding="utf-8")
         results, _ = verify_document(path, lambda name: model.robot, lambda robot: model)
     assert [(r.line, r.detail) for r in results if r.status != "ok"] == []
+    assert len(results) >= len(parse_displays(model, text)[0])  # each equation checked
     entries = 0
     for key, (_, body) in equations.items():
         if keys is None or key in keys:
@@ -202,8 +225,9 @@ def test_latex_of_uneven_and_many_wheel_omnis_is_bounded_and_right(tmp_path, mon
             ((_, text),) = latex.render(model)
             elapsed = time.perf_counter() - start
         assert elapsed < 30.0, (name, elapsed)  # hang guard: the regression was > 60 s
-        assert check_parse_back(model, text, keys={"J", "jsharp"}) >= 2 * 3 * len(
-            angles)
+        # J and J# at scale (every display of every preset: the test above)
+        assert check_parse_back(model, text, keys={"J", "jsharp"},
+                                only={"J", "jsharp"}) >= 2 * 3 * len(angles)
         assert "e-3" not in text.split(f"% symkin: {name} J\n")[0]  # no float noise
 
 
