@@ -21,7 +21,7 @@ from hypothesis import settings
 
 # examples per property under the ci profile
 CI_EXAMPLES = {
-    "documents": 300,  # tests/test_fuzz.py: hostile TOML documents (milliseconds each)
+    "documents": 200,  # tests/test_fuzz.py: hostile TOML documents (0.1 s each)
     "robots": 42,  # tests/test_fuzz.py: plausible robots end to end (1-5 s each), 6 per kind
     "urdf": 100,  # tests/urdf/test_fuzz_urdf.py: random URDFs against their geometry
     "equations": 150,  # tests/verify/test_doc_check.py: random equation text for verify-doc

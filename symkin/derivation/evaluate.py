@@ -21,7 +21,7 @@ import sympy as sp
 if TYPE_CHECKING:
     import numpy as np
 
-__all__ = ["evaluate_exprs", "numeric_matrix", "numeric_rows", "GUARD"]
+__all__ = ["evaluate_exprs", "numeric_matrix", "numeric_rows", "GUARD", "FloatProgram"]
 
 GUARD = 30  # extra decimal digits of working precision
 
@@ -168,3 +168,72 @@ def numeric_rows(matrix: sp.MatrixBase, values: Mapping[sp.Basic, object],
     flat = _floats(matrix, values, digits)
     cols = matrix.shape[1]
     return [flat[i:i + cols] for i in range(0, len(flat), cols)]
+
+
+_FLOAT_FUNCTIONS = {sp.sin: math.sin, sp.cos: math.cos, sp.tan: math.tan,
+                    sp.atan: math.atan, sp.atan2: math.atan2, sp.exp: math.exp,
+                    sp.log: math.log, sp.Abs: abs}
+
+
+class FloatProgram:
+    """``expr`` as a list of float64 operations over its distinct nodes (post-order), for an
+    expression evaluated at many points where float64 is enough (a steering servo's angle at
+    every physics tick): about a tenth of the mpmath walk's time, and no code generated from
+    the expression. ``FloatProgram.of`` gives None for an expression with a node it does not
+    know (Add, Mul, Pow, numbers, ``inputs`` and the functions of ``_FLOAT_FUNCTIONS``)."""
+
+    def __init__(self, ops: list[tuple], size: int) -> None:
+        self._ops, self._size = ops, size
+
+    @staticmethod
+    def of(expr: sp.Basic, inputs: list[sp.Symbol]) -> FloatProgram | None:
+        slot: dict[sp.Basic, int] = {}
+        ops: list[tuple] = []
+        stack = [(sp.sympify(expr), False)]
+        while stack:
+            node, ready = stack.pop()
+            if node in slot:
+                continue
+            if node in inputs:
+                op: tuple = ("input", inputs.index(node))
+            elif node.is_Number or node.is_NumberSymbol:
+                value = complex(node.evalf(20))
+                if value.imag:
+                    return None
+                op = ("const", value.real)
+            elif not ready:
+                stack.append((node, True))
+                stack.extend((a, False) for a in node.args if a not in slot)
+                continue
+            elif node.is_Add or node.is_Mul or node.is_Pow or node.func in _FLOAT_FUNCTIONS:
+                kind = "add" if node.is_Add else "mul" if node.is_Mul else "pow" \
+                    if node.is_Pow else _FLOAT_FUNCTIONS[node.func]
+                op = (kind, tuple(slot[a] for a in node.args))
+            else:
+                return None
+            slot[node] = len(ops)
+            ops.append(op)
+        return FloatProgram(ops, len(ops))
+
+    def __call__(self, values: tuple[float, ...]) -> float:
+        """The value at ``values`` (the inputs' order); NaN where it is not a real number."""
+        regs = [0.0] * self._size
+        try:
+            for k, (kind, arg) in enumerate(self._ops):
+                if kind == "input":
+                    regs[k] = values[arg]
+                elif kind == "const":
+                    regs[k] = arg
+                elif kind == "add":
+                    regs[k] = math.fsum(regs[a] for a in arg)
+                elif kind == "mul":
+                    regs[k] = math.prod(regs[a] for a in arg)
+                elif kind == "pow":
+                    regs[k] = regs[arg[0]] ** regs[arg[1]]
+                else:
+                    regs[k] = kind(*(regs[a] for a in arg))
+                if isinstance(regs[k], complex):
+                    return math.nan
+        except (ZeroDivisionError, ValueError, OverflowError):
+            return math.nan
+        return float(regs[-1])

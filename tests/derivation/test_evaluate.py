@@ -2,9 +2,10 @@ import math
 
 import mpmath
 import numpy as np
+import pytest
 import sympy as sp
 
-from symkin.derivation.evaluate import evaluate_exprs, numeric_matrix
+from symkin.derivation.evaluate import FloatProgram, evaluate_exprs, numeric_matrix
 
 x, y = sp.symbols("x y", real=True)
 
@@ -38,3 +39,26 @@ def test_numeric_matrix_is_nan_where_the_model_leaves_the_reals():
     assert values.shape == (2, 2) and values[0, 0] == 2.0 and values[1, 0] == -1.0
     assert math.isnan(values[0, 1]) and values[1, 1] == 4.0
     assert np.isnan(numeric_matrix(sp.Matrix([[1 / (x - 4)]]), {x: 4})).all()
+
+
+def test_float_programs_agree_with_the_mpmath_walk():
+    """A FloatProgram (float64, a list of operations) against the 30-digit walk: an exact
+    Ackermann coupling, powers, every function it knows; NaN where the value is not real or
+    not defined; None for a node it does not know."""
+    d, a, b = sp.symbols("delta a b", real=True)
+    L, W = sp.Rational(7, 3), sp.Float("1.25")
+    exprs = [sp.atan(L * sp.tan(d) / (L - W / 2 * sp.tan(d))),
+             sp.sqrt(a**2 + b**2) - sp.cos(a) * sp.sin(b) / (1 + sp.exp(-a)),
+             sp.atan2(b, a) + sp.log(1 + a**2) - sp.Abs(b) ** sp.Rational(3, 2) + sp.pi]
+    rng = np.random.default_rng(3)
+    for expr in exprs:
+        inputs = sorted(expr.free_symbols, key=str)
+        program = FloatProgram.of(expr, inputs)
+        assert program is not None
+        for point in rng.uniform(-1.2, 1.2, (50, len(inputs))):
+            (exact,) = evaluate_exprs([(None, expr)], dict(zip(inputs, point)), 17)
+            assert program(tuple(point)) == pytest.approx(float(exact), rel=1e-13, abs=1e-14)
+    assert math.isnan(FloatProgram.of(sp.sqrt(a), [a])((-1.0,)))
+    assert math.isnan(FloatProgram.of(1 / a, [a])((0.0,)))
+    assert FloatProgram.of(sp.Piecewise((a, a > 0), (0, True)), [a]) is None
+    assert FloatProgram.of(sp.gamma(a), [a]) is None

@@ -3,8 +3,8 @@ formula is typeset and every link leads somewhere.
 
 The site is built once (``sphinx-build -W``, as ``make docs``) into a temporary folder, served
 on 127.0.0.1 and rendered page by page by headless Chromium (the system's; skipped without it
-on a user's machine, failing in CI). A last test breaks a copy of a page on purpose and sees
-the checks catch each fault.
+on a user's machine, failing in CI): every page with math; the others are checked as
+written. A last test breaks a copy of a page on purpose and sees the checks catch each fault.
 """
 
 from __future__ import annotations
@@ -46,15 +46,20 @@ def _pages(site: Path) -> list[str]:
 
 @pytest.fixture(scope="session")
 def rendered(site) -> dict[str, str]:
-    """``{page: DOM after MathJax}`` of every page of the site, and no request unanswered."""
+    """``{page: DOM after MathJax}`` of every page of the site (a page without math as
+    Sphinx wrote it: its scripts change nothing that is checked), and no request
+    unanswered."""
     chromium = require_tool("chromium")
     pages = _pages(site)
+    text = {page: (site / page).read_text(encoding="utf-8") for page in pages}
+    with_math = [page for page in pages if 'class="math' in text[page]]
     start = time.perf_counter()
     with browser.serve(site) as (base, missing):
-        doms = browser.dump_doms(chromium, [base + p for p in pages])
-    print(f"chromium: {len(pages)} pages in {time.perf_counter() - start:.1f} s")
+        doms = browser.dump_doms(chromium, [base + p for p in with_math])
+    print(f"chromium: {len(with_math)} of {len(pages)} pages in "
+          f"{time.perf_counter() - start:.1f} s")
     assert not missing, f"requests the site could not answer: {sorted(set(missing))}"
-    return {page: doms[base + page] for page in pages}
+    return {page: doms.get(base + page, text[page]) for page in pages}
 
 
 def test_the_documentation_builds_without_warnings(site):

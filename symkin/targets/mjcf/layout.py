@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from symkin.derivation.evaluate import evaluate_exprs
+from symkin.derivation.evaluate import FloatProgram, evaluate_exprs
 from symkin.derivation.wheels import plane_angle
 from symkin.description.schema import Robot, Wheel, WheelType
 from symkin.errors import SymkinError
@@ -87,8 +87,8 @@ class Steering:
     """The steered wheels' angles (rad, in ``robot.steered``'s order) from the steering
     inputs (rad, in ``robot.steer_inputs``' order) at parameter ``values`` (symbol -> float):
     an independently steered wheel's angle is its input, a coupled wheel's its coupling
-    expression, evaluated numerically (``derivation.evaluate``: no code is generated from
-    the description's text)."""
+    expression, evaluated numerically (``derivation.evaluate``: in float64 by a
+    ``FloatProgram``, else in mpmath; no code is generated from the description's text)."""
 
     def __init__(self, robot: Robot, values: Mapping[sp.Symbol, float]) -> None:
         self.inputs = robot.steer_inputs
@@ -105,6 +105,10 @@ class Steering:
                 self._direct.append(None)
                 self._exprs.append(sp.sympify(w.coupling).xreplace(numbers))
         self._cache: tuple[tuple[float, ...], np.ndarray] | None = None
+        # float64 programs of the couplings (a servo's angle at every physics tick); None:
+        # one has a node they do not know, so mpmath evaluates them all
+        programs = [FloatProgram.of(e, list(self.inputs)) for e in self._exprs if e is not None]
+        self._programs = programs if all(p is not None for p in programs) else None
 
     def angles(self, inputs) -> np.ndarray:
         """The wheels' steering angles (n_steered,) at the steering inputs (rad)."""
@@ -115,9 +119,12 @@ class Steering:
         if self._cache is not None and self._cache[0] == key:
             return self._cache[1].copy()
         env = dict(zip(self.inputs, key))
-        coupled = [(None, e) for e in self._exprs if e is not None]
-        values = iter(evaluate_exprs(coupled, env, 17) if coupled else [])
-        out = np.array([key[i] if i is not None else _real(next(values))
+        if self._programs is not None:
+            values = iter([program(key) for program in self._programs])
+        else:
+            coupled = [(None, e) for e in self._exprs if e is not None]
+            values = iter([_real(v) for v in evaluate_exprs(coupled, env, 17)])
+        out = np.array([key[i] if i is not None else next(values)
                         for i in self._direct], dtype=float)
         if not np.all(np.isfinite(out)):
             wheel = self._names[int(np.flatnonzero(~np.isfinite(out))[0])]
@@ -137,8 +144,11 @@ def _real(value) -> float:
 def _reach(expr: sp.Expr, inputs: list[sp.Symbol], limits: list[float]) -> float:
     """The largest |expr| over the box |input_i| <= limit_i: a grid over the box (its
     corners included), refined around the best sample by golden sections for one input."""
+    program = FloatProgram.of(expr, list(inputs))
+
     def value(point) -> float:
-        v = _real(evaluate_exprs([(None, expr)], dict(zip(inputs, point)), 17)[0])
+        v = program(tuple(point)) if program is not None else _real(
+            evaluate_exprs([(None, expr)], dict(zip(inputs, point)), 17)[0])
         return abs(v) if math.isfinite(v) else -math.inf
 
     if len(inputs) == 1:
