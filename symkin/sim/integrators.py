@@ -66,7 +66,7 @@ def poses_over_time(module: ModuleType, q0: np.ndarray,
 
 
 _BLOCK = 256  # steps per fk_local call at most ...
-_ELEMENTS = 2**18  # ... and at most this many poses per block (2 MB per array of them)
+_ELEMENTS = 2**16  # ... and at most this many poses per block (1.5 MB per pose array)
 
 
 def _block_commands(commands: Callable, times: np.ndarray, shape: tuple[int, ...]
