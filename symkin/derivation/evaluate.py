@@ -197,7 +197,10 @@ class FloatProgram:
             if node in inputs:
                 op: tuple = ("input", inputs.index(node))
             elif node.is_Number or node.is_NumberSymbol:
-                value = complex(node.evalf(20))
+                try:
+                    value = complex(node.evalf(20))
+                except (TypeError, ValueError):  # zoo, an infinity without a direction
+                    return None
                 if value.imag:
                     return None
                 op = ("const", value.real)

@@ -62,3 +62,4 @@ def test_float_programs_agree_with_the_mpmath_walk():
     assert math.isnan(FloatProgram.of(1 / a, [a])((0.0,)))
     assert FloatProgram.of(sp.Piecewise((a, a > 0), (0, True)), [a]) is None
     assert FloatProgram.of(sp.gamma(a), [a]) is None
+    assert FloatProgram.of(a + sp.zoo, [a]) is None
