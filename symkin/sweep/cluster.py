@@ -81,12 +81,14 @@ def open_cluster(workers: int | None = None, scheduler: str | None = None,
         finally:
             client.close()
         return
-    # the workers' log lines (startup, shutdown) are not the run's output; they start with
-    # SIGINT ignored (a disposition a new process inherits), so that a Ctrl-C, which the
-    # terminal sends to the whole process group, reaches the client alone: it cancels the
-    # tasks and closes the cluster, instead of every worker printing a traceback
-    # (and without the statistical profiler, which samples every task's stack: 10 % of a
-    # MuJoCo run's time)
+    # the workers' log lines (startup, shutdown, and the error a worker logs when its
+    # heartbeat meets the scheduler already closed by an interrupt) are not the run's
+    # output: a task's failure reaches the client through its future (run_tasks names it).
+    # They start with SIGINT ignored (a disposition a new process inherits), so that a
+    # Ctrl-C, which the terminal sends to the whole process group, reaches the client alone:
+    # it cancels the tasks and closes the cluster, instead of every worker printing a
+    # traceback (and without the statistical profiler, which samples every task's stack:
+    # 10 % of a MuJoCo run's time)
     import dask
 
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -96,7 +98,7 @@ def open_cluster(workers: int | None = None, scheduler: str | None = None,
                 n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                 processes=True, host="127.0.0.1",
                 dashboard_address="127.0.0.1:0",  # a free port, not 8787's
-                silence_logs=logging.ERROR)
+                silence_logs=logging.CRITICAL)
     finally:
         signal.signal(signal.SIGINT, previous)
     try:
