@@ -72,7 +72,7 @@ class Square:
 
 @dataclass(frozen=True)
 class DiffDrive:
-    """A differential drive's geometry at some parameter values: ``left``, ``right`` the
+    """A differential drive's geometry at its nominal parameters: ``left``, ``right`` the
     indices of its wheels in ``robot.driven``, ``track`` m (the distance between them);
     ``track_parameter`` the one parameter the track is proportional to (None: none is)."""
 
@@ -115,15 +115,14 @@ def _ik(module: ModuleType, params: np.ndarray, xi: tuple[float, float, float]) 
         return np.array(ik(np.array(xi, dtype=float), params), dtype=float).ravel()
 
 
-def differential_drive(model: KinematicModel, module: ModuleType,
-                       values: dict[str, float] | None = None) -> DiffDrive | None:
-    """The model as a differential drive at ``values`` (default: the nominal parameters),
-    from its generated CasADi ``module``'s inverse kinematics (tangential wheel speeds): two
+def differential_drive(model: KinematicModel, module: ModuleType) -> DiffDrive | None:
+    """The model as a differential drive at its nominal parameters, from its generated CasADi
+    ``module``'s inverse kinematics (tangential wheel speeds): two
     driven wheels, no steering, u = (vx - track/2 omega, vx + track/2 omega) and blind to
     vy; None for any other robot."""
     if len(model.robot.driven) != 2 or model.steers or model.wheel_speed != "tangential":
         return None
-    params = _params(module, dict(values or {}))
+    params = _params(module, {})
     forward, sideways, turn = (_ik(module, params, xi) for xi in
                                ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)))
     if not (np.allclose(forward, 1.0, atol=1e-9) and np.allclose(sideways, 0.0, atol=1e-9)
