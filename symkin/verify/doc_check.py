@@ -57,7 +57,7 @@ from symkin.verify.doc_model import (
     prepare,
     sample_points,
 )
-from symkin.verify.doc_scan import Equation, Marker, scan
+from symkin.verify.doc_scan import KINDS, Equation, Marker, near_markers, scan
 from symkin.verify.doc_symbolic import symbolically_equal
 from symkin.verify.latex_math import Item, read_side
 from symkin.verify.latex_scalars import evaluate
@@ -67,17 +67,15 @@ __all__ = ["KINDS", "Result", "verify_document", "format_report", "POINTS", "TOL
 
 TOLERANCE = mpmath.mpf("1e-15")
 
-KINDS = ("J", "jsharp", "Sigma", "C1", "B", "ik", "fk", "fk_global", "ik_global", "dfdq",
-         "dfdu", "coupling", "effective_track", "define")
-
 
 @dataclass(frozen=True)
 class Result:
     """One marked equation: ``status`` "ok", "mismatch" or "unreadable"; ``detail`` says
-    how it was decided or what differs."""
+    how it was decided or what differs. A line that is almost a marker is a "warning" (no
+    marker)."""
 
     line: int
-    marker: Marker
+    marker: Marker | None
     status: str
     detail: str
 
@@ -332,7 +330,7 @@ def verify_document(path: Path, load: Callable[[str], Robot],
         raise SymkinError(f"{path}: cannot read the document ({exc})") from None
     equations = scan(path, text)
     robots: dict[str, RobotState] = {}
-    results: list[Result] = []
+    results = [Result(line, None, "warning", why) for line, why in near_markers(path, text)]
     for eq in equations:
         marker = eq.marker
         if marker is None:
@@ -373,7 +371,8 @@ def format_report(path: Path, results: list[Result], unmarked: list[Equation], m
                   robot: str | None) -> tuple[str, bool]:
     """The report's lines and whether the document passed (every marked equation ok and at
     least one marked)."""
-    lines = []
+    lines = [f"{path}:{r.line}: warning: {r.detail}" for r in results if r.marker is None]
+    results = [r for r in results if r.marker is not None]
     for r in results:
         word = {"ok": "ok", "mismatch": "MISMATCH", "unreadable": "UNREADABLE"}[r.status]
         lines.append(f"{path}:{r.line}: {word} [{r.marker.label}] {r.detail}")

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from symkin.verify.latex_scalars import parse_scalar
-from symkin.verify.latex_symbols import MAX_LENGTH, MathError, Spellings, split_top
+from symkin.verify.latex_symbols import MAX_DEPTH, MAX_LENGTH, MathError, Spellings, split_top
 
 __all__ = ["Item", "NAMED", "read_side"]
 
@@ -60,6 +60,7 @@ def read_side(text: str, spellings: Spellings, named: set[str]) -> list[Item]:
     document may use (J, jsharp, ...): a name the robot also uses as a symbol stays a symbol."""
     if len(text) > MAX_LENGTH:
         raise MathError(f"longer than {MAX_LENGTH} characters")
+    _check_depth(text)
     # bold for vectors and matrices (\mathbf{J}, \boldsymbol{\xi}) is the same quantity, and
     # SymPy's own matrix printing, \left[\begin{matrix} ... \end{matrix}\right], a matrix
     text = re.sub(r"\\(?:mathbf|boldsymbol|bm)\{([^{}]*)\}", r"\1", text)
@@ -146,6 +147,19 @@ def read_side(text: str, spellings: Spellings, named: set[str]) -> list[Item]:
     if not items:
         raise MathError("an empty side")
     return items
+
+
+def _check_depth(text: str) -> None:
+    """Refuse nesting beyond ``MAX_DEPTH`` in one pass: reading a parenthesis scans to its
+    end, so deep nesting would cost time quadratic in the length."""
+    depth = 0
+    for c in text:
+        if c in "{([":
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise MathError(f"braces or parentheses nested deeper than {MAX_DEPTH} levels")
+        elif c in "})]":
+            depth -= 1
 
 
 def _matrix_level(text: str, named: set[str]) -> bool:

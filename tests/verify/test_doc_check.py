@@ -109,7 +109,7 @@ def verify(tmp_path: Path, text: str, name: str = "doc.tex"):
 
 
 def statuses(results):
-    return [(r.line, r.marker.kind, r.status) for r in results]
+    return [(r.line, r.marker.kind if r.marker else None, r.status) for r in results]
 
 
 def test_the_papers_closed_forms_pass_in_latex(tmp_path):
@@ -317,10 +317,11 @@ def test_any_equation_is_checked_or_refused_never_a_crash(tokens, kind):
     text = f"% symkin: diffdrive {kind}\n\\[ {''.join(tokens)} \\]\n"
     path.write_text(text, encoding="utf-8")
     results, _ = verify_document(path, load_robot, _derived)
-    (result,) = results
-    event(result.status)
-    assert result.status in ("ok", "mismatch", "unreadable")
-    assert "\n" not in result.detail
+    assert results  # rows, columns and joins may make several equations of the block
+    for result in results:
+        event(result.status)
+        assert result.status in ("ok", "mismatch", "unreadable")
+        assert "\n" not in result.detail
 
 
 _MODELS: dict = {}
@@ -403,3 +404,106 @@ def test_long_equations_are_read_in_bounded_time(tmp_path):
     results, _ = verify(tmp_path, document(600))
     assert [r.status for r in results] == ["unreadable"]
     assert "\n" not in results[0].detail
+
+
+MECANUM_ROWS = [r"v_x - v_y - k\omega", r"v_x + v_y + k\omega", r"v_x + v_y - k\omega",
+                r"v_x - v_y + k\omega"]
+
+
+def _rows(wrong: int | None = None) -> list[str]:
+    rows = list(MECANUM_ROWS)
+    if wrong is not None:  # one sign flipped
+        rows[wrong] = rows[wrong].replace(r"- k\omega", r"+ k\omega") if r"- k" in \
+            rows[wrong] else rows[wrong].replace(r"+ k\omega", r"- k\omega")
+    return rows
+
+
+LAYOUTS = {
+    # Markdown $$ aligned $$, a ```math fence of aligned, LaTeX equation + split-like rows,
+    # gathered, rows without an environment, two on a line
+    "dollars.md": lambda rows: "<!-- symkin: mecanum ik delta=0 k=L+W -->\n$$\n"
+    "\\begin{aligned}\n" + " \\\\\n".join(f"v_{i + 1} &= {r}" for i, r in enumerate(rows))
+    + "\n\\end{aligned}\n$$\n",
+    "fence.md": lambda rows: "<!-- symkin: mecanum ik delta=0 k=L+W -->\n```math\n"
+    "\\begin{aligned}\n" + " \\\\\n".join(f"v_{i + 1} &= {r}" for i, r in enumerate(rows))
+    + "\n\\end{aligned}\n```\n",
+    "equation.tex": lambda rows: "% symkin: mecanum ik delta=0 k=L+W\n\\begin{equation}\n"
+    "\\begin{aligned}\n" + " \\\\\n".join(f"v_{i + 1} &= {r}" for i, r in enumerate(rows))
+    + "\n\\end{aligned}\n\\end{equation}\n",
+    "gathered.tex": lambda rows: "%% symkin: mecanum ik delta=0 k=L+W\n\\[\\begin{gathered}\n"
+    + " \\\\\n".join(f"v_{i + 1} = {r}" for i, r in enumerate(rows))
+    + "\n\\end{gathered}\\]\n",
+    "rows.md": lambda rows: "<!-- symkin: mecanum ik delta=0 k=L+W -->\n$$\n"
+    + " \\\\\n".join(f"v_{i + 1} = {r}" for i, r in enumerate(rows)) + "\n$$\n",
+    "quad.md": lambda rows: "<!-- symkin: mecanum ik delta=0 k=L+W -->\n$$\n"
+    f"v_1 = {rows[0]}, \\quad v_2 = {rows[1]},\n\\\\\nv_3 = {rows[2]} \\qquad v_4 = {rows[3]}"
+    "\n$$\n",
+}
+
+
+@pytest.mark.parametrize("name", sorted(LAYOUTS))
+def test_every_row_of_a_block_is_checked_and_an_error_found_on_its_line(tmp_path, name):
+    text = LAYOUTS[name](_rows())
+    results, _ = verify(tmp_path, text, name)
+    assert [r.status for r in results] == ["ok"] * 4, statuses(results)
+    for wrong in range(4):
+        text = LAYOUTS[name](_rows(wrong))
+        results, _ = verify(tmp_path, text, name)
+        bad = [r for r in results if r.status != "ok"]
+        assert [r.status for r in bad] == ["mismatch"], statuses(results)
+        line = text.splitlines()[bad[0].line - 1]
+        assert f"v_{wrong + 1} " in line, (name, wrong, line)
+
+
+def test_two_equations_joined_by_quad_are_two_not_one(tmp_path):
+    """The left side of one is never compared with the right side of the other."""
+    text = ("% symkin: diffdrive fk_global delta=0\n"
+            "\\[ \\dot{x} = \\frac{v_R + v_L}{2}\\cos\\theta, \\quad "
+            "\\dot{y} = \\frac{v_R + v_L}{2}\\sin\\theta, \\qquad "
+            "\\dot{\\theta} = \\frac{v_R - v_L}{L} \\]\n")
+    results, _ = verify(tmp_path, text)
+    assert [(r.line, r.status) for r in results] == [(2, "ok")] * 3, statuses(results)
+
+
+def test_marker_spellings_work_and_a_near_marker_is_warned(tmp_path, capsys):
+    """'%%' (what --help shows), '%' and '%%%' all mark; a document that mixes them checks
+    every row; a line that almost is a marker is warned, not skipped silently."""
+    text = ("%% symkin: mecanum ik delta=0 k=L+W\n"
+            f"\\[ v_1 = {MECANUM_ROWS[0]} \\]\n"
+            "% symkin: mecanum ik delta=0 k=L+W\n"
+            f"\\[ v_2 = {MECANUM_ROWS[1]} \\]\n"
+            "%%% symkin: mecanum ik delta=0 k=L+W\n"
+            f"\\[ v_3 = {MECANUM_ROWS[3]} \\]\n"   # wrong: wheel 4's row
+            "% symkin mecanum ik delta=0\n"
+            f"\\[ v_4 = {MECANUM_ROWS[3]} \\]\n")
+    results, unmarked = verify(tmp_path, text)
+    assert [(r.line, r.status) for r in results] == [
+        (7, "warning"), (2, "ok"), (4, "ok"), (6, "mismatch")]
+    report, passed = format_report(tmp_path / "doc.tex", results, unmarked, False, None)
+    assert not passed
+    assert report.splitlines()[0] == (
+        f"{tmp_path / 'doc.tex'}:7: warning: not a marker (no ':' after 'symkin'): write "
+        "'% symkin: ROBOT KIND [OPTIONS]'")
+
+
+def test_reading_is_linear_in_the_document(tmp_path):
+    """200,000 unmarked equations (3.8 MB) are scanned, and a 20 kB equation of nested
+    parentheses is refused, each far within the guard (measured: 3.4 s and 0.2 s CPU; the
+    guard is against the quadratic time of before, over 100 s and 31 s)."""
+    import time
+
+    many = tmp_path / "many.md"
+    many.write_text("".join(f"$x_{{{i}}} = {i}$ and $$y = {i}$$\n" for i in range(100_000)),
+                    encoding="utf-8")
+    start = time.process_time()
+    results, unmarked = verify_document(many, load_robot, derive)
+    assert results == [] and len(unmarked) == 200_000
+    assert unmarked[-1].line == 100_000 and unmarked[-1].text == "y = 99999"
+    assert time.process_time() - start < 30
+    nested = ("% symkin: diffdrive fk_global delta=0\n\\[ \\dot\\theta = "
+              + "(" * 9980 + "v_R" + ")" * 9980 + " \\]\n")
+    start = time.process_time()
+    results, _ = verify(tmp_path, nested)
+    assert [(r.status, r.detail) for r in results] == [
+        ("unreadable", "braces or parentheses nested deeper than 60 levels")]
+    assert time.process_time() - start < 5

@@ -105,3 +105,63 @@ def test_scalars_read_as_a_reader_would():
             assert sp.simplify(got.doit() - expected) == 0, text
     with pytest.raises(MathError, match="unknown symbol c"):
         parse_scalar("a c", names)
+
+
+def test_markers_with_any_number_of_percent_signs_and_inside_math():
+    tex = (
+        "%% symkin: omni3 J\n"                                  # 1
+        "\\[ J = 1 \\]\n"                                       # 2
+        "%%% symkin: omni3 ik delta=0\n"                        # 3
+        "\\begin{align}\n"                                      # 4
+        "  v_1 &= a \\\\\n"                                     # 5
+        "  % symkin: omni3 fk\n"                                # 6
+        "  \\omega &= b\n"                                      # 7
+        "\\end{align}\n"                                        # 8
+    )
+    assert [(line, kind) for line, _, _, kind in found("a.tex", tex)] == [
+        (2, "J"), (5, "ik"), (7, "fk")]
+    md = (
+        "%% symkin: omni3 J %%\n"                               # 1 (Obsidian's comment)
+        "$$J = 1$$\n"                                           # 2
+        "```math\n"                                             # 3
+        "% symkin: omni3 ik\n"                                  # 4
+        "v_1 = a % a comment\n"                                 # 5
+        "```\n"                                                 # 6
+        "`% symkin: omni3 fk` in code is not a marker: $x = 1$\n"  # 7
+    )
+    assert found("a.md", md) == [(2, "J = 1", True, "J"), (5, "v_1 = a", True, "ik"),
+                                 (7, "x = 1", False, None)]
+
+
+def test_a_block_of_rows_is_an_equation_a_row_each():
+    md = ("<!-- symkin: mecanum ik delta=0 -->\n"                # 1
+          "$$\\begin{aligned}\n"                                # 2
+          "v_1 &= v_x - v_y \\\\\n"                             # 3
+          "v_2 &= v_x + v_y, \\quad v_3 = v_x\n"                # 4
+          "\\end{aligned}$$\n")                                 # 5
+    assert [(line, text, kind) for line, text, _, kind in found("a.md", md)] == [
+        (3, "v_1 = v_x - v_y", "ik"), (4, "v_2 = v_x + v_y", "ik"), (4, "v_3 = v_x", "ik")]
+
+
+@pytest.mark.parametrize("name, line, says", [
+    ("a.tex", "% symkin mecanum ik", "no ':' after 'symkin'"),
+    ("a.tex", "% symkim: mecanum ik", "'symkim' is not 'symkin'"),
+    ("a.tex", "<!-- symkin: mecanum ik -->", "a '<!--' comment is not read here"),
+    ("a.md", "// symkin: mecanum ik", "a '//' comment is not read here"),
+    ("a.md", "<!-- Symkin: mecanum J -->", "'Symkin' is not 'symkin'"),
+])
+def test_a_line_that_almost_is_a_marker_is_named(name, line, says):
+    from symkin.verify.doc_scan import near_markers
+
+    text = f"intro\n{line}\n$$J = 1$$\n"
+    ((at, why),) = near_markers(Path(name), text)
+    assert at == 2 and says in why and "symkin: ROBOT KIND" in why
+
+
+@pytest.mark.parametrize("text", [
+    "# symkin notes\n", "% symkin is the tool we use\n", "% symkin: mecanum ik\n",
+    "<!-- symkin: mecanum ik -->\n"])
+def test_markers_and_prose_are_not_near_markers(text):
+    from symkin.verify.doc_scan import near_markers
+
+    assert near_markers(Path("a.md"), text) == []
