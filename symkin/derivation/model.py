@@ -5,7 +5,7 @@ xi = [vx, vy, omega] (m/s, m/s, rad/s), q_dot = R(theta) xi, inputs u = the driv
 tangential speeds r_i phi_dot_i (m/s; or phi_dot_i in rad/s on request) followed by the steering
 angles of steered wheels (rad).
 
-How misalignment enters: every wheel's plane angle is beta + delta. In the rolling rows (J) the
+How misalignment enters: every wheel's axle angle is beta + delta. In the rolling rows (J) the
 misalignment is always present. The admissible-motion basis Sigma is the null space of the
 sliding rows with fixed wheels at their nominal angle and steered wheels at their actual angle
 (steering + delta): exactly misaligned fixed wheels would over-constrain the body (a real robot

@@ -32,7 +32,7 @@ def sliding_row(wheel: Wheel, misaligned: bool = True, steer: sp.Expr | None = N
 
 
 def virtual_wheel(steering: SteeringInput) -> Wheel:
-    """The steered wheel whose angle a declared steering input is: at (x, y), its plane along
+    """The steered wheel whose angle a declared steering input is: at (x, y), rolling along
     the body x axis at angle 0, no misalignment, not driven (it exists only in the model)."""
     return Wheel(
         name=steering.name, type=WheelType.STEERED, label=steering.latex, x=steering.x,

@@ -96,7 +96,7 @@ def _wheel_problems(w: Wheel, where: str, values: Mapping[sp.Symbol, object]
                 ORIGIN_TOLERANCE:
             problems.append((f"{where}.x", "the wheel is at the origin, where beta (measured "
                              "from the line to the wheel) is undefined: write x = 0 and y = 0 "
-                             "(beta is then the absolute angle of the wheel plane), or give "
+                             "(beta is then the absolute angle of the axle), or give "
                              "alpha and l"))
     else:
         length, alpha = value_of("l", w.l), value_of("alpha", w.alpha)

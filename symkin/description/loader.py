@@ -389,7 +389,7 @@ def _parse_wheel(
         form = "cartesian"
     elif polar:
         alpha, length = fields.expression("alpha"), fields.expression("l")
-        # large exact trigonometry (cos(3 pi/20): nested radicals) as the plane angle's is
+        # large exact trigonometry (cos(3 pi/20): nested radicals) as the axle angle's is
         x, y = length * compact_constant(sp.cos(alpha)), length * compact_constant(sp.sin(alpha))
         form = "polar"
     else:

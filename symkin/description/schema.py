@@ -2,9 +2,9 @@
 
 All geometry is exact SymPy expressions over the declared parameter symbols. Conventions are
 those of Siegwart et al. (Introduction to Autonomous Mobile Robots, ch. 3): a wheel sits at
-polar position (l, alpha) in the body frame, beta is the wheel-plane angle relative to the line
-from the body origin to the wheel, gamma the roller angle of a Swedish wheel. The body frame has
-x forward, y left, angles counter-clockwise (REP-103).
+polar position (l, alpha) in the body frame, beta is the angle from the line (body origin to
+wheel centre) to the wheel's axle (docs/guide/conventions.md), gamma the roller angle of a
+Swedish wheel. The body frame has x forward, y left, angles counter-clockwise (REP-103).
 """
 
 from __future__ import annotations

@@ -94,7 +94,7 @@ def section(models: Models, robots: Robots, settings: PaperSettings, files: File
     md = ["## The robots (the paper's Figure 12 and Appendix A)", "",
           "The presets' geometry, every parameter at its nominal value (SI units). Wheel "
           "positions are contact points in the body frame (x forward, y left); alpha, beta "
-          "and gamma are the polar angle of the position, the wheel-plane angle and the "
+          "and gamma are the polar angle of the position, the axle angle and the "
           "roller angle (Siegwart's convention; framework.md). The misalignments are 0 "
           f"except in Section 5.3 (delta_left = {d_left:g} deg, delta_right = {d_right:g} deg) "
           "and in the Monte Carlo analysis.", "",

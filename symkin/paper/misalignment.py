@@ -74,7 +74,7 @@ def section(models: Models, modules: Modules, trajectory: Trajectory,
           "(exaggerated on purpose, as in the paper) in the simulated robot, and either "
           "modelled in the IK that computes the commands or neglected (nominal IK).", "",
           "**What misalignment means in the model.** A wheel's misalignment delta is added "
-          "to its wheel-plane angle, beta -> beta + delta (rad). A positive delta turns the "
+          "to its axle angle, beta -> beta + delta (rad). A positive delta turns the "
           "wheel counter-clockwise seen from above: with delta_L = "
           f"{math.degrees(d_left):+g} deg and delta_R = {math.degrees(d_right):+g} deg "
           f"{_pointing(d_left, d_right)} (Figure 15, right: nominal mounting dashed). The "

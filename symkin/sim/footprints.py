@@ -28,7 +28,7 @@ WHEEL_WIDTH = WIDTH_OF_RADIUS  # wheel width / radius when the description gives
 class WheelShape:
     """A wheel as drawn: a rectangle ``diameter`` x ``width`` (m) centred on the contact point
     (x, y) (m, body frame), its long side along the rolling direction ``heading`` (rad, from
-    body x: the plane angle alpha + beta + delta - pi/2, misalignment ``delta`` included,
+    body x: the axle direction alpha + beta + delta minus pi/2, misalignment ``delta`` included,
     steering angle 0)."""
 
     name: str
@@ -114,8 +114,8 @@ def footprint(model: KinematicModel, params: dict | None = None) -> Footprint:
     """The robot as drawn, from its layout at its nominal parameter values (``params``, name
     -> value in SI units, override them, misalignments included; ``physics.layout``, the
     geometry the MJCF model is built from): each wheel a rectangle of its diameter by its
-    width (``physics.width``, else WHEEL_WIDTH x its radius) at its contact point and plane
-    angle; the body around the wheels (see ``_body``)."""
+    width (``physics.width``, else WHEEL_WIDTH x its radius) at its contact point along its
+    rolling direction; the body around the wheels (see ``_body``)."""
     robot = model.robot
     defaults = robot.defaults()
     values = {p.symbol: float((params or {}).get(p.name, defaults[p.symbol]))

@@ -1,7 +1,7 @@
 """What every wheel kind has: its type name, the fields of its ``[[wheels]]`` table, the checks
 of its values, and its constraint rows (Siegwart et al., ch. 3).
 
-With the wheel at (x, y) = l (cos alpha, sin alpha) and its plane at the absolute angle
+With the wheel at (x, y) = l (cos alpha, sin alpha) and its axle at the absolute angle
 psi = alpha + beta (+ steering angle) (+ misalignment delta), the table of framework.md reads
 
     rolling (standard):  [ sin psi, -cos psi, -(x cos psi + y sin psi)] . xi = r phi_dot
@@ -108,7 +108,7 @@ class Steering:
 
 
 def plane_angle(wheel: WheelGeometry) -> sp.Expr:
-    """Nominal absolute angle psi0 = alpha + beta of the wheel plane (steer 0, delta 0), rad."""
+    """Nominal absolute angle psi0 = alpha + beta of the axle (steer 0, delta 0), rad."""
     return wheel.alpha + wheel.beta
 
 
@@ -185,7 +185,7 @@ class WheelKind:
     # ---- the constraint rows ----
 
     def shift(self, wheel: WheelGeometry, misaligned: bool, steer: sp.Expr | None) -> sp.Expr:
-        """The turn of the wheel plane from its nominal angle: the misalignment delta (if
+        """The turn of the axle from its nominal angle: the misalignment delta (if
         ``misaligned``), plus the steering angle of a steered wheel."""
         return wheel.delta if misaligned else sp.Integer(0)
 

@@ -77,7 +77,7 @@ def test_mecanum_geometry_and_rollers():
     positions = [(w.x, w.y) for w in robot.wheels]
     assert positions == [(L, W), (L, -W), (-L, W), (-L, -W)]
     assert [w.gamma for w in robot.wheels] == [-sp.pi / 4, sp.pi / 4, sp.pi / 4, -sp.pi / 4]
-    # beta = pi/2 - alpha: every wheel plane along the body x axis
+    # beta = pi/2 - alpha: every wheel rolls along the body x axis
     assert all(sp.simplify(w.alpha + w.beta - sp.pi / 2) == 0 for w in robot.wheels)
     assert all(w.type is WheelType.SWEDISH for w in robot.wheels)
 

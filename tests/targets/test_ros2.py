@@ -506,7 +506,7 @@ driven = true
 
 
 @pytest.mark.parametrize(("x", "beta", "fragment"), [
-    ("0", "0.05", "wheel left does not roll along the body x axis (its plane at 92.8648 deg"),
+    ("0", "0.05", "wheel left does not roll along the body x axis (its axle at 92.8648 deg"),
     ("0", "pi", "wheel left: a positive speed drives the robot backward"),
 ])
 def test_a_robot_that_is_not_what_the_controller_assumes_is_refused(tmp_path, x, beta,

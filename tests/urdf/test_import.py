@@ -89,7 +89,7 @@ def test_wheels_are_found_in_the_urdf_order_with_their_geometry(imported):
                 assert abs(numeric(w.radius, values) - e["radius"]) < TOLERANCE
             continue
         assert abs(numeric(w.radius, values) - e["radius"]) < TOLERANCE
-        # the plane angle: psi = alpha + beta + delta - pi/2 is the rolling direction, exact
+        # the rolling direction: psi = alpha + beta + delta - pi/2 (the axle's minus pi/2), exact
         # up to what the importer documents as rounding of the written rpy
         psi = numeric(w.alpha + w.beta + w.delta - sp_pi_2(), values)
         off = math.remainder(psi - _rolling(e), 2 * math.pi)

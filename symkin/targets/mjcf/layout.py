@@ -2,7 +2,7 @@
 ground, which way it rolls (misalignment included) and, for a robot whose wheels alone do not
 stand (a differential drive's two wheels on one axle), where frictionless supports go.
 
-Conventions (Siegwart et al.; the model's rows): a wheel's plane angle is
+Conventions (Siegwart et al.; the model's rows): a wheel's axle direction is
 psi = alpha + beta + delta (+ its steering angle); it rolls along d = (sin psi, -cos psi) for a
 positive wheel speed and spins about n = (cos psi, sin psi) (n = z x d: positive spin about n
 rolls it along d). A Swedish wheel's rollers do not slip along cos(gamma) d + sin(gamma) n at
@@ -43,7 +43,7 @@ class WheelLayout:
     type: WheelType
     position: tuple[float, float]  # contact point (steering axis of a steered wheel), m
     radius: float  # m
-    psi: float  # plane angle with misalignment, steering angle 0, rad
+    psi: float  # axle direction with misalignment, steering angle 0, rad
     gamma: float  # roller angle, rad (0 unless Swedish)
     driven: bool
     steer_limit: float | None  # the steering hinge's range |angle| <= steer_limit, rad

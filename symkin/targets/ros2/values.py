@@ -154,7 +154,7 @@ class _Values:
 
 @dataclass(frozen=True)
 class _Geometry:
-    """A wheel at the nominal values, misalignment 0, steering 0: position, plane angle psi
+    """A wheel at the nominal values, misalignment 0, steering 0: position, axle direction psi
     (positive speed moves the contact point along (sin psi, -cos psi)), radius, roller angle."""
 
     wheel: Wheel
@@ -190,12 +190,12 @@ def _rolls_forward(robot: Robot, g: _Geometry, what: str,
         backward = [h.wheel.name for h in (among or [g]) if _same_angle(h.psi, -math.pi / 2)]
         names = ", ".join(backward)
         raise _refuse(robot, f"wheel{'s' * (len(backward) > 1)} {names}: a positive speed "
-                      f"drives the robot backward (plane at {_deg(g.psi)}): {what} expects "
+                      f"drives the robot backward (axle at {_deg(g.psi)}): {what} expects "
                       "every wheel joint to drive it forward (add pi to beta, and turn the "
                       "URDF joint axis round)")
     at = " at zero steering" if g.wheel.kind.steers else ""
     raise _refuse(robot, f"wheel {g.wheel.name} does not roll along the body x axis{at} (its "
-                  f"plane at {_deg(g.psi)}, not 90 deg): not what {what} assumes")
+                  f"axle at {_deg(g.psi)}, not 90 deg): not what {what} assumes")
 
 
 def _joint(wheel: Wheel) -> str:
