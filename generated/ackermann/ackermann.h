@@ -581,9 +581,9 @@ static inline ACKERMANN_NONNULL int ackermann_dfdu(const ackermann_params_t *p, 
  *
  * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
  * independently steered wheel's its own input: the angle its steering joint is set to (the
- * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
- * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
- * against them, not the angles.
+ * axle at beta + angle + delta from the line to the wheel, the misalignment delta not
+ * commanded). Only the inputs have limits (a wheel with a steer_angle declares none), so the
+ * inputs are tested against them, not the angles.
  *
  * Operations: 0 (after CSE).
  */
@@ -1201,9 +1201,9 @@ static inline ACKERMANN_NONNULL int ackermann_dfdu_prepared(const ackermann_prep
  *
  * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
  * independently steered wheel's its own input: the angle its steering joint is set to (the
- * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
- * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
- * against them, not the angles.
+ * axle at beta + angle + delta from the line to the wheel, the misalignment delta not
+ * commanded). Only the inputs have limits (a wheel with a steer_angle declares none), so the
+ * inputs are tested against them, not the angles.
  *
  * Operations: 0 (after CSE).
  */

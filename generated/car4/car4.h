@@ -571,9 +571,9 @@ static inline CAR4_NONNULL int car4_dfdu(const car4_params_t *p, const CAR4_REAL
  *
  * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
  * independently steered wheel's its own input: the angle its steering joint is set to (the
- * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
- * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
- * against them, not the angles.
+ * axle at beta + angle + delta from the line to the wheel, the misalignment delta not
+ * commanded). Only the inputs have limits (a wheel with a steer_angle declares none), so the
+ * inputs are tested against them, not the angles.
  *
  * Operations: 11 (after CSE).
  */
@@ -1172,9 +1172,9 @@ static inline CAR4_NONNULL int car4_dfdu_prepared(const car4_prepared_t *pp, con
  *
  * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
  * independently steered wheel's its own input: the angle its steering joint is set to (the
- * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
- * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
- * against them, not the angles.
+ * axle at beta + angle + delta from the line to the wheel, the misalignment delta not
+ * commanded). Only the inputs have limits (a wheel with a steer_angle declares none), so the
+ * inputs are tested against them, not the angles.
  *
  * Operations: 10 (after CSE).
  */

@@ -730,9 +730,9 @@ def _build_wheel_angles(sym):
 
     A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
     independently steered wheel's its own input: the angle its steering joint is set to (the
-    wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
-    inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
-    against them, not the angles.
+    axle at beta + angle + delta from the line to the wheel, the misalignment delta not
+    commanded). Only the inputs have limits (a wheel with a steer_angle declares none), so
+    the inputs are tested against them, not the angles.
     """
     steering = sym.sym("steering", 4)  # steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
     params = sym.sym("params", N_PARAMS)
@@ -1305,9 +1305,9 @@ def _build_wheel_angles_prepared(sym):
 
     A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
     independently steered wheel's its own input: the angle its steering joint is set to (the
-    wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
-    inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
-    against them, not the angles.
+    axle at beta + angle + delta from the line to the wheel, the misalignment delta not
+    commanded). Only the inputs have limits (a wheel with a steer_angle declares none), so
+    the inputs are tested against them, not the angles.
     """
     steering = sym.sym("steering", 4)  # steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
     prepared = sym.sym("prepared", N_PREPARED)

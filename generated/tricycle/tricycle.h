@@ -506,9 +506,9 @@ static inline TRICYCLE_NONNULL int tricycle_dfdu(const tricycle_params_t *p, con
  *
  * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
  * independently steered wheel's its own input: the angle its steering joint is set to (the
- * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
- * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
- * against them, not the angles.
+ * axle at beta + angle + delta from the line to the wheel, the misalignment delta not
+ * commanded). Only the inputs have limits (a wheel with a steer_angle declares none), so the
+ * inputs are tested against them, not the angles.
  *
  * Operations: 0 (after CSE).
  */
@@ -1042,9 +1042,9 @@ static inline TRICYCLE_NONNULL int tricycle_dfdu_prepared(const tricycle_prepare
  *
  * A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an
  * independently steered wheel's its own input: the angle its steering joint is set to (the
- * wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the
- * inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested
- * against them, not the angles.
+ * axle at beta + angle + delta from the line to the wheel, the misalignment delta not
+ * commanded). Only the inputs have limits (a wheel with a steer_angle declares none), so the
+ * inputs are tested against them, not the angles.
  *
  * Operations: 0 (after CSE).
  */

@@ -20,8 +20,9 @@ NumPy as a required keyword after ``params``, in C as the argument after the par
 ``wheel_angles`` takes them first (as ``ik_local`` takes the twist) and returns the steering
 angle of every steered wheel, in the description's order: a coupled wheel's ``steer_angle``
 (e.g. exact Ackermann), an independently steered wheel's own input. It is the angle its
-steering joint is set to (the wheel plane at beta + angle + delta: the mounting misalignment
-delta is not commanded). Robots without steered wheels have no such function.
+steering joint is set to (the axle at beta + angle + delta from the line to the wheel: the
+mounting misalignment delta is not commanded). Robots without steered wheels have no such
+function.
 Robots with ``inverse = "contact"`` (derivation.contact_inverse): the IK is u = K^+ xi, the
 Moore-Penrose inverse of the contact FK xi = K u; where K has rank < 3 the IK functions are
 marked ``unachievable`` (the targets report a twist FK(IK(xi)) misses). With steering inputs
@@ -52,9 +53,9 @@ _TWIST_NAMES = ("vx", "vy", "omega")
 _WHEEL_ANGLES_NOTE = (
     "A coupled wheel's angle is its steer_angle of the inputs (e.g. exact Ackermann), an "
     "independently steered wheel's its own input: the angle its steering joint is set to (the "
-    "wheel plane at beta + angle + delta, the misalignment delta not commanded). Only the "
-    "inputs have limits (a wheel with a steer_angle declares none), so the inputs are tested "
-    "against them, not the angles.")
+    "axle at beta + angle + delta from the line to the wheel, the misalignment delta not "
+    "commanded). Only the inputs have limits (a wheel with a steer_angle declares none), so "
+    "the inputs are tested against them, not the angles.")
 _POSE_DOT_UNITS = ("m/s", "m/s", "rad/s")
 _WHEEL_SPEEDS_NOTE = (
     "The one place encoder rates become wheel speeds: each rate times its wheel's radius "
