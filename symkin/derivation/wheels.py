@@ -10,9 +10,9 @@ from __future__ import annotations
 import sympy as sp
 
 from symkin.description.schema import SteeringInput, Wheel, WheelType
-from symkin.wheels import plane_angle  # physics.layout reads it here (re-export)
+from symkin.wheels import axle_angle  # physics.layout reads it here (re-export)
 
-__all__ = ["plane_angle", "rolling_row", "sliding_row", "contact_components", "virtual_wheel"]
+__all__ = ["axle_angle", "rolling_row", "sliding_row", "contact_components", "virtual_wheel"]
 
 
 def rolling_row(wheel: Wheel, misaligned: bool = True, steer: sp.Expr | None = None

@@ -23,7 +23,7 @@ from symkin.wheels.kind import (
     WheelKind,
     WheelTable,
     WheelType,
-    plane_angle,
+    axle_angle,
     sin_cos,
 )
 from symkin.wheels.steered import SteeredWheel
@@ -31,7 +31,7 @@ from symkin.wheels.swedish import ROLLER_MARGIN, SwedishWheel
 
 __all__ = ["KINDS", "kind_of", "WheelType", "WheelBody", "WheelKind", "WheelTable", "WheelGeometry",
            "Steering", "FixedWheel", "SteeredWheel", "CastorWheel", "SwedishWheel",
-           "ROLLER_MARGIN", "plane_angle", "sin_cos"]
+           "ROLLER_MARGIN", "axle_angle", "sin_cos"]
 
 KINDS: dict[WheelType, WheelKind] = {
     kind.type: kind for kind in (FixedWheel(), SteeredWheel(), CastorWheel(), SwedishWheel())}

@@ -30,7 +30,7 @@ from symkin.constants import compact_constant, fold_constants
 from symkin.errors import SymkinError
 
 __all__ = ["WheelType", "WheelBody", "WheelKind", "WheelTable", "WheelGeometry", "Steering",
-           "plane_angle", "sin_cos"]
+           "axle_angle", "sin_cos"]
 
 
 class WheelType(StrEnum):
@@ -107,7 +107,7 @@ class Steering:
     coupling: sp.Expr | None = None
 
 
-def plane_angle(wheel: WheelGeometry) -> sp.Expr:
+def axle_angle(wheel: WheelGeometry) -> sp.Expr:
     """Nominal absolute angle psi0 = alpha + beta of the axle (steer 0, delta 0), rad."""
     return wheel.alpha + wheel.beta
 
@@ -195,7 +195,7 @@ class WheelKind:
 
         ``steer`` overrides the steering symbol of a steered wheel (e.g. 0 for its nominal
         frame)."""
-        angle0 = plane_angle(wheel) + wheel.gamma
+        angle0 = axle_angle(wheel) + wheel.gamma
         s, c = sin_cos(angle0, self.shift(wheel, misaligned, steer))
         a, b = self.rolling_direction(wheel, s, -c)
         # -(x cos phi + y sin phi) / cos gamma, written over a and b so CSE shares them
@@ -212,5 +212,5 @@ class WheelKind:
         if not self.slides:
             raise ValueError(f"wheel {wheel.name} ({wheel.type.value}) has no sliding "
                              "constraint")
-        s, c = sin_cos(plane_angle(wheel), self.shift(wheel, misaligned, steer))
+        s, c = sin_cos(axle_angle(wheel), self.shift(wheel, misaligned, steer))
         return sp.Matrix([[c, s, wheel.x * s - wheel.y * c]]).applyfunc(fold_constants)

@@ -25,7 +25,7 @@ import numpy as np
 import sympy as sp
 
 from symkin.derivation.evaluate import FloatProgram, evaluate_exprs
-from symkin.derivation.wheels import plane_angle
+from symkin.derivation.wheels import axle_angle
 from symkin.description.schema import Robot, Wheel, WheelType
 from symkin.errors import SymkinError
 from symkin.wheels import WheelKind, kind_of
@@ -204,7 +204,7 @@ def robot_layout(robot: Robot, values: Mapping[sp.Symbol, float], length: float 
             name=w.name, type=w.type,
             position=(_value(w.x, values), _value(w.y, values)),
             radius=_value(w.radius, values),
-            psi=_value(plane_angle(w) + w.delta, values),
+            psi=_value(axle_angle(w) + w.delta, values),
             gamma=_value(w.gamma, values),
             driven=w.driven,
             steer_limit=steer_range(robot, w, values),
