@@ -10,9 +10,9 @@ from __future__ import annotations
 import sympy as sp
 
 from symkin.description.schema import SteeringInput, Wheel, WheelType
-from symkin.wheels import plane_angle  # physics.layout reads it here (re-export)
+from symkin.wheels import axle_angle  # physics.layout reads it here (re-export)
 
-__all__ = ["plane_angle", "rolling_row", "sliding_row", "contact_components", "virtual_wheel"]
+__all__ = ["axle_angle", "rolling_row", "sliding_row", "contact_components", "virtual_wheel"]
 
 
 def rolling_row(wheel: Wheel, misaligned: bool = True, steer: sp.Expr | None = None
@@ -32,7 +32,7 @@ def sliding_row(wheel: Wheel, misaligned: bool = True, steer: sp.Expr | None = N
 
 
 def virtual_wheel(steering: SteeringInput) -> Wheel:
-    """The steered wheel whose angle a declared steering input is: at (x, y), its plane along
+    """The steered wheel whose angle a declared steering input is: at (x, y), rolling along
     the body x axis at angle 0, no misalignment, not driven (it exists only in the model)."""
     return Wheel(
         name=steering.name, type=WheelType.STEERED, label=steering.latex, x=steering.x,

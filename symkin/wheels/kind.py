@@ -1,7 +1,7 @@
 """What every wheel kind has: its type name, the fields of its ``[[wheels]]`` table, the checks
 of its values, and its constraint rows (Siegwart et al., ch. 3).
 
-With the wheel at (x, y) = l (cos alpha, sin alpha) and its plane at the absolute angle
+With the wheel at (x, y) = l (cos alpha, sin alpha) and its axle at the absolute angle
 psi = alpha + beta (+ steering angle) (+ misalignment delta), the table of framework.md reads
 
     rolling (standard):  [ sin psi, -cos psi, -(x cos psi + y sin psi)] . xi = r phi_dot
@@ -30,7 +30,7 @@ from symkin.constants import compact_constant, fold_constants
 from symkin.errors import SymkinError
 
 __all__ = ["WheelType", "WheelBody", "WheelKind", "WheelTable", "WheelGeometry", "Steering",
-           "plane_angle", "sin_cos"]
+           "axle_angle", "sin_cos"]
 
 
 class WheelType(StrEnum):
@@ -107,8 +107,8 @@ class Steering:
     coupling: sp.Expr | None = None
 
 
-def plane_angle(wheel: WheelGeometry) -> sp.Expr:
-    """Nominal absolute angle psi0 = alpha + beta of the wheel plane (steer 0, delta 0), rad."""
+def axle_angle(wheel: WheelGeometry) -> sp.Expr:
+    """Nominal absolute angle psi0 = alpha + beta of the axle (steer 0, delta 0), rad."""
     return wheel.alpha + wheel.beta
 
 
@@ -185,7 +185,7 @@ class WheelKind:
     # ---- the constraint rows ----
 
     def shift(self, wheel: WheelGeometry, misaligned: bool, steer: sp.Expr | None) -> sp.Expr:
-        """The turn of the wheel plane from its nominal angle: the misalignment delta (if
+        """The turn of the axle from its nominal angle: the misalignment delta (if
         ``misaligned``), plus the steering angle of a steered wheel."""
         return wheel.delta if misaligned else sp.Integer(0)
 
@@ -195,7 +195,7 @@ class WheelKind:
 
         ``steer`` overrides the steering symbol of a steered wheel (e.g. 0 for its nominal
         frame)."""
-        angle0 = plane_angle(wheel) + wheel.gamma
+        angle0 = axle_angle(wheel) + wheel.gamma
         s, c = sin_cos(angle0, self.shift(wheel, misaligned, steer))
         a, b = self.rolling_direction(wheel, s, -c)
         # -(x cos phi + y sin phi) / cos gamma, written over a and b so CSE shares them
@@ -212,5 +212,5 @@ class WheelKind:
         if not self.slides:
             raise ValueError(f"wheel {wheel.name} ({wheel.type.value}) has no sliding "
                              "constraint")
-        s, c = sin_cos(plane_angle(wheel), self.shift(wheel, misaligned, steer))
+        s, c = sin_cos(axle_angle(wheel), self.shift(wheel, misaligned, steer))
         return sp.Matrix([[c, s, wheel.x * s - wheel.y * c]]).applyfunc(fold_constants)
