@@ -34,7 +34,7 @@ equation's sides evaluated and compared, the report).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import mpmath
@@ -44,6 +44,7 @@ from symkin.derivation.model import KinematicModel
 from symkin.description.schema import Robot
 from symkin.errors import SymkinError
 from symkin.targets.latex.printer import LatexNames
+from symkin.verify.doc_hints import Mismatch, hints, solve_definition
 from symkin.verify.doc_model import (
     DIGITS,
     OUTPUTS,
@@ -52,16 +53,29 @@ from symkin.verify.doc_model import (
     RobotState,
     couplings,
     document_symbol,
-    marker_options,
     model_value,
     prepare,
     sample_points,
+)
+from symkin.verify.doc_options import (
+    Conventions,
+    Options,
+    bind_speeds,
+    document_spellings,
+    parse_options,
+    speed_symbols,
 )
 from symkin.verify.doc_scan import KINDS, Equation, Marker, near_markers, scan
 from symkin.verify.doc_symbolic import symbolically_equal
 from symkin.verify.latex_math import Item, read_side
 from symkin.verify.latex_scalars import evaluate
-from symkin.verify.latex_symbols import MathError, canonical_symbol, split_top, strip_layout
+from symkin.verify.latex_symbols import (
+    MathError,
+    Spellings,
+    canonical_symbol,
+    split_top,
+    strip_layout,
+)
 
 __all__ = ["KINDS", "Result", "verify_document", "format_report", "POINTS", "TOLERANCE"]
 
@@ -90,18 +104,32 @@ class _Context:
     kind: str
     values: dict[sp.Symbol, sp.Float]  # the sample, options applied (model symbols)
     env: dict[sp.Symbol, mpmath.mpf]  # every symbol a document expression may use
+    conventions: Conventions
+    _maps: tuple | None = None
+
+    @property
+    def maps(self) -> tuple:
+        """The conventions' maps at this sample (mpmath)."""
+        if self._maps is None:
+            self._maps = self.conventions.maps(len(self.state.model.inputs),
+                                               lambda e: evaluate(e, self.env), mpmath.matrix)
+        return self._maps
 
 
-def _context(state: RobotState, kind: str, sample: dict, options: list) -> _Context:
+def _context(state: RobotState, kind: str, sample: dict, options: Options,
+             conventions: Conventions | None = None,
+             fixed: dict[sp.Symbol, mpmath.mpf] | None = None) -> _Context:
+    """The sample with the marker's values, what the relation computes bound to the model's
+    values, the document's wheel speeds and definitions (``fixed`` ones as given)."""
     values = dict(sample)
     env = {k: mpmath.mpf(v._mpf_) for k, v in values.items()}
-    for symbols, expr in options:
+    for symbols, expr in options.values:
         value = evaluate(expr, env)
         for s in symbols:
             env[s] = value
             if s in values:
                 values[s] = sp.Float(mpmath.nstr(value, DIGITS + 5), DIGITS)
-    ctx = _Context(state, kind, values, env)
+    ctx = _Context(state, kind, values, env, conventions or options.conventions)
     # what the relation computes: bound to the model's values
     if kind in OUTPUTS:
         quantity, vector = OUTPUTS[kind]
@@ -119,7 +147,11 @@ def _context(state: RobotState, kind: str, sample: dict, options: list) -> _Cont
         if found is None:
             raise MathError("this robot has no skid-steer effective track")
         env[document_symbol(state, r"\chi")] = evaluate(found[1], env)
+    bind_speeds(state.model, ctx.conventions, env)
     for d in state.definitions:  # in document order: a definition may use an earlier one
+        if fixed and d.symbol in fixed:
+            env[d.symbol] = fixed[d.symbol]
+            continue
         local = dict(env)
         for symbols, expr in d.overrides:
             for s in symbols:
@@ -172,23 +204,33 @@ def _value(items: list[Item], ctx: _Context) -> mpmath.matrix:
 
 
 def _named_value(name: str, ctx: _Context) -> mpmath.matrix:
+    """A quantity the document names, as the document's conventions read it."""
     model = ctx.state.model
+    conventions = ctx.conventions
+    if name == "inputs" and not conventions.identity:
+        symbols = speed_symbols(model) + model.steers
+        return mpmath.matrix([[ctx.env[s]] for s in symbols])
     if name in ("twist", "pose", "pose_dot", "inputs"):
         symbols = getattr(model, name)
+        if name == "twist":
+            symbols = tuple(symbols[j] for j in conventions.twist)
         return mpmath.matrix([[ctx.env[s]] for s in symbols])
-    return model_value(ctx.state, name, ctx.values)
+    value = model_value(ctx.state, name, ctx.values)
+    return value if conventions.identity else conventions.transform(name, value, ctx.maps)
 
 
 # ---------------------------------------------------------------------------------------------
 # one equation
 
 
-def _sides(state: RobotState, text: str) -> list[tuple[str, list[Item]]]:
+def _sides(state: RobotState, text: str, spellings: Spellings, quantities: dict[str, str]
+           ) -> list[tuple[str, list[Item]]]:
     text = strip_layout(text)
     parts = [p.strip() for p in split_top(text, "=")]
     if len(parts) < 2 or not all(parts):
         raise MathError("not an equation 'LEFT = RIGHT'")
-    return [(p, read_side(p, state.spellings, state.named)) for p in parts]
+    named = state.named | set(quantities.values())
+    return [(p, read_side(p, spellings, named, quantities)) for p in parts]
 
 
 def _symbols_of(items: list[Item]) -> set[sp.Symbol]:
@@ -225,12 +267,16 @@ def _where(i: int, j: int, shape: tuple[int, int]) -> str:
     return f"row {i + 1}, column {j + 1}"
 
 
-def _sample_text(ctx: _Context, used: set[sp.Symbol]) -> str:
+def _sample_text(ctx: _Context, used: set[sp.Symbol], spellings: Spellings | None = None
+                 ) -> str:
     """The sample point: the robot's parameters (misalignments where not 0), the relation's
-    inputs, and the other symbols the equation uses (not those the relation computes)."""
+    inputs, and the other symbols the equation uses (not those the relation computes), by
+    the document's spellings where it has its own."""
     model = ctx.state.model
     names = dict(LatexNames(model).names)
     names.update({s: spelling for spelling, s in ctx.state.doc_symbols.items()})
+    for spelling, s in (spellings.names.items() if spellings else ()):
+        names.setdefault(s, spelling)
     outputs = set(getattr(model, OUTPUTS[ctx.kind][1])) if ctx.kind in OUTPUTS else set()
     inputs = {"ik": model.twist, "fk": model.inputs, "fk_global": model.pose[2:] +
               model.inputs, "ik_global": model.pose[2:] + model.pose_dot}.get(ctx.kind, ())
@@ -242,61 +288,99 @@ def _sample_text(ctx: _Context, used: set[sp.Symbol]) -> str:
     return ", ".join(f"{names.get(s, s.name)} = {mpmath.nstr(ctx.env[s], 6)}" for s in shown)
 
 
-def _check_equation(state: RobotState, equation: Equation) -> tuple[str, str]:
+@dataclass
+class Prepared:
+    """An equation read: its kind, sides (text, items), the symbols it uses, the marker's
+    options."""
+
+    kind: str
+    sides: list[tuple[str, list[Item]]]
+    used: set[sp.Symbol]
+    options: Options
+    spellings: Spellings
+
+
+def compare(state: RobotState, eq: Prepared, conventions: Conventions | None = None,
+            fixed: list[dict] | None = None) -> tuple[Mismatch | None, int]:
+    """The sides at every sample point, entry by entry: (the first entry that differs, or
+    None; the points checked). ``conventions`` replace the marker's, ``fixed[k]`` the
+    definitions' values at sample k."""
+    checked = 0
+    for k, sample in enumerate(sample_points(state)):
+        ctx = _context(state, eq.kind, sample, eq.options, conventions,
+                       fixed[k] if fixed else None)
+        values = [_value(items, ctx) for _, items in eq.sides]
+        first = values[0]
+        for side, value in enumerate(values[1:], 1):
+            if (value.rows, value.cols) != (first.rows, first.cols):
+                raise MathError(f"{eq.sides[0][0]!r} is {first.rows}x{first.cols} but "
+                                f"{eq.sides[side][0]!r} is {value.rows}x{value.cols}")
+            for i in range(first.rows):
+                for j in range(first.cols):
+                    if not close(first[i, j], value[i, j]):
+                        return Mismatch(k, side, i, j, values, ctx), checked
+        checked += 1
+    return None, checked
+
+
+def close(a: mpmath.mpf, b: mpmath.mpf) -> bool:
+    return abs(a - b) <= TOLERANCE * max(1, abs(a), abs(b))
+
+
+def _check_equation(state: RobotState, equation: Equation) -> tuple[str, str, Prepared | None,
+                                                                     Mismatch | None]:
     marker = equation.marker
     kind = marker.kind
-    options = marker_options(state, marker)
+    options = parse_options(state.model, marker.options, state.expression_names,
+                            lambda spelling: document_symbol(state, spelling))
     if kind == "define":
-        return _define(state, equation, options)
+        return (*_define(state, equation, options), None, None)
     if kind == "coupling":  # the symbols the relation computes, named by the document
         for spelling in couplings(state):
             document_symbol(state, spelling)
     elif kind == "effective_track":
         document_symbol(state, r"\chi")
-    sides = _sides(state, equation.text)
+    spellings = document_spellings(state.model, state.spellings, options)
+    sides = _sides(state, equation.text, spellings, options.quantities)
     used: set[sp.Symbol] = set()
     for _, items in sides:
         used |= _symbols_of(items)
     used |= {d.symbol for d in state.definitions}  # a definition may use another
-    symbolic = symbolically_equal(state, kind, sides, options)
-    if symbolic:
-        return "ok", "symbolic"
-    checked = 0
-    for sample in sample_points(state):
-        ctx = _context(state, kind, sample, options)
-        values = [(text, items, _value(items, ctx)) for text, items in sides]
-        first_text, first_items, first = values[0]
-        for text, items, value in values[1:]:
-            if (value.rows, value.cols) != (first.rows, first.cols):
-                raise MathError(f"{first_text!r} is {first.rows}x{first.cols} but {text!r} is "
-                                f"{value.rows}x{value.cols}")
-            for i in range(first.rows):
-                for j in range(first.cols):
-                    a, b = first[i, j], value[i, j]
-                    if abs(a - b) > TOLERANCE * max(1, abs(a), abs(b)):
-                        shape = (first.rows, first.cols)
-                        where = _where(i, j, shape)
-                        left = _entry_text(first_items, first_text, i, j, shape)
-                        right = _entry_text(items, text, i, j, shape)
-                        return "mismatch", (
-                            f"{where + ': ' if where else ''}{left} = {mpmath.nstr(a, 10)} "
-                            f"but {right} = {mpmath.nstr(b, 10)} at {_sample_text(ctx, used)}"
-                            + _hint(state, used, options))
-        checked += 1
-    entries = first.rows * first.cols
-    return "ok", f"{entries} entr{'y' if entries == 1 else 'ies'}, numeric at {checked} points"
+    eq = Prepared(kind, sides, used, options, spellings)
+    if symbolically_equal(state, kind, sides, options.values, options.conventions):
+        return "ok", "symbolic", eq, None
+    found, checked = compare(state, eq)
+    if found is None:
+        first = _value(sides[0][1], _context(state, kind, sample_points(state)[0], options))
+        entries = first.rows * first.cols
+        return ("ok", f"{entries} entr{'y' if entries == 1 else 'ies'}, numeric at {checked} "
+                "points", eq, None)
+    first, value = found.values[0], found.values[found.side]
+    shape = (first.rows, first.cols)
+    i, j = found.i, found.j
+    where = _where(i, j, shape)
+    left = _short(_entry_text(sides[0][1], sides[0][0], i, j, shape))
+    right = _short(_entry_text(sides[found.side][1], sides[found.side][0], i, j, shape))
+    detail = (f"{where + ': ' if where else ''}{left} = {mpmath.nstr(first[i, j], 10)} "
+              f"but {right} = {mpmath.nstr(value[i, j], 10)} at "
+              f"{_sample_text(found.context, used, spellings)}")
+
+    def holds(conventions: Conventions, nominal: bool) -> bool:
+        variant = eq
+        if nominal:
+            zero = (list(state.model.robot.misalignments), sp.Integer(0))
+            variant = replace(eq, options=replace(options, values=[*options.values, zero]))
+        try:
+            return compare(state, variant, conventions)[0] is None
+        except MathError:
+            return False
+
+    set_symbols = {s for symbols, _ in options.values for s in symbols}
+    said = hints(state, sides, used, options.conventions, set_symbols, found, holds)
+    return "mismatch", detail + "".join(f" ({h})" for h in said), eq, found
 
 
-def _hint(state: RobotState, used: set[sp.Symbol], options: list) -> str:
-    robot = state.model.robot
-    set_ = {s for symbols, _ in options for s in symbols}
-    if not any(d in used or d in set_ for d in robot.misalignments):
-        return " (the equation has no misalignment: add delta=0 to the marker to check the " \
-               "nominal form)"
-    return ""
-
-
-def _define(state: RobotState, equation: Equation, options: list) -> tuple[str, str]:
+def _define(state: RobotState, equation: Equation, options: Options) -> tuple[str, str]:
     text = strip_layout(equation.text)
     parts = [p.strip() for p in split_top(text, "=")]
     if len(parts) != 2:
@@ -311,8 +395,50 @@ def _define(state: RobotState, equation: Equation, options: list) -> tuple[str, 
     if len(items) != 1 or items[0].kind != "scalar":
         raise MathError("a definition's right side is a scalar expression")
     symbol = document_symbol(state, spelling)
-    state.definitions.append(Definition(symbol, items[0].value, options))
+    state.definitions.append(Definition(symbol, items[0].value, options.values, equation.line))
     return "ok", f"defines {spelling}"
+
+
+def _blame_definition(d: Definition, state: RobotState, checked: list, results: list[Result]
+                      ) -> None:
+    """A definition that two or more equations use, all mismatching, and that one value of
+    its symbol at each sample point makes all of them hold: reported at the definition (its
+    value and the one they need), the equations ok with that value."""
+    users = [(k, eq, found) for k, s, eq, found in checked
+             if s is state and eq is not None and d.symbol in eq.used and results[k].line > d.line]
+    if len(users) < 2 or any(found is None for _, _, found in users):
+        return
+    _, first, found = users[0]
+    needed = []
+    for k, sample in enumerate(sample_points(state)):
+        def entry(x: mpmath.mpf, k: int = k, sample: dict = sample) -> mpmath.mpf:
+            ctx = _context(state, first.kind, sample, first.options, fixed={d.symbol: x})
+            a = _value(first.sides[0][1], ctx)[found.i, found.j]
+            return a - _value(first.sides[found.side][1], ctx)[found.i, found.j]
+
+        ctx = _context(state, first.kind, sample, first.options)
+        value = solve_definition(entry, ctx.env.get(d.symbol, mpmath.mpf(1)))
+        if value is None:
+            return
+        needed.append({d.symbol: value})
+    try:
+        if any(compare(state, eq, fixed=needed)[0] is not None for _, eq, _ in users):
+            return
+    except MathError:
+        return
+    spelling = next(k for k, v in state.doc_symbols.items() if v == d.symbol)
+    ctx = _context(state, first.kind, sample_points(state)[0], first.options)
+    define = next(k for k, r in enumerate(results) if r.line == d.line and r.marker.kind ==
+                  "define")
+    lines = ", ".join(str(results[k].line) for k, _, _ in users)
+    results[define] = replace(results[define], status="mismatch", detail=(
+        f"{spelling} = {mpmath.nstr(ctx.env[d.symbol], 10)} but the equations at lines "
+        f"{lines} hold with {spelling} = {mpmath.nstr(needed[0][d.symbol], 10)} at "
+        f"{_sample_text(ctx, d.expr.free_symbols)}"))
+    for k, _, _ in users:
+        results[k] = replace(results[k], status="ok", detail=(
+            f"holds with {spelling} as the equations need (its definition at line {d.line} "
+            "mismatches)"))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -331,6 +457,7 @@ def verify_document(path: Path, load: Callable[[str], Robot],
     equations = scan(path, text)
     robots: dict[str, RobotState] = {}
     results = [Result(line, None, "warning", why) for line, why in near_markers(path, text)]
+    checked: list[tuple[int, RobotState, Prepared | None, Mismatch | None]] = []
     for eq in equations:
         marker = eq.marker
         if marker is None:
@@ -342,14 +469,20 @@ def verify_document(path: Path, load: Callable[[str], Robot],
         if marker.robot not in robots:
             robots[marker.robot] = prepare(derive(load(marker.robot)))
         state = robots[marker.robot]
+        prepared = found = None
         try:
             with mpmath.workdps(DIGITS):
-                status, detail = _check_equation(state, eq)
+                status, detail, prepared, found = _check_equation(state, eq)
         except MathError as exc:
             status, detail = "unreadable", str(exc)
         except RecursionError:  # a tree deeper than Python's stack (the parser's own limit)
             status, detail = "unreadable", "nested too deeply to read"
+        checked.append((len(results), state, prepared, found))
         results.append(Result(eq.line, marker, status, detail))
+    with mpmath.workdps(DIGITS):
+        for state in robots.values():
+            for d in state.definitions:
+                _blame_definition(d, state, checked, results)
     return results, [eq for eq in equations if eq.marker is None]
 
 

@@ -13,14 +13,12 @@ import mpmath
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel, rotation
-from symkin.description.expressions import ExpressionError, parse_expression
 from symkin.targets.latex.printer import LatexNames
-from symkin.verify.doc_scan import Marker
 from symkin.verify.latex_symbols import MathError, Spellings, canonical_symbol
 from symkin.verify.reference import draw_samples
 
 __all__ = ["POINTS", "DIGITS", "OUTPUTS", "Definition", "RobotState", "prepare",
-           "marker_options", "document_symbol", "sample_points", "model_quantity", "model_value",
+           "document_symbol", "sample_points", "model_quantity", "model_value",
            "couplings"]
 
 POINTS = 5
@@ -37,6 +35,7 @@ class Definition:
     symbol: sp.Symbol
     expr: sp.Expr
     overrides: list[tuple[list[sp.Symbol], sp.Expr]]
+    line: int = 0  # where the document defines it
 
 
 @dataclass
@@ -104,36 +103,6 @@ def prepare(model: KinematicModel) -> RobotState:
     expression_names.update({s.name: s for s in model.inputs})
     expression_names.update({s.name: s.symbol for s in robot.steering})
     return RobotState(model, spellings, _named(model, spellings), expression_names)
-
-
-def marker_options(state: RobotState, marker: Marker) -> list[tuple[list[sp.Symbol], sp.Expr]]:
-    """The marker's NAME=EXPR options as (symbols set, value expression)."""
-    robot = state.model.robot
-    out = []
-    for option in marker.options:
-        name, sep, text = option.partition("=")
-        if not sep or not name or not text:
-            raise MathError(f"option {option!r}: write NAME=EXPR (e.g. delta=0, k=L+W)")
-        try:
-            value = parse_expression(text, state.expression_names)
-        except ExpressionError as exc:
-            raise MathError(f"option {option!r}: {exc}") from None
-        if name == "delta":
-            targets = list(robot.misalignments)
-        elif name in state.expression_names:
-            targets = [state.expression_names[name]]
-        else:
-            try:
-                spelling = canonical_symbol(name)
-            except MathError:
-                raise MathError(f"option {option!r}: {name!r} is neither a parameter or input "
-                                "of the robot nor one LaTeX symbol") from None
-            symbol = state.spellings.get(spelling)
-            if symbol is None:
-                symbol = document_symbol(state, spelling)
-            targets = [symbol]
-        out.append((targets, value))
-    return out
 
 
 def document_symbol(state: RobotState, spelling: str) -> sp.Symbol:

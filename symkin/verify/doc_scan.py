@@ -56,7 +56,7 @@ class Equation:
     marker: Marker | None
 
 
-_MARKER_WORDS = re.compile(r"symkin:\s*(.*)")
+_MARKER_WORDS = re.compile(r"symkin:\s*(.*)", re.S)  # a comment may span lines
 _PERCENT_MARKER = re.compile(r"^[ \t]*%+[ \t]*symkin:(.*?)(?:%%[ \t]*)?$", re.M)
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import sympy as sp
 
 from symkin.verify.doc_model import OUTPUTS, RobotState, model_quantity
+from symkin.verify.doc_options import Conventions
 from symkin.verify.latex_math import Item
 
 __all__ = ["SYMBOLIC_OPS", "SYMBOLIC_TERMS", "expanded_terms", "is_small",
@@ -46,9 +47,11 @@ def is_small(expr: sp.Basic) -> bool:
     return sp.count_ops(expr) <= SYMBOLIC_OPS and expanded_terms(expr) <= SYMBOLIC_TERMS
 
 
-def symbolically_equal(state: RobotState, kind: str, sides: list, options: list) -> bool:
+def symbolically_equal(state: RobotState, kind: str, sides: list, options: list,
+                       conventions: Conventions) -> bool:
     """Both sides as exact matrices when they are small and bind nothing (matrix equations of
-    J, Sigma, C_1, B and entries of them), and every entry's expanded difference is 0."""
+    J, Sigma, C_1, B and entries of them, in the document's ``conventions``), and every
+    entry's expanded difference is 0."""
     if kind in OUTPUTS or kind in ("coupling", "effective_track"):
         return False
     subs: dict[sp.Symbol, sp.Expr] = {}
@@ -60,7 +63,7 @@ def symbolically_equal(state: RobotState, kind: str, sides: list, options: list)
         definitions[d.symbol] = d.expr.xreplace(definitions)
     matrices = []
     for _, items in sides:
-        m = exact_matrix(state, items)
+        m = exact_matrix(state, items, conventions)
         if m is None:
             return False
         matrices.append(m.xreplace(definitions).xreplace(subs))
@@ -78,7 +81,12 @@ def symbolically_equal(state: RobotState, kind: str, sides: list, options: list)
     return True
 
 
-def exact_matrix(state: RobotState, items: list[Item]) -> sp.Matrix | None:
+def exact_matrix(state: RobotState, items: list[Item], conventions: Conventions
+                 ) -> sp.Matrix | None:
+    """The product of ``items`` as one SymPy matrix, if it is exact (matrices written out and
+    the model's J, C_1, Sigma, B as the conventions read them); else None."""
+    maps = None if conventions.identity else \
+        conventions.maps(len(state.model.inputs), lambda e: e, sp.Matrix)
     out = None
     scale = sp.Integer(1)
     for item in items:
@@ -91,6 +99,8 @@ def exact_matrix(state: RobotState, items: list[Item]) -> sp.Matrix | None:
             m = sp.Matrix([[e for e, _ in row] for row in item.value])
         elif item.kind == "named" and item.value in ("J", "C1", "Sigma", "B"):
             m = sp.Matrix(model_quantity(state.model, item.value))
+            if maps is not None:
+                m = conventions.transform(item.value, m, maps)
         else:
             return None
         if out is None:

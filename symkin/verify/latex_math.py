@@ -9,12 +9,21 @@ braces, ...).
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import sympy as sp
 
 from symkin.verify.latex_scalars import parse_scalar
-from symkin.verify.latex_symbols import MAX_DEPTH, MAX_LENGTH, MathError, Spellings, split_top
+from symkin.verify.latex_symbols import (
+    MAX_DEPTH,
+    MAX_LENGTH,
+    MathError,
+    Spellings,
+    split_top,
+    symbol_at,
+    unbold,
+)
 
 __all__ = ["Item", "NAMED", "read_side"]
 
@@ -51,19 +60,25 @@ NAMED = [
     (re.compile(r"u(?![A-Za-z_])"), "inputs"),
     (re.compile(r"q(?![A-Za-z_])"), "pose"),
 ]
+# a named matrix's argument, as in H(0) or J(\beta_s): a number or one symbol
+_ALIAS_ARG = re.compile(r"\s*(?:\\left)?\(\s*([0-9.]+|\\?[A-Za-z]+(?:_\{?[A-Za-z0-9]+\}?)?)\s*"
+                        r"(?:\\right)?\)")
+_VECTORS = ("twist", "pose", "pose_dot", "inputs")
 _POST = re.compile(r"\s*\^\s*(?:\{\s*(\\top|T|-1)\s*\}|(\\top|T))")
 _MATRIX = re.compile(r"\\begin\{([bpvBV]?matrix|array)\}(\{[^{}]*\})?")
 
 
-def read_side(text: str, spellings: Spellings, named: set[str]) -> list[Item]:
+def read_side(text: str, spellings: Spellings, named: set[str],
+              aliases: Mapping[str, str] | None = None) -> list[Item]:
     """One side of an equation as a product of items; ``named`` are the quantity names this
-    document may use (J, jsharp, ...): a name the robot also uses as a symbol stays a symbol."""
+    document may use (J, jsharp, ...): a name the robot also uses as a symbol stays a symbol;
+    ``aliases`` the document's own names of them (canonical spelling -> name)."""
     if len(text) > MAX_LENGTH:
         raise MathError(f"longer than {MAX_LENGTH} characters")
     _check_depth(text)
     # bold for vectors and matrices (\mathbf{J}, \boldsymbol{\xi}) is the same quantity, and
     # SymPy's own matrix printing, \left[\begin{matrix} ... \end{matrix}\right], a matrix
-    text = re.sub(r"\\(?:mathbf|boldsymbol|bm)\{([^{}]*)\}", r"\1", text)
+    text = unbold(text)
     text = re.sub(r"\\left\s*\[\s*(\\begin\{)", r"\1", text)
     text = re.sub(r"(\\end\{[a-zA-Z]*matrix\})\s*\\right\s*\]", r"\1", text)
     items: list[Item] = []
@@ -112,17 +127,26 @@ def read_side(text: str, spellings: Spellings, named: set[str]) -> list[Item]:
             items.append(Item("matrix", rows, text[m.start():j], post))
             i = j
             continue
-        hit = None
+        hit = None  # (end, quantity name)
         if depth == 0 and not (scalar and (scalar[-1].isalnum() or scalar[-1] in "_\\")):
-            for pattern, name in NAMED:
+            if aliases and (text[i].isalpha() or text[i] == "\\"):
+                spelling, end = symbol_at(text, i)
+                if spelling in aliases:
+                    name = aliases[spelling]
+                    argument = _ALIAS_ARG.match(text, end)
+                    if argument and name not in _VECTORS and \
+                            argument.group(1).strip() not in ("\\xi", "q", "u", *aliases):
+                        end = argument.end()  # H(0), J(\beta_s): the matrix's argument
+                    hit = (end, name)
+            for pattern, name in NAMED if hit is None else ():
                 m = pattern.match(text, i)
                 if m and name in named:
-                    hit = (m, name)
+                    hit = (m.end(), name)
                     break
         if hit:
-            m, name = hit
+            end, name = hit
             flush()
-            post, j = _postfix(text, m.end())
+            post, j = _postfix(text, end)
             items.append(Item("named", name, text[i:j], post))
             i = j
             continue
@@ -131,8 +155,8 @@ def read_side(text: str, spellings: Spellings, named: set[str]) -> list[Item]:
             close = _close_paren(text, i)
             inner = text[start:close]
             # a parenthesised product of matrices, (J^\top J)^{-1}; plain scalars stay text
-            inner_items = _try_items(inner, spellings, named) if _matrix_level(inner, named) \
-                else None
+            inner_items = _try_items(inner, spellings, named, aliases) \
+                if _matrix_level(inner, named) or aliases else None
             if inner_items is not None and any(it.kind != "scalar" for it in inner_items):
                 flush()
                 j = close + (7 if text.startswith(r"\right)", close) else 1)
@@ -168,9 +192,10 @@ def _matrix_level(text: str, named: set[str]) -> bool:
                                       for pattern, name in NAMED)
 
 
-def _try_items(text: str, spellings: Spellings, named: set[str]) -> list[Item] | None:
+def _try_items(text: str, spellings: Spellings, named: set[str],
+               aliases: Mapping[str, str] | None) -> list[Item] | None:
     try:
-        return read_side(text, spellings, named)
+        return read_side(text, spellings, named, aliases)
     except MathError:
         return None
 

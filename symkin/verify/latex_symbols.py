@@ -23,7 +23,8 @@ from collections.abc import Mapping
 import mpmath
 import sympy as sp
 
-__all__ = ["MathError", "canonical_symbol", "Spellings", "split_top", "strip_layout",
+__all__ = ["MathError", "canonical_symbol", "symbol_at", "unbold", "Spellings", "split_top",
+           "strip_layout",
            "symbol_placeholders", "group_functions", "ATAN2_NAME", "MAX_LENGTH", "MAX_DEPTH",
            "MAX_DIGITS", "MAX_NODES", "MAX_MAGNITUDE"]
 
@@ -41,8 +42,10 @@ class MathError(ValueError):
 _GREEK = ("alpha beta gamma delta epsilon varepsilon zeta eta theta vartheta iota kappa lambda "
           "mu nu xi pi rho varrho sigma varsigma tau upsilon phi varphi chi psi omega Gamma "
           "Delta Theta Lambda Xi Pi Sigma Upsilon Phi Psi Omega ell").split()
-_ACCENTS = ("dot", "ddot", "hat", "bar", "tilde", "vec", "mathbf", "boldsymbol", "mathit",
-            "mathrm")
+# type faces: a name in one may have several letters (\mathrm{FL}, \mathcal{V})
+_FACES = ("mathbf", "boldsymbol", "bm", "pmb", "mathit", "mathrm", "mathsf", "mathtt",
+          "mathcal", "mathscr", "mathfrak", "mathbb")
+_ACCENTS = ("dot", "ddot", "hat", "bar", "tilde", "vec", "check", "breve", *_FACES)
 # spacing and layout that carry no math
 _LAYOUT = re.compile(r"(?<!\\)\\(?:displaystyle|textstyle|quad|qquad|nonumber|notag|[,;:!> ])"
                      r"|\\(?:label|tag)\{[^{}]*\}|~")
@@ -86,18 +89,29 @@ def _argument(text: str, i: int) -> tuple[str, int]:
     return text[i], i + 1
 
 
+_BOLD = re.compile(r"\\(?:mathbf|boldsymbol|bm)\{([^{}]*)\}")
+
+
+def unbold(text: str) -> str:
+    r"""Bold for vectors and matrices (``\mathbf{J}``, ``\boldsymbol{\xi}``) removed: the
+    same quantity."""
+    return _BOLD.sub(r"\1", text)
+
+
 def canonical_symbol(text: str) -> str:
     r"""The canonical spelling of a symbol written ``text`` (``v_1`` -> ``v_{1}``,
     ``\dot x_m`` -> ``\dot{x}_{m}``, ``\dot{x_m}`` -> ``\dot{x}_{m}``); raises MathError if
     ``text`` is not one symbol."""
-    token, end = _symbol_at(text.strip(), 0)
+    token, end = symbol_at(text.strip(), 0)
     if token is None or end != len(text.strip()):
         raise MathError(f"{text!r} is not one symbol")
     return token
 
 
-def _symbol_at(text: str, i: int) -> tuple[str | None, int]:
+def symbol_at(text: str, i: int) -> tuple[str | None, int]:
     """The symbol starting at ``i`` (canonical spelling, index past it), or (None, i)."""
+    if i >= len(text):
+        return None, i
     accent = None
     j = i
     m = re.match(r"\\(%s)(?![A-Za-z])" % "|".join(_ACCENTS), text[j:])
@@ -105,6 +119,8 @@ def _symbol_at(text: str, i: int) -> tuple[str | None, int]:
         accent = m.group(1)
         inner, j = _argument(text, j + m.end())
         base, sub_inner = _split_sub(inner.strip())
+        if base is None and accent in _FACES and re.fullmatch(r"[A-Za-z]+", inner.strip()):
+            base = inner.strip()
         if base is None:
             return None, i
     else:
@@ -244,7 +260,7 @@ def symbol_placeholders(text: str, spellings: Spellings, by_spelling: dict[str, 
             m = re.match(r"\\([A-Za-z]+|.)", text[i:])
             word = m.group(1)
             if word in _ACCENTS or word in _GREEK and word != "pi":
-                name, j = _symbol_at(text, i)
+                name, j = symbol_at(text, i)
                 if name is None:
                     raise MathError(f"cannot read the symbol at {text[i:i + 20]!r}")
             elif word == "operatorname" or word == "mathrm" or word == "text":
@@ -257,7 +273,7 @@ def symbol_placeholders(text: str, spellings: Spellings, by_spelling: dict[str, 
                 i += m.end()
                 continue
         elif c.isalpha() and c.isascii():
-            name, j = _symbol_at(text, i)
+            name, j = symbol_at(text, i)
         else:
             if c.isdigit():
                 m = re.match(r"[0-9]*\.?[0-9]*", text[i:])

@@ -250,7 +250,7 @@ def test_options_and_kinds_are_checked(tmp_path):
                         "% symkin: diffdrive J L=open('x')\n\\[ J = 1 \\]\n")
     assert [r.status for r in results] == ["unreadable"] * 3
     assert "unknown kind 'inverse'" in results[0].detail
-    assert "write NAME=EXPR" in results[1].detail
+    assert "write NAME=VALUE" in results[1].detail
     assert "option \"L=open('x')\"" in results[2].detail
 
 
