@@ -366,12 +366,16 @@ def _check_equation(state: RobotState, equation: Equation) -> tuple[str, str, Pr
               f"{_sample_text(found.context, used, spellings)}")
 
     def holds(conventions: Conventions, nominal: bool) -> bool:
-        variant = eq
+        """Whether the equation, read again under ``conventions``, holds."""
+        values = options.values
         if nominal:
-            zero = (list(state.model.robot.misalignments), sp.Integer(0))
-            variant = replace(eq, options=replace(options, values=[*options.values, zero]))
+            values = [*values, (list(state.model.robot.misalignments), sp.Integer(0))]
+        variant = replace(options, values=values, conventions=conventions)
         try:
-            return compare(state, variant, conventions)[0] is None
+            spellings = document_spellings(state.model, state.spellings, variant)
+            sides = _sides(state, equation.text, spellings, variant.quantities)
+            again = Prepared(kind, sides, used, variant, spellings)
+            return compare(state, again)[0] is None
         except MathError:
             return False
 

@@ -81,6 +81,8 @@ def hints(state: RobotState, sides: list, used: set[sp.Symbol], conventions: Con
             if not change and not nominal_too:
                 continue
             if holds(conventions_of(model, {**given, **change}), nominal_too):
+                if list(change) == ["order"] and a.rows * a.cols == 1:
+                    return [_wheel_swap(state, change["order"], nominal_too)]
                 words = (["delta=0"] if nominal_too else []) + \
                     [f"{k}={v}" for k, v in change.items()]
                 meanings = [_MEANING[k](v) for k, v in change.items()]
@@ -136,6 +138,16 @@ def _variants(state: RobotState, given: dict[str, str], sides: list, used: set[s
               for picked in itertools.product(*(choices[k] for k in keys))]
     combos.sort(key=len)
     return combos[:MAX_VARIANTS]
+
+
+def _wheel_swap(state: RobotState, order: str, nominal: bool) -> str:
+    """One wheel's equation that holds with two wheels exchanged: it is the other's."""
+    names = order.split(",")
+    wheels = _wheels(state)
+    a, b = [w.name for k, w in enumerate(wheels) if names[k] != w.name]
+    return (f"it is wheel {b}'s equation, written for wheel {a} (or the document numbers "
+            f"the wheels otherwise: add order={order}{' delta=0' if nominal else ''} to the "
+            "marker)")
 
 
 _MEANING = {
