@@ -22,14 +22,19 @@ def add_parser(sub: argparse._SubParsersAction, parents: Parents) -> None:
                        "(.tex) documents against the derived model (one report per document, "
                        "each robot derived once). Mark an equation with a "
                        "comment on the line before it: '<!-- symkin: ROBOT KIND [OPTIONS] -->' "
-                       "in Markdown, '%% symkin: ROBOT KIND [OPTIONS]' in LaTeX. KIND: J, "
+                       "in Markdown, '%% symkin: ROBOT KIND [OPTIONS]' (one or more %) in "
+                       "LaTeX; aligned, split and gathered blocks, rows and equations joined "
+                       "by \\quad are read one equation each. KIND: J, "
                        "jsharp, Sigma, C1, B, ik, fk, fk_global, ik_global, dfdq, dfdu, "
                        "coupling, effective_track, or define (a symbol for the equations "
                        "after it). OPTIONS: delta=0 (every misalignment), NAME=EXPR (a "
                        "parameter or input by name, or a symbol of the document by its LaTeX "
-                       "spelling, e.g. k=L+W). Exit 0 when every marked equation of every "
-                       "document holds, 1 on a mismatch, an unreadable equation or a document "
-                       "with none marked.")
+                       "spelling, e.g. k=L+W), SPELLING=NAME (the document's name of a "
+                       "symbol or quantity, e.g. \\ell=L, \\dot\\varphi=u), and the "
+                       "document's conventions: speeds=rad/s, order=WHEEL,..., "
+                       "twist=omega,vx,vy, rotation=world_to_body. Exit 0 when every marked "
+                       "equation of every document holds, 1 on a mismatch, an unreadable "
+                       "equation or a document with none marked.")
     p.add_argument("files", metavar="FILE", nargs="+", help="a document (.md or .tex)")
     p.add_argument("--robot", help="the robot the markers name: " + ROBOT_HELP +
                    " (default: the preset, or ROBOT.toml beside the document)")

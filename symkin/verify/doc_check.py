@@ -256,7 +256,8 @@ def _entry_text(items: list[Item], text: str, i: int, j: int, shape: tuple[int, 
         return f"{factor} \\cdot ({entry})" if factor else entry
     if shape == (1, 1):
         return text
-    return f"({text})[{i + 1},{j + 1}]" if " " in text else f"{text}[{i + 1},{j + 1}]"
+    index = f"[{i + 1}]" if shape[1] == 1 else f"[{i + 1},{j + 1}]"
+    return f"({text}){index}" if " " in text else f"{text}{index}"
 
 
 def _where(i: int, j: int, shape: tuple[int, int]) -> str:
@@ -270,19 +271,29 @@ def _where(i: int, j: int, shape: tuple[int, int]) -> str:
 def _sample_text(ctx: _Context, used: set[sp.Symbol], spellings: Spellings | None = None
                  ) -> str:
     """The sample point: the robot's parameters (misalignments where not 0), the relation's
-    inputs, and the other symbols the equation uses (not those the relation computes), by
-    the document's spellings where it has its own."""
+    inputs, and the other symbols the equation uses (not those the relation computes). With
+    conventions the wheel speeds are the document's, by its spelling of a vector's entry
+    (``\\dot{\\varphi}_{1}``) or as ``u_1 (document)``."""
     model = ctx.state.model
     names = dict(LatexNames(model).names)
     names.update({s: spelling for spelling, s in ctx.state.doc_symbols.items()})
-    for spelling, s in (spellings.names.items() if spellings else ()):
-        names.setdefault(s, spelling)
+    speeds = model.speeds
+    if not ctx.conventions.identity:
+        speeds = speed_symbols(model)
+        for k, s in enumerate(speeds):
+            entries = [spelling for spelling, t in (spellings.names.items() if spellings else ())
+                       if t == s and spelling.endswith(f"_{{{k + 1}}}")
+                       and spelling not in names.values()]
+            names[s] = entries[0] if entries else f"u_{k + 1} (document)"
+    inputs = speeds + model.steers
     outputs = set(getattr(model, OUTPUTS[ctx.kind][1])) if ctx.kind in OUTPUTS else set()
-    inputs = {"ik": model.twist, "fk": model.inputs, "fk_global": model.pose[2:] +
-              model.inputs, "ik_global": model.pose[2:] + model.pose_dot}.get(ctx.kind, ())
+    if ctx.kind in ("ik", "ik_global"):
+        outputs |= set(speeds)
+    given = {"ik": model.twist, "fk": inputs, "fk_global": model.pose[2:] + inputs,
+             "ik_global": model.pose[2:] + model.pose_dot}.get(ctx.kind, ())
     defined = {d.symbol for d in ctx.state.definitions}
     shown = [s for s in model.robot.symbols if ctx.env.get(s, 0) != 0 or s in used]
-    for s in (*inputs, *sorted(used, key=str)):
+    for s in (*given, *sorted(used, key=str)):
         if s not in shown and s not in outputs and s not in defined and s in ctx.env:
             shown.append(s)
     return ", ".join(f"{names.get(s, s.name)} = {mpmath.nstr(ctx.env[s], 6)}" for s in shown)

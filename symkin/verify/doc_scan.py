@@ -5,7 +5,8 @@ A marker is a comment the document keeps, on its own line before the equation it
     <!-- symkin: ROBOT KIND [OPTION ...] -->      (Markdown)
     % symkin: ROBOT KIND [OPTION ...]            (LaTeX, and Markdown; any number of %)
 
-It marks the next equation after it; one inside a math block (a ``%`` comment line) marks the
+It marks the next equation after it (a marker whose words start with ``...`` continues the one
+before it); one inside a math block (a ``%`` comment line) marks the
 equations after it in that block. Markdown equations: fenced ``math`` blocks, ``$$ ... $$`` and
 ``$ ... $`` (not in code); LaTeX: ``equation``, ``align``, ``gather``, ``multline`` (and their
 starred forms), ``\[ \]``, ``$$ $$``, ``\( \)`` and ``$ $`` (not in comments or ``verbatim``).
@@ -100,8 +101,8 @@ def scan(path: Path, text: str) -> list[Equation]:
     line_of = _Lines(text)
     markdown = document_format(path) == "markdown"
     markers, bodies = (_markdown if markdown else _latex)(text)
-    marks = sorted((offset, _marker(words, line_of(offset), str(path)))
-                   for offset, words in markers)
+    marks = [(offset, _marker(words, line_of(offset), str(path)))
+             for offset, words in _continued(sorted(markers), bodies)]
     out: list[Equation] = []
     pending: Marker | None = None
     k = 0  # the next marker
@@ -143,6 +144,21 @@ def scan(path: Path, text: str) -> list[Equation]:
         pending = marker
     if pending is not None:
         raise SymkinError(f"{path}:{pending.line}: a symkin marker with no equation after it")
+    return out
+
+
+def _continued(markers: list[tuple[int, str]], bodies: list[_Body]) -> list[tuple[int, str]]:
+    """A marker whose words start with ``...`` continues the marker before it (a long LaTeX
+    marker over several comment lines), when no equation stands between them."""
+    starts = sorted(start for start, _, _ in bodies)
+    out: list[tuple[int, str]] = []
+    for offset, words in markers:
+        if words.split()[:1] == ["..."] and out and \
+                bisect.bisect_left(starts, out[-1][0]) == bisect.bisect_left(starts, offset):
+            out[-1] = (out[-1][0], out[-1][1] + " " + words.split(None, 1)[1]
+                       if len(words.split()) > 1 else out[-1][1])
+            continue
+        out.append((offset, words))
     return out
 
 
