@@ -491,6 +491,14 @@ def c_table() -> None:
                     f"({worst[1]})", "<= 1.0", worst[0], why))
 
 
+def persample_table() -> None:
+    """NumPy with per-sample misalignments against lambdify and a hand-written form:
+    benchmarks/persample.py."""
+    from benchmarks.persample import persample_table as measure
+
+    measure(table, TARGETS)
+
+
 _PREPARED_PER_SAMPLE = "symkin fk_global, prepare(per-sample misalignments)"
 
 
@@ -553,6 +561,7 @@ def main() -> int:
     cold_table()
     symforce_table()
     numpy_table()
+    persample_table()
     casadi_table()
     simulation_table()
     physics_table()
