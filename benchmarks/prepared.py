@@ -2,7 +2,9 @@
 
 * NumPy, mecanum ``fk_global`` at a batch of 1e6: with a prepared scalar parameter set against
   the hand-written nominal closed form (the paper's eq. 93 rotated into the world frame); with
-  per-sample misalignments against ``lambdify(cse=True)`` of the same expression.
+  per-sample misalignments against ``lambdify(cse=True)`` of the same expression; the
+  prepared one against the trigonometric floor (np.cos and np.sin of the same heading array,
+  into preallocated arrays: issue 28's goal).
 * CasADi, mecanum ``fk_global`` and ``euler_step``: instructions and time per call of the
   direct Function and of its ``_prepared`` variant (what an MPC evaluates at each shooting
   node), one sample and ``map`` over a batch.
@@ -15,8 +17,9 @@ import timeit
 from pathlib import Path
 
 import numpy as np
-import sympy as sp
 
+from benchmarks import persample
+from benchmarks.timing import best_times
 from symkin import derive, load_robot
 from symkin.derivation.model import POSE
 from symkin.files import write_files
@@ -24,6 +27,10 @@ from symkin.runtime import load_module
 from symkin.targets import numpy as numpy_target
 
 NUMPY_BATCH = 1_000_000
+TRIG = "np.cos(theta) and np.sin(theta) alone"
+# issue 28's trigonometric floor: the two calls every fk_global makes, into preallocated arrays
+TRIG_IN_PLACE = "np.cos(theta, out=) and np.sin(theta, out=) alone (the floor)"
+FLOOR_GOAL = 1.35  # issue 28: prepared fk_global at 1e6 / the floor, at most
 
 
 def _best(fn, number: int, repeat: int = 7) -> float:
@@ -57,20 +64,25 @@ def numpy_rows(batch: int = NUMPY_BATCH) -> dict:
               if name.startswith("delta_")}
     per_sample = mod.prepare(deltas)
     defaults = dict(mod.DEFAULT_PARAMS)
-    lam = sp.lambdify([*POSE, *model.inputs, *model.parameters],
-                      list(model.fk_global.expanded()), modules="numpy", cse=True)
+    lam = persample.lambdified(model.fk_global, [*POSE, *model.inputs, *model.parameters])
     arguments = [pose[..., 0], pose[..., 1], pose[..., 2], *u.T,
                  *[deltas.get(p.name, defaults[p.name]) for p in model.parameters]]
 
     def lambdified():
-        return np.stack(np.broadcast_arrays(*lam(*arguments)), axis=-1)
+        return lam(*arguments)
 
     expected = hand_fk_global(pose, u, defaults["L"], defaults["W"])
     assert np.allclose(mod.fk_global(pose, u, nominal), expected, rtol=1e-13, atol=1e-13)
     assert np.allclose(mod.fk_global(pose, u, deltas), lambdified(), rtol=1e-12, atol=1e-13)
     assert np.allclose(mod.fk_global(pose, u, per_sample), lambdified(), rtol=1e-12,
                        atol=1e-13)
-    theta = pose[..., 2]
+    theta = pose[..., 2]  # the strided view every implementation reads
+    cos, sin = np.empty(batch), np.empty(batch)
+
+    def trig_in_place():
+        np.cos(theta, out=cos)
+        np.sin(theta, out=sin)
+
     cases = {
         "hand-written eq. (93) rotated, nominal": lambda: hand_fk_global(pose, u),
         "symkin fk_global, prepare(nominal)": lambda: mod.fk_global(pose, u, nominal),
@@ -79,12 +91,10 @@ def numpy_rows(batch: int = NUMPY_BATCH) -> dict:
         "symkin fk_global, per-sample misalignments": lambda: mod.fk_global(pose, u, deltas),
         "symkin fk_global, prepare(per-sample misalignments)":
             lambda: mod.fk_global(pose, u, per_sample),
-        "np.cos(theta) and np.sin(theta) alone": lambda: (np.cos(theta), np.sin(theta)),
+        TRIG: lambda: (np.cos(theta), np.sin(theta)),
+        TRIG_IN_PLACE: trig_in_place,
     }
-    times = {name: np.inf for name in cases}
-    for _ in range(3):  # alternate, keep each one's best
-        for name, fn in cases.items():
-            times[name] = min(times[name], _best(fn, number=2, repeat=3))
+    times = best_times(cases, rounds=9, round_seconds=0.1)  # alternating, each one's best
     ns = {name: t / batch * 1e9 for name, t in times.items()}
     return {"batch": batch, "ns": ns}
 

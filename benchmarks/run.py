@@ -509,15 +509,30 @@ def prepared_numpy_table() -> None:
     ns = result["ns"]
     hand = ns["hand-written eq. (93) rotated, nominal"]
     lam = ns["lambdify(cse=True), per-sample misalignments"]
-    rows = [[name, f"{v:.1f}", f"{v / hand:.2f}", f"{v / lam:.2f}"] for name, v in ns.items()]
+    floor = ns[prepared.TRIG_IN_PLACE]
+    chosen = "symkin fk_global, prepare(nominal)"
+    ours = ns[chosen]
+    rows = [[name, f"{v:.1f}", f"{v / hand:.2f}", f"{v / lam:.2f}", f"{v / floor:.2f}",
+             *((f"<= {prepared.FLOOR_GOAL}", "met" if v / floor <= prepared.FLOOR_GOAL
+                else "missed") if name == chosen else ("", ""))] for name, v in ns.items()]
     table(f"NumPy, mecanum fk_global at a batch of {result['batch']:,}: ns/sample (best of "
-          "repeats, the implementations alternating); ratios to the hand-written nominal form "
-          "and to lambdify(cse=True) with per-sample misalignments",
-          ["implementation", "ns/sample", "vs hand-written", "vs lambdify"], rows)
-    trig = ns["np.cos(theta) and np.sin(theta) alone"] / hand
+          "rounds, the implementations alternating); ratios to the hand-written nominal form, "
+          "to lambdify(cse=True) with per-sample misalignments and to the trigonometric floor "
+          "(np.cos and np.sin of the same theta, in place); issue 28's goal: prepare(nominal) "
+          f"<= {prepared.FLOOR_GOAL}x the floor",
+          ["implementation", "ns/sample", "vs hand-written", "vs lambdify", "vs floor", "goal",
+           "met"], rows)
+    TARGETS.append((f"NumPy prepared fk_global at {result['batch']:,} / the trigonometric floor "
+                    "(np.cos and np.sin of theta in place)", f"<= {prepared.FLOOR_GOAL}",
+                    ours / floor,
+                    f"the floor allocating its two outputs is {ns[prepared.TRIG] / floor:.2f}x "
+                    "the floor in place; the rest is the 3 x 4 product (one tensordot), the "
+                    "rotation's four products and two sums (a new array each) and the stack of "
+                    "the output"))
+    trig = ns[prepared.TRIG] / hand
     TARGETS.append((
         "NumPy fk_global, prepare(nominal) / hand-written nominal closed form", "<= 0.5",
-        ns["symkin fk_global, prepare(nominal)"] / hand,
+        ours / hand,
         f"np.cos and np.sin of theta alone take {trig:.2f}x the hand-written form's time; both "
         "compute them per sample, so no implementation gets below that floor plus the 3 x 4 "
         "product and the output (the prepared fk_local, without the rotation, is one BLAS "
