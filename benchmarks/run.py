@@ -443,52 +443,11 @@ def physics_samples_table() -> None:
 
 
 def c_table() -> None:
-    from benchmarks.c_vs_casadi import CALLS, CFLAGS, compare
+    """symkin's C against CasADi's (every function of every preset, double and float, direct
+    and prepared) and against today's header: benchmarks/c_vs_casadi.py."""
+    from benchmarks.c_vs_casadi import c_tables
 
-    worst, over, total = (0.0, ""), [], 0
-    for name in list_presets():
-        rows = []
-        for r in compare(derive(load_robot(name))):
-            rows.append([
-                r["function"], f"{r['ns_double']:.1f}", f"{r['casadi_ns_double']:.1f}",
-                f"{r['ns_double'] / r['casadi_ns_double']:.2f}",
-                f"{r['ns_float']:.1f}", f"{r['casadi_ns_float']:.1f}",
-                f"{r['ns_float'] / r['casadi_ns_float']:.2f}",
-                f"{r['prepared_ns_double']:.1f}",
-                f"{r['prepared_ns_double'] / r['casadi_ns_double']:.2f}",
-                f"{r['prepared_ns_float']:.1f}",
-                f"{r['prepared_ns_float'] / r['casadi_ns_float']:.2f}",
-                str(r["ops"]), str(r["prepared_ops"]), str(r["casadi_ops"]),
-            ])
-            for real in ("double", "float"):
-                ratio = r[f"ns_{real}"] / r[f"casadi_ns_{real}"]
-                total += 1
-                if ratio > 1.0:
-                    over.append((r["ops"], real))
-                if ratio > worst[0]:
-                    worst = (ratio, f"{name} {r['function']} ({real})")
-                if name == "mecanum" and r["function"] in ("fk_local", "fk_global"):
-                    TARGETS.append((
-                        f"C {r['function']}_prepared / CasADi {r['function']}, misaligned "
-                        f"mecanum, {real}", "<= 0.25",
-                        r[f"prepared_ns_{real}"] / r[f"casadi_ns_{real}"], ""))
-        table(f"C, {name}: ns/call (gcc {' '.join(CFLAGS)}, {CALLS:,} calls over random "
-              "inputs), symkin vs the C CasADi generates, and symkin's _prepared variant "
-              "(prepare once per parameter set, untimed); ratio = symkin / CasADi, < 1: symkin "
-              "faster",
-              ["function", "double", "casadi", "ratio", "float", "casadi", "ratio",
-               "prepared double", "ratio", "prepared float", "ratio", "ops", "prepared ops",
-               "casadi ops"], rows)
-    reals = " and ".join(sorted({real for _, real in over})) or "-"
-    largest = max((ops for ops, _ in over), default=0)
-    why = (f"{len(over)} of {total} (function, precision) pairs are above 1.0, all in "
-           f"{reals}, in functions of at most {largest} operations: there the header's "
-           "isfinite() test of every result and divisor and its steering-limit tests, which "
-           "CasADi's C does not make, are a visible share of a call of a few tens of ns; a "
-           "single function's ratio in one run is also the noisiest number here (compare the "
-           "other rows of its table)")
-    TARGETS.append((f"C direct functions / CasADi, worst of every function of every preset "
-                    f"({worst[1]})", "<= 1.0", worst[0], why))
+    c_tables(table, TARGETS)
 
 
 def persample_table() -> None:
