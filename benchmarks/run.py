@@ -458,6 +458,14 @@ def persample_table() -> None:
     measure(table, TARGETS)
 
 
+def monte_carlo_table() -> None:
+    """Kinematic Monte Carlo rollouts per second against issue 28's baseline:
+    benchmarks/monte_carlo.py."""
+    from benchmarks.monte_carlo import mc_table
+
+    mc_table(table, TARGETS)
+
+
 _PREPARED_PER_SAMPLE = "symkin fk_global, prepare(per-sample misalignments)"
 
 
@@ -516,14 +524,17 @@ def prepared_casadi_table() -> None:
 
 
 def targets_table() -> None:
-    """Every target of issue 11 with the ratio this run measured."""
+    """Every target (issues 11, 13 and 28) with the ratio this run measured; a limit reads
+    "<= x" (a ratio at most x) or ">= x" (at least x)."""
     rows = []
     for what, target, value, why in TARGETS:
         limit = float(target.split()[-1])
-        met = value <= limit
-        verdict = "met" if met else f"missed by {value / limit:.2f}x"
+        at_least = target.startswith(">=")
+        met = value >= limit if at_least else value <= limit
+        short = limit / value if at_least else value / limit
+        verdict = "met" if met else f"missed by {short:.2f}x"
         rows.append([what, target, f"{value:.2f}", verdict, "" if met else why])
-    table("Targets (issues 11 and 13), each a ratio measured in this run; where one is "
+    table("Targets (issues 11, 13 and 28), each a ratio measured in this run; where one is "
           "missed, why",
           ["target", "limit", "ratio", "verdict", "why"], rows)
 
@@ -538,6 +549,7 @@ def main() -> int:
     persample_table()
     casadi_table()
     simulation_table()
+    monte_carlo_table()
     physics_table()
     physics_samples_table()
     c_table()
