@@ -1,6 +1,9 @@
 """`make bench`: derivation and emission times, operation counts, NumPy evaluation speed,
 SymForce measured side by side, the scaling study.
 
+``python -m benchmarks.run --only persample,c,mc`` runs some parts alone (SECTIONS; printed,
+and written to ``--results PATH`` if given).
+
 All ratios are measured in this one run (the machine is small and noisy: compare ratios,
 not absolute times). Timings are the best of several repeats. Every table is printed and
 recorded; at the end the record is written to benchmarks/results.md (``RESULTS``: a list of
@@ -9,6 +12,7 @@ recorded; at the end the record is written to benchmarks/results.md (``RESULTS``
 
 from __future__ import annotations
 
+import argparse
 import subprocess
 import sys
 import tempfile
@@ -539,29 +543,47 @@ def targets_table() -> None:
           ["target", "limit", "ratio", "verdict", "why"], rows)
 
 
-def main() -> int:
-    facts = machine_facts()
-    print("symkin benchmarks (" + ", ".join(f"{k} {v}" for k, v in facts.items()) + ")")
-    derivation_table()
-    cold_table()
-    symforce_table()
-    numpy_table()
-    persample_table()
-    casadi_table()
-    simulation_table()
-    monte_carlo_table()
-    physics_table()
-    physics_samples_table()
-    c_table()
-    prepared_numpy_table()
-    prepared_casadi_table()
-    scaling_table()
+def calibration_tables() -> None:
+    """The calibration's speed and fits: benchmarks/calibration.py."""
     from benchmarks import calibration
 
     calibration.speed_table(table, TARGETS)
     calibration.fits_table(table)
-    targets_table()
-    print(f"\nresults: {write_results(RESULTS_MD, facts)}")
+
+
+# every part of the run, in the order results.md lists them (``--only`` picks some)
+SECTIONS = {"derivation": derivation_table, "cold": cold_table, "symforce": symforce_table,
+            "numpy": numpy_table, "persample": persample_table, "casadi": casadi_table,
+            "simulation": simulation_table, "mc": monte_carlo_table, "physics": physics_table,
+            "physics_samples": physics_samples_table, "c": c_table,
+            "prepared": prepared_numpy_table, "prepared_casadi": prepared_casadi_table,
+            "scaling": scaling_table, "calibration": calibration_tables}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m benchmarks.run",
+        description="make bench: every benchmark, its tables written to benchmarks/results.md")
+    parser.add_argument("--only", type=lambda text: text.split(","), metavar="A,B,...",
+                        help=f"run only these parts, of: {', '.join(SECTIONS)} (the targets "
+                        "table of what they measured follows)")
+    parser.add_argument("--results", type=Path, metavar="PATH",
+                        help="write the tables there (default: benchmarks/results.md for a "
+                        "whole run, nowhere with --only)")
+    args = parser.parse_args(argv)
+    unknown = sorted(set(args.only or ()) - set(SECTIONS))
+    if unknown:
+        parser.error(f"unknown part(s) {', '.join(unknown)}; known: {', '.join(SECTIONS)}")
+    facts = machine_facts()
+    print("symkin benchmarks (" + ", ".join(f"{k} {v}" for k, v in facts.items()) + ")")
+    for name, section in SECTIONS.items():
+        if args.only is None or name in args.only:
+            section()
+    if TARGETS:
+        targets_table()
+    results = args.results or (RESULTS_MD if args.only is None else None)
+    if results is not None:
+        print(f"\nresults: {write_results(results, facts)}")
     return 0
 
 
