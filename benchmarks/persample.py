@@ -313,17 +313,18 @@ def rows(presets: tuple[str, ...] | None = None) -> list[dict]:
 
 
 def persample_table(table, targets: list, presets: tuple[str, ...] | None = None) -> None:
-    """The table of ``rows`` (recorded with ``table``) and issue 28's goal (in ``targets``):
-    symkin's per-sample fk_local / lambdify(cse=True) <= GOAL, the mecanum's worst N."""
+    """The table of ``rows`` (recorded with ``table``) and issue 28's goal for the misaligned
+    mecanum (in ``targets``, its worst N): symkin's per-sample fk_local / lambdify(cse=True)
+    <= GOAL."""
     measured = rows(presets)
     cells, worst = [], {}
     for r in measured:
         ns = r["ns"]
         ratio = ns["symkin"] / ns["lambdify"]
         hand = ns.get("hand-written")
-        goal = r["function"] == "fk_local"
+        goal = r["function"] == "fk_local" and r["robot"] == "mecanum"  # the issue's
         met = ("met" if ratio <= GOAL else "missed") if goal else ""
-        if goal and r["robot"] == "mecanum":
+        if goal:
             worst[r["n"]] = ratio
         cells.append([r["robot"], r["function"], f"{r['n']:,}", f"{ns['symkin']:.1f}",
                       f"{ns['lambdify']:.1f}", "-" if hand is None else f"{hand:.1f}",
