@@ -1,6 +1,9 @@
 """`make bench`: derivation and emission times, operation counts, NumPy evaluation speed,
 SymForce measured side by side, the scaling study.
 
+``python -m benchmarks.run --only persample,c,mc`` runs some parts alone (SECTIONS; printed,
+and written to ``--results PATH`` if given).
+
 All ratios are measured in this one run (the machine is small and noisy: compare ratios,
 not absolute times). Timings are the best of several repeats. Every table is printed and
 recorded; at the end the record is written to benchmarks/results.md (``RESULTS``: a list of
@@ -9,6 +12,7 @@ recorded; at the end the record is written to benchmarks/results.md (``RESULTS``
 
 from __future__ import annotations
 
+import argparse
 import subprocess
 import sys
 import tempfile
@@ -443,52 +447,27 @@ def physics_samples_table() -> None:
 
 
 def c_table() -> None:
-    from benchmarks.c_vs_casadi import CALLS, CFLAGS, compare
+    """symkin's C against CasADi's (every function of every preset, double and float, direct
+    and prepared) and against today's header: benchmarks/c_vs_casadi.py."""
+    from benchmarks.c_vs_casadi import c_tables
 
-    worst, over, total = (0.0, ""), [], 0
-    for name in list_presets():
-        rows = []
-        for r in compare(derive(load_robot(name))):
-            rows.append([
-                r["function"], f"{r['ns_double']:.1f}", f"{r['casadi_ns_double']:.1f}",
-                f"{r['ns_double'] / r['casadi_ns_double']:.2f}",
-                f"{r['ns_float']:.1f}", f"{r['casadi_ns_float']:.1f}",
-                f"{r['ns_float'] / r['casadi_ns_float']:.2f}",
-                f"{r['prepared_ns_double']:.1f}",
-                f"{r['prepared_ns_double'] / r['casadi_ns_double']:.2f}",
-                f"{r['prepared_ns_float']:.1f}",
-                f"{r['prepared_ns_float'] / r['casadi_ns_float']:.2f}",
-                str(r["ops"]), str(r["prepared_ops"]), str(r["casadi_ops"]),
-            ])
-            for real in ("double", "float"):
-                ratio = r[f"ns_{real}"] / r[f"casadi_ns_{real}"]
-                total += 1
-                if ratio > 1.0:
-                    over.append((r["ops"], real))
-                if ratio > worst[0]:
-                    worst = (ratio, f"{name} {r['function']} ({real})")
-                if name == "mecanum" and r["function"] in ("fk_local", "fk_global"):
-                    TARGETS.append((
-                        f"C {r['function']}_prepared / CasADi {r['function']}, misaligned "
-                        f"mecanum, {real}", "<= 0.25",
-                        r[f"prepared_ns_{real}"] / r[f"casadi_ns_{real}"], ""))
-        table(f"C, {name}: ns/call (gcc {' '.join(CFLAGS)}, {CALLS:,} calls over random "
-              "inputs), symkin vs the C CasADi generates, and symkin's _prepared variant "
-              "(prepare once per parameter set, untimed); ratio = symkin / CasADi, < 1: symkin "
-              "faster",
-              ["function", "double", "casadi", "ratio", "float", "casadi", "ratio",
-               "prepared double", "ratio", "prepared float", "ratio", "ops", "prepared ops",
-               "casadi ops"], rows)
-    reals = " and ".join(sorted({real for _, real in over})) or "-"
-    largest = max((ops for ops, _ in over), default=0)
-    why = (f"{len(over)} of {total} (function, precision) pairs are above 1.0, all in "
-           f"{reals}, in functions of at most {largest} operations: there the header's "
-           "isfinite() test of every result and divisor and its steering-limit tests, which "
-           "CasADi's C does not make, are a visible share of a call of a few tens of ns; a "
-           "single function's ratio in one run is also the noisiest number here (compare the "
-           "other rows of its table)")
-    TARGETS.append((f"C direct functions / CasADi, worst of every function of every preset "
-                    f"({worst[1]})", "<= 1.0", worst[0], why))
+    c_tables(table, TARGETS)
+
+
+def persample_table() -> None:
+    """NumPy with per-sample misalignments against lambdify and a hand-written form:
+    benchmarks/persample.py."""
+    from benchmarks.persample import persample_table as measure
+
+    measure(table, TARGETS)
+
+
+def monte_carlo_table() -> None:
+    """Kinematic Monte Carlo rollouts per second against issue 28's baseline:
+    benchmarks/monte_carlo.py."""
+    from benchmarks.monte_carlo import mc_table
+
+    mc_table(table, TARGETS)
 
 
 _PREPARED_PER_SAMPLE = "symkin fk_global, prepare(per-sample misalignments)"
@@ -501,15 +480,30 @@ def prepared_numpy_table() -> None:
     ns = result["ns"]
     hand = ns["hand-written eq. (93) rotated, nominal"]
     lam = ns["lambdify(cse=True), per-sample misalignments"]
-    rows = [[name, f"{v:.1f}", f"{v / hand:.2f}", f"{v / lam:.2f}"] for name, v in ns.items()]
+    floor = ns[prepared.TRIG_IN_PLACE]
+    chosen = "symkin fk_global, prepare(nominal)"
+    ours = ns[chosen]
+    rows = [[name, f"{v:.1f}", f"{v / hand:.2f}", f"{v / lam:.2f}", f"{v / floor:.2f}",
+             *((f"<= {prepared.FLOOR_GOAL}", "met" if v / floor <= prepared.FLOOR_GOAL
+                else "missed") if name == chosen else ("", ""))] for name, v in ns.items()]
     table(f"NumPy, mecanum fk_global at a batch of {result['batch']:,}: ns/sample (best of "
-          "repeats, the implementations alternating); ratios to the hand-written nominal form "
-          "and to lambdify(cse=True) with per-sample misalignments",
-          ["implementation", "ns/sample", "vs hand-written", "vs lambdify"], rows)
-    trig = ns["np.cos(theta) and np.sin(theta) alone"] / hand
+          "rounds, the implementations alternating); ratios to the hand-written nominal form, "
+          "to lambdify(cse=True) with per-sample misalignments and to the trigonometric floor "
+          "(np.cos and np.sin of the same theta, in place); issue 28's goal: prepare(nominal) "
+          f"<= {prepared.FLOOR_GOAL}x the floor",
+          ["implementation", "ns/sample", "vs hand-written", "vs lambdify", "vs floor", "goal",
+           "met"], rows)
+    TARGETS.append((f"NumPy prepared fk_global at {result['batch']:,} / the trigonometric floor "
+                    "(np.cos and np.sin of theta in place)", f"<= {prepared.FLOOR_GOAL}",
+                    ours / floor,
+                    f"the floor allocating its two outputs is {ns[prepared.TRIG] / floor:.2f}x "
+                    "the floor in place; the rest is the 3 x 4 product (one tensordot), the "
+                    "rotation's four products and two sums (a new array each) and the stack of "
+                    "the output"))
+    trig = ns[prepared.TRIG] / hand
     TARGETS.append((
         "NumPy fk_global, prepare(nominal) / hand-written nominal closed form", "<= 0.5",
-        ns["symkin fk_global, prepare(nominal)"] / hand,
+        ours / hand,
         f"np.cos and np.sin of theta alone take {trig:.2f}x the hand-written form's time; both "
         "compute them per sample, so no implementation gets below that floor plus the 3 x 4 "
         "product and the output (the prepared fk_local, without the rotation, is one BLAS "
@@ -534,39 +528,62 @@ def prepared_casadi_table() -> None:
 
 
 def targets_table() -> None:
-    """Every target of issue 11 with the ratio this run measured."""
+    """Every target (issues 11, 13 and 28) with the ratio this run measured; a limit reads
+    "<= x" (a ratio at most x) or ">= x" (at least x)."""
     rows = []
     for what, target, value, why in TARGETS:
         limit = float(target.split()[-1])
-        met = value <= limit
-        verdict = "met" if met else f"missed by {value / limit:.2f}x"
+        at_least = target.startswith(">=")
+        met = value >= limit if at_least else value <= limit
+        short = limit / value if at_least else value / limit
+        verdict = "met" if met else f"missed by {short:.2f}x"
         rows.append([what, target, f"{value:.2f}", verdict, "" if met else why])
-    table("Targets (issues 11 and 13), each a ratio measured in this run; where one is "
+    table("Targets (issues 11, 13 and 28), each a ratio measured in this run; where one is "
           "missed, why",
           ["target", "limit", "ratio", "verdict", "why"], rows)
 
 
-def main() -> int:
-    facts = machine_facts()
-    print("symkin benchmarks (" + ", ".join(f"{k} {v}" for k, v in facts.items()) + ")")
-    derivation_table()
-    cold_table()
-    symforce_table()
-    numpy_table()
-    casadi_table()
-    simulation_table()
-    physics_table()
-    physics_samples_table()
-    c_table()
-    prepared_numpy_table()
-    prepared_casadi_table()
-    scaling_table()
+def calibration_tables() -> None:
+    """The calibration's speed and fits: benchmarks/calibration.py."""
     from benchmarks import calibration
 
     calibration.speed_table(table, TARGETS)
     calibration.fits_table(table)
-    targets_table()
-    print(f"\nresults: {write_results(RESULTS_MD, facts)}")
+
+
+# every part of the run, in the order results.md lists them (``--only`` picks some)
+SECTIONS = {"derivation": derivation_table, "cold": cold_table, "symforce": symforce_table,
+            "numpy": numpy_table, "persample": persample_table, "casadi": casadi_table,
+            "simulation": simulation_table, "mc": monte_carlo_table, "physics": physics_table,
+            "physics_samples": physics_samples_table, "c": c_table,
+            "prepared": prepared_numpy_table, "prepared_casadi": prepared_casadi_table,
+            "scaling": scaling_table, "calibration": calibration_tables}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m benchmarks.run",
+        description="make bench: every benchmark, its tables written to benchmarks/results.md")
+    parser.add_argument("--only", type=lambda text: text.split(","), metavar="A,B,...",
+                        help=f"run only these parts, of: {', '.join(SECTIONS)} (the targets "
+                        "table of what they measured follows)")
+    parser.add_argument("--results", type=Path, metavar="PATH",
+                        help="write the tables there (default: benchmarks/results.md for a "
+                        "whole run, nowhere with --only)")
+    args = parser.parse_args(argv)
+    unknown = sorted(set(args.only or ()) - set(SECTIONS))
+    if unknown:
+        parser.error(f"unknown part(s) {', '.join(unknown)}; known: {', '.join(SECTIONS)}")
+    facts = machine_facts()
+    print("symkin benchmarks (" + ", ".join(f"{k} {v}" for k, v in facts.items()) + ")")
+    for name, section in SECTIONS.items():
+        if args.only is None or name in args.only:
+            section()
+    if TARGETS:
+        targets_table()
+    results = args.results or (RESULTS_MD if args.only is None else None)
+    if results is not None:
+        print(f"\nresults: {write_results(results, facts)}")
     return 0
 
 
