@@ -33,7 +33,7 @@
  * DIFFDRIVE_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 162.
+ * Operation count (after CSE, all functions): 154.
  */
 #ifndef DIFFDRIVE_H
 #define DIFFDRIVE_H
@@ -218,7 +218,7 @@ static inline DIFFDRIVE_NONNULL int diffdrive_ik_global(const diffdrive_params_t
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 22 (after CSE).
+ * Operations: 20 (after CSE).
  */
 static inline DIFFDRIVE_NONNULL int diffdrive_fk_local(const diffdrive_params_t *p, const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL twist[3])
 {
@@ -234,12 +234,8 @@ static inline DIFFDRIVE_NONNULL int diffdrive_fk_local(const diffdrive_params_t 
     const DIFFDRIVE_REAL _a11 = _x1*_x2;
     const DIFFDRIVE_REAL _det = -_a01*_x2 + _a11*_x0;
     const DIFFDRIVE_REAL _x3 = DIFFDRIVE_LIT(1.0)/_det;
-    const DIFFDRIVE_REAL _jsharp_0_0 = _a11*_x3;
-    const DIFFDRIVE_REAL _jsharp_0_1 = -_a01*_x3;
-    const DIFFDRIVE_REAL _jsharp_2_0 = -_x2*_x3;
-    const DIFFDRIVE_REAL _jsharp_2_1 = _x0*_x3;
-    const DIFFDRIVE_REAL _out0 = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
-    const DIFFDRIVE_REAL _out2 = _jsharp_2_0*v_left + _jsharp_2_1*v_right;
+    const DIFFDRIVE_REAL _out0 = -_a01*_x3*v_right + _a11*_x3*v_left;
+    const DIFFDRIVE_REAL _out2 = _x0*_x3*v_right - _x2*_x3*v_left;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x3) && isfinite(_out0) && isfinite(_out2))) {
         return DIFFDRIVE_ERR_SINGULAR;
@@ -265,7 +261,7 @@ static inline DIFFDRIVE_NONNULL int diffdrive_fk_local(const diffdrive_params_t 
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 26 (after CSE).
+ * Operations: 22 (after CSE).
  */
 static inline DIFFDRIVE_NONNULL int diffdrive_fk_global(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL pose_dot[3])
 {
@@ -282,12 +278,8 @@ static inline DIFFDRIVE_NONNULL int diffdrive_fk_global(const diffdrive_params_t
     const DIFFDRIVE_REAL _a11 = _x1*_x2;
     const DIFFDRIVE_REAL _det = -_a01*_x2 + _a11*_x0;
     const DIFFDRIVE_REAL _x3 = DIFFDRIVE_LIT(1.0)/_det;
-    const DIFFDRIVE_REAL _jsharp_0_0 = _a11*_x3;
-    const DIFFDRIVE_REAL _jsharp_0_1 = -_a01*_x3;
-    const DIFFDRIVE_REAL _jsharp_2_0 = -_x2*_x3;
-    const DIFFDRIVE_REAL _jsharp_2_1 = _x0*_x3;
-    const DIFFDRIVE_REAL vx = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
-    const DIFFDRIVE_REAL omega = _jsharp_2_0*v_left + _jsharp_2_1*v_right;
+    const DIFFDRIVE_REAL vx = _x3*(-_a01*v_right + _a11*v_left);
+    const DIFFDRIVE_REAL omega = _x3*(_x0*v_right - _x2*v_left);
     const DIFFDRIVE_REAL _x4 = DIFFDRIVE_COS(theta);
     const DIFFDRIVE_REAL _x5 = DIFFDRIVE_SIN(theta);
     const DIFFDRIVE_REAL _out0 = _x4*vx;
@@ -403,7 +395,7 @@ static inline DIFFDRIVE_NONNULL int diffdrive_jacobian_fk(const diffdrive_params
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 21 (after CSE).
+ * Operations: 19 (after CSE).
  */
 static inline DIFFDRIVE_NONNULL int diffdrive_dfdq(const diffdrive_params_t *p, const DIFFDRIVE_REAL pose[3], const DIFFDRIVE_REAL u[2], DIFFDRIVE_REAL A[9])
 {
@@ -420,9 +412,7 @@ static inline DIFFDRIVE_NONNULL int diffdrive_dfdq(const diffdrive_params_t *p, 
     const DIFFDRIVE_REAL _a11 = _x1*_x2;
     const DIFFDRIVE_REAL _det = -_a01*_x2 + _a11*_x0;
     const DIFFDRIVE_REAL _x3 = DIFFDRIVE_LIT(1.0)/_det;
-    const DIFFDRIVE_REAL _jsharp_0_0 = _a11*_x3;
-    const DIFFDRIVE_REAL _jsharp_0_1 = -_a01*_x3;
-    const DIFFDRIVE_REAL vx = _jsharp_0_0*v_left + _jsharp_0_1*v_right;
+    const DIFFDRIVE_REAL vx = _x3*(-_a01*v_right + _a11*v_left);
     const DIFFDRIVE_REAL _x4 = DIFFDRIVE_SIN(theta);
     const DIFFDRIVE_REAL _x5 = DIFFDRIVE_COS(theta);
     const DIFFDRIVE_REAL _out2 = -_x4*vx;

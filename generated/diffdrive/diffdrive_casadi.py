@@ -271,12 +271,14 @@ def _build_ik_global(sym):
 
 
 def _build_fk_local(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 25 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 18 (after CSE)."""
     u = sym.sym("u", 2)  # v_left [m/s], v_right [m/s]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
     delta_left = params[2]
     delta_right = params[3]
+    v_left = u[0]
+    v_right = u[1]
     _x0 = ca.cos(delta_left)
     _x1 = (1/2)*L
     _x2 = ca.cos(delta_right)
@@ -286,8 +288,7 @@ def _build_fk_local(sym):
     _a11 = _x1*_x2
     _det = _a00*_a11 - _a01*_a10
     _x3 = 1/_det
-    Jsharp = _matrix([[_a11*_x3, -_a01*_x3], [0, 0], [-_a10*_x3, _a00*_x3]])
-    out = ca.mtimes(Jsharp, u[0:2])
+    out = ca.vertcat(_x3*(-_a01*v_right + _a11*v_left), 0, _x3*(_a00*v_right - _a10*v_left))
     return ca.Function(
         "fk_local",
         [u, params],
@@ -298,7 +299,7 @@ def _build_fk_local(sym):
 
 
 def _build_fk_global(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 33 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 26 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 2)  # v_left [m/s], v_right [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -306,6 +307,8 @@ def _build_fk_global(sym):
     delta_left = params[2]
     delta_right = params[3]
     theta = pose[2]
+    v_left = u[0]
+    v_right = u[1]
     _x0 = ca.cos(delta_left)
     _x1 = (1/2)*L
     _x2 = ca.cos(delta_right)
@@ -315,11 +318,9 @@ def _build_fk_global(sym):
     _a11 = _x1*_x2
     _det = _a00*_a11 - _a01*_a10
     _x3 = 1/_det
-    Jsharp = _matrix([[_a11*_x3, -_a01*_x3], [0, 0], [-_a10*_x3, _a00*_x3]])
-    _product = ca.mtimes(Jsharp, u[0:2])
-    vx = _product[0]
-    vy = _product[1]
-    omega = _product[2]
+    vx = _x3*(-_a01*v_right + _a11*v_left)
+    vy = 0
+    omega = _x3*(_a00*v_right - _a10*v_left)
     _x4 = ca.cos(theta)
     _x5 = ca.sin(theta)
     out = ca.vertcat(_x4*vx - _x5*vy, _x4*vy + _x5*vx, omega)
@@ -377,7 +378,7 @@ def _build_jacobian_fk(sym):
 
 
 def _build_dfdq(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 34 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 27 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 2)  # v_left [m/s], v_right [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -385,6 +386,8 @@ def _build_dfdq(sym):
     delta_left = params[2]
     delta_right = params[3]
     theta = pose[2]
+    v_left = u[0]
+    v_right = u[1]
     _x0 = ca.cos(delta_left)
     _x1 = (1/2)*L
     _x2 = ca.cos(delta_right)
@@ -394,10 +397,9 @@ def _build_dfdq(sym):
     _a11 = _x1*_x2
     _det = _a00*_a11 - _a01*_a10
     _x3 = 1/_det
-    Jsharp = _matrix([[_a11*_x3, -_a01*_x3], [0, 0], [-_a10*_x3, _a00*_x3]])
-    _product = ca.mtimes(Jsharp, u[0:2])
-    vx = _product[0]
-    vy = _product[1]
+    vx = _x3*(-_a01*v_right + _a11*v_left)
+    vy = 0
+    omega = _x3*(_a00*v_right - _a10*v_left)
     _x4 = ca.sin(theta)
     _x5 = ca.cos(theta)
     out = _matrix([[0, 0, -_x4*vx - _x5*vy], [0, 0, -_x4*vy + _x5*vx], [0, 0, 0]])

@@ -23,7 +23,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 185.
+``params``). Operation count (after CSE): 164.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -355,7 +355,7 @@ def fk_local(u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 25 (after CSE).
+    Operations: 18 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_local_prepared(u, params)
@@ -364,6 +364,8 @@ def fk_local(u, params=None):
     delta_left = p["delta_left"]
     delta_right = p["delta_right"]
     u = _array(u, 2, "u")
+    v_left = u[..., 0]
+    v_right = u[..., 1]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_left)
         _x1 = (1/2)*L
@@ -374,8 +376,7 @@ def fk_local(u, params=None):
         _a11 = _x1*_x2
         _det = _a00*_a11 - _a01*_a10
         _x3 = 1/_det
-        Jsharp = (_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,)  # row-major 3 x 2
-        twist = _matvec(Jsharp, (3, 2), u[..., 0:2])
+        twist = _assemble((_x3*(-_a01*v_right + _a11*v_left), 0, _x3*(_a00*v_right - _a10*v_left),), (3,), u[..., 0])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
     """fk_local from the prepared values (prepare(params)). Operations: 9."""
@@ -404,7 +405,7 @@ def fk_global(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 33 (after CSE).
+    Operations: 26 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_global_prepared(pose, u, params)
@@ -415,6 +416,8 @@ def fk_global(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 2, "u")
+    v_left = u[..., 0]
+    v_right = u[..., 1]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_left)
         _x1 = (1/2)*L
@@ -425,8 +428,9 @@ def fk_global(pose, u, params=None):
         _a11 = _x1*_x2
         _det = _a00*_a11 - _a01*_a10
         _x3 = 1/_det
-        Jsharp = (_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,)  # row-major 3 x 2
-        vx, vy, omega, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
+        vx = _x3*(-_a01*v_right + _a11*v_left)
+        vy = 0
+        omega = _x3*(_a00*v_right - _a10*v_left)
         _x4 = np.cos(theta)
         _x5 = np.sin(theta)
         pose_dot = _assemble((_x4*vx - _x5*vy, _x4*vy + _x5*vx, omega,), (3,), pose[..., 0], u[..., 0])
@@ -539,7 +543,7 @@ def dfdq(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 34 (after CSE).
+    Operations: 27 (after CSE).
     """
     if type(params) is Prepared:
         return _dfdq_prepared(pose, u, params)
@@ -550,6 +554,8 @@ def dfdq(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 2, "u")
+    v_left = u[..., 0]
+    v_right = u[..., 1]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_left)
         _x1 = (1/2)*L
@@ -560,8 +566,9 @@ def dfdq(pose, u, params=None):
         _a11 = _x1*_x2
         _det = _a00*_a11 - _a01*_a10
         _x3 = 1/_det
-        Jsharp = (_a11*_x3, -_a01*_x3, 0, 0, -_a10*_x3, _a00*_x3,)  # row-major 3 x 2
-        vx, vy, _, = _matvec_rows(Jsharp, (3, 2), u[..., 0:2])
+        vx = _x3*(-_a01*v_right + _a11*v_left)
+        vy = 0
+        omega = _x3*(_a00*v_right - _a10*v_left)
         _x4 = np.sin(theta)
         _x5 = np.cos(theta)
         A = _assemble((0, 0, -_x4*vx - _x5*vy, 0, 0, -_x4*vy + _x5*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])

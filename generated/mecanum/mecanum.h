@@ -35,7 +35,7 @@
  * MECANUM_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 1025.
+ * Operation count (after CSE, all functions): 909.
  */
 #ifndef MECANUM_H
 #define MECANUM_H
@@ -266,7 +266,7 @@ static inline MECANUM_NONNULL int mecanum_ik_global(const mecanum_params_t *p, c
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 182 (after CSE).
+ * Operations: 140 (after CSE).
  */
 static inline MECANUM_NONNULL int mecanum_fk_local(const mecanum_params_t *p, const MECANUM_REAL u[4], MECANUM_REAL twist[3])
 {
@@ -314,27 +314,12 @@ static inline MECANUM_NONNULL int mecanum_fk_local(const mecanum_params_t *p, co
     const MECANUM_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const MECANUM_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const MECANUM_REAL _x16 = MECANUM_LIT(1.0)/_det;
-    const MECANUM_REAL _x17 = _c00*_x16;
-    const MECANUM_REAL _x18 = _c01*_x16;
-    const MECANUM_REAL _x19 = _c02*_x16;
-    const MECANUM_REAL _x20 = _c11*_x16;
-    const MECANUM_REAL _x21 = _c12*_x16;
-    const MECANUM_REAL _x22 = _c22*_x16;
-    const MECANUM_REAL _jsharp_0_0 = _j02*_x19 + _x17*_x2 + _x18*_x3;
-    const MECANUM_REAL _jsharp_0_1 = _j12*_x19 + _x17*_x6 + _x18*_x7;
-    const MECANUM_REAL _jsharp_0_2 = _j22*_x19 + _x10*_x17 + _x11*_x18;
-    const MECANUM_REAL _jsharp_0_3 = _j32*_x19 + _x14*_x17 + _x15*_x18;
-    const MECANUM_REAL _jsharp_1_0 = _j02*_x21 + _x18*_x2 + _x20*_x3;
-    const MECANUM_REAL _jsharp_1_1 = _j12*_x21 + _x18*_x6 + _x20*_x7;
-    const MECANUM_REAL _jsharp_1_2 = _j22*_x21 + _x10*_x18 + _x11*_x20;
-    const MECANUM_REAL _jsharp_1_3 = _j32*_x21 + _x14*_x18 + _x15*_x20;
-    const MECANUM_REAL _jsharp_2_0 = _j02*_x22 + _x19*_x2 + _x21*_x3;
-    const MECANUM_REAL _jsharp_2_1 = _j12*_x22 + _x19*_x6 + _x21*_x7;
-    const MECANUM_REAL _jsharp_2_2 = _j22*_x22 + _x10*_x19 + _x11*_x21;
-    const MECANUM_REAL _jsharp_2_3 = _j32*_x22 + _x14*_x19 + _x15*_x21;
-    const MECANUM_REAL _out0 = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    const MECANUM_REAL _out1 = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    const MECANUM_REAL _out2 = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
+    const MECANUM_REAL _x17 = _x10*v_rear_left + _x14*v_rear_right + _x2*v_front_left + _x6*v_front_right;
+    const MECANUM_REAL _x18 = _x11*v_rear_left + _x15*v_rear_right + _x3*v_front_left + _x7*v_front_right;
+    const MECANUM_REAL _x19 = _j02*v_front_left + _j12*v_front_right + _j22*v_rear_left + _j32*v_rear_right;
+    const MECANUM_REAL _out0 = _c00*_x16*_x17 + _c01*_x16*_x18 + _c02*_x16*_x19;
+    const MECANUM_REAL _out1 = _c01*_x16*_x17 + _c11*_x16*_x18 + _c12*_x16*_x19;
+    const MECANUM_REAL _out2 = _c02*_x16*_x17 + _c12*_x16*_x18 + _c22*_x16*_x19;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x16) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return MECANUM_ERR_SINGULAR;
@@ -360,7 +345,7 @@ static inline MECANUM_NONNULL int mecanum_fk_local(const mecanum_params_t *p, co
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 190 (after CSE).
+ * Operations: 142 (after CSE).
  */
 static inline MECANUM_NONNULL int mecanum_fk_global(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL pose_dot[3])
 {
@@ -409,31 +394,16 @@ static inline MECANUM_NONNULL int mecanum_fk_global(const mecanum_params_t *p, c
     const MECANUM_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const MECANUM_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const MECANUM_REAL _x16 = MECANUM_LIT(1.0)/_det;
-    const MECANUM_REAL _x17 = _c00*_x16;
-    const MECANUM_REAL _x18 = _c01*_x16;
-    const MECANUM_REAL _x19 = _c02*_x16;
-    const MECANUM_REAL _x20 = _c11*_x16;
-    const MECANUM_REAL _x21 = _c12*_x16;
-    const MECANUM_REAL _x22 = _c22*_x16;
-    const MECANUM_REAL _jsharp_0_0 = _j02*_x19 + _x17*_x2 + _x18*_x3;
-    const MECANUM_REAL _jsharp_0_1 = _j12*_x19 + _x17*_x6 + _x18*_x7;
-    const MECANUM_REAL _jsharp_0_2 = _j22*_x19 + _x10*_x17 + _x11*_x18;
-    const MECANUM_REAL _jsharp_0_3 = _j32*_x19 + _x14*_x17 + _x15*_x18;
-    const MECANUM_REAL _jsharp_1_0 = _j02*_x21 + _x18*_x2 + _x20*_x3;
-    const MECANUM_REAL _jsharp_1_1 = _j12*_x21 + _x18*_x6 + _x20*_x7;
-    const MECANUM_REAL _jsharp_1_2 = _j22*_x21 + _x10*_x18 + _x11*_x20;
-    const MECANUM_REAL _jsharp_1_3 = _j32*_x21 + _x14*_x18 + _x15*_x20;
-    const MECANUM_REAL _jsharp_2_0 = _j02*_x22 + _x19*_x2 + _x21*_x3;
-    const MECANUM_REAL _jsharp_2_1 = _j12*_x22 + _x19*_x6 + _x21*_x7;
-    const MECANUM_REAL _jsharp_2_2 = _j22*_x22 + _x10*_x19 + _x11*_x21;
-    const MECANUM_REAL _jsharp_2_3 = _j32*_x22 + _x14*_x19 + _x15*_x21;
-    const MECANUM_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    const MECANUM_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    const MECANUM_REAL omega = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
-    const MECANUM_REAL _x23 = MECANUM_COS(theta);
-    const MECANUM_REAL _x24 = MECANUM_SIN(theta);
-    const MECANUM_REAL _out0 = _x23*vx - _x24*vy;
-    const MECANUM_REAL _out1 = _x23*vy + _x24*vx;
+    const MECANUM_REAL _x17 = _x10*v_rear_left + _x14*v_rear_right + _x2*v_front_left + _x6*v_front_right;
+    const MECANUM_REAL _x18 = _x11*v_rear_left + _x15*v_rear_right + _x3*v_front_left + _x7*v_front_right;
+    const MECANUM_REAL _x19 = _j02*v_front_left + _j12*v_front_right + _j22*v_rear_left + _j32*v_rear_right;
+    const MECANUM_REAL vx = _x16*(_c00*_x17 + _c01*_x18 + _c02*_x19);
+    const MECANUM_REAL vy = _x16*(_c01*_x17 + _c11*_x18 + _c12*_x19);
+    const MECANUM_REAL omega = _x16*(_c02*_x17 + _c12*_x18 + _c22*_x19);
+    const MECANUM_REAL _x20 = MECANUM_COS(theta);
+    const MECANUM_REAL _x21 = MECANUM_SIN(theta);
+    const MECANUM_REAL _out0 = _x20*vx - _x21*vy;
+    const MECANUM_REAL _out1 = _x20*vy + _x21*vx;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x16) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return MECANUM_ERR_SINGULAR;
@@ -620,7 +590,7 @@ static inline MECANUM_NONNULL int mecanum_jacobian_fk(const mecanum_params_t *p,
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 160 (after CSE).
+ * Operations: 134 (after CSE).
  */
 static inline MECANUM_NONNULL int mecanum_dfdq(const mecanum_params_t *p, const MECANUM_REAL pose[3], const MECANUM_REAL u[4], MECANUM_REAL A[9])
 {
@@ -668,25 +638,15 @@ static inline MECANUM_NONNULL int mecanum_dfdq(const mecanum_params_t *p, const 
     const MECANUM_REAL _c12 = -_g00*_g12 + _g01*_g02;
     const MECANUM_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const MECANUM_REAL _x16 = MECANUM_LIT(1.0)/_det;
-    const MECANUM_REAL _x17 = _c00*_x16;
-    const MECANUM_REAL _x18 = _c01*_x16;
-    const MECANUM_REAL _x19 = _c02*_x16;
-    const MECANUM_REAL _x20 = _c11*_x16;
-    const MECANUM_REAL _x21 = _c12*_x16;
-    const MECANUM_REAL _jsharp_0_0 = _j02*_x19 + _x17*_x2 + _x18*_x3;
-    const MECANUM_REAL _jsharp_0_1 = _j12*_x19 + _x17*_x6 + _x18*_x7;
-    const MECANUM_REAL _jsharp_0_2 = _j22*_x19 + _x10*_x17 + _x11*_x18;
-    const MECANUM_REAL _jsharp_0_3 = _j32*_x19 + _x14*_x17 + _x15*_x18;
-    const MECANUM_REAL _jsharp_1_0 = _j02*_x21 + _x18*_x2 + _x20*_x3;
-    const MECANUM_REAL _jsharp_1_1 = _j12*_x21 + _x18*_x6 + _x20*_x7;
-    const MECANUM_REAL _jsharp_1_2 = _j22*_x21 + _x10*_x18 + _x11*_x20;
-    const MECANUM_REAL _jsharp_1_3 = _j32*_x21 + _x14*_x18 + _x15*_x20;
-    const MECANUM_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    const MECANUM_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    const MECANUM_REAL _x23 = MECANUM_SIN(theta);
-    const MECANUM_REAL _x24 = MECANUM_COS(theta);
-    const MECANUM_REAL _out2 = -_x23*vx - _x24*vy;
-    const MECANUM_REAL _out5 = -_x23*vy + _x24*vx;
+    const MECANUM_REAL _x17 = _x10*v_rear_left + _x14*v_rear_right + _x2*v_front_left + _x6*v_front_right;
+    const MECANUM_REAL _x18 = _x11*v_rear_left + _x15*v_rear_right + _x3*v_front_left + _x7*v_front_right;
+    const MECANUM_REAL _x19 = _j02*v_front_left + _j12*v_front_right + _j22*v_rear_left + _j32*v_rear_right;
+    const MECANUM_REAL vx = _x16*(_c00*_x17 + _c01*_x18 + _c02*_x19);
+    const MECANUM_REAL vy = _x16*(_c01*_x17 + _c11*_x18 + _c12*_x19);
+    const MECANUM_REAL _x20 = MECANUM_SIN(theta);
+    const MECANUM_REAL _x21 = MECANUM_COS(theta);
+    const MECANUM_REAL _out2 = -_x20*vx - _x21*vy;
+    const MECANUM_REAL _out5 = -_x20*vy + _x21*vx;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x16) && isfinite(_out2) && isfinite(_out5))) {
         return MECANUM_ERR_SINGULAR;

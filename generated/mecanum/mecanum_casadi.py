@@ -311,7 +311,7 @@ def _build_ik_global(sym):
 
 
 def _build_fk_local(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 182 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 134 (after CSE)."""
     u = sym.sym("u", 4)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
@@ -320,6 +320,10 @@ def _build_fk_local(sym):
     delta_front_right = params[4]
     delta_rear_left = params[5]
     delta_rear_right = params[6]
+    v_front_left = u[0]
+    v_front_right = u[1]
+    v_rear_left = u[2]
+    v_rear_right = u[3]
     _x0 = ca.sin(delta_front_left)
     _x1 = ca.cos(delta_front_left)
     _x2 = _x0 + _x1
@@ -362,14 +366,10 @@ def _build_fk_local(sym):
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
     _x16 = 1/_det
-    _x17 = _c00*_x16
-    _x18 = _c01*_x16
-    _x19 = _c02*_x16
-    _x20 = _c11*_x16
-    _x21 = _c12*_x16
-    _x22 = _c22*_x16
-    Jsharp = _matrix([[_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19], [_j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21], [_j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22]])
-    out = ca.mtimes(Jsharp, u[0:4])
+    _x17 = _j00*v_front_left + _j10*v_front_right + _j20*v_rear_left + _j30*v_rear_right
+    _x18 = _j01*v_front_left + _j11*v_front_right + _j21*v_rear_left + _j31*v_rear_right
+    _x19 = _j02*v_front_left + _j12*v_front_right + _j22*v_rear_left + _j32*v_rear_right
+    out = ca.vertcat(_x16*(_c00*_x17 + _c01*_x18 + _c02*_x19), _x16*(_c01*_x17 + _c11*_x18 + _c12*_x19), _x16*(_c02*_x17 + _c12*_x18 + _c22*_x19))
     return ca.Function(
         "fk_local",
         [u, params],
@@ -380,7 +380,7 @@ def _build_fk_local(sym):
 
 
 def _build_fk_global(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 190 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 142 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 4)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -391,6 +391,10 @@ def _build_fk_global(sym):
     delta_rear_left = params[5]
     delta_rear_right = params[6]
     theta = pose[2]
+    v_front_left = u[0]
+    v_front_right = u[1]
+    v_rear_left = u[2]
+    v_rear_right = u[3]
     _x0 = ca.sin(delta_front_left)
     _x1 = ca.cos(delta_front_left)
     _x2 = _x0 + _x1
@@ -433,20 +437,15 @@ def _build_fk_global(sym):
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
     _x16 = 1/_det
-    _x17 = _c00*_x16
-    _x18 = _c01*_x16
-    _x19 = _c02*_x16
-    _x20 = _c11*_x16
-    _x21 = _c12*_x16
-    _x22 = _c22*_x16
-    Jsharp = _matrix([[_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19], [_j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21], [_j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22]])
-    _product = ca.mtimes(Jsharp, u[0:4])
-    vx = _product[0]
-    vy = _product[1]
-    omega = _product[2]
-    _x23 = ca.cos(theta)
-    _x24 = ca.sin(theta)
-    out = ca.vertcat(_x23*vx - _x24*vy, _x23*vy + _x24*vx, omega)
+    _x17 = _j00*v_front_left + _j10*v_front_right + _j20*v_rear_left + _j30*v_rear_right
+    _x18 = _j01*v_front_left + _j11*v_front_right + _j21*v_rear_left + _j31*v_rear_right
+    _x19 = _j02*v_front_left + _j12*v_front_right + _j22*v_rear_left + _j32*v_rear_right
+    vx = _x16*(_c00*_x17 + _c01*_x18 + _c02*_x19)
+    vy = _x16*(_c01*_x17 + _c11*_x18 + _c12*_x19)
+    omega = _x16*(_c02*_x17 + _c12*_x18 + _c22*_x19)
+    _x20 = ca.cos(theta)
+    _x21 = ca.sin(theta)
+    out = ca.vertcat(_x20*vx - _x21*vy, _x20*vy + _x21*vx, omega)
     return ca.Function(
         "fk_global",
         [pose, u, params],
@@ -559,7 +558,7 @@ def _build_jacobian_fk(sym):
 
 
 def _build_dfdq(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 191 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 143 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 4)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -570,6 +569,10 @@ def _build_dfdq(sym):
     delta_rear_left = params[5]
     delta_rear_right = params[6]
     theta = pose[2]
+    v_front_left = u[0]
+    v_front_right = u[1]
+    v_rear_left = u[2]
+    v_rear_right = u[3]
     _x0 = ca.sin(delta_front_left)
     _x1 = ca.cos(delta_front_left)
     _x2 = _x0 + _x1
@@ -612,19 +615,15 @@ def _build_dfdq(sym):
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
     _x16 = 1/_det
-    _x17 = _c00*_x16
-    _x18 = _c01*_x16
-    _x19 = _c02*_x16
-    _x20 = _c11*_x16
-    _x21 = _c12*_x16
-    _x22 = _c22*_x16
-    Jsharp = _matrix([[_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19], [_j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21], [_j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22]])
-    _product = ca.mtimes(Jsharp, u[0:4])
-    vx = _product[0]
-    vy = _product[1]
-    _x23 = ca.sin(theta)
-    _x24 = ca.cos(theta)
-    out = _matrix([[0, 0, -_x23*vx - _x24*vy], [0, 0, -_x23*vy + _x24*vx], [0, 0, 0]])
+    _x17 = _j00*v_front_left + _j10*v_front_right + _j20*v_rear_left + _j30*v_rear_right
+    _x18 = _j01*v_front_left + _j11*v_front_right + _j21*v_rear_left + _j31*v_rear_right
+    _x19 = _j02*v_front_left + _j12*v_front_right + _j22*v_rear_left + _j32*v_rear_right
+    vx = _x16*(_c00*_x17 + _c01*_x18 + _c02*_x19)
+    vy = _x16*(_c01*_x17 + _c11*_x18 + _c12*_x19)
+    omega = _x16*(_c02*_x17 + _c12*_x18 + _c22*_x19)
+    _x20 = ca.sin(theta)
+    _x21 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x20*vx - _x21*vy], [0, 0, -_x20*vy + _x21*vx], [0, 0, 0]])
     return ca.Function(
         "dfdq",
         [pose, u, params],

@@ -28,7 +28,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 1056.
+``params``). Operation count (after CSE): 912.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -473,7 +473,7 @@ def fk_local(u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 182 (after CSE).
+    Operations: 134 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_local_prepared(u, params)
@@ -485,6 +485,10 @@ def fk_local(u, params=None):
     delta_rear_left = p["delta_rear_left"]
     delta_rear_right = p["delta_rear_right"]
     u = _array(u, 4, "u")
+    v_front_left = u[..., 0]
+    v_front_right = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_rear_right = u[..., 3]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.sin(delta_front_left)
         _x1 = np.cos(delta_front_left)
@@ -528,14 +532,10 @@ def fk_local(u, params=None):
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
         _x16 = 1/_det
-        _x17 = _c00*_x16
-        _x18 = _c01*_x16
-        _x19 = _c02*_x16
-        _x20 = _c11*_x16
-        _x21 = _c12*_x16
-        _x22 = _c22*_x16
-        Jsharp = (_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19, _j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21, _j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22,)  # row-major 3 x 4
-        twist = _matvec(Jsharp, (3, 4), u[..., 0:4])
+        _x17 = _j00*v_front_left + _j10*v_front_right + _j20*v_rear_left + _j30*v_rear_right
+        _x18 = _j01*v_front_left + _j11*v_front_right + _j21*v_rear_left + _j31*v_rear_right
+        _x19 = _j02*v_front_left + _j12*v_front_right + _j22*v_rear_left + _j32*v_rear_right
+        twist = _assemble((_x16*(_c00*_x17 + _c01*_x18 + _c02*_x19), _x16*(_c01*_x17 + _c11*_x18 + _c12*_x19), _x16*(_c02*_x17 + _c12*_x18 + _c22*_x19),), (3,), u[..., 0])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
     """fk_local from the prepared values (prepare(params)). Operations: 21."""
@@ -572,7 +572,7 @@ def fk_global(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 190 (after CSE).
+    Operations: 142 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_global_prepared(pose, u, params)
@@ -586,6 +586,10 @@ def fk_global(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 4, "u")
+    v_front_left = u[..., 0]
+    v_front_right = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_rear_right = u[..., 3]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.sin(delta_front_left)
         _x1 = np.cos(delta_front_left)
@@ -629,17 +633,15 @@ def fk_global(pose, u, params=None):
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
         _x16 = 1/_det
-        _x17 = _c00*_x16
-        _x18 = _c01*_x16
-        _x19 = _c02*_x16
-        _x20 = _c11*_x16
-        _x21 = _c12*_x16
-        _x22 = _c22*_x16
-        Jsharp = (_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19, _j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21, _j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22,)  # row-major 3 x 4
-        vx, vy, omega, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
-        _x23 = np.cos(theta)
-        _x24 = np.sin(theta)
-        pose_dot = _assemble((_x23*vx - _x24*vy, _x23*vy + _x24*vx, omega,), (3,), pose[..., 0], u[..., 0])
+        _x17 = _j00*v_front_left + _j10*v_front_right + _j20*v_rear_left + _j30*v_rear_right
+        _x18 = _j01*v_front_left + _j11*v_front_right + _j21*v_rear_left + _j31*v_rear_right
+        _x19 = _j02*v_front_left + _j12*v_front_right + _j22*v_rear_left + _j32*v_rear_right
+        vx = _x16*(_c00*_x17 + _c01*_x18 + _c02*_x19)
+        vy = _x16*(_c01*_x17 + _c11*_x18 + _c12*_x19)
+        omega = _x16*(_c02*_x17 + _c12*_x18 + _c22*_x19)
+        _x20 = np.cos(theta)
+        _x21 = np.sin(theta)
+        pose_dot = _assemble((_x20*vx - _x21*vy, _x20*vy + _x21*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 def _fk_global_prepared(pose, u, pp):
     """fk_global from the prepared values (prepare(params)). Operations: 29."""
@@ -829,7 +831,7 @@ def dfdq(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 191 (after CSE).
+    Operations: 143 (after CSE).
     """
     if type(params) is Prepared:
         return _dfdq_prepared(pose, u, params)
@@ -843,6 +845,10 @@ def dfdq(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 4, "u")
+    v_front_left = u[..., 0]
+    v_front_right = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_rear_right = u[..., 3]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.sin(delta_front_left)
         _x1 = np.cos(delta_front_left)
@@ -886,17 +892,15 @@ def dfdq(pose, u, params=None):
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
         _x16 = 1/_det
-        _x17 = _c00*_x16
-        _x18 = _c01*_x16
-        _x19 = _c02*_x16
-        _x20 = _c11*_x16
-        _x21 = _c12*_x16
-        _x22 = _c22*_x16
-        Jsharp = (_j00*_x17 + _j01*_x18 + _j02*_x19, _j10*_x17 + _j11*_x18 + _j12*_x19, _j20*_x17 + _j21*_x18 + _j22*_x19, _j30*_x17 + _j31*_x18 + _j32*_x19, _j00*_x18 + _j01*_x20 + _j02*_x21, _j10*_x18 + _j11*_x20 + _j12*_x21, _j20*_x18 + _j21*_x20 + _j22*_x21, _j30*_x18 + _j31*_x20 + _j32*_x21, _j00*_x19 + _j01*_x21 + _j02*_x22, _j10*_x19 + _j11*_x21 + _j12*_x22, _j20*_x19 + _j21*_x21 + _j22*_x22, _j30*_x19 + _j31*_x21 + _j32*_x22,)  # row-major 3 x 4
-        vx, vy, _, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
-        _x23 = np.sin(theta)
-        _x24 = np.cos(theta)
-        A = _assemble((0, 0, -_x23*vx - _x24*vy, 0, 0, -_x23*vy + _x24*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+        _x17 = _j00*v_front_left + _j10*v_front_right + _j20*v_rear_left + _j30*v_rear_right
+        _x18 = _j01*v_front_left + _j11*v_front_right + _j21*v_rear_left + _j31*v_rear_right
+        _x19 = _j02*v_front_left + _j12*v_front_right + _j22*v_rear_left + _j32*v_rear_right
+        vx = _x16*(_c00*_x17 + _c01*_x18 + _c02*_x19)
+        vy = _x16*(_c01*_x17 + _c11*_x18 + _c12*_x19)
+        omega = _x16*(_c02*_x17 + _c12*_x18 + _c22*_x19)
+        _x20 = np.sin(theta)
+        _x21 = np.cos(theta)
+        A = _assemble((0, 0, -_x20*vx - _x21*vy, 0, 0, -_x20*vy + _x21*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 def _dfdq_prepared(pose, u, pp):
     """dfdq from the prepared values (prepare(params)). Operations: 30."""

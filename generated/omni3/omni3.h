@@ -34,7 +34,7 @@
  * OMNI3_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 602.
+ * Operation count (after CSE, all functions): 592.
  */
 #ifndef OMNI3_H
 #define OMNI3_H
@@ -278,18 +278,9 @@ static inline OMNI3_NONNULL int omni3_fk_local(const omni3_params_t *p, const OM
     const OMNI3_REAL _c22 = _j00*_j11 - _j10*_x0;
     const OMNI3_REAL _det = _c00*_j00 + _c01*_x0 + _c02*_j02;
     const OMNI3_REAL _x8 = OMNI3_LIT(1.0)/_det;
-    const OMNI3_REAL _jsharp_0_0 = _c00*_x8;
-    const OMNI3_REAL _jsharp_0_1 = _c10*_x8;
-    const OMNI3_REAL _jsharp_0_2 = _c20*_x8;
-    const OMNI3_REAL _jsharp_1_0 = _c01*_x8;
-    const OMNI3_REAL _jsharp_1_1 = _c11*_x8;
-    const OMNI3_REAL _jsharp_1_2 = _c21*_x8;
-    const OMNI3_REAL _jsharp_2_0 = _c02*_x8;
-    const OMNI3_REAL _jsharp_2_1 = _c12*_x8;
-    const OMNI3_REAL _jsharp_2_2 = _c22*_x8;
-    const OMNI3_REAL _out0 = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3;
-    const OMNI3_REAL _out1 = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3;
-    const OMNI3_REAL _out2 = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3;
+    const OMNI3_REAL _out0 = _c00*_x8*v_w1 + _c10*_x8*v_w2 + _c20*_x8*v_w3;
+    const OMNI3_REAL _out1 = _c01*_x8*v_w1 + _c11*_x8*v_w2 + _c21*_x8*v_w3;
+    const OMNI3_REAL _out2 = _c02*_x8*v_w1 + _c12*_x8*v_w2 + _c22*_x8*v_w3;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x8) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return OMNI3_ERR_SINGULAR;
@@ -315,7 +306,7 @@ static inline OMNI3_NONNULL int omni3_fk_local(const omni3_params_t *p, const OM
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 96 (after CSE).
+ * Operations: 90 (after CSE).
  */
 static inline OMNI3_NONNULL int omni3_fk_global(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL pose_dot[3])
 {
@@ -353,18 +344,9 @@ static inline OMNI3_NONNULL int omni3_fk_global(const omni3_params_t *p, const O
     const OMNI3_REAL _c22 = _j00*_j11 - _j10*_x0;
     const OMNI3_REAL _det = _c00*_j00 + _c01*_x0 + _c02*_j02;
     const OMNI3_REAL _x8 = OMNI3_LIT(1.0)/_det;
-    const OMNI3_REAL _jsharp_0_0 = _c00*_x8;
-    const OMNI3_REAL _jsharp_0_1 = _c10*_x8;
-    const OMNI3_REAL _jsharp_0_2 = _c20*_x8;
-    const OMNI3_REAL _jsharp_1_0 = _c01*_x8;
-    const OMNI3_REAL _jsharp_1_1 = _c11*_x8;
-    const OMNI3_REAL _jsharp_1_2 = _c21*_x8;
-    const OMNI3_REAL _jsharp_2_0 = _c02*_x8;
-    const OMNI3_REAL _jsharp_2_1 = _c12*_x8;
-    const OMNI3_REAL _jsharp_2_2 = _c22*_x8;
-    const OMNI3_REAL vx = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3;
-    const OMNI3_REAL vy = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3;
-    const OMNI3_REAL omega = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3;
+    const OMNI3_REAL vx = _x8*(_c00*v_w1 + _c10*v_w2 + _c20*v_w3);
+    const OMNI3_REAL vy = _x8*(_c01*v_w1 + _c11*v_w2 + _c21*v_w3);
+    const OMNI3_REAL omega = _x8*(_c02*v_w1 + _c12*v_w2 + _c22*v_w3);
     const OMNI3_REAL _x9 = OMNI3_COS(theta);
     const OMNI3_REAL _x10 = OMNI3_SIN(theta);
     const OMNI3_REAL _out0 = -_x10*vy + _x9*vx;
@@ -521,7 +503,7 @@ static inline OMNI3_NONNULL int omni3_jacobian_fk(const omni3_params_t *p, OMNI3
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 83 (after CSE).
+ * Operations: 79 (after CSE).
  */
 static inline OMNI3_NONNULL int omni3_dfdq(const omni3_params_t *p, const OMNI3_REAL pose[3], const OMNI3_REAL u[3], OMNI3_REAL A[9])
 {
@@ -557,14 +539,8 @@ static inline OMNI3_NONNULL int omni3_dfdq(const omni3_params_t *p, const OMNI3_
     const OMNI3_REAL _c21 = -_j00*_j12 + _j02*_j10;
     const OMNI3_REAL _det = _c00*_j00 + _c01*_x0 + _c02*_j02;
     const OMNI3_REAL _x8 = OMNI3_LIT(1.0)/_det;
-    const OMNI3_REAL _jsharp_0_0 = _c00*_x8;
-    const OMNI3_REAL _jsharp_0_1 = _c10*_x8;
-    const OMNI3_REAL _jsharp_0_2 = _c20*_x8;
-    const OMNI3_REAL _jsharp_1_0 = _c01*_x8;
-    const OMNI3_REAL _jsharp_1_1 = _c11*_x8;
-    const OMNI3_REAL _jsharp_1_2 = _c21*_x8;
-    const OMNI3_REAL vx = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3;
-    const OMNI3_REAL vy = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3;
+    const OMNI3_REAL vx = _x8*(_c00*v_w1 + _c10*v_w2 + _c20*v_w3);
+    const OMNI3_REAL vy = _x8*(_c01*v_w1 + _c11*v_w2 + _c21*v_w3);
     const OMNI3_REAL _x9 = OMNI3_SIN(theta);
     const OMNI3_REAL _x10 = OMNI3_COS(theta);
     const OMNI3_REAL _out2 = -_x10*vy - _x9*vx;

@@ -292,13 +292,16 @@ def _build_ik_global(sym):
 
 
 def _build_fk_local(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 82 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 76 (after CSE)."""
     u = sym.sym("u", 3)  # v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
     delta_w1 = params[2]
     delta_w2 = params[3]
     delta_w3 = params[4]
+    v_w1 = u[0]
+    v_w2 = u[1]
+    v_w3 = u[2]
     _x0 = ca.cos(delta_w1)
     _x1 = (1/2)*ca.sin(delta_w2)
     _x2 = ca.sqrt(3)
@@ -327,8 +330,7 @@ def _build_fk_local(sym):
     _c22 = _j00*_j11 - _j01*_j10
     _det = _c00*_j00 + _c01*_j01 + _c02*_j02
     _x8 = 1/_det
-    Jsharp = _matrix([[_c00*_x8, _c10*_x8, _c20*_x8], [_c01*_x8, _c11*_x8, _c21*_x8], [_c02*_x8, _c12*_x8, _c22*_x8]])
-    out = ca.mtimes(Jsharp, u[0:3])
+    out = ca.vertcat(_x8*(_c00*v_w1 + _c10*v_w2 + _c20*v_w3), _x8*(_c01*v_w1 + _c11*v_w2 + _c21*v_w3), _x8*(_c02*v_w1 + _c12*v_w2 + _c22*v_w3))
     return ca.Function(
         "fk_local",
         [u, params],
@@ -339,7 +341,7 @@ def _build_fk_local(sym):
 
 
 def _build_fk_global(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 90 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 84 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 3)  # v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -348,6 +350,9 @@ def _build_fk_global(sym):
     delta_w2 = params[3]
     delta_w3 = params[4]
     theta = pose[2]
+    v_w1 = u[0]
+    v_w2 = u[1]
+    v_w3 = u[2]
     _x0 = ca.cos(delta_w1)
     _x1 = (1/2)*ca.sin(delta_w2)
     _x2 = ca.sqrt(3)
@@ -376,11 +381,9 @@ def _build_fk_global(sym):
     _c22 = _j00*_j11 - _j01*_j10
     _det = _c00*_j00 + _c01*_j01 + _c02*_j02
     _x8 = 1/_det
-    Jsharp = _matrix([[_c00*_x8, _c10*_x8, _c20*_x8], [_c01*_x8, _c11*_x8, _c21*_x8], [_c02*_x8, _c12*_x8, _c22*_x8]])
-    _product = ca.mtimes(Jsharp, u[0:3])
-    vx = _product[0]
-    vy = _product[1]
-    omega = _product[2]
+    vx = _x8*(_c00*v_w1 + _c10*v_w2 + _c20*v_w3)
+    vy = _x8*(_c01*v_w1 + _c11*v_w2 + _c21*v_w3)
+    omega = _x8*(_c02*v_w1 + _c12*v_w2 + _c22*v_w3)
     _x9 = ca.cos(theta)
     _x10 = ca.sin(theta)
     out = ca.vertcat(-_x10*vy + _x9*vx, _x10*vx + _x9*vy, omega)
@@ -467,7 +470,7 @@ def _build_jacobian_fk(sym):
 
 
 def _build_dfdq(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 91 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 85 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 3)  # v_w1 [m/s], v_w2 [m/s], v_w3 [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -476,6 +479,9 @@ def _build_dfdq(sym):
     delta_w2 = params[3]
     delta_w3 = params[4]
     theta = pose[2]
+    v_w1 = u[0]
+    v_w2 = u[1]
+    v_w3 = u[2]
     _x0 = ca.cos(delta_w1)
     _x1 = (1/2)*ca.sin(delta_w2)
     _x2 = ca.sqrt(3)
@@ -504,10 +510,9 @@ def _build_dfdq(sym):
     _c22 = _j00*_j11 - _j01*_j10
     _det = _c00*_j00 + _c01*_j01 + _c02*_j02
     _x8 = 1/_det
-    Jsharp = _matrix([[_c00*_x8, _c10*_x8, _c20*_x8], [_c01*_x8, _c11*_x8, _c21*_x8], [_c02*_x8, _c12*_x8, _c22*_x8]])
-    _product = ca.mtimes(Jsharp, u[0:3])
-    vx = _product[0]
-    vy = _product[1]
+    vx = _x8*(_c00*v_w1 + _c10*v_w2 + _c20*v_w3)
+    vy = _x8*(_c01*v_w1 + _c11*v_w2 + _c21*v_w3)
+    omega = _x8*(_c02*v_w1 + _c12*v_w2 + _c22*v_w3)
     _x9 = ca.sin(theta)
     _x10 = ca.cos(theta)
     out = _matrix([[0, 0, -_x10*vy - _x9*vx], [0, 0, _x10*vx - _x9*vy], [0, 0, 0]])

@@ -25,7 +25,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 556.
+``params``). Operation count (after CSE): 538.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -421,7 +421,7 @@ def fk_local(u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 82 (after CSE).
+    Operations: 76 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_local_prepared(u, params)
@@ -431,6 +431,9 @@ def fk_local(u, params=None):
     delta_w2 = p["delta_w2"]
     delta_w3 = p["delta_w3"]
     u = _array(u, 3, "u")
+    v_w1 = u[..., 0]
+    v_w2 = u[..., 1]
+    v_w3 = u[..., 2]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_w1)
         _x1 = (1/2)*np.sin(delta_w2)
@@ -460,8 +463,7 @@ def fk_local(u, params=None):
         _c22 = _j00*_j11 - _j01*_j10
         _det = _c00*_j00 + _c01*_j01 + _c02*_j02
         _x8 = 1/_det
-        Jsharp = (_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,)  # row-major 3 x 3
-        twist = _matvec(Jsharp, (3, 3), u[..., 0:3])
+        twist = _assemble((_x8*(_c00*v_w1 + _c10*v_w2 + _c20*v_w3), _x8*(_c01*v_w1 + _c11*v_w2 + _c21*v_w3), _x8*(_c02*v_w1 + _c12*v_w2 + _c22*v_w3),), (3,), u[..., 0])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
     """fk_local from the prepared values (prepare(params)). Operations: 15."""
@@ -495,7 +497,7 @@ def fk_global(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 90 (after CSE).
+    Operations: 84 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_global_prepared(pose, u, params)
@@ -507,6 +509,9 @@ def fk_global(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 3, "u")
+    v_w1 = u[..., 0]
+    v_w2 = u[..., 1]
+    v_w3 = u[..., 2]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_w1)
         _x1 = (1/2)*np.sin(delta_w2)
@@ -536,8 +541,9 @@ def fk_global(pose, u, params=None):
         _c22 = _j00*_j11 - _j01*_j10
         _det = _c00*_j00 + _c01*_j01 + _c02*_j02
         _x8 = 1/_det
-        Jsharp = (_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,)  # row-major 3 x 3
-        vx, vy, omega, = _matvec_rows(Jsharp, (3, 3), u[..., 0:3])
+        vx = _x8*(_c00*v_w1 + _c10*v_w2 + _c20*v_w3)
+        vy = _x8*(_c01*v_w1 + _c11*v_w2 + _c21*v_w3)
+        omega = _x8*(_c02*v_w1 + _c12*v_w2 + _c22*v_w3)
         _x9 = np.cos(theta)
         _x10 = np.sin(theta)
         pose_dot = _assemble((-_x10*vy + _x9*vx, _x10*vx + _x9*vy, omega,), (3,), pose[..., 0], u[..., 0])
@@ -692,7 +698,7 @@ def dfdq(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 91 (after CSE).
+    Operations: 85 (after CSE).
     """
     if type(params) is Prepared:
         return _dfdq_prepared(pose, u, params)
@@ -704,6 +710,9 @@ def dfdq(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 3, "u")
+    v_w1 = u[..., 0]
+    v_w2 = u[..., 1]
+    v_w3 = u[..., 2]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_w1)
         _x1 = (1/2)*np.sin(delta_w2)
@@ -733,8 +742,9 @@ def dfdq(pose, u, params=None):
         _c22 = _j00*_j11 - _j01*_j10
         _det = _c00*_j00 + _c01*_j01 + _c02*_j02
         _x8 = 1/_det
-        Jsharp = (_c00*_x8, _c10*_x8, _c20*_x8, _c01*_x8, _c11*_x8, _c21*_x8, _c02*_x8, _c12*_x8, _c22*_x8,)  # row-major 3 x 3
-        vx, vy, _, = _matvec_rows(Jsharp, (3, 3), u[..., 0:3])
+        vx = _x8*(_c00*v_w1 + _c10*v_w2 + _c20*v_w3)
+        vy = _x8*(_c01*v_w1 + _c11*v_w2 + _c21*v_w3)
+        omega = _x8*(_c02*v_w1 + _c12*v_w2 + _c22*v_w3)
         _x9 = np.sin(theta)
         _x10 = np.cos(theta)
         A = _assemble((0, 0, -_x10*vy - _x9*vx, 0, 0, _x10*vx - _x9*vy, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])

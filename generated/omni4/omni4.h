@@ -35,7 +35,7 @@
  * OMNI4_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 921.
+ * Operation count (after CSE, all functions): 805.
  */
 #ifndef OMNI4_H
 #define OMNI4_H
@@ -250,7 +250,7 @@ static inline OMNI4_NONNULL int omni4_ik_global(const omni4_params_t *p, const O
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 169 (after CSE).
+ * Operations: 127 (after CSE).
  */
 static inline OMNI4_NONNULL int omni4_fk_local(const omni4_params_t *p, const OMNI4_REAL u[4], OMNI4_REAL twist[3])
 {
@@ -291,27 +291,12 @@ static inline OMNI4_NONNULL int omni4_fk_local(const omni4_params_t *p, const OM
     const OMNI4_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const OMNI4_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const OMNI4_REAL _x4 = OMNI4_LIT(1.0)/_det;
-    const OMNI4_REAL _x5 = _c00*_x4;
-    const OMNI4_REAL _x6 = _c01*_x4;
-    const OMNI4_REAL _x7 = _c02*_x4;
-    const OMNI4_REAL _x8 = _c11*_x4;
-    const OMNI4_REAL _x9 = _c12*_x4;
-    const OMNI4_REAL _x10 = _c22*_x4;
-    const OMNI4_REAL _jsharp_0_0 = _j00*_x5 + _j02*_x7 + _x0*_x6;
-    const OMNI4_REAL _jsharp_0_1 = _j10*_x5 + _j11*_x6 + _j12*_x7;
-    const OMNI4_REAL _jsharp_0_2 = _j20*_x5 + _j21*_x6 + _j22*_x7;
-    const OMNI4_REAL _jsharp_0_3 = _j31*_x6 + _j32*_x7 + _x3*_x5;
-    const OMNI4_REAL _jsharp_1_0 = _j00*_x6 + _j02*_x9 + _x0*_x8;
-    const OMNI4_REAL _jsharp_1_1 = _j10*_x6 + _j11*_x8 + _j12*_x9;
-    const OMNI4_REAL _jsharp_1_2 = _j20*_x6 + _j21*_x8 + _j22*_x9;
-    const OMNI4_REAL _jsharp_1_3 = _j31*_x8 + _j32*_x9 + _x3*_x6;
-    const OMNI4_REAL _jsharp_2_0 = _j00*_x7 + _j02*_x10 + _x0*_x9;
-    const OMNI4_REAL _jsharp_2_1 = _j10*_x7 + _j11*_x9 + _j12*_x10;
-    const OMNI4_REAL _jsharp_2_2 = _j20*_x7 + _j21*_x9 + _j22*_x10;
-    const OMNI4_REAL _jsharp_2_3 = _j31*_x9 + _j32*_x10 + _x3*_x7;
-    const OMNI4_REAL _out0 = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3 + _jsharp_0_3*v_w4;
-    const OMNI4_REAL _out1 = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
-    const OMNI4_REAL _out2 = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3 + _jsharp_2_3*v_w4;
+    const OMNI4_REAL _x5 = _j00*v_w1 + _j10*v_w2 + _j20*v_w3 + _x3*v_w4;
+    const OMNI4_REAL _x6 = _j11*v_w2 + _j21*v_w3 + _j31*v_w4 + _x0*v_w1;
+    const OMNI4_REAL _x7 = _j02*v_w1 + _j12*v_w2 + _j22*v_w3 + _j32*v_w4;
+    const OMNI4_REAL _out0 = _c00*_x4*_x5 + _c01*_x4*_x6 + _c02*_x4*_x7;
+    const OMNI4_REAL _out1 = _c01*_x4*_x5 + _c11*_x4*_x6 + _c12*_x4*_x7;
+    const OMNI4_REAL _out2 = _c02*_x4*_x5 + _c12*_x4*_x6 + _c22*_x4*_x7;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x4) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return OMNI4_ERR_SINGULAR;
@@ -337,7 +322,7 @@ static inline OMNI4_NONNULL int omni4_fk_local(const omni4_params_t *p, const OM
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 177 (after CSE).
+ * Operations: 129 (after CSE).
  */
 static inline OMNI4_NONNULL int omni4_fk_global(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL pose_dot[3])
 {
@@ -379,31 +364,16 @@ static inline OMNI4_NONNULL int omni4_fk_global(const omni4_params_t *p, const O
     const OMNI4_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const OMNI4_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const OMNI4_REAL _x4 = OMNI4_LIT(1.0)/_det;
-    const OMNI4_REAL _x5 = _c00*_x4;
-    const OMNI4_REAL _x6 = _c01*_x4;
-    const OMNI4_REAL _x7 = _c02*_x4;
-    const OMNI4_REAL _x8 = _c11*_x4;
-    const OMNI4_REAL _x9 = _c12*_x4;
-    const OMNI4_REAL _x10 = _c22*_x4;
-    const OMNI4_REAL _jsharp_0_0 = _j00*_x5 + _j02*_x7 + _x0*_x6;
-    const OMNI4_REAL _jsharp_0_1 = _j10*_x5 + _j11*_x6 + _j12*_x7;
-    const OMNI4_REAL _jsharp_0_2 = _j20*_x5 + _j21*_x6 + _j22*_x7;
-    const OMNI4_REAL _jsharp_0_3 = _j31*_x6 + _j32*_x7 + _x3*_x5;
-    const OMNI4_REAL _jsharp_1_0 = _j00*_x6 + _j02*_x9 + _x0*_x8;
-    const OMNI4_REAL _jsharp_1_1 = _j10*_x6 + _j11*_x8 + _j12*_x9;
-    const OMNI4_REAL _jsharp_1_2 = _j20*_x6 + _j21*_x8 + _j22*_x9;
-    const OMNI4_REAL _jsharp_1_3 = _j31*_x8 + _j32*_x9 + _x3*_x6;
-    const OMNI4_REAL _jsharp_2_0 = _j00*_x7 + _j02*_x10 + _x0*_x9;
-    const OMNI4_REAL _jsharp_2_1 = _j10*_x7 + _j11*_x9 + _j12*_x10;
-    const OMNI4_REAL _jsharp_2_2 = _j20*_x7 + _j21*_x9 + _j22*_x10;
-    const OMNI4_REAL _jsharp_2_3 = _j31*_x9 + _j32*_x10 + _x3*_x7;
-    const OMNI4_REAL vx = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3 + _jsharp_0_3*v_w4;
-    const OMNI4_REAL vy = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
-    const OMNI4_REAL omega = _jsharp_2_0*v_w1 + _jsharp_2_1*v_w2 + _jsharp_2_2*v_w3 + _jsharp_2_3*v_w4;
-    const OMNI4_REAL _x11 = OMNI4_COS(theta);
-    const OMNI4_REAL _x12 = OMNI4_SIN(theta);
-    const OMNI4_REAL _out0 = _x11*vx - _x12*vy;
-    const OMNI4_REAL _out1 = _x11*vy + _x12*vx;
+    const OMNI4_REAL _x5 = _j00*v_w1 + _j10*v_w2 + _j20*v_w3 + _x3*v_w4;
+    const OMNI4_REAL _x6 = _j11*v_w2 + _j21*v_w3 + _j31*v_w4 + _x0*v_w1;
+    const OMNI4_REAL _x7 = _j02*v_w1 + _j12*v_w2 + _j22*v_w3 + _j32*v_w4;
+    const OMNI4_REAL vx = _x4*(_c00*_x5 + _c01*_x6 + _c02*_x7);
+    const OMNI4_REAL vy = _x4*(_c01*_x5 + _c11*_x6 + _c12*_x7);
+    const OMNI4_REAL omega = _x4*(_c02*_x5 + _c12*_x6 + _c22*_x7);
+    const OMNI4_REAL _x8 = OMNI4_COS(theta);
+    const OMNI4_REAL _x9 = OMNI4_SIN(theta);
+    const OMNI4_REAL _out0 = _x8*vx - _x9*vy;
+    const OMNI4_REAL _out1 = _x8*vy + _x9*vx;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x4) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return OMNI4_ERR_SINGULAR;
@@ -576,7 +546,7 @@ static inline OMNI4_NONNULL int omni4_jacobian_fk(const omni4_params_t *p, OMNI4
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 147 (after CSE).
+ * Operations: 121 (after CSE).
  */
 static inline OMNI4_NONNULL int omni4_dfdq(const omni4_params_t *p, const OMNI4_REAL pose[3], const OMNI4_REAL u[4], OMNI4_REAL A[9])
 {
@@ -617,25 +587,15 @@ static inline OMNI4_NONNULL int omni4_dfdq(const omni4_params_t *p, const OMNI4_
     const OMNI4_REAL _c12 = -_g00*_g12 + _g01*_g02;
     const OMNI4_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const OMNI4_REAL _x4 = OMNI4_LIT(1.0)/_det;
-    const OMNI4_REAL _x5 = _c00*_x4;
-    const OMNI4_REAL _x6 = _c01*_x4;
-    const OMNI4_REAL _x7 = _c02*_x4;
-    const OMNI4_REAL _x8 = _c11*_x4;
-    const OMNI4_REAL _x9 = _c12*_x4;
-    const OMNI4_REAL _jsharp_0_0 = _j00*_x5 + _j02*_x7 + _x0*_x6;
-    const OMNI4_REAL _jsharp_0_1 = _j10*_x5 + _j11*_x6 + _j12*_x7;
-    const OMNI4_REAL _jsharp_0_2 = _j20*_x5 + _j21*_x6 + _j22*_x7;
-    const OMNI4_REAL _jsharp_0_3 = _j31*_x6 + _j32*_x7 + _x3*_x5;
-    const OMNI4_REAL _jsharp_1_0 = _j00*_x6 + _j02*_x9 + _x0*_x8;
-    const OMNI4_REAL _jsharp_1_1 = _j10*_x6 + _j11*_x8 + _j12*_x9;
-    const OMNI4_REAL _jsharp_1_2 = _j20*_x6 + _j21*_x8 + _j22*_x9;
-    const OMNI4_REAL _jsharp_1_3 = _j31*_x8 + _j32*_x9 + _x3*_x6;
-    const OMNI4_REAL vx = _jsharp_0_0*v_w1 + _jsharp_0_1*v_w2 + _jsharp_0_2*v_w3 + _jsharp_0_3*v_w4;
-    const OMNI4_REAL vy = _jsharp_1_0*v_w1 + _jsharp_1_1*v_w2 + _jsharp_1_2*v_w3 + _jsharp_1_3*v_w4;
-    const OMNI4_REAL _x11 = OMNI4_SIN(theta);
-    const OMNI4_REAL _x12 = OMNI4_COS(theta);
-    const OMNI4_REAL _out2 = -_x11*vx - _x12*vy;
-    const OMNI4_REAL _out5 = -_x11*vy + _x12*vx;
+    const OMNI4_REAL _x5 = _j00*v_w1 + _j10*v_w2 + _j20*v_w3 + _x3*v_w4;
+    const OMNI4_REAL _x6 = _j11*v_w2 + _j21*v_w3 + _j31*v_w4 + _x0*v_w1;
+    const OMNI4_REAL _x7 = _j02*v_w1 + _j12*v_w2 + _j22*v_w3 + _j32*v_w4;
+    const OMNI4_REAL vx = _x4*(_c00*_x5 + _c01*_x6 + _c02*_x7);
+    const OMNI4_REAL vy = _x4*(_c01*_x5 + _c11*_x6 + _c12*_x7);
+    const OMNI4_REAL _x8 = OMNI4_SIN(theta);
+    const OMNI4_REAL _x9 = OMNI4_COS(theta);
+    const OMNI4_REAL _out2 = -_x8*vx - _x9*vy;
+    const OMNI4_REAL _out5 = -_x8*vy + _x9*vx;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x4) && isfinite(_out2) && isfinite(_out5))) {
         return OMNI4_ERR_SINGULAR;

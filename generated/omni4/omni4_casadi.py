@@ -283,7 +283,7 @@ def _build_ik_global(sym):
 
 
 def _build_fk_local(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 169 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 121 (after CSE)."""
     u = sym.sym("u", 4)  # v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
@@ -291,6 +291,10 @@ def _build_fk_local(sym):
     delta_w2 = params[3]
     delta_w3 = params[4]
     delta_w4 = params[5]
+    v_w1 = u[0]
+    v_w2 = u[1]
+    v_w3 = u[2]
+    v_w4 = u[3]
     _x0 = ca.cos(delta_w1)
     _x1 = ca.cos(delta_w2)
     _x2 = ca.cos(delta_w3)
@@ -321,14 +325,10 @@ def _build_fk_local(sym):
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
     _x4 = 1/_det
-    _x5 = _c00*_x4
-    _x6 = _c01*_x4
-    _x7 = _c02*_x4
-    _x8 = _c11*_x4
-    _x9 = _c12*_x4
-    _x10 = _c22*_x4
-    Jsharp = _matrix([[_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7], [_j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9], [_j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10]])
-    out = ca.mtimes(Jsharp, u[0:4])
+    _x5 = _j00*v_w1 + _j10*v_w2 + _j20*v_w3 + _j30*v_w4
+    _x6 = _j01*v_w1 + _j11*v_w2 + _j21*v_w3 + _j31*v_w4
+    _x7 = _j02*v_w1 + _j12*v_w2 + _j22*v_w3 + _j32*v_w4
+    out = ca.vertcat(_x4*(_c00*_x5 + _c01*_x6 + _c02*_x7), _x4*(_c01*_x5 + _c11*_x6 + _c12*_x7), _x4*(_c02*_x5 + _c12*_x6 + _c22*_x7))
     return ca.Function(
         "fk_local",
         [u, params],
@@ -339,7 +339,7 @@ def _build_fk_local(sym):
 
 
 def _build_fk_global(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 177 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 129 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 4)  # v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -349,6 +349,10 @@ def _build_fk_global(sym):
     delta_w3 = params[4]
     delta_w4 = params[5]
     theta = pose[2]
+    v_w1 = u[0]
+    v_w2 = u[1]
+    v_w3 = u[2]
+    v_w4 = u[3]
     _x0 = ca.cos(delta_w1)
     _x1 = ca.cos(delta_w2)
     _x2 = ca.cos(delta_w3)
@@ -379,20 +383,15 @@ def _build_fk_global(sym):
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
     _x4 = 1/_det
-    _x5 = _c00*_x4
-    _x6 = _c01*_x4
-    _x7 = _c02*_x4
-    _x8 = _c11*_x4
-    _x9 = _c12*_x4
-    _x10 = _c22*_x4
-    Jsharp = _matrix([[_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7], [_j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9], [_j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10]])
-    _product = ca.mtimes(Jsharp, u[0:4])
-    vx = _product[0]
-    vy = _product[1]
-    omega = _product[2]
-    _x11 = ca.cos(theta)
-    _x12 = ca.sin(theta)
-    out = ca.vertcat(_x11*vx - _x12*vy, _x11*vy + _x12*vx, omega)
+    _x5 = _j00*v_w1 + _j10*v_w2 + _j20*v_w3 + _j30*v_w4
+    _x6 = _j01*v_w1 + _j11*v_w2 + _j21*v_w3 + _j31*v_w4
+    _x7 = _j02*v_w1 + _j12*v_w2 + _j22*v_w3 + _j32*v_w4
+    vx = _x4*(_c00*_x5 + _c01*_x6 + _c02*_x7)
+    vy = _x4*(_c01*_x5 + _c11*_x6 + _c12*_x7)
+    omega = _x4*(_c02*_x5 + _c12*_x6 + _c22*_x7)
+    _x8 = ca.cos(theta)
+    _x9 = ca.sin(theta)
+    out = ca.vertcat(_x8*vx - _x9*vy, _x8*vy + _x9*vx, omega)
     return ca.Function(
         "fk_global",
         [pose, u, params],
@@ -479,7 +478,7 @@ def _build_jacobian_fk(sym):
 
 
 def _build_dfdq(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 178 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 130 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 4)  # v_w1 [m/s], v_w2 [m/s], v_w3 [m/s], v_w4 [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -489,6 +488,10 @@ def _build_dfdq(sym):
     delta_w3 = params[4]
     delta_w4 = params[5]
     theta = pose[2]
+    v_w1 = u[0]
+    v_w2 = u[1]
+    v_w3 = u[2]
+    v_w4 = u[3]
     _x0 = ca.cos(delta_w1)
     _x1 = ca.cos(delta_w2)
     _x2 = ca.cos(delta_w3)
@@ -519,19 +522,15 @@ def _build_dfdq(sym):
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
     _x4 = 1/_det
-    _x5 = _c00*_x4
-    _x6 = _c01*_x4
-    _x7 = _c02*_x4
-    _x8 = _c11*_x4
-    _x9 = _c12*_x4
-    _x10 = _c22*_x4
-    Jsharp = _matrix([[_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7], [_j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9], [_j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10]])
-    _product = ca.mtimes(Jsharp, u[0:4])
-    vx = _product[0]
-    vy = _product[1]
-    _x11 = ca.sin(theta)
-    _x12 = ca.cos(theta)
-    out = _matrix([[0, 0, -_x11*vx - _x12*vy], [0, 0, -_x11*vy + _x12*vx], [0, 0, 0]])
+    _x5 = _j00*v_w1 + _j10*v_w2 + _j20*v_w3 + _j30*v_w4
+    _x6 = _j01*v_w1 + _j11*v_w2 + _j21*v_w3 + _j31*v_w4
+    _x7 = _j02*v_w1 + _j12*v_w2 + _j22*v_w3 + _j32*v_w4
+    vx = _x4*(_c00*_x5 + _c01*_x6 + _c02*_x7)
+    vy = _x4*(_c01*_x5 + _c11*_x6 + _c12*_x7)
+    omega = _x4*(_c02*_x5 + _c12*_x6 + _c22*_x7)
+    _x8 = ca.sin(theta)
+    _x9 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x8*vx - _x9*vy], [0, 0, -_x8*vy + _x9*vx], [0, 0, 0]])
     return ca.Function(
         "dfdq",
         [pose, u, params],

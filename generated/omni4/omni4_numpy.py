@@ -27,7 +27,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 952.
+``params``). Operation count (after CSE): 808.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -438,7 +438,7 @@ def fk_local(u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 169 (after CSE).
+    Operations: 121 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_local_prepared(u, params)
@@ -449,6 +449,10 @@ def fk_local(u, params=None):
     delta_w3 = p["delta_w3"]
     delta_w4 = p["delta_w4"]
     u = _array(u, 4, "u")
+    v_w1 = u[..., 0]
+    v_w2 = u[..., 1]
+    v_w3 = u[..., 2]
+    v_w4 = u[..., 3]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_w1)
         _x1 = np.cos(delta_w2)
@@ -480,14 +484,10 @@ def fk_local(u, params=None):
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
         _x4 = 1/_det
-        _x5 = _c00*_x4
-        _x6 = _c01*_x4
-        _x7 = _c02*_x4
-        _x8 = _c11*_x4
-        _x9 = _c12*_x4
-        _x10 = _c22*_x4
-        Jsharp = (_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7, _j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9, _j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10,)  # row-major 3 x 4
-        twist = _matvec(Jsharp, (3, 4), u[..., 0:4])
+        _x5 = _j00*v_w1 + _j10*v_w2 + _j20*v_w3 + _j30*v_w4
+        _x6 = _j01*v_w1 + _j11*v_w2 + _j21*v_w3 + _j31*v_w4
+        _x7 = _j02*v_w1 + _j12*v_w2 + _j22*v_w3 + _j32*v_w4
+        twist = _assemble((_x4*(_c00*_x5 + _c01*_x6 + _c02*_x7), _x4*(_c01*_x5 + _c11*_x6 + _c12*_x7), _x4*(_c02*_x5 + _c12*_x6 + _c22*_x7),), (3,), u[..., 0])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
     """fk_local from the prepared values (prepare(params)). Operations: 21."""
@@ -524,7 +524,7 @@ def fk_global(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 177 (after CSE).
+    Operations: 129 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_global_prepared(pose, u, params)
@@ -537,6 +537,10 @@ def fk_global(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 4, "u")
+    v_w1 = u[..., 0]
+    v_w2 = u[..., 1]
+    v_w3 = u[..., 2]
+    v_w4 = u[..., 3]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_w1)
         _x1 = np.cos(delta_w2)
@@ -568,17 +572,15 @@ def fk_global(pose, u, params=None):
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
         _x4 = 1/_det
-        _x5 = _c00*_x4
-        _x6 = _c01*_x4
-        _x7 = _c02*_x4
-        _x8 = _c11*_x4
-        _x9 = _c12*_x4
-        _x10 = _c22*_x4
-        Jsharp = (_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7, _j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9, _j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10,)  # row-major 3 x 4
-        vx, vy, omega, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
-        _x11 = np.cos(theta)
-        _x12 = np.sin(theta)
-        pose_dot = _assemble((_x11*vx - _x12*vy, _x11*vy + _x12*vx, omega,), (3,), pose[..., 0], u[..., 0])
+        _x5 = _j00*v_w1 + _j10*v_w2 + _j20*v_w3 + _j30*v_w4
+        _x6 = _j01*v_w1 + _j11*v_w2 + _j21*v_w3 + _j31*v_w4
+        _x7 = _j02*v_w1 + _j12*v_w2 + _j22*v_w3 + _j32*v_w4
+        vx = _x4*(_c00*_x5 + _c01*_x6 + _c02*_x7)
+        vy = _x4*(_c01*_x5 + _c11*_x6 + _c12*_x7)
+        omega = _x4*(_c02*_x5 + _c12*_x6 + _c22*_x7)
+        _x8 = np.cos(theta)
+        _x9 = np.sin(theta)
+        pose_dot = _assemble((_x8*vx - _x9*vy, _x8*vy + _x9*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 def _fk_global_prepared(pose, u, pp):
     """fk_global from the prepared values (prepare(params)). Operations: 29."""
@@ -742,7 +744,7 @@ def dfdq(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 178 (after CSE).
+    Operations: 130 (after CSE).
     """
     if type(params) is Prepared:
         return _dfdq_prepared(pose, u, params)
@@ -755,6 +757,10 @@ def dfdq(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 4, "u")
+    v_w1 = u[..., 0]
+    v_w2 = u[..., 1]
+    v_w3 = u[..., 2]
+    v_w4 = u[..., 3]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_w1)
         _x1 = np.cos(delta_w2)
@@ -786,17 +792,15 @@ def dfdq(pose, u, params=None):
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
         _x4 = 1/_det
-        _x5 = _c00*_x4
-        _x6 = _c01*_x4
-        _x7 = _c02*_x4
-        _x8 = _c11*_x4
-        _x9 = _c12*_x4
-        _x10 = _c22*_x4
-        Jsharp = (_j00*_x5 + _j01*_x6 + _j02*_x7, _j10*_x5 + _j11*_x6 + _j12*_x7, _j20*_x5 + _j21*_x6 + _j22*_x7, _j30*_x5 + _j31*_x6 + _j32*_x7, _j00*_x6 + _j01*_x8 + _j02*_x9, _j10*_x6 + _j11*_x8 + _j12*_x9, _j20*_x6 + _j21*_x8 + _j22*_x9, _j30*_x6 + _j31*_x8 + _j32*_x9, _j00*_x7 + _j01*_x9 + _j02*_x10, _j10*_x7 + _j11*_x9 + _j12*_x10, _j20*_x7 + _j21*_x9 + _j22*_x10, _j30*_x7 + _j31*_x9 + _j32*_x10,)  # row-major 3 x 4
-        vx, vy, _, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
-        _x11 = np.sin(theta)
-        _x12 = np.cos(theta)
-        A = _assemble((0, 0, -_x11*vx - _x12*vy, 0, 0, -_x11*vy + _x12*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+        _x5 = _j00*v_w1 + _j10*v_w2 + _j20*v_w3 + _j30*v_w4
+        _x6 = _j01*v_w1 + _j11*v_w2 + _j21*v_w3 + _j31*v_w4
+        _x7 = _j02*v_w1 + _j12*v_w2 + _j22*v_w3 + _j32*v_w4
+        vx = _x4*(_c00*_x5 + _c01*_x6 + _c02*_x7)
+        vy = _x4*(_c01*_x5 + _c11*_x6 + _c12*_x7)
+        omega = _x4*(_c02*_x5 + _c12*_x6 + _c22*_x7)
+        _x8 = np.sin(theta)
+        _x9 = np.cos(theta)
+        A = _assemble((0, 0, -_x8*vx - _x9*vy, 0, 0, -_x8*vy + _x9*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 def _dfdq_prepared(pose, u, pp):
     """dfdq from the prepared values (prepare(params)). Operations: 30."""

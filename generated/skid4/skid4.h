@@ -40,7 +40,7 @@
  * SKID4_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 2178.
+ * Operation count (after CSE, all functions): 2062.
  */
 #ifndef SKID4_H
 #define SKID4_H
@@ -490,7 +490,7 @@ static inline SKID4_NONNULL int skid4_ik_global(const skid4_params_t *p, const S
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 249 (after CSE).
+ * Operations: 207 (after CSE).
  */
 static inline SKID4_NONNULL int skid4_fk_local(const skid4_params_t *p, const SKID4_REAL u[4], SKID4_REAL twist[3])
 {
@@ -541,27 +541,12 @@ static inline SKID4_NONNULL int skid4_fk_local(const skid4_params_t *p, const SK
     const SKID4_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const SKID4_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const SKID4_REAL _x10 = SKID4_LIT(1.0)/_det;
-    const SKID4_REAL _x11 = _c00*_x10;
-    const SKID4_REAL _x12 = _c01*_x10;
-    const SKID4_REAL _x13 = _c02*_x10;
-    const SKID4_REAL _x14 = _c11*_x10;
-    const SKID4_REAL _x15 = _c12*_x10;
-    const SKID4_REAL _x16 = _c22*_x10;
-    const SKID4_REAL _jsharp_0_0 = _k02*_x13 + _x0*_x11 + _x1*_x12;
-    const SKID4_REAL _jsharp_0_1 = _k12*_x13 + _x11*_x4 + _x12*_x5;
-    const SKID4_REAL _jsharp_0_2 = _k22*_x13 + _x11*_x6 + _x12*_x7;
-    const SKID4_REAL _jsharp_0_3 = _k32*_x13 + _x11*_x8 + _x12*_x9;
-    const SKID4_REAL _jsharp_1_0 = _k02*_x15 + _x0*_x12 + _x1*_x14;
-    const SKID4_REAL _jsharp_1_1 = _k12*_x15 + _x12*_x4 + _x14*_x5;
-    const SKID4_REAL _jsharp_1_2 = _k22*_x15 + _x12*_x6 + _x14*_x7;
-    const SKID4_REAL _jsharp_1_3 = _k32*_x15 + _x12*_x8 + _x14*_x9;
-    const SKID4_REAL _jsharp_2_0 = _k02*_x16 + _x0*_x13 + _x1*_x15;
-    const SKID4_REAL _jsharp_2_1 = _k12*_x16 + _x13*_x4 + _x15*_x5;
-    const SKID4_REAL _jsharp_2_2 = _k22*_x16 + _x13*_x6 + _x15*_x7;
-    const SKID4_REAL _jsharp_2_3 = _k32*_x16 + _x13*_x8 + _x15*_x9;
-    const SKID4_REAL _out0 = _jsharp_0_0*v_front_left + _jsharp_0_1*v_rear_left + _jsharp_0_2*v_front_right + _jsharp_0_3*v_rear_right;
-    const SKID4_REAL _out1 = _jsharp_1_0*v_front_left + _jsharp_1_1*v_rear_left + _jsharp_1_2*v_front_right + _jsharp_1_3*v_rear_right;
-    const SKID4_REAL _out2 = _jsharp_2_0*v_front_left + _jsharp_2_1*v_rear_left + _jsharp_2_2*v_front_right + _jsharp_2_3*v_rear_right;
+    const SKID4_REAL _x11 = _x0*v_front_left + _x4*v_rear_left + _x6*v_front_right + _x8*v_rear_right;
+    const SKID4_REAL _x12 = _x1*v_front_left + _x5*v_rear_left + _x7*v_front_right + _x9*v_rear_right;
+    const SKID4_REAL _x13 = _k02*v_front_left + _k12*v_rear_left + _k22*v_front_right + _k32*v_rear_right;
+    const SKID4_REAL _out0 = _c00*_x10*_x11 + _c01*_x10*_x12 + _c02*_x10*_x13;
+    const SKID4_REAL _out1 = _c01*_x10*_x11 + _c11*_x10*_x12 + _c12*_x10*_x13;
+    const SKID4_REAL _out2 = _c02*_x10*_x11 + _c12*_x10*_x12 + _c22*_x10*_x13;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x10) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return SKID4_ERR_SINGULAR;
@@ -587,7 +572,7 @@ static inline SKID4_NONNULL int skid4_fk_local(const skid4_params_t *p, const SK
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 257 (after CSE).
+ * Operations: 209 (after CSE).
  */
 static inline SKID4_NONNULL int skid4_fk_global(const skid4_params_t *p, const SKID4_REAL pose[3], const SKID4_REAL u[4], SKID4_REAL pose_dot[3])
 {
@@ -639,31 +624,16 @@ static inline SKID4_NONNULL int skid4_fk_global(const skid4_params_t *p, const S
     const SKID4_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const SKID4_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const SKID4_REAL _x10 = SKID4_LIT(1.0)/_det;
-    const SKID4_REAL _x11 = _c00*_x10;
-    const SKID4_REAL _x12 = _c01*_x10;
-    const SKID4_REAL _x13 = _c02*_x10;
-    const SKID4_REAL _x14 = _c11*_x10;
-    const SKID4_REAL _x15 = _c12*_x10;
-    const SKID4_REAL _x16 = _c22*_x10;
-    const SKID4_REAL _jsharp_0_0 = _k02*_x13 + _x0*_x11 + _x1*_x12;
-    const SKID4_REAL _jsharp_0_1 = _k12*_x13 + _x11*_x4 + _x12*_x5;
-    const SKID4_REAL _jsharp_0_2 = _k22*_x13 + _x11*_x6 + _x12*_x7;
-    const SKID4_REAL _jsharp_0_3 = _k32*_x13 + _x11*_x8 + _x12*_x9;
-    const SKID4_REAL _jsharp_1_0 = _k02*_x15 + _x0*_x12 + _x1*_x14;
-    const SKID4_REAL _jsharp_1_1 = _k12*_x15 + _x12*_x4 + _x14*_x5;
-    const SKID4_REAL _jsharp_1_2 = _k22*_x15 + _x12*_x6 + _x14*_x7;
-    const SKID4_REAL _jsharp_1_3 = _k32*_x15 + _x12*_x8 + _x14*_x9;
-    const SKID4_REAL _jsharp_2_0 = _k02*_x16 + _x0*_x13 + _x1*_x15;
-    const SKID4_REAL _jsharp_2_1 = _k12*_x16 + _x13*_x4 + _x15*_x5;
-    const SKID4_REAL _jsharp_2_2 = _k22*_x16 + _x13*_x6 + _x15*_x7;
-    const SKID4_REAL _jsharp_2_3 = _k32*_x16 + _x13*_x8 + _x15*_x9;
-    const SKID4_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_rear_left + _jsharp_0_2*v_front_right + _jsharp_0_3*v_rear_right;
-    const SKID4_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_rear_left + _jsharp_1_2*v_front_right + _jsharp_1_3*v_rear_right;
-    const SKID4_REAL omega = _jsharp_2_0*v_front_left + _jsharp_2_1*v_rear_left + _jsharp_2_2*v_front_right + _jsharp_2_3*v_rear_right;
-    const SKID4_REAL _x17 = SKID4_COS(theta);
-    const SKID4_REAL _x18 = SKID4_SIN(theta);
-    const SKID4_REAL _out0 = _x17*vx - _x18*vy;
-    const SKID4_REAL _out1 = _x17*vy + _x18*vx;
+    const SKID4_REAL _x11 = _x0*v_front_left + _x4*v_rear_left + _x6*v_front_right + _x8*v_rear_right;
+    const SKID4_REAL _x12 = _x1*v_front_left + _x5*v_rear_left + _x7*v_front_right + _x9*v_rear_right;
+    const SKID4_REAL _x13 = _k02*v_front_left + _k12*v_rear_left + _k22*v_front_right + _k32*v_rear_right;
+    const SKID4_REAL vx = _x10*(_c00*_x11 + _c01*_x12 + _c02*_x13);
+    const SKID4_REAL vy = _x10*(_c01*_x11 + _c11*_x12 + _c12*_x13);
+    const SKID4_REAL omega = _x10*(_c02*_x11 + _c12*_x12 + _c22*_x13);
+    const SKID4_REAL _x14 = SKID4_COS(theta);
+    const SKID4_REAL _x15 = SKID4_SIN(theta);
+    const SKID4_REAL _out0 = _x14*vx - _x15*vy;
+    const SKID4_REAL _out1 = _x14*vy + _x15*vx;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x10) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return SKID4_ERR_SINGULAR;
@@ -847,7 +817,7 @@ static inline SKID4_NONNULL int skid4_jacobian_fk(const skid4_params_t *p, SKID4
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 227 (after CSE).
+ * Operations: 201 (after CSE).
  */
 static inline SKID4_NONNULL int skid4_dfdq(const skid4_params_t *p, const SKID4_REAL pose[3], const SKID4_REAL u[4], SKID4_REAL A[9])
 {
@@ -898,25 +868,15 @@ static inline SKID4_NONNULL int skid4_dfdq(const skid4_params_t *p, const SKID4_
     const SKID4_REAL _c12 = -_g00*_g12 + _g01*_g02;
     const SKID4_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const SKID4_REAL _x10 = SKID4_LIT(1.0)/_det;
-    const SKID4_REAL _x11 = _c00*_x10;
-    const SKID4_REAL _x12 = _c01*_x10;
-    const SKID4_REAL _x13 = _c02*_x10;
-    const SKID4_REAL _x14 = _c11*_x10;
-    const SKID4_REAL _x15 = _c12*_x10;
-    const SKID4_REAL _jsharp_0_0 = _k02*_x13 + _x0*_x11 + _x1*_x12;
-    const SKID4_REAL _jsharp_0_1 = _k12*_x13 + _x11*_x4 + _x12*_x5;
-    const SKID4_REAL _jsharp_0_2 = _k22*_x13 + _x11*_x6 + _x12*_x7;
-    const SKID4_REAL _jsharp_0_3 = _k32*_x13 + _x11*_x8 + _x12*_x9;
-    const SKID4_REAL _jsharp_1_0 = _k02*_x15 + _x0*_x12 + _x1*_x14;
-    const SKID4_REAL _jsharp_1_1 = _k12*_x15 + _x12*_x4 + _x14*_x5;
-    const SKID4_REAL _jsharp_1_2 = _k22*_x15 + _x12*_x6 + _x14*_x7;
-    const SKID4_REAL _jsharp_1_3 = _k32*_x15 + _x12*_x8 + _x14*_x9;
-    const SKID4_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_rear_left + _jsharp_0_2*v_front_right + _jsharp_0_3*v_rear_right;
-    const SKID4_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_rear_left + _jsharp_1_2*v_front_right + _jsharp_1_3*v_rear_right;
-    const SKID4_REAL _x17 = SKID4_SIN(theta);
-    const SKID4_REAL _x18 = SKID4_COS(theta);
-    const SKID4_REAL _out2 = -_x17*vx - _x18*vy;
-    const SKID4_REAL _out5 = -_x17*vy + _x18*vx;
+    const SKID4_REAL _x11 = _x0*v_front_left + _x4*v_rear_left + _x6*v_front_right + _x8*v_rear_right;
+    const SKID4_REAL _x12 = _x1*v_front_left + _x5*v_rear_left + _x7*v_front_right + _x9*v_rear_right;
+    const SKID4_REAL _x13 = _k02*v_front_left + _k12*v_rear_left + _k22*v_front_right + _k32*v_rear_right;
+    const SKID4_REAL vx = _x10*(_c00*_x11 + _c01*_x12 + _c02*_x13);
+    const SKID4_REAL vy = _x10*(_c01*_x11 + _c11*_x12 + _c12*_x13);
+    const SKID4_REAL _x14 = SKID4_SIN(theta);
+    const SKID4_REAL _x15 = SKID4_COS(theta);
+    const SKID4_REAL _out2 = -_x14*vx - _x15*vy;
+    const SKID4_REAL _out5 = -_x14*vy + _x15*vx;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x10) && isfinite(_out2) && isfinite(_out5))) {
         return SKID4_ERR_SINGULAR;

@@ -575,7 +575,7 @@ def _build_ik_global(sym):
 
 
 def _build_fk_local(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 249 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 201 (after CSE)."""
     u = sym.sym("u", 4)  # v_front_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_rear_right [m/s]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
@@ -585,6 +585,10 @@ def _build_fk_local(sym):
     delta_rear_left = params[5]
     delta_front_right = params[6]
     delta_rear_right = params[7]
+    v_front_left = u[0]
+    v_rear_left = u[1]
+    v_front_right = u[2]
+    v_rear_right = u[3]
     _x0 = ca.cos(delta_front_left)
     _x1 = ca.sin(delta_front_left)
     _x2 = (1/2)*L
@@ -633,14 +637,10 @@ def _build_fk_local(sym):
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
     _x10 = 1/_det
-    _x11 = _c00*_x10
-    _x12 = _c01*_x10
-    _x13 = _c02*_x10
-    _x14 = _c11*_x10
-    _x15 = _c12*_x10
-    _x16 = _c22*_x10
-    Jsharp = _matrix([[_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13], [_k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15], [_k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16]])
-    out = ca.mtimes(Jsharp, u[0:4])
+    _x11 = _k00*v_front_left + _k10*v_rear_left + _k20*v_front_right + _k30*v_rear_right
+    _x12 = _k01*v_front_left + _k11*v_rear_left + _k21*v_front_right + _k31*v_rear_right
+    _x13 = _k02*v_front_left + _k12*v_rear_left + _k22*v_front_right + _k32*v_rear_right
+    out = ca.vertcat(_x10*(_c00*_x11 + _c01*_x12 + _c02*_x13), _x10*(_c01*_x11 + _c11*_x12 + _c12*_x13), _x10*(_c02*_x11 + _c12*_x12 + _c22*_x13))
     return ca.Function(
         "fk_local",
         [u, params],
@@ -651,7 +651,7 @@ def _build_fk_local(sym):
 
 
 def _build_fk_global(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 257 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 209 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 4)  # v_front_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_rear_right [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -663,6 +663,10 @@ def _build_fk_global(sym):
     delta_front_right = params[6]
     delta_rear_right = params[7]
     theta = pose[2]
+    v_front_left = u[0]
+    v_rear_left = u[1]
+    v_front_right = u[2]
+    v_rear_right = u[3]
     _x0 = ca.cos(delta_front_left)
     _x1 = ca.sin(delta_front_left)
     _x2 = (1/2)*L
@@ -711,20 +715,15 @@ def _build_fk_global(sym):
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
     _x10 = 1/_det
-    _x11 = _c00*_x10
-    _x12 = _c01*_x10
-    _x13 = _c02*_x10
-    _x14 = _c11*_x10
-    _x15 = _c12*_x10
-    _x16 = _c22*_x10
-    Jsharp = _matrix([[_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13], [_k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15], [_k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16]])
-    _product = ca.mtimes(Jsharp, u[0:4])
-    vx = _product[0]
-    vy = _product[1]
-    omega = _product[2]
-    _x17 = ca.cos(theta)
-    _x18 = ca.sin(theta)
-    out = ca.vertcat(_x17*vx - _x18*vy, _x17*vy + _x18*vx, omega)
+    _x11 = _k00*v_front_left + _k10*v_rear_left + _k20*v_front_right + _k30*v_rear_right
+    _x12 = _k01*v_front_left + _k11*v_rear_left + _k21*v_front_right + _k31*v_rear_right
+    _x13 = _k02*v_front_left + _k12*v_rear_left + _k22*v_front_right + _k32*v_rear_right
+    vx = _x10*(_c00*_x11 + _c01*_x12 + _c02*_x13)
+    vy = _x10*(_c01*_x11 + _c11*_x12 + _c12*_x13)
+    omega = _x10*(_c02*_x11 + _c12*_x12 + _c22*_x13)
+    _x14 = ca.cos(theta)
+    _x15 = ca.sin(theta)
+    out = ca.vertcat(_x14*vx - _x15*vy, _x14*vy + _x15*vx, omega)
     return ca.Function(
         "fk_global",
         [pose, u, params],
@@ -838,7 +837,7 @@ def _build_jacobian_fk(sym):
 
 
 def _build_dfdq(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 258 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 210 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 4)  # v_front_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_rear_right [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -850,6 +849,10 @@ def _build_dfdq(sym):
     delta_front_right = params[6]
     delta_rear_right = params[7]
     theta = pose[2]
+    v_front_left = u[0]
+    v_rear_left = u[1]
+    v_front_right = u[2]
+    v_rear_right = u[3]
     _x0 = ca.cos(delta_front_left)
     _x1 = ca.sin(delta_front_left)
     _x2 = (1/2)*L
@@ -898,19 +901,15 @@ def _build_dfdq(sym):
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
     _x10 = 1/_det
-    _x11 = _c00*_x10
-    _x12 = _c01*_x10
-    _x13 = _c02*_x10
-    _x14 = _c11*_x10
-    _x15 = _c12*_x10
-    _x16 = _c22*_x10
-    Jsharp = _matrix([[_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13], [_k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15], [_k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16]])
-    _product = ca.mtimes(Jsharp, u[0:4])
-    vx = _product[0]
-    vy = _product[1]
-    _x17 = ca.sin(theta)
-    _x18 = ca.cos(theta)
-    out = _matrix([[0, 0, -_x17*vx - _x18*vy], [0, 0, -_x17*vy + _x18*vx], [0, 0, 0]])
+    _x11 = _k00*v_front_left + _k10*v_rear_left + _k20*v_front_right + _k30*v_rear_right
+    _x12 = _k01*v_front_left + _k11*v_rear_left + _k21*v_front_right + _k31*v_rear_right
+    _x13 = _k02*v_front_left + _k12*v_rear_left + _k22*v_front_right + _k32*v_rear_right
+    vx = _x10*(_c00*_x11 + _c01*_x12 + _c02*_x13)
+    vy = _x10*(_c01*_x11 + _c11*_x12 + _c12*_x13)
+    omega = _x10*(_c02*_x11 + _c12*_x12 + _c22*_x13)
+    _x14 = ca.sin(theta)
+    _x15 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x14*vx - _x15*vy], [0, 0, -_x14*vy + _x15*vx], [0, 0, 0]])
     return ca.Function(
         "dfdq",
         [pose, u, params],

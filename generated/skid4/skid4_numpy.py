@@ -30,7 +30,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 2193.
+``params``). Operation count (after CSE): 2049.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -815,7 +815,7 @@ def fk_local(u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 249 (after CSE).
+    Operations: 201 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_local_prepared(u, params)
@@ -828,6 +828,10 @@ def fk_local(u, params=None):
     delta_front_right = p["delta_front_right"]
     delta_rear_right = p["delta_rear_right"]
     u = _array(u, 4, "u")
+    v_front_left = u[..., 0]
+    v_rear_left = u[..., 1]
+    v_front_right = u[..., 2]
+    v_rear_right = u[..., 3]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_front_left)
         _x1 = np.sin(delta_front_left)
@@ -877,14 +881,10 @@ def fk_local(u, params=None):
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
         _x10 = 1/_det
-        _x11 = _c00*_x10
-        _x12 = _c01*_x10
-        _x13 = _c02*_x10
-        _x14 = _c11*_x10
-        _x15 = _c12*_x10
-        _x16 = _c22*_x10
-        Jsharp = (_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13, _k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15, _k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16,)  # row-major 3 x 4
-        twist = _matvec(Jsharp, (3, 4), u[..., 0:4])
+        _x11 = _k00*v_front_left + _k10*v_rear_left + _k20*v_front_right + _k30*v_rear_right
+        _x12 = _k01*v_front_left + _k11*v_rear_left + _k21*v_front_right + _k31*v_rear_right
+        _x13 = _k02*v_front_left + _k12*v_rear_left + _k22*v_front_right + _k32*v_rear_right
+        twist = _assemble((_x10*(_c00*_x11 + _c01*_x12 + _c02*_x13), _x10*(_c01*_x11 + _c11*_x12 + _c12*_x13), _x10*(_c02*_x11 + _c12*_x12 + _c22*_x13),), (3,), u[..., 0])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
     """fk_local from the prepared values (prepare(params)). Operations: 21."""
@@ -921,7 +921,7 @@ def fk_global(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 257 (after CSE).
+    Operations: 209 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_global_prepared(pose, u, params)
@@ -936,6 +936,10 @@ def fk_global(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 4, "u")
+    v_front_left = u[..., 0]
+    v_rear_left = u[..., 1]
+    v_front_right = u[..., 2]
+    v_rear_right = u[..., 3]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_front_left)
         _x1 = np.sin(delta_front_left)
@@ -985,17 +989,15 @@ def fk_global(pose, u, params=None):
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
         _x10 = 1/_det
-        _x11 = _c00*_x10
-        _x12 = _c01*_x10
-        _x13 = _c02*_x10
-        _x14 = _c11*_x10
-        _x15 = _c12*_x10
-        _x16 = _c22*_x10
-        Jsharp = (_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13, _k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15, _k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16,)  # row-major 3 x 4
-        vx, vy, omega, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
-        _x17 = np.cos(theta)
-        _x18 = np.sin(theta)
-        pose_dot = _assemble((_x17*vx - _x18*vy, _x17*vy + _x18*vx, omega,), (3,), pose[..., 0], u[..., 0])
+        _x11 = _k00*v_front_left + _k10*v_rear_left + _k20*v_front_right + _k30*v_rear_right
+        _x12 = _k01*v_front_left + _k11*v_rear_left + _k21*v_front_right + _k31*v_rear_right
+        _x13 = _k02*v_front_left + _k12*v_rear_left + _k22*v_front_right + _k32*v_rear_right
+        vx = _x10*(_c00*_x11 + _c01*_x12 + _c02*_x13)
+        vy = _x10*(_c01*_x11 + _c11*_x12 + _c12*_x13)
+        omega = _x10*(_c02*_x11 + _c12*_x12 + _c22*_x13)
+        _x14 = np.cos(theta)
+        _x15 = np.sin(theta)
+        pose_dot = _assemble((_x14*vx - _x15*vy, _x14*vy + _x15*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 def _fk_global_prepared(pose, u, pp):
     """fk_global from the prepared values (prepare(params)). Operations: 29."""
@@ -1186,7 +1188,7 @@ def dfdq(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 258 (after CSE).
+    Operations: 210 (after CSE).
     """
     if type(params) is Prepared:
         return _dfdq_prepared(pose, u, params)
@@ -1201,6 +1203,10 @@ def dfdq(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 4, "u")
+    v_front_left = u[..., 0]
+    v_rear_left = u[..., 1]
+    v_front_right = u[..., 2]
+    v_rear_right = u[..., 3]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_front_left)
         _x1 = np.sin(delta_front_left)
@@ -1250,17 +1256,15 @@ def dfdq(pose, u, params=None):
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
         _x10 = 1/_det
-        _x11 = _c00*_x10
-        _x12 = _c01*_x10
-        _x13 = _c02*_x10
-        _x14 = _c11*_x10
-        _x15 = _c12*_x10
-        _x16 = _c22*_x10
-        Jsharp = (_k00*_x11 + _k01*_x12 + _k02*_x13, _k10*_x11 + _k11*_x12 + _k12*_x13, _k20*_x11 + _k21*_x12 + _k22*_x13, _k30*_x11 + _k31*_x12 + _k32*_x13, _k00*_x12 + _k01*_x14 + _k02*_x15, _k10*_x12 + _k11*_x14 + _k12*_x15, _k20*_x12 + _k21*_x14 + _k22*_x15, _k30*_x12 + _k31*_x14 + _k32*_x15, _k00*_x13 + _k01*_x15 + _k02*_x16, _k10*_x13 + _k11*_x15 + _k12*_x16, _k20*_x13 + _k21*_x15 + _k22*_x16, _k30*_x13 + _k31*_x15 + _k32*_x16,)  # row-major 3 x 4
-        vx, vy, _, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
-        _x17 = np.sin(theta)
-        _x18 = np.cos(theta)
-        A = _assemble((0, 0, -_x17*vx - _x18*vy, 0, 0, -_x17*vy + _x18*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+        _x11 = _k00*v_front_left + _k10*v_rear_left + _k20*v_front_right + _k30*v_rear_right
+        _x12 = _k01*v_front_left + _k11*v_rear_left + _k21*v_front_right + _k31*v_rear_right
+        _x13 = _k02*v_front_left + _k12*v_rear_left + _k22*v_front_right + _k32*v_rear_right
+        vx = _x10*(_c00*_x11 + _c01*_x12 + _c02*_x13)
+        vy = _x10*(_c01*_x11 + _c11*_x12 + _c12*_x13)
+        omega = _x10*(_c02*_x11 + _c12*_x12 + _c22*_x13)
+        _x14 = np.sin(theta)
+        _x15 = np.cos(theta)
+        A = _assemble((0, 0, -_x14*vx - _x15*vy, 0, 0, -_x14*vy + _x15*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 def _dfdq_prepared(pose, u, pp):
     """dfdq from the prepared values (prepare(params)). Operations: 30."""

@@ -42,7 +42,7 @@
  * SKID6_NONNULL marks the pointer arguments so that a visible NULL is diagnosed), and
  * parameters that describe the robot (their physical sense is not checked, only whether the
  * results are finite).
- * Operation count (after CSE, all functions): 3061.
+ * Operation count (after CSE, all functions): 2869.
  */
 #ifndef SKID6_H
 #define SKID6_H
@@ -566,7 +566,7 @@ static inline SKID6_NONNULL int skid6_ik_global(const skid6_params_t *p, const S
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 351 (after CSE).
+ * Operations: 279 (after CSE).
  */
 static inline SKID6_NONNULL int skid6_fk_local(const skid6_params_t *p, const SKID6_REAL u[6], SKID6_REAL twist[3])
 {
@@ -631,33 +631,12 @@ static inline SKID6_NONNULL int skid6_fk_local(const skid6_params_t *p, const SK
     const SKID6_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const SKID6_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const SKID6_REAL _x14 = SKID6_LIT(1.0)/_det;
-    const SKID6_REAL _x15 = _c00*_x14;
-    const SKID6_REAL _x16 = _c01*_x14;
-    const SKID6_REAL _x17 = _c02*_x14;
-    const SKID6_REAL _x18 = _c11*_x14;
-    const SKID6_REAL _x19 = _c12*_x14;
-    const SKID6_REAL _x20 = _c22*_x14;
-    const SKID6_REAL _jsharp_0_0 = _k02*_x17 + _x0*_x15 + _x1*_x16;
-    const SKID6_REAL _jsharp_0_1 = _k12*_x17 + _x15*_x4 + _x16*_x5;
-    const SKID6_REAL _jsharp_0_2 = _k22*_x17 + _x15*_x6 + _x16*_x7;
-    const SKID6_REAL _jsharp_0_3 = _k32*_x17 + _x15*_x8 + _x16*_x9;
-    const SKID6_REAL _jsharp_0_4 = _k42*_x17 + _x10*_x15 + _x11*_x16;
-    const SKID6_REAL _jsharp_0_5 = _k52*_x17 + _x12*_x15 + _x13*_x16;
-    const SKID6_REAL _jsharp_1_0 = _k02*_x19 + _x0*_x16 + _x1*_x18;
-    const SKID6_REAL _jsharp_1_1 = _k12*_x19 + _x16*_x4 + _x18*_x5;
-    const SKID6_REAL _jsharp_1_2 = _k22*_x19 + _x16*_x6 + _x18*_x7;
-    const SKID6_REAL _jsharp_1_3 = _k32*_x19 + _x16*_x8 + _x18*_x9;
-    const SKID6_REAL _jsharp_1_4 = _k42*_x19 + _x10*_x16 + _x11*_x18;
-    const SKID6_REAL _jsharp_1_5 = _k52*_x19 + _x12*_x16 + _x13*_x18;
-    const SKID6_REAL _jsharp_2_0 = _k02*_x20 + _x0*_x17 + _x1*_x19;
-    const SKID6_REAL _jsharp_2_1 = _k12*_x20 + _x17*_x4 + _x19*_x5;
-    const SKID6_REAL _jsharp_2_2 = _k22*_x20 + _x17*_x6 + _x19*_x7;
-    const SKID6_REAL _jsharp_2_3 = _k32*_x20 + _x17*_x8 + _x19*_x9;
-    const SKID6_REAL _jsharp_2_4 = _k42*_x20 + _x10*_x17 + _x11*_x19;
-    const SKID6_REAL _jsharp_2_5 = _k52*_x20 + _x12*_x17 + _x13*_x19;
-    const SKID6_REAL _out0 = _jsharp_0_0*v_front_left + _jsharp_0_1*v_middle_left + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_front_right + _jsharp_0_4*v_middle_right + _jsharp_0_5*v_rear_right;
-    const SKID6_REAL _out1 = _jsharp_1_0*v_front_left + _jsharp_1_1*v_middle_left + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_front_right + _jsharp_1_4*v_middle_right + _jsharp_1_5*v_rear_right;
-    const SKID6_REAL _out2 = _jsharp_2_0*v_front_left + _jsharp_2_1*v_middle_left + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_front_right + _jsharp_2_4*v_middle_right + _jsharp_2_5*v_rear_right;
+    const SKID6_REAL _x15 = _x0*v_front_left + _x10*v_middle_right + _x12*v_rear_right + _x4*v_middle_left + _x6*v_rear_left + _x8*v_front_right;
+    const SKID6_REAL _x16 = _x1*v_front_left + _x11*v_middle_right + _x13*v_rear_right + _x5*v_middle_left + _x7*v_rear_left + _x9*v_front_right;
+    const SKID6_REAL _x17 = _k02*v_front_left + _k12*v_middle_left + _k22*v_rear_left + _k32*v_front_right + _k42*v_middle_right + _k52*v_rear_right;
+    const SKID6_REAL _out0 = _c00*_x14*_x15 + _c01*_x14*_x16 + _c02*_x14*_x17;
+    const SKID6_REAL _out1 = _c01*_x14*_x15 + _c11*_x14*_x16 + _c12*_x14*_x17;
+    const SKID6_REAL _out2 = _c02*_x14*_x15 + _c12*_x14*_x16 + _c22*_x14*_x17;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x14) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return SKID6_ERR_SINGULAR;
@@ -683,7 +662,7 @@ static inline SKID6_NONNULL int skid6_fk_local(const skid6_params_t *p, const SK
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 359 (after CSE).
+ * Operations: 281 (after CSE).
  */
 static inline SKID6_NONNULL int skid6_fk_global(const skid6_params_t *p, const SKID6_REAL pose[3], const SKID6_REAL u[6], SKID6_REAL pose_dot[3])
 {
@@ -749,37 +728,16 @@ static inline SKID6_NONNULL int skid6_fk_global(const skid6_params_t *p, const S
     const SKID6_REAL _c22 = _g00*_g11 - (_g01*_g01);
     const SKID6_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const SKID6_REAL _x14 = SKID6_LIT(1.0)/_det;
-    const SKID6_REAL _x15 = _c00*_x14;
-    const SKID6_REAL _x16 = _c01*_x14;
-    const SKID6_REAL _x17 = _c02*_x14;
-    const SKID6_REAL _x18 = _c11*_x14;
-    const SKID6_REAL _x19 = _c12*_x14;
-    const SKID6_REAL _x20 = _c22*_x14;
-    const SKID6_REAL _jsharp_0_0 = _k02*_x17 + _x0*_x15 + _x1*_x16;
-    const SKID6_REAL _jsharp_0_1 = _k12*_x17 + _x15*_x4 + _x16*_x5;
-    const SKID6_REAL _jsharp_0_2 = _k22*_x17 + _x15*_x6 + _x16*_x7;
-    const SKID6_REAL _jsharp_0_3 = _k32*_x17 + _x15*_x8 + _x16*_x9;
-    const SKID6_REAL _jsharp_0_4 = _k42*_x17 + _x10*_x15 + _x11*_x16;
-    const SKID6_REAL _jsharp_0_5 = _k52*_x17 + _x12*_x15 + _x13*_x16;
-    const SKID6_REAL _jsharp_1_0 = _k02*_x19 + _x0*_x16 + _x1*_x18;
-    const SKID6_REAL _jsharp_1_1 = _k12*_x19 + _x16*_x4 + _x18*_x5;
-    const SKID6_REAL _jsharp_1_2 = _k22*_x19 + _x16*_x6 + _x18*_x7;
-    const SKID6_REAL _jsharp_1_3 = _k32*_x19 + _x16*_x8 + _x18*_x9;
-    const SKID6_REAL _jsharp_1_4 = _k42*_x19 + _x10*_x16 + _x11*_x18;
-    const SKID6_REAL _jsharp_1_5 = _k52*_x19 + _x12*_x16 + _x13*_x18;
-    const SKID6_REAL _jsharp_2_0 = _k02*_x20 + _x0*_x17 + _x1*_x19;
-    const SKID6_REAL _jsharp_2_1 = _k12*_x20 + _x17*_x4 + _x19*_x5;
-    const SKID6_REAL _jsharp_2_2 = _k22*_x20 + _x17*_x6 + _x19*_x7;
-    const SKID6_REAL _jsharp_2_3 = _k32*_x20 + _x17*_x8 + _x19*_x9;
-    const SKID6_REAL _jsharp_2_4 = _k42*_x20 + _x10*_x17 + _x11*_x19;
-    const SKID6_REAL _jsharp_2_5 = _k52*_x20 + _x12*_x17 + _x13*_x19;
-    const SKID6_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_middle_left + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_front_right + _jsharp_0_4*v_middle_right + _jsharp_0_5*v_rear_right;
-    const SKID6_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_middle_left + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_front_right + _jsharp_1_4*v_middle_right + _jsharp_1_5*v_rear_right;
-    const SKID6_REAL omega = _jsharp_2_0*v_front_left + _jsharp_2_1*v_middle_left + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_front_right + _jsharp_2_4*v_middle_right + _jsharp_2_5*v_rear_right;
-    const SKID6_REAL _x21 = SKID6_COS(theta);
-    const SKID6_REAL _x22 = SKID6_SIN(theta);
-    const SKID6_REAL _out0 = _x21*vx - _x22*vy;
-    const SKID6_REAL _out1 = _x21*vy + _x22*vx;
+    const SKID6_REAL _x15 = _x0*v_front_left + _x10*v_middle_right + _x12*v_rear_right + _x4*v_middle_left + _x6*v_rear_left + _x8*v_front_right;
+    const SKID6_REAL _x16 = _x1*v_front_left + _x11*v_middle_right + _x13*v_rear_right + _x5*v_middle_left + _x7*v_rear_left + _x9*v_front_right;
+    const SKID6_REAL _x17 = _k02*v_front_left + _k12*v_middle_left + _k22*v_rear_left + _k32*v_front_right + _k42*v_middle_right + _k52*v_rear_right;
+    const SKID6_REAL vx = _x14*(_c00*_x15 + _c01*_x16 + _c02*_x17);
+    const SKID6_REAL vy = _x14*(_c01*_x15 + _c11*_x16 + _c12*_x17);
+    const SKID6_REAL omega = _x14*(_c02*_x15 + _c12*_x16 + _c22*_x17);
+    const SKID6_REAL _x18 = SKID6_COS(theta);
+    const SKID6_REAL _x19 = SKID6_SIN(theta);
+    const SKID6_REAL _out0 = _x18*vx - _x19*vy;
+    const SKID6_REAL _out1 = _x18*vy + _x19*vx;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x14) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return SKID6_ERR_SINGULAR;
@@ -1004,7 +962,7 @@ static inline SKID6_NONNULL int skid6_jacobian_fk(const skid6_params_t *p, SKID6
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 315 (after CSE).
+ * Operations: 273 (after CSE).
  */
 static inline SKID6_NONNULL int skid6_dfdq(const skid6_params_t *p, const SKID6_REAL pose[3], const SKID6_REAL u[6], SKID6_REAL A[9])
 {
@@ -1069,29 +1027,15 @@ static inline SKID6_NONNULL int skid6_dfdq(const skid6_params_t *p, const SKID6_
     const SKID6_REAL _c12 = -_g00*_g12 + _g01*_g02;
     const SKID6_REAL _det = _c00*_g00 + _c01*_g01 + _c02*_g02;
     const SKID6_REAL _x14 = SKID6_LIT(1.0)/_det;
-    const SKID6_REAL _x15 = _c00*_x14;
-    const SKID6_REAL _x16 = _c01*_x14;
-    const SKID6_REAL _x17 = _c02*_x14;
-    const SKID6_REAL _x18 = _c11*_x14;
-    const SKID6_REAL _x19 = _c12*_x14;
-    const SKID6_REAL _jsharp_0_0 = _k02*_x17 + _x0*_x15 + _x1*_x16;
-    const SKID6_REAL _jsharp_0_1 = _k12*_x17 + _x15*_x4 + _x16*_x5;
-    const SKID6_REAL _jsharp_0_2 = _k22*_x17 + _x15*_x6 + _x16*_x7;
-    const SKID6_REAL _jsharp_0_3 = _k32*_x17 + _x15*_x8 + _x16*_x9;
-    const SKID6_REAL _jsharp_0_4 = _k42*_x17 + _x10*_x15 + _x11*_x16;
-    const SKID6_REAL _jsharp_0_5 = _k52*_x17 + _x12*_x15 + _x13*_x16;
-    const SKID6_REAL _jsharp_1_0 = _k02*_x19 + _x0*_x16 + _x1*_x18;
-    const SKID6_REAL _jsharp_1_1 = _k12*_x19 + _x16*_x4 + _x18*_x5;
-    const SKID6_REAL _jsharp_1_2 = _k22*_x19 + _x16*_x6 + _x18*_x7;
-    const SKID6_REAL _jsharp_1_3 = _k32*_x19 + _x16*_x8 + _x18*_x9;
-    const SKID6_REAL _jsharp_1_4 = _k42*_x19 + _x10*_x16 + _x11*_x18;
-    const SKID6_REAL _jsharp_1_5 = _k52*_x19 + _x12*_x16 + _x13*_x18;
-    const SKID6_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_middle_left + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_front_right + _jsharp_0_4*v_middle_right + _jsharp_0_5*v_rear_right;
-    const SKID6_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_middle_left + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_front_right + _jsharp_1_4*v_middle_right + _jsharp_1_5*v_rear_right;
-    const SKID6_REAL _x21 = SKID6_SIN(theta);
-    const SKID6_REAL _x22 = SKID6_COS(theta);
-    const SKID6_REAL _out2 = -_x21*vx - _x22*vy;
-    const SKID6_REAL _out5 = -_x21*vy + _x22*vx;
+    const SKID6_REAL _x15 = _x0*v_front_left + _x10*v_middle_right + _x12*v_rear_right + _x4*v_middle_left + _x6*v_rear_left + _x8*v_front_right;
+    const SKID6_REAL _x16 = _x1*v_front_left + _x11*v_middle_right + _x13*v_rear_right + _x5*v_middle_left + _x7*v_rear_left + _x9*v_front_right;
+    const SKID6_REAL _x17 = _k02*v_front_left + _k12*v_middle_left + _k22*v_rear_left + _k32*v_front_right + _k42*v_middle_right + _k52*v_rear_right;
+    const SKID6_REAL vx = _x14*(_c00*_x15 + _c01*_x16 + _c02*_x17);
+    const SKID6_REAL vy = _x14*(_c01*_x15 + _c11*_x16 + _c12*_x17);
+    const SKID6_REAL _x18 = SKID6_SIN(theta);
+    const SKID6_REAL _x19 = SKID6_COS(theta);
+    const SKID6_REAL _out2 = -_x18*vx - _x19*vy;
+    const SKID6_REAL _out5 = -_x18*vy + _x19*vx;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x14) && isfinite(_out2) && isfinite(_out5))) {
         return SKID6_ERR_SINGULAR;

@@ -653,7 +653,7 @@ def _build_ik_global(sym):
 
 
 def _build_fk_local(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 351 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 273 (after CSE)."""
     u = sym.sym("u", 6)  # v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
@@ -665,6 +665,12 @@ def _build_fk_local(sym):
     delta_front_right = params[7]
     delta_middle_right = params[8]
     delta_rear_right = params[9]
+    v_front_left = u[0]
+    v_middle_left = u[1]
+    v_rear_left = u[2]
+    v_front_right = u[3]
+    v_middle_right = u[4]
+    v_rear_right = u[5]
     _x0 = ca.cos(delta_front_left)
     _x1 = ca.sin(delta_front_left)
     _x2 = (1/2)*L
@@ -729,14 +735,10 @@ def _build_fk_local(sym):
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
     _x14 = 1/_det
-    _x15 = _c00*_x14
-    _x16 = _c01*_x14
-    _x17 = _c02*_x14
-    _x18 = _c11*_x14
-    _x19 = _c12*_x14
-    _x20 = _c22*_x14
-    Jsharp = _matrix([[_k00*_x15 + _k01*_x16 + _k02*_x17, _k10*_x15 + _k11*_x16 + _k12*_x17, _k20*_x15 + _k21*_x16 + _k22*_x17, _k30*_x15 + _k31*_x16 + _k32*_x17, _k40*_x15 + _k41*_x16 + _k42*_x17, _k50*_x15 + _k51*_x16 + _k52*_x17], [_k00*_x16 + _k01*_x18 + _k02*_x19, _k10*_x16 + _k11*_x18 + _k12*_x19, _k20*_x16 + _k21*_x18 + _k22*_x19, _k30*_x16 + _k31*_x18 + _k32*_x19, _k40*_x16 + _k41*_x18 + _k42*_x19, _k50*_x16 + _k51*_x18 + _k52*_x19], [_k00*_x17 + _k01*_x19 + _k02*_x20, _k10*_x17 + _k11*_x19 + _k12*_x20, _k20*_x17 + _k21*_x19 + _k22*_x20, _k30*_x17 + _k31*_x19 + _k32*_x20, _k40*_x17 + _k41*_x19 + _k42*_x20, _k50*_x17 + _k51*_x19 + _k52*_x20]])
-    out = ca.mtimes(Jsharp, u[0:6])
+    _x15 = _k00*v_front_left + _k10*v_middle_left + _k20*v_rear_left + _k30*v_front_right + _k40*v_middle_right + _k50*v_rear_right
+    _x16 = _k01*v_front_left + _k11*v_middle_left + _k21*v_rear_left + _k31*v_front_right + _k41*v_middle_right + _k51*v_rear_right
+    _x17 = _k02*v_front_left + _k12*v_middle_left + _k22*v_rear_left + _k32*v_front_right + _k42*v_middle_right + _k52*v_rear_right
+    out = ca.vertcat(_x14*(_c00*_x15 + _c01*_x16 + _c02*_x17), _x14*(_c01*_x15 + _c11*_x16 + _c12*_x17), _x14*(_c02*_x15 + _c12*_x16 + _c22*_x17))
     return ca.Function(
         "fk_local",
         [u, params],
@@ -747,7 +749,7 @@ def _build_fk_local(sym):
 
 
 def _build_fk_global(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 359 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 281 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 6)  # v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -761,6 +763,12 @@ def _build_fk_global(sym):
     delta_middle_right = params[8]
     delta_rear_right = params[9]
     theta = pose[2]
+    v_front_left = u[0]
+    v_middle_left = u[1]
+    v_rear_left = u[2]
+    v_front_right = u[3]
+    v_middle_right = u[4]
+    v_rear_right = u[5]
     _x0 = ca.cos(delta_front_left)
     _x1 = ca.sin(delta_front_left)
     _x2 = (1/2)*L
@@ -825,20 +833,15 @@ def _build_fk_global(sym):
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
     _x14 = 1/_det
-    _x15 = _c00*_x14
-    _x16 = _c01*_x14
-    _x17 = _c02*_x14
-    _x18 = _c11*_x14
-    _x19 = _c12*_x14
-    _x20 = _c22*_x14
-    Jsharp = _matrix([[_k00*_x15 + _k01*_x16 + _k02*_x17, _k10*_x15 + _k11*_x16 + _k12*_x17, _k20*_x15 + _k21*_x16 + _k22*_x17, _k30*_x15 + _k31*_x16 + _k32*_x17, _k40*_x15 + _k41*_x16 + _k42*_x17, _k50*_x15 + _k51*_x16 + _k52*_x17], [_k00*_x16 + _k01*_x18 + _k02*_x19, _k10*_x16 + _k11*_x18 + _k12*_x19, _k20*_x16 + _k21*_x18 + _k22*_x19, _k30*_x16 + _k31*_x18 + _k32*_x19, _k40*_x16 + _k41*_x18 + _k42*_x19, _k50*_x16 + _k51*_x18 + _k52*_x19], [_k00*_x17 + _k01*_x19 + _k02*_x20, _k10*_x17 + _k11*_x19 + _k12*_x20, _k20*_x17 + _k21*_x19 + _k22*_x20, _k30*_x17 + _k31*_x19 + _k32*_x20, _k40*_x17 + _k41*_x19 + _k42*_x20, _k50*_x17 + _k51*_x19 + _k52*_x20]])
-    _product = ca.mtimes(Jsharp, u[0:6])
-    vx = _product[0]
-    vy = _product[1]
-    omega = _product[2]
-    _x21 = ca.cos(theta)
-    _x22 = ca.sin(theta)
-    out = ca.vertcat(_x21*vx - _x22*vy, _x21*vy + _x22*vx, omega)
+    _x15 = _k00*v_front_left + _k10*v_middle_left + _k20*v_rear_left + _k30*v_front_right + _k40*v_middle_right + _k50*v_rear_right
+    _x16 = _k01*v_front_left + _k11*v_middle_left + _k21*v_rear_left + _k31*v_front_right + _k41*v_middle_right + _k51*v_rear_right
+    _x17 = _k02*v_front_left + _k12*v_middle_left + _k22*v_rear_left + _k32*v_front_right + _k42*v_middle_right + _k52*v_rear_right
+    vx = _x14*(_c00*_x15 + _c01*_x16 + _c02*_x17)
+    vy = _x14*(_c01*_x15 + _c11*_x16 + _c12*_x17)
+    omega = _x14*(_c02*_x15 + _c12*_x16 + _c22*_x17)
+    _x18 = ca.cos(theta)
+    _x19 = ca.sin(theta)
+    out = ca.vertcat(_x18*vx - _x19*vy, _x18*vy + _x19*vx, omega)
     return ca.Function(
         "fk_global",
         [pose, u, params],
@@ -974,7 +977,7 @@ def _build_jacobian_fk(sym):
 
 
 def _build_dfdq(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 360 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 282 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 6)  # v_front_left [m/s], v_middle_left [m/s], v_rear_left [m/s], v_front_right [m/s], v_middle_right [m/s], v_rear_right [m/s]
     params = sym.sym("params", N_PARAMS)
@@ -988,6 +991,12 @@ def _build_dfdq(sym):
     delta_middle_right = params[8]
     delta_rear_right = params[9]
     theta = pose[2]
+    v_front_left = u[0]
+    v_middle_left = u[1]
+    v_rear_left = u[2]
+    v_front_right = u[3]
+    v_middle_right = u[4]
+    v_rear_right = u[5]
     _x0 = ca.cos(delta_front_left)
     _x1 = ca.sin(delta_front_left)
     _x2 = (1/2)*L
@@ -1052,19 +1061,15 @@ def _build_dfdq(sym):
     _c22 = _g00*_g11 - _g01**2
     _det = _c00*_g00 + _c01*_g01 + _c02*_g02
     _x14 = 1/_det
-    _x15 = _c00*_x14
-    _x16 = _c01*_x14
-    _x17 = _c02*_x14
-    _x18 = _c11*_x14
-    _x19 = _c12*_x14
-    _x20 = _c22*_x14
-    Jsharp = _matrix([[_k00*_x15 + _k01*_x16 + _k02*_x17, _k10*_x15 + _k11*_x16 + _k12*_x17, _k20*_x15 + _k21*_x16 + _k22*_x17, _k30*_x15 + _k31*_x16 + _k32*_x17, _k40*_x15 + _k41*_x16 + _k42*_x17, _k50*_x15 + _k51*_x16 + _k52*_x17], [_k00*_x16 + _k01*_x18 + _k02*_x19, _k10*_x16 + _k11*_x18 + _k12*_x19, _k20*_x16 + _k21*_x18 + _k22*_x19, _k30*_x16 + _k31*_x18 + _k32*_x19, _k40*_x16 + _k41*_x18 + _k42*_x19, _k50*_x16 + _k51*_x18 + _k52*_x19], [_k00*_x17 + _k01*_x19 + _k02*_x20, _k10*_x17 + _k11*_x19 + _k12*_x20, _k20*_x17 + _k21*_x19 + _k22*_x20, _k30*_x17 + _k31*_x19 + _k32*_x20, _k40*_x17 + _k41*_x19 + _k42*_x20, _k50*_x17 + _k51*_x19 + _k52*_x20]])
-    _product = ca.mtimes(Jsharp, u[0:6])
-    vx = _product[0]
-    vy = _product[1]
-    _x21 = ca.sin(theta)
-    _x22 = ca.cos(theta)
-    out = _matrix([[0, 0, -_x21*vx - _x22*vy], [0, 0, -_x21*vy + _x22*vx], [0, 0, 0]])
+    _x15 = _k00*v_front_left + _k10*v_middle_left + _k20*v_rear_left + _k30*v_front_right + _k40*v_middle_right + _k50*v_rear_right
+    _x16 = _k01*v_front_left + _k11*v_middle_left + _k21*v_rear_left + _k31*v_front_right + _k41*v_middle_right + _k51*v_rear_right
+    _x17 = _k02*v_front_left + _k12*v_middle_left + _k22*v_rear_left + _k32*v_front_right + _k42*v_middle_right + _k52*v_rear_right
+    vx = _x14*(_c00*_x15 + _c01*_x16 + _c02*_x17)
+    vy = _x14*(_c01*_x15 + _c11*_x16 + _c12*_x17)
+    omega = _x14*(_c02*_x15 + _c12*_x16 + _c22*_x17)
+    _x18 = ca.sin(theta)
+    _x19 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x18*vx - _x19*vy], [0, 0, -_x18*vy + _x19*vx], [0, 0, 0]])
     return ca.Function(
         "dfdq",
         [pose, u, params],

@@ -34,7 +34,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 3082.
+``params``). Operation count (after CSE): 2848.
 
 The functions return what they compute and flag what the C header refuses with one warning
 per call (``warnings.simplefilter("error", SingularWarning)`` turns it into an exception):
@@ -963,7 +963,7 @@ def fk_local(u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 351 (after CSE).
+    Operations: 273 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_local_prepared(u, params)
@@ -978,6 +978,12 @@ def fk_local(u, params=None):
     delta_middle_right = p["delta_middle_right"]
     delta_rear_right = p["delta_rear_right"]
     u = _array(u, 6, "u")
+    v_front_left = u[..., 0]
+    v_middle_left = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_front_right = u[..., 3]
+    v_middle_right = u[..., 4]
+    v_rear_right = u[..., 5]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_front_left)
         _x1 = np.sin(delta_front_left)
@@ -1043,14 +1049,10 @@ def fk_local(u, params=None):
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
         _x14 = 1/_det
-        _x15 = _c00*_x14
-        _x16 = _c01*_x14
-        _x17 = _c02*_x14
-        _x18 = _c11*_x14
-        _x19 = _c12*_x14
-        _x20 = _c22*_x14
-        Jsharp = (_k00*_x15 + _k01*_x16 + _k02*_x17, _k10*_x15 + _k11*_x16 + _k12*_x17, _k20*_x15 + _k21*_x16 + _k22*_x17, _k30*_x15 + _k31*_x16 + _k32*_x17, _k40*_x15 + _k41*_x16 + _k42*_x17, _k50*_x15 + _k51*_x16 + _k52*_x17, _k00*_x16 + _k01*_x18 + _k02*_x19, _k10*_x16 + _k11*_x18 + _k12*_x19, _k20*_x16 + _k21*_x18 + _k22*_x19, _k30*_x16 + _k31*_x18 + _k32*_x19, _k40*_x16 + _k41*_x18 + _k42*_x19, _k50*_x16 + _k51*_x18 + _k52*_x19, _k00*_x17 + _k01*_x19 + _k02*_x20, _k10*_x17 + _k11*_x19 + _k12*_x20, _k20*_x17 + _k21*_x19 + _k22*_x20, _k30*_x17 + _k31*_x19 + _k32*_x20, _k40*_x17 + _k41*_x19 + _k42*_x20, _k50*_x17 + _k51*_x19 + _k52*_x20,)  # row-major 3 x 6
-        twist = _matvec(Jsharp, (3, 6), u[..., 0:6])
+        _x15 = _k00*v_front_left + _k10*v_middle_left + _k20*v_rear_left + _k30*v_front_right + _k40*v_middle_right + _k50*v_rear_right
+        _x16 = _k01*v_front_left + _k11*v_middle_left + _k21*v_rear_left + _k31*v_front_right + _k41*v_middle_right + _k51*v_rear_right
+        _x17 = _k02*v_front_left + _k12*v_middle_left + _k22*v_rear_left + _k32*v_front_right + _k42*v_middle_right + _k52*v_rear_right
+        twist = _assemble((_x14*(_c00*_x15 + _c01*_x16 + _c02*_x17), _x14*(_c01*_x15 + _c11*_x16 + _c12*_x17), _x14*(_c02*_x15 + _c12*_x16 + _c22*_x17),), (3,), u[..., 0])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
     """fk_local from the prepared values (prepare(params)). Operations: 33."""
@@ -1093,7 +1095,7 @@ def fk_global(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 359 (after CSE).
+    Operations: 281 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_global_prepared(pose, u, params)
@@ -1110,6 +1112,12 @@ def fk_global(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 6, "u")
+    v_front_left = u[..., 0]
+    v_middle_left = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_front_right = u[..., 3]
+    v_middle_right = u[..., 4]
+    v_rear_right = u[..., 5]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_front_left)
         _x1 = np.sin(delta_front_left)
@@ -1175,17 +1183,15 @@ def fk_global(pose, u, params=None):
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
         _x14 = 1/_det
-        _x15 = _c00*_x14
-        _x16 = _c01*_x14
-        _x17 = _c02*_x14
-        _x18 = _c11*_x14
-        _x19 = _c12*_x14
-        _x20 = _c22*_x14
-        Jsharp = (_k00*_x15 + _k01*_x16 + _k02*_x17, _k10*_x15 + _k11*_x16 + _k12*_x17, _k20*_x15 + _k21*_x16 + _k22*_x17, _k30*_x15 + _k31*_x16 + _k32*_x17, _k40*_x15 + _k41*_x16 + _k42*_x17, _k50*_x15 + _k51*_x16 + _k52*_x17, _k00*_x16 + _k01*_x18 + _k02*_x19, _k10*_x16 + _k11*_x18 + _k12*_x19, _k20*_x16 + _k21*_x18 + _k22*_x19, _k30*_x16 + _k31*_x18 + _k32*_x19, _k40*_x16 + _k41*_x18 + _k42*_x19, _k50*_x16 + _k51*_x18 + _k52*_x19, _k00*_x17 + _k01*_x19 + _k02*_x20, _k10*_x17 + _k11*_x19 + _k12*_x20, _k20*_x17 + _k21*_x19 + _k22*_x20, _k30*_x17 + _k31*_x19 + _k32*_x20, _k40*_x17 + _k41*_x19 + _k42*_x20, _k50*_x17 + _k51*_x19 + _k52*_x20,)  # row-major 3 x 6
-        vx, vy, omega, = _matvec_rows(Jsharp, (3, 6), u[..., 0:6])
-        _x21 = np.cos(theta)
-        _x22 = np.sin(theta)
-        pose_dot = _assemble((_x21*vx - _x22*vy, _x21*vy + _x22*vx, omega,), (3,), pose[..., 0], u[..., 0])
+        _x15 = _k00*v_front_left + _k10*v_middle_left + _k20*v_rear_left + _k30*v_front_right + _k40*v_middle_right + _k50*v_rear_right
+        _x16 = _k01*v_front_left + _k11*v_middle_left + _k21*v_rear_left + _k31*v_front_right + _k41*v_middle_right + _k51*v_rear_right
+        _x17 = _k02*v_front_left + _k12*v_middle_left + _k22*v_rear_left + _k32*v_front_right + _k42*v_middle_right + _k52*v_rear_right
+        vx = _x14*(_c00*_x15 + _c01*_x16 + _c02*_x17)
+        vy = _x14*(_c01*_x15 + _c11*_x16 + _c12*_x17)
+        omega = _x14*(_c02*_x15 + _c12*_x16 + _c22*_x17)
+        _x18 = np.cos(theta)
+        _x19 = np.sin(theta)
+        pose_dot = _assemble((_x18*vx - _x19*vy, _x18*vy + _x19*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 def _fk_global_prepared(pose, u, pp):
     """fk_global from the prepared values (prepare(params)). Operations: 41."""
@@ -1416,7 +1422,7 @@ def dfdq(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 360 (after CSE).
+    Operations: 282 (after CSE).
     """
     if type(params) is Prepared:
         return _dfdq_prepared(pose, u, params)
@@ -1433,6 +1439,12 @@ def dfdq(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 6, "u")
+    v_front_left = u[..., 0]
+    v_middle_left = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_front_right = u[..., 3]
+    v_middle_right = u[..., 4]
+    v_rear_right = u[..., 5]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = np.cos(delta_front_left)
         _x1 = np.sin(delta_front_left)
@@ -1498,17 +1510,15 @@ def dfdq(pose, u, params=None):
         _c22 = _g00*_g11 - _g01**2
         _det = _c00*_g00 + _c01*_g01 + _c02*_g02
         _x14 = 1/_det
-        _x15 = _c00*_x14
-        _x16 = _c01*_x14
-        _x17 = _c02*_x14
-        _x18 = _c11*_x14
-        _x19 = _c12*_x14
-        _x20 = _c22*_x14
-        Jsharp = (_k00*_x15 + _k01*_x16 + _k02*_x17, _k10*_x15 + _k11*_x16 + _k12*_x17, _k20*_x15 + _k21*_x16 + _k22*_x17, _k30*_x15 + _k31*_x16 + _k32*_x17, _k40*_x15 + _k41*_x16 + _k42*_x17, _k50*_x15 + _k51*_x16 + _k52*_x17, _k00*_x16 + _k01*_x18 + _k02*_x19, _k10*_x16 + _k11*_x18 + _k12*_x19, _k20*_x16 + _k21*_x18 + _k22*_x19, _k30*_x16 + _k31*_x18 + _k32*_x19, _k40*_x16 + _k41*_x18 + _k42*_x19, _k50*_x16 + _k51*_x18 + _k52*_x19, _k00*_x17 + _k01*_x19 + _k02*_x20, _k10*_x17 + _k11*_x19 + _k12*_x20, _k20*_x17 + _k21*_x19 + _k22*_x20, _k30*_x17 + _k31*_x19 + _k32*_x20, _k40*_x17 + _k41*_x19 + _k42*_x20, _k50*_x17 + _k51*_x19 + _k52*_x20,)  # row-major 3 x 6
-        vx, vy, _, = _matvec_rows(Jsharp, (3, 6), u[..., 0:6])
-        _x21 = np.sin(theta)
-        _x22 = np.cos(theta)
-        A = _assemble((0, 0, -_x21*vx - _x22*vy, 0, 0, -_x21*vy + _x22*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+        _x15 = _k00*v_front_left + _k10*v_middle_left + _k20*v_rear_left + _k30*v_front_right + _k40*v_middle_right + _k50*v_rear_right
+        _x16 = _k01*v_front_left + _k11*v_middle_left + _k21*v_rear_left + _k31*v_front_right + _k41*v_middle_right + _k51*v_rear_right
+        _x17 = _k02*v_front_left + _k12*v_middle_left + _k22*v_rear_left + _k32*v_front_right + _k42*v_middle_right + _k52*v_rear_right
+        vx = _x14*(_c00*_x15 + _c01*_x16 + _c02*_x17)
+        vy = _x14*(_c01*_x15 + _c11*_x16 + _c12*_x17)
+        omega = _x14*(_c02*_x15 + _c12*_x16 + _c22*_x17)
+        _x18 = np.sin(theta)
+        _x19 = np.cos(theta)
+        A = _assemble((0, 0, -_x18*vx - _x19*vy, 0, 0, -_x18*vy + _x19*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 def _dfdq_prepared(pose, u, pp):
     """dfdq from the prepared values (prepare(params)). Operations: 42."""

@@ -43,7 +43,7 @@
  * (front_left, front_right, rear_left, rear_right; rad) from the steering inputs, a coupled
  * wheel's steer_angle or an independently steered wheel's own input (robots without steered
  * wheels have no such function).
- * Operation count (after CSE, all functions): 635.
+ * Operation count (after CSE, all functions): 632.
  */
 #ifndef SWERVE4_H
 #define SWERVE4_H
@@ -298,7 +298,7 @@ static inline SWERVE4_NONNULL int swerve4_ik_global(const swerve4_params_t *p, c
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 69 (after CSE).
+ * Operations: 78 (after CSE).
  */
 static inline SWERVE4_NONNULL int swerve4_fk_local(const swerve4_params_t *p, const SWERVE4_REAL u[8], SWERVE4_REAL twist[3])
 {
@@ -336,24 +336,9 @@ static inline SWERVE4_NONNULL int swerve4_fk_local(const swerve4_params_t *p, co
     const SWERVE4_REAL _x12 = SWERVE4_LIT(4.0)*_g22;
     const SWERVE4_REAL _det = SWERVE4_LIT(4.0)*_x12;
     const SWERVE4_REAL _x13 = SWERVE4_LIT(1.0)/_det;
-    const SWERVE4_REAL _x14 = _x12*_x13;
-    const SWERVE4_REAL _x15 = _x12*_x13;
-    const SWERVE4_REAL _x16 = SWERVE4_LIT(16.0)*_x13;
-    const SWERVE4_REAL _jsharp_0_0 = _x1*_x14;
-    const SWERVE4_REAL _jsharp_0_1 = _x14*_x4;
-    const SWERVE4_REAL _jsharp_0_2 = _x14*_x7;
-    const SWERVE4_REAL _jsharp_0_3 = _x10*_x14;
-    const SWERVE4_REAL _jsharp_1_0 = _x15*_x2;
-    const SWERVE4_REAL _jsharp_1_1 = _x15*_x5;
-    const SWERVE4_REAL _jsharp_1_2 = _x15*_x8;
-    const SWERVE4_REAL _jsharp_1_3 = _x11*_x15;
-    const SWERVE4_REAL _jsharp_2_0 = _b02*_x16;
-    const SWERVE4_REAL _jsharp_2_1 = _b12*_x16;
-    const SWERVE4_REAL _jsharp_2_2 = _b22*_x16;
-    const SWERVE4_REAL _jsharp_2_3 = _b32*_x16;
-    const SWERVE4_REAL _out0 = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    const SWERVE4_REAL _out1 = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    const SWERVE4_REAL _out2 = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
+    const SWERVE4_REAL _out0 = _x1*_x12*_x13*v_front_left + _x10*_x12*_x13*v_rear_right + _x12*_x13*_x4*v_front_right + _x12*_x13*_x7*v_rear_left;
+    const SWERVE4_REAL _out1 = _x11*_x12*_x13*v_rear_right + _x12*_x13*_x2*v_front_left + _x12*_x13*_x5*v_front_right + _x12*_x13*_x8*v_rear_left;
+    const SWERVE4_REAL _out2 = SWERVE4_LIT(16.0)*_b02*_x13*v_front_left + SWERVE4_LIT(16.0)*_b12*_x13*v_front_right + SWERVE4_LIT(16.0)*_b22*_x13*v_rear_left + SWERVE4_LIT(16.0)*_b32*_x13*v_rear_right;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x13) && isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return SWERVE4_ERR_SINGULAR;
@@ -379,7 +364,7 @@ static inline SWERVE4_NONNULL int swerve4_fk_local(const swerve4_params_t *p, co
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 77 (after CSE).
+ * Operations: 71 (after CSE).
  */
 static inline SWERVE4_NONNULL int swerve4_fk_global(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL pose_dot[3])
 {
@@ -418,28 +403,13 @@ static inline SWERVE4_NONNULL int swerve4_fk_global(const swerve4_params_t *p, c
     const SWERVE4_REAL _x12 = SWERVE4_LIT(4.0)*_g22;
     const SWERVE4_REAL _det = SWERVE4_LIT(4.0)*_x12;
     const SWERVE4_REAL _x13 = SWERVE4_LIT(1.0)/_det;
-    const SWERVE4_REAL _x14 = _x12*_x13;
-    const SWERVE4_REAL _x15 = _x12*_x13;
-    const SWERVE4_REAL _x16 = SWERVE4_LIT(16.0)*_x13;
-    const SWERVE4_REAL _jsharp_0_0 = _x1*_x14;
-    const SWERVE4_REAL _jsharp_0_1 = _x14*_x4;
-    const SWERVE4_REAL _jsharp_0_2 = _x14*_x7;
-    const SWERVE4_REAL _jsharp_0_3 = _x10*_x14;
-    const SWERVE4_REAL _jsharp_1_0 = _x15*_x2;
-    const SWERVE4_REAL _jsharp_1_1 = _x15*_x5;
-    const SWERVE4_REAL _jsharp_1_2 = _x15*_x8;
-    const SWERVE4_REAL _jsharp_1_3 = _x11*_x15;
-    const SWERVE4_REAL _jsharp_2_0 = _b02*_x16;
-    const SWERVE4_REAL _jsharp_2_1 = _b12*_x16;
-    const SWERVE4_REAL _jsharp_2_2 = _b22*_x16;
-    const SWERVE4_REAL _jsharp_2_3 = _b32*_x16;
-    const SWERVE4_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    const SWERVE4_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    const SWERVE4_REAL omega = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
-    const SWERVE4_REAL _x17 = SWERVE4_COS(theta);
-    const SWERVE4_REAL _x18 = SWERVE4_SIN(theta);
-    const SWERVE4_REAL _out0 = _x17*vx - _x18*vy;
-    const SWERVE4_REAL _out1 = _x17*vy + _x18*vx;
+    const SWERVE4_REAL vx = _x12*_x13*(_x1*v_front_left + _x10*v_rear_right + _x4*v_front_right + _x7*v_rear_left);
+    const SWERVE4_REAL vy = _x12*_x13*(_x11*v_rear_right + _x2*v_front_left + _x5*v_front_right + _x8*v_rear_left);
+    const SWERVE4_REAL omega = _x13*(SWERVE4_LIT(16.0)*_b02*v_front_left + SWERVE4_LIT(16.0)*_b12*v_front_right + SWERVE4_LIT(16.0)*_b22*v_rear_left + SWERVE4_LIT(16.0)*_b32*v_rear_right);
+    const SWERVE4_REAL _x14 = SWERVE4_COS(theta);
+    const SWERVE4_REAL _x15 = SWERVE4_SIN(theta);
+    const SWERVE4_REAL _out0 = _x14*vx - _x15*vy;
+    const SWERVE4_REAL _out1 = _x14*vy + _x15*vx;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x13) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
         return SWERVE4_ERR_SINGULAR;
@@ -615,7 +585,7 @@ static inline SWERVE4_NONNULL int swerve4_jacobian_fk(const swerve4_params_t *p,
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 53 (after CSE).
+ * Operations: 47 (after CSE).
  */
 static inline SWERVE4_NONNULL int swerve4_dfdq(const swerve4_params_t *p, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL A[9])
 {
@@ -650,22 +620,12 @@ static inline SWERVE4_NONNULL int swerve4_dfdq(const swerve4_params_t *p, const 
     const SWERVE4_REAL _x12 = SWERVE4_LIT(4.0)*_g22;
     const SWERVE4_REAL _det = SWERVE4_LIT(4.0)*_x12;
     const SWERVE4_REAL _x13 = SWERVE4_LIT(1.0)/_det;
-    const SWERVE4_REAL _x14 = _x12*_x13;
-    const SWERVE4_REAL _x15 = _x12*_x13;
-    const SWERVE4_REAL _jsharp_0_0 = _x1*_x14;
-    const SWERVE4_REAL _jsharp_0_1 = _x14*_x4;
-    const SWERVE4_REAL _jsharp_0_2 = _x14*_x7;
-    const SWERVE4_REAL _jsharp_0_3 = _x10*_x14;
-    const SWERVE4_REAL _jsharp_1_0 = _x15*_x2;
-    const SWERVE4_REAL _jsharp_1_1 = _x15*_x5;
-    const SWERVE4_REAL _jsharp_1_2 = _x15*_x8;
-    const SWERVE4_REAL _jsharp_1_3 = _x11*_x15;
-    const SWERVE4_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    const SWERVE4_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    const SWERVE4_REAL _x17 = SWERVE4_SIN(theta);
-    const SWERVE4_REAL _x18 = SWERVE4_COS(theta);
-    const SWERVE4_REAL _out2 = -_x17*vx - _x18*vy;
-    const SWERVE4_REAL _out5 = -_x17*vy + _x18*vx;
+    const SWERVE4_REAL vx = _x12*_x13*(_x1*v_front_left + _x10*v_rear_right + _x4*v_front_right + _x7*v_rear_left);
+    const SWERVE4_REAL vy = _x12*_x13*(_x11*v_rear_right + _x2*v_front_left + _x5*v_front_right + _x8*v_rear_left);
+    const SWERVE4_REAL _x14 = SWERVE4_SIN(theta);
+    const SWERVE4_REAL _x15 = SWERVE4_COS(theta);
+    const SWERVE4_REAL _out2 = -_x14*vx - _x15*vy;
+    const SWERVE4_REAL _out5 = -_x14*vy + _x15*vx;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_x13) && isfinite(_out2) && isfinite(_out5))) {
         return SWERVE4_ERR_SINGULAR;

@@ -344,7 +344,7 @@ def _build_ik_global(sym):
 
 
 def _build_fk_local(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 69 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 63 (after CSE)."""
     u = sym.sym("u", 8)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
@@ -353,6 +353,10 @@ def _build_fk_local(sym):
     delta_front_right = params[4]
     delta_rear_left = params[5]
     delta_rear_right = params[6]
+    v_front_left = u[0]
+    v_front_right = u[1]
+    v_rear_left = u[2]
+    v_rear_right = u[3]
     steer_front_left = u[4]
     steer_front_right = u[5]
     steer_rear_left = u[6]
@@ -387,11 +391,7 @@ def _build_fk_local(sym):
     _c11 = _x12
     _det = 4*_c00
     _x13 = 1/_det
-    _x14 = _c00*_x13
-    _x15 = _c11*_x13
-    _x16 = 16*_x13
-    Jsharp = _matrix([[_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14], [_b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15], [_b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16]])
-    out = ca.mtimes(Jsharp, u[0:4])
+    out = ca.vertcat(_c00*_x13*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right), _c11*_x13*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right), _x13*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right))
     return ca.Function(
         "fk_local",
         [u, params],
@@ -402,7 +402,7 @@ def _build_fk_local(sym):
 
 
 def _build_fk_global(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 77 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 71 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 8)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
     params = sym.sym("params", N_PARAMS)
@@ -413,6 +413,10 @@ def _build_fk_global(sym):
     delta_rear_left = params[5]
     delta_rear_right = params[6]
     theta = pose[2]
+    v_front_left = u[0]
+    v_front_right = u[1]
+    v_rear_left = u[2]
+    v_rear_right = u[3]
     steer_front_left = u[4]
     steer_front_right = u[5]
     steer_rear_left = u[6]
@@ -447,17 +451,12 @@ def _build_fk_global(sym):
     _c11 = _x12
     _det = 4*_c00
     _x13 = 1/_det
-    _x14 = _c00*_x13
-    _x15 = _c11*_x13
-    _x16 = 16*_x13
-    Jsharp = _matrix([[_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14], [_b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15], [_b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16]])
-    _product = ca.mtimes(Jsharp, u[0:4])
-    vx = _product[0]
-    vy = _product[1]
-    omega = _product[2]
-    _x17 = ca.cos(theta)
-    _x18 = ca.sin(theta)
-    out = ca.vertcat(_x17*vx - _x18*vy, _x17*vy + _x18*vx, omega)
+    vx = _c00*_x13*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right)
+    vy = _c11*_x13*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right)
+    omega = _x13*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right)
+    _x14 = ca.cos(theta)
+    _x15 = ca.sin(theta)
+    out = ca.vertcat(_x14*vx - _x15*vy, _x14*vy + _x15*vx, omega)
     return ca.Function(
         "fk_global",
         [pose, u, params],
@@ -561,7 +560,7 @@ def _build_jacobian_fk(sym):
 
 
 def _build_dfdq(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 78 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 72 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 8)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
     params = sym.sym("params", N_PARAMS)
@@ -572,6 +571,10 @@ def _build_dfdq(sym):
     delta_rear_left = params[5]
     delta_rear_right = params[6]
     theta = pose[2]
+    v_front_left = u[0]
+    v_front_right = u[1]
+    v_rear_left = u[2]
+    v_rear_right = u[3]
     steer_front_left = u[4]
     steer_front_right = u[5]
     steer_rear_left = u[6]
@@ -606,16 +609,12 @@ def _build_dfdq(sym):
     _c11 = _x12
     _det = 4*_c00
     _x13 = 1/_det
-    _x14 = _c00*_x13
-    _x15 = _c11*_x13
-    _x16 = 16*_x13
-    Jsharp = _matrix([[_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14], [_b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15], [_b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16]])
-    _product = ca.mtimes(Jsharp, u[0:4])
-    vx = _product[0]
-    vy = _product[1]
-    _x17 = ca.sin(theta)
-    _x18 = ca.cos(theta)
-    out = _matrix([[0, 0, -_x17*vx - _x18*vy], [0, 0, -_x17*vy + _x18*vx], [0, 0, 0]])
+    vx = _c00*_x13*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right)
+    vy = _c11*_x13*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right)
+    omega = _x13*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right)
+    _x14 = ca.sin(theta)
+    _x15 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x14*vx - _x15*vy], [0, 0, -_x14*vy + _x15*vx], [0, 0, 0]])
     return ca.Function(
         "dfdq",
         [pose, u, params],

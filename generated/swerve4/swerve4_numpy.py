@@ -32,7 +32,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 660.
+``params``). Operation count (after CSE): 642.
 
 wheel_angles(steering, params=None): the steering angle of each steered wheel (front_left,
 front_right, rear_left, rear_right; rad) from the steering inputs, a coupled wheel's
@@ -545,7 +545,7 @@ def fk_local(u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 69 (after CSE).
+    Operations: 63 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_local_prepared(u, params)
@@ -557,6 +557,10 @@ def fk_local(u, params=None):
     delta_rear_left = p["delta_rear_left"]
     delta_rear_right = p["delta_rear_right"]
     u = _array(u, 8, "u")
+    v_front_left = u[..., 0]
+    v_front_right = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_rear_right = u[..., 3]
     steer_front_left = u[..., 4]
     steer_front_right = u[..., 5]
     steer_rear_left = u[..., 6]
@@ -592,11 +596,7 @@ def fk_local(u, params=None):
         _c11 = _x12
         _det = 4*_c00
         _x13 = 1/_det
-        _x14 = _c00*_x13
-        _x15 = _c11*_x13
-        _x16 = 16*_x13
-        Jsharp = (_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,)  # row-major 3 x 4
-        twist = _matvec(Jsharp, (3, 4), u[..., 0:4])
+        twist = _assemble((_c00*_x13*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right), _c11*_x13*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right), _x13*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right),), (3,), u[..., 0])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
     """fk_local from the prepared values (prepare(params)). Operations: 57."""
@@ -660,7 +660,7 @@ def fk_global(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 77 (after CSE).
+    Operations: 71 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_global_prepared(pose, u, params)
@@ -674,6 +674,10 @@ def fk_global(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 8, "u")
+    v_front_left = u[..., 0]
+    v_front_right = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_rear_right = u[..., 3]
     steer_front_left = u[..., 4]
     steer_front_right = u[..., 5]
     steer_rear_left = u[..., 6]
@@ -709,14 +713,12 @@ def fk_global(pose, u, params=None):
         _c11 = _x12
         _det = 4*_c00
         _x13 = 1/_det
-        _x14 = _c00*_x13
-        _x15 = _c11*_x13
-        _x16 = 16*_x13
-        Jsharp = (_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,)  # row-major 3 x 4
-        vx, vy, omega, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
-        _x17 = np.cos(theta)
-        _x18 = np.sin(theta)
-        pose_dot = _assemble((_x17*vx - _x18*vy, _x17*vy + _x18*vx, omega,), (3,), pose[..., 0], u[..., 0])
+        vx = _c00*_x13*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right)
+        vy = _c11*_x13*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right)
+        omega = _x13*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right)
+        _x14 = np.cos(theta)
+        _x15 = np.sin(theta)
+        pose_dot = _assemble((_x14*vx - _x15*vy, _x14*vy + _x15*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 def _fk_global_prepared(pose, u, pp):
     """fk_global from the prepared values (prepare(params)). Operations: 65."""
@@ -975,7 +977,7 @@ def dfdq(pose, u, params=None):
         SingularWarning: some results are not finite although the inputs are (a singular
             configuration); they are returned as NaN or inf.
 
-    Operations: 78 (after CSE).
+    Operations: 72 (after CSE).
     """
     if type(params) is Prepared:
         return _dfdq_prepared(pose, u, params)
@@ -989,6 +991,10 @@ def dfdq(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 8, "u")
+    v_front_left = u[..., 0]
+    v_front_right = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_rear_right = u[..., 3]
     steer_front_left = u[..., 4]
     steer_front_right = u[..., 5]
     steer_rear_left = u[..., 6]
@@ -1024,14 +1030,12 @@ def dfdq(pose, u, params=None):
         _c11 = _x12
         _det = 4*_c00
         _x13 = 1/_det
-        _x14 = _c00*_x13
-        _x15 = _c11*_x13
-        _x16 = 16*_x13
-        Jsharp = (_b00*_x14, _b10*_x14, _b20*_x14, _b30*_x14, _b01*_x15, _b11*_x15, _b21*_x15, _b31*_x15, _b02*_x16, _b12*_x16, _b22*_x16, _b32*_x16,)  # row-major 3 x 4
-        vx, vy, _, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
-        _x17 = np.sin(theta)
-        _x18 = np.cos(theta)
-        A = _assemble((0, 0, -_x17*vx - _x18*vy, 0, 0, -_x17*vy + _x18*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+        vx = _c00*_x13*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right)
+        vy = _c11*_x13*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right)
+        omega = _x13*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right)
+        _x14 = np.sin(theta)
+        _x15 = np.cos(theta)
+        A = _assemble((0, 0, -_x14*vx - _x15*vy, 0, 0, -_x14*vy + _x15*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 def _dfdq_prepared(pose, u, pp):
     """dfdq from the prepared values (prepare(params)). Operations: 66."""

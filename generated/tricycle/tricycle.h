@@ -36,7 +36,7 @@
  * tricycle_wheel_angles(p, steering, angles): the steering angle of each steered wheel (front;
  * rad) from the steering inputs, a coupled wheel's steer_angle or an independently steered
  * wheel's own input (robots without steered wheels have no such function).
- * Operation count (after CSE, all functions): 115.
+ * Operation count (after CSE, all functions): 113.
  */
 #ifndef TRICYCLE_H
 #define TRICYCLE_H
@@ -232,7 +232,7 @@ static inline TRICYCLE_NONNULL int tricycle_ik_global(const tricycle_params_t *p
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 7 (after CSE).
+ * Operations: 6 (after CSE).
  */
 static inline TRICYCLE_NONNULL int tricycle_fk_local(const tricycle_params_t *p, const TRICYCLE_REAL u[2], TRICYCLE_REAL twist[3])
 {
@@ -245,14 +245,13 @@ static inline TRICYCLE_NONNULL int tricycle_fk_local(const tricycle_params_t *p,
     }
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _jsharp_2_0 = _x1*TRICYCLE_TAN(_x0)/W;
-    const TRICYCLE_REAL _out0 = _x1*v_front;
-    const TRICYCLE_REAL _out2 = _jsharp_2_0*v_front;
+    const TRICYCLE_REAL _x2 = _x1*v_front;
+    const TRICYCLE_REAL _out2 = _x2*TRICYCLE_TAN(_x0)/W;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_jsharp_2_0) && isfinite(_out0) && isfinite(_out2))) {
+    if (!(isfinite(_x2) && isfinite(_out2))) {
         return TRICYCLE_ERR_SINGULAR;
     }
-    twist[0] = _out0;
+    twist[0] = _x2;
     twist[1] = TRICYCLE_LIT(0.0);
     twist[2] = _out2;
     return TRICYCLE_OK;
@@ -274,7 +273,7 @@ static inline TRICYCLE_NONNULL int tricycle_fk_local(const tricycle_params_t *p,
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 11 (after CSE).
+ * Operations: 10 (after CSE).
  */
 static inline TRICYCLE_NONNULL int tricycle_fk_global(const tricycle_params_t *p, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL pose_dot[3])
 {
@@ -288,15 +287,14 @@ static inline TRICYCLE_NONNULL int tricycle_fk_global(const tricycle_params_t *p
     }
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _jsharp_2_0 = _x1*TRICYCLE_TAN(_x0)/W;
-    const TRICYCLE_REAL vx = _x1*v_front;
-    const TRICYCLE_REAL omega = _jsharp_2_0*v_front;
-    const TRICYCLE_REAL _x2 = TRICYCLE_COS(theta);
-    const TRICYCLE_REAL _x3 = TRICYCLE_SIN(theta);
-    const TRICYCLE_REAL _out0 = _x2*vx;
-    const TRICYCLE_REAL _out1 = _x3*vx;
+    const TRICYCLE_REAL _x2 = _x1*v_front;
+    const TRICYCLE_REAL omega = _x2*TRICYCLE_TAN(_x0)/W;
+    const TRICYCLE_REAL _x3 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _x4 = TRICYCLE_SIN(theta);
+    const TRICYCLE_REAL _out0 = _x2*_x3;
+    const TRICYCLE_REAL _out1 = _x2*_x4;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_jsharp_2_0) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
+    if (!(isfinite(omega) && isfinite(_out0) && isfinite(_out1))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     pose_dot[0] = _out0;
@@ -411,11 +409,11 @@ static inline TRICYCLE_NONNULL int tricycle_dfdq(const tricycle_params_t *p, con
     }
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL vx = _x1*v_front;
-    const TRICYCLE_REAL _x2 = TRICYCLE_SIN(theta);
-    const TRICYCLE_REAL _x3 = TRICYCLE_COS(theta);
-    const TRICYCLE_REAL _out2 = -_x2*vx;
-    const TRICYCLE_REAL _out5 = _x3*vx;
+    const TRICYCLE_REAL _x2 = _x1*v_front;
+    const TRICYCLE_REAL _x3 = TRICYCLE_SIN(theta);
+    const TRICYCLE_REAL _x4 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _out2 = -_x2*_x3;
+    const TRICYCLE_REAL _out5 = _x2*_x4;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_out2) && isfinite(_out5))) {
         return TRICYCLE_ERR_SINGULAR;

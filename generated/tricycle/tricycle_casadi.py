@@ -341,16 +341,17 @@ def _build_ik_global(sym):
 
 
 def _build_fk_local(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 8 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 6 (after CSE)."""
     u = sym.sym("u", 2)  # v_front [m/s], steer_front [rad]
     params = sym.sym("params", N_PARAMS)
     W = params[2]
     delta_front = params[3]
+    v_front = u[0]
     steer_front = u[1]
     _x0 = delta_front + steer_front
     _x1 = ca.cos(_x0)
-    Jsharp = _matrix([[_x1], [0], [_x1*ca.tan(_x0)/W]])
-    out = ca.mtimes(Jsharp, u[0:1])
+    _x2 = _x1*v_front
+    out = ca.vertcat(_x2, 0, _x2*ca.tan(_x0)/W)
     return ca.Function(
         "fk_local",
         [u, params],
@@ -361,24 +362,24 @@ def _build_fk_local(sym):
 
 
 def _build_fk_global(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 16 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 14 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 2)  # v_front [m/s], steer_front [rad]
     params = sym.sym("params", N_PARAMS)
     W = params[2]
     delta_front = params[3]
     theta = pose[2]
+    v_front = u[0]
     steer_front = u[1]
     _x0 = delta_front + steer_front
     _x1 = ca.cos(_x0)
-    Jsharp = _matrix([[_x1], [0], [_x1*ca.tan(_x0)/W]])
-    _product = ca.mtimes(Jsharp, u[0:1])
-    vx = _product[0]
-    vy = _product[1]
-    omega = _product[2]
-    _x2 = ca.cos(theta)
-    _x3 = ca.sin(theta)
-    out = ca.vertcat(_x2*vx - _x3*vy, _x2*vy + _x3*vx, omega)
+    _x2 = _x1*v_front
+    vx = _x2
+    vy = 0
+    omega = _x2*ca.tan(_x0)/W
+    _x3 = ca.cos(theta)
+    _x4 = ca.sin(theta)
+    out = ca.vertcat(_x3*vx - _x4*vy, _x3*vy + _x4*vx, omega)
     return ca.Function(
         "fk_global",
         [pose, u, params],
@@ -427,23 +428,24 @@ def _build_jacobian_fk(sym):
 
 
 def _build_dfdq(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 17 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 15 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 2)  # v_front [m/s], steer_front [rad]
     params = sym.sym("params", N_PARAMS)
     W = params[2]
     delta_front = params[3]
     theta = pose[2]
+    v_front = u[0]
     steer_front = u[1]
     _x0 = delta_front + steer_front
     _x1 = ca.cos(_x0)
-    Jsharp = _matrix([[_x1], [0], [_x1*ca.tan(_x0)/W]])
-    _product = ca.mtimes(Jsharp, u[0:1])
-    vx = _product[0]
-    vy = _product[1]
-    _x2 = ca.sin(theta)
-    _x3 = ca.cos(theta)
-    out = _matrix([[0, 0, -_x2*vx - _x3*vy], [0, 0, -_x2*vy + _x3*vx], [0, 0, 0]])
+    _x2 = _x1*v_front
+    vx = _x2
+    vy = 0
+    omega = _x2*ca.tan(_x0)/W
+    _x3 = ca.sin(theta)
+    _x4 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x3*vx - _x4*vy], [0, 0, -_x3*vy + _x4*vx], [0, 0, 0]])
     return ca.Function(
         "dfdq",
         [pose, u, params],

@@ -25,7 +25,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 130.
+``params``). Operation count (after CSE): 124.
 
 wheel_angles(steering, params=None): the steering angle of each steered wheel (front; rad)
 from the steering inputs, a coupled wheel's steer_angle or an independently steered wheel's
@@ -421,7 +421,7 @@ def fk_local(u, params=None):
         SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
             result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
-    Operations: 8 (after CSE).
+    Operations: 6 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_local_prepared(u, params)
@@ -429,13 +429,14 @@ def fk_local(u, params=None):
     W = p["W"]
     delta_front = p["delta_front"]
     u = _array(u, 2, "u")
+    v_front = u[..., 0]
     steer_front = u[..., 1]
     _steering_limits("fk_local", "input", u, _LIMITED_U)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = delta_front + steer_front
         _x1 = np.cos(_x0)
-        Jsharp = (_x1, 0, _x1*np.tan(_x0)/W,)  # row-major 3 x 1
-        twist = _matvec(Jsharp, (3, 1), u[..., 0:1])
+        _x2 = _x1*v_front
+        twist = _assemble((_x2, 0, _x2*np.tan(_x0)/W,), (3,), u[..., 0])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
     """fk_local from the prepared values (prepare(params)). Operations: 8."""
@@ -470,7 +471,7 @@ def fk_global(pose, u, params=None):
         SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
             result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
-    Operations: 16 (after CSE).
+    Operations: 14 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_global_prepared(pose, u, params)
@@ -480,16 +481,19 @@ def fk_global(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 2, "u")
+    v_front = u[..., 0]
     steer_front = u[..., 1]
     _steering_limits("fk_global", "input", u, _LIMITED_U)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = delta_front + steer_front
         _x1 = np.cos(_x0)
-        Jsharp = (_x1, 0, _x1*np.tan(_x0)/W,)  # row-major 3 x 1
-        vx, vy, omega, = _matvec_rows(Jsharp, (3, 1), u[..., 0:1])
-        _x2 = np.cos(theta)
-        _x3 = np.sin(theta)
-        pose_dot = _assemble((_x2*vx - _x3*vy, _x2*vy + _x3*vx, omega,), (3,), pose[..., 0], u[..., 0])
+        _x2 = _x1*v_front
+        vx = _x2
+        vy = 0
+        omega = _x2*np.tan(_x0)/W
+        _x3 = np.cos(theta)
+        _x4 = np.sin(theta)
+        pose_dot = _assemble((_x3*vx - _x4*vy, _x3*vy + _x4*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 def _fk_global_prepared(pose, u, pp):
     """fk_global from the prepared values (prepare(params)). Operations: 16."""
@@ -623,7 +627,7 @@ def dfdq(pose, u, params=None):
         SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
             result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
-    Operations: 17 (after CSE).
+    Operations: 15 (after CSE).
     """
     if type(params) is Prepared:
         return _dfdq_prepared(pose, u, params)
@@ -633,16 +637,19 @@ def dfdq(pose, u, params=None):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 2, "u")
+    v_front = u[..., 0]
     steer_front = u[..., 1]
     _steering_limits("dfdq", "input", u, _LIMITED_U)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = delta_front + steer_front
         _x1 = np.cos(_x0)
-        Jsharp = (_x1, 0, _x1*np.tan(_x0)/W,)  # row-major 3 x 1
-        vx, vy, _, = _matvec_rows(Jsharp, (3, 1), u[..., 0:1])
-        _x2 = np.sin(theta)
-        _x3 = np.cos(theta)
-        A = _assemble((0, 0, -_x2*vx - _x3*vy, 0, 0, -_x2*vy + _x3*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+        _x2 = _x1*v_front
+        vx = _x2
+        vy = 0
+        omega = _x2*np.tan(_x0)/W
+        _x3 = np.sin(theta)
+        _x4 = np.cos(theta)
+        A = _assemble((0, 0, -_x3*vx - _x4*vy, 0, 0, -_x3*vy + _x4*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 def _dfdq_prepared(pose, u, pp):
     """dfdq from the prepared values (prepare(params)). Operations: 17."""

@@ -50,7 +50,7 @@ def contact_jsharp(rows: ContactRows, namer: TermNamer) -> Staged:
     weights = [sp.Integer(1)] * n + [rows.weight] * rows.B.rows
     inv = inverse(gram(stacked, namer, weights=weights), namer)
     a_t = stacked.value[:n, :].T * sp.diag(*rows.scale)
-    return inv.then(inv.value * a_t)
+    return inv.product(inv.value, a_t)
 
 
 def layout_centre(robot: Robot) -> tuple[sp.Expr, sp.Expr]:

@@ -273,7 +273,7 @@ def _forward(
                              "the rolling and sliding constraints B = [J; C1]")
         b = entry_terms(sp.Matrix.vstack(J, stacked), namer, "b", "B")
         inv = inverse(gram(b, namer), namer)
-        return inv.then(inv.value * b.value[:n, :].T), ForwardSolution(
+        return inv.product(inv.value, b.value[:n, :].T), ForwardSolution(
             "stacked",
             "least squares over all rolling and sliding constraints: J# = (B^T B)^-1 J^T, "
             "B = [J; C1] (independently steered wheels)",
@@ -305,22 +305,22 @@ def _forward(
     if n == k:
         inv = inverse(named, namer)
         if full:
-            return inv, ForwardSolution(
+            return inv.product(inv.value), ForwardSolution(
                 "inverse", "J# = J^-1 (J is square)", r"J^{\#} = J^{-1}"
             )
-        return inv.then(sigma * inv.value), ForwardSolution(
+        return inv.product(sigma, inv.value), ForwardSolution(
             "constrained",
             "J# = Sigma (J Sigma)^-1: admissible motions xi = Sigma eta",
             r"J^{\#} = \Sigma\,(J \Sigma)^{-1}",
         )
     inv = inverse(gram(named, namer), namer)
     if full:
-        return inv.then(inv.value * named.value.T), ForwardSolution(
+        return inv.product(inv.value, named.value.T), ForwardSolution(
             "pseudo-inverse",
             "J# = J^+ = (J^T J)^-1 J^T (least squares: the robot is redundant)",
             r"J^{\#} = J^{+} = (J^\top J)^{-1} J^\top",
         )
-    return inv.then(sigma * inv.value * named.value.T), ForwardSolution(
+    return inv.product(sigma, inv.value, named.value.T), ForwardSolution(
         "constrained",
         "J# = Sigma ((J Sigma)^T J Sigma)^-1 (J Sigma)^T: least squares over the admissible "
         "motions xi = Sigma eta",

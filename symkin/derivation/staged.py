@@ -63,6 +63,10 @@ class Staged:
     terms: tuple[Term, ...]
     value: sp.ImmutableMatrix
     _expanded: dict = field(default_factory=dict, compare=False, repr=False)
+    # the value as a product of matrices over the same terms (value == factors[0] *
+    # factors[1] * ...), where the derivation formed it so: the printing may evaluate a
+    # product with a vector right to left (J# u = (J^T J)^-1 (J^T u)); () if not known
+    factors: tuple[sp.ImmutableMatrix, ...] = field(default=(), compare=False, repr=False)
 
     @staticmethod
     def of(value: sp.MatrixBase | Sequence, terms: Iterable[Term] = ()) -> Staged:
@@ -95,7 +99,8 @@ class Staged:
                 folded[t.symbol] = expr
             else:
                 terms.append(Term(t.symbol, expr, t.latex))
-        return Staged(tuple(terms), sp.ImmutableMatrix(self.value.xreplace(folded)))
+        return Staged(tuple(terms), sp.ImmutableMatrix(self.value.xreplace(folded)),
+                      factors=tuple(f.xreplace(folded) for f in self.factors))
 
     def evaluate(self, values: Mapping[sp.Symbol, object], digits: int = 30) -> sp.Matrix:
         """Numerical value at ``values`` (symbol -> number) with ``digits`` significant digits
@@ -110,6 +115,14 @@ class Staged:
     def then(self, value: sp.MatrixBase, extra: Iterable[Term] = ()) -> Staged:
         """A new value over these terms (plus ``extra`` terms defined after them)."""
         return Staged(self.terms + tuple(extra), sp.ImmutableMatrix(value))
+
+    def product(self, *factors: sp.MatrixBase) -> Staged:
+        """The product of ``factors`` over these terms, the factors kept (``factors``)."""
+        kept = tuple(sp.ImmutableMatrix(f) for f in factors)
+        value = kept[0]
+        for f in kept[1:]:
+            value = value * f
+        return Staged(self.terms, sp.ImmutableMatrix(value), factors=kept)
 
     def jacobian(self, variables: Sequence[sp.Symbol], namer: TermNamer) -> Staged:
         """d value / d variables for a column-vector value, by forward-mode differentiation

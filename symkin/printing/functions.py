@@ -45,6 +45,7 @@ from symkin.derivation.model import (
     rotation,
 )
 from symkin.derivation.staged import Staged
+from symkin.printing.order import product_steps, right_to_left
 from symkin.printing.spec import Argument, Block, FunctionSpec, Loop, MatVec, OutputSpec
 
 __all__ = ["function_specs"]
@@ -84,8 +85,12 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
     twist_out = OutputSpec("twist", (3,), "body twist", _TWIST_NAMES, TWIST_UNITS)
     qdot_out = OutputSpec("pose_dot", (3,), "world velocity", ("xdot", "ydot", "thetadot"),
                           _POSE_DOT_UNITS)
-    jsharp = Block(model.jsharp, matrix="Jsharp")
-    to_twist = MatVec("Jsharp", model.speeds, TWIST)
+    # J# u: right to left where cheaper (printing.order), the prepared variants J# formed
+    chained = right_to_left(model.jsharp, model.speeds)
+    fk_steps, fk_prepared = product_steps(model.jsharp, "Jsharp", model.speeds,
+                                          chained=chained)
+    to_twist, to_twist_prepared = product_steps(model.jsharp, "Jsharp", model.speeds, TWIST,
+                                                chained=chained)
     R = rotation(POSE[2])
     matrix_args = (steering,) if steered else ()
     specs: list[FunctionSpec] = []
@@ -128,11 +133,12 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
         unachievable=partial))
     specs.append(FunctionSpec(
         "fk_local", "Forward kinematics in the body frame", r"\xi = J^{\#} u",
-        (u,), twist_out, (jsharp, MatVec("Jsharp", model.speeds)), model.fk))
+        (u,), twist_out, fk_steps, model.fk, prepared_steps=fk_prepared))
+    rotate = Block(Staged.of(R * sp.Matrix(TWIST)))
     specs.append(FunctionSpec(
         "fk_global", "Forward kinematics in the world frame",
         r"\dot q = f(q, u) = R(\theta) J^{\#} u", (pose, u), qdot_out,
-        (jsharp, to_twist, Block(Staged.of(R * sp.Matrix(TWIST)))), model.fk_global))
+        (*to_twist, rotate), model.fk_global, prepared_steps=(*to_twist_prepared, rotate)))
     specs.append(FunctionSpec(
         "jacobian_ik", "IK Jacobian (wheel speeds per body twist)", r"J",
         matrix_args, OutputSpec("J", (n_drv, 3), "IK Jacobian"),
@@ -142,10 +148,11 @@ def function_specs(model: KinematicModel) -> list[FunctionSpec]:
         model.forward.latex, matrix_args, OutputSpec("Jsharp", (3, n_drv), "FK matrix"),
         (Block(model.jsharp),), model.jsharp))
     dfdq = sp.Matrix(R * sp.Matrix(TWIST)).jacobian(sp.Matrix(POSE))
+    df = Block(Staged.of(dfdq))
     specs.append(FunctionSpec(
         "dfdq", "State Jacobian of q_dot = f(q, u)", r"\partial f / \partial q",
         (pose, u), OutputSpec("A", (3, 3), "df/dq"),
-        (jsharp, to_twist, Block(Staged.of(dfdq))), model.dfdq))
+        (*to_twist, df), model.dfdq, prepared_steps=(*to_twist_prepared, df)))
     specs.append(FunctionSpec(
         "dfdu", "Input Jacobian of q_dot = f(q, u)", r"\partial f / \partial u",
         (pose, u), OutputSpec("B", (3, n_in), "df/du"), (Block(model.dfdu),), model.dfdu))

@@ -141,7 +141,7 @@ def _static_terms(specs: list[FunctionSpec], parameters: tuple[sp.Symbol, ...]
     terms that read only static symbols)."""
     terms: dict[sp.Symbol, Term] = {}
     for spec in specs:
-        for step in spec.steps:
+        for step in spec.prepared_steps or spec.steps:
             staged = step.staged if isinstance(step, Block) else \
                 step.body if isinstance(step, Loop) else None
             for t in staged.terms if staged is not None else ():
@@ -169,7 +169,7 @@ def _entry_name(step: Block, spec: FunctionSpec, index: int) -> tuple[str, str] 
 
 def _prepared_spec(spec: FunctionSpec, splitter: _Splitter) -> FunctionSpec:
     steps = []
-    for step in spec.steps:
+    for step in spec.prepared_steps or spec.steps:
         if isinstance(step, MatVec):
             steps.append(step)
             continue
@@ -181,7 +181,7 @@ def _prepared_spec(spec: FunctionSpec, splitter: _Splitter) -> FunctionSpec:
         split = Staged.of(sp.Matrix(*staged.shape, value), terms)
         steps.append(replace(step, staged=split) if isinstance(step, Block)
                      else replace(step, body=split))
-    return replace(spec, name=f"{spec.name}_prepared", steps=tuple(steps))
+    return replace(spec, name=f"{spec.name}_prepared", steps=tuple(steps), prepared_steps=None)
 
 
 def parameter_stage(model: KinematicModel) -> ParameterStage:

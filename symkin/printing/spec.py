@@ -140,3 +140,6 @@ class FunctionSpec:
     # achievable: every target compares FK of its result with the request and reports it
     # (NumPy/CasADi TwistNotAchievableWarning, C <ROBOT>_ERR_UNACHIEVABLE)
     unachievable: bool = False
+    # the steps the prepared variant splits, where they differ (printing.order: the direct
+    # function evaluates J# u right to left, the prepared one multiplies the prepared J#)
+    prepared_steps: tuple[Block | MatVec | Loop, ...] | None = None

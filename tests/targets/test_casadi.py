@@ -100,12 +100,14 @@ def test_the_parameters_may_be_left_out_and_default(casadi_of):
     assert isinstance(mod.fk_local, ca.Function)  # for Opti, map and save
     u, pose = [1.0, 2.0], [0.0, 0.0, np.pi / 2]
     explicit = np.array(mod.fk_local(u, mod.params_vector())).ravel()
-    assert np.array_equal(explicit, [1.5, 0.0, 2.5])
+    # within two units in the last place (J# u evaluated right to left: printing.order)
+    assert np.allclose(explicit, [1.5, 0.0, 2.5], rtol=4.5e-16, atol=0)
     for value in (mod.fk_local(u), mod.fk_local(u, None), mod.fk_local(u=u)["twist"],
                   mod.fk_local(u=u, params=None)["twist"], mod.fk_local.call([u])[0]):
         assert np.array_equal(np.array(value).ravel(), explicit)
     # a dict is params_vector(dict)
-    assert np.array_equal(np.array(mod.fk_local(u, {"L": 0.5})).ravel(), [1.5, 0.0, 2.0])
+    assert np.allclose(np.array(mod.fk_local(u, {"L": 0.5})).ravel(), [1.5, 0.0, 2.0],
+                       rtol=4.5e-16, atol=0)
     assert np.allclose(np.array(mod.fk_global(pose, u)).ravel(), [0.0, 1.5, 2.5], atol=1e-15)
     assert np.allclose(np.array(mod.euler_step(pose, u, 0.1)).ravel(),
                        [0.0, 0.15, np.pi / 2 + 0.25], atol=1e-15)

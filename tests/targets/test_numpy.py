@@ -21,6 +21,12 @@ from tests.conftest import PRESETS, model_of
 from tests.targets.c_harness import twist_miss
 
 
+def _closed(value, expected) -> bool:
+    """``value`` is the closed form within two units in the last place: the generated code
+    evaluates J# u right to left (printing.order), not as the closed form's arithmetic."""
+    return np.allclose(value, expected, rtol=4.5e-16, atol=0)
+
+
 def _recorded(fn, *args, **kwargs):
     """(result, [warning messages]) of one call, with every warning recorded."""
     with warnings.catch_warnings(record=True) as caught:
@@ -348,8 +354,7 @@ def test_params_must_be_a_mapping(numpy_of):
     with pytest.raises(KeyError, match=r"unknown parameter\(s\) \['width', 3\]; known: \['r', "):
         mod.fk_local([1.0, 2.0], {"L": 0.5, "width": 1.0, 3: 0.0})
     # any mapping will do
-    assert np.array_equal(mod.fk_local([1.0, 2.0], MappingProxyType({"L": 0.5})),
-                          [1.5, 0.0, 2.0])
+    assert _closed(mod.fk_local([1.0, 2.0], MappingProxyType({"L": 0.5})), [1.5, 0.0, 2.0])
 
 
 @pytest.mark.parametrize("value", [0.5, 1 / 2, np.float32(0.5), np.float64(0.5), np.int64(1) / 2,
@@ -359,8 +364,8 @@ def test_every_kind_of_real_number_is_a_parameter_value(value, numpy_of):
     mod = numpy_of("diffdrive")
     twist = mod.fk_local([1.0, 2.0], {"L": value})
     assert twist.shape == np.shape(value) + (3,)  # a parameter array is a batch dimension
-    assert np.array_equal(twist.reshape(3), [1.5, 0.0, 2.0])
-    assert np.array_equal(mod.fk_local([1.0, 2.0], {"L": 1}), [1.5, 0.0, 1.0])  # an int
+    assert _closed(twist.reshape(3), [1.5, 0.0, 2.0])
+    assert _closed(mod.fk_local([1.0, 2.0], {"L": 1}), [1.5, 0.0, 1.0])  # an int
 
 
 def test_inputs_must_be_real_numbers(numpy_of):
@@ -387,14 +392,15 @@ def test_singular_parameters_give_one_warning_naming_the_function_and_nan(numpy_
     assert [(w.category, str(w.message)) for w in caught] == [
         (mod.SingularWarning, "fk_local: singular configuration, 2 of 3 results are not finite")]
     assert caught[0].filename == __file__  # reported where the user called
-    assert np.isnan(twist[0]) and twist[1] == 0.0 and np.isnan(twist[2])
+    # not finite (NaN or inf: J# u is evaluated as adj(G) (J^T u) / det, printing.order)
+    assert not np.isfinite(twist[[0, 2]]).any() and twist[1] == 0.0
     # a batch of track widths: only the L = 0 sample is singular
     L = np.array([0.4, 0.0, 0.5])
     twists, caught = _recorded(mod.fk_local, [1.0, 2.0], {"L": L})
     assert [str(w.message) for w in caught] == [
         "fk_local: singular configuration, 2 of 9 results are not finite"]
-    assert np.array_equal(twists[[0, 2]], [[1.5, 0.0, 2.5], [1.5, 0.0, 2.0]])
-    assert np.isnan(twists[1, [0, 2]]).all()
+    assert _closed(twists[[0, 2]], [[1.5, 0.0, 2.5], [1.5, 0.0, 2.0]])
+    assert not np.isfinite(twists[1, [0, 2]]).any()
     J, caught = _recorded(mod.jacobian_fk, {"L": 0})
     assert [str(w.message) for w in caught] == [
         "jacobian_fk: singular configuration, 4 of 6 results are not finite"]
@@ -402,7 +408,7 @@ def test_singular_parameters_give_one_warning_naming_the_function_and_nan(numpy_
     pose_dot, caught = _recorded(mod.fk_global, np.zeros((4, 3)), [1.0, 2.0], {"L": 0.0})
     assert [str(w.message) for w in caught] == [  # sin(0) * NaN: y_dot is NaN too
         "fk_global: singular configuration, 12 of 12 results are not finite"]
-    assert np.isnan(pose_dot).all()
+    assert not np.isfinite(pose_dot).any()
     # the IK of a differential drive does not divide: L = 0 is a valid (if odd) wheel speed
     u, caught = _recorded(mod.ik_local, [1.0, 0.0, 2.0], {"L": 0.0})
     assert not caught and np.array_equal(u, [1.0, 1.0])
@@ -414,7 +420,7 @@ def test_the_singular_warning_can_be_an_error(numpy_of):
         warnings.simplefilter("error", mod.SingularWarning)
         with pytest.raises(mod.SingularWarning, match=r"^dfdu: singular configuration, "):
             mod.dfdu([0.0, 0.0, 0.0], [1.0, 2.0], {"L": 0.0})
-        assert np.array_equal(mod.fk_local([1.0, 2.0]), [1.5, 0.0, 2.5])  # regular: no error
+        assert _closed(mod.fk_local([1.0, 2.0]), [1.5, 0.0, 2.5])  # regular: no error
 
 
 def test_non_finite_inputs_give_nan_without_a_warning(numpy_of):
@@ -424,7 +430,8 @@ def test_non_finite_inputs_give_nan_without_a_warning(numpy_of):
     u = np.array([[1.0, 2.0], [np.nan, 1.0], [np.inf, 1.0]])
     twists, caught = _recorded(mod.fk_local, u, {"L": 0.5})
     assert not caught
-    assert np.array_equal(twists[0], [1.5, 0.0, 2.0]) and not np.isfinite(twists[1:]).any()
+    assert _closed(twists[0], [1.5, 0.0, 2.0]) and not np.isfinite(twists[1:, [0, 2]]).any()
+    assert (twists[:, 1] == 0).all()  # vy: J#'s row of zeros reads no input
     # a singular sample next to a NaN sample: only the singular one counts
     twists, caught = _recorded(mod.fk_local, u, {"L": np.array([0.0, 0.5, 0.5])})
     assert [str(w.message) for w in caught] == [
@@ -524,9 +531,9 @@ def test_dask_arrays_are_not_inspected_and_stay_lazy(numpy_of):
     u = da.from_array(np.tile([1.0, 2.0], (6, 1)), chunks=(3, 2))
     twist, caught = _recorded(mod.fk_local, u, {"L": da.from_array(np.zeros(6), chunks=3)})
     assert isinstance(twist, da.Array) and not caught
-    with warnings.catch_warnings():  # NumPy's own warnings when dask computes 0/0
+    with warnings.catch_warnings():  # NumPy's own warnings when dask computes 1/0
         warnings.simplefilter("ignore", RuntimeWarning)
-        assert np.isnan(twist.compute()[:, 2]).all()
+        assert not np.isfinite(twist.compute()[:, 2]).any()
     steer = da.from_array(np.tile([1.0, 1.0, np.radians(45)], (4, 1)), chunks=(2, 3))
     twist, caught = _recorded(ack.fk_local, steer)
     assert isinstance(twist, da.Array) and not caught
