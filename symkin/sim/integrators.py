@@ -12,7 +12,6 @@ how they integrate, not in what they are fed. Integrators:
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Callable, Iterator
 from types import ModuleType
 
@@ -20,8 +19,8 @@ import numpy as np
 
 from symkin.timegrid import MAX_STEPS, step_count
 
-__all__ = ["INTEGRATORS", "MAX_STEPS", "step_count", "poses_over_time", "integrate",
-           "integrate_final", "arc_step"]
+__all__ = ["INTEGRATORS", "MAX_STEPS", "step_count", "poses_over_time", "pose_blocks",
+           "last_pose", "integrate", "integrate_final", "arc_step"]
 
 INTEGRATORS = ("euler", "rk4", "exact")
 
@@ -36,7 +35,17 @@ def arc_step(pose: np.ndarray, twist: np.ndarray, dt: float) -> np.ndarray:
 def poses_over_time(module: ModuleType, q0: np.ndarray,
                     commands: Callable[[float], np.ndarray], dt: float, steps: int,
                     integrator: str, params: dict | None) -> Iterator[np.ndarray]:
-    """The poses (..., 3) at t = 0, dt, ..., steps dt, one at a time.
+    """The poses (..., 3) at t = 0, dt, ..., steps dt, one at a time (``pose_blocks``'s)."""
+    for block in pose_blocks(module, q0, commands, dt, steps, integrator, params):
+        yield from block
+
+
+def pose_blocks(module: ModuleType, q0: np.ndarray, commands: Callable[[float], np.ndarray],
+                dt: float, steps: int, integrator: str, params: dict | None,
+                last_only: bool = False) -> Iterator[np.ndarray]:
+    """The poses at t = 0, dt, ..., steps dt in blocks (count, ..., 3) of consecutive steps:
+    first the start (1, ..., 3), then blocks of at most ``_BLOCK`` steps (``last_only``: of
+    each block its last pose only, (1, ..., 3), the same numbers).
 
     The global model is q_dot = R(theta) xi with the body twist xi = fk_local(u) independent
     of the pose, and every integrator here turns the heading by exactly dt omega per step
@@ -49,7 +58,7 @@ def poses_over_time(module: ModuleType, q0: np.ndarray,
     q0 = np.asarray(q0, dtype=float)
     u0 = np.asarray(commands(0.0), dtype=float)
     q = q0 + 0.0 * module.fk_global(q0, u0, params)  # the batch shape of poses, commands, params
-    yield q
+    yield q[None]
     batch = q.shape[:-1]
     block = max(1, min(_BLOCK, _ELEMENTS // max(1, int(np.prod(batch)))))
     for first in range(0, steps, block):
@@ -60,9 +69,10 @@ def poses_over_time(module: ModuleType, q0: np.ndarray,
         u = u.reshape((count,) + (1,) * max(0, len(batch) - (u.ndim - 2)) + u.shape[1:])
         xi = np.broadcast_to(np.asarray(module.fk_local(u, params), dtype=float),
                              (count,) + batch + (3,))
-        poses = _block(q, xi, dt, integrator)
-        yield from poses
+        poses = _block(q, xi, dt, integrator, last_only)
+        yield poses
         q = poses[-1].copy()  # not a view: the block is freed before the next one
+        del poses, xi, u
 
 
 _BLOCK = 256  # steps per fk_local call at most ...
@@ -87,9 +97,11 @@ def _block_commands(commands: Callable, times: np.ndarray, shape: tuple[int, ...
     return np.stack([np.asarray(commands(float(t)), dtype=float) for t in times])
 
 
-def _block(q: np.ndarray, xi: np.ndarray, dt: float, integrator: str) -> np.ndarray:
+def _block(q: np.ndarray, xi: np.ndarray, dt: float, integrator: str,
+           last_only: bool = False) -> np.ndarray:
     """The poses (count, ..., 3) after each of ``count`` steps from ``q`` (..., 3) with the
-    body twists ``xi`` (count, ..., 3) held over each step of ``dt`` s."""
+    body twists ``xi`` (count, ..., 3) held over each step of ``dt`` s; ``last_only``: the
+    last of them, (1, ..., 3) (the poses of every step are not assembled)."""
     vx, vy, omega = xi[..., 0], xi[..., 1], xi[..., 2]
     turn = dt * omega
     # headings at the steps' starts: theta_0, theta_0 + dt w_0, ... (sequential sums)
@@ -106,6 +118,8 @@ def _block(q: np.ndarray, xi: np.ndarray, dt: float, integrator: str) -> np.ndar
         dx, dy = _arc(start, vx, vy, turn, dt)
     x = np.cumsum(np.concatenate([q[None, ..., 0], dx]), axis=0)[1:]
     y = np.cumsum(np.concatenate([q[None, ..., 1], dy]), axis=0)[1:]
+    if last_only:
+        return np.stack([x[-1], y[-1], end[-1]], axis=-1)[None]
     return np.stack([x, y, end], axis=-1)
 
 
@@ -140,7 +154,13 @@ def integrate_final(module: ModuleType, q0: np.ndarray,
                     integrator: str = "euler", params: dict | None = None) -> np.ndarray:
     """The pose (..., 3) after ``duration`` s, as ``integrate`` computes it, without keeping
     the poses of the other steps (memory of a few batches, whatever the number of steps)."""
-    steps = step_count(dt, duration)
-    poses = poses_over_time(module, q0, commands, dt, steps, integrator, params)
-    (final,) = deque(poses, maxlen=1)
-    return final
+    return last_pose(pose_blocks(module, q0, commands, dt, step_count(dt, duration),
+                                 integrator, params, last_only=True))
+
+
+def last_pose(blocks: Iterator[np.ndarray]) -> np.ndarray:
+    """The last pose (..., 3) of ``pose_blocks``, holding no block while the next is made."""
+    for block in blocks:
+        last = block[-1].copy()
+        del block
+    return last

@@ -17,7 +17,13 @@ from symkin.description.loader import steered_contact_refusal, with_forward
 from symkin.description.schema import ForwardRule, InverseRule, Robot
 from symkin.errors import SymkinError
 from symkin.sim.crab import steered_planes
-from symkin.sim.integrators import integrate, poses_over_time, step_count
+from symkin.sim.integrators import (
+    integrate,
+    last_pose,
+    pose_blocks,
+    poses_over_time,
+    step_count,
+)
 from symkin.sim.primitives import Primitive, primitives_for, steering_limits
 from symkin.sim.trajectories import Trajectory
 
@@ -523,6 +529,9 @@ def _monte_carlo(model: KinematicModel, module: ModuleType, spread: float, sampl
         def references() -> Iterator[np.ndarray]:
             """The reference pose (3,) at t_k = k dt, k = 0, ..., steps."""
             return (trajectory.state(k * dt)[0] for k in range(steps + 1))
+
+        def final_reference() -> np.ndarray:
+            return trajectory.state(steps * dt)[0]
     elif prim is not None:
         u = primitive_inputs(module, prim)
 
@@ -535,23 +544,31 @@ def _monte_carlo(model: KinematicModel, module: ModuleType, spread: float, sampl
         def references() -> Iterator[np.ndarray]:
             """The nominal robot's pose (3,) at t_k, stepped alongside the rollouts."""
             return poses_over_time(module, q0, commands, dt, steps, integrator, None)
+
+        def final_reference() -> np.ndarray:
+            return last_pose(pose_blocks(module, q0, commands, dt, steps, integrator, None,
+                                         last_only=True))
     else:
         raise ValueError("give a trajectory or a primitive")
     names = misalignment_names(model)
     rng = np.random.default_rng(seed)
     final = np.empty(samples)
     rmse = np.empty(samples if with_rmse else 0)
+    end = None if with_rmse else final_reference()  # all the final errors need
     for start in range(0, samples, chunk):
         n = min(chunk, samples - start)
-        rollout = poses_over_time(module, q0, commands, dt, steps, integrator,
-                           _draw(rng, names, spread, n))
-        squares = np.zeros(n)  # sum over the steps so far of |p_k - p_ref(t_k)|^2, m^2
-        for poses, reference in zip(rollout, references(), strict=True):
-            errors = position_errors(poses, reference)  # (n,) m, at t_k
-            if with_rmse:
-                squares += errors**2
-        final[start:start + n] = errors  # those at t_K = T
-        if with_rmse:
+        blocks = pose_blocks(module, q0, commands, dt, steps, integrator,
+                             _draw(rng, names, spread, n), last_only=end is not None)
+        if end is not None:  # only the last poses: no error at the other steps
+            final[start:start + n] = position_errors(last_pose(blocks), end)
+        else:
+            squares = np.zeros(n)  # sum over the steps so far of |p_k - p_ref(t_k)|^2, m^2
+            reference = references()
+            for block in blocks:  # (count, n, 3) and the reference's (count, 1, 3)
+                here = np.array([next(reference) for _ in range(len(block))])[:, None, :]
+                errors = position_errors(block, here)  # (count, n) m
+                squares += np.einsum("kn,kn->n", errors, errors)
+            final[start:start + n] = errors[-1]  # those at t_K = T
             rmse[start:start + n] = np.sqrt(squares / (steps + 1))
         if progress is not None:
             progress(start + n, samples)
