@@ -173,19 +173,28 @@ def _same(x: list, y: list) -> bool:
     return all(_close(p, q) for p, q in zip(x, y))
 
 
-def _proportional(x: list, y: list) -> bool:
-    """x = c y for one c (entries zero together)."""
+_ZERO = object()  # _ratio of two lines that are zero together
+
+
+def _ratio(x: list, y: list):
+    """The c with x = c y entry by entry (entries zero together), ``_ZERO`` if both are
+    zero, None if there is none."""
     ratio = None
     for p, q in zip(x, y):
         if _close(q, 0) or _close(p, 0):
             if not (_close(q, 0) and _close(p, 0)):
-                return False
+                return None
             continue
         if ratio is None:
             ratio = p / q
         elif not _close(p / q, ratio):
-            return False
-    return True
+            return None
+    return _ZERO if ratio is None else ratio
+
+
+def _proportional(x: list, y: list) -> bool:
+    """x = c y for one c (entries zero together)."""
+    return _ratio(x, y) is not None
 
 
 def _axis(state: RobotState, a: mpmath.matrix) -> bool | None:
@@ -242,18 +251,9 @@ def _factor(state: RobotState, a: mpmath.matrix, b: mpmath.matrix, found: Mismat
             ) -> str | None:
     """A constant factor between the sides at the sample, named if it is a simple number or
     a parameter (or its inverse)."""
-    ratio = None
-    for p, q in zip(_lines(a, False), _lines(b, False)):
-        for x, y in zip(p, q):
-            if _close(y, 0) or _close(x, 0):
-                if not (_close(x, 0) and _close(y, 0)):
-                    return None
-                continue
-            if ratio is None:
-                ratio = x / y
-            elif not _close(x / y, ratio):
-                return None
-    if ratio is None or _close(ratio, 1):
+    ratio = _ratio([v for line in _lines(a, False) for v in line],
+                   [v for line in _lines(b, False) for v in line])
+    if ratio is None or ratio is _ZERO or _close(ratio, 1):
         return None
     for value, text in _NICE:
         if _close(ratio, value):

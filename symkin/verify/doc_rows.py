@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import re
 
+from symkin.verify.latex_symbols import split_top
+
 __all__ = ["body_equations"]
 
 _BLOCKS = r"aligned|split|gathered|alignedat|multlined|alignat|align|gather|eqnarray" \
@@ -93,30 +95,8 @@ def _cuts(text: str, rows: bool) -> list[tuple[int, int, str]]:
 
 
 def _has_equals(text: str) -> bool:
-    return any(kind == "eq" for _, _, kind in _equals(text))
-
-
-def _equals(text: str) -> list[tuple[int, int, str]]:
-    out = []
-    depth = env = 0
-    i = 0
-    while i < len(text):
-        c = text[i]
-        if c == "\\":
-            if text.startswith(r"\begin{", i):
-                env += 1
-            elif text.startswith(r"\end{", i):
-                env -= 1
-            i += 2
-            continue
-        if c in "{([":
-            depth += 1
-        elif c in "})]":
-            depth = max(depth - 1, 0)
-        elif c == "=" and depth == 0 and env == 0:
-            out.append((i, i + 1, "eq"))
-        i += 1
-    return out
+    """Whether ``text`` has an ``=`` outside braces, parentheses and environments."""
+    return len(split_top(text, "=")) > 1
 
 
 def _pieces(text: str, start: int, cuts: list[tuple[int, int, str]], kinds: set[str]
