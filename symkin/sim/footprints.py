@@ -13,13 +13,13 @@ import numpy as np
 import sympy as sp
 
 from symkin.derivation.model import KinematicModel
+from symkin.description.schema import Robot
 from symkin.sim.figure_output import DPI, figure_fonts, new_figure, render_figure
 from symkin.targets.mjcf.layout import Steering, robot_layout
 from symkin.targets.mjcf.settings import WIDTH_OF_RADIUS
 
-__all__ = ["WHEEL_WIDTH", "WheelShape", "Footprint", "footprint", "draw_robot", "draw_layout",
-           "body_frame_axes",
-           "plot_layouts"]
+__all__ = ["WHEEL_WIDTH", "WheelShape", "Footprint", "footprint", "robot_footprint",
+           "draw_robot", "draw_layout", "roller_strokes", "body_frame_axes", "plot_layouts"]
 
 WHEEL_WIDTH = WIDTH_OF_RADIUS  # wheel width / radius when the description gives no physics.width
 
@@ -42,6 +42,7 @@ class WheelShape:
     width: float
     gamma: float = 0.0  # roller angle of a Swedish wheel, rad
     steered: int | None = None  # index among the steered wheels (robot.steered)
+    offset: float = 0.0  # a castor's offset d from its swivel axis at (x, y), m
 
     def outline(self, steer: float = 0.0, misaligned: bool = True) -> np.ndarray:
         """Corners (4, 2) of the rectangle in the body frame, m, at steering angle ``steer``
@@ -77,6 +78,35 @@ class Footprint:
             return steer
         return self.steering.angles(steer)
 
+    @property
+    def centre(self) -> np.ndarray:
+        """The centre (2,) of the body outline's bounding box, m."""
+        return (self.body.min(axis=0) + self.body.max(axis=0)) / 2
+
+    @property
+    def half_size(self) -> float:
+        """Half the larger side of the body outline's bounding box, m."""
+        return float(max(np.ptp(self.body, axis=0))) / 2
+
+    @property
+    def axis_length(self) -> float:
+        """Length of the body axes x_m, y_m drawn from the origin: short of the nearest
+        wheel, m."""
+        nearest = min((math.hypot(w.x, w.y) for w in self.wheels if math.hypot(w.x, w.y) > 0),
+                      default=self.half_size)
+        return min(0.45 * self.half_size, 0.7 * nearest)
+
+    def label_point(self, wheel: WheelShape) -> tuple[np.ndarray, str]:
+        """Where a wheel's label goes, (2,) m, and its horizontal alignment: outwards from
+        the body's centre, beyond the wheel."""
+        size = self.half_size
+        position = np.array([wheel.x, wheel.y])
+        away = position - self.centre
+        away = away / np.linalg.norm(away) if np.linalg.norm(away) > 1e-9 * size else \
+            np.array([0.0, -1.0])
+        at = position + away * (0.5 * wheel.diameter + 0.2 * size)
+        return at, "left" if away[0] > 0.5 else "right" if away[0] < -0.5 else "center"
+
     def wheel_outlines(self, steer: np.ndarray | None = None) -> list[np.ndarray]:
         """Every wheel's corners (4, 2), body frame, m, steered wheels at the steering
         inputs ``steer`` (robot.steer_inputs,) rad (None: 0): each at its own angle, a
@@ -111,12 +141,16 @@ def _body(wheels: Sequence[WheelShape]) -> np.ndarray:
 
 
 def footprint(model: KinematicModel, params: dict | None = None) -> Footprint:
+    """The model's robot as drawn (``robot_footprint``)."""
+    return robot_footprint(model.robot, params)
+
+
+def robot_footprint(robot: Robot, params: dict | None = None) -> Footprint:
     """The robot as drawn, from its layout at its nominal parameter values (``params``, name
     -> value in SI units, override them, misalignments included; ``physics.layout``, the
     geometry the MJCF model is built from): each wheel a rectangle of its diameter by its
     width (``physics.width``, else WHEEL_WIDTH x its radius) at its contact point along its
     rolling direction; the body around the wheels (see ``_body``)."""
-    robot = model.robot
     defaults = robot.defaults()
     values = {p.symbol: float((params or {}).get(p.name, defaults[p.symbol]))
               for p in robot.parameters}
@@ -130,7 +164,8 @@ def footprint(model: KinematicModel, params: dict | None = None) -> Footprint:
             name=w.name, number=number, kind=str(w.type), x=shape.position[0],
             y=shape.position[1], heading=shape.psi - math.pi / 2,
             delta=values[w.delta], diameter=2 * shape.radius, width=width,
-            gamma=shape.gamma, steered=steered.get(w.name)))
+            gamma=shape.gamma, steered=steered.get(w.name),
+            offset=float(sp.sympify(w.offset).xreplace(values))))
     steering = Steering(robot, values) if robot.steered else None
     return Footprint(robot.name, _body(wheels), tuple(wheels), steering)
 
@@ -160,7 +195,7 @@ def draw_robot(ax, robot: Footprint, pose: np.ndarray, color: str,
                     fontsize=7.5, color=color, zorder=7)
 
 
-def _roller_strokes(wheel: WheelShape, outline: np.ndarray) -> list[np.ndarray]:
+def roller_strokes(wheel: WheelShape, outline: np.ndarray) -> list[np.ndarray]:
     """Three short segments (2, 2) inside a Swedish wheel's rectangle along the axis of the
     roller in contact, at gamma from the rolling direction (m, body frame)."""
     centre = outline.mean(axis=0)
@@ -181,8 +216,6 @@ def draw_layout(ax, robot: Footprint) -> None:
 
     ax.add_patch(Polygon(robot.body, closed=True, facecolor="0.93", edgecolor="0.3",
                          linewidth=1.0, zorder=1))
-    lo, hi = robot.body.min(axis=0), robot.body.max(axis=0)
-    size = float(max(hi - lo)) / 2
     for wheel, outline in zip(robot.wheels, robot.wheel_outlines()):
         if abs(wheel.delta) > 1e-12:
             ax.add_patch(Polygon(wheel.outline(misaligned=False), closed=True,
@@ -193,25 +226,18 @@ def draw_layout(ax, robot: Footprint) -> None:
         patch.set_gid(f"wheel-{robot.robot}-{wheel.name}")
         ax.add_patch(patch)
         if wheel.kind == "swedish":
-            for stroke in _roller_strokes(wheel, outline):
+            for stroke in roller_strokes(wheel, outline):
                 ax.plot(stroke[:, 0], stroke[:, 1], color="white", linewidth=0.8, zorder=2)
         text = f"{wheel.number} {wheel.name}"
         if wheel.steered is not None:
             text += " (steered)"
         if abs(wheel.delta) > 1e-12:
             text += f"\ndelta = {math.degrees(wheel.delta):+.3g} deg"
-        position = np.array([wheel.x, wheel.y])
-        away = position - (lo + hi) / 2
-        away = away / np.linalg.norm(away) if np.linalg.norm(away) > 1e-9 * size else \
-            np.array([0.0, -1.0])
-        at = position + away * (0.5 * wheel.diameter + 0.2 * size)
-        ha = "left" if away[0] > 0.5 else "right" if away[0] < -0.5 else "center"
-        ax.annotate(text, xy=position, xytext=at, ha=ha, va="center", fontsize=7.5,
+        at, ha = robot.label_point(wheel)
+        ax.annotate(text, xy=(wheel.x, wheel.y), xytext=at, ha=ha, va="center", fontsize=7.5,
                     zorder=5, arrowprops={"arrowstyle": "-", "color": "0.5",
                                           "linewidth": 0.5, "shrinkB": 2})
-    nearest = min((math.hypot(w.x, w.y) for w in robot.wheels if math.hypot(w.x, w.y) > 0),
-                  default=size)
-    axis = min(0.45 * size, 0.7 * nearest)  # short of the nearest wheel
+    axis = robot.axis_length
     for vector, name, color, offset in (((axis, 0.0), "x_m", "tab:red", (2, -11)),
                                         ((0.0, axis), "y_m", "tab:green", (-22, -4))):
         ax.annotate("", xy=vector, xytext=(0.0, 0.0), zorder=6,
@@ -220,7 +246,7 @@ def draw_layout(ax, robot: Footprint) -> None:
         ax.annotate(name, xy=vector, xytext=offset, textcoords="offset points", color=color,
                     fontsize=8, zorder=6)
     ax.plot(0.0, 0.0, "o", color="black", markersize=3, zorder=6)
-    body_frame_axes(ax, (lo + hi) / 2, 1.8 * size)
+    body_frame_axes(ax, robot.centre, 1.8 * robot.half_size)
 
 
 def body_frame_axes(ax, centre: np.ndarray, reach: float) -> None:
