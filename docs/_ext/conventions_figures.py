@@ -23,6 +23,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Arc, FancyArrowPatch, Polygon  # noqa: E402
 
 BODY = "#1f77b4"
+BODY_FILL = "#eaf2fb"
 WHEEL = "#444444"
 ANGLE = "#d62728"
 ROLL = "#2ca02c"
@@ -75,8 +76,10 @@ def _figure(width=6.0, height=4.6):
 
 
 def _svg(fig) -> bytes:
+    """The figure as SVG, the same bytes on every build: no date, fixed ids."""
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="svg", bbox_inches="tight", metadata={"Date": None})
+    with matplotlib.rc_context({"svg.hashsalt": "symkin"}):
+        fig.savefig(buffer, format="svg", bbox_inches="tight", metadata={"Date": None})
     plt.close(fig)
     return buffer.getvalue()
 
@@ -95,7 +98,7 @@ def frames() -> bytes:
     c, s = math.cos(theta), math.sin(theta)
     body = np.array([[0.55, 0.35], [-0.55, 0.35], [-0.55, -0.35], [0.55, -0.35]])
     rotated = body @ np.array([[c, s], [-s, c]]) + (x, y)
-    ax.add_patch(Polygon(rotated, closed=True, facecolor="#eaf2fb", edgecolor=BODY,
+    ax.add_patch(Polygon(rotated, closed=True, facecolor=BODY_FILL, edgecolor=BODY,
                          linewidth=1.5))
     _arrow(ax, (x, y), (x + 1.1 * c, y + 1.1 * s), BODY, label=r"$x_m$ (forward)",
            offset=(0.35, 0.12))
