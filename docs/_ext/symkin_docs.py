@@ -4,7 +4,9 @@ On ``builder-inited`` it writes, each file only if its text changed (so an incre
 rereads nothing that did not change):
 
 * ``presets/<robot>.md`` and ``presets/index.md``: the Markdown derivation of every preset
-  (the ``markdown`` target, i.e. ``symkin derive ROBOT --emit markdown``);
+  (the ``markdown`` target, i.e. ``symkin derive ROBOT --emit markdown``), each under a
+  figure of the robot's layout, ``_generated/figures/presets/<robot>.svg``
+  (``preset_figures``);
 * ``_generated/cli/<command>.txt``: ``symkin <command> --help``, from the argparse parser;
 * ``_generated/figures/*.svg``: the pictures of the conventions (``conventions_figures``).
 
@@ -26,6 +28,7 @@ import time
 from pathlib import Path
 
 import conventions_figures
+import preset_figures
 from sphinx.errors import ExtensionError
 from sphinx.util import logging
 
@@ -34,6 +37,7 @@ DOCS = Path(__file__).resolve().parents[1]
 ROOT = DOCS.parent
 GENERATED = DOCS / "_generated"
 PRESETS = DOCS / "presets"
+PRESET_FIGURES = GENERATED / "figures" / "presets"
 
 
 def write_if_changed(path: Path, text: str | bytes) -> bool:
@@ -50,11 +54,29 @@ def write_if_changed(path: Path, text: str | bytes) -> bool:
 
 
 def _markdown_page(robot: str, text: str) -> str:
-    """The target's GitHub-flavoured page as a Sphinx page: it must start with a title."""
+    """The target's GitHub-flavoured page as a Sphinx page: it must start with a title, under
+    which the figure of the robot's layout goes."""
     body = text.lstrip("\ufeff")
     if not re.search(r"^# ", body, re.M):
         body = f"# {robot}\n\n{body}"
-    return body
+    figure = (PRESET_FIGURES / f"{robot}.svg").relative_to(DOCS).as_posix()
+    image = (f"\n![The layout of {robot}: its wheels, rollers and axles in the body frame]"
+             f"(../{figure})\n")
+    return re.sub(r"^# .*\n", lambda title: title.group(0) + image, body, count=1, flags=re.M)
+
+
+def write_preset_figures(robots: list[str], folder: Path = PRESET_FIGURES
+                         ) -> dict[str, preset_figures.Layout]:
+    """``folder/<robot>.svg``: each robot's layout at its nominal values; returns them."""
+    from symkin import load_robot
+
+    drawn = {robot: preset_figures.layout(load_robot(robot)) for robot in robots}
+    for robot, figure in drawn.items():
+        write_if_changed(folder / f"{robot}.svg", figure.svg)
+    for stale in folder.glob("*.svg"):
+        if stale.stem not in robots:
+            stale.unlink()
+    return drawn
 
 
 def write_presets() -> list[str]:
@@ -69,9 +91,11 @@ def write_presets() -> list[str]:
     robots = list_presets()
     # derived again only when the sources changed (an incremental build skips ~10 s)
     key, stamp = _sources_key(), PRESETS / ".sources"
-    if stamp.is_file() and stamp.read_text() == key and all(
-            (PRESETS / f"{robot}.md").is_file() for robot in [*robots, "index"]):
+    written = [PRESETS / f"{robot}.md" for robot in [*robots, "index"]]
+    written += [PRESET_FIGURES / f"{robot}.svg" for robot in robots]
+    if stamp.is_file() and stamp.read_text() == key and all(p.is_file() for p in written):
         return robots
+    write_preset_figures(robots)
     titles = {}
     for robot in robots:
         description = load_robot(robot)
@@ -88,7 +112,8 @@ def write_presets() -> list[str]:
     lines = ["# Preset derivations", "",
              "The derivation of every built-in robot, as `symkin derive ROBOT --emit markdown` "
              "writes it (`DIR/ROBOT/ROBOT.md`), regenerated each time the documentation "
-             "builds. Each display equation is preceded by a `<!-- symkin: ROBOT KIND -->` "
+             "builds, under a figure of the robot's layout at its nominal values. Each "
+             "display equation is preceded by a `<!-- symkin: ROBOT KIND -->` "
              "marker that [`symkin verify-doc`](../guide/verify-doc.md) checks against the "
              "model.", "",
              "| robot | description |", "|---|---|"]
@@ -137,11 +162,11 @@ def write_figures() -> None:
 
 
 def _sources_key() -> str:
-    """A hash of everything the preset derivations depend on: the package, its templates and
-    the interpreter."""
+    """A hash of everything the preset pages depend on: the package, its templates, this
+    extension and the interpreter."""
     digest = hashlib.sha256(os.fsencode(sys.executable))
     paths = []
-    for folder in ("symkin", "templates"):
+    for folder in ("symkin", "templates", "docs/_ext"):
         paths += sorted(p for p in (ROOT / folder).rglob("*")
                         if p.is_file() and "__pycache__" not in p.parts)
     for path in paths:
