@@ -5,14 +5,20 @@ nowhere.
 ``serve(folder)`` serves a built site on 127.0.0.1 (a free port, a thread) and records every
 request it could not answer; ``dump_doms`` renders pages with Chromium (``--dump-dom`` after
 MathJax has run); ``parse`` reads a rendered page; ``math_problems`` and ``link_problems``
-say, in one line each, what is wrong.
+say, in one line each, what is wrong. ``measure_math`` renders a page served with
+``serve(folder, inject=MEASURE)`` and returns how its typeset math is laid out (sizes,
+scrolling, fonts), as the browser computed it.
 """
 
 from __future__ import annotations
 
 import contextlib
 import functools
+import html
 import http.server
+import io
+import json
+import os
 import re
 import subprocess
 import tempfile
@@ -180,6 +186,21 @@ def _normalise(path: PurePosixPath) -> PurePosixPath:
 
 class _Handler(http.server.SimpleHTTPRequestHandler):
     missing: list[str]
+    inject: str | None = None
+
+    def send_head(self):
+        """A page with ``inject`` before its ``</body>``; any other file as it is."""
+        path = self.translate_path(self.path)
+        if os.path.isdir(path):
+            path = os.path.join(path, "index.html")
+        if self.inject is None or not path.endswith(".html") or not os.path.isfile(path):
+            return super().send_head()
+        body = Path(path).read_bytes().replace(b"</body>", self.inject.encode() + b"</body>", 1)
+        self.send_response(200)
+        self.send_header("Content-Type", "text/html; charset=utf-8")
+        self.send_header("Content-Length", str(len(body)))
+        self.end_headers()
+        return io.BytesIO(body)
 
     def log_message(self, format: str, *args) -> None:  # noqa: A002 - the base's name
         pass
@@ -192,11 +213,12 @@ class _Handler(http.server.SimpleHTTPRequestHandler):
 
 
 @contextlib.contextmanager
-def serve(folder: Path) -> Iterator[tuple[str, list[str]]]:
+def serve(folder: Path, inject: str | None = None) -> Iterator[tuple[str, list[str]]]:
     """``(base URL, missing)``: ``folder`` served on 127.0.0.1 at a free port until the block
-    ends; ``missing`` collects every path requested that is not there (but favicon.ico)."""
+    ends; ``missing`` collects every path requested that is not there (but favicon.ico).
+    ``inject``: HTML added to every page before its ``</body>`` (the files stay as built)."""
     missing: list[str] = []
-    handler = type("Handler", (_Handler,), {"missing": missing})
+    handler = type("Handler", (_Handler,), {"missing": missing, "inject": inject})
     server = http.server.ThreadingHTTPServer(
         ("127.0.0.1", 0), functools.partial(handler, directory=str(folder)))
     thread = threading.Thread(target=server.serve_forever, daemon=True)
@@ -215,13 +237,14 @@ CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic
                   "--virtual-time-budget=15000")
 
 
-def dump_dom(chromium: str, url: str, timeout: float = 90) -> str:
+def dump_dom(chromium: str, url: str, timeout: float = 90, flags: tuple[str, ...] = ()
+             ) -> str:
     """The DOM of ``url`` after its scripts ran (15 s of virtual time: MathJax is done), in a
-    new browser profile."""
+    new browser profile (with Chromium's ``flags`` besides CHROMIUM_FLAGS)."""
     with tempfile.TemporaryDirectory(prefix="symkin-chromium-") as profile:
-        result = subprocess.run([chromium, *CHROMIUM_FLAGS, f"--user-data-dir={profile}",
-                                 "--dump-dom", url], capture_output=True, text=True,
-                                timeout=timeout)
+        result = subprocess.run([chromium, *CHROMIUM_FLAGS, *flags,
+                                 f"--user-data-dir={profile}", "--dump-dom", url],
+                                capture_output=True, text=True, timeout=timeout)
     if result.returncode != 0 or "<html" not in result.stdout:
         raise RuntimeError(f"chromium could not render {url} (exit {result.returncode}): "
                            f"{result.stderr[-2000:]}")
@@ -232,3 +255,67 @@ def dump_doms(chromium: str, urls: list[str], workers: int = 2) -> dict[str, str
     """``{url: rendered DOM}``, ``workers`` browsers at a time."""
     with ThreadPoolExecutor(max_workers=workers) as pool:
         return dict(zip(urls, pool.map(functools.partial(dump_dom, chromium), urls)))
+
+
+# Once MathJax (2: its "End" startup hook; 3: its startup promise) has typeset the page, the
+# layout of its math as the browser computed it, as JSON in <pre id="symkin-measure">:
+# every display formula's width and its scroller's box (the formula's own or the nearest
+# around it with overflow-x auto or scroll: scroll and client sizes, edges), the text
+# column's edges, and every fraction's font size and its numerator's and
+# denominator's, beside the prose's font size.
+MEASURE = """<script>
+(function () {
+  function px(element) { return parseFloat(getComputedStyle(element).fontSize); }
+  function measure() {
+    var column = document.querySelector("article") || document.body;
+    var edges = column.getBoundingClientRect();
+    var prose = column.querySelector("p") || column;
+    var out = {prose: px(prose), column: [edges.left, edges.right], displays: [],
+               fractions: []};
+    document.querySelectorAll(".MJXc-display, mjx-container[display=true]").forEach(
+      function (formula) {
+        var box = formula;  // the formula's scroller: it, or the nearest box around it
+        while (box.parentElement && !/auto|scroll/.test(getComputedStyle(box).overflowX))
+          box = box.parentElement;
+        var r = box.getBoundingClientRect(), s = getComputedStyle(box);
+        var math = formula.querySelector(".mjx-math, mjx-math");
+        out.displays.push({scroller: box.tagName.toLowerCase() + "." + box.className,
+          scrollWidth: box.scrollWidth, clientWidth: box.clientWidth,
+          scrollHeight: box.scrollHeight, clientHeight: box.clientHeight,
+          overflowX: s.overflowX, left: r.left, right: r.right,
+          content: math ? math.getBoundingClientRect().width : 0,
+          tex: (formula.parentNode.querySelector("script") || {}).textContent || ""});
+      });
+    document.querySelectorAll(".mjx-mfrac, mjx-mfrac").forEach(function (frac) {
+      var num = frac.querySelector(".mjx-numerator, mjx-num");
+      var den = frac.querySelector(".mjx-denominator, mjx-den");
+      if (!num || !den) return;
+      out.fractions.push({size: px(frac), numerator: px(num), denominator: px(den),
+                          height: frac.getBoundingClientRect().height});
+    });
+    var pre = document.createElement("pre");
+    pre.id = "symkin-measure";
+    pre.textContent = JSON.stringify(out);
+    document.body.appendChild(pre);
+  }
+  window.addEventListener("load", function () {
+    if (window.MathJax && MathJax.Hub) MathJax.Hub.Register.StartupHook("End", measure);
+    else if (window.MathJax && MathJax.startup) MathJax.startup.promise.then(measure);
+    else measure();
+  });
+})();
+</script>"""
+
+MEASURE_WINDOW = ("--window-size=1280,1024",)  # a desktop browser's: the sidebars shown
+
+
+def measure_math(chromium: str, url: str) -> dict:
+    """How the typeset math of ``url`` (served with ``inject=MEASURE``) is laid out in a
+    1280 x 1024 window: ``{"prose": px, "column": [left, right], "displays": [...],
+    "fractions": [...]}`` (see MEASURE)."""
+    dom = dump_dom(chromium, url, flags=MEASURE_WINDOW)
+    found = re.search(r'<pre id="symkin-measure">(.*?)</pre>', dom, re.S)
+    if found is None:
+        raise RuntimeError(f"{url}: the measuring script did not report (MathJax never "
+                           "finished?)")
+    return json.loads(html.unescape(found.group(1)))

@@ -77,6 +77,9 @@ def test_every_preset_has_a_page_with_typeset_math(site, rendered):
         parsed = browser.parse(rendered[page])
         assert len(parsed.math) >= 3, f"{page}: {len(parsed.math)} formulas"
         assert all(m.typeset for m in parsed.math), browser.math_problems(parsed)
+        figures = [url for tag, _, url in parsed.links if tag == "img"]
+        assert any(url.endswith(f"/{robot}.svg") for url in figures), \
+            f"{page}: no figure of the robot's layout ({figures})"
 
 
 def test_every_formula_renders(rendered):
@@ -101,6 +104,34 @@ def test_every_link_resolves(site, rendered):
         external.update(links)
     assert not problems, problems
     print("external links (not fetched):", *sorted(external), sep="\n  ")
+
+
+def test_a_wide_matrix_scrolls_in_the_column_and_every_fraction_is_full_size(site):
+    """In a desktop window, skid6's J#(delta) is wider than the text column: every display
+    formula stays inside the column in a box that scrolls sideways, all of it reachable and
+    nothing cut at its top or bottom. Every fraction of the page (in a matrix, a table, the
+    prose) is set at its formula's size, larger than the prose's letters: TeX sets a
+    matrix's or an inline \\frac at 71 % (conf.py makes it \\dfrac)."""
+    chromium = require_tool("chromium")
+    with browser.serve(site, inject=browser.MEASURE) as (base, missing):
+        found = browser.measure_math(chromium, base + "presets/skid6.html")
+    assert not missing, missing
+    left, right = found["column"]
+    displays = found["displays"]
+    wide = [d for d in displays if d["content"] > right - left + 1]
+    assert wide, f"no formula is wider than the column ({right - left:.0f} px): none measured"
+    for d in displays:
+        where = f"{d['scroller']}: {d['tex'].strip()[:70]!r}"
+        assert d["overflowX"] in ("auto", "scroll"), f"no sideways scroller: {where}"
+        assert left - 1 <= d["left"] and d["right"] <= right + 1, f"past the column: {where}"
+        assert d["scrollWidth"] >= d["content"] - 1, f"cut at the right: {where}"
+        assert d["scrollHeight"] <= d["clientHeight"] + 1, f"cut at the bottom: {where}"
+    assert all(d["scrollWidth"] > d["clientWidth"] for d in wide)
+    fractions = found["fractions"]
+    assert len(fractions) > 50, len(fractions)
+    small = [f for f in fractions if min(f["numerator"], f["denominator"]) < f["size"] - 0.01
+             or f["numerator"] < found["prose"]]
+    assert not small, f"{len(small)} of {len(fractions)} fractions set small: {small[:3]}"
 
 
 BROKEN = r"""
