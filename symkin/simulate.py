@@ -54,18 +54,19 @@ Step = Callable[[str], AbstractContextManager[object]]  # a progress line around
 
 @dataclass(frozen=True)
 class SimulateOptions:
-    """One simulation. ``primitive`` or ``trajectory`` (exactly one): a motion primitive's
+    r"""One simulation. ``primitive`` or ``trajectory`` (exactly one): a motion primitive's
     name or letter, or a reference trajectory ("circle", "lemniscate"). ``dt`` the step, s;
     ``duration`` s (None: 10 s for a primitive, the trajectory's own). ``integrator`` the
     kinematic engine's (None: "euler"); ``engine`` "kinematic" or "mujoco". ``assignments``
     ``NAME=VALUE`` parameters of the simulated robot; ``neglect_misalignment``: the commands
-    from the nominal model; ``hold_heading``: theta = 0 along the trajectory.
+    from the nominal model; ``hold_heading``: :math:`\theta = 0` along the trajectory.
     ``misalign_spread`` (an angle, e.g. "1deg"): a Monte Carlo run of ``samples`` robots,
     seeded with ``seed``. ``model``: the forward kinematics simulated (None: the robot's own
     rule, "paper" or "contact", see ``symkin.sim.study.model_robot``). ``ik``: the inverse
     that computes the commands (None: the contact inverse whenever the simulated model is the
     contact model and the robot has no steered wheels, unless its description says
-    inverse = "rolling"; "rolling": u = J xi, today's commands; "contact": u = K^+ xi).
+    inverse = "rolling"; "rolling": :math:`u = J\xi`, today's commands; "contact":
+    :math:`u = K^{+}\xi`).
     MuJoCo only: ``start`` (None: "rest"; "moving": at the reference's initial twist, see
     ``symkin.sim.study.run_trajectory_in``) and ``swedish_contact`` (None: the description's
     ``[physics] swedish_contact``; "rollers" or "ideal"). A physics Monte Carlo run's samples
@@ -216,11 +217,11 @@ def prepare(robot: Robot, options: SimulateOptions) -> Setup:
 
 @dataclass(frozen=True)
 class Simulation:
-    """A finished run: ``run`` (times (K,) s, poses (K, 3), reference (K, 3) or None), the
+    r"""A finished run: ``run`` (times (K,) s, poses (K, 3), reference (K, 3) or None), the
     figure's ``title`` and ``curves``, how it was integrated (``how``: "mujoco" or the
-    integrator), and for a trajectory its name and ``crab_angle``: None, or the angle beta
-    (rad) at t = 0 by which the commanded heading is offset from the path's tangent
-    (``symkin.sim.study.commanded_trajectory``), and under the contact inverse
+    integrator), and for a trajectory its name and ``crab_angle``: None, or the angle
+    :math:`\beta` (rad) at :math:`t = 0` by which the commanded heading is offset from the
+    path's tangent (``symkin.sim.study.commanded_trajectory``), and under the contact inverse
     ``twist_residual``: the largest relative miss of the reference twist by the commands'
     FK (``symkin.sim.study.twist_residual``; None under the rolling IK)."""
 
@@ -341,11 +342,12 @@ def _require_finite(run: Run, message: str) -> None:
 
 @dataclass(frozen=True)
 class MonteCarloSummary:
-    """The final position errors' statistics (m, by name: mean, p95, ...) of ``samples``
-    robots whose wheels are misaligned by ``N(0, spread**2)`` (rad) each, unknown to the
-    commands. A physics run also gives ``more``: the statistics of the position RMSE and
-    the cross-track RMS (m) by metric, and ``failures``: (sample, its misalignments {name:
-    rad}, the message) of the samples that failed (their metrics are left out)."""
+    r"""The final position errors' statistics (m, by name: mean, p95, ...) of ``samples``
+    robots whose wheels are misaligned by :math:`\mathcal{N}(0, \text{spread}^2)` (rad) each,
+    unknown to the commands. A physics run also gives ``more``: the statistics of the
+    position RMSE and the cross-track RMS (m) by metric, and ``failures``: (sample, its
+    misalignments {name: rad}, the message) of the samples that failed (their metrics are left
+    out)."""
 
     samples: int
     spread: float

@@ -56,7 +56,7 @@ _FLOOR = 1e-6  # m and rad: the smallest noise scale a log is credited with
 @dataclass(frozen=True)
 class Options:
     """``params``: the unknowns' names (None: the defaults); ``time_offset``: None to
-    estimate it within +-``max_offset`` s, else the known offset (s); ``window``: the
+    estimate it within ±``max_offset`` s, else the known offset (s); ``window``: the
     odometry window (s); ``huber``: the robust loss's threshold (see HUBER)."""
 
     params: list[str] | None = None

@@ -77,12 +77,15 @@ class ForwardSolution:
 
 @dataclass(frozen=True)
 class KinematicModel:
-    """The derived model. Matrices are over parameter symbols (and steering inputs).
+    r"""The derived model. Matrices are over parameter symbols (and steering inputs).
 
     Shapes: N = number of inputs = driven wheels + steered wheels.
-    ``J`` (n_driven, 3) maps xi to wheel speeds; ``jsharp`` (3, n_driven) maps wheel speeds to xi;
-    ``ik`` (N, 1) and ``ik_global`` (N, 1) give the inputs from xi / from (q, q_dot);
-    ``fk`` (3, 1) and ``fk_global`` (3, 1) = f(q, u); ``dfdq`` (3, 3); ``dfdu`` (3, N).
+    ``J`` (n_driven, 3) maps the body twist :math:`\xi` to the wheel speeds, :math:`u = J\xi`;
+    ``jsharp`` (3, n_driven) maps the wheel speeds back, :math:`\xi = J^{\#} u`;
+    ``ik`` (N, 1) and ``ik_global`` (N, 1) give the inputs from :math:`\xi` and from
+    :math:`(q, \dot q)`; ``fk`` (3, 1) is :math:`\xi = J^{\#} u` and ``fk_global`` (3, 1)
+    :math:`\dot q = f(q, u) = R(\theta)\,J^{\#} u`; ``dfdq`` (3, 3) is
+    :math:`\partial f/\partial q` and ``dfdu`` (3, N) :math:`\partial f/\partial u`.
     """
 
     robot: Robot
@@ -144,8 +147,8 @@ class KinematicModel:
         return out
 
     def nominal(self, name: str) -> sp.ImmutableMatrix:
-        """A model quantity ("J", "jsharp", "ik", ...) at delta = 0, simplified per entry
-        (bounded passes: terms tidied before they are substituted, then every entry)."""
+        r"""A model quantity ("J", "jsharp", "ik", ...) at :math:`\delta = 0`, simplified per
+        entry (bounded passes: terms tidied before they are substituted, then every entry)."""
         if name not in self._cache:
             from symkin.derivation.simplify import tidy_expanded, tidy_staged
 
@@ -371,10 +374,10 @@ def _contact_forward(robot: Robot, rows: ContactRows, namer: TermNamer, generic:
 
 
 def derive(robot: Robot, wheel_speed: str = "tangential") -> KinematicModel:
-    """Derive the kinematic model of ``robot`` (see the module docstring for conventions).
+    r"""Derive the kinematic model of ``robot`` (see the module docstring for conventions).
 
-    ``wheel_speed``: "tangential" (inputs r_i phi_dot_i in m/s, the paper's) or "angular"
-    (phi_dot_i in rad/s).
+    ``wheel_speed``: "tangential" (inputs :math:`r_i \dot\varphi_i` in m/s, the paper's) or
+    "angular" (:math:`\dot\varphi_i` in rad/s).
     """
     if wheel_speed not in WHEEL_SPEEDS:
         raise SymkinError(f"unknown wheel speed {wheel_speed!r} (use tangential or angular)")

@@ -112,8 +112,9 @@ class Staged:
         return Staged(self.terms + tuple(extra), sp.ImmutableMatrix(value))
 
     def jacobian(self, variables: Sequence[sp.Symbol], namer: TermNamer) -> Staged:
-        """d value / d variables for a column-vector value, by forward-mode differentiation
-        through the terms (terms that do not depend on a variable stay opaque)."""
+        r""":math:`\partial\,\mathrm{value} / \partial\,\mathrm{variables}` for a column-vector
+        ``value``, by forward-mode differentiation through the terms (terms that do not depend
+        on a variable stay opaque)."""
         if self.value.shape[1] != 1:
             raise ValueError("jacobian() needs a column vector")
         # what each term depends on, through the terms it uses: terms that do not depend on a

@@ -22,7 +22,8 @@ CAMPION_TYPES = {(3, 0), (2, 0), (2, 1), (1, 1), (1, 2)}
 
 @dataclass(frozen=True)
 class StructuralClass:
-    """delta_m (mobility), delta_s (steerability) and what follows from them."""
+    r"""The degrees of mobility :math:`\delta_m` and steerability :math:`\delta_s`, and what
+    follows from them."""
 
     mobility: int
     steerability: int
@@ -39,7 +40,7 @@ class StructuralClass:
 
     @property
     def holonomic(self) -> bool:
-        """Omnidirectional: every body twist is admissible (delta_m = 3)."""
+        r"""Omnidirectional: every body twist is admissible (:math:`\delta_m = 3`)."""
         return self.mobility == 3
 
     def describe(self, latex: bool = False) -> str:

@@ -1,10 +1,11 @@
-"""The validated, symbolic form of a robot description.
+r"""The validated, symbolic form of a robot description.
 
 All geometry is exact SymPy expressions over the declared parameter symbols. Conventions are
 those of Siegwart et al. (Introduction to Autonomous Mobile Robots, ch. 3): a wheel sits at
-polar position (l, alpha) in the body frame, beta is the angle from the line (body origin to
-wheel centre) to the wheel's axle (docs/guide/conventions.md), gamma the roller angle of a
-Swedish wheel. The body frame has x forward, y left, angles counter-clockwise (REP-103).
+polar position :math:`(l, \alpha)` in the body frame, :math:`\beta` is the angle from the line
+(body origin to wheel centre) to the wheel's axle (docs/guide/conventions.md), :math:`\gamma`
+the roller angle of a Swedish wheel. The body frame has x forward, y left, angles
+counter-clockwise (REP-103).
 """
 
 from __future__ import annotations
@@ -43,16 +44,17 @@ class SwedishContact(StrEnum):
 
 
 class ForwardRule(StrEnum):
-    """How the forward kinematics resolves more wheel equations than admissible motions.
+    r"""How the forward kinematics resolves more wheel equations than admissible motions.
 
-    ``least-squares``: eta = argmin ``|J Sigma eta - u|``  (exact inverse when J Sigma is square).
-    ``mean``: one admissible motion (delta_m = 1) whose coordinate is estimated from the
-    unweighted sum of the driven wheels' equations; for the Ackermann bicycle this is the
-    paper's eq. (60), x_dot_m = (v_L + v_R) / 2.
-    ``contact``: the body twist that minimises the squared contact-point velocity residuals of
-    every wheel (rolling rows of the driven wheels, sliding rows of the fixed and steered ones
-    weighted by ``lateral_weight``), at the actual (misaligned, coupled) angles: robots whose
-    constraints cannot all hold (skid-steer, misaligned axles, parallel steering) slip.
+    * ``least-squares``: :math:`\eta = \arg\min_\eta \lVert J \Sigma \eta - u \rVert` (the
+      exact inverse when :math:`J\Sigma` is square).
+    * ``mean``: one admissible motion (:math:`\delta_m = 1`) whose coordinate is estimated
+      from the unweighted sum of the driven wheels' equations; for the Ackermann bicycle this
+      is the paper's eq. (60), :math:`\dot x_m = (v_L + v_R) / 2`.
+    * ``contact``: the body twist that minimises the squared contact-point velocity residuals
+      of every wheel (rolling rows of the driven wheels, sliding rows of the fixed and steered
+      ones weighted by ``lateral_weight``), at the actual (misaligned, coupled) angles: robots
+      whose constraints cannot all hold (skid-steer, misaligned axles, parallel steering) slip.
     """
 
     LEAST_SQUARES = "least-squares"
@@ -61,14 +63,15 @@ class ForwardRule(StrEnum):
 
 
 class InverseRule(StrEnum):
-    """How the inverse kinematics is derived (``[robot] inverse``; default: the forward
+    r"""How the inverse kinematics is derived (``[robot] inverse``; default: the forward
     model's kind).
 
-    ``rolling``: u = J xi, the rolling constraints of the driven wheels as if none slipped
-    (steering angles from the sliding constraints).
-    ``contact``: u = K^+ xi, the Moore-Penrose inverse of the contact FK xi = K u
-    (``forward = "contact"`` only): FK(IK(xi)) = xi for every achievable twist, the nearest
-    achievable twist otherwise (``derivation.contact_inverse``).
+    * ``rolling``: :math:`u = J\xi`, the rolling constraints of the driven wheels as if none
+      slipped (steering angles from the sliding constraints).
+    * ``contact``: :math:`u = K^{+}\xi`, the Moore-Penrose inverse of the contact FK
+      :math:`\xi = K u` (``forward = "contact"`` only):
+      :math:`\mathrm{FK}(\mathrm{IK}(\xi)) = \xi` for every achievable twist, the nearest
+      achievable twist otherwise (``derivation.contact_inverse``).
     """
 
     ROLLING = "rolling"

@@ -1,19 +1,19 @@
-"""Open-loop execution in MuJoCo: the wheel commands applied to the joints of the
+r"""Open-loop execution in MuJoCo: the wheel commands applied to the joints of the
 generated MJCF model, the pose read from the simulator.
 
 A run compiles the robot at the simulated parameters (misalignments mounted physically), lets
 it settle for ``SETTLE`` s with the wheels held and the steering at its first command, sets
 it in motion with the reference's initial twist (the kinematic model has no acceleration
 phase: a start from rest would measure the motors' torque limit, not the kinematics), then
-feeds the commands u(t_k) at the study's ticks t_k = k dt (held over each tick, as the
-kinematic integrators do): wheel speeds through the velocity servos (joint speed = wheel
-speed / the radius the commanding model assumes, as a motor controller converts them),
-steering through the position servos: each steered wheel's servo target is its steering angle
+feeds the commands :math:`u(t_k)` at the study's ticks :math:`t_k = k\,\Delta t` (held over
+each tick, as the kinematic integrators do): wheel speeds through the velocity servos (joint
+speed = wheel speed / the radius the commanding model assumes, as a motor controller converts
+them), steering through the position servos: each steered wheel's servo target is its steering angle
 at the commanded steering inputs (its own input, or its coupling, e.g. exact Ackermann
 geometry, evaluated at the simulated robot's parameters: the linkage is part of the physical
 robot). The pose after each tick is the free joint's position and yaw, expressed relative to
 the settled start pose and composed with the run's initial pose, so the kinematic and physics
-runs start at the same q0. MuJoCo is deterministic: the same run gives the same poses, bit
+runs start at the same :math:`q_0`. MuJoCo is deterministic: the same run gives the same poses, bit
 for bit.
 """
 

@@ -1,13 +1,14 @@
-"""Integration of q_dot = f(q, u) with the generated model, vectorised over a batch.
+r"""Integration of :math:`\dot q = f(q, u)` with the generated model, vectorised over a batch.
 
-``commands(t)`` returns the inputs u at time t, shape (..., N); every integrator holds them
-over a step (zero-order hold at t_k, as a controller does), so the integrators differ only in
-how they integrate, not in what they are fed. Integrators:
+``commands(t)`` returns the inputs :math:`u` at time :math:`t`, shape (..., N); every
+integrator holds them over a step (zero-order hold at :math:`t_k`, as a controller does), so
+the integrators differ only in how they integrate, not in what they are fed. Integrators:
 
-* ``euler``: explicit Euler (ode1, the paper's), q += dt f(q, u(t_k));
+* ``euler``: explicit Euler (ode1, the paper's), :math:`q \mathrel{+}= \Delta t\, f(q, u(t_k))`;
 * ``rk4``: classical Runge-Kutta;
-* ``exact``: the exact SE(2) update for inputs held over the step (zero-order hold at t_k):
-  the body twist xi = J# u is constant, so the robot moves on an arc.
+* ``exact``: the exact SE(2) update for inputs held over the step (zero-order hold at
+  :math:`t_k`): the body twist :math:`\xi = J^{\#} u` is constant, so the robot moves on an
+  arc.
 """
 
 from __future__ import annotations
@@ -36,10 +37,11 @@ def arc_step(pose: np.ndarray, twist: np.ndarray, dt: float) -> np.ndarray:
 def poses_over_time(module: ModuleType, q0: np.ndarray,
                     commands: Callable[[float], np.ndarray], dt: float, steps: int,
                     integrator: str, params: dict | None) -> Iterator[np.ndarray]:
-    """The poses (..., 3) at t = 0, dt, ..., steps dt, one at a time.
+    r"""The poses (..., 3) at t = 0, dt, ..., steps dt, one at a time.
 
-    The global model is q_dot = R(theta) xi with the body twist xi = fk_local(u) independent
-    of the pose, and every integrator here turns the heading by exactly dt omega per step
+    The global model is :math:`\dot q = R(\theta)\,\xi` with the body twist
+    :math:`\xi` = ``fk_local(u)`` independent of the pose, and every integrator here turns the
+    heading by exactly :math:`\Delta t\,\omega` per step
     (rk4's stages too, the inputs being held). So the twists of ``_BLOCK`` steps come from
     one ``fk_local`` call (their commands from one ``commands`` call on the block's times,
     when ``commands`` takes an array of times), the headings are a cumulative sum, and the

@@ -1,4 +1,4 @@
-"""Motion primitives: constant open-loop inputs, run for 10 s by ``symkin simulate``.
+r"""Motion primitives: constant open-loop inputs, run for 10 s by ``symkin simulate``.
 
 The paper's Tables 1-4 give the primitives of its four presets (diffdrive, ackermann, omni3,
 mecanum; the published numbers were lost: these values are symkin's, chosen to show each motion
@@ -9,31 +9,33 @@ obtains the omni3 triplets that way).
 Any other robot (the other presets, a user's description) gets primitives derived from its
 model (``derived_primitives``), as body twists for its IK:
 
-* the admissible twists are the null space of the fixed wheels' no-slip rows C1f at the
-  nominal parameters (3 - rank C1f dimensions: delta_m + delta_s, steering being free);
-* translations (omega = 0) at 0.5 m/s: ``forward``/``backward`` along +-x and ``left``/
-  ``right`` along +-y when both are admissible (a holonomic robot, a swerve drive); a robot
-  with one admissible direction of translation (a (2,0) or a steered robot) gets ``forward``/
-  ``backward`` along it (``left``/``right`` if it is y);
+* the admissible twists are the null space of the fixed wheels' no-slip rows :math:`C_{1f}`
+  at the nominal parameters (:math:`3 - \operatorname{rank} C_{1f} = \delta_m + \delta_s`
+  dimensions, steering being free);
+* translations (:math:`\omega = 0`) at 0.5 m/s: ``forward``/``backward`` along :math:`\pm x`
+  and ``left``/``right`` along :math:`\pm y` when both are admissible (a holonomic robot, a
+  swerve drive); a robot with one admissible direction of translation (a (2,0) or a steered
+  robot) gets ``forward``/``backward`` along it (``left``/``right`` if it is y);
 * rotation at 0.5 rad/s, ``rotate_ccw``/``rotate_cw``: about the admissible centre nearest to
   the body origin (the origin itself for a holonomic robot, the axle's midpoint for a (2,0)
   robot whose origin is off the axle);
 * a robot with steering inputs also gets arcs ``left_<A>deg``/``right_<A>deg``: forward at
   0.5 m/s and turning until the steering input that changes most from straight ahead changes
-  by A = min(30 deg, half the smallest steering limit); a steering input is an independently
-  steered wheel's own or a declared input that coupled wheels follow (``robot.steer_inputs``,
-  limits ``robot.steer_limits``);
+  by :math:`A = \min(30°, \text{half the smallest steering limit})`; a steering input is an
+  independently steered wheel's own or a declared input that coupled wheels follow
+  (``robot.steer_inputs``, limits ``robot.steer_limits``);
 * a candidate is kept only if the IK's inputs respect every steering limit and the FK maps
   them back to the twist (the driven wheels realise it): a car's rotation in place (steering
   90 deg) is dropped, a (2,0) robot never gets ``left``.
 
 A robot under the contact model (``forward = "contact"``) without steering inputs moves by
 slipping where its constraints conflict (a skid-steer turns): its admissible twists are the
-range of its FK J# at the nominal parameters instead, and a candidate the IK's inputs do not
-realise (with ``inverse = "rolling"`` the IK is every wheel rolling without slip, u = J xi)
-takes the least-norm inputs the FK maps to it, u = pinv(J#) xi: a skid-steer's rotation in
-place turns its wheels chi times faster than the rolling IK would (what its default IK, the
-contact inverse, gives itself).
+range of its FK :math:`J^{\#}` at the nominal parameters instead, and a candidate the IK's
+inputs do not realise (with ``inverse = "rolling"`` the IK is every wheel rolling without
+slip, :math:`u = J\xi`) takes the least-norm inputs the FK maps to it,
+:math:`u = (J^{\#})^{+}\xi`: a skid-steer's rotation in place turns its wheels :math:`\chi`
+times faster than the rolling IK would (what its default IK, the contact inverse, gives
+itself).
 
 Letters a, b, ... label the derived primitives in this order.
 """
@@ -131,9 +133,10 @@ def steering_limits(model: KinematicModel) -> dict[str, float]:
 
 
 def fixed_rows(model: KinematicModel) -> np.ndarray:
-    """C1f (n_fixed, 3): the fixed wheels' no-slip rows at the nominal parameters (nominal
-    mounting: misalignments left out), in the description's order; (0, 3) without fixed
-    wheels. The admissible body twists xi = (vx, vy, omega) are those with C1f xi = 0."""
+    r""":math:`C_{1f}` (n_fixed, 3): the fixed wheels' no-slip rows at the nominal parameters
+    (nominal mounting: misalignments left out), in the description's order; (0, 3) without
+    fixed wheels. The admissible body twists :math:`\xi = (v_x, v_y, \omega)` are those with
+    :math:`C_{1f}\,\xi = 0`."""
     values = model.robot.nominal()
     rows = [numeric_matrix(sliding_row(w, misaligned=False), values)
             for w in model.robot.wheels if w.kind.fixed_axle]
@@ -162,9 +165,9 @@ def _range_rows(module: ModuleType) -> np.ndarray:
 
 
 def admissible_translations(c1f: np.ndarray) -> np.ndarray:
-    """Unit directions (k, 2) of admissible translations in the body plane: the null space of
-    the (x, y) columns of C1f; +x and +y when it is the whole plane. Each points forward (or
-    left, if it has no x component)."""
+    r"""Unit directions (k, 2) of admissible translations in the body plane: the null space of
+    the (x, y) columns of :math:`C_{1f}`; +x and +y when it is the whole plane. Each points
+    forward (or left, if it has no x component)."""
     if len(c1f) == 0:
         return np.eye(2)
     _, singular, vt = np.linalg.svd(c1f[:, :2])
@@ -176,8 +179,9 @@ def admissible_translations(c1f: np.ndarray) -> np.ndarray:
 
 
 def admissible_rotation(c1f: np.ndarray) -> np.ndarray | None:
-    """The admissible twist (3,) with omega = 1 whose centre is nearest the body origin
-    (C1f [p; 1] = 0 with ``|p|`` minimal), or None if the robot cannot turn."""
+    r"""The admissible twist (3,) with :math:`\omega = 1` whose centre is nearest the body
+    origin (:math:`C_{1f}\,[p;\,1] = 0` with :math:`\lVert p \rVert` minimal), or None if the
+    robot cannot turn."""
     if len(c1f) == 0:
         return np.array([0.0, 0.0, 1.0])
     p = -np.linalg.pinv(c1f[:, :2]) @ c1f[:, 2]
@@ -242,11 +246,12 @@ def _steering(model: KinematicModel, module: ModuleType, twist: np.ndarray) -> n
 
 def arc_curvature(model: KinematicModel, module: ModuleType, forward: np.ndarray,
                    rotation: np.ndarray, angle: float) -> float | None:
-    """The curvature kappa > 0 (1/m for a unit ``forward`` translation (2,) + 0 omega, i.e.
-    twists (3,) in m/s and rad/s) with
-    ``max_i |steer_i(forward + kappa rotation) - steer_i(forward)|`` = ``angle`` (rad; the
-    twist's direction sets the steering, read from ``module``'s IK), by bisection; None if no
-    kappa up to 1e6 turns the wheels that far."""
+    r"""The curvature :math:`\kappa > 0` (1/m for a unit ``forward`` translation (2,) and
+    :math:`\omega = 0`, i.e. twists (3,) in m/s and rad/s) with
+    :math:`\max_i \lvert s_i(\text{forward} + \kappa\,\text{rotation}) -
+    s_i(\text{forward}) \rvert` = ``angle`` (rad; :math:`s_i` the steering inputs the IK of
+    ``module`` gives for a twist's direction), by bisection; None if no :math:`\kappa` up to
+    1e6 turns the wheels that far."""
     straight = _steering(model, module, forward)
 
     def change(kappa: float) -> float:

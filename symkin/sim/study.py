@@ -73,11 +73,12 @@ def model_robot(robot: Robot, which: str | None = None, ik: str | None = None) -
 
 def twist_normal(model: KinematicModel, module: ModuleType, params: Mapping[str, float] | None
                  ) -> np.ndarray | None:
-    """The unit normal n (3,) of the plane n . (vx, vy, omega) = 0 of the body twists that
-    the contact inverse realises at ``params``: K's left null vector, with K (3 x N) the
-    module's contact FK ``fk_local`` of the unit wheel-speed vectors. None (no crab angle)
-    for the rolling IK, for rank K != 2 (every twist achievable, or no plane), for the
-    ideal plane vy = 0 and for a robot with steering inputs (its contact inverse chooses the
+    r"""The unit normal :math:`n` (3,) of the plane :math:`n \cdot (v_x, v_y, \omega) = 0` of
+    the body twists that the contact inverse realises at ``params``: :math:`K`'s left null
+    vector, with :math:`K` (3 x N) the module's contact FK ``fk_local`` of the unit
+    wheel-speed vectors. None (no crab angle) for the rolling IK, for
+    :math:`\operatorname{rank} K \ne 2` (every twist achievable, or no plane), for the ideal
+    plane :math:`v_y = 0` and for a robot with steering inputs (its contact inverse chooses the
     steering, so its twists form no fixed plane: ``sim.crab``)."""
     if model.inverse.kind != "contact" or model.steers:
         return None
@@ -114,7 +115,7 @@ def model_name(model: KinematicModel) -> str:
 
 
 def model_label(model: KinematicModel) -> str:
-    """The model in words: "paper model (forward = least-squares: J# = ...)"."""
+    """The model in words: ``paper model (forward = least-squares: J# = ...)``."""
     return f"{model_name(model)} model (forward = {model.robot.forward.value}: " \
         f"{model.forward.rule})"
 
@@ -128,20 +129,22 @@ class Run:
     reference: np.ndarray | None = None
 
     def errors(self) -> np.ndarray:
-        """Position error ``|p - p_ref|`` at every time, m, (K, ...)."""
+        r"""Position error :math:`\lVert p - p_\mathrm{ref} \rVert` at every time, m,
+        (K, ...)."""
         return position_errors(self.poses, self.reference)
 
     def metrics(self) -> dict[str, np.ndarray]:
-        """RMSE = ``sqrt(mean_k |p_k - p_ref(t_k)|^2)`` over all K samples (t = 0 included),
-        final and maximum position error, all in m (time-synchronised: a robot on the path
+        r"""RMSE :math:`= \sqrt{\tfrac{1}{K} \sum_k \lVert p_k - p_\mathrm{ref}(t_k) \rVert^2}`
+        over all :math:`K` samples (:math:`t = 0` included), final and maximum position error,
+        all in m (time-synchronised: a robot on the path
         but late counts its lag)."""
         e = self.errors()
         return {"rmse": np.sqrt(np.mean(e**2, axis=0)), "final": e[-1], "max": e.max(axis=0)}
 
     def path_metrics(self) -> dict[str, np.ndarray]:
-        """``cross_track``: the RMS distance to the reference path (m, ``cross_track_errors``:
+        r"""``cross_track``: the RMS distance to the reference path (m, ``cross_track_errors``:
         a lag along the path does not count); ``heading``: the RMS heading error (rad,
-        wrapped to (-pi, pi])."""
+        wrapped to :math:`(-\pi, \pi]`)."""
         track = cross_track_errors(self.poses, self.reference)
         heading = np.angle(np.exp(1j * (self.poses[..., 2] - self.reference[..., 2])))
         return {"cross_track": np.sqrt(np.mean(track**2, axis=0)),
@@ -207,7 +210,8 @@ def _to_polyline(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
 
 
 def position_errors(poses: np.ndarray, reference: np.ndarray) -> np.ndarray:
-    """``|p - p_ref|`` of poses (..., 3) against reference poses (broadcasting), m, (...)."""
+    r""":math:`\lVert p - p_\mathrm{ref} \rVert` of poses (..., 3) against reference poses
+    (broadcasting), m, (...)."""
     return np.linalg.norm(poses[..., :2] - reference[..., :2], axis=-1)
 
 
@@ -227,7 +231,8 @@ def primitive(model: KinematicModel, module: ModuleType, name: str) -> Primitive
 
 def primitive_inputs(module: ModuleType, prim: Primitive, params: dict | None = None
                      ) -> np.ndarray:
-    """The constant inputs u (N,) of a primitive: its own, or the IK's for its twist."""
+    """The constant inputs :math:`u` (N,) of a primitive: its own, or the IK's for its
+    twist."""
     return np.asarray(prim.u if prim.u is not None else module.ik_local(prim.twist, params),
                       float)
 
@@ -257,10 +262,11 @@ def open_loop_commands(module: ModuleType, trajectory: Trajectory, params: dict 
 
 def twist_residual(module: ModuleType, trajectory: Trajectory, params: dict | None,
                    samples: int = 2001) -> float:
-    """The largest relative miss ``|FK(IK(xi)) - xi| / |xi|`` of the reference's body twist xi
-    over ``samples`` times in [0, T]: 0 up to rounding where the reference is achievable (a
-    circle at its crab heading), small for the quasi-static crab heading on a varying turn
-    (the lemniscate)."""
+    r"""The largest relative miss
+    :math:`\lVert \mathrm{FK}(\mathrm{IK}(\xi)) - \xi \rVert / \lVert \xi \rVert` of the
+    reference's body twist :math:`\xi` over ``samples`` times in :math:`[0, T]`: 0 up to
+    rounding where the reference is achievable (a circle at its crab heading), small for the
+    quasi-static crab heading on a varying turn (the lemniscate)."""
     t = np.linspace(0.0, trajectory.duration, samples)
     q, qdot = trajectory.state(t)
     u = open_loop_commands(module, trajectory, params)(t)
@@ -416,15 +422,17 @@ def misalignment_names(model: KinematicModel) -> list[str]:
 
 def _draw(rng: np.random.Generator, names: list[str], spread: float, samples: int
           ) -> dict[str, np.ndarray]:
-    """``samples`` rows (samples, n_wheels) of N(0, spread^2) draws, as parameter columns."""
+    r"""``samples`` rows (samples, n_wheels) of :math:`\mathcal{N}(0, \text{spread}^2)`
+    draws, as parameter columns."""
     draws = rng.normal(0.0, spread, (samples, len(names)))
     return {name: draws[:, i] for i, name in enumerate(names)}
 
 
 def misalignment_draws(model: KinematicModel, spread: float, samples: int, seed: int
                        ) -> dict[str, np.ndarray]:
-    """Random mounting errors: every wheel's delta ~ N(0, spread^2), rad, (samples,) each; row
-    i of the (samples, n_wheels) draws is robot i, as ``monte_carlo`` draws them."""
+    r"""Random mounting errors: every wheel's
+    :math:`\delta \sim \mathcal{N}(0, \text{spread}^2)`, rad, (samples,) each; row i of the
+    (samples, n_wheels) draws is robot i, as ``monte_carlo`` draws them."""
     return _draw(np.random.default_rng(seed), misalignment_names(model), spread, samples)
 
 
@@ -454,9 +462,9 @@ def _check_memory(samples: int, arrays: int = 1) -> None:
 
 @dataclass(frozen=True)
 class MonteCarloErrors:
-    """Per-rollout position errors, m, (samples,) each: at the end (``final``) and the RMSE
-    over time, ``sqrt((1/K) sum_k |p_k - p_ref(t_k)|^2)`` over all K = steps + 1 samples (t = 0
-    included, as ``Run.metrics``)."""
+    r"""Per-rollout position errors, m, (samples,) each: at the end (``final``) and the RMSE
+    over time, :math:`\sqrt{\tfrac{1}{K} \sum_k \lVert p_k - p_\mathrm{ref}(t_k) \rVert^2}`
+    over all :math:`K` = steps + 1 samples (:math:`t = 0` included, as ``Run.metrics``)."""
 
     final: np.ndarray
     rmse: np.ndarray
@@ -467,13 +475,14 @@ def monte_carlo(model: KinematicModel, module: ModuleType, spread: float, sample
                 prim: Primitive | None = None, dt: float = 0.01, duration: float = 10.0,
                 integrator: str = "euler", chunk: int | None = None,
                 progress: Callable[[int, int], None] | None = None) -> np.ndarray:
-    """Tolerance analysis: ``samples`` robots with random, unmodelled mounting errors (every
-    wheel's delta ~ N(0, spread^2), rad) execute the nominal commands of the trajectory (open
-    loop) or of the primitive (for ``duration`` s). Returns their final position errors
-    (samples,) m against the reference's end (the trajectory's, or the nominal robot's);
-    ``monte_carlo_errors`` also gives each rollout's RMSE over time. The robots move as
-    ``model``'s forward kinematics says: derive it from ``model_robot(robot, "contact")`` for
-    the contact model (misaligned fixed wheels also slip sideways), "paper" for the ideal one.
+    r"""Tolerance analysis: ``samples`` robots with random, unmodelled mounting errors (every
+    wheel's :math:`\delta \sim \mathcal{N}(0, \text{spread}^2)`, rad) execute the nominal
+    commands of the trajectory (open loop) or of the primitive (for ``duration`` s). Returns
+    their final position errors (samples,) m against the reference's end (the trajectory's, or
+    the nominal robot's); ``monte_carlo_errors`` also gives each rollout's RMSE over time. The
+    robots move as ``model``'s forward kinematics says: derive it from
+    ``model_robot(robot, "contact")`` for the contact model (misaligned fixed wheels also slip
+    sideways), "paper" for the ideal one.
 
     The rollouts run ``chunk`` (default CHUNK) at a time, keeping only each chunk's current
     poses (chunk, 3): memory is the final errors plus a few chunks, whatever ``samples`` and

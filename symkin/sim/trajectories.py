@@ -1,27 +1,32 @@
-"""Reference trajectories of the paper's Section 5.2, with their derivatives, and the open-loop
-wheel commands the global IK gives along them.
+r"""Reference trajectories of the paper's Section 5.2, with their derivatives, and the
+open-loop wheel commands the global IK gives along them.
 
-Circle: radius R, centre (0, R), one revolution in [0, T]: it starts at the origin heading +x.
-Gerono lemniscate, the paper's form x = a sin(w t + phi), y = b sin(w t + phi) cos(w t + phi)
-= (b/2) sin(2 (w t + phi)), w = 2 pi / T, shifted by its value at t = 0 so that it starts at
-the origin. The paper introduces the phase phi "to ensure a well-defined initial motion
-direction" (its value was lost). symkin's default phi = pi/4 (``LEMNISCATE_PHASE``) starts at
-the top of the right lobe, where the tangent is +x (y' = b w cos(2 phi) = 0, x' = a w cos(phi)
-> 0): every reference starts at q0 = (0, 0, 0), as the primitives do, so a robot that starts
-at rest at q0 is on the reference and faces its direction of motion. (phi = 0 starts at the
-crossing point heading atan2(b, a), 33.7 deg for a = 3 m, b = 2 m.) The phase moves only the
-starting point: the path, and with it the curvature a car must steer, is the same.
+Circle: radius :math:`R`, centre :math:`(0, R)`, one revolution in :math:`[0, T]`: it starts
+at the origin heading +x. Gerono lemniscate, the paper's form
+:math:`x = a \sin(w t + \varphi)`,
+:math:`y = b \sin(w t + \varphi) \cos(w t + \varphi) = \tfrac{b}{2} \sin(2 (w t + \varphi))`,
+:math:`w = 2\pi / T`, shifted by its value at :math:`t = 0` so that it starts at the origin.
+The paper introduces the phase :math:`\varphi` "to ensure a well-defined initial motion
+direction" (its value was lost). symkin's default :math:`\varphi = \pi/4`
+(``LEMNISCATE_PHASE``) starts at the top of the right lobe, where the tangent is +x
+(:math:`y' = b w \cos 2\varphi = 0`, :math:`x' = a w \cos\varphi > 0`): every reference
+starts at :math:`q_0 = (0, 0, 0)`, as the primitives do, so a robot that starts at rest at
+:math:`q_0` is on the reference and faces its direction of motion. (:math:`\varphi = 0`
+starts at the crossing point heading :math:`\operatorname{atan2}(b, a)`, 33.7° for
+:math:`a = 3` m, :math:`b = 2` m.) The phase moves only the starting point: the path, and with
+it the curvature a car must steer, is the same.
 
 Heading: along the tangent (non-holonomic robots must), or held at 0 (an option for holonomic
 robots), or offset from the tangent by the crab angle of a robot whose achievable body twists
-are a plane n . xi = 0 other than the ideal vy = 0 (``Trajectory.crabbing``): a misaligned axle
-under the contact model moves at an angle beta to its x axis, so its heading must be
-theta = psi - beta (psi the tangent angle) for the reference twist to be achievable.
-``crab_angle`` gives the quasi-static beta, the root nearest 0 of
-n_x s cos(beta) + n_y s sin(beta) + n_omega psi_dot = 0 at the path's speed s and turn rate
-psi_dot: constant along a circle, where the reference twist is then exactly achievable. (The
-exact heading ODE theta_dot = omega(theta) is unstable forward for the Table 6 robot, see
-docs/guide/simulation.md.)
+are a plane :math:`n \cdot \xi = 0` other than the ideal :math:`v_y = 0`
+(``Trajectory.crabbing``): a misaligned axle under the contact model moves at an angle
+:math:`\beta` to its x axis, so its heading must be :math:`\theta = \psi - \beta`
+(:math:`\psi` the tangent angle) for the reference twist to be achievable. ``crab_angle``
+gives the quasi-static :math:`\beta`, the root nearest 0 of
+:math:`n_x s \cos\beta + n_y s \sin\beta + n_\omega \dot\psi = 0` at the path's speed
+:math:`s` and turn rate :math:`\dot\psi`: constant along a circle, where the reference twist
+is then exactly achievable. (The exact heading ODE :math:`\dot\theta = \omega(\theta)` is
+unstable forward for the Table 6 robot, see docs/guide/simulation.md.)
 """
 
 from __future__ import annotations
@@ -49,10 +54,11 @@ class Planes(Protocol):
 
 @dataclass(frozen=True)
 class Trajectory:
-    """A reference path over [0, ``duration``] s with its parameters (m, rad), whether
-    the heading follows the tangent, and ``crab``: None, or the unit normal n = (n_x, n_y,
-    n_omega) of the plane n . (vx, vy, omega) = 0 of the robot's achievable body twists, whose
-    crab angle then offsets the tangent heading (``crabbing``)."""
+    r"""A reference path over [0, ``duration``] s with its parameters (m, rad), whether
+    the heading follows the tangent, and ``crab``: None, or the unit normal
+    :math:`n = (n_x, n_y, n_\omega)` of the plane :math:`n \cdot (v_x, v_y, \omega) = 0` of the
+    robot's achievable body twists, whose crab angle then offsets the tangent heading
+    (``crabbing``)."""
 
     name: str
     duration: float  # s
@@ -73,16 +79,17 @@ class Trajectory:
         raise NotImplementedError
 
     def crabbing(self, normal: np.ndarray | Planes | None) -> Trajectory:
-        """This reference with its tangent heading offset by the crab angle of the twist plane
-        n . xi = 0 (``normal`` (3,)), or of the planes a steering chooses from (``Planes``:
-        sim.crab); None: the tangent heading itself."""
+        r"""This reference with its tangent heading offset by the crab angle of the twist plane
+        :math:`n \cdot \xi = 0` (``normal`` (3,)), or of the planes a steering chooses from
+        (``Planes``: sim.crab); None: the tangent heading itself."""
         crab = normal if normal is None or isinstance(normal, Planes) else \
             tuple(float(v) for v in normal)
         return dataclasses.replace(self, crab=crab)
 
     def state(self, t) -> tuple[np.ndarray, np.ndarray]:
-        """Reference pose q(t) and velocity q_dot(t), each (..., 3). With ``crab``, the
-        heading is psi - beta and its rate psi_dot - beta_dot (``crab_angle``)."""
+        r"""Reference pose :math:`q(t)` and velocity :math:`\dot q(t)`, each (..., 3). With
+        ``crab``, the heading is :math:`\psi - \beta` and its rate
+        :math:`\dot\psi - \dot\beta` (``crab_angle``)."""
         t = np.asarray(t, dtype=float)
         x, y, dx, dy, ddx, ddy = self.position(t)
         if self.tangent_heading:
@@ -108,8 +115,8 @@ class Trajectory:
         return self.crab.angle(speed, turn, speed_dot, turn_dot, self.name)
 
     def initial_twist(self) -> np.ndarray:
-        """The body twist (vx, vy, omega) (m/s, m/s, rad/s; body frame) at t = 0: what a
-        run that starts on the reference moves with."""
+        r"""The body twist :math:`(v_x, v_y, \omega)` (m/s, m/s, rad/s; body frame) at
+        :math:`t = 0`: what a run that starts on the reference moves with."""
         q0, qdot0 = self.state(0.0)
         c, s = math.cos(q0[2]), math.sin(q0[2])
         return np.array([c * qdot0[0] + s * qdot0[1], -s * qdot0[0] + c * qdot0[1], qdot0[2]])
@@ -147,13 +154,14 @@ class _Lemniscate(Trajectory):
 
 def crab_angle(normal, speed, turn, speed_dot=0.0, turn_dot=0.0, what: str = "the path"
                ) -> tuple[np.ndarray, np.ndarray]:
-    """The quasi-static crab angle beta (rad) of a robot whose achievable body twists satisfy
-    n . (vx, vy, omega) = 0 (``normal`` (3,)), moving at ``speed`` s > 0 (m/s) along a path
-    turning at ``turn`` = psi_dot (rad/s): the root nearest 0 of
-    n_x s cos(beta) + n_y s sin(beta) + n_omega psi_dot = 0, so that the body velocity
-    (vx, vy) = s (cos beta, sin beta) with omega = psi_dot is achievable; and beta_dot (rad/s)
-    from ``speed_dot`` (m/s^2) and ``turn_dot`` (rad/s^2) by implicit differentiation.
-    Arrays broadcast. Refused (ValueError) where no beta exists (a turn too tight for the
+    r"""The quasi-static crab angle :math:`\beta` (rad) of a robot whose achievable body
+    twists satisfy :math:`n \cdot (v_x, v_y, \omega) = 0` (``normal`` (3,)), moving at
+    ``speed`` :math:`s > 0` (m/s) along a path turning at ``turn`` :math:`= \dot\psi` (rad/s):
+    the root nearest 0 of :math:`n_x s \cos\beta + n_y s \sin\beta + n_\omega \dot\psi = 0`,
+    so that the body velocity :math:`(v_x, v_y) = s (\cos\beta, \sin\beta)` with
+    :math:`\omega = \dot\psi` is achievable; and :math:`\dot\beta` (rad/s) from
+    ``speed_dot`` (m/s²) and ``turn_dot`` (rad/s²) by implicit differentiation. Arrays
+    broadcast. Refused (ValueError) where no :math:`\beta` exists (a turn too tight for the
     speed)."""
     normal = np.array([float(v) for v in normal])
     beta = plane_crab(normal, speed, turn)
@@ -164,8 +172,9 @@ def crab_angle(normal, speed, turn, speed_dot=0.0, turn_dot=0.0, what: str = "th
 
 
 def plane_crab(normal: np.ndarray, speed, turn) -> np.ndarray:
-    """The root nearest 0 of n_x s cos(beta) + n_y s sin(beta) + n_omega psi_dot = 0 (rad;
-    NaN where there is none); ``normal`` (..., 3) broadcasts with ``speed`` and ``turn``."""
+    r"""The root :math:`\beta` nearest 0 of
+    :math:`n_x s \cos\beta + n_y s \sin\beta + n_\omega \dot\psi = 0` (rad; NaN where there
+    is none); ``normal`` (..., 3) broadcasts with ``speed`` and ``turn``."""
     normal = np.asarray(normal, dtype=float)
     nx, ny, nw = normal[..., 0], normal[..., 1], normal[..., 2]
     speed = np.asarray(speed, dtype=float)
@@ -178,8 +187,9 @@ def plane_crab(normal: np.ndarray, speed, turn) -> np.ndarray:
 
 
 def plane_crab_rate(normal: np.ndarray, beta, speed, speed_dot, turn_dot) -> np.ndarray:
-    """beta_dot (rad/s) keeping n . xi(beta) = 0 as the speed and the turn change (the plane
-    held): F(beta, s, psi_dot) = 0, beta_dot = -(F_s s_dot + F_psidot psi_ddot) / F_beta."""
+    r""":math:`\dot\beta` (rad/s) keeping :math:`n \cdot \xi(\beta) = 0` as the speed and the
+    turn change (the plane held): :math:`F(\beta, s, \dot\psi) = 0`, so
+    :math:`\dot\beta = -(F_s \dot s + F_{\dot\psi} \ddot\psi) / F_\beta`."""
     normal = np.asarray(normal, dtype=float)
     nx, ny, nw = normal[..., 0], normal[..., 1], normal[..., 2]
     f_beta = speed * (-nx * np.sin(beta) + ny * np.cos(beta))
@@ -195,7 +205,7 @@ def circle(radius: float = 1.0, duration: float = 10.0, tangent_heading: bool = 
 
 def lemniscate(a: float = 3.0, b: float = 2.0, phase: float = LEMNISCATE_PHASE,
                duration: float = 40.0, tangent_heading: bool = True) -> Trajectory:
-    """Gerono lemniscate of half-width ``a`` m and height ``b`` m (y spans +-b/2), phase
+    """Gerono lemniscate of half-width ``a`` m and height ``b`` m (y spans ±b/2), phase
     ``phase`` rad, once round in ``duration`` s, starting at the origin."""
     return _Lemniscate("lemniscate", duration, {"a": a, "b": b, "phase": phase},
                        tangent_heading)

@@ -21,7 +21,7 @@ class CastorWheel(WheelKind):
     body = WheelBody.BALL  # its swivel and spin are free: physically, a frictionless ball
 
     def offset(self, table: WheelTable) -> sp.Expr:
-        """d (m), required."""
+        """:math:`d` (m), required."""
         return table.expression("offset")
 
     def own_values(self, wheel: WheelGeometry) -> tuple[tuple[str, sp.Expr, str], ...]:

@@ -108,7 +108,8 @@ class Steering:
 
 
 def axle_angle(wheel: WheelGeometry) -> sp.Expr:
-    """Nominal absolute angle psi0 = alpha + beta of the axle (steer 0, delta 0), rad."""
+    r"""Nominal absolute angle :math:`\psi_0 = \alpha + \beta` of the axle (steering 0,
+    :math:`\delta = 0`), rad."""
     return wheel.alpha + wheel.beta
 
 
@@ -146,7 +147,7 @@ class WheelKind:
     # ---- the description's fields, in the order the loader reads them ----
 
     def roller_angle(self, table: WheelTable) -> sp.Expr:
-        """gamma (rad): the roller angle of a wheel with rollers (required), 0 for the
+        r""":math:`\gamma` (rad): the roller angle of a wheel with rollers (required), 0 for the
         others."""
         if self.has_rollers:
             return table.expression("gamma")
@@ -155,7 +156,7 @@ class WheelKind:
         return sp.Integer(0)
 
     def offset(self, table: WheelTable) -> sp.Expr:
-        """d (m): a castor's offset, 0 for the others."""
+        """:math:`d` (m): a castor's offset, 0 for the others."""
         if table.has("offset"):
             raise table.fail("offset", "only castor wheels have an offset")
         return sp.Integer(0)
@@ -185,13 +186,14 @@ class WheelKind:
     # ---- the constraint rows ----
 
     def shift(self, wheel: WheelGeometry, misaligned: bool, steer: sp.Expr | None) -> sp.Expr:
-        """The turn of the axle from its nominal angle: the misalignment delta (if
+        r"""The turn of the axle from its nominal angle: the misalignment :math:`\delta` (if
         ``misaligned``), plus the steering angle of a steered wheel."""
         return wheel.delta if misaligned else sp.Integer(0)
 
     def rolling_row(self, wheel: WheelGeometry, misaligned: bool = True,
                     steer: sp.Expr | None = None) -> sp.Matrix:
-        """Row a with a . xi = r phi_dot (the wheel's tangential speed, m/s), shape (1, 3).
+        r"""Row :math:`a` with :math:`a\,\xi = r\dot\varphi` (the wheel's tangential speed,
+        m/s), shape (1, 3).
 
         ``steer`` overrides the steering symbol of a steered wheel (e.g. 0 for its nominal
         frame)."""
@@ -203,12 +205,13 @@ class WheelKind:
 
     def rolling_direction(self, wheel: WheelGeometry, a: sp.Expr, b: sp.Expr
                           ) -> tuple[sp.Expr, sp.Expr]:
-        """The rolling row's first two entries from (sin phi, -cos phi)."""
+        r"""The rolling row's first two entries from :math:`(\sin\phi, -\cos\phi)`, where
+        :math:`\phi = \psi + \gamma`."""
         return a, b
 
     def sliding_row(self, wheel: WheelGeometry, misaligned: bool = True,
                     steer: sp.Expr | None = None) -> sp.Matrix:
-        """Row b with b . xi = 0 (no side slip), shape (1, 3)."""
+        r"""Row :math:`b` with :math:`b\,\xi = 0` (no side slip), shape (1, 3)."""
         if not self.slides:
             raise ValueError(f"wheel {wheel.name} ({wheel.type.value}) has no sliding "
                              "constraint")
