@@ -18,7 +18,8 @@ build only renders the pages: an example runs once, here.
   runs; a console command of the page compiles and runs it;
 * ``sh`` (the Makefile's targets and the installation) and ``text`` (illustrations) are not
   run: ``make demo`` is run by ``tests/test_readme.py``, ``make docs`` is the build
-  ``tests/docs/test_site.py`` makes, ``make test`` is this suite.
+  ``tests/docs/test_site.py`` makes, ``make test`` is this suite, the installation from a
+  wheel is run (offline) by ``tests/docs/test_install.py``.
 
 A console command in ``ELSEWHERE`` is run, verbatim and against the output its page shows,
 by the test module named there (whose assertions then read what it wrote) instead of by the

@@ -64,8 +64,9 @@ def rendered(site) -> dict[str, str]:
 
 def test_the_documentation_builds_without_warnings(site):
     assert (site / "index.html").is_file()
-    for page in ("guide/conventions.html", "guide/commands.html", "guide/check.html",
-                 "guide/model.html", "api.html", "presets/index.html"):
+    for page in ("guide/install.html", "guide/quickstart.html", "guide/conventions.html",
+                 "guide/commands.html", "guide/check.html", "guide/model.html", "api.html",
+                 "presets/index.html"):
         assert (site / page).is_file(), page
     assert list((site / "_images").glob("*.svg")), "the conventions' figures"
 
