@@ -63,7 +63,9 @@ def test_the_wheel_installs_into_a_fresh_venv_and_runs_outside_the_checkout(tmp_
                      ).strip())
     ours = {sysconfig.get_paths()[key] for key in ("purelib", "platlib")}
     (site / "zz_symkin_test_dependencies.pth").write_text("\n".join(sorted(ours)) + "\n")
-    _run([bindir / "pip", "install", "--quiet", "--no-deps", "--no-index", wheels[0]])
+    # --ignore-installed: the .pth shows this environment's own symkin (the same version)
+    _run([bindir / "pip", "install", "--quiet", "--no-deps", "--no-index", "--ignore-installed",
+          wheels[0]])
 
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
