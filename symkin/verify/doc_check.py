@@ -233,6 +233,30 @@ def _sides(state: RobotState, text: str, spellings: Spellings, quantities: dict[
     return [(p, read_side(p, spellings, named, quantities)) for p in parts]
 
 
+def _side_lines(text: str) -> list[int]:
+    """The line of each side's first character, from the equation's first line."""
+    text = strip_layout(text)
+    out, position = [], 0
+    for raw in split_top(text, "="):
+        lead = len(raw) - len(raw.lstrip())
+        out.append(text.count("\n", 0, position + lead))
+        position += len(raw) + 1
+    return out
+
+
+def _entry_line(eq: Prepared, text: str, found: Mismatch) -> int:
+    """The line (from the equation's first) of the differing entry's row where a side's
+    first factor is a matrix written out (row i of M v is M's row i; the right side first),
+    else 0."""
+    starts = _side_lines(text)
+    for side in (found.side, 0):
+        first = next((it for it in eq.sides[side][1] if it.kind != "scalar"), None)
+        if first is not None and first.kind == "matrix" and not first.post and \
+                found.i < len(first.lines):
+            return starts[side] + first.lines[found.i]
+    return 0
+
+
 def _symbols_of(items: list[Item]) -> set[sp.Symbol]:
     out: set[sp.Symbol] = set()
     for item in items:
@@ -392,6 +416,7 @@ def _check_equation(state: RobotState, equation: Equation) -> tuple[str, str, Pr
 
     set_symbols = {s for symbols, _ in options.values for s in symbols}
     said = hints(state, sides, used, options.conventions, set_symbols, found, holds)
+    found.line = _entry_line(eq, equation.text, found)
     return "mismatch", detail + "".join(f" ({h})" for h in said), eq, found
 
 
@@ -493,7 +518,9 @@ def verify_document(path: Path, load: Callable[[str], Robot],
         except RecursionError:  # a tree deeper than Python's stack (the parser's own limit)
             status, detail = "unreadable", "nested too deeply to read"
         checked.append((len(results), state, prepared, found))
-        results.append(Result(eq.line, marker, status, detail))
+        # a mismatch on the line of its entry, where the document writes the matrix out
+        line = eq.line + (found.line if found is not None else 0)
+        results.append(Result(line, marker, status, detail))
     with mpmath.workdps(DIGITS):
         for state in robots.values():
             for d in state.definitions:

@@ -52,6 +52,7 @@ class Mismatch:
     j: int
     values: list[mpmath.matrix]
     context: object
+    line: int = 0  # the differing entry's line, from the equation's first
 
 
 def _close(a: mpmath.mpf, b: mpmath.mpf) -> bool:

@@ -147,7 +147,7 @@ def body_equations(body: str) -> list[tuple[int, str]]:
         for offset, piece in _joined(paired):
             for part_offset, part in _joined(_pieces(piece, offset,
                                                      _cuts(piece, rows=False), {"join"})):
-                flat = " ".join(part.split())
+                flat = re.sub(r"[ \t]+", " ", part).strip()  # its lines kept (entries' lines)
                 if not flat:
                     continue
                 lead = len(part) - len(part.lstrip())

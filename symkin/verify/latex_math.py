@@ -38,6 +38,7 @@ class Item:
     value: object
     text: str
     post: tuple[str, ...] = ()  # "T" (transpose), "inv" (inverse), applied in order
+    lines: tuple[int, ...] = ()  # a matrix: the line of each row, from the side's first
 
 
 # named quantities: (regex at a factor's start, name); the longest spellings first
@@ -114,17 +115,19 @@ def read_side(text: str, spellings: Spellings, named: set[str],
             body = text[m.end():end]
             if _MATRIX.search(body):
                 raise MathError("a matrix inside a matrix")
-            rows = []
-            for row in split_top(body.strip(), "\\"):
-                if not row.strip():
-                    continue
-                rows.append([(parse_scalar(e, spellings), e.strip())
-                             for e in split_top(row, "&")])
+            rows, lines = [], []
+            line = text.count("\n", 0, m.end())
+            for row in split_top(body, "\\"):
+                if row.strip():
+                    lines.append(line + row[:len(row) - len(row.lstrip())].count("\n"))
+                    rows.append([(parse_scalar(e, spellings), e.strip())
+                                 for e in split_top(row, "&")])
+                line += row.count("\n")
             if not rows or len({len(r) for r in rows}) != 1:
                 raise MathError(f"the {env} has rows of different lengths")
             j = end + len(r"\end{%s}" % env)
             post, j = _postfix(text, j)
-            items.append(Item("matrix", rows, text[m.start():j], post))
+            items.append(Item("matrix", rows, text[m.start():j], post, tuple(lines)))
             i = j
             continue
         hit = None  # (end, quantity name)

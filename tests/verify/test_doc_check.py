@@ -135,18 +135,19 @@ def test_the_papers_closed_forms_pass_in_markdown(tmp_path):
 @pytest.mark.parametrize("mutation, line, named", [
     # one sign flipped: J#[3,3] of eq. (93)
     ((r"-\frac{1}{k} & \frac{1}{k} & -\frac{1}{k} & \frac{1}{k}",
-      r"-\frac{1}{k} & \frac{1}{k} & \frac{1}{k} & \frac{1}{k}"), 32, "row 3, column 3"),
+      r"-\frac{1}{k} & \frac{1}{k} & \frac{1}{k} & \frac{1}{k}"), 36, "row 3, column 3"),
     # one index swapped: v_4 written v_3 ...
     ((r"v_4 &= \dot{x}_m - \dot{y}_m + k\omega", r"v_3 &= \dot{x}_m - \dot{y}_m + k\omega"),
      45, "v_3 = "),
     # ... and L for W in eq. (60)
-    ((r"\tan\delta}{2W}", r"\tan\delta}{2L}"), 14, "row 3: \\omega"),
+    ((r"\tan\delta}{2W}", r"\tan\delta}{2L}"), 15, "row 3: \\omega"),
     # one wheel's row exchanged: eq. (78), wheel 1's column with wheel 2's
-    ((r"0 & -\sqrt{3} & \sqrt{3} \\", r"-\sqrt{3} & 0 & \sqrt{3} \\"), 20, "row 1, column 1"),
+    ((r"0 & -\sqrt{3} & \sqrt{3} \\", r"-\sqrt{3} & 0 & \sqrt{3} \\"), 22, "row 1, column 1"),
     # eq. (42): the rotation's sign
     ((r"\frac{v_R - v_L}{L}", r"\frac{v_L - v_R}{L}"), 9, r"\dot{\theta} = "),
 ])
 def test_one_wrong_entry_fails_and_is_named(tmp_path, mutation, line, named):
+    """Reported on the line of the wrong entry (a matrix's row) or of the equation."""
     old, new = mutation
     assert PAPER_TEX.count(old) == 1
     results, _ = verify(tmp_path, PAPER_TEX.replace(old, new))

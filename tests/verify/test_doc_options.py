@@ -104,7 +104,7 @@ def test_an_error_in_a_source_is_still_found_on_its_line(tmp_path):
     text = MODERN_ROBOTICS[:at] + MODERN_ROBOTICS[at:].replace(r"\ell + w & 1 & -1 \\",
                                                                r"\ell + w & 1 & 1 \\")
     results = check(tmp_path, text, "mr.md")
-    assert [(r.line, r.status) for r in results] == [(5, "ok"), (12, "mismatch")]
+    assert [(r.line, r.status) for r in results] == [(5, "ok"), (15, "mismatch")]  # row 3's line
     assert results[1].detail.startswith("row 3: ")
 
 
