@@ -381,7 +381,8 @@ def compare(model: KinematicModel, reals: tuple[str, ...] = ("double", "float"))
                      "prepared_ops": prepared_ops.get(f"{t.name}_prepared", "-"),
                      "casadi_ops": casadi_ops(direct[t.name]),
                      "casadi_prepared_ops": casadi_ops(prepared[t.name]),
-                     "ns": {}, "diff": {}, "check": 0.0, "refused": 0} for t in timed}
+                     "ns": {}, "diff": {}, "check": 0.0, "checked": 0, "refused": 0}
+            for t in timed}
     params = [p.name for p in model.robot.parameters]
     for real in reals:
         with tempfile.TemporaryDirectory(prefix=f"symkin-bench-c-{real}-") as tmp:
@@ -435,6 +436,7 @@ def compare(model: KinematicModel, reals: tuple[str, ...] = ("double", "float"))
                 assert error <= AGREEMENT[real], (
                     f"{robot} {t.name}: symkin's C off the 30-digit model by {error:.1e}")
                 rows[t.name]["check"] = max(rows[t.name]["check"], error)
+                rows[t.name]["checked"] += 1
     return list(rows.values())
 
 

@@ -354,7 +354,7 @@ def _build_ik_global(sym):
 
 
 def _build_fk_local(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 23 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 20 (after CSE)."""
     u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
     params = sym.sym("params", N_PARAMS)
     L = params[1]
@@ -381,7 +381,7 @@ def _build_fk_local(sym):
 
 
 def _build_fk_global(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 31 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 28 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
     params = sym.sym("params", N_PARAMS)
@@ -462,7 +462,7 @@ def _build_jacobian_fk(sym):
 
 
 def _build_dfdq(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 32 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 29 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
     params = sym.sym("params", N_PARAMS)
@@ -686,7 +686,7 @@ def _build_ik_global_prepared(sym):
 
 
 def _build_fk_local_prepared(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 18 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 15 (after CSE)."""
     u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
     prepared = sym.sym("prepared", N_PREPARED)
     delta_front = prepared[11]
@@ -710,7 +710,7 @@ def _build_fk_local_prepared(sym):
 
 
 def _build_fk_global_prepared(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 26 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 23 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
     prepared = sym.sym("prepared", N_PREPARED)
@@ -785,7 +785,7 @@ def _build_jacobian_fk_prepared(sym):
 
 
 def _build_dfdq_prepared(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 27 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 24 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
     prepared = sym.sym("prepared", N_PREPARED)

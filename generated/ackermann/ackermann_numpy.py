@@ -26,7 +26,7 @@ Every function broadcasts over leading batch dimensions. ``params`` is a mapping
 (they broadcast with the inputs); a value that is not a finite real number, or an array of
 them, raises TypeError or ValueError naming the key. Parameter-only work is done once per
 call; ``prepare(params)`` does it once for every later call (pass its result in place of
-``params``). Operation count (after CSE): 230.
+``params``). Operation count (after CSE): 221.
 
 wheel_angles(steering, params=None): the steering angle of each steered wheel (front; rad)
 from the steering inputs, a coupled wheel's steer_angle or an independently steered wheel's
@@ -465,7 +465,7 @@ def fk_local(u, params=None):
         SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
             result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
-    Operations: 23 (after CSE).
+    Operations: 20 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_local_prepared(u, params)
@@ -489,7 +489,7 @@ def fk_local(u, params=None):
         twist = _matvec(Jsharp, (3, 2), u[..., 0:2])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
-    """fk_local from the prepared values (prepare(params)). Operations: 18."""
+    """fk_local from the prepared values (prepare(params)). Operations: 15."""
     delta_front = pp.delta_front
     k11 = pp.k11
     k12 = pp.k12
@@ -525,7 +525,7 @@ def fk_global(pose, u, params=None):
         SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
             result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
-    Operations: 31 (after CSE).
+    Operations: 28 (after CSE).
     """
     if type(params) is Prepared:
         return _fk_global_prepared(pose, u, params)
@@ -554,7 +554,7 @@ def fk_global(pose, u, params=None):
         pose_dot = _assemble((_x6*vx - _x7*vy, _x6*vy + _x7*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 def _fk_global_prepared(pose, u, pp):
-    """fk_global from the prepared values (prepare(params)). Operations: 26."""
+    """fk_global from the prepared values (prepare(params)). Operations: 23."""
     delta_front = pp.delta_front
     k11 = pp.k11
     k12 = pp.k12
@@ -702,7 +702,7 @@ def dfdq(pose, u, params=None):
         SteeringLimitWarning: a steering input exceeds its wheel's limit (STEER_LIMITS); the
             result is computed from it all the same (C returns ERR_STEER_LIMIT).
 
-    Operations: 32 (after CSE).
+    Operations: 29 (after CSE).
     """
     if type(params) is Prepared:
         return _dfdq_prepared(pose, u, params)
@@ -731,7 +731,7 @@ def dfdq(pose, u, params=None):
         A = _assemble((0, 0, -_x6*vx - _x7*vy, 0, 0, -_x6*vy + _x7*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 def _dfdq_prepared(pose, u, pp):
-    """dfdq from the prepared values (prepare(params)). Operations: 27."""
+    """dfdq from the prepared values (prepare(params)). Operations: 24."""
     delta_front = pp.delta_front
     k11 = pp.k11
     k12 = pp.k12

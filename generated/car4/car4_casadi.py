@@ -350,7 +350,7 @@ def _build_ik_global(sym):
 
 
 def _build_fk_local(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 22 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 19 (after CSE)."""
     u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
     params = sym.sym("params", N_PARAMS)
     T = params[1]
@@ -376,7 +376,7 @@ def _build_fk_local(sym):
 
 
 def _build_fk_global(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 30 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 27 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
     params = sym.sym("params", N_PARAMS)
@@ -455,7 +455,7 @@ def _build_jacobian_fk(sym):
 
 
 def _build_dfdq(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 31 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 28 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
     params = sym.sym("params", N_PARAMS)
@@ -672,7 +672,7 @@ def _build_ik_global_prepared(sym):
 
 
 def _build_fk_local_prepared(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 17 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 14 (after CSE)."""
     u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
     prepared = sym.sym("prepared", N_PREPARED)
     k8 = prepared[9]
@@ -695,7 +695,7 @@ def _build_fk_local_prepared(sym):
 
 
 def _build_fk_global_prepared(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 25 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 22 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
     prepared = sym.sym("prepared", N_PREPARED)
@@ -768,7 +768,7 @@ def _build_jacobian_fk_prepared(sym):
 
 
 def _build_dfdq_prepared(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 26 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 23 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 3)  # v_rear_left [m/s], v_rear_right [m/s], steer [rad]
     prepared = sym.sym("prepared", N_PREPARED)

@@ -545,7 +545,7 @@ def _build_ik_global_prepared(sym):
 
 
 def _build_fk_local_prepared(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 9 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 6 (after CSE)."""
     u = sym.sym("u", 2)  # v_left [m/s], v_right [m/s]
     prepared = sym.sym("prepared", N_PREPARED)
     jsharp_0_0 = prepared[6]
@@ -564,7 +564,7 @@ def _build_fk_local_prepared(sym):
 
 
 def _build_fk_global_prepared(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 17 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 14 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 2)  # v_left [m/s], v_right [m/s]
     prepared = sym.sym("prepared", N_PREPARED)
@@ -627,7 +627,7 @@ def _build_jacobian_fk_prepared(sym):
 
 
 def _build_dfdq_prepared(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 18 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 15 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 2)  # v_left [m/s], v_right [m/s]
     prepared = sym.sym("prepared", N_PREPARED)

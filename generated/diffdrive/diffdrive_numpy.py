@@ -379,7 +379,7 @@ def fk_local(u, params=None):
         twist = _assemble((_x3*(-_a01*v_right + _a11*v_left), 0, _x3*(_a00*v_right - _a10*v_left),), (3,), u[..., 0])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
-    """fk_local from the prepared values (prepare(params)). Operations: 9."""
+    """fk_local from the prepared values (prepare(params)). Operations: 6."""
     jsharp_0_0 = pp.jsharp_0_0
     jsharp_0_1 = pp.jsharp_0_1
     jsharp_2_0 = pp.jsharp_2_0
@@ -436,7 +436,7 @@ def fk_global(pose, u, params=None):
         pose_dot = _assemble((_x4*vx - _x5*vy, _x4*vy + _x5*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 def _fk_global_prepared(pose, u, pp):
-    """fk_global from the prepared values (prepare(params)). Operations: 17."""
+    """fk_global from the prepared values (prepare(params)). Operations: 14."""
     jsharp_0_0 = pp.jsharp_0_0
     jsharp_0_1 = pp.jsharp_0_1
     jsharp_2_0 = pp.jsharp_2_0
@@ -574,7 +574,7 @@ def dfdq(pose, u, params=None):
         A = _assemble((0, 0, -_x4*vx - _x5*vy, 0, 0, -_x4*vy + _x5*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 def _dfdq_prepared(pose, u, pp):
-    """dfdq from the prepared values (prepare(params)). Operations: 18."""
+    """dfdq from the prepared values (prepare(params)). Operations: 15."""
     jsharp_0_0 = pp.jsharp_0_0
     jsharp_0_1 = pp.jsharp_0_1
     jsharp_2_0 = pp.jsharp_2_0

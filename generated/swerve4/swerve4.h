@@ -874,7 +874,7 @@ static inline SWERVE4_NONNULL int swerve4_wheel_speeds(const swerve4_params_t *p
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in swerve4_prepare.
- * Operation count of the prepared functions (after CSE, all): 551.
+ * Operation count of the prepared functions (after CSE, all): 544.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by swerve4_prepare). */
@@ -919,6 +919,7 @@ typedef struct {
     SWERVE4_REAL k31; /**< a value of the parameters */
     SWERVE4_REAL k32; /**< a value of the parameters */
     SWERVE4_REAL k33; /**< a value of the parameters */
+    SWERVE4_REAL k34; /**< a value of the parameters */
     SWERVE4_REAL r; /**< the parameter r */
 } swerve4_prepared_t;
 
@@ -979,8 +980,8 @@ static inline SWERVE4_NONNULL int swerve4_prepare(const swerve4_params_t *p, swe
     const SWERVE4_REAL _out27 = -W*_x8;
     const SWERVE4_REAL _out30 = -W;
     const SWERVE4_REAL _out34 = -L;
-    const SWERVE4_REAL _out38 = SWERVE4_LIT(16.0)*_x9;
-    const SWERVE4_REAL _out39 = -_x10;
+    const SWERVE4_REAL _out39 = SWERVE4_LIT(16.0)*_x9;
+    const SWERVE4_REAL _out40 = -_x10;
     /* every prepared value, and every value that divides, must be finite */
     if (!(isfinite(_x9) && isfinite(_x1) && isfinite(_x2) && isfinite(_out2)
           && isfinite(_out3) && isfinite(_out4) && isfinite(_out5) && isfinite(_out6)
@@ -991,7 +992,7 @@ static inline SWERVE4_NONNULL int swerve4_prepare(const swerve4_params_t *p, swe
           && isfinite(_out23) && isfinite(_out24) && isfinite(_out25) && isfinite(_out26)
           && isfinite(_out27) && isfinite(delta_front_left) && isfinite(L) && isfinite(_out30)
           && isfinite(delta_front_right) && isfinite(W) && isfinite(delta_rear_left) && isfinite(_out34)
-          && isfinite(delta_rear_right) && isfinite(_x10) && isfinite(_out38) && isfinite(_out39)
+          && isfinite(delta_rear_right) && isfinite(_x10) && isfinite(_out39) && isfinite(_out40)
           && isfinite(r))) {
         return SWERVE4_ERR_SINGULAR;
     }
@@ -1033,8 +1034,9 @@ static inline SWERVE4_NONNULL int swerve4_prepare(const swerve4_params_t *p, swe
     out->delta_rear_right = delta_rear_right;
     out->k30 = _x10;
     out->k31 = _x10;
-    out->k32 = _out38;
+    out->k32 = _x9;
     out->k33 = _out39;
+    out->k34 = _out40;
     out->r = r;
     return SWERVE4_OK;
 }
@@ -1240,7 +1242,7 @@ static inline SWERVE4_NONNULL int swerve4_ik_global_prepared(const swerve4_prepa
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 57 (after CSE).
+ * Operations: 61 (after CSE).
  */
 static inline SWERVE4_NONNULL int swerve4_fk_local_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL u[8], SWERVE4_REAL twist[3])
 {
@@ -1279,21 +1281,9 @@ static inline SWERVE4_NONNULL int swerve4_fk_local_prepared(const swerve4_prepar
     const SWERVE4_REAL _b12 = L*_x5 + W*_x4;
     const SWERVE4_REAL _b22 = _x7*k28 + _x8*k29;
     const SWERVE4_REAL _b32 = W*_x10 + _x11*k29;
-    const SWERVE4_REAL _jsharp_0_0 = _x1*k30;
-    const SWERVE4_REAL _jsharp_0_1 = _x4*k30;
-    const SWERVE4_REAL _jsharp_0_2 = _x7*k30;
-    const SWERVE4_REAL _jsharp_0_3 = _x10*k30;
-    const SWERVE4_REAL _jsharp_1_0 = _x2*k31;
-    const SWERVE4_REAL _jsharp_1_1 = _x5*k31;
-    const SWERVE4_REAL _jsharp_1_2 = _x8*k31;
-    const SWERVE4_REAL _jsharp_1_3 = _x11*k31;
-    const SWERVE4_REAL _jsharp_2_0 = _b02*k32;
-    const SWERVE4_REAL _jsharp_2_1 = _b12*k32;
-    const SWERVE4_REAL _jsharp_2_2 = _b22*k32;
-    const SWERVE4_REAL _jsharp_2_3 = _b32*k32;
-    const SWERVE4_REAL _out0 = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    const SWERVE4_REAL _out1 = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    const SWERVE4_REAL _out2 = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
+    const SWERVE4_REAL _out0 = _x1*k30*v_front_left + _x10*k30*v_rear_right + _x4*k30*v_front_right + _x7*k30*v_rear_left;
+    const SWERVE4_REAL _out1 = _x11*k31*v_rear_right + _x2*k31*v_front_left + _x5*k31*v_front_right + _x8*k31*v_rear_left;
+    const SWERVE4_REAL _out2 = SWERVE4_LIT(16.0)*_b02*k32*v_front_left + SWERVE4_LIT(16.0)*_b12*k32*v_front_right + SWERVE4_LIT(16.0)*_b22*k32*v_rear_left + SWERVE4_LIT(16.0)*_b32*k32*v_rear_right;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2))) {
         return SWERVE4_ERR_SINGULAR;
@@ -1322,7 +1312,7 @@ static inline SWERVE4_NONNULL int swerve4_fk_local_prepared(const swerve4_prepar
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 65 (after CSE).
+ * Operations: 60 (after CSE).
  */
 static inline SWERVE4_NONNULL int swerve4_fk_global_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL pose_dot[3])
 {
@@ -1362,21 +1352,9 @@ static inline SWERVE4_NONNULL int swerve4_fk_global_prepared(const swerve4_prepa
     const SWERVE4_REAL _b12 = L*_x5 + W*_x4;
     const SWERVE4_REAL _b22 = _x7*k28 + _x8*k29;
     const SWERVE4_REAL _b32 = W*_x10 + _x11*k29;
-    const SWERVE4_REAL _jsharp_0_0 = _x1*k30;
-    const SWERVE4_REAL _jsharp_0_1 = _x4*k30;
-    const SWERVE4_REAL _jsharp_0_2 = _x7*k30;
-    const SWERVE4_REAL _jsharp_0_3 = _x10*k30;
-    const SWERVE4_REAL _jsharp_1_0 = _x2*k31;
-    const SWERVE4_REAL _jsharp_1_1 = _x5*k31;
-    const SWERVE4_REAL _jsharp_1_2 = _x8*k31;
-    const SWERVE4_REAL _jsharp_1_3 = _x11*k31;
-    const SWERVE4_REAL _jsharp_2_0 = _b02*k32;
-    const SWERVE4_REAL _jsharp_2_1 = _b12*k32;
-    const SWERVE4_REAL _jsharp_2_2 = _b22*k32;
-    const SWERVE4_REAL _jsharp_2_3 = _b32*k32;
-    const SWERVE4_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    const SWERVE4_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
-    const SWERVE4_REAL omega = _jsharp_2_0*v_front_left + _jsharp_2_1*v_front_right + _jsharp_2_2*v_rear_left + _jsharp_2_3*v_rear_right;
+    const SWERVE4_REAL vx = k30*(_x1*v_front_left + _x10*v_rear_right + _x4*v_front_right + _x7*v_rear_left);
+    const SWERVE4_REAL vy = k31*(_x11*v_rear_right + _x2*v_front_left + _x5*v_front_right + _x8*v_rear_left);
+    const SWERVE4_REAL omega = k32*(SWERVE4_LIT(16.0)*_b02*v_front_left + SWERVE4_LIT(16.0)*_b12*v_front_right + SWERVE4_LIT(16.0)*_b22*v_rear_left + SWERVE4_LIT(16.0)*_b32*v_rear_right);
     const SWERVE4_REAL _x12 = SWERVE4_COS(theta);
     const SWERVE4_REAL _x13 = SWERVE4_SIN(theta);
     const SWERVE4_REAL _out0 = _x12*vx - _x13*vy;
@@ -1492,7 +1470,7 @@ static inline SWERVE4_NONNULL int swerve4_jacobian_fk_prepared(const swerve4_pre
     const SWERVE4_REAL delta_rear_right = pp->delta_rear_right;
     const SWERVE4_REAL k30 = pp->k30;
     const SWERVE4_REAL k31 = pp->k31;
-    const SWERVE4_REAL k32 = pp->k32;
+    const SWERVE4_REAL k33 = pp->k33;
     const SWERVE4_REAL steer_front_left = steering[0];
     const SWERVE4_REAL steer_front_right = steering[1];
     const SWERVE4_REAL steer_rear_left = steering[2];
@@ -1521,10 +1499,10 @@ static inline SWERVE4_NONNULL int swerve4_jacobian_fk_prepared(const swerve4_pre
     const SWERVE4_REAL _out5 = _x5*k31;
     const SWERVE4_REAL _out6 = _x8*k31;
     const SWERVE4_REAL _out7 = _x11*k31;
-    const SWERVE4_REAL _out8 = _b02*k32;
-    const SWERVE4_REAL _out9 = _b12*k32;
-    const SWERVE4_REAL _out10 = _b22*k32;
-    const SWERVE4_REAL _out11 = _b32*k32;
+    const SWERVE4_REAL _out8 = _b02*k33;
+    const SWERVE4_REAL _out9 = _b12*k33;
+    const SWERVE4_REAL _out10 = _b22*k33;
+    const SWERVE4_REAL _out11 = _b32*k33;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
           && isfinite(_out4) && isfinite(_out5) && isfinite(_out6) && isfinite(_out7)
@@ -1564,7 +1542,7 @@ static inline SWERVE4_NONNULL int swerve4_jacobian_fk_prepared(const swerve4_pre
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 43 (after CSE).
+ * Operations: 37 (after CSE).
  */
 static inline SWERVE4_NONNULL int swerve4_dfdq_prepared(const swerve4_prepared_t *pp, const SWERVE4_REAL pose[3], const SWERVE4_REAL u[8], SWERVE4_REAL A[9])
 {
@@ -1595,16 +1573,8 @@ static inline SWERVE4_NONNULL int swerve4_dfdq_prepared(const swerve4_prepared_t
     const SWERVE4_REAL _x9 = delta_rear_right + steer_rear_right;
     const SWERVE4_REAL _x10 = SWERVE4_COS(_x9);
     const SWERVE4_REAL _x11 = SWERVE4_SIN(_x9);
-    const SWERVE4_REAL _jsharp_0_0 = _x1*k30;
-    const SWERVE4_REAL _jsharp_0_1 = _x4*k30;
-    const SWERVE4_REAL _jsharp_0_2 = _x7*k30;
-    const SWERVE4_REAL _jsharp_0_3 = _x10*k30;
-    const SWERVE4_REAL _jsharp_1_0 = _x2*k31;
-    const SWERVE4_REAL _jsharp_1_1 = _x5*k31;
-    const SWERVE4_REAL _jsharp_1_2 = _x8*k31;
-    const SWERVE4_REAL _jsharp_1_3 = _x11*k31;
-    const SWERVE4_REAL vx = _jsharp_0_0*v_front_left + _jsharp_0_1*v_front_right + _jsharp_0_2*v_rear_left + _jsharp_0_3*v_rear_right;
-    const SWERVE4_REAL vy = _jsharp_1_0*v_front_left + _jsharp_1_1*v_front_right + _jsharp_1_2*v_rear_left + _jsharp_1_3*v_rear_right;
+    const SWERVE4_REAL vx = k30*(_x1*v_front_left + _x10*v_rear_right + _x4*v_front_right + _x7*v_rear_left);
+    const SWERVE4_REAL vy = k31*(_x11*v_rear_right + _x2*v_front_left + _x5*v_front_right + _x8*v_rear_left);
     const SWERVE4_REAL _x12 = SWERVE4_SIN(theta);
     const SWERVE4_REAL _x13 = SWERVE4_COS(theta);
     const SWERVE4_REAL _out2 = -_x12*vx - _x13*vy;
@@ -1657,8 +1627,8 @@ static inline SWERVE4_NONNULL int swerve4_dfdu_prepared(const swerve4_prepared_t
     const SWERVE4_REAL delta_rear_right = pp->delta_rear_right;
     const SWERVE4_REAL k30 = pp->k30;
     const SWERVE4_REAL k31 = pp->k31;
-    const SWERVE4_REAL k32 = pp->k32;
     const SWERVE4_REAL k33 = pp->k33;
+    const SWERVE4_REAL k34 = pp->k34;
     const SWERVE4_REAL theta = pose[2];
     const SWERVE4_REAL v_front_left = u[0];
     const SWERVE4_REAL v_front_right = u[1];
@@ -1691,7 +1661,7 @@ static inline SWERVE4_NONNULL int swerve4_dfdu_prepared(const swerve4_prepared_t
     const SWERVE4_REAL _x20 = SWERVE4_COS(theta);
     const SWERVE4_REAL _x21 = _x20*k30;
     const SWERVE4_REAL _x22 = SWERVE4_SIN(theta);
-    const SWERVE4_REAL _x23 = _x22*k33;
+    const SWERVE4_REAL _x23 = _x22*k34;
     const SWERVE4_REAL _x32 = _x22*k30;
     const SWERVE4_REAL _x33 = _x20*k31;
     const SWERVE4_REAL _b02 = L*_x2 + _x1*k28;
@@ -1722,14 +1692,14 @@ static inline SWERVE4_NONNULL int swerve4_dfdu_prepared(const swerve4_prepared_t
     const SWERVE4_REAL _out13 = _x26*_x32 + _x27*_x33;
     const SWERVE4_REAL _out14 = _x28*_x32 + _x29*_x33;
     const SWERVE4_REAL _out15 = _x30*_x32 + _x31*_x33;
-    const SWERVE4_REAL _out16 = _b02*k32;
-    const SWERVE4_REAL _out17 = _b12*k32;
-    const SWERVE4_REAL _out18 = _b22*k32;
-    const SWERVE4_REAL _out19 = _b32*k32;
-    const SWERVE4_REAL _out20 = _x13*k32*v_front_left;
-    const SWERVE4_REAL _out21 = _x15*k32*v_front_right;
-    const SWERVE4_REAL _out22 = _x17*k32*v_rear_left;
-    const SWERVE4_REAL _out23 = _x19*k32*v_rear_right;
+    const SWERVE4_REAL _out16 = _b02*k33;
+    const SWERVE4_REAL _out17 = _b12*k33;
+    const SWERVE4_REAL _out18 = _b22*k33;
+    const SWERVE4_REAL _out19 = _b32*k33;
+    const SWERVE4_REAL _out20 = _x13*k33*v_front_left;
+    const SWERVE4_REAL _out21 = _x15*k33*v_front_right;
+    const SWERVE4_REAL _out22 = _x17*k33*v_rear_left;
+    const SWERVE4_REAL _out23 = _x19*k33*v_rear_right;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_out0) && isfinite(_out1) && isfinite(_out2) && isfinite(_out3)
           && isfinite(_out4) && isfinite(_out5) && isfinite(_out6) && isfinite(_out7)

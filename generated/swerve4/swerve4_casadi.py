@@ -80,7 +80,7 @@ INPUT_NAMES = ('v_front_left', 'v_front_right', 'v_rear_left', 'v_rear_right', '
 INPUT_UNITS = ('m/s', 'm/s', 'm/s', 'm/s', 'rad', 'rad', 'rad', 'rad')
 N_INPUTS = 8
 # the parameter stage: prepare(params) -> the values the _prepared functions read
-PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'k11', 'k12', 'k13', 'k14', 'k15', 'k16', 'k17', 'k18', 'k19', 'k20', 'k21', 'k22', 'k23', 'k24', 'k25', 'k26', 'k27', 'delta_front_left', 'L', 'k28', 'delta_front_right', 'W', 'delta_rear_left', 'k29', 'delta_rear_right', 'k30', 'k31', 'k32', 'k33', 'r')
+PREPARED_NAMES = ('k0', 'k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'k7', 'k8', 'k9', 'k10', 'k11', 'k12', 'k13', 'k14', 'k15', 'k16', 'k17', 'k18', 'k19', 'k20', 'k21', 'k22', 'k23', 'k24', 'k25', 'k26', 'k27', 'delta_front_left', 'L', 'k28', 'delta_front_right', 'W', 'delta_rear_left', 'k29', 'delta_rear_right', 'k30', 'k31', 'k32', 'k33', 'k34', 'r')
 N_PREPARED = len(PREPARED_NAMES)
 STEER_NAMES = ('steer_front_left', 'steer_front_right', 'steer_rear_left', 'steer_rear_right')
 STEER_LIMITS = {'steer_front_left': None, 'steer_front_right': None, 'steer_rear_left': None, 'steer_rear_right': None}  # rad; None: unlimited
@@ -798,7 +798,7 @@ def _build_prepare(sym):
     _det = 4*_c00
     _x9 = 1/_det
     _x10 = _c11*_x9
-    out = ca.vertcat(_x1, _x2, L*_x2, -W*_x1, -_x2, L*_x1, W*_x2, _x3, _x4, L*_x4, W*_x3, -_x4, L*_x3, -W*_x4, _x5, _x6, -L*_x6, -W*_x5, -_x6, W*_x6, -L*_x5, _x7, _x8, W*_x7, -L*_x8, -_x8, -L*_x7, -W*_x8, delta_front_left, L, -W, delta_front_right, W, delta_rear_left, -L, delta_rear_right, _c00*_x9, _x10, 16*_x9, -_x10, r)
+    out = ca.vertcat(_x1, _x2, L*_x2, -W*_x1, -_x2, L*_x1, W*_x2, _x3, _x4, L*_x4, W*_x3, -_x4, L*_x3, -W*_x4, _x5, _x6, -L*_x6, -W*_x5, -_x6, W*_x6, -L*_x5, _x7, _x8, W*_x7, -L*_x8, -_x8, -L*_x7, -W*_x8, delta_front_left, L, -W, delta_front_right, W, delta_rear_left, -L, delta_rear_right, _c00*_x9, _x10, _x9, 16*_x9, -_x10, r)
     return ca.Function(
         "prepare",
         [params],
@@ -938,7 +938,7 @@ def _build_ik_global_prepared(sym):
 
 
 def _build_fk_local_prepared(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 57 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 52 (after CSE)."""
     u = sym.sym("u", 8)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
     prepared = sym.sym("prepared", N_PREPARED)
     delta_front_left = prepared[28]
@@ -952,6 +952,10 @@ def _build_fk_local_prepared(sym):
     k30 = prepared[36]
     k31 = prepared[37]
     k32 = prepared[38]
+    v_front_left = u[0]
+    v_front_right = u[1]
+    v_rear_left = u[2]
+    v_rear_right = u[3]
     steer_front_left = u[4]
     steer_front_right = u[5]
     steer_rear_left = u[6]
@@ -980,8 +984,7 @@ def _build_fk_local_prepared(sym):
     _b30 = _x10
     _b31 = _x11
     _b32 = W*_x10 + _x11*k29
-    Jsharp = _matrix([[_b00*k30, _b10*k30, _b20*k30, _b30*k30], [_b01*k31, _b11*k31, _b21*k31, _b31*k31], [_b02*k32, _b12*k32, _b22*k32, _b32*k32]])
-    out = ca.mtimes(Jsharp, u[0:4])
+    out = ca.vertcat(k30*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right), k31*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right), k32*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right))
     return ca.Function(
         "fk_local_prepared",
         [u, prepared],
@@ -992,7 +995,7 @@ def _build_fk_local_prepared(sym):
 
 
 def _build_fk_global_prepared(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 65 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 60 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 8)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
     prepared = sym.sym("prepared", N_PREPARED)
@@ -1008,6 +1011,10 @@ def _build_fk_global_prepared(sym):
     k31 = prepared[37]
     k32 = prepared[38]
     theta = pose[2]
+    v_front_left = u[0]
+    v_front_right = u[1]
+    v_rear_left = u[2]
+    v_rear_right = u[3]
     steer_front_left = u[4]
     steer_front_right = u[5]
     steer_rear_left = u[6]
@@ -1036,11 +1043,9 @@ def _build_fk_global_prepared(sym):
     _b30 = _x10
     _b31 = _x11
     _b32 = W*_x10 + _x11*k29
-    Jsharp = _matrix([[_b00*k30, _b10*k30, _b20*k30, _b30*k30], [_b01*k31, _b11*k31, _b21*k31, _b31*k31], [_b02*k32, _b12*k32, _b22*k32, _b32*k32]])
-    _product = ca.mtimes(Jsharp, u[0:4])
-    vx = _product[0]
-    vy = _product[1]
-    omega = _product[2]
+    vx = k30*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right)
+    vy = k31*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right)
+    omega = k32*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right)
     _x12 = ca.cos(theta)
     _x13 = ca.sin(theta)
     out = ca.vertcat(_x12*vx - _x13*vy, _x12*vy + _x13*vx, omega)
@@ -1105,7 +1110,7 @@ def _build_jacobian_fk_prepared(sym):
     delta_rear_right = prepared[35]
     k30 = prepared[36]
     k31 = prepared[37]
-    k32 = prepared[38]
+    k33 = prepared[39]
     steer_front_left = steering[0]
     steer_front_right = steering[1]
     steer_rear_left = steering[2]
@@ -1134,7 +1139,7 @@ def _build_jacobian_fk_prepared(sym):
     _b30 = _x10
     _b31 = _x11
     _b32 = W*_x10 + _x11*k29
-    out = _matrix([[_b00*k30, _b10*k30, _b20*k30, _b30*k30], [_b01*k31, _b11*k31, _b21*k31, _b31*k31], [_b02*k32, _b12*k32, _b22*k32, _b32*k32]])
+    out = _matrix([[_b00*k30, _b10*k30, _b20*k30, _b30*k30], [_b01*k31, _b11*k31, _b21*k31, _b31*k31], [_b02*k33, _b12*k33, _b22*k33, _b32*k33]])
     return ca.Function(
         "jacobian_fk_prepared",
         [prepared, steering],
@@ -1145,7 +1150,7 @@ def _build_jacobian_fk_prepared(sym):
 
 
 def _build_dfdq_prepared(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 66 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 61 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 8)  # v_front_left [m/s], v_front_right [m/s], v_rear_left [m/s], v_rear_right [m/s], steer_front_left [rad], steer_front_right [rad], steer_rear_left [rad], steer_rear_right [rad]
     prepared = sym.sym("prepared", N_PREPARED)
@@ -1161,6 +1166,10 @@ def _build_dfdq_prepared(sym):
     k31 = prepared[37]
     k32 = prepared[38]
     theta = pose[2]
+    v_front_left = u[0]
+    v_front_right = u[1]
+    v_rear_left = u[2]
+    v_rear_right = u[3]
     steer_front_left = u[4]
     steer_front_right = u[5]
     steer_rear_left = u[6]
@@ -1189,10 +1198,9 @@ def _build_dfdq_prepared(sym):
     _b30 = _x10
     _b31 = _x11
     _b32 = W*_x10 + _x11*k29
-    Jsharp = _matrix([[_b00*k30, _b10*k30, _b20*k30, _b30*k30], [_b01*k31, _b11*k31, _b21*k31, _b31*k31], [_b02*k32, _b12*k32, _b22*k32, _b32*k32]])
-    _product = ca.mtimes(Jsharp, u[0:4])
-    vx = _product[0]
-    vy = _product[1]
+    vx = k30*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right)
+    vy = k31*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right)
+    omega = k32*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right)
     _x12 = ca.sin(theta)
     _x13 = ca.cos(theta)
     out = _matrix([[0, 0, -_x12*vx - _x13*vy], [0, 0, -_x12*vy + _x13*vx], [0, 0, 0]])
@@ -1220,8 +1228,8 @@ def _build_dfdu_prepared(sym):
     delta_rear_right = prepared[35]
     k30 = prepared[36]
     k31 = prepared[37]
-    k32 = prepared[38]
     k33 = prepared[39]
+    k34 = prepared[40]
     theta = pose[2]
     v_front_left = u[0]
     v_front_right = u[1]
@@ -1254,7 +1262,7 @@ def _build_dfdu_prepared(sym):
     _x20 = ca.cos(theta)
     _x21 = _x20*k30
     _x22 = ca.sin(theta)
-    _x23 = _x22*k33
+    _x23 = _x22*k34
     _x32 = _x22*k30
     _x33 = _x20*k31
     _b00 = _x1
@@ -1289,7 +1297,7 @@ def _build_dfdu_prepared(sym):
     _x29 = _db21_dsteer_rear_left*v_rear_left
     _x30 = _db30_dsteer_rear_right*v_rear_right
     _x31 = _db31_dsteer_rear_right*v_rear_right
-    out = _matrix([[_b00*_x21 + _b01*_x23, _b10*_x21 + _b11*_x23, _b20*_x21 + _b21*_x23, _b30*_x21 + _b31*_x23, _x21*_x24 + _x23*_x25, _x21*_x26 + _x23*_x27, _x21*_x28 + _x23*_x29, _x21*_x30 + _x23*_x31], [_b00*_x32 + _b01*_x33, _b10*_x32 + _b11*_x33, _b20*_x32 + _b21*_x33, _b30*_x32 + _b31*_x33, _x24*_x32 + _x25*_x33, _x26*_x32 + _x27*_x33, _x28*_x32 + _x29*_x33, _x30*_x32 + _x31*_x33], [_b02*k32, _b12*k32, _b22*k32, _b32*k32, _db02_dsteer_front_left*k32*v_front_left, _db12_dsteer_front_right*k32*v_front_right, _db22_dsteer_rear_left*k32*v_rear_left, _db32_dsteer_rear_right*k32*v_rear_right]])
+    out = _matrix([[_b00*_x21 + _b01*_x23, _b10*_x21 + _b11*_x23, _b20*_x21 + _b21*_x23, _b30*_x21 + _b31*_x23, _x21*_x24 + _x23*_x25, _x21*_x26 + _x23*_x27, _x21*_x28 + _x23*_x29, _x21*_x30 + _x23*_x31], [_b00*_x32 + _b01*_x33, _b10*_x32 + _b11*_x33, _b20*_x32 + _b21*_x33, _b30*_x32 + _b31*_x33, _x24*_x32 + _x25*_x33, _x26*_x32 + _x27*_x33, _x28*_x32 + _x29*_x33, _x30*_x32 + _x31*_x33], [_b02*k33, _b12*k33, _b22*k33, _b32*k33, _db02_dsteer_front_left*k33*v_front_left, _db12_dsteer_front_right*k33*v_front_right, _db22_dsteer_rear_left*k33*v_rear_left, _db32_dsteer_rear_right*k33*v_rear_right]])
     return ca.Function(
         "dfdu_prepared",
         [pose, u, prepared],
@@ -1333,7 +1341,7 @@ def _build_wheel_speeds_prepared(sym):
     """
     rates = sym.sym("rates", 4)  # phidot_front_left [rad/s], phidot_front_right [rad/s], phidot_rear_left [rad/s], phidot_rear_right [rad/s]
     prepared = sym.sym("prepared", N_PREPARED)
-    r = prepared[40]
+    r = prepared[41]
     phidot_front_left = rates[0]
     phidot_front_right = rates[1]
     phidot_rear_left = rates[2]

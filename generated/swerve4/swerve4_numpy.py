@@ -255,6 +255,7 @@ class Prepared(NamedTuple):
     k31: float  # a value of the parameters
     k32: float  # a value of the parameters
     k33: float  # a value of the parameters
+    k34: float  # a value of the parameters
     r: float  # the parameter r
 
 
@@ -291,7 +292,7 @@ def prepare(params=None):
         _det = 4*_c00
         _x9 = 1/_det
         _x10 = _c11*_x9
-        prepared = Prepared(_x1, _x2, L*_x2, -W*_x1, -_x2, L*_x1, W*_x2, _x3, _x4, L*_x4, W*_x3, -_x4, L*_x3, -W*_x4, _x5, _x6, -L*_x6, -W*_x5, -_x6, W*_x6, -L*_x5, _x7, _x8, W*_x7, -L*_x8, -_x8, -L*_x7, -W*_x8, delta_front_left, L, -W, delta_front_right, W, delta_rear_left, -L, delta_rear_right, _c00*_x9, _x10, 16*_x9, -_x10, r)
+        prepared = Prepared(_x1, _x2, L*_x2, -W*_x1, -_x2, L*_x1, W*_x2, _x3, _x4, L*_x4, W*_x3, -_x4, L*_x3, -W*_x4, _x5, _x6, -L*_x6, -W*_x5, -_x6, W*_x6, -L*_x5, _x7, _x8, W*_x7, -L*_x8, -_x8, -L*_x7, -W*_x8, delta_front_left, L, -W, delta_front_right, W, delta_rear_left, -L, delta_rear_right, _c00*_x9, _x10, _x9, 16*_x9, -_x10, r)
     if not all(np.isfinite(value).all() for value in prepared
                if isinstance(value, (float, np.ndarray))):
         warnings.warn("prepare: singular geometry, some prepared values are not finite",
@@ -599,7 +600,7 @@ def fk_local(u, params=None):
         twist = _assemble((_c00*_x13*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right), _c11*_x13*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right), _x13*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right),), (3,), u[..., 0])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
-    """fk_local from the prepared values (prepare(params)). Operations: 57."""
+    """fk_local from the prepared values (prepare(params)). Operations: 52."""
     delta_front_left = pp.delta_front_left
     L = pp.L
     k28 = pp.k28
@@ -612,6 +613,10 @@ def _fk_local_prepared(u, pp):
     k31 = pp.k31
     k32 = pp.k32
     u = _array(u, 8, "u")
+    v_front_left = u[..., 0]
+    v_front_right = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_rear_right = u[..., 3]
     steer_front_left = u[..., 4]
     steer_front_right = u[..., 5]
     steer_rear_left = u[..., 6]
@@ -640,8 +645,7 @@ def _fk_local_prepared(u, pp):
     _b30 = _x10
     _b31 = _x11
     _b32 = W*_x10 + _x11*k29
-    Jsharp = (_b00*k30, _b10*k30, _b20*k30, _b30*k30, _b01*k31, _b11*k31, _b21*k31, _b31*k31, _b02*k32, _b12*k32, _b22*k32, _b32*k32,)  # row-major 3 x 4
-    return _matvec(Jsharp, (3, 4), u[..., 0:4])
+    return _assemble((k30*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right), k31*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right), k32*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right),), (3,), u[..., 0])
 
 
 def fk_global(pose, u, params=None):
@@ -721,7 +725,7 @@ def fk_global(pose, u, params=None):
         pose_dot = _assemble((_x14*vx - _x15*vy, _x14*vy + _x15*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 def _fk_global_prepared(pose, u, pp):
-    """fk_global from the prepared values (prepare(params)). Operations: 65."""
+    """fk_global from the prepared values (prepare(params)). Operations: 60."""
     delta_front_left = pp.delta_front_left
     L = pp.L
     k28 = pp.k28
@@ -736,6 +740,10 @@ def _fk_global_prepared(pose, u, pp):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 8, "u")
+    v_front_left = u[..., 0]
+    v_front_right = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_rear_right = u[..., 3]
     steer_front_left = u[..., 4]
     steer_front_right = u[..., 5]
     steer_rear_left = u[..., 6]
@@ -764,8 +772,9 @@ def _fk_global_prepared(pose, u, pp):
     _b30 = _x10
     _b31 = _x11
     _b32 = W*_x10 + _x11*k29
-    Jsharp = (_b00*k30, _b10*k30, _b20*k30, _b30*k30, _b01*k31, _b11*k31, _b21*k31, _b31*k31, _b02*k32, _b12*k32, _b22*k32, _b32*k32,)  # row-major 3 x 4
-    vx, vy, omega, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
+    vx = k30*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right)
+    vy = k31*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right)
+    omega = k32*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right)
     _x12 = np.cos(theta)
     _x13 = np.sin(theta)
     return _assemble((_x12*vx - _x13*vy, _x12*vy + _x13*vx, omega,), (3,), pose[..., 0], u[..., 0])
@@ -926,7 +935,7 @@ def _jacobian_fk_prepared(pp, steering):
     delta_rear_right = pp.delta_rear_right
     k30 = pp.k30
     k31 = pp.k31
-    k32 = pp.k32
+    k33 = pp.k33
     if steering is None:
         raise TypeError("jacobian_fk() needs steering= for this robot")
     steering = _array(steering, 4, "steering")
@@ -958,7 +967,7 @@ def _jacobian_fk_prepared(pp, steering):
     _b30 = _x10
     _b31 = _x11
     _b32 = W*_x10 + _x11*k29
-    return _assemble((_b00*k30, _b10*k30, _b20*k30, _b30*k30, _b01*k31, _b11*k31, _b21*k31, _b31*k31, _b02*k32, _b12*k32, _b22*k32, _b32*k32,), (3, 4), steering[..., 0])
+    return _assemble((_b00*k30, _b10*k30, _b20*k30, _b30*k30, _b01*k31, _b11*k31, _b21*k31, _b31*k31, _b02*k33, _b12*k33, _b22*k33, _b32*k33,), (3, 4), steering[..., 0])
 
 
 def dfdq(pose, u, params=None):
@@ -1038,7 +1047,7 @@ def dfdq(pose, u, params=None):
         A = _assemble((0, 0, -_x14*vx - _x15*vy, 0, 0, -_x14*vy + _x15*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 def _dfdq_prepared(pose, u, pp):
-    """dfdq from the prepared values (prepare(params)). Operations: 66."""
+    """dfdq from the prepared values (prepare(params)). Operations: 61."""
     delta_front_left = pp.delta_front_left
     L = pp.L
     k28 = pp.k28
@@ -1053,6 +1062,10 @@ def _dfdq_prepared(pose, u, pp):
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 8, "u")
+    v_front_left = u[..., 0]
+    v_front_right = u[..., 1]
+    v_rear_left = u[..., 2]
+    v_rear_right = u[..., 3]
     steer_front_left = u[..., 4]
     steer_front_right = u[..., 5]
     steer_rear_left = u[..., 6]
@@ -1081,8 +1094,9 @@ def _dfdq_prepared(pose, u, pp):
     _b30 = _x10
     _b31 = _x11
     _b32 = W*_x10 + _x11*k29
-    Jsharp = (_b00*k30, _b10*k30, _b20*k30, _b30*k30, _b01*k31, _b11*k31, _b21*k31, _b31*k31, _b02*k32, _b12*k32, _b22*k32, _b32*k32,)  # row-major 3 x 4
-    vx, vy, _, = _matvec_rows(Jsharp, (3, 4), u[..., 0:4])
+    vx = k30*(_b00*v_front_left + _b10*v_front_right + _b20*v_rear_left + _b30*v_rear_right)
+    vy = k31*(_b01*v_front_left + _b11*v_front_right + _b21*v_rear_left + _b31*v_rear_right)
+    omega = k32*(16*_b02*v_front_left + 16*_b12*v_front_right + 16*_b22*v_rear_left + 16*_b32*v_rear_right)
     _x12 = np.sin(theta)
     _x13 = np.cos(theta)
     return _assemble((0, 0, -_x12*vx - _x13*vy, 0, 0, -_x12*vy + _x13*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
@@ -1211,8 +1225,8 @@ def _dfdu_prepared(pose, u, pp):
     delta_rear_right = pp.delta_rear_right
     k30 = pp.k30
     k31 = pp.k31
-    k32 = pp.k32
     k33 = pp.k33
+    k34 = pp.k34
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 8, "u")
@@ -1247,7 +1261,7 @@ def _dfdu_prepared(pose, u, pp):
     _x20 = np.cos(theta)
     _x21 = _x20*k30
     _x22 = np.sin(theta)
-    _x23 = _x22*k33
+    _x23 = _x22*k34
     _x32 = _x22*k30
     _x33 = _x20*k31
     _b00 = _x1
@@ -1282,7 +1296,7 @@ def _dfdu_prepared(pose, u, pp):
     _x29 = _db21_dsteer_rear_left*v_rear_left
     _x30 = _db30_dsteer_rear_right*v_rear_right
     _x31 = _db31_dsteer_rear_right*v_rear_right
-    return _assemble((_b00*_x21 + _b01*_x23, _b10*_x21 + _b11*_x23, _b20*_x21 + _b21*_x23, _b30*_x21 + _b31*_x23, _x21*_x24 + _x23*_x25, _x21*_x26 + _x23*_x27, _x21*_x28 + _x23*_x29, _x21*_x30 + _x23*_x31, _b00*_x32 + _b01*_x33, _b10*_x32 + _b11*_x33, _b20*_x32 + _b21*_x33, _b30*_x32 + _b31*_x33, _x24*_x32 + _x25*_x33, _x26*_x32 + _x27*_x33, _x28*_x32 + _x29*_x33, _x30*_x32 + _x31*_x33, _b02*k32, _b12*k32, _b22*k32, _b32*k32, _db02_dsteer_front_left*k32*v_front_left, _db12_dsteer_front_right*k32*v_front_right, _db22_dsteer_rear_left*k32*v_rear_left, _db32_dsteer_rear_right*k32*v_rear_right,), (3, 8), pose[..., 0], u[..., 0])
+    return _assemble((_b00*_x21 + _b01*_x23, _b10*_x21 + _b11*_x23, _b20*_x21 + _b21*_x23, _b30*_x21 + _b31*_x23, _x21*_x24 + _x23*_x25, _x21*_x26 + _x23*_x27, _x21*_x28 + _x23*_x29, _x21*_x30 + _x23*_x31, _b00*_x32 + _b01*_x33, _b10*_x32 + _b11*_x33, _b20*_x32 + _b21*_x33, _b30*_x32 + _b31*_x33, _x24*_x32 + _x25*_x33, _x26*_x32 + _x27*_x33, _x28*_x32 + _x29*_x33, _x30*_x32 + _x31*_x33, _b02*k33, _b12*k33, _b22*k33, _b32*k33, _db02_dsteer_front_left*k33*v_front_left, _db12_dsteer_front_right*k33*v_front_right, _db22_dsteer_rear_left*k33*v_rear_left, _db32_dsteer_rear_right*k33*v_rear_right,), (3, 8), pose[..., 0], u[..., 0])
 
 
 def wheel_angles(steering, params=None):

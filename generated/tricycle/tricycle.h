@@ -567,7 +567,7 @@ static inline TRICYCLE_NONNULL int tricycle_wheel_speeds(const tricycle_params_t
  *
  * Each <name>_prepared function takes the prepared values in place of the parameters and
  * returns what <name> returns; a singular geometry fails once, in tricycle_prepare.
- * Operation count of the prepared functions (after CSE, all): 108.
+ * Operation count of the prepared functions (after CSE, all): 106.
  */
 
 /** Prepared values: every parameter-only value the functions read (filled by tricycle_prepare). */
@@ -748,7 +748,7 @@ static inline TRICYCLE_NONNULL int tricycle_ik_global_prepared(const tricycle_pr
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 7 (after CSE).
+ * Operations: 6 (after CSE).
  */
 static inline TRICYCLE_NONNULL int tricycle_fk_local_prepared(const tricycle_prepared_t *pp, const TRICYCLE_REAL u[2], TRICYCLE_REAL twist[3])
 {
@@ -761,14 +761,13 @@ static inline TRICYCLE_NONNULL int tricycle_fk_local_prepared(const tricycle_pre
     }
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _jsharp_2_0 = _x1*k5*TRICYCLE_TAN(_x0);
-    const TRICYCLE_REAL _out0 = _x1*v_front;
-    const TRICYCLE_REAL _out2 = _jsharp_2_0*v_front;
+    const TRICYCLE_REAL _x2 = _x1*v_front;
+    const TRICYCLE_REAL _out2 = _x2*k5*TRICYCLE_TAN(_x0);
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_jsharp_2_0) && isfinite(_out0) && isfinite(_out2))) {
+    if (!(isfinite(_x2) && isfinite(_out2))) {
         return TRICYCLE_ERR_SINGULAR;
     }
-    twist[0] = _out0;
+    twist[0] = _x2;
     twist[1] = TRICYCLE_LIT(0.0);
     twist[2] = _out2;
     return TRICYCLE_OK;
@@ -793,7 +792,7 @@ static inline TRICYCLE_NONNULL int tricycle_fk_local_prepared(const tricycle_pre
  *         NaN or infinite input or parameter).
  *         The output is written only on success.
  *
- * Operations: 11 (after CSE).
+ * Operations: 10 (after CSE).
  */
 static inline TRICYCLE_NONNULL int tricycle_fk_global_prepared(const tricycle_prepared_t *pp, const TRICYCLE_REAL pose[3], const TRICYCLE_REAL u[2], TRICYCLE_REAL pose_dot[3])
 {
@@ -807,15 +806,14 @@ static inline TRICYCLE_NONNULL int tricycle_fk_global_prepared(const tricycle_pr
     }
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL _jsharp_2_0 = _x1*k5*TRICYCLE_TAN(_x0);
-    const TRICYCLE_REAL vx = _x1*v_front;
-    const TRICYCLE_REAL omega = _jsharp_2_0*v_front;
-    const TRICYCLE_REAL _x2 = TRICYCLE_COS(theta);
-    const TRICYCLE_REAL _x3 = TRICYCLE_SIN(theta);
-    const TRICYCLE_REAL _out0 = _x2*vx;
-    const TRICYCLE_REAL _out1 = _x3*vx;
+    const TRICYCLE_REAL _x2 = _x1*v_front;
+    const TRICYCLE_REAL omega = _x2*k5*TRICYCLE_TAN(_x0);
+    const TRICYCLE_REAL _x3 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _x4 = TRICYCLE_SIN(theta);
+    const TRICYCLE_REAL _out0 = _x2*_x3;
+    const TRICYCLE_REAL _out1 = _x2*_x4;
     /* every result, and every value that divides, must be finite before anything is written */
-    if (!(isfinite(_jsharp_2_0) && isfinite(_out0) && isfinite(_out1) && isfinite(omega))) {
+    if (!(isfinite(omega) && isfinite(_out0) && isfinite(_out1))) {
         return TRICYCLE_ERR_SINGULAR;
     }
     pose_dot[0] = _out0;
@@ -939,11 +937,11 @@ static inline TRICYCLE_NONNULL int tricycle_dfdq_prepared(const tricycle_prepare
     }
     const TRICYCLE_REAL _x0 = delta_front + steer_front;
     const TRICYCLE_REAL _x1 = TRICYCLE_COS(_x0);
-    const TRICYCLE_REAL vx = _x1*v_front;
-    const TRICYCLE_REAL _x2 = TRICYCLE_SIN(theta);
-    const TRICYCLE_REAL _x3 = TRICYCLE_COS(theta);
-    const TRICYCLE_REAL _out2 = -_x2*vx;
-    const TRICYCLE_REAL _out5 = _x3*vx;
+    const TRICYCLE_REAL _x2 = _x1*v_front;
+    const TRICYCLE_REAL _x3 = TRICYCLE_SIN(theta);
+    const TRICYCLE_REAL _x4 = TRICYCLE_COS(theta);
+    const TRICYCLE_REAL _out2 = -_x2*_x3;
+    const TRICYCLE_REAL _out5 = _x2*_x4;
     /* every result, and every value that divides, must be finite before anything is written */
     if (!(isfinite(_out2) && isfinite(_out5))) {
         return TRICYCLE_ERR_SINGULAR;

@@ -606,16 +606,17 @@ def _build_ik_global_prepared(sym):
 
 
 def _build_fk_local_prepared(sym):
-    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 8 (after CSE)."""
+    r"""Forward kinematics in the body frame: \xi = J^{\#} u. Operations: 6 (after CSE)."""
     u = sym.sym("u", 2)  # v_front [m/s], steer_front [rad]
     prepared = sym.sym("prepared", N_PREPARED)
     delta_front = prepared[5]
     k5 = prepared[6]
+    v_front = u[0]
     steer_front = u[1]
     _x0 = delta_front + steer_front
     _x1 = ca.cos(_x0)
-    Jsharp = _matrix([[_x1], [0], [_x1*k5*ca.tan(_x0)]])
-    out = ca.mtimes(Jsharp, u[0:1])
+    _x2 = _x1*v_front
+    out = ca.vertcat(_x2, 0, _x2*k5*ca.tan(_x0))
     return ca.Function(
         "fk_local_prepared",
         [u, prepared],
@@ -626,24 +627,24 @@ def _build_fk_local_prepared(sym):
 
 
 def _build_fk_global_prepared(sym):
-    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 16 (after CSE)."""
+    r"""Forward kinematics in the world frame: \dot q = f(q, u) = R(\theta) J^{\#} u. Operations: 14 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 2)  # v_front [m/s], steer_front [rad]
     prepared = sym.sym("prepared", N_PREPARED)
     delta_front = prepared[5]
     k5 = prepared[6]
     theta = pose[2]
+    v_front = u[0]
     steer_front = u[1]
     _x0 = delta_front + steer_front
     _x1 = ca.cos(_x0)
-    Jsharp = _matrix([[_x1], [0], [_x1*k5*ca.tan(_x0)]])
-    _product = ca.mtimes(Jsharp, u[0:1])
-    vx = _product[0]
-    vy = _product[1]
-    omega = _product[2]
-    _x2 = ca.cos(theta)
-    _x3 = ca.sin(theta)
-    out = ca.vertcat(_x2*vx - _x3*vy, _x2*vy + _x3*vx, omega)
+    _x2 = _x1*v_front
+    vx = _x2
+    vy = 0
+    omega = _x2*k5*ca.tan(_x0)
+    _x3 = ca.cos(theta)
+    _x4 = ca.sin(theta)
+    out = ca.vertcat(_x3*vx - _x4*vy, _x3*vy + _x4*vx, omega)
     return ca.Function(
         "fk_global_prepared",
         [pose, u, prepared],
@@ -692,23 +693,24 @@ def _build_jacobian_fk_prepared(sym):
 
 
 def _build_dfdq_prepared(sym):
-    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 17 (after CSE)."""
+    r"""State Jacobian of q_dot = f(q, u): \partial f / \partial q. Operations: 15 (after CSE)."""
     pose = sym.sym("pose", 3)  # x [m], y [m], theta [rad]
     u = sym.sym("u", 2)  # v_front [m/s], steer_front [rad]
     prepared = sym.sym("prepared", N_PREPARED)
     delta_front = prepared[5]
     k5 = prepared[6]
     theta = pose[2]
+    v_front = u[0]
     steer_front = u[1]
     _x0 = delta_front + steer_front
     _x1 = ca.cos(_x0)
-    Jsharp = _matrix([[_x1], [0], [_x1*k5*ca.tan(_x0)]])
-    _product = ca.mtimes(Jsharp, u[0:1])
-    vx = _product[0]
-    vy = _product[1]
-    _x2 = ca.sin(theta)
-    _x3 = ca.cos(theta)
-    out = _matrix([[0, 0, -_x2*vx - _x3*vy], [0, 0, -_x2*vy + _x3*vx], [0, 0, 0]])
+    _x2 = _x1*v_front
+    vx = _x2
+    vy = 0
+    omega = _x2*k5*ca.tan(_x0)
+    _x3 = ca.sin(theta)
+    _x4 = ca.cos(theta)
+    out = _matrix([[0, 0, -_x3*vx - _x4*vy], [0, 0, -_x3*vy + _x4*vx], [0, 0, 0]])
     return ca.Function(
         "dfdq_prepared",
         [pose, u, prepared],

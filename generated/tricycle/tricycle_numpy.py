@@ -439,17 +439,18 @@ def fk_local(u, params=None):
         twist = _assemble((_x2, 0, _x2*np.tan(_x0)/W,), (3,), u[..., 0])
     return _finite("fk_local", twist, 1, u)
 def _fk_local_prepared(u, pp):
-    """fk_local from the prepared values (prepare(params)). Operations: 8."""
+    """fk_local from the prepared values (prepare(params)). Operations: 6."""
     delta_front = pp.delta_front
     k5 = pp.k5
     u = _array(u, 2, "u")
+    v_front = u[..., 0]
     steer_front = u[..., 1]
     _steering_limits("fk_local", "input", u, _LIMITED_U)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = delta_front + steer_front
         _x1 = np.cos(_x0)
-        Jsharp = (_x1, 0, _x1*k5*np.tan(_x0),)  # row-major 3 x 1
-        twist = _matvec(Jsharp, (3, 1), u[..., 0:1])
+        _x2 = _x1*v_front
+        twist = _assemble((_x2, 0, _x2*k5*np.tan(_x0),), (3,), u[..., 0])
     return _finite("fk_local", twist, 1, u)
 
 
@@ -496,22 +497,25 @@ def fk_global(pose, u, params=None):
         pose_dot = _assemble((_x3*vx - _x4*vy, _x3*vy + _x4*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 def _fk_global_prepared(pose, u, pp):
-    """fk_global from the prepared values (prepare(params)). Operations: 16."""
+    """fk_global from the prepared values (prepare(params)). Operations: 14."""
     delta_front = pp.delta_front
     k5 = pp.k5
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 2, "u")
+    v_front = u[..., 0]
     steer_front = u[..., 1]
     _steering_limits("fk_global", "input", u, _LIMITED_U)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = delta_front + steer_front
         _x1 = np.cos(_x0)
-        Jsharp = (_x1, 0, _x1*k5*np.tan(_x0),)  # row-major 3 x 1
-        vx, vy, omega, = _matvec_rows(Jsharp, (3, 1), u[..., 0:1])
-        _x2 = np.cos(theta)
-        _x3 = np.sin(theta)
-        pose_dot = _assemble((_x2*vx - _x3*vy, _x2*vy + _x3*vx, omega,), (3,), pose[..., 0], u[..., 0])
+        _x2 = _x1*v_front
+        vx = _x2
+        vy = 0
+        omega = _x2*k5*np.tan(_x0)
+        _x3 = np.cos(theta)
+        _x4 = np.sin(theta)
+        pose_dot = _assemble((_x3*vx - _x4*vy, _x3*vy + _x4*vx, omega,), (3,), pose[..., 0], u[..., 0])
     return _finite("fk_global", pose_dot, 1, pose, u)
 
 
@@ -652,22 +656,25 @@ def dfdq(pose, u, params=None):
         A = _assemble((0, 0, -_x3*vx - _x4*vy, 0, 0, -_x3*vy + _x4*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 def _dfdq_prepared(pose, u, pp):
-    """dfdq from the prepared values (prepare(params)). Operations: 17."""
+    """dfdq from the prepared values (prepare(params)). Operations: 15."""
     delta_front = pp.delta_front
     k5 = pp.k5
     pose = _array(pose, 3, "pose")
     theta = pose[..., 2]
     u = _array(u, 2, "u")
+    v_front = u[..., 0]
     steer_front = u[..., 1]
     _steering_limits("dfdq", "input", u, _LIMITED_U)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _x0 = delta_front + steer_front
         _x1 = np.cos(_x0)
-        Jsharp = (_x1, 0, _x1*k5*np.tan(_x0),)  # row-major 3 x 1
-        vx, vy, _, = _matvec_rows(Jsharp, (3, 1), u[..., 0:1])
-        _x2 = np.sin(theta)
-        _x3 = np.cos(theta)
-        A = _assemble((0, 0, -_x2*vx - _x3*vy, 0, 0, -_x2*vy + _x3*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
+        _x2 = _x1*v_front
+        vx = _x2
+        vy = 0
+        omega = _x2*k5*np.tan(_x0)
+        _x3 = np.sin(theta)
+        _x4 = np.cos(theta)
+        A = _assemble((0, 0, -_x3*vx - _x4*vy, 0, 0, -_x3*vy + _x4*vx, 0, 0, 0,), (3, 3), pose[..., 0], u[..., 0])
     return _finite("dfdq", A, 2, pose, u)
 
 

@@ -176,12 +176,16 @@ def lower(spec: FunctionSpec, parameters: tuple[sp.Symbol, ...]) -> LoweredFunct
                                      step.body.shape, step.state, None, ops=step.count * ops,
                                      count=step.count, note=step.note))
         elif isinstance(step, MatVec):
-            rows = next(s.shape[0] for s in steps if s.matrix == step.matrix)
+            matrix = next(s for s in steps if s.matrix == step.matrix)
+            rows, n = matrix.shape[0], len(step.vector)
             if not any(argument_slice(a, step.vector) for a in spec.arguments):
                 used |= set(step.vector)  # locals; an argument slice can be read whole
-            n = len(step.vector)
+            # a product and a sum per nonzero entry, less a sum per row (the targets skip
+            # structural zeros)
+            nonzero = [sum(1 for e in matrix.entries[i * n:(i + 1) * n] if e != 0)
+                       for i in range(rows)]
             steps.append(LoweredStep("matvec", (), (), (rows, 1), step.bind, step.matrix,
-                                     step.vector, ops=rows * (2 * n - 1)))
+                                     step.vector, ops=sum(2 * k - 1 for k in nonzero if k)))
         else:  # pragma: no cover - spec construction guarantees the step types
             raise TypeError(step)
     def read(symbols: set[sp.Symbol]) -> dict[str, tuple[tuple[int, sp.Symbol], ...]]:

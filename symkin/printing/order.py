@@ -73,7 +73,8 @@ def product_steps(staged: Staged, matrix: str, vector: tuple[sp.Symbol, ...],
     formed = (Block(staged, matrix=matrix), MatVec(matrix, vector, bind))
     if chained is None:
         return formed, formed
-    rows, cols = staged.shape
-    if _ops(chained) < _ops(staged) + rows * (2 * cols - 1):
+    nonzero = [sum(1 for e in staged.value.row(i) if e != 0) for i in range(staged.shape[0])]
+    product = sum(2 * k - 1 for k in nonzero if k)  # as printing.cse counts a MatVec
+    if _ops(chained) < _ops(staged) + product:
         return (Block(chained, bind=bind),), formed
     return formed, formed

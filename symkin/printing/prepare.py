@@ -20,6 +20,7 @@ misaligned or not). Fields that are whole entries of a matrix are named after it
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, replace
 
 import sympy as sp
@@ -141,7 +142,7 @@ def _static_terms(specs: list[FunctionSpec], parameters: tuple[sp.Symbol, ...]
     terms that read only static symbols)."""
     terms: dict[sp.Symbol, Term] = {}
     for spec in specs:
-        for step in spec.prepared_steps or spec.steps:
+        for step in (*spec.steps, *(spec.prepared_steps or ())):
             staged = step.staged if isinstance(step, Block) else \
                 step.body if isinstance(step, Loop) else None
             for t in staged.terms if staged is not None else ():
@@ -168,8 +169,23 @@ def _entry_name(step: Block, spec: FunctionSpec, index: int) -> tuple[str, str] 
 
 
 def _prepared_spec(spec: FunctionSpec, splitter: _Splitter) -> FunctionSpec:
+    """The prepared variant of ``spec``: where it has two orders (``prepared_steps``, J#
+    formed, and ``steps``, J# u right to left), the one whose prepared form costs fewer
+    operations per call (the matrix on a tie), tried on a copy of the fields."""
+    steps = spec.prepared_steps
+    if steps is not None:
+        def cost(candidate: tuple) -> int:
+            trial = _Splitter(splitter.static, copy.deepcopy(splitter.fields))
+            return lower(_split_steps(spec, candidate, trial), ()).ops
+
+        if cost(spec.steps) < cost(steps):
+            steps = spec.steps
+    return _split_steps(spec, steps or spec.steps, splitter)
+
+
+def _split_steps(spec: FunctionSpec, chosen: tuple, splitter: _Splitter) -> FunctionSpec:
     steps = []
-    for step in spec.prepared_steps or spec.steps:
+    for step in chosen:
         if isinstance(step, MatVec):
             steps.append(step)
             continue

@@ -59,7 +59,7 @@ def test_c_programs_compile_and_every_implementation_agrees(monkeypatch):
                                            for impl in c_vs_casadi.IMPLEMENTATIONS}
     assert ("hand-written", "double") not in rows["fk_global"]["ns"]
     for r in rows.values():  # compare() asserts the tolerances; the 30-digit check ran
-        assert 0 < r["check"] <= 1e-12 or r["function"] == "wheel_speeds"
+        assert r["checked"] > 0 and r["check"] <= 1e-12  # the 30-digit check ran
         assert max(v for (_, real), v in r["diff"].items() if real == "double") <= 1e-12
 
 

@@ -48,10 +48,12 @@ def test_prepared_functions_read_only_prepared_values_and_their_arguments(name):
 
 def test_misaligned_mecanum_fk_local_prepared_is_a_3x4_product():
     """J#(delta) is all parameters: fk_local_prepared is 3 rows of 4 products and 3 sums (21
-    operations) instead of the ~200 of fk_local; jacobian_fk_prepared copies 12 values."""
+    operations) instead of the 140 of fk_local (J# u right to left: the trigonometry, the
+    Gram matrix, its adjugate and determinant, J^T u); jacobian_fk_prepared copies 12
+    values."""
     model = model_of("mecanum")
     direct, prepared = operation_counts(model), operation_counts(model, prepared=True)
-    assert prepared["fk_local_prepared"] == 21 and direct["fk_local"] > 150
+    assert prepared["fk_local_prepared"] == 21 and direct["fk_local"] == 140
     assert prepared["jacobian_fk_prepared"] == 0 and prepared["jacobian_ik_prepared"] == 0
     assert prepared["fk_global_prepared"] == 21 + 8  # + cos, sin, 4 products, 2 sums
     assert prepared["prepare"] <= direct["jacobian_fk"] + direct["jacobian_ik"]
