@@ -75,7 +75,28 @@ def escape_text(text: str) -> str:
 
 class _Printer(TermOrder, LatexPrinter):
     """SymPy's LaTeX printer (the order of a sum's terms memoised); the unit step is H
-    (theta is the robot's heading here)."""
+    (theta is the robot's heading here).
+
+    Each distinct subexpression is printed once per printer: a document prints the same
+    sums, products and numbers in many entries (the sum of a row of J# in every row of
+    fk_global and df/dq, a wheel's constants in J, J#, df/du, ...). SymPy's printer is a
+    function of the expression alone when called without keyword arguments (its settings are
+    fixed at construction; a parent's context, brackets or a sign, is applied to the child's
+    text by the parent), so the text is reused; calls with keyword arguments (a power's
+    exponent passed to a function's printer) are printed each time. The table lives as long
+    as the printer (a ``LatexNames``: one document)."""
+
+    def __init__(self, settings: dict) -> None:
+        super().__init__(settings)
+        self._texts: dict[sp.Basic, str] = {}
+
+    def _print(self, expr: object, **kwargs: object) -> str:
+        # SymPy objects only (a Python True equals 1 as a key)
+        if kwargs or not isinstance(expr, sp.Basic):
+            return super()._print(expr, **kwargs)
+        if expr not in self._texts:
+            self._texts[expr] = super()._print(expr)
+        return self._texts[expr]
 
     def _print_Heaviside(self, expr: sp.Heaviside, exp: object = None) -> str:
         text = r"H\left(%s\right)" % self._print(expr.args[0])
@@ -103,12 +124,9 @@ class LatexNames:
                 names[t.symbol] = t.latex
         self.names = names
         self._printer = _Printer({"symbol_names": names, "inv_trig_style": "full"})
-        self._printed: dict[sp.Basic, str] = {}
 
     def __call__(self, expr: sp.Expr) -> str:
-        if expr not in self._printed:
-            self._printed[expr] = self._printer.doprint(expr)
-        return self._printed[expr]
+        return self._printer.doprint(expr)
 
 
 def latex_matrix(matrix: sp.MatrixBase, names: LatexNames) -> str:
