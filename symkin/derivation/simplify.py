@@ -62,8 +62,8 @@ from symkin.derivation.measure import (
 )
 from symkin.derivation.staged import Staged, Term
 
-__all__ = ["tidy", "tidy_matrix", "tidy_staged", "tidy_expanded", "fewer_ops", "node_count",
-           "operations", "LIMITS"]
+__all__ = ["tidy", "tidy_matrix", "tidy_staged", "Folding", "tidy_expanded", "fewer_ops",
+           "node_count", "operations", "LIMITS"]
 
 
 def _is_monomial(expr: sp.Expr) -> bool:
@@ -466,20 +466,73 @@ def tidy_staged(staged: Staged, mapping: dict | None = None, value: bool = True,
     entry of the value if ``value``; terms that become a number, a symbol or (if ``inline``)
     another short expression (``-(L + W)``) are substituted into what follows and dropped, so
     that what cancels between them does (G_13 = J_13 + J_23 + J_33 + J_43 = 0; with folded
-    30-digit constants, 0 rather than 1e-31)."""
-    folded: dict[sp.Basic, sp.Basic] = {k: with_masks(sp.sympify(v))
-                                        for k, v in (mapping or {}).items()}
-    terms: list[Term] = []
-    for t in staged.terms:
-        expr = _tidy_entry(with_masks(t.expr).xreplace(folded))
-        if expr.is_number or expr.is_Symbol or (
-                inline and operations(expr) <= LIMITS["inline_ops"]):
-            folded[t.symbol] = with_masks(expr)
-        else:
-            terms.append(Term(t.symbol, expr, t.latex))
-    matrix = sp.Matrix(with_masks(staged.value).xreplace(folded))
-    matrix = matrix.applyfunc(_tidy_entry if value else without_masks)
-    return Staged(tuple(terms), sp.ImmutableMatrix(matrix))
+    30-digit constants, 0 rather than 1e-31). Several quantities at one mapping: ``Folding``."""
+    return Folding(mapping).staged(staged, value, inline)
+
+
+_Chain = tuple[dict[sp.Basic, sp.Basic], tuple[Term, ...], dict[sp.Basic, tuple[sp.Basic, bool]]]
+
+
+class Folding:
+    """``tidy_staged`` at one ``mapping`` for several quantities, which share the work: each
+    chain of terms is tidied once, and the values are substituted through its folded terms
+    with each distinct subexpression substituted once. A model's J#, fk_global, df/dq and
+    df/du share J#'s terms and most of their subexpressions (a 40-wheel omni: 133 terms, and
+    14,288 tree nodes in the four values of which 1,025 are distinct), which SymPy's
+    ``xreplace`` walks as trees. Lives as long as its caller keeps it (one document)."""
+
+    def __init__(self, mapping: dict | None = None) -> None:
+        self._mapping = {k: with_masks(sp.sympify(v)) for k, v in (mapping or {}).items()}
+        self._chains: dict[tuple[tuple[Term, ...], bool], _Chain] = {}
+
+    def staged(self, staged: Staged, value: bool = True, inline: bool = True) -> Staged:
+        """What ``tidy_staged(staged, mapping, value, inline)`` returns."""
+        folded, terms, memo = self._chain(staged.terms, inline)
+        masked = with_masks(staged.value)
+        finish = _tidy_entry if value else without_masks
+        entries = [finish(_substituted(e, folded, memo)[0]) for e in masked]
+        return Staged(terms, sp.ImmutableMatrix(*masked.shape, entries))
+
+    def _chain(self, chain: tuple[Term, ...], inline: bool) -> _Chain:
+        """The terms' substitutions (the mapping and the folded terms), the terms kept, and
+        the memo of substitutions through them."""
+        key = (chain, inline)
+        if key not in self._chains:
+            folded = dict(self._mapping)
+            terms: list[Term] = []
+            for t in chain:
+                expr = _tidy_entry(with_masks(t.expr).xreplace(folded))
+                if expr.is_number or expr.is_Symbol or (
+                        inline and operations(expr) <= LIMITS["inline_ops"]):
+                    folded[t.symbol] = with_masks(expr)
+                else:
+                    terms.append(Term(t.symbol, expr, t.latex))
+            self._chains[key] = (folded, tuple(terms), {})
+        return self._chains[key]
+
+
+def _substituted(expr: sp.Basic, rule: dict[sp.Basic, sp.Basic],
+                 memo: dict[sp.Basic, tuple[sp.Basic, bool]]) -> tuple[sp.Basic, bool]:
+    """SymPy's ``expr._xreplace(rule)`` (the new expression and whether a rule applied below),
+    each distinct subexpression once: ``memo`` holds the results under ``rule`` so far."""
+    if not rule:
+        return expr, False
+    if expr in memo:
+        return memo[expr]
+    if expr in rule:
+        result = (rule[expr], True)
+    else:
+        args, changed = [], False
+        for a in expr.args:
+            if isinstance(a, sp.Basic):
+                new, below = _substituted(a, rule, memo)
+                args.append(new)
+                changed |= below
+            else:
+                args.append(a)
+        result = (expr.func(*args), True) if changed else (expr, False)
+    memo[expr] = result
+    return result
 
 
 def tidy_expanded(staged: Staged, budget: int | None = None) -> sp.Matrix | None:

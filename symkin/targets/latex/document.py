@@ -27,6 +27,7 @@ import sympy as sp
 
 from symkin.derivation.contact import effective_track
 from symkin.derivation.model import KinematicModel
+from symkin.derivation.simplify import Folding
 from symkin.description.expressions import ExpressionError, parse_expression
 from symkin.description.schema import Parameter
 from symkin.printing.lowered import lowered
@@ -121,7 +122,8 @@ def equations(model: KinematicModel) -> list[dict]:
 
 def _equations(model: KinematicModel) -> list[dict]:
     names = LatexNames(model)
-    zero = {d: sp.Integer(0) for d in model.robot.misalignments}
+    # the nominal forms (misalignments at zero): J#, fk_global, df/dq and df/du share J#'s terms
+    zero = Folding({d: sp.Integer(0) for d in model.robot.misalignments})
     speeds = r"\begin{bmatrix} %s \end{bmatrix}" % r" \\ ".join(
         names(s) for s in model.inputs)
     eqs = []

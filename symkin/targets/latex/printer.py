@@ -24,6 +24,7 @@ from symkin.printing.code_printing import TermOrder
 
 if TYPE_CHECKING:
     from symkin.derivation.model import KinematicModel
+    from symkin.derivation.simplify import Folding
     from symkin.derivation.staged import Staged
 
 __all__ = ["LatexNames", "Display", "display", "latex_matrix", "escape_text", "TYPESETTABLE"]
@@ -203,17 +204,18 @@ def _factor_out(matrix: sp.MatrixBase, names: LatexNames) -> tuple[str, sp.Matri
     return r"\frac{1}{%s}" % names(d), scaled
 
 
-def display(key: str, value: Staged | sp.MatrixBase, names: LatexNames, nominal: dict | None,
-            expand: bool = True, simplify: bool = False) -> Display:
-    """Print ``value``: at ``nominal`` substitutions if given (terms and entries tidied, shown
-    directly when small and ``expand``), else as derived (entries of a plain matrix tidied if
-    ``simplify``). A term symbol that divides every entry is written in front, 1/Delta."""
-    from symkin.derivation.simplify import tidy, tidy_staged
+def display(key: str, value: Staged | sp.MatrixBase, names: LatexNames,
+            nominal: Folding | None, expand: bool = True, simplify: bool = False) -> Display:
+    """Print ``value``: at the substitutions of ``nominal`` if given (a ``Folding``, which the
+    displays of one document share; terms and entries tidied, shown directly when small and
+    ``expand``), else as derived (entries of a plain matrix tidied if ``simplify``). A term
+    symbol that divides every entry is written in front, 1/Delta."""
+    from symkin.derivation.simplify import tidy
     from symkin.derivation.staged import Staged
 
     staged = value if isinstance(value, Staged) else Staged.of(value)
     if nominal is not None:
-        staged = tidy_staged(staged, nominal, value=False, inline=expand)
+        staged = nominal.staged(staged, value=False, inline=expand)
         if staged.terms and expand:
             direct, staged = _direct(staged)
             if direct is not None:
