@@ -55,14 +55,40 @@ _mask = lru_cache(maxsize=4096)(FloatMask)  # bounded: a mask made again equals 
 # with_masks and without_masks are memoised (bounded): the display passes mask and unmask the
 # same entries several times (a term, its substituted value, the tidied entry). Both are pure
 # functions of the expression, and SymPy's equality is structural (a float's precision
-# included), so a cached result is the one the walk would give
+# included), so a cached result is the one the walk would give. Each walk visits a distinct
+# subexpression once (the entries are DAGs: a sum shared by several products is one object)
 @lru_cache(maxsize=8192)
 def with_masks(expr: sp.Expr) -> sp.Expr:
-    """``expr`` with every float as its ``FloatMask`` (memoised)."""
-    floats = expr.atoms(sp.Float)
-    if not floats:
-        return expr
-    return expr.xreplace({f: _mask(f) for f in floats})
+    """``expr`` with every float as its ``FloatMask`` (memoised): what ``expr.xreplace`` of
+    its floats gives, in one walk."""
+    if isinstance(expr, sp.MatrixBase):
+        entries = [with_masks(e) for e in expr]
+        if all(new is old for new, old in zip(entries, expr)):
+            return expr
+        return expr.applyfunc(with_masks)
+    return _masked(expr, {})[0]
+
+
+def _masked(expr: sp.Basic, memo: dict[sp.Basic, tuple[sp.Basic, bool]]
+            ) -> tuple[sp.Basic, bool]:
+    """``expr._xreplace`` of its floats by their masks: the new expression and whether a float
+    was replaced (the node is rebuilt as ``xreplace`` rebuilds it, ``func(*args)``)."""
+    if expr in memo:
+        return memo[expr]
+    if expr.is_Float:
+        result = (_mask(expr), True)
+    else:
+        args, changed = [], False
+        for a in expr.args:
+            if isinstance(a, sp.Basic):
+                new, below = _masked(a, memo)
+                args.append(new)
+                changed |= below
+            else:
+                args.append(a)
+        result = (expr.func(*args), True) if changed else (expr, False)
+    memo[expr] = result
+    return result
 
 
 def _floats_of(expr: sp.Expr) -> dict[sp.Basic, sp.Basic]:
@@ -73,27 +99,42 @@ def _floats_of(expr: sp.Expr) -> dict[sp.Basic, sp.Basic]:
 def without_masks(expr: sp.Expr) -> sp.Expr:
     """``expr`` with its masked floats back; every maximal constant part over them evaluated
     once (``float_value``), so that float sums that cancel are 0, not 1e-31 (memoised)."""
-    if not _floats_of(expr):
+    memo: dict[sp.Basic, tuple[sp.Basic, bool, bool]] = {}
+    new, constant, masked = _unmasked(expr, memo)
+    if not masked:
         return expr
+    return _constant_value(new) if constant else new
 
-    def visit(e: sp.Expr) -> tuple[sp.Expr, bool]:
-        if e.is_Atom:
-            return e, isinstance(e, FloatMask) or not isinstance(e, sp.Symbol)
-        results = [visit(a) for a in e.args]
-        if all(constant for _, constant in results):
-            return e, True
-        args = [constant_value(a) if constant else a for a, constant in results]
-        return (e.func(*args) if args != list(e.args) else e), False
 
-    def constant_value(e: sp.Expr) -> sp.Expr:
-        floats = _floats_of(e)
-        if not floats:
-            return e
-        value = float_value(e, floats)
-        return e.xreplace(floats) if value is None else as_number(value)
+def _unmasked(e: sp.Basic, memo: dict[sp.Basic, tuple[sp.Basic, bool, bool]]
+              ) -> tuple[sp.Basic, bool, bool]:
+    """``e`` with every maximal constant part below it evaluated, whether ``e`` is constant
+    (then it is returned as it is, for its parent to evaluate) and whether it has a mask."""
+    if e in memo:
+        return memo[e]
+    if e.is_Atom:
+        mask = isinstance(e, FloatMask)
+        result = (e, mask or not isinstance(e, sp.Symbol), mask)
+    else:
+        results = [_unmasked(a, memo) for a in e.args]
+        masked = any(m for _, _, m in results)
+        if all(constant for _, constant, _ in results):
+            result = (e, True, masked)
+        else:
+            args = [_constant_value(a) if constant and m else a for a, constant, m in results]
+            changed = any(a is not b and a != b for a, b in zip(args, e.args))
+            result = (e.func(*args) if changed else e, False, masked)
+    memo[e] = result
+    return result
 
-    new, constant = visit(expr)
-    return constant_value(new) if constant else new
+
+@lru_cache(maxsize=8192)
+def _constant_value(e: sp.Expr) -> sp.Expr:
+    """A constant part with masks as a number (``float_value``); with its floats back if it
+    does not evaluate to a real number."""
+    floats = _floats_of(e)
+    value = float_value(e, floats)
+    return e.xreplace(floats) if value is None else as_number(value)
 
 
 def mask_floats(expr: sp.Expr) -> tuple[sp.Expr, dict[sp.Basic, sp.Basic]]:
