@@ -114,9 +114,11 @@ def _small_factor(poly: sp.Expr) -> sp.Expr:
     return sp.factor(poly)
 
 
+@lru_cache(maxsize=8192)
 def _factor_out(expr: sp.Expr) -> sp.Expr:
     """A sum with its common factors in front: the numeric content (and -1 when every term is
-    negative) and the powers every term shares, ``a x/2 + b x/2 -> x (a + b)/2``."""
+    negative) and the powers every term shares, ``a x/2 + b x/2 -> x (a + b)/2`` (memoised,
+    bounded: the groupings of an entry and its small-factor form ask for the same sums)."""
     terms = sp.Add.make_args(expr)
     if len(terms) < 2:
         return expr
@@ -128,25 +130,28 @@ def _factor_out(expr: sp.Expr) -> sp.Expr:
     content = sp.Rational(sp.igcd(*numerators), sp.ilcm(*denominators))
     if all(c.is_negative for c, _ in split):
         content = -content
-    powers: list[dict[sp.Expr, sp.Expr]] = []
+    powers: list[dict[sp.Expr, int]] = []
     for _, rest in split:
-        factors: dict[sp.Expr, sp.Expr] = {}
+        factors: dict[sp.Expr, int] = {}
         for f in sp.Mul.make_args(rest):
             base, exp = f.as_base_exp()
             if not exp.is_Integer:
                 base, exp = f, sp.Integer(1)
-            factors[base] = factors.get(base, sp.Integer(0)) + exp
+            factors[base] = factors.get(base, 0) + int(exp)
         powers.append(factors)
+    # only a base in every term can be common
+    shared = set(powers[0]).intersection(*powers[1:])
     common = sp.Integer(1)
-    for base in sorted(powers[0], key=sp.default_sort_key):
-        exps = [p.get(base, sp.Integer(0)) for p in powers]
+    for base in sorted(shared, key=sp.default_sort_key):
+        exps = [p[base] for p in powers]
         if all(e > 0 for e in exps):
             common *= base ** min(exps)
         elif all(e < 0 for e in exps):
             common *= base ** max(exps)
     if content == 1 and common == 1:
         return expr
-    inner = sp.Add(*[t / (content * common) for t in terms])
+    divisor = content * common
+    inner = sp.Add(*[t / divisor for t in terms])
     return _with_coefficient(content, common * inner if common != 1 else inner)
 
 
