@@ -15,8 +15,8 @@ import sympy as sp
 
 from symkin.derivation.floats import FloatMask
 
-__all__ = ["LIMITS", "TRIG", "node_count", "expanded_terms", "bits", "generators", "angles_of",
-           "operations", "cheapest"]
+__all__ = ["LIMITS", "TRIG", "node_count", "expanded_terms", "atoms_of", "bits", "generators",
+           "angles_of", "operations", "cheapest"]
 
 LIMITS = {
     "nodes": 600,  # tree nodes of an entry above which it is left as it is
@@ -70,18 +70,35 @@ def expanded_terms(expr: sp.Basic, limit: int) -> int:
     return 1
 
 
+def atoms_of(expr: sp.Basic, *types: type) -> set[sp.Basic]:
+    """``expr.atoms(*types)``, the subexpressions of those types, in one walk that visits each
+    distinct subexpression once (SymPy's walks the tree, a generator per level)."""
+    found: set[sp.Basic] = set()
+    seen: set[sp.Basic] = set()
+    stack = [expr]
+    while stack:
+        e = stack.pop()
+        if e in seen:
+            continue
+        seen.add(e)
+        if isinstance(e, types):
+            found.add(e)
+        stack.extend(e.args)
+    return found
+
+
 def bits(expr: sp.Basic) -> int:
     return max((max(int(r.p).bit_length(), int(r.q).bit_length())
-                for r in expr.atoms(sp.Rational)), default=0)
+                for r in atoms_of(expr, sp.Rational)), default=0)
 
 
 def generators(expr: sp.Basic) -> int:
-    radicals = {p for p in expr.atoms(sp.Pow) if not p.exp.is_Integer}
-    return len(expr.atoms(sp.Symbol, sp.Function, sp.Float)) + len(radicals)
+    radicals = {p for p in atoms_of(expr, sp.Pow) if not p.exp.is_Integer}
+    return len(atoms_of(expr, sp.Symbol, sp.Function, sp.Float)) + len(radicals)
 
 
 def angles_of(expr: sp.Basic) -> set[sp.Expr]:
-    return {f.args[0] for f in expr.atoms(*TRIG)}
+    return {f.args[0] for f in atoms_of(expr, *TRIG)}
 
 
 def operations(expr: sp.Basic) -> int:

@@ -53,6 +53,7 @@ from symkin.derivation.measure import (
     LIMITS,
     TRIG,
     angles_of,
+    atoms_of,
     bits,
     cheapest,
     expanded_terms,
@@ -263,7 +264,7 @@ def _display_forms(rational: sp.Expr) -> list[sp.Expr]:
 def _reduce_power(poly: sp.Expr, square: sp.Expr, other: sp.Expr) -> sp.Expr:
     """``poly`` with every ``square``^k (k >= 2) written over ``1 - other^2``."""
     powers = {p: square ** (int(p.exp) % 2) * (1 - other**2) ** (int(p.exp) // 2)
-              for p in poly.atoms(sp.Pow) if p.base == square and p.exp.is_Integer
+              for p in atoms_of(poly, sp.Pow) if p.base == square and p.exp.is_Integer
               and p.exp >= 2}
     return sp.expand(poly.xreplace(powers)) if powers else poly
 
@@ -302,9 +303,10 @@ def _to_tan(expr: sp.Expr) -> sp.Expr:
     return sp.Mul(*rest)
 
 
-def _needs_trig(expanded: sp.Expr) -> bool:
-    """tan, a trigonometric denominator or a square: the trigonometric passes may shorten."""
-    for p in expanded.atoms(sp.Pow):
+def _needs_trig(expanded: sp.Expr, powers: set[sp.Basic] | None = None) -> bool:
+    """tan, a trigonometric denominator or a square: the trigonometric passes may shorten
+    (``powers``: the powers in ``expanded`` if known)."""
+    for p in atoms_of(expanded, sp.Pow) if powers is None else powers:
         if isinstance(p.base, TRIG) and (p.exp.is_negative or p.exp >= 2):
             return True
     return expanded.has(sp.tan)
@@ -316,7 +318,7 @@ def _trig_forms(expr: sp.Expr, display: bool) -> list[sp.Expr]:
     if len(angles) > LIMITS["angles"] or node_count(
             expr, LIMITS["trig_nodes"]) > LIMITS["trig_nodes"]:
         return []
-    tangents = {t: sp.sin(t.args[0]) / sp.cos(t.args[0]) for t in expr.atoms(sp.tan)}
+    tangents = {t: sp.sin(t.args[0]) / sp.cos(t.args[0]) for t in atoms_of(expr, sp.tan)}
     rational = _cancelled(expr.xreplace(tangents))
     if rational is None:
         return []
@@ -349,7 +351,7 @@ def _mask_denominators(expr: sp.Expr) -> tuple[sp.Expr, dict[sp.Basic, sp.Basic]
     that expansion keeps them whole and a factor shared by a numerator and its denominator
     cancels by itself: 16 (L^2 + W^2) x / (64 (L^2 + W^2)) -> x/4. The masked expression and
     the map back."""
-    bases = {_primitive(p.base)[1] for p in expr.atoms(sp.Pow)
+    bases = {_primitive(p.base)[1] for p in atoms_of(expr, sp.Pow)
              if p.exp.is_negative and p.base.is_Add and not p.base.is_number}
     if not bases:
         return expr, {}
@@ -378,16 +380,17 @@ def _tidy_masked(expr: sp.Expr) -> sp.Expr:
     if not unmask:
         forms.append(_factor_out(_small_factor(expanded)))
     candidates = [expr] + [f.xreplace(unmask) if unmask else f for f in forms if f is not None]
-    divided = any(p.base in unmask and p.exp.is_negative for p in expanded.atoms(sp.Pow))
+    powers = atoms_of(expanded, sp.Pow)
+    divided = any(p.base in unmask and p.exp.is_negative for p in powers)
     if divided and node_count(expr, LIMITS["cancel_nodes"]) <= LIMITS["cancel_nodes"]:
         # a sum still divides: a polynomial gcd may find a factor it shares with the numerator
         cancelled = _cancelled(expr)
         if cancelled is not None:
             candidates += _display_forms(cancelled)
-    if _needs_trig(expanded):
+    if _needs_trig(expanded, powers):
         candidates += _trig_forms(expr, display=True)
     if any(isinstance(p.base, (sp.sin, sp.cos)) and p.exp.is_negative
-           for p in expanded.atoms(sp.Pow)):  # a sine over a cosine may become a tangent
+           for p in powers):  # a sine over a cosine may become a tangent
         candidates += [_to_tan(c) for c in candidates[1:]]
     return cheapest(candidates, angles_of(expr))
 
@@ -432,7 +435,7 @@ def _tidy_number(expr: sp.Expr) -> sp.Expr:
             and expanded_terms(expr, LIMITS["number_terms"]) <= LIMITS["number_terms"]):
         expanded = sp.expand(expr)
         candidates = [expr, expanded]
-        if (any(p.exp.is_negative and not p.base.is_Rational for p in expanded.atoms(sp.Pow))
+        if (any(p.exp.is_negative and not p.base.is_Rational for p in atoms_of(expanded, sp.Pow))
                 and node_count(expanded, 80) <= 80):
             candidates.append(sp.radsimp(expanded))
         best = cheapest(candidates)
@@ -445,7 +448,7 @@ def _tidy_number(expr: sp.Expr) -> sp.Expr:
 def _nested_radical(expr: sp.Expr) -> bool:
     """A root of something with a root in it (sqrt(5/8 - sqrt(5)/8)): no closed form worth
     reading, and products of them do not simplify."""
-    roots = [p for p in expr.atoms(sp.Pow) if not p.exp.is_Integer]
+    roots = [p for p in atoms_of(expr, sp.Pow) if not p.exp.is_Integer]
     return any(r.base.has(*[q for q in roots if q is not r]) for r in roots)
 
 
