@@ -129,7 +129,7 @@ def _factor_out(expr: sp.Expr) -> sp.Expr:
     numerators = [abs(int(c.p)) for c, _ in split]
     denominators = [int(c.q) for c, _ in split]
     content = sp.Rational(sp.igcd(*numerators), sp.ilcm(*denominators))
-    if all(c.is_negative for c, _ in split):
+    if all(c.p < 0 for c, _ in split):  # negative rationals (SymPy's is_negative is slower)
         content = -content
     powers: list[dict[sp.Expr, int]] = []
     for _, rest in split:
