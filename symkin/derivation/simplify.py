@@ -53,6 +53,7 @@ from symkin.derivation.measure import (
     LIMITS,
     TRIG,
     angles_of,
+    atoms_of,
     bits,
     cheapest,
     expanded_terms,
@@ -62,8 +63,8 @@ from symkin.derivation.measure import (
 )
 from symkin.derivation.staged import Staged, Term
 
-__all__ = ["tidy", "tidy_matrix", "tidy_staged", "tidy_expanded", "fewer_ops", "node_count",
-           "operations", "LIMITS"]
+__all__ = ["tidy", "tidy_matrix", "tidy_staged", "Folding", "tidy_expanded", "fewer_ops",
+           "node_count", "operations", "LIMITS"]
 
 
 def _is_monomial(expr: sp.Expr) -> bool:
@@ -114,9 +115,11 @@ def _small_factor(poly: sp.Expr) -> sp.Expr:
     return sp.factor(poly)
 
 
+@lru_cache(maxsize=8192)
 def _factor_out(expr: sp.Expr) -> sp.Expr:
     """A sum with its common factors in front: the numeric content (and -1 when every term is
-    negative) and the powers every term shares, ``a x/2 + b x/2 -> x (a + b)/2``."""
+    negative) and the powers every term shares, ``a x/2 + b x/2 -> x (a + b)/2`` (memoised,
+    bounded: the groupings of an entry and its small-factor form ask for the same sums)."""
     terms = sp.Add.make_args(expr)
     if len(terms) < 2:
         return expr
@@ -126,27 +129,30 @@ def _factor_out(expr: sp.Expr) -> sp.Expr:
     numerators = [abs(int(c.p)) for c, _ in split]
     denominators = [int(c.q) for c, _ in split]
     content = sp.Rational(sp.igcd(*numerators), sp.ilcm(*denominators))
-    if all(c.is_negative for c, _ in split):
+    if all(c.p < 0 for c, _ in split):  # negative rationals (SymPy's is_negative is slower)
         content = -content
-    powers: list[dict[sp.Expr, sp.Expr]] = []
+    powers: list[dict[sp.Expr, int]] = []
     for _, rest in split:
-        factors: dict[sp.Expr, sp.Expr] = {}
+        factors: dict[sp.Expr, int] = {}
         for f in sp.Mul.make_args(rest):
             base, exp = f.as_base_exp()
             if not exp.is_Integer:
                 base, exp = f, sp.Integer(1)
-            factors[base] = factors.get(base, sp.Integer(0)) + exp
+            factors[base] = factors.get(base, 0) + int(exp)
         powers.append(factors)
+    # only a base in every term can be common
+    shared = set(powers[0]).intersection(*powers[1:])
     common = sp.Integer(1)
-    for base in sorted(powers[0], key=sp.default_sort_key):
-        exps = [p.get(base, sp.Integer(0)) for p in powers]
+    for base in sorted(shared, key=sp.default_sort_key):
+        exps = [p[base] for p in powers]
         if all(e > 0 for e in exps):
             common *= base ** min(exps)
         elif all(e < 0 for e in exps):
             common *= base ** max(exps)
     if content == 1 and common == 1:
         return expr
-    inner = sp.Add(*[t / (content * common) for t in terms])
+    divisor = content * common
+    inner = sp.Add(*[t / divisor for t in terms])
     return _with_coefficient(content, common * inner if common != 1 else inner)
 
 
@@ -258,7 +264,7 @@ def _display_forms(rational: sp.Expr) -> list[sp.Expr]:
 def _reduce_power(poly: sp.Expr, square: sp.Expr, other: sp.Expr) -> sp.Expr:
     """``poly`` with every ``square``^k (k >= 2) written over ``1 - other^2``."""
     powers = {p: square ** (int(p.exp) % 2) * (1 - other**2) ** (int(p.exp) // 2)
-              for p in poly.atoms(sp.Pow) if p.base == square and p.exp.is_Integer
+              for p in atoms_of(poly, sp.Pow) if p.base == square and p.exp.is_Integer
               and p.exp >= 2}
     return sp.expand(poly.xreplace(powers)) if powers else poly
 
@@ -297,9 +303,10 @@ def _to_tan(expr: sp.Expr) -> sp.Expr:
     return sp.Mul(*rest)
 
 
-def _needs_trig(expanded: sp.Expr) -> bool:
-    """tan, a trigonometric denominator or a square: the trigonometric passes may shorten."""
-    for p in expanded.atoms(sp.Pow):
+def _needs_trig(expanded: sp.Expr, powers: set[sp.Basic] | None = None) -> bool:
+    """tan, a trigonometric denominator or a square: the trigonometric passes may shorten
+    (``powers``: the powers in ``expanded`` if known)."""
+    for p in atoms_of(expanded, sp.Pow) if powers is None else powers:
         if isinstance(p.base, TRIG) and (p.exp.is_negative or p.exp >= 2):
             return True
     return expanded.has(sp.tan)
@@ -311,7 +318,7 @@ def _trig_forms(expr: sp.Expr, display: bool) -> list[sp.Expr]:
     if len(angles) > LIMITS["angles"] or node_count(
             expr, LIMITS["trig_nodes"]) > LIMITS["trig_nodes"]:
         return []
-    tangents = {t: sp.sin(t.args[0]) / sp.cos(t.args[0]) for t in expr.atoms(sp.tan)}
+    tangents = {t: sp.sin(t.args[0]) / sp.cos(t.args[0]) for t in atoms_of(expr, sp.tan)}
     rational = _cancelled(expr.xreplace(tangents))
     if rational is None:
         return []
@@ -344,7 +351,7 @@ def _mask_denominators(expr: sp.Expr) -> tuple[sp.Expr, dict[sp.Basic, sp.Basic]
     that expansion keeps them whole and a factor shared by a numerator and its denominator
     cancels by itself: 16 (L^2 + W^2) x / (64 (L^2 + W^2)) -> x/4. The masked expression and
     the map back."""
-    bases = {_primitive(p.base)[1] for p in expr.atoms(sp.Pow)
+    bases = {_primitive(p.base)[1] for p in atoms_of(expr, sp.Pow)
              if p.exp.is_negative and p.base.is_Add and not p.base.is_number}
     if not bases:
         return expr, {}
@@ -373,16 +380,17 @@ def _tidy_masked(expr: sp.Expr) -> sp.Expr:
     if not unmask:
         forms.append(_factor_out(_small_factor(expanded)))
     candidates = [expr] + [f.xreplace(unmask) if unmask else f for f in forms if f is not None]
-    divided = any(p.base in unmask and p.exp.is_negative for p in expanded.atoms(sp.Pow))
+    powers = atoms_of(expanded, sp.Pow)
+    divided = any(p.base in unmask and p.exp.is_negative for p in powers)
     if divided and node_count(expr, LIMITS["cancel_nodes"]) <= LIMITS["cancel_nodes"]:
         # a sum still divides: a polynomial gcd may find a factor it shares with the numerator
         cancelled = _cancelled(expr)
         if cancelled is not None:
             candidates += _display_forms(cancelled)
-    if _needs_trig(expanded):
+    if _needs_trig(expanded, powers):
         candidates += _trig_forms(expr, display=True)
     if any(isinstance(p.base, (sp.sin, sp.cos)) and p.exp.is_negative
-           for p in expanded.atoms(sp.Pow)):  # a sine over a cosine may become a tangent
+           for p in powers):  # a sine over a cosine may become a tangent
         candidates += [_to_tan(c) for c in candidates[1:]]
     return cheapest(candidates, angles_of(expr))
 
@@ -427,7 +435,7 @@ def _tidy_number(expr: sp.Expr) -> sp.Expr:
             and expanded_terms(expr, LIMITS["number_terms"]) <= LIMITS["number_terms"]):
         expanded = sp.expand(expr)
         candidates = [expr, expanded]
-        if (any(p.exp.is_negative and not p.base.is_Rational for p in expanded.atoms(sp.Pow))
+        if (any(p.exp.is_negative and not p.base.is_Rational for p in atoms_of(expanded, sp.Pow))
                 and node_count(expanded, 80) <= 80):
             candidates.append(sp.radsimp(expanded))
         best = cheapest(candidates)
@@ -440,7 +448,7 @@ def _tidy_number(expr: sp.Expr) -> sp.Expr:
 def _nested_radical(expr: sp.Expr) -> bool:
     """A root of something with a root in it (sqrt(5/8 - sqrt(5)/8)): no closed form worth
     reading, and products of them do not simplify."""
-    roots = [p for p in expr.atoms(sp.Pow) if not p.exp.is_Integer]
+    roots = [p for p in atoms_of(expr, sp.Pow) if not p.exp.is_Integer]
     return any(r.base.has(*[q for q in roots if q is not r]) for r in roots)
 
 
@@ -466,20 +474,73 @@ def tidy_staged(staged: Staged, mapping: dict | None = None, value: bool = True,
     entry of the value if ``value``; terms that become a number, a symbol or (if ``inline``)
     another short expression (``-(L + W)``) are substituted into what follows and dropped, so
     that what cancels between them does (G_13 = J_13 + J_23 + J_33 + J_43 = 0; with folded
-    30-digit constants, 0 rather than 1e-31)."""
-    folded: dict[sp.Basic, sp.Basic] = {k: with_masks(sp.sympify(v))
-                                        for k, v in (mapping or {}).items()}
-    terms: list[Term] = []
-    for t in staged.terms:
-        expr = _tidy_entry(with_masks(t.expr).xreplace(folded))
-        if expr.is_number or expr.is_Symbol or (
-                inline and operations(expr) <= LIMITS["inline_ops"]):
-            folded[t.symbol] = with_masks(expr)
-        else:
-            terms.append(Term(t.symbol, expr, t.latex))
-    matrix = sp.Matrix(with_masks(staged.value).xreplace(folded))
-    matrix = matrix.applyfunc(_tidy_entry if value else without_masks)
-    return Staged(tuple(terms), sp.ImmutableMatrix(matrix))
+    30-digit constants, 0 rather than 1e-31). Several quantities at one mapping: ``Folding``."""
+    return Folding(mapping).staged(staged, value, inline)
+
+
+_Chain = tuple[dict[sp.Basic, sp.Basic], tuple[Term, ...], dict[sp.Basic, tuple[sp.Basic, bool]]]
+
+
+class Folding:
+    """``tidy_staged`` at one ``mapping`` for several quantities, which share the work: each
+    chain of terms is tidied once, and the values are substituted through its folded terms
+    with each distinct subexpression substituted once. A model's J#, fk_global, df/dq and
+    df/du share J#'s terms and most of their subexpressions (a 40-wheel omni: 133 terms, and
+    14,288 tree nodes in the four values of which 1,025 are distinct), which SymPy's
+    ``xreplace`` walks as trees. Lives as long as its caller keeps it (one document)."""
+
+    def __init__(self, mapping: dict | None = None) -> None:
+        self._mapping = {k: with_masks(sp.sympify(v)) for k, v in (mapping or {}).items()}
+        self._chains: dict[tuple[tuple[Term, ...], bool], _Chain] = {}
+
+    def staged(self, staged: Staged, value: bool = True, inline: bool = True) -> Staged:
+        """What ``tidy_staged(staged, mapping, value, inline)`` returns."""
+        folded, terms, memo = self._chain(staged.terms, inline)
+        masked = with_masks(staged.value)
+        finish = _tidy_entry if value else without_masks
+        entries = [finish(_substituted(e, folded, memo)[0]) for e in masked]
+        return Staged(terms, sp.ImmutableMatrix(*masked.shape, entries))
+
+    def _chain(self, chain: tuple[Term, ...], inline: bool) -> _Chain:
+        """The terms' substitutions (the mapping and the folded terms), the terms kept, and
+        the memo of substitutions through them."""
+        key = (chain, inline)
+        if key not in self._chains:
+            folded = dict(self._mapping)
+            terms: list[Term] = []
+            for t in chain:
+                expr = _tidy_entry(with_masks(t.expr).xreplace(folded))
+                if expr.is_number or expr.is_Symbol or (
+                        inline and operations(expr) <= LIMITS["inline_ops"]):
+                    folded[t.symbol] = with_masks(expr)
+                else:
+                    terms.append(Term(t.symbol, expr, t.latex))
+            self._chains[key] = (folded, tuple(terms), {})
+        return self._chains[key]
+
+
+def _substituted(expr: sp.Basic, rule: dict[sp.Basic, sp.Basic],
+                 memo: dict[sp.Basic, tuple[sp.Basic, bool]]) -> tuple[sp.Basic, bool]:
+    """SymPy's ``expr._xreplace(rule)`` (the new expression and whether a rule applied below),
+    each distinct subexpression once: ``memo`` holds the results under ``rule`` so far."""
+    if not rule:
+        return expr, False
+    if expr in memo:
+        return memo[expr]
+    if expr in rule:
+        result = (rule[expr], True)
+    else:
+        args, changed = [], False
+        for a in expr.args:
+            if isinstance(a, sp.Basic):
+                new, below = _substituted(a, rule, memo)
+                args.append(new)
+                changed |= below
+            else:
+                args.append(a)
+        result = (expr.func(*args), True) if changed else (expr, False)
+    memo[expr] = result
+    return result
 
 
 def tidy_expanded(staged: Staged, budget: int | None = None) -> sp.Matrix | None:
