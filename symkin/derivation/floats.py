@@ -11,13 +11,14 @@ mpmath, where a sum that cancels to below 10^-28 of its largest term (the resolu
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from functools import lru_cache
 
 import mpmath
 import sympy as sp
 
 __all__ = ["FloatMask", "with_masks", "without_masks", "mask_floats", "float_value", "as_number",
-           "evaluated", "DIGITS"]
+           "evaluated", "rewritten", "DIGITS"]
 
 DIGITS = 30
 # a constant with floats that evaluates below this fraction of its largest term is 0 (the
@@ -71,18 +72,27 @@ def with_masks(expr: sp.Expr) -> sp.Expr:
 
 def _masked(expr: sp.Basic, memo: dict[sp.Basic, tuple[sp.Basic, bool]]
             ) -> tuple[sp.Basic, bool]:
-    """``expr._xreplace`` of its floats by their masks: the new expression and whether a float
-    was replaced (the node is rebuilt as ``xreplace`` rebuilds it, ``func(*args)``)."""
+    """``expr._xreplace`` of its floats by their masks (``rewritten``)."""
+    return rewritten(expr, lambda e: _mask(e) if e.is_Float else None, memo)
+
+
+def rewritten(expr: sp.Basic, replace: Callable[[sp.Basic], sp.Basic | None],
+              memo: dict[sp.Basic, tuple[sp.Basic, bool]]) -> tuple[sp.Basic, bool]:
+    """SymPy's ``expr._xreplace`` with ``replace(node)`` (None: keep the node, rewrite its
+    arguments): the new expression and whether a node below was replaced; each distinct
+    subexpression once (``memo`` holds the results under ``replace`` so far). A node is
+    rebuilt as ``xreplace`` rebuilds it, ``func(*args)``."""
     if expr in memo:
         return memo[expr]
-    if expr.is_Float:
-        result = (_mask(expr), True)
+    new = replace(expr)
+    if new is not None:
+        result = (new, True)
     else:
         args, changed = [], False
         for a in expr.args:
             if isinstance(a, sp.Basic):
-                new, below = _masked(a, memo)
-                args.append(new)
+                arg, below = rewritten(a, replace, memo)
+                args.append(arg)
                 changed |= below
             else:
                 args.append(a)

@@ -46,6 +46,7 @@ from symkin.derivation.floats import (
     FloatMask,
     evaluated,
     mask_floats,
+    rewritten,
     with_masks,
     without_masks,
 )
@@ -525,22 +526,7 @@ def _substituted(expr: sp.Basic, rule: dict[sp.Basic, sp.Basic],
     each distinct subexpression once: ``memo`` holds the results under ``rule`` so far."""
     if not rule:
         return expr, False
-    if expr in memo:
-        return memo[expr]
-    if expr in rule:
-        result = (rule[expr], True)
-    else:
-        args, changed = [], False
-        for a in expr.args:
-            if isinstance(a, sp.Basic):
-                new, below = _substituted(a, rule, memo)
-                args.append(new)
-                changed |= below
-            else:
-                args.append(a)
-        result = (expr.func(*args), True) if changed else (expr, False)
-    memo[expr] = result
-    return result
+    return rewritten(expr, rule.get, memo)
 
 
 def tidy_expanded(staged: Staged, budget: int | None = None) -> sp.Matrix | None:
