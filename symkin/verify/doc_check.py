@@ -524,7 +524,10 @@ def verify_document(path: Path, load: Callable[[str], Robot],
     with mpmath.workdps(DIGITS):
         for state in robots.values():
             for d in state.definitions:
-                _blame_definition(d, state, checked, results)
+                try:
+                    _blame_definition(d, state, checked, results)
+                except MathError:  # a sample where it cannot be evaluated: no blame
+                    continue
     return results, [eq for eq in equations if eq.marker is None]
 
 

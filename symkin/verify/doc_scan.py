@@ -169,14 +169,15 @@ _NEAR = re.compile(r"^[ \t]*(%+|<!--|//+|#+|;+)[ \t]*([A-Za-z]{4,9})[ \t]*(:?)[ 
 def near_markers(path: Path, text: str) -> list[tuple[int, str]]:
     """Lines that are almost a marker: (line, what is wrong). A misspelt ``symkin``, a
     missing colon (where the words after it name a robot and a kind), or a comment style the
-    format does not read (``//``, ``#``; ``<!--`` in LaTeX)."""
+    format does not read (``//``; ``#`` and ``<!--`` in LaTeX; a Markdown ``#`` line is a
+    heading)."""
     markdown = document_format(path) == "markdown"
     line_of = _Lines(text)
     out = []
     for m in _NEAR.finditer(text):
         style, word, colon, rest = m.groups()
-        if _distance(word.lower(), "symkin") > 2:
-            continue
+        if _distance(word.lower(), "symkin") > 2 or markdown and style.startswith("#"):
+            continue  # (a Markdown line that starts with '#' is a heading)
         words = rest.replace("-->", " ").split()
         looks = colon or (len(words) >= 2 and words[1] in KINDS)
         if not looks:

@@ -148,6 +148,7 @@ def test_a_block_of_rows_is_an_equation_a_row_each():
     ("a.tex", "% symkim: mecanum ik", "'symkim' is not 'symkin'"),
     ("a.tex", "<!-- symkin: mecanum ik -->", "a '<!--' comment is not read here"),
     ("a.md", "// symkin: mecanum ik", "a '//' comment is not read here"),
+    ("a.tex", "# symkin: mecanum ik", "a '#' comment is not read here"),
     ("a.md", "<!-- Symkin: mecanum J -->", "'Symkin' is not 'symkin'"),
 ])
 def test_a_line_that_almost_is_a_marker_is_named(name, line, says):
@@ -159,8 +160,8 @@ def test_a_line_that_almost_is_a_marker_is_named(name, line, says):
 
 
 @pytest.mark.parametrize("text", [
-    "# symkin notes\n", "% symkin is the tool we use\n", "% symkin: mecanum ik\n",
-    "<!-- symkin: mecanum ik -->\n"])
+    "# symkin notes\n", "## Symkin: checking our robot\n", "% symkin is the tool we use\n",
+    "% symkin: mecanum ik\n", "<!-- symkin: mecanum ik -->\n"])
 def test_markers_and_prose_are_not_near_markers(text):
     from symkin.verify.doc_scan import near_markers
 
