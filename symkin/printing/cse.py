@@ -8,7 +8,7 @@ only print expressions.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -18,7 +18,7 @@ from symkin.derivation.staged import Staged
 from symkin.printing.spec import Argument, Block, FunctionSpec, Loop, MatVec
 
 __all__ = ["Assignment", "LoweredStep", "LoweredFunction", "lower", "cse_staged", "count_ops",
-           "divides"]
+           "matvec_ops", "divides"]
 
 
 @lru_cache(maxsize=1 << 16)
@@ -26,6 +26,14 @@ def count_ops(expr: sp.Expr) -> int:
     """Operations in one expression (SymPy's count: +, -, *, /, powers and calls each 1);
     memoised (the lowering and the C target count the same expressions)."""
     return int(sp.count_ops(expr))
+
+
+def matvec_ops(entries: Sequence[sp.Expr], cols: int) -> int:
+    """Operations of a matrix (``entries`` row-major, ``cols`` columns) times a vector as the
+    targets print it: a product and a sum per nonzero entry, less a sum per row (structural
+    zeros are skipped)."""
+    rows = [sum(1 for e in entries[i:i + cols] if e != 0) for i in range(0, len(entries), cols)]
+    return sum(2 * k - 1 for k in rows if k)
 
 
 def divides(expr: sp.Expr) -> bool:
@@ -180,12 +188,8 @@ def lower(spec: FunctionSpec, parameters: tuple[sp.Symbol, ...]) -> LoweredFunct
             rows, n = matrix.shape[0], len(step.vector)
             if not any(argument_slice(a, step.vector) for a in spec.arguments):
                 used |= set(step.vector)  # locals; an argument slice can be read whole
-            # a product and a sum per nonzero entry, less a sum per row (the targets skip
-            # structural zeros)
-            nonzero = [sum(1 for e in matrix.entries[i * n:(i + 1) * n] if e != 0)
-                       for i in range(rows)]
             steps.append(LoweredStep("matvec", (), (), (rows, 1), step.bind, step.matrix,
-                                     step.vector, ops=sum(2 * k - 1 for k in nonzero if k)))
+                                     step.vector, ops=matvec_ops(matrix.entries, n)))
         else:  # pragma: no cover - spec construction guarantees the step types
             raise TypeError(step)
     def read(symbols: set[sp.Symbol]) -> dict[str, tuple[tuple[int, sp.Symbol], ...]]:

@@ -10,8 +10,9 @@
   inverse determinant) applied once to the result, and ``J#`` never formed.
 
 ``product_steps`` gives the steps of both and keeps for the direct functions the one with
-fewer operations after CSE; the prepared variants keep the matrix. The same choice reaches
-NumPy, C and CasADi, which print the same steps.
+fewer operations after CSE; the parameter stage (printing.prepare) takes for the prepared
+variants the order whose prepared form costs less (the matrix on a tie). The same choice
+reaches NumPy, C and CasADi, which print the same steps.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from __future__ import annotations
 import sympy as sp
 
 from symkin.derivation.staged import Staged
-from symkin.printing.cse import count_ops, cse_staged
+from symkin.printing.cse import count_ops, cse_staged, matvec_ops
 from symkin.printing.spec import Block, MatVec
 
 __all__ = ["product_steps", "right_to_left"]
@@ -66,15 +67,13 @@ def _ops(staged: Staged) -> int:
 def product_steps(staged: Staged, matrix: str, vector: tuple[sp.Symbol, ...],
                   bind: tuple[sp.Symbol, ...] | None = None,
                   chained: Staged | None = None) -> tuple[tuple, tuple]:
-    """(direct steps, prepared steps) of ``staged.value * vector`` (bound to ``bind``, or
-    the output): the prepared variant forms the matrix ``matrix`` and multiplies; the direct
-    one evaluates right to left (``chained``, from ``right_to_left``) where that costs fewer
-    operations after CSE."""
+    """(direct steps, steps with the matrix formed) of ``staged.value * vector`` (bound to
+    ``bind``, or the output): the second forms the matrix ``matrix`` and multiplies; the
+    direct one evaluates right to left (``chained``, from ``right_to_left``) where that costs
+    fewer operations after CSE."""
     formed = (Block(staged, matrix=matrix), MatVec(matrix, vector, bind))
     if chained is None:
         return formed, formed
-    nonzero = [sum(1 for e in staged.value.row(i) if e != 0) for i in range(staged.shape[0])]
-    product = sum(2 * k - 1 for k in nonzero if k)  # as printing.cse counts a MatVec
-    if _ops(chained) < _ops(staged) + product:
+    if _ops(chained) < _ops(staged) + matvec_ops(list(staged.value), staged.shape[1]):
         return (Block(chained, bind=bind),), formed
     return formed, formed

@@ -70,6 +70,12 @@ class _Fields:
         self.by_expr: dict[sp.Expr, Field] = {}
         self._factors = 0
 
+    def copy(self) -> _Fields:
+        """A copy to try a split on (fields and expressions are immutable: the maps copied)."""
+        other = copy.copy(self)
+        other.by_expr, other._reserved = dict(self.by_expr), set(self._reserved)
+        return other
+
     def _name(self, wanted: str) -> str:
         """``wanted``, or ``wanted_2``, ``wanted_3``, ... if a parameter or an argument
         component already has that name (no ``__``, which C++ reserves)."""
@@ -175,7 +181,7 @@ def _prepared_spec(spec: FunctionSpec, splitter: _Splitter) -> FunctionSpec:
     steps = spec.prepared_steps
     if steps is not None:
         def cost(candidate: tuple) -> int:
-            trial = _Splitter(splitter.static, copy.deepcopy(splitter.fields))
+            trial = _Splitter(splitter.static, splitter.fields.copy())
             return lower(_split_steps(spec, candidate, trial), ()).ops
 
         if cost(spec.steps) < cost(steps):
