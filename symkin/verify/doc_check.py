@@ -336,11 +336,11 @@ class Prepared:
 
 
 def compare(state: RobotState, eq: Prepared, conventions: Conventions | None = None,
-            fixed: list[dict] | None = None) -> tuple[Mismatch | None, int]:
+            fixed: list[dict] | None = None) -> tuple[Mismatch | None, int, int]:
     """The sides at every sample point, entry by entry: (the first entry that differs, or
-    None; the points checked). ``conventions`` replace the marker's, ``fixed[k]`` the
-    definitions' values at sample k."""
-    checked = 0
+    None; the points checked; the entries of a side). ``conventions`` replace the marker's,
+    ``fixed[k]`` the definitions' values at sample k."""
+    checked = entries = 0
     for k, sample in enumerate(sample_points(state)):
         ctx = _context(state, eq.kind, sample, eq.options, conventions,
                        fixed[k] if fixed else None)
@@ -352,13 +352,13 @@ def compare(state: RobotState, eq: Prepared, conventions: Conventions | None = N
                                 f"{eq.sides[side][0]!r} is {value.rows}x{value.cols}")
             for i in range(first.rows):
                 for j in range(first.cols):
-                    if not close(first[i, j], value[i, j]):
-                        return Mismatch(k, side, i, j, values, ctx), checked
-        checked += 1
-    return None, checked
+                    if not _close(first[i, j], value[i, j]):
+                        return Mismatch(k, side, i, j, values, ctx), checked, entries
+        checked, entries = checked + 1, first.rows * first.cols
+    return None, checked, entries
 
 
-def close(a: mpmath.mpf, b: mpmath.mpf) -> bool:
+def _close(a: mpmath.mpf, b: mpmath.mpf) -> bool:
     return abs(a - b) <= TOLERANCE * max(1, abs(a), abs(b))
 
 
@@ -384,10 +384,8 @@ def _check_equation(state: RobotState, equation: Equation) -> tuple[str, str, Pr
     eq = Prepared(kind, sides, used, options, spellings)
     if symbolically_equal(state, kind, sides, options.values, options.conventions):
         return "ok", "symbolic", eq, None
-    found, checked = compare(state, eq)
+    found, checked, entries = compare(state, eq)
     if found is None:
-        first = _value(sides[0][1], _context(state, kind, sample_points(state)[0], options))
-        entries = first.rows * first.cols
         return ("ok", f"{entries} entr{'y' if entries == 1 else 'ies'}, numeric at {checked} "
                 "points", eq, None)
     first, value = found.values[0], found.values[found.side]
