@@ -35,6 +35,7 @@ import sympy as sp
 from symkin.derivation.model import KinematicModel
 from symkin.description.domain import domain_problems, parameter_problem
 from symkin.description.expressions import ExpressionError, parse_expression
+from symkin.verify.latex_scalars import evaluate
 from symkin.verify.latex_symbols import MathError, Spellings, canonical_symbol, unbold
 
 __all__ = ["CONVENTIONS", "QUANTITIES", "Conventions", "Options", "parse_options",
@@ -284,11 +285,8 @@ def bind_speeds(model: KinematicModel, conventions: Conventions, env: dict) -> N
     """The document's wheel speeds into ``env`` from the model's there (mpmath)."""
     if conventions.identity:
         return
-    import mpmath
-
-    from symkin.verify.latex_scalars import evaluate
-
+    documents = speed_symbols(model)
     for k, (j, scale) in enumerate(zip(conventions.speeds, conventions.scale)):
         model_speed = model.speeds[j]
         if model_speed in env:
-            env[speed_symbols(model)[k]] = mpmath.mpf(evaluate(scale, env)) * env[model_speed]
+            env[documents[k]] = evaluate(scale, env) * env[model_speed]
